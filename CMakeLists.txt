@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(walkex VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(WALKEX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(WALKEX_BUILD_BENCH "Build the Google Benchmark binary" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Third-party dependencies, all from Debian 12 (scripts/install-deps installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)          # no version file: do not ask for a version
+find_package(tinyxml2 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Bullet in double precision: the .pc brings -DBT_USE_DOUBLE_PRECISION. Never FindBullet (single).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+set(WALKEX_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+add_subdirectory(control/model)
+add_subdirectory(harness)
+
+if(WALKEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WALKEX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

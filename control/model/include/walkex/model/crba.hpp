@@ -1,0 +1,14 @@
+// Composite Rigid Body Algorithm: the joint-space mass matrix M(q) (Featherstone, RBDA ch. 6.2),
+// generalised to mimic joints: a body moved by a mimic contributes to its master's row/column,
+// scaled by the multiplier, so M is exactly the mass matrix in the independent coordinates.
+#pragma once
+
+#include "walkex/model/data.hpp"
+#include "walkex/model/model.hpp"
+
+namespace walkex::model {
+
+/// Writes data.M (full, symmetric) and data.Yc. Requires forwardKinematics(q).
+void massMatrix(const Model& model, Data& data);
+
+}  // namespace walkex::model

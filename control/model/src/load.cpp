@@ -1,0 +1,407 @@
+// Model construction from URDF (+ machine.yaml). The tree is walked depth-first so that every
+// body comes after its parent; coordinates follow the URDF's document order of joints instead
+// (urdfdom keeps joints in a name-sorted map, so that order comes from tinyxml2).
+#include "walkex/model/load.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "walkex/model/errors.hpp"
+#include "walkex/model/so3.hpp"
+
+#ifndef WALKEX_ASSETS_DIR
+#define WALKEX_ASSETS_DIR "assets"
+#endif
+
+namespace walkex::model {
+
+namespace {
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throwModelError(path, 0, "file", "cannot be opened for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Collects urdfdom's console_bridge messages so that they go into the exception, not stderr.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+/// What tinyxml2 tells us that urdfdom does not: lines and document order.
+struct XmlIndex {
+  std::unordered_map<std::string, int> link_line;
+  std::unordered_map<std::string, int> joint_line;
+  std::unordered_map<std::string, int> joint_order;
+};
+
+XmlIndex indexXml(const std::string& xml, const std::string& src) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    const char* err = doc.ErrorStr();
+    throwModelError(src, doc.ErrorLineNum(), "XML",
+                    std::string("malformed (") + (err ? err : "parse error") + ")");
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throwModelError(src, 1, "<robot>", "expected a <robot> root element");
+  XmlIndex idx;
+  int order = 0;
+  for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (std::string(e->Name()) == "link") idx.link_line[name] = e->GetLineNum();
+    if (std::string(e->Name()) == "joint") {
+      idx.joint_line[name] = e->GetLineNum();
+      idx.joint_order[name] = order++;
+    }
+  }
+  return idx;
+}
+
+Eigen::Matrix3d toRotation(const urdf::Rotation& r) {
+  return Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+}
+Eigen::Vector3d toVector(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
+
+/// Mass properties accumulated in a body's frame: mass, first moment, inertia about the origin.
+struct MassAccumulator {
+  double m = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_origin = Eigen::Matrix3d::Zero();
+
+  void add(double mass, const Eigen::Vector3d& c, const Eigen::Matrix3d& I_c) {
+    m += mass;
+    first += mass * c;
+    I_origin += I_c + mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  }
+};
+
+}  // namespace
+
+/// Builds a Model; private access to Model through friendship.
+class ModelBuilder {
+ public:
+  ModelBuilder(const std::string& xml, std::string src, const MachineConfig* machine)
+      : xml_(xml), src_(std::move(src)), machine_(machine) {}
+
+  Model build() {
+    xmlidx_ = indexXml(xml_, src_);
+    CapturingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    urdf_ = urdf::parseURDF(xml_);
+    console_bridge::restorePreviousOutputHandler();
+    if (!urdf_)
+      throwModelError(src_, 0, "<robot>",
+                      "urdfdom rejected the robot" +
+                          (handler.messages.empty() ? std::string() : ": " + handler.messages));
+    model_.name_ = urdf_->getName();
+    model_.source_ = src_;
+    checkLinks();
+    collectJoints();
+    walk(urdf_->getRoot(), /*body=*/-1, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+    finishBodies();
+    resolveMimics();
+    if (machine_) applyMachine();
+    else applyUrdfLimits();
+    buildNominal();
+    return std::move(model_);
+  }
+
+ private:
+  int linkLine(const std::string& name) const {
+    auto it = xmlidx_.link_line.find(name);
+    return it == xmlidx_.link_line.end() ? 0 : it->second;
+  }
+  int jointLine(const std::string& name) const {
+    auto it = xmlidx_.joint_line.find(name);
+    return it == xmlidx_.joint_line.end() ? 0 : it->second;
+  }
+
+  void checkLinks() {
+    std::vector<urdf::LinkSharedPtr> links;
+    urdf_->getLinks(links);
+    for (const auto& link : links) {
+      if (!link->inertial) continue;
+      const auto& in = *link->inertial;
+      const std::string el = "link '" + link->name + "' <inertial>";
+      if (!(in.mass > 0.0) || !std::isfinite(in.mass))
+        throwModelError(src_, linkLine(link->name), el + " <mass>",
+                        "expected a positive mass, got " + std::to_string(in.mass));
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I, Eigen::EigenvaluesOnly);
+      if (!I.allFinite() || !(es.eigenvalues().minCoeff() > 0.0))
+        throwModelError(src_, linkLine(link->name), el + " <inertia>",
+                        "expected a positive-definite inertia tensor (smallest eigenvalue " +
+                            std::to_string(es.eigenvalues().minCoeff()) + ")");
+    }
+  }
+
+  void collectJoints() {
+    for (const auto& [name, j] : urdf_->joints_) {
+      switch (j->type) {
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS:
+        case urdf::Joint::PRISMATIC:
+        case urdf::Joint::FIXED:
+          break;
+        default:
+          throwModelError(src_, jointLine(name), "joint '" + name + "'",
+                          "expected type revolute, continuous, prismatic or fixed");
+      }
+      if (j->type != urdf::Joint::FIXED && toVector(j->axis).norm() < 1e-12)
+        throwModelError(src_, jointLine(name), "joint '" + name + "' <axis>",
+                        "expected a non-zero axis");
+    }
+    // Independent coordinates: movable, non-mimic joints in document order.
+    std::vector<std::pair<int, std::string>> ordered;
+    for (const auto& [name, j] : urdf_->joints_) {
+      if (j->type == urdf::Joint::FIXED || j->mimic) continue;
+      ordered.emplace_back(xmlidx_.joint_order.at(name), name);
+    }
+    std::sort(ordered.begin(), ordered.end());
+    for (const auto& [order, name] : ordered) {
+      const auto& uj = urdf_->joints_.at(name);
+      Joint j;
+      j.name = name;
+      j.type = uj->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+      j.continuous = uj->type == urdf::Joint::CONTINUOUS;
+      j.q_index = 7 + static_cast<int>(model_.joints_.size());
+      j.u_index = 6 + static_cast<int>(model_.joints_.size());
+      joint_index_[name] = static_cast<int>(model_.joints_.size());
+      model_.joints_.push_back(j);
+    }
+    model_.nq_ = 7 + static_cast<int>(model_.joints_.size());
+    model_.nu_ = 6 + static_cast<int>(model_.joints_.size());
+  }
+
+  /// Depth-first walk. `body` is the body the link belongs to; (R, p) the link frame in it.
+  void walk(const urdf::LinkConstSharedPtr& link, int body, const Eigen::Matrix3d& R,
+            const Eigen::Vector3d& p) {
+    if (body < 0) {  // the root link is the floating base
+      body = newBody(link->name, "", -1);
+    }
+    Frame f;
+    f.name = link->name;
+    f.body = body;
+    f.R_body_frame = R;
+    f.p_body_frame = p;
+    model_.frames_.push_back(f);
+    if (link->inertial) {
+      const auto& in = *link->inertial;
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const Eigen::Matrix3d R_in = R * toRotation(in.origin.rotation);
+      mass_[body].add(in.mass, p + R * toVector(in.origin.position), R_in * I * R_in.transpose());
+    }
+    std::vector<urdf::JointSharedPtr> children = link->child_joints;
+    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
+      return xmlidx_.joint_order.at(a->name) < xmlidx_.joint_order.at(b->name);
+    });
+    for (const auto& j : children) {
+      const urdf::LinkConstSharedPtr child = urdf_->getLink(j->child_link_name);
+      const Eigen::Matrix3d R_j = R * toRotation(j->parent_to_joint_origin_transform.rotation);
+      const Eigen::Vector3d p_j = p + R * toVector(j->parent_to_joint_origin_transform.position);
+      if (j->type == urdf::Joint::FIXED) {
+        walk(child, body, R_j, p_j);
+        continue;
+      }
+      const int b = newBody(child->name, j->name, body);
+      Body& nb = model_.bodies_[b];
+      nb.R_parent_joint = R_j;
+      nb.p_parent_joint = p_j;
+      nb.axis = toVector(j->axis).normalized();
+      nb.joint_type =
+          j->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+      if (j->mimic) {
+        mimics_.push_back({b, j});
+      } else {
+        const int ji = joint_index_.at(j->name);
+        nb.joint = ji;
+        model_.joints_[ji].body = b;
+      }
+      walk(child, b, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+    }
+  }
+
+  int newBody(const std::string& link, const std::string& joint, int parent) {
+    Body b;
+    b.name = link;
+    b.joint_name = joint;
+    b.parent = parent;
+    model_.bodies_.push_back(b);
+    mass_.emplace_back();
+    return static_cast<int>(model_.bodies_.size()) - 1;
+  }
+
+  void finishBodies() {
+    double total = 0.0;
+    for (size_t i = 0; i < model_.bodies_.size(); ++i) {
+      Body& b = model_.bodies_[i];
+      const MassAccumulator& acc = mass_[i];
+      b.mass = acc.m;
+      if (acc.m > 0.0) {
+        b.com = acc.first / acc.m;
+        b.inertia_com = acc.I_origin - acc.m * (b.com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                b.com * b.com.transpose());
+      }
+      total += acc.m;
+      if (b.parent >= 0) {
+        b.support = model_.bodies_[b.parent].support;
+        b.support.push_back(static_cast<int>(i));
+      }
+    }
+    model_.total_mass_ = total;
+    if (!(total > 0.0)) throwModelError(src_, 0, "<robot>", "expected at least one link with mass");
+  }
+
+  void resolveMimics() {
+    for (const auto& [b, j] : mimics_) {
+      const std::string el = "joint '" + j->name + "' <mimic>";
+      auto it = joint_index_.find(j->mimic->joint_name);
+      if (it == joint_index_.end()) {
+        const auto master = urdf_->getJoint(j->mimic->joint_name);
+        throwModelError(src_, jointLine(j->name), el,
+                        master ? "expected a movable, non-mimic master joint, got '" +
+                                     j->mimic->joint_name + "'"
+                               : "expected an existing master joint, got '" +
+                                     j->mimic->joint_name + "'");
+      }
+      Body& body = model_.bodies_[b];
+      body.joint = it->second;
+      body.scale = j->mimic->multiplier;
+      body.offset = j->mimic->offset;
+    }
+    for (Body& b : model_.bodies_) {
+      if (b.parent < 0) continue;
+      b.q_index = model_.joints_[b.joint].q_index;
+      b.u_index = model_.joints_[b.joint].u_index;
+    }
+  }
+
+  static bool close(double a, double b) {
+    if (std::isinf(a) || std::isinf(b)) return a == b;
+    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::max(std::abs(a), std::abs(b)));
+  }
+
+  void applyUrdfLimits() {
+    for (Joint& j : model_.joints_) {
+      const auto& uj = urdf_->joints_.at(j.name);
+      if (j.continuous || !uj->limits) {
+        j.limits.lower = -std::numeric_limits<double>::infinity();
+        j.limits.upper = std::numeric_limits<double>::infinity();
+      } else {
+        j.limits.lower = uj->limits->lower;
+        j.limits.upper = uj->limits->upper;
+      }
+      if (uj->limits) {
+        j.limits.velocity = uj->limits->velocity;
+        j.limits.effort = uj->limits->effort;
+      }
+    }
+  }
+
+  void applyMachine() {
+    const std::string& ysrc = machine_->source;
+    for (const JointActuation& ja : machine_->joints) {
+      if (joint_index_.count(ja.name)) continue;
+      const auto uj = urdf_->getJoint(ja.name);
+      throwModelError(ysrc, ja.line, "joints." + ja.name,
+                      uj ? "expected an independent joint of " + src_ +
+                               " (this one is fixed or a mimic, so it has no coordinate)"
+                         : "expected a joint of " + src_ + "; the URDF has no joint of that name");
+    }
+    for (Joint& j : model_.joints_) {
+      const JointActuation* ja = machine_->find(j.name);
+      if (!ja)
+        throwModelError(ysrc, 0, "joints",
+                        "expected an entry for joint '" + j.name + "' of " + src_);
+      j.mode = ja->mode;
+      j.has_encoder = ja->has_encoder;
+      j.limits = ja->limits;
+      const auto& uj = urdf_->joints_.at(j.name);
+      const std::string el = "joint '" + j.name + "' <limit>";
+      if (j.continuous == ja->has_position_limits)
+        throwModelError(ysrc, ja->line, "joints." + j.name + ".limits",
+                        j.continuous ? "expected no lower/upper: the URDF joint is continuous"
+                                     : "expected lower and upper: the URDF joint is bounded");
+      if (!uj->limits)
+        throwModelError(src_, jointLine(j.name), el, "expected a <limit> element");
+      const auto check = [&](const char* field, double urdf_v, double yaml_v) {
+        if (!close(urdf_v, yaml_v))
+          throwModelError(src_, jointLine(j.name), el + " " + field,
+                          "expected " + std::to_string(yaml_v) + " as in " + ysrc + ":" +
+                              std::to_string(ja->line) + ", got " + std::to_string(urdf_v));
+      };
+      if (!j.continuous) {
+        check("lower", uj->limits->lower, ja->limits.lower);
+        check("upper", uj->limits->upper, ja->limits.upper);
+      }
+      check("velocity", uj->limits->velocity, ja->limits.velocity);
+      check("effort", uj->limits->effort, ja->limits.effort);
+    }
+  }
+
+  void buildNominal() {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(model_.nq_);
+    q[6] = 1.0;  // identity quaternion (x y z w)
+    if (machine_) {
+      for (const auto& [name, value] : machine_->nominal) {
+        auto it = joint_index_.find(name);
+        if (it == joint_index_.end())
+          throwModelError(machine_->source, machine_->nominal_line, "nominal_posture." + name,
+                          "expected an independent joint of " + src_);
+        q[model_.joints_[it->second].q_index] = value;
+      }
+    }
+    model_.q_nominal_ = q;
+  }
+
+  const std::string& xml_;
+  std::string src_;
+  const MachineConfig* machine_;
+  XmlIndex xmlidx_;
+  urdf::ModelInterfaceSharedPtr urdf_;
+  Model model_;
+  std::vector<MassAccumulator> mass_;
+  std::unordered_map<std::string, int> joint_index_;
+  std::vector<std::pair<int, urdf::JointSharedPtr>> mimics_;
+};
+
+Model buildModel(const std::string& urdf_xml, const std::string& urdf_source,
+                 const MachineConfig* machine) {
+  return ModelBuilder(urdf_xml, urdf_source, machine).build();
+}
+
+Model loadModel(const std::string& urdf_path, const std::string& machine_path) {
+  const MachineConfig machine = loadMachineConfig(machine_path);
+  return buildModel(readFile(urdf_path), urdf_path, &machine);
+}
+
+static std::string assetsDir() {
+  if (const char* env = std::getenv("WALKEX_ASSETS")) return env;
+  return WALKEX_ASSETS_DIR;
+}
+
+std::string defaultUrdfPath() { return assetsDir() + "/heap/heap.urdf"; }
+std::string defaultMachinePath() { return assetsDir() + "/heap/machine.yaml"; }
+
+}  // namespace walkex::model

@@ -1,0 +1,67 @@
+// The walkex command-line tool. Each subcommand is a thin layer over a library call; errors in
+// files or options are printed on one line and give a non-zero exit code.
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "walkex/harness/model_info.hpp"
+#include "walkex/model/load.hpp"
+
+namespace {
+
+struct ModelFiles {
+  std::string urdf = walkex::model::defaultUrdfPath();
+  std::string machine = walkex::model::defaultMachinePath();
+};
+
+void addModelOptions(CLI::App* cmd, ModelFiles& files) {
+  cmd->add_option("--urdf", files.urdf, "machine URDF")->capture_default_str();
+  cmd->add_option("--machine", files.machine, "machine.yaml (actuation, limits, hydraulics)")
+      ->capture_default_str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "walkex: planning and control for legged-wheeled walking excavators, and their digital "
+      "twin.\nRun './walkex test' for the test suite and './walkex bench' for benchmarks."};
+  app.require_subcommand(1);
+
+  ModelFiles files;
+  bool json = false;
+  auto* info = app.add_subcommand(
+      "model-info",
+      "Print the machine model: joints with mode, encoder and limits; total mass; CoM and wheel "
+      "centres at the nominal posture; n_q, n_u.");
+  info->add_flag("--json", json, "print JSON instead of a table");
+  addModelOptions(info, files);
+
+  auto* demo = app.add_subcommand(
+      "demo", "The main job. For now: load the machine and print its model summary.");
+  addModelOptions(demo, files);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    const walkex::model::Model model = walkex::model::loadModel(files.urdf, files.machine);
+    if (*info) {
+      std::cout << (json ? walkex::harness::modelInfoJson(model)
+                         : walkex::harness::modelInfoText(model));
+    } else if (*demo) {
+      std::cout << "walkex demo: the machine model (planning and control arrive in later "
+                   "releases)\n"
+                << walkex::harness::modelInfoText(model);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "walkex: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
