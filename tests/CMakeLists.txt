@@ -1,2 +1,33 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+add_executable(walkex_tests
+  unit/harness/model_info_test.cpp
+  unit/model/bullet_oracle_test.cpp
+  unit/model/dynamics_test.cpp
+  unit/model/kinematics_test.cpp
+  unit/model/load_test.cpp
+  unit/model/so3_test.cpp
+)
+target_link_libraries(walkex_tests PRIVATE
+  walkex::model walkex::harness GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
+  urdfdom::urdfdom_model PkgConfig::BULLET)
+target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>")
+add_dependencies(walkex_tests walkex)
+gtest_discover_tests(walkex_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(walkex_noalloc_test unit/model/no_allocation_test.cpp)
+target_link_libraries(walkex_noalloc_test PRIVATE walkex_model_checked GTest::gtest_main)
+gtest_discover_tests(walkex_noalloc_test DISCOVERY_TIMEOUT 60)
+
+# The asset must pass urdfdom's own checker.
+add_test(NAME assets.check_urdf COMMAND check_urdf ${WALKEX_ASSETS_DIR}/heap/heap.urdf)
+
+# The committed URDF must be what the generator makes from its table and machine.yaml.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME assets.urdf_is_generated
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_urdf.py
+            ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/heap.generated.urdf)
+  set_tests_properties(assets.urdf_is_generated PROPERTIES SKIP_RETURN_CODE 77)
+endif()

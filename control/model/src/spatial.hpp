@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products are defined here
 
 #include "walkex/model/data.hpp"
 

@@ -1,0 +1,95 @@
+// `walkex model-info`: the JSON a script reads, and the CLI's one-line errors.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "walkex/harness/model_info.hpp"
+#include "walkex/model/load.hpp"
+
+namespace walkex::harness {
+namespace {
+
+using ::testing::HasSubstr;
+
+const model::Model& heap() {
+  static const model::Model m =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  return m;
+}
+
+TEST(ModelInfo, JsonHasTheDocumentedKeysAndValues) {
+  const auto j = nlohmann::json::parse(modelInfoJson(heap()));
+  EXPECT_EQ(j.at("n_q"), 30);
+  EXPECT_EQ(j.at("n_u"), 29);
+  EXPECT_EQ(j.at("n_joints"), 23);
+  EXPECT_NEAR(j.at("total_mass_kg").get<double>(), 14631.0, 1.0);
+  ASSERT_EQ(j.at("com_nominal").size(), 3u);
+  const auto& wheels = j.at("wheel_centers_nominal");
+  for (const char* w : {"LF_WHEEL_CENTER", "RF_WHEEL_CENTER", "LH_WHEEL_CENTER", "RH_WHEEL_CENTER"}) {
+    ASSERT_TRUE(wheels.contains(w)) << w;
+    EXPECT_NEAR(wheels.at(w)[2].get<double>(), -0.31, 0.015) << w;
+  }
+  ASSERT_EQ(j.at("joints").size(), 23u);
+  const auto& first = j.at("joints")[0];
+  EXPECT_EQ(first.at("name"), "LF_HAA");
+  for (const char* key : {"name", "type", "mode", "encoder", "lower", "upper", "velocity", "effort"})
+    EXPECT_TRUE(first.contains(key)) << key;
+  for (const auto& jt : j.at("joints")) {
+    if (jt.at("name") == "LF_WHEEL") {
+      EXPECT_EQ(jt.at("mode"), "velocity");
+      EXPECT_EQ(jt.at("encoder"), false);
+      EXPECT_TRUE(jt.at("lower").is_null());
+      EXPECT_EQ(jt.at("type"), "continuous");
+    }
+    if (jt.at("name") == "TELE") EXPECT_EQ(jt.at("type"), "prismatic");
+  }
+}
+
+struct CliRun {
+  int exit_code;
+  std::string out;
+};
+
+CliRun runCli(const std::string& args) {
+  const std::string cmd = std::string(WALKEX_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+TEST(ModelInfoCli, PrintsJson) {
+  const CliRun r = runCli("model-info --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("n_u"), 29);
+}
+
+TEST(ModelInfoCli, BadFileGivesOneLineErrorAndNonZeroExit) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_cli_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto bad = dir / "machine.yaml";
+  std::ofstream(bad) << "joints:\n  LF_HAA:\n    mode: hover\n";
+  const CliRun r = runCli("model-info --machine " + bad.string());
+  std::filesystem::remove_all(dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("machine.yaml:3"));
+  EXPECT_THAT(r.out, HasSubstr("joints.LF_HAA.mode"));
+}
+
+TEST(ModelInfoCli, UnknownOptionIsAUsageError) {
+  const CliRun r = runCli("model-info --frobnicate");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("frobnicate"));
+}
+
+}  // namespace
+}  // namespace walkex::harness
