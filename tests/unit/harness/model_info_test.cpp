@@ -47,7 +47,9 @@ TEST(ModelInfo, JsonHasTheDocumentedKeysAndValues) {
       EXPECT_TRUE(jt.at("lower").is_null());
       EXPECT_EQ(jt.at("type"), "continuous");
     }
-    if (jt.at("name") == "TELE") EXPECT_EQ(jt.at("type"), "prismatic");
+    if (jt.at("name") == "TELE") {
+      EXPECT_EQ(jt.at("type"), "prismatic");
+    }
   }
 }
 

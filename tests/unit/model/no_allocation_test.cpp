@@ -76,7 +76,9 @@ TEST(NoAllocation, TickUpdateAndInverseDynamicsAllocateNothing) {
   rnea(model, data, q, u, ud);
   Eigen::internal::set_is_malloc_allowed(true);
   const long allocations = g_allocations.load() - before;
-  if (kCounting) EXPECT_EQ(allocations, 0);
+  if (kCounting) {
+    EXPECT_EQ(allocations, 0);
+  }
   EXPECT_TRUE(sink.allFinite());
 }
 
