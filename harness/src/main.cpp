@@ -27,7 +27,8 @@ void addModelOptions(CLI::App* cmd, ModelFiles& files) {
 int main(int argc, char** argv) {
   CLI::App app{
       "walkex: planning and control for legged-wheeled walking excavators, and their digital "
-      "twin.\nRun './walkex test' for the test suite and './walkex bench' for benchmarks."};
+      "twin.\nRun './walkex test' for the test suite and './walkex bench' for benchmarks.",
+      "walkex"};
   app.require_subcommand(1);
 
   ModelFiles files;
