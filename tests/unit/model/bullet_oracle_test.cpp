@@ -28,12 +28,7 @@ static_assert(sizeof(btScalar) == 8, "the oracle must run Bullet in double preci
 namespace walkex::model {
 namespace {
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::readText;
 
 btVector3 bt(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
 

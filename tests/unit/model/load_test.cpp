@@ -21,13 +21,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using test::heap;
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::readText;
 
 /// A scratch directory with a mutated copy of the assets, so messages name real files.
 class BadAssets : public ::testing::Test {

@@ -2,7 +2,10 @@
 // differences of forward kinematics along the configuration manifold.
 #pragma once
 
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -34,6 +37,13 @@ inline Eigen::VectorXd along(const Model& model, const Eigen::VectorXd& q,
   Eigen::VectorXd out(model.nq());
   integrate(model, q, direction, t, out);
   return out;
+}
+
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 inline double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
