@@ -27,10 +27,14 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision: the .pc brings -DBT_USE_DOUBLE_PRECISION. Never FindBullet (single).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# Ipopt 3.11 (MUMPS): the planner's NLP solver and the QP tests' oracle. Its .pc adds -DHAVE_CSTDDEF.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 set(WALKEX_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(WalkexLibrary)
 
-add_subdirectory(control/model)
+add_subdirectory(control)
 add_subdirectory(harness)
 
 if(WALKEX_BUILD_TESTS)

@@ -1,7 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+add_library(walkex_test_support STATIC support/ipopt_qp.cpp)
+target_include_directories(walkex_test_support PUBLIC support)
+target_link_libraries(walkex_test_support PUBLIC Eigen3::Eigen PkgConfig::IPOPT)
+
 add_executable(walkex_tests
+  unit/control/hqp/dense_qp_test.cpp
+  unit/control/hqp/hierarchical_qp_test.cpp
   unit/harness/model_info_test.cpp
   unit/model/bullet_oracle_test.cpp
   unit/model/dynamics_test.cpp
@@ -10,7 +16,8 @@ add_executable(walkex_tests
   unit/model/so3_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE
-  walkex::model walkex::harness GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
+  walkex::model walkex::control walkex::harness walkex_test_support
+  GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model PkgConfig::BULLET)
 target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>")
 add_dependencies(walkex_tests walkex)

@@ -1,0 +1,33 @@
+# walkex_library(<name> SOURCES … [PUBLIC_DEPS …] [PRIVATE_DEPS …] [DEFINITIONS …])
+#
+# One library per folder, headers under include/. With tests enabled it also builds
+# <name>_checked: the same sources with asserts live (-UNDEBUG) and Eigen's malloc guard compiled
+# in (EIGEN_RUNTIME_NO_MALLOC), linked against the checked variants of walkex dependencies. The
+# no-allocation tests use it: in Release, NDEBUG would silence the guard.
+function(walkex_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;DEFINITIONS" ${ARGN})
+  set(variants ${name})
+  if(WALKEX_BUILD_TESTS)
+    list(APPEND variants ${name}_checked)
+  endif()
+  foreach(variant ${variants})
+    set(public_deps "")
+    foreach(dep ${ARG_PUBLIC_DEPS})
+      if(variant MATCHES "_checked$" AND TARGET ${dep}_checked)
+        list(APPEND public_deps ${dep}_checked)
+      else()
+        list(APPEND public_deps ${dep})
+      endif()
+    endforeach()
+    add_library(${variant} ${ARG_SOURCES})
+    target_include_directories(${variant} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(${variant} PUBLIC ${public_deps} PRIVATE ${ARG_PRIVATE_DEPS})
+    if(ARG_DEFINITIONS)
+      target_compile_definitions(${variant} PRIVATE ${ARG_DEFINITIONS})
+    endif()
+  endforeach()
+  if(WALKEX_BUILD_TESTS)
+    target_compile_definitions(${name}_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+    target_compile_options(${name}_checked PUBLIC -UNDEBUG)
+  endif()
+endfunction()

@@ -1,0 +1,8 @@
+add_subdirectory(model)
+
+walkex_library(walkex_control
+  SOURCES
+    src/hqp/dense_qp.cpp
+    src/hqp/hierarchical_qp.cpp
+  PUBLIC_DEPS Eigen3::Eigen)
+add_library(walkex::control ALIAS walkex_control)
