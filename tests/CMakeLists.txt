@@ -23,8 +23,14 @@ target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex
 add_dependencies(walkex_tests walkex)
 gtest_discover_tests(walkex_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(walkex_noalloc_test unit/model/no_allocation_test.cpp)
-target_link_libraries(walkex_noalloc_test PRIVATE walkex_model_checked GTest::gtest_main)
+# Links the checked builds (asserts on, Eigen's malloc guard live) and counts every malloc.
+add_executable(walkex_noalloc_test
+  support/allocation_counter.cpp
+  unit/control/hqp/no_allocation_test.cpp
+  unit/model/no_allocation_test.cpp)
+target_include_directories(walkex_noalloc_test PRIVATE support)
+target_link_libraries(walkex_noalloc_test PRIVATE
+  walkex_model_checked walkex_control_checked GTest::gtest_main)
 gtest_discover_tests(walkex_noalloc_test DISCOVERY_TIMEOUT 60)
 
 # The asset must pass urdfdom's own checker.

@@ -28,17 +28,19 @@ inline bool choleskyInPlace(MatRef A) {
 }
 
 /// X = U⁻¹ for upper-triangular U (only its upper triangle is read; U may be an expression such
-/// as L.transpose(), which is not copied). X may not alias U.
+/// as L.transpose(), which is not copied). X may not alias U. Column-oriented back substitution:
+/// the inner loop is an axpy on a contiguous column of X.
 template <typename Upper>
 void invertUpper(const Upper& U, MatRef X) {
   const Eigen::Index n = U.rows();
   X.setZero();
   for (Eigen::Index j = 0; j < n; ++j) {
-    X(j, j) = 1.0 / U(j, j);
-    for (Eigen::Index i = j - 1; i >= 0; --i) {
-      double s = 0.0;
-      for (Eigen::Index k = i + 1; k <= j; ++k) s += U(i, k) * X(k, j);
-      X(i, j) = -s / U(i, i);
+    auto x = X.col(j);
+    x[j] = 1.0;
+    for (Eigen::Index k = j; k >= 0; --k) {
+      if (x[k] == 0.0) continue;  // block-diagonal factors: most of X stays zero
+      x[k] /= U(k, k);
+      if (k > 0) x.head(k) -= x[k] * U.col(k).head(k);
     }
   }
 }

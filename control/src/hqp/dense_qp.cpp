@@ -46,7 +46,8 @@ DenseQp::DenseQp(int max_variables, int max_equalities, int max_rows, QpOptions 
       row_norm_(Eigen::VectorXd::Zero(max_rows)),
       lambda_eq_(Eigen::VectorXd::Zero(max_equalities)),
       lambda_rows_(Eigen::VectorXd::Zero(max_rows)),
-      lambda_bounds_(Eigen::VectorXd::Zero(max_variables)) {
+      lambda_bounds_(Eigen::VectorXd::Zero(max_variables)),
+      ax_(Eigen::VectorXd::Zero(max_rows)) {
   active_.resize(max_variables);
   previous_active_.reserve(max_variables);
   is_active_.resize(max_equalities + 2 * max_rows + 2 * max_variables);
@@ -115,7 +116,7 @@ double DenseQp::rhs(int id) const {
   return (j % 2 == 0) ? (*lb_)[j / 2] : -(*ub_)[j / 2];
 }
 
-void DenseQp::computeStep(int id) {
+void DenseQp::computeStep(int id, bool with_direction) {
   const Eigen::Index n = n_;
   auto J = J_.topLeftCorner(n, n);
   auto d = step_d_.head(n);
@@ -134,6 +135,7 @@ void DenseQp::computeStep(int id) {
     }
     d.noalias() = J.transpose() * nv;
   }
+  if (!with_direction) return;
   z_.head(n).noalias() = J.rightCols(n - q_) * d.tail(n - q_);
   // r = R⁻¹ d₁ by back substitution.
   for (int i = q_ - 1; i >= 0; --i) {
@@ -144,19 +146,27 @@ void DenseQp::computeStep(int id) {
 }
 
 bool DenseQp::addToActiveSet(int id) {
-  const Eigen::Index n = n_;
+  const Eigen::Index n = n_, m = n - q_;
   auto J = J_.topLeftCorner(n, n);
   auto d = step_d_.head(n);
-  // Rotate d₂ onto its first entry; the same rotations act on J's columns.
-  for (Eigen::Index j = n - 1; j > q_; --j) {
-    double c, s, h;
-    detail::givens(d[j - 1], d[j], c, s, h);
-    if (s == 0.0) continue;
-    d[j - 1] = h;
-    d[j] = 0.0;
-    detail::rotateColumns(J, j - 1, j, c, s);
+  // One Householder reflection H with H d₂ = (α, 0, …, 0), applied to J₂'s columns (J₂ ← J₂H):
+  // any orthogonal change of J₂ keeps J = L⁻ᵀQ, and one reflection costs less than m − 1
+  // Givens rotations.
+  auto d2 = d.tail(m);
+  const double norm2 = d2.norm();
+  if (!(norm2 > options_.dependence_tolerance * d.norm())) return false;
+  if (m > 1) {
+    const double alpha = d2[0] > 0 ? -norm2 : norm2;
+    auto v = r_.segment(q_, m);  // r_ beyond q_ is free scratch here
+    v = d2;
+    v[0] -= alpha;
+    const double tau = 1.0 / (-alpha * v[0]);  // 2 / vᵀv, since vᵀv = −2αv₀
+    auto w = tmp_.head(n);
+    w.noalias() = J.rightCols(m) * v;
+    J.rightCols(m).noalias() -= (tau * w) * v.transpose();
+    d2.setZero();
+    d2[0] = alpha;
   }
-  if (std::abs(d[q_]) <= options_.dependence_tolerance * d.norm()) return false;
   R_.col(q_).head(q_ + 1) = d.head(q_ + 1);
   active_[q_] = id;
   is_active_[id] = 1;
@@ -209,12 +219,21 @@ void DenseQp::solveFace() {
 double DenseQp::violation(int id) const {
   const double b = rhs(id);
   if (!std::isfinite(b)) return -kInf;
-  double norm = 1.0;
-  if (id >= me_ && id < me_ + 2 * mi_) norm = row_norm_[(id - me_) / 2];
-  return (b - normalDot(id, x_.head(n_))) / norm;
+  if (id < me_) return b - normalDot(id, x_.head(n_));
+  const int j = id - me_;
+  if (j < 2 * mi_) {  // uses ax_ = A x, refreshed by refreshRowValues()
+    const double v = (j % 2 == 0) ? ax_[j / 2] : -ax_[j / 2];
+    return (b - v) / row_norm_[j / 2];
+  }
+  return b - normalDot(id, x_.head(n_));
 }
 
-int DenseQp::mostViolated() const {
+void DenseQp::refreshRowValues() {
+  if (mi_ > 0) ax_.head(mi_).noalias() = (*A_) * x_.head(n_);
+}
+
+int DenseQp::mostViolated() {
+  refreshRowValues();
   int best = -1;
   double worst = 0.0;
   const int first = me_, end = me_ + 2 * mi_ + 2 * nb_;
@@ -291,12 +310,15 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
 
   // Warm start: put the previous active inequalities on as equalities, take the face optimum,
   // then release those whose multipliers came out negative.
-  if (warm_start_ && prev_n_ == n_ && prev_me_ == me_ && prev_mi_ == mi_ && prev_nb_ == nb_) {
+  const bool same_shape = prev_n_ == n_ && prev_me_ == me_ && prev_mi_ == mi_ && prev_nb_ == nb_;
+  if (warm_start_ && same_shape) {
+    const int id_end = me_ + 2 * mi_ + 2 * nb_;
     for (int id : previous_active_) {
+      if (id < me_ || id >= id_end) continue;
       const int partner = ((id - me_) % 2 == 0) ? id + 1 : id - 1;
       if (is_active_[id] || is_active_[partner] || q_ >= n_) continue;
       if (!std::isfinite(rhs(id))) continue;
-      computeStep(id);
+      computeStep(id, /*with_direction=*/false);  // the face is solved afresh below
       if (step_d_.segment(q_, n - q_).norm() <= options_.dependence_tolerance * step_d_.head(n).norm())
         continue;
       addToActiveSet(id);
@@ -361,6 +383,7 @@ QpStatus DenseQp::finish(QpStatus candidate, const VectorRef& g) {
   const Eigen::Index n = n_;
   if (candidate == QpStatus::kOptimal) {
     // Never call an x optimal that violates a constraint: check them all once more.
+    refreshRowValues();
     const double slack = 10.0 * options_.feasibility_tolerance;
     for (int k = 0; k < me_; ++k) {
       const double cn = std::max(C_->row(k).norm(), 1e-300);

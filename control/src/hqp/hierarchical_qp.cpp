@@ -199,9 +199,10 @@ bool HierarchicalQp::solveLevel(int k) {
 
     // Inequalities of this level and the (relaxed) ones above, projected and normalised.
     int m = 0, m_hard = 0;
+    if (ie > 0) P_.topLeftCorner(ie, r).noalias() = D_.topRows(ie) * Z;  // one GEMM
     for (int j = 0; j < ie; ++j) {
       auto p = P_.row(m).head(r);
-      p.noalias() = D_.row(j) * Z;
+      if (m != j) p = P_.row(j).head(r);  // compact the kept rows (m ≤ j)
       const double nz = p.norm();
       const double nd = D_.row(j).norm();
       if (!(nz > options_.zero_row_tolerance * nd)) continue;  // constant on the nullspace

@@ -231,6 +231,49 @@ Qp randomQp(std::mt19937& rng, int n, Kind kind) {
   return p;
 }
 
+/// The same QP without rows that repeat an earlier one (a multiple of it, for equalities):
+/// identical feasible set and objective, but without the dependent active rows that interior-
+/// point methods (which assume LICQ) stall on. The oracle gets this form; our solver the raw one.
+Qp withoutRepeatedRows(const Qp& p) {
+  Qp q = p;
+  std::vector<int> keep_eq, keep_rows;
+  for (int i = 0; i < p.C.rows(); ++i) {
+    bool repeat = false;
+    for (int j : keep_eq) {
+      const double alpha = p.C.row(i).dot(p.C.row(j)) / p.C.row(j).squaredNorm();
+      repeat |= (p.C.row(i) - alpha * p.C.row(j)).norm() <= 1e-14 * p.C.row(i).norm();
+    }
+    if (!repeat) keep_eq.push_back(i);
+  }
+  for (int i = 0; i < p.A.rows(); ++i) {
+    int same = -1;
+    for (size_t k = 0; k < keep_rows.size(); ++k)
+      if (p.A.row(i) == p.A.row(keep_rows[k])) same = static_cast<int>(k);
+    if (same < 0) {
+      keep_rows.push_back(i);
+    } else {  // intersect the bounds into the kept row
+      q.lower[keep_rows[same]] = std::max(q.lower[keep_rows[same]], p.lower[i]);
+      q.upper[keep_rows[same]] = std::min(q.upper[keep_rows[same]], p.upper[i]);
+    }
+  }
+  Qp out = q;
+  out.C.resize(keep_eq.size(), p.C.cols());
+  out.d.resize(keep_eq.size());
+  for (size_t k = 0; k < keep_eq.size(); ++k) {
+    out.C.row(k) = p.C.row(keep_eq[k]);
+    out.d[k] = p.d[keep_eq[k]];
+  }
+  out.A.resize(keep_rows.size(), p.A.cols());
+  out.lower.resize(keep_rows.size());
+  out.upper.resize(keep_rows.size());
+  for (size_t k = 0; k < keep_rows.size(); ++k) {
+    out.A.row(k) = p.A.row(keep_rows[k]);
+    out.lower[k] = q.lower[keep_rows[k]];
+    out.upper[k] = q.upper[keep_rows[k]];
+  }
+  return out;
+}
+
 class RandomQp : public ::testing::TestWithParam<Kind> {};
 
 TEST_P(RandomQp, MatchesIpoptAndSatisfiesKkt) {
@@ -246,15 +289,17 @@ TEST_P(RandomQp, MatchesIpoptAndSatisfiesKkt) {
       EXPECT_EQ(st, QpStatus::kRedundantEqualities);
     }
     EXPECT_LE(kktError(p, qp), 1e-8) << "n=" << n << " trial " << trial;
-    const auto ref = test::solveQpWithIpopt(p.G, p.g, p.C, p.d, p.A, p.lower, p.upper, p.lb, p.ub);
-    if (GetParam() == Kind::kDegenerate && p.C.rows() >= 2 && !ref.solved) continue;  // Ipopt
-    // dislikes dependent equality Jacobians; our side is already checked by KKT above.
+    const Qp o = withoutRepeatedRows(p);
+    const auto ref = test::solveQpWithIpopt(o.G, o.g, o.C, o.d, o.A, o.lower, o.upper, o.lb, o.ub);
     ASSERT_TRUE(ref.solved) << "Ipopt failed, n=" << n;
     const double err = (qp.x() - ref.x).norm() / (1.0 + ref.x.norm());
-    EXPECT_LE(err, 1e-6) << "n=" << n << " trial " << trial << " active " << qp.activeCount();
+    const auto f = [&](const Eigen::VectorXd& x) { return 0.5 * x.dot(p.G * x) + p.g.dot(x); };
+    EXPECT_LE(err, 1e-6) << "n=" << n << " trial " << trial << " active " << qp.activeCount()
+                         << " f_ours " << f(qp.x()) << " f_ipopt " << f(ref.x) << " ipopt viol "
+                         << std::max((p.A * ref.x - p.upper).maxCoeff(), (p.lower - p.A * ref.x).maxCoeff());
     ++compared;
   }
-  EXPECT_GE(compared, 12);
+  EXPECT_EQ(compared, 24);
 }
 
 std::string kindName(const ::testing::TestParamInfo<Kind>& info) {
