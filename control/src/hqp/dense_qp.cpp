@@ -233,21 +233,33 @@ void DenseQp::refreshRowValues() {
 }
 
 int DenseQp::mostViolated() {
+  // Plain loops over rows and bounds (no per-id dispatch): this scan runs every iteration.
   refreshRowValues();
   int best = -1;
   double worst = 0.0;
-  const int first = me_, end = me_ + 2 * mi_ + 2 * nb_;
-  for (int id = first; id < end; ++id) {
-    const int partner = ((id - me_) % 2 == 0) ? id + 1 : id - 1;
-    if (is_active_[id] || is_active_[partner]) continue;
-    if (id < me_ + 2 * mi_ && row_norm_[(id - me_) / 2] == 0.0) continue;
-    const double v = violation(id);
-    const double scale = id < me_ + 2 * mi_ ? row_norm_[(id - me_) / 2] : 1.0;
-    const double tol = options_.feasibility_tolerance * std::max(1.0, std::abs(rhs(id)) / scale);
-    if (v > tol && v - tol > worst) {
-      worst = v - tol;
+  const double tol = options_.feasibility_tolerance;
+  const auto consider = [&](int id, double excess, double bound, double scale) {
+    const double t = tol * std::max(1.0, std::abs(bound) / scale);
+    if (excess > t && excess - t > worst) {
+      worst = excess - t;
       best = id;
     }
+  };
+  for (int i = 0; i < mi_; ++i) {
+    const int id = me_ + 2 * i;
+    const double norm = row_norm_[i];
+    if (norm == 0.0 || is_active_[id] || is_active_[id + 1]) continue;
+    const double v = ax_[i], lo = (*lower_)[i], up = (*upper_)[i];
+    if (v < lo) consider(id, (lo - v) / norm, lo, norm);
+    if (v > up) consider(id + 1, (v - up) / norm, up, norm);
+  }
+  const int first_bound = me_ + 2 * mi_;
+  for (int i = 0; i < nb_; ++i) {
+    const int id = first_bound + 2 * i;
+    if (is_active_[id] || is_active_[id + 1]) continue;
+    const double v = x_[i], lo = (*lb_)[i], up = (*ub_)[i];
+    if (v < lo) consider(id, lo - v, lo, 1.0);
+    if (v > up) consider(id + 1, v - up, up, 1.0);
   }
   return best;
 }

@@ -43,6 +43,10 @@ HierarchicalQp::HierarchicalQp(int n, int max_levels, int max_equality_rows,
       tau_(Eigen::VectorXd::Zero(std::max(n, max_equality_rows) + 1)),
       colnorm_(Eigen::VectorXd::Zero(std::max(max_equality_rows, 1))),
       col_(Eigen::VectorXd::Zero(n)),
+      ex_(Eigen::VectorXd::Zero(std::max(max_equality_rows, 1))),
+      dx_(Eigen::VectorXd::Zero(std::max(max_inequality_rows, 1))),
+      dnorm_(Eigen::VectorXd::Zero(std::max(max_inequality_rows, 1))),
+      pnorm_(Eigen::VectorXd::Zero(std::max(max_inequality_rows, 1))),
       ys_(Eigen::VectorXd::Zero(n + max_inequality_rows)),
       gs_(Eigen::VectorXd::Zero(n + max_inequality_rows)),
       lqs_(Eigen::VectorXd::Zero(2 * max_inequality_rows + 1)),
@@ -161,7 +165,10 @@ bool HierarchicalQp::solveLevel(int k) {
     // Uniform scaling of the level's equality rows keeps their relative weights and makes the
     // rank tolerance relative to the task.
     double row_max = 0.0;
-    for (int i = 0; i < me; ++i) row_max = std::max(row_max, E_.row(eb + i).norm());
+    if (me > 0) {
+      ex_.head(me) = E_.middleRows(eb, me).rowwise().squaredNorm();
+      row_max = std::sqrt(ex_.head(me).maxCoeff());
+    }
     me_eff = row_max > 0.0 ? me : 0;
     const double scale = row_max > 0.0 ? 1.0 / row_max : 0.0;
     auto R = W_.topLeftCorner(r, r);
@@ -199,14 +206,18 @@ bool HierarchicalQp::solveLevel(int k) {
 
     // Inequalities of this level and the (relaxed) ones above, projected and normalised.
     int m = 0, m_hard = 0;
-    if (ie > 0) P_.topLeftCorner(ie, r).noalias() = D_.topRows(ie) * Z;  // one GEMM
+    if (ie > 0) {  // one GEMM, one GEMV and column-wise norms instead of per-row work
+      P_.topLeftCorner(ie, r).noalias() = D_.topRows(ie) * Z;
+      dx_.head(ie).noalias() = D_.topRows(ie) * x_;
+      dnorm_.head(ie) = D_.topRows(ie).rowwise().norm();
+      pnorm_.head(ie) = P_.topLeftCorner(ie, r).rowwise().norm();
+    }
     for (int j = 0; j < ie; ++j) {
+      const double nz = pnorm_[j];
+      if (!(nz > options_.zero_row_tolerance * dnorm_[j])) continue;  // constant on the nullspace
       auto p = P_.row(m).head(r);
       if (m != j) p = P_.row(j).head(r);  // compact the kept rows (m ≤ j)
-      const double nz = p.norm();
-      const double nd = D_.row(j).norm();
-      if (!(nz > options_.zero_row_tolerance * nd)) continue;  // constant on the nullspace
-      const double v = D_.row(j).dot(x_);
+      const double v = dx_[j];
       const bool hard = j < ib;
       lq_[m] = ((hard ? lo_relaxed_[j] : lo_[j]) - v) / nz;
       uq_[m] = ((hard ? hi_relaxed_[j] : hi_[j]) - v) / nz;
@@ -283,15 +294,14 @@ bool HierarchicalQp::solveLevel(int k) {
   }
 
   // Residuals, slacks, and the widened bounds that the levels below must keep.
-  double res2 = 0.0;
-  for (int i = 0; i < me; ++i) {
-    const double e = E_.row(eb + i).dot(x_) - be_[eb + i];
-    res2 += e * e;
+  if (me > 0) {
+    ex_.head(me).noalias() = E_.middleRows(eb, me) * x_;
+    res.equality_residual = (ex_.head(me) - be_.segment(eb, me)).norm();
   }
-  res.equality_residual = std::sqrt(res2);
+  if (ie > ib) dx_.segment(ib, ie - ib).noalias() = D_.middleRows(ib, ie - ib) * x_;
   double slack2 = 0.0;
   for (int j = ib; j < ie; ++j) {
-    const double v = D_.row(j).dot(x_);
+    const double v = dx_[j];
     const double w = std::max({0.0, lo_[j] - v, v - hi_[j]});
     slack_[j] = w;
     slack2 += w * w;
