@@ -384,5 +384,47 @@ TEST(DenseQp, WarmStartGivesTheSameSolutionInFewerIterations) {
   EXPECT_LT(warm_iterations, cold_iterations);
 }
 
+TEST(DenseQp, WarmStartReleasesARememberedRowThatNoLongerHolds) {
+  // x₁ ≥ −1 is active under a pull to −5; then the pull reverses to +5. On the remembered face
+  // x = (−1, 0) nothing is violated, yet its multiplier is −6: only releasing it gives (5, 0).
+  Qp p(2);
+  p.A = Eigen::RowVector2d(1, 0);
+  p.lower = Eigen::VectorXd::Constant(1, -1.0);
+  p.upper = Eigen::VectorXd::Constant(1, kInf);
+  p.g << 5, 0;
+  DenseQp qp(2, 0, 1);
+  qp.setWarmStart(true);
+  ASSERT_EQ(solve(qp, p), QpStatus::kOptimal);
+  EXPECT_NEAR(qp.x()[0], -1.0, 1e-14);
+  p.g << -5, 0;
+  ASSERT_EQ(solve(qp, p), QpStatus::kOptimal);
+  EXPECT_NEAR(qp.x()[0], 5.0, 1e-14);
+  EXPECT_EQ(qp.rowMultipliers()[0], 0.0);
+}
+
+TEST(DenseQp, WarmStartFromAWrongActiveSetStillFindsTheOptimum) {
+  // Same shape, unrelated data: the remembered active set is mostly wrong, so the warm start
+  // must release the rows whose multipliers come out negative.
+  std::mt19937 rng(13);
+  int released = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 20 + trial;
+    const Qp first = randomQp(rng, n, Kind::kWellConditioned);
+    Qp second = randomQp(rng, n, Kind::kWellConditioned);
+    second.g = -second.g;  // pull towards the opposite side
+    DenseQp warm(n, static_cast<int>(first.C.rows()), static_cast<int>(first.A.rows()));
+    DenseQp cold(n, static_cast<int>(first.C.rows()), static_cast<int>(first.A.rows()));
+    warm.setWarmStart(true);
+    ASSERT_TRUE(hasSolution(solve(warm, first)));
+    const int remembered = warm.activeCount();
+    ASSERT_TRUE(hasSolution(solve(warm, second)));
+    ASSERT_TRUE(hasSolution(solve(cold, second)));
+    EXPECT_LE(kktError(second, warm), 1e-8) << "trial " << trial;
+    EXPECT_LE((warm.x() - cold.x()).norm(), 1e-9 * (1.0 + cold.x().norm())) << "trial " << trial;
+    released += remembered > 0;
+  }
+  EXPECT_GT(released, 10);
+}
+
 }  // namespace
 }  // namespace walkex::control

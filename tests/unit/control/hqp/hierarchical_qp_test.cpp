@@ -114,7 +114,7 @@ TEST(HierarchicalQp, FourForceDistributionWithLowerBounds) {
   const Eigen::Vector4d px(a, a, -a, -a), py(b, -b, b, -b);
   Eigen::MatrixXd B(3, 4);
   B << Eigen::RowVector4d::Ones(), px.transpose(), py.transpose();
-  for (const Eigen::Vector2d c : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.3, 0.2),
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.3, 0.2),
                                   Eigen::Vector2d(1.6, 0.9)}) {
     HierarchicalQp hqp(4, 3, 8, 4);
     hqp.beginLevel();
