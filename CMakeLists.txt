@@ -29,12 +29,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # Ipopt 3.11 (MUMPS): the planner's NLP solver and the QP tests' oracle. Its .pc adds -DHAVE_CSTDDEF.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 set(WALKEX_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(WalkexLibrary)
 
 add_subdirectory(control)
+add_subdirectory(terrain)
 add_subdirectory(harness)
 
 if(WALKEX_BUILD_TESTS)

@@ -1,13 +1,13 @@
-# walkex_library(<name> SOURCES … [PUBLIC_DEPS …] [PRIVATE_DEPS …] [DEFINITIONS …])
+# walkex_library(<name> [CHECKED] SOURCES … [PUBLIC_DEPS …] [PRIVATE_DEPS …] [DEFINITIONS …])
 #
-# One library per folder, headers under include/. With tests enabled it also builds
+# One library per folder, headers under include/. With CHECKED and tests enabled it also builds
 # <name>_checked: the same sources with asserts live (-UNDEBUG) and Eigen's malloc guard compiled
 # in (EIGEN_RUNTIME_NO_MALLOC), linked against the checked variants of walkex dependencies. The
 # no-allocation tests use it: in Release, NDEBUG would silence the guard.
 function(walkex_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;DEFINITIONS" ${ARGN})
+  cmake_parse_arguments(ARG "CHECKED" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;DEFINITIONS" ${ARGN})
   set(variants ${name})
-  if(WALKEX_BUILD_TESTS)
+  if(ARG_CHECKED AND WALKEX_BUILD_TESTS)
     list(APPEND variants ${name}_checked)
   endif()
   foreach(variant ${variants})
@@ -26,7 +26,7 @@ function(walkex_library name)
       target_compile_definitions(${variant} PRIVATE ${ARG_DEFINITIONS})
     endif()
   endforeach()
-  if(WALKEX_BUILD_TESTS)
+  if(ARG_CHECKED AND WALKEX_BUILD_TESTS)
     target_compile_definitions(${name}_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
     target_compile_options(${name}_checked PUBLIC -UNDEBUG)
   endif()

@@ -1,6 +1,6 @@
 add_subdirectory(model)
 
-walkex_library(walkex_control
+walkex_library(walkex_control CHECKED
   SOURCES
     src/hqp/dense_qp.cpp
     src/hqp/hierarchical_qp.cpp

@@ -14,12 +14,17 @@ add_executable(walkex_tests
   unit/model/kinematics_test.cpp
   unit/model/load_test.cpp
   unit/model/so3_test.cpp
+  unit/terrain/export_test.cpp
+  unit/terrain/generate_test.cpp
+  unit/terrain/height_field_test.cpp
+  unit/terrain/terrain_spec_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE
-  walkex::model walkex::control walkex::harness walkex_test_support
+  walkex::model walkex::control walkex::terrain walkex::harness walkex_test_support PkgConfig::PNG
   GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model PkgConfig::BULLET)
-target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>")
+target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>"
+  WALKEX_ASSETS_DIR="${WALKEX_ASSETS_DIR}")
 add_dependencies(walkex_tests walkex)
 gtest_discover_tests(walkex_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,4 +1,4 @@
-walkex_library(walkex_model
+walkex_library(walkex_model CHECKED
   SOURCES
     src/center_of_mass.cpp
     src/configuration.cpp

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/terrain_command.hpp"
 #include "walkex/model/load.hpp"
 
 namespace {
@@ -44,6 +45,16 @@ int main(int argc, char** argv) {
       "demo", "The main job. For now: load the machine and print its model summary.");
   addModelOptions(demo, files);
 
+  walkex::harness::TerrainCommand terrain_cmd;
+  auto* terrain = app.add_subcommand(
+      "terrain",
+      "Generate a terrain from a spec (assets/terrain/*.yaml) and write its truth and the "
+      "planner's map as 16-bit PGM and PNG and CSV, with terrain.json describing them.");
+  terrain->add_option("spec", terrain_cmd.spec_path, "terrain spec (YAML)")->required();
+  terrain->add_option("--seed", terrain_cmd.seed, "seed for noise and drawn features")
+      ->capture_default_str();
+  terrain->add_option("--out", terrain_cmd.out_dir, "output folder (created)")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +62,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*terrain) {
+      std::cout << walkex::harness::runTerrainCommand(terrain_cmd);
+      return 0;
+    }
     const walkex::model::Model model = walkex::model::loadModel(files.urdf, files.machine);
     if (*info) {
       std::cout << (json ? walkex::harness::modelInfoJson(model)

@@ -93,5 +93,32 @@ TEST(ModelInfoCli, UnknownOptionIsAUsageError) {
   EXPECT_THAT(r.out, HasSubstr("frobnicate"));
 }
 
+TEST(TerrainCli, WritesTruthMapAndDescription) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_terrain_cli_" + std::to_string(getpid()));
+  const CliRun r = runCli(std::string("terrain ") + WALKEX_ASSETS_DIR + "/terrain/hills_bumps.yaml --seed 3 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"truth.pgm", "truth.png", "truth.csv", "map.pgm", "map.png", "map.csv", "terrain.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream in(dir / "terrain.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("seed"), 3);
+  EXPECT_EQ(j.at("features").size(), 22u);
+  EXPECT_DOUBLE_EQ(j.at("map").at("resolution_m").get<double>(), 0.4);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TerrainCli, BadSpecGivesOneLineErrorAndNonZeroExit) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_terrain_bad_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bad.yaml") << "resolution: 0.1\nnoise: {amplitude: 0.1, octaves: -2}\n";
+  const CliRun r = runCli("terrain " + (dir / "bad.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("bad.yaml:2"));
+  EXPECT_THAT(r.out, HasSubstr("noise.octaves"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));  // nothing written for a bad spec
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace walkex::harness
