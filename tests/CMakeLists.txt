@@ -18,9 +18,10 @@ add_executable(walkex_tests
   unit/terrain/generate_test.cpp
   unit/terrain/height_field_test.cpp
   unit/terrain/terrain_spec_test.cpp
+  unit/twin/hydraulic_actuators_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE
-  walkex::model walkex::control walkex::terrain walkex::harness walkex_test_support PkgConfig::PNG
+  walkex::model walkex::control walkex::terrain walkex::twin walkex::harness walkex_test_support PkgConfig::PNG
   GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model PkgConfig::BULLET)
 target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>"

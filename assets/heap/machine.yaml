@@ -27,6 +27,7 @@ hydraulics_presets:
     coulomb_friction: 3000.0      # N·m; seal friction ≈ 1–2 % of full load
     viscous_friction: 8000.0      # N·m·s/rad
     static_friction: 4000.0       # N·m; breakaway above Coulomb
+    stribeck_velocity: 0.01       # rad/s; below it friction rises from Coulomb to breakaway
     flow_limited_speed: 0.5       # rad/s; the pump's flow share at full stroke speed
   arm_torque: &arm_torque
     dead_time_s: 0.03
@@ -34,6 +35,7 @@ hydraulics_presets:
     coulomb_friction: 4000.0
     viscous_friction: 10000.0
     static_friction: 5000.0
+    stribeck_velocity: 0.01
     flow_limited_speed: 0.35      # overwritten per joint below where the cylinder differs
   # Velocity-controlled drives (rotary motors through proportional valves). The controller only
   # knows a linear current map; the true map has a dead band, a power-law shape and a lag.
@@ -42,7 +44,8 @@ hydraulics_presets:
     lag_time_constant_s: 0.12     # spool + motor response
     dead_band: 0.08               # fraction of full command with no flow
     flow_exponent: 1.4            # true flow ∝ (normalised current)^1.4 past the dead band
-    gain_error: 0.1               # true full-scale flow differs from nominal by up to ±10 %
+    gain_error: 0.1               # true full-scale flow is 10 % above what the controller assumes
+    load_droop: 0.1               # speed lost at full rated effort (leakage grows with pressure)
 
 joints:
   # ---- front legs --------------------------------------------------------------------------
@@ -169,6 +172,7 @@ joints:
       coulomb_friction: 6000.0    # N; telescopic slides with wear pads
       viscous_friction: 20000.0   # N·s/m
       static_friction: 15000.0    # N; stick-slip: breakaway 2.5× the sliding friction
+      stribeck_velocity: 0.005    # m/s; a narrow Stribeck dip makes the stick-slip
       flow_limited_speed: 0.755   # m/s
   EE_PITCH:
     mode: torque

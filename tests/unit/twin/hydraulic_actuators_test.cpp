@@ -1,0 +1,146 @@
+// Step responses of the actuator models show their dead time, time constant, saturation, flow
+// limit, friction and dead band, with the parameters of machine.yaml.
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "walkex/model/errors.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/twin/hydraulic_actuators.hpp"
+
+namespace walkex::twin {
+namespace {
+
+constexpr double kDt = 1e-3;
+
+const model::MachineConfig& machine() {
+  static const model::MachineConfig m = model::loadMachineConfig(model::defaultMachinePath());
+  return m;
+}
+TorqueActuatorParams torque(const char* joint) {
+  return torqueActuatorParams(*machine().find(joint), machine().source);
+}
+VelocityActuatorParams velocity(const char* joint) {
+  return velocityActuatorParams(*machine().find(joint), machine().source);
+}
+
+TEST(TorqueActuator, StepShowsDeadTimeAndTimeConstant) {
+  const TorqueActuatorParams p = torque("BOOM");
+  TorqueActuator a(p, kDt);
+  const double F = 1e5;
+  int first = -1;
+  double at_tau = 0.0;
+  const int n_dead = static_cast<int>(std::lround(p.dead_time_s / kDt));
+  const int n_tau = static_cast<int>(std::lround(p.pressure_time_constant_s / kDt));
+  for (int k = 0; k < 1000; ++k) {
+    a.step(F, 0.0);
+    if (first < 0 && a.pressureTorque() > 0.0) first = k;
+    if (k == n_dead + n_tau - 1) at_tau = a.pressureTorque();
+  }
+  EXPECT_EQ(first, n_dead);  // nothing moves before the dead time
+  EXPECT_NEAR(at_tau / F, 1.0 - std::exp(-1.0), 0.01);  // 63 % one time constant later
+  EXPECT_NEAR(a.pressureTorque(), F, 1e-6 * F);
+}
+
+TEST(TorqueActuator, SaturatesAtTheEffortLimit) {
+  const TorqueActuatorParams p = torque("BOOM");
+  TorqueActuator a(p, kDt);
+  double peak = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    a.step(3.0 * p.effort_limit, 0.0);
+    peak = std::max(peak, a.pressureTorque());
+  }
+  EXPECT_LE(peak, p.effort_limit);
+  EXPECT_NEAR(peak, p.effort_limit, 1e-6 * p.effort_limit);
+}
+
+TEST(TorqueActuator, CannotPushFasterThanItsFlow) {
+  const TorqueActuatorParams p = torque("LF_HFE");
+  TorqueActuator a(p, kDt);
+  for (int k = 0; k < 1000; ++k) a.step(1e5, 0.0);
+  const double v = p.flow_limited_speed;
+  EXPECT_NEAR(a.step(1e5, v) + a.friction(v), 0.0, 1e-6);          // no push left at the limit
+  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.friction(0.5 * v), 0.5e5, 1.0);  // half way: half
+  EXPECT_NEAR(a.step(1e5, -v) + a.friction(-v), 1e5, 1.0);         // pushing against motion: all
+}
+
+TEST(TorqueActuator, FrictionIsCoulombViscousWithAStribeckRise) {
+  const TorqueActuatorParams p = torque("TELE");
+  TorqueActuator a(p, kDt);
+  const double vs = p.stribeck_velocity;
+  // Sliding: Coulomb + viscous, odd in the speed.
+  EXPECT_NEAR(a.friction(0.2), p.coulomb_friction + p.viscous_friction * 0.2, 1e-6 * p.coulomb_friction);
+  EXPECT_NEAR(a.friction(-0.2), -a.friction(0.2), 1e-9);
+  // Near standstill it rises towards breakaway: the dip that makes stick-slip.
+  const double near = a.friction(0.3 * vs) - p.viscous_friction * 0.3 * vs;
+  EXPECT_GT(near, p.coulomb_friction + 0.8 * (p.static_friction - p.coulomb_friction));
+  EXPECT_LE(near, p.static_friction);
+  EXPECT_EQ(a.friction(0.0), 0.0);
+}
+
+TEST(TorqueActuator, WeakActuatorFault) {
+  TorqueActuator a(torque("BOOM"), kDt);
+  a.setStrength(0.5);
+  double out = 0.0;
+  for (int k = 0; k < 1000; ++k) out = a.step(1e5, 0.0);
+  EXPECT_NEAR(out, 0.5e5, 1.0);
+}
+
+TEST(VelocityActuator, StepShowsDeadBandMapLagAndGainError) {
+  const VelocityActuatorParams p = velocity("LF_WHEEL");
+  // Below the dead band nothing moves.
+  VelocityActuator a(p, kDt);
+  for (int k = 0; k < 2000; ++k) a.step(0.5 * p.dead_band, 0.0);
+  EXPECT_EQ(a.deliveredSpeed(), 0.0);
+  // A step of half current: dead time, then the lag towards the true map's value.
+  VelocityActuator b(p, kDt);
+  const double current = VelocityActuator::valveCurrent(0.5 * p.velocity_limit, p.velocity_limit);
+  EXPECT_DOUBLE_EQ(current, 0.5);
+  const double expected = (1 + p.gain_error) * std::pow((0.5 - p.dead_band) / (1 - p.dead_band), p.flow_exponent) *
+                          p.velocity_limit;
+  EXPECT_NEAR(b.trueSpeed(current), expected, 1e-12);
+  const int n_dead = static_cast<int>(std::lround(p.dead_time_s / kDt));
+  const int n_tau = static_cast<int>(std::lround(p.lag_time_constant_s / kDt));
+  int first = -1;
+  double at_tau = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    b.step(current, 0.0);
+    if (first < 0 && b.deliveredSpeed() > 0.0) first = k;
+    if (k == n_dead + n_tau - 1) at_tau = b.deliveredSpeed();
+  }
+  EXPECT_EQ(first, n_dead);
+  EXPECT_NEAR(at_tau / expected, 1.0 - std::exp(-1.0), 0.01);
+  EXPECT_NEAR(b.deliveredSpeed(), expected, 1e-6);
+  // The controller's calibration is off: half the command does not give half the speed.
+  EXPECT_GT(std::abs(expected - 0.5 * p.velocity_limit), 0.05 * p.velocity_limit);
+}
+
+TEST(VelocityActuator, SaturatesAndDroopsUnderLoad) {
+  const VelocityActuatorParams p = velocity("TURN");
+  VelocityActuator free(p, kDt), loaded(p, kDt);
+  for (int k = 0; k < 5000; ++k) {
+    free.step(VelocityActuator::valveCurrent(5.0 * p.velocity_limit, p.velocity_limit), 0.0);
+    loaded.step(1.0, p.effort_limit);
+  }
+  EXPECT_NEAR(free.deliveredSpeed(), (1 + p.gain_error) * p.velocity_limit, 1e-9);
+  EXPECT_NEAR(loaded.deliveredSpeed(), (1 - p.load_droop) * free.deliveredSpeed(), 1e-9);
+}
+
+TEST(ActuatorParams, MissingKeyNamesFileJointAndKey) {
+  model::JointActuation j = *machine().find("BOOM");
+  j.hydraulics.erase("stribeck_velocity");
+  try {
+    torqueActuatorParams(j, "machine.yaml");
+    FAIL() << "expected an error";
+  } catch (const model::ModelError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("joints.BOOM.hydraulics.stribeck_velocity"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("machine.yaml:"));
+  }
+  j = *machine().find("TURN");
+  j.hydraulics["dead_band"] = 1.5;
+  EXPECT_THROW(velocityActuatorParams(j, "machine.yaml"), model::ModelError);
+}
+
+}  // namespace
+}  // namespace walkex::twin

@@ -1,0 +1,110 @@
+// Hydraulic actuator models of the digital twin: what a commanded torque or speed becomes at the
+// joint. The controller knows none of their internals; it only sees what the sensors report.
+//
+// Torque joints (pressure-feedback valves on cylinders): the command passes a dead time, the
+// pressure follows with a first-order lag and saturates at the relief pressure (the effort
+// limit); the cylinder cannot push faster than its flow allows; seal friction is Coulomb +
+// viscous with a Stribeck rise to breakaway near standstill (regularised with tanh so that it
+// is stable at 1 kHz; a narrow Stribeck dip, as on TELE, gives stick-slip).
+//
+// Velocity joints and wheel motors (proportional valves): the controller turns a speed command
+// into valve current by a fixed linear calibration; the true current-to-flow map has a dead band,
+// a power-law shape and a gain error, the drive follows with a dead time and a first-order lag,
+// and it loses speed under load (leakage grows with pressure).
+//
+// Parameters come from machine.yaml's `hydraulics` entries (see assets/heap/machine.yaml).
+// Copyable values; step() allocates nothing.
+#pragma once
+
+#include <vector>
+
+#include "walkex/model/machine_config.hpp"
+
+namespace walkex::twin {
+
+/// A fixed dead time at the physics rate: what goes in comes out n steps later (0 before).
+class DelayLine {
+ public:
+  DelayLine() = default;
+  DelayLine(double dead_time_s, double dt);
+  double push(double value);
+  int steps() const { return static_cast<int>(buffer_.size()); }
+  void reset();
+
+ private:
+  std::vector<double> buffer_;
+  size_t head_ = 0;
+};
+
+struct TorqueActuatorParams {
+  double dead_time_s = 0.03;
+  double pressure_time_constant_s = 0.05;
+  double effort_limit = 1e5;        ///< N·m or N
+  double coulomb_friction = 0.0;
+  double viscous_friction = 0.0;    ///< per rad/s or m/s
+  double static_friction = 0.0;     ///< breakaway
+  double stribeck_velocity = 0.01;  ///< rad/s or m/s
+  double flow_limited_speed = 0.5;  ///< rad/s or m/s
+};
+
+struct VelocityActuatorParams {
+  double dead_time_s = 0.03;
+  double lag_time_constant_s = 0.12;
+  double dead_band = 0.0;       ///< fraction of full current with no flow
+  double flow_exponent = 1.0;   ///< flow ∝ (normalised current past the dead band)^exponent
+  double gain_error = 0.0;      ///< true full-scale speed = (1 + gain_error) · velocity_limit
+  double load_droop = 0.0;      ///< fraction of speed lost at full rated effort
+  double velocity_limit = 1.0;  ///< rad/s: what the calibration maps full current to
+  double effort_limit = 1e4;    ///< N·m: rated effort
+};
+
+/// From a machine.yaml joint entry; throws model::ModelError naming the file, joint and key
+/// when a parameter is missing or out of range.
+TorqueActuatorParams torqueActuatorParams(const model::JointActuation& joint, const std::string& source);
+VelocityActuatorParams velocityActuatorParams(const model::JointActuation& joint, const std::string& source);
+
+class TorqueActuator {
+ public:
+  TorqueActuator(const TorqueActuatorParams& params, double dt);
+  /// One physics step: the held command and the joint's speed in, the torque on the joint out.
+  double step(double command, double joint_velocity);
+  /// The pressure-generated torque (what the pressure sensors measure), before friction.
+  double pressureTorque() const { return pressure_; }
+  /// Seal friction alone at a joint speed (positive opposes positive motion).
+  double friction(double joint_velocity) const;
+  /// Fault hooks: a weak actuator delivers `scale` of its pressure; a stuck one holds none.
+  void setStrength(double scale) { strength_ = scale; }
+  void reset();
+  const TorqueActuatorParams& params() const { return p_; }
+
+ private:
+  TorqueActuatorParams p_;
+  DelayLine delay_;
+  double alpha_;  // exact discretisation of the first-order lag
+  double pressure_ = 0.0;
+  double strength_ = 1.0;
+};
+
+class VelocityActuator {
+ public:
+  VelocityActuator(const VelocityActuatorParams& params, double dt);
+  /// The controller's fixed calibration: speed command → normalised valve current in [−1, 1].
+  static double valveCurrent(double speed_command, double velocity_limit);
+  /// One physics step: valve current and the load the drive carries in, delivered speed out.
+  double step(double valve_current, double load_effort);
+  double deliveredSpeed() const { return speed_; }
+  /// The true static map (no lag, no load): what a constant current settles to.
+  double trueSpeed(double valve_current) const;
+  void setStrength(double scale) { strength_ = scale; }
+  void reset();
+  const VelocityActuatorParams& params() const { return p_; }
+
+ private:
+  VelocityActuatorParams p_;
+  DelayLine delay_;
+  double alpha_;
+  double speed_ = 0.0;
+  double strength_ = 1.0;
+};
+
+}  // namespace walkex::twin

@@ -1,0 +1,124 @@
+#include "walkex/twin/hydraulic_actuators.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "walkex/model/errors.hpp"
+
+namespace walkex::twin {
+
+DelayLine::DelayLine(double dead_time_s, double dt)
+    : buffer_(static_cast<size_t>(std::lround(std::max(0.0, dead_time_s) / dt)), 0.0) {}
+
+double DelayLine::push(double value) {
+  if (buffer_.empty()) return value;
+  const double out = buffer_[head_];
+  buffer_[head_] = value;
+  head_ = (head_ + 1) % buffer_.size();
+  return out;
+}
+
+void DelayLine::reset() {
+  std::fill(buffer_.begin(), buffer_.end(), 0.0);
+  head_ = 0;
+}
+
+namespace {
+
+double require(const model::JointActuation& j, const std::string& source, const char* key,
+               double lo, double hi) {
+  const auto it = j.hydraulics.find(key);
+  const std::string field = "joints." + j.name + ".hydraulics." + key;
+  if (it == j.hydraulics.end())
+    model::throwModelError(source, j.line, field, "missing (the twin's actuator model needs it)");
+  if (!(it->second >= lo && it->second <= hi))
+    model::throwModelError(source, j.line, field,
+                           "expected a value in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                               "], got " + std::to_string(it->second));
+  return it->second;
+}
+
+}  // namespace
+
+TorqueActuatorParams torqueActuatorParams(const model::JointActuation& j, const std::string& source) {
+  TorqueActuatorParams p;
+  p.dead_time_s = require(j, source, "dead_time_s", 0.0, 1.0);
+  p.pressure_time_constant_s = require(j, source, "pressure_time_constant_s", 1e-4, 10.0);
+  p.coulomb_friction = require(j, source, "coulomb_friction", 0.0, 1e9);
+  p.viscous_friction = require(j, source, "viscous_friction", 0.0, 1e9);
+  p.static_friction = require(j, source, "static_friction", p.coulomb_friction, 1e9);
+  p.stribeck_velocity = require(j, source, "stribeck_velocity", 1e-6, 10.0);
+  p.flow_limited_speed = require(j, source, "flow_limited_speed", 1e-6, 100.0);
+  p.effort_limit = j.limits.effort;
+  return p;
+}
+
+VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j, const std::string& source) {
+  VelocityActuatorParams p;
+  p.dead_time_s = require(j, source, "dead_time_s", 0.0, 1.0);
+  p.lag_time_constant_s = require(j, source, "lag_time_constant_s", 1e-4, 10.0);
+  p.dead_band = require(j, source, "dead_band", 0.0, 0.9);
+  p.flow_exponent = require(j, source, "flow_exponent", 0.2, 5.0);
+  p.gain_error = require(j, source, "gain_error", -0.9, 0.9);
+  p.load_droop = require(j, source, "load_droop", 0.0, 0.9);
+  p.velocity_limit = j.limits.velocity;
+  p.effort_limit = j.limits.effort;
+  return p;
+}
+
+TorqueActuator::TorqueActuator(const TorqueActuatorParams& params, double dt)
+    : p_(params), delay_(params.dead_time_s, dt),
+      alpha_(1.0 - std::exp(-dt / params.pressure_time_constant_s)) {}
+
+double TorqueActuator::friction(double v) const {
+  // Stribeck curve, sign regularised over a tenth of the Stribeck velocity.
+  const double vs = p_.stribeck_velocity;
+  const double level = p_.coulomb_friction +
+                       (p_.static_friction - p_.coulomb_friction) * std::exp(-(v / vs) * (v / vs));
+  return level * std::tanh(v / (0.1 * vs)) + p_.viscous_friction * v;
+}
+
+double TorqueActuator::step(double command, double v) {
+  // The relief valve caps the pressure the valve can ask for.
+  const double cmd = std::clamp(command, -p_.effort_limit, p_.effort_limit);
+  pressure_ += alpha_ * (delay_.push(cmd) - pressure_);
+  // Pushing at the flow limit, the pressure cannot be kept up: it falls to zero at that speed.
+  const double push_speed = pressure_ >= 0.0 ? v : -v;
+  const double flow_factor = std::clamp(1.0 - std::max(0.0, push_speed) / p_.flow_limited_speed, 0.0, 1.0);
+  return strength_ * pressure_ * flow_factor - friction(v);
+}
+
+void TorqueActuator::reset() {
+  delay_.reset();
+  pressure_ = 0.0;
+}
+
+VelocityActuator::VelocityActuator(const VelocityActuatorParams& params, double dt)
+    : p_(params), delay_(params.dead_time_s, dt),
+      alpha_(1.0 - std::exp(-dt / params.lag_time_constant_s)) {}
+
+double VelocityActuator::valveCurrent(double speed_command, double velocity_limit) {
+  return std::clamp(speed_command / velocity_limit, -1.0, 1.0);
+}
+
+double VelocityActuator::trueSpeed(double current) const {
+  const double u = std::clamp(current, -1.0, 1.0);
+  const double a = std::abs(u);
+  if (a <= p_.dead_band) return 0.0;
+  const double s = (a - p_.dead_band) / (1.0 - p_.dead_band);
+  return std::copysign((1.0 + p_.gain_error) * std::pow(s, p_.flow_exponent) * p_.velocity_limit, u);
+}
+
+double VelocityActuator::step(double current, double load_effort) {
+  const double droop = 1.0 - p_.load_droop * std::min(1.0, std::abs(load_effort) / p_.effort_limit);
+  const double target = strength_ * trueSpeed(delay_.push(current)) * droop;
+  speed_ += alpha_ * (target - speed_);
+  return speed_;
+}
+
+void VelocityActuator::reset() {
+  delay_.reset();
+  speed_ = 0.0;
+}
+
+}  // namespace walkex::twin
