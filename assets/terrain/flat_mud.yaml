@@ -5,7 +5,7 @@ extent: {x: [-15, 35], y: [-15, 15]}
 resolution: 0.1
 base: {shape: flat}
 noise: {amplitude: 0.01, wavelength: 3.0, octaves: 3}
-soil: {friction: 0.8, k_c: 990, k_phi: 1528430, n: 1.1, cohesion: 1040, friction_angle_deg: 28, shear_modulus: 0.01}
+soil: {friction: 0.8, k_c: 990, k_phi: 5.0e7, n: 1.1, cohesion: 1040, friction_angle_deg: 28, shear_modulus: 0.01}
 mud:
   - shape: ellipse
     center: [8, 0]

@@ -4,7 +4,7 @@ extent: {x: [-15, 35], y: [-15, 15]}
 resolution: 0.1
 base: {shape: hills, amplitude: 0.4, wavelength: 24}
 noise: {amplitude: 0.03, wavelength: 2.0, octaves: 4}
-soil: {friction: 0.7, k_c: 990, k_phi: 1528430, n: 1.1, cohesion: 1040, friction_angle_deg: 28, shear_modulus: 0.01}
+soil: {friction: 0.7, k_c: 990, k_phi: 5.0e7, n: 1.1, cohesion: 1040, friction_angle_deg: 28, shear_modulus: 0.01}
 features:
   - {kind: step_edge, position: [20, 0], height: 0.15, size: 0.3, direction_deg: 0, mapped: true}
   - {kind: gaussian_bump, position: [6, 1.6], height: 0.2, size: 0.35}

@@ -8,11 +8,12 @@
 
 namespace walkex::terrain {
 
-/// SI units throughout. Bekker: p = (k_c/b + k_φ)·zⁿ with b the contact width.
+/// SI units throughout. Bekker: p = (k_c/b + k_φ)·zⁿ with b the contact width. The defaults are
+/// firm ground: dry sand (Wong) with k_φ raised to 50 MN/m^(n+2).
 struct SoilParameters {
   double friction = 0.8;            ///< Coulomb μ of a rigid contact (base, cabin, shovel)
   double k_c = 990.0;               ///< cohesive modulus, N/m^(n+1)
-  double k_phi = 1528430.0;         ///< frictional modulus, N/m^(n+2)
+  double k_phi = 5.0e7;             ///< frictional modulus, N/m^(n+2) (firm: docs/terrain.md)
   double n = 1.1;                   ///< sinkage exponent
   double cohesion = 1040.0;         ///< c, Pa
   double friction_angle = 0.4887;   ///< φ, rad (28°)

@@ -1,0 +1,61 @@
+// Wheel–soil contact as a terramechanics force element (no rigid Bullet contact): from the wheel's
+// pose and motion and the truth height field, the sinkage of the lowest rim point, then
+//   normal force   Bekker's rigid-wheel law  W = (3 − n)/3 · (k_c + b·k_φ) · √D · z^((2n+1)/2)
+//                  plus damping on the sinkage rate (never pulling),
+//   compaction     rolling resistance  R_c = (k_c + b·k_φ) · z^(n+1) / (n + 1),
+//   traction       Janosi–Hanamoto shear integrated over the patch:
+//                  F = (A·c + W·tan φ) · [1 − K/(|i|L) · (1 − e^(−|i|L/K))],
+//                  longitudinal slip i = (rω − v_x) / max(|rω|, |v_x|, v_ε) and, laterally, the
+//                  slip angle's tangent in its place.
+// (Wong, Theory of Ground Vehicles, ch. 2 and 4.) Forces act at the contact point; the twin
+// applies them to the wheel link as an external force.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "walkex/terrain/height_field.hpp"
+#include "walkex/terrain/soil.hpp"
+
+namespace walkex::twin {
+
+struct WheelGeometry {
+  double radius = 0.6296;  ///< m
+  double width = 0.6;      ///< m, the contact width b
+};
+
+struct WheelState {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();    ///< in I
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();     ///< unit spin axis in I (the wheel's y)
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< of the centre, in I
+  double spin = 0.0;                                   ///< rad/s about `axis`
+};
+
+struct ContactOptions {
+  double corner_mass = 3650.0;  ///< kg carried by one wheel, for the damping (a quarter machine)
+  double damping_ratio = 0.7;   ///< of the sinkage mode linearised at the current sinkage
+  double slip_velocity = 0.05;  ///< v_ε, m/s: slip is regularised below it
+};
+
+struct WheelContact {
+  bool in_contact = false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< lowest rim point, in I
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< terrain normal there
+  Eigen::Vector3d rolling = Eigen::Vector3d::UnitX();  ///< e_x: ⟂ axis and normal, forward
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();    ///< on the wheel at `point`, in I
+  double sinkage = 0.0;             ///< m, along the normal
+  double normal_force = 0.0;        ///< N
+  double traction = 0.0;            ///< N along e_x (shear)
+  double rolling_resistance = 0.0;  ///< N, opposing motion along e_x
+  double lateral_force = 0.0;       ///< N along e_y = n × e_x
+  double slip = 0.0;                ///< longitudinal, in [−1, 1]
+};
+
+/// Bekker's static sinkage of a rigid wheel carrying `load` (the law's inverse, closed form).
+double bekkerStaticSinkage(const WheelGeometry& wheel, const terrain::SoilParameters& soil, double load);
+
+/// Points outside the height field give no contact.
+WheelContact wheelSoilContact(const WheelGeometry& wheel, const WheelState& state,
+                              const terrain::HeightField& ground, const terrain::SoilParameters& soil,
+                              const ContactOptions& options = {});
+
+}  // namespace walkex::twin

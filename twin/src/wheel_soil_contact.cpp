@@ -1,0 +1,83 @@
+#include "walkex/twin/wheel_soil_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace walkex::twin {
+namespace {
+
+double bekkerLoad(const WheelGeometry& w, const terrain::SoilParameters& s, double z) {
+  return (3.0 - s.n) / 3.0 * (s.k_c + w.width * s.k_phi) * std::sqrt(2.0 * w.radius) *
+         std::pow(z, (2.0 * s.n + 1.0) / 2.0);
+}
+
+/// Janosi–Hanamoto's patch average 1 − (1 − e^(−s))/s for s = |slip|·L/K ≥ 0 (series near 0).
+double shearFraction(double s) {
+  if (s < 1e-6) return 0.5 * s;
+  return 1.0 - (1.0 - std::exp(-s)) / s;
+}
+
+}  // namespace
+
+double bekkerStaticSinkage(const WheelGeometry& w, const terrain::SoilParameters& s, double load) {
+  const double k = (3.0 - s.n) / 3.0 * (s.k_c + w.width * s.k_phi) * std::sqrt(2.0 * w.radius);
+  return std::pow(load / k, 2.0 / (2.0 * s.n + 1.0));
+}
+
+WheelContact wheelSoilContact(const WheelGeometry& wheel, const WheelState& st,
+                              const terrain::HeightField& ground, const terrain::SoilParameters& soil,
+                              const ContactOptions& opt) {
+  WheelContact c;
+  const auto& center = st.center;
+  if (!ground.contains(center.x(), center.y())) return c;
+  const Eigen::Vector3d n = ground.normal(center.x(), center.y());
+  const Eigen::Vector3d a = st.axis.normalized();
+  // Lowest rim point: from the centre along −n projected into the wheel plane.
+  Eigen::Vector3d down = -(n - n.dot(a) * a);
+  if (down.norm() < 1e-9) return c;  // wheel lying flat: not a rolling contact
+  down.normalize();
+  const Eigen::Vector3d rim = center + wheel.radius * down;
+  if (!ground.contains(rim.x(), rim.y())) return c;
+  // Penetration along the normal below the rim point, with the ground locally a plane.
+  const Eigen::Vector3d g(rim.x(), rim.y(), ground.height(rim.x(), rim.y()));
+  const double z = (g - rim).dot(n);
+  if (z <= 0.0) return c;
+
+  c.in_contact = true;
+  c.point = rim;
+  c.normal = n;
+  c.sinkage = z;
+  c.rolling = a.cross(n).normalized();
+  const Eigen::Vector3d lateral = n.cross(c.rolling);
+
+  // Normal force: Bekker, plus damping of the sinkage rate; soil never pulls.
+  const double W = bekkerLoad(wheel, soil, z);
+  const double stiffness = (2.0 * soil.n + 1.0) / 2.0 * W / z;
+  const double damping = 2.0 * opt.damping_ratio * std::sqrt(stiffness * opt.corner_mass);
+  const double sink_rate = -st.velocity.dot(n);
+  c.normal_force = std::max(0.0, W + damping * sink_rate);
+
+  // Kinematics of the patch.
+  const double vx = st.velocity.dot(c.rolling), vy = st.velocity.dot(lateral);
+  const double v_roll = wheel.radius * st.spin;  // +spin about a rolls towards +e_x
+  const double ref = std::max({std::abs(v_roll), std::abs(vx), opt.slip_velocity});
+  c.slip = std::clamp((v_roll - vx) / ref, -1.0, 1.0);
+  const double theta = std::acos(std::max(-1.0, 1.0 - z / wheel.radius));
+  const double L = std::max(wheel.radius * theta, 1e-4);  // contact length
+  const double shear_max = wheel.width * L * soil.cohesion + c.normal_force * std::tan(soil.friction_angle);
+
+  c.traction = std::copysign(shear_max * shearFraction(std::abs(c.slip) * L / soil.shear_modulus), c.slip);
+  const double lateral_slip = vy / ref;
+  c.lateral_force = -std::copysign(shear_max * shearFraction(std::abs(lateral_slip) * L / soil.shear_modulus),
+                                   lateral_slip);
+  // Compaction resistance opposes the centre's motion along e_x (smoothly through standstill).
+  c.rolling_resistance = (soil.k_c + wheel.width * soil.k_phi) * std::pow(z, soil.n + 1.0) / (soil.n + 1.0);
+  const double resist = -c.rolling_resistance * std::tanh(vx / opt.slip_velocity);
+
+  c.force = c.normal_force * n + (c.traction + resist) * c.rolling + c.lateral_force * lateral;
+  return c;
+}
+
+}  // namespace walkex::twin
