@@ -1,8 +1,9 @@
-# The digital twin. Bullet enters with the multibody builder; the actuator and soil models here
-# are plain C++ so that they can be tested alone.
+# The digital twin; the only library that sees Bullet (PRIVATE: no bt type in its headers).
 walkex_library(walkex_twin
   SOURCES
     src/hydraulic_actuators.cpp
+    src/simulation.cpp
     src/wheel_soil_contact.cpp
-  PUBLIC_DEPS walkex_model walkex_terrain Eigen3::Eigen)
+  PUBLIC_DEPS walkex_model walkex_terrain Eigen3::Eigen
+  PRIVATE_DEPS PkgConfig::BULLET)
 add_library(walkex::twin ALIAS walkex_twin)

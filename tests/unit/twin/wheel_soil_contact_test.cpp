@@ -29,6 +29,22 @@ terrain::SoilParameters mud() {
 
 const WheelGeometry kWheel;
 const double kLoad = 14631 * 9.81 / 4;
+constexpr double kDt = 1e-3;
+
+/// The contact of a fresh patch (no shear yet): the static normal force and kinematics.
+WheelContact freshContact(const WheelState& s, const terrain::HeightField& g, const terrain::SoilParameters& soil) {
+  WheelSoilContact c;
+  return c.update(kWheel, s, g, soil, ContactOptions{}, kDt);
+}
+
+/// The contact after holding a state long enough for the patch's shear to settle.
+WheelContact settled(const WheelState& s, const terrain::HeightField& g, const terrain::SoilParameters& soil,
+                     int steps = 5000) {
+  WheelSoilContact c;
+  WheelContact out;
+  for (int k = 0; k < steps; ++k) out = c.update(kWheel, s, g, soil, ContactOptions{}, kDt);
+  return out;
+}
 
 /// Wheel centre height above the ground point below it at which the static normal force equals
 /// `load`, found by bisection on the force element itself.
@@ -39,7 +55,7 @@ double equilibriumSinkage(const terrain::HeightField& g, const terrain::SoilPara
     const double mid = 0.5 * (lo + hi);
     const Eigen::Vector3d n = g.normal(0, 0);
     s.center = Eigen::Vector3d(0, 0, g.height(0, 0)) + (kWheel.radius - mid) * n;
-    const WheelContact c = wheelSoilContact(kWheel, s, g, soil);
+    const WheelContact c = freshContact(s, g, soil);
     (c.normal_force < load ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
@@ -48,7 +64,7 @@ double equilibriumSinkage(const terrain::HeightField& g, const terrain::SoilPara
 TEST(WheelSoilContact, NoContactAboveTheGround) {
   WheelState s;
   s.center = {0, 0, kWheel.radius + 0.01};
-  const WheelContact c = wheelSoilContact(kWheel, s, plane(0.0), terrain::SoilParameters{});
+  const WheelContact c = freshContact(s, plane(0.0), terrain::SoilParameters{});
   EXPECT_FALSE(c.in_contact);
   EXPECT_EQ(c.force.norm(), 0.0);
 }
@@ -71,7 +87,7 @@ TEST(WheelSoilContact, ForceFollowsTheTerrainNormalAndRollingDirection) {
   WheelState s;
   const Eigen::Vector3d n = g.normal(0, 0);
   s.center = Eigen::Vector3d(0, 0, 0) + (kWheel.radius - 0.02) * n;
-  const WheelContact c = wheelSoilContact(kWheel, s, g, terrain::SoilParameters{});
+  const WheelContact c = freshContact(s, g, terrain::SoilParameters{});
   ASSERT_TRUE(c.in_contact);
   EXPECT_LE((c.normal - Eigen::Vector3d(-0.18, 0, 1).normalized()).norm(), 1e-9);
   EXPECT_NEAR(c.rolling.dot(c.normal), 0.0, 1e-12);
@@ -89,54 +105,75 @@ TEST(WheelSoilContact, RollingResistanceGrowsWithSinkage) {
     s.center = {0, 0, kWheel.radius - z};
     s.velocity = {0.5, 0, 0};
     s.spin = 0.5 / kWheel.radius;  // free rolling: no slip
-    const WheelContact c = wheelSoilContact(kWheel, s, g, mud());
+    const WheelContact c = settled(s, g, mud());
     EXPECT_GT(c.rolling_resistance, previous) << z;
     EXPECT_LT(c.force.dot(c.rolling), 0.0) << z;  // it brakes a free-rolling wheel
     previous = c.rolling_resistance;
   }
 }
 
-TEST(WheelSoilContact, TractionRisesWithSlipAndSaturates) {
+TEST(WheelSoilContact, SteadyTractionRisesWithSlipAndSaturates) {
+  // Steady rolling at slip i: the patch's mean shear displacement settles at i·L/2, so the
+  // traction is (A·c + W·tan φ)(1 − e^(−iL/2K)): rising with slip, bounded, near the bound at
+  // full slip (Janosi–Hanamoto).
   const terrain::HeightField g = plane(0.0);
   const terrain::SoilParameters soil = mud();
   const double z = bekkerStaticSinkage(kWheel, soil, kLoad);
-  double previous = 0.0, max_shear = 0.0;
+  double previous = 0.0;
+  WheelContact c;
   for (double slip : {0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0}) {
     WheelState s;
     s.center = {0, 0, kWheel.radius - z};
     s.velocity = {(1.0 - slip) * 1.0, 0, 0};
     s.spin = 1.0 / kWheel.radius;  // rim speed 1 m/s, driving
-    const WheelContact c = wheelSoilContact(kWheel, s, g, soil);
+    c = settled(s, g, soil);
     EXPECT_NEAR(c.slip, slip, 1e-12);
-    EXPECT_GT(c.traction, previous) << slip;
     const double L = kWheel.radius * std::acos(1.0 - z / kWheel.radius);
-    max_shear = kWheel.width * L * soil.cohesion + c.normal_force * std::tan(soil.friction_angle);
-    EXPECT_LT(c.traction, max_shear);
+    const double expected = c.shear_limit * (1.0 - std::exp(-slip * L / (2.0 * soil.shear_modulus)));
+    EXPECT_NEAR(c.traction, expected, 1e-6 * c.shear_limit) << slip;
+    EXPECT_GT(c.traction, previous) << slip;
+    EXPECT_LE(c.traction, c.shear_limit);
     previous = c.traction;
   }
-  EXPECT_GT(previous, 0.8 * max_shear);  // near saturation at full slip
+  EXPECT_GT(c.traction, 0.95 * c.shear_limit);
   // Braking (the rim slower than the ground) reverses it.
   WheelState s;
   s.center = {0, 0, kWheel.radius - z};
   s.velocity = {1.0, 0, 0};
   s.spin = 0.5 / kWheel.radius;
-  EXPECT_LT(wheelSoilContact(kWheel, s, g, soil).traction, 0.0);
+  EXPECT_LT(settled(s, g, soil).traction, 0.0);
 }
 
-TEST(WheelSoilContact, LateralSlideIsResistedAndDampingNeverPulls) {
+TEST(WheelSoilContact, AStandingPatchKeepsItsShearWithoutCreeping) {
+  // Slide 5 mm sideways, then stand: the lateral force stays (a slip-ratio law would drop to 0).
+  const terrain::HeightField g = plane(0.0);
+  WheelSoilContact patch;
+  WheelState s;
+  s.center = {0, 0, kWheel.radius - 0.02};
+  s.velocity = {0, 0.05, 0};
+  WheelContact c;
+  for (int k = 0; k < 100; ++k) c = patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
+  s.velocity.setZero();
+  for (int k = 0; k < 2000; ++k) c = patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
+  const double K = terrain::SoilParameters{}.shear_modulus;
+  EXPECT_NEAR(patch.shearDisplacement().y(), 0.005, 1e-9);
+  EXPECT_NEAR(c.lateral_force, -c.shear_limit * (1.0 - std::exp(-0.005 / K)), 1e-6 * c.shear_limit);
+  // Lifting the wheel releases it.
+  s.center.z() += 0.05;
+  patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
+  EXPECT_EQ(patch.shearDisplacement().norm(), 0.0);
+}
+
+TEST(WheelSoilContact, DampingNeverPulls) {
   const terrain::HeightField g = plane(0.0);
   WheelState s;
   s.center = {0, 0, kWheel.radius - 0.02};
-  s.velocity = {0, 0.3, 0};
-  const WheelContact slide = wheelSoilContact(kWheel, s, g, terrain::SoilParameters{});
-  EXPECT_LT(slide.force.y(), 0.0);
   s.velocity = {0, 0, 5.0};  // leaving the ground fast
-  const WheelContact leaving = wheelSoilContact(kWheel, s, g, terrain::SoilParameters{});
-  EXPECT_GE(leaving.normal_force, 0.0);
+  EXPECT_GE(freshContact(s, g, terrain::SoilParameters{}).normal_force, 0.0);
   s.velocity = {0, 0, -0.2};  // pressing in
-  const WheelContact pressing = wheelSoilContact(kWheel, s, g, terrain::SoilParameters{});
+  const double pressing = freshContact(s, g, terrain::SoilParameters{}).normal_force;
   s.velocity = Eigen::Vector3d::Zero();
-  EXPECT_GT(pressing.normal_force, wheelSoilContact(kWheel, s, g, terrain::SoilParameters{}).normal_force);
+  EXPECT_GT(pressing, freshContact(s, g, terrain::SoilParameters{}).normal_force);
 }
 
 }  // namespace

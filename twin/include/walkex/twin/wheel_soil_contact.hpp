@@ -3,10 +3,13 @@
 //   normal force   Bekker's rigid-wheel law  W = (3 − n)/3 · (k_c + b·k_φ) · √D · z^((2n+1)/2)
 //                  plus damping on the sinkage rate (never pulling),
 //   compaction     rolling resistance  R_c = (k_c + b·k_φ) · z^(n+1) / (n + 1),
-//   traction       Janosi–Hanamoto shear integrated over the patch:
-//                  F = (A·c + W·tan φ) · [1 − K/(|i|L) · (1 − e^(−|i|L/K))],
-//                  longitudinal slip i = (rω − v_x) / max(|rω|, |v_x|, v_ε) and, laterally, the
-//                  slip angle's tangent in its place.
+//   shear          Janosi–Hanamoto on the patch's shear displacement j (a 2-D state along e_x,
+//                  e_y): |F| = (A·c + W·tan φ)·(1 − e^(−|j|/K)), opposing j, plus damping on dj/dt,
+//                  never above A·c + W·tan φ. j grows with the slip velocity of
+//                  the rim against the ground and relaxes as soil passes through the patch,
+//                  dj/dt = s − (|rω| / (L/2))·j, so steady rolling at slip i gives the mean patch
+//                  displacement i·L/2 of Janosi's integral, and a standing wheel holds its load
+//                  without creeping (a slip-ratio law cannot: it needs motion to make force).
 // (Wong, Theory of Ground Vehicles, ch. 2 and 4.) Forces act at the contact point; the twin
 // applies them to the wheel link as an external force.
 #pragma once
@@ -47,15 +50,25 @@ struct WheelContact {
   double traction = 0.0;            ///< N along e_x (shear)
   double rolling_resistance = 0.0;  ///< N, opposing motion along e_x
   double lateral_force = 0.0;       ///< N along e_y = n × e_x
-  double slip = 0.0;                ///< longitudinal, in [−1, 1]
+  double shear_limit = 0.0;         ///< A·c + W·tan φ, N
+  double slip = 0.0;                ///< longitudinal (rω − v_x)/max(|rω|, |v_x|, v_ε), in [−1, 1]
 };
 
 /// Bekker's static sinkage of a rigid wheel carrying `load` (the law's inverse, closed form).
 double bekkerStaticSinkage(const WheelGeometry& wheel, const terrain::SoilParameters& soil, double load);
 
-/// Points outside the height field give no contact.
-WheelContact wheelSoilContact(const WheelGeometry& wheel, const WheelState& state,
-                              const terrain::HeightField& ground, const terrain::SoilParameters& soil,
-                              const ContactOptions& options = {});
+/// One wheel's contact with its shear state. Copyable value.
+class WheelSoilContact {
+ public:
+  /// Advances the shear state by dt and returns the contact. Off the height field: no contact.
+  WheelContact update(const WheelGeometry& wheel, const WheelState& state,
+                      const terrain::HeightField& ground, const terrain::SoilParameters& soil,
+                      const ContactOptions& options, double dt);
+  void reset() { shear_.setZero(); }
+  const Eigen::Vector2d& shearDisplacement() const { return shear_; }
+
+ private:
+  Eigen::Vector2d shear_ = Eigen::Vector2d::Zero();  ///< along (e_x, e_y), m
+};
 
 }  // namespace walkex::twin

@@ -1,0 +1,203 @@
+// The Bullet twin against our own model: where it puts every link, how it moves in free flight,
+// and the machine standing on firm ground.
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include "walkex/model/configuration.hpp"
+#include "walkex/model/crba.hpp"
+#include "walkex/model/data.hpp"
+#include "walkex/model/kinematics.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/model/rnea.hpp"
+#include "walkex/terrain/generate.hpp"
+#include "walkex/twin/simulation.hpp"
+
+namespace walkex::twin {
+namespace {
+
+const model::Model& heap() {
+  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  return m;
+}
+
+const terrain::Terrain& flatFirm() {
+  static const terrain::Terrain t =
+      terrain::generate(terrain::loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_firm.yaml"), 1);
+  return t;
+}
+
+/// u consistent with the model (mimics follow masters by construction of u).
+Eigen::VectorXd randomVelocity(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 0.5);
+  Eigen::VectorXd u(heap().nu());
+  for (int i = 0; i < u.size(); ++i) u[i] = n(rng);
+  return u;
+}
+
+TEST(Simulation, EveryLinkSitsWhereOurKinematicsPutsIt) {
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  model::Data data(m);
+  std::mt19937 rng(3);
+  for (int c = 0; c < 10; ++c) {
+    const Eigen::VectorXd q = model::randomConfiguration(m, rng);
+    sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+    model::forwardKinematics(m, data, q);
+    for (int i = 0; i < m.nBodies(); ++i) {
+      const Eigen::Vector3d com = data.p_world[i] + data.R_world[i] * m.body(i).com;
+      EXPECT_LE((sim.bulletCenterOfMass(i) - com).norm(), 1e-9) << m.body(i).name;
+      const Eigen::Matrix3d R = data.R_world[i] * sim.principalAxes(i);
+      EXPECT_LE((sim.bulletPrincipalFrame(i) - R).norm(), 1e-9) << m.body(i).name;
+    }
+    EXPECT_LE(sim.mimicError(), 1e-12);
+  }
+}
+
+TEST(Simulation, StateRoundTrips) {
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  std::mt19937 rng(5);
+  const Eigen::VectorXd q = model::randomConfiguration(m, rng), u = randomVelocity(rng);
+  sim.setState(q, u);
+  Eigen::VectorXd q2, u2;
+  sim.state(q2, u2);
+  EXPECT_LE((q2 - q).norm(), 1e-12);
+  EXPECT_LE((u2 - u).norm(), 1e-12);
+}
+
+/// HEAP with both PARALLEL joints fixed: no mimic, so Bullet's step is plain forward dynamics.
+std::string heapWithoutMimics() {
+  std::ifstream in(model::defaultUrdfPath());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  for (const char* leg : {"LF", "RF"}) {
+    const std::string open = std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"revolute\">";
+    const size_t at = xml.find(open);
+    xml.replace(at, open.size(), std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"fixed\">");
+    const size_t mimic = xml.find("<mimic", at);
+    xml.erase(mimic, xml.find("/>", mimic) + 2 - mimic);
+  }
+  return xml;
+}
+
+TEST(Simulation, FreeFlightStepIsOurForwardDynamicsExactly) {
+  // No mimic, high above the ground, random state and efforts: one short step's velocity change
+  // is dt · M⁻¹(τ − h) of our model (Bullet's ABA against our CRBA + RNEA).
+  const model::Model m = model::buildModel(heapWithoutMimics(), "heap-without-mimics.urdf", nullptr);
+  SimulationOptions opt;
+  opt.physics_rate = 1e5;
+  Simulation sim(m, flatFirm(), opt);
+  model::Data data(m);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 2e4);
+  for (int c = 0; c < 5; ++c) {
+    Eigen::VectorXd q = model::randomConfiguration(m, rng);
+    q[2] = 50.0;
+    std::normal_distribution<double> nv(0.0, 0.5);
+    Eigen::VectorXd u(m.nu()), tau = Eigen::VectorXd::Zero(m.nu()), efforts(m.nJoints());
+    for (int i = 0; i < m.nu(); ++i) u[i] = nv(rng);
+    for (int j = 0; j < m.nJoints(); ++j) tau[6 + j] = efforts[j] = n(rng);
+    sim.setState(q, u);
+    sim.setJointEfforts(efforts);
+    sim.step();
+    Eigen::VectorXd q1, u1;
+    sim.state(q1, u1);
+    model::forwardKinematics(m, data, q, u);
+    model::massMatrix(m, data);
+    model::nonlinearEffects(m, data);
+    const Eigen::VectorXd ud = data.M.lu().solve(tau - data.h);
+    EXPECT_LE(((u1 - u) / sim.timeStep() - ud).norm() / ud.norm(), 1e-9) << "configuration " << c;
+    EXPECT_FALSE(sim.wheelContact(0).in_contact);
+  }
+}
+
+TEST(Simulation, FreeFlightWithParallelogramsFollowsOurReducedDynamics) {
+  // HEAP itself for 0.1 s at 1 kHz against semi-implicit Euler on our reduced model (mimics exact
+  // in it). Bullet integrates positions before the mimic projection, so the two differ by O(dt)
+  // per unit time: measured 1e-5…6e-5 in velocity and ≤ 1e-3 in configuration here.
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  model::Data data(m);
+  std::mt19937 rng(11);
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXd q = model::randomConfiguration(m, rng);
+    q[2] = 50.0;
+    const Eigen::VectorXd u0 = randomVelocity(rng);
+    sim.setState(q, u0);
+    sim.setJointEfforts(Eigen::VectorXd::Zero(m.nJoints()));
+    Eigen::VectorXd qo = q, uo = u0, qn(m.nq());
+    double worst_mimic = 0.0;
+    for (int k = 0; k < 100; ++k) {
+      sim.step();
+      worst_mimic = std::max(worst_mimic, sim.mimicError());
+      model::forwardKinematics(m, data, qo, uo);
+      model::massMatrix(m, data);
+      model::nonlinearEffects(m, data);
+      uo += sim.timeStep() * data.M.lu().solve(-data.h);
+      model::integrate(m, qo, uo, sim.timeStep(), qn);
+      qo = qn;
+    }
+    Eigen::VectorXd qb, ub, dq(m.nu());
+    sim.state(qb, ub);
+    model::difference(m, qo, qb, dq);
+    EXPECT_LE((ub - uo).norm() / uo.norm(), 5e-4) << "configuration " << c;
+    EXPECT_LE(dq.norm(), 5e-3) << "configuration " << c;
+    EXPECT_LE(worst_mimic, 1e-12) << "configuration " << c;
+  }
+}
+
+TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  model::Data data(m);
+  Eigen::VectorXd q = m.nominalConfiguration();
+  // Wheels 1 cm into the ground at the start.
+  model::forwardKinematics(m, data, q);
+  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.01;
+  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+  // PD gains from the mass matrix's diagonal: 40 rad/s, critically damped. The wheels hold their
+  // angle too: a hydraulic motor commanded to zero speed is locked.
+  model::forwardKinematics(m, data, q);
+  model::massMatrix(m, data);
+  Eigen::VectorXd kp(m.nJoints()), kd(m.nJoints());
+  for (int j = 0; j < m.nJoints(); ++j) {
+    const double mkk = data.M(6 + j, 6 + j), w = 40.0;
+    kp[j] = mkk * w * w;
+    kd[j] = 2.0 * mkk * w;
+  }
+  Eigen::VectorXd qs, us, efforts(m.nJoints());
+  double worst_mimic = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    sim.state(qs, us);
+    for (int j = 0; j < m.nJoints(); ++j) {
+      const auto& jt = m.joint(j);
+      efforts[j] = kp[j] * (q[jt.q_index] - qs[jt.q_index]) - kd[j] * us[jt.u_index];
+    }
+    sim.setJointEfforts(efforts);
+    sim.step();
+    worst_mimic = std::max(worst_mimic, sim.mimicError());
+  }
+  sim.state(qs, us);
+  double vertical = 0.0;
+  for (int w = 0; w < Simulation::kWheels; ++w) {
+    ASSERT_TRUE(sim.wheelContact(w).in_contact) << w;
+    vertical += sim.wheelContact(w).force.z();
+  }
+  const double weight = m.totalMass() * 9.81;
+  EXPECT_NEAR(vertical / weight, 1.0, 0.01);
+  EXPECT_LT(us.head<3>().norm(), 1e-3);  // base speed after 3 s
+  RecordProperty("vertical_over_weight", std::to_string(vertical / weight));
+  RecordProperty("base_speed_mps", std::to_string(us.head<3>().norm()));
+  EXPECT_LT(worst_mimic, 1e-3);          // PARALLEL = −HFE while it settled
+  RecordProperty("sinkage_lf_m", std::to_string(sim.wheelContact(0).sinkage));
+}
+
+}  // namespace
+}  // namespace walkex::twin

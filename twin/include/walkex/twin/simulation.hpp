@@ -1,0 +1,66 @@
+// The physics of the digital twin: the machine as a Bullet btMultiBody (double precision) on
+// the truth terrain, wheels in contact through the wheel–soil force element, the front
+// parallelograms held by gear constraints. No Bullet type appears here: everything is in the
+// model's coordinates (q, u) and SI units.
+//
+// Keeps references to the model and the terrain: both must outlive it. Not copyable (owns the
+// Bullet world); movable.
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "walkex/model/model.hpp"
+#include "walkex/terrain/generate.hpp"
+#include "walkex/twin/wheel_soil_contact.hpp"
+
+namespace walkex::twin {
+
+struct SimulationOptions {
+  double physics_rate = 1000.0;  ///< Hz
+  int solver_iterations = 50;    ///< Bullet's constraint solver (only the gear constraints use it)
+  WheelGeometry wheel;
+  ContactOptions contact;
+};
+
+class Simulation {
+ public:
+  /// The four wheels in the order LF, RF, LH, RH.
+  static constexpr int kWheels = 4;
+
+  Simulation(const model::Model& model, const terrain::Terrain& terrain, SimulationOptions options = {});
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Sets the machine's state; mimic joints follow their masters.
+  void setState(const Eigen::VectorXd& q, const Eigen::VectorXd& u);
+  void state(Eigen::VectorXd& q, Eigen::VectorXd& u) const;
+  /// Efforts on the independent joints (size n_joints, in Model::joints() order), held until set
+  /// again: N·m or N.
+  void setJointEfforts(const Eigen::VectorXd& efforts);
+  /// One physics step of 1/physics_rate s.
+  void step();
+
+  double time() const;
+  double timeStep() const;
+  /// The wheel–soil contact of the last step.
+  const WheelContact& wheelContact(int wheel) const;
+  /// World pose of a body's centre of mass as Bullet has it (for tests of the builder).
+  Eigen::Vector3d bulletCenterOfMass(int body) const;
+  Eigen::Matrix3d bulletPrincipalFrame(int body) const;
+  /// The rotation from a body's frame to the principal-axis frame Bullet simulates it in.
+  const Eigen::Matrix3d& principalAxes(int body) const;
+  /// Largest |q_mimic − (scale·q_master + offset)| in Bullet's own joint positions, rad.
+  double mimicError() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace walkex::twin

@@ -1,0 +1,322 @@
+// Building the btMultiBody from the model, and stepping it.
+//
+// Bullet simulates each link in a frame at its centre of mass along its principal axes, with a
+// diagonal inertia. Each of our bodies (fixed links already merged) becomes one Bullet link whose
+// frame is body frame · (V, com), V the eigenvectors of the body's inertia about its CoM.
+//
+// A mimic body is a free revolute link whose constraint q_mimic = scale·q_master + offset is
+// enforced by projection in every step: the free velocities get the M-orthogonal projection onto
+// J u = 0 (the ideal constraint impulse, with Bullet's own M⁻¹ from
+// calcAccelerationDeltasMultiDof) before the positions are integrated, and the mimic position is
+// then set exactly. That is the semi-implicit Euler step of the constrained dynamics. Bullet's btMultiBodyGearConstraint was tried first and measured: within one multibody
+// it let PARALLEL drift 0.026–0.044 rad from −HFE in 0.1 s at 1 kHz (50 or 200 iterations alike).
+#include "walkex/twin/simulation.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "walkex/model/data.hpp"
+#include "walkex/model/kinematics.hpp"
+
+static_assert(sizeof(btScalar) == 8, "the twin runs Bullet in double precision (bullet-float64)");
+
+namespace walkex::twin {
+namespace {
+
+btVector3 bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+btQuaternion btQuat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return {q.x(), q.y(), q.z(), q.w()};
+}
+Eigen::Matrix3d eigRot(const btQuaternion& q) {
+  return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  const model::Model& model;
+  const terrain::Terrain& terrain;
+  SimulationOptions options;
+  double dt;
+  double time = 0.0;
+
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btMultiBody> mb;
+  struct Mimic {
+    int link, master_link;
+    double scale, offset;
+  };
+  std::vector<Mimic> mimics;
+  // Projection workspace (n_ext = 6 + dofs; one column of W = M⁻¹Jᵀ per mimic).
+  std::vector<double> force, response, delta;
+  Eigen::MatrixXd W;
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+
+  std::vector<Eigen::Matrix3d> V;          // per body: principal axes in the body frame
+  std::vector<Eigen::Vector3d> diag;       // per body: principal moments
+  Eigen::VectorXd efforts;                 // per independent joint
+  std::array<int, kWheels> wheel_frame{};  // *_WHEEL_CENTER frames
+  std::array<int, kWheels> wheel_body{};   // *_WHEEL bodies (spinning)
+  std::array<WheelContact, kWheels> contacts{};
+  std::array<WheelSoilContact, kWheels> soil_contacts{};
+  model::Data data;
+  Eigen::VectorXd q, u;
+
+  Impl(const model::Model& m, const terrain::Terrain& t, SimulationOptions o)
+      : model(m), terrain(t), options(o), dt(1.0 / o.physics_rate), data(m),
+        q(m.nominalConfiguration()), u(Eigen::VectorXd::Zero(m.nu())) {
+    world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver, &collision_config);
+    world->setGravity(bt(m.gravity()));
+    // The documented pitfall of mixed precision: gravity reads back as nonsense.
+    if (std::abs(world->getGravity().z() - m.gravity().z()) > 1e-12)
+      throw std::runtime_error("Bullet precision mismatch: gravity does not read back");
+    world->getSolverInfo().m_numIterations = o.solver_iterations;
+    efforts = Eigen::VectorXd::Zero(m.nJoints());
+    principalFrames();
+    build();
+    const char* legs[kWheels] = {"LF", "RF", "LH", "RH"};
+    for (int w = 0; w < kWheels; ++w) {
+      wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
+      wheel_body[w] = m.joint(m.jointId(std::string(legs[w]) + "_WHEEL")).body;
+    }
+  }
+
+  ~Impl() {
+    if (mb) world->removeMultiBody(mb.get());
+  }
+
+  void principalFrames() {
+    for (const model::Body& b : model.bodies()) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(b.inertia_com);
+      Eigen::Matrix3d R = es.eigenvectors();
+      if (R.determinant() < 0) R.col(2) *= -1.0;
+      V.push_back(R);
+      diag.push_back(es.eigenvalues().cwiseMax(1e-9));
+    }
+  }
+
+  void build() {
+    const auto& bodies = model.bodies();
+    const int links = model.nBodies() - 1;
+    mb = std::make_unique<btMultiBody>(links, bodies[0].mass, bt(diag[0]), false, false);
+    for (int i = 1; i < model.nBodies(); ++i) {
+      const model::Body& b = bodies[i];
+      const model::Body& p = bodies[b.parent];
+      // At q = 0 the child body frame is the joint frame (R_pj, p_pj) in the parent body frame.
+      const Eigen::Matrix3d R_child_parent = (b.R_parent_joint * V[i]).transpose() * V[b.parent];
+      const Eigen::Vector3d pivot = V[b.parent].transpose() * (b.p_parent_joint - p.com);
+      const Eigen::Vector3d to_com = V[i].transpose() * b.com;
+      const Eigen::Vector3d axis = V[i].transpose() * b.axis;
+      const double mass = std::max(b.mass, 1e-6);
+      if (b.joint_type == model::JointType::kPrismatic) {
+        mb->setupPrismatic(i - 1, mass, bt(diag[i]), b.parent - 1, btQuat(R_child_parent), bt(axis),
+                           bt(pivot), bt(to_com), true);
+      } else {
+        mb->setupRevolute(i - 1, mass, bt(diag[i]), b.parent - 1, btQuat(R_child_parent), bt(axis),
+                          bt(pivot), bt(to_com), true);
+      }
+    }
+    mb->finalizeMultiDof();
+    mb->setLinearDamping(0.0);
+    mb->setAngularDamping(0.0);
+    mb->setMaxCoordinateVelocity(1e3);
+    mb->setUseGyroTerm(true);
+    mb->setHasSelfCollision(false);
+    mb->setCanSleep(false);
+    world->addMultiBody(mb.get());
+    for (int i = 1; i < model.nBodies(); ++i) {
+      const model::Body& b = bodies[i];
+      if (b.scale == 1.0 && b.offset == 0.0) continue;
+      mimics.push_back({i - 1, model.joint(b.joint).body - 1, b.scale, b.offset});
+    }
+    const int n_ext = 6 + mb->getNumDofs();
+    force.assign(n_ext, 0.0);
+    response.assign(n_ext, 0.0);
+    delta.assign(n_ext, 0.0);
+    W = Eigen::MatrixXd::Zero(n_ext, static_cast<Eigen::Index>(mimics.size()));
+  }
+
+  /// Puts the state back on the mimic constraints (see the file comment).
+  void projectMimics() {
+    if (mimics.empty()) return;
+    const int n_ext = 6 + mb->getNumDofs(), m = static_cast<int>(mimics.size());
+    const auto dof = [&](int link) { return 6 + mb->getLink(link).m_dofOffset; };
+    // W = M⁻¹Jᵀ, row k of J: +1 on the mimic, −scale on the master.
+    for (int k = 0; k < m; ++k) {
+      std::fill(force.begin(), force.end(), 0.0);
+      force[dof(mimics[k].link)] = 1.0;
+      force[dof(mimics[k].master_link)] = -mimics[k].scale;
+      mb->calcAccelerationDeltasMultiDof(force.data(), response.data(), scratch_r, scratch_v);
+      for (int i = 0; i < n_ext; ++i) W(i, k) = response[i];
+    }
+    Eigen::MatrixXd A(m, m);
+    Eigen::VectorXd r(m);
+    const btScalar* v = mb->getVelocityVector();
+    for (int k = 0; k < m; ++k) {
+      const int dk = dof(mimics[k].link), hk = dof(mimics[k].master_link);
+      r[k] = v[dk] - mimics[k].scale * v[hk];
+      for (int l = 0; l < m; ++l) A(k, l) = W(dk, l) - mimics[k].scale * W(hk, l);
+    }
+    const Eigen::VectorXd lambda = A.ldlt().solve(r);
+    for (int i = 0; i < n_ext; ++i) delta[i] = -W.row(i).dot(lambda);
+    mb->applyDeltaVeeMultiDof(delta.data(), 1.0);
+  }
+
+  void push() {
+    const auto& bodies = model.bodies();
+    const Eigen::Quaterniond quat = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized();
+    const Eigen::Matrix3d R0 = quat.toRotationMatrix();
+    const Eigen::Vector3d c0 = R0 * bodies[0].com;
+    mb->setBasePos(bt(q.head<3>() + c0));
+    mb->setWorldToBaseRot(btQuat(R0 * V[0]).inverse());
+    const Eigen::Vector3d w = R0 * u.segment<3>(3);
+    mb->setBaseOmega(bt(w));
+    mb->setBaseVel(bt(u.head<3>() + w.cross(c0)));
+    for (int i = 1; i < model.nBodies(); ++i) {
+      const model::Body& b = bodies[i];
+      mb->setJointPos(i - 1, b.scale * q[b.q_index] + b.offset);
+      mb->setJointVel(i - 1, b.scale * u[b.u_index]);
+    }
+    btAlignedObjectArray<btQuaternion> scratch_q;
+    btAlignedObjectArray<btVector3> scratch_m;
+    mb->forwardKinematics(scratch_q, scratch_m);
+    mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  }
+
+  void pull() {
+    const auto& bodies = model.bodies();
+    const Eigen::Matrix3d R0 = eigRot(mb->getWorldToBaseRot().inverse()) * V[0].transpose();
+    const Eigen::Vector3d c0 = R0 * bodies[0].com;
+    q.head<3>() = eig(mb->getBasePos()) - c0;
+    q.segment<4>(3) = Eigen::Quaterniond(R0).coeffs();
+    const Eigen::Vector3d w = eig(mb->getBaseOmega());
+    u.head<3>() = eig(mb->getBaseVel()) - w.cross(c0);
+    u.segment<3>(3) = R0.transpose() * w;
+    for (const model::Joint& j : model.joints()) {
+      q[j.q_index] = mb->getJointPos(j.body - 1);
+      u[j.u_index] = mb->getJointVel(j.body - 1);
+    }
+  }
+
+  void applyWheelForces() {
+    model::forwardKinematics(model, data, q, u);
+    for (int w = 0; w < kWheels; ++w) {
+      const int f = wheel_frame[w];
+      WheelState s;
+      s.center = data.p_frame[f];
+      s.axis = data.R_frame[f].col(1);
+      s.velocity = model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
+      s.spin = u[model.body(wheel_body[w]).u_index];
+      const Eigen::Vector2d xy = s.center.head<2>();
+      contacts[w] = soil_contacts[w].update(options.wheel, s, terrain.truth,
+                                            terrain.soil.at(xy.x(), xy.y()), options.contact, dt);
+      if (!contacts[w].in_contact) continue;
+      const int link = wheel_body[w] - 1;
+      const Eigen::Vector3d com = eig(mb->localPosToWorld(link, btVector3(0, 0, 0)));
+      mb->addLinkForce(link, bt(contacts[w].force));
+      mb->addLinkTorque(link, bt((contacts[w].point - com).cross(contacts[w].force)));
+    }
+  }
+
+  // One semi-implicit Euler step of the constrained dynamics: free velocities from Bullet's ABA,
+  // projection onto the mimic constraints, then positions from the projected velocities. (The
+  // world's stepSimulation would integrate positions before we could project; nothing here needs
+  // its constraint solver: wheel contacts are force elements.)
+  void step() {
+    applyWheelForces();
+    const btVector3 g = bt(model.gravity());
+    mb->addBaseForce(mb->getBaseMass() * g);
+    for (int l = 0; l < mb->getNumLinks(); ++l) mb->addLinkForce(l, mb->getLinkMass(l) * g);
+    for (const model::Joint& j : model.joints()) mb->addJointTorque(j.body - 1, efforts[j.u_index - 6]);
+    mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v, scratch_m, false,
+                                                             false, false);
+    projectMimics();
+    mb->stepPositionsMultiDof(dt);
+    for (const Mimic& mm : mimics)
+      mb->setJointPos(mm.link, mm.scale * mb->getJointPos(mm.master_link) + mm.offset);
+    mb->clearForcesAndTorques();
+    time += dt;
+    pull();
+  }
+};
+
+Simulation::Simulation(const model::Model& model, const terrain::Terrain& terrain, SimulationOptions options)
+    : impl_(std::make_unique<Impl>(model, terrain, options)) {
+  impl_->push();
+}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::setState(const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
+  if (q.size() != impl_->model.nq() || u.size() != impl_->model.nu())
+    throw std::invalid_argument("Simulation::setState: expected q of size n_q and u of size n_u");
+  for (auto& c : impl_->soil_contacts) c.reset();  // a new state starts with unloaded patches
+  impl_->q = q;
+  impl_->u = u;
+  impl_->push();
+}
+
+void Simulation::state(Eigen::VectorXd& q, Eigen::VectorXd& u) const {
+  q = impl_->q;
+  u = impl_->u;
+}
+
+void Simulation::setJointEfforts(const Eigen::VectorXd& efforts) {
+  if (efforts.size() != impl_->model.nJoints())
+    throw std::invalid_argument("Simulation::setJointEfforts: expected one effort per joint");
+  impl_->efforts = efforts;
+}
+
+void Simulation::step() { impl_->step(); }
+double Simulation::time() const { return impl_->time; }
+double Simulation::timeStep() const { return impl_->dt; }
+const WheelContact& Simulation::wheelContact(int wheel) const { return impl_->contacts.at(wheel); }
+const Eigen::Matrix3d& Simulation::principalAxes(int body) const { return impl_->V.at(body); }
+
+double Simulation::mimicError() const {
+  double worst = 0.0;
+  for (int i = 1; i < impl_->model.nBodies(); ++i) {
+    const model::Body& b = impl_->model.body(i);
+    if (b.scale == 1.0 && b.offset == 0.0) continue;
+    const int master = impl_->model.joint(b.joint).body;
+    const double expected = b.scale * impl_->mb->getJointPos(master - 1) + b.offset;
+    worst = std::max(worst, std::abs(impl_->mb->getJointPos(i - 1) - expected));
+
+  }
+  return worst;
+}
+
+Eigen::Vector3d Simulation::bulletCenterOfMass(int body) const {
+  if (body == 0) return eig(impl_->mb->getBasePos());
+  return eig(impl_->mb->localPosToWorld(body - 1, btVector3(0, 0, 0)));
+}
+
+Eigen::Matrix3d Simulation::bulletPrincipalFrame(int body) const {
+  if (body == 0) return eigRot(impl_->mb->getWorldToBaseRot().inverse());
+  const btMatrix3x3 m = impl_->mb->localFrameToWorld(body - 1, btMatrix3x3::getIdentity());
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = m[r][c];
+  return R;
+}
+
+}  // namespace walkex::twin
