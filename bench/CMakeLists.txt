@@ -3,5 +3,6 @@ find_package(benchmark REQUIRED)
 add_executable(walkex_bench
   hqp_bench.cpp
   model_bench.cpp
+  twin_bench.cpp
 )
-target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control benchmark::benchmark_main)
+target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control walkex::terrain walkex::twin benchmark::benchmark_main)

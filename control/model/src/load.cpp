@@ -401,7 +401,8 @@ static std::string assetsDir() {
   return WALKEX_ASSETS_DIR;
 }
 
-std::string defaultUrdfPath() { return assetsDir() + "/heap/heap.urdf"; }
-std::string defaultMachinePath() { return assetsDir() + "/heap/machine.yaml"; }
+std::string assetPath(const std::string& relative) { return assetsDir() + "/" + relative; }
+std::string defaultUrdfPath() { return assetPath("heap/heap.urdf"); }
+std::string defaultMachinePath() { return assetPath("heap/machine.yaml"); }
 
 }  // namespace walkex::model

@@ -199,5 +199,39 @@ TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
   RecordProperty("sinkage_lf_m", std::to_string(sim.wheelContact(0).sinkage));
 }
 
+TEST(Simulation, DrivesStraightWithEqualWheelSpeeds) {
+  // Joint hold on everything but the wheels, which all get the same speed hold (1 m/s at the
+  // rim): 5 s on firm ground. The machine goes forward, and sideways by < 1 % of the distance.
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  model::Data data(m);
+  Eigen::VectorXd q = m.nominalConfiguration();
+  model::forwardKinematics(m, data, q);
+  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.019;
+  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+  model::massMatrix(m, data);
+  const double spin = 1.0 / 0.6296;
+  Eigen::VectorXd qs, us, efforts(m.nJoints());
+  for (int k = 0; k < 5000; ++k) {
+    sim.state(qs, us);
+    for (int j = 0; j < m.nJoints(); ++j) {
+      const auto& jt = m.joint(j);
+      const double mkk = data.M(6 + j, 6 + j);
+      efforts[j] = jt.name.ends_with("_WHEEL")
+                       ? 80.0 * mkk * (spin * std::min(1.0, k / 1000.0) - us[jt.u_index])
+                       : 1600.0 * mkk * (q[jt.q_index] - qs[jt.q_index]) - 80.0 * mkk * us[jt.u_index];
+    }
+    sim.setJointEfforts(efforts);
+    sim.step();
+  }
+  sim.state(qs, us);
+  const double forward = qs[0] - q[0], sideways = std::abs(qs[1] - q[1]);
+  EXPECT_GT(forward, 3.0);                   // ≈ 4.5 m at up to 1 m/s, less the wheels' slip
+  EXPECT_LT(sideways, 0.01 * forward);
+  EXPECT_NEAR(us[0], 1.0, 0.1);              // at speed
+  RecordProperty("forward_m", std::to_string(forward));
+  RecordProperty("sideways_m", std::to_string(sideways));
+}
+
 }  // namespace
 }  // namespace walkex::twin

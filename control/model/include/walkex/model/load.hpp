@@ -25,5 +25,7 @@ Model buildModel(const std::string& urdf_xml, const std::string& urdf_source,
 /// The HEAP asset files (assets/heap/) as installed with this build.
 std::string defaultUrdfPath();
 std::string defaultMachinePath();
+/// Any file under assets/ (env WALKEX_ASSETS overrides the folder), e.g. "terrain/flat_firm.yaml".
+std::string assetPath(const std::string& relative);
 
 }  // namespace walkex::model
