@@ -199,6 +199,72 @@ TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
   RecordProperty("sinkage_lf_m", std::to_string(sim.wheelContact(0).sinkage));
 }
 
+/// Stands the machine for `seconds` under a joint hold, the base origin at (x, y).
+Eigen::VectorXd standFor(Simulation& sim, double x, double y, double seconds) {
+  const model::Model& m = heap();
+  model::Data data(m);
+  Eigen::VectorXd q = m.nominalConfiguration();
+  model::forwardKinematics(m, data, q);
+  q[0] = x;
+  q[1] = y;
+  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.01;
+  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+  model::massMatrix(m, data);
+  Eigen::VectorXd qs, us, efforts(m.nJoints());
+  const int steps = static_cast<int>(seconds / sim.timeStep());
+  for (int k = 0; k < steps; ++k) {
+    sim.state(qs, us);
+    for (int j = 0; j < m.nJoints(); ++j) {
+      const auto& jt = m.joint(j);
+      const double mkk = data.M(6 + j, 6 + j);
+      efforts[j] = 1600.0 * mkk * (q[jt.q_index] - qs[jt.q_index]) - 80.0 * mkk * us[jt.u_index];
+    }
+    sim.setJointEfforts(efforts);
+    sim.step();
+  }
+  sim.state(qs, us);
+  return us;
+}
+
+TEST(Simulation, SinksIntoMudAsBekkerPredicts) {
+  // All four wheels on flat_mud's clay ellipse (centre (8, 0), semi-axes 4 × 3 m).
+  const model::Model& m = heap();
+  const terrain::Terrain mud =
+      terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_mud.yaml")), 1);
+  Simulation sim(m, mud);
+  const Eigen::VectorXd u = standFor(sim, 7.9, 0.0, 4.0);
+  EXPECT_LT(u.head<3>().norm(), 2e-3);
+  const WheelGeometry wheel;
+  double total = 0.0, mean_sinkage = 0.0;
+  for (int w = 0; w < Simulation::kWheels; ++w) {
+    const WheelContact& c = sim.wheelContact(w);
+    ASSERT_TRUE(c.in_contact);
+    const terrain::SoilParameters& soil = mud.soil.at(c.point.x(), c.point.y());
+    ASSERT_EQ(soil.n, 0.5) << "wheel " << w << " is not in the mud";
+    EXPECT_NEAR(c.sinkage / bekkerStaticSinkage(wheel, soil, c.normal_force), 1.0, 0.15) << w;
+    total += c.normal_force;
+    mean_sinkage += c.sinkage / 4;
+  }
+  const double weight = m.totalMass() * 9.81;
+  EXPECT_NEAR(total / weight, 1.0, 0.01);
+  // Independent of the measured loads: the mean sinkage against a quarter of the weight.
+  EXPECT_NEAR(mean_sinkage / bekkerStaticSinkage(wheel, mud.soil.at(8, 0), weight / 4), 1.0, 0.15);
+  RecordProperty("mean_sinkage_m", std::to_string(mean_sinkage));
+}
+
+TEST(Simulation, SameInputsGiveBitIdenticalRuns) {
+  const model::Model& m = heap();
+  Simulation a(m, flatFirm()), b(m, flatFirm());
+  standFor(a, 0.0, 0.0, 1.0);
+  standFor(b, 0.0, 0.0, 1.0);
+  Eigen::VectorXd qa, ua, qb, ub;
+  a.state(qa, ua);
+  b.state(qb, ub);
+  EXPECT_EQ(qa, qb);
+  EXPECT_EQ(ua, ub);
+  EXPECT_EQ(a.wheelContact(2).force, b.wheelContact(2).force);
+}
+
 TEST(Simulation, DrivesStraightWithEqualWheelSpeeds) {
   // Joint hold on everything but the wheels, which all get the same speed hold (1 m/s at the
   // rim): 5 s on firm ground. The machine goes forward, and sideways by < 1 % of the distance.
