@@ -195,10 +195,10 @@ struct Simulation::Impl {
       mb->setJointPos(i - 1, b.scale * q[b.q_index] + b.offset);
       mb->setJointVel(i - 1, b.scale * u[b.u_index]);
     }
-    btAlignedObjectArray<btQuaternion> scratch_q;
-    btAlignedObjectArray<btVector3> scratch_m;
-    mb->forwardKinematics(scratch_q, scratch_m);
-    mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    mb->forwardKinematics(world_to_local, local_origin);
+    mb->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
   }
 
   void pull() {
