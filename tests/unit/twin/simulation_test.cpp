@@ -2,6 +2,7 @@
 // and the machine standing on firm ground.
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -153,37 +154,61 @@ TEST(Simulation, FreeFlightWithParallelogramsFollowsOurReducedDynamics) {
   }
 }
 
-TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
-  const model::Model& m = heap();
-  Simulation sim(m, flatFirm());
-  model::Data data(m);
-  Eigen::VectorXd q = m.nominalConfiguration();
-  // Wheels 1 cm into the ground at the start.
-  model::forwardKinematics(m, data, q);
-  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.01;
-  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
-  // PD gains from the mass matrix's diagonal: 40 rad/s, critically damped. The wheels hold their
-  // angle too: a hydraulic motor commanded to zero speed is locked.
-  model::forwardKinematics(m, data, q);
-  model::massMatrix(m, data);
-  Eigen::VectorXd kp(m.nJoints()), kd(m.nJoints());
-  for (int j = 0; j < m.nJoints(); ++j) {
-    const double mkk = data.M(6 + j, 6 + j), w = 40.0;
-    kp[j] = mkk * w * w;
-    kd[j] = 2.0 * mkk * w;
+/// The joint hold every test uses: PD to a posture with gains from the mass matrix's diagonal
+/// (40 rad/s, critically damped); optionally the wheels held at a spin instead of an angle.
+struct JointHold {
+  explicit JointHold(const Eigen::VectorXd& posture) : target(posture), kp(heap().nJoints()), kd(heap().nJoints()) {
+    const model::Model& m = heap();
+    model::Data data(m);
+    model::forwardKinematics(m, data, posture);
+    model::massMatrix(m, data);
+    for (int j = 0; j < m.nJoints(); ++j) {
+      kp[j] = 1600.0 * data.M(6 + j, 6 + j);
+      kd[j] = 80.0 * data.M(6 + j, 6 + j);
+    }
   }
-  Eigen::VectorXd qs, us, efforts(m.nJoints());
-  double worst_mimic = 0.0;
-  for (int k = 0; k < 3000; ++k) {
+  /// One step of the hold: efforts from the simulation's state, then the physics step.
+  void step(Simulation& sim, std::optional<double> wheel_spin = std::nullopt) {
+    const model::Model& m = heap();
     sim.state(qs, us);
+    efforts.resize(m.nJoints());
     for (int j = 0; j < m.nJoints(); ++j) {
       const auto& jt = m.joint(j);
-      efforts[j] = kp[j] * (q[jt.q_index] - qs[jt.q_index]) - kd[j] * us[jt.u_index];
+      efforts[j] = wheel_spin && jt.name.ends_with("_WHEEL")
+                       ? kd[j] * (*wheel_spin - us[jt.u_index])
+                       : kp[j] * (target[jt.q_index] - qs[jt.q_index]) - kd[j] * us[jt.u_index];
     }
     sim.setJointEfforts(efforts);
     sim.step();
+  }
+  Eigen::VectorXd target, kp, kd, qs, us, efforts;
+};
+
+/// The nominal posture with the base origin at (x, y) and the wheels 1 cm into flat ground.
+Eigen::VectorXd standingStart(double x, double y) {
+  const model::Model& m = heap();
+  model::Data data(m);
+  Eigen::VectorXd q = m.nominalConfiguration();
+  model::forwardKinematics(m, data, q);
+  q[0] = x;
+  q[1] = y;
+  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.01;
+  return q;
+}
+
+TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
+  // The wheels hold their angle too: a hydraulic motor commanded to zero speed is locked.
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  const Eigen::VectorXd q = standingStart(0.0, 0.0);
+  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+  JointHold hold(q);
+  double worst_mimic = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    hold.step(sim);
     worst_mimic = std::max(worst_mimic, sim.mimicError());
   }
+  Eigen::VectorXd qs, us;
   sim.state(qs, us);
   double vertical = 0.0;
   for (int w = 0; w < Simulation::kWheels; ++w) {
@@ -199,29 +224,14 @@ TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
   RecordProperty("sinkage_lf_m", std::to_string(sim.wheelContact(0).sinkage));
 }
 
-/// Stands the machine for `seconds` under a joint hold, the base origin at (x, y).
+/// Stands the machine for `seconds` under the joint hold, the base origin at (x, y).
 Eigen::VectorXd standFor(Simulation& sim, double x, double y, double seconds) {
-  const model::Model& m = heap();
-  model::Data data(m);
-  Eigen::VectorXd q = m.nominalConfiguration();
-  model::forwardKinematics(m, data, q);
-  q[0] = x;
-  q[1] = y;
-  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.01;
-  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
-  model::massMatrix(m, data);
-  Eigen::VectorXd qs, us, efforts(m.nJoints());
+  const Eigen::VectorXd q = standingStart(x, y);
+  sim.setState(q, Eigen::VectorXd::Zero(heap().nu()));
+  JointHold hold(q);
   const int steps = static_cast<int>(seconds / sim.timeStep());
-  for (int k = 0; k < steps; ++k) {
-    sim.state(qs, us);
-    for (int j = 0; j < m.nJoints(); ++j) {
-      const auto& jt = m.joint(j);
-      const double mkk = data.M(6 + j, 6 + j);
-      efforts[j] = 1600.0 * mkk * (q[jt.q_index] - qs[jt.q_index]) - 80.0 * mkk * us[jt.u_index];
-    }
-    sim.setJointEfforts(efforts);
-    sim.step();
-  }
+  for (int k = 0; k < steps; ++k) hold.step(sim);
+  Eigen::VectorXd qs, us;
   sim.state(qs, us);
   return us;
 }
@@ -266,30 +276,16 @@ TEST(Simulation, SameInputsGiveBitIdenticalRuns) {
 }
 
 TEST(Simulation, DrivesStraightWithEqualWheelSpeeds) {
-  // Joint hold on everything but the wheels, which all get the same speed hold (1 m/s at the
-  // rim): 5 s on firm ground. The machine goes forward, and sideways by < 1 % of the distance.
+  // The joint hold on everything but the wheels, which all get the same speed hold (1 m/s at the
+  // rim after a 1 s ramp): 5 s on firm ground. Forward, and sideways by < 1 % of the distance.
   const model::Model& m = heap();
   Simulation sim(m, flatFirm());
-  model::Data data(m);
-  Eigen::VectorXd q = m.nominalConfiguration();
-  model::forwardKinematics(m, data, q);
-  q[2] = -data.p_frame[m.frameId("LF_WHEEL_CENTER")].z() + 0.6296 - 0.019;
+  Eigen::VectorXd q = standingStart(0.0, 0.0);
+  q[2] -= 0.009;  // start near the static sinkage
   sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
-  model::massMatrix(m, data);
-  const double spin = 1.0 / 0.6296;
-  Eigen::VectorXd qs, us, efforts(m.nJoints());
-  for (int k = 0; k < 5000; ++k) {
-    sim.state(qs, us);
-    for (int j = 0; j < m.nJoints(); ++j) {
-      const auto& jt = m.joint(j);
-      const double mkk = data.M(6 + j, 6 + j);
-      efforts[j] = jt.name.ends_with("_WHEEL")
-                       ? 80.0 * mkk * (spin * std::min(1.0, k / 1000.0) - us[jt.u_index])
-                       : 1600.0 * mkk * (q[jt.q_index] - qs[jt.q_index]) - 80.0 * mkk * us[jt.u_index];
-    }
-    sim.setJointEfforts(efforts);
-    sim.step();
-  }
+  JointHold hold(q);
+  for (int k = 0; k < 5000; ++k) hold.step(sim, std::min(1.0, k / 1000.0) / 0.6296);
+  Eigen::VectorXd qs, us;
   sim.state(qs, us);
   const double forward = qs[0] - q[0], sideways = std::abs(qs[1] - q[1]);
   EXPECT_GT(forward, 3.0);                   // ≈ 4.5 m at up to 1 m/s, less the wheels' slip
