@@ -1,4 +1,5 @@
 add_subdirectory(model)
+add_subdirectory(interface)
 
 walkex_library(walkex_control CHECKED
   SOURCES
