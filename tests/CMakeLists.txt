@@ -20,6 +20,7 @@ add_executable(walkex_tests
   unit/terrain/terrain_spec_test.cpp
   unit/twin/hydraulic_actuators_test.cpp
   unit/twin/simulation_test.cpp
+  unit/twin/twin_interface_test.cpp
   unit/twin/wheel_soil_contact_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE

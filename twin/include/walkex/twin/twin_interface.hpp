@@ -1,0 +1,84 @@
+// The twin as a RobotInterface: commands go through the hydraulic actuator models into the
+// simulation; measurements come out of sensor models with latency and seeded noise. The
+// controller sees exactly what it would see on the machine: no wheel encoders, pressures instead
+// of joint torques, IMUs and RTK-GNSS; plus a ground-truth channel for metrics.
+//
+// One instance, one thread; the same options and seed give bit-identical measurements.
+// Keeps references to the model and the terrain. Not copyable.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "walkex/interface/robot_interface.hpp"
+#include "walkex/model/machine_config.hpp"
+#include "walkex/twin/hydraulic_actuators.hpp"
+#include "walkex/twin/simulation.hpp"
+
+namespace walkex::twin {
+
+struct SensorOptions {
+  double latency_s = 0.01;           ///< joint sensors and IMUs
+  double encoder_noise = 2e-5;       ///< rad or m, std
+  double encoder_velocity_noise = 2e-3;  ///< rad/s or m/s, std
+  double effort_noise = 0.005;       ///< std as a fraction of the joint's effort limit
+  double gyro_noise = 2e-3;          ///< rad/s, std
+  double accelerometer_noise = 0.03; ///< m/s², std
+  double gnss_rate = 10.0;           ///< Hz
+  double gnss_noise = 0.02;          ///< m, std per axis
+  std::uint64_t seed = 1;
+};
+
+struct TwinOptions {
+  SimulationOptions simulation;
+  SensorOptions sensors;
+};
+
+class TwinInterface : public interface::RobotInterface {
+ public:
+  TwinInterface(const model::Model& model, const model::MachineConfig& machine,
+                const terrain::Terrain& terrain, TwinOptions options = {});
+  TwinInterface(const TwinInterface&) = delete;
+  TwinInterface& operator=(const TwinInterface&) = delete;
+
+  /// Places the machine; actuators and sensors start from rest.
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u);
+
+  const model::Model& model() const override { return model_; }
+  void read(interface::Measurement& out) override;
+  void write(const interface::Command& command) override;
+  void advance(double dt) override;
+  double time() const override { return sim_.time(); }
+
+  const Simulation& simulation() const { return sim_; }
+  /// The efforts the actuators applied in the last physics step (per joint).
+  const Eigen::VectorXd& appliedEfforts() const { return applied_; }
+
+ private:
+  struct Snapshot {
+    double stamp = 0.0;
+    Eigen::VectorXd q, u, effort;
+    Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();
+  };
+  void physicsStep();
+  void record();
+
+  const model::Model& model_;
+  TwinOptions options_;
+  Simulation sim_;
+  std::vector<TorqueActuator> torque_;      // per joint, used where the mode is torque
+  std::vector<VelocityActuator> velocity_;  // per joint, used where the mode is velocity
+  std::vector<bool> is_torque_;
+  Eigen::VectorXd servo_gain_;              // velocity joints: drive stiffness, N·m·s/rad
+  Eigen::VectorXd command_, applied_, pressure_;
+  Eigen::VectorXd q_, u_, u_previous_, efforts_;
+  std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency
+  size_t head_ = 0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  double next_gnss_ = 0.0;
+  interface::GnssSample gnss_;
+};
+
+}  // namespace walkex::twin

@@ -1,0 +1,146 @@
+#include "walkex/twin/twin_interface.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+#include "walkex/model/crba.hpp"
+#include "walkex/model/data.hpp"
+#include "walkex/model/errors.hpp"
+#include "walkex/model/kinematics.hpp"
+
+namespace walkex::twin {
+
+TwinInterface::TwinInterface(const model::Model& model, const model::MachineConfig& machine,
+                             const terrain::Terrain& terrain, TwinOptions options)
+    : model_(model), options_(options), sim_(model, terrain, options.simulation),
+      rng_(options.sensors.seed) {
+  const double dt = sim_.timeStep();
+  const int nj = model.nJoints();
+  model::Data data(model);
+  model::forwardKinematics(model, data, model.nominalConfiguration());
+  model::massMatrix(model, data);
+  servo_gain_ = Eigen::VectorXd::Zero(nj);
+  for (const model::Joint& j : model.joints()) {
+    const model::JointActuation* a = machine.find(j.name);
+    if (!a) model::throwModelError(machine.source, 0, "joints", "expected an entry for joint '" + j.name + "'");
+    const bool torque = j.mode == model::ActuationMode::kTorque;
+    is_torque_.push_back(torque);
+    torque_.emplace_back(torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{}, dt);
+    velocity_.emplace_back(torque ? VelocityActuatorParams{} : velocityActuatorParams(*a, machine.source), dt);
+    // A hydraulic motor is nearly incompressible: its speed follows the valve's flow with a
+    // stiffness limited here by what explicit integration at the physics rate keeps stable.
+    servo_gain_[j.u_index - 6] = 0.2 / dt * data.M(j.u_index, j.u_index);
+  }
+  command_ = applied_ = pressure_ = efforts_ = Eigen::VectorXd::Zero(nj);
+  // latency/dt steps back: the ring holds that many snapshots plus the newest.
+  const int lag = std::max(0, static_cast<int>(std::lround(options.sensors.latency_s / dt)));
+  history_.resize(lag + 1);
+  reset(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nu()));
+}
+
+void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
+  sim_.setState(q, u);
+  for (auto& a : torque_) a.reset();
+  for (auto& a : velocity_) a.reset();
+  command_.setZero();
+  applied_.setZero();
+  pressure_.setZero();
+  q_ = q;
+  u_ = u;
+  u_previous_ = u;
+  for (auto& s : history_) {
+    s.stamp = sim_.time();
+    s.q = q;
+    s.u = u;
+    s.effort = Eigen::VectorXd::Zero(model_.nJoints());
+    s.specific_force = -(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix().transpose() * model_.gravity());
+  }
+  next_gnss_ = sim_.time();
+  gnss_ = {};
+}
+
+void TwinInterface::write(const interface::Command& command) {
+  if (command.value.size() != model_.nJoints())
+    throw std::invalid_argument("TwinInterface::write: expected one command value per joint");
+  command_ = command.value;
+}
+
+void TwinInterface::physicsStep() {
+  for (const model::Joint& j : model_.joints()) {
+    const int k = j.u_index - 6;
+    const double v = u_[j.u_index];
+    if (is_torque_[k]) {
+      applied_[k] = torque_[k].step(command_[k], v);
+      pressure_[k] = torque_[k].pressureTorque();
+    } else {
+      // The controller's calibration turns the speed command into valve current; the true map
+      // and the drive's lag decide the speed; the drive holds it up to its effort limit.
+      const double current = VelocityActuator::valveCurrent(command_[k], j.limits.velocity);
+      const double speed = velocity_[k].step(current, applied_[k]);
+      applied_[k] = std::clamp(servo_gain_[k] * (speed - v), -j.limits.effort, j.limits.effort);
+      pressure_[k] = applied_[k];
+    }
+  }
+  sim_.setJointEfforts(applied_);
+  u_previous_ = u_;
+  sim_.step();
+  sim_.state(q_, u_);
+  record();
+}
+
+void TwinInterface::record() {
+  Snapshot& s = history_[head_];
+  head_ = (head_ + 1) % history_.size();
+  s.stamp = sim_.time();
+  s.q = q_;
+  s.u = u_;
+  s.effort = pressure_;
+  // Accelerometer: specific force a − g in the base frame; a from the base velocity's change.
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q_[6], q_[3], q_[4], q_[5]).normalized().toRotationMatrix();
+  const Eigen::Vector3d a = (u_.head<3>() - u_previous_.head<3>()) / sim_.timeStep();
+  s.specific_force = R.transpose() * (a - model_.gravity());
+  if (sim_.time() + 1e-12 >= next_gnss_) {
+    const auto& so = options_.sensors;
+    gnss_.position = q_.head<3>() + so.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+    gnss_.stamp = sim_.time();
+    gnss_.valid = true;
+    next_gnss_ += 1.0 / so.gnss_rate;
+  }
+}
+
+void TwinInterface::advance(double dt) {
+  const int steps = std::max(1, static_cast<int>(std::lround(dt / sim_.timeStep())));
+  for (int k = 0; k < steps; ++k) physicsStep();
+}
+
+void TwinInterface::read(interface::Measurement& out) {
+  // The oldest snapshot in the ring is `latency` old.
+  const Snapshot& s = history_[head_];
+  const auto& so = options_.sensors;
+  const int nj = model_.nJoints();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.stamp = s.stamp;
+  out.joint_position.resize(nj);
+  out.joint_velocity.resize(nj);
+  out.joint_effort.resize(nj);
+  for (const model::Joint& j : model_.joints()) {
+    const int k = j.u_index - 6;
+    if (j.has_encoder) {
+      out.joint_position[k] = s.q[j.q_index] + so.encoder_noise * normal_(rng_);
+      out.joint_velocity[k] = s.u[j.u_index] + so.encoder_velocity_noise * normal_(rng_);
+    } else {
+      out.joint_position[k] = out.joint_velocity[k] = nan;  // no wheel encoders
+    }
+    out.joint_effort[k] = is_torque_[k] ? s.effort[k] + so.effort_noise * j.limits.effort * normal_(rng_) : nan;
+  }
+  out.chassis_imu.angular_velocity = s.u.segment<3>(3) + so.gyro_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+  out.chassis_imu.specific_force = s.specific_force + so.accelerometer_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+  out.chassis_imu.valid = true;
+  out.gnss = gnss_;
+  out.true_q = q_;
+  out.true_u = u_;
+}
+
+}  // namespace walkex::twin
