@@ -8,6 +8,7 @@
 
 #include "walkex/harness/model_info.hpp"
 #include "walkex/harness/terrain_command.hpp"
+#include "walkex/harness/twin_command.hpp"
 #include "walkex/model/load.hpp"
 
 namespace {
@@ -55,6 +56,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   terrain->add_option("--out", terrain_cmd.out_dir, "output folder (created)")->capture_default_str();
 
+  walkex::harness::TwinCommand twin_cmd;
+  auto* twin = app.add_subcommand(
+      "twin",
+      "Drop the machine at the nominal posture on a terrain and hold it with joint-level PD "
+      "commands through the hydraulic actuators (no whole-body control); write log.csv and "
+      "run.json (metrics: realtime_factor, final_base_pose, base_speed_final_mps, "
+      "wheel_normal_force_n, wheel_sinkage_m, total_normal_force_over_weight).");
+  twin->add_option("--terrain", twin_cmd.terrain_path, "terrain spec (YAML), e.g. assets/terrain/flat_firm.yaml")
+      ->required();
+  twin->add_option("--seed", twin_cmd.seed, "seed for the terrain and the sensor noise")->capture_default_str();
+  twin->add_option("--duration", twin_cmd.duration_s, "simulated time, s")->capture_default_str();
+  twin->add_option("--out", twin_cmd.out_dir, "output folder (created)")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -64,6 +78,10 @@ int main(int argc, char** argv) {
   try {
     if (*terrain) {
       std::cout << walkex::harness::runTerrainCommand(terrain_cmd);
+      return 0;
+    }
+    if (*twin) {
+      std::cout << walkex::harness::runTwinCommand(twin_cmd);
       return 0;
     }
     const walkex::model::Model model = walkex::model::loadModel(files.urdf, files.machine);

@@ -18,8 +18,8 @@ double DelayLine::push(double value) {
   return out;
 }
 
-void DelayLine::reset() {
-  std::fill(buffer_.begin(), buffer_.end(), 0.0);
+void DelayLine::reset(double value) {
+  std::fill(buffer_.begin(), buffer_.end(), value);
   head_ = 0;
 }
 
@@ -88,9 +88,9 @@ double TorqueActuator::step(double command, double v) {
   return strength_ * pressure_ * flow_factor - friction(v);
 }
 
-void TorqueActuator::reset() {
-  delay_.reset();
-  pressure_ = 0.0;
+void TorqueActuator::reset(double pressure) {
+  pressure_ = std::clamp(pressure, -p_.effort_limit, p_.effort_limit);
+  delay_.reset(pressure_);
 }
 
 VelocityActuator::VelocityActuator(const VelocityActuatorParams& params, double dt)

@@ -40,13 +40,17 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   reset(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nu()));
 }
 
-void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
+void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::VectorXd* efforts) {
   sim_.setState(q, u);
-  for (auto& a : torque_) a.reset();
-  for (auto& a : velocity_) a.reset();
   command_.setZero();
   applied_.setZero();
   pressure_.setZero();
+  for (size_t k = 0; k < torque_.size(); ++k) {
+    const double held = (efforts && is_torque_[k]) ? (*efforts)[k] : 0.0;
+    torque_[k].reset(held);
+    command_[k] = pressure_[k] = held;
+  }
+  for (auto& a : velocity_) a.reset();
   q_ = q;
   u_ = u;
   u_previous_ = u;

@@ -120,5 +120,35 @@ TEST(TerrainCli, BadSpecGivesOneLineErrorAndNonZeroExit) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(TwinCli, WritesLogAndRunJsonWithTheDocumentedMetrics) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_twin_cli_" + std::to_string(getpid()));
+  const CliRun r = runCli(std::string("twin --terrain ") + WALKEX_ASSETS_DIR + "/terrain/flat_firm.yaml --duration 1 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(dir / "run.json");
+  const auto run = nlohmann::json::parse(in);
+  const auto& m = run.at("metrics");
+  for (const char* key : {"realtime_factor", "final_base_pose", "base_speed_final_mps", "wheel_normal_force_n",
+                          "wheel_sinkage_m", "total_normal_force_over_weight"})
+    EXPECT_TRUE(m.contains(key)) << key;
+  for (const char* w : {"LF", "RF", "LH", "RH"}) {
+    EXPECT_GT(m.at("wheel_normal_force_n").at(w).get<double>(), 0.0) << w;
+    EXPECT_GT(m.at("wheel_sinkage_m").at(w).get<double>(), 0.0) << w;
+  }
+  EXPECT_NEAR(m.at("total_normal_force_over_weight").get<double>(), 1.0, 0.05);
+  std::ifstream log(dir / "log.csv");
+  int lines = 0;
+  for (std::string line; std::getline(log, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 100);  // header + one row per 100 Hz tick
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TwinCli, BadTerrainGivesOneLineError) {
+  const CliRun r = runCli("twin --terrain /nonexistent.yaml --duration 1 --out /tmp/never");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("/nonexistent.yaml"));
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never"));
+}
+
 }  // namespace
 }  // namespace walkex::harness

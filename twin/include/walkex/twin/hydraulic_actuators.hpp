@@ -29,7 +29,8 @@ class DelayLine {
   DelayLine(double dead_time_s, double dt);
   double push(double value);
   int steps() const { return static_cast<int>(buffer_.size()); }
-  void reset();
+  /// Empties the line, or fills it with a value held for longer than the dead time.
+  void reset(double value = 0.0);
 
  private:
   std::vector<double> buffer_;
@@ -74,7 +75,8 @@ class TorqueActuator {
   double friction(double joint_velocity) const;
   /// Fault hooks: a weak actuator delivers `scale` of its pressure; a stuck one holds none.
   void setStrength(double scale) { strength_ = scale; }
-  void reset();
+  /// At rest, or (pressure ≠ 0) settled on that held torque: the dead time and lag are full of it.
+  void reset(double pressure = 0.0);
   const TorqueActuatorParams& params() const { return p_; }
 
  private:

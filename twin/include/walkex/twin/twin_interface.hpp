@@ -42,8 +42,10 @@ class TwinInterface : public interface::RobotInterface {
   TwinInterface(const TwinInterface&) = delete;
   TwinInterface& operator=(const TwinInterface&) = delete;
 
-  /// Places the machine; actuators and sensors start from rest.
-  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u);
+  /// Places the machine. Actuators start from rest, or, given per-joint efforts, with the torque
+  /// joints' pressures already holding them (a machine that is standing, not just switched on);
+  /// those efforts are also the held command until the first write().
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::VectorXd* efforts = nullptr);
 
   const model::Model& model() const override { return model_; }
   void read(interface::Measurement& out) override;
