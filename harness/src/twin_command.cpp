@@ -159,6 +159,7 @@ std::string runTwinCommand(const TwinCommand& cmd) {
     total += c.normal_force;
   }
   metrics["total_normal_force_over_weight"] = total / (model.totalMass() * 9.81);
+  metrics["crashed"] = twin.simulation().crashed();  // base, cabin or shovel touched the terrain
 
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
@@ -167,7 +168,8 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   std::ostringstream os;
   os << "twin on " << cmd.terrain_path << " (seed " << cmd.seed << "): " << cmd.duration_s << " s in " << wall
      << " s (" << cmd.duration_s / wall << "× real time); final base speed " << m.true_u.head<3>().norm()
-     << " m/s; wheel force / weight " << total / (model.totalMass() * 9.81) << " → " << cmd.out_dir << "/\n";
+     << " m/s; wheel force / weight " << total / (model.totalMass() * 9.81)
+     << (twin.simulation().crashed() ? "; CRASHED (body on the ground)" : "") << " → " << cmd.out_dir << "/\n";
   return os.str();
 }
 

@@ -76,6 +76,13 @@ struct Simulation::Impl {
   std::array<int, kWheels> wheel_frame{};  // *_WHEEL_CENTER frames
   std::array<int, kWheels> wheel_body{};   // *_WHEEL bodies (spinning)
   std::array<WheelContact, kWheels> contacts{};
+  struct RigidBodyPoints {
+    int body;
+    std::vector<Eigen::Vector3d> points;  // in the body frame
+  };
+  std::vector<RigidBodyPoints> rigid;
+  int rigid_points_in_contact = 0;
+  bool crashed = false;
   std::array<WheelSoilContact, kWheels> soil_contacts{};
   model::Data data;
   Eigen::VectorXd q, u;
@@ -92,6 +99,7 @@ struct Simulation::Impl {
     efforts = Eigen::VectorXd::Zero(m.nJoints());
     principalFrames();
     build();
+    for (const char* frame : {"BASE", "CABIN", "SHOVEL"}) addRigidBody(m.frame(m.frameId(frame)).body);
     const char* legs[kWheels] = {"LF", "RF", "LH", "RH"};
     for (int w = 0; w < kWheels; ++w) {
       wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
@@ -101,6 +109,28 @@ struct Simulation::Impl {
 
   ~Impl() {
     if (mb) world->removeMultiBody(mb.get());
+  }
+
+  /// Contact points of a body: corners, edge midpoints and face centres of its equivalent-inertia
+  /// box (the box with the body's mass and principal moments), in the body frame.
+  void addRigidBody(int body) {
+    const model::Body& b = model.body(body);
+    const Eigen::Vector3d I = diag[body];
+    const double m = std::max(b.mass, 1e-6);
+    // Box: I_x = m(b² + c²)/12 … ⇒ a² = 6(I_y + I_z − I_x)/m.
+    Eigen::Vector3d half;
+    for (int k = 0; k < 3; ++k)
+      half[k] = 0.5 * std::sqrt(std::max(0.0, 6.0 * (I.sum() - 2.0 * I[k]) / m));
+    RigidBodyPoints rb{body, {}};
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z) {
+          if (x == 0 && y == 0 && z == 0) continue;
+          rb.points.push_back(b.com + V[body] * Eigen::Vector3d(x * half.x(), y * half.y(), z * half.z()));
+        }
+    for (auto& existing : rigid)
+      if (existing.body == body) return;  // a frame on an already listed body
+    rigid.push_back(std::move(rb));
   }
 
   void principalFrames() {
@@ -216,6 +246,40 @@ struct Simulation::Impl {
     }
   }
 
+  void applyRigidContacts() {
+    rigid_points_in_contact = 0;
+    const Eigen::Vector3d O = data.p_world[0];
+    for (const RigidBodyPoints& rb : rigid) {
+      const int link = rb.body - 1;
+      const Eigen::Vector3d com = rb.body == 0 ? eig(mb->getBasePos()) : eig(mb->localPosToWorld(link, btVector3(0, 0, 0)));
+      for (const Eigen::Vector3d& local : rb.points) {
+        const Eigen::Vector3d p = data.p_world[rb.body] + data.R_world[rb.body] * local;
+        if (!terrain.truth.contains(p.x(), p.y())) continue;
+        const double h = terrain.truth.height(p.x(), p.y());
+        if (p.z() >= h) continue;
+        const Eigen::Vector3d n = terrain.truth.normal(p.x(), p.y());
+        const double depth = (h - p.z()) * n.z();
+        const auto& V = data.V[rb.body];
+        const Eigen::Vector3d v = V.head<3>() + V.tail<3>().cross(p - O);
+        const auto& ro = options.rigid;
+        const double fn = std::max(0.0, ro.stiffness * depth - ro.damping * v.dot(n));
+        const Eigen::Vector3d vt = v - v.dot(n) * n;
+        const double mu = terrain.soil.at(p.x(), p.y()).friction;
+        Eigen::Vector3d f = fn * n;
+        if (vt.norm() > 1e-12) f -= mu * fn * std::tanh(vt.norm() / ro.slip_velocity) * vt.normalized();
+        if (rb.body == 0) {
+          mb->addBaseForce(bt(f));
+          mb->addBaseTorque(bt((p - com).cross(f)));
+        } else {
+          mb->addLinkForce(link, bt(f));
+          mb->addLinkTorque(link, bt((p - com).cross(f)));
+        }
+        ++rigid_points_in_contact;
+      }
+    }
+    crashed |= rigid_points_in_contact > 0;
+  }
+
   void applyWheelForces() {
     model::forwardKinematics(model, data, q, u);
     for (int w = 0; w < kWheels; ++w) {
@@ -241,7 +305,8 @@ struct Simulation::Impl {
   // world's stepSimulation would integrate positions before we could project; nothing here needs
   // its constraint solver: wheel contacts are force elements.)
   void step() {
-    applyWheelForces();
+    applyWheelForces();  // also updates the kinematics the rigid contacts use
+    applyRigidContacts();
     const btVector3 g = bt(model.gravity());
     mb->addBaseForce(mb->getBaseMass() * g);
     for (int l = 0; l < mb->getNumLinks(); ++l) mb->addLinkForce(l, mb->getLinkMass(l) * g);
@@ -270,6 +335,7 @@ void Simulation::setState(const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
   if (q.size() != impl_->model.nq() || u.size() != impl_->model.nu())
     throw std::invalid_argument("Simulation::setState: expected q of size n_q and u of size n_u");
   for (auto& c : impl_->soil_contacts) c.reset();  // a new state starts with unloaded patches
+  impl_->crashed = false;
   impl_->q = q;
   impl_->u = u;
   impl_->push();
@@ -290,6 +356,8 @@ void Simulation::step() { impl_->step(); }
 double Simulation::time() const { return impl_->time; }
 double Simulation::timeStep() const { return impl_->dt; }
 const WheelContact& Simulation::wheelContact(int wheel) const { return impl_->contacts.at(wheel); }
+int Simulation::rigidContactPoints() const { return impl_->rigid_points_in_contact; }
+bool Simulation::crashed() const { return impl_->crashed; }
 const Eigen::Matrix3d& Simulation::principalAxes(int body) const { return impl_->V.at(body); }
 
 double Simulation::mimicError() const {

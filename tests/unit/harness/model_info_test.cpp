@@ -135,6 +135,7 @@ TEST(TwinCli, WritesLogAndRunJsonWithTheDocumentedMetrics) {
     EXPECT_GT(m.at("wheel_sinkage_m").at(w).get<double>(), 0.0) << w;
   }
   EXPECT_NEAR(m.at("total_normal_force_over_weight").get<double>(), 1.0, 0.05);
+  EXPECT_EQ(m.at("crashed"), false);
   std::ifstream log(dir / "log.csv");
   int lines = 0;
   for (std::string line; std::getline(log, line);) ++lines;

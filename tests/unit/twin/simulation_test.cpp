@@ -221,6 +221,7 @@ TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
   RecordProperty("vertical_over_weight", std::to_string(vertical / weight));
   RecordProperty("base_speed_mps", std::to_string(us.head<3>().norm()));
   EXPECT_LT(worst_mimic, 1e-3);          // PARALLEL = −HFE while it settled
+  EXPECT_FALSE(sim.crashed());           // only the wheels touch the ground
   RecordProperty("sinkage_lf_m", std::to_string(sim.wheelContact(0).sinkage));
 }
 
@@ -273,6 +274,25 @@ TEST(Simulation, SameInputsGiveBitIdenticalRuns) {
   EXPECT_EQ(qa, qb);
   EXPECT_EQ(ua, ub);
   EXPECT_EQ(a.wheelContact(2).force, b.wheelContact(2).force);
+}
+
+TEST(Simulation, AMachineOnItsBackLandsOnItsCabinAndIsReportedCrashed) {
+  // Upside down, 1.5 m above firm ground, joints unpowered: the cabin roof (≈ 1.8 m above BASE)
+  // lands first and must carry the machine rather than let it through the ground.
+  const model::Model& m = heap();
+  Simulation sim(m, flatFirm());
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q.segment<4>(3) << 1.0, 0.0, 0.0, 0.0;  // x y z w: half a turn about x
+  q[2] = 1.8 + 1.5;
+  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+  sim.setJointEfforts(Eigen::VectorXd::Zero(m.nJoints()));
+  for (int k = 0; k < 4000; ++k) sim.step();
+  Eigen::VectorXd qs, us;
+  sim.state(qs, us);
+  EXPECT_TRUE(sim.crashed());
+  EXPECT_GT(sim.rigidContactPoints(), 0);
+  EXPECT_GT(qs[2], 1.5);                   // resting on the cabin, not sunk into the terrain
+  EXPECT_LT(us.head<3>().norm(), 0.05);
 }
 
 TEST(Simulation, DrivesStraightWithEqualWheelSpeeds) {

@@ -18,11 +18,21 @@
 
 namespace walkex::twin {
 
+/// Rigid contact of base, cabin and shovel with the terrain (a crash): penalty force elements on
+/// sample points of each body's equivalent-inertia box (exact for single-box links), with
+/// regularised Coulomb friction μ of the local soil.
+struct RigidContactOptions {
+  double stiffness = 1e7;       ///< N/m per contact point
+  double damping = 2e5;         ///< N·s/m per contact point
+  double slip_velocity = 0.01;  ///< m/s: friction is regularised below it
+};
+
 struct SimulationOptions {
   double physics_rate = 1000.0;  ///< Hz
-  int solver_iterations = 50;    ///< Bullet's constraint solver (only the gear constraints use it)
+  int solver_iterations = 50;    ///< kept for the collision pipeline to come; unused by the step
   WheelGeometry wheel;
   ContactOptions contact;
+  RigidContactOptions rigid;
 };
 
 class Simulation {
@@ -50,6 +60,10 @@ class Simulation {
   double timeStep() const;
   /// The wheel–soil contact of the last step.
   const WheelContact& wheelContact(int wheel) const;
+  /// Points of base, cabin or shovel touching the terrain in the last step (0: no crash).
+  int rigidContactPoints() const;
+  /// Whether any of them has touched the terrain since the last setState().
+  bool crashed() const;
   /// World pose of a body's centre of mass as Bullet has it (for tests of the builder).
   Eigen::Vector3d bulletCenterOfMass(int body) const;
   Eigen::Matrix3d bulletPrincipalFrame(int body) const;
