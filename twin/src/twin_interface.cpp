@@ -34,9 +34,12 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
     servo_gain_[j.u_index - 6] = 0.2 / dt * data.M(j.u_index, j.u_index);
   }
   command_ = applied_ = pressure_ = efforts_ = Eigen::VectorXd::Zero(nj);
-  // latency/dt steps back: the ring holds that many snapshots plus the newest.
-  const int lag = std::max(0, static_cast<int>(std::lround(options.sensors.latency_s / dt)));
-  history_.resize(lag + 1);
+  // The ring holds the newest snapshot and as many older ones as the largest latency needs.
+  latency_steps_ = std::max(0, static_cast<int>(std::lround(options.sensors.latency_s / dt)));
+  const int extra = std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
+  history_.resize(latency_steps_ + extra + 1);
+  dropped_.assign(nj, false);
+  stuck_.assign(nj, false);
   reset(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nu()));
 }
 
@@ -75,6 +78,10 @@ void TwinInterface::physicsStep() {
   for (const model::Joint& j : model_.joints()) {
     const int k = j.u_index - 6;
     const double v = u_[j.u_index];
+    if (stuck_[k]) {  // hydraulic lock: the oil holds the joint still
+      applied_[k] = std::clamp(-servo_gain_[k] * v, -j.limits.effort, j.limits.effort);
+      continue;
+    }
     if (is_torque_[k]) {
       applied_[k] = torque_[k].step(command_[k], v);
       pressure_[k] = torque_[k].pressureTorque();
@@ -105,7 +112,9 @@ void TwinInterface::record() {
   const Eigen::Matrix3d R = Eigen::Quaterniond(q_[6], q_[3], q_[4], q_[5]).normalized().toRotationMatrix();
   const Eigen::Vector3d a = (u_.head<3>() - u_previous_.head<3>()) / sim_.timeStep();
   s.specific_force = R.transpose() * (a - model_.gravity());
-  if (sim_.time() + 1e-12 >= next_gnss_) {
+  if (gnss_outage_) {
+    gnss_.valid = false;
+  } else if (sim_.time() + 1e-12 >= next_gnss_) {
     const auto& so = options_.sensors;
     gnss_.position = q_.head<3>() + so.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
     gnss_.stamp = sim_.time();
@@ -119,9 +128,26 @@ void TwinInterface::advance(double dt) {
   for (int k = 0; k < steps; ++k) physicsStep();
 }
 
+void TwinInterface::setSensorDropout(int joint, bool dropped) { dropped_.at(joint) = dropped; }
+void TwinInterface::setGnssOutage(bool outage) { gnss_outage_ = outage; }
+void TwinInterface::setActuatorStuck(int joint, bool stuck) { stuck_.at(joint) = stuck; }
+void TwinInterface::setActuatorStrength(int joint, double scale) {
+  torque_.at(joint).setStrength(scale);
+  velocity_.at(joint).setStrength(scale);
+}
+void TwinInterface::setExtraLatency(double seconds) {
+  const int extra = static_cast<int>(std::lround(seconds / sim_.timeStep()));
+  const int max_extra = static_cast<int>(history_.size()) - 1 - latency_steps_;
+  if (extra < 0 || extra > max_extra)
+    throw std::invalid_argument("TwinInterface::setExtraLatency: expected 0 … max_extra_latency_s");
+  extra_steps_ = extra;
+}
+
 void TwinInterface::read(interface::Measurement& out) {
-  // The oldest snapshot in the ring is `latency` old.
-  const Snapshot& s = history_[head_];
+  // The snapshot `latency` old: the newest is just behind head_.
+  const int n = static_cast<int>(history_.size());
+  const int back = latency_steps_ + extra_steps_;
+  const Snapshot& s = history_[((static_cast<int>(head_) - 1 - back) % n + n) % n];
   const auto& so = options_.sensors;
   const int nj = model_.nJoints();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -131,6 +157,10 @@ void TwinInterface::read(interface::Measurement& out) {
   out.joint_effort.resize(nj);
   for (const model::Joint& j : model_.joints()) {
     const int k = j.u_index - 6;
+    if (dropped_[k]) {
+      out.joint_position[k] = out.joint_velocity[k] = out.joint_effort[k] = nan;
+      continue;
+    }
     if (j.has_encoder) {
       out.joint_position[k] = s.q[j.q_index] + so.encoder_noise * normal_(rng_);
       out.joint_velocity[k] = s.u[j.u_index] + so.encoder_velocity_noise * normal_(rng_);
@@ -142,6 +172,15 @@ void TwinInterface::read(interface::Measurement& out) {
   out.chassis_imu.angular_velocity = s.u.segment<3>(3) + so.gyro_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
   out.chassis_imu.specific_force = s.specific_force + so.accelerometer_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
   out.chassis_imu.valid = true;
+  // Cabin IMU, turned by TURN: its rate is the chassis rate seen in the cabin frame plus the slew
+  // rate; its specific force is the chassis one rotated (lever-arm accelerations left out).
+  const model::Joint& turn = model_.joint(model_.jointId("TURN"));
+  const Eigen::Matrix3d R_turn = Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.cabin_imu.angular_velocity = R_turn.transpose() * s.u.segment<3>(3) + s.u[turn.u_index] * Eigen::Vector3d::UnitZ() +
+                                   so.gyro_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+  out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force +
+                                 so.accelerometer_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+  out.cabin_imu.valid = true;
   out.gnss = gnss_;
   out.true_q = q_;
   out.true_u = u_;

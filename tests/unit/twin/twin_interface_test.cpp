@@ -102,5 +102,66 @@ TEST(TwinInterface, TorqueCommandsAppearInThePressuresAfterTheDeadTime) {
   EXPECT_NEAR(m.joint_effort[boom], 5e4, 0.01 * 5e4);
 }
 
+TEST(TwinInterface, FaultHooks) {
+  const model::Model& mdl = fx().model;
+  TwinOptions opt;
+  opt.sensors.latency_s = 0.01;
+  TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
+  twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
+  interface::Measurement m(mdl);
+  const int boom = mdl.jointId("BOOM"), wheel = mdl.jointId("RF_WHEEL");
+  // Sensor dropout and GNSS outage.
+  twin.setSensorDropout(boom, true);
+  twin.setGnssOutage(true);
+  twin.advance(0.2);
+  twin.read(m);
+  EXPECT_TRUE(std::isnan(m.joint_position[boom]));
+  EXPECT_TRUE(std::isnan(m.joint_effort[boom]));
+  EXPECT_FALSE(std::isnan(m.joint_position[mdl.jointId("DIPPER")]));
+  EXPECT_FALSE(m.gnss.valid);
+  twin.setSensorDropout(boom, false);
+  twin.setGnssOutage(false);
+  twin.advance(0.2);
+  twin.read(m);
+  EXPECT_FALSE(std::isnan(m.joint_position[boom]));
+  EXPECT_TRUE(m.gnss.valid);
+  // Extra latency.
+  twin.setExtraLatency(0.05);
+  twin.read(m);
+  EXPECT_NEAR(twin.time() - m.stamp, 0.06, 1e-9);
+  EXPECT_THROW(twin.setExtraLatency(1.0), std::invalid_argument);
+  // A stuck valve holds its joint whatever is commanded; a free one follows.
+  interface::Command cmd(mdl);
+  cmd.value[wheel] = 3.0;
+  cmd.value[mdl.jointId("LF_WHEEL")] = 3.0;
+  twin.setActuatorStuck(wheel, true);
+  twin.write(cmd);
+  twin.advance(1.0);
+  twin.read(m);
+  EXPECT_LT(std::abs(m.true_u[mdl.joint(wheel).u_index]), 0.05);
+  EXPECT_GT(m.true_u[mdl.joint(mdl.jointId("LF_WHEEL")).u_index], 2.0);
+}
+
+TEST(TwinInterface, CabinImuSeesTheSlewRate) {
+  const model::Model& mdl = fx().model;
+  TwinOptions opt;
+  opt.sensors.gyro_noise = 0.0;
+  TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
+  twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
+  interface::Command cmd(mdl);
+  const int turn = mdl.jointId("TURN");
+  cmd.value[turn] = 0.3;
+  twin.write(cmd);
+  twin.advance(1.0);
+  interface::Measurement m(mdl);
+  twin.read(m);
+  ASSERT_TRUE(m.cabin_imu.valid);
+  // Both gyros measure the same instant: the cabin's z rate is the chassis' plus the slew rate
+  // (TURN turns about the chassis z, so z is unchanged by the rotation between them).
+  const double slew = m.cabin_imu.angular_velocity.z() - m.chassis_imu.angular_velocity.z();
+  EXPECT_GT(slew, 0.05);
+  EXPECT_NEAR(slew, m.joint_velocity[turn], 5 * opt.sensors.encoder_velocity_noise);  // same snapshot
+}
+
 }  // namespace
 }  // namespace walkex::twin

@@ -27,6 +27,7 @@ struct SensorOptions {
   double accelerometer_noise = 0.03; ///< m/s², std
   double gnss_rate = 10.0;           ///< Hz
   double gnss_noise = 0.02;          ///< m, std per axis
+  double max_extra_latency_s = 0.2;  ///< the most setExtraLatency() may add
   std::uint64_t seed = 1;
 };
 
@@ -54,6 +55,18 @@ class TwinInterface : public interface::RobotInterface {
   double time() const override { return sim_.time(); }
 
   const Simulation& simulation() const { return sim_; }
+
+  // --- fault hooks (take effect at once, until undone) ---
+  /// A joint's sensors (encoder, pressure) report NaN.
+  void setSensorDropout(int joint, bool dropped);
+  /// No RTK fix: GNSS samples come invalid.
+  void setGnssOutage(bool outage);
+  /// A weak actuator delivers `scale` of its force (0: none at all).
+  void setActuatorStrength(int joint, double scale);
+  /// A stuck valve locks the joint hydraulically: it holds still whatever is commanded.
+  void setActuatorStuck(int joint, bool stuck);
+  /// More sensor latency, up to SensorOptions::max_extra_latency_s.
+  void setExtraLatency(double seconds);
   /// The efforts the actuators applied in the last physics step (per joint).
   const Eigen::VectorXd& appliedEfforts() const { return applied_; }
 
@@ -77,6 +90,9 @@ class TwinInterface : public interface::RobotInterface {
   Eigen::VectorXd q_, u_, u_previous_, efforts_;
   std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency
   size_t head_ = 0;
+  int latency_steps_ = 0, extra_steps_ = 0;
+  std::vector<bool> dropped_, stuck_;
+  bool gnss_outage_ = false;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double next_gnss_ = 0.0;
