@@ -259,8 +259,8 @@ struct Simulation::Impl {
         if (p.z() >= h) continue;
         const Eigen::Vector3d n = terrain.truth.normal(p.x(), p.y());
         const double depth = (h - p.z()) * n.z();
-        const auto& V = data.V[rb.body];
-        const Eigen::Vector3d v = V.head<3>() + V.tail<3>().cross(p - O);
+        const auto& twist = data.V[rb.body];
+        const Eigen::Vector3d v = twist.head<3>() + twist.tail<3>().cross(p - O);
         const auto& ro = options.rigid;
         const double fn = std::max(0.0, ro.stiffness * depth - ro.damping * v.dot(n));
         const Eigen::Vector3d vt = v - v.dot(n) * n;
