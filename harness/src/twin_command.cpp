@@ -79,7 +79,7 @@ void writeAtomically(const std::string& path, const std::string& text) {
 std::string runTwinCommand(const TwinCommand& cmd) {
   if (!(cmd.duration_s > 0.0)) throw std::invalid_argument("--duration: expected a positive number of seconds");
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(cmd.terrain_path), cmd.seed);
 
   const Eigen::VectorXd q_nominal = droppedPosture(model, terrain);

@@ -16,12 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
-#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -52,11 +47,6 @@ struct Simulation::Impl {
   double dt;
   double time = 0.0;
 
-  btDefaultCollisionConfiguration collision_config;
-  btCollisionDispatcher dispatcher{&collision_config};
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btMultiBody> mb;
   struct Mimic {
     int link, master_link;
@@ -90,25 +80,20 @@ struct Simulation::Impl {
   Impl(const model::Model& m, const terrain::Terrain& t, SimulationOptions o)
       : model(m), terrain(t), options(o), dt(1.0 / o.physics_rate), data(m),
         q(m.nominalConfiguration()), u(Eigen::VectorXd::Zero(m.nu())) {
-    world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver, &collision_config);
-    world->setGravity(bt(m.gravity()));
-    // The documented pitfall of mixed precision: gravity reads back as nonsense.
-    if (std::abs(world->getGravity().z() - m.gravity().z()) > 1e-12)
-      throw std::runtime_error("Bullet precision mismatch: gravity does not read back");
-    world->getSolverInfo().m_numIterations = o.solver_iterations;
     efforts = Eigen::VectorXd::Zero(m.nJoints());
     principalFrames();
     build();
+    // The documented pitfall of mixed precision (headers double, library single) is garbage read
+    // back from the library: getLinkMass is compiled into libBulletDynamics, not inlined.
+    if (mb->getNumLinks() > 0 &&
+        std::abs(mb->getLinkMass(0) - std::max(m.body(1).mass, 1e-6)) > 1e-9 * m.body(1).mass)
+      throw std::runtime_error("Bullet precision mismatch: a link mass does not read back");
     for (const char* frame : {"BASE", "CABIN", "SHOVEL"}) addRigidBody(m.frame(m.frameId(frame)).body);
     const char* legs[kWheels] = {"LF", "RF", "LH", "RH"};
     for (int w = 0; w < kWheels; ++w) {
       wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
       wheel_body[w] = m.joint(m.jointId(std::string(legs[w]) + "_WHEEL")).body;
     }
-  }
-
-  ~Impl() {
-    if (mb) world->removeMultiBody(mb.get());
   }
 
   /// Contact points of a body: corners, edge midpoints and face centres of its equivalent-inertia
@@ -171,7 +156,6 @@ struct Simulation::Impl {
     mb->setUseGyroTerm(true);
     mb->setHasSelfCollision(false);
     mb->setCanSleep(false);
-    world->addMultiBody(mb.get());
     for (int i = 1; i < model.nBodies(); ++i) {
       const model::Body& b = bodies[i];
       if (b.scale == 1.0 && b.offset == 0.0) continue;
@@ -228,7 +212,6 @@ struct Simulation::Impl {
     btAlignedObjectArray<btQuaternion> world_to_local;
     btAlignedObjectArray<btVector3> local_origin;
     mb->forwardKinematics(world_to_local, local_origin);
-    mb->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
   }
 
   void pull() {
@@ -301,9 +284,9 @@ struct Simulation::Impl {
   }
 
   // One semi-implicit Euler step of the constrained dynamics: free velocities from Bullet's ABA,
-  // projection onto the mimic constraints, then positions from the projected velocities. (The
-  // world's stepSimulation would integrate positions before we could project; nothing here needs
-  // its constraint solver: wheel contacts are force elements.)
+  // projection onto the mimic constraints, then positions from the projected velocities. (A
+  // btMultiBodyDynamicsWorld's stepSimulation would integrate positions before we could project,
+  // and nothing here needs its constraint solver: every contact is a force element.)
   void step() {
     applyWheelForces();  // also updates the kinematics the rigid contacts use
     applyRigidContacts();

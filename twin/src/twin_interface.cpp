@@ -33,7 +33,7 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
     // stiffness limited here by what explicit integration at the physics rate keeps stable.
     servo_gain_[j.u_index - 6] = 0.2 / dt * data.M(j.u_index, j.u_index);
   }
-  command_ = applied_ = pressure_ = efforts_ = Eigen::VectorXd::Zero(nj);
+  command_ = applied_ = pressure_ = Eigen::VectorXd::Zero(nj);
   // The ring holds the newest snapshot and as many older ones as the largest latency needs.
   latency_steps_ = std::max(0, static_cast<int>(std::lround(options.sensors.latency_s / dt)));
   const int extra = std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));

@@ -392,7 +392,10 @@ Model buildModel(const std::string& urdf_xml, const std::string& urdf_source,
 }
 
 Model loadModel(const std::string& urdf_path, const std::string& machine_path) {
-  const MachineConfig machine = loadMachineConfig(machine_path);
+  return loadModel(urdf_path, loadMachineConfig(machine_path));
+}
+
+Model loadModel(const std::string& urdf_path, const MachineConfig& machine) {
   return buildModel(readFile(urdf_path), urdf_path, &machine);
 }
 

@@ -188,22 +188,8 @@ class BulletMirror {
   Eigen::VectorXd state_;
 };
 
-/// HEAP with both PARALLEL joints fixed: a tree Bullet can simulate exactly as we do.
-std::string heapWithoutMimics() {
-  std::string xml = readText(defaultUrdfPath());
-  for (const char* leg : {"LF", "RF"}) {
-    const std::string open = std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"revolute\">";
-    const size_t at = xml.find(open);
-    EXPECT_NE(at, std::string::npos);
-    xml.replace(at, open.size(), std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"fixed\">");
-    const size_t mimic = xml.find("<mimic", at);
-    xml.erase(mimic, xml.find("/>", mimic) + 2 - mimic);
-  }
-  return xml;
-}
-
 TEST(BulletOracle, ForwardDynamicsSatisfiesOurEquationsOfMotion) {
-  const std::string xml = heapWithoutMimics();
+  const std::string xml = test::heapWithoutMimics();
   const Model model = buildModel(xml, "heap-without-mimics.urdf", nullptr);
   ASSERT_EQ(model.nJoints(), 23);
   BulletMirror bullet(xml, model);

@@ -46,6 +46,20 @@ inline std::string readText(const std::string& path) {
   return ss.str();
 }
 
+/// HEAP with both PARALLEL joints fixed (no mimic): a tree Bullet simulates exactly as we do.
+inline std::string heapWithoutMimics() {
+  std::string xml = readText(defaultUrdfPath());
+  for (const char* leg : {"LF", "RF"}) {
+    const std::string open = std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"revolute\">";
+    const size_t at = xml.find(open);
+    if (at == std::string::npos) throw std::runtime_error("heap.urdf has no " + open);
+    xml.replace(at, open.size(), std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"fixed\">");
+    const size_t mimic = xml.find("<mimic", at);
+    xml.erase(mimic, xml.find("/>", mimic) + 2 - mimic);
+  }
+  return xml;
+}
+
 inline double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / std::max(1.0, b.norm());
 }

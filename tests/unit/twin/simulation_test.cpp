@@ -18,14 +18,12 @@
 #include "walkex/model/rnea.hpp"
 #include "walkex/terrain/generate.hpp"
 #include "walkex/twin/simulation.hpp"
+#include "../model/model_fixtures.hpp"
 
 namespace walkex::twin {
 namespace {
 
-const model::Model& heap() {
-  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  return m;
-}
+using model::test::heap;
 
 const terrain::Terrain& flatFirm() {
   static const terrain::Terrain t =
@@ -72,26 +70,10 @@ TEST(Simulation, StateRoundTrips) {
   EXPECT_LE((u2 - u).norm(), 1e-12);
 }
 
-/// HEAP with both PARALLEL joints fixed: no mimic, so Bullet's step is plain forward dynamics.
-std::string heapWithoutMimics() {
-  std::ifstream in(model::defaultUrdfPath());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string xml = ss.str();
-  for (const char* leg : {"LF", "RF"}) {
-    const std::string open = std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"revolute\">";
-    const size_t at = xml.find(open);
-    xml.replace(at, open.size(), std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"fixed\">");
-    const size_t mimic = xml.find("<mimic", at);
-    xml.erase(mimic, xml.find("/>", mimic) + 2 - mimic);
-  }
-  return xml;
-}
-
 TEST(Simulation, FreeFlightStepIsOurForwardDynamicsExactly) {
   // No mimic, high above the ground, random state and efforts: one short step's velocity change
   // is dt · M⁻¹(τ − h) of our model (Bullet's ABA against our CRBA + RNEA).
-  const model::Model m = model::buildModel(heapWithoutMimics(), "heap-without-mimics.urdf", nullptr);
+  const model::Model m = model::buildModel(model::test::heapWithoutMimics(), "heap-without-mimics.urdf", nullptr);
   SimulationOptions opt;
   opt.physics_rate = 1e5;
   Simulation sim(m, flatFirm(), opt);

@@ -13,7 +13,7 @@ namespace {
 
 struct Fixture {
   model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
-  model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
 };
 

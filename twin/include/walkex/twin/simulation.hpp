@@ -29,7 +29,6 @@ struct RigidContactOptions {
 
 struct SimulationOptions {
   double physics_rate = 1000.0;  ///< Hz
-  int solver_iterations = 50;    ///< kept for the collision pipeline to come; unused by the step
   WheelGeometry wheel;
   ContactOptions contact;
   RigidContactOptions rigid;

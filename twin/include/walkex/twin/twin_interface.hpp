@@ -87,7 +87,7 @@ class TwinInterface : public interface::RobotInterface {
   std::vector<bool> is_torque_;
   Eigen::VectorXd servo_gain_;              // velocity joints: drive stiffness, N·m·s/rad
   Eigen::VectorXd command_, applied_, pressure_;
-  Eigen::VectorXd q_, u_, u_previous_, efforts_;
+  Eigen::VectorXd q_, u_, u_previous_;
   std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency
   size_t head_ = 0;
   int latency_steps_ = 0, extra_steps_ = 0;

@@ -113,7 +113,7 @@ class HierarchicalQp {
   Eigen::MatrixXd P_;      // projected inequality rows
   Eigen::MatrixXd Rs_;     // factor of the slack problem
   Eigen::VectorXd g_, bp_, lq_, uq_, tau_, colnorm_, col_, ex_, dx_, dnorm_, pnorm_;
-  Eigen::VectorXd ys_, gs_, lqs_, uqs_;
+  Eigen::VectorXd gs_, lqs_, uqs_;
   Eigen::MatrixXd Ps_;     // rows of the slack problem
   std::vector<int> perm_, kept_;
   Eigen::MatrixXd empty_rows_;

@@ -16,6 +16,8 @@ namespace walkex::model {
 
 /// Loads the URDF at urdf_path and machine.yaml at machine_path.
 Model loadModel(const std::string& urdf_path, const std::string& machine_path);
+/// The same with machine.yaml already parsed (callers that need the MachineConfig too).
+Model loadModel(const std::string& urdf_path, const MachineConfig& machine);
 
 /// Builds from URDF text. Without a MachineConfig every joint is torque-controlled with an
 /// encoder and the URDF's limits (for test fixtures such as a double pendulum).
