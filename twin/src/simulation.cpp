@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -55,7 +56,9 @@ struct Simulation::Impl {
   std::vector<Mimic> mimics;
   // Projection workspace (n_ext = 6 + dofs; one column of W = M⁻¹Jᵀ per mimic).
   std::vector<double> force, response, delta;
-  Eigen::MatrixXd W;
+  Eigen::MatrixXd W, constraint_mass;  // W = M⁻¹Jᵀ and J W, sized once
+  Eigen::VectorXd residual, lambda;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
   btAlignedObjectArray<btScalar> scratch_r;
   btAlignedObjectArray<btVector3> scratch_v;
   btAlignedObjectArray<btMatrix3x3> scratch_m;
@@ -165,7 +168,11 @@ struct Simulation::Impl {
     force.assign(n_ext, 0.0);
     response.assign(n_ext, 0.0);
     delta.assign(n_ext, 0.0);
-    W = Eigen::MatrixXd::Zero(n_ext, static_cast<Eigen::Index>(mimics.size()));
+    const auto nm = static_cast<Eigen::Index>(mimics.size());
+    W = Eigen::MatrixXd::Zero(n_ext, nm);
+    constraint_mass = Eigen::MatrixXd::Zero(nm, nm);
+    residual = lambda = Eigen::VectorXd::Zero(nm);
+    ldlt = Eigen::LDLT<Eigen::MatrixXd>(nm);
   }
 
   /// Puts the state back on the mimic constraints (see the file comment).
@@ -181,15 +188,16 @@ struct Simulation::Impl {
       mb->calcAccelerationDeltasMultiDof(force.data(), response.data(), scratch_r, scratch_v);
       for (int i = 0; i < n_ext; ++i) W(i, k) = response[i];
     }
-    Eigen::MatrixXd A(m, m);
-    Eigen::VectorXd r(m);
+    Eigen::MatrixXd& A = constraint_mass;
+    Eigen::VectorXd& r = residual;
     const btScalar* v = mb->getVelocityVector();
     for (int k = 0; k < m; ++k) {
       const int dk = dof(mimics[k].link), hk = dof(mimics[k].master_link);
       r[k] = v[dk] - mimics[k].scale * v[hk];
       for (int l = 0; l < m; ++l) A(k, l) = W(dk, l) - mimics[k].scale * W(hk, l);
     }
-    const Eigen::VectorXd lambda = A.ldlt().solve(r);
+    ldlt.compute(A);
+    lambda = ldlt.solve(r);
     for (int i = 0; i < n_ext; ++i) delta[i] = -W.row(i).dot(lambda);
     mb->applyDeltaVeeMultiDof(delta.data(), 1.0);
   }
