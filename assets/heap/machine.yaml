@@ -28,6 +28,9 @@ hydraulics_presets:
     viscous_friction: 8000.0      # N·m·s/rad
     static_friction: 4000.0       # N·m; breakaway above Coulomb
     stribeck_velocity: 0.01       # rad/s; below it friction rises from Coulomb to breakaway
+    # Elastic seal travel before breakaway (LuGre bristles): ≈ 0.1–0.4 mm of cylinder stroke on
+    # a 0.3–0.4 m lever; 1 mrad keeps the presliding spring soft enough for 1 kHz physics.
+    presliding_displacement: 0.001  # rad
     flow_limited_speed: 0.5       # rad/s; the pump's flow share at full stroke speed
   arm_torque: &arm_torque
     dead_time_s: 0.03
@@ -36,6 +39,7 @@ hydraulics_presets:
     viscous_friction: 10000.0
     static_friction: 5000.0
     stribeck_velocity: 0.01
+    presliding_displacement: 0.001  # rad
     flow_limited_speed: 0.35      # overwritten per joint below where the cylinder differs
   # Velocity-controlled drives (rotary motors through proportional valves). The controller only
   # knows a linear current map; the true map has a dead band, a power-law shape and a lag.
@@ -173,6 +177,7 @@ joints:
       viscous_friction: 20000.0   # N·s/m
       static_friction: 15000.0    # N; stick-slip: breakaway 2.5× the sliding friction
       stribeck_velocity: 0.005    # m/s; a narrow Stribeck dip makes the stick-slip
+      presliding_displacement: 0.0005  # m
       flow_limited_speed: 0.755   # m/s
   EE_PITCH:
     mode: torque

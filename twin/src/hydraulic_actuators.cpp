@@ -48,6 +48,7 @@ TorqueActuatorParams torqueActuatorParams(const model::JointActuation& j, const 
   p.viscous_friction = require(j, source, "viscous_friction", 0.0, 1e9);
   p.static_friction = require(j, source, "static_friction", p.coulomb_friction, 1e9);
   p.stribeck_velocity = require(j, source, "stribeck_velocity", 1e-6, 10.0);
+  p.presliding_displacement = require(j, source, "presliding_displacement", 1e-7, 0.1);
   p.flow_limited_speed = require(j, source, "flow_limited_speed", 1e-6, 100.0);
   p.effort_limit = j.limits.effort;
   return p;
@@ -68,14 +69,48 @@ VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j, co
 
 TorqueActuator::TorqueActuator(const TorqueActuatorParams& params, double dt)
     : p_(params), delay_(params.dead_time_s, dt),
-      alpha_(1.0 - std::exp(-dt / params.pressure_time_constant_s)) {}
+      alpha_(1.0 - std::exp(-dt / params.pressure_time_constant_s)), dt_(dt),
+      sigma0_(params.static_friction / params.presliding_displacement),
+      sigma1_(2.0 * std::sqrt(sigma0_ * params.inertia)) {}
 
 double TorqueActuator::friction(double v) const {
-  // Stribeck curve, sign regularised over a tenth of the Stribeck velocity.
   const double vs = p_.stribeck_velocity;
   const double level = p_.coulomb_friction +
                        (p_.static_friction - p_.coulomb_friction) * std::exp(-(v / vs) * (v / vs));
-  return level * std::tanh(v / (0.1 * vs)) + p_.viscous_friction * v;
+  return (v > 0.0 ? level : v < 0.0 ? -level : 0.0) + p_.viscous_friction * v;
+}
+
+double TorqueActuator::bristleFriction(double v) {
+  // Elasto-plastic bristles (Dupont et al., 2002), a LuGre variant: dz/dt = v (1 − α(z, v) z/z_ss)
+  // with z_ss = g(v)/σ0 the sliding deflection. α = 0 (pure elastic stick) up to the breakaway
+  // deflection z_ba and while unloading, rising smoothly to 1 at z_ss. Plain LuGre (α ≡ 1) drifts
+  // under any load below breakaway, and with the Stribeck drop a load rising at the pressure
+  // lag's rate tore the light steer joints loose at 90 % of breakaway.
+  const double vs = p_.stribeck_velocity;
+  const double g = p_.coulomb_friction + (p_.static_friction - p_.coulomb_friction) * std::exp(-(v / vs) * (v / vs));
+  const double z0 = bristle_;
+  if (g <= 0.0) {
+    bristle_ = 0.0;  // no seal friction at all
+  } else if (v != 0.0) {
+    const double z_ss = g / sigma0_;
+    const double z_ba = 0.9 * p_.coulomb_friction / sigma0_;
+    const double loading = z0 * v > 0.0 ? std::abs(z0) : 0.0;
+    if (loading >= z_ss) {
+      // Sliding: linear in z for the held speed, integrated exactly towards the sliding deflection.
+      const double target = std::copysign(z_ss, v);
+      bristle_ = target + (z0 - target) * std::exp(-std::abs(v) * dt_ / z_ss);
+    } else {
+      double alpha = 0.0;
+      if (loading > z_ba) alpha = 0.5 + 0.5 * std::sin(M_PI * (loading - 0.5 * (z_ss + z_ba)) / (z_ss - z_ba));
+      bristle_ = z0 + v * dt_ * (1.0 - alpha * loading / z_ss);
+      if (bristle_ * v > 0.0 && std::abs(bristle_) > z_ss) bristle_ = std::copysign(z_ss, v);
+    }
+  }
+  const double dz = (bristle_ - z0) / dt_;
+  // Constant bristle damping (not faded with speed as some LuGre variants do): on the light
+  // steer joints the transient of a load change passes well above the Stribeck speed, and a
+  // faded damper lets the presliding spring ring past breakaway.
+  return sigma0_ * bristle_ + sigma1_ * dz + p_.viscous_friction * v;
 }
 
 double TorqueActuator::step(double command, double v) {
@@ -85,12 +120,14 @@ double TorqueActuator::step(double command, double v) {
   // Pushing at the flow limit, the pressure cannot be kept up: it falls to zero at that speed.
   const double push_speed = pressure_ >= 0.0 ? v : -v;
   const double flow_factor = std::clamp(1.0 - std::max(0.0, push_speed) / p_.flow_limited_speed, 0.0, 1.0);
-  return strength_ * pressure_ * flow_factor - friction(v);
+  friction_ = bristleFriction(v);
+  return strength_ * pressure_ * flow_factor - friction_;
 }
 
 void TorqueActuator::reset(double pressure) {
   pressure_ = std::clamp(pressure, -p_.effort_limit, p_.effort_limit);
   delay_.reset(pressure_);
+  bristle_ = friction_ = 0.0;
 }
 
 VelocityActuator::VelocityActuator(const VelocityActuatorParams& params, double dt)

@@ -97,6 +97,11 @@ struct Simulation::Impl {
       wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
       wheel_body[w] = m.joint(m.jointId(std::string(legs[w]) + "_WHEEL")).body;
     }
+    {  // from the model: spin inertia of the LF wheel / r²
+      const model::Body& wb = m.body(wheel_body[0]);
+      const double r = options.wheel.radius;
+      options.contact.rim_mass = (wb.axis.dot(wb.inertia_com * wb.axis) + wb.mass * wb.com.cross(wb.axis).squaredNorm()) / (r * r);
+    }
   }
 
   /// Contact points of a body: corners, edge midpoints and face centres of its equivalent-inertia

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 #include "walkex/model/crba.hpp"
@@ -21,19 +22,28 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   model::Data data(model);
   model::forwardKinematics(model, data, model.nominalConfiguration());
   model::massMatrix(model, data);
-  servo_gain_ = Eigen::VectorXd::Zero(nj);
+  // The smallest inertia each joint can move: what the seals' bristle damping is tuned for.
+  const Eigen::MatrixXd m_inverse = data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+  servo_gain_ = oil_stiffness_ = Eigen::VectorXd::Zero(nj);
   for (const model::Joint& j : model.joints()) {
     const model::JointActuation* a = machine.find(j.name);
     if (!a) model::throwModelError(machine.source, 0, "joints", "expected an entry for joint '" + j.name + "'");
     const bool torque = j.mode == model::ActuationMode::kTorque;
     is_torque_.push_back(torque);
-    torque_.emplace_back(torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{}, dt);
+    const double inertia = 1.0 / m_inverse(j.u_index, j.u_index);
+    TorqueActuatorParams tp = torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{};
+    tp.inertia = inertia;
+    torque_.emplace_back(tp, dt);
     velocity_.emplace_back(torque ? VelocityActuatorParams{} : velocityActuatorParams(*a, machine.source), dt);
-    // A hydraulic motor is nearly incompressible: its speed follows the valve's flow with a
-    // stiffness limited here by what explicit integration at the physics rate keeps stable.
-    servo_gain_[j.u_index - 6] = 0.2 / dt * data.M(j.u_index, j.u_index);
+    // A hydraulic motor is a positive-displacement machine: its shaft turns with the oil it is
+    // fed, held to that volume by the oil column's stiffness. Both gains are the stiffest that
+    // explicit integration at the physics rate keeps well damped (rate 0.2/dt, ω ≈ 63 rad/s) for
+    // the lightest inertia the joint can see; scaled by M_kk instead, TURN (M_kk 9× its
+    // 1/(M⁻¹)_kk) chattered at its effort limit and slewed away.
+    servo_gain_[j.u_index - 6] = 0.2 / dt * inertia;
+    oil_stiffness_[j.u_index - 6] = 4.0 / dt * inertia;
   }
-  command_ = applied_ = pressure_ = Eigen::VectorXd::Zero(nj);
+  command_ = applied_ = pressure_ = fed_angle_ = Eigen::VectorXd::Zero(nj);
   // The ring holds the newest snapshot and as many older ones as the largest latency needs.
   latency_steps_ = std::max(0, static_cast<int>(std::lround(options.sensors.latency_s / dt)));
   const int extra = std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
@@ -54,6 +64,7 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, co
     command_[k] = pressure_[k] = held;
   }
   for (auto& a : velocity_) a.reset();
+  for (const model::Joint& j : model_.joints()) fed_angle_[j.u_index - 6] = q[j.q_index];
   q_ = q;
   u_ = u;
   u_previous_ = u;
@@ -78,8 +89,8 @@ void TwinInterface::physicsStep() {
   for (const model::Joint& j : model_.joints()) {
     const int k = j.u_index - 6;
     const double v = u_[j.u_index];
-    if (stuck_[k]) {  // hydraulic lock: the oil holds the joint still
-      applied_[k] = std::clamp(-servo_gain_[k] * v, -j.limits.effort, j.limits.effort);
+    if (stuck_[k]) {  // hydraulic lock: the trapped oil holds the joint where it stuck
+      applied_[k] = displacementDrive(k, 0.0, j.limits.effort);
       continue;
     }
     if (is_torque_[k]) {
@@ -87,10 +98,10 @@ void TwinInterface::physicsStep() {
       pressure_[k] = torque_[k].pressureTorque();
     } else {
       // The controller's calibration turns the speed command into valve current; the true map
-      // and the drive's lag decide the speed; the drive holds it up to its effort limit.
+      // and the drive's lag decide the flow; the motor turns with it up to its effort limit.
       const double current = VelocityActuator::valveCurrent(command_[k], j.limits.velocity);
       const double speed = velocity_[k].step(current, applied_[k]);
-      applied_[k] = std::clamp(servo_gain_[k] * (speed - v), -j.limits.effort, j.limits.effort);
+      applied_[k] = displacementDrive(k, speed, j.limits.effort);
       pressure_[k] = applied_[k];
     }
   }
@@ -99,6 +110,17 @@ void TwinInterface::physicsStep() {
   sim_.step();
   sim_.state(q_, u_);
   record();
+}
+
+double TwinInterface::displacementDrive(int k, double speed, double effort_limit) {
+  const int qi = model_.joints()[k].q_index, ui = model_.joints()[k].u_index;
+  fed_angle_[k] += speed * sim_.timeStep();
+  const double wanted = oil_stiffness_[k] * (fed_angle_[k] - q_[qi]) + servo_gain_[k] * (speed - u_[ui]);
+  const double effort = std::clamp(wanted, -effort_limit, effort_limit);
+  // At the relief pressure the flow goes over the relief valve, not into the motor: the shaft
+  // stalls and the fed volume stops running ahead of it.
+  if (effort != wanted) fed_angle_[k] = q_[qi] + (effort - servo_gain_[k] * (speed - u_[ui])) / oil_stiffness_[k];
+  return effort;
 }
 
 void TwinInterface::record() {
@@ -130,7 +152,11 @@ void TwinInterface::advance(double dt) {
 
 void TwinInterface::setSensorDropout(int joint, bool dropped) { dropped_.at(joint) = dropped; }
 void TwinInterface::setGnssOutage(bool outage) { gnss_outage_ = outage; }
-void TwinInterface::setActuatorStuck(int joint, bool stuck) { stuck_.at(joint) = stuck; }
+void TwinInterface::setActuatorStuck(int joint, bool stuck) {
+  if (stuck && !stuck_.at(joint)) fed_angle_[joint] = q_[model_.joints().at(joint).q_index];
+  if (!stuck && stuck_.at(joint)) fed_angle_[joint] = q_[model_.joints().at(joint).q_index];
+  stuck_.at(joint) = stuck;
+}
 void TwinInterface::setActuatorStrength(int joint, double scale) {
   torque_.at(joint).setStrength(scale);
   velocity_.at(joint).setStrength(scale);

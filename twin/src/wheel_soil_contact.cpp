@@ -86,10 +86,13 @@ WheelContact WheelSoilContact::update(const WheelGeometry& wheel, const WheelSta
   Eigen::Vector2d f = Eigen::Vector2d::Zero();
   if (shear_.norm() > 0.0)
     f = -c.shear_limit * (1.0 - std::exp(-shear_.norm() / K)) * shear_.normalized();
-  // Damping of the shear mode (stiffness limit/K at the corner mass) on dj/dt: it damps a
-  // standing patch's oscillation and vanishes in steady rolling. Then the shear limit.
+  // Damping of the shear mode (stiffness limit/K) on dj/dt: along e_x at the wheel's rim mass,
+  // along e_y at the corner mass; it damps a standing patch's oscillation and vanishes in steady
+  // rolling. Then the shear limit.
   const double k_shear = c.shear_limit / K;
-  f -= 2.0 * opt.damping_ratio * std::sqrt(k_shear * opt.corner_mass) * (shear_ - previous) / dt;
+  const Eigen::Vector2d dj = (shear_ - previous) / dt;
+  f.x() -= 2.0 * opt.damping_ratio * std::sqrt(k_shear * opt.rim_mass) * dj.x();
+  f.y() -= 2.0 * opt.damping_ratio * std::sqrt(k_shear * opt.corner_mass) * dj.y();
   if (f.norm() > c.shear_limit) f *= c.shear_limit / f.norm();
   c.traction = f.x();
   c.lateral_force = f.y();

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/twin_command.hpp"
 #include "walkex/model/load.hpp"
 
 namespace walkex::harness {
@@ -140,6 +141,23 @@ TEST(TwinCli, WritesLogAndRunJsonWithTheDocumentedMetrics) {
   int lines = 0;
   for (std::string line; std::getline(log, line);) ++lines;
   EXPECT_EQ(lines, 1 + 100);  // header + one row per 100 Hz tick
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TwinCli, StandsStillOnFirmGroundThroughTheHydraulics) {
+  // The standing check through the whole twin (actuator dynamics, seal friction, sensor
+  // noise and latency): the joint PD hold carries the weight and the machine comes to rest.
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_twin_stand_" + std::to_string(getpid()));
+  TwinCommand cmd;
+  cmd.terrain_path = std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_firm.yaml";
+  cmd.duration_s = 3.0;
+  cmd.out_dir = dir.string();
+  runTwinCommand(cmd);
+  std::ifstream in(dir / "run.json");
+  const auto m = nlohmann::json::parse(in).at("metrics");
+  EXPECT_NEAR(m.at("total_normal_force_over_weight").get<double>(), 1.0, 0.01);
+  EXPECT_LT(m.at("base_speed_final_mps").get<double>(), 1e-3);
+  RecordProperty("base_speed_final_mps", std::to_string(m.at("base_speed_final_mps").get<double>()));
   std::filesystem::remove_all(dir);
 }
 

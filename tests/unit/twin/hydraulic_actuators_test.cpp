@@ -60,9 +60,85 @@ TEST(TorqueActuator, CannotPushFasterThanItsFlow) {
   TorqueActuator a(p, kDt);
   for (int k = 0; k < 1000; ++k) a.step(1e5, 0.0);
   const double v = p.flow_limited_speed;
-  EXPECT_NEAR(a.step(1e5, v) + a.friction(v), 0.0, 1e-6);          // no push left at the limit
-  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.friction(0.5 * v), 0.5e5, 1.0);  // half way: half
-  EXPECT_NEAR(a.step(1e5, -v) + a.friction(-v), 1e5, 1.0);         // pushing against motion: all
+  EXPECT_NEAR(a.step(1e5, v) + a.lastFriction(), 0.0, 1e-6);            // no push left at the limit
+  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.lastFriction(), 0.5e5, 1e-3);    // half way: half
+  EXPECT_NEAR(a.step(1e5, -v) + a.lastFriction(), 1e5, 1e-3);           // pushing against motion: all
+}
+
+/// A single joint of inertia `m` driven by an actuator: semi-implicit Euler as in the twin.
+struct Slider {
+  TorqueActuator actuator;
+  double m, x = 0.0, v = 0.0;
+  double step(double command, double external = 0.0) {
+    const double f = actuator.step(command, v) + external;
+    v += kDt * f / m;
+    x += kDt * v;
+    return f;
+  }
+};
+
+TorqueActuatorParams withInertia(TorqueActuatorParams p, double inertia) {
+  p.inertia = inertia;
+  return p;
+}
+
+TEST(TorqueActuator, SticksBelowBreakawayAndSlidesAbove) {
+  // A steer joint (the lightest leg joint) commanded for 2 s with 90 % of the breakaway torque
+  // (the pressure rises through its lag) moves only by the seals' elastic presliding travel;
+  // with 110 % it slides away.
+  const TorqueActuatorParams p = withInertia(torque("LF_STEER"), 60.0);
+  Slider below{TorqueActuator(p, kDt), p.inertia}, above{TorqueActuator(p, kDt), p.inertia};
+  for (int k = 0; k < 2000; ++k) {
+    below.step(0.9 * p.static_friction);
+    above.step(1.1 * p.static_friction);
+  }
+  EXPECT_LT(std::abs(below.x), 2.0 * p.presliding_displacement);  // elastic travel plus a little plastic
+  EXPECT_LT(std::abs(below.v), 1e-6);
+  EXPECT_GT(above.x, 100.0 * p.presliding_displacement);
+}
+
+TEST(TorqueActuator, SlidingFrictionSettlesOnTheStribeckCurve) {
+  TorqueActuator a(withInertia(torque("TELE"), 571.0), kDt);
+  for (double v : {0.002, 0.01, 0.2, -0.05}) {
+    for (int k = 0; k < 5000; ++k) a.step(0.0, v);  // z settles over a few presliding travels
+    EXPECT_NEAR(a.lastFriction(), a.friction(v), 1e-6 * std::abs(a.friction(v))) << v;
+  }
+}
+
+TEST(TorqueActuator, TelescopeStickSlipsWhenDraggedSlowly) {
+  // The classic stick-slip rig: TELE's slide pulled through a spring whose far end moves at
+  // 2 mm/s (breakaway after 0.75 s). It sticks while the spring winds up to breakaway, then
+  // slips in a short jerk much faster than the drive, again and again.
+  const TorqueActuatorParams p = withInertia(torque("TELE"), 571.0);
+  Slider s{TorqueActuator(p, kDt), p.inertia};
+  const double spring = 1e7, drive = 0.002;  // N/m, m/s
+  int slips = 0;
+  bool slipping = false;
+  double peak_pull = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double pull = spring * (drive * k * kDt - s.x);
+    s.step(0.0, pull);
+    peak_pull = std::max(peak_pull, pull);
+    if (!slipping && s.v > 5.0 * drive) ++slips;
+    slipping = s.v > 5.0 * drive;
+  }
+  EXPECT_GE(slips, 10);  // one jerk per ≈ 1.5 s
+  EXPECT_GT(peak_pull, 0.9 * p.static_friction);  // it holds until close to breakaway
+}
+
+TEST(TorqueActuator, SmoothFrictionWithoutAStribeckDipDoesNotStickSlip) {
+  // The same rig with breakaway = Coulomb: the slide follows the drive smoothly.
+  TorqueActuatorParams p = withInertia(torque("TELE"), 571.0);
+  p.static_friction = p.coulomb_friction;
+  Slider s{TorqueActuator(p, kDt), p.inertia};
+  const double spring = 1e7, drive = 0.002;
+  double lo = 1e9, hi = -1e9;
+  for (int k = 0; k < 20000; ++k) {
+    s.step(0.0, spring * (drive * k * kDt - s.x));
+    if (k >= 5000) lo = std::min(lo, s.v), hi = std::max(hi, s.v);
+  }
+  EXPECT_NEAR(lo, drive, 0.2 * drive);
+  EXPECT_NEAR(hi, drive, 0.2 * drive);
 }
 
 TEST(TorqueActuator, FrictionIsCoulombViscousWithAStribeckRise) {

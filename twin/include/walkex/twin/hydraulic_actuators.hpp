@@ -4,8 +4,11 @@
 // Torque joints (pressure-feedback valves on cylinders): the command passes a dead time, the
 // pressure follows with a first-order lag and saturates at the relief pressure (the effort
 // limit); the cylinder cannot push faster than its flow allows; seal friction is Coulomb +
-// viscous with a Stribeck rise to breakaway near standstill (regularised with tanh so that it
-// is stable at 1 kHz; a narrow Stribeck dip, as on TELE, gives stick-slip).
+// viscous with a Stribeck rise to breakaway near standstill, as a LuGre bristle model: below
+// breakaway the seals deflect elastically by at most the presliding displacement and the joint
+// sticks; a narrow Stribeck dip, as on TELE, gives stick-slip. (A sign function regularised with
+// tanh was tried first: it cannot stick, so a standing machine crept and swayed by stick-slip
+// at ≈ 3–7 mm/s under a joint PD hold.)
 //
 // Velocity joints and wheel motors (proportional valves): the controller turns a speed command
 // into valve current by a fixed linear calibration; the true current-to-flow map has a dead band,
@@ -45,7 +48,12 @@ struct TorqueActuatorParams {
   double viscous_friction = 0.0;    ///< per rad/s or m/s
   double static_friction = 0.0;     ///< breakaway
   double stribeck_velocity = 0.01;  ///< rad/s or m/s
+  double presliding_displacement = 1e-3;  ///< rad or m: the seals' elastic travel at breakaway
   double flow_limited_speed = 0.5;  ///< rad/s or m/s
+  /// kg·m² or kg: the smallest inertia the joint can move (1/(M⁻¹)_kk); not a machine.yaml key.
+  /// The bristle damping is critical for it, so that the stiff presliding spring stays
+  /// well damped at the physics rate.
+  double inertia = 1.0;
 };
 
 struct VelocityActuatorParams {
@@ -71,8 +79,11 @@ class TorqueActuator {
   double step(double command, double joint_velocity);
   /// The pressure-generated torque (what the pressure sensors measure), before friction.
   double pressureTorque() const { return pressure_; }
-  /// Seal friction alone at a joint speed (positive opposes positive motion).
+  /// Seal friction in steady sliding at a joint speed (positive opposes positive motion): the
+  /// Stribeck curve the bristle model settles to.
   double friction(double joint_velocity) const;
+  /// The seal friction applied in the last step (from the bristle state).
+  double lastFriction() const { return friction_; }
   /// Fault hooks: a weak actuator delivers `scale` of its pressure; a stuck one holds none.
   void setStrength(double scale) { strength_ = scale; }
   /// At rest, or (pressure ≠ 0) settled on that held torque: the dead time and lag are full of it.
@@ -82,8 +93,13 @@ class TorqueActuator {
  private:
   TorqueActuatorParams p_;
   DelayLine delay_;
+  double bristleFriction(double joint_velocity);  // advances the bristle state
   double alpha_;  // exact discretisation of the first-order lag
+  double dt_;
+  double sigma0_, sigma1_;  // bristle stiffness and damping
   double pressure_ = 0.0;
+  double bristle_ = 0.0;    // LuGre z: mean seal deflection
+  double friction_ = 0.0;
   double strength_ = 1.0;
 };
 

@@ -85,7 +85,12 @@ class TwinInterface : public interface::RobotInterface {
   std::vector<TorqueActuator> torque_;      // per joint, used where the mode is torque
   std::vector<VelocityActuator> velocity_;  // per joint, used where the mode is velocity
   std::vector<bool> is_torque_;
-  Eigen::VectorXd servo_gain_;              // velocity joints: drive stiffness, N·m·s/rad
+  /// Velocity joints and locked valves: the shaft held to the oil fed so far (fed_angle_) by the
+  /// oil column's stiffness and damping; the effort on the joint.
+  double displacementDrive(int joint, double speed, double effort_limit);
+  Eigen::VectorXd servo_gain_;              // drive damping, N·m·s/rad
+  Eigen::VectorXd oil_stiffness_;           // oil-column stiffness, N·m/rad
+  Eigen::VectorXd fed_angle_;               // where the oil fed so far puts the shaft
   Eigen::VectorXd command_, applied_, pressure_;
   Eigen::VectorXd q_, u_, u_previous_;
   std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency

@@ -35,6 +35,13 @@ struct WheelState {
 
 struct ContactOptions {
   double corner_mass = 3650.0;  ///< kg carried by one wheel, for the damping (a quarter machine)
+  /// kg: the wheel's spin inertia seen at the rim, I_spin/r², for the damping of the shear mode
+  /// along e_x. That mode moves the spinning wheel, not the machine: damped with the corner mass
+  /// it is ≈ 10× over-damped and explicit integration at 1 kHz turns it into a 2-step
+  /// oscillation (measured: the front wheels chattered at ±0.2 rad/s, saturating their
+  /// traction, and the standing machine slid sideways at 1.7 mm/s). The Simulation sets it
+  /// from the model's wheel body (HEAP: 100 kg).
+  double rim_mass = 100.0;
   double damping_ratio = 0.7;   ///< of the sinkage mode linearised at the current sinkage
   double slip_velocity = 0.05;  ///< v_ε, m/s: slip is regularised below it
 };
