@@ -13,6 +13,7 @@ add_executable(walkex_tests
   unit/model/dynamics_test.cpp
   unit/model/kinematics_test.cpp
   unit/model/load_test.cpp
+  unit/model/sensor_config_test.cpp
   unit/model/so3_test.cpp
   unit/terrain/export_test.cpp
   unit/terrain/generate_test.cpp

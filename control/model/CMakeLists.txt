@@ -9,6 +9,7 @@ walkex_library(walkex_model CHECKED
     src/kinematics.cpp
     src/load.cpp
     src/machine_config.cpp
+    src/sensor_config.cpp
     src/model.cpp
     src/rnea.cpp
     src/so3.cpp

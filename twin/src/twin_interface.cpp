@@ -16,7 +16,7 @@ namespace walkex::twin {
 TwinInterface::TwinInterface(const model::Model& model, const model::MachineConfig& machine,
                              const terrain::Terrain& terrain, TwinOptions options)
     : model_(model), options_(options), sim_(model, terrain, options.simulation),
-      rng_(options.sensors.seed) {
+      rng_(options.sensors.seed), gnss_data_(model) {
   const double dt = sim_.timeStep();
   const int nj = model.nJoints();
   model::Data data(model);
@@ -45,11 +45,26 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   }
   command_ = applied_ = pressure_ = fed_angle_ = Eigen::VectorXd::Zero(nj);
   // The ring holds the newest snapshot and as many older ones as the largest latency needs.
-  latency_steps_ = std::max(0, static_cast<int>(std::lround(options.sensors.latency_s / dt)));
+  latency_steps_ = std::max(0, static_cast<int>(std::lround(options.sensors.config.joint_latency_s / dt)));
   const int extra = std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
   history_.resize(latency_steps_ + extra + 1);
   dropped_.assign(nj, false);
   stuck_.assign(nj, false);
+  const model::SensorConfig& sc = options.sensors.config;
+  for (size_t a = 0; a < sc.antennas.size(); ++a) {
+    if (!model.hasFrame(sc.antennas[a].frame))
+      model::throwModelError(sc.source, 0, "gnss.antennas[" + std::to_string(a) + "].frame",
+                             "expected a frame of the model, got '" + sc.antennas[a].frame + "'");
+    antenna_frames_.push_back(model.frameId(sc.antennas[a].frame));
+  }
+  if (antenna_frames_.size() > static_cast<size_t>(interface::GnssSample::kMaxAntennas))
+    model::throwModelError(sc.source, 0, "gnss.antennas", "expected at most two antennas");
+  // Each run's turn-on biases, drawn once from the seed.
+  const auto draw = [&](double sigma) { return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_)); };
+  chassis_gyro_bias_ = draw(sc.chassis_imu.gyro_bias);
+  chassis_accel_bias_ = draw(sc.chassis_imu.accelerometer_bias);
+  cabin_gyro_bias_ = draw(sc.cabin_imu.gyro_bias);
+  cabin_accel_bias_ = draw(sc.cabin_imu.accelerometer_bias);
   reset(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nu()));
 }
 
@@ -137,11 +152,17 @@ void TwinInterface::record() {
   if (gnss_outage_) {
     gnss_.valid = false;
   } else if (sim_.time() + 1e-12 >= next_gnss_) {
-    const auto& so = options_.sensors;
-    gnss_.position = q_.head<3>() + so.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+    const model::SensorConfig& sc = options_.sensors.config;
+    model::forwardKinematics(model_, gnss_data_, q_);
+    gnss_.antennas = static_cast<int>(antenna_frames_.size());
+    for (size_t i = 0; i < antenna_frames_.size(); ++i) {
+      const int f = antenna_frames_[i];
+      gnss_.position[i] = gnss_data_.p_frame[f] + gnss_data_.R_frame[f] * sc.antennas[i].position +
+                          sc.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+    }
     gnss_.stamp = sim_.time();
     gnss_.valid = true;
-    next_gnss_ += 1.0 / so.gnss_rate;
+    next_gnss_ += 1.0 / sc.gnss_rate_hz;
   }
 }
 
@@ -174,7 +195,7 @@ void TwinInterface::read(interface::Measurement& out) {
   const int n = static_cast<int>(history_.size());
   const int back = latency_steps_ + extra_steps_;
   const Snapshot& s = history_[((static_cast<int>(head_) - 1 - back) % n + n) % n];
-  const auto& so = options_.sensors;
+  const model::SensorConfig& so = options_.sensors.config;
   const int nj = model_.nJoints();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   out.stamp = s.stamp;
@@ -195,17 +216,18 @@ void TwinInterface::read(interface::Measurement& out) {
     }
     out.joint_effort[k] = is_torque_[k] ? s.effort[k] + so.effort_noise * j.limits.effort * normal_(rng_) : nan;
   }
-  out.chassis_imu.angular_velocity = s.u.segment<3>(3) + so.gyro_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
-  out.chassis_imu.specific_force = s.specific_force + so.accelerometer_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+  const auto noise = [&](double sigma) { return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_)); };
+  out.chassis_imu.angular_velocity = s.u.segment<3>(3) + chassis_gyro_bias_ + noise(so.chassis_imu.gyro_noise);
+  out.chassis_imu.specific_force = s.specific_force + chassis_accel_bias_ + noise(so.chassis_imu.accelerometer_noise);
   out.chassis_imu.valid = true;
   // Cabin IMU, turned by TURN: its rate is the chassis rate seen in the cabin frame plus the slew
   // rate; its specific force is the chassis one rotated (lever-arm accelerations left out).
   const model::Joint& turn = model_.joint(model_.jointId("TURN"));
   const Eigen::Matrix3d R_turn = Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
   out.cabin_imu.angular_velocity = R_turn.transpose() * s.u.segment<3>(3) + s.u[turn.u_index] * Eigen::Vector3d::UnitZ() +
-                                   so.gyro_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
-  out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force +
-                                 so.accelerometer_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+                                   cabin_gyro_bias_ + noise(so.cabin_imu.gyro_noise);
+  out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force + cabin_accel_bias_ +
+                                 noise(so.cabin_imu.accelerometer_noise);
   out.cabin_imu.valid = true;
   out.gnss = gnss_;
   out.true_q = q_;

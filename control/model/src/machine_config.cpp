@@ -1,28 +1,18 @@
 #include "walkex/model/machine_config.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "walkex/model/errors.hpp"
+#include "yaml_read.hpp"
 
 namespace walkex::model {
 namespace {
 
-int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
-
-double readNumber(const YAML::Node& n, const std::string& src, const std::string& element) {
-  if (!n || !n.IsScalar()) throwModelError(src, lineOf(n), element, "expected a number");
-  try {
-    return n.as<double>();
-  } catch (const YAML::Exception&) {
-    throwModelError(src, lineOf(n), element,
-                    "expected a number, got '" + n.Scalar() + "'");
-  }
-}
+using yaml::lineOf;
+using yaml::readNumber;
 
 JointLimits readLimits(const YAML::Node& n, const std::string& src, const std::string& joint,
                        bool& has_position) {
@@ -67,12 +57,7 @@ const JointActuation* MachineConfig::find(const std::string& joint) const {
 }
 
 MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throwModelError(source, e.mark.line + 1, "YAML", "malformed: " + e.msg);
-  }
+  const YAML::Node root = yaml::loadDocument(yaml_text, source);
   MachineConfig cfg;
   cfg.source = source;
   if (!root.IsMap()) throwModelError(source, 0, "document", "expected a map with 'joints'");
@@ -141,11 +126,7 @@ MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string
 }
 
 MachineConfig loadMachineConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throwModelError(path, 0, "file", "cannot be opened for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseMachineConfig(ss.str(), path);
+  return parseMachineConfig(yaml::readFileText(path), path);
 }
 
 }  // namespace walkex::model

@@ -161,6 +161,25 @@ TEST(TwinCli, StandsStillOnFirmGroundThroughTheHydraulics) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(TwinCli, SameSpecAndSeedGiveIdenticalLogs) {
+  const auto base = std::filesystem::temp_directory_path() / ("walkex_twin_det_" + std::to_string(getpid()));
+  const auto logOf = [&](std::uint64_t seed, const char* name) {
+    TwinCommand cmd;
+    cmd.terrain_path = std::string(WALKEX_ASSETS_DIR) + "/terrain/hills_bumps.yaml";  // noise, bumps, mud
+    cmd.seed = seed;
+    cmd.duration_s = 1.0;
+    cmd.out_dir = (base / name).string();
+    runTwinCommand(cmd);
+    std::ifstream in(base / name / "log.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string a = logOf(7, "a"), b = logOf(7, "b"), c = logOf(8, "c");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  std::filesystem::remove_all(base);
+}
+
 TEST(TwinCli, BadTerrainGivesOneLineError) {
   const CliRun r = runCli("twin --terrain /nonexistent.yaml --duration 1 --out /tmp/never");
   EXPECT_NE(r.exit_code, 0);

@@ -47,7 +47,7 @@ TEST(TwinInterface, NoWheelEncodersAndPressuresOnlyOnTorqueJoints) {
 
 TEST(TwinInterface, MeasurementsAreLate) {
   TwinOptions opt;
-  opt.sensors.latency_s = 0.02;
+  opt.sensors.config.joint_latency_s = 0.02;
   TwinInterface twin(fx().model, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(fx().model.nu()));
   twin.advance(0.3);
@@ -85,8 +85,8 @@ TEST(TwinInterface, VelocityCommandsMeetTheTrueValveMap) {
 TEST(TwinInterface, TorqueCommandsAppearInThePressuresAfterTheDeadTime) {
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  opt.sensors.latency_s = 0.001;
-  opt.sensors.effort_noise = 0.0;
+  opt.sensors.config.joint_latency_s = 0.001;
+  opt.sensors.config.effort_noise = 0.0;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
   interface::Command cmd(mdl);
@@ -105,7 +105,7 @@ TEST(TwinInterface, TorqueCommandsAppearInThePressuresAfterTheDeadTime) {
 TEST(TwinInterface, FaultHooks) {
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  opt.sensors.latency_s = 0.01;
+  opt.sensors.config.joint_latency_s = 0.01;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
   interface::Measurement m(mdl);
@@ -145,7 +145,8 @@ TEST(TwinInterface, FaultHooks) {
 TEST(TwinInterface, CabinImuSeesTheSlewRate) {
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  opt.sensors.gyro_noise = 0.0;
+  for (model::ImuConfig* imu : {&opt.sensors.config.chassis_imu, &opt.sensors.config.cabin_imu})
+    imu->gyro_noise = imu->gyro_bias = 0.0;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
   interface::Command cmd(mdl);
@@ -160,7 +161,63 @@ TEST(TwinInterface, CabinImuSeesTheSlewRate) {
   // (TURN turns about the chassis z, so z is unchanged by the rotation between them).
   const double slew = m.cabin_imu.angular_velocity.z() - m.chassis_imu.angular_velocity.z();
   EXPECT_GT(slew, 0.05);
-  EXPECT_NEAR(slew, m.joint_velocity[turn], 5 * opt.sensors.encoder_velocity_noise);  // same snapshot
+  EXPECT_NEAR(slew, m.joint_velocity[turn], 5 * opt.sensors.config.encoder_velocity_noise);  // same snapshot
+}
+
+TEST(TwinInterface, GnssAntennasSitOnTheCabinAndTurnWithIt) {
+  // sensors.yaml's two roof antennas, noise off: their fixes are the cabin frame's lever arms,
+  // so slewing TURN by θ turns the baseline by θ about the slewing axis.
+  const model::Model& mdl = fx().model;
+  TwinOptions opt;
+  opt.sensors.config.gnss_noise = 0.0;
+  ASSERT_EQ(opt.sensors.config.antennas.size(), 2u);
+  TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
+  Eigen::VectorXd q = aloft();
+  const int turn = mdl.jointId("TURN");
+  const auto baselineAt = [&](double angle) {
+    q[mdl.joint(turn).q_index] = angle;
+    twin.reset(q, Eigen::VectorXd::Zero(mdl.nu()));
+    twin.advance(0.001);  // the first physics step takes the first fix
+    interface::Measurement m(mdl);
+    twin.read(m);
+    EXPECT_TRUE(m.gnss.valid);
+    EXPECT_EQ(m.gnss.antennas, 2);
+    return std::pair<Eigen::Vector3d, Eigen::Vector3d>(m.gnss.position[0], m.gnss.position[1]);
+  };
+  const auto [a0, b0] = baselineAt(0.0);
+  // Straight: the antennas are at their lever arms from the CABIN frame (TURN at 0.516 m above BASE).
+  EXPECT_NEAR((a0 - b0).norm(), 1.8, 1e-3);
+  EXPECT_NEAR(a0.z() - q[2], 0.516 + 1.4, 5e-3);
+  EXPECT_NEAR(a0.x() - q[0], -1.8, 5e-3);
+  const auto [a1, b1] = baselineAt(0.5);
+  const Eigen::Vector3d d0 = a0 - b0, d1 = a1 - b1;
+  EXPECT_NEAR(std::atan2(d1.y(), d1.x()) - std::atan2(d0.y(), d0.x()), 0.5, 1e-3);
+}
+
+TEST(TwinInterface, ImuBiasesAreDrawnPerSeedAndHeld) {
+  // At rest aloft (free fall: no rotation), the gyro's mean is its bias: nonzero, the same for
+  // the same seed, different for another, and about as large as sensors.yaml says.
+  const model::Model& mdl = fx().model;
+  const auto meanGyro = [&](std::uint64_t seed) {
+    TwinOptions opt;
+    opt.sensors.seed = seed;
+    TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
+    twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
+    interface::Measurement m(mdl);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 400; ++k) {
+      twin.advance(0.01);
+      twin.read(m);
+      sum += m.chassis_imu.angular_velocity - m.true_u.segment<3>(3);
+    }
+    return Eigen::Vector3d(sum / 400.0);
+  };
+  const double sigma = TwinOptions{}.sensors.config.chassis_imu.gyro_bias;
+  const Eigen::Vector3d b1 = meanGyro(1), b1_again = meanGyro(1), b2 = meanGyro(2);
+  EXPECT_EQ(b1, b1_again);
+  EXPECT_GT((b1 - b2).norm(), 0.5 * sigma);
+  EXPECT_GT(b1.norm(), 0.1 * sigma);
+  EXPECT_LT(b1.norm(), 5.0 * sigma);
 }
 
 }  // namespace

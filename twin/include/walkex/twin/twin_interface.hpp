@@ -12,23 +12,19 @@
 #include <vector>
 
 #include "walkex/interface/robot_interface.hpp"
+#include "walkex/model/data.hpp"
 #include "walkex/model/machine_config.hpp"
+#include "walkex/model/sensor_config.hpp"
 #include "walkex/twin/hydraulic_actuators.hpp"
 #include "walkex/twin/simulation.hpp"
 
 namespace walkex::twin {
 
 struct SensorOptions {
-  double latency_s = 0.01;           ///< joint sensors and IMUs
-  double encoder_noise = 2e-5;       ///< rad or m, std
-  double encoder_velocity_noise = 2e-3;  ///< rad/s or m/s, std
-  double effort_noise = 0.005;       ///< std as a fraction of the joint's effort limit
-  double gyro_noise = 2e-3;          ///< rad/s, std
-  double accelerometer_noise = 0.03; ///< m/s², std
-  double gnss_rate = 10.0;           ///< Hz
-  double gnss_noise = 0.02;          ///< m, std per axis
+  /// Where the sensors sit and how noisy they are: assets/heap/sensors.yaml unless replaced.
+  model::SensorConfig config = model::loadSensorConfig(model::defaultSensorPath());
   double max_extra_latency_s = 0.2;  ///< the most setExtraLatency() may add
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;            ///< noise, IMU biases
 };
 
 struct TwinOptions {
@@ -102,6 +98,9 @@ class TwinInterface : public interface::RobotInterface {
   std::normal_distribution<double> normal_{0.0, 1.0};
   double next_gnss_ = 0.0;
   interface::GnssSample gnss_;
+  std::vector<int> antenna_frames_;
+  model::Data gnss_data_;                       // forward kinematics for the antenna lever arms
+  Eigen::Vector3d chassis_gyro_bias_, chassis_accel_bias_, cabin_gyro_bias_, cabin_accel_bias_;
 };
 
 }  // namespace walkex::twin

@@ -5,6 +5,8 @@
 // reports NaN for position and velocity: nothing may read a wheel speed.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "walkex/model/model.hpp"
@@ -17,10 +19,13 @@ struct ImuSample {
   bool valid = false;
 };
 
+/// RTK-GNSS fix of the machine's antennas (sensors.yaml lists them, one or two, on the cabin).
 struct GnssSample {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< antenna position in I, m
-  double stamp = 0.0;                                  ///< when it was measured, s
-  bool valid = false;                                  ///< false during an outage
+  static constexpr int kMaxAntennas = 2;
+  std::array<Eigen::Vector3d, kMaxAntennas> position{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< in I, m
+  int antennas = 0;                                      ///< how many of `position` are used
+  double stamp = 0.0;                                    ///< when it was measured, s
+  bool valid = false;                                    ///< false during an outage
 };
 
 struct Measurement {
