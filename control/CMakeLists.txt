@@ -5,5 +5,14 @@ walkex_library(walkex_control CHECKED
   SOURCES
     src/hqp/dense_qp.cpp
     src/hqp/hierarchical_qp.cpp
-  PUBLIC_DEPS Eigen3::Eigen)
+    src/controller_config.cpp
+    src/controller.cpp
+    src/mixer.cpp
+    src/wheel_speed_controller.cpp
+    src/wbc/contact_kinematics.cpp
+    src/wbc/whole_body_controller.cpp
+    src/estimation/truth_estimator.cpp
+    src/reference/scripted_reference.cpp
+  PUBLIC_DEPS walkex_interface walkex_model Eigen3::Eigen
+  PRIVATE_DEPS yaml-cpp)
 add_library(walkex::control ALIAS walkex_control)

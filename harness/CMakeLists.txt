@@ -1,11 +1,18 @@
 add_library(walkex_harness
   src/model_info.cpp
+  src/output.cpp
+  src/run_command.cpp
+  src/run_metrics.cpp
+  src/scenario.cpp
+  src/standing_start.cpp
   src/terrain_command.cpp
   src/twin_command.cpp
 )
 add_library(walkex::harness ALIAS walkex_harness)
 target_include_directories(walkex_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(walkex_harness PUBLIC walkex::model walkex::terrain walkex::twin PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(walkex_harness
+  PUBLIC walkex::model walkex::terrain walkex::twin walkex::control nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
 
 add_executable(walkex src/main.cpp)
 target_link_libraries(walkex PRIVATE walkex::harness walkex::model CLI11::CLI11)

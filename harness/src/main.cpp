@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/run_command.hpp"
 #include "walkex/harness/terrain_command.hpp"
 #include "walkex/harness/twin_command.hpp"
 #include "walkex/model/load.hpp"
@@ -69,6 +70,19 @@ int main(int argc, char** argv) {
   twin->add_option("--duration", twin_cmd.duration_s, "simulated time, s")->capture_default_str();
   twin->add_option("--out", twin_cmd.out_dir, "output folder (created)")->capture_default_str();
 
+  walkex::harness::RunCommand run_cmd;
+  auto* run = app.add_subcommand(
+      "run",
+      "Run a scenario (assets/scenarios/*.yaml) in closed loop: terrain, digital twin, scripted "
+      "reference and controller. Writes log.csv and run.json (passed, failures, metrics); the exit "
+      "code is 0 when the scenario's pass thresholds hold, 3 when they do not.");
+  run->add_option("scenario", run_cmd.scenario_path, "scenario file (YAML)")->required();
+  run->add_option("--controller", run_cmd.controller, "wbc (whole-body control) or joint-pd (the baseline)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wbc", "joint-pd"}));
+  run->add_option("--out", run_cmd.out_dir, "output folder (created)")->capture_default_str();
+  run_cmd.progress = true;
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -79,6 +93,11 @@ int main(int argc, char** argv) {
     if (*terrain) {
       std::cout << walkex::harness::runTerrainCommand(terrain_cmd);
       return 0;
+    }
+    if (*run) {
+      bool passed = false;
+      std::cout << walkex::harness::runCommandSummary(run_cmd, passed);
+      return passed ? 0 : 3;
     }
     if (*twin) {
       std::cout << walkex::harness::runTwinCommand(twin_cmd);

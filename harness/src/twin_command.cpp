@@ -10,6 +10,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "output.hpp"
+#include "walkex/harness/standing_start.hpp"
 #include "walkex/model/crba.hpp"
 #include "walkex/model/data.hpp"
 #include "walkex/model/kinematics.hpp"
@@ -23,57 +25,6 @@ namespace {
 
 const char* kWheelNames[twin::Simulation::kWheels] = {"LF", "RF", "LH", "RH"};
 
-Eigen::Vector3d rollPitchYaw(const Eigen::VectorXd& q) {
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
-}
-
-/// The nominal posture dropped onto the truth terrain at the origin (wheels just touching).
-Eigen::VectorXd droppedPosture(const model::Model& model, const terrain::Terrain& t) {
-  model::Data data(model);
-  Eigen::VectorXd q = model.nominalConfiguration();
-  model::forwardKinematics(model, data, q);
-  double lowest = -1e9;
-  for (const char* w : kWheelNames) {
-    const Eigen::Vector3d c = data.p_frame[model.frameId(std::string(w) + "_WHEEL_CENTER")];
-    lowest = std::max(lowest, t.truth.height(c.x(), c.y()) - (c.z() - 0.6296));
-  }
-  q[2] = lowest;
-  return q;
-}
-
-/// Holding torques: the machine settled for 2 s in the bare simulation under a stiff joint hold
-/// (1 kHz, no actuator dynamics); what that hold applies at rest is what the legs must carry.
-Eigen::VectorXd holdingEfforts(const model::Model& model, const terrain::Terrain& t, Eigen::VectorXd& q) {
-  twin::Simulation sim(model, t);
-  sim.setState(q, Eigen::VectorXd::Zero(model.nu()));
-  model::Data data(model);
-  model::forwardKinematics(model, data, q);
-  model::massMatrix(model, data);
-  Eigen::VectorXd qs, us, efforts(model.nJoints());
-  for (int k = 0; k < 2000; ++k) {
-    sim.state(qs, us);
-    for (const model::Joint& j : model.joints()) {
-      const double mkk = data.M(j.u_index, j.u_index);
-      efforts[j.u_index - 6] = 1600.0 * mkk * (q[j.q_index] - qs[j.q_index]) - 80.0 * mkk * us[j.u_index];
-    }
-    sim.setJointEfforts(efforts);
-    sim.step();
-  }
-  sim.state(qs, us);
-  q = qs;
-  return efforts;
-}
-
-void writeAtomically(const std::string& path, const std::string& text) {
-  {
-    std::ofstream o(path + ".tmp");
-    o << text;
-    if (!o) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(path + ".tmp", path);
-}
-
 }  // namespace
 
 std::string runTwinCommand(const TwinCommand& cmd) {
@@ -82,9 +33,10 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(cmd.terrain_path), cmd.seed);
 
-  const Eigen::VectorXd q_nominal = droppedPosture(model, terrain);
-  Eigen::VectorXd q_start = q_nominal;
-  const Eigen::VectorXd hold = holdingEfforts(model, terrain, q_start);
+  const StandingStart start = settleStanding(model, terrain);
+  const Eigen::VectorXd& q_nominal = start.q_dropped;
+  const Eigen::VectorXd& q_start = start.q;
+  const Eigen::VectorXd& hold = start.efforts;
 
   twin::TwinOptions options;
   options.sensors.seed = cmd.seed;
@@ -123,7 +75,7 @@ std::string runTwinCommand(const TwinCommand& cmd) {
     }
     twin.write(command);
     twin.advance(period);
-    const Eigen::Vector3d rpy = rollPitchYaw(m.true_q);
+    const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q);
     char row[256];
     std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", twin.time(), m.true_q[0],
                   m.true_q[1], m.true_q[2], rpy.x(), rpy.y(), rpy.z(), m.true_u[0], m.true_u[1], m.true_u[2]);
@@ -147,7 +99,7 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   run["physics_rate_hz"] = 1.0 / twin.simulation().timeStep();
   auto& metrics = run["metrics"];
   metrics["realtime_factor"] = cmd.duration_s / wall;
-  const Eigen::Vector3d rpy = rollPitchYaw(m.true_q);
+  const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q);
   metrics["final_base_pose"] = {{"x_m", m.true_q[0]}, {"y_m", m.true_q[1]}, {"z_m", m.true_q[2]},
                                 {"roll_rad", rpy.x()}, {"pitch_rad", rpy.y()}, {"yaw_rad", rpy.z()}};
   metrics["base_speed_final_mps"] = m.true_u.head<3>().norm();

@@ -6,7 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "walkex/model/errors.hpp"
-#include "yaml_read.hpp"
+#include "walkex/model/detail/yaml_read.hpp"
 
 namespace walkex::model {
 namespace {

@@ -2,7 +2,7 @@
 
 
 #include "walkex/model/load.hpp"
-#include "yaml_read.hpp"
+#include "walkex/model/detail/yaml_read.hpp"
 
 namespace walkex::model {
 namespace {

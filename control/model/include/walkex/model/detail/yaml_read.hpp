@@ -1,5 +1,7 @@
 // Strict YAML reading for the machine description files: every error names the file, line and
-// field and says what was expected (ModelError). Internal to walkex::model.
+// field and says what was expected (ModelError). For the parsers of the machine's files
+// (machine.yaml, sensors.yaml, controller.yaml); include it from .cpp files only, and link
+// yaml-cpp.
 #pragma once
 
 #include <fstream>

@@ -1,0 +1,60 @@
+# Whole-body controller of HEAP: task priorities (the paper's Table I) and gains.
+#
+# Priorities: 1 is highest. Tasks with the same number form one level of the hierarchical QP
+# and are traded off by least squares; a lower level works only in the nullspace of the
+# equality tasks above it, and the inequalities above stay hard. The physical consistency
+# (equations of motion, rolling contact, limits, friction) must stay at level 1.
+priorities:
+  physics: 1                 # floating-base EoM, rolling constraint, swing forces zero; limits, friction pyramid
+  base_roll_pitch_height: 2  # eq. 9–10
+  base_yaw_xy: 3             # eq. 12–14 (base part)
+  wheel_yaw: 3               # stance-wheel heading
+  wheel_xy: 3                # eq. 11, projected on the wheel's e_x and e_y
+  swing: 4                   # the shovel (and a lifted wheel)
+  regularization: 5          # joint accelerations and contact forces
+
+# Gains are natural frequencies (rad/s) and damping ratios of the task-space error dynamics
+# ë + 2ζω ė + ω² e = 0. The torque joints reach the machine through a 30 ms dead time and a
+# 50 ms pressure lag: ω ≈ 2–3 rad/s is what that loop carries with margin.
+base:
+  roll_pitch: {omega: 3.0, zeta: 1.0}
+  height: {omega: 3.0, zeta: 1.0}
+  xy: {omega: 1.5, zeta: 1.0}
+  yaw: {omega: 1.5, zeta: 1.0}
+wheels:
+  xy: {omega: 1.5, zeta: 1.0}
+  yaw: {omega: 2.0, zeta: 1.0}
+  normal_damping: 5.0        # 1/s: damps the contact point's normal velocity (drift of the rolling constraint)
+shovel:
+  position: {omega: 2.0, zeta: 1.0}
+  orientation: {omega: 2.0, zeta: 1.0}
+
+contact:
+  friction_coefficient: 0.5  # below the soils' tan φ (0.58–0.84): margin for the unknown patch
+  min_normal_force: 3000.0   # N: a stance wheel keeps at least this
+limits:
+  horizon_s: 0.2             # joint limits enforced as accelerations that stop within this time
+
+regularization:
+  acceleration_weight: 1.0   # on u̇ (rad/s², m/s²)
+  force_weight: 1.0          # on λ/W (W: the machine's weight): 1 rad/s² ~ 143 kN
+
+# Impedance on the stance legs' torque joints (Section III-C): τ += K (q_ref − q) + D (q̇_ref − q̇),
+# with K = ω² I_j and D = 2ζω I_j, I_j the joint's lightest inertia 1/(M⁻¹)_jj.
+impedance: {omega: 3.0, zeta: 1.0}
+
+# Velocity joints (TURN, EE_ROLL, EE_YAW) and swing limbs: q̇ = q̇_ref + gain (q_ref − q).
+ik:
+  gain: 2.0                  # 1/s
+
+# Wheel speed (eq. 16–17): ω = v_ref/r + kp e_w + ki ∫e_w along the rolling direction.
+wheel_speed:
+  kp: 1.0                    # 1/s (per metre of position error → rad/s: divided by r)
+  ki: 0.2                    # 1/s²
+  integral_limit: 0.5        # m: anti-windup clamp on ∫e_w
+
+# The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
+joint_pd:
+  omega: 3.0
+  zeta: 1.0
+  integral_omega: 1.0        # 1/s: integral action (a machine without a model must find its holding torques)

@@ -1,0 +1,101 @@
+// The control stack's entry point: Controller::tick(measurement, state, reference, t) → Command.
+//
+//   WbcController      whole-body control (HQP over u̇, λ) → torques for the torque joints, plus
+//                      impedance PD on the stance legs; joint-space IK for the velocity joints
+//                      (TURN, EE_ROLL, EE_YAW); encoder-free wheel speed control; the mixer.
+//   JointPdController  the baseline without whole-body control: PID on every torque joint
+//                      around the reference's joint trajectory, the same IK and wheel loop.
+//
+// Both take the base state from an EstimatedState and the joints from the encoders. The wheels
+// have no encoders: their angle never matters to the kinematics used here (the wheel frames do
+// not spin), and their speed is taken as the last command — nothing reads a wheel speed.
+// tick() allocates nothing; its timing is kept per tick.
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "walkex/control/controller_config.hpp"
+#include "walkex/control/mixer.hpp"
+#include "walkex/control/wbc/whole_body_controller.hpp"
+#include "walkex/control/wheel_speed_controller.hpp"
+#include "walkex/interface/estimated_state.hpp"
+#include "walkex/interface/reference.hpp"
+#include "walkex/interface/robot_interface.hpp"
+#include "walkex/model/model.hpp"
+
+namespace walkex::control {
+
+struct TickTiming {
+  double total_us = 0.0;
+  double wbc_us = 0.0;  ///< of which the HQP (per level: WholeBodyController::solver().level(k))
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual void tick(const interface::Measurement& m, const interface::EstimatedState& state,
+                    const interface::ReferencePoint& ref, double t, interface::Command& out) = 0;
+  virtual const char* name() const = 0;
+  const TickTiming& timing() const { return timing_; }
+  /// The configuration the last tick used (base from the estimate, joints from the encoders).
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& u() const { return u_; }
+  const WheelSpeedController& wheelSpeed() const { return wheel_; }
+
+ protected:
+  Controller(const model::Model& model, const ControllerConfig& config);
+  void assembleState(const interface::Measurement& m, const interface::EstimatedState& state,
+                     const interface::ReferencePoint& ref);
+  /// IK velocities for the velocity joints, wheel speeds from the contact points; then the mixer.
+  void finish(const interface::ReferencePoint& ref, const ContactKinematics& contacts, double dt,
+              interface::Command& out);
+
+  const model::Model& model_;
+  ControllerConfig config_;
+  Mixer mixer_;
+  WheelSpeedController wheel_;
+  Eigen::VectorXd q_, u_, torques_, velocities_;
+  std::array<double, interface::kLegs> wheel_speed_{};
+  double last_t_ = -1.0;
+  TickTiming timing_;
+};
+
+class WbcController final : public Controller {
+ public:
+  WbcController(const model::Model& model, const ControllerConfig& config);
+  void tick(const interface::Measurement& m, const interface::EstimatedState& state,
+            const interface::ReferencePoint& ref, double t, interface::Command& out) override;
+  const char* name() const override { return "wbc"; }
+  const WholeBodyController& wbc() const { return wbc_; }
+  /// The terrain normal the controller assumes under each wheel (default +z).
+  void setTerrainNormals(const std::array<Eigen::Vector3d, interface::kLegs>& n) { normals_ = n; }
+
+ private:
+  WholeBodyController wbc_;
+  std::array<Eigen::Vector3d, interface::kLegs> normals_;
+  Eigen::VectorXd stiffness_, damping_;  // impedance per joint
+  std::vector<std::array<int, 3>> leg_joints_;  // torque joints of each leg
+};
+
+class JointPdController final : public Controller {
+ public:
+  JointPdController(const model::Model& model, const ControllerConfig& config);
+  void tick(const interface::Measurement& m, const interface::EstimatedState& state,
+            const interface::ReferencePoint& ref, double t, interface::Command& out) override;
+  const char* name() const override { return "joint-pd"; }
+
+ private:
+  model::Data data_;
+  ContactKinematics contacts_;
+  Eigen::VectorXd kp_, kd_, ki_, integral_;
+  std::array<Eigen::Vector3d, interface::kLegs> normals_;
+};
+
+/// "wbc" or "joint-pd"; throws std::invalid_argument otherwise.
+std::unique_ptr<Controller> makeController(const std::string& name, const model::Model& model,
+                                           const ControllerConfig& config);
+
+}  // namespace walkex::control

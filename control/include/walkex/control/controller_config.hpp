@@ -1,0 +1,44 @@
+// controller.yaml: task priorities and gains of the whole-body controller, its impedance, IK,
+// wheel-speed loop and the joint-pd baseline. Strict parser: errors name file, line and field.
+#pragma once
+
+#include <string>
+
+namespace walkex::control {
+
+/// Second-order task-space error dynamics ë + 2ζω ė + ω² e = 0.
+struct TaskGain {
+  double omega = 1.0;  ///< rad/s
+  double zeta = 1.0;
+  double kp() const { return omega * omega; }
+  double kd() const { return 2.0 * zeta * omega; }
+};
+
+struct ControllerConfig {
+  std::string source;
+  struct Priorities {
+    int physics = 1, base_roll_pitch_height = 2, base_yaw_xy = 3, wheel_yaw = 3, wheel_xy = 3, swing = 4,
+        regularization = 5;
+    int deepest() const;
+  } priorities;
+  TaskGain base_roll_pitch, base_height, base_xy, base_yaw;
+  TaskGain wheel_xy, wheel_yaw;
+  double wheel_normal_damping = 5.0;
+  TaskGain shovel_position, shovel_orientation;
+  double friction_coefficient = 0.5;
+  double min_normal_force = 3000.0;
+  double limit_horizon_s = 0.2;
+  double acceleration_weight = 1.0, force_weight = 1e-4;
+  TaskGain impedance;
+  double ik_gain = 2.0;
+  double wheel_kp = 1.0, wheel_ki = 0.2, wheel_integral_limit = 0.5;
+  TaskGain joint_pd;
+  double joint_pd_integral_omega = 1.0;
+};
+
+ControllerConfig parseControllerConfig(const std::string& yaml_text, const std::string& source);
+ControllerConfig loadControllerConfig(const std::string& path);
+/// assets/heap/controller.yaml
+std::string defaultControllerPath();
+
+}  // namespace walkex::control

@@ -1,0 +1,47 @@
+// Scripted whole-body references (the planner comes with issue [planner]): standing, base
+// posture sines with the wheels kept in place by leg IK, and straight driving with rolling-
+// consistent wheel trajectories and nominal joints. They produce the Reference type the planner
+// will, with every derived field (contact points, their velocities, the shovel) filled from the
+// model's kinematics. Each starts from the measured configuration with the base levelled (its
+// heading kept) and the legs moved so that the wheels stay where they stand.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "walkex/interface/reference.hpp"
+#include "walkex/model/model.hpp"
+
+namespace walkex::control {
+
+struct PostureSine {
+  double height_amplitude = 0.0;  ///< m
+  double roll_amplitude = 0.0;    ///< rad
+  double pitch_amplitude = 0.0;   ///< rad
+  double frequency = 0.1;         ///< Hz
+};
+
+struct StraightDrive {
+  double speed = 0.5;         ///< m/s along the base's initial heading (negative: reverse)
+  double distance = 5.0;      ///< m
+  double acceleration = 0.25; ///< m/s², ramps at both ends
+  double start_delay = 1.0;   ///< s of standing before it starts
+};
+
+/// Stands at q_start for `duration`.
+interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start, double duration,
+                                    double dt, double wheel_radius = 0.6296);
+/// Base height/roll/pitch sines about q_start; the wheels stay where they are (leg IK).
+interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_start,
+                                          const PostureSine& sine, double duration, double dt,
+                                          double wheel_radius = 0.6296);
+/// Drives straight; then stands until `duration`.
+interface::Reference straightDriveReference(const model::Model& model, const Eigen::VectorXd& q_start,
+                                            const StraightDrive& drive, double duration, double dt,
+                                            double wheel_radius = 0.6296);
+
+/// Moves each leg's HAA, HFE and STEER so that its wheel centre reaches `centers[leg]` with the
+/// wheel heading kept (damped Gauss–Newton on the model's Jacobians). Returns the worst residual, m.
+double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
+                  const std::array<Eigen::Vector3d, interface::kLegs>& centers, const Eigen::Vector4d& headings);
+
+}  // namespace walkex::control

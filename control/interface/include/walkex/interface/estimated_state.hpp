@@ -1,0 +1,22 @@
+// The base state the controller consumes every tick: pose and twist with their covariance and
+// health flags. Produced by the state estimator (issue [estimation]); until it lands, by the
+// twin-provided estimate (control/estimation/truth_estimator.hpp: the twin's true base state,
+// delayed like the sensors and with noise added).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace walkex::interface {
+
+struct EstimatedState {
+  double stamp = 0.0;                                        ///< s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();        ///< base origin in I, m
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< base in I
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< base origin, in I, m/s
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero(); ///< ω_IB in B, rad/s
+  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Identity();  ///< [r, φ, v, ω]
+  bool valid = false;
+};
+
+}  // namespace walkex::interface

@@ -1,0 +1,59 @@
+// Whole-body references: what the planner (or a scripted motion) asks the controller to do,
+// time-indexed at the control rate, with the contact schedule.
+//
+// One ReferencePoint holds the full configuration and velocity (base pose and twist, every joint
+// position and velocity, in the model's q / u layout), the wheel contact points and the shovel
+// frame that follow from them, and per leg whether its wheel is in stance. A Reference is a
+// sequence of points at a fixed period; sample(t) interpolates (linearly; the base orientation by
+// slerp) and holds the ends. The planner and the scripted generator both produce this type.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "walkex/model/model.hpp"
+
+namespace walkex::interface {
+
+constexpr int kLegs = 4;  ///< LF, RF, LH, RH, in that order everywhere
+extern const std::array<const char*, kLegs> kLegNames;
+
+struct ReferencePoint {
+  double t = 0.0;
+  Eigen::VectorXd q;  ///< n_q: base position, quaternion (x y z w), joints
+  Eigen::VectorXd u;  ///< n_u: base velocity (I), angular velocity (B), joint velocities
+  std::array<Eigen::Vector3d, kLegs> wheel_position{};  ///< contact point under each wheel, I
+  std::array<Eigen::Vector3d, kLegs> wheel_velocity{};  ///< of that point, I
+  Eigen::Vector3d shovel_position = Eigen::Vector3d::Zero();      ///< SHOVEL frame origin, I
+  Eigen::Quaterniond shovel_orientation = Eigen::Quaterniond::Identity();
+  Eigen::Matrix<double, 6, 1> shovel_twist = Eigen::Matrix<double, 6, 1>::Zero();  ///< [v; ω] in I
+  std::array<bool, kLegs> stance{true, true, true, true};
+
+  explicit ReferencePoint(const model::Model& model = model::Model());
+};
+
+class Reference {
+ public:
+  Reference() = default;
+  /// Points at t0, t0 + dt, … (their t fields are set from the index).
+  Reference(double t0, double dt, std::vector<ReferencePoint> points);
+
+  double startTime() const { return t0_; }
+  double endTime() const { return t0_ + dt_ * (points_.empty() ? 0 : static_cast<double>(points_.size() - 1)); }
+  double period() const { return dt_; }
+  const std::vector<ReferencePoint>& points() const { return points_; }
+  bool empty() const { return points_.empty(); }
+
+  /// Interpolated point at t (held before the start and after the end). `out` must be sized
+  /// for the model (ReferencePoint(model)); nothing is allocated.
+  void sample(double t, ReferencePoint& out) const;
+
+ private:
+  double t0_ = 0.0, dt_ = 0.01;
+  std::vector<ReferencePoint> points_;
+};
+
+}  // namespace walkex::interface

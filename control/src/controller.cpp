@@ -1,0 +1,169 @@
+#include "walkex/control/controller.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+#include "walkex/model/crba.hpp"
+#include "walkex/model/kinematics.hpp"
+
+namespace walkex::control {
+namespace {
+
+constexpr double kWheelRadius = 0.6296;  // HEAP's rim (the twin's WheelGeometry)
+
+double now_us() {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Joint-position difference, wrapped for continuous joints.
+double jointError(const model::Joint& j, double ref, double q) {
+  const double e = ref - q;
+  return j.continuous ? std::atan2(std::sin(e), std::cos(e)) : e;
+}
+
+/// 1/(M⁻¹)_jj at the nominal posture: the lightest inertia each joint can move.
+Eigen::VectorXd lightestInertia(const model::Model& model) {
+  model::Data data(model);
+  model::forwardKinematics(model, data, model.nominalConfiguration());
+  model::massMatrix(model, data);
+  const Eigen::MatrixXd Minv = data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+  Eigen::VectorXd I(model.nJoints());
+  for (const model::Joint& j : model.joints()) I[j.u_index - 6] = 1.0 / Minv(j.u_index, j.u_index);
+  return I;
+}
+
+int legOf(const model::Joint& j) {
+  for (int l = 0; l < interface::kLegs; ++l)
+    if (j.name.rfind(interface::kLegNames[l], 0) == 0) return l;
+  return -1;
+}
+
+}  // namespace
+
+Controller::Controller(const model::Model& model, const ControllerConfig& config)
+    : model_(model), config_(config), mixer_(model),
+      wheel_(WheelSpeedGains{config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, kWheelRadius,
+                             model.joint(model.jointId("LF_WHEEL")).limits.velocity}),
+      q_(model.nominalConfiguration()), u_(Eigen::VectorXd::Zero(model.nu())),
+      torques_(Eigen::VectorXd::Zero(model.nJoints())), velocities_(Eigen::VectorXd::Zero(model.nJoints())) {}
+
+void Controller::assembleState(const interface::Measurement& m, const interface::EstimatedState& s,
+                               const interface::ReferencePoint& ref) {
+  q_.head<3>() = s.position;
+  q_.segment<4>(3) = s.orientation.normalized().coeffs();
+  u_.head<3>() = s.linear_velocity;
+  u_.segment<3>(3) = s.angular_velocity;
+  for (const model::Joint& j : model_.joints()) {
+    const int i = j.u_index - 6;
+    // No encoder (wheels) or a dropped sensor: the reference's position (irrelevant for the
+    // wheels: their frames do not spin) and, for a wheel, the speed last commanded.
+    q_[j.q_index] = std::isfinite(m.joint_position[i]) ? m.joint_position[i] : ref.q[j.q_index];
+    u_[j.u_index] = std::isfinite(m.joint_velocity[i]) ? m.joint_velocity[i] : ref.u[j.u_index];
+  }
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const model::Joint& w = model_.joint(mixer_.wheelJoint(l));
+    u_[w.u_index] = wheel_speed_[l];
+  }
+}
+
+void Controller::finish(const interface::ReferencePoint& ref, const ContactKinematics& contacts, double dt,
+                        interface::Command& out) {
+  for (const model::Joint& j : model_.joints()) {
+    const int i = j.u_index - 6;
+    velocities_[i] = ref.u[j.u_index] + config_.ik_gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
+  }
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const WheelContactKinematics& w = contacts.wheel(l);
+    wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l], ref.stance[l], dt);
+  }
+  mixer_.mix(torques_, velocities_, wheel_speed_, out);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+WbcController::WbcController(const model::Model& model, const ControllerConfig& config)
+    : Controller(model, config), wbc_(model, config, kWheelRadius) {
+  normals_.fill(Eigen::Vector3d::UnitZ());
+  const Eigen::VectorXd I = lightestInertia(model);
+  stiffness_ = config.impedance.kp() * I;
+  damping_ = config.impedance.kd() * I;
+}
+
+void WbcController::tick(const interface::Measurement& m, const interface::EstimatedState& state,
+                         const interface::ReferencePoint& ref, double t, interface::Command& out) {
+  const double t0 = now_us();
+  const double dt = last_t_ < 0.0 ? 0.0 : t - last_t_;
+  last_t_ = t;
+  assembleState(m, state, ref);
+  const double w0 = now_us();
+  if (wbc_.update(q_, u_, ref, normals_)) torques_ = wbc_.jointTorques();
+  timing_.wbc_us = now_us() - w0;
+  // Impedance on stance legs; a swing leg's torque joints follow the IK velocity instead.
+  for (const model::Joint& j : model_.joints()) {
+    const int i = j.u_index - 6;
+    const int leg = legOf(j);
+    if (leg < 0 || !mixer_.isTorqueJoint(i)) continue;
+    const double e = jointError(j, ref.q[j.q_index], q_[j.q_index]);
+    if (ref.stance[leg]) {
+      torques_[i] += stiffness_[i] * e + damping_[i] * (ref.u[j.u_index] - u_[j.u_index]);
+    } else {
+      const double v_ik = ref.u[j.u_index] + config_.ik_gain * e;
+      torques_[i] += damping_[i] * (v_ik - u_[j.u_index]);
+    }
+  }
+  finish(ref, wbc_.contacts(), dt, out);
+  timing_.total_us = now_us() - t0;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+JointPdController::JointPdController(const model::Model& model, const ControllerConfig& config)
+    : Controller(model, config), data_(model), contacts_(model, kWheelRadius) {
+  normals_.fill(Eigen::Vector3d::UnitZ());
+  model::Data d(model);
+  model::forwardKinematics(model, d, model.nominalConfiguration());
+  model::massMatrix(model, d);
+  kp_ = kd_ = ki_ = integral_ = Eigen::VectorXd::Zero(model.nJoints());
+  for (const model::Joint& j : model.joints()) {
+    const int i = j.u_index - 6;
+    const double I = d.M(j.u_index, j.u_index);
+    kp_[i] = config.joint_pd.kp() * I;
+    kd_[i] = config.joint_pd.kd() * I;
+    ki_[i] = config.joint_pd_integral_omega * kp_[i];
+  }
+}
+
+void JointPdController::tick(const interface::Measurement& m, const interface::EstimatedState& state,
+                             const interface::ReferencePoint& ref, double t, interface::Command& out) {
+  const double t0 = now_us();
+  const bool first = last_t_ < 0.0;
+  const double dt = first ? 0.0 : t - last_t_;
+  last_t_ = t;
+  assembleState(m, state, ref);
+  for (const model::Joint& j : model_.joints()) {
+    const int i = j.u_index - 6;
+    if (!mixer_.isTorqueJoint(i)) continue;
+    const double e = jointError(j, ref.q[j.q_index], q_[j.q_index]);
+    // Bumpless start: the integral begins at what the cylinders already hold (pressure sensors).
+    if (first && std::isfinite(m.joint_effort[i]) && ki_[i] > 0.0) integral_[i] = (m.joint_effort[i] - kp_[i] * e) / ki_[i];
+    integral_[i] += e * dt;
+    torques_[i] = kp_[i] * e + kd_[i] * (ref.u[j.u_index] - u_[j.u_index]) + ki_[i] * integral_[i];
+  }
+  model::forwardKinematics(model_, data_, q_, u_);
+  contacts_.update(data_, normals_);
+  timing_.wbc_us = 0.0;
+  finish(ref, contacts_, dt, out);
+  timing_.total_us = now_us() - t0;
+}
+
+std::unique_ptr<Controller> makeController(const std::string& name, const model::Model& model,
+                                           const ControllerConfig& config) {
+  if (name == "wbc") return std::make_unique<WbcController>(model, config);
+  if (name == "joint-pd") return std::make_unique<JointPdController>(model, config);
+  throw std::invalid_argument("--controller: expected 'wbc' or 'joint-pd', got '" + name + "'");
+}
+
+}  // namespace walkex::control

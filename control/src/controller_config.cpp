@@ -1,0 +1,114 @@
+#include "walkex/control/controller_config.hpp"
+
+#include <algorithm>
+
+#include "walkex/model/detail/yaml_read.hpp"
+#include "walkex/model/errors.hpp"
+#include "walkex/model/load.hpp"
+
+namespace walkex::control {
+namespace {
+
+namespace yaml = model::yaml;
+
+struct Reader {
+  const std::string& src;
+  YAML::Node map(const YAML::Node& parent, const char* key, const std::string& el) const {
+    return yaml::requireMap(parent, key, src, el);
+  }
+  double number(const YAML::Node& parent, const char* key, const std::string& el, double lo, double hi) const {
+    return yaml::readNumberIn(parent[key], src, el + "." + key, lo, hi);
+  }
+  TaskGain gain(const YAML::Node& parent, const char* key, const std::string& el) const {
+    const std::string e = el + "." + key;
+    const YAML::Node n = map(parent, key, e);
+    yaml::onlyKeys(n, src, e, {"omega", "zeta"});
+    return {number(n, "omega", e, 0.0, 100.0), number(n, "zeta", e, 0.0, 10.0)};
+  }
+  int level(const YAML::Node& parent, const char* key) const {
+    const double v = number(parent, key, "priorities", 1, 10);
+    if (v != static_cast<int>(v))
+      model::throwModelError(src, yaml::lineOf(parent[key]), std::string("priorities.") + key, "expected an integer level");
+    return static_cast<int>(v);
+  }
+};
+
+}  // namespace
+
+int ControllerConfig::Priorities::deepest() const {
+  return std::max({physics, base_roll_pitch_height, base_yaw_xy, wheel_yaw, wheel_xy, swing, regularization});
+}
+
+ControllerConfig parseControllerConfig(const std::string& text, const std::string& src) {
+  const YAML::Node root = yaml::loadDocument(text, src);
+  if (!root.IsMap()) model::throwModelError(src, 0, "document", "expected a map");
+  yaml::onlyKeys(root, src, "", {"priorities", "base", "wheels", "shovel", "contact", "limits", "regularization",
+                                 "impedance", "ik", "wheel_speed", "joint_pd"});
+  const Reader r{src};
+  ControllerConfig c;
+  c.source = src;
+  const YAML::Node p = r.map(root, "priorities", "priorities");
+  yaml::onlyKeys(p, src, "priorities", {"physics", "base_roll_pitch_height", "base_yaw_xy", "wheel_yaw", "wheel_xy",
+                                         "swing", "regularization"});
+  c.priorities.physics = r.level(p, "physics");
+  c.priorities.base_roll_pitch_height = r.level(p, "base_roll_pitch_height");
+  c.priorities.base_yaw_xy = r.level(p, "base_yaw_xy");
+  c.priorities.wheel_yaw = r.level(p, "wheel_yaw");
+  c.priorities.wheel_xy = r.level(p, "wheel_xy");
+  c.priorities.swing = r.level(p, "swing");
+  c.priorities.regularization = r.level(p, "regularization");
+  if (c.priorities.physics != 1)
+    model::throwModelError(src, yaml::lineOf(p["physics"]), "priorities.physics",
+                           "expected 1: the equations of motion, contacts and limits must stay on top");
+
+  const YAML::Node b = r.map(root, "base", "base");
+  yaml::onlyKeys(b, src, "base", {"roll_pitch", "height", "xy", "yaw"});
+  c.base_roll_pitch = r.gain(b, "roll_pitch", "base");
+  c.base_height = r.gain(b, "height", "base");
+  c.base_xy = r.gain(b, "xy", "base");
+  c.base_yaw = r.gain(b, "yaw", "base");
+  const YAML::Node w = r.map(root, "wheels", "wheels");
+  yaml::onlyKeys(w, src, "wheels", {"xy", "yaw", "normal_damping"});
+  c.wheel_xy = r.gain(w, "xy", "wheels");
+  c.wheel_yaw = r.gain(w, "yaw", "wheels");
+  c.wheel_normal_damping = r.number(w, "normal_damping", "wheels", 0.0, 1000.0);
+  const YAML::Node s = r.map(root, "shovel", "shovel");
+  yaml::onlyKeys(s, src, "shovel", {"position", "orientation"});
+  c.shovel_position = r.gain(s, "position", "shovel");
+  c.shovel_orientation = r.gain(s, "orientation", "shovel");
+  const YAML::Node ct = r.map(root, "contact", "contact");
+  yaml::onlyKeys(ct, src, "contact", {"friction_coefficient", "min_normal_force"});
+  c.friction_coefficient = r.number(ct, "friction_coefficient", "contact", 0.01, 2.0);
+  c.min_normal_force = r.number(ct, "min_normal_force", "contact", 0.0, 1e6);
+  const YAML::Node l = r.map(root, "limits", "limits");
+  yaml::onlyKeys(l, src, "limits", {"horizon_s"});
+  c.limit_horizon_s = r.number(l, "horizon_s", "limits", 0.001, 10.0);
+  const YAML::Node rg = r.map(root, "regularization", "regularization");
+  yaml::onlyKeys(rg, src, "regularization", {"acceleration_weight", "force_weight"});
+  c.acceleration_weight = r.number(rg, "acceleration_weight", "regularization", 1e-9, 1e9);
+  c.force_weight = r.number(rg, "force_weight", "regularization", 1e-12, 1e9);
+  const YAML::Node imp = r.map(root, "impedance", "impedance");
+  yaml::onlyKeys(imp, src, "impedance", {"omega", "zeta"});
+  c.impedance = {r.number(imp, "omega", "impedance", 0.0, 100.0), r.number(imp, "zeta", "impedance", 0.0, 10.0)};
+  const YAML::Node ik = r.map(root, "ik", "ik");
+  yaml::onlyKeys(ik, src, "ik", {"gain"});
+  c.ik_gain = r.number(ik, "gain", "ik", 0.0, 100.0);
+  const YAML::Node ws = r.map(root, "wheel_speed", "wheel_speed");
+  yaml::onlyKeys(ws, src, "wheel_speed", {"kp", "ki", "integral_limit"});
+  c.wheel_kp = r.number(ws, "kp", "wheel_speed", 0.0, 100.0);
+  c.wheel_ki = r.number(ws, "ki", "wheel_speed", 0.0, 100.0);
+  c.wheel_integral_limit = r.number(ws, "integral_limit", "wheel_speed", 0.0, 100.0);
+  const YAML::Node jp = r.map(root, "joint_pd", "joint_pd");
+  yaml::onlyKeys(jp, src, "joint_pd", {"omega", "zeta", "integral_omega"});
+  c.joint_pd = {r.number(jp, "omega", "joint_pd", 0.0, 100.0), r.number(jp, "zeta", "joint_pd", 0.0, 10.0)};
+  c.joint_pd_integral_omega = r.number(jp, "integral_omega", "joint_pd", 0.0, 100.0);
+  return c;
+}
+
+ControllerConfig loadControllerConfig(const std::string& path) {
+  return parseControllerConfig(yaml::readFileText(path), path);
+}
+
+std::string defaultControllerPath() { return model::assetPath("heap/controller.yaml"); }
+
+}  // namespace walkex::control

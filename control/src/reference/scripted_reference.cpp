@@ -1,0 +1,189 @@
+#include "walkex/control/reference/scripted_reference.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include "walkex/model/configuration.hpp"
+#include "walkex/model/data.hpp"
+#include "walkex/model/jacobians.hpp"
+#include "walkex/model/kinematics.hpp"
+
+namespace walkex::control {
+namespace {
+
+std::array<int, interface::kLegs> wheelFrames(const model::Model& model) {
+  std::array<int, interface::kLegs> f{};
+  for (int l = 0; l < interface::kLegs; ++l) f[l] = model.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+  return f;
+}
+
+double heading(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+/// u from consecutive configurations (central differences inside, one-sided at the ends), then
+/// the contact points, their velocities and the shovel from the kinematics.
+interface::Reference finish(const model::Model& model, std::vector<interface::ReferencePoint> pts, double dt,
+                            double radius) {
+  const int n = static_cast<int>(pts.size());
+  Eigen::VectorXd du(model.nu());
+  for (int k = 0; k < n; ++k) {
+    const int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
+    if (a == b) {
+      pts[k].u.setZero();
+      continue;
+    }
+    model::difference(model, pts[a].q, pts[b].q, du);
+    pts[k].u = du / (dt * (b - a));
+  }
+  model::Data data(model);
+  const auto frames = wheelFrames(model);
+  const int shovel = model.frameId("SHOVEL");
+  for (auto& p : pts) {
+    model::forwardKinematics(model, data, p.q, p.u);
+    for (int l = 0; l < interface::kLegs; ++l) {
+      const int f = frames[l];
+      const model::Vector6d v = model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned);
+      const Eigen::Vector3d d(0.0, 0.0, -radius);  // flat-ground plan: straight below the centre
+      p.wheel_position[l] = data.p_frame[f] + d;
+      p.wheel_velocity[l] = v.head<3>() + v.tail<3>().cross(d);
+    }
+    p.shovel_position = data.p_frame[shovel];
+    p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
+    p.shovel_twist = model::frameVelocity(model, data, shovel, model::ReferenceFrame::kWorldAligned);
+  }
+  return interface::Reference(0.0, dt, std::move(pts));
+}
+
+int samples(double duration, double dt) { return static_cast<int>(std::lround(duration / dt)) + 1; }
+
+/// The plan's start: the measured configuration with the base levelled (its heading kept) and
+/// the legs moved so that the wheels stay where they stand.
+Eigen::VectorXd levelled(const model::Model& model, const Eigen::VectorXd& q_start) {
+  model::Data data(model);
+  model::forwardKinematics(model, data, q_start);
+  const auto frames = wheelFrames(model);
+  std::array<Eigen::Vector3d, interface::kLegs> centers;
+  Eigen::Vector4d headings;
+  for (int l = 0; l < interface::kLegs; ++l) {
+    centers[l] = data.p_frame[frames[l]];
+    headings[l] = heading(data.R_frame[frames[l]]);
+  }
+  const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
+  Eigen::VectorXd q = q_start;
+  q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(heading(q0.toRotationMatrix()), Eigen::Vector3d::UnitZ())).coeffs();
+  solveLegIk(model, q, centers, headings);
+  return q;
+}
+
+}  // namespace
+
+double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::array<Eigen::Vector3d, interface::kLegs>& centers,
+                  const Eigen::Vector4d& headings) {
+  model::Data data(model);
+  model::Matrix6Xd J(6, model.nu());
+  const auto frames = wheelFrames(model);
+  double worst = 0.0;
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const std::string leg = interface::kLegNames[l];
+    const int cols[3] = {model.joint(model.jointId(leg + "_HAA")).u_index, model.joint(model.jointId(leg + "_HFE")).u_index,
+                         model.joint(model.jointId(leg + "_STEER")).u_index};
+    const int qi[3] = {model.joint(model.jointId(leg + "_HAA")).q_index, model.joint(model.jointId(leg + "_HFE")).q_index,
+                       model.joint(model.jointId(leg + "_STEER")).q_index};
+    double residual = 0.0;
+    for (int it = 0; it < 30; ++it) {
+      model::forwardKinematics(model, data, q);
+      const Eigen::Vector3d e_p = centers[l] - data.p_frame[frames[l]];
+      const double e_y = std::remainder(headings[l] - heading(data.R_frame[frames[l]]), 2.0 * M_PI);
+      Eigen::Vector4d e;
+      e << e_p, 0.3 * e_y;  // a heading error of 1 rad weighs like 0.3 m
+      residual = e_p.norm();
+      if (e.norm() < 1e-10) break;
+      model::frameJacobian(model, data, frames[l], model::ReferenceFrame::kWorldAligned, J);
+      Eigen::Matrix<double, 4, 3> A;
+      for (int c = 0; c < 3; ++c) {
+        A.block<3, 1>(0, c) = J.block<3, 1>(0, cols[c]);
+        A(3, c) = 0.3 * J(5, cols[c]);
+      }
+      const Eigen::Matrix3d H = A.transpose() * A + 1e-8 * Eigen::Matrix3d::Identity();
+      const Eigen::Vector3d dq = H.lu().solve(A.transpose() * e);
+      for (int c = 0; c < 3; ++c) q[qi[c]] += dq[c];
+    }
+    worst = std::max(worst, residual);
+  }
+  return worst;
+}
+
+interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start, double duration, double dt,
+                                    double wheel_radius) {
+  std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
+  const Eigen::VectorXd q_level = levelled(model, q_start);
+  for (auto& p : pts) p.q = q_level;
+  return finish(model, std::move(pts), dt, wheel_radius);
+}
+
+interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_measured,
+                                          const PostureSine& s, double duration, double dt, double wheel_radius) {
+  const Eigen::VectorXd q_start = levelled(model, q_measured);
+  model::Data data(model);
+  model::forwardKinematics(model, data, q_start);
+  const auto frames = wheelFrames(model);
+  std::array<Eigen::Vector3d, interface::kLegs> centers;
+  Eigen::Vector4d headings;
+  for (int l = 0; l < interface::kLegs; ++l) {
+    centers[l] = data.p_frame[frames[l]];
+    headings[l] = heading(data.R_frame[frames[l]]);
+  }
+  const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
+  std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
+  Eigen::VectorXd q = q_start;
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const double w = std::sin(2.0 * M_PI * s.frequency * t);
+    q[2] = q_start[2] + s.height_amplitude * w;
+    const Eigen::Quaterniond tilt = Eigen::AngleAxisd(s.roll_amplitude * w, Eigen::Vector3d::UnitX()) *
+                                    Eigen::AngleAxisd(s.pitch_amplitude * w, Eigen::Vector3d::UnitY()) * q0;
+    q.segment<4>(3) = tilt.coeffs();
+    solveLegIk(model, q, centers, headings);  // warm-started from the previous sample
+    pts[k].q = q;
+  }
+  return finish(model, std::move(pts), dt, wheel_radius);
+}
+
+interface::Reference straightDriveReference(const model::Model& model, const Eigen::VectorXd& q_measured,
+                                            const StraightDrive& d, double duration, double dt, double wheel_radius) {
+  const Eigen::VectorXd q_start = levelled(model, q_measured);
+  const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
+  const Eigen::Vector3d ahead = q0.toRotationMatrix().col(0);
+  const Eigen::Vector3d forward = Eigen::Vector3d(ahead.x(), ahead.y(), 0.0).normalized() * (d.speed >= 0 ? 1.0 : -1.0);
+  const double v = std::abs(d.speed), a = d.acceleration;
+  // Trapezoid (or triangle when the distance is short).
+  const double t_ramp = std::min(v / a, std::sqrt(d.distance / a));
+  const double v_peak = a * t_ramp;
+  const double t_cruise = std::max(0.0, (d.distance - a * t_ramp * t_ramp) / v_peak);
+  const auto travelled = [&](double t) {
+    t -= d.start_delay;
+    if (t <= 0) return 0.0;
+    if (t < t_ramp) return 0.5 * a * t * t;
+    const double s1 = 0.5 * a * t_ramp * t_ramp;
+    if (t < t_ramp + t_cruise) return s1 + v_peak * (t - t_ramp);
+    const double tb = std::min(t - t_ramp - t_cruise, t_ramp);
+    return s1 + v_peak * t_cruise + v_peak * tb - 0.5 * a * tb * tb;
+  };
+  std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
+  const double sign = d.speed >= 0 ? 1.0 : -1.0;
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const double s = travelled(static_cast<double>(k) * dt);
+    Eigen::VectorXd q = q_start;
+    q.head<3>() += s * forward;
+    for (const char* leg : interface::kLegNames) {  // rolling: spin = distance / r
+      const model::Joint& w = model.joint(model.jointId(std::string(leg) + "_WHEEL"));
+      q[w.q_index] = q_start[w.q_index] + sign * s / wheel_radius;
+    }
+    pts[k].q = q;
+  }
+  return finish(model, std::move(pts), dt, wheel_radius);
+}
+
+}  // namespace walkex::control

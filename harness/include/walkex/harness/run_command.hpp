@@ -1,0 +1,24 @@
+// `walkex run <scenario.yaml> [--controller wbc|joint-pd] [--out DIR]`: terrain + twin + scripted
+// reference + controller in closed loop. Writes log.csv (one row per control tick) and run.json
+// (`passed`, `failures`, `metrics`; thresholds from the scenario's `pass`).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace walkex::harness {
+
+struct RunCommand {
+  std::string scenario_path;
+  std::string controller = "wbc";
+  std::string out_dir = "run_out";
+  bool progress = false;  ///< a line per simulated 10 s on stderr
+};
+
+/// Runs it; returns run.json's content. Throws on bad inputs (nothing written then).
+nlohmann::json runScenario(const RunCommand& cmd);
+/// For the CLI: runs and returns a one-paragraph summary.
+std::string runCommandSummary(const RunCommand& cmd, bool& passed);
+
+}  // namespace walkex::harness

@@ -1,0 +1,22 @@
+// How a run starts: the machine at the nominal posture dropped onto the truth terrain (wheels
+// just touching), settled for 2 s in the bare simulation under a stiff joint hold, so the twin
+// can start with its actuators already holding the machine (a machine that is standing, not one
+// being switched on in mid-air).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "walkex/model/model.hpp"
+#include "walkex/terrain/generate.hpp"
+
+namespace walkex::harness {
+
+struct StandingStart {
+  Eigen::VectorXd q_dropped;  ///< nominal posture with the lowest wheel touching
+  Eigen::VectorXd q;          ///< after settling
+  Eigen::VectorXd efforts;    ///< per joint: what the hold applies at rest
+};
+
+StandingStart settleStanding(const model::Model& model, const terrain::Terrain& terrain, double wheel_radius = 0.6296);
+
+}  // namespace walkex::harness

@@ -1,0 +1,28 @@
+#include "output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace walkex::harness {
+
+void writeAtomically(const std::string& path, const std::string& text) {
+  {
+    std::ofstream o(path + ".tmp");
+    o << text;
+    if (!o) throw std::runtime_error(path + ": write failed");
+  }
+  std::filesystem::rename(path + ".tmp", path);
+}
+
+Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+}
+
+Eigen::Vector3d baseRollPitchYaw(const Eigen::VectorXd& q) {
+  return rollPitchYaw(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix());
+}
+
+}  // namespace walkex::harness

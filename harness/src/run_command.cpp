@@ -1,0 +1,148 @@
+#include "walkex/harness/run_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "output.hpp"
+#include "run_metrics.hpp"
+#include "walkex/control/controller.hpp"
+#include "walkex/control/estimation/truth_estimator.hpp"
+#include "walkex/control/reference/scripted_reference.hpp"
+#include "walkex/harness/scenario.hpp"
+#include "walkex/harness/standing_start.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/terrain/generate.hpp"
+#include "walkex/twin/twin_interface.hpp"
+
+namespace walkex::harness {
+namespace {
+
+interface::Reference makeReference(const model::Model& model, const Scenario& s, const Eigen::VectorXd& q0) {
+  const double dt = 1.0 / s.control_rate_hz;
+  switch (s.motion) {
+    case Scenario::Motion::kStand: return control::standReference(model, q0, s.duration_s, dt);
+    case Scenario::Motion::kPostureSine: return control::postureSineReference(model, q0, s.sine, s.duration_s, dt);
+    case Scenario::Motion::kDriveStraight: return control::straightDriveReference(model, q0, s.drive, s.duration_s, dt);
+  }
+  throw std::logic_error("unknown motion");
+}
+
+}  // namespace
+
+nlohmann::json runScenario(const RunCommand& cmd) {
+  const Scenario sc = loadScenario(cmd.scenario_path);
+  for (const auto& [key, value] : sc.pass_max) {
+    const auto& names = RunMetrics::names();
+    if (std::find(names.begin(), names.end(), key) == names.end())
+      throw std::invalid_argument(sc.source + ": pass." + key + ": unknown metric (see docs/harness.md)");
+  }
+  const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
+  const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
+  const control::ControllerConfig config = control::loadControllerConfig(control::defaultControllerPath());
+  auto controller = control::makeController(cmd.controller, model, config);
+  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
+
+  const StandingStart start = settleStanding(model, terrain);
+  // The plan starts where the machine stands; it knows nothing of the terrain's details.
+  const interface::Reference reference = makeReference(model, sc, start.q);
+
+  twin::TwinOptions options;
+  options.sensors.seed = sc.seed;
+  twin::TwinInterface twin(model, machine, terrain, options);
+  twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  control::TruthEstimatorOptions eo;
+  eo.seed = sc.seed + 1000;
+  control::TruthEstimator estimator(eo);
+
+  interface::Measurement m(model);
+  interface::Command command(model);
+  interface::ReferencePoint ref(model);
+  RunMetrics metrics(model);
+  std::ostringstream log;
+  log << "time_s,base_x_m,base_y_m,base_z_m,roll_rad,pitch_rad,yaw_rad,ref_x_m,ref_y_m,ref_z_m,ref_roll_rad,ref_pitch_rad,"
+         "ref_yaw_rad,tick_us,wbc_us";
+  for (const model::Joint& j : model.joints()) log << ",q_" << j.name;
+  for (const model::Joint& j : model.joints()) log << ",cmd_" << j.name;
+  for (const char* l : interface::kLegNames) log << ",stance_" << l << ",fn_" << l << "_n";
+  log << "\n";
+  const double period = 1.0 / sc.control_rate_hz;
+  const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
+  const auto wall0 = std::chrono::steady_clock::now();
+  char row[512];
+  for (int k = 0; k < ticks; ++k) {
+    const double t = twin.time();
+    twin.read(m);
+    const interface::EstimatedState& est = estimator.update(m);
+    reference.sample(t, ref);
+    controller->tick(m, est, ref, t, command);
+    twin.write(command);
+    twin.advance(period);
+    metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us);
+    const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q), rpy_ref = baseRollPitchYaw(ref.q);
+    std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f", t,
+                  m.true_q[0], m.true_q[1], m.true_q[2], rpy.x(), rpy.y(), rpy.z(), ref.q[0], ref.q[1], ref.q[2],
+                  rpy_ref.x(), rpy_ref.y(), rpy_ref.z(), controller->timing().total_us, controller->timing().wbc_us);
+    log << row;
+    for (const model::Joint& j : model.joints()) log << "," << m.true_q[j.q_index];
+    for (int i = 0; i < model.nJoints(); ++i) log << "," << command.value[i];
+    for (int l = 0; l < interface::kLegs; ++l)
+      log << "," << ref.stance[l] << "," << twin.simulation().wheelContact(l).normal_force;
+    log << "\n";
+    if (cmd.progress && k > 0 && k % static_cast<int>(10 * sc.control_rate_hz) == 0)
+      std::cerr << "walkex run: " << sc.name << ": " << t << " / " << sc.duration_s << " s\n";
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  nlohmann::json run;
+  run["command"] = "run";
+  run["scenario"] = sc.source;
+  run["controller"] = controller->name();
+  run["seed"] = sc.seed;
+  run["duration_s"] = sc.duration_s;
+  run["control_rate_hz"] = sc.control_rate_hz;
+  run["estimator"] = "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
+  run["metrics"] = metrics.finish(twin.simulation().crashed(), sc.duration_s, wall);
+  nlohmann::json failures = nlohmann::json::array();
+  if (run["metrics"]["fell"].get<bool>()) failures.push_back("fell: the machine tipped over or its body hit the ground");
+  for (const auto& [key, limit] : sc.pass_max) {
+    const double v = run["metrics"][key].get<double>();
+    if (!(v <= limit)) failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
+  }
+  run["passed"] = failures.empty();
+  run["failures"] = failures;
+
+  std::filesystem::create_directories(cmd.out_dir);
+  const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
+  writeAtomically(out("log.csv"), log.str());
+  writeAtomically(out("run.json"), run.dump(2) + "\n");
+  return run;
+}
+
+std::string runCommandSummary(const RunCommand& cmd, bool& passed) {
+  const nlohmann::json run = runScenario(cmd);
+  passed = run["passed"].get<bool>();
+  const auto& m = run["metrics"];
+  std::ostringstream os;
+  os << run["scenario"].get<std::string>() << " with " << run["controller"].get<std::string>() << ": "
+     << (passed ? "PASSED" : "FAILED") << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  roll max %.2f°, pitch max %.2f°, height err RMS %.3f m, xy err RMS %.3f m, attitude err max %.2f°\n"
+                "  tick median %.3f ms, p99 %.3f ms, max %.3f ms; %.1f× real time\n",
+                m["base_roll_max_deg"].get<double>(), m["base_pitch_max_deg"].get<double>(),
+                m["base_height_err_rms_m"].get<double>(), m["base_xy_err_rms_m"].get<double>(),
+                m["base_attitude_err_max_deg"].get<double>(), m["controller_tick_ms_median"].get<double>(),
+                m["controller_tick_ms_p99"].get<double>(), m["controller_tick_ms_max"].get<double>(),
+                m["realtime_factor"].get<double>());
+  os << line;
+  for (const auto& f : run["failures"]) os << "  failure: " << f.get<std::string>() << "\n";
+  os << "  → " << cmd.out_dir << "/\n";
+  return os.str();
+}
+
+}  // namespace walkex::harness

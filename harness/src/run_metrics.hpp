@@ -1,0 +1,43 @@
+// The metrics of a closed-loop run, accumulated tick by tick from the twin's truth against the
+// reference: attitude, tracking errors, stability margin, wheel slip, timing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "walkex/interface/reference.hpp"
+#include "walkex/model/data.hpp"
+#include "walkex/model/model.hpp"
+
+namespace walkex::harness {
+
+class RunMetrics {
+ public:
+  explicit RunMetrics(const model::Model& model, double wheel_radius = 0.6296);
+  /// One control tick: true state (q, u), the reference point, the controller's tick time.
+  void add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref, double dt,
+           double tick_us);
+  /// All metrics (names as in docs/harness.md); `crashed` from the twin, wall time of the run.
+  nlohmann::json finish(bool crashed, double simulated_s, double wall_s) const;
+  static const std::vector<std::string>& names();
+
+ private:
+  const model::Model& model_;
+  double radius_;
+  model::Data data_;
+  std::vector<int> wheel_frames_;
+  int lf_hfe_;
+  int n_ = 0;
+  Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();
+  double roll_max_ = 0, pitch_max_ = 0, roll_sq_ = 0, pitch_sq_ = 0, roll_err_sq_ = 0, pitch_err_sq_ = 0;
+  double attitude_err_max_ = 0, height_err_sq_ = 0, xy_err_sq_ = 0, yaw_err_sq_ = 0, wheel_xy_sq_ = 0;
+  double drift_max_ = 0, margin_min_ = 1e9, xy_err_final_ = 0;
+  double lf_hfe_min_ = 1e9, lf_hfe_max_ = -1e9;
+  std::vector<double> lateral_, longitudinal_;
+  std::vector<double> ticks_;
+};
+
+}  // namespace walkex::harness

@@ -1,0 +1,71 @@
+#include "walkex/harness/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "walkex/model/detail/yaml_read.hpp"
+#include "walkex/model/errors.hpp"
+
+namespace walkex::harness {
+namespace {
+
+namespace yaml = model::yaml;
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  const YAML::Node root = yaml::loadDocument(yaml::readFileText(path), path);
+  if (!root.IsMap()) model::throwModelError(path, 0, "document", "expected a map");
+  yaml::onlyKeys(root, path, "", {"terrain", "seed", "duration_s", "control_rate_hz", "reference", "pass"});
+  Scenario s;
+  s.source = path;
+  s.name = std::filesystem::path(path).stem().string();
+  if (!root["terrain"] || !root["terrain"].IsScalar())
+    model::throwModelError(path, yaml::lineOf(root), "terrain", "expected the path of a terrain spec");
+  const std::filesystem::path terrain(root["terrain"].Scalar());
+  s.terrain_path = (terrain.is_absolute() ? terrain : std::filesystem::path(path).parent_path() / terrain).lexically_normal().string();
+  if (root["seed"]) s.seed = static_cast<std::uint64_t>(yaml::readNumberIn(root["seed"], path, "seed", 0, 1e15));
+  s.duration_s = yaml::readNumberIn(root["duration_s"], path, "duration_s", 0.01, 1e5);
+  if (root["control_rate_hz"]) s.control_rate_hz = yaml::readNumberIn(root["control_rate_hz"], path, "control_rate_hz", 1, 1000);
+
+  const YAML::Node ref = yaml::requireMap(root, "reference", path, "reference");
+  if (!ref["type"] || !ref["type"].IsScalar())
+    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine or drive_straight");
+  const std::string type = ref["type"].Scalar();
+  const auto num = [&](const char* key, double lo, double hi) {
+    return yaml::readNumberIn(ref[key], path, std::string("reference.") + key, lo, hi);
+  };
+  constexpr double kDeg = M_PI / 180.0;
+  if (type == "stand") {
+    yaml::onlyKeys(ref, path, "reference", {"type"});
+    s.motion = Scenario::Motion::kStand;
+  } else if (type == "posture_sine") {
+    yaml::onlyKeys(ref, path, "reference",
+                   {"type", "height_amplitude_m", "roll_amplitude_deg", "pitch_amplitude_deg", "frequency_hz"});
+    s.motion = Scenario::Motion::kPostureSine;
+    s.sine.height_amplitude = num("height_amplitude_m", 0, 0.5);
+    s.sine.roll_amplitude = num("roll_amplitude_deg", 0, 15) * kDeg;
+    s.sine.pitch_amplitude = num("pitch_amplitude_deg", 0, 15) * kDeg;
+    s.sine.frequency = num("frequency_hz", 0.001, 2);
+  } else if (type == "drive_straight") {
+    yaml::onlyKeys(ref, path, "reference", {"type", "speed_mps", "distance_m", "acceleration_mps2", "start_delay_s"});
+    s.motion = Scenario::Motion::kDriveStraight;
+    s.drive.speed = num("speed_mps", -2.8, 2.8);
+    s.drive.distance = num("distance_m", 0, 1000);
+    s.drive.acceleration = num("acceleration_mps2", 0.01, 5);
+    s.drive.start_delay = num("start_delay_s", 0, 1000);
+  } else {
+    model::throwModelError(path, yaml::lineOf(ref["type"]), "reference.type",
+                           "expected stand, posture_sine or drive_straight, got '" + type + "'");
+  }
+  if (const YAML::Node pass = root["pass"]) {
+    if (!pass.IsMap()) model::throwModelError(path, yaml::lineOf(pass), "pass", "expected a map of metric → largest passing value");
+    for (const auto& kv : pass) {
+      const std::string key = kv.first.as<std::string>();
+      s.pass_max[key] = yaml::readNumber(kv.second, path, "pass." + key);
+    }
+  }
+  return s;
+}
+
+}  // namespace walkex::harness
