@@ -17,8 +17,8 @@ priorities:
 # ë + 2ζω ė + ω² e = 0. The torque joints reach the machine through a 30 ms dead time and a
 # 50 ms pressure lag: ω ≈ 2–3 rad/s is what that loop carries with margin.
 base:
-  roll_pitch: {omega: 3.0, zeta: 1.0}
-  height: {omega: 3.0, zeta: 1.0}
+  roll_pitch: {omega: 3.0, zeta: 1.0, integral: 2.0}
+  height: {omega: 3.0, zeta: 1.0, integral: 2.0}
   xy: {omega: 1.5, zeta: 1.0}
   yaw: {omega: 1.5, zeta: 1.0}
 wheels:
@@ -49,9 +49,9 @@ ik:
 
 # Wheel speed (eq. 16–17): ω = v_ref/r + kp e_w + ki ∫e_w along the rolling direction.
 wheel_speed:
-  kp: 1.0                    # 1/s (per metre of position error → rad/s: divided by r)
-  ki: 0.2                    # 1/s²
-  integral_limit: 0.5        # m: anti-windup clamp on ∫e_w
+  kp: 4.0                    # 1/s (per metre of position error → rad/s: divided by r)
+  ki: 1.0                    # 1/s²: the valve map's dead band and shape are unknown: the integral finds them
+  integral_limit: 1.0        # m·s: anti-windup clamp on ∫e_w
 
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:

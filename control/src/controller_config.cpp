@@ -22,8 +22,10 @@ struct Reader {
   TaskGain gain(const YAML::Node& parent, const char* key, const std::string& el) const {
     const std::string e = el + "." + key;
     const YAML::Node n = map(parent, key, e);
-    yaml::onlyKeys(n, src, e, {"omega", "zeta"});
-    return {number(n, "omega", e, 0.0, 100.0), number(n, "zeta", e, 0.0, 10.0)};
+    yaml::onlyKeys(n, src, e, {"omega", "zeta", "integral"});
+    TaskGain g{number(n, "omega", e, 0.0, 100.0), number(n, "zeta", e, 0.0, 10.0)};
+    if (n["integral"]) g.integral = number(n, "integral", e, 0.0, 100.0);
+    return g;
   }
   int level(const YAML::Node& parent, const char* key) const {
     const double v = number(parent, key, "priorities", 1, 10);

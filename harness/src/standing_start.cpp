@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/crba.hpp"
 #include "walkex/model/data.hpp"
@@ -23,21 +24,26 @@ StandingStart settleStanding(const model::Model& model, const terrain::Terrain& 
   s.q_dropped[2] = lowest;
 
   // Stiff hold (1 kHz, no actuator dynamics): what it applies at rest is what the legs carry.
+  // Settled once at the nominal posture, the base tilts by the wheels' unequal sinkage (≈ 0.2°);
+  // the second settling holds the levelled posture found from the first.
   twin::Simulation sim(model, t);
-  sim.setState(s.q_dropped, Eigen::VectorXd::Zero(model.nu()));
   model::massMatrix(model, data);
-  Eigen::VectorXd qs, us;
+  Eigen::VectorXd qs, us, target = s.q_dropped;
   s.efforts = Eigen::VectorXd::Zero(model.nJoints());
-  for (int k = 0; k < 2000; ++k) {
-    sim.state(qs, us);
-    for (const model::Joint& j : model.joints()) {
-      const double mkk = data.M(j.u_index, j.u_index);
-      s.efforts[j.u_index - 6] = 1600.0 * mkk * (s.q_dropped[j.q_index] - qs[j.q_index]) - 80.0 * mkk * us[j.u_index];
+  for (int pass = 0; pass < 2; ++pass) {
+    sim.setState(pass == 0 ? s.q_dropped : qs, Eigen::VectorXd::Zero(model.nu()));
+    for (int k = 0; k < 2000; ++k) {
+      sim.state(qs, us);
+      for (const model::Joint& j : model.joints()) {
+        const double mkk = data.M(j.u_index, j.u_index);
+        s.efforts[j.u_index - 6] = 1600.0 * mkk * (target[j.q_index] - qs[j.q_index]) - 80.0 * mkk * us[j.u_index];
+      }
+      sim.setJointEfforts(s.efforts);
+      sim.step();
     }
-    sim.setJointEfforts(s.efforts);
-    sim.step();
+    sim.state(qs, us);
+    target = control::levelledConfiguration(model, qs);
   }
-  sim.state(qs, us);
   s.q = qs;
   return s;
 }

@@ -87,7 +87,7 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, co
     s.stamp = sim_.time();
     s.q = q;
     s.u = u;
-    s.effort = Eigen::VectorXd::Zero(model_.nJoints());
+    s.effort = pressure_;  // the held pressures are what the sensors read from the start
     s.specific_force = -(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix().transpose() * model_.gravity());
   }
   next_gnss_ = sim_.time();

@@ -58,9 +58,9 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
 
 int samples(double duration, double dt) { return static_cast<int>(std::lround(duration / dt)) + 1; }
 
-/// The plan's start: the measured configuration with the base levelled (its heading kept) and
-/// the legs moved so that the wheels stay where they stand.
-Eigen::VectorXd levelled(const model::Model& model, const Eigen::VectorXd& q_start) {
+}  // namespace
+
+Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start) {
   model::Data data(model);
   model::forwardKinematics(model, data, q_start);
   const auto frames = wheelFrames(model);
@@ -76,8 +76,6 @@ Eigen::VectorXd levelled(const model::Model& model, const Eigen::VectorXd& q_sta
   solveLegIk(model, q, centers, headings);
   return q;
 }
-
-}  // namespace
 
 double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::array<Eigen::Vector3d, interface::kLegs>& centers,
                   const Eigen::Vector4d& headings) {
@@ -118,14 +116,14 @@ double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::arra
 interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start, double duration, double dt,
                                     double wheel_radius) {
   std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
-  const Eigen::VectorXd q_level = levelled(model, q_start);
+  const Eigen::VectorXd q_level = levelledConfiguration(model, q_start);
   for (auto& p : pts) p.q = q_level;
   return finish(model, std::move(pts), dt, wheel_radius);
 }
 
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_measured,
                                           const PostureSine& s, double duration, double dt, double wheel_radius) {
-  const Eigen::VectorXd q_start = levelled(model, q_measured);
+  const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
   model::Data data(model);
   model::forwardKinematics(model, data, q_start);
   const auto frames = wheelFrames(model);
@@ -153,7 +151,7 @@ interface::Reference postureSineReference(const model::Model& model, const Eigen
 
 interface::Reference straightDriveReference(const model::Model& model, const Eigen::VectorXd& q_measured,
                                             const StraightDrive& d, double duration, double dt, double wheel_radius) {
-  const Eigen::VectorXd q_start = levelled(model, q_measured);
+  const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
   const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
   const Eigen::Vector3d ahead = q0.toRotationMatrix().col(0);
   const Eigen::Vector3d forward = Eigen::Vector3d(ahead.x(), ahead.y(), 0.0).normalized() * (d.speed >= 0 ? 1.0 : -1.0);

@@ -1,5 +1,6 @@
 #include "walkex/control/wbc/whole_body_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -141,12 +142,19 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
   const model::Vector6d twist_ref = model::frameVelocity(model_, ref_data_, base_frame_, model::ReferenceFrame::kWorldAligned);
   const Eigen::Vector3d e_rot = model::rotationLog(R_ref * R.transpose());  // in I
   const Eigen::Vector3d e_pos = ref_data_.p_frame[base_frame_] - data_.p_frame[base_frame_];
-  const Eigen::Vector3d a_rot = c.base_roll_pitch.kp() * e_rot + c.base_roll_pitch.kd() * (twist_ref.tail<3>() - twist.tail<3>());
+  // Integral of the roll/pitch and height errors (clamped against windup at 0.1 rad·s and 0.1 m·s).
+  if (dt_ > 0.0) {
+    integral_rp_ = (integral_rp_ + dt_ * e_rot.head<2>()).cwiseMax(-0.1).cwiseMin(0.1);
+    integral_z_ = std::clamp(integral_z_ + dt_ * e_pos.z(), -0.1, 0.1);
+  }
+  Eigen::Vector3d a_rot = c.base_roll_pitch.kp() * e_rot + c.base_roll_pitch.kd() * (twist_ref.tail<3>() - twist.tail<3>());
+  a_rot.head<2>() += c.base_roll_pitch.kp() * c.base_roll_pitch.integral * integral_rp_;
   base_rph_.A.setZero();
   base_rph_.A.block(0, 0, 2, nu_) = J6_.block(3, 0, 2, nu_);
   base_rph_.b.head<2>() = a_rot.head<2>() - bias.segment<2>(3);
   base_rph_.A.block(2, 0, 1, nu_) = J6_.block(2, 0, 1, nu_);
-  base_rph_.b[2] = c.base_height.kp() * e_pos.z() + c.base_height.kd() * (twist_ref[2] - twist[2]) - bias[2];
+  base_rph_.b[2] = c.base_height.kp() * (e_pos.z() + c.base_height.integral * integral_z_) +
+                   c.base_height.kd() * (twist_ref[2] - twist[2]) - bias[2];
   base_rph_.rows = 3;
 
   // --- base yaw, x, y ---
@@ -225,6 +233,8 @@ void WholeBodyController::addLevel(int level) {
 bool WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref,
                                  const std::array<Eigen::Vector3d, interface::kLegs>& normals) {
   stance_ = ref.stance;
+  dt_ = last_ref_t_ < 0.0 ? 0.0 : std::clamp(ref.t - last_ref_t_, 0.0, 0.1);
+  last_ref_t_ = ref.t;
   model::forwardKinematics(model_, data_, q, u);
   model::massMatrix(model_, data_);
   model::nonlinearEffects(model_, data_);

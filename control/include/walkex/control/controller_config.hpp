@@ -10,6 +10,9 @@ namespace walkex::control {
 struct TaskGain {
   double omega = 1.0;  ///< rad/s
   double zeta = 1.0;
+  /// 1/s: integral action ω²·integral·∫e (0: none). Against seal stiction: a hydraulic machine's
+  /// small corrections stay inside its joints' breakaway band without it.
+  double integral = 0.0;
   double kp() const { return omega * omega; }
   double kd() const { return 2.0 * zeta * omega; }
 };

@@ -39,6 +39,10 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
                                             const StraightDrive& drive, double duration, double dt,
                                             double wheel_radius = 0.6296);
 
+/// The configuration with the base levelled (heading kept) and the legs moved by solveLegIk so
+/// that the wheel centres stay where they are.
+Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q);
+
 /// Moves each leg's HAA, HFE and STEER so that its wheel centre reaches `centers[leg]` with the
 /// wheel heading kept (damped Gauss–Newton on the model's Jacobians). Returns the worst residual, m.
 double solveLegIk(const model::Model& model, Eigen::VectorXd& q,

@@ -84,6 +84,10 @@ class WholeBodyController {
   Eigen::VectorXd lo_torque_, hi_torque_, hi_friction_, lo_friction_, lo_limits_, hi_limits_;
   int friction_rows_ = 0;
 
+  double dt_ = 0.0, last_ref_t_ = -1.0;
+  Eigen::Vector2d integral_rp_ = Eigen::Vector2d::Zero();
+  double integral_z_ = 0.0;
+
   HierarchicalQp hqp_;
   Eigen::VectorXd udot_, lambda_, tau_;
 };
