@@ -43,6 +43,14 @@ regularization:
 # with K = ω² I_j and D = 2ζω I_j, I_j the joint's lightest inertia 1/(M⁻¹)_jj.
 impedance: {omega: 3.0, zeta: 1.0}
 
+# Seal friction fed forward along the planned joint velocity, τ += F tanh(q̇_ref / velocity):
+# the cylinders' Coulomb friction as identified on the machine (a breakaway test per joint). The
+# base tasks' feedback would otherwise need a ≈ 5 cm height error before the legs move.
+friction_feedforward:
+  legs: 3000.0               # N·m
+  arm: 4000.0                # N·m (N on TELE)
+  velocity: 0.005            # rad/s
+
 # Velocity joints (TURN, EE_ROLL, EE_YAW) and swing limbs: q̇ = q̇_ref + gain (q_ref − q).
 ik:
   gain: 2.0                  # 1/s

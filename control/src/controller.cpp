@@ -105,8 +105,13 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
   for (const model::Joint& j : model_.joints()) {
     const int i = j.u_index - 6;
     const int leg = legOf(j);
-    if (leg < 0 || !mixer_.isTorqueJoint(i)) continue;
+    if (!mixer_.isTorqueJoint(i)) continue;
+    if (leg < 0) {  // the arm's torque joints: the WBC's torque and the seal friction
+      torques_[i] += config_.friction_arm * std::tanh(ref.u[j.u_index] / config_.friction_velocity);
+      continue;
+    }
     const double e = jointError(j, ref.q[j.q_index], q_[j.q_index]);
+    torques_[i] += config_.friction_leg * std::tanh(ref.u[j.u_index] / config_.friction_velocity);
     if (ref.stance[leg]) {
       torques_[i] += stiffness_[i] * e + damping_[i] * (ref.u[j.u_index] - u_[j.u_index]);
     } else {

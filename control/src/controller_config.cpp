@@ -45,7 +45,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   const YAML::Node root = yaml::loadDocument(text, src);
   if (!root.IsMap()) model::throwModelError(src, 0, "document", "expected a map");
   yaml::onlyKeys(root, src, "", {"priorities", "base", "wheels", "shovel", "contact", "limits", "regularization",
-                                 "impedance", "ik", "wheel_speed", "joint_pd"});
+                                 "impedance", "friction_feedforward", "ik", "wheel_speed", "joint_pd"});
   const Reader r{src};
   ControllerConfig c;
   c.source = src;
@@ -92,6 +92,11 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   const YAML::Node imp = r.map(root, "impedance", "impedance");
   yaml::onlyKeys(imp, src, "impedance", {"omega", "zeta"});
   c.impedance = {r.number(imp, "omega", "impedance", 0.0, 100.0), r.number(imp, "zeta", "impedance", 0.0, 10.0)};
+  const YAML::Node ff = r.map(root, "friction_feedforward", "friction_feedforward");
+  yaml::onlyKeys(ff, src, "friction_feedforward", {"legs", "arm", "velocity"});
+  c.friction_leg = r.number(ff, "legs", "friction_feedforward", 0.0, 1e6);
+  c.friction_arm = r.number(ff, "arm", "friction_feedforward", 0.0, 1e6);
+  c.friction_velocity = r.number(ff, "velocity", "friction_feedforward", 1e-6, 10.0);
   const YAML::Node ik = r.map(root, "ik", "ik");
   yaml::onlyKeys(ik, src, "ik", {"gain"});
   c.ik_gain = r.number(ik, "gain", "ik", 0.0, 100.0);

@@ -33,6 +33,9 @@ struct ControllerConfig {
   double limit_horizon_s = 0.2;
   double acceleration_weight = 1.0, force_weight = 1e-4;
   TaskGain impedance;
+  /// Seal friction fed forward on the torque joints along the planned joint velocity
+  /// (N·m or N, identified on the machine: its Coulomb level), smoothed over `velocity`.
+  double friction_leg = 0.0, friction_arm = 0.0, friction_velocity = 0.01;
   double ik_gain = 2.0;
   double wheel_kp = 1.0, wheel_ki = 0.2, wheel_integral_limit = 0.5;
   TaskGain joint_pd;
