@@ -8,6 +8,9 @@ target_link_libraries(walkex_test_support PUBLIC Eigen3::Eigen PkgConfig::IPOPT)
 add_executable(walkex_tests
   unit/control/hqp/dense_qp_test.cpp
   unit/control/hqp/hierarchical_qp_test.cpp
+  unit/control/controller_config_test.cpp
+  unit/control/wbc/wbc_test.cpp
+  integration/wbc_scenarios_test.cpp
   unit/harness/model_info_test.cpp
   unit/model/bullet_oracle_test.cpp
   unit/model/dynamics_test.cpp

@@ -60,8 +60,9 @@ void Controller::assembleState(const interface::Measurement& m, const interface:
     const int i = j.u_index - 6;
     // No encoder (wheels) or a dropped sensor: the reference's position (irrelevant for the
     // wheels: their frames do not spin) and, for a wheel, the speed last commanded.
-    q_[j.q_index] = std::isfinite(m.joint_position[i]) ? m.joint_position[i] : ref.q[j.q_index];
-    u_[j.u_index] = std::isfinite(m.joint_velocity[i]) ? m.joint_velocity[i] : ref.u[j.u_index];
+    const bool read = j.has_encoder && std::isfinite(m.joint_position[i]) && std::isfinite(m.joint_velocity[i]);
+    q_[j.q_index] = read ? m.joint_position[i] : ref.q[j.q_index];
+    u_[j.u_index] = read ? m.joint_velocity[i] : ref.u[j.u_index];
   }
   for (int l = 0; l < interface::kLegs; ++l) {
     const model::Joint& w = model_.joint(mixer_.wheelJoint(l));

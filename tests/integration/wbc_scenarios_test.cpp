@@ -1,0 +1,62 @@
+// The whole-body controller in closed loop with the twin, on the scenarios and
+// thresholds (assets/scenarios/*.yaml hold the same thresholds for `walkex run`).
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "walkex/harness/run_command.hpp"
+
+namespace walkex::harness {
+namespace {
+
+nlohmann::json run(const char* scenario, const char* controller) {
+  RunCommand cmd;
+  cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/" + scenario + ".yaml";
+  cmd.controller = controller;
+  cmd.out_dir = (std::filesystem::temp_directory_path() /
+                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + std::to_string(getpid())))
+                    .string();
+  nlohmann::json r = runScenario(cmd);
+  std::filesystem::remove_all(cmd.out_dir);
+  return r;
+}
+
+TEST(WbcOnTwin, StandFlatHoldsStillAndLevelForAMinute) {
+  const auto r = run("stand_flat", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("base_drift_m").get<double>(), 0.01);
+  EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 0.2);
+  EXPECT_LT(m.at("base_pitch_max_deg").get<double>(), 0.2);
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+  RecordProperty("controller_tick_ms_median", std::to_string(m.at("controller_tick_ms_median").get<double>()));
+}
+
+TEST(WbcOnTwin, DriveStraightFlatEndsWithin5cm) {
+  const auto r = run("drive_straight_flat", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("base_xy_err_final_m").get<double>(), 0.05);
+  EXPECT_LT(m.at("lateral_slip_ratio_max").get<double>(), 0.02);
+  EXPECT_GT(m.at("base_drift_m").get<double>(), 4.9);  // it did drive the 5 m
+  EXPECT_FALSE(m.at("fell").get<bool>());
+}
+
+TEST(WbcOnTwin, DriveOverBumpKeepsTheBaseLevelAndBeatsJointPd) {
+  const auto wbc = run("drive_over_bump", "wbc");
+  const auto pd = run("drive_over_bump", "joint-pd");
+  const auto& m = wbc.at("metrics");
+  EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
+  EXPECT_LT(m.at("base_pitch_max_deg").get<double>(), 2.0);
+  EXPECT_LT(m.at("base_height_err_rms_m").get<double>(), 0.03);
+  // The LF leg gives up its own height: its HFE moves over the bump.
+  EXPECT_GT(m.at("lf_hfe_range_rad").get<double>(), 0.05);
+  const double wbc_err = m.at("base_attitude_err_max_deg").get<double>();
+  const double pd_err = pd.at("metrics").at("base_attitude_err_max_deg").get<double>();
+  EXPECT_LT(2.0 * wbc_err, pd_err) << "wbc " << wbc_err << "°, joint-pd " << pd_err << "°";
+  RecordProperty("wbc_attitude_err_max_deg", std::to_string(wbc_err));
+  RecordProperty("joint_pd_attitude_err_max_deg", std::to_string(pd_err));
+}
+
+}  // namespace
+}  // namespace walkex::harness

@@ -1,0 +1,54 @@
+// controller.yaml: HEAP's file parses; bad files fail on one line naming file, line and field.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "walkex/control/controller_config.hpp"
+#include "walkex/model/detail/yaml_read.hpp"
+#include "walkex/model/errors.hpp"
+
+namespace walkex::control {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string heapText() { return model::yaml::readFileText(defaultControllerPath()); }
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseControllerConfig(text, "c.yaml");
+  } catch (const model::ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(ControllerConfig, HeapFileIsThePapersTableI) {
+  const ControllerConfig c = loadControllerConfig(defaultControllerPath());
+  EXPECT_EQ(c.priorities.physics, 1);
+  EXPECT_LT(c.priorities.physics, c.priorities.base_roll_pitch_height);
+  EXPECT_LT(c.priorities.base_roll_pitch_height, c.priorities.base_yaw_xy);
+  EXPECT_EQ(c.priorities.base_yaw_xy, c.priorities.wheel_xy);
+  EXPECT_LT(c.priorities.wheel_xy, c.priorities.swing);
+  EXPECT_LT(c.priorities.swing, c.priorities.regularization);
+  EXPECT_GT(c.base_roll_pitch.kp(), 0.0);
+}
+
+TEST(ControllerConfig, BadFilesNameTheField) {
+  const std::string t = heapText();
+  EXPECT_THAT(errorOf(replaced(t, "physics: 1", "physics: 2")), HasSubstr("priorities.physics: expected 1"));
+  EXPECT_THAT(errorOf(replaced(t, "swing: 4", "swing: 4.5")), HasSubstr("priorities.swing: expected an integer"));
+  EXPECT_THAT(errorOf(replaced(t, "friction_coefficient: 0.5", "friction_coefficient: lots")),
+              HasSubstr("c.yaml:"));
+  EXPECT_THAT(errorOf(replaced(t, "ik:", "ikk:")), HasSubstr("ikk: unknown key"));
+  EXPECT_THAT(errorOf(replaced(t, "roll_pitch: {omega: 3.0", "roll_pitch: {omega: -3.0")),
+              HasSubstr("base.roll_pitch.omega: expected a number in"));
+}
+
+}  // namespace
+}  // namespace walkex::control

@@ -1,0 +1,277 @@
+// The whole-body controller's pieces against independent oracles: contact-point kinematics
+// against finite differences, the static solution against m·g and the friction pyramid, the
+// rolling constraint in a turn, the mixer's mode discipline, the wheel loop without encoders.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "walkex/control/controller.hpp"
+#include "walkex/control/reference/scripted_reference.hpp"
+#include "walkex/control/wbc/whole_body_controller.hpp"
+#include "walkex/model/configuration.hpp"
+#include "walkex/model/jacobians.hpp"
+#include "walkex/model/kinematics.hpp"
+#include "walkex/model/load.hpp"
+
+namespace walkex::control {
+namespace {
+
+const model::Model& heap() {
+  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  return m;
+}
+const ControllerConfig& config() {
+  static const ControllerConfig c = loadControllerConfig(defaultControllerPath());
+  return c;
+}
+std::array<Eigen::Vector3d, interface::kLegs> up() {
+  std::array<Eigen::Vector3d, interface::kLegs> n;
+  n.fill(Eigen::Vector3d::UnitZ());
+  return n;
+}
+
+/// A random but plausible state: nominal posture perturbed, base tilted a little, moving.
+void randomState(std::mt19937& rng, Eigen::VectorXd& q, Eigen::VectorXd& u) {
+  const model::Model& m = heap();
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  q = m.nominalConfiguration();
+  for (int i = 7; i < m.nq(); ++i) q[i] += 0.1 * d(rng);
+  const Eigen::Quaterniond tilt = Eigen::AngleAxisd(0.05 * d(rng), Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(0.05 * d(rng), Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(d(rng), Eigen::Vector3d::UnitZ());
+  q.segment<4>(3) = tilt.coeffs();
+  u = Eigen::VectorXd::Zero(m.nu());
+  for (int i = 0; i < m.nu(); ++i) u[i] = 0.3 * d(rng);
+}
+
+TEST(ContactKinematics, JacobianAndBiasMatchFiniteDifferences) {
+  const model::Model& m = heap();
+  std::mt19937 rng(3);
+  Eigen::VectorXd q, u, qp, qm;
+  model::Data data(m);
+  ContactKinematics ck(m, 0.6296);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 5; ++trial) {
+    randomState(rng, q, u);
+    model::forwardKinematics(m, data, q, u);
+    ck.update(data, up());
+    qp.resize(m.nq());
+    qm.resize(m.nq());
+    model::integrate(m, q, u, h, qp);
+    model::integrate(m, q, u, -h, qm);
+    model::Data dp(m), dm(m);
+    model::forwardKinematics(m, dp, qp, u);
+    model::forwardKinematics(m, dm, qm, u);
+    for (int l = 0; l < interface::kLegs; ++l) {
+      const WheelContactKinematics& w = ck.wheel(l);
+      // J u against the point's velocity.
+      EXPECT_LT((w.J * u - w.velocity).norm(), 1e-9);
+      // J̇u against the finite difference, along the motion with u̇ = 0, of the velocity of the
+      // material point of W at the contact (its offset d carried rigidly with W).
+      const int f = ck.frame(l);
+      const Eigen::Vector3d d0 = w.point - data.p_frame[f];
+      const auto pointVelocity = [&](const model::Data& d) {
+        const model::Vector6d tw = model::frameVelocity(m, d, f, model::ReferenceFrame::kWorldAligned);
+        const Eigen::Vector3d dd = d.R_frame[f] * data.R_frame[f].transpose() * d0;
+        return Eigen::Vector3d(tw.head<3>() + tw.tail<3>().cross(dd));
+      };
+      const Eigen::Vector3d fd = (pointVelocity(dp) - pointVelocity(dm)) / (2 * h);
+      EXPECT_LT((fd - w.bias).norm(), 1e-5 * (1.0 + w.bias.norm())) << "leg " << l;
+    }
+  }
+}
+
+TEST(WholeBodyController, StaticStandingCarriesTheWeightInsideThePyramid) {
+  const model::Model& m = heap();
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  const interface::Reference ref = standReference(m, q, 0.1, 0.01);
+  interface::ReferencePoint p(m);
+  ref.sample(0.0, p);
+  WholeBodyController wbc(m, config());
+  ASSERT_TRUE(wbc.update(p.q, Eigen::VectorXd::Zero(m.nu()), p, up()));
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  const double mu = config().friction_coefficient / std::sqrt(2.0);
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const Eigen::Vector3d f = wbc.contactForce(l);
+    total += f;
+    EXPECT_GE(f.z(), config().min_normal_force - 1e-6);
+    const WheelContactKinematics& w = wbc.contacts().wheel(l);
+    EXPECT_LE(std::abs(f.dot(w.e_x)), mu * f.z() + 1e-6);
+    EXPECT_LE(std::abs(f.dot(w.e_y)), mu * f.z() + 1e-6);
+  }
+  EXPECT_NEAR(total.z(), m.totalMass() * 9.81, 1e-6 * m.totalMass() * 9.81);
+  EXPECT_NEAR(total.head<2>().norm(), 0.0, 1e-6 * m.totalMass());
+  // At rest on the reference the tasks ask for nothing; what remains is the last level trading
+  // ‖u̇‖ against ‖λ/W‖ (equal weights): accelerations of order 1e-5 for a lighter force set.
+  EXPECT_LT(wbc.acceleration().norm(), 1e-4);
+  // Torques are the joint rows of the EoM at that solution: M u̇ + h − Jᵀλ with u̇ = 0.
+  Eigen::VectorXd tau = wbc.data().h.tail(m.nJoints());
+  for (int l = 0; l < interface::kLegs; ++l)
+    tau -= wbc.contacts().wheel(l).J.rightCols(m.nJoints()).transpose() * wbc.contactForce(l);
+  EXPECT_LT((tau - wbc.jointTorques()).norm(), 1e-6 * tau.norm());
+}
+
+TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
+  const model::Model& m = heap();
+  std::mt19937 rng(5);
+  Eigen::VectorXd q, u;
+  randomState(rng, q, u);
+  interface::ReferencePoint p(m);
+  p.q = q;
+  p.q[2] += 0.05;  // 5 cm below the reference
+  p.u = u;
+  WholeBodyController wbc(m, config());
+  wbc.update(q, u, p, up());
+  const auto& task = wbc.baseRollPitchHeightTask();
+  // Height row: d/dt² z = J_z u̇ + bias; FD of the base height along u̇ = e_k.
+  model::Data d0(m);
+  model::forwardKinematics(m, d0, q, u);
+  model::Matrix6Xd J(6, m.nu());
+  model::frameJacobian(m, d0, m.frameId("BASE"), model::ReferenceFrame::kWorldAligned, J);
+  EXPECT_LT((task.A.row(2).head(m.nu()) - J.row(2)).norm(), 1e-12);
+  EXPECT_LT((task.A.block(0, 0, 2, m.nu()) - J.block(3, 0, 2, m.nu())).norm(), 1e-12);
+  // Right-hand side: kp·e + kd·ė − J̇u with e = +5 cm, ė = 0 (same velocities).
+  const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"), model::ReferenceFrame::kWorldAligned)[2];
+  EXPECT_NEAR(task.b[2], config().base_height.kp() * 0.05 - bias_z, 1e-9);
+}
+
+TEST(WholeBodyController, RollingConstraintHoldsInAConstantSpeedTurn) {
+  // The machine turning about a vertical axis through P, each wheel steered so that its axle
+  // points at P: no contact point slides sideways. One step with the WBC's u̇ keeps that (to
+  // O(dt²)) because the rolling rows keep the ė_y·v term; without it, e_y·a = 0 would let the
+  // lateral velocity grow by the centripetal v²/R·dt.
+  const model::Model& m = heap();
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  model::Data data(m);
+  const Eigen::Vector3d P(0.0, 12.0, 0.0);  // 12 m to the left
+  for (int iter = 0; iter < 30; ++iter) {   // steer each wheel's axle through P (the hubs sit off the steering axes)
+    model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
+    ContactKinematics ck(m, 0.6296);
+    ck.update(data, up());
+    for (int l = 0; l < interface::kLegs; ++l) {
+      const std::string leg = interface::kLegNames[l];
+      const Eigen::Vector3d r = P - ck.wheel(l).point;
+      const double want = std::atan2(r.y(), r.x()) - M_PI / 2;  // e_x ⟂ r
+      const double have = ck.wheel(l).yaw;
+      q[m.joint(m.jointId(leg + "_STEER")).q_index] += std::remainder(want - have, 2 * M_PI);
+    }
+  }
+  const double yaw_rate = 0.1;  // rad/s: 1.2 m/s at the base
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
+  const Eigen::Vector3d w(0, 0, yaw_rate);
+  u.head<3>() = w.cross(q.head<3>() - P);  // the base origin on its circle
+  u.segment<3>(3) = w;                     // base level: body ω = world ω
+  for (int l = 0; l < interface::kLegs; ++l) {  // wheels roll with the ground speed
+    const std::string leg = interface::kLegNames[l];
+    model::forwardKinematics(m, data, q, u);
+    const int f = m.frameId(leg + "_WHEEL_CENTER");
+    u[m.joint(m.jointId(leg + "_WHEEL")).u_index] = (w.cross(data.p_frame[f] - P)).norm() / 0.6296;
+  }
+  interface::ReferencePoint p(m);
+  p.q = q;
+  p.u = u;
+  WholeBodyController wbc(m, config());
+  ASSERT_TRUE(wbc.update(q, u, p, up()));
+  double before = 0.0;
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const auto& k = wbc.contacts().wheel(l);
+    before = std::max(before, std::abs(k.e_y.dot(k.velocity)));
+  }
+  EXPECT_LT(before, 1e-3);  // the set-up: no sideways slip now
+  // Semi-implicit Euler step with the WBC's accelerations, then the lateral velocities again.
+  const double dt = 1e-3;
+  const Eigen::VectorXd u1 = u + dt * wbc.acceleration();
+  Eigen::VectorXd q1(m.nq());
+  model::integrate(m, q, u1, dt, q1);
+  model::forwardKinematics(m, data, q1, u1);
+  ContactKinematics after(m, 0.6296);
+  after.update(data, up());
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const auto& k = after.wheel(l);
+    const double centripetal = std::pow(k.velocity.norm(), 2) / (k.point - P).head<2>().norm();
+    EXPECT_LT(std::abs(k.e_y.dot(k.velocity)), before + 0.05 * centripetal * dt) << l;
+    EXPECT_GT(centripetal * dt, 1e-4);  // the term the test would otherwise miss is not tiny
+  }
+}
+
+TEST(Mixer, NeverSendsATorqueToAVelocityJoint) {
+  const model::Model& m = heap();
+  Mixer mixer(m);
+  interface::Command a(m), b(m);
+  Eigen::VectorXd velocities = Eigen::VectorXd::Constant(m.nJoints(), 0.1);
+  std::array<double, interface::kLegs> wheels{1.0, 1.0, 1.0, 1.0};
+  mixer.mix(Eigen::VectorXd::Constant(m.nJoints(), 1e3), velocities, wheels, a);
+  mixer.mix(Eigen::VectorXd::Constant(m.nJoints(), -9e9), velocities, wheels, b);
+  for (const model::Joint& j : m.joints()) {
+    const int i = j.u_index - 6;
+    if (j.mode == model::ActuationMode::kVelocity) {
+      EXPECT_EQ(a.value[i], b.value[i]) << j.name;  // torques never reach it
+      EXPECT_LE(std::abs(a.value[i]), j.limits.velocity) << j.name;
+    } else {
+      EXPECT_EQ(b.value[i], -j.limits.effort) << j.name;  // clamped to the relief pressure
+    }
+  }
+  EXPECT_EQ(a.value[m.jointId("LF_WHEEL")], 1.0);
+  EXPECT_EQ(a.value[m.jointId("TURN")], 0.1);
+}
+
+TEST(WheelSpeedController, FeedsForwardTheRollingSpeedAndIntegratesWithAntiWindup) {
+  WheelSpeedGains g;
+  g.kp = 2.0;
+  g.ki = 1.0;
+  g.integral_limit = 0.3;
+  WheelSpeedController c(g);
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
+  // On the reference: only the feed-forward v/r.
+  EXPECT_NEAR(c.update(0, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5, 0, 0), true, 0.01),
+              0.5 / g.radius, 1e-12);
+  // 10 cm behind for a long time: the integral stops at its limit.
+  double cmd = 0.0;
+  for (int k = 0; k < 1000; ++k)
+    cmd = c.update(1, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), true, 0.01);
+  EXPECT_NEAR(c.integral(1), 0.3, 1e-12);
+  EXPECT_NEAR(cmd, (2.0 * 0.1 + 1.0 * (0.3 + 0.001)) / g.radius, 1e-3);
+  // Lateral errors do not drive the wheel: only e_x counts.
+  EXPECT_NEAR(c.update(2, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d::Zero(), true, 0.01), 0.0,
+              1e-12);
+}
+
+TEST(Controller, NeverReadsAWheelSpeed) {
+  // The same tick with the wheels' (non-existent) encoder channels NaN or full of garbage gives
+  // the same command: nothing reads them.
+  const model::Model& m = heap();
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  const interface::Reference ref = straightDriveReference(m, q, StraightDrive{}, 5.0, 0.01);
+  interface::ReferencePoint p(m);
+  ref.sample(2.0, p);
+  interface::Measurement meas(m);
+  for (const model::Joint& j : m.joints()) {
+    meas.joint_position[j.u_index - 6] = q[j.q_index];
+    meas.joint_velocity[j.u_index - 6] = 0.0;
+  }
+  interface::EstimatedState s;
+  s.position = q.head<3>();
+  s.valid = true;
+  interface::Command a(m), b(m);
+  for (const char* leg : interface::kLegNames) {
+    const int w = m.jointId(std::string(leg) + "_WHEEL");
+    meas.joint_position[w] = meas.joint_velocity[w] = std::nan("");
+  }
+  WbcController c1(m, config());
+  c1.tick(meas, s, p, 2.0, a);
+  for (const char* leg : interface::kLegNames) {
+    const int w = m.jointId(std::string(leg) + "_WHEEL");
+    meas.joint_position[w] = 123.0;
+    meas.joint_velocity[w] = -45.0;
+  }
+  WbcController c2(m, config());
+  c2.tick(meas, s, p, 2.0, b);
+  EXPECT_EQ(a.value, b.value);
+  EXPECT_TRUE(a.value.allFinite());
+}
+
+}  // namespace
+}  // namespace walkex::control
