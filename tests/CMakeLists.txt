@@ -40,10 +40,11 @@ gtest_discover_tests(walkex_tests DISCOVERY_TIMEOUT 60)
 add_executable(walkex_noalloc_test
   support/allocation_counter.cpp
   unit/control/hqp/no_allocation_test.cpp
+  unit/control/wbc/no_allocation_test.cpp
   unit/model/no_allocation_test.cpp)
 target_include_directories(walkex_noalloc_test PRIVATE support)
 target_link_libraries(walkex_noalloc_test PRIVATE
-  walkex_model_checked walkex_control_checked GTest::gtest_main)
+  walkex_model_checked walkex_interface_checked walkex_control_checked GTest::gtest_main)
 gtest_discover_tests(walkex_noalloc_test DISCOVERY_TIMEOUT 60)
 
 # The asset must pass urdfdom's own checker.

@@ -43,9 +43,13 @@ int main(int argc, char** argv) {
   info->add_flag("--json", json, "print JSON instead of a table");
   addModelOptions(info, files);
 
+  std::string demo_out = "demo_out";
   auto* demo = app.add_subcommand(
-      "demo", "The main job. For now: load the machine and print its model summary.");
-  addModelOptions(demo, files);
+      "demo",
+      "The main job: drive_over_bump (an unmapped 0.15 m bump under the LF wheel) with the "
+      "whole-body controller and with the joint-pd baseline; prints their metrics side by side "
+      "and writes both runs under --out.");
+  demo->add_option("--out", demo_out, "output folder (created)")->capture_default_str();
 
   walkex::harness::TerrainCommand terrain_cmd;
   auto* terrain = app.add_subcommand(
@@ -103,14 +107,14 @@ int main(int argc, char** argv) {
       std::cout << walkex::harness::runTwinCommand(twin_cmd);
       return 0;
     }
+    if (*demo) {
+      std::cout << walkex::harness::runDemo(demo_out);
+      return 0;
+    }
     const walkex::model::Model model = walkex::model::loadModel(files.urdf, files.machine);
     if (*info) {
       std::cout << (json ? walkex::harness::modelInfoJson(model)
                          : walkex::harness::modelInfoText(model));
-    } else if (*demo) {
-      std::cout << "walkex demo: the machine model (planning and control arrive in later "
-                   "releases)\n"
-                << walkex::harness::modelInfoText(model);
     }
   } catch (const std::exception& e) {
     std::cerr << "walkex: error: " << e.what() << "\n";

@@ -145,4 +145,38 @@ std::string runCommandSummary(const RunCommand& cmd, bool& passed) {
   return os.str();
 }
 
+std::string runDemo(const std::string& out_dir) {
+  std::ostringstream os;
+  os << "walkex demo: drive_over_bump — 8 m at 0.5 m/s, flat-ground reference, an unmapped 0.15 m bump under "
+        "the LF wheel\n";
+  const char* keys[] = {"base_roll_max_deg", "base_pitch_max_deg", "base_attitude_err_max_deg", "base_height_err_rms_m",
+                        "base_xy_err_rms_m", "lf_hfe_range_rad", "stability_margin_min_m", "controller_tick_ms_median",
+                        "controller_tick_ms_max", "realtime_factor"};
+  nlohmann::json runs[2];
+  const char* controllers[2] = {"wbc", "joint-pd"};
+  for (int k = 0; k < 2; ++k) {
+    RunCommand cmd;
+    cmd.scenario_path = model::assetPath("scenarios/drive_over_bump.yaml");
+    cmd.controller = controllers[k];
+    cmd.out_dir = (std::filesystem::path(out_dir) / controllers[k]).string();
+    std::cerr << "walkex demo: running drive_over_bump with " << controllers[k] << " …\n";
+    runs[k] = runScenario(cmd);
+  }
+  char line[200];
+  std::snprintf(line, sizeof line, "  %-28s %12s %12s\n", "metric", "wbc", "joint-pd");
+  os << line;
+  for (const char* key : keys) {
+    std::snprintf(line, sizeof line, "  %-28s %12.4f %12.4f\n", key, runs[0]["metrics"][key].get<double>(),
+                  runs[1]["metrics"][key].get<double>());
+    os << line;
+  }
+  for (int k = 0; k < 2; ++k) {
+    std::snprintf(line, sizeof line, "  %-28s %12s\n", (std::string("passed (") + controllers[k] + ")").c_str(),
+                  runs[k]["passed"].get<bool>() ? "yes" : "no");
+    os << line;
+  }
+  os << "  logs → " << out_dir << "/{wbc,joint-pd}/\n";
+  return os.str();
+}
+
 }  // namespace walkex::harness

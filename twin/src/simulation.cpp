@@ -177,7 +177,7 @@ struct Simulation::Impl {
     W = Eigen::MatrixXd::Zero(n_ext, nm);
     constraint_mass = Eigen::MatrixXd::Zero(nm, nm);
     residual = lambda = Eigen::VectorXd::Zero(nm);
-    ldlt = Eigen::LDLT<Eigen::MatrixXd>(nm);
+    ldlt.compute(Eigen::MatrixXd::Identity(nm, nm));  // sized once (a copy of an uncomputed LDLT reads its uninitialised status)
   }
 
   /// Puts the state back on the mimic constraints (see the file comment).

@@ -89,11 +89,11 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
       continue;
     }
     rolling_.A.row(r).setZero();
-    rolling_.A.row(r).head(nu_) = w.e_y.transpose() * w.J;
+    rolling_.A.row(r).head(nu_).noalias() = w.e_y.transpose() * w.J;
     rolling_.b[r] = -w.e_y.dot(w.bias) - w.omega.cross(w.e_y).dot(w.velocity);
     ++r;
     rolling_.A.row(r).setZero();
-    rolling_.A.row(r).head(nu_) = w.normal.transpose() * w.J;
+    rolling_.A.row(r).head(nu_).noalias() = w.normal.transpose() * w.J;
     rolling_.b[r] = -w.normal.dot(w.bias) - c.wheel_normal_damping * w.normal.dot(w.velocity);
     ++r;
   }
@@ -176,7 +176,7 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
     const double yaw_ref = std::atan2(Rw_ref(1, 0), Rw_ref(0, 0));
     const double rate_ref = model::frameVelocity(model_, ref_data_, f, model::ReferenceFrame::kWorldAligned)[5];
     wheel_yaw_.A.row(ry).setZero();
-    wheel_yaw_.A.row(ry).head(nu_) = w.normal.transpose() * w.J_frame.bottomRows<3>();
+    wheel_yaw_.A.row(ry).head(nu_).noalias() = w.normal.transpose() * w.J_frame.bottomRows<3>();
     wheel_yaw_.b[ry] = c.wheel_yaw.kp() * wrapAngle(yaw_ref - w.yaw) + c.wheel_yaw.kd() * (rate_ref - w.normal.dot(w.omega)) -
                        w.normal.dot(w.frame_bias.tail<3>());
     ++ry;
@@ -184,7 +184,7 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
                               c.wheel_xy.kd() * (ref.wheel_velocity[l] - w.velocity) - w.bias;
     for (const Eigen::Vector3d* e : {&w.e_x, &w.e_y}) {
       wheel_xy_.A.row(rx).setZero();
-      wheel_xy_.A.row(rx).head(nu_) = e->transpose() * w.J;
+      wheel_xy_.A.row(rx).head(nu_).noalias() = e->transpose() * w.J;
       wheel_xy_.b[rx] = e->dot(a);
       ++rx;
     }

@@ -18,6 +18,8 @@ struct RunCommand {
 
 /// Runs it; returns run.json's content. Throws on bad inputs (nothing written then).
 nlohmann::json runScenario(const RunCommand& cmd);
+/// `walkex demo`: drive_over_bump with wbc and with joint-pd; the two metric rows side by side.
+std::string runDemo(const std::string& out_dir);
 /// For the CLI: runs and returns a one-paragraph summary.
 std::string runCommandSummary(const RunCommand& cmd, bool& passed);
 
