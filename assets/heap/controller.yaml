@@ -17,8 +17,8 @@ priorities:
 # ë + 2ζω ė + ω² e = 0. The torque joints reach the machine through a 30 ms dead time and a
 # 50 ms pressure lag: ω ≈ 2–3 rad/s is what that loop carries with margin.
 base:
-  roll_pitch: {omega: 3.0, zeta: 1.0, integral: 2.0}
-  height: {omega: 3.0, zeta: 1.0, integral: 2.0}
+  roll_pitch: {omega: 4.0, zeta: 1.0, integral: 2.0}
+  height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   xy: {omega: 1.5, zeta: 1.0}
   yaw: {omega: 1.5, zeta: 1.0}
 wheels:

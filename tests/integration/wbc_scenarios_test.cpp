@@ -33,6 +33,16 @@ TEST(WbcOnTwin, StandFlatHoldsStillAndLevelForAMinute) {
   RecordProperty("controller_tick_ms_median", std::to_string(m.at("controller_tick_ms_median").get<double>()));
 }
 
+TEST(WbcOnTwin, PostureSineTrackedWithin10PercentOfTheAmplitude) {
+  // ±0.1 m height and ±3° roll and pitch at 0.1 Hz.
+  const auto r = run("posture_sine", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("base_height_err_rms_m").get<double>(), 0.1 * 0.1);
+  EXPECT_LT(m.at("base_roll_err_rms_deg").get<double>(), 0.1 * 3.0);
+  EXPECT_LT(m.at("base_pitch_err_rms_deg").get<double>(), 0.1 * 3.0);
+  EXPECT_GT(m.at("base_roll_max_deg").get<double>(), 2.5);  // it did move
+}
+
 TEST(WbcOnTwin, DriveStraightFlatEndsWithin5cm) {
   const auto r = run("drive_straight_flat", "wbc");
   const auto& m = r.at("metrics");

@@ -117,9 +117,12 @@ double TorqueActuator::step(double command, double v) {
   // The relief valve caps the pressure the valve can ask for.
   const double cmd = std::clamp(command, -p_.effort_limit, p_.effort_limit);
   pressure_ += alpha_ * (delay_.push(cmd) - pressure_);
-  // Pushing at the flow limit, the pressure cannot be kept up: it falls to zero at that speed.
-  const double push_speed = pressure_ >= 0.0 ? v : -v;
-  const double flow_factor = std::clamp(1.0 - std::max(0.0, push_speed) / p_.flow_limited_speed, 0.0, 1.0);
+  // Pushing, the valve's orifice needs a pressure drop for the flow: Q ∝ √(p_s − p_L), so the
+  // load pressure it can hold falls as (1 − (v/v_max)²) and vanishes at the flow-limited speed.
+  // (A linear fall was used first: at 12 % of the top speed it took 12 % of the holding torque,
+  // and a base lifting at 0.1 Hz lagged by 6 cm while lowering tracked.)
+  const double push_speed = std::max(0.0, pressure_ >= 0.0 ? v : -v) / p_.flow_limited_speed;
+  const double flow_factor = std::clamp(1.0 - push_speed * push_speed, 0.0, 1.0);
   friction_ = bristleFriction(v);
   return strength_ * pressure_ * flow_factor - friction_;
 }

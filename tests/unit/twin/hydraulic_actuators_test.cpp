@@ -61,7 +61,7 @@ TEST(TorqueActuator, CannotPushFasterThanItsFlow) {
   for (int k = 0; k < 1000; ++k) a.step(1e5, 0.0);
   const double v = p.flow_limited_speed;
   EXPECT_NEAR(a.step(1e5, v) + a.lastFriction(), 0.0, 1e-6);            // no push left at the limit
-  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.lastFriction(), 0.5e5, 1e-3);    // half way: half
+  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.lastFriction(), 0.75e5, 1e-3);   // half way: the orifice's 1 − ¼
   EXPECT_NEAR(a.step(1e5, -v) + a.lastFriction(), 1e5, 1e-3);           // pushing against motion: all
 }
 

@@ -3,7 +3,8 @@
 //
 // Torque joints (pressure-feedback valves on cylinders): the command passes a dead time, the
 // pressure follows with a first-order lag and saturates at the relief pressure (the effort
-// limit); the cylinder cannot push faster than its flow allows; seal friction is Coulomb +
+// limit); the cylinder cannot push faster than its flow allows (the valve orifice's load
+// pressure falls as 1 − (v/v_max)² while pushing); seal friction is Coulomb +
 // viscous with a Stribeck rise to breakaway near standstill, as a LuGre bristle model: below
 // breakaway the seals deflect elastically by at most the presliding displacement and the joint
 // sticks; a narrow Stribeck dip, as on TELE, gives stick-slip. (A sign function regularised with
