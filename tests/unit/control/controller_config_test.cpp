@@ -46,7 +46,7 @@ TEST(ControllerConfig, BadFilesNameTheField) {
   EXPECT_THAT(errorOf(replaced(t, "friction_coefficient: 0.5", "friction_coefficient: lots")),
               HasSubstr("c.yaml:"));
   EXPECT_THAT(errorOf(replaced(t, "ik:", "ikk:")), HasSubstr("ikk: unknown key"));
-  EXPECT_THAT(errorOf(replaced(t, "roll_pitch: {omega: 3.0", "roll_pitch: {omega: -3.0")),
+  EXPECT_THAT(errorOf(replaced(t, "roll_pitch: {omega: ", "roll_pitch: {omega: -")),
               HasSubstr("base.roll_pitch.omega: expected a number in"));
 }
 
