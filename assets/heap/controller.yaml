@@ -40,8 +40,16 @@ regularization:
   force_weight: 1.0          # on λ/W (W: the machine's weight): 1 rad/s² ~ 143 kN
 
 # Impedance on the stance legs' torque joints (Section III-C): τ += K (q_ref − q) + D (q̇_ref − q̇),
-# with K = ω² I_j and D = 2ζω I_j, I_j the joint's lightest inertia 1/(M⁻¹)_jj.
-impedance: {omega: 3.0, zeta: 1.0}
+# with K = ω² I_j and D = 2ζω I_j, I_j the joint's lightest inertia 1/(M⁻¹)_jj; on the joints that
+# hold the wheel in the ground plane (HAA, STEER) at least K = stiffness_per_effort · effort limit
+# and D = K · damping_time_s. ω² I_j alone is ≈ 2.5 kN·m/rad on HAA: in mud the bump's drag swung
+# the LF leg back by 0.7 rad. HFE stays soft: the leg gives up height over a bump.
+impedance:
+  omega: 3.0
+  zeta: 1.0
+  stiffness_per_effort: 1.0  # 1/rad: full effort at 1 rad of error (HAA 150 kN·m/rad)
+  damping_time_s: 0.1
+  stiff_joints: [HAA, STEER]
 
 # Seal friction fed forward along the planned joint velocity, τ += F tanh(q̇_ref / velocity):
 # the cylinders' Coulomb friction as identified on the machine (a breakaway test per joint). The

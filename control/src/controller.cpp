@@ -91,6 +91,17 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
   const Eigen::VectorXd I = lightestInertia(model);
   stiffness_ = config.impedance.kp() * I;
   damping_ = config.impedance.kd() * I;
+  for (const model::Joint& j : model.joints()) {
+    const int i = j.u_index - 6;
+    bool stiff = false;
+    for (const std::string& suffix : config.impedance_stiff_joints)
+      stiff = stiff || (j.name.size() > suffix.size() && j.name.compare(j.name.size() - suffix.size(), suffix.size(), suffix) == 0);
+    const double floor = stiff ? config.impedance_stiffness_per_effort * j.limits.effort : 0.0;
+    if (floor > stiffness_[i]) {
+      stiffness_[i] = floor;
+      damping_[i] = std::max(damping_[i], floor * config.impedance_damping_time);
+    }
+  }
 }
 
 void WbcController::tick(const interface::Measurement& m, const interface::EstimatedState& state,

@@ -68,5 +68,14 @@ TEST(WbcOnTwin, DriveOverBumpKeepsTheBaseLevelAndBeatsJointPd) {
   RecordProperty("joint_pd_attitude_err_max_deg", std::to_string(pd_err));
 }
 
+TEST(WbcOnTwin, DriveMudBumpKeepsTheBaseLevelInTheSoft) {
+  const auto r = run("drive_mud_bump", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
+  EXPECT_LT(m.at("base_pitch_max_deg").get<double>(), 2.0);
+  EXPECT_LT(m.at("base_height_err_rms_m").get<double>(), 0.03);
+  EXPECT_FALSE(m.at("fell").get<bool>());
+}
+
 }  // namespace
 }  // namespace walkex::harness
