@@ -10,7 +10,7 @@ priorities:
   base_yaw_xy: 3             # eq. 12–14 (base part)
   wheel_yaw: 3               # stance-wheel heading
   wheel_xy: 3                # eq. 11, projected on the wheel's e_x and e_y
-  swing: 4                   # the shovel (and a lifted wheel)
+  swing: 4                   # the shovel, and a lifted wheel's hub (shovel position gains)
   regularization: 5          # joint accelerations and contact forces
 
 # Gains are natural frequencies (rad/s) and damping ratios of the task-space error dynamics
@@ -25,6 +25,9 @@ wheels:
   xy: {omega: 1.5, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}
   normal_damping: 5.0        # 1/s: damps the contact point's normal velocity (drift of the rolling constraint)
+  # Eq. 12–14: steer towards the planned wheel position while rolling, K_pe δ (rad/s²), K_pe
+  # rising linearly with the planned wheel spin to `gain` at `full_speed` (rad/s), 0 at standstill.
+  pursuit: {gain: 2.0, full_speed: 1.0}
 shovel:
   position: {omega: 2.0, zeta: 1.0}
   orientation: {omega: 2.0, zeta: 1.0}

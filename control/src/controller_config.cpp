@@ -70,10 +70,14 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   c.base_xy = r.gain(b, "xy", "base");
   c.base_yaw = r.gain(b, "yaw", "base");
   const YAML::Node w = r.map(root, "wheels", "wheels");
-  yaml::onlyKeys(w, src, "wheels", {"xy", "yaw", "normal_damping"});
+  yaml::onlyKeys(w, src, "wheels", {"xy", "yaw", "normal_damping", "pursuit"});
   c.wheel_xy = r.gain(w, "xy", "wheels");
   c.wheel_yaw = r.gain(w, "yaw", "wheels");
   c.wheel_normal_damping = r.number(w, "normal_damping", "wheels", 0.0, 1000.0);
+  const YAML::Node pu = r.map(w, "pursuit", "wheels.pursuit");
+  yaml::onlyKeys(pu, src, "wheels.pursuit", {"gain", "full_speed"});
+  c.wheel_pursuit_gain = r.number(pu, "gain", "wheels.pursuit", 0.0, 1000.0);
+  c.wheel_pursuit_full_speed = r.number(pu, "full_speed", "wheels.pursuit", 1e-3, 100.0);
   const YAML::Node s = r.map(root, "shovel", "shovel");
   yaml::onlyKeys(s, src, "shovel", {"position", "orientation"});
   c.shovel_position = r.gain(s, "position", "shovel");

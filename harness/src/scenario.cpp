@@ -30,7 +30,7 @@ Scenario loadScenario(const std::string& path) {
 
   const YAML::Node ref = yaml::requireMap(root, "reference", path, "reference");
   if (!ref["type"] || !ref["type"].IsScalar())
-    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine or drive_straight");
+    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine, drive_straight or drive_arc");
   const std::string type = ref["type"].Scalar();
   const auto num = [&](const char* key, double lo, double hi) {
     return yaml::readNumberIn(ref[key], path, std::string("reference.") + key, lo, hi);
@@ -47,16 +47,26 @@ Scenario loadScenario(const std::string& path) {
     s.sine.roll_amplitude = num("roll_amplitude_deg", 0, 15) * kDeg;
     s.sine.pitch_amplitude = num("pitch_amplitude_deg", 0, 15) * kDeg;
     s.sine.frequency = num("frequency_hz", 0.001, 2);
-  } else if (type == "drive_straight") {
-    yaml::onlyKeys(ref, path, "reference", {"type", "speed_mps", "distance_m", "acceleration_mps2", "start_delay_s"});
+  } else if (type == "drive_straight" || type == "drive_arc") {
+    const bool arc = type == "drive_arc";
+    if (arc)
+      yaml::onlyKeys(ref, path, "reference", {"type", "speed_mps", "distance_m", "acceleration_mps2", "start_delay_s", "curvature_per_m"});
+    else
+      yaml::onlyKeys(ref, path, "reference", {"type", "speed_mps", "distance_m", "acceleration_mps2", "start_delay_s"});
     s.motion = Scenario::Motion::kDriveStraight;
+    if (arc) {
+      s.drive.curvature = num("curvature_per_m", -0.5, 0.5);
+      if (s.drive.curvature == 0.0)
+        model::throwModelError(path, yaml::lineOf(ref["curvature_per_m"]), "reference.curvature_per_m",
+                               "expected a nonzero curvature (use drive_straight for 0)");
+    }
     s.drive.speed = num("speed_mps", -2.8, 2.8);
     s.drive.distance = num("distance_m", 0, 1000);
     s.drive.acceleration = num("acceleration_mps2", 0.01, 5);
     s.drive.start_delay = num("start_delay_s", 0, 1000);
   } else {
     model::throwModelError(path, yaml::lineOf(ref["type"]), "reference.type",
-                           "expected stand, posture_sine or drive_straight, got '" + type + "'");
+                           "expected stand, posture_sine, drive_straight or drive_arc, got '" + type + "'");
   }
   if (const YAML::Node pass = root["pass"]) {
     if (!pass.IsMap()) model::throwModelError(path, yaml::lineOf(pass), "pass", "expected a map of metric → largest passing value");

@@ -171,13 +171,51 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
   };
   std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
   const double sign = d.speed >= 0 ? 1.0 : -1.0;
+  const double yaw0 = std::atan2(forward.y(), forward.x()) - (sign < 0 ? M_PI : 0.0);  // the base's heading
+  // The wheel hubs in the base's heading frame at the start, and their distance to the turning
+  // centre (0, 1/κ) in that frame: the ratio of each wheel's ground speed to the base's.
+  model::Data data(model);
+  model::forwardKinematics(model, data, q_start);
+  const auto frames = wheelFrames(model);
+  const Eigen::Matrix2d Rh0 = Eigen::Rotation2Dd(yaw0).toRotationMatrix();
+  std::array<Eigen::Vector2d, interface::kLegs> hub_local;
+  std::array<double, interface::kLegs> hub_z{}, speed_ratio{};
+  for (int l = 0; l < interface::kLegs; ++l) {
+    hub_local[l] = Rh0.transpose() * (data.p_frame[frames[l]].head<2>() - q_start.head<2>());
+    hub_z[l] = data.p_frame[frames[l]].z();
+    speed_ratio[l] = d.curvature == 0.0 ? 1.0 : (Eigen::Vector2d(0.0, 1.0 / d.curvature) - hub_local[l]).norm() * std::abs(d.curvature);
+  }
+  Eigen::VectorXd q = q_start;
   for (size_t k = 0; k < pts.size(); ++k) {
-    const double s = travelled(static_cast<double>(k) * dt);
-    Eigen::VectorXd q = q_start;
-    q.head<3>() += s * forward;
-    for (const char* leg : interface::kLegNames) {  // rolling: spin = distance / r
-      const model::Joint& w = model.joint(model.jointId(std::string(leg) + "_WHEEL"));
-      q[w.q_index] = q_start[w.q_index] + sign * s / wheel_radius;
+    const double s = travelled(static_cast<double>(k) * dt);  // along the base's path
+    const double dpsi = d.curvature * sign * s;             // reversing along an arc turns the other way
+    Eigen::Vector2d offset;                                 // in the start's heading frame
+    if (d.curvature == 0.0) {
+      offset = Eigen::Vector2d(sign * s, 0.0);
+    } else {
+      const double R = 1.0 / d.curvature;
+      offset = Eigen::Vector2d(R * std::sin(dpsi), R * (1.0 - std::cos(dpsi)));
+    }
+    q.head<2>() = q_start.head<2>() + Rh0 * offset;
+    const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
+    q.segment<4>(3) = (Eigen::AngleAxisd(dpsi, Eigen::Vector3d::UnitZ()) * q0).coeffs();
+    if (d.curvature != 0.0) {  // steer every wheel about the centre; hubs ride along with the base
+      const Eigen::Matrix2d Rh = Eigen::Rotation2Dd(yaw0 + dpsi).toRotationMatrix();
+      std::array<Eigen::Vector3d, interface::kLegs> centers;
+      Eigen::Vector4d headings;
+      for (int l = 0; l < interface::kLegs; ++l) {
+        centers[l] << q.head<2>() + Rh * hub_local[l], hub_z[l];
+        const Eigen::Vector2d to_centre = Eigen::Vector2d(0.0, 1.0 / d.curvature) - hub_local[l];
+        // Steered in place over the standing start, so the reference has no jump.
+        const double ramp = d.start_delay > 0.0 ? std::min(1.0, static_cast<double>(k) * dt / d.start_delay) : 1.0;
+        const double steer = std::remainder(std::atan2(to_centre.y(), to_centre.x()) - std::copysign(M_PI / 2, d.curvature), 2 * M_PI);
+        headings[l] = yaw0 + dpsi + ramp * steer;
+      }
+      solveLegIk(model, q, centers, headings);
+    }
+    for (int l = 0; l < interface::kLegs; ++l) {  // rolling: spin = own ground distance / r
+      const model::Joint& w = model.joint(model.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));
+      q[w.q_index] = q_start[w.q_index] + sign * speed_ratio[l] * s / wheel_radius;
     }
     pts[k].q = q;
   }

@@ -32,7 +32,7 @@ WholeBodyController::WholeBodyController(const model::Model& model, const Contro
       shovel_frame_(model.frameId("SHOVEL")), J6_(6, model.nu()),
       hqp_(model.nu() + kForces, config.priorities.deepest(),
            /*equality rows*/ 6 + 2 * interface::kLegs + kForces + 3 + 3 + interface::kLegs + 2 * interface::kLegs + 6 +
-               model.nu() + kForces,
+               3 * interface::kLegs + model.nu() + kForces,
            /*inequality rows*/ model.nJoints() + 5 * interface::kLegs + model.nJoints()),
       udot_(Eigen::VectorXd::Zero(model.nu())), lambda_(Eigen::VectorXd::Zero(kForces)),
       tau_(Eigen::VectorXd::Zero(model.nJoints())) {
@@ -46,6 +46,7 @@ WholeBodyController::WholeBodyController(const model::Model& model, const Contro
   sizeTask(wheel_yaw_, interface::kLegs, n_);
   sizeTask(wheel_xy_, 2 * interface::kLegs, n_);
   sizeTask(shovel_, 6, n_);
+  sizeTask(swing_wheels_, 3 * interface::kLegs, n_);
   sizeTask(regularization_, n_, n_);
   regularization_.A.topLeftCorner(nu_, nu_).diagonal().setConstant(config.acceleration_weight);
   regularization_.A.bottomRightCorner(kForces, kForces).diagonal().setConstant(config.force_weight);
@@ -177,8 +178,17 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
     const double rate_ref = model::frameVelocity(model_, ref_data_, f, model::ReferenceFrame::kWorldAligned)[5];
     wheel_yaw_.A.row(ry).setZero();
     wheel_yaw_.A.row(ry).head(nu_).noalias() = w.normal.transpose() * w.J_frame.bottomRows<3>();
-    wheel_yaw_.b[ry] = c.wheel_yaw.kp() * wrapAngle(yaw_ref - w.yaw) + c.wheel_yaw.kd() * (rate_ref - w.normal.dot(w.omega)) -
-                       w.normal.dot(w.frame_bias.tail<3>());
+    // Eq. 12–14: besides the planned heading, steer towards the planned wheel position while
+    // rolling (a pure-pursuit term): δ is the angle from the direction of travel (e_x, or −e_x
+    // reversing) to the target, its gain K_pe grows with the planned wheel speed, 0 at standstill.
+    const double spin_ref = w.e_x.dot(ref.wheel_velocity[l]) / contacts_.radius();
+    const Eigen::Vector3d r = ref.wheel_position[l] - w.point;
+    const double sgn = spin_ref >= 0.0 ? 1.0 : -1.0;
+    const double along = sgn * w.e_x.dot(r), across = sgn * w.e_y.dot(r);
+    const double delta = std::hypot(along, across) > 1e-3 ? std::atan2(across, along) : 0.0;
+    const double k_pe = c.wheel_pursuit_gain * std::min(1.0, std::abs(spin_ref) / c.wheel_pursuit_full_speed);
+    wheel_yaw_.b[ry] = c.wheel_yaw.kp() * wrapAngle(yaw_ref - w.yaw) + c.wheel_yaw.kd() * (rate_ref - w.normal.dot(w.omega)) +
+                       k_pe * delta - w.normal.dot(w.frame_bias.tail<3>());
     ++ry;
     const Eigen::Vector3d a = c.wheel_xy.kp() * (ref.wheel_position[l] - w.point) +
                               c.wheel_xy.kd() * (ref.wheel_velocity[l] - w.velocity) - w.bias;
@@ -205,6 +215,23 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
   shovel_.b.tail<3>() = c.shovel_orientation.kp() * es_rot +
                         c.shovel_orientation.kd() * (ref.shovel_twist.tail<3>() - sv.tail<3>()) - sb.tail<3>();
   shovel_.rows = 6;
+
+  // --- lifted wheels: the hub follows the reference (its contact point lifted by r) ---
+  int rs = 0;
+  for (int l = 0; l < interface::kLegs; ++l) {
+    if (stance_[l]) continue;
+    const WheelContactKinematics& w = contacts_.wheel(l);
+    const int f = contacts_.frame(l);
+    const model::Vector6d v = model::frameVelocity(model_, data_, f, model::ReferenceFrame::kWorldAligned);
+    const Eigen::Vector3d hub_ref = ref.wheel_position[l] + contacts_.radius() * w.normal;
+    const Eigen::Vector3d a = c.shovel_position.kp() * (hub_ref - data_.p_frame[f]) +
+                              c.shovel_position.kd() * (ref.wheel_velocity[l] - v.head<3>()) - w.frame_bias.head<3>();
+    swing_wheels_.A.middleRows(rs, 3).setZero();
+    swing_wheels_.A.block(rs, 0, 3, nu_) = w.J_frame.topRows<3>();
+    swing_wheels_.b.segment<3>(rs) = a;
+    rs += 3;
+  }
+  swing_wheels_.rows = rs;
 }
 
 void WholeBodyController::addLevel(int level) {
@@ -226,7 +253,10 @@ void WholeBodyController::addLevel(int level) {
   if (p.base_yaw_xy == level) eq(base_yxy_);
   if (p.wheel_yaw == level) eq(wheel_yaw_);
   if (p.wheel_xy == level) eq(wheel_xy_);
-  if (p.swing == level) eq(shovel_);
+  if (p.swing == level) {
+    eq(shovel_);
+    eq(swing_wheels_);
+  }
   if (p.regularization == level) eq(regularization_);
 }
 

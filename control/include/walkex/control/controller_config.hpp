@@ -28,6 +28,9 @@ struct ControllerConfig {
   TaskGain base_roll_pitch, base_height, base_xy, base_yaw;
   TaskGain wheel_xy, wheel_yaw;
   double wheel_normal_damping = 5.0;
+  /// Eq. 12–14: K_pe at and above `wheel_pursuit_full_speed` (rad/s of planned wheel spin),
+  /// falling linearly to 0 at standstill.
+  double wheel_pursuit_gain = 0.0, wheel_pursuit_full_speed = 1.0;
   TaskGain shovel_position, shovel_orientation;
   double friction_coefficient = 0.5;
   double min_normal_force = 3000.0;

@@ -22,7 +22,11 @@ struct PostureSine {
 
 struct StraightDrive {
   double speed = 0.5;         ///< m/s along the base's initial heading (negative: reverse)
-  double distance = 5.0;      ///< m
+  double distance = 5.0;      ///< m, along the path
+  /// 1/m: 0 drives straight; otherwise the base follows an arc (positive: to the left) and
+  /// every wheel is steered about the arc's centre (each hub's heading ⟂ its line to the
+  /// centre, the legs' HAA/HFE/STEER by IK) and spins with its own ground speed.
+  double curvature = 0.0;
   double acceleration = 0.25; ///< m/s², ramps at both ends
   double start_delay = 1.0;   ///< s of standing before it starts
 };
@@ -34,7 +38,7 @@ interface::Reference standReference(const model::Model& model, const Eigen::Vect
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                           const PostureSine& sine, double duration, double dt,
                                           double wheel_radius = 0.6296);
-/// Drives straight; then stands until `duration`.
+/// Drives straight or along an arc; then stands until `duration`.
 interface::Reference straightDriveReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                             const StraightDrive& drive, double duration, double dt,
                                             double wheel_radius = 0.6296);

@@ -5,7 +5,8 @@
 //                    inequalities: joint torque limits through the EoM, joint position and
 //                    velocity limits as accelerations, inner friction pyramid + minimum normal
 //                    force in the terrain-normal frame;
-//   then base roll/pitch/height, base yaw/x/y with stance-wheel yaw and x/y, the shovel, and the
+//   then base roll/pitch/height, base yaw/x/y with stance-wheel yaw (eq. 12–14, with the
+//   pure-pursuit term) and x/y, the swing limbs (the shovel; a lifted wheel's hub), and the
 //   regularisation of u̇ and λ, at the levels controller.yaml assigns.
 // Torques follow from the joint rows of the EoM: τ = M_j u̇ + h_j − J_cjᵀ λ. The solver's force
 // variables are scaled by the machine's weight (and the EoM rows by its mass): see force_scale_.
@@ -79,7 +80,8 @@ class WholeBodyController {
   std::array<bool, interface::kLegs> stance_{};
   std::vector<int> torque_joints_;
 
-  Task eom_, rolling_, swing_forces_, base_rph_, base_yxy_, wheel_yaw_, wheel_xy_, shovel_, regularization_;
+  Task eom_, rolling_, swing_forces_, base_rph_, base_yxy_, wheel_yaw_, wheel_xy_, shovel_, swing_wheels_,
+      regularization_;
   Eigen::MatrixXd D_torque_, D_friction_, D_limits_;
   Eigen::VectorXd lo_torque_, hi_torque_, hi_friction_, lo_friction_, lo_limits_, hi_limits_;
   int friction_rows_ = 0;
