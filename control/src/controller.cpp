@@ -47,8 +47,10 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
     : model_(model), config_(config), mixer_(model),
       wheel_(WheelSpeedGains{config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, kWheelRadius,
                              model.joint(model.jointId("LF_WHEEL")).limits.velocity}),
-      q_(model.nominalConfiguration()), u_(Eigen::VectorXd::Zero(model.nu())),
-      torques_(Eigen::VectorXd::Zero(model.nJoints())), velocities_(Eigen::VectorXd::Zero(model.nJoints())) {}
+      ik_(model, config), q_(model.nominalConfiguration()), u_(Eigen::VectorXd::Zero(model.nu())),
+      torques_(Eigen::VectorXd::Zero(model.nJoints())), velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
+  for (const model::Joint& j : model.joints()) leg_of_.push_back(legOf(j));
+}
 
 void Controller::assembleState(const interface::Measurement& m, const interface::EstimatedState& s,
                                const interface::ReferencePoint& ref) {
@@ -70,11 +72,19 @@ void Controller::assembleState(const interface::Measurement& m, const interface:
   }
 }
 
-void Controller::finish(const interface::ReferencePoint& ref, const ContactKinematics& contacts, double dt,
-                        interface::Command& out) {
+void Controller::finish(const interface::ReferencePoint& ref, const model::Data& data, const ContactKinematics& contacts,
+                        const Eigen::VectorXd& swing_damping, double dt, interface::Command& out) {
+  if (ik_.update(data, contacts, q_, u_, ref)) {
+    velocities_ = ik_.jointVelocities();
+  } else {  // joint space, should the IK's top level ever fail
+    for (const model::Joint& j : model_.joints())
+      velocities_[j.u_index - 6] = ref.u[j.u_index] + config_.ik_gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
+  }
   for (const model::Joint& j : model_.joints()) {
     const int i = j.u_index - 6;
-    velocities_[i] = ref.u[j.u_index] + config_.ik_gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
+    const int leg = leg_of_[i];
+    if (leg >= 0 && !ref.stance[leg] && mixer_.isTorqueJoint(i))
+      torques_[i] += swing_damping[i] * (velocities_[i] - u_[j.u_index]);
   }
   for (int l = 0; l < interface::kLegs; ++l) {
     const WheelContactKinematics& w = contacts.wheel(l);
@@ -113,25 +123,17 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
   const double w0 = now_us();
   if (wbc_.update(q_, u_, ref, normals_)) torques_ = wbc_.jointTorques();
   timing_.wbc_us = now_us() - w0;
-  // Impedance on stance legs; a swing leg's torque joints follow the IK velocity instead.
+  // Impedance on stance legs; seal friction fed forward along the planned joint velocities.
   for (const model::Joint& j : model_.joints()) {
     const int i = j.u_index - 6;
-    const int leg = legOf(j);
     if (!mixer_.isTorqueJoint(i)) continue;
-    if (leg < 0) {  // the arm's torque joints: the WBC's torque and the seal friction
-      torques_[i] += config_.friction_arm * std::tanh(ref.u[j.u_index] / config_.friction_velocity);
-      continue;
-    }
-    const double e = jointError(j, ref.q[j.q_index], q_[j.q_index]);
-    torques_[i] += config_.friction_leg * std::tanh(ref.u[j.u_index] / config_.friction_velocity);
-    if (ref.stance[leg]) {
-      torques_[i] += stiffness_[i] * e + damping_[i] * (ref.u[j.u_index] - u_[j.u_index]);
-    } else {
-      const double v_ik = ref.u[j.u_index] + config_.ik_gain * e;
-      torques_[i] += damping_[i] * (v_ik - u_[j.u_index]);
-    }
+    const int leg = leg_of_[i];
+    torques_[i] += (leg < 0 ? config_.friction_arm : config_.friction_leg) * std::tanh(ref.u[j.u_index] / config_.friction_velocity);
+    if (leg >= 0 && ref.stance[leg])
+      torques_[i] += stiffness_[i] * jointError(j, ref.q[j.q_index], q_[j.q_index]) +
+                     damping_[i] * (ref.u[j.u_index] - u_[j.u_index]);
   }
-  finish(ref, wbc_.contacts(), dt, out);
+  finish(ref, wbc_.data(), wbc_.contacts(), damping_, dt, out);
   timing_.total_us = now_us() - t0;
 }
 
@@ -143,7 +145,7 @@ JointPdController::JointPdController(const model::Model& model, const Controller
   model::Data d(model);
   model::forwardKinematics(model, d, model.nominalConfiguration());
   model::massMatrix(model, d);
-  kp_ = kd_ = ki_ = integral_ = Eigen::VectorXd::Zero(model.nJoints());
+  kp_ = kd_ = ki_ = integral_ = no_damping_ = Eigen::VectorXd::Zero(model.nJoints());
   for (const model::Joint& j : model.joints()) {
     const int i = j.u_index - 6;
     const double I = d.M(j.u_index, j.u_index);
@@ -172,7 +174,7 @@ void JointPdController::tick(const interface::Measurement& m, const interface::E
   model::forwardKinematics(model_, data_, q_, u_);
   contacts_.update(data_, normals_);
   timing_.wbc_us = 0.0;
-  finish(ref, contacts_, dt, out);
+  finish(ref, data_, contacts_, no_damping_, dt, out);
   timing_.total_us = now_us() - t0;
 }
 

@@ -1,8 +1,9 @@
 // The control stack's entry point: Controller::tick(measurement, state, reference, t) → Command.
 //
 //   WbcController      whole-body control (HQP over u̇, λ) → torques for the torque joints, plus
-//                      impedance PD on the stance legs; joint-space IK for the velocity joints
-//                      (TURN, EE_ROLL, EE_YAW); encoder-free wheel speed control; the mixer.
+//                      impedance PD on the stance legs; the velocity-level IK (ik/) for the
+//                      velocity joints (TURN, EE_ROLL, EE_YAW) and swing legs; encoder-free wheel
+//                      speed control; the mixer.
 //   JointPdController  the baseline without whole-body control: PID on every torque joint
 //                      around the reference's joint trajectory, the same IK and wheel loop.
 //
@@ -18,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "walkex/control/controller_config.hpp"
+#include "walkex/control/ik/ik_controller.hpp"
 #include "walkex/control/mixer.hpp"
 #include "walkex/control/wbc/whole_body_controller.hpp"
 #include "walkex/control/wheel_speed_controller.hpp"
@@ -49,14 +51,18 @@ class Controller {
   Controller(const model::Model& model, const ControllerConfig& config);
   void assembleState(const interface::Measurement& m, const interface::EstimatedState& state,
                      const interface::ReferencePoint& ref);
-  /// IK velocities for the velocity joints, wheel speeds from the contact points; then the mixer.
-  void finish(const interface::ReferencePoint& ref, const ContactKinematics& contacts, double dt,
-              interface::Command& out);
+  /// IK velocities for the velocity joints (a swing leg's torque joints damped towards them with
+  /// `swing_damping`), wheel speeds from the contact points; then the mixer. `data` holds
+  /// forwardKinematics(q_, u_).
+  void finish(const interface::ReferencePoint& ref, const model::Data& data, const ContactKinematics& contacts,
+              const Eigen::VectorXd& swing_damping, double dt, interface::Command& out);
 
   const model::Model& model_;
   ControllerConfig config_;
   Mixer mixer_;
   WheelSpeedController wheel_;
+  IkController ik_;
+  std::vector<int> leg_of_;  // per joint: its leg, or −1
   Eigen::VectorXd q_, u_, torques_, velocities_;
   std::array<double, interface::kLegs> wheel_speed_{};
   double last_t_ = -1.0;
@@ -77,7 +83,6 @@ class WbcController final : public Controller {
   WholeBodyController wbc_;
   std::array<Eigen::Vector3d, interface::kLegs> normals_;
   Eigen::VectorXd stiffness_, damping_;  // impedance per joint
-  std::vector<std::array<int, 3>> leg_joints_;  // torque joints of each leg
 };
 
 class JointPdController final : public Controller {
@@ -90,7 +95,7 @@ class JointPdController final : public Controller {
  private:
   model::Data data_;
   ContactKinematics contacts_;
-  Eigen::VectorXd kp_, kd_, ki_, integral_;
+  Eigen::VectorXd kp_, kd_, ki_, integral_, no_damping_;
   std::array<Eigen::Vector3d, interface::kLegs> normals_;
 };
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "walkex/control/controller.hpp"
+#include "walkex/control/ik/ik_controller.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/control/wbc/whole_body_controller.hpp"
 #include "walkex/model/configuration.hpp"
@@ -194,6 +195,41 @@ TEST(WholeBodyController, RollingConstraintHoldsInAConstantSpeedTurn) {
     EXPECT_LT(std::abs(k.e_y.dot(k.velocity)), before + 0.05 * centripetal * dt) << l;
     EXPECT_GT(centripetal * dt, 1e-4);  // the term the test would otherwise miss is not tiny
   }
+}
+
+TEST(IkController, KeepsTheRollingConstraintAndTracksTheShovelTwist) {
+  // A moving machine and a shovel asked to move: the IK's joint velocities, with the base as
+  // estimated, give the stance wheels no lateral or normal contact velocity and the shovel the
+  // asked twist (it has the arm's 7 joints for 6 rows).
+  const model::Model& m = heap();
+  std::mt19937 rng(11);
+  Eigen::VectorXd q, u;
+  randomState(rng, q, u);
+  model::Data data(m);
+  model::forwardKinematics(m, data, q, u);
+  ContactKinematics ck(m, 0.6296);
+  ck.update(data, up());
+  interface::ReferencePoint p(m);
+  p.q = q;
+  p.u = u;
+  const int shovel = m.frameId("SHOVEL");
+  p.shovel_position = data.p_frame[shovel];
+  p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
+  p.shovel_twist << 0.1, -0.05, 0.08, 0.02, -0.03, 0.05;
+  IkController ik(m, config());
+  ASSERT_TRUE(ik.update(data, ck, q, u, p));
+  Eigen::VectorXd u_ik = u;
+  u_ik.tail(m.nJoints()) = ik.jointVelocities();
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const auto& w = ck.wheel(l);
+    EXPECT_NEAR(w.e_y.dot(w.J * u_ik), 0.0, 1e-8) << l;
+    EXPECT_NEAR(w.normal.dot(w.J * u_ik), 0.0, 1e-8) << l;
+  }
+  model::Matrix6Xd J(6, m.nu());
+  model::frameJacobian(m, data, shovel, model::ReferenceFrame::kWorldAligned, J);
+  EXPECT_LT((J * u_ik - p.shovel_twist).norm(), 1e-6);
+  for (const model::Joint& j : m.joints())
+    EXPECT_LE(std::abs(ik.jointVelocities()[j.u_index - 6]), j.limits.velocity + 1e-9) << j.name;
 }
 
 TEST(Mixer, NeverSendsATorqueToAVelocityJoint) {
