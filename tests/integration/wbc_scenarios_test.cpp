@@ -1,6 +1,10 @@
 // The whole-body controller in closed loop with the twin, on the scenarios and
 // thresholds (assets/scenarios/*.yaml hold the same thresholds for `walkex run`).
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -75,6 +79,43 @@ TEST(WbcOnTwin, DriveMudBumpKeepsTheBaseLevelInTheSoft) {
   EXPECT_LT(m.at("base_pitch_max_deg").get<double>(), 2.0);
   EXPECT_LT(m.at("base_height_err_rms_m").get<double>(), 0.03);
   EXPECT_FALSE(m.at("fell").get<bool>());
+}
+
+TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
+  // One thread, seeded noise: the closed loop is deterministic. Only the tick/solve-time
+  // columns (wall clock) may differ.
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_det_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto scenario = dir / "short.yaml";
+  {
+    std::ofstream o(scenario);
+    o << "terrain: " << WALKEX_ASSETS_DIR << "/terrain/mud_bump.yaml\nseed: 4\nduration_s: 3\n"
+      << "reference: {type: drive_straight, speed_mps: 0.5, distance_m: 2.0, acceleration_mps2: 0.5, start_delay_s: 0.5}\n";
+  }
+  const auto logOf = [&](const char* name) {
+    RunCommand cmd;
+    cmd.scenario_path = scenario.string();
+    cmd.out_dir = (dir / name).string();
+    runScenario(cmd);
+    std::ifstream in(dir / name / "log.csv");
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(in, line);) {
+      // Drop the 14th and 15th columns (tick_us, wbc_us).
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+      cells.erase(cells.begin() + 13, cells.begin() + 15);
+      std::string joined;
+      for (const auto& c : cells) joined += c + ",";
+      rows.push_back(joined);
+    }
+    return rows;
+  };
+  const auto a = logOf("a"), b = logOf("b");
+  ASSERT_EQ(a.size(), 301u);  // header + 3 s at 100 Hz
+  EXPECT_NE(a[0].find("time_s,base_x_m"), std::string::npos);
+  EXPECT_EQ(a, b);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -180,6 +180,32 @@ TEST(TwinCli, SameSpecAndSeedGiveIdenticalLogs) {
   std::filesystem::remove_all(base);
 }
 
+TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_run_bad_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& text) {
+    std::ofstream(dir / "s.yaml") << text;
+    return (dir / "s.yaml").string();
+  };
+  const std::string terrain = std::string("terrain: ") + WALKEX_ASSETS_DIR + "/terrain/flat_firm.yaml\n";
+  struct Case {
+    std::string text, expect;
+  } cases[] = {
+      {terrain + "duration_s: 1\nreference: {type: jump}\n", "s.yaml:3: reference.type: expected stand"},
+      {terrain + "duration_s: 1\nreference: {type: stand}\npass: {base_rol_max_deg: 1}\n", "pass.base_rol_max_deg: unknown metric"},
+      {terrain + "duration_s: -1\nreference: {type: stand}\n", "duration_s: expected a number in"},
+      {terrain + "duration_s: 1\nreference: {type: stand}\nspeed: 3\n", "speed: unknown key"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = runCli("run " + write(c.text) + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.exit_code, 1) << c.text;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.expect));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TwinCli, BadTerrainGivesOneLineError) {
   const CliRun r = runCli("twin --terrain /nonexistent.yaml --duration 1 --out /tmp/never");
   EXPECT_NE(r.exit_code, 0);
