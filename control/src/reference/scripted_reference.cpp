@@ -58,11 +58,11 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
 
 int samples(double duration, double dt) { return static_cast<int>(std::lround(duration / dt)) + 1; }
 
-}  // namespace
-
-Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start) {
+/// Where the wheel hubs are and which way each heads, at q.
+std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelPlacement(const model::Model& model,
+                                                                                         const Eigen::VectorXd& q) {
   model::Data data(model);
-  model::forwardKinematics(model, data, q_start);
+  model::forwardKinematics(model, data, q);
   const auto frames = wheelFrames(model);
   std::array<Eigen::Vector3d, interface::kLegs> centers;
   Eigen::Vector4d headings;
@@ -70,6 +70,13 @@ Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::Ve
     centers[l] = data.p_frame[frames[l]];
     headings[l] = heading(data.R_frame[frames[l]]);
   }
+  return {centers, headings};
+}
+
+}  // namespace
+
+Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start) {
+  const auto [centers, headings] = wheelPlacement(model, q_start);
   const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
   Eigen::VectorXd q = q_start;
   q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(heading(q0.toRotationMatrix()), Eigen::Vector3d::UnitZ())).coeffs();
@@ -124,15 +131,7 @@ interface::Reference standReference(const model::Model& model, const Eigen::Vect
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_measured,
                                           const PostureSine& s, double duration, double dt, double wheel_radius) {
   const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
-  model::Data data(model);
-  model::forwardKinematics(model, data, q_start);
-  const auto frames = wheelFrames(model);
-  std::array<Eigen::Vector3d, interface::kLegs> centers;
-  Eigen::Vector4d headings;
-  for (int l = 0; l < interface::kLegs; ++l) {
-    centers[l] = data.p_frame[frames[l]];
-    headings[l] = heading(data.R_frame[frames[l]]);
-  }
+  const auto [centers, headings] = wheelPlacement(model, q_start);
   const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
   std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
   Eigen::VectorXd q = q_start;
