@@ -196,7 +196,6 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
       offset = Eigen::Vector2d(R * std::sin(dpsi), R * (1.0 - std::cos(dpsi)));
     }
     q.head<2>() = q_start.head<2>() + Rh0 * offset;
-    const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
     q.segment<4>(3) = (Eigen::AngleAxisd(dpsi, Eigen::Vector3d::UnitZ()) * q0).coeffs();
     if (d.curvature != 0.0) {  // steer every wheel about the centre; hubs ride along with the base
       const Eigen::Matrix2d Rh = Eigen::Rotation2Dd(yaw0 + dpsi).toRotationMatrix();

@@ -182,9 +182,9 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
     // rolling (a pure-pursuit term): δ is the angle from the direction of travel (e_x, or −e_x
     // reversing) to the target, its gain K_pe grows with the planned wheel speed, 0 at standstill.
     const double spin_ref = w.e_x.dot(ref.wheel_velocity[l]) / contacts_.radius();
-    const Eigen::Vector3d r = ref.wheel_position[l] - w.point;
+    const Eigen::Vector3d to_target = ref.wheel_position[l] - w.point;
     const double sgn = spin_ref >= 0.0 ? 1.0 : -1.0;
-    const double along = sgn * w.e_x.dot(r), across = sgn * w.e_y.dot(r);
+    const double along = sgn * w.e_x.dot(to_target), across = sgn * w.e_y.dot(to_target);
     const double delta = std::hypot(along, across) > 1e-3 ? std::atan2(across, along) : 0.0;
     const double k_pe = c.wheel_pursuit_gain * std::min(1.0, std::abs(spin_ref) / c.wheel_pursuit_full_speed);
     wheel_yaw_.b[ry] = c.wheel_yaw.kp() * wrapAngle(yaw_ref - w.yaw) + c.wheel_yaw.kd() * (rate_ref - w.normal.dot(w.omega)) +
