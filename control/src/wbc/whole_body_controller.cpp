@@ -174,7 +174,10 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
     const WheelContactKinematics& w = contacts_.wheel(l);
     const int f = contacts_.frame(l);
     const Eigen::Matrix3d& Rw_ref = ref_data_.R_frame[f];
-    const double yaw_ref = std::atan2(Rw_ref(1, 0), Rw_ref(0, 0));
+    // The planned heading defined as the measured one is: the rolling direction from the axle.
+    const Eigen::Vector3d axle_ref = Rw_ref.col(1) - Rw_ref.col(1).dot(w.normal) * w.normal;
+    const Eigen::Vector3d ex_ref = axle_ref.normalized().cross(w.normal);
+    const double yaw_ref = std::atan2(ex_ref.y(), ex_ref.x());
     const double rate_ref = model::frameVelocity(model_, ref_data_, f, model::ReferenceFrame::kWorldAligned)[5];
     wheel_yaw_.A.row(ry).setZero();
     wheel_yaw_.A.row(ry).head(nu_).noalias() = w.normal.transpose() * w.J_frame.bottomRows<3>();

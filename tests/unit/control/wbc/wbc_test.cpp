@@ -137,6 +137,76 @@ TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
   EXPECT_NEAR(task.b[2], config().base_height.kp() * 0.05 - bias_z, 1e-9);
 }
 
+TEST(WholeBodyController, EveryMotionTaskIsItsAccelerationByFiniteDifferences) {
+  // With the reference equal to the measured state (no error, same velocities, no pursuit
+  // target), a motion task reads A u̇ = b ⇔ A u̇ − b = (task acceleration) − (desired = 0), so
+  // A u̇ − b must equal the task quantity's acceleration for any u̇: checked against a finite
+  // difference of its velocity along (q, u, u̇), for base, wheel heading, wheel x/y and shovel.
+  const model::Model& m = heap();
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  Eigen::VectorXd q, u;
+  randomState(rng, q, u);
+  Eigen::VectorXd udot(m.nu());
+  for (int i = 0; i < m.nu(); ++i) udot[i] = d(rng);
+  model::Data data(m);
+  model::forwardKinematics(m, data, q, u);
+  interface::ReferencePoint p(m);
+  p.q = q;
+  p.u = u;
+  ContactKinematics ck(m, 0.6296);
+  ck.update(data, up());
+  for (int l = 0; l < interface::kLegs; ++l) {
+    p.wheel_position[l] = ck.wheel(l).point;
+    p.wheel_velocity[l] = ck.wheel(l).velocity;
+  }
+  const int shovel = m.frameId("SHOVEL");
+  p.shovel_position = data.p_frame[shovel];
+  p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
+  p.shovel_twist = model::frameVelocity(m, data, shovel, model::ReferenceFrame::kWorldAligned);
+  WholeBodyController wbc(m, config());
+  wbc.update(q, u, p, up());
+  // The state a step h later (and before), with u̇ applied.
+  const double h = 1e-6;
+  const auto stepped = [&](double s, model::Data& out) {
+    Eigen::VectorXd qs(m.nq());
+    const Eigen::VectorXd us = u + s * udot;
+    model::integrate(m, q, u + 0.5 * s * udot, s, qs);
+    model::forwardKinematics(m, out, qs, us);
+  };
+  model::Data dp(m), dm(m);
+  stepped(h, dp);
+  stepped(-h, dm);
+  const auto fdTwist = [&](int frame) {
+    return model::Vector6d((model::frameVelocity(m, dp, frame, model::ReferenceFrame::kWorldAligned) -
+                            model::frameVelocity(m, dm, frame, model::ReferenceFrame::kWorldAligned)) / (2 * h));
+  };
+  const auto lhs = [&](const WholeBodyController::Task& t) {
+    return Eigen::VectorXd(t.A.topRows(t.rows).leftCols(m.nu()) * udot - t.b.head(t.rows));
+  };
+  const model::Vector6d a_base = fdTwist(m.frameId("BASE"));
+  const Eigen::VectorXd rph = lhs(wbc.baseRollPitchHeightTask()), yxy = lhs(wbc.baseYawXyTask());
+  EXPECT_NEAR(rph[0], a_base[3], 1e-4);
+  EXPECT_NEAR(rph[1], a_base[4], 1e-4);
+  EXPECT_NEAR(rph[2], a_base[2], 1e-4);
+  EXPECT_NEAR(yxy[0], a_base[5], 1e-4);
+  EXPECT_NEAR(yxy[1], a_base[0], 1e-4);
+  EXPECT_NEAR(yxy[2], a_base[1], 1e-4);
+  const Eigen::VectorXd sh = lhs(wbc.shovelTask());
+  EXPECT_LT((sh - fdTwist(shovel)).norm(), 1e-4 * (1.0 + sh.norm()));
+  const Eigen::VectorXd wy = lhs(wbc.wheelYawTask()), wxy = lhs(wbc.wheelXyTask());
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const auto& w = wbc.contacts().wheel(l);
+    EXPECT_NEAR(wy[l], w.normal.dot(fdTwist(ck.frame(l)).tail<3>()), 1e-4) << l;
+    // The W-fixed contact point's acceleration: frame acceleration + α × d + ω × (ω × d).
+    const model::Vector6d a = fdTwist(ck.frame(l));
+    const Eigen::Vector3d dd = w.point - data.p_frame[ck.frame(l)];
+    const Eigen::Vector3d a_point = a.head<3>() + a.tail<3>().cross(dd) + w.omega.cross(w.omega.cross(dd));
+    EXPECT_NEAR(wxy[2 * l], w.e_x.dot(a_point), 1e-4) << l;
+    EXPECT_NEAR(wxy[2 * l + 1], w.e_y.dot(a_point), 1e-4) << l;
+  }
+}
+
 TEST(WholeBodyController, RollingConstraintHoldsInAConstantSpeedTurn) {
   // The machine turning about a vertical axis through P, each wheel steered so that its axle
   // points at P: no contact point slides sideways. One step with the WBC's u̇ keeps that (to

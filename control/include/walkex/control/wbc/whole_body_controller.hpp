@@ -62,6 +62,8 @@ class WholeBodyController {
   const Task& rollingTask() const { return rolling_; }
   const Task& eomTask() const { return eom_; }
   const Task& shovelTask() const { return shovel_; }
+  const Task& wheelYawTask() const { return wheel_yaw_; }
+  const Task& wheelXyTask() const { return wheel_xy_; }
 
  private:
   void buildTasks(const interface::ReferencePoint& ref);
