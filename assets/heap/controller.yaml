@@ -50,9 +50,10 @@ regularization:
 impedance:
   omega: 3.0
   zeta: 1.0
-  stiffness_per_effort: 1.0  # 1/rad: full effort at 1 rad of error (HAA 150 kN·m/rad)
+  # Floors per joint-name suffix, in effort limit per radian: HAA 1/rad → 150 kN·m/rad, STEER
+  # 1/rad → 40 kN·m/rad (4/rad on STEER was tried for the arc: no better, and mud worse).
+  stiffness_per_effort: {HAA: 1.0, STEER: 1.0}
   damping_time_s: 0.1
-  stiff_joints: [HAA, STEER]
 
 # Seal friction fed forward along the planned joint velocity, τ += F tanh(q̇_ref / velocity):
 # the cylinders' Coulomb friction as identified on the machine (a breakaway test per joint). The

@@ -103,10 +103,10 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
   damping_ = config.impedance.kd() * I;
   for (const model::Joint& j : model.joints()) {
     const int i = j.u_index - 6;
-    bool stiff = false;
-    for (const std::string& suffix : config.impedance_stiff_joints)
-      stiff = stiff || (j.name.size() > suffix.size() && j.name.compare(j.name.size() - suffix.size(), suffix.size(), suffix) == 0);
-    const double floor = stiff ? config.impedance_stiffness_per_effort * j.limits.effort : 0.0;
+    double floor = 0.0;
+    for (const auto& [suffix, per_effort] : config.impedance_floors)
+      if (j.name.size() > suffix.size() && j.name.compare(j.name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        floor = per_effort * j.limits.effort;
     if (floor > stiffness_[i]) {
       stiffness_[i] = floor;
       damping_[i] = std::max(damping_[i], floor * config.impedance_damping_time);

@@ -94,15 +94,15 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   c.acceleration_weight = r.number(rg, "acceleration_weight", "regularization", 1e-9, 1e9);
   c.force_weight = r.number(rg, "force_weight", "regularization", 1e-12, 1e9);
   const YAML::Node imp = r.map(root, "impedance", "impedance");
-  yaml::onlyKeys(imp, src, "impedance", {"omega", "zeta", "stiffness_per_effort", "damping_time_s", "stiff_joints"});
+  yaml::onlyKeys(imp, src, "impedance", {"omega", "zeta", "stiffness_per_effort", "damping_time_s"});
   c.impedance = {r.number(imp, "omega", "impedance", 0.0, 100.0), r.number(imp, "zeta", "impedance", 0.0, 10.0)};
-  c.impedance_stiffness_per_effort = r.number(imp, "stiffness_per_effort", "impedance", 0.0, 1000.0);
   c.impedance_damping_time = r.number(imp, "damping_time_s", "impedance", 0.0, 10.0);
-  const YAML::Node stiff = imp["stiff_joints"];
-  if (!stiff || !stiff.IsSequence())
-    model::throwModelError(src, yaml::lineOf(stiff ? stiff : imp), "impedance.stiff_joints",
-                           "expected a list of joint-name suffixes, e.g. [HAA, STEER]");
-  for (const auto& n : stiff) c.impedance_stiff_joints.push_back(n.as<std::string>());
+  const YAML::Node floors = r.map(imp, "stiffness_per_effort", "impedance.stiffness_per_effort");
+  for (const auto& kv : floors) {
+    const std::string suffix = kv.first.as<std::string>();
+    c.impedance_floors.emplace_back(
+        suffix, yaml::readNumberIn(kv.second, src, "impedance.stiffness_per_effort." + suffix, 0.0, 1000.0));
+  }
   const YAML::Node ff = r.map(root, "friction_feedforward", "friction_feedforward");
   yaml::onlyKeys(ff, src, "friction_feedforward", {"legs", "arm", "velocity"});
   c.friction_leg = r.number(ff, "legs", "friction_feedforward", 0.0, 1e6);

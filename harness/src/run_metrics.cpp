@@ -92,8 +92,12 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const i
                               data_.V[model_.frame(f).body].tail<3>().cross(data_.p_frame[f] - data_.p_world[0]);
     const Eigen::Vector3d ex = data_.R_frame[f].col(0);
     const Eigen::Vector3d ey = data_.R_frame[f].col(1);
-    lateral_[l] += std::abs(v.dot(ey)) * dt;
-    longitudinal_[l] += std::abs(v.dot(ex)) * dt;
+    // Only while the wheel rolls (> 5 cm/s along e_x): steering in place scrubs the patch
+    // sideways by design, and a ratio to no travel says nothing about rolling.
+    if (std::abs(v.dot(ex)) > 0.05) {
+      lateral_[l] += std::abs(v.dot(ey)) * dt;
+      longitudinal_[l] += std::abs(v.dot(ex)) * dt;
+    }
   }
   wheel_xy_sq_ += wheel_sq / interface::kLegs;
   margin_min_ = std::min(margin_min_, marginInside(data_.com.head<2>(), support));

@@ -81,6 +81,15 @@ TEST(WbcOnTwin, DriveMudBumpKeepsTheBaseLevelInTheSoft) {
   EXPECT_FALSE(m.at("fell").get<bool>());
 }
 
+TEST(WbcOnTwin, DriveArcTurnsWithTheWheelsRolling) {
+  // Beyond the list: a 12 m-radius left turn, every wheel steered about the centre.
+  const auto r = run("drive_arc_flat", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("base_xy_err_final_m").get<double>(), 0.1);
+  EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 1.0);
+  EXPECT_LT(m.at("lateral_slip_ratio_max").get<double>(), 0.05);
+}
+
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
   // One thread, seeded noise: the closed loop is deterministic. Only the tick/solve-time
   // columns (wall clock) may differ.

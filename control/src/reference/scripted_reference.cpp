@@ -85,7 +85,7 @@ Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::Ve
 }
 
 double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::array<Eigen::Vector3d, interface::kLegs>& centers,
-                  const Eigen::Vector4d& headings) {
+                  const Eigen::Vector4d& headings, double heading_weight) {
   model::Data data(model);
   model::Matrix6Xd J(6, model.nu());
   const auto frames = wheelFrames(model);
@@ -102,14 +102,14 @@ double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::arra
       const Eigen::Vector3d e_p = centers[l] - data.p_frame[frames[l]];
       const double e_y = std::remainder(headings[l] - heading(data.R_frame[frames[l]]), 2.0 * M_PI);
       Eigen::Vector4d e;
-      e << e_p, 0.3 * e_y;  // a heading error of 1 rad weighs like 0.3 m
+      e << e_p, heading_weight * e_y;
       residual = e_p.norm();
       if (e.norm() < 1e-10) break;
       model::frameJacobian(model, data, frames[l], model::ReferenceFrame::kWorldAligned, J);
       Eigen::Matrix<double, 4, 3> A;
       for (int c = 0; c < 3; ++c) {
         A.block<3, 1>(0, c) = J.block<3, 1>(0, cols[c]);
-        A(3, c) = 0.3 * J(5, cols[c]);
+        A(3, c) = heading_weight * J(5, cols[c]);
       }
       const Eigen::Matrix3d H = A.transpose() * A + 1e-8 * Eigen::Matrix3d::Identity();
       const Eigen::Vector3d dq = H.lu().solve(A.transpose() * e);
@@ -209,7 +209,8 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
         const double steer = std::remainder(std::atan2(to_centre.y(), to_centre.x()) - std::copysign(M_PI / 2, d.curvature), 2 * M_PI);
         headings[l] = yaw0 + dpsi + ramp * steer;
       }
-      solveLegIk(model, q, centers, headings);
+      // The heading decides the rolling direction: it must be met; the hub may move a little.
+      solveLegIk(model, q, centers, headings, 30.0);
     }
     for (int l = 0; l < interface::kLegs; ++l) {  // rolling: spin = own ground distance / r
       const model::Joint& w = model.joint(model.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));

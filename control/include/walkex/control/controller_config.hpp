@@ -37,13 +37,12 @@ struct ControllerConfig {
   double limit_horizon_s = 0.2;
   double acceleration_weight = 1.0, force_weight = 1e-4;
   TaskGain impedance;
-  /// Impedance stiffness floor as a fraction of each joint's effort limit per radian (1/rad),
-  /// and the damping time D/K (s): what holds a stance leg against ground forces the model does
-  /// not know (ω²·I_j alone is ≈ 2.5 kN·m/rad on HAA against a 17 kN·m drag).
-  double impedance_stiffness_per_effort = 0.0, impedance_damping_time = 0.0;
-  /// Joint-name suffixes the floor applies to (HAA, STEER: they hold the wheel in the ground
-  /// plane; HFE stays soft so that a leg can give up height over a bump).
-  std::vector<std::string> impedance_stiff_joints;
+  /// Impedance stiffness floors, per joint-name suffix, as a fraction of the joint's effort
+  /// limit per radian (1/rad), and the damping time D/K (s): what holds a stance leg against
+  /// ground forces the model does not know (ω²·I_j alone is ≈ 2.5 kN·m/rad on HAA against a
+  /// 17 kN·m drag). HFE is left out so that a leg can give up height over a bump.
+  std::vector<std::pair<std::string, double>> impedance_floors;
+  double impedance_damping_time = 0.0;
   /// Seal friction fed forward on the torque joints along the planned joint velocity
   /// (N·m or N, identified on the machine: its Coulomb level), smoothed over `velocity`.
   double friction_leg = 0.0, friction_arm = 0.0, friction_velocity = 0.01;

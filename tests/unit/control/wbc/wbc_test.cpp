@@ -302,6 +302,38 @@ TEST(IkController, KeepsTheRollingConstraintAndTracksTheShovelTwist) {
     EXPECT_LE(std::abs(ik.jointVelocities()[j.u_index - 6]), j.limits.velocity + 1e-9) << j.name;
 }
 
+TEST(ScriptedReference, ArcsAreRollingConsistent) {
+  // Driving an arc, every wheel's planned contact-point velocity lies along its planned rolling
+  // direction (no planned sideways slip), and its planned spin matches its own ground speed.
+  const model::Model& m = heap();
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.86;
+  StraightDrive d;
+  d.distance = 6.0;
+  d.start_delay = 2.0;
+  d.curvature = 1.0 / 12.0;
+  const interface::Reference ref = straightDriveReference(m, q, d, 16.0, 0.01);
+  model::Data data(m);
+  ContactKinematics ck(m, 0.6296);
+  interface::ReferencePoint p(m);
+  int checked = 0;
+  for (double t = 4.0; t < 12.0; t += 0.5) {  // cruising
+    ref.sample(t, p);
+    model::forwardKinematics(m, data, p.q, p.u);
+    ck.update(data, up());
+    for (int l = 0; l < interface::kLegs; ++l) {
+      const auto& w = ck.wheel(l);
+      const double speed = p.wheel_velocity[l].norm();
+      ASSERT_GT(speed, 0.3);
+      EXPECT_LT(std::abs(w.e_y.dot(p.wheel_velocity[l])), 0.02 * speed) << "t " << t << " leg " << l;
+      const double spin = p.u[m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL")).u_index];
+      EXPECT_NEAR(spin * 0.6296, w.e_x.dot(p.wheel_velocity[l]), 0.02 * speed) << "t " << t << " leg " << l;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 64);
+}
+
 TEST(Mixer, NeverSendsATorqueToAVelocityJoint) {
   const model::Model& m = heap();
   Mixer mixer(m);

@@ -47,9 +47,12 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
 /// that the wheel centres stay where they are.
 Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q);
 
-/// Moves each leg's HAA, HFE and STEER so that its wheel centre reaches `centers[leg]` with the
-/// wheel heading kept (damped Gauss–Newton on the model's Jacobians). Returns the worst residual, m.
+/// Moves each leg's HAA, HFE and STEER so that its wheel centre reaches `centers[leg]` and its
+/// heading `headings[leg]` (damped Gauss–Newton on the model's Jacobians; a least-squares
+/// compromise when both cannot be met, a heading error of 1 rad weighing like `heading_weight`
+/// metres). Returns the worst position residual, m.
 double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
-                  const std::array<Eigen::Vector3d, interface::kLegs>& centers, const Eigen::Vector4d& headings);
+                  const std::array<Eigen::Vector3d, interface::kLegs>& centers, const Eigen::Vector4d& headings,
+                  double heading_weight = 0.3);
 
 }  // namespace walkex::control
