@@ -38,6 +38,7 @@ include(WalkexLibrary)
 add_subdirectory(control)
 add_subdirectory(terrain)
 add_subdirectory(twin)
+add_subdirectory(hw_can)
 add_subdirectory(harness)
 
 if(WALKEX_BUILD_TESTS)

@@ -6,6 +6,7 @@ target_include_directories(walkex_test_support PUBLIC support)
 target_link_libraries(walkex_test_support PUBLIC Eigen3::Eigen PkgConfig::IPOPT)
 
 add_executable(walkex_tests
+  unit/can/codec_test.cpp
   unit/control/hqp/dense_qp_test.cpp
   unit/control/hqp/hierarchical_qp_test.cpp
   unit/control/controller_config_test.cpp
@@ -28,11 +29,11 @@ add_executable(walkex_tests
   unit/twin/wheel_soil_contact_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE
-  walkex::model walkex::control walkex::terrain walkex::twin walkex::harness walkex_test_support PkgConfig::PNG
+  walkex::model walkex::control walkex::terrain walkex::twin walkex::can walkex::harness walkex_test_support PkgConfig::PNG
   GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model PkgConfig::BULLET)
 target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>"
-  WALKEX_ASSETS_DIR="${WALKEX_ASSETS_DIR}")
+  WALKEX_ASSETS_DIR="${WALKEX_ASSETS_DIR}" WALKEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(walkex_tests walkex)
 gtest_discover_tests(walkex_tests DISCOVERY_TIMEOUT 60)
 

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "walkex/harness/can_commands.hpp"
 #include "walkex/harness/model_info.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/terrain_command.hpp"
@@ -87,6 +88,13 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_cmd.out_dir, "output folder (created)")->capture_default_str();
   run_cmd.progress = true;
 
+  double can_rate = 100.0, can_bitrate = 1e6;
+  auto* can_load = app.add_subcommand(
+      "can-load", "Worst-case load of each CAN bus for the machine's message set (docs/can.md).");
+  can_load->add_option("--rate", can_rate, "control rate, Hz")->capture_default_str();
+  can_load->add_option("--bitrate", can_bitrate, "bus bitrate, bit/s")->capture_default_str();
+  auto* can_table = app.add_subcommand("can-table", "Print the CAN message set as the Markdown table of docs/can.md.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,6 +104,14 @@ int main(int argc, char** argv) {
   try {
     if (*terrain) {
       std::cout << walkex::harness::runTerrainCommand(terrain_cmd);
+      return 0;
+    }
+    if (*can_load) {
+      std::cout << walkex::harness::canLoadText(can_rate, can_bitrate);
+      return 0;
+    }
+    if (*can_table) {
+      std::cout << walkex::harness::canTableText();
       return 0;
     }
     if (*run) {
