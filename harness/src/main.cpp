@@ -86,6 +86,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"wbc", "joint-pd"}));
   run->add_option("--out", run_cmd.out_dir, "output folder (created)")->capture_default_str();
+  run->add_option("--bus", run_cmd.bus,
+                  "none (the twin in-process) or inproc (controller → CAN codec → in-process bus → ECU emulator → twin)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "inproc"}));
   run_cmd.progress = true;
 
   double can_rate = 100.0, can_bitrate = 1e6;

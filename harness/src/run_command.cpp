@@ -10,6 +10,9 @@
 
 #include "output.hpp"
 #include "run_metrics.hpp"
+#include "walkex/can/can_interface.hpp"
+#include "walkex/can/ecu_emulator.hpp"
+#include "walkex/can/inprocess_bus.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/truth_estimator.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
@@ -55,6 +58,31 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   options.sensors.seed = sc.seed;
   twin::TwinInterface twin(model, machine, terrain, options);
   twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  // Over a CAN bus: the controller talks to the machine's ECUs through the codec, the in-process
+  // network (arbitration, bit times) and the ECU emulator in front of the twin.
+  const bool over_bus = cmd.bus == "inproc";
+  if (!over_bus && cmd.bus != "none") throw std::invalid_argument("--bus: expected none or inproc, got '" + cmd.bus + "'");
+  can::InProcessNetwork network(1e6, sc.seed);
+  can::InProcessNetwork::Endpoint& controller_port = network.endpoint("controller");
+  can::InProcessNetwork::Endpoint& ecu_port = network.endpoint("ecu");
+  const can::MessageSet message_set(model);
+  std::unique_ptr<can::EcuEmulator> ecu;
+  std::unique_ptr<can::CanInterface> bus_interface;
+  interface::RobotInterface* robot = &twin;
+  if (over_bus) {
+    ecu = std::make_unique<can::EcuEmulator>(twin, ecu_port, message_set);
+    const double dt_physics = twin.simulation().timeStep();
+    bus_interface = std::make_unique<can::CanInterface>(model, controller_port, [&, dt_physics](double dt) {
+      const int steps = static_cast<int>(std::lround(dt / dt_physics));
+      for (int k = 0; k < steps; ++k) {
+        network.advanceTo(twin.time());
+        ecu->poll(twin.time());
+        twin.advance(dt_physics);
+      }
+      network.advanceTo(twin.time());
+    });
+    robot = bus_interface.get();
+  }
   control::TruthEstimatorOptions eo;
   eo.seed = sc.seed + 1000;
   control::TruthEstimator estimator(eo);
@@ -76,12 +104,13 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   char row[512];
   for (int k = 0; k < ticks; ++k) {
     const double t = twin.time();
-    twin.read(m);
+    robot->read(m);
+    if (over_bus) twin.simulation().state(m.true_q, m.true_u);  // the harness's truth, not the bus's
     const interface::EstimatedState& est = estimator.update(m);
     reference.sample(t, ref);
     controller->tick(m, est, ref, t, command);
-    twin.write(command);
-    twin.advance(period);
+    robot->write(command);
+    robot->advance(period);
     metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us);
     const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q), rpy_ref = baseRollPitchYaw(ref.q);
     std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f", t,
@@ -102,6 +131,11 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["command"] = "run";
   run["scenario"] = sc.source;
   run["controller"] = controller->name();
+  run["bus"] = cmd.bus;
+  if (over_bus) {
+    run["bus_utilisation"] = {network.utilisation(0), network.utilisation(1)};
+    run["ecu_rejected_frames"] = ecu->rejectedFrames();
+  }
   run["seed"] = sc.seed;
   run["duration_s"] = sc.duration_s;
   run["control_rate_hz"] = sc.control_rate_hz;

@@ -13,6 +13,7 @@ struct RunCommand {
   std::string scenario_path;
   std::string controller = "wbc";
   std::string out_dir = "run_out";
+  std::string bus = "none";  ///< none: the twin directly; inproc: over the in-process CAN network
   bool progress = false;  ///< a line per simulated 10 s on stderr
 };
 

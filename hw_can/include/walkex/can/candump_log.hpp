@@ -1,0 +1,17 @@
+// CAN traffic in can-utils' `candump -l` format, one frame a line:
+//   (1700000000.010000) can0 123#0102030405060708
+// standard ids as 3 hex digits, extended as 8; the bus number becomes the interface name
+// (`<prefix><bus>`). can-utils' log2asc and python3-can's reader read it (tested).
+#pragma once
+
+#include <string>
+
+#include "walkex/can/frame.hpp"
+
+namespace walkex::can {
+
+std::string candumpLine(const Frame& f, const std::string& interface_prefix = "can");
+/// Parses one line; false (and `error` says why) when it is not a candump line.
+bool parseCandumpLine(const std::string& line, Frame& out, std::string* error = nullptr);
+
+}  // namespace walkex::can

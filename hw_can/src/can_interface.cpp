@@ -1,0 +1,129 @@
+#include "walkex/can/can_interface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace walkex::can {
+
+const char* toString(LinkState s) {
+  switch (s) {
+    case LinkState::kNormal: return "normal";
+    case LinkState::kDegraded: return "degraded";
+    case LinkState::kSafeStop: return "safe stop";
+  }
+  return "?";
+}
+
+CanInterface::CanInterface(const model::Model& model, Transport& bus, std::function<void(double)> advance_world,
+                           CanInterfaceOptions options)
+    : model_(model), bus_(bus), advance_(std::move(advance_world)), o_(options), set_(model), m_(model),
+      last_seen_(set_.messages().size(), -std::numeric_limits<double>::infinity()), safe_(model) {
+  last_good_q_ = Eigen::VectorXd::Zero(model.nJoints());
+  last_tau_ = Eigen::VectorXd::Zero(model.nJoints());
+}
+
+double CanInterface::age(size_t message) const { return bus_.now() - last_seen_.at(message); }
+
+void CanInterface::read(interface::Measurement& out) {
+  Frame f;
+  bool joint_feedback = false;
+  while (bus_.receive(f, bus_.now())) {
+    const Message* msg = set_.find(f.id);
+    if (!msg) continue;
+    if (msg->protected_frame && msg->direction == Direction::kFromMachine) {  // the e-stop
+      if (!crcValid(f)) ++crc_errors_;
+      continue;
+    }
+    if (decodeFeedback(set_, f, m_)) {
+      last_seen_[static_cast<size_t>(msg - set_.messages().data())] = f.stamp;
+      joint_feedback = joint_feedback || msg->name.rfind("feedback_", 0) == 0;
+      crc_errors_ = 0;
+    }
+  }
+  m_.stamp = bus_.now();
+  fresh_ = joint_feedback;
+  for (const model::Joint& j : model_.joints())
+    if (std::isfinite(m_.joint_position[j.u_index - 6])) last_good_q_[j.u_index - 6] = m_.joint_position[j.u_index - 6];
+  out = m_;
+  out.true_q.resize(0);  // a bus carries no ground truth
+  out.true_u.resize(0);
+}
+
+void CanInterface::write(const interface::Command& command) {
+  const double now = bus_.now();
+  // The watchdog, once per control cycle (a write is one cycle).
+  missed_ = fresh_ ? 0 : missed_ + 1;
+  fresh_ = false;
+  bool bus_off = false;
+  for (int b = 0; b < 2; ++b) bus_off = bus_off || bus_.state(b) == BusState::kBusOff;
+  const LinkState before = link_;
+  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit) {
+    link_ = LinkState::kSafeStop;
+  } else if (missed_ >= o_.degrade_after) {
+    link_ = link_ == LinkState::kSafeStop ? LinkState::kSafeStop : LinkState::kDegraded;
+  } else if (missed_ == 0) {
+    link_ = LinkState::kNormal;
+  }
+  if (link_ != before) link_since_ = now;
+
+  const interface::Command* send = &command;
+  if (link_ == LinkState::kNormal) {
+    last_tau_ = command.value;
+  } else {
+    // Torque joints hold their last good position around the last torque; velocities ramp down.
+    const double ramp = link_ == LinkState::kSafeStop ? 0.0 : std::max(0.0, 1.0 - (now - link_since_) / o_.ramp_s);
+    for (const model::Joint& j : model_.joints()) {
+      const int i = j.u_index - 6;
+      if (j.mode == model::ActuationMode::kTorque) {
+        const double K = o_.hold_stiffness_per_effort * j.limits.effort;
+        const double q = std::isfinite(m_.joint_position[i]) ? m_.joint_position[i] : last_good_q_[i];
+        safe_.value[i] = std::clamp(last_tau_[i] + K * (last_good_q_[i] - q), -j.limits.effort, j.limits.effort);
+      } else {
+        safe_.value[i] = ramp * command.value[i];
+      }
+    }
+    send = &safe_;
+  }
+  encodeCommand(set_, *send, counter_++, now, out_);
+  for (const Frame& f : out_) bus_.send(f);
+  for (int b = 0; b < 2; ++b) {
+    Frame s;
+    s.id = MessageSet::kSyncId;
+    s.length = 2;
+    s.bus = b;
+    s.stamp = now;
+    s.data[0] = static_cast<std::uint8_t>(tick_ & 0xFF);
+    s.data[1] = static_cast<std::uint8_t>(tick_ >> 8);
+    bus_.send(s);
+  }
+  ++tick_;
+  // Heartbeat: pre-operational while not healthy; operational (which re-arms the machine) once
+  // the link is normal again. The first beat goes out at once.
+  const bool healthy = link_ == LinkState::kNormal;
+  if (now + 1e-9 >= next_beat_ || healthy != armed_) {
+    next_beat_ = now + 0.1;
+    if (healthy && !armed_) {  // a pre-operational beat first, so the machine sees the transition
+      Frame pre;
+      pre.id = MessageSet::kHeartbeatBase + 0x01;
+      pre.length = 1;
+      pre.data[0] = 0x7F;
+      for (int b = 0; b < 2; ++b) {
+        pre.bus = b;
+        bus_.send(pre);
+      }
+    }
+    armed_ = healthy;
+    Frame h;
+    h.id = MessageSet::kHeartbeatBase + 0x01;
+    h.length = 1;
+    h.stamp = now;
+    h.data[0] = healthy ? 0x05 : 0x7F;
+    for (int b = 0; b < 2; ++b) {
+      h.bus = b;
+      bus_.send(h);
+    }
+  }
+}
+
+}  // namespace walkex::can
