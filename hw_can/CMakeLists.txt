@@ -3,6 +3,7 @@ walkex_library(walkex_can
     src/can_interface.cpp
     src/candump_log.cpp
     src/ecu_emulator.cpp
+    src/fault_injection.cpp
     src/codec.cpp
     src/inprocess_bus.cpp
     src/crc8.cpp

@@ -1,5 +1,7 @@
 #include "walkex/can/can_interface.hpp"
 
+#include "walkex/can/ecu_emulator.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,6 +31,11 @@ void CanInterface::read(interface::Measurement& out) {
   Frame f;
   bool joint_feedback = false;
   while (bus_.receive(f, bus_.now())) {
+    if ((f.id == MessageSet::kHeartbeatBase + 0x10 || f.id == MessageSet::kHeartbeatBase + 0x11) && f.length >= 1) {
+      // An ECU in pre-operational is in its latched safe state: re-arm it once the link is good.
+      if (f.data[0] == kNmtPreOperational) armed_ = false;
+      continue;
+    }
     const Message* msg = set_.find(f.id);
     if (!msg) continue;
     if (msg->protected_frame && msg->direction == Direction::kFromMachine) {  // the e-stop
@@ -107,7 +114,7 @@ void CanInterface::write(const interface::Command& command) {
       Frame pre;
       pre.id = MessageSet::kHeartbeatBase + 0x01;
       pre.length = 1;
-      pre.data[0] = 0x7F;
+      pre.data[0] = kNmtPreOperational;
       for (int b = 0; b < 2; ++b) {
         pre.bus = b;
         bus_.send(pre);
@@ -118,7 +125,7 @@ void CanInterface::write(const interface::Command& command) {
     h.id = MessageSet::kHeartbeatBase + 0x01;
     h.length = 1;
     h.stamp = now;
-    h.data[0] = healthy ? 0x05 : 0x7F;
+    h.data[0] = healthy ? kNmtOperational : kNmtPreOperational;
     for (int b = 0; b < 2; ++b) {
       h.bus = b;
       bus_.send(h);

@@ -6,7 +6,8 @@
 // degraded (torque joints hold their last good position, velocity commands ramp to zero over
 // `ramp_s`), 5 missed, bus-off or `crc_error_limit` CRC errors in a row → safe stop (the same
 // hold, velocities 0, heartbeat in pre-operational). It recovers to normal when fresh feedback
-// returns, and re-arms the machine (heartbeat pre-operational → operational).
+// returns, and re-arms the machine (heartbeat pre-operational → operational) — also whenever an
+// ECU's heartbeat says it is in its latched safe state (pre-operational).
 #pragma once
 
 #include <functional>

@@ -1,0 +1,57 @@
+// A fault-injecting wrapper around any Transport, on the frames this node sends: Bernoulli and
+// bursty (Gilbert–Elliott) loss, delay with jitter, reordering (by jitter), duplication,
+// corruption (one flipped bit), outages during which frames are held and then released at once
+// when it ends (the stale burst after recovery), and a babbling node flooding a high-priority id.
+// Seeded: the same faults for the same seed.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <random>
+
+#include "walkex/can/transport.hpp"
+
+namespace walkex::can {
+
+struct FaultOptions {
+  double loss = 0.0;            ///< Bernoulli loss probability per frame
+  double burst_enter = 0.0;     ///< Gilbert–Elliott: P(good → bad) per frame
+  double burst_exit = 0.3;      ///< P(bad → good); in the bad state every frame is lost
+  double delay_s = 0.0, jitter_s = 0.0;  ///< extra latency, uniform ± jitter (reorders)
+  double duplicate = 0.0, corrupt = 0.0;
+  std::uint64_t seed = 1;
+};
+
+class FaultyTransport final : public Transport {
+ public:
+  FaultyTransport(Transport& inner, FaultOptions options);
+  bool send(const Frame& frame) override;
+  bool receive(Frame& out, double deadline) override;
+  BusState state(int bus) const override { return inner_.state(bus); }
+  double now() const override { return inner_.now(); }
+
+  /// Frames sent while `on` are held; when it ends they all go out at once.
+  void setOutage(bool on);
+  /// Until switched off: every pump() also sends `frames` garbage frames with id `id`.
+  void setBabbling(bool on, std::uint32_t id = 0x002, int frames = 20);
+  /// Releases delayed frames that are due (called by send and receive too).
+  void pump();
+  int dropped() const { return dropped_; }
+
+ private:
+  struct Held {
+    Frame frame;
+    double due;
+  };
+  Transport& inner_;
+  FaultOptions o_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> u_{0.0, 1.0};
+  bool bad_ = false, outage_ = false, babbling_ = false;
+  std::uint32_t babble_id_ = 0x002;
+  int babble_frames_ = 0, dropped_ = 0;
+  std::deque<Held> held_;
+  std::deque<Frame> outage_queue_;
+};
+
+}  // namespace walkex::can
