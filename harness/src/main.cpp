@@ -90,6 +90,12 @@ int main(int argc, char** argv) {
                   "none (the twin in-process) or inproc (controller → CAN codec → in-process bus → ECU emulator → twin)")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "inproc"}));
+  run->add_option("--bus-loss", run_cmd.bus_loss, "inproc: frame loss probability in both directions")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  run->add_option("--bus-jitter", run_cmd.bus_jitter_s, "inproc: extra frame delay, uniform in [0, 2·jitter] s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   run_cmd.progress = true;
 
   double can_rate = 100.0, can_bitrate = 1e6;

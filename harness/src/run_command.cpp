@@ -12,6 +12,7 @@
 #include "run_metrics.hpp"
 #include "walkex/can/can_interface.hpp"
 #include "walkex/can/ecu_emulator.hpp"
+#include "walkex/can/fault_injection.hpp"
 #include "walkex/can/inprocess_bus.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/truth_estimator.hpp"
@@ -68,11 +69,20 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const can::MessageSet message_set(model);
   std::unique_ptr<can::EcuEmulator> ecu;
   std::unique_ptr<can::CanInterface> bus_interface;
+  can::FaultOptions faults;
+  faults.loss = cmd.bus_loss;
+  faults.delay_s = cmd.bus_jitter_s;
+  faults.jitter_s = cmd.bus_jitter_s;
+  faults.seed = sc.seed + 2000;
+  can::FaultyTransport controller_link(controller_port, faults);
+  faults.seed = sc.seed + 3000;
+  can::FaultyTransport ecu_link(ecu_port, faults);
+  std::ostringstream can_log;
   interface::RobotInterface* robot = &twin;
   if (over_bus) {
-    ecu = std::make_unique<can::EcuEmulator>(twin, ecu_port, message_set);
+    ecu = std::make_unique<can::EcuEmulator>(twin, ecu_link, message_set);
     const double dt_physics = twin.simulation().timeStep();
-    bus_interface = std::make_unique<can::CanInterface>(model, controller_port, [&, dt_physics](double dt) {
+    bus_interface = std::make_unique<can::CanInterface>(model, controller_link, [&, dt_physics](double dt) {
       const int steps = static_cast<int>(std::lround(dt / dt_physics));
       for (int k = 0; k < steps; ++k) {
         network.advanceTo(twin.time());
@@ -102,6 +112,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
   const auto wall0 = std::chrono::steady_clock::now();
   char row[512];
+  int link_ticks[3] = {0, 0, 0};  // normal, degraded, safe stop (over a bus)
   for (int k = 0; k < ticks; ++k) {
     const double t = twin.time();
     robot->read(m);
@@ -110,6 +121,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     reference.sample(t, ref);
     controller->tick(m, est, ref, t, command);
     robot->write(command);
+    if (over_bus) link_ticks[static_cast<int>(bus_interface->link())]++;
     robot->advance(period);
     metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us);
     const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q), rpy_ref = baseRollPitchYaw(ref.q);
@@ -133,6 +145,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["controller"] = controller->name();
   run["bus"] = cmd.bus;
   if (over_bus) {
+    run["bus_faults"] = {{"loss", cmd.bus_loss}, {"jitter_s", cmd.bus_jitter_s}};
+    run["bus_frames_dropped"] = controller_link.dropped() + ecu_link.dropped();
+    run["link_ticks"] = {{"normal", link_ticks[0]}, {"degraded", link_ticks[1]}, {"safe_stop", link_ticks[2]}};
     run["bus_utilisation"] = {network.utilisation(0), network.utilisation(1)};
     run["ecu_rejected_frames"] = ecu->rejectedFrames();
   }

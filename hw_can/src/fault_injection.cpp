@@ -55,11 +55,14 @@ bool FaultyTransport::send(const Frame& frame) {
   if (u_(rng_) < o_.corrupt) f.data[static_cast<size_t>(u_(rng_) * 8) % 8] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
   const int copies = u_(rng_) < o_.duplicate ? 2 : 1;
   for (int c = 0; c < copies; ++c) {
-    const double extra = o_.delay_s + o_.jitter_s * (2.0 * u_(rng_) - 1.0);
-    if (extra <= 0.0) {
+    const double extra = std::max(0.0, o_.delay_s + o_.jitter_s * (2.0 * u_(rng_) - 1.0));
+    double due = inner_.now() + extra;
+    if (!o_.reorder) due = std::max(due, last_due_);  // in order, as a CAN controller sends
+    last_due_ = due;
+    if (due <= inner_.now() && held_.empty()) {
       inner_.send(f);
     } else {
-      held_.push_back({f, inner_.now() + extra});
+      held_.push_back({f, due});
     }
   }
   return true;

@@ -15,12 +15,16 @@
 namespace walkex::harness {
 namespace {
 
-nlohmann::json run(const char* scenario, const char* controller) {
+nlohmann::json run(const char* scenario, const char* controller, const char* bus = "none", double loss = 0.0,
+                   double jitter = 0.0) {
   RunCommand cmd;
+  cmd.bus = bus;
+  cmd.bus_loss = loss;
+  cmd.bus_jitter_s = jitter;
   cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/" + scenario + ".yaml";
   cmd.controller = controller;
   cmd.out_dir = (std::filesystem::temp_directory_path() /
-                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + std::to_string(getpid())))
+                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + bus + "_" + std::to_string(getpid())))
                     .string();
   nlohmann::json r = runScenario(cmd);
   std::filesystem::remove_all(cmd.out_dir);
@@ -88,6 +92,26 @@ TEST(WbcOnTwin, DriveArcTurnsWithTheWheelsRolling) {
   EXPECT_LT(m.at("base_xy_err_final_m").get<double>(), 0.1);
   EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 1.0);
   EXPECT_LT(m.at("lateral_slip_ratio_max").get<double>(), 0.05);
+}
+
+TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20msJitter) {
+  // controller → codec → in-process bus (arbitration, bit times) → ECU emulator → twin and back.
+  const auto direct = run("drive_over_bump", "wbc");
+  const auto bus = run("drive_over_bump", "wbc", "inproc");
+  const auto faulty = run("drive_over_bump", "wbc", "inproc", 0.05, 0.01);  // delay 0–20 ms, in order
+  EXPECT_EQ(bus.at("passed"), direct.at("passed"));
+  EXPECT_TRUE(bus.at("passed").get<bool>()) << bus.at("failures").dump();
+  EXPECT_TRUE(faulty.at("passed").get<bool>()) << faulty.at("failures").dump();
+  EXPECT_GT(faulty.at("bus_frames_dropped").get<int>(), 1000);  // the faults were there
+  const auto& a = direct.at("metrics");
+  const auto& b = bus.at("metrics");
+  // The base's x-y tracking stays within 10 % of the direct run. (Not every metric does: the bus
+  // adds ≈ 5–8 ms of feedback age; yaw error RMS grows from 0.20° to 0.32° — docs/can.md.)
+  EXPECT_NEAR(b.at("base_xy_err_rms_m").get<double>(), a.at("base_xy_err_rms_m").get<double>(),
+              0.1 * a.at("base_xy_err_rms_m").get<double>());
+  for (const char* key : {"base_roll_max_deg", "base_pitch_max_deg", "base_height_err_rms_m", "base_attitude_err_max_deg",
+                          "base_yaw_err_rms_deg"})
+    RecordProperty(std::string("bus_") + key, std::to_string(b.at(key).get<double>()));
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {

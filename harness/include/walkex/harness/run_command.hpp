@@ -14,6 +14,8 @@ struct RunCommand {
   std::string controller = "wbc";
   std::string out_dir = "run_out";
   std::string bus = "none";  ///< none: the twin directly; inproc: over the in-process CAN network
+  double bus_loss = 0.0;     ///< inproc: frame loss probability, both directions
+  double bus_jitter_s = 0.0; ///< inproc: extra delay uniform in [0, 2·jitter] (reorders), both directions
   bool progress = false;  ///< a line per simulated 10 s on stderr
 };
 

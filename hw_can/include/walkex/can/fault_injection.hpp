@@ -1,5 +1,5 @@
 // A fault-injecting wrapper around any Transport, on the frames this node sends: Bernoulli and
-// bursty (Gilbert–Elliott) loss, delay with jitter, reordering (by jitter), duplication,
+// bursty (Gilbert–Elliott) loss, delay with jitter, reordering (optional), duplication,
 // corruption (one flipped bit), outages during which frames are held and then released at once
 // when it ends (the stale burst after recovery), and a babbling node flooding a high-priority id.
 // Seeded: the same faults for the same seed.
@@ -17,7 +17,10 @@ struct FaultOptions {
   double loss = 0.0;            ///< Bernoulli loss probability per frame
   double burst_enter = 0.0;     ///< Gilbert–Elliott: P(good → bad) per frame
   double burst_exit = 0.3;      ///< P(bad → good); in the bad state every frame is lost
-  double delay_s = 0.0, jitter_s = 0.0;  ///< extra latency, uniform ± jitter (reorders)
+  double delay_s = 0.0, jitter_s = 0.0;  ///< extra latency, uniform ± jitter
+  /// Let a delayed frame overtake an earlier one. A CAN controller sends in order, so jitter
+  /// alone keeps the order; reordering is what a UDP bridge adds.
+  bool reorder = false;
   double duplicate = 0.0, corrupt = 0.0;
   std::uint64_t seed = 1;
 };
@@ -51,6 +54,7 @@ class FaultyTransport final : public Transport {
   std::uint32_t babble_id_ = 0x002;
   int babble_frames_ = 0, dropped_ = 0;
   std::deque<Held> held_;
+  double last_due_ = 0.0;
   std::deque<Frame> outage_queue_;
 };
 
