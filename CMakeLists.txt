@@ -27,6 +27,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision: the .pc brings -DBT_USE_DOUBLE_PRECISION. Never FindBullet (single).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 # Ipopt 3.11 (MUMPS): the planner's NLP solver and the QP tests' oracle. Its .pc adds -DHAVE_CSTDDEF.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)

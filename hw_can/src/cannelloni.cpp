@@ -1,0 +1,125 @@
+#include "walkex/can/cannelloni.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <stdexcept>
+
+namespace walkex::can {
+namespace {
+constexpr std::uint32_t kEffFlag = 0x80000000u;
+}
+
+std::vector<std::uint8_t> encodeCannelloni(const std::vector<Frame>& frames, std::uint8_t sequence) {
+  std::vector<std::uint8_t> out = {kCannelloniVersion, kCannelloniData, sequence,
+                                   static_cast<std::uint8_t>(frames.size() >> 8), static_cast<std::uint8_t>(frames.size() & 0xFF)};
+  for (const Frame& f : frames) {
+    const std::uint32_t id = f.extended ? (f.id | kEffFlag) : f.id;
+    for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<std::uint8_t>(id >> s));
+    out.push_back(f.length);
+    for (int i = 0; i < f.length; ++i) out.push_back(f.data[i]);
+  }
+  return out;
+}
+
+bool decodeCannelloni(const std::uint8_t* d, std::size_t n, int bus, std::vector<Frame>& frames, std::uint8_t* sequence) {
+  frames.clear();
+  if (n < 5 || d[0] != kCannelloniVersion || d[1] != kCannelloniData) return false;
+  if (sequence) *sequence = d[2];
+  const std::size_t count = (static_cast<std::size_t>(d[3]) << 8) | d[4];
+  std::size_t p = 5;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (p + 5 > n) return false;
+    const std::uint32_t id = (std::uint32_t{d[p]} << 24) | (std::uint32_t{d[p + 1]} << 16) | (std::uint32_t{d[p + 2]} << 8) | d[p + 3];
+    const std::uint8_t len = d[p + 4];
+    p += 5;
+    if (len & 0x80) return false;  // CAN FD: not on this machine's classic buses
+    if (len > 8 || p + len > n) return false;
+    Frame f;
+    f.extended = (id & kEffFlag) != 0;
+    f.id = id & (f.extended ? 0x1FFFFFFFu : 0x7FFu);
+    f.length = len;
+    std::memcpy(f.data.data(), d + p, len);
+    f.bus = bus;
+    p += len;
+    frames.push_back(f);
+  }
+  return p == n;
+}
+
+UdpTransport::UdpTransport(const UdpEndpoints& e) {
+  for (int b = 0; b < 2; ++b) {
+    fd_[b] = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+    if (fd_[b] < 0) throw std::runtime_error(std::string("UdpTransport: socket: ") + std::strerror(errno));
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    local.sin_port = htons(static_cast<std::uint16_t>(e.local_ports[b]));
+    if (inet_pton(AF_INET, e.address.c_str(), &local.sin_addr) != 1)
+      throw std::invalid_argument("UdpTransport: '" + e.address + "' is not an IPv4 address");
+    if (bind(fd_[b], reinterpret_cast<sockaddr*>(&local), sizeof local) != 0)
+      throw std::runtime_error("UdpTransport: bind " + e.address + ":" + std::to_string(e.local_ports[b]) + ": " +
+                               std::strerror(errno));
+    sockaddr_in peer = local;
+    peer.sin_port = htons(static_cast<std::uint16_t>(e.remote_ports[b]));
+    peer_[b].resize(sizeof peer);
+    std::memcpy(peer_[b].data(), &peer, sizeof peer);
+  }
+}
+
+UdpTransport::~UdpTransport() {
+  for (int fd : fd_)
+    if (fd >= 0) close(fd);
+}
+
+double UdpTransport::now() const {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+bool UdpTransport::send(const Frame& frame) {
+  if (frame.bus < 0 || frame.bus > 1) return false;
+  const std::vector<std::uint8_t> bytes = encodeCannelloni({frame}, tx_seq_[frame.bus]++);
+  return sendto(fd_[frame.bus], bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(peer_[frame.bus].data()),
+                static_cast<socklen_t>(peer_[frame.bus].size())) == static_cast<ssize_t>(bytes.size());
+}
+
+bool UdpTransport::receive(Frame& out, double deadline) {
+  std::uint8_t buf[1500];
+  std::vector<Frame> frames;
+  while (true) {
+    if (!pending_.empty()) {
+      out = pending_.front();
+      pending_.erase(pending_.begin());
+      return true;
+    }
+    for (int b = 0; b < 2; ++b) {
+      const ssize_t n = recv(fd_[b], buf, sizeof buf, 0);
+      if (n <= 0) continue;
+      std::uint8_t seq = 0;
+      if (!decodeCannelloni(buf, static_cast<std::size_t>(n), b, frames, &seq)) continue;
+      if (rx_started_[b] && seq != static_cast<std::uint8_t>(rx_seq_[b] + 1)) ++gaps_[b];
+      rx_started_[b] = true;
+      rx_seq_[b] = seq;
+      const double t = now();
+      for (Frame& f : frames) {
+        f.stamp = t;
+        pending_.push_back(f);
+      }
+    }
+    if (!pending_.empty()) continue;
+    const double wait = deadline - now();
+    if (wait <= 0) return false;
+    pollfd p[2] = {{fd_[0], POLLIN, 0}, {fd_[1], POLLIN, 0}};
+    poll(p, 2, static_cast<int>(std::ceil(wait * 1e3)));
+  }
+}
+
+}  // namespace walkex::can
