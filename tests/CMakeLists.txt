@@ -61,3 +61,8 @@ if(Python3_FOUND)
             ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/heap.generated.urdf)
   set_tests_properties(assets.urdf_is_generated PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# The CAN decoders under libFuzzer (clang) for 60 s: no crash, no sanitizer report.
+add_test(NAME can.fuzz_decoder
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60)
+set_tests_properties(can.fuzz_decoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
