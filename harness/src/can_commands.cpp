@@ -38,3 +38,52 @@ std::string canTableText() {
 }
 
 }  // namespace walkex::harness
+
+#include <fstream>
+
+#include "walkex/can/candump_log.hpp"
+#include "walkex/can/codec.hpp"
+
+namespace walkex::harness {
+
+std::string canReplayText(const std::string& path, int limit) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot be opened for reading");
+  const model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const can::MessageSet set(model);
+  std::vector<can::AliveCounterCheck> counters(set.messages().size() * 2);
+  std::ostringstream os;
+  std::string line, error;
+  int n = 0, shown = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    can::Frame f;
+    if (!can::parseCandumpLine(line, f, &error)) throw std::runtime_error(path + ":" + std::to_string(n) + ": " + error);
+    if (limit > 0 && shown >= limit) continue;
+    ++shown;
+    char head[96];
+    const can::Message* m = nullptr;
+    for (const can::Message& msg : set.messages())
+      if (msg.id == f.id && msg.bus == f.bus) m = &msg;
+    std::snprintf(head, sizeof head, "%.6f bus%d 0x%03X %-22s", f.stamp, f.bus, f.id, m ? m->name.c_str() : "(unknown id)");
+    os << head;
+    if (m) {
+      for (const can::Signal& s : m->signals) {
+        char v[96];
+        std::snprintf(v, sizeof v, " %s=%.6g%s%s", s.name.c_str(), can::readSignal(f, s), s.unit.empty() ? "" : " ", s.unit.c_str());
+        os << v;
+      }
+      if (m->protected_frame) {
+        const size_t k = static_cast<size_t>(m - set.messages().data());
+        if (!can::crcValid(f)) os << "  CRC ERROR";
+        else if (!counters[k].accept(can::aliveCounter(f))) os << "  STALE (alive counter)";
+      }
+    }
+    os << "\n";
+  }
+  os << shown << " of " << n << " frames shown\n";
+  return os.str();
+}
+
+}  // namespace walkex::harness

@@ -87,9 +87,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"wbc", "joint-pd"}));
   run->add_option("--out", run_cmd.out_dir, "output folder (created)")->capture_default_str();
   run->add_option("--bus", run_cmd.bus,
-                  "none (the twin in-process) or inproc (controller → CAN codec → in-process bus → ECU emulator → twin)")
+                  "none (the twin in-process), inproc (controller → CAN codec → in-process bus → ECU emulator → "
+                  "twin, logged to can.log) or udp (the same over loopback UDP in cannelloni's format)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "inproc"}));
+      ->check(CLI::IsMember({"none", "inproc", "udp"}));
   run->add_option("--bus-loss", run_cmd.bus_loss, "inproc: frame loss probability in both directions")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
@@ -104,6 +105,12 @@ int main(int argc, char** argv) {
   can_load->add_option("--rate", can_rate, "control rate, Hz")->capture_default_str();
   can_load->add_option("--bitrate", can_bitrate, "bus bitrate, bit/s")->capture_default_str();
   auto* can_table = app.add_subcommand("can-table", "Print the CAN message set as the Markdown table of docs/can.md.");
+  std::string replay_log;
+  int replay_limit = 0;
+  auto* can_replay = app.add_subcommand(
+      "can-replay", "Decode a candump -l log (e.g. the can.log of `walkex run --bus inproc`) with the message set.");
+  can_replay->add_option("log", replay_log, "candump -l log file")->required();
+  can_replay->add_option("--limit", replay_limit, "show at most N frames (0: all)")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -118,6 +125,10 @@ int main(int argc, char** argv) {
     }
     if (*can_load) {
       std::cout << walkex::harness::canLoadText(can_rate, can_bitrate);
+      return 0;
+    }
+    if (*can_replay) {
+      std::cout << walkex::harness::canReplayText(replay_log, replay_limit);
       return 0;
     }
     if (*can_table) {

@@ -1,5 +1,7 @@
 #include "walkex/harness/run_command.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,8 @@
 #include "output.hpp"
 #include "run_metrics.hpp"
 #include "walkex/can/can_interface.hpp"
+#include "walkex/can/candump_log.hpp"
+#include "walkex/can/cannelloni.hpp"
 #include "walkex/can/ecu_emulator.hpp"
 #include "walkex/can/fault_injection.hpp"
 #include "walkex/can/inprocess_bus.hpp"
@@ -61,8 +65,17 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
   // Over a CAN bus: the controller talks to the machine's ECUs through the codec, the in-process
   // network (arbitration, bit times) and the ECU emulator in front of the twin.
-  const bool over_bus = cmd.bus == "inproc";
-  if (!over_bus && cmd.bus != "none") throw std::invalid_argument("--bus: expected none or inproc, got '" + cmd.bus + "'");
+  const bool over_udp = cmd.bus == "udp";
+  const bool over_bus = cmd.bus == "inproc" || over_udp;
+  if (!over_bus && cmd.bus != "none") throw std::invalid_argument("--bus: expected none, inproc or udp, got '" + cmd.bus + "'");
+  // udp: both sides in this process, each behind its own loopback socket pair in cannelloni's
+  // format (what a lab bridge would carry); the ports come from the process id.
+  const int port = 30000 + static_cast<int>(getpid() % 5000) * 4;
+  std::unique_ptr<can::UdpTransport> udp_controller, udp_ecu;
+  if (over_udp) {
+    udp_controller = std::make_unique<can::UdpTransport>(can::UdpEndpoints{"127.0.0.1", {port, port + 2}, {port + 1, port + 3}});
+    udp_ecu = std::make_unique<can::UdpTransport>(can::UdpEndpoints{"127.0.0.1", {port + 1, port + 3}, {port, port + 2}});
+  }
   can::InProcessNetwork network(1e6, sc.seed);
   can::InProcessNetwork::Endpoint& controller_port = network.endpoint("controller");
   can::InProcessNetwork::Endpoint& ecu_port = network.endpoint("ecu");
@@ -74,11 +87,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   faults.delay_s = cmd.bus_jitter_s;
   faults.jitter_s = cmd.bus_jitter_s;
   faults.seed = sc.seed + 2000;
-  can::FaultyTransport controller_link(controller_port, faults);
+  can::FaultyTransport controller_link(over_udp ? static_cast<can::Transport&>(*udp_controller) : controller_port, faults);
   faults.seed = sc.seed + 3000;
-  can::FaultyTransport ecu_link(ecu_port, faults);
+  can::FaultyTransport ecu_link(over_udp ? static_cast<can::Transport&>(*udp_ecu) : ecu_port, faults);
   std::ostringstream can_log;
   interface::RobotInterface* robot = &twin;
+  network.setTap([&](const can::Frame& f) { can_log << can::candumpLine(f) << "\n"; });
   if (over_bus) {
     ecu = std::make_unique<can::EcuEmulator>(twin, ecu_link, message_set);
     const double dt_physics = twin.simulation().timeStep();
@@ -148,7 +162,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     run["bus_faults"] = {{"loss", cmd.bus_loss}, {"jitter_s", cmd.bus_jitter_s}};
     run["bus_frames_dropped"] = controller_link.dropped() + ecu_link.dropped();
     run["link_ticks"] = {{"normal", link_ticks[0]}, {"degraded", link_ticks[1]}, {"safe_stop", link_ticks[2]}};
-    run["bus_utilisation"] = {network.utilisation(0), network.utilisation(1)};
+    if (!over_udp) run["bus_utilisation"] = {network.utilisation(0), network.utilisation(1)};
+    if (over_udp) run["udp_sequence_gaps"] = udp_controller->sequenceGaps(0) + udp_controller->sequenceGaps(1) +
+                                             udp_ecu->sequenceGaps(0) + udp_ecu->sequenceGaps(1);
     run["ecu_rejected_frames"] = ecu->rejectedFrames();
   }
   run["seed"] = sc.seed;
@@ -168,6 +184,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
   writeAtomically(out("log.csv"), log.str());
+  if (over_bus && !over_udp) writeAtomically(out("can.log"), can_log.str());  // candump -l format
   writeAtomically(out("run.json"), run.dump(2) + "\n");
   return run;
 }

@@ -72,6 +72,7 @@ void InProcessNetwork::advanceTo(double t) {
       delivered.stamp = bus.free_at;
       for (auto& e : endpoints_)
         if (e->id_ != p.sender) e->inbox_.push_back(delivered);
+      if (tap_) tap_(delivered);
     }
   }
   now_ = t;

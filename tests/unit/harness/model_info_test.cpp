@@ -206,6 +206,39 @@ TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CanCli, LoadAndReplay) {
+  const CliRun load = runCli("can-load --rate 100 --bitrate 1000000");
+  ASSERT_EQ(load.exit_code, 0) << load.out;
+  EXPECT_THAT(load.out, HasSubstr("bus 0 (legs + wheels)"));
+  EXPECT_THAT(load.out, HasSubstr("bus 1 (arm + cabin)"));
+  EXPECT_THAT(load.out, ::testing::Not(HasSubstr("ABOVE 50")));
+  const CliRun slow = runCli("can-load --bitrate 250000");
+  EXPECT_THAT(slow.out, HasSubstr("ABOVE 50"));  // 250 kbit/s cannot carry it
+  EXPECT_NE(runCli("can-load --bitrate 5").exit_code, 0);
+
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_replay_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    // A sync frame, then a command frame with a bad CRC, then garbage.
+    std::ofstream o(dir / "a.log");
+    o << "(1.000000) can0 080#0100\n(1.000100) can0 100#0000000000000000\n";
+  }
+  const CliRun ok = runCli("can-replay " + (dir / "a.log").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_THAT(ok.out, HasSubstr("sync_0"));
+  EXPECT_THAT(ok.out, HasSubstr("sync.tick=1 count"));
+  EXPECT_THAT(ok.out, HasSubstr("command_0_0"));
+  EXPECT_THAT(ok.out, HasSubstr("CRC ERROR"));
+  {
+    std::ofstream o(dir / "b.log");
+    o << "(1.000000) can0 080#0100\nnot a frame\n";
+  }
+  const CliRun bad = runCli("can-replay " + (dir / "b.log").string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.out, HasSubstr("b.log:2: expected"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TwinCli, BadTerrainGivesOneLineError) {
   const CliRun r = runCli("twin --terrain /nonexistent.yaml --duration 1 --out /tmp/never");
   EXPECT_NE(r.exit_code, 0);

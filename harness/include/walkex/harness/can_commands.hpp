@@ -10,3 +10,12 @@ std::string canLoadText(double control_rate_hz, double bitrate);
 std::string canTableText();
 
 }  // namespace walkex::harness
+
+namespace walkex::harness {
+
+/// `walkex can-replay LOG [--limit N]`: decodes a candump log with the message set, one line per
+/// frame (time, bus, message, signals with units); CRC and counter problems are marked.
+/// Throws naming the file and line of a malformed line.
+std::string canReplayText(const std::string& log_path, int limit);
+
+}  // namespace walkex::harness

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -46,6 +47,8 @@ class InProcessNetwork {
   /// Fraction of the time each bus was busy so far.
   double utilisation(int bus) const;
   void setBusOff(int bus, bool off);
+  /// Called with every frame at the end of its transmission (for a candump log).
+  void setTap(std::function<void(const Frame&)> tap) { tap_ = std::move(tap); }
 
  private:
   struct Pending {
@@ -67,6 +70,7 @@ class InProcessNetwork {
   std::uint64_t order_ = 0;
   std::vector<Bus> buses_;
   std::vector<std::unique_ptr<Endpoint>> endpoints_;
+  std::function<void(const Frame&)> tap_;
 };
 
 }  // namespace walkex::can
