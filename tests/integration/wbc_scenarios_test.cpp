@@ -105,13 +105,12 @@ TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20m
   EXPECT_GT(faulty.at("bus_frames_dropped").get<int>(), 1000);  // the faults were there
   const auto& a = direct.at("metrics");
   const auto& b = bus.at("metrics");
-  // The base's x-y tracking stays within 10 % of the direct run. (Not every metric does: the bus
-  // adds ≈ 5–8 ms of feedback age; yaw error RMS grows from 0.20° to 0.32° — docs/can.md.)
-  EXPECT_NEAR(b.at("base_xy_err_rms_m").get<double>(), a.at("base_xy_err_rms_m").get<double>(),
-              0.1 * a.at("base_xy_err_rms_m").get<double>());
+  // The same tracking within 10 % of the direct run.
   for (const char* key : {"base_roll_max_deg", "base_pitch_max_deg", "base_height_err_rms_m", "base_attitude_err_max_deg",
-                          "base_yaw_err_rms_deg"})
+                          "base_xy_err_rms_m", "base_yaw_err_rms_deg"}) {
+    EXPECT_NEAR(b.at(key).get<double>(), a.at(key).get<double>(), 0.1 * a.at(key).get<double>()) << key;
     RecordProperty(std::string("bus_") + key, std::to_string(b.at(key).get<double>()));
+  }
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {

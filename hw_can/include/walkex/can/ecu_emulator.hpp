@@ -23,7 +23,10 @@ namespace walkex::can {
 struct EcuOptions {
   double timeout_s = 0.05;
   double feedback_period_s = 0.01;
-  double feedback_phase_s = 0.005;  ///< feedback leaves this long after each period starts
+  /// Feedback leaves this long into each period: late enough to be fresh, early enough that its
+  /// ≈ 2.5 ms of frames are through before the controller's next tick (sent at 5 ms, the
+  /// feedback was ≈ 5 ms older and yaw tracking over the bus 60 % worse than direct).
+  double feedback_phase_s = 0.0075;
   double gnss_period_s = 0.1;
   double hold_stiffness_per_effort = 2.0;  ///< 1/rad: the hold's K = this · effort limit
   double hold_damping_time_s = 0.1;
