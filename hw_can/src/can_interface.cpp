@@ -38,8 +38,13 @@ void CanInterface::read(interface::Measurement& out) {
     }
     const Message* msg = set_.find(f.id);
     if (!msg) continue;
-    if (msg->protected_frame && msg->direction == Direction::kFromMachine) {  // the e-stop
-      if (!crcValid(f)) ++crc_errors_;
+    if (msg->protected_frame && msg->direction == Direction::kFromMachine) {  // the operator's e-stop
+      if (!crcValid(f)) {
+        ++crc_errors_;
+      } else {
+        crc_errors_ = 0;
+        estop_ = f.data[0] != 0;
+      }
       continue;
     }
     if (decodeFeedback(set_, f, m_)) {
@@ -65,12 +70,12 @@ void CanInterface::write(const interface::Command& command) {
   bool bus_off = false;
   for (int b = 0; b < 2; ++b) bus_off = bus_off || bus_.state(b) == BusState::kBusOff;
   const LinkState before = link_;
-  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit) {
+  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit || estop_) {
     link_ = LinkState::kSafeStop;
   } else if (missed_ >= o_.degrade_after) {
     link_ = link_ == LinkState::kSafeStop ? LinkState::kSafeStop : LinkState::kDegraded;
   } else if (missed_ == 0) {
-    link_ = LinkState::kNormal;
+    link_ = LinkState::kNormal;  // (an e-stop stays until released: estop_ above)
   }
   if (link_ != before) link_since_ = now;
 

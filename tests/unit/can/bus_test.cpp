@@ -254,3 +254,111 @@ TEST(Watchdogs, ControllerSideDegradesAfter3AndStopsAfter5MissedCycles) {
 
 }  // namespace
 }  // namespace walkex::can
+
+namespace walkex::can {
+namespace {
+
+TEST(Watchdogs, BusOffAndTheOperatorsEstopStopTheController) {
+  const model::Model& md = heap();
+  const MessageSet set(md);
+  InProcessNetwork net(1e6, 1);
+  auto& cport = net.endpoint("controller");
+  auto& panel = net.endpoint("operator panel");
+  double t = 0.0;
+  CanInterface canif(md, cport, [&](double dt) { net.advanceTo(t += dt); });
+  interface::Measurement m(md);
+  interface::Command cmd(md);
+  canif.read(m);
+  canif.write(cmd);
+  EXPECT_EQ(canif.link(), LinkState::kNormal);
+  // The operator presses the e-stop: a protected frame with a valid CRC.
+  Frame e;
+  e.id = MessageSet::kEstopId;
+  e.length = 8;
+  e.data[0] = 1;
+  e.bus = 0;
+  seal(e, 1);
+  panel.send(e);
+  canif.advance(0.01);
+  canif.read(m);
+  canif.write(cmd);
+  EXPECT_TRUE(canif.estopPressed());
+  EXPECT_EQ(canif.link(), LinkState::kSafeStop);
+  // A forged e-stop release with a bad CRC does not count.
+  Frame forged = e;
+  forged.data[0] = 0;
+  panel.send(forged);
+  canif.advance(0.01);
+  canif.read(m);
+  EXPECT_TRUE(canif.estopPressed());
+  // Bus-off: safe stop whatever else happens.
+  InProcessNetwork net2(1e6, 2);
+  auto& c2 = net2.endpoint("controller");
+  double t2 = 0.0;
+  CanInterface canif2(md, c2, [&](double dt) { net2.advanceTo(t2 += dt); });
+  net2.setBusOff(1, true);
+  canif2.read(m);
+  canif2.write(cmd);
+  EXPECT_EQ(canif2.link(), LinkState::kSafeStop);
+}
+
+TEST(FaultyTransport, LossBurstsDuplicatesCorruptionAndBabbling) {
+  const auto sendMany = [](FaultOptions o, int n, std::vector<Frame>& got, bool babble = false) {
+    InProcessNetwork net(1e6, 1);
+    auto& a = net.endpoint("a");
+    auto& b = net.endpoint("b");
+    FaultyTransport f(a, o);
+    if (babble) f.setBabbling(true, 0x002, 5);
+    double t = 0.0;
+    for (int k = 0; k < n; ++k) {
+      Frame fr;
+      fr.id = 0x200;
+      fr.length = 8;
+      fr.data[0] = static_cast<std::uint8_t>(k);
+      fr.data[1] = static_cast<std::uint8_t>(k >> 8);
+      f.send(fr);
+      net.advanceTo(t += 0.01);
+      f.pump();
+    }
+    net.advanceTo(t + 1.0);
+    got.clear();
+    Frame g;
+    while (b.receive(g, t)) got.push_back(g);
+    return f.dropped();
+  };
+  std::vector<Frame> got;
+  FaultOptions lossy;
+  lossy.loss = 0.2;
+  const int dropped = sendMany(lossy, 2000, got);
+  EXPECT_NEAR(dropped / 2000.0, 0.2, 0.03);
+  EXPECT_EQ(static_cast<int>(got.size()), 2000 - dropped);
+  FaultOptions bursty;
+  bursty.burst_enter = 0.02;
+  bursty.burst_exit = 0.2;
+  sendMany(bursty, 2000, got);
+  int longest = 0, run = 0, prev = -1;  // bursty loss loses runs of consecutive frames
+  for (const Frame& g : got) {
+    const int k = g.data[0] | (g.data[1] << 8);
+    run = k - prev - 1;
+    longest = std::max(longest, run);
+    prev = k;
+  }
+  EXPECT_GE(longest, 5);
+  FaultOptions dup;
+  dup.duplicate = 0.5;
+  sendMany(dup, 1000, got);
+  EXPECT_NEAR(got.size() / 1000.0, 1.5, 0.06);
+  FaultOptions corrupt;
+  corrupt.corrupt = 1.0;
+  sendMany(corrupt, 100, got);
+  int changed = 0;
+  for (const Frame& g : got) changed += (g.data[0] | (g.data[1] << 8)) >= 100 || g.data[2] || g.data[3] || g.data[4] || g.data[5] || g.data[6] || g.data[7];
+  EXPECT_GT(changed, 10);  // a flipped bit somewhere in every frame (in bytes 2–7 most of the time)
+  sendMany(FaultOptions{}, 100, got, true);
+  int babble = 0;
+  for (const Frame& g : got) babble += g.id == 0x002;
+  EXPECT_GT(babble, 400);  // the babbler floods its high-priority id
+}
+
+}  // namespace
+}  // namespace walkex::can

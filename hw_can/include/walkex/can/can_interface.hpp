@@ -4,7 +4,8 @@
 //
 // Controller-side watchdog, counted in control cycles without fresh joint feedback: 3 missed →
 // degraded (torque joints hold their last good position, velocity commands ramp to zero over
-// `ramp_s`), 5 missed, bus-off or `crc_error_limit` CRC errors in a row → safe stop (the same
+// `ramp_s`), 5 missed, bus-off, `crc_error_limit` CRC errors in a row or the operator's e-stop
+// frame → safe stop (the same
 // hold, velocities 0, heartbeat in pre-operational). It recovers to normal when fresh feedback
 // returns, and re-arms the machine (heartbeat pre-operational → operational) — also whenever an
 // ECU's heartbeat says it is in its latched safe state (pre-operational).
@@ -47,6 +48,7 @@ class CanInterface final : public interface::RobotInterface {
   double age(size_t message) const;
   const MessageSet& messageSet() const { return set_; }
   int missedCycles() const { return missed_; }
+  bool estopPressed() const { return estop_; }
 
  private:
   const model::Model& model_;
@@ -60,7 +62,7 @@ class CanInterface final : public interface::RobotInterface {
   std::uint8_t counter_ = 0;
   std::uint16_t tick_ = 0;
   int missed_ = 0, crc_errors_ = 0;
-  bool fresh_ = false;
+  bool fresh_ = false, estop_ = false;
   LinkState link_ = LinkState::kNormal;
   bool armed_ = false;
   double link_since_ = 0.0, next_beat_ = 0.0;
