@@ -127,8 +127,15 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const auto wall0 = std::chrono::steady_clock::now();
   char row[512];
   int link_ticks[3] = {0, 0, 0};  // normal, degraded, safe stop (over a bus)
+  double last_tick = 0.0, last_sent_before_cut = -1.0;
   for (int k = 0; k < ticks; ++k) {
     const double t = twin.time();
+    if (over_bus && cmd.bus_outage_duration_s > 0.0) {
+      const bool cut = t >= cmd.bus_outage_start_s && t < cmd.bus_outage_start_s + cmd.bus_outage_duration_s;
+      controller_link.setOutage(cut);
+      if (cut && last_sent_before_cut < 0.0) last_sent_before_cut = last_tick;
+    }
+    last_tick = t;
     robot->read(m);
     if (over_bus) twin.simulation().state(m.true_q, m.true_u);  // the harness's truth, not the bus's
     const interface::EstimatedState& est = estimator.update(m);
@@ -162,6 +169,15 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     run["bus_faults"] = {{"loss", cmd.bus_loss}, {"jitter_s", cmd.bus_jitter_s}};
     run["bus_frames_dropped"] = controller_link.dropped() + ecu_link.dropped();
     run["link_ticks"] = {{"normal", link_ticks[0]}, {"degraded", link_ticks[1]}, {"safe_stop", link_ticks[2]}};
+    if (cmd.bus_outage_duration_s > 0.0) {
+      // The last command frames before the cut left at the last tick before it; the machine-side
+      // watchdog counts from their arrival.
+      run["outage"] = {{"start_s", cmd.bus_outage_start_s}, {"duration_s", cmd.bus_outage_duration_s},
+                       {"last_command_sent_s", last_sent_before_cut}, {"ecu_safe_state_at_s", ecu->safeStateEnteredAt()},
+                       {"ecu_last_valid_command_s", ecu->lastValidBeforeSafeState()},
+                       {"ecu_operational_again_at_s", ecu->operationalSince()},
+                       {"stale_frames_ignored", ecu->ignoredWhileLatched()}};
+    }
     if (!over_udp) run["bus_utilisation"] = {network.utilisation(0), network.utilisation(1)};
     if (over_udp) run["udp_sequence_gaps"] = udp_controller->sequenceGaps(0) + udp_controller->sequenceGaps(1) +
                                              udp_ecu->sequenceGaps(0) + udp_ecu->sequenceGaps(1);

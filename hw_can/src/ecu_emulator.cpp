@@ -68,13 +68,23 @@ void EcuEmulator::poll(double now) {
       ++rejected_;
       continue;
     }
-    if (!armed_) continue;  // latched safe state: old or unarmed commands are never executed
+    if (!armed_) {  // latched safe state: old or unarmed commands are never executed
+      ++ignored_;
+      continue;
+    }
     if (decodeCommand(set_, f, received_)) {
       last_valid_ = now;
-      if (state_ == EcuState::kSafeStop) state_ = EcuState::kOperational;
+      if (state_ == EcuState::kSafeStop) {
+        state_ = EcuState::kOperational;
+        operational_at_ = now;
+      }
     }
   }
-  if (state_ != EcuState::kSafeStop && now - last_valid_ > o_.timeout_s) enterSafeState();
+  if (state_ != EcuState::kSafeStop && now - last_valid_ >= o_.timeout_s - 1e-9) {
+    enterSafeState();
+    safe_at_ = now;
+    valid_before_safe_ = last_valid_;
+  }
   applyCommand();
 
   // Feedback, GNSS, state and heartbeats when due.

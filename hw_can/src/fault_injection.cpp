@@ -42,6 +42,7 @@ void FaultyTransport::pump() {
 
 bool FaultyTransport::send(const Frame& frame) {
   pump();
+  if (frame.bus >= 0 && frame.bus < 2 && bus_off_[frame.bus]) return false;
   if (outage_) {
     outage_queue_.push_back(frame);
     return true;
@@ -70,7 +71,9 @@ bool FaultyTransport::send(const Frame& frame) {
 
 bool FaultyTransport::receive(Frame& out, double deadline) {
   pump();
-  return inner_.receive(out, deadline);
+  while (inner_.receive(out, deadline))
+    if (out.bus < 0 || out.bus > 1 || !bus_off_[out.bus]) return true;  // a bus-off controller hears nothing
+  return false;
 }
 
 }  // namespace walkex::can

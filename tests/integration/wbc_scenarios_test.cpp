@@ -1,6 +1,7 @@
 // The whole-body controller in closed loop with the twin, on the scenarios and
 // thresholds (assets/scenarios/*.yaml hold the same thresholds for `walkex run`).
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -111,6 +112,44 @@ TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20m
     EXPECT_NEAR(b.at(key).get<double>(), a.at(key).get<double>(), 0.1 * a.at(key).get<double>()) << key;
     RecordProperty(std::string("bus_") + key, std::to_string(b.at(key).get<double>()));
   }
+}
+
+TEST(WbcOverCan, CommsCutMidManeuverReachesTheSafeStateWithin50msIn50Of50Trials) {
+  // Driving on the twin over the in-process bus, the controller → machine direction is cut for
+  // 0.3 s at a seeded moment; the frames sent meanwhile burst out when it ends.
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_cut_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::mt19937 rng(2026);
+  int passed = 0;
+  for (int trial = 1; trial <= 50; ++trial) {
+    const auto scenario = dir / ("cut" + std::to_string(trial) + ".yaml");
+    {
+      std::ofstream o(scenario);
+      o << "terrain: " << WALKEX_ASSETS_DIR << "/terrain/flat_firm.yaml\nseed: " << trial << "\nduration_s: 3\n"
+        << "reference: {type: drive_straight, speed_mps: 0.5, distance_m: 1.0, acceleration_mps2: 0.5, start_delay_s: 0.5}\n";
+    }
+    RunCommand cmd;
+    cmd.scenario_path = scenario.string();
+    cmd.out_dir = (dir / "out").string();
+    cmd.bus = "inproc";
+    cmd.bus_outage_start_s = std::uniform_real_distribution<double>(1.0, 2.0)(rng);
+    cmd.bus_outage_duration_s = 0.3;
+    const nlohmann::json r = runScenario(cmd);
+    const auto& o = r.at("outage");
+    const double delay = o.at("ecu_safe_state_at_s").get<double>() - o.at("ecu_last_valid_command_s").get<double>();
+    const double safe_at = o.at("ecu_safe_state_at_s").get<double>();
+    const bool in_time = delay <= 0.05 + 1e-9 && safe_at > cmd.bus_outage_start_s;
+    const bool stale_ignored = o.at("stale_frames_ignored").get<int>() > 0;  // the burst came, and was not run
+    const bool resumed = o.at("ecu_operational_again_at_s").get<double>() > cmd.bus_outage_start_s + 0.3;
+    const bool standing = !r.at("metrics").at("fell").get<bool>();
+    EXPECT_TRUE(in_time) << "trial " << trial << ": " << delay << " s";
+    EXPECT_TRUE(stale_ignored) << "trial " << trial;
+    EXPECT_TRUE(resumed) << "trial " << trial;
+    EXPECT_TRUE(standing) << "trial " << trial;
+    passed += in_time && stale_ignored && resumed && standing;
+  }
+  EXPECT_EQ(passed, 50);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {

@@ -354,6 +354,20 @@ TEST(FaultyTransport, LossBurstsDuplicatesCorruptionAndBabbling) {
   int changed = 0;
   for (const Frame& g : got) changed += (g.data[0] | (g.data[1] << 8)) >= 100 || g.data[2] || g.data[3] || g.data[4] || g.data[5] || g.data[6] || g.data[7];
   EXPECT_GT(changed, 10);  // a flipped bit somewhere in every frame (in bytes 2–7 most of the time)
+  {  // a bus-off episode: refused on that bus, and the state says so
+    InProcessNetwork net(1e6, 1);
+    auto& a = net.endpoint("a");
+    FaultyTransport f(a, FaultOptions{});
+    f.setBusOff(1, true);
+    Frame fr;
+    fr.bus = 1;
+    EXPECT_FALSE(f.send(fr));
+    EXPECT_EQ(f.state(1), BusState::kBusOff);
+    fr.bus = 0;
+    EXPECT_TRUE(f.send(fr));
+    f.setBusOff(1, false);
+    EXPECT_EQ(f.state(1), BusState::kErrorActive);
+  }
   sendMany(FaultOptions{}, 100, got, true);
   int babble = 0;
   for (const Frame& g : got) babble += g.id == 0x002;

@@ -46,6 +46,13 @@ class EcuEmulator {
   EcuState state() const { return state_; }
   double lastValidCommand() const { return last_valid_; }
   int rejectedFrames() const { return rejected_; }
+  /// Valid command frames that arrived while the safe state was latched (never executed).
+  int ignoredWhileLatched() const { return ignored_; }
+  /// When the watchdog last tripped (−∞ before), and when the ECU last became operational.
+  double safeStateEnteredAt() const { return safe_at_; }
+  double operationalSince() const { return operational_at_; }
+  /// The last valid command before the watchdog last tripped.
+  double lastValidBeforeSafeState() const { return valid_before_safe_; }
   const interface::Command& applied() const { return applied_; }
 
  private:
@@ -64,7 +71,8 @@ class EcuEmulator {
   bool armed_ = false, saw_preop_ = true;
   double last_valid_ = -1e9, next_feedback_ = 0.0, next_gnss_ = 0.0, next_beat_ = 0.0;
   Eigen::VectorXd hold_q_, hold_tau_;
-  int rejected_ = 0;
+  int rejected_ = 0, ignored_ = 0;
+  double safe_at_ = -1e9, operational_at_ = -1e9, valid_before_safe_ = -1e9;
 };
 
 }  // namespace walkex::can

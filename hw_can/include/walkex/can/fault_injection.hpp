@@ -1,11 +1,13 @@
 // A fault-injecting wrapper around any Transport, on the frames this node sends: Bernoulli and
 // bursty (Gilbert–Elliott) loss, delay with jitter, reordering (optional), duplication,
 // corruption (one flipped bit), outages during which frames are held and then released at once
-// when it ends (the stale burst after recovery), and a babbling node flooding a high-priority id.
+// when it ends (the stale burst after recovery), bus-off episodes, and a babbling node flooding a
+// high-priority id.
 // Seeded: the same faults for the same seed.
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <deque>
 #include <random>
 
@@ -30,13 +32,15 @@ class FaultyTransport final : public Transport {
   FaultyTransport(Transport& inner, FaultOptions options);
   bool send(const Frame& frame) override;
   bool receive(Frame& out, double deadline) override;
-  BusState state(int bus) const override { return inner_.state(bus); }
+  BusState state(int bus) const override { return bus_off_[bus] ? BusState::kBusOff : inner_.state(bus); }
   double now() const override { return inner_.now(); }
 
   /// Frames sent while `on` are held; when it ends they all go out at once.
   void setOutage(bool on);
   /// Until switched off: every pump() also sends `frames` garbage frames with id `id`.
   void setBabbling(bool on, std::uint32_t id = 0x002, int frames = 20);
+  /// A bus-off episode on one bus: its state reads bus-off and nothing is sent or received on it.
+  void setBusOff(int bus, bool off) { bus_off_.at(bus) = off; }
   /// Releases delayed frames that are due (called by send and receive too).
   void pump();
   int dropped() const { return dropped_; }
@@ -56,6 +60,7 @@ class FaultyTransport final : public Transport {
   std::deque<Held> held_;
   double last_due_ = 0.0;
   std::deque<Frame> outage_queue_;
+  std::array<bool, 2> bus_off_{};
 };
 
 }  // namespace walkex::can
