@@ -130,13 +130,16 @@ TEST(CandumpLog, CanUtilsAndPythonCanReadOurLogs) {
 /// A machine that records what it is told and reports a fixed posture with holding pressures.
 class FakeMachine final : public interface::RobotInterface {
  public:
-  explicit FakeMachine(const model::Model& m) : model_(m), last_(m) {}
+  explicit FakeMachine(const model::Model& m) : last_(m), model_(m) {}
   const model::Model& model() const override { return model_; }
   void read(interface::Measurement& out) override {
     out = interface::Measurement(model_);
     for (const model::Joint& j : model_.joints()) {
       const int i = j.u_index - 6;
-      if (j.has_encoder) out.joint_position[i] = 0.1, out.joint_velocity[i] = 0.0;
+      if (j.has_encoder) {
+        out.joint_position[i] = 0.1;
+        out.joint_velocity[i] = 0.0;
+      }
       if (j.mode == model::ActuationMode::kTorque) out.joint_effort[i] = 1000.0 + i;
     }
   }

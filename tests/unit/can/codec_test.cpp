@@ -148,7 +148,9 @@ TEST(Codec, CommandAndFeedbackRoundTripOnHeap) {
     } else {
       EXPECT_TRUE(std::isnan(got.joint_position[i])) << j.name;  // nothing was sent
     }
-    if (j.mode == model::ActuationMode::kTorque) EXPECT_NEAR(got.joint_effort[i], m.joint_effort[i], 1e-4 * j.limits.effort);
+    if (j.mode == model::ActuationMode::kTorque) {
+      EXPECT_NEAR(got.joint_effort[i], m.joint_effort[i], 1e-4 * j.limits.effort);
+    }
   }
   EXPECT_LT((got.chassis_imu.angular_velocity - m.chassis_imu.angular_velocity).norm(), 1e-4);
   EXPECT_LT((got.cabin_imu.specific_force - m.cabin_imu.specific_force).norm(), 2e-3);
