@@ -12,6 +12,8 @@
 #include <ctime>
 #include <stdexcept>
 
+#include "monotonic_clock.hpp"
+
 namespace walkex::can {
 namespace {
 constexpr std::uint32_t kEffFlag = 0x80000000u;
@@ -78,11 +80,7 @@ UdpTransport::~UdpTransport() {
     if (fd >= 0) close(fd);
 }
 
-double UdpTransport::now() const {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+double UdpTransport::now() const { return monotonicSeconds(); }
 
 bool UdpTransport::send(const Frame& frame) {
   if (frame.bus < 0 || frame.bus > 1) return false;

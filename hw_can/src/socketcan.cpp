@@ -15,6 +15,8 @@
 #include <cstring>
 #include <ctime>
 
+#include "monotonic_clock.hpp"
+
 extern "C" {
 #include <libsocketcan.h>
 }
@@ -62,11 +64,7 @@ SocketCanTransport::~SocketCanTransport() {
     if (fd >= 0) close(fd);
 }
 
-double SocketCanTransport::now() const {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+double SocketCanTransport::now() const { return monotonicSeconds(); }
 
 bool SocketCanTransport::send(const Frame& f) {
   if (f.bus < 0 || f.bus > 1) return false;
