@@ -31,7 +31,8 @@ bool parseCandumpLine(const std::string& line, Frame& out, std::string* error) {
   const auto hash = r.find('#');
   if (hash != 3 && hash != 8) return fail("expected a 3- or 8-digit hex id before '#'");
   char* end = nullptr;
-  const unsigned long id = std::strtoul(r.substr(0, hash).c_str(), &end, 16);
+  const std::string id_text = r.substr(0, hash);  // named: `end` points into it
+  const unsigned long id = std::strtoul(id_text.c_str(), &end, 16);
   if (*end != '\0') return fail("id is not hex");
   const std::string data = r.substr(hash + 1);
   if (data.size() % 2 != 0 || data.size() > 16) return fail("expected 0–8 data bytes as hex pairs");
@@ -40,7 +41,8 @@ bool parseCandumpLine(const std::string& line, Frame& out, std::string* error) {
   f.extended = hash == 8;
   f.length = static_cast<std::uint8_t>(data.size() / 2);
   for (int i = 0; i < f.length; ++i) {
-    const unsigned long b = std::strtoul(data.substr(2 * i, 2).c_str(), &end, 16);
+    const std::string byte = data.substr(2 * static_cast<size_t>(i), 2);
+    const unsigned long b = std::strtoul(byte.c_str(), &end, 16);
     if (*end != '\0') return fail("data is not hex");
     f.data[i] = static_cast<std::uint8_t>(b);
   }
