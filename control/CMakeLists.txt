@@ -12,6 +12,7 @@ walkex_library(walkex_control CHECKED
     src/ik/ik_controller.cpp
     src/wbc/contact_kinematics.cpp
     src/wbc/whole_body_controller.cpp
+    src/estimation/residuals.cpp
     src/estimation/truth_estimator.cpp
     src/reference/scripted_reference.cpp
   PUBLIC_DEPS walkex_interface walkex_model Eigen3::Eigen

@@ -1,0 +1,60 @@
+// The residuals of the two-state information filter (Bloesch et al., "Two-State Implicit
+// Filter", 2017), each with its Jacobians with respect to the error states of the previous and
+// the current state. Error state (15): δr (3, in I), δφ (3, right perturbation R ⊞ δφ = R Exp(δφ)),
+// δv (3, in I), δb_g (3), δb_a (3).
+//
+// Part of issue [estimation]: the filter around them is not built yet.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace walkex::control::estimation {
+
+constexpr int kErrorDim = 15;
+using ErrorJacobian = Eigen::Matrix<double, Eigen::Dynamic, kErrorDim>;
+
+struct BaseState {
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();      ///< base position in I
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< base orientation in I
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();      ///< base velocity in I
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();     ///< chassis gyro bias
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();     ///< chassis accelerometer bias
+};
+
+/// x ⊞ δ: r + δr, R Exp(δφ), v + δv, biases + δb.
+BaseState boxPlus(const BaseState& x, const Eigen::Matrix<double, kErrorDim, 1>& delta);
+
+/// IMU propagation between x0 (at t) and x1 (at t + dt) with the chassis IMU's gyro ω and specific
+/// force f (both in B) over the step (15 rows):
+///   e_r = r1 − r0 − v0 dt − ½ (R0 (f − b_a0) + g) dt²
+///   e_φ = Log(R0ᵀ R1) − (ω − b_g0) dt
+///   e_v = v1 − v0 − (R0 (f − b_a0) + g) dt
+///   e_bg = b_g1 − b_g0,  e_ba = b_a1 − b_a0
+struct ImuPropagation {
+  Eigen::Vector3d gyro, specific_force, gravity{0.0, 0.0, -9.81};
+  double dt = 0.01;
+  void evaluate(const BaseState& x0, const BaseState& x1, Eigen::Matrix<double, 15, 1>& e,
+                Eigen::Matrix<double, 15, kErrorDim>& J0, Eigen::Matrix<double, 15, kErrorDim>& J1) const;
+};
+
+/// An RTK-GNSS antenna at `lever_B` in the base frame (the cabin lever arm through TURN, from the
+/// model's kinematics): e = r + R lever_B − z (3 rows, current state only).
+struct GnssPosition {
+  Eigen::Vector3d lever_B = Eigen::Vector3d::Zero(), measured = Eigen::Vector3d::Zero();
+  void evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const;
+};
+
+/// A stance wheel's contact point neither slides sideways nor sinks: its velocity
+///   v_c = v + R (ω_B × p_B + v_rel_B)
+/// (p_B the point in the base frame, v_rel_B its velocity relative to the base from the joint
+/// encoders, ω_B the bias-corrected gyro) has no component along the wheel's lateral axis and the
+/// terrain normal: e = [e_yᵀ; nᵀ] v_c (2 rows, current state; e_y, n in I).
+struct WheelKinematics {
+  Eigen::Vector3d point_B = Eigen::Vector3d::Zero(), velocity_rel_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lateral_I = Eigen::Vector3d::UnitY(), normal_I = Eigen::Vector3d::UnitZ();
+  void evaluate(const BaseState& x, Eigen::Vector2d& e, Eigen::Matrix<double, 2, kErrorDim>& J) const;
+};
+
+}  // namespace walkex::control::estimation
