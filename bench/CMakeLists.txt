@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(walkex_bench
   control_bench.cpp
+  estimation_bench.cpp
   hqp_bench.cpp
   model_bench.cpp
   twin_bench.cpp
