@@ -14,6 +14,7 @@ walkex_library(walkex_control CHECKED
     src/wbc/whole_body_controller.cpp
     src/estimation/residuals.cpp
     src/estimation/truth_estimator.cpp
+    src/estimation/tsif_estimator.cpp
     src/estimation/two_state_filter.cpp
     src/reference/scripted_reference.cpp
   PUBLIC_DEPS walkex_interface walkex_model Eigen3::Eigen

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
                   "twin, logged to can.log) or udp (the same over loopback UDP in cannelloni's format)")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "inproc", "udp"}));
+  run->add_option("--estimator", run_cmd.estimator,
+                  "truth (the twin's base state, delayed and noisy) or tsif (the two-state filter on the sensors)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"truth", "tsif"}));
   run->add_option("--bus-loss", run_cmd.bus_loss, "inproc: frame loss probability in both directions")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));

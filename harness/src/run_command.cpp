@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +22,8 @@
 #include "walkex/can/inprocess_bus.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/truth_estimator.hpp"
+#include "walkex/control/estimation/tsif_estimator.hpp"
+#include "walkex/model/so3.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/standing_start.hpp"
@@ -110,6 +114,13 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   control::TruthEstimatorOptions eo;
   eo.seed = sc.seed + 1000;
   control::TruthEstimator estimator(eo);
+  // The two-state filter on the twin's sensors (or the twin-provided state, `truth`).
+  const bool use_tsif = cmd.estimator == "tsif";
+  if (!use_tsif && cmd.estimator != "truth") throw std::invalid_argument("--estimator: expected tsif or truth, got '" + cmd.estimator + "'");
+  control::TsifEstimator tsif(model, options.sensors.config);
+  std::vector<double> est_ticks;
+  double est_pos_sq = 0, est_rp_sq = 0, est_yaw_sq = 0, est_vel_sq = 0;
+  int est_n = 0;
 
   interface::Measurement m(model);
   interface::Command command(model);
@@ -138,8 +149,24 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     last_tick = t;
     robot->read(m);
     if (over_bus) twin.simulation().state(m.true_q, m.true_u);  // the harness's truth, not the bus's
-    const interface::EstimatedState& est = estimator.update(m);
     reference.sample(t, ref);
+    const interface::EstimatedState* est_ptr = &estimator.update(m);
+    if (use_tsif) {
+      const auto e0 = std::chrono::steady_clock::now();
+      const interface::EstimatedState& e = tsif.update(m, ref.stance);
+      est_ticks.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - e0).count());
+      if (tsif.initialised()) {
+        est_ptr = &e;
+        const Eigen::Matrix3d R_true = Eigen::Quaterniond(m.true_q[6], m.true_q[3], m.true_q[4], m.true_q[5]).normalized().toRotationMatrix();
+        const Eigen::Vector3d dphi = model::rotationLog(R_true.transpose() * e.orientation.toRotationMatrix());
+        est_pos_sq += (e.position - m.true_q.head<3>()).squaredNorm();
+        est_rp_sq += dphi.head<2>().squaredNorm();
+        est_yaw_sq += dphi.z() * dphi.z();
+        est_vel_sq += (e.linear_velocity - m.true_u.head<3>()).squaredNorm();
+        ++est_n;
+      }
+    }
+    const interface::EstimatedState& est = *est_ptr;
     controller->tick(m, est, ref, t, command);
     robot->write(command);
     if (over_bus) link_ticks[static_cast<int>(bus_interface->link())]++;
@@ -186,8 +213,19 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["seed"] = sc.seed;
   run["duration_s"] = sc.duration_s;
   run["control_rate_hz"] = sc.control_rate_hz;
-  run["estimator"] = "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
+  run["estimator"] = use_tsif ? "tsif (two-state information filter, docs/estimation.md)"
+                              : "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
   run["metrics"] = metrics.finish(twin.simulation().crashed(), sc.duration_s, wall);
+  if (use_tsif && est_n > 0) {
+    constexpr double kDeg = 180.0 / M_PI;
+    auto& mm = run["metrics"];
+    mm["est_pos_err_rms_m"] = std::sqrt(est_pos_sq / est_n);
+    mm["est_roll_pitch_err_rms_deg"] = std::sqrt(est_rp_sq / est_n) * kDeg;
+    mm["est_yaw_err_rms_deg"] = std::sqrt(est_yaw_sq / est_n) * kDeg;
+    mm["est_vel_err_rms_mps"] = std::sqrt(est_vel_sq / est_n);
+    std::sort(est_ticks.begin(), est_ticks.end());
+    mm["est_tick_us_median"] = est_ticks[est_ticks.size() / 2];
+  }
   nlohmann::json failures = nlohmann::json::array();
   if (run["metrics"]["fell"].get<bool>()) failures.push_back("fell: the machine tipped over or its body hit the ground");
   for (const auto& [key, limit] : sc.pass_max) {

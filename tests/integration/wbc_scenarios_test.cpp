@@ -152,6 +152,23 @@ TEST(WbcOverCan, CommsCutMidManeuverReachesTheSafeStateWithin50msIn50Of50Trials)
   std::filesystem::remove_all(dir);
 }
 
+TEST(TsifOnTwin, StandFlatWithTheFilterInTheLoop) {
+  // The controller on the two-state filter's estimate (the twin's sensors only) for a minute:
+  // the estimation thresholds for standing, and the stand still passes.
+  RunCommand cmd;
+  cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/stand_flat.yaml";
+  cmd.estimator = "tsif";
+  cmd.out_dir = (std::filesystem::temp_directory_path() / ("walkex_tsif_" + std::to_string(getpid()))).string();
+  const nlohmann::json r = runScenario(cmd);
+  std::filesystem::remove_all(cmd.out_dir);
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("est_pos_err_rms_m").get<double>(), 0.02);
+  EXPECT_LT(m.at("est_roll_pitch_err_rms_deg").get<double>(), 0.2);
+  EXPECT_LT(m.at("est_yaw_err_rms_deg").get<double>(), 0.5);
+  EXPECT_LT(m.at("est_vel_err_rms_mps").get<double>(), 0.03);
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+}
+
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
   // One thread, seeded noise: the closed loop is deterministic. Only the tick/solve-time
   // columns (wall clock) may differ.
