@@ -21,7 +21,7 @@ double percentile(std::vector<double> v, double p) {
 
 /// Signed distance of point p inside the convex polygon (counter-clockwise after sorting);
 /// negative outside.
-double marginInside(const Eigen::Vector2d& p, std::vector<Eigen::Vector2d> poly) {
+double marginInside(const Eigen::Vector2d& p, std::vector<Eigen::Vector2d>& poly) {  // sorts poly
   if (poly.size() < 3) return -1.0;
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const auto& v : poly) c += v;
@@ -80,7 +80,8 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const i
 
   model::forwardKinematics(model_, data_, q, u);
   model::centerOfMass(model_, data_);
-  std::vector<Eigen::Vector2d> support;
+  std::vector<Eigen::Vector2d>& support = support_;
+  support.clear();
   double wheel_sq = 0.0;
   for (int l = 0; l < interface::kLegs; ++l) {
     const int f = wheel_frames_[l];

@@ -38,6 +38,7 @@ class RunMetrics {
   double lf_hfe_min_ = 1e9, lf_hfe_max_ = -1e9;
   std::vector<double> lateral_, longitudinal_;
   std::vector<double> ticks_;
+  std::vector<Eigen::Vector2d> support_;  // reused every tick
 };
 
 }  // namespace walkex::harness

@@ -174,8 +174,8 @@ void TwinInterface::advance(double dt) {
 void TwinInterface::setSensorDropout(int joint, bool dropped) { dropped_.at(joint) = dropped; }
 void TwinInterface::setGnssOutage(bool outage) { gnss_outage_ = outage; }
 void TwinInterface::setActuatorStuck(int joint, bool stuck) {
-  if (stuck && !stuck_.at(joint)) fed_angle_[joint] = q_[model_.joints().at(joint).q_index];
-  if (!stuck && stuck_.at(joint)) fed_angle_[joint] = q_[model_.joints().at(joint).q_index];
+  // Locking or releasing, the drive starts from where the shaft is.
+  if (stuck != stuck_.at(joint)) fed_angle_[joint] = q_[model_.joints().at(joint).q_index];
   stuck_.at(joint) = stuck;
 }
 void TwinInterface::setActuatorStrength(int joint, double scale) {

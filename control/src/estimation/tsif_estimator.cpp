@@ -29,7 +29,8 @@ void TsifEstimator::kinematics(const interface::Measurement& m) {
 const interface::EstimatedState& TsifEstimator::update(const interface::Measurement& m,
                                                        const std::array<bool, interface::kLegs>& stance) {
   kinematics(m);
-  std::vector<estimation::GnssPosition> fixes;
+  std::vector<estimation::GnssPosition>& fixes = fixes_;
+  fixes.clear();
   const bool fresh_fix = m.gnss.valid && m.gnss.stamp > last_gnss_;
   if (fresh_fix) {
     for (int a = 0; a < m.gnss.antennas && a < static_cast<int>(antenna_frames_.size()); ++a) {
@@ -74,7 +75,8 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
       for (auto& g : fixes) g.measured += shift;
       last_gnss_ = m.gnss.stamp;
     }
-    std::vector<estimation::WheelKinematics> wheels;
+    std::vector<estimation::WheelKinematics>& wheels = wheels_;
+    wheels.clear();
     const estimation::BaseState& x = filter_->state();
     for (int l = 0; l < interface::kLegs; ++l) {
       if (!stance[l]) continue;

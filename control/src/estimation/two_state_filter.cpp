@@ -40,7 +40,8 @@ int TwoStateFilter::step(const ImuPropagation& imu, const std::vector<GnssPositi
   x1.R = x_.R * model::quatExp((imu.gyro - x_.bg) * dt).toRotationMatrix();
 
   // Gating: the GNSS residuals against the predicted covariance (prior + IMU, marginalised).
-  std::vector<bool> use(gnss.size(), true);
+  std::vector<bool>& use = use_;
+  use.assign(gnss.size(), true);
   Mat30 H;
   Vec30 g;
   Eigen::Matrix<double, 15, 1> e;

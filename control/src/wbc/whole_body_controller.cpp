@@ -298,7 +298,7 @@ bool WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd
     hqp_.beginLevel();
     addLevel(level);
   }
-  const bool ok = hqp_.solve();
+  hqp_.solve();  // a failed lower level leaves the solution of those above it
   if (!hasSolution(hqp_.level(0).status)) return false;
   udot_ = hqp_.x().head(nu_);
   lambda_ = force_scale_ * hqp_.x().tail(kForces);
@@ -307,7 +307,6 @@ bool WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd
   tau_ += data_.h.tail(nj_);
   for (int l = 0; l < interface::kLegs; ++l)
     tau_.noalias() -= contacts_.wheel(l).J.rightCols(nj_).transpose() * lambda_.segment<3>(3 * l);
-  (void)ok;
   return true;
 }
 

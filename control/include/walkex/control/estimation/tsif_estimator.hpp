@@ -4,7 +4,7 @@
 // over its age), and the stance wheels' kinematic constraints from the joint encoders. Started
 // while standing: position and heading from the antennas, tilt from the accelerometer.
 //
-// Part of issue [estimation]: the cabin IMU is not used yet; the step allocates small vectors.
+// Part of issue [estimation]: the cabin IMU is not used yet.
 #pragma once
 
 #include <array>
@@ -41,6 +41,8 @@ class TsifEstimator {
   std::unique_ptr<estimation::TwoStateFilter> filter_;
   double last_stamp_ = -1.0, last_gnss_ = -1.0;
   interface::EstimatedState out_;
+  std::vector<estimation::GnssPosition> fixes_;    // reused every tick
+  std::vector<estimation::WheelKinematics> wheels_;
 };
 
 }  // namespace walkex::control

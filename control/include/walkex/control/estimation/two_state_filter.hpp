@@ -39,6 +39,7 @@ class TwoStateFilter {
   Eigen::Matrix<double, kErrorDim, kErrorDim> info_;
   FilterNoise n_;
   int rejected_ = 0;
+  std::vector<bool> use_;  // per GNSS fix of a step: passed the gate (reused)
 };
 
 }  // namespace walkex::control::estimation
