@@ -1,5 +1,5 @@
 // One step of the two-state filter at 100 Hz: IMU propagation, four stance wheels, and two GNSS
-// antennas on every tenth step (as RTK arrives at 10 Hz).
+// antennas on every tenth step (as RTK arrives at 10 Hz), the cabin gyro.
 #include <benchmark/benchmark.h>
 
 #include "walkex/control/estimation/two_state_filter.hpp"
@@ -24,9 +24,11 @@ void BM_EstimatorTick(benchmark::State& state) {
   std::vector<WheelKinematics> wheels(4);
   const Eigen::Vector3d p[4] = {{2.48, 1.62, -0.94}, {2.48, -1.62, -0.94}, {-2.28, 1.26, -0.95}, {-2.28, -1.26, -0.95}};
   for (int k = 0; k < 4; ++k) wheels[k].point_B = p[k];
+  CabinGyro cabin;
+  cabin.chassis_gyro = cabin.cabin_gyro = imu.gyro;
   int k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(f.step(imu, (k++ % 10 == 0) ? gnss : none, wheels));
+    benchmark::DoNotOptimize(f.step(imu, (k++ % 10 == 0) ? gnss : none, wheels, &cabin));
   }
 }
 BENCHMARK(BM_EstimatorTick)->Unit(benchmark::kMicrosecond);

@@ -3,6 +3,7 @@ add_library(walkex_harness
   src/model_info.cpp
   src/output.cpp
   src/run_command.cpp
+  src/estimator_metrics.cpp
   src/run_metrics.cpp
   src/scenario.cpp
   src/standing_start.cpp

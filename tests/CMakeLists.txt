@@ -45,6 +45,7 @@ gtest_discover_tests(walkex_tests DISCOVERY_TIMEOUT 60)
 add_executable(walkex_noalloc_test
   support/allocation_counter.cpp
   unit/control/hqp/no_allocation_test.cpp
+  unit/control/estimation/no_allocation_test.cpp
   unit/control/wbc/no_allocation_test.cpp
   unit/model/no_allocation_test.cpp)
 target_include_directories(walkex_noalloc_test PRIVATE support)

@@ -13,7 +13,9 @@ joints:
 
 imus:
   # Industrial MEMS IMUs (the class of an Xsens MTi-600): white noise per 100 Hz sample, and a
-  # constant bias each run draws (turn-on bias repeatability).
+  # constant bias each run draws (turn-on bias repeatability). They sample internally at kHz and
+  # output the mean over the last output period (their decimation filter).
+  averaging_window_s: 0.01
   chassis:
     gyro_noise: 2.0e-3           # rad/s
     accelerometer_noise: 0.03    # m/s²
@@ -33,3 +35,18 @@ gnss:
   antennas:
     - {frame: CABIN, position: [-1.8, 0.9, 1.4]}
     - {frame: CABIN, position: [-1.8, -0.9, 1.4]}
+
+# What the state estimator (docs/estimation.md) assumes beyond the sensors' own figures above.
+estimator:
+  gyro_bias_walk: 1.0e-5               # rad/s per √s: turn-on bias, slow thermal drift
+  accelerometer_bias_walk: 1.0e-4      # m/s² per √s
+  # A stance wheel's contact point does not slide sideways or sink: true up to side slip (≈ 1 % of
+  # the speed on firm soil), tyre and soil compliance, and — for the normal — terrain the plan did
+  # not know about. These errors are slow, not white: σ is set so that 100 Hz of them do not
+  # outweigh the GNSS heading.
+  wheel_lateral_velocity_noise: 0.2    # m/s
+  wheel_normal_velocity_noise: 0.05    # m/s
+  gnss_gate_chi2: 16.27                # χ²(3) at 0.999: a fix further than this is an outlier
+  wheel_gate_chi2: 10.83               # χ²(1) at 0.999, per row: a wheel climbing a bump is not "not moving along the normal"
+  iterations: 2                        # Gauss–Newton iterations per step
+  alignment_s: 1.0                     # start-up: the machine stands still this long (10 fixes)

@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "inproc", "udp"}));
   run->add_option("--estimator", run_cmd.estimator,
-                  "truth (the twin's base state, delayed and noisy) or tsif (the two-state filter on the sensors)")
+                  "tsif (the two-state filter on the sensors: IMUs, RTK-GNSS, stance-wheel kinematics; run.json gains est_* "
+                  "metrics) or truth (the twin's base state, delayed and noisy; for debugging the controller)")
       ->capture_default_str()
       ->check(CLI::IsMember({"truth", "tsif"}));
   run->add_option("--bus-loss", run_cmd.bus_loss, "inproc: frame loss probability in both directions")

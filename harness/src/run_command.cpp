@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "output.hpp"
+#include "estimator_metrics.hpp"
 #include "run_metrics.hpp"
 #include "walkex/can/can_interface.hpp"
 #include "walkex/can/candump_log.hpp"
@@ -50,7 +51,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const Scenario sc = loadScenario(cmd.scenario_path);
   for (const auto& [key, value] : sc.pass_max) {
     const auto& names = RunMetrics::names();
-    if (std::find(names.begin(), names.end(), key) == names.end())
+    const auto& est_names = EstimatorMetrics::names();
+    if (std::find(names.begin(), names.end(), key) == names.end() &&
+        std::find(est_names.begin(), est_names.end(), key) == est_names.end())
       throw std::invalid_argument(sc.source + ": pass." + key + ": unknown metric (see docs/harness.md)");
   }
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
@@ -108,7 +111,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
         twin.advance(dt_physics);
       }
       network.advanceTo(twin.time());
-    });
+    }, [&] {
+      can::CanInterfaceOptions o;
+      o.sample_age_s = options.sensors.config.joint_latency_s;
+      o.gnss_period_s = 1.0 / options.sensors.config.gnss_rate_hz;
+      return o;
+    }());
     robot = bus_interface.get();
   }
   control::TruthEstimatorOptions eo;
@@ -118,9 +126,10 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const bool use_tsif = cmd.estimator == "tsif";
   if (!use_tsif && cmd.estimator != "truth") throw std::invalid_argument("--estimator: expected tsif or truth, got '" + cmd.estimator + "'");
   control::TsifEstimator tsif(model, options.sensors.config);
-  std::vector<double> est_ticks;
-  double est_pos_sq = 0, est_rp_sq = 0, est_yaw_sq = 0, est_vel_sq = 0;
-  int est_n = 0;
+  EstimatorMetrics est_metrics;
+  const Scenario::SensorFaults& sf = sc.sensor_faults;
+  if (sf.gnss_outage_start_s >= 0) est_metrics.setOutage(sf.gnss_outage_start_s, sf.gnss_outage_duration_s);
+  bool outlier_sent = false;
 
   interface::Measurement m(model);
   interface::Command command(model);
@@ -132,6 +141,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   for (const model::Joint& j : model.joints()) log << ",q_" << j.name;
   for (const model::Joint& j : model.joints()) log << ",cmd_" << j.name;
   for (const char* l : interface::kLegNames) log << ",stance_" << l << ",fn_" << l << "_n";
+  if (use_tsif) log << ",est_err_x_m,est_err_y_m,est_err_z_m,est_err_rx_rad,est_err_ry_rad,est_err_rz_rad,est_err_vx_mps,est_err_vy_mps,est_err_vz_mps,est_nees";
   log << "\n";
   const double period = 1.0 / sc.control_rate_hz;
   const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
@@ -147,23 +157,26 @@ nlohmann::json runScenario(const RunCommand& cmd) {
       if (cut && last_sent_before_cut < 0.0) last_sent_before_cut = last_tick;
     }
     last_tick = t;
+    if (sf.gnss_outage_start_s >= 0)
+      twin.setGnssOutage(t >= sf.gnss_outage_start_s && t < sf.gnss_outage_start_s + sf.gnss_outage_duration_s);
+    if (sf.gnss_outlier_at_s >= 0 && !outlier_sent && t >= sf.gnss_outlier_at_s) {
+      twin.injectGnssOutlier(Eigen::Vector3d(sf.gnss_outlier_m, 0.0, 0.0));
+      est_metrics.setOutlier(t);
+      outlier_sent = true;
+    }
     robot->read(m);
     if (over_bus) twin.simulation().state(m.true_q, m.true_u);  // the harness's truth, not the bus's
     reference.sample(t, ref);
     const interface::EstimatedState* est_ptr = &estimator.update(m);
     if (use_tsif) {
       const auto e0 = std::chrono::steady_clock::now();
-      const interface::EstimatedState& e = tsif.update(m, ref.stance);
-      est_ticks.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - e0).count());
+      const interface::EstimatedState& e = tsif.update(m, ref.stance, t);
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - e0).count();
       if (tsif.initialised()) {
         est_ptr = &e;
-        const Eigen::Matrix3d R_true = Eigen::Quaterniond(m.true_q[6], m.true_q[3], m.true_q[4], m.true_q[5]).normalized().toRotationMatrix();
-        const Eigen::Vector3d dphi = model::rotationLog(R_true.transpose() * e.orientation.toRotationMatrix());
-        est_pos_sq += (e.position - m.true_q.head<3>()).squaredNorm();
-        est_rp_sq += dphi.head<2>().squaredNorm();
-        est_yaw_sq += dphi.z() * dphi.z();
-        est_vel_sq += (e.linear_velocity - m.true_u.head<3>()).squaredNorm();
-        ++est_n;
+        est_metrics.add(t, e, m.true_q, m.true_u, us, tsif.lastStep().gnss_used, tsif.lastStep().gnss_rejected);
+      } else {
+        est_metrics.addTime(us);
       }
     }
     const interface::EstimatedState& est = *est_ptr;
@@ -181,6 +194,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     for (int i = 0; i < model.nJoints(); ++i) log << "," << command.value[i];
     for (int l = 0; l < interface::kLegs; ++l)
       log << "," << ref.stance[l] << "," << twin.simulation().wheelContact(l).normal_force;
+    if (use_tsif)
+      for (int i = 0; i < 9; ++i) log << "," << est_metrics.last()[i];
+    if (use_tsif) log << "," << est_metrics.lastNees();
     log << "\n";
     if (cmd.progress && k > 0 && k % static_cast<int>(10 * sc.control_rate_hz) == 0)
       std::cerr << "walkex run: " << sc.name << ": " << t << " / " << sc.duration_s << " s\n";
@@ -216,23 +232,20 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["estimator"] = use_tsif ? "tsif (two-state information filter, docs/estimation.md)"
                               : "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
   run["metrics"] = metrics.finish(twin.simulation().crashed(), sc.duration_s, wall);
-  if (use_tsif && est_n > 0) {
-    constexpr double kDeg = 180.0 / M_PI;
-    auto& mm = run["metrics"];
-    mm["est_pos_err_rms_m"] = std::sqrt(est_pos_sq / est_n);
-    mm["est_roll_pitch_err_rms_deg"] = std::sqrt(est_rp_sq / est_n) * kDeg;
-    mm["est_yaw_err_rms_deg"] = std::sqrt(est_yaw_sq / est_n) * kDeg;
-    mm["est_vel_err_rms_mps"] = std::sqrt(est_vel_sq / est_n);
-    std::sort(est_ticks.begin(), est_ticks.end());
-    mm["est_tick_us_median"] = est_ticks[est_ticks.size() / 2];
-  }
+  if (use_tsif) est_metrics.finish(run["metrics"]);
   nlohmann::json failures = nlohmann::json::array();
   if (run["metrics"]["fell"].get<bool>()) failures.push_back("fell: the machine tipped over or its body hit the ground");
+  nlohmann::json unchecked = nlohmann::json::array();
   for (const auto& [key, limit] : sc.pass_max) {
+    if (!run["metrics"].contains(key)) {  // an est_* limit on a run with --estimator truth
+      unchecked.push_back(key);
+      continue;
+    }
     const double v = run["metrics"][key].get<double>();
     if (!(v <= limit)) failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
   }
   run["passed"] = failures.empty();
+  if (!unchecked.empty()) run["unchecked"] = unchecked;
   run["failures"] = failures;
 
   std::filesystem::create_directories(cmd.out_dir);

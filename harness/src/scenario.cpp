@@ -16,7 +16,7 @@ namespace yaml = model::yaml;
 Scenario loadScenario(const std::string& path) {
   const YAML::Node root = yaml::loadDocument(yaml::readFileText(path), path);
   if (!root.IsMap()) model::throwModelError(path, 0, "document", "expected a map");
-  yaml::onlyKeys(root, path, "", {"terrain", "seed", "duration_s", "control_rate_hz", "reference", "pass"});
+  yaml::onlyKeys(root, path, "", {"terrain", "seed", "duration_s", "control_rate_hz", "reference", "sensor_faults", "pass"});
   Scenario s;
   s.source = path;
   s.name = std::filesystem::path(path).stem().string();
@@ -67,6 +67,23 @@ Scenario loadScenario(const std::string& path) {
   } else {
     model::throwModelError(path, yaml::lineOf(ref["type"]), "reference.type",
                            "expected stand, posture_sine, drive_straight or drive_arc, got '" + type + "'");
+  }
+  if (const YAML::Node f = root["sensor_faults"]) {
+    if (!f.IsMap()) model::throwModelError(path, yaml::lineOf(f), "sensor_faults", "expected a map {gnss_outage, gnss_outlier}");
+    yaml::onlyKeys(f, path, "sensor_faults", {"gnss_outage", "gnss_outlier"});
+    if (const YAML::Node o = f["gnss_outage"]) {
+      if (!o.IsMap()) model::throwModelError(path, yaml::lineOf(o), "sensor_faults.gnss_outage", "expected {start_s, duration_s}");
+      yaml::onlyKeys(o, path, "sensor_faults.gnss_outage", {"start_s", "duration_s"});
+      s.sensor_faults.gnss_outage_start_s = yaml::readNumberIn(o["start_s"], path, "sensor_faults.gnss_outage.start_s", 0, 1e6);
+      s.sensor_faults.gnss_outage_duration_s =
+          yaml::readNumberIn(o["duration_s"], path, "sensor_faults.gnss_outage.duration_s", 0, 1e6);
+    }
+    if (const YAML::Node o = f["gnss_outlier"]) {
+      if (!o.IsMap()) model::throwModelError(path, yaml::lineOf(o), "sensor_faults.gnss_outlier", "expected {at_s, offset_m}");
+      yaml::onlyKeys(o, path, "sensor_faults.gnss_outlier", {"at_s", "offset_m"});
+      s.sensor_faults.gnss_outlier_at_s = yaml::readNumberIn(o["at_s"], path, "sensor_faults.gnss_outlier.at_s", 0, 1e6);
+      s.sensor_faults.gnss_outlier_m = yaml::readNumberIn(o["offset_m"], path, "sensor_faults.gnss_outlier.offset_m", -1e3, 1e3);
+    }
   }
   if (const YAML::Node pass = root["pass"]) {
     if (!pass.IsMap()) model::throwModelError(path, yaml::lineOf(pass), "pass", "expected a map of metric → largest passing value");

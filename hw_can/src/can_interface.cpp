@@ -23,6 +23,9 @@ CanInterface::CanInterface(const model::Model& model, Transport& bus, std::funct
       last_seen_(set_.messages().size(), -std::numeric_limits<double>::infinity()), safe_(model) {
   last_good_q_ = Eigen::VectorXd::Zero(model.nJoints());
   last_tau_ = Eigen::VectorXd::Zero(model.nJoints());
+  for (size_t k = 0; k < set_.messages().size(); ++k)
+    if (set_.messages()[k].name.rfind("gnss", 0) == 0) gnss_messages_.push_back(k);
+  m_.gnss.stamp = -std::numeric_limits<double>::infinity();  // no fix until all its frames came
 }
 
 double CanInterface::age(size_t message) const { return bus_.now() - last_seen_.at(message); }
@@ -53,7 +56,19 @@ void CanInterface::read(interface::Measurement& out) {
       crc_errors_ = 0;
     }
   }
-  m_.stamp = bus_.now();
+  m_.stamp = bus_.now() - o_.sample_age_s;
+  // A GNSS fix is new once every frame of it (each antenna's x-y and z-status frames) has come,
+  // all within half a fix period of each other: a lost or late frame would mix two fixes.
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  for (size_t k : gnss_messages_) {
+    if (set_.messages()[k].name[4] - '0' >= m_.gnss.antennas) continue;
+    first = std::min(first, last_seen_[k]);
+    last = std::max(last, last_seen_[k]);
+  }
+  if (std::isfinite(first) && first > last_gnss_fix_ && last - first < 0.5 * o_.gnss_period_s) {
+    m_.gnss.stamp = last;  // the ECU forwards a fix at its next feedback slot: as old as that
+    last_gnss_fix_ = last;
+  }
   fresh_ = joint_feedback;
   for (const model::Joint& j : model_.joints())
     if (std::isfinite(m_.joint_position[j.u_index - 6])) last_good_q_[j.u_index - 6] = m_.joint_position[j.u_index - 6];

@@ -16,16 +16,19 @@
 namespace walkex::harness {
 namespace {
 
+/// A scenario run; the base state from the two-state filter (the default) unless `estimator` says truth.
 nlohmann::json run(const char* scenario, const char* controller, const char* bus = "none", double loss = 0.0,
-                   double jitter = 0.0) {
+                   double jitter = 0.0, const char* estimator = "tsif") {
   RunCommand cmd;
+  cmd.estimator = estimator;
   cmd.bus = bus;
   cmd.bus_loss = loss;
   cmd.bus_jitter_s = jitter;
   cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/" + scenario + ".yaml";
   cmd.controller = controller;
   cmd.out_dir = (std::filesystem::temp_directory_path() /
-                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + bus + "_" + std::to_string(getpid())))
+                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + bus + "_" + estimator + "_" +
+                  std::to_string(getpid())))
                     .string();
   nlohmann::json r = runScenario(cmd);
   std::filesystem::remove_all(cmd.out_dir);
@@ -97,9 +100,11 @@ TEST(WbcOnTwin, DriveArcTurnsWithTheWheelsRolling) {
 
 TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20msJitter) {
   // controller → codec → in-process bus (arbitration, bit times) → ECU emulator → twin and back.
-  const auto direct = run("drive_over_bump", "wbc");
-  const auto bus = run("drive_over_bump", "wbc", "inproc");
-  const auto faulty = run("drive_over_bump", "wbc", "inproc", 0.05, 0.01);  // delay 0–20 ms, in order
+  // The transport's transparency, so the base state is the twin-provided one in all three (the
+  // filter over the bus has its own test below).
+  const auto direct = run("drive_over_bump", "wbc", "none", 0.0, 0.0, "truth");
+  const auto bus = run("drive_over_bump", "wbc", "inproc", 0.0, 0.0, "truth");
+  const auto faulty = run("drive_over_bump", "wbc", "inproc", 0.05, 0.01, "truth");  // delay 0–20 ms, in order
   EXPECT_EQ(bus.at("passed"), direct.at("passed"));
   EXPECT_TRUE(bus.at("passed").get<bool>()) << bus.at("failures").dump();
   EXPECT_TRUE(faulty.at("passed").get<bool>()) << faulty.at("failures").dump();
@@ -167,6 +172,58 @@ TEST(TsifOnTwin, StandFlatWithTheFilterInTheLoop) {
   EXPECT_LT(m.at("est_yaw_err_rms_deg").get<double>(), 0.5);
   EXPECT_LT(m.at("est_vel_err_rms_mps").get<double>(), 0.03);
   EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+}
+
+void expectEstimationThresholds(const nlohmann::json& m) {  // the issue's, standing and driving
+  EXPECT_LT(m.at("est_pos_err_rms_m").get<double>(), 0.02);
+  EXPECT_LT(m.at("est_roll_pitch_err_rms_deg").get<double>(), 0.2);
+  EXPECT_LT(m.at("est_yaw_err_rms_deg").get<double>(), 0.5);
+  EXPECT_LT(m.at("est_vel_err_rms_mps").get<double>(), 0.03);
+}
+
+TEST(TsifOnTwin, DriveOverBumpPassesAsWithTheTwinProvidedState) {
+  const auto truth = run("drive_over_bump", "wbc", "none", 0.0, 0.0, "truth");
+  const auto tsif = run("drive_over_bump", "wbc");
+  EXPECT_TRUE(truth.at("passed").get<bool>()) << truth.at("failures").dump();
+  EXPECT_TRUE(tsif.at("passed").get<bool>()) << tsif.at("failures").dump();
+  expectEstimationThresholds(tsif.at("metrics"));
+  for (const char* key : {"est_pos_err_rms_m", "est_roll_pitch_err_rms_deg", "est_yaw_err_rms_deg", "est_vel_err_rms_mps"})
+    RecordProperty(key, std::to_string(tsif.at("metrics").at(key).get<double>()));
+}
+
+TEST(TsifOnTwin, DriveOverBumpOverTheBusWithLossAndJitter) {
+  // The filter fed through the codec and the bus (IMU, antennas, encoders as frames, 5 % lost).
+  const auto r = run("drive_over_bump", "wbc", "inproc", 0.05, 0.01);
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+  expectEstimationThresholds(r.at("metrics"));
+}
+
+TEST(TsifOnTwin, GnssOutageWhileDrivingAndA2mOutlier) {
+  // 5 s without GNSS at 0.5 m/s, then a fix 2 m off: the scenario's limits (drift ≤ 10 cm, the
+  // recovery jump within χ²(3) 0.999 of the covariance, the outlier gated).
+  const auto r = run("estimator_gnss_faults", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+  EXPECT_LT(m.at("est_outage_drift_m").get<double>(), 0.10);
+  EXPECT_GT(m.at("est_outage_drift_m").get<double>(), 0.0);  // the outage was there
+  EXPECT_LT(m.at("est_recovery_jump_chi2").get<double>(), 16.27);
+  EXPECT_GE(m.at("est_gnss_rejected").get<int>(), 1);
+  EXPECT_LT(m.at("est_outlier_pos_err_m").get<double>(), 0.05);
+  RecordProperty("est_outage_drift_m", std::to_string(m.at("est_outage_drift_m").get<double>()));
+}
+
+TEST(TsifOnTwin, SixtySecondsOfDrivingStayConsistent) {
+  // estimator_arc_60s: the errors within the thresholds, and the NEES of position,
+  // attitude and velocity (9 dof) averages near its expectation 9 — neither over- nor
+  // under-confident. The per-sample share outside the two-sided 95 % interval is recorded; see
+  // docs/estimation.md for why it exceeds 10 % here.
+  const auto r = run("estimator_arc_60s", "wbc");
+  const auto& m = r.at("metrics");
+  expectEstimationThresholds(m);
+  EXPECT_GT(m.at("est_nees_mean").get<double>(), 0.75 * 9.0);
+  EXPECT_LT(m.at("est_nees_mean").get<double>(), 1.25 * 9.0);
+  RecordProperty("est_nees_mean", std::to_string(m.at("est_nees_mean").get<double>()));
+  RecordProperty("est_nees_out_of_bounds_ratio", std::to_string(m.at("est_nees_out_of_bounds_ratio").get<double>()));
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {

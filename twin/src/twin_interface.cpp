@@ -17,6 +17,7 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
                              const terrain::Terrain& terrain, TwinOptions options)
     : model_(model), options_(options), sim_(model, terrain, options.simulation),
       rng_(options.sensors.seed), gnss_data_(model) {
+  turn_joint_ = model.jointId("TURN");
   const double dt = sim_.timeStep();
   const int nj = model.nJoints();
   model::Data data(model);
@@ -83,12 +84,22 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, co
   q_ = q;
   u_ = u;
   u_previous_ = u;
+  const size_t window = std::max<size_t>(1, static_cast<size_t>(std::lround(options_.sensors.config.imu_averaging_window_s / sim_.timeStep())));
+  imu_velocity_.assign(window + 1, u.head<3>());
+  imu_rate_.assign(window, u.segment<3>(3));
+  const model::Joint& turn = model_.joint(turn_joint_);
+  const Eigen::Vector3d cabin_rate = Eigen::AngleAxisd(q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() *
+                                         u.segment<3>(3) + u[turn.u_index] * Eigen::Vector3d::UnitZ();
+  cabin_rate_.assign(window, cabin_rate);
+  imu_head_ = imu_rate_head_ = 0;
   for (auto& s : history_) {
     s.stamp = sim_.time();
     s.q = q;
     s.u = u;
     s.effort = pressure_;  // the held pressures are what the sensors read from the start
     s.specific_force = -(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix().transpose() * model_.gravity());
+    s.angular_rate = u.segment<3>(3);
+    s.cabin_rate = cabin_rate;
   }
   next_gnss_ = sim_.time();
   gnss_ = {};
@@ -145,10 +156,30 @@ void TwinInterface::record() {
   s.q = q_;
   s.u = u_;
   s.effort = pressure_;
-  // Accelerometer: specific force a − g in the base frame; a from the base velocity's change.
+  // IMUs: the mean acceleration over the window (its velocity change) less gravity, in the base
+  // frame, and the mean rate. Sampling the physics' 1 kHz contact vibration instead would alias
+  // it into the 100 Hz output far above any MEMS IMU's specified noise.
   const Eigen::Matrix3d R = Eigen::Quaterniond(q_[6], q_[3], q_[4], q_[5]).normalized().toRotationMatrix();
-  const Eigen::Vector3d a = (u_.head<3>() - u_previous_.head<3>()) / sim_.timeStep();
+  const size_t window = imu_rate_.size();  // physics steps
+  imu_head_ = (imu_head_ + 1) % imu_velocity_.size();
+  imu_velocity_[imu_head_] = u_.head<3>();
+  imu_rate_head_ = (imu_rate_head_ + 1) % window;
+  imu_rate_[imu_rate_head_] = u_.segment<3>(3);
+  // The cabin's own rate (in the cabin frame): the chassis rate turned by TURN, plus its slew.
+  const model::Joint& turn = model_.joint(turn_joint_);
+  cabin_rate_[imu_rate_head_] = Eigen::AngleAxisd(q_[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() *
+                                    u_.segment<3>(3) + u_[turn.u_index] * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d v_oldest = imu_velocity_[(imu_head_ + 1) % imu_velocity_.size()];
+  const Eigen::Vector3d a = (u_.head<3>() - v_oldest) / (static_cast<double>(window) * sim_.timeStep());
   s.specific_force = R.transpose() * (a - model_.gravity());
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_cabin = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < window; ++k) {
+    w += imu_rate_[k];
+    w_cabin += cabin_rate_[k];
+  }
+  s.angular_rate = w / static_cast<double>(window);
+  s.cabin_rate = w_cabin / static_cast<double>(window);
   if (gnss_outage_) {
     gnss_.valid = false;
   } else if (sim_.time() + 1e-12 >= next_gnss_) {
@@ -160,6 +191,8 @@ void TwinInterface::record() {
       gnss_.position[i] = gnss_data_.p_frame[f] + gnss_data_.R_frame[f] * sc.antennas[i].position +
                           sc.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
     }
+    gnss_.position[0] += gnss_outlier_;
+    gnss_outlier_.setZero();
     gnss_.stamp = sim_.time();
     gnss_.valid = true;
     next_gnss_ += 1.0 / sc.gnss_rate_hz;
@@ -173,6 +206,7 @@ void TwinInterface::advance(double dt) {
 
 void TwinInterface::setSensorDropout(int joint, bool dropped) { dropped_.at(joint) = dropped; }
 void TwinInterface::setGnssOutage(bool outage) { gnss_outage_ = outage; }
+void TwinInterface::injectGnssOutlier(const Eigen::Vector3d& offset) { gnss_outlier_ = offset; }
 void TwinInterface::setActuatorStuck(int joint, bool stuck) {
   // Locking or releasing, the drive starts from where the shaft is.
   if (stuck != stuck_.at(joint)) fed_angle_[joint] = q_[model_.joints().at(joint).q_index];
@@ -217,15 +251,15 @@ void TwinInterface::read(interface::Measurement& out) {
     out.joint_effort[k] = is_torque_[k] ? s.effort[k] + so.effort_noise * j.limits.effort * normal_(rng_) : nan;
   }
   const auto noise = [&](double sigma) { return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_)); };
-  out.chassis_imu.angular_velocity = s.u.segment<3>(3) + chassis_gyro_bias_ + noise(so.chassis_imu.gyro_noise);
+  out.chassis_imu.angular_velocity = s.angular_rate + chassis_gyro_bias_ + noise(so.chassis_imu.gyro_noise);
   out.chassis_imu.specific_force = s.specific_force + chassis_accel_bias_ + noise(so.chassis_imu.accelerometer_noise);
   out.chassis_imu.valid = true;
   // Cabin IMU, turned by TURN: its rate is the chassis rate seen in the cabin frame plus the slew
-  // rate; its specific force is the chassis one rotated (lever-arm accelerations left out).
-  const model::Joint& turn = model_.joint(model_.jointId("TURN"));
+  // rate (averaged like the chassis one); its specific force is the chassis one rotated
+  // (lever-arm accelerations left out).
+  const model::Joint& turn = model_.joint(turn_joint_);
   const Eigen::Matrix3d R_turn = Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  out.cabin_imu.angular_velocity = R_turn.transpose() * s.u.segment<3>(3) + s.u[turn.u_index] * Eigen::Vector3d::UnitZ() +
-                                   cabin_gyro_bias_ + noise(so.cabin_imu.gyro_noise);
+  out.cabin_imu.angular_velocity = s.cabin_rate + cabin_gyro_bias_ + noise(so.cabin_imu.gyro_noise);
   out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force + cabin_accel_bias_ +
                                  noise(so.cabin_imu.accelerometer_noise);
   out.cabin_imu.valid = true;

@@ -1,5 +1,7 @@
 #include "walkex/model/sensor_config.hpp"
 
+#include <cmath>
+
 
 #include "walkex/model/load.hpp"
 #include "walkex/model/detail/yaml_read.hpp"
@@ -23,8 +25,8 @@ ImuConfig readImu(const YAML::Node& n, const std::string& src, const std::string
 
 SensorConfig parseSensorConfig(const std::string& text, const std::string& src) {
   const YAML::Node root = yaml::loadDocument(text, src);
-  if (!root.IsMap()) throwModelError(src, 0, "document", "expected a map with joints, imus, gnss");
-  yaml::onlyKeys(root, src, "", {"joints", "imus", "gnss"});
+  if (!root.IsMap()) throwModelError(src, 0, "document", "expected a map with joints, imus, gnss, estimator");
+  yaml::onlyKeys(root, src, "", {"joints", "imus", "gnss", "estimator"});
   SensorConfig c;
   c.source = src;
 
@@ -36,7 +38,8 @@ SensorConfig parseSensorConfig(const std::string& text, const std::string& src) 
   c.effort_noise = yaml::readNumberIn(j["effort_noise"], src, "joints.effort_noise", 0.0, 1.0);
 
   const YAML::Node imus = yaml::requireMap(root, "imus", src, "imus");
-  yaml::onlyKeys(imus, src, "imus", {"chassis", "cabin"});
+  yaml::onlyKeys(imus, src, "imus", {"averaging_window_s", "chassis", "cabin"});
+  c.imu_averaging_window_s = yaml::readNumberIn(imus["averaging_window_s"], src, "imus.averaging_window_s", 1e-4, 1.0);
   c.chassis_imu = readImu(yaml::requireMap(imus, "chassis", src, "imus.chassis"), src, "imus.chassis");
   c.cabin_imu = readImu(yaml::requireMap(imus, "cabin", src, "imus.cabin"), src, "imus.cabin");
 
@@ -61,6 +64,23 @@ SensorConfig parseSensorConfig(const std::string& text, const std::string& src) 
     for (int k = 0; k < 3; ++k) ant.position[k] = yaml::readNumberIn(p[k], src, el + ".position", -20.0, 20.0);
     c.antennas.push_back(ant);
   }
+
+  const YAML::Node e = yaml::requireMap(root, "estimator", src, "estimator");
+  yaml::onlyKeys(e, src, "estimator",
+                 {"gyro_bias_walk", "accelerometer_bias_walk", "wheel_lateral_velocity_noise", "wheel_normal_velocity_noise",
+                  "gnss_gate_chi2", "wheel_gate_chi2", "iterations", "alignment_s"});
+  EstimatorConfig& ec = c.estimator;
+  ec.gyro_bias_walk = yaml::readNumberIn(e["gyro_bias_walk"], src, "estimator.gyro_bias_walk", 0.0, 1.0);
+  ec.accelerometer_bias_walk = yaml::readNumberIn(e["accelerometer_bias_walk"], src, "estimator.accelerometer_bias_walk", 0.0, 1.0);
+  ec.wheel_lateral_velocity = yaml::readNumberIn(e["wheel_lateral_velocity_noise"], src, "estimator.wheel_lateral_velocity_noise", 1e-4, 10.0);
+  ec.wheel_normal_velocity = yaml::readNumberIn(e["wheel_normal_velocity_noise"], src, "estimator.wheel_normal_velocity_noise", 1e-4, 10.0);
+  ec.gnss_gate_chi2 = yaml::readNumberIn(e["gnss_gate_chi2"], src, "estimator.gnss_gate_chi2", 1.0, 1e6);
+  ec.wheel_gate_chi2 = yaml::readNumberIn(e["wheel_gate_chi2"], src, "estimator.wheel_gate_chi2", 1.0, 1e6);
+  const double iterations = yaml::readNumberIn(e["iterations"], src, "estimator.iterations", 1.0, 10.0);
+  if (iterations != std::floor(iterations))
+    throwModelError(src, lineOf(e["iterations"]), "estimator.iterations", "expected a whole number");
+  ec.iterations = static_cast<int>(iterations);
+  ec.alignment_s = yaml::readNumberIn(e["alignment_s"], src, "estimator.alignment_s", 0.0, 60.0);
   return c;
 }
 

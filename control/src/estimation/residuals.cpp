@@ -23,19 +23,25 @@ BaseState boxPlus(const BaseState& x, const Eigen::Matrix<double, kErrorDim, 1>&
   y.v += d.segment<3>(6);
   y.bg += d.segment<3>(9);
   y.ba += d.segment<3>(12);
+  y.bc += d.segment<3>(15);
   return y;
 }
 
-void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Eigen::Matrix<double, 15, 1>& e,
-                              Eigen::Matrix<double, 15, kErrorDim>& J0, Eigen::Matrix<double, 15, kErrorDim>& J1) const {
+Eigen::Vector3d ImuPropagation::rate(const BaseState& x0) const {
+  if (!with_cabin) return gyro - x0.bg;
+  return 0.5 * (gyro - x0.bg + cabin.R_BC * (cabin.gyro - x0.bc) - cabin.slew_B);
+}
+
+void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Residual& e, Jacobian& J0, Jacobian& J1) const {
   const Eigen::Vector3d f = specific_force - x0.ba;
   const Eigen::Vector3d a = x0.R * f + gravity;
   const Eigen::Vector3d phi = model::rotationLog(x0.R.transpose() * x1.R);
   e.segment<3>(0) = x1.r - x0.r - x0.v * dt - 0.5 * a * dt * dt;
-  e.segment<3>(3) = phi - (gyro - x0.bg) * dt;
+  e.segment<3>(3) = phi - rate(x0) * dt;
   e.segment<3>(6) = x1.v - x0.v - a * dt;
   e.segment<3>(9) = x1.bg - x0.bg;
   e.segment<3>(12) = x1.ba - x0.ba;
+  e.segment<3>(15) = x1.bc - x0.bc;
   J0.setZero();
   J1.setZero();
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
@@ -48,17 +54,27 @@ void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Eigen::M
   J0.block<3, 3>(0, 12) = -0.5 * dt * dt * dA_dba;
   // Log(Exp(−δ) R0ᵀR1): −J_r⁻¹(φ) Ad(R1ᵀR0) δ = −J_l⁻¹(φ) δ, J_l⁻¹(φ) = J_r⁻¹(−φ).
   J0.block<3, 3>(3, 3) = -rightJacobianInverse(-phi);
-  J0.block<3, 3>(3, 9) = dt * I;
+  J0.block<3, 3>(3, 9) = (with_cabin ? 0.5 : 1.0) * dt * I;
+  if (with_cabin) J0.block<3, 3>(3, 15) = 0.5 * dt * cabin.R_BC;
   J0.block<3, 3>(6, 3) = -dt * dA_dphi;
   J0.block<3, 3>(6, 6) = -I;
   J0.block<3, 3>(6, 12) = -dt * dA_dba;
   J0.block<3, 3>(9, 9) = -I;
   J0.block<3, 3>(12, 12) = -I;
+  J0.block<3, 3>(15, 15) = -I;
   J1.block<3, 3>(0, 0) = I;
   J1.block<3, 3>(3, 3) = Jr_inv;
   J1.block<3, 3>(6, 6) = I;
   J1.block<3, 3>(9, 9) = I;
   J1.block<3, 3>(12, 12) = I;
+  J1.block<3, 3>(15, 15) = I;
+}
+
+void CabinGyro::evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const {
+  e = cabin_gyro - x.bc - R_BC.transpose() * (chassis_gyro - x.bg) - turn_rate * axis_C;
+  J.setZero();
+  J.block<3, 3>(0, 9) = R_BC.transpose();
+  J.block<3, 3>(0, 15) = -Eigen::Matrix3d::Identity();
 }
 
 void GnssPosition::evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const {

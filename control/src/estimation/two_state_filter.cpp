@@ -8,27 +8,49 @@
 
 namespace walkex::control::estimation {
 
-using Mat15 = Eigen::Matrix<double, kErrorDim, kErrorDim>;
-using Mat30 = Eigen::Matrix<double, 2 * kErrorDim, 2 * kErrorDim>;
-using Vec30 = Eigen::Matrix<double, 2 * kErrorDim, 1>;
-using Vec15 = Eigen::Matrix<double, kErrorDim, 1>;
+constexpr int kN = kErrorDim;
+using MatN = Eigen::Matrix<double, kN, kN>;
+using Mat2N = Eigen::Matrix<double, 2 * kN, 2 * kN>;
+using Vec2N = Eigen::Matrix<double, 2 * kN, 1>;
+using VecN = Eigen::Matrix<double, kN, 1>;
 
-TwoStateFilter::TwoStateFilter(const BaseState& initial, const Mat15& P0, FilterNoise noise)
-    : x_(initial), info_(P0.llt().solve(Mat15::Identity())), n_(noise) {}
+namespace {
 
-Mat15 TwoStateFilter::covariance() const { return info_.llt().solve(Mat15::Identity()); }
+/// The current state's information with the previous one marginalised out.
+MatN marginal(const Mat2N& H) {
+  return H.bottomRightCorner<kN, kN>() -
+         H.bottomLeftCorner<kN, kN>() * H.topLeftCorner<kN, kN>().llt().solve(H.topRightCorner<kN, kN>());
+}
 
-int TwoStateFilter::step(const ImuPropagation& imu, const std::vector<GnssPosition>& gnss,
-                         const std::vector<WheelKinematics>& wheels) {
+}  // namespace
+
+TwoStateFilter::TwoStateFilter(const BaseState& initial, const Covariance& P0, FilterNoise noise)
+    : x_(initial), info_(P0.llt().solve(MatN::Identity())), n_(noise) {}
+
+TwoStateFilter::Covariance TwoStateFilter::covariance() const { return info_.llt().solve(MatN::Identity()); }
+
+StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<GnssPosition>& gnss,
+                                const std::vector<WheelKinematics>& wheels, const CabinGyro* cabin) {
   const double dt = imu.dt;
   // The IMU residual's weights (1/σ per row).
-  Vec15 w_imu;
+  VecN w_imu;
   const double sa = n_.accelerometer, sg = n_.gyro;
   w_imu.segment<3>(0).setConstant(1.0 / std::max(1e-12, 0.5 * sa * dt * dt));
-  w_imu.segment<3>(3).setConstant(1.0 / std::max(1e-12, sg * dt));
+  // The mean of two gyros is √2 less noisy (the TURN rate's noise left to the difference).
+  const double s_rate = imu.with_cabin ? 0.5 * std::sqrt(sg * sg + n_.cabin_gyro * n_.cabin_gyro) : sg;
+  w_imu.segment<3>(3).setConstant(1.0 / std::max(1e-12, s_rate * dt));
   w_imu.segment<3>(6).setConstant(1.0 / std::max(1e-12, sa * dt));
   w_imu.segment<3>(9).setConstant(1.0 / std::max(1e-12, n_.gyro_bias_walk * std::sqrt(dt)));
   w_imu.segment<3>(12).setConstant(1.0 / std::max(1e-12, n_.accel_bias_walk * std::sqrt(dt)));
+  w_imu.segment<3>(15).setConstant(1.0 / std::max(1e-12, n_.gyro_bias_walk * std::sqrt(dt)));
+  const double w_lat = 1.0 / (n_.wheel_lateral * n_.wheel_lateral), w_nor = 1.0 / (n_.wheel_normal * n_.wheel_normal);
+  const double w_gnss = 1.0 / (n_.gnss * n_.gnss);
+  // The cabin gyro residual's information: both gyros' noise, the TURN rate's along its axis.
+  Eigen::Matrix3d W_cabin = Eigen::Matrix3d::Zero();
+  if (cabin)
+    W_cabin = ((n_.cabin_gyro * n_.cabin_gyro + sg * sg) * Eigen::Matrix3d::Identity() +
+               n_.turn_rate * n_.turn_rate * cabin->axis_C * cabin->axis_C.transpose())
+                  .inverse();
 
   const BaseState prior = x_;
   BaseState x0 = x_;
@@ -37,81 +59,97 @@ int TwoStateFilter::step(const ImuPropagation& imu, const std::vector<GnssPositi
   const Eigen::Vector3d a = x_.R * (imu.specific_force - x_.ba) + imu.gravity;
   x1.r = x_.r + x_.v * dt + 0.5 * a * dt * dt;
   x1.v = x_.v + a * dt;
-  x1.R = x_.R * model::quatExp((imu.gyro - x_.bg) * dt).toRotationMatrix();
+  x1.R = x_.R * model::quatExp(imu.rate(x_) * dt).toRotationMatrix();
 
-  // Gating: the GNSS residuals against the predicted covariance (prior + IMU, marginalised).
-  std::vector<bool>& use = use_;
-  use.assign(gnss.size(), true);
-  Mat30 H;
-  Vec30 g;
-  Eigen::Matrix<double, 15, 1> e;
-  Eigen::Matrix<double, 15, kErrorDim> J0, J1;
+  Mat2N H;
+  Vec2N g;
+  ImuPropagation::Residual e;
+  ImuPropagation::Jacobian J0, J1;
+  Eigen::Matrix<double, kN, 2 * kN> J;
   const auto addImuAndPrior = [&]() {
     H.setZero();
     g.setZero();
-    // Prior on x0: e_p = x0 ⊟ prior; at x0 = prior it is 0 with Jacobian ≈ I.
-    Vec15 ep = Vec15::Zero();
+    // Prior on x0: e_p = x0 ⊟ prior; its Jacobian is ≈ I near the prior.
+    VecN ep;
     ep.segment<3>(0) = x0.r - prior.r;
     ep.segment<3>(3) = model::rotationLog(prior.R.transpose() * x0.R);
     ep.segment<3>(6) = x0.v - prior.v;
     ep.segment<3>(9) = x0.bg - prior.bg;
     ep.segment<3>(12) = x0.ba - prior.ba;
-    H.topLeftCorner<15, 15>() += info_;
-    g.head<15>() += info_ * ep;
+    ep.segment<3>(15) = x0.bc - prior.bc;
+    H.topLeftCorner<kN, kN>() += info_;
+    g.head<kN>() += info_ * ep;
     imu.evaluate(x0, x1, e, J0, J1);
-    const Eigen::Matrix<double, 15, 30> J = (Eigen::Matrix<double, 15, 30>() << J0, J1).finished();
-    const Eigen::Matrix<double, 15, 30> WJ = w_imu.asDiagonal() * J;
-    H += WJ.transpose() * WJ;
-    g += WJ.transpose() * (w_imu.asDiagonal() * e);
+    J << w_imu.asDiagonal() * J0, w_imu.asDiagonal() * J1;
+    H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+    g += J.transpose() * (w_imu.asDiagonal() * e);
+    H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   };
+
+  // Gating against the predicted covariance.
+  StepReport report;
+  use_gnss_.assign(gnss.size(), 1);
+  use_wheel_.assign(2 * wheels.size(), 1);
   {
     addImuAndPrior();
-    const Mat15 Hpred = H.bottomRightCorner<15, 15>() -
-                        H.bottomLeftCorner<15, 15>() * H.topLeftCorner<15, 15>().llt().solve(H.topRightCorner<15, 15>());
-    const Mat15 P = Hpred.llt().solve(Mat15::Identity());
+    const MatN P = marginal(H).llt().solve(MatN::Identity());
     for (size_t k = 0; k < gnss.size(); ++k) {
       Eigen::Vector3d eg;
-      Eigen::Matrix<double, 3, kErrorDim> Jg;
+      Eigen::Matrix<double, 3, kN> Jg;
       gnss[k].evaluate(x1, eg, Jg);
       const Eigen::Matrix3d S = Jg * P * Jg.transpose() + n_.gnss * n_.gnss * Eigen::Matrix3d::Identity();
-      const double d2 = eg.dot(S.llt().solve(eg));
-      if (d2 > n_.gnss_gate_chi2) {
-        use[k] = false;
-        ++rejected_;
+      if (eg.dot(S.llt().solve(eg)) > n_.gnss_gate_chi2) use_gnss_[k] = 0;
+    }
+    for (size_t k = 0; k < wheels.size(); ++k) {
+      Eigen::Vector2d ew;
+      Eigen::Matrix<double, 2, kN> Jw;
+      wheels[k].evaluate(x1, ew, Jw);
+      for (int row = 0; row < 2; ++row) {
+        const double s2 = Jw.row(row).dot(P * Jw.row(row).transpose()) + (row == 0 ? 1.0 / w_lat : 1.0 / w_nor);
+        if (ew[row] * ew[row] / s2 > n_.wheel_gate_chi2) use_wheel_[2 * k + row] = 0;
       }
     }
   }
-  int used = 0;
-  for (size_t k = 0; k < gnss.size(); ++k) used += use[k];
+  for (char u : use_gnss_) (u ? report.gnss_used : report.gnss_rejected)++;
+  for (char u : use_wheel_) (u ? report.wheel_rows_used : report.wheel_rows_rejected)++;
+  rejected_gnss_ += report.gnss_rejected;
+  rejected_wheel_rows_ += report.wheel_rows_rejected;
 
   for (int it = 0; it < n_.iterations; ++it) {
-    addImuAndPrior();
+    if (it > 0) addImuAndPrior();
     for (size_t k = 0; k < gnss.size(); ++k) {
-      if (!use[k]) continue;
+      if (!use_gnss_[k]) continue;
       Eigen::Vector3d eg;
-      Eigen::Matrix<double, 3, kErrorDim> Jg;
+      Eigen::Matrix<double, 3, kN> Jg;
       gnss[k].evaluate(x1, eg, Jg);
-      const double w2 = 1.0 / (n_.gnss * n_.gnss);
-      H.bottomRightCorner<15, 15>() += w2 * Jg.transpose() * Jg;
-      g.tail<15>() += w2 * Jg.transpose() * eg;
+      H.bottomRightCorner<kN, kN>() += w_gnss * Jg.transpose() * Jg;
+      g.tail<kN>() += w_gnss * Jg.transpose() * eg;
     }
-    for (const WheelKinematics& wk : wheels) {
+    for (size_t k = 0; k < wheels.size(); ++k) {
       Eigen::Vector2d ew;
-      Eigen::Matrix<double, 2, kErrorDim> Jw;
-      wk.evaluate(x1, ew, Jw);
-      const double w2 = 1.0 / (n_.wheel_velocity * n_.wheel_velocity);
-      H.bottomRightCorner<15, 15>() += w2 * Jw.transpose() * Jw;
-      g.tail<15>() += w2 * Jw.transpose() * ew;
+      Eigen::Matrix<double, 2, kN> Jw;
+      wheels[k].evaluate(x1, ew, Jw);
+      for (int row = 0; row < 2; ++row) {
+        if (!use_wheel_[2 * k + row]) continue;
+        const double w = row == 0 ? w_lat : w_nor;
+        H.bottomRightCorner<kN, kN>() += w * Jw.row(row).transpose() * Jw.row(row);
+        g.tail<kN>() += w * Jw.row(row).transpose() * ew[row];
+      }
     }
-    const Vec30 d = -H.llt().solve(g);
-    x0 = boxPlus(x0, d.head<15>());
-    x1 = boxPlus(x1, d.tail<15>());
+    if (cabin) {
+      Eigen::Vector3d ec;
+      Eigen::Matrix<double, 3, kN> Jc;
+      cabin->evaluate(x1, ec, Jc);
+      H.bottomRightCorner<kN, kN>() += Jc.transpose() * W_cabin * Jc;
+      g.tail<kN>() += Jc.transpose() * (W_cabin * ec);
+    }
+    const Vec2N d = -H.llt().solve(g);
+    x0 = boxPlus(x0, d.head<kN>());
+    x1 = boxPlus(x1, d.tail<kN>());
   }
-  // Marginalise the previous state: the current state's information.
-  info_ = H.bottomRightCorner<15, 15>() -
-          H.bottomLeftCorner<15, 15>() * H.topLeftCorner<15, 15>().llt().solve(H.topRightCorner<15, 15>());
+  info_ = marginal(H);
   x_ = x1;
-  return used;
+  return report;
 }
 
 }  // namespace walkex::control::estimation

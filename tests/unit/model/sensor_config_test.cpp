@@ -24,6 +24,7 @@ TEST(SensorConfig, HeapFileHasTwoCabinAntennasAndBothImus) {
 std::string withReplaced(const std::string& from, const std::string& to) {
   std::string text = R"(joints: {latency_s: 0.01, encoder_noise: 1.0e-5, encoder_velocity_noise: 1.0e-3, effort_noise: 0.01}
 imus:
+  averaging_window_s: 0.01
   chassis: {gyro_noise: 1.0e-3, accelerometer_noise: 0.02, gyro_bias: 1.0e-4, accelerometer_bias: 0.01}
   cabin: {gyro_noise: 1.0e-3, accelerometer_noise: 0.02, gyro_bias: 1.0e-4, accelerometer_bias: 0.01}
 gnss:
@@ -31,6 +32,8 @@ gnss:
   noise_m: 0.01
   antennas:
     - {frame: CABIN, position: [0, 0, 1]}
+estimator: {gyro_bias_walk: 1.0e-5, accelerometer_bias_walk: 1.0e-4, wheel_lateral_velocity_noise: 0.05,
+            wheel_normal_velocity_noise: 0.05, gnss_gate_chi2: 16.27, wheel_gate_chi2: 10.83, iterations: 2, alignment_s: 1.0}
 )";
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
@@ -51,10 +54,12 @@ TEST(SensorConfig, ParsesAValidFile) {
   EXPECT_DOUBLE_EQ(c.gnss_rate_hz, 20.0);
   ASSERT_EQ(c.antennas.size(), 1u);
   EXPECT_DOUBLE_EQ(c.antennas[0].position.z(), 1.0);
+  EXPECT_DOUBLE_EQ(c.estimator.wheel_gate_chi2, 10.83);
+  EXPECT_EQ(c.estimator.iterations, 2);
 }
 
 TEST(SensorConfig, BadFilesNameFileLineAndField) {
-  EXPECT_THAT(errorOf(withReplaced("rate_hz: 20", "rate_hz: fast")), HasSubstr("s.yaml:6: gnss.rate_hz"));
+  EXPECT_THAT(errorOf(withReplaced("rate_hz: 20", "rate_hz: fast")), HasSubstr("s.yaml:7: gnss.rate_hz"));
   EXPECT_THAT(errorOf(withReplaced("noise_m: 0.01", "noise_m: -1")), HasSubstr("gnss.noise_m: expected a number in"));
   EXPECT_THAT(errorOf(withReplaced("effort_noise: 0.01", "effort_noise: 0.01, extra: 1")),
               HasSubstr("joints.extra: unknown key"));
@@ -64,6 +69,9 @@ TEST(SensorConfig, BadFilesNameFileLineAndField) {
               HasSubstr("imus.cabin.gyro_bias"));
   EXPECT_THAT(errorOf(withReplaced("  cabin:", "  cab:")), HasSubstr("imus.cab: unknown key"));
   EXPECT_THAT(errorOf("joints: ["), HasSubstr("s.yaml:"));
+  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 0")), HasSubstr("s.yaml:12: estimator.iterations"));
+  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 2.5")), HasSubstr("estimator.iterations: expected a whole number"));
+  EXPECT_THAT(errorOf(withReplaced("wheel_gate_chi2: 10.83, ", "")), HasSubstr("s.yaml: estimator.wheel_gate_chi2: missing"));
 }
 
 }  // namespace

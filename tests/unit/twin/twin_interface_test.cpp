@@ -2,6 +2,7 @@
 // the actuator models. Free flight (high above the ground) isolates the actuation paths.
 #include <cmath>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "walkex/model/load.hpp"
@@ -201,6 +202,7 @@ TEST(TwinInterface, ImuBiasesAreDrawnPerSeedAndHeld) {
   const auto meanGyro = [&](std::uint64_t seed) {
     TwinOptions opt;
     opt.sensors.seed = seed;
+    opt.sensors.config.imu_averaging_window_s = 1e-3;  // one physics step: the instant true_u is of
     TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
     twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
     interface::Measurement m(mdl);
@@ -218,6 +220,46 @@ TEST(TwinInterface, ImuBiasesAreDrawnPerSeedAndHeld) {
   EXPECT_GT((b1 - b2).norm(), 0.5 * sigma);
   EXPECT_GT(b1.norm(), 0.1 * sigma);
   EXPECT_LT(b1.norm(), 5.0 * sigma);
+}
+
+TEST(TwinInterface, ImuOutputsTheMeanOverItsWindow) {
+  // The cabin slews, the base reacts: the gyro reads the mean true rate over the window ending at
+  // the sample time, the accelerometer the mean acceleration (the velocity change) less gravity.
+  const model::Model& mdl = fx().model;
+  TwinOptions opt;
+  for (model::ImuConfig* imu : {&opt.sensors.config.chassis_imu, &opt.sensors.config.cabin_imu})
+    imu->gyro_noise = imu->gyro_bias = imu->accelerometer_noise = imu->accelerometer_bias = 0.0;
+  const double window = opt.sensors.config.imu_averaging_window_s;
+  TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
+  twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
+  interface::Command cmd(mdl);
+  cmd.value[mdl.jointId("TURN")] = 0.5;
+  twin.write(cmd);
+  const double dt = twin.simulation().timeStep();
+  std::vector<double> stamps;
+  std::vector<Eigen::VectorXd> qs, us;
+  Eigen::VectorXd q, u;
+  for (int k = 0; k < 400; ++k) {
+    twin.advance(dt);
+    twin.simulation().state(q, u);
+    stamps.push_back(twin.time());
+    qs.push_back(q);
+    us.push_back(u);
+  }
+  interface::Measurement m(mdl);
+  twin.read(m);
+  const int n = static_cast<int>(std::lround(window / dt));
+  int s = 0;
+  while (std::abs(stamps[s] - m.stamp) > 0.5 * dt) ++s;
+  Eigen::Vector3d w_mean = Eigen::Vector3d::Zero();
+  for (int k = s - n + 1; k <= s; ++k) w_mean += us[k].segment<3>(3) / n;
+  const Eigen::Matrix3d R = Eigen::Quaterniond(qs[s][6], qs[s][3], qs[s][4], qs[s][5]).normalized().toRotationMatrix();
+  const Eigen::Vector3d f = R.transpose() * ((us[s].head<3>() - us[s - n].head<3>()) / (n * dt) - mdl.gravity());
+  EXPECT_GT(w_mean.norm(), 1e-3);  // the base does turn
+  EXPECT_LT((m.chassis_imu.angular_velocity - w_mean).norm(), 1e-9 * (1 + w_mean.norm()));
+  EXPECT_LT((m.chassis_imu.specific_force - f).norm(), 1e-9 * (1 + f.norm()));
+  // The instantaneous rate at the sample time is not what it reads (the window does something).
+  EXPECT_GT((m.chassis_imu.angular_velocity - us[s].segment<3>(3)).norm(), 1e-6);
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ struct RunCommand {
   std::string scenario_path;
   std::string controller = "wbc";
   std::string out_dir = "run_out";
-  std::string estimator = "truth";  ///< truth (twin-provided) or tsif (the two-state filter)
+  std::string estimator = "tsif";  ///< tsif (the two-state filter) or truth (twin-provided, for debugging)
   std::string bus = "none";  ///< none: the twin directly; inproc: over the in-process CAN network
   double bus_loss = 0.0;     ///< inproc: frame loss probability, both directions
   double bus_jitter_s = 0.0; ///< inproc: extra delay uniform in [0, 2·jitter] (in order), both directions

@@ -21,6 +21,12 @@ struct Scenario {
   enum class Motion { kStand, kPostureSine, kDriveStraight } motion = Motion::kStand;
   control::PostureSine sine;
   control::StraightDrive drive;
+  /// Sensor faults the twin injects (the estimator's checks): a GNSS outage, one outlier fix.
+  struct SensorFaults {
+    double gnss_outage_start_s = -1.0, gnss_outage_duration_s = 0.0;  ///< start < 0: none
+    double gnss_outlier_at_s = -1.0;                                  ///< < 0: none
+    double gnss_outlier_m = 2.0;  ///< the first fix at or after gnss_outlier_at_s is off by this along x
+  } sensor_faults;
   /// metric name → the largest value that passes
   std::map<std::string, double> pass_max;
 };

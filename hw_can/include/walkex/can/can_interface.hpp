@@ -30,6 +30,11 @@ struct CanInterfaceOptions {
   double ramp_s = 0.3;
   double hold_stiffness_per_effort = 2.0;  ///< 1/rad
   double hold_damping_time_s = 0.1;
+  /// How old the feedback is when it arrives (the ECUs sample, then send): Measurement::stamp is
+  /// the arrival time less this, the sample time the state estimator works at. CAN frames carry
+  /// no time of their own; sensors.yaml's joints.latency_s is the machine's figure.
+  double sample_age_s = 0.0;
+  double gnss_period_s = 0.1;  ///< RTK fix period (sensors.yaml gnss.rate_hz)
 };
 
 class CanInterface final : public interface::RobotInterface {
@@ -58,6 +63,8 @@ class CanInterface final : public interface::RobotInterface {
   MessageSet set_;
   interface::Measurement m_;
   std::vector<double> last_seen_;
+  std::vector<size_t> gnss_messages_;  // indices of the GNSS frames in the message set
+  double last_gnss_fix_ = -std::numeric_limits<double>::infinity();
   std::vector<Frame> out_;
   std::uint8_t counter_ = 0;
   std::uint16_t tick_ = 0;

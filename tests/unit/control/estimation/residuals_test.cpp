@@ -10,7 +10,7 @@
 namespace walkex::control::estimation {
 namespace {
 
-using Vec15 = Eigen::Matrix<double, kErrorDim, 1>;
+using VecN = Eigen::Matrix<double, kErrorDim, 1>;
 
 BaseState randomState(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -21,6 +21,7 @@ BaseState randomState(std::mt19937& rng) {
   x.v = v3(1.0);
   x.bg = v3(0.01);
   x.ba = v3(0.1);
+  x.bc = v3(0.01);
   return x;
 }
 
@@ -30,7 +31,7 @@ Eigen::Matrix<double, Rows, kErrorDim> numeric(const BaseState& x, F f) {
   Eigen::Matrix<double, Rows, kErrorDim> J;
   const double h = 1e-6;
   for (int k = 0; k < kErrorDim; ++k) {
-    Vec15 d = Vec15::Zero();
+    VecN d = VecN::Zero();
     d[k] = h;
     J.col(k) = (f(boxPlus(x, d)) - f(boxPlus(x, -d))) / (2 * h);
   }
@@ -39,29 +40,33 @@ Eigen::Matrix<double, Rows, kErrorDim> numeric(const BaseState& x, F f) {
 
 TEST(Residuals, ImuPropagationJacobiansMatchFiniteDifferences) {
   std::mt19937 rng(1);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
     const BaseState x0 = randomState(rng), x1 = randomState(rng);
     ImuPropagation imu;
     imu.gyro = Eigen::Vector3d(0.1, -0.3, 0.2);
     imu.specific_force = Eigen::Vector3d(0.5, -0.2, 9.7);
     imu.dt = 0.05;
-    Eigen::Matrix<double, 15, 1> e;
-    Eigen::Matrix<double, 15, kErrorDim> J0, J1;
+    imu.with_cabin = trial % 2 == 1;  // the rate: the mean of the chassis and the cabin gyro
+    imu.cabin.R_BC = Eigen::AngleAxisd(0.4 * trial, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    imu.cabin.gyro = Eigen::Vector3d(-0.05, 0.2, 0.3);
+    imu.cabin.slew_B = Eigen::Vector3d(0.0, 0.0, 0.1);
+    ImuPropagation::Residual e;
+    ImuPropagation::Jacobian J0, J1;
     imu.evaluate(x0, x1, e, J0, J1);
     const auto r0 = [&](const BaseState& x) {
-      Eigen::Matrix<double, 15, 1> out;
-      Eigen::Matrix<double, 15, kErrorDim> a, b;
+      ImuPropagation::Residual out;
+      ImuPropagation::Jacobian a, b;
       imu.evaluate(x, x1, out, a, b);
       return out;
     };
     const auto r1 = [&](const BaseState& x) {
-      Eigen::Matrix<double, 15, 1> out;
-      Eigen::Matrix<double, 15, kErrorDim> a, b;
+      ImuPropagation::Residual out;
+      ImuPropagation::Jacobian a, b;
       imu.evaluate(x0, x, out, a, b);
       return out;
     };
-    EXPECT_LT((J0 - numeric<15>(x0, r0)).norm(), 1e-6 * (1 + J0.norm())) << trial;
-    EXPECT_LT((J1 - numeric<15>(x1, r1)).norm(), 1e-6 * (1 + J1.norm())) << trial;
+    EXPECT_LT((J0 - numeric<kErrorDim>(x0, r0)).norm(), 1e-6 * (1 + J0.norm())) << trial;
+    EXPECT_LT((J1 - numeric<kErrorDim>(x1, r1)).norm(), 1e-6 * (1 + J1.norm())) << trial;
   }
 }
 
@@ -77,8 +82,8 @@ TEST(Residuals, ImuPropagationIsZeroAlongItsOwnPrediction) {
   x1.r = x0.r + x0.v * imu.dt + 0.5 * a * imu.dt * imu.dt;
   x1.v = x0.v + a * imu.dt;
   x1.R = x0.R * model::quatExp((imu.gyro - x0.bg) * imu.dt).toRotationMatrix();
-  Eigen::Matrix<double, 15, 1> e;
-  Eigen::Matrix<double, 15, kErrorDim> J0, J1;
+  ImuPropagation::Residual e;
+  ImuPropagation::Jacobian J0, J1;
   imu.evaluate(x0, x1, e, J0, J1);
   EXPECT_LT(e.norm(), 1e-12);
 }
@@ -116,7 +121,37 @@ TEST(Residuals, GnssAndWheelKinematicsJacobiansMatchFiniteDifferences) {
       return out;
     };
     EXPECT_LT((Jw - numeric<2>(x, fw)).norm(), 1e-6 * (1 + Jw.norm())) << trial;
+
+    CabinGyro c;
+    c.R_BC = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    c.turn_rate = 0.2;
+    c.chassis_gyro = Eigen::Vector3d(0.02, -0.01, 0.3);
+    c.cabin_gyro = Eigen::Vector3d(-0.01, 0.03, 0.45);
+    Eigen::Matrix<double, 3, kErrorDim> Jc;
+    c.evaluate(x, e3, Jc);
+    const auto fc = [&](const BaseState& s) {
+      Eigen::Vector3d out;
+      Eigen::Matrix<double, 3, kErrorDim> unused;
+      c.evaluate(s, out, unused);
+      return out;
+    };
+    EXPECT_LT((Jc - numeric<3>(x, fc)).norm(), 1e-6 * (1 + Jc.norm())) << trial;
   }
+}
+
+TEST(Residuals, CabinGyroIsZeroForTheRateTheTwinWouldMeasure) {
+  std::mt19937 rng(4);
+  const BaseState x = randomState(rng);
+  const Eigen::Vector3d w_B(0.05, -0.02, 0.1);
+  CabinGyro c;
+  c.R_BC = Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  c.turn_rate = 0.3;
+  c.chassis_gyro = w_B + x.bg;
+  c.cabin_gyro = c.R_BC.transpose() * w_B + c.turn_rate * Eigen::Vector3d::UnitZ() + x.bc;
+  Eigen::Vector3d e;
+  Eigen::Matrix<double, 3, kErrorDim> J;
+  c.evaluate(x, e, J);
+  EXPECT_LT(e.norm(), 1e-12);
 }
 
 }  // namespace

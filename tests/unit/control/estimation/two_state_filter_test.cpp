@@ -71,7 +71,7 @@ BaseState wrongStart(const BaseState& truth) {
 Eigen::Matrix<double, kErrorDim, kErrorDim> startCovariance() {
   Eigen::Matrix<double, kErrorDim, 1> s;
   s << Eigen::Vector3d::Constant(0.2), Eigen::Vector3d::Constant(0.1), Eigen::Vector3d::Constant(0.1),
-      Eigen::Vector3d::Constant(0.005), Eigen::Vector3d::Constant(0.05);
+      Eigen::Vector3d::Constant(0.005), Eigen::Vector3d::Constant(0.05), Eigen::Vector3d::Constant(0.005);
   return s.cwiseProduct(s).asDiagonal();
 }
 
@@ -111,8 +111,9 @@ TEST(TwoStateFilter, RejectsA2mGnssOutlier) {
   }
   const Eigen::Vector3d before = f.state().r;
   const ImuPropagation imu = sim.imu(dt);
-  const int used = f.step(imu, sim.gnss(2.0), sim.stance(imu.gyro));
-  EXPECT_EQ(used, 1);  // the other antenna's fix is fine
+  const StepReport report = f.step(imu, sim.gnss(2.0), sim.stance(imu.gyro));
+  EXPECT_EQ(report.gnss_used, 1);  // the other antenna's fix is fine
+  EXPECT_EQ(report.gnss_rejected, 1);
   EXPECT_EQ(f.gnssRejected(), 1);
   EXPECT_LT((f.state().r - before).norm(), 0.01);
 }

@@ -57,6 +57,9 @@ class TwinInterface : public interface::RobotInterface {
   void setSensorDropout(int joint, bool dropped);
   /// No RTK fix: GNSS samples come invalid.
   void setGnssOutage(bool outage);
+  /// The next GNSS fix of the first antenna is off by `offset` (an outlier: multipath, a wrong
+  /// RTK ambiguity); the ones after it are fine again.
+  void injectGnssOutlier(const Eigen::Vector3d& offset);
   /// A weak actuator delivers `scale` of its force (0: none at all).
   void setActuatorStrength(int joint, double scale);
   /// A stuck valve locks the joint hydraulically: it holds still whatever is commanded.
@@ -70,7 +73,9 @@ class TwinInterface : public interface::RobotInterface {
   struct Snapshot {
     double stamp = 0.0;
     Eigen::VectorXd q, u, effort;
-    Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();
+    Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();  ///< IMU output: averaged over its window
+    Eigen::Vector3d angular_rate = Eigen::Vector3d::Zero();    ///< IMU output: ω_IB (B), averaged
+    Eigen::Vector3d cabin_rate = Eigen::Vector3d::Zero();      ///< cabin IMU: the cabin's rate (cabin frame), averaged
   };
   void physicsStep();
   void record();
@@ -90,10 +95,16 @@ class TwinInterface : public interface::RobotInterface {
   Eigen::VectorXd command_, applied_, pressure_;
   Eigen::VectorXd q_, u_, u_previous_;
   std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency
+  // The IMUs average over their window (sensors.yaml imus.averaging_window_s), as a MEMS IMU's
+  // decimation filter does: base velocity (I) and rate (B) of the last physics steps.
+  std::vector<Eigen::Vector3d> imu_velocity_, imu_rate_, cabin_rate_;
+  int turn_joint_ = -1;
+  size_t imu_head_ = 0, imu_rate_head_ = 0;
   size_t head_ = 0;
   int latency_steps_ = 0, extra_steps_ = 0;
   std::vector<bool> dropped_, stuck_;
   bool gnss_outage_ = false;
+  Eigen::Vector3d gnss_outlier_ = Eigen::Vector3d::Zero();  // added to the next fix of antenna 0
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double next_gnss_ = 0.0;

@@ -1,11 +1,14 @@
 // The two-state information filter (Bloesch et al., 2017) over the base state of residuals.hpp:
 // each step solves, by iterated Gauss–Newton, for the previous and the current state together —
 // the previous one's prior (its information from the last step), the IMU propagation between
-// them, and the current one's measurements (GNSS antennas, stance-wheel kinematics) — then
-// marginalises the previous state (Schur complement) into the current state's information.
-// GNSS fixes are gated by their Mahalanobis distance against the predicted covariance.
+// them, and the current one's measurements (GNSS antennas, stance-wheel kinematics, the cabin
+// gyro) — then marginalises the previous state (Schur complement) into the current state's
+// information.
 //
-// Part of issue [estimation]: cabin IMU, joint encoders and start-up alignment are not in yet.
+// Outliers are gated against the predicted covariance (prior + IMU, marginalised) before the
+// update: a GNSS fix by its Mahalanobis distance (3 dof), a stance wheel's lateral and normal rows
+// each on its own (1 dof) — a wheel climbing an unmapped bump is not "not moving along the
+// normal", and its normal row goes while its lateral row stays.
 #pragma once
 
 #include <vector>
@@ -15,31 +18,44 @@
 namespace walkex::control::estimation {
 
 struct FilterNoise {
-  double gyro = 2e-3, accelerometer = 0.03;           ///< white noise per sample (σ, at the sample rate)
-  double gyro_bias_walk = 1e-5, accel_bias_walk = 1e-4;  ///< σ per √s
-  double gnss = 0.02;                                 ///< m, per axis
-  double wheel_velocity = 0.05;                       ///< m/s: how well a stance wheel obeys the constraint
-  double gnss_gate_chi2 = 16.27;                      ///< χ²(3) at 0.999
+  double gyro = 2e-3, accelerometer = 0.03;  ///< chassis IMU white noise per sample (σ, at the sample rate)
+  double cabin_gyro = 2e-3;                  ///< cabin IMU gyro, per sample
+  double turn_rate = 2e-3;                   ///< TURN encoder velocity, σ
+  double gyro_bias_walk = 1e-5, accel_bias_walk = 1e-4;  ///< σ per √s (the cabin gyro's as the chassis one's)
+  double gnss = 0.02;                        ///< m, per axis
+  double wheel_lateral = 0.05, wheel_normal = 0.05;  ///< m/s: how well a stance wheel obeys its constraint
+  double gnss_gate_chi2 = 16.27;             ///< χ²(3) at 0.999
+  double wheel_gate_chi2 = 10.83;            ///< χ²(1) at 0.999, per row
   int iterations = 2;
+};
+
+/// What one step used and rejected.
+struct StepReport {
+  int gnss_used = 0, gnss_rejected = 0;
+  int wheel_rows_used = 0, wheel_rows_rejected = 0;
 };
 
 class TwoStateFilter {
  public:
-  TwoStateFilter(const BaseState& initial, const Eigen::Matrix<double, kErrorDim, kErrorDim>& initial_covariance,
-                 FilterNoise noise = {});
-  /// One step of dt with the chassis IMU sample, the GNSS antennas that have a fresh fix and the
-  /// stance wheels' constraints. Returns the number of GNSS fixes used (gated ones are not).
-  int step(const ImuPropagation& imu, const std::vector<GnssPosition>& gnss, const std::vector<WheelKinematics>& wheels);
+  using Covariance = Eigen::Matrix<double, kErrorDim, kErrorDim>;
+  TwoStateFilter(const BaseState& initial, const Covariance& initial_covariance, FilterNoise noise = {});
+  /// One step of dt with the chassis IMU sample, the GNSS antennas that have a fresh fix, the
+  /// stance wheels' constraints and (when not null) the cabin gyro. Allocates nothing once its
+  /// per-step buffers have grown to the largest number of fixes and wheels seen.
+  StepReport step(const ImuPropagation& imu, const std::vector<GnssPosition>& gnss,
+                  const std::vector<WheelKinematics>& wheels, const CabinGyro* cabin = nullptr);
   const BaseState& state() const { return x_; }
-  Eigen::Matrix<double, kErrorDim, kErrorDim> covariance() const;
-  int gnssRejected() const { return rejected_; }
+  Covariance covariance() const;
+  const FilterNoise& noise() const { return n_; }
+  int gnssRejected() const { return rejected_gnss_; }
+  int wheelRowsRejected() const { return rejected_wheel_rows_; }
 
  private:
   BaseState x_;
-  Eigen::Matrix<double, kErrorDim, kErrorDim> info_;
+  Covariance info_;
   FilterNoise n_;
-  int rejected_ = 0;
-  std::vector<bool> use_;  // per GNSS fix of a step: passed the gate (reused)
+  int rejected_gnss_ = 0, rejected_wheel_rows_ = 0;
+  std::vector<char> use_gnss_, use_wheel_;  // per step: which fixes and wheel rows passed the gate
 };
 
 }  // namespace walkex::control::estimation

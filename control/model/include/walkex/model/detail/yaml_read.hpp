@@ -15,10 +15,12 @@
 
 namespace walkex::model::yaml {
 
-inline int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+// A missing key gives an invalid node, which has no mark: line 0 (the message names the field).
+inline int lineOf(const YAML::Node& n) { return n && n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
 inline double readNumber(const YAML::Node& n, const std::string& src, const std::string& element) {
-  if (!n || !n.IsScalar()) throwModelError(src, lineOf(n), element, "expected a number");
+  if (!n) throwModelError(src, 0, element, "missing: expected a number");
+  if (!n.IsScalar()) throwModelError(src, lineOf(n), element, "expected a number");
   try {
     return n.as<double>();
   } catch (const YAML::Exception&) {
