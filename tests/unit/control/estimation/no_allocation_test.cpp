@@ -53,7 +53,9 @@ TEST(EstimatorNoAllocation, TsifTickAllocatesNothing) {
     ++counted;
     ASSERT_TRUE(s.valid);
     ASSERT_LT((s.position - q.head<3>()).norm(), 0.05);
-    if (test::countingAllocations()) EXPECT_EQ(allocations, 0) << "tick " << k;
+    if (test::countingAllocations()) {
+      EXPECT_EQ(allocations, 0) << "tick " << k;
+    }
   }
   EXPECT_GT(counted, 90);
   EXPECT_EQ(est.filter()->gnssRejected(), 0);
