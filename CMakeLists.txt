@@ -40,6 +40,7 @@ add_subdirectory(control)
 add_subdirectory(terrain)
 add_subdirectory(twin)
 add_subdirectory(hw_can)
+add_subdirectory(plan)
 add_subdirectory(harness)
 
 if(WALKEX_BUILD_TESTS)

@@ -17,6 +17,7 @@ add_executable(walkex_tests
   unit/control/wbc/wbc_test.cpp
   integration/wbc_scenarios_test.cpp
   unit/harness/model_info_test.cpp
+  unit/plan/nlp_test.cpp
   unit/model/bullet_oracle_test.cpp
   unit/model/dynamics_test.cpp
   unit/model/kinematics_test.cpp
@@ -33,7 +34,7 @@ add_executable(walkex_tests
   unit/twin/wheel_soil_contact_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE
-  walkex::model walkex::control walkex::terrain walkex::twin walkex::can walkex::harness walkex_test_support PkgConfig::PNG
+  walkex::model walkex::control walkex::terrain walkex::twin walkex::can walkex::harness walkex::plan walkex_test_support PkgConfig::PNG
   GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
   urdfdom::urdfdom_model PkgConfig::BULLET)
 target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>"

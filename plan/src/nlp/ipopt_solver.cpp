@@ -1,0 +1,161 @@
+#include "walkex/plan/nlp/ipopt_solver.hpp"
+
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <sstream>
+
+#include <IpIpoptApplication.hpp>
+#include <IpJournalist.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+namespace walkex::plan::nlp {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class Adapter : public Ipopt::TNLP {
+ public:
+  explicit Adapter(Problem& p) : p_(p) {}
+  Eigen::VectorXd x_final;
+  double cost_final = 0.0;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.variableCount();
+    m = p_.constraintCount();
+    nnz_jac = p_.jacobianNonzeros();
+    nnz_h = 0;  // limited-memory Hessian
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    p_.bounds(Eigen::Map<Eigen::VectorXd>(xl, n), Eigen::Map<Eigen::VectorXd>(xu, n), Eigen::Map<Eigen::VectorXd>(gl, m),
+              Eigen::Map<Eigen::VectorXd>(gu, m));
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x) p_.start(Eigen::Map<Eigen::VectorXd>(x, n));
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = p_.cost(x);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    p_.costGradient(x, Eigen::Map<Eigen::VectorXd>(g, n));
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    p_.constraintValues(x, Eigen::Map<Eigen::VectorXd>(g, m));
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {
+      p_.jacobianStructure(rows, cols);
+    } else {
+      p_.jacobianValues(x, values);
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index, const Number*,
+                         const Number*, Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    x_final = Eigen::Map<const Eigen::VectorXd>(x, n);
+    cost_final = obj;
+  }
+
+ private:
+  Problem& p_;
+};
+
+/// Collects Ipopt's output (the derivative checker's verdict is printed, not returned).
+class StringJournal : public Ipopt::Journal {
+ public:
+  StringJournal() : Ipopt::Journal("walkex", Ipopt::J_ITERSUMMARY) {}
+  std::string text;
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* s) override { text += s; }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* fmt, va_list ap) override {
+    char buf[4096];
+    std::vsnprintf(buf, sizeof buf, fmt, ap);
+    text += buf;
+  }
+  void FlushBufferImpl() override {}
+};
+
+std::string statusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return "Ipopt_Error_" + std::to_string(static_cast<int>(s));
+  }
+}
+
+}  // namespace
+
+SolveReport solve(Problem& problem, const IpoptOptions& o) {
+  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", o.print_level);
+  app->Options()->SetNumericValue("tol", o.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
+  app->Options()->SetIntegerValue("max_iter", o.derivative_test ? 0 : o.max_iterations);
+  app->Options()->SetStringValue("mu_strategy", o.mu_strategy);
+  app->Options()->SetStringValue("linear_solver", o.linear_solver);
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  Ipopt::SmartPtr<StringJournal> journal;
+  if (o.derivative_test) {
+    app->Options()->SetStringValue("derivative_test", "first-order");
+    app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tolerance);
+    app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
+    journal = new StringJournal();
+  }
+  if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: initialisation failed");
+  if (Ipopt::IsValid(journal)) {
+    journal->SetAllPrintLevels(Ipopt::J_NONE);
+    journal->SetPrintLevel(Ipopt::J_NLP, Ipopt::J_WARNING);  // the checker's lines and verdict
+    app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+  SolveReport r;
+  r.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.status = statusName(status);
+  r.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
+  if (nlp->x_final.size() == problem.variableCount()) {
+    r.final_cost = nlp->cost_final;
+    r.max_constraint_violation = problem.maxViolation(nlp->x_final.data());
+    if (!o.derivative_test) problem.setValues(nlp->x_final.data());
+  }
+  if (Ipopt::IsValid(journal)) {
+    // The checker marks each entry beyond its tolerance with '*' at the line start and ends with
+    // "Derivative checker detected N error(s)."
+    std::istringstream in(journal->text);
+    r.derivative_errors = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("* ", 0) == 0) r.derivative_report += line + "\n";
+      const auto at = line.find("Derivative checker detected");
+      if (at != std::string::npos) r.derivative_errors = std::stoi(line.substr(at + 28));
+    }
+  }
+  return r;
+}
+
+}  // namespace walkex::plan::nlp

@@ -1,0 +1,164 @@
+#include "walkex/plan/nlp/problem.hpp"
+
+#include <algorithm>
+
+namespace walkex::plan::nlp {
+
+int Variables::index(const std::string& name) const {
+  for (size_t k = 0; k < sets_.size(); ++k)
+    if (sets_[k].name == name) return static_cast<int>(k);
+  throw std::invalid_argument("nlp: no variable set '" + name + "'");
+}
+
+int Variables::offset(int set) const {
+  int o = 0;
+  for (int k = 0; k < set; ++k) o += sets_[k].size();
+  return o;
+}
+
+Eigen::Map<const Eigen::VectorXd> Variables::segment(int set) const {
+  return {x_ + offset(set), sets_.at(set).size()};
+}
+
+int Problem::addVariables(VariableSet set) {
+  for (const auto& s : sets_)
+    if (s.name == set.name) throw std::invalid_argument("nlp: variable set '" + set.name + "' added twice");
+  if (set.lower.size() != set.size() || set.upper.size() != set.size())
+    throw std::invalid_argument("nlp: variable set '" + set.name + "': bounds of the wrong size");
+  sets_.push_back(std::move(set));
+  built_ = false;
+  return static_cast<int>(sets_.size()) - 1;
+}
+
+void Problem::addConstraints(std::unique_ptr<ConstraintSet> c) {
+  constraints_.push_back(std::move(c));
+  built_ = false;
+}
+
+void Problem::addCost(std::unique_ptr<CostTerm> c) { costs_.push_back(std::move(c)); }
+
+int Problem::variableCount() const {
+  int n = 0;
+  for (const auto& s : sets_) n += s.size();
+  return n;
+}
+
+int Problem::constraintCount() const {
+  int m = 0;
+  for (const auto& c : constraints_) m += c->rows();
+  return m;
+}
+
+void Problem::buildStructure() {
+  if (built_) return;
+  structure_.assign(constraints_.size(), {});
+  nnz_offset_.assign(constraints_.size() + 1, 0);
+  for (size_t k = 0; k < constraints_.size(); ++k) {
+    constraints_[k]->jacobianStructure(sets_, structure_[k]);
+    for (const Nonzero& z : structure_[k]) {
+      if (z.row < 0 || z.row >= constraints_[k]->rows() || z.set < 0 || z.set >= static_cast<int>(sets_.size()) ||
+          z.index < 0 || z.index >= sets_[z.set].size())
+        throw std::logic_error("nlp: constraint set '" + constraints_[k]->name() + "' declares a nonzero outside its block");
+    }
+    nnz_offset_[k + 1] = nnz_offset_[k] + static_cast<int>(structure_[k].size());
+  }
+  built_ = true;
+}
+
+int Problem::jacobianNonzeros() {
+  buildStructure();
+  return nnz_offset_.back();
+}
+
+void Problem::bounds(Eigen::Ref<Eigen::VectorXd> xl, Eigen::Ref<Eigen::VectorXd> xu, Eigen::Ref<Eigen::VectorXd> gl,
+                     Eigen::Ref<Eigen::VectorXd> gu) const {
+  int o = 0;
+  for (const auto& s : sets_) {
+    xl.segment(o, s.size()) = s.lower;
+    xu.segment(o, s.size()) = s.upper;
+    o += s.size();
+  }
+  int r = 0;
+  for (const auto& c : constraints_) {
+    c->bounds(gl.segment(r, c->rows()), gu.segment(r, c->rows()));
+    r += c->rows();
+  }
+}
+
+void Problem::start(Eigen::Ref<Eigen::VectorXd> x) const {
+  int o = 0;
+  for (const auto& s : sets_) {
+    x.segment(o, s.size()) = s.values;
+    o += s.size();
+  }
+}
+
+double Problem::cost(const double* x) const {
+  const Variables v(sets_, x);
+  double f = 0.0;
+  for (const auto& c : costs_) f += c->evaluate(v);
+  return f;
+}
+
+void Problem::costGradient(const double* x, Eigen::Ref<Eigen::VectorXd> gradient) const {
+  const Variables v(sets_, x);
+  gradient.setZero();
+  for (const auto& c : costs_) c->addGradient(v, gradient);
+}
+
+void Problem::constraintValues(const double* x, Eigen::Ref<Eigen::VectorXd> g) const {
+  const Variables v(sets_, x);
+  int r = 0;
+  for (const auto& c : constraints_) {
+    c->evaluate(v, g.segment(r, c->rows()));
+    r += c->rows();
+  }
+}
+
+void Problem::jacobianStructure(int* rows, int* cols) {
+  buildStructure();
+  const Variables v(sets_, nullptr);
+  int r = 0, k = 0;
+  for (size_t c = 0; c < constraints_.size(); ++c) {
+    for (const Nonzero& z : structure_[c]) {
+      rows[k] = r + z.row;
+      cols[k] = v.offset(z.set) + z.index;
+      ++k;
+    }
+    r += constraints_[c]->rows();
+  }
+}
+
+void Problem::jacobianValues(const double* x, double* values) {
+  buildStructure();
+  const Variables v(sets_, x);
+  for (size_t c = 0; c < constraints_.size(); ++c) constraints_[c]->jacobian(v, values + nnz_offset_[c]);
+}
+
+double Problem::maxViolation(const double* x) const {
+  const int n = variableCount(), m = constraintCount();
+  Eigen::VectorXd xl(n), xu(n), gl(m), gu(m), g(m);
+  bounds(xl, xu, gl, gu);
+  constraintValues(x, g);
+  double worst = 0.0;
+  for (int i = 0; i < m; ++i) worst = std::max({worst, gl[i] - g[i], g[i] - gu[i]});
+  for (int i = 0; i < n; ++i) worst = std::max({worst, xl[i] - x[i], x[i] - xu[i]});
+  return worst;
+}
+
+std::vector<std::pair<std::string, double>> Problem::costBreakdown(const double* x) const {
+  const Variables v(sets_, x);
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& c : costs_) out.emplace_back(c->name(), c->evaluate(v));
+  return out;
+}
+
+void Problem::setValues(const double* x) {
+  int o = 0;
+  for (auto& s : sets_) {
+    s.values = Eigen::Map<const Eigen::VectorXd>(x + o, s.size());
+    o += s.size();
+  }
+}
+
+}  // namespace walkex::plan::nlp
