@@ -18,6 +18,7 @@ add_executable(walkex_tests
   integration/wbc_scenarios_test.cpp
   unit/harness/model_info_test.cpp
   unit/plan/nlp_test.cpp
+  unit/plan/plan_kinematics_test.cpp
   unit/model/bullet_oracle_test.cpp
   unit/model/dynamics_test.cpp
   unit/model/kinematics_test.cpp

@@ -1,0 +1,64 @@
+// The planner's kinematics in its own coordinates x = [r_IB (3); roll, pitch, yaw (3); q_j] (the
+// joints at their u index, n_x = n_u): positions, Jacobians and — for the rolling constraint —
+// the configuration derivative of a point's velocity ∂(J(x) ẋ)/∂x, all in closed form.
+//
+// The base is the serial chain x, y, z (prismatic), yaw, pitch, roll (revolute, R = Rz Ry Rx),
+// then each body's support. For chain elements e, f with world axes a and origins o, a point p's
+// column is J_e = a_e × (p − o_e) (revolute) or a_e (prismatic), and rotating joint f moves it by
+//   ∂J_e/∂θ_f = a_f × J_e  (f revolute, at or before e)     a_e × J_f  (f after e)
+// and 0 where f is a translation before e. A mimic body is one more element on its master's
+// coordinate (its axis carries the mimic factor), so the sums run over elements, not coordinates.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "walkex/model/data.hpp"
+#include "walkex/model/model.hpp"
+
+namespace walkex::plan {
+
+class PlanKinematics {
+ public:
+  explicit PlanKinematics(const model::Model& model);
+  int nx() const { return nx_; }
+  const model::Model& model() const { return model_; }
+
+  /// Model configuration (quaternion) from planner coordinates, and back.
+  Eigen::VectorXd modelConfiguration(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  Eigen::VectorXd planCoordinates(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// The model's u = [v (I); ω (B); q̇_j] from x and ẋ (rpy rates to the body rate).
+  Eigen::VectorXd modelVelocity(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xd) const;
+
+  /// Forward kinematics at x; the queries below use it.
+  void setState(const Eigen::Ref<const Eigen::VectorXd>& x);
+  const model::Data& data() const { return data_; }
+
+  /// A point fixed on `body` (p_body in its frame): where it is and ∂p/∂x (3 × n_x).
+  void point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p, Eigen::Ref<Eigen::Matrix3Xd> J);
+  /// That point's velocity J ẋ and ∂(J ẋ)/∂x at fixed ẋ (3 × n_x).
+  void pointVelocity(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd, Eigen::Vector3d& v,
+                     Eigen::Ref<Eigen::Matrix3Xd> dv_dx);
+  /// A direction fixed on `body` (d_body in its frame): in I, and ∂d/∂x (3 × n_x).
+  void direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx);
+  /// The centre of mass and its Jacobian ∂c/∂x (3 × n_x).
+  void centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J);
+
+ private:
+  struct Element {
+    int index;       ///< into x
+    bool revolute;
+    Eigen::Vector3d a, o;  ///< world axis (mimic factor in it), origin
+  };
+  void chain(int body);  // fills chain_ for body
+
+  const model::Model& model_;
+  int nx_;
+  model::Data data_;
+  Eigen::VectorXd x_;
+  std::vector<Element> chain_;
+  Eigen::Matrix3Xd columns_;  // J_e per element
+};
+
+}  // namespace walkex::plan

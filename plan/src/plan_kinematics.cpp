@@ -1,0 +1,131 @@
+#include "walkex/plan/plan_kinematics.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "walkex/model/kinematics.hpp"
+
+namespace walkex::plan {
+
+PlanKinematics::PlanKinematics(const model::Model& model)
+    : model_(model), nx_(model.nu()), data_(model), x_(Eigen::VectorXd::Zero(model.nu())) {
+  chain_.reserve(32);
+  columns_.resize(3, 32);
+  setState(planCoordinates(model.nominalConfiguration()));
+}
+
+Eigen::VectorXd PlanKinematics::modelConfiguration(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::VectorXd q = model_.nominalConfiguration();
+  q.head<3>() = x.head<3>();
+  const Eigen::Quaterniond Q = Eigen::AngleAxisd(x[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(x[4], Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(x[3], Eigen::Vector3d::UnitX());
+  q.segment<4>(3) << Q.x(), Q.y(), Q.z(), Q.w();
+  for (const model::Joint& j : model_.joints()) q[j.q_index] = x[j.u_index];
+  return q;
+}
+
+Eigen::VectorXd PlanKinematics::planCoordinates(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  Eigen::VectorXd x(nx_);
+  x.head<3>() = q.head<3>();
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+  x[4] = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  x[3] = std::atan2(R(2, 1), R(2, 2));
+  x[5] = std::atan2(R(1, 0), R(0, 0));
+  for (const model::Joint& j : model_.joints()) x[j.u_index] = q[j.q_index];
+  return x;
+}
+
+Eigen::VectorXd PlanKinematics::modelVelocity(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                              const Eigen::Ref<const Eigen::VectorXd>& xd) const {
+  Eigen::VectorXd u = xd;
+  const double cr = std::cos(x[3]), sr = std::sin(x[3]), cp = std::cos(x[4]), sp = std::sin(x[4]);
+  // ω_B for R = Rz(ψ) Ry(θ) Rx(φ): [φ̇ − sθ ψ̇; cφ θ̇ + sφ cθ ψ̇; −sφ θ̇ + cφ cθ ψ̇].
+  u[3] = xd[3] - sp * xd[5];
+  u[4] = cr * xd[4] + sr * cp * xd[5];
+  u[5] = -sr * xd[4] + cr * cp * xd[5];
+  return u;
+}
+
+void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  x_ = x;
+  model::forwardKinematics(model_, data_, modelConfiguration(x));
+}
+
+void PlanKinematics::chain(int body) {
+  chain_.clear();
+  const Eigen::Vector3d r = x_.head<3>();
+  for (int i = 0; i < 3; ++i) chain_.push_back({i, false, Eigen::Vector3d::Unit(i), r});
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(x_[5], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(x_[4], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  chain_.push_back({5, true, Eigen::Vector3d::UnitZ(), r});
+  chain_.push_back({4, true, Rz * Eigen::Vector3d::UnitY(), r});
+  chain_.push_back({3, true, Rz * Ry * Eigen::Vector3d::UnitX(), r});
+  if (body <= 0) return;
+  for (int j : model_.bodies()[body].support) {
+    const model::Body& b = model_.bodies()[j];
+    const Eigen::Vector3d a = data_.R_world[j] * b.axis * b.scale;
+    chain_.push_back({b.u_index, b.joint_type == model::JointType::kRevolute, a, data_.p_world[j]});
+  }
+}
+
+void PlanKinematics::point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p, Eigen::Ref<Eigen::Matrix3Xd> J) {
+  chain(body);
+  p = data_.p_world[body] + data_.R_world[body] * p_body;
+  J.setZero();
+  for (const Element& e : chain_) J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(p - e.o)) : e.a;
+}
+
+void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
+                                   Eigen::Vector3d& v, Eigen::Ref<Eigen::Matrix3Xd> dv_dx) {
+  chain(body);
+  const Eigen::Vector3d p = data_.p_world[body] + data_.R_world[body] * p_body;
+  const int n = static_cast<int>(chain_.size());
+  for (int e = 0; e < n; ++e)
+    columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
+  v.setZero();
+  dv_dx.setZero();
+  for (int e = 0; e < n; ++e) {
+    const double rate = xd[chain_[e].index];
+    v += columns_.col(e) * rate;
+    if (rate == 0.0) continue;
+    for (int f = 0; f < n; ++f) {
+      if (!chain_[f].revolute && f < e) continue;  // a translation before e moves nothing of J_e
+      Eigen::Vector3d d;
+      if (f <= e) {
+        d = chain_[f].revolute ? Eigen::Vector3d(chain_[f].a.cross(columns_.col(e))) : Eigen::Vector3d::Zero();
+      } else {  // f after e: only the point moves (by J_f); a translation direction does not turn
+        d = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(columns_.col(f))) : Eigen::Vector3d::Zero();
+      }
+      dv_dx.col(chain_[f].index) += rate * d;
+    }
+  }
+}
+
+void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx) {
+  chain(body);
+  d = data_.R_world[body] * d_body;
+  dd_dx.setZero();
+  for (const Element& e : chain_)
+    if (e.revolute) dd_dx.col(e.index) += e.a.cross(d);
+}
+
+void PlanKinematics::centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J) {
+  double mass = 0.0;
+  c.setZero();
+  J.setZero();
+  Eigen::Matrix3Xd Jb(3, nx_);
+  Eigen::Vector3d pb;
+  for (int b = 0; b < static_cast<int>(model_.bodies().size()); ++b) {
+    const model::Body& body = model_.bodies()[b];
+    if (body.mass <= 0.0) continue;
+    point(b, body.com, pb, Jb);
+    c += body.mass * pb;
+    J += body.mass * Jb;
+    mass += body.mass;
+  }
+  c /= mass;
+  J /= mass;
+}
+
+}  // namespace walkex::plan

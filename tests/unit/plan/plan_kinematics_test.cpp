@@ -1,0 +1,122 @@
+// The planner's closed-form kinematics against central finite differences at random
+// configurations: point Jacobians (a wheel hub, the shovel), the configuration derivative of a
+// point's velocity (the rolling constraint's), a body direction's, the CoM's; and the rpy-rate
+// map against the model's own twist.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "walkex/model/kinematics.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/plan/plan_kinematics.hpp"
+
+namespace walkex::plan {
+namespace {
+
+const model::Model& heap() {
+  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  return m;
+}
+
+Eigen::VectorXd randomX(const model::Model& m, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  PlanKinematics k(m);
+  Eigen::VectorXd x = k.planCoordinates(m.nominalConfiguration());
+  for (int i = 0; i < x.size(); ++i) x[i] += (i < 3 ? 1.0 : 0.2) * n(rng);
+  x[4] = std::clamp(x[4], -1.0, 1.0);
+  return x;
+}
+
+TEST(PlanKinematics, JacobiansAndVelocityDerivativesMatchFiniteDifferences) {
+  const model::Model& m = heap();
+  PlanKinematics k(m);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const int nx = k.nx();
+  const int hub = m.frame(m.frameId("LF_WHEEL_CENTER")).body;
+  const int shovel = m.frame(m.frameId("SHOVEL")).body;
+  const Eigen::Vector3d offset(0.1, -0.2, 0.3);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd x = randomX(m, rng);
+    Eigen::VectorXd xd(nx);
+    for (int i = 0; i < nx; ++i) xd[i] = n(rng);
+    for (int body : {hub, shovel}) {
+      Eigen::Matrix3Xd J(3, nx), dv(3, nx), Jn(3, nx), dvn(3, nx), dd(3, nx), ddn(3, nx);
+      Eigen::Vector3d p, v, d;
+      k.setState(x);
+      k.point(body, offset, p, J);
+      k.pointVelocity(body, offset, xd, v, dv);
+      k.direction(body, Eigen::Vector3d::UnitY(), d, dd);
+      EXPECT_LT((v - J * xd).norm(), 1e-9);
+      const double h = 1e-6;
+      for (int c = 0; c < nx; ++c) {
+        Eigen::VectorXd xp = x, xm = x;
+        xp[c] += h;
+        xm[c] -= h;
+        Eigen::Vector3d pp, pm, vp, vm, dp, dm;
+        Eigen::Matrix3Xd tmp(3, nx);
+        k.setState(xp);
+        k.point(body, offset, pp, tmp);
+        k.pointVelocity(body, offset, xd, vp, tmp);
+        k.direction(body, Eigen::Vector3d::UnitY(), dp, tmp);
+        k.setState(xm);
+        k.point(body, offset, pm, tmp);
+        k.pointVelocity(body, offset, xd, vm, tmp);
+        k.direction(body, Eigen::Vector3d::UnitY(), dm, tmp);
+        Jn.col(c) = (pp - pm) / (2 * h);
+        dvn.col(c) = (vp - vm) / (2 * h);
+        ddn.col(c) = (dp - dm) / (2 * h);
+      }
+      EXPECT_LT((J - Jn).norm(), 1e-6 * (1 + J.norm())) << "trial " << trial << " body " << body;
+      EXPECT_LT((dv - dvn).norm(), 1e-5 * (1 + dv.norm())) << "trial " << trial << " body " << body;
+      EXPECT_LT((dd - ddn).norm(), 1e-6 * (1 + dd.norm())) << "trial " << trial << " body " << body;
+    }
+  }
+}
+
+TEST(PlanKinematics, CenterOfMassJacobianMatchesFiniteDifferences) {
+  const model::Model& m = heap();
+  PlanKinematics k(m);
+  std::mt19937 rng(8);
+  const Eigen::VectorXd x = randomX(m, rng);
+  Eigen::Matrix3Xd J(3, k.nx()), tmp(3, k.nx()), Jn(3, k.nx());
+  Eigen::Vector3d c, cp, cm;
+  k.setState(x);
+  k.centerOfMass(c, J);
+  for (int i = 0; i < k.nx(); ++i) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += 1e-6;
+    xm[i] -= 1e-6;
+    k.setState(xp);
+    k.centerOfMass(cp, tmp);
+    k.setState(xm);
+    k.centerOfMass(cm, tmp);
+    Jn.col(i) = (cp - cm) / 2e-6;
+  }
+  EXPECT_LT((J - Jn).norm(), 1e-6 * (1 + J.norm()));
+}
+
+TEST(PlanKinematics, RpyRatesGiveTheModelsTwist) {
+  // The model's own frame velocity (its u from modelVelocity) equals J ẋ of the plan kinematics.
+  const model::Model& m = heap();
+  PlanKinematics k(m);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::VectorXd x = randomX(m, rng);
+  Eigen::VectorXd xd(k.nx());
+  for (int i = 0; i < k.nx(); ++i) xd[i] = n(rng);
+  const int f = m.frameId("RH_WHEEL_CENTER");
+  model::Data data(m);
+  model::forwardKinematics(m, data, k.modelConfiguration(x), k.modelVelocity(x, xd));
+  const Eigen::Vector3d v_model = model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
+  Eigen::Matrix3Xd J(3, k.nx());
+  Eigen::Vector3d p;
+  k.setState(x);
+  k.point(m.frame(f).body, m.frame(f).p_body_frame, p, J);
+  EXPECT_LT((p - data.p_frame[f]).norm(), 1e-9);
+  EXPECT_LT((J * xd - v_model).norm(), 1e-9 * (1 + v_model.norm()));
+  EXPECT_LT((k.planCoordinates(k.modelConfiguration(x)) - x).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace walkex::plan
