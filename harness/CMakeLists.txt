@@ -2,6 +2,7 @@ add_library(walkex_harness
   src/can_commands.cpp
   src/model_info.cpp
   src/output.cpp
+  src/plan_command.cpp
   src/run_command.cpp
   src/estimator_metrics.cpp
   src/run_metrics.cpp
@@ -13,7 +14,7 @@ add_library(walkex_harness
 add_library(walkex::harness ALIAS walkex_harness)
 target_include_directories(walkex_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(walkex_harness
-  PUBLIC walkex::model walkex::terrain walkex::twin walkex::control walkex::can nlohmann_json::nlohmann_json
+  PUBLIC walkex::model walkex::terrain walkex::twin walkex::control walkex::can walkex::plan nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 
 add_executable(walkex src/main.cpp)

@@ -19,6 +19,7 @@ add_executable(walkex_tests
   unit/harness/model_info_test.cpp
   unit/plan/nlp_test.cpp
   unit/plan/plan_kinematics_test.cpp
+  unit/plan/planner_test.cpp
   unit/model/bullet_oracle_test.cpp
   unit/model/dynamics_test.cpp
   unit/model/kinematics_test.cpp

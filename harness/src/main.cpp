@@ -1,13 +1,16 @@
 // The walkex command-line tool. Each subcommand is a thin layer over a library call; errors in
 // files or options are printed on one line and give a non-zero exit code.
 #include <exception>
+#include <cstdio>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "walkex/harness/can_commands.hpp"
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/terrain_command.hpp"
 #include "walkex/harness/twin_command.hpp"
@@ -75,6 +78,17 @@ int main(int argc, char** argv) {
   twin->add_option("--duration", twin_cmd.duration_s, "simulated time, s")->capture_default_str();
   twin->add_option("--out", twin_cmd.out_dir, "output folder (created)")->capture_default_str();
 
+  walkex::harness::PlanCommand plan_cmd;
+  auto* plan = app.add_subcommand(
+      "plan",
+      "Plan a scenario's maneuver (reference type plan_drive) with the whole-body planner on the "
+      "terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, iterations, "
+      "max_constraint_violation, final_cost, costs) and plan.csv (the reference at the control rate); "
+      "the exit code is 0 when Ipopt converged, 3 when it did not.");
+  plan->add_option("scenario", plan_cmd.scenario_path, "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
+      ->required();
+  plan->add_option("--out", plan_cmd.out_dir, "output folder (created)")->capture_default_str();
+
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(
       "run",
@@ -139,6 +153,14 @@ int main(int argc, char** argv) {
     if (*can_table) {
       std::cout << walkex::harness::canTableText();
       return 0;
+    }
+    if (*plan) {
+      const nlohmann::json j = walkex::harness::runPlanCommand(plan_cmd);
+      std::printf("%s: %s in %.3f s, %d iterations (%.2f ms each), max constraint violation %.2e, final cost %.4g\n  → %s/\n",
+                  plan_cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), j["solve_time_s"].get<double>(),
+                  j["iterations"].get<int>(), j["time_per_iteration_ms"].get<double>(),
+                  j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), plan_cmd.out_dir.c_str());
+      return j["converged"].get<bool>() ? 0 : 3;
     }
     if (*run) {
       bool passed = false;

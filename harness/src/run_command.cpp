@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +27,7 @@
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include "walkex/model/so3.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
+#include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/standing_start.hpp"
 #include "walkex/model/load.hpp"
@@ -41,6 +43,7 @@ interface::Reference makeReference(const model::Model& model, const Scenario& s,
     case Scenario::Motion::kStand: return control::standReference(model, q0, s.duration_s, dt);
     case Scenario::Motion::kPostureSine: return control::postureSineReference(model, q0, s.sine, s.duration_s, dt);
     case Scenario::Motion::kDriveStraight: return control::straightDriveReference(model, q0, s.drive, s.duration_s, dt);
+    case Scenario::Motion::kPlanDrive: break;  // planned in runScenario, on the map
   }
   throw std::logic_error("unknown motion");
 }
@@ -64,7 +67,13 @@ nlohmann::json runScenario(const RunCommand& cmd) {
 
   const StandingStart start = settleStanding(model, terrain);
   // The plan starts where the machine stands; it knows nothing of the terrain's details.
-  const interface::Reference reference = makeReference(model, sc, start.q);
+  // A planned maneuver: planned first, on the map, from where the machine stands.
+  std::optional<PlannedManeuver> planned;
+  if (sc.motion == Scenario::Motion::kPlanDrive) {
+    if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": planning …\n";
+    planned = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
+  }
+  const interface::Reference reference = planned ? planned->reference : makeReference(model, sc, start.q);
 
   twin::TwinOptions options;
   options.sensors.seed = sc.seed;
@@ -204,6 +213,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   nlohmann::json run;
+  nlohmann::json failures_pre = nlohmann::json::array();
   run["command"] = "run";
   run["scenario"] = sc.source;
   run["controller"] = controller->name();
@@ -232,8 +242,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["estimator"] = use_tsif ? "tsif (two-state information filter, docs/estimation.md)"
                               : "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
   run["metrics"] = metrics.finish(twin.simulation().crashed(), sc.duration_s, wall);
+  if (planned) {
+    run["plan"] = planSummary(*planned);
+    if (!planned->plan.report.success) failures_pre.push_back("plan: " + planned->plan.report.status);
+  }
   if (use_tsif) est_metrics.finish(run["metrics"]);
-  nlohmann::json failures = nlohmann::json::array();
+  nlohmann::json failures = failures_pre;
   if (run["metrics"]["fell"].get<bool>()) failures.push_back("fell: the machine tipped over or its body hit the ground");
   nlohmann::json unchecked = nlohmann::json::array();
   for (const auto& [key, limit] : sc.pass_max) {

@@ -30,7 +30,7 @@ Scenario loadScenario(const std::string& path) {
 
   const YAML::Node ref = yaml::requireMap(root, "reference", path, "reference");
   if (!ref["type"] || !ref["type"].IsScalar())
-    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine, drive_straight or drive_arc");
+    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine, drive_straight, drive_arc or plan_drive");
   const std::string type = ref["type"].Scalar();
   const auto num = [&](const char* key, double lo, double hi) {
     return yaml::readNumberIn(ref[key], path, std::string("reference.") + key, lo, hi);
@@ -47,6 +47,16 @@ Scenario loadScenario(const std::string& path) {
     s.sine.roll_amplitude = num("roll_amplitude_deg", 0, 15) * kDeg;
     s.sine.pitch_amplitude = num("pitch_amplitude_deg", 0, 15) * kDeg;
     s.sine.frequency = num("frequency_hz", 0.001, 2);
+  } else if (type == "plan_drive") {
+    // A planned drive: the goal in the start's base frame (forward, left, turn), planned on the
+    // terrain's map by the whole-body planner (docs/plan.md).
+    yaml::onlyKeys(ref, path, "reference", {"type", "forward_m", "left_m", "turn_deg", "duration_s", "start_delay_s"});
+    s.motion = Scenario::Motion::kPlanDrive;
+    s.plan_drive.forward = num("forward_m", -100, 100);
+    s.plan_drive.left = num("left_m", -100, 100);
+    s.plan_drive.turn = num("turn_deg", -180, 180) * kDeg;
+    s.plan_drive.duration = ref["duration_s"] ? num("duration_s", 0.1, 1e4) : 0.0;
+    s.plan_drive.start_delay = ref["start_delay_s"] ? num("start_delay_s", 0, 1e4) : 1.0;
   } else if (type == "drive_straight" || type == "drive_arc") {
     const bool arc = type == "drive_arc";
     if (arc)
@@ -66,7 +76,7 @@ Scenario loadScenario(const std::string& path) {
     s.drive.start_delay = num("start_delay_s", 0, 1000);
   } else {
     model::throwModelError(path, yaml::lineOf(ref["type"]), "reference.type",
-                           "expected stand, posture_sine, drive_straight or drive_arc, got '" + type + "'");
+                           "expected stand, posture_sine, drive_straight, drive_arc or plan_drive, got '" + type + "'");
   }
   if (const YAML::Node f = root["sensor_faults"]) {
     if (!f.IsMap()) model::throwModelError(path, yaml::lineOf(f), "sensor_faults", "expected a map {gnss_outage, gnss_outlier}");

@@ -116,9 +116,14 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", o.derivative_test ? 0 : o.max_iterations);
+  app->Options()->SetNumericValue("acceptable_tol", o.acceptable_tolerance);
+  app->Options()->SetNumericValue("acceptable_constr_viol_tol", o.acceptable_constraint_tolerance);
+  app->Options()->SetIntegerValue("acceptable_iter", o.acceptable_iterations);
+  app->Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
   app->Options()->SetStringValue("mu_strategy", o.mu_strategy);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
     app->Options()->SetStringValue("derivative_test", "first-order");

@@ -68,7 +68,7 @@ TEST(PlanKinematics, JacobiansAndVelocityDerivativesMatchFiniteDifferences) {
         ddn.col(c) = (dp - dm) / (2 * h);
       }
       EXPECT_LT((J - Jn).norm(), 1e-6 * (1 + J.norm())) << "trial " << trial << " body " << body;
-      EXPECT_LT((dv - dvn).norm(), 1e-5 * (1 + dv.norm())) << "trial " << trial << " body " << body;
+      EXPECT_LT((dv - dvn).cwiseAbs().maxCoeff(), 1e-7 * (1 + dv.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
       EXPECT_LT((dd - ddn).norm(), 1e-6 * (1 + dd.norm())) << "trial " << trial << " body " << body;
     }
   }

@@ -18,7 +18,13 @@ struct Scenario {
   std::uint64_t seed = 1;
   double duration_s = 10.0;
   double control_rate_hz = 100.0;
-  enum class Motion { kStand, kPostureSine, kDriveStraight } motion = Motion::kStand;
+  enum class Motion { kStand, kPostureSine, kDriveStraight, kPlanDrive } motion = Motion::kStand;
+  /// plan_drive: the goal in the start's base frame, planned on the terrain's map.
+  struct PlanDrive {
+    double forward = 0.0, left = 0.0, turn = 0.0;  ///< m, m, rad
+    double duration = 0.0;                         ///< s; 0: the planner's choice
+    double start_delay = 1.0;                      ///< s of standing before the plan starts
+  } plan_drive;
   control::PostureSine sine;
   control::StraightDrive drive;
   /// Sensor faults the twin injects (the estimator's checks): a GNSS outage, one outlier fix.

@@ -11,14 +11,20 @@ namespace walkex::plan::nlp {
 struct IpoptOptions {
   double tolerance = 1e-6, constraint_tolerance = 1e-6;
   int max_iterations = 500;
+  /// Ipopt stops early, "Solved_To_Acceptable_Level", once this many iterations in a row meet
+  /// these looser tolerances (the constraint violation one stays strict).
+  double acceptable_tolerance = 1e-6, acceptable_constraint_tolerance = 1e-6;
+  int acceptable_iterations = 15;
+  double acceptable_objective_change = 1e20;  ///< relative change per iteration that counts as settled
   std::string mu_strategy = "adaptive";
   std::string linear_solver = "mumps";
   int print_level = 0;
+  int limited_memory_history = 6;  ///< L-BFGS pairs kept (Ipopt's default 6)
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in
   /// SolveReport::derivative_errors / derivative_report.
   bool derivative_test = false;
   double derivative_test_tolerance = 1e-4;
-  double derivative_test_perturbation = 1e-8;
+  double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets round-off of |g| ~ 1e3 rows show as 1e-4 errors
 };
 
 struct SolveReport {

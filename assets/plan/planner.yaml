@@ -1,0 +1,34 @@
+# The whole-body planner (docs/plan.md): transcription, limits, cost weights, Ipopt.
+transcription:
+  intervals_per_s: 1.0        # cubic Hermite intervals per second of plan
+  points_per_interval: 3      # constraints at each node and at 1/3, 2/3 of each interval
+  drive_speed_mps: 0.5        # a drive's duration: 1.5 × distance / this (room to speed up and slow down)
+  min_duration_s: 4.0
+machine:
+  wheel_radius_m: 0.6296
+limits:
+  stability_margin_m: 0.3     # CoM projection inside the support polygon by at least this
+  base_roll_pitch_deg: 5.0    # eq. 2
+  base_angular_rate_dps: 10.0 # eq. 2, on the rpy rates
+  shovel_speed_mps: 0.5       # eq. 3
+weights:
+  terminal_posture: 10.0      # eq. 4, per joint (rad², m²)
+  wheel_speed_difference: 1.0 # eq. 5, LF/RF and LH/RH, per node ((m/s)²)²
+  smoothness_base: 1.0        # acceleration energy ∫ ẍ² dt of the base position
+  smoothness_base_rotation: 10.0  # … of roll, pitch, yaw
+  smoothness_joints: 0.1
+  smoothness_wheels: 0.01
+  arm_effort: 1.0             # Σ (arm joint rate)² dt
+ipopt:
+  tol: 1.0e-4
+  constr_viol_tol: 1.0e-6
+  max_iter: 500
+  # With a limited-memory Hessian the dual infeasibility keeps jittering long after the cost has
+  # settled: stop once 10 iterations in a row are feasible to 1e-6, change the cost by < 1e-4
+  # (relative) and have a dual infeasibility below acceptable_tol.
+  acceptable_tol: 1.0
+  acceptable_constr_viol_tol: 1.0e-6
+  acceptable_obj_change_tol: 1.0e-4
+  acceptable_iter: 10
+  mu_strategy: adaptive
+  linear_solver: mumps

@@ -1,0 +1,37 @@
+// Planned maneuvers in the harness: `walkex plan SCENARIO --out DIR` (plan.json + plan.csv), and
+// the reference `walkex run` tracks when a scenario asks for a planned maneuver.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "walkex/harness/scenario.hpp"
+#include "walkex/interface/reference.hpp"
+#include "walkex/model/model.hpp"
+#include "walkex/plan/planner.hpp"
+#include "walkex/terrain/generate.hpp"
+
+namespace walkex::harness {
+
+struct PlannedManeuver {
+  interface::Reference reference;  ///< starts after the scenario's start delay
+  plan::Plan plan;
+  plan::DriveGoal goal;
+};
+
+/// Plans the scenario's maneuver from q0 on the terrain's map (what the planner knows).
+PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& scenario,
+                             const Eigen::VectorXd& q0, double control_dt);
+/// solve_time_s, iterations, status, max_constraint_violation, final_cost, costs, goal, …
+nlohmann::json planSummary(const PlannedManeuver& m);
+
+struct PlanCommand {
+  std::string scenario_path;
+  std::string out_dir = "walkex_plan";
+};
+/// Plans, writes DIR/plan.json and DIR/plan.csv; returns plan.json's content.
+nlohmann::json runPlanCommand(const PlanCommand& cmd);
+
+}  // namespace walkex::harness

@@ -1,0 +1,78 @@
+// The transcription: N intervals of fixed length dt, at each node the planner coordinates x_k and
+// their rates ẋ_k (variable sets "x" and "xd", node-major), a cubic Hermite spline between nodes.
+// The trajectory is C¹ by construction and ẋ is its derivative, so there are no defect
+// constraints: the physical constraints are enforced on the spline at every node and at
+// interior points of every interval (the midpoint by default), where x(s) and ẋ(s) are fixed
+// linear combinations of the two nodes.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "walkex/plan/nlp/problem.hpp"
+#include "walkex/plan/plan_kinematics.hpp"
+
+namespace walkex::plan {
+
+/// A point of the spline: x(s) = Σ c_i v_i, ẋ(s) = Σ d_i v_i over v = (x_k, ẋ_k, x_k+1, ẋ_k+1).
+struct Sample {
+  int k = 0;  ///< first node
+  double t = 0.0;
+  double c[4] = {1, 0, 0, 0}, d[4] = {0, 1, 0, 0};
+  bool node = true;
+};
+
+class Grid {
+ public:
+  /// `points_per_interval`: the node and that many − 1 interior points (2: node and midpoint).
+  Grid(int intervals, double duration, int nx, int points_per_interval = 2);
+  int intervals() const { return n_; }
+  int nodes() const { return n_ + 1; }
+  double dt() const { return dt_; }
+  double duration() const { return n_ * dt_; }
+  int nx() const { return nx_; }
+  /// Nodes and interior points, in time order.
+  const std::vector<Sample>& samples() const { return samples_; }
+  /// The spline at any t in [0, duration].
+  Sample at(double t) const;
+  void evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& x_all, const Eigen::Ref<const Eigen::VectorXd>& xd_all,
+                Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xd) const;
+
+ private:
+  int n_, nx_;
+  double dt_;
+  std::vector<Sample> samples_;
+};
+
+/// A constraint evaluated at every sample of the grid: the subclass gives g(x(s), ẋ(s)) and its
+/// partials; this class applies the spline's chain rule and declares the structure (the dense
+/// blocks of the sample's two nodes whose coefficients are not structurally zero).
+class SampleConstraint : public nlp::ConstraintSet {
+ public:
+  SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin) : ConstraintSet(std::move(name)), grid_(grid), kin_(kin) {}
+  int rows() const override { return rowsPerSample() * static_cast<int>(grid_.samples().size()); }
+  void bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const override;
+  void jacobianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<nlp::Nonzero>& nz) const override;
+  void evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+  void jacobian(const nlp::Variables& v, double* values) const override;
+
+ protected:
+  virtual int rowsPerSample() const = 0;
+  /// The coordinates (x indices) row `row` depends on — from the kinematic tree, not from values;
+  /// the same for x and ẋ. Default: all of them.
+  virtual void rowColumns(int row, std::vector<int>& columns) const;
+  virtual void rowBounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const = 0;
+  /// g at (x, ẋ); when Gx is not null also ∂g/∂x and ∂g/∂ẋ (rows × n_x each, zeroed by the caller).
+  virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
+                              Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;
+
+  const Grid& grid_;
+  PlanKinematics& kin_;
+
+ private:
+  static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"
+  mutable std::vector<std::vector<int>> columns_;  // per row, set once when the structure is declared
+};
+
+}  // namespace walkex::plan

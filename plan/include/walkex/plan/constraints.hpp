@@ -1,0 +1,100 @@
+// The planner's physical constraints, one class per idea, each evaluated on the spline at every
+// node and midpoint (SampleConstraint): stance wheels on the map, rolling without side slip with
+// the wheel spinning at the rolling speed, the CoM inside the support polygon shrunk by a
+// margin, the shovel's speed limit. Limits on joints, rates, base roll and angular rate are
+// variable bounds (planner.cpp).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "walkex/plan/collocation.hpp"
+#include "walkex/terrain/height_field.hpp"
+
+namespace walkex::plan {
+
+/// The legs' bodies and frames the constraints need (LF, RF, LH, RH).
+struct LegFrames {
+  std::array<int, 4> hub_body{}, wheel_body{}, wheel_index{};  ///< wheel_index: the spin's x index
+  std::array<Eigen::Vector3d, 4> hub_offset{};                 ///< hub point in its body
+  std::array<Eigen::Vector3d, 4> wheel_axis{};                 ///< spin axis in the wheel body
+  std::array<std::vector<int>, 4> columns;  ///< the coordinates a leg's wheel depends on: base and its leg
+  explicit LegFrames(const model::Model& model);
+};
+
+/// Each stance wheel's contact point on the map: z_hub − r − h(x_hub, y_hub) = offset (1 row per
+/// leg; the offset is what the wheel starts with: tyre deflection and sinkage the map has not).
+class WheelContact : public SampleConstraint {
+ public:
+  WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map, double radius,
+               std::array<double, 4> offset);
+
+ protected:
+  int rowsPerSample() const override { return 4; }
+  void rowColumns(int row, std::vector<int>& columns) const override { columns = legs_.columns[row]; }
+  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  const LegFrames& legs_;
+  const terrain::HeightField& map_;
+  double radius_;
+  std::array<double, 4> offset_;
+};
+
+/// Rolling: per stance wheel, no hub velocity along the (horizontal) axle, and the hub's speed
+/// along its rolling direction equal to r times the spin rate (2 rows per leg).
+class WheelRolling : public SampleConstraint {
+ public:
+  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius);
+
+ protected:
+  int rowsPerSample() const override { return 8; }
+  void rowColumns(int row, std::vector<int>& columns) const override { columns = legs_.columns[row / 2]; }
+  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  const LegFrames& legs_;
+  double radius_;
+};
+
+/// Static stability: the CoM's ground projection at least `margin` inside every edge of the
+/// stance wheels' support polygon (LF → LH → RH → RF, counter-clockwise seen from above).
+class SupportPolygon : public SampleConstraint {
+ public:
+  SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin);
+
+ protected:
+  int rowsPerSample() const override { return 4; }
+  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  const LegFrames& legs_;
+  double margin_;
+};
+
+/// End-effector speed (eq. 3): |v_SHOVEL|² ≤ v_max².
+class ShovelSpeed : public SampleConstraint {
+ public:
+  ShovelSpeed(const Grid& grid, PlanKinematics& kin, double v_max);
+
+ protected:
+  int rowsPerSample() const override { return 1; }
+  void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
+  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  int body_;
+  Eigen::Vector3d offset_;
+  double v_max_;
+  std::vector<int> columns_;
+};
+
+}  // namespace walkex::plan

@@ -1,0 +1,68 @@
+// The planner's cost terms on the node variables (sets "x" and "xd"), weights from planner.yaml.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "walkex/plan/collocation.hpp"
+
+namespace walkex::plan {
+
+/// Nominal-posture terminal cost (eq. 4): Σ_j w (x_N,j − x_nominal,j)² over the joints but the
+/// wheels (their spin angle is no posture).
+class TerminalPosture : public nlp::CostTerm {
+ public:
+  TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints, double weight);
+  double evaluate(const nlp::Variables& v) const override;
+  void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+
+ private:
+  const Grid& grid_;
+  Eigen::VectorXd nominal_;
+  std::vector<int> joints_;
+  double w_;
+};
+
+/// Wheel speed difference (eq. 5) for the pairs LF/RF and LH/RH: Σ_nodes (v_i² − v_j²)², v = r ω.
+class WheelSpeedDifference : public nlp::CostTerm {
+ public:
+  WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius, double weight);
+  double evaluate(const nlp::Variables& v) const override;
+  void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+
+ private:
+  const Grid& grid_;
+  std::vector<std::array<int, 2>> pairs_;
+  double r_, w_;
+};
+
+/// Smoothness: the spline's acceleration energy Σ_i w_i ∫ ẍ_i² dt, in closed form per interval
+/// (Δ = x_k+1 − x_k, v0, v1 its end rates, h = dt):
+///   ∫ ẍ² = 12 Δ²/h³ − 12 Δ (v0 + v1)/h² + 4 (v0² + v0 v1 + v1²)/h.
+/// It sees what happens between the nodes, where node-rate differences alone would let the
+/// spline wiggle between the constraint points.
+class Smoothness : public nlp::CostTerm {
+ public:
+  Smoothness(const Grid& grid, Eigen::VectorXd weights);
+  double evaluate(const nlp::Variables& v) const override;
+  void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+
+ private:
+  const Grid& grid_;
+  Eigen::VectorXd w_;
+};
+
+/// Arm effort: Σ_k w ẋ_k,j² dt over the arm's joints (the arm is not there to move while driving).
+class ArmEffort : public nlp::CostTerm {
+ public:
+  ArmEffort(const Grid& grid, std::vector<int> joints, double weight);
+  double evaluate(const nlp::Variables& v) const override;
+  void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+
+ private:
+  const Grid& grid_;
+  std::vector<int> joints_;
+  double w_;
+};
+
+}  // namespace walkex::plan

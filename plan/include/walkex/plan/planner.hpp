@@ -1,0 +1,72 @@
+// The whole-body planner (issue [planner]): a goal and the scenario's map in, a Reference out.
+// Collocation on a cubic Hermite spline (collocation.hpp), the constraints of constraints.hpp,
+// the costs of costs.hpp, solved by Ipopt through the NLP layer. Configuration (limits, weights,
+// Ipopt options) from assets/plan/planner.yaml.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "walkex/interface/reference.hpp"
+#include "walkex/model/model.hpp"
+#include "walkex/plan/nlp/ipopt_solver.hpp"
+#include "walkex/terrain/height_field.hpp"
+
+namespace walkex::plan {
+
+struct PlannerConfig {
+  std::string source;
+  double intervals_per_s = 1.0;     ///< collocation intervals per second of plan
+  int points_per_interval = 2;      ///< constraint points per interval: the node and interior ones
+  double drive_speed = 0.5;         ///< m/s: sets a drive's duration from its distance
+  double min_duration = 4.0;        ///< s
+  double wheel_radius = 0.6296;     ///< m
+  double stability_margin = 0.3;    ///< m, inside the support polygon
+  double base_roll_pitch_max = 5.0 * M_PI / 180.0;   ///< rad, eq. 2
+  double base_angular_rate_max = 10.0 * M_PI / 180.0;  ///< rad/s, eq. 2 (on the rpy rates)
+  double shovel_speed_max = 0.5;    ///< m/s, eq. 3
+  double w_terminal_posture = 10.0, w_wheel_speed_difference = 1.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
+         w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0;
+  nlp::IpoptOptions ipopt;
+};
+
+/// Parses planner.yaml text; `source` names it in errors (file, line, field).
+PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source);
+PlannerConfig loadPlannerConfig(const std::string& path);
+std::string defaultPlannerPath();  ///< assets/plan/planner.yaml
+
+/// Drive to a base pose: x, y in I, yaw (rad), from the start configuration. All four wheels
+/// stay in stance.
+struct DriveGoal {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  double duration = 0.0;  ///< s; 0: from the distance and drive_speed
+};
+
+struct Plan {
+  interface::Reference reference;  ///< at the control rate
+  nlp::SolveReport report;
+  std::vector<std::pair<std::string, double>> costs;  ///< final value per cost term
+  Eigen::MatrixXd x, xd;  ///< node values (n_x × nodes), planner coordinates
+  double duration = 0.0;
+  int intervals = 0;
+};
+
+class Planner {
+ public:
+  Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config);
+  /// `q_start`: the model configuration the machine stands in. `warm`: a previous plan of the
+  /// same shape to start from (nullptr: a straight-line guess).
+  Plan drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt = 0.01, const Plan* warm = nullptr) const;
+  /// Ipopt's derivative checker on the drive problem (no solve): errors and the entries named.
+  nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const;
+  const PlannerConfig& config() const { return cfg_; }
+
+ private:
+  const model::Model& model_;
+  const terrain::HeightField& map_;
+  PlannerConfig cfg_;
+};
+
+}  // namespace walkex::plan

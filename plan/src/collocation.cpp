@@ -1,0 +1,121 @@
+#include "walkex/plan/collocation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace walkex::plan {
+namespace {
+
+Sample splineAt(int k, double tau, double dt, double t) {
+  Sample s;
+  s.k = k;
+  s.t = t;
+  const double t2 = tau * tau, t3 = t2 * tau;
+  s.c[0] = 2 * t3 - 3 * t2 + 1;
+  s.c[1] = (t3 - 2 * t2 + tau) * dt;
+  s.c[2] = -2 * t3 + 3 * t2;
+  s.c[3] = (t3 - t2) * dt;
+  s.d[0] = (6 * t2 - 6 * tau) / dt;
+  s.d[1] = 3 * t2 - 4 * tau + 1;
+  s.d[2] = (-6 * t2 + 6 * tau) / dt;
+  s.d[3] = 3 * t2 - 2 * tau;
+  s.node = tau == 0.0 || tau == 1.0;
+  return s;
+}
+
+}  // namespace
+
+Grid::Grid(int intervals, double duration, int nx, int points_per_interval)
+    : n_(intervals), nx_(nx), dt_(duration / intervals) {
+  if (intervals < 1 || !(duration > 0) || points_per_interval < 1)
+    throw std::invalid_argument("plan: a grid needs ≥ 1 interval, a positive duration and ≥ 1 point per interval");
+  for (int k = 0; k < n_; ++k) {
+    Sample node;
+    node.k = k;
+    node.t = k * dt_;
+    samples_.push_back(node);
+    for (int i = 1; i < points_per_interval; ++i) {
+      const double tau = static_cast<double>(i) / points_per_interval;
+      samples_.push_back(splineAt(k, tau, dt_, (k + tau) * dt_));
+    }
+  }
+  Sample last;  // the final node, as the end of the last interval
+  last.k = n_ - 1;
+  last.t = duration;
+  last.c[0] = 0, last.c[2] = 1, last.d[1] = 0, last.d[3] = 1;
+  samples_.push_back(last);
+}
+
+Sample Grid::at(double t) const {
+  const double u = std::clamp(t / dt_, 0.0, static_cast<double>(n_));
+  const int k = std::min(n_ - 1, static_cast<int>(std::floor(u)));
+  return splineAt(k, u - k, dt_, t);
+}
+
+void Grid::evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& XD,
+                    Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xd) const {
+  const auto x0 = X.segment(s.k * nx_, nx_), x1 = X.segment((s.k + 1) * nx_, nx_);
+  const auto v0 = XD.segment(s.k * nx_, nx_), v1 = XD.segment((s.k + 1) * nx_, nx_);
+  x = s.c[0] * x0 + s.c[1] * v0 + s.c[2] * x1 + s.c[3] * v1;
+  xd = s.d[0] * x0 + s.d[1] * v0 + s.d[2] * x1 + s.d[3] * v1;
+}
+
+void SampleConstraint::bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
+  const int r = rowsPerSample();
+  for (size_t s = 0; s < grid_.samples().size(); ++s) rowBounds(lower.segment(s * r, r), upper.segment(s * r, r));
+}
+
+void SampleConstraint::rowColumns(int, std::vector<int>& columns) const {
+  columns.resize(grid_.nx());
+  for (int i = 0; i < grid_.nx(); ++i) columns[i] = i;
+}
+
+void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<nlp::Nonzero>& nz) const {
+  if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
+    throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
+  const int r = rowsPerSample(), nx = grid_.nx();
+  columns_.assign(r, {});
+  for (int row = 0; row < r; ++row) rowColumns(row, columns_[row]);
+  for (size_t s = 0; s < grid_.samples().size(); ++s) {
+    const Sample& sm = grid_.samples()[s];
+    for (int row = 0; row < r; ++row) {
+      for (int b = 0; b < 4; ++b) {
+        if (sm.c[b] == 0.0 && sm.d[b] == 0.0) continue;  // structural: the sample's kind, not a value
+        const int node = sm.k + (b >= 2 ? 1 : 0);
+        const int set = (b % 2 == 0) ? x_set_ : xd_set_;
+        for (int i : columns_[row]) nz.push_back({static_cast<int>(s) * r + row, set, node * nx + i});
+      }
+    }
+  }
+}
+
+void SampleConstraint::evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+  const int r = rowsPerSample(), nx = grid_.nx();
+  Eigen::VectorXd x(nx), xd(nx);
+  for (size_t s = 0; s < grid_.samples().size(); ++s) {
+    grid_.evaluate(grid_.samples()[s], v.segment(x_set_), v.segment(xd_set_), x, xd);
+    evaluateSample(x, xd, g.segment(s * r, r), nullptr, nullptr);
+  }
+}
+
+void SampleConstraint::jacobian(const nlp::Variables& v, double* values) const {
+  const int r = rowsPerSample(), nx = grid_.nx();
+  Eigen::VectorXd x(nx), xd(nx), g(r);
+  Eigen::MatrixXd Gx(r, nx), Gxd(r, nx);
+  int k = 0;
+  for (size_t s = 0; s < grid_.samples().size(); ++s) {
+    const Sample& sm = grid_.samples()[s];
+    grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
+    Gx.setZero();
+    Gxd.setZero();
+    evaluateSample(x, xd, g, &Gx, &Gxd);
+    for (int row = 0; row < r; ++row) {
+      for (int b = 0; b < 4; ++b) {
+        if (sm.c[b] == 0.0 && sm.d[b] == 0.0) continue;
+        for (int i : columns_[row]) values[k++] = Gx(row, i) * sm.c[b] + Gxd(row, i) * sm.d[b];
+      }
+    }
+  }
+}
+
+}  // namespace walkex::plan

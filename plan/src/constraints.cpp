@@ -1,0 +1,160 @@
+#include "walkex/plan/constraints.hpp"
+
+#include <algorithm>
+
+#include "walkex/interface/reference.hpp"
+#include "walkex/model/so3.hpp"
+
+namespace walkex::plan {
+
+namespace {
+
+/// The base's six coordinates and those of the joints on the way to `body`.
+std::vector<int> supportColumns(const model::Model& model, int body) {
+  std::vector<int> c = {0, 1, 2, 3, 4, 5};
+  for (int j : model.bodies()[body].support) {
+    const int u = model.bodies()[j].u_index;
+    if (std::find(c.begin(), c.end(), u) == c.end()) c.push_back(u);
+  }
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+}  // namespace
+
+LegFrames::LegFrames(const model::Model& model) {
+  for (int l = 0; l < 4; ++l) {
+    const std::string leg = interface::kLegNames[l];
+    const model::Frame& hub = model.frame(model.frameId(leg + "_WHEEL_CENTER"));
+    hub_body[l] = hub.body;
+    hub_offset[l] = hub.p_body_frame;
+    const model::Joint& w = model.joint(model.jointId(leg + "_WHEEL"));
+    wheel_body[l] = w.body;
+    wheel_index[l] = w.u_index;
+    wheel_axis[l] = model.body(w.body).axis;
+    columns[l] = supportColumns(model, w.body);
+    for (int c : supportColumns(model, hub.body))
+      if (std::find(columns[l].begin(), columns[l].end(), c) == columns[l].end()) columns[l].push_back(c);
+  }
+}
+
+WheelContact::WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map,
+                           double radius, std::array<double, 4> offset)
+    : SampleConstraint("wheel_contact", grid, kin), legs_(legs), map_(map), radius_(radius), offset_(offset) {}
+
+void WheelContact::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  for (int l = 0; l < 4; ++l) lo[l] = hi[l] = offset_[l];
+}
+
+void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                  Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+  kin_.setState(x);
+  Eigen::Matrix3Xd J(3, kin_.nx());
+  Eigen::Vector3d p;
+  for (int l = 0; l < 4; ++l) {
+    kin_.point(legs_.hub_body[l], legs_.hub_offset[l], p, J);
+    const Eigen::Vector3d n = map_.normal(p.x(), p.y());
+    g[l] = p.z() - radius_ - map_.height(p.x(), p.y());
+    if (Gx) Gx->row(l) = J.row(2) + (n.x() / n.z()) * J.row(0) + (n.y() / n.z()) * J.row(1);  // ∇h = −n_xy / n_z
+  }
+}
+
+WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius)
+    : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius) {}
+
+void WheelRolling::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo.setZero();
+  hi.setZero();
+}
+
+void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
+                                  Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const {
+  kin_.setState(x);
+  const int nx = kin_.nx();
+  Eigen::Matrix3Xd J(3, nx), dv(3, nx), da(3, nx);
+  Eigen::Vector3d p, v, a;
+  const Eigen::Matrix3d Ph = Eigen::Vector3d(1, 1, 0).asDiagonal();
+  for (int l = 0; l < 4; ++l) {
+    kin_.point(legs_.hub_body[l], legs_.hub_offset[l], p, J);
+    kin_.pointVelocity(legs_.hub_body[l], legs_.hub_offset[l], xd, v, dv);
+    kin_.direction(legs_.wheel_body[l], legs_.wheel_axis[l], a, da);
+    const Eigen::Vector3d ah = Ph * a;
+    const double len = ah.norm();
+    const Eigen::Vector3d e = ah / len;                  // the axle, horizontal
+    const Eigen::Vector3d f = e.cross(Eigen::Vector3d::UnitZ());  // rolling direction for a positive spin
+    const double w = xd[legs_.wheel_index[l]];
+    g[2 * l] = e.dot(v);
+    g[2 * l + 1] = f.dot(v) - radius_ * w;
+    if (!Gx) continue;
+    const Eigen::Matrix3Xd de = (Eigen::Matrix3d::Identity() - e * e.transpose()) * Ph * da / len;
+    const Eigen::Matrix3Xd df = -model::skew(Eigen::Vector3d::UnitZ()) * de;
+    Gx->row(2 * l) = v.transpose() * de + e.transpose() * dv;
+    Gx->row(2 * l + 1) = v.transpose() * df + f.transpose() * dv;
+    Gxd->row(2 * l) = e.transpose() * J;
+    Gxd->row(2 * l + 1) = f.transpose() * J;
+    (*Gxd)(2 * l + 1, legs_.wheel_index[l]) -= radius_;
+  }
+}
+
+SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin)
+    : SampleConstraint("support_polygon", grid, kin), legs_(legs), margin_(margin) {}
+
+void SupportPolygon::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo.setConstant(margin_);
+  hi.setConstant(nlp::kInfinity);
+}
+
+void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                    Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+  kin_.setState(x);
+  const int nx = kin_.nx();
+  std::array<Eigen::Vector3d, 4> p;
+  std::array<Eigen::Matrix3Xd, 4> J;
+  for (int l = 0; l < 4; ++l) {
+    J[l].resize(3, nx);
+    kin_.point(legs_.hub_body[l], legs_.hub_offset[l], p[l], J[l]);
+  }
+  Eigen::Vector3d c;
+  Eigen::Matrix3Xd Jc(3, nx);
+  kin_.centerOfMass(c, Jc);
+  const int order[5] = {0, 2, 3, 1, 0};  // LF → LH → RH → RF → LF (legs are LF, RF, LH, RH)
+  for (int k = 0; k < 4; ++k) {
+    const int ia = order[k], ib = order[k + 1];
+    const Eigen::Vector2d A = p[ia].head<2>(), B = p[ib].head<2>(), C = c.head<2>(), D = B - A;
+    const double cross = D.x() * (C.y() - A.y()) - D.y() * (C.x() - A.x()), L = D.norm();
+    g[k] = cross / L;
+    if (!Gx) continue;
+    const Eigen::RowVector2d dA(B.y() - C.y(), C.x() - B.x()), dB(C.y() - A.y(), -(C.x() - A.x())), dC(-D.y(), D.x());
+    const Eigen::RowVector2d dLdB = D.transpose() / L;
+    const Eigen::RowVector2d gA = dA / L + cross / (L * L) * dLdB, gB = dB / L - cross / (L * L) * dLdB, gC = dC / L;
+    Gx->row(k) = gA * J[ia].topRows<2>() + gB * J[ib].topRows<2>() + gC * Jc.topRows<2>();
+  }
+}
+
+ShovelSpeed::ShovelSpeed(const Grid& grid, PlanKinematics& kin, double v_max)
+    : SampleConstraint("shovel_speed", grid, kin), v_max_(v_max) {
+  const model::Frame& f = kin.model().frame(kin.model().frameId("SHOVEL"));
+  body_ = f.body;
+  offset_ = f.p_body_frame;
+  columns_ = supportColumns(kin.model(), body_);
+}
+
+void ShovelSpeed::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo.setConstant(-nlp::kInfinity);
+  hi.setConstant(v_max_ * v_max_);
+}
+
+void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
+                                 Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const {
+  kin_.setState(x);
+  Eigen::Matrix3Xd J(3, kin_.nx()), dv(3, kin_.nx());
+  Eigen::Vector3d p, v;
+  kin_.point(body_, offset_, p, J);
+  kin_.pointVelocity(body_, offset_, xd, v, dv);
+  g[0] = v.squaredNorm();
+  if (!Gx) return;
+  Gx->row(0) = 2.0 * v.transpose() * dv;
+  Gxd->row(0) = 2.0 * v.transpose() * J;
+}
+
+}  // namespace walkex::plan

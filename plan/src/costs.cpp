@@ -1,0 +1,103 @@
+#include "walkex/plan/costs.hpp"
+
+namespace walkex::plan {
+namespace {
+
+constexpr int kX = 0, kXd = 1;  // the planner's first two sets
+
+}  // namespace
+
+TerminalPosture::TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints, double weight)
+    : CostTerm("terminal_posture"), grid_(grid), nominal_(nominal), joints_(std::move(joints)), w_(weight) {}
+
+double TerminalPosture::evaluate(const nlp::Variables& v) const {
+  const auto x = v.segment(kX).segment(grid_.intervals() * grid_.nx(), grid_.nx());
+  double f = 0.0;
+  for (int j : joints_) f += w_ * (x[j] - nominal_[j]) * (x[j] - nominal_[j]);
+  return f;
+}
+
+void TerminalPosture::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+  const int o = v.offset(kX) + grid_.intervals() * grid_.nx();
+  const auto x = v.segment(kX).segment(grid_.intervals() * grid_.nx(), grid_.nx());
+  for (int j : joints_) g[o + j] += 2.0 * w_ * (x[j] - nominal_[j]);
+}
+
+WheelSpeedDifference::WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius,
+                                           double weight)
+    : CostTerm("wheel_speed_difference"), grid_(grid), pairs_(std::move(pairs)), r_(radius), w_(weight) {}
+
+double WheelSpeedDifference::evaluate(const nlp::Variables& v) const {
+  const auto xd = v.segment(kXd);
+  double f = 0.0;
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (const auto& p : pairs_) {
+      const double a = r_ * xd[k * grid_.nx() + p[0]], b = r_ * xd[k * grid_.nx() + p[1]];
+      f += w_ * std::pow(a * a - b * b, 2);
+    }
+  return f;
+}
+
+void WheelSpeedDifference::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+  const auto xd = v.segment(kXd);
+  const int o = v.offset(kXd);
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (const auto& p : pairs_) {
+      const int ia = k * grid_.nx() + p[0], ib = k * grid_.nx() + p[1];
+      const double a = r_ * xd[ia], b = r_ * xd[ib], d = a * a - b * b;
+      g[o + ia] += w_ * 2.0 * d * 2.0 * a * r_;
+      g[o + ib] -= w_ * 2.0 * d * 2.0 * b * r_;
+    }
+}
+
+Smoothness::Smoothness(const Grid& grid, Eigen::VectorXd weights) : CostTerm("smoothness"), grid_(grid), w_(std::move(weights)) {}
+
+double Smoothness::evaluate(const nlp::Variables& v) const {
+  const auto x = v.segment(kX), xd = v.segment(kXd);
+  const int nx = grid_.nx();
+  const double h = grid_.dt();
+  double f = 0.0;
+  for (int k = 0; k < grid_.intervals(); ++k) {
+    const Eigen::ArrayXd d = x.segment((k + 1) * nx, nx) - x.segment(k * nx, nx);
+    const Eigen::ArrayXd v0 = xd.segment(k * nx, nx), v1 = xd.segment((k + 1) * nx, nx);
+    const Eigen::ArrayXd e = 12.0 * d.square() / (h * h * h) - 12.0 * d * (v0 + v1) / (h * h) + 4.0 * (v0 * v0 + v0 * v1 + v1 * v1) / h;
+    f += (w_.array() * e).sum();
+  }
+  return f;
+}
+
+void Smoothness::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+  const auto x = v.segment(kX), xd = v.segment(kXd);
+  const int nx = grid_.nx(), ox = v.offset(kX), ov = v.offset(kXd);
+  const double h = grid_.dt();
+  for (int k = 0; k < grid_.intervals(); ++k) {
+    const Eigen::ArrayXd d = x.segment((k + 1) * nx, nx) - x.segment(k * nx, nx);
+    const Eigen::ArrayXd v0 = xd.segment(k * nx, nx), v1 = xd.segment((k + 1) * nx, nx);
+    const Eigen::ArrayXd w = w_.array();
+    const Eigen::ArrayXd gd = w * (24.0 * d / (h * h * h) - 12.0 * (v0 + v1) / (h * h));
+    g.segment(ox + (k + 1) * nx, nx) += gd.matrix();
+    g.segment(ox + k * nx, nx) -= gd.matrix();
+    g.segment(ov + k * nx, nx) += (w * (-12.0 * d / (h * h) + 4.0 * (2.0 * v0 + v1) / h)).matrix();
+    g.segment(ov + (k + 1) * nx, nx) += (w * (-12.0 * d / (h * h) + 4.0 * (v0 + 2.0 * v1) / h)).matrix();
+  }
+}
+
+ArmEffort::ArmEffort(const Grid& grid, std::vector<int> joints, double weight)
+    : CostTerm("arm_effort"), grid_(grid), joints_(std::move(joints)), w_(weight) {}
+
+double ArmEffort::evaluate(const nlp::Variables& v) const {
+  const auto xd = v.segment(kXd);
+  double f = 0.0;
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (int j : joints_) f += w_ * std::pow(xd[k * grid_.nx() + j], 2) * grid_.dt();
+  return f;
+}
+
+void ArmEffort::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+  const auto xd = v.segment(kXd);
+  const int o = v.offset(kXd);
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (int j : joints_) g[o + k * grid_.nx() + j] += 2.0 * w_ * xd[k * grid_.nx() + j] * grid_.dt();
+}
+
+}  // namespace walkex::plan

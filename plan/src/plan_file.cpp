@@ -1,0 +1,131 @@
+#include "walkex/plan/plan_file.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace walkex::plan {
+namespace {
+
+std::vector<std::string> header(const model::Model& model) {
+  std::vector<std::string> h = {"t", "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
+  for (const model::Joint& j : model.joints()) h.push_back("q_" + j.name);
+  for (const char* n : {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"}) h.push_back(n);
+  for (const model::Joint& j : model.joints()) h.push_back("u_" + j.name);
+  for (const char* l : interface::kLegNames) {
+    for (const char* a : {"x", "y", "z"}) h.push_back(std::string("wheel_") + l + "_" + a);
+    for (const char* a : {"vx", "vy", "vz"}) h.push_back(std::string("wheel_") + l + "_" + a);
+    h.push_back(std::string("stance_") + l);
+  }
+  for (const char* n : {"shovel_x", "shovel_y", "shovel_z", "shovel_qx", "shovel_qy", "shovel_qz", "shovel_qw", "shovel_vx",
+                        "shovel_vy", "shovel_vz", "shovel_wx", "shovel_wy", "shovel_wz"})
+    h.push_back(n);
+  return h;
+}
+
+}  // namespace
+
+void writePlanCsv(const std::string& path, const model::Model& model, const interface::Reference& ref) {
+  std::ostringstream os;
+  const auto h = header(model);
+  for (size_t i = 0; i < h.size(); ++i) os << (i ? "," : "") << h[i];
+  os << "\n";
+  char buf[32];
+  const auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.9g", v);
+    os << buf;
+  };
+  for (const interface::ReferencePoint& p : ref.points()) {
+    std::snprintf(buf, sizeof buf, "%.6f", p.t);
+    os << buf;
+    for (int i = 0; i < 7; ++i) put(p.q[i]);
+    for (const model::Joint& j : model.joints()) put(p.q[j.q_index]);
+    for (int i = 0; i < 6; ++i) put(p.u[i]);
+    for (const model::Joint& j : model.joints()) put(p.u[j.u_index]);
+    for (int l = 0; l < interface::kLegs; ++l) {
+      for (int a = 0; a < 3; ++a) put(p.wheel_position[l][a]);
+      for (int a = 0; a < 3; ++a) put(p.wheel_velocity[l][a]);
+      put(p.stance[l] ? 1.0 : 0.0);
+    }
+    for (int a = 0; a < 3; ++a) put(p.shovel_position[a]);
+    put(p.shovel_orientation.x());
+    put(p.shovel_orientation.y());
+    put(p.shovel_orientation.z());
+    put(p.shovel_orientation.w());
+    for (int a = 0; a < 6; ++a) put(p.shovel_twist[a]);
+    os << "\n";
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << os.str();
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+interface::Reference readPlanCsv(const std::string& path, const model::Model& model) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  std::getline(in, line);
+  const auto h = header(model);
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    for (size_t i = 0; i < h.size(); ++i) {
+      if (!std::getline(ss, cell, ',') || cell != h[i])
+        throw std::runtime_error(path + ":1: column " + std::to_string(i + 1) + ": expected '" + h[i] + "', got '" + cell +
+                                 "' (a plan for another model?)");
+    }
+  }
+  std::vector<interface::ReferencePoint> pts;
+  double t0 = 0.0, dt = 0.01;
+  int row = 1;
+  std::vector<double> v(h.size());
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    std::string cell;
+    for (size_t i = 0; i < h.size(); ++i) {
+      if (!std::getline(ss, cell, ','))
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": column " + std::to_string(i + 1) + " (" + h[i] + "): missing");
+      try {
+        size_t used = 0;
+        v[i] = std::stod(cell, &used);
+        if (used != cell.size()) throw std::invalid_argument(cell);
+      } catch (const std::exception&) {
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": column " + std::to_string(i + 1) + " (" + h[i] +
+                                 "): expected a number, got '" + cell + "'");
+      }
+    }
+    interface::ReferencePoint p(model);
+    size_t k = 0;
+    p.t = v[k++];
+    for (int i = 0; i < 7; ++i) p.q[i] = v[k++];
+    for (const model::Joint& j : model.joints()) p.q[j.q_index] = v[k++];
+    for (int i = 0; i < 6; ++i) p.u[i] = v[k++];
+    for (const model::Joint& j : model.joints()) p.u[j.u_index] = v[k++];
+    for (int l = 0; l < interface::kLegs; ++l) {
+      for (int a = 0; a < 3; ++a) p.wheel_position[l][a] = v[k++];
+      for (int a = 0; a < 3; ++a) p.wheel_velocity[l][a] = v[k++];
+      p.stance[l] = v[k++] > 0.5;
+    }
+    for (int a = 0; a < 3; ++a) p.shovel_position[a] = v[k++];
+    p.shovel_orientation = Eigen::Quaterniond(v[k + 3], v[k], v[k + 1], v[k + 2]);
+    k += 4;
+    for (int a = 0; a < 6; ++a) p.shovel_twist[a] = v[k++];
+    if (pts.empty()) t0 = p.t;
+    if (pts.size() == 1) dt = p.t - t0;
+    pts.push_back(p);
+  }
+  if (pts.empty()) throw std::runtime_error(path + ": no samples");
+  if (pts.size() > 1 && !(dt > 0)) throw std::runtime_error(path + ":3: t: expected increasing times");
+  return interface::Reference(t0, dt, std::move(pts));
+}
+
+}  // namespace walkex::plan

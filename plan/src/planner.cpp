@@ -1,0 +1,206 @@
+#include "walkex/plan/planner.hpp"
+
+#include <cmath>
+#include <memory>
+
+#include "walkex/model/kinematics.hpp"
+#include "walkex/plan/collocation.hpp"
+#include "walkex/plan/constraints.hpp"
+#include "walkex/plan/costs.hpp"
+#include "walkex/plan/plan_kinematics.hpp"
+
+namespace walkex::plan {
+namespace {
+
+/// The problem and what its components refer to (stable addresses).
+struct Built {
+  std::unique_ptr<PlanKinematics> kin;
+  std::unique_ptr<Grid> grid;
+  std::unique_ptr<LegFrames> legs;
+  nlp::Problem problem;
+};
+
+bool isLegJoint(const std::string& name) {
+  for (const char* l : interface::kLegNames)
+    if (name.rfind(l, 0) == 0) return true;
+  return false;
+}
+
+std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
+                                  const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, double duration,
+                                  const Plan* warm) {
+  auto b = std::make_unique<Built>();
+  b->kin = std::make_unique<PlanKinematics>(model);
+  PlanKinematics& kin = *b->kin;
+  const int nx = kin.nx();
+  b->grid = std::make_unique<Grid>(intervals, duration, nx, cfg.points_per_interval);
+  const Grid& grid = *b->grid;
+  b->legs = std::make_unique<LegFrames>(model);
+  const LegFrames& legs = *b->legs;
+  const int nodes = grid.nodes();
+
+  const Eigen::VectorXd x0 = kin.planCoordinates(q_start);
+  const double yaw_goal = x0[5] + std::remainder(goal.yaw - x0[5], 2.0 * M_PI);
+  nlp::VariableSet X("x", nodes * nx), XD("xd", nodes * nx);
+  for (int k = 0; k < nodes; ++k) {
+    const auto xs = X.values.segment(k * nx, nx);
+    (void)xs;
+    const int o = k * nx;
+    for (const model::Joint& j : model.joints()) {
+      const int i = j.u_index;
+      if (!j.continuous) {
+        X.lower[o + i] = j.limits.lower;
+        X.upper[o + i] = j.limits.upper;
+      }
+      XD.lower[o + i] = -j.limits.velocity;
+      XD.upper[o + i] = j.limits.velocity;
+    }
+    for (int i = 3; i < 5; ++i) {
+      X.lower[o + i] = -cfg.base_roll_pitch_max;
+      X.upper[o + i] = cfg.base_roll_pitch_max;
+    }
+    for (int i = 0; i < 3; ++i) XD.lower[o + i] = -2.0, XD.upper[o + i] = 2.0;
+    for (int i = 3; i < 6; ++i) XD.lower[o + i] = -cfg.base_angular_rate_max, XD.upper[o + i] = cfg.base_angular_rate_max;
+  }
+  // Start: where the machine stands, at rest. Goal: the base pose, at rest.
+  X.lower.head(nx) = X.upper.head(nx) = x0;
+  XD.lower.head(nx).setZero();
+  XD.upper.head(nx).setZero();
+  const int last = (nodes - 1) * nx;
+  X.lower[last + 0] = X.upper[last + 0] = goal.x;
+  X.lower[last + 1] = X.upper[last + 1] = goal.y;
+  X.lower[last + 5] = X.upper[last + 5] = yaw_goal;
+  XD.lower.segment(last, nx).setZero();
+  XD.upper.segment(last, nx).setZero();
+
+  // First guess: the base on the straight line (smoothstep in time), the joints where they are,
+  // the wheels turning with the distance covered.
+  if (warm && warm->x.cols() == nodes && warm->x.rows() == nx) {
+    for (int k = 0; k < nodes; ++k) {
+      X.values.segment(k * nx, nx) = warm->x.col(k);
+      XD.values.segment(k * nx, nx) = warm->xd.col(k);
+    }
+  } else {
+    const Eigen::Vector3d delta(goal.x - x0[0], goal.y - x0[1], yaw_goal - x0[5]);
+    const double dist = delta.head<2>().norm();
+    for (int k = 0; k < nodes; ++k) {
+      const double s = static_cast<double>(k) / (nodes - 1), h = s * s * (3 - 2 * s), hd = 6 * s * (1 - s) / duration;
+      Eigen::VectorXd x = x0, xd = Eigen::VectorXd::Zero(nx);
+      x[0] += h * delta.x(), x[1] += h * delta.y(), x[5] += h * delta.z();
+      xd[0] = hd * delta.x(), xd[1] = hd * delta.y(), xd[5] = hd * delta.z();
+      for (int l = 0; l < 4; ++l) {
+        x[legs.wheel_index[l]] += h * dist / cfg.wheel_radius;
+        xd[legs.wheel_index[l]] = hd * dist / cfg.wheel_radius;
+      }
+      X.values.segment(k * nx, nx) = x.cwiseMax(X.lower.segment(k * nx, nx)).cwiseMin(X.upper.segment(k * nx, nx));
+      XD.values.segment(k * nx, nx) = xd.cwiseMax(XD.lower.segment(k * nx, nx)).cwiseMin(XD.upper.segment(k * nx, nx));
+    }
+  }
+  b->problem.addVariables(std::move(X));
+  b->problem.addVariables(std::move(XD));
+
+  // Each wheel keeps the ground offset it starts with (tyre deflection, sinkage).
+  std::array<double, 4> offset{};
+  kin.setState(x0);
+  {
+    Eigen::Matrix3Xd J(3, nx);
+    Eigen::Vector3d p;
+    for (int l = 0; l < 4; ++l) {
+      kin.point(legs.hub_body[l], legs.hub_offset[l], p, J);
+      offset[l] = p.z() - cfg.wheel_radius - map.height(p.x(), p.y());
+    }
+  }
+  b->problem.addConstraints(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset));
+  b->problem.addConstraints(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius));
+  b->problem.addConstraints(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin));
+  b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
+
+  const Eigen::VectorXd nominal = kin.planCoordinates(model.nominalConfiguration());
+  std::vector<int> posture, arm;
+  Eigen::VectorXd smooth = Eigen::VectorXd::Constant(nx, cfg.w_smoothness_joints);
+  smooth.head<3>().setConstant(cfg.w_smoothness_base);
+  smooth.segment<3>(3).setConstant(cfg.w_smoothness_base_rotation);  // turning the base costs more than crabbing
+  for (const model::Joint& j : model.joints()) {
+    if (j.continuous && j.name.ends_with("_WHEEL")) {
+      smooth[j.u_index] = cfg.w_smoothness_wheels;
+      continue;
+    }
+    posture.push_back(j.u_index);
+    if (!isLegJoint(j.name)) arm.push_back(j.u_index);
+  }
+  b->problem.addCost(std::make_unique<TerminalPosture>(grid, nominal, posture, cfg.w_terminal_posture));
+  b->problem.addCost(std::make_unique<WheelSpeedDifference>(
+      grid, std::vector<std::array<int, 2>>{{legs.wheel_index[0], legs.wheel_index[1]}, {legs.wheel_index[2], legs.wheel_index[3]}},
+      cfg.wheel_radius, cfg.w_wheel_speed_difference));
+  b->problem.addCost(std::make_unique<Smoothness>(grid, smooth));
+  b->problem.addCost(std::make_unique<ArmEffort>(grid, arm, cfg.w_arm_effort));
+  return b;
+}
+
+double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start, const DriveGoal& goal) {
+  if (goal.duration > 0.0) return goal.duration;
+  const double dist = std::hypot(goal.x - q_start[0], goal.y - q_start[1]);
+  return std::max(cfg.min_duration, 1.5 * dist / cfg.drive_speed);  // room to speed up and slow down
+}
+
+}  // namespace
+
+Planner::Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config)
+    : model_(model), map_(map), cfg_(std::move(config)) {}
+
+Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt, const Plan* warm) const {
+  const double duration = driveDuration(cfg_, q_start, goal);
+  const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
+  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, duration, warm);
+  Plan plan;
+  plan.report = nlp::solve(b->problem, cfg_.ipopt);
+  plan.duration = duration;
+  plan.intervals = intervals;
+  const int nx = b->kin->nx(), nodes = b->grid->nodes();
+  const Eigen::VectorXd& X = b->problem.variableSets()[0].values;
+  const Eigen::VectorXd& XD = b->problem.variableSets()[1].values;
+  Eigen::VectorXd all(X.size() + XD.size());
+  all << X, XD;
+  plan.costs = b->problem.costBreakdown(all.data());
+  plan.x = Eigen::Map<const Eigen::MatrixXd>(X.data(), nx, nodes);
+  plan.xd = Eigen::Map<const Eigen::MatrixXd>(XD.data(), nx, nodes);
+
+  // The spline at the control rate, and what follows from it.
+  const int n = static_cast<int>(std::floor(duration / control_dt + 1e-9)) + 1;
+  std::vector<interface::ReferencePoint> pts(n, interface::ReferencePoint(model_));
+  model::Data data(model_);
+  Eigen::VectorXd x(nx), xd(nx);
+  const int shovel = model_.frameId("SHOVEL");
+  std::array<int, 4> hubs{};
+  for (int l = 0; l < 4; ++l) hubs[l] = model_.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+  for (int i = 0; i < n; ++i) {
+    const double t = std::min(duration, i * control_dt);
+    b->grid->evaluate(b->grid->at(t), X, XD, x, xd);
+    interface::ReferencePoint& p = pts[i];
+    p.q = b->kin->modelConfiguration(x);
+    p.u = b->kin->modelVelocity(x, xd);
+    model::forwardKinematics(model_, data, p.q, p.u);
+    for (int l = 0; l < 4; ++l) {
+      const model::Vector6d v = model::frameVelocity(model_, data, hubs[l], model::ReferenceFrame::kWorldAligned);
+      const Eigen::Vector3d d(0.0, 0.0, -cfg_.wheel_radius);
+      p.wheel_position[l] = data.p_frame[hubs[l]] + d;
+      p.wheel_velocity[l] = v.head<3>() + v.tail<3>().cross(d);
+      p.stance[l] = true;
+    }
+    p.shovel_position = data.p_frame[shovel];
+    p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
+    p.shovel_twist = model::frameVelocity(model_, data, shovel, model::ReferenceFrame::kWorldAligned);
+  }
+  plan.reference = interface::Reference(0.0, control_dt, std::move(pts));
+  return plan;
+}
+
+nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const {
+  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
+  // Off the start guess's special values (zero rates at the ends are exact), so every entry counts.
+  nlp::IpoptOptions o = cfg_.ipopt;
+  o.derivative_test = true;
+  return nlp::solve(b->problem, o);
+}
+
+}  // namespace walkex::plan

@@ -1,0 +1,78 @@
+#include <cmath>
+
+#include "walkex/model/detail/yaml_read.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/plan/planner.hpp"
+
+namespace walkex::plan {
+
+PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src) {
+  namespace yaml = model::yaml;
+  const YAML::Node root = yaml::loadDocument(text, src);
+  if (!root.IsMap()) model::throwModelError(src, 0, "document", "expected a map with transcription, machine, limits, weights, ipopt");
+  yaml::onlyKeys(root, src, "", {"transcription", "machine", "limits", "weights", "ipopt"});
+  PlannerConfig c;
+  c.source = src;
+  const YAML::Node t = yaml::requireMap(root, "transcription", src, "transcription");
+  yaml::onlyKeys(t, src, "transcription", {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s"});
+  c.intervals_per_s = yaml::readNumberIn(t["intervals_per_s"], src, "transcription.intervals_per_s", 0.1, 100.0);
+  const double ppi = yaml::readNumberIn(t["points_per_interval"], src, "transcription.points_per_interval", 1, 20);
+  if (ppi != std::floor(ppi)) model::throwModelError(src, yaml::lineOf(t["points_per_interval"]), "transcription.points_per_interval", "expected a whole number");
+  c.points_per_interval = static_cast<int>(ppi);
+  c.drive_speed = yaml::readNumberIn(t["drive_speed_mps"], src, "transcription.drive_speed_mps", 0.01, 10.0);
+  c.min_duration = yaml::readNumberIn(t["min_duration_s"], src, "transcription.min_duration_s", 0.1, 1e4);
+  const YAML::Node m = yaml::requireMap(root, "machine", src, "machine");
+  yaml::onlyKeys(m, src, "machine", {"wheel_radius_m"});
+  c.wheel_radius = yaml::readNumberIn(m["wheel_radius_m"], src, "machine.wheel_radius_m", 0.01, 10.0);
+  const YAML::Node l = yaml::requireMap(root, "limits", src, "limits");
+  yaml::onlyKeys(l, src, "limits", {"stability_margin_m", "base_roll_pitch_deg", "base_angular_rate_dps", "shovel_speed_mps"});
+  c.stability_margin = yaml::readNumberIn(l["stability_margin_m"], src, "limits.stability_margin_m", -10.0, 10.0);
+  c.base_roll_pitch_max = yaml::readNumberIn(l["base_roll_pitch_deg"], src, "limits.base_roll_pitch_deg", 0.0, 90.0) * M_PI / 180.0;
+  c.base_angular_rate_max =
+      yaml::readNumberIn(l["base_angular_rate_dps"], src, "limits.base_angular_rate_dps", 0.0, 360.0) * M_PI / 180.0;
+  c.shovel_speed_max = yaml::readNumberIn(l["shovel_speed_mps"], src, "limits.shovel_speed_mps", 0.0, 100.0);
+  const YAML::Node w = yaml::requireMap(root, "weights", src, "weights");
+  yaml::onlyKeys(w, src, "weights",
+                 {"terminal_posture", "wheel_speed_difference", "smoothness_base", "smoothness_base_rotation", "smoothness_joints", "smoothness_wheels",
+                  "arm_effort"});
+  c.w_terminal_posture = yaml::readNumberIn(w["terminal_posture"], src, "weights.terminal_posture", 0.0, 1e9);
+  c.w_wheel_speed_difference = yaml::readNumberIn(w["wheel_speed_difference"], src, "weights.wheel_speed_difference", 0.0, 1e9);
+  c.w_smoothness_base = yaml::readNumberIn(w["smoothness_base"], src, "weights.smoothness_base", 0.0, 1e9);
+  c.w_smoothness_base_rotation = yaml::readNumberIn(w["smoothness_base_rotation"], src, "weights.smoothness_base_rotation", 0.0, 1e9);
+  c.w_smoothness_joints = yaml::readNumberIn(w["smoothness_joints"], src, "weights.smoothness_joints", 0.0, 1e9);
+  c.w_smoothness_wheels = yaml::readNumberIn(w["smoothness_wheels"], src, "weights.smoothness_wheels", 0.0, 1e9);
+  c.w_arm_effort = yaml::readNumberIn(w["arm_effort"], src, "weights.arm_effort", 0.0, 1e9);
+  const YAML::Node ip = yaml::requireMap(root, "ipopt", src, "ipopt");
+  yaml::onlyKeys(ip, src, "ipopt",
+                 {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
+                  "acceptable_obj_change_tol", "mu_strategy", "linear_solver", "print_level"});
+  c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
+  c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
+  c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
+  c.ipopt.acceptable_tolerance = yaml::readNumberIn(ip["acceptable_tol"], src, "ipopt.acceptable_tol", 1e-14, 1e3);
+  c.ipopt.acceptable_constraint_tolerance =
+      yaml::readNumberIn(ip["acceptable_constr_viol_tol"], src, "ipopt.acceptable_constr_viol_tol", 1e-14, 1.0);
+  c.ipopt.acceptable_iterations = static_cast<int>(yaml::readNumberIn(ip["acceptable_iter"], src, "ipopt.acceptable_iter", 0, 1e6));
+  const auto word = [&](const char* key, std::initializer_list<const char*> allowed) {
+    const YAML::Node n = ip[key];
+    const std::string el = std::string("ipopt.") + key;
+    if (!n || !n.IsScalar()) model::throwModelError(src, yaml::lineOf(n ? n : ip), el, "expected a word");
+    for (const char* a : allowed)
+      if (n.Scalar() == a) return n.Scalar();
+    std::string list;
+    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    model::throwModelError(src, yaml::lineOf(n), el, "expected one of " + list + ", got '" + n.Scalar() + "'");
+  };
+  c.ipopt.acceptable_objective_change =
+      yaml::readNumberIn(ip["acceptable_obj_change_tol"], src, "ipopt.acceptable_obj_change_tol", 1e-14, 1e20);
+  if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
+  c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
+  c.ipopt.linear_solver = word("linear_solver", {"mumps"});  // the only one Debian's Ipopt has
+  return c;
+}
+
+PlannerConfig loadPlannerConfig(const std::string& path) { return parsePlannerConfig(model::yaml::readFileText(path), path); }
+
+std::string defaultPlannerPath() { return model::assetPath("plan/planner.yaml"); }
+
+}  // namespace walkex::plan
