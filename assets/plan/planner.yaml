@@ -8,12 +8,13 @@ machine:
   wheel_radius_m: 0.6296
 limits:
   stability_margin_m: 0.3     # CoM projection inside the support polygon by at least this
+  joint_limit_margin: 0.005   # rad (m on TELE): inside the joint limits, for the spline between its points
   base_roll_pitch_deg: 5.0    # eq. 2
   base_angular_rate_dps: 10.0 # eq. 2, on the rpy rates
   shovel_speed_mps: 0.5       # eq. 3
 weights:
   terminal_posture: 10.0      # eq. 4, per joint (rad², m²)
-  wheel_speed_difference: 1.0 # eq. 5, LF/RF and LH/RH, per node ((m/s)²)²
+  wheel_speed_difference: 10.0 # LF/RF and LH/RH: Σ (v_i − v_j)² over the grid points ((m/s)²; eq. 5 squares the speeds first, see costs.hpp)
   smoothness_base: 1.0        # acceleration energy ∫ ẍ² dt of the base position
   smoothness_base_rotation: 10.0  # … of roll, pitch, yaw
   smoothness_joints: 0.1

@@ -62,7 +62,7 @@ void Grid::evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& X,
 
 void SampleConstraint::bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
   const int r = rowsPerSample();
-  for (size_t s = 0; s < grid_.samples().size(); ++s) rowBounds(lower.segment(s * r, r), upper.segment(s * r, r));
+  for (size_t s = 0; s < grid_.samples().size(); ++s) rowBounds(grid_.samples()[s], lower.segment(s * r, r), upper.segment(s * r, r));
 }
 
 void SampleConstraint::rowColumns(int, std::vector<int>& columns) const {

@@ -42,7 +42,7 @@ WheelContact::WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrame
                            double radius, std::array<double, 4> offset)
     : SampleConstraint("wheel_contact", grid, kin), legs_(legs), map_(map), radius_(radius), offset_(offset) {}
 
-void WheelContact::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void WheelContact::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
   for (int l = 0; l < 4; ++l) lo[l] = hi[l] = offset_[l];
 }
 
@@ -62,7 +62,7 @@ void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
 WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius)
     : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius) {}
 
-void WheelRolling::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void WheelRolling::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
   lo.setZero();
   hi.setZero();
 }
@@ -99,7 +99,7 @@ void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
 SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin)
     : SampleConstraint("support_polygon", grid, kin), legs_(legs), margin_(margin) {}
 
-void SupportPolygon::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void SupportPolygon::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
   lo.setConstant(margin_);
   hi.setConstant(nlp::kInfinity);
 }
@@ -131,6 +131,33 @@ void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::Vecto
   }
 }
 
+JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start)
+    : SampleConstraint("joint_limits", grid, kin) {
+  for (const model::Joint& j : kin.model().joints()) {
+    if (j.continuous) continue;
+    index_.push_back(j.u_index);
+    lower_.push_back(j.limits.lower + margin);
+    upper_.push_back(j.limits.upper - margin);
+    start_.push_back(x_start[j.u_index]);
+  }
+}
+
+void JointLimitsAlong::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  const bool start = s.node && s.k == 0 && s.t == 0.0;  // where the machine stands: as it stands
+  for (size_t i = 0; i < index_.size(); ++i) {
+    lo[i] = start ? std::min(lower_[i], start_[i]) : lower_[i];
+    hi[i] = start ? std::max(upper_[i], start_[i]) : upper_[i];
+  }
+}
+
+void JointLimitsAlong::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                      Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+  for (size_t i = 0; i < index_.size(); ++i) {
+    g[i] = x[index_[i]];
+    if (Gx) (*Gx)(i, index_[i]) = 1.0;
+  }
+}
+
 ShovelSpeed::ShovelSpeed(const Grid& grid, PlanKinematics& kin, double v_max)
     : SampleConstraint("shovel_speed", grid, kin), v_max_(v_max) {
   const model::Frame& f = kin.model().frame(kin.model().frameId("SHOVEL"));
@@ -139,7 +166,7 @@ ShovelSpeed::ShovelSpeed(const Grid& grid, PlanKinematics& kin, double v_max)
   columns_ = supportColumns(kin.model(), body_);
 }
 
-void ShovelSpeed::rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void ShovelSpeed::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
   lo.setConstant(-nlp::kInfinity);
   hi.setConstant(v_max_ * v_max_);
 }

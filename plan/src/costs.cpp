@@ -28,26 +28,35 @@ WheelSpeedDifference::WheelSpeedDifference(const Grid& grid, std::vector<std::ar
     : CostTerm("wheel_speed_difference"), grid_(grid), pairs_(std::move(pairs)), r_(radius), w_(weight) {}
 
 double WheelSpeedDifference::evaluate(const nlp::Variables& v) const {
-  const auto xd = v.segment(kXd);
+  const auto x = v.segment(kX), xd = v.segment(kXd);
+  const int nx = grid_.nx();
   double f = 0.0;
-  for (int k = 0; k < grid_.nodes(); ++k)
+  for (const Sample& s : grid_.samples()) {
+    const double* vec[4] = {x.data() + s.k * nx, xd.data() + s.k * nx, x.data() + (s.k + 1) * nx, xd.data() + (s.k + 1) * nx};
     for (const auto& p : pairs_) {
-      const double a = r_ * xd[k * grid_.nx() + p[0]], b = r_ * xd[k * grid_.nx() + p[1]];
-      f += w_ * std::pow(a * a - b * b, 2);
+      double d = 0.0;
+      for (int b = 0; b < 4; ++b) d += s.d[b] * (vec[b][p[0]] - vec[b][p[1]]);
+      f += w_ * r_ * r_ * d * d;
     }
+  }
   return f;
 }
 
 void WheelSpeedDifference::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
-  const auto xd = v.segment(kXd);
-  const int o = v.offset(kXd);
-  for (int k = 0; k < grid_.nodes(); ++k)
+  const auto x = v.segment(kX), xd = v.segment(kXd);
+  const int nx = grid_.nx();
+  for (const Sample& s : grid_.samples()) {
+    const double* vec[4] = {x.data() + s.k * nx, xd.data() + s.k * nx, x.data() + (s.k + 1) * nx, xd.data() + (s.k + 1) * nx};
+    const int off[4] = {v.offset(kX) + s.k * nx, v.offset(kXd) + s.k * nx, v.offset(kX) + (s.k + 1) * nx, v.offset(kXd) + (s.k + 1) * nx};
     for (const auto& p : pairs_) {
-      const int ia = k * grid_.nx() + p[0], ib = k * grid_.nx() + p[1];
-      const double a = r_ * xd[ia], b = r_ * xd[ib], d = a * a - b * b;
-      g[o + ia] += w_ * 2.0 * d * 2.0 * a * r_;
-      g[o + ib] -= w_ * 2.0 * d * 2.0 * b * r_;
+      double d = 0.0;
+      for (int b = 0; b < 4; ++b) d += s.d[b] * (vec[b][p[0]] - vec[b][p[1]]);
+      for (int b = 0; b < 4; ++b) {
+        g[off[b] + p[0]] += 2.0 * w_ * r_ * r_ * d * s.d[b];
+        g[off[b] + p[1]] -= 2.0 * w_ * r_ * r_ * d * s.d[b];
+      }
     }
+  }
 }
 
 Smoothness::Smoothness(const Grid& grid, Eigen::VectorXd weights) : CostTerm("smoothness"), grid_(grid), w_(std::move(weights)) {}

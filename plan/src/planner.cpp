@@ -48,9 +48,9 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
     const int o = k * nx;
     for (const model::Joint& j : model.joints()) {
       const int i = j.u_index;
-      if (!j.continuous) {
-        X.lower[o + i] = j.limits.lower;
-        X.upper[o + i] = j.limits.upper;
+      if (!j.continuous) {  // inside by the margin (the start node is fixed below)
+        X.lower[o + i] = j.limits.lower + cfg.joint_limit_margin;
+        X.upper[o + i] = j.limits.upper - cfg.joint_limit_margin;
       }
       XD.lower[o + i] = -j.limits.velocity;
       XD.upper[o + i] = j.limits.velocity;
@@ -114,6 +114,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   b->problem.addConstraints(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius));
   b->problem.addConstraints(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin));
   b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
+  b->problem.addConstraints(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0));
 
   const Eigen::VectorXd nominal = kin.planCoordinates(model.nominalConfiguration());
   std::vector<int> posture, arm;

@@ -25,7 +25,9 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   yaml::onlyKeys(m, src, "machine", {"wheel_radius_m"});
   c.wheel_radius = yaml::readNumberIn(m["wheel_radius_m"], src, "machine.wheel_radius_m", 0.01, 10.0);
   const YAML::Node l = yaml::requireMap(root, "limits", src, "limits");
-  yaml::onlyKeys(l, src, "limits", {"stability_margin_m", "base_roll_pitch_deg", "base_angular_rate_dps", "shovel_speed_mps"});
+  yaml::onlyKeys(l, src, "limits",
+                 {"stability_margin_m", "joint_limit_margin", "base_roll_pitch_deg", "base_angular_rate_dps", "shovel_speed_mps"});
+  c.joint_limit_margin = yaml::readNumberIn(l["joint_limit_margin"], src, "limits.joint_limit_margin", 0.0, 0.5);
   c.stability_margin = yaml::readNumberIn(l["stability_margin_m"], src, "limits.stability_margin_m", -10.0, 10.0);
   c.base_roll_pitch_max = yaml::readNumberIn(l["base_roll_pitch_deg"], src, "limits.base_roll_pitch_deg", 0.0, 90.0) * M_PI / 180.0;
   c.base_angular_rate_max =

@@ -77,6 +77,81 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   }
   EXPECT_TRUE(positive == 0 || positive == 4) << positive;
   EXPECT_EQ(large, 4);
+
+  // Joint limits at every control sample; the end posture near nominal; the goal's heading.
+  for (const auto& p : pts)
+    for (const model::Joint& j : m.joints()) {
+      if (j.continuous) continue;
+      EXPECT_GE(p.q[j.q_index], j.limits.lower - 1e-6) << j.name << " at " << p.t;
+      EXPECT_LE(p.q[j.q_index], j.limits.upper + 1e-6) << j.name << " at " << p.t;
+    }
+  for (const model::Joint& j : m.joints()) {
+    if (j.continuous) continue;
+    EXPECT_NEAR(qN[j.q_index], m.nominalConfiguration()[j.q_index], 0.1) << j.name;
+  }
+  const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
+  EXPECT_LT(std::abs(std::atan2(RN(1, 0), RN(0, 0)) - goal.yaw), 1.0 * M_PI / 180.0);
+}
+
+/// The CoM's distance inside the hubs' support polygon (LF → LH → RH → RF), at q.
+double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q) {
+  model::Data data(m);
+  model::forwardKinematics(m, data, q);
+  Eigen::Vector2d p[4];
+  const char* order[4] = {"LF", "LH", "RH", "RF"};
+  for (int k = 0; k < 4; ++k) p[k] = data.p_frame[m.frameId(std::string(order[k]) + "_WHEEL_CENTER")].head<2>();
+  double mass = 0.0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
+    c += m.body(b).mass * (data.p_world[b] + data.R_world[b] * m.body(b).com).head<2>();
+    mass += m.body(b).mass;
+  }
+  c /= mass;
+  double margin = 1e9;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = p[k], d = (p[(k + 1) % 4] - a).normalized();
+    margin = std::min(margin, d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x()));
+  }
+  return margin;
+}
+
+TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
+  // A tight margin makes the constraint bite: the CoM must stay that far inside all along.
+  PlannerConfig cfg = fx().config;
+  cfg.stability_margin = 1.2;
+  Planner planner(fx().model, fx().terrain.map, cfg);
+  const Eigen::VectorXd q0 = fx().start();
+  const Plan plan = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
+  ASSERT_TRUE(plan.report.success) << plan.report.status;
+  double worst = 1e9;
+  for (const auto& p : plan.reference.points()) worst = std::min(worst, stabilityMargin(fx().model, p.q));
+  RecordProperty("stability_margin_min_m", std::to_string(worst));
+  EXPECT_GE(worst, cfg.stability_margin - 1e-3);
+}
+
+double maxPairSpeedDifference(const model::Model& m, const Plan& plan) {
+  const auto rate = [&](const interface::ReferencePoint& p, const char* leg) {
+    return p.u[m.joint(m.jointId(std::string(leg) + "_WHEEL")).u_index];
+  };
+  double worst = 0.0;
+  for (const auto& p : plan.reference.points())
+    worst = std::max({worst, std::abs(rate(p, "LF") - rate(p, "RF")), std::abs(rate(p, "LH") - rate(p, "RH"))});
+  return worst * fx().config.wheel_radius;
+}
+
+TEST(Planner, WheelSpeedDifferenceCostCutsThePairsDifferenceFiveFold) {
+  // Fig. 2 of the paper: without the cost the paired wheels run at very different speeds.
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  PlannerConfig off = fx().config;
+  off.w_wheel_speed_difference = 0.0;
+  const Plan with = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
+  const Plan without = Planner(fx().model, fx().terrain.map, off).drive(q0, goal);
+  ASSERT_TRUE(with.report.success && without.report.success);
+  const double a = maxPairSpeedDifference(fx().model, with), b = maxPairSpeedDifference(fx().model, without);
+  RecordProperty("max_pair_difference_with_mps", std::to_string(a));
+  RecordProperty("max_pair_difference_without_mps", std::to_string(b));
+  EXPECT_GE(b, 5.0 * a) << "with " << a << " m/s, without " << b << " m/s";
 }
 
 }  // namespace

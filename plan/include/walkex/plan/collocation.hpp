@@ -62,7 +62,7 @@ class SampleConstraint : public nlp::ConstraintSet {
   /// The coordinates (x indices) row `row` depends on — from the kinematic tree, not from values;
   /// the same for x and ẋ. Default: all of them.
   virtual void rowColumns(int row, std::vector<int>& columns) const;
-  virtual void rowBounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const = 0;
+  virtual void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const = 0;
   /// g at (x, ẋ); when Gx is not null also ∂g/∂x and ∂g/∂ẋ (rows × n_x each, zeroed by the caller).
   virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
                               Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;

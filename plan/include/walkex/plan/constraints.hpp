@@ -32,7 +32,7 @@ class WheelContact : public SampleConstraint {
  protected:
   int rowsPerSample() const override { return 4; }
   void rowColumns(int row, std::vector<int>& columns) const override { columns = legs_.columns[row]; }
-  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
@@ -52,7 +52,7 @@ class WheelRolling : public SampleConstraint {
  protected:
   int rowsPerSample() const override { return 8; }
   void rowColumns(int row, std::vector<int>& columns) const override { columns = legs_.columns[row / 2]; }
-  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
@@ -69,13 +69,33 @@ class SupportPolygon : public SampleConstraint {
 
  protected:
   int rowsPerSample() const override { return 4; }
-  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
  private:
   const LegFrames& legs_;
   double margin_;
+};
+
+/// Joint position limits along the spline (the variable bounds hold them at the nodes only; the
+/// cubic can overshoot between them).
+class JointLimitsAlong : public SampleConstraint {
+ public:
+  /// Inside the limits by `margin` everywhere but at the start (where the machine stands as it
+  /// stands: a joint resting on its limit is moved off it over the first interval).
+  JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start);
+
+ protected:
+  int rowsPerSample() const override { return static_cast<int>(index_.size()); }
+  void rowColumns(int row, std::vector<int>& columns) const override { columns.assign(1, index_[row]); }
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  std::vector<int> index_;
+  std::vector<double> lower_, upper_, start_;
 };
 
 /// End-effector speed (eq. 3): |v_SHOVEL|² ≤ v_max².
@@ -86,7 +106,7 @@ class ShovelSpeed : public SampleConstraint {
  protected:
   int rowsPerSample() const override { return 1; }
   void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
-  void rowBounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 

@@ -23,7 +23,12 @@ class TerminalPosture : public nlp::CostTerm {
   double w_;
 };
 
-/// Wheel speed difference (eq. 5) for the pairs LF/RF and LH/RH: Σ_nodes (v_i² − v_j²)², v = r ω.
+/// Wheel speed difference for the pairs LF/RF and LH/RH: Σ_samples (v_i − v_j)², v = r ω, over
+/// the grid's nodes and interior points (the spline's rates there).
+/// Eq. 5 of the paper squares the speeds first, (v_i² − v_j²)²: near standstill — at the start
+/// and end of a maneuver, where the pairs differ most — that is (v_i + v_j)² ≈ 0.04 (m/s)² times
+/// weaker than at cruise, and it did not cut the largest difference measurably (0.20 → 0.19 m/s
+/// at weight 1, 0.15 at 100). The plain difference does what the cost is for.
 class WheelSpeedDifference : public nlp::CostTerm {
  public:
   WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius, double weight);

@@ -24,10 +24,11 @@ struct PlannerConfig {
   double min_duration = 4.0;        ///< s
   double wheel_radius = 0.6296;     ///< m
   double stability_margin = 0.3;    ///< m, inside the support polygon
+  double joint_limit_margin = 0.005;  ///< rad (m): the plan keeps this far inside the joint limits (the cubic overshoots between points)
   double base_roll_pitch_max = 5.0 * M_PI / 180.0;   ///< rad, eq. 2
   double base_angular_rate_max = 10.0 * M_PI / 180.0;  ///< rad/s, eq. 2 (on the rpy rates)
   double shovel_speed_max = 0.5;    ///< m/s, eq. 3
-  double w_terminal_posture = 10.0, w_wheel_speed_difference = 1.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
+  double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
          w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0;
   nlp::IpoptOptions ipopt;
 };
