@@ -5,6 +5,7 @@ add_executable(walkex_bench
   estimation_bench.cpp
   hqp_bench.cpp
   model_bench.cpp
+  plan_bench.cpp
   twin_bench.cpp
 )
-target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control walkex::terrain walkex::twin benchmark::benchmark_main)
+target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control walkex::terrain walkex::twin walkex::plan benchmark::benchmark_main)

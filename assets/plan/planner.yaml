@@ -20,6 +20,7 @@ weights:
   smoothness_joints: 0.1
   smoothness_wheels: 0.01
   arm_effort: 1.0             # Σ (arm joint rate)² dt
+  base_attitude: 100.0        # Σ (roll² + pitch²) dt: a level base unless something asks otherwise
 ipopt:
   tol: 1.0e-4
   constr_viol_tol: 1.0e-6

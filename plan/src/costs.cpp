@@ -91,6 +91,23 @@ void Smoothness::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd
   }
 }
 
+BaseAttitude::BaseAttitude(const Grid& grid, double weight) : CostTerm("base_attitude"), grid_(grid), w_(weight) {}
+
+double BaseAttitude::evaluate(const nlp::Variables& v) const {
+  const auto x = v.segment(kX);
+  double f = 0.0;
+  for (int k = 0; k < grid_.nodes(); ++k)
+    f += w_ * (std::pow(x[k * grid_.nx() + 3], 2) + std::pow(x[k * grid_.nx() + 4], 2)) * grid_.dt();
+  return f;
+}
+
+void BaseAttitude::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+  const auto x = v.segment(kX);
+  const int o = v.offset(kX);
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (int i = 3; i < 5; ++i) g[o + k * grid_.nx() + i] += 2.0 * w_ * x[k * grid_.nx() + i] * grid_.dt();
+}
+
 ArmEffort::ArmEffort(const Grid& grid, std::vector<int> joints, double weight)
     : CostTerm("arm_effort"), grid_(grid), joints_(std::move(joints)), w_(weight) {}
 

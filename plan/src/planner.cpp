@@ -135,6 +135,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       cfg.wheel_radius, cfg.w_wheel_speed_difference));
   b->problem.addCost(std::make_unique<Smoothness>(grid, smooth));
   b->problem.addCost(std::make_unique<ArmEffort>(grid, arm, cfg.w_arm_effort));
+  b->problem.addCost(std::make_unique<BaseAttitude>(grid, cfg.w_base_attitude));
   return b;
 }
 

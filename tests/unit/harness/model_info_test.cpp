@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "walkex/harness/model_info.hpp"
+#include "walkex/plan/plan_file.hpp"
 #include "walkex/harness/twin_command.hpp"
 #include "walkex/model/load.hpp"
 
@@ -204,6 +205,49 @@ TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
     EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(PlanCli, WritesPlanJsonAndACsvTheControllerCanLoad) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_plan_" + std::to_string(getpid()));
+  const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR + "/scenarios/plan_drive_crab.yaml --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("iterations"));
+  std::ifstream in(dir / "plan.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key : {"solve_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
+  // The CSV reads back into the Reference the controller tracks: the same samples.
+  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const interface::Reference ref = plan::readPlanCsv((dir / "plan.csv").string(), m);
+  EXPECT_NEAR(ref.period(), 0.01, 1e-9);
+  EXPECT_NEAR(ref.startTime(), j["start_time_s"].get<double>(), 1e-9);
+  EXPECT_NEAR(ref.endTime() - ref.startTime(), j["duration_s"].get<double>(), 0.011);
+  const Eigen::VectorXd& qN = ref.points().back().q;
+  EXPECT_NEAR(qN[0], j["goal"]["x_m"].get<double>(), 0.02);
+  EXPECT_NEAR(qN[1], j["goal"]["y_m"].get<double>(), 0.02);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlanCli, BadPlanFileNamesLineAndColumn) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_planbad_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  std::ofstream(dir / "wrong.csv") << "t,x\n0,1\n";
+  try {
+    plan::readPlanCsv((dir / "wrong.csv").string(), m);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("wrong.csv:1: column 2: expected 'base_x'"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlanCli, ANonPlanScenarioIsRefused) {
+  const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR + "/scenarios/stand_flat.yaml --out /tmp/walkex_never");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.out, HasSubstr("reference.type: not a planned maneuver"));
+  EXPECT_FALSE(std::filesystem::exists("/tmp/walkex_never"));
 }
 
 TEST(CanCli, LoadAndReplay) {

@@ -57,6 +57,19 @@ class Smoothness : public nlp::CostTerm {
   Eigen::VectorXd w_;
 };
 
+/// A level base: Σ_k w (roll_k² + pitch_k²) dt — eq. 2 boxes them; this keeps them near zero
+/// where nothing asks for a tilt (without it the crab drive rolled the base by 3.5°).
+class BaseAttitude : public nlp::CostTerm {
+ public:
+  BaseAttitude(const Grid& grid, double weight);
+  double evaluate(const nlp::Variables& v) const override;
+  void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+
+ private:
+  const Grid& grid_;
+  double w_;
+};
+
 /// Arm effort: Σ_k w ẋ_k,j² dt over the arm's joints (the arm is not there to move while driving).
 class ArmEffort : public nlp::CostTerm {
  public:

@@ -29,7 +29,7 @@ struct PlannerConfig {
   double base_angular_rate_max = 10.0 * M_PI / 180.0;  ///< rad/s, eq. 2 (on the rpy rates)
   double shovel_speed_max = 0.5;    ///< m/s, eq. 3
   double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
-         w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0;
+         w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0, w_base_attitude = 100.0;
   nlp::IpoptOptions ipopt;
 };
 
