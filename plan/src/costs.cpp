@@ -5,6 +5,15 @@ namespace {
 
 constexpr int kX = 0, kXd = 1;  // the planner's first two sets
 
+int setOffset(const std::vector<nlp::VariableSet>& sets, int set) {
+  int o = 0;
+  for (int k = 0; k < set; ++k) o += sets[k].size();
+  return o;
+}
+
+/// (a, b) ordered into the lower triangle.
+std::pair<int, int> lower(int a, int b) { return a >= b ? std::pair{a, b} : std::pair{b, a}; }
+
 }  // namespace
 
 TerminalPosture::TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints, double weight)
@@ -124,6 +133,96 @@ void ArmEffort::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd>
   const int o = v.offset(kXd);
   for (int k = 0; k < grid_.nodes(); ++k)
     for (int j : joints_) g[o + k * grid_.nx() + j] += 2.0 * w_ * xd[k * grid_.nx() + j] * grid_.dt();
+}
+
+}  // namespace walkex::plan
+
+namespace walkex::plan {
+
+void TerminalPosture::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+  const int o = setOffset(sets, kX) + grid_.intervals() * grid_.nx();
+  for (int j : joints_) e.emplace_back(o + j, o + j);
+}
+void TerminalPosture::hessianValues(const nlp::Variables&, double* values) const {
+  for (size_t i = 0; i < joints_.size(); ++i) values[i] = 2.0 * w_;
+}
+
+namespace {
+/// The variables a wheel-pair term at sample s touches, with their coefficients in the difference.
+int pairTerms(const Sample& s, const std::array<int, 2>& p, int nx, int ox, int ov, int* idx, double* coef) {
+  const int off[4] = {ox + s.k * nx, ov + s.k * nx, ox + (s.k + 1) * nx, ov + (s.k + 1) * nx};
+  int n = 0;
+  for (int b = 0; b < 4; ++b) {
+    if (s.d[b] == 0.0) continue;  // structural: the sample's kind
+    idx[n] = off[b] + p[0], coef[n++] = s.d[b];
+    idx[n] = off[b] + p[1], coef[n++] = -s.d[b];
+  }
+  return n;
+}
+}  // namespace
+
+void WheelSpeedDifference::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+  const int ox = setOffset(sets, kX), ov = setOffset(sets, kXd);
+  int idx[8];
+  double coef[8];
+  for (const Sample& s : grid_.samples())
+    for (const auto& p : pairs_) {
+      const int n = pairTerms(s, p, grid_.nx(), ox, ov, idx, coef);
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b <= a; ++b) e.push_back(lower(idx[a], idx[b]));
+    }
+}
+void WheelSpeedDifference::hessianValues(const nlp::Variables& v, double* values) const {
+  int idx[8], k = 0;
+  double coef[8];
+  for (const Sample& s : grid_.samples())
+    for (const auto& p : pairs_) {
+      const int n = pairTerms(s, p, grid_.nx(), v.offset(kX), v.offset(kXd), idx, coef);
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b <= a; ++b) values[k++] = 2.0 * w_ * r_ * r_ * coef[a] * coef[b];
+    }
+}
+
+void Smoothness::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+  const int ox = setOffset(sets, kX), ov = setOffset(sets, kXd), nx = grid_.nx();
+  for (int k = 0; k < grid_.intervals(); ++k)
+    for (int i = 0; i < nx; ++i) {
+      const int v[4] = {ox + k * nx + i, ox + (k + 1) * nx + i, ov + k * nx + i, ov + (k + 1) * nx + i};
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b <= a; ++b) e.push_back(lower(v[a], v[b]));
+    }
+}
+void Smoothness::hessianValues(const nlp::Variables&, double* values) const {
+  const double h = grid_.dt();
+  // ∂² of 12Δ²/h³ − 12Δ(v0 + v1)/h² + 4(v0² + v0 v1 + v1²)/h over (x0, x1, v0, v1), Δ = x1 − x0.
+  const double H[4][4] = {{24 / (h * h * h), -24 / (h * h * h), 12 / (h * h), 12 / (h * h)},
+                          {-24 / (h * h * h), 24 / (h * h * h), -12 / (h * h), -12 / (h * h)},
+                          {12 / (h * h), -12 / (h * h), 8 / h, 4 / h},
+                          {12 / (h * h), -12 / (h * h), 4 / h, 8 / h}};
+  int k = 0;
+  for (int s = 0; s < grid_.intervals(); ++s)
+    for (int i = 0; i < grid_.nx(); ++i)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b <= a; ++b) values[k++] = w_[i] * H[a][b];
+}
+
+void ArmEffort::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+  const int o = setOffset(sets, kXd);
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (int j : joints_) e.emplace_back(o + k * grid_.nx() + j, o + k * grid_.nx() + j);
+}
+void ArmEffort::hessianValues(const nlp::Variables&, double* values) const {
+  const size_t n = static_cast<size_t>(grid_.nodes()) * joints_.size();
+  for (size_t i = 0; i < n; ++i) values[i] = 2.0 * w_ * grid_.dt();
+}
+
+void BaseAttitude::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+  const int o = setOffset(sets, kX);
+  for (int k = 0; k < grid_.nodes(); ++k)
+    for (int i = 3; i < 5; ++i) e.emplace_back(o + k * grid_.nx() + i, o + k * grid_.nx() + i);
+}
+void BaseAttitude::hessianValues(const nlp::Variables&, double* values) const {
+  for (int i = 0; i < 2 * grid_.nodes(); ++i) values[i] = 2.0 * w_ * grid_.dt();
 }
 
 }  // namespace walkex::plan

@@ -48,7 +48,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   const YAML::Node ip = yaml::requireMap(root, "ipopt", src, "ipopt");
   yaml::onlyKeys(ip, src, "ipopt",
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
-                  "acceptable_obj_change_tol", "mu_strategy", "linear_solver", "print_level"});
+                  "acceptable_obj_change_tol", "mu_strategy", "linear_solver", "hessian", "print_level"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -70,7 +70,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       yaml::readNumberIn(ip["acceptable_obj_change_tol"], src, "ipopt.acceptable_obj_change_tol", 1e-14, 1e20);
   if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
-  c.ipopt.linear_solver = word("linear_solver", {"mumps"});  // the only one Debian's Ipopt has
+  c.ipopt.linear_solver = word("linear_solver", {"mumps"});
+  if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost"});  // the only one Debian's Ipopt has
   return c;
 }
 

@@ -18,7 +18,7 @@ using Ipopt::Number;
 
 class Adapter : public Ipopt::TNLP {
  public:
-  explicit Adapter(Problem& p) : p_(p) {}
+  Adapter(Problem& p, bool hessian) : p_(p), hessian_(hessian) {}
   Eigen::VectorXd x_final;
   double cost_final = 0.0;
 
@@ -26,7 +26,7 @@ class Adapter : public Ipopt::TNLP {
     n = p_.variableCount();
     m = p_.constraintCount();
     nnz_jac = p_.jacobianNonzeros();
-    nnz_h = 0;  // limited-memory Hessian
+    nnz_h = hessian_ ? p_.hessianNonzeros() : 0;
     style = C_STYLE;
     return true;
   }
@@ -59,6 +59,16 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index, Index* rows, Index* cols,
+              Number* values) override {
+    if (!hessian_) return false;
+    if (values == nullptr) {
+      p_.hessianStructure(rows, cols);
+    } else {
+      p_.hessianValues(x, obj_factor, values);  // the constraints' curvature is left out
+    }
+    return true;
+  }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index, const Number*,
                          const Number*, Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     x_final = Eigen::Map<const Eigen::VectorXd>(x, n);
@@ -67,6 +77,7 @@ class Adapter : public Ipopt::TNLP {
 
  private:
   Problem& p_;
+  bool hessian_;
 };
 
 /// Collects Ipopt's output (the derivative checker's verdict is printed, not returned).
@@ -109,7 +120,11 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 SolveReport solve(Problem& problem, const IpoptOptions& o) {
-  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem);
+  const bool cost_hessian = o.hessian == "cost";
+  if (cost_hessian && !problem.costHessianAvailable()) throw std::invalid_argument("nlp: hessian 'cost' needs every cost's Hessian");
+  if (!cost_hessian && o.hessian != "limited-memory")
+    throw std::invalid_argument("nlp: hessian: expected limited-memory or cost, got '" + o.hessian + "'");
+  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);
@@ -122,7 +137,7 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   app->Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
   app->Options()->SetStringValue("mu_strategy", o.mu_strategy);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation", cost_hessian ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {

@@ -35,7 +35,10 @@ void Problem::addConstraints(std::unique_ptr<ConstraintSet> c) {
   built_ = false;
 }
 
-void Problem::addCost(std::unique_ptr<CostTerm> c) { costs_.push_back(std::move(c)); }
+void Problem::addCost(std::unique_ptr<CostTerm> c) {
+  costs_.push_back(std::move(c));
+  hess_built_ = false;
+}
 
 int Problem::variableCount() const {
   int n = 0;
@@ -133,6 +136,58 @@ void Problem::jacobianValues(const double* x, double* values) {
   buildStructure();
   const Variables v(sets_, x);
   for (size_t c = 0; c < constraints_.size(); ++c) constraints_[c]->jacobian(v, values + nnz_offset_[c]);
+}
+
+bool Problem::costHessianAvailable() const {
+  for (const auto& c : costs_)
+    if (!c->hasHessian()) return false;
+  return true;
+}
+
+void Problem::buildHessian() {
+  if (hess_built_) return;
+  std::vector<std::vector<std::pair<int, int>>> per(costs_.size());
+  std::vector<std::pair<int, int>> all;
+  for (size_t k = 0; k < costs_.size(); ++k) {
+    costs_[k]->hessianStructure(sets_, per[k]);
+    for (const auto& e : per[k]) {
+      if (e.first < e.second || e.second < 0 || e.first >= variableCount())
+        throw std::logic_error("nlp: cost '" + costs_[k]->name() + "' declares a Hessian entry outside the lower triangle");
+      all.push_back(e);
+    }
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  hess_entries_ = all;
+  hess_slot_.assign(costs_.size(), {});
+  size_t most = 0;
+  for (size_t k = 0; k < costs_.size(); ++k) {
+    for (const auto& e : per[k])
+      hess_slot_[k].push_back(static_cast<int>(std::lower_bound(all.begin(), all.end(), e) - all.begin()));
+    most = std::max(most, per[k].size());
+  }
+  hess_scratch_.resize(most);
+  hess_built_ = true;
+}
+
+int Problem::hessianNonzeros() {
+  buildHessian();
+  return static_cast<int>(hess_entries_.size());
+}
+
+void Problem::hessianStructure(int* rows, int* cols) {
+  buildHessian();
+  for (size_t i = 0; i < hess_entries_.size(); ++i) rows[i] = hess_entries_[i].first, cols[i] = hess_entries_[i].second;
+}
+
+void Problem::hessianValues(const double* x, double factor, double* values) {
+  buildHessian();
+  const Variables v(sets_, x);
+  std::fill(values, values + hess_entries_.size(), 0.0);
+  for (size_t k = 0; k < costs_.size(); ++k) {
+    costs_[k]->hessianValues(v, hess_scratch_.data());
+    for (size_t i = 0; i < hess_slot_[k].size(); ++i) values[hess_slot_[k][i]] += factor * hess_scratch_[i];
+  }
 }
 
 double Problem::maxViolation(const double* x) const {

@@ -1,4 +1,5 @@
 // The planner's cost terms on the node variables (sets "x" and "xd"), weights from planner.yaml.
+// All are quadratic in the variables: each gives its exact (constant) Hessian.
 #pragma once
 
 #include <array>
@@ -15,6 +16,9 @@ class TerminalPosture : public nlp::CostTerm {
   TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints, double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+  bool hasHessian() const override { return true; }
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
   const Grid& grid_;
@@ -34,6 +38,9 @@ class WheelSpeedDifference : public nlp::CostTerm {
   WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius, double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+  bool hasHessian() const override { return true; }
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
   const Grid& grid_;
@@ -51,6 +58,9 @@ class Smoothness : public nlp::CostTerm {
   Smoothness(const Grid& grid, Eigen::VectorXd weights);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+  bool hasHessian() const override { return true; }
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
   const Grid& grid_;
@@ -64,6 +74,9 @@ class BaseAttitude : public nlp::CostTerm {
   BaseAttitude(const Grid& grid, double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+  bool hasHessian() const override { return true; }
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
   const Grid& grid_;
@@ -76,6 +89,9 @@ class ArmEffort : public nlp::CostTerm {
   ArmEffort(const Grid& grid, std::vector<int> joints, double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
+  bool hasHessian() const override { return true; }
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
   const Grid& grid_;

@@ -71,6 +71,11 @@ class CostTerm {
   virtual double evaluate(const Variables& x) const = 0;
   /// Adds ∂cost/∂x into `gradient` (the whole decision vector's size).
   virtual void addGradient(const Variables& x, Eigen::Ref<Eigen::VectorXd> gradient) const = 0;
+  /// Optional second derivatives: the lower triangle's entries (row ≥ col, indices into the whole
+  /// decision vector), declared once, structurally; then their values in that order.
+  virtual bool hasHessian() const { return false; }
+  virtual void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>&) const {}
+  virtual void hessianValues(const Variables&, double*) const {}
 
  private:
   std::string name_;
@@ -100,6 +105,12 @@ class Problem {
   void constraintValues(const double* x, Eigen::Ref<Eigen::VectorXd> g) const;
   void jacobianStructure(int* rows, int* cols);
   void jacobianValues(const double* x, double* values);
+  /// Every cost has its Hessian: Ipopt can be given ∇²f (with the constraints' curvature left out).
+  bool costHessianAvailable() const;
+  /// The costs' Hessian, entries merged (each (row, col) once).
+  int hessianNonzeros();
+  void hessianStructure(int* rows, int* cols);
+  void hessianValues(const double* x, double factor, double* values);
   /// Largest bound violation of g(x) and of the variable bounds.
   double maxViolation(const double* x) const;
   /// Per-cost values at x, by name (for reports).
@@ -115,6 +126,11 @@ class Problem {
   std::vector<std::vector<Nonzero>> structure_;  // per constraint set, declared once
   std::vector<int> nnz_offset_;
   bool built_ = false;
+  void buildHessian();
+  std::vector<std::pair<int, int>> hess_entries_;   // merged, sorted
+  std::vector<std::vector<int>> hess_slot_;         // per cost: its entries' merged slots
+  std::vector<double> hess_scratch_;
+  bool hess_built_ = false;
 };
 
 }  // namespace walkex::plan::nlp
