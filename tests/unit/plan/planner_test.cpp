@@ -129,6 +129,19 @@ TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
   EXPECT_GE(worst, cfg.stability_margin - 1e-3);
 }
 
+TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
+  Planner planner(fx().model, fx().terrain.map, fx().config);
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  const Plan cold = planner.drive(q0, goal);
+  const Plan warm = planner.drive(q0, goal, 0.01, &cold);
+  ASSERT_TRUE(cold.report.success && warm.report.success) << warm.report.status;
+  RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
+  RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
+  EXPECT_LT(warm.report.iterations, cold.report.iterations / 2);
+  EXPECT_NEAR(warm.report.final_cost, cold.report.final_cost, 0.05 * cold.report.final_cost);
+}
+
 double maxPairSpeedDifference(const model::Model& m, const Plan& plan) {
   const auto rate = [&](const interface::ReferencePoint& p, const char* leg) {
     return p.u[m.joint(m.jointId(std::string(leg) + "_WHEEL")).u_index];
