@@ -1,3 +1,5 @@
+# FCL by its CMake config (target fcl; its .pc forces -std=c++11). Private: no FCL header leaves plan/src.
+find_package(fcl REQUIRED)
 walkex_library(walkex_plan
   SOURCES
     src/nlp/problem.cpp
@@ -9,6 +11,7 @@ walkex_library(walkex_plan
     src/planner.cpp
     src/planner_config.cpp
     src/plan_file.cpp
+    src/self_collision.cpp
   PUBLIC_DEPS walkex_model walkex_interface walkex_terrain Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS PkgConfig::IPOPT yaml-cpp)
+  PRIVATE_DEPS PkgConfig::IPOPT yaml-cpp fcl urdfdom::urdfdom_model)
 add_library(walkex::plan ALIAS walkex_plan)

@@ -8,6 +8,7 @@
 #include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/planner.hpp"
+#include "walkex/plan/self_collision.hpp"
 #include "walkex/terrain/generate.hpp"
 
 namespace walkex::plan {
@@ -89,6 +90,15 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
     if (j.continuous) continue;
     EXPECT_NEAR(qN[j.q_index], m.nominalConfiguration()[j.q_index], 0.1) << j.name;
   }
+  // No self-collision: every pair at least d_min apart at every control sample.
+  const CollisionPairs pairs = CollisionPairs::heap(m, model::defaultUrdfPath());
+  double closest = 1e9;
+  for (const auto& p : pts) {
+    model::forwardKinematics(m, data, p.q);
+    for (const auto& [a, b] : pairs.pairs) closest = std::min(closest, shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance);
+  }
+  RecordProperty("self_collision_closest_m", std::to_string(closest));
+  EXPECT_GE(closest, fx().config.self_collision_min_distance - 1e-3);
   const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
   EXPECT_LT(std::abs(std::atan2(RN(1, 0), RN(0, 0)) - goal.yaw), 1.0 * M_PI / 180.0);
 }

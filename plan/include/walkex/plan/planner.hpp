@@ -28,6 +28,7 @@ struct PlannerConfig {
   double base_roll_pitch_max = 5.0 * M_PI / 180.0;   ///< rad, eq. 2
   double base_angular_rate_max = 10.0 * M_PI / 180.0;  ///< rad/s, eq. 2 (on the rpy rates)
   double shovel_speed_max = 0.5;    ///< m/s, eq. 3
+  double self_collision_min_distance = 0.2;  ///< m: plans are checked against it (FCL; not an NLP constraint yet)
   double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
          w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0, w_base_attitude = 100.0;
   nlp::IpoptOptions ipopt;

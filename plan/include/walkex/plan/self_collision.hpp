@@ -1,0 +1,47 @@
+// Self-collision between the arm and the legs / body: FCL distances between convex collision
+// shapes (the URDF's boxes and cylinders). Plans are checked with it (at least d_min at every
+// control sample); it is not a constraint of the NLP yet: a separated pair's gradient
+// nᵀ (J_b(p_b) − J_a(p_a)) from FCL's nearest points did not pass Ipopt's derivative checker —
+// GJK's ~1e-6 tolerance turns finite differences at 1e-7 into noise (docs/plan.md). FCL stays
+// inside plan/src (its headers are heavy).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "walkex/model/data.hpp"
+#include "walkex/model/model.hpp"
+
+namespace walkex::plan {
+
+/// One collision shape of a URDF link, placed in its model body.
+struct CollisionShape {
+  std::string link;
+  int body = -1;
+  Eigen::Matrix3d R_body = Eigen::Matrix3d::Identity();  ///< shape frame in the body
+  Eigen::Vector3d p_body = Eigen::Vector3d::Zero();
+  enum class Kind { kBox, kCylinder } kind = Kind::kBox;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: edges; cylinder: (radius, length, –)
+};
+
+/// The collision shapes of the named links, from the URDF file; throws naming a link without a
+/// box or cylinder collision.
+std::vector<CollisionShape> loadCollisionShapes(const model::Model& model, const std::string& urdf_path,
+                                                const std::vector<std::string>& links);
+
+/// The pairs the planner keeps apart: the arm's outer links against the body and the front legs.
+struct CollisionPairs {
+  std::vector<CollisionShape> shapes;
+  std::vector<std::pair<int, int>> pairs;  ///< indices into shapes
+  static CollisionPairs heap(const model::Model& model, const std::string& urdf_path);
+};
+
+/// Distance and nearest points (in I) of two shapes at the kinematics' current state.
+struct PairDistance {
+  double distance = 0.0;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+};
+PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, const CollisionShape& b);
+
+}  // namespace walkex::plan

@@ -1,0 +1,89 @@
+#include "walkex/plan/self_collision.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <fcl/narrowphase/distance.h>
+#include <urdf_parser/urdf_parser.h>
+
+namespace walkex::plan {
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> geometry(const CollisionShape& s) {
+  if (s.kind == CollisionShape::Kind::kBox) return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+  return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
+}
+
+fcl::Transform3d placement(const model::Data& data, const CollisionShape& s) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = data.R_world[s.body] * s.R_body;
+  T.translation() = data.p_world[s.body] + data.R_world[s.body] * s.p_body;
+  return T;
+}
+
+}  // namespace
+
+std::vector<CollisionShape> loadCollisionShapes(const model::Model& model, const std::string& urdf_path,
+                                                const std::vector<std::string>& links) {
+  std::ifstream in(urdf_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(ss.str());
+  if (!urdf) throw std::runtime_error(urdf_path + ": not a URDF the collision shapes can be read from");
+  std::vector<CollisionShape> out;
+  for (const std::string& name : links) {
+    const urdf::LinkConstSharedPtr link = urdf->getLink(name);
+    if (!link || !link->collision || !link->collision->geometry)
+      throw std::runtime_error(urdf_path + ": link " + name + ": no collision geometry");
+    CollisionShape s;
+    s.link = name;
+    const model::Frame& f = model.frame(model.frameId(name));
+    s.body = f.body;
+    const urdf::Pose& o = link->collision->origin;
+    double qx, qy, qz, qw;
+    o.rotation.getQuaternion(qx, qy, qz, qw);
+    const Eigen::Matrix3d R_link = Eigen::Quaterniond(qw, qx, qy, qz).toRotationMatrix();
+    s.R_body = f.R_body_frame * R_link;
+    s.p_body = f.p_body_frame + f.R_body_frame * Eigen::Vector3d(o.position.x, o.position.y, o.position.z);
+    if (const auto* box = dynamic_cast<const urdf::Box*>(link->collision->geometry.get())) {
+      s.kind = CollisionShape::Kind::kBox;
+      s.size = Eigen::Vector3d(box->dim.x, box->dim.y, box->dim.z);
+    } else if (const auto* cyl = dynamic_cast<const urdf::Cylinder*>(link->collision->geometry.get())) {
+      s.kind = CollisionShape::Kind::kCylinder;
+      s.size = Eigen::Vector3d(cyl->radius, cyl->length, 0.0);
+    } else {
+      throw std::runtime_error(urdf_path + ": link " + name + ": collision geometry is not a box or a cylinder");
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+CollisionPairs CollisionPairs::heap(const model::Model& model, const std::string& urdf_path) {
+  const std::vector<std::string> arm = {"DIPPER_LINK", "TELE_LINK", "SHOVEL"};
+  const std::vector<std::string> rest = {"BASE", "CABIN", "LF_HFE_LINK", "LF_STEER_LINK", "LF_WHEEL_LINK",
+                                         "RF_HFE_LINK", "RF_STEER_LINK", "RF_WHEEL_LINK"};
+  std::vector<std::string> all = arm;
+  all.insert(all.end(), rest.begin(), rest.end());
+  CollisionPairs p;
+  p.shapes = loadCollisionShapes(model, urdf_path, all);
+  for (size_t a = 0; a < arm.size(); ++a)
+    for (size_t b = 0; b < rest.size(); ++b) p.pairs.emplace_back(static_cast<int>(a), static_cast<int>(arm.size() + b));
+  return p;
+}
+
+PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, const CollisionShape& b) {
+  const auto ga = geometry(a), gb = geometry(b);
+  fcl::DistanceRequestd request(true);  // with the nearest points
+  fcl::DistanceResultd result;
+  fcl::distance(ga.get(), placement(data, a), gb.get(), placement(data, b), request, result);
+  PairDistance d;
+  d.distance = result.min_distance;
+  d.a = result.nearest_points[0];
+  d.b = result.nearest_points[1];
+  return d;
+}
+
+}  // namespace walkex::plan
