@@ -25,7 +25,7 @@ weights:
 ipopt:
   tol: 1.0e-4
   constr_viol_tol: 1.0e-6
-  max_iter: 500
+  max_iter: 2000              # stepping needs 800–1500 with the limited-memory Hessian
   # With a limited-memory Hessian the dual infeasibility keeps jittering long after the cost has
   # settled: stop once 10 iterations in a row are feasible to 1e-6, change the cost by < 1e-4
   # (relative) and have a dual infeasibility below acceptable_tol.

@@ -12,16 +12,29 @@ namespace walkex::harness {
 
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& s,
                              const Eigen::VectorXd& q0, double control_dt) {
-  if (s.motion != Scenario::Motion::kPlanDrive) throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
+  if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
+    throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = Eigen::Quaterniond(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   PlannedManeuver m;
+  const plan::Planner planner(model, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
+  if (s.motion == Scenario::Motion::kPlanStep) {
+    const auto& st = s.plan_step;
+    plan::StepGoal g;
+    g.forward = st.forward, g.left = st.left, g.turn = st.turn, g.cycles = st.cycles, g.clearance = st.clearance;
+    m.plan = planner.step(q0, g, control_dt);
+    m.goal.x = q0[0] + std::cos(yaw0) * st.forward - std::sin(yaw0) * st.left;
+    m.goal.y = q0[1] + std::sin(yaw0) * st.forward + std::cos(yaw0) * st.left;
+    m.goal.yaw = yaw0 + st.turn;
+    std::vector<interface::ReferencePoint> pts = m.plan.reference.points();
+    m.reference = interface::Reference(st.start_delay, control_dt, std::move(pts));
+    return m;
+  }
   const auto& d = s.plan_drive;
   m.goal.x = q0[0] + std::cos(yaw0) * d.forward - std::sin(yaw0) * d.left;
   m.goal.y = q0[1] + std::sin(yaw0) * d.forward + std::cos(yaw0) * d.left;
   m.goal.yaw = yaw0 + d.turn;
   m.goal.duration = d.duration;
-  const plan::Planner planner(model, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
   m.plan = planner.drive(q0, m.goal, control_dt);
   std::vector<interface::ReferencePoint> pts = m.plan.reference.points();
   m.reference = interface::Reference(d.start_delay, control_dt, std::move(pts));

@@ -43,7 +43,8 @@ interface::Reference makeReference(const model::Model& model, const Scenario& s,
     case Scenario::Motion::kStand: return control::standReference(model, q0, s.duration_s, dt);
     case Scenario::Motion::kPostureSine: return control::postureSineReference(model, q0, s.sine, s.duration_s, dt);
     case Scenario::Motion::kDriveStraight: return control::straightDriveReference(model, q0, s.drive, s.duration_s, dt);
-    case Scenario::Motion::kPlanDrive: break;  // planned in runScenario, on the map
+    case Scenario::Motion::kPlanDrive:
+    case Scenario::Motion::kPlanStep: break;  // planned in runScenario, on the map
   }
   throw std::logic_error("unknown motion");
 }
@@ -69,7 +70,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   // The plan starts where the machine stands; it knows nothing of the terrain's details.
   // A planned maneuver: planned first, on the map, from where the machine stands.
   std::optional<PlannedManeuver> planned;
-  if (sc.motion == Scenario::Motion::kPlanDrive) {
+  if (sc.motion == Scenario::Motion::kPlanDrive || sc.motion == Scenario::Motion::kPlanStep) {
     if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": planning …\n";
     planned = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
   }

@@ -30,7 +30,7 @@ Scenario loadScenario(const std::string& path) {
 
   const YAML::Node ref = yaml::requireMap(root, "reference", path, "reference");
   if (!ref["type"] || !ref["type"].IsScalar())
-    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine, drive_straight, drive_arc or plan_drive");
+    model::throwModelError(path, yaml::lineOf(ref), "reference.type", "expected stand, posture_sine, drive_straight, drive_arc, plan_drive or plan_step");
   const std::string type = ref["type"].Scalar();
   const auto num = [&](const char* key, double lo, double hi) {
     return yaml::readNumberIn(ref[key], path, std::string("reference.") + key, lo, hi);
@@ -57,6 +57,19 @@ Scenario loadScenario(const std::string& path) {
     s.plan_drive.turn = num("turn_deg", -180, 180) * kDeg;
     s.plan_drive.duration = ref["duration_s"] ? num("duration_s", 0.1, 1e4) : 0.0;
     s.plan_drive.start_delay = ref["start_delay_s"] ? num("start_delay_s", 0, 1e4) : 1.0;
+  } else if (type == "plan_step") {
+    yaml::onlyKeys(ref, path, "reference", {"type", "forward_m", "left_m", "turn_deg", "cycles", "clearance_m", "start_delay_s"});
+    s.motion = Scenario::Motion::kPlanStep;
+    s.plan_step.forward = ref["forward_m"] ? num("forward_m", -5, 5) : 0.0;
+    s.plan_step.left = ref["left_m"] ? num("left_m", -5, 5) : 0.0;
+    s.plan_step.turn = ref["turn_deg"] ? num("turn_deg", -90, 90) * kDeg : 0.0;
+    if (ref["cycles"]) {
+      const double c = num("cycles", 1, 10);
+      if (c != std::floor(c)) model::throwModelError(path, yaml::lineOf(ref["cycles"]), "reference.cycles", "expected a whole number");
+      s.plan_step.cycles = static_cast<int>(c);
+    }
+    s.plan_step.clearance = ref["clearance_m"] ? num("clearance_m", 0.0, 1.0) : 0.15;
+    s.plan_step.start_delay = ref["start_delay_s"] ? num("start_delay_s", 0, 1e4) : 1.0;
   } else if (type == "drive_straight" || type == "drive_arc") {
     const bool arc = type == "drive_arc";
     if (arc)
@@ -76,7 +89,7 @@ Scenario loadScenario(const std::string& path) {
     s.drive.start_delay = num("start_delay_s", 0, 1000);
   } else {
     model::throwModelError(path, yaml::lineOf(ref["type"]), "reference.type",
-                           "expected stand, posture_sine, drive_straight, drive_arc or plan_drive, got '" + type + "'");
+                           "expected stand, posture_sine, drive_straight, drive_arc, plan_drive or plan_step, got '" + type + "'");
   }
   if (const YAML::Node f = root["sensor_faults"]) {
     if (!f.IsMap()) model::throwModelError(path, yaml::lineOf(f), "sensor_faults", "expected a map {gnss_outage, gnss_outlier}");

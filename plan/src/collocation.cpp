@@ -94,6 +94,7 @@ void SampleConstraint::evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::Vecto
   Eigen::VectorXd x(nx), xd(nx);
   for (size_t s = 0; s < grid_.samples().size(); ++s) {
     grid_.evaluate(grid_.samples()[s], v.segment(x_set_), v.segment(xd_set_), x, xd);
+    current_ = &grid_.samples()[s];
     evaluateSample(x, xd, g.segment(s * r, r), nullptr, nullptr);
   }
 }
@@ -108,6 +109,7 @@ void SampleConstraint::jacobian(const nlp::Variables& v, double* values) const {
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     Gx.setZero();
     Gxd.setZero();
+    current_ = &sm;
     evaluateSample(x, xd, g, &Gx, &Gxd);
     for (int row = 0; row < r; ++row) {
       for (int b = 0; b < 4; ++b) {

@@ -39,11 +39,19 @@ LegFrames::LegFrames(const model::Model& model) {
 }
 
 WheelContact::WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map,
-                           double radius, std::array<double, 4> offset)
-    : SampleConstraint("wheel_contact", grid, kin), legs_(legs), map_(map), radius_(radius), offset_(offset) {}
+                           double radius, std::array<double, 4> offset, const Gait& gait, double clearance, double inset)
+    : SampleConstraint("wheel_contact", grid, kin), legs_(legs), map_(map), radius_(radius), offset_(offset), gait_(gait),
+      clearance_(clearance), inset_(inset) {}
 
-void WheelContact::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
-  for (int l = 0; l < 4; ++l) lo[l] = hi[l] = offset_[l];
+void WheelContact::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  for (int l = 0; l < 4; ++l) {
+    if (gait_.inSwing(l, s.t)) {
+      lo[l] = offset_[l] + (gait_.inSwing(l, s.t, inset_) ? clearance_ : 0.0);
+      hi[l] = nlp::kInfinity;
+    } else {
+      lo[l] = hi[l] = offset_[l];
+    }
+  }
 }
 
 void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
@@ -59,12 +67,15 @@ void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
-WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius)
-    : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius) {}
+WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait)
+    : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius), gait_(gait) {}
 
-void WheelRolling::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
-  lo.setZero();
-  hi.setZero();
+void WheelRolling::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  for (int l = 0; l < 4; ++l) {
+    const double b = gait_.inSwing(l, s.t) ? nlp::kInfinity : 0.0;  // a lifted wheel need not roll
+    lo.segment<2>(2 * l).setConstant(-b);
+    hi.segment<2>(2 * l).setConstant(b);
+  }
 }
 
 void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
@@ -96,12 +107,25 @@ void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
-SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin)
-    : SampleConstraint("support_polygon", grid, kin), legs_(legs), margin_(margin) {}
+SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin, const Gait& gait,
+                               double guard)
+    : SampleConstraint("support_polygon", grid, kin), legs_(legs), margin_(margin), gait_(gait), guard_(guard) {}
 
-void SupportPolygon::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
-  lo.setConstant(margin_);
-  hi.setConstant(nlp::kInfinity);
+int SupportPolygon::edges(double t, int* order) const {
+  static constexpr int kCyclic[4] = {0, 2, 3, 1};  // LF → LH → RH → RF (legs are LF, RF, LH, RH)
+  int n = 0;
+  for (int leg : kCyclic)
+    if (!gait_.inSwing(leg, t, -guard_)) order[n++] = leg;
+  return n >= 3 ? n : 0;
+}
+
+void SupportPolygon::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  int order[4];
+  const int n = edges(s.t, order);
+  for (int k = 0; k < 4; ++k) {
+    lo[k] = k < n ? margin_ : -nlp::kInfinity;  // a triangle has three edges: the fourth row is free
+    hi[k] = nlp::kInfinity;
+  }
 }
 
 void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
@@ -117,9 +141,14 @@ void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::Vecto
   Eigen::Vector3d c;
   Eigen::Matrix3Xd Jc(3, nx);
   kin_.centerOfMass(c, Jc);
-  const int order[5] = {0, 2, 3, 1, 0};  // LF → LH → RH → RF → LF (legs are LF, RF, LH, RH)
+  int order[4];
+  const int n = edges(current_ ? current_->t : 0.0, order);
   for (int k = 0; k < 4; ++k) {
-    const int ia = order[k], ib = order[k + 1];
+    if (k >= n) {
+      g[k] = 0.0;  // unused row (free)
+      continue;
+    }
+    const int ia = order[k], ib = order[(k + 1) % n];
     const Eigen::Vector2d A = p[ia].head<2>(), B = p[ib].head<2>(), C = c.head<2>(), D = B - A;
     const double cross = D.x() * (C.y() - A.y()) - D.y() * (C.x() - A.x()), L = D.norm();
     g[k] = cross / L;

@@ -12,6 +12,8 @@
 namespace walkex::plan {
 namespace {
 
+}  // namespace
+
 /// The problem and what its components refer to (stable addresses).
 struct Built {
   std::unique_ptr<PlanKinematics> kin;
@@ -19,6 +21,8 @@ struct Built {
   std::unique_ptr<LegFrames> legs;
   nlp::Problem problem;
 };
+
+namespace {
 
 bool isLegJoint(const std::string& name) {
   for (const char* l : interface::kLegNames)
@@ -28,7 +32,7 @@ bool isLegJoint(const std::string& name) {
 
 std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
                                   const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, double duration,
-                                  const Plan* warm) {
+                                  const Plan* warm, const Gait& gait = {}, double clearance = 0.0) {
   auto b = std::make_unique<Built>();
   b->kin = std::make_unique<PlanKinematics>(model);
   PlanKinematics& kin = *b->kin;
@@ -110,9 +114,11 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       offset[l] = p.z() - cfg.wheel_radius - map.height(p.x(), p.y());
     }
   }
-  b->problem.addConstraints(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset));
-  b->problem.addConstraints(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius));
-  b->problem.addConstraints(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin));
+  b->problem.addConstraints(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait, clearance,
+                                                           cfg.swing_clearance_inset));
+  b->problem.addConstraints(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait));
+  b->problem.addConstraints(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait,
+                                                             grid.dt() / cfg.points_per_interval + 1e-9));
   b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
   b->problem.addConstraints(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0));
 
@@ -150,10 +156,8 @@ double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start, c
 Planner::Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config)
     : model_(model), map_(map), cfg_(std::move(config)) {}
 
-Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt, const Plan* warm) const {
-  const double duration = driveDuration(cfg_, q_start, goal);
-  const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
-  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, duration, warm);
+Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
+  Built* b = &built;
   Plan plan;
   plan.report = nlp::solve(b->problem, cfg_.ipopt);
   plan.duration = duration;
@@ -187,7 +191,7 @@ Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, doubl
       const Eigen::Vector3d d(0.0, 0.0, -cfg_.wheel_radius);
       p.wheel_position[l] = data.p_frame[hubs[l]] + d;
       p.wheel_velocity[l] = v.head<3>() + v.tail<3>().cross(d);
-      p.stance[l] = true;
+      p.stance[l] = !gait.inSwing(l, t);
     }
     p.shovel_position = data.p_frame[shovel];
     p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
@@ -195,6 +199,41 @@ Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, doubl
   }
   plan.reference = interface::Reference(0.0, control_dt, std::move(pts));
   return plan;
+}
+
+Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt, const Plan* warm) const {
+  const double duration = driveDuration(cfg_, q_start, goal);
+  const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
+  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, duration, warm);
+  return solveAndSample(*b, duration, intervals, control_dt, Gait{});
+}
+
+Gait stepGait(const StepGoal& s, double& duration) {
+  Gait gait;
+  double t = s.settle_s;
+  for (int c = 0; c < s.cycles; ++c)
+    for (int leg : s.order) {
+      t += s.shift_s;
+      gait.swing[leg].emplace_back(t, t + s.swing_s);
+      t += s.swing_s;
+    }
+  duration = t + s.settle_s;
+  return gait;
+}
+
+Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt) const {
+  double duration = 0.0;
+  const Gait gait = stepGait(s, duration);
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q_start[6], q_start[3], q_start[4], q_start[5]).normalized().toRotationMatrix();
+  const double yaw0 = std::atan2(R(1, 0), R(0, 0));
+  DriveGoal goal;
+  goal.x = q_start[0] + std::cos(yaw0) * s.forward - std::sin(yaw0) * s.left;
+  goal.y = q_start[1] + std::sin(yaw0) * s.forward + std::cos(yaw0) * s.left;
+  goal.yaw = yaw0 + s.turn;
+  goal.duration = duration;
+  const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
+  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, duration, nullptr, gait, s.clearance);
+  return solveAndSample(*b, duration, intervals, control_dt, gait);
 }
 
 nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const {

@@ -244,6 +244,18 @@ TEST(PlannedOnTwin, CrabDrivePlansAreTrackedWithoutFallingOnFirmGroundAndInMud) 
   }
 }
 
+TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFalling) {
+  // Three legs carry the machine while the fourth steps; the WBC follows the swing hubs.
+  const auto r = run("plan_step_turn30", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_TRUE(r.at("plan").at("converged").get<bool>());
+  EXPECT_FALSE(m.at("fell").get<bool>());
+  EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0);
+  EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0);
+  RecordProperty("base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+  RecordProperty("plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
+}
+
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
   // One thread, seeded noise: the closed loop is deterministic. Only the tick/solve-time
   // columns (wall clock) may differ.

@@ -179,3 +179,73 @@ TEST(Planner, WheelSpeedDifferenceCostCutsThePairsDifferenceFiveFold) {
 
 }  // namespace
 }  // namespace walkex::plan
+
+namespace walkex::plan {
+namespace {
+
+TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriangle) {
+  PlannerConfig cfg = fx().config;
+  cfg.ipopt.max_iterations = 2000;
+  Planner planner(fx().model, fx().terrain.map, cfg);
+  const Eigen::VectorXd q0 = fx().start();
+  StepGoal goal;
+  goal.turn = 30.0 * M_PI / 180.0;
+  const Plan plan = planner.step(q0, goal);
+  RecordProperty("solve_time_s", std::to_string(plan.report.solve_time_s));
+  RecordProperty("iterations", std::to_string(plan.report.iterations));
+  ASSERT_TRUE(plan.report.success) << plan.report.status << " after " << plan.report.iterations << ", violation " << plan.report.max_constraint_violation;
+  const model::Model& m = fx().model;
+  model::Data data(m);
+  const auto& pts = plan.reference.points();
+  // Each wheel's height above the map relative to where it stood (tyre deflection and sinkage
+  // stay); in the inner part of a swing at least the clearance — from the first constraint point
+  // swing_clearance_inset into it (the points are 1 / (intervals_per_s · points_per_interval) apart).
+  const auto hubZ = [&](const interface::ReferencePoint& p, int l) {
+    model::forwardKinematics(m, data, p.q);
+    return data.p_frame[m.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER")].z();
+  };
+  std::array<double, 4> z0{};
+  for (int l = 0; l < 4; ++l) z0[l] = hubZ(pts.front(), l);
+  int swing_samples = 0;
+  double clearance_min = 1e9;
+  const int inset = static_cast<int>(std::ceil(
+      100.0 * (cfg.swing_clearance_inset + 1.0 / (cfg.intervals_per_s * cfg.points_per_interval))));
+  for (size_t i = 0; i < pts.size(); ++i)
+    for (int l = 0; l < 4; ++l) {
+      if (pts[i].stance[l]) continue;
+      ++swing_samples;
+      if (i < inset || i + inset >= pts.size() || pts[i - inset].stance[l] || pts[i + inset].stance[l]) continue;
+      clearance_min = std::min(clearance_min, hubZ(pts[i], l) - z0[l]);
+    }
+  EXPECT_GE(clearance_min, goal.clearance - 1e-3);
+  // Static stability on the legs in stance (a triangle while one swings), every control sample.
+  double margin_min = 1e9;
+  for (const auto& p : pts) {
+    model::forwardKinematics(m, data, p.q);
+    std::vector<Eigen::Vector2d> poly;
+    for (int leg : {0, 2, 3, 1})  // LF → LH → RH → RF
+      if (p.stance[leg]) poly.push_back(data.p_frame[m.frameId(std::string(interface::kLegNames[leg]) + "_WHEEL_CENTER")].head<2>());
+    double mass = 0.0;
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
+      c += m.body(b).mass * (data.p_world[b] + data.R_world[b] * m.body(b).com).head<2>();
+      mass += m.body(b).mass;
+    }
+    c /= mass;
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Eigen::Vector2d a = poly[k], d = (poly[(k + 1) % poly.size()] - a).normalized();
+      margin_min = std::min(margin_min, d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x()));
+    }
+  }
+  RecordProperty("stability_margin_min_m", std::to_string(margin_min));
+  EXPECT_GE(margin_min, cfg.stability_margin - 1e-3);
+  EXPECT_GT(swing_samples, 4 * 200);  // four swings of 2.5 s at 100 Hz
+  RecordProperty("swing_height_min_m", std::to_string(clearance_min));
+  const Eigen::VectorXd& qN = pts.back().q;
+  const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
+  EXPECT_NEAR(std::atan2(RN(1, 0), RN(0, 0)), goal.turn, 1.0 * M_PI / 180.0);
+  EXPECT_LT(std::hypot(qN[0] - q0[0], qN[1] - q0[1]), 0.02);
+}
+
+}  // namespace
+}  // namespace walkex::plan

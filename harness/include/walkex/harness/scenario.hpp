@@ -18,13 +18,20 @@ struct Scenario {
   std::uint64_t seed = 1;
   double duration_s = 10.0;
   double control_rate_hz = 100.0;
-  enum class Motion { kStand, kPostureSine, kDriveStraight, kPlanDrive } motion = Motion::kStand;
+  enum class Motion { kStand, kPostureSine, kDriveStraight, kPlanDrive, kPlanStep } motion = Motion::kStand;
   /// plan_drive: the goal in the start's base frame, planned on the terrain's map.
   struct PlanDrive {
     double forward = 0.0, left = 0.0, turn = 0.0;  ///< m, m, rad
     double duration = 0.0;                         ///< s; 0: the planner's choice
     double start_delay = 1.0;                      ///< s of standing before the plan starts
   } plan_drive;
+  /// plan_step: the base moved by (forward, left, turn) while the legs step LH, LF, RH, RF.
+  struct PlanStep {
+    double forward = 0.0, left = 0.0, turn = 0.0;
+    int cycles = 1;
+    double clearance = 0.15;
+    double start_delay = 1.0;
+  } plan_step;
   control::PostureSine sine;
   control::StraightDrive drive;
   /// Sensor faults the twin injects (the estimator's checks): a GNSS outage, one outlier fix.

@@ -6,6 +6,8 @@
 // linear combinations of the two nodes.
 #pragma once
 
+#include <array>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +47,18 @@ class Grid {
   std::vector<Sample> samples_;
 };
 
+/// The contact schedule: per leg (LF, RF, LH, RH) its swing windows (open intervals, s); a leg is
+/// in stance outside them. Empty: all four in stance throughout (driving).
+struct Gait {
+  std::array<std::vector<std::pair<double, double>>, 4> swing;
+  /// In swing at t, at least `inset` inside a window.
+  bool inSwing(int leg, double t, double inset = 0.0) const {
+    for (const auto& [a, b] : swing[leg])
+      if (t > a + inset && t < b - inset) return true;
+    return false;
+  }
+};
+
 /// A constraint evaluated at every sample of the grid: the subclass gives g(x(s), ẋ(s)) and its
 /// partials; this class applies the spline's chain rule and declares the structure (the dense
 /// blocks of the sample's two nodes whose coefficients are not structurally zero).
@@ -69,6 +83,7 @@ class SampleConstraint : public nlp::ConstraintSet {
 
   const Grid& grid_;
   PlanKinematics& kin_;
+  mutable const Sample* current_ = nullptr;  // the sample evaluateSample is called for
 
  private:
   static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"

@@ -26,8 +26,10 @@ struct LegFrames {
 /// leg; the offset is what the wheel starts with: tyre deflection and sinkage the map has not).
 class WheelContact : public SampleConstraint {
  public:
+  /// In swing (gait) the wheel is off the ground, and `clearance` above it once `inset` into the
+  /// swing.
   WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map, double radius,
-               std::array<double, 4> offset);
+               std::array<double, 4> offset, const Gait& gait = {}, double clearance = 0.0, double inset = 0.0);
 
  protected:
   int rowsPerSample() const override { return 4; }
@@ -41,13 +43,16 @@ class WheelContact : public SampleConstraint {
   const terrain::HeightField& map_;
   double radius_;
   std::array<double, 4> offset_;
+  Gait gait_;
+  double clearance_, inset_;
 };
 
 /// Rolling: per stance wheel, no hub velocity along the (horizontal) axle, and the hub's speed
 /// along its rolling direction equal to r times the spin rate (2 rows per leg).
 class WheelRolling : public SampleConstraint {
  public:
-  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius);
+  /// Only in stance (gait).
+  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait = {});
 
  protected:
   int rowsPerSample() const override { return 8; }
@@ -59,13 +64,18 @@ class WheelRolling : public SampleConstraint {
  private:
   const LegFrames& legs_;
   double radius_;
+  Gait gait_;
 };
 
 /// Static stability: the CoM's ground projection at least `margin` inside every edge of the
 /// stance wheels' support polygon (LF → LH → RH → RF, counter-clockwise seen from above).
 class SupportPolygon : public SampleConstraint {
  public:
-  SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin);
+  /// The polygon of the legs in stance at each sample (a triangle while one swings, from `guard`
+  /// before its lift-off to `guard` after its touch-down: the constraint points are that far
+  /// apart, and the CoM must be in the triangle when the wheel leaves the ground).
+  SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin, const Gait& gait = {},
+                 double guard = 0.0);
 
  protected:
   int rowsPerSample() const override { return 4; }
@@ -76,6 +86,9 @@ class SupportPolygon : public SampleConstraint {
  private:
   const LegFrames& legs_;
   double margin_;
+  Gait gait_;
+  double guard_;
+  int edges(double t, int* order) const;  // the stance legs in LF → LH → RH → RF order
 };
 
 /// Joint position limits along the spline (the variable bounds hold them at the nodes only; the

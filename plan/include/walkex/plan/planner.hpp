@@ -4,6 +4,7 @@
 // Ipopt options) from assets/plan/planner.yaml.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct PlannerConfig {
   double min_duration = 4.0;        ///< s
   double wheel_radius = 0.6296;     ///< m
   double stability_margin = 0.3;    ///< m, inside the support polygon
+  double swing_clearance_inset = 0.5;  ///< s into a swing from which the clearance holds
   double joint_limit_margin = 0.005;  ///< rad (m): the plan keeps this far inside the joint limits (the cubic overshoots between points)
   double base_roll_pitch_max = 5.0 * M_PI / 180.0;   ///< rad, eq. 2
   double base_angular_rate_max = 10.0 * M_PI / 180.0;  ///< rad/s, eq. 2 (on the rpy rates)
@@ -46,6 +48,17 @@ struct DriveGoal {
   double duration = 0.0;  ///< s; 0: from the distance and drive_speed
 };
 
+/// A stepping maneuver: the base moved by (forward, left, turn) in the start's frame while the
+/// legs step one at a time in `order` (LF 0, RF 1, LH 2, RH 3), `cycles` times; each step a
+/// weight shift, then the swing with the wheel `clearance` above the map.
+struct StepGoal {
+  double forward = 0.0, left = 0.0, turn = 0.0;  ///< m, m, rad
+  std::array<int, 4> order{2, 0, 3, 1};          ///< LH, LF, RH, RF
+  int cycles = 1;
+  double settle_s = 1.5, shift_s = 1.5, swing_s = 2.5;
+  double clearance = 0.15;  ///< m
+};
+
 struct Plan {
   interface::Reference reference;  ///< at the control rate
   nlp::SolveReport report;
@@ -63,9 +76,12 @@ class Planner {
   Plan drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt = 0.01, const Plan* warm = nullptr) const;
   /// Ipopt's derivative checker on the drive problem (no solve): errors and the entries named.
   nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const;
+  /// Steps (three legs in stance while one swings), the arm free to move the CoM.
+  Plan step(const Eigen::VectorXd& q_start, const StepGoal& goal, double control_dt = 0.01) const;
   const PlannerConfig& config() const { return cfg_; }
 
  private:
+  Plan solveAndSample(struct Built& built, double duration, int intervals, double control_dt, const struct Gait& gait) const;
   const model::Model& model_;
   const terrain::HeightField& map_;
   PlannerConfig cfg_;
