@@ -103,13 +103,13 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   EXPECT_LT(std::abs(std::atan2(RN(1, 0), RN(0, 0)) - goal.yaw), 1.0 * M_PI / 180.0);
 }
 
-/// The CoM's distance inside the hubs' support polygon (LF → LH → RH → RF), at q.
-double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q) {
+/// The CoM's distance inside the support polygon of the legs in stance (LF → LH → RH → RF), at q.
+double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q, const std::array<bool, 4>& stance = {true, true, true, true}) {
   model::Data data(m);
   model::forwardKinematics(m, data, q);
-  Eigen::Vector2d p[4];
-  const char* order[4] = {"LF", "LH", "RH", "RF"};
-  for (int k = 0; k < 4; ++k) p[k] = data.p_frame[m.frameId(std::string(order[k]) + "_WHEEL_CENTER")].head<2>();
+  std::vector<Eigen::Vector2d> poly;
+  for (int leg : {0, 2, 3, 1})
+    if (stance[leg]) poly.push_back(data.p_frame[m.frameId(std::string(interface::kLegNames[leg]) + "_WHEEL_CENTER")].head<2>());
   double mass = 0.0;
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
@@ -118,8 +118,8 @@ double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q) {
   }
   c /= mass;
   double margin = 1e9;
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector2d a = p[k], d = (p[(k + 1) % 4] - a).normalized();
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Eigen::Vector2d a = poly[k], d = (poly[(k + 1) % poly.size()] - a).normalized();
     margin = std::min(margin, d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x()));
   }
   return margin;
@@ -220,23 +220,7 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   EXPECT_GE(clearance_min, goal.clearance - 1e-3);
   // Static stability on the legs in stance (a triangle while one swings), every control sample.
   double margin_min = 1e9;
-  for (const auto& p : pts) {
-    model::forwardKinematics(m, data, p.q);
-    std::vector<Eigen::Vector2d> poly;
-    for (int leg : {0, 2, 3, 1})  // LF → LH → RH → RF
-      if (p.stance[leg]) poly.push_back(data.p_frame[m.frameId(std::string(interface::kLegNames[leg]) + "_WHEEL_CENTER")].head<2>());
-    double mass = 0.0;
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
-      c += m.body(b).mass * (data.p_world[b] + data.R_world[b] * m.body(b).com).head<2>();
-      mass += m.body(b).mass;
-    }
-    c /= mass;
-    for (size_t k = 0; k < poly.size(); ++k) {
-      const Eigen::Vector2d a = poly[k], d = (poly[(k + 1) % poly.size()] - a).normalized();
-      margin_min = std::min(margin_min, d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x()));
-    }
-  }
+  for (const auto& p : pts) margin_min = std::min(margin_min, stabilityMargin(m, p.q, p.stance));
   RecordProperty("stability_margin_min_m", std::to_string(margin_min));
   EXPECT_GE(margin_min, cfg.stability_margin - 1e-3);
   EXPECT_GT(swing_samples, 4 * 200);  // four swings of 2.5 s at 100 Hz
