@@ -208,7 +208,7 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   for (int l = 0; l < 4; ++l) z0[l] = hubZ(pts.front(), l);
   int swing_samples = 0;
   double clearance_min = 1e9;
-  const int inset = static_cast<int>(std::ceil(
+  const size_t inset = static_cast<size_t>(std::ceil(
       100.0 * (cfg.swing_clearance_inset + 1.0 / (cfg.intervals_per_s * cfg.points_per_interval))));
   for (size_t i = 0; i < pts.size(); ++i)
     for (int l = 0; l < 4; ++l) {
