@@ -12,6 +12,7 @@ limits:
   base_roll_pitch_deg: 5.0    # eq. 2
   base_angular_rate_dps: 10.0 # eq. 2, on the rpy rates
   shovel_speed_mps: 0.5       # eq. 3
+  swing_clearance_inset_s: 0.5  # a stepping wheel is at its clearance from this far into its swing
   self_collision_min_distance_m: 0.2  # plans are checked against it: FCL distance of the arm's outer links from the body and front legs
 weights:
   terminal_posture: 10.0      # eq. 4, per joint (rad², m²)

@@ -47,8 +47,6 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   const double yaw_goal = x0[5] + std::remainder(goal.yaw - x0[5], 2.0 * M_PI);
   nlp::VariableSet X("x", nodes * nx), XD("xd", nodes * nx);
   for (int k = 0; k < nodes; ++k) {
-    const auto xs = X.values.segment(k * nx, nx);
-    (void)xs;
     const int o = k * nx;
     for (const model::Joint& j : model.joints()) {
       const int i = j.u_index;

@@ -1,0 +1,57 @@
+// planner.yaml: the asset parses; bad files fail on one line naming the file, line and field.
+#include <fstream>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "walkex/model/errors.hpp"
+#include "walkex/plan/planner.hpp"
+
+namespace walkex::plan {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string asset() {
+  std::ifstream in(defaultPlannerPath());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    parsePlannerConfig(text, "p.yaml");
+  } catch (const model::ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string t = asset();
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return t.replace(at, from.size(), to);
+}
+
+TEST(PlannerConfig, TheAssetParses) {
+  const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
+  EXPECT_EQ(c.points_per_interval, 3);
+  EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
+  EXPECT_EQ(c.ipopt.hessian, "limited-memory");
+}
+
+TEST(PlannerConfig, BadFilesNameLineAndField) {
+  EXPECT_THAT(errorOf(replaced("points_per_interval: 3", "points_per_interval: 2.5")),
+              HasSubstr("transcription.points_per_interval: expected a whole number"));
+  EXPECT_THAT(errorOf(replaced("stability_margin_m: 0.3", "stability_margin_m: wide")), HasSubstr("p.yaml:10: limits.stability_margin_m"));
+  EXPECT_THAT(errorOf(replaced("mu_strategy: adaptive", "mu_strategy: quick")),
+              HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
+  EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
+  EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
+}
+
+}  // namespace
+}  // namespace walkex::plan
