@@ -10,17 +10,25 @@ namespace {
 
 using namespace walkex;
 
-void BM_PlanDriveCrab(benchmark::State& state) {
-  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
-  const plan::Planner planner(m, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
-  Eigen::VectorXd q0 = m.nominalConfiguration();
-  q0[2] = 0.86;
-  const plan::DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+/// The machine standing on flat ground, and a planner for it.
+struct Setup {
+  model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
+  plan::Planner planner{m, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath())};
+  Eigen::VectorXd q0 = [this] {
+    Eigen::VectorXd q = m.nominalConfiguration();
+    q[2] = 0.86;
+    return q;
+  }();
+};
+
+/// Times `solve` (one plan per iteration); reports Ipopt's iterations and time per iteration.
+template <class Solve>
+void timePlans(benchmark::State& state, Solve solve) {
   int iterations = 0;
   double seconds = 0.0;
   for (auto _ : state) {
-    const plan::Plan p = planner.drive(q0, goal);
+    const plan::Plan p = solve();
     if (!p.report.success) state.SkipWithError(p.report.status.c_str());
     iterations = p.report.iterations;
     seconds = p.report.solve_time_s;
@@ -28,26 +36,19 @@ void BM_PlanDriveCrab(benchmark::State& state) {
   state.counters["ipopt_iterations"] = iterations;
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
 }
+
+void BM_PlanDriveCrab(benchmark::State& state) {
+  const Setup s;
+  const plan::DriveGoal goal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0};
+  timePlans(state, [&] { return s.planner.drive(s.q0, goal); });
+}
 BENCHMARK(BM_PlanDriveCrab)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PlanStepTurn30(benchmark::State& state) {
-  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
-  const plan::Planner planner(m, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
-  Eigen::VectorXd q0 = m.nominalConfiguration();
-  q0[2] = 0.86;
+  const Setup s;
   plan::StepGoal goal;
   goal.turn = 30.0 * M_PI / 180.0;
-  int iterations = 0;
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const plan::Plan p = planner.step(q0, goal);
-    if (!p.report.success) state.SkipWithError(p.report.status.c_str());
-    iterations = p.report.iterations;
-    seconds = p.report.solve_time_s;
-  }
-  state.counters["ipopt_iterations"] = iterations;
-  state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
+  timePlans(state, [&] { return s.planner.step(s.q0, goal); });
 }
 BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -236,7 +236,6 @@ Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double con
 
 nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const {
   auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
-  // Off the start guess's special values (zero rates at the ends are exact), so every entry counts.
   nlp::IpoptOptions o = cfg_.ipopt;
   o.derivative_test = true;
   return nlp::solve(b->problem, o);

@@ -83,7 +83,6 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, co
   for (const model::Joint& j : model_.joints()) fed_angle_[j.u_index - 6] = q[j.q_index];
   q_ = q;
   u_ = u;
-  u_previous_ = u;
   const size_t window = std::max<size_t>(1, static_cast<size_t>(std::lround(options_.sensors.config.imu_averaging_window_s / sim_.timeStep())));
   imu_velocity_.assign(window + 1, u.head<3>());
   imu_rate_.assign(window, u.segment<3>(3));
@@ -132,7 +131,6 @@ void TwinInterface::physicsStep() {
     }
   }
   sim_.setJointEfforts(applied_);
-  u_previous_ = u_;
   sim_.step();
   sim_.state(q_, u_);
   record();

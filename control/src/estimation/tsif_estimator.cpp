@@ -7,22 +7,9 @@
 #include "walkex/model/so3.hpp"
 
 namespace walkex::control {
+namespace {
 
-TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfig& sensors, double wheel_radius)
-    : model_(model), sensors_(sensors), radius_(wheel_radius), data_(model), q_(model.nominalConfiguration()),
-      u_(Eigen::VectorXd::Zero(model.nu())) {
-  for (const auto& a : sensors.antennas) antenna_frames_.push_back(model.frameId(a.frame));
-  for (int l = 0; l < interface::kLegs; ++l)
-    wheel_frames_[l] = model.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
-  cabin_frame_ = model.frameId("CABIN");
-  turn_joint_ = model.jointId("TURN");
-  const model::Frame& cabin = model.frames()[cabin_frame_];
-  if (cabin.body != model.joint(turn_joint_).body) throw std::invalid_argument("TsifEstimator: the CABIN frame is not on TURN's body");
-  cabin_axis_C_ = cabin.R_body_frame.transpose() * model.body(cabin.body).axis;
-  fixes_.reserve(sensors.antennas.size());
-  wheels_.reserve(interface::kLegs);
-}
-
+/// The filter's noise model from sensors.yaml (the sensors' own figures and its estimator part).
 estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
   estimation::FilterNoise n;
   n.gyro = s.chassis_imu.gyro_noise;
@@ -39,6 +26,24 @@ estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
   n.iterations = s.estimator.iterations;
   return n;
 }
+
+}  // namespace
+
+TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfig& sensors, double wheel_radius)
+    : model_(model), sensors_(sensors), radius_(wheel_radius), data_(model), q_(model.nominalConfiguration()),
+      u_(Eigen::VectorXd::Zero(model.nu())) {
+  for (const auto& a : sensors.antennas) antenna_frames_.push_back(model.frameId(a.frame));
+  for (int l = 0; l < interface::kLegs; ++l)
+    wheel_frames_[l] = model.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+  cabin_frame_ = model.frameId("CABIN");
+  turn_joint_ = model.jointId("TURN");
+  const model::Frame& cabin = model.frames()[cabin_frame_];
+  if (cabin.body != model.joint(turn_joint_).body) throw std::invalid_argument("TsifEstimator: the CABIN frame is not on TURN's body");
+  cabin_axis_C_ = cabin.R_body_frame.transpose() * model.body(cabin.body).axis;
+  fixes_.reserve(sensors.antennas.size());
+  wheels_.reserve(interface::kLegs);
+}
+
 
 void TsifEstimator::kinematics(const interface::Measurement& m) {
   // The joints from the encoders, the base at the origin and at rest: frames come out in B.

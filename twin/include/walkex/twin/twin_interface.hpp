@@ -93,7 +93,7 @@ class TwinInterface : public interface::RobotInterface {
   Eigen::VectorXd oil_stiffness_;           // oil-column stiffness, N·m/rad
   Eigen::VectorXd fed_angle_;               // where the oil fed so far puts the shaft
   Eigen::VectorXd command_, applied_, pressure_;
-  Eigen::VectorXd q_, u_, u_previous_;
+  Eigen::VectorXd q_, u_;
   std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency
   // The IMUs average over their window (sensors.yaml imus.averaging_window_s), as a MEMS IMU's
   // decimation filter does: base velocity (I) and rate (B) of the last physics steps.
