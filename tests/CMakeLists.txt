@@ -14,6 +14,7 @@ add_executable(walkex_tests
   unit/control/controller_config_test.cpp
   unit/control/estimation/residuals_test.cpp
   unit/control/estimation/two_state_filter_test.cpp
+  unit/control/estimation/tsif_estimator_test.cpp
   unit/control/wbc/wbc_test.cpp
   integration/wbc_scenarios_test.cpp
   unit/harness/model_info_test.cpp

@@ -14,7 +14,9 @@ const std::vector<std::string>& EstimatorMetrics::names() {
   static const std::vector<std::string> n = {"est_pos_err_rms_m",   "est_roll_pitch_err_rms_deg", "est_yaw_err_rms_deg",
                                              "est_vel_err_rms_mps", "est_tick_us_median",         "est_nees_out_of_bounds_ratio",
                                              "est_nees_mean", "est_gnss_rejected", "est_outage_drift_m",
-                                             "est_recovery_jump_m", "est_recovery_jump_chi2", "est_outlier_pos_err_m"};
+                                             "est_recovery_jump_m", "est_recovery_jump_chi2", "est_outlier_pos_err_m",
+                                             "est_nees_below_ratio", "est_nees_above_ratio", "est_nees_pos_mean",
+                                             "est_nees_att_mean", "est_nees_vel_mean"};
   return n;
 }
 
@@ -32,7 +34,12 @@ void EstimatorMetrics::add(double t, const interface::EstimatedState& est, const
   vel_sq_ += last_.segment<3>(6).squaredNorm();
   const Eigen::Matrix<double, 9, 9> P = est.covariance.topLeftCorner<9, 9>();
   last_nees_ = last_.dot(P.ldlt().solve(last_));
-  out_of_bounds_ += last_nees_ < kNeesLow || last_nees_ > kNeesHigh;
+  below_ += last_nees_ < kNeesLow;
+  above_ += last_nees_ > kNeesHigh;
+  for (int b = 0; b < 3; ++b) {
+    const Eigen::Vector3d e = last_.segment<3>(3 * b);
+    block_nees_sum_[b] += e.dot(P.block<3, 3>(3 * b, 3 * b).ldlt().solve(e));
+  }
   nees_sum_ += last_nees_;
   ++n_;
   const Eigen::Vector3d e_pos = last_.segment<3>(0);
@@ -62,7 +69,12 @@ void EstimatorMetrics::finish(nlohmann::json& m) const {
   m["est_roll_pitch_err_rms_deg"] = std::sqrt(rp_sq_ / n_) * kDeg;
   m["est_yaw_err_rms_deg"] = std::sqrt(yaw_sq_ / n_) * kDeg;
   m["est_vel_err_rms_mps"] = std::sqrt(vel_sq_ / n_);
-  m["est_nees_out_of_bounds_ratio"] = static_cast<double>(out_of_bounds_) / n_;
+  m["est_nees_out_of_bounds_ratio"] = static_cast<double>(below_ + above_) / n_;
+  m["est_nees_below_ratio"] = static_cast<double>(below_) / n_;
+  m["est_nees_above_ratio"] = static_cast<double>(above_) / n_;
+  m["est_nees_pos_mean"] = block_nees_sum_[0] / n_;
+  m["est_nees_att_mean"] = block_nees_sum_[1] / n_;
+  m["est_nees_vel_mean"] = block_nees_sum_[2] / n_;
   m["est_nees_mean"] = nees_sum_ / n_;
   m["est_gnss_rejected"] = gnss_rejected_;
   if (outage_start_ >= 0) {

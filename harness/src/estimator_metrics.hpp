@@ -32,7 +32,8 @@ class EstimatorMetrics {
   const Error& last() const { return last_; }
   double lastNees() const { return last_nees_; }
   /// est_pos_err_rms_m, est_roll_pitch_err_rms_deg, est_yaw_err_rms_deg, est_vel_err_rms_mps,
-  /// est_tick_us_median, est_nees_out_of_bounds_ratio into `metrics`.
+  /// est_tick_us_median, est_nees_out_of_bounds_ratio (and its two tails), the NEES mean (and per
+  /// block: position, attitude, velocity, expectation 3 each) into `metrics`.
   void finish(nlohmann::json& metrics) const;
   static const std::vector<std::string>& names();
   /// The two-sided 95 % interval of χ²(9).
@@ -48,8 +49,9 @@ class EstimatorMetrics {
   bool outage_started_ = false, recovered_ = false, have_last_ = false;
   double outage_drift_ = 0, recovery_jump_ = -1, recovery_chi2_ = -1, outlier_err_ = -1;
   int gnss_rejected_ = 0;
-  int n_ = 0, out_of_bounds_ = 0;
+  int n_ = 0, below_ = 0, above_ = 0;
   double nees_sum_ = 0;
+  double block_nees_sum_[3] = {0, 0, 0};  // position, attitude, velocity: χ²(3) each
   std::vector<double> ticks_;
 };
 

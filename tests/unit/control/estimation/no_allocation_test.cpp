@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
+#include "standing_measurement.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
-#include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
@@ -20,23 +20,7 @@ TEST(EstimatorNoAllocation, TsifTickAllocatesNothing) {
   const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
   Eigen::VectorXd q = m.nominalConfiguration();
   q[2] = 0.9;
-  model::Data data(m);
-  model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
-  interface::Measurement meas(m);
-  for (const model::Joint& j : m.joints()) {
-    if (!j.has_encoder) continue;
-    meas.joint_position[j.u_index - 6] = q[j.q_index];
-    meas.joint_velocity[j.u_index - 6] = 0.0;
-  }
-  meas.chassis_imu.specific_force = meas.cabin_imu.specific_force = Eigen::Vector3d(0, 0, 9.81);
-  meas.chassis_imu.angular_velocity = meas.cabin_imu.angular_velocity = Eigen::Vector3d::Zero();
-  meas.chassis_imu.valid = meas.cabin_imu.valid = true;
-  meas.gnss.antennas = static_cast<int>(sensors.antennas.size());
-  for (size_t a = 0; a < sensors.antennas.size(); ++a) {
-    const int f = m.frameId(sensors.antennas[a].frame);
-    meas.gnss.position[a] = data.p_frame[f] + data.R_frame[f] * sensors.antennas[a].position;
-  }
-  meas.gnss.valid = true;
+  interface::Measurement meas = test::standingMeasurement(m, sensors, q);
   TsifEstimator est(m, sensors);
   const std::array<bool, interface::kLegs> stance{true, true, true, true};
   int counted = 0;

@@ -26,7 +26,9 @@ class TsifEstimator {
   TsifEstimator(const model::Model& model, const model::SensorConfig& sensors, double wheel_radius = 0.6296);
   /// One control tick; `stance` from the reference's schedule. The state is the filter's at the
   /// sensors' sample time m.stamp, moved forward to `now` (the controller's clock; NaN: not moved)
-  /// over their latency. Allocates nothing after the first ticks (its buffers are reused).
+  /// over their latency at constant acceleration, its covariance grown by what that cannot know
+  /// (the acceleration's recent one-step spread). Allocates nothing after the first ticks (its
+  /// buffers are reused).
   const interface::EstimatedState& update(const interface::Measurement& m, const std::array<bool, interface::kLegs>& stance,
                                           double now = std::numeric_limits<double>::quiet_NaN());
   bool initialised() const { return filter_ != nullptr; }
@@ -61,6 +63,12 @@ class TsifEstimator {
   std::unique_ptr<estimation::TwoStateFilter> filter_;
   double last_stamp_ = -1.0, last_gnss_ = -1.0, last_gnss_used_ = -1.0;
   interface::EstimatedState out_;
+  // The one-step spread of the base's acceleration, for the latency move's covariance.
+  static constexpr double kAccelSpreadWindow = 0.2;  // s
+  inline static const Eigen::Vector3d kGravity{0.0, 0.0, -9.81};
+  Eigen::Vector3d accel_last_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d accel_spread_ = Eigen::Matrix3d::Zero();
+  double accel_stamp_ = -1.0;
   std::vector<estimation::GnssPosition> fixes_;    // reused every tick
   std::vector<estimation::WheelKinematics> wheels_;
 };

@@ -1,0 +1,36 @@
+// A machine standing still at its nominal posture, as its sensors would report it without noise:
+// the encoders, both IMUs reading gravity, both antennas where the kinematics put them. For the
+// estimator's unit tests.
+#pragma once
+
+#include "walkex/interface/robot_interface.hpp"
+#include "walkex/model/kinematics.hpp"
+#include "walkex/model/model.hpp"
+#include "walkex/model/sensor_config.hpp"
+
+namespace walkex::test {
+
+/// `q` is the true configuration (base at q.head<7>()); the stamps are left to the caller.
+inline interface::Measurement standingMeasurement(const model::Model& m, const model::SensorConfig& sensors,
+                                                  const Eigen::VectorXd& q) {
+  model::Data data(m);
+  model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
+  interface::Measurement meas(m);
+  for (const model::Joint& j : m.joints()) {
+    if (!j.has_encoder) continue;
+    meas.joint_position[j.u_index - 6] = q[j.q_index];
+    meas.joint_velocity[j.u_index - 6] = 0.0;
+  }
+  meas.chassis_imu.specific_force = meas.cabin_imu.specific_force = Eigen::Vector3d(0, 0, 9.81);
+  meas.chassis_imu.angular_velocity = meas.cabin_imu.angular_velocity = Eigen::Vector3d::Zero();
+  meas.chassis_imu.valid = meas.cabin_imu.valid = true;
+  meas.gnss.antennas = static_cast<int>(sensors.antennas.size());
+  for (size_t a = 0; a < sensors.antennas.size(); ++a) {
+    const int f = m.frameId(sensors.antennas[a].frame);
+    meas.gnss.position[a] = data.p_frame[f] + data.R_frame[f] * sensors.antennas[a].position;
+  }
+  meas.gnss.valid = true;
+  return meas;
+}
+
+}  // namespace walkex::test

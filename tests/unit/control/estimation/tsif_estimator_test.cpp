@@ -1,0 +1,63 @@
+// The estimator's move from the sensors' sample time to the controller's clock: at constant
+// acceleration, with the covariance grown by what that cannot know. Checked in closed form against
+// a twin estimator fed the same samples but not moved.
+#include <gtest/gtest.h>
+
+#include "standing_measurement.hpp"
+#include "walkex/control/estimation/tsif_estimator.hpp"
+#include <Eigen/Eigenvalues>
+
+#include "walkex/model/load.hpp"
+
+namespace walkex::control {
+namespace {
+
+TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
+  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  interface::Measurement meas = test::standingMeasurement(m, sensors, q);
+  TsifEstimator moved(m, sensors), still(m, sensors);
+  const std::array<bool, interface::kLegs> stance{true, true, true, true};
+  constexpr double kLag = 0.05, kDt = 0.01;
+  int k = 0;
+  for (; k < 200; ++k) {  // aligned and settled on a still machine
+    meas.stamp = kDt * k;
+    if (k % 10 == 0) meas.gnss.stamp = meas.stamp;
+    moved.update(meas, stance, meas.stamp + kLag);
+    still.update(meas, stance);
+  }
+  ASSERT_TRUE(moved.initialised());
+  // One jolt: 3 m/s² forward in one sample.
+  const Eigen::Vector3d jolt(3.0, 0.0, 0.0);
+  meas.stamp = kDt * k;
+  meas.chassis_imu.specific_force += jolt;
+  const interface::EstimatedState a = moved.update(meas, stance, meas.stamp + kLag);
+  const interface::EstimatedState b = still.update(meas, stance);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_NEAR(a.stamp, b.stamp + kLag, 1e-12);
+
+  // The acceleration in I, as the filter sees it (its biases and attitude).
+  const estimation::BaseState& x = still.filter()->state();
+  const Eigen::Vector3d a_I = x.R * (meas.chassis_imu.specific_force - x.ba) + Eigen::Vector3d(0, 0, -9.81);
+  EXPECT_GT(a_I.x(), 2.5);
+  EXPECT_LT((a.linear_velocity - (b.linear_velocity + kLag * a_I)).norm(), 1e-9);
+  EXPECT_LT((a.position - (b.position + kLag * b.linear_velocity + 0.5 * kLag * kLag * a_I)).norm(), 1e-9);
+
+  // The velocity covariance grows by lag² × the one-step spread; on a still machine until now the
+  // spread is the jolt's alone: (1 − e^(−dt/τ)) e eᵀ with e the jump of a_I.
+  const Eigen::Vector3d e = a_I - (x.R * (meas.chassis_imu.specific_force - jolt - x.ba) + Eigen::Vector3d(0, 0, -9.81));
+  const double gain = 1.0 - std::exp(-kDt / 0.2);
+  const Eigen::Matrix3d dPvv = a.covariance.block<3, 3>(6, 6) - b.covariance.block<3, 3>(6, 6);
+  EXPECT_NEAR(dPvv(0, 0), kLag * kLag * gain * e.x() * e.x(), 1e-3 * kLag * kLag * gain * e.x() * e.x() + 1e-12);
+  EXPECT_NEAR(dPvv(1, 1), 0.0, 1e-9);
+  // The position's grows at least by lag² P_vv (the velocity's, carried over the lag).
+  const Eigen::Matrix3d dPrr = a.covariance.block<3, 3>(0, 0) - b.covariance.block<3, 3>(0, 0);
+  EXPECT_GE(dPrr(0, 0), kLag * kLag * b.covariance(6, 6) * 0.999);
+  using Cov = Eigen::Matrix<double, 12, 12>;
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Cov>(a.covariance).eigenvalues().minCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace walkex::control
