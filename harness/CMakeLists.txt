@@ -5,6 +5,12 @@ add_library(walkex_harness
   src/plan_command.cpp
   src/run_command.cpp
   src/estimator_metrics.cpp
+  src/field/bus_spec.cpp
+  src/field/ecu_sim.cpp
+  src/field/field_loop.cpp
+  src/field/preflight.cpp
+  src/field/realtime.cpp
+  src/field/stop_signals.cpp
   src/run_metrics.cpp
   src/scenario.cpp
   src/standing_start.cpp

@@ -37,18 +37,6 @@
 namespace walkex::harness {
 namespace {
 
-interface::Reference makeReference(const model::Model& model, const Scenario& s, const Eigen::VectorXd& q0) {
-  const double dt = 1.0 / s.control_rate_hz;
-  switch (s.motion) {
-    case Scenario::Motion::kStand: return control::standReference(model, q0, s.duration_s, dt);
-    case Scenario::Motion::kPostureSine: return control::postureSineReference(model, q0, s.sine, s.duration_s, dt);
-    case Scenario::Motion::kDriveStraight: return control::straightDriveReference(model, q0, s.drive, s.duration_s, dt);
-    case Scenario::Motion::kPlanDrive:
-    case Scenario::Motion::kPlanStep: break;  // planned in runScenario, on the map
-  }
-  throw std::logic_error("unknown motion");
-}
-
 }  // namespace
 
 nlohmann::json runScenario(const RunCommand& cmd) {
@@ -74,7 +62,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": planning …\n";
     planned = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
   }
-  const interface::Reference reference = planned ? planned->reference : makeReference(model, sc, start.q);
+  const interface::Reference reference = planned ? planned->reference : scriptedReference(model, sc, start.q);
 
   twin::TwinOptions options;
   options.sensors.seed = sc.seed;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "walkex/model/detail/yaml_read.hpp"
 #include "walkex/model/errors.hpp"
@@ -116,6 +117,18 @@ Scenario loadScenario(const std::string& path) {
     }
   }
   return s;
+}
+
+interface::Reference scriptedReference(const model::Model& model, const Scenario& s, const Eigen::VectorXd& q0) {
+  const double dt = 1.0 / s.control_rate_hz;
+  switch (s.motion) {
+    case Scenario::Motion::kStand: return control::standReference(model, q0, s.duration_s, dt);
+    case Scenario::Motion::kPostureSine: return control::postureSineReference(model, q0, s.sine, s.duration_s, dt);
+    case Scenario::Motion::kDriveStraight: return control::straightDriveReference(model, q0, s.drive, s.duration_s, dt);
+    case Scenario::Motion::kPlanDrive:
+    case Scenario::Motion::kPlanStep: break;
+  }
+  throw std::invalid_argument(s.source + ": a planned maneuver (plan_drive / plan_step) has no scripted reference: plan it first");
 }
 
 }  // namespace walkex::harness

@@ -34,24 +34,33 @@ void CanInterface::read(interface::Measurement& out) {
   Frame f;
   bool joint_feedback = false;
   while (bus_.receive(f, bus_.now())) {
+    if (f.bus >= 0 && f.bus < 2) rx_bits_[f.bus] += worstCaseBits(f.length, f.extended);
+    const Message* msg = set_.find(f.id);
+    if (!msg) continue;
+    const size_t index = static_cast<size_t>(msg - set_.messages().data());
     if ((f.id == MessageSet::kHeartbeatBase + 0x10 || f.id == MessageSet::kHeartbeatBase + 0x11) && f.length >= 1) {
       // An ECU in pre-operational is in its latched safe state: re-arm it once the link is good.
       if (f.data[0] == kNmtPreOperational) armed_ = false;
+      last_seen_[index] = f.stamp;
       continue;
     }
-    const Message* msg = set_.find(f.id);
-    if (!msg) continue;
+    if (f.id == MessageSet::kStateBase || f.id == MessageSet::kStateBase + 1) {
+      if (f.length >= 1) machine_state_[f.id - MessageSet::kStateBase] = f.data[0];
+      last_seen_[index] = f.stamp;
+      continue;
+    }
     if (msg->protected_frame && msg->direction == Direction::kFromMachine) {  // the operator's e-stop
       if (!crcValid(f)) {
         ++crc_errors_;
       } else {
         crc_errors_ = 0;
         estop_ = f.data[0] != 0;
+        last_seen_[index] = f.stamp;
       }
       continue;
     }
     if (decodeFeedback(set_, f, m_)) {
-      last_seen_[static_cast<size_t>(msg - set_.messages().data())] = f.stamp;
+      last_seen_[index] = f.stamp;
       joint_feedback = joint_feedback || msg->name.rfind("feedback_", 0) == 0;
       crc_errors_ = 0;
     }
@@ -85,12 +94,12 @@ void CanInterface::write(const interface::Command& command) {
   bool bus_off = false;
   for (int b = 0; b < 2; ++b) bus_off = bus_off || bus_.state(b) == BusState::kBusOff;
   const LinkState before = link_;
-  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit || estop_) {
+  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit || estop_ || stop_requested_) {
     link_ = LinkState::kSafeStop;
   } else if (missed_ >= o_.degrade_after) {
     link_ = link_ == LinkState::kSafeStop ? LinkState::kSafeStop : LinkState::kDegraded;
   } else if (missed_ == 0) {
-    link_ = LinkState::kNormal;  // (an e-stop stays until released: estop_ above)
+    link_ = LinkState::kNormal;  // (an e-stop stays until released, a requested stop for good: above)
   }
   if (link_ != before) link_since_ = now;
 

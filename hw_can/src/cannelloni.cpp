@@ -19,15 +19,31 @@ namespace {
 constexpr std::uint32_t kEffFlag = 0x80000000u;
 }
 
+namespace {
+/// One frame's bytes after the header: the can_id (big-endian, EFF flag), the length, the data.
+std::size_t putFrame(const Frame& f, std::uint8_t* out) {
+  const std::uint32_t id = f.extended ? (f.id | kEffFlag) : f.id;
+  std::size_t p = 0;
+  for (int s = 24; s >= 0; s -= 8) out[p++] = static_cast<std::uint8_t>(id >> s);
+  out[p++] = f.length;
+  for (int i = 0; i < f.length; ++i) out[p++] = f.data[i];
+  return p;
+}
+void putHeader(std::size_t count, std::uint8_t sequence, std::uint8_t* out) {
+  out[0] = kCannelloniVersion;
+  out[1] = kCannelloniData;
+  out[2] = sequence;
+  out[3] = static_cast<std::uint8_t>(count >> 8);
+  out[4] = static_cast<std::uint8_t>(count & 0xFF);
+}
+}  // namespace
+
 std::vector<std::uint8_t> encodeCannelloni(const std::vector<Frame>& frames, std::uint8_t sequence) {
-  std::vector<std::uint8_t> out = {kCannelloniVersion, kCannelloniData, sequence,
-                                   static_cast<std::uint8_t>(frames.size() >> 8), static_cast<std::uint8_t>(frames.size() & 0xFF)};
-  for (const Frame& f : frames) {
-    const std::uint32_t id = f.extended ? (f.id | kEffFlag) : f.id;
-    for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<std::uint8_t>(id >> s));
-    out.push_back(f.length);
-    for (int i = 0; i < f.length; ++i) out.push_back(f.data[i]);
-  }
+  std::vector<std::uint8_t> out(5 + frames.size() * kCannelloniMaxFrameBytes);
+  putHeader(frames.size(), sequence, out.data());
+  std::size_t p = 5;
+  for (const Frame& f : frames) p += putFrame(f, out.data() + p);
+  out.resize(p);
   return out;
 }
 
@@ -71,6 +87,8 @@ UdpTransport::UdpTransport(const UdpEndpoints& e) {
     sockaddr_in peer = local;
     peer.sin_port = htons(static_cast<std::uint16_t>(e.remote_ports[b]));
     peer_[b].resize(sizeof peer);
+    decoded_.reserve(64);
+    pending_.reserve(256);
     std::memcpy(peer_[b].data(), &peer, sizeof peer);
   }
 }
@@ -84,30 +102,33 @@ double UdpTransport::now() const { return monotonicSeconds(); }
 
 bool UdpTransport::send(const Frame& frame) {
   if (frame.bus < 0 || frame.bus > 1) return false;
-  const std::vector<std::uint8_t> bytes = encodeCannelloni({frame}, tx_seq_[frame.bus]++);
-  return sendto(fd_[frame.bus], bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(peer_[frame.bus].data()),
-                static_cast<socklen_t>(peer_[frame.bus].size())) == static_cast<ssize_t>(bytes.size());
+  // One datagram per frame, built on the stack: nothing allocated per frame.
+  std::uint8_t bytes[5 + kCannelloniMaxFrameBytes];
+  putHeader(1, tx_seq_[frame.bus]++, bytes);
+  const std::size_t n = 5 + putFrame(frame, bytes + 5);
+  return sendto(fd_[frame.bus], bytes, n, 0, reinterpret_cast<const sockaddr*>(peer_[frame.bus].data()),
+                static_cast<socklen_t>(peer_[frame.bus].size())) == static_cast<ssize_t>(n);
 }
 
 bool UdpTransport::receive(Frame& out, double deadline) {
   std::uint8_t buf[1500];
-  std::vector<Frame> frames;
   while (true) {
-    if (!pending_.empty()) {
-      out = pending_.front();
-      pending_.erase(pending_.begin());
+    if (pending_head_ < pending_.size()) {
+      out = pending_[pending_head_++];
       return true;
     }
+    pending_.clear();  // keeps its capacity: after the first busy ticks nothing is allocated here
+    pending_head_ = 0;
     for (int b = 0; b < 2; ++b) {
       const ssize_t n = recv(fd_[b], buf, sizeof buf, 0);
       if (n <= 0) continue;
       std::uint8_t seq = 0;
-      if (!decodeCannelloni(buf, static_cast<std::size_t>(n), b, frames, &seq)) continue;
+      if (!decodeCannelloni(buf, static_cast<std::size_t>(n), b, decoded_, &seq)) continue;
       if (rx_started_[b] && seq != static_cast<std::uint8_t>(rx_seq_[b] + 1)) ++gaps_[b];
       rx_started_[b] = true;
       rx_seq_[b] = seq;
       const double t = now();
-      for (Frame& f : frames) {
+      for (Frame& f : decoded_) {
         f.stamp = t;
         pending_.push_back(f);
       }

@@ -15,6 +15,12 @@ EcuEmulator::EcuEmulator(interface::RobotInterface& machine, Transport& bus, con
   next_feedback_ = o_.feedback_phase_s;
 }
 
+void EcuEmulator::startAt(double t) {
+  next_feedback_ = t + o_.feedback_phase_s;
+  next_gnss_ = t;
+  next_beat_ = t;
+}
+
 void EcuEmulator::enterSafeState() {
   state_ = EcuState::kSafeStop;
   armed_ = false;

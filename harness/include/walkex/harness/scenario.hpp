@@ -8,6 +8,8 @@
 #include <string>
 
 #include "walkex/control/reference/scripted_reference.hpp"
+#include "walkex/interface/reference.hpp"
+#include "walkex/model/model.hpp"
 
 namespace walkex::harness {
 
@@ -45,5 +47,10 @@ struct Scenario {
 };
 
 Scenario loadScenario(const std::string& path);
+
+/// The scenario's scripted reference (stand, posture_sine, drive_straight, drive_arc) from the
+/// configuration q0 the machine stands in. Throws for planned maneuvers (plan_drive, plan_step:
+/// those come from the planner).
+interface::Reference scriptedReference(const model::Model& model, const Scenario& s, const Eigen::VectorXd& q0);
 
 }  // namespace walkex::harness

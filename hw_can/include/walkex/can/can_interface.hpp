@@ -11,6 +11,7 @@
 // ECU's heartbeat says it is in its latched safe state (pre-operational).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -49,11 +50,19 @@ class CanInterface final : public interface::RobotInterface {
   double time() const override { return bus_.now(); }
 
   LinkState link() const { return link_; }
-  /// Seconds since each message was last received (∞ before the first), by message index.
+  /// Seconds since each message was last received (∞ before the first), by message index —
+  /// heartbeats, machine state and e-stop frames included.
   double age(size_t message) const;
   const MessageSet& messageSet() const { return set_; }
   int missedCycles() const { return missed_; }
   bool estopPressed() const { return estop_; }
+  /// The controlled stop: from the next write on, the safe-stop hold (posture held, velocity
+  /// joints — wheels, valves — at 0, heartbeat pre-operational) for good.
+  void requestSafeStop() { stop_requested_ = true; }
+  /// Bits received on a bus so far (worst-case frame bits: the bus load they took).
+  double receivedBits(int bus) const { return rx_bits_.at(bus); }
+  /// The ECU's last machine-state byte on a bus (EcuState: 0 ok, 1 degraded, 2 safe stop; −1 none yet).
+  int machineState(int bus) const { return machine_state_.at(bus); }
 
  private:
   const model::Model& model_;
@@ -69,7 +78,9 @@ class CanInterface final : public interface::RobotInterface {
   std::uint8_t counter_ = 0;
   std::uint16_t tick_ = 0;
   int missed_ = 0, crc_errors_ = 0;
-  bool fresh_ = false, estop_ = false;
+  bool fresh_ = false, estop_ = false, stop_requested_ = false;
+  std::array<double, 2> rx_bits_{0.0, 0.0};
+  std::array<int, 2> machine_state_{-1, -1};
   LinkState link_ = LinkState::kNormal;
   bool armed_ = false;
   double link_since_ = 0.0, next_beat_ = 0.0;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 namespace walkex::can {
 
 constexpr std::uint8_t kCannelloniVersion = 2, kCannelloniData = 0;
+constexpr std::size_t kCannelloniMaxFrameBytes = 4 + 1 + 8;  ///< a classic frame after the header
 
 std::vector<std::uint8_t> encodeCannelloni(const std::vector<Frame>& frames, std::uint8_t sequence);
 /// False when the datagram is not a complete version-2 data packet; `frames` then holds those
@@ -52,7 +54,8 @@ class UdpTransport final : public Transport {
   std::array<bool, 2> rx_started_{};
   std::array<int, 2> gaps_{};
   std::array<std::vector<std::uint8_t>, 2> peer_;  // sockaddr bytes
-  std::vector<Frame> pending_;
+  std::vector<Frame> decoded_, pending_;  // reused: no allocation per frame once warm
+  std::size_t pending_head_ = 0;
 };
 
 }  // namespace walkex::can

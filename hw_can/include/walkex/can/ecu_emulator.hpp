@@ -43,6 +43,9 @@ class EcuEmulator {
   /// Takes what arrived, runs the watchdog, sends what is due. Call at the physics rate with
   /// the transport's time.
   void poll(double now);
+  /// Where its schedules (feedback, GNSS, heartbeats) start on the transport's clock: the
+  /// simulation starts them at 0; a wall-clock transport at its `now()` when the ECU comes up.
+  void startAt(double t);
   EcuState state() const { return state_; }
   double lastValidCommand() const { return last_valid_; }
   int rejectedFrames() const { return rejected_; }

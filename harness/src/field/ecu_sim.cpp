@@ -1,0 +1,141 @@
+#include "walkex/harness/ecu_sim_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "../output.hpp"
+#include "walkex/can/ecu_emulator.hpp"
+#include "walkex/harness/bus_spec.hpp"
+#include "walkex/harness/realtime.hpp"
+#include "walkex/harness/scenario.hpp"
+#include "walkex/harness/standing_start.hpp"
+#include "walkex/harness/stop_signals.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/terrain/generate.hpp"
+#include "walkex/twin/twin_interface.hpp"
+
+namespace walkex::harness {
+namespace {
+
+const char* stateName(can::EcuState s) {
+  switch (s) {
+    case can::EcuState::kOperational: return "operational";
+    case can::EcuState::kDegraded: return "degraded";
+    case can::EcuState::kSafeStop: return "safe_state";
+  }
+  return "?";
+}
+
+}  // namespace
+
+nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
+  const BusSpec spec = parseBusSpec(cmd.bus);
+  if (spec.kind != BusSpec::Kind::kUdp) throw std::invalid_argument("--bus: ecu-sim speaks UDP only (udp:ADDR:PORT), got '" + cmd.bus + "'");
+  if (!(cmd.watchdog_s > 0.002)) throw std::invalid_argument("--watchdog: expected more than 2 ms");
+  const Scenario sc = loadScenario(cmd.scenario_path.empty() ? model::assetPath("scenarios/stand_flat.yaml") : cmd.scenario_path);
+  const std::uint64_t seed = cmd.seed >= 0 ? static_cast<std::uint64_t>(cmd.seed) : sc.seed;
+  const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
+  const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
+  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), seed);
+  const StandingStart start = settleStanding(model, terrain);
+  twin::TwinOptions options;
+  options.sensors.seed = seed;
+  twin::TwinInterface twin(model, machine, terrain, options);
+  twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  const double dt = twin.simulation().timeStep();
+
+  std::unique_ptr<can::Transport> bus = openBus(spec, BusSide::kMachine);
+  const can::MessageSet set(model);
+  can::EcuOptions eo;
+  // The watchdog is looked at every physics step: armed one step early, it trips within
+  // watchdog_s of the last valid command, not up to a step after.
+  eo.timeout_s = cmd.watchdog_s - dt;
+  eo.gnss_period_s = 1.0 / options.sensors.config.gnss_rate_hz;
+  can::EcuEmulator ecu(twin, *bus, set, eo);
+  installStopSignals();
+  const RealtimeStatus rt = enterRealtime(70);
+  if (!rt.warning.empty() && cmd.progress) std::cerr << "walkex ecu-sim: warning: " << rt.warning << "\n";
+
+  std::filesystem::create_directories(cmd.out_dir);
+  nlohmann::json events = nlohmann::json::array();
+  std::ostringstream truth;
+  truth.precision(9);
+  truth << "mono_s,sim_s,ecu_state";
+  for (int i = 0; i < model.nq(); ++i) truth << ",q" << i;
+  for (int i = 0; i < model.nu(); ++i) truth << ",u" << i;
+  truth << "\n";
+  Eigen::VectorXd q, u;
+
+  const double t0 = std::ceil(monotonicNow() * 1e3) * 1e-3 + 0.01;
+  const PeriodicDeadlines clock(t0, dt);
+  ecu.startAt(t0);
+  if (cmd.progress) {
+    std::cerr << "walkex ecu-sim: ready on " << cmd.bus << " (the machine's side: ports " << spec.port + 1 << ", "
+              << spec.port + 3 << "), " << sc.name << ", seed " << seed << "\n";
+  }
+  can::EcuState state = ecu.state();
+  long late_steps = 0;
+  double max_late = 0.0;
+  long k = 0;
+  const long steps = cmd.duration_s > 0 ? static_cast<long>(std::lround(cmd.duration_s / dt)) : -1;
+  for (; steps < 0 || k < steps; ++k) {
+    if (stopSignal() != 0) break;
+    const double late = clock.waitFor(k);
+    if (late > dt) ++late_steps;
+    max_late = std::max(max_late, late);
+    const double now = clock.deadline(k);
+    ecu.poll(now);
+    twin.advance(dt);
+    if (ecu.state() != state) {
+      state = ecu.state();
+      nlohmann::json e = {{"mono_s", now}, {"sim_s", twin.time()}, {"state", stateName(state)}};
+      if (state == can::EcuState::kSafeStop) {
+        const double since = now - ecu.lastValidBeforeSafeState();
+        e["last_valid_command_mono_s"] = ecu.lastValidBeforeSafeState();
+        e["after_last_valid_command_ms"] = 1e3 * since;
+        if (cmd.progress) std::fprintf(stderr, "walkex ecu-sim: safe state at %.3f s, %.1f ms after the last valid command\n", now - t0, 1e3 * since);
+      } else if (cmd.progress) {
+        std::fprintf(stderr, "walkex ecu-sim: %s at %.3f s\n", stateName(state), now - t0);
+      }
+      events.push_back(e);
+    }
+    if (k % 10 == 0) {  // 100 Hz truth
+      twin.simulation().state(q, u);
+      truth << now << "," << twin.time() << "," << static_cast<int>(state);
+      for (int i = 0; i < q.size(); ++i) truth << "," << q[i];
+      for (int i = 0; i < u.size(); ++i) truth << "," << u[i];
+      truth << "\n";
+    }
+    if (cmd.progress && k > 0 && k % 10000 == 0) std::fprintf(stderr, "walkex ecu-sim: %.0f s\n", k * dt);
+  }
+  nlohmann::json j;
+  j["command"] = "ecu-sim";
+  j["bus"] = cmd.bus;
+  j["scenario"] = sc.source;
+  j["seed"] = seed;
+  j["start_mono_s"] = t0;
+  j["physics_steps"] = k;
+  j["simulated_s"] = twin.time();
+  j["late_steps"] = late_steps;  // woke more than one physics step after its deadline
+  j["max_lateness_ms"] = 1e3 * max_late;
+  j["watchdog_s"] = cmd.watchdog_s;
+  j["stopped_by"] = stopSignal() != 0 ? "signal" : "duration";
+  j["crashed"] = twin.simulation().crashed();
+  j["ecu_rejected_frames"] = ecu.rejectedFrames();
+  j["ecu_ignored_while_latched"] = ecu.ignoredWhileLatched();
+  j["final_state"] = stateName(ecu.state());
+  j["events"] = events;
+  j["realtime"] = {{"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"warning", rt.warning}};
+  const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
+  writeAtomically(out("truth.csv"), truth.str());
+  writeAtomically(out("ecu.json"), j.dump(2) + "\n");
+  if (cmd.progress) std::cerr << "walkex ecu-sim: stopped after " << twin.time() << " s → " << cmd.out_dir << "/\n";
+  return j;
+}
+
+}  // namespace walkex::harness
