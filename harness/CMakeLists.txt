@@ -7,9 +7,12 @@ add_library(walkex_harness
   src/estimator_metrics.cpp
   src/field/bus_spec.cpp
   src/field/ecu_sim.cpp
+  src/field/field_command.cpp
+  src/field/field_logger.cpp
   src/field/field_loop.cpp
   src/field/preflight.cpp
   src/field/realtime.cpp
+  src/field/rehearsal_report.cpp
   src/field/stop_signals.cpp
   src/run_metrics.cpp
   src/scenario.cpp

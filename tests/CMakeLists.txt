@@ -17,6 +17,7 @@ add_executable(walkex_tests
   unit/control/estimation/tsif_estimator_test.cpp
   unit/control/wbc/wbc_test.cpp
   integration/wbc_scenarios_test.cpp
+  unit/harness/field_parts_test.cpp
   unit/harness/model_info_test.cpp
   unit/plan/nlp_test.cpp
   unit/plan/plan_kinematics_test.cpp
@@ -59,6 +60,21 @@ target_include_directories(walkex_noalloc_test PRIVATE support)
 target_link_libraries(walkex_noalloc_test PRIVATE
   walkex_model_checked walkex_interface_checked walkex_control_checked GTest::gtest_main)
 gtest_discover_tests(walkex_noalloc_test DISCOVERY_TIMEOUT 60)
+
+# The field runner's control loop (the real libraries, every malloc counted).
+add_executable(walkex_field_noalloc_test support/allocation_counter.cpp unit/harness/field_loop_no_allocation_test.cpp)
+target_include_directories(walkex_field_noalloc_test PRIVATE support)
+target_link_libraries(walkex_field_noalloc_test PRIVATE walkex::harness GTest::gtest_main)
+gtest_discover_tests(walkex_field_noalloc_test DISCOVERY_TIMEOUT 60)
+
+# Two processes in real time (walkex ecu-sim + walkex field over loopback UDP): one at a time, so
+# that their timing is the machine's and not a neighbouring test's.
+add_executable(walkex_field_tests integration/field_rehearsal_test.cpp)
+target_include_directories(walkex_field_tests PRIVATE support)
+target_link_libraries(walkex_field_tests PRIVATE walkex::harness walkex::plan GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
+target_compile_definitions(walkex_field_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>" WALKEX_ASSETS_DIR="${WALKEX_ASSETS_DIR}")
+add_dependencies(walkex_field_tests walkex)
+gtest_discover_tests(walkex_field_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
 # The asset must pass urdfdom's own checker.
 add_test(NAME assets.check_urdf COMMAND check_urdf ${WALKEX_ASSETS_DIR}/heap/heap.urdf)

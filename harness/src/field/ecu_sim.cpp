@@ -31,6 +31,48 @@ const char* stateName(can::EcuState s) {
   return "?";
 }
 
+/// The machine with a miscalibrated encoder: what the field runner's range check must catch.
+class EncoderOffset final : public interface::RobotInterface {
+ public:
+  EncoderOffset(interface::RobotInterface& inner, int joint, double offset) : inner_(inner), joint_(joint), offset_(offset) {}
+  const model::Model& model() const override { return inner_.model(); }
+  void read(interface::Measurement& out) override {
+    inner_.read(out);
+    if (joint_ >= 0) out.joint_position[joint_] += offset_;
+  }
+  void write(const interface::Command& command) override { inner_.write(command); }
+  void advance(double dt) override { inner_.advance(dt); }
+  double time() const override { return inner_.time(); }
+
+ private:
+  interface::RobotInterface& inner_;
+  int joint_;
+  double offset_;
+};
+
+/// "encoder-offset:JOINT:VALUE" → (joint index, offset).
+std::pair<int, double> parseEncoderOffset(const model::Model& model, const std::string& fault) {
+  const std::string prefix = "encoder-offset:";
+  const size_t colon = fault.rfind(':');
+  if (fault.rfind(prefix, 0) != 0 || colon <= prefix.size())
+    throw std::invalid_argument("--fault: expected encoder-offset:JOINT:VALUE, got '" + fault + "'");
+  const std::string joint = fault.substr(prefix.size(), colon - prefix.size());
+  double value = 0.0;
+  try {
+    size_t used = 0;
+    value = std::stod(fault.substr(colon + 1), &used);
+    if (used != fault.size() - colon - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--fault " + fault + ": VALUE: expected a number (rad or m)");
+  }
+  for (const model::Joint& j : model.joints())
+    if (j.name == joint) {
+      if (!j.has_encoder) throw std::invalid_argument("--fault " + fault + ": " + joint + " has no encoder");
+      return {j.u_index - 6, value};
+    }
+  throw std::invalid_argument("--fault " + fault + ": no joint '" + joint + "' (see `walkex model-info`)");
+}
+
 }  // namespace
 
 nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
@@ -41,12 +83,15 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   const std::uint64_t seed = cmd.seed >= 0 ? static_cast<std::uint64_t>(cmd.seed) : sc.seed;
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
+  std::pair<int, double> offset{-1, 0.0};
+  for (const std::string& f : cmd.faults) offset = parseEncoderOffset(model, f);
   const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), seed);
   const StandingStart start = settleStanding(model, terrain);
   twin::TwinOptions options;
   options.sensors.seed = seed;
   twin::TwinInterface twin(model, machine, terrain, options);
   twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  EncoderOffset machine_side(twin, offset.first, offset.second);
   const double dt = twin.simulation().timeStep();
 
   std::unique_ptr<can::Transport> bus = openBus(spec, BusSide::kMachine);
@@ -56,7 +101,7 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   // watchdog_s of the last valid command, not up to a step after.
   eo.timeout_s = cmd.watchdog_s - dt;
   eo.gnss_period_s = 1.0 / options.sensors.config.gnss_rate_hz;
-  can::EcuEmulator ecu(twin, *bus, set, eo);
+  can::EcuEmulator ecu(machine_side, *bus, set, eo);
   installStopSignals();
   const RealtimeStatus rt = enterRealtime(70);
   if (!rt.warning.empty() && cmd.progress) std::cerr << "walkex ecu-sim: warning: " << rt.warning << "\n";
@@ -72,7 +117,7 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   Eigen::VectorXd q, u;
 
   const double t0 = std::ceil(monotonicNow() * 1e3) * 1e-3 + 0.01;
-  const PeriodicDeadlines clock(t0, dt);
+  const PeriodicDeadlines clock(t0, dt, cmd.spin_s);
   ecu.startAt(t0);
   if (cmd.progress) {
     std::cerr << "walkex ecu-sim: ready on " << cmd.bus << " (the machine's side: ports " << spec.port + 1 << ", "
@@ -118,6 +163,7 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   j["bus"] = cmd.bus;
   j["scenario"] = sc.source;
   j["seed"] = seed;
+  j["faults"] = cmd.faults;
   j["start_mono_s"] = t0;
   j["physics_steps"] = k;
   j["simulated_s"] = twin.time();

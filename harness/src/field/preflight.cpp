@@ -47,6 +47,8 @@ PreflightCheck freshness(const PreflightInput& in, const PreflightLimits& lim) {
   const auto& msgs = in.bus->messageSet().messages();
   int checked = 0;
   double oldest = 0.0;
+  std::vector<std::string> stale;
+  double stale_age = 0.0, stale_limit = 0.0;
   for (size_t k = 0; k < msgs.size(); ++k) {
     const can::Message& m = msgs[k];
     // What the ECUs send (the operator's e-stop panel is not theirs; heartbeats have their row).
@@ -57,13 +59,20 @@ PreflightCheck freshness(const PreflightInput& in, const PreflightLimits& lim) {
     ++checked;
     if (std::isfinite(age)) oldest = std::max(oldest, m.rate_scaled ? age : 0.0);
     if (!(age <= limit)) {
-      if (c.go) c.detail.clear();
-      c.go = false;
-      c.detail += std::string(c.detail.empty() ? "" : "; ") + m.name +
-                  (std::isfinite(age) ? fmt(" %.3f s old", age) : std::string(" never received")) + fmt(" (limit %.3f s)", limit);
+      stale.push_back(m.name);
+      if (!(age <= stale_age)) stale_age = age, stale_limit = limit;  // the stalest (∞: never received)
     }
   }
-  if (c.go) c.detail = std::to_string(checked) + " messages, per-tick ones at most " + fmt("%.1f ms old", 1e3 * oldest);
+  if (stale.empty()) {
+    c.detail = std::to_string(checked) + " messages, per-tick ones at most " + fmt("%.1f ms old", 1e3 * oldest);
+    return c;
+  }
+  c.go = false;
+  c.detail = std::to_string(stale.size()) + " of " + std::to_string(checked) + " messages stale (" + stale[0];
+  for (size_t i = 1; i < std::min<size_t>(stale.size(), 3); ++i) c.detail += ", " + stale[i];
+  if (stale.size() > 3) c.detail += ", …";
+  c.detail += std::string("), the stalest ") +
+              (std::isfinite(stale_age) ? fmt("%.3f s old (limit %.3f s)", stale_age, stale_limit) : std::string("never received"));
   return c;
 }
 

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -36,17 +37,21 @@ double monotonicNow() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-PeriodicDeadlines::PeriodicDeadlines(double start_s, double period_s) : start_(start_s), period_(period_s) {}
+PeriodicDeadlines::PeriodicDeadlines(double start_s, double period_s, double spin_s)
+    : start_(start_s), period_(period_s), spin_(std::clamp(spin_s, 0.0, period_s)) {}
 
 double PeriodicDeadlines::waitFor(long k) const {
-  const double d = deadline(k);
+  const double d = deadline(k) - spin_;
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(std::floor(d));
   ts.tv_nsec = static_cast<long>((d - std::floor(d)) * 1e9);
   if (ts.tv_nsec >= 1000000000L) ts.tv_sec += 1, ts.tv_nsec -= 1000000000L;
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
-  return std::max(0.0, monotonicNow() - d);
+  const double due = deadline(k);
+  double now = monotonicNow();
+  while (now < due) now = monotonicNow();
+  return now - due;
 }
 
 }  // namespace walkex::harness

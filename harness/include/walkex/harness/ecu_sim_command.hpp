@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -22,7 +23,11 @@ struct EcuSimCommand {
   double duration_s = 0.0;    ///< 0: until SIGINT / SIGTERM
   double watchdog_s = 0.05;   ///< the machine-side watchdog (no valid command for this long → safe state)
   std::string out_dir = "ecu_sim_out";
+  double spin_s = 0.0005;     ///< wake this long before each physics step and poll (PeriodicDeadlines)
   bool progress = true;       ///< state changes and a line per 10 s on stderr
+  /// Injected faults, for rehearsing the field runner's refusals: "encoder-offset:JOINT:VALUE"
+  /// (that joint's encoder reads VALUE rad or m more than the joint is).
+  std::vector<std::string> faults;
 };
 
 /// Runs until stopped; returns ecu.json's content. Throws on bad inputs (nothing written then).

@@ -23,16 +23,22 @@ RealtimeStatus enterRealtime(int priority);
 double monotonicNow();
 
 /// Ticks at absolute deadlines start + k·period.
+///
+/// `spin_s`: sleep only until that long before each deadline, then poll the clock. An idle CPU
+/// wakes slowly — from a deep C-state, or, in a virtual machine, a halted vCPU the host must
+/// schedule again (measured here: p99 1.5 ms sleeping, 0.1 ms with the vCPU kept busy;
+/// docs/field.md) — so the wake-up latency is paid before the deadline instead of after it, for
+/// spin_s / period of a core.
 class PeriodicDeadlines {
  public:
-  PeriodicDeadlines(double start_s, double period_s);
-  /// Sleeps until tick k's deadline; returns how late it woke (s, ≥ 0 up to the sleep's precision).
+  PeriodicDeadlines(double start_s, double period_s, double spin_s = 0.0);
+  /// Waits until tick k's deadline; returns how late it woke (s, ≥ 0).
   double waitFor(long k) const;
   double deadline(long k) const { return start_ + period_ * static_cast<double>(k); }
   double period() const { return period_; }
 
  private:
-  double start_, period_;
+  double start_, period_, spin_;
 };
 
 }  // namespace walkex::harness

@@ -1,0 +1,81 @@
+#include "field_logger.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "walkex/can/candump_log.hpp"
+
+namespace walkex::harness {
+namespace {
+
+std::FILE* openOrThrow(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  return f;
+}
+
+}  // namespace
+
+FieldLogger::FieldLogger(const std::string& log_csv, const std::string& can_log, const std::vector<std::string>& columns,
+                         SpscRing<FieldRow>& rows, SpscRing<can::Frame>& frames, bool progress, double plan_end_s)
+    : rows_(rows), frames_(frames), progress_(progress), plan_end_s_(plan_end_s) {
+  csv_ = openOrThrow(log_csv);
+  can_ = openOrThrow(can_log);
+  for (size_t i = 0; i < columns.size(); ++i) std::fprintf(csv_, "%s%s", i ? "," : "", columns[i].c_str());
+  std::fputc('\n', csv_);
+  thread_ = std::thread([this] { run(); });
+}
+
+FieldLogger::~FieldLogger() { finish(); }
+
+void FieldLogger::finish() {
+  if (thread_.joinable()) {
+    stop_.store(true);
+    thread_.join();
+  }
+  if (csv_) std::fclose(csv_), csv_ = nullptr;
+  if (can_) std::fclose(can_), can_ = nullptr;
+}
+
+bool FieldLogger::drain() {
+  bool any = false;
+  FieldRow row;
+  while (rows_.pop(row)) {
+    any = true;
+    for (int i = 0; i < row.n; ++i) std::fprintf(csv_, i ? ",%.9g" : "%.9g", row.v[i]);
+    std::fputc('\n', csv_);
+    rows_written_.fetch_add(1);
+    if (progress_ && row.n > 0 && row.v[0] >= next_progress_s_) {
+      std::fprintf(stderr, "walkex field: %.0f / %.0f s\n", row.v[0], plan_end_s_);
+      next_progress_s_ += 10.0;
+    }
+  }
+  can::Frame f;
+  while (frames_.pop(f)) {
+    any = true;
+    const std::string line = can::candumpLine(f);
+    std::fputs(line.c_str(), can_);
+    std::fputc('\n', can_);
+    frames_written_.fetch_add(1);
+  }
+  return any;
+}
+
+void FieldLogger::run() {
+  auto last_flush = std::chrono::steady_clock::now();
+  while (!stop_.load()) {
+    if (!drain()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_flush > std::chrono::milliseconds(200)) {
+      std::fflush(csv_);
+      std::fflush(can_);
+      last_flush = now;
+    }
+  }
+  drain();
+  std::fflush(csv_);
+  std::fflush(can_);
+}
+
+}  // namespace walkex::harness
