@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   ecu_sim->add_option("--spin", ecu_cmd.spin_s, "wake this long before each physics step and poll the clock, s (an idle CPU wakes late)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.001));
-  ecu_sim->add_option("--fault", ecu_cmd.faults, "inject a fault: encoder-offset:JOINT:VALUE (repeatable)");
+  ecu_sim->add_option("--fault", ecu_cmd.faults, "inject a fault (repeatable): encoder-offset:JOINT:VALUE (that encoder reads VALUE more), estop-at:SECONDS (the operator panel presses the e-stop that long after the ECUs armed)");
   ecu_sim->add_option("--out", ecu_cmd.out_dir, "output folder (created)")->capture_default_str();
 
   walkex::harness::FieldCommand field_cmd;

@@ -190,6 +190,21 @@ TEST_F(FieldRehearsal, SigintMidManeuverIsAControlledStopWithCompleteLogs) {
   EXPECT_LE(ecu["events"].back()["after_last_valid_command_ms"].get<double>(), 50.0);
 }
 
+TEST_F(FieldRehearsal, TheOperatorsEstopStopsTheManeuverWithItsExitCode) {
+  auto sim = startEcuSim(kAssets + "/scenarios/drive_over_bump.yaml", 30.0, {"--fault", "estop-at:2.0"});
+  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes", "--preflight", "1"}),
+                         (dir_ / "field.txt").string());
+  EXPECT_EQ(field.wait(30.0), 11) << field.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  sim->signal(SIGINT);
+  ASSERT_EQ(sim->wait(20.0), 0) << sim->output();
+  const nlohmann::json run = readJson(dir_ / "field" / "run.json");
+  EXPECT_EQ(run["stop_reason"], "estop");
+  // Within a few ticks of the press (2 s after arming, which is the maneuver's first tick).
+  EXPECT_NEAR(run["stopped_at_s"].get<double>(), 2.0, 0.1);
+  EXPECT_EQ(readJson(dir_ / "sim" / "ecu.json")["final_state"], "safe_state");
+}
+
 TEST_F(FieldRehearsal, DryRunSendsNoCommandAndLogsThem) {
   auto sim = startEcuSim(kAssets + "/scenarios/stand_flat.yaml", 20.0);
   test::Subprocess field(fieldArgs({"--maneuver", standScenario(2.0), "--yes", "--dry-run", "--preflight", "1"}),

@@ -50,27 +50,55 @@ class EncoderOffset final : public interface::RobotInterface {
   double offset_;
 };
 
-/// "encoder-offset:JOINT:VALUE" → (joint index, offset).
-std::pair<int, double> parseEncoderOffset(const model::Model& model, const std::string& fault) {
+struct Faults {
+  int encoder_joint = -1;  ///< index in Model::joints(), −1: none
+  double encoder_offset = 0.0;
+  double estop_after_s = -1.0;  ///< the operator panel's e-stop, this long after the ECUs first armed
+};
+
+double faultNumber(const std::string& fault, const std::string& text, const char* what) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument("--fault " + fault + ": expected " + what + ", got '" + text + "'");
+}
+
+/// "encoder-offset:JOINT:VALUE" or "estop-at:SECONDS".
+void parseFault(const model::Model& model, const std::string& fault, Faults& out) {
+  if (fault.rfind("estop-at:", 0) == 0) {
+    out.estop_after_s = faultNumber(fault, fault.substr(9), "seconds after the ECUs armed");
+    if (out.estop_after_s < 0) throw std::invalid_argument("--fault " + fault + ": expected seconds ≥ 0");
+    return;
+  }
   const std::string prefix = "encoder-offset:";
   const size_t colon = fault.rfind(':');
   if (fault.rfind(prefix, 0) != 0 || colon <= prefix.size())
-    throw std::invalid_argument("--fault: expected encoder-offset:JOINT:VALUE, got '" + fault + "'");
+    throw std::invalid_argument("--fault: expected encoder-offset:JOINT:VALUE or estop-at:SECONDS, got '" + fault + "'");
   const std::string joint = fault.substr(prefix.size(), colon - prefix.size());
-  double value = 0.0;
-  try {
-    size_t used = 0;
-    value = std::stod(fault.substr(colon + 1), &used);
-    if (used != fault.size() - colon - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--fault " + fault + ": VALUE: expected a number (rad or m)");
-  }
+  out.encoder_offset = faultNumber(fault, fault.substr(colon + 1), "a number (rad or m)");
   for (const model::Joint& j : model.joints())
     if (j.name == joint) {
       if (!j.has_encoder) throw std::invalid_argument("--fault " + fault + ": " + joint + " has no encoder");
-      return {j.u_index - 6, value};
+      out.encoder_joint = j.u_index - 6;
+      return;
     }
   throw std::invalid_argument("--fault " + fault + ": no joint '" + joint + "' (see `walkex model-info`)");
+}
+
+/// The operator panel's e-stop frame (protected: alive counter and CRC), on both buses.
+void sendEstop(can::Transport& bus, std::uint8_t counter) {
+  for (int b = 0; b < 2; ++b) {
+    can::Frame e;
+    e.id = can::MessageSet::kEstopId;
+    e.length = 8;
+    e.data[0] = 1;
+    e.bus = b;
+    can::seal(e, counter);
+    bus.send(e);
+  }
 }
 
 }  // namespace
@@ -83,15 +111,15 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   const std::uint64_t seed = cmd.seed >= 0 ? static_cast<std::uint64_t>(cmd.seed) : sc.seed;
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
-  std::pair<int, double> offset{-1, 0.0};
-  for (const std::string& f : cmd.faults) offset = parseEncoderOffset(model, f);
+  Faults faults;
+  for (const std::string& f : cmd.faults) parseFault(model, f, faults);
   const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), seed);
   const StandingStart start = settleStanding(model, terrain);
   twin::TwinOptions options;
   options.sensors.seed = seed;
   twin::TwinInterface twin(model, machine, terrain, options);
   twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
-  EncoderOffset machine_side(twin, offset.first, offset.second);
+  EncoderOffset machine_side(twin, faults.encoder_joint, faults.encoder_offset);
   const double dt = twin.simulation().timeStep();
 
   std::unique_ptr<can::Transport> bus = openBus(spec, BusSide::kMachine);
@@ -127,6 +155,8 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   long late_steps = 0;
   double max_late = 0.0;
   long k = 0;
+  double armed_at = -1.0, next_estop = 0.0;
+  std::uint8_t estop_counter = 0;
   const long steps = cmd.duration_s > 0 ? static_cast<long>(std::lround(cmd.duration_s / dt)) : -1;
   for (; steps < 0 || k < steps; ++k) {
     if (stopSignal() != 0) break;
@@ -136,8 +166,13 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
     const double now = clock.deadline(k);
     ecu.poll(now);
     twin.advance(dt);
+    if (faults.estop_after_s >= 0 && armed_at >= 0 && now >= armed_at + faults.estop_after_s && now >= next_estop) {
+      sendEstop(*bus, estop_counter++);  // the panel repeats it at its 50 Hz
+      next_estop = now + 0.02;
+    }
     if (ecu.state() != state) {
       state = ecu.state();
+      if (state == can::EcuState::kOperational && armed_at < 0) armed_at = now;
       nlohmann::json e = {{"mono_s", now}, {"sim_s", twin.time()}, {"state", stateName(state)}};
       if (state == can::EcuState::kSafeStop) {
         const double since = now - ecu.lastValidBeforeSafeState();

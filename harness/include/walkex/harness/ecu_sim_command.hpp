@@ -25,8 +25,10 @@ struct EcuSimCommand {
   std::string out_dir = "ecu_sim_out";
   double spin_s = 0.0005;     ///< wake this long before each physics step and poll (PeriodicDeadlines)
   bool progress = true;       ///< state changes and a line per 10 s on stderr
-  /// Injected faults, for rehearsing the field runner's refusals: "encoder-offset:JOINT:VALUE"
-  /// (that joint's encoder reads VALUE rad or m more than the joint is).
+  /// Injected faults, for rehearsing the field runner's refusals and stops:
+  /// "encoder-offset:JOINT:VALUE" (that joint's encoder reads VALUE rad or m more than the joint
+  /// is), "estop-at:SECONDS" (the operator panel presses the e-stop that long after the ECUs
+  /// first armed, and keeps it pressed).
   std::vector<std::string> faults;
 };
 
