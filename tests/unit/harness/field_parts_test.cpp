@@ -19,6 +19,15 @@ namespace {
 
 using ::testing::HasSubstr;
 
+/// The CLI's exit code and its output (stdout and stderr).
+std::pair<int, std::string> runCli(const std::string& args) {
+  FILE* p = popen((std::string(WALKEX_CLI) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  return {WEXITSTATUS(pclose(p)), out};
+}
+
 std::string parseError(const std::string& text) {
   try {
     parseBusSpec(text);
@@ -173,25 +182,16 @@ TEST(FieldExit, EachStopReasonHasItsOwnCode) {
 TEST(FieldCli, SocketCanWithoutAfCanIsAOneLineError) {
   std::string why;
   if (can::socketCanAvailable(&why)) GTEST_SKIP() << "this kernel has AF_CAN: the refusal is not reachable here";
-  const std::string cmd = std::string(WALKEX_CLI) + " field --bus socketcan:can0 --maneuver stand_flat --yes --out " +
-                          ::testing::TempDir() + "/walkex_field_socketcan 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[512];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const auto [code, out] =
+      runCli("field --bus socketcan:can0 --maneuver stand_flat --yes --out " + ::testing::TempDir() + "/walkex_field_socketcan");
+  EXPECT_EQ(code, 1);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   EXPECT_THAT(out, HasSubstr("SocketCAN unavailable"));
 }
 
 TEST(FieldCli, PlanAndManeuverTogetherAreRefused) {
-  const std::string cmd = std::string(WALKEX_CLI) + " field --plan /tmp --maneuver stand_flat 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[512];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  EXPECT_NE(WEXITSTATUS(pclose(p)), 0);
+  const auto [code, out] = runCli("field --plan /tmp --maneuver stand_flat");
+  EXPECT_NE(code, 0);
   EXPECT_THAT(out, HasSubstr("excludes"));
 }
 
