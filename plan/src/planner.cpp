@@ -219,19 +219,53 @@ Gait stepGait(const StepGoal& s, double& duration) {
   return gait;
 }
 
-Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt) const {
+/// The step problem: the base's goal from the start's frame, the gait's timing, its intervals.
+struct StepProblem {
+  Gait gait;
   double duration = 0.0;
-  const Gait gait = stepGait(s, duration);
+  int intervals = 0;
+  std::unique_ptr<Built> built;
+};
+
+StepProblem buildStep(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
+                      const Eigen::VectorXd& q_start, const StepGoal& s, const Plan* warm = nullptr) {
+  StepProblem p;
+  p.gait = stepGait(s, p.duration);
   const Eigen::Matrix3d R = Eigen::Quaterniond(q_start[6], q_start[3], q_start[4], q_start[5]).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   DriveGoal goal;
   goal.x = q_start[0] + std::cos(yaw0) * s.forward - std::sin(yaw0) * s.left;
   goal.y = q_start[1] + std::sin(yaw0) * s.forward + std::cos(yaw0) * s.left;
   goal.yaw = yaw0 + s.turn;
-  goal.duration = duration;
-  const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
-  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, duration, nullptr, gait, s.clearance);
-  return solveAndSample(*b, duration, intervals, control_dt, gait);
+  goal.duration = p.duration;
+  p.intervals = std::max(2, static_cast<int>(std::ceil(p.duration * cfg.intervals_per_s)));
+  p.built = buildDrive(model, map, cfg, q_start, goal, p.intervals, p.duration, warm, p.gait, s.clearance);
+  return p;
+}
+
+Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt) const {
+  StepProblem p = buildStep(model_, map_, cfg_, q_start, s);
+  return solveAndSample(*p.built, p.duration, p.intervals, control_dt, p.gait);
+}
+
+nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations) const {
+  // At the straight-line guess the cost is ~5e4 and forward differences at 1e-7 carry round-off
+  // of ε|f|/h ≈ 1e-4 in every gradient entry; a few iterations in it is small, the swings are
+  // lifted and the stance triangles loaded: the point says more and the check is sharper.
+  Plan warm;
+  if (warm_iterations > 0) {
+    StepProblem first = buildStep(model_, map_, cfg_, q_start, goal);
+    nlp::IpoptOptions o = cfg_.ipopt;
+    o.max_iterations = warm_iterations;
+    nlp::solve(first.built->problem, o);
+    const int nx = first.built->kin->nx(), nodes = first.built->grid->nodes();
+    warm.x = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[0].values.data(), nx, nodes);
+    warm.xd = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[1].values.data(), nx, nodes);
+  }
+  StepProblem p = buildStep(model_, map_, cfg_, q_start, goal, warm_iterations > 0 ? &warm : nullptr);
+  nlp::IpoptOptions o = cfg_.ipopt;
+  o.derivative_test = true;
+  return nlp::solve(p.built->problem, o);
 }
 
 nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const {

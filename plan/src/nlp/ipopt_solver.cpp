@@ -144,6 +144,10 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
     app->Options()->SetStringValue("derivative_test", "first-order");
     app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tolerance);
     app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
+    // At the point given, not at Ipopt's random perturbation of it (radius 10 by default): there
+    // the step problem's cost gradient showed ~1.1e-4 errors on many entries that grew tenfold at
+    // h = 1e-8 — forward-difference round-off, ε·|f|/h, of a large cost — not wrong derivatives.
+    app->Options()->SetNumericValue("point_perturbation_radius", 0.0);
     journal = new StringJournal();
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: initialisation failed");

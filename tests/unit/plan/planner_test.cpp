@@ -38,6 +38,18 @@ TEST(Planner, DerivativeCheckerFindsNoWrongEntry) {
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
+TEST(Planner, DerivativeCheckerFindsNoWrongEntryInTheStepProblem) {
+  Planner planner(fx().model, fx().terrain.map, fx().config);
+  StepGoal goal;  // one short round of four steps turning 20°: every swing and stance-triangle constraint
+  goal.turn = 20.0 * M_PI / 180.0;
+  goal.settle_s = 0.5;
+  goal.shift_s = 0.5;
+  goal.swing_s = 1.0;
+  // 30 iterations in: the swings lifted, the triangles loaded (at the guess it passes too).
+  const nlp::SolveReport r = planner.checkDerivatives(fx().start(), goal, 30);
+  EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
+}
+
 TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   Planner planner(fx().model, fx().terrain.map, fx().config);
   const Eigen::VectorXd q0 = fx().start();

@@ -78,6 +78,10 @@ class Planner {
   nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const;
   /// Steps (three legs in stance while one swings), the arm free to move the CoM.
   Plan step(const Eigen::VectorXd& q_start, const StepGoal& goal, double control_dt = 0.01) const;
+  /// Ipopt's derivative checker on the step problem: swing clearance, the stance triangles'
+  /// stability, lifted wheels free of the rolling constraints; at the point `warm_iterations`
+  /// Ipopt iterations from the straight-line guess (0: at the guess).
+  nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations) const;
   const PlannerConfig& config() const { return cfg_; }
 
  private:

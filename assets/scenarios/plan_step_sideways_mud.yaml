@@ -1,0 +1,10 @@
+# plan_step_sideways in the soft (terrain step_mud_bumps.yaml, the map flat): every wheel in an
+# unmapped mud patch, and the LF wheel's second step lands on an unmapped 0.1 m bump; tracked by
+# the WBC.
+terrain: ../terrain/step_mud_bumps.yaml
+seed: 1
+duration_s: 38
+reference: {type: plan_step, left_m: 1.0, cycles: 2, clearance_m: 0.15, start_delay_s: 1.0}
+pass:
+  base_xy_err_rms_m: 0.05
+  base_yaw_err_rms_deg: 2.0
