@@ -72,6 +72,11 @@ wheel_speed:
   kp: 4.0                    # 1/s (per metre of position error → rad/s: divided by r)
   ki: 1.0                    # 1/s²: the valve map's dead band and shape are unknown: the integral finds them
   integral_limit: 1.0        # m·s: anti-windup clamp on ∫e_w
+  # The drive valves' dead band as a commissioning test finds it (fraction of the full command):
+  # commands are pushed past it, the push fading below dead_band_width (rad/s) near standstill.
+  # Without it the base lagged 6–9 cm behind the plans (docs/wbc.md).
+  dead_band: 0.08
+  dead_band_width: 0.05
 
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:

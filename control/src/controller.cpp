@@ -46,7 +46,8 @@ int legOf(const model::Joint& j) {
 Controller::Controller(const model::Model& model, const ControllerConfig& config)
     : model_(model), config_(config), mixer_(model),
       wheel_(WheelSpeedGains{config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, kWheelRadius,
-                             model.joint(model.jointId("LF_WHEEL")).limits.velocity}),
+                             model.joint(model.jointId("LF_WHEEL")).limits.velocity, config.wheel_dead_band,
+                             config.wheel_dead_band_width}),
       ik_(model, config), q_(model.nominalConfiguration()), u_(Eigen::VectorXd::Zero(model.nu())),
       torques_(Eigen::VectorXd::Zero(model.nJoints())), velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
   for (const model::Joint& j : model.joints()) leg_of_.push_back(legOf(j));

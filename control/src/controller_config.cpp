@@ -112,10 +112,12 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   yaml::onlyKeys(ik, src, "ik", {"gain"});
   c.ik_gain = r.number(ik, "gain", "ik", 0.0, 100.0);
   const YAML::Node ws = r.map(root, "wheel_speed", "wheel_speed");
-  yaml::onlyKeys(ws, src, "wheel_speed", {"kp", "ki", "integral_limit"});
+  yaml::onlyKeys(ws, src, "wheel_speed", {"kp", "ki", "integral_limit", "dead_band", "dead_band_width"});
   c.wheel_kp = r.number(ws, "kp", "wheel_speed", 0.0, 100.0);
   c.wheel_ki = r.number(ws, "ki", "wheel_speed", 0.0, 100.0);
   c.wheel_integral_limit = r.number(ws, "integral_limit", "wheel_speed", 0.0, 100.0);
+  if (ws["dead_band"]) c.wheel_dead_band = r.number(ws, "dead_band", "wheel_speed", 0.0, 0.5);
+  if (ws["dead_band_width"]) c.wheel_dead_band_width = r.number(ws, "dead_band_width", "wheel_speed", 1e-4, 10.0);
   const YAML::Node jp = r.map(root, "joint_pd", "joint_pd");
   yaml::onlyKeys(jp, src, "joint_pd", {"omega", "zeta", "integral_omega"});
   c.joint_pd = {r.number(jp, "omega", "joint_pd", 0.0, 100.0), r.number(jp, "zeta", "joint_pd", 0.0, 10.0)};

@@ -1,6 +1,7 @@
 #include "walkex/control/wheel_speed_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace walkex::control {
 
@@ -10,7 +11,7 @@ double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const
   const double feed_forward = e_x.dot(ref_velocity) / g_.radius;
   if (!stance) {  // a lifted wheel just spins at the planned speed
     error_[leg] = 0.0;
-    return std::clamp(feed_forward, -g_.speed_limit, g_.speed_limit);
+    return pastDeadBand(std::clamp(feed_forward, -g_.speed_limit, g_.speed_limit), feed_forward);
   }
   const double e = e_x.dot(ref_point - point);
   error_[leg] = e;
@@ -18,7 +19,16 @@ double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const
   const double command = std::clamp(unclamped, -g_.speed_limit, g_.speed_limit);
   if (command == unclamped)  // integrate only while the drive can act on it
     integral_[leg] = std::clamp(integral_[leg] + e * dt, -g_.integral_limit, g_.integral_limit);
-  return command;
+  return pastDeadBand(command, feed_forward);
+}
+
+double WheelSpeedController::pastDeadBand(double command, double planned) const {
+  if (g_.dead_band <= 0.0) return command;
+  // Only while the plan rolls the wheel: standing, the PI's small corrections stay inside the band
+  // (pushed, they made a standing machine creep and rock).
+  const double rolling = std::min(1.0, std::abs(planned) / g_.dead_band_width);
+  const double push = rolling * g_.dead_band * g_.speed_limit * std::tanh(command / g_.dead_band_width);
+  return std::clamp(command + push, -g_.speed_limit, g_.speed_limit);
 }
 
 void WheelSpeedController::reset() {

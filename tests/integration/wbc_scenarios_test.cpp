@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "walkex/control/estimation/truth_estimator.hpp"
 #include "walkex/harness/run_command.hpp"
 
 namespace walkex::harness {
@@ -111,10 +112,16 @@ TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20m
   EXPECT_GT(faulty.at("bus_frames_dropped").get<int>(), 1000);  // the faults were there
   const auto& a = direct.at("metrics");
   const auto& b = bus.at("metrics");
-  // The same tracking within 10 % of the direct run.
+  // The same tracking within 10 % of the direct run, or within one σ of the base-state noise the
+  // controller sees (control::TruthEstimatorOptions: 0.001 rad ≈ 0.06°, 5 mm) where 10 % is less:
+  // with the wheels pushed past their valves' dead band the roll maximum is 0.46°, and 10 % of it
+  // is below what the controller can resolve.
+  const control::TruthEstimatorOptions noise;
   for (const char* key : {"base_roll_max_deg", "base_pitch_max_deg", "base_height_err_rms_m", "base_attitude_err_max_deg",
                           "base_xy_err_rms_m", "base_yaw_err_rms_deg"}) {
-    EXPECT_NEAR(b.at(key).get<double>(), a.at(key).get<double>(), 0.1 * a.at(key).get<double>()) << key;
+    const bool angle = std::string(key).find("_deg") != std::string::npos;
+    const double floor = angle ? noise.orientation_noise * 180.0 / M_PI : noise.position_noise;
+    EXPECT_NEAR(b.at(key).get<double>(), a.at(key).get<double>(), std::max(0.1 * a.at(key).get<double>(), floor)) << key;
     RecordProperty(std::string("bus_") + key, std::to_string(b.at(key).get<double>()));
   }
 }

@@ -48,6 +48,9 @@ struct ControllerConfig {
   double friction_leg = 0.0, friction_arm = 0.0, friction_velocity = 0.01;
   double ik_gain = 2.0;
   double wheel_kp = 1.0, wheel_ki = 0.2, wheel_integral_limit = 0.5;
+  /// The drive valves' dead band (fraction of the full command) pushed past, and the command
+  /// below which that push fades (rad/s); 0: no push (WheelSpeedController).
+  double wheel_dead_band = 0.0, wheel_dead_band_width = 0.05;
   TaskGain joint_pd;
   double joint_pd_integral_omega = 1.0;
 };

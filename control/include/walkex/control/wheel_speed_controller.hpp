@@ -4,6 +4,14 @@
 // where p is the contact point from the estimated base pose and the leg encoders. Nothing reads a
 // measured wheel speed. The integral is clamped (anti-windup) and frozen while the command
 // saturates or the wheel is in swing.
+//
+// The drive valves pass no flow below a dead band of their command (a commissioning test finds
+// it, as it finds the cylinders' seal friction): while the plan rolls the wheel the command is
+// pushed past it, ω_out = ω + s·b·ω_max·tanh(ω / w), s = min(1, |ω_plan| / w), the tanh fading
+// the push near a zero command so that it does not chatter between ±b·ω_max, and s keeping a
+// wheel the plan holds still out of it (pushed, the PI's small corrections rocked a standing
+// machine). Without it every wheel speed below b·ω_max (0.22 m/s
+// at the rim with HEAP's 8 %) waits for the integral: the base lagged 6–9 cm behind the plans.
 #pragma once
 
 #include <array>
@@ -18,6 +26,8 @@ struct WheelSpeedGains {
   double kp = 1.0, ki = 0.2, integral_limit = 0.5;
   double radius = 0.6296;
   double speed_limit = 4.45;  ///< rad/s
+  double dead_band = 0.0;        ///< the valves' dead band, fraction of the full command
+  double dead_band_width = 0.05; ///< rad/s: below this command the dead-band push fades out
 };
 
 class WheelSpeedController {
@@ -32,6 +42,8 @@ class WheelSpeedController {
   void reset();
 
  private:
+  double pastDeadBand(double command, double planned) const;
+
   WheelSpeedGains g_;
   std::array<double, interface::kLegs> integral_{}, error_{};
 };

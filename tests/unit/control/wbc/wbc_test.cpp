@@ -376,6 +376,48 @@ TEST(WheelSpeedController, FeedsForwardTheRollingSpeedAndIntegratesWithAntiWindu
               1e-12);
 }
 
+TEST(WheelSpeedController, PushesCommandsPastTheValvesDeadBandAndNotAtStandstill) {
+  WheelSpeedGains g;
+  g.kp = 0.0;
+  g.ki = 0.0;
+  g.dead_band = 0.08;
+  g.dead_band_width = 0.05;
+  WheelSpeedController c(g);
+  WheelSpeedGains plain_gains = g;
+  plain_gains.dead_band = 0.0;
+  WheelSpeedController plain(plain_gains);
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero();
+  const auto cmd = [&](WheelSpeedController& w, double v, bool stance = true) {
+    return w.update(0, o, ex, o, Eigen::Vector3d(v, 0, 0), stance, 0.01);
+  };
+  const double push = 0.08 * g.speed_limit;  // 0.356 rad/s
+  // The planned speed plus the band, faded by tanh(ω / width): either way, in stance and in swing;
+  // past a few widths it is the whole band.
+  for (double v : {0.2, -0.2, 0.02})
+    for (bool stance : {true, false}) {
+      const double w = cmd(plain, v, stance);
+      const double rolling = std::min(1.0, std::abs(w) / 0.05);  // the plan's own speed: w here
+      EXPECT_NEAR(cmd(c, v, stance), w + rolling * push * std::tanh(w / 0.05), 1e-12) << v;
+    }
+  EXPECT_NEAR(cmd(c, 0.2) - cmd(plain, 0.2), push, 1e-5);
+  // At standstill nothing; near it a continuous, odd ramp (no jump between ±push).
+  EXPECT_EQ(cmd(c, 0.0), 0.0);
+  const double tiny = 1e-4 * g.radius;  // 1e-4 rad/s planned
+  EXPECT_GT(cmd(c, tiny), 0.0);
+  EXPECT_LT(cmd(c, tiny), 0.01);
+  EXPECT_NEAR(cmd(c, -tiny), -cmd(c, tiny), 1e-12);
+  // A wheel the plan holds still is not pushed: its position correction stays as the PI makes it.
+  WheelSpeedGains pi = g;
+  pi.kp = 2.0;
+  WheelSpeedGains pi_plain = pi;
+  pi_plain.dead_band = 0.0;
+  WheelSpeedController held(pi), held_plain(pi_plain);
+  const Eigen::Vector3d behind(0.05, 0, 0);
+  EXPECT_EQ(held.update(0, o, ex, behind, o, true, 0.01), held_plain.update(0, o, ex, behind, o, true, 0.01));
+  // Never beyond the drive's limit.
+  EXPECT_LE(cmd(c, 0.99 * g.speed_limit * g.radius), g.speed_limit);
+}
+
 TEST(Controller, NeverReadsAWheelSpeed) {
   // The same tick with the wheels' (non-existent) encoder channels NaN or full of garbage gives
   // the same command: nothing reads them.
