@@ -235,16 +235,15 @@ TEST(TsifOnTwin, SixtySecondsOfDrivingStayConsistent) {
 
 TEST(PlannedOnTwin, CrabDrivePlansAreTrackedWithoutFallingOnFirmGroundAndInMud) {
   // Planned on the map (flat), tracked by the WBC on the filter's estimate: on firm ground and in
-  // an unmapped mud patch with a bump. The tracking goal (x-y RMS < 5 cm) is recorded,
-  // not asserted: the WBC's steady-state x-y error at the end of a crab drive is 6–7 cm (see
-  // docs/plan.md).
+  // an unmapped mud patch with a bump, within the goal (x-y RMS < 5 cm, yaw RMS < 2°).
   for (const char* s : {"plan_drive_crab", "plan_drive_crab_mud"}) {
     const auto r = run(s, "wbc");
     const auto& m = r.at("metrics");
     EXPECT_FALSE(m.at("fell").get<bool>()) << s;
     EXPECT_TRUE(r.at("plan").at("converged").get<bool>()) << s;
     EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
-    EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.10) << s;  // the plan is being followed at all
+    EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05) << s;
+    EXPECT_TRUE(r.at("passed").get<bool>()) << s << ": " << r.at("failures").dump();
     RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
     RecordProperty(std::string(s) + "_base_yaw_err_rms_deg", std::to_string(m.at("base_yaw_err_rms_deg").get<double>()));
     RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
