@@ -76,6 +76,16 @@ target_compile_definitions(walkex_field_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:
 add_dependencies(walkex_field_tests walkex)
 gtest_discover_tests(walkex_field_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
+# The log ring between the field loop and its logging thread, under ThreadSanitizer (its own
+# executable: TSan cannot share a process with the other sanitizers, so not in the asan preset).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_executable(walkex_spsc_ring_tsan tsan/spsc_ring_tsan.cpp)
+  target_include_directories(walkex_spsc_ring_tsan PRIVATE ${CMAKE_SOURCE_DIR}/harness/include)
+  target_compile_options(walkex_spsc_ring_tsan PRIVATE -fsanitize=thread -O1 -g)
+  target_link_options(walkex_spsc_ring_tsan PRIVATE -fsanitize=thread)
+  add_test(NAME harness.spsc_ring_tsan COMMAND walkex_spsc_ring_tsan)
+endif()
+
 # The asset must pass urdfdom's own checker.
 add_test(NAME assets.check_urdf COMMAND check_urdf ${WALKEX_ASSETS_DIR}/heap/heap.urdf)
 
