@@ -203,8 +203,9 @@ FieldOutcome runField(const FieldCommand& cmd) {
     std::cout << "start " << maneuver_name << (cmd.dry_run ? " (dry run)" : "") << " on " << cmd.bus
               << "? type 'yes' to go: " << std::flush;
     std::string answer;
-    if (!std::getline(std::cin, answer) || (answer != "yes" && answer != "y"))
-      return finishEarly(kFieldDeclined, "declined by the operator", "declined");
+    const bool answered = static_cast<bool>(std::getline(std::cin, answer));
+    if (stopSignal() != 0) return finishEarly(kFieldOperatorStop, "stopped by a signal at the prompt", "operator_stop");
+    if (!answered || (answer != "yes" && answer != "y")) return finishEarly(kFieldDeclined, "declined by the operator", "declined");
     in.bits_before = {bus.receivedBits(0), bus.receivedBits(1)};
     in.window_s = 0.5;
     if (!listen(bus, tsif, m, period, in.window_s, est))
