@@ -266,7 +266,11 @@ TEST_F(FieldRehearsal, PreflightRefusesAPlanThatStartsAMetreFromTheMachine) {
   test::Subprocess field(fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1"}),
                          (dir_ / "field.txt").string());
   EXPECT_EQ(field.wait(30.0), 4) << field.output();
-  EXPECT_THAT(field.output(), HasSubstr("walkex field: NO-GO: plan start matches: base 1.0"));
+  const std::string out = field.output();
+  const std::string key = "walkex field: NO-GO: plan start matches: base ";
+  const size_t at = out.find(key);
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_NEAR(std::stod(out.substr(at + key.size())), 1.0, 0.05) << out;  // the estimate vs the plan's 1 m
   // The same plan within the tolerance goes: the refusal is the distance, not the plan.
   q0[0] -= 0.9;
   plan::writePlanCsv((dir_ / "plan" / "plan.csv").string(), model, scriptedReference(model, sc, q0));
