@@ -1,7 +1,9 @@
 #include "walkex/harness/field_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "walkex/model/so3.hpp"
 
