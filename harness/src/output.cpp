@@ -25,4 +25,11 @@ Eigen::Vector3d baseRollPitchYaw(const Eigen::VectorXd& q) {
   return rollPitchYaw(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix());
 }
 
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - (p > 0 ? 1 : 0));
+  return v[k];
+}
+
 }  // namespace walkex::harness

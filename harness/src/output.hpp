@@ -1,7 +1,9 @@
-// Small helpers the harness commands share: atomic output files and Euler angles for logs.
+// Small helpers the harness commands share: atomic output files, Euler angles for logs, and
+// percentiles for timing figures.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -14,5 +16,7 @@ void writeAtomically(const std::string& path, const std::string& text);
 Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& R);
 /// Of the base in a configuration q (quaternion at q[3..6], x y z w).
 Eigen::Vector3d baseRollPitchYaw(const Eigen::VectorXd& q);
+/// The p-quantile (0 … 1; 1 the maximum) of the values, nearest rank; 0 when empty.
+double percentile(std::vector<double> v, double p);
 
 }  // namespace walkex::harness

@@ -35,10 +35,6 @@
 #include "walkex/twin/twin_interface.hpp"
 
 namespace walkex::harness {
-namespace {
-
-}  // namespace
-
 nlohmann::json runScenario(const RunCommand& cmd) {
   const Scenario sc = loadScenario(cmd.scenario_path);
   for (const auto& [key, value] : sc.pass_max) {

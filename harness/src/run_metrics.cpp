@@ -12,13 +12,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - (p > 0 ? 1 : 0));
-  return v[k];
-}
-
 /// Signed distance of point p inside the convex polygon (counter-clockwise after sorting);
 /// negative outside.
 double marginInside(const Eigen::Vector2d& p, std::vector<Eigen::Vector2d>& poly) {  // sorts poly

@@ -73,6 +73,8 @@ bool decodeCannelloni(const std::uint8_t* d, std::size_t n, int bus, std::vector
 }
 
 UdpTransport::UdpTransport(const UdpEndpoints& e) {
+  decoded_.reserve(64);
+  pending_.reserve(256);
   for (int b = 0; b < 2; ++b) {
     fd_[b] = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
     if (fd_[b] < 0) throw std::runtime_error(std::string("UdpTransport: socket: ") + std::strerror(errno));
@@ -87,8 +89,6 @@ UdpTransport::UdpTransport(const UdpEndpoints& e) {
     sockaddr_in peer = local;
     peer.sin_port = htons(static_cast<std::uint16_t>(e.remote_ports[b]));
     peer_[b].resize(sizeof peer);
-    decoded_.reserve(64);
-    pending_.reserve(256);
     std::memcpy(peer_[b].data(), &peer, sizeof peer);
   }
 }

@@ -55,12 +55,6 @@ Eigen::VectorXd measuredConfiguration(const model::Model& model, const interface
   return q;
 }
 
-double quantile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
-}
-
 nlohmann::json preflightJson(const std::vector<PreflightCheck>& checks) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& c : checks) a.push_back({{"check", c.name}, {"go", c.go}, {"detail", c.detail}});
@@ -278,17 +272,17 @@ FieldOutcome runField(const FieldCommand& cmd) {
   run["moved"] = !cmd.dry_run;
   run["ticks"] = k;
   run["timing"] = {
-      {"tick_lateness_ms_p50", 1e3 * quantile(late, 0.5)},
-      {"tick_lateness_ms_p99", 1e3 * quantile(late, 0.99)},
-      {"tick_lateness_ms_max", 1e3 * quantile(late, 1.0)},
-      {"tick_work_ms_median", 1e3 * quantile(work, 0.5)},
-      {"tick_work_ms_p99", 1e3 * quantile(work, 0.99)},
-      {"tick_work_ms_max", 1e3 * quantile(work, 1.0)},
+      {"tick_lateness_ms_p50", 1e3 * percentile(late, 0.5)},
+      {"tick_lateness_ms_p99", 1e3 * percentile(late, 0.99)},
+      {"tick_lateness_ms_max", 1e3 * percentile(late, 1.0)},
+      {"tick_work_ms_median", 1e3 * percentile(work, 0.5)},
+      {"tick_work_ms_p99", 1e3 * percentile(work, 0.99)},
+      {"tick_work_ms_max", 1e3 * percentile(work, 1.0)},
       {"deadline_misses", misses},
       {"deadline_miss_ratio", k > 0 ? static_cast<double>(misses) / static_cast<double>(k) : 0.0},
-      {"controller_tick_us_median", quantile(controller_us, 0.5)},
-      {"controller_tick_us_p99", quantile(controller_us, 0.99)},
-      {"estimator_tick_us_median", quantile(estimator_us, 0.5)},
+      {"controller_tick_us_median", percentile(controller_us, 0.5)},
+      {"controller_tick_us_p99", percentile(controller_us, 0.99)},
+      {"estimator_tick_us_median", percentile(estimator_us, 0.5)},
   };
   run["realtime"] = {{"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"priority", rt.priority}, {"warning", rt.warning}};
   run["log"] = {{"rows", logger.rowsWritten()}, {"rows_dropped", rows.dropped()},
@@ -299,7 +293,7 @@ FieldOutcome runField(const FieldCommand& cmd) {
   writeAtomically(out("run.json"), run.dump(2) + "\n");
   char line[200];
   std::snprintf(line, sizeof line, "%s; tick lateness p99 %.3f ms, max %.3f ms; %ld deadline misses in %ld ticks",
-                why.c_str(), 1e3 * quantile(late, 0.99), 1e3 * quantile(late, 1.0), misses, k);
+                why.c_str(), 1e3 * percentile(late, 0.99), 1e3 * percentile(late, 1.0), misses, k);
   say(std::string(line) + " → " + cmd.out_dir + "/");
   return FieldOutcome{code, why};
 }

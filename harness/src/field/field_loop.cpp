@@ -1,5 +1,7 @@
 #include "walkex/harness/field_loop.hpp"
 
+#include "../output.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,15 +10,6 @@
 #include "walkex/model/so3.hpp"
 
 namespace walkex::harness {
-namespace {
-
-Eigen::Vector3d rollPitchYaw(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
-}
-
-}  // namespace
-
 const char* toString(StopReason r) {
   switch (r) {
     case StopReason::kNone: return "none";
@@ -86,9 +79,7 @@ void FieldLoop::log(double t, double now, double late_s, double est_us, bool hol
   FieldRow& r = row_;
   int n = 0;
   const interface::EstimatedState& est = *est_;
-  const Eigen::Vector3d rpy = rollPitchYaw(est.orientation);
-  const Eigen::Quaterniond q_ref(ref_.q[6], ref_.q[3], ref_.q[4], ref_.q[5]);
-  const Eigen::Vector3d rpy_ref = rollPitchYaw(q_ref);
+  const Eigen::Vector3d rpy = rollPitchYaw(est.orientation.toRotationMatrix()), rpy_ref = baseRollPitchYaw(ref_.q);
   r.v[n++] = t;
   r.v[n++] = now;
   for (int i = 0; i < 3; ++i) r.v[n++] = est.position[i];

@@ -1,5 +1,7 @@
 #include "walkex/harness/preflight.hpp"
 
+#include "../output.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -16,11 +18,6 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
   char s[160];
   std::snprintf(s, sizeof s, f, a, b, c);
   return s;
-}
-
-double yawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0));
 }
 
 PreflightCheck heartbeats(const PreflightInput& in, const PreflightLimits& lim) {
@@ -146,8 +143,8 @@ PreflightCheck planStart(const PreflightInput& in, const PreflightLimits& lim) {
   interface::ReferencePoint p(*in.model);
   in.reference->sample(in.reference->startTime(), p);
   const double dxy = (p.q.head<2>() - in.estimate->position.head<2>()).norm();
-  const Eigen::Quaterniond q_ref(p.q[6], p.q[3], p.q[4], p.q[5]);
-  const double dyaw = std::abs(std::remainder(yawOf(q_ref) - yawOf(in.estimate->orientation), 2 * M_PI)) * kDeg;
+  const double yaw_est = rollPitchYaw(in.estimate->orientation.toRotationMatrix()).z();
+  const double dyaw = std::abs(std::remainder(baseRollPitchYaw(p.q).z() - yaw_est, 2 * M_PI)) * kDeg;
   double djoint = 0.0;
   std::string worst;
   for (const model::Joint& j : in.model->joints()) {

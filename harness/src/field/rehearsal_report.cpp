@@ -115,9 +115,7 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
     reference.sample(row[c_t], ref);
     metrics.add(q, u, ref, period, row[c_tick]);
     est_pos_sq += (Eigen::Vector3d(row[c_x], row[c_x + 1], row[c_x + 2]) - q.head<3>()).squaredNorm();
-    const Eigen::Quaterniond qt(q[6], q[3], q[4], q[5]);
-    const Eigen::Matrix3d R = qt.toRotationMatrix();
-    est_yaw_sq += std::pow(std::remainder(row[c_yaw] - std::atan2(R(1, 0), R(0, 0)), 2 * M_PI), 2);
+    est_yaw_sq += std::pow(std::remainder(row[c_yaw] - baseRollPitchYaw(q).z(), 2 * M_PI), 2);
     ++n;
   }
   if (n == 0) throw std::runtime_error(log.path + ": no tick of the maneuver lies within " + truth.path + "'s time span: not the same rehearsal?");

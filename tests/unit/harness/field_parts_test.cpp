@@ -144,14 +144,15 @@ TEST(PeriodicDeadlines, NeverWakesBeforeItsDeadlineSleepingOrSpinning) {
 }
 
 TEST(PeriodicDeadlines, ALateTickDoesNotPushTheLaterOnes) {
-  const double start = monotonicNow() + 0.001;
-  const PeriodicDeadlines clock(start, 0.005);
+  const double period = 0.02, start = monotonicNow() + 0.001;
+  const PeriodicDeadlines clock(start, period);
   clock.waitFor(0);
   while (monotonicNow() < clock.deadline(2) + 0.001) {  // tick 0 overran two periods
   }
-  EXPECT_GE(clock.waitFor(1), 0.005);  // tick 1 is late at once…
-  const double late3 = clock.waitFor(3);  // …and tick 3 back on its own deadline
-  EXPECT_LT(late3, 0.004);
+  EXPECT_GE(clock.waitFor(1), period);  // tick 1 is late at once…
+  // …and tick 3 comes at its own deadline; a relative sleep would have put it a period and a
+  // millisecond later (deadline(4) + 1 ms).
+  EXPECT_LT(clock.waitFor(3), period);
 }
 
 TEST(StopSignals, SigintAndSigtermAreRecordedNotFatal) {
