@@ -38,7 +38,8 @@ void EstimatorMetrics::add(double t, const interface::EstimatedState& est, const
   above_ += last_nees_ > kNeesHigh;
   for (int b = 0; b < 3; ++b) {
     const Eigen::Vector3d e = last_.segment<3>(3 * b);
-    block_nees_sum_[b] += e.dot(P.block<3, 3>(3 * b, 3 * b).ldlt().solve(e));
+    last_block_nees_[b] = e.dot(P.block<3, 3>(3 * b, 3 * b).ldlt().solve(e));
+    block_nees_sum_[b] += last_block_nees_[b];
   }
   nees_sum_ += last_nees_;
   ++n_;

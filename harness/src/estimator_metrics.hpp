@@ -31,6 +31,8 @@ class EstimatorMetrics {
   void addTime(double tick_us) { ticks_.push_back(tick_us); }
   const Error& last() const { return last_; }
   double lastNees() const { return last_nees_; }
+  /// The last sample's NEES of one block (0 position, 1 attitude, 2 velocity; χ²(3) each).
+  double lastBlockNees(int block) const { return last_block_nees_[block]; }
   /// est_pos_err_rms_m, est_roll_pitch_err_rms_deg, est_yaw_err_rms_deg, est_vel_err_rms_mps,
   /// est_tick_us_median, est_nees_out_of_bounds_ratio (and its two tails), the NEES mean (and per
   /// block: position, attitude, velocity, expectation 3 each) into `metrics`.
@@ -42,6 +44,7 @@ class EstimatorMetrics {
  private:
   Error last_ = Error::Zero();
   double last_nees_ = 0.0;
+  double last_block_nees_[3] = {0, 0, 0};
   double pos_sq_ = 0, rp_sq_ = 0, yaw_sq_ = 0, vel_sq_ = 0;
   double outage_start_ = -1, outage_end_ = -1, outlier_at_ = -1;
   Eigen::Vector3d outage_err0_ = Eigen::Vector3d::Zero(), last_position_ = Eigen::Vector3d::Zero();

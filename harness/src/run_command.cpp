@@ -135,7 +135,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   for (const model::Joint& j : model.joints()) log << ",q_" << j.name;
   for (const model::Joint& j : model.joints()) log << ",cmd_" << j.name;
   for (const char* l : interface::kLegNames) log << ",stance_" << l << ",fn_" << l << "_n";
-  if (use_tsif) log << ",est_err_x_m,est_err_y_m,est_err_z_m,est_err_rx_rad,est_err_ry_rad,est_err_rz_rad,est_err_vx_mps,est_err_vy_mps,est_err_vz_mps,est_nees";
+  if (use_tsif) log << ",est_err_x_m,est_err_y_m,est_err_z_m,est_err_rx_rad,est_err_ry_rad,est_err_rz_rad,est_err_vx_mps,est_err_vy_mps,est_err_vz_mps,est_nees,est_nees_pos,est_nees_att,est_nees_vel";
   log << "\n";
   const double period = 1.0 / sc.control_rate_hz;
   const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
@@ -190,7 +190,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
       log << "," << ref.stance[l] << "," << twin.simulation().wheelContact(l).normal_force;
     if (use_tsif)
       for (int i = 0; i < 9; ++i) log << "," << est_metrics.last()[i];
-    if (use_tsif) log << "," << est_metrics.lastNees();
+    if (use_tsif)
+      log << "," << est_metrics.lastNees() << "," << est_metrics.lastBlockNees(0) << "," << est_metrics.lastBlockNees(1) << ","
+          << est_metrics.lastBlockNees(2);
     log << "\n";
     if (cmd.progress && k > 0 && k % static_cast<int>(10 * sc.control_rate_hz) == 0)
       std::cerr << "walkex run: " << sc.name << ": " << t << " / " << sc.duration_s << " s\n";
