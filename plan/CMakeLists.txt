@@ -4,6 +4,7 @@ walkex_library(walkex_plan
   SOURCES
     src/nlp/problem.cpp
     src/nlp/ipopt_solver.cpp
+    src/nlp/hessian_check.cpp
     src/plan_kinematics.cpp
     src/collocation.cpp
     src/constraints.cpp

@@ -34,6 +34,6 @@ ipopt:
   acceptable_constr_viol_tol: 1.0e-6
   acceptable_obj_change_tol: 1.0e-4
   acceptable_iter: 10
-  hessian: limited-memory     # or cost: the costs' exact Hessian, constraint curvature left out (docs/plan.md)
+  hessian: limited-memory     # or cost (the costs' exact Hessian alone) or exact (the Lagrangian's): docs/plan.md
   mu_strategy: adaptive
   linear_solver: mumps

@@ -1,5 +1,6 @@
 #include "walkex/plan/collocation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -117,6 +118,119 @@ void SampleConstraint::jacobian(const nlp::Variables& v, double* values) const {
         for (int i : columns_[row]) values[k++] = Gx(row, i) * sm.c[b] + Gxd(row, i) * sm.d[b];
       }
     }
+  }
+}
+
+bool SampleConstraint::blockInHessian(const Sample& s, int block) const {
+  // Structural: which of the sample's node blocks x(s), ẋ(s) are made of — its kind, not a value.
+  if (curvature() == Curvature::kPositionsOnly) return s.c[block] != 0.0;
+  return s.c[block] != 0.0 || s.d[block] != 0.0;
+}
+
+template <class F>
+void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
+  const int nx = grid_.nx();
+  const auto global = [&](int block, int i) { return (block % 2 == 0 ? 0 : xd_offset_) + (s.k + (block >= 2 ? 1 : 0)) * nx + i; };
+  for (int a = 0; a < 4; ++a) {
+    if (!blockInHessian(s, a)) continue;
+    for (int b = 0; b < 4; ++b) {
+      if (!blockInHessian(s, b)) continue;
+      for (int i : hess_columns_)
+        for (int j : hess_columns_) {
+          if (!hess_pair_[i * nx + j]) continue;
+          const int ga = global(a, i), gb = global(b, j);
+          if (ga >= gb) f(ga, gb, a, i, b, j);  // each unordered pair once: the lower triangle
+        }
+    }
+  }
+}
+
+void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const {
+  hess_count_.assign(grid_.samples().size(), 0);
+  if (curvature() == Curvature::kLinear) return;
+  if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
+    throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
+  const int nx = grid_.nx();
+  xd_offset_ = sets[0].size();
+  hess_pair_.assign(static_cast<size_t>(nx) * nx, 0);
+  std::vector<char> used(nx, 0);
+  std::vector<int> cols;
+  for (int row = 0; row < rowsPerSample(); ++row) {
+    rowColumns(row, cols);
+    for (int i : cols) {
+      used[i] = 1;
+      for (int j : cols) hess_pair_[i * nx + j] = 1;
+    }
+  }
+  hess_columns_.clear();
+  for (int i = 0; i < nx; ++i)
+    if (used[i]) hess_columns_.push_back(i);
+  for (size_t s = 0; s < grid_.samples().size(); ++s) {
+    const size_t before = entries.size();
+    forEachHessianEntry(grid_.samples()[s], [&](int ga, int gb, int, int, int, int) { entries.emplace_back(ga, gb); });
+    hess_count_[s] = static_cast<int>(entries.size() - before);
+  }
+}
+
+void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lambda, double* values) const {
+  if (curvature() == Curvature::kLinear) return;
+  const int r = rowsPerSample(), nx = grid_.nx();
+  const Curvature kind = curvature();
+  Eigen::VectorXd x(nx), xd(nx), xp(nx), g(r);
+  Eigen::MatrixXd Gx(r, nx), Gxd(r, nx);
+  // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hvx(i, j) = ∂²/∂ẋ_i∂x_j, Hvv = ∂²/∂ẋ².
+  Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hvx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx),
+                  Hvv = Eigen::MatrixXd::Zero(nx, nx);
+  Eigen::VectorXd gx_plus(nx), gv_plus(nx);
+  // λᵀ∂g/∂x and λᵀ∂g/∂ẋ at (px, pv).
+  const auto gradients = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::Map<const Eigen::VectorXd> l,
+                             Eigen::VectorXd& gx, Eigen::VectorXd& gv) {
+    Gx.setZero();
+    Gxd.setZero();
+    evaluateSample(px, pv, g, &Gx, &Gxd);
+    gx.noalias() = Gx.transpose() * l;
+    gv.noalias() = Gxd.transpose() * l;
+  };
+  Eigen::VectorXd gx_minus(nx), gv_minus(nx);
+  double* out = values;
+  for (size_t s = 0; s < grid_.samples().size(); ++s) {
+    const Sample& sm = grid_.samples()[s];
+    const Eigen::Map<const Eigen::VectorXd> l(lambda + s * r, r);
+    if (l.cwiseAbs().maxCoeff() == 0.0) {  // nothing to weigh: skip the differences
+      std::fill(out, out + hess_count_[s], 0.0);
+      out += hess_count_[s];
+      continue;
+    }
+    grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
+    current_ = &sm;
+    // Central differences along one of the sample's coordinates (rates: of ẋ): the columns of
+    // ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·.
+    const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
+      const Eigen::VectorXd& base = rates ? xd : x;
+      for (int j : hess_columns_) {
+        const double h = kHessianStep * std::max(1.0, std::abs(base[j]));
+        xp = base;
+        xp[j] = base[j] + h;
+        gradients(rates ? x : xp, rates ? xp : xd, l, gx_plus, gv_plus);
+        xp[j] = base[j] - h;
+        gradients(rates ? x : xp, rates ? xp : xd, l, gx_minus, gv_minus);
+        dx.col(j) = (gx_plus - gx_minus) / (2 * h);
+        dv.col(j) = (gv_plus - gv_minus) / (2 * h);
+      }
+    };
+    differentiate(false, Hxx, Hvx);
+    if (kind == Curvature::kGeneral) {
+      differentiate(true, Hxv, Hvv);
+      Hxv = 0.5 * (Hxv + Hvx.transpose());  // the two differences of the same mixed partials
+      Hvv = 0.5 * (Hvv + Hvv.transpose()).eval();
+    } else {
+      Hxv = Hvx.transpose();  // ∂²g/∂ẋ² = 0: the mixed partials from the position steps alone
+    }
+    Hxx = 0.5 * (Hxx + Hxx.transpose()).eval();
+    forEachHessianEntry(sm, [&](int, int, int a, int i, int b, int j) {
+      *out++ = sm.c[a] * sm.c[b] * Hxx(i, j) + sm.c[a] * sm.d[b] * Hxv(i, j) + sm.d[a] * sm.c[b] * Hxv(j, i) +
+               sm.d[a] * sm.d[b] * Hvv(i, j);
+    });
   }
 }
 

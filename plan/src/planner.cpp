@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "walkex/model/kinematics.hpp"
 #include "walkex/plan/collocation.hpp"
@@ -248,6 +249,19 @@ Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double con
   return solveAndSample(*p.built, p.duration, p.intervals, control_dt, p.gait);
 }
 
+namespace {
+
+nlp::HessianCheck checkAt(nlp::Problem& p, unsigned seed, bool with_constraints) {
+  Eigen::VectorXd x(p.variableCount()), lambda(p.constraintCount());
+  p.start(x);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < lambda.size(); ++i) lambda[i] = normal(rng);
+  return nlp::checkLagrangianHessian(p, x, lambda, with_constraints);
+}
+
+}  // namespace
+
 nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations) const {
   // At the straight-line guess the cost is ~5e4 and forward differences at 1e-7 carry round-off
   // of ε|f|/h ≈ 1e-4 in every gradient entry; a few iterations in it is small, the swings are
@@ -273,6 +287,22 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
   nlp::IpoptOptions o = cfg_.ipopt;
   o.derivative_test = true;
   return nlp::solve(b->problem, o);
+}
+
+nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, unsigned seed,
+                                       bool with_constraints) const {
+  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
+  return checkAt(b->problem, seed, with_constraints);
+}
+
+nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations, unsigned seed) const {
+  StepProblem p = buildStep(model_, map_, cfg_, q_start, goal);
+  if (warm_iterations > 0) {
+    nlp::IpoptOptions o = cfg_.ipopt;
+    o.max_iterations = warm_iterations;
+    nlp::solve(p.built->problem, o);  // leaves the last iterate in the sets' values
+  }
+  return checkAt(p.built->problem, seed, true);
 }
 
 }  // namespace walkex::plan

@@ -75,7 +75,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   c.ipopt.linear_solver = word("linear_solver", {"mumps"});
-  if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost"});  // the only one Debian's Ipopt has
+  if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
   return c;
 }
 

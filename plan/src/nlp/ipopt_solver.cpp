@@ -18,7 +18,7 @@ using Ipopt::Number;
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Problem& p, bool hessian) : p_(p), hessian_(hessian) {}
+  Adapter(Problem& p, bool hessian, bool with_constraints) : p_(p), hessian_(hessian) { p_.setHessianWithConstraints(with_constraints); }
   Eigen::VectorXd x_final;
   double cost_final = 0.0;
 
@@ -59,13 +59,13 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index, Index* rows, Index* cols,
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows, Index* cols,
               Number* values) override {
     if (!hessian_) return false;
     if (values == nullptr) {
       p_.hessianStructure(rows, cols);
     } else {
-      p_.hessianValues(x, obj_factor, values);  // the constraints' curvature is left out
+      p_.hessianValues(x, obj_factor, lambda, values);
     }
     return true;
   }
@@ -120,11 +120,13 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 SolveReport solve(Problem& problem, const IpoptOptions& o) {
-  const bool cost_hessian = o.hessian == "cost";
+  const bool cost_hessian = o.hessian == "cost", exact = o.hessian == "exact";
   if (cost_hessian && !problem.costHessianAvailable()) throw std::invalid_argument("nlp: hessian 'cost' needs every cost's Hessian");
-  if (!cost_hessian && o.hessian != "limited-memory")
-    throw std::invalid_argument("nlp: hessian: expected limited-memory or cost, got '" + o.hessian + "'");
-  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian);
+  if (exact && !problem.lagrangianHessianAvailable())
+    throw std::invalid_argument("nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
+  if (!cost_hessian && !exact && o.hessian != "limited-memory")
+    throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" + o.hessian + "'");
+  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);
@@ -137,11 +139,11 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   app->Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
   app->Options()->SetStringValue("mu_strategy", o.mu_strategy);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
-  app->Options()->SetStringValue("hessian_approximation", cost_hessian ? "exact" : "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
-    app->Options()->SetStringValue("derivative_test", "first-order");
+    app->Options()->SetStringValue("derivative_test", exact ? "second-order" : "first-order");
     app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tolerance);
     app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
     // At the point given, not at Ipopt's random perturbation of it (radius 10 by default): there

@@ -144,24 +144,45 @@ bool Problem::costHessianAvailable() const {
   return true;
 }
 
+bool Problem::lagrangianHessianAvailable() const {
+  if (!costHessianAvailable()) return false;
+  for (const auto& c : constraints_)
+    if (!c->hasHessian()) return false;
+  return true;
+}
+
+void Problem::setHessianWithConstraints(bool with_constraints) {
+  if (with_constraints != hess_constraints_) hess_built_ = false;
+  hess_constraints_ = with_constraints;
+}
+
 void Problem::buildHessian() {
   if (hess_built_) return;
-  std::vector<std::vector<std::pair<int, int>>> per(costs_.size());
+  const size_t parts = costs_.size() + (hess_constraints_ ? constraints_.size() : 0);
+  std::vector<std::vector<std::pair<int, int>>> per(parts);
   std::vector<std::pair<int, int>> all;
-  for (size_t k = 0; k < costs_.size(); ++k) {
-    costs_[k]->hessianStructure(sets_, per[k]);
+  const int n = variableCount();
+  for (size_t k = 0; k < parts; ++k) {
+    const bool cost = k < costs_.size();
+    if (cost) {
+      costs_[k]->hessianStructure(sets_, per[k]);
+    } else {
+      constraints_[k - costs_.size()]->hessianStructure(sets_, per[k]);
+    }
     for (const auto& e : per[k]) {
-      if (e.first < e.second || e.second < 0 || e.first >= variableCount())
-        throw std::logic_error("nlp: cost '" + costs_[k]->name() + "' declares a Hessian entry outside the lower triangle");
+      if (e.first < e.second || e.second < 0 || e.first >= n)
+        throw std::logic_error("nlp: " + (cost ? "cost '" + costs_[k]->name() : "constraint set '" + constraints_[k - costs_.size()]->name()) +
+                               "' declares a Hessian entry outside the lower triangle");
       all.push_back(e);
     }
   }
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
   hess_entries_ = all;
-  hess_slot_.assign(costs_.size(), {});
+  hess_slot_.assign(parts, {});
   size_t most = 0;
-  for (size_t k = 0; k < costs_.size(); ++k) {
+  for (size_t k = 0; k < parts; ++k) {
+    hess_slot_[k].reserve(per[k].size());
     for (const auto& e : per[k])
       hess_slot_[k].push_back(static_cast<int>(std::lower_bound(all.begin(), all.end(), e) - all.begin()));
     most = std::max(most, per[k].size());
@@ -180,13 +201,24 @@ void Problem::hessianStructure(int* rows, int* cols) {
   for (size_t i = 0; i < hess_entries_.size(); ++i) rows[i] = hess_entries_[i].first, cols[i] = hess_entries_[i].second;
 }
 
-void Problem::hessianValues(const double* x, double factor, double* values) {
+void Problem::hessianValues(const double* x, double factor, const double* lambda, double* values) {
   buildHessian();
   const Variables v(sets_, x);
   std::fill(values, values + hess_entries_.size(), 0.0);
   for (size_t k = 0; k < costs_.size(); ++k) {
     costs_[k]->hessianValues(v, hess_scratch_.data());
     for (size_t i = 0; i < hess_slot_[k].size(); ++i) values[hess_slot_[k][i]] += factor * hess_scratch_[i];
+  }
+  if (!hess_constraints_) return;
+  if (lambda == nullptr) throw std::logic_error("nlp: the Lagrangian's Hessian needs the multipliers");
+  int row = 0;
+  for (size_t c = 0; c < constraints_.size(); ++c) {
+    const std::vector<int>& slots = hess_slot_[costs_.size() + c];
+    if (!slots.empty()) {
+      constraints_[c]->hessianValues(v, lambda + row, hess_scratch_.data());
+      for (size_t i = 0; i < slots.size(); ++i) values[slots[i]] += hess_scratch_[i];
+    }
+    row += constraints_[c]->rows();
   }
 }
 

@@ -46,7 +46,7 @@ TEST(PlanCosts, GradientsAndHessiansMatchFiniteDifferences) {
   std::vector<int> rows(nnz), cols(nnz);
   std::vector<double> values(nnz);
   p.hessianStructure(rows.data(), cols.data());
-  p.hessianValues(x.data(), 1.0, values.data());
+  p.hessianValues(x.data(), 1.0, nullptr, values.data());
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
   for (int k = 0; k < nnz; ++k) {
     ASSERT_GE(rows[k], cols[k]);

@@ -50,6 +50,30 @@ TEST(Planner, DerivativeCheckerFindsNoWrongEntryInTheStepProblem) {
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
+TEST(Planner, LagrangianHessianMatchesDifferencesOfItsGradient) {
+  // ipopt.hessian: exact. Every entry of ∇²f + Σλ∇²g (declared or not) against central
+  // differences of ∇f + Jᵀλ, at random multipliers, on the drive problem and on the step problem
+  // 30 iterations in (swings lifted, triangles loaded). Ipopt's own second-order checker agreed
+  // on the drive problem (0 entries beyond 1e-4) but takes 166 s.
+  Planner planner(fx().model, fx().terrain.map, fx().config);
+  const DriveGoal drive{3.0, 2.0, 0.2, 6.0};
+  for (unsigned seed : {1u, 2u}) {
+    const nlp::HessianCheck c = planner.checkHessian(fx().start(), drive, 3, seed);
+    EXPECT_EQ(c.beyond, 0) << "drive, seed " << seed << ": " << c.describe();
+  }
+  // Without the constraints' curvature the same check fails: it sees the rolling rows' terms.
+  const nlp::HessianCheck costs_only = planner.checkHessian(fx().start(), drive, 3, 1, false);
+  EXPECT_GT(costs_only.beyond, 100) << costs_only.describe();
+  StepGoal step;
+  step.turn = 20.0 * M_PI / 180.0;
+  step.settle_s = 0.5;
+  step.shift_s = 0.5;
+  step.swing_s = 1.0;
+  const nlp::HessianCheck c = planner.checkHessian(fx().start(), step, 30, 3);
+  EXPECT_EQ(c.beyond, 0) << "step: " << c.describe();
+  RecordProperty("worst_relative_error", std::to_string(c.worst));
+}
+
 TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   Planner planner(fx().model, fx().terrain.map, fx().config);
   const Eigen::VectorXd q0 = fx().start();

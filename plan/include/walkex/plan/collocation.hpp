@@ -62,6 +62,12 @@ struct Gait {
 /// A constraint evaluated at every sample of the grid: the subclass gives g(x(s), ẋ(s)) and its
 /// partials; this class applies the spline's chain rule and declares the structure (the dense
 /// blocks of the sample's two nodes whose coefficients are not structurally zero).
+///
+/// Second derivatives: at each sample, the Hessian of λᵀg in the sample's own (x, ẋ) by central
+/// differences of the subclass's exact first derivatives (the rolling rows' would otherwise be
+/// third-order kinematics by hand), then mapped onto the two nodes by the spline's coefficients.
+/// Only the coordinates a row depends on are perturbed, and only the rates when g is not affine
+/// in them (`curvature()`). Entries are declared for every pair of coordinates that share a row.
 class SampleConstraint : public nlp::ConstraintSet {
  public:
   SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin) : ConstraintSet(std::move(name)), grid_(grid), kin_(kin) {}
@@ -70,6 +76,20 @@ class SampleConstraint : public nlp::ConstraintSet {
   void jacobianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<nlp::Nonzero>& nz) const override;
   void evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   void jacobian(const nlp::Variables& v, double* values) const override;
+  bool hasHessian() const override { return true; }
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const override;
+  void hessianValues(const nlp::Variables& v, const double* lambda, double* values) const override;
+
+  /// How g depends on the sample's (x, ẋ) — what its second derivatives need.
+  enum class Curvature {
+    kLinear,         ///< linear in both: no second derivatives
+    kPositionsOnly,  ///< g(x): no ẋ
+    kAffineInRates,  ///< g = a(x) + B(x) ẋ: ∂²g/∂ẋ² = 0
+    kGeneral,
+  };
+  virtual Curvature curvature() const { return Curvature::kGeneral; }
+  /// The step of the central differences (relative to max(1, |x_i|)).
+  static constexpr double kHessianStep = 1e-5;
 
  protected:
   virtual int rowsPerSample() const = 0;
@@ -88,6 +108,15 @@ class SampleConstraint : public nlp::ConstraintSet {
  private:
   static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"
   mutable std::vector<std::vector<int>> columns_;  // per row, set once when the structure is declared
+  // The Hessian's structure, set once by hessianStructure: the coordinates any row depends on,
+  // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.
+  mutable std::vector<int> hess_columns_;
+  mutable std::vector<char> hess_pair_;
+  mutable int xd_offset_ = 0;
+  mutable std::vector<int> hess_count_;
+  bool blockInHessian(const Sample& s, int block) const;
+  template <class F>
+  void forEachHessianEntry(const Sample& s, F&& f) const;
 };
 
 }  // namespace walkex::plan

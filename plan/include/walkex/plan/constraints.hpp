@@ -26,6 +26,7 @@ struct LegFrames {
 /// leg; the offset is what the wheel starts with: tyre deflection and sinkage the map has not).
 class WheelContact : public SampleConstraint {
  public:
+  Curvature curvature() const override { return Curvature::kPositionsOnly; }
   /// In swing (gait) the wheel is off the ground, and `clearance` above it once `inset` into the
   /// swing.
   WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map, double radius,
@@ -51,6 +52,7 @@ class WheelContact : public SampleConstraint {
 /// along its rolling direction equal to r times the spin rate (2 rows per leg).
 class WheelRolling : public SampleConstraint {
  public:
+  Curvature curvature() const override { return Curvature::kAffineInRates; }
   /// Only in stance (gait).
   WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait = {});
 
@@ -71,6 +73,7 @@ class WheelRolling : public SampleConstraint {
 /// stance wheels' support polygon (LF → LH → RH → RF, counter-clockwise seen from above).
 class SupportPolygon : public SampleConstraint {
  public:
+  Curvature curvature() const override { return Curvature::kPositionsOnly; }
   /// The polygon of the legs in stance at each sample (a triangle while one swings, from `guard`
   /// before its lift-off to `guard` after its touch-down: the constraint points are that far
   /// apart, and the CoM must be in the triangle when the wheel leaves the ground).
@@ -95,6 +98,7 @@ class SupportPolygon : public SampleConstraint {
 /// cubic can overshoot between them).
 class JointLimitsAlong : public SampleConstraint {
  public:
+  Curvature curvature() const override { return Curvature::kLinear; }
   /// Inside the limits by `margin` everywhere but at the start (where the machine stands as it
   /// stands: a joint resting on its limit is moved off it over the first interval).
   JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start);
@@ -114,6 +118,7 @@ class JointLimitsAlong : public SampleConstraint {
 /// End-effector speed (eq. 3): |v_SHOVEL|² ≤ v_max².
 class ShovelSpeed : public SampleConstraint {
  public:
+  Curvature curvature() const override { return Curvature::kGeneral; }
   ShovelSpeed(const Grid& grid, PlanKinematics& kin, double v_max);
 
  protected:

@@ -12,6 +12,7 @@
 
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/model.hpp"
+#include "walkex/plan/nlp/hessian_check.hpp"
 #include "walkex/plan/nlp/ipopt_solver.hpp"
 #include "walkex/terrain/height_field.hpp"
 
@@ -82,6 +83,13 @@ class Planner {
   /// stability, lifted wheels free of the rolling constraints; at the point `warm_iterations`
   /// Ipopt iterations from the straight-line guess (0: at the guess).
   nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations) const;
+  /// The Lagrangian's Hessian (ipopt.hessian: exact) of the drive / step problem against central
+  /// differences of its gradient, with multipliers drawn N(0, 1) from `seed`; the step problem at
+  /// the point `warm_iterations` in. `with_constraints` false: the costs' Hessian alone is
+  /// compared with the whole Lagrangian's differences (which must then fail).
+  nlp::HessianCheck checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, unsigned seed,
+                                 bool with_constraints = true) const;
+  nlp::HessianCheck checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations, unsigned seed) const;
   const PlannerConfig& config() const { return cfg_; }
 
  private:

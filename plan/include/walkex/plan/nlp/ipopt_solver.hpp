@@ -19,8 +19,10 @@ struct IpoptOptions {
   std::string mu_strategy = "adaptive";
   std::string linear_solver = "mumps";
   int print_level = 0;
-  /// "limited-memory" (L-BFGS), or "cost" — the costs' exact Hessian with the constraints'
-  /// curvature left out (a Gauss–Newton-like step; every cost must provide its Hessian).
+  /// "limited-memory" (L-BFGS); "cost" — the costs' exact Hessian with the constraints'
+  /// curvature left out (a Gauss–Newton-like step; every cost must provide its Hessian); or
+  /// "exact" — the Lagrangian's (every cost and constraint set must provide theirs). With
+  /// derivative_test and "exact" Ipopt checks the second derivatives too.
   std::string hessian = "limited-memory";
   int limited_memory_history = 6;  ///< L-BFGS pairs kept (Ipopt's default 6)
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in

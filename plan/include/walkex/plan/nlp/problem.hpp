@@ -58,6 +58,13 @@ class ConstraintSet {
   virtual void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const = 0;
   /// The values of jacobianStructure's nonzeros, in its order.
   virtual void jacobian(const Variables& x, double* values) const = 0;
+  /// Optional second derivatives of λᵀg (λ: this set's multipliers, rows() of them): whether the
+  /// set gives them (a linear set gives an empty structure), their lower triangle's entries
+  /// (row ≥ col, indices into the whole decision vector) declared once, structurally, then their
+  /// values in that order.
+  virtual bool hasHessian() const { return false; }
+  virtual void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>&) const {}
+  virtual void hessianValues(const Variables&, const double* /*lambda*/, double* /*values*/) const {}
 
  private:
   std::string name_;
@@ -107,10 +114,15 @@ class Problem {
   void jacobianValues(const double* x, double* values);
   /// Every cost has its Hessian: Ipopt can be given ∇²f (with the constraints' curvature left out).
   bool costHessianAvailable() const;
-  /// The costs' Hessian, entries merged (each (row, col) once).
+  /// Every cost and every constraint set has its Hessian: Ipopt can be given the Lagrangian's.
+  bool lagrangianHessianAvailable() const;
+  /// The Hessian Ipopt is given: the costs' alone, or the Lagrangian's (costs and constraints).
+  /// Its entries merged (each (row, col) of the lower triangle once).
+  void setHessianWithConstraints(bool with_constraints);
   int hessianNonzeros();
   void hessianStructure(int* rows, int* cols);
-  void hessianValues(const double* x, double factor, double* values);
+  /// factor·∇²f (+ Σ λ_i ∇²g_i with the constraints; `lambda` is then the whole problem's).
+  void hessianValues(const double* x, double factor, const double* lambda, double* values);
   /// Largest bound violation of g(x) and of the variable bounds.
   double maxViolation(const double* x) const;
   /// Per-cost values at x, by name (for reports).
@@ -128,9 +140,9 @@ class Problem {
   bool built_ = false;
   void buildHessian();
   std::vector<std::pair<int, int>> hess_entries_;   // merged, sorted
-  std::vector<std::vector<int>> hess_slot_;         // per cost: its entries' merged slots
+  std::vector<std::vector<int>> hess_slot_;         // per cost, then per constraint set: its entries' merged slots
   std::vector<double> hess_scratch_;
-  bool hess_built_ = false;
+  bool hess_built_ = false, hess_constraints_ = false;
 };
 
 }  // namespace walkex::plan::nlp
