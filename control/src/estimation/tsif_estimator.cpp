@@ -120,7 +120,7 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   // a machine that moves its base on its legs).
   const double s_motion = still ? 0.0 : 0.1;
   estimation::TwoStateFilter::Covariance P = estimation::TwoStateFilter::Covariance::Zero();
-  P.block<3, 3>(0, 0).diagonal().setConstant(s_pos * s_pos + std::pow(0.5 * base_b.norm() * s_heading, 2));
+  P.block<3, 3>(0, 0).diagonal().setConstant(s_pos * s_pos);
   P(3, 3) = P(4, 4) = (sb * sb + sa_mean * sa_mean + s_motion * s_motion) / (g * g);
   P(5, 5) = s_heading * s_heading;
   P.block<3, 3>(6, 6).diagonal().setConstant(std::pow(still ? 0.01 : 0.1, 2));
@@ -129,6 +129,13 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   P(4, 12) = P(12, 4) = sb * sb / g;   // δφ_y with δb_x
   P(3, 13) = P(13, 3) = -sb * sb / g;  // δφ_x with δb_y
   P.block<3, 3>(15, 15).diagonal().setConstant(s_bc * s_bc);
+  // The position came from the fixes through the estimated attitude: r̂ = z̄ − R̂ l̄, so with
+  // R = R̂ Exp(δφ) its error is δr = (z̄'s noise) + R̂ [l̄]× δφ. The antennas sit metres from the
+  // base, so a tilt of 2 mrad alone moves it by millimetres — as much as the fixes' noise — and
+  // ties it to the tilt and hence to the accelerometer bias.
+  estimation::TwoStateFilter::Covariance T = estimation::TwoStateFilter::Covariance::Identity();
+  T.block<3, 3>(0, 3) = x0.R * model::skew(0.5 * (lever0 + lever1));
+  P = T * P * T.transpose();
   filter_ = std::make_unique<estimation::TwoStateFilter>(x0, P, filterNoise(sensors_));
   aligned_still_ = still;
   last_stamp_ = m.stamp;

@@ -7,7 +7,9 @@
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include <Eigen/Eigenvalues>
 
+#include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
+#include "walkex/model/so3.hpp"
 
 namespace walkex::control {
 namespace {
@@ -57,6 +59,48 @@ TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
   EXPECT_GE(dPrr(0, 0), kLag * kLag * b.covariance(6, 6) * 0.999);
   using Cov = Eigen::Matrix<double, 12, 12>;
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Cov>(a.covariance).eigenvalues().minCoeff(), 0.0);
+}
+
+// The aligned position is the fixes' mean less the antennas' lever arm turned by the aligned
+// attitude, so its error carries the attitude's: the covariance must know the antenna midpoint
+// (what the fixes saw) as well as the fixes' mean, and the base itself only as well as the tilt and
+// heading allow.
+TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
+  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
+  ASSERT_EQ(sensors.antennas.size(), 2u);
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  interface::Measurement meas = test::standingMeasurement(m, sensors, q);
+  TsifEstimator est(m, sensors);
+  const std::array<bool, interface::kLegs> stance{true, true, true, true};
+  int fixes = 0;
+  for (int k = 0; k < 200 && !est.initialised(); ++k) {
+    meas.stamp = 0.01 * k;
+    if (k % 10 == 0) meas.gnss.stamp = meas.stamp, ++fixes;
+    est.update(meas, stance);
+  }
+  ASSERT_TRUE(est.initialised());
+  const Eigen::Matrix<double, 9, 9> P = est.filter()->covariance().topLeftCorner<9, 9>();
+  // The antennas' midpoint in B (the base stands level at the origin's heading).
+  model::Data data(m);
+  model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
+  Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+  for (const auto& a : sensors.antennas) {
+    const int f = m.frameId(a.frame);
+    mid += 0.5 * (data.p_frame[f] + data.R_frame[f] * a.position - q.head<3>());
+  }
+  const Eigen::Matrix3d R = est.filter()->state().R;
+  Eigen::Matrix<double, 3, 9> J = Eigen::Matrix<double, 3, 9>::Zero();  // δ(r + R l̄) = δr − R [l̄]× δφ
+  J.block<3, 3>(0, 0).setIdentity();
+  J.block<3, 3>(0, 3) = -R * model::skew(mid);
+  const Eigen::Matrix3d P_mid = J * P * J.transpose();
+  const double s2 = sensors.gnss_noise * sensors.gnss_noise / (2.0 * fixes);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(P_mid(i, i), s2, 1e-9 * s2) << "axis " << i;
+  EXPECT_NEAR(P_mid(0, 1), 0.0, 1e-9 * s2);
+  // The base's own position is uncertain by the tilt times the antennas' height on top of that.
+  const double tilt2 = P(3, 3);
+  EXPECT_GT(P(0, 0), s2 + 0.9 * tilt2 * mid.z() * mid.z());
 }
 
 }  // namespace
