@@ -132,10 +132,14 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   // The position came from the fixes through the estimated attitude: r̂ = z̄ − R̂ l̄, so with
   // R = R̂ Exp(δφ) its error is δr = (z̄'s noise) + R̂ [l̄]× δφ. The antennas sit metres from the
   // base, so a tilt of 2 mrad alone moves it by millimetres — as much as the fixes' noise — and
-  // ties it to the tilt and hence to the accelerometer bias.
-  estimation::TwoStateFilter::Covariance T = estimation::TwoStateFilter::Covariance::Identity();
-  T.block<3, 3>(0, 3) = x0.R * model::skew(0.5 * (lever0 + lever1));
-  P = T * P * T.transpose();
+  // ties it to the tilt and hence to the accelerometer bias. Only for a still machine: one that
+  // moved had another attitude and lever at every fix, and the window's means are off by that
+  // motion, not by this map (tied, posture_sine's pitch error grew from 0.48° to 0.86° at most).
+  if (still) {
+    estimation::TwoStateFilter::Covariance T = estimation::TwoStateFilter::Covariance::Identity();
+    T.block<3, 3>(0, 3) = x0.R * model::skew(0.5 * (lever0 + lever1));
+    P = T * P * T.transpose();
+  }
   filter_ = std::make_unique<estimation::TwoStateFilter>(x0, P, filterNoise(sensors_));
   aligned_still_ = still;
   last_stamp_ = m.stamp;
