@@ -120,7 +120,9 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   // a machine that moves its base on its legs).
   const double s_motion = still ? 0.0 : 0.1;
   estimation::TwoStateFilter::Covariance P = estimation::TwoStateFilter::Covariance::Zero();
-  P.block<3, 3>(0, 0).diagonal().setConstant(s_pos * s_pos);
+  // Moving, the heading's share of the position stays a plain spread (the tie below is for still).
+  const double s_pos_heading = still ? 0.0 : 0.5 * base_b.norm() * s_heading;
+  P.block<3, 3>(0, 0).diagonal().setConstant(s_pos * s_pos + s_pos_heading * s_pos_heading);
   P(3, 3) = P(4, 4) = (sb * sb + sa_mean * sa_mean + s_motion * s_motion) / (g * g);
   P(5, 5) = s_heading * s_heading;
   P.block<3, 3>(6, 6).diagonal().setConstant(std::pow(still ? 0.01 : 0.1, 2));
