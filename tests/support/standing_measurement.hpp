@@ -3,6 +3,10 @@
 // estimator's unit tests.
 #pragma once
 
+#include <array>
+#include <utility>
+
+#include "walkex/interface/reference.hpp"
 #include "walkex/interface/robot_interface.hpp"
 #include "walkex/model/kinematics.hpp"
 #include "walkex/model/model.hpp"
@@ -32,5 +36,33 @@ inline interface::Measurement standingMeasurement(const model::Model& m, const m
   meas.gnss.valid = true;
   return meas;
 }
+
+/// The estimator tests' common rig: HEAP's model and sensors, standing level at 0.9 m, its
+/// sensors sampled at 100 Hz with a fix every tenth sample.
+struct StandingMachine {
+  model::Model model;
+  model::SensorConfig sensors;
+  Eigen::VectorXd q;
+  interface::Measurement meas;
+  std::array<bool, interface::kLegs> stance{true, true, true, true};
+  static constexpr double kDt = 0.01;
+
+  StandingMachine(model::Model m, model::SensorConfig s)
+      : model(std::move(m)), sensors(std::move(s)), q(standingQ(model)), meas(standingMeasurement(model, sensors, q)) {}
+  /// Stamps sample k; true when it brings a fresh fix.
+  bool sample(int k) {
+    meas.stamp = kDt * k;
+    const bool fix = k % 10 == 0;
+    if (fix) meas.gnss.stamp = meas.stamp;
+    return fix;
+  }
+
+ private:
+  static Eigen::VectorXd standingQ(const model::Model& m) {
+    Eigen::VectorXd q = m.nominalConfiguration();
+    q[2] = 0.9;
+    return q;
+  }
+};
 
 }  // namespace walkex::test

@@ -16,17 +16,14 @@ namespace walkex::control {
 namespace {
 
 TEST(EstimatorNoAllocation, TsifTickAllocatesNothing) {
-  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
-  Eigen::VectorXd q = m.nominalConfiguration();
-  q[2] = 0.9;
-  interface::Measurement meas = test::standingMeasurement(m, sensors, q);
-  TsifEstimator est(m, sensors);
-  const std::array<bool, interface::kLegs> stance{true, true, true, true};
+  test::StandingMachine rig(model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
+                           model::loadSensorConfig(model::defaultSensorPath()));
+  interface::Measurement& meas = rig.meas;
+  const auto& stance = rig.stance;
+  TsifEstimator est(rig.model, rig.sensors);
   int counted = 0;
   for (int k = 0; k < 300; ++k) {
-    meas.stamp = 0.01 * k;
-    if (k % 10 == 0) meas.gnss.stamp = meas.stamp;
+    rig.sample(k);
     const bool check = est.initialised() && k > 200;
     const long before = test::allocationCount();
     if (check) Eigen::internal::set_is_malloc_allowed(false);
@@ -36,7 +33,7 @@ TEST(EstimatorNoAllocation, TsifTickAllocatesNothing) {
     if (!check) continue;
     ++counted;
     ASSERT_TRUE(s.valid);
-    ASSERT_LT((s.position - q.head<3>()).norm(), 0.05);
+    ASSERT_LT((s.position - rig.q.head<3>()).norm(), 0.05);
     if (test::countingAllocations()) {
       EXPECT_EQ(allocations, 0) << "tick " << k;
     }

@@ -15,18 +15,17 @@ namespace walkex::control {
 namespace {
 
 TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
-  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
-  Eigen::VectorXd q = m.nominalConfiguration();
-  q[2] = 0.9;
-  interface::Measurement meas = test::standingMeasurement(m, sensors, q);
+  test::StandingMachine rig(model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
+                           model::loadSensorConfig(model::defaultSensorPath()));
+  const model::Model& m = rig.model;
+  const model::SensorConfig& sensors = rig.sensors;
+  interface::Measurement& meas = rig.meas;
+  const auto& stance = rig.stance;
   TsifEstimator moved(m, sensors), still(m, sensors);
-  const std::array<bool, interface::kLegs> stance{true, true, true, true};
-  constexpr double kLag = 0.05, kDt = 0.01;
+  constexpr double kLag = 0.05, kDt = test::StandingMachine::kDt;
   int k = 0;
   for (; k < 200; ++k) {  // aligned and settled on a still machine
-    meas.stamp = kDt * k;
-    if (k % 10 == 0) meas.gnss.stamp = meas.stamp;
+    rig.sample(k);
     moved.update(meas, stance, meas.stamp + kLag);
     still.update(meas, stance);
   }
@@ -66,19 +65,17 @@ TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
 // (what the fixes saw) as well as the fixes' mean, and the base itself only as well as the tilt and
 // heading allow.
 TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
-  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
+  test::StandingMachine rig(model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
+                           model::loadSensorConfig(model::defaultSensorPath()));
+  const model::Model& m = rig.model;
+  const model::SensorConfig& sensors = rig.sensors;
+  const Eigen::VectorXd& q = rig.q;
   ASSERT_EQ(sensors.antennas.size(), 2u);
-  Eigen::VectorXd q = m.nominalConfiguration();
-  q[2] = 0.9;
-  interface::Measurement meas = test::standingMeasurement(m, sensors, q);
   TsifEstimator est(m, sensors);
-  const std::array<bool, interface::kLegs> stance{true, true, true, true};
   int fixes = 0;
   for (int k = 0; k < 200 && !est.initialised(); ++k) {
-    meas.stamp = 0.01 * k;
-    if (k % 10 == 0) meas.gnss.stamp = meas.stamp, ++fixes;
-    est.update(meas, stance);
+    fixes += rig.sample(k);
+    est.update(rig.meas, rig.stance);
   }
   ASSERT_TRUE(est.initialised());
   const Eigen::Matrix<double, 9, 9> P = est.filter()->covariance().topLeftCorner<9, 9>();
