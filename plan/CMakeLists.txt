@@ -13,6 +13,8 @@ walkex_library(walkex_plan
     src/planner_config.cpp
     src/plan_file.cpp
     src/self_collision.cpp
+    src/sphere_cover.cpp
+    src/self_collision_constraint.cpp
   PUBLIC_DEPS walkex_model walkex_interface walkex_terrain Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::IPOPT yaml-cpp fcl urdfdom::urdfdom_model)
 add_library(walkex::plan ALIAS walkex_plan)

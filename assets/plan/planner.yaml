@@ -13,7 +13,10 @@ limits:
   base_angular_rate_dps: 10.0 # eq. 2, on the rpy rates
   shovel_speed_mps: 0.5       # eq. 3
   swing_clearance_inset_s: 0.5  # a stepping wheel is at its clearance from this far into its swing
-  self_collision_min_distance_m: 0.2  # plans are checked against it: FCL distance of the arm's outer links from the body and front legs
+  self_collision_min_distance_m: 0.2  # the arm's outer links from the body and front legs (plans are checked with FCL on the URDF's shapes)
+  self_collision_constraint: true     # in the NLP, on sphere covers of those shapes (docs/plan.md)
+  self_collision_sphere_cell_m: 0.3   # the covers' cells: a sphere per surface cell, at most half a cell diagonal out
+  self_collision_softness_m: 0.005    # the smooth minimum over the sphere pairs: within log(n) × this of the true one
 weights:
   terminal_posture: 10.0      # eq. 4, per joint (rad², m²)
   wheel_speed_difference: 10.0 # LF/RF and LH/RH: Σ (v_i − v_j)² over the grid points ((m/s)²; eq. 5 squares the speeds first, see costs.hpp)

@@ -110,6 +110,21 @@ void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::V
     if (e.revolute) dd_dx.col(e.index) += e.a.cross(d);
 }
 
+void PlanKinematics::bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eigen::Ref<Eigen::Matrix3Xd> Jw) {
+  chain(body);
+  const Eigen::Vector3d& p = data_.p_world[body];
+  Jv.setZero();
+  Jw.setZero();
+  for (const Element& e : chain_) {
+    if (e.revolute) {
+      Jv.col(e.index) += e.a.cross(p - e.o);
+      Jw.col(e.index) += e.a;
+    } else {
+      Jv.col(e.index) += e.a;
+    }
+  }
+}
+
 void PlanKinematics::centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J) {
   double mass = 0.0;
   c.setZero();

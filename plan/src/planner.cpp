@@ -32,7 +32,7 @@ bool isLegJoint(const std::string& name) {
 }
 
 std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
-                                  const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, double duration,
+                                  const CollisionCovers& covers, const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, double duration,
                                   const Plan* warm, const Gait& gait = {}, double clearance = 0.0) {
   auto b = std::make_unique<Built>();
   b->kin = std::make_unique<PlanKinematics>(model);
@@ -120,8 +120,11 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
                                                              grid.dt() / cfg.points_per_interval + 1e-9));
   b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
   b->problem.addConstraints(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0));
+  if (cfg.self_collision_constraint)
+    b->problem.addConstraints(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,
+                                                              cfg.self_collision_softness));
 
-  const Eigen::VectorXd nominal = kin.planCoordinates(model.nominalConfiguration());
+  const Eigen::VectorXd nominal = kin.planCoordinates(goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
   std::vector<int> posture, arm;
   Eigen::VectorXd smooth = Eigen::VectorXd::Constant(nx, cfg.w_smoothness_joints);
   smooth.head<3>().setConstant(cfg.w_smoothness_base);
@@ -153,7 +156,8 @@ double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start, c
 }  // namespace
 
 Planner::Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config)
-    : model_(model), map_(map), cfg_(std::move(config)) {}
+    : model_(model), map_(map), cfg_(std::move(config)),
+      covers_(CollisionCovers::of(model, CollisionPairs::heap(model, model.source()), cfg_.self_collision_cell)) {}
 
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
   Built* b = &built;
@@ -203,7 +207,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
 Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt, const Plan* warm) const {
   const double duration = driveDuration(cfg_, q_start, goal);
   const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
-  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, duration, warm);
+  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, duration, warm);
   return solveAndSample(*b, duration, intervals, control_dt, Gait{});
 }
 
@@ -229,7 +233,7 @@ struct StepProblem {
 };
 
 StepProblem buildStep(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
-                      const Eigen::VectorXd& q_start, const StepGoal& s, const Plan* warm = nullptr) {
+                      const CollisionCovers& covers, const Eigen::VectorXd& q_start, const StepGoal& s, const Plan* warm = nullptr) {
   StepProblem p;
   p.gait = stepGait(s, p.duration);
   const Eigen::Matrix3d R = Eigen::Quaterniond(q_start[6], q_start[3], q_start[4], q_start[5]).normalized().toRotationMatrix();
@@ -240,12 +244,12 @@ StepProblem buildStep(const model::Model& model, const terrain::HeightField& map
   goal.yaw = yaw0 + s.turn;
   goal.duration = p.duration;
   p.intervals = std::max(2, static_cast<int>(std::ceil(p.duration * cfg.intervals_per_s)));
-  p.built = buildDrive(model, map, cfg, q_start, goal, p.intervals, p.duration, warm, p.gait, s.clearance);
+  p.built = buildDrive(model, map, cfg, covers, q_start, goal, p.intervals, p.duration, warm, p.gait, s.clearance);
   return p;
 }
 
 Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt) const {
-  StepProblem p = buildStep(model_, map_, cfg_, q_start, s);
+  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, s);
   return solveAndSample(*p.built, p.duration, p.intervals, control_dt, p.gait);
 }
 
@@ -268,7 +272,7 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
   // lifted and the stance triangles loaded: the point says more and the check is sharper.
   Plan warm;
   if (warm_iterations > 0) {
-    StepProblem first = buildStep(model_, map_, cfg_, q_start, goal);
+    StepProblem first = buildStep(model_, map_, cfg_, covers_, q_start, goal);
     nlp::IpoptOptions o = cfg_.ipopt;
     o.max_iterations = warm_iterations;
     nlp::solve(first.built->problem, o);
@@ -276,14 +280,14 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
     warm.x = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[0].values.data(), nx, nodes);
     warm.xd = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[1].values.data(), nx, nodes);
   }
-  StepProblem p = buildStep(model_, map_, cfg_, q_start, goal, warm_iterations > 0 ? &warm : nullptr);
+  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal, warm_iterations > 0 ? &warm : nullptr);
   nlp::IpoptOptions o = cfg_.ipopt;
   o.derivative_test = true;
   return nlp::solve(p.built->problem, o);
 }
 
 nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const {
-  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
+  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
   nlp::IpoptOptions o = cfg_.ipopt;
   o.derivative_test = true;
   return nlp::solve(b->problem, o);
@@ -291,12 +295,12 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
 
 nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, unsigned seed,
                                        bool with_constraints) const {
-  auto b = buildDrive(model_, map_, cfg_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
+  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
   return checkAt(b->problem, seed, with_constraints);
 }
 
 nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations, unsigned seed) const {
-  StepProblem p = buildStep(model_, map_, cfg_, q_start, goal);
+  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal);
   if (warm_iterations > 0) {
     nlp::IpoptOptions o = cfg_.ipopt;
     o.max_iterations = warm_iterations;

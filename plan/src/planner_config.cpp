@@ -27,7 +27,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   const YAML::Node l = yaml::requireMap(root, "limits", src, "limits");
   yaml::onlyKeys(l, src, "limits",
                  {"stability_margin_m", "joint_limit_margin", "base_roll_pitch_deg", "base_angular_rate_dps", "shovel_speed_mps",
-                  "self_collision_min_distance_m", "swing_clearance_inset_s"});
+                  "self_collision_min_distance_m", "self_collision_constraint", "self_collision_sphere_cell_m",
+                  "self_collision_softness_m", "swing_clearance_inset_s"});
   c.joint_limit_margin = yaml::readNumberIn(l["joint_limit_margin"], src, "limits.joint_limit_margin", 0.0, 0.5);
   c.stability_margin = yaml::readNumberIn(l["stability_margin_m"], src, "limits.stability_margin_m", -10.0, 10.0);
   c.base_roll_pitch_max = yaml::readNumberIn(l["base_roll_pitch_deg"], src, "limits.base_roll_pitch_deg", 0.0, 90.0) * M_PI / 180.0;
@@ -37,6 +38,9 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.swing_clearance_inset = yaml::readNumberIn(l["swing_clearance_inset_s"], src, "limits.swing_clearance_inset_s", 0.0, 10.0);
   c.self_collision_min_distance =
       yaml::readNumberIn(l["self_collision_min_distance_m"], src, "limits.self_collision_min_distance_m", 0.0, 10.0);
+  c.self_collision_constraint = yaml::readBool(l["self_collision_constraint"], src, "limits.self_collision_constraint");
+  c.self_collision_cell = yaml::readNumberIn(l["self_collision_sphere_cell_m"], src, "limits.self_collision_sphere_cell_m", 0.05, 2.0);
+  c.self_collision_softness = yaml::readNumberIn(l["self_collision_softness_m"], src, "limits.self_collision_softness_m", 0.001, 1.0);
   const YAML::Node w = yaml::requireMap(root, "weights", src, "weights");
   yaml::onlyKeys(w, src, "weights",
                  {"terminal_posture", "wheel_speed_difference", "smoothness_base", "smoothness_base_rotation", "smoothness_joints", "smoothness_wheels",

@@ -41,6 +41,8 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(c.points_per_interval, 3);
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "limited-memory");
+  EXPECT_TRUE(c.self_collision_constraint);
+  EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
 }
 
 TEST(PlannerConfig, BadFilesNameLineAndField) {
@@ -51,6 +53,10 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
   EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
   EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
+  EXPECT_THAT(errorOf(replaced("self_collision_constraint: true", "self_collision_constraint: maybe")),
+              HasSubstr("p.yaml:17: limits.self_collision_constraint: expected true or false, got 'maybe'"));
+  EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
+              HasSubstr("limits.self_collision_softness_m: expected a number in"));
 }
 
 }  // namespace

@@ -188,6 +188,51 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
   EXPECT_NEAR(warm.report.final_cost, cold.report.final_cost, 0.05 * cold.report.final_cost);
 }
 
+/// The closest FCL distance of the arm's outer links to the body and the front legs over a plan.
+double closestApproach(const Plan& plan) {
+  const model::Model& m = fx().model;
+  static const CollisionPairs pairs = CollisionPairs::heap(m, model::defaultUrdfPath());
+  model::Data data(m);
+  double closest = 1e9;
+  for (const auto& p : plan.reference.points()) {
+    model::forwardKinematics(m, data, p.q);
+    for (const auto& [a, b] : pairs.pairs) closest = std::min(closest, shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance);
+  }
+  return closest;
+}
+
+TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
+  // The terminal posture cost aims the arm at a posture that puts the shovel into the right front
+  // leg (FCL: overlapping). With the constraint the plan stops short, d_min away at every control
+  // sample; without it the plan goes there.
+  const model::Model& m = fx().model;
+  const Eigen::VectorXd q0 = fx().start();
+  DriveGoal goal{q0[0] + 1.0, q0[1], 0.0, 8.0};
+  goal.end_posture = m.nominalConfiguration();
+  const std::pair<const char*, double> bent[] = {{"BOOM", -0.41}, {"DIPPER", 2.27}, {"TELE", 0.61}, {"EE_PITCH", 1.90}};
+  for (const auto& [name, value] : bent) goal.end_posture[m.joint(m.jointId(name)).q_index] = value;
+  {
+    Plan target;  // the goal posture alone, as a one-sample plan
+    std::vector<interface::ReferencePoint> one(1, interface::ReferencePoint(m));
+    one[0].q = goal.end_posture;
+    target.reference = interface::Reference(0.0, 0.01, std::move(one));
+    ASSERT_LT(closestApproach(target), 0.0) << "the goal posture is meant to collide";
+  }
+  const Plan with = Planner(m, fx().terrain.map, fx().config).drive(q0, goal);
+  PlannerConfig off = fx().config;
+  off.self_collision_constraint = false;
+  const Plan without = Planner(m, fx().terrain.map, off).drive(q0, goal);
+  ASSERT_TRUE(with.report.success) << with.report.status;
+  ASSERT_TRUE(without.report.success) << without.report.status;
+  const double a = closestApproach(with), b = closestApproach(without);
+  RecordProperty("closest_with_m", std::to_string(a));
+  RecordProperty("closest_without_m", std::to_string(b));
+  RecordProperty("solve_time_with_s", std::to_string(with.report.solve_time_s));
+  RecordProperty("solve_time_without_s", std::to_string(without.report.solve_time_s));
+  EXPECT_GE(a, fx().config.self_collision_min_distance - 1e-3);
+  EXPECT_LT(b, fx().config.self_collision_min_distance);
+}
+
 double maxPairSpeedDifference(const model::Model& m, const Plan& plan) {
   const auto rate = [&](const interface::ReferencePoint& p, const char* leg) {
     return p.u[m.joint(m.jointId(std::string(leg) + "_WHEEL")).u_index];

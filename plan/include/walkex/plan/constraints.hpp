@@ -1,14 +1,15 @@
 // The planner's physical constraints, one class per idea, each evaluated on the spline at every
 // node and midpoint (SampleConstraint): stance wheels on the map, rolling without side slip with
 // the wheel spinning at the rolling speed, the CoM inside the support polygon shrunk by a
-// margin, the shovel's speed limit. Limits on joints, rates, base roll and angular rate are
-// variable bounds (planner.cpp).
+// margin, the shovel's speed limit, the arm kept off the body and the front legs. Limits on
+// joints, rates, base roll and angular rate are variable bounds (planner.cpp).
 #pragma once
 
 #include <array>
 #include <vector>
 
 #include "walkex/plan/collocation.hpp"
+#include "walkex/plan/sphere_cover.hpp"
 #include "walkex/terrain/height_field.hpp"
 
 namespace walkex::plan {
@@ -133,6 +134,44 @@ class ShovelSpeed : public SampleConstraint {
   Eigen::Vector3d offset_;
   double v_max_;
   std::vector<int> columns_;
+};
+
+/// Self-collision: the arm's outer links at least `min_distance` from the body and the front legs,
+/// as one row per sample — a smooth minimum over the sphere covers of every pair,
+///   d_s = m − (1/k) log Σ exp(−k (d_ij − m)),  d_ij = |c_i − c_j| − r_i − r_j,  m = min d_ij,
+/// with k = 1/softness. d_s ≤ m ≤ the shapes' distance, so d_s ≥ d_min keeps the URDF's boxes
+/// apart by d_min; d_s is smooth, and exceeds m − log(n)/k when n pairs are equally near.
+/// The distance between two bodies of one machine does not depend on the base's six coordinates:
+/// they are not among the row's columns.
+class SelfCollision : public SampleConstraint {
+ public:
+  Curvature curvature() const override { return Curvature::kPositionsOnly; }
+  SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers, std::vector<std::pair<int, int>> pairs,
+                double min_distance, double softness);
+  /// d_s at the kinematics' current state (setState), with ∂d_s/∂x when `gradient` is not null.
+  double smoothDistance(Eigen::RowVectorXd* gradient) const;
+
+ protected:
+  int rowsPerSample() const override { return 1; }
+  void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  std::vector<SphereCover> covers_;
+  std::vector<std::pair<int, int>> pairs_;
+  double min_distance_, k_;
+  std::vector<int> columns_;
+  // Scratch, sized once: per cover its sphere and cluster centres in I; the pairs near enough.
+  mutable std::vector<std::vector<Eigen::Vector3d>> world_, clusters_;
+  struct Near {
+    int a, i, b, j;
+    double d;
+  };
+  mutable std::vector<Near> near_;
+  mutable std::vector<Eigen::Matrix<double, 6, 1>> wrench_;  // per body: Σ w u, Σ w (c − o) × u
+  mutable Eigen::Matrix3Xd Jv_, Jw_;
 };
 
 }  // namespace walkex::plan

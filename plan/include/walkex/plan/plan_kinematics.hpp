@@ -42,6 +42,8 @@ class PlanKinematics {
                      Eigen::Ref<Eigen::Matrix3Xd> dv_dx);
   /// A direction fixed on `body` (d_body in its frame): in I, and ∂d/∂x (3 × n_x).
   void direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx);
+  /// The body's origin velocity and angular velocity per unit ẋ: v = Jv ẋ, ω = Jw ẋ (3 × n_x each).
+  void bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eigen::Ref<Eigen::Matrix3Xd> Jw);
   /// The centre of mass and its Jacobian ∂c/∂x (3 × n_x).
   void centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J);
 

@@ -14,6 +14,7 @@
 #include "walkex/model/model.hpp"
 #include "walkex/plan/nlp/hessian_check.hpp"
 #include "walkex/plan/nlp/ipopt_solver.hpp"
+#include "walkex/plan/sphere_cover.hpp"
 #include "walkex/terrain/height_field.hpp"
 
 namespace walkex::plan {
@@ -31,7 +32,10 @@ struct PlannerConfig {
   double base_roll_pitch_max = 5.0 * M_PI / 180.0;   ///< rad, eq. 2
   double base_angular_rate_max = 10.0 * M_PI / 180.0;  ///< rad/s, eq. 2 (on the rpy rates)
   double shovel_speed_max = 0.5;    ///< m/s, eq. 3
-  double self_collision_min_distance = 0.2;  ///< m: plans are checked against it (FCL; not an NLP constraint yet)
+  double self_collision_min_distance = 0.2;  ///< m: arm to body and front legs (the NLP's sphere covers; plans are checked with FCL)
+  bool self_collision_constraint = true;     ///< false: the NLP leaves self-collision out (plans are still checked)
+  double self_collision_cell = 0.3;          ///< m: the sphere covers' cell size
+  double self_collision_softness = 0.005;    ///< m: 1/k of the smooth minimum (constraints.hpp)
   double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
          w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0, w_base_attitude = 100.0;
   nlp::IpoptOptions ipopt;
@@ -47,6 +51,7 @@ std::string defaultPlannerPath();  ///< assets/plan/planner.yaml
 struct DriveGoal {
   double x = 0.0, y = 0.0, yaw = 0.0;
   double duration = 0.0;  ///< s; 0: from the distance and drive_speed
+  Eigen::VectorXd end_posture;  ///< the model configuration whose joints the terminal posture cost aims at; empty: nominal
 };
 
 /// A stepping maneuver: the base moved by (forward, left, turn) in the start's frame while the
@@ -97,6 +102,7 @@ class Planner {
   const model::Model& model_;
   const terrain::HeightField& map_;
   PlannerConfig cfg_;
+  CollisionCovers covers_;  // from the model's URDF
 };
 
 }  // namespace walkex::plan

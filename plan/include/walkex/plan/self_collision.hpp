@@ -1,9 +1,9 @@
 // Self-collision between the arm and the legs / body: FCL distances between convex collision
 // shapes (the URDF's boxes and cylinders). Plans are checked with it (at least d_min at every
-// control sample); it is not a constraint of the NLP yet: a separated pair's gradient
-// nᵀ (J_b(p_b) − J_a(p_a)) from FCL's nearest points did not pass Ipopt's derivative checker —
-// GJK's ~1e-6 tolerance turns finite differences at 1e-7 into noise (docs/plan.md). FCL stays
-// inside plan/src (its headers are heavy).
+// control sample). The NLP's constraint is on sphere covers of these shapes instead
+// (sphere_cover.hpp, SelfCollision in constraints.hpp): a box pair's distance has kinks where its
+// nearest features switch, and its nearest-point gradient failed Ipopt's derivative checker
+// (docs/plan.md). FCL stays inside plan/src (its headers are heavy).
 #pragma once
 
 #include <memory>

@@ -39,6 +39,15 @@ inline double readNumberIn(const YAML::Node& n, const std::string& src, const st
   return v;
 }
 
+inline bool readBool(const YAML::Node& n, const std::string& src, const std::string& element) {
+  if (!n) throwModelError(src, 0, element, "missing: expected true or false");
+  try {
+    if (n.IsScalar()) return n.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  throwModelError(src, lineOf(n), element, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a map or list")) + "'");
+}
+
 /// Throws on a key of map `n` not in `allowed`.
 inline void onlyKeys(const YAML::Node& n, const std::string& src, const std::string& element,
                      std::initializer_list<const char*> allowed) {

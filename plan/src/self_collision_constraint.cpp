@@ -1,0 +1,137 @@
+// SelfCollision (constraints.hpp): the smooth minimum of the sphere covers' distances.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "walkex/plan/constraints.hpp"
+
+namespace walkex::plan {
+namespace {
+
+// Pairs farther than the nearest by more than this many 1/k weigh e^-20 ≈ 2e-9 or less in the
+// smooth minimum: the broad phase skips them. Whether a pair is in moves d_s by at most that
+// weight times 1/k (4e-11 m at softness 0.02), far below the constraint tolerance.
+constexpr double kCutoff = 20.0;
+
+}  // namespace
+
+SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers,
+                             std::vector<std::pair<int, int>> pairs, double min_distance, double softness)
+    : SampleConstraint("self_collision", grid, kin), covers_(std::move(covers)), pairs_(std::move(pairs)),
+      min_distance_(min_distance), k_(1.0 / softness) {
+  const model::Model& model = kin.model();
+  for (const SphereCover& c : covers_) {
+    if (c.spheres.empty()) throw std::invalid_argument("plan: self-collision: a shape without spheres");
+    for (int b : model.bodies()[c.body].support) {
+      const int u = model.bodies()[b].u_index;
+      if (u >= 6 && std::find(columns_.begin(), columns_.end(), u) == columns_.end()) columns_.push_back(u);
+    }
+  }
+  std::sort(columns_.begin(), columns_.end());
+  if (pairs_.size() > 64) throw std::invalid_argument("plan: self-collision: more than 64 pairs");
+  wrench_.assign(model.bodies().size(), Eigen::Matrix<double, 6, 1>::Zero());
+  Jv_.resize(3, kin.nx());
+  Jw_.resize(3, kin.nx());
+  world_.resize(covers_.size());
+  clusters_.resize(covers_.size());
+  for (size_t c = 0; c < covers_.size(); ++c) {
+    world_[c].resize(covers_[c].spheres.size());
+    clusters_[c].resize(covers_[c].clusters.size() + 1);  // + the whole cover's bound
+  }
+}
+
+void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+  lo[0] = min_distance_;
+  hi[0] = nlp::kInfinity;
+}
+
+double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
+  const model::Data& data = kin_.data();
+  for (size_t c = 0; c < covers_.size(); ++c) {
+    const SphereCover& cv = covers_[c];
+    const Eigen::Matrix3d& R = data.R_world[cv.body];
+    const Eigen::Vector3d& o = data.p_world[cv.body];
+    for (size_t i = 0; i < cv.spheres.size(); ++i) world_[c][i] = o + R * cv.spheres[i].center;
+    for (size_t i = 0; i < cv.clusters.size(); ++i) clusters_[c][i] = o + R * cv.clusters[i].bound.center;
+    clusters_[c].back() = o + R * cv.bound.center;
+  }
+  // Broad phase: the pairs by their bounding spheres' gap, nearest first; then cluster against
+  // cluster, each by its bound; then sphere against sphere.
+  std::array<std::pair<double, int>, 64> order{};
+  const int np = static_cast<int>(pairs_.size());
+  for (int p = 0; p < np; ++p) {
+    const auto [a, b] = pairs_[p];
+    order[p] = {(clusters_[a].back() - clusters_[b].back()).norm() - covers_[a].bound.radius - covers_[b].bound.radius, p};
+  }
+  std::sort(order.begin(), order.begin() + np);
+  const double cutoff = kCutoff / k_;
+  double m = std::numeric_limits<double>::infinity();
+  near_.clear();
+  for (int q = 0; q < np; ++q) {
+    if (order[q].first > m + cutoff) break;
+    const auto [a, b] = pairs_[order[q].second];
+    const SphereCover &A = covers_[a], &B = covers_[b];
+    for (size_t ka = 0; ka < A.clusters.size(); ++ka)
+      for (size_t kb = 0; kb < B.clusters.size(); ++kb) {
+        const SphereCover::Cluster &CA = A.clusters[ka], &CB = B.clusters[kb];
+        if ((clusters_[a][ka] - clusters_[b][kb]).norm() - CA.bound.radius - CB.bound.radius > m + cutoff) continue;
+        for (int i = CA.begin; i < CA.end; ++i) {
+          const Eigen::Vector3d& ci = world_[a][i];
+          const double ri = A.spheres[i].radius;
+          if ((ci - clusters_[b][kb]).norm() - ri - CB.bound.radius > m + cutoff) continue;
+          for (int j = CB.begin; j < CB.end; ++j) {
+            // |c_i − c_j| − r_i − r_j > m + cutoff, without the square root for the many that are
+            const double reach = m + cutoff + ri + B.spheres[j].radius, d2 = (ci - world_[b][j]).squaredNorm();
+            if (d2 > reach * reach) continue;
+            const double d = std::sqrt(d2) - ri - B.spheres[j].radius;
+            near_.push_back({a, i, b, j, d});
+            m = std::min(m, d);
+          }
+        }
+      }
+  }
+  double sum = 0.0;
+  for (const Near& n : near_) sum += std::exp(-k_ * (n.d - m));
+  const double value = m - std::log(sum) / k_;
+  if (gradient) {
+    // ∂d_ij = uᵀ(δc_i − δc_j), u the unit vector from c_j to c_i; a sphere on body b moves by
+    // δc = δo_b + δθ_b × (c − o_b). So the pairs add up to a force and a moment per body, and one
+    // body Jacobian each gives the gradient: Σ_b f_bᵀ Jv_b + τ_bᵀ Jw_b.
+    for (auto& f : wrench_) f.setZero();
+    for (const Near& n : near_) {
+      const double w = std::exp(-k_ * (n.d - m)) / sum;
+      const Eigen::Vector3d &ci = world_[n.a][n.i], &cj = world_[n.b][n.j];
+      const Eigen::Vector3d u = (ci - cj).normalized();
+      const int ba = covers_[n.a].body, bb = covers_[n.b].body;
+      wrench_[ba].head<3>() += w * u;
+      wrench_[ba].tail<3>() += w * (ci - data.p_world[ba]).cross(u);
+      wrench_[bb].head<3>() -= w * u;
+      wrench_[bb].tail<3>() -= w * (cj - data.p_world[bb]).cross(u);
+    }
+    gradient->setZero();
+    for (size_t b = 0; b < wrench_.size(); ++b) {
+      if (wrench_[b].isZero(0.0)) continue;
+      kin_.bodyJacobian(static_cast<int>(b), Jv_, Jw_);
+      gradient->noalias() += wrench_[b].head<3>().transpose() * Jv_ + wrench_[b].tail<3>().transpose() * Jw_;
+    }
+  }
+  return value;
+}
+
+void SelfCollision::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                   Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+  kin_.setState(x);
+  if (!Gx) {
+    g[0] = smoothDistance(nullptr);
+    return;
+  }
+  Eigen::RowVectorXd grad(kin_.nx());
+  g[0] = smoothDistance(&grad);
+  Gx->row(0) = grad;
+}
+
+}  // namespace walkex::plan
