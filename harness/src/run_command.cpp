@@ -134,7 +134,11 @@ nlohmann::json runScenario(const RunCommand& cmd) {
          "ref_yaw_rad,tick_us,wbc_us";
   for (const model::Joint& j : model.joints()) log << ",q_" << j.name;
   for (const model::Joint& j : model.joints()) log << ",cmd_" << j.name;
-  for (const char* l : interface::kLegNames) log << ",stance_" << l << ",fn_" << l << "_n";
+  // The wheel–soil contact: in soft ground the traction sits at its shear limit and the compaction
+  // resistance can match it — what a run's lag in mud is made of (docs/plan.md).
+  for (const char* l : interface::kLegNames)
+    log << ",stance_" << l << ",fn_" << l << "_n,traction_" << l << "_n,shear_limit_" << l << "_n,slip_" << l << ",resistance_" << l
+        << "_n";
   if (use_tsif) log << ",est_err_x_m,est_err_y_m,est_err_z_m,est_err_rx_rad,est_err_ry_rad,est_err_rz_rad,est_err_vx_mps,est_err_vy_mps,est_err_vz_mps,est_nees,est_nees_pos,est_nees_att,est_nees_vel";
   log << "\n";
   const double period = 1.0 / sc.control_rate_hz;
@@ -186,8 +190,11 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     log << row;
     for (const model::Joint& j : model.joints()) log << "," << m.true_q[j.q_index];
     for (int i = 0; i < model.nJoints(); ++i) log << "," << command.value[i];
-    for (int l = 0; l < interface::kLegs; ++l)
-      log << "," << ref.stance[l] << "," << twin.simulation().wheelContact(l).normal_force;
+    for (int l = 0; l < interface::kLegs; ++l) {
+      const twin::WheelContact& c = twin.simulation().wheelContact(l);
+      log << "," << ref.stance[l] << "," << c.normal_force << "," << c.traction << "," << c.shear_limit << "," << c.slip << ","
+          << c.rolling_resistance;
+    }
     if (use_tsif)
       for (int i = 0; i < 9; ++i) log << "," << est_metrics.last()[i];
     if (use_tsif)

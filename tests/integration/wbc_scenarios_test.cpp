@@ -1,5 +1,6 @@
 // The whole-body controller in closed loop with the twin, on the scenarios and
 // thresholds (assets/scenarios/*.yaml hold the same thresholds for `walkex run`).
+#include <algorithm>
 #include <filesystem>
 #include <random>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "walkex/control/estimation/truth_estimator.hpp"
 #include "walkex/harness/run_command.hpp"
+#include "walkex/interface/reference.hpp"
 
 namespace walkex::harness {
 namespace {
@@ -296,6 +298,32 @@ TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
   ASSERT_EQ(a.size(), 301u);  // header + 3 s at 100 Hz
   EXPECT_NE(a[0].find("time_s,base_x_m"), std::string::npos);
   EXPECT_EQ(a, b);
+  // The wheel–soil columns: the traction never beyond the shear limit the soil carries, and in
+  // this mud the drive leans on it.
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  const std::vector<std::string> header = split(a[0]);
+  double most = 0.0;  // the largest share of its limit any wheel's traction reached
+  for (const char* l : interface::kLegNames) {
+    const auto column = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      EXPECT_NE(it, header.end()) << name;
+      return static_cast<size_t>(it - header.begin());
+    };
+    const size_t tr = column(std::string("traction_") + l + "_n"), lim = column(std::string("shear_limit_") + l + "_n");
+    for (size_t r = 1; r < a.size(); ++r) {
+      const std::vector<std::string> cells = split(a[r]);
+      const double t = std::stod(cells[tr]), limit = std::stod(cells[lim]);
+      EXPECT_LE(std::abs(t), limit * (1.0 + 1e-9) + 1e-6) << l << " at row " << r;
+      if (limit > 0.0) most = std::max(most, std::abs(t) / limit);
+    }
+  }
+  RecordProperty("traction_share_of_limit_max", std::to_string(most));
+  EXPECT_GT(most, 0.5);
   std::filesystem::remove_all(dir);
 }
 
