@@ -84,10 +84,11 @@ int main(int argc, char** argv) {
   walkex::harness::PlanCommand plan_cmd;
   auto* plan = app.add_subcommand(
       "plan",
-      "Plan a scenario's maneuver (reference type plan_drive) with the whole-body planner on the "
-      "terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, iterations, "
-      "max_constraint_violation, final_cost, costs) and plan.csv (the reference at the control rate); "
-      "the exit code is 0 when Ipopt converged, 3 when it did not.");
+      "Plan a scenario's maneuver (reference type plan_drive or plan_step) with the whole-body planner "
+      "on the terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, "
+      "iterations, max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
+      "approach to the body and front legs over the plan, by FCL) and plan.csv (the reference at the "
+      "control rate); the exit code is 0 when Ipopt converged, 3 when it did not.");
   plan->add_option("scenario", plan_cmd.scenario_path, "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
       ->required();
   plan->add_option("--out", plan_cmd.out_dir, "output folder (created)")->capture_default_str();
@@ -248,10 +249,14 @@ int main(int argc, char** argv) {
     }
     if (*plan) {
       const nlohmann::json j = walkex::harness::runPlanCommand(plan_cmd);
-      std::printf("%s: %s in %.3f s, %d iterations (%.2f ms each), max constraint violation %.2e, final cost %.4g\n  → %s/\n",
+      const auto& sc = j["self_collision"];
+      std::printf("%s: %s in %.3f s, %d iterations (%.2f ms each), max constraint violation %.2e, final cost %.4g\n"
+                  "  arm closest to the body and front legs: %.3f m (%s – %s at %.2f s; at least %.2f m)\n  → %s/\n",
                   plan_cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), j["solve_time_s"].get<double>(),
                   j["iterations"].get<int>(), j["time_per_iteration_ms"].get<double>(),
-                  j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), plan_cmd.out_dir.c_str());
+                  j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), sc["closest_m"].get<double>(),
+                  sc["links"][0].get<std::string>().c_str(), sc["links"][1].get<std::string>().c_str(), sc["at_s"].get<double>(),
+                  sc["min_distance_m"].get<double>(), plan_cmd.out_dir.c_str());
       return j["converged"].get<bool>() ? 0 : 3;
     }
     if (*run) {

@@ -55,6 +55,12 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   for (const auto& [name, value] : m.plan.costs) costs[name] = value;
   j["costs"] = costs;
   j["goal"] = {{"x_m", m.goal.x}, {"y_m", m.goal.y}, {"yaw_rad", m.goal.yaw}};
+  const auto& sc = m.plan.self_collision;  // FCL on the URDF's shapes, every control sample
+  j["self_collision"] = {{"closest_m", sc.distance},
+                         {"at_s", sc.t},
+                         {"links", {sc.a, sc.b}},
+                         {"min_distance_m", m.plan.self_collision_min_distance},
+                         {"clear", sc.distance >= m.plan.self_collision_min_distance}};
   j["duration_s"] = m.plan.duration;
   j["intervals"] = m.plan.intervals;
   j["start_time_s"] = m.reference.startTime();

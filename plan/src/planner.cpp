@@ -157,7 +157,7 @@ double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start, c
 
 Planner::Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config)
     : model_(model), map_(map), cfg_(std::move(config)),
-      covers_(CollisionCovers::of(model, CollisionPairs::heap(model, model.source()), cfg_.self_collision_cell)) {}
+      shapes_(CollisionPairs::heap(model, model.source())), covers_(CollisionCovers::of(model, shapes_, cfg_.self_collision_cell)) {}
 
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
   Built* b = &built;
@@ -201,6 +201,8 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     p.shovel_twist = model::frameVelocity(model_, data, shovel, model::ReferenceFrame::kWorldAligned);
   }
   plan.reference = interface::Reference(0.0, control_dt, std::move(pts));
+  plan.self_collision = closestApproach(model_, shapes_, plan.reference.points());
+  plan.self_collision_min_distance = cfg_.self_collision_min_distance;
   return plan;
 }
 

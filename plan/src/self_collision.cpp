@@ -1,7 +1,10 @@
 #include "walkex/plan/self_collision.hpp"
 
+#include "walkex/model/kinematics.hpp"
+
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -84,6 +87,21 @@ PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, con
   d.a = result.nearest_points[0];
   d.b = result.nearest_points[1];
   return d;
+}
+
+ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
+                                const std::vector<interface::ReferencePoint>& points) {
+  ClosestApproach c;
+  c.distance = std::numeric_limits<double>::infinity();
+  model::Data data(model);
+  for (const interface::ReferencePoint& p : points) {
+    model::forwardKinematics(model, data, p.q);
+    for (const auto& [a, b] : pairs.pairs) {
+      const double d = shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance;
+      if (d < c.distance) c = {d, p.t, pairs.shapes[a].link, pairs.shapes[b].link};
+    }
+  }
+  return c;
 }
 
 }  // namespace walkex::plan

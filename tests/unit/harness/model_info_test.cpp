@@ -217,6 +217,11 @@ TEST(PlanCli, WritesPlanJsonAndACsvTheControllerCanLoad) {
   for (const char* key : {"solve_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
+  // The plan's own self-collision check (FCL on the URDF's shapes): clear, and said so.
+  EXPECT_TRUE(j["self_collision"]["clear"].get<bool>());
+  EXPECT_GE(j["self_collision"]["closest_m"].get<double>(), j["self_collision"]["min_distance_m"].get<double>());
+  EXPECT_EQ(j["self_collision"]["links"].size(), 2u);
+  EXPECT_THAT(r.out, HasSubstr("arm closest to the body and front legs"));
   // The CSV reads back into the Reference the controller tracks: the same samples.
   const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const interface::Reference ref = plan::readPlanCsv((dir / "plan.csv").string(), m);

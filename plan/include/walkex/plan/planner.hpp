@@ -14,6 +14,7 @@
 #include "walkex/model/model.hpp"
 #include "walkex/plan/nlp/hessian_check.hpp"
 #include "walkex/plan/nlp/ipopt_solver.hpp"
+#include "walkex/plan/self_collision.hpp"
 #include "walkex/plan/sphere_cover.hpp"
 #include "walkex/terrain/height_field.hpp"
 
@@ -72,6 +73,8 @@ struct Plan {
   Eigen::MatrixXd x, xd;  ///< node values (n_x × nodes), planner coordinates
   double duration = 0.0;
   int intervals = 0;
+  ClosestApproach self_collision;  ///< of the reference, by FCL on the URDF's shapes
+  double self_collision_min_distance = 0.0;  ///< what it is held to (planner.yaml)
 };
 
 class Planner {
@@ -102,7 +105,8 @@ class Planner {
   const model::Model& model_;
   const terrain::HeightField& map_;
   PlannerConfig cfg_;
-  CollisionCovers covers_;  // from the model's URDF
+  CollisionPairs shapes_;   // from the model's URDF
+  CollisionCovers covers_;  // of shapes_
 };
 
 }  // namespace walkex::plan

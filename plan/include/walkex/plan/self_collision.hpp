@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "walkex/interface/reference.hpp"
 #include "walkex/model/data.hpp"
 #include "walkex/model/model.hpp"
 
@@ -43,5 +44,15 @@ struct PairDistance {
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
 };
 PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, const CollisionShape& b);
+
+/// The nearest the pairs come over a sampled motion (FCL; −1 for overlapping shapes): the plan's
+/// own check, independent of the NLP's sphere covers.
+struct ClosestApproach {
+  double distance = 0.0;
+  double t = 0.0;
+  std::string a, b;  ///< the links
+};
+ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
+                                const std::vector<interface::ReferencePoint>& points);
 
 }  // namespace walkex::plan
