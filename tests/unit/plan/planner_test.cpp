@@ -31,6 +31,12 @@ Fixture& fx() {
   return f;
 }
 
+/// The closest FCL distance of the arm's outer links to the body and the front legs over a plan.
+double closestApproach(const Plan& plan) {
+  static const CollisionPairs pairs = CollisionPairs::heap(fx().model, model::defaultUrdfPath());
+  return closestApproach(fx().model, pairs, plan.reference.points()).distance;
+}
+
 TEST(Planner, DerivativeCheckerFindsNoWrongEntry) {
   Planner planner(fx().model, fx().terrain.map, fx().config);
   DriveGoal goal{3.0, 2.0, 0.2, 6.0};
@@ -127,13 +133,9 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
     EXPECT_NEAR(qN[j.q_index], m.nominalConfiguration()[j.q_index], 0.1) << j.name;
   }
   // No self-collision: every pair at least d_min apart at every control sample.
-  const CollisionPairs pairs = CollisionPairs::heap(m, model::defaultUrdfPath());
-  double closest = 1e9;
-  for (const auto& p : pts) {
-    model::forwardKinematics(m, data, p.q);
-    for (const auto& [a, b] : pairs.pairs) closest = std::min(closest, shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance);
-  }
+  const double closest = closestApproach(plan);
   RecordProperty("self_collision_closest_m", std::to_string(closest));
+  EXPECT_NEAR(plan.self_collision.distance, closest, 1e-12);  // what plan.json reports
   EXPECT_GE(closest, fx().config.self_collision_min_distance - 1e-3);
   const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
   EXPECT_LT(std::abs(std::atan2(RN(1, 0), RN(0, 0)) - goal.yaw), 1.0 * M_PI / 180.0);
@@ -186,19 +188,6 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
   EXPECT_LT(warm.report.iterations, cold.report.iterations / 2);
   EXPECT_NEAR(warm.report.final_cost, cold.report.final_cost, 0.05 * cold.report.final_cost);
-}
-
-/// The closest FCL distance of the arm's outer links to the body and the front legs over a plan.
-double closestApproach(const Plan& plan) {
-  const model::Model& m = fx().model;
-  static const CollisionPairs pairs = CollisionPairs::heap(m, model::defaultUrdfPath());
-  model::Data data(m);
-  double closest = 1e9;
-  for (const auto& p : plan.reference.points()) {
-    model::forwardKinematics(m, data, p.q);
-    for (const auto& [a, b] : pairs.pairs) closest = std::min(closest, shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance);
-  }
-  return closest;
 }
 
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {

@@ -1,5 +1,6 @@
-// The self-collision constraint: FCL distances between the URDF's collision shapes, against an
-// oracle (the box–box distance along one axis), and their gradient against central differences.
+// The plans' self-collision check: FCL distances between the URDF's collision shapes, against an
+// oracle (the box–box distance along one axis). The NLP's constraint on sphere covers is tested in
+// self_collision_constraint_test.cpp.
 #include <random>
 
 #include <gtest/gtest.h>
