@@ -1,5 +1,8 @@
 // The planner's solve on one core from a standing start on flat ground: the crab drive (3 m
 // forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports Ipopt's iterations and the time per iteration as counters.
+#include <algorithm>
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include "walkex/model/load.hpp"
@@ -51,5 +54,38 @@ void BM_PlanStepTurn30(benchmark::State& state) {
   timePlans(state, [&] { return s.planner.step(s.q0, goal); });
 }
 BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// Nine crab drives around the benchmark's goal (±0.25 m forward and left): one solve's iteration
+/// count moves a lot with small changes to the problem (docs/plan.md), so speed work is judged on
+/// the median of a family. The time is the family's total; counters give the iterations' median,
+/// least and most, the median solve time and the family's time per iteration.
+void BM_PlanDriveFamily(benchmark::State& state) {
+  const Setup s;
+  std::vector<double> iterations, seconds;
+  for (auto _ : state) {
+    iterations.clear();
+    seconds.clear();
+    for (double df : {-0.25, 0.0, 0.25})
+      for (double dl : {-0.25, 0.0, 0.25}) {
+        const plan::DriveGoal goal{s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0};
+        const plan::Plan p = s.planner.drive(s.q0, goal);
+        if (!p.report.success) state.SkipWithError(p.report.status.c_str());
+        iterations.push_back(p.report.iterations);
+        seconds.push_back(p.report.solve_time_s);
+      }
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["ipopt_iterations_median"] = median(iterations);
+  state.counters["ipopt_iterations_min"] = *std::min_element(iterations.begin(), iterations.end());
+  state.counters["ipopt_iterations_max"] = *std::max_element(iterations.begin(), iterations.end());
+  state.counters["solve_s_median"] = median(seconds);
+  double it = 0.0, sec = 0.0;
+  for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
+  state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
+}
+BENCHMARK(BM_PlanDriveFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
