@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "walkex/model/load.hpp"
+#include "walkex/plan/constraints.hpp"
 #include "walkex/plan/planner.hpp"
 #include "walkex/terrain/generate.hpp"
 
@@ -87,5 +88,21 @@ void BM_PlanDriveFamily(benchmark::State& state) {
   state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
 }
 BENCHMARK(BM_PlanDriveFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// One sample of the self-collision row at the nominal posture (the arm ~1.3 m from the body, as
+/// in the drive and step plans): its value, and with `state.range(0)` its gradient too.
+void BM_SelfCollisionSample(benchmark::State& state) {
+  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const plan::PlannerConfig cfg = plan::loadPlannerConfig(plan::defaultPlannerPath());
+  const plan::CollisionCovers covers =
+      plan::CollisionCovers::of(m, plan::CollisionPairs::heap(m, m.source()), cfg.self_collision_cell);
+  plan::PlanKinematics kin(m);
+  const plan::Grid grid(2, 2.0, m.nu());
+  const plan::SelfCollision row(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance, cfg.self_collision_softness);
+  kin.setState(kin.planCoordinates(m.nominalConfiguration()));
+  Eigen::RowVectorXd gradient(m.nu());
+  for (auto _ : state) benchmark::DoNotOptimize(row.smoothDistance(state.range(0) ? &gradient : nullptr));
+}
+BENCHMARK(BM_SelfCollisionSample)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

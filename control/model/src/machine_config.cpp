@@ -83,14 +83,8 @@ MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string
       throwModelError(source, lineOf(mode), el + ".mode",
                       "expected 'torque' or 'velocity', got '" + m + "'");
     }
-    const YAML::Node enc = e["encoder"];
-    if (!enc) throwModelError(source, ja.line, el + ".encoder", "missing (expected true or false)");
-    try {
-      ja.has_encoder = enc.as<bool>();
-    } catch (const YAML::Exception&) {
-      throwModelError(source, lineOf(enc), el + ".encoder",
-                      "expected true or false, got '" + enc.Scalar() + "'");
-    }
+    if (!e["encoder"]) throwModelError(source, ja.line, el + ".encoder", "missing (expected true or false)");
+    ja.has_encoder = yaml::readBool(e["encoder"], source, el + ".encoder");
     ja.limits = readLimits(e["limits"], source, ja.name, ja.has_position_limits);
     if (const YAML::Node hyd = e["hydraulics"]) {
       if (!hyd.IsMap()) throwModelError(source, lineOf(hyd), el + ".hydraulics", "expected a map of name → number");

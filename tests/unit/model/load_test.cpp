@@ -94,6 +94,12 @@ TEST_F(BadAssets, UnknownActuationMode) {
                                  HasSubstr("expected 'torque' or 'velocity', got 'pressure'")));
 }
 
+TEST_F(BadAssets, EncoderNotABoolean) {
+  replaceOnce(yaml_, "  BOOM:\n    mode: torque\n    encoder: true", "  BOOM:\n    mode: torque\n    encoder: maybe");
+  EXPECT_THAT(loadError(), AllOf(HasSubstr("machine.yaml:" + std::to_string(lineOf(yaml_, "encoder: maybe"))),
+                                 HasSubstr("joints.BOOM.encoder"), HasSubstr("expected true or false, got 'maybe'")));
+}
+
 TEST_F(BadAssets, NegativeMass) {
   replaceOnce(urdf_, "<mass value=\"4400\"/>", "<mass value=\"-4400\"/>");
   EXPECT_THAT(loadError(), AllOf(HasSubstr("heap.urdf:" + std::to_string(lineOf(urdf_, "<link name=\"CABIN\">"))),
