@@ -17,6 +17,7 @@ walkex_library(walkex_control CHECKED
     src/estimation/tsif_estimator.cpp
     src/estimation/two_state_filter.cpp
     src/reference/scripted_reference.cpp
+    src/reference/reference_clock.cpp
   PUBLIC_DEPS walkex_interface walkex_model Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)
 add_library(walkex::control ALIAS walkex_control)

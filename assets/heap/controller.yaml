@@ -78,6 +78,23 @@ wheel_speed:
   dead_band: 0.08
   dead_band_width: 0.05
 
+# The reference clock (docs/plan.md): while the base is more than error_start_m behind the plan
+# along the plan's motion (the error on the planned base velocity, e·v / max(|v|, direction_speed_mps)) the plan
+# is played slower, down to min_pace at error_start_m + error_span_m; the pace changes at most
+# pace_rate per second. Where the soil cannot carry the plan's pace (three wheels in clay) the
+# plan waits for the machine instead of running away from it; a base that does not move along
+# the plan (< stall_speed_mps) for patience_s is not waited for, until it is back within
+# error_start_m.
+reference_pace:
+  enabled: true
+  error_start_m: 0.01
+  error_span_m: 0.03
+  min_pace: 0.05
+  pace_rate: 2.0
+  direction_speed_mps: 0.15
+  stall_speed_mps: 0.02
+  patience_s: 2.0
+
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:
   omega: 3.0

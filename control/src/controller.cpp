@@ -89,7 +89,8 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
   }
   for (int l = 0; l < interface::kLegs; ++l) {
     const WheelContactKinematics& w = contacts.wheel(l);
-    wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l], ref.stance[l], dt);
+    wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l], ref.stance[l], dt,
+                                    ref.pace);
   }
   mixer_.mix(torques_, velocities_, wheel_speed_, out);
 }

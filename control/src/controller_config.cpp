@@ -45,7 +45,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   const YAML::Node root = yaml::loadDocument(text, src);
   if (!root.IsMap()) model::throwModelError(src, 0, "document", "expected a map");
   yaml::onlyKeys(root, src, "", {"priorities", "base", "wheels", "shovel", "contact", "limits", "regularization",
-                                 "impedance", "friction_feedforward", "ik", "wheel_speed", "joint_pd"});
+                                 "impedance", "friction_feedforward", "ik", "wheel_speed", "reference_pace", "joint_pd"});
   const Reader r{src};
   ControllerConfig c;
   c.source = src;
@@ -118,6 +118,19 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   c.wheel_integral_limit = r.number(ws, "integral_limit", "wheel_speed", 0.0, 100.0);
   if (ws["dead_band"]) c.wheel_dead_band = r.number(ws, "dead_band", "wheel_speed", 0.0, 0.5);
   if (ws["dead_band_width"]) c.wheel_dead_band_width = r.number(ws, "dead_band_width", "wheel_speed", 1e-4, 10.0);
+  if (root["reference_pace"]) {  // absent: the plan's own clock
+    const YAML::Node rp = r.map(root, "reference_pace", "reference_pace");
+    yaml::onlyKeys(rp, src, "reference_pace", {"enabled", "error_start_m", "error_span_m", "min_pace", "pace_rate",
+                                            "direction_speed_mps", "stall_speed_mps", "patience_s"});
+    c.pace.enabled = yaml::readBool(rp["enabled"], src, "reference_pace.enabled");
+    c.pace.error_start_m = r.number(rp, "error_start_m", "reference_pace", 0.0, 10.0);
+    c.pace.error_span_m = r.number(rp, "error_span_m", "reference_pace", 1e-3, 10.0);
+    c.pace.min_pace = r.number(rp, "min_pace", "reference_pace", 0.01, 1.0);
+    c.pace.pace_rate = r.number(rp, "pace_rate", "reference_pace", 0.01, 1000.0);
+    c.pace.direction_speed_mps = r.number(rp, "direction_speed_mps", "reference_pace", 1e-3, 10.0);
+    c.pace.stall_speed_mps = r.number(rp, "stall_speed_mps", "reference_pace", 0.0, 10.0);
+    c.pace.patience_s = r.number(rp, "patience_s", "reference_pace", 0.0, 1e4);
+  }
   const YAML::Node jp = r.map(root, "joint_pd", "joint_pd");
   yaml::onlyKeys(jp, src, "joint_pd", {"omega", "zeta", "integral_omega"});
   c.joint_pd = {r.number(jp, "omega", "joint_pd", 0.0, 100.0), r.number(jp, "zeta", "joint_pd", 0.0, 10.0)};

@@ -7,11 +7,12 @@ namespace walkex::control {
 
 double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x,
                                     const Eigen::Vector3d& ref_point, const Eigen::Vector3d& ref_velocity, bool stance,
-                                    double dt) {
+                                    double dt, double pace) {
   const double feed_forward = e_x.dot(ref_velocity) / g_.radius;
+  const double planned = feed_forward / std::max(pace, 1e-3);
   if (!stance) {  // a lifted wheel just spins at the planned speed
     error_[leg] = 0.0;
-    return pastDeadBand(std::clamp(feed_forward, -g_.speed_limit, g_.speed_limit), feed_forward);
+    return pastDeadBand(std::clamp(feed_forward, -g_.speed_limit, g_.speed_limit), planned);
   }
   const double e = e_x.dot(ref_point - point);
   error_[leg] = e;
@@ -19,7 +20,7 @@ double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const
   const double command = std::clamp(unclamped, -g_.speed_limit, g_.speed_limit);
   if (command == unclamped)  // integrate only while the drive can act on it
     integral_[leg] = std::clamp(integral_[leg] + e * dt, -g_.integral_limit, g_.integral_limit);
-  return pastDeadBand(command, feed_forward);
+  return pastDeadBand(command, planned);
 }
 
 double WheelSpeedController::pastDeadBand(double command, double planned) const {

@@ -26,6 +26,7 @@
 #include "walkex/control/estimation/truth_estimator.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include "walkex/model/so3.hpp"
+#include "walkex/control/reference/reference_clock.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/scenario.hpp"
@@ -139,12 +140,14 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   for (const char* l : interface::kLegNames)
     log << ",stance_" << l << ",fn_" << l << "_n,traction_" << l << "_n,shear_limit_" << l << "_n,slip_" << l << ",resistance_" << l
         << "_n";
+  log << ",ref_time_s,pace";  // the reference clock: the plan's time and its pace (docs/plan.md)
   if (use_tsif) log << ",est_err_x_m,est_err_y_m,est_err_z_m,est_err_rx_rad,est_err_ry_rad,est_err_rz_rad,est_err_vx_mps,est_err_vy_mps,est_err_vz_mps,est_nees,est_nees_pos,est_nees_att,est_nees_vel";
   log << "\n";
   const double period = 1.0 / sc.control_rate_hz;
   const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
   const auto wall0 = std::chrono::steady_clock::now();
   char row[512];
+  control::ReferenceClock clock(reference, config.pace, twin.time());
   int link_ticks[3] = {0, 0, 0};  // normal, degraded, safe stop (over a bus)
   double last_tick = 0.0, last_sent_before_cut = -1.0;
   for (int k = 0; k < ticks; ++k) {
@@ -164,7 +167,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     }
     robot->read(m);
     if (over_bus) twin.simulation().state(m.true_q, m.true_u);  // the harness's truth, not the bus's
-    reference.sample(t, ref);
+    clock.sample(ref);
     const interface::EstimatedState* est_ptr = &estimator.update(m);
     if (use_tsif) {
       const auto e0 = std::chrono::steady_clock::now();
@@ -178,11 +181,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
       }
     }
     const interface::EstimatedState& est = *est_ptr;
+    clock.pace(est.position, est.linear_velocity, t, period, ref);
     controller->tick(m, est, ref, t, command);
     robot->write(command);
     if (over_bus) link_ticks[static_cast<int>(bus_interface->link())]++;
     robot->advance(period);
-    metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us);
+    metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us, ref.plan_t < reference.endTime() - 1e-9 || k == 0);
     const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q), rpy_ref = baseRollPitchYaw(ref.q);
     std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f", t,
                   m.true_q[0], m.true_q[1], m.true_q[2], rpy.x(), rpy.y(), rpy.z(), ref.q[0], ref.q[1], ref.q[2],
@@ -195,6 +199,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
       log << "," << ref.stance[l] << "," << c.normal_force << "," << c.traction << "," << c.shear_limit << "," << c.slip << ","
           << c.rolling_resistance;
     }
+    log << "," << ref.plan_t << "," << ref.pace;
     if (use_tsif)
       for (int i = 0; i < 9; ++i) log << "," << est_metrics.last()[i];
     if (use_tsif)
@@ -236,6 +241,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["estimator"] = use_tsif ? "tsif (two-state information filter, docs/estimation.md)"
                               : "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
   run["metrics"] = metrics.finish(twin.simulation().crashed(), sc.duration_s, wall);
+  // How far the paced plan fell behind the run's clock, and whether it got to its end.
+  run["metrics"]["reference_lag_s"] = twin.time() - clock.time();
+  run["metrics"]["reference_finished"] = clock.finished();
   if (planned) {
     run["plan"] = planSummary(*planned);
     if (!planned->plan.report.success) failures_pre.push_back("plan: " + planned->plan.report.status);
@@ -243,6 +251,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (use_tsif) est_metrics.finish(run["metrics"]);
   nlohmann::json failures = failures_pre;
   if (run["metrics"]["fell"].get<bool>()) failures.push_back("fell: the machine tipped over or its body hit the ground");
+  if (!clock.finished() && reference.endTime() <= sc.duration_s + 1e-6)  // a reference meant to finish in the run
+    failures.push_back("the reference did not finish: paced, its clock reached " + std::to_string(clock.time()) + " of " +
+                       std::to_string(reference.endTime()) + " s (a longer duration_s?)");
   nlohmann::json unchecked = nlohmann::json::array();
   for (const auto& [key, limit] : sc.pass_max) {
     if (!run["metrics"].contains(key)) {  // an est_* limit on a run with --estimator truth

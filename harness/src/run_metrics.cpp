@@ -50,23 +50,26 @@ RunMetrics::RunMetrics(const model::Model& model, double wheel_radius)
 }
 
 void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref, double dt,
-                     double tick_us) {
+                     double tick_us, bool tracking) {
   if (n_ == 0) start_xy_ = q.head<2>();
   ++n_;
+  if (tracking) ++nt_;
   const Eigen::Vector3d rpy = baseRollPitchYaw(q), rpy_ref = baseRollPitchYaw(ref.q);
   roll_max_ = std::max(roll_max_, std::abs(rpy.x()) * kDeg);
   pitch_max_ = std::max(pitch_max_, std::abs(rpy.y()) * kDeg);
   roll_sq_ += std::pow(rpy.x() * kDeg, 2);
   pitch_sq_ += std::pow(rpy.y() * kDeg, 2);
   const double er = (rpy.x() - rpy_ref.x()) * kDeg, ep = (rpy.y() - rpy_ref.y()) * kDeg;
-  roll_err_sq_ += er * er;
-  pitch_err_sq_ += ep * ep;
-  attitude_err_max_ = std::max({attitude_err_max_, std::abs(er), std::abs(ep)});
-  height_err_sq_ += std::pow(q[2] - ref.q[2], 2);
   const double exy = (q.head<2>() - ref.q.head<2>()).norm();
-  xy_err_sq_ += exy * exy;
   xy_err_final_ = exy;
-  yaw_err_sq_ += std::pow(std::remainder(rpy.z() - rpy_ref.z(), 2 * M_PI) * kDeg, 2);
+  if (tracking) {
+    roll_err_sq_ += er * er;
+    pitch_err_sq_ += ep * ep;
+    attitude_err_max_ = std::max({attitude_err_max_, std::abs(er), std::abs(ep)});
+    height_err_sq_ += std::pow(q[2] - ref.q[2], 2);
+    xy_err_sq_ += exy * exy;
+    yaw_err_sq_ += std::pow(std::remainder(rpy.z() - rpy_ref.z(), 2 * M_PI) * kDeg, 2);
+  }
   drift_max_ = std::max(drift_max_, (q.head<2>() - start_xy_).norm());
   lf_hfe_min_ = std::min(lf_hfe_min_, q[lf_hfe_]);
   lf_hfe_max_ = std::max(lf_hfe_max_, q[lf_hfe_]);
@@ -93,27 +96,27 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const i
       longitudinal_[l] += std::abs(v.dot(ex)) * dt;
     }
   }
-  wheel_xy_sq_ += wheel_sq / interface::kLegs;
+  if (tracking) wheel_xy_sq_ += wheel_sq / interface::kLegs;
   margin_min_ = std::min(margin_min_, marginInside(data_.com.head<2>(), support));
   ticks_.push_back(tick_us);
 }
 
 nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_s) const {
-  const double n = std::max(1, n_);
+  const double n = std::max(1, n_), nt = std::max(1, nt_);
   nlohmann::json m;
   m["base_roll_max_deg"] = roll_max_;
   m["base_pitch_max_deg"] = pitch_max_;
   m["base_roll_rms_deg"] = std::sqrt(roll_sq_ / n);
   m["base_pitch_rms_deg"] = std::sqrt(pitch_sq_ / n);
-  m["base_roll_err_rms_deg"] = std::sqrt(roll_err_sq_ / n);
-  m["base_pitch_err_rms_deg"] = std::sqrt(pitch_err_sq_ / n);
+  m["base_roll_err_rms_deg"] = std::sqrt(roll_err_sq_ / nt);
+  m["base_pitch_err_rms_deg"] = std::sqrt(pitch_err_sq_ / nt);
   m["base_attitude_err_max_deg"] = attitude_err_max_;
-  m["base_height_err_rms_m"] = std::sqrt(height_err_sq_ / n);
-  m["base_xy_err_rms_m"] = std::sqrt(xy_err_sq_ / n);
+  m["base_height_err_rms_m"] = std::sqrt(height_err_sq_ / nt);
+  m["base_xy_err_rms_m"] = std::sqrt(xy_err_sq_ / nt);
   m["base_xy_err_final_m"] = xy_err_final_;
-  m["base_yaw_err_rms_deg"] = std::sqrt(yaw_err_sq_ / n);
+  m["base_yaw_err_rms_deg"] = std::sqrt(yaw_err_sq_ / nt);
   m["base_drift_m"] = drift_max_;
-  m["wheel_xy_err_rms_m"] = std::sqrt(wheel_xy_sq_ / n);
+  m["wheel_xy_err_rms_m"] = std::sqrt(wheel_xy_sq_ / nt);
   double slip = 0.0;
   for (int l = 0; l < interface::kLegs; ++l)
     if (longitudinal_[l] > 0.1) slip = std::max(slip, lateral_[l] / longitudinal_[l]);  // only once it drove

@@ -252,16 +252,28 @@ TEST(PlannedOnTwin, CrabDrivePlansAreTrackedWithoutFallingOnFirmGroundAndInMud) 
   }
 }
 
-TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFalling) {
-  // Three legs carry the machine while the fourth steps; the WBC follows the swing hubs.
-  const auto r = run("plan_step_turn30", "wbc");
-  const auto& m = r.at("metrics");
-  EXPECT_TRUE(r.at("plan").at("converged").get<bool>());
-  EXPECT_FALSE(m.at("fell").get<bool>());
-  EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0);
-  EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0);
-  RecordProperty("base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
-  RecordProperty("plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
+TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForTheBase) {
+  // Three legs carry the machine while the fourth steps; the WBC follows the swing hubs. In the
+  // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
+  // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
+  // stays near the plan's path (the x-y goal; before the clock 21.6 cm).
+  for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
+    const bool mud = std::string(s).ends_with("_mud");
+    const auto r = run(s, "wbc");
+    const auto& m = r.at("metrics");
+    EXPECT_TRUE(r.at("plan").at("converged").get<bool>()) << s;
+    EXPECT_FALSE(m.at("fell").get<bool>()) << s;
+    EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
+    EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0) << s;
+    EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;
+    if (mud) {
+      EXPECT_GT(m.at("reference_lag_s").get<double>(), 5.0);  // the clock did wait
+      EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05);
+    }
+    RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+    RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
+    RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
+  }
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {

@@ -18,7 +18,7 @@ ReferencePoint::ReferencePoint(const model::Model& model)
 Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points)
     : t0_(t0), dt_(dt), points_(std::move(points)) {
   if (!(dt > 0.0)) throw std::invalid_argument("Reference: expected a positive period");
-  for (size_t k = 0; k < points_.size(); ++k) points_[k].t = t0 + dt * static_cast<double>(k);
+  for (size_t k = 0; k < points_.size(); ++k) points_[k].t = points_[k].plan_t = t0 + dt * static_cast<double>(k);
 }
 
 void Reference::sample(double t, ReferencePoint& out) const {
@@ -29,7 +29,8 @@ void Reference::sample(double t, ReferencePoint& out) const {
   const double a = s - static_cast<double>(k);
   const ReferencePoint& p0 = points_[k];
   const ReferencePoint& p1 = points_[k1];
-  out.t = t;
+  out.t = out.plan_t = t;
+  out.pace = 1.0;
   out.q = (1.0 - a) * p0.q + a * p1.q;
   const Eigen::Quaterniond q0(p0.q[6], p0.q[3], p0.q[4], p0.q[5]), q1(p1.q[6], p1.q[3], p1.q[4], p1.q[5]);
   out.q.segment<4>(3) = q0.slerp(a, q1).coeffs();

@@ -26,7 +26,7 @@ FieldLoop::FieldLoop(const model::Model& model, can::CanInterface& bus, control:
                      control::Controller& controller, const interface::Reference& reference, SpscRing<FieldRow>& log,
                      FieldLoopOptions options)
     : model_(model), bus_(bus), estimator_(estimator), controller_(controller), reference_(reference), ring_(log),
-      o_(options), m_(model), command_(model), ref_(model) {
+      o_(options), clock_(reference, options.pace, reference.startTime()), m_(model), command_(model), ref_(model) {
   if (static_cast<int>(columns(model).size()) > FieldRow::kMaxColumns) throw std::logic_error("FieldRow: too many columns");
 }
 
@@ -38,12 +38,16 @@ std::vector<std::string> FieldLoop::columns(const model::Model& model) {
   for (const model::Joint& j : model.joints()) c.push_back("q_" + j.name);
   for (const model::Joint& j : model.joints()) c.push_back("cmd_" + j.name);
   for (const char* l : interface::kLegNames) c.push_back(std::string("stance_") + l);
+  c.push_back("ref_time_s");  // the reference clock: the plan's time, and its pace
+  c.push_back("pace");
   return c;
 }
 
 StopReason FieldLoop::tick(double t, double now, double late_s, bool stop_signal) {
   bus_.read(m_);
-  reference_.sample(t, ref_);
+  clock_.sample(ref_);
+  const double dt = last_t_ < 0.0 ? 0.0 : t - last_t_;
+  last_t_ = t;
   const auto e0 = std::chrono::steady_clock::now();
   est_ = &estimator_.update(m_, ref_.stance, now);
   estimator_us_ = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - e0).count();
@@ -55,6 +59,7 @@ StopReason FieldLoop::tick(double t, double now, double late_s, bool stop_signal
   if (!est_ok) {
     stop = StopReason::kEstimatorFailure;  // no controller tick on a state that is not there
   } else {
+    clock_.pace(est.position, est.linear_velocity, t, dt, ref_);
     controller_.tick(m_, est, ref_, t, command_);
     controller_us_ = controller_.timing().total_us;
   }
@@ -64,7 +69,7 @@ StopReason FieldLoop::tick(double t, double now, double late_s, bool stop_signal
   if (stop_signal) return StopReason::kOperatorStop;
   if (bus_.estopPressed()) return StopReason::kEstop;
   if (bus_.link() == can::LinkState::kSafeStop) return StopReason::kWatchdog;
-  if (t >= reference_.endTime()) return StopReason::kPlanEnd;
+  if (clock_.finished()) return StopReason::kPlanEnd;
   return StopReason::kNone;
 }
 
@@ -96,6 +101,8 @@ void FieldLoop::log(double t, double now, double late_s, double est_us, bool hol
   for (int i = 0; i < model_.nJoints(); ++i) r.v[n++] = m_.joint_position[i];
   for (int i = 0; i < model_.nJoints(); ++i) r.v[n++] = command_.value[i];
   for (int l = 0; l < interface::kLegs; ++l) r.v[n++] = ref_.stance[l] ? 1.0 : 0.0;
+  r.v[n++] = ref_.plan_t;
+  r.v[n++] = ref_.pace;
   r.n = n;
   ring_.push(r);
 }

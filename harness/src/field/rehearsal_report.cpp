@@ -94,8 +94,9 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
   if (truth.rows.size() < 2) throw std::runtime_error(truth.path + ": fewer than two samples");
   const int nq = model.nq(), nu = model.nu(), q0 = truth.column("q0");
   if (truth.column("u" + std::to_string(nu - 1)) != q0 + nq + nu - 1) throw std::runtime_error(truth.path + ":1: expected q0…q" + std::to_string(nq - 1) + ", u0…u" + std::to_string(nu - 1));
-  const int c_t = log.column("time_s"), c_mono = log.column("mono_s"), c_hold = log.column("hold"), c_tick = log.column("tick_us");
+  const int c_mono = log.column("mono_s"), c_hold = log.column("hold"), c_tick = log.column("tick_us");
   const int c_x = log.column("base_x_m"), c_yaw = log.column("yaw_rad");
+  const int c_ref_t = log.column("ref_time_s");  // the reference clock's time: the plan's, paced
 
   RunMetrics metrics(model);
   interface::ReferencePoint ref(model);
@@ -112,8 +113,8 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
       continue;
     }
     truthAt(truth, q0, nq, nu, mono, q, u);
-    reference.sample(row[c_t], ref);
-    metrics.add(q, u, ref, period, row[c_tick]);
+    reference.sample(row[c_ref_t], ref);
+    metrics.add(q, u, ref, period, row[c_tick], row[c_ref_t] < reference.endTime() - 1e-9);
     est_pos_sq += (Eigen::Vector3d(row[c_x], row[c_x + 1], row[c_x + 2]) - q.head<3>()).squaredNorm();
     est_yaw_sq += std::pow(std::remainder(row[c_yaw] - baseRollPitchYaw(q).z(), 2 * M_PI), 2);
     ++n;

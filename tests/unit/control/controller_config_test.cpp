@@ -1,4 +1,6 @@
 // controller.yaml: HEAP's file parses; bad files fail on one line naming file, line and field.
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -48,6 +50,24 @@ TEST(ControllerConfig, BadFilesNameTheField) {
   EXPECT_THAT(errorOf(replaced(t, "ik:", "ikk:")), HasSubstr("ikk: unknown key"));
   EXPECT_THAT(errorOf(replaced(t, "roll_pitch: {omega: ", "roll_pitch: {omega: -")),
               HasSubstr("base.roll_pitch.omega: expected a number in"));
+}
+
+TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
+  const ControllerConfig c = loadControllerConfig(defaultControllerPath());
+  EXPECT_TRUE(c.pace.enabled);
+  EXPECT_GT(c.pace.min_pace, 0.0);
+  EXPECT_GT(c.pace.error_span_m, 0.0);
+  const std::string t = heapText();
+  EXPECT_THAT(errorOf(replaced(t, "  enabled: true", "  enabled: sometimes")),
+              HasSubstr("reference_pace.enabled: expected true or false, got 'sometimes'"));
+  EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("reference_pace.min_pace: expected a number in"));
+  EXPECT_THAT(errorOf(replaced(t, "patience_s:", "patience:")), HasSubstr("reference_pace.patience: unknown key"));
+  // The line of the bad field, in the file as it is.
+  const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find("  min_pace:")), '\n');
+  EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("c.yaml:" + std::to_string(line)));
+  // Without the section the plan keeps its own clock.
+  const auto at = t.find("reference_pace:"), end = t.find("\n\n", at);
+  EXPECT_FALSE(parseControllerConfig(t.substr(0, at) + t.substr(end + 2), "c.yaml").pace.enabled);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "walkex/control/reference/pace_config.hpp"
+
 namespace walkex::control {
 
 /// Second-order task-space error dynamics ë + 2ζω ė + ω² e = 0.
@@ -51,6 +53,7 @@ struct ControllerConfig {
   /// The drive valves' dead band (fraction of the full command) pushed past, and the command
   /// below which that push fades (rad/s); 0: no push (WheelSpeedController).
   double wheel_dead_band = 0.0, wheel_dead_band_width = 0.05;
+  PaceConfig pace;  ///< the reference clock (reference_pace)
   TaskGain joint_pd;
   double joint_pd_integral_omega = 1.0;
 };

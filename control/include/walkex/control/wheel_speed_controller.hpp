@@ -35,8 +35,11 @@ class WheelSpeedController {
   explicit WheelSpeedController(WheelSpeedGains gains) : g_(gains) {}
   /// One tick: per leg the contact point and its rolling direction, the reference; dt in s.
   /// Returns the wheel spin command of `leg` in rad/s (about the axle, +: rolls along +e_x).
+  /// `pace`: the reference clock's (ReferencePoint::pace; ref_velocity is scaled by it). Whether
+  /// the plan rolls the wheel is judged at the plan's own speed, ref_velocity / pace: a plan
+  /// played slower still rolls its wheels, and they still need the push past the band.
   double update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x, const Eigen::Vector3d& ref_point,
-                const Eigen::Vector3d& ref_velocity, bool stance, double dt);
+                const Eigen::Vector3d& ref_velocity, bool stance, double dt, double pace = 1.0);
   double positionError(int leg) const { return error_[leg]; }
   double integral(int leg) const { return integral_[leg]; }
   void reset();

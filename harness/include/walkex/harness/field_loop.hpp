@@ -12,6 +12,7 @@
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include "walkex/harness/spsc_ring.hpp"
+#include "walkex/control/reference/reference_clock.hpp"
 #include "walkex/interface/reference.hpp"
 
 namespace walkex::harness {
@@ -30,6 +31,9 @@ struct FieldRow {
 struct FieldLoopOptions {
   /// The estimate counts as failed beyond this position σ (m) or when it is not finite.
   double max_position_sigma_m = 0.5;
+  /// The reference clock (controller.yaml's reference_pace): the plan waits for a base that falls
+  /// behind, as in `walkex run`.
+  control::PaceConfig pace;
 };
 
 class FieldLoop {
@@ -37,7 +41,8 @@ class FieldLoop {
   FieldLoop(const model::Model& model, can::CanInterface& bus, control::TsifEstimator& estimator,
             control::Controller& controller, const interface::Reference& reference, SpscRing<FieldRow>& log,
             FieldLoopOptions options = {});
-  /// One control tick at maneuver time t (the reference's), `now` on the bus's clock; `late_s`
+  /// One control tick at maneuver time t (the loop's; the reference's own time is the clock's,
+  /// referenceTime()), `now` on the bus's clock; `late_s`
   /// how late the tick woke (logged). `stop_signal`: SIGINT/SIGTERM came. Returns why the
   /// maneuver must end now, kNone to go on.
   StopReason tick(double t, double now, double late_s, bool stop_signal);
@@ -48,6 +53,8 @@ class FieldLoop {
   const interface::EstimatedState& lastEstimate() const { return *est_; }
   /// The controller's last tick time and the estimator's, µs.
   double controllerUs() const { return controller_us_; }
+  /// The plan's time the reference clock has reached.
+  double referenceTime() const { return clock_.time(); }
   double estimatorUs() const { return estimator_us_; }
 
  private:
@@ -60,6 +67,8 @@ class FieldLoop {
   const interface::Reference& reference_;
   SpscRing<FieldRow>& ring_;
   FieldLoopOptions o_;
+  control::ReferenceClock clock_;
+  double last_t_ = -1.0;
   interface::Measurement m_;
   interface::Command command_;
   interface::ReferencePoint ref_;

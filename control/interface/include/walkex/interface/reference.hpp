@@ -22,7 +22,11 @@ constexpr int kLegs = 4;  ///< LF, RF, LH, RH, in that order everywhere
 extern const std::array<const char*, kLegs> kLegNames;
 
 struct ReferencePoint {
-  double t = 0.0;
+  double t = 0.0;       ///< the controller's clock time this point is for
+  double plan_t = 0.0;  ///< the reference's own time it was sampled at (= t unless paced)
+  /// The reference clock's rate (1: the plan's own; ReferenceClock): the rates below are already
+  /// scaled by it, so u / pace is the plan's own speed.
+  double pace = 1.0;
   Eigen::VectorXd q;  ///< n_q: base position, quaternion (x y z w), joints
   Eigen::VectorXd u;  ///< n_u: base velocity (I), angular velocity (B), joint velocities
   std::array<Eigen::Vector3d, kLegs> wheel_position{};  ///< contact point under each wheel, I

@@ -1,0 +1,54 @@
+// The reference's clock: it runs at the plan's own pace while the machine keeps up, and slows
+// down while the base falls behind — the controller's answer to ground the plan did not know,
+// where the wheels cannot push the base at the plan's speed (soft clay: docs/plan.md).
+//
+// Each tick the reference is sampled at the clock's time τ; with e how far the estimated base is
+// behind that point's base, the pace is
+//   s = 1 − (1 − s_min)·smoothstep((e − e0) / span),
+// e measured along the plan's direction of motion (e·v / max(|v|, v_dir), v the plan's base velocity),
+// rate-limited, and every rate of the point (base twist, joint rates, wheel and shovel
+// velocities) is scaled by s, so the point stays consistent with a plan played slower; τ then
+// advances by s·dt. A base that makes no progress along the plan for `patience_s` while paced is
+// held by something waiting does not cure (a leg's compliance, wheels pushing against each other
+// on three legs): the clock then returns to the plan's pace until the base is back within e0.
+// The plans are quasi-static (static stability, slow rates), so a plan played
+// slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
+// carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —
+// can get it back.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "walkex/control/reference/pace_config.hpp"
+#include "walkex/interface/reference.hpp"
+
+namespace walkex::control {
+
+class ReferenceClock {
+ public:
+  /// The clock starts at `t0` (the run's time at its first tick).
+  ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0);
+
+  /// The point at the clock's time, unscaled (what the estimator needs before the state is known).
+  void sample(interface::ReferencePoint& out) const;
+  /// From the estimated base position and velocity (I): the pace, `ref` (sampled by `sample`)
+  /// scaled by it and stamped with the controller's time `now`; then the clock advances by pace·dt.
+  void pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity, double now, double dt,
+            interface::ReferencePoint& ref);
+
+  double time() const { return tau_; }
+  double lastPace() const { return pace_; }
+  /// The plan's time has reached the reference's end.
+  bool finished() const { return tau_ >= reference_.endTime() - 1e-6; }
+
+ private:
+  double paceFor(double error) const;
+
+  const interface::Reference& reference_;
+  PaceConfig c_;
+  double tau_, pace_ = 1.0;
+  double stalled_s_ = 0.0;  ///< how long the paced base has not moved along the plan
+  bool gave_up_ = false;    ///< stalled too long: the plan's own pace until the base catches up
+};
+
+}  // namespace walkex::control

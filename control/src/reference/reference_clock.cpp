@@ -1,0 +1,53 @@
+#include "walkex/control/reference/reference_clock.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace walkex::control {
+
+ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0)
+    : reference_(reference), c_(config), tau_(t0) {
+  if (c_.enabled && !(c_.min_pace > 0.0 && c_.min_pace <= 1.0))
+    throw std::invalid_argument("ReferenceClock: min_pace must be in (0, 1]");
+  if (c_.enabled && !(c_.error_span_m > 0.0)) throw std::invalid_argument("ReferenceClock: error_span_m must be positive");
+}
+
+void ReferenceClock::sample(interface::ReferencePoint& out) const { reference_.sample(tau_, out); }
+
+double ReferenceClock::paceFor(double error) const {
+  const double x = std::clamp((error - c_.error_start_m) / c_.error_span_m, 0.0, 1.0);
+  return 1.0 - (1.0 - c_.min_pace) * x * x * (3.0 - 2.0 * x);
+}
+
+void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity, double now, double dt,
+                          interface::ReferencePoint& ref) {
+  double s = 1.0;
+  if (c_.enabled) {
+    // How far the base is behind the plan along the plan's own direction of motion: an error
+    // across it (a leg's compliance as a wheel lifts) is not cured by waiting.
+    const Eigen::Vector2d v = ref.u.head<2>(), e = ref.q.head<2>() - base_position.head<2>();
+    const double scale = std::max(v.norm(), c_.direction_speed_mps);
+    const double behind = e.dot(v) / scale;
+    // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move
+    // along the plan at all is held by something else, and a waiting plan would wait forever.
+    const double progress = base_velocity.head<2>().dot(v) / scale;
+    stalled_s_ = (pace_ < 1.0 && progress < c_.stall_speed_mps) ? stalled_s_ + dt : 0.0;
+    if (stalled_s_ > c_.patience_s) gave_up_ = true;
+    if (behind < c_.error_start_m) gave_up_ = false;
+    const double target = gave_up_ ? 1.0 : paceFor(behind);
+    const double step = c_.pace_rate * dt;  // a jump in the pace would jump every rate reference
+    s = std::clamp(target, pace_ - step, pace_ + step);
+  }
+  pace_ = s;
+  if (s != 1.0) {
+    ref.u *= s;
+    for (auto& w : ref.wheel_velocity) w *= s;
+    ref.shovel_twist *= s;
+  }
+  ref.plan_t = tau_;
+  ref.t = now;
+  ref.pace = s;
+  tau_ += s * dt;
+}
+
+}  // namespace walkex::control

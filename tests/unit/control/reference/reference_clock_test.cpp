@@ -1,0 +1,169 @@
+// The reference clock: the plan's own pace while the base keeps up; slower, with every rate scaled,
+// while the base is behind along the plan's direction; not for an error across it; and back to
+// the plan's pace when waiting brings no progress.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "walkex/control/reference/reference_clock.hpp"
+#include "walkex/control/wheel_speed_controller.hpp"
+
+namespace walkex::control {
+namespace {
+
+constexpr double kDt = 0.01, kSpeed = 0.2;
+
+// 10 s along +x at 0.2 m/s: base, one wheel's contact point and the shovel all move with it.
+interface::Reference straightLine() {
+  std::vector<interface::ReferencePoint> points;
+  for (int k = 0; k <= 1000; ++k) {
+    interface::ReferencePoint p;
+    p.q = Eigen::VectorXd::Zero(8);
+    p.q[0] = kSpeed * k * kDt;
+    p.q[6] = 1.0;  // identity quaternion (x y z w)
+    p.u = Eigen::VectorXd::Zero(7);
+    p.u[0] = kSpeed;
+    p.u[6] = 0.5;  // a joint rate
+    for (auto& w : p.wheel_velocity) w = Eigen::Vector3d(kSpeed, 0, 0);
+    p.shovel_twist << kSpeed, 0, 0, 0, 0, 0.1;
+    points.push_back(p);
+  }
+  return interface::Reference(0.0, kDt, std::move(points));
+}
+
+PaceConfig enabled() {
+  PaceConfig c;
+  c.enabled = true;
+  c.error_start_m = 0.01;
+  c.error_span_m = 0.03;
+  c.min_pace = 0.05;
+  c.pace_rate = 2.0;
+  c.direction_speed_mps = 0.15;
+  c.stall_speed_mps = 0.02;
+  c.patience_s = 2.0;
+  return c;
+}
+
+TEST(ReferenceClock, DisabledItIsThePlansOwnClock) {
+  const interface::Reference r = straightLine();
+  ReferenceClock clock(r, PaceConfig{}, 0.0);
+  interface::ReferencePoint p;
+  for (int k = 0; k < 300; ++k) {
+    clock.sample(p);
+    clock.pace(Eigen::Vector3d(-1.0, 0, 0), Eigen::Vector3d::Zero(), 100.0 + k * kDt, kDt, p);  // far behind: no matter
+    EXPECT_DOUBLE_EQ(p.pace, 1.0);
+    EXPECT_DOUBLE_EQ(p.u[0], kSpeed);
+    EXPECT_NEAR(p.plan_t, k * kDt, 1e-9);
+    EXPECT_DOUBLE_EQ(p.t, 100.0 + k * kDt);  // stamped with the controller's time
+  }
+  EXPECT_NEAR(clock.time(), 3.0, 1e-9);
+}
+
+TEST(ReferenceClock, ABaseBehindSlowsThePlanAndEveryRateWithIt) {
+  const interface::Reference r = straightLine();
+  ReferenceClock clock(r, enabled(), 0.0);
+  interface::ReferencePoint p, plain;
+  double tau = 0.0, previous = 1.0;
+  for (int k = 0; k < 200; ++k) {
+    clock.sample(p);
+    r.sample(clock.time(), plain);
+    // The base 5 cm behind the plan (beyond e0 + span), crawling after it at 3 cm/s.
+    const Eigen::Vector3d base(p.q[0] - 0.05, 0, 0), velocity(0.03, 0, 0);
+    clock.pace(base, velocity, k * kDt, kDt, p);
+    const double s = p.pace;
+    EXPECT_LE(std::abs(s - previous), 2.0 * kDt + 1e-12);  // rate-limited
+    previous = s;
+    EXPECT_NEAR(p.u[0], s * plain.u[0], 1e-12);
+    EXPECT_NEAR(p.u[6], s * plain.u[6], 1e-12);
+    EXPECT_NEAR(p.wheel_velocity[2].x(), s * kSpeed, 1e-12);
+    EXPECT_NEAR(p.shovel_twist[5], s * 0.1, 1e-12);
+    EXPECT_DOUBLE_EQ(p.q[0], plain.q[0]);  // positions are the plan's, at the clock's time
+    tau += s * kDt;
+    EXPECT_NEAR(clock.time(), tau, 1e-12);
+  }
+  EXPECT_NEAR(clock.lastPace(), 0.05, 1e-12);  // the minimum (1 − 0.95 in floating point), once the rate limit let it get there
+  EXPECT_LT(clock.time(), 0.5 * 200 * kDt);
+}
+
+TEST(ReferenceClock, AnErrorAcrossThePlansDirectionIsNotWaitedFor) {
+  const interface::Reference r = straightLine();
+  ReferenceClock clock(r, enabled(), 0.0);
+  interface::ReferencePoint p;
+  for (int k = 0; k < 100; ++k) {
+    clock.sample(p);
+    clock.pace(Eigen::Vector3d(p.q[0], 0.08, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);  // 8 cm to the side
+    EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  }
+  // Ahead of the plan is not behind either.
+  for (int k = 0; k < 100; ++k) {
+    clock.sample(p);
+    clock.pace(Eigen::Vector3d(p.q[0] + 0.08, 0, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);
+    EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  }
+}
+
+TEST(ReferenceClock, ABaseThatMakesNoProgressIsNotWaitedForeverAndIsPacedAgainOnceItCaughtUp) {
+  const interface::Reference r = straightLine();
+  ReferenceClock clock(r, enabled(), 0.0);
+  interface::ReferencePoint p;
+  double slowest = 1.0;
+  int k = 0;
+  // Held 10 cm behind, not moving: paced down first, then after the patience back to 1.
+  for (; k < 400; ++k) {
+    clock.sample(p);
+    clock.pace(Eigen::Vector3d(p.q[0] - 0.10, 0, 0), Eigen::Vector3d::Zero(), k * kDt, kDt, p);
+    slowest = std::min(slowest, p.pace);
+  }
+  EXPECT_LT(slowest, 0.1);
+  EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  // Still behind, the clock keeps the plan's pace ...
+  clock.sample(p);
+  clock.pace(Eigen::Vector3d(p.q[0] - 0.10, 0, 0), Eigen::Vector3d(0.1, 0, 0), k * kDt, kDt, p);
+  EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  // ... until the base is back within e0; then a lag slows it again.
+  clock.sample(p);
+  clock.pace(Eigen::Vector3d(p.q[0], 0, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);
+  for (int j = 0; j < 50; ++j) {
+    clock.sample(p);
+    clock.pace(Eigen::Vector3d(p.q[0] - 0.05, 0, 0), Eigen::Vector3d(0.05, 0, 0), k * kDt, kDt, p);
+  }
+  EXPECT_LT(p.pace, 0.5);
+}
+
+TEST(ReferenceClock, FinishesAtTheReferencesEndAndRejectsAClockThatCouldStop) {
+  const interface::Reference r = straightLine();
+  ReferenceClock clock(r, enabled(), 0.0);
+  interface::ReferencePoint p;
+  int k = 0;
+  for (; !clock.finished() && k < 5000; ++k) {
+    clock.sample(p);
+    clock.pace(Eigen::Vector3d(p.q[0], 0, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);
+  }
+  EXPECT_EQ(k, 1000);  // on the plan all along: exactly the plan's ticks
+  PaceConfig c = enabled();
+  c.min_pace = 0.0;
+  EXPECT_THROW(ReferenceClock(r, c, 0.0), std::invalid_argument);
+}
+
+TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand) {
+  // Played at a tenth of its pace, a plan rolling a wheel at 0.2 m/s asks 0.02 m/s: whether the
+  // wheel is pushed past the valves' band follows the plan's own speed (0.2 m/s: rolling, the gate
+  // fully open), not the paced one (0.032 rad/s, below the gate's 0.05 rad/s).
+  WheelSpeedGains g;
+  g.kp = g.ki = 0.0;
+  g.dead_band = 0.08;
+  g.dead_band_width = 0.05;
+  WheelSpeedController paced(g), unpaced(g);
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero();
+  const double s = 0.1;
+  const double w = s * 0.2 / g.radius;  // the paced feed-forward, rad/s
+  const double with_pace = paced.update(0, o, ex, o, Eigen::Vector3d(s * 0.2, 0, 0), true, kDt, s);
+  const double without = unpaced.update(0, o, ex, o, Eigen::Vector3d(s * 0.2, 0, 0), true, kDt);
+  EXPECT_NEAR(with_pace, w + 0.08 * g.speed_limit * std::tanh(w / 0.05), 1e-12);
+  const double gate = w / 0.05;  // what the paced speed alone would open
+  EXPECT_NEAR(without, w + gate * 0.08 * g.speed_limit * std::tanh(w / 0.05), 1e-12);
+  EXPECT_GT(with_pace, without + 0.05);
+}
+
+}  // namespace
+}  // namespace walkex::control
