@@ -147,7 +147,11 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
   const auto wall0 = std::chrono::steady_clock::now();
   char row[512];
-  control::ReferenceClock clock(reference, config.pace, twin.time());
+  // The clock paces planned maneuvers: a path to follow. A scripted reference is a timed test
+  // signal (a drive at a set speed, posture sines at a set frequency) and keeps its own time.
+  control::PaceConfig pace = config.pace;
+  if (!planned) pace.enabled = false;
+  control::ReferenceClock clock(reference, pace, twin.time());
   int link_ticks[3] = {0, 0, 0};  // normal, degraded, safe stop (over a bus)
   double last_tick = 0.0, last_sent_before_cut = -1.0;
   for (int k = 0; k < ticks; ++k) {
