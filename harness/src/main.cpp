@@ -96,9 +96,11 @@ int main(int argc, char** argv) {
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(
       "run",
-      "Run a scenario (assets/scenarios/*.yaml) in closed loop: terrain, digital twin, scripted "
-      "reference and controller. Writes log.csv and run.json (passed, failures, metrics); the exit "
-      "code is 0 when the scenario's pass thresholds hold, 3 when they do not.");
+      "Run a scenario (assets/scenarios/*.yaml) in closed loop: terrain, digital twin, a scripted "
+      "or planned reference (a planned maneuver is planned first) and controller. A plan is played "
+      "on the reference clock: slower while the base is behind it (controller.yaml's "
+      "reference_pace). Writes log.csv and run.json (passed, failures, metrics); the exit code is 0 "
+      "when the scenario's pass thresholds hold, 3 when they do not.");
   run->add_option("scenario", run_cmd.scenario_path, "scenario file (YAML)")->required();
   run->add_option("--controller", run_cmd.controller, "wbc (whole-body control) or joint-pd (the baseline)")
       ->capture_default_str()
