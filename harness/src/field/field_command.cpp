@@ -214,8 +214,12 @@ FieldOutcome runField(const FieldCommand& cmd) {
   plan::writePlanCsv(out("reference.csv"), model, reference);
 
   // 4. The loop.
-  // Paced, the plan can take up to 1 / min_pace of its own time (docs/plan.md's reference clock).
-  const double slowest = config.pace.enabled ? config.pace.min_pace : 1.0;
+  // A plan (--plan) is played on the reference clock, as in `walkex run`; a scripted maneuver
+  // keeps its own time. Paced, a plan can take up to 1 / min_pace of its own (docs/plan.md).
+  FieldLoopOptions loop_options;
+  loop_options.pace = config.pace;
+  if (cmd.plan_dir.empty()) loop_options.pace.enabled = false;
+  const double slowest = loop_options.pace.enabled ? loop_options.pace.min_pace : 1.0;
   const long plan_ticks = std::lround((reference.endTime() - reference.startTime()) / period / slowest) + 1;
   const long hold_ticks = std::lround(cmd.stop_hold_s / period);
   std::vector<double> late, work;  // per tick, s; sized now so that the loop never allocates
@@ -224,8 +228,6 @@ FieldOutcome runField(const FieldCommand& cmd) {
   std::vector<double> controller_us, estimator_us;
   controller_us.reserve(late.capacity());
   estimator_us.reserve(late.capacity());
-  FieldLoopOptions loop_options;
-  loop_options.pace = config.pace;
   FieldLoop loop(model, bus, tsif, *controller, reference, rows, loop_options);
   FieldLogger logger(out("log.csv"), out("can.log"), FieldLoop::columns(model), rows, frames, cmd.progress,
                      reference.endTime());
