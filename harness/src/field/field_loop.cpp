@@ -46,8 +46,6 @@ std::vector<std::string> FieldLoop::columns(const model::Model& model) {
 StopReason FieldLoop::tick(double t, double now, double late_s, bool stop_signal) {
   bus_.read(m_);
   clock_.sample(ref_);
-  const double dt = last_t_ < 0.0 ? 0.0 : t - last_t_;
-  last_t_ = t;
   const auto e0 = std::chrono::steady_clock::now();
   est_ = &estimator_.update(m_, ref_.stance, now);
   estimator_us_ = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - e0).count();
@@ -59,7 +57,7 @@ StopReason FieldLoop::tick(double t, double now, double late_s, bool stop_signal
   if (!est_ok) {
     stop = StopReason::kEstimatorFailure;  // no controller tick on a state that is not there
   } else {
-    clock_.pace(est.position, est.linear_velocity, t, dt, ref_);
+    clock_.pace(est.position, est.linear_velocity, t, o_.period_s, ref_);
     controller_.tick(m_, est, ref_, t, command_);
     controller_us_ = controller_.timing().total_us;
   }

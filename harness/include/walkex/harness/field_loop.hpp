@@ -34,6 +34,7 @@ struct FieldLoopOptions {
   /// The reference clock (controller.yaml's reference_pace): the plan waits for a base that falls
   /// behind, as in `walkex run`.
   control::PaceConfig pace;
+  double period_s = 0.01;  ///< the loop's control period: what the reference clock advances per tick
 };
 
 class FieldLoop {
@@ -68,7 +69,6 @@ class FieldLoop {
   SpscRing<FieldRow>& ring_;
   FieldLoopOptions o_;
   control::ReferenceClock clock_;
-  double last_t_ = -1.0;
   interface::Measurement m_;
   interface::Command command_;
   interface::ReferencePoint ref_;
