@@ -44,6 +44,15 @@ PaceConfig enabled() {
   return c;
 }
 
+// One tick with the base at the plan's point plus `offset`, moving at `velocity`: the point paced.
+interface::ReferencePoint tick(ReferenceClock& clock, const Eigen::Vector3d& offset, const Eigen::Vector3d& velocity,
+                               double now = 0.0) {
+  interface::ReferencePoint p;
+  clock.sample(p);
+  clock.pace(p.q.head<3>() + offset, velocity, now, kDt, p);
+  return p;
+}
+
 TEST(ReferenceClock, DisabledItIsThePlansOwnClock) {
   const interface::Reference r = straightLine();
   ReferenceClock clock(r, PaceConfig{}, 0.0);
@@ -90,14 +99,12 @@ TEST(ReferenceClock, AnErrorAcrossThePlansDirectionIsNotWaitedFor) {
   ReferenceClock clock(r, enabled(), 0.0);
   interface::ReferencePoint p;
   for (int k = 0; k < 100; ++k) {
-    clock.sample(p);
-    clock.pace(Eigen::Vector3d(p.q[0], 0.08, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);  // 8 cm to the side
+    p = tick(clock, Eigen::Vector3d(0, 0.08, 0), Eigen::Vector3d(kSpeed, 0, 0));  // 8 cm to the side
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
   }
   // Ahead of the plan is not behind either.
   for (int k = 0; k < 100; ++k) {
-    clock.sample(p);
-    clock.pace(Eigen::Vector3d(p.q[0] + 0.08, 0, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);
+    p = tick(clock, Eigen::Vector3d(0.08, 0, 0), Eigen::Vector3d(kSpeed, 0, 0));
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
   }
 }
@@ -110,22 +117,18 @@ TEST(ReferenceClock, ABaseThatMakesNoProgressIsNotWaitedForeverAndIsPacedAgainOn
   int k = 0;
   // Held 10 cm behind, not moving: paced down first, then after the patience back to 1.
   for (; k < 400; ++k) {
-    clock.sample(p);
-    clock.pace(Eigen::Vector3d(p.q[0] - 0.10, 0, 0), Eigen::Vector3d::Zero(), k * kDt, kDt, p);
+    p = tick(clock, Eigen::Vector3d(-0.10, 0, 0), Eigen::Vector3d::Zero());
     slowest = std::min(slowest, p.pace);
   }
   EXPECT_LT(slowest, 0.1);
   EXPECT_DOUBLE_EQ(p.pace, 1.0);
   // Still behind, the clock keeps the plan's pace ...
-  clock.sample(p);
-  clock.pace(Eigen::Vector3d(p.q[0] - 0.10, 0, 0), Eigen::Vector3d(0.1, 0, 0), k * kDt, kDt, p);
+  p = tick(clock, Eigen::Vector3d(-0.10, 0, 0), Eigen::Vector3d(0.1, 0, 0));
   EXPECT_DOUBLE_EQ(p.pace, 1.0);
   // ... until the base is back within e0; then a lag slows it again.
-  clock.sample(p);
-  clock.pace(Eigen::Vector3d(p.q[0], 0, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);
+  p = tick(clock, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(kSpeed, 0, 0));
   for (int j = 0; j < 50; ++j) {
-    clock.sample(p);
-    clock.pace(Eigen::Vector3d(p.q[0] - 0.05, 0, 0), Eigen::Vector3d(0.05, 0, 0), k * kDt, kDt, p);
+    p = tick(clock, Eigen::Vector3d(-0.05, 0, 0), Eigen::Vector3d(0.05, 0, 0));
   }
   EXPECT_LT(p.pace, 0.5);
 }
@@ -136,8 +139,7 @@ TEST(ReferenceClock, FinishesAtTheReferencesEndAndRejectsAClockThatCouldStop) {
   interface::ReferencePoint p;
   int k = 0;
   for (; !clock.finished() && k < 5000; ++k) {
-    clock.sample(p);
-    clock.pace(Eigen::Vector3d(p.q[0], 0, 0), Eigen::Vector3d(kSpeed, 0, 0), k * kDt, kDt, p);
+    p = tick(clock, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(kSpeed, 0, 0));
   }
   EXPECT_EQ(k, 1000);  // on the plan all along: exactly the plan's ticks
   PaceConfig c = enabled();
