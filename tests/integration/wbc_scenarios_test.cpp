@@ -256,7 +256,8 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   // Three legs carry the machine while the fourth steps; the WBC follows the swing hubs. In the
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
   // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
-  // stays near the plan's path (the x-y goal; before the clock 21.6 cm).
+  // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
+  // scenario's, seed 1: with seeds 2 and 3 the same run gives 9.0 and 11.7 cm (docs/plan.md).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
