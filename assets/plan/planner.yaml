@@ -17,6 +17,7 @@ limits:
   self_collision_constraint: true     # in the NLP, on sphere covers of those shapes (docs/plan.md)
   self_collision_sphere_cell_m: 0.3   # the covers' cells: a sphere per surface cell, at most half a cell diagonal out
   self_collision_softness_m: 0.005    # the smooth minimum over the sphere pairs: within log(n) × this of the true one
+  min_base_height_m: 0.0      # the base's origin at least this above the map (0: no row). At 0.55 the plans moved: docs/plan.md
 weights:
   terminal_posture: 10.0      # eq. 4, per joint (rad², m²)
   wheel_speed_difference: 10.0 # LF/RF and LH/RH: Σ (v_i − v_j)² over the grid points ((m/s)²; eq. 5 squares the speeds first, see costs.hpp)

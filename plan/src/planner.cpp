@@ -118,6 +118,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   b->problem.addConstraints(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait));
   b->problem.addConstraints(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait,
                                                              grid.dt() / cfg.points_per_interval + 1e-9));
+  if (cfg.min_base_height > 0.0) b->problem.addConstraints(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
   b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
   b->problem.addConstraints(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0));
   if (cfg.self_collision_constraint)

@@ -28,13 +28,14 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   yaml::onlyKeys(l, src, "limits",
                  {"stability_margin_m", "joint_limit_margin", "base_roll_pitch_deg", "base_angular_rate_dps", "shovel_speed_mps",
                   "self_collision_min_distance_m", "self_collision_constraint", "self_collision_sphere_cell_m",
-                  "self_collision_softness_m", "swing_clearance_inset_s"});
+                  "self_collision_softness_m", "swing_clearance_inset_s", "min_base_height_m"});
   c.joint_limit_margin = yaml::readNumberIn(l["joint_limit_margin"], src, "limits.joint_limit_margin", 0.0, 0.5);
   c.stability_margin = yaml::readNumberIn(l["stability_margin_m"], src, "limits.stability_margin_m", -10.0, 10.0);
   c.base_roll_pitch_max = yaml::readNumberIn(l["base_roll_pitch_deg"], src, "limits.base_roll_pitch_deg", 0.0, 90.0) * M_PI / 180.0;
   c.base_angular_rate_max =
       yaml::readNumberIn(l["base_angular_rate_dps"], src, "limits.base_angular_rate_dps", 0.0, 360.0) * M_PI / 180.0;
   c.shovel_speed_max = yaml::readNumberIn(l["shovel_speed_mps"], src, "limits.shovel_speed_mps", 0.0, 100.0);
+  if (l["min_base_height_m"]) c.min_base_height = yaml::readNumberIn(l["min_base_height_m"], src, "limits.min_base_height_m", 0.0, 10.0);
   c.swing_clearance_inset = yaml::readNumberIn(l["swing_clearance_inset_s"], src, "limits.swing_clearance_inset_s", 0.0, 10.0);
   c.self_collision_min_distance =
       yaml::readNumberIn(l["self_collision_min_distance_m"], src, "limits.self_collision_min_distance_m", 0.0, 10.0);

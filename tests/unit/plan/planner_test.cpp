@@ -37,15 +37,22 @@ double closestApproach(const Plan& plan) {
   return closestApproach(fx().model, pairs, plan.reference.points()).distance;
 }
 
+/// The asset's config with every optional row in the problem (the base clearance is off there).
+PlannerConfig everyRow() {
+  PlannerConfig c = fx().config;
+  c.min_base_height = 0.55;
+  return c;
+}
+
 TEST(Planner, DerivativeCheckerFindsNoWrongEntry) {
-  Planner planner(fx().model, fx().terrain.map, fx().config);
+  Planner planner(fx().model, fx().terrain.map, everyRow());
   DriveGoal goal{3.0, 2.0, 0.2, 6.0};
   const nlp::SolveReport r = planner.checkDerivatives(fx().start(), goal, 3);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
 TEST(Planner, DerivativeCheckerFindsNoWrongEntryInTheStepProblem) {
-  Planner planner(fx().model, fx().terrain.map, fx().config);
+  Planner planner(fx().model, fx().terrain.map, everyRow());
   StepGoal goal;  // one short round of four steps turning 20°: every swing and stance-triangle constraint
   goal.turn = 20.0 * M_PI / 180.0;
   goal.settle_s = 0.5;
@@ -61,7 +68,7 @@ TEST(Planner, LagrangianHessianMatchesDifferencesOfItsGradient) {
   // differences of ∇f + Jᵀλ, at random multipliers, on the drive problem and on the step problem
   // 30 iterations in (swings lifted, triangles loaded). Ipopt's own second-order checker agreed
   // on the drive problem (0 entries beyond 1e-4) but takes 166 s.
-  Planner planner(fx().model, fx().terrain.map, fx().config);
+  Planner planner(fx().model, fx().terrain.map, everyRow());
   const DriveGoal drive{3.0, 2.0, 0.2, 6.0};
   for (unsigned seed : {1u, 2u}) {
     const nlp::HessianCheck c = planner.checkHessian(fx().start(), drive, 3, seed);
@@ -175,6 +182,27 @@ TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
   for (const auto& p : plan.reference.points()) worst = std::min(worst, stabilityMargin(fx().model, p.q));
   RecordProperty("stability_margin_min_m", std::to_string(worst));
   EXPECT_GE(worst, cfg.stability_margin - 1e-3);
+}
+
+TEST(Planner, BaseClearanceKeepsTheBodyUpAtEveryControlSample) {
+  // The crab drive dips the base below where it starts; a clearance just under the start's
+  // 0.86 m makes the row bite: every control sample's base at least that high above the map.
+  PlannerConfig cfg = fx().config;
+  const Eigen::VectorXd q0 = fx().start();
+  const auto lowest = [&](double min_height) {
+    cfg.min_base_height = min_height;
+    Planner planner(fx().model, fx().terrain.map, cfg);
+    const Plan plan = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
+    EXPECT_TRUE(plan.report.success) << plan.report.status;
+    double z = 1e9;
+    for (const auto& p : plan.reference.points()) z = std::min(z, p.q[2] - fx().terrain.map.height(p.q[0], p.q[1]));
+    return z;
+  };
+  const double without = lowest(0.0), with = lowest(0.84);
+  RecordProperty("lowest_without_m", std::to_string(without));
+  RecordProperty("lowest_with_m", std::to_string(with));
+  ASSERT_LT(without, 0.84);  // otherwise the row would not bite and this test could not fail
+  EXPECT_GE(with, 0.84 - 1e-3);
 }
 
 TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {

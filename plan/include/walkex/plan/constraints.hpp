@@ -1,7 +1,8 @@
 // The planner's physical constraints, one class per idea, each evaluated on the spline at every
 // node and midpoint (SampleConstraint): stance wheels on the map, rolling without side slip with
 // the wheel spinning at the rolling speed, the CoM inside the support polygon shrunk by a
-// margin, the shovel's speed limit, the arm kept off the body and the front legs. Limits on
+// margin, the body clear of the ground, the shovel's speed limit, the arm kept off the body and
+// the front legs. Limits on
 // joints, rates, base roll and angular rate are variable bounds (planner.cpp).
 #pragma once
 
@@ -114,6 +115,26 @@ class JointLimitsAlong : public SampleConstraint {
  private:
   std::vector<int> index_;
   std::vector<double> lower_, upper_, start_;
+};
+
+/// Body clearance: the base's origin at least `min_height` above the map under it,
+/// z − h(x, y) ≥ min_height (1 row). The map knows nothing of the soil: a body planned low sinks
+/// with the wheels and touches the mud (docs/plan.md).
+class BaseClearance : public SampleConstraint {
+ public:
+  Curvature curvature() const override { return Curvature::kPositionsOnly; }
+  BaseClearance(const Grid& grid, PlanKinematics& kin, const terrain::HeightField& map, double min_height);
+
+ protected:
+  int rowsPerSample() const override { return 1; }
+  void rowColumns(int, std::vector<int>& columns) const override { columns = {0, 1, 2}; }
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                      Eigen::MatrixXd* Gxd) const override;
+
+ private:
+  const terrain::HeightField& map_;
+  double min_height_;
 };
 
 /// End-effector speed (eq. 3): |v_SHOVEL|² ≤ v_max².

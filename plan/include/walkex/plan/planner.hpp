@@ -28,6 +28,7 @@ struct PlannerConfig {
   double min_duration = 4.0;        ///< s
   double wheel_radius = 0.6296;     ///< m
   double stability_margin = 0.3;    ///< m, inside the support polygon
+  double min_base_height = 0.0;     ///< m: the base's origin above the map under it (0: no row)
   double swing_clearance_inset = 0.5;  ///< s into a swing from which the clearance holds
   double joint_limit_margin = 0.005;  ///< rad (m): the plan keeps this far inside the joint limits (the cubic overshoots between points)
   double base_roll_pitch_max = 5.0 * M_PI / 180.0;   ///< rad, eq. 2
