@@ -190,7 +190,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     robot->write(command);
     if (over_bus) link_ticks[static_cast<int>(bus_interface->link())]++;
     robot->advance(period);
-    metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us, ref.plan_t < reference.endTime() - 1e-9 || k == 0);
+    metrics.add(m.true_q, m.true_u, ref, period, controller->timing().total_us, !reference.ended(ref.plan_t));
     const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q), rpy_ref = baseRollPitchYaw(ref.q);
     std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f", t,
                   m.true_q[0], m.true_q[1], m.true_q[2], rpy.x(), rpy.y(), rpy.z(), ref.q[0], ref.q[1], ref.q[2],

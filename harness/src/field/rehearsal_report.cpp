@@ -114,7 +114,7 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
     }
     truthAt(truth, q0, nq, nu, mono, q, u);
     reference.sample(row[c_ref_t], ref);
-    metrics.add(q, u, ref, period, row[c_tick], row[c_ref_t] < reference.endTime() - 1e-9);
+    metrics.add(q, u, ref, period, row[c_tick], !reference.ended(row[c_ref_t]));
     est_pos_sq += (Eigen::Vector3d(row[c_x], row[c_x + 1], row[c_x + 2]) - q.head<3>()).squaredNorm();
     est_yaw_sq += std::pow(std::remainder(row[c_yaw] - baseRollPitchYaw(q).z(), 2 * M_PI), 2);
     ++n;

@@ -57,6 +57,8 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("p.yaml:17: limits.self_collision_constraint: expected true or false, got 'maybe'"));
   EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
+  EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
+              HasSubstr("p.yaml:20: limits.min_base_height_m: expected a number in"));
 }
 
 }  // namespace

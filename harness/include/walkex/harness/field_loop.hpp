@@ -42,8 +42,8 @@ class FieldLoop {
   FieldLoop(const model::Model& model, can::CanInterface& bus, control::TsifEstimator& estimator,
             control::Controller& controller, const interface::Reference& reference, SpscRing<FieldRow>& log,
             FieldLoopOptions options = {});
-  /// One control tick at maneuver time t (the loop's; the reference's own time is the clock's,
-  /// referenceTime()), `now` on the bus's clock; `late_s`
+  /// One control tick at maneuver time t (the loop's; the reference is sampled on its clock,
+  /// logged as ref_time_s), `now` on the bus's clock; `late_s`
   /// how late the tick woke (logged). `stop_signal`: SIGINT/SIGTERM came. Returns why the
   /// maneuver must end now, kNone to go on.
   StopReason tick(double t, double now, double late_s, bool stop_signal);
@@ -54,8 +54,6 @@ class FieldLoop {
   const interface::EstimatedState& lastEstimate() const { return *est_; }
   /// The controller's last tick time and the estimator's, µs.
   double controllerUs() const { return controller_us_; }
-  /// The plan's time the reference clock has reached.
-  double referenceTime() const { return clock_.time(); }
   double estimatorUs() const { return estimator_us_; }
 
  private:

@@ -90,7 +90,7 @@ TEST(ReferenceClock, ABaseBehindSlowsThePlanAndEveryRateWithIt) {
     tau += s * kDt;
     EXPECT_NEAR(clock.time(), tau, 1e-12);
   }
-  EXPECT_NEAR(clock.lastPace(), 0.05, 1e-12);  // the minimum (1 − 0.95 in floating point), once the rate limit let it get there
+  EXPECT_NEAR(p.pace, 0.05, 1e-12);  // the minimum (1 − 0.95 in floating point), once the rate limit let it get there
   EXPECT_LT(clock.time(), 0.5 * 200 * kDt);
 }
 

@@ -6,12 +6,12 @@ namespace walkex::control {
 
 struct PaceConfig {
   bool enabled = false;
-  double error_start_m = 0.03;  ///< e0: the base error below which the plan runs at its pace
-  double error_span_m = 0.07;   ///< from e0 to e0 + span the pace falls to its minimum
-  double min_pace = 0.1;        ///< s_min > 0: the clock never stops
+  double error_start_m = 0.01;  ///< e0: the lag below which the plan runs at its pace
+  double error_span_m = 0.03;   ///< from e0 to e0 + span the pace falls to its minimum
+  double min_pace = 0.05;       ///< s_min > 0: the clock never stops
   double pace_rate = 2.0;       ///< 1/s: how fast the pace may change
   /// m/s: below this planned base speed the lag along the plan's direction fades out with it
-  double direction_speed_mps = 0.05;
+  double direction_speed_mps = 0.15;
   double stall_speed_mps = 0.02;  ///< below this speed along the plan the paced base makes no progress
   double patience_s = 2.0;        ///< that long without progress, and the clock stops waiting
 };

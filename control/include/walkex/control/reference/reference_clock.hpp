@@ -9,8 +9,9 @@
 // rate-limited, and every rate of the point (base twist, joint rates, wheel and shovel
 // velocities) is scaled by s, so the point stays consistent with a plan played slower; τ then
 // advances by s·dt. A base that makes no progress along the plan for `patience_s` while paced is
-// held by something waiting does not cure (a leg's compliance, wheels pushing against each other
-// on three legs): the clock then returns to the plan's pace until the base is back within e0.
+// held by something that waiting does not cure (a leg at its joint limit, wheels pushing against
+// each other on three legs): the clock then returns to the plan's pace until the base is back
+// within e0.
 // The plans are quasi-static (static stability, slow rates), so a plan played
 // slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
 // carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —
@@ -37,9 +38,8 @@ class ReferenceClock {
             interface::ReferencePoint& ref);
 
   double time() const { return tau_; }
-  double lastPace() const { return pace_; }
   /// The plan's time has reached the reference's end.
-  bool finished() const { return tau_ >= reference_.endTime() - 1e-6; }
+  bool finished() const { return reference_.ended(tau_); }
 
  private:
   double paceFor(double error) const;

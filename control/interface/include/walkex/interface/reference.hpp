@@ -48,6 +48,8 @@ class Reference {
   double startTime() const { return t0_; }
   double endTime() const { return t0_ + dt_ * (points_.empty() ? 0 : static_cast<double>(points_.size() - 1)); }
   double period() const { return dt_; }
+  /// t has reached the end (within round-off of a clock summed tick by tick).
+  bool ended(double t) const { return t >= endTime() - 1e-6; }
   const std::vector<ReferencePoint>& points() const { return points_; }
   bool empty() const { return points_.empty(); }
 
