@@ -163,7 +163,7 @@ Planner::Planner(const model::Model& model, const terrain::HeightField& map, Pla
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
   Built* b = &built;
   Plan plan;
-  plan.report = nlp::solve(b->problem, cfg_.ipopt);
+  plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()));
   plan.duration = duration;
   plan.intervals = intervals;
   const int nx = b->kin->nx(), nodes = b->grid->nodes();

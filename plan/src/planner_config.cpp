@@ -57,7 +57,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   const YAML::Node ip = yaml::requireMap(root, "ipopt", src, "ipopt");
   yaml::onlyKeys(ip, src, "ipopt",
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
-                  "acceptable_obj_change_tol", "mu_strategy", "linear_solver", "hessian", "print_level"});
+                  "acceptable_obj_change_tol", "mu_strategy", "linear_solver", "hessian", "limited_memory_aug_solver",
+                  "print_level"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -81,6 +82,20 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   c.ipopt.linear_solver = word("linear_solver", {"mumps"});
   if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
+  if (ip["limited_memory_aug_solver"]) {
+    const YAML::Node m = yaml::requireMap(ip, "limited_memory_aug_solver", src, "ipopt.limited_memory_aug_solver");
+    yaml::onlyKeys(m, src, "ipopt.limited_memory_aug_solver", {"drive", "step"});
+    const auto solver = [&](const char* key) {
+      const YAML::Node n = m[key];
+      const std::string el = std::string("ipopt.limited_memory_aug_solver.") + key;
+      if (!n || !n.IsScalar()) model::throwModelError(src, yaml::lineOf(n ? n : m), el, "expected sherman-morrison or extended");
+      if (n.Scalar() != "sherman-morrison" && n.Scalar() != "extended")
+        model::throwModelError(src, yaml::lineOf(n), el, "expected sherman-morrison or extended, got '" + n.Scalar() + "'");
+      return n.Scalar();
+    };
+    c.ipopt.limited_memory_aug_solver = solver("drive");
+    c.step_limited_memory_aug_solver = solver("step");
+  }
   return c;
 }
 

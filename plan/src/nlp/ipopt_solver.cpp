@@ -141,6 +141,7 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
+  app->Options()->SetStringValue("limited_memory_aug_solver", o.limited_memory_aug_solver);
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
     app->Options()->SetStringValue("derivative_test", exact ? "second-order" : "first-order");

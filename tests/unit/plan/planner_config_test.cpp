@@ -41,6 +41,9 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(c.points_per_interval, 3);
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "limited-memory");
+  EXPECT_EQ(c.ipopt.limited_memory_aug_solver, "extended");
+  EXPECT_EQ(c.ipoptFor(false).limited_memory_aug_solver, "extended");
+  EXPECT_EQ(c.ipoptFor(true).limited_memory_aug_solver, "sherman-morrison");
   EXPECT_TRUE(c.self_collision_constraint);
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
 }
@@ -59,6 +62,11 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
               HasSubstr("p.yaml:20: limits.min_base_height_m: expected a number in"));
+  EXPECT_THAT(errorOf(replaced("step: sherman-morrison", "step: woodbury")),
+              HasSubstr("p.yaml:46: ipopt.limited_memory_aug_solver.step: expected sherman-morrison or extended, got 'woodbury'"));
+  EXPECT_THAT(errorOf(replaced("{drive: extended, ", "{")), HasSubstr("p.yaml:46: ipopt.limited_memory_aug_solver.drive: expected"));
+  EXPECT_THAT(errorOf(replaced("{drive: extended, ", "{driving: extended, ")),
+              HasSubstr("ipopt.limited_memory_aug_solver.driving: unknown key"));
 }
 
 }  // namespace

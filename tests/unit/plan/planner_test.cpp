@@ -218,6 +218,29 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
   EXPECT_NEAR(warm.report.final_cost, cold.report.final_cost, 0.05 * cold.report.final_cost);
 }
 
+TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
+  // ipopt.limited_memory_aug_solver: the L-BFGS term inside one KKT matrix ("extended", the
+  // drive's) or as a Sherman–Morrison correction (Ipopt's default): the same Newton step computed
+  // two ways, so the same optimum; the iterates differ by round-off, and so do the counts.
+  PlannerConfig sm = fx().config;
+  ASSERT_EQ(sm.ipopt.limited_memory_aug_solver, "extended");
+  sm.ipopt.limited_memory_aug_solver = "sherman-morrison";
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  const Plan a = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
+  const Plan b = Planner(fx().model, fx().terrain.map, sm).drive(q0, goal);
+  ASSERT_TRUE(a.report.success && b.report.success) << a.report.status << ", " << b.report.status;
+  RecordProperty("extended_iterations", std::to_string(a.report.iterations));
+  RecordProperty("sherman_morrison_iterations", std::to_string(b.report.iterations));
+  EXPECT_NEAR(a.report.final_cost, b.report.final_cost, 0.005 * b.report.final_cost);
+  ASSERT_EQ(a.reference.points().size(), b.reference.points().size());
+  double apart = 0.0;  // the base's paths
+  for (std::size_t i = 0; i < a.reference.points().size(); ++i)
+    apart = std::max(apart, (a.reference.points()[i].q.head<2>() - b.reference.points()[i].q.head<2>()).norm());
+  RecordProperty("base_paths_apart_m", std::to_string(apart));
+  EXPECT_LT(apart, 0.02);
+}
+
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
   // The terminal posture cost aims the arm at a posture that puts the shovel into the right front
   // leg (FCL: overlapping). With the constraint the plan stops short, d_min away at every control

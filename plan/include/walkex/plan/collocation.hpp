@@ -57,6 +57,11 @@ struct Gait {
       if (t > a + inset && t < b - inset) return true;
     return false;
   }
+  bool stepping() const {
+    for (const auto& w : swing)
+      if (!w.empty()) return true;
+    return false;
+  }
 };
 
 /// A constraint evaluated at every sample of the grid: the subclass gives g(x(s), ẋ(s)) and its

@@ -41,6 +41,15 @@ struct PlannerConfig {
   double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
          w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0, w_base_attitude = 100.0;
   nlp::IpoptOptions ipopt;
+  /// ipopt.limited_memory_aug_solver per maneuver (ipopt.limited_memory_aug_solver is the drive's):
+  /// the stepping plans' tracked figures moved with the optimum the other path reached, so the
+  /// step problem keeps its own (docs/plan.md).
+  std::string step_limited_memory_aug_solver = "sherman-morrison";
+  nlp::IpoptOptions ipoptFor(bool stepping) const {
+    nlp::IpoptOptions o = ipopt;
+    if (stepping) o.limited_memory_aug_solver = step_limited_memory_aug_solver;
+    return o;
+  }
 };
 
 /// Parses planner.yaml text; `source` names it in errors (file, line, field).

@@ -25,6 +25,11 @@ struct IpoptOptions {
   /// derivative_test and "exact" Ipopt checks the second derivatives too.
   std::string hessian = "limited-memory";
   int limited_memory_history = 6;  ///< L-BFGS pairs kept (Ipopt's default 6)
+  /// How the L-BFGS term enters the step: "sherman-morrison" (Ipopt's default: the KKT matrix
+  /// without it, then 2·history extra solves per factorization for the low-rank correction) or
+  /// "extended" (its factors as extra rows and columns of one KKT matrix: one factorization and
+  /// no extra solves). docs/plan.md has both measured.
+  std::string limited_memory_aug_solver = "sherman-morrison";
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in
   /// SolveReport::derivative_errors / derivative_report.
   bool derivative_test = false;
