@@ -39,10 +39,12 @@ ipopt:
   acceptable_obj_change_tol: 1.0e-4
   acceptable_iter: 10
   hessian: limited-memory     # or cost (the costs' exact Hessian alone) or exact (the Lagrangian's): docs/plan.md
-  # How the L-BFGS term enters each step: "extended" puts it inside one KKT matrix (one
-  # factorization, no extra solves: the drive takes ~half the time per iteration), or
-  # "sherman-morrison", Ipopt's default. Stepping keeps the default: its plans' tracked figures
-  # moved with the optimum the other path reached (docs/plan.md).
-  limited_memory_aug_solver: {drive: extended, step: sherman-morrison}
   mu_strategy: adaptive
   linear_solver: mumps
+  # Per maneuver, over the above (docs/plan.md). The drive puts the L-BFGS term inside one KKT
+  # matrix (one factorization, no extra solves: ~half the time per iteration of Ipopt's
+  # Sherman–Morrison correction). Stepping keeps Ipopt's default: its plans' tracked figures
+  # moved with the optimum a changed solve reached. mu_oracle and alpha_for_y can be set here too
+  # (loqo with full cut the drive family's median to 164 iterations but broke the warm start).
+  drive: {limited_memory_aug_solver: extended}
+  step: {}

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <vector>
 
 #include "walkex/model/detail/yaml_read.hpp"
 #include "walkex/model/load.hpp"
@@ -57,8 +58,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   const YAML::Node ip = yaml::requireMap(root, "ipopt", src, "ipopt");
   yaml::onlyKeys(ip, src, "ipopt",
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
-                  "acceptable_obj_change_tol", "mu_strategy", "linear_solver", "hessian", "limited_memory_aug_solver",
-                  "print_level"});
+                  "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
+                  "limited_memory_aug_solver", "print_level", "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -66,35 +67,38 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.ipopt.acceptable_constraint_tolerance =
       yaml::readNumberIn(ip["acceptable_constr_viol_tol"], src, "ipopt.acceptable_constr_viol_tol", 1e-14, 1.0);
   c.ipopt.acceptable_iterations = static_cast<int>(yaml::readNumberIn(ip["acceptable_iter"], src, "ipopt.acceptable_iter", 0, 1e6));
-  const auto word = [&](const char* key, std::initializer_list<const char*> allowed) {
-    const YAML::Node n = ip[key];
-    const std::string el = std::string("ipopt.") + key;
-    if (!n || !n.IsScalar()) model::throwModelError(src, yaml::lineOf(n ? n : ip), el, "expected a word");
+  // A word from a fixed list, at key in map m (element names it in errors).
+  const auto wordIn = [&](const YAML::Node& m, const std::string& element, const char* key, const std::vector<const char*>& allowed) {
+    const YAML::Node n = m[key];
+    const std::string el = element + "." + key;
+    if (!n || !n.IsScalar()) model::throwModelError(src, yaml::lineOf(n ? n : m), el, "expected a word");
     for (const char* a : allowed)
       if (n.Scalar() == a) return n.Scalar();
     std::string list;
     for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
     model::throwModelError(src, yaml::lineOf(n), el, "expected one of " + list + ", got '" + n.Scalar() + "'");
   };
+  const auto word = [&](const char* key, const std::vector<const char*>& allowed) { return wordIn(ip, "ipopt", key, allowed); };
+  const std::vector<const char*> kAug{"sherman-morrison", "extended"}, kOracle{"quality-function", "loqo", "probing"},
+      kAlphaY{"primal", "full", "min-dual-infeas", "bound-mult", "min", "max", "safer-min-dual-infeas"};
   c.ipopt.acceptable_objective_change =
       yaml::readNumberIn(ip["acceptable_obj_change_tol"], src, "ipopt.acceptable_obj_change_tol", 1e-14, 1e20);
   if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   c.ipopt.linear_solver = word("linear_solver", {"mumps"});
   if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
-  if (ip["limited_memory_aug_solver"]) {
-    const YAML::Node m = yaml::requireMap(ip, "limited_memory_aug_solver", src, "ipopt.limited_memory_aug_solver");
-    yaml::onlyKeys(m, src, "ipopt.limited_memory_aug_solver", {"drive", "step"});
-    const auto solver = [&](const char* key) {
-      const YAML::Node n = m[key];
-      const std::string el = std::string("ipopt.limited_memory_aug_solver.") + key;
-      if (!n || !n.IsScalar()) model::throwModelError(src, yaml::lineOf(n ? n : m), el, "expected sherman-morrison or extended");
-      if (n.Scalar() != "sherman-morrison" && n.Scalar() != "extended")
-        model::throwModelError(src, yaml::lineOf(n), el, "expected sherman-morrison or extended, got '" + n.Scalar() + "'");
-      return n.Scalar();
-    };
-    c.ipopt.limited_memory_aug_solver = solver("drive");
-    c.step_limited_memory_aug_solver = solver("step");
+  if (ip["limited_memory_aug_solver"]) c.ipopt.limited_memory_aug_solver = word("limited_memory_aug_solver", kAug);
+  if (ip["mu_oracle"]) c.ipopt.mu_oracle = word("mu_oracle", kOracle);
+  if (ip["alpha_for_y"]) c.ipopt.alpha_for_y = word("alpha_for_y", kAlphaY);
+  for (const char* maneuver : {"drive", "step"}) {
+    if (!ip[maneuver]) continue;
+    const std::string el = std::string("ipopt.") + maneuver;
+    const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
+    yaml::onlyKeys(m, src, el, {"limited_memory_aug_solver", "mu_oracle", "alpha_for_y"});
+    PlannerConfig::AlgorithmChoices& a = std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt;
+    if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
+    if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
+    if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
   }
   return c;
 }

@@ -138,6 +138,8 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   app->Options()->SetIntegerValue("acceptable_iter", o.acceptable_iterations);
   app->Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
   app->Options()->SetStringValue("mu_strategy", o.mu_strategy);
+  app->Options()->SetStringValue("mu_oracle", o.mu_oracle);
+  app->Options()->SetStringValue("alpha_for_y", o.alpha_for_y);
   app->Options()->SetStringValue("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);

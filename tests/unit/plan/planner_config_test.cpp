@@ -41,9 +41,13 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(c.points_per_interval, 3);
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "limited-memory");
-  EXPECT_EQ(c.ipopt.limited_memory_aug_solver, "extended");
-  EXPECT_EQ(c.ipoptFor(false).limited_memory_aug_solver, "extended");
-  EXPECT_EQ(c.ipoptFor(true).limited_memory_aug_solver, "sherman-morrison");
+  const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
+  EXPECT_EQ(drive.limited_memory_aug_solver, "extended");
+  EXPECT_EQ(drive.mu_oracle, "quality-function");
+  EXPECT_EQ(step.limited_memory_aug_solver, "sherman-morrison");  // Ipopt's defaults
+  EXPECT_EQ(step.mu_oracle, "quality-function");
+  EXPECT_EQ(step.alpha_for_y, "primal");
+  EXPECT_EQ(drive.tolerance, step.tolerance);  // the rest is shared
   EXPECT_TRUE(c.self_collision_constraint);
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
 }
@@ -62,11 +66,14 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
               HasSubstr("p.yaml:20: limits.min_base_height_m: expected a number in"));
-  EXPECT_THAT(errorOf(replaced("step: sherman-morrison", "step: woodbury")),
-              HasSubstr("p.yaml:46: ipopt.limited_memory_aug_solver.step: expected sherman-morrison or extended, got 'woodbury'"));
-  EXPECT_THAT(errorOf(replaced("{drive: extended, ", "{")), HasSubstr("p.yaml:46: ipopt.limited_memory_aug_solver.drive: expected"));
-  EXPECT_THAT(errorOf(replaced("{drive: extended, ", "{driving: extended, ")),
-              HasSubstr("ipopt.limited_memory_aug_solver.driving: unknown key"));
+  EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}")),
+              HasSubstr("p.yaml:49: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+  EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}")),
+              HasSubstr("p.yaml:49: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {alpha_for_y: most}")),
+              HasSubstr("p.yaml:50: ipopt.step.alpha_for_y: expected one of primal, full,"));
+  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:50: ipopt.step.tol: unknown key"));
+  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
 }
 
 }  // namespace

@@ -219,15 +219,16 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
 }
 
 TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
-  // ipopt.limited_memory_aug_solver: the L-BFGS term inside one KKT matrix ("extended", the
-  // drive's) or as a Sherman–Morrison correction (Ipopt's default): the same Newton step computed
-  // two ways, so the same optimum; the iterates differ by round-off, and so do the counts.
-  PlannerConfig sm = fx().config;
-  ASSERT_EQ(sm.ipopt.limited_memory_aug_solver, "extended");
-  sm.ipopt.limited_memory_aug_solver = "sherman-morrison";
+  // ipopt.drive.limited_memory_aug_solver: the L-BFGS term inside one KKT matrix ("extended", the
+  // drive's) or as a Sherman–Morrison correction (Ipopt's default): the same step computed two
+  // ways, so the same optimum; the iterates differ by round-off, and so do the counts.
+  PlannerConfig ext = fx().config;
+  ASSERT_EQ(ext.ipoptFor(false).limited_memory_aug_solver, "extended");
+  PlannerConfig sm = ext;
+  sm.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
-  const Plan a = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
+  const Plan a = Planner(fx().model, fx().terrain.map, ext).drive(q0, goal);
   const Plan b = Planner(fx().model, fx().terrain.map, sm).drive(q0, goal);
   ASSERT_TRUE(a.report.success && b.report.success) << a.report.status << ", " << b.report.status;
   RecordProperty("extended_iterations", std::to_string(a.report.iterations));

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,13 +42,19 @@ struct PlannerConfig {
   double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
          w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0, w_base_attitude = 100.0;
   nlp::IpoptOptions ipopt;
-  /// ipopt.limited_memory_aug_solver per maneuver (ipopt.limited_memory_aug_solver is the drive's):
-  /// the stepping plans' tracked figures moved with the optimum the other path reached, so the
-  /// step problem keeps its own (docs/plan.md).
-  std::string step_limited_memory_aug_solver = "sherman-morrison";
+  /// ipopt.drive / ipopt.step: the algorithm's choices per maneuver, over the shared ones. The
+  /// stepping plans' tracked figures moved with the optimum a changed solve reached, so the step
+  /// problem keeps Ipopt's defaults where the drive has faster ones (docs/plan.md).
+  struct AlgorithmChoices {
+    std::optional<std::string> limited_memory_aug_solver, mu_oracle, alpha_for_y;
+  };
+  AlgorithmChoices drive_ipopt, step_ipopt;
   nlp::IpoptOptions ipoptFor(bool stepping) const {
     nlp::IpoptOptions o = ipopt;
-    if (stepping) o.limited_memory_aug_solver = step_limited_memory_aug_solver;
+    const AlgorithmChoices& a = stepping ? step_ipopt : drive_ipopt;
+    if (a.limited_memory_aug_solver) o.limited_memory_aug_solver = *a.limited_memory_aug_solver;
+    if (a.mu_oracle) o.mu_oracle = *a.mu_oracle;
+    if (a.alpha_for_y) o.alpha_for_y = *a.alpha_for_y;
     return o;
   }
 };

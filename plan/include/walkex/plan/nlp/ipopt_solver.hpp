@@ -17,6 +17,8 @@ struct IpoptOptions {
   int acceptable_iterations = 15;
   double acceptable_objective_change = 1e20;  ///< relative change per iteration that counts as settled
   std::string mu_strategy = "adaptive";
+  std::string mu_oracle = "quality-function";  ///< adaptive μ: how the next μ is chosen (Ipopt's default)
+  std::string alpha_for_y = "primal";          ///< the constraint multipliers' step size (Ipopt's default)
   std::string linear_solver = "mumps";
   int print_level = 0;
   /// "limited-memory" (L-BFGS); "cost" — the costs' exact Hessian with the constraints'
