@@ -87,18 +87,20 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   c.ipopt.linear_solver = word("linear_solver", {"mumps"});
   if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
-  if (ip["limited_memory_aug_solver"]) c.ipopt.limited_memory_aug_solver = word("limited_memory_aug_solver", kAug);
-  if (ip["mu_oracle"]) c.ipopt.mu_oracle = word("mu_oracle", kOracle);
-  if (ip["alpha_for_y"]) c.ipopt.alpha_for_y = word("alpha_for_y", kAlphaY);
+  const auto choices = [&](const YAML::Node& m, const std::string& el) {
+    PlannerConfig::AlgorithmChoices a;
+    if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
+    if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
+    if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
+    return a;
+  };
+  choices(ip, "ipopt").applyTo(c.ipopt);  // shared by both maneuvers
   for (const char* maneuver : {"drive", "step"}) {
     if (!ip[maneuver]) continue;
     const std::string el = std::string("ipopt.") + maneuver;
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
     yaml::onlyKeys(m, src, el, {"limited_memory_aug_solver", "mu_oracle", "alpha_for_y"});
-    PlannerConfig::AlgorithmChoices& a = std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt;
-    if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
-    if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
-    if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
+    (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;
 }

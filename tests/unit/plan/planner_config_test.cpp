@@ -52,6 +52,16 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
 }
 
+TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnlessOneSetsItsOwn) {
+  const PlannerConfig c = parsePlannerConfig(
+      replaced("  drive: {limited_memory_aug_solver: extended}", "  mu_oracle: probing\n  drive: {limited_memory_aug_solver: extended, mu_oracle: loqo}"),
+      "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).mu_oracle, "probing");
+  EXPECT_EQ(c.ipoptFor(false).mu_oracle, "loqo");
+  EXPECT_EQ(c.ipoptFor(false).limited_memory_aug_solver, "extended");
+  EXPECT_EQ(c.ipoptFor(true).limited_memory_aug_solver, "sherman-morrison");
+}
+
 TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOf(replaced("points_per_interval: 3", "points_per_interval: 2.5")),
               HasSubstr("transcription.points_per_interval: expected a whole number"));

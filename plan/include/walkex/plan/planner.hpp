@@ -47,14 +47,16 @@ struct PlannerConfig {
   /// problem keeps Ipopt's defaults where the drive has faster ones (docs/plan.md).
   struct AlgorithmChoices {
     std::optional<std::string> limited_memory_aug_solver, mu_oracle, alpha_for_y;
+    void applyTo(nlp::IpoptOptions& o) const {
+      if (limited_memory_aug_solver) o.limited_memory_aug_solver = *limited_memory_aug_solver;
+      if (mu_oracle) o.mu_oracle = *mu_oracle;
+      if (alpha_for_y) o.alpha_for_y = *alpha_for_y;
+    }
   };
   AlgorithmChoices drive_ipopt, step_ipopt;
   nlp::IpoptOptions ipoptFor(bool stepping) const {
     nlp::IpoptOptions o = ipopt;
-    const AlgorithmChoices& a = stepping ? step_ipopt : drive_ipopt;
-    if (a.limited_memory_aug_solver) o.limited_memory_aug_solver = *a.limited_memory_aug_solver;
-    if (a.mu_oracle) o.mu_oracle = *a.mu_oracle;
-    if (a.alpha_for_y) o.alpha_for_y = *a.alpha_for_y;
+    (stepping ? step_ipopt : drive_ipopt).applyTo(o);
     return o;
   }
 };
