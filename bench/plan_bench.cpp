@@ -1,5 +1,7 @@
 // The planner's solve on one core from a standing start on flat ground: the crab drive (3 m
-// forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports Ipopt's iterations and the time per iteration as counters.
+// forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports as counters Ipopt's iterations,
+// the time per iteration, and the share of it in our own evaluations (costs, constraints and their
+// derivatives; the rest is Ipopt and MUMPS).
 #include <algorithm>
 #include <vector>
 
@@ -30,15 +32,17 @@ struct Setup {
 template <class Solve>
 void timePlans(benchmark::State& state, Solve solve) {
   int iterations = 0;
-  double seconds = 0.0;
+  double seconds = 0.0, evaluation = 0.0;
   for (auto _ : state) {
     const plan::Plan p = solve();
     if (!p.report.success) state.SkipWithError(p.report.status.c_str());
     iterations = p.report.iterations;
     seconds = p.report.solve_time_s;
+    evaluation = p.report.evaluation_time_s;
   }
   state.counters["ipopt_iterations"] = iterations;
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
+  state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and MUMPS
 }
 
 void BM_PlanDriveCrab(benchmark::State& state) {
@@ -63,9 +67,11 @@ BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
 void BM_PlanDriveFamily(benchmark::State& state) {
   const Setup s;
   std::vector<double> iterations, seconds;
+  double evaluation = 0.0;
   for (auto _ : state) {
     iterations.clear();
     seconds.clear();
+    evaluation = 0.0;
     for (double df : {-0.25, 0.0, 0.25})
       for (double dl : {-0.25, 0.0, 0.25}) {
         const plan::DriveGoal goal{s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0};
@@ -73,6 +79,7 @@ void BM_PlanDriveFamily(benchmark::State& state) {
         if (!p.report.success) state.SkipWithError(p.report.status.c_str());
         iterations.push_back(p.report.iterations);
         seconds.push_back(p.report.solve_time_s);
+        evaluation += p.report.evaluation_time_s;
       }
   }
   const auto median = [](std::vector<double> v) {
@@ -86,6 +93,7 @@ void BM_PlanDriveFamily(benchmark::State& state) {
   double it = 0.0, sec = 0.0;
   for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
   state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
+  state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;
 }
 BENCHMARK(BM_PlanDriveFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
 

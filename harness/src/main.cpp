@@ -252,10 +252,12 @@ int main(int argc, char** argv) {
     if (*plan) {
       const nlohmann::json j = walkex::harness::runPlanCommand(plan_cmd);
       const auto& sc = j["self_collision"];
-      std::printf("%s: %s in %.3f s, %d iterations (%.2f ms each), max constraint violation %.2e, final cost %.4g\n"
+      const double solve_s = j["solve_time_s"].get<double>();
+      std::printf("%s: %s in %.3f s, %d iterations (%.2f ms each; %.0f %% in the problem's evaluations), max constraint violation %.2e, final cost %.4g\n"
                   "  arm closest to the body and front legs: %.3f m (%s – %s at %.2f s; at least %.2f m)\n  → %s/\n",
-                  plan_cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), j["solve_time_s"].get<double>(),
+                  plan_cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), solve_s,
                   j["iterations"].get<int>(), j["time_per_iteration_ms"].get<double>(),
+                  solve_s > 0.0 ? 100.0 * j["evaluation_time_s"].get<double>() / solve_s : 0.0,
                   j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), sc["closest_m"].get<double>(),
                   sc["links"][0].get<std::string>().c_str(), sc["links"][1].get<std::string>().c_str(), sc["at_s"].get<double>(),
                   sc["min_distance_m"].get<double>(), plan_cmd.out_dir.c_str());

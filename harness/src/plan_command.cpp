@@ -49,6 +49,7 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   j["solve_time_s"] = r.solve_time_s;
   j["iterations"] = r.iterations;
   j["time_per_iteration_ms"] = r.iterations > 0 ? 1e3 * r.solve_time_s / r.iterations : 0.0;
+  j["evaluation_time_s"] = r.evaluation_time_s;  // of solve_time_s, in our costs and constraints; the rest is Ipopt and MUMPS
   j["max_constraint_violation"] = r.max_constraint_violation;
   j["final_cost"] = r.final_cost;
   nlohmann::json costs;

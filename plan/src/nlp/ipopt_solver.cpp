@@ -16,11 +16,25 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+/// Adds the scope's wall time to a total.
+class Timed {
+ public:
+  explicit Timed(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
+  ~Timed() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 class Adapter : public Ipopt::TNLP {
  public:
   Adapter(Problem& p, bool hessian, bool with_constraints) : p_(p), hessian_(hessian) { p_.setHessianWithConstraints(with_constraints); }
   Eigen::VectorXd x_final;
   double cost_final = 0.0;
+  double evaluation_s = 0.0;  ///< in the problem's callbacks: costs, constraints, derivatives
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.variableCount();
@@ -40,18 +54,22 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
+    const Timed t(evaluation_s);
     f = p_.cost(x);
     return std::isfinite(f);
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    const Timed t(evaluation_s);
     p_.costGradient(x, Eigen::Map<Eigen::VectorXd>(g, n));
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    const Timed t(evaluation_s);
     p_.constraintValues(x, Eigen::Map<Eigen::VectorXd>(g, m));
     return true;
   }
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
+    const Timed t(evaluation_s);
     if (values == nullptr) {
       p_.jacobianStructure(rows, cols);
     } else {
@@ -62,6 +80,7 @@ class Adapter : public Ipopt::TNLP {
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows, Index* cols,
               Number* values) override {
     if (!hessian_) return false;
+    const Timed t(evaluation_s);
     if (values == nullptr) {
       p_.hessianStructure(rows, cols);
     } else {
@@ -165,6 +184,7 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
   SolveReport r;
   r.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.evaluation_time_s = nlp->evaluation_s;
   r.status = statusName(status);
   r.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();

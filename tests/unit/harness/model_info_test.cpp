@@ -214,8 +214,9 @@ TEST(PlanCli, WritesPlanJsonAndACsvTheControllerCanLoad) {
   EXPECT_THAT(r.out, HasSubstr("iterations"));
   std::ifstream in(dir / "plan.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"solve_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
+  for (const char* key : {"solve_time_s", "evaluation_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
     EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_THAT(r.out, HasSubstr("% in the problem's evaluations"));
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
   // The plan's own self-collision check (FCL on the URDF's shapes): clear, and said so.
   EXPECT_TRUE(j["self_collision"]["clear"].get<bool>());

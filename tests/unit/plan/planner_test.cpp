@@ -94,7 +94,10 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   const Plan plan = planner.drive(q0, goal);
   ASSERT_TRUE(plan.report.success) << plan.report.status << " after " << plan.report.iterations << " iterations, violation " << plan.report.max_constraint_violation;
   EXPECT_LT(plan.report.max_constraint_violation, 1e-5);
+  EXPECT_GT(plan.report.evaluation_time_s, 0.0);  // part of the solve, not all of it
+  EXPECT_LT(plan.report.evaluation_time_s, plan.report.solve_time_s);
   RecordProperty("solve_time_s", std::to_string(plan.report.solve_time_s));
+  RecordProperty("evaluation_time_s", std::to_string(plan.report.evaluation_time_s));
   RecordProperty("iterations", std::to_string(plan.report.iterations));
 
   const model::Model& m = fx().model;

@@ -44,6 +44,9 @@ struct SolveReport {
   bool success = false;
   int iterations = 0;
   double solve_time_s = 0.0;
+  /// Of it, in the problem's own evaluations (costs, constraints, their derivatives); the rest is
+  /// Ipopt and its linear solver.
+  double evaluation_time_s = 0.0;
   double final_cost = 0.0, max_constraint_violation = 0.0;
   int derivative_errors = -1;     ///< with derivative_test: entries beyond the tolerance
   std::string derivative_report;  ///< with derivative_test: Ipopt's lines naming them
