@@ -151,7 +151,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   // signal (a drive at a set speed, posture sines at a set frequency) and keeps its own time.
   control::PaceConfig pace = config.pace;
   if (!planned) pace.enabled = false;
-  control::ReferenceClock clock(reference, pace, twin.time());
+  control::ReferenceClock clock(reference, pace, twin.time(), &model);
   int link_ticks[3] = {0, 0, 0};  // normal, degraded, safe stop (over a bus)
   double last_tick = 0.0, last_sent_before_cut = -1.0;
   for (int k = 0; k < ticks; ++k) {
@@ -185,7 +185,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
       }
     }
     const interface::EstimatedState& est = *est_ptr;
-    clock.pace(est.position, est.linear_velocity, t, period, ref);
+    clock.pace(est.position, est.linear_velocity, m.joint_position, m.joint_velocity, t, period, ref);
     controller->tick(m, est, ref, t, command);
     robot->write(command);
     if (over_bus) link_ticks[static_cast<int>(bus_interface->link())]++;

@@ -1,12 +1,24 @@
 #include "walkex/control/reference/reference_clock.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <stdexcept>
 
 namespace walkex::control {
 
-ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0)
+ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0, const model::Model* model)
     : reference_(reference), c_(config), tau_(t0) {
+  if (c_.enabled && c_.limb_lever_m > 0.0) {
+    if (!model) throw std::invalid_argument("ReferenceClock: limb_lever_m needs the model");
+    const auto& joints = model->joints();
+    for (int l = 0; l < interface::kLegs; ++l) {
+      const std::string prefix = std::string(interface::kLegNames[l]) + "_";
+      for (int j = 0; j < static_cast<int>(joints.size()); ++j)
+        if (joints[j].name.rfind(prefix, 0) == 0 && !joints[j].continuous)  // the wheels have no encoder
+          limbs_[l].push_back({j, joints[j].q_index, joints[j].u_index});
+    }
+  }
   if (c_.enabled && !(c_.min_pace > 0.0 && c_.min_pace <= 1.0))
     throw std::invalid_argument("ReferenceClock: min_pace must be in (0, 1]");
   if (c_.enabled && !(c_.error_span_m > 0.0)) throw std::invalid_argument("ReferenceClock: error_span_m must be positive");
@@ -19,7 +31,8 @@ double ReferenceClock::paceFor(double error) const {
   return 1.0 - (1.0 - c_.min_pace) * x * x * (3.0 - 2.0 * x);
 }
 
-void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity, double now, double dt,
+void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity,
+                          const Eigen::VectorXd& joint_position, const Eigen::VectorXd& joint_velocity, double now, double dt,
                           interface::ReferencePoint& ref) {
   double s = 1.0;
   if (c_.enabled) {
@@ -27,10 +40,25 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vec
     // across it (a leg's compliance as a wheel lifts) is not cured by waiting.
     const Eigen::Vector2d v = ref.u.head<2>(), e = ref.q.head<2>() - base_position.head<2>();
     const double scale = std::max(v.norm(), c_.direction_speed_mps);
-    const double behind = e.dot(v) / scale;
+    double behind = e.dot(v) / scale;
     // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move
     // along the plan at all is held by something else, and a waiting plan would wait forever.
-    const double progress = base_velocity.head<2>().dot(v) / scale;
+    double progress = base_velocity.head<2>().dot(v) / scale;
+    for (int l = 0; l < interface::kLegs; ++l) {
+      if (ref.stance[l]) continue;
+      for (const LimbJoint& j : limbs_[l]) {
+        const double q = joint_position[j.joint], qd = joint_velocity[j.joint];
+        if (!std::isfinite(q) || !std::isfinite(qd)) continue;
+        const double u_ref = ref.u[j.u_index];
+        const double to_m = c_.limb_lever_m / std::max(std::abs(u_ref), c_.direction_speed_mps / c_.limb_lever_m);
+        const double lag = (ref.q[j.q_index] - q) * u_ref * to_m;
+        if (lag > behind) behind = lag, progress = qd * u_ref * to_m;
+      }
+    }
+    // Waiting for limbs, a new contact phase is a new limb to wait for: what held the last one
+    // need not hold this one.
+    if (c_.limb_lever_m > 0.0 && ref.stance != last_stance_) gave_up_ = false, stalled_s_ = 0.0;
+    last_stance_ = ref.stance;
     stalled_s_ = (pace_ < 1.0 && progress < c_.stall_speed_mps) ? stalled_s_ + dt : 0.0;
     if (stalled_s_ > c_.patience_s) gave_up_ = true;
     if (behind < c_.error_start_m) gave_up_ = false;

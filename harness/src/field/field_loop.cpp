@@ -26,7 +26,7 @@ FieldLoop::FieldLoop(const model::Model& model, can::CanInterface& bus, control:
                      control::Controller& controller, const interface::Reference& reference, SpscRing<FieldRow>& log,
                      FieldLoopOptions options)
     : model_(model), bus_(bus), estimator_(estimator), controller_(controller), reference_(reference), ring_(log),
-      o_(options), clock_(reference, options.pace, reference.startTime()), m_(model), command_(model), ref_(model) {
+      o_(options), clock_(reference, options.pace, reference.startTime(), &model), m_(model), command_(model), ref_(model) {
   if (static_cast<int>(columns(model).size()) > FieldRow::kMaxColumns) throw std::logic_error("FieldRow: too many columns");
 }
 
@@ -57,7 +57,7 @@ StopReason FieldLoop::tick(double t, double now, double late_s, bool stop_signal
   if (!est_ok) {
     stop = StopReason::kEstimatorFailure;  // no controller tick on a state that is not there
   } else {
-    clock_.pace(est.position, est.linear_velocity, t, o_.period_s, ref_);
+    clock_.pace(est.position, est.linear_velocity, m_.joint_position, m_.joint_velocity, t, o_.period_s, ref_);
     controller_.tick(m_, est, ref_, t, command_);
     controller_us_ = controller_.timing().total_us;
   }

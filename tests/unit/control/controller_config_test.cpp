@@ -62,6 +62,11 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
               HasSubstr("reference_pace.enabled: expected true or false, got 'sometimes'"));
   EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("reference_pace.min_pace: expected a number in"));
   EXPECT_THAT(errorOf(replaced(t, "patience_s:", "patience:")), HasSubstr("reference_pace.patience: unknown key"));
+  // The swinging legs' lever: optional (0, only the base is waited for), read where given.
+  EXPECT_DOUBLE_EQ(c.pace.limb_lever_m, 0.0);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  patience_s: 2.0", "  patience_s: 2.0\n  limb_lever_m: 1.5"), "c.yaml").pace.limb_lever_m, 1.5);
+  EXPECT_THAT(errorOf(replaced(t, "  patience_s: 2.0", "  patience_s: 2.0\n  limb_lever_m: -1")),
+              HasSubstr("reference_pace.limb_lever_m: expected a number in"));
   // The line of the bad field, in the file as it is.
   const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find("  min_pace:")), '\n');
   EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("c.yaml:" + std::to_string(line)));

@@ -7,6 +7,7 @@
 
 #include "walkex/control/reference/reference_clock.hpp"
 #include "walkex/control/wheel_speed_controller.hpp"
+#include "walkex/model/load.hpp"
 
 namespace walkex::control {
 namespace {
@@ -49,7 +50,7 @@ interface::ReferencePoint tick(ReferenceClock& clock, const Eigen::Vector3d& off
                                double now = 0.0) {
   interface::ReferencePoint p;
   clock.sample(p);
-  clock.pace(p.q.head<3>() + offset, velocity, now, kDt, p);
+  clock.pace(p.q.head<3>() + offset, velocity, {}, {}, now, kDt, p);
   return p;
 }
 
@@ -59,7 +60,7 @@ TEST(ReferenceClock, DisabledItIsThePlansOwnClock) {
   interface::ReferencePoint p;
   for (int k = 0; k < 300; ++k) {
     clock.sample(p);
-    clock.pace(Eigen::Vector3d(-1.0, 0, 0), Eigen::Vector3d::Zero(), 100.0 + k * kDt, kDt, p);  // far behind: no matter
+    clock.pace(Eigen::Vector3d(-1.0, 0, 0), Eigen::Vector3d::Zero(), {}, {}, 100.0 + k * kDt, kDt, p);  // far behind: no matter
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
     EXPECT_DOUBLE_EQ(p.u[0], kSpeed);
     EXPECT_NEAR(p.plan_t, k * kDt, 1e-9);
@@ -78,7 +79,7 @@ TEST(ReferenceClock, ABaseBehindSlowsThePlanAndEveryRateWithIt) {
     r.sample(clock.time(), plain);
     // The base 5 cm behind the plan (beyond e0 + span), crawling after it at 3 cm/s.
     const Eigen::Vector3d base(p.q[0] - 0.05, 0, 0), velocity(0.03, 0, 0);
-    clock.pace(base, velocity, k * kDt, kDt, p);
+    clock.pace(base, velocity, {}, {}, k * kDt, kDt, p);
     const double s = p.pace;
     EXPECT_LE(std::abs(s - previous), 2.0 * kDt + 1e-12);  // rate-limited
     previous = s;
@@ -145,6 +146,66 @@ TEST(ReferenceClock, FinishesAtTheReferencesEndAndRejectsAClockThatCouldStop) {
   PaceConfig c = enabled();
   c.min_pace = 0.0;
   EXPECT_THROW(ReferenceClock(r, c, 0.0), std::invalid_argument);
+}
+
+// The machine standing still for 10 s but for RH_HAA, turning at 0.2 rad/s while RH swings (2–8 s).
+struct SwingPlan {
+  model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  int joint = model.jointId("RH_HAA");
+  interface::Reference reference = make();
+  interface::Reference make() const {
+    const model::Joint& j = model.joint(joint);
+    std::vector<interface::ReferencePoint> points;
+    for (int k = 0; k <= 1000; ++k) {
+      const double t = k * kDt;
+      interface::ReferencePoint p(model);
+      p.q = model.nominalConfiguration();
+      p.u = Eigen::VectorXd::Zero(model.nu());
+      p.stance[3] = !(t > 2.0 && t < 8.0);
+      p.q[j.q_index] = 0.2 * std::clamp(t - 2.0, 0.0, 6.0);
+      p.u[j.u_index] = p.stance[3] ? 0.0 : 0.2;
+      points.push_back(p);
+    }
+    return interface::Reference(0.0, kDt, std::move(points));
+  }
+  /// The measured joints: RH_HAA `behind` the clock's point, moving at `rate`; the rest unknown.
+  interface::ReferencePoint tick(ReferenceClock& clock, double behind, double rate) const {
+    interface::ReferencePoint p(model);
+    clock.sample(p);
+    Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nJoints(), std::nan("")), qd = q;
+    q[joint] = p.q[model.joint(joint).q_index] - behind;
+    qd[joint] = rate;
+    clock.pace(p.q.head<3>(), Eigen::Vector3d::Zero(), q, qd, 0.0, kDt, p);
+    return p;
+  }
+};
+
+TEST(ReferenceClock, WithALeverASwingingLegsJointBehindItsPlanSlowsTheClock) {
+  const SwingPlan plan;
+  PaceConfig c = enabled();
+  c.limb_lever_m = 1.0;
+  ReferenceClock clock(plan.reference, c, 0.0, &plan.model);
+  interface::ReferencePoint p;
+  // In stance the leg's joints are not waited for (the base is on its plan) ...
+  for (int k = 0; k < 150; ++k) {
+    p = plan.tick(clock, 0.05, 0.0);
+    EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  }
+  while (p.stance[3]) p = plan.tick(clock, 0.0, 0.0);
+  // ... in swing 0.05 rad behind, at 1 m a lag of 5 cm: the plan waits, and the joint's rate
+  // reference is scaled with it.
+  for (int k = 0; k < 100; ++k) p = plan.tick(clock, 0.05, 0.1);
+  EXPECT_NEAR(p.pace, c.min_pace, 1e-9);
+  EXPECT_NEAR(p.u[plan.model.joint(plan.joint).u_index], 0.2 * c.min_pace, 1e-12);
+  // Without the lever only the base counts.
+  c.limb_lever_m = 0.0;
+  ReferenceClock base_only(plan.reference, c, 0.0, &plan.model);
+  for (int k = 0; k < 400; ++k) {
+    p = plan.tick(base_only, 0.05, 0.1);
+    EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  }
+  c.limb_lever_m = 1.0;
+  EXPECT_THROW(ReferenceClock(plan.reference, c, 0.0), std::invalid_argument);  // it needs the model's legs
 }
 
 TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand) {

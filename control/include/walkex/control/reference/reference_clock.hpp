@@ -12,11 +12,18 @@
 // held by something that waiting does not cure (a leg at its joint limit, wheels pushing against
 // each other on three legs): the clock then returns to the plan's pace until the base is back
 // within e0.
+// With limb_lever_m > 0 a swinging leg's joints are waited for too: each joint's lag along its
+// planned motion, times the lever, is a lag like the base's (the largest counts, and its progress
+// is the one the stall guard looks at). A swing that ends short of its touch-down point leaves the
+// next stance with a wheel where the plan has none (docs/plan.md).
 // The plans are quasi-static (static stability, slow rates), so a plan played
 // slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
 // carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —
 // can get it back.
 #pragma once
+
+#include <array>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -27,15 +34,18 @@ namespace walkex::control {
 
 class ReferenceClock {
  public:
-  /// The clock starts at `t0` (the run's time at its first tick).
-  ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0);
+  /// The clock starts at `t0` (the run's time at its first tick). `model` names the legs' joints
+  /// (needed when config.limb_lever_m > 0).
+  ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0, const model::Model* model = nullptr);
 
   /// The point at the clock's time, unscaled (what the estimator needs before the state is known).
   void sample(interface::ReferencePoint& out) const;
   /// From the estimated base position and velocity (I): the pace, `ref` (sampled by `sample`)
   /// scaled by it and stamped with the controller's time `now`; then the clock advances by pace·dt.
-  void pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity, double now, double dt,
-            interface::ReferencePoint& ref);
+  /// `joint_position`, `joint_velocity`: measured, indexed like Model::joints() (NaN without an
+  /// encoder); read only for swinging legs when limb_lever_m > 0, and may then be empty otherwise.
+  void pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity, const Eigen::VectorXd& joint_position,
+            const Eigen::VectorXd& joint_velocity, double now, double dt, interface::ReferencePoint& ref);
 
   double time() const { return tau_; }
   /// The plan's time has reached the reference's end.
@@ -43,12 +53,17 @@ class ReferenceClock {
 
  private:
   double paceFor(double error) const;
+  struct LimbJoint {
+    int joint, q_index, u_index;  ///< in Model::joints(), q, u
+  };
 
   const interface::Reference& reference_;
   PaceConfig c_;
   double tau_, pace_ = 1.0;
   double stalled_s_ = 0.0;  ///< how long the paced base has not moved along the plan
   bool gave_up_ = false;    ///< stalled too long: the plan's own pace until the base catches up
+  std::array<bool, interface::kLegs> last_stance_{true, true, true, true};
+  std::array<std::vector<LimbJoint>, interface::kLegs> limbs_;  ///< per leg its joints with encoders
 };
 
 }  // namespace walkex::control
