@@ -16,7 +16,7 @@ ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig
       const std::string prefix = std::string(interface::kLegNames[l]) + "_";
       for (int j = 0; j < static_cast<int>(joints.size()); ++j)
         if (joints[j].name.rfind(prefix, 0) == 0 && !joints[j].continuous)  // the wheels have no encoder
-          limbs_[l].push_back({j, joints[j].q_index, joints[j].u_index});
+          limbs_[l].push_back({j, joints[j].q_index, joints[j].u_index, 0.0});
     }
   }
   if (c_.enabled && !(c_.min_pace > 0.0 && c_.min_pace <= 1.0))
@@ -44,11 +44,13 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vec
     // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move
     // along the plan at all is held by something else, and a waiting plan would wait forever.
     double progress = base_velocity.head<2>().dot(v) / scale;
+    const double a = dt / (dt + kLimbRateFilterS);
     for (int l = 0; l < interface::kLegs; ++l) {
-      if (ref.stance[l]) continue;
-      for (const LimbJoint& j : limbs_[l]) {
-        const double q = joint_position[j.joint], qd = joint_velocity[j.joint];
-        if (!std::isfinite(q) || !std::isfinite(qd)) continue;
+      for (LimbJoint& j : limbs_[l]) {
+        const double q = joint_position[j.joint];
+        if (std::isfinite(joint_velocity[j.joint])) j.rate += a * (joint_velocity[j.joint] - j.rate);
+        const double qd = j.rate;
+        if (ref.stance[l] || !std::isfinite(q)) continue;
         const double u_ref = ref.u[j.u_index];
         const double to_m = c_.limb_lever_m / std::max(std::abs(u_ref), c_.direction_speed_mps / c_.limb_lever_m);
         const double lag = (ref.q[j.q_index] - q) * u_ref * to_m;

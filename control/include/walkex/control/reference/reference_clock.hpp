@@ -55,7 +55,11 @@ class ReferenceClock {
   double paceFor(double error) const;
   struct LimbJoint {
     int joint, q_index, u_index;  ///< in Model::joints(), q, u
+    double rate = 0.0;            ///< its measured velocity, low-passed: the encoders' is noisy
   };
+  /// s: the limbs' progress is their rate over about this long, so that noise does not keep
+  /// resetting the stall guard for a joint that does not get anywhere.
+  static constexpr double kLimbRateFilterS = 0.5;
 
   const interface::Reference& reference_;
   PaceConfig c_;
