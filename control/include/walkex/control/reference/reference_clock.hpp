@@ -14,8 +14,9 @@
 // within e0.
 // With limb_lever_m > 0 a swinging leg's joints are waited for too: each joint's lag along its
 // planned motion, times the lever, is a lag like the base's (the largest counts, and its progress
-// is the one the stall guard looks at). A swing that ends short of its touch-down point leaves the
-// next stance with a wheel where the plan has none (docs/plan.md).
+// is the one the stall guard looks at, a new contact phase re-arming the guard). A swing that ends
+// short of its touch-down point leaves the next stance with a wheel where the plan has none
+// (docs/plan.md).
 // The plans are quasi-static (static stability, slow rates), so a plan played
 // slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
 // carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —
