@@ -156,13 +156,19 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", o.acceptable_constraint_tolerance);
   app->Options()->SetIntegerValue("acceptable_iter", o.acceptable_iterations);
   app->Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
-  app->Options()->SetStringValue("mu_strategy", o.mu_strategy);
-  app->Options()->SetStringValue("mu_oracle", o.mu_oracle);
-  app->Options()->SetStringValue("alpha_for_y", o.alpha_for_y);
-  app->Options()->SetStringValue("linear_solver", o.linear_solver);
+  // The algorithm's choices: a value Ipopt does not know would otherwise be dropped with a warning
+  // and the solve run on its default.
+  const auto choose = [&](const char* option, const std::string& value) {
+    if (!app->Options()->SetStringValue(option, value))
+      throw std::invalid_argument(std::string("nlp: Ipopt has no ") + option + " '" + value + "'");
+  };
+  choose("mu_strategy", o.mu_strategy);
+  choose("mu_oracle", o.mu_oracle);
+  choose("alpha_for_y", o.alpha_for_y);
+  choose("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
-  app->Options()->SetStringValue("limited_memory_aug_solver", o.limited_memory_aug_solver);
+  choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
     app->Options()->SetStringValue("derivative_test", exact ? "second-order" : "first-order");

@@ -97,6 +97,35 @@ TEST(Nlp, WarmStartFromTheSolutionNeedsFewIterations) {
   EXPECT_LT(warm.iterations, cold.iterations);
 }
 
+TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
+  for (const char* aug : {"sherman-morrison", "extended"}) {
+    Problem p = hs71();
+    IpoptOptions o;
+    o.limited_memory_aug_solver = aug;
+    o.mu_oracle = "loqo";
+    o.alpha_for_y = "full";
+    const SolveReport r = solve(p, o);
+    EXPECT_TRUE(r.success) << aug << ": " << r.status;
+    EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5) << aug;
+  }
+  Problem p = hs71();
+  IpoptOptions o;
+  o.limited_memory_aug_solver = "woodbury";
+  EXPECT_THROW(
+      {
+        try {
+          solve(p, o);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(), "nlp: Ipopt has no limited_memory_aug_solver 'woodbury'");
+          throw;
+        }
+      },
+      std::invalid_argument);
+  o = {};
+  o.mu_oracle = "fast";
+  EXPECT_THROW(solve(p, o), std::invalid_argument);
+}
+
 TEST(Nlp, DerivativeCheckerPassesTheRightJacobiansAndCatchesAWrongOne) {
   IpoptOptions o;
   o.derivative_test = true;
