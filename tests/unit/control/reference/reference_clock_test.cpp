@@ -148,33 +148,41 @@ TEST(ReferenceClock, FinishesAtTheReferencesEndAndRejectsAClockThatCouldStop) {
   EXPECT_THROW(ReferenceClock(r, c, 0.0), std::invalid_argument);
 }
 
-// The machine standing still for 10 s but for RH_HAA, turning at 0.2 rad/s while RH swings (2–8 s).
+// The machine standing still for 10 s but for two swings, back to back: RH (2–5 s), then LH
+// (5–8 s; lifting as RH lands), each turning its HAA at 0.2 rad/s.
 struct SwingPlan {
   model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  int joint = model.jointId("RH_HAA");
+  std::array<int, 2> joints{model.jointId("RH_HAA"), model.jointId("LH_HAA")};
+  int joint = joints[0];
   interface::Reference reference = make();
   interface::Reference make() const {
-    const model::Joint& j = model.joint(joint);
     std::vector<interface::ReferencePoint> points;
     for (int k = 0; k <= 1000; ++k) {
       const double t = k * kDt;
       interface::ReferencePoint p(model);
       p.q = model.nominalConfiguration();
       p.u = Eigen::VectorXd::Zero(model.nu());
-      p.stance[3] = !(t > 2.0 && t < 8.0);
-      p.q[j.q_index] = 0.2 * std::clamp(t - 2.0, 0.0, 6.0);
-      p.u[j.u_index] = p.stance[3] ? 0.0 : 0.2;
+      for (int i = 0; i < 2; ++i) {
+        const int leg = i == 0 ? 3 : 2;  // RH, LH
+        const double a = i == 0 ? 2.0 : 4.995, b = i == 0 ? 5.0 : 8.0;  // no sample with both down
+        const model::Joint& j = model.joint(joints[i]);
+        p.stance[leg] = !(t > a && t < b);
+        p.q[j.q_index] = 0.2 * std::clamp(t - a, 0.0, 3.0);
+        p.u[j.u_index] = p.stance[leg] ? 0.0 : 0.2;
+      }
       points.push_back(p);
     }
     return interface::Reference(0.0, kDt, std::move(points));
   }
-  /// The measured joints: RH_HAA `behind` the clock's point, moving at `rate`; the rest unknown.
+  /// The measured joints: both HAA `behind` the clock's point, moving at `rate`; the rest unknown.
   interface::ReferencePoint tick(ReferenceClock& clock, double behind, double rate) const {
     interface::ReferencePoint p(model);
     clock.sample(p);
     Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nJoints(), std::nan("")), qd = q;
-    q[joint] = p.q[model.joint(joint).q_index] - behind;
-    qd[joint] = rate;
+    for (int j : joints) {
+      q[j] = p.q[model.joint(j).q_index] - behind;
+      qd[j] = rate;
+    }
     clock.pace(p.q.head<3>(), Eigen::Vector3d::Zero(), q, qd, 0.0, kDt, p);
     return p;
   }
@@ -206,6 +214,32 @@ TEST(ReferenceClock, WithALeverASwingingLegsJointBehindItsPlanSlowsTheClock) {
   }
   c.limb_lever_m = 1.0;
   EXPECT_THROW(ReferenceClock(plan.reference, c, 0.0), std::invalid_argument);  // it needs the model's legs
+}
+
+TEST(ReferenceClock, WithALeverANoisyJointThatGetsNowhereIsGivenUpOnAndTheNextSwingIsWaitedFor) {
+  const SwingPlan plan;
+  PaceConfig c = enabled();
+  c.limb_lever_m = 1.0;
+  ReferenceClock clock(plan.reference, c, 0.0, &plan.model);
+  interface::ReferencePoint p = plan.tick(clock, 0.0, 0.0);
+  while (p.stance[3]) p = plan.tick(clock, 0.0, 0.0);
+  // RH's joint 0.05 rad behind, its encoder rate ±0.3 rad/s tick by tick: nowhere on average.
+  // Its progress is the low-passed rate, so the guard gives up after its patience.
+  double slowest = 1.0;
+  for (int k = 0; k < 400; ++k) {
+    p = plan.tick(clock, 0.05, k % 2 ? 0.3 : -0.3);
+    slowest = std::min(slowest, p.pace);
+  }
+  EXPECT_LT(slowest, 0.1);
+  EXPECT_DOUBLE_EQ(p.pace, 1.0);
+  ASSERT_FALSE(p.stance[3]);  // still RH's swing
+  // LH lifts as RH lands, its joint behind too, so the lag never falls below e0: only the new
+  // contact phase makes the clock wait for a limb again.
+  for (p = plan.tick(clock, 0.05, 0.1); !p.stance[3]; p = plan.tick(clock, 0.05, 0.1))
+    ASSERT_DOUBLE_EQ(p.pace, 1.0);  // given up: RH's swing at the plan's pace
+  ASSERT_FALSE(p.stance[2]);
+  for (int k = 0; k < 100; ++k) p = plan.tick(clock, 0.05, 0.1);
+  EXPECT_LT(p.pace, 0.1);
 }
 
 TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand) {

@@ -65,8 +65,8 @@ class ReferenceClock {
   const interface::Reference& reference_;
   PaceConfig c_;
   double tau_, pace_ = 1.0;
-  double stalled_s_ = 0.0;  ///< how long the paced base has not moved along the plan
-  bool gave_up_ = false;    ///< stalled too long: the plan's own pace until the base catches up
+  double stalled_s_ = 0.0;  ///< how long what is waited for (the base, or a limb) has not moved along the plan
+  bool gave_up_ = false;    ///< stalled too long: the plan's own pace until it catches up (or, with limbs, a new contact phase)
   std::array<bool, interface::kLegs> last_stance_{true, true, true, true};
   std::array<std::vector<LimbJoint>, interface::kLegs> limbs_;  ///< per leg its joints with encoders
 };
