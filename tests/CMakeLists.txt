@@ -17,6 +17,7 @@ add_executable(walkex_tests
   unit/control/estimation/two_state_filter_test.cpp
   unit/control/estimation/tsif_estimator_test.cpp
   unit/control/wbc/wbc_test.cpp
+  unit/control/actuation/flow_compensation_test.cpp
   integration/wbc_scenarios_test.cpp
   unit/harness/field_parts_test.cpp
   unit/harness/model_info_test.cpp

@@ -19,8 +19,10 @@ priorities:
 base:
   roll_pitch: {omega: 4.0, zeta: 1.0, integral: 2.0}
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
-  xy: {omega: 1.5, zeta: 1.0}
-  yaw: {omega: 1.5, zeta: 1.0}
+  # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is
+  # what is left behind in the clay; the mud step turn 5.8 → 4.7 cm (docs/wbc.md).
+  xy: {omega: 2.0, zeta: 1.0}
+  yaw: {omega: 2.0, zeta: 1.0}
 wheels:
   xy: {omega: 1.5, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}
@@ -62,10 +64,23 @@ friction_feedforward:
   legs: 3000.0               # N·m
   arm: 4000.0                # N·m (N on TELE)
   velocity: 0.005            # rad/s
+  # The cylinders' viscous friction, per joint-name suffix, fed forward as b·q̇_ref (identified
+  # like the Coulomb level: a velocity sweep per joint). N·m·s/rad (N·s/m on TELE).
+  viscous: {HAA: 8000.0, HFE: 8000.0, STEER: 8000.0, BOOM: 10000.0, DIPPER: 10000.0, TELE: 20000.0, EE_PITCH: 2000.0}
+
+# The valves' pressure drop (flow_compensation.hpp): a pushing cylinder at the joint speed v holds
+# only 1 − (v/v_max)² of the pressure asked for; torques along the plan's joint rates are divided
+# by that, by at most max_gain. v_max is the joint's velocity limit (its flow-limited speed).
+flow_compensation:
+  max_gain: 4.0
 
 # Velocity joints (TURN, EE_ROLL, EE_YAW) and swing limbs: q̇ = q̇_ref + gain (q_ref − q).
 ik:
   gain: 2.0                  # 1/s
+  # A swinging leg's STEER follows its plan at the hubs' level, a radian weighted as this many
+  # metres of hub position; with the hub alone the IK turned STEER to make up for a lagging HAA
+  # (the hub sits 0.54 m off the steering axis) and wheels landed 7–11° off their heading.
+  swing_steer_lever_m: 0.5
 
 # Wheel speed (eq. 16–17): ω = v_ref/r + kp e_w + ki ∫e_w along the rolling direction.
 wheel_speed:
@@ -84,7 +99,8 @@ wheel_speed:
 # pace_rate per second. Where the soil cannot carry the plan's pace (three wheels in clay) the
 # plan waits for the machine instead of running away from it; a base that does not move along
 # the plan (< stall_speed_mps) for patience_s is not waited for, until it is back within
-# error_start_m.
+# error_start_m. A swinging leg's joint behind its plan along its motion counts too, its angle
+# times limb_lever_m (0: the base alone); a new contact phase re-arms the patience.
 reference_pace:
   enabled: true
   error_start_m: 0.01
@@ -94,6 +110,7 @@ reference_pace:
   direction_speed_mps: 0.15
   stall_speed_mps: 0.02
   patience_s: 2.0
+  limb_lever_m: 0.5
 
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:

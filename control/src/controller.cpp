@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "walkex/control/flow_compensation.hpp"
 #include "walkex/model/crba.hpp"
 #include "walkex/model/kinematics.hpp"
 
@@ -33,6 +34,10 @@ Eigen::VectorXd lightestInertia(const model::Model& model) {
   Eigen::VectorXd I(model.nJoints());
   for (const model::Joint& j : model.joints()) I[j.u_index - 6] = 1.0 / Minv(j.u_index, j.u_index);
   return I;
+}
+
+bool endsWith(const std::string& name, const std::string& suffix) {
+  return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 int legOf(const model::Joint& j) {
@@ -92,6 +97,11 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
     wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l], ref.stance[l], dt,
                                     ref.pace);
   }
+  for (const model::Joint& j : model_.joints()) {
+    const int i = j.u_index - 6;
+    if (mixer_.isTorqueJoint(i))
+      torques_[i] = flowCompensated(torques_[i], ref.u[j.u_index], j.limits.velocity, config_.flow_max_gain);
+  }
   mixer_.mix(torques_, velocities_, wheel_speed_, out);
 }
 
@@ -103,12 +113,15 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
   const Eigen::VectorXd I = lightestInertia(model);
   stiffness_ = config.impedance.kp() * I;
   damping_ = config.impedance.kd() * I;
+  viscous_ = Eigen::VectorXd::Zero(model.nJoints());
+  for (const model::Joint& j : model.joints())
+    for (const auto& [suffix, b] : config.viscous_friction)
+      if (endsWith(j.name, suffix)) viscous_[j.u_index - 6] = b;
   for (const model::Joint& j : model.joints()) {
     const int i = j.u_index - 6;
     double floor = 0.0;
     for (const auto& [suffix, per_effort] : config.impedance_floors)
-      if (j.name.size() > suffix.size() && j.name.compare(j.name.size() - suffix.size(), suffix.size(), suffix) == 0)
-        floor = per_effort * j.limits.effort;
+      if (endsWith(j.name, suffix)) floor = per_effort * j.limits.effort;
     if (floor > stiffness_[i]) {
       stiffness_[i] = floor;
       damping_[i] = std::max(damping_[i], floor * config.impedance_damping_time);
@@ -130,7 +143,8 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
     const int i = j.u_index - 6;
     if (!mixer_.isTorqueJoint(i)) continue;
     const int leg = leg_of_[i];
-    torques_[i] += (leg < 0 ? config_.friction_arm : config_.friction_leg) * std::tanh(ref.u[j.u_index] / config_.friction_velocity);
+    torques_[i] += (leg < 0 ? config_.friction_arm : config_.friction_leg) * std::tanh(ref.u[j.u_index] / config_.friction_velocity) +
+                   viscous_[i] * ref.u[j.u_index];
     if (leg >= 0 && ref.stance[leg])
       torques_[i] += stiffness_[i] * jointError(j, ref.q[j.q_index], q_[j.q_index]) +
                      damping_[i] * (ref.u[j.u_index] - u_[j.u_index]);

@@ -45,7 +45,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   const YAML::Node root = yaml::loadDocument(text, src);
   if (!root.IsMap()) model::throwModelError(src, 0, "document", "expected a map");
   yaml::onlyKeys(root, src, "", {"priorities", "base", "wheels", "shovel", "contact", "limits", "regularization",
-                                 "impedance", "friction_feedforward", "ik", "wheel_speed", "reference_pace", "joint_pd"});
+                                 "impedance", "friction_feedforward", "flow_compensation", "ik", "wheel_speed", "reference_pace", "joint_pd"});
   const Reader r{src};
   ControllerConfig c;
   c.source = src;
@@ -104,13 +104,27 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
         suffix, yaml::readNumberIn(kv.second, src, "impedance.stiffness_per_effort." + suffix, 0.0, 1000.0));
   }
   const YAML::Node ff = r.map(root, "friction_feedforward", "friction_feedforward");
-  yaml::onlyKeys(ff, src, "friction_feedforward", {"legs", "arm", "velocity"});
+  yaml::onlyKeys(ff, src, "friction_feedforward", {"legs", "arm", "velocity", "viscous"});
   c.friction_leg = r.number(ff, "legs", "friction_feedforward", 0.0, 1e6);
   c.friction_arm = r.number(ff, "arm", "friction_feedforward", 0.0, 1e6);
   c.friction_velocity = r.number(ff, "velocity", "friction_feedforward", 1e-6, 10.0);
+  if (ff["viscous"]) {
+    const YAML::Node vis = r.map(ff, "viscous", "friction_feedforward.viscous");
+    for (const auto& kv : vis) {
+      const std::string suffix = kv.first.as<std::string>();
+      c.viscous_friction.emplace_back(
+          suffix, yaml::readNumberIn(kv.second, src, "friction_feedforward.viscous." + suffix, 0.0, 1e7));
+    }
+  }
+  if (root["flow_compensation"]) {
+    const YAML::Node fc = r.map(root, "flow_compensation", "flow_compensation");
+    yaml::onlyKeys(fc, src, "flow_compensation", {"max_gain"});
+    c.flow_max_gain = r.number(fc, "max_gain", "flow_compensation", 1.0, 100.0);
+  }
   const YAML::Node ik = r.map(root, "ik", "ik");
-  yaml::onlyKeys(ik, src, "ik", {"gain"});
+  yaml::onlyKeys(ik, src, "ik", {"gain", "swing_steer_lever_m"});
   c.ik_gain = r.number(ik, "gain", "ik", 0.0, 100.0);
+  if (ik["swing_steer_lever_m"]) c.ik_swing_steer_lever = r.number(ik, "swing_steer_lever_m", "ik", 0.0, 100.0);
   const YAML::Node ws = r.map(root, "wheel_speed", "wheel_speed");
   yaml::onlyKeys(ws, src, "wheel_speed", {"kp", "ki", "integral_limit", "dead_band", "dead_band_width"});
   c.wheel_kp = r.number(ws, "kp", "wheel_speed", 0.0, 100.0);

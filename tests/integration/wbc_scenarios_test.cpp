@@ -257,7 +257,9 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
   // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
   // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
-  // scenario's, seed 1: with seeds 2 and 3 the same run gives 9.0 and 11.7 cm (docs/plan.md).
+  // scenario's, seed 1; seeds 2 and 3 give 4.5 and 4.8 cm (9.0 and 11.7 before the swinging legs
+  // were put on their plans: docs/plan.md). On firm ground the swings land where planned (5.2 cm
+  // before, when they landed short).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
@@ -267,10 +269,8 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
     EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
     EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0) << s;
     EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;
-    if (mud) {
-      EXPECT_GT(m.at("reference_lag_s").get<double>(), 5.0);  // the clock did wait
-      EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05);
-    }
+    if (mud) EXPECT_GT(m.at("reference_lag_s").get<double>(), 5.0);  // the clock did wait
+    EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), mud ? 0.05 : 0.035) << s;
     RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
     RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
     RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));

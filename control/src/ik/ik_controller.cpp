@@ -11,18 +11,20 @@
 namespace walkex::control {
 
 IkController::IkController(const model::Model& model, const ControllerConfig& config)
-    : model_(model), gain_(config.ik_gain), nu_(model.nu()), nj_(model.nJoints()), shovel_(model.frameId("SHOVEL")),
+    : model_(model), gain_(config.ik_gain), steer_lever_(config.ik_swing_steer_lever), nu_(model.nu()), nj_(model.nJoints()), shovel_(model.frameId("SHOVEL")),
       J6_(6, model.nu()), A1_(Eigen::MatrixXd::Zero(6 + 2 * interface::kLegs, model.nu())),
-      A2_(Eigen::MatrixXd::Zero(6, model.nu())), A3_(Eigen::MatrixXd::Zero(3 * interface::kLegs, model.nu())),
+      A2_(Eigen::MatrixXd::Zero(6, model.nu())), A3_(Eigen::MatrixXd::Zero(4 * interface::kLegs, model.nu())),
       A4_(Eigen::MatrixXd::Zero(model.nJoints(), model.nu())), D_(Eigen::MatrixXd::Zero(model.nJoints(), model.nu())),
       b1_(Eigen::VectorXd::Zero(6 + 2 * interface::kLegs)), b2_(Eigen::VectorXd::Zero(6)),
-      b3_(Eigen::VectorXd::Zero(3 * interface::kLegs)), b4_(Eigen::VectorXd::Zero(model.nJoints())),
+      b3_(Eigen::VectorXd::Zero(4 * interface::kLegs)), b4_(Eigen::VectorXd::Zero(model.nJoints())),
       lo_(Eigen::VectorXd::Zero(model.nJoints())), hi_(Eigen::VectorXd::Zero(model.nJoints())),
-      hqp_(model.nu(), 4, 6 + 2 * interface::kLegs + 6 + 3 * interface::kLegs + model.nJoints(), model.nJoints()),
+      hqp_(model.nu(), 4, 6 + 2 * interface::kLegs + 6 + 4 * interface::kLegs + model.nJoints(), model.nJoints()),
       qdot_(Eigen::VectorXd::Zero(model.nJoints())) {
   A1_.topLeftCorner(6, 6).setIdentity();
   A4_.rightCols(nj_).setIdentity();
   D_.rightCols(nj_).setIdentity();
+  for (int l = 0; l < interface::kLegs; ++l)
+    steer_[l] = model.jointId(std::string(interface::kLegNames[l]) + "_STEER");
   for (const model::Joint& j : model.joints()) {
     lo_[j.u_index - 6] = -j.limits.velocity;
     hi_[j.u_index - 6] = j.limits.velocity;
@@ -48,6 +50,13 @@ bool IkController::update(const model::Data& data, const ContactKinematics& cont
       A3_.middleRows(r3, 3) = w.J_frame.topRows<3>();
       b3_.segment<3>(r3) = ref.wheel_velocity[l] + gain_ * (hub_ref - data.p_frame[f]);
       r3 += 3;
+      if (steer_lever_ > 0.0) {
+        const model::Joint& sj = model_.joint(steer_[l]);
+        const int su = sj.u_index;
+        A3_.row(r3).setZero();
+        A3_(r3, su) = steer_lever_;
+        b3_[r3++] = steer_lever_ * (ref.u[su] + gain_ * (ref.q[sj.q_index] - q[sj.q_index]));
+      }
     }
   }
   // 2. The shovel: planned twist plus the pose error.

@@ -62,10 +62,11 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
               HasSubstr("reference_pace.enabled: expected true or false, got 'sometimes'"));
   EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("reference_pace.min_pace: expected a number in"));
   EXPECT_THAT(errorOf(replaced(t, "patience_s:", "patience:")), HasSubstr("reference_pace.patience: unknown key"));
-  // The swinging legs' lever: optional (0, only the base is waited for), read where given.
-  EXPECT_DOUBLE_EQ(c.pace.limb_lever_m, 0.0);
-  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  patience_s: 2.0", "  patience_s: 2.0\n  limb_lever_m: 1.5"), "c.yaml").pace.limb_lever_m, 1.5);
-  EXPECT_THAT(errorOf(replaced(t, "  patience_s: 2.0", "  patience_s: 2.0\n  limb_lever_m: -1")),
+  // The swinging legs' lever: read where given, optional (0: only the base is waited for).
+  EXPECT_DOUBLE_EQ(c.pace.limb_lever_m, 0.5);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: 1.5"), "c.yaml").pace.limb_lever_m, 1.5);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  limb_lever_m: 0.5\n", ""), "c.yaml").pace.limb_lever_m, 0.0);
+  EXPECT_THAT(errorOf(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: -1")),
               HasSubstr("reference_pace.limb_lever_m: expected a number in"));
   // The line of the bad field, in the file as it is.
   const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find("  min_pace:")), '\n');
@@ -73,6 +74,29 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
   // Without the section the plan keeps its own clock.
   const auto at = t.find("reference_pace:"), end = t.find("\n\n", at);
   EXPECT_FALSE(parseControllerConfig(t.substr(0, at) + t.substr(end + 2), "c.yaml").pace.enabled);
+}
+
+TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField) {
+  const ControllerConfig c = loadControllerConfig(defaultControllerPath());
+  EXPECT_GT(c.flow_max_gain, 1.0);
+  EXPECT_GT(c.ik_swing_steer_lever, 0.0);
+  const auto tele = std::find_if(c.viscous_friction.begin(), c.viscous_friction.end(),
+                                 [](const auto& kv) { return kv.first == "TELE"; });
+  ASSERT_NE(tele, c.viscous_friction.end());
+  EXPECT_DOUBLE_EQ(tele->second, 20000.0);
+  const std::string t = heapText();
+  EXPECT_THAT(errorOf(replaced(t, "TELE: 20000.0", "TELE: -1")), HasSubstr("friction_feedforward.viscous.TELE: expected a number in"));
+  EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 0.5")), HasSubstr("flow_compensation.max_gain: expected a number in"));
+  EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 4.0\n  min_gain: 1")), HasSubstr("flow_compensation.min_gain: unknown key"));
+  EXPECT_THAT(errorOf(replaced(t, "swing_steer_lever_m: 0.5", "swing_steer_lever_m: x")), HasSubstr("ik.swing_steer_lever_m:"));
+  // Optional: without them no viscous feed-forward, no flow compensation, no STEER row.
+  std::string bare = replaced(t, "  viscous: {", "  #viscous: {");
+  const auto at = bare.find("flow_compensation:"), end = bare.find("\n\n", at);
+  bare = replaced(bare.substr(0, at) + bare.substr(end + 2), "  swing_steer_lever_m: 0.5", "");
+  const ControllerConfig b = parseControllerConfig(bare, "c.yaml");
+  EXPECT_TRUE(b.viscous_friction.empty());
+  EXPECT_DOUBLE_EQ(b.flow_max_gain, 1.0);
+  EXPECT_DOUBLE_EQ(b.ik_swing_steer_lever, 0.0);
 }
 
 }  // namespace

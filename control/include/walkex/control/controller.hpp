@@ -83,6 +83,7 @@ class WbcController final : public Controller {
   WholeBodyController wbc_;
   std::array<Eigen::Vector3d, interface::kLegs> normals_;
   Eigen::VectorXd stiffness_, damping_;  // impedance per joint
+  Eigen::VectorXd viscous_;              // viscous friction fed forward, per joint
 };
 
 class JointPdController final : public Controller {

@@ -48,7 +48,19 @@ struct ControllerConfig {
   /// Seal friction fed forward on the torque joints along the planned joint velocity
   /// (N·m or N, identified on the machine: its Coulomb level), smoothed over `velocity`.
   double friction_leg = 0.0, friction_arm = 0.0, friction_velocity = 0.01;
+  /// The cylinders' viscous friction fed forward along the planned joint velocity, per joint-name
+  /// suffix (N·m·s/rad, N·s/m on TELE), identified like the Coulomb level (a velocity sweep per
+  /// joint); a joint no suffix names gets none.
+  std::vector<std::pair<std::string, double>> viscous_friction;
+  /// A pushing cylinder's valve needs a pressure drop for its flow: at the joint speed v it
+  /// holds only 1 − (v / v_max)² of the pressure asked for (v_max: the joint's velocity limit,
+  /// its flow-limited speed). Torques along the planned motion are divided by that, by at most
+  /// this gain (1: no compensation).
+  double flow_max_gain = 1.0;
   double ik_gain = 2.0;
+  /// A swinging leg's STEER follows its plan at the hub's level of the IK, its radian weighted as
+  /// this many metres of hub position (0: the hub alone, STEER wherever the hub puts it).
+  double ik_swing_steer_lever = 0.0;
   double wheel_kp = 1.0, wheel_ki = 0.2, wheel_integral_limit = 0.5;
   /// The drive valves' dead band (fraction of the full command) pushed past, and the command
   /// below which that push fades (rad/s); 0: no push (WheelSpeedController).

@@ -2,6 +2,7 @@
 // against finite differences, the static solution against m·g and the friction pyramid, the
 // rolling constraint in a turn, the mixer's mode discipline, the wheel loop without encoders.
 #include <cmath>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -302,6 +303,51 @@ TEST(IkController, KeepsTheRollingConstraintAndTracksTheShovelTwist) {
     EXPECT_LE(std::abs(ik.jointVelocities()[j.u_index - 6]), j.limits.velocity + 1e-9) << j.name;
 }
 
+TEST(IkController, ASwingingLegsSteerFollowsItsPlanOnlyWithALever) {
+  // LF swings, its HAA 0.1 rad behind a plan whose hub is where the planned joints put it. The
+  // hub alone (lever 0) has the leg's three joints for its three rows: it turns STEER, which the
+  // plan holds, to make up for HAA (STEER is offset from the hub by 0.54 m). With the STEER row
+  // at the hub's level STEER stays nearer its plan, and HAA still moves towards its own.
+  const model::Model& m = heap();
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
+  interface::ReferencePoint p(m);
+  p.q = q;
+  p.u = u;
+  p.stance = {false, true, true, true};
+  const model::Joint& haa = m.joint(m.jointId("LF_HAA"));
+  const model::Joint& steer = m.joint(m.jointId("LF_STEER"));
+  p.q[haa.q_index] += 0.1;
+  model::Data planned(m);
+  model::forwardKinematics(m, planned, p.q, p.u);
+  ContactKinematics ck_plan(m, 0.6296);
+  ck_plan.update(planned, up());
+  const int shovel = m.frameId("SHOVEL");
+  p.shovel_position = planned.p_frame[shovel];
+  p.shovel_orientation = Eigen::Quaterniond(planned.R_frame[shovel]);
+  for (int l = 0; l < interface::kLegs; ++l) p.wheel_position[l] = ck_plan.wheel(l).point;
+  model::Data data(m);
+  model::forwardKinematics(m, data, q, u);
+  ContactKinematics ck(m, 0.6296);
+  ck.update(data, up());
+  const auto steerAndHaa = [&](double lever) {
+    ControllerConfig c = config();
+    c.ik_swing_steer_lever = lever;
+    IkController ik(m, c);
+    EXPECT_TRUE(ik.update(data, ck, q, u, p));
+    return std::pair{ik.jointVelocities()[steer.u_index - 6], ik.jointVelocities()[haa.u_index - 6]};
+  };
+  const auto [steer_alone, haa_alone] = steerAndHaa(0.0);
+  const auto [steer_row, haa_row] = steerAndHaa(0.5);
+  RecordProperty("steer_alone", std::to_string(steer_alone));
+  RecordProperty("steer_with_row", std::to_string(steer_row));
+  EXPECT_GT(std::abs(steer_alone), 0.02);
+  EXPECT_LT(std::abs(steer_row), 0.5 * std::abs(steer_alone));
+  EXPECT_GT(haa_alone, 0.0);
+  EXPECT_GT(haa_row, 0.0);
+}
+
 TEST(ScriptedReference, ArcsAreRollingConsistent) {
   // Driving an arc, every wheel's planned contact-point velocity lies along its planned rolling
   // direction (no planned sideways slip), and its planned spin matches its own ground speed.
@@ -418,23 +464,69 @@ TEST(WheelSpeedController, PushesCommandsPastTheValvesDeadBandAndNotAtStandstill
   EXPECT_LE(cmd(c, 0.99 * g.speed_limit * g.radius), g.speed_limit);
 }
 
+/// The machine standing at the nominal posture, 0.9 m up, on a straight drive's plan sampled at
+/// `t`: what the encoders and the estimator would say, and the plan's point.
+struct StandingTick {
+  Eigen::VectorXd q;
+  interface::ReferencePoint p;
+  interface::Measurement meas;
+  interface::EstimatedState state;
+  explicit StandingTick(double t) : q(heap().nominalConfiguration()), p(heap()), meas(heap()) {
+    const model::Model& m = heap();
+    q[2] = 0.9;
+    straightDriveReference(m, q, StraightDrive{}, 5.0, 0.01).sample(t, p);
+    for (const model::Joint& j : m.joints()) {
+      meas.joint_position[j.u_index - 6] = q[j.q_index];
+      meas.joint_velocity[j.u_index - 6] = 0.0;
+    }
+    state.position = q.head<3>();
+    state.valid = true;
+  }
+};
+
+TEST(Controller, FeedsTheViscousFrictionForwardAndMakesUpForTheValvesPressureDrop) {
+  // One tick, the plan moving BOOM (stance: no swing damping on it) and LF_HFE: the viscous
+  // feed-forward adds b·q̇_ref; the flow compensation then divides a torque along the motion by
+  // 1 − (q̇_ref/v_max)² and leaves one against it.
+  const model::Model& m = heap();
+  StandingTick tick(0.0);
+  interface::ReferencePoint& p = tick.p;
+  const model::Joint& boom = m.joint(m.jointId("BOOM"));
+  const model::Joint& hfe = m.joint(m.jointId("LF_HFE"));
+  p.u[boom.u_index] = -0.1;  // lifting: along the torque that holds the arm up
+  p.u[hfe.u_index] = -0.2;
+  const auto command = [&](double viscous, double max_gain) {
+    ControllerConfig c = config();
+    c.viscous_friction = {{"BOOM", viscous}, {"HFE", viscous}};
+    c.flow_max_gain = max_gain;
+    WbcController ctl(m, c);
+    interface::Command out(m);
+    ctl.tick(tick.meas, tick.state, p, 0.0, out);
+    return std::pair{out.value[m.jointId("BOOM")], out.value[m.jointId("LF_HFE")]};
+  };
+  const auto [boom0, hfe0] = command(0.0, 1.0);
+  const auto [boom_b, hfe_b] = command(5000.0, 1.0);
+  EXPECT_NEAR(boom_b - boom0, 5000.0 * -0.1, 1e-6);
+  EXPECT_NEAR(hfe_b - hfe0, 5000.0 * -0.2, 1e-6);
+  const auto [boom_f, hfe_f] = command(5000.0, 4.0);
+  for (const auto& [plain, compensated, v, vmax] :
+       {std::tuple{boom_b, boom_f, -0.1, boom.limits.velocity}, std::tuple{hfe_b, hfe_f, -0.2, hfe.limits.velocity}}) {
+    const double factor = plain * v > 0.0 ? 1.0 - (v / vmax) * (v / vmax) : 1.0;
+    EXPECT_NEAR(compensated, plain / factor, 1e-6 * std::abs(plain)) << v;
+  }
+  EXPECT_LT(boom_f, 1.05 * boom_b);  // lifting, the torque along the motion: compensated
+  RecordProperty("boom_torque_plain", std::to_string(boom_b));
+  RecordProperty("lf_hfe_torque_plain", std::to_string(hfe_b));
+}
+
 TEST(Controller, NeverReadsAWheelSpeed) {
   // The same tick with the wheels' (non-existent) encoder channels NaN or full of garbage gives
   // the same command: nothing reads them.
   const model::Model& m = heap();
-  Eigen::VectorXd q = m.nominalConfiguration();
-  q[2] = 0.9;
-  const interface::Reference ref = straightDriveReference(m, q, StraightDrive{}, 5.0, 0.01);
-  interface::ReferencePoint p(m);
-  ref.sample(2.0, p);
-  interface::Measurement meas(m);
-  for (const model::Joint& j : m.joints()) {
-    meas.joint_position[j.u_index - 6] = q[j.q_index];
-    meas.joint_velocity[j.u_index - 6] = 0.0;
-  }
-  interface::EstimatedState s;
-  s.position = q.head<3>();
-  s.valid = true;
+  StandingTick tick(2.0);
+  const interface::ReferencePoint& p = tick.p;
+  interface::Measurement& meas = tick.meas;
+  const interface::EstimatedState& s = tick.state;
   interface::Command a(m), b(m);
   for (const char* leg : interface::kLegNames) {
     const int w = m.jointId(std::string(leg) + "_WHEEL");

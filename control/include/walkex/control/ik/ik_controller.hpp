@@ -9,6 +9,8 @@
 // towards them. update() allocates nothing.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "walkex/control/controller_config.hpp"
@@ -36,6 +38,8 @@ class IkController {
  private:
   const model::Model& model_;
   double gain_;
+  double steer_lever_;
+  std::array<int, interface::kLegs> steer_{};
   int nu_, nj_, shovel_;
   model::Matrix6Xd J6_;
   Eigen::MatrixXd A1_, A2_, A3_, A4_, D_;
