@@ -3,7 +3,9 @@
 //   1. the base twist as estimated; the stance wheels' rolling constraint at velocity level
 //      (no lateral, no normal contact-point velocity); joint velocity limits;
 //   2. the shovel's twist: planned twist + gain · pose error;
-//   3. a lifted wheel's hub: planned velocity + gain · position error;
+//   3. a lifted wheel's hub: planned velocity + gain · position error; and its leg's STEER towards
+//      its plan, a radian weighed as `ik.swing_steer_lever_m` of hub position (the hub sits off
+//      the steering axis: alone, the hub's rows turn STEER to make up for a lagging HAA);
 //   4. every joint: planned velocity + gain · position error (what is left free).
 // Its joint velocities command the velocity joints; a swing leg's torque joints are damped
 // towards them. update() allocates nothing.
