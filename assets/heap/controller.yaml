@@ -23,6 +23,9 @@ base:
   # what is left behind in the clay; the mud step turn 5.8 → 4.7 cm (docs/wbc.md).
   xy: {omega: 2.0, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}
+  # min_clearance_m (off): the base's origin at least this above its stance wheels' mean contact
+  # height. At 0.55 sideways stepping in mud no longer touched the clay at seed 2, but tracked
+  # worse: 5.6 → 5.9 cm, firm sideways 3.0 → 3.5 cm (docs/wbc.md).
 wheels:
   xy: {omega: 1.5, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}

@@ -64,7 +64,8 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
                            "expected 1: the equations of motion, contacts and limits must stay on top");
 
   const YAML::Node b = r.map(root, "base", "base");
-  yaml::onlyKeys(b, src, "base", {"roll_pitch", "height", "xy", "yaw"});
+  yaml::onlyKeys(b, src, "base", {"roll_pitch", "height", "xy", "yaw", "min_clearance_m"});
+  if (b["min_clearance_m"]) c.base_min_clearance = r.number(b, "min_clearance_m", "base", 0.0, 10.0);
   c.base_roll_pitch = r.gain(b, "roll_pitch", "base");
   c.base_height = r.gain(b, "height", "base");
   c.base_xy = r.gain(b, "xy", "base");

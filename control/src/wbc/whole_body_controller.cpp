@@ -142,7 +142,14 @@ void WholeBodyController::buildTasks(const interface::ReferencePoint& ref) {
   const model::Vector6d twist = model::frameVelocity(model_, data_, base_frame_, model::ReferenceFrame::kWorldAligned);
   const model::Vector6d twist_ref = model::frameVelocity(model_, ref_data_, base_frame_, model::ReferenceFrame::kWorldAligned);
   const Eigen::Vector3d e_rot = model::rotationLog(R_ref * R.transpose());  // in I
-  const Eigen::Vector3d e_pos = ref_data_.p_frame[base_frame_] - data_.p_frame[base_frame_];
+  Eigen::Vector3d e_pos = ref_data_.p_frame[base_frame_] - data_.p_frame[base_frame_];
+  if (c.base_min_clearance > 0.0) {
+    double ground = 0.0;
+    int n = 0;
+    for (int l = 0; l < interface::kLegs; ++l)
+      if (stance_[l]) ground += contacts_.wheel(l).point.z(), ++n;
+    if (n > 0) e_pos.z() = std::max(e_pos.z(), ground / n + c.base_min_clearance - data_.p_frame[base_frame_].z());
+  }
   // Integral of the roll/pitch and height errors (clamped against windup at 0.1 rad·s and 0.1 m·s).
   if (dt_ > 0.0) {
     integral_rp_ = (integral_rp_ + dt_ * e_rot.head<2>()).cwiseMax(-0.1).cwiseMin(0.1);

@@ -28,6 +28,9 @@ struct ControllerConfig {
     int deepest() const;
   } priorities;
   TaskGain base_roll_pitch, base_height, base_xy, base_yaw;
+  /// The base's origin kept at least this above the mean of its stance wheels' contact points
+  /// (m; 0: the plan's height alone): a body the clay has let down towards the ground.
+  double base_min_clearance = 0.0;
   TaskGain wheel_xy, wheel_yaw;
   double wheel_normal_damping = 5.0;
   /// Eq. 12–14: K_pe at and above `wheel_pursuit_full_speed` (rad/s of planned wheel spin),

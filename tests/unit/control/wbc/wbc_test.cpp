@@ -138,6 +138,41 @@ TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
   EXPECT_NEAR(task.b[2], config().base_height.kp() * 0.05 - bias_z, 1e-9);
 }
 
+TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWheels) {
+  // The plan's base 5 cm below the state, 0.2 m above the stance wheels' mean contact height
+  // less than the clearance asks: the height row then aims at the clearance, not at the plan;
+  // a plan above the clearance is followed as it is.
+  const model::Model& m = heap();
+  std::mt19937 rng(5);
+  Eigen::VectorXd q, u;
+  randomState(rng, q, u);
+  u.setZero();
+  model::Data d0(m);
+  model::forwardKinematics(m, d0, q, u);
+  const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"), model::ReferenceFrame::kWorldAligned)[2];
+  interface::ReferencePoint p(m);
+  p.q = q;
+  p.q[2] -= 0.05;
+  p.u = u;
+  const auto heightRhs = [&](double clearance, double& ground) {
+    ControllerConfig c = config();
+    c.base_height.integral = 0.0;
+    c.base_min_clearance = clearance;
+    WholeBodyController wbc(m, c);
+    wbc.update(q, u, p, up());
+    ground = 0.0;
+    for (int l = 0; l < interface::kLegs; ++l) ground += wbc.contacts().wheel(l).point.z() / interface::kLegs;
+    return wbc.baseRollPitchHeightTask().b[2];
+  };
+  double ground = 0.0;
+  const double z = d0.p_frame[m.frameId("BASE")].z();
+  const double free = heightRhs(0.0, ground);
+  EXPECT_NEAR(free, config().base_height.kp() * -0.05 - bias_z, 1e-9);
+  const double clearance = z - ground + 0.1;  // 10 cm above where the base is
+  EXPECT_NEAR(heightRhs(clearance, ground), config().base_height.kp() * 0.1 - bias_z, 1e-9);
+  EXPECT_NEAR(heightRhs(z - 0.2 - ground, ground), free, 1e-12);  // below the plan: no effect
+}
+
 TEST(WholeBodyController, EveryMotionTaskIsItsAccelerationByFiniteDifferences) {
   // With the reference equal to the measured state (no error, same velocities, no pursuit
   // target), a motion task reads A u̇ = b ⇔ A u̇ − b = (task acceleration) − (desired = 0), so
