@@ -20,7 +20,8 @@ base:
   roll_pitch: {omega: 4.0, zeta: 1.0, integral: 2.0}
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is
-  # what is left behind in the clay; the mud step turn 5.8 → 4.7 cm (docs/wbc.md).
+  # what is left behind in the clay: the mud step turn 5.8 → 5.0 cm, 4.7 with the clock waiting
+  # for the limbs (docs/plan.md).
   xy: {omega: 2.0, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}
   # min_clearance_m (off): the base's origin at least this above its stance wheels' mean contact

@@ -27,6 +27,17 @@ struct Reader {
     if (n["integral"]) g.integral = number(n, "integral", e, 0.0, 100.0);
     return g;
   }
+  /// A map from joint-name suffix to a number in [lo, hi], in the file's order.
+  std::vector<std::pair<std::string, double>> perSuffix(const YAML::Node& parent, const char* key, const std::string& el,
+                                                        double lo, double hi) const {
+    const std::string e = el + "." + key;
+    std::vector<std::pair<std::string, double>> out;
+    for (const auto& kv : map(parent, key, e)) {
+      const std::string suffix = kv.first.as<std::string>();
+      out.emplace_back(suffix, yaml::readNumberIn(kv.second, src, e + "." + suffix, lo, hi));
+    }
+    return out;
+  }
   int level(const YAML::Node& parent, const char* key) const {
     const double v = number(parent, key, "priorities", 1, 10);
     if (v != static_cast<int>(v))
@@ -98,25 +109,13 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   yaml::onlyKeys(imp, src, "impedance", {"omega", "zeta", "stiffness_per_effort", "damping_time_s"});
   c.impedance = {r.number(imp, "omega", "impedance", 0.0, 100.0), r.number(imp, "zeta", "impedance", 0.0, 10.0)};
   c.impedance_damping_time = r.number(imp, "damping_time_s", "impedance", 0.0, 10.0);
-  const YAML::Node floors = r.map(imp, "stiffness_per_effort", "impedance.stiffness_per_effort");
-  for (const auto& kv : floors) {
-    const std::string suffix = kv.first.as<std::string>();
-    c.impedance_floors.emplace_back(
-        suffix, yaml::readNumberIn(kv.second, src, "impedance.stiffness_per_effort." + suffix, 0.0, 1000.0));
-  }
+  c.impedance_floors = r.perSuffix(imp, "stiffness_per_effort", "impedance", 0.0, 1000.0);
   const YAML::Node ff = r.map(root, "friction_feedforward", "friction_feedforward");
   yaml::onlyKeys(ff, src, "friction_feedforward", {"legs", "arm", "velocity", "viscous"});
   c.friction_leg = r.number(ff, "legs", "friction_feedforward", 0.0, 1e6);
   c.friction_arm = r.number(ff, "arm", "friction_feedforward", 0.0, 1e6);
   c.friction_velocity = r.number(ff, "velocity", "friction_feedforward", 1e-6, 10.0);
-  if (ff["viscous"]) {
-    const YAML::Node vis = r.map(ff, "viscous", "friction_feedforward.viscous");
-    for (const auto& kv : vis) {
-      const std::string suffix = kv.first.as<std::string>();
-      c.viscous_friction.emplace_back(
-          suffix, yaml::readNumberIn(kv.second, src, "friction_feedforward.viscous." + suffix, 0.0, 1e7));
-    }
-  }
+  if (ff["viscous"]) c.viscous_friction = r.perSuffix(ff, "viscous", "friction_feedforward", 0.0, 1e7);
   if (root["flow_compensation"]) {
     const YAML::Node fc = r.map(root, "flow_compensation", "flow_compensation");
     yaml::onlyKeys(fc, src, "flow_compensation", {"max_gain"});

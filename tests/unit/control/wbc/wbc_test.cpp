@@ -139,9 +139,9 @@ TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
 }
 
 TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWheels) {
-  // The plan's base 5 cm below the state, 0.2 m above the stance wheels' mean contact height
-  // less than the clearance asks: the height row then aims at the clearance, not at the plan;
-  // a plan above the clearance is followed as it is.
+  // The plan's base 5 cm below the state. A clearance that puts the floor 10 cm above the base
+  // (over the stance wheels' mean contact height) makes the height row aim at the floor, not at
+  // the plan; a floor below the plan leaves the row as the plan makes it.
   const model::Model& m = heap();
   std::mt19937 rng(5);
   Eigen::VectorXd q, u;
