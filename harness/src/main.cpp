@@ -122,6 +122,10 @@ int main(int argc, char** argv) {
   run->add_option("--bus-jitter", run_cmd.bus_jitter_s, "inproc: extra frame delay, uniform in [0, 2·jitter] s")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  run->add_option("--plan", run_cmd.plan_dir,
+                  "a `walkex plan` output folder (plan.json, plan.csv) to track instead of planning again — for a "
+                  "planned scenario, and refused unless the plan starts where this scenario's machine stands "
+                  "(the same terrain, seed and start); e.g. one plan run over several seeds' copies");
   run_cmd.progress = true;
 
   double can_rate = 100.0, can_bitrate = 1e6;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "output.hpp"
 #include "walkex/harness/standing_start.hpp"
@@ -67,6 +69,43 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   j["start_time_s"] = m.reference.startTime();
   j["control_period_s"] = m.reference.period();
   return j;
+}
+
+SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model, const Eigen::VectorXd& q_start) {
+  namespace fs = std::filesystem;
+  const fs::path json_path = fs::path(dir) / "plan.json", csv_path = fs::path(dir) / "plan.csv";
+  for (const fs::path& p : {json_path, csv_path})
+    if (!fs::exists(p)) throw std::invalid_argument("--plan: " + p.string() + " not found (write the folder with `walkex plan SCENARIO --out DIR`)");
+  SavedPlan saved;
+  std::ifstream in(json_path);
+  try {
+    saved.summary = nlohmann::json::parse(in);
+    saved.converged = saved.summary.at("converged").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("--plan: " + json_path.string() + ": not a plan.json written by `walkex plan` (" + e.what() + ")");
+  }
+  try {
+    saved.reference = plan::readPlanCsv(csv_path.string(), model);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("--plan: ") + e.what());
+  }
+  const Eigen::VectorXd& q0 = saved.reference.points().front().q;
+  if (q0.size() != q_start.size()) throw std::invalid_argument("--plan: " + csv_path.string() + ": not a plan for this model");
+  Eigen::VectorXd d = q0 - q_start;
+  if (q0.segment<4>(3).dot(q_start.segment<4>(3)) < 0.0) d.segment<4>(3) = q0.segment<4>(3) + q_start.segment<4>(3);  // q ≡ −q
+  Eigen::Index worst = 0;
+  const double off = d.cwiseAbs().maxCoeff(&worst);
+  if (off > kSavedPlanStartTolerance) {
+    static const char* const kBase[] = {"base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
+    const std::string name = worst < 7 ? kBase[worst] : "q_" + model.joints()[static_cast<size_t>(worst - 7)].name;
+    std::ostringstream msg;
+    msg << "--plan: " << csv_path.string() << " starts " << off << " off where this scenario's machine stands (" << name
+        << ": " << q0[worst] << " against " << q_start[worst] << "; at most " << kSavedPlanStartTolerance
+        << "): plan this scenario with `walkex plan SCENARIO --out DIR`";
+    throw std::invalid_argument(msg.str());
+  }
+  saved.summary["from"] = dir;
+  return saved;
 }
 
 nlohmann::json runPlanCommand(const PlanCommand& cmd) {

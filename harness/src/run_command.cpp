@@ -54,12 +54,23 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const StandingStart start = settleStanding(model, terrain);
   // The plan starts where the machine stands; it knows nothing of the terrain's details.
   // A planned maneuver: planned first, on the map, from where the machine stands.
-  std::optional<PlannedManeuver> planned;
-  if (sc.motion == Scenario::Motion::kPlanDrive || sc.motion == Scenario::Motion::kPlanStep) {
+  // Or a plan written before (`--plan DIR`), e.g. one plan tracked over several seeds.
+  const bool planned = sc.motion == Scenario::Motion::kPlanDrive || sc.motion == Scenario::Motion::kPlanStep;
+  if (!cmd.plan_dir.empty() && !planned)
+    throw std::invalid_argument("--plan: " + sc.source + " is not a planned maneuver (reference.type plan_drive or plan_step)");
+  std::optional<SavedPlan> plan;
+  if (planned && !cmd.plan_dir.empty()) {
+    plan = loadSavedPlan(cmd.plan_dir, model, start.q);
+    if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": tracking the plan in " << cmd.plan_dir << "\n";
+  } else if (planned) {
     if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": planning …\n";
-    planned = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
+    const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
+    plan = SavedPlan{m.reference, planSummary(m), m.plan.report.success};
   }
-  const interface::Reference reference = planned ? planned->reference : scriptedReference(model, sc, start.q);
+  if (plan && std::abs(plan->reference.period() - 1.0 / sc.control_rate_hz) > 1e-9)
+    throw std::invalid_argument("--plan: " + cmd.plan_dir + ": sampled every " + std::to_string(plan->reference.period()) +
+                                " s, the scenario's control period is " + std::to_string(1.0 / sc.control_rate_hz) + " s");
+  const interface::Reference reference = plan ? plan->reference : scriptedReference(model, sc, start.q);
 
   twin::TwinOptions options;
   options.sensors.seed = sc.seed;
@@ -248,9 +259,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   // How far the paced plan fell behind the run's clock, and whether it got to its end.
   run["metrics"]["reference_lag_s"] = twin.time() - clock.time();
   run["metrics"]["reference_finished"] = clock.finished();
-  if (planned) {
-    run["plan"] = planSummary(*planned);
-    if (!planned->plan.report.success) failures_pre.push_back("plan: " + planned->plan.report.status);
+  if (plan) {
+    run["plan"] = plan->summary;
+    if (!plan->converged) failures_pre.push_back("plan: " + plan->summary.value("status", std::string("not converged")));
   }
   if (use_tsif) est_metrics.finish(run["metrics"]);
   nlohmann::json failures = failures_pre;

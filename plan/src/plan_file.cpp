@@ -71,7 +71,13 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
-  std::getline(in, line);
+  // A plan edited elsewhere may come with CRLF line ends.
+  const auto next = [&](std::string& l) {
+    if (!std::getline(in, l)) return false;
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    return true;
+  };
+  next(line);
   const auto h = header(model);
   {
     std::stringstream ss(line);
@@ -86,7 +92,7 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
   double t0 = 0.0, dt = 0.01;
   int row = 1;
   std::vector<double> v(h.size());
-  while (std::getline(in, line)) {
+  while (next(line)) {
     ++row;
     if (line.empty()) continue;
     std::stringstream ss(line);

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <regex>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,6 +20,7 @@ namespace walkex::harness {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const model::Model& heap() {
   static const model::Model m =
@@ -235,6 +238,53 @@ TEST(PlanCli, WritesPlanJsonAndACsvTheControllerCanLoad) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_runplan_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string crab = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";
+  ASSERT_EQ(runCli("plan " + crab + " --out " + (dir / "plan").string()).exit_code, 0);
+  // The same scenario, shorter: its first seconds on the saved plan.
+  std::ifstream src(crab);
+  std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  text = std::regex_replace(text, std::regex("duration_s: [0-9.]+"), "duration_s: 5");
+  text = std::regex_replace(text, std::regex("terrain: \\.\\./"), std::string("terrain: ") + WALKEX_ASSETS_DIR + "/");
+  std::ofstream(dir / "short.yaml") << text;
+  const std::string scenario = (dir / "short.yaml").string();
+
+  const CliRun ok = runCli("run " + scenario + " --plan " + (dir / "plan").string() + " --out " + (dir / "run").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_THAT(ok.out, Not(HasSubstr("planning")));
+  std::ifstream run_in(dir / "run" / "run.json"), plan_in(dir / "plan" / "plan.json");
+  const nlohmann::json run = nlohmann::json::parse(run_in), plan = nlohmann::json::parse(plan_in);
+  EXPECT_EQ(run["plan"]["from"].get<std::string>(), (dir / "plan").string());
+  EXPECT_EQ(run["plan"]["iterations"], plan["iterations"]);
+  EXPECT_EQ(run["plan"]["final_cost"], plan["final_cost"]);
+  EXPECT_LT(run["metrics"]["base_xy_err_rms_m"].get<double>(), 0.05);  // tracked, not just read
+
+  // The same plan 5 cm to the side: refused in one line, nothing written.
+  const model::Model& m = heap();
+  const interface::Reference ref = plan::readPlanCsv((dir / "plan" / "plan.csv").string(), m);
+  std::vector<interface::ReferencePoint> pts = ref.points();
+  for (interface::ReferencePoint& p : pts) p.q[1] += 0.05;
+  std::filesystem::create_directories(dir / "moved");
+  plan::writePlanCsv((dir / "moved" / "plan.csv").string(), m, interface::Reference(ref.startTime(), ref.period(), std::move(pts)));
+  std::filesystem::copy_file(dir / "plan" / "plan.json", dir / "moved" / "plan.json");
+  const CliRun moved = runCli("run " + scenario + " --plan " + (dir / "moved").string() + " --out " + (dir / "run2").string());
+  EXPECT_EQ(moved.exit_code, 1);
+  EXPECT_EQ(std::count(moved.out.begin(), moved.out.end(), '\n'), 1) << moved.out;
+  EXPECT_THAT(moved.out, HasSubstr("starts 0.05 off where this scenario's machine stands (base_y"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run2"));
+
+  // No plan.json, and a scenario that is not planned.
+  std::filesystem::remove(dir / "moved" / "plan.json");
+  EXPECT_THAT(runCli("run " + scenario + " --plan " + (dir / "moved").string()).out, HasSubstr("plan.json not found"));
+  const CliRun scripted = runCli("run " + std::string(WALKEX_ASSETS_DIR) + "/scenarios/stand_flat.yaml --plan " +
+                                 (dir / "plan").string() + " --out " + (dir / "run3").string());
+  EXPECT_EQ(scripted.exit_code, 1);
+  EXPECT_THAT(scripted.out, HasSubstr("is not a planned maneuver"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(PlanCli, BadPlanFileNamesLineAndColumn) {
   const auto dir = std::filesystem::temp_directory_path() / ("walkex_planbad_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
@@ -246,6 +296,23 @@ TEST(PlanCli, BadPlanFileNamesLineAndColumn) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("wrong.csv:1: column 2: expected 'base_x'"));
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlanCli, APlanWithCrlfLineEndsReadsTheSame) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_plancrlf_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const model::Model& m = heap();
+  std::vector<interface::ReferencePoint> pts(3, interface::ReferencePoint(m));
+  for (size_t k = 0; k < pts.size(); ++k) pts[k].q[0] = 0.5 * static_cast<double>(k), pts[k].q[6] = 1.0;
+  plan::writePlanCsv((dir / "lf.csv").string(), m, interface::Reference(1.0, 0.01, pts));
+  std::ifstream in(dir / "lf.csv");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir / "crlf.csv", std::ios::binary) << std::regex_replace(text, std::regex("\n"), "\r\n");
+  const interface::Reference ref = plan::readPlanCsv((dir / "crlf.csv").string(), m);
+  ASSERT_EQ(ref.points().size(), 3u);
+  EXPECT_DOUBLE_EQ(ref.points()[2].q[0], 1.0);
+  EXPECT_NEAR(ref.startTime(), 1.0, 1e-9);
   std::filesystem::remove_all(dir);
 }
 

@@ -27,6 +27,21 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
 /// solve_time_s, iterations, status, max_constraint_violation, final_cost, costs, goal, …
 nlohmann::json planSummary(const PlannedManeuver& m);
 
+/// A `walkex plan` output folder read back for `walkex run --plan`: plan.csv's reference and
+/// plan.json's figures.
+struct SavedPlan {
+  interface::Reference reference;
+  nlohmann::json summary;  ///< plan.json, with `from`: the folder
+  bool converged = false;
+};
+/// Reads DIR/plan.json and DIR/plan.csv and checks that the plan starts where the machine stands
+/// (q_start): within `kSavedPlanStartTolerance` on every coordinate of q (m, quaternion
+/// components, rad). Throws std::invalid_argument naming the folder, the file or the coordinate.
+SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model, const Eigen::VectorXd& q_start);
+/// A plan tracked from elsewhere than its start would begin with a jump the controller must catch;
+/// 1 cm / 0.01 rad is well inside what it tracks (docs/harness.md).
+inline constexpr double kSavedPlanStartTolerance = 0.01;
+
 struct PlanCommand {
   std::string scenario_path;
   std::string out_dir = "walkex_plan";

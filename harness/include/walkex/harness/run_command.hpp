@@ -21,6 +21,9 @@ struct RunCommand {
   /// out when it ends (the stale burst). Duration 0: none.
   double bus_outage_start_s = 0.0, bus_outage_duration_s = 0.0;
   bool progress = false;  ///< a line per simulated 10 s on stderr
+  /// A `walkex plan` output folder to track instead of planning again (a planned scenario only;
+  /// the plan must start where this scenario's machine stands).
+  std::string plan_dir;
 };
 
 /// Runs it; returns run.json's content. Throws on bad inputs (nothing written then).
