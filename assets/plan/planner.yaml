@@ -27,6 +27,8 @@ weights:
   smoothness_wheels: 0.01
   arm_effort: 1.0             # Σ (arm joint rate)² dt
   base_attitude: 100.0        # Σ (roll² + pitch²) dt: a level base unless something asks otherwise
+  wheel_rolling_step: 0.0     # stepping: Σ (wheel spin rate)² dt, rolling in clay pushes against its compaction (0: off; measured, docs/plan.md)
+  base_height_step: 0.0       # stepping: Σ (z − z_start)² dt, the body held at its start height (0: off; docs/plan.md)
 ipopt:
   tol: 1.0e-4
   constr_viol_tol: 1.0e-6

@@ -100,27 +100,28 @@ void Smoothness::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd
   }
 }
 
-BaseAttitude::BaseAttitude(const Grid& grid, double weight) : CostTerm("base_attitude"), grid_(grid), w_(weight) {}
+BaseHold::BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets, double weight)
+    : CostTerm(std::move(name)), grid_(grid), targets_(std::move(targets)), w_(weight) {}
 
-double BaseAttitude::evaluate(const nlp::Variables& v) const {
+double BaseHold::evaluate(const nlp::Variables& v) const {
   const auto x = v.segment(kX);
   double f = 0.0;
   for (int k = 0; k < grid_.nodes(); ++k)
-    f += w_ * (std::pow(x[k * grid_.nx() + 3], 2) + std::pow(x[k * grid_.nx() + 4], 2)) * grid_.dt();
+    for (const auto& [i, target] : targets_) f += w_ * std::pow(x[k * grid_.nx() + i] - target, 2) * grid_.dt();
   return f;
 }
 
-void BaseAttitude::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+void BaseHold::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
   const auto x = v.segment(kX);
   const int o = v.offset(kX);
   for (int k = 0; k < grid_.nodes(); ++k)
-    for (int i = 3; i < 5; ++i) g[o + k * grid_.nx() + i] += 2.0 * w_ * x[k * grid_.nx() + i] * grid_.dt();
+    for (const auto& [i, target] : targets_) g[o + k * grid_.nx() + i] += 2.0 * w_ * (x[k * grid_.nx() + i] - target) * grid_.dt();
 }
 
-ArmEffort::ArmEffort(const Grid& grid, std::vector<int> joints, double weight)
-    : CostTerm("arm_effort"), grid_(grid), joints_(std::move(joints)), w_(weight) {}
+RateEffort::RateEffort(std::string name, const Grid& grid, std::vector<int> joints, double weight)
+    : CostTerm(std::move(name)), grid_(grid), joints_(std::move(joints)), w_(weight) {}
 
-double ArmEffort::evaluate(const nlp::Variables& v) const {
+double RateEffort::evaluate(const nlp::Variables& v) const {
   const auto xd = v.segment(kXd);
   double f = 0.0;
   for (int k = 0; k < grid_.nodes(); ++k)
@@ -128,7 +129,7 @@ double ArmEffort::evaluate(const nlp::Variables& v) const {
   return f;
 }
 
-void ArmEffort::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+void RateEffort::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
   const auto xd = v.segment(kXd);
   const int o = v.offset(kXd);
   for (int k = 0; k < grid_.nodes(); ++k)
@@ -206,23 +207,23 @@ void Smoothness::hessianValues(const nlp::Variables&, double* values) const {
         for (int b = 0; b <= a; ++b) values[k++] = w_[i] * H[a][b];
 }
 
-void ArmEffort::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void RateEffort::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
   const int o = setOffset(sets, kXd);
   for (int k = 0; k < grid_.nodes(); ++k)
     for (int j : joints_) e.emplace_back(o + k * grid_.nx() + j, o + k * grid_.nx() + j);
 }
-void ArmEffort::hessianValues(const nlp::Variables&, double* values) const {
+void RateEffort::hessianValues(const nlp::Variables&, double* values) const {
   const size_t n = static_cast<size_t>(grid_.nodes()) * joints_.size();
   for (size_t i = 0; i < n; ++i) values[i] = 2.0 * w_ * grid_.dt();
 }
 
-void BaseAttitude::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void BaseHold::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
   const int o = setOffset(sets, kX);
   for (int k = 0; k < grid_.nodes(); ++k)
-    for (int i = 3; i < 5; ++i) e.emplace_back(o + k * grid_.nx() + i, o + k * grid_.nx() + i);
+    for (const auto& [i, target] : targets_) e.emplace_back(o + k * grid_.nx() + i, o + k * grid_.nx() + i);
 }
-void BaseAttitude::hessianValues(const nlp::Variables&, double* values) const {
-  for (int i = 0; i < 2 * grid_.nodes(); ++i) values[i] = 2.0 * w_ * grid_.dt();
+void BaseHold::hessianValues(const nlp::Variables&, double* values) const {
+  for (size_t i = 0; i < targets_.size() * static_cast<size_t>(grid_.nodes()); ++i) values[i] = 2.0 * w_ * grid_.dt();
 }
 
 }  // namespace walkex::plan

@@ -126,13 +126,14 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
                                                               cfg.self_collision_softness));
 
   const Eigen::VectorXd nominal = kin.planCoordinates(goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
-  std::vector<int> posture, arm;
+  std::vector<int> posture, arm, wheels;
   Eigen::VectorXd smooth = Eigen::VectorXd::Constant(nx, cfg.w_smoothness_joints);
   smooth.head<3>().setConstant(cfg.w_smoothness_base);
   smooth.segment<3>(3).setConstant(cfg.w_smoothness_base_rotation);  // turning the base costs more than crabbing
   for (const model::Joint& j : model.joints()) {
     if (j.continuous && j.name.ends_with("_WHEEL")) {
       smooth[j.u_index] = cfg.w_smoothness_wheels;
+      wheels.push_back(j.u_index);
       continue;
     }
     posture.push_back(j.u_index);
@@ -143,8 +144,13 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       grid, std::vector<std::array<int, 2>>{{legs.wheel_index[0], legs.wheel_index[1]}, {legs.wheel_index[2], legs.wheel_index[3]}},
       cfg.wheel_radius, cfg.w_wheel_speed_difference));
   b->problem.addCost(std::make_unique<Smoothness>(grid, smooth));
-  b->problem.addCost(std::make_unique<ArmEffort>(grid, arm, cfg.w_arm_effort));
-  b->problem.addCost(std::make_unique<BaseAttitude>(grid, cfg.w_base_attitude));
+  b->problem.addCost(std::make_unique<RateEffort>("arm_effort", grid, arm, cfg.w_arm_effort));
+  if (gait.stepping() && cfg.w_wheel_rolling_step > 0.0)
+    b->problem.addCost(std::make_unique<RateEffort>("wheel_rolling", grid, wheels, cfg.w_wheel_rolling_step));
+  b->problem.addCost(std::make_unique<BaseHold>("base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}},
+                                                cfg.w_base_attitude));
+  if (gait.stepping() && cfg.w_base_height_step > 0.0)
+    b->problem.addCost(std::make_unique<BaseHold>("base_height", grid, std::vector<std::pair<int, double>>{{2, x0[2]}}, cfg.w_base_height_step));
   return b;
 }
 

@@ -46,7 +46,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   const YAML::Node w = yaml::requireMap(root, "weights", src, "weights");
   yaml::onlyKeys(w, src, "weights",
                  {"terminal_posture", "wheel_speed_difference", "smoothness_base", "smoothness_base_rotation", "smoothness_joints", "smoothness_wheels",
-                  "arm_effort", "base_attitude"});
+                  "arm_effort", "base_attitude", "wheel_rolling_step", "base_height_step"});
   c.w_terminal_posture = yaml::readNumberIn(w["terminal_posture"], src, "weights.terminal_posture", 0.0, 1e9);
   c.w_wheel_speed_difference = yaml::readNumberIn(w["wheel_speed_difference"], src, "weights.wheel_speed_difference", 0.0, 1e9);
   c.w_smoothness_base = yaml::readNumberIn(w["smoothness_base"], src, "weights.smoothness_base", 0.0, 1e9);
@@ -55,6 +55,9 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.w_smoothness_wheels = yaml::readNumberIn(w["smoothness_wheels"], src, "weights.smoothness_wheels", 0.0, 1e9);
   c.w_arm_effort = yaml::readNumberIn(w["arm_effort"], src, "weights.arm_effort", 0.0, 1e9);
   c.w_base_attitude = yaml::readNumberIn(w["base_attitude"], src, "weights.base_attitude", 0.0, 1e9);
+  if (w["wheel_rolling_step"])
+    c.w_wheel_rolling_step = yaml::readNumberIn(w["wheel_rolling_step"], src, "weights.wheel_rolling_step", 0.0, 1e9);
+  if (w["base_height_step"]) c.w_base_height_step = yaml::readNumberIn(w["base_height_step"], src, "weights.base_height_step", 0.0, 1e9);
   const YAML::Node ip = yaml::requireMap(root, "ipopt", src, "ipopt");
   yaml::onlyKeys(ip, src, "ipopt",
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",

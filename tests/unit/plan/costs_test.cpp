@@ -20,8 +20,9 @@ TEST(PlanCosts, GradientsAndHessiansMatchFiniteDifferences) {
   p.addCost(std::make_unique<TerminalPosture>(grid, nominal, std::vector<int>{6, 7}, 3.0));
   p.addCost(std::make_unique<WheelSpeedDifference>(grid, std::vector<std::array<int, 2>>{{6, 7}}, 0.6, 2.0));
   p.addCost(std::make_unique<Smoothness>(grid, weights));
-  p.addCost(std::make_unique<ArmEffort>(grid, std::vector<int>{5}, 1.5));
-  p.addCost(std::make_unique<BaseAttitude>(grid, 4.0));
+  p.addCost(std::make_unique<RateEffort>("arm_effort", grid, std::vector<int>{5}, 1.5));
+  p.addCost(std::make_unique<BaseHold>("base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}}, 4.0));
+  p.addCost(std::make_unique<BaseHold>("base_height", grid, std::vector<std::pair<int, double>>{{2, 0.7}}, 2.5));
   ASSERT_TRUE(p.costHessianAvailable());
   const int n = p.variableCount();
   std::mt19937 rng(3);

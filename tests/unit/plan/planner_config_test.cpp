@@ -50,6 +50,24 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(drive.tolerance, step.tolerance);  // the rest is shared
   EXPECT_TRUE(c.self_collision_constraint);
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
+  EXPECT_EQ(c.w_wheel_rolling_step, 0.0);  // the stepping costs are off (docs/plan.md)
+  EXPECT_EQ(c.w_base_height_step, 0.0);
+}
+
+TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
+  std::string text = replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: 0.3");
+  text.replace(text.find("base_height_step: 0.0"), 21, "base_height_step: 2.5");
+  const PlannerConfig c = parsePlannerConfig(text, "p.yaml");
+  EXPECT_DOUBLE_EQ(c.w_wheel_rolling_step, 0.3);
+  EXPECT_DOUBLE_EQ(c.w_base_height_step, 2.5);
+  std::string bare = asset();
+  for (const char* key : {"  wheel_rolling_step:", "  base_height_step:"}) {
+    const auto at = bare.find(key);
+    bare.erase(at, bare.find('\n', at) + 1 - at);
+  }
+  const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
+  EXPECT_EQ(d.w_wheel_rolling_step, 0.0);
+  EXPECT_EQ(d.w_base_height_step, 0.0);
 }
 
 TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnlessOneSetsItsOwn) {
@@ -70,6 +88,9 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
   EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
   EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
+  EXPECT_THAT(errorOf(replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: -1")),
+              HasSubstr("p.yaml:30: weights.wheel_rolling_step: expected a number in"));
+  EXPECT_THAT(errorOf(replaced("base_height_step: 0.0", "base_height_step: high")), HasSubstr("weights.base_height_step"));
   EXPECT_THAT(errorOf(replaced("self_collision_constraint: true", "self_collision_constraint: maybe")),
               HasSubstr("p.yaml:17: limits.self_collision_constraint: expected true or false, got 'maybe'"));
   EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
@@ -77,12 +98,12 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
               HasSubstr("p.yaml:20: limits.min_base_height_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}")),
-              HasSubstr("p.yaml:49: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+              HasSubstr("p.yaml:51: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}")),
-              HasSubstr("p.yaml:49: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+              HasSubstr("p.yaml:51: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {alpha_for_y: most}")),
-              HasSubstr("p.yaml:50: ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:50: ipopt.step.tol: unknown key"));
+              HasSubstr("p.yaml:52: ipopt.step.alpha_for_y: expected one of primal, full,"));
+  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:52: ipopt.step.tol: unknown key"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
 }
 

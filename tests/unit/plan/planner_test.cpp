@@ -2,6 +2,8 @@
 // crab drive (3 m forward, 2 m left, heading kept) converges, and its plan — resampled at the
 // control rate and checked here independently of the NLP — keeps the wheels rolling without side
 // slip, the CoM inside the support polygon, and ends on the goal; crab steering emerges.
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -37,10 +39,12 @@ double closestApproach(const Plan& plan) {
   return closestApproach(fx().model, pairs, plan.reference.points()).distance;
 }
 
-/// The asset's config with every optional row in the problem (the base clearance is off there).
+/// The asset's config with every optional row and cost in the problem (off there).
 PlannerConfig everyRow() {
   PlannerConfig c = fx().config;
   c.min_base_height = 0.55;
+  c.w_wheel_rolling_step = 0.3;  // stepping only: the step problem's checks see them
+  c.w_base_height_step = 1.0;
   return c;
 }
 
@@ -354,6 +358,52 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
   EXPECT_NEAR(std::atan2(RN(1, 0), RN(0, 0)), goal.turn, 1.0 * M_PI / 180.0);
   EXPECT_LT(std::hypot(qN[0] - q0[0], qN[1] - q0[1]), 0.02);
+}
+
+/// A short round of four steps turning 20°: the stepping costs' own effect, solved in seconds.
+StepGoal shortStepTurn() {
+  StepGoal g;
+  g.turn = 20.0 * M_PI / 180.0;
+  g.settle_s = 0.5, g.shift_s = 0.5, g.swing_s = 1.0;
+  return g;
+}
+
+/// Σ over the control samples of the stance wheels' rolling distance |ω| r dt, and the base's
+/// largest height change from its start.
+std::pair<double, double> rollingAndHeightChange(const Plan& plan, double wheel_radius) {
+  const model::Model& m = fx().model;
+  const auto& pts = plan.reference.points();
+  double rolled = 0.0, dz = 0.0;
+  for (const auto& p : pts) {
+    for (int l = 0; l < 4; ++l)
+      if (p.stance[l]) rolled += std::abs(p.u[m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL")).u_index]) * wheel_radius * plan.reference.period();
+    dz = std::max(dz, std::abs(p.q[2] - pts.front().q[2]));
+  }
+  return {rolled, dz};
+}
+
+TEST(Planner, TheSteppingCostsCutTheStanceWheelsRollingAndHoldTheBodysHeight) {
+  const Eigen::VectorXd q0 = fx().start();
+  PlannerConfig off = fx().config, on = off;
+  off.w_wheel_rolling_step = off.w_base_height_step = 0.0;
+  on.w_wheel_rolling_step = 3.0, on.w_base_height_step = 10.0;
+  const Plan a = Planner(fx().model, fx().terrain.map, off).step(q0, shortStepTurn());
+  const Plan b = Planner(fx().model, fx().terrain.map, on).step(q0, shortStepTurn());
+  ASSERT_TRUE(a.report.success && b.report.success);
+  const auto [rolled_off, dz_off] = rollingAndHeightChange(a, off.wheel_radius);
+  const auto [rolled, dz] = rollingAndHeightChange(b, off.wheel_radius);
+  RecordProperty("stance_rolling_off_m", std::to_string(rolled_off));
+  RecordProperty("stance_rolling_with_costs_m", std::to_string(rolled));
+  RecordProperty("height_change_off_m", std::to_string(dz_off));
+  RecordProperty("height_change_with_costs_m", std::to_string(dz));
+  EXPECT_LT(rolled, 0.5 * rolled_off) << rolled << " m against " << rolled_off << " m";
+  EXPECT_LT(dz, 0.5 * dz_off) << dz << " m against " << dz_off << " m";
+  // Each is there only when asked for, by name, in the plan's cost breakdown.
+  const auto has = [](const Plan& p, const char* name) {
+    return std::any_of(p.costs.begin(), p.costs.end(), [&](const auto& e) { return e.first == name; });
+  };
+  EXPECT_FALSE(has(a, "wheel_rolling") || has(a, "base_height"));
+  EXPECT_TRUE(has(b, "wheel_rolling") && has(b, "base_height"));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "walkex/plan/collocation.hpp"
@@ -67,11 +68,15 @@ class Smoothness : public nlp::CostTerm {
   Eigen::VectorXd w_;
 };
 
-/// A level base: Σ_k w (roll_k² + pitch_k²) dt — eq. 2 boxes them; this keeps them near zero
-/// where nothing asks for a tilt (without it the crab drive rolled the base by 3.5°).
-class BaseAttitude : public nlp::CostTerm {
+/// Base coordinates held near targets: Σ_k w Σ_i (x_k,i − target_i)² dt over the nodes.
+/// "base_attitude" holds roll and pitch at 0: eq. 2 boxes them; this keeps them near zero where
+/// nothing asks for a tilt (without it the crab drive rolled the base by 3.5°). "base_height"
+/// holds z at the start's while stepping: left free, the stepping plans lowered the body to
+/// 0.39 m for their widest stance (sideways in mud, where the wheels sink, that body touched the
+/// clay) or raised it to 1.0 m (docs/plan.md).
+class BaseHold : public nlp::CostTerm {
  public:
-  BaseAttitude(const Grid& grid, double weight);
+  BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets, double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }
@@ -80,13 +85,18 @@ class BaseAttitude : public nlp::CostTerm {
 
  private:
   const Grid& grid_;
+  std::vector<std::pair<int, double>> targets_;  ///< (coordinate, target)
   double w_;
 };
 
-/// Arm effort: Σ_k w ẋ_k,j² dt over the arm's joints (the arm is not there to move while driving).
-class ArmEffort : public nlp::CostTerm {
+/// Rate effort: Σ_k w ẋ_k,j² dt over some joints. As "arm_effort" over the arm's joints (the
+/// arm is not there to move while driving); as "wheel_rolling" over the wheels' spin while
+/// stepping: in clay every metre a stance wheel rolls is pushed against the soil's compaction
+/// resistance, which three wheels can barely overcome (docs/plan.md), so a stepping plan should
+/// move its base with the legs, not by rolling.
+class RateEffort : public nlp::CostTerm {
  public:
-  ArmEffort(const Grid& grid, std::vector<int> joints, double weight);
+  RateEffort(std::string name, const Grid& grid, std::vector<int> joints, double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }

@@ -41,6 +41,10 @@ struct PlannerConfig {
   double self_collision_softness = 0.005;    ///< m: 1/k of the smooth minimum (constraints.hpp)
   double w_terminal_posture = 10.0, w_wheel_speed_difference = 10.0, w_smoothness_base = 1.0, w_smoothness_base_rotation = 10.0,
          w_smoothness_joints = 0.1, w_smoothness_wheels = 0.01, w_arm_effort = 1.0, w_base_attitude = 100.0;
+  /// Σ (wheel spin rate)² dt while stepping (RateEffort "wheel_rolling"; 0: none, the default)
+  double w_wheel_rolling_step = 0.0;
+  /// Σ (z − z_start)² dt while stepping (BaseHold "base_height"; 0: none, the default)
+  double w_base_height_step = 0.0;
   nlp::IpoptOptions ipopt;
   /// ipopt.drive / ipopt.step: the algorithm's choices per maneuver, over the shared ones. The
   /// stepping plans' tracked figures moved with the optimum a changed solve reached, so the step
