@@ -107,7 +107,10 @@ wheel_speed:
 # times limb_lever_m (0: the base alone); a new contact phase re-arms the patience.
 reference_pace:
   enabled: true
-  error_start_m: 0.01
+  # 0.005 (was 0.01): waiting from half a centimetre behind, the mud step turn and sideways
+  # stepping in mud stayed under 5 cm at seed 1 and no seed fell (0.0075 and 0.003 each missed
+  # one run; docs/plan.md). The runs last longer: sideways in mud 62 s behind its plan.
+  error_start_m: 0.005
   error_span_m: 0.03
   min_pace: 0.05
   pace_rate: 2.0

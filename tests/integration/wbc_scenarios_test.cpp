@@ -257,9 +257,9 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
   // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
   // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
-  // scenario's, seed 1; seeds 2 and 3 give 4.5 and 4.8 cm (9.0 and 11.7 before the swinging legs
+  // scenario's, seed 1; seeds 2 and 3 give 4.3 and 4.6 cm (9.0 and 11.7 before the swinging legs
   // were put on their plans: docs/plan.md). On firm ground the swings land where planned (5.2 cm
-  // before, when they landed short).
+  // before, when they landed short; 2.2 cm now).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
