@@ -87,11 +87,15 @@ int main(int argc, char** argv) {
       "Plan a scenario's maneuver (reference type plan_drive or plan_step) with the whole-body planner "
       "on the terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, "
       "iterations, max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
-      "approach to the body and front legs over the plan, by FCL) and plan.csv (the reference at the "
-      "control rate); the exit code is 0 when Ipopt converged, 3 when it did not.");
+      "approach to the body and front legs over the plan, by FCL), plan.csv (the reference at the "
+      "control rate) and plan_nodes.json (the solve's node values: a later solve's --warm start); the exit code is 0 when Ipopt converged, 3 when it did not.");
   plan->add_option("scenario", plan_cmd.scenario_path, "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
       ->required();
   plan->add_option("--out", plan_cmd.out_dir, "output folder (created)")->capture_default_str();
+  plan->add_option("--warm", plan_cmd.warm_dir,
+                   "a previous `walkex plan` folder: the solve starts from its plan_nodes.json (a plan of the same "
+                   "maneuver and duration; otherwise it is said so in plan.json's warm_start and the solve starts "
+                   "from the straight-line guess)");
 
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(
@@ -265,6 +269,8 @@ int main(int argc, char** argv) {
                   j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), sc["closest_m"].get<double>(),
                   sc["links"][0].get<std::string>().c_str(), sc["links"][1].get<std::string>().c_str(), sc["at_s"].get<double>(),
                   sc["min_distance_m"].get<double>(), plan_cmd.out_dir.c_str());
+      if (j.contains("warm_start") && !j["warm_start"]["used"].get<bool>())
+        std::printf("  warm start not used: %s\n", j["warm_start"]["why_not"].get<std::string>().c_str());
       return j["converged"].get<bool>() ? 0 : 3;
     }
     if (*run) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "output.hpp"
@@ -13,7 +14,7 @@
 namespace walkex::harness {
 
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& s,
-                             const Eigen::VectorXd& q0, double control_dt) {
+                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm) {
   if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = Eigen::Quaterniond(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix();
@@ -24,7 +25,7 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
     const auto& st = s.plan_step;
     plan::StepGoal g;
     g.forward = st.forward, g.left = st.left, g.turn = st.turn, g.cycles = st.cycles, g.clearance = st.clearance;
-    m.plan = planner.step(q0, g, control_dt);
+    m.plan = planner.step(q0, g, control_dt, warm);
     m.goal.x = q0[0] + std::cos(yaw0) * st.forward - std::sin(yaw0) * st.left;
     m.goal.y = q0[1] + std::sin(yaw0) * st.forward + std::cos(yaw0) * st.left;
     m.goal.yaw = yaw0 + st.turn;
@@ -37,7 +38,7 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
   m.goal.y = q0[1] + std::sin(yaw0) * d.forward + std::cos(yaw0) * d.left;
   m.goal.yaw = yaw0 + d.turn;
   m.goal.duration = d.duration;
-  m.plan = planner.drive(q0, m.goal, control_dt);
+  m.plan = planner.drive(q0, m.goal, control_dt, warm);
   std::vector<interface::ReferencePoint> pts = m.plan.reference.points();
   m.reference = interface::Reference(d.start_delay, control_dt, std::move(pts));
   return m;
@@ -113,15 +114,36 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
+  std::optional<plan::Plan> warm;
+  if (!cmd.warm_dir.empty()) {
+    const std::filesystem::path nodes = std::filesystem::path(cmd.warm_dir) / "plan_nodes.json";
+    if (!std::filesystem::exists(nodes))
+      throw std::invalid_argument("--warm: " + nodes.string() + " not found (written by `walkex plan` with the plan)");
+    warm.emplace();
+    try {
+      plan::readPlanNodes(nodes.string(), warm->x, warm->xd);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(std::string("--warm: ") + e.what());
+    }
+  }
   const StandingStart start = settleStanding(model, terrain);
-  const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
+  const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr);
   nlohmann::json j = planSummary(m);
+  if (warm) {
+    // The planner starts from a previous plan only if it has this problem's shape.
+    const bool used = warm->x.rows() == m.plan.x.rows() && warm->x.cols() == m.plan.x.cols();
+    j["warm_start"] = {{"from", cmd.warm_dir}, {"used", used}};
+    if (!used)
+      j["warm_start"]["why_not"] = std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) + " coordinates, this plan " +
+                                   std::to_string(m.plan.x.cols()) + " of " + std::to_string(m.plan.x.rows()) + ": solved from the straight-line guess";
+  }
   j["command"] = "plan";
   j["scenario"] = sc.source;
   j["planner_config"] = plan::defaultPlannerPath();
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
   plan::writePlanCsv(out("plan.csv"), model, m.reference);
+  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd);
   writeAtomically(out("plan.json"), j.dump(2) + "\n");
   return j;
 }

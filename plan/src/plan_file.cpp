@@ -134,4 +134,48 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
   return interface::Reference(t0, dt, std::move(pts));
 }
 
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd) {
+  nlohmann::json j;
+  j["coordinates"] = x.rows();
+  j["nodes"] = x.cols();
+  const auto columns = [](const Eigen::MatrixXd& m) {
+    nlohmann::json a = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) a.push_back(std::vector<double>(m.col(k).data(), m.col(k).data() + m.rows()));
+    return a;
+  };
+  j["x"] = columns(x);
+  j["xd"] = columns(xd);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << j.dump() << "\n";
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const int rows = j.at("coordinates").get<int>(), cols = j.at("nodes").get<int>();
+    for (const char* key : {"x", "xd"}) {
+      const nlohmann::json& a = j.at(key);
+      Eigen::MatrixXd& m = std::string(key) == "x" ? x : xd;
+      if (!a.is_array() || static_cast<int>(a.size()) != cols)
+        throw std::runtime_error(path + ": " + key + ": expected " + std::to_string(cols) + " nodes");
+      m.resize(rows, cols);
+      for (int k = 0; k < cols; ++k) {
+        const std::vector<double> v = a[static_cast<size_t>(k)].get<std::vector<double>>();
+        if (static_cast<int>(v.size()) != rows)
+          throw std::runtime_error(path + ": " + key + "[" + std::to_string(k) + "]: expected " + std::to_string(rows) + " coordinates");
+        m.col(k) = Eigen::Map<const Eigen::VectorXd>(v.data(), rows);
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a plan_nodes.json written by `walkex plan` (" + e.what() + ")");
+  }
+}
+
 }  // namespace walkex::plan

@@ -257,8 +257,8 @@ StepProblem buildStep(const model::Model& model, const terrain::HeightField& map
   return p;
 }
 
-Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt) const {
-  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, s);
+Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt, const Plan* warm) const {
+  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, s, warm);
   return solveAndSample(*p.built, p.duration, p.intervals, control_dt, p.gait);
 }
 

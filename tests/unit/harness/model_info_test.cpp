@@ -210,7 +210,7 @@ TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(PlanCli, WritesPlanJsonAndACsvTheControllerCanLoad) {
+TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFrom) {
   const auto dir = std::filesystem::temp_directory_path() / ("walkex_plan_" + std::to_string(getpid()));
   const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR + "/scenarios/plan_drive_crab.yaml --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -235,6 +235,51 @@ TEST(PlanCli, WritesPlanJsonAndACsvTheControllerCanLoad) {
   const Eigen::VectorXd& qN = ref.points().back().q;
   EXPECT_NEAR(qN[0], j["goal"]["x_m"].get<double>(), 0.02);
   EXPECT_NEAR(qN[1], j["goal"]["y_m"].get<double>(), 0.02);
+  // Started from its own nodes, the same solve ends where it was in a fraction of the iterations.
+  const auto warm_dir = dir.string() + "_warm";
+  const std::string crab = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";
+  const CliRun w = runCli("plan " + crab + " --warm " + dir.string() + " --out " + warm_dir);
+  ASSERT_EQ(w.exit_code, 0) << w.out;
+  std::ifstream win(std::filesystem::path(warm_dir) / "plan.json");
+  const nlohmann::json wj = nlohmann::json::parse(win);
+  EXPECT_TRUE(wj["warm_start"]["used"].get<bool>());
+  EXPECT_LT(wj["iterations"].get<int>(), j["iterations"].get<int>() / 3);
+  EXPECT_NEAR(wj["final_cost"].get<double>(), j["final_cost"].get<double>(), 1e-3 * j["final_cost"].get<double>());
+  RecordProperty("cold_iterations", std::to_string(j["iterations"].get<int>()));
+  RecordProperty("warm_iterations", std::to_string(wj["iterations"].get<int>()));
+  // A plan of another shape cannot start this one: said, and solved from the guess.
+  std::filesystem::create_directories(warm_dir + "_short");
+  {
+    Eigen::MatrixXd x, xd;
+    plan::readPlanNodes((dir / "plan_nodes.json").string(), x, xd);
+    plan::writePlanNodes(warm_dir + "_short/plan_nodes.json", x.leftCols(3), xd.leftCols(3));
+  }
+  const CliRun bad = runCli("plan " + crab + " --warm " + warm_dir + "_short --out " + warm_dir + "_short/out");
+  EXPECT_EQ(bad.exit_code, 0) << bad.out;
+  EXPECT_THAT(bad.out, HasSubstr("warm start not used: 3 nodes of"));
+  EXPECT_THAT(runCli("plan " + crab + " --warm " + warm_dir + "_none --out " + warm_dir + "_none").out,
+              HasSubstr("--warm: " + warm_dir + "_none/plan_nodes.json not found"));
+  for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short"}) std::filesystem::remove_all(d);
+}
+
+TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_nodes_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(29, 5), xd = Eigen::MatrixXd::Random(29, 5);
+  plan::writePlanNodes((dir / "n.json").string(), x, xd);
+  Eigen::MatrixXd rx, rxd;
+  plan::readPlanNodes((dir / "n.json").string(), rx, rxd);
+  EXPECT_EQ(rx, x);  // doubles written to round-trip exactly
+  EXPECT_EQ(rxd, xd);
+  std::ofstream(dir / "bad.json") << R"({"coordinates": 2, "nodes": 2, "x": [[1, 2], [3]], "xd": [[1, 2], [3, 4]]})";
+  try {
+    plan::readPlanNodes((dir / "bad.json").string(), rx, rxd);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.json: x[1]: expected 2 coordinates"));
+  }
+  std::ofstream(dir / "text.json") << "nodes";
+  EXPECT_THROW(plan::readPlanNodes((dir / "text.json").string(), rx, rxd), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
 

@@ -22,8 +22,9 @@ struct PlannedManeuver {
 };
 
 /// Plans the scenario's maneuver from q0 on the terrain's map (what the planner knows).
+/// `warm`: a previous plan's node values to start from (Planner::drive / step).
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& scenario,
-                             const Eigen::VectorXd& q0, double control_dt);
+                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm = nullptr);
 /// solve_time_s, iterations, status, max_constraint_violation, final_cost, costs, goal, …
 nlohmann::json planSummary(const PlannedManeuver& m);
 
@@ -45,8 +46,10 @@ inline constexpr double kSavedPlanStartTolerance = 0.01;
 struct PlanCommand {
   std::string scenario_path;
   std::string out_dir = "walkex_plan";
+  std::string warm_dir;  ///< a previous `walkex plan` folder whose plan_nodes.json the solve starts from
 };
-/// Plans, writes DIR/plan.json and DIR/plan.csv; returns plan.json's content.
+/// Plans, writes DIR/plan.json, DIR/plan.csv and DIR/plan_nodes.json; returns plan.json's
+/// content (with `warm_start`: from where, and whether its shape fitted this problem).
 nlohmann::json runPlanCommand(const PlanCommand& cmd);
 
 }  // namespace walkex::harness

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "walkex/interface/reference.hpp"
@@ -18,5 +19,11 @@ void writePlanCsv(const std::string& path, const model::Model& model, const inte
 /// Reads a plan.csv written for this model; throws std::runtime_error naming the file, line and
 /// column on anything else.
 interface::Reference readPlanCsv(const std::string& path, const model::Model& model);
+
+/// DIR/plan_nodes.json: the solve's node values (planner coordinates x = [r; roll, pitch, yaw;
+/// q_j] and their rates, one column per node), what a later solve warm-starts from.
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd);
+/// Throws std::runtime_error naming the file and what is wrong with it.
+void readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd);
 
 }  // namespace walkex::plan

@@ -108,8 +108,9 @@ class Planner {
   Plan drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt = 0.01, const Plan* warm = nullptr) const;
   /// Ipopt's derivative checker on the drive problem (no solve): errors and the entries named.
   nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const;
-  /// Steps (three legs in stance while one swings), the arm free to move the CoM.
-  Plan step(const Eigen::VectorXd& q_start, const StepGoal& goal, double control_dt = 0.01) const;
+  /// Steps (three legs in stance while one swings), the arm free to move the CoM. `warm` as for
+  /// drive().
+  Plan step(const Eigen::VectorXd& q_start, const StepGoal& goal, double control_dt = 0.01, const Plan* warm = nullptr) const;
   /// Ipopt's derivative checker on the step problem: swing clearance, the stance triangles'
   /// stability, lifted wheels free of the rolling constraints; at the point `warm_iterations`
   /// Ipopt iterations from the straight-line guess (0: at the guess).
