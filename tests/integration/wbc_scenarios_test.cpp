@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "walkex/control/estimation/truth_estimator.hpp"
+#include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/interface/reference.hpp"
 
@@ -275,6 +276,38 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
     RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
     RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
   }
+}
+
+TEST(PlannedOnTwin, SidewaysSteppingOnFirmGroundIsPlannedFromAStoredWarmStartAndTracked) {
+  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 1593 iterations
+  // (minutes); from the stored converged plan (assets/plan/warm) about a hundred. Then tracked
+  // on the twin from the folder `walkex plan` wrote (`walkex run --plan`).
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_sideways_" + std::to_string(getpid()));
+  PlanCommand plan;
+  plan.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_step_sideways.yaml";
+  plan.warm_dir = std::string(WALKEX_ASSETS_DIR) + "/plan/warm/plan_step_sideways";
+  plan.out_dir = (dir / "plan").string();
+  const nlohmann::json p = runPlanCommand(plan);
+  ASSERT_TRUE(p.at("converged").get<bool>()) << p.at("status");
+  EXPECT_TRUE(p.at("warm_start").at("used").get<bool>()) << p.at("warm_start").dump();
+  EXPECT_LT(p.at("max_constraint_violation").get<double>(), 1e-5);
+  RecordProperty("plan_iterations", std::to_string(p.at("iterations").get<int>()));
+  RecordProperty("plan_solve_time_s", std::to_string(p.at("solve_time_s").get<double>()));
+  RunCommand cmd;
+  cmd.scenario_path = plan.scenario_path;
+  cmd.plan_dir = plan.out_dir;
+  cmd.out_dir = (dir / "run").string();
+  const nlohmann::json r = runScenario(cmd);
+  const auto& m = r.at("metrics");
+  EXPECT_FALSE(m.at("fell").get<bool>());
+  EXPECT_TRUE(m.at("reference_finished").get<bool>());
+  EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05);
+  EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0);
+  EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0);
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+  RecordProperty("base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+  RecordProperty("reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
