@@ -24,9 +24,12 @@ base:
   # for the limbs (docs/plan.md).
   xy: {omega: 2.0, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}
-  # min_clearance_m (off): the base's origin at least this above its stance wheels' mean contact
-  # height. At 0.55 sideways stepping in mud no longer touched the clay at seed 2, but tracked
-  # worse: 5.6 → 5.9 cm, firm sideways 3.0 → 3.5 cm (docs/wbc.md).
+  # The base's origin at least this above its stance wheels' mean contact height. The sideways
+  # plans lower the body to 0.40 m; with the wheels sunk in the clay and the machine rocking as a
+  # wheel lifts, the body touched the ground in 2 of 6 runs of sideways stepping in mud (three
+  # seeds, two solves of its plan), none at 0.50 or 0.52; it never acts at 0.48, and at 0.55 it
+  # costs tracking (sideways in mud 4.4 → 5.3 cm). Elsewhere it does not act (docs/wbc.md).
+  min_clearance_m: 0.52
 wheels:
   xy: {omega: 1.5, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}

@@ -89,12 +89,10 @@ TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField
   EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 0.5")), HasSubstr("flow_compensation.max_gain: expected a number in"));
   EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 4.0\n  min_gain: 1")), HasSubstr("flow_compensation.min_gain: unknown key"));
   EXPECT_THAT(errorOf(replaced(t, "swing_steer_lever_m: 0.5", "swing_steer_lever_m: x")), HasSubstr("ik.swing_steer_lever_m:"));
-  // The body's clearance over the stance wheels: off unless given.
-  EXPECT_DOUBLE_EQ(c.base_min_clearance, 0.0);
-  const std::string yaw = "  yaw: {omega: 2.0, zeta: 1.0}\n  # min_clearance_m";
-  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, yaw, "  yaw: {omega: 2.0, zeta: 1.0}\n  min_clearance_m: 0.55\n  #"), "c.yaml").base_min_clearance, 0.55);
-  EXPECT_THAT(errorOf(replaced(t, yaw, "  yaw: {omega: 2.0, zeta: 1.0}\n  min_clearance_m: -1\n  #")),
-              HasSubstr("base.min_clearance_m: expected a number in"));
+  // The body's clearance over the stance wheels: the asset's, and off without the key.
+  EXPECT_DOUBLE_EQ(c.base_min_clearance, 0.52);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  min_clearance_m: 0.52", "  #"), "c.yaml").base_min_clearance, 0.0);
+  EXPECT_THAT(errorOf(replaced(t, "min_clearance_m: 0.52", "min_clearance_m: -1")), HasSubstr("base.min_clearance_m: expected a number in"));
   // Optional: without them no viscous feed-forward, no flow compensation, no STEER row.
   std::string bare = replaced(t, "  viscous: {", "  #viscous: {");
   const auto at = bare.find("flow_compensation:"), end = bare.find("\n\n", at);
