@@ -48,6 +48,15 @@ PlannerConfig everyRow() {
   return c;
 }
 
+/// One short round of four steps turning 20°: every swing and stance-triangle constraint, solved
+/// in seconds.
+StepGoal shortStepTurn() {
+  StepGoal g;
+  g.turn = 20.0 * M_PI / 180.0;
+  g.settle_s = 0.5, g.shift_s = 0.5, g.swing_s = 1.0;
+  return g;
+}
+
 TEST(Planner, DerivativeCheckerFindsNoWrongEntry) {
   Planner planner(fx().model, fx().terrain.map, everyRow());
   DriveGoal goal{3.0, 2.0, 0.2, 6.0};
@@ -57,13 +66,8 @@ TEST(Planner, DerivativeCheckerFindsNoWrongEntry) {
 
 TEST(Planner, DerivativeCheckerFindsNoWrongEntryInTheStepProblem) {
   Planner planner(fx().model, fx().terrain.map, everyRow());
-  StepGoal goal;  // one short round of four steps turning 20°: every swing and stance-triangle constraint
-  goal.turn = 20.0 * M_PI / 180.0;
-  goal.settle_s = 0.5;
-  goal.shift_s = 0.5;
-  goal.swing_s = 1.0;
   // 30 iterations in: the swings lifted, the triangles loaded (at the guess it passes too).
-  const nlp::SolveReport r = planner.checkDerivatives(fx().start(), goal, 30);
+  const nlp::SolveReport r = planner.checkDerivatives(fx().start(), shortStepTurn(), 30);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
@@ -81,12 +85,7 @@ TEST(Planner, LagrangianHessianMatchesDifferencesOfItsGradient) {
   // Without the constraints' curvature the same check fails: it sees the rolling rows' terms.
   const nlp::HessianCheck costs_only = planner.checkHessian(fx().start(), drive, 3, 1, false);
   EXPECT_GT(costs_only.beyond, 100) << costs_only.describe();
-  StepGoal step;
-  step.turn = 20.0 * M_PI / 180.0;
-  step.settle_s = 0.5;
-  step.shift_s = 0.5;
-  step.swing_s = 1.0;
-  const nlp::HessianCheck c = planner.checkHessian(fx().start(), step, 30, 3);
+  const nlp::HessianCheck c = planner.checkHessian(fx().start(), shortStepTurn(), 30, 3);
   EXPECT_EQ(c.beyond, 0) << "step: " << c.describe();
   RecordProperty("worst_relative_error", std::to_string(c.worst));
 }
@@ -358,14 +357,6 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
   EXPECT_NEAR(std::atan2(RN(1, 0), RN(0, 0)), goal.turn, 1.0 * M_PI / 180.0);
   EXPECT_LT(std::hypot(qN[0] - q0[0], qN[1] - q0[1]), 0.02);
-}
-
-/// A short round of four steps turning 20°: the stepping costs' own effect, solved in seconds.
-StepGoal shortStepTurn() {
-  StepGoal g;
-  g.turn = 20.0 * M_PI / 180.0;
-  g.settle_s = 0.5, g.shift_s = 0.5, g.swing_s = 1.0;
-  return g;
 }
 
 /// Σ over the control samples of the stance wheels' rolling distance |ω| r dt, and the base's
