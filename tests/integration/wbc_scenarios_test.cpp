@@ -278,36 +278,40 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   }
 }
 
-TEST(PlannedOnTwin, SidewaysSteppingOnFirmGroundIsPlannedFromAStoredWarmStartAndTracked) {
-  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 1593 iterations
-  // (minutes); from the stored converged plan (assets/plan/warm) about a hundred. Then tracked
-  // on the twin from the folder `walkex plan` wrote (`walkex run --plan`).
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_sideways_" + std::to_string(getpid()));
-  PlanCommand plan;
-  plan.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_step_sideways.yaml";
-  plan.warm_dir = std::string(WALKEX_ASSETS_DIR) + "/plan/warm/plan_step_sideways";
-  plan.out_dir = (dir / "plan").string();
-  const nlohmann::json p = runPlanCommand(plan);
-  ASSERT_TRUE(p.at("converged").get<bool>()) << p.at("status");
-  EXPECT_TRUE(p.at("warm_start").at("used").get<bool>()) << p.at("warm_start").dump();
-  EXPECT_LT(p.at("max_constraint_violation").get<double>(), 1e-5);
-  RecordProperty("plan_iterations", std::to_string(p.at("iterations").get<int>()));
-  RecordProperty("plan_solve_time_s", std::to_string(p.at("solve_time_s").get<double>()));
-  RunCommand cmd;
-  cmd.scenario_path = plan.scenario_path;
-  cmd.plan_dir = plan.out_dir;
-  cmd.out_dir = (dir / "run").string();
-  const nlohmann::json r = runScenario(cmd);
-  const auto& m = r.at("metrics");
-  EXPECT_FALSE(m.at("fell").get<bool>());
-  EXPECT_TRUE(m.at("reference_finished").get<bool>());
-  EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05);
-  EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0);
-  EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0);
-  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
-  RecordProperty("base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
-  RecordProperty("reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
-  std::filesystem::remove_all(dir);
+TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {
+  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 1593 / 1440
+  // iterations (minutes); from the stored converged plans (assets/plan/warm) about a hundred /
+  // forty. Then tracked on the twin from the folder `walkex plan` wrote (`walkex run --plan`).
+  // In mud the figure sits near the goal (4.8 cm here, 4.4 cm on the cold plan; seeds 2 and 3
+  // 4.9–5.3 cm: docs/plan.md); the floor under the body keeps it off the clay.
+  for (const char* s : {"plan_step_sideways", "plan_step_sideways_mud"}) {
+    const auto dir = std::filesystem::temp_directory_path() / ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));
+    PlanCommand plan;
+    plan.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/" + s + ".yaml";
+    plan.warm_dir = std::string(WALKEX_ASSETS_DIR) + "/plan/warm/" + s;
+    plan.out_dir = (dir / "plan").string();
+    const nlohmann::json p = runPlanCommand(plan);
+    ASSERT_TRUE(p.at("converged").get<bool>()) << s << ": " << p.at("status");
+    EXPECT_TRUE(p.at("warm_start").at("used").get<bool>()) << s << ": " << p.at("warm_start").dump();
+    EXPECT_LT(p.at("max_constraint_violation").get<double>(), 1e-5) << s;
+    RecordProperty(std::string(s) + "_plan_iterations", std::to_string(p.at("iterations").get<int>()));
+    RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(p.at("solve_time_s").get<double>()));
+    RunCommand cmd;
+    cmd.scenario_path = plan.scenario_path;
+    cmd.plan_dir = plan.out_dir;
+    cmd.out_dir = (dir / "run").string();
+    const nlohmann::json r = runScenario(cmd);
+    const auto& m = r.at("metrics");
+    EXPECT_FALSE(m.at("fell").get<bool>()) << s;
+    EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;
+    EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05) << s;
+    EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
+    EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0) << s;
+    EXPECT_TRUE(r.at("passed").get<bool>()) << s << ": " << r.at("failures").dump();
+    RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+    RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
+    std::filesystem::remove_all(dir);
+  }
 }
 
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
