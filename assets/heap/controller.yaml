@@ -111,8 +111,8 @@ wheel_speed:
 reference_pace:
   enabled: true
   # 0.005 (was 0.01): waiting from half a centimetre behind, the mud step turn and sideways
-  # stepping in mud stayed under 5 cm at seed 1 and no seed fell (0.0075 and 0.003 each missed
-  # one run; docs/plan.md). The runs last longer: sideways in mud 62 s behind its plan.
+  # stepping in mud stayed under 5 cm at seed 1 and no seed fell (at 0.0075 seed 3 of sideways in
+  # mud fell; at 0.003 its seed 1 was 5.1 cm and the mud turn's seed 3 did not finish; docs/plan.md). The runs last longer: sideways in mud 62 s behind its plan.
   error_start_m: 0.005
   error_span_m: 0.03
   min_pace: 0.05

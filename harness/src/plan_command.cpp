@@ -130,10 +130,8 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr);
   nlohmann::json j = planSummary(m);
   if (warm) {
-    // The planner starts from a previous plan only if it has this problem's shape.
-    const bool used = warm->x.rows() == m.plan.x.rows() && warm->x.cols() == m.plan.x.cols();
-    j["warm_start"] = {{"from", cmd.warm_dir}, {"used", used}};
-    if (!used)
+    j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}};
+    if (!m.plan.warm_started)
       j["warm_start"]["why_not"] = std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) + " coordinates, this plan " +
                                    std::to_string(m.plan.x.cols()) + " of " + std::to_string(m.plan.x.rows()) + ": solved from the straight-line guess";
   }

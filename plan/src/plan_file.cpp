@@ -10,6 +10,17 @@
 namespace walkex::plan {
 namespace {
 
+/// Written to a temporary, then renamed: a failed write leaves what was there.
+void writeAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 std::vector<std::string> header(const model::Model& model) {
   std::vector<std::string> h = {"t", "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
   for (const model::Joint& j : model.joints()) h.push_back("q_" + j.name);
@@ -58,13 +69,7 @@ void writePlanCsv(const std::string& path, const model::Model& model, const inte
     for (int a = 0; a < 6; ++a) put(p.shovel_twist[a]);
     os << "\n";
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << os.str();
-    if (!out) throw std::runtime_error(path + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
+  writeAtomically(path, os.str());
 }
 
 interface::Reference readPlanCsv(const std::string& path, const model::Model& model) {
@@ -145,13 +150,7 @@ void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eig
   };
   j["x"] = columns(x);
   j["xd"] = columns(xd);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << j.dump() << "\n";
-    if (!out) throw std::runtime_error(path + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
+  writeAtomically(path, j.dump() + "\n");
 }
 
 void readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd) {

@@ -21,6 +21,7 @@ struct Built {
   std::unique_ptr<Grid> grid;
   std::unique_ptr<LegFrames> legs;
   nlp::Problem problem;
+  bool warm_started = false;  ///< the first guess was the warm plan (it had this problem's shape)
 };
 
 namespace {
@@ -78,7 +79,8 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
 
   // First guess: the base on the straight line (smoothstep in time), the joints where they are,
   // the wheels turning with the distance covered.
-  if (warm && warm->x.cols() == nodes && warm->x.rows() == nx) {
+  b->warm_started = warm && warm->x.cols() == nodes && warm->x.rows() == nx;
+  if (b->warm_started) {
     for (int k = 0; k < nodes; ++k) {
       X.values.segment(k * nx, nx) = warm->x.col(k);
       XD.values.segment(k * nx, nx) = warm->xd.col(k);
@@ -172,6 +174,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()));
   plan.duration = duration;
   plan.intervals = intervals;
+  plan.warm_started = b->warm_started;
   const int nx = b->kin->nx(), nodes = b->grid->nodes();
   const Eigen::VectorXd& X = b->problem.variableSets()[0].values;
   const Eigen::VectorXd& XD = b->problem.variableSets()[1].values;

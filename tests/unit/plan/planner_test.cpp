@@ -222,6 +222,8 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
   EXPECT_LT(warm.report.iterations, cold.report.iterations / 2);
   EXPECT_NEAR(warm.report.final_cost, cold.report.final_cost, 0.05 * cold.report.final_cost);
+  EXPECT_FALSE(cold.warm_started);
+  EXPECT_TRUE(warm.warm_started);
 }
 
 TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {

@@ -96,6 +96,9 @@ struct Plan {
   Eigen::MatrixXd x, xd;  ///< node values (n_x × nodes), planner coordinates
   double duration = 0.0;
   int intervals = 0;
+  /// The solve started from the warm plan given; false without one, or when it had another
+  /// shape (other nodes or coordinates: solved from the straight-line guess).
+  bool warm_started = false;
   ClosestApproach self_collision;  ///< of the reference, by FCL on the URDF's shapes
   double self_collision_min_distance = 0.0;  ///< what it is held to (planner.yaml)
 };
