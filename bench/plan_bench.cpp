@@ -15,6 +15,7 @@
 namespace {
 
 using namespace walkex;
+namespace nlp = walkex::plan::nlp;
 
 /// The machine standing on flat ground, and a planner for it.
 struct Setup {
@@ -60,6 +61,23 @@ void BM_PlanStepTurn30(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+/// A family of solves: the iterations' median, least and most, the median solve time and the
+/// family's time per iteration.
+void familyCounters(benchmark::State& state, const std::vector<double>& iterations, const std::vector<double>& seconds) {
+  if (iterations.empty()) return;
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["ipopt_iterations_median"] = median(iterations);
+  state.counters["ipopt_iterations_min"] = *std::min_element(iterations.begin(), iterations.end());
+  state.counters["ipopt_iterations_max"] = *std::max_element(iterations.begin(), iterations.end());
+  state.counters["solve_s_median"] = median(seconds);
+  double it = 0.0, sec = 0.0;
+  for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
+  state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
+}
+
 /// Nine crab drives around the benchmark's goal (±0.25 m forward and left): one solve's iteration
 /// count moves a lot with small changes to the problem (docs/plan.md), so speed work is judged on
 /// the median of a family. The time is the family's total; counters give the iterations' median,
@@ -82,20 +100,96 @@ void BM_PlanDriveFamily(benchmark::State& state) {
         evaluation += p.report.evaluation_time_s;
       }
   }
-  const auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  state.counters["ipopt_iterations_median"] = median(iterations);
-  state.counters["ipopt_iterations_min"] = *std::min_element(iterations.begin(), iterations.end());
-  state.counters["ipopt_iterations_max"] = *std::max_element(iterations.begin(), iterations.end());
-  state.counters["solve_s_median"] = median(seconds);
-  double it = 0.0, sec = 0.0;
-  for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
-  state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
+  familyCounters(state, iterations, seconds);
+  double sec = 0.0;
+  for (double t : seconds) sec += t;
   state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;
 }
 BENCHMARK(BM_PlanDriveFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// Five step turns around the benchmark's (20°–40°, 5° apart): the stepping counterpart of
+/// BM_PlanDriveFamily, for judging speed work on the step problem by a median.
+void BM_PlanStepTurnFamily(benchmark::State& state) {
+  const Setup s;
+  std::vector<double> iterations, seconds;
+  for (auto _ : state) {
+    iterations.clear();
+    seconds.clear();
+    for (double deg : {20.0, 25.0, 30.0, 35.0, 40.0}) {
+      plan::StepGoal goal;
+      goal.turn = deg * M_PI / 180.0;
+      const plan::Plan p = s.planner.step(s.q0, goal);
+      if (!p.report.success) state.SkipWithError(p.report.status.c_str());
+      iterations.push_back(p.report.iterations);
+      seconds.push_back(p.report.solve_time_s);
+    }
+  }
+  familyCounters(state, iterations, seconds);
+}
+BENCHMARK(BM_PlanStepTurnFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// Replanning: the family's nine drives, each warm-started from the plan of the benchmark's goal
+/// (solved once, untimed; resampled onto each goal's duration). What a machine that already has
+/// a plan pays when its goal moves by up to a third of a metre.
+void BM_ReplanDriveFamilyWarm(benchmark::State& state) {
+  const Setup s;
+  const plan::Plan centre = s.planner.drive(s.q0, plan::DriveGoal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0});
+  std::vector<double> iterations, seconds;
+  for (auto _ : state) {
+    iterations.clear();
+    seconds.clear();
+    for (double df : {-0.25, 0.0, 0.25})
+      for (double dl : {-0.25, 0.0, 0.25}) {
+        const plan::DriveGoal goal{s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0};
+        const plan::Plan p = s.planner.drive(s.q0, goal, 0.01, &centre);
+        if (!p.report.success) state.SkipWithError(p.report.status.c_str());
+        if (!p.warm_started) state.SkipWithError("the warm plan was not used");
+        iterations.push_back(p.report.iterations);
+        seconds.push_back(p.report.solve_time_s);
+      }
+  }
+  familyCounters(state, iterations, seconds);
+}
+BENCHMARK(BM_ReplanDriveFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// Ipopt on the local QP of the converged plan (nlp/local_qp.hpp; docs/plan.md "How fast Ipopt
+/// can be here"): the same costs, variables and sparsity, the constraints linearized at the plan,
+/// from the same straight-line guess. The plan is the QP's solution, so this is the floor under
+/// BM_PlanDriveCrab / BM_PlanStepTurn30 for Ipopt and MUMPS on this transcription. The NLP is
+/// solved once, untimed; `state.range(0)` 1: with Mehrotra's predictor-corrector.
+template <class Goal>
+void timeLocalQp(benchmark::State& state, const Setup& s, const Goal& goal, const plan::Plan& at) {
+  nlp::IpoptOptions o = s.planner.config().ipoptFor(false);
+  o.hessian = "exact";
+  o.quadratic_problem = true;
+  o.mehrotra = state.range(0) != 0;
+  int iterations = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const plan::Planner::LocalQpSolve qp = s.planner.localQp(s.q0, goal, at, o);
+    if (!qp.report.success) state.SkipWithError(qp.report.status.c_str());
+    iterations = qp.report.iterations;
+    seconds = qp.report.solve_time_s;
+  }
+  state.counters["ipopt_iterations"] = iterations;
+  state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
+  state.counters["qp_solve_s"] = seconds;  // the solve alone; the problem's construction is outside it
+}
+
+void BM_IpoptOnDriveLocalQp(benchmark::State& state) {
+  const Setup s;
+  const plan::DriveGoal goal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0};
+  timeLocalQp(state, s, goal, s.planner.drive(s.q0, goal));
+}
+BENCHMARK(BM_IpoptOnDriveLocalQp)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_IpoptOnStepTurn30LocalQp(benchmark::State& state) {
+  const Setup s;
+  plan::StepGoal goal;
+  goal.turn = 30.0 * M_PI / 180.0;
+  timeLocalQp(state, s, goal, s.planner.step(s.q0, goal));
+}
+BENCHMARK(BM_IpoptOnStepTurn30LocalQp)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// One sample of the self-collision row at the nominal posture (the arm ~1.3 m from the body, as
 /// in the drive and step plans): its value, and with `state.range(0)` its gradient too.

@@ -5,6 +5,7 @@ walkex_library(walkex_plan
     src/nlp/problem.cpp
     src/nlp/ipopt_solver.cpp
     src/nlp/hessian_check.cpp
+    src/nlp/local_qp.cpp
     src/plan_kinematics.cpp
     src/collocation.cpp
     src/constraints.cpp

@@ -22,6 +22,7 @@ add_executable(walkex_tests
   unit/harness/field_parts_test.cpp
   unit/harness/model_info_test.cpp
   unit/plan/nlp_test.cpp
+  unit/plan/local_qp_test.cpp
   unit/plan/plan_kinematics_test.cpp
   unit/plan/planner_test.cpp
   unit/plan/costs_test.cpp

@@ -4,6 +4,10 @@ transcription:
   points_per_interval: 3      # constraints at each node and at 1/3, 2/3 of each interval
   drive_speed_mps: 0.5        # a drive's duration: 1.5 × distance / this (room to speed up and slow down)
   min_duration_s: 4.0
+  # Joint-limit rows at the nodes, where they repeat the variable bounds (degenerate when a joint
+  # is on its limit). Without them the drive solves in fewer iterations (family median 209 → 173);
+  # stepping keeps them: its plans reached without them tracked worse (docs/plan.md).
+  joint_limit_rows_at_nodes: {drive: false, step: true}
 machine:
   wheel_radius_m: 0.6296
 limits:

@@ -94,8 +94,9 @@ int main(int argc, char** argv) {
   plan->add_option("--out", plan_cmd.out_dir, "output folder (created)")->capture_default_str();
   plan->add_option("--warm", plan_cmd.warm_dir,
                    "a previous `walkex plan` folder: the solve starts from its plan_nodes.json (a plan of the same "
-                   "maneuver and duration; otherwise it is said so in plan.json's warm_start and the solve starts "
-                   "from the straight-line guess)");
+                   "maneuver; one of another duration, such as a drive to a nearby goal, is resampled onto this "
+                   "one's and bent onto its goal; a file without duration_s must have this plan's nodes, otherwise "
+                   "it is said so in plan.json's warm_start and the solve starts from the straight-line guess)");
 
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(

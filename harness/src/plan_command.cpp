@@ -121,7 +121,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
       throw std::invalid_argument("--warm: " + nodes.string() + " not found (written by `walkex plan` with the plan)");
     warm.emplace();
     try {
-      plan::readPlanNodes(nodes.string(), warm->x, warm->xd);
+      warm->duration = plan::readPlanNodes(nodes.string(), warm->x, warm->xd);
     } catch (const std::runtime_error& e) {
       throw std::invalid_argument(std::string("--warm: ") + e.what());
     }
@@ -132,7 +132,8 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   if (warm) {
     j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}};
     if (!m.plan.warm_started)
-      j["warm_start"]["why_not"] = std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) + " coordinates, this plan " +
+      j["warm_start"]["why_not"] = std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) + " coordinates" +
+                                   (warm->duration > 0.0 ? "" : " and no duration_s (a file from before it was written)") + ", this plan " +
                                    std::to_string(m.plan.x.cols()) + " of " + std::to_string(m.plan.x.rows()) + ": solved from the straight-line guess";
   }
   j["command"] = "plan";
@@ -141,7 +142,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
   plan::writePlanCsv(out("plan.csv"), model, m.reference);
-  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd);
+  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd, m.plan.duration);
   writeAtomically(out("plan.json"), j.dump(2) + "\n");
   return j;
 }

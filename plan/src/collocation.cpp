@@ -61,9 +61,13 @@ void Grid::evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& X,
   xd = s.d[0] * x0 + s.d[1] * v0 + s.d[2] * x1 + s.d[3] * v1;
 }
 
+void SampleConstraint::interiorOnly() {
+  std::erase_if(samples_, [](const Sample& s) { return s.node; });
+}
+
 void SampleConstraint::bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
   const int r = rowsPerSample();
-  for (size_t s = 0; s < grid_.samples().size(); ++s) rowBounds(grid_.samples()[s], lower.segment(s * r, r), upper.segment(s * r, r));
+  for (size_t s = 0; s < samples_.size(); ++s) rowBounds(samples_[s], lower.segment(s * r, r), upper.segment(s * r, r));
 }
 
 void SampleConstraint::rowColumns(int, std::vector<int>& columns) const {
@@ -77,8 +81,8 @@ void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& se
   const int r = rowsPerSample(), nx = grid_.nx();
   columns_.assign(r, {});
   for (int row = 0; row < r; ++row) rowColumns(row, columns_[row]);
-  for (size_t s = 0; s < grid_.samples().size(); ++s) {
-    const Sample& sm = grid_.samples()[s];
+  for (size_t s = 0; s < samples_.size(); ++s) {
+    const Sample& sm = samples_[s];
     for (int row = 0; row < r; ++row) {
       for (int b = 0; b < 4; ++b) {
         if (sm.c[b] == 0.0 && sm.d[b] == 0.0) continue;  // structural: the sample's kind, not a value
@@ -93,9 +97,9 @@ void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& se
 void SampleConstraint::evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
   const int r = rowsPerSample(), nx = grid_.nx();
   Eigen::VectorXd x(nx), xd(nx);
-  for (size_t s = 0; s < grid_.samples().size(); ++s) {
-    grid_.evaluate(grid_.samples()[s], v.segment(x_set_), v.segment(xd_set_), x, xd);
-    current_ = &grid_.samples()[s];
+  for (size_t s = 0; s < samples_.size(); ++s) {
+    grid_.evaluate(samples_[s], v.segment(x_set_), v.segment(xd_set_), x, xd);
+    current_ = &samples_[s];
     evaluateSample(x, xd, g.segment(s * r, r), nullptr, nullptr);
   }
 }
@@ -105,8 +109,8 @@ void SampleConstraint::jacobian(const nlp::Variables& v, double* values) const {
   Eigen::VectorXd x(nx), xd(nx), g(r);
   Eigen::MatrixXd Gx(r, nx), Gxd(r, nx);
   int k = 0;
-  for (size_t s = 0; s < grid_.samples().size(); ++s) {
-    const Sample& sm = grid_.samples()[s];
+  for (size_t s = 0; s < samples_.size(); ++s) {
+    const Sample& sm = samples_[s];
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     Gx.setZero();
     Gxd.setZero();
@@ -146,7 +150,7 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
 }
 
 void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const {
-  hess_count_.assign(grid_.samples().size(), 0);
+  hess_count_.assign(samples_.size(), 0);
   if (curvature() == Curvature::kLinear) return;
   if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
     throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
@@ -165,9 +169,9 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   hess_columns_.clear();
   for (int i = 0; i < nx; ++i)
     if (used[i]) hess_columns_.push_back(i);
-  for (size_t s = 0; s < grid_.samples().size(); ++s) {
+  for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();
-    forEachHessianEntry(grid_.samples()[s], [&](int ga, int gb, int, int, int, int) { entries.emplace_back(ga, gb); });
+    forEachHessianEntry(samples_[s], [&](int ga, int gb, int, int, int, int) { entries.emplace_back(ga, gb); });
     hess_count_[s] = static_cast<int>(entries.size() - before);
   }
 }
@@ -193,8 +197,8 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   };
   Eigen::VectorXd gx_minus(nx), gv_minus(nx);
   double* out = values;
-  for (size_t s = 0; s < grid_.samples().size(); ++s) {
-    const Sample& sm = grid_.samples()[s];
+  for (size_t s = 0; s < samples_.size(); ++s) {
+    const Sample& sm = samples_[s];
     const Eigen::Map<const Eigen::VectorXd> l(lambda + s * r, r);
     if (l.cwiseAbs().maxCoeff() == 0.0) {  // nothing to weigh: skip the differences
       std::fill(out, out + hess_count_[s], 0.0);

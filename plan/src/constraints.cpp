@@ -160,8 +160,9 @@ void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::Vecto
   }
 }
 
-JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start)
+JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start, bool at_nodes)
     : SampleConstraint("joint_limits", grid, kin) {
+  if (!at_nodes) interiorOnly();
   for (const model::Joint& j : kin.model().joints()) {
     if (j.continuous) continue;
     index_.push_back(j.u_index);

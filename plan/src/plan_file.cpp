@@ -139,10 +139,11 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
   return interface::Reference(t0, dt, std::move(pts));
 }
 
-void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd) {
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s) {
   nlohmann::json j;
   j["coordinates"] = x.rows();
   j["nodes"] = x.cols();
+  j["duration_s"] = duration_s;
   const auto columns = [](const Eigen::MatrixXd& m) {
     nlohmann::json a = nlohmann::json::array();
     for (Eigen::Index k = 0; k < m.cols(); ++k) a.push_back(std::vector<double>(m.col(k).data(), m.col(k).data() + m.rows()));
@@ -153,7 +154,7 @@ void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eig
   writeAtomically(path, j.dump() + "\n");
 }
 
-void readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd) {
+double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   try {
@@ -172,6 +173,10 @@ void readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd&
         m.col(k) = Eigen::Map<const Eigen::VectorXd>(v.data(), rows);
       }
     }
+    if (!j.contains("duration_s")) return 0.0;
+    const double duration = j["duration_s"].get<double>();
+    if (!(duration > 0.0)) throw std::runtime_error(path + ": duration_s: expected a positive duration, got " + j["duration_s"].dump());
+    return duration;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path + ": not a plan_nodes.json written by `walkex plan` (" + e.what() + ")");
   }

@@ -8,6 +8,7 @@
 #include "walkex/plan/collocation.hpp"
 #include "walkex/plan/constraints.hpp"
 #include "walkex/plan/costs.hpp"
+#include "walkex/plan/nlp/local_qp.hpp"
 #include "walkex/plan/plan_kinematics.hpp"
 
 namespace walkex::plan {
@@ -77,13 +78,36 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   XD.lower.segment(last, nx).setZero();
   XD.upper.segment(last, nx).setZero();
 
-  // First guess: the base on the straight line (smoothstep in time), the joints where they are,
-  // the wheels turning with the distance covered.
-  b->warm_started = warm && warm->x.cols() == nodes && warm->x.rows() == nx;
-  if (b->warm_started) {
+  // First guess: a warm plan, or the base on the straight line (smoothstep in time), the joints
+  // where they are, the wheels turning with the distance covered. A warm plan with other nodes
+  // (a neighbouring goal's drive: another duration) is resampled at the same fractions of its
+  // duration, its rates scaled by the durations' ratio.
+  b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx && warm->xd.cols() == warm->x.cols() &&
+                    (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
+  if (b->warm_started && warm->x.cols() == nodes) {
+    const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
     for (int k = 0; k < nodes; ++k) {
       X.values.segment(k * nx, nx) = warm->x.col(k);
-      XD.values.segment(k * nx, nx) = warm->xd.col(k);
+      XD.values.segment(k * nx, nx) = rate * warm->xd.col(k);
+    }
+  } else if (b->warm_started) {
+    const Grid from(static_cast<int>(warm->x.cols()) - 1, warm->duration, nx);
+    const Eigen::Map<const Eigen::VectorXd> wx(warm->x.data(), warm->x.size()), wxd(warm->xd.data(), warm->xd.size());
+    Eigen::VectorXd x(nx), xd(nx);
+    for (int k = 0; k < nodes; ++k) {
+      from.evaluate(from.at(warm->duration * k / (nodes - 1)), wx, wxd, x, xd);
+      X.values.segment(k * nx, nx) = x;
+      XD.values.segment(k * nx, nx) = xd * (warm->duration / duration);
+    }
+    // Bent onto this goal: the base's end moved by what the goals differ, smoothstep in time.
+    const Eigen::Vector3d moved(goal.x - warm->x(0, warm->x.cols() - 1), goal.y - warm->x(1, warm->x.cols() - 1),
+                                yaw_goal - warm->x(5, warm->x.cols() - 1));
+    for (int k = 0; k < nodes; ++k) {
+      const double s = static_cast<double>(k) / (nodes - 1), h = s * s * (3 - 2 * s), hd = 6 * s * (1 - s) / duration;
+      for (int i : {0, 1, 5}) {
+        X.values[k * nx + i] += h * moved[i == 5 ? 2 : i];
+        XD.values[k * nx + i] += hd * moved[i == 5 ? 2 : i];
+      }
     }
   } else {
     const Eigen::Vector3d delta(goal.x - x0[0], goal.y - x0[1], yaw_goal - x0[5]);
@@ -122,7 +146,8 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
                                                              grid.dt() / cfg.points_per_interval + 1e-9));
   if (cfg.min_base_height > 0.0) b->problem.addConstraints(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
   b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
-  b->problem.addConstraints(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0));
+  b->problem.addConstraints(std::make_unique<JointLimitsAlong>(
+      grid, kin, cfg.joint_limit_margin, x0, gait.stepping() ? cfg.joint_limit_rows_at_nodes_step : cfg.joint_limit_rows_at_nodes_drive));
   if (cfg.self_collision_constraint)
     b->problem.addConstraints(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,
                                                               cfg.self_collision_softness));
@@ -160,6 +185,10 @@ double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start, c
   if (goal.duration > 0.0) return goal.duration;
   const double dist = std::hypot(goal.x - q_start[0], goal.y - q_start[1]);
   return std::max(cfg.min_duration, 1.5 * dist / cfg.drive_speed);  // room to speed up and slow down
+}
+
+int intervalsFor(const PlannerConfig& cfg, double duration) {
+  return std::max(2, static_cast<int>(std::ceil(duration * cfg.intervals_per_s)));
 }
 
 }  // namespace
@@ -218,7 +247,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
 
 Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt, const Plan* warm) const {
   const double duration = driveDuration(cfg_, q_start, goal);
-  const int intervals = std::max(2, static_cast<int>(std::ceil(duration * cfg_.intervals_per_s)));
+  const int intervals = intervalsFor(cfg_, duration);
   auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, duration, warm);
   return solveAndSample(*b, duration, intervals, control_dt, Gait{});
 }
@@ -255,7 +284,7 @@ StepProblem buildStep(const model::Model& model, const terrain::HeightField& map
   goal.y = q_start[1] + std::sin(yaw0) * s.forward + std::cos(yaw0) * s.left;
   goal.yaw = yaw0 + s.turn;
   goal.duration = p.duration;
-  p.intervals = std::max(2, static_cast<int>(std::ceil(p.duration * cfg.intervals_per_s)));
+  p.intervals = intervalsFor(cfg, p.duration);
   p.built = buildDrive(model, map, cfg, covers, q_start, goal, p.intervals, p.duration, warm, p.gait, s.clearance);
   return p;
 }
@@ -319,6 +348,40 @@ nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const St
     nlp::solve(p.built->problem, o);  // leaves the last iterate in the sets' values
   }
   return checkAt(p.built->problem, seed, true);
+}
+
+namespace {
+
+Planner::LocalQpSolve solveLocalQp(Built& b, const Plan& at, const nlp::IpoptOptions& options) {
+  const int nx = b.kin->nx(), nodes = b.grid->nodes();
+  if (at.x.rows() != nx || at.x.cols() != nodes || at.xd.rows() != nx || at.xd.cols() != nodes)
+    throw std::invalid_argument("Planner::localQp: the plan has " + std::to_string(at.x.cols()) + " nodes of " +
+                                std::to_string(at.x.rows()) + " coordinates, this goal's problem " + std::to_string(nodes) + " of " +
+                                std::to_string(nx));
+  Eigen::VectorXd point(2 * nx * nodes);
+  point << Eigen::Map<const Eigen::VectorXd>(at.x.data(), nx * nodes), Eigen::Map<const Eigen::VectorXd>(at.xd.data(), nx * nodes);
+  nlp::Problem qp = nlp::localQp(b.problem, point);
+  Planner::LocalQpSolve r;
+  r.report = nlp::solve(qp, options);
+  r.x = Eigen::Map<const Eigen::MatrixXd>(qp.variableSets()[0].values.data(), nx, nodes);
+  r.xd = Eigen::Map<const Eigen::MatrixXd>(qp.variableSets()[1].values.data(), nx, nodes);
+  return r;
+}
+
+}  // namespace
+
+Planner::LocalQpSolve Planner::localQp(const Eigen::VectorXd& q_start, const DriveGoal& goal, const Plan& at,
+                                       const nlp::IpoptOptions& options) const {
+  const double duration = driveDuration(cfg_, q_start, goal);
+  const int intervals = intervalsFor(cfg_, duration);
+  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, duration, nullptr);
+  return solveLocalQp(*b, at, options);
+}
+
+Planner::LocalQpSolve Planner::localQp(const Eigen::VectorXd& q_start, const StepGoal& goal, const Plan& at,
+                                       const nlp::IpoptOptions& options) const {
+  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal);
+  return solveLocalQp(*p.built, at, options);
 }
 
 }  // namespace walkex::plan

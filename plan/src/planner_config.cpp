@@ -15,13 +15,20 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   PlannerConfig c;
   c.source = src;
   const YAML::Node t = yaml::requireMap(root, "transcription", src, "transcription");
-  yaml::onlyKeys(t, src, "transcription", {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s"});
+  yaml::onlyKeys(t, src, "transcription",
+                 {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s", "joint_limit_rows_at_nodes"});
   c.intervals_per_s = yaml::readNumberIn(t["intervals_per_s"], src, "transcription.intervals_per_s", 0.1, 100.0);
   const double ppi = yaml::readNumberIn(t["points_per_interval"], src, "transcription.points_per_interval", 1, 20);
   if (ppi != std::floor(ppi)) model::throwModelError(src, yaml::lineOf(t["points_per_interval"]), "transcription.points_per_interval", "expected a whole number");
   c.points_per_interval = static_cast<int>(ppi);
   c.drive_speed = yaml::readNumberIn(t["drive_speed_mps"], src, "transcription.drive_speed_mps", 0.01, 10.0);
   c.min_duration = yaml::readNumberIn(t["min_duration_s"], src, "transcription.min_duration_s", 0.1, 1e4);
+  if (t["joint_limit_rows_at_nodes"]) {
+    const YAML::Node j = yaml::requireMap(t, "joint_limit_rows_at_nodes", src, "transcription.joint_limit_rows_at_nodes");
+    yaml::onlyKeys(j, src, "transcription.joint_limit_rows_at_nodes", {"drive", "step"});
+    if (j["drive"]) c.joint_limit_rows_at_nodes_drive = yaml::readBool(j["drive"], src, "transcription.joint_limit_rows_at_nodes.drive");
+    if (j["step"]) c.joint_limit_rows_at_nodes_step = yaml::readBool(j["step"], src, "transcription.joint_limit_rows_at_nodes.step");
+  }
   const YAML::Node m = yaml::requireMap(root, "machine", src, "machine");
   yaml::onlyKeys(m, src, "machine", {"wheel_radius_m"});
   c.wheel_radius = yaml::readNumberIn(m["wheel_radius_m"], src, "machine.wheel_radius_m", 0.01, 10.0);

@@ -162,13 +162,19 @@ SolveReport solve(Problem& problem, const IpoptOptions& o) {
     if (!app->Options()->SetStringValue(option, value))
       throw std::invalid_argument(std::string("nlp: Ipopt has no ") + option + " '" + value + "'");
   };
-  choose("mu_strategy", o.mu_strategy);
-  choose("mu_oracle", o.mu_oracle);
+  if (o.mehrotra) {
+    app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // it sets the μ strategy and oracle itself
+  } else {
+    choose("mu_strategy", o.mu_strategy);
+    choose("mu_oracle", o.mu_oracle);
+  }
   choose("alpha_for_y", o.alpha_for_y);
   choose("linear_solver", o.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
+  if (o.quadratic_problem)
+    for (const char* option : {"jac_c_constant", "jac_d_constant", "hessian_constant"}) app->Options()->SetStringValue(option, "yes");
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
     app->Options()->SetStringValue("derivative_test", exact ? "second-order" : "first-order");

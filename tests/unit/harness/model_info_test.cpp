@@ -247,16 +247,22 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_NEAR(wj["final_cost"].get<double>(), j["final_cost"].get<double>(), 1e-3 * j["final_cost"].get<double>());
   RecordProperty("cold_iterations", std::to_string(j["iterations"].get<int>()));
   RecordProperty("warm_iterations", std::to_string(wj["iterations"].get<int>()));
-  // A plan of another shape cannot start this one: said, and solved from the guess.
+  // A plan of other nodes whose duration the file does not say cannot be resampled: said, and
+  // solved from the guess.
   std::filesystem::create_directories(warm_dir + "_short");
   {
     Eigen::MatrixXd x, xd;
-    plan::readPlanNodes((dir / "plan_nodes.json").string(), x, xd);
-    plan::writePlanNodes(warm_dir + "_short/plan_nodes.json", x.leftCols(3), xd.leftCols(3));
+    EXPECT_NEAR(plan::readPlanNodes((dir / "plan_nodes.json").string(), x, xd), j["duration_s"].get<double>(), 1e-9);
+    const std::string nodes = warm_dir + "_short/plan_nodes.json";
+    plan::writePlanNodes(nodes, x.leftCols(3), xd.leftCols(3), 5.0);
+    std::ifstream in(nodes);
+    nlohmann::json n = nlohmann::json::parse(in);
+    n.erase("duration_s");
+    std::ofstream(nodes) << n.dump();
   }
   const CliRun bad = runCli("plan " + crab + " --warm " + warm_dir + "_short --out " + warm_dir + "_short/out");
   EXPECT_EQ(bad.exit_code, 0) << bad.out;
-  EXPECT_THAT(bad.out, HasSubstr("warm start not used: 3 nodes of"));
+  EXPECT_THAT(bad.out, HasSubstr("warm start not used: 3 nodes of 29 coordinates and no duration_s"));
   EXPECT_THAT(runCli("plan " + crab + " --warm " + warm_dir + "_none --out " + warm_dir + "_none").out,
               HasSubstr("--warm: " + warm_dir + "_none/plan_nodes.json not found"));
   for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short"}) std::filesystem::remove_all(d);
@@ -266,11 +272,20 @@ TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
   const auto dir = std::filesystem::temp_directory_path() / ("walkex_nodes_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(29, 5), xd = Eigen::MatrixXd::Random(29, 5);
-  plan::writePlanNodes((dir / "n.json").string(), x, xd);
+  plan::writePlanNodes((dir / "n.json").string(), x, xd, 12.5);
   Eigen::MatrixXd rx, rxd;
-  plan::readPlanNodes((dir / "n.json").string(), rx, rxd);
+  EXPECT_EQ(plan::readPlanNodes((dir / "n.json").string(), rx, rxd), 12.5);
   EXPECT_EQ(rx, x);  // doubles written to round-trip exactly
   EXPECT_EQ(rxd, xd);
+  std::ofstream(dir / "old.json") << R"({"coordinates": 1, "nodes": 1, "x": [[1]], "xd": [[2]]})";
+  EXPECT_EQ(plan::readPlanNodes((dir / "old.json").string(), rx, rxd), 0.0);  // before the duration was written
+  std::ofstream(dir / "neg.json") << R"({"coordinates": 1, "nodes": 1, "duration_s": -3, "x": [[1]], "xd": [[2]]})";
+  try {
+    plan::readPlanNodes((dir / "neg.json").string(), rx, rxd);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("neg.json: duration_s: expected a positive duration, got -3"));
+  }
   std::ofstream(dir / "bad.json") << R"({"coordinates": 2, "nodes": 2, "x": [[1, 2], [3]], "xd": [[1, 2], [3, 4]]})";
   try {
     plan::readPlanNodes((dir / "bad.json").string(), rx, rxd);

@@ -226,6 +226,64 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
   EXPECT_TRUE(warm.warm_started);
 }
 
+TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
+  // 3 m / 2 m takes 10.8 s (11 intervals), 3.25 m / 2.25 m 11.9 s (12): the warm plan has other
+  // nodes. Resampled and bent onto the goal it is used, and the solve does as well as a cold one.
+  Planner planner(fx().model, fx().terrain.map, fx().config);
+  const Eigen::VectorXd q0 = fx().start();
+  const Plan near = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
+  const DriveGoal goal{q0[0] + 3.25, q0[1] + 2.25, 0.0};
+  const Plan cold = planner.drive(q0, goal);
+  const Plan warm = planner.drive(q0, goal, 0.01, &near);
+  ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
+  ASSERT_NE(near.x.cols(), cold.x.cols());
+  EXPECT_TRUE(warm.warm_started);
+  EXPECT_EQ(warm.x.cols(), cold.x.cols());
+  RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
+  RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
+  RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
+  RecordProperty("warm_cost", std::to_string(warm.report.final_cost));
+  // No worse than the cold solve. Fewer iterations over a family of goals, not at every one
+  // (BM_ReplanDriveFamilyWarm: median 103 against 173 cold; docs/plan.md), so not asserted here.
+  EXPECT_LT(warm.report.final_cost, 1.02 * cold.report.final_cost);
+  const Eigen::VectorXd end = warm.reference.points().back().q;
+  EXPECT_NEAR(end[0], goal.x, 0.02);
+  EXPECT_NEAR(end[1], goal.y, 0.02);
+  Plan wrong = near;  // another model's coordinates: not used
+  wrong.x.conservativeResize(wrong.x.rows() - 1, Eigen::NoChange);
+  wrong.xd.conservativeResize(wrong.xd.rows() - 1, Eigen::NoChange);
+  EXPECT_FALSE(planner.drive(q0, goal, 0.01, &wrong).warm_started);
+}
+
+TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
+  // The floor under the planner's speed (docs/plan.md "How fast Ipopt can be here") is only that
+  // if the QP is the plan's: its solution must be the plan, reached from the plan's first guess.
+  Planner planner(fx().model, fx().terrain.map, fx().config);
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  const Plan plan = planner.drive(q0, goal);
+  ASSERT_TRUE(plan.report.success) << plan.report.status;
+  nlp::IpoptOptions o = fx().config.ipoptFor(false);
+  o.hessian = "exact";
+  o.quadratic_problem = true;
+  const Planner::LocalQpSolve qp = planner.localQp(q0, goal, plan, o);
+  ASSERT_TRUE(qp.report.success) << qp.report.status;
+  RecordProperty("plan_iterations", std::to_string(plan.report.iterations));
+  RecordProperty("qp_iterations", std::to_string(qp.report.iterations));
+  RecordProperty("qp_cost", std::to_string(qp.report.final_cost));
+  RecordProperty("plan_cost", std::to_string(plan.report.final_cost));
+  // The plan is feasible for the QP and the QP is convex: no better than the plan's cost by more
+  // than the plan's own distance from optimality (Ipopt stopped it at an acceptable level).
+  EXPECT_LE(qp.report.final_cost, plan.report.final_cost + 1e-6);
+  EXPECT_GT(qp.report.final_cost, 0.99 * plan.report.final_cost);
+  EXPECT_LT((qp.x.topRows(2) - plan.x.topRows(2)).cwiseAbs().maxCoeff(), 0.01);  // base x, y at every node
+  EXPECT_LT((qp.x - plan.x).cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LT(qp.report.iterations, plan.report.iterations);
+  Plan other = plan;
+  other.x.conservativeResize(Eigen::NoChange, other.x.cols() - 1);
+  EXPECT_THROW(planner.localQp(q0, goal, other, o), std::invalid_argument);
+}
+
 TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
   // ipopt.drive.limited_memory_aug_solver: the L-BFGS term inside one KKT matrix ("extended", the
   // drive's) or as a Sherman–Morrison correction (Ipopt's default): the same step computed two

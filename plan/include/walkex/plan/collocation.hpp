@@ -75,8 +75,9 @@ struct Gait {
 /// in them (`curvature()`). Entries are declared for every pair of coordinates that share a row.
 class SampleConstraint : public nlp::ConstraintSet {
  public:
-  SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin) : ConstraintSet(std::move(name)), grid_(grid), kin_(kin) {}
-  int rows() const override { return rowsPerSample() * static_cast<int>(grid_.samples().size()); }
+  SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin)
+      : ConstraintSet(std::move(name)), grid_(grid), kin_(kin), samples_(grid.samples()) {}
+  int rows() const override { return rowsPerSample() * static_cast<int>(samples_.size()); }
   void bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const override;
   void jacobianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<nlp::Nonzero>& nz) const override;
   void evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
@@ -106,12 +107,16 @@ class SampleConstraint : public nlp::ConstraintSet {
   virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
                               Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;
 
+  /// Rows at the interior samples only (before the structure is declared).
+  void interiorOnly();
+
   const Grid& grid_;
   PlanKinematics& kin_;
   mutable const Sample* current_ = nullptr;  // the sample evaluateSample is called for
 
  private:
   static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"
+  std::vector<Sample> samples_;  // where the rows are: every sample of the grid unless interiorOnly()
   mutable std::vector<std::vector<int>> columns_;  // per row, set once when the structure is declared
   // The Hessian's structure, set once by hessianStructure: the coordinates any row depends on,
   // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.

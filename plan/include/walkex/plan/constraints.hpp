@@ -102,8 +102,11 @@ class JointLimitsAlong : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kLinear; }
   /// Inside the limits by `margin` everywhere but at the start (where the machine stands as it
-  /// stands: a joint resting on its limit is moved off it over the first interval).
-  JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start);
+  /// stands: a joint resting on its limit is moved off it over the first interval). `at_nodes`
+  /// false: rows between the nodes only. At the nodes they repeat the variable bounds, and two
+  /// identical constraints active at once (the crab's steering on its limits) are degenerate for
+  /// the interior-point method (docs/plan.md "Joint-limit rows between the nodes only").
+  JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start, bool at_nodes = true);
 
  protected:
   int rowsPerSample() const override { return static_cast<int>(index_.size()); }

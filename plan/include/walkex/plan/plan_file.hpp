@@ -21,9 +21,11 @@ void writePlanCsv(const std::string& path, const model::Model& model, const inte
 interface::Reference readPlanCsv(const std::string& path, const model::Model& model);
 
 /// DIR/plan_nodes.json: the solve's node values (planner coordinates x = [r; roll, pitch, yaw;
-/// q_j] and their rates, one column per node), what a later solve warm-starts from.
-void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd);
+/// q_j] and their rates, one column per node) over the plan's duration, what a later solve
+/// warm-starts from (resampled when its nodes differ: Planner::drive).
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s);
+/// Returns the plan's duration (0 for a file written without one, before it was recorded).
 /// Throws std::runtime_error naming the file and what is wrong with it.
-void readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd);
+double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd);
 
 }  // namespace walkex::plan

@@ -27,6 +27,10 @@ struct PlannerConfig {
   int points_per_interval = 2;      ///< constraint points per interval: the node and interior ones
   double drive_speed = 0.5;         ///< m/s: sets a drive's duration from its distance
   double min_duration = 4.0;        ///< s
+  /// Joint-limit rows at the nodes too, where they repeat the variable bounds (JointLimitsAlong),
+  /// per maneuver: without them the drive solves in fewer iterations; the stepping plans reached
+  /// without them tracked worse (docs/plan.md). Both true when planner.yaml does not say.
+  bool joint_limit_rows_at_nodes_drive = true, joint_limit_rows_at_nodes_step = true;
   double wheel_radius = 0.6296;     ///< m
   double stability_margin = 0.3;    ///< m, inside the support polygon
   double min_base_height = 0.0;     ///< m: the base's origin above the map under it (0: no row)
@@ -125,6 +129,16 @@ class Planner {
   nlp::HessianCheck checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, unsigned seed,
                                  bool with_constraints = true) const;
   nlp::HessianCheck checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations, unsigned seed) const;
+  /// Ipopt on the local QP of `at`'s problem (nlp/local_qp.hpp): the drive's or the step's costs
+  /// with its constraints linearized at `at`'s nodes, started from the same straight-line guess
+  /// as the plan's own solve. `at` must be a converged plan of this goal; it is then the QP's
+  /// solution, and the QP's solve is the floor under the NLP's (docs/plan.md).
+  struct LocalQpSolve {
+    nlp::SolveReport report;
+    Eigen::MatrixXd x, xd;  ///< the QP's solution nodes, as Plan::x, Plan::xd
+  };
+  LocalQpSolve localQp(const Eigen::VectorXd& q_start, const DriveGoal& goal, const Plan& at, const nlp::IpoptOptions& options) const;
+  LocalQpSolve localQp(const Eigen::VectorXd& q_start, const StepGoal& goal, const Plan& at, const nlp::IpoptOptions& options) const;
   const PlannerConfig& config() const { return cfg_; }
 
  private:

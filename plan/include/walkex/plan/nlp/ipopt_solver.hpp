@@ -32,6 +32,10 @@ struct IpoptOptions {
   /// "extended" (its factors as extra rows and columns of one KKT matrix: one factorization and
   /// no extra solves). docs/plan.md has both measured.
   std::string limited_memory_aug_solver = "sherman-morrison";
+  /// A QP (linear constraints, quadratic cost; nlp/local_qp.hpp): Ipopt evaluates the Jacobian
+  /// and the Hessian once (jac_c_constant, jac_d_constant, hessian_constant).
+  bool quadratic_problem = false;
+  bool mehrotra = false;  ///< Mehrotra's predictor-corrector (Ipopt's mehrotra_algorithm, meant for LPs and convex QPs)
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in
   /// SolveReport::derivative_errors / derivative_report.
   bool derivative_test = false;
