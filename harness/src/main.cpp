@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   twin->add_option("--out", twin_cmd.out_dir, "output folder (created)")->capture_default_str();
 
   walkex::harness::PlanCommand plan_cmd;
+  plan_cmd.progress = true;
   auto* plan = app.add_subcommand(
       "plan",
       "Plan a scenario's maneuver (reference type plan_drive or plan_step) with the whole-body planner "

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -13,14 +16,28 @@
 
 namespace walkex::harness {
 
+plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, double every_s) {
+  auto next = std::make_shared<double>(0.0);  // the ProgressFn is copied; the schedule is shared
+  return [&out, prefix = std::move(prefix), every_s, next](const plan::nlp::Progress& p) {
+    if (p.seconds < *next) return;
+    *next = p.seconds + every_s;
+    char line[160];
+    std::snprintf(line, sizeof line, "iteration %d, cost %.4g, constraint violation %.1e, %.0f s\n", p.iteration, p.cost,
+                  p.constraint_violation, p.seconds);
+    out << prefix << line << std::flush;
+  };
+}
+
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& s,
-                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm) {
+                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm,
+                             const plan::nlp::ProgressFn& progress) {
   if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = Eigen::Quaterniond(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   PlannedManeuver m;
-  const plan::Planner planner(model, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
+  plan::Planner planner(model, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
+  planner.onProgress(progress);
   if (s.motion == Scenario::Motion::kPlanStep) {
     const auto& st = s.plan_step;
     plan::StepGoal g;
@@ -127,7 +144,8 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
     }
   }
   const StandingStart start = settleStanding(model, terrain);
-  const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr);
+  const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr,
+                                         cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{});
   nlohmann::json j = planSummary(m);
   if (warm) {
     j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}};

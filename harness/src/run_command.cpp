@@ -64,7 +64,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": tracking the plan in " << cmd.plan_dir << "\n";
   } else if (planned) {
     if (cmd.progress) std::cerr << "walkex run: " << sc.name << ": planning …\n";
-    const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz);
+    const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, nullptr,
+                                           cmd.progress ? progressPrinter(std::cerr, "walkex run: " + sc.name + ": planning: ")
+                                                        : plan::nlp::ProgressFn{});
     plan = SavedPlan{m.reference, planSummary(m), m.plan.report.success};
   }
   if (plan && std::abs(plan->reference.period() - 1.0 / sc.control_rate_hz) > 1e-9)

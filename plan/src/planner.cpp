@@ -200,7 +200,7 @@ Planner::Planner(const model::Model& model, const terrain::HeightField& map, Pla
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
   Built* b = &built;
   Plan plan;
-  plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()));
+  plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()), progress_);
   plan.duration = duration;
   plan.intervals = intervals;
   plan.warm_started = b->warm_started;

@@ -31,7 +31,10 @@ class Timed {
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Problem& p, bool hessian, bool with_constraints) : p_(p), hessian_(hessian) { p_.setHessianWithConstraints(with_constraints); }
+  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress)
+      : p_(p), hessian_(hessian), progress_(progress), t0_(std::chrono::steady_clock::now()) {
+    p_.setHessianWithConstraints(with_constraints);
+  }
   Eigen::VectorXd x_final;
   double cost_final = 0.0;
   double evaluation_s = 0.0;  ///< in the problem's callbacks: costs, constraints, derivatives
@@ -88,6 +91,12 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number, Number,
+                             Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (progress_)
+      progress_({iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()});
+    return true;
+  }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index, const Number*,
                          const Number*, Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     x_final = Eigen::Map<const Eigen::VectorXd>(x, n);
@@ -97,6 +106,8 @@ class Adapter : public Ipopt::TNLP {
  private:
   Problem& p_;
   bool hessian_;
+  const ProgressFn& progress_;
+  std::chrono::steady_clock::time_point t0_;
 };
 
 /// Collects Ipopt's output (the derivative checker's verdict is printed, not returned).
@@ -138,14 +149,14 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-SolveReport solve(Problem& problem, const IpoptOptions& o) {
+SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& progress) {
   const bool cost_hessian = o.hessian == "cost", exact = o.hessian == "exact";
   if (cost_hessian && !problem.costHessianAvailable()) throw std::invalid_argument("nlp: hessian 'cost' needs every cost's Hessian");
   if (exact && !problem.lagrangianHessianAvailable())
     throw std::invalid_argument("nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
   if (!cost_hessian && !exact && o.hessian != "limited-memory")
     throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" + o.hessian + "'");
-  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact);
+  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact, progress);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 #include <regex>
+#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/plan_command.hpp"
 #include "walkex/plan/plan_file.hpp"
 #include "walkex/harness/twin_command.hpp"
 #include "walkex/model/load.hpp"
@@ -266,6 +268,17 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_THAT(runCli("plan " + crab + " --warm " + warm_dir + "_none --out " + warm_dir + "_none").out,
               HasSubstr("--warm: " + warm_dir + "_none/plan_nodes.json not found"));
   for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short"}) std::filesystem::remove_all(d);
+}
+
+TEST(PlanCli, TheProgressPrinterWritesAtTheStartAndThenAtMostEveryInterval) {
+  std::ostringstream out;
+  const plan::nlp::ProgressFn print = harness::progressPrinter(out, "walkex plan: ", 5.0);
+  for (const auto& [it, t] : std::vector<std::pair<int, double>>{{0, 0.0}, {40, 1.0}, {200, 5.6}, {230, 6.0}, {400, 11.0}})
+    print({it, 2.5, 3e-3, 0.1, t});
+  EXPECT_EQ(out.str(),
+            "walkex plan: iteration 0, cost 2.5, constraint violation 3.0e-03, 0 s\n"
+            "walkex plan: iteration 200, cost 2.5, constraint violation 3.0e-03, 6 s\n"
+            "walkex plan: iteration 400, cost 2.5, constraint violation 3.0e-03, 11 s\n");
 }
 
 TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {

@@ -97,6 +97,19 @@ TEST(Nlp, WarmStartFromTheSolutionNeedsFewIterations) {
   EXPECT_LT(warm.iterations, cold.iterations);
 }
 
+TEST(Nlp, ProgressIsReportedAfterEveryIteration) {
+  Problem p = hs71();
+  std::vector<Progress> seen;
+  const SolveReport r = solve(p, {}, [&](const Progress& q) { seen.push_back(q); });
+  ASSERT_TRUE(r.success) << r.status;
+  ASSERT_EQ(static_cast<int>(seen.size()), r.iterations + 1);  // iteration 0 is the start
+  for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i].iteration, static_cast<int>(i));
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i].seconds, seen[i - 1].seconds);
+  EXPECT_NEAR(seen.back().cost, r.final_cost, 1e-9);
+  EXPECT_LT(seen.back().constraint_violation, 1e-6);
+  EXPECT_GT(seen.front().constraint_violation, 1.0);  // HS71's start is far from its constraints
+}
+
 TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
   for (const char* aug : {"sherman-morrison", "extended"}) {
     Problem p = hs71();

@@ -2,6 +2,7 @@
 // the reference `walkex run` tracks when a scenario asks for a planned maneuver.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 
 #include <Eigen/Core>
@@ -22,9 +23,14 @@ struct PlannedManeuver {
 };
 
 /// Plans the scenario's maneuver from q0 on the terrain's map (what the planner knows).
-/// `warm`: a previous plan's node values to start from (Planner::drive / step).
+/// `warm`: a previous plan's node values to start from (Planner::drive / step). `progress`: where
+/// the solve says how far it is (progressPrinter), or nothing.
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& scenario,
-                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm = nullptr);
+                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm = nullptr,
+                             const plan::nlp::ProgressFn& progress = {});
+/// A line to `out` at the first iteration and then at most every `every_s` of the solve:
+/// "<prefix>iteration 250, cost 2.234, constraint violation 1.7e-03, 8 s".
+plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, double every_s = 5.0);
 /// solve_time_s, iterations, status, max_constraint_violation, final_cost, costs, goal, …
 nlohmann::json planSummary(const PlannedManeuver& m);
 
@@ -47,6 +53,7 @@ struct PlanCommand {
   std::string scenario_path;
   std::string out_dir = "walkex_plan";
   std::string warm_dir;  ///< a previous `walkex plan` folder whose plan_nodes.json the solve starts from
+  bool progress = false;  ///< the solve's progress on stderr
 };
 /// Plans, writes DIR/plan.json, DIR/plan.csv and DIR/plan_nodes.json; returns plan.json's
 /// content (with `warm_start`: from where, and whether its shape fitted this problem).

@@ -140,6 +140,8 @@ class Planner {
   LocalQpSolve localQp(const Eigen::VectorXd& q_start, const DriveGoal& goal, const Plan& at, const nlp::IpoptOptions& options) const;
   LocalQpSolve localQp(const Eigen::VectorXd& q_start, const StepGoal& goal, const Plan& at, const nlp::IpoptOptions& options) const;
   const PlannerConfig& config() const { return cfg_; }
+  /// Called after every Ipopt iteration of drive() and step() (a solve takes seconds to minutes).
+  void onProgress(nlp::ProgressFn fn) { progress_ = std::move(fn); }
 
  private:
   Plan solveAndSample(struct Built& built, double duration, int intervals, double control_dt, const struct Gait& gait) const;
@@ -148,6 +150,7 @@ class Planner {
   PlannerConfig cfg_;
   CollisionPairs shapes_;   // from the model's URDF
   CollisionCovers covers_;  // of shapes_
+  nlp::ProgressFn progress_;
 };
 
 }  // namespace walkex::plan

@@ -2,6 +2,7 @@
 // MUMPS, limited-memory Hessian, options from IpoptOptions (YAML in the planner's config).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "walkex/plan/nlp/problem.hpp"
@@ -56,7 +57,18 @@ struct SolveReport {
   std::string derivative_report;  ///< with derivative_test: Ipopt's lines naming them
 };
 
+/// Where a solve is, after each of Ipopt's iterations (its intermediate callback).
+struct Progress {
+  int iteration = 0;
+  double cost = 0.0;                  ///< the objective at the iterate
+  double constraint_violation = 0.0;  ///< Ipopt's inf_pr
+  double dual_infeasibility = 0.0;    ///< Ipopt's inf_du
+  double seconds = 0.0;               ///< since the solve started
+};
+using ProgressFn = std::function<void(const Progress&)>;
+
 /// Solves from the sets' values; on return they hold the last iterate (warm start for the next).
-SolveReport solve(Problem& problem, const IpoptOptions& options = {});
+/// `progress`, when set, is called after every iteration.
+SolveReport solve(Problem& problem, const IpoptOptions& options = {}, const ProgressFn& progress = {});
 
 }  // namespace walkex::plan::nlp
