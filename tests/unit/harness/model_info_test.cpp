@@ -249,6 +249,23 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_NEAR(wj["final_cost"].get<double>(), j["final_cost"].get<double>(), 1e-3 * j["final_cost"].get<double>());
   RecordProperty("cold_iterations", std::to_string(j["iterations"].get<int>()));
   RecordProperty("warm_iterations", std::to_string(wj["iterations"].get<int>()));
+  // A drive to a goal a third of a metre further takes longer (other nodes): the plan is
+  // resampled onto it and used.
+  {
+    std::ifstream sin(crab);
+    std::string text((std::istreambuf_iterator<char>(sin)), std::istreambuf_iterator<char>());
+    text.replace(text.find("forward_m: 3.0, left_m: 2.0"), 27, "forward_m: 3.25, left_m: 2.25");
+    text.replace(text.find("../terrain/"), 11, std::string(WALKEX_ASSETS_DIR) + "/terrain/");
+    std::filesystem::create_directories(warm_dir + "_far");
+    std::ofstream(warm_dir + "_far/far.yaml") << text;
+  }
+  const CliRun far = runCli("plan " + warm_dir + "_far/far.yaml --warm " + dir.string() + " --out " + warm_dir + "_far/out");
+  ASSERT_EQ(far.exit_code, 0) << far.out;
+  std::ifstream fin(std::filesystem::path(warm_dir + "_far/out") / "plan.json");
+  const nlohmann::json fj = nlohmann::json::parse(fin);
+  EXPECT_TRUE(fj["warm_start"]["used"].get<bool>());
+  EXPECT_GT(fj["duration_s"].get<double>(), j["duration_s"].get<double>());
+  RecordProperty("farther_goal_warm_iterations", std::to_string(fj["iterations"].get<int>()));
   // A plan of other nodes whose duration the file does not say cannot be resampled: said, and
   // solved from the guess.
   std::filesystem::create_directories(warm_dir + "_short");
@@ -267,7 +284,7 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_THAT(bad.out, HasSubstr("warm start not used: 3 nodes of 29 coordinates and no duration_s"));
   EXPECT_THAT(runCli("plan " + crab + " --warm " + warm_dir + "_none --out " + warm_dir + "_none").out,
               HasSubstr("--warm: " + warm_dir + "_none/plan_nodes.json not found"));
-  for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short"}) std::filesystem::remove_all(d);
+  for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short", warm_dir + "_far"}) std::filesystem::remove_all(d);
 }
 
 TEST(PlanCli, TheProgressPrinterWritesAtTheStartAndThenAtMostEveryInterval) {
