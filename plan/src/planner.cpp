@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <utility>
 
 #include "walkex/model/kinematics.hpp"
 #include "walkex/plan/collocation.hpp"
@@ -26,6 +27,9 @@ struct Built {
 };
 
 namespace {
+
+/// s²(3 − 2s) of the plan's time fraction s, and its rate over a plan of `duration`.
+std::pair<double, double> smoothstep(double s, double duration) { return {s * s * (3 - 2 * s), 6 * s * (1 - s) / duration}; }
 
 bool isLegJoint(const std::string& name) {
   for (const char* l : interface::kLegNames)
@@ -100,20 +104,20 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       XD.values.segment(k * nx, nx) = xd * (warm->duration / duration);
     }
     // Bent onto this goal: the base's end moved by what the goals differ, smoothstep in time.
-    const Eigen::Vector3d moved(goal.x - warm->x(0, warm->x.cols() - 1), goal.y - warm->x(1, warm->x.cols() - 1),
-                                yaw_goal - warm->x(5, warm->x.cols() - 1));
+    const auto end = warm->x.col(warm->x.cols() - 1);
+    const std::array<std::pair<int, double>, 3> moved{{{0, goal.x - end[0]}, {1, goal.y - end[1]}, {5, yaw_goal - end[5]}}};
     for (int k = 0; k < nodes; ++k) {
-      const double s = static_cast<double>(k) / (nodes - 1), h = s * s * (3 - 2 * s), hd = 6 * s * (1 - s) / duration;
-      for (int i : {0, 1, 5}) {
-        X.values[k * nx + i] += h * moved[i == 5 ? 2 : i];
-        XD.values[k * nx + i] += hd * moved[i == 5 ? 2 : i];
+      const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
+      for (const auto& [i, d] : moved) {
+        X.values[k * nx + i] += h * d;
+        XD.values[k * nx + i] += hd * d;
       }
     }
   } else {
     const Eigen::Vector3d delta(goal.x - x0[0], goal.y - x0[1], yaw_goal - x0[5]);
     const double dist = delta.head<2>().norm();
     for (int k = 0; k < nodes; ++k) {
-      const double s = static_cast<double>(k) / (nodes - 1), h = s * s * (3 - 2 * s), hd = 6 * s * (1 - s) / duration;
+      const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
       Eigen::VectorXd x = x0, xd = Eigen::VectorXd::Zero(nx);
       x[0] += h * delta.x(), x[1] += h * delta.y(), x[5] += h * delta.z();
       xd[0] = hd * delta.x(), xd[1] = hd * delta.y(), xd[5] = hd * delta.z();

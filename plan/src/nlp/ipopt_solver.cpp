@@ -106,7 +106,7 @@ class Adapter : public Ipopt::TNLP {
  private:
   Problem& p_;
   bool hessian_;
-  const ProgressFn& progress_;
+  ProgressFn progress_;
   std::chrono::steady_clock::time_point t0_;
 };
 

@@ -1,5 +1,9 @@
 #include "walkex/plan/nlp/local_qp.hpp"
 
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
