@@ -1,5 +1,6 @@
 #include "walkex/plan/plan_file.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -44,14 +45,16 @@ void writePlanCsv(const std::string& path, const model::Model& model, const inte
   const auto h = header(model);
   for (size_t i = 0; i < h.size(); ++i) os << (i ? "," : "") << h[i];
   os << "\n";
+  // Every double in its shortest form that reads back exactly: a plan tracked from this file is
+  // the plan. (At 9 digits a stepping run in clay tracked 1.5 cm differently: docs/plan.md.)
   char buf[32];
+  const auto number = [&](double v) { os.write(buf, std::to_chars(buf, buf + sizeof buf, v).ptr - buf); };
   const auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, ",%.9g", v);
-    os << buf;
+    os << ',';
+    number(v);
   };
   for (const interface::ReferencePoint& p : ref.points()) {
-    std::snprintf(buf, sizeof buf, "%.6f", p.t);
-    os << buf;
+    number(p.t);
     for (int i = 0; i < 7; ++i) put(p.q[i]);
     for (const model::Joint& j : model.joints()) put(p.q[j.q_index]);
     for (int i = 0; i < 6; ++i) put(p.u[i]);

@@ -350,6 +350,14 @@ TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
   EXPECT_EQ(run["plan"]["iterations"], plan["iterations"]);
   EXPECT_EQ(run["plan"]["final_cost"], plan["final_cost"]);
   EXPECT_LT(run["metrics"]["base_xy_err_rms_m"].get<double>(), 0.05);  // tracked, not just read
+  // Planned in the run instead, the same figures to the last bit: the saved plan is the plan
+  // (plan.csv keeps every double exactly; a stepping run in clay moved 1.5 cm with 9 digits).
+  const CliRun inline_run = runCli("run " + scenario + " --out " + (dir / "inline").string());
+  ASSERT_EQ(inline_run.exit_code, 0) << inline_run.out;
+  std::ifstream inline_in(dir / "inline" / "run.json");
+  const nlohmann::json planned = nlohmann::json::parse(inline_in);
+  for (const char* metric : {"base_xy_err_rms_m", "base_yaw_err_rms_deg", "base_xy_err_final_m", "reference_lag_s"})
+    EXPECT_EQ(run["metrics"][metric].get<double>(), planned["metrics"][metric].get<double>()) << metric;
 
   // The same plan 5 cm to the side: refused in one line, nothing written.
   const model::Model& m = heap();
