@@ -72,10 +72,6 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (plan && std::abs(plan->reference.period() - 1.0 / sc.control_rate_hz) > 1e-9)
     throw std::invalid_argument("--plan: " + cmd.plan_dir + ": sampled every " + std::to_string(plan->reference.period()) +
                                 " s, the scenario's control period is " + std::to_string(1.0 / sc.control_rate_hz) + " s");
-  // A saved plan's period comes from differencing its times (0.01 as 1.01 − 1.0 is 1e-17 off):
-  // stamped with the control period itself, as the run that plans first does.
-  if (plan && !cmd.plan_dir.empty())
-    plan->reference = interface::Reference(plan->reference.startTime(), 1.0 / sc.control_rate_hz, plan->reference.points());
   const interface::Reference reference = plan ? plan->reference : scriptedReference(model, sc, start.q);
 
   twin::TwinOptions options;

@@ -1,6 +1,7 @@
 #include "walkex/plan/plan_file.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -134,7 +135,9 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
     k += 4;
     for (int a = 0; a < 6; ++a) p.shovel_twist[a] = v[k++];
     if (pts.empty()) t0 = p.t;
-    if (pts.size() == 1) dt = p.t - t0;
+    // A control period is a whole number of nanoseconds; the difference of two times is not
+    // (1.01 − 1.0 is 0.01 + 9e-18), and a plan read back must run at the period it was made at.
+    if (pts.size() == 1) dt = std::round((p.t - t0) * 1e9) / 1e9;
     pts.push_back(p);
   }
   if (pts.empty()) throw std::runtime_error(path + ": no samples");
