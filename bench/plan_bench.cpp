@@ -152,6 +152,32 @@ void BM_ReplanDriveFamilyWarm(benchmark::State& state) {
 }
 BENCHMARK(BM_ReplanDriveFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+/// Replanning a step turn: BM_PlanStepTurnFamily's 20°, 25°, 35° and 40°, each warm-started
+/// from the 30° plan (solved once, untimed; the same gait, so the same nodes, its base path bent
+/// onto each goal).
+void BM_ReplanStepTurnFamilyWarm(benchmark::State& state) {
+  const Setup s;
+  plan::StepGoal centre_goal;
+  centre_goal.turn = 30.0 * M_PI / 180.0;
+  const plan::Plan centre = s.planner.step(s.q0, centre_goal);
+  std::vector<double> iterations, seconds;
+  for (auto _ : state) {
+    iterations.clear();
+    seconds.clear();
+    for (double deg : {20.0, 25.0, 35.0, 40.0}) {
+      plan::StepGoal goal;
+      goal.turn = deg * M_PI / 180.0;
+      const plan::Plan p = s.planner.step(s.q0, goal, 0.01, &centre);
+      if (!p.report.success) state.SkipWithError(p.report.status.c_str());
+      if (!p.warm_started) state.SkipWithError("the warm plan was not used");
+      iterations.push_back(p.report.iterations);
+      seconds.push_back(p.report.solve_time_s);
+    }
+  }
+  familyCounters(state, iterations, seconds);
+}
+BENCHMARK(BM_ReplanStepTurnFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 /// Ipopt on the local QP of the converged plan (nlp/local_qp.hpp; docs/plan.md "How fast Ipopt
 /// can be here"): the same costs, variables and sparsity, the constraints linearized at the plan,
 /// from the same straight-line guess. The plan is the QP's solution, so this is the floor under

@@ -88,27 +88,31 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   // duration, its rates scaled by the durations' ratio.
   b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx && warm->xd.cols() == warm->x.cols() &&
                     (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
-  if (b->warm_started && warm->x.cols() == nodes) {
-    const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
-    for (int k = 0; k < nodes; ++k) {
-      X.values.segment(k * nx, nx) = warm->x.col(k);
-      XD.values.segment(k * nx, nx) = rate * warm->xd.col(k);
+  if (b->warm_started) {
+    if (warm->x.cols() == nodes) {
+      const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
+      for (int k = 0; k < nodes; ++k) {
+        X.values.segment(k * nx, nx) = warm->x.col(k);
+        XD.values.segment(k * nx, nx) = rate * warm->xd.col(k);
+      }
+    } else {
+      const Grid from(static_cast<int>(warm->x.cols()) - 1, warm->duration, nx);
+      const Eigen::Map<const Eigen::VectorXd> wx(warm->x.data(), warm->x.size()), wxd(warm->xd.data(), warm->xd.size());
+      Eigen::VectorXd x(nx), xd(nx);
+      for (int k = 0; k < nodes; ++k) {
+        from.evaluate(from.at(warm->duration * k / (nodes - 1)), wx, wxd, x, xd);
+        X.values.segment(k * nx, nx) = x;
+        XD.values.segment(k * nx, nx) = xd * (warm->duration / duration);
+      }
     }
-  } else if (b->warm_started) {
-    const Grid from(static_cast<int>(warm->x.cols()) - 1, warm->duration, nx);
-    const Eigen::Map<const Eigen::VectorXd> wx(warm->x.data(), warm->x.size()), wxd(warm->xd.data(), warm->xd.size());
-    Eigen::VectorXd x(nx), xd(nx);
-    for (int k = 0; k < nodes; ++k) {
-      from.evaluate(from.at(warm->duration * k / (nodes - 1)), wx, wxd, x, xd);
-      X.values.segment(k * nx, nx) = x;
-      XD.values.segment(k * nx, nx) = xd * (warm->duration / duration);
-    }
-    // Bent onto this goal: the base's end moved by what the goals differ, smoothstep in time.
+    // A plan of another goal is bent onto this one: the base's end moved by what the goals
+    // differ, smoothstep in time. The plan of this very goal (offsets exactly zero) stays as it is.
     const auto end = warm->x.col(warm->x.cols() - 1);
     const std::array<std::pair<int, double>, 3> moved{{{0, goal.x - end[0]}, {1, goal.y - end[1]}, {5, yaw_goal - end[5]}}};
     for (int k = 0; k < nodes; ++k) {
       const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
       for (const auto& [i, d] : moved) {
+        if (d == 0.0) continue;
         X.values[k * nx + i] += h * d;
         XD.values[k * nx + i] += hd * d;
       }

@@ -255,6 +255,36 @@ TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
   EXPECT_FALSE(planner.drive(q0, goal, 0.01, &wrong).warm_started);
 }
 
+TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
+  // The same gait, so the same nodes: the 20° plan's base path bent onto 25°.
+  Planner planner(fx().model, fx().terrain.map, fx().config);
+  const Eigen::VectorXd q0 = fx().start();
+  const Plan near = planner.step(q0, shortStepTurn());
+  StepGoal goal = shortStepTurn();
+  goal.turn = 25.0 * M_PI / 180.0;
+  const Plan cold = planner.step(q0, goal);
+  const Plan warm = planner.step(q0, goal, 0.01, &near);
+  ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
+  ASSERT_EQ(near.x.cols(), warm.x.cols());
+  EXPECT_TRUE(warm.warm_started);
+  RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
+  RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
+  RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
+  RecordProperty("warm_cost", std::to_string(warm.report.final_cost));
+  EXPECT_LT(warm.report.final_cost, 1.02 * cold.report.final_cost);  // fewer iterations: BM_ReplanStepTurnFamilyWarm
+  // The first guess itself (no iteration): the 20° plan's heading plus 5° along a smoothstep.
+  PlannerConfig none = fx().config;
+  none.ipopt.max_iterations = 0;
+  const Plan guess = Planner(fx().model, fx().terrain.map, none).step(q0, goal, 0.01, &near);
+  const int n = static_cast<int>(near.x.cols());
+  const double extra = goal.turn - near.x(5, n - 1);
+  ASSERT_NEAR(extra, 5.0 * M_PI / 180.0, 1e-9);
+  for (int k : {n / 4, n / 2, 3 * n / 4}) {
+    const double s = static_cast<double>(k) / (n - 1);
+    EXPECT_NEAR(guess.x(5, k), near.x(5, k) + s * s * (3 - 2 * s) * extra, 1e-9) << "node " << k;
+  }
+}
+
 TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   // The floor under the planner's speed (docs/plan.md "How fast Ipopt can be here") is only that
   // if the QP is the plan's: its solution must be the plan, reached from the plan's first guess.
