@@ -89,15 +89,16 @@ int main(int argc, char** argv) {
       "on the terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, "
       "iterations, max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
       "approach to the body and front legs over the plan, by FCL), plan.csv (the reference at the "
-      "control rate) and plan_nodes.json (the solve's node values: a later solve's --warm start); the exit code is 0 when Ipopt converged, 3 when it did not.");
+      "control rate) and plan_nodes.json (the solve's node values: a later solve's --warm start); the solve's progress goes to stderr every 5 s; the exit code is 0 when Ipopt converged, 3 when it did not.");
   plan->add_option("scenario", plan_cmd.scenario_path, "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
       ->required();
   plan->add_option("--out", plan_cmd.out_dir, "output folder (created)")->capture_default_str();
   plan->add_option("--warm", plan_cmd.warm_dir,
                    "a previous `walkex plan` folder: the solve starts from its plan_nodes.json (a plan of the same "
-                   "maneuver; one of another duration, such as a drive to a nearby goal, is resampled onto this "
-                   "one's and bent onto its goal; a file without duration_s must have this plan's nodes, otherwise "
-                   "it is said so in plan.json's warm_start and the solve starts from the straight-line guess)");
+                   "maneuver; one to another goal is bent onto this goal, and one of another duration, such as a "
+                   "drive to a nearby goal, is resampled onto this one's; a file without duration_s must have this "
+                   "plan's nodes, otherwise it is said so in plan.json's warm_start and the solve starts from the "
+                   "straight-line guess)");
 
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(
