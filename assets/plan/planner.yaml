@@ -8,6 +8,9 @@ transcription:
   # is on its limit). Without them the drive solves in fewer iterations (family median 209 → 173);
   # stepping keeps them: its plans reached without them tracked worse (docs/plan.md).
   joint_limit_rows_at_nodes: {drive: false, step: true}
+  # A cold solve's straight-line guess replaced by the solution of the problem's QP at it, this
+  # many times (docs/plan.md "A first guess from the local QP"; 0: not at all).
+  first_guess_qp_steps: {drive: 0, step: 0}
 machine:
   wheel_radius_m: 0.6296
 limits:

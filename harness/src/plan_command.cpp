@@ -72,6 +72,9 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   j["evaluation_time_s"] = r.evaluation_time_s;  // of solve_time_s, in our costs and constraints; the rest is Ipopt and MUMPS
   j["max_constraint_violation"] = r.max_constraint_violation;
   j["final_cost"] = r.final_cost;
+  j["first_guess"] = {{"qp_steps", m.plan.first_guess.qp_steps},
+                      {"qp_iterations", m.plan.first_guess.qp_iterations},
+                      {"seconds", m.plan.first_guess.seconds}};  // of solve_time_s; its QP iterations are not in iterations
   nlohmann::json costs;
   for (const auto& [name, value] : m.plan.costs) costs[name] = value;
   j["costs"] = costs;

@@ -1,5 +1,6 @@
 #include "walkex/plan/planner.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -208,7 +209,27 @@ Planner::Planner(const model::Model& model, const terrain::HeightField& map, Pla
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
   Built* b = &built;
   Plan plan;
+  // A cold start's first guess corrected by the problem's own QP at it, `steps` times (docs/plan.md
+  // "A first guess from the local QP"): the straight line keeps no wheel rolling; the QP's
+  // solution keeps every constraint to first order, at the cost of a convex solve.
+  const auto t0 = std::chrono::steady_clock::now();
+  const int steps = b->warm_started ? 0 : (gait.stepping() ? cfg_.first_guess_qp_steps_step : cfg_.first_guess_qp_steps_drive);
+  nlp::IpoptOptions qp_options = cfg_.ipoptFor(gait.stepping());
+  qp_options.hessian = "exact";
+  qp_options.quadratic_problem = true;
+  for (int i = 0; i < steps; ++i) {
+    Eigen::VectorXd x(b->problem.variableCount());
+    b->problem.start(x);
+    nlp::Problem qp = nlp::localQp(b->problem, x);
+    const nlp::SolveReport r = nlp::solve(qp, qp_options);
+    plan.first_guess.qp_iterations += r.iterations;
+    if (!r.success) break;  // the guess stays where it was
+    ++plan.first_guess.qp_steps;
+    for (size_t k = 0; k < qp.variableSets().size(); ++k) b->problem.variableSets()[k].values = qp.variableSets()[k].values;
+  }
+  plan.first_guess.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()), progress_);
+  plan.report.solve_time_s += plan.first_guess.seconds;  // the whole solve
   plan.duration = duration;
   plan.intervals = intervals;
   plan.warm_started = b->warm_started;

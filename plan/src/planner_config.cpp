@@ -16,7 +16,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.source = src;
   const YAML::Node t = yaml::requireMap(root, "transcription", src, "transcription");
   yaml::onlyKeys(t, src, "transcription",
-                 {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s", "joint_limit_rows_at_nodes"});
+                 {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s", "joint_limit_rows_at_nodes",
+                  "first_guess_qp_steps"});
   c.intervals_per_s = yaml::readNumberIn(t["intervals_per_s"], src, "transcription.intervals_per_s", 0.1, 100.0);
   const double ppi = yaml::readNumberIn(t["points_per_interval"], src, "transcription.points_per_interval", 1, 20);
   if (ppi != std::floor(ppi)) model::throwModelError(src, yaml::lineOf(t["points_per_interval"]), "transcription.points_per_interval", "expected a whole number");
@@ -28,6 +29,17 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     yaml::onlyKeys(j, src, "transcription.joint_limit_rows_at_nodes", {"drive", "step"});
     if (j["drive"]) c.joint_limit_rows_at_nodes_drive = yaml::readBool(j["drive"], src, "transcription.joint_limit_rows_at_nodes.drive");
     if (j["step"]) c.joint_limit_rows_at_nodes_step = yaml::readBool(j["step"], src, "transcription.joint_limit_rows_at_nodes.step");
+  }
+  if (t["first_guess_qp_steps"]) {
+    const std::string el = "transcription.first_guess_qp_steps";
+    const YAML::Node f = yaml::requireMap(t, "first_guess_qp_steps", src, el);
+    yaml::onlyKeys(f, src, el, {"drive", "step"});
+    for (const char* maneuver : {"drive", "step"}) {
+      if (!f[maneuver]) continue;
+      const double n = yaml::readNumberIn(f[maneuver], src, el + "." + maneuver, 0, 20);
+      if (n != std::floor(n)) model::throwModelError(src, yaml::lineOf(f[maneuver]), el + "." + maneuver, "expected a whole number");
+      (std::string(maneuver) == "drive" ? c.first_guess_qp_steps_drive : c.first_guess_qp_steps_step) = static_cast<int>(n);
+    }
   }
   const YAML::Node m = yaml::requireMap(root, "machine", src, "machine");
   yaml::onlyKeys(m, src, "machine", {"wheel_radius_m"});

@@ -72,6 +72,22 @@ TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
               HasSubstr("transcription.joint_limit_rows_at_nodes.walk: unknown key"));
 }
 
+TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
+  const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 0}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
+  EXPECT_EQ(c.first_guess_qp_steps_drive, 3);
+  EXPECT_EQ(c.first_guess_qp_steps_step, 0);
+  std::string bare = asset();
+  const auto at = bare.find("  first_guess_qp_steps:");
+  bare.erase(at, bare.find('\n', at) + 1 - at);
+  const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
+  EXPECT_EQ(d.first_guess_qp_steps_drive, 0);
+  EXPECT_EQ(d.first_guess_qp_steps_step, 0);
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{drive: 1.5}")),
+              HasSubstr("transcription.first_guess_qp_steps.drive: expected a whole number"));
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{step: 50}")), HasSubstr("transcription.first_guess_qp_steps.step: expected a number in"));
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{walk: 1}")), HasSubstr("transcription.first_guess_qp_steps.walk: unknown key"));
+}
+
 TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
   std::string text = replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: 0.3");
   text.replace(text.find("base_height_step: 0.0"), 21, "base_height_step: 2.5");
@@ -101,27 +117,27 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
 TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOf(replaced("points_per_interval: 3", "points_per_interval: 2.5")),
               HasSubstr("transcription.points_per_interval: expected a whole number"));
-  EXPECT_THAT(errorOf(replaced("stability_margin_m: 0.3", "stability_margin_m: wide")), HasSubstr("p.yaml:14: limits.stability_margin_m"));
+  EXPECT_THAT(errorOf(replaced("stability_margin_m: 0.3", "stability_margin_m: wide")), HasSubstr("p.yaml:17: limits.stability_margin_m"));
   EXPECT_THAT(errorOf(replaced("mu_strategy: adaptive", "mu_strategy: quick")),
               HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
   EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
   EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
   EXPECT_THAT(errorOf(replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: -1")),
-              HasSubstr("p.yaml:34: weights.wheel_rolling_step: expected a number in"));
+              HasSubstr("p.yaml:37: weights.wheel_rolling_step: expected a number in"));
   EXPECT_THAT(errorOf(replaced("base_height_step: 0.0", "base_height_step: high")), HasSubstr("weights.base_height_step"));
   EXPECT_THAT(errorOf(replaced("self_collision_constraint: true", "self_collision_constraint: maybe")),
-              HasSubstr("p.yaml:21: limits.self_collision_constraint: expected true or false, got 'maybe'"));
+              HasSubstr("p.yaml:24: limits.self_collision_constraint: expected true or false, got 'maybe'"));
   EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
-              HasSubstr("p.yaml:24: limits.min_base_height_m: expected a number in"));
+              HasSubstr("p.yaml:27: limits.min_base_height_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}")),
-              HasSubstr("p.yaml:55: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+              HasSubstr("p.yaml:58: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}")),
-              HasSubstr("p.yaml:55: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+              HasSubstr("p.yaml:58: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {alpha_for_y: most}")),
-              HasSubstr("p.yaml:56: ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:56: ipopt.step.tol: unknown key"));
+              HasSubstr("p.yaml:59: ipopt.step.alpha_for_y: expected one of primal, full,"));
+  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:59: ipopt.step.tol: unknown key"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
 }
 

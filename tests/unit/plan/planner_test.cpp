@@ -285,6 +285,29 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   }
 }
 
+TEST(Planner, AColdSolveCanStartFromTheQpAtItsStraightLineGuess) {
+  PlannerConfig c = fx().config;
+  ASSERT_EQ(c.first_guess_qp_steps_drive, 0);  // off in planner.yaml (docs/plan.md)
+  c.first_guess_qp_steps_drive = 2;
+  Planner planner(fx().model, fx().terrain.map, c);
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  const Plan plan = planner.drive(q0, goal);
+  ASSERT_TRUE(plan.report.success) << plan.report.status;
+  EXPECT_EQ(plan.first_guess.qp_steps, 2);
+  EXPECT_GT(plan.first_guess.qp_iterations, 2);
+  EXPECT_GT(plan.first_guess.seconds, 0.0);
+  EXPECT_GE(plan.report.solve_time_s, plan.first_guess.seconds);  // the whole solve
+  RecordProperty("iterations", std::to_string(plan.report.iterations));
+  RecordProperty("qp_iterations", std::to_string(plan.first_guess.qp_iterations));
+  const Plan off = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
+  EXPECT_EQ(off.first_guess.qp_steps, 0);
+  EXPECT_LT(plan.report.final_cost, 1.02 * off.report.final_cost);  // 0.734 against 0.795 when this was written
+  const Plan warm = planner.drive(q0, goal, 0.01, &plan);  // a warm plan is its own first guess
+  EXPECT_TRUE(warm.warm_started);
+  EXPECT_EQ(warm.first_guess.qp_steps, 0);
+}
+
 TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   // The floor under the planner's speed (docs/plan.md "How fast Ipopt can be here") is only that
   // if the QP is the plan's: its solution must be the plan, reached from the plan's first guess.
