@@ -185,9 +185,7 @@ BENCHMARK(BM_ReplanStepTurnFamilyWarm)->Unit(benchmark::kMillisecond)->Iteration
 /// solved once, untimed; `state.range(0)` 1: with Mehrotra's predictor-corrector.
 template <class Goal>
 void timeLocalQp(benchmark::State& state, const Setup& s, const Goal& goal, const plan::Plan& at) {
-  nlp::IpoptOptions o = s.planner.config().ipoptFor(false);
-  o.hessian = "exact";
-  o.quadratic_problem = true;
+  nlp::IpoptOptions o = nlp::forQuadraticProblem(s.planner.config().ipoptFor(false));
   o.mehrotra = state.range(0) != 0;
   int iterations = 0;
   double seconds = 0.0;

@@ -214,9 +214,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   // solution keeps every constraint to first order, at the cost of a convex solve.
   const auto t0 = std::chrono::steady_clock::now();
   const int steps = b->warm_started ? 0 : (gait.stepping() ? cfg_.first_guess_qp_steps_step : cfg_.first_guess_qp_steps_drive);
-  nlp::IpoptOptions qp_options = cfg_.ipoptFor(gait.stepping());
-  qp_options.hessian = "exact";
-  qp_options.quadratic_problem = true;
+  const nlp::IpoptOptions qp_options = nlp::forQuadraticProblem(cfg_.ipoptFor(gait.stepping()));
   for (int i = 0; i < steps; ++i) {
     Eigen::VectorXd x(b->problem.variableCount());
     b->problem.start(x);

@@ -53,10 +53,7 @@ Problem nearestInDisc() {
 }
 
 IpoptOptions qpOptions() {
-  IpoptOptions o;
-  o.hessian = "exact";
-  o.quadratic_problem = true;
-  return o;
+  return forQuadraticProblem({});
 }
 
 TEST(LocalQp, AtTheSolutionItHasTheSameSolution) {

@@ -316,9 +316,7 @@ TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
   const Plan plan = planner.drive(q0, goal);
   ASSERT_TRUE(plan.report.success) << plan.report.status;
-  nlp::IpoptOptions o = fx().config.ipoptFor(false);
-  o.hessian = "exact";
-  o.quadratic_problem = true;
+  const nlp::IpoptOptions o = nlp::forQuadraticProblem(fx().config.ipoptFor(false));
   const Planner::LocalQpSolve qp = planner.localQp(q0, goal, plan, o);
   ASSERT_TRUE(qp.report.success) << qp.report.status;
   RecordProperty("plan_iterations", std::to_string(plan.report.iterations));

@@ -44,6 +44,13 @@ struct IpoptOptions {
   double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets round-off of |g| ~ 1e3 rows show as 1e-4 errors
 };
 
+/// `base` made for a QP (nlp/local_qp.hpp): its exact Hessian, evaluated once with the Jacobian.
+inline IpoptOptions forQuadraticProblem(IpoptOptions base) {
+  base.hessian = "exact";
+  base.quadratic_problem = true;
+  return base;
+}
+
 struct SolveReport {
   std::string status;   ///< Ipopt's return status, e.g. "Solve_Succeeded"
   bool success = false;
