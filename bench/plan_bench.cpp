@@ -3,6 +3,7 @@
 // the time per iteration, and the share of it in our own evaluations (costs, constraints and their
 // derivatives; the rest is Ipopt and MUMPS).
 #include <algorithm>
+#include <initializer_list>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -61,9 +62,28 @@ void BM_PlanStepTurn30(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-/// A family of solves: the iterations' median, least and most, the median solve time and the
-/// family's time per iteration.
-void familyCounters(benchmark::State& state, const std::vector<double>& iterations, const std::vector<double>& seconds) {
+/// A family of solves timed together, one round per benchmark iteration: the time is the
+/// family's total; counters give the iterations' median, least and most, the median solve time,
+/// the family's time per iteration and the share in our own evaluations. One solve's iteration
+/// count moves a lot with small changes to the problem (docs/plan.md), so speed work is judged on
+/// a family's median. `solve(goal)` plans one; with `warm`, each must have used its warm plan.
+template <class Goal, class Solve>
+void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve solve, bool warm = false) {
+  std::vector<double> iterations, seconds;
+  double evaluation = 0.0;
+  for (auto _ : state) {
+    iterations.clear();
+    seconds.clear();
+    evaluation = 0.0;
+    for (const Goal& goal : goals) {
+      const plan::Plan p = solve(goal);
+      if (!p.report.success) state.SkipWithError(p.report.status.c_str());
+      if (warm && !p.warm_started) state.SkipWithError("the warm plan was not used");
+      iterations.push_back(p.report.iterations);
+      seconds.push_back(p.report.solve_time_s);
+      evaluation += p.report.evaluation_time_s;
+    }
+  }
   if (iterations.empty()) return;
   const auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -76,79 +96,47 @@ void familyCounters(benchmark::State& state, const std::vector<double>& iteratio
   double it = 0.0, sec = 0.0;
   for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
   state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
+  state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;  // the rest: Ipopt and MUMPS
 }
 
-/// Nine crab drives around the benchmark's goal (±0.25 m forward and left): one solve's iteration
-/// count moves a lot with small changes to the problem (docs/plan.md), so speed work is judged on
-/// the median of a family. The time is the family's total; counters give the iterations' median,
-/// least and most, the median solve time and the family's time per iteration.
+/// Nine crab drives around the benchmark's goal (3 m forward, 2 m left; ±0.25 m each way).
+std::vector<plan::DriveGoal> driveFamily(const Setup& s) {
+  std::vector<plan::DriveGoal> goals;
+  for (double df : {-0.25, 0.0, 0.25})
+    for (double dl : {-0.25, 0.0, 0.25}) goals.push_back({s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0});
+  return goals;
+}
+
+/// Step turns by these angles (degrees), the benchmark's gait.
+std::vector<plan::StepGoal> stepTurns(std::initializer_list<double> degrees) {
+  std::vector<plan::StepGoal> goals;
+  for (double deg : degrees) {
+    goals.emplace_back();
+    goals.back().turn = deg * M_PI / 180.0;
+  }
+  return goals;
+}
+
 void BM_PlanDriveFamily(benchmark::State& state) {
   const Setup s;
-  std::vector<double> iterations, seconds;
-  double evaluation = 0.0;
-  for (auto _ : state) {
-    iterations.clear();
-    seconds.clear();
-    evaluation = 0.0;
-    for (double df : {-0.25, 0.0, 0.25})
-      for (double dl : {-0.25, 0.0, 0.25}) {
-        const plan::DriveGoal goal{s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0};
-        const plan::Plan p = s.planner.drive(s.q0, goal);
-        if (!p.report.success) state.SkipWithError(p.report.status.c_str());
-        iterations.push_back(p.report.iterations);
-        seconds.push_back(p.report.solve_time_s);
-        evaluation += p.report.evaluation_time_s;
-      }
-  }
-  familyCounters(state, iterations, seconds);
-  double sec = 0.0;
-  for (double t : seconds) sec += t;
-  state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;
+  timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g); });
 }
 BENCHMARK(BM_PlanDriveFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-/// Five step turns around the benchmark's (20°–40°, 5° apart): the stepping counterpart of
-/// BM_PlanDriveFamily, for judging speed work on the step problem by a median.
+/// The stepping counterpart of BM_PlanDriveFamily: five step turns around the benchmark's.
 void BM_PlanStepTurnFamily(benchmark::State& state) {
   const Setup s;
-  std::vector<double> iterations, seconds;
-  for (auto _ : state) {
-    iterations.clear();
-    seconds.clear();
-    for (double deg : {20.0, 25.0, 30.0, 35.0, 40.0}) {
-      plan::StepGoal goal;
-      goal.turn = deg * M_PI / 180.0;
-      const plan::Plan p = s.planner.step(s.q0, goal);
-      if (!p.report.success) state.SkipWithError(p.report.status.c_str());
-      iterations.push_back(p.report.iterations);
-      seconds.push_back(p.report.solve_time_s);
-    }
-  }
-  familyCounters(state, iterations, seconds);
+  timeFamily(state, stepTurns({20.0, 25.0, 30.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g); });
 }
 BENCHMARK(BM_PlanStepTurnFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-/// Replanning: the family's nine drives, each warm-started from the plan of the benchmark's goal
-/// (solved once, untimed; resampled onto each goal's duration). What a machine that already has
-/// a plan pays when its goal moves by up to a third of a metre.
+/// Replanning: the drive family, each warm-started from the plan of the benchmark's goal (solved
+/// once, untimed; resampled onto each goal's duration and bent onto its goal). What a machine
+/// that already has a plan pays when its goal moves by up to a third of a metre.
 void BM_ReplanDriveFamilyWarm(benchmark::State& state) {
   const Setup s;
   const plan::Plan centre = s.planner.drive(s.q0, plan::DriveGoal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0});
-  std::vector<double> iterations, seconds;
-  for (auto _ : state) {
-    iterations.clear();
-    seconds.clear();
-    for (double df : {-0.25, 0.0, 0.25})
-      for (double dl : {-0.25, 0.0, 0.25}) {
-        const plan::DriveGoal goal{s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0};
-        const plan::Plan p = s.planner.drive(s.q0, goal, 0.01, &centre);
-        if (!p.report.success) state.SkipWithError(p.report.status.c_str());
-        if (!p.warm_started) state.SkipWithError("the warm plan was not used");
-        iterations.push_back(p.report.iterations);
-        seconds.push_back(p.report.solve_time_s);
-      }
-  }
-  familyCounters(state, iterations, seconds);
+  timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g, 0.01, &centre); }, true);
 }
 BENCHMARK(BM_ReplanDriveFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -157,24 +145,9 @@ BENCHMARK(BM_ReplanDriveFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1
 /// onto each goal).
 void BM_ReplanStepTurnFamilyWarm(benchmark::State& state) {
   const Setup s;
-  plan::StepGoal centre_goal;
-  centre_goal.turn = 30.0 * M_PI / 180.0;
-  const plan::Plan centre = s.planner.step(s.q0, centre_goal);
-  std::vector<double> iterations, seconds;
-  for (auto _ : state) {
-    iterations.clear();
-    seconds.clear();
-    for (double deg : {20.0, 25.0, 35.0, 40.0}) {
-      plan::StepGoal goal;
-      goal.turn = deg * M_PI / 180.0;
-      const plan::Plan p = s.planner.step(s.q0, goal, 0.01, &centre);
-      if (!p.report.success) state.SkipWithError(p.report.status.c_str());
-      if (!p.warm_started) state.SkipWithError("the warm plan was not used");
-      iterations.push_back(p.report.iterations);
-      seconds.push_back(p.report.solve_time_s);
-    }
-  }
-  familyCounters(state, iterations, seconds);
+  const plan::Plan centre = s.planner.step(s.q0, stepTurns({30.0}).front());
+  timeFamily(state, stepTurns({20.0, 25.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g, 0.01, &centre); },
+             true);
 }
 BENCHMARK(BM_ReplanStepTurnFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
 

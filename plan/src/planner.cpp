@@ -156,7 +156,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   if (cfg.min_base_height > 0.0) b->problem.addConstraints(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
   b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
   b->problem.addConstraints(std::make_unique<JointLimitsAlong>(
-      grid, kin, cfg.joint_limit_margin, x0, gait.stepping() ? cfg.joint_limit_rows_at_nodes_step : cfg.joint_limit_rows_at_nodes_drive));
+      grid, kin, cfg.joint_limit_margin, x0, cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
   if (cfg.self_collision_constraint)
     b->problem.addConstraints(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,
                                                               cfg.self_collision_softness));
@@ -213,7 +213,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   // "A first guess from the local QP"): the straight line keeps no wheel rolling; the QP's
   // solution keeps every constraint to first order, at the cost of a convex solve.
   const auto t0 = std::chrono::steady_clock::now();
-  const int steps = b->warm_started ? 0 : (gait.stepping() ? cfg_.first_guess_qp_steps_step : cfg_.first_guess_qp_steps_drive);
+  const int steps = b->warm_started ? 0 : cfg_.first_guess_qp_steps.of(gait.stepping());
   const nlp::IpoptOptions qp_options = nlp::forQuadraticProblem(cfg_.ipoptFor(gait.stepping()));
   for (int i = 0; i < steps; ++i) {
     Eigen::VectorXd x(b->problem.variableCount());

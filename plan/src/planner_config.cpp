@@ -19,28 +19,27 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
                  {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s", "joint_limit_rows_at_nodes",
                   "first_guess_qp_steps"});
   c.intervals_per_s = yaml::readNumberIn(t["intervals_per_s"], src, "transcription.intervals_per_s", 0.1, 100.0);
-  const double ppi = yaml::readNumberIn(t["points_per_interval"], src, "transcription.points_per_interval", 1, 20);
-  if (ppi != std::floor(ppi)) model::throwModelError(src, yaml::lineOf(t["points_per_interval"]), "transcription.points_per_interval", "expected a whole number");
-  c.points_per_interval = static_cast<int>(ppi);
+  const auto wholeNumberIn = [&](const YAML::Node& n, const std::string& el, double lo, double hi) {
+    const double v = yaml::readNumberIn(n, src, el, lo, hi);
+    if (v != std::floor(v)) model::throwModelError(src, yaml::lineOf(n), el, "expected a whole number");
+    return static_cast<int>(v);
+  };
+  // An optional {drive: …, step: …} map under t: each value given read by `read`.
+  const auto perManeuver = [&](const char* key, auto& out, auto read) {
+    if (!t[key]) return;
+    const std::string el = std::string("transcription.") + key;
+    const YAML::Node m = yaml::requireMap(t, key, src, el);
+    yaml::onlyKeys(m, src, el, {"drive", "step"});
+    if (m["drive"]) out.drive = read(m["drive"], el + ".drive");
+    if (m["step"]) out.step = read(m["step"], el + ".step");
+  };
+  c.points_per_interval = wholeNumberIn(t["points_per_interval"], "transcription.points_per_interval", 1, 20);
   c.drive_speed = yaml::readNumberIn(t["drive_speed_mps"], src, "transcription.drive_speed_mps", 0.01, 10.0);
   c.min_duration = yaml::readNumberIn(t["min_duration_s"], src, "transcription.min_duration_s", 0.1, 1e4);
-  if (t["joint_limit_rows_at_nodes"]) {
-    const YAML::Node j = yaml::requireMap(t, "joint_limit_rows_at_nodes", src, "transcription.joint_limit_rows_at_nodes");
-    yaml::onlyKeys(j, src, "transcription.joint_limit_rows_at_nodes", {"drive", "step"});
-    if (j["drive"]) c.joint_limit_rows_at_nodes_drive = yaml::readBool(j["drive"], src, "transcription.joint_limit_rows_at_nodes.drive");
-    if (j["step"]) c.joint_limit_rows_at_nodes_step = yaml::readBool(j["step"], src, "transcription.joint_limit_rows_at_nodes.step");
-  }
-  if (t["first_guess_qp_steps"]) {
-    const std::string el = "transcription.first_guess_qp_steps";
-    const YAML::Node f = yaml::requireMap(t, "first_guess_qp_steps", src, el);
-    yaml::onlyKeys(f, src, el, {"drive", "step"});
-    for (const char* maneuver : {"drive", "step"}) {
-      if (!f[maneuver]) continue;
-      const double n = yaml::readNumberIn(f[maneuver], src, el + "." + maneuver, 0, 20);
-      if (n != std::floor(n)) model::throwModelError(src, yaml::lineOf(f[maneuver]), el + "." + maneuver, "expected a whole number");
-      (std::string(maneuver) == "drive" ? c.first_guess_qp_steps_drive : c.first_guess_qp_steps_step) = static_cast<int>(n);
-    }
-  }
+  perManeuver("joint_limit_rows_at_nodes", c.joint_limit_rows_at_nodes,
+              [&](const YAML::Node& n, const std::string& el) { return yaml::readBool(n, src, el); });
+  perManeuver("first_guess_qp_steps", c.first_guess_qp_steps,
+              [&](const YAML::Node& n, const std::string& el) { return wholeNumberIn(n, el, 0, 20); });
   const YAML::Node m = yaml::requireMap(root, "machine", src, "machine");
   yaml::onlyKeys(m, src, "machine", {"wheel_radius_m"});
   c.wheel_radius = yaml::readNumberIn(m["wheel_radius_m"], src, "machine.wheel_radius_m", 0.01, 10.0);

@@ -235,6 +235,7 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_NEAR(ref.startTime(), j["start_time_s"].get<double>(), 1e-9);
   EXPECT_NEAR(ref.endTime() - ref.startTime(), j["duration_s"].get<double>(), 0.011);
   const Eigen::VectorXd& qN = ref.points().back().q;
+  EXPECT_EQ(j.at("first_guess").at("qp_steps").get<int>(), 0);  // off in planner.yaml
   EXPECT_NEAR(qN[0], j["goal"]["x_m"].get<double>(), 0.02);
   EXPECT_NEAR(qN[1], j["goal"]["y_m"].get<double>(), 0.02);
   // Started from its own nodes, the same solve ends where it was in a fraction of the iterations.

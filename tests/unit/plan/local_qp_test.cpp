@@ -52,10 +52,6 @@ Problem nearestInDisc() {
   return p;
 }
 
-IpoptOptions qpOptions() {
-  return forQuadraticProblem({});
-}
-
 TEST(LocalQp, AtTheSolutionItHasTheSameSolution) {
   Problem p = nearestInDisc();
   const SolveReport nlp = solve(p);
@@ -65,7 +61,7 @@ TEST(LocalQp, AtTheSolutionItHasTheSameSolution) {
 
   Problem qp = localQp(p, at);
   qp.variableSets()[0].values << 0.1, -0.3;  // the NLP's own start
-  const SolveReport r = solve(qp, qpOptions());
+  const SolveReport r = solve(qp, forQuadraticProblem({}));
   ASSERT_TRUE(r.success) << r.status;
   EXPECT_LT((qp.variableSets()[0].values - at).norm(), 1e-6);
   EXPECT_NEAR(r.final_cost, nlp.final_cost, 1e-6);
@@ -77,7 +73,7 @@ TEST(LocalQp, ElsewhereItSolvesTheLinearizedConstraint) {
   // 1 beyond it along its unit normal: the QP's solution is (2, 1) − (0.6, 0.8) = (1.4, 0.2).
   Problem qp = localQp(p, Eigen::Vector2d(0.6, 0.8));
   EXPECT_EQ(qp.constraintCount(), 1);
-  const SolveReport r = solve(qp, qpOptions());
+  const SolveReport r = solve(qp, forQuadraticProblem({}));
   ASSERT_TRUE(r.success) << r.status;
   EXPECT_LT((qp.variableSets()[0].values - Eigen::Vector2d(1.4, 0.2)).norm(), 1e-6);
   EXPECT_THROW(localQp(p, Eigen::Vector3d::Zero()), std::invalid_argument);

@@ -52,20 +52,20 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
   EXPECT_EQ(c.w_wheel_rolling_step, 0.0);  // the stepping costs are off (docs/plan.md)
   EXPECT_EQ(c.w_base_height_step, 0.0);
-  EXPECT_FALSE(c.joint_limit_rows_at_nodes_drive);
-  EXPECT_TRUE(c.joint_limit_rows_at_nodes_step);
+  EXPECT_FALSE(c.joint_limit_rows_at_nodes.drive);
+  EXPECT_TRUE(c.joint_limit_rows_at_nodes.step);
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
   const PlannerConfig c = parsePlannerConfig(replaced("{drive: false, step: true}", "{step: false}"), "p.yaml");
-  EXPECT_TRUE(c.joint_limit_rows_at_nodes_drive);
-  EXPECT_FALSE(c.joint_limit_rows_at_nodes_step);
+  EXPECT_TRUE(c.joint_limit_rows_at_nodes.drive);
+  EXPECT_FALSE(c.joint_limit_rows_at_nodes.step);
   std::string bare = asset();
   const auto at = bare.find("  joint_limit_rows_at_nodes:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
-  EXPECT_TRUE(d.joint_limit_rows_at_nodes_drive);
-  EXPECT_TRUE(d.joint_limit_rows_at_nodes_step);
+  EXPECT_TRUE(d.joint_limit_rows_at_nodes.drive);
+  EXPECT_TRUE(d.joint_limit_rows_at_nodes.step);
   EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{drive: no way}")),
               HasSubstr("p.yaml:10: transcription.joint_limit_rows_at_nodes.drive: expected true or false"));
   EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{walk: false}")),
@@ -74,14 +74,14 @@ TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
 
 TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
   const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 0}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
-  EXPECT_EQ(c.first_guess_qp_steps_drive, 3);
-  EXPECT_EQ(c.first_guess_qp_steps_step, 0);
+  EXPECT_EQ(c.first_guess_qp_steps.drive, 3);
+  EXPECT_EQ(c.first_guess_qp_steps.step, 0);
   std::string bare = asset();
   const auto at = bare.find("  first_guess_qp_steps:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
-  EXPECT_EQ(d.first_guess_qp_steps_drive, 0);
-  EXPECT_EQ(d.first_guess_qp_steps_step, 0);
+  EXPECT_EQ(d.first_guess_qp_steps.drive, 0);
+  EXPECT_EQ(d.first_guess_qp_steps.step, 0);
   EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{drive: 1.5}")),
               HasSubstr("transcription.first_guess_qp_steps.drive: expected a whole number"));
   EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{step: 50}")), HasSubstr("transcription.first_guess_qp_steps.step: expected a number in"));

@@ -244,7 +244,7 @@ TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
   RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
   RecordProperty("warm_cost", std::to_string(warm.report.final_cost));
   // No worse than the cold solve. Fewer iterations over a family of goals, not at every one
-  // (BM_ReplanDriveFamilyWarm: median 103 against 173 cold; docs/plan.md), so not asserted here.
+  // (BM_ReplanDriveFamilyWarm: median 116 against 173 cold; docs/plan.md), so not asserted here.
   EXPECT_LT(warm.report.final_cost, 1.02 * cold.report.final_cost);
   const Eigen::VectorXd end = warm.reference.points().back().q;
   EXPECT_NEAR(end[0], goal.x, 0.02);
@@ -287,8 +287,8 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
 
 TEST(Planner, AColdSolveCanStartFromTheQpAtItsStraightLineGuess) {
   PlannerConfig c = fx().config;
-  ASSERT_EQ(c.first_guess_qp_steps_drive, 0);  // off in planner.yaml (docs/plan.md)
-  c.first_guess_qp_steps_drive = 2;
+  ASSERT_EQ(c.first_guess_qp_steps.drive, 0);  // off in planner.yaml (docs/plan.md)
+  c.first_guess_qp_steps.drive = 2;
   Planner planner(fx().model, fx().terrain.map, c);
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};

@@ -21,6 +21,13 @@
 
 namespace walkex::plan {
 
+/// A choice made per maneuver (planner.yaml `{drive: …, step: …}`).
+template <class T>
+struct PerManeuver {
+  T drive{}, step{};
+  const T& of(bool stepping) const { return stepping ? step : drive; }
+};
+
 struct PlannerConfig {
   std::string source;
   double intervals_per_s = 1.0;     ///< collocation intervals per second of plan
@@ -30,10 +37,10 @@ struct PlannerConfig {
   /// Joint-limit rows at the nodes too, where they repeat the variable bounds (JointLimitsAlong),
   /// per maneuver: without them the drive solves in fewer iterations; the stepping plans reached
   /// without them tracked worse (docs/plan.md). Both true when planner.yaml does not say.
-  bool joint_limit_rows_at_nodes_drive = true, joint_limit_rows_at_nodes_step = true;
+  PerManeuver<bool> joint_limit_rows_at_nodes{true, true};
   /// A cold solve first replaces its straight-line guess by the solution of the problem's QP at
   /// it (nlp/local_qp.hpp), this many times, per maneuver (0: not at all, the default).
-  int first_guess_qp_steps_drive = 0, first_guess_qp_steps_step = 0;
+  PerManeuver<int> first_guess_qp_steps;
   double wheel_radius = 0.6296;     ///< m
   double stability_margin = 0.3;    ///< m, inside the support polygon
   double min_base_height = 0.0;     ///< m: the base's origin above the map under it (0: no row)
@@ -106,7 +113,7 @@ struct Plan {
   /// The solve started from the warm plan given; false without one, or when it had another
   /// shape (other nodes or coordinates: solved from the straight-line guess).
   bool warm_started = false;
-  /// The QP steps the first guess took (PlannerConfig::first_guess_qp_steps_*); their time is in
+  /// The QP steps the first guess took (PlannerConfig::first_guess_qp_steps); their time is in
   /// report.solve_time_s, their iterations are not in report.iterations.
   struct FirstGuess {
     int qp_steps = 0, qp_iterations = 0;
