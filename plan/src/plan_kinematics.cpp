@@ -1,6 +1,8 @@
 #include "walkex/plan/plan_kinematics.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <string_view>
 
 #include <Eigen/Geometry>
 
@@ -9,7 +11,7 @@
 namespace walkex::plan {
 
 PlanKinematics::PlanKinematics(const model::Model& model)
-    : model_(model), nx_(model.nu()), data_(model), x_(Eigen::VectorXd::Zero(model.nu())) {
+    : model_(model), nx_(model.nu()), x_(Eigen::VectorXd::Zero(model.nu())) {
   chain_.reserve(32);
   columns_.resize(3, 32);
   setState(planCoordinates(model.nominalConfiguration()));
@@ -49,29 +51,55 @@ Eigen::VectorXd PlanKinematics::modelVelocity(const Eigen::Ref<const Eigen::Vect
 
 void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_ = x;
-  model::forwardKinematics(model_, data_, modelConfiguration(x));
+  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x_.size());
+  const std::uint64_t hash = std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(x_.data()), bytes));
+  const auto [first, last] = by_hash_.equal_range(hash);
+  for (auto it = first; it != last; ++it) {
+    const State& s = *states_[it->second];
+    if (std::memcmp(s.x.data(), x_.data(), bytes) == 0) {
+      state_ = &s;
+      data_ = &s.data;
+      ++reused_;
+      return;
+    }
+  }
+  if (used_ == kCachedStates) {  // full: start again (the entries' storage is kept)
+    used_ = 0;
+    by_hash_.clear();
+  }
+  if (used_ == static_cast<int>(states_.size())) states_.push_back(std::make_unique<State>(model_));
+  State& s = *states_[used_];
+  s.x = x_;
+  model::forwardKinematics(model_, s.data, modelConfiguration(x_));
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(x_[5], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(x_[4], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  s.yaw_axis = Eigen::Vector3d::UnitZ();
+  s.pitch_axis = Rz * Eigen::Vector3d::UnitY();
+  s.roll_axis = Rz * Ry * Eigen::Vector3d::UnitX();
+  by_hash_.emplace(hash, used_++);
+  state_ = &s;
+  data_ = &s.data;
+  ++computed_;
 }
 
 void PlanKinematics::chain(int body) {
   chain_.clear();
   const Eigen::Vector3d r = x_.head<3>();
   for (int i = 0; i < 3; ++i) chain_.push_back({i, false, Eigen::Vector3d::Unit(i), r});
-  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(x_[5], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(x_[4], Eigen::Vector3d::UnitY()).toRotationMatrix();
-  chain_.push_back({5, true, Eigen::Vector3d::UnitZ(), r});
-  chain_.push_back({4, true, Rz * Eigen::Vector3d::UnitY(), r});
-  chain_.push_back({3, true, Rz * Ry * Eigen::Vector3d::UnitX(), r});
+  chain_.push_back({5, true, state_->yaw_axis, r});
+  chain_.push_back({4, true, state_->pitch_axis, r});
+  chain_.push_back({3, true, state_->roll_axis, r});
   if (body <= 0) return;
   for (int j : model_.bodies()[body].support) {
     const model::Body& b = model_.bodies()[j];
-    const Eigen::Vector3d a = data_.R_world[j] * b.axis * b.scale;
-    chain_.push_back({b.u_index, b.joint_type == model::JointType::kRevolute, a, data_.p_world[j]});
+    const Eigen::Vector3d a = data_->R_world[j] * b.axis * b.scale;
+    chain_.push_back({b.u_index, b.joint_type == model::JointType::kRevolute, a, data_->p_world[j]});
   }
 }
 
 void PlanKinematics::point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p, Eigen::Ref<Eigen::Matrix3Xd> J) {
   chain(body);
-  p = data_.p_world[body] + data_.R_world[body] * p_body;
+  p = data_->p_world[body] + data_->R_world[body] * p_body;
   J.setZero();
   for (const Element& e : chain_) J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(p - e.o)) : e.a;
 }
@@ -79,7 +107,7 @@ void PlanKinematics::point(int body, const Eigen::Vector3d& p_body, Eigen::Vecto
 void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
                                    Eigen::Vector3d& v, Eigen::Ref<Eigen::Matrix3Xd> dv_dx) {
   chain(body);
-  const Eigen::Vector3d p = data_.p_world[body] + data_.R_world[body] * p_body;
+  const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
   const int n = static_cast<int>(chain_.size());
   for (int e = 0; e < n; ++e)
     columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
@@ -104,7 +132,7 @@ void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body, cons
 
 void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx) {
   chain(body);
-  d = data_.R_world[body] * d_body;
+  d = data_->R_world[body] * d_body;
   dd_dx.setZero();
   for (const Element& e : chain_)
     if (e.revolute) dd_dx.col(e.index) += e.a.cross(d);
@@ -112,7 +140,7 @@ void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::V
 
 void PlanKinematics::bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eigen::Ref<Eigen::Matrix3Xd> Jw) {
   chain(body);
-  const Eigen::Vector3d& p = data_.p_world[body];
+  const Eigen::Vector3d& p = data_->p_world[body];
   Jv.setZero();
   Jw.setZero();
   for (const Element& e : chain_) {

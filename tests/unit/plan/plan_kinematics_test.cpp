@@ -1,8 +1,11 @@
 // The planner's closed-form kinematics against central finite differences at random
 // configurations: point Jacobians (a wheel hub, the shovel), the configuration derivative of a
 // point's velocity (the rolling constraint's), a body direction's, the CoM's; and the rpy-rate
-// map against the model's own twist.
+// map against the model's own twist; the state cache against fresh kinematics, bit for bit.
+#include <cmath>
+#include <cstring>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +97,54 @@ TEST(PlanKinematics, CenterOfMassJacobianMatchesFiniteDifferences) {
     Jn.col(i) = (cp - cm) / 2e-6;
   }
   EXPECT_LT((J - Jn).norm(), 1e-6 * (1 + J.norm()));
+}
+
+TEST(PlanKinematics, AStateSeenBeforeGivesTheSameNumbersWithoutRecomputing) {
+  // The cache must be invisible: every query after a revisit equals, bit for bit, what a fresh
+  // PlanKinematics computes at that state — also after more states than it keeps, and it must
+  // not confuse states that differ in one coordinate's last bit.
+  const model::Model& m = heap();
+  PlanKinematics cached(m);
+  std::mt19937 rng(9);
+  const int n_states = PlanKinematics::kCachedStates + 40;
+  std::vector<Eigen::VectorXd> xs;
+  for (int i = 0; i < n_states; ++i) xs.push_back(randomX(m, rng));
+  Eigen::VectorXd twin = xs[3];
+  twin[7] = std::nextafter(twin[7], 1e9);
+  xs.push_back(twin);
+  const int shovel = m.frame(m.frameId("SHOVEL")).body;
+  const Eigen::Vector3d offset(0.1, -0.2, 0.3), xd = Eigen::VectorXd::LinSpaced(m.nu(), -1.0, 1.0);
+  const auto queries = [&](PlanKinematics& k) {
+    Eigen::Matrix3Xd J(3, k.nx()), dv(3, k.nx()), Jc(3, k.nx());
+    Eigen::Vector3d p, v, c;
+    k.point(shovel, offset, p, J);
+    k.pointVelocity(shovel, offset, xd, v, dv);
+    k.centerOfMass(c, Jc);
+    Eigen::VectorXd all(3 * 3 + 3 * 3 * k.nx() + 9);
+    all << p, v, c, J.reshaped(), dv.reshaped(), Jc.reshaped(), k.data().R_world[shovel].reshaped();
+    return all;
+  };
+  const std::int64_t before = cached.kinematicsComputed();
+  // Two passes over the same states, as every constraint set visits the same samples; then the
+  // first states again, which the cache no longer holds.
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i : {0, 1, 2, 3, n_states}) {
+      cached.setState(xs[i]);
+      PlanKinematics fresh(m);
+      fresh.setState(xs[i]);
+      const Eigen::VectorXd a = queries(cached), b = queries(fresh);
+      ASSERT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * a.size())) << "pass " << pass << " state " << i;
+    }
+  EXPECT_EQ(5, cached.kinematicsComputed() - before);  // the twin of state 3 is its own state
+  EXPECT_EQ(5, cached.kinematicsReused());
+  for (const Eigen::VectorXd& x : xs) cached.setState(x);  // past the cache's size: it starts again
+  for (int i : {0, 1}) {
+    cached.setState(xs[i]);
+    PlanKinematics fresh(m);
+    fresh.setState(xs[i]);
+    const Eigen::VectorXd a = queries(cached), b = queries(fresh);
+    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * a.size())) << "after the overflow, state " << i;
+  }
 }
 
 TEST(PlanKinematics, RpyRatesGiveTheModelsTwist) {

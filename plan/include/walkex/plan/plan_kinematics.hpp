@@ -10,6 +10,9 @@
 // coordinate (its axis carries the mimic factor), so the sums run over elements, not coordinates.
 #pragma once
 
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,9 +34,15 @@ class PlanKinematics {
   /// The model's u = [v (I); ω (B); q̇_j] from x and ẋ (rpy rates to the body rate).
   Eigen::VectorXd modelVelocity(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xd) const;
 
-  /// Forward kinematics at x; the queries below use it.
+  /// Forward kinematics at x; the queries below use it. Every constraint set visits the same
+  /// samples, so the kinematics of the last `kCachedStates` states are kept and a state seen
+  /// before (bit for bit) is not computed again: the same numbers, once per sample.
   void setState(const Eigen::Ref<const Eigen::VectorXd>& x);
-  const model::Data& data() const { return data_; }
+  const model::Data& data() const { return *data_; }
+  /// Forward kinematics computed / states served from the cache since construction.
+  std::int64_t kinematicsComputed() const { return computed_; }
+  std::int64_t kinematicsReused() const { return reused_; }
+  static constexpr int kCachedStates = 256;
 
   /// A point fixed on `body` (p_body in its frame): where it is and ∂p/∂x (3 × n_x).
   void point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p, Eigen::Ref<Eigen::Matrix3Xd> J);
@@ -54,10 +63,22 @@ class PlanKinematics {
     Eigen::Vector3d a, o;  ///< world axis (mimic factor in it), origin
   };
   void chain(int body);  // fills chain_ for body
+  // A state's kinematics: the model's, and the base's yaw, pitch and roll axes.
+  struct State {
+    explicit State(const model::Model& model) : data(model) {}
+    Eigen::VectorXd x;
+    model::Data data;
+    Eigen::Vector3d yaw_axis, pitch_axis, roll_axis;
+  };
 
   const model::Model& model_;
   int nx_;
-  model::Data data_;
+  std::vector<std::unique_ptr<State>> states_;  // the first used_ hold states seen, the rest are spare
+  int used_ = 0;
+  std::unordered_multimap<std::uint64_t, int> by_hash_;  // a state's bits → its index in states_
+  const State* state_ = nullptr;
+  const model::Data* data_ = nullptr;
+  std::int64_t computed_ = 0, reused_ = 0;
   Eigen::VectorXd x_;
   std::vector<Element> chain_;
   Eigen::Matrix3Xd columns_;  // J_e per element
