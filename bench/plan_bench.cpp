@@ -1,7 +1,8 @@
 // The planner's solve on one core from a standing start on flat ground: the crab drive (3 m
 // forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports as counters Ipopt's iterations,
 // the time per iteration, and the share of it in our own evaluations (costs, constraints and their
-// derivatives; the rest is Ipopt and MUMPS).
+// derivatives; the rest is Ipopt and its linear solver) and, with our normal-equations KKT
+// solver (Arg 1), the share in that solver.
 #include <algorithm>
 #include <initializer_list>
 #include <vector>
@@ -18,11 +19,23 @@ namespace {
 using namespace walkex;
 namespace nlp = walkex::plan::nlp;
 
+/// planner.yaml, or with `normal_equations` our KKT solver for both maneuvers (the drive then
+/// with Sherman–Morrison: normal_equations.hpp).
+plan::PlannerConfig config(bool normal_equations) {
+  plan::PlannerConfig c = plan::loadPlannerConfig(plan::defaultPlannerPath());
+  if (normal_equations) {
+    c.drive_ipopt.linear_solver = c.step_ipopt.linear_solver = "normal-equations";
+    c.drive_ipopt.limited_memory_aug_solver = c.step_ipopt.limited_memory_aug_solver = "sherman-morrison";
+  }
+  return c;
+}
+
 /// The machine standing on flat ground, and a planner for it.
 struct Setup {
+  explicit Setup(bool normal_equations = false) : planner(m, terrain.map, config(normal_equations)) {}
   model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
-  plan::Planner planner{m, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath())};
+  plan::Planner planner;
   Eigen::VectorXd q0 = [this] {
     Eigen::VectorXd q = m.nominalConfiguration();
     q[2] = 0.86;
@@ -34,33 +47,36 @@ struct Setup {
 template <class Solve>
 void timePlans(benchmark::State& state, Solve solve) {
   int iterations = 0;
-  double seconds = 0.0, evaluation = 0.0;
+  double seconds = 0.0, evaluation = 0.0, linear = -1.0;
   for (auto _ : state) {
     const plan::Plan p = solve();
     if (!p.report.success) state.SkipWithError(p.report.status.c_str());
     iterations = p.report.iterations;
     seconds = p.report.solve_time_s;
     evaluation = p.report.evaluation_time_s;
+    linear = p.report.linear_solver_s;
   }
+  if (linear >= 0.0 && seconds > 0.0) state.counters["linear_solver_share"] = linear / seconds;
   state.counters["ipopt_iterations"] = iterations;
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
-  state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and MUMPS
+  state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
 }
 
+// Arg 0: planner.yaml (MUMPS); 1: our normal-equations KKT solver.
 void BM_PlanDriveCrab(benchmark::State& state) {
-  const Setup s;
+  const Setup s(state.range(0) == 1);
   const plan::DriveGoal goal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0};
   timePlans(state, [&] { return s.planner.drive(s.q0, goal); });
 }
-BENCHMARK(BM_PlanDriveCrab)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlanDriveCrab)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PlanStepTurn30(benchmark::State& state) {
-  const Setup s;
+  const Setup s(state.range(0) == 1);
   plan::StepGoal goal;
   goal.turn = 30.0 * M_PI / 180.0;
   timePlans(state, [&] { return s.planner.step(s.q0, goal); });
 }
-BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurn30)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// A family of solves timed together, one round per benchmark iteration: the time is the
 /// family's total; counters give the iterations' median, least and most, the median solve time,
@@ -70,11 +86,12 @@ BENCHMARK(BM_PlanStepTurn30)->Unit(benchmark::kMillisecond)->Iterations(1);
 template <class Goal, class Solve>
 void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve solve, bool warm = false) {
   std::vector<double> iterations, seconds;
-  double evaluation = 0.0;
+  double evaluation = 0.0, linear = 0.0;
   for (auto _ : state) {
     iterations.clear();
     seconds.clear();
     evaluation = 0.0;
+    linear = 0.0;
     for (const Goal& goal : goals) {
       const plan::Plan p = solve(goal);
       if (!p.report.success) state.SkipWithError(p.report.status.c_str());
@@ -82,6 +99,7 @@ void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve s
       iterations.push_back(p.report.iterations);
       seconds.push_back(p.report.solve_time_s);
       evaluation += p.report.evaluation_time_s;
+      linear += p.report.linear_solver_s;  // −1 per solve with MUMPS
     }
   }
   if (iterations.empty()) return;
@@ -96,7 +114,8 @@ void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve s
   double it = 0.0, sec = 0.0;
   for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
   state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
-  state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;  // the rest: Ipopt and MUMPS
+  state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;  // the rest: Ipopt and its linear solver
+  if (linear >= 0.0 && sec > 0.0) state.counters["linear_solver_share"] = linear / sec;
 }
 
 /// Nine crab drives around the benchmark's goal (3 m forward, 2 m left; ±0.25 m each way).
@@ -118,17 +137,17 @@ std::vector<plan::StepGoal> stepTurns(std::initializer_list<double> degrees) {
 }
 
 void BM_PlanDriveFamily(benchmark::State& state) {
-  const Setup s;
+  const Setup s(state.range(0) == 1);
   timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g); });
 }
-BENCHMARK(BM_PlanDriveFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanDriveFamily)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// The stepping counterpart of BM_PlanDriveFamily: five step turns around the benchmark's.
 void BM_PlanStepTurnFamily(benchmark::State& state) {
-  const Setup s;
+  const Setup s(state.range(0) == 1);
   timeFamily(state, stepTurns({20.0, 25.0, 30.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g); });
 }
-BENCHMARK(BM_PlanStepTurnFamily)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurnFamily)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// Replanning: the drive family, each warm-started from the plan of the benchmark's goal (solved
 /// once, untimed; resampled onto each goal's duration and bent onto its goal). What a machine

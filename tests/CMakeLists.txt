@@ -23,6 +23,7 @@ add_executable(walkex_tests
   unit/harness/model_info_test.cpp
   unit/plan/nlp_test.cpp
   unit/plan/local_qp_test.cpp
+  unit/plan/normal_equations_test.cpp
   unit/plan/plan_kinematics_test.cpp
   unit/plan/planner_test.cpp
   unit/plan/costs_test.cpp

@@ -49,7 +49,7 @@ ipopt:
   acceptable_iter: 10
   hessian: limited-memory     # or cost (the costs' exact Hessian alone) or exact (the Lagrangian's): docs/plan.md
   mu_strategy: adaptive
-  linear_solver: mumps
+  linear_solver: mumps         # or normal-equations, ours (docs/plan.md "A KKT solver of our own"); per maneuver below too
   # Per maneuver, over the above (docs/plan.md). The drive puts the L-BFGS term inside one KKT
   # matrix (one factorization, no extra solves: ~half the time per iteration of Ipopt's
   # Sherman–Morrison correction). Stepping keeps Ipopt's default: its plans' tracked figures

@@ -69,7 +69,14 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   j["solve_time_s"] = r.solve_time_s;
   j["iterations"] = r.iterations;
   j["time_per_iteration_ms"] = r.iterations > 0 ? 1e3 * r.solve_time_s / r.iterations : 0.0;
-  j["evaluation_time_s"] = r.evaluation_time_s;  // of solve_time_s, in our costs and constraints; the rest is Ipopt and MUMPS
+  j["evaluation_time_s"] = r.evaluation_time_s;  // of solve_time_s, in our costs and constraints; the rest is Ipopt and its linear solver
+  j["linear_solver"] = r.linear_solver;
+  // Of solve_time_s, in our normal-equations KKT solver; null with MUMPS (not seen from here).
+  j["linear_solver_time_s"] = r.linear_solver_s >= 0.0 ? nlohmann::json(r.linear_solver_s) : nlohmann::json(nullptr);
+  if (r.linear_solver_s >= 0.0)
+    j["linear_solver_calls"] = {{"factorizations", r.kkt.factorizations}, {"factorization_s", r.kkt.factorization_s},
+                                {"singular", r.kkt.singular},             {"wrong_inertia", r.kkt.wrong_inertia},
+                                {"solves", r.kkt.solves},                 {"solve_s", r.kkt.solve_s}};
   j["max_constraint_violation"] = r.max_constraint_violation;
   j["final_cost"] = r.final_cost;
   j["first_guess"] = {{"qp_steps", m.plan.first_guess.qp_steps},

@@ -106,10 +106,12 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       yaml::readNumberIn(ip["acceptable_obj_change_tol"], src, "ipopt.acceptable_obj_change_tol", 1e-14, 1e20);
   if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
-  c.ipopt.linear_solver = word("linear_solver", {"mumps"});
+  const std::vector<const char*> kLinear{"mumps", "normal-equations"};
+  c.ipopt.linear_solver = word("linear_solver", kLinear);
   if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
   const auto choices = [&](const YAML::Node& m, const std::string& el) {
     PlannerConfig::AlgorithmChoices a;
+    if (&m != &ip && m["linear_solver"]) a.linear_solver = wordIn(m, el, "linear_solver", kLinear);
     if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
     if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
     if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
@@ -120,7 +122,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     if (!ip[maneuver]) continue;
     const std::string el = std::string("ipopt.") + maneuver;
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
-    yaml::onlyKeys(m, src, el, {"limited_memory_aug_solver", "mu_oracle", "alpha_for_y"});
+    yaml::onlyKeys(m, src, el, {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y"});
     (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;

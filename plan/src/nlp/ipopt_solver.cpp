@@ -3,12 +3,15 @@
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include <IpIpoptApplication.hpp>
 #include <IpJournalist.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+
+#include "walkex/plan/nlp/normal_equations.hpp"
 
 namespace walkex::plan::nlp {
 namespace {
@@ -151,6 +154,11 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 
 SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& progress) {
   const bool cost_hessian = o.hessian == "cost", exact = o.hessian == "exact";
+  // Our normal-equations solver is Ipopt's MA27 (normal_equations.hpp): it needs the diagonal
+  // primal block of a limited-memory Hessian with Sherman–Morrison.
+  const bool normal_equations = o.linear_solver == "normal-equations";
+  if (normal_equations && (o.hessian != "limited-memory" || o.limited_memory_aug_solver != "sherman-morrison"))
+    throw std::invalid_argument("nlp: linear_solver normal-equations needs hessian limited-memory with limited_memory_aug_solver sherman-morrison");
   if (cost_hessian && !problem.costHessianAvailable()) throw std::invalid_argument("nlp: hessian 'cost' needs every cost's Hessian");
   if (exact && !problem.lagrangianHessianAvailable())
     throw std::invalid_argument("nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
@@ -180,7 +188,12 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     choose("mu_oracle", o.mu_oracle);
   }
   choose("alpha_for_y", o.alpha_for_y);
-  choose("linear_solver", o.linear_solver);
+  if (normal_equations) {
+    choose("linear_solver", "ma27");
+    choose("linear_system_scaling", "none");
+  } else {
+    choose("linear_solver", o.linear_solver);
+  }
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
@@ -203,12 +216,21 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     journal->SetPrintLevel(Ipopt::J_NLP, Ipopt::J_WARNING);  // the checker's lines and verdict
     app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
   }
+  std::optional<KktScope> kkt;
+  if (normal_equations) kkt.emplace(problem.constraintCount());
   const auto t0 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
   SolveReport r;
   r.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.evaluation_time_s = nlp->evaluation_s;
   r.status = statusName(status);
+  r.linear_solver = o.linear_solver;
+  if (kkt) {
+    const KktStats& k = kkt->stats();
+    r.linear_solver_s = k.analysis_s + k.factorization_s + k.solve_s;
+    r.kkt = k;
+    if (*k.refused) r.status += std::string(" (normal equations: ") + k.refused + ")";
+  }
   r.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
   if (nlp->x_final.size() == problem.variableCount()) {

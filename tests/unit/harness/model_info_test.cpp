@@ -236,6 +236,9 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_NEAR(ref.endTime() - ref.startTime(), j["duration_s"].get<double>(), 0.011);
   const Eigen::VectorXd& qN = ref.points().back().q;
   EXPECT_EQ(j.at("first_guess").at("qp_steps").get<int>(), 0);  // off in planner.yaml
+  EXPECT_EQ(j.at("linear_solver").get<std::string>(), "mumps");
+  EXPECT_TRUE(j.at("linear_solver_time_s").is_null());  // not seen through MUMPS
+  EXPECT_FALSE(j.contains("linear_solver_calls"));
   EXPECT_NEAR(qN[0], j["goal"]["x_m"].get<double>(), 0.02);
   EXPECT_NEAR(qN[1], j["goal"]["y_m"].get<double>(), 0.02);
   // Started from its own nodes, the same solve ends where it was in a fraction of the iterations.

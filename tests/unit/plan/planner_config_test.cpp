@@ -112,6 +112,11 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
   EXPECT_EQ(c.ipoptFor(false).mu_oracle, "loqo");
   EXPECT_EQ(c.ipoptFor(false).limited_memory_aug_solver, "extended");
   EXPECT_EQ(c.ipoptFor(true).limited_memory_aug_solver, "sherman-morrison");
+  // The linear solver too: MUMPS unless a maneuver names ours.
+  const PlannerConfig n = parsePlannerConfig(replaced("  step: {}", "  step: {linear_solver: normal-equations}"), "p.yaml");
+  EXPECT_EQ(n.ipoptFor(true).linear_solver, "normal-equations");
+  EXPECT_EQ(n.ipoptFor(false).linear_solver, "mumps");
+  EXPECT_EQ(loadPlannerConfig(defaultPlannerPath()).ipoptFor(true).linear_solver, "mumps");
 }
 
 TEST(PlannerConfig, BadFilesNameLineAndField) {
@@ -137,6 +142,8 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("p.yaml:58: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {alpha_for_y: most}")),
               HasSubstr("p.yaml:59: ipopt.step.alpha_for_y: expected one of primal, full,"));
+  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {linear_solver: ma27}")),
+              HasSubstr("p.yaml:59: ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:59: ipopt.step.tol: unknown key"));
   EXPECT_THAT(errorOf(replaced("  step: {}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
 }

@@ -335,6 +335,23 @@ TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   EXPECT_THROW(planner.localQp(q0, goal, other, o), std::invalid_argument);
 }
 
+/// Two solves of one drive reached the same optimum: the base's paths within 2 cm at every sample.
+void expectTheSameBasePath(const Plan& a, const Plan& b) {
+  ASSERT_EQ(a.reference.points().size(), b.reference.points().size());
+  double apart = 0.0;
+  for (std::size_t i = 0; i < a.reference.points().size(); ++i)
+    apart = std::max(apart, (a.reference.points()[i].q.head<2>() - b.reference.points()[i].q.head<2>()).norm());
+  ::testing::Test::RecordProperty("base_paths_apart_m", std::to_string(apart));
+  EXPECT_LT(apart, 0.02);
+}
+
+/// The crab drive (3 m forward, 2 m left) planned with each of two configurations.
+std::pair<Plan, Plan> crabDriveTwice(const PlannerConfig& first, const PlannerConfig& second) {
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  return {Planner(fx().model, fx().terrain.map, first).drive(q0, goal), Planner(fx().model, fx().terrain.map, second).drive(q0, goal)};
+}
+
 TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
   // ipopt.drive.limited_memory_aug_solver: the L-BFGS term inside one KKT matrix ("extended", the
   // drive's) or as a Sherman–Morrison correction (Ipopt's default): the same step computed two
@@ -343,20 +360,33 @@ TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
   ASSERT_EQ(ext.ipoptFor(false).limited_memory_aug_solver, "extended");
   PlannerConfig sm = ext;
   sm.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
-  const Eigen::VectorXd q0 = fx().start();
-  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
-  const Plan a = Planner(fx().model, fx().terrain.map, ext).drive(q0, goal);
-  const Plan b = Planner(fx().model, fx().terrain.map, sm).drive(q0, goal);
+  const auto [a, b] = crabDriveTwice(ext, sm);
   ASSERT_TRUE(a.report.success && b.report.success) << a.report.status << ", " << b.report.status;
   RecordProperty("extended_iterations", std::to_string(a.report.iterations));
   RecordProperty("sherman_morrison_iterations", std::to_string(b.report.iterations));
   EXPECT_NEAR(a.report.final_cost, b.report.final_cost, 0.005 * b.report.final_cost);
-  ASSERT_EQ(a.reference.points().size(), b.reference.points().size());
-  double apart = 0.0;  // the base's paths
-  for (std::size_t i = 0; i < a.reference.points().size(); ++i)
-    apart = std::max(apart, (a.reference.points()[i].q.head<2>() - b.reference.points()[i].q.head<2>()).norm());
-  RecordProperty("base_paths_apart_m", std::to_string(apart));
-  EXPECT_LT(apart, 0.02);
+  expectTheSameBasePath(a, b);
+}
+
+TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
+  // The same Newton steps with another factorization of the same K (normal_equations.hpp): the
+  // same optimum; the iterates differ by round-off.
+  const PlannerConfig mumps = fx().config;
+  PlannerConfig ours = mumps;
+  ours.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
+  ours.drive_ipopt.linear_solver = "normal-equations";
+  const auto [a, b] = crabDriveTwice(mumps, ours);
+  ASSERT_TRUE(a.report.success && b.report.success) << a.report.status << ", " << b.report.status;
+  EXPECT_EQ(b.report.linear_solver, "normal-equations");
+  EXPECT_GT(b.report.kkt.factorizations, 0);
+  EXPECT_EQ(b.report.kkt.wrong_inertia, 0);  // a limited-memory Hessian's D is positive
+  EXPECT_GT(b.report.linear_solver_s, 0.0);
+  EXPECT_LT(b.report.linear_solver_s + b.report.evaluation_time_s, b.report.solve_time_s);
+  RecordProperty("mumps_iterations", std::to_string(a.report.iterations));
+  RecordProperty("normal_equations_iterations", std::to_string(b.report.iterations));
+  RecordProperty("linear_solver_share", std::to_string(b.report.linear_solver_s / b.report.solve_time_s));
+  EXPECT_NEAR(a.report.final_cost, b.report.final_cost, 0.005 * a.report.final_cost);
+  expectTheSameBasePath(a, b);
 }
 
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {

@@ -64,8 +64,9 @@ struct PlannerConfig {
   /// stepping plans' tracked figures moved with the optimum a changed solve reached, so the step
   /// problem keeps Ipopt's defaults where the drive has faster ones (docs/plan.md).
   struct AlgorithmChoices {
-    std::optional<std::string> limited_memory_aug_solver, mu_oracle, alpha_for_y;
+    std::optional<std::string> linear_solver, limited_memory_aug_solver, mu_oracle, alpha_for_y;
     void applyTo(nlp::IpoptOptions& o) const {
+      if (linear_solver) o.linear_solver = *linear_solver;
       if (limited_memory_aug_solver) o.limited_memory_aug_solver = *limited_memory_aug_solver;
       if (mu_oracle) o.mu_oracle = *mu_oracle;
       if (alpha_for_y) o.alpha_for_y = *alpha_for_y;

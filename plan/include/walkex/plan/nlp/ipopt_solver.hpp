@@ -1,10 +1,11 @@
 // Solving a Problem with Ipopt: a fresh IpoptApplication per solve (no sticky failure states),
-// MUMPS, limited-memory Hessian, options from IpoptOptions (YAML in the planner's config).
+// MUMPS or our normal-equations KKT solver, limited-memory Hessian, options from IpoptOptions (YAML in the planner's config).
 #pragma once
 
 #include <functional>
 #include <string>
 
+#include "walkex/plan/nlp/normal_equations.hpp"
 #include "walkex/plan/nlp/problem.hpp"
 
 namespace walkex::plan::nlp {
@@ -59,6 +60,11 @@ struct SolveReport {
   /// Of it, in the problem's own evaluations (costs, constraints, their derivatives); the rest is
   /// Ipopt and its linear solver.
   double evaluation_time_s = 0.0;
+  std::string linear_solver;  ///< the options' linear_solver
+  /// With linear_solver normal-equations: of it, in that solver (analysis, factorizations,
+  /// solves); −1 with MUMPS, whose time is not seen from here. `kkt` has the solver's counts.
+  double linear_solver_s = -1.0;
+  KktStats kkt;
   double final_cost = 0.0, max_constraint_violation = 0.0;
   int derivative_errors = -1;     ///< with derivative_test: entries beyond the tolerance
   std::string derivative_report;  ///< with derivative_test: Ipopt's lines naming them
