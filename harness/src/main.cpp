@@ -1,5 +1,7 @@
 // The walkex command-line tool. Each subcommand is a thin layer over a library call; errors in
 // files or options are printed on one line and give a non-zero exit code.
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <cstdio>
 #include <iostream>

@@ -20,6 +20,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <cholmod.h>
@@ -84,9 +85,6 @@ struct FreePair {
   int p, row, slot;
 };
 
-struct System;
-int Sp_size(const System& s);
-
 // One of Ipopt's linear systems (the main algorithm's, the restoration phase's).
 struct System {
   int n = 0, np = 0, m = 0;  // order, primal block, dual block
@@ -127,8 +125,6 @@ struct System {
   System(const System&) = delete;
   System& operator=(const System&) = delete;
 };
-
-int Sp_size(const System& s) { return static_cast<int*>(s.S->p)[s.m]; }
 
 struct ThreadState {
   int dual_rows = -1;
@@ -329,7 +325,7 @@ extern "C" void walkexMa27bd(ipfint*, ipfint* NZ, const ipfint*, const ipfint*, 
   for (const FreePair& f : s.pairs)  // row i decoupled: S_ii = 1, its v known
     for (int k = s.row_start[f.row]; k < s.row_start[f.row + 1]; ++k) Ax[s.row_slots[k]] = 0.0;
   auto* Sx = static_cast<double*>(s.S->x);
-  std::fill_n(Sx, Sp_size(s), 0.0);
+  std::fill_n(Sx, static_cast<const int*>(s.S->p)[s.m], 0.0);
   for (int r = 0; r < s.m; ++r) Sx[s.s_diag[r]] = s.paired_row[r] >= 0 ? 1.0 : -s.e[r];
   const int* term = s.s_terms.data();
   for (int p = 0; p < s.np; ++p)

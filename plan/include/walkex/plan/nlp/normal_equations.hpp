@@ -7,7 +7,8 @@
 //
 //   S = B D⁻¹ Bᵀ − E is positive definite exactly when K has |D| positive and |E| negative
 //   eigenvalues (Haynsworth: inertia(K) = inertia(D) + inertia(E − B D⁻¹ Bᵀ)), the inertia Ipopt
-//   asks for. S is factored by CHOLMOD's supernodal Cholesky as A Aᵀ, A = [B D^−½, (−E)^½].
+//   asks for. S is formed from A = B D^−½ (its pattern and index map built once) and factored by
+//   CHOLMOD's supernodal Cholesky.
 //   A failed Cholesky is a singular K (Ipopt then regularizes E). A solve is u = D⁻¹(r₁ − Bᵀv)
 //   after S v = B D⁻¹ r₁ − r₂. A slack of a row without bounds has D = 0 and one B entry: that
 //   pair is solved exactly (v from its primal row, u from its dual row), outside S. Any other
