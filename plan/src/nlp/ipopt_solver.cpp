@@ -11,8 +11,6 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
-#include "walkex/plan/nlp/normal_equations.hpp"
-
 namespace walkex::plan::nlp {
 namespace {
 
