@@ -107,11 +107,10 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   const std::vector<const char*> kLinear{"mumps", "normal-equations"};
-  c.ipopt.linear_solver = word("linear_solver", kLinear);
   if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
   const auto choices = [&](const YAML::Node& m, const std::string& el) {
     PlannerConfig::AlgorithmChoices a;
-    if (&m != &ip && m["linear_solver"]) a.linear_solver = wordIn(m, el, "linear_solver", kLinear);
+    if (m["linear_solver"]) a.linear_solver = wordIn(m, el, "linear_solver", kLinear);
     if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
     if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
     if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);

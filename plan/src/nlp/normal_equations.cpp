@@ -164,8 +164,8 @@ extern "C" void walkexMa27ad(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipf
   const int nz = *NZ, np = s.np;
   s.diag_of.assign(nz, -1);
   s.slot_of.assign(nz, -1);
-  // A's pattern, column by column: the primal columns hold B's entries, sorted by row with
-  // duplicates merged into one slot; each dual column one diagonal entry.
+  // A's pattern, column by column (one per primal index): B's entries, sorted by row, duplicates
+  // merged into one slot.
   std::vector<std::vector<std::pair<int, int>>> col(np);  // (dual row, triplet)
   for (int k = 0; k < nz; ++k) {
     const int i = IRN[k] - 1, j = ICN[k] - 1;
@@ -266,6 +266,7 @@ extern "C" void walkexMa27bd(ipfint*, ipfint* NZ, const ipfint*, const ipfint*, 
   std::fill(INFO, INFO + 20, 0);
   System* sp = lookup(IKEEP);
   if (!sp) {
+    state.stats.refused = "a factorization of a structure this scope did not analyse";
     INFO[0] = -1;
     return;
   }

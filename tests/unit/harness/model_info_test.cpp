@@ -291,6 +291,29 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short", warm_dir + "_far"}) std::filesystem::remove_all(d);
 }
 
+TEST(PlanCli, PlanJsonGivesOurLinearSolversTimeAndCalls) {
+  PlannedManeuver m;
+  auto& r = m.plan.report;
+  r.solve_time_s = 2.0;
+  r.linear_solver = "normal-equations";
+  r.linear_solver_s = 1.25;
+  r.kkt.factorizations = 170;
+  r.kkt.singular = 7;
+  r.kkt.solves = 2500;
+  r.kkt.factorization_s = 0.7;
+  r.kkt.solve_s = 0.35;
+  const nlohmann::json j = planSummary(m);
+  EXPECT_EQ(j.at("linear_solver").get<std::string>(), "normal-equations");
+  EXPECT_DOUBLE_EQ(j.at("linear_solver_time_s").get<double>(), 1.25);
+  const auto& c = j.at("linear_solver_calls");
+  EXPECT_EQ(c.at("factorizations").get<int>(), 170);
+  EXPECT_EQ(c.at("singular").get<int>(), 7);
+  EXPECT_EQ(c.at("wrong_inertia").get<int>(), 0);
+  EXPECT_EQ(c.at("solves").get<int>(), 2500);
+  EXPECT_DOUBLE_EQ(c.at("factorization_s").get<double>(), 0.7);
+  EXPECT_DOUBLE_EQ(c.at("solve_s").get<double>(), 0.35);
+}
+
 TEST(PlanCli, TheProgressPrinterWritesAtTheStartAndThenAtMostEveryInterval) {
   std::ostringstream out;
   const plan::nlp::ProgressFn print = harness::progressPrinter(out, "walkex plan: ", 5.0);

@@ -5,6 +5,7 @@
 
 #include "walkex/plan/nlp/ipopt_solver.hpp"
 #include "walkex/plan/nlp/local_qp.hpp"
+#include "squared_distance.hpp"
 
 namespace walkex::plan::nlp {
 namespace {
@@ -28,27 +29,13 @@ class Disc : public ConstraintSet {
   }
 };
 
-/// |x − (2, 1)|², with its Hessian.
-class Distance : public CostTerm {
- public:
-  Distance() : CostTerm("distance") {}
-  double evaluate(const Variables& x) const override { return (x.segment(0) - target_).squaredNorm(); }
-  void addGradient(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override { g.head<2>() += 2.0 * (x.segment(0) - target_); }
-  bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override { e = {{0, 0}, {1, 1}}; }
-  void hessianValues(const Variables&, double* v) const override { v[0] = v[1] = 2.0; }
-
- private:
-  Eigen::Vector2d target_{2.0, 1.0};
-};
-
 Problem nearestInDisc() {
   Problem p;
   VariableSet x("x", 2);
   x.values << 0.1, -0.3;
   p.addVariables(x);
   p.addConstraints(std::make_unique<Disc>());
-  p.addCost(std::make_unique<Distance>());
+  p.addCost(std::make_unique<test::SquaredDistance>(Eigen::Vector2d(2.0, 1.0)));
   return p;
 }
 

@@ -14,6 +14,7 @@
 
 #include "walkex/plan/nlp/ipopt_solver.hpp"
 #include "walkex/plan/nlp/normal_equations.hpp"
+#include "squared_distance.hpp"
 
 extern "C" {
 void ma27ad_(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, ipfint* IW, ipfint* LIW, ipfint* IKEEP, ipfint* IW1,
@@ -239,16 +240,6 @@ class SmallRows : public ConstraintSet {
   }
 };
 
-class Distance : public CostTerm {  // Σ (x_i − c_i)²
- public:
-  Distance() : CostTerm("distance") {}
-  double evaluate(const Variables& v) const override { return (v.segment(0) - target()).squaredNorm(); }
-  void addGradient(const Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override { g += 2.0 * (v.segment(0) - target()); }
-
- private:
-  static Eigen::VectorXd target() { return (Eigen::VectorXd(5) << 0.1, 0.8, 0.7, 0.4, 0.3).finished(); }
-};
-
 Problem smallProblem() {
   Problem p;
   VariableSet x("x", 5);
@@ -258,7 +249,7 @@ Problem smallProblem() {
   x.upper << 1.0, 1.0, 1.0, 1.0, 0.3;
   p.addVariables(x);
   p.addConstraints(std::make_unique<SmallRows>());
-  p.addCost(std::make_unique<Distance>());
+  p.addCost(std::make_unique<test::SquaredDistance>((Eigen::VectorXd(5) << 0.1, 0.8, 0.7, 0.4, 0.3).finished()));
   return p;
 }
 
