@@ -99,6 +99,12 @@ wheel_speed:
   # Without it the base lagged 6–9 cm behind the plans (docs/wbc.md).
   dead_band: 0.08
   dead_band_width: 0.05
+  # No integration while the command would run the rim this much (m/s) ahead of the wheel's
+  # ground speed in the direction the integral grows: in clay the traction is at its shear limit
+  # and more spin only winds the integral up (the base then lurched once the wheels gripped) and
+  # spends the lateral grip. Over 24 mud stepping runs (12 plans of equal cost, two seeds) the
+  # x-y RMS median went 5.54 → 4.45 cm, runs above 5 cm 15 → 4, falls 2 → 0 (docs/wbc.md).
+  slip_freeze_mps: 0.2
 
 # The reference clock (docs/plan.md): while the base is more than error_start_m behind the plan
 # along the plan's motion (the error on the planned base velocity, e·v / max(|v|, direction_speed_mps)) the plan

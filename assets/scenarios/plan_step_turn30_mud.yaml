@@ -4,7 +4,7 @@
 # lags in the clay (docs/plan.md).
 terrain: ../terrain/step_mud_bumps.yaml
 seed: 1
-duration_s: 70
+duration_s: 90
 reference: {type: plan_step, turn_deg: 30, clearance_m: 0.15, start_delay_s: 1.0}
 pass:
   base_xy_err_rms_m: 0.05

@@ -52,7 +52,7 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
     : model_(model), config_(config), mixer_(model),
       wheel_(WheelSpeedGains{config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, kWheelRadius,
                              model.joint(model.jointId("LF_WHEEL")).limits.velocity, config.wheel_dead_band,
-                             config.wheel_dead_band_width}),
+                             config.wheel_dead_band_width, config.wheel_slip_freeze}),
       ik_(model, config), q_(model.nominalConfiguration()), u_(Eigen::VectorXd::Zero(model.nu())),
       torques_(Eigen::VectorXd::Zero(model.nJoints())), velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
   for (const model::Joint& j : model.joints()) leg_of_.push_back(legOf(j));
@@ -95,7 +95,7 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
   for (int l = 0; l < interface::kLegs; ++l) {
     const WheelContactKinematics& w = contacts.wheel(l);
     wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l], ref.stance[l], dt,
-                                    ref.pace);
+                                    ref.pace, w.e_x.dot(w.velocity));
   }
   for (const model::Joint& j : model_.joints()) {
     const int i = j.u_index - 6;

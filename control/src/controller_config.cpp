@@ -126,12 +126,13 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   c.ik_gain = r.number(ik, "gain", "ik", 0.0, 100.0);
   if (ik["swing_steer_lever_m"]) c.ik_swing_steer_lever = r.number(ik, "swing_steer_lever_m", "ik", 0.0, 100.0);
   const YAML::Node ws = r.map(root, "wheel_speed", "wheel_speed");
-  yaml::onlyKeys(ws, src, "wheel_speed", {"kp", "ki", "integral_limit", "dead_band", "dead_band_width"});
+  yaml::onlyKeys(ws, src, "wheel_speed", {"kp", "ki", "integral_limit", "dead_band", "dead_band_width", "slip_freeze_mps"});
   c.wheel_kp = r.number(ws, "kp", "wheel_speed", 0.0, 100.0);
   c.wheel_ki = r.number(ws, "ki", "wheel_speed", 0.0, 100.0);
   c.wheel_integral_limit = r.number(ws, "integral_limit", "wheel_speed", 0.0, 100.0);
   if (ws["dead_band"]) c.wheel_dead_band = r.number(ws, "dead_band", "wheel_speed", 0.0, 0.5);
   if (ws["dead_band_width"]) c.wheel_dead_band_width = r.number(ws, "dead_band_width", "wheel_speed", 1e-4, 10.0);
+  if (ws["slip_freeze_mps"]) c.wheel_slip_freeze = r.number(ws, "slip_freeze_mps", "wheel_speed", 0.0, 10.0);
   if (root["reference_pace"]) {  // absent: the plan's own clock
     const YAML::Node rp = r.map(root, "reference_pace", "reference_pace");
     yaml::onlyKeys(rp, src, "reference_pace", {"enabled", "error_start_m", "error_span_m", "min_pace", "pace_rate",

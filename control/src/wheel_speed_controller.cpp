@@ -7,7 +7,7 @@ namespace walkex::control {
 
 double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x,
                                     const Eigen::Vector3d& ref_point, const Eigen::Vector3d& ref_velocity, bool stance,
-                                    double dt, double pace) {
+                                    double dt, double pace, double ground_speed) {
   const double feed_forward = e_x.dot(ref_velocity) / g_.radius;
   const double planned = feed_forward / std::max(pace, 1e-3);
   if (!stance) {  // a lifted wheel just spins at the planned speed
@@ -18,7 +18,11 @@ double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const
   error_[leg] = e;
   const double unclamped = feed_forward + (g_.kp * e + g_.ki * (integral_[leg] + e * dt)) / g_.radius;
   const double command = std::clamp(unclamped, -g_.speed_limit, g_.speed_limit);
-  if (command == unclamped)  // integrate only while the drive can act on it
+  // A rim already outrunning the ground in the integral's direction is slipping: more spin
+  // buys no traction (the soil's shear is at its limit) and spends the lateral grip.
+  const double outrun = command * g_.radius - ground_speed;
+  const bool slipping = g_.slip_freeze > 0.0 && std::isfinite(ground_speed) && std::abs(outrun) > g_.slip_freeze && outrun * e > 0.0;
+  if (command == unclamped && !slipping)  // integrate only while the drive can act on it
     integral_[leg] = std::clamp(integral_[leg] + e * dt, -g_.integral_limit, g_.integral_limit);
   return pastDeadBand(command, planned);
 }

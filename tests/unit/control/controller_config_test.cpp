@@ -93,6 +93,11 @@ TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField
   EXPECT_DOUBLE_EQ(c.base_min_clearance, 0.52);
   EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  min_clearance_m: 0.52", "  #"), "c.yaml").base_min_clearance, 0.0);
   EXPECT_THAT(errorOf(replaced(t, "min_clearance_m: 0.52", "min_clearance_m: -1")), HasSubstr("base.min_clearance_m: expected a number in"));
+  // The wheel loop's freeze while a rim outruns its ground: the asset's, off without the key.
+  EXPECT_DOUBLE_EQ(c.wheel_slip_freeze, 0.2);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  slip_freeze_mps: 0.2", "  #"), "c.yaml").wheel_slip_freeze, 0.0);
+  EXPECT_THAT(errorOf(replaced(t, "slip_freeze_mps: 0.2", "slip_freeze_mps: -0.2")),
+              HasSubstr("wheel_speed.slip_freeze_mps: expected a number in"));
   // Optional: without them no viscous feed-forward, no flow compensation, no STEER row.
   std::string bare = replaced(t, "  viscous: {", "  #viscous: {");
   const auto at = bare.find("flow_compensation:"), end = bare.find("\n\n", at);

@@ -68,6 +68,7 @@ struct ControllerConfig {
   /// The drive valves' dead band (fraction of the full command) pushed past, and the command
   /// below which that push fades (rad/s); 0: no push (WheelSpeedController).
   double wheel_dead_band = 0.0, wheel_dead_band_width = 0.05;
+  double wheel_slip_freeze = 0.0;  ///< m/s; 0: off (wheel_speed_controller.hpp)
   PaceConfig pace;  ///< the reference clock (reference_pace)
   TaskGain joint_pd;
   double joint_pd_integral_omega = 1.0;

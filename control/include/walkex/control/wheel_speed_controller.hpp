@@ -15,6 +15,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -28,6 +30,7 @@ struct WheelSpeedGains {
   double speed_limit = 4.45;  ///< rad/s
   double dead_band = 0.0;        ///< the valves' dead band, fraction of the full command
   double dead_band_width = 0.05; ///< rad/s: below this command the dead-band push fades out
+  double slip_freeze = 0.0;      ///< m/s: no integration while the rim would outrun the ground by more (0: off)
 };
 
 class WheelSpeedController {
@@ -39,7 +42,8 @@ class WheelSpeedController {
   /// the plan rolls the wheel is judged at the plan's own speed, ref_velocity / pace: a plan
   /// played slower still rolls its wheels, and they still need the push past the band.
   double update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x, const Eigen::Vector3d& ref_point,
-                const Eigen::Vector3d& ref_velocity, bool stance, double dt, double pace = 1.0);
+                const Eigen::Vector3d& ref_velocity, bool stance, double dt, double pace = 1.0,
+                double ground_speed = std::numeric_limits<double>::quiet_NaN());
   double positionError(int leg) const { return error_[leg]; }
   double integral(int leg) const { return integral_[leg]; }
   void reset();

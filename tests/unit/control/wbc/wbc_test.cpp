@@ -457,6 +457,33 @@ TEST(WheelSpeedController, FeedsForwardTheRollingSpeedAndIntegratesWithAntiWindu
               1e-12);
 }
 
+TEST(WheelSpeedController, StopsIntegratingWhileTheRimOutrunsTheGround) {
+  WheelSpeedGains g;
+  g.kp = 1.0;
+  g.ki = 1.0;
+  g.integral_limit = 1.0;
+  g.slip_freeze = 0.2;
+  WheelSpeedController c(g), blind(g);
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero(), behind(0.1, 0, 0);
+  // 10 cm behind on ground that does not move: the integral grows until the rim would run
+  // 0.2 m/s ahead of the ground (kp e + ki ∫e = 0.2 m/s), then holds.
+  double cmd = 0.0;
+  for (int k = 0; k < 2000; ++k) cmd = c.update(0, o, ex, behind, o, true, 0.01, 1.0, 0.0);
+  EXPECT_NEAR(cmd * g.radius, 0.2, 0.002);
+  EXPECT_NEAR(c.integral(0), 0.1, 0.002);
+  // Without the ground's speed it integrates to its clamp, as before.
+  for (int k = 0; k < 2000; ++k) blind.update(0, o, ex, behind, o, true, 0.01);
+  EXPECT_NEAR(blind.integral(0), 1.0, 1e-12);
+  // Ground that follows the rim: integrating again.
+  const double held = c.integral(0);
+  c.update(0, o, ex, behind, o, true, 0.01, 1.0, cmd * g.radius);
+  EXPECT_NEAR(c.integral(0), held + 0.1 * 0.01, 1e-12);
+  // A rim outrunning the ground against the error is not frozen: integrating brings it back.
+  WheelSpeedController ahead(g);
+  for (int k = 0; k < 100; ++k) ahead.update(1, o, ex, -behind, Eigen::Vector3d(0.5, 0, 0), true, 0.01, 1.0, 0.0);
+  EXPECT_NEAR(ahead.integral(1), -0.1, 1e-9);
+}
+
 TEST(WheelSpeedController, PushesCommandsPastTheValvesDeadBandAndNotAtStandstill) {
   WheelSpeedGains g;
   g.kp = 0.0;
