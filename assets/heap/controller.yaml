@@ -17,7 +17,10 @@ priorities:
 # ë + 2ζω ė + ω² e = 0. The torque joints reach the machine through a 30 ms dead time and a
 # 50 ms pressure lag: ω ≈ 2–3 rad/s is what that loop carries with margin.
 base:
-  roll_pitch: {omega: 4.0, zeta: 1.0, integral: 2.0}
+  # Roll/pitch integral 0.5 (was 2.0): at 2.0 the machine rocked in the clay, roll ±8–10° with a
+  # period of about 4 s while a paced plan stood on four wheels (the body touched the ground in
+  # sideways stepping); at 0.5 the largest roll over 24 mud stepping runs is 4.4° (docs/wbc.md).
+  roll_pitch: {omega: 4.0, zeta: 1.0, integral: 0.5}
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is
   # what is left behind in the clay: the mud step turn 5.8 → 5.0 cm, 4.7 with the clock waiting
@@ -127,6 +130,11 @@ reference_pace:
   stall_speed_mps: 0.02
   patience_s: 2.0
   limb_lever_m: 0.5
+  # An error across the plan's motion counts as lag too, beyond this: in clay the base drifted
+  # 6–13 cm sideways off the shifts while the clock, seeing it 2–3 cm behind, ran on. With it (and
+  # the roll integral above) 23 of 24 mud stepping runs of 12 equal-cost plans stay under 5 cm,
+  # median 3.73 cm (4.45 without; docs/wbc.md). The runs take longer.
+  across_from_m: 0.02
 
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:

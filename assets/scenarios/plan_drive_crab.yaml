@@ -3,7 +3,7 @@
 # steering should emerge on its own.
 terrain: ../terrain/flat_firm.yaml
 seed: 1
-duration_s: 18
+duration_s: 22
 reference: {type: plan_drive, forward_m: 3.0, left_m: 2.0, turn_deg: 0.0, start_delay_s: 1.0}
 pass:
   base_xy_err_rms_m: 0.05

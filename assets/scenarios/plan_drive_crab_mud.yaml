@@ -3,7 +3,7 @@
 # steering should emerge on its own.
 terrain: ../terrain/mud_bump.yaml
 seed: 1
-duration_s: 22  # the plan takes 11.8 s with its start delay; paced in the mud it ends up to 7.2 s late (over the CAN bus)
+duration_s: 26  # the plan takes 11.8 s with its start delay; paced in the mud it ends up to 10 s late (over the CAN bus)
 reference: {type: plan_drive, forward_m: 3.0, left_m: 2.0, turn_deg: 0.0, start_delay_s: 1.0}
 pass:
   base_xy_err_rms_m: 0.05

@@ -136,7 +136,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   if (root["reference_pace"]) {  // absent: the plan's own clock
     const YAML::Node rp = r.map(root, "reference_pace", "reference_pace");
     yaml::onlyKeys(rp, src, "reference_pace", {"enabled", "error_start_m", "error_span_m", "min_pace", "pace_rate",
-                                            "direction_speed_mps", "stall_speed_mps", "patience_s", "limb_lever_m"});
+                                            "direction_speed_mps", "stall_speed_mps", "patience_s", "limb_lever_m", "across_from_m"});
     c.pace.enabled = yaml::readBool(rp["enabled"], src, "reference_pace.enabled");
     c.pace.error_start_m = r.number(rp, "error_start_m", "reference_pace", 0.0, 10.0);
     c.pace.error_span_m = r.number(rp, "error_span_m", "reference_pace", 1e-3, 10.0);
@@ -146,6 +146,7 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
     c.pace.stall_speed_mps = r.number(rp, "stall_speed_mps", "reference_pace", 0.0, 10.0);
     c.pace.patience_s = r.number(rp, "patience_s", "reference_pace", 0.0, 1e4);
     if (rp["limb_lever_m"]) c.pace.limb_lever_m = r.number(rp, "limb_lever_m", "reference_pace", 0.0, 100.0);
+    if (rp["across_from_m"]) c.pace.across_from_m = r.number(rp, "across_from_m", "reference_pace", 0.0, 10.0);
   }
   const YAML::Node jp = r.map(root, "joint_pd", "joint_pd");
   yaml::onlyKeys(jp, src, "joint_pd", {"omega", "zeta", "integral_omega"});

@@ -36,11 +36,14 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vec
                           interface::ReferencePoint& ref) {
   double s = 1.0;
   if (c_.enabled) {
-    // How far the base is behind the plan along the plan's own direction of motion: an error
-    // across it (a leg's compliance as a wheel lifts) is not cured by waiting.
+    // How far the base is behind the plan along the plan's own direction of motion.
     const Eigen::Vector2d v = ref.u.head<2>(), e = ref.q.head<2>() - base_position.head<2>();
     const double scale = std::max(v.norm(), c_.direction_speed_mps);
     double behind = e.dot(v) / scale;
+    // Across it, beyond across_from_m: a base that drifts sideways off a shift needs time to be
+    // steered back, and a plan that runs on leaves it there (docs/plan.md).
+    const double across = std::abs(e.x() * v.y() - e.y() * v.x()) / scale;
+    behind += std::max(0.0, across - c_.across_from_m);
     // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move
     // along the plan at all is held by something else, and a waiting plan would wait forever.
     double progress = base_velocity.head<2>().dot(v) / scale;

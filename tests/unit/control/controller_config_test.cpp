@@ -1,5 +1,6 @@
 // controller.yaml: HEAP's file parses; bad files fail on one line naming file, line and field.
 #include <algorithm>
+#include <limits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -68,6 +69,12 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
   EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  limb_lever_m: 0.5\n", ""), "c.yaml").pace.limb_lever_m, 0.0);
   EXPECT_THAT(errorOf(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: -1")),
               HasSubstr("reference_pace.limb_lever_m: expected a number in"));
+  // An error across the plan's motion counts beyond across_from_m; without it, never.
+  EXPECT_DOUBLE_EQ(c.pace.across_from_m, 0.02);
+  EXPECT_EQ(parseControllerConfig(replaced(t, "  across_from_m: 0.02\n", ""), "c.yaml").pace.across_from_m,
+            std::numeric_limits<double>::infinity());
+  EXPECT_THAT(errorOf(replaced(t, "  across_from_m: 0.02", "  across_from_m: -1")),
+              HasSubstr("reference_pace.across_from_m: expected a number in"));
   // The line of the bad field, in the file as it is.
   const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find("  min_pace:")), '\n');
   EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("c.yaml:" + std::to_string(line)));

@@ -1,6 +1,6 @@
 // The reference clock: the plan's own pace while the base keeps up; slower, with every rate scaled,
-// while the base is behind along the plan's direction; not for an error across it; and back to
-// the plan's pace when waiting brings no progress.
+// while the base is behind along the plan's direction; for an error across it only beyond
+// across_from_m; and back to the plan's pace when waiting brings no progress.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,6 +108,24 @@ TEST(ReferenceClock, AnErrorAcrossThePlansDirectionIsNotWaitedFor) {
     p = tick(clock, Eigen::Vector3d(0.08, 0, 0), Eigen::Vector3d(kSpeed, 0, 0));
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
   }
+}
+
+TEST(ReferenceClock, WithAcrossFromAnErrorAcrossThePlanBeyondItIsWaitedFor) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = enabled();
+  c.across_from_m = 0.02;
+  const auto settled = [&](double side) {  // the pace once the rate limit let it settle
+    ReferenceClock clock(r, c, 0.0);
+    interface::ReferencePoint p;
+    for (int k = 0; k < 200; ++k) p = tick(clock, Eigen::Vector3d(0, side, 0), Eigen::Vector3d(kSpeed, 0, 0));
+    return p.pace;
+  };
+  EXPECT_DOUBLE_EQ(settled(0.015), 1.0);  // within across_from_m: as without it
+  // 3.5 cm to either side counts as 1.5 cm behind: x = (0.015 − e0) / span = 1/6.
+  const double x = 1.0 / 6.0, expected = 1.0 - 0.95 * x * x * (3.0 - 2.0 * x);
+  EXPECT_NEAR(settled(0.035), expected, 1e-9);
+  EXPECT_NEAR(settled(-0.035), expected, 1e-9);
+  EXPECT_NEAR(settled(0.08), 0.05, 1e-12);  // far to the side: the minimum
 }
 
 TEST(ReferenceClock, ABaseThatMakesNoProgressIsNotWaitedForeverAndIsPacedAgainOnceItCaughtUp) {

@@ -2,6 +2,8 @@
 // reference_pace).
 #pragma once
 
+#include <limits>
+
 namespace walkex::control {
 
 struct PaceConfig {
@@ -17,6 +19,9 @@ struct PaceConfig {
   /// m per rad: a swinging leg's joints behind the plan count as lag too, their angle times this
   /// (0: only the base is waited for). Needs the model (ReferenceClock's constructor).
   double limb_lever_m = 0.0;
+  /// m: an error across the plan's motion counts as lag too, beyond this (measured like the lag
+  /// along it, so it fades out with a slow plan); infinite: only the lag along the motion counts.
+  double across_from_m = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace walkex::control

@@ -6,6 +6,7 @@
 // behind that point's base, the pace is
 //   s = 1 − (1 − s_min)·smoothstep((e − e0) / span),
 // e measured along the plan's direction of motion (e·v / max(|v|, v_dir), v the plan's base velocity),
+// plus what the error across that motion (|e × v| / max(|v|, v_dir)) exceeds across_from_m,
 // rate-limited, and every rate of the point (base twist, joint rates, wheel and shovel
 // velocities) is scaled by s, so the point stays consistent with a plan played slower; τ then
 // advances by s·dt. A base that makes no progress along the plan for `patience_s` while paced is
