@@ -2,7 +2,7 @@
 // forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports as counters Ipopt's iterations,
 // the time per iteration, and the share of it in our own evaluations (costs, constraints and their
 // derivatives; the rest is Ipopt and its linear solver) and, with our normal-equations KKT
-// solver (Arg 1), the share in that solver.
+// solver, the share in that solver.
 #include <algorithm>
 #include <initializer_list>
 #include <vector>
@@ -19,11 +19,15 @@ namespace {
 using namespace walkex;
 namespace nlp = walkex::plan::nlp;
 
-/// planner.yaml, or with `normal_equations` our KKT solver for both maneuvers (the drive then
-/// with Sherman–Morrison: normal_equations.hpp).
-plan::PlannerConfig config(bool normal_equations) {
+/// Which linear solver the benchmarks' Arg picks: planner.yaml's (the drive MUMPS, stepping ours),
+/// MUMPS for both maneuvers, or our KKT solver for both (the drive then with Sherman–Morrison:
+/// normal_equations.hpp).
+enum Solver { kShipped = 0, kMumps = 1, kOurs = 2 };
+
+plan::PlannerConfig config(int solver) {
   plan::PlannerConfig c = plan::loadPlannerConfig(plan::defaultPlannerPath());
-  if (normal_equations) {
+  if (solver == kMumps) c.drive_ipopt.linear_solver = c.step_ipopt.linear_solver = "mumps";
+  if (solver == kOurs) {
     c.drive_ipopt.linear_solver = c.step_ipopt.linear_solver = "normal-equations";
     c.drive_ipopt.limited_memory_aug_solver = c.step_ipopt.limited_memory_aug_solver = "sherman-morrison";
   }
@@ -32,7 +36,7 @@ plan::PlannerConfig config(bool normal_equations) {
 
 /// The machine standing on flat ground, and a planner for it.
 struct Setup {
-  explicit Setup(bool normal_equations = false) : planner(m, terrain.map, config(normal_equations)) {}
+  explicit Setup(int solver = kShipped) : planner(m, terrain.map, config(solver)) {}
   model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
   plan::Planner planner;
@@ -62,21 +66,22 @@ void timePlans(benchmark::State& state, Solve solve) {
   state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
 }
 
-// Arg 0: planner.yaml (MUMPS); 1: our normal-equations KKT solver.
+// Arg: a Solver. The drive as shipped is MUMPS', stepping ours: the drives are timed with Arg 0
+// and 2, stepping with 0 and 1.
 void BM_PlanDriveCrab(benchmark::State& state) {
-  const Setup s(state.range(0) == 1);
+  const Setup s(static_cast<int>(state.range(0)));
   const plan::DriveGoal goal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0};
   timePlans(state, [&] { return s.planner.drive(s.q0, goal); });
 }
-BENCHMARK(BM_PlanDriveCrab)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlanDriveCrab)->Arg(kShipped)->Arg(kOurs)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PlanStepTurn30(benchmark::State& state) {
-  const Setup s(state.range(0) == 1);
+  const Setup s(static_cast<int>(state.range(0)));
   plan::StepGoal goal;
   goal.turn = 30.0 * M_PI / 180.0;
   timePlans(state, [&] { return s.planner.step(s.q0, goal); });
 }
-BENCHMARK(BM_PlanStepTurn30)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurn30)->Arg(kShipped)->Arg(kMumps)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// A family of solves timed together, one round per benchmark iteration: the time is the
 /// family's total; counters give the iterations' median, least and most, the median solve time,
@@ -137,17 +142,17 @@ std::vector<plan::StepGoal> stepTurns(std::initializer_list<double> degrees) {
 }
 
 void BM_PlanDriveFamily(benchmark::State& state) {
-  const Setup s(state.range(0) == 1);
+  const Setup s(static_cast<int>(state.range(0)));
   timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g); });
 }
-BENCHMARK(BM_PlanDriveFamily)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanDriveFamily)->Arg(kShipped)->Arg(kOurs)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// The stepping counterpart of BM_PlanDriveFamily: five step turns around the benchmark's.
 void BM_PlanStepTurnFamily(benchmark::State& state) {
-  const Setup s(state.range(0) == 1);
+  const Setup s(static_cast<int>(state.range(0)));
   timeFamily(state, stepTurns({20.0, 25.0, 30.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g); });
 }
-BENCHMARK(BM_PlanStepTurnFamily)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurnFamily)->Arg(kShipped)->Arg(kMumps)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// Replanning: the drive family, each warm-started from the plan of the benchmark's goal (solved
 /// once, untimed; resampled onto each goal's duration and bent onto its goal). What a machine

@@ -52,8 +52,10 @@ ipopt:
   linear_solver: mumps         # or normal-equations, ours (docs/plan.md "A KKT solver of our own"); per maneuver below too
   # Per maneuver, over the above (docs/plan.md). The drive puts the L-BFGS term inside one KKT
   # matrix (one factorization, no extra solves: ~half the time per iteration of Ipopt's
-  # Sherman–Morrison correction). Stepping keeps Ipopt's default: its plans' tracked figures
-  # moved with the optimum a changed solve reached. mu_oracle and alpha_for_y can be set here too
-  # (loqo with full cut the drive family's median to 164 iterations but broke the warm start).
+  # Sherman–Morrison correction). Stepping solves its KKT systems with ours (half the time per
+  # iteration: one Cholesky of the normal equations, cheap solves for Sherman–Morrison's extra
+  # right-hand sides); its plans track as MUMPS' do since the controller stopped hinging on which
+  # optimum a solve reaches (docs/wbc.md). mu_oracle and alpha_for_y can be set here too (loqo
+  # with full cut the drive family's median to 164 iterations but broke the warm start).
   drive: {limited_memory_aug_solver: extended}
-  step: {}
+  step: {linear_solver: normal-equations}

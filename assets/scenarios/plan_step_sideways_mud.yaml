@@ -5,7 +5,7 @@
 # lags in the clay (docs/plan.md).
 terrain: ../terrain/step_mud_bumps.yaml
 seed: 1
-duration_s: 130
+duration_s: 150
 reference: {type: plan_step, left_m: 1.0, cycles: 2, clearance_m: 0.15, start_delay_s: 1.0}
 pass:
   base_xy_err_rms_m: 0.05

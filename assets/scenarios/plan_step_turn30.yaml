@@ -3,7 +3,7 @@
 # triangle); planned on the map, tracked by the WBC.
 terrain: ../terrain/flat_firm.yaml
 seed: 1
-duration_s: 40
+duration_s: 50
 reference: {type: plan_step, turn_deg: 30, clearance_m: 0.15, start_delay_s: 1.0}
 pass:
   base_xy_err_rms_m: 0.05

@@ -112,11 +112,14 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
   EXPECT_EQ(c.ipoptFor(false).mu_oracle, "loqo");
   EXPECT_EQ(c.ipoptFor(false).limited_memory_aug_solver, "extended");
   EXPECT_EQ(c.ipoptFor(true).limited_memory_aug_solver, "sherman-morrison");
-  // The linear solver too: MUMPS unless a maneuver names ours.
-  const PlannerConfig n = parsePlannerConfig(replaced("  step: {}", "  step: {linear_solver: normal-equations}"), "p.yaml");
-  EXPECT_EQ(n.ipoptFor(true).linear_solver, "normal-equations");
-  EXPECT_EQ(n.ipoptFor(false).linear_solver, "mumps");
-  EXPECT_EQ(loadPlannerConfig(defaultPlannerPath()).ipoptFor(true).linear_solver, "mumps");
+  // The linear solver too: the shared section's (MUMPS) unless a maneuver names its own, as
+  // stepping names ours.
+  EXPECT_EQ(c.ipoptFor(true).linear_solver, "normal-equations");
+  EXPECT_EQ(c.ipoptFor(false).linear_solver, "mumps");
+  const PlannerConfig m = parsePlannerConfig(replaced("  step: {linear_solver: normal-equations}", "  step: {}"), "p.yaml");
+  EXPECT_EQ(m.ipoptFor(true).linear_solver, "mumps");
+  const PlannerConfig n = parsePlannerConfig(replaced("  linear_solver: mumps ", "  linear_solver: normal-equations "), "p.yaml");
+  EXPECT_EQ(n.ipoptFor(false).linear_solver, "normal-equations");
 }
 
 TEST(PlannerConfig, BadFilesNameLineAndField) {
@@ -137,15 +140,15 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
               HasSubstr("p.yaml:27: limits.min_base_height_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}")),
-              HasSubstr("p.yaml:58: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+              HasSubstr("p.yaml:60: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}")),
-              HasSubstr("p.yaml:58: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
-  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {alpha_for_y: most}")),
-              HasSubstr("p.yaml:59: ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {linear_solver: ma27}")),
-              HasSubstr("p.yaml:59: ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
-  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:59: ipopt.step.tol: unknown key"));
-  EXPECT_THAT(errorOf(replaced("  step: {}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
+              HasSubstr("p.yaml:60: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {alpha_for_y: most}")),
+              HasSubstr("p.yaml:61: ipopt.step.alpha_for_y: expected one of primal, full,"));
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {linear_solver: ma27}")),
+              HasSubstr("p.yaml:61: ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:61: ipopt.step.tol: unknown key"));
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
 }
 
 }  // namespace
