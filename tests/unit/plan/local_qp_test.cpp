@@ -66,5 +66,19 @@ TEST(LocalQp, ElsewhereItSolvesTheLinearizedConstraint) {
   EXPECT_THROW(localQp(p, Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
+TEST(LocalQp, ItIsSolvedWithMumpsWhenTheNlpUsesOurSolver) {
+  // Our normal-equations solver needs a limited-memory Hessian's diagonal primal block; the QP
+  // has its exact Hessian. A maneuver that solves with ours still gets its QP first guess.
+  Problem p = nearestInDisc();
+  IpoptOptions ours;
+  ours.linear_solver = "normal-equations";
+  const IpoptOptions o = forQuadraticProblem(ours);
+  EXPECT_EQ(o.linear_solver, "mumps");
+  Problem qp = localQp(p, Eigen::Vector2d(0.6, 0.8));
+  const SolveReport r = solve(qp, o);
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_LT((qp.variableSets()[0].values - Eigen::Vector2d(1.4, 0.2)).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace walkex::plan::nlp

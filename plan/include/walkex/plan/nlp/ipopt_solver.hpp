@@ -45,10 +45,13 @@ struct IpoptOptions {
   double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets round-off of |g| ~ 1e3 rows show as 1e-4 errors
 };
 
-/// `base` made for a QP (nlp/local_qp.hpp): its exact Hessian, evaluated once with the Jacobian.
+/// `base` made for a QP (nlp/local_qp.hpp): its exact Hessian, evaluated once with the Jacobian,
+/// and MUMPS: our normal-equations solver needs the diagonal primal block of a limited-memory
+/// Hessian, which a QP's exact one is not.
 inline IpoptOptions forQuadraticProblem(IpoptOptions base) {
   base.hessian = "exact";
   base.quadratic_problem = true;
+  base.linear_solver = "mumps";
   return base;
 }
 
