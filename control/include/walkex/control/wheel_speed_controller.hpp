@@ -3,7 +3,9 @@
 //   ω = (e_x·v_ref)/r + (kp e_w + ki ∫e_w)/r,   e_w = e_x·(p_ref − p),
 // where p is the contact point from the estimated base pose and the leg encoders. Nothing reads a
 // measured wheel speed. The integral is clamped (anti-windup) and frozen while the command
-// saturates or the wheel is in swing.
+// saturates, while the wheel is in swing, and while the command would run the rim more than
+// slip_freeze ahead of the wheel's ground speed in the direction the integral grows: a slipping
+// wheel gains no traction from more spin (docs/wbc.md).
 //
 // The drive valves pass no flow below a dead band of their command (a commissioning test finds
 // it, as it finds the cylinders' seal friction): while the plan rolls the wheel the command is
@@ -15,7 +17,6 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <limits>
 
 #include <Eigen/Core>
@@ -41,6 +42,7 @@ class WheelSpeedController {
   /// `pace`: the reference clock's (ReferencePoint::pace; ref_velocity is scaled by it). Whether
   /// the plan rolls the wheel is judged at the plan's own speed, ref_velocity / pace: a plan
   /// played slower still rolls its wheels, and they still need the push past the band.
+  /// `ground_speed`: the contact frame's speed along e_x (m/s; NaN: unknown, no slip freeze).
   double update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x, const Eigen::Vector3d& ref_point,
                 const Eigen::Vector3d& ref_velocity, bool stance, double dt, double pace = 1.0,
                 double ground_speed = std::numeric_limits<double>::quiet_NaN());
