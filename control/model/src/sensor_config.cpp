@@ -68,7 +68,7 @@ SensorConfig parseSensorConfig(const std::string& text, const std::string& src) 
   const YAML::Node e = yaml::requireMap(root, "estimator", src, "estimator");
   yaml::onlyKeys(e, src, "estimator",
                  {"gyro_bias_walk", "accelerometer_bias_walk", "wheel_lateral_velocity_noise", "wheel_normal_velocity_noise",
-                  "gnss_gate_chi2", "wheel_gate_chi2", "iterations", "alignment_s"});
+                  "gnss_gate_chi2", "wheel_gate_chi2", "gnss_lockout_s", "iterations", "alignment_s"});
   EstimatorConfig& ec = c.estimator;
   ec.gyro_bias_walk = yaml::readNumberIn(e["gyro_bias_walk"], src, "estimator.gyro_bias_walk", 0.0, 1.0);
   ec.accelerometer_bias_walk = yaml::readNumberIn(e["accelerometer_bias_walk"], src, "estimator.accelerometer_bias_walk", 0.0, 1.0);
@@ -76,6 +76,7 @@ SensorConfig parseSensorConfig(const std::string& text, const std::string& src) 
   ec.wheel_normal_velocity = yaml::readNumberIn(e["wheel_normal_velocity_noise"], src, "estimator.wheel_normal_velocity_noise", 1e-4, 10.0);
   ec.gnss_gate_chi2 = yaml::readNumberIn(e["gnss_gate_chi2"], src, "estimator.gnss_gate_chi2", 1.0, 1e6);
   ec.wheel_gate_chi2 = yaml::readNumberIn(e["wheel_gate_chi2"], src, "estimator.wheel_gate_chi2", 1.0, 1e6);
+  if (e["gnss_lockout_s"]) ec.gnss_lockout_s = yaml::readNumberIn(e["gnss_lockout_s"], src, "estimator.gnss_lockout_s", 0.0, 1e4);
   const double iterations = yaml::readNumberIn(e["iterations"], src, "estimator.iterations", 1.0, 10.0);
   if (iterations != std::floor(iterations))
     throwModelError(src, lineOf(e["iterations"]), "estimator.iterations", "expected a whole number");

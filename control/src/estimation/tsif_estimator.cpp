@@ -23,6 +23,7 @@ estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
   n.wheel_normal = s.estimator.wheel_normal_velocity;
   n.gnss_gate_chi2 = s.estimator.gnss_gate_chi2;
   n.wheel_gate_chi2 = s.estimator.wheel_gate_chi2;
+  n.gnss_lockout_s = s.estimator.gnss_lockout_s;
   n.iterations = s.estimator.iterations;
   return n;
 }

@@ -1,4 +1,6 @@
 // sensors.yaml: HEAP's file parses to what it says; bad files fail on one line naming the field.
+#include <limits>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -56,6 +58,12 @@ TEST(SensorConfig, ParsesAValidFile) {
   EXPECT_DOUBLE_EQ(c.antennas[0].position.z(), 1.0);
   EXPECT_DOUBLE_EQ(c.estimator.wheel_gate_chi2, 10.83);
   EXPECT_EQ(c.estimator.iterations, 2);
+  // The GNSS lock-out time: optional, never without it; HEAP's file sets it.
+  EXPECT_EQ(c.estimator.gnss_lockout_s, std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(parseSensorConfig(withReplaced("iterations: 2", "gnss_lockout_s: 1.5, iterations: 2"), "s.yaml").estimator.gnss_lockout_s, 1.5);
+  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "gnss_lockout_s: -1, iterations: 2")),
+              HasSubstr("estimator.gnss_lockout_s: expected a number in"));
+  EXPECT_DOUBLE_EQ(loadSensorConfig(defaultSensorPath()).estimator.gnss_lockout_s, 1.0);
 }
 
 TEST(SensorConfig, BadFilesNameFileLineAndField) {

@@ -1,7 +1,10 @@
 // The two-state filter on synthetic data with a known truth: a standing machine, noisy IMU with
 // biases, two GNSS antennas at 10 Hz, four stance wheels. It converges from a wrong start, keeps
-// its covariance consistent, and rejects a 2 m GNSS outlier.
+// its covariance consistent, rejects a 2 m GNSS outlier, and is released to the GNSS when it
+// has drifted beyond its own covariance.
+#include <limits>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -116,6 +119,37 @@ TEST(TwoStateFilter, RejectsA2mGnssOutlier) {
   EXPECT_EQ(report.gnss_rejected, 1);
   EXPECT_EQ(f.gnssRejected(), 1);
   EXPECT_LT((f.state().r - before).norm(), 0.01);
+}
+
+TEST(TwoStateFilter, AFilterThatRejectsEveryFixForTheLockoutTimeIsReleasedToTheGnss) {
+  // Converged, then the machine is 0.3 m higher than the filter believes (as when the wheel rows
+  // dragged it down in the clay): every fix fails the gate. Without a lock-out time it stays
+  // 0.3 m off; with 1 s the position and velocity information is released once, and the fixes
+  // bring it back. An outlier of one fix does not count as a lock-out.
+  const auto run = [](double lockout) {
+    Synthetic sim;
+    sim.noise.gnss_lockout_s = lockout;
+    TwoStateFilter f(sim.truth, startCovariance() * 1e-2, sim.noise);
+    const double dt = 0.01;
+    for (int k = 0; k < 1000; ++k) {
+      const ImuPropagation imu = sim.imu(dt);
+      f.step(imu, k % 10 == 0 ? sim.gnss(k == 500 ? 2.0 : 0.0) : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
+    }
+    EXPECT_EQ(f.gnssReleases(), 0);
+    EXPECT_EQ(f.gnssRejected(), 1);
+    sim.truth.r.z() += 0.3;
+    for (int k = 0; k < 300; ++k) {
+      const ImuPropagation imu = sim.imu(dt);
+      f.step(imu, k % 10 == 0 ? sim.gnss() : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
+    }
+    return std::make_pair(std::abs(f.state().r.z() - sim.truth.r.z()), f.gnssReleases());
+  };
+  const auto [locked_error, locked_releases] = run(std::numeric_limits<double>::infinity());
+  EXPECT_GT(locked_error, 0.25);
+  EXPECT_EQ(locked_releases, 0);
+  const auto [released_error, releases] = run(1.0);
+  EXPECT_LT(released_error, 0.02);
+  EXPECT_EQ(releases, 1);
 }
 
 }  // namespace

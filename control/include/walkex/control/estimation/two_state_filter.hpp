@@ -8,9 +8,12 @@
 // Outliers are gated against the predicted covariance (prior + IMU, marginalised) before the
 // update: a GNSS fix by its Mahalanobis distance (3 dof), a stance wheel's lateral and normal rows
 // each on its own (1 dof) — a wheel climbing an unmapped bump is not "not moving along the
-// normal", and its normal row goes while its lateral row stays.
+// normal", and its normal row goes while its lateral row stays. A filter that has drifted beyond
+// its own covariance would reject every fix from then on; after gnss_lockout_s of that its
+// position and velocity information is released instead (docs/estimation.md).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "walkex/control/estimation/residuals.hpp"
@@ -26,6 +29,10 @@ struct FilterNoise {
   double wheel_lateral = 0.05, wheel_normal = 0.05;  ///< m/s: how well a stance wheel obeys its constraint
   double gnss_gate_chi2 = 16.27;             ///< χ²(3) at 0.999
   double wheel_gate_chi2 = 10.83;            ///< χ²(1) at 0.999, per row
+  /// s: GNSS fixes that keep arriving and keep failing the gate this long mean the filter, not two
+  /// antennas, is wrong: its position and velocity information is released (their covariance
+  /// made 1e6 times larger), so that the next fixes pass the gate. Infinite: never.
+  double gnss_lockout_s = std::numeric_limits<double>::infinity();
   int iterations = 2;
 };
 
@@ -49,12 +56,17 @@ class TwoStateFilter {
   const FilterNoise& noise() const { return n_; }
   int gnssRejected() const { return rejected_gnss_; }
   int wheelRowsRejected() const { return rejected_wheel_rows_; }
+  /// How often a GNSS lock-out released the position and velocity information.
+  int gnssReleases() const { return releases_; }
 
  private:
   BaseState x_;
   Covariance info_;
   FilterNoise n_;
   int rejected_gnss_ = 0, rejected_wheel_rows_ = 0;
+  double rejected_since_s_ = 0.0;  // how long the fixes that arrived have all failed the gate
+  bool last_fix_rejected_ = false;
+  int releases_ = 0;
   std::vector<char> use_gnss_, use_wheel_;  // per step: which fixes and wheel rows passed the gate
 };
 

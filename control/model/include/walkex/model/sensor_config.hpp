@@ -3,6 +3,7 @@
 // same figures as its noise model, so the two cannot drift apart.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct EstimatorConfig {
   double wheel_normal_velocity = 0.05;   ///< m/s, σ: sinkage, terrain the wheel climbs
   double gnss_gate_chi2 = 16.27;         ///< per antenna fix (3 dof)
   double wheel_gate_chi2 = 10.83;        ///< per stance-wheel row (1 dof)
+  double gnss_lockout_s = std::numeric_limits<double>::infinity();  ///< every fix rejected this long: release (TwoStateFilter)
   int iterations = 2;                    ///< Gauss–Newton iterations per step
   double alignment_s = 1.0;              ///< start-up alignment: standing still this long
 };
