@@ -48,10 +48,11 @@ estimator:
   wheel_normal_velocity_noise: 0.05    # m/s
   gnss_gate_chi2: 16.27                # χ²(3) at 0.999: a fix further than this is an outlier
   wheel_gate_chi2: 10.83               # χ²(1) at 0.999, per row: a wheel climbing a bump is not "not moving along the normal"
-  # Every fix rejected this long: the filter, not two antennas, is wrong; its position and
-  # velocity information is released. In the clay the wheel rows once dragged the estimate 0.3 m
-  # below the body, the gate then rejected 1241 fixes in a row, the height task raised the body to
-  # match, and the machine rolled over; with the release it tracked at 5.8 cm (docs/estimation.md).
+  # No fix passing the gate this long (and the latest failing too): the filter, not two antennas,
+  # is wrong; its position and velocity information is released. In the clay the wheel rows once
+  # dragged the estimate 0.3 m below the body, the gate then rejected 1241 fixes, the height task
+  # raised the body to match, and the machine rolled over; with the release it tracked at 5.8 cm
+  # (docs/estimation.md).
   gnss_lockout_s: 1.0
   iterations: 2                        # Gauss–Newton iterations per step
   alignment_s: 1.0                     # start-up: the machine stands still this long (10 fixes)

@@ -86,17 +86,16 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
     H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   };
 
-  // Locked out: the fixes have failed the gate for gnss_lockout_s. Scaling the position and
-  // velocity rows and columns of the information by √α keeps it positive semi-definite and makes
-  // their covariance 1/α times larger.
-  if (rejected_since_s_ > n_.gnss_lockout_s) {
+  // Locked out (the last step's fixes failed the gate, and none has passed it for
+  // gnss_lockout_s): scaling the position and velocity rows and columns of the information by √α
+  // keeps it positive semi-definite and makes their covariance 1/α times larger.
+  if (locked_out_) {
     constexpr double kRelease = 1e-3;  // √α, α = 1e-6
     for (int i : {0, 1, 2, 6, 7, 8}) {
       info_.row(i) *= kRelease;
       info_.col(i) *= kRelease;
     }
-    rejected_since_s_ = 0.0;
-    last_fix_rejected_ = false;
+    locked_out_ = rejecting_ = false;
     ++releases_;
   }
 
@@ -128,8 +127,13 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
   for (char u : use_wheel_) (u ? report.wheel_rows_used : report.wheel_rows_rejected)++;
   rejected_gnss_ += report.gnss_rejected;
   rejected_wheel_rows_ += report.wheel_rows_rejected;
-  if (!gnss.empty()) last_fix_rejected_ = report.gnss_used == 0;
-  rejected_since_s_ = last_fix_rejected_ ? rejected_since_s_ + dt : 0.0;
+  // An outage alone is no lock-out: the time only counts once the next fixes fail too.
+  if (!gnss.empty() && report.gnss_used > 0) rejecting_ = false;
+  if (!gnss.empty() && report.gnss_used == 0) {
+    if (!rejecting_) rejecting_ = true, rejected_since_s_ = 0.0;
+    locked_out_ = rejected_since_s_ > n_.gnss_lockout_s;
+  }
+  rejected_since_s_ += dt;
 
   for (int it = 0; it < n_.iterations; ++it) {
     if (it > 0) addImuAndPrior();

@@ -125,7 +125,8 @@ TEST(TwoStateFilter, AFilterThatRejectsEveryFixForTheLockoutTimeIsReleasedToTheG
   // Converged, then the machine is 0.3 m higher than the filter believes (as when the wheel rows
   // dragged it down in the clay): every fix fails the gate. Without a lock-out time it stays
   // 0.3 m off; with 1 s the position and velocity information is released once, and the fixes
-  // bring it back. An outlier of one fix does not count as a lock-out.
+  // bring it back. An outlier of one fix does not count as a lock-out, nor does an outage of 2 s
+  // right after one.
   const auto run = [](double lockout) {
     Synthetic sim;
     sim.noise.gnss_lockout_s = lockout;
@@ -133,7 +134,8 @@ TEST(TwoStateFilter, AFilterThatRejectsEveryFixForTheLockoutTimeIsReleasedToTheG
     const double dt = 0.01;
     for (int k = 0; k < 1000; ++k) {
       const ImuPropagation imu = sim.imu(dt);
-      f.step(imu, k % 10 == 0 ? sim.gnss(k == 500 ? 2.0 : 0.0) : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
+      const bool fix = k % 10 == 0 && (k <= 400 || k > 600);  // the outage after the outlier at k = 400
+      f.step(imu, fix ? sim.gnss(k == 400 ? 2.0 : 0.0) : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
     }
     EXPECT_EQ(f.gnssReleases(), 0);
     EXPECT_EQ(f.gnssRejected(), 1);

@@ -29,9 +29,9 @@ struct FilterNoise {
   double wheel_lateral = 0.05, wheel_normal = 0.05;  ///< m/s: how well a stance wheel obeys its constraint
   double gnss_gate_chi2 = 16.27;             ///< χ²(3) at 0.999
   double wheel_gate_chi2 = 10.83;            ///< χ²(1) at 0.999, per row
-  /// s: GNSS fixes that keep arriving and keep failing the gate this long mean the filter, not two
-  /// antennas, is wrong: its position and velocity information is released (their covariance
-  /// made 1e6 times larger), so that the next fixes pass the gate. Infinite: never.
+  /// s: no GNSS fix passing the gate for this long, and the latest failing it too, means the
+  /// filter, not two antennas, is wrong: its position and velocity information is released
+  /// (their covariance made 1e6 times larger), so that the next fixes pass. Infinite: never.
   double gnss_lockout_s = std::numeric_limits<double>::infinity();
   int iterations = 2;
 };
@@ -64,8 +64,9 @@ class TwoStateFilter {
   Covariance info_;
   FilterNoise n_;
   int rejected_gnss_ = 0, rejected_wheel_rows_ = 0;
-  double rejected_since_s_ = 0.0;  // how long the fixes that arrived have all failed the gate
-  bool last_fix_rejected_ = false;
+  bool rejecting_ = false;         // a fix failed the gate and none has passed it since
+  double rejected_since_s_ = 0.0;  // since that first failed fix
+  bool locked_out_ = false;        // release before the next gating
   int releases_ = 0;
   std::vector<char> use_gnss_, use_wheel_;  // per step: which fixes and wheel rows passed the gate
 };
