@@ -17,10 +17,14 @@ priorities:
 # ë + 2ζω ė + ω² e = 0. The torque joints reach the machine through a 30 ms dead time and a
 # 50 ms pressure lag: ω ≈ 2–3 rad/s is what that loop carries with margin.
 base:
-  # Roll/pitch integral 0.5 (was 2.0): at 2.0 the machine rocked in the clay, roll ±8–10° with a
-  # period of about 4 s while a paced plan stood on four wheels (the body touched the ground in
-  # sideways stepping); at 0.5 the largest roll over 24 mud stepping runs is 4.4° (docs/wbc.md).
-  roll_pitch: {omega: 4.0, zeta: 1.0, integral: 0.5}
+  # Roll/pitch integral 0.25 (2.0, then 0.5): while a paced plan stands on four wheels in the clay
+  # the integral rocks the body. At 2.0 roll swung ±8–10° with a period of about 4 s (the body
+  # touched the ground in sideways stepping). At 0.5 one plan still rocked it ±3.4° at 1 Hz on
+  # spinning wheels: 5.2–6.5 cm over three seeds, and the state estimate sank 0.3 m with it until
+  # the estimator's GNSS lock-out release (docs/estimation.md). At 0.25 that plan tracks at
+  # 3.6–3.9 cm, and the largest roll over 36 mud stepping runs of 12 plans is 1.9° (4.4° at 0.5);
+  # their median roll is unchanged (docs/wbc.md).
+  roll_pitch: {omega: 4.0, zeta: 1.0, integral: 0.25}
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is
   # what is left behind in the clay: the mud step turn 5.8 → 5.0 cm, 4.7 with the clock waiting

@@ -101,6 +101,10 @@ int main(int argc, char** argv) {
                    "drive to a nearby goal, is resampled onto this one's; a file without duration_s must have this "
                    "plan's nodes, otherwise it is said so in plan.json's warm_start and the solve starts from the "
                    "straight-line guess)");
+  plan->add_option("--planner", plan_cmd.planner_config,
+                   "a planner configuration to plan with instead of the assets' plan/planner.yaml (a copy with "
+                   "other weights, limits or Ipopt options; plan.json's planner_config names the one used)")
+      ->check(CLI::ExistingFile);
 
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(

@@ -30,13 +30,14 @@ plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, dou
 
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& s,
                              const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm,
-                             const plan::nlp::ProgressFn& progress) {
+                             const plan::nlp::ProgressFn& progress, const std::string& planner_config) {
   if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = Eigen::Quaterniond(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   PlannedManeuver m;
-  plan::Planner planner(model, terrain.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
+  plan::Planner planner(model, terrain.map,
+                        plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config));
   planner.onProgress(progress);
   if (s.motion == Scenario::Motion::kPlanStep) {
     const auto& st = s.plan_step;
@@ -155,7 +156,8 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   }
   const StandingStart start = settleStanding(model, terrain);
   const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr,
-                                         cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{});
+                                         cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{},
+                                         cmd.planner_config);
   nlohmann::json j = planSummary(m);
   if (warm) {
     j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}};
@@ -166,7 +168,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   }
   j["command"] = "plan";
   j["scenario"] = sc.source;
-  j["planner_config"] = plan::defaultPlannerPath();
+  j["planner_config"] = cmd.planner_config.empty() ? plan::defaultPlannerPath() : cmd.planner_config;
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
   plan::writePlanCsv(out("plan.csv"), model, m.reference);

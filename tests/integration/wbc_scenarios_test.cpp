@@ -280,6 +280,50 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   }
 }
 
+TEST(PlannedOnTwin, AMudTurnPlanThatRockedTheBodyOnFourWheelsIsTrackedLevel) {
+  // The mud step turn planned from the local QP's first guess (first_guess_qp_steps: step 3, in a
+  // copy of planner.yaml: 337 iterations, another optimum of equal cost). Waiting on four wheels
+  // for the base, the body rocked on spinning wheels with the roll/pitch integral at 0.5: roll
+  // 3.4°, 5.8 cm x-y RMS, 49 GNSS fixes rejected while the estimate sank (until the lock-out
+  // release). At 0.25: 0.9°, 3.6 cm, 1 fix (seeds 2 and 3: 3.8 and 3.9 cm; docs/wbc.md).
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_rocking_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string planner = (dir / "planner.yaml").string();
+  {
+    std::ifstream in(std::string(WALKEX_ASSETS_DIR) + "/plan/planner.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const std::string off = "first_guess_qp_steps: {drive: 0, step: 0}";
+    const auto at = yaml.find(off);
+    ASSERT_NE(at, std::string::npos) << "planner.yaml no longer has " << off;
+    yaml.replace(at, off.size(), "first_guess_qp_steps: {drive: 0, step: 3}");
+    std::ofstream(planner) << yaml;
+  }
+  PlanCommand plan;
+  plan.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_step_turn30_mud.yaml";
+  plan.planner_config = planner;
+  plan.out_dir = (dir / "plan").string();
+  const nlohmann::json p = runPlanCommand(plan);
+  ASSERT_TRUE(p.at("converged").get<bool>()) << p.at("status");
+  EXPECT_EQ(p.at("first_guess").at("qp_steps").get<int>(), 3);
+  EXPECT_EQ(p.at("planner_config").get<std::string>(), planner);
+  RunCommand cmd;
+  cmd.scenario_path = plan.scenario_path;
+  cmd.plan_dir = plan.out_dir;
+  cmd.out_dir = (dir / "run").string();
+  const nlohmann::json r = runScenario(cmd);
+  const auto& m = r.at("metrics");
+  EXPECT_FALSE(m.at("fell").get<bool>());
+  EXPECT_TRUE(m.at("reference_finished").get<bool>());
+  EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
+  EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05);
+  EXPECT_LT(m.at("est_gnss_rejected").get<int>(), 10);
+  RecordProperty("base_roll_max_deg", std::to_string(m.at("base_roll_max_deg").get<double>()));
+  RecordProperty("base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {
   // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 1846 / 1490
   // iterations (about a minute each); from the stored converged plans (assets/plan/warm) 118 /

@@ -24,10 +24,11 @@ struct PlannedManeuver {
 
 /// Plans the scenario's maneuver from q0 on the terrain's map (what the planner knows).
 /// `warm`: a previous plan's node values to start from (Planner::drive / step). `progress`: where
-/// the solve says how far it is (progressPrinter), or nothing.
+/// the solve says how far it is (progressPrinter), or nothing. `planner_config`: a planner.yaml
+/// to plan with (empty: the assets').
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& scenario,
                              const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm = nullptr,
-                             const plan::nlp::ProgressFn& progress = {});
+                             const plan::nlp::ProgressFn& progress = {}, const std::string& planner_config = {});
 /// A line to `out` at the first iteration and then at most every `every_s` of the solve:
 /// "<prefix>iteration 250, cost 2.234, constraint violation 1.7e-03, 8 s".
 plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, double every_s = 5.0);
@@ -53,6 +54,7 @@ struct PlanCommand {
   std::string scenario_path;
   std::string out_dir = "walkex_plan";
   std::string warm_dir;  ///< a previous `walkex plan` folder whose plan_nodes.json the solve starts from
+  std::string planner_config;  ///< a planner.yaml to plan with instead of the assets' (empty: theirs)
   bool progress = false;  ///< the solve's progress on stderr
 };
 /// Plans, writes DIR/plan.json, DIR/plan.csv and DIR/plan_nodes.json; returns plan.json's
