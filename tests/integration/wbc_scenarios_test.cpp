@@ -258,11 +258,11 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
   // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
   // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
-  // scenario's, seed 1 (4.0 cm); seeds 2 and 3 give 4.0 and 3.7 cm (9.0 and 11.7 before the
+  // scenario's, seed 1 (3.4 cm); seeds 2 and 3 give 3.9 and 3.7 cm (9.0 and 11.7 before the
   // swinging legs were put on their plans, 4.3 and 4.6 before the wheel loop stopped winding up
   // while slipping and the clock waited for a base off to the side: docs/plan.md, docs/wbc.md).
-  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.6 cm
-  // now). The plans are our KKT solver's (MUMPS' track at 3.4 and 2.2 cm: docs/plan.md).
+  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.7 cm
+  // now). The plans are our KKT solver's (MUMPS' track at 3.8 and 2.1 cm: docs/plan.md).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
@@ -328,9 +328,9 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
   // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 1846 / 1490
   // iterations (about a minute each); from the stored converged plans (assets/plan/warm) 118 /
   // 37 (4.2 / 1.4 s). Then tracked on the twin from the folder `walkex plan` wrote (`walkex run --plan`).
-  // In mud: 4.0 cm here, 3.8 cm on the cold plan; seeds 2 and 3 3.7 and 3.3 cm (4.9 and 5.0
-  // before this stop's controller changes: docs/wbc.md); the floor under the body keeps it off
-  // the clay.
+  // In mud: 3.8 cm here, 3.7 cm on the cold plan; seeds 2 and 3 3.6 and 3.3 cm (4.9 and 5.0
+  // before the wheel loop's and the clock's changes: docs/wbc.md); the floor under the body keeps
+  // it off the clay.
   for (const char* s : {"plan_step_sideways", "plan_step_sideways_mud"}) {
     const auto dir = std::filesystem::temp_directory_path() / ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));
     PlanCommand plan;
