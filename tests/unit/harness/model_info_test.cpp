@@ -325,6 +325,40 @@ TEST(PlanCli, TheProgressPrinterWritesAtTheStartAndThenAtMostEveryInterval) {
             "walkex plan: iteration 400, cost 2.5, constraint violation 3.0e-03, 11 s\n");
 }
 
+TEST(PlanCli, APlannerFileOfTheUsersIsTheOneReadAndItsErrorsNameItsLine) {
+  // `walkex plan --planner FILE`: the file given, not the assets' planner.yaml, is read; a wrong
+  // value in it is named by that file and line before anything is solved.
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_planner_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(std::string(WALKEX_ASSETS_DIR) + "/plan/planner.yaml");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  int tol_line = 0;
+  for (std::size_t i = 0; i < lines.size() && tol_line == 0; ++i)
+    if (lines[i].rfind("  tol:", 0) == 0) {
+      lines[i] = "  tol: abc";
+      tol_line = static_cast<int>(i) + 1;
+    }
+  ASSERT_GT(tol_line, 0) << "planner.yaml has no ipopt.tol line";
+  const std::string planner = (dir / "mine.yaml").string();
+  {
+    std::ofstream out(planner);
+    for (const auto& line : lines) out << line << "\n";
+  }
+  PlanCommand cmd;
+  cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";
+  cmd.planner_config = planner;
+  cmd.out_dir = (dir / "out").string();
+  try {
+    runPlanCommand(cmd);
+    ADD_FAILURE() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr(planner + ":" + std::to_string(tol_line) + ": ipopt.tol: expected a number, got 'abc'"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "plan.json"));  // nothing written for a plan never made
+  std::filesystem::remove_all(dir);
+}
+
 TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
   const auto dir = std::filesystem::temp_directory_path() / ("walkex_nodes_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
