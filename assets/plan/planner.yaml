@@ -9,8 +9,11 @@ transcription:
   # stepping keeps them: its plans reached without them tracked worse (docs/plan.md).
   joint_limit_rows_at_nodes: {drive: false, step: true}
   # A cold solve's straight-line guess replaced by the solution of the problem's QP at it, this
-  # many times (docs/plan.md "A first guess from the local QP"; 0: not at all).
-  first_guess_qp_steps: {drive: 0, step: 0}
+  # many times (docs/plan.md "A first guess from the local QP"; 0: not at all). Stepping: the step
+  # turn in 438 iterations and 11.9 s instead of 749 and 18.3 s, the step family 60 s instead of
+  # 68 s; its plans track as the others do since the roll/pitch integral stopped rocking the body
+  # (controller.yaml). The drive gains nothing: its QPs cost what they save.
+  first_guess_qp_steps: {drive: 0, step: 3}
 machine:
   wheel_radius_m: 0.6296
 limits:

@@ -267,11 +267,11 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
   // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
   // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
-  // scenario's, seed 1 (3.4 cm); seeds 2 and 3 give 3.9 and 3.7 cm (9.0 and 11.7 before the
+  // scenario's, seed 1 (3.6 cm); seeds 2 and 3 give 3.8 and 3.9 cm (9.0 and 11.7 before the
   // swinging legs were put on their plans, 4.3 and 4.6 before the wheel loop stopped winding up
   // while slipping and the clock waited for a base off to the side: docs/plan.md, docs/wbc.md).
-  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.7 cm
-  // now). The plans are our KKT solver's (MUMPS' track at 3.8 and 2.1 cm: docs/plan.md).
+  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.4 cm
+  // now). The plans are our KKT solver's from the local QP's first guess (docs/plan.md).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
@@ -282,51 +282,16 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
     EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0) << s;
     EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;
     if (mud) EXPECT_GT(m.at("reference_lag_s").get<double>(), 5.0);  // the clock did wait
+    // This mud plan (from the local QP's first guess) rocked the body on four spinning wheels
+    // while the clock waited, with the roll/pitch integral at 0.5: roll 3.4°, 5.8 cm, 49 GNSS
+    // fixes rejected as the estimate sank (until the lock-out release). At 0.25: 0.9°, 3.6 cm, 1.
+    if (mud) EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
+    if (mud) EXPECT_LT(m.at("est_gnss_rejected").get<int>(), 10);
     EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), mud ? 0.05 : 0.035) << s;
     RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
     RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
     RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
   }
-}
-
-TEST(PlannedOnTwin, AMudTurnPlanThatRockedTheBodyOnFourWheelsIsTrackedLevel) {
-  // The mud step turn planned from the local QP's first guess (first_guess_qp_steps: step 3, in a
-  // copy of planner.yaml: 337 iterations, another optimum of equal cost). Waiting on four wheels
-  // for the base, the body rocked on spinning wheels with the roll/pitch integral at 0.5: roll
-  // 3.4°, 5.8 cm x-y RMS, 49 GNSS fixes rejected while the estimate sank (until the lock-out
-  // release). At 0.25: 0.9°, 3.6 cm, 1 fix (seeds 2 and 3: 3.8 and 3.9 cm; docs/wbc.md).
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_rocking_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string planner = (dir / "planner.yaml").string();
-  {
-    std::ifstream in(std::string(WALKEX_ASSETS_DIR) + "/plan/planner.yaml");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string yaml = text.str();
-    const std::string off = "first_guess_qp_steps: {drive: 0, step: 0}";
-    const auto at = yaml.find(off);
-    ASSERT_NE(at, std::string::npos) << "planner.yaml no longer has " << off;
-    yaml.replace(at, off.size(), "first_guess_qp_steps: {drive: 0, step: 3}");
-    std::ofstream(planner) << yaml;
-  }
-  PlanCommand plan;
-  plan.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_step_turn30_mud.yaml";
-  plan.planner_config = planner;
-  plan.out_dir = (dir / "plan").string();
-  const nlohmann::json p = runPlanCommand(plan);
-  ASSERT_TRUE(p.at("converged").get<bool>()) << p.at("status");
-  EXPECT_EQ(p.at("first_guess").at("qp_steps").get<int>(), 3);
-  EXPECT_EQ(p.at("planner_config").get<std::string>(), planner);
-  const nlohmann::json r = trackPlan(plan.scenario_path, plan.out_dir, (dir / "run").string());
-  const auto& m = r.at("metrics");
-  EXPECT_FALSE(m.at("fell").get<bool>());
-  EXPECT_TRUE(m.at("reference_finished").get<bool>());
-  EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
-  EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05);
-  EXPECT_LT(m.at("est_gnss_rejected").get<int>(), 10);
-  RecordProperty("base_roll_max_deg", std::to_string(m.at("base_roll_max_deg").get<double>()));
-  RecordProperty("base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {

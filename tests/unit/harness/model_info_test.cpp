@@ -235,7 +235,7 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_NEAR(ref.startTime(), j["start_time_s"].get<double>(), 1e-9);
   EXPECT_NEAR(ref.endTime() - ref.startTime(), j["duration_s"].get<double>(), 0.011);
   const Eigen::VectorXd& qN = ref.points().back().q;
-  EXPECT_EQ(j.at("first_guess").at("qp_steps").get<int>(), 0);  // off in planner.yaml
+  EXPECT_EQ(j.at("first_guess").at("qp_steps").get<int>(), 0);  // off for the drive in planner.yaml
   EXPECT_EQ(j.at("linear_solver").get<std::string>(), "mumps");
   EXPECT_TRUE(j.at("linear_solver_time_s").is_null());  // not seen through MUMPS
   EXPECT_FALSE(j.contains("linear_solver_calls"));

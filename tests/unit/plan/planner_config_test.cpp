@@ -1,4 +1,6 @@
 // planner.yaml: the asset parses; bad files fail on one line naming the file, line and field.
+#include <algorithm>
+#include <cstddef>
 #include <fstream>
 #include <sstream>
 
@@ -36,6 +38,14 @@ std::string replaced(const std::string& from, const std::string& to) {
   return t.replace(at, from.size(), to);
 }
 
+/// "p.yaml:N:", N the asset's line that holds `text`: where an error in a replacement of it is named.
+std::string lineOf(const std::string& text) {
+  const std::string t = asset();
+  const auto at = t.find(text);
+  EXPECT_NE(at, std::string::npos) << text;
+  return "p.yaml:" + std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ":";
+}
+
 TEST(PlannerConfig, TheAssetParses) {
   const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
   EXPECT_EQ(c.points_per_interval, 3);
@@ -67,13 +77,13 @@ TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
   EXPECT_TRUE(d.joint_limit_rows_at_nodes.drive);
   EXPECT_TRUE(d.joint_limit_rows_at_nodes.step);
   EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{drive: no way}")),
-              HasSubstr("p.yaml:10: transcription.joint_limit_rows_at_nodes.drive: expected true or false"));
+              HasSubstr(lineOf("{drive: false, step: true}") + " transcription.joint_limit_rows_at_nodes.drive: expected true or false"));
   EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{walk: false}")),
               HasSubstr("transcription.joint_limit_rows_at_nodes.walk: unknown key"));
 }
 
 TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
-  const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 0}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
+  const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 3}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
   EXPECT_EQ(c.first_guess_qp_steps.drive, 3);
   EXPECT_EQ(c.first_guess_qp_steps.step, 0);
   std::string bare = asset();
@@ -82,10 +92,12 @@ TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
   EXPECT_EQ(d.first_guess_qp_steps.drive, 0);
   EXPECT_EQ(d.first_guess_qp_steps.step, 0);
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{drive: 1.5}")),
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 3}", "{drive: 1.5}")),
               HasSubstr("transcription.first_guess_qp_steps.drive: expected a whole number"));
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{step: 50}")), HasSubstr("transcription.first_guess_qp_steps.step: expected a number in"));
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 0}", "{walk: 1}")), HasSubstr("transcription.first_guess_qp_steps.walk: unknown key"));
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 3}", "{step: 50}")),
+              HasSubstr("transcription.first_guess_qp_steps.step: expected a number in"));
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 3}", "{walk: 1}")),
+              HasSubstr("transcription.first_guess_qp_steps.walk: unknown key"));
 }
 
 TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
@@ -125,30 +137,33 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
 TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOf(replaced("points_per_interval: 3", "points_per_interval: 2.5")),
               HasSubstr("transcription.points_per_interval: expected a whole number"));
-  EXPECT_THAT(errorOf(replaced("stability_margin_m: 0.3", "stability_margin_m: wide")), HasSubstr("p.yaml:17: limits.stability_margin_m"));
+  EXPECT_THAT(errorOf(replaced("stability_margin_m: 0.3", "stability_margin_m: wide")),
+              HasSubstr(lineOf("stability_margin_m: 0.3") + " limits.stability_margin_m"));
   EXPECT_THAT(errorOf(replaced("mu_strategy: adaptive", "mu_strategy: quick")),
               HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
   EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
   EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
   EXPECT_THAT(errorOf(replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: -1")),
-              HasSubstr("p.yaml:37: weights.wheel_rolling_step: expected a number in"));
+              HasSubstr(lineOf("wheel_rolling_step: 0.0") + " weights.wheel_rolling_step: expected a number in"));
   EXPECT_THAT(errorOf(replaced("base_height_step: 0.0", "base_height_step: high")), HasSubstr("weights.base_height_step"));
   EXPECT_THAT(errorOf(replaced("self_collision_constraint: true", "self_collision_constraint: maybe")),
-              HasSubstr("p.yaml:24: limits.self_collision_constraint: expected true or false, got 'maybe'"));
+              HasSubstr(lineOf("self_collision_constraint: true") + " limits.self_collision_constraint: expected true or false, got 'maybe'"));
   EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
-              HasSubstr("p.yaml:27: limits.min_base_height_m: expected a number in"));
+              HasSubstr(lineOf("min_base_height_m: 0.0") + " limits.min_base_height_m: expected a number in"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}")),
-              HasSubstr("p.yaml:60: ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+              HasSubstr(lineOf("{limited_memory_aug_solver: extended}") + " ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
   EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}")),
-              HasSubstr("p.yaml:60: ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+              HasSubstr(lineOf("{limited_memory_aug_solver: extended}") + " ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
   EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {alpha_for_y: most}")),
-              HasSubstr("p.yaml:61: ipopt.step.alpha_for_y: expected one of primal, full,"));
+              HasSubstr(lineOf("  step: {linear_solver: normal-equations}") + " ipopt.step.alpha_for_y: expected one of primal, full,"));
   EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {linear_solver: ma27}")),
-              HasSubstr("p.yaml:61: ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {tol: 1.0}")), HasSubstr("p.yaml:61: ipopt.step.tol: unknown key"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: extended")), HasSubstr("ipopt.step: expected a map"));
+              HasSubstr(lineOf("  step: {linear_solver: normal-equations}") + " ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {tol: 1.0}")),
+              HasSubstr(lineOf("  step: {linear_solver: normal-equations}") + " ipopt.step.tol: unknown key"));
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: extended")),
+              HasSubstr("ipopt.step: expected a map"));
 }
 
 }  // namespace
