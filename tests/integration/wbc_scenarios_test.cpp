@@ -295,8 +295,8 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
 }
 
 TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {
-  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 1846 / 1490
-  // iterations (about a minute each); from the stored converged plans (assets/plan/warm) 118 /
+  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 917 / 644
+  // iterations (about half a minute each); from the stored converged plans (assets/plan/warm) 118 /
   // 37 (4.2 / 1.4 s). Then tracked on the twin from the folder `walkex plan` wrote (`walkex run --plan`).
   // In mud: 3.8 cm here, 3.6 cm on the cold plan; seeds 2 and 3 3.6 and 3.3 cm (4.9 and 5.0
   // before the wheel loop's and the clock's changes: docs/wbc.md); the floor under the body keeps
