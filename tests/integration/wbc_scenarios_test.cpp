@@ -39,15 +39,6 @@ nlohmann::json run(const char* scenario, const char* controller, const char* bus
   return r;
 }
 
-/// `walkex run SCENARIO --plan PLAN_DIR --out OUT_DIR`: a plan `walkex plan` wrote, tracked.
-nlohmann::json trackPlan(const std::string& scenario_path, const std::string& plan_dir, const std::string& out_dir) {
-  RunCommand cmd;
-  cmd.scenario_path = scenario_path;
-  cmd.plan_dir = plan_dir;
-  cmd.out_dir = out_dir;
-  return runScenario(cmd);
-}
-
 TEST(WbcOnTwin, StandFlatHoldsStillAndLevelForAMinute) {
   const auto r = run("stand_flat", "wbc");
   const auto& m = r.at("metrics");
@@ -313,7 +304,11 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
     EXPECT_LT(p.at("max_constraint_violation").get<double>(), 1e-5) << s;
     RecordProperty(std::string(s) + "_plan_iterations", std::to_string(p.at("iterations").get<int>()));
     RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(p.at("solve_time_s").get<double>()));
-    const nlohmann::json r = trackPlan(plan.scenario_path, plan.out_dir, (dir / "run").string());
+    RunCommand cmd;
+    cmd.scenario_path = plan.scenario_path;
+    cmd.plan_dir = plan.out_dir;
+    cmd.out_dir = (dir / "run").string();
+    const nlohmann::json r = runScenario(cmd);
     const auto& m = r.at("metrics");
     EXPECT_FALSE(m.at("fell").get<bool>()) << s;
     EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;

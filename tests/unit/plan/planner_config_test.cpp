@@ -38,12 +38,17 @@ std::string replaced(const std::string& from, const std::string& to) {
   return t.replace(at, from.size(), to);
 }
 
-/// "p.yaml:N:", N the asset's line that holds `text`: where an error in a replacement of it is named.
-std::string lineOf(const std::string& text) {
+/// The error of the asset with `from` replaced by `to`. It must name the line that held `from`
+/// ("p.yaml:N: ", checked here and cut off), so that a test matches the message alone.
+std::string errorOnItsLine(const std::string& from, const std::string& to) {
   const std::string t = asset();
-  const auto at = t.find(text);
-  EXPECT_NE(at, std::string::npos) << text;
-  return "p.yaml:" + std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ":";
+  const auto at = t.find(from);
+  const std::string line =
+      "p.yaml:" + std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ": ";
+  const std::string e = errorOf(replaced(from, to));
+  const auto named = e.find(line);
+  EXPECT_NE(named, std::string::npos) << "expected " << line << "in: " << e;
+  return named == std::string::npos ? e : e.substr(named + line.size());
 }
 
 TEST(PlannerConfig, TheAssetParses) {
@@ -76,8 +81,8 @@ TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
   EXPECT_TRUE(d.joint_limit_rows_at_nodes.drive);
   EXPECT_TRUE(d.joint_limit_rows_at_nodes.step);
-  EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{drive: no way}")),
-              HasSubstr(lineOf("{drive: false, step: true}") + " transcription.joint_limit_rows_at_nodes.drive: expected true or false"));
+  EXPECT_THAT(errorOnItsLine("{drive: false, step: true}", "{drive: no way}"),
+              HasSubstr("transcription.joint_limit_rows_at_nodes.drive: expected true or false"));
   EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{walk: false}")),
               HasSubstr("transcription.joint_limit_rows_at_nodes.walk: unknown key"));
 }
@@ -137,31 +142,31 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
 TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOf(replaced("points_per_interval: 3", "points_per_interval: 2.5")),
               HasSubstr("transcription.points_per_interval: expected a whole number"));
-  EXPECT_THAT(errorOf(replaced("stability_margin_m: 0.3", "stability_margin_m: wide")),
-              HasSubstr(lineOf("stability_margin_m: 0.3") + " limits.stability_margin_m"));
+  EXPECT_THAT(errorOnItsLine("stability_margin_m: 0.3", "stability_margin_m: wide"),
+              HasSubstr("limits.stability_margin_m"));
   EXPECT_THAT(errorOf(replaced("mu_strategy: adaptive", "mu_strategy: quick")),
               HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
   EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
   EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
-  EXPECT_THAT(errorOf(replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: -1")),
-              HasSubstr(lineOf("wheel_rolling_step: 0.0") + " weights.wheel_rolling_step: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("wheel_rolling_step: 0.0", "wheel_rolling_step: -1"),
+              HasSubstr("weights.wheel_rolling_step: expected a number in"));
   EXPECT_THAT(errorOf(replaced("base_height_step: 0.0", "base_height_step: high")), HasSubstr("weights.base_height_step"));
-  EXPECT_THAT(errorOf(replaced("self_collision_constraint: true", "self_collision_constraint: maybe")),
-              HasSubstr(lineOf("self_collision_constraint: true") + " limits.self_collision_constraint: expected true or false, got 'maybe'"));
+  EXPECT_THAT(errorOnItsLine("self_collision_constraint: true", "self_collision_constraint: maybe"),
+              HasSubstr("limits.self_collision_constraint: expected true or false, got 'maybe'"));
   EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
-  EXPECT_THAT(errorOf(replaced("min_base_height_m: 0.0", "min_base_height_m: -0.5")),
-              HasSubstr(lineOf("min_base_height_m: 0.0") + " limits.min_base_height_m: expected a number in"));
-  EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}")),
-              HasSubstr(lineOf("{limited_memory_aug_solver: extended}") + " ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
-  EXPECT_THAT(errorOf(replaced("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}")),
-              HasSubstr(lineOf("{limited_memory_aug_solver: extended}") + " ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {alpha_for_y: most}")),
-              HasSubstr(lineOf("  step: {linear_solver: normal-equations}") + " ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {linear_solver: ma27}")),
-              HasSubstr(lineOf("  step: {linear_solver: normal-equations}") + " ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: {tol: 1.0}")),
-              HasSubstr(lineOf("  step: {linear_solver: normal-equations}") + " ipopt.step.tol: unknown key"));
+  EXPECT_THAT(errorOnItsLine("min_base_height_m: 0.0", "min_base_height_m: -0.5"),
+              HasSubstr("limits.min_base_height_m: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}"),
+              HasSubstr("ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}"),
+              HasSubstr("ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations}", "  step: {alpha_for_y: most}"),
+              HasSubstr("ipopt.step.alpha_for_y: expected one of primal, full,"));
+  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations}", "  step: {linear_solver: ma27}"),
+              HasSubstr("ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
+  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations}", "  step: {tol: 1.0}"),
+              HasSubstr("ipopt.step.tol: unknown key"));
   EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: extended")),
               HasSubstr("ipopt.step: expected a map"));
 }
