@@ -50,18 +50,20 @@ struct Setup {
 /// Times `solve` (one plan per iteration); reports Ipopt's iterations and time per iteration.
 template <class Solve>
 void timePlans(benchmark::State& state, Solve solve) {
-  int iterations = 0;
+  int iterations = 0, newton = 0;
   double seconds = 0.0, evaluation = 0.0, linear = -1.0;
   for (auto _ : state) {
     const plan::Plan p = solve();
     if (!p.report.success) state.SkipWithError(p.report.status.c_str());
     iterations = p.report.iterations;
+    newton = p.report.newton_iterations;
     seconds = p.report.solve_time_s;
     evaluation = p.report.evaluation_time_s;
     linear = p.report.linear_solver_s;
   }
   if (linear >= 0.0 && seconds > 0.0) state.counters["linear_solver_share"] = linear / seconds;
   state.counters["ipopt_iterations"] = iterations;
+  state.counters["newton_iterations"] = newton;  // of them, with the exact Hessian
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
   state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
 }
@@ -90,11 +92,12 @@ BENCHMARK(BM_PlanStepTurn30)->Arg(kShipped)->Arg(kMumps)->Unit(benchmark::kMilli
 /// a family's median. `solve(goal)` plans one; with `warm`, each must have used its warm plan.
 template <class Goal, class Solve>
 void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve solve, bool warm = false) {
-  std::vector<double> iterations, seconds;
+  std::vector<double> iterations, seconds, newton;
   double evaluation = 0.0, linear = 0.0;
   for (auto _ : state) {
     iterations.clear();
     seconds.clear();
+    newton.clear();
     evaluation = 0.0;
     linear = 0.0;
     for (const Goal& goal : goals) {
@@ -102,6 +105,7 @@ void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve s
       if (!p.report.success) state.SkipWithError(p.report.status.c_str());
       if (warm && !p.warm_started) state.SkipWithError("the warm plan was not used");
       iterations.push_back(p.report.iterations);
+      newton.push_back(p.report.newton_iterations);
       seconds.push_back(p.report.solve_time_s);
       evaluation += p.report.evaluation_time_s;
       linear += p.report.linear_solver_s;  // −1 per solve with MUMPS
@@ -115,6 +119,7 @@ void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve s
   state.counters["ipopt_iterations_median"] = median(iterations);
   state.counters["ipopt_iterations_min"] = *std::min_element(iterations.begin(), iterations.end());
   state.counters["ipopt_iterations_max"] = *std::max_element(iterations.begin(), iterations.end());
+  state.counters["newton_iterations_median"] = median(newton);  // of them, with the exact Hessian
   state.counters["solve_s_median"] = median(seconds);
   double it = 0.0, sec = 0.0;
   for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];

@@ -42,7 +42,7 @@ weights:
 ipopt:
   tol: 1.0e-4
   constr_viol_tol: 1.0e-6
-  max_iter: 2000              # stepping needs 800–1500 with the limited-memory Hessian
+  max_iter: 2000              # stepping needed 800–1500 with the limited-memory Hessian alone
   # With a limited-memory Hessian the dual infeasibility keeps jittering long after the cost has
   # settled: stop once 10 iterations in a row are feasible to 1e-6, change the cost by < 1e-4
   # (relative) and have a dual infeasibility below acceptable_tol.
@@ -52,6 +52,15 @@ ipopt:
   acceptable_iter: 10
   hessian: limited-memory     # or cost (the costs' exact Hessian alone) or exact (the Lagrangian's): docs/plan.md
   mu_strategy: adaptive
+  # The Newton finish (newton_after, per maneuver below; docs/plan.md "A Newton finish"): after
+  # that many limited-memory iterations the solve goes on from its primal-dual point with the
+  # Lagrangian's exact Hessian, as does a replan from a plan's multipliers (plan_nodes.json). In
+  # that Hessian a constraint sample whose multipliers are all below the floor adds no curvature
+  # (inactive rows: self-collision, shovel speed, most of the support polygon's); a primal-dual
+  # start begins at barrier parameter warm_start_mu, pushed warm_start_push inside the bounds.
+  hessian_multiplier_floor: 1.0e-3
+  warm_start_mu: 1.0e-6
+  warm_start_push: 1.0e-8
   linear_solver: mumps         # or normal-equations, ours (docs/plan.md "A KKT solver of our own"); per maneuver below too
   # Per maneuver, over the above (docs/plan.md). The drive puts the L-BFGS term inside one KKT
   # matrix (one factorization, no extra solves: ~half the time per iteration of Ipopt's
@@ -60,5 +69,6 @@ ipopt:
   # right-hand sides); its plans track as MUMPS' do since the controller stopped hinging on which
   # optimum a solve reaches (docs/wbc.md). mu_oracle and alpha_for_y can be set here too (loqo
   # with full cut the drive family's median to 164 iterations but broke the warm start).
-  drive: {limited_memory_aug_solver: extended}
-  step: {linear_solver: normal-equations}
+  # newton_after: the drive's and the step turn's families measured fastest at these.
+  drive: {limited_memory_aug_solver: extended, newton_after: 100}
+  step: {linear_solver: normal-equations, newton_after: 120}

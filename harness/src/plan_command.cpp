@@ -78,6 +78,8 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
     j["linear_solver_calls"] = {{"factorizations", r.kkt.factorizations}, {"factorization_s", r.kkt.factorization_s},
                                 {"singular", r.kkt.singular},             {"wrong_inertia", r.kkt.wrong_inertia},
                                 {"solves", r.kkt.solves},                 {"solve_s", r.kkt.solve_s}};
+  j["newton_iterations"] = r.newton_iterations;  // of iterations, with the exact Hessian (the Newton finish)
+  j["phases"] = r.phases;                        // each Ipopt run: Hessian/linear solver, iterations, status
   j["max_constraint_violation"] = r.max_constraint_violation;
   j["final_cost"] = r.final_cost;
   j["first_guess"] = {{"qp_steps", m.plan.first_guess.qp_steps},
@@ -149,7 +151,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
       throw std::invalid_argument("--warm: " + nodes.string() + " not found (written by `walkex plan` with the plan)");
     warm.emplace();
     try {
-      warm->duration = plan::readPlanNodes(nodes.string(), warm->x, warm->xd);
+      warm->duration = plan::readPlanNodes(nodes.string(), warm->x, warm->xd, &warm->report.duals);
     } catch (const std::runtime_error& e) {
       throw std::invalid_argument(std::string("--warm: ") + e.what());
     }
@@ -160,7 +162,8 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
                                          cmd.planner_config);
   nlohmann::json j = planSummary(m);
   if (warm) {
-    j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}};
+    // multipliers: the file's multipliers started the solve too (the same nodes and rows).
+    j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}, {"multipliers", m.plan.warm_multipliers}};
     if (!m.plan.warm_started)
       j["warm_start"]["why_not"] = std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) + " coordinates" +
                                    (warm->duration > 0.0 ? "" : " and no duration_s (a file from before it was written)") + ", this plan " +
@@ -172,7 +175,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
   plan::writePlanCsv(out("plan.csv"), model, m.reference);
-  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd, m.plan.duration);
+  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd, m.plan.duration, &m.plan.report.duals);
   writeAtomically(out("plan.json"), j.dump(2) + "\n");
   return j;
 }

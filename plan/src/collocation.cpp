@@ -169,10 +169,37 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   hess_columns_.clear();
   for (int i = 0; i < nx; ++i)
     if (used[i]) hess_columns_.push_back(i);
+  groupHessianColumns();
   for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();
     forEachHessianEntry(samples_[s], [&](int ga, int gb, int, int, int, int) { entries.emplace_back(ga, gb); });
     hess_count_[s] = static_cast<int>(entries.size() - before);
+  }
+}
+
+void SampleConstraint::groupHessianColumns() const {
+  // Greedy colouring: a column joins the first group in which none of its rows has a column yet.
+  const int r = rowsPerSample();
+  std::vector<std::vector<int>> row_columns(r);
+  for (int row = 0; row < r; ++row) rowColumns(row, row_columns[row]);
+  hess_groups_.clear();
+  hess_group_row_column_.clear();
+  for (int j : hess_columns_) {
+    size_t g = 0;
+    for (; g < hess_groups_.size(); ++g) {
+      bool clash = false;
+      for (int row = 0; row < r && !clash; ++row)
+        clash = hess_group_row_column_[g][row] >= 0 &&
+                std::find(row_columns[row].begin(), row_columns[row].end(), j) != row_columns[row].end();
+      if (!clash) break;
+    }
+    if (g == hess_groups_.size()) {
+      hess_groups_.emplace_back();
+      hess_group_row_column_.emplace_back(r, -1);
+    }
+    hess_groups_[g].push_back(j);
+    for (int row = 0; row < r; ++row)
+      if (std::find(row_columns[row].begin(), row_columns[row].end(), j) != row_columns[row].end()) hess_group_row_column_[g][row] = j;
   }
 }
 
@@ -181,45 +208,55 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   const int r = rowsPerSample(), nx = grid_.nx();
   const Curvature kind = curvature();
   Eigen::VectorXd x(nx), xd(nx), xp(nx), g(r);
-  Eigen::MatrixXd Gx(r, nx), Gxd(r, nx);
   // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hvx(i, j) = ∂²/∂ẋ_i∂x_j, Hvv = ∂²/∂ẋ².
   Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hvx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx),
                   Hvv = Eigen::MatrixXd::Zero(nx, nx);
-  Eigen::VectorXd gx_plus(nx), gv_plus(nx);
-  // λᵀ∂g/∂x and λᵀ∂g/∂ẋ at (px, pv).
-  const auto gradients = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::Map<const Eigen::VectorXd> l,
-                             Eigen::VectorXd& gx, Eigen::VectorXd& gv) {
+  // ∂g/∂x and ∂g/∂ẋ, row by row, at the two sides of a difference.
+  Eigen::MatrixXd Gx_plus(r, nx), Gxd_plus(r, nx), Gx_minus(r, nx), Gxd_minus(r, nx);
+  const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
     Gx.setZero();
     Gxd.setZero();
     evaluateSample(px, pv, g, &Gx, &Gxd);
-    gx.noalias() = Gx.transpose() * l;
-    gv.noalias() = Gxd.transpose() * l;
   };
-  Eigen::VectorXd gx_minus(nx), gv_minus(nx);
+  Eigen::VectorXd steps(nx);
   double* out = values;
   for (size_t s = 0; s < samples_.size(); ++s) {
     const Sample& sm = samples_[s];
     const Eigen::Map<const Eigen::VectorXd> l(lambda + s * r, r);
-    if (l.cwiseAbs().maxCoeff() == 0.0) {  // nothing to weigh: skip the differences
+    // Rows whose multipliers are all at or below the floor add no curvature: an inactive
+    // inequality's multiplier goes to zero with the barrier parameter, and so would its term.
+    if (l.cwiseAbs().maxCoeff() <= hessianMultiplierFloor()) {
       std::fill(out, out + hess_count_[s], 0.0);
       out += hess_count_[s];
       continue;
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     current_ = &sm;
-    // Central differences along one of the sample's coordinates (rates: of ẋ): the columns of
-    // ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·.
+    // Central differences along a group of the sample's coordinates (rates: of ẋ) at once: each
+    // row sees at most one of them, so its change is that column's ∂(∂g_row/∂·)/∂x_j, weighed by
+    // its multiplier into the columns of ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·.
     const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
       const Eigen::VectorXd& base = rates ? xd : x;
-      for (int j : hess_columns_) {
-        const double h = kHessianStep * std::max(1.0, std::abs(base[j]));
+      for (size_t grp = 0; grp < hess_groups_.size(); ++grp) {
         xp = base;
-        xp[j] = base[j] + h;
-        gradients(rates ? x : xp, rates ? xp : xd, l, gx_plus, gv_plus);
-        xp[j] = base[j] - h;
-        gradients(rates ? x : xp, rates ? xp : xd, l, gx_minus, gv_minus);
-        dx.col(j) = (gx_plus - gx_minus) / (2 * h);
-        dv.col(j) = (gv_plus - gv_minus) / (2 * h);
+        for (int j : hess_groups_[grp]) {
+          steps[j] = kHessianStep * std::max(1.0, std::abs(base[j]));
+          xp[j] = base[j] + steps[j];
+        }
+        jacobians(rates ? x : xp, rates ? xp : xd, Gx_plus, Gxd_plus);
+        for (int j : hess_groups_[grp]) xp[j] = base[j] - steps[j];
+        jacobians(rates ? x : xp, rates ? xp : xd, Gx_minus, Gxd_minus);
+        for (int j : hess_groups_[grp]) {
+          dx.col(j).setZero();
+          dv.col(j).setZero();
+        }
+        for (int row = 0; row < r; ++row) {
+          const int j = hess_group_row_column_[grp][row];
+          if (j < 0 || l[row] == 0.0) continue;
+          const double w = l[row] / (2 * steps[j]);
+          dx.col(j) += w * (Gx_plus.row(row) - Gx_minus.row(row)).transpose();
+          dv.col(j) += w * (Gxd_plus.row(row) - Gxd_minus.row(row)).transpose();
+        }
       }
     };
     differentiate(false, Hxx, Hvx);

@@ -145,7 +145,8 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
   return interface::Reference(t0, dt, std::move(pts));
 }
 
-void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s) {
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s,
+                    const nlp::Duals* duals) {
   nlohmann::json j;
   j["coordinates"] = x.rows();
   j["nodes"] = x.cols();
@@ -157,10 +158,14 @@ void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eig
   };
   j["x"] = columns(x);
   j["xd"] = columns(xd);
+  if (duals != nullptr && !duals->empty()) {
+    const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    j["multipliers"] = {{"bounds_lower", list(duals->lower)}, {"bounds_upper", list(duals->upper)}, {"constraints", list(duals->constraints)}};
+  }
   writeAtomically(path, j.dump() + "\n");
 }
 
-double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd) {
+double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd, nlp::Duals* duals) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   try {
@@ -177,6 +182,25 @@ double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixX
         if (static_cast<int>(v.size()) != rows)
           throw std::runtime_error(path + ": " + key + "[" + std::to_string(k) + "]: expected " + std::to_string(rows) + " coordinates");
         m.col(k) = Eigen::Map<const Eigen::VectorXd>(v.data(), rows);
+      }
+    }
+    if (duals != nullptr) {
+      *duals = {};
+      if (j.contains("multipliers")) {
+        const nlohmann::json& mj = j["multipliers"];
+        const auto read = [&](const char* key, Eigen::VectorXd& v) {
+          if (!mj.contains(key) || !mj[key].is_array())
+            throw std::runtime_error(path + ": multipliers." + key + ": expected an array of numbers");
+          const std::vector<double> a = mj[key].get<std::vector<double>>();
+          v = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+        };
+        read("bounds_lower", duals->lower);
+        read("bounds_upper", duals->upper);
+        read("constraints", duals->constraints);
+        if (duals->lower.size() != static_cast<Eigen::Index>(rows) * cols * 2 || duals->upper.size() != duals->lower.size())
+          throw std::runtime_error(path + ": multipliers: expected " + std::to_string(2 * rows * cols) +
+                                   " bound multipliers each (the nodes' values and rates), got " + std::to_string(duals->lower.size()) +
+                                   " and " + std::to_string(duals->upper.size()));
       }
     }
     if (!j.contains("duration_s")) return 0.0;

@@ -25,6 +25,7 @@ struct Built {
   std::unique_ptr<LegFrames> legs;
   nlp::Problem problem;
   bool warm_started = false;  ///< the first guess was the warm plan (it had this problem's shape)
+  const nlp::Duals* warm_duals = nullptr;  ///< the warm plan's multipliers, when it has this problem's nodes
 };
 
 namespace {
@@ -90,6 +91,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx && warm->xd.cols() == warm->x.cols() &&
                     (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
   if (b->warm_started) {
+    if (warm->x.cols() == nodes && !warm->report.duals.empty()) b->warm_duals = &warm->report.duals;
     if (warm->x.cols() == nodes) {
       const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
       for (int k = 0; k < nodes; ++k) {
@@ -226,7 +228,13 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     for (size_t k = 0; k < qp.variableSets().size(); ++k) b->problem.variableSets()[k].values = qp.variableSets()[k].values;
   }
   plan.first_guess.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()), progress_);
+  // A warm plan's multipliers start the solve with its values (a primal-dual warm start; with the
+  // Newton finish, straight into its Newton phase) when they are of this problem's rows.
+  const nlp::Duals* duals = b->warm_duals != nullptr && b->warm_duals->fit(b->problem.variableCount(), b->problem.constraintCount())
+                                ? b->warm_duals
+                                : nullptr;
+  plan.warm_multipliers = duals != nullptr;
+  plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()), progress_, duals);
   plan.report.solve_time_s += plan.first_guess.seconds;  // the whole solve
   plan.duration = duration;
   plan.intervals = intervals;

@@ -80,7 +80,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   yaml::onlyKeys(ip, src, "ipopt",
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
                   "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
-                  "limited_memory_aug_solver", "print_level", "drive", "step"});
+                  "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor", "warm_start_mu",
+                  "warm_start_push", "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -108,12 +109,17 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   const std::vector<const char*> kLinear{"mumps", "normal-equations"};
   if (ip["hessian"]) c.ipopt.hessian = word("hessian", {"limited-memory", "cost", "exact"});
+  if (ip["hessian_multiplier_floor"])
+    c.ipopt.hessian_multiplier_floor = yaml::readNumberIn(ip["hessian_multiplier_floor"], src, "ipopt.hessian_multiplier_floor", 0.0, 1e6);
+  if (ip["warm_start_mu"]) c.ipopt.warm_start_mu = yaml::readNumberIn(ip["warm_start_mu"], src, "ipopt.warm_start_mu", 1e-14, 1e3);
+  if (ip["warm_start_push"]) c.ipopt.warm_start_push = yaml::readNumberIn(ip["warm_start_push"], src, "ipopt.warm_start_push", 1e-14, 0.5);
   const auto choices = [&](const YAML::Node& m, const std::string& el) {
     PlannerConfig::AlgorithmChoices a;
     if (m["linear_solver"]) a.linear_solver = wordIn(m, el, "linear_solver", kLinear);
     if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
     if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
     if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
+    if (m["newton_after"]) a.newton_after = wholeNumberIn(m["newton_after"], el + ".newton_after", 0, 1e6);
     return a;
   };
   choices(ip, "ipopt").applyTo(c.ipopt);  // shared by both maneuvers
@@ -121,7 +127,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     if (!ip[maneuver]) continue;
     const std::string el = std::string("ipopt.") + maneuver;
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
-    yaml::onlyKeys(m, src, el, {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y"});
+    yaml::onlyKeys(m, src, el, {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after"});
     (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;

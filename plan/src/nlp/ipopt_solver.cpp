@@ -32,11 +32,13 @@ class Timed {
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress)
-      : p_(p), hessian_(hessian), progress_(progress), t0_(std::chrono::steady_clock::now()) {
+  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress, const Duals* start, int iteration_offset)
+      : p_(p), hessian_(hessian), progress_(progress), start_(start), iteration_offset_(iteration_offset),
+        t0_(std::chrono::steady_clock::now()) {
     p_.setHessianWithConstraints(with_constraints);
   }
   Eigen::VectorXd x_final;
+  Duals duals_final;
   double cost_final = 0.0;
   double evaluation_s = 0.0;  ///< in the problem's callbacks: costs, constraints, derivatives
 
@@ -53,8 +55,15 @@ class Adapter : public Ipopt::TNLP {
               Eigen::Map<Eigen::VectorXd>(gu, m));
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u, Index m, bool init_lambda,
+                          Number* lambda) override {
     if (init_x) p_.start(Eigen::Map<Eigen::VectorXd>(x, n));
+    if ((init_z || init_lambda) && start_ == nullptr) return false;  // asked only with warm_start_init_point, set with a start
+    if (init_z) {
+      Eigen::Map<Eigen::VectorXd>(z_l, n) = start_->lower;
+      Eigen::Map<Eigen::VectorXd>(z_u, n) = start_->upper;
+    }
+    if (init_lambda) Eigen::Map<Eigen::VectorXd>(lambda, m) = start_->constraints;
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
@@ -95,12 +104,15 @@ class Adapter : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number, Number,
                              Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     if (progress_)
-      progress_({iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()});
+      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()});
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index, const Number*,
-                         const Number*, Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m, const Number*,
+                         const Number* lambda, Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     x_final = Eigen::Map<const Eigen::VectorXd>(x, n);
+    duals_final.lower = Eigen::Map<const Eigen::VectorXd>(z_l, n);
+    duals_final.upper = Eigen::Map<const Eigen::VectorXd>(z_u, n);
+    duals_final.constraints = Eigen::Map<const Eigen::VectorXd>(lambda, m);
     cost_final = obj;
   }
 
@@ -108,6 +120,8 @@ class Adapter : public Ipopt::TNLP {
   Problem& p_;
   bool hessian_;
   ProgressFn progress_;
+  const Duals* start_;
+  int iteration_offset_;
   std::chrono::steady_clock::time_point t0_;
 };
 
@@ -148,9 +162,9 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
-}  // namespace
-
-SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& progress) {
+/// One Ipopt run from the sets' values (and `start`'s multipliers when set); its iterations
+/// are reported to `progress` after `iteration_offset` earlier ones.
+SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn& progress, const Duals* start, int iteration_offset) {
   const bool cost_hessian = o.hessian == "cost", exact = o.hessian == "exact";
   // Our normal-equations solver is Ipopt's MA27 (normal_equations.hpp): it needs the diagonal
   // primal block of a limited-memory Hessian with Sherman–Morrison.
@@ -162,7 +176,8 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     throw std::invalid_argument("nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
   if (!cost_hessian && !exact && o.hessian != "limited-memory")
     throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" + o.hessian + "'");
-  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact, progress);
+  problem.setHessianMultiplierFloor(o.hessian_multiplier_floor);
+  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);
@@ -197,6 +212,13 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
   if (o.quadratic_problem)
     for (const char* option : {"jac_c_constant", "jac_d_constant", "hessian_constant"}) app->Options()->SetStringValue(option, "yes");
+  if (start != nullptr) {
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("mu_init", o.warm_start_mu);
+    for (const char* option : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                               "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      app->Options()->SetNumericValue(option, o.warm_start_push);
+  }
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
     app->Options()->SetStringValue("derivative_test", exact ? "second-order" : "first-order");
@@ -234,8 +256,10 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
   if (nlp->x_final.size() == problem.variableCount()) {
     r.final_cost = nlp->cost_final;
     r.max_constraint_violation = problem.maxViolation(nlp->x_final.data());
+    r.duals = nlp->duals_final;
     if (!o.derivative_test) problem.setValues(nlp->x_final.data());
   }
+  r.phases = o.hessian + "/" + o.linear_solver + " " + std::to_string(r.iterations) + " " + r.status;
   if (Ipopt::IsValid(journal)) {
     // The checker marks each entry beyond its tolerance with '*' at the line start and ends with
     // "Derivative checker detected N error(s)."
@@ -248,6 +272,83 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     }
   }
   return r;
+}
+
+/// `later`'s solve appended to `r`: iterations, times and phases summed, the rest `later`'s.
+SolveReport then(const SolveReport& r, SolveReport later) {
+  later.iterations += r.iterations;
+  later.solve_time_s += r.solve_time_s;
+  later.evaluation_time_s += r.evaluation_time_s;
+  if (r.linear_solver_s >= 0.0) {  // our KKT solver's, in the limited-memory runs
+    later.linear_solver_s = r.linear_solver_s + std::max(0.0, later.linear_solver_s);
+    later.linear_solver = r.linear_solver;
+    KktStats& k = later.kkt;
+    k.analyses += r.kkt.analyses;
+    k.factorizations += r.kkt.factorizations;
+    k.singular += r.kkt.singular;
+    k.wrong_inertia += r.kkt.wrong_inertia;
+    k.solves += r.kkt.solves;
+    k.most_free_pairs = std::max(k.most_free_pairs, r.kkt.most_free_pairs);
+    k.analysis_s += r.kkt.analysis_s;
+    k.factorization_s += r.kkt.factorization_s;
+    k.solve_s += r.kkt.solve_s;
+    if (*k.refused == '\0') k.refused = r.kkt.refused;
+  }
+  later.newton_iterations += r.newton_iterations;
+  later.phases = r.phases + "; " + later.phases;
+  return later;
+}
+
+/// The options of the Newton phase: the Lagrangian's exact Hessian, with MUMPS (our KKT solver
+/// needs a limited-memory Hessian's diagonal primal block), for at most `iterations`.
+IpoptOptions newtonPhase(IpoptOptions o, int iterations) {
+  o.hessian = "exact";
+  o.linear_solver = "mumps";
+  o.max_iterations = iterations;
+  o.newton_after = 0;
+  return o;
+}
+
+}  // namespace
+
+SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& progress, const Duals* start) {
+  if (start != nullptr && !start->fit(problem.variableCount(), problem.constraintCount()))
+    throw std::invalid_argument("nlp: the multipliers to start from are of " + std::to_string(start->lower.size()) + " variables and " +
+                                std::to_string(start->constraints.size()) + " constraints; the problem has " +
+                                std::to_string(problem.variableCount()) + " and " + std::to_string(problem.constraintCount()));
+  if (o.newton_after <= 0 || o.derivative_test || o.quadratic_problem) return solveOnce(problem, o, progress, start, 0);
+  if (o.hessian != "limited-memory")
+    throw std::invalid_argument("nlp: newton_after finishes a limited-memory solve; hessian is '" + o.hessian + "'");
+  if (!problem.lagrangianHessianAvailable())
+    throw std::invalid_argument("nlp: newton_after needs every cost's and every constraint set's Hessian");
+  const Eigen::VectorXd x0 = [&] {
+    Eigen::VectorXd x(problem.variableCount());
+    problem.start(x);
+    return x;
+  }();
+  SolveReport first;  // the limited-memory phase; none from a primal-dual start
+  const Duals* from = start;
+  Eigen::VectorXd x_from = x0;
+  if (start == nullptr) {
+    IpoptOptions limited = o;
+    limited.newton_after = 0;
+    limited.max_iterations = std::min(o.newton_after, o.max_iterations);
+    first = solveOnce(problem, limited, progress, nullptr, 0);
+    if (first.success || first.duals.empty() || first.iterations >= o.max_iterations) return first;
+    from = &first.duals;
+    problem.start(x_from);
+  }
+  SolveReport newton = solveOnce(problem, newtonPhase(o, o.max_iterations - first.iterations), progress, from, first.iterations);
+  newton.newton_iterations = newton.iterations;
+  newton = start == nullptr ? then(first, newton) : newton;
+  if (newton.success || newton.iterations >= o.max_iterations) return newton;
+  // The Newton phase failed (the exact Hessian far from convex, a restoration that failed): the
+  // limited-memory method goes on from where the Newton phase started, nothing of it lost.
+  problem.setValues(x_from.data());
+  IpoptOptions limited = o;
+  limited.newton_after = 0;
+  limited.max_iterations = o.max_iterations - newton.iterations;
+  return then(newton, solveOnce(problem, limited, progress, from, newton.iterations));
 }
 
 }  // namespace walkex::plan::nlp

@@ -222,6 +222,10 @@ void Problem::hessianValues(const double* x, double factor, const double* lambda
   }
 }
 
+void Problem::setHessianMultiplierFloor(double floor) {
+  for (auto& c : constraints_) c->setHessianMultiplierFloor(floor);
+}
+
 double Problem::maxViolation(const double* x) const {
   const int n = variableCount(), m = constraintCount();
   Eigen::VectorXd xl(n), xu(n), gl(m), gu(m), g(m);

@@ -249,6 +249,7 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   std::ifstream win(std::filesystem::path(warm_dir) / "plan.json");
   const nlohmann::json wj = nlohmann::json::parse(win);
   EXPECT_TRUE(wj["warm_start"]["used"].get<bool>());
+  EXPECT_TRUE(wj["warm_start"]["multipliers"].get<bool>());  // plan_nodes.json holds them
   EXPECT_LT(wj["iterations"].get<int>(), j["iterations"].get<int>() / 3);
   EXPECT_NEAR(wj["final_cost"].get<double>(), j["final_cost"].get<double>(), 1e-3 * j["final_cost"].get<double>());
   RecordProperty("cold_iterations", std::to_string(j["iterations"].get<int>()));
@@ -386,6 +387,32 @@ TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
   }
   std::ofstream(dir / "text.json") << "nodes";
   EXPECT_THROW(plan::readPlanNodes((dir / "text.json").string(), rx, rxd), std::runtime_error);
+  // The solve's multipliers round-trip with the nodes; a file without them reads as none.
+  plan::nlp::Duals duals{Eigen::VectorXd::Random(2 * 29 * 5), Eigen::VectorXd::Random(2 * 29 * 5), Eigen::VectorXd::Random(17)};
+  plan::writePlanNodes((dir / "d.json").string(), x, xd, 12.5, &duals);
+  plan::nlp::Duals read;
+  EXPECT_EQ(plan::readPlanNodes((dir / "d.json").string(), rx, rxd, &read), 12.5);
+  EXPECT_EQ(read.lower, duals.lower);
+  EXPECT_EQ(read.upper, duals.upper);
+  EXPECT_EQ(read.constraints, duals.constraints);
+  plan::readPlanNodes((dir / "n.json").string(), rx, rxd, &read);
+  EXPECT_TRUE(read.empty());
+  std::ofstream(dir / "short.json") << R"({"coordinates": 1, "nodes": 1, "x": [[1]], "xd": [[2]],
+    "multipliers": {"bounds_lower": [0], "bounds_upper": [0, 0], "constraints": []}})";
+  try {
+    plan::readPlanNodes((dir / "short.json").string(), rx, rxd, &read);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("short.json: multipliers: expected 2 bound multipliers each"));
+  }
+  std::ofstream(dir / "nolist.json") << R"({"coordinates": 1, "nodes": 1, "x": [[1]], "xd": [[2]],
+    "multipliers": {"bounds_lower": [0, 0], "bounds_upper": [0, 0]}})";
+  try {
+    plan::readPlanNodes((dir / "nolist.json").string(), rx, rxd, &read);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nolist.json: multipliers.constraints: expected an array of numbers"));
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -1,6 +1,9 @@
 // The NLP layer on Hock–Schittkowski problem 71 (closed-form optimum known), split into the
 // layer's components; Ipopt's derivative checker passes the right Jacobians and catches a wrong
 // one; a component declaring a nonzero outside its block is refused.
+#include <algorithm>
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,10 +12,25 @@
 namespace walkex::plan::nlp {
 namespace {
 
+/// Which second derivatives HS71's pieces give: none (a limited-memory Hessian's problem), the
+/// right ones, or a Product's that are not numbers (a Newton phase that cannot go on).
+enum class Hessians { kNone, kExact, kPoisoned };
+
 /// g0 = x0 x1 x2 x3 ≥ 25.
 class Product : public ConstraintSet {
  public:
-  explicit Product(double jacobian_error = 0.0) : ConstraintSet("product"), error_(jacobian_error) {}
+  explicit Product(double jacobian_error = 0.0, Hessians h = Hessians::kNone)
+      : ConstraintSet("product"), error_(jacobian_error), hessians_(h) {}
+  bool hasHessian() const override { return hessians_ != Hessians::kNone; }
+  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < i; ++j) e.emplace_back(i, j);
+  }
+  void hessianValues(const Variables& x, const double* lambda, double* v) const override {
+    const auto s = x.segment(0);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < i; ++j) *v++ = hessians_ == Hessians::kPoisoned ? std::nan("") : lambda[0] * s.prod() / (s[i] * s[j]);
+  }
   int rows() const override { return 1; }
   void bounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override {
     lo[0] = 25.0;
@@ -30,12 +48,18 @@ class Product : public ConstraintSet {
 
  private:
   double error_;
+  Hessians hessians_;
 };
 
 /// g0 = Σ x_i² = 40.
 class Sphere : public ConstraintSet {
  public:
-  Sphere() : ConstraintSet("sphere") {}
+  explicit Sphere(Hessians h = Hessians::kNone) : ConstraintSet("sphere"), hessians_(h) {}
+  bool hasHessian() const override { return hessians_ != Hessians::kNone; }
+  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+    for (int i = 0; i < 4; ++i) e.emplace_back(i, i);
+  }
+  void hessianValues(const Variables&, const double* lambda, double* v) const override { std::fill(v, v + 4, 2.0 * lambda[0]); }
   int rows() const override { return 1; }
   void bounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override { lo[0] = hi[0] = 40.0; }
   void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override {
@@ -45,12 +69,24 @@ class Sphere : public ConstraintSet {
   void jacobian(const Variables& x, double* v) const override {
     for (int i = 0; i < 4; ++i) v[i] = 2.0 * x.segment(0)[i];
   }
+
+ private:
+  Hessians hessians_;
 };
 
 /// f = x0 x3 (x0 + x1 + x2) + x2.
 class Hs71Cost : public CostTerm {
  public:
-  Hs71Cost() : CostTerm("hs71") {}
+  explicit Hs71Cost(Hessians h = Hessians::kNone) : CostTerm("hs71"), hessians_(h) {}
+  bool hasHessian() const override { return hessians_ != Hessians::kNone; }
+  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+    e = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}};
+  }
+  void hessianValues(const Variables& v, double* h) const override {
+    const auto x = v.segment(0);
+    const double values[6] = {2 * x[3], x[3], x[3], 2 * x[0] + x[1] + x[2], x[0], x[0]};
+    std::copy(values, values + 6, h);
+  }
   double evaluate(const Variables& v) const override {
     const auto x = v.segment(0);
     return x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
@@ -62,28 +98,32 @@ class Hs71Cost : public CostTerm {
     g[2] += x[0] * x[3] + 1.0;
     g[3] += x[0] * (x[0] + x[1] + x[2]);
   }
+
+ private:
+  Hessians hessians_;
 };
 
-Problem hs71(double jacobian_error = 0.0) {
+Problem hs71(double jacobian_error = 0.0, Hessians h = Hessians::kNone) {
   Problem p;
   VariableSet x("x", 4);
   x.values << 1, 5, 5, 1;
   x.lower.setConstant(1.0);
   x.upper.setConstant(5.0);
   p.addVariables(x);
-  p.addConstraints(std::make_unique<Product>(jacobian_error));
-  p.addConstraints(std::make_unique<Sphere>());
-  p.addCost(std::make_unique<Hs71Cost>());
+  p.addConstraints(std::make_unique<Product>(jacobian_error, h));
+  p.addConstraints(std::make_unique<Sphere>(h == Hessians::kNone ? h : Hessians::kExact));
+  p.addCost(std::make_unique<Hs71Cost>(h == Hessians::kNone ? h : Hessians::kExact));
   return p;
 }
+
+const Eigen::Vector4d kHs71Optimum(1.0, 4.7429994, 3.8211503, 1.3794082);
 
 TEST(Nlp, SolvesHs71ToItsKnownOptimum) {
   Problem p = hs71();
   const SolveReport r = solve(p);
   ASSERT_TRUE(r.success) << r.status;
   EXPECT_EQ(r.status, "Solve_Succeeded");
-  const Eigen::Vector4d expected(1.0, 4.7429994, 3.8211503, 1.3794082);
-  EXPECT_LT((p.variableSets()[0].values - expected).norm(), 1e-5);
+  EXPECT_LT((p.variableSets()[0].values - kHs71Optimum).norm(), 1e-5);
   EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5);
   EXPECT_LT(r.max_constraint_violation, 1e-6);
   EXPECT_GT(r.iterations, 3);
@@ -95,6 +135,81 @@ TEST(Nlp, WarmStartFromTheSolutionNeedsFewIterations) {
   const SolveReport warm = solve(p);  // the sets now hold the solution
   ASSERT_TRUE(warm.success);
   EXPECT_LT(warm.iterations, cold.iterations);
+}
+
+TEST(Nlp, TheNewtonFinishGoesOnFromTheLimitedMemoryIterateToTheSameOptimum) {
+  Problem p = hs71(0.0, Hessians::kExact);
+  IpoptOptions o;
+  o.newton_after = 3;
+  std::vector<int> seen;
+  const SolveReport r = solve(p, o, [&](const Progress& q) { seen.push_back(q.iteration); });
+  ASSERT_TRUE(r.success) << r.status << " (" << r.phases << ")";
+  EXPECT_LT((p.variableSets()[0].values - kHs71Optimum).norm(), 1e-5);
+  EXPECT_GT(r.newton_iterations, 0);
+  EXPECT_EQ(r.iterations, 3 + r.newton_iterations);
+  EXPECT_EQ(r.phases.rfind("limited-memory/mumps 3 Maximum_Iterations_Exceeded; exact/mumps ", 0), 0u) << r.phases;
+  // The Newton phase's iterations are numbered on from the first phase's.
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back(), r.iterations);
+  // A solve that converges within newton_after never needs the second phase.
+  Problem q = hs71(0.0, Hessians::kExact);
+  o.newton_after = 100;
+  const SolveReport one = solve(q, o);
+  ASSERT_TRUE(one.success) << one.status;
+  EXPECT_EQ(one.newton_iterations, 0);
+  EXPECT_EQ(one.phases.find(';'), std::string::npos) << one.phases;
+}
+
+TEST(Nlp, APrimalDualStartFromTheOptimumTakesFewerIterationsThanAPrimalOne) {
+  Problem p = hs71(0.0, Hessians::kExact);
+  const SolveReport cold = solve(p);
+  ASSERT_TRUE(cold.success) << cold.status;
+  ASSERT_TRUE(cold.duals.fit(4, 2));
+  EXPECT_GT(std::abs(cold.duals.constraints[0]), 0.1);  // both constraints are active at the optimum
+  const SolveReport primal = solve(p);                   // from the optimum's values alone
+  const SolveReport both = solve(p, {}, {}, &cold.duals);
+  ASSERT_TRUE(primal.success && both.success) << primal.status << ", " << both.status;
+  RecordProperty("primal_iterations", std::to_string(primal.iterations));
+  RecordProperty("primal_dual_iterations", std::to_string(both.iterations));
+  EXPECT_LT(both.iterations, primal.iterations);
+  EXPECT_LT((p.variableSets()[0].values - kHs71Optimum).norm(), 1e-5);
+  // With the Newton finish a primal-dual start goes straight to the Newton phase.
+  IpoptOptions o;
+  o.newton_after = 50;
+  const SolveReport newton = solve(p, o, {}, &cold.duals);
+  ASSERT_TRUE(newton.success) << newton.status;
+  EXPECT_EQ(newton.phases.rfind("exact/mumps ", 0), 0u) << newton.phases;
+  EXPECT_EQ(newton.newton_iterations, newton.iterations);
+}
+
+TEST(Nlp, MultipliersOfAnotherProblemAndANewtonFinishWithoutHessiansAreRefused) {
+  Problem p = hs71(0.0, Hessians::kExact);
+  Duals other{Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(2)};
+  try {
+    solve(p, {}, {}, &other);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("of 3 variables and 2 constraints; the problem has 4 and 2"));
+  }
+  Problem bare = hs71();
+  IpoptOptions o;
+  o.newton_after = 2;
+  EXPECT_THROW(solve(bare, o), std::invalid_argument);  // no Hessians to finish with
+  o.hessian = "exact";
+  EXPECT_THROW(solve(p, o), std::invalid_argument);  // nothing limited-memory to finish
+}
+
+TEST(Nlp, AFailedNewtonPhaseIsFollowedByTheLimitedMemoryMethodFromWhereItStarted) {
+  Problem p = hs71(0.0, Hessians::kPoisoned);
+  IpoptOptions o;
+  o.newton_after = 3;
+  const SolveReport r = solve(p, o);
+  ASSERT_TRUE(r.success) << r.status << " (" << r.phases << ")";
+  EXPECT_LT((p.variableSets()[0].values - kHs71Optimum).norm(), 1e-5);
+  // Three runs: limited-memory, the Newton phase that failed, limited-memory again.
+  EXPECT_EQ(std::count(r.phases.begin(), r.phases.end(), ';'), 2) << r.phases;
+  EXPECT_NE(r.phases.find("; limited-memory/mumps "), std::string::npos) << r.phases;
+  RecordProperty("phases", r.phases);
 }
 
 TEST(Nlp, ProgressIsReportedAfterEveryIteration) {

@@ -69,6 +69,11 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(c.w_base_height_step, 0.0);
   EXPECT_FALSE(c.joint_limit_rows_at_nodes.drive);
   EXPECT_TRUE(c.joint_limit_rows_at_nodes.step);
+  EXPECT_EQ(drive.newton_after, 100);  // the Newton finish (docs/plan.md)
+  EXPECT_EQ(step.newton_after, 120);
+  EXPECT_DOUBLE_EQ(drive.hessian_multiplier_floor, 1e-3);
+  EXPECT_DOUBLE_EQ(step.warm_start_mu, 1e-6);
+  EXPECT_DOUBLE_EQ(step.warm_start_push, 1e-8);
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
@@ -123,17 +128,21 @@ TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
 
 TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnlessOneSetsItsOwn) {
   const PlannerConfig c = parsePlannerConfig(
-      replaced("  drive: {limited_memory_aug_solver: extended}", "  mu_oracle: probing\n  drive: {limited_memory_aug_solver: extended, mu_oracle: loqo}"),
+      replaced("  drive: {limited_memory_aug_solver: extended, newton_after: 100}",
+               "  mu_oracle: probing\n  newton_after: 7\n  drive: {limited_memory_aug_solver: extended, mu_oracle: loqo}"),
       "p.yaml");
   EXPECT_EQ(c.ipoptFor(true).mu_oracle, "probing");
   EXPECT_EQ(c.ipoptFor(false).mu_oracle, "loqo");
   EXPECT_EQ(c.ipoptFor(false).limited_memory_aug_solver, "extended");
   EXPECT_EQ(c.ipoptFor(true).limited_memory_aug_solver, "sherman-morrison");
+  // The Newton finish: the drive's from the shared section now, stepping's its own.
+  EXPECT_EQ(c.ipoptFor(false).newton_after, 7);
+  EXPECT_EQ(c.ipoptFor(true).newton_after, 120);
   // The linear solver too: the shared section's (MUMPS) unless a maneuver names its own, as
   // stepping names ours.
   EXPECT_EQ(c.ipoptFor(true).linear_solver, "normal-equations");
   EXPECT_EQ(c.ipoptFor(false).linear_solver, "mumps");
-  const PlannerConfig m = parsePlannerConfig(replaced("  step: {linear_solver: normal-equations}", "  step: {}"), "p.yaml");
+  const PlannerConfig m = parsePlannerConfig(replaced("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {}"), "p.yaml");
   EXPECT_EQ(m.ipoptFor(true).linear_solver, "mumps");
   const PlannerConfig n = parsePlannerConfig(replaced("  linear_solver: mumps ", "  linear_solver: normal-equations "), "p.yaml");
   EXPECT_EQ(n.ipoptFor(false).linear_solver, "normal-equations");
@@ -157,18 +166,23 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
   EXPECT_THAT(errorOnItsLine("min_base_height_m: 0.0", "min_base_height_m: -0.5"),
               HasSubstr("limits.min_base_height_m: expected a number in"));
-  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: extended, mu_oracle: fast}"),
+  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}", "{limited_memory_aug_solver: extended, mu_oracle: fast}"),
               HasSubstr("ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
-  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended}", "{limited_memory_aug_solver: woodbury}"),
+  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}", "{limited_memory_aug_solver: woodbury}"),
               HasSubstr("ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
-  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations}", "  step: {alpha_for_y: most}"),
+  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {alpha_for_y: most}"),
               HasSubstr("ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations}", "  step: {linear_solver: ma27}"),
+  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {linear_solver: ma27}"),
               HasSubstr("ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
-  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations}", "  step: {tol: 1.0}"),
+  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {tol: 1.0}"),
               HasSubstr("ipopt.step.tol: unknown key"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations}", "  step: extended")),
+  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: extended")),
               HasSubstr("ipopt.step: expected a map"));
+  EXPECT_THAT(errorOnItsLine("newton_after: 120}", "newton_after: 1.5}"), HasSubstr("ipopt.step.newton_after: expected a whole number"));
+  EXPECT_THAT(errorOnItsLine("hessian_multiplier_floor: 1.0e-3", "hessian_multiplier_floor: -1"),
+              HasSubstr("ipopt.hessian_multiplier_floor: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("warm_start_mu: 1.0e-6", "warm_start_mu: 0"), HasSubstr("ipopt.warm_start_mu: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("warm_start_push: 1.0e-8", "warm_start_push: far"), HasSubstr("ipopt.warm_start_push"));
 }
 
 }  // namespace

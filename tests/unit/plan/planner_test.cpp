@@ -224,6 +224,10 @@ TEST(Planner, WarmStartFromAPreviousPlanConvergesInFewerIterations) {
   EXPECT_NEAR(warm.report.final_cost, cold.report.final_cost, 0.05 * cold.report.final_cost);
   EXPECT_FALSE(cold.warm_started);
   EXPECT_TRUE(warm.warm_started);
+  // The same nodes and rows: the plan's multipliers start the solve too, straight into the
+  // Newton phase.
+  EXPECT_TRUE(warm.warm_multipliers);
+  EXPECT_EQ(warm.report.phases.rfind("exact/mumps ", 0), 0u) << warm.report.phases;
 }
 
 TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
@@ -238,6 +242,7 @@ TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
   ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
   ASSERT_NE(near.x.cols(), cold.x.cols());
   EXPECT_TRUE(warm.warm_started);
+  EXPECT_FALSE(warm.warm_multipliers);  // of other rows: the primal start alone
   EXPECT_EQ(warm.x.cols(), cold.x.cols());
   RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
@@ -267,6 +272,10 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
   ASSERT_EQ(near.x.cols(), warm.x.cols());
   EXPECT_TRUE(warm.warm_started);
+  EXPECT_TRUE(warm.warm_multipliers);  // the same rows: a primal-dual start into the Newton phase
+  EXPECT_EQ(warm.report.phases.rfind("exact/mumps ", 0), 0u) << warm.report.phases;
+  EXPECT_GT(warm.report.newton_iterations, 0);
+  EXPECT_LT(warm.report.iterations, cold.report.iterations / 3);  // 12 against 125 (BM_ReplanStepTurnFamilyWarm: docs/plan.md)
   RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
   RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
@@ -370,8 +379,10 @@ TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
 
 TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
   // The same Newton steps with another factorization of the same K (normal_equations.hpp): the
-  // same optimum; the iterates differ by round-off.
-  const PlannerConfig mumps = fx().config;
+  // same optimum; the iterates differ by round-off. The limited-memory solves alone: the Newton
+  // finish factors with MUMPS whichever solver came before it.
+  PlannerConfig mumps = fx().config;
+  mumps.drive_ipopt.newton_after = 0;
   PlannerConfig ours = mumps;
   ours.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
   ours.drive_ipopt.linear_solver = "normal-equations";
@@ -387,6 +398,25 @@ TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
   RecordProperty("linear_solver_share", std::to_string(b.report.linear_solver_s / b.report.solve_time_s));
   EXPECT_NEAR(a.report.final_cost, b.report.final_cost, 0.005 * a.report.final_cost);
   expectTheSameBasePath(a, b);
+}
+
+TEST(Planner, TheNewtonFinishReachesTheDriveTheLimitedMemorySolveReaches) {
+  // ipopt.drive.newton_after: the exact Hessian from the limited-memory iterate on. The same
+  // optimum (base paths within 2 cm), as good a cost, fewer iterations.
+  PlannerConfig limited = fx().config;
+  ASSERT_GT(limited.ipoptFor(false).newton_after, 0);
+  limited.drive_ipopt.newton_after = 0;
+  const auto [finished, alone] = crabDriveTwice(fx().config, limited);
+  ASSERT_TRUE(finished.report.success && alone.report.success) << finished.report.phases << ", " << alone.report.status;
+  RecordProperty("newton_finish_iterations", std::to_string(finished.report.iterations));
+  RecordProperty("newton_iterations", std::to_string(finished.report.newton_iterations));
+  RecordProperty("limited_memory_iterations", std::to_string(alone.report.iterations));
+  EXPECT_GT(finished.report.newton_iterations, 0) << finished.report.phases;
+  EXPECT_EQ(alone.report.newton_iterations, 0);
+  EXPECT_LT(finished.report.iterations, alone.report.iterations);
+  EXPECT_LT(finished.report.final_cost, 1.005 * alone.report.final_cost);
+  EXPECT_LT(finished.report.max_constraint_violation, 1e-5);
+  expectTheSameBasePath(finished, alone);
 }
 
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {

@@ -72,7 +72,10 @@ struct Gait {
 /// differences of the subclass's exact first derivatives (the rolling rows' would otherwise be
 /// third-order kinematics by hand), then mapped onto the two nodes by the spline's coefficients.
 /// Only the coordinates a row depends on are perturbed, and only the rates when g is not affine
-/// in them (`curvature()`). Entries are declared for every pair of coordinates that share a row.
+/// in them (`curvature()`); coordinates no row shares (one leg's joints and another's) are
+/// perturbed together, each row's change credited to the one it sees. Samples whose multipliers
+/// are all at most the floor (ConstraintSet::setHessianMultiplierFloor) add nothing. Entries are
+/// declared for every pair of coordinates that share a row.
 class SampleConstraint : public nlp::ConstraintSet {
  public:
   SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin)
@@ -122,9 +125,14 @@ class SampleConstraint : public nlp::ConstraintSet {
   // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.
   mutable std::vector<int> hess_columns_;
   mutable std::vector<char> hess_pair_;
+  // Those coordinates in groups no row depends on two of (a leg's rows see none of the other
+  // legs' joints), differenced together; per group and row, the one column the row sees or −1.
+  mutable std::vector<std::vector<int>> hess_groups_;
+  mutable std::vector<std::vector<int>> hess_group_row_column_;
   mutable int xd_offset_ = 0;
   mutable std::vector<int> hess_count_;
   bool blockInHessian(const Sample& s, int block) const;
+  void groupHessianColumns() const;
   template <class F>
   void forEachHessianEntry(const Sample& s, F&& f) const;
 };

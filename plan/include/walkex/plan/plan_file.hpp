@@ -12,6 +12,7 @@
 
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/model.hpp"
+#include "walkex/plan/nlp/duals.hpp"
 
 namespace walkex::plan {
 
@@ -23,9 +24,13 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
 /// DIR/plan_nodes.json: the solve's node values (planner coordinates x = [r; roll, pitch, yaw;
 /// q_j] and their rates, one column per node) over the plan's duration, what a later solve
 /// warm-starts from (resampled when its nodes differ: Planner::drive).
-void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s);
+/// `duals`, when given and not empty, are written too ("multipliers"): a later solve of the same
+/// problem starts from them as well (a primal-dual warm start).
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s,
+                    const nlp::Duals* duals = nullptr);
 /// Returns the plan's duration (0 for a file written without one, before it was recorded).
+/// `duals`, when given, receives the file's multipliers (left empty when it has none).
 /// Throws std::runtime_error naming the file and what is wrong with it.
-double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd);
+double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd, nlp::Duals* duals = nullptr);
 
 }  // namespace walkex::plan

@@ -65,7 +65,9 @@ struct PlannerConfig {
   /// problem keeps Ipopt's defaults where the drive has faster ones (docs/plan.md).
   struct AlgorithmChoices {
     std::optional<std::string> linear_solver, limited_memory_aug_solver, mu_oracle, alpha_for_y;
+    std::optional<int> newton_after;
     void applyTo(nlp::IpoptOptions& o) const {
+      if (newton_after) o.newton_after = *newton_after;
       if (linear_solver) o.linear_solver = *linear_solver;
       if (limited_memory_aug_solver) o.limited_memory_aug_solver = *limited_memory_aug_solver;
       if (mu_oracle) o.mu_oracle = *mu_oracle;
@@ -114,6 +116,9 @@ struct Plan {
   /// The solve started from the warm plan given; false without one, or when it had another
   /// shape (other nodes or coordinates: solved from the straight-line guess).
   bool warm_started = false;
+  /// The warm plan's multipliers (report.duals) started the solve too: it had this problem's
+  /// nodes and rows.
+  bool warm_multipliers = false;
   /// The QP steps the first guess took (PlannerConfig::first_guess_qp_steps); their time is in
   /// report.solve_time_s, their iterations are not in report.iterations.
   struct FirstGuess {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "walkex/plan/nlp/duals.hpp"
 #include "walkex/plan/nlp/normal_equations.hpp"
 #include "walkex/plan/nlp/problem.hpp"
 
@@ -41,6 +42,19 @@ struct IpoptOptions {
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in
   /// SolveReport::derivative_errors / derivative_report.
   bool derivative_test = false;
+  /// The Newton finish (docs/plan.md "A Newton finish"): after this many limited-memory
+  /// iterations the solve goes on from its primal-dual point with the Lagrangian's exact Hessian
+  /// (MUMPS), which a limited-memory solve's long tail does not reach in hundreds. A solve given
+  /// multipliers to start from (a replan) starts there. 0: off. Needs hessian limited-memory and
+  /// every cost's and constraint set's Hessian.
+  int newton_after = 0;
+  /// In the exact Hessian, a constraint sample whose multipliers are all at most this in magnitude
+  /// adds no curvature (ConstraintSet::setHessianMultiplierFloor): an inactive inequality's
+  /// multiplier goes to zero with the barrier parameter, and so would its term.
+  double hessian_multiplier_floor = 0.0;
+  /// A primal-dual start (solve()'s `start`): the barrier parameter to start from and how far
+  /// the start and its multipliers are pushed inside their bounds (Ipopt's warm_start_* options).
+  double warm_start_mu = 1e-6, warm_start_push = 1e-8;
   double derivative_test_tolerance = 1e-4;
   double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets round-off of |g| ~ 1e3 rows show as 1e-4 errors
 };
@@ -69,6 +83,12 @@ struct SolveReport {
   double linear_solver_s = -1.0;
   KktStats kkt;
   double final_cost = 0.0, max_constraint_violation = 0.0;
+  Duals duals;  ///< at the last iterate: what a later solve of the same problem can start from
+  /// With the Newton finish: the iterations with the exact Hessian (in `iterations` too), and
+  /// each phase's Hessian, linear solver, iterations and status, e.g. "limited-memory/mumps 60
+  /// Maximum_Iterations_Exceeded; exact/mumps 33 Solve_Succeeded".
+  int newton_iterations = 0;
+  std::string phases;
   int derivative_errors = -1;     ///< with derivative_test: entries beyond the tolerance
   std::string derivative_report;  ///< with derivative_test: Ipopt's lines naming them
 };
@@ -84,7 +104,9 @@ struct Progress {
 using ProgressFn = std::function<void(const Progress&)>;
 
 /// Solves from the sets' values; on return they hold the last iterate (warm start for the next).
-/// `progress`, when set, is called after every iteration.
-SolveReport solve(Problem& problem, const IpoptOptions& options = {}, const ProgressFn& progress = {});
+/// `progress`, when set, is called after every iteration. `start`, when set, are multipliers to
+/// start from with the sets' values (a primal-dual warm start; a previous solve's of a problem
+/// of the same rows and variables, or std::invalid_argument).
+SolveReport solve(Problem& problem, const IpoptOptions& options = {}, const ProgressFn& progress = {}, const Duals* start = nullptr);
 
 }  // namespace walkex::plan::nlp

@@ -65,9 +65,14 @@ class ConstraintSet {
   virtual bool hasHessian() const { return false; }
   virtual void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>&) const {}
   virtual void hessianValues(const Variables&, const double* /*lambda*/, double* /*values*/) const {}
+  /// A set may leave out the curvature of rows whose multipliers are at most this in magnitude
+  /// (Problem::setHessianMultiplierFloor; 0: only exact zeros).
+  void setHessianMultiplierFloor(double floor) { multiplier_floor_ = floor; }
+  double hessianMultiplierFloor() const { return multiplier_floor_; }
 
  private:
   std::string name_;
+  double multiplier_floor_ = 0.0;
 };
 
 class CostTerm {
@@ -119,6 +124,8 @@ class Problem {
   /// The Hessian Ipopt is given: the costs' alone, or the Lagrangian's (costs and constraints).
   /// Its entries merged (each (row, col) of the lower triangle once).
   void setHessianWithConstraints(bool with_constraints);
+  /// Every constraint set's ConstraintSet::setHessianMultiplierFloor.
+  void setHessianMultiplierFloor(double floor);
   int hessianNonzeros();
   void hessianStructure(int* rows, int* cols);
   /// factor·∇²f (+ Σ λ_i ∇²g_i with the constraints; `lambda` is then the whole problem's).
