@@ -11,7 +11,7 @@ transcription:
   # A cold solve's straight-line guess replaced by the solution of the problem's QP at it, this
   # many times (docs/plan.md "A first guess from the local QP"; 0: not at all). Stepping: the step
   # turn in 438 iterations and 11.9 s instead of 749 and 18.3 s, the step family 52–60 s instead of
-  # 68 s; its plans track as the others do since the roll/pitch integral stopped rocking the body
+  # 68 s (with the limited-memory Hessian alone, before the Newton finish below); its plans track as the others do since the roll/pitch integral stopped rocking the body
   # (controller.yaml). The drive gains nothing: its QPs cost what they save.
   first_guess_qp_steps: {drive: 0, step: 3}
 machine:

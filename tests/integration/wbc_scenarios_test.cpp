@@ -258,11 +258,11 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
   // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
   // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
-  // scenario's, seed 1 (3.6 cm); seeds 2 and 3 give 3.8 and 3.9 cm (9.0 and 11.7 before the
+  // scenario's, seed 1 (3.3 cm); seeds 2 and 3 give 3.3 and 3.6 cm (9.0 and 11.7 before the
   // swinging legs were put on their plans, 4.3 and 4.6 before the wheel loop stopped winding up
   // while slipping and the clock waited for a base off to the side: docs/plan.md, docs/wbc.md).
-  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.4 cm
-  // now). The plans are our KKT solver's from the local QP's first guess (docs/plan.md).
+  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.3 cm
+  // now). The plans are the Newton finish's from the local QP's first guess (docs/plan.md).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
@@ -286,12 +286,11 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
 }
 
 TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {
-  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 917 / 644
-  // iterations (about half a minute each); from the stored converged plans (assets/plan/warm) 118 /
-  // 37 (4.2 / 1.4 s). Then tracked on the twin from the folder `walkex plan` wrote (`walkex run --plan`).
-  // In mud: 3.8 cm here, 3.6 cm on the cold plan; seeds 2 and 3 3.6 and 3.3 cm (4.9 and 5.0
-  // before the wheel loop's and the clock's changes: docs/wbc.md); the floor under the body keeps
-  // it off the clay.
+  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 398 / 424
+  // iterations (40–45 s each); from the stored converged plans and their multipliers
+  // (assets/plan/warm) 0. Then tracked on the twin from the folder `walkex plan` wrote (`walkex
+  // run --plan`): 4.09 cm on firm ground, 4.52 cm in mud, seeds 2 and 3 4.49 and 3.65 cm
+  // (docs/plan.md); the floor under the body keeps it off the clay.
   for (const char* s : {"plan_step_sideways", "plan_step_sideways_mud"}) {
     const auto dir = std::filesystem::temp_directory_path() / ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));
     PlanCommand plan;
@@ -301,6 +300,7 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
     const nlohmann::json p = runPlanCommand(plan);
     ASSERT_TRUE(p.at("converged").get<bool>()) << s << ": " << p.at("status");
     EXPECT_TRUE(p.at("warm_start").at("used").get<bool>()) << s << ": " << p.at("warm_start").dump();
+    EXPECT_TRUE(p.at("warm_start").at("multipliers").get<bool>()) << s << ": " << p.at("warm_start").dump();
     EXPECT_LT(p.at("max_constraint_violation").get<double>(), 1e-5) << s;
     RecordProperty(std::string(s) + "_plan_iterations", std::to_string(p.at("iterations").get<int>()));
     RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(p.at("solve_time_s").get<double>()));
