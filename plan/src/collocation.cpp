@@ -158,18 +158,18 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   xd_offset_ = sets[0].size();
   hess_pair_.assign(static_cast<size_t>(nx) * nx, 0);
   std::vector<char> used(nx, 0);
-  std::vector<int> cols;
+  std::vector<std::vector<int>> row_columns(rowsPerSample());
   for (int row = 0; row < rowsPerSample(); ++row) {
-    rowColumns(row, cols);
-    for (int i : cols) {
+    rowColumns(row, row_columns[row]);
+    for (int i : row_columns[row]) {
       used[i] = 1;
-      for (int j : cols) hess_pair_[i * nx + j] = 1;
+      for (int j : row_columns[row]) hess_pair_[i * nx + j] = 1;
     }
   }
   hess_columns_.clear();
   for (int i = 0; i < nx; ++i)
     if (used[i]) hess_columns_.push_back(i);
-  groupHessianColumns();
+  groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();
     forEachHessianEntry(samples_[s], [&](int ga, int gb, int, int, int, int) { entries.emplace_back(ga, gb); });
@@ -177,11 +177,9 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   }
 }
 
-void SampleConstraint::groupHessianColumns() const {
+void SampleConstraint::groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const {
   // Greedy colouring: a column joins the first group in which none of its rows has a column yet.
   const int r = rowsPerSample();
-  std::vector<std::vector<int>> row_columns(r);
-  for (int row = 0; row < r; ++row) rowColumns(row, row_columns[row]);
   hess_groups_.clear();
   hess_group_row_column_.clear();
   for (int j : hess_columns_) {

@@ -321,14 +321,10 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     throw std::invalid_argument("nlp: newton_after finishes a limited-memory solve; hessian is '" + o.hessian + "'");
   if (!problem.lagrangianHessianAvailable())
     throw std::invalid_argument("nlp: newton_after needs every cost's and every constraint set's Hessian");
-  const Eigen::VectorXd x0 = [&] {
-    Eigen::VectorXd x(problem.variableCount());
-    problem.start(x);
-    return x;
-  }();
   SolveReport first;  // the limited-memory phase; none from a primal-dual start
   const Duals* from = start;
-  Eigen::VectorXd x_from = x0;
+  Eigen::VectorXd x_from(problem.variableCount());  // where the Newton phase starts
+  problem.start(x_from);
   if (start == nullptr) {
     IpoptOptions limited = o;
     limited.newton_after = 0;

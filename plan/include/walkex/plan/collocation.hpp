@@ -132,7 +132,7 @@ class SampleConstraint : public nlp::ConstraintSet {
   mutable int xd_offset_ = 0;
   mutable std::vector<int> hess_count_;
   bool blockInHessian(const Sample& s, int block) const;
-  void groupHessianColumns() const;
+  void groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const;
   template <class F>
   void forEachHessianEntry(const Sample& s, F&& f) const;
 };
