@@ -275,10 +275,12 @@ int main(int argc, char** argv) {
               ? ", " + std::to_string(static_cast<int>(std::lround(100.0 * j["linear_solver_time_s"].get<double>() / std::max(solve_s, 1e-9)))) +
                     " % in the linear solver"
               : "";
-      std::printf("%s: %s in %.3f s, %d iterations (%.2f ms each; %.0f %% in the problem's evaluations%s), max constraint violation %.2e, final cost %.4g\n"
+      const int newton = j["newton_iterations"].get<int>();
+      const std::string of_them = newton > 0 ? ", " + std::to_string(newton) + " with the exact Hessian" : "";
+      std::printf("%s: %s in %.3f s, %d iterations%s (%.2f ms each; %.0f %% in the problem's evaluations%s), max constraint violation %.2e, final cost %.4g\n"
                   "  arm closest to the body and front legs: %.3f m (%s – %s at %.2f s; at least %.2f m)\n  → %s/\n",
                   plan_cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), solve_s,
-                  j["iterations"].get<int>(), j["time_per_iteration_ms"].get<double>(),
+                  j["iterations"].get<int>(), of_them.c_str(), j["time_per_iteration_ms"].get<double>(),
                   solve_s > 0.0 ? 100.0 * j["evaluation_time_s"].get<double>() / solve_s : 0.0, in_solver.c_str(),
                   j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), sc["closest_m"].get<double>(),
                   sc["links"][0].get<std::string>().c_str(), sc["links"][1].get<std::string>().c_str(), sc["at_s"].get<double>(),

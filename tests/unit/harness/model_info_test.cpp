@@ -222,6 +222,10 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   for (const char* key : {"solve_time_s", "evaluation_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_THAT(r.out, HasSubstr("% in the problem's evaluations"));
+  // The drive finishes with Newton's method (planner.yaml): the phases in plan.json, the count said.
+  ASSERT_GT(j.at("newton_iterations").get<int>(), 0) << j.at("phases");
+  EXPECT_THAT(j.at("phases").get<std::string>(), HasSubstr("; exact/mumps "));
+  EXPECT_THAT(r.out, HasSubstr(std::to_string(j["newton_iterations"].get<int>()) + " with the exact Hessian"));
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
   // The plan's own self-collision check (FCL on the URDF's shapes): clear, and said so.
   EXPECT_TRUE(j["self_collision"]["clear"].get<bool>());
