@@ -1,8 +1,9 @@
 // The planner's solve on one core from a standing start on flat ground: the crab drive (3 m
-// forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports as counters Ipopt's iterations
-// (and of them the Newton finish's, with the exact Hessian), the time per iteration, and the share of it in our own evaluations (costs, constraints and their
-// derivatives; the rest is Ipopt and its linear solver) and, with our normal-equations KKT
-// solver, the share in that solver.
+// forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports as counters Ipopt's
+// iterations (and of them the Newton finish's, with the exact Hessian), the time per iteration,
+// and the share of it in our own evaluations (costs, constraints and their derivatives; the rest
+// is Ipopt and its linear solver) and, with our normal-equations KKT solver, the share in that
+// solver.
 #include <algorithm>
 #include <initializer_list>
 #include <vector>
