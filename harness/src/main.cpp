@@ -89,9 +89,10 @@ int main(int argc, char** argv) {
       "plan",
       "Plan a scenario's maneuver (reference type plan_drive or plan_step) with the whole-body planner "
       "on the terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, "
-      "iterations, max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
+      "iterations, newton_iterations and phases (the Newton finish with the exact Hessian), "
+      "max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
       "approach to the body and front legs over the plan, by FCL), plan.csv (the reference at the "
-      "control rate) and plan_nodes.json (the solve's node values: a later solve's --warm start); the solve's progress goes to stderr every 5 s; the exit code is 0 when Ipopt converged, 3 when it did not.");
+      "control rate) and plan_nodes.json (the solve's node values and multipliers: a later solve's --warm start); the solve's progress goes to stderr every 5 s; the exit code is 0 when Ipopt converged, 3 when it did not.");
   plan->add_option("scenario", plan_cmd.scenario_path, "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
       ->required();
   plan->add_option("--out", plan_cmd.out_dir, "output folder (created)")->capture_default_str();
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
                    "maneuver; one to another goal is bent onto this goal, and one of another duration, such as a "
                    "drive to a nearby goal, is resampled onto this one's; a file without duration_s must have this "
                    "plan's nodes, otherwise it is said so in plan.json's warm_start and the solve starts from the "
-                   "straight-line guess)");
+                   "straight-line guess; with this plan's nodes the file's multipliers start it too, in the Newton phase)");
   plan->add_option("--planner", plan_cmd.planner_config,
                    "a planner configuration to plan with instead of the assets' plan/planner.yaml (a copy with "
                    "other weights, limits or Ipopt options; plan.json's planner_config names the one used)")
