@@ -91,7 +91,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx && warm->xd.cols() == warm->x.cols() &&
                     (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
   if (b->warm_started) {
-    if (warm->x.cols() == nodes && !warm->report.duals.empty()) b->warm_duals = &warm->report.duals;
+    if (warm->x.cols() == nodes) b->warm_duals = &warm->report.duals;  // used if they fit this problem's rows
     if (warm->x.cols() == nodes) {
       const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
       for (int k = 0; k < nodes; ++k) {

@@ -282,17 +282,7 @@ SolveReport then(const SolveReport& r, SolveReport later) {
   if (r.linear_solver_s >= 0.0) {  // our KKT solver's, in the limited-memory runs
     later.linear_solver_s = r.linear_solver_s + std::max(0.0, later.linear_solver_s);
     later.linear_solver = r.linear_solver;
-    KktStats& k = later.kkt;
-    k.analyses += r.kkt.analyses;
-    k.factorizations += r.kkt.factorizations;
-    k.singular += r.kkt.singular;
-    k.wrong_inertia += r.kkt.wrong_inertia;
-    k.solves += r.kkt.solves;
-    k.most_free_pairs = std::max(k.most_free_pairs, r.kkt.most_free_pairs);
-    k.analysis_s += r.kkt.analysis_s;
-    k.factorization_s += r.kkt.factorization_s;
-    k.solve_s += r.kkt.solve_s;
-    if (*k.refused == '\0') k.refused = r.kkt.refused;
+    later.kkt += r.kkt;
   }
   later.newton_iterations += r.newton_iterations;
   later.phases = r.phases + "; " + later.phases;

@@ -276,6 +276,11 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   EXPECT_EQ(warm.report.phases.rfind("exact/mumps ", 0), 0u) << warm.report.phases;
   EXPECT_GT(warm.report.newton_iterations, 0);
   EXPECT_LT(warm.report.iterations, cold.report.iterations / 3);  // 12 against 125 (BM_ReplanStepTurnFamilyWarm: docs/plan.md)
+  // The cold solve ran both phases; its report keeps our KKT solver's counts from the first.
+  ASSERT_GT(cold.report.newton_iterations, 0) << cold.report.phases;
+  EXPECT_EQ(cold.report.linear_solver, "normal-equations");
+  EXPECT_GT(cold.report.kkt.factorizations, cold.report.iterations - cold.report.newton_iterations - 1);
+  EXPECT_GT(cold.report.linear_solver_s, 0.0);
   RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
   RecordProperty("cold_cost", std::to_string(cold.report.final_cost));

@@ -32,6 +32,20 @@ struct KktStats {
   double analysis_s = 0.0, factorization_s = 0.0, solve_s = 0.0;
   /// Why the last analysis refused its matrix (empty: none refused).
   const char* refused = "";
+  /// Another scope's counts and seconds added to these (the first refusal kept).
+  KktStats& operator+=(const KktStats& o) {
+    analyses += o.analyses;
+    factorizations += o.factorizations;
+    singular += o.singular;
+    wrong_inertia += o.wrong_inertia;
+    solves += o.solves;
+    most_free_pairs = most_free_pairs > o.most_free_pairs ? most_free_pairs : o.most_free_pairs;
+    analysis_s += o.analysis_s;
+    factorization_s += o.factorization_s;
+    solve_s += o.solve_s;
+    if (*refused == '\0') refused = o.refused;
+    return *this;
+  }
 };
 
 /// Installs the solver as Ipopt's MA27 (once per process) and, while it lives, tells it that the
