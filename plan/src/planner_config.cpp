@@ -80,8 +80,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   yaml::onlyKeys(ip, src, "ipopt",
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
                   "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
-                  "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor", "warm_start_mu",
-                  "warm_start_push", "drive", "step"});
+                  "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor",
+                  "newton_regularization", "warm_start_mu", "warm_start_push", "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -120,6 +120,13 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
     if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
     if (m["newton_after"]) a.newton_after = wholeNumberIn(m["newton_after"], el + ".newton_after", 0, 1e6);
+    if (m["newton_regularization"]) {
+      const std::string rl = el + ".newton_regularization";
+      const YAML::Node r = yaml::requireMap(m, "newton_regularization", src, rl);
+      yaml::onlyKeys(r, src, rl, {"first", "increase"});
+      if (r["first"]) a.newton_perturbation_first = yaml::readNumberIn(r["first"], src, rl + ".first", 1e-20, 1e6);
+      if (r["increase"]) a.newton_perturbation_increase = yaml::readNumberIn(r["increase"], src, rl + ".increase", 1.01, 1e3);
+    }
     return a;
   };
   choices(ip, "ipopt").applyTo(c.ipopt);  // shared by both maneuvers
@@ -127,7 +134,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     if (!ip[maneuver]) continue;
     const std::string el = std::string("ipopt.") + maneuver;
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
-    yaml::onlyKeys(m, src, el, {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after"});
+    yaml::onlyKeys(m, src, el, {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after", "newton_regularization"});
     (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;

@@ -101,10 +101,12 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number, Number,
-                             Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number,
+                             Number regularization, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     if (progress_)
-      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()});
+      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, regularization,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()});
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m, const Number*,
@@ -208,6 +210,13 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     choose("linear_solver", o.linear_solver);
   }
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
+  const auto number = [&](const char* option, double value) {
+    if (!app->Options()->SetNumericValue(option, value))
+      throw std::invalid_argument(std::string("nlp: Ipopt refuses ") + option + " " + std::to_string(value));
+  };
+  if ((cost_hessian || exact) && o.hessian_perturbation_first > 0.0) number("first_hessian_perturbation", o.hessian_perturbation_first);
+  if ((cost_hessian || exact) && o.hessian_perturbation_increase > 0.0)
+    for (const char* option : {"perturb_inc_fact_first", "perturb_inc_fact"}) number(option, o.hessian_perturbation_increase);
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
   if (o.quadratic_problem)

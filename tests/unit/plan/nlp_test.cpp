@@ -254,6 +254,47 @@ TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
   EXPECT_THROW(solve(p, o), std::invalid_argument);
 }
 
+/// The first δ_x Ipopt's inertia correction added to HS71's exact Hessian (0: none needed).
+double firstRegularization(const IpoptOptions& o) {
+  Problem p = hs71(0.0, Hessians::kExact);
+  double first = 0.0;
+  const SolveReport r = solve(p, o, [&](const Progress& q) {
+    if (first == 0.0) first = q.regularization;
+  });
+  EXPECT_TRUE(r.success) << r.status;
+  EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5);
+  return first;
+}
+
+/// Whether v is `first`·`factor`^k for a whole k ≥ 0.
+bool onTheLadder(double v, double first, double factor) {
+  const double k = std::log(v / first) / std::log(factor);
+  return k > -1e-9 && std::abs(k - std::round(k)) < 1e-9;
+}
+
+TEST(Nlp, TheNewtonPhasesRegularizationReachesIpoptsInertiaCorrection) {
+  IpoptOptions o;
+  o.hessian = "exact";
+  const double ipopts = firstRegularization(o);
+  ASSERT_GT(ipopts, 0.0) << "HS71's start needs no inertia correction: nothing to see";
+  EXPECT_TRUE(onTheLadder(ipopts, 1e-4, 100.0)) << ipopts;  // Ipopt's: 1e-4, then ×100
+  // A ladder with no rung in common with Ipopt's: 0.02, 0.06, 0.18, …
+  o.hessian_perturbation_first = 0.02;
+  o.hessian_perturbation_increase = 3.0;
+  const double ours = firstRegularization(o);
+  EXPECT_TRUE(onTheLadder(ours, 0.02, 3.0)) << ours;
+  EXPECT_FALSE(onTheLadder(ours, 1e-4, 100.0)) << ours;
+  // Not Ipopt's to take: a factor that does not increase.
+  o.hessian_perturbation_increase = 0.5;
+  Problem p = hs71(0.0, Hessians::kExact);
+  try {
+    solve(p, o);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("nlp: Ipopt refuses perturb_inc_fact_first 0.5"));
+  }
+}
+
 TEST(Nlp, DerivativeCheckerPassesTheRightJacobiansAndCatchesAWrongOne) {
   IpoptOptions o;
   o.derivative_test = true;

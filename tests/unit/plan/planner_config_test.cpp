@@ -31,6 +31,10 @@ std::string errorOf(const std::string& text) {
   return "";
 }
 
+/// Stepping's line of Ipopt choices in the asset, whole.
+const std::string kStepLine =
+    "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}";
+
 std::string replaced(const std::string& from, const std::string& to) {
   std::string t = asset();
   const auto at = t.find(from);
@@ -43,6 +47,10 @@ std::string replaced(const std::string& from, const std::string& to) {
 std::string errorOnItsLine(const std::string& from, const std::string& to) {
   const std::string t = asset();
   const auto at = t.find(from);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "not in the asset: " << from;
+    return "";
+  }
   const std::string line =
       "p.yaml:" + std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ": ";
   const std::string e = errorOf(replaced(from, to));
@@ -74,6 +82,10 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(drive.hessian_multiplier_floor, 1e-3);
   EXPECT_DOUBLE_EQ(step.warm_start_mu, 1e-6);
   EXPECT_DOUBLE_EQ(step.warm_start_push, 1e-8);
+  EXPECT_DOUBLE_EQ(step.hessian_perturbation_first, 1e-2);  // stepping's Newton regularization
+  EXPECT_DOUBLE_EQ(step.hessian_perturbation_increase, 3.0);
+  EXPECT_EQ(drive.hessian_perturbation_first, 0.0);  // the drive's: Ipopt's own
+  EXPECT_EQ(drive.hessian_perturbation_increase, 0.0);
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
@@ -142,7 +154,7 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
   // stepping names ours.
   EXPECT_EQ(c.ipoptFor(true).linear_solver, "normal-equations");
   EXPECT_EQ(c.ipoptFor(false).linear_solver, "mumps");
-  const PlannerConfig m = parsePlannerConfig(replaced("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {}"), "p.yaml");
+  const PlannerConfig m = parsePlannerConfig(replaced(kStepLine, "  step: {}"), "p.yaml");
   EXPECT_EQ(m.ipoptFor(true).linear_solver, "mumps");
   const PlannerConfig n = parsePlannerConfig(replaced("  linear_solver: mumps ", "  linear_solver: normal-equations "), "p.yaml");
   EXPECT_EQ(n.ipoptFor(false).linear_solver, "normal-equations");
@@ -170,19 +182,36 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
   EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}", "{limited_memory_aug_solver: woodbury}"),
               HasSubstr("ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
-  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {alpha_for_y: most}"),
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {alpha_for_y: most}"),
               HasSubstr("ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {linear_solver: ma27}"),
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {linear_solver: ma27}"),
               HasSubstr("ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
-  EXPECT_THAT(errorOnItsLine("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: {tol: 1.0}"),
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {tol: 1.0}"),
               HasSubstr("ipopt.step.tol: unknown key"));
-  EXPECT_THAT(errorOf(replaced("  step: {linear_solver: normal-equations, newton_after: 120}", "  step: extended")),
+  EXPECT_THAT(errorOf(replaced(kStepLine, "  step: extended")),
               HasSubstr("ipopt.step: expected a map"));
-  EXPECT_THAT(errorOnItsLine("newton_after: 120}", "newton_after: 1.5}"), HasSubstr("ipopt.step.newton_after: expected a whole number"));
+  EXPECT_THAT(errorOnItsLine("newton_after: 120,", "newton_after: 1.5,"), HasSubstr("ipopt.step.newton_after: expected a whole number"));
   EXPECT_THAT(errorOnItsLine("hessian_multiplier_floor: 1.0e-3", "hessian_multiplier_floor: -1"),
               HasSubstr("ipopt.hessian_multiplier_floor: expected a number in"));
   EXPECT_THAT(errorOnItsLine("warm_start_mu: 1.0e-6", "warm_start_mu: 0"), HasSubstr("ipopt.warm_start_mu: expected a number in"));
   EXPECT_THAT(errorOnItsLine("warm_start_push: 1.0e-8", "warm_start_push: far"), HasSubstr("ipopt.warm_start_push"));
+  const std::string reg = "newton_regularization: {first: 1.0e-2, increase: 3.0}";
+  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: {first: 1.0e-2, increase: 1.0}"),
+              HasSubstr("ipopt.step.newton_regularization.increase: expected a number in"));
+  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: {first: 0, increase: 3.0}"),
+              HasSubstr("ipopt.step.newton_regularization.first: expected a number in"));
+  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: {first: 1.0e-2, factor: 3.0}"),
+              HasSubstr("ipopt.step.newton_regularization.factor: unknown key"));
+  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: 3.0"), HasSubstr("ipopt.step.newton_regularization: expected a map"));
+}
+
+TEST(PlannerConfig, TheNewtonRegularizationIsPerManeuverOverTheSharedOne) {
+  const PlannerConfig c =
+      parsePlannerConfig(replaced("  warm_start_mu:", "  newton_regularization: {first: 1.0e-3}\n  warm_start_mu:"), "p.yaml");
+  EXPECT_DOUBLE_EQ(c.ipoptFor(false).hessian_perturbation_first, 1e-3);  // the shared one
+  EXPECT_EQ(c.ipoptFor(false).hessian_perturbation_increase, 0.0);
+  EXPECT_DOUBLE_EQ(c.ipoptFor(true).hessian_perturbation_first, 1e-2);  // stepping's own
+  EXPECT_DOUBLE_EQ(c.ipoptFor(true).hessian_perturbation_increase, 3.0);
 }
 
 }  // namespace

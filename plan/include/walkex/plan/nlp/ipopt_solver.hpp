@@ -52,6 +52,12 @@ struct IpoptOptions {
   /// adds no curvature (ConstraintSet::setHessianMultiplierFloor): an inactive inequality's
   /// multiplier goes to zero with the barrier parameter, and so would its term.
   double hessian_multiplier_floor = 0.0;
+  /// With an exact Hessian, Ipopt's inertia correction: the δ_x it tries first where the last
+  /// iteration needed none (first_hessian_perturbation), and the factor between its trials
+  /// (perturb_inc_fact_first and perturb_inc_fact). Ipopt's 1e-4, then ×100, then ×8 overshoot
+  /// the 0.01–1 that the Newton phase far from an optimum needs by up to a hundredfold, and its
+  /// steps are then gradient-like (docs/plan.md "The Newton phase's regularization"). 0: Ipopt's.
+  double hessian_perturbation_first = 0.0, hessian_perturbation_increase = 0.0;
   /// A primal-dual start (solve()'s `start`): the barrier parameter to start from and how far
   /// the start and its multipliers are pushed inside their bounds (Ipopt's warm_start_* options).
   double warm_start_mu = 1e-6, warm_start_push = 1e-8;
@@ -99,6 +105,9 @@ struct Progress {
   double cost = 0.0;                  ///< the objective at the iterate
   double constraint_violation = 0.0;  ///< Ipopt's inf_pr
   double dual_infeasibility = 0.0;    ///< Ipopt's inf_du
+  /// The δ_x Ipopt added to the Hessian's diagonal for the step to this iterate (its lg(rg)): its
+  /// inertia correction. 0 where none was needed, and with a limited-memory Hessian nearly always.
+  double regularization = 0.0;
   double seconds = 0.0;               ///< since the solve started
 };
 using ProgressFn = std::function<void(const Progress&)>;
