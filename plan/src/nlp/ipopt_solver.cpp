@@ -105,8 +105,8 @@ class Adapter : public Ipopt::TNLP {
                              Number regularization, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     if (progress_)
-      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, regularization,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()});
+      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
+                 regularization});
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m, const Number*,

@@ -105,10 +105,10 @@ struct Progress {
   double cost = 0.0;                  ///< the objective at the iterate
   double constraint_violation = 0.0;  ///< Ipopt's inf_pr
   double dual_infeasibility = 0.0;    ///< Ipopt's inf_du
+  double seconds = 0.0;               ///< since the solve started
   /// The δ_x Ipopt added to the Hessian's diagonal for the step to this iterate (its lg(rg)): its
   /// inertia correction. 0 where none was needed, and with a limited-memory Hessian nearly always.
   double regularization = 0.0;
-  double seconds = 0.0;               ///< since the solve started
 };
 using ProgressFn = std::function<void(const Progress&)>;
 
