@@ -51,13 +51,14 @@ struct Setup {
 /// Times `solve` (one plan per iteration); reports Ipopt's iterations and time per iteration.
 template <class Solve>
 void timePlans(benchmark::State& state, Solve solve) {
-  int iterations = 0, newton = 0;
+  int iterations = 0, newton = 0, regularized = 0;
   double seconds = 0.0, evaluation = 0.0, linear = -1.0;
   for (auto _ : state) {
     const plan::Plan p = solve();
     if (!p.report.success) state.SkipWithError(p.report.status.c_str());
     iterations = p.report.iterations;
     newton = p.report.newton_iterations;
+    regularized = p.report.regularized_iterations;
     seconds = p.report.solve_time_s;
     evaluation = p.report.evaluation_time_s;
     linear = p.report.linear_solver_s;
@@ -65,6 +66,7 @@ void timePlans(benchmark::State& state, Solve solve) {
   if (linear >= 0.0 && seconds > 0.0) state.counters["linear_solver_share"] = linear / seconds;
   state.counters["ipopt_iterations"] = iterations;
   state.counters["newton_iterations"] = newton;  // of them, with the exact Hessian
+  state.counters["regularized_iterations"] = regularized;  // of them, their Hessian regularized by Ipopt's inertia correction
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
   state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
 }

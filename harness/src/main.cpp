@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
       "Plan a scenario's maneuver (reference type plan_drive or plan_step) with the whole-body planner "
       "on the terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, "
       "iterations, newton_iterations and phases (the Newton finish with the exact Hessian), "
+      "regularized_iterations (those whose step Ipopt's inertia correction regularized), "
       "max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
       "approach to the body and front legs over the plan, by FCL), plan.csv (the reference at the "
       "control rate) and plan_nodes.json (the solve's node values and multipliers: a later solve's --warm start); the solve's progress goes to stderr every 5 s; the exit code is 0 when Ipopt converged, 3 when it did not.");

@@ -80,6 +80,7 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
                                 {"solves", r.kkt.solves},                 {"solve_s", r.kkt.solve_s}};
   j["newton_iterations"] = r.newton_iterations;  // of iterations, with the exact Hessian (the Newton finish)
   j["phases"] = r.phases;                        // each Ipopt run: Hessian/linear solver, iterations, status
+  j["regularized_iterations"] = r.regularized_iterations;  // of iterations, with a regularized Hessian (Ipopt's inertia correction)
   j["max_constraint_violation"] = r.max_constraint_violation;
   j["final_cost"] = r.final_cost;
   j["first_guess"] = {{"qp_steps", m.plan.first_guess.qp_steps},

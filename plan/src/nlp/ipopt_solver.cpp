@@ -41,6 +41,7 @@ class Adapter : public Ipopt::TNLP {
   Duals duals_final;
   double cost_final = 0.0;
   double evaluation_s = 0.0;  ///< in the problem's callbacks: costs, constraints, derivatives
+  int regularized = 0;        ///< iterations whose step had δ_x > 0
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.variableCount();
@@ -104,6 +105,7 @@ class Adapter : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number,
                              Number regularization, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
+    if (regularization > 0.0) ++regularized;
     if (progress_)
       progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
                  regularization});
@@ -252,6 +254,7 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   SolveReport r;
   r.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.evaluation_time_s = nlp->evaluation_s;
+  r.regularized_iterations = nlp->regularized;
   r.status = statusName(status);
   r.linear_solver = o.linear_solver;
   if (kkt) {
@@ -294,6 +297,7 @@ SolveReport then(const SolveReport& r, SolveReport later) {
     later.kkt += r.kkt;
   }
   later.newton_iterations += r.newton_iterations;
+  later.regularized_iterations += r.regularized_iterations;
   later.phases = r.phases + "; " + later.phases;
   return later;
 }

@@ -226,6 +226,10 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   ASSERT_GT(j.at("newton_iterations").get<int>(), 0) << j.at("phases");
   EXPECT_THAT(j.at("phases").get<std::string>(), HasSubstr("; exact/mumps "));
   EXPECT_THAT(r.out, HasSubstr(std::to_string(j["newton_iterations"].get<int>()) + " with the exact Hessian"));
+  // The crab's Newton phase starts from a limited-memory iterate whose Hessian needs Ipopt's
+  // inertia correction (docs/plan.md "The Newton phase's regularization").
+  EXPECT_GT(j.at("regularized_iterations").get<int>(), 0);
+  EXPECT_LE(j.at("regularized_iterations").get<int>(), j["iterations"].get<int>());
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
   // The plan's own self-collision check (FCL on the URDF's shapes): clear, and said so.
   EXPECT_TRUE(j["self_collision"]["clear"].get<bool>());

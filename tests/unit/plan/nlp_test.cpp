@@ -255,14 +255,19 @@ TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
 }
 
 /// The first δ_x Ipopt's inertia correction added to HS71's exact Hessian (0: none needed).
+/// The report counts the regularized iterations progress saw.
 double firstRegularization(const IpoptOptions& o) {
   Problem p = hs71(0.0, Hessians::kExact);
   double first = 0.0;
+  int regularized = 0;
   const SolveReport r = solve(p, o, [&](const Progress& q) {
     if (first == 0.0) first = q.regularization;
+    if (q.regularization > 0.0) ++regularized;
   });
   EXPECT_TRUE(r.success) << r.status;
   EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5);
+  EXPECT_EQ(r.regularized_iterations, regularized);
+  EXPECT_GT(regularized, 0);
   return first;
 }
 

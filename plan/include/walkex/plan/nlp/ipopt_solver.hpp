@@ -95,6 +95,9 @@ struct SolveReport {
   /// Maximum_Iterations_Exceeded; exact/mumps 33 Solve_Succeeded".
   int newton_iterations = 0;
   std::string phases;
+  /// The iterations whose step Ipopt's inertia correction regularized (δ_x > 0: Progress's
+  /// regularization), in `iterations` too: where a Newton phase's steps were not Newton's.
+  int regularized_iterations = 0;
   int derivative_errors = -1;     ///< with derivative_test: entries beyond the tolerance
   std::string derivative_report;  ///< with derivative_test: Ipopt's lines naming them
 };
