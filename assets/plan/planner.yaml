@@ -73,7 +73,7 @@ ipopt:
   # newton_regularization, the Newton phase's inertia correction: where the last iteration needed
   # no δ_x on the Hessian's diagonal, try `first`, then each trial `increase` times the last
   # (Ipopt's own: 1e-4, then ×100, then ×8). A cold step turn's Newton phase needs δ_x ≈ 0.01–1 at
-  # nearly every iteration, which Ipopt's steps overshoot by up to 100× (docs/plan.md "The Newton
+  # most iterations, which Ipopt's steps overshoot by up to 100× (docs/plan.md "The Newton
   # phase's regularization"); the drive's is short and near its optimum, and Ipopt's suits it.
   drive: {limited_memory_aug_solver: extended, newton_after: 100}
   step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}
