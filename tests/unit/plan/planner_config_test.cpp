@@ -195,14 +195,15 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("ipopt.hessian_multiplier_floor: expected a number in"));
   EXPECT_THAT(errorOnItsLine("warm_start_mu: 1.0e-6", "warm_start_mu: 0"), HasSubstr("ipopt.warm_start_mu: expected a number in"));
   EXPECT_THAT(errorOnItsLine("warm_start_push: 1.0e-8", "warm_start_push: far"), HasSubstr("ipopt.warm_start_push"));
-  const std::string reg = "newton_regularization: {first: 1.0e-2, increase: 3.0}";
-  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: {first: 1.0e-2, increase: 1.0}"),
-              HasSubstr("ipopt.step.newton_regularization.increase: expected a number in"));
-  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: {first: 0, increase: 3.0}"),
-              HasSubstr("ipopt.step.newton_regularization.first: expected a number in"));
-  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: {first: 1.0e-2, factor: 3.0}"),
-              HasSubstr("ipopt.step.newton_regularization.factor: unknown key"));
-  EXPECT_THAT(errorOnItsLine(reg, "newton_regularization: 3.0"), HasSubstr("ipopt.step.newton_regularization: expected a map"));
+  // Stepping's Newton regularization, as written in its line, and what each bad one is told.
+  for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{
+           {"{first: 1.0e-2, increase: 1.0}", ".increase: expected a number in"},
+           {"{first: 0, increase: 3.0}", ".first: expected a number in"},
+           {"{first: 1.0e-2, factor: 3.0}", ".factor: unknown key"},
+           {"3.0", ": expected a map"}})
+    EXPECT_THAT(errorOnItsLine("newton_regularization: {first: 1.0e-2, increase: 3.0}", "newton_regularization: " + bad),
+                HasSubstr("ipopt.step.newton_regularization" + said))
+        << bad;
 }
 
 TEST(PlannerConfig, TheNewtonRegularizationIsPerManeuverOverTheSharedOne) {
