@@ -124,8 +124,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       const std::string rl = el + ".newton_regularization";
       const YAML::Node r = yaml::requireMap(m, "newton_regularization", src, rl);
       yaml::onlyKeys(r, src, rl, {"first", "increase"});
-      if (r["first"]) a.newton_perturbation_first = yaml::readNumberIn(r["first"], src, rl + ".first", 1e-20, 1e6);
-      if (r["increase"]) a.newton_perturbation_increase = yaml::readNumberIn(r["increase"], src, rl + ".increase", 1.01, 1e3);
+      if (r["first"]) a.hessian_perturbation_first = yaml::readNumberIn(r["first"], src, rl + ".first", 1e-20, 1e6);
+      if (r["increase"]) a.hessian_perturbation_increase = yaml::readNumberIn(r["increase"], src, rl + ".increase", 1.01, 1e3);
     }
     return a;
   };

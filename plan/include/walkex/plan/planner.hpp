@@ -66,11 +66,11 @@ struct PlannerConfig {
   struct AlgorithmChoices {
     std::optional<std::string> linear_solver, limited_memory_aug_solver, mu_oracle, alpha_for_y;
     std::optional<int> newton_after;
-    std::optional<double> newton_perturbation_first, newton_perturbation_increase;  ///< newton_regularization's first, increase
+    std::optional<double> hessian_perturbation_first, hessian_perturbation_increase;  ///< newton_regularization: first, increase
     void applyTo(nlp::IpoptOptions& o) const {
       if (newton_after) o.newton_after = *newton_after;
-      if (newton_perturbation_first) o.hessian_perturbation_first = *newton_perturbation_first;
-      if (newton_perturbation_increase) o.hessian_perturbation_increase = *newton_perturbation_increase;
+      if (hessian_perturbation_first) o.hessian_perturbation_first = *hessian_perturbation_first;
+      if (hessian_perturbation_increase) o.hessian_perturbation_increase = *hessian_perturbation_increase;
       if (linear_solver) o.linear_solver = *linear_solver;
       if (limited_memory_aug_solver) o.limited_memory_aug_solver = *limited_memory_aug_solver;
       if (mu_oracle) o.mu_oracle = *mu_oracle;
