@@ -5,7 +5,9 @@
 #include <exception>
 #include <cstdio>
 #include <iostream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -107,6 +109,13 @@ int main(int argc, char** argv) {
                    "a planner configuration to plan with instead of the assets' plan/planner.yaml (a copy with "
                    "other weights, limits or Ipopt options; plan.json's planner_config names the one used)")
       ->check(CLI::ExistingFile);
+  plan->add_option("--leave-out", plan_cmd.leave_out,
+                   "solve without this constraint (repeatable; side_slip: the rolling rows along the axle, the spin "
+                   "rows stay). A diagnosis of which rows cost the solve its iterations (docs/plan.md \"What the "
+                   "iterations are\"): the plan breaks them, plan.json's left_out says so, and `walkex run --plan` "
+                   "refuses it")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(walkex::plan::kLeaveOut), std::end(walkex::plan::kLeaveOut))))
+      ->take_all();
 
   walkex::harness::RunCommand run_cmd;
   auto* run = app.add_subcommand(
@@ -289,6 +298,8 @@ int main(int argc, char** argv) {
                   sc["min_distance_m"].get<double>(), plan_cmd.out_dir.c_str());
       if (j.contains("warm_start") && !j["warm_start"]["used"].get<bool>())
         std::printf("  warm start not used: %s\n", j["warm_start"]["why_not"].get<std::string>().c_str());
+      if (!plan_cmd.leave_out.empty())
+        std::printf("  solved with %s left out: a diagnosis; `walkex run --plan` refuses this plan\n", j["left_out"].dump().c_str());
       return j["converged"].get<bool>() ? 0 : 3;
     }
     if (*run) {

@@ -30,14 +30,16 @@ plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, dou
 
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& s,
                              const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm,
-                             const plan::nlp::ProgressFn& progress, const std::string& planner_config) {
+                             const plan::nlp::ProgressFn& progress, const std::string& planner_config,
+                             const std::vector<std::string>& leave_out) {
   if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = Eigen::Quaterniond(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   PlannedManeuver m;
-  plan::Planner planner(model, terrain.map,
-                        plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config));
+  plan::PlannerConfig config = plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config);
+  config.leave_out = leave_out;
+  plan::Planner planner(model, terrain.map, std::move(config));
   planner.onProgress(progress);
   if (s.motion == Scenario::Motion::kPlanStep) {
     const auto& st = s.plan_step;
@@ -96,6 +98,7 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
                          {"links", {sc.a, sc.b}},
                          {"min_distance_m", m.plan.self_collision_min_distance},
                          {"clear", sc.distance >= m.plan.self_collision_min_distance}};
+  j["left_out"] = m.plan.left_out;  // constraints solved without (`walkex plan --leave-out`): not a plan to run
   j["duration_s"] = m.plan.duration;
   j["intervals"] = m.plan.intervals;
   j["start_time_s"] = m.reference.startTime();
@@ -116,6 +119,9 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model, const
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("--plan: " + json_path.string() + ": not a plan.json written by `walkex plan` (" + e.what() + ")");
   }
+  if (const auto left = saved.summary.find("left_out"); left != saved.summary.end() && left->is_array() && !left->empty())
+    throw std::invalid_argument("--plan: " + json_path.string() + ": solved with " + left->dump() +
+                                " left out (`walkex plan --leave-out`, a diagnosis): it breaks them; plan without --leave-out to run it");
   try {
     saved.reference = plan::readPlanCsv(csv_path.string(), model);
   } catch (const std::runtime_error& e) {
@@ -160,7 +166,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   const StandingStart start = settleStanding(model, terrain);
   const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr,
                                          cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{},
-                                         cmd.planner_config);
+                                         cmd.planner_config, cmd.leave_out);
   nlohmann::json j = planSummary(m);
   if (warm) {
     // multipliers: the file's multipliers started the solve too (the same nodes and rows).

@@ -67,14 +67,19 @@ void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
-WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait)
-    : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius), gait_(gait) {}
+WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait,
+                           bool side_slip)
+    : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius), gait_(gait), side_slip_(side_slip) {}
 
 void WheelRolling::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
   for (int l = 0; l < 4; ++l) {
     const double b = gait_.inSwing(l, s.t) ? nlp::kInfinity : 0.0;  // a lifted wheel need not roll
     lo.segment<2>(2 * l).setConstant(-b);
     hi.segment<2>(2 * l).setConstant(b);
+    if (!side_slip_) {
+      lo[2 * l] = -nlp::kInfinity;
+      hi[2 * l] = nlp::kInfinity;
+    }
   }
 }
 

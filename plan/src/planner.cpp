@@ -1,7 +1,9 @@
 #include "walkex/plan/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <utility>
@@ -150,18 +152,19 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       offset[l] = p.z() - cfg.wheel_radius - map.height(p.x(), p.y());
     }
   }
-  b->problem.addConstraints(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait, clearance,
-                                                           cfg.swing_clearance_inset));
-  b->problem.addConstraints(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait));
-  b->problem.addConstraints(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait,
-                                                             grid.dt() / cfg.points_per_interval + 1e-9));
-  if (cfg.min_base_height > 0.0) b->problem.addConstraints(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
-  b->problem.addConstraints(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
-  b->problem.addConstraints(std::make_unique<JointLimitsAlong>(
-      grid, kin, cfg.joint_limit_margin, x0, cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
+  const auto leftOut = [&](const char* name) { return std::find(cfg.leave_out.begin(), cfg.leave_out.end(), name) != cfg.leave_out.end(); };
+  const auto add = [&](std::unique_ptr<nlp::ConstraintSet> c) {
+    if (!leftOut(c->name().c_str())) b->problem.addConstraints(std::move(c));
+  };
+  add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait, clearance, cfg.swing_clearance_inset));
+  add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait, !leftOut("side_slip")));
+  add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait, grid.dt() / cfg.points_per_interval + 1e-9));
+  if (cfg.min_base_height > 0.0) add(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
+  add(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
+  add(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0, cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
   if (cfg.self_collision_constraint)
-    b->problem.addConstraints(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,
-                                                              cfg.self_collision_softness));
+    add(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,
+                                        cfg.self_collision_softness));
 
   const Eigen::VectorXd nominal = kin.planCoordinates(goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
   std::vector<int> posture, arm, wheels;
@@ -206,7 +209,14 @@ int intervalsFor(const PlannerConfig& cfg, double duration) {
 
 Planner::Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config)
     : model_(model), map_(map), cfg_(std::move(config)),
-      shapes_(CollisionPairs::heap(model, model.source())), covers_(CollisionCovers::of(model, shapes_, cfg_.self_collision_cell)) {}
+      shapes_(CollisionPairs::heap(model, model.source())), covers_(CollisionCovers::of(model, shapes_, cfg_.self_collision_cell)) {
+  for (const std::string& name : cfg_.leave_out)
+    if (std::none_of(std::begin(kLeaveOut), std::end(kLeaveOut), [&](const char* k) { return name == k; })) {
+      std::string known;
+      for (const char* k : kLeaveOut) known += std::string(known.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("planner: leave_out '" + name + "': not a constraint of the problem (expected one of " + known + ")");
+    }
+}
 
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
   Built* b = &built;
@@ -234,6 +244,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
                                 ? b->warm_duals
                                 : nullptr;
   plan.warm_multipliers = duals != nullptr;
+  plan.left_out = cfg_.leave_out;
   plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()), progress_, duals);
   plan.report.solve_time_s += plan.first_guess.seconds;  // the whole solve
   plan.duration = duration;

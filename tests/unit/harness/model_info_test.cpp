@@ -517,6 +517,31 @@ TEST(PlanCli, ANonPlanScenarioIsRefused) {
   EXPECT_FALSE(std::filesystem::exists("/tmp/walkex_never"));
 }
 
+TEST(PlanCli, APlanWithAConstraintLeftOutSaysSoAndIsNotRun) {
+  // `walkex plan --leave-out side_slip` (a diagnosis, docs/plan.md "What the iterations are"):
+  // plan.json names what was left out, the CLI says so, and `walkex run --plan` refuses the plan.
+  const auto dir = std::filesystem::temp_directory_path() / ("walkex_leave_out_" + std::to_string(getpid()));
+  const std::string scenario = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";
+  const CliRun r = runCli("plan " + scenario + " --out " + dir.string() + " --leave-out side_slip");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("solved with [\"side_slip\"] left out: a diagnosis"));
+  std::ifstream in(dir / "plan.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("left_out"), nlohmann::json::array({"side_slip"}));
+  const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  try {
+    loadSavedPlan(dir.string(), m, m.nominalConfiguration());
+    ADD_FAILURE() << "a plan solved without its side-slip rows was taken for a run";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("solved with [\"side_slip\"] left out"));
+  }
+  const CliRun bad = runCli("plan " + scenario + " --out " + (dir / "bad").string() + " --leave-out wheel_slip");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.out, HasSubstr("--leave-out: wheel_slip not in {wheel_contact,"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CanCli, LoadAndReplay) {
   const CliRun load = runCli("can-load --rate 100 --bitrate 1000000");
   ASSERT_EQ(load.exit_code, 0) << load.out;

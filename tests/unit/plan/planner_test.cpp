@@ -39,6 +39,33 @@ double closestApproach(const Plan& plan) {
   return closestApproach(fx().model, pairs, plan.reference.points()).distance;
 }
 
+/// Over a plan's control samples, the largest hub velocity along its horizontal axle (side slip)
+/// and the largest stance wheel's rolling error |v·f − r ω| (its speed along the rolling
+/// direction against its spin), from the model's own kinematics, independent of the NLP's.
+struct Rolling {
+  double side_slip = 0.0, spin_error = 0.0;
+};
+Rolling rollingOf(const Plan& plan) {
+  const model::Model& m = fx().model;
+  model::Data data(m);
+  Rolling r;
+  for (const auto& p : plan.reference.points()) {
+    model::forwardKinematics(m, data, p.q, p.u);
+    for (int l = 0; l < 4; ++l) {
+      const int f = m.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+      const Eigen::Vector3d v = model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
+      const model::Joint& w = m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));
+      Eigen::Vector3d a = data.R_world[w.body] * m.body(w.body).axis;
+      a.z() = 0.0;
+      a.normalize();
+      r.side_slip = std::max(r.side_slip, std::abs(a.dot(v)));
+      const Eigen::Vector3d roll = a.cross(Eigen::Vector3d::UnitZ());
+      r.spin_error = std::max(r.spin_error, std::abs(roll.dot(v) - fx().config.wheel_radius * p.u[w.u_index]));
+    }
+  }
+  return r;
+}
+
 /// The asset's config with every optional row and cost in the problem (off there).
 PlannerConfig everyRow() {
   PlannerConfig c = fx().config;
@@ -104,23 +131,12 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   RecordProperty("iterations", std::to_string(plan.report.iterations));
 
   const model::Model& m = fx().model;
-  model::Data data(m);
   const auto& pts = plan.reference.points();
-  double lateral_max = 0.0;
-  for (const auto& p : pts) {
-    model::forwardKinematics(m, data, p.q, p.u);
-    for (int l = 0; l < 4; ++l) {
-      // The hub's velocity along its horizontal axle: the wheel does not slide sideways.
-      const int f = m.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
-      const Eigen::Vector3d v = model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
-      const model::Joint& w = m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));
-      Eigen::Vector3d a = data.R_world[w.body] * m.body(w.body).axis;
-      a.z() = 0.0;
-      lateral_max = std::max(lateral_max, std::abs(a.normalized().dot(v)));
-    }
-  }
-  RecordProperty("lateral_max_mps", std::to_string(lateral_max));
-  EXPECT_LT(lateral_max, 1e-3);
+  // The wheel does not slide sideways, and it spins as fast as it rolls.
+  const Rolling rolling = rollingOf(plan);
+  RecordProperty("lateral_max_mps", std::to_string(rolling.side_slip));
+  EXPECT_LT(rolling.side_slip, 1e-3);
+  EXPECT_LT(rolling.spin_error, 1e-3);
   const Eigen::VectorXd& qN = pts.back().q;
   EXPECT_LT(std::hypot(qN[0] - goal.x, qN[1] - goal.y), 0.02);
   // Crab steering: mid-maneuver all four steering angles of one sign, each beyond 10°.
@@ -174,6 +190,29 @@ double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q, const st
     margin = std::min(margin, d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x()));
   }
   return margin;
+}
+
+TEST(Planner, LeavingTheSideSlipRowsOutLetsTheWheelsSlideAndAnUnknownConstraintIsRefused) {
+  // PlannerConfig::leave_out, the diagnosis of docs/plan.md "What the iterations are": without
+  // the rows along the axle the crab slides its wheels sideways, while they still spin as they
+  // roll (the spin rows stay).
+  PlannerConfig c = fx().config;
+  c.leave_out = {"side_slip"};
+  const Eigen::VectorXd q0 = fx().start();
+  const Plan plan = Planner(fx().model, fx().terrain.map, c).drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
+  ASSERT_TRUE(plan.report.success) << plan.report.status;
+  EXPECT_EQ(plan.left_out, std::vector<std::string>{"side_slip"});
+  const Rolling rolling = rollingOf(plan);
+  RecordProperty("side_slip_mps", std::to_string(rolling.side_slip));
+  EXPECT_GT(rolling.side_slip, 0.05);  // the shipped plan: below 1e-3 (CrabDrive… above)
+  EXPECT_LT(rolling.spin_error, 1e-3);
+  c.leave_out = {"side_slip", "wheel_slip"};
+  try {
+    Planner(fx().model, fx().terrain.map, c);
+    ADD_FAILURE() << "an unknown name was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("leave_out 'wheel_slip': not a constraint of the problem (expected one of wheel_contact, "));
+  }
 }
 
 TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {

@@ -4,6 +4,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -25,10 +26,12 @@ struct PlannedManeuver {
 /// Plans the scenario's maneuver from q0 on the terrain's map (what the planner knows).
 /// `warm`: a previous plan's node values to start from (Planner::drive / step). `progress`: where
 /// the solve says how far it is (progressPrinter), or nothing. `planner_config`: a planner.yaml
-/// to plan with (empty: the assets').
+/// to plan with (empty: the assets'). `leave_out`: constraints to solve without
+/// (PlannerConfig::leave_out; a diagnosis, its plan not one to run).
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& scenario,
                              const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm = nullptr,
-                             const plan::nlp::ProgressFn& progress = {}, const std::string& planner_config = {});
+                             const plan::nlp::ProgressFn& progress = {}, const std::string& planner_config = {},
+                             const std::vector<std::string>& leave_out = {});
 /// A line to `out` at the first iteration and then at most every `every_s` of the solve:
 /// "<prefix>iteration 250, cost 2.234, constraint violation 1.7e-03, 8 s".
 plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, double every_s = 5.0);
@@ -36,7 +39,8 @@ plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, dou
 nlohmann::json planSummary(const PlannedManeuver& m);
 
 /// A `walkex plan` output folder read back for `walkex run --plan`: plan.csv's reference and
-/// plan.json's figures.
+/// plan.json's figures. A plan solved with constraints left out (plan.json's left_out) is
+/// refused: it breaks them.
 struct SavedPlan {
   interface::Reference reference;
   nlohmann::json summary;  ///< plan.json, with `from`: the folder
@@ -55,6 +59,7 @@ struct PlanCommand {
   std::string out_dir = "walkex_plan";
   std::string warm_dir;  ///< a previous `walkex plan` folder whose plan_nodes.json the solve starts from
   std::string planner_config;  ///< a planner.yaml to plan with instead of the assets' (empty: theirs)
+  std::vector<std::string> leave_out;  ///< constraints to solve without (plan::kLeaveOut): a diagnosis
   bool progress = false;  ///< the solve's progress on stderr
 };
 /// Plans, writes DIR/plan.json, DIR/plan.csv and DIR/plan_nodes.json; returns plan.json's

@@ -55,8 +55,10 @@ class WheelContact : public SampleConstraint {
 class WheelRolling : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kAffineInRates; }
-  /// Only in stance (gait).
-  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait = {});
+  /// Only in stance (gait). `side_slip` false: the rows along the axle are free (unbounded), a
+  /// diagnosis of what they cost a solve (PlannerConfig::leave_out "side_slip").
+  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait = {},
+               bool side_slip = true);
 
  protected:
   int rowsPerSample() const override { return 8; }
@@ -69,6 +71,7 @@ class WheelRolling : public SampleConstraint {
   const LegFrames& legs_;
   double radius_;
   Gait gait_;
+  bool side_slip_;
 };
 
 /// Static stability: the CoM's ground projection at least `margin` inside every edge of the

@@ -78,6 +78,10 @@ struct PlannerConfig {
     }
   };
   AlgorithmChoices drive_ipopt, step_ipopt;
+  /// Constraints left out of the problem, by name (kLeaveOut): a diagnosis of which rows cost a
+  /// solve its iterations (docs/plan.md "What the iterations are"), never set by planner.yaml
+  /// (`walkex plan --leave-out`). A plan solved without them breaks them: not one to run.
+  std::vector<std::string> leave_out;
   nlp::IpoptOptions ipoptFor(bool stepping) const {
     nlp::IpoptOptions o = ipopt;
     (stepping ? step_ipopt : drive_ipopt).applyTo(o);
@@ -85,6 +89,10 @@ struct PlannerConfig {
   }
 };
 
+/// What PlannerConfig::leave_out can name: a constraint set, or "side_slip", the rolling rows
+/// along the axle (the spin rows stay).
+inline constexpr const char* kLeaveOut[] = {"wheel_contact", "wheel_rolling",  "side_slip",    "support_polygon",
+                                            "base_clearance", "shovel_speed", "joint_limits", "self_collision"};
 /// Parses planner.yaml text; `source` names it in errors (file, line, field).
 PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source);
 PlannerConfig loadPlannerConfig(const std::string& path);
@@ -128,6 +136,7 @@ struct Plan {
     int qp_steps = 0, qp_iterations = 0;
     double seconds = 0.0;
   } first_guess;
+  std::vector<std::string> left_out;  ///< PlannerConfig::leave_out: what it was solved without
   ClosestApproach self_collision;  ///< of the reference, by FCL on the URDF's shapes
   double self_collision_min_distance = 0.0;  ///< what it is held to (planner.yaml)
 };
