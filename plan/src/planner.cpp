@@ -152,9 +152,11 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       offset[l] = p.z() - cfg.wheel_radius - map.height(p.x(), p.y());
     }
   }
-  const auto leftOut = [&](const char* name) { return std::find(cfg.leave_out.begin(), cfg.leave_out.end(), name) != cfg.leave_out.end(); };
+  const auto leftOut = [&](const std::string& name) {
+    return std::find(cfg.leave_out.begin(), cfg.leave_out.end(), name) != cfg.leave_out.end();
+  };
   const auto add = [&](std::unique_ptr<nlp::ConstraintSet> c) {
-    if (!leftOut(c->name().c_str())) b->problem.addConstraints(std::move(c));
+    if (!leftOut(c->name())) b->problem.addConstraints(std::move(c));
   };
   add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait, clearance, cfg.swing_clearance_inset));
   add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait, !leftOut("side_slip")));

@@ -39,9 +39,9 @@ double closestApproach(const Plan& plan) {
   return closestApproach(fx().model, pairs, plan.reference.points()).distance;
 }
 
-/// Over a plan's control samples, the largest hub velocity along its horizontal axle (side slip)
-/// and the largest stance wheel's rolling error |v·f − r ω| (its speed along the rolling
-/// direction against its spin), from the model's own kinematics, independent of the NLP's.
+/// Over a drive's control samples (every wheel in stance), the largest hub velocity along its
+/// horizontal axle (side slip) and the largest rolling error |v·f − r ω| (the hub's speed along
+/// its rolling direction against the spin), from the model's own kinematics, not the NLP's.
 struct Rolling {
   double side_slip = 0.0, spin_error = 0.0;
 };
