@@ -1,6 +1,6 @@
 // The planner's solve on one core from a standing start on flat ground: the crab drive (3 m
 // forward, 2 m left) and the 30° step turn (LH, LF, RH, RF). Reports as counters Ipopt's
-// iterations (and of them the Newton finish's, with the exact Hessian), the time per iteration,
+// iterations (and of them those with the exact Hessian), the time per iteration,
 // and the share of it in our own evaluations (costs, constraints and their derivatives; the rest
 // is Ipopt and its linear solver) and, with our normal-equations KKT solver, the share in that
 // solver.
@@ -20,24 +20,29 @@ namespace {
 using namespace walkex;
 namespace nlp = walkex::plan::nlp;
 
-/// Which linear solver the benchmarks' Arg picks: planner.yaml's (the drive MUMPS, stepping ours),
-/// MUMPS for both maneuvers, or our KKT solver for both (the drive then with Sherman–Morrison:
-/// normal_equations.hpp).
-enum Solver { kShipped = 0, kMumps = 1, kOurs = 2 };
+/// Which configuration the benchmarks' Arg picks: planner.yaml's (the exact Hessian from the
+/// start, MUMPS), or the path it shipped before (docs/plan.md "Nodes and midpoints, and the exact
+/// Hessian from the start"): the limited-memory method, then the Newton finish — the drive's
+/// L-BFGS term inside one KKT matrix, stepping's KKT systems ours, its own inertia correction.
+enum Path { kShipped = 0, kNewtonFinish = 1 };
 
-plan::PlannerConfig config(int solver) {
+plan::PlannerConfig config(int path) {
   plan::PlannerConfig c = plan::loadPlannerConfig(plan::defaultPlannerPath());
-  if (solver == kMumps) c.drive_ipopt.linear_solver = c.step_ipopt.linear_solver = "mumps";
-  if (solver == kOurs) {
-    c.drive_ipopt.linear_solver = c.step_ipopt.linear_solver = "normal-equations";
-    c.drive_ipopt.limited_memory_aug_solver = c.step_ipopt.limited_memory_aug_solver = "sherman-morrison";
+  if (path == kNewtonFinish) {
+    c.ipopt.hessian = "limited-memory";
+    c.drive_ipopt.limited_memory_aug_solver = "extended";
+    c.drive_ipopt.newton_after = 100;
+    c.step_ipopt.linear_solver = "normal-equations";
+    c.step_ipopt.newton_after = 120;
+    c.step_ipopt.hessian_perturbation_first = 1e-2;
+    c.step_ipopt.hessian_perturbation_increase = 3.0;
   }
   return c;
 }
 
 /// The machine standing on flat ground, and a planner for it.
 struct Setup {
-  explicit Setup(int solver = kShipped) : planner(m, terrain.map, config(solver)) {}
+  explicit Setup(int path = kShipped) : planner(m, terrain.map, config(path)) {}
   model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
   plan::Planner planner;
@@ -71,14 +76,13 @@ void timePlans(benchmark::State& state, Solve solve) {
   state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
 }
 
-// Arg: a Solver. The drive as shipped is MUMPS', stepping ours: the drives are timed with Arg 0
-// and 2, stepping with 0 and 1.
+// Arg: a Path.
 void BM_PlanDriveCrab(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
   const plan::DriveGoal goal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0};
   timePlans(state, [&] { return s.planner.drive(s.q0, goal); });
 }
-BENCHMARK(BM_PlanDriveCrab)->Arg(kShipped)->Arg(kOurs)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlanDriveCrab)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PlanStepTurn30(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
@@ -86,7 +90,7 @@ void BM_PlanStepTurn30(benchmark::State& state) {
   goal.turn = 30.0 * M_PI / 180.0;
   timePlans(state, [&] { return s.planner.step(s.q0, goal); });
 }
-BENCHMARK(BM_PlanStepTurn30)->Arg(kShipped)->Arg(kMumps)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurn30)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// A family of solves timed together, one round per benchmark iteration: the time is the
 /// family's total; counters give the iterations' median, least and most, the median solve time,
@@ -153,14 +157,14 @@ void BM_PlanDriveFamily(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
   timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g); });
 }
-BENCHMARK(BM_PlanDriveFamily)->Arg(kShipped)->Arg(kOurs)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanDriveFamily)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// The stepping counterpart of BM_PlanDriveFamily: five step turns around the benchmark's.
 void BM_PlanStepTurnFamily(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
   timeFamily(state, stepTurns({20.0, 25.0, 30.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g); });
 }
-BENCHMARK(BM_PlanStepTurnFamily)->Arg(kShipped)->Arg(kMumps)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurnFamily)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// Replanning: the drive family, each warm-started from the plan of the benchmark's goal (solved
 /// once, untimed; resampled onto each goal's duration and bent onto its goal). What a machine

@@ -1,7 +1,12 @@
 # The whole-body planner (docs/plan.md): transcription, limits, cost weights, Ipopt.
 transcription:
-  intervals_per_s: 1.0        # cubic Hermite intervals per second of plan
-  points_per_interval: 3      # constraints at each node and at 1/3, 2/3 of each interval
+  # Cubic Hermite intervals per second, with constraints at each node and midpoint. With two
+  # interior points per interval (1 interval/s) a stance wheel's axle rows over-determined each
+  # interval's spline: the crab's exact-Hessian solve took 132 iterations, now 13 (docs/plan.md
+  # "Constraint points: nodes and midpoints"). 1.0/s lets the wheels slip 1.4 mm/s between the
+  # points (the issue allows 1), 1.25/s took 55 iterations.
+  intervals_per_s: 1.5
+  points_per_interval: 2
   drive_speed_mps: 0.5        # a drive's duration: 1.5 × distance / this (room to speed up and slow down)
   min_duration_s: 4.0
   # Joint-limit rows at the nodes, where they repeat the variable bounds (degenerate when a joint
@@ -50,30 +55,23 @@ ipopt:
   acceptable_constr_viol_tol: 1.0e-6
   acceptable_obj_change_tol: 1.0e-4
   acceptable_iter: 10
-  hessian: limited-memory     # or cost (the costs' exact Hessian alone) or exact (the Lagrangian's): docs/plan.md
+  hessian: exact              # the Lagrangian's, from the first iteration; or limited-memory, or cost (the costs' alone): docs/plan.md
   mu_strategy: adaptive
-  # The Newton finish (newton_after, per maneuver below; docs/plan.md "A Newton finish"): after
-  # that many limited-memory iterations the solve goes on from its primal-dual point with the
-  # Lagrangian's exact Hessian, as does a replan from a plan's multipliers (plan_nodes.json). In
-  # that Hessian a constraint sample whose multipliers are all below the floor adds no curvature
-  # (inactive rows: self-collision, shovel speed, most of the support polygon's); a primal-dual
-  # start begins at barrier parameter warm_start_mu, pushed warm_start_push inside the bounds.
+  # With hessian limited-memory, the Newton finish (newton_after, per maneuver below; docs/plan.md
+  # "A Newton finish"): after that many limited-memory iterations the solve goes on from its
+  # primal-dual point with the Lagrangian's exact Hessian. In the exact Hessian a constraint
+  # sample whose multipliers are all below the floor adds no curvature (inactive rows:
+  # self-collision, shovel speed, most of the support polygon's; at 0.1 the drive took 14
+  # iterations in 0.39 s against 0.46 s, the step turn 1753); a primal-dual start begins at barrier parameter warm_start_mu, pushed warm_start_push inside the bounds.
   hessian_multiplier_floor: 1.0e-3
   warm_start_mu: 1.0e-6
   warm_start_push: 1.0e-8
   linear_solver: mumps         # or normal-equations, ours (docs/plan.md "A KKT solver of our own"); per maneuver below too
-  # Per maneuver, over the above (docs/plan.md). The drive puts the L-BFGS term inside one KKT
-  # matrix (one factorization, no extra solves: ~half the time per iteration of Ipopt's
-  # Sherman–Morrison correction). Stepping solves its KKT systems with ours (half the time per
-  # iteration: one Cholesky of the normal equations, cheap solves for Sherman–Morrison's extra
-  # right-hand sides); its plans track as MUMPS' do since the controller stopped hinging on which
-  # optimum a solve reaches (docs/wbc.md). mu_oracle and alpha_for_y can be set here too (loqo
-  # with full cut the drive family's median to 164 iterations but broke the warm start).
-  # newton_after: the drive's and the step turn's families measured fastest at these.
-  # newton_regularization, the Newton phase's inertia correction: where the last iteration needed
-  # no δ_x on the Hessian's diagonal, try `first`, then each trial `increase` times the last
-  # (Ipopt's own: 1e-4, then ×100, then ×8). A cold step turn's Newton phase needs δ_x ≈ 0.01–1 at
-  # most iterations, which Ipopt's steps overshoot by up to 100× (docs/plan.md "The Newton
-  # phase's regularization"); the drive's is short and near its optimum, and Ipopt's suits it.
-  drive: {limited_memory_aug_solver: extended, newton_after: 100}
-  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}
+  # Per maneuver, over the above (docs/plan.md): linear_solver, limited_memory_aug_solver,
+  # mu_oracle, alpha_for_y, newton_after, newton_regularization ({first, increase}: the exact
+  # Hessian's inertia correction, δ_x tried first and the factor between trials; Ipopt's own is
+  # 1e-4, then ×100, then ×8). Both maneuvers now solve with the exact Hessian from the start and
+  # MUMPS (our normal-equations solver needs a limited-memory Hessian's diagonal block), with
+  # Ipopt's inertia correction: the step turn took 28 iterations with it, 39 with {1e-2, 3}.
+  drive: {}
+  step: {}

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       "plan",
       "Plan a scenario's maneuver (reference type plan_drive or plan_step) with the whole-body planner "
       "on the terrain's map, from where the machine stands. Writes plan.json (status, solve_time_s, "
-      "iterations, newton_iterations and phases (the Newton finish with the exact Hessian), "
+      "iterations, newton_iterations (of them, with the exact Hessian: all, as planner.yaml ships) and phases (each Ipopt run), "
       "regularized_iterations (those whose step Ipopt's inertia correction regularized), "
       "max_constraint_violation, final_cost, costs, self_collision: the arm's closest "
       "approach to the body and front legs over the plan, by FCL), plan.csv (the reference at the "
@@ -287,11 +287,14 @@ int main(int argc, char** argv) {
                     " % in the linear solver"
               : "";
       const int newton = j["newton_iterations"].get<int>();
-      const std::string of_them = newton > 0 ? ", " + std::to_string(newton) + " with the exact Hessian" : "";
+      const int iterations = j["iterations"].get<int>();
+      const std::string of_them = newton == iterations && newton > 0 ? " with the exact Hessian"
+                                  : newton > 0                       ? ", " + std::to_string(newton) + " with the exact Hessian"
+                                                                     : "";
       std::printf("%s: %s in %.3f s, %d iterations%s (%.2f ms each; %.0f %% in the problem's evaluations%s), max constraint violation %.2e, final cost %.4g\n"
                   "  arm closest to the body and front legs: %.3f m (%s – %s at %.2f s; at least %.2f m)\n  → %s/\n",
                   plan_cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), solve_s,
-                  j["iterations"].get<int>(), of_them.c_str(), j["time_per_iteration_ms"].get<double>(),
+                  iterations, of_them.c_str(), j["time_per_iteration_ms"].get<double>(),
                   solve_s > 0.0 ? 100.0 * j["evaluation_time_s"].get<double>() / solve_s : 0.0, in_solver.c_str(),
                   j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(), sc["closest_m"].get<double>(),
                   sc["links"][0].get<std::string>().c_str(), sc["links"][1].get<std::string>().c_str(), sc["at_s"].get<double>(),

@@ -80,7 +80,7 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
     j["linear_solver_calls"] = {{"factorizations", r.kkt.factorizations}, {"factorization_s", r.kkt.factorization_s},
                                 {"singular", r.kkt.singular},             {"wrong_inertia", r.kkt.wrong_inertia},
                                 {"solves", r.kkt.solves},                 {"solve_s", r.kkt.solve_s}};
-  j["newton_iterations"] = r.newton_iterations;  // of iterations, with the exact Hessian (the Newton finish)
+  j["newton_iterations"] = r.newton_iterations;  // of iterations, with the exact Hessian (all, or the Newton finish's)
   j["phases"] = r.phases;                        // each Ipopt run: Hessian/linear solver, iterations, status
   j["regularized_iterations"] = r.regularized_iterations;  // of iterations, with a regularized Hessian (Ipopt's inertia correction)
   j["max_constraint_violation"] = r.max_constraint_violation;

@@ -232,7 +232,10 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   }
   Ipopt::SmartPtr<StringJournal> journal;
   if (o.derivative_test) {
-    app->Options()->SetStringValue("derivative_test", exact ? "second-order" : "first-order");
+    // First derivatives only, whichever Hessian the options name: Ipopt's second-order checker
+    // takes minutes on these problems (166 s on the drive); nlp/hessian_check.hpp checks the
+    // Hessian against differences of the gradient instead.
+    app->Options()->SetStringValue("derivative_test", "first-order");
     app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tolerance);
     app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
     // At the point given, not at Ipopt's random perturbation of it (radius 10 by default): there
@@ -319,7 +322,11 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     throw std::invalid_argument("nlp: the multipliers to start from are of " + std::to_string(start->lower.size()) + " variables and " +
                                 std::to_string(start->constraints.size()) + " constraints; the problem has " +
                                 std::to_string(problem.variableCount()) + " and " + std::to_string(problem.constraintCount()));
-  if (o.newton_after <= 0 || o.derivative_test || o.quadratic_problem) return solveOnce(problem, o, progress, start, 0);
+  if (o.newton_after <= 0 || o.derivative_test || o.quadratic_problem) {
+    SolveReport r = solveOnce(problem, o, progress, start, 0);
+    if (o.hessian == "exact" && !o.derivative_test) r.newton_iterations = r.iterations;  // every one Newton's
+    return r;
+  }
   if (o.hessian != "limited-memory")
     throw std::invalid_argument("nlp: newton_after finishes a limited-memory solve; hessian is '" + o.hessian + "'");
   if (!problem.lagrangianHessianAvailable())

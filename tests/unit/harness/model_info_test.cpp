@@ -222,12 +222,15 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   for (const char* key : {"solve_time_s", "evaluation_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_THAT(r.out, HasSubstr("% in the problem's evaluations"));
-  // The drive finishes with Newton's method (planner.yaml): the phases in plan.json, the count said.
-  ASSERT_GT(j.at("newton_iterations").get<int>(), 0) << j.at("phases");
-  EXPECT_THAT(j.at("phases").get<std::string>(), HasSubstr("; exact/mumps "));
-  EXPECT_THAT(r.out, HasSubstr(std::to_string(j["newton_iterations"].get<int>()) + " with the exact Hessian"));
-  // The crab's Newton phase starts from a limited-memory iterate whose Hessian needs Ipopt's
-  // inertia correction (docs/plan.md "The Newton phase's regularization").
+  // The drive solves with the exact Hessian from the start (planner.yaml): one phase, every
+  // iteration Newton's, said so.
+  ASSERT_GT(j.at("iterations").get<int>(), 0);
+  EXPECT_EQ(j.at("newton_iterations").get<int>(), j.at("iterations").get<int>()) << j.at("phases");
+  EXPECT_EQ(j.at("phases").get<std::string>(),
+            "exact/mumps " + std::to_string(j["iterations"].get<int>()) + " " + j["status"].get<std::string>());
+  EXPECT_THAT(r.out, HasSubstr(std::to_string(j["iterations"].get<int>()) + " iterations with the exact Hessian"));
+  // From the standing start the Lagrangian's Hessian is not convex (the rolling rows' curvature):
+  // Ipopt's inertia correction shifts it at some iterations (docs/plan.md).
   EXPECT_GT(j.at("regularized_iterations").get<int>(), 0);
   EXPECT_LE(j.at("regularized_iterations").get<int>(), j["iterations"].get<int>());
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);

@@ -31,12 +31,26 @@ std::string errorOf(const std::string& text) {
   return "";
 }
 
-/// Stepping's line of Ipopt choices in the asset, whole.
+/// The maneuvers' lines of Ipopt choices, whole. The asset's are empty ({}: both maneuvers solve
+/// with the shared section's choices); the tests write these into it, with every per-maneuver
+/// key, so that each can be read and broken.
+const std::string kDriveLine = "  drive: {limited_memory_aug_solver: extended, newton_after: 100}";
 const std::string kStepLine =
     "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}";
 
-std::string replaced(const std::string& from, const std::string& to) {
+/// The asset with kDriveLine and kStepLine for its maneuvers' lines.
+std::string base() {
   std::string t = asset();
+  for (const auto& [empty, line] : {std::pair{"  drive: {}", kDriveLine}, std::pair{"  step: {}", kStepLine}}) {
+    const auto at = t.find(empty);
+    EXPECT_NE(at, std::string::npos) << empty;
+    if (at != std::string::npos) t.replace(at, std::string(empty).size(), line);
+  }
+  return t;
+}
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string t = base();
   const auto at = t.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   return t.replace(at, from.size(), to);
@@ -45,7 +59,7 @@ std::string replaced(const std::string& from, const std::string& to) {
 /// The error of the asset with `from` replaced by `to`. It must name the line that held `from`
 /// ("p.yaml:N: ", checked here and cut off), so that a test matches the message alone.
 std::string errorOnItsLine(const std::string& from, const std::string& to) {
-  const std::string t = asset();
+  const std::string t = base();
   const auto at = t.find(from);
   if (at == std::string::npos) {
     ADD_FAILURE() << "not in the asset: " << from;
@@ -61,38 +75,47 @@ std::string errorOnItsLine(const std::string& from, const std::string& to) {
 
 TEST(PlannerConfig, TheAssetParses) {
   const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
-  EXPECT_EQ(c.points_per_interval, 3);
+  EXPECT_EQ(c.points_per_interval, 2);  // nodes and midpoints (docs/plan.md)
+  EXPECT_DOUBLE_EQ(c.intervals_per_s, 1.5);
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
-  EXPECT_EQ(c.ipopt.hessian, "limited-memory");
+  EXPECT_EQ(c.ipopt.hessian, "exact");
   const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
-  EXPECT_EQ(drive.limited_memory_aug_solver, "extended");
-  EXPECT_EQ(drive.mu_oracle, "quality-function");
-  EXPECT_EQ(step.limited_memory_aug_solver, "sherman-morrison");  // Ipopt's defaults
-  EXPECT_EQ(step.mu_oracle, "quality-function");
-  EXPECT_EQ(step.alpha_for_y, "primal");
-  EXPECT_EQ(drive.tolerance, step.tolerance);  // the rest is shared
+  for (const nlp::IpoptOptions* o : {&drive, &step}) {  // no choices of their own: the shared ones
+    EXPECT_EQ(o->hessian, "exact");
+    EXPECT_EQ(o->linear_solver, "mumps");
+    EXPECT_EQ(o->newton_after, 0);
+    EXPECT_EQ(o->limited_memory_aug_solver, "sherman-morrison");  // Ipopt's defaults
+    EXPECT_EQ(o->mu_oracle, "quality-function");
+    EXPECT_EQ(o->alpha_for_y, "primal");
+    EXPECT_EQ(o->hessian_perturbation_first, 0.0);  // Ipopt's inertia correction
+    EXPECT_EQ(o->hessian_perturbation_increase, 0.0);
+  }
+  EXPECT_EQ(drive.tolerance, step.tolerance);
   EXPECT_TRUE(c.self_collision_constraint);
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
   EXPECT_EQ(c.w_wheel_rolling_step, 0.0);  // the stepping costs are off (docs/plan.md)
   EXPECT_EQ(c.w_base_height_step, 0.0);
   EXPECT_FALSE(c.joint_limit_rows_at_nodes.drive);
   EXPECT_TRUE(c.joint_limit_rows_at_nodes.step);
-  EXPECT_EQ(drive.newton_after, 100);  // the Newton finish (docs/plan.md)
-  EXPECT_EQ(step.newton_after, 120);
   EXPECT_DOUBLE_EQ(drive.hessian_multiplier_floor, 1e-3);
   EXPECT_DOUBLE_EQ(step.warm_start_mu, 1e-6);
   EXPECT_DOUBLE_EQ(step.warm_start_push, 1e-8);
-  EXPECT_DOUBLE_EQ(step.hessian_perturbation_first, 1e-2);  // stepping's Newton regularization
-  EXPECT_DOUBLE_EQ(step.hessian_perturbation_increase, 3.0);
-  EXPECT_EQ(drive.hessian_perturbation_first, 0.0);  // the drive's: Ipopt's own
-  EXPECT_EQ(drive.hessian_perturbation_increase, 0.0);
+  // The per-maneuver lines the other tests write in are read as written.
+  const PlannerConfig w = parsePlannerConfig(base(), "p.yaml");
+  EXPECT_EQ(w.ipoptFor(false).limited_memory_aug_solver, "extended");
+  EXPECT_EQ(w.ipoptFor(false).newton_after, 100);
+  EXPECT_EQ(w.ipoptFor(true).newton_after, 120);
+  EXPECT_EQ(w.ipoptFor(true).linear_solver, "normal-equations");
+  EXPECT_DOUBLE_EQ(w.ipoptFor(true).hessian_perturbation_first, 1e-2);
+  EXPECT_DOUBLE_EQ(w.ipoptFor(true).hessian_perturbation_increase, 3.0);
+  EXPECT_EQ(w.ipoptFor(false).hessian_perturbation_first, 0.0);
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
   const PlannerConfig c = parsePlannerConfig(replaced("{drive: false, step: true}", "{step: false}"), "p.yaml");
   EXPECT_TRUE(c.joint_limit_rows_at_nodes.drive);
   EXPECT_FALSE(c.joint_limit_rows_at_nodes.step);
-  std::string bare = asset();
+  std::string bare = base();
   const auto at = bare.find("  joint_limit_rows_at_nodes:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
@@ -108,7 +131,7 @@ TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
   const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 3}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
   EXPECT_EQ(c.first_guess_qp_steps.drive, 3);
   EXPECT_EQ(c.first_guess_qp_steps.step, 0);
-  std::string bare = asset();
+  std::string bare = base();
   const auto at = bare.find("  first_guess_qp_steps:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
@@ -128,7 +151,7 @@ TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
   const PlannerConfig c = parsePlannerConfig(text, "p.yaml");
   EXPECT_DOUBLE_EQ(c.w_wheel_rolling_step, 0.3);
   EXPECT_DOUBLE_EQ(c.w_base_height_step, 2.5);
-  std::string bare = asset();
+  std::string bare = base();
   for (const char* key : {"  wheel_rolling_step:", "  base_height_step:"}) {
     const auto at = bare.find(key);
     bare.erase(at, bare.find('\n', at) + 1 - at);
@@ -161,7 +184,7 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
 }
 
 TEST(PlannerConfig, BadFilesNameLineAndField) {
-  EXPECT_THAT(errorOf(replaced("points_per_interval: 3", "points_per_interval: 2.5")),
+  EXPECT_THAT(errorOf(replaced("points_per_interval: 2", "points_per_interval: 2.5")),
               HasSubstr("transcription.points_per_interval: expected a whole number"));
   EXPECT_THAT(errorOnItsLine("stability_margin_m: 0.3", "stability_margin_m: wide"),
               HasSubstr("limits.stability_margin_m"));

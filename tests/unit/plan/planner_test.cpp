@@ -75,6 +75,17 @@ PlannerConfig everyRow() {
   return c;
 }
 
+/// The asset's config with the drive on the limited-memory path planner.yaml shipped before the
+/// exact Hessian from the start: L-BFGS inside one KKT matrix, then the Newton finish after 100
+/// iterations (docs/plan.md "A Newton finish"). The tests of that path's options start from it.
+PlannerConfig limitedMemoryDrive() {
+  PlannerConfig c = fx().config;
+  c.ipopt.hessian = "limited-memory";
+  c.drive_ipopt.limited_memory_aug_solver = "extended";
+  c.drive_ipopt.newton_after = 100;
+  return c;
+}
+
 /// One short round of four steps turning 20°: every swing and stance-triangle constraint, solved
 /// in seconds.
 StepGoal shortStepTurn() {
@@ -311,15 +322,12 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
   ASSERT_EQ(near.x.cols(), warm.x.cols());
   EXPECT_TRUE(warm.warm_started);
-  EXPECT_TRUE(warm.warm_multipliers);  // the same rows: a primal-dual start into the Newton phase
+  EXPECT_TRUE(warm.warm_multipliers);  // the same rows: a primal-dual start
   EXPECT_EQ(warm.report.phases.rfind("exact/mumps ", 0), 0u) << warm.report.phases;
-  EXPECT_GT(warm.report.newton_iterations, 0);
-  EXPECT_LT(warm.report.iterations, cold.report.iterations / 3);  // 12 against 125 (BM_ReplanStepTurnFamilyWarm: docs/plan.md)
-  // The cold solve ran both phases; its report keeps our KKT solver's counts from the first.
-  ASSERT_GT(cold.report.newton_iterations, 0) << cold.report.phases;
-  EXPECT_EQ(cold.report.linear_solver, "normal-equations");
-  EXPECT_GT(cold.report.kkt.factorizations, cold.report.iterations - cold.report.newton_iterations - 1);
-  EXPECT_GT(cold.report.linear_solver_s, 0.0);
+  EXPECT_EQ(warm.report.newton_iterations, warm.report.iterations);
+  // 10 against 16 when this was written; 12 against 125 when cold solves began with the
+  // limited-memory method (BM_ReplanStepTurnFamilyWarm: docs/plan.md).
+  EXPECT_LT(warm.report.iterations, cold.report.iterations);
   RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
   RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
@@ -409,8 +417,7 @@ TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
   // ipopt.drive.limited_memory_aug_solver: the L-BFGS term inside one KKT matrix ("extended", the
   // drive's) or as a Sherman–Morrison correction (Ipopt's default): the same step computed two
   // ways, so the same optimum; the iterates differ by round-off, and so do the counts.
-  PlannerConfig ext = fx().config;
-  ASSERT_EQ(ext.ipoptFor(false).limited_memory_aug_solver, "extended");
+  PlannerConfig ext = limitedMemoryDrive();
   PlannerConfig sm = ext;
   sm.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
   const auto [a, b] = crabDriveTwice(ext, sm);
@@ -425,7 +432,7 @@ TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
   // The same Newton steps with another factorization of the same K (normal_equations.hpp): the
   // same optimum; the iterates differ by round-off. The limited-memory solves alone: the Newton
   // finish factors with MUMPS whichever solver came before it.
-  PlannerConfig mumps = fx().config;
+  PlannerConfig mumps = limitedMemoryDrive();
   mumps.drive_ipopt.newton_after = 0;
   PlannerConfig ours = mumps;
   ours.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
@@ -444,23 +451,32 @@ TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
   expectTheSameBasePath(a, b);
 }
 
-TEST(Planner, TheNewtonFinishReachesTheDriveTheLimitedMemorySolveReaches) {
-  // ipopt.drive.newton_after: the exact Hessian from the limited-memory iterate on. The same
-  // optimum (base paths within 2 cm), as good a cost, fewer iterations.
-  PlannerConfig limited = fx().config;
-  ASSERT_GT(limited.ipoptFor(false).newton_after, 0);
+TEST(Planner, TheNewtonFinishReachesTheDriveTheExactHessianReaches) {
+  // ipopt.drive.newton_after: the exact Hessian from the limited-memory iterate on. The optimum
+  // the exact Hessian reaches from the start (planner.yaml's): base paths within 2 cm, as good a
+  // cost; and in fewer iterations than the limited-memory method alone, which stops at an
+  // acceptable level short of it (1.3 % dearer, 10 cm away, when this was written).
+  PlannerConfig limited = limitedMemoryDrive();
   limited.drive_ipopt.newton_after = 0;
-  const auto [finished, alone] = crabDriveTwice(fx().config, limited);
-  ASSERT_TRUE(finished.report.success && alone.report.success) << finished.report.phases << ", " << alone.report.status;
+  const auto [finished, alone] = crabDriveTwice(limitedMemoryDrive(), limited);
+  const auto [exact, same] = crabDriveTwice(fx().config, fx().config);
+  ASSERT_TRUE(finished.report.success && alone.report.success && exact.report.success)
+      << finished.report.phases << ", " << alone.report.status << ", " << exact.report.status;
   RecordProperty("newton_finish_iterations", std::to_string(finished.report.iterations));
   RecordProperty("newton_iterations", std::to_string(finished.report.newton_iterations));
   RecordProperty("limited_memory_iterations", std::to_string(alone.report.iterations));
+  RecordProperty("exact_iterations", std::to_string(exact.report.iterations));
   EXPECT_GT(finished.report.newton_iterations, 0) << finished.report.phases;
+  EXPECT_LT(finished.report.newton_iterations, finished.report.iterations) << finished.report.phases;
   EXPECT_EQ(alone.report.newton_iterations, 0);
   EXPECT_LT(finished.report.iterations, alone.report.iterations);
-  EXPECT_LT(finished.report.final_cost, 1.005 * alone.report.final_cost);
+  EXPECT_LT(finished.report.final_cost, 1.005 * exact.report.final_cost);
+  EXPECT_LT(finished.report.final_cost, alone.report.final_cost);
   EXPECT_LT(finished.report.max_constraint_violation, 1e-5);
-  expectTheSameBasePath(finished, alone);
+  expectTheSameBasePath(finished, exact);
+  // One solve is one computation: the same configuration, the same plan.
+  EXPECT_EQ(exact.report.iterations, same.report.iterations);
+  EXPECT_EQ(exact.x, same.x);
 }
 
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
@@ -592,7 +608,9 @@ TEST(Planner, TheSteppingCostsCutTheStanceWheelsRollingAndHoldTheBodysHeight) {
   const Eigen::VectorXd q0 = fx().start();
   PlannerConfig off = fx().config, on = off;
   off.w_wheel_rolling_step = off.w_base_height_step = 0.0;
-  on.w_wheel_rolling_step = 3.0, on.w_base_height_step = 10.0;
+  // Height weight 30: at 10, the weight this test had before the constraints were at nodes and
+  // midpoints, the change went 0.117 → 0.085 m, at 30 → 0.047 m (planner.yaml: off, 0).
+  on.w_wheel_rolling_step = 3.0, on.w_base_height_step = 30.0;
   const Plan a = Planner(fx().model, fx().terrain.map, off).step(q0, shortStepTurn());
   const Plan b = Planner(fx().model, fx().terrain.map, on).step(q0, shortStepTurn());
   ASSERT_TRUE(a.report.success && b.report.success);

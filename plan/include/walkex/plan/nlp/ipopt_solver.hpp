@@ -26,8 +26,8 @@ struct IpoptOptions {
   int print_level = 0;
   /// "limited-memory" (L-BFGS); "cost" — the costs' exact Hessian with the constraints'
   /// curvature left out (a Gauss–Newton-like step; every cost must provide its Hessian); or
-  /// "exact" — the Lagrangian's (every cost and constraint set must provide theirs). With
-  /// derivative_test and "exact" Ipopt checks the second derivatives too.
+  /// "exact" — the Lagrangian's (every cost and constraint set must provide theirs).
+  /// derivative_test checks first derivatives whichever it is (the Hessian: nlp/hessian_check.hpp).
   std::string hessian = "limited-memory";
   int limited_memory_history = 6;  ///< L-BFGS pairs kept (Ipopt's default 6)
   /// How the L-BFGS term enters the step: "sherman-morrison" (Ipopt's default: the KKT matrix
@@ -90,8 +90,9 @@ struct SolveReport {
   KktStats kkt;
   double final_cost = 0.0, max_constraint_violation = 0.0;
   Duals duals;  ///< at the last iterate: what a later solve of the same problem can start from
-  /// With the Newton finish: the iterations with the exact Hessian (in `iterations` too), and
-  /// each phase's Hessian, linear solver, iterations and status, e.g. "limited-memory/mumps 60
+  /// The iterations with the exact Hessian (in `iterations` too: all of them with hessian exact,
+  /// the Newton phase's with the Newton finish), and each phase's Hessian, linear solver,
+  /// iterations and status, e.g. "limited-memory/mumps 60
   /// Maximum_Iterations_Exceeded; exact/mumps 33 Solve_Succeeded".
   int newton_iterations = 0;
   std::string phases;
