@@ -70,8 +70,13 @@ ipopt:
   # Per maneuver, over the above (docs/plan.md): linear_solver, limited_memory_aug_solver,
   # mu_oracle, alpha_for_y, newton_after, newton_regularization ({first, increase}: the exact
   # Hessian's inertia correction, δ_x tried first and the factor between trials; Ipopt's own is
-  # 1e-4, then ×100, then ×8). Both maneuvers now solve with the exact Hessian from the start and
+  # 1e-4, then ×100, then ×8), hessian_without (constraint sets whose curvature the exact Hessian
+  # leaves out, entries and all). Both maneuvers solve with the exact Hessian from the start and
   # MUMPS (our normal-equations solver needs a limited-memory Hessian's diagonal block), with
-  # Ipopt's inertia correction: the step turn took 28 iterations with it, 39 with {1e-2, 3}.
-  drive: {}
+  # Ipopt's inertia correction: the step turn took 28 iterations with it, 39 with {1e-2, 3}. The
+  # drive's support polygon is inactive (the CoM ~1.2 m inside), and its curvature made every
+  # interval's Hessian block dense (the CoM sees every joint): without it BM_PlanDriveCrab 0.35 s
+  # instead of 0.54, the nine drives' median 0.35 s (0.49). Stepping's is active: there it cost
+  # iterations (family median 43 against 27). Self-collision's too, in drives: a worst case of 111.
+  drive: {hessian_without: [support_polygon]}
   step: {}

@@ -81,7 +81,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
                   "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
                   "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor",
-                  "newton_regularization", "warm_start_mu", "warm_start_push", "drive", "step"});
+                  "newton_regularization", "hessian_without", "warm_start_mu", "warm_start_push", "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -90,15 +90,17 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       yaml::readNumberIn(ip["acceptable_constr_viol_tol"], src, "ipopt.acceptable_constr_viol_tol", 1e-14, 1.0);
   c.ipopt.acceptable_iterations = static_cast<int>(yaml::readNumberIn(ip["acceptable_iter"], src, "ipopt.acceptable_iter", 0, 1e6));
   // A word from a fixed list, at key in map m (element names it in errors).
-  const auto wordIn = [&](const YAML::Node& m, const std::string& element, const char* key, const std::vector<const char*>& allowed) {
-    const YAML::Node n = m[key];
-    const std::string el = element + "." + key;
+  // A word from a fixed list: node n (its parent m gives the line where n is missing).
+  const auto wordAt = [&](const YAML::Node& n, const YAML::Node& m, const std::string& el, const auto& allowed) {
     if (!n || !n.IsScalar()) model::throwModelError(src, yaml::lineOf(n ? n : m), el, "expected a word");
     for (const char* a : allowed)
       if (n.Scalar() == a) return n.Scalar();
     std::string list;
     for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
     model::throwModelError(src, yaml::lineOf(n), el, "expected one of " + list + ", got '" + n.Scalar() + "'");
+  };
+  const auto wordIn = [&](const YAML::Node& m, const std::string& element, const char* key, const std::vector<const char*>& allowed) {
+    return wordAt(m[key], m, element + "." + key, allowed);
   };
   const auto word = [&](const char* key, const std::vector<const char*>& allowed) { return wordIn(ip, "ipopt", key, allowed); };
   const std::vector<const char*> kAug{"sherman-morrison", "extended"}, kOracle{"quality-function", "loqo", "probing"},
@@ -127,6 +129,13 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       if (r["first"]) a.hessian_perturbation_first = yaml::readNumberIn(r["first"], src, rl + ".first", 1e-20, 1e6);
       if (r["increase"]) a.hessian_perturbation_increase = yaml::readNumberIn(r["increase"], src, rl + ".increase", 1.01, 1e3);
     }
+    if (const YAML::Node h = m["hessian_without"]) {
+      const std::string hl = el + ".hessian_without";
+      if (!h.IsSequence()) model::throwModelError(src, yaml::lineOf(h), hl, "expected a list of constraint sets, e.g. [support_polygon]");
+      std::vector<std::string> names;
+      for (std::size_t i = 0; i < h.size(); ++i) names.push_back(wordAt(h[i], h, hl + "[" + std::to_string(i) + "]", kConstraintSets));
+      a.hessian_without = names;
+    }
     return a;
   };
   choices(ip, "ipopt").applyTo(c.ipopt);  // shared by both maneuvers
@@ -134,7 +143,9 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     if (!ip[maneuver]) continue;
     const std::string el = std::string("ipopt.") + maneuver;
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
-    yaml::onlyKeys(m, src, el, {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after", "newton_regularization"});
+    yaml::onlyKeys(m, src, el,
+                   {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after", "newton_regularization",
+                    "hessian_without"});
     (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;

@@ -156,6 +156,11 @@ void Problem::setHessianWithConstraints(bool with_constraints) {
   hess_constraints_ = with_constraints;
 }
 
+void Problem::setHessianWithout(const std::vector<std::string>& names) {
+  if (names != hess_without_) hess_built_ = false;
+  hess_without_ = names;
+}
+
 void Problem::buildHessian() {
   if (hess_built_) return;
   const size_t parts = costs_.size() + (hess_constraints_ ? constraints_.size() : 0);
@@ -167,7 +172,8 @@ void Problem::buildHessian() {
     if (cost) {
       costs_[k]->hessianStructure(sets_, per[k]);
     } else {
-      constraints_[k - costs_.size()]->hessianStructure(sets_, per[k]);
+      const ConstraintSet& c = *constraints_[k - costs_.size()];
+      if (std::find(hess_without_.begin(), hess_without_.end(), c.name()) == hess_without_.end()) c.hessianStructure(sets_, per[k]);
     }
     for (const auto& e : per[k]) {
       if (e.first < e.second || e.second < 0 || e.first >= n)

@@ -51,17 +51,23 @@ class Product : public ConstraintSet {
   Hessians hessians_;
 };
 
-/// g0 = Σ x_i² = 40.
+/// g0 = Σ x_i² = 40 (or within [lower, upper], under another name).
 class Sphere : public ConstraintSet {
  public:
-  explicit Sphere(Hessians h = Hessians::kNone) : ConstraintSet("sphere"), hessians_(h) {}
+  explicit Sphere(Hessians h = Hessians::kNone, std::string name = "sphere", double lower = 40.0, double upper = 40.0)
+      : ConstraintSet(std::move(name)), hessians_(h), lower_(lower), upper_(upper) {}
   bool hasHessian() const override { return hessians_ != Hessians::kNone; }
   void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
     for (int i = 0; i < 4; ++i) e.emplace_back(i, i);
   }
-  void hessianValues(const Variables&, const double* lambda, double* v) const override { std::fill(v, v + 4, 2.0 * lambda[0]); }
+  void hessianValues(const Variables&, const double* lambda, double* v) const override {
+    std::fill(v, v + 4, hessians_ == Hessians::kPoisoned ? std::nan("") : 2.0 * lambda[0]);
+  }
   int rows() const override { return 1; }
-  void bounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override { lo[0] = hi[0] = 40.0; }
+  void bounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override {
+    lo[0] = lower_;
+    hi[0] = upper_;
+  }
   void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override {
     for (int i = 0; i < 4; ++i) nz.push_back({0, 0, i});
   }
@@ -72,6 +78,7 @@ class Sphere : public ConstraintSet {
 
  private:
   Hessians hessians_;
+  double lower_, upper_;
 };
 
 /// f = x0 x3 (x0 + x1 + x2) + x2.
@@ -158,6 +165,38 @@ TEST(Nlp, TheNewtonFinishGoesOnFromTheLimitedMemoryIterateToTheSameOptimum) {
   ASSERT_TRUE(one.success) << one.status;
   EXPECT_EQ(one.newton_iterations, 0);
   EXPECT_EQ(one.phases.find(';'), std::string::npos) << one.phases;
+}
+
+TEST(Nlp, AConstraintSetsCurvatureLeftOutOfTheExactHessianLeavesItsEntriesOutAndAnInactiveOnesTheOptimum) {
+  // IpoptOptions::hessian_without / Problem::setHessianWithout: a set's curvature and its entries
+  // out of the Hessian Ipopt is given.
+  Problem p = hs71(0.0, Hessians::kExact);
+  p.setHessianWithConstraints(true);
+  // The cost's 6 entries and the sphere's 4 share x0x0: 9; the product's adds x2x1: 10.
+  EXPECT_EQ(p.hessianNonzeros(), 10);
+  p.setHessianWithout({"product"});
+  EXPECT_EQ(p.hessianNonzeros(), 9);
+  p.setHessianWithout({});
+  EXPECT_EQ(p.hessianNonzeros(), 10);
+  // With an inactive row added (Σ x² ≤ 100; 40 at the optimum) whose second derivatives are not
+  // numbers: left out, the same optimum, every iteration with the (otherwise) exact Hessian; in,
+  // they reach Ipopt and the solve fails. A name no set has is ignored: an optional set that is off.
+  const auto withOuter = [] {
+    Problem q = hs71(0.0, Hessians::kExact);
+    q.addConstraints(std::make_unique<Sphere>(Hessians::kPoisoned, "outer", -kInfinity, 100.0));
+    return q;
+  };
+  Problem q = withOuter();
+  IpoptOptions o;
+  o.hessian = "exact";
+  o.hessian_without = {"outer", "no_such_set"};
+  const SolveReport r = solve(q, o);
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.newton_iterations, r.iterations);
+  EXPECT_LT((q.variableSets()[0].values - kHs71Optimum).norm(), 1e-5);
+  Problem in = withOuter();
+  o.hessian_without.clear();
+  EXPECT_FALSE(solve(in, o).success);
 }
 
 TEST(Nlp, APrimalDualStartFromTheOptimumTakesFewerIterationsThanAPrimalOne) {

@@ -31,17 +31,20 @@ std::string errorOf(const std::string& text) {
   return "";
 }
 
-/// The maneuvers' lines of Ipopt choices, whole. The asset's are empty ({}: both maneuvers solve
-/// with the shared section's choices); the tests write these into it, with every per-maneuver
-/// key, so that each can be read and broken.
+/// The maneuvers' lines of Ipopt choices, whole. The asset's are short (both maneuvers solve with
+/// the shared section's choices but the drive's hessian_without); the tests write these into it,
+/// with per-maneuver keys, so that each can be read and broken.
 const std::string kDriveLine = "  drive: {limited_memory_aug_solver: extended, newton_after: 100}";
 const std::string kStepLine =
     "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}";
 
+/// The asset's drive line (stepping's is "  step: {}").
+const char* const kAssetDriveLine = "  drive: {hessian_without: [support_polygon]}";
+
 /// The asset with kDriveLine and kStepLine for its maneuvers' lines.
 std::string base() {
   std::string t = asset();
-  for (const auto& [empty, line] : {std::pair{"  drive: {}", kDriveLine}, std::pair{"  step: {}", kStepLine}}) {
+  for (const auto& [empty, line] : {std::pair{kAssetDriveLine, kDriveLine}, std::pair{"  step: {}", kStepLine}}) {
     const auto at = t.find(empty);
     EXPECT_NE(at, std::string::npos) << empty;
     if (at != std::string::npos) t.replace(at, std::string(empty).size(), line);
@@ -80,7 +83,9 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "exact");
   const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
-  for (const nlp::IpoptOptions* o : {&drive, &step}) {  // no choices of their own: the shared ones
+  EXPECT_EQ(drive.hessian_without, std::vector<std::string>{"support_polygon"});  // inactive in drives
+  EXPECT_TRUE(step.hessian_without.empty());
+  for (const nlp::IpoptOptions* o : {&drive, &step}) {  // the rest the shared section's
     EXPECT_EQ(o->hessian, "exact");
     EXPECT_EQ(o->linear_solver, "mumps");
     EXPECT_EQ(o->newton_after, 0);
@@ -109,6 +114,22 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(w.ipoptFor(true).hessian_perturbation_first, 1e-2);
   EXPECT_DOUBLE_EQ(w.ipoptFor(true).hessian_perturbation_increase, 3.0);
   EXPECT_EQ(w.ipoptFor(false).hessian_perturbation_first, 0.0);
+  EXPECT_TRUE(w.ipoptFor(false).hessian_without.empty());
+}
+
+TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
+  const PlannerConfig c = parsePlannerConfig(replaced(kStepLine, "  step: {hessian_without: [self_collision, shovel_speed]}"), "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).hessian_without, (std::vector<std::string>{"self_collision", "shovel_speed"}));
+  const PlannerConfig shared =
+      parsePlannerConfig(replaced("  warm_start_mu:", "  hessian_without: [joint_limits]\n  warm_start_mu:"), "p.yaml");
+  EXPECT_EQ(shared.ipoptFor(false).hessian_without, std::vector<std::string>{"joint_limits"});
+  EXPECT_EQ(shared.ipoptFor(true).hessian_without, (std::vector<std::string>{"joint_limits"}));
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [support_polygons]}"),
+              HasSubstr("ipopt.step.hessian_without[0]: expected one of wheel_contact, wheel_rolling, support_polygon, "
+                        "base_clearance, shovel_speed, joint_limits, self_collision, got 'support_polygons'"));
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
+              HasSubstr("ipopt.step.hessian_without: expected a list of constraint sets"));
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"), HasSubstr("got 'side_slip'"));
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {

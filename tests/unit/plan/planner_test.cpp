@@ -83,6 +83,7 @@ PlannerConfig limitedMemoryDrive() {
   c.ipopt.hessian = "limited-memory";
   c.drive_ipopt.limited_memory_aug_solver = "extended";
   c.drive_ipopt.newton_after = 100;
+  c.drive_ipopt.hessian_without = std::vector<std::string>{};  // its Newton phase: the whole Hessian
   return c;
 }
 
@@ -390,7 +391,8 @@ TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   EXPECT_GT(qp.report.final_cost, 0.99 * plan.report.final_cost);
   EXPECT_LT((qp.x.topRows(2) - plan.x.topRows(2)).cwiseAbs().maxCoeff(), 0.01);  // base x, y at every node
   EXPECT_LT((qp.x - plan.x).cwiseAbs().maxCoeff(), 0.05);
-  EXPECT_LT(qp.report.iterations, plan.report.iterations);
+  // Not asserted: which takes fewer iterations. With the exact Hessian from the start the NLP
+  // takes about as many as its QP (13 and 13 when this was written; 174 and 14 before).
   Plan other = plan;
   other.x.conservativeResize(Eigen::NoChange, other.x.cols() - 1);
   EXPECT_THROW(planner.localQp(q0, goal, other, o), std::invalid_argument);
@@ -477,6 +479,22 @@ TEST(Planner, TheNewtonFinishReachesTheDriveTheExactHessianReaches) {
   // One solve is one computation: the same configuration, the same plan.
   EXPECT_EQ(exact.report.iterations, same.report.iterations);
   EXPECT_EQ(exact.x, same.x);
+}
+
+TEST(Planner, TheDrivesHessianWithoutTheSupportPolygonsCurvatureReachesTheSamePlan) {
+  // planner.yaml ipopt.drive.hessian_without: [support_polygon] (inactive in drives; its
+  // curvature makes the KKT matrix dense): the plan the whole Hessian reaches.
+  PlannerConfig whole = fx().config;
+  ASSERT_EQ(whole.ipoptFor(false).hessian_without, std::vector<std::string>{"support_polygon"});
+  whole.drive_ipopt.hessian_without = std::vector<std::string>{};
+  const auto [without, with] = crabDriveTwice(fx().config, whole);
+  ASSERT_TRUE(without.report.success && with.report.success) << without.report.status << ", " << with.report.status;
+  RecordProperty("iterations_without", std::to_string(without.report.iterations));
+  RecordProperty("iterations_with", std::to_string(with.report.iterations));
+  RecordProperty("solve_time_without_s", std::to_string(without.report.solve_time_s));
+  RecordProperty("solve_time_with_s", std::to_string(with.report.solve_time_s));
+  EXPECT_NEAR(without.report.final_cost, with.report.final_cost, 0.005 * with.report.final_cost);
+  expectTheSameBasePath(without, with);
 }
 
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {

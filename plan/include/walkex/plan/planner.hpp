@@ -67,7 +67,9 @@ struct PlannerConfig {
     std::optional<std::string> linear_solver, limited_memory_aug_solver, mu_oracle, alpha_for_y;
     std::optional<int> newton_after;
     std::optional<double> hessian_perturbation_first, hessian_perturbation_increase;  ///< newton_regularization: first, increase
+    std::optional<std::vector<std::string>> hessian_without;  ///< kConstraintSets
     void applyTo(nlp::IpoptOptions& o) const {
+      if (hessian_without) o.hessian_without = *hessian_without;
       if (newton_after) o.newton_after = *newton_after;
       if (hessian_perturbation_first) o.hessian_perturbation_first = *hessian_perturbation_first;
       if (hessian_perturbation_increase) o.hessian_perturbation_increase = *hessian_perturbation_increase;
@@ -89,6 +91,9 @@ struct PlannerConfig {
   }
 };
 
+/// The planner's constraint sets, by name (ipopt.hessian_without can name them).
+inline constexpr const char* kConstraintSets[] = {"wheel_contact",  "wheel_rolling", "support_polygon", "base_clearance",
+                                                  "shovel_speed", "joint_limits",  "self_collision"};
 /// What PlannerConfig::leave_out can name: a constraint set, or "side_slip", the rolling rows
 /// along the axle (the spin rows stay).
 inline constexpr const char* kLeaveOut[] = {"wheel_contact", "wheel_rolling",  "side_slip",    "support_polygon",

@@ -52,6 +52,10 @@ struct IpoptOptions {
   /// adds no curvature (ConstraintSet::setHessianMultiplierFloor): an inactive inequality's
   /// multiplier goes to zero with the barrier parameter, and so would its term.
   double hessian_multiplier_floor = 0.0;
+  /// With the exact Hessian, constraint sets (by name) whose curvature it leaves out, entries and
+  /// all (Problem::setHessianWithout): for sets inactive at a maneuver's solutions, whose
+  /// curvature only makes the KKT matrix denser (docs/plan.md "A sparser Hessian for the drive").
+  std::vector<std::string> hessian_without;
   /// With an exact Hessian, Ipopt's inertia correction: the δ_x it tries first where the last
   /// iteration needed none (first_hessian_perturbation), and the factor between its trials
   /// (perturb_inc_fact_first and perturb_inc_fact). Ipopt's 1e-4, then ×100, then ×8 overshoot
@@ -72,6 +76,7 @@ inline IpoptOptions forQuadraticProblem(IpoptOptions base) {
   base.hessian = "exact";
   base.quadratic_problem = true;
   base.linear_solver = "mumps";
+  base.hessian_without.clear();  // the QP's constraints are linear
   return base;
 }
 

@@ -124,6 +124,12 @@ class Problem {
   /// The Hessian Ipopt is given: the costs' alone, or the Lagrangian's (costs and constraints).
   /// Its entries merged (each (row, col) of the lower triangle once).
   void setHessianWithConstraints(bool with_constraints);
+  /// Constraint sets, by name, whose curvature the Lagrangian's Hessian leaves out, its entries
+  /// too: a quasi-Newton Hessian for rows that are inactive at the solutions of a maneuver (the
+  /// drive's support polygon: the CoM sees every coordinate, so its curvature makes each interval's
+  /// block dense). A name no set of the problem has is ignored: an optional set that is off
+  /// (planner.yaml's names are checked against kConstraintSets when it is read).
+  void setHessianWithout(const std::vector<std::string>& names);
   /// Every constraint set's ConstraintSet::setHessianMultiplierFloor.
   void setHessianMultiplierFloor(double floor);
   int hessianNonzeros();
@@ -150,6 +156,7 @@ class Problem {
   std::vector<std::vector<int>> hess_slot_;         // per cost, then per constraint set: its entries' merged slots
   std::vector<double> hess_scratch_;
   bool hess_built_ = false, hess_constraints_ = false;
+  std::vector<std::string> hess_without_;
 };
 
 }  // namespace walkex::plan::nlp
