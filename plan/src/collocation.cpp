@@ -209,8 +209,8 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hvx(i, j) = ∂²/∂ẋ_i∂x_j, Hvv = ∂²/∂ẋ².
   Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hvx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx),
                   Hvv = Eigen::MatrixXd::Zero(nx, nx);
-  // ∂g/∂x and ∂g/∂ẋ, row by row, at the two sides of a difference.
-  Eigen::MatrixXd Gx_plus(r, nx), Gxd_plus(r, nx), Gx_minus(r, nx), Gxd_minus(r, nx);
+  // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it.
+  Eigen::MatrixXd Gx_plus(r, nx), Gxd_plus(r, nx), Gx_at(r, nx), Gxd_at(r, nx);
   const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
     Gx.setZero();
     Gxd.setZero();
@@ -230,9 +230,12 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     current_ = &sm;
-    // Central differences along a group of the sample's coordinates (rates: of ẋ) at once: each
+    // Forward differences along a group of the sample's coordinates (rates: of ẋ) at once: each
     // row sees at most one of them, so its change is that column's ∂(∂g_row/∂·)/∂x_j, weighed by
-    // its multiplier into the columns of ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·.
+    // its multiplier into the columns of ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·. One evaluation per
+    // group and one at the sample, where central ones took two per group: the drive 0.33 → 0.27 s,
+    // the step turn 2.36 → 2.23 s, the same iterations (docs/plan.md "Forward differences").
+    jacobians(x, xd, Gx_at, Gxd_at);
     const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
       const Eigen::VectorXd& base = rates ? xd : x;
       for (size_t grp = 0; grp < hess_groups_.size(); ++grp) {
@@ -242,8 +245,6 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
           xp[j] = base[j] + steps[j];
         }
         jacobians(rates ? x : xp, rates ? xp : xd, Gx_plus, Gxd_plus);
-        for (int j : hess_groups_[grp]) xp[j] = base[j] - steps[j];
-        jacobians(rates ? x : xp, rates ? xp : xd, Gx_minus, Gxd_minus);
         for (int j : hess_groups_[grp]) {
           dx.col(j).setZero();
           dv.col(j).setZero();
@@ -251,9 +252,9 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
         for (int row = 0; row < r; ++row) {
           const int j = hess_group_row_column_[grp][row];
           if (j < 0 || l[row] == 0.0) continue;
-          const double w = l[row] / (2 * steps[j]);
-          dx.col(j) += w * (Gx_plus.row(row) - Gx_minus.row(row)).transpose();
-          dv.col(j) += w * (Gxd_plus.row(row) - Gxd_minus.row(row)).transpose();
+          const double w = l[row] / steps[j];
+          dx.col(j) += w * (Gx_plus.row(row) - Gx_at.row(row)).transpose();
+          dv.col(j) += w * (Gxd_plus.row(row) - Gxd_at.row(row)).transpose();
         }
       }
     };

@@ -97,8 +97,9 @@ class SampleConstraint : public nlp::ConstraintSet {
     kGeneral,
   };
   virtual Curvature curvature() const { return Curvature::kGeneral; }
-  /// The step of the central differences (relative to max(1, |x_i|)).
-  static constexpr double kHessianStep = 1e-5;
+  /// The step of the Hessian's forward differences (relative to max(1, |x_i|)): near √ε, where
+  /// truncation (~h) and round-off (~ε/h) are about equal.
+  static constexpr double kHessianStep = 1e-7;
 
  protected:
   virtual int rowsPerSample() const = 0;
