@@ -33,6 +33,7 @@ plan::PlannerConfig config(int path) {
     c.drive_ipopt.limited_memory_aug_solver = "extended";
     c.drive_ipopt.newton_after = 100;
     c.drive_ipopt.hessian_without = std::vector<std::string>{};  // its Newton phase: the whole Hessian
+    c.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
     c.step_ipopt.linear_solver = "normal-equations";
     c.step_ipopt.newton_after = 120;
     c.step_ipopt.hessian_perturbation_first = 1e-2;

@@ -78,5 +78,9 @@ ipopt:
   # interval's Hessian block dense (the CoM sees every joint): without it BM_PlanDriveCrab 0.35 s
   # instead of 0.54, the nine drives' median 0.35 s (0.49). Stepping's is active: there it cost
   # iterations (family median 43 against 27). Self-collision's too, in drives: a worst case of 111.
-  drive: {hessian_without: [support_polygon]}
+  # hessian_multiplier_floors: a set's own floor over hessian_multiplier_floor (above). The
+  # drive's self-collision row (the arm ≥ 1.4 m from the body) adds its curvature only where its
+  # multiplier exceeds 1, where it is active; its entries stay. The nine drives 3.24 → 2.08 s,
+  # the worst 30 → 17 iterations; stepping's family with it 49 s against 14.6 s, so not there.
+  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}}
   step: {}

@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <map>
 #include <vector>
 
 #include "walkex/model/detail/yaml_read.hpp"
@@ -81,7 +84,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
                  {"tol", "constr_viol_tol", "max_iter", "acceptable_tol", "acceptable_constr_viol_tol", "acceptable_iter",
                   "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
                   "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor",
-                  "newton_regularization", "hessian_without", "warm_start_mu", "warm_start_push", "drive", "step"});
+                  "newton_regularization", "hessian_without", "hessian_multiplier_floors", "warm_start_mu", "warm_start_push",
+                  "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -136,6 +140,21 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       for (std::size_t i = 0; i < h.size(); ++i) names.push_back(wordAt(h[i], h, hl + "[" + std::to_string(i) + "]", kConstraintSets));
       a.hessian_without = names;
     }
+    if (m["hessian_multiplier_floors"]) {
+      const std::string fl = el + ".hessian_multiplier_floors";
+      const YAML::Node f = yaml::requireMap(m, "hessian_multiplier_floors", src, fl);
+      std::map<std::string, double> floors;
+      for (const auto& kv : f) {
+        const std::string set = kv.first.as<std::string>();
+        if (std::none_of(std::begin(kConstraintSets), std::end(kConstraintSets), [&](const char* k) { return set == k; })) {
+          std::string list;
+          for (const char* k : kConstraintSets) list += (list.empty() ? "" : ", ") + std::string(k);
+          model::throwModelError(src, yaml::lineOf(kv.first), fl + "." + set, "not a constraint set (expected one of " + list + ")");
+        }
+        floors[set] = yaml::readNumberIn(kv.second, src, fl + "." + set, 0.0, 1e6);
+      }
+      a.hessian_multiplier_floors = floors;
+    }
     return a;
   };
   choices(ip, "ipopt").applyTo(c.ipopt);  // shared by both maneuvers
@@ -145,7 +164,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
     yaml::onlyKeys(m, src, el,
                    {"linear_solver", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after", "newton_regularization",
-                    "hessian_without"});
+                    "hessian_without", "hessian_multiplier_floors"});
     (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;

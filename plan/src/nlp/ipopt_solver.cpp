@@ -180,7 +180,7 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     throw std::invalid_argument("nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
   if (!cost_hessian && !exact && o.hessian != "limited-memory")
     throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" + o.hessian + "'");
-  problem.setHessianMultiplierFloor(o.hessian_multiplier_floor);
+  problem.setHessianMultiplierFloor(o.hessian_multiplier_floor, o.hessian_multiplier_floors);
   problem.setHessianWithout(exact ? o.hessian_without : std::vector<std::string>{});
   Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve

@@ -228,8 +228,11 @@ void Problem::hessianValues(const double* x, double factor, const double* lambda
   }
 }
 
-void Problem::setHessianMultiplierFloor(double floor) {
-  for (auto& c : constraints_) c->setHessianMultiplierFloor(floor);
+void Problem::setHessianMultiplierFloor(double floor, const std::map<std::string, double>& per_set) {
+  for (auto& c : constraints_) {
+    const auto own = per_set.find(c->name());
+    c->setHessianMultiplierFloor(own != per_set.end() ? own->second : floor);
+  }
 }
 
 double Problem::maxViolation(const double* x) const {

@@ -39,7 +39,7 @@ const std::string kStepLine =
     "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}";
 
 /// The asset's drive line (stepping's is "  step: {}").
-const char* const kAssetDriveLine = "  drive: {hessian_without: [support_polygon]}";
+const char* const kAssetDriveLine = "  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}}";
 
 /// The asset with kDriveLine and kStepLine for its maneuvers' lines.
 std::string base() {
@@ -85,6 +85,8 @@ TEST(PlannerConfig, TheAssetParses) {
   const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
   EXPECT_EQ(drive.hessian_without, std::vector<std::string>{"support_polygon"});  // inactive in drives
   EXPECT_TRUE(step.hessian_without.empty());
+  EXPECT_EQ(drive.hessian_multiplier_floors, (std::map<std::string, double>{{"self_collision", 1.0}}));
+  EXPECT_TRUE(step.hessian_multiplier_floors.empty());
   for (const nlp::IpoptOptions* o : {&drive, &step}) {  // the rest the shared section's
     EXPECT_EQ(o->hessian, "exact");
     EXPECT_EQ(o->linear_solver, "mumps");
@@ -130,6 +132,19 @@ TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
               HasSubstr("ipopt.step.hessian_without: expected a list of constraint sets"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"), HasSubstr("got 'side_slip'"));
+}
+
+TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
+  const PlannerConfig c =
+      parsePlannerConfig(replaced(kStepLine, "  step: {hessian_multiplier_floors: {self_collision: 0.5, shovel_speed: 0}}"), "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).hessian_multiplier_floors, (std::map<std::string, double>{{"self_collision", 0.5}, {"shovel_speed", 0.0}}));
+  EXPECT_TRUE(c.ipoptFor(false).hessian_multiplier_floors.empty());  // the test's drive line has none
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: {self_colision: 1}}"),
+              HasSubstr("ipopt.step.hessian_multiplier_floors.self_colision: not a constraint set (expected one of wheel_contact, "));
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: {self_collision: -1}}"),
+              HasSubstr("ipopt.step.hessian_multiplier_floors.self_collision: expected a number in"));
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: [self_collision]}"),
+              HasSubstr("ipopt.step.hessian_multiplier_floors: expected a map"));
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {

@@ -84,6 +84,7 @@ PlannerConfig limitedMemoryDrive() {
   c.drive_ipopt.limited_memory_aug_solver = "extended";
   c.drive_ipopt.newton_after = 100;
   c.drive_ipopt.hessian_without = std::vector<std::string>{};  // its Newton phase: the whole Hessian
+  c.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
   return c;
 }
 
@@ -481,12 +482,15 @@ TEST(Planner, TheNewtonFinishReachesTheDriveTheExactHessianReaches) {
   EXPECT_EQ(exact.x, same.x);
 }
 
-TEST(Planner, TheDrivesHessianWithoutTheSupportPolygonsCurvatureReachesTheSamePlan) {
-  // planner.yaml ipopt.drive.hessian_without: [support_polygon] (inactive in drives; its
-  // curvature makes the KKT matrix dense): the plan the whole Hessian reaches.
+TEST(Planner, TheDrivesLighterHessianReachesTheSamePlan) {
+  // planner.yaml ipopt.drive: hessian_without [support_polygon] (inactive in drives; its
+  // curvature makes the KKT matrix dense) and the self-collision row's curvature only where its
+  // multiplier exceeds 1 (where it is active): the plan the whole Hessian reaches.
   PlannerConfig whole = fx().config;
   ASSERT_EQ(whole.ipoptFor(false).hessian_without, std::vector<std::string>{"support_polygon"});
+  ASSERT_EQ(whole.ipoptFor(false).hessian_multiplier_floors.count("self_collision"), 1u);
   whole.drive_ipopt.hessian_without = std::vector<std::string>{};
+  whole.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
   const auto [without, with] = crabDriveTwice(fx().config, whole);
   ASSERT_TRUE(without.report.success && with.report.success) << without.report.status << ", " << with.report.status;
   RecordProperty("iterations_without", std::to_string(without.report.iterations));

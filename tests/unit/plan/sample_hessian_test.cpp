@@ -106,6 +106,13 @@ TEST(SampleHessian, SamplesWhoseMultipliersAreAtOrBelowTheFloorAddNoCurvature) {
   EXPECT_LT((floored - (scaled - first)).cwiseAbs().maxCoeff(), 1e-12);
   r.problem.setHessianMultiplierFloor(0.9e-4);
   EXPECT_LT((r.hessian(lambda) - scaled).cwiseAbs().maxCoeff(), 1e-12);
+  // A set's own floor, by name, over the shared one; another set's name changes nothing.
+  r.problem.setHessianMultiplierFloor(0.0, {{"toy", 1e-3}});
+  EXPECT_LT((r.hessian(lambda) - floored).cwiseAbs().maxCoeff(), 1e-12);
+  r.problem.setHessianMultiplierFloor(1e-3, {{"toy", 0.9e-4}});
+  EXPECT_LT((r.hessian(lambda) - scaled).cwiseAbs().maxCoeff(), 1e-12);
+  r.problem.setHessianMultiplierFloor(0.0, {{"not_toy", 1e-3}});
+  EXPECT_LT((r.hessian(lambda) - scaled).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 }  // namespace

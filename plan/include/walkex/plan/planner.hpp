@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,9 +68,11 @@ struct PlannerConfig {
     std::optional<std::string> linear_solver, limited_memory_aug_solver, mu_oracle, alpha_for_y;
     std::optional<int> newton_after;
     std::optional<double> hessian_perturbation_first, hessian_perturbation_increase;  ///< newton_regularization: first, increase
-    std::optional<std::vector<std::string>> hessian_without;  ///< kConstraintSets
+    std::optional<std::vector<std::string>> hessian_without;              ///< kConstraintSets
+    std::optional<std::map<std::string, double>> hessian_multiplier_floors;  ///< kConstraintSets
     void applyTo(nlp::IpoptOptions& o) const {
       if (hessian_without) o.hessian_without = *hessian_without;
+      if (hessian_multiplier_floors) o.hessian_multiplier_floors = *hessian_multiplier_floors;
       if (newton_after) o.newton_after = *newton_after;
       if (hessian_perturbation_first) o.hessian_perturbation_first = *hessian_perturbation_first;
       if (hessian_perturbation_increase) o.hessian_perturbation_increase = *hessian_perturbation_increase;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 
 #include "walkex/plan/nlp/duals.hpp"
@@ -52,6 +53,10 @@ struct IpoptOptions {
   /// adds no curvature (ConstraintSet::setHessianMultiplierFloor): an inactive inequality's
   /// multiplier goes to zero with the barrier parameter, and so would its term.
   double hessian_multiplier_floor = 0.0;
+  /// A constraint set's own floor, by name, over hessian_multiplier_floor: the drive's
+  /// self-collision row adds its curvature only where its multiplier exceeds 1, that is where it
+  /// is active (docs/plan.md "The self-collision row's curvature in the drive").
+  std::map<std::string, double> hessian_multiplier_floors;
   /// With the exact Hessian, constraint sets (by name) whose curvature it leaves out, entries and
   /// all (Problem::setHessianWithout): for sets inactive at a maneuver's solutions, whose
   /// curvature only makes the KKT matrix denser (docs/plan.md "A sparser Hessian for the drive").

@@ -6,6 +6,7 @@
 // values would crash Ipopt), and fills their values in the same order on every evaluation.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -130,8 +131,9 @@ class Problem {
   /// block dense). A name no set of the problem has is ignored: an optional set that is off
   /// (planner.yaml's names are checked against kConstraintSets when it is read).
   void setHessianWithout(const std::vector<std::string>& names);
-  /// Every constraint set's ConstraintSet::setHessianMultiplierFloor.
-  void setHessianMultiplierFloor(double floor);
+  /// Every constraint set's ConstraintSet::setHessianMultiplierFloor: `floor`, or a set's own in
+  /// `per_set` (by name; a name no set has is ignored, as in setHessianWithout).
+  void setHessianMultiplierFloor(double floor, const std::map<std::string, double>& per_set = {});
   int hessianNonzeros();
   void hessianStructure(int* rows, int* cols);
   /// factor·∇²f (+ Σ λ_i ∇²g_i with the constraints; `lambda` is then the whole problem's).
