@@ -18,7 +18,13 @@ transcription:
   # turn in 438 iterations and 11.9 s instead of 749 and 18.3 s, the step family 52–60 s instead of
   # 68 s (with the limited-memory Hessian alone, before the Newton finish below); its plans track as the others do since the roll/pitch integral stopped rocking the body
   # (controller.yaml). The drive gains nothing: its QPs cost what they save.
-  first_guess_qp_steps: {drive: 0, step: 3}
+  first_guess_qp_steps: {drive: 0, step: 2}
+  # ... and the solve starts from the last QP's multipliers: a primal-dual start at barrier
+  # parameter mu, pushed `push` inside the bounds (docs/plan.md "The QP first guess's
+  # multipliers"). BM_PlanStepTurn30 1.38 s and 18 iterations, against 2.13 s and 22 from the
+  # QP's primal solution after three steps; the step family 6.4 s against 14.4 s. The drive
+  # takes no QP step: with one and its multipliers 0.30 s against 0.26 s.
+  first_guess_qp_multipliers: {mu: 1.0e-3, push: 1.0e-3}
 machine:
   wheel_radius_m: 0.6296
 limits:

@@ -87,7 +87,8 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   j["final_cost"] = r.final_cost;
   j["first_guess"] = {{"qp_steps", m.plan.first_guess.qp_steps},
                       {"qp_iterations", m.plan.first_guess.qp_iterations},
-                      {"seconds", m.plan.first_guess.seconds}};  // of solve_time_s; its QP iterations are not in iterations
+                      {"seconds", m.plan.first_guess.seconds},
+                      {"multipliers", m.plan.first_guess.multipliers}};  // of solve_time_s; its QP iterations are not in iterations
   nlohmann::json costs;
   for (const auto& [name, value] : m.plan.costs) costs[name] = value;
   j["costs"] = costs;

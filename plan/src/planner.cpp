@@ -229,6 +229,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   const auto t0 = std::chrono::steady_clock::now();
   const int steps = b->warm_started ? 0 : cfg_.first_guess_qp_steps.of(gait.stepping());
   const nlp::IpoptOptions qp_options = nlp::forQuadraticProblem(cfg_.ipoptFor(gait.stepping()));
+  nlp::Duals qp_duals;  // the last QP's: the problem's own variables and rows, linearized
   for (int i = 0; i < steps; ++i) {
     Eigen::VectorXd x(b->problem.variableCount());
     b->problem.start(x);
@@ -237,6 +238,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     plan.first_guess.qp_iterations += r.iterations;
     if (!r.success) break;  // the guess stays where it was
     ++plan.first_guess.qp_steps;
+    qp_duals = r.duals;
     for (size_t k = 0; k < qp.variableSets().size(); ++k) b->problem.variableSets()[k].values = qp.variableSets()[k].values;
   }
   plan.first_guess.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -247,7 +249,17 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
                                 : nullptr;
   plan.warm_multipliers = duals != nullptr;
   plan.left_out = cfg_.leave_out;
-  plan.report = nlp::solve(b->problem, cfg_.ipoptFor(gait.stepping()), progress_, duals);
+  nlp::IpoptOptions options = cfg_.ipoptFor(gait.stepping());
+  // Else from the QP's multipliers: at the QP's solution they are the linearized problem's, a
+  // start nearer the NLP's than Ipopt's own (docs/plan.md "The QP first guess's multipliers").
+  if (duals == nullptr && cfg_.first_guess_qp_multipliers.enabled && plan.first_guess.qp_steps > 0 &&
+      qp_duals.fit(b->problem.variableCount(), b->problem.constraintCount())) {
+    duals = &qp_duals;
+    options.warm_start_mu = cfg_.first_guess_qp_multipliers.mu;
+    options.warm_start_push = cfg_.first_guess_qp_multipliers.push;
+    plan.first_guess.multipliers = true;
+  }
+  plan.report = nlp::solve(b->problem, options, progress_, duals);
   plan.report.solve_time_s += plan.first_guess.seconds;  // the whole solve
   plan.duration = duration;
   plan.intervals = intervals;

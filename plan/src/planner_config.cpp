@@ -20,7 +20,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   const YAML::Node t = yaml::requireMap(root, "transcription", src, "transcription");
   yaml::onlyKeys(t, src, "transcription",
                  {"intervals_per_s", "points_per_interval", "drive_speed_mps", "min_duration_s", "joint_limit_rows_at_nodes",
-                  "first_guess_qp_steps"});
+                  "first_guess_qp_steps", "first_guess_qp_multipliers"});
   c.intervals_per_s = yaml::readNumberIn(t["intervals_per_s"], src, "transcription.intervals_per_s", 0.1, 100.0);
   const auto wholeNumberIn = [&](const YAML::Node& n, const std::string& el, double lo, double hi) {
     const double v = yaml::readNumberIn(n, src, el, lo, hi);
@@ -43,6 +43,14 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
               [&](const YAML::Node& n, const std::string& el) { return yaml::readBool(n, src, el); });
   perManeuver("first_guess_qp_steps", c.first_guess_qp_steps,
               [&](const YAML::Node& n, const std::string& el) { return wholeNumberIn(n, el, 0, 20); });
+  if (t["first_guess_qp_multipliers"]) {
+    const std::string el = "transcription.first_guess_qp_multipliers";
+    const YAML::Node q = yaml::requireMap(t, "first_guess_qp_multipliers", src, el);
+    yaml::onlyKeys(q, src, el, {"mu", "push"});
+    c.first_guess_qp_multipliers.enabled = true;
+    if (q["mu"]) c.first_guess_qp_multipliers.mu = yaml::readNumberIn(q["mu"], src, el + ".mu", 1e-14, 1e3);
+    if (q["push"]) c.first_guess_qp_multipliers.push = yaml::readNumberIn(q["push"], src, el + ".push", 1e-14, 0.5);
+  }
   const YAML::Node m = yaml::requireMap(root, "machine", src, "machine");
   yaml::onlyKeys(m, src, "machine", {"wheel_radius_m"});
   c.wheel_radius = yaml::readNumberIn(m["wheel_radius_m"], src, "machine.wheel_radius_m", 0.01, 10.0);

@@ -286,10 +286,10 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
 }
 
 TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {
-  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 35 / 24
-  // iterations (6–7 s each); from the stored converged plans and their multipliers
+  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 36 / 31
+  // iterations (about 6 s each); from the stored converged plans and their multipliers
   // (assets/plan/warm) 0. Then tracked on the twin from the folder `walkex plan` wrote (`walkex
-  // run --plan`): 3.20 cm on firm ground, 4.53 cm in mud, seeds 2 and 3 3.96 and 3.63 cm
+  // run --plan`): 3.25 cm on firm ground, 3.63 cm in mud, seeds 2 and 3 4.09 and 3.64 cm
   // (docs/plan.md); the floor under the body keeps it off the clay.
   for (const char* s : {"plan_step_sideways", "plan_step_sideways_mud"}) {
     const auto dir = std::filesystem::temp_directory_path() / ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));

@@ -164,7 +164,7 @@ TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
 }
 
 TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
-  const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 3}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
+  const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 2}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
   EXPECT_EQ(c.first_guess_qp_steps.drive, 3);
   EXPECT_EQ(c.first_guess_qp_steps.step, 0);
   std::string bare = base();
@@ -173,12 +173,33 @@ TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
   EXPECT_EQ(d.first_guess_qp_steps.drive, 0);
   EXPECT_EQ(d.first_guess_qp_steps.step, 0);
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 3}", "{drive: 1.5}")),
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 2}", "{drive: 1.5}")),
               HasSubstr("transcription.first_guess_qp_steps.drive: expected a whole number"));
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 3}", "{step: 50}")),
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 2}", "{step: 50}")),
               HasSubstr("transcription.first_guess_qp_steps.step: expected a number in"));
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 3}", "{walk: 1}")),
+  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 2}", "{walk: 1}")),
               HasSubstr("transcription.first_guess_qp_steps.walk: unknown key"));
+}
+
+TEST(PlannerConfig, TheQpFirstGuesssMultipliersAreOnWithTheirKeyAndOffWithout) {
+  const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
+  EXPECT_TRUE(c.first_guess_qp_multipliers.enabled);
+  EXPECT_DOUBLE_EQ(c.first_guess_qp_multipliers.mu, 1e-3);
+  EXPECT_DOUBLE_EQ(c.first_guess_qp_multipliers.push, 1e-3);
+  const PlannerConfig d = parsePlannerConfig(replaced("{mu: 1.0e-3, push: 1.0e-3}", "{push: 0.01}"), "p.yaml");
+  EXPECT_TRUE(d.first_guess_qp_multipliers.enabled);
+  EXPECT_DOUBLE_EQ(d.first_guess_qp_multipliers.mu, 1e-3);  // the default
+  EXPECT_DOUBLE_EQ(d.first_guess_qp_multipliers.push, 0.01);
+  std::string bare = base();
+  const auto at = bare.find("  first_guess_qp_multipliers:");
+  bare.erase(at, bare.find('\n', at) + 1 - at);
+  EXPECT_FALSE(parsePlannerConfig(bare, "p.yaml").first_guess_qp_multipliers.enabled);
+  EXPECT_THAT(errorOnItsLine("{mu: 1.0e-3, push: 1.0e-3}", "{mu: 0, push: 1.0e-3}"),
+              HasSubstr("transcription.first_guess_qp_multipliers.mu: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("{mu: 1.0e-3, push: 1.0e-3}", "{mu: 1.0e-3, pull: 1.0e-3}"),
+              HasSubstr("transcription.first_guess_qp_multipliers.pull: unknown key"));
+  EXPECT_THAT(errorOnItsLine("first_guess_qp_multipliers: {mu: 1.0e-3, push: 1.0e-3}", "first_guess_qp_multipliers: yes"),
+              HasSubstr("transcription.first_guess_qp_multipliers: expected a map"));
 }
 
 TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {

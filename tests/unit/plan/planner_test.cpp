@@ -371,6 +371,36 @@ TEST(Planner, AColdSolveCanStartFromTheQpAtItsStraightLineGuess) {
   EXPECT_EQ(warm.first_guess.qp_steps, 0);
 }
 
+TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePlan) {
+  // planner.yaml transcription.first_guess_qp_multipliers: the solve after the QP steps starts
+  // from the last QP's multipliers (a primal-dual start). The same optimum as from the QP's
+  // primal solution alone. Fewer iterations over the full step turns (BM_PlanStepTurnFamily: a
+  // median of 19 against 26, docs/plan.md), not on every problem (this short one: 17 against 16
+  // when this was written), so not asserted here.
+  PlannerConfig primal = fx().config;
+  ASSERT_TRUE(primal.first_guess_qp_multipliers.enabled);
+  ASSERT_GT(primal.first_guess_qp_steps.step, 0);
+  primal.first_guess_qp_multipliers.enabled = false;
+  const Eigen::VectorXd q0 = fx().start();
+  const Plan with = Planner(fx().model, fx().terrain.map, fx().config).step(q0, shortStepTurn());
+  const Plan without = Planner(fx().model, fx().terrain.map, primal).step(q0, shortStepTurn());
+  ASSERT_TRUE(with.report.success && without.report.success) << with.report.status << ", " << without.report.status;
+  EXPECT_TRUE(with.first_guess.multipliers);
+  EXPECT_FALSE(without.first_guess.multipliers);
+  EXPECT_EQ(with.first_guess.qp_steps, primal.first_guess_qp_steps.step);
+  RecordProperty("iterations_with", std::to_string(with.report.iterations));
+  RecordProperty("iterations_without", std::to_string(without.report.iterations));
+  RecordProperty("cost_with", std::to_string(with.report.final_cost));
+  RecordProperty("cost_without", std::to_string(without.report.final_cost));
+  EXPECT_NEAR(with.report.final_cost, without.report.final_cost, 0.005 * without.report.final_cost);
+  EXPECT_LT(with.report.max_constraint_violation, 1e-5);
+  // A warm plan's own multipliers come first: the QP steps are not taken then.
+  const Plan warm = Planner(fx().model, fx().terrain.map, fx().config).step(q0, shortStepTurn(), 0.01, &with);
+  EXPECT_TRUE(warm.warm_multipliers);
+  EXPECT_EQ(warm.first_guess.qp_steps, 0);
+  EXPECT_FALSE(warm.first_guess.multipliers);
+}
+
 TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   // The floor under the planner's speed (docs/plan.md "How fast Ipopt can be here") is only that
   // if the QP is the plan's: its solution must be the plan, reached from the plan's first guess.

@@ -42,6 +42,14 @@ struct PlannerConfig {
   /// A cold solve first replaces its straight-line guess by the solution of the problem's QP at
   /// it (nlp/local_qp.hpp), this many times, per maneuver (0: not at all, the default).
   PerManeuver<int> first_guess_qp_steps;
+  /// With QP steps, the solve starts from the last QP's multipliers too: a primal-dual start at
+  /// barrier parameter `mu`, the point and multipliers pushed `push` inside their bounds (Ipopt's
+  /// warm_start_*). Off: from the QP's primal solution alone (docs/plan.md "The QP first guess's
+  /// multipliers").
+  struct QpMultipliers {
+    bool enabled = false;
+    double mu = 1e-3, push = 1e-3;
+  } first_guess_qp_multipliers;
   double wheel_radius = 0.6296;     ///< m
   double stability_margin = 0.3;    ///< m, inside the support polygon
   double min_base_height = 0.0;     ///< m: the base's origin above the map under it (0: no row)
@@ -143,6 +151,7 @@ struct Plan {
   struct FirstGuess {
     int qp_steps = 0, qp_iterations = 0;
     double seconds = 0.0;
+    bool multipliers = false;  ///< the solve started from the last QP's multipliers (first_guess_qp_multipliers)
   } first_guess;
   std::vector<std::string> left_out;  ///< PlannerConfig::leave_out: what it was solved without
   ClosestApproach self_collision;  ///< of the reference, by FCL on the URDF's shapes
