@@ -23,7 +23,8 @@ namespace nlp = walkex::plan::nlp;
 /// Which configuration the benchmarks' Arg picks: planner.yaml's (the exact Hessian from the
 /// start, MUMPS), or the path it shipped before (docs/plan.md "Nodes and midpoints, and the exact
 /// Hessian from the start"): the limited-memory method, then the Newton finish — the drive's
-/// L-BFGS term inside one KKT matrix, stepping's KKT systems ours, its own inertia correction.
+/// L-BFGS term inside one KKT matrix, stepping's KKT systems ours, its own inertia correction,
+/// from three QP first-guess steps' primal solution.
 enum Path { kShipped = 0, kNewtonFinish = 1 };
 
 plan::PlannerConfig config(int path) {
@@ -38,6 +39,8 @@ plan::PlannerConfig config(int path) {
     c.step_ipopt.newton_after = 120;
     c.step_ipopt.hessian_perturbation_first = 1e-2;
     c.step_ipopt.hessian_perturbation_increase = 3.0;
+    c.first_guess_qp_steps.step = 3;  // from the QPs' primal solution: their multipliers would start the Newton phase
+    c.first_guess_qp_multipliers.enabled = false;
   }
   return c;
 }
