@@ -3,6 +3,7 @@
 #include "walkex/model/kinematics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -91,14 +92,32 @@ PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, con
 
 ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
                                 const std::vector<interface::ReferencePoint>& points) {
+  // FCL only where it can lower the minimum: a pair's bounding spheres (about the shapes'
+  // centres) are never farther apart than the shapes, so a pair whose spheres are at least the
+  // minimum so far apart at a sample is skipped there. The same minimum as every pair at every
+  // sample (SelfCollision.TheClosestApproach…), in a fraction of the FCL calls.
+  const std::size_t n = pairs.shapes.size();
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometries(n);
+  std::vector<double> radius(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const CollisionShape& s = pairs.shapes[i];
+    geometries[i] = geometry(s);
+    radius[i] = s.kind == CollisionShape::Kind::kBox ? 0.5 * s.size.norm() : std::hypot(s.size.x(), 0.5 * s.size.y());
+  }
   ClosestApproach c;
   c.distance = std::numeric_limits<double>::infinity();
   model::Data data(model);
+  std::vector<fcl::Transform3d> placed(n);
   for (const interface::ReferencePoint& p : points) {
     model::forwardKinematics(model, data, p.q);
+    for (std::size_t i = 0; i < n; ++i) placed[i] = placement(data, pairs.shapes[i]);
     for (const auto& [a, b] : pairs.pairs) {
-      const double d = shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance;
-      if (d < c.distance) c = {d, p.t, pairs.shapes[a].link, pairs.shapes[b].link};
+      const double apart = (placed[a].translation() - placed[b].translation()).norm() - radius[a] - radius[b];
+      if (apart >= c.distance) continue;
+      fcl::DistanceRequestd request(true);
+      fcl::DistanceResultd result;
+      fcl::distance(geometries[a].get(), placed[a], geometries[b].get(), placed[b], request, result);
+      if (result.min_distance < c.distance) c = {result.min_distance, p.t, pairs.shapes[a].link, pairs.shapes[b].link};
     }
   }
   return c;
