@@ -3,8 +3,8 @@ transcription:
   # Cubic Hermite intervals per second, with constraints at each node and midpoint. With two
   # interior points per interval (1 interval/s) a stance wheel's axle rows over-determined each
   # interval's spline: the crab's exact-Hessian solve took 132 iterations, now 13 (docs/plan.md
-  # "Constraint points: nodes and midpoints"). 1.0/s lets the wheels slip 1.4 mm/s between the
-  # points (the issue allows 1), 1.25/s took 55 iterations.
+  # "Nodes and midpoints, and the exact Hessian from the start"). 1.0/s lets the wheels slip
+  # 1.4 mm/s between the points (the issue allows 1), 1.25/s took 55 iterations.
   intervals_per_s: 1.5
   points_per_interval: 2
   drive_speed_mps: 0.5        # a drive's duration: 1.5 × distance / this (room to speed up and slow down)
@@ -14,10 +14,9 @@ transcription:
   # stepping keeps them: its plans reached without them tracked worse (docs/plan.md).
   joint_limit_rows_at_nodes: {drive: false, step: true}
   # A cold solve's straight-line guess replaced by the solution of the problem's QP at it, this
-  # many times (docs/plan.md "A first guess from the local QP"; 0: not at all). Stepping: the step
-  # turn in 438 iterations and 11.9 s instead of 749 and 18.3 s, the step family 52–60 s instead of
-  # 68 s (with the limited-memory Hessian alone, before the Newton finish below); its plans track as the others do since the roll/pitch integral stopped rocking the body
-  # (controller.yaml). The drive gains nothing: its QPs cost what they save.
+  # many times (docs/plan.md "A first guess from the local QP"; 0: not at all). Stepping: with the
+  # multipliers below, 2 steps took the step turn in 1.38 s, 1 / 3 / 4 in 1.89 / 1.53 / 1.69 s;
+  # 0 (no QP) 2.94 s. The drive gains nothing: its QPs cost what they save.
   first_guess_qp_steps: {drive: 0, step: 2}
   # ... and the solve starts from the last QP's multipliers: a primal-dual start at barrier
   # parameter mu, pushed `push` inside the bounds (docs/plan.md "The QP first guess's
