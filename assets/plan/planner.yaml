@@ -15,7 +15,7 @@ transcription:
   joint_limit_rows_at_nodes: {drive: false, step: true}
   # A cold solve's straight-line guess replaced by the solution of the problem's QP at it, this
   # many times (docs/plan.md "A first guess from the local QP"; 0: not at all). Stepping: with the
-  # multipliers below, 2 steps took the step turn in 1.38 s, 1 / 3 / 4 in 1.89 / 1.53 / 1.69 s;
+  # multipliers below, 2 steps took the step turn in 1.38 s, 1 / 3 / 4 in 1.89 / 1.53 / 1.69 s (μ 1e-2);
   # 0 (no QP) 2.94 s. The drive gains nothing: its QPs cost what they save.
   first_guess_qp_steps: {drive: 0, step: 2}
   # ... and the solve starts from the last QP's multipliers: a primal-dual start at barrier
