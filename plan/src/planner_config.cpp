@@ -1,6 +1,4 @@
-#include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <map>
 #include <vector>
 
@@ -153,12 +151,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       const YAML::Node f = yaml::requireMap(m, "hessian_multiplier_floors", src, fl);
       std::map<std::string, double> floors;
       for (const auto& kv : f) {
-        const std::string set = kv.first.as<std::string>();
-        if (std::none_of(std::begin(kConstraintSets), std::end(kConstraintSets), [&](const char* k) { return set == k; })) {
-          std::string list;
-          for (const char* k : kConstraintSets) list += (list.empty() ? "" : ", ") + std::string(k);
-          model::throwModelError(src, yaml::lineOf(kv.first), fl + "." + set, "not a constraint set (expected one of " + list + ")");
-        }
+        const std::string set = wordAt(kv.first, f, fl, kConstraintSets);
         floors[set] = yaml::readNumberIn(kv.second, src, fl + "." + set, 0.0, 1e6);
       }
       a.hessian_multiplier_floors = floors;

@@ -139,12 +139,15 @@ TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
       parsePlannerConfig(replaced(kStepLine, "  step: {hessian_multiplier_floors: {self_collision: 0.5, shovel_speed: 0}}"), "p.yaml");
   EXPECT_EQ(c.ipoptFor(true).hessian_multiplier_floors, (std::map<std::string, double>{{"self_collision", 0.5}, {"shovel_speed", 0.0}}));
   EXPECT_TRUE(c.ipoptFor(false).hessian_multiplier_floors.empty());  // the test's drive line has none
-  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: {self_colision: 1}}"),
-              HasSubstr("ipopt.step.hessian_multiplier_floors.self_colision: not a constraint set (expected one of wheel_contact, "));
-  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: {self_collision: -1}}"),
-              HasSubstr("ipopt.step.hessian_multiplier_floors.self_collision: expected a number in"));
-  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: [self_collision]}"),
-              HasSubstr("ipopt.step.hessian_multiplier_floors: expected a map"));
+  // Each bad map, and what its line is told.
+  for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{
+           {"{self_colision: 1}", ": expected one of wheel_contact, wheel_rolling, support_polygon, base_clearance, shovel_speed, "
+                                  "joint_limits, self_collision, got 'self_colision'"},
+           {"{self_collision: -1}", ".self_collision: expected a number in"},
+           {"[self_collision]", ": expected a map"}})
+    EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: " + bad + "}"),
+                HasSubstr("ipopt.step.hessian_multiplier_floors" + said))
+        << bad;
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {

@@ -102,13 +102,18 @@ struct PlannerConfig {
   }
 };
 
-/// The planner's constraint sets, by name (ipopt.hessian_without can name them).
-inline constexpr const char* kConstraintSets[] = {"wheel_contact",  "wheel_rolling", "support_polygon", "base_clearance",
-                                                  "shovel_speed", "joint_limits",  "self_collision"};
+/// The planner's constraint sets, by name (ipopt.hessian_without and hessian_multiplier_floors
+/// can name them).
+inline constexpr std::array<const char*, 7> kConstraintSets = {"wheel_contact", "wheel_rolling", "support_polygon", "base_clearance",
+                                                               "shovel_speed",  "joint_limits",  "self_collision"};
 /// What PlannerConfig::leave_out can name: a constraint set, or "side_slip", the rolling rows
 /// along the axle (the spin rows stay).
-inline constexpr const char* kLeaveOut[] = {"wheel_contact", "wheel_rolling",  "side_slip",    "support_polygon",
-                                            "base_clearance", "shovel_speed", "joint_limits", "self_collision"};
+inline constexpr std::array<const char*, kConstraintSets.size() + 1> kLeaveOut = [] {
+  std::array<const char*, kConstraintSets.size() + 1> names{};
+  for (std::size_t i = 0; i < kConstraintSets.size(); ++i) names[i] = kConstraintSets[i];
+  names.back() = "side_slip";
+  return names;
+}();
 /// Parses planner.yaml text; `source` names it in errors (file, line, field).
 PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source);
 PlannerConfig loadPlannerConfig(const std::string& path);
