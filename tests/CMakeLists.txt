@@ -30,6 +30,7 @@ add_executable(walkex_tests
   unit/plan/planner_config_test.cpp
   unit/plan/self_collision_test.cpp
   unit/plan/sample_hessian_test.cpp
+  unit/plan/closed_form_hessian_test.cpp
   unit/plan/self_collision_constraint_test.cpp
   unit/model/bullet_oracle_test.cpp
   unit/model/dynamics_test.cpp

@@ -204,19 +204,9 @@ void SampleConstraint::groupHessianColumns(const std::vector<std::vector<int>>& 
 void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lambda, double* values) const {
   if (curvature() == Curvature::kLinear) return;
   const int r = rowsPerSample(), nx = grid_.nx();
-  const Curvature kind = curvature();
-  Eigen::VectorXd x(nx), xd(nx), xp(nx), g(r);
-  // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hvx(i, j) = ∂²/∂ẋ_i∂x_j, Hvv = ∂²/∂ẋ².
-  Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hvx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx),
-                  Hvv = Eigen::MatrixXd::Zero(nx, nx);
-  // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it.
-  Eigen::MatrixXd Gx_plus(r, nx), Gxd_plus(r, nx), Gx_at(r, nx), Gxd_at(r, nx);
-  const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
-    Gx.setZero();
-    Gxd.setZero();
-    evaluateSample(px, pv, g, &Gx, &Gxd);
-  };
-  Eigen::VectorXd steps(nx);
+  Eigen::VectorXd x(nx), xd(nx);
+  // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j, Hvv = ∂²/∂ẋ².
+  Eigen::MatrixXd Hxx(nx, nx), Hxv(nx, nx), Hvv(nx, nx);
   double* out = values;
   for (size_t s = 0; s < samples_.size(); ++s) {
     const Sample& sm = samples_[s];
@@ -230,48 +220,67 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     current_ = &sm;
-    // Forward differences along a group of the sample's coordinates (rates: of ẋ) at once: each
-    // row sees at most one of them, so its change is that column's ∂(∂g_row/∂·)/∂x_j, weighed by
-    // its multiplier into the columns of ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·. One evaluation per
-    // group and one at the sample, where central ones took two per group: the drive 0.33 → 0.27 s,
-    // the step turn 2.36 → 2.23 s, the same iterations (docs/plan.md "Forward differences").
-    jacobians(x, xd, Gx_at, Gxd_at);
-    const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
-      const Eigen::VectorXd& base = rates ? xd : x;
-      for (size_t grp = 0; grp < hess_groups_.size(); ++grp) {
-        xp = base;
-        for (int j : hess_groups_[grp]) {
-          steps[j] = kHessianStep * std::max(1.0, std::abs(base[j]));
-          xp[j] = base[j] + steps[j];
-        }
-        jacobians(rates ? x : xp, rates ? xp : xd, Gx_plus, Gxd_plus);
-        for (int j : hess_groups_[grp]) {
-          dx.col(j).setZero();
-          dv.col(j).setZero();
-        }
-        for (int row = 0; row < r; ++row) {
-          const int j = hess_group_row_column_[grp][row];
-          if (j < 0 || l[row] == 0.0) continue;
-          const double w = l[row] / steps[j];
-          dx.col(j) += w * (Gx_plus.row(row) - Gx_at.row(row)).transpose();
-          dv.col(j) += w * (Gxd_plus.row(row) - Gxd_at.row(row)).transpose();
-        }
-      }
-    };
-    differentiate(false, Hxx, Hvx);
-    if (kind == Curvature::kGeneral) {
-      differentiate(true, Hxv, Hvv);
-      Hxv = 0.5 * (Hxv + Hvx.transpose());  // the two differences of the same mixed partials
-      Hvv = 0.5 * (Hvv + Hvv.transpose()).eval();
-    } else {
-      Hxv = Hvx.transpose();  // ∂²g/∂ẋ² = 0: the mixed partials from the position steps alone
-    }
-    Hxx = 0.5 * (Hxx + Hxx.transpose()).eval();
+    Hxx.setZero();
+    Hxv.setZero();
+    Hvv.setZero();
+    if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv)) differenced(x, xd, l, Hxx, Hxv, Hvv);
     forEachHessianEntry(sm, [&](int, int, int a, int i, int b, int j) {
       *out++ = sm.c[a] * sm.c[b] * Hxx(i, j) + sm.c[a] * sm.d[b] * Hxv(i, j) + sm.d[a] * sm.c[b] * Hxv(j, i) +
                sm.d[a] * sm.d[b] * Hvv(i, j);
     });
   }
+}
+
+void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& l,
+                                   Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
+  const int r = rowsPerSample(), nx = grid_.nx();
+  const Curvature kind = curvature();
+  Eigen::VectorXd xp(nx), g(r), steps(nx);
+  Eigen::MatrixXd Hvx = Eigen::MatrixXd::Zero(nx, nx);
+  // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it.
+  Eigen::MatrixXd Gx_plus(r, nx), Gxd_plus(r, nx), Gx_at(r, nx), Gxd_at(r, nx);
+  const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
+    Gx.setZero();
+    Gxd.setZero();
+    evaluateSample(px, pv, g, &Gx, &Gxd);
+  };
+  // Forward differences along a group of the sample's coordinates (rates: of ẋ) at once: each
+  // row sees at most one of them, so its change is that column's ∂(∂g_row/∂·)/∂x_j, weighed by
+  // its multiplier into the columns of ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·. One evaluation per
+  // group and one at the sample, where central ones took two per group: the drive 0.33 → 0.27 s,
+  // the step turn 2.36 → 2.23 s, the same iterations (docs/plan.md "Forward differences").
+  jacobians(x, xd, Gx_at, Gxd_at);
+  const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
+    const Eigen::VectorXd& base = rates ? xd : x;
+    for (size_t grp = 0; grp < hess_groups_.size(); ++grp) {
+      xp = base;
+      for (int j : hess_groups_[grp]) {
+        steps[j] = kHessianStep * std::max(1.0, std::abs(base[j]));
+        xp[j] = base[j] + steps[j];
+      }
+      jacobians(rates ? x : xp, rates ? xp : xd, Gx_plus, Gxd_plus);
+      for (int j : hess_groups_[grp]) {
+        dx.col(j).setZero();
+        dv.col(j).setZero();
+      }
+      for (int row = 0; row < r; ++row) {
+        const int j = hess_group_row_column_[grp][row];
+        if (j < 0 || l[row] == 0.0) continue;
+        const double w = l[row] / steps[j];
+        dx.col(j) += w * (Gx_plus.row(row) - Gx_at.row(row)).transpose();
+        dv.col(j) += w * (Gxd_plus.row(row) - Gxd_at.row(row)).transpose();
+      }
+    }
+  };
+  differentiate(false, Hxx, Hvx);
+  if (kind == Curvature::kGeneral) {
+    differentiate(true, Hxv, Hvv);
+    Hxv = 0.5 * (Hxv + Hvx.transpose());  // the two differences of the same mixed partials
+    Hvv = 0.5 * (Hvv + Hvv.transpose()).eval();
+  } else {
+    Hxv = Hvx.transpose();  // ∂²g/∂ẋ² = 0: the mixed partials from the position steps alone
+  }
+  Hxx = 0.5 * (Hxx + Hxx.transpose()).eval();
 }
 
 }  // namespace walkex::plan

@@ -67,6 +67,23 @@ void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
+bool WheelContact::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                 Eigen::MatrixXd& Hxx, Eigen::MatrixXd&, Eigen::MatrixXd&) const {
+  kin_.setState(x);
+  Eigen::Matrix3Xd J(3, kin_.nx());
+  Eigen::Vector3d p;
+  for (int l = 0; l < 4; ++l) {
+    if (lambda[l] == 0.0) continue;
+    kin_.point(legs_.hub_body[l], legs_.hub_offset[l], p, J);
+    const Eigen::Vector3d n = map_.normal(p.x(), p.y());
+    // g = p_z − h(p_x, p_y): the point's curvature along (−∇h, 1), and the map's own, h_xy.
+    kin_.pointCurvature(legs_.hub_body[l], legs_.hub_offset[l], lambda[l] * Eigen::Vector3d(n.x() / n.z(), n.y() / n.z(), 1.0), Hxx);
+    const double twist = lambda[l] * map_.twist(p.x(), p.y());
+    if (twist != 0.0) Hxx -= twist * (J.row(0).transpose() * J.row(1) + J.row(1).transpose() * J.row(0));
+  }
+  return true;
+}
+
 WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait,
                            bool side_slip)
     : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius), gait_(gait), side_slip_(side_slip) {}
@@ -110,6 +127,46 @@ void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
     Gxd->row(2 * l + 1) = f.transpose() * J;
     (*Gxd)(2 * l + 1, legs_.wheel_index[l]) -= radius_;
   }
+}
+
+bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                 Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd&) const {
+  // The two rows' weighted sum is (K e)ᵀ v with K = λ₀ I + λ₁ M and f = M e = e × z (the spin
+  // term is linear): with e = N(u), u = P_h a, N(u) = u/|u|,
+  //   ∂²/∂x² = Σ_c (Kᵀv)_c ∂²e_c + ∂eᵀ Kᵀ ∂v + ∂vᵀ K ∂e + Σ_c (K e)_c ∂²v_c,
+  //   ∂²/∂x∂ẋ = ∂eᵀ Kᵀ J + ∂²((K e)ᵀ p)/∂x², and nothing in ẋ alone;
+  // ∂²e is the normalisation's second derivative on ∂u = P_h ∂a plus ∂N on P_h ∂²a.
+  kin_.setState(x);
+  const int nx = kin_.nx();
+  Eigen::Matrix3Xd J(3, nx), dv(3, nx), da(3, nx);
+  Eigen::Vector3d p, v, a;
+  const Eigen::Matrix3d Ph = Eigen::Vector3d(1, 1, 0).asDiagonal();
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  for (int l = 0; l < 4; ++l) {
+    const double l0 = lambda[2 * l], l1 = lambda[2 * l + 1];
+    if (l0 == 0.0 && l1 == 0.0) continue;
+    const int hub = legs_.hub_body[l];
+    kin_.point(hub, legs_.hub_offset[l], p, J);
+    kin_.pointVelocity(hub, legs_.hub_offset[l], xd, v, dv);
+    kin_.direction(legs_.wheel_body[l], legs_.wheel_axis[l], a, da);
+    const Eigen::Vector3d u = Ph * a;
+    const double len = u.norm();
+    const Eigen::Vector3d e = u / len, f = e.cross(z);
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - e * e.transpose();
+    const Eigen::Matrix3Xd du = Ph * da;
+    const Eigen::Matrix3Xd de = P * du / len;
+    const Eigen::Vector3d ke = l0 * e + l1 * f;       // K e
+    const Eigen::Vector3d kv = l0 * v + l1 * z.cross(v);  // Kᵀ v (Mᵀ = [z]×)
+    const Eigen::Matrix3Xd kde = l0 * de + l1 * (-model::skew(z) * de);  // K ∂e
+    const Eigen::RowVectorXd ue = e.transpose() * du, up = (P * kv).transpose() * du;
+    Hxx.noalias() -= (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) / (len * len);
+    kin_.directionCurvature(legs_.wheel_body[l], legs_.wheel_axis[l], Ph * P * kv / len, Hxx);
+    Hxx.noalias() += kde.transpose() * dv + dv.transpose() * kde;
+    kin_.pointVelocityCurvature(hub, legs_.hub_offset[l], xd, ke, Hxx);
+    Hxv.noalias() += kde.transpose() * J;
+    kin_.pointCurvature(hub, legs_.hub_offset[l], ke, Hxv);
+  }
+  return true;
 }
 
 SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin, const Gait& gait,
@@ -235,6 +292,24 @@ void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd
   if (!Gx) return;
   Gx->row(0) = 2.0 * v.transpose() * dv;
   Gxd->row(0) = 2.0 * v.transpose() * J;
+}
+
+bool ShovelSpeed::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
+  // g = vᵀv: 2λ (∂vᵀ∂v + Σ v_c ∂²v_c), 2λ (∂vᵀ J + ∂²(vᵀp)/∂x²) and 2λ JᵀJ.
+  const double w = 2.0 * lambda[0];
+  if (w == 0.0) return true;
+  kin_.setState(x);
+  Eigen::Matrix3Xd J(3, kin_.nx()), dv(3, kin_.nx());
+  Eigen::Vector3d p, v;
+  kin_.point(body_, offset_, p, J);
+  kin_.pointVelocity(body_, offset_, xd, v, dv);
+  Hxx.noalias() += w * dv.transpose() * dv;
+  kin_.pointVelocityCurvature(body_, offset_, xd, w * v, Hxx);
+  Hxv.noalias() += w * dv.transpose() * J;
+  kin_.pointCurvature(body_, offset_, w * v, Hxv);
+  Hvv.noalias() += w * J.transpose() * J;
+  return true;
 }
 
 }  // namespace walkex::plan

@@ -153,6 +153,72 @@ void PlanKinematics::bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eig
   }
 }
 
+void PlanKinematics::pointCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Pxx) {
+  chain(body);
+  const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
+  const int n = static_cast<int>(chain_.size());
+  for (int e = 0; e < n; ++e)
+    columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
+  for (int i = 0; i < n; ++i) {
+    if (!chain_[i].revolute) continue;
+    const Eigen::Vector3d wa = w.cross(chain_[i].a);  // w·(a_i × J_j) = (w × a_i)·J_j
+    for (int j = i; j < n; ++j) {
+      const double value = wa.dot(columns_.col(j));
+      Pxx(chain_[i].index, chain_[j].index) += value;
+      if (j != i) Pxx(chain_[j].index, chain_[i].index) += value;
+    }
+  }
+}
+
+void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
+                                            const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Vxx) {
+  chain(body);
+  const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
+  const int n = static_cast<int>(chain_.size());
+  // Ω_i (inclusive prefix over revolute elements) and U_j (exclusive suffix over all).
+  Eigen::Matrix3Xd omega(3, n), outer(3, n);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int e = 0; e < n; ++e) {
+    columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
+    if (chain_[e].revolute) sum += xd[chain_[e].index] * chain_[e].a;
+    omega.col(e) = sum;
+  }
+  sum.setZero();
+  for (int e = n - 1; e >= 0; --e) {
+    outer.col(e) = sum;
+    sum += xd[chain_[e].index] * columns_.col(e);
+  }
+  for (int f = 0; f < n; ++f) {
+    if (!chain_[f].revolute) continue;
+    const Eigen::Vector3d& af = chain_[f].a;
+    for (int g = f; g < n; ++g) {
+      const Eigen::Vector3d Jg = columns_.col(g);
+      // Σ_e ẋ_e ∂³p/∂θ_e∂θ_f∂θ_g over e ≤ f, f < e ≤ g and e > g.
+      Eigen::Vector3d t = omega.col(f).cross(af.cross(Jg)) + af.cross((omega.col(g) - omega.col(f)).cross(Jg));
+      if (chain_[g].revolute) t += af.cross(chain_[g].a.cross(outer.col(g)));
+      const double value = w.dot(t);
+      Vxx(chain_[f].index, chain_[g].index) += value;
+      if (g != f) Vxx(chain_[g].index, chain_[f].index) += value;
+    }
+  }
+}
+
+void PlanKinematics::directionCurvature(int body, const Eigen::Vector3d& d_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Dxx) {
+  chain(body);
+  const Eigen::Vector3d d = data_->R_world[body] * d_body;
+  const int n = static_cast<int>(chain_.size());
+  for (int j = 0; j < n; ++j) {
+    if (!chain_[j].revolute) continue;
+    const Eigen::Vector3d ad = chain_[j].a.cross(d);
+    for (int i = 0; i <= j; ++i) {
+      if (!chain_[i].revolute) continue;
+      const double value = w.dot(chain_[i].a.cross(ad));
+      Dxx(chain_[i].index, chain_[j].index) += value;
+      if (i != j) Dxx(chain_[j].index, chain_[i].index) += value;
+    }
+  }
+}
+
 void PlanKinematics::centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J) {
   double mass = 0.0;
   c.setZero();

@@ -63,4 +63,12 @@ Eigen::Vector3d HeightField::normal(double x, double y) const {
   return Eigen::Vector3d(-dhdx, -dhdy, 1.0).normalized();
 }
 
+double HeightField::twist(double x, double y) const {
+  requireInside(x, y);
+  int i, j;
+  double tx, ty;
+  locate(x, y, i, j, tx, ty);
+  return (at(i + 1, j + 1) - at(i + 1, j) - at(i, j + 1) + at(i, j)) / (res_ * res_);
+}
+
 }  // namespace walkex::terrain

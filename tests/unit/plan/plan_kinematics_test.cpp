@@ -1,6 +1,7 @@
 // The planner's closed-form kinematics against central finite differences at random
 // configurations: point Jacobians (a wheel hub, the shovel), the configuration derivative of a
-// point's velocity (the rolling constraint's), a body direction's, the CoM's; and the rpy-rate
+// point's velocity (the rolling constraint's), a body direction's, the CoM's; those three's
+// second derivatives against differences of their first; and the rpy-rate
 // map against the model's own twist; the state cache against fresh kinematics, bit for bit.
 #include <cmath>
 #include <cstring>
@@ -73,6 +74,62 @@ TEST(PlanKinematics, JacobiansAndVelocityDerivativesMatchFiniteDifferences) {
       EXPECT_LT((J - Jn).norm(), 1e-6 * (1 + J.norm())) << "trial " << trial << " body " << body;
       EXPECT_LT((dv - dvn).cwiseAbs().maxCoeff(), 1e-7 * (1 + dv.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
       EXPECT_LT((dd - ddn).norm(), 1e-6 * (1 + dd.norm())) << "trial " << trial << " body " << body;
+    }
+  }
+}
+
+TEST(PlanKinematics, SecondDerivativesMatchDifferencesOfTheFirst) {
+  // The base alone, a leg with its parallelogram (a mimic joint) and the arm with its telescope
+  // (prismatic): each contracted second derivative against central differences of the
+  // contracted first one.
+  const model::Model& m = heap();
+  PlanKinematics k(m);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const int nx = k.nx();
+  const int wheel = m.frame(m.frameId("LF_WHEEL_CENTER")).body;
+  const int shovel = m.frame(m.frameId("SHOVEL")).body;
+  const Eigen::Vector3d offset(0.1, -0.2, 0.3), dir = Eigen::Vector3d(0.3, 1.0, -0.2).normalized();
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::VectorXd x = randomX(m, rng);
+    Eigen::VectorXd xd(nx);
+    for (int i = 0; i < nx; ++i) xd[i] = n(rng);
+    const Eigen::Vector3d w(n(rng), n(rng), n(rng));
+    for (int body : {0, wheel, shovel}) {
+      Eigen::MatrixXd Pxx = Eigen::MatrixXd::Zero(nx, nx), Vxx = Pxx, Dxx = Pxx, Pn(nx, nx), Vn(nx, nx), Dn(nx, nx);
+      k.setState(x);
+      k.pointCurvature(body, offset, w, Pxx);
+      k.pointVelocityCurvature(body, offset, xd, w, Vxx);
+      k.directionCurvature(body, dir, w, Dxx);
+      const auto firsts = [&](const Eigen::VectorXd& at, Eigen::RowVectorXd& pj, Eigen::RowVectorXd& vj, Eigen::RowVectorXd& dj) {
+        Eigen::Matrix3Xd J(3, nx), dv(3, nx), dd(3, nx);
+        Eigen::Vector3d p, v, d;
+        k.setState(at);
+        k.point(body, offset, p, J);
+        k.pointVelocity(body, offset, xd, v, dv);
+        k.direction(body, dir, d, dd);
+        pj = w.transpose() * J;
+        vj = w.transpose() * dv;
+        dj = w.transpose() * dd;
+      };
+      const double h = 1e-6;
+      for (int c = 0; c < nx; ++c) {
+        Eigen::VectorXd xp = x, xm = x;
+        xp[c] += h;
+        xm[c] -= h;
+        Eigen::RowVectorXd pp, vp, dp, pm, vm, dm;
+        firsts(xp, pp, vp, dp);
+        firsts(xm, pm, vm, dm);
+        Pn.col(c) = (pp - pm).transpose() / (2 * h);
+        Vn.col(c) = (vp - vm).transpose() / (2 * h);
+        Dn.col(c) = (dp - dm).transpose() / (2 * h);
+      }
+      ASSERT_GT(Vxx.cwiseAbs().maxCoeff(), 0.1);
+      EXPECT_LT((Pxx - Pn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Pxx.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
+      EXPECT_LT((Vxx - Vn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Vxx.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
+      EXPECT_LT((Dxx - Dn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Dxx.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
+      EXPECT_LT((Pxx - Pxx.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LT((Vxx - Vxx.transpose()).cwiseAbs().maxCoeff(), 1e-12);
     }
   }
 }

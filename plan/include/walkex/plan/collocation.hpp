@@ -68,11 +68,11 @@ struct Gait {
 /// partials; this class applies the spline's chain rule and declares the structure (the dense
 /// blocks of the sample's two nodes whose coefficients are not structurally zero).
 ///
-/// Second derivatives: at each sample, the Hessian of λᵀg in the sample's own (x, ẋ) by central
-/// differences of the subclass's exact first derivatives (the rolling rows' would otherwise be
-/// third-order kinematics by hand), then mapped onto the two nodes by the spline's coefficients.
-/// Only the coordinates a row depends on are perturbed, and only the rates when g is not affine
-/// in them (`curvature()`); coordinates no row shares (one leg's joints and another's) are
+/// Second derivatives: at each sample, the Hessian of λᵀg in the sample's own (x, ẋ) — in closed
+/// form where the subclass gives one (sampleHessian), otherwise by forward differences of its
+/// exact first derivatives — then mapped onto the two nodes by the spline's coefficients. The
+/// differences perturb only the coordinates a row depends on, and the rates only when g is not
+/// affine in them (`curvature()`); coordinates no row shares (one leg's joints and another's) are
 /// perturbed together, each row's change credited to the one it sees. Samples whose multipliers
 /// are all at most the floor (ConstraintSet::setHessianMultiplierFloor) add nothing. Entries are
 /// declared for every pair of coordinates that share a row.
@@ -100,6 +100,8 @@ class SampleConstraint : public nlp::ConstraintSet {
   /// The step of the Hessian's forward differences (relative to max(1, |x_i|)): near √ε, where
   /// truncation (~h) and round-off (~ε/h) are about equal.
   static constexpr double kHessianStep = 1e-7;
+  /// Every sample's Hessian by differences, closed forms or not: their oracle in the tests.
+  void setHessianByDifferences(bool on) { by_differences_ = on; }
 
  protected:
   virtual int rowsPerSample() const = 0;
@@ -111,6 +113,14 @@ class SampleConstraint : public nlp::ConstraintSet {
   virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
                               Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;
 
+  /// The sample's ∂²(λᵀg) in closed form, added into Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j and
+  /// Hvv = ∂²/∂ẋ² (n_x × n_x, zeroed by the caller, symmetric where they are square blocks of
+  /// one variable); `lambda` holds the sample's multipliers. false (the default): differences.
+  virtual bool sampleHessian(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*xd*/, const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/,
+                             Eigen::MatrixXd& /*Hxx*/, Eigen::MatrixXd& /*Hxv*/, Eigen::MatrixXd& /*Hvv*/) const {
+    return false;
+  }
+
   /// Rows at the interior samples only (before the structure is declared).
   void interiorOnly();
 
@@ -120,6 +130,7 @@ class SampleConstraint : public nlp::ConstraintSet {
 
  private:
   static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"
+  bool by_differences_ = false;
   std::vector<Sample> samples_;  // where the rows are: every sample of the grid unless interiorOnly()
   mutable std::vector<std::vector<int>> columns_;  // per row, set once when the structure is declared
   // The Hessian's structure, set once by hessianStructure: the coordinates any row depends on,
@@ -133,6 +144,9 @@ class SampleConstraint : public nlp::ConstraintSet {
   mutable int xd_offset_ = 0;
   mutable std::vector<int> hess_count_;
   bool blockInHessian(const Sample& s, int block) const;
+  // The sample's Hessian by forward differences of evaluateSample's first derivatives.
+  void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                   Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const;
   void groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const;
   template <class F>
   void forEachHessianEntry(const Sample& s, F&& f) const;

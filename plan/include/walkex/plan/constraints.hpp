@@ -26,6 +26,8 @@ struct LegFrames {
 
 /// Each stance wheel's contact point on the map: z_hub − r − h(x_hub, y_hub) = offset (1 row per
 /// leg; the offset is what the wheel starts with: tyre deflection and sinkage the map has not).
+/// This and the next two give their second derivatives in closed form (PlanKinematics's), which
+/// the planner's drive spent a third of its time differencing (docs/plan.md).
 class WheelContact : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kPositionsOnly; }
@@ -40,6 +42,8 @@ class WheelContact : public SampleConstraint {
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
+  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                     Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
  private:
   const LegFrames& legs_;
@@ -66,6 +70,8 @@ class WheelRolling : public SampleConstraint {
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
+  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                     Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
  private:
   const LegFrames& legs_;
@@ -155,6 +161,8 @@ class ShovelSpeed : public SampleConstraint {
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
   void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
+  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                     Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
  private:
   int body_;

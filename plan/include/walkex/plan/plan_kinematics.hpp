@@ -8,6 +8,13 @@
 //   ∂J_e/∂θ_f = a_f × J_e  (f revolute, at or before e)     a_e × J_f  (f after e)
 // and 0 where f is a translation before e. A mimic body is one more element on its master's
 // coordinate (its axis carries the mimic factor), so the sums run over elements, not coordinates.
+//
+// Second derivatives follow the same rule once more. With elements sorted i ≤ j ≤ k,
+//   ∂²p/∂θ_i∂θ_j = a_i × J_j,   ∂³p/∂θ_i∂θ_j∂θ_k = a_i × (a_j × J_k),   ∂²d/∂θ_i∂θ_j = a_i × (a_j × d)
+// for a point p and a direction d (zero unless the elements before the last are revolute), so a
+// point velocity's ∂(J ẋ)/∂ẋ∂x is its position's ∂²p/∂x², and its ∂²(J ẋ)/∂x² sums the third
+// derivatives over ẋ: with the partial angular velocities Ω_i = Σ_{e≤i} ẋ_e a_e and the outer
+// velocities U_j = Σ_{e>j} ẋ_e J_e that is O(n²) per point, not O(n³).
 #pragma once
 
 #include <cstdint>
@@ -53,6 +60,14 @@ class PlanKinematics {
   void direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx);
   /// The body's origin velocity and angular velocity per unit ẋ: v = Jv ẋ, ω = Jw ẋ (3 × n_x each).
   void bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eigen::Ref<Eigen::Matrix3Xd> Jw);
+  /// Second derivatives contracted with a vector w, added into n_x × n_x matrices:
+  /// Pxx += ∂²(wᵀp)/∂x² for a point fixed on `body` (which is also ∂²(wᵀ J ẋ)/∂x∂ẋ) …
+  void pointCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Pxx);
+  /// … Vxx += ∂²(wᵀ J(x) ẋ)/∂x² of its velocity at fixed ẋ …
+  void pointVelocityCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
+                              const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Vxx);
+  /// … and Dxx += ∂²(wᵀd)/∂x² for a direction fixed on `body`.
+  void directionCurvature(int body, const Eigen::Vector3d& d_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Dxx);
   /// The centre of mass and its Jacobian ∂c/∂x (3 × n_x).
   void centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J);
 

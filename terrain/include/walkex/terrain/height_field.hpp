@@ -34,6 +34,8 @@ class HeightField {
   double height(double x, double y) const;
   /// Upward unit normal of the bilinear surface; throws like height().
   Eigen::Vector3d normal(double x, double y) const;
+  /// ∂²h/∂x∂y of the bilinear patch (its ∂²h/∂x² and ∂²h/∂y² are zero); throws like height().
+  double twist(double x, double y) const;
   /// Height without throwing: nullopt outside the grid.
   std::optional<double> tryHeight(double x, double y) const;
 
