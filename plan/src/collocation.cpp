@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace walkex::plan {
@@ -151,6 +152,7 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
 
 void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const {
   hess_count_.assign(samples_.size(), 0);
+  hess_entries_.clear();
   if (curvature() == Curvature::kLinear) return;
   if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
     throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
@@ -172,7 +174,10 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();
-    forEachHessianEntry(samples_[s], [&](int ga, int gb, int, int, int, int) { entries.emplace_back(ga, gb); });
+    forEachHessianEntry(samples_[s], [&](int ga, int gb, int a, int i, int b, int j) {
+      entries.emplace_back(ga, gb);
+      hess_entries_.push_back({static_cast<std::int8_t>(a), static_cast<std::int8_t>(b), static_cast<std::int16_t>(i), static_cast<std::int16_t>(j)});
+    });
     hess_count_[s] = static_cast<int>(entries.size() - before);
   }
 }
@@ -208,6 +213,7 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j, Hvv = ∂²/∂ẋ².
   Eigen::MatrixXd Hxx(nx, nx), Hxv(nx, nx), Hvv(nx, nx);
   double* out = values;
+  const HessianEntry* entry = hess_entries_.data();
   for (size_t s = 0; s < samples_.size(); ++s) {
     const Sample& sm = samples_[s];
     const Eigen::Map<const Eigen::VectorXd> l(lambda + s * r, r);
@@ -216,6 +222,7 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     if (l.cwiseAbs().maxCoeff() <= hessianMultiplierFloor()) {
       std::fill(out, out + hess_count_[s], 0.0);
       out += hess_count_[s];
+      entry += hess_count_[s];
       continue;
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
@@ -224,10 +231,12 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     Hxv.setZero();
     Hvv.setZero();
     if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv)) differenced(x, xd, l, Hxx, Hxv, Hvv);
-    forEachHessianEntry(sm, [&](int, int, int a, int i, int b, int j) {
+    for (const HessianEntry* e = entry, *end = entry + hess_count_[s]; e != end; ++e) {
+      const int a = e->a, b = e->b, i = e->i, j = e->j;
       *out++ = sm.c[a] * sm.c[b] * Hxx(i, j) + sm.c[a] * sm.d[b] * Hxv(i, j) + sm.d[a] * sm.c[b] * Hxv(j, i) +
                sm.d[a] * sm.d[b] * Hvv(i, j);
-    });
+    }
+    entry += hess_count_[s];
   }
 }
 

@@ -153,17 +153,18 @@ bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd
     const double len = u.norm();
     const Eigen::Vector3d e = u / len, f = e.cross(z);
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - e * e.transpose();
-    const Eigen::Matrix3Xd du = Ph * da;
-    const Eigen::Matrix3Xd de = P * du / len;
-    const Eigen::Vector3d ke = l0 * e + l1 * f;       // K e
+    const Eigen::Vector3d ke = l0 * e + l1 * f;           // K e
     const Eigen::Vector3d kv = l0 * v + l1 * z.cross(v);  // Kᵀ v (Mᵀ = [z]×)
-    const Eigen::Matrix3Xd kde = l0 * de + l1 * (-model::skew(z) * de);  // K ∂e
+    // The products on the leg's own columns (base and leg): the others are zero.
+    const std::vector<int>& cols = legs_.columns[l];
+    const Eigen::Matrix3Xd du = Ph * da(Eigen::all, cols), dvc = dv(Eigen::all, cols);
+    const Eigen::Matrix3Xd kde = (l0 * Eigen::Matrix3d::Identity() - l1 * model::skew(z)) * P * du / len;  // K ∂e
     const Eigen::RowVectorXd ue = e.transpose() * du, up = (P * kv).transpose() * du;
-    Hxx.noalias() -= (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) / (len * len);
+    Hxx(cols, cols) += kde.transpose() * dvc + dvc.transpose() * kde -
+                       (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) / (len * len);
+    Hxv(cols, cols) += kde.transpose() * J(Eigen::all, cols);
     kin_.directionCurvature(legs_.wheel_body[l], legs_.wheel_axis[l], Ph * P * kv / len, Hxx);
-    Hxx.noalias() += kde.transpose() * dv + dv.transpose() * kde;
     kin_.pointVelocityCurvature(hub, legs_.hub_offset[l], xd, ke, Hxx);
-    Hxv.noalias() += kde.transpose() * J;
     kin_.pointCurvature(hub, legs_.hub_offset[l], ke, Hxv);
   }
   return true;

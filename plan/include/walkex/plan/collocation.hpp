@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -143,6 +144,13 @@ class SampleConstraint : public nlp::ConstraintSet {
   mutable std::vector<std::vector<int>> hess_group_row_column_;
   mutable int xd_offset_ = 0;
   mutable std::vector<int> hess_count_;
+  // Per entry, in the structure's order: the node blocks (0–3: x_k, ẋ_k, x_k+1, ẋ_k+1) and the
+  // sample's coordinates it joins; the values are the sample's Hessian mapped through them.
+  struct HessianEntry {
+    std::int8_t a, b;
+    std::int16_t i, j;
+  };
+  mutable std::vector<HessianEntry> hess_entries_;
   bool blockInHessian(const Sample& s, int block) const;
   // The sample's Hessian by forward differences of evaluateSample's first derivatives.
   void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
