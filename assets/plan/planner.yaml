@@ -87,5 +87,8 @@ ipopt:
   # drive's self-collision row (the arm ≥ 1.4 m from the body) adds its curvature only where its
   # multiplier exceeds 1, where it is active; its entries stay. The nine drives 3.24 → 2.08 s,
   # the worst 30 → 17 iterations; stepping's family with it 49 s against 14.6 s, so not there.
-  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}}
+  # mumps_ordering (shared or per maneuver): MUMPS's fill-reducing ordering, amd, amf, scotch,
+  # pord, metis, qamd or auto (MUMPS's choice). The drive's KKT matrix factors faster on AMD's:
+  # BM_PlanDriveCrab 156 ms against 181 with auto; the step turn's slower (1.58 s against 1.15).
+  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}, mumps_ordering: amd}
   step: {}

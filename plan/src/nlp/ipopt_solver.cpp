@@ -1,5 +1,6 @@
 #include "walkex/plan/nlp/ipopt_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -211,6 +212,10 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     choose("linear_system_scaling", "none");
   } else {
     choose("linear_solver", o.linear_solver);
+    const auto ordering = std::find_if(kMumpsOrderings.begin(), kMumpsOrderings.end(),
+                                       [&](const auto& named) { return o.mumps_ordering == named.first; });
+    if (ordering == kMumpsOrderings.end()) throw std::invalid_argument("nlp: mumps_ordering: no ordering '" + o.mumps_ordering + "'");
+    app->Options()->SetIntegerValue("mumps_pivot_order", ordering->second);
   }
   app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
   const auto number = [&](const char* option, double value) {

@@ -39,7 +39,8 @@ const std::string kStepLine =
     "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}";
 
 /// The asset's drive line (stepping's is "  step: {}").
-const char* const kAssetDriveLine = "  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}}";
+const char* const kAssetDriveLine =
+    "  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}, mumps_ordering: amd}";
 
 /// The asset with kDriveLine and kStepLine for its maneuvers' lines.
 std::string base() {
@@ -87,6 +88,8 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_TRUE(step.hessian_without.empty());
   EXPECT_EQ(drive.hessian_multiplier_floors, (std::map<std::string, double>{{"self_collision", 1.0}}));
   EXPECT_TRUE(step.hessian_multiplier_floors.empty());
+  EXPECT_EQ(drive.mumps_ordering, "amd");  // faster on the drive's KKT matrix, slower on stepping's
+  EXPECT_EQ(step.mumps_ordering, "auto");
   for (const nlp::IpoptOptions* o : {&drive, &step}) {  // the rest the shared section's
     EXPECT_EQ(o->hessian, "exact");
     EXPECT_EQ(o->linear_solver, "mumps");
@@ -132,6 +135,17 @@ TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
               HasSubstr("ipopt.step.hessian_without: expected a list of constraint sets"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"), HasSubstr("got 'side_slip'"));
+}
+
+TEST(PlannerConfig, TheMumpsOrderingIsAWordPerManeuverOrShared) {
+  const PlannerConfig c = parsePlannerConfig(replaced(kStepLine, "  step: {mumps_ordering: qamd}"), "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).mumps_ordering, "qamd");
+  EXPECT_EQ(c.ipoptFor(false).mumps_ordering, "auto");  // the test's drive line has none
+  const PlannerConfig shared = parsePlannerConfig(replaced("  warm_start_mu:", "  mumps_ordering: metis\n  warm_start_mu:"), "p.yaml");
+  EXPECT_EQ(shared.ipoptFor(false).mumps_ordering, "metis");
+  EXPECT_EQ(shared.ipoptFor(true).mumps_ordering, "metis");
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {mumps_ordering: given}"),
+              HasSubstr("ipopt.step.mumps_ordering: expected one of amd, amf, scotch, pord, metis, qamd, auto, got 'given'"));
 }
 
 TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {

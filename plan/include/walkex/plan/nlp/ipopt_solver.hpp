@@ -2,15 +2,21 @@
 // MUMPS or our normal-equations KKT solver, limited-memory Hessian, options from IpoptOptions (YAML in the planner's config).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "walkex/plan/nlp/duals.hpp"
 #include "walkex/plan/nlp/normal_equations.hpp"
 #include "walkex/plan/nlp/problem.hpp"
 
 namespace walkex::plan::nlp {
+
+/// MUMPS's fill-reducing orderings by name, with Ipopt's mumps_pivot_order for each.
+inline constexpr std::array<std::pair<const char*, int>, 7> kMumpsOrderings = {
+    {{"amd", 0}, {"amf", 2}, {"scotch", 3}, {"pord", 4}, {"metis", 5}, {"qamd", 6}, {"auto", 7}}};
 
 struct IpoptOptions {
   double tolerance = 1e-6, constraint_tolerance = 1e-6;
@@ -24,6 +30,10 @@ struct IpoptOptions {
   std::string mu_oracle = "quality-function";  ///< adaptive μ: how the next μ is chosen (Ipopt's default)
   std::string alpha_for_y = "primal";          ///< the constraint multipliers' step size (Ipopt's default)
   std::string linear_solver = "mumps";
+  /// MUMPS's fill-reducing ordering (Ipopt's mumps_pivot_order): amd, amf, scotch, pord, metis,
+  /// qamd, or auto (Ipopt's default, MUMPS's choice). On the drive's KKT matrix AMD's factors
+  /// took 3.3 ms a factorization against auto's 3.8 (docs/plan.md "MUMPS's ordering").
+  std::string mumps_ordering = "auto";
   int print_level = 0;
   /// "limited-memory" (L-BFGS); "cost" — the costs' exact Hessian with the constraints'
   /// curvature left out (a Gauss–Newton-like step; every cost must provide its Hessian); or
