@@ -90,5 +90,14 @@ ipopt:
   # mumps_ordering (shared or per maneuver): MUMPS's fill-reducing ordering, amd, amf, scotch,
   # pord, metis, qamd or auto (MUMPS's choice). The drive's KKT matrix factors faster on AMD's:
   # BM_PlanDriveCrab 156 ms against 181 with auto; the step turn's slower (1.58 s against 1.15).
-  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}, mumps_ordering: amd}
+  # newton_regularization.carry_until (docs/plan.md "The inertia correction, carried over"): the
+  # crab's first Newton steps each need a third of the last one's δ_x, which Ipopt finds by a
+  # factorization without δ and one with it; carried over, one. With first 1.0 (its first
+  # regularized step needs ~1): BM_PlanDriveCrab 136 ms, 13 iterations, against 155 ms and 14;
+  # the drive family 1.26 s against 1.43 s. Stepping's gains nothing (the step turn 1.25 s).
+  drive:
+    hessian_without: [support_polygon]
+    hessian_multiplier_floors: {self_collision: 1.0}
+    mumps_ordering: amd
+    newton_regularization: {first: 1.0, carry_until: 1.0e-3}
   step: {}

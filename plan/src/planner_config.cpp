@@ -140,9 +140,11 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     if (m["newton_regularization"]) {
       const std::string rl = el + ".newton_regularization";
       const YAML::Node r = yaml::requireMap(m, "newton_regularization", src, rl);
-      yaml::onlyKeys(r, src, rl, {"first", "increase"});
+      yaml::onlyKeys(r, src, rl, {"first", "increase", "carry_until"});
       if (r["first"]) a.hessian_perturbation_first = yaml::readNumberIn(r["first"], src, rl + ".first", 1e-20, 1e6);
       if (r["increase"]) a.hessian_perturbation_increase = yaml::readNumberIn(r["increase"], src, rl + ".increase", 1.01, 1e3);
+      if (r["carry_until"])
+        a.hessian_regularization_carry_until = yaml::readNumberIn(r["carry_until"], src, rl + ".carry_until", 0.0, 1e6);
     }
     if (const YAML::Node h = m["hessian_without"]) {
       const std::string hl = el + ".hessian_without";

@@ -33,10 +33,12 @@ class Timed {
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress, const Duals* start, int iteration_offset)
-      : p_(p), hessian_(hessian), progress_(progress), start_(start), iteration_offset_(iteration_offset),
+  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress, const Duals* start, int iteration_offset,
+          double carry_until)
+      : p_(p), hessian_(hessian), progress_(progress), start_(start), iteration_offset_(iteration_offset), carry_until_(carry_until),
         t0_(std::chrono::steady_clock::now()) {
     p_.setHessianWithConstraints(with_constraints);
+    if (carry_until_ > 0.0) p_.setHessianDiagonal(true);
   }
   Eigen::VectorXd x_final;
   Duals duals_final;
@@ -100,16 +102,22 @@ class Adapter : public Ipopt::TNLP {
       p_.hessianStructure(rows, cols);
     } else {
       p_.hessianValues(x, obj_factor, lambda, values);
+      if (carry_ > 0.0) p_.addToHessianDiagonal(carry_, values);
+      carried_ = carry_;
     }
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number,
-                             Number regularization, Number, Number, Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number,
+                             Number ipopts, Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    // The step to this iterate had the carried δ (added at the last Hessian) and Ipopt's own.
+    const double carried = iter > 0 ? carried_ : 0.0, regularization = carried + ipopts;
     if (regularization > 0.0) ++regularized;
+    // Ipopt's restoration phase has a Hessian of its own problem: nothing is carried into it.
+    const double next = regularization * kCarryDecrease;
+    carry_ = carry_until_ > 0.0 && mode == Ipopt::RegularMode && next >= carry_until_ ? next : 0.0;
     if (progress_)
       progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
-                 regularization});
+                 regularization, carried});
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m, const Number*,
@@ -127,6 +135,9 @@ class Adapter : public Ipopt::TNLP {
   ProgressFn progress_;
   const Duals* start_;
   int iteration_offset_;
+  // The inertia correction carried over: what the next Hessian gets, what the last one got.
+  static constexpr double kCarryDecrease = 1.0 / 3.0;  // Ipopt's perturb_dec_fact
+  double carry_until_, carry_ = 0.0, carried_ = 0.0;
   std::chrono::steady_clock::time_point t0_;
 };
 
@@ -183,7 +194,8 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" + o.hessian + "'");
   problem.setHessianMultiplierFloor(o.hessian_multiplier_floor, o.hessian_multiplier_floors);
   problem.setHessianWithout(exact ? o.hessian_without : std::vector<std::string>{});
-  Ipopt::SmartPtr<Adapter> nlp = new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset);
+  Ipopt::SmartPtr<Adapter> nlp =
+      new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset, exact ? o.hessian_regularization_carry_until : 0.0);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);

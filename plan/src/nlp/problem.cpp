@@ -156,6 +156,17 @@ void Problem::setHessianWithConstraints(bool with_constraints) {
   hess_constraints_ = with_constraints;
 }
 
+void Problem::setHessianDiagonal(bool every) {
+  if (every != hess_diagonal_) hess_built_ = false;
+  hess_diagonal_ = every;
+}
+
+void Problem::addToHessianDiagonal(double delta, double* values) {
+  buildHessian();
+  if (!hess_diagonal_) throw std::logic_error("nlp: addToHessianDiagonal needs setHessianDiagonal(true)");
+  for (int slot : hess_diagonal_slot_) values[slot] += delta;
+}
+
 void Problem::setHessianWithout(const std::vector<std::string>& names) {
   if (names != hess_without_) hess_built_ = false;
   hess_without_ = names;
@@ -182,9 +193,15 @@ void Problem::buildHessian() {
       all.push_back(e);
     }
   }
+  if (hess_diagonal_)
+    for (int i = 0; i < n; ++i) all.emplace_back(i, i);
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
   hess_entries_ = all;
+  hess_diagonal_slot_.clear();
+  if (hess_diagonal_)
+    for (int i = 0; i < n; ++i)
+      hess_diagonal_slot_.push_back(static_cast<int>(std::lower_bound(all.begin(), all.end(), std::pair{i, i}) - all.begin()));
   hess_slot_.assign(parts, {});
   size_t most = 0;
   for (size_t k = 0; k < parts; ++k) {

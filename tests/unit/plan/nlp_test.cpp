@@ -3,6 +3,7 @@
 // one; a component declaring a nonzero outside its block is refused.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -337,6 +338,59 @@ TEST(Nlp, TheNewtonPhasesRegularizationReachesIpoptsInertiaCorrection) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("nlp: Ipopt refuses perturb_inc_fact_first 0.5"));
   }
+}
+
+TEST(Nlp, TheCarriedInertiaCorrectionIsAThirdOfTheLastAndCountsAsRegularized) {
+  // HS71's exact Hessian needs δ_x for its first steps. Carried over, a step after a regularized
+  // one starts from a third of its δ (what Ipopt spares is the drive's to show: planner_test), to
+  // the same optimum; off by default.
+  IpoptOptions o;
+  o.hessian = "exact";
+  const auto run = [&](double carry_until, std::vector<Progress>& seen) {
+    o.hessian_regularization_carry_until = carry_until;
+    Problem p = hs71(0.0, Hessians::kExact);
+    const SolveReport r = solve(p, o, [&](const Progress& q) { seen.push_back(q); });
+    EXPECT_TRUE(r.success) << r.status;
+    EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5);
+    int regularized = 0;
+    for (const Progress& q : seen) regularized += q.regularization > 0.0 ? 1 : 0;
+    EXPECT_EQ(r.regularized_iterations, regularized);
+  };
+  std::vector<Progress> plain, carried;
+  run(0.0, plain);
+  run(1e-8, carried);
+  for (const Progress& q : plain) EXPECT_EQ(q.carried, 0.0);
+  int steps = 0;
+  for (size_t i = 1; i < carried.size(); ++i) {
+    const double expected = carried[i - 1].regularization / 3.0;
+    EXPECT_NEAR(carried[i].carried, expected >= 1e-8 ? expected : 0.0, 1e-15 * expected) << "iteration " << i;
+    steps += carried[i].carried > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(steps, 0);
+}
+
+TEST(Nlp, TheHessiansDiagonalTakesADeltaOnEveryVariable) {
+  Problem p = hs71(0.0, Hessians::kExact);
+  p.setHessianWithConstraints(true);
+  const auto dense = [&](double delta) {
+    const int nnz = p.hessianNonzeros(), n = p.variableCount();
+    std::vector<int> rows(nnz), cols(nnz);
+    std::vector<double> values(nnz);
+    p.hessianStructure(rows.data(), cols.data());
+    Eigen::VectorXd x(n);
+    p.start(x);
+    const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(p.constraintCount(), 0.7);
+    p.hessianValues(x.data(), 1.0, lambda.data(), values.data());
+    if (delta != 0.0) p.addToHessianDiagonal(delta, values.data());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < nnz; ++k) H(rows[k], cols[k]) += values[k];
+    return H;
+  };
+  const Eigen::MatrixXd plain = dense(0.0);
+  EXPECT_THROW(dense(0.5), std::logic_error);  // no room declared for it
+  p.setHessianDiagonal(true);
+  const Eigen::MatrixXd shifted = dense(0.5);
+  EXPECT_LT((shifted - plain - 0.5 * Eigen::MatrixXd::Identity(4, 4)).cwiseAbs().maxCoeff(), 1e-15);
 }
 
 TEST(Nlp, DerivativeCheckerPassesTheRightJacobiansAndCatchesAWrongOne) {

@@ -40,7 +40,11 @@ const std::string kStepLine =
 
 /// The asset's drive line (stepping's is "  step: {}").
 const char* const kAssetDriveLine =
-    "  drive: {hessian_without: [support_polygon], hessian_multiplier_floors: {self_collision: 1.0}, mumps_ordering: amd}";
+    "  drive:\n"
+    "    hessian_without: [support_polygon]\n"
+    "    hessian_multiplier_floors: {self_collision: 1.0}\n"
+    "    mumps_ordering: amd\n"
+    "    newton_regularization: {first: 1.0, carry_until: 1.0e-3}";
 
 /// The asset with kDriveLine and kStepLine for its maneuvers' lines.
 std::string base() {
@@ -97,9 +101,12 @@ TEST(PlannerConfig, TheAssetParses) {
     EXPECT_EQ(o->limited_memory_aug_solver, "sherman-morrison");  // Ipopt's defaults
     EXPECT_EQ(o->mu_oracle, "quality-function");
     EXPECT_EQ(o->alpha_for_y, "primal");
-    EXPECT_EQ(o->hessian_perturbation_first, 0.0);  // Ipopt's inertia correction
-    EXPECT_EQ(o->hessian_perturbation_increase, 0.0);
+    EXPECT_EQ(o->hessian_perturbation_increase, 0.0);  // Ipopt's inertia correction's factors
   }
+  EXPECT_DOUBLE_EQ(drive.hessian_perturbation_first, 1.0);  // the crab's first regularized step needs ~1
+  EXPECT_DOUBLE_EQ(drive.hessian_regularization_carry_until, 1e-3);
+  EXPECT_EQ(step.hessian_perturbation_first, 0.0);  // Ipopt's
+  EXPECT_EQ(step.hessian_regularization_carry_until, 0.0);
   EXPECT_EQ(drive.tolerance, step.tolerance);
   EXPECT_TRUE(c.self_collision_constraint);
   EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
@@ -310,6 +317,17 @@ TEST(PlannerConfig, TheNewtonRegularizationIsPerManeuverOverTheSharedOne) {
   EXPECT_EQ(c.ipoptFor(false).hessian_perturbation_increase, 0.0);
   EXPECT_DOUBLE_EQ(c.ipoptFor(true).hessian_perturbation_first, 1e-2);  // stepping's own
   EXPECT_DOUBLE_EQ(c.ipoptFor(true).hessian_perturbation_increase, 3.0);
+  // The carry: shared, or one maneuver's; not negative.
+  const PlannerConfig shared =
+      parsePlannerConfig(replaced("  warm_start_mu:", "  newton_regularization: {carry_until: 1.0e-2}\n  warm_start_mu:"), "p.yaml");
+  EXPECT_DOUBLE_EQ(shared.ipoptFor(false).hessian_regularization_carry_until, 1e-2);
+  EXPECT_DOUBLE_EQ(shared.ipoptFor(true).hessian_regularization_carry_until, 1e-2);
+  const PlannerConfig own = parsePlannerConfig(
+      replaced("newton_regularization: {first: 1.0e-2, increase: 3.0}", "newton_regularization: {carry_until: 1.0e-3}"), "p.yaml");
+  EXPECT_DOUBLE_EQ(own.ipoptFor(true).hessian_regularization_carry_until, 1e-3);
+  EXPECT_EQ(own.ipoptFor(false).hessian_regularization_carry_until, 0.0);  // the test's drive line has none
+  EXPECT_THAT(errorOnItsLine("newton_regularization: {first: 1.0e-2, increase: 3.0}", "newton_regularization: {carry_until: -1}"),
+              HasSubstr("ipopt.step.newton_regularization.carry_until: expected a number in"));
 }
 
 }  // namespace

@@ -531,6 +531,36 @@ TEST(Planner, TheDrivesLighterHessianReachesTheSamePlan) {
   expectTheSameBasePath(without, with);
 }
 
+TEST(Planner, TheCarriedInertiaCorrectionSparesIpoptsTrialsAndReachesTheSameDrive) {
+  // planner.yaml ipopt.drive.newton_regularization.carry_until: the crab's first Newton steps
+  // each need δ_x. Without the carry Ipopt tries each without δ first (a factorization thrown
+  // away); with it, at the first step it carries into, Ipopt's own part is 0. The same plan.
+  PlannerConfig plain = fx().config;
+  ASSERT_GT(plain.ipoptFor(false).hessian_regularization_carry_until, 0.0);
+  plain.drive_ipopt.hessian_regularization_carry_until = 0.0;
+  const Eigen::VectorXd q0 = fx().start();
+  const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
+  const auto drive = [&](const PlannerConfig& c, std::vector<nlp::Progress>& seen) {
+    Planner p(fx().model, fx().terrain.map, c);
+    p.onProgress([&](const nlp::Progress& q) { seen.push_back(q); });
+    return p.drive(q0, goal);
+  };
+  std::vector<nlp::Progress> without_seen, with_seen;
+  const Plan without = drive(plain, without_seen), with = drive(fx().config, with_seen);
+  ASSERT_TRUE(without.report.success && with.report.success) << without.report.status << ", " << with.report.status;
+  size_t first = 0;
+  for (size_t i = 1; i < with_seen.size() && first == 0; ++i)
+    if (with_seen[i].carried > 0.0) first = i;
+  ASSERT_GT(first, 0u) << "nothing carried";
+  ASSERT_LT(first, without_seen.size());
+  EXPECT_GT(without_seen[first].regularization, 0.0) << "Ipopt alone needed no δ for step " << first;
+  EXPECT_EQ(with_seen[first].regularization, with_seen[first].carried) << "Ipopt still added its own at step " << first;
+  RecordProperty("iterations_without", std::to_string(without.report.iterations));
+  RecordProperty("iterations_with", std::to_string(with.report.iterations));
+  EXPECT_NEAR(without.report.final_cost, with.report.final_cost, 0.005 * with.report.final_cost);
+  expectTheSameBasePath(without, with);
+}
+
 TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
   // The terminal posture cost aims the arm at a posture that puts the shovel into the right front
   // leg (FCL: overlapping). With the constraint the plan stops short, d_min away at every control

@@ -75,7 +75,8 @@ struct PlannerConfig {
   struct AlgorithmChoices {
     std::optional<std::string> linear_solver, mumps_ordering, limited_memory_aug_solver, mu_oracle, alpha_for_y;
     std::optional<int> newton_after;
-    std::optional<double> hessian_perturbation_first, hessian_perturbation_increase;  ///< newton_regularization: first, increase
+    /// newton_regularization: first, increase, carry_until
+    std::optional<double> hessian_perturbation_first, hessian_perturbation_increase, hessian_regularization_carry_until;
     std::optional<std::vector<std::string>> hessian_without;              ///< kConstraintSets
     std::optional<std::map<std::string, double>> hessian_multiplier_floors;  ///< kConstraintSets
     void applyTo(nlp::IpoptOptions& o) const {
@@ -84,6 +85,7 @@ struct PlannerConfig {
       if (newton_after) o.newton_after = *newton_after;
       if (hessian_perturbation_first) o.hessian_perturbation_first = *hessian_perturbation_first;
       if (hessian_perturbation_increase) o.hessian_perturbation_increase = *hessian_perturbation_increase;
+      if (hessian_regularization_carry_until) o.hessian_regularization_carry_until = *hessian_regularization_carry_until;
       if (linear_solver) o.linear_solver = *linear_solver;
       if (mumps_ordering) o.mumps_ordering = *mumps_ordering;
       if (limited_memory_aug_solver) o.limited_memory_aug_solver = *limited_memory_aug_solver;

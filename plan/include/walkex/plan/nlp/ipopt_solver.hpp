@@ -77,6 +77,13 @@ struct IpoptOptions {
   /// the 0.01–1 that the Newton phase far from an optimum needs by up to a hundredfold, and its
   /// steps are then gradient-like (docs/plan.md "The Newton phase's regularization"). 0: Ipopt's.
   double hessian_perturbation_first = 0.0, hessian_perturbation_increase = 0.0;
+  /// With an exact Hessian, the inertia correction carried over (0: off): after a step that
+  /// needed δ_x, a third of it (Ipopt's perturb_dec_fact, its own second trial) is added to the
+  /// next Hessian's diagonal before Ipopt sees it, down to this δ and then no more. Ipopt tries
+  /// every iteration without δ first; the drive's first Newton steps each needed a third of the
+  /// last one's, so that was a factorization thrown away per step (docs/plan.md "The inertia
+  /// correction, carried over").
+  double hessian_regularization_carry_until = 0.0;
   /// A primal-dual start (solve()'s `start`): the barrier parameter to start from and how far
   /// the start and its multipliers are pushed inside their bounds (Ipopt's warm_start_* options).
   double warm_start_mu = 1e-6, warm_start_push = 1e-8;
@@ -116,8 +123,9 @@ struct SolveReport {
   /// Maximum_Iterations_Exceeded; exact/mumps 33 Solve_Succeeded".
   int newton_iterations = 0;
   std::string phases;
-  /// The iterations whose step Ipopt's inertia correction regularized (δ_x > 0: Progress's
-  /// regularization), in `iterations` too: where a Newton phase's steps were not Newton's.
+  /// The iterations whose step the inertia correction regularized (δ_x > 0: Progress's
+  /// regularization, carried over or Ipopt's), in `iterations` too: where a Newton phase's steps
+  /// were not Newton's.
   int regularized_iterations = 0;
   int derivative_errors = -1;     ///< with derivative_test: entries beyond the tolerance
   std::string derivative_report;  ///< with derivative_test: Ipopt's lines naming them
@@ -130,9 +138,12 @@ struct Progress {
   double constraint_violation = 0.0;  ///< Ipopt's inf_pr
   double dual_infeasibility = 0.0;    ///< Ipopt's inf_du
   double seconds = 0.0;               ///< since the solve started
-  /// The δ_x Ipopt added to the Hessian's diagonal for the step to this iterate (its lg(rg)): its
-  /// inertia correction. 0 where none was needed, and with a limited-memory Hessian nearly always.
+  /// The δ_x on the Hessian's diagonal for the step to this iterate: its inertia correction,
+  /// Ipopt's (its lg(rg)) and the part carried over (IpoptOptions::
+  /// hessian_regularization_carry_until). 0 where none was needed, and with a limited-memory
+  /// Hessian nearly always.
   double regularization = 0.0;
+  double carried = 0.0;  ///< of it, the part carried over from the step before
 };
 using ProgressFn = std::function<void(const Progress&)>;
 

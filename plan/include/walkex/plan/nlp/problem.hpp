@@ -134,6 +134,11 @@ class Problem {
   /// Every constraint set's ConstraintSet::setHessianMultiplierFloor: `floor`, or a set's own in
   /// `per_set` (by name; a name no set has is ignored, as in setHessianWithout).
   void setHessianMultiplierFloor(double floor, const std::map<std::string, double>& per_set = {});
+  /// Every variable's diagonal entry declared, whether a term has it or not: room for a δ
+  /// (addToHessianDiagonal).
+  void setHessianDiagonal(bool every);
+  /// values (hessianValues's) + δ on the diagonal; needs setHessianDiagonal(true).
+  void addToHessianDiagonal(double delta, double* values);
   int hessianNonzeros();
   void hessianStructure(int* rows, int* cols);
   /// factor·∇²f (+ Σ λ_i ∇²g_i with the constraints; `lambda` is then the whole problem's).
@@ -157,7 +162,8 @@ class Problem {
   std::vector<std::pair<int, int>> hess_entries_;   // merged, sorted
   std::vector<std::vector<int>> hess_slot_;         // per cost, then per constraint set: its entries' merged slots
   std::vector<double> hess_scratch_;
-  bool hess_built_ = false, hess_constraints_ = false;
+  bool hess_built_ = false, hess_constraints_ = false, hess_diagonal_ = false;
+  std::vector<int> hess_diagonal_slot_;             // with hess_diagonal_: each variable's entry
   std::vector<std::string> hess_without_;
 };
 
