@@ -66,6 +66,14 @@ void SampleConstraint::interiorOnly() {
   std::erase_if(samples_, [](const Sample& s) { return s.node; });
 }
 
+void SampleConstraint::omitStart() {
+  if (!samples_.empty() && samples_.front().node && samples_.front().t == 0.0) samples_.erase(samples_.begin());
+}
+
+void SampleConstraint::omitEnd() {
+  if (!samples_.empty() && samples_.back().node && samples_.back().t == grid_.duration()) samples_.pop_back();
+}
+
 void SampleConstraint::bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
   const int r = rowsPerSample();
   for (size_t s = 0; s < samples_.size(); ++s) rowBounds(samples_[s], lower.segment(s * r, r), upper.segment(s * r, r));

@@ -155,14 +155,20 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   const auto leftOut = [&](const std::string& name) {
     return std::find(cfg.leave_out.begin(), cfg.leave_out.end(), name) != cfg.leave_out.end();
   };
-  const auto add = [&](std::unique_ptr<nlp::ConstraintSet> c) {
+  // The start is fixed: the rows there are constants, and the equalities' zero rows made the
+  // first KKT matrices singular (each factored again by Ipopt with δ_c). The end is at rest: rows
+  // of the rates alone are 0 there whatever the positions.
+  enum class End { kKeep, kOmit };
+  const auto add = [&](std::unique_ptr<SampleConstraint> c, End end = End::kKeep) {
+    c->omitStart();
+    if (end == End::kOmit) c->omitEnd();
     if (!leftOut(c->name())) b->problem.addConstraints(std::move(c));
   };
   add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait, clearance, cfg.swing_clearance_inset));
-  add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait, !leftOut("side_slip")));
+  add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait, !leftOut("side_slip")), End::kOmit);
   add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait, grid.dt() / cfg.points_per_interval + 1e-9));
   if (cfg.min_base_height > 0.0) add(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
-  add(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max));
+  add(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max), End::kOmit);
   add(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0, cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
   if (cfg.self_collision_constraint)
     add(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,

@@ -286,8 +286,8 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
 }
 
 TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFirmGroundAndInMud) {
-  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 36 / 31
-  // iterations (about 6 s each); from the stored converged plans and their multipliers
+  // 0.5 m to the left, twice: two rounds of four steps. Planned cold it takes 29 / 41
+  // iterations (4.5 / 5.7 s); from the stored converged plans and their multipliers
   // (assets/plan/warm) 0. Then tracked on the twin from the folder `walkex plan` wrote (`walkex
   // run --plan`): 3.25 cm on firm ground, 3.63 cm in mud, seeds 2 and 3 4.09 and 3.64 cm
   // (docs/plan.md); the floor under the body keeps it off the clay.

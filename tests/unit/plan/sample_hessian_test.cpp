@@ -1,7 +1,10 @@
 // SampleConstraint's second derivatives on a constraint made for the check: rows that share some
 // coordinates and not others (so that coordinates no row shares are differenced together), one
 // of them with curvature in the rates. Checked against central differences of its gradient; and
-// the multiplier floor leaves out exactly the samples at or below it.
+// the multiplier floor leaves out exactly the samples at or below it; and the rows at the ends
+// left out (omitStart, omitEnd) are those of the first and last node, the rest as they were.
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "walkex/model/load.hpp"
@@ -113,6 +116,24 @@ TEST(SampleHessian, SamplesWhoseMultipliersAreAtOrBelowTheFloorAddNoCurvature) {
   EXPECT_LT((r.hessian(lambda) - scaled).cwiseAbs().maxCoeff(), 1e-12);
   r.problem.setHessianMultiplierFloor(0.0, {{"not_toy", 1e-3}});
   EXPECT_LT((r.hessian(lambda) - scaled).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(SampleHessian, TheStartsAndTheEndsRowsAreLeftOutAndTheRestKept) {
+  Rig full, cut;
+  auto toy = std::make_unique<Toy>(cut.grid, cut.kin);
+  toy->omitStart();
+  toy->omitEnd();
+  nlp::Problem trimmed;
+  for (const nlp::VariableSet& set : cut.problem.variableSets()) trimmed.addVariables(set);
+  trimmed.addConstraints(std::move(toy));
+  const int per_sample = 3, samples = static_cast<int>(full.grid.samples().size());
+  ASSERT_EQ(full.problem.constraintCount(), per_sample * samples);
+  ASSERT_EQ(trimmed.constraintCount(), per_sample * (samples - 2));
+  const Eigen::VectorXd x = full.start();
+  Eigen::VectorXd all(full.problem.constraintCount()), some(trimmed.constraintCount());
+  full.problem.constraintValues(x.data(), all);
+  trimmed.constraintValues(x.data(), some);
+  EXPECT_EQ(some, all.segment(per_sample, some.size()));
 }
 
 }  // namespace

@@ -101,6 +101,13 @@ class SampleConstraint : public nlp::ConstraintSet {
   /// The step of the Hessian's forward differences (relative to max(1, |x_i|)): near √ε, where
   /// truncation (~h) and round-off (~ε/h) are about equal.
   static constexpr double kHessianStep = 1e-7;
+  /// No rows at the first node: with the start state (x_0, ẋ_0) fixed they are constants, and an
+  /// equality's is a zero row of the KKT matrix, which makes it singular. Before the structure
+  /// is declared.
+  void omitStart();
+  /// No rows at the last node: for rows made of the rates alone (g(x, 0) = 0 and ∂g/∂x = 0 there)
+  /// when the end is at rest, ẋ_N fixed at 0.
+  void omitEnd();
   /// Every sample's Hessian by differences, closed forms or not: their oracle in the tests.
   void setHessianByDifferences(bool on) { by_differences_ = on; }
 
