@@ -100,4 +100,8 @@ ipopt:
     hessian_multiplier_floors: {self_collision: 1.0}
     mumps_ordering: amd
     newton_regularization: {first: 1.0, carry_until: 1.0e-3}
+    # jacobian_regularization (shared or per maneuver): always, or when-singular (Ipopt's). The
+    # crab's first KKT matrix is near singular: without δ_c there MUMPS factors it three times.
+    # BM_PlanDriveCrab 128 ms against 133; the step turn's 1.29 s against 1.06, so not there.
+    jacobian_regularization: always
   step: {}

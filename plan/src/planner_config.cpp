@@ -91,7 +91,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
                   "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
                   "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor",
                   "newton_regularization", "hessian_without", "hessian_multiplier_floors", "warm_start_mu", "warm_start_push",
-                  "mumps_ordering", "drive", "step"});
+                  "mumps_ordering", "jacobian_regularization", "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -133,6 +133,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       for (const auto& named : nlp::kMumpsOrderings) names.push_back(named.first);
       a.mumps_ordering = wordIn(m, el, "mumps_ordering", names);
     }
+    if (m["jacobian_regularization"]) a.jacobian_regularization = wordIn(m, el, "jacobian_regularization", {"always", "when-singular"});
     if (m["limited_memory_aug_solver"]) a.limited_memory_aug_solver = wordIn(m, el, "limited_memory_aug_solver", kAug);
     if (m["mu_oracle"]) a.mu_oracle = wordIn(m, el, "mu_oracle", kOracle);
     if (m["alpha_for_y"]) a.alpha_for_y = wordIn(m, el, "alpha_for_y", kAlphaY);
@@ -171,8 +172,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
     const std::string el = std::string("ipopt.") + maneuver;
     const YAML::Node m = yaml::requireMap(ip, maneuver, src, el);
     yaml::onlyKeys(m, src, el,
-                   {"linear_solver", "mumps_ordering", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y", "newton_after",
-                    "newton_regularization", "hessian_without", "hessian_multiplier_floors"});
+                   {"linear_solver", "mumps_ordering", "jacobian_regularization", "limited_memory_aug_solver", "mu_oracle", "alpha_for_y",
+                    "newton_after", "newton_regularization", "hessian_without", "hessian_multiplier_floors"});
     (std::string(maneuver) == "drive" ? c.drive_ipopt : c.step_ipopt) = choices(m, el);
   }
   return c;

@@ -237,6 +237,9 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   if ((cost_hessian || exact) && o.hessian_perturbation_first > 0.0) number("first_hessian_perturbation", o.hessian_perturbation_first);
   if ((cost_hessian || exact) && o.hessian_perturbation_increase > 0.0)
     for (const char* option : {"perturb_inc_fact_first", "perturb_inc_fact"}) number(option, o.hessian_perturbation_increase);
+  if (o.jacobian_regularization != "always" && o.jacobian_regularization != "when-singular")
+    throw std::invalid_argument("nlp: jacobian_regularization: expected always or when-singular, got '" + o.jacobian_regularization + "'");
+  app->Options()->SetStringValue("perturb_always_cd", o.jacobian_regularization == "always" ? "yes" : "no");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
   if (o.quadratic_problem)

@@ -3,6 +3,8 @@
 // one; a component declaring a nonzero outside its block is refused.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -272,9 +274,24 @@ TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
     o.limited_memory_aug_solver = aug;
     o.mu_oracle = "loqo";
     o.alpha_for_y = "full";
+    o.mumps_ordering = "amd";
+    o.jacobian_regularization = "always";
     const SolveReport r = solve(p, o);
     EXPECT_TRUE(r.success) << aug << ": " << r.status;
     EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5) << aug;
+  }
+  for (const auto& [field, bad, said] : std::vector<std::tuple<std::string IpoptOptions::*, const char*, const char*>>{
+           {&IpoptOptions::mumps_ordering, "given", "nlp: mumps_ordering: no ordering 'given'"},
+           {&IpoptOptions::jacobian_regularization, "sometimes", "nlp: jacobian_regularization: expected always or when-singular, got 'sometimes'"}}) {
+    Problem p = hs71();
+    IpoptOptions o;
+    o.*field = bad;
+    try {
+      solve(p, o);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_STREQ(e.what(), said);
+    }
   }
   Problem p = hs71();
   IpoptOptions o;

@@ -44,7 +44,11 @@ const char* const kAssetDriveLine =
     "    hessian_without: [support_polygon]\n"
     "    hessian_multiplier_floors: {self_collision: 1.0}\n"
     "    mumps_ordering: amd\n"
-    "    newton_regularization: {first: 1.0, carry_until: 1.0e-3}";
+    "    newton_regularization: {first: 1.0, carry_until: 1.0e-3}\n"
+    "    # jacobian_regularization (shared or per maneuver): always, or when-singular (Ipopt's). The\n"
+    "    # crab's first KKT matrix is near singular: without δ_c there MUMPS factors it three times.\n"
+    "    # BM_PlanDriveCrab 128 ms against 133; the step turn's 1.29 s against 1.06, so not there.\n"
+    "    jacobian_regularization: always";
 
 /// The asset with kDriveLine and kStepLine for its maneuvers' lines.
 std::string base() {
@@ -94,6 +98,8 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_TRUE(step.hessian_multiplier_floors.empty());
   EXPECT_EQ(drive.mumps_ordering, "amd");  // faster on the drive's KKT matrix, slower on stepping's
   EXPECT_EQ(step.mumps_ordering, "auto");
+  EXPECT_EQ(drive.jacobian_regularization, "always");
+  EXPECT_EQ(step.jacobian_regularization, "when-singular");
   for (const nlp::IpoptOptions* o : {&drive, &step}) {  // the rest the shared section's
     EXPECT_EQ(o->hessian, "exact");
     EXPECT_EQ(o->linear_solver, "mumps");
@@ -142,6 +148,17 @@ TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
               HasSubstr("ipopt.step.hessian_without: expected a list of constraint sets"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"), HasSubstr("got 'side_slip'"));
+}
+
+TEST(PlannerConfig, TheJacobianRegularizationIsAWordPerManeuverOrShared) {
+  const PlannerConfig c = parsePlannerConfig(replaced(kStepLine, "  step: {jacobian_regularization: always}"), "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).jacobian_regularization, "always");
+  EXPECT_EQ(c.ipoptFor(false).jacobian_regularization, "when-singular");
+  const PlannerConfig shared =
+      parsePlannerConfig(replaced("  warm_start_mu:", "  jacobian_regularization: always\n  warm_start_mu:"), "p.yaml");
+  EXPECT_EQ(shared.ipoptFor(false).jacobian_regularization, "always");
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {jacobian_regularization: sometimes}"),
+              HasSubstr("ipopt.step.jacobian_regularization: expected one of always, when-singular, got 'sometimes'"));
 }
 
 TEST(PlannerConfig, TheMumpsOrderingIsAWordPerManeuverOrShared) {

@@ -73,7 +73,7 @@ struct PlannerConfig {
   /// stepping plans' tracked figures moved with the optimum a changed solve reached, so the step
   /// problem keeps Ipopt's defaults where the drive has faster ones (docs/plan.md).
   struct AlgorithmChoices {
-    std::optional<std::string> linear_solver, mumps_ordering, limited_memory_aug_solver, mu_oracle, alpha_for_y;
+    std::optional<std::string> linear_solver, mumps_ordering, limited_memory_aug_solver, mu_oracle, alpha_for_y, jacobian_regularization;
     std::optional<int> newton_after;
     /// newton_regularization: first, increase, carry_until
     std::optional<double> hessian_perturbation_first, hessian_perturbation_increase, hessian_regularization_carry_until;
@@ -88,6 +88,7 @@ struct PlannerConfig {
       if (hessian_regularization_carry_until) o.hessian_regularization_carry_until = *hessian_regularization_carry_until;
       if (linear_solver) o.linear_solver = *linear_solver;
       if (mumps_ordering) o.mumps_ordering = *mumps_ordering;
+      if (jacobian_regularization) o.jacobian_regularization = *jacobian_regularization;
       if (limited_memory_aug_solver) o.limited_memory_aug_solver = *limited_memory_aug_solver;
       if (mu_oracle) o.mu_oracle = *mu_oracle;
       if (alpha_for_y) o.alpha_for_y = *alpha_for_y;

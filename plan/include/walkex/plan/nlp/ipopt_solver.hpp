@@ -84,6 +84,12 @@ struct IpoptOptions {
   /// last one's, so that was a factorization thrown away per step (docs/plan.md "The inertia
   /// correction, carried over").
   double hessian_regularization_carry_until = 0.0;
+  /// "always": δ_c on the constraints' block of every KKT matrix (Ipopt's perturb_always_cd, δ_c =
+  /// 1e-8 μ^¼); "when-singular" (Ipopt's): only after a factorization found it singular. The
+  /// drive's first KKT matrix is near singular at the straight-line guess: without δ_c MUMPS
+  /// misjudged its inertia twice and factored it three times (docs/plan.md "No rows at the
+  /// fixed start").
+  std::string jacobian_regularization = "when-singular";
   /// A primal-dual start (solve()'s `start`): the barrier parameter to start from and how far
   /// the start and its multipliers are pushed inside their bounds (Ipopt's warm_start_* options).
   double warm_start_mu = 1e-6, warm_start_push = 1e-8;
