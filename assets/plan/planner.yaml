@@ -82,11 +82,12 @@ ipopt:
   # drive's support polygon is inactive (the CoM ~1.2 m inside), and its curvature made every
   # interval's Hessian block dense (the CoM sees every joint): without it BM_PlanDriveCrab 0.35 s
   # instead of 0.54, the nine drives' median 0.35 s (0.49). Stepping's is active: there it cost
-  # iterations (family median 43 against 27). Self-collision's too, in drives: a worst case of 111.
-  # hessian_multiplier_floors: a set's own floor over hessian_multiplier_floor (above). The
-  # drive's self-collision row (the arm ≥ 1.4 m from the body) adds its curvature only where its
-  # multiplier exceeds 1, where it is active; its entries stay. The nine drives 3.24 → 2.08 s,
-  # the worst 30 → 17 iterations; stepping's family with it 49 s against 14.6 s, so not there.
+  # iterations (family median 43 against 27). The drive's self-collision row (the arm ≥ 1.4 m
+  # from the body) is left out too since its Hessian is in closed form and its start carried
+  # over: the nine drives 1.11 s against 1.21 with it above a multiplier floor of 1, the same
+  # iterations (worst 14; before those changes, without it, 111: docs/plan.md).
+  # hessian_multiplier_floors: a set's own floor over hessian_multiplier_floor (above). Stepping's
+  # family with the self-collision floor at 1 took 49 s against 14.6 s.
   # mumps_ordering (shared or per maneuver): MUMPS's fill-reducing ordering, amd, amf, scotch,
   # pord, metis, qamd or auto (MUMPS's choice). The drive's KKT matrix factors faster on AMD's:
   # BM_PlanDriveCrab 156 ms against 181 with auto; the step turn's slower (1.58 s against 1.15).
@@ -96,8 +97,7 @@ ipopt:
   # regularized step needs ~1): BM_PlanDriveCrab 136 ms, 13 iterations, against 155 ms and 14;
   # the drive family 1.26 s against 1.43 s. Stepping's gains nothing (the step turn 1.25 s).
   drive:
-    hessian_without: [support_polygon]
-    hessian_multiplier_floors: {self_collision: 1.0}
+    hessian_without: [support_polygon, self_collision]
     mumps_ordering: amd
     newton_regularization: {first: 1.0, carry_until: 1.0e-3}
     # jacobian_regularization (shared or per maneuver): always, or when-singular (Ipopt's). The

@@ -41,8 +41,7 @@ const std::string kStepLine =
 /// The asset's drive line (stepping's is "  step: {}").
 const char* const kAssetDriveLine =
     "  drive:\n"
-    "    hessian_without: [support_polygon]\n"
-    "    hessian_multiplier_floors: {self_collision: 1.0}\n"
+    "    hessian_without: [support_polygon, self_collision]\n"
     "    mumps_ordering: amd\n"
     "    newton_regularization: {first: 1.0, carry_until: 1.0e-3}\n"
     "    # jacobian_regularization (shared or per maneuver): always, or when-singular (Ipopt's). The\n"
@@ -92,9 +91,9 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "exact");
   const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
-  EXPECT_EQ(drive.hessian_without, std::vector<std::string>{"support_polygon"});  // inactive in drives
+  EXPECT_EQ(drive.hessian_without, (std::vector<std::string>{"support_polygon", "self_collision"}));  // inactive in drives
   EXPECT_TRUE(step.hessian_without.empty());
-  EXPECT_EQ(drive.hessian_multiplier_floors, (std::map<std::string, double>{{"self_collision", 1.0}}));
+  EXPECT_TRUE(drive.hessian_multiplier_floors.empty());
   EXPECT_TRUE(step.hessian_multiplier_floors.empty());
   EXPECT_EQ(drive.mumps_ordering, "amd");  // faster on the drive's KKT matrix, slower on stepping's
   EXPECT_EQ(step.mumps_ordering, "auto");

@@ -513,14 +513,12 @@ TEST(Planner, TheNewtonFinishReachesTheDriveTheExactHessianReaches) {
 }
 
 TEST(Planner, TheDrivesLighterHessianReachesTheSamePlan) {
-  // planner.yaml ipopt.drive: hessian_without [support_polygon] (inactive in drives; its
-  // curvature makes the KKT matrix dense) and the self-collision row's curvature only where its
-  // multiplier exceeds 1 (where it is active): the plan the whole Hessian reaches.
+  // planner.yaml ipopt.drive: hessian_without [support_polygon, self_collision] (inactive in
+  // drives; the support polygon's curvature makes the KKT matrix dense): the plan the whole
+  // Hessian reaches.
   PlannerConfig whole = fx().config;
-  ASSERT_EQ(whole.ipoptFor(false).hessian_without, std::vector<std::string>{"support_polygon"});
-  ASSERT_EQ(whole.ipoptFor(false).hessian_multiplier_floors.count("self_collision"), 1u);
+  ASSERT_EQ(whole.ipoptFor(false).hessian_without, (std::vector<std::string>{"support_polygon", "self_collision"}));
   whole.drive_ipopt.hessian_without = std::vector<std::string>{};
-  whole.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
   const auto [without, with] = crabDriveTwice(fx().config, whole);
   ASSERT_TRUE(without.report.success && with.report.success) << without.report.status << ", " << with.report.status;
   RecordProperty("iterations_without", std::to_string(without.report.iterations));
