@@ -176,8 +176,11 @@ void Problem::buildHessian() {
   if (hess_built_) return;
   const size_t parts = costs_.size() + (hess_constraints_ ? constraints_.size() : 0);
   std::vector<std::vector<std::pair<int, int>>> per(parts);
-  std::vector<std::pair<int, int>> all;
   const int n = variableCount();
+  // Every declared entry as (row, col, where it came from: part k's i-th, flattened; −1 for the
+  // diagonal's own), bucketed by row, then each row's sorted by column: the merged entries in
+  // (row, col) order and each declaration's slot in one pass.
+  std::vector<size_t> first(parts + 1, 0);
   for (size_t k = 0; k < parts; ++k) {
     const bool cost = k < costs_.size();
     if (cost) {
@@ -186,28 +189,43 @@ void Problem::buildHessian() {
       const ConstraintSet& c = *constraints_[k - costs_.size()];
       if (std::find(hess_without_.begin(), hess_without_.end(), c.name()) == hess_without_.end()) c.hessianStructure(sets_, per[k]);
     }
-    for (const auto& e : per[k]) {
+    for (const auto& e : per[k])
       if (e.first < e.second || e.second < 0 || e.first >= n)
         throw std::logic_error("nlp: " + (cost ? "cost '" + costs_[k]->name() : "constraint set '" + constraints_[k - costs_.size()]->name()) +
                                "' declares a Hessian entry outside the lower triangle");
-      all.push_back(e);
+    first[k + 1] = first[k] + per[k].size();
+  }
+  std::vector<int> row_start(n + 2, 0);
+  for (const auto& entries : per)
+    for (const auto& e : entries) ++row_start[e.first + 2];
+  if (hess_diagonal_)
+    for (int i = 0; i < n; ++i) ++row_start[i + 2];
+  for (int r = 0; r < n; ++r) row_start[r + 2] += row_start[r + 1];
+  std::vector<std::pair<int, long>> by_row(row_start[n + 1]);  // (col, origin), rows one after another
+  for (size_t k = 0; k < parts; ++k)
+    for (size_t i = 0; i < per[k].size(); ++i) by_row[row_start[per[k][i].first + 1]++] = {per[k][i].second, static_cast<long>(first[k] + i)};
+  if (hess_diagonal_)
+    for (int i = 0; i < n; ++i) by_row[row_start[i + 1]++] = {i, -1};
+  std::vector<int> slot_of(first[parts]);
+  hess_entries_.clear();
+  hess_diagonal_slot_.assign(hess_diagonal_ ? n : 0, -1);
+  for (int r = 0, begin = 0; r < n; begin = row_start[++r]) {
+    const auto b = by_row.begin() + begin, e = by_row.begin() + row_start[r + 1];
+    std::sort(b, e);
+    for (auto it = b; it != e; ++it) {
+      if (it == b || it->first != (it - 1)->first) hess_entries_.emplace_back(r, it->first);
+      const int slot = static_cast<int>(hess_entries_.size()) - 1;
+      if (it->second >= 0) {
+        slot_of[static_cast<size_t>(it->second)] = slot;
+      } else {
+        hess_diagonal_slot_[r] = slot;
+      }
     }
   }
-  if (hess_diagonal_)
-    for (int i = 0; i < n; ++i) all.emplace_back(i, i);
-  std::sort(all.begin(), all.end());
-  all.erase(std::unique(all.begin(), all.end()), all.end());
-  hess_entries_ = all;
-  hess_diagonal_slot_.clear();
-  if (hess_diagonal_)
-    for (int i = 0; i < n; ++i)
-      hess_diagonal_slot_.push_back(static_cast<int>(std::lower_bound(all.begin(), all.end(), std::pair{i, i}) - all.begin()));
   hess_slot_.assign(parts, {});
   size_t most = 0;
   for (size_t k = 0; k < parts; ++k) {
-    hess_slot_[k].reserve(per[k].size());
-    for (const auto& e : per[k])
-      hess_slot_[k].push_back(static_cast<int>(std::lower_bound(all.begin(), all.end(), e) - all.begin()));
+    hess_slot_[k].assign(slot_of.begin() + static_cast<long>(first[k]), slot_of.begin() + static_cast<long>(first[k + 1]));
     most = std::max(most, per[k].size());
   }
   hess_scratch_.resize(most);
