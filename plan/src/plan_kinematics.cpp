@@ -53,6 +53,7 @@ void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_ = x;
   const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x_.size());
   const std::uint64_t hash = std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(x_.data()), bytes));
+  hash_ = hash;
   const auto [first, last] = by_hash_.equal_range(hash);
   for (auto it = first; it != last; ++it) {
     const State& s = *states_[it->second];

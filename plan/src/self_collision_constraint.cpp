@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -16,6 +17,9 @@ namespace {
 // smooth minimum: the broad phase skips them. Whether a pair is in moves d_s by at most that
 // weight times 1/k (4e-11 m at softness 0.02), far below the constraint tolerance.
 constexpr double kCutoff = 20.0;
+// States whose near pairs are kept: more than a problem's samples, so that a gradient asked at
+// the iterate whose values were asked last finds its own.
+constexpr int kFoundStates = 256;
 
 }  // namespace
 
@@ -49,7 +53,7 @@ void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eig
   hi[0] = nlp::kInfinity;
 }
 
-double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
+void SelfCollision::broadPhase() const {
   const model::Data& data = kin_.data();
   for (size_t c = 0; c < covers_.size(); ++c) {
     const SphereCover& cv = covers_[c];
@@ -94,19 +98,51 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
         }
       }
   }
+  m_ = m;
+}
+
+double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
+  const model::Data& data = kin_.data();
+  const Eigen::VectorXd& x = kin_.state();
+  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x.size());
+  const Found* hit = nullptr;
+  const auto [from, to] = found_by_hash_.equal_range(kin_.stateHash());
+  for (auto it = from; it != to && !hit; ++it)
+    if (std::memcmp(found_[it->second].x.data(), x.data(), bytes) == 0) hit = &found_[it->second];
+  const std::vector<Near>* near = &near_;
+  if (hit) {
+    near = &hit->near;
+    m_ = hit->m;
+  } else {
+    broadPhase();
+    if (found_used_ == kFoundStates) {  // full: start again (the entries' storage is kept)
+      found_used_ = 0;
+      found_by_hash_.clear();
+    }
+    if (found_used_ == static_cast<int>(found_.size())) found_.emplace_back();
+    Found& f = found_[found_used_];
+    f.x = x;
+    f.m = m_;
+    f.near = near_;
+    found_by_hash_.emplace(kin_.stateHash(), found_used_++);
+  }
+  const double m = m_;
   double sum = 0.0;
-  for (const Near& n : near_) sum += std::exp(-k_ * (n.d - m));
+  weight_.resize(near->size());
+  for (size_t p = 0; p < near->size(); ++p) sum += weight_[p] = std::exp(-k_ * ((*near)[p].d - m));
   const double value = m - std::log(sum) / k_;
   if (gradient) {
     // ∂d_ij = uᵀ(δc_i − δc_j), u the unit vector from c_j to c_i; a sphere on body b moves by
     // δc = δo_b + δθ_b × (c − o_b). So the pairs add up to a force and a moment per body, and one
     // body Jacobian each gives the gradient: Σ_b f_bᵀ Jv_b + τ_bᵀ Jw_b.
     for (auto& f : wrench_) f.setZero();
-    for (const Near& n : near_) {
-      const double w = std::exp(-k_ * (n.d - m)) / sum;
-      const Eigen::Vector3d &ci = world_[n.a][n.i], &cj = world_[n.b][n.j];
-      const Eigen::Vector3d u = (ci - cj).normalized();
+    for (size_t p = 0; p < near->size(); ++p) {
+      const Near& n = (*near)[p];
+      const double w = weight_[p] / sum;
       const int ba = covers_[n.a].body, bb = covers_[n.b].body;
+      const Eigen::Vector3d ci = data.p_world[ba] + data.R_world[ba] * covers_[n.a].spheres[n.i].center;
+      const Eigen::Vector3d cj = data.p_world[bb] + data.R_world[bb] * covers_[n.b].spheres[n.j].center;
+      const Eigen::Vector3d u = (ci - cj).normalized();
       wrench_[ba].head<3>() += w * u;
       wrench_[ba].tail<3>() += w * (ci - data.p_world[ba]).cross(u);
       wrench_[bb].head<3>() -= w * u;

@@ -1,7 +1,9 @@
 // The self-collision constraint's pieces: the sphere covers contain their shapes; the smooth
 // minimum over the covers is never above FCL's distance between the URDF's shapes and not far
-// below it; its gradient agrees with central differences, near contact too.
+// below it; its gradient agrees with central differences, near contact too; a state seen again
+// gives what a constraint that has not seen it gives, bit for bit.
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -142,6 +144,28 @@ TEST(SelfCollision, GradientMatchesCentralDifferences) {
     EXPECT_LT(grad.head<6>().cwiseAbs().maxCoeff(), 1e-9);
   }
   EXPECT_GE(checked, 20);
+}
+
+TEST(SelfCollision, AStateSeenBeforeGivesWhatAFreshConstraintGives) {
+  // The near pairs are kept per state: a gradient at a state whose value was asked before (as
+  // Ipopt asks), and a value after other states, are those of a constraint seeing it first.
+  Rig& r = rig();
+  std::mt19937 rng(17);
+  std::vector<Eigen::VectorXd> xs;
+  for (int t = 0; t < 5; ++t) xs.push_back(r.randomArm(rng));
+  const int nx = r.kin.nx();
+  for (const Eigen::VectorXd& x : xs) {
+    r.kin.setState(x);
+    r.constraint.smoothDistance(nullptr);
+  }
+  for (const Eigen::VectorXd& x : xs) {
+    SelfCollision fresh{r.grid, r.kin, r.covers.covers, r.covers.pairs, 0.2, 0.005};
+    r.kin.setState(x);
+    Eigen::RowVectorXd seen(nx), first(nx);
+    const double d_seen = r.constraint.smoothDistance(&seen), d_first = fresh.smoothDistance(&first);
+    EXPECT_EQ(d_seen, d_first);
+    EXPECT_EQ(seen, first);
+  }
 }
 
 }  // namespace

@@ -46,6 +46,9 @@ class PlanKinematics {
   /// before (bit for bit) is not computed again: the same numbers, once per sample.
   void setState(const Eigen::Ref<const Eigen::VectorXd>& x);
   const model::Data& data() const { return *data_; }
+  /// The state set last, and a hash of its bits: a key for results computed at it.
+  const Eigen::VectorXd& state() const { return x_; }
+  std::uint64_t stateHash() const { return hash_; }
   /// Forward kinematics computed / states served from the cache since construction.
   std::int64_t kinematicsComputed() const { return computed_; }
   std::int64_t kinematicsReused() const { return reused_; }
@@ -95,6 +98,7 @@ class PlanKinematics {
   const model::Data* data_ = nullptr;
   std::int64_t computed_ = 0, reused_ = 0;
   Eigen::VectorXd x_;
+  std::uint64_t hash_ = 0;
   std::vector<Element> chain_;
   Eigen::Matrix3Xd columns_;  // J_e per element
 };
