@@ -219,7 +219,10 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   const int r = rowsPerSample(), nx = grid_.nx();
   Eigen::VectorXd x(nx), xd(nx);
   // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j, Hvv = ∂²/∂ẋ².
-  Eigen::MatrixXd Hxx(nx, nx), Hxv(nx, nx), Hvv(nx, nx);
+  // Zeroed per sample only where the rows have curvature: ∂²/∂x∂ẋ unless g is g(x), ∂²/∂ẋ² only
+  // when g is not affine in ẋ; the others stay zero from here.
+  Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx), Hvv = Eigen::MatrixXd::Zero(nx, nx);
+  const bool mixed = curvature() != Curvature::kPositionsOnly, rates = curvature() == Curvature::kGeneral;
   double* out = values;
   const HessianEntry* entry = hess_entries_.data();
   for (size_t s = 0; s < samples_.size(); ++s) {
@@ -236,8 +239,8 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     current_ = &sm;
     Hxx.setZero();
-    Hxv.setZero();
-    Hvv.setZero();
+    if (mixed) Hxv.setZero();
+    if (rates) Hvv.setZero();
     if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv)) differenced(x, xd, l, Hxx, Hxv, Hvv);
     for (const HessianEntry* e = entry, *end = entry + hess_count_[s]; e != end; ++e) {
       const int a = e->a, b = e->b, i = e->i, j = e->j;

@@ -157,12 +157,23 @@ bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd
     const Eigen::Vector3d kv = l0 * v + l1 * z.cross(v);  // Kᵀ v (Mᵀ = [z]×)
     // The products on the leg's own columns (base and leg): the others are zero.
     const std::vector<int>& cols = legs_.columns[l];
-    const Eigen::Matrix3Xd du = Ph * da(Eigen::all, cols), dvc = dv(Eigen::all, cols);
+    const int nc = static_cast<int>(cols.size());
+    Eigen::Matrix3Xd du(3, nc), dvc(3, nc), Jc(3, nc);
+    for (int c = 0; c < nc; ++c) {
+      du.col(c) = Ph * da.col(cols[c]);
+      dvc.col(c) = dv.col(cols[c]);
+      Jc.col(c) = J.col(cols[c]);
+    }
     const Eigen::Matrix3Xd kde = (l0 * Eigen::Matrix3d::Identity() - l1 * model::skew(z)) * P * du / len;  // K ∂e
     const Eigen::RowVectorXd ue = e.transpose() * du, up = (P * kv).transpose() * du;
-    Hxx(cols, cols) += kde.transpose() * dvc + dvc.transpose() * kde -
-                       (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) / (len * len);
-    Hxv(cols, cols) += kde.transpose() * J(Eigen::all, cols);
+    const Eigen::MatrixXd xx = kde.transpose() * dvc + dvc.transpose() * kde -
+                               (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) / (len * len);
+    const Eigen::MatrixXd xv = kde.transpose() * Jc;
+    for (int b = 0; b < nc; ++b)
+      for (int a = 0; a < nc; ++a) {
+        Hxx(cols[a], cols[b]) += xx(a, b);
+        Hxv(cols[a], cols[b]) += xv(a, b);
+      }
     kin_.directionCurvature(legs_.wheel_body[l], legs_.wheel_axis[l], Ph * P * kv / len, Hxx);
     kin_.pointVelocityCurvature(hub, legs_.hub_offset[l], xd, ke, Hxx);
     kin_.pointCurvature(hub, legs_.hub_offset[l], ke, Hxv);

@@ -122,8 +122,10 @@ class SampleConstraint : public nlp::ConstraintSet {
                               Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;
 
   /// The sample's ∂²(λᵀg) in closed form, added into Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j and
-  /// Hvv = ∂²/∂ẋ² (n_x × n_x, zeroed by the caller, symmetric where they are square blocks of
-  /// one variable); `lambda` holds the sample's multipliers. false (the default): differences.
+  /// Hvv = ∂²/∂ẋ² (n_x × n_x, zeroed by the caller; Hxx and Hvv symmetric). Only those that
+  /// curvature() says are not zero: Hxv not for kPositionsOnly, Hvv only for kGeneral (the
+  /// others are not zeroed per sample). `lambda` holds the sample's multipliers. false (the
+  /// default): differences.
   virtual bool sampleHessian(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*xd*/, const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/,
                              Eigen::MatrixXd& /*Hxx*/, Eigen::MatrixXd& /*Hxv*/, Eigen::MatrixXd& /*Hvv*/) const {
     return false;
