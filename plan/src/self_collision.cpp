@@ -92,10 +92,12 @@ PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, con
 
 ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
                                 const std::vector<interface::ReferencePoint>& points) {
-  // FCL only where it can lower the minimum: a pair's bounding spheres (about the shapes'
-  // centres) are never farther apart than the shapes, so a pair whose spheres are at least the
-  // minimum so far apart at a sample is skipped there. The same minimum as every pair at every
-  // sample (SelfCollision.TheClosestApproach…), in a fraction of the FCL calls.
+  // FCL only where it can lower the minimum. Two lower bounds of a pair's distance: its bounding
+  // spheres' gap (about the shapes' centres), and FCL's distance where it last ran less how far
+  // the two shapes' points can have moved since (per shape and sample |Δt| + ‖ΔR‖_F r, r its
+  // bounding radius: ‖ΔR p‖ ≤ ‖ΔR‖_F |p|). A pair with either at least the minimum so far is
+  // skipped there. The same minimum as every pair at every sample
+  // (SelfCollision.TheClosestApproach…), in a fraction of the FCL calls.
   const std::size_t n = pairs.shapes.size();
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometries(n);
   std::vector<double> radius(n);
@@ -107,18 +109,27 @@ ClosestApproach closestApproach(const model::Model& model, const CollisionPairs&
   ClosestApproach c;
   c.distance = std::numeric_limits<double>::infinity();
   model::Data data(model);
-  std::vector<fcl::Transform3d> placed(n);
-  for (const interface::ReferencePoint& p : points) {
-    model::forwardKinematics(model, data, p.q);
-    for (std::size_t i = 0; i < n; ++i) placed[i] = placement(data, pairs.shapes[i]);
-    for (const auto& [a, b] : pairs.pairs) {
+  std::vector<fcl::Transform3d> placed(n), before(n);
+  std::vector<double> moved(n, 0.0), since(pairs.pairs.size(), -std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    model::forwardKinematics(model, data, points[k].q);
+    for (std::size_t i = 0; i < n; ++i) {
+      placed[i] = placement(data, pairs.shapes[i]);
+      if (k > 0)
+        moved[i] = (placed[i].translation() - before[i].translation()).norm() + (placed[i].linear() - before[i].linear()).norm() * radius[i];
+    }
+    for (std::size_t q = 0; q < pairs.pairs.size(); ++q) {
+      const auto [a, b] = pairs.pairs[q];
+      since[q] -= moved[a] + moved[b];
       const double apart = (placed[a].translation() - placed[b].translation()).norm() - radius[a] - radius[b];
-      if (apart >= c.distance) continue;
+      if (std::max(apart, since[q]) >= c.distance) continue;
       fcl::DistanceRequestd request(true);
       fcl::DistanceResultd result;
       fcl::distance(geometries[a].get(), placed[a], geometries[b].get(), placed[b], request, result);
-      if (result.min_distance < c.distance) c = {result.min_distance, p.t, pairs.shapes[a].link, pairs.shapes[b].link};
+      since[q] = result.min_distance;
+      if (result.min_distance < c.distance) c = {result.min_distance, points[k].t, pairs.shapes[a].link, pairs.shapes[b].link};
     }
+    before.swap(placed);
   }
   return c;
 }

@@ -104,5 +104,40 @@ TEST(SelfCollision, TheClosestApproachOverAPlanIsEveryPairsAtEverySample) {
   }
 }
 
+TEST(SelfCollision, TheClosestApproachAlongASmoothMotionIsEveryPairsAtEverySample) {
+  // A smooth motion, where closestApproach's other bound (FCL's distance at the last sample it
+  // ran, less how far the shapes can have moved since) skips most samples: the arm swept from
+  // one clear posture towards the front legs and back, at control-rate steps, against the brute
+  // force; both halves, so that the minimum is found early and then only matched.
+  const model::Model& m = heap();
+  const CollisionPairs pairs = CollisionPairs::heap(m, model::defaultUrdfPath());
+  const auto joint = [&](const char* n) { return m.joint(m.jointId(n)).q_index; };
+  std::vector<interface::ReferencePoint> points;
+  for (int i = 0; i <= 600; ++i) {
+    const double s = 0.5 - 0.5 * std::cos(2.0 * M_PI * i / 600.0);  // 0 → 1 → 0
+    interface::ReferencePoint p(m);
+    p.t = 0.01 * i;
+    p.q = m.nominalConfiguration();
+    p.q[joint("TURN")] = 0.6 * s;
+    p.q[joint("BOOM")] += 0.5 * s;
+    p.q[joint("DIPPER")] += 0.3 * s;
+    points.push_back(p);
+  }
+  double best = 1e9, at = -1.0;
+  model::Data data(m);
+  for (const auto& p : points) {
+    model::forwardKinematics(m, data, p.q);
+    for (const auto& [a, b] : pairs.pairs) {
+      const double d = shapeDistance(data, pairs.shapes[a], pairs.shapes[b]).distance;
+      if (d < best) best = d, at = p.t;
+    }
+  }
+  ASSERT_GT(best, 0.0) << "the motion is meant to stay clear";
+  const ClosestApproach c = closestApproach(m, pairs, points);
+  EXPECT_NEAR(c.distance, best, 1e-12);
+  EXPECT_EQ(c.t, at);
+  RecordProperty("closest_m", std::to_string(best));
+}
+
 }  // namespace
 }  // namespace walkex::plan
