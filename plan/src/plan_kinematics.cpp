@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 
 #include <Eigen/Geometry>
@@ -12,6 +14,9 @@ namespace walkex::plan {
 
 PlanKinematics::PlanKinematics(const model::Model& model)
     : model_(model), nx_(model.nu()), x_(Eigen::VectorXd::Zero(model.nu())) {
+  for (std::size_t b = 1; b < model.bodies().size(); ++b)
+    if (model.bodies()[b].parent < 0 || model.bodies()[b].parent >= static_cast<int>(b))
+      throw std::logic_error("plan: kinematics: body " + model.bodies()[b].name + " comes before its parent");
   chain_.reserve(32);
   columns_.resize(3, 32);
   setState(planCoordinates(model.nominalConfiguration()));
@@ -221,21 +226,36 @@ void PlanKinematics::directionCurvature(int body, const Eigen::Vector3d& d_body,
 }
 
 void PlanKinematics::centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J) {
-  double mass = 0.0;
-  c.setZero();
-  J.setZero();
-  Eigen::Matrix3Xd Jb(3, nx_);
-  Eigen::Vector3d pb;
-  for (int b = 0; b < static_cast<int>(model_.bodies().size()); ++b) {
-    const model::Body& body = model_.bodies()[b];
-    if (body.mass <= 0.0) continue;
-    point(b, body.com, pb, Jb);
-    c += body.mass * pb;
-    J += body.mass * Jb;
-    mass += body.mass;
+  // Each joint moves its subtree: with the subtree's mass m_b and first moment s_b = Σ m p (in I),
+  // the CoM's column is a_b × (s_b − m_b o_b) / M (revolute) or a_b m_b / M (prismatic). Bodies
+  // come after their parents, so one pass from the leaves sums the subtrees.
+  const std::vector<model::Body>& bodies = model_.bodies();
+  const int nb = static_cast<int>(bodies.size());
+  subtree_mass_.resize(nb);
+  subtree_moment_.resize(3, nb);
+  for (int b = 0; b < nb; ++b) {
+    subtree_mass_[b] = bodies[b].mass;
+    subtree_moment_.col(b) = bodies[b].mass * (data_->p_world[b] + data_->R_world[b] * bodies[b].com);
   }
-  c /= mass;
-  J /= mass;
+  for (int b = nb - 1; b > 0; --b) {
+    subtree_mass_[bodies[b].parent] += subtree_mass_[b];
+    subtree_moment_.col(bodies[b].parent) += subtree_moment_.col(b);
+  }
+  const double mass = subtree_mass_[0];
+  c = subtree_moment_.col(0) / mass;
+  J.setZero();
+  chain(0);  // the base's six elements
+  for (const Element& e : chain_) J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(c - e.o)) : e.a;
+  for (int b = 1; b < nb; ++b) {
+    const model::Body& body = bodies[b];
+    if (subtree_mass_[b] <= 0.0) continue;
+    const Eigen::Vector3d a = data_->R_world[b] * body.axis * body.scale;
+    if (body.joint_type == model::JointType::kRevolute) {
+      J.col(body.u_index) += a.cross(subtree_moment_.col(b) - subtree_mass_[b] * data_->p_world[b]) / mass;
+    } else {
+      J.col(body.u_index) += a * (subtree_mass_[b] / mass);
+    }
+  }
 }
 
 }  // namespace walkex::plan

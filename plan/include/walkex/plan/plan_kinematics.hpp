@@ -101,6 +101,8 @@ class PlanKinematics {
   std::uint64_t hash_ = 0;
   std::vector<Element> chain_;
   Eigen::Matrix3Xd columns_;  // J_e per element
+  Eigen::VectorXd subtree_mass_;     // centerOfMass's scratch: per body, its subtree's mass
+  Eigen::Matrix3Xd subtree_moment_;  // … and Σ m p over it
 };
 
 }  // namespace walkex::plan
