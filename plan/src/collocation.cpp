@@ -148,12 +148,10 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
     if (!blockInHessian(s, a)) continue;
     for (int b = 0; b < 4; ++b) {
       if (!blockInHessian(s, b)) continue;
-      for (int i : hess_columns_)
-        for (int j : hess_columns_) {
-          if (!hess_pair_[i * nx + j]) continue;
-          const int ga = global(a, i), gb = global(b, j);
-          if (ga >= gb) f(ga, gb, a, i, b, j);  // each unordered pair once: the lower triangle
-        }
+      for (const auto& [i, j] : hess_pairs_) {
+        const int ga = global(a, i), gb = global(b, j);
+        if (ga >= gb) f(ga, gb, a, i, b, j);  // each unordered pair once: the lower triangle
+      }
     }
   }
 }
@@ -179,6 +177,10 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   hess_columns_.clear();
   for (int i = 0; i < nx; ++i)
     if (used[i]) hess_columns_.push_back(i);
+  hess_pairs_.clear();
+  for (int i : hess_columns_)
+    for (int j : hess_columns_)
+      if (hess_pair_[i * nx + j]) hess_pairs_.emplace_back(i, j);
   groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();

@@ -105,40 +105,38 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
   const model::Data& data = kin_.data();
   const Eigen::VectorXd& x = kin_.state();
   const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x.size());
-  const Found* hit = nullptr;
+  const Found* f = nullptr;
   const auto [from, to] = found_by_hash_.equal_range(kin_.stateHash());
-  for (auto it = from; it != to && !hit; ++it)
-    if (std::memcmp(found_[it->second].x.data(), x.data(), bytes) == 0) hit = &found_[it->second];
-  const std::vector<Near>* near = &near_;
-  if (hit) {
-    near = &hit->near;
-    m_ = hit->m;
-  } else {
+  for (auto it = from; it != to && !f; ++it)
+    if (std::memcmp(found_[it->second].x.data(), x.data(), bytes) == 0) f = &found_[it->second];
+  if (!f) {
     broadPhase();
     if (found_used_ == kFoundStates) {  // full: start again (the entries' storage is kept)
       found_used_ = 0;
       found_by_hash_.clear();
     }
     if (found_used_ == static_cast<int>(found_.size())) found_.emplace_back();
-    Found& f = found_[found_used_];
-    f.x = x;
-    f.m = m_;
-    f.near = near_;
+    Found& e = found_[found_used_];
+    e.x = x;
+    e.m = m_;
+    e.near = near_;
+    e.weight.resize(near_.size());
+    e.sum = 0.0;
+    for (size_t p = 0; p < near_.size(); ++p) e.sum += e.weight[p] = std::exp(-k_ * (near_[p].d - m_));
     found_by_hash_.emplace(kin_.stateHash(), found_used_++);
+    f = &e;
   }
-  const double m = m_;
-  double sum = 0.0;
-  weight_.resize(near->size());
-  for (size_t p = 0; p < near->size(); ++p) sum += weight_[p] = std::exp(-k_ * ((*near)[p].d - m));
+  const double m = f->m, sum = f->sum;
+  const std::vector<Near>* near = &f->near;
   const double value = m - std::log(sum) / k_;
   if (gradient) {
     // ∂d_ij = uᵀ(δc_i − δc_j), u the unit vector from c_j to c_i; a sphere on body b moves by
     // δc = δo_b + δθ_b × (c − o_b). So the pairs add up to a force and a moment per body, and one
     // body Jacobian each gives the gradient: Σ_b f_bᵀ Jv_b + τ_bᵀ Jw_b.
-    for (auto& f : wrench_) f.setZero();
+    for (auto& wrench : wrench_) wrench.setZero();
     for (size_t p = 0; p < near->size(); ++p) {
       const Near& n = (*near)[p];
-      const double w = weight_[p] / sum;
+      const double w = f->weight[p] / sum;
       const int ba = covers_[n.a].body, bb = covers_[n.b].body;
       const Eigen::Vector3d ci = data.p_world[ba] + data.R_world[ba] * covers_[n.a].spheres[n.i].center;
       const Eigen::Vector3d cj = data.p_world[bb] + data.R_world[bb] * covers_[n.b].spheres[n.j].center;

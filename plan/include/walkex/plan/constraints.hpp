@@ -211,15 +211,15 @@ class SelfCollision : public SampleConstraint {
   // point whose values it asked for last, and the broad phase was most of a gradient's cost.
   struct Found {
     Eigen::VectorXd x;
-    double m = 0.0;
+    double m = 0.0, sum = 0.0;
     std::vector<Near> near;
+    std::vector<double> weight;  // per near pair, e^(−k (d − m)); sum: theirs
   };
   mutable std::vector<Found> found_;
   mutable std::unordered_multimap<std::uint64_t, int> found_by_hash_;
   mutable int found_used_ = 0;
   void broadPhase() const;  // near_ and the minimum m_ at the kinematics' state
   mutable double m_ = 0.0;
-  mutable std::vector<double> weight_;  // per near pair, e^(−k (d − m))
   mutable std::vector<Eigen::Matrix<double, 6, 1>> wrench_;  // per body: Σ w u, Σ w (c − o) × u
   mutable Eigen::Matrix3Xd Jv_, Jw_;
 };
