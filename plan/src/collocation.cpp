@@ -159,6 +159,8 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
 void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const {
   hess_count_.assign(samples_.size(), 0);
   hess_entries_.clear();
+  hess_runs_.clear();
+  hess_run_first_.assign(1, 0);
   if (curvature() == Curvature::kLinear) return;
   if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
     throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
@@ -184,11 +186,16 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();
+    const size_t runs = hess_runs_.size();
     forEachHessianEntry(samples_[s], [&](int ga, int gb, int a, int i, int b, int j) {
       entries.emplace_back(ga, gb);
-      hess_entries_.push_back({static_cast<std::int8_t>(a), static_cast<std::int8_t>(b), static_cast<std::int16_t>(i), static_cast<std::int16_t>(j)});
+      hess_entries_.push_back({static_cast<std::int16_t>(i), static_cast<std::int16_t>(j)});
+      if (hess_runs_.size() == runs || hess_runs_.back().a != a || hess_runs_.back().b != b)
+        hess_runs_.push_back({static_cast<std::int8_t>(a), static_cast<std::int8_t>(b), 0});
+      ++hess_runs_.back().count;
     });
     hess_count_[s] = static_cast<int>(entries.size() - before);
+    hess_run_first_.push_back(static_cast<int>(hess_runs_.size()));
   }
 }
 
@@ -244,12 +251,19 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     if (mixed) Hxv.setZero();
     if (rates) Hvv.setZero();
     if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv)) differenced(x, xd, l, Hxx, Hxv, Hvv);
-    for (const HessianEntry* e = entry, *end = entry + hess_count_[s]; e != end; ++e) {
-      const int a = e->a, b = e->b, i = e->i, j = e->j;
-      *out++ = sm.c[a] * sm.c[b] * Hxx(i, j) + sm.c[a] * sm.d[b] * Hxv(i, j) + sm.d[a] * sm.c[b] * Hxv(j, i) +
-               sm.d[a] * sm.d[b] * Hvv(i, j);
+    const double *xx = Hxx.data(), *xv = Hxv.data(), *vv = Hvv.data();
+    for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {
+      const int a = hess_runs_[run].a, b = hess_runs_[run].b;
+      const double k_xx = sm.c[a] * sm.c[b], k_xv = sm.c[a] * sm.d[b], k_vx = sm.d[a] * sm.c[b], k_vv = sm.d[a] * sm.d[b];
+      for (const HessianEntry* e = entry, *end = entry + hess_runs_[run].count; e != end; ++e) {
+        const int ij = e->i + e->j * nx, ji = e->j + e->i * nx;
+        double value = k_xx * xx[ij];
+        if (mixed) value += k_xv * xv[ij] + k_vx * xv[ji];
+        if (rates) value += k_vv * vv[ij];
+        *out++ = value;
+      }
+      entry += hess_runs_[run].count;
     }
-    entry += hess_count_[s];
   }
 }
 

@@ -287,6 +287,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   const int shovel = model_.frameId("SHOVEL");
   std::array<int, 4> hubs{};
   for (int l = 0; l < 4; ++l) hubs[l] = model_.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+  ClosestApproachTracker closest(shapes_);  // the plan's own FCL check, on the same kinematics
   for (int i = 0; i < n; ++i) {
     const double t = std::min(duration, i * control_dt);
     b->grid->evaluate(b->grid->at(t), X, XD, x, xd);
@@ -304,9 +305,10 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     p.shovel_position = data.p_frame[shovel];
     p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
     p.shovel_twist = model::frameVelocity(model_, data, shovel, model::ReferenceFrame::kWorldAligned);
+    closest.add(data, control_dt * i);  // the time the reference gives the point
   }
   plan.reference = interface::Reference(0.0, control_dt, std::move(pts));
-  plan.self_collision = closestApproach(model_, shapes_, plan.reference.points());
+  plan.self_collision = closest.result();
   plan.self_collision_min_distance = cfg_.self_collision_min_distance;
   return plan;
 }

@@ -90,48 +90,69 @@ PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, con
   return d;
 }
 
-ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
-                                const std::vector<interface::ReferencePoint>& points) {
-  // FCL only where it can lower the minimum. Two lower bounds of a pair's distance: its bounding
-  // spheres' gap (about the shapes' centres), and FCL's distance where it last ran less how far
-  // the two shapes' points can have moved since (per shape and sample |Δt| + ‖ΔR‖_F r, r its
-  // bounding radius: ‖ΔR p‖ ≤ ‖ΔR‖_F |p|). A pair with either at least the minimum so far is
-  // skipped there. The same minimum as every pair at every sample
-  // (SelfCollision.TheClosestApproach…), in a fraction of the FCL calls.
+// FCL only where it can lower the minimum. Two lower bounds of a pair's distance: its bounding
+// spheres' gap (about the shapes' centres), and FCL's distance where it last ran less how far the
+// two shapes' points can have moved since (per shape and sample |Δt| + ‖ΔR‖_F r, r its bounding
+// radius: ‖ΔR p‖ ≤ ‖ΔR‖_F |p|). A pair with either at least the minimum so far is skipped
+// there. The same minimum as every pair at every sample (SelfCollision.TheClosestApproach…), in
+// a fraction of the FCL calls.
+struct ClosestApproachTracker::Impl {
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometries;
+  std::vector<double> radius, moved, since;
+  std::vector<fcl::Transform3d> placed, before;
+  bool first = true;
+};
+
+ClosestApproachTracker::ClosestApproachTracker(const CollisionPairs& pairs) : pairs_(pairs), impl_(std::make_unique<Impl>()) {
   const std::size_t n = pairs.shapes.size();
-  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometries(n);
-  std::vector<double> radius(n);
+  impl_->geometries.resize(n);
+  impl_->radius.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const CollisionShape& s = pairs.shapes[i];
-    geometries[i] = geometry(s);
-    radius[i] = s.kind == CollisionShape::Kind::kBox ? 0.5 * s.size.norm() : std::hypot(s.size.x(), 0.5 * s.size.y());
+    impl_->geometries[i] = geometry(s);
+    impl_->radius[i] = s.kind == CollisionShape::Kind::kBox ? 0.5 * s.size.norm() : std::hypot(s.size.x(), 0.5 * s.size.y());
   }
-  ClosestApproach c;
-  c.distance = std::numeric_limits<double>::infinity();
+  impl_->moved.assign(n, 0.0);
+  impl_->since.assign(pairs.pairs.size(), -std::numeric_limits<double>::infinity());
+  impl_->placed.resize(n);
+  impl_->before.resize(n);
+  closest_.distance = std::numeric_limits<double>::infinity();
+}
+
+ClosestApproachTracker::~ClosestApproachTracker() = default;
+
+void ClosestApproachTracker::add(const model::Data& data, double t) {
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < pairs_.shapes.size(); ++i) {
+    m.placed[i] = placement(data, pairs_.shapes[i]);
+    if (!m.first)
+      m.moved[i] = (m.placed[i].translation() - m.before[i].translation()).norm() +
+                   (m.placed[i].linear() - m.before[i].linear()).norm() * m.radius[i];
+  }
+  for (std::size_t q = 0; q < pairs_.pairs.size(); ++q) {
+    const auto [a, b] = pairs_.pairs[q];
+    m.since[q] -= m.moved[a] + m.moved[b];
+    const double apart = (m.placed[a].translation() - m.placed[b].translation()).norm() - m.radius[a] - m.radius[b];
+    if (std::max(apart, m.since[q]) >= closest_.distance) continue;
+    fcl::DistanceRequestd request(true);
+    fcl::DistanceResultd result;
+    fcl::distance(m.geometries[a].get(), m.placed[a], m.geometries[b].get(), m.placed[b], request, result);
+    m.since[q] = result.min_distance;
+    if (result.min_distance < closest_.distance) closest_ = {result.min_distance, t, pairs_.shapes[a].link, pairs_.shapes[b].link};
+  }
+  m.before.swap(m.placed);
+  m.first = false;
+}
+
+ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
+                                const std::vector<interface::ReferencePoint>& points) {
+  ClosestApproachTracker tracker(pairs);
   model::Data data(model);
-  std::vector<fcl::Transform3d> placed(n), before(n);
-  std::vector<double> moved(n, 0.0), since(pairs.pairs.size(), -std::numeric_limits<double>::infinity());
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    model::forwardKinematics(model, data, points[k].q);
-    for (std::size_t i = 0; i < n; ++i) {
-      placed[i] = placement(data, pairs.shapes[i]);
-      if (k > 0)
-        moved[i] = (placed[i].translation() - before[i].translation()).norm() + (placed[i].linear() - before[i].linear()).norm() * radius[i];
-    }
-    for (std::size_t q = 0; q < pairs.pairs.size(); ++q) {
-      const auto [a, b] = pairs.pairs[q];
-      since[q] -= moved[a] + moved[b];
-      const double apart = (placed[a].translation() - placed[b].translation()).norm() - radius[a] - radius[b];
-      if (std::max(apart, since[q]) >= c.distance) continue;
-      fcl::DistanceRequestd request(true);
-      fcl::DistanceResultd result;
-      fcl::distance(geometries[a].get(), placed[a], geometries[b].get(), placed[b], request, result);
-      since[q] = result.min_distance;
-      if (result.min_distance < c.distance) c = {result.min_distance, points[k].t, pairs.shapes[a].link, pairs.shapes[b].link};
-    }
-    before.swap(placed);
+  for (const interface::ReferencePoint& p : points) {
+    model::forwardKinematics(model, data, p.q);
+    tracker.add(data, p.t);
   }
-  return c;
+  return tracker.result();
 }
 
 }  // namespace walkex::plan

@@ -154,13 +154,19 @@ class SampleConstraint : public nlp::ConstraintSet {
   mutable std::vector<std::vector<int>> hess_group_row_column_;
   mutable int xd_offset_ = 0;
   mutable std::vector<int> hess_count_;
-  // Per entry, in the structure's order: the node blocks (0–3: x_k, ẋ_k, x_k+1, ẋ_k+1) and the
-  // sample's coordinates it joins; the values are the sample's Hessian mapped through them.
+  // Per entry, in the structure's order, the sample's coordinates it joins; in runs of one pair
+  // of node blocks (0–3: x_k, ẋ_k, x_k+1, ẋ_k+1), whose spline coefficients weigh the run. The
+  // values are the sample's Hessian mapped through them.
   struct HessianEntry {
-    std::int8_t a, b;
     std::int16_t i, j;
   };
+  struct HessianRun {
+    std::int8_t a, b;
+    int count;
+  };
   mutable std::vector<HessianEntry> hess_entries_;
+  mutable std::vector<HessianRun> hess_runs_;
+  mutable std::vector<int> hess_run_first_;  // per sample, its first run; and the end
   bool blockInHessian(const Sample& s, int block) const;
   // The sample's Hessian by forward differences of evaluateSample's first derivatives.
   void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,

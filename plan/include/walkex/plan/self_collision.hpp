@@ -55,4 +55,20 @@ struct ClosestApproach {
 ClosestApproach closestApproach(const model::Model& model, const CollisionPairs& pairs,
                                 const std::vector<interface::ReferencePoint>& points);
 
+/// The same, one sample at a time, at kinematics the caller has computed (the planner's sampling
+/// of its reference has them): add the samples in time order.
+class ClosestApproachTracker {
+ public:
+  explicit ClosestApproachTracker(const CollisionPairs& pairs);
+  ~ClosestApproachTracker();
+  void add(const model::Data& data, double t);
+  const ClosestApproach& result() const { return closest_; }
+
+ private:
+  struct Impl;  // FCL's geometries and placements
+  const CollisionPairs& pairs_;
+  std::unique_ptr<Impl> impl_;
+  ClosestApproach closest_;
+};
+
 }  // namespace walkex::plan
