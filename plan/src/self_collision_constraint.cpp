@@ -42,6 +42,7 @@ SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<
   Jw_.resize(3, kin.nx());
   world_.resize(covers_.size());
   clusters_.resize(covers_.size());
+  placed_.resize(covers_.size());
   for (size_t c = 0; c < covers_.size(); ++c) {
     world_[c].resize(covers_[c].spheres.size());
     clusters_[c].resize(covers_[c].clusters.size() + 1);  // + the whole cover's bound
@@ -55,14 +56,23 @@ void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eig
 
 void SelfCollision::broadPhase() const {
   const model::Data& data = kin_.data();
+  // The clusters' bounds in I; a cluster's spheres only once a pair of clusters needs them.
   for (size_t c = 0; c < covers_.size(); ++c) {
     const SphereCover& cv = covers_[c];
     const Eigen::Matrix3d& R = data.R_world[cv.body];
     const Eigen::Vector3d& o = data.p_world[cv.body];
-    for (size_t i = 0; i < cv.spheres.size(); ++i) world_[c][i] = o + R * cv.spheres[i].center;
     for (size_t i = 0; i < cv.clusters.size(); ++i) clusters_[c][i] = o + R * cv.clusters[i].bound.center;
     clusters_[c].back() = o + R * cv.bound.center;
+    placed_[c].assign(cv.clusters.size(), 0);
   }
+  const auto place = [&](int c, std::size_t k) {
+    if (placed_[c][k]) return;
+    const SphereCover& cv = covers_[c];
+    const Eigen::Matrix3d& R = data.R_world[cv.body];
+    const Eigen::Vector3d& o = data.p_world[cv.body];
+    for (int i = cv.clusters[k].begin; i < cv.clusters[k].end; ++i) world_[c][i] = o + R * cv.spheres[i].center;
+    placed_[c][k] = 1;
+  };
   // Broad phase: the pairs by their bounding spheres' gap, nearest first; then cluster against
   // cluster, each by its bound; then sphere against sphere.
   std::array<std::pair<double, int>, 64> order{};
@@ -73,7 +83,15 @@ void SelfCollision::broadPhase() const {
   }
   std::sort(order.begin(), order.begin() + np);
   const double cutoff = kCutoff / k_;
+  // The minimum starts at the distance of the pair nearest at the last state (the samples come
+  // in time order): a true pair's distance is never below it, and the cut is tight from the start.
   double m = std::numeric_limits<double>::infinity();
+  if (seed_.a >= 0) {
+    const SphereCover &A = covers_[seed_.a], &B = covers_[seed_.b];
+    const Eigen::Vector3d ci = data.p_world[A.body] + data.R_world[A.body] * A.spheres[seed_.i].center;
+    const Eigen::Vector3d cj = data.p_world[B.body] + data.R_world[B.body] * B.spheres[seed_.j].center;
+    m = (ci - cj).norm() - A.spheres[seed_.i].radius - B.spheres[seed_.j].radius;
+  }
   near_.clear();
   for (int q = 0; q < np; ++q) {
     if (order[q].first > m + cutoff) break;
@@ -83,6 +101,8 @@ void SelfCollision::broadPhase() const {
       for (size_t kb = 0; kb < B.clusters.size(); ++kb) {
         const SphereCover::Cluster &CA = A.clusters[ka], &CB = B.clusters[kb];
         if ((clusters_[a][ka] - clusters_[b][kb]).norm() - CA.bound.radius - CB.bound.radius > m + cutoff) continue;
+        place(a, ka);
+        place(b, kb);
         for (int i = CA.begin; i < CA.end; ++i) {
           const Eigen::Vector3d& ci = world_[a][i];
           const double ri = A.spheres[i].radius;
@@ -93,11 +113,17 @@ void SelfCollision::broadPhase() const {
             if (d2 > reach * reach) continue;
             const double d = std::sqrt(d2) - ri - B.spheres[j].radius;
             near_.push_back({a, i, b, j, d});
-            m = std::min(m, d);
+            if (d <= m) {
+              m = d;
+              seed_ = near_.back();
+            }
           }
         }
       }
   }
+  // Pairs kept before the minimum came down to m: dropped, so that the sum is over the pairs
+  // within the cut of it whatever the order they were found in (or the seed).
+  std::erase_if(near_, [&](const Near& n) { return n.d > m + cutoff; });
   m_ = m;
 }
 

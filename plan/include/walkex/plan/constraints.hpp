@@ -202,11 +202,13 @@ class SelfCollision : public SampleConstraint {
   std::vector<int> columns_;
   // Scratch, sized once: per cover its sphere and cluster centres in I; the pairs near enough.
   mutable std::vector<std::vector<Eigen::Vector3d>> world_, clusters_;
+  mutable std::vector<std::vector<char>> placed_;  // per cover and cluster: its spheres in world_ yet
   struct Near {
     int a, i, b, j;
     double d;
   };
   mutable std::vector<Near> near_;
+  mutable Near seed_{-1, -1, -1, -1, 0.0};  // the nearest pair at the last broad phase
   // The near pairs found at recent states, by their hash: Ipopt asks for a row's gradient at the
   // point whose values it asked for last, and the broad phase was most of a gradient's cost.
   struct Found {
