@@ -62,6 +62,10 @@ ipopt:
   acceptable_iter: 10
   hessian: exact              # the Lagrangian's, from the first iteration; or limited-memory, or cost (the costs' alone): docs/plan.md
   mu_strategy: adaptive
+  # Iterative refinement of every linear solve at least this many steps (Ipopt's 1); more where
+  # the residual asks. 0: the crab's solves 39 → 29, the same 13 iterations, BM_PlanDriveCrab
+  # ~101 → ~97 ms; the step turn the same.
+  min_refinement_steps: 0
   # With hessian limited-memory, the Newton finish (newton_after, per maneuver below; docs/plan.md
   # "A Newton finish"): after that many limited-memory iterations the solve goes on from its
   # primal-dual point with the Lagrangian's exact Hessian. In the exact Hessian a constraint

@@ -91,7 +91,7 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
                   "acceptable_obj_change_tol", "mu_strategy", "mu_oracle", "alpha_for_y", "linear_solver", "hessian",
                   "limited_memory_aug_solver", "print_level", "newton_after", "hessian_multiplier_floor",
                   "newton_regularization", "hessian_without", "hessian_multiplier_floors", "warm_start_mu", "warm_start_push",
-                  "mumps_ordering", "jacobian_regularization", "drive", "step"});
+                  "mumps_ordering", "jacobian_regularization", "min_refinement_steps", "drive", "step"});
   c.ipopt.tolerance = yaml::readNumberIn(ip["tol"], src, "ipopt.tol", 1e-14, 1.0);
   c.ipopt.constraint_tolerance = yaml::readNumberIn(ip["constr_viol_tol"], src, "ipopt.constr_viol_tol", 1e-14, 1.0);
   c.ipopt.max_iterations = static_cast<int>(yaml::readNumberIn(ip["max_iter"], src, "ipopt.max_iter", 0, 1e6));
@@ -117,6 +117,8 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
       kAlphaY{"primal", "full", "min-dual-infeas", "bound-mult", "min", "max", "safer-min-dual-infeas"};
   c.ipopt.acceptable_objective_change =
       yaml::readNumberIn(ip["acceptable_obj_change_tol"], src, "ipopt.acceptable_obj_change_tol", 1e-14, 1e20);
+  if (ip["min_refinement_steps"])
+    c.ipopt.min_refinement_steps = static_cast<int>(wholeNumberIn(ip["min_refinement_steps"], "ipopt.min_refinement_steps", 0, 100));
   if (ip["print_level"]) c.ipopt.print_level = static_cast<int>(yaml::readNumberIn(ip["print_level"], src, "ipopt.print_level", 0, 12));
   c.ipopt.mu_strategy = word("mu_strategy", {"adaptive", "monotone"});
   const std::vector<const char*> kLinear{"mumps", "normal-equations"};

@@ -199,6 +199,8 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);
+  if (!app->Options()->SetIntegerValue("min_refinement_steps", o.min_refinement_steps))
+    throw std::invalid_argument("nlp: Ipopt refuses min_refinement_steps " + std::to_string(o.min_refinement_steps));
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", o.derivative_test ? 0 : o.max_iterations);

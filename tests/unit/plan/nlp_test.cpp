@@ -276,6 +276,7 @@ TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
     o.alpha_for_y = "full";
     o.mumps_ordering = "amd";
     o.jacobian_regularization = "always";
+    o.min_refinement_steps = 0;
     const SolveReport r = solve(p, o);
     EXPECT_TRUE(r.success) << aug << ": " << r.status;
     EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5) << aug;
@@ -292,6 +293,12 @@ TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
     } catch (const std::invalid_argument& e) {
       EXPECT_STREQ(e.what(), said);
     }
+  }
+  {
+    Problem q = hs71();
+    IpoptOptions bad;
+    bad.min_refinement_steps = -1;
+    EXPECT_THROW(solve(q, bad), std::invalid_argument);
   }
   Problem p = hs71();
   IpoptOptions o;

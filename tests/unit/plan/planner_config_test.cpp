@@ -97,6 +97,8 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_TRUE(step.hessian_multiplier_floors.empty());
   EXPECT_EQ(drive.mumps_ordering, "amd");  // faster on the drive's KKT matrix, slower on stepping's
   EXPECT_EQ(step.mumps_ordering, "auto");
+  EXPECT_EQ(drive.min_refinement_steps, 0);  // shared: Ipopt's 1 refined every solve
+  EXPECT_EQ(step.min_refinement_steps, 0);
   EXPECT_EQ(drive.jacobian_regularization, "always");
   EXPECT_EQ(step.jacobian_regularization, "when-singular");
   for (const nlp::IpoptOptions* o : {&drive, &step}) {  // the rest the shared section's
@@ -314,6 +316,8 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
   EXPECT_THAT(errorOnItsLine("hessian_multiplier_floor: 1.0e-3", "hessian_multiplier_floor: -1"),
               HasSubstr("ipopt.hessian_multiplier_floor: expected a number in"));
   EXPECT_THAT(errorOnItsLine("warm_start_mu: 1.0e-6", "warm_start_mu: 0"), HasSubstr("ipopt.warm_start_mu: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("min_refinement_steps: 0", "min_refinement_steps: 0.5"), HasSubstr("ipopt.min_refinement_steps"));
+  EXPECT_THAT(errorOnItsLine("min_refinement_steps: 0", "min_refinement_steps: -1"), HasSubstr("ipopt.min_refinement_steps"));
   EXPECT_THAT(errorOnItsLine("warm_start_push: 1.0e-8", "warm_start_push: far"), HasSubstr("ipopt.warm_start_push"));
   // Stepping's Newton regularization, as written in its line, and what each bad one is told.
   for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{

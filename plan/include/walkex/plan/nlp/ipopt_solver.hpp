@@ -35,6 +35,10 @@ struct IpoptOptions {
   /// took 3.3 ms a factorization against auto's 3.8 (docs/plan.md "MUMPS's ordering").
   std::string mumps_ordering = "auto";
   int print_level = 0;
+  /// Iterative refinement steps on every linear solve at least (Ipopt's min_refinement_steps,
+  /// its default 1); more are taken where the residual asks for them. 0 spared the drive a
+  /// quarter of its solves (39 → 29), the same iterations.
+  int min_refinement_steps = 1;
   /// "limited-memory" (L-BFGS); "cost" — the costs' exact Hessian with the constraints'
   /// curvature left out (a Gauss–Newton-like step; every cost must provide its Hessian); or
   /// "exact" — the Lagrangian's (every cost and constraint set must provide theirs).
