@@ -316,11 +316,22 @@ bool ShovelSpeed::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&
   Eigen::Vector3d p, v;
   kin_.point(body_, offset_, p, J);
   kin_.pointVelocity(body_, offset_, xd, v, dv);
-  Hxx.noalias() += w * dv.transpose() * dv;
+  // The products on the shovel's own columns (base and arm): the others are zero.
+  const int nc = static_cast<int>(columns_.size());
+  Eigen::Matrix3Xd dvc(3, nc), Jc(3, nc);
+  for (int c = 0; c < nc; ++c) {
+    dvc.col(c) = dv.col(columns_[c]);
+    Jc.col(c) = J.col(columns_[c]);
+  }
+  const Eigen::MatrixXd xx = w * dvc.transpose() * dvc, xv = w * dvc.transpose() * Jc, vv = w * Jc.transpose() * Jc;
+  for (int b = 0; b < nc; ++b)
+    for (int a = 0; a < nc; ++a) {
+      Hxx(columns_[a], columns_[b]) += xx(a, b);
+      Hxv(columns_[a], columns_[b]) += xv(a, b);
+      Hvv(columns_[a], columns_[b]) += vv(a, b);
+    }
   kin_.pointVelocityCurvature(body_, offset_, xd, w * v, Hxx);
-  Hxv.noalias() += w * dv.transpose() * J;
   kin_.pointCurvature(body_, offset_, w * v, Hxv);
-  Hvv.noalias() += w * J.transpose() * J;
   return true;
 }
 

@@ -117,22 +117,21 @@ void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body, cons
   const int n = static_cast<int>(chain_.size());
   for (int e = 0; e < n; ++e)
     columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
-  v.setZero();
+  // ∂(J ẋ)/∂θ_f = Σ_e ẋ_e ∂J_e/∂θ_f = a_f × Σ_{e≥f} ẋ_e J_e (f revolute) + (Σ_{e<f} ẋ_e a_e) × J_f,
+  // the second sum over revolute e: the outer velocity from f on, the partial angular velocity
+  // before it. Two sweeps instead of the pairs.
+  Eigen::Vector3d outer = Eigen::Vector3d::Zero();
+  for (int e = 0; e < n; ++e) outer += columns_.col(e) * xd[chain_[e].index];
+  v = outer;
   dv_dx.setZero();
-  for (int e = 0; e < n; ++e) {
-    const double rate = xd[chain_[e].index];
-    v += columns_.col(e) * rate;
-    if (rate == 0.0) continue;
-    for (int f = 0; f < n; ++f) {
-      if (!chain_[f].revolute && f < e) continue;  // a translation before e moves nothing of J_e
-      Eigen::Vector3d d;
-      if (f <= e) {
-        d = chain_[f].revolute ? Eigen::Vector3d(chain_[f].a.cross(columns_.col(e))) : Eigen::Vector3d::Zero();
-      } else {  // f after e: only the point moves (by J_f); a translation direction does not turn
-        d = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(columns_.col(f))) : Eigen::Vector3d::Zero();
-      }
-      dv_dx.col(chain_[f].index) += rate * d;
-    }
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+  for (int f = 0; f < n; ++f) {
+    Eigen::Vector3d d = omega.cross(columns_.col(f));
+    if (chain_[f].revolute) d += chain_[f].a.cross(outer);
+    dv_dx.col(chain_[f].index) += d;
+    const double rate = xd[chain_[f].index];
+    outer -= columns_.col(f) * rate;
+    if (chain_[f].revolute) omega += chain_[f].a * rate;
   }
 }
 
