@@ -148,10 +148,11 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
     if (!blockInHessian(s, a)) continue;
     for (int b = 0; b < 4; ++b) {
       if (!blockInHessian(s, b)) continue;
-      for (const auto& [i, j] : hess_pairs_) {
-        const int ga = global(a, i), gb = global(b, j);
-        if (ga >= gb) f(ga, gb, a, i, b, j);  // each unordered pair once: the lower triangle
-      }
+      // Each unordered pair once, the lower triangle: blocks of other variables are all below or
+      // all above each other; a block with itself, its pairs with i ≥ j.
+      const int oa = global(a, 0), ob = global(b, 0);
+      if (oa < ob) continue;
+      for (const auto& [i, j] : oa == ob ? hess_pairs_lower_ : hess_pairs_) f(oa + i, ob + j, a, i, b, j);
     }
   }
 }
@@ -183,6 +184,9 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
   for (int i : hess_columns_)
     for (int j : hess_columns_)
       if (hess_pair_[i * nx + j]) hess_pairs_.emplace_back(i, j);
+  hess_pairs_lower_.clear();
+  for (const auto& [i, j] : hess_pairs_)
+    if (i >= j) hess_pairs_lower_.emplace_back(i, j);
   groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
     const size_t before = entries.size();
@@ -247,9 +251,14 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     current_ = &sm;
-    Hxx.setZero();
-    if (mixed) Hxv.setZero();
-    if (rates) Hvv.setZero();
+    // Only the coordinates the rows see: nothing else is written or read.
+    const auto zero = [&](Eigen::MatrixXd& H) {
+      for (int j : hess_columns_)
+        for (int i : hess_columns_) H(i, j) = 0.0;
+    };
+    zero(Hxx);
+    if (mixed) zero(Hxv);
+    if (rates) zero(Hvv);
     if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv)) differenced(x, xd, l, Hxx, Hxv, Hvv);
     const double *xx = Hxx.data(), *xv = Hxv.data(), *vv = Hvv.data();
     for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {

@@ -147,7 +147,8 @@ class SampleConstraint : public nlp::ConstraintSet {
   // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.
   mutable std::vector<int> hess_columns_;
   mutable std::vector<char> hess_pair_;
-  mutable std::vector<std::pair<int, int>> hess_pairs_;  // those pairs, (i, j) and (j, i)
+  mutable std::vector<std::pair<int, int>> hess_pairs_;        // those pairs, (i, j) and (j, i)
+  mutable std::vector<std::pair<int, int>> hess_pairs_lower_;  // of them, i ≥ j
   // Those coordinates in groups no row depends on two of (a leg's rows see none of the other
   // legs' joints), differenced together; per group and row, the one column the row sees or −1.
   mutable std::vector<std::vector<int>> hess_groups_;
