@@ -10,6 +10,7 @@
 #include "walkex/model/load.hpp"
 #include "walkex/plan/constraints.hpp"
 #include "walkex/plan/nlp/hessian_check.hpp"
+#include "dense_hessian.hpp"
 
 namespace walkex::plan {
 namespace {
@@ -58,15 +59,7 @@ struct Rig {
   Eigen::MatrixXd hessian(bool by_differences) {
     for (SampleConstraint* s : sets) s->setHessianByDifferences(by_differences);
     problem.setHessianWithConstraints(true);
-    const int nnz = problem.hessianNonzeros();
-    std::vector<int> rows(nnz), cols(nnz);
-    std::vector<double> values(nnz);
-    problem.hessianStructure(rows.data(), cols.data());
-    const Eigen::VectorXd x = start();
-    problem.hessianValues(x.data(), 0.0, lambda.data(), values.data());
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(x.size(), x.size());
-    for (int k = 0; k < nnz; ++k) H(rows[k], cols[k]) += values[k];
-    return H;
+    return test::denseHessian(problem, start(), 0.0, lambda);
   }
 };
 

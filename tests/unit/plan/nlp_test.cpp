@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "walkex/plan/nlp/ipopt_solver.hpp"
+#include "dense_hessian.hpp"
 
 namespace walkex::plan::nlp {
 namespace {
@@ -397,18 +398,9 @@ TEST(Nlp, TheHessiansDiagonalTakesADeltaOnEveryVariable) {
   Problem p = hs71(0.0, Hessians::kExact);
   p.setHessianWithConstraints(true);
   const auto dense = [&](double delta) {
-    const int nnz = p.hessianNonzeros(), n = p.variableCount();
-    std::vector<int> rows(nnz), cols(nnz);
-    std::vector<double> values(nnz);
-    p.hessianStructure(rows.data(), cols.data());
-    Eigen::VectorXd x(n);
+    Eigen::VectorXd x(p.variableCount());
     p.start(x);
-    const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(p.constraintCount(), 0.7);
-    p.hessianValues(x.data(), 1.0, lambda.data(), values.data());
-    if (delta != 0.0) p.addToHessianDiagonal(delta, values.data());
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-    for (int k = 0; k < nnz; ++k) H(rows[k], cols[k]) += values[k];
-    return H;
+    return test::denseHessian(p, x, 1.0, Eigen::VectorXd::Constant(p.constraintCount(), 0.7), delta);
   };
   const Eigen::MatrixXd plain = dense(0.0);
   EXPECT_THROW(dense(0.5), std::logic_error);  // no room declared for it

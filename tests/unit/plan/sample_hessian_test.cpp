@@ -10,6 +10,7 @@
 #include "walkex/model/load.hpp"
 #include "walkex/plan/collocation.hpp"
 #include "walkex/plan/nlp/hessian_check.hpp"
+#include "dense_hessian.hpp"
 
 namespace walkex::plan {
 namespace {
@@ -69,15 +70,7 @@ struct Rig {
   /// The Lagrangian's Hessian at the start for these multipliers, dense.
   Eigen::MatrixXd hessian(const Eigen::VectorXd& lambda) {
     problem.setHessianWithConstraints(true);
-    const int nnz = problem.hessianNonzeros();
-    std::vector<int> rows(nnz), cols(nnz);
-    std::vector<double> values(nnz);
-    problem.hessianStructure(rows.data(), cols.data());
-    const Eigen::VectorXd x = start();
-    problem.hessianValues(x.data(), 0.0, lambda.data(), values.data());
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(x.size(), x.size());
-    for (int k = 0; k < nnz; ++k) H(rows[k], cols[k]) += values[k];
-    return H;
+    return test::denseHessian(problem, start(), 0.0, lambda);
   }
 };
 
