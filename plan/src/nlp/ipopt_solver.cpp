@@ -112,7 +112,8 @@ class Adapter : public Ipopt::TNLP {
     // The step to this iterate had the carried δ (added at the last Hessian) and Ipopt's own.
     const double carried = iter > 0 ? carried_ : 0.0, regularization = carried + ipopts;
     if (regularization > 0.0) ++regularized;
-    // Ipopt's restoration phase has a Hessian of its own problem: nothing is carried into it.
+    // Ipopt's restoration phase solves a problem of its own: its steps carry nothing on (its first
+    // Hessian may still get what the last regular step left).
     const double next = regularization * kCarryDecrease;
     carry_ = carry_until_ > 0.0 && mode == Ipopt::RegularMode && next >= carry_until_ ? next : 0.0;
     if (progress_)
