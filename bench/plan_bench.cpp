@@ -59,10 +59,15 @@ struct Setup {
 };
 
 /// Times `solve` (one plan per iteration); reports Ipopt's iterations and time per iteration.
+/// One plan first, untimed: a process's first plan pays for its memory and code being touched
+/// for the first time (the crab 141 ms against 94 for the next, with the same instructions:
+/// docs/plan.md "The drive under 0.1 s"); the benchmark times the plans after it, as a planner
+/// in a running harness makes them.
 template <class Solve>
 void timePlans(benchmark::State& state, Solve solve) {
   int iterations = 0, newton = 0, regularized = 0;
   double seconds = 0.0, evaluation = 0.0, linear = -1.0;
+  if (!solve().report.success) state.SkipWithError("the untimed first plan did not converge");
   for (auto _ : state) {
     const plan::Plan p = solve();
     if (!p.report.success) state.SkipWithError(p.report.status.c_str());
