@@ -56,6 +56,7 @@ Eigen::VectorXd PlanKinematics::modelVelocity(const Eigen::Ref<const Eigen::Vect
 
 void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_ = x;
+  chain_body_ = kNoChain;  // the chain is the last state's
   const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x_.size());
   const std::uint64_t hash = std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(x_.data()), bytes));
   hash_ = hash;
@@ -89,6 +90,8 @@ void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
 }
 
 void PlanKinematics::chain(int body) {
+  if (body == chain_body_) return;  // a row's queries ask for a body's chain several times at one state
+  chain_body_ = body;
   chain_.clear();
   const Eigen::Vector3d r = x_.head<3>();
   for (int i = 0; i < 3; ++i) chain_.push_back({i, false, Eigen::Vector3d::Unit(i), r});

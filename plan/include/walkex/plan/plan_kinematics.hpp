@@ -100,6 +100,8 @@ class PlanKinematics {
   Eigen::VectorXd x_;
   std::uint64_t hash_ = 0;
   std::vector<Element> chain_;
+  static constexpr int kNoChain = -2;  // chain_ is no body's (a body index, or ≤ 0 for the base)
+  int chain_body_ = kNoChain;
   Eigen::Matrix3Xd columns_;  // J_e per element
   Eigen::VectorXd subtree_mass_;     // centerOfMass's scratch: per body, its subtree's mass
   Eigen::Matrix3Xd subtree_moment_;  // … and Σ m p over it
