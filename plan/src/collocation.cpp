@@ -158,7 +158,6 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
 }
 
 void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const {
-  hess_count_.assign(samples_.size(), 0);
   hess_entries_.clear();
   hess_runs_.clear();
   hess_run_first_.assign(1, 0);
@@ -189,7 +188,6 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
     if (i >= j) hess_pairs_lower_.emplace_back(i, j);
   groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
-    const size_t before = entries.size();
     const size_t runs = hess_runs_.size();
     forEachHessianEntry(samples_[s], [&](int ga, int gb, int a, int i, int b, int j) {
       entries.emplace_back(ga, gb);
@@ -198,7 +196,6 @@ void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& set
         hess_runs_.push_back({static_cast<std::int8_t>(a), static_cast<std::int8_t>(b), 0});
       ++hess_runs_.back().count;
     });
-    hess_count_[s] = static_cast<int>(entries.size() - before);
     hess_run_first_.push_back(static_cast<int>(hess_runs_.size()));
   }
 }
@@ -244,9 +241,10 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     // Rows whose multipliers are all at or below the floor add no curvature: an inactive
     // inequality's multiplier goes to zero with the barrier parameter, and so would its term.
     if (l.cwiseAbs().maxCoeff() <= hessianMultiplierFloor()) {
-      std::fill(out, out + hess_count_[s], 0.0);
-      out += hess_count_[s];
-      entry += hess_count_[s];
+      for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {
+        out = std::fill_n(out, hess_runs_[run].count, 0.0);
+        entry += hess_runs_[run].count;
+      }
       continue;
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
@@ -280,10 +278,18 @@ void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::Vector
                                    Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
   const int r = rowsPerSample(), nx = grid_.nx();
   const Curvature kind = curvature();
-  Eigen::VectorXd xp(nx), g(r), steps(nx);
-  Eigen::MatrixXd Hvx = Eigen::MatrixXd::Zero(nx, nx);
-  // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it.
-  Eigen::MatrixXd Gx_plus(r, nx), Gxd_plus(r, nx), Gx_at(r, nx), Gxd_at(r, nx);
+  // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it (scratch sized once).
+  DifferenceScratch& d = difference_scratch_;
+  if (d.Hvx.rows() != nx || d.g.size() != r) {
+    d.xp.resize(nx);
+    d.steps.resize(nx);
+    d.g.resize(r);
+    d.Hvx.resize(nx, nx);
+    for (Eigen::MatrixXd* G : {&d.Gx_plus, &d.Gxd_plus, &d.Gx_at, &d.Gxd_at}) G->resize(r, nx);
+  }
+  d.Hvx.setZero();
+  Eigen::VectorXd &xp = d.xp, &g = d.g, &steps = d.steps;
+  Eigen::MatrixXd &Hvx = d.Hvx, &Gx_plus = d.Gx_plus, &Gxd_plus = d.Gxd_plus, &Gx_at = d.Gx_at, &Gxd_at = d.Gxd_at;
   const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
     Gx.setZero();
     Gxd.setZero();

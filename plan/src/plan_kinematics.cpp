@@ -184,7 +184,10 @@ void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_b
   const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
   const int n = static_cast<int>(chain_.size());
   // Ω_i (inclusive prefix over revolute elements) and U_j (exclusive suffix over all).
-  Eigen::Matrix3Xd omega(3, n), outer(3, n);
+  Eigen::Matrix3Xd& omega = partial_omega_;
+  Eigen::Matrix3Xd& outer = outer_velocity_;
+  omega.resize(3, n);
+  outer.resize(3, n);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int e = 0; e < n; ++e) {
     columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;

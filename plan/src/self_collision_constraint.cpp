@@ -54,7 +54,7 @@ void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eig
   hi[0] = nlp::kInfinity;
 }
 
-void SelfCollision::broadPhase() const {
+double SelfCollision::broadPhase(std::vector<Near>& near) const {
   const model::Data& data = kin_.data();
   // The clusters' bounds in I; a cluster's spheres only once a pair of clusters needs them.
   for (size_t c = 0; c < covers_.size(); ++c) {
@@ -92,7 +92,7 @@ void SelfCollision::broadPhase() const {
     const Eigen::Vector3d cj = data.p_world[B.body] + data.R_world[B.body] * B.spheres[seed_.j].center;
     m = (ci - cj).norm() - A.spheres[seed_.i].radius - B.spheres[seed_.j].radius;
   }
-  near_.clear();
+  near.clear();
   for (int q = 0; q < np; ++q) {
     if (order[q].first > m + cutoff) break;
     const auto [a, b] = pairs_[order[q].second];
@@ -112,10 +112,10 @@ void SelfCollision::broadPhase() const {
             const double reach = m + cutoff + ri + B.spheres[j].radius, d2 = (ci - world_[b][j]).squaredNorm();
             if (d2 > reach * reach) continue;
             const double d = std::sqrt(d2) - ri - B.spheres[j].radius;
-            near_.push_back({a, i, b, j, d});
+            near.push_back({a, i, b, j, d});
             if (d <= m) {
               m = d;
-              seed_ = near_.back();
+              seed_ = near.back();
             }
           }
         }
@@ -123,8 +123,8 @@ void SelfCollision::broadPhase() const {
   }
   // Pairs kept before the minimum came down to m: dropped, so that the sum is over the pairs
   // within the cut of it whatever the order they were found in (or the seed).
-  std::erase_if(near_, [&](const Near& n) { return n.d > m + cutoff; });
-  m_ = m;
+  std::erase_if(near, [&](const Near& n) { return n.d > m + cutoff; });
+  return m;
 }
 
 double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
@@ -136,7 +136,6 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
   for (auto it = from; it != to && !f; ++it)
     if (std::memcmp(found_[it->second].x.data(), x.data(), bytes) == 0) f = &found_[it->second];
   if (!f) {
-    broadPhase();
     if (found_used_ == kFoundStates) {  // full: start again (the entries' storage is kept)
       found_used_ = 0;
       found_by_hash_.clear();
@@ -144,11 +143,10 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
     if (found_used_ == static_cast<int>(found_.size())) found_.emplace_back();
     Found& e = found_[found_used_];
     e.x = x;
-    e.m = m_;
-    e.near = near_;
-    e.weight.resize(near_.size());
+    e.m = broadPhase(e.near);
+    e.weight.resize(e.near.size());
     e.sum = 0.0;
-    for (size_t p = 0; p < near_.size(); ++p) e.sum += e.weight[p] = std::exp(-k_ * (near_[p].d - m_));
+    for (size_t p = 0; p < e.near.size(); ++p) e.sum += e.weight[p] = std::exp(-k_ * (e.near[p].d - e.m));
     found_by_hash_.emplace(kin_.stateHash(), found_used_++);
     f = &e;
   }

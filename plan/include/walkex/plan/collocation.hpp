@@ -154,7 +154,6 @@ class SampleConstraint : public nlp::ConstraintSet {
   mutable std::vector<std::vector<int>> hess_groups_;
   mutable std::vector<std::vector<int>> hess_group_row_column_;
   mutable int xd_offset_ = 0;
-  mutable std::vector<int> hess_count_;
   // Per entry, in the structure's order, the sample's coordinates it joins; in runs of one pair
   // of node blocks (0–3: x_k, ẋ_k, x_k+1, ẋ_k+1), whose spline coefficients weigh the run. The
   // values are the sample's Hessian mapped through them.
@@ -169,7 +168,13 @@ class SampleConstraint : public nlp::ConstraintSet {
   mutable std::vector<HessianRun> hess_runs_;
   mutable std::vector<int> hess_run_first_;  // per sample, its first run; and the end
   bool blockInHessian(const Sample& s, int block) const;
-  // The sample's Hessian by forward differences of evaluateSample's first derivatives.
+  // The sample's Hessian by forward differences of evaluateSample's first derivatives, and the
+  // matrices it works in (allocated at its first sample).
+  struct DifferenceScratch {
+    Eigen::VectorXd xp, g, steps;
+    Eigen::MatrixXd Hvx, Gx_plus, Gxd_plus, Gx_at, Gxd_at;
+  };
+  mutable DifferenceScratch difference_scratch_;
   void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
                    Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const;
   void groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const;

@@ -207,7 +207,6 @@ class SelfCollision : public SampleConstraint {
     int a, i, b, j;
     double d;
   };
-  mutable std::vector<Near> near_;
   mutable Near seed_{-1, -1, -1, -1, 0.0};  // the nearest pair at the last broad phase
   // The near pairs found at recent states, by their hash: Ipopt asks for a row's gradient at the
   // point whose values it asked for last, and the broad phase was most of a gradient's cost.
@@ -220,8 +219,7 @@ class SelfCollision : public SampleConstraint {
   mutable std::vector<Found> found_;
   mutable std::unordered_multimap<std::uint64_t, int> found_by_hash_;
   mutable int found_used_ = 0;
-  void broadPhase() const;  // near_ and the minimum m_ at the kinematics' state
-  mutable double m_ = 0.0;
+  double broadPhase(std::vector<Near>& near) const;  // the near pairs at the kinematics' state; their minimum
   mutable std::vector<Eigen::Matrix<double, 6, 1>> wrench_;  // per body: Σ w u, Σ w (c − o) × u
   mutable Eigen::Matrix3Xd Jv_, Jw_;
 };

@@ -103,6 +103,7 @@ class PlanKinematics {
   static constexpr int kNoChain = -2;  // chain_ is no body's (a body index, or ≤ 0 for the base)
   int chain_body_ = kNoChain;
   Eigen::Matrix3Xd columns_;  // J_e per element
+  Eigen::Matrix3Xd partial_omega_, outer_velocity_;  // pointVelocityCurvature's Ω_i and U_j per element
   Eigen::VectorXd subtree_mass_;     // centerOfMass's scratch: per body, its subtree's mass
   Eigen::Matrix3Xd subtree_moment_;  // … and Σ m p over it
 };
