@@ -12,6 +12,18 @@ endif()
 option(WALKEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WALKEX_BUILD_BENCH "Build the Google Benchmark binary" ON)
 
+# Every build, Release included, is warning-free: -Werror unless WALKEX_WERROR is OFF (a newer
+# compiler's new warning should not stop a user's build; CI keeps it ON).
+option(WALKEX_WERROR "Treat compiler warnings as errors" ON)
+# Two warnings are off on purpose: -Wrestrict, which g++ 12 at -O3 raises inside libstdc++'s own
+# std::string concatenation (GCC bug 105329, a false positive on `"x" + std::to_string(n)`), and
+# -Wmissing-field-initializers, which flags aggregates such as `DriveGoal{x, y, yaw}` whose other
+# members have default initializers on purpose.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-restrict -Wno-missing-field-initializers)
+if(WALKEX_WERROR)
+  add_compile_options(-Werror)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
@@ -36,6 +48,7 @@ set(WALKEX_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(WalkexLibrary)
 
+add_subdirectory(common)
 add_subdirectory(control)
 add_subdirectory(terrain)
 add_subdirectory(twin)

@@ -12,7 +12,8 @@ using namespace walkex;
 
 struct Fixture {
   model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  control::ControllerConfig config = control::loadControllerConfig(control::defaultControllerPath());
+  control::ControllerConfig config =
+      control::loadControllerConfig(control::defaultControllerPath());
 };
 
 Fixture& fx() {
@@ -32,11 +33,11 @@ void tickLoop(benchmark::State& state, const interface::Reference& ref) {
     ref.sample(t, p);
     // The measurement follows the reference with a small offset, so every task has work.
     for (const model::Joint& j : m.joints()) {
-      meas.joint_position[j.u_index - 6] = p.q[j.q_index] + 1e-3;
-      meas.joint_velocity[j.u_index - 6] = p.u[j.u_index];
+      meas.joint_position[j.index] = p.q[j.q_index] + 1e-3;
+      meas.joint_velocity[j.index] = p.u[j.u_index];
     }
     s.position = p.q.head<3>() + Eigen::Vector3d(0.01, -0.01, 0.005);
-    s.orientation = Eigen::Quaterniond(p.q[6], p.q[3], p.q[4], p.q[5]);
+    s.orientation = model::baseQuaternion(p.q);
     s.linear_velocity = p.u.head<3>();
     s.angular_velocity = p.u.segment<3>(3);
     c.tick(meas, s, p, t, cmd);

@@ -11,7 +11,8 @@ using namespace walkex::control::estimation;
 void BM_EstimatorTick(benchmark::State& state) {
   BaseState truth;
   truth.r = Eigen::Vector3d(1.0, 2.0, 0.9);
-  Eigen::Matrix<double, kErrorDim, kErrorDim> P = Eigen::Matrix<double, kErrorDim, kErrorDim>::Identity() * 1e-2;
+  Eigen::Matrix<double, kErrorDim, kErrorDim> P =
+      Eigen::Matrix<double, kErrorDim, kErrorDim>::Identity() * 1e-2;
   TwoStateFilter f(truth, P);
   ImuPropagation imu;
   imu.dt = 0.01;
@@ -22,7 +23,8 @@ void BM_EstimatorTick(benchmark::State& state) {
   gnss[1].lever_B = Eigen::Vector3d(-1.8, -0.9, 1.9);
   for (auto& g : gnss) g.measured = truth.r + g.lever_B;
   std::vector<WheelKinematics> wheels(4);
-  const Eigen::Vector3d p[4] = {{2.48, 1.62, -0.94}, {2.48, -1.62, -0.94}, {-2.28, 1.26, -0.95}, {-2.28, -1.26, -0.95}};
+  const Eigen::Vector3d p[4] = {
+      {2.48, 1.62, -0.94}, {2.48, -1.62, -0.94}, {-2.28, 1.26, -0.95}, {-2.28, -1.26, -0.95}};
   for (int k = 0; k < 4; ++k) wheels[k].point_B = p[k];
   CabinGyro cabin;
   cabin.chassis_gyro = cabin.cabin_gyro = imu.gyro;

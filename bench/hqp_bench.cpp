@@ -36,7 +36,9 @@ std::vector<Stack> makeStacks(int count) {
   for (int k = 0; k < 5; ++k) {
     Level L;
     L.A = k == 4 ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n)) : rnd(me[k], n);
-    L.b = k == 0 ? Eigen::VectorXd(L.A * xf) : k == 4 ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(3.0 * rnd(me[k], 1));
+    L.b = k == 0   ? Eigen::VectorXd(L.A * xf)
+          : k == 4 ? Eigen::VectorXd::Zero(n)
+                   : Eigen::VectorXd(3.0 * rnd(me[k], 1));
     L.D = rnd(mi[k], n);
     // Bounds placed so that about a third of the rows end up active.
     L.hi = L.D * xf + 0.3 * rnd(mi[k], 1).cwiseAbs();
@@ -78,7 +80,8 @@ void runStack(benchmark::State& state, bool warm) {
     benchmark::DoNotOptimize(hqp.x().data());
   }
   const double runs = static_cast<double>(state.iterations());
-  for (int k = 0; k < 5; ++k) state.counters["level" + std::to_string(k + 1) + "_us"] = levels_us[k] / runs;
+  for (int k = 0; k < 5; ++k)
+    state.counters["level" + std::to_string(k + 1) + "_us"] = levels_us[k] / runs;
   state.counters["qp_iterations"] = iterations / runs;
 }
 

@@ -21,8 +21,8 @@ struct Fixture {
     std::mt19937 rng(1);
     q = randomConfiguration(model, rng);
     u = Eigen::VectorXd::Random(model.nu()) * 0.5;
-    for (const char* f : {"LF_WHEEL_CENTER", "RF_WHEEL_CENTER", "LH_WHEEL_CENTER",
-                          "RH_WHEEL_CENTER", "SHOVEL"})
+    for (const char* f :
+         {"LF_WHEEL_CENTER", "RF_WHEEL_CENTER", "LH_WHEEL_CENTER", "RH_WHEEL_CENTER", "SHOVEL"})
       frames.push_back(model.frameId(f));
   }
   Model model;
@@ -97,7 +97,8 @@ void BM_ModelTickUpdate(benchmark::State& state) {
     for (int fr : f.frames) {
       frameJacobian(f.model, f.data, fr, ReferenceFrame::kWorldAligned, f.J);
       benchmark::DoNotOptimize(f.J.data());
-      benchmark::DoNotOptimize(frameBiasAcceleration(f.model, f.data, fr, ReferenceFrame::kWorldAligned));
+      benchmark::DoNotOptimize(
+          frameBiasAcceleration(f.model, f.data, fr, ReferenceFrame::kWorldAligned));
     }
     massMatrix(f.model, f.data);
     nonlinearEffects(f.model, f.data);

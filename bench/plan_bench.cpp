@@ -33,13 +33,15 @@ plan::PlannerConfig config(int path) {
     c.ipopt.hessian = "limited-memory";
     c.drive_ipopt.limited_memory_aug_solver = "extended";
     c.drive_ipopt.newton_after = 100;
-    c.drive_ipopt.hessian_without = std::vector<std::string>{};  // its Newton phase: the whole Hessian
+    c.drive_ipopt.hessian_without =
+        std::vector<std::string>{};  // its Newton phase: the whole Hessian
     c.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
     c.step_ipopt.linear_solver = "normal-equations";
     c.step_ipopt.newton_after = 120;
     c.step_ipopt.hessian_perturbation_first = 1e-2;
     c.step_ipopt.hessian_perturbation_increase = 3.0;
-    c.first_guess_qp_steps.step = 3;  // from the QPs' primal solution: their multipliers would start the Newton phase
+    c.first_guess_qp_steps.step =
+        3;  // from the QPs' primal solution: their multipliers would start the Newton phase
     c.first_guess_qp_multipliers.enabled = false;
   }
   return c;
@@ -49,7 +51,8 @@ plan::PlannerConfig config(int path) {
 struct Setup {
   explicit Setup(int path = kShipped) : planner(m, terrain.map, config(path)) {}
   model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
+  terrain::Terrain terrain =
+      terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
   plan::Planner planner;
   Eigen::VectorXd q0 = [this] {
     Eigen::VectorXd q = m.nominalConfiguration();
@@ -81,9 +84,11 @@ void timePlans(benchmark::State& state, Solve solve) {
   if (linear >= 0.0 && seconds > 0.0) state.counters["linear_solver_share"] = linear / seconds;
   state.counters["ipopt_iterations"] = iterations;
   state.counters["newton_iterations"] = newton;  // of them, with the exact Hessian
-  state.counters["regularized_iterations"] = regularized;  // of them, their Hessian regularized by Ipopt's inertia correction
+  state.counters["regularized_iterations"] =
+      regularized;  // of them, their Hessian regularized by Ipopt's inertia correction
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
-  state.counters["evaluation_share"] = seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
+  state.counters["evaluation_share"] =
+      seconds > 0.0 ? evaluation / seconds : 0.0;  // the rest: Ipopt and its linear solver
 }
 
 // Arg: a Path.
@@ -92,7 +97,11 @@ void BM_PlanDriveCrab(benchmark::State& state) {
   const plan::DriveGoal goal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0};
   timePlans(state, [&] { return s.planner.drive(s.q0, goal); });
 }
-BENCHMARK(BM_PlanDriveCrab)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlanDriveCrab)
+    ->Arg(kShipped)
+    ->Arg(kNewtonFinish)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 void BM_PlanStepTurn30(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
@@ -100,7 +109,11 @@ void BM_PlanStepTurn30(benchmark::State& state) {
   goal.turn = 30.0 * M_PI / 180.0;
   timePlans(state, [&] { return s.planner.step(s.q0, goal); });
 }
-BENCHMARK(BM_PlanStepTurn30)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurn30)
+    ->Arg(kShipped)
+    ->Arg(kNewtonFinish)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 /// A family of solves timed together, one round per benchmark iteration: the time is the
 /// family's total; counters give the iterations' median, least and most, the median solve time,
@@ -108,7 +121,8 @@ BENCHMARK(BM_PlanStepTurn30)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark:
 /// count moves a lot with small changes to the problem (docs/plan.md), so speed work is judged on
 /// a family's median. `solve(goal)` plans one; with `warm`, each must have used its warm plan.
 template <class Goal, class Solve>
-void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve solve, bool warm = false) {
+void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve solve,
+                bool warm = false) {
   std::vector<double> iterations, seconds, newton;
   double evaluation = 0.0, linear = 0.0;
   for (auto _ : state) {
@@ -141,7 +155,8 @@ void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve s
   double it = 0.0, sec = 0.0;
   for (size_t i = 0; i < iterations.size(); ++i) it += iterations[i], sec += seconds[i];
   state.counters["ms_per_iteration"] = it > 0.0 ? 1e3 * sec / it : 0.0;
-  state.counters["evaluation_share"] = sec > 0.0 ? evaluation / sec : 0.0;  // the rest: Ipopt and its linear solver
+  state.counters["evaluation_share"] =
+      sec > 0.0 ? evaluation / sec : 0.0;  // the rest: Ipopt and its linear solver
   if (linear >= 0.0 && sec > 0.0) state.counters["linear_solver_share"] = linear / sec;
 }
 
@@ -149,7 +164,8 @@ void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve s
 std::vector<plan::DriveGoal> driveFamily(const Setup& s) {
   std::vector<plan::DriveGoal> goals;
   for (double df : {-0.25, 0.0, 0.25})
-    for (double dl : {-0.25, 0.0, 0.25}) goals.push_back({s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0});
+    for (double dl : {-0.25, 0.0, 0.25})
+      goals.push_back({s.q0[0] + 3.0 + df, s.q0[1] + 2.0 + dl, 0.0});
   return goals;
 }
 
@@ -165,24 +181,37 @@ std::vector<plan::StepGoal> stepTurns(std::initializer_list<double> degrees) {
 
 void BM_PlanDriveFamily(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
-  timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g); });
+  timeFamily(state, driveFamily(s),
+             [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g); });
 }
-BENCHMARK(BM_PlanDriveFamily)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanDriveFamily)
+    ->Arg(kShipped)
+    ->Arg(kNewtonFinish)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 /// The stepping counterpart of BM_PlanDriveFamily: five step turns around the benchmark's.
 void BM_PlanStepTurnFamily(benchmark::State& state) {
   const Setup s(static_cast<int>(state.range(0)));
-  timeFamily(state, stepTurns({20.0, 25.0, 30.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g); });
+  timeFamily(state, stepTurns({20.0, 25.0, 30.0, 35.0, 40.0}),
+             [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g); });
 }
-BENCHMARK(BM_PlanStepTurnFamily)->Arg(kShipped)->Arg(kNewtonFinish)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanStepTurnFamily)
+    ->Arg(kShipped)
+    ->Arg(kNewtonFinish)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 /// Replanning: the drive family, each warm-started from the plan of the benchmark's goal (solved
 /// once, untimed; resampled onto each goal's duration and bent onto its goal). What a machine
 /// that already has a plan pays when its goal moves by up to a third of a metre.
 void BM_ReplanDriveFamilyWarm(benchmark::State& state) {
   const Setup s;
-  const plan::Plan centre = s.planner.drive(s.q0, plan::DriveGoal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0});
-  timeFamily(state, driveFamily(s), [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g, 0.01, &centre); }, true);
+  const plan::Plan centre =
+      s.planner.drive(s.q0, plan::DriveGoal{s.q0[0] + 3.0, s.q0[1] + 2.0, 0.0});
+  timeFamily(
+      state, driveFamily(s),
+      [&](const plan::DriveGoal& g) { return s.planner.drive(s.q0, g, 0.01, &centre); }, true);
 }
 BENCHMARK(BM_ReplanDriveFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -192,8 +221,9 @@ BENCHMARK(BM_ReplanDriveFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1
 void BM_ReplanStepTurnFamilyWarm(benchmark::State& state) {
   const Setup s;
   const plan::Plan centre = s.planner.step(s.q0, stepTurns({30.0}).front());
-  timeFamily(state, stepTurns({20.0, 25.0, 35.0, 40.0}), [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g, 0.01, &centre); },
-             true);
+  timeFamily(
+      state, stepTurns({20.0, 25.0, 35.0, 40.0}),
+      [&](const plan::StepGoal& g) { return s.planner.step(s.q0, g, 0.01, &centre); }, true);
 }
 BENCHMARK(BM_ReplanStepTurnFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -216,7 +246,8 @@ void timeLocalQp(benchmark::State& state, const Setup& s, const Goal& goal, cons
   }
   state.counters["ipopt_iterations"] = iterations;
   state.counters["ms_per_iteration"] = iterations > 0 ? 1e3 * seconds / iterations : 0.0;
-  state.counters["qp_solve_s"] = seconds;  // the solve alone; the problem's construction is outside it
+  state.counters["qp_solve_s"] =
+      seconds;  // the solve alone; the problem's construction is outside it
 }
 
 void BM_IpoptOnDriveLocalQp(benchmark::State& state) {
@@ -232,21 +263,27 @@ void BM_IpoptOnStepTurn30LocalQp(benchmark::State& state) {
   goal.turn = 30.0 * M_PI / 180.0;
   timeLocalQp(state, s, goal, s.planner.step(s.q0, goal));
 }
-BENCHMARK(BM_IpoptOnStepTurn30LocalQp)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_IpoptOnStepTurn30LocalQp)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 /// One sample of the self-collision row at the nominal posture (the arm ~1.3 m from the body, as
 /// in the drive and step plans): its value, and with `state.range(0)` its gradient too.
 void BM_SelfCollisionSample(benchmark::State& state) {
   const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const plan::PlannerConfig cfg = plan::loadPlannerConfig(plan::defaultPlannerPath());
-  const plan::CollisionCovers covers =
-      plan::CollisionCovers::of(m, plan::CollisionPairs::heap(m, m.source()), cfg.self_collision_cell);
+  const plan::CollisionCovers covers = plan::CollisionCovers::of(
+      m, plan::CollisionPairs::heap(m, m.source()), cfg.self_collision_cell);
   plan::PlanKinematics kin(m);
   const plan::Grid grid(2, 2.0, m.nu());
-  const plan::SelfCollision row(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance, cfg.self_collision_softness);
+  const plan::SelfCollision row(grid, kin, covers.covers, covers.pairs,
+                                cfg.self_collision_min_distance, cfg.self_collision_softness);
   kin.setState(kin.planCoordinates(m.nominalConfiguration()));
   Eigen::RowVectorXd gradient(m.nu());
-  for (auto _ : state) benchmark::DoNotOptimize(row.smoothDistance(state.range(0) ? &gradient : nullptr));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(row.smoothDistance(state.range(0) ? &gradient : nullptr));
 }
 BENCHMARK(BM_SelfCollisionSample)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 

@@ -14,6 +14,12 @@ add_library(walkex_harness
   src/field/realtime.cpp
   src/field/rehearsal_report.cpp
   src/field/stop_signals.cpp
+  src/loop/closed_loop.cpp
+  src/loop/log_schema.cpp
+  src/loop/state_sources.cpp
+  src/loop/world.cpp
+  src/run/bus_rig.cpp
+  src/run/run_log.cpp
   src/run_metrics.cpp
   src/scenario.cpp
   src/standing_start.cpp

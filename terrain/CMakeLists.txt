@@ -8,6 +8,6 @@ walkex_library(walkex_terrain
     src/noise.cpp
     src/soil.cpp
     src/terrain_spec.cpp
-  PUBLIC_DEPS Eigen3::Eigen
+  PUBLIC_DEPS walkex_common Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp PkgConfig::PNG)
 add_library(walkex::terrain ALIAS walkex_terrain)

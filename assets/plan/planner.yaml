@@ -24,8 +24,6 @@ transcription:
   # QP's primal solution after three steps; the step family 6.4 s against 14.4 s. The drive
   # takes no QP step: with one and its multipliers 0.30 s against 0.26 s.
   first_guess_qp_multipliers: {mu: 1.0e-3, push: 1.0e-3}
-machine:
-  wheel_radius_m: 0.6296
 limits:
   stability_margin_m: 0.3     # CoM projection inside the support polygon by at least this
   joint_limit_margin: 0.005   # rad (m on TELE): inside the joint limits, for the spline between its points

@@ -13,10 +13,10 @@
 namespace walkex::control {
 namespace {
 
-constexpr double kWheelRadius = 0.6296;  // HEAP's rim (the twin's WheelGeometry)
-
 double now_us() {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 /// Joint-position difference, wrapped for continuous joints.
@@ -30,14 +30,16 @@ Eigen::VectorXd lightestInertia(const model::Model& model) {
   model::Data data(model);
   model::forwardKinematics(model, data, model.nominalConfiguration());
   model::massMatrix(model, data);
-  const Eigen::MatrixXd Minv = data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+  const Eigen::MatrixXd Minv =
+      data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
   Eigen::VectorXd I(model.nJoints());
-  for (const model::Joint& j : model.joints()) I[j.u_index - 6] = 1.0 / Minv(j.u_index, j.u_index);
+  for (const model::Joint& j : model.joints()) I[j.index] = 1.0 / Minv(j.u_index, j.u_index);
   return I;
 }
 
 bool endsWith(const std::string& name, const std::string& suffix) {
-  return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return name.size() >= suffix.size() &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 int legOf(const model::Joint& j) {
@@ -49,12 +51,18 @@ int legOf(const model::Joint& j) {
 }  // namespace
 
 Controller::Controller(const model::Model& model, const ControllerConfig& config)
-    : model_(model), config_(config), mixer_(model),
-      wheel_(WheelSpeedGains{config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, kWheelRadius,
-                             model.joint(model.jointId("LF_WHEEL")).limits.velocity, config.wheel_dead_band,
-                             config.wheel_dead_band_width, config.wheel_slip_freeze}),
-      ik_(model, config), q_(model.nominalConfiguration()), u_(Eigen::VectorXd::Zero(model.nu())),
-      torques_(Eigen::VectorXd::Zero(model.nJoints())), velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
+    : model_(model),
+      config_(config),
+      mixer_(model),
+      wheel_(WheelSpeedGains{
+          config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, model.wheelRadius(),
+          model.joint(model.jointId("LF_WHEEL")).limits.velocity, config.wheel_dead_band,
+          config.wheel_dead_band_width, config.wheel_slip_freeze}),
+      ik_(model, config),
+      q_(model.nominalConfiguration()),
+      u_(Eigen::VectorXd::Zero(model.nu())),
+      torques_(Eigen::VectorXd::Zero(model.nJoints())),
+      velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
   for (const model::Joint& j : model.joints()) leg_of_.push_back(legOf(j));
 }
 
@@ -65,10 +73,11 @@ void Controller::assembleState(const interface::Measurement& m, const interface:
   u_.head<3>() = s.linear_velocity;
   u_.segment<3>(3) = s.angular_velocity;
   for (const model::Joint& j : model_.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     // No encoder (wheels) or a dropped sensor: the reference's position (irrelevant for the
     // wheels: their frames do not spin) and, for a wheel, the speed last commanded.
-    const bool read = j.has_encoder && std::isfinite(m.joint_position[i]) && std::isfinite(m.joint_velocity[i]);
+    const bool read =
+        j.has_encoder && std::isfinite(m.joint_position[i]) && std::isfinite(m.joint_velocity[i]);
     q_[j.q_index] = read ? m.joint_position[i] : ref.q[j.q_index];
     u_[j.u_index] = read ? m.joint_velocity[i] : ref.u[j.u_index];
   }
@@ -78,29 +87,32 @@ void Controller::assembleState(const interface::Measurement& m, const interface:
   }
 }
 
-void Controller::finish(const interface::ReferencePoint& ref, const model::Data& data, const ContactKinematics& contacts,
-                        const Eigen::VectorXd& swing_damping, double dt, interface::Command& out) {
+void Controller::finish(const interface::ReferencePoint& ref, const model::Data& data,
+                        const ContactKinematics& contacts, const Eigen::VectorXd& swing_damping,
+                        double dt, interface::Command& out) {
   if (ik_.update(data, contacts, q_, u_, ref)) {
     velocities_ = ik_.jointVelocities();
   } else {  // joint space, should the IK's top level ever fail
     for (const model::Joint& j : model_.joints())
-      velocities_[j.u_index - 6] = ref.u[j.u_index] + config_.ik_gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
+      velocities_[j.index] =
+          ref.u[j.u_index] + config_.ik_gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
   }
   for (const model::Joint& j : model_.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     const int leg = leg_of_[i];
     if (leg >= 0 && !ref.stance[leg] && mixer_.isTorqueJoint(i))
       torques_[i] += swing_damping[i] * (velocities_[i] - u_[j.u_index]);
   }
   for (int l = 0; l < interface::kLegs; ++l) {
     const WheelContactKinematics& w = contacts.wheel(l);
-    wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l], ref.stance[l], dt,
-                                    ref.pace, w.e_x.dot(w.velocity));
+    wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l],
+                                    ref.stance[l], dt, ref.pace, w.e_x.dot(w.velocity));
   }
   for (const model::Joint& j : model_.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (mixer_.isTorqueJoint(i))
-      torques_[i] = flowCompensated(torques_[i], ref.u[j.u_index], j.limits.velocity, config_.flow_max_gain);
+      torques_[i] =
+          flowCompensated(torques_[i], ref.u[j.u_index], j.limits.velocity, config_.flow_max_gain);
   }
   mixer_.mix(torques_, velocities_, wheel_speed_, out);
 }
@@ -108,7 +120,7 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
 // ---------------------------------------------------------------------------------------------
 
 WbcController::WbcController(const model::Model& model, const ControllerConfig& config)
-    : Controller(model, config), wbc_(model, config, kWheelRadius) {
+    : Controller(model, config), wbc_(model, config) {
   normals_.fill(Eigen::Vector3d::UnitZ());
   const Eigen::VectorXd I = lightestInertia(model);
   stiffness_ = config.impedance.kp() * I;
@@ -116,9 +128,9 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
   viscous_ = Eigen::VectorXd::Zero(model.nJoints());
   for (const model::Joint& j : model.joints())
     for (const auto& [suffix, b] : config.viscous_friction)
-      if (endsWith(j.name, suffix)) viscous_[j.u_index - 6] = b;
+      if (endsWith(j.name, suffix)) viscous_[j.index] = b;
   for (const model::Joint& j : model.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     double floor = 0.0;
     for (const auto& [suffix, per_effort] : config.impedance_floors)
       if (endsWith(j.name, suffix)) floor = per_effort * j.limits.effort;
@@ -140,10 +152,11 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
   timing_.wbc_us = now_us() - w0;
   // Impedance on stance legs; seal friction fed forward along the planned joint velocities.
   for (const model::Joint& j : model_.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (!mixer_.isTorqueJoint(i)) continue;
     const int leg = leg_of_[i];
-    torques_[i] += (leg < 0 ? config_.friction_arm : config_.friction_leg) * std::tanh(ref.u[j.u_index] / config_.friction_velocity) +
+    torques_[i] += (leg < 0 ? config_.friction_arm : config_.friction_leg) *
+                       std::tanh(ref.u[j.u_index] / config_.friction_velocity) +
                    viscous_[i] * ref.u[j.u_index];
     if (leg >= 0 && ref.stance[leg])
       torques_[i] += stiffness_[i] * jointError(j, ref.q[j.q_index], q_[j.q_index]) +
@@ -156,14 +169,14 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
 // ---------------------------------------------------------------------------------------------
 
 JointPdController::JointPdController(const model::Model& model, const ControllerConfig& config)
-    : Controller(model, config), data_(model), contacts_(model, kWheelRadius) {
+    : Controller(model, config), data_(model), contacts_(model, model.wheelRadius()) {
   normals_.fill(Eigen::Vector3d::UnitZ());
   model::Data d(model);
   model::forwardKinematics(model, d, model.nominalConfiguration());
   model::massMatrix(model, d);
   kp_ = kd_ = ki_ = integral_ = no_damping_ = Eigen::VectorXd::Zero(model.nJoints());
   for (const model::Joint& j : model.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     const double I = d.M(j.u_index, j.u_index);
     kp_[i] = config.joint_pd.kp() * I;
     kd_[i] = config.joint_pd.kd() * I;
@@ -171,19 +184,22 @@ JointPdController::JointPdController(const model::Model& model, const Controller
   }
 }
 
-void JointPdController::tick(const interface::Measurement& m, const interface::EstimatedState& state,
-                             const interface::ReferencePoint& ref, double t, interface::Command& out) {
+void JointPdController::tick(const interface::Measurement& m,
+                             const interface::EstimatedState& state,
+                             const interface::ReferencePoint& ref, double t,
+                             interface::Command& out) {
   const double t0 = now_us();
   const bool first = last_t_ < 0.0;
   const double dt = first ? 0.0 : t - last_t_;
   last_t_ = t;
   assembleState(m, state, ref);
   for (const model::Joint& j : model_.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (!mixer_.isTorqueJoint(i)) continue;
     const double e = jointError(j, ref.q[j.q_index], q_[j.q_index]);
     // Bumpless start: the integral begins at what the cylinders already hold (pressure sensors).
-    if (first && std::isfinite(m.joint_effort[i]) && ki_[i] > 0.0) integral_[i] = (m.joint_effort[i] - kp_[i] * e) / ki_[i];
+    if (first && std::isfinite(m.joint_effort[i]) && ki_[i] > 0.0)
+      integral_[i] = (m.joint_effort[i] - kp_[i] * e) / ki_[i];
     integral_[i] += e * dt;
     torques_[i] = kp_[i] * e + kd_[i] * (ref.u[j.u_index] - u_[j.u_index]) + ki_[i] * integral_[i];
   }

@@ -2,12 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "walkex/common/check.hpp"
 
 namespace walkex::control {
 
-double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x,
-                                    const Eigen::Vector3d& ref_point, const Eigen::Vector3d& ref_velocity, bool stance,
-                                    double dt, double pace, double ground_speed) {
+WheelSpeedController::WheelSpeedController(WheelSpeedGains gains) : g_(gains) {
+  WALKEX_THROW_UNLESS(
+      std::isfinite(g_.radius) && g_.radius > 0.0,
+      "the wheel radius is " + std::to_string(g_.radius) + " m (the model's wheelRadius())");
+}
+
+double WheelSpeedController::update(int leg, const Eigen::Vector3d& point,
+                                    const Eigen::Vector3d& e_x, const Eigen::Vector3d& ref_point,
+                                    const Eigen::Vector3d& ref_velocity, bool stance, double dt,
+                                    double pace, double ground_speed) {
   const double feed_forward = e_x.dot(ref_velocity) / g_.radius;
   const double planned = feed_forward / std::max(pace, 1e-3);
   if (!stance) {  // a lifted wheel just spins at the planned speed
@@ -16,12 +26,14 @@ double WheelSpeedController::update(int leg, const Eigen::Vector3d& point, const
   }
   const double e = e_x.dot(ref_point - point);
   error_[leg] = e;
-  const double unclamped = feed_forward + (g_.kp * e + g_.ki * (integral_[leg] + e * dt)) / g_.radius;
+  const double unclamped =
+      feed_forward + (g_.kp * e + g_.ki * (integral_[leg] + e * dt)) / g_.radius;
   const double command = std::clamp(unclamped, -g_.speed_limit, g_.speed_limit);
   // A rim already outrunning the ground in the integral's direction is slipping: more spin
   // buys no traction (the soil's shear is at its limit) and spends the lateral grip.
   const double outrun = command * g_.radius - ground_speed;
-  const bool slipping = g_.slip_freeze > 0.0 && std::isfinite(ground_speed) && std::abs(outrun) > g_.slip_freeze && outrun * e > 0.0;
+  const bool slipping = g_.slip_freeze > 0.0 && std::isfinite(ground_speed) &&
+                        std::abs(outrun) > g_.slip_freeze && outrun * e > 0.0;
   if (command == unclamped && !slipping)  // integrate only while the drive can act on it
     integral_[leg] = std::clamp(integral_[leg] + e * dt, -g_.integral_limit, g_.integral_limit);
   return pastDeadBand(command, planned);
@@ -32,7 +44,8 @@ double WheelSpeedController::pastDeadBand(double command, double planned) const 
   // Only while the plan rolls the wheel: standing, the PI's small corrections stay inside the band
   // (pushed, they made a standing machine creep and rock).
   const double rolling = std::min(1.0, std::abs(planned) / g_.dead_band_width);
-  const double push = rolling * g_.dead_band * g_.speed_limit * std::tanh(command / g_.dead_band_width);
+  const double push =
+      rolling * g_.dead_band * g_.speed_limit * std::tanh(command / g_.dead_band_width);
   return std::clamp(command + push, -g_.speed_limit, g_.speed_limit);
 }
 

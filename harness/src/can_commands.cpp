@@ -11,10 +11,13 @@
 namespace walkex::harness {
 
 std::string canLoadText(double rate, double bitrate) {
-  if (!(rate > 0.0 && rate <= 10000.0)) throw std::invalid_argument("--rate: expected a control rate in (0, 10000] Hz");
+  if (!(rate > 0.0 && rate <= 10000.0))
+    throw std::invalid_argument("--rate: expected a control rate in (0, 10000] Hz");
   if (!(bitrate >= 10e3 && bitrate <= 1e6))
-    throw std::invalid_argument("--bitrate: expected a classic CAN bitrate in [10000, 1000000] bit/s");
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+    throw std::invalid_argument(
+        "--bitrate: expected a classic CAN bitrate in [10000, 1000000] bit/s");
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const can::MessageSet set(model);
   const std::vector<double> load = can::busLoad(set, rate, bitrate);
   std::ostringstream os;
@@ -25,7 +28,8 @@ std::string canLoadText(double rate, double bitrate) {
     int frames = 0;
     for (const can::Message& m : set.messages()) frames += m.bus == b && m.rate_scaled;
     char line[160];
-    std::snprintf(line, sizeof line, "  %-22s %5.1f %%  (%d frames per tick + fixed-period messages)%s\n", names[b],
+    std::snprintf(line, sizeof line,
+                  "  %-22s %5.1f %%  (%d frames per tick + fixed-period messages)%s\n", names[b],
                   100.0 * load[b], frames, load[b] > 0.5 ? "  ABOVE 50 %" : "");
     os << line;
   }
@@ -33,7 +37,8 @@ std::string canLoadText(double rate, double bitrate) {
 }
 
 std::string canTableText() {
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   return can::MessageSet(model).markdownTable();
 }
 
@@ -49,7 +54,8 @@ namespace walkex::harness {
 std::string canReplayText(const std::string& path, int limit) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot be opened for reading");
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const can::MessageSet set(model);
   std::vector<can::AliveCounterCheck> counters(set.messages().size() * 2);
   std::ostringstream os;
@@ -59,25 +65,30 @@ std::string canReplayText(const std::string& path, int limit) {
     ++n;
     if (line.empty()) continue;
     can::Frame f;
-    if (!can::parseCandumpLine(line, f, &error)) throw std::runtime_error(path + ":" + std::to_string(n) + ": " + error);
+    if (!can::parseCandumpLine(line, f, &error))
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": " + error);
     if (limit > 0 && shown >= limit) continue;
     ++shown;
     char head[96];
     const can::Message* m = nullptr;
     for (const can::Message& msg : set.messages())
       if (msg.id == f.id && msg.bus == f.bus) m = &msg;
-    std::snprintf(head, sizeof head, "%.6f bus%d 0x%03X %-22s", f.stamp, f.bus, f.id, m ? m->name.c_str() : "(unknown id)");
+    std::snprintf(head, sizeof head, "%.6f bus%d 0x%03X %-22s", f.stamp, f.bus, f.id,
+                  m ? m->name.c_str() : "(unknown id)");
     os << head;
     if (m) {
       for (const can::Signal& s : m->signals) {
         char v[96];
-        std::snprintf(v, sizeof v, " %s=%.6g%s%s", s.name.c_str(), can::readSignal(f, s), s.unit.empty() ? "" : " ", s.unit.c_str());
+        std::snprintf(v, sizeof v, " %s=%.6g%s%s", s.name.c_str(), can::readSignal(f, s),
+                      s.unit.empty() ? "" : " ", s.unit.c_str());
         os << v;
       }
       if (m->protected_frame) {
         const size_t k = static_cast<size_t>(m - set.messages().data());
-        if (!can::crcValid(f)) os << "  CRC ERROR";
-        else if (!counters[k].accept(can::aliveCounter(f))) os << "  STALE (alive counter)";
+        if (!can::crcValid(f))
+          os << "  CRC ERROR";
+        else if (!counters[k].accept(can::aliveCounter(f)))
+          os << "  STALE (alive counter)";
       }
     }
     os << "\n";

@@ -6,25 +6,28 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include "walkex/model/model.hpp"
 #include "walkex/model/so3.hpp"
 
 namespace walkex::harness {
 
 const std::vector<std::string>& EstimatorMetrics::names() {
-  static const std::vector<std::string> n = {"est_pos_err_rms_m",   "est_roll_pitch_err_rms_deg", "est_yaw_err_rms_deg",
-                                             "est_vel_err_rms_mps", "est_tick_us_median",         "est_nees_out_of_bounds_ratio",
-                                             "est_nees_mean", "est_gnss_rejected", "est_outage_drift_m",
-                                             "est_recovery_jump_m", "est_recovery_jump_chi2", "est_outlier_pos_err_m",
-                                             "est_nees_below_ratio", "est_nees_above_ratio", "est_nees_pos_mean",
-                                             "est_nees_att_mean", "est_nees_vel_mean"};
+  static const std::vector<std::string> n = {
+      "est_pos_err_rms_m",    "est_roll_pitch_err_rms_deg", "est_yaw_err_rms_deg",
+      "est_vel_err_rms_mps",  "est_tick_us_median",         "est_nees_out_of_bounds_ratio",
+      "est_nees_mean",        "est_gnss_rejected",          "est_outage_drift_m",
+      "est_recovery_jump_m",  "est_recovery_jump_chi2",     "est_outlier_pos_err_m",
+      "est_nees_below_ratio", "est_nees_above_ratio",       "est_nees_pos_mean",
+      "est_nees_att_mean",    "est_nees_vel_mean"};
   return n;
 }
 
-void EstimatorMetrics::add(double t, const interface::EstimatedState& est, const Eigen::VectorXd& true_q,
-                           const Eigen::VectorXd& true_u, double tick_us, int gnss_used, int gnss_rejected) {
+void EstimatorMetrics::add(double t, const interface::EstimatedState& est,
+                           const Eigen::VectorXd& true_q, const Eigen::VectorXd& true_u,
+                           double tick_us, int gnss_used, int gnss_rejected) {
   gnss_rejected_ += gnss_rejected;
   ticks_.push_back(tick_us);
-  const Eigen::Matrix3d R_true = Eigen::Quaterniond(true_q[6], true_q[3], true_q[4], true_q[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_true = model::baseQuaternion(true_q).normalized().toRotationMatrix();
   last_.segment<3>(0) = est.position - true_q.head<3>();
   last_.segment<3>(3) = model::rotationLog(R_true.transpose() * est.orientation.toRotationMatrix());
   last_.segment<3>(6) = est.linear_velocity - true_u.head<3>();
@@ -57,7 +60,8 @@ void EstimatorMetrics::add(double t, const interface::EstimatedState& est, const
       }
     }
   }
-  if (outlier_at_ >= 0 && t >= outlier_at_ && t < outlier_at_ + 1.0) outlier_err_ = std::max(outlier_err_, e_pos.norm());
+  if (outlier_at_ >= 0 && t >= outlier_at_ && t < outlier_at_ + 1.0)
+    outlier_err_ = std::max(outlier_err_, e_pos.norm());
   last_position_ = est.position;
   last_position_cov_ = est.covariance.topLeftCorner<3, 3>();
   have_last_ = true;

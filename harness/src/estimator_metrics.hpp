@@ -19,12 +19,14 @@ class EstimatorMetrics {
   using Error = Eigen::Matrix<double, 9, 1>;
   /// One tick at time t: the estimate, the true base q (7, quaternion x y z w) and u (6), the
   /// estimator's time, how many GNSS fixes it used and rejected in this tick.
-  void add(double t, const interface::EstimatedState& est, const Eigen::VectorXd& true_q, const Eigen::VectorXd& true_u,
-           double tick_us, int gnss_used, int gnss_rejected);
+  void add(double t, const interface::EstimatedState& est, const Eigen::VectorXd& true_q,
+           const Eigen::VectorXd& true_u, double tick_us, int gnss_used, int gnss_rejected);
   /// A GNSS outage over [start, start + duration): est_outage_drift_m (the largest change of the
   /// position error in it) and, at the first fix after it, est_recovery_jump_m and
   /// est_recovery_jump_chi2 (the jump's Mahalanobis distance against the covariance before it).
-  void setOutage(double start, double duration) { outage_start_ = start, outage_end_ = start + duration; }
+  void setOutage(double start, double duration) {
+    outage_start_ = start, outage_end_ = start + duration;
+  }
   /// An outlier fix at t: est_outlier_pos_err_m, the largest position error in the second after it.
   void setOutlier(double t) { outlier_at_ = t; }
   /// A tick the estimator did not produce a valid state in (still aligning): only its time counts.

@@ -18,17 +18,20 @@ void writeAtomically(const std::string& path, const std::string& text) {
 }
 
 Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& R) {
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
 }
 
 Eigen::Vector3d baseRollPitchYaw(const Eigen::VectorXd& q) {
-  return rollPitchYaw(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix());
+  return rollPitchYaw(model::baseQuaternion(q).normalized().toRotationMatrix());
 }
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - (p > 0 ? 1 : 0));
+  const size_t k =
+      std::min(v.size() - 1,
+               static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - (p > 0 ? 1 : 0));
   return v[k];
 }
 

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "walkex/model/model.hpp"
+
 namespace walkex::harness {
 
 /// Writes to path.tmp, then renames: a failed run leaves no partial file behind.

@@ -1,8 +1,8 @@
 #include "walkex/harness/plan_command.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "output.hpp"
-#include "walkex/harness/standing_start.hpp"
+#include "walkex/harness/world.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/plan_file.hpp"
 
@@ -22,29 +22,32 @@ plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, dou
     if (p.seconds < *next) return;
     *next = p.seconds + every_s;
     char line[160];
-    std::snprintf(line, sizeof line, "iteration %d, cost %.4g, constraint violation %.1e, %.0f s\n", p.iteration, p.cost,
-                  p.constraint_violation, p.seconds);
+    std::snprintf(line, sizeof line, "iteration %d, cost %.4g, constraint violation %.1e, %.0f s\n",
+                  p.iteration, p.cost, p.constraint_violation, p.seconds);
     out << prefix << line << std::flush;
   };
 }
 
-PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& s,
-                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm,
-                             const plan::nlp::ProgressFn& progress, const std::string& planner_config,
+PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain,
+                             const Scenario& s, const Eigen::VectorXd& q0, double control_dt,
+                             const plan::Plan* warm, const plan::nlp::ProgressFn& progress,
+                             const std::string& planner_config,
                              const std::vector<std::string>& leave_out) {
   if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = model::baseQuaternion(q0).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   PlannedManeuver m;
-  plan::PlannerConfig config = plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config);
+  plan::PlannerConfig config =
+      plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config);
   config.leave_out = leave_out;
   plan::Planner planner(model, terrain.map, std::move(config));
   planner.onProgress(progress);
   if (s.motion == Scenario::Motion::kPlanStep) {
     const auto& st = s.plan_step;
     plan::StepGoal g;
-    g.forward = st.forward, g.left = st.left, g.turn = st.turn, g.cycles = st.cycles, g.clearance = st.clearance;
+    g.forward = st.forward, g.left = st.left, g.turn = st.turn, g.cycles = st.cycles,
+    g.clearance = st.clearance;
     m.plan = planner.step(q0, g, control_dt, warm);
     m.goal.x = q0[0] + std::cos(yaw0) * st.forward - std::sin(yaw0) * st.left;
     m.goal.y = q0[1] + std::sin(yaw0) * st.forward + std::cos(yaw0) * st.left;
@@ -72,23 +75,32 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   j["solve_time_s"] = r.solve_time_s;
   j["iterations"] = r.iterations;
   j["time_per_iteration_ms"] = r.iterations > 0 ? 1e3 * r.solve_time_s / r.iterations : 0.0;
-  j["evaluation_time_s"] = r.evaluation_time_s;  // of solve_time_s, in our costs and constraints; the rest is Ipopt and its linear solver
+  j["evaluation_time_s"] = r.evaluation_time_s;  // of solve_time_s, in our costs and constraints;
+                                                 // the rest is Ipopt and its linear solver
   j["linear_solver"] = r.linear_solver;
   // Of solve_time_s, in our normal-equations KKT solver; null with MUMPS (not seen from here).
-  j["linear_solver_time_s"] = r.linear_solver_s >= 0.0 ? nlohmann::json(r.linear_solver_s) : nlohmann::json(nullptr);
+  j["linear_solver_time_s"] =
+      r.linear_solver_s >= 0.0 ? nlohmann::json(r.linear_solver_s) : nlohmann::json(nullptr);
   if (r.linear_solver_s >= 0.0)
-    j["linear_solver_calls"] = {{"factorizations", r.kkt.factorizations}, {"factorization_s", r.kkt.factorization_s},
-                                {"singular", r.kkt.singular},             {"wrong_inertia", r.kkt.wrong_inertia},
-                                {"solves", r.kkt.solves},                 {"solve_s", r.kkt.solve_s}};
-  j["newton_iterations"] = r.newton_iterations;  // of iterations, with the exact Hessian (all, or the Newton finish's)
-  j["phases"] = r.phases;                        // each Ipopt run: Hessian/linear solver, iterations, status
-  j["regularized_iterations"] = r.regularized_iterations;  // of iterations, with a regularized Hessian (Ipopt's inertia correction)
+    j["linear_solver_calls"] = {{"factorizations", r.kkt.factorizations},
+                                {"factorization_s", r.kkt.factorization_s},
+                                {"singular", r.kkt.singular},
+                                {"wrong_inertia", r.kkt.wrong_inertia},
+                                {"solves", r.kkt.solves},
+                                {"solve_s", r.kkt.solve_s}};
+  j["newton_iterations"] =
+      r.newton_iterations;  // of iterations, with the exact Hessian (all, or the Newton finish's)
+  j["phases"] = r.phases;   // each Ipopt run: Hessian/linear solver, iterations, status
+  j["regularized_iterations"] = r.regularized_iterations;  // of iterations, with a regularized
+                                                           // Hessian (Ipopt's inertia correction)
   j["max_constraint_violation"] = r.max_constraint_violation;
   j["final_cost"] = r.final_cost;
-  j["first_guess"] = {{"qp_steps", m.plan.first_guess.qp_steps},
-                      {"qp_iterations", m.plan.first_guess.qp_iterations},
-                      {"seconds", m.plan.first_guess.seconds},
-                      {"multipliers", m.plan.first_guess.multipliers}};  // of solve_time_s; its QP iterations are not in iterations
+  j["first_guess"] = {
+      {"qp_steps", m.plan.first_guess.qp_steps},
+      {"qp_iterations", m.plan.first_guess.qp_iterations},
+      {"seconds", m.plan.first_guess.seconds},
+      {"multipliers", m.plan.first_guess.multipliers}};  // of solve_time_s; its QP iterations are
+                                                         // not in iterations
   nlohmann::json costs;
   for (const auto& [name, value] : m.plan.costs) costs[name] = value;
   j["costs"] = costs;
@@ -99,7 +111,8 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
                          {"links", {sc.a, sc.b}},
                          {"min_distance_m", m.plan.self_collision_min_distance},
                          {"clear", sc.distance >= m.plan.self_collision_min_distance}};
-  j["left_out"] = m.plan.left_out;  // constraints solved without (`walkex plan --leave-out`): not a plan to run
+  j["left_out"] =
+      m.plan.left_out;  // constraints solved without (`walkex plan --leave-out`): not a plan to run
   j["duration_s"] = m.plan.duration;
   j["intervals"] = m.plan.intervals;
   j["start_time_s"] = m.reference.startTime();
@@ -107,39 +120,51 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   return j;
 }
 
-SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model, const Eigen::VectorXd& q_start) {
+SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
+                        const Eigen::VectorXd& q_start) {
   namespace fs = std::filesystem;
   const fs::path json_path = fs::path(dir) / "plan.json", csv_path = fs::path(dir) / "plan.csv";
   for (const fs::path& p : {json_path, csv_path})
-    if (!fs::exists(p)) throw std::invalid_argument("--plan: " + p.string() + " not found (write the folder with `walkex plan SCENARIO --out DIR`)");
+    if (!fs::exists(p))
+      throw std::invalid_argument(
+          "--plan: " + p.string() +
+          " not found (write the folder with `walkex plan SCENARIO --out DIR`)");
   SavedPlan saved;
   std::ifstream in(json_path);
   try {
     saved.summary = nlohmann::json::parse(in);
     saved.converged = saved.summary.at("converged").get<bool>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("--plan: " + json_path.string() + ": not a plan.json written by `walkex plan` (" + e.what() + ")");
+    throw std::invalid_argument("--plan: " + json_path.string() +
+                                ": not a plan.json written by `walkex plan` (" + e.what() + ")");
   }
-  if (const auto left = saved.summary.find("left_out"); left != saved.summary.end() && left->is_array() && !left->empty())
+  if (const auto left = saved.summary.find("left_out");
+      left != saved.summary.end() && left->is_array() && !left->empty())
     throw std::invalid_argument("--plan: " + json_path.string() + ": solved with " + left->dump() +
-                                " left out (`walkex plan --leave-out`, a diagnosis): it breaks them; plan without --leave-out to run it");
+                                " left out (`walkex plan --leave-out`, a diagnosis): it breaks "
+                                "them; plan without --leave-out to run it");
   try {
     saved.reference = plan::readPlanCsv(csv_path.string(), model);
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(std::string("--plan: ") + e.what());
   }
   const Eigen::VectorXd& q0 = saved.reference.points().front().q;
-  if (q0.size() != q_start.size()) throw std::invalid_argument("--plan: " + csv_path.string() + ": not a plan for this model");
+  if (q0.size() != q_start.size())
+    throw std::invalid_argument("--plan: " + csv_path.string() + ": not a plan for this model");
   Eigen::VectorXd d = q0 - q_start;
-  if (q0.segment<4>(3).dot(q_start.segment<4>(3)) < 0.0) d.segment<4>(3) = q0.segment<4>(3) + q_start.segment<4>(3);  // q ≡ −q
+  if (q0.segment<4>(3).dot(q_start.segment<4>(3)) < 0.0)
+    d.segment<4>(3) = q0.segment<4>(3) + q_start.segment<4>(3);  // q ≡ −q
   Eigen::Index worst = 0;
   const double off = d.cwiseAbs().maxCoeff(&worst);
   if (off > kSavedPlanStartTolerance) {
-    static const char* const kBase[] = {"base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
-    const std::string name = worst < 7 ? kBase[worst] : "q_" + model.joints()[static_cast<size_t>(worst - 7)].name;
+    static const char* const kBase[] = {"base_x",  "base_y",  "base_z", "base_qx",
+                                        "base_qy", "base_qz", "base_qw"};
+    const std::string name =
+        worst < 7 ? kBase[worst] : "q_" + model.joints()[static_cast<size_t>(worst - 7)].name;
     std::ostringstream msg;
-    msg << "--plan: " << csv_path.string() << " starts " << off << " off where this scenario's machine stands (" << name
-        << ": " << q0[worst] << " against " << q_start[worst] << "; at most " << kSavedPlanStartTolerance
+    msg << "--plan: " << csv_path.string() << " starts " << off
+        << " off where this scenario's machine stands (" << name << ": " << q0[worst] << " against "
+        << q_start[worst] << "; at most " << kSavedPlanStartTolerance
         << "): plan this scenario with `walkex plan SCENARIO --out DIR`";
     throw std::invalid_argument(msg.str());
   }
@@ -149,14 +174,12 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model, const
 
 nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   const Scenario sc = loadScenario(cmd.scenario_path);
-  const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
   std::optional<plan::Plan> warm;
   if (!cmd.warm_dir.empty()) {
     const std::filesystem::path nodes = std::filesystem::path(cmd.warm_dir) / "plan_nodes.json";
     if (!std::filesystem::exists(nodes))
-      throw std::invalid_argument("--warm: " + nodes.string() + " not found (written by `walkex plan` with the plan)");
+      throw std::invalid_argument("--warm: " + nodes.string() +
+                                  " not found (written by `walkex plan` with the plan)");
     warm.emplace();
     try {
       warm->duration = plan::readPlanNodes(nodes.string(), warm->x, warm->xd, &warm->report.duals);
@@ -164,26 +187,37 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
       throw std::invalid_argument(std::string("--warm: ") + e.what());
     }
   }
-  const StandingStart start = settleStanding(model, terrain);
-  const PlannedManeuver m = planScenario(model, terrain, sc, start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr,
-                                         cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{},
-                                         cmd.planner_config, cmd.leave_out);
+  const std::unique_ptr<World> world = makeWorld(sc, sc.seed, /*with_twin=*/false);
+  const model::Model& model = world->model;
+  const PlannedManeuver m = planScenario(
+      model, world->terrain, sc, world->start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr,
+      cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{},
+      cmd.planner_config, cmd.leave_out);
   nlohmann::json j = planSummary(m);
   if (warm) {
     // multipliers: the file's multipliers started the solve too (the same nodes and rows).
-    j["warm_start"] = {{"from", cmd.warm_dir}, {"used", m.plan.warm_started}, {"multipliers", m.plan.warm_multipliers}};
+    j["warm_start"] = {{"from", cmd.warm_dir},
+                       {"used", m.plan.warm_started},
+                       {"multipliers", m.plan.warm_multipliers}};
     if (!m.plan.warm_started)
-      j["warm_start"]["why_not"] = std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) + " coordinates" +
-                                   (warm->duration > 0.0 ? "" : " and no duration_s (a file from before it was written)") + ", this plan " +
-                                   std::to_string(m.plan.x.cols()) + " of " + std::to_string(m.plan.x.rows()) + ": solved from the straight-line guess";
+      j["warm_start"]["why_not"] =
+          std::to_string(warm->x.cols()) + " nodes of " + std::to_string(warm->x.rows()) +
+          " coordinates" +
+          (warm->duration > 0.0 ? "" : " and no duration_s (a file from before it was written)") +
+          ", this plan " + std::to_string(m.plan.x.cols()) + " of " +
+          std::to_string(m.plan.x.rows()) + ": solved from the straight-line guess";
   }
   j["command"] = "plan";
   j["scenario"] = sc.source;
-  j["planner_config"] = cmd.planner_config.empty() ? plan::defaultPlannerPath() : cmd.planner_config;
+  j["planner_config"] =
+      cmd.planner_config.empty() ? plan::defaultPlannerPath() : cmd.planner_config;
   std::filesystem::create_directories(cmd.out_dir);
-  const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
+  const auto out = [&](const char* name) {
+    return (std::filesystem::path(cmd.out_dir) / name).string();
+  };
   plan::writePlanCsv(out("plan.csv"), model, m.reference);
-  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd, m.plan.duration, &m.plan.report.duals);
+  plan::writePlanNodes(out("plan_nodes.json"), m.plan.x, m.plan.xd, m.plan.duration,
+                       &m.plan.report.duals);
   writeAtomically(out("plan.json"), j.dump(2) + "\n");
   return j;
 }

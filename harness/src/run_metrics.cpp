@@ -34,23 +34,44 @@ double marginInside(const Eigen::Vector2d& p, std::vector<Eigen::Vector2d>& poly
 }  // namespace
 
 const std::vector<std::string>& RunMetrics::names() {
-  static const std::vector<std::string> n = {
-      "base_roll_max_deg", "base_pitch_max_deg", "base_roll_rms_deg", "base_pitch_rms_deg", "base_roll_err_rms_deg",
-      "base_pitch_err_rms_deg", "base_attitude_err_max_deg", "base_height_err_rms_m", "base_xy_err_rms_m",
-      "base_xy_err_final_m", "base_yaw_err_rms_deg", "base_drift_m", "wheel_xy_err_rms_m", "lateral_slip_ratio_max",
-      "stability_margin_min_m", "lf_hfe_range_rad", "fell", "controller_tick_ms_median", "controller_tick_ms_p99",
-      "controller_tick_ms_max", "realtime_factor"};
+  static const std::vector<std::string> n = {"base_roll_max_deg",
+                                             "base_pitch_max_deg",
+                                             "base_roll_rms_deg",
+                                             "base_pitch_rms_deg",
+                                             "base_roll_err_rms_deg",
+                                             "base_pitch_err_rms_deg",
+                                             "base_attitude_err_max_deg",
+                                             "base_height_err_rms_m",
+                                             "base_xy_err_rms_m",
+                                             "base_xy_err_final_m",
+                                             "base_yaw_err_rms_deg",
+                                             "base_drift_m",
+                                             "wheel_xy_err_rms_m",
+                                             "lateral_slip_ratio_max",
+                                             "stability_margin_min_m",
+                                             "lf_hfe_range_rad",
+                                             "fell",
+                                             "controller_tick_ms_median",
+                                             "controller_tick_ms_p99",
+                                             "controller_tick_ms_max",
+                                             "realtime_factor"};
   return n;
 }
 
-RunMetrics::RunMetrics(const model::Model& model, double wheel_radius)
-    : model_(model), radius_(wheel_radius), data_(model), lf_hfe_(model.joint(model.jointId("LF_HFE")).q_index),
-      lateral_(interface::kLegs, 0.0), longitudinal_(interface::kLegs, 0.0) {
-  for (const char* l : interface::kLegNames) wheel_frames_.push_back(model.frameId(std::string(l) + "_WHEEL_CENTER"));
+RunMetrics::RunMetrics(const model::Model& model)
+    : model_(model),
+      radius_(model.wheelRadius()),
+      data_(model),
+      lf_hfe_(model.joint(model.jointId("LF_HFE")).q_index),
+      lateral_(interface::kLegs, 0.0),
+      longitudinal_(interface::kLegs, 0.0) {
+  for (const char* l : interface::kLegNames)
+    wheel_frames_.push_back(model.frameId(std::string(l) + "_WHEEL_CENTER"));
 }
 
-void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref, double dt,
-                     double tick_us, bool tracking) {
+void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                     const interface::ReferencePoint& ref, double dt, double tick_us,
+                     bool tracking) {
   if (n_ == 0) start_xy_ = q.head<2>();
   ++n_;
   if (tracking) ++nt_;
@@ -85,8 +106,9 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const i
     if (ref.stance[l]) support.push_back(p.head<2>());
     wheel_sq += (p.head<2>() - ref.wheel_position[l].head<2>()).squaredNorm();
     // Slip of the wheel over the ground: the hub's velocity across vs. along its heading.
-    const Eigen::Vector3d v = data_.V[model_.frame(f).body].head<3>() +
-                              data_.V[model_.frame(f).body].tail<3>().cross(data_.p_frame[f] - data_.p_world[0]);
+    const Eigen::Vector3d v =
+        data_.V[model_.frame(f).body].head<3>() +
+        data_.V[model_.frame(f).body].tail<3>().cross(data_.p_frame[f] - data_.p_world[0]);
     const Eigen::Vector3d ex = data_.R_frame[f].col(0);
     const Eigen::Vector3d ey = data_.R_frame[f].col(1);
     // Only while the wheel rolls (> 5 cm/s along e_x): steering in place scrubs the patch
@@ -119,14 +141,16 @@ nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_
   m["wheel_xy_err_rms_m"] = std::sqrt(wheel_xy_sq_ / nt);
   double slip = 0.0;
   for (int l = 0; l < interface::kLegs; ++l)
-    if (longitudinal_[l] > 0.1) slip = std::max(slip, lateral_[l] / longitudinal_[l]);  // only once it drove
+    if (longitudinal_[l] > 0.1)
+      slip = std::max(slip, lateral_[l] / longitudinal_[l]);  // only once it drove
   m["lateral_slip_ratio_max"] = slip;
   m["stability_margin_min_m"] = margin_min_;
   m["lf_hfe_range_rad"] = lf_hfe_max_ - lf_hfe_min_;
   m["fell"] = crashed || roll_max_ > 30.0 || pitch_max_ > 30.0;
   m["controller_tick_ms_median"] = percentile(ticks_, 0.5) * 1e-3;
   m["controller_tick_ms_p99"] = percentile(ticks_, 0.99) * 1e-3;
-  m["controller_tick_ms_max"] = ticks_.empty() ? 0.0 : *std::max_element(ticks_.begin(), ticks_.end()) * 1e-3;
+  m["controller_tick_ms_max"] =
+      ticks_.empty() ? 0.0 : *std::max_element(ticks_.begin(), ticks_.end()) * 1e-3;
   m["realtime_factor"] = simulated_s / std::max(wall_s, 1e-9);
   return m;
 }

@@ -16,13 +16,13 @@ namespace walkex::harness {
 
 class RunMetrics {
  public:
-  explicit RunMetrics(const model::Model& model, double wheel_radius = 0.6296);
+  explicit RunMetrics(const model::Model& model);
   /// One control tick: true state (q, u), the reference point, the controller's tick time.
   /// `tracking`: the reference is still under way. The tracking errors (RMS and maxima against
   /// the reference) are taken over those ticks only — a paced plan ends later than the plan's
   /// own clock, and the hold after its end is not part of tracking it; the rest over every tick.
-  void add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref, double dt,
-           double tick_us, bool tracking = true);
+  void add(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref,
+           double dt, double tick_us, bool tracking = true);
   /// All metrics (names as in docs/harness.md); `crashed` from the twin, wall time of the run.
   nlohmann::json finish(bool crashed, double simulated_s, double wall_s) const;
   static const std::vector<std::string>& names();
@@ -35,8 +35,10 @@ class RunMetrics {
   int lf_hfe_;
   int n_ = 0, nt_ = 0;  // ticks, and of them those while the reference was under way
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();
-  double roll_max_ = 0, pitch_max_ = 0, roll_sq_ = 0, pitch_sq_ = 0, roll_err_sq_ = 0, pitch_err_sq_ = 0;
-  double attitude_err_max_ = 0, height_err_sq_ = 0, xy_err_sq_ = 0, yaw_err_sq_ = 0, wheel_xy_sq_ = 0;
+  double roll_max_ = 0, pitch_max_ = 0, roll_sq_ = 0, pitch_sq_ = 0, roll_err_sq_ = 0,
+         pitch_err_sq_ = 0;
+  double attitude_err_max_ = 0, height_err_sq_ = 0, xy_err_sq_ = 0, yaw_err_sq_ = 0,
+         wheel_xy_sq_ = 0;
   double drift_max_ = 0, margin_min_ = 1e9, xy_err_final_ = 0;
   double lf_hfe_min_ = 1e9, lf_hfe_max_ = -1e9;
   std::vector<double> lateral_, longitudinal_;

@@ -11,7 +11,8 @@
 
 namespace walkex::harness {
 
-StandingStart settleStanding(const model::Model& model, const terrain::Terrain& t, double wheel_radius) {
+StandingStart settleStanding(const model::Model& model, const terrain::Terrain& t) {
+  const double wheel_radius = model.wheelRadius();
   StandingStart s;
   model::Data data(model);
   s.q_dropped = model.nominalConfiguration();
@@ -36,7 +37,8 @@ StandingStart settleStanding(const model::Model& model, const terrain::Terrain& 
       sim.state(qs, us);
       for (const model::Joint& j : model.joints()) {
         const double mkk = data.M(j.u_index, j.u_index);
-        s.efforts[j.u_index - 6] = 1600.0 * mkk * (target[j.q_index] - qs[j.q_index]) - 80.0 * mkk * us[j.u_index];
+        s.efforts[j.index] =
+            1600.0 * mkk * (target[j.q_index] - qs[j.q_index]) - 80.0 * mkk * us[j.u_index];
       }
       sim.setJointEfforts(s.efforts);
       sim.step();

@@ -23,10 +23,14 @@ nlohmann::json describe(const terrain::HeightField& f, const std::string& stem) 
 
 const char* kindName(terrain::Feature::Kind k) {
   switch (k) {
-    case terrain::Feature::Kind::kGaussianBump: return "gaussian_bump";
-    case terrain::Feature::Kind::kFlatTopBump: return "flat_top_bump";
-    case terrain::Feature::Kind::kStepEdge: return "step_edge";
-    case terrain::Feature::Kind::kRock: return "rock";
+    case terrain::Feature::Kind::kGaussianBump:
+      return "gaussian_bump";
+    case terrain::Feature::Kind::kFlatTopBump:
+      return "flat_top_bump";
+    case terrain::Feature::Kind::kStepEdge:
+      return "step_edge";
+    case terrain::Feature::Kind::kRock:
+      return "rock";
   }
   return "?";
 }
@@ -37,7 +41,9 @@ std::string runTerrainCommand(const TerrainCommand& cmd) {
   const terrain::TerrainSpec spec = terrain::loadTerrainSpec(cmd.spec_path);
   const terrain::Terrain t = terrain::generate(spec, cmd.seed);
   std::filesystem::create_directories(cmd.out_dir);
-  const auto out = [&](const std::string& name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
+  const auto out = [&](const std::string& name) {
+    return (std::filesystem::path(cmd.out_dir) / name).string();
+  };
   for (const auto& [field, stem] : {std::pair{&t.truth, "truth"}, std::pair{&t.map, "map"}}) {
     terrain::writePgm16(*field, out(std::string(stem) + ".pgm"));
     terrain::writePng16(*field, out(std::string(stem) + ".png"));

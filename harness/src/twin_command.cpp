@@ -28,10 +28,12 @@ const char* kWheelNames[twin::Simulation::kWheels] = {"LF", "RF", "LH", "RH"};
 }  // namespace
 
 std::string runTwinCommand(const TwinCommand& cmd) {
-  if (!(cmd.duration_s > 0.0)) throw std::invalid_argument("--duration: expected a positive number of seconds");
+  if (!(cmd.duration_s > 0.0))
+    throw std::invalid_argument("--duration: expected a positive number of seconds");
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(cmd.terrain_path), cmd.seed);
+  const terrain::Terrain terrain =
+      terrain::generate(terrain::loadTerrainSpec(cmd.terrain_path), cmd.seed);
 
   const StandingStart start = settleStanding(model, terrain);
   const Eigen::VectorXd& q_nominal = start.q_dropped;
@@ -52,7 +54,8 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   interface::Measurement m(model);
   interface::Command command(model);
   std::ostringstream log;
-  log << "time_s,base_x_m,base_y_m,base_z_m,roll_rad,pitch_rad,yaw_rad,base_vx_mps,base_vy_mps,base_vz_mps";
+  log << "time_s,base_x_m,base_y_m,base_z_m,roll_rad,pitch_rad,yaw_rad,base_vx_mps,base_vy_mps,"
+         "base_vz_mps";
   for (const model::Joint& j : model.joints()) log << ",q_" << j.name;
   for (const char* w : kWheelNames) log << ",fn_" << w << "_n,sinkage_" << w << "_m";
   log << "\n";
@@ -62,7 +65,7 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   for (int k = 0; k < ticks; ++k) {
     twin.read(m);
     for (const model::Joint& j : model.joints()) {
-      const int i = j.u_index - 6;
+      const int i = j.index;
       const double mkk = data.M(j.u_index, j.u_index);
       if (j.mode == model::ActuationMode::kTorque) {
         command.value[i] = hold[i] + 16.0 * mkk * (q_nominal[j.q_index] - m.joint_position[i]) -
@@ -77,8 +80,9 @@ std::string runTwinCommand(const TwinCommand& cmd) {
     twin.advance(period);
     const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q);
     char row[256];
-    std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", twin.time(), m.true_q[0],
-                  m.true_q[1], m.true_q[2], rpy.x(), rpy.y(), rpy.z(), m.true_u[0], m.true_u[1], m.true_u[2]);
+    std::snprintf(row, sizeof row, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", twin.time(),
+                  m.true_q[0], m.true_q[1], m.true_q[2], rpy.x(), rpy.y(), rpy.z(), m.true_u[0],
+                  m.true_u[1], m.true_u[2]);
     log << row;
     for (const model::Joint& j : model.joints()) log << "," << m.true_q[j.q_index];
     for (int w = 0; w < twin::Simulation::kWheels; ++w) {
@@ -87,7 +91,8 @@ std::string runTwinCommand(const TwinCommand& cmd) {
     }
     log << "\n";
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   twin.read(m);
   nlohmann::json run;
@@ -100,8 +105,9 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   auto& metrics = run["metrics"];
   metrics["realtime_factor"] = cmd.duration_s / wall;
   const Eigen::Vector3d rpy = baseRollPitchYaw(m.true_q);
-  metrics["final_base_pose"] = {{"x_m", m.true_q[0]}, {"y_m", m.true_q[1]}, {"z_m", m.true_q[2]},
-                                {"roll_rad", rpy.x()}, {"pitch_rad", rpy.y()}, {"yaw_rad", rpy.z()}};
+  metrics["final_base_pose"] = {{"x_m", m.true_q[0]},   {"y_m", m.true_q[1]},
+                                {"z_m", m.true_q[2]},   {"roll_rad", rpy.x()},
+                                {"pitch_rad", rpy.y()}, {"yaw_rad", rpy.z()}};
   metrics["base_speed_final_mps"] = m.true_u.head<3>().norm();
   double total = 0.0;
   for (int w = 0; w < twin::Simulation::kWheels; ++w) {
@@ -114,14 +120,18 @@ std::string runTwinCommand(const TwinCommand& cmd) {
   metrics["crashed"] = twin.simulation().crashed();  // base, cabin or shovel touched the terrain
 
   std::filesystem::create_directories(cmd.out_dir);
-  const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
+  const auto out = [&](const char* name) {
+    return (std::filesystem::path(cmd.out_dir) / name).string();
+  };
   writeAtomically(out("log.csv"), log.str());
   writeAtomically(out("run.json"), run.dump(2) + "\n");
   std::ostringstream os;
-  os << "twin on " << cmd.terrain_path << " (seed " << cmd.seed << "): " << cmd.duration_s << " s in " << wall
-     << " s (" << cmd.duration_s / wall << "× real time); final base speed " << m.true_u.head<3>().norm()
-     << " m/s; wheel force / weight " << total / (model.totalMass() * 9.81)
-     << (twin.simulation().crashed() ? "; CRASHED (body on the ground)" : "") << " → " << cmd.out_dir << "/\n";
+  os << "twin on " << cmd.terrain_path << " (seed " << cmd.seed << "): " << cmd.duration_s
+     << " s in " << wall << " s (" << cmd.duration_s / wall << "× real time); final base speed "
+     << m.true_u.head<3>().norm() << " m/s; wheel force / weight "
+     << total / (model.totalMass() * 9.81)
+     << (twin.simulation().crashed() ? "; CRASHED (body on the ground)" : "") << " → "
+     << cmd.out_dir << "/\n";
   return os.str();
 }
 

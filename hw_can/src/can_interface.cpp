@@ -10,17 +10,26 @@ namespace walkex::can {
 
 const char* toString(LinkState s) {
   switch (s) {
-    case LinkState::kNormal: return "normal";
-    case LinkState::kDegraded: return "degraded";
-    case LinkState::kSafeStop: return "safe stop";
+    case LinkState::kNormal:
+      return "normal";
+    case LinkState::kDegraded:
+      return "degraded";
+    case LinkState::kSafeStop:
+      return "safe stop";
   }
   return "?";
 }
 
-CanInterface::CanInterface(const model::Model& model, Transport& bus, std::function<void(double)> advance_world,
-                           CanInterfaceOptions options)
-    : model_(model), bus_(bus), advance_(std::move(advance_world)), o_(options), set_(model), m_(model),
-      last_seen_(set_.messages().size(), -std::numeric_limits<double>::infinity()), safe_(model) {
+CanInterface::CanInterface(const model::Model& model, Transport& bus,
+                           std::function<void(double)> advance_world, CanInterfaceOptions options)
+    : model_(model),
+      bus_(bus),
+      advance_(std::move(advance_world)),
+      o_(options),
+      set_(model),
+      m_(model),
+      last_seen_(set_.messages().size(), -std::numeric_limits<double>::infinity()),
+      safe_(model) {
   last_good_q_ = Eigen::VectorXd::Zero(model.nJoints());
   last_tau_ = Eigen::VectorXd::Zero(model.nJoints());
   for (size_t k = 0; k < set_.messages().size(); ++k)
@@ -38,7 +47,8 @@ void CanInterface::read(interface::Measurement& out) {
     const Message* msg = set_.find(f.id);
     if (!msg) continue;
     const size_t index = static_cast<size_t>(msg - set_.messages().data());
-    if ((f.id == MessageSet::kHeartbeatBase + 0x10 || f.id == MessageSet::kHeartbeatBase + 0x11) && f.length >= 1) {
+    if ((f.id == MessageSet::kHeartbeatBase + 0x10 || f.id == MessageSet::kHeartbeatBase + 0x11) &&
+        f.length >= 1) {
       // An ECU in pre-operational is in its latched safe state: re-arm it once the link is good.
       if (f.data[0] == kNmtPreOperational) armed_ = false;
       last_seen_[index] = f.stamp;
@@ -49,7 +59,8 @@ void CanInterface::read(interface::Measurement& out) {
       last_seen_[index] = f.stamp;
       continue;
     }
-    if (msg->protected_frame && msg->direction == Direction::kFromMachine) {  // the operator's e-stop
+    if (msg->protected_frame &&
+        msg->direction == Direction::kFromMachine) {  // the operator's e-stop
       if (!crcValid(f)) {
         ++crc_errors_;
       } else {
@@ -80,7 +91,8 @@ void CanInterface::read(interface::Measurement& out) {
   }
   fresh_ = joint_feedback;
   for (const model::Joint& j : model_.joints())
-    if (std::isfinite(m_.joint_position[j.u_index - 6])) last_good_q_[j.u_index - 6] = m_.joint_position[j.u_index - 6];
+    if (std::isfinite(m_.joint_position[j.index]))
+      last_good_q_[j.index] = m_.joint_position[j.index];
   out = m_;
   out.true_q.resize(0);  // a bus carries no ground truth
   out.true_u.resize(0);
@@ -94,12 +106,14 @@ void CanInterface::write(const interface::Command& command) {
   bool bus_off = false;
   for (int b = 0; b < 2; ++b) bus_off = bus_off || bus_.state(b) == BusState::kBusOff;
   const LinkState before = link_;
-  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit || estop_ || stop_requested_) {
+  if (missed_ >= o_.safe_stop_after || bus_off || crc_errors_ >= o_.crc_error_limit || estop_ ||
+      stop_requested_) {
     link_ = LinkState::kSafeStop;
   } else if (missed_ >= o_.degrade_after) {
     link_ = link_ == LinkState::kSafeStop ? LinkState::kSafeStop : LinkState::kDegraded;
   } else if (missed_ == 0) {
-    link_ = LinkState::kNormal;  // (an e-stop stays until released, a requested stop for good: above)
+    link_ =
+        LinkState::kNormal;  // (an e-stop stays until released, a requested stop for good: above)
   }
   if (link_ != before) link_since_ = now;
 
@@ -108,13 +122,16 @@ void CanInterface::write(const interface::Command& command) {
     last_tau_ = command.value;
   } else {
     // Torque joints hold their last good position around the last torque; velocities ramp down.
-    const double ramp = link_ == LinkState::kSafeStop ? 0.0 : std::max(0.0, 1.0 - (now - link_since_) / o_.ramp_s);
+    const double ramp =
+        link_ == LinkState::kSafeStop ? 0.0 : std::max(0.0, 1.0 - (now - link_since_) / o_.ramp_s);
     for (const model::Joint& j : model_.joints()) {
-      const int i = j.u_index - 6;
+      const int i = j.index;
       if (j.mode == model::ActuationMode::kTorque) {
         const double K = o_.hold_stiffness_per_effort * j.limits.effort;
-        const double q = std::isfinite(m_.joint_position[i]) ? m_.joint_position[i] : last_good_q_[i];
-        safe_.value[i] = std::clamp(last_tau_[i] + K * (last_good_q_[i] - q), -j.limits.effort, j.limits.effort);
+        const double q =
+            std::isfinite(m_.joint_position[i]) ? m_.joint_position[i] : last_good_q_[i];
+        safe_.value[i] =
+            std::clamp(last_tau_[i] + K * (last_good_q_[i] - q), -j.limits.effort, j.limits.effort);
       } else {
         safe_.value[i] = ramp * command.value[i];
       }

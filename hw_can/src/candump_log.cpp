@@ -1,14 +1,15 @@
 #include "walkex/can/candump_log.hpp"
 
-#include <cstdio>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 
 namespace walkex::can {
 
 std::string candumpLine(const Frame& f, const std::string& prefix) {
   char head[64];
-  std::snprintf(head, sizeof head, "(%.6f) %s%d %0*X#", f.stamp, prefix.c_str(), f.bus, f.extended ? 8 : 3, f.id);
+  std::snprintf(head, sizeof head, "(%.6f) %s%d %0*X#", f.stamp, prefix.c_str(), f.bus,
+                f.extended ? 8 : 3, f.id);
   std::string s = head;
   static const char* hex = "0123456789ABCDEF";
   for (int i = 0; i < f.length; ++i) {
@@ -26,7 +27,8 @@ bool parseCandumpLine(const std::string& line, Frame& out, std::string* error) {
   double stamp = 0;
   char iface[32];
   char rest[64];
-  if (std::sscanf(line.c_str(), "(%lf) %31s %63s", &stamp, iface, rest) != 3) return fail("expected '(stamp) iface ID#DATA'");
+  if (std::sscanf(line.c_str(), "(%lf) %31s %63s", &stamp, iface, rest) != 3)
+    return fail("expected '(stamp) iface ID#DATA'");
   const std::string r = rest;
   const auto hash = r.find('#');
   if (hash != 3 && hash != 8) return fail("expected a 3- or 8-digit hex id before '#'");

@@ -38,7 +38,8 @@ void putHeader(std::size_t count, std::uint8_t sequence, std::uint8_t* out) {
 }
 }  // namespace
 
-std::vector<std::uint8_t> encodeCannelloni(const std::vector<Frame>& frames, std::uint8_t sequence) {
+std::vector<std::uint8_t> encodeCannelloni(const std::vector<Frame>& frames,
+                                           std::uint8_t sequence) {
   std::vector<std::uint8_t> out(5 + frames.size() * kCannelloniMaxFrameBytes);
   putHeader(frames.size(), sequence, out.data());
   std::size_t p = 5;
@@ -47,7 +48,8 @@ std::vector<std::uint8_t> encodeCannelloni(const std::vector<Frame>& frames, std
   return out;
 }
 
-bool decodeCannelloni(const std::uint8_t* d, std::size_t n, int bus, std::vector<Frame>& frames, std::uint8_t* sequence) {
+bool decodeCannelloni(const std::uint8_t* d, std::size_t n, int bus, std::vector<Frame>& frames,
+                      std::uint8_t* sequence) {
   frames.clear();
   if (n < 5 || d[0] != kCannelloniVersion || d[1] != kCannelloniData) return false;
   if (sequence) *sequence = d[2];
@@ -55,7 +57,8 @@ bool decodeCannelloni(const std::uint8_t* d, std::size_t n, int bus, std::vector
   std::size_t p = 5;
   for (std::size_t k = 0; k < count; ++k) {
     if (p + 5 > n) return false;
-    const std::uint32_t id = (std::uint32_t{d[p]} << 24) | (std::uint32_t{d[p + 1]} << 16) | (std::uint32_t{d[p + 2]} << 8) | d[p + 3];
+    const std::uint32_t id = (std::uint32_t{d[p]} << 24) | (std::uint32_t{d[p + 1]} << 16) |
+                             (std::uint32_t{d[p + 2]} << 8) | d[p + 3];
     const std::uint8_t len = d[p + 4];
     p += 5;
     if (len & 0x80) return false;  // CAN FD: not on this machine's classic buses
@@ -77,15 +80,16 @@ UdpTransport::UdpTransport(const UdpEndpoints& e) {
   pending_.reserve(256);
   for (int b = 0; b < 2; ++b) {
     fd_[b] = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-    if (fd_[b] < 0) throw std::runtime_error(std::string("UdpTransport: socket: ") + std::strerror(errno));
+    if (fd_[b] < 0)
+      throw std::runtime_error(std::string("UdpTransport: socket: ") + std::strerror(errno));
     sockaddr_in local{};
     local.sin_family = AF_INET;
     local.sin_port = htons(static_cast<std::uint16_t>(e.local_ports[b]));
     if (inet_pton(AF_INET, e.address.c_str(), &local.sin_addr) != 1)
       throw std::invalid_argument("UdpTransport: '" + e.address + "' is not an IPv4 address");
     if (bind(fd_[b], reinterpret_cast<sockaddr*>(&local), sizeof local) != 0)
-      throw std::runtime_error("UdpTransport: bind " + e.address + ":" + std::to_string(e.local_ports[b]) + ": " +
-                               std::strerror(errno));
+      throw std::runtime_error("UdpTransport: bind " + e.address + ":" +
+                               std::to_string(e.local_ports[b]) + ": " + std::strerror(errno));
     sockaddr_in peer = local;
     peer.sin_port = htons(static_cast<std::uint16_t>(e.remote_ports[b]));
     peer_[b].resize(sizeof peer);
@@ -106,7 +110,8 @@ bool UdpTransport::send(const Frame& frame) {
   std::uint8_t bytes[5 + kCannelloniMaxFrameBytes];
   putHeader(1, tx_seq_[frame.bus]++, bytes);
   const std::size_t n = 5 + putFrame(frame, bytes + 5);
-  return sendto(fd_[frame.bus], bytes, n, 0, reinterpret_cast<const sockaddr*>(peer_[frame.bus].data()),
+  return sendto(fd_[frame.bus], bytes, n, 0,
+                reinterpret_cast<const sockaddr*>(peer_[frame.bus].data()),
                 static_cast<socklen_t>(peer_[frame.bus].size())) == static_cast<ssize_t>(n);
 }
 

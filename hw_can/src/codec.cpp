@@ -13,7 +13,8 @@ std::int64_t limitOf(int bytes) { return (std::int64_t{1} << (8 * bytes - 1)) - 
 
 /// Which value of the IMU / GNSS samples a signal name stands for (const or not with `M`).
 template <class M>
-auto measurementField(M& m, const std::string& name) -> decltype(&m.chassis_imu.angular_velocity.x()) {
+auto measurementField(M& m, const std::string& name)
+    -> decltype(&m.chassis_imu.angular_velocity.x()) {
   const auto axis = [&](auto& v) {
     const char c = name.back();
     return c == 'x' ? &v.x() : c == 'y' ? &v.y() : &v.z();
@@ -34,14 +35,17 @@ auto measurementField(M& m, const std::string& name) -> decltype(&m.chassis_imu.
 void writeSignal(Frame& f, const Signal& s, double value) {
   const std::int64_t lim = limitOf(s.bytes);
   const double x = std::isfinite(value) ? std::round((value - s.offset) / s.scale) : 0.0;
-  const std::int64_t raw = static_cast<std::int64_t>(std::clamp(x, -static_cast<double>(lim), static_cast<double>(lim)));
+  const std::int64_t raw =
+      static_cast<std::int64_t>(std::clamp(x, -static_cast<double>(lim), static_cast<double>(lim)));
   const std::uint64_t u = static_cast<std::uint64_t>(raw);
-  for (int b = 0; b < s.bytes; ++b) f.data[s.start_byte + b] = static_cast<std::uint8_t>(u >> (8 * b));
+  for (int b = 0; b < s.bytes; ++b)
+    f.data[s.start_byte + b] = static_cast<std::uint8_t>(u >> (8 * b));
 }
 
 double readSignal(const Frame& f, const Signal& s) {
   std::uint64_t u = 0;
-  for (int b = 0; b < s.bytes; ++b) u |= static_cast<std::uint64_t>(f.data[s.start_byte + b]) << (8 * b);
+  for (int b = 0; b < s.bytes; ++b)
+    u |= static_cast<std::uint64_t>(f.data[s.start_byte + b]) << (8 * b);
   const int shift = 64 - 8 * s.bytes;
   const std::int64_t raw = static_cast<std::int64_t>(u << shift) >> shift;  // sign-extend
   return static_cast<double>(raw) * s.scale + s.offset;
@@ -78,8 +82,8 @@ bool AliveCounterCheck::accept(std::uint8_t counter) {
   return true;
 }
 
-void encodeCommand(const MessageSet& set, const interface::Command& cmd, std::uint8_t counter, double stamp,
-                   std::vector<Frame>& out) {
+void encodeCommand(const MessageSet& set, const interface::Command& cmd, std::uint8_t counter,
+                   double stamp, std::vector<Frame>& out) {
   size_t n = 0;
   for (const Message& m : set.messages())
     if (m.direction == Direction::kToMachine && m.protected_frame) ++n;
@@ -107,8 +111,8 @@ bool decodeCommand(const MessageSet& set, const Frame& f, interface::Command& cm
   return true;
 }
 
-void encodeFeedback(const MessageSet& set, const interface::Measurement& meas, bool with_gnss, double stamp,
-                    std::vector<Frame>& out) {
+void encodeFeedback(const MessageSet& set, const interface::Measurement& meas, bool with_gnss,
+                    double stamp, std::vector<Frame>& out) {
   out.clear();
   const interface::Measurement& m = meas;
   for (const Message& msg : set.messages()) {
@@ -127,9 +131,12 @@ void encodeFeedback(const MessageSet& set, const interface::Measurement& meas, b
       double v = 0.0;
       if (s.joint >= 0) {
         const std::string& n = s.name;
-        if (n.ends_with(".position")) v = m.joint_position[s.joint];
-        else if (n.ends_with(".velocity")) v = m.joint_velocity[s.joint];
-        else if (n.ends_with(".effort")) v = m.joint_effort[s.joint];
+        if (n.ends_with(".position"))
+          v = m.joint_position[s.joint];
+        else if (n.ends_with(".velocity"))
+          v = m.joint_velocity[s.joint];
+        else if (n.ends_with(".effort"))
+          v = m.joint_effort[s.joint];
       } else if (s.name.ends_with(".fix")) {
         v = m.gnss.valid ? 1.0 : 0.0;
       } else if (const double* field = measurementField(m, s.name)) {
@@ -143,14 +150,19 @@ void encodeFeedback(const MessageSet& set, const interface::Measurement& meas, b
 
 const Message* decodeFeedback(const MessageSet& set, const Frame& f, interface::Measurement& m) {
   const Message* msg = set.find(f.id);
-  if (!msg || msg->direction != Direction::kFromMachine || msg->protected_frame || f.length < msg->length) return nullptr;
+  if (!msg || msg->direction != Direction::kFromMachine || msg->protected_frame ||
+      f.length < msg->length)
+    return nullptr;
   for (const Signal& s : msg->signals) {
     const double v = readSignal(f, s);
     if (s.joint >= 0) {
       const std::string& n = s.name;
-      if (n.ends_with(".position")) m.joint_position[s.joint] = v;
-      else if (n.ends_with(".velocity")) m.joint_velocity[s.joint] = v;
-      else if (n.ends_with(".effort")) m.joint_effort[s.joint] = v;
+      if (n.ends_with(".position"))
+        m.joint_position[s.joint] = v;
+      else if (n.ends_with(".velocity"))
+        m.joint_velocity[s.joint] = v;
+      else if (n.ends_with(".effort"))
+        m.joint_effort[s.joint] = v;
     } else if (s.name.ends_with(".fix")) {
       m.gnss.valid = v > 0.5;
       m.gnss.antennas = std::max(m.gnss.antennas, s.name[4] - '0' + 1);

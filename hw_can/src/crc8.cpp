@@ -9,7 +9,8 @@ constexpr std::array<std::uint8_t, 256> table() {
   std::array<std::uint8_t, 256> t{};
   for (int i = 0; i < 256; ++i) {
     std::uint8_t c = static_cast<std::uint8_t>(i);
-    for (int b = 0; b < 8; ++b) c = static_cast<std::uint8_t>((c & 0x80) ? (c << 1) ^ 0x1D : (c << 1));
+    for (int b = 0; b < 8; ++b)
+      c = static_cast<std::uint8_t>((c & 0x80) ? (c << 1) ^ 0x1D : (c << 1));
     t[i] = c;
   }
   return t;

@@ -5,9 +5,16 @@
 
 namespace walkex::can {
 
-EcuEmulator::EcuEmulator(interface::RobotInterface& machine, Transport& bus, const MessageSet& set, EcuOptions options)
-    : machine_(machine), bus_(bus), set_(set), o_(options), received_(machine.model()), applied_(machine.model()),
-      m_(machine.model()), counters_(set.messages().size()) {
+EcuEmulator::EcuEmulator(interface::RobotInterface& machine, Transport& bus, const MessageSet& set,
+                         EcuOptions options)
+    : machine_(machine),
+      bus_(bus),
+      set_(set),
+      o_(options),
+      received_(machine.model()),
+      applied_(machine.model()),
+      m_(machine.model()),
+      counters_(set.messages().size()) {
   hold_q_ = Eigen::VectorXd::Zero(machine.model().nJoints());
   hold_tau_ = Eigen::VectorXd::Zero(machine.model().nJoints());
   machine_.read(m_);
@@ -35,13 +42,14 @@ void EcuEmulator::applyCommand() {
   const model::Model& model = machine_.model();
   if (state_ == EcuState::kSafeStop) {
     for (const model::Joint& j : model.joints()) {
-      const int i = j.u_index - 6;
+      const int i = j.index;
       if (j.mode == model::ActuationMode::kTorque) {
         const double K = o_.hold_stiffness_per_effort * j.limits.effort;
         const double q = std::isfinite(m_.joint_position[i]) ? m_.joint_position[i] : hold_q_[i];
         const double v = std::isfinite(m_.joint_velocity[i]) ? m_.joint_velocity[i] : 0.0;
-        applied_.value[i] = std::clamp(hold_tau_[i] + K * (hold_q_[i] - q) - K * o_.hold_damping_time_s * v, -j.limits.effort,
-                                       j.limits.effort);
+        applied_.value[i] =
+            std::clamp(hold_tau_[i] + K * (hold_q_[i] - q) - K * o_.hold_damping_time_s * v,
+                       -j.limits.effort, j.limits.effort);
       } else {
         applied_.value[i] = 0.0;  // valves neutral, wheels braked
       }

@@ -4,7 +4,8 @@
 
 namespace walkex::can {
 
-FaultyTransport::FaultyTransport(Transport& inner, FaultOptions options) : inner_(inner), o_(options), rng_(options.seed) {}
+FaultyTransport::FaultyTransport(Transport& inner, FaultOptions options)
+    : inner_(inner), o_(options), rng_(options.seed) {}
 
 void FaultyTransport::setOutage(bool on) {
   if (outage_ && !on) {  // the stale burst: everything held goes out now
@@ -22,7 +23,8 @@ void FaultyTransport::setBabbling(bool on, std::uint32_t id, int frames) {
 
 void FaultyTransport::pump() {
   const double now = inner_.now();
-  std::stable_sort(held_.begin(), held_.end(), [](const Held& a, const Held& b) { return a.due < b.due; });
+  std::stable_sort(held_.begin(), held_.end(),
+                   [](const Held& a, const Held& b) { return a.due < b.due; });
   while (!held_.empty() && held_.front().due <= now + 1e-12) {
     inner_.send(held_.front().frame);
     held_.pop_front();
@@ -53,7 +55,8 @@ bool FaultyTransport::send(const Frame& frame) {
     return true;  // lost on the wire: the sender cannot tell
   }
   Frame f = frame;
-  if (u_(rng_) < o_.corrupt) f.data[static_cast<size_t>(u_(rng_) * 8) % 8] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
+  if (u_(rng_) < o_.corrupt)
+    f.data[static_cast<size_t>(u_(rng_) * 8) % 8] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
   const int copies = u_(rng_) < o_.duplicate ? 2 : 1;
   for (int c = 0; c < copies; ++c) {
     const double extra = std::max(0.0, o_.delay_s + o_.jitter_s * (2.0 * u_(rng_) - 1.0));
@@ -72,7 +75,8 @@ bool FaultyTransport::send(const Frame& frame) {
 bool FaultyTransport::receive(Frame& out, double deadline) {
   pump();
   while (inner_.receive(out, deadline))
-    if (out.bus < 0 || out.bus > 1 || !bus_off_[out.bus]) return true;  // a bus-off controller hears nothing
+    if (out.bus < 0 || out.bus > 1 || !bus_off_[out.bus])
+      return true;  // a bus-off controller hears nothing
   return false;
 }
 

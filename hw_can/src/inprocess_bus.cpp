@@ -7,9 +7,12 @@ namespace walkex::can {
 
 const char* toString(BusState s) {
   switch (s) {
-    case BusState::kErrorActive: return "error-active";
-    case BusState::kErrorPassive: return "error-passive";
-    case BusState::kBusOff: return "bus-off";
+    case BusState::kErrorActive:
+      return "error-active";
+    case BusState::kErrorPassive:
+      return "error-passive";
+    case BusState::kBusOff:
+      return "bus-off";
   }
   return "?";
 }
@@ -20,7 +23,8 @@ InProcessNetwork::InProcessNetwork(double bitrate, std::uint64_t seed, int buses
 }
 
 InProcessNetwork::Endpoint& InProcessNetwork::endpoint(const std::string& name) {
-  endpoints_.push_back(std::unique_ptr<Endpoint>(new Endpoint(*this, static_cast<int>(endpoints_.size()), name)));
+  endpoints_.push_back(
+      std::unique_ptr<Endpoint>(new Endpoint(*this, static_cast<int>(endpoints_.size()), name)));
   return *endpoints_.back();
 }
 
@@ -34,7 +38,9 @@ double InProcessNetwork::bitTime(const Frame& f) {
 }
 
 bool InProcessNetwork::Endpoint::send(const Frame& frame) {
-  if (frame.bus < 0 || frame.bus >= static_cast<int>(net_.buses_.size()) || net_.buses_[frame.bus].off) return false;
+  if (frame.bus < 0 || frame.bus >= static_cast<int>(net_.buses_.size()) ||
+      net_.buses_[frame.bus].off)
+    return false;
   net_.buses_[frame.bus].pending.push_back({frame, id_, net_.order_++, -1.0});
   return true;
 }
@@ -58,11 +64,12 @@ void InProcessNetwork::advanceTo(double t) {
       const double start = std::max(bus.free_at, now_);
       if (start >= t) break;
       // Arbitration: the lowest id wins; equal ids go in the order they were queued.
-      auto win = std::min_element(bus.pending.begin(), bus.pending.end(), [](const Pending& a, const Pending& c) {
-        return a.frame.id != c.frame.id ? a.frame.id < c.frame.id : a.order < c.order;
-      });
+      auto win = std::min_element(
+          bus.pending.begin(), bus.pending.end(), [](const Pending& a, const Pending& c) {
+            return a.frame.id != c.frame.id ? a.frame.id < c.frame.id : a.order < c.order;
+          });
       if (win->duration < 0.0) win->duration = bitTime(win->frame);  // drawn once: deterministic
-      if (start + win->duration > t) break;  // still on the wire at t
+      if (start + win->duration > t) break;                          // still on the wire at t
       const Pending p = *win;
       bus.pending.erase(win);
       const double duration = p.duration;
@@ -78,7 +85,9 @@ void InProcessNetwork::advanceTo(double t) {
   now_ = t;
 }
 
-double InProcessNetwork::utilisation(int bus) const { return now_ > 0 ? buses_.at(bus).busy / now_ : 0.0; }
+double InProcessNetwork::utilisation(int bus) const {
+  return now_ > 0 ? buses_.at(bus).busy / now_ : 0.0;
+}
 
 void InProcessNetwork::setBusOff(int bus, bool off) {
   buses_.at(bus).off = off;

@@ -11,10 +11,8 @@ namespace {
 
 constexpr double kFull16 = 32767.0;
 
-bool onArmBus(const model::Joint& j) {
-  const std::string& n = j.name;
-  return !(n.rfind("LF_", 0) == 0 || n.rfind("RF_", 0) == 0 || n.rfind("LH_", 0) == 0 || n.rfind("RH_", 0) == 0);
-}
+/// The legs' joints on bus 0, the rest (cabin, arm) on bus 1: by the model's leg membership.
+bool onArmBus(const model::Joint& j) { return j.leg < 0; }
 
 Signal int16Signal(std::string name, int joint, int start, double full_scale, std::string unit) {
   return {std::move(name), joint, start, 2, full_scale / kFull16, 0.0, std::move(unit)};
@@ -31,46 +29,72 @@ MessageSet::MessageSet(const model::Model& model) {
   for (int bus = 0; bus < 2; ++bus) {
     std::vector<const model::Joint*> all, encoded, pressured;
     for (const model::Joint& j : model.joints()) {
-      if (joint_bus_[j.u_index - 6] != bus) continue;
+      if (joint_bus_[j.index] != bus) continue;
       all.push_back(&j);
       if (j.has_encoder) encoded.push_back(&j);
       if (j.mode == model::ActuationMode::kTorque) pressured.push_back(&j);
     }
     // Commands: three joints, 16 bit each, in the joint's mode; counter and CRC.
     for (size_t k = 0; k * kJointsPerCommand < all.size(); ++k) {
-      Message m{"command_" + std::to_string(bus) + "_" + std::to_string(k), kCommandBase + 8 * bus + static_cast<std::uint32_t>(k),
-                bus, 0.01, Direction::kToMachine, 8, true, true, {}};
+      Message m{"command_" + std::to_string(bus) + "_" + std::to_string(k),
+                kCommandBase + 8 * bus + static_cast<std::uint32_t>(k),
+                bus,
+                0.01,
+                Direction::kToMachine,
+                8,
+                true,
+                true,
+                {}};
       for (size_t i = 0; i < kJointsPerCommand && k * kJointsPerCommand + i < all.size(); ++i) {
         const model::Joint& j = *all[k * kJointsPerCommand + i];
         const bool torque = j.mode == model::ActuationMode::kTorque;
-        m.signals.push_back(int16Signal(j.name + (torque ? ".torque" : ".velocity"), j.u_index - 6, static_cast<int>(2 * i),
-                                        torque ? j.limits.effort : j.limits.velocity,
-                                        torque ? unitOf(j, "N·m", "N") : unitOf(j, "rad/s", "m/s")));
+        m.signals.push_back(
+            int16Signal(j.name + (torque ? ".torque" : ".velocity"), j.index,
+                        static_cast<int>(2 * i), torque ? j.limits.effort : j.limits.velocity,
+                        torque ? unitOf(j, "N·m", "N") : unitOf(j, "rad/s", "m/s")));
       }
       messages_.push_back(m);
     }
     // Feedback: position and velocity of two encoded joints (the wheels have none).
     for (size_t k = 0; k * kJointsPerFeedback < encoded.size(); ++k) {
-      Message m{"feedback_" + std::to_string(bus) + "_" + std::to_string(k), kFeedbackBase + 16 * bus + static_cast<std::uint32_t>(k),
-                bus, 0.01, Direction::kFromMachine, 8, false, true, {}};
-      for (size_t i = 0; i < kJointsPerFeedback && k * kJointsPerFeedback + i < encoded.size(); ++i) {
+      Message m{"feedback_" + std::to_string(bus) + "_" + std::to_string(k),
+                kFeedbackBase + 16 * bus + static_cast<std::uint32_t>(k),
+                bus,
+                0.01,
+                Direction::kFromMachine,
+                8,
+                false,
+                true,
+                {}};
+      for (size_t i = 0; i < kJointsPerFeedback && k * kJointsPerFeedback + i < encoded.size();
+           ++i) {
         const model::Joint& j = *encoded[k * kJointsPerFeedback + i];
-        const double range = j.continuous ? M_PI : std::max(std::abs(j.limits.lower), std::abs(j.limits.upper)) * 1.05;
-        m.signals.push_back(int16Signal(j.name + ".position", j.u_index - 6, static_cast<int>(4 * i), range, unitOf(j, "rad", "m")));
-        m.signals.push_back(int16Signal(j.name + ".velocity", j.u_index - 6, static_cast<int>(4 * i + 2), 1.5 * j.limits.velocity,
-                                        unitOf(j, "rad/s", "m/s")));
+        const double range =
+            j.continuous ? M_PI
+                         : std::max(std::abs(j.limits.lower), std::abs(j.limits.upper)) * 1.05;
+        m.signals.push_back(int16Signal(j.name + ".position", j.index, static_cast<int>(4 * i),
+                                        range, unitOf(j, "rad", "m")));
+        m.signals.push_back(int16Signal(j.name + ".velocity", j.index, static_cast<int>(4 * i + 2),
+                                        1.5 * j.limits.velocity, unitOf(j, "rad/s", "m/s")));
       }
       m.length = static_cast<int>(4 * m.signals.size() / 2);
       messages_.push_back(m);
     }
     // Efforts from the cylinder pressures, four joints to a frame.
     for (size_t k = 0; k * kJointsPerEffort < pressured.size(); ++k) {
-      Message m{"effort_" + std::to_string(bus) + "_" + std::to_string(k), kEffortBase + 8 * bus + static_cast<std::uint32_t>(k),
-                bus, 0.01, Direction::kFromMachine, 8, false, true, {}};
+      Message m{"effort_" + std::to_string(bus) + "_" + std::to_string(k),
+                kEffortBase + 8 * bus + static_cast<std::uint32_t>(k),
+                bus,
+                0.01,
+                Direction::kFromMachine,
+                8,
+                false,
+                true,
+                {}};
       for (size_t i = 0; i < kJointsPerEffort && k * kJointsPerEffort + i < pressured.size(); ++i) {
         const model::Joint& j = *pressured[k * kJointsPerEffort + i];
-        m.signals.push_back(int16Signal(j.name + ".effort", j.u_index - 6, static_cast<int>(2 * i), 1.5 * j.limits.effort,
-                                        unitOf(j, "N·m", "N")));
+        m.signals.push_back(int16Signal(j.name + ".effort", j.index, static_cast<int>(2 * i),
+                                        1.5 * j.limits.effort, unitOf(j, "N·m", "N")));
       }
       m.length = static_cast<int>(2 * m.signals.size());
       messages_.push_back(m);
@@ -78,35 +102,94 @@ MessageSet::MessageSet(const model::Model& model) {
     // The IMU on this bus: the chassis one on the legs' bus, the cabin one on the arm's.
     const std::string imu = bus == 0 ? "chassis" : "cabin";
     for (int kind = 0; kind < 2; ++kind) {
-      Message m{imu + (kind == 0 ? "_gyro" : "_accel"), kImuBase + 2 * bus + static_cast<std::uint32_t>(kind), bus, 0.01,
-                Direction::kFromMachine, 6, false, true, {}};
+      Message m{imu + (kind == 0 ? "_gyro" : "_accel"),
+                kImuBase + 2 * bus + static_cast<std::uint32_t>(kind),
+                bus,
+                0.01,
+                Direction::kFromMachine,
+                6,
+                false,
+                true,
+                {}};
       const char* axes[3] = {"x", "y", "z"};
       for (int a = 0; a < 3; ++a)
-        m.signals.push_back(int16Signal(m.name + "." + axes[a], -1, 2 * a, kind == 0 ? 2.0 : 40.0, kind == 0 ? "rad/s" : "m/s²"));
+        m.signals.push_back(int16Signal(m.name + "." + axes[a], -1, 2 * a, kind == 0 ? 2.0 : 40.0,
+                                        kind == 0 ? "rad/s" : "m/s²"));
       messages_.push_back(m);
     }
     // Controller sync (the tick), machine state and the ECU heartbeat, per bus.
-    messages_.push_back({"sync_" + std::to_string(bus), kSyncId, bus, 0.01, Direction::kToMachine, 2, false, true,
+    messages_.push_back({"sync_" + std::to_string(bus),
+                         kSyncId,
+                         bus,
+                         0.01,
+                         Direction::kToMachine,
+                         2,
+                         false,
+                         true,
                          {{"sync.tick", -1, 0, 2, 1.0, 0.0, "count"}}});
-    messages_.push_back({"machine_state_" + std::to_string(bus), kStateBase + static_cast<std::uint32_t>(bus), bus, 0.1,
-                         Direction::kFromMachine, 2, false, false,
-                         {{"state", -1, 0, 1, 1.0, 0.0, "0 ok, 1 degraded, 2 safe stop"}, {"faults", -1, 1, 1, 1.0, 0.0, "bits"}}});
-    messages_.push_back({"heartbeat_ecu_" + std::to_string(bus), kHeartbeatBase + 0x10 + static_cast<std::uint32_t>(bus), bus, 0.1,
-                         Direction::kFromMachine, 1, false, false, {{"nmt_state", -1, 0, 1, 1.0, 0.0, "CiA 301"}}});
-    messages_.push_back({"heartbeat_controller_" + std::to_string(bus), kHeartbeatBase + 0x01, bus, 0.1, Direction::kToMachine,
-                         1, false, false, {{"nmt_state", -1, 0, 1, 1.0, 0.0, "CiA 301"}}});
+    messages_.push_back({"machine_state_" + std::to_string(bus),
+                         kStateBase + static_cast<std::uint32_t>(bus),
+                         bus,
+                         0.1,
+                         Direction::kFromMachine,
+                         2,
+                         false,
+                         false,
+                         {{"state", -1, 0, 1, 1.0, 0.0, "0 ok, 1 degraded, 2 safe stop"},
+                          {"faults", -1, 1, 1, 1.0, 0.0, "bits"}}});
+    messages_.push_back({"heartbeat_ecu_" + std::to_string(bus),
+                         kHeartbeatBase + 0x10 + static_cast<std::uint32_t>(bus),
+                         bus,
+                         0.1,
+                         Direction::kFromMachine,
+                         1,
+                         false,
+                         false,
+                         {{"nmt_state", -1, 0, 1, 1.0, 0.0, "CiA 301"}}});
+    messages_.push_back({"heartbeat_controller_" + std::to_string(bus),
+                         kHeartbeatBase + 0x01,
+                         bus,
+                         0.1,
+                         Direction::kToMachine,
+                         1,
+                         false,
+                         false,
+                         {{"nmt_state", -1, 0, 1, 1.0, 0.0, "CiA 301"}}});
   }
   // RTK-GNSS, per antenna: x, y in one frame, z and the fix status in the next (mm, 32 bit).
   for (int a = 0; a < 2; ++a) {
     const std::string n = "gnss" + std::to_string(a);
-    messages_.push_back({n + "_xy", kGnssBase + 2 * static_cast<std::uint32_t>(a), 1, 0.1, Direction::kFromMachine, 8, false, false,
-                         {{n + ".x", -1, 0, 4, 1e-3, 0.0, "m"}, {n + ".y", -1, 4, 4, 1e-3, 0.0, "m"}}});
-    messages_.push_back({n + "_z", kGnssBase + 2 * static_cast<std::uint32_t>(a) + 1, 1, 0.1, Direction::kFromMachine, 5, false,
-                         false, {{n + ".z", -1, 0, 4, 1e-3, 0.0, "m"}, {n + ".fix", -1, 4, 1, 1.0, 0.0, "0 none, 1 RTK"}}});
+    messages_.push_back(
+        {n + "_xy",
+         kGnssBase + 2 * static_cast<std::uint32_t>(a),
+         1,
+         0.1,
+         Direction::kFromMachine,
+         8,
+         false,
+         false,
+         {{n + ".x", -1, 0, 4, 1e-3, 0.0, "m"}, {n + ".y", -1, 4, 4, 1e-3, 0.0, "m"}}});
+    messages_.push_back({n + "_z",
+                         kGnssBase + 2 * static_cast<std::uint32_t>(a) + 1,
+                         1,
+                         0.1,
+                         Direction::kFromMachine,
+                         5,
+                         false,
+                         false,
+                         {{n + ".z", -1, 0, 4, 1e-3, 0.0, "m"},
+                          {n + ".fix", -1, 4, 1, 1.0, 0.0, "0 none, 1 RTK"}}});
   }
   // The operator's e-stop (on both buses), protected like a command.
   for (int bus = 0; bus < 2; ++bus)
-    messages_.push_back({"estop_" + std::to_string(bus), kEstopId, bus, 0.02, Direction::kFromMachine, 8, true, false,
+    messages_.push_back({"estop_" + std::to_string(bus),
+                         kEstopId,
+                         bus,
+                         0.02,
+                         Direction::kFromMachine,
+                         8,
+                         true,
+                         false,
                          {{"estop.pressed", -1, 0, 1, 1.0, 0.0, "0/1"}}});
 }
 
@@ -118,23 +201,27 @@ const Message* MessageSet::find(std::uint32_t id) const {
 
 std::string MessageSet::markdownTable() const {
   std::ostringstream os;
-  os << "| id | message | bus | period | direction | bytes | layout (little-endian, signed; value = raw · scale) |\n";
+  os << "| id | message | bus | period | direction | bytes | layout (little-endian, signed; value "
+        "= raw · scale) |\n";
   os << "|---|---|---|---|---|---|---|\n";
   for (const Message& m : messages_) {
     char id[16];
     std::snprintf(id, sizeof id, "0x%03X", m.id);
     os << "| " << id << " | " << m.name << " | " << m.bus << " | "
-       << (m.rate_scaled ? "every tick" : std::to_string(static_cast<int>(std::lround(m.period_s * 1000))) + " ms") << " | "
-       << (m.direction == Direction::kToMachine ? "controller → machine" : "machine → controller") << " | " << m.length
-       << " | ";
+       << (m.rate_scaled ? "every tick"
+                         : std::to_string(static_cast<int>(std::lround(m.period_s * 1000))) + " ms")
+       << " | "
+       << (m.direction == Direction::kToMachine ? "controller → machine" : "machine → controller")
+       << " | " << m.length << " | ";
     for (size_t i = 0; i < m.signals.size(); ++i) {
       const Signal& s = m.signals[i];
       char buf[160];
-      std::snprintf(buf, sizeof buf, "%s[%d:%d] %s × %.4g %s", i ? "; " : "", s.start_byte, s.start_byte + s.bytes, s.name.c_str(),
-                    s.scale, s.unit.c_str());
+      std::snprintf(buf, sizeof buf, "%s[%d:%d] %s × %.4g %s", i ? "; " : "", s.start_byte,
+                    s.start_byte + s.bytes, s.name.c_str(), s.scale, s.unit.c_str());
       os << buf;
     }
-    if (m.protected_frame) os << "; [6] alive counter (low nibble); [7] CRC-8 (SAE J1850) of id and bytes 0–6";
+    if (m.protected_frame)
+      os << "; [6] alive counter (low nibble); [7] CRC-8 (SAE J1850) of id and bytes 0–6";
     os << " |\n";
   }
   return os.str();

@@ -33,16 +33,18 @@ bool socketCanAvailable(std::string* why) {
   return true;
 }
 
-SocketCanTransport::SocketCanTransport(const std::array<std::string, 2>& interfaces) : names_(interfaces) {
+SocketCanTransport::SocketCanTransport(const std::array<std::string, 2>& interfaces)
+    : names_(interfaces) {
   std::string why;
   if (!socketCanAvailable(&why)) throw SocketCanUnavailable("SocketCAN unavailable: " + why);
   for (int b = 0; b < 2; ++b) {
     fd_[b] = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
-    if (fd_[b] < 0) throw std::runtime_error("SocketCAN: socket: " + std::string(std::strerror(errno)));
+    if (fd_[b] < 0)
+      throw std::runtime_error("SocketCAN: socket: " + std::string(std::strerror(errno)));
     can_err_mask_t mask = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_RESTARTED;
     setsockopt(fd_[b], SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask);
-    const int ts = SOF_TIMESTAMPING_RX_SOFTWARE | SOF_TIMESTAMPING_SOFTWARE | SOF_TIMESTAMPING_RX_HARDWARE |
-                   SOF_TIMESTAMPING_RAW_HARDWARE;
+    const int ts = SOF_TIMESTAMPING_RX_SOFTWARE | SOF_TIMESTAMPING_SOFTWARE |
+                   SOF_TIMESTAMPING_RX_HARDWARE | SOF_TIMESTAMPING_RAW_HARDWARE;
     if (setsockopt(fd_[b], SOL_SOCKET, SO_TIMESTAMPING, &ts, sizeof ts) != 0) {
       const int on = 1;
       setsockopt(fd_[b], SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on);
@@ -50,7 +52,8 @@ SocketCanTransport::SocketCanTransport(const std::array<std::string, 2>& interfa
     ifreq ifr{};
     std::strncpy(ifr.ifr_name, names_[b].c_str(), IFNAMSIZ - 1);
     if (ioctl(fd_[b], SIOCGIFINDEX, &ifr) != 0)
-      throw std::runtime_error("SocketCAN: no interface '" + names_[b] + "': " + std::strerror(errno));
+      throw std::runtime_error("SocketCAN: no interface '" + names_[b] +
+                               "': " + std::strerror(errno));
     sockaddr_can addr{};
     addr.can_family = AF_CAN;
     addr.can_ifindex = ifr.ifr_ifindex;
@@ -89,9 +92,12 @@ bool SocketCanTransport::receive(Frame& out, double deadline) {
       const ssize_t n = recvmsg(fd_[b], &msg, 0);
       if (n != static_cast<ssize_t>(sizeof cf)) continue;
       if (cf.can_id & CAN_ERR_FLAG) {  // error frame: track the controller's state
-        if (cf.can_id & CAN_ERR_BUSOFF) state_[b] = BusState::kBusOff;
-        else if (cf.can_id & CAN_ERR_RESTARTED) state_[b] = BusState::kErrorActive;
-        else if ((cf.can_id & CAN_ERR_CRTL) && (cf.data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)))
+        if (cf.can_id & CAN_ERR_BUSOFF)
+          state_[b] = BusState::kBusOff;
+        else if (cf.can_id & CAN_ERR_RESTARTED)
+          state_[b] = BusState::kErrorActive;
+        else if ((cf.can_id & CAN_ERR_CRTL) &&
+                 (cf.data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)))
           state_[b] = BusState::kErrorPassive;
         continue;
       }

@@ -30,7 +30,8 @@ Sample splineAt(int k, double tau, double dt, double t) {
 Grid::Grid(int intervals, double duration, int nx, int points_per_interval)
     : n_(intervals), nx_(nx), dt_(duration / intervals) {
   if (intervals < 1 || !(duration > 0) || points_per_interval < 1)
-    throw std::invalid_argument("plan: a grid needs ≥ 1 interval, a positive duration and ≥ 1 point per interval");
+    throw std::invalid_argument(
+        "plan: a grid needs ≥ 1 interval, a positive duration and ≥ 1 point per interval");
   for (int k = 0; k < n_; ++k) {
     Sample node;
     node.k = k;
@@ -54,8 +55,9 @@ Sample Grid::at(double t) const {
   return splineAt(k, u - k, dt_, t);
 }
 
-void Grid::evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& XD,
-                    Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xd) const {
+void Grid::evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& X,
+                    const Eigen::Ref<const Eigen::VectorXd>& XD, Eigen::Ref<Eigen::VectorXd> x,
+                    Eigen::Ref<Eigen::VectorXd> xd) const {
   const auto x0 = X.segment(s.k * nx_, nx_), x1 = X.segment((s.k + 1) * nx_, nx_);
   const auto v0 = XD.segment(s.k * nx_, nx_), v1 = XD.segment((s.k + 1) * nx_, nx_);
   x = s.c[0] * x0 + s.c[1] * v0 + s.c[2] * x1 + s.c[3] * v1;
@@ -67,16 +69,20 @@ void SampleConstraint::interiorOnly() {
 }
 
 void SampleConstraint::omitStart() {
-  if (!samples_.empty() && samples_.front().node && samples_.front().t == 0.0) samples_.erase(samples_.begin());
+  if (!samples_.empty() && samples_.front().node && samples_.front().t == 0.0)
+    samples_.erase(samples_.begin());
 }
 
 void SampleConstraint::omitEnd() {
-  if (!samples_.empty() && samples_.back().node && samples_.back().t == grid_.duration()) samples_.pop_back();
+  if (!samples_.empty() && samples_.back().node && samples_.back().t == grid_.duration())
+    samples_.pop_back();
 }
 
-void SampleConstraint::bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const {
+void SampleConstraint::bounds(Eigen::Ref<Eigen::VectorXd> lower,
+                              Eigen::Ref<Eigen::VectorXd> upper) const {
   const int r = rowsPerSample();
-  for (size_t s = 0; s < samples_.size(); ++s) rowBounds(samples_[s], lower.segment(s * r, r), upper.segment(s * r, r));
+  for (size_t s = 0; s < samples_.size(); ++s)
+    rowBounds(samples_[s], lower.segment(s * r, r), upper.segment(s * r, r));
 }
 
 void SampleConstraint::rowColumns(int, std::vector<int>& columns) const {
@@ -84,7 +90,8 @@ void SampleConstraint::rowColumns(int, std::vector<int>& columns) const {
   for (int i = 0; i < grid_.nx(); ++i) columns[i] = i;
 }
 
-void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<nlp::Nonzero>& nz) const {
+void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& sets,
+                                         std::vector<nlp::Nonzero>& nz) const {
   if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
     throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
   const int r = rowsPerSample(), nx = grid_.nx();
@@ -94,10 +101,12 @@ void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& se
     const Sample& sm = samples_[s];
     for (int row = 0; row < r; ++row) {
       for (int b = 0; b < 4; ++b) {
-        if (sm.c[b] == 0.0 && sm.d[b] == 0.0) continue;  // structural: the sample's kind, not a value
+        if (sm.c[b] == 0.0 && sm.d[b] == 0.0)
+          continue;  // structural: the sample's kind, not a value
         const int node = sm.k + (b >= 2 ? 1 : 0);
         const int set = (b % 2 == 0) ? x_set_ : xd_set_;
-        for (int i : columns_[row]) nz.push_back({static_cast<int>(s) * r + row, set, node * nx + i});
+        for (int i : columns_[row])
+          nz.push_back({static_cast<int>(s) * r + row, set, node * nx + i});
       }
     }
   }
@@ -143,7 +152,9 @@ bool SampleConstraint::blockInHessian(const Sample& s, int block) const {
 template <class F>
 void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
   const int nx = grid_.nx();
-  const auto global = [&](int block, int i) { return (block % 2 == 0 ? 0 : xd_offset_) + (s.k + (block >= 2 ? 1 : 0)) * nx + i; };
+  const auto global = [&](int block, int i) {
+    return (block % 2 == 0 ? 0 : xd_offset_) + (s.k + (block >= 2 ? 1 : 0)) * nx + i;
+  };
   for (int a = 0; a < 4; ++a) {
     if (!blockInHessian(s, a)) continue;
     for (int b = 0; b < 4; ++b) {
@@ -152,12 +163,14 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
       // all above each other; a block with itself, its pairs with i ≥ j.
       const int oa = global(a, 0), ob = global(b, 0);
       if (oa < ob) continue;
-      for (const auto& [i, j] : oa == ob ? hess_pairs_lower_ : hess_pairs_) f(oa + i, ob + j, a, i, b, j);
+      for (const auto& [i, j] : oa == ob ? hess_pairs_lower_ : hess_pairs_)
+        f(oa + i, ob + j, a, i, b, j);
     }
   }
 }
 
-void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const {
+void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                                        std::vector<std::pair<int, int>>& entries) const {
   hess_entries_.clear();
   hess_runs_.clear();
   hess_run_first_.assign(1, 0);
@@ -211,7 +224,8 @@ void SampleConstraint::groupHessianColumns(const std::vector<std::vector<int>>& 
       bool clash = false;
       for (int row = 0; row < r && !clash; ++row)
         clash = hess_group_row_column_[g][row] >= 0 &&
-                std::find(row_columns[row].begin(), row_columns[row].end(), j) != row_columns[row].end();
+                std::find(row_columns[row].begin(), row_columns[row].end(), j) !=
+                    row_columns[row].end();
       if (!clash) break;
     }
     if (g == hess_groups_.size()) {
@@ -220,19 +234,23 @@ void SampleConstraint::groupHessianColumns(const std::vector<std::vector<int>>& 
     }
     hess_groups_[g].push_back(j);
     for (int row = 0; row < r; ++row)
-      if (std::find(row_columns[row].begin(), row_columns[row].end(), j) != row_columns[row].end()) hess_group_row_column_[g][row] = j;
+      if (std::find(row_columns[row].begin(), row_columns[row].end(), j) != row_columns[row].end())
+        hess_group_row_column_[g][row] = j;
   }
 }
 
-void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lambda, double* values) const {
+void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lambda,
+                                     double* values) const {
   if (curvature() == Curvature::kLinear) return;
   const int r = rowsPerSample(), nx = grid_.nx();
   Eigen::VectorXd x(nx), xd(nx);
   // ∂²(λᵀg) at the sample: Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j, Hvv = ∂²/∂ẋ².
   // Zeroed per sample only where the rows have curvature: ∂²/∂x∂ẋ unless g is g(x), ∂²/∂ẋ² only
   // when g is not affine in ẋ; the others stay zero from here.
-  Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx), Hvv = Eigen::MatrixXd::Zero(nx, nx);
-  const bool mixed = curvature() != Curvature::kPositionsOnly, rates = curvature() == Curvature::kGeneral;
+  Eigen::MatrixXd Hxx = Eigen::MatrixXd::Zero(nx, nx), Hxv = Eigen::MatrixXd::Zero(nx, nx),
+                  Hvv = Eigen::MatrixXd::Zero(nx, nx);
+  const bool mixed = curvature() != Curvature::kPositionsOnly,
+             rates = curvature() == Curvature::kGeneral;
   double* out = values;
   const HessianEntry* entry = hess_entries_.data();
   for (size_t s = 0; s < samples_.size(); ++s) {
@@ -257,12 +275,14 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     zero(Hxx);
     if (mixed) zero(Hxv);
     if (rates) zero(Hvv);
-    if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv)) differenced(x, xd, l, Hxx, Hxv, Hvv);
+    if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv))
+      differenced(x, xd, l, Hxx, Hxv, Hvv);
     const double *xx = Hxx.data(), *xv = Hxv.data(), *vv = Hvv.data();
     for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {
       const int a = hess_runs_[run].a, b = hess_runs_[run].b;
-      const double k_xx = sm.c[a] * sm.c[b], k_xv = sm.c[a] * sm.d[b], k_vx = sm.d[a] * sm.c[b], k_vv = sm.d[a] * sm.d[b];
-      for (const HessianEntry* e = entry, *end = entry + hess_runs_[run].count; e != end; ++e) {
+      const double k_xx = sm.c[a] * sm.c[b], k_xv = sm.c[a] * sm.d[b], k_vx = sm.d[a] * sm.c[b],
+                   k_vv = sm.d[a] * sm.d[b];
+      for (const HessianEntry *e = entry, *end = entry + hess_runs_[run].count; e != end; ++e) {
         const int ij = e->i + e->j * nx, ji = e->j + e->i * nx;
         double value = k_xx * xx[ij];
         if (mixed) value += k_xv * xv[ij] + k_vx * xv[ji];
@@ -274,8 +294,9 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   }
 }
 
-void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& l,
-                                   Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
+void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                                   const Eigen::Ref<const Eigen::VectorXd>& l, Eigen::MatrixXd& Hxx,
+                                   Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
   const int r = rowsPerSample(), nx = grid_.nx();
   const Curvature kind = curvature();
   // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it (scratch sized once).
@@ -289,8 +310,10 @@ void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::Vector
   }
   d.Hvx.setZero();
   Eigen::VectorXd &xp = d.xp, &g = d.g, &steps = d.steps;
-  Eigen::MatrixXd &Hvx = d.Hvx, &Gx_plus = d.Gx_plus, &Gxd_plus = d.Gxd_plus, &Gx_at = d.Gx_at, &Gxd_at = d.Gxd_at;
-  const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv, Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
+  Eigen::MatrixXd &Hvx = d.Hvx, &Gx_plus = d.Gx_plus, &Gxd_plus = d.Gxd_plus, &Gx_at = d.Gx_at,
+                  &Gxd_at = d.Gxd_at;
+  const auto jacobians = [&](const Eigen::VectorXd& px, const Eigen::VectorXd& pv,
+                             Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
     Gx.setZero();
     Gxd.setZero();
     evaluateSample(px, pv, g, &Gx, &Gxd);

@@ -34,16 +34,26 @@ LegFrames::LegFrames(const model::Model& model) {
     wheel_axis[l] = model.body(w.body).axis;
     columns[l] = supportColumns(model, w.body);
     for (int c : supportColumns(model, hub.body))
-      if (std::find(columns[l].begin(), columns[l].end(), c) == columns[l].end()) columns[l].push_back(c);
+      if (std::find(columns[l].begin(), columns[l].end(), c) == columns[l].end())
+        columns[l].push_back(c);
   }
 }
 
-WheelContact::WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map,
-                           double radius, std::array<double, 4> offset, const Gait& gait, double clearance, double inset)
-    : SampleConstraint("wheel_contact", grid, kin), legs_(legs), map_(map), radius_(radius), offset_(offset), gait_(gait),
-      clearance_(clearance), inset_(inset) {}
+WheelContact::WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs,
+                           const terrain::HeightField& map, double radius,
+                           std::array<double, 4> offset, const Gait& gait, double clearance,
+                           double inset)
+    : SampleConstraint("wheel_contact", grid, kin),
+      legs_(legs),
+      map_(map),
+      radius_(radius),
+      offset_(offset),
+      gait_(gait),
+      clearance_(clearance),
+      inset_(inset) {}
 
-void WheelContact::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void WheelContact::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
+                             Eigen::Ref<Eigen::VectorXd> hi) const {
   for (int l = 0; l < 4; ++l) {
     if (gait_.inSwing(l, s.t)) {
       lo[l] = offset_[l] + (gait_.inSwing(l, s.t, inset_) ? clearance_ : 0.0);
@@ -54,8 +64,9 @@ void WheelContact::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Ei
   }
 }
 
-void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
-                                  Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                  Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                  Eigen::MatrixXd*) const {
   kin_.setState(x);
   Eigen::Matrix3Xd J(3, kin_.nx());
   Eigen::Vector3d p;
@@ -63,11 +74,14 @@ void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
     kin_.point(legs_.hub_body[l], legs_.hub_offset[l], p, J);
     const Eigen::Vector3d n = map_.normal(p.x(), p.y());
     g[l] = p.z() - radius_ - map_.height(p.x(), p.y());
-    if (Gx) Gx->row(l) = J.row(2) + (n.x() / n.z()) * J.row(0) + (n.y() / n.z()) * J.row(1);  // ∇h = −n_xy / n_z
+    if (Gx)
+      Gx->row(l) =
+          J.row(2) + (n.x() / n.z()) * J.row(0) + (n.y() / n.z()) * J.row(1);  // ∇h = −n_xy / n_z
   }
 }
 
-bool WheelContact::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&, const Eigen::Ref<const Eigen::VectorXd>& lambda,
+bool WheelContact::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                 const Eigen::Ref<const Eigen::VectorXd>& lambda,
                                  Eigen::MatrixXd& Hxx, Eigen::MatrixXd&, Eigen::MatrixXd&) const {
   kin_.setState(x);
   Eigen::Matrix3Xd J(3, kin_.nx());
@@ -77,18 +91,25 @@ bool WheelContact::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd
     kin_.point(legs_.hub_body[l], legs_.hub_offset[l], p, J);
     const Eigen::Vector3d n = map_.normal(p.x(), p.y());
     // g = p_z − h(p_x, p_y): the point's curvature along (−∇h, 1), and the map's own, h_xy.
-    kin_.pointCurvature(legs_.hub_body[l], legs_.hub_offset[l], lambda[l] * Eigen::Vector3d(n.x() / n.z(), n.y() / n.z(), 1.0), Hxx);
+    kin_.pointCurvature(legs_.hub_body[l], legs_.hub_offset[l],
+                        lambda[l] * Eigen::Vector3d(n.x() / n.z(), n.y() / n.z(), 1.0), Hxx);
     const double twist = lambda[l] * map_.twist(p.x(), p.y());
-    if (twist != 0.0) Hxx -= twist * (J.row(0).transpose() * J.row(1) + J.row(1).transpose() * J.row(0));
+    if (twist != 0.0)
+      Hxx -= twist * (J.row(0).transpose() * J.row(1) + J.row(1).transpose() * J.row(0));
   }
   return true;
 }
 
-WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait,
-                           bool side_slip)
-    : SampleConstraint("wheel_rolling", grid, kin), legs_(legs), radius_(radius), gait_(gait), side_slip_(side_slip) {}
+WheelRolling::WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs,
+                           double radius, const Gait& gait, bool side_slip)
+    : SampleConstraint("wheel_rolling", grid, kin),
+      legs_(legs),
+      radius_(radius),
+      gait_(gait),
+      side_slip_(side_slip) {}
 
-void WheelRolling::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void WheelRolling::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
+                             Eigen::Ref<Eigen::VectorXd> hi) const {
   for (int l = 0; l < 4; ++l) {
     const double b = gait_.inSwing(l, s.t) ? nlp::kInfinity : 0.0;  // a lifted wheel need not roll
     lo.segment<2>(2 * l).setConstant(-b);
@@ -100,8 +121,9 @@ void WheelRolling::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Ei
   }
 }
 
-void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
-                                  Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const {
+void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                                  Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                  Eigen::MatrixXd* Gxd) const {
   kin_.setState(x);
   const int nx = kin_.nx();
   Eigen::Matrix3Xd J(3, nx), dv(3, nx), da(3, nx);
@@ -113,8 +135,9 @@ void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
     kin_.direction(legs_.wheel_body[l], legs_.wheel_axis[l], a, da);
     const Eigen::Vector3d ah = Ph * a;
     const double len = ah.norm();
-    const Eigen::Vector3d e = ah / len;                  // the axle, horizontal
-    const Eigen::Vector3d f = e.cross(Eigen::Vector3d::UnitZ());  // rolling direction for a positive spin
+    const Eigen::Vector3d e = ah / len;  // the axle, horizontal
+    const Eigen::Vector3d f =
+        e.cross(Eigen::Vector3d::UnitZ());  // rolling direction for a positive spin
     const double w = xd[legs_.wheel_index[l]];
     g[2 * l] = e.dot(v);
     g[2 * l + 1] = f.dot(v) - radius_ * w;
@@ -129,8 +152,10 @@ void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
-bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
-                                 Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd&) const {
+bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                                 const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                 Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv,
+                                 Eigen::MatrixXd&) const {
   // The two rows' weighted sum is (K e)ᵀ v with K = λ₀ I + λ₁ M and f = M e = e × z (the spin
   // term is linear): with e = N(u), u = P_h a, N(u) = u/|u|,
   //   ∂²/∂x² = Σ_c (Kᵀv)_c ∂²e_c + ∂eᵀ Kᵀ ∂v + ∂vᵀ K ∂e + Σ_c (K e)_c ∂²v_c,
@@ -164,15 +189,18 @@ bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd
       dvc.col(c) = dv.col(cols[c]);
       Jc.col(c) = J.col(cols[c]);
     }
-    const Eigen::Matrix3Xd kde = (l0 * Eigen::Matrix3d::Identity() - l1 * model::skew(z)) * P * du / len;  // K ∂e
+    const Eigen::Matrix3Xd kde =
+        (l0 * Eigen::Matrix3d::Identity() - l1 * model::skew(z)) * P * du / len;  // K ∂e
     const Eigen::RowVectorXd ue = e.transpose() * du, up = (P * kv).transpose() * du;
-    const Eigen::MatrixXd xx = kde.transpose() * dvc + dvc.transpose() * kde -
-                               (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) / (len * len);
+    const Eigen::MatrixXd xx =
+        kde.transpose() * dvc + dvc.transpose() * kde -
+        (ue.transpose() * up + up.transpose() * ue + kv.dot(e) * (du.transpose() * P * du)) /
+            (len * len);
     const Eigen::MatrixXd xv = kde.transpose() * Jc;
-    for (int b = 0; b < nc; ++b)
-      for (int a = 0; a < nc; ++a) {
-        Hxx(cols[a], cols[b]) += xx(a, b);
-        Hxv(cols[a], cols[b]) += xv(a, b);
+    for (int cb = 0; cb < nc; ++cb)
+      for (int ca = 0; ca < nc; ++ca) {
+        Hxx(cols[ca], cols[cb]) += xx(ca, cb);
+        Hxv(cols[ca], cols[cb]) += xv(ca, cb);
       }
     kin_.directionCurvature(legs_.wheel_body[l], legs_.wheel_axis[l], Ph * P * kv / len, Hxx);
     kin_.pointVelocityCurvature(hub, legs_.hub_offset[l], xd, ke, Hxx);
@@ -181,9 +209,13 @@ bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd
   return true;
 }
 
-SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin, const Gait& gait,
-                               double guard)
-    : SampleConstraint("support_polygon", grid, kin), legs_(legs), margin_(margin), gait_(gait), guard_(guard) {}
+SupportPolygon::SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs,
+                               double margin, const Gait& gait, double guard)
+    : SampleConstraint("support_polygon", grid, kin),
+      legs_(legs),
+      margin_(margin),
+      gait_(gait),
+      guard_(guard) {}
 
 int SupportPolygon::edges(double t, int* order) const {
   static constexpr int kCyclic[4] = {0, 2, 3, 1};  // LF → LH → RH → RF (legs are LF, RF, LH, RH)
@@ -193,17 +225,20 @@ int SupportPolygon::edges(double t, int* order) const {
   return n >= 3 ? n : 0;
 }
 
-void SupportPolygon::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void SupportPolygon::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
+                               Eigen::Ref<Eigen::VectorXd> hi) const {
   int order[4];
   const int n = edges(s.t, order);
   for (int k = 0; k < 4; ++k) {
-    lo[k] = k < n ? margin_ : -nlp::kInfinity;  // a triangle has three edges: the fourth row is free
+    lo[k] =
+        k < n ? margin_ : -nlp::kInfinity;  // a triangle has three edges: the fourth row is free
     hi[k] = nlp::kInfinity;
   }
 }
 
-void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
-                                    Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                    Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                    Eigen::MatrixXd*) const {
   kin_.setState(x);
   const int nx = kin_.nx();
   std::array<Eigen::Vector3d, 4> p;
@@ -227,14 +262,17 @@ void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::Vecto
     const double cross = D.x() * (C.y() - A.y()) - D.y() * (C.x() - A.x()), L = D.norm();
     g[k] = cross / L;
     if (!Gx) continue;
-    const Eigen::RowVector2d dA(B.y() - C.y(), C.x() - B.x()), dB(C.y() - A.y(), -(C.x() - A.x())), dC(-D.y(), D.x());
+    const Eigen::RowVector2d dA(B.y() - C.y(), C.x() - B.x()), dB(C.y() - A.y(), -(C.x() - A.x())),
+        dC(-D.y(), D.x());
     const Eigen::RowVector2d dLdB = D.transpose() / L;
-    const Eigen::RowVector2d gA = dA / L + cross / (L * L) * dLdB, gB = dB / L - cross / (L * L) * dLdB, gC = dC / L;
+    const Eigen::RowVector2d gA = dA / L + cross / (L * L) * dLdB,
+                             gB = dB / L - cross / (L * L) * dLdB, gC = dC / L;
     Gx->row(k) = gA * J[ia].topRows<2>() + gB * J[ib].topRows<2>() + gC * Jc.topRows<2>();
   }
 }
 
-JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start, bool at_nodes)
+JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin,
+                                   const Eigen::VectorXd& x_start, bool at_nodes)
     : SampleConstraint("joint_limits", grid, kin) {
   if (!at_nodes) interiorOnly();
   for (const model::Joint& j : kin.model().joints()) {
@@ -246,7 +284,8 @@ JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double
   }
 }
 
-void JointLimitsAlong::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void JointLimitsAlong::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
+                                 Eigen::Ref<Eigen::VectorXd> hi) const {
   const bool start = s.node && s.k == 0 && s.t == 0.0;  // where the machine stands: as it stands
   for (size_t i = 0; i < index_.size(); ++i) {
     lo[i] = start ? std::min(lower_[i], start_[i]) : lower_[i];
@@ -254,24 +293,28 @@ void JointLimitsAlong::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo
   }
 }
 
-void JointLimitsAlong::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
-                                      Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+void JointLimitsAlong::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                      Eigen::MatrixXd*) const {
   for (size_t i = 0; i < index_.size(); ++i) {
     g[i] = x[index_[i]];
     if (Gx) (*Gx)(i, index_[i]) = 1.0;
   }
 }
 
-BaseClearance::BaseClearance(const Grid& grid, PlanKinematics& kin, const terrain::HeightField& map, double min_height)
+BaseClearance::BaseClearance(const Grid& grid, PlanKinematics& kin, const terrain::HeightField& map,
+                             double min_height)
     : SampleConstraint("base_clearance", grid, kin), map_(map), min_height_(min_height) {}
 
-void BaseClearance::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void BaseClearance::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
+                              Eigen::Ref<Eigen::VectorXd> hi) const {
   lo.setConstant(min_height_);
   hi.setConstant(nlp::kInfinity);
 }
 
-void BaseClearance::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
-                                   Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+void BaseClearance::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                   Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                   Eigen::MatrixXd*) const {
   g[0] = x[2] - map_.height(x[0], x[1]);
   if (!Gx) return;
   const Eigen::Vector3d n = map_.normal(x[0], x[1]);  // ∇h = −n_xy / n_z
@@ -288,13 +331,15 @@ ShovelSpeed::ShovelSpeed(const Grid& grid, PlanKinematics& kin, double v_max)
   columns_ = supportColumns(kin.model(), body_);
 }
 
-void ShovelSpeed::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void ShovelSpeed::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
+                            Eigen::Ref<Eigen::VectorXd> hi) const {
   lo.setConstant(-nlp::kInfinity);
   hi.setConstant(v_max_ * v_max_);
 }
 
-void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
-                                 Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const {
+void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                                 Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                 Eigen::MatrixXd* Gxd) const {
   kin_.setState(x);
   Eigen::Matrix3Xd J(3, kin_.nx()), dv(3, kin_.nx());
   Eigen::Vector3d p, v;
@@ -306,8 +351,10 @@ void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd
   Gxd->row(0) = 2.0 * v.transpose() * J;
 }
 
-bool ShovelSpeed::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
-                                Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
+bool ShovelSpeed::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                                const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv,
+                                Eigen::MatrixXd& Hvv) const {
   // g = vᵀv: 2λ (∂vᵀ∂v + Σ v_c ∂²v_c), 2λ (∂vᵀ J + ∂²(vᵀp)/∂x²) and 2λ JᵀJ.
   const double w = 2.0 * lambda[0];
   if (w == 0.0) return true;
@@ -323,7 +370,8 @@ bool ShovelSpeed::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&
     dvc.col(c) = dv.col(columns_[c]);
     Jc.col(c) = J.col(columns_[c]);
   }
-  const Eigen::MatrixXd xx = w * dvc.transpose() * dvc, xv = w * dvc.transpose() * Jc, vv = w * Jc.transpose() * Jc;
+  const Eigen::MatrixXd xx = w * dvc.transpose() * dvc, xv = w * dvc.transpose() * Jc,
+                        vv = w * Jc.transpose() * Jc;
   for (int b = 0; b < nc; ++b)
     for (int a = 0; a < nc; ++a) {
       Hxx(columns_[a], columns_[b]) += xx(a, b);

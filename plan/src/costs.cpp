@@ -16,8 +16,13 @@ std::pair<int, int> lower(int a, int b) { return a >= b ? std::pair{a, b} : std:
 
 }  // namespace
 
-TerminalPosture::TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints, double weight)
-    : CostTerm("terminal_posture"), grid_(grid), nominal_(nominal), joints_(std::move(joints)), w_(weight) {}
+TerminalPosture::TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal,
+                                 std::vector<int> joints, double weight)
+    : CostTerm("terminal_posture"),
+      grid_(grid),
+      nominal_(nominal),
+      joints_(std::move(joints)),
+      w_(weight) {}
 
 double TerminalPosture::evaluate(const nlp::Variables& v) const {
   const auto x = v.segment(kX).segment(grid_.intervals() * grid_.nx(), grid_.nx());
@@ -32,16 +37,21 @@ void TerminalPosture::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::Vec
   for (int j : joints_) g[o + j] += 2.0 * w_ * (x[j] - nominal_[j]);
 }
 
-WheelSpeedDifference::WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius,
-                                           double weight)
-    : CostTerm("wheel_speed_difference"), grid_(grid), pairs_(std::move(pairs)), r_(radius), w_(weight) {}
+WheelSpeedDifference::WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs,
+                                           double radius, double weight)
+    : CostTerm("wheel_speed_difference"),
+      grid_(grid),
+      pairs_(std::move(pairs)),
+      r_(radius),
+      w_(weight) {}
 
 double WheelSpeedDifference::evaluate(const nlp::Variables& v) const {
   const auto x = v.segment(kX), xd = v.segment(kXd);
   const int nx = grid_.nx();
   double f = 0.0;
   for (const Sample& s : grid_.samples()) {
-    const double* vec[4] = {x.data() + s.k * nx, xd.data() + s.k * nx, x.data() + (s.k + 1) * nx, xd.data() + (s.k + 1) * nx};
+    const double* vec[4] = {x.data() + s.k * nx, xd.data() + s.k * nx, x.data() + (s.k + 1) * nx,
+                            xd.data() + (s.k + 1) * nx};
     for (const auto& p : pairs_) {
       double d = 0.0;
       for (int b = 0; b < 4; ++b) d += s.d[b] * (vec[b][p[0]] - vec[b][p[1]]);
@@ -51,12 +61,15 @@ double WheelSpeedDifference::evaluate(const nlp::Variables& v) const {
   return f;
 }
 
-void WheelSpeedDifference::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const {
+void WheelSpeedDifference::addGradient(const nlp::Variables& v,
+                                       Eigen::Ref<Eigen::VectorXd> g) const {
   const auto x = v.segment(kX), xd = v.segment(kXd);
   const int nx = grid_.nx();
   for (const Sample& s : grid_.samples()) {
-    const double* vec[4] = {x.data() + s.k * nx, xd.data() + s.k * nx, x.data() + (s.k + 1) * nx, xd.data() + (s.k + 1) * nx};
-    const int off[4] = {v.offset(kX) + s.k * nx, v.offset(kXd) + s.k * nx, v.offset(kX) + (s.k + 1) * nx, v.offset(kXd) + (s.k + 1) * nx};
+    const double* vec[4] = {x.data() + s.k * nx, xd.data() + s.k * nx, x.data() + (s.k + 1) * nx,
+                            xd.data() + (s.k + 1) * nx};
+    const int off[4] = {v.offset(kX) + s.k * nx, v.offset(kXd) + s.k * nx,
+                        v.offset(kX) + (s.k + 1) * nx, v.offset(kXd) + (s.k + 1) * nx};
     for (const auto& p : pairs_) {
       double d = 0.0;
       for (int b = 0; b < 4; ++b) d += s.d[b] * (vec[b][p[0]] - vec[b][p[1]]);
@@ -68,7 +81,8 @@ void WheelSpeedDifference::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen
   }
 }
 
-Smoothness::Smoothness(const Grid& grid, Eigen::VectorXd weights) : CostTerm("smoothness"), grid_(grid), w_(std::move(weights)) {}
+Smoothness::Smoothness(const Grid& grid, Eigen::VectorXd weights)
+    : CostTerm("smoothness"), grid_(grid), w_(std::move(weights)) {}
 
 double Smoothness::evaluate(const nlp::Variables& v) const {
   const auto x = v.segment(kX), xd = v.segment(kXd);
@@ -78,7 +92,8 @@ double Smoothness::evaluate(const nlp::Variables& v) const {
   for (int k = 0; k < grid_.intervals(); ++k) {
     const Eigen::ArrayXd d = x.segment((k + 1) * nx, nx) - x.segment(k * nx, nx);
     const Eigen::ArrayXd v0 = xd.segment(k * nx, nx), v1 = xd.segment((k + 1) * nx, nx);
-    const Eigen::ArrayXd e = 12.0 * d.square() / (h * h * h) - 12.0 * d * (v0 + v1) / (h * h) + 4.0 * (v0 * v0 + v0 * v1 + v1 * v1) / h;
+    const Eigen::ArrayXd e = 12.0 * d.square() / (h * h * h) - 12.0 * d * (v0 + v1) / (h * h) +
+                             4.0 * (v0 * v0 + v0 * v1 + v1 * v1) / h;
     f += (w_.array() * e).sum();
   }
   return f;
@@ -96,18 +111,21 @@ void Smoothness::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd
     g.segment(ox + (k + 1) * nx, nx) += gd.matrix();
     g.segment(ox + k * nx, nx) -= gd.matrix();
     g.segment(ov + k * nx, nx) += (w * (-12.0 * d / (h * h) + 4.0 * (2.0 * v0 + v1) / h)).matrix();
-    g.segment(ov + (k + 1) * nx, nx) += (w * (-12.0 * d / (h * h) + 4.0 * (v0 + 2.0 * v1) / h)).matrix();
+    g.segment(ov + (k + 1) * nx, nx) +=
+        (w * (-12.0 * d / (h * h) + 4.0 * (v0 + 2.0 * v1) / h)).matrix();
   }
 }
 
-BaseHold::BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets, double weight)
+BaseHold::BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets,
+                   double weight)
     : CostTerm(std::move(name)), grid_(grid), targets_(std::move(targets)), w_(weight) {}
 
 double BaseHold::evaluate(const nlp::Variables& v) const {
   const auto x = v.segment(kX);
   double f = 0.0;
   for (int k = 0; k < grid_.nodes(); ++k)
-    for (const auto& [i, target] : targets_) f += w_ * std::pow(x[k * grid_.nx() + i] - target, 2) * grid_.dt();
+    for (const auto& [i, target] : targets_)
+      f += w_ * std::pow(x[k * grid_.nx() + i] - target, 2) * grid_.dt();
   return f;
 }
 
@@ -115,7 +133,8 @@ void BaseHold::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> 
   const auto x = v.segment(kX);
   const int o = v.offset(kX);
   for (int k = 0; k < grid_.nodes(); ++k)
-    for (const auto& [i, target] : targets_) g[o + k * grid_.nx() + i] += 2.0 * w_ * (x[k * grid_.nx() + i] - target) * grid_.dt();
+    for (const auto& [i, target] : targets_)
+      g[o + k * grid_.nx() + i] += 2.0 * w_ * (x[k * grid_.nx() + i] - target) * grid_.dt();
 }
 
 RateEffort::RateEffort(std::string name, const Grid& grid, std::vector<int> joints, double weight)
@@ -133,14 +152,16 @@ void RateEffort::addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd
   const auto xd = v.segment(kXd);
   const int o = v.offset(kXd);
   for (int k = 0; k < grid_.nodes(); ++k)
-    for (int j : joints_) g[o + k * grid_.nx() + j] += 2.0 * w_ * xd[k * grid_.nx() + j] * grid_.dt();
+    for (int j : joints_)
+      g[o + k * grid_.nx() + j] += 2.0 * w_ * xd[k * grid_.nx() + j] * grid_.dt();
 }
 
 }  // namespace walkex::plan
 
 namespace walkex::plan {
 
-void TerminalPosture::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void TerminalPosture::hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                                       std::vector<std::pair<int, int>>& e) const {
   const int o = setOffset(sets, kX) + grid_.intervals() * grid_.nx();
   for (int j : joints_) e.emplace_back(o + j, o + j);
 }
@@ -150,7 +171,8 @@ void TerminalPosture::hessianValues(const nlp::Variables&, double* values) const
 
 namespace {
 /// The variables a wheel-pair term at sample s touches, with their coefficients in the difference.
-int pairTerms(const Sample& s, const std::array<int, 2>& p, int nx, int ox, int ov, int* idx, double* coef) {
+int pairTerms(const Sample& s, const std::array<int, 2>& p, int nx, int ox, int ov, int* idx,
+              double* coef) {
   const int off[4] = {ox + s.k * nx, ov + s.k * nx, ox + (s.k + 1) * nx, ov + (s.k + 1) * nx};
   int n = 0;
   for (int b = 0; b < 4; ++b) {
@@ -162,7 +184,8 @@ int pairTerms(const Sample& s, const std::array<int, 2>& p, int nx, int ox, int 
 }
 }  // namespace
 
-void WheelSpeedDifference::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void WheelSpeedDifference::hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                                            std::vector<std::pair<int, int>>& e) const {
   const int ox = setOffset(sets, kX), ov = setOffset(sets, kXd);
   int idx[8];
   double coef[8];
@@ -184,11 +207,13 @@ void WheelSpeedDifference::hessianValues(const nlp::Variables& v, double* values
     }
 }
 
-void Smoothness::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void Smoothness::hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                                  std::vector<std::pair<int, int>>& e) const {
   const int ox = setOffset(sets, kX), ov = setOffset(sets, kXd), nx = grid_.nx();
   for (int k = 0; k < grid_.intervals(); ++k)
     for (int i = 0; i < nx; ++i) {
-      const int v[4] = {ox + k * nx + i, ox + (k + 1) * nx + i, ov + k * nx + i, ov + (k + 1) * nx + i};
+      const int v[4] = {ox + k * nx + i, ox + (k + 1) * nx + i, ov + k * nx + i,
+                        ov + (k + 1) * nx + i};
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b <= a; ++b) e.push_back(lower(v[a], v[b]));
     }
@@ -207,7 +232,8 @@ void Smoothness::hessianValues(const nlp::Variables&, double* values) const {
         for (int b = 0; b <= a; ++b) values[k++] = w_[i] * H[a][b];
 }
 
-void RateEffort::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void RateEffort::hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                                  std::vector<std::pair<int, int>>& e) const {
   const int o = setOffset(sets, kXd);
   for (int k = 0; k < grid_.nodes(); ++k)
     for (int j : joints_) e.emplace_back(o + k * grid_.nx() + j, o + k * grid_.nx() + j);
@@ -217,13 +243,16 @@ void RateEffort::hessianValues(const nlp::Variables&, double* values) const {
   for (size_t i = 0; i < n; ++i) values[i] = 2.0 * w_ * grid_.dt();
 }
 
-void BaseHold::hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const {
+void BaseHold::hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                                std::vector<std::pair<int, int>>& e) const {
   const int o = setOffset(sets, kX);
   for (int k = 0; k < grid_.nodes(); ++k)
-    for (const auto& [i, target] : targets_) e.emplace_back(o + k * grid_.nx() + i, o + k * grid_.nx() + i);
+    for (const auto& [i, target] : targets_)
+      e.emplace_back(o + k * grid_.nx() + i, o + k * grid_.nx() + i);
 }
 void BaseHold::hessianValues(const nlp::Variables&, double* values) const {
-  for (size_t i = 0; i < targets_.size() * static_cast<size_t>(grid_.nodes()); ++i) values[i] = 2.0 * w_ * grid_.dt();
+  for (size_t i = 0; i < targets_.size() * static_cast<size_t>(grid_.nodes()); ++i)
+    values[i] = 2.0 * w_ * grid_.dt();
 }
 
 }  // namespace walkex::plan

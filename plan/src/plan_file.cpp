@@ -24,24 +24,28 @@ void writeAtomically(const std::string& path, const std::string& text) {
 }
 
 std::vector<std::string> header(const model::Model& model) {
-  std::vector<std::string> h = {"t", "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
+  std::vector<std::string> h = {"t",       "base_x",  "base_y",  "base_z",
+                                "base_qx", "base_qy", "base_qz", "base_qw"};
   for (const model::Joint& j : model.joints()) h.push_back("q_" + j.name);
-  for (const char* n : {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"}) h.push_back(n);
+  for (const char* n : {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"})
+    h.push_back(n);
   for (const model::Joint& j : model.joints()) h.push_back("u_" + j.name);
   for (const char* l : interface::kLegNames) {
     for (const char* a : {"x", "y", "z"}) h.push_back(std::string("wheel_") + l + "_" + a);
     for (const char* a : {"vx", "vy", "vz"}) h.push_back(std::string("wheel_") + l + "_" + a);
     h.push_back(std::string("stance_") + l);
   }
-  for (const char* n : {"shovel_x", "shovel_y", "shovel_z", "shovel_qx", "shovel_qy", "shovel_qz", "shovel_qw", "shovel_vx",
-                        "shovel_vy", "shovel_vz", "shovel_wx", "shovel_wy", "shovel_wz"})
+  for (const char* n :
+       {"shovel_x", "shovel_y", "shovel_z", "shovel_qx", "shovel_qy", "shovel_qz", "shovel_qw",
+        "shovel_vx", "shovel_vy", "shovel_vz", "shovel_wx", "shovel_wy", "shovel_wz"})
     h.push_back(n);
   return h;
 }
 
 }  // namespace
 
-void writePlanCsv(const std::string& path, const model::Model& model, const interface::Reference& ref) {
+void writePlanCsv(const std::string& path, const model::Model& model,
+                  const interface::Reference& ref) {
   std::ostringstream os;
   const auto h = header(model);
   for (size_t i = 0; i < h.size(); ++i) os << (i ? "," : "") << h[i];
@@ -49,7 +53,9 @@ void writePlanCsv(const std::string& path, const model::Model& model, const inte
   // Every double in its shortest form that reads back exactly: a plan tracked from this file is
   // the plan. (At 9 digits a stepping run in clay tracked 1.5 cm differently: docs/plan.md.)
   char buf[32];
-  const auto number = [&](double v) { os.write(buf, std::to_chars(buf, buf + sizeof buf, v).ptr - buf); };
+  const auto number = [&](double v) {
+    os.write(buf, std::to_chars(buf, buf + sizeof buf, v).ptr - buf);
+  };
   const auto put = [&](double v) {
     os << ',';
     number(v);
@@ -93,8 +99,8 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
     std::string cell;
     for (size_t i = 0; i < h.size(); ++i) {
       if (!std::getline(ss, cell, ',') || cell != h[i])
-        throw std::runtime_error(path + ":1: column " + std::to_string(i + 1) + ": expected '" + h[i] + "', got '" + cell +
-                                 "' (a plan for another model?)");
+        throw std::runtime_error(path + ":1: column " + std::to_string(i + 1) + ": expected '" +
+                                 h[i] + "', got '" + cell + "' (a plan for another model?)");
     }
   }
   std::vector<interface::ReferencePoint> pts;
@@ -108,13 +114,15 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
     std::string cell;
     for (size_t i = 0; i < h.size(); ++i) {
       if (!std::getline(ss, cell, ','))
-        throw std::runtime_error(path + ":" + std::to_string(row) + ": column " + std::to_string(i + 1) + " (" + h[i] + "): missing");
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": column " +
+                                 std::to_string(i + 1) + " (" + h[i] + "): missing");
       try {
         size_t used = 0;
         v[i] = std::stod(cell, &used);
         if (used != cell.size()) throw std::invalid_argument(cell);
       } catch (const std::exception&) {
-        throw std::runtime_error(path + ":" + std::to_string(row) + ": column " + std::to_string(i + 1) + " (" + h[i] +
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": column " +
+                                 std::to_string(i + 1) + " (" + h[i] +
                                  "): expected a number, got '" + cell + "'");
       }
     }
@@ -141,31 +149,38 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
     pts.push_back(p);
   }
   if (pts.empty()) throw std::runtime_error(path + ": no samples");
-  if (pts.size() > 1 && !(dt > 0)) throw std::runtime_error(path + ":3: t: expected increasing times");
+  if (pts.size() > 1 && !(dt > 0))
+    throw std::runtime_error(path + ":3: t: expected increasing times");
   return interface::Reference(t0, dt, std::move(pts));
 }
 
-void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s,
-                    const nlp::Duals* duals) {
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd,
+                    double duration_s, const nlp::Duals* duals) {
   nlohmann::json j;
   j["coordinates"] = x.rows();
   j["nodes"] = x.cols();
   j["duration_s"] = duration_s;
   const auto columns = [](const Eigen::MatrixXd& m) {
     nlohmann::json a = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < m.cols(); ++k) a.push_back(std::vector<double>(m.col(k).data(), m.col(k).data() + m.rows()));
+    for (Eigen::Index k = 0; k < m.cols(); ++k)
+      a.push_back(std::vector<double>(m.col(k).data(), m.col(k).data() + m.rows()));
     return a;
   };
   j["x"] = columns(x);
   j["xd"] = columns(xd);
   if (duals != nullptr && !duals->empty()) {
-    const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-    j["multipliers"] = {{"bounds_lower", list(duals->lower)}, {"bounds_upper", list(duals->upper)}, {"constraints", list(duals->constraints)}};
+    const auto list = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
+    j["multipliers"] = {{"bounds_lower", list(duals->lower)},
+                        {"bounds_upper", list(duals->upper)},
+                        {"constraints", list(duals->constraints)}};
   }
   writeAtomically(path, j.dump() + "\n");
 }
 
-double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd, nlp::Duals* duals) {
+double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd,
+                     nlp::Duals* duals) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   try {
@@ -175,12 +190,14 @@ double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixX
       const nlohmann::json& a = j.at(key);
       Eigen::MatrixXd& m = std::string(key) == "x" ? x : xd;
       if (!a.is_array() || static_cast<int>(a.size()) != cols)
-        throw std::runtime_error(path + ": " + key + ": expected " + std::to_string(cols) + " nodes");
+        throw std::runtime_error(path + ": " + key + ": expected " + std::to_string(cols) +
+                                 " nodes");
       m.resize(rows, cols);
       for (int k = 0; k < cols; ++k) {
         const std::vector<double> v = a[static_cast<size_t>(k)].get<std::vector<double>>();
         if (static_cast<int>(v.size()) != rows)
-          throw std::runtime_error(path + ": " + key + "[" + std::to_string(k) + "]: expected " + std::to_string(rows) + " coordinates");
+          throw std::runtime_error(path + ": " + key + "[" + std::to_string(k) + "]: expected " +
+                                   std::to_string(rows) + " coordinates");
         m.col(k) = Eigen::Map<const Eigen::VectorXd>(v.data(), rows);
       }
     }
@@ -190,25 +207,31 @@ double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixX
         const nlohmann::json& mj = j["multipliers"];
         const auto read = [&](const char* key, Eigen::VectorXd& v) {
           if (!mj.contains(key) || !mj[key].is_array())
-            throw std::runtime_error(path + ": multipliers." + key + ": expected an array of numbers");
+            throw std::runtime_error(path + ": multipliers." + key +
+                                     ": expected an array of numbers");
           const std::vector<double> a = mj[key].get<std::vector<double>>();
           v = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
         };
         read("bounds_lower", duals->lower);
         read("bounds_upper", duals->upper);
         read("constraints", duals->constraints);
-        if (duals->lower.size() != static_cast<Eigen::Index>(rows) * cols * 2 || duals->upper.size() != duals->lower.size())
-          throw std::runtime_error(path + ": multipliers: expected " + std::to_string(2 * rows * cols) +
-                                   " bound multipliers each (the nodes' values and rates), got " + std::to_string(duals->lower.size()) +
-                                   " and " + std::to_string(duals->upper.size()));
+        if (duals->lower.size() != static_cast<Eigen::Index>(rows) * cols * 2 ||
+            duals->upper.size() != duals->lower.size())
+          throw std::runtime_error(
+              path + ": multipliers: expected " + std::to_string(2 * rows * cols) +
+              " bound multipliers each (the nodes' values and rates), got " +
+              std::to_string(duals->lower.size()) + " and " + std::to_string(duals->upper.size()));
       }
     }
     if (!j.contains("duration_s")) return 0.0;
     const double duration = j["duration_s"].get<double>();
-    if (!(duration > 0.0)) throw std::runtime_error(path + ": duration_s: expected a positive duration, got " + j["duration_s"].dump());
+    if (!(duration > 0.0))
+      throw std::runtime_error(path + ": duration_s: expected a positive duration, got " +
+                               j["duration_s"].dump());
     return duration;
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not a plan_nodes.json written by `walkex plan` (" + e.what() + ")");
+    throw std::runtime_error(path + ": not a plan_nodes.json written by `walkex plan` (" +
+                             e.what() + ")");
   }
 }
 

@@ -16,16 +16,19 @@ PlanKinematics::PlanKinematics(const model::Model& model)
     : model_(model), nx_(model.nu()), x_(Eigen::VectorXd::Zero(model.nu())) {
   for (std::size_t b = 1; b < model.bodies().size(); ++b)
     if (model.bodies()[b].parent < 0 || model.bodies()[b].parent >= static_cast<int>(b))
-      throw std::logic_error("plan: kinematics: body " + model.bodies()[b].name + " comes before its parent");
+      throw std::logic_error("plan: kinematics: body " + model.bodies()[b].name +
+                             " comes before its parent");
   chain_.reserve(32);
   columns_.resize(3, 32);
   setState(planCoordinates(model.nominalConfiguration()));
 }
 
-Eigen::VectorXd PlanKinematics::modelConfiguration(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+Eigen::VectorXd PlanKinematics::modelConfiguration(
+    const Eigen::Ref<const Eigen::VectorXd>& x) const {
   Eigen::VectorXd q = model_.nominalConfiguration();
   q.head<3>() = x.head<3>();
-  const Eigen::Quaterniond Q = Eigen::AngleAxisd(x[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(x[4], Eigen::Vector3d::UnitY()) *
+  const Eigen::Quaterniond Q = Eigen::AngleAxisd(x[5], Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(x[4], Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(x[3], Eigen::Vector3d::UnitX());
   q.segment<4>(3) << Q.x(), Q.y(), Q.z(), Q.w();
   for (const model::Joint& j : model_.joints()) q[j.q_index] = x[j.u_index];
@@ -35,7 +38,7 @@ Eigen::VectorXd PlanKinematics::modelConfiguration(const Eigen::Ref<const Eigen:
 Eigen::VectorXd PlanKinematics::planCoordinates(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   Eigen::VectorXd x(nx_);
   x.head<3>() = q.head<3>();
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = model::baseQuaternion(q).normalized().toRotationMatrix();
   x[4] = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   x[3] = std::atan2(R(2, 1), R(2, 2));
   x[5] = std::atan2(R(1, 0), R(0, 0));
@@ -58,7 +61,8 @@ void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_ = x;
   chain_body_ = kNoChain;  // the chain is the last state's
   const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x_.size());
-  const std::uint64_t hash = std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(x_.data()), bytes));
+  const std::uint64_t hash = std::hash<std::string_view>{}(
+      std::string_view(reinterpret_cast<const char*>(x_.data()), bytes));
   hash_ = hash;
   const auto [first, last] = by_hash_.equal_range(hash);
   for (auto it = first; it != last; ++it) {
@@ -90,7 +94,8 @@ void PlanKinematics::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
 }
 
 void PlanKinematics::chain(int body) {
-  if (body == chain_body_) return;  // a row's queries ask for a body's chain several times at one state
+  if (body == chain_body_)
+    return;  // a row's queries ask for a body's chain several times at one state
   chain_body_ = body;
   chain_.clear();
   const Eigen::Vector3d r = x_.head<3>();
@@ -102,24 +107,29 @@ void PlanKinematics::chain(int body) {
   for (int j : model_.bodies()[body].support) {
     const model::Body& b = model_.bodies()[j];
     const Eigen::Vector3d a = data_->R_world[j] * b.axis * b.scale;
-    chain_.push_back({b.u_index, b.joint_type == model::JointType::kRevolute, a, data_->p_world[j]});
+    chain_.push_back(
+        {b.u_index, b.joint_type == model::JointType::kRevolute, a, data_->p_world[j]});
   }
 }
 
-void PlanKinematics::point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p, Eigen::Ref<Eigen::Matrix3Xd> J) {
+void PlanKinematics::point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p,
+                           Eigen::Ref<Eigen::Matrix3Xd> J) {
   chain(body);
   p = data_->p_world[body] + data_->R_world[body] * p_body;
   J.setZero();
-  for (const Element& e : chain_) J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(p - e.o)) : e.a;
+  for (const Element& e : chain_)
+    J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(p - e.o)) : e.a;
 }
 
-void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
-                                   Eigen::Vector3d& v, Eigen::Ref<Eigen::Matrix3Xd> dv_dx) {
+void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body,
+                                   const Eigen::Ref<const Eigen::VectorXd>& xd, Eigen::Vector3d& v,
+                                   Eigen::Ref<Eigen::Matrix3Xd> dv_dx) {
   chain(body);
   const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
   const int n = static_cast<int>(chain_.size());
   for (int e = 0; e < n; ++e)
-    columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
+    columns_.col(e) =
+        chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
   // ∂(J ẋ)/∂θ_f = Σ_e ẋ_e ∂J_e/∂θ_f = a_f × Σ_{e≥f} ẋ_e J_e (f revolute) + (Σ_{e<f} ẋ_e a_e) × J_f,
   // the second sum over revolute e: the outer velocity from f on, the partial angular velocity
   // before it. Two sweeps instead of the pairs.
@@ -138,7 +148,8 @@ void PlanKinematics::pointVelocity(int body, const Eigen::Vector3d& p_body, cons
   }
 }
 
-void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx) {
+void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d,
+                               Eigen::Ref<Eigen::Matrix3Xd> dd_dx) {
   chain(body);
   d = data_->R_world[body] * d_body;
   dd_dx.setZero();
@@ -146,7 +157,8 @@ void PlanKinematics::direction(int body, const Eigen::Vector3d& d_body, Eigen::V
     if (e.revolute) dd_dx.col(e.index) += e.a.cross(d);
 }
 
-void PlanKinematics::bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eigen::Ref<Eigen::Matrix3Xd> Jw) {
+void PlanKinematics::bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv,
+                                  Eigen::Ref<Eigen::Matrix3Xd> Jw) {
   chain(body);
   const Eigen::Vector3d& p = data_->p_world[body];
   Jv.setZero();
@@ -161,12 +173,14 @@ void PlanKinematics::bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eig
   }
 }
 
-void PlanKinematics::pointCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Pxx) {
+void PlanKinematics::pointCurvature(int body, const Eigen::Vector3d& p_body,
+                                    const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Pxx) {
   chain(body);
   const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
   const int n = static_cast<int>(chain_.size());
   for (int e = 0; e < n; ++e)
-    columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
+    columns_.col(e) =
+        chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
   for (int i = 0; i < n; ++i) {
     if (!chain_[i].revolute) continue;
     const Eigen::Vector3d wa = w.cross(chain_[i].a);  // w·(a_i × J_j) = (w × a_i)·J_j
@@ -178,8 +192,10 @@ void PlanKinematics::pointCurvature(int body, const Eigen::Vector3d& p_body, con
   }
 }
 
-void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
-                                            const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Vxx) {
+void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_body,
+                                            const Eigen::Ref<const Eigen::VectorXd>& xd,
+                                            const Eigen::Vector3d& w,
+                                            Eigen::Ref<Eigen::MatrixXd> Vxx) {
   chain(body);
   const Eigen::Vector3d p = data_->p_world[body] + data_->R_world[body] * p_body;
   const int n = static_cast<int>(chain_.size());
@@ -190,7 +206,8 @@ void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_b
   outer.resize(3, n);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int e = 0; e < n; ++e) {
-    columns_.col(e) = chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
+    columns_.col(e) =
+        chain_[e].revolute ? Eigen::Vector3d(chain_[e].a.cross(p - chain_[e].o)) : chain_[e].a;
     if (chain_[e].revolute) sum += xd[chain_[e].index] * chain_[e].a;
     omega.col(e) = sum;
   }
@@ -205,7 +222,8 @@ void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_b
     for (int g = f; g < n; ++g) {
       const Eigen::Vector3d Jg = columns_.col(g);
       // Σ_e ẋ_e ∂³p/∂θ_e∂θ_f∂θ_g over e ≤ f, f < e ≤ g and e > g.
-      Eigen::Vector3d t = omega.col(f).cross(af.cross(Jg)) + af.cross((omega.col(g) - omega.col(f)).cross(Jg));
+      Eigen::Vector3d t =
+          omega.col(f).cross(af.cross(Jg)) + af.cross((omega.col(g) - omega.col(f)).cross(Jg));
       if (chain_[g].revolute) t += af.cross(chain_[g].a.cross(outer.col(g)));
       const double value = w.dot(t);
       Vxx(chain_[f].index, chain_[g].index) += value;
@@ -214,7 +232,8 @@ void PlanKinematics::pointVelocityCurvature(int body, const Eigen::Vector3d& p_b
   }
 }
 
-void PlanKinematics::directionCurvature(int body, const Eigen::Vector3d& d_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Dxx) {
+void PlanKinematics::directionCurvature(int body, const Eigen::Vector3d& d_body,
+                                        const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Dxx) {
   chain(body);
   const Eigen::Vector3d d = data_->R_world[body] * d_body;
   const int n = static_cast<int>(chain_.size());
@@ -240,7 +259,8 @@ void PlanKinematics::centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3X
   subtree_moment_.resize(3, nb);
   for (int b = 0; b < nb; ++b) {
     subtree_mass_[b] = bodies[b].mass;
-    subtree_moment_.col(b) = bodies[b].mass * (data_->p_world[b] + data_->R_world[b] * bodies[b].com);
+    subtree_moment_.col(b) =
+        bodies[b].mass * (data_->p_world[b] + data_->R_world[b] * bodies[b].com);
   }
   for (int b = nb - 1; b > 0; --b) {
     subtree_mass_[bodies[b].parent] += subtree_mass_[b];
@@ -250,13 +270,15 @@ void PlanKinematics::centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3X
   c = subtree_moment_.col(0) / mass;
   J.setZero();
   chain(0);  // the base's six elements
-  for (const Element& e : chain_) J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(c - e.o)) : e.a;
+  for (const Element& e : chain_)
+    J.col(e.index) += e.revolute ? Eigen::Vector3d(e.a.cross(c - e.o)) : e.a;
   for (int b = 1; b < nb; ++b) {
     const model::Body& body = bodies[b];
     if (subtree_mass_[b] <= 0.0) continue;
     const Eigen::Vector3d a = data_->R_world[b] * body.axis * body.scale;
     if (body.joint_type == model::JointType::kRevolute) {
-      J.col(body.u_index) += a.cross(subtree_moment_.col(b) - subtree_mass_[b] * data_->p_world[b]) / mass;
+      J.col(body.u_index) +=
+          a.cross(subtree_moment_.col(b) - subtree_mass_[b] * data_->p_world[b]) / mass;
     } else {
       J.col(body.u_index) += a * (subtree_mass_[b] / mass);
     }

@@ -16,9 +16,7 @@
 #include "walkex/plan/plan_kinematics.hpp"
 
 namespace walkex::plan {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 /// The problem and what its components refer to (stable addresses).
 struct Built {
@@ -27,23 +25,22 @@ struct Built {
   std::unique_ptr<LegFrames> legs;
   nlp::Problem problem;
   bool warm_started = false;  ///< the first guess was the warm plan (it had this problem's shape)
-  const nlp::Duals* warm_duals = nullptr;  ///< the warm plan's multipliers, when it has this problem's nodes
+  const nlp::Duals* warm_duals =
+      nullptr;  ///< the warm plan's multipliers, when it has this problem's nodes
 };
 
 namespace {
 
 /// s²(3 − 2s) of the plan's time fraction s, and its rate over a plan of `duration`.
-std::pair<double, double> smoothstep(double s, double duration) { return {s * s * (3 - 2 * s), 6 * s * (1 - s) / duration}; }
-
-bool isLegJoint(const std::string& name) {
-  for (const char* l : interface::kLegNames)
-    if (name.rfind(l, 0) == 0) return true;
-  return false;
+std::pair<double, double> smoothstep(double s, double duration) {
+  return {s * s * (3 - 2 * s), 6 * s * (1 - s) / duration};
 }
 
-std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
-                                  const CollisionCovers& covers, const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, double duration,
-                                  const Plan* warm, const Gait& gait = {}, double clearance = 0.0) {
+std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::HeightField& map,
+                                  const PlannerConfig& cfg, const CollisionCovers& covers,
+                                  const Eigen::VectorXd& q_start, const DriveGoal& goal,
+                                  int intervals, double duration, const Plan* warm,
+                                  const Gait& gait = {}, double clearance = 0.0) {
   auto b = std::make_unique<Built>();
   b->kin = std::make_unique<PlanKinematics>(model);
   PlanKinematics& kin = *b->kin;
@@ -73,7 +70,8 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       X.upper[o + i] = cfg.base_roll_pitch_max;
     }
     for (int i = 0; i < 3; ++i) XD.lower[o + i] = -2.0, XD.upper[o + i] = 2.0;
-    for (int i = 3; i < 6; ++i) XD.lower[o + i] = -cfg.base_angular_rate_max, XD.upper[o + i] = cfg.base_angular_rate_max;
+    for (int i = 3; i < 6; ++i)
+      XD.lower[o + i] = -cfg.base_angular_rate_max, XD.upper[o + i] = cfg.base_angular_rate_max;
   }
   // Start: where the machine stands, at rest. Goal: the base pose, at rest.
   X.lower.head(nx) = X.upper.head(nx) = x0;
@@ -90,10 +88,12 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   // where they are, the wheels turning with the distance covered. A warm plan with other nodes
   // (a neighbouring goal's drive: another duration) is resampled at the same fractions of its
   // duration, its rates scaled by the durations' ratio.
-  b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx && warm->xd.cols() == warm->x.cols() &&
+  b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx &&
+                    warm->xd.cols() == warm->x.cols() &&
                     (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
   if (b->warm_started) {
-    if (warm->x.cols() == nodes) b->warm_duals = &warm->report.duals;  // used if they fit this problem's rows
+    if (warm->x.cols() == nodes)
+      b->warm_duals = &warm->report.duals;  // used if they fit this problem's rows
     if (warm->x.cols() == nodes) {
       const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
       for (int k = 0; k < nodes; ++k) {
@@ -102,7 +102,8 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       }
     } else {
       const Grid from(static_cast<int>(warm->x.cols()) - 1, warm->duration, nx);
-      const Eigen::Map<const Eigen::VectorXd> wx(warm->x.data(), warm->x.size()), wxd(warm->xd.data(), warm->xd.size());
+      const Eigen::Map<const Eigen::VectorXd> wx(warm->x.data(), warm->x.size()),
+          wxd(warm->xd.data(), warm->xd.size());
       Eigen::VectorXd x(nx), xd(nx);
       for (int k = 0; k < nodes; ++k) {
         from.evaluate(from.at(warm->duration * k / (nodes - 1)), wx, wxd, x, xd);
@@ -113,7 +114,8 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
     // A plan of another goal is bent onto this one: the base's end moved by what the goals
     // differ, smoothstep in time. The plan of this very goal (offsets exactly zero) stays as it is.
     const auto end = warm->x.col(warm->x.cols() - 1);
-    const std::array<std::pair<int, double>, 3> moved{{{0, goal.x - end[0]}, {1, goal.y - end[1]}, {5, yaw_goal - end[5]}}};
+    const std::array<std::pair<int, double>, 3> moved{
+        {{0, goal.x - end[0]}, {1, goal.y - end[1]}, {5, yaw_goal - end[5]}}};
     for (int k = 0; k < nodes; ++k) {
       const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
       for (const auto& [i, d] : moved) {
@@ -134,8 +136,10 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
         x[legs.wheel_index[l]] += h * dist / cfg.wheel_radius;
         xd[legs.wheel_index[l]] = hd * dist / cfg.wheel_radius;
       }
-      X.values.segment(k * nx, nx) = x.cwiseMax(X.lower.segment(k * nx, nx)).cwiseMin(X.upper.segment(k * nx, nx));
-      XD.values.segment(k * nx, nx) = xd.cwiseMax(XD.lower.segment(k * nx, nx)).cwiseMin(XD.upper.segment(k * nx, nx));
+      X.values.segment(k * nx, nx) =
+          x.cwiseMax(X.lower.segment(k * nx, nx)).cwiseMin(X.upper.segment(k * nx, nx));
+      XD.values.segment(k * nx, nx) =
+          xd.cwiseMax(XD.lower.segment(k * nx, nx)).cwiseMin(XD.upper.segment(k * nx, nx));
     }
   }
   b->problem.addVariables(std::move(X));
@@ -164,21 +168,30 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
     if (end == End::kOmit) c->omitEnd();
     if (!leftOut(c->name())) b->problem.addConstraints(std::move(c));
   };
-  add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait, clearance, cfg.swing_clearance_inset));
-  add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait, !leftOut("side_slip")), End::kOmit);
-  add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait, grid.dt() / cfg.points_per_interval + 1e-9));
-  if (cfg.min_base_height > 0.0) add(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
+  add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait,
+                                     clearance, cfg.swing_clearance_inset));
+  add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait,
+                                     !leftOut("side_slip")),
+      End::kOmit);
+  add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait,
+                                       grid.dt() / cfg.points_per_interval + 1e-9));
+  if (cfg.min_base_height > 0.0)
+    add(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
   add(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max), End::kOmit);
-  add(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0, cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
+  add(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0,
+                                         cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
   if (cfg.self_collision_constraint)
-    add(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs, cfg.self_collision_min_distance,
+    add(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs,
+                                        cfg.self_collision_min_distance,
                                         cfg.self_collision_softness));
 
-  const Eigen::VectorXd nominal = kin.planCoordinates(goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
+  const Eigen::VectorXd nominal = kin.planCoordinates(
+      goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
   std::vector<int> posture, arm, wheels;
   Eigen::VectorXd smooth = Eigen::VectorXd::Constant(nx, cfg.w_smoothness_joints);
   smooth.head<3>().setConstant(cfg.w_smoothness_base);
-  smooth.segment<3>(3).setConstant(cfg.w_smoothness_base_rotation);  // turning the base costs more than crabbing
+  smooth.segment<3>(3).setConstant(
+      cfg.w_smoothness_base_rotation);  // turning the base costs more than crabbing
   for (const model::Joint& j : model.joints()) {
     if (j.continuous && j.name.ends_with("_WHEEL")) {
       smooth[j.u_index] = cfg.w_smoothness_wheels;
@@ -186,27 +199,36 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
       continue;
     }
     posture.push_back(j.u_index);
-    if (!isLegJoint(j.name)) arm.push_back(j.u_index);
+    if (j.leg < 0) arm.push_back(j.u_index);
   }
-  b->problem.addCost(std::make_unique<TerminalPosture>(grid, nominal, posture, cfg.w_terminal_posture));
+  b->problem.addCost(
+      std::make_unique<TerminalPosture>(grid, nominal, posture, cfg.w_terminal_posture));
   b->problem.addCost(std::make_unique<WheelSpeedDifference>(
-      grid, std::vector<std::array<int, 2>>{{legs.wheel_index[0], legs.wheel_index[1]}, {legs.wheel_index[2], legs.wheel_index[3]}},
+      grid,
+      std::vector<std::array<int, 2>>{{legs.wheel_index[0], legs.wheel_index[1]},
+                                      {legs.wheel_index[2], legs.wheel_index[3]}},
       cfg.wheel_radius, cfg.w_wheel_speed_difference));
   b->problem.addCost(std::make_unique<Smoothness>(grid, smooth));
   b->problem.addCost(std::make_unique<RateEffort>("arm_effort", grid, arm, cfg.w_arm_effort));
   if (gait.stepping() && cfg.w_wheel_rolling_step > 0.0)
-    b->problem.addCost(std::make_unique<RateEffort>("wheel_rolling", grid, wheels, cfg.w_wheel_rolling_step));
-  b->problem.addCost(std::make_unique<BaseHold>("base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}},
-                                                cfg.w_base_attitude));
+    b->problem.addCost(
+        std::make_unique<RateEffort>("wheel_rolling", grid, wheels, cfg.w_wheel_rolling_step));
+  b->problem.addCost(std::make_unique<BaseHold>(
+      "base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}},
+      cfg.w_base_attitude));
   if (gait.stepping() && cfg.w_base_height_step > 0.0)
-    b->problem.addCost(std::make_unique<BaseHold>("base_height", grid, std::vector<std::pair<int, double>>{{2, x0[2]}}, cfg.w_base_height_step));
+    b->problem.addCost(std::make_unique<BaseHold>("base_height", grid,
+                                                  std::vector<std::pair<int, double>>{{2, x0[2]}},
+                                                  cfg.w_base_height_step));
   return b;
 }
 
-double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start, const DriveGoal& goal) {
+double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start,
+                     const DriveGoal& goal) {
   if (goal.duration > 0.0) return goal.duration;
   const double dist = std::hypot(goal.x - q_start[0], goal.y - q_start[1]);
-  return std::max(cfg.min_duration, 1.5 * dist / cfg.drive_speed);  // room to speed up and slow down
+  return std::max(cfg.min_duration,
+                  1.5 * dist / cfg.drive_speed);  // room to speed up and slow down
 }
 
 int intervalsFor(const PlannerConfig& cfg, double duration) {
@@ -216,17 +238,25 @@ int intervalsFor(const PlannerConfig& cfg, double duration) {
 }  // namespace
 
 Planner::Planner(const model::Model& model, const terrain::HeightField& map, PlannerConfig config)
-    : model_(model), map_(map), cfg_(std::move(config)),
-      shapes_(CollisionPairs::heap(model, model.source())), covers_(CollisionCovers::of(model, shapes_, cfg_.self_collision_cell)) {
+    : model_(model),
+      map_(map),
+      cfg_(std::move(config)),
+      shapes_(CollisionPairs::heap(model, model.source())),
+      covers_(CollisionCovers::of(model, shapes_, cfg_.self_collision_cell)) {
+  if (!(cfg_.wheel_radius > 0.0)) cfg_.wheel_radius = model.wheelRadius();  // the URDF's
   for (const std::string& name : cfg_.leave_out)
-    if (std::none_of(std::begin(kLeaveOut), std::end(kLeaveOut), [&](const char* k) { return name == k; })) {
+    if (std::none_of(std::begin(kLeaveOut), std::end(kLeaveOut),
+                     [&](const char* k) { return name == k; })) {
       std::string known;
       for (const char* k : kLeaveOut) known += std::string(known.empty() ? "" : ", ") + k;
-      throw std::invalid_argument("planner: leave_out '" + name + "': not a constraint of the problem (expected one of " + known + ")");
+      throw std::invalid_argument("planner: leave_out '" + name +
+                                  "': not a constraint of the problem (expected one of " + known +
+                                  ")");
     }
 }
 
-Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt, const Gait& gait) const {
+Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt,
+                             const Gait& gait) const {
   Built* b = &built;
   Plan plan;
   // A cold start's first guess corrected by the problem's own QP at it, `steps` times (docs/plan.md
@@ -245,20 +275,25 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     if (!r.success) break;  // the guess stays where it was
     ++plan.first_guess.qp_steps;
     qp_duals = r.duals;
-    for (size_t k = 0; k < qp.variableSets().size(); ++k) b->problem.variableSets()[k].values = qp.variableSets()[k].values;
+    for (size_t k = 0; k < qp.variableSets().size(); ++k)
+      b->problem.variableSets()[k].values = qp.variableSets()[k].values;
   }
-  plan.first_guess.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  plan.first_guess.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // A warm plan's multipliers start the solve with its values (a primal-dual warm start; with the
   // Newton finish, straight into its Newton phase) when they are of this problem's rows.
-  const nlp::Duals* duals = b->warm_duals != nullptr && b->warm_duals->fit(b->problem.variableCount(), b->problem.constraintCount())
-                                ? b->warm_duals
-                                : nullptr;
+  const nlp::Duals* duals =
+      b->warm_duals != nullptr &&
+              b->warm_duals->fit(b->problem.variableCount(), b->problem.constraintCount())
+          ? b->warm_duals
+          : nullptr;
   plan.warm_multipliers = duals != nullptr;
   plan.left_out = cfg_.leave_out;
   nlp::IpoptOptions options = cfg_.ipoptFor(gait.stepping());
   // Else from the QP's multipliers: at the QP's solution they are the linearized problem's, a
   // start nearer the NLP's than Ipopt's own (docs/plan.md "The QP first guess's multipliers").
-  if (duals == nullptr && cfg_.first_guess_qp_multipliers.enabled && plan.first_guess.qp_steps > 0 &&
+  if (duals == nullptr && cfg_.first_guess_qp_multipliers.enabled &&
+      plan.first_guess.qp_steps > 0 &&
       qp_duals.fit(b->problem.variableCount(), b->problem.constraintCount())) {
     duals = &qp_duals;
     options.warm_start_mu = cfg_.first_guess_qp_multipliers.mu;
@@ -286,7 +321,8 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   Eigen::VectorXd x(nx), xd(nx);
   const int shovel = model_.frameId("SHOVEL");
   std::array<int, 4> hubs{};
-  for (int l = 0; l < 4; ++l) hubs[l] = model_.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+  for (int l = 0; l < 4; ++l)
+    hubs[l] = model_.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
   ClosestApproachTracker closest(shapes_);  // the plan's own FCL check, on the same kinematics
   for (int i = 0; i < n; ++i) {
     const double t = std::min(duration, i * control_dt);
@@ -296,7 +332,8 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     p.u = b->kin->modelVelocity(x, xd);
     model::forwardKinematics(model_, data, p.q, p.u);
     for (int l = 0; l < 4; ++l) {
-      const model::Vector6d v = model::frameVelocity(model_, data, hubs[l], model::ReferenceFrame::kWorldAligned);
+      const model::Vector6d v =
+          model::frameVelocity(model_, data, hubs[l], model::ReferenceFrame::kWorldAligned);
       const Eigen::Vector3d d(0.0, 0.0, -cfg_.wheel_radius);
       p.wheel_position[l] = data.p_frame[hubs[l]] + d;
       p.wheel_velocity[l] = v.head<3>() + v.tail<3>().cross(d);
@@ -304,7 +341,8 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     }
     p.shovel_position = data.p_frame[shovel];
     p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
-    p.shovel_twist = model::frameVelocity(model_, data, shovel, model::ReferenceFrame::kWorldAligned);
+    p.shovel_twist =
+        model::frameVelocity(model_, data, shovel, model::ReferenceFrame::kWorldAligned);
     closest.add(data, control_dt * i);  // the time the reference gives the point
   }
   plan.reference = interface::Reference(0.0, control_dt, std::move(pts));
@@ -313,7 +351,8 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   return plan;
 }
 
-Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt, const Plan* warm) const {
+Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt,
+                    const Plan* warm) const {
   const double duration = driveDuration(cfg_, q_start, goal);
   const int intervals = intervalsFor(cfg_, duration);
   auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, duration, warm);
@@ -341,11 +380,13 @@ struct StepProblem {
   std::unique_ptr<Built> built;
 };
 
-StepProblem buildStep(const model::Model& model, const terrain::HeightField& map, const PlannerConfig& cfg,
-                      const CollisionCovers& covers, const Eigen::VectorXd& q_start, const StepGoal& s, const Plan* warm = nullptr) {
+StepProblem buildStep(const model::Model& model, const terrain::HeightField& map,
+                      const PlannerConfig& cfg, const CollisionCovers& covers,
+                      const Eigen::VectorXd& q_start, const StepGoal& s,
+                      const Plan* warm = nullptr) {
   StepProblem p;
   p.gait = stepGait(s, p.duration);
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q_start[6], q_start[3], q_start[4], q_start[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = model::baseQuaternion(q_start).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   DriveGoal goal;
   goal.x = q_start[0] + std::cos(yaw0) * s.forward - std::sin(yaw0) * s.left;
@@ -353,11 +394,13 @@ StepProblem buildStep(const model::Model& model, const terrain::HeightField& map
   goal.yaw = yaw0 + s.turn;
   goal.duration = p.duration;
   p.intervals = intervalsFor(cfg, p.duration);
-  p.built = buildDrive(model, map, cfg, covers, q_start, goal, p.intervals, p.duration, warm, p.gait, s.clearance);
+  p.built = buildDrive(model, map, cfg, covers, q_start, goal, p.intervals, p.duration, warm,
+                       p.gait, s.clearance);
   return p;
 }
 
-Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt, const Plan* warm) const {
+Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt,
+                   const Plan* warm) const {
   StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, s, warm);
   return solveAndSample(*p.built, p.duration, p.intervals, control_dt, p.gait);
 }
@@ -375,7 +418,8 @@ nlp::HessianCheck checkAt(nlp::Problem& p, unsigned seed, bool with_constraints)
 
 }  // namespace
 
-nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations) const {
+nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal,
+                                           int warm_iterations) const {
   // At the straight-line guess the cost is ~5e4 and forward differences at 1e-7 carry round-off
   // of ε|f|/h ≈ 1e-4 in every gradient entry; a few iterations in it is small, the swings are
   // lifted and the stance triangles loaded: the point says more and the check is sharper.
@@ -386,29 +430,36 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
     o.max_iterations = warm_iterations;
     nlp::solve(first.built->problem, o);
     const int nx = first.built->kin->nx(), nodes = first.built->grid->nodes();
-    warm.x = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[0].values.data(), nx, nodes);
-    warm.xd = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[1].values.data(), nx, nodes);
+    warm.x = Eigen::Map<const Eigen::MatrixXd>(first.built->problem.variableSets()[0].values.data(),
+                                               nx, nodes);
+    warm.xd = Eigen::Map<const Eigen::MatrixXd>(
+        first.built->problem.variableSets()[1].values.data(), nx, nodes);
   }
-  StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal, warm_iterations > 0 ? &warm : nullptr);
+  StepProblem p =
+      buildStep(model_, map_, cfg_, covers_, q_start, goal, warm_iterations > 0 ? &warm : nullptr);
   nlp::IpoptOptions o = cfg_.ipopt;
   o.derivative_test = true;
   return nlp::solve(p.built->problem, o);
 }
 
-nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals) const {
-  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
+nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal,
+                                           int intervals) const {
+  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals,
+                      driveDuration(cfg_, q_start, goal), nullptr);
   nlp::IpoptOptions o = cfg_.ipopt;
   o.derivative_test = true;
   return nlp::solve(b->problem, o);
 }
 
-nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal, int intervals, unsigned seed,
-                                       bool with_constraints) const {
-  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, driveDuration(cfg_, q_start, goal), nullptr);
+nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal,
+                                        int intervals, unsigned seed, bool with_constraints) const {
+  auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals,
+                      driveDuration(cfg_, q_start, goal), nullptr);
   return checkAt(b->problem, seed, with_constraints);
 }
 
-nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal, int warm_iterations, unsigned seed) const {
+nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal,
+                                        int warm_iterations, unsigned seed) const {
   StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal);
   if (warm_iterations > 0) {
     nlp::IpoptOptions o = cfg_.ipopt;
@@ -423,11 +474,13 @@ namespace {
 Planner::LocalQpSolve solveLocalQp(Built& b, const Plan& at, const nlp::IpoptOptions& options) {
   const int nx = b.kin->nx(), nodes = b.grid->nodes();
   if (at.x.rows() != nx || at.x.cols() != nodes || at.xd.rows() != nx || at.xd.cols() != nodes)
-    throw std::invalid_argument("Planner::localQp: the plan has " + std::to_string(at.x.cols()) + " nodes of " +
-                                std::to_string(at.x.rows()) + " coordinates, this goal's problem " + std::to_string(nodes) + " of " +
-                                std::to_string(nx));
+    throw std::invalid_argument("Planner::localQp: the plan has " + std::to_string(at.x.cols()) +
+                                " nodes of " + std::to_string(at.x.rows()) +
+                                " coordinates, this goal's problem " + std::to_string(nodes) +
+                                " of " + std::to_string(nx));
   Eigen::VectorXd point(2 * nx * nodes);
-  point << Eigen::Map<const Eigen::VectorXd>(at.x.data(), nx * nodes), Eigen::Map<const Eigen::VectorXd>(at.xd.data(), nx * nodes);
+  point << Eigen::Map<const Eigen::VectorXd>(at.x.data(), nx * nodes),
+      Eigen::Map<const Eigen::VectorXd>(at.xd.data(), nx * nodes);
   nlp::Problem qp = nlp::localQp(b.problem, point);
   Planner::LocalQpSolve r;
   r.report = nlp::solve(qp, options);
@@ -438,16 +491,16 @@ Planner::LocalQpSolve solveLocalQp(Built& b, const Plan& at, const nlp::IpoptOpt
 
 }  // namespace
 
-Planner::LocalQpSolve Planner::localQp(const Eigen::VectorXd& q_start, const DriveGoal& goal, const Plan& at,
-                                       const nlp::IpoptOptions& options) const {
+Planner::LocalQpSolve Planner::localQp(const Eigen::VectorXd& q_start, const DriveGoal& goal,
+                                       const Plan& at, const nlp::IpoptOptions& options) const {
   const double duration = driveDuration(cfg_, q_start, goal);
   const int intervals = intervalsFor(cfg_, duration);
   auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, duration, nullptr);
   return solveLocalQp(*b, at, options);
 }
 
-Planner::LocalQpSolve Planner::localQp(const Eigen::VectorXd& q_start, const StepGoal& goal, const Plan& at,
-                                       const nlp::IpoptOptions& options) const {
+Planner::LocalQpSolve Planner::localQp(const Eigen::VectorXd& q_start, const StepGoal& goal,
+                                       const Plan& at, const nlp::IpoptOptions& options) const {
   StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal);
   return solveLocalQp(*p.built, at, options);
 }

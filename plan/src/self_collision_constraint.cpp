@@ -24,15 +24,21 @@ constexpr int kFoundStates = 256;
 }  // namespace
 
 SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers,
-                             std::vector<std::pair<int, int>> pairs, double min_distance, double softness)
-    : SampleConstraint("self_collision", grid, kin), covers_(std::move(covers)), pairs_(std::move(pairs)),
-      min_distance_(min_distance), k_(1.0 / softness) {
+                             std::vector<std::pair<int, int>> pairs, double min_distance,
+                             double softness)
+    : SampleConstraint("self_collision", grid, kin),
+      covers_(std::move(covers)),
+      pairs_(std::move(pairs)),
+      min_distance_(min_distance),
+      k_(1.0 / softness) {
   const model::Model& model = kin.model();
   for (const SphereCover& c : covers_) {
-    if (c.spheres.empty()) throw std::invalid_argument("plan: self-collision: a shape without spheres");
+    if (c.spheres.empty())
+      throw std::invalid_argument("plan: self-collision: a shape without spheres");
     for (int b : model.bodies()[c.body].support) {
       const int u = model.bodies()[b].u_index;
-      if (u >= 6 && std::find(columns_.begin(), columns_.end(), u) == columns_.end()) columns_.push_back(u);
+      if (u >= 6 && std::find(columns_.begin(), columns_.end(), u) == columns_.end())
+        columns_.push_back(u);
     }
   }
   std::sort(columns_.begin(), columns_.end());
@@ -49,7 +55,8 @@ SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<
   }
 }
 
-void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const {
+void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
+                              Eigen::Ref<Eigen::VectorXd> hi) const {
   lo[0] = min_distance_;
   hi[0] = nlp::kInfinity;
 }
@@ -61,7 +68,8 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
     const SphereCover& cv = covers_[c];
     const Eigen::Matrix3d& R = data.R_world[cv.body];
     const Eigen::Vector3d& o = data.p_world[cv.body];
-    for (size_t i = 0; i < cv.clusters.size(); ++i) clusters_[c][i] = o + R * cv.clusters[i].bound.center;
+    for (size_t i = 0; i < cv.clusters.size(); ++i)
+      clusters_[c][i] = o + R * cv.clusters[i].bound.center;
     clusters_[c].back() = o + R * cv.bound.center;
     placed_[c].assign(cv.clusters.size(), 0);
   }
@@ -70,7 +78,8 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
     const SphereCover& cv = covers_[c];
     const Eigen::Matrix3d& R = data.R_world[cv.body];
     const Eigen::Vector3d& o = data.p_world[cv.body];
-    for (int i = cv.clusters[k].begin; i < cv.clusters[k].end; ++i) world_[c][i] = o + R * cv.spheres[i].center;
+    for (int i = cv.clusters[k].begin; i < cv.clusters[k].end; ++i)
+      world_[c][i] = o + R * cv.spheres[i].center;
     placed_[c][k] = 1;
   };
   // Broad phase: the pairs by their bounding spheres' gap, nearest first; then cluster against
@@ -79,7 +88,9 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
   const int np = static_cast<int>(pairs_.size());
   for (int p = 0; p < np; ++p) {
     const auto [a, b] = pairs_[p];
-    order[p] = {(clusters_[a].back() - clusters_[b].back()).norm() - covers_[a].bound.radius - covers_[b].bound.radius, p};
+    order[p] = {(clusters_[a].back() - clusters_[b].back()).norm() - covers_[a].bound.radius -
+                    covers_[b].bound.radius,
+                p};
   }
   std::sort(order.begin(), order.begin() + np);
   const double cutoff = kCutoff / k_;
@@ -88,8 +99,10 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
   double m = std::numeric_limits<double>::infinity();
   if (seed_.a >= 0) {
     const SphereCover &A = covers_[seed_.a], &B = covers_[seed_.b];
-    const Eigen::Vector3d ci = data.p_world[A.body] + data.R_world[A.body] * A.spheres[seed_.i].center;
-    const Eigen::Vector3d cj = data.p_world[B.body] + data.R_world[B.body] * B.spheres[seed_.j].center;
+    const Eigen::Vector3d ci =
+        data.p_world[A.body] + data.R_world[A.body] * A.spheres[seed_.i].center;
+    const Eigen::Vector3d cj =
+        data.p_world[B.body] + data.R_world[B.body] * B.spheres[seed_.j].center;
     m = (ci - cj).norm() - A.spheres[seed_.i].radius - B.spheres[seed_.j].radius;
   }
   near.clear();
@@ -100,7 +113,9 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
     for (size_t ka = 0; ka < A.clusters.size(); ++ka)
       for (size_t kb = 0; kb < B.clusters.size(); ++kb) {
         const SphereCover::Cluster &CA = A.clusters[ka], &CB = B.clusters[kb];
-        if ((clusters_[a][ka] - clusters_[b][kb]).norm() - CA.bound.radius - CB.bound.radius > m + cutoff) continue;
+        if ((clusters_[a][ka] - clusters_[b][kb]).norm() - CA.bound.radius - CB.bound.radius >
+            m + cutoff)
+          continue;
         place(a, ka);
         place(b, kb);
         for (int i = CA.begin; i < CA.end; ++i) {
@@ -109,7 +124,8 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
           if ((ci - clusters_[b][kb]).norm() - ri - CB.bound.radius > m + cutoff) continue;
           for (int j = CB.begin; j < CB.end; ++j) {
             // |c_i − c_j| − r_i − r_j > m + cutoff, without the square root for the many that are
-            const double reach = m + cutoff + ri + B.spheres[j].radius, d2 = (ci - world_[b][j]).squaredNorm();
+            const double reach = m + cutoff + ri + B.spheres[j].radius,
+                         d2 = (ci - world_[b][j]).squaredNorm();
             if (d2 > reach * reach) continue;
             const double d = std::sqrt(d2) - ri - B.spheres[j].radius;
             near.push_back({a, i, b, j, d});
@@ -146,7 +162,8 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
     e.m = broadPhase(e.near);
     e.weight.resize(e.near.size());
     e.sum = 0.0;
-    for (size_t p = 0; p < e.near.size(); ++p) e.sum += e.weight[p] = std::exp(-k_ * (e.near[p].d - e.m));
+    for (size_t p = 0; p < e.near.size(); ++p)
+      e.sum += e.weight[p] = std::exp(-k_ * (e.near[p].d - e.m));
     found_by_hash_.emplace(kin_.stateHash(), found_used_++);
     f = &e;
   }
@@ -162,8 +179,10 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
       const Near& n = (*near)[p];
       const double w = f->weight[p] / sum;
       const int ba = covers_[n.a].body, bb = covers_[n.b].body;
-      const Eigen::Vector3d ci = data.p_world[ba] + data.R_world[ba] * covers_[n.a].spheres[n.i].center;
-      const Eigen::Vector3d cj = data.p_world[bb] + data.R_world[bb] * covers_[n.b].spheres[n.j].center;
+      const Eigen::Vector3d ci =
+          data.p_world[ba] + data.R_world[ba] * covers_[n.a].spheres[n.i].center;
+      const Eigen::Vector3d cj =
+          data.p_world[bb] + data.R_world[bb] * covers_[n.b].spheres[n.j].center;
       const Eigen::Vector3d u = (ci - cj).normalized();
       wrench_[ba].head<3>() += w * u;
       wrench_[ba].tail<3>() += w * (ci - data.p_world[ba]).cross(u);
@@ -174,14 +193,16 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
     for (size_t b = 0; b < wrench_.size(); ++b) {
       if (wrench_[b].isZero(0.0)) continue;
       kin_.bodyJacobian(static_cast<int>(b), Jv_, Jw_);
-      gradient->noalias() += wrench_[b].head<3>().transpose() * Jv_ + wrench_[b].tail<3>().transpose() * Jw_;
+      gradient->noalias() +=
+          wrench_[b].head<3>().transpose() * Jv_ + wrench_[b].tail<3>().transpose() * Jw_;
     }
   }
   return value;
 }
 
-void SelfCollision::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
-                                   Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
+void SelfCollision::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                   Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                                   Eigen::MatrixXd*) const {
   kin_.setState(x);
   if (!Gx) {
     g[0] = smoothDistance(nullptr);

@@ -14,7 +14,9 @@ namespace {
 bool spinsAboutItsAxis(const model::Model& model, const CollisionShape& s) {
   if (s.kind != CollisionShape::Kind::kCylinder || s.body <= 0) return false;
   const model::Body& b = model.body(s.body);
-  if (b.joint < 0 || !model.joint(b.joint).continuous || b.joint_type != model::JointType::kRevolute) return false;
+  if (b.joint < 0 || !model.joint(b.joint).continuous ||
+      b.joint_type != model::JointType::kRevolute)
+    return false;
   const Eigen::Vector3d axis = s.R_body.col(2);
   return axis.cross(b.axis).norm() < 1e-4 && s.p_body.cross(b.axis).norm() < 1e-4;
 }
@@ -24,7 +26,9 @@ bool spinsAboutItsAxis(const model::Model& model, const CollisionShape& s) {
 SphereCover coverShape(const model::Model& model, const CollisionShape& shape, double cell) {
   if (!(cell > 0.0)) throw std::invalid_argument("plan: a sphere cover needs a positive cell size");
   const bool cylinder = shape.kind == CollisionShape::Kind::kCylinder;
-  const Eigen::Vector3d edges = cylinder ? Eigen::Vector3d(2 * shape.size.x(), 2 * shape.size.x(), shape.size.y()) : shape.size;
+  const Eigen::Vector3d edges =
+      cylinder ? Eigen::Vector3d(2 * shape.size.x(), 2 * shape.size.x(), shape.size.y())
+               : shape.size;
   Eigen::Vector3i n;
   Eigen::Vector3d d;
   for (int a = 0; a < 3; ++a) {
@@ -47,7 +51,8 @@ SphereCover coverShape(const model::Model& model, const CollisionShape& shape, d
     for (int s = begin; s < end; ++s) centre += all[s].center;
     centre /= static_cast<double>(end - begin);
     double radius = 0.0;
-    for (int s = begin; s < end; ++s) radius = std::max(radius, (all[s].center - centre).norm() + all[s].radius);
+    for (int s = begin; s < end; ++s)
+      radius = std::max(radius, (all[s].center - centre).norm() + all[s].radius);
     return Sphere{centre, radius};
   };
   constexpr int kBlock = 3;
@@ -58,17 +63,24 @@ SphereCover coverShape(const model::Model& model, const CollisionShape& shape, d
         for (int i = bi; i < std::min(n.x(), bi + kBlock); ++i)
           for (int j = bj; j < std::min(n.y(), bj + kBlock); ++j)
             for (int k = bk; k < std::min(n.z(), bk + kBlock); ++k) {
-              const Eigen::Vector3d lo = -0.5 * edges + Eigen::Vector3d(i * d.x(), j * d.y(), k * d.z()), hi = lo + d;
+              const Eigen::Vector3d lo = -0.5 * edges +
+                                         Eigen::Vector3d(i * d.x(), j * d.y(), k * d.z()),
+                                    hi = lo + d;
               bool meets_surface;
               if (cylinder) {
-                // The cell's xy rectangle against the disc: nearest and farthest points from the axis.
+                // The cell's xy rectangle against the disc: nearest and farthest points from the
+                // axis.
                 const double R0 = shape.size.x();
-                const Eigen::Vector2d near(std::clamp(0.0, lo.x(), hi.x()), std::clamp(0.0, lo.y(), hi.y()));
-                const Eigen::Vector2d far(std::max(std::abs(lo.x()), std::abs(hi.x())), std::max(std::abs(lo.y()), std::abs(hi.y())));
-                if (near.norm() >= R0) continue;                              // outside the solid
-                meets_surface = far.norm() > R0 || k == 0 || k == n.z() - 1;  // the side or an end cap
+                const Eigen::Vector2d near(std::clamp(0.0, lo.x(), hi.x()),
+                                           std::clamp(0.0, lo.y(), hi.y()));
+                const Eigen::Vector2d far(std::max(std::abs(lo.x()), std::abs(hi.x())),
+                                          std::max(std::abs(lo.y()), std::abs(hi.y())));
+                if (near.norm() >= R0) continue;  // outside the solid
+                meets_surface =
+                    far.norm() > R0 || k == 0 || k == n.z() - 1;  // the side or an end cap
               } else {
-                meets_surface = i == 0 || j == 0 || k == 0 || i == n.x() - 1 || j == n.y() - 1 || k == n.z() - 1;
+                meets_surface = i == 0 || j == 0 || k == 0 || i == n.x() - 1 || j == n.y() - 1 ||
+                                k == n.z() - 1;
               }
               if (meets_surface) c.spheres.push_back({p + R * (0.5 * (lo + hi)), r});
             }
@@ -79,7 +91,8 @@ SphereCover coverShape(const model::Model& model, const CollisionShape& shape, d
   return c;
 }
 
-CollisionCovers CollisionCovers::of(const model::Model& model, const CollisionPairs& shapes, double cell) {
+CollisionCovers CollisionCovers::of(const model::Model& model, const CollisionPairs& shapes,
+                                    double cell) {
   CollisionCovers c;
   for (const CollisionShape& s : shapes.shapes) c.covers.push_back(coverShape(model, s, cell));
   c.pairs = shapes.pairs;

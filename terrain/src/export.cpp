@@ -83,7 +83,8 @@ void writePng16(const HeightField& field, const std::string& path) {
   png_write_info(png, info);
   png_set_swap(png);  // PNG is big-endian; our samples are host order
   for (int r = 0; r < field.ny(); ++r)
-    png_write_row(png, reinterpret_cast<png_const_bytep>(v.data() + static_cast<size_t>(r) * field.nx()));
+    png_write_row(
+        png, reinterpret_cast<png_const_bytep>(v.data() + static_cast<size_t>(r) * field.nx()));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fclose(fp) != 0) throw std::runtime_error(path + ": write failed");

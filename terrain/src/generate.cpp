@@ -10,14 +10,16 @@ namespace walkex::terrain {
 namespace {
 
 // Independent streams per purpose, so that adding map noise does not move the features.
-constexpr std::uint64_t kNoiseStream = 0x6e6f697365ull;     // "noise"
-constexpr std::uint64_t kFeatureStream = 0x6665617475ull;   // "featu"
-constexpr std::uint64_t kMapStream = 0x6d61706e6full;       // "mapno"
+constexpr std::uint64_t kNoiseStream = 0x6e6f697365ull;    // "noise"
+constexpr std::uint64_t kFeatureStream = 0x6665617475ull;  // "featu"
+constexpr std::uint64_t kMapStream = 0x6d61706e6full;      // "mapno"
 
 double baseHeight(const BaseShape& b, double x, double y) {
   switch (b.kind) {
-    case BaseShape::Kind::kFlat: return 0.0;
-    case BaseShape::Kind::kSlope: return b.grade_x * x + b.grade_y * y;
+    case BaseShape::Kind::kFlat:
+      return 0.0;
+    case BaseShape::Kind::kSlope:
+      return b.grade_x * x + b.grade_y * y;
     case BaseShape::Kind::kHills: {
       const double k = 2.0 * std::numbers::pi / b.wavelength;
       return b.amplitude * std::sin(k * x) * std::sin(k * y);
@@ -47,7 +49,8 @@ HeightField sample(const TerrainSpec& spec, const std::vector<Feature>& features
                 vertices(spec.y_min, spec.y_max, res));
   for (int j = 0; j < f.ny(); ++j)
     for (int i = 0; i < f.nx(); ++i)
-      f.at(i, j) = analyticHeight(spec, features, seed, f.x0() + i * res, f.y0() + j * res, mapped_only);
+      f.at(i, j) =
+          analyticHeight(spec, features, seed, f.x0() + i * res, f.y0() + j * res, mapped_only);
   return f;
 }
 
@@ -89,7 +92,8 @@ Terrain generate(const TerrainSpec& spec, std::uint64_t seed) {
     if (spec.map.elevation_noise > 0.0) {
       detail::Stream errors(seed ^ kMapStream);
       for (int j = 0; j < t.map.ny(); ++j)
-        for (int i = 0; i < t.map.nx(); ++i) t.map.at(i, j) += spec.map.elevation_noise * errors.gaussian();
+        for (int i = 0; i < t.map.nx(); ++i)
+          t.map.at(i, j) += spec.map.elevation_noise * errors.gaussian();
     }
   }
   t.soil.ground = spec.ground;

@@ -8,7 +8,11 @@
 namespace walkex::terrain {
 
 HeightField::HeightField(double x0, double y0, double resolution, int nx, int ny)
-    : x0_(x0), y0_(y0), res_(resolution), nx_(nx), ny_(ny),
+    : x0_(x0),
+      y0_(y0),
+      res_(resolution),
+      nx_(nx),
+      ny_(ny),
       h_(static_cast<size_t>(nx) * static_cast<size_t>(ny), 0.0) {
   if (!(resolution > 0.0) || nx < 2 || ny < 2)
     throw std::invalid_argument("HeightField: needs resolution > 0 and at least 2×2 vertices");

@@ -15,8 +15,8 @@ namespace {
 
 /// A unit gradient for lattice point (i, j): one of 16 directions, chosen by a hash.
 void gradient(std::int64_t i, std::int64_t j, std::uint64_t seed, double& gx, double& gy) {
-  const std::uint64_t key = (static_cast<std::uint64_t>(i) * 0x9E3779B1ull) ^
-                            (static_cast<std::uint64_t>(j) << 32);
+  const std::uint64_t key =
+      (static_cast<std::uint64_t>(i) * 0x9E3779B1ull) ^ (static_cast<std::uint64_t>(j) << 32);
   const std::uint64_t h = splitmix64(seed ^ splitmix64(key));
   const double a = static_cast<double>(h & 15u) * (std::numbers::pi / 8.0);
   gx = std::cos(a);
@@ -40,7 +40,8 @@ double gradientNoise(double x, double y, std::uint64_t seed) {
   }
   const double u = fade(tx), w = fade(ty);
   // Scaled so that the range is about [−1, 1] (the raw range is ±√2/2).
-  return std::numbers::sqrt2 * ((1 - w) * ((1 - u) * v[0] + u * v[1]) + w * ((1 - u) * v[2] + u * v[3]));
+  return std::numbers::sqrt2 *
+         ((1 - w) * ((1 - u) * v[0] + u * v[1]) + w * ((1 - u) * v[2] + u * v[3]));
 }
 
 }  // namespace walkex::terrain::detail

@@ -6,8 +6,8 @@
 #include <initializer_list>
 #include <string>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include "walkex/terrain/errors.hpp"
 
@@ -19,7 +19,8 @@ class StrictYaml {
 
   static int line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& path,
+                         const std::string& what) const {
     throwSpecError(source_, line(n), path, what);
   }
 
@@ -37,7 +38,8 @@ class StrictYaml {
       if (!known) {
         std::string list;
         for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;
-        fail(kv.first, path.empty() ? key : path + "." + key, "unknown key (expected one of: " + list + ")");
+        fail(kv.first, path.empty() ? key : path + "." + key,
+             "unknown key (expected one of: " + list + ")");
       }
     }
   }

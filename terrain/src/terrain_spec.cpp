@@ -13,15 +13,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 SoilParameters readSoil(const detail::StrictYaml& y, const YAML::Node& n, const std::string& path,
                         const SoilParameters& base) {
-  y.allowKeys(n, path, {"friction", "k_c", "k_phi", "n", "cohesion", "friction_angle_deg",
-                        "shear_modulus"});
+  y.allowKeys(n, path,
+              {"friction", "k_c", "k_phi", "n", "cohesion", "friction_angle_deg", "shear_modulus"});
   SoilParameters s = base;
   s.friction = y.number(n, "friction", path, s.friction, 0.0, 5.0);
   s.k_c = y.number(n, "k_c", path, s.k_c, 0.0);
   s.k_phi = y.number(n, "k_phi", path, s.k_phi, 0.0);
   s.n = y.number(n, "n", path, s.n, 0.0, 3.0, true);
   s.cohesion = y.number(n, "cohesion", path, s.cohesion, 0.0);
-  s.friction_angle = y.number(n, "friction_angle_deg", path, s.friction_angle / kDeg, 0.0, 89.0) * kDeg;
+  s.friction_angle =
+      y.number(n, "friction_angle_deg", path, s.friction_angle / kDeg, 0.0, 89.0) * kDeg;
   s.shear_modulus = y.number(n, "shear_modulus", path, s.shear_modulus, 0.0, 10.0, true);
   if (s.k_c == 0.0 && s.k_phi == 0.0) y.fail(n, path, "expected k_c or k_phi to be positive");
   return s;
@@ -60,8 +61,9 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
   TerrainSpec spec;
   spec.source = source;
   if (!root.IsMap()) y.fail(root, "document", "expected a map (see docs/terrain.md)");
-  y.allowKeys(root, "", {"extent", "resolution", "base", "noise", "soil", "mud", "features",
-                         "random_features", "map"});
+  y.allowKeys(root, "",
+              {"extent", "resolution", "base", "noise", "soil", "mud", "features",
+               "random_features", "map"});
 
   if (const YAML::Node e = root["extent"]) {
     y.allowKeys(e, "extent", {"x", "y"});
@@ -75,7 +77,8 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
     spec.y_max = yy[1];
   }
   spec.resolution = y.number(root, "resolution", "", spec.resolution, 0.0, 100.0, true);
-  const double cells = (spec.x_max - spec.x_min) / spec.resolution * (spec.y_max - spec.y_min) / spec.resolution;
+  const double cells =
+      (spec.x_max - spec.x_min) / spec.resolution * (spec.y_max - spec.y_min) / spec.resolution;
   if (cells > 2.5e7)
     y.fail(root["resolution"] ? root["resolution"] : root, "resolution",
            "expected at most 25 million cells over the extent, got " + std::to_string(cells));
@@ -83,10 +86,14 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
   if (const YAML::Node b = root["base"]) {
     y.allowKeys(b, "base", {"shape", "grade_x", "grade_y", "amplitude", "wavelength"});
     const std::string shape = b["shape"] ? y.text(b["shape"], "base.shape") : "flat";
-    if (shape == "flat") spec.base.kind = BaseShape::Kind::kFlat;
-    else if (shape == "slope") spec.base.kind = BaseShape::Kind::kSlope;
-    else if (shape == "hills") spec.base.kind = BaseShape::Kind::kHills;
-    else y.fail(b["shape"], "base.shape", "expected flat, slope or hills, got '" + shape + "'");
+    if (shape == "flat")
+      spec.base.kind = BaseShape::Kind::kFlat;
+    else if (shape == "slope")
+      spec.base.kind = BaseShape::Kind::kSlope;
+    else if (shape == "hills")
+      spec.base.kind = BaseShape::Kind::kHills;
+    else
+      y.fail(b["shape"], "base.shape", "expected flat, slope or hills, got '" + shape + "'");
     spec.base.grade_x = y.number(b, "grade_x", "base", 0.0, -1.0, 1.0);
     spec.base.grade_y = y.number(b, "grade_y", "base", 0.0, -1.0, 1.0);
     spec.base.amplitude = y.number(b, "amplitude", "base", 0.0, -20.0, 20.0);
@@ -112,15 +119,18 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
       const std::string shape = m["shape"] ? y.text(m["shape"], p + ".shape") : "ellipse";
       if (shape == "ellipse") {
         patch.shape = SoilPatch::Shape::kEllipse;
-        if (!m["center"] || !m["semi_axes"]) y.fail(m, p, "expected center and semi_axes for an ellipse");
+        if (!m["center"] || !m["semi_axes"])
+          y.fail(m, p, "expected center and semi_axes for an ellipse");
         patch.center = y.pair(m["center"], p + ".center");
         patch.semi_axes = y.pair(m["semi_axes"], p + ".semi_axes");
-        if (!(patch.semi_axes.minCoeff() > 0)) y.fail(m["semi_axes"], p + ".semi_axes", "expected positive semi-axes");
+        if (!(patch.semi_axes.minCoeff() > 0))
+          y.fail(m["semi_axes"], p + ".semi_axes", "expected positive semi-axes");
         patch.rotation = y.number(m, "rotation_deg", p, 0.0) * kDeg;
       } else if (shape == "polygon") {
         patch.shape = SoilPatch::Shape::kPolygon;
         const YAML::Node v = m["vertices"];
-        if (!v || !v.IsSequence() || v.size() < 3) y.fail(v ? v : m, p + ".vertices", "expected at least 3 [x, y] vertices");
+        if (!v || !v.IsSequence() || v.size() < 3)
+          y.fail(v ? v : m, p + ".vertices", "expected at least 3 [x, y] vertices");
         for (size_t k = 0; k < v.size(); ++k)
           patch.vertices.push_back(y.pair(v[k], p + ".vertices[" + std::to_string(k) + "]"));
       } else {
@@ -158,7 +168,8 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
       const YAML::Node r = rs[i];
       y.allowKeys(r, p, {"kind", "count", "x", "y", "height", "size", "mapped"});
       FeatureRange range;
-      if (!r["kind"] || !r["count"] || !r["x"] || !r["y"]) y.fail(r, p, "expected kind, count, x and y");
+      if (!r["kind"] || !r["count"] || !r["x"] || !r["y"])
+        y.fail(r, p, "expected kind, count, x and y");
       range.kind = readKind(y, r["kind"], p + ".kind");
       const double count = y.number(r, "count", p, 0.0, 0.0, 10000.0);
       if (count != std::floor(count)) y.fail(r["count"], p + ".count", "expected a whole number");
@@ -167,7 +178,8 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
       range.y = y.pair(r["y"], p + ".y");
       if (r["height"]) range.height = y.pair(r["height"], p + ".height");
       if (r["size"]) range.size = y.pair(r["size"], p + ".size");
-      if (!(range.size[0] > 0) || range.size[1] < range.size[0]) y.fail(r["size"] ? r["size"] : r, p + ".size", "expected 0 < min ≤ max");
+      if (!(range.size[0] > 0) || range.size[1] < range.size[0])
+        y.fail(r["size"] ? r["size"] : r, p + ".size", "expected 0 < min ≤ max");
       if (range.x[1] < range.x[0] || range.y[1] < range.y[0] || range.height[1] < range.height[0])
         y.fail(r, p, "expected [min, max] with min ≤ max");
       range.mapped = readBool(y, r, "mapped", p, false);

@@ -15,7 +15,8 @@
 
 namespace {
 const walkex::model::Model& heap() {
-  static const walkex::model::Model m = walkex::model::loadModel(walkex::model::defaultUrdfPath(), walkex::model::defaultMachinePath());
+  static const walkex::model::Model m = walkex::model::loadModel(
+      walkex::model::defaultUrdfPath(), walkex::model::defaultMachinePath());
   return m;
 }
 }  // namespace

@@ -10,11 +10,13 @@ sources=(
   "$src"/hw_can/src/{codec,crc8,message_set,candump_log,cannelloni}.cpp
   "$src"/control/interface/src/robot_interface.cpp
   "$src"/control/model/src/*.cpp
+  "$src"/common/src/*.cpp
 )
 bin="$build/can_decoder_fuzz"
 if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null | head -1)" ]; then
   clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$src"/hw_can/include -I"$src"/control/interface/include -I"$src"/control/model/include \
+    -I"$src"/common/include \
     -isystem /usr/include/eigen3 -DWALKEX_ASSETS_DIR="\"$src/assets\"" \
     "${sources[@]}" -o "$bin" \
     -lurdfdom_model -lconsole_bridge -ltinyxml2 -lyaml-cpp

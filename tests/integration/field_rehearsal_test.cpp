@@ -42,8 +42,9 @@ std::vector<std::string> lines(const fs::path& p) {
 class FieldRehearsal : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("walkex_field_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("walkex_field_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     static int next = 0;
@@ -56,22 +57,27 @@ class FieldRehearsal : public ::testing::Test {
   /// ecu-sim on the test's bus, waited for until it answers.
   std::unique_ptr<test::Subprocess> startEcuSim(const std::string& scenario, double duration_s,
                                                 const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> args = {kCli, "ecu-sim", "--bus", bus_, "--scenario", scenario, "--duration",
-                                     std::to_string(duration_s), "--out", (dir_ / "sim").string()};
+    std::vector<std::string> args = {kCli,         "ecu-sim",
+                                     "--bus",      bus_,
+                                     "--scenario", scenario,
+                                     "--duration", std::to_string(duration_s),
+                                     "--out",      (dir_ / "sim").string()};
     args.insert(args.end(), extra.begin(), extra.end());
     auto p = std::make_unique<test::Subprocess>(args, (dir_ / "sim.txt").string());
     EXPECT_TRUE(p->waitForOutput("ready on", 30.0)) << p->output();
     return p;
   }
   std::vector<std::string> fieldArgs(const std::vector<std::string>& extra) const {
-    std::vector<std::string> args = {kCli, "field", "--bus", bus_, "--out", (dir_ / "field").string()};
+    std::vector<std::string> args = {kCli, "field", "--bus",
+                                     bus_, "--out", (dir_ / "field").string()};
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   }
   /// A standing maneuver of `seconds` on flat firm ground, as a scenario file.
   std::string standScenario(double seconds) const {
     const fs::path p = dir_ / "stand_short.yaml";
-    std::ofstream(p) << "terrain: " << kAssets << "/terrain/flat_firm.yaml\nseed: 1\nduration_s: " << seconds
+    std::ofstream(p) << "terrain: " << kAssets
+                     << "/terrain/flat_firm.yaml\nseed: 1\nduration_s: " << seconds
                      << "\nreference: {type: stand}\n";
     return p.string();
   }
@@ -84,7 +90,8 @@ class FieldRehearsal : public ::testing::Test {
 TEST_F(FieldRehearsal, DriveOverBumpInTwoProcessesPassesTheInProcessThresholds) {
   const std::string scenario = kAssets + "/scenarios/drive_over_bump.yaml";
   auto sim = startEcuSim(scenario, 32.0);
-  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes"}), (dir_ / "field.txt").string());
+  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes"}),
+                         (dir_ / "field.txt").string());
   ASSERT_EQ(field.wait(60.0), 0) << field.output();
   EXPECT_THAT(field.output(), HasSubstr("→ GO"));
   sim->signal(SIGINT);
@@ -106,16 +113,21 @@ TEST_F(FieldRehearsal, DriveOverBumpInTwoProcessesPassesTheInProcessThresholds) 
   EXPECT_EQ(run["stop_reason"], "plan_end");
   EXPECT_EQ(run["log"]["rows_dropped"].get<long>(), 0);
   EXPECT_EQ(run["log"]["can_frames_dropped"].get<long>(), 0);
-  EXPECT_EQ(static_cast<long>(lines(dir_ / "field" / "log.csv").size()) - 1, run["log"]["rows"].get<long>());
+  EXPECT_EQ(static_cast<long>(lines(dir_ / "field" / "log.csv").size()) - 1,
+            run["log"]["rows"].get<long>());
   // The figures, for the note (not asserted: they are this machine's).
-  std::cout << "rehearsal timing: " << run["timing"].dump() << "\nrealtime: " << run["realtime"].dump() << "\n";
-  RecordProperty("tick_lateness_ms_p99", std::to_string(run["timing"]["tick_lateness_ms_p99"].get<double>()));
-  RecordProperty("deadline_miss_ratio", std::to_string(run["timing"]["deadline_miss_ratio"].get<double>()));
+  std::cout << "rehearsal timing: " << run["timing"].dump()
+            << "\nrealtime: " << run["realtime"].dump() << "\n";
+  RecordProperty("tick_lateness_ms_p99",
+                 std::to_string(run["timing"]["tick_lateness_ms_p99"].get<double>()));
+  RecordProperty("deadline_miss_ratio",
+                 std::to_string(run["timing"]["deadline_miss_ratio"].get<double>()));
 }
 
 TEST_F(FieldRehearsal, SigkillMidManeuverPutsTheMachineInItsSafeStateWithin50ms) {
   auto sim = startEcuSim(kAssets + "/scenarios/drive_over_bump.yaml", 30.0);
-  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes"}), (dir_ / "field.txt").string());
+  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes"}),
+                         (dir_ / "field.txt").string());
   ASSERT_TRUE(field.waitForOutput("running", 30.0)) << field.output();
   std::this_thread::sleep_for(std::chrono::seconds(4));  // mid-drive
   field.signal(SIGKILL);
@@ -137,12 +149,13 @@ TEST_F(FieldRehearsal, SigkillMidManeuverPutsTheMachineInItsSafeStateWithin50ms)
 
 TEST_F(FieldRehearsal, SigintMidManeuverIsAControlledStopWithCompleteLogs) {
   auto sim = startEcuSim(kAssets + "/scenarios/drive_over_bump.yaml", 30.0);
-  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes", "--stop-hold", "0.5"}),
-                         (dir_ / "field.txt").string());
+  test::Subprocess field(
+      fieldArgs({"--maneuver", "drive_over_bump", "--yes", "--stop-hold", "0.5"}),
+      (dir_ / "field.txt").string());
   ASSERT_TRUE(field.waitForOutput("running", 30.0)) << field.output();
   std::this_thread::sleep_for(std::chrono::seconds(4));
   field.signal(SIGINT);
-  EXPECT_EQ(field.wait(10.0), 10) << field.output();  // operator stop
+  EXPECT_EQ(field.wait(10.0), 10) << field.output();            // operator stop
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the machine-side watchdog's turn
   sim->signal(SIGINT);
   ASSERT_EQ(sim->wait(20.0), 0) << sim->output();
@@ -168,12 +181,15 @@ TEST_F(FieldRehearsal, SigintMidManeuverIsAControlledStopWithCompleteLogs) {
   ASSERT_GE(hold_col, 0);
   int holds = 0;
   for (size_t i = 1; i < log.size(); ++i) {
-    ASSERT_EQ(static_cast<size_t>(std::count(log[i].begin(), log[i].end(), ',')) + 1, columns) << "line " << i + 1;
+    ASSERT_EQ(static_cast<size_t>(std::count(log[i].begin(), log[i].end(), ',')) + 1, columns)
+        << "line " << i + 1;
     std::stringstream s(log[i]);
     std::string c;
     for (int k = 0; k <= hold_col; ++k) std::getline(s, c, ',');
-    if (c == "1") ++holds;
-    else EXPECT_EQ(holds, 0) << "a maneuver row after the stop began, line " << i + 1;
+    if (c == "1")
+      ++holds;
+    else
+      EXPECT_EQ(holds, 0) << "a maneuver row after the stop began, line " << i + 1;
   }
   EXPECT_EQ(holds, 50);
   EXPECT_EQ(static_cast<long>(log.size()) - 1, run["log"]["rows"].get<long>());
@@ -182,7 +198,8 @@ TEST_F(FieldRehearsal, SigintMidManeuverIsAControlledStopWithCompleteLogs) {
   EXPECT_EQ(static_cast<long>(can.size()), run["log"]["can_frames"].get<long>());
   ASSERT_GT(can.size(), 1000u);
   can::Frame f;
-  for (size_t i = 0; i < can.size(); i += 97) EXPECT_TRUE(can::parseCandumpLine(can[i], f)) << can[i];
+  for (size_t i = 0; i < can.size(); i += 97)
+    EXPECT_TRUE(can::parseCandumpLine(can[i], f)) << can[i];
   // The machine held the stop, then went to its safe state once the commands ended.
   const nlohmann::json ecu = readJson(dir_ / "sim" / "ecu.json");
   EXPECT_EQ(ecu["final_state"], "safe_state");
@@ -191,7 +208,8 @@ TEST_F(FieldRehearsal, SigintMidManeuverIsAControlledStopWithCompleteLogs) {
 }
 
 TEST_F(FieldRehearsal, TheOperatorsEstopStopsTheManeuverWithItsExitCode) {
-  auto sim = startEcuSim(kAssets + "/scenarios/drive_over_bump.yaml", 30.0, {"--fault", "estop-at:2.0"});
+  auto sim =
+      startEcuSim(kAssets + "/scenarios/drive_over_bump.yaml", 30.0, {"--fault", "estop-at:2.0"});
   test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes", "--preflight", "1"}),
                          (dir_ / "field.txt").string());
   EXPECT_EQ(field.wait(30.0), 11) << field.output();
@@ -207,8 +225,9 @@ TEST_F(FieldRehearsal, TheOperatorsEstopStopsTheManeuverWithItsExitCode) {
 
 TEST_F(FieldRehearsal, DryRunSendsNoCommandAndLogsThem) {
   auto sim = startEcuSim(kAssets + "/scenarios/stand_flat.yaml", 20.0);
-  test::Subprocess field(fieldArgs({"--maneuver", standScenario(2.0), "--yes", "--dry-run", "--preflight", "1"}),
-                         (dir_ / "field.txt").string());
+  test::Subprocess field(
+      fieldArgs({"--maneuver", standScenario(2.0), "--yes", "--dry-run", "--preflight", "1"}),
+      (dir_ / "field.txt").string());
   ASSERT_EQ(field.wait(30.0), 0) << field.output();
   sim->signal(SIGINT);
   ASSERT_EQ(sim->wait(20.0), 0) << sim->output();
@@ -220,21 +239,24 @@ TEST_F(FieldRehearsal, DryRunSendsNoCommandAndLogsThem) {
   EXPECT_EQ(ecu["final_state"], "safe_state");
   EXPECT_TRUE(ecu["events"].empty()) << ecu["events"].dump();
   // …but can.log holds the command frames the loop would have sent, every tick.
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const can::MessageSet set(model);
   int commands = 0;
   can::Frame f;
   for (const std::string& l : lines(dir_ / "field" / "can.log")) {
     ASSERT_TRUE(can::parseCandumpLine(l, f)) << l;
     const can::Message* m = set.find(f.id);
-    if (m && m->direction == can::Direction::kToMachine && m->name.rfind("command_", 0) == 0) ++commands;
+    if (m && m->direction == can::Direction::kToMachine && m->name.rfind("command_", 0) == 0)
+      ++commands;
   }
   EXPECT_GE(commands, 200);  // 2 s at 100 Hz, at least one command frame a tick
 }
 
 TEST_F(FieldRehearsal, PreflightRefusesWhenNoEcuAnswers) {
-  test::Subprocess field(fieldArgs({"--maneuver", "drive_over_bump", "--yes", "--preflight", "0.5"}),
-                         (dir_ / "field.txt").string());
+  test::Subprocess field(
+      fieldArgs({"--maneuver", "drive_over_bump", "--yes", "--preflight", "0.5"}),
+      (dir_ / "field.txt").string());
   EXPECT_EQ(field.wait(30.0), 4) << field.output();
   EXPECT_THAT(field.output(), HasSubstr("walkex field: NO-GO: ECU heartbeats: ECU node 0x10"));
   EXPECT_FALSE(fs::exists(dir_ / "field" / "log.csv"));  // nothing ran
@@ -242,8 +264,10 @@ TEST_F(FieldRehearsal, PreflightRefusesWhenNoEcuAnswers) {
 }
 
 TEST_F(FieldRehearsal, PreflightRefusesAnEncoderOutOfRange) {
-  auto sim = startEcuSim(kAssets + "/scenarios/stand_flat.yaml", 20.0, {"--fault", "encoder-offset:BOOM:3.0"});
-  test::Subprocess field(fieldArgs({"--maneuver", "stand_flat", "--yes", "--preflight", "1"}), (dir_ / "field.txt").string());
+  auto sim = startEcuSim(kAssets + "/scenarios/stand_flat.yaml", 20.0,
+                         {"--fault", "encoder-offset:BOOM:3.0"});
+  test::Subprocess field(fieldArgs({"--maneuver", "stand_flat", "--yes", "--preflight", "1"}),
+                         (dir_ / "field.txt").string());
   EXPECT_EQ(field.wait(30.0), 4) << field.output();
   EXPECT_THAT(field.output(), HasSubstr("walkex field: NO-GO: signals in range: BOOM at"));
   sim->signal(SIGINT);
@@ -256,26 +280,32 @@ TEST_F(FieldRehearsal, PreflightRefusesAPlanThatStartsAMetreFromTheMachine) {
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const Scenario sc = loadScenario(standScenario(2.0));
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
+  const terrain::Terrain terrain =
+      terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
   Eigen::VectorXd q0 = settleStanding(model, terrain).q;
   q0[0] += 1.0;
   fs::create_directories(dir_ / "plan");
-  plan::writePlanCsv((dir_ / "plan" / "plan.csv").string(), model, scriptedReference(model, sc, q0));
+  plan::writePlanCsv((dir_ / "plan" / "plan.csv").string(), model,
+                     scriptedReference(model, sc, q0));
 
   auto sim = startEcuSim(kAssets + "/scenarios/stand_flat.yaml", 20.0);
-  test::Subprocess field(fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1"}),
-                         (dir_ / "field.txt").string());
+  test::Subprocess field(
+      fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1"}),
+      (dir_ / "field.txt").string());
   EXPECT_EQ(field.wait(30.0), 4) << field.output();
   const std::string out = field.output();
   const std::string key = "walkex field: NO-GO: plan start matches: base ";
   const size_t at = out.find(key);
   ASSERT_NE(at, std::string::npos) << out;
-  EXPECT_NEAR(std::stod(out.substr(at + key.size())), 1.0, 0.05) << out;  // the estimate vs the plan's 1 m
+  EXPECT_NEAR(std::stod(out.substr(at + key.size())), 1.0, 0.05)
+      << out;  // the estimate vs the plan's 1 m
   // The same plan within the tolerance goes: the refusal is the distance, not the plan.
   q0[0] -= 0.9;
-  plan::writePlanCsv((dir_ / "plan" / "plan.csv").string(), model, scriptedReference(model, sc, q0));
-  test::Subprocess again(fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1", "--dry-run"}),
-                         (dir_ / "again.txt").string());
+  plan::writePlanCsv((dir_ / "plan" / "plan.csv").string(), model,
+                     scriptedReference(model, sc, q0));
+  test::Subprocess again(
+      fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1", "--dry-run"}),
+      (dir_ / "again.txt").string());
   EXPECT_EQ(again.wait(30.0), 0) << again.output();
   sim->signal(SIGINT);
   EXPECT_EQ(sim->wait(20.0), 0);
@@ -285,8 +315,8 @@ TEST_F(FieldRehearsal, WaitsForTheOperatorAndADeclineEndsIt) {
   auto sim = startEcuSim(kAssets + "/scenarios/stand_flat.yaml", 20.0);
   const fs::path answer = dir_ / "answer.txt";
   std::ofstream(answer) << "no\n";
-  test::Subprocess field(fieldArgs({"--maneuver", "stand_flat", "--preflight", "1"}), (dir_ / "field.txt").string(),
-                         answer.string());
+  test::Subprocess field(fieldArgs({"--maneuver", "stand_flat", "--preflight", "1"}),
+                         (dir_ / "field.txt").string(), answer.string());
   EXPECT_EQ(field.wait(30.0), 5) << field.output();
   EXPECT_THAT(field.output(), HasSubstr("type 'yes' to go"));
   EXPECT_THAT(field.output(), HasSubstr("→ GO"));

@@ -2,8 +2,8 @@
 // thresholds (assets/scenarios/*.yaml hold the same thresholds for `walkex run`).
 #include <algorithm>
 #include <filesystem>
-#include <random>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,9 +20,10 @@
 namespace walkex::harness {
 namespace {
 
-/// A scenario run; the base state from the two-state filter (the default) unless `estimator` says truth.
-nlohmann::json run(const char* scenario, const char* controller, const char* bus = "none", double loss = 0.0,
-                   double jitter = 0.0, const char* estimator = "tsif") {
+/// A scenario run; the base state from the two-state filter (the default) unless `estimator` says
+/// truth.
+nlohmann::json run(const char* scenario, const char* controller, const char* bus = "none",
+                   double loss = 0.0, double jitter = 0.0, const char* estimator = "tsif") {
   RunCommand cmd;
   cmd.estimator = estimator;
   cmd.bus = bus;
@@ -31,8 +32,8 @@ nlohmann::json run(const char* scenario, const char* controller, const char* bus
   cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/" + scenario + ".yaml";
   cmd.controller = controller;
   cmd.out_dir = (std::filesystem::temp_directory_path() /
-                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + bus + "_" + estimator + "_" +
-                  std::to_string(getpid())))
+                 ("walkex_it_" + std::string(scenario) + "_" + controller + "_" + bus + "_" +
+                  estimator + "_" + std::to_string(getpid())))
                     .string();
   nlohmann::json r = runScenario(cmd);
   std::filesystem::remove_all(cmd.out_dir);
@@ -46,7 +47,8 @@ TEST(WbcOnTwin, StandFlatHoldsStillAndLevelForAMinute) {
   EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 0.2);
   EXPECT_LT(m.at("base_pitch_max_deg").get<double>(), 0.2);
   EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
-  RecordProperty("controller_tick_ms_median", std::to_string(m.at("controller_tick_ms_median").get<double>()));
+  RecordProperty("controller_tick_ms_median",
+                 std::to_string(m.at("controller_tick_ms_median").get<double>()));
 }
 
 TEST(WbcOnTwin, PostureSineTrackedWithin10PercentOfTheAmplitude) {
@@ -108,7 +110,8 @@ TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20m
   // filter over the bus has its own test below).
   const auto direct = run("drive_over_bump", "wbc", "none", 0.0, 0.0, "truth");
   const auto bus = run("drive_over_bump", "wbc", "inproc", 0.0, 0.0, "truth");
-  const auto faulty = run("drive_over_bump", "wbc", "inproc", 0.05, 0.01, "truth");  // delay 0–20 ms, in order
+  const auto faulty =
+      run("drive_over_bump", "wbc", "inproc", 0.05, 0.01, "truth");  // delay 0–20 ms, in order
   EXPECT_EQ(bus.at("passed"), direct.at("passed"));
   EXPECT_TRUE(bus.at("passed").get<bool>()) << bus.at("failures").dump();
   EXPECT_TRUE(faulty.at("passed").get<bool>()) << faulty.at("failures").dump();
@@ -120,11 +123,14 @@ TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20m
   // with the wheels pushed past their valves' dead band the roll maximum is 0.46°, and 10 % of it
   // is below what the controller can resolve.
   const control::TruthEstimatorOptions noise;
-  for (const char* key : {"base_roll_max_deg", "base_pitch_max_deg", "base_height_err_rms_m", "base_attitude_err_max_deg",
-                          "base_xy_err_rms_m", "base_yaw_err_rms_deg"}) {
+  for (const char* key :
+       {"base_roll_max_deg", "base_pitch_max_deg", "base_height_err_rms_m",
+        "base_attitude_err_max_deg", "base_xy_err_rms_m", "base_yaw_err_rms_deg"}) {
     const bool angle = std::string(key).find("_deg") != std::string::npos;
     const double floor = angle ? noise.orientation_noise * 180.0 / M_PI : noise.position_noise;
-    EXPECT_NEAR(b.at(key).get<double>(), a.at(key).get<double>(), std::max(0.1 * a.at(key).get<double>(), floor)) << key;
+    EXPECT_NEAR(b.at(key).get<double>(), a.at(key).get<double>(),
+                std::max(0.1 * a.at(key).get<double>(), floor))
+        << key;
     RecordProperty(std::string("bus_") + key, std::to_string(b.at(key).get<double>()));
   }
 }
@@ -132,7 +138,8 @@ TEST(WbcOverCan, DriveOverBumpPassesOverTheInProcessBusAndWith5PercentLossAnd20m
 TEST(WbcOverCan, CommsCutMidManeuverReachesTheSafeStateWithin50msIn50Of50Trials) {
   // Driving on the twin over the in-process bus, the controller → machine direction is cut for
   // 0.3 s at a seeded moment; the frames sent meanwhile burst out when it ends.
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_cut_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_cut_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::mt19937 rng(2026);
   int passed = 0;
@@ -140,8 +147,10 @@ TEST(WbcOverCan, CommsCutMidManeuverReachesTheSafeStateWithin50msIn50Of50Trials)
     const auto scenario = dir / ("cut" + std::to_string(trial) + ".yaml");
     {
       std::ofstream o(scenario);
-      o << "terrain: " << WALKEX_ASSETS_DIR << "/terrain/flat_firm.yaml\nseed: " << trial << "\nduration_s: 3\n"
-        << "reference: {type: drive_straight, speed_mps: 0.5, distance_m: 1.0, acceleration_mps2: 0.5, start_delay_s: 0.5}\n";
+      o << "terrain: " << WALKEX_ASSETS_DIR << "/terrain/flat_firm.yaml\nseed: " << trial
+        << "\nduration_s: 3\n"
+        << "reference: {type: drive_straight, speed_mps: 0.5, distance_m: 1.0, acceleration_mps2: "
+           "0.5, start_delay_s: 0.5}\n";
     }
     RunCommand cmd;
     cmd.scenario_path = scenario.string();
@@ -151,11 +160,14 @@ TEST(WbcOverCan, CommsCutMidManeuverReachesTheSafeStateWithin50msIn50Of50Trials)
     cmd.bus_outage_duration_s = 0.3;
     const nlohmann::json r = runScenario(cmd);
     const auto& o = r.at("outage");
-    const double delay = o.at("ecu_safe_state_at_s").get<double>() - o.at("ecu_last_valid_command_s").get<double>();
+    const double delay =
+        o.at("ecu_safe_state_at_s").get<double>() - o.at("ecu_last_valid_command_s").get<double>();
     const double safe_at = o.at("ecu_safe_state_at_s").get<double>();
     const bool in_time = delay <= 0.05 + 1e-9 && safe_at > cmd.bus_outage_start_s;
-    const bool stale_ignored = o.at("stale_frames_ignored").get<int>() > 0;  // the burst came, and was not run
-    const bool resumed = o.at("ecu_operational_again_at_s").get<double>() > cmd.bus_outage_start_s + 0.3;
+    const bool stale_ignored =
+        o.at("stale_frames_ignored").get<int>() > 0;  // the burst came, and was not run
+    const bool resumed =
+        o.at("ecu_operational_again_at_s").get<double>() > cmd.bus_outage_start_s + 0.3;
     const bool standing = !r.at("metrics").at("fell").get<bool>();
     EXPECT_TRUE(in_time) << "trial " << trial << ": " << delay << " s";
     EXPECT_TRUE(stale_ignored) << "trial " << trial;
@@ -173,7 +185,9 @@ TEST(TsifOnTwin, StandFlatWithTheFilterInTheLoop) {
   RunCommand cmd;
   cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/stand_flat.yaml";
   cmd.estimator = "tsif";
-  cmd.out_dir = (std::filesystem::temp_directory_path() / ("walkex_tsif_" + std::to_string(getpid()))).string();
+  cmd.out_dir =
+      (std::filesystem::temp_directory_path() / ("walkex_tsif_" + std::to_string(getpid())))
+          .string();
   const nlohmann::json r = runScenario(cmd);
   std::filesystem::remove_all(cmd.out_dir);
   const auto& m = r.at("metrics");
@@ -197,7 +211,8 @@ TEST(TsifOnTwin, DriveOverBumpPassesAsWithTheTwinProvidedState) {
   EXPECT_TRUE(truth.at("passed").get<bool>()) << truth.at("failures").dump();
   EXPECT_TRUE(tsif.at("passed").get<bool>()) << tsif.at("failures").dump();
   expectEstimationThresholds(tsif.at("metrics"));
-  for (const char* key : {"est_pos_err_rms_m", "est_roll_pitch_err_rms_deg", "est_yaw_err_rms_deg", "est_vel_err_rms_mps"})
+  for (const char* key : {"est_pos_err_rms_m", "est_roll_pitch_err_rms_deg", "est_yaw_err_rms_deg",
+                          "est_vel_err_rms_mps"})
     RecordProperty(key, std::to_string(tsif.at("metrics").at(key).get<double>()));
 }
 
@@ -233,7 +248,8 @@ TEST(TsifOnTwin, SixtySecondsOfDrivingStayConsistent) {
   EXPECT_GT(m.at("est_nees_mean").get<double>(), 0.75 * 9.0);
   EXPECT_LT(m.at("est_nees_mean").get<double>(), 1.25 * 9.0);
   RecordProperty("est_nees_mean", std::to_string(m.at("est_nees_mean").get<double>()));
-  RecordProperty("est_nees_out_of_bounds_ratio", std::to_string(m.at("est_nees_out_of_bounds_ratio").get<double>()));
+  RecordProperty("est_nees_out_of_bounds_ratio",
+                 std::to_string(m.at("est_nees_out_of_bounds_ratio").get<double>()));
 }
 
 TEST(PlannedOnTwin, CrabDrivePlansAreTrackedWithoutFallingOnFirmGroundAndInMud) {
@@ -247,9 +263,12 @@ TEST(PlannedOnTwin, CrabDrivePlansAreTrackedWithoutFallingOnFirmGroundAndInMud) 
     EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
     EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), 0.05) << s;
     EXPECT_TRUE(r.at("passed").get<bool>()) << s << ": " << r.at("failures").dump();
-    RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
-    RecordProperty(std::string(s) + "_base_yaw_err_rms_deg", std::to_string(m.at("base_yaw_err_rms_deg").get<double>()));
-    RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
+    RecordProperty(std::string(s) + "_base_xy_err_rms_m",
+                   std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+    RecordProperty(std::string(s) + "_base_yaw_err_rms_deg",
+                   std::to_string(m.at("base_yaw_err_rms_deg").get<double>()));
+    RecordProperty(std::string(s) + "_plan_solve_time_s",
+                   std::to_string(r.at("plan").at("solve_time_s").get<double>()));
   }
 }
 
@@ -272,16 +291,23 @@ TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForThe
     EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
     EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0) << s;
     EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;
-    if (mud) EXPECT_GT(m.at("reference_lag_s").get<double>(), 5.0);  // the clock did wait
+    if (mud) {
+      EXPECT_GT(m.at("reference_lag_s").get<double>(), 5.0);  // the clock did wait
+    }
     // This mud plan (from the local QP's first guess) rocked the body on four spinning wheels
     // while the clock waited, with the roll/pitch integral at 0.5: roll 3.4°, 5.8 cm, 49 GNSS
     // fixes rejected as the estimate sank (until the lock-out release). At 0.25: 0.9°, 3.6 cm, 1.
-    if (mud) EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
-    if (mud) EXPECT_LT(m.at("est_gnss_rejected").get<int>(), 10);
+    if (mud) {
+      EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
+      EXPECT_LT(m.at("est_gnss_rejected").get<int>(), 10);
+    }
     EXPECT_LT(m.at("base_xy_err_rms_m").get<double>(), mud ? 0.05 : 0.035) << s;
-    RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
-    RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
-    RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(r.at("plan").at("solve_time_s").get<double>()));
+    RecordProperty(std::string(s) + "_base_xy_err_rms_m",
+                   std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+    RecordProperty(std::string(s) + "_reference_lag_s",
+                   std::to_string(m.at("reference_lag_s").get<double>()));
+    RecordProperty(std::string(s) + "_plan_solve_time_s",
+                   std::to_string(r.at("plan").at("solve_time_s").get<double>()));
   }
 }
 
@@ -292,18 +318,23 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
   // run --plan`): 3.25 cm on firm ground, 3.63 cm in mud, seeds 2 and 3 4.09 and 3.64 cm
   // (docs/plan.md); the floor under the body keeps it off the clay.
   for (const char* s : {"plan_step_sideways", "plan_step_sideways_mud"}) {
-    const auto dir = std::filesystem::temp_directory_path() / ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));
     PlanCommand plan;
     plan.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/" + s + ".yaml";
     plan.warm_dir = std::string(WALKEX_ASSETS_DIR) + "/plan/warm/" + s;
     plan.out_dir = (dir / "plan").string();
     const nlohmann::json p = runPlanCommand(plan);
     ASSERT_TRUE(p.at("converged").get<bool>()) << s << ": " << p.at("status");
-    EXPECT_TRUE(p.at("warm_start").at("used").get<bool>()) << s << ": " << p.at("warm_start").dump();
-    EXPECT_TRUE(p.at("warm_start").at("multipliers").get<bool>()) << s << ": " << p.at("warm_start").dump();
+    EXPECT_TRUE(p.at("warm_start").at("used").get<bool>())
+        << s << ": " << p.at("warm_start").dump();
+    EXPECT_TRUE(p.at("warm_start").at("multipliers").get<bool>())
+        << s << ": " << p.at("warm_start").dump();
     EXPECT_LT(p.at("max_constraint_violation").get<double>(), 1e-5) << s;
-    RecordProperty(std::string(s) + "_plan_iterations", std::to_string(p.at("iterations").get<int>()));
-    RecordProperty(std::string(s) + "_plan_solve_time_s", std::to_string(p.at("solve_time_s").get<double>()));
+    RecordProperty(std::string(s) + "_plan_iterations",
+                   std::to_string(p.at("iterations").get<int>()));
+    RecordProperty(std::string(s) + "_plan_solve_time_s",
+                   std::to_string(p.at("solve_time_s").get<double>()));
     RunCommand cmd;
     cmd.scenario_path = plan.scenario_path;
     cmd.plan_dir = plan.out_dir;
@@ -316,8 +347,10 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
     EXPECT_LT(m.at("base_yaw_err_rms_deg").get<double>(), 2.0) << s;
     EXPECT_GT(m.at("stability_margin_min_m").get<double>(), 0.0) << s;
     EXPECT_TRUE(r.at("passed").get<bool>()) << s << ": " << r.at("failures").dump();
-    RecordProperty(std::string(s) + "_base_xy_err_rms_m", std::to_string(m.at("base_xy_err_rms_m").get<double>()));
-    RecordProperty(std::string(s) + "_reference_lag_s", std::to_string(m.at("reference_lag_s").get<double>()));
+    RecordProperty(std::string(s) + "_base_xy_err_rms_m",
+                   std::to_string(m.at("base_xy_err_rms_m").get<double>()));
+    RecordProperty(std::string(s) + "_reference_lag_s",
+                   std::to_string(m.at("reference_lag_s").get<double>()));
     std::filesystem::remove_all(dir);
   }
 }
@@ -325,13 +358,15 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
 TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
   // One thread, seeded noise: the closed loop is deterministic. Only the tick/solve-time
   // columns (wall clock) may differ.
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_det_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_det_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto scenario = dir / "short.yaml";
   {
     std::ofstream o(scenario);
     o << "terrain: " << WALKEX_ASSETS_DIR << "/terrain/mud_bump.yaml\nseed: 4\nduration_s: 3\n"
-      << "reference: {type: drive_straight, speed_mps: 0.5, distance_m: 2.0, acceleration_mps2: 0.5, start_delay_s: 0.5}\n";
+      << "reference: {type: drive_straight, speed_mps: 0.5, distance_m: 2.0, acceleration_mps2: "
+         "0.5, start_delay_s: 0.5}\n";
   }
   const auto logOf = [&](const char* name) {
     RunCommand cmd;
@@ -340,14 +375,16 @@ TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
     runScenario(cmd);
     std::ifstream in(dir / name / "log.csv");
     std::vector<std::string> rows;
+    std::vector<bool> timing;  // per column: a wall-clock figure (tick_us, wbc_us)
     for (std::string line; std::getline(in, line);) {
-      // Drop the 14th and 15th columns (tick_us, wbc_us).
       std::vector<std::string> cells;
       std::stringstream ss(line);
       for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-      cells.erase(cells.begin() + 13, cells.begin() + 15);
+      if (timing.empty())
+        for (const auto& c : cells) timing.push_back(c == "tick_us" || c == "wbc_us");
       std::string joined;
-      for (const auto& c : cells) joined += c + ",";
+      for (size_t i = 0; i < cells.size(); ++i)
+        if (i >= timing.size() || !timing[i]) joined += cells[i] + ",";
       rows.push_back(joined);
     }
     return rows;
@@ -372,7 +409,8 @@ TEST(WbcOnTwin, SameScenarioAndSeedGiveIdenticalLogsButForTheTimings) {
       EXPECT_NE(it, header.end()) << name;
       return static_cast<size_t>(it - header.begin());
     };
-    const size_t tr = column(std::string("traction_") + l + "_n"), lim = column(std::string("shear_limit_") + l + "_n");
+    const size_t tr = column(std::string("traction_") + l + "_N"),
+                 lim = column(std::string("shear_limit_") + l + "_N");
     for (size_t r = 1; r < a.size(); ++r) {
       const std::vector<std::string> cells = split(a[r]);
       const double t = std::stod(cells[tr]), limit = std::stod(cells[lim]);

@@ -12,7 +12,8 @@ namespace walkex::test {
 
 /// factor·∇²f + Σ λ_i ∇²g_i at x (the constraints' as the problem is set), plus `delta` on the
 /// diagonal through Problem::addToHessianDiagonal when it is not 0.
-inline Eigen::MatrixXd denseHessian(plan::nlp::Problem& problem, const Eigen::VectorXd& x, double factor, const Eigen::VectorXd& lambda,
+inline Eigen::MatrixXd denseHessian(plan::nlp::Problem& problem, const Eigen::VectorXd& x,
+                                    double factor, const Eigen::VectorXd& lambda,
                                     double delta = 0.0) {
   const int nnz = problem.hessianNonzeros();
   std::vector<int> rows(nnz), cols(nnz);

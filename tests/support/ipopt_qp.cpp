@@ -23,7 +23,8 @@ class QpNlp : public Ipopt::TNLP {
   Eigen::VectorXd x;
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = static_cast<Index>(G_.rows());
     m = static_cast<Index>(rows_.rows());
     nnz_jac = m * n;  // dense, declared from the sizes alone
@@ -47,7 +48,8 @@ class QpNlp : public Ipopt::TNLP {
     }
     return true;
   }
-  bool get_starting_point(Index n, bool, Number* x0, bool, Number*, Number*, Index, bool, Number*) override {
+  bool get_starting_point(Index n, bool, Number* x0, bool, Number*, Number*, Index, bool,
+                          Number*) override {
     for (Index i = 0; i < n; ++i) x0[i] = 0.0;
     return true;
   }

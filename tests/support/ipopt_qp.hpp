@@ -7,7 +7,7 @@
 namespace walkex::test {
 
 struct IpoptQpResult {
-  bool solved = false;  ///< Ipopt reported Solve_Succeeded
+  bool solved = false;      ///< Ipopt reported Solve_Succeeded
   bool infeasible = false;  ///< Ipopt reported Infeasible_Problem_Detected
   Eigen::VectorXd x;
 };

@@ -13,13 +13,17 @@ namespace walkex::test {
 
 class SquaredDistance : public plan::nlp::CostTerm {
  public:
-  explicit SquaredDistance(Eigen::VectorXd target) : CostTerm("distance"), target_(std::move(target)) {}
-  double evaluate(const plan::nlp::Variables& x) const override { return (x.segment(0) - target_).squaredNorm(); }
+  explicit SquaredDistance(Eigen::VectorXd target)
+      : CostTerm("distance"), target_(std::move(target)) {}
+  double evaluate(const plan::nlp::Variables& x) const override {
+    return (x.segment(0) - target_).squaredNorm();
+  }
   void addGradient(const plan::nlp::Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override {
     g.head(target_.size()) += 2.0 * (x.segment(0) - target_);
   }
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<plan::nlp::VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+  void hessianStructure(const std::vector<plan::nlp::VariableSet>&,
+                        std::vector<std::pair<int, int>>& e) const override {
     for (int i = 0; i < target_.size(); ++i) e.emplace_back(i, i);
   }
   void hessianValues(const plan::nlp::Variables&, double* v) const override {

@@ -15,15 +15,16 @@
 namespace walkex::test {
 
 /// `q` is the true configuration (base at q.head<7>()); the stamps are left to the caller.
-inline interface::Measurement standingMeasurement(const model::Model& m, const model::SensorConfig& sensors,
+inline interface::Measurement standingMeasurement(const model::Model& m,
+                                                  const model::SensorConfig& sensors,
                                                   const Eigen::VectorXd& q) {
   model::Data data(m);
   model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
   interface::Measurement meas(m);
   for (const model::Joint& j : m.joints()) {
     if (!j.has_encoder) continue;
-    meas.joint_position[j.u_index - 6] = q[j.q_index];
-    meas.joint_velocity[j.u_index - 6] = 0.0;
+    meas.joint_position[j.index] = q[j.q_index];
+    meas.joint_velocity[j.index] = 0.0;
   }
   meas.chassis_imu.specific_force = meas.cabin_imu.specific_force = Eigen::Vector3d(0, 0, 9.81);
   meas.chassis_imu.angular_velocity = meas.cabin_imu.angular_velocity = Eigen::Vector3d::Zero();
@@ -48,7 +49,10 @@ struct StandingMachine {
   static constexpr double kDt = 0.01;
 
   StandingMachine(model::Model m, model::SensorConfig s)
-      : model(std::move(m)), sensors(std::move(s)), q(standingQ(model)), meas(standingMeasurement(model, sensors, q)) {}
+      : model(std::move(m)),
+        sensors(std::move(s)),
+        q(standingQ(model)),
+        meas(standingMeasurement(model, sensors, q)) {}
   /// Stamps sample k; true when it brings a fresh fix.
   bool sample(int k) {
     meas.stamp = kDt * k;

@@ -7,8 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <fcntl.h>
+#include <chrono>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -23,11 +23,13 @@ class Subprocess {
  public:
   /// Runs `args` (args[0] the program) with stdout and stderr into `log`, stdin from `input`
   /// (/dev/null when empty).
-  Subprocess(const std::vector<std::string>& args, const std::string& log, const std::string& input = "")
+  Subprocess(const std::vector<std::string>& args, const std::string& log,
+             const std::string& input = "")
       : log_(log) {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, input.empty() ? "/dev/null" : input.c_str(), O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 0, input.empty() ? "/dev/null" : input.c_str(), O_RDONLY,
+                                     0);
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
     std::vector<char*> argv;

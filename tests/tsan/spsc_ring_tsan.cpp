@@ -40,6 +40,7 @@ int main() {
     }
   }
   producer.join();
-  std::printf("popped %ld, dropped %ld, torn %ld, out of order %ld\n", popped, ring.dropped(), torn, out_of_order);
+  std::printf("popped %ld, dropped %ld, torn %ld, out of order %ld\n", popped, ring.dropped(), torn,
+              out_of_order);
   return popped + ring.dropped() == kItems && popped > 0 && torn == 0 && out_of_order == 0 ? 0 : 1;
 }

@@ -33,14 +33,15 @@ double require(const model::JointActuation& j, const std::string& source, const 
     model::throwModelError(source, j.line, field, "missing (the twin's actuator model needs it)");
   if (!(it->second >= lo && it->second <= hi))
     model::throwModelError(source, j.line, field,
-                           "expected a value in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                               "], got " + std::to_string(it->second));
+                           "expected a value in [" + std::to_string(lo) + ", " +
+                               std::to_string(hi) + "], got " + std::to_string(it->second));
   return it->second;
 }
 
 }  // namespace
 
-TorqueActuatorParams torqueActuatorParams(const model::JointActuation& j, const std::string& source) {
+TorqueActuatorParams torqueActuatorParams(const model::JointActuation& j,
+                                          const std::string& source) {
   TorqueActuatorParams p;
   p.dead_time_s = require(j, source, "dead_time_s", 0.0, 1.0);
   p.pressure_time_constant_s = require(j, source, "pressure_time_constant_s", 1e-4, 10.0);
@@ -54,7 +55,8 @@ TorqueActuatorParams torqueActuatorParams(const model::JointActuation& j, const 
   return p;
 }
 
-VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j, const std::string& source) {
+VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j,
+                                              const std::string& source) {
   VelocityActuatorParams p;
   p.dead_time_s = require(j, source, "dead_time_s", 0.0, 1.0);
   p.lag_time_constant_s = require(j, source, "lag_time_constant_s", 1e-4, 10.0);
@@ -68,8 +70,10 @@ VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j, co
 }
 
 TorqueActuator::TorqueActuator(const TorqueActuatorParams& params, double dt)
-    : p_(params), delay_(params.dead_time_s, dt),
-      alpha_(1.0 - std::exp(-dt / params.pressure_time_constant_s)), dt_(dt),
+    : p_(params),
+      delay_(params.dead_time_s, dt),
+      alpha_(1.0 - std::exp(-dt / params.pressure_time_constant_s)),
+      dt_(dt),
       sigma0_(params.static_friction / params.presliding_displacement),
       sigma1_(2.0 * std::sqrt(sigma0_ * params.inertia)) {}
 
@@ -87,7 +91,8 @@ double TorqueActuator::bristleFriction(double v) {
   // under any load below breakaway, and with the Stribeck drop a load rising at the pressure
   // lag's rate tore the light steer joints loose at 90 % of breakaway.
   const double vs = p_.stribeck_velocity;
-  const double g = p_.coulomb_friction + (p_.static_friction - p_.coulomb_friction) * std::exp(-(v / vs) * (v / vs));
+  const double g = p_.coulomb_friction +
+                   (p_.static_friction - p_.coulomb_friction) * std::exp(-(v / vs) * (v / vs));
   const double z0 = bristle_;
   if (g <= 0.0) {
     bristle_ = 0.0;  // no seal friction at all
@@ -101,7 +106,8 @@ double TorqueActuator::bristleFriction(double v) {
       bristle_ = target + (z0 - target) * std::exp(-std::abs(v) * dt_ / z_ss);
     } else {
       double alpha = 0.0;
-      if (loading > z_ba) alpha = 0.5 + 0.5 * std::sin(M_PI * (loading - 0.5 * (z_ss + z_ba)) / (z_ss - z_ba));
+      if (loading > z_ba)
+        alpha = 0.5 + 0.5 * std::sin(M_PI * (loading - 0.5 * (z_ss + z_ba)) / (z_ss - z_ba));
       bristle_ = z0 + v * dt_ * (1.0 - alpha * loading / z_ss);
       if (bristle_ * v > 0.0 && std::abs(bristle_) > z_ss) bristle_ = std::copysign(z_ss, v);
     }
@@ -134,7 +140,8 @@ void TorqueActuator::reset(double pressure) {
 }
 
 VelocityActuator::VelocityActuator(const VelocityActuatorParams& params, double dt)
-    : p_(params), delay_(params.dead_time_s, dt),
+    : p_(params),
+      delay_(params.dead_time_s, dt),
       alpha_(1.0 - std::exp(-dt / params.lag_time_constant_s)) {}
 
 double VelocityActuator::valveCurrent(double speed_command, double velocity_limit) {
@@ -146,7 +153,8 @@ double VelocityActuator::trueSpeed(double current) const {
   const double a = std::abs(u);
   if (a <= p_.dead_band) return 0.0;
   const double s = (a - p_.dead_band) / (1.0 - p_.dead_band);
-  return std::copysign((1.0 + p_.gain_error) * std::pow(s, p_.flow_exponent) * p_.velocity_limit, u);
+  return std::copysign((1.0 + p_.gain_error) * std::pow(s, p_.flow_exponent) * p_.velocity_limit,
+                       u);
 }
 
 double VelocityActuator::step(double current, double load_effort) {

@@ -8,8 +8,9 @@
 // enforced by projection in every step: the free velocities get the M-orthogonal projection onto
 // J u = 0 (the ideal constraint impulse, with Bullet's own M⁻¹ from
 // calcAccelerationDeltasMultiDof) before the positions are integrated, and the mimic position is
-// then set exactly. That is the semi-implicit Euler step of the constrained dynamics. Bullet's btMultiBodyGearConstraint was tried first and measured: within one multibody
-// it let PARALLEL drift 0.026–0.044 rad from −HFE in 0.1 s at 1 kHz (50 or 200 iterations alike).
+// then set exactly. That is the semi-implicit Euler step of the constrained dynamics. Bullet's
+// btMultiBodyGearConstraint was tried first and measured: within one multibody it let PARALLEL
+// drift 0.026–0.044 rad from −HFE in 0.1 s at 1 kHz (50 or 200 iterations alike).
 #include "walkex/twin/simulation.hpp"
 
 #include <stdexcept>
@@ -21,6 +22,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "walkex/common/check.hpp"
 #include "walkex/model/data.hpp"
 #include "walkex/model/kinematics.hpp"
 
@@ -81,8 +83,13 @@ struct Simulation::Impl {
   Eigen::VectorXd q, u;
 
   Impl(const model::Model& m, const terrain::Terrain& t, SimulationOptions o)
-      : model(m), terrain(t), options(o), dt(1.0 / o.physics_rate), data(m),
-        q(m.nominalConfiguration()), u(Eigen::VectorXd::Zero(m.nu())) {
+      : model(m),
+        terrain(t),
+        options(o),
+        dt(1.0 / o.physics_rate),
+        data(m),
+        q(m.nominalConfiguration()),
+        u(Eigen::VectorXd::Zero(m.nu())) {
     efforts = Eigen::VectorXd::Zero(m.nJoints());
     principalFrames();
     build();
@@ -91,7 +98,8 @@ struct Simulation::Impl {
     if (mb->getNumLinks() > 0 &&
         std::abs(mb->getLinkMass(0) - std::max(m.body(1).mass, 1e-6)) > 1e-9 * m.body(1).mass)
       throw std::runtime_error("Bullet precision mismatch: a link mass does not read back");
-    for (const char* frame : {"BASE", "CABIN", "SHOVEL"}) addRigidBody(m.frame(m.frameId(frame)).body);
+    for (const char* frame : {"BASE", "CABIN", "SHOVEL"})
+      addRigidBody(m.frame(m.frameId(frame)).body);
     const char* legs[kWheels] = {"LF", "RF", "LH", "RH"};
     for (int w = 0; w < kWheels; ++w) {
       wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
@@ -99,8 +107,13 @@ struct Simulation::Impl {
     }
     {  // from the model: spin inertia of the LF wheel / r²
       const model::Body& wb = m.body(wheel_body[0]);
+      if (options.wheel.radius == 0.0) options.wheel.radius = m.wheelRadius();
+      WALKEX_THROW_UNLESS(std::isfinite(options.wheel.radius) && options.wheel.radius > 0.0,
+                          "wheel radius " + std::to_string(options.wheel.radius) + " m");
       const double r = options.wheel.radius;
-      options.contact.rim_mass = (wb.axis.dot(wb.inertia_com * wb.axis) + wb.mass * wb.com.cross(wb.axis).squaredNorm()) / (r * r);
+      options.contact.rim_mass =
+          (wb.axis.dot(wb.inertia_com * wb.axis) + wb.mass * wb.com.cross(wb.axis).squaredNorm()) /
+          (r * r);
     }
   }
 
@@ -119,7 +132,8 @@ struct Simulation::Impl {
       for (int y = -1; y <= 1; ++y)
         for (int z = -1; z <= 1; ++z) {
           if (x == 0 && y == 0 && z == 0) continue;
-          rb.points.push_back(b.com + V[body] * Eigen::Vector3d(x * half.x(), y * half.y(), z * half.z()));
+          rb.points.push_back(b.com +
+                              V[body] * Eigen::Vector3d(x * half.x(), y * half.y(), z * half.z()));
         }
     for (auto& existing : rigid)
       if (existing.body == body) return;  // a frame on an already listed body
@@ -177,7 +191,8 @@ struct Simulation::Impl {
     W = Eigen::MatrixXd::Zero(n_ext, nm);
     constraint_mass = Eigen::MatrixXd::Zero(nm, nm);
     residual = lambda = Eigen::VectorXd::Zero(nm);
-    ldlt.compute(Eigen::MatrixXd::Identity(nm, nm));  // sized once (a copy of an uncomputed LDLT reads its uninitialised status)
+    ldlt.compute(Eigen::MatrixXd::Identity(
+        nm, nm));  // sized once (a copy of an uncomputed LDLT reads its uninitialised status)
   }
 
   /// Puts the state back on the mimic constraints (see the file comment).
@@ -209,7 +224,7 @@ struct Simulation::Impl {
 
   void push() {
     const auto& bodies = model.bodies();
-    const Eigen::Quaterniond quat = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized();
+    const Eigen::Quaterniond quat = model::baseQuaternion(q).normalized();
     const Eigen::Matrix3d R0 = quat.toRotationMatrix();
     const Eigen::Vector3d c0 = R0 * bodies[0].com;
     mb->setBasePos(bt(q.head<3>() + c0));
@@ -247,7 +262,8 @@ struct Simulation::Impl {
     const Eigen::Vector3d O = data.p_world[0];
     for (const RigidBodyPoints& rb : rigid) {
       const int link = rb.body - 1;
-      const Eigen::Vector3d com = rb.body == 0 ? eig(mb->getBasePos()) : eig(mb->localPosToWorld(link, btVector3(0, 0, 0)));
+      const Eigen::Vector3d com =
+          rb.body == 0 ? eig(mb->getBasePos()) : eig(mb->localPosToWorld(link, btVector3(0, 0, 0)));
       for (const Eigen::Vector3d& local : rb.points) {
         const Eigen::Vector3d p = data.p_world[rb.body] + data.R_world[rb.body] * local;
         if (!terrain.truth.contains(p.x(), p.y())) continue;
@@ -262,7 +278,8 @@ struct Simulation::Impl {
         const Eigen::Vector3d vt = v - v.dot(n) * n;
         const double mu = terrain.soil.at(p.x(), p.y()).friction;
         Eigen::Vector3d f = fn * n;
-        if (vt.norm() > 1e-12) f -= mu * fn * std::tanh(vt.norm() / ro.slip_velocity) * vt.normalized();
+        if (vt.norm() > 1e-12)
+          f -= mu * fn * std::tanh(vt.norm() / ro.slip_velocity) * vt.normalized();
         if (rb.body == 0) {
           mb->addBaseForce(bt(f));
           mb->addBaseTorque(bt((p - com).cross(f)));
@@ -283,7 +300,8 @@ struct Simulation::Impl {
       WheelState s;
       s.center = data.p_frame[f];
       s.axis = data.R_frame[f].col(1);
-      s.velocity = model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
+      s.velocity =
+          model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
       s.spin = u[model.body(wheel_body[w]).u_index];
       const Eigen::Vector2d xy = s.center.head<2>();
       contacts[w] = soil_contacts[w].update(options.wheel, s, terrain.truth,
@@ -306,9 +324,9 @@ struct Simulation::Impl {
     const btVector3 g = bt(model.gravity());
     mb->addBaseForce(mb->getBaseMass() * g);
     for (int l = 0; l < mb->getNumLinks(); ++l) mb->addLinkForce(l, mb->getLinkMass(l) * g);
-    for (const model::Joint& j : model.joints()) mb->addJointTorque(j.body - 1, efforts[j.u_index - 6]);
-    mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v, scratch_m, false,
-                                                             false, false);
+    for (const model::Joint& j : model.joints()) mb->addJointTorque(j.body - 1, efforts[j.index]);
+    mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v, scratch_m,
+                                                             false, false, false);
     projectMimics();
     mb->stepPositionsMultiDof(dt);
     for (const Mimic& mm : mimics)
@@ -319,7 +337,8 @@ struct Simulation::Impl {
   }
 };
 
-Simulation::Simulation(const model::Model& model, const terrain::Terrain& terrain, SimulationOptions options)
+Simulation::Simulation(const model::Model& model, const terrain::Terrain& terrain,
+                       SimulationOptions options)
     : impl_(std::make_unique<Impl>(model, terrain, options)) {
   impl_->push();
 }
@@ -352,6 +371,8 @@ void Simulation::step() { impl_->step(); }
 double Simulation::time() const { return impl_->time; }
 double Simulation::timeStep() const { return impl_->dt; }
 const WheelContact& Simulation::wheelContact(int wheel) const { return impl_->contacts.at(wheel); }
+
+const WheelGeometry& Simulation::wheelGeometry() const { return impl_->options.wheel; }
 int Simulation::rigidContactPoints() const { return impl_->rigid_points_in_contact; }
 bool Simulation::crashed() const { return impl_->crashed; }
 const Eigen::Matrix3d& Simulation::principalAxes(int body) const { return impl_->V.at(body); }
@@ -364,7 +385,6 @@ double Simulation::mimicError() const {
     const int master = impl_->model.joint(b.joint).body;
     const double expected = b.scale * impl_->mb->getJointPos(master - 1) + b.offset;
     worst = std::max(worst, std::abs(impl_->mb->getJointPos(i - 1) - expected));
-
   }
   return worst;
 }

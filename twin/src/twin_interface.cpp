@@ -15,8 +15,11 @@ namespace walkex::twin {
 
 TwinInterface::TwinInterface(const model::Model& model, const model::MachineConfig& machine,
                              const terrain::Terrain& terrain, TwinOptions options)
-    : model_(model), options_(options), sim_(model, terrain, options.simulation),
-      rng_(options.sensors.seed), gnss_data_(model) {
+    : model_(model),
+      options_(options),
+      sim_(model, terrain, options.simulation),
+      rng_(options.sensors.seed),
+      gnss_data_(model) {
   turn_joint_ = model.jointId("TURN");
   const double dt = sim_.timeStep();
   const int nj = model.nJoints();
@@ -24,30 +27,37 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   model::forwardKinematics(model, data, model.nominalConfiguration());
   model::massMatrix(model, data);
   // The smallest inertia each joint can move: what the seals' bristle damping is tuned for.
-  const Eigen::MatrixXd m_inverse = data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+  const Eigen::MatrixXd m_inverse =
+      data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
   servo_gain_ = oil_stiffness_ = Eigen::VectorXd::Zero(nj);
   for (const model::Joint& j : model.joints()) {
     const model::JointActuation* a = machine.find(j.name);
-    if (!a) model::throwModelError(machine.source, 0, "joints", "expected an entry for joint '" + j.name + "'");
+    if (!a)
+      model::throwModelError(machine.source, 0, "joints",
+                             "expected an entry for joint '" + j.name + "'");
     const bool torque = j.mode == model::ActuationMode::kTorque;
     is_torque_.push_back(torque);
     const double inertia = 1.0 / m_inverse(j.u_index, j.u_index);
-    TorqueActuatorParams tp = torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{};
+    TorqueActuatorParams tp =
+        torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{};
     tp.inertia = inertia;
     torque_.emplace_back(tp, dt);
-    velocity_.emplace_back(torque ? VelocityActuatorParams{} : velocityActuatorParams(*a, machine.source), dt);
+    velocity_.emplace_back(
+        torque ? VelocityActuatorParams{} : velocityActuatorParams(*a, machine.source), dt);
     // A hydraulic motor is a positive-displacement machine: its shaft turns with the oil it is
     // fed, held to that volume by the oil column's stiffness. Both gains are the stiffest that
     // explicit integration at the physics rate keeps well damped (rate 0.2/dt, ω ≈ 63 rad/s) for
     // the lightest inertia the joint can see; scaled by M_kk instead, TURN (M_kk 9× its
     // 1/(M⁻¹)_kk) chattered at its effort limit and slewed away.
-    servo_gain_[j.u_index - 6] = 0.2 / dt * inertia;
-    oil_stiffness_[j.u_index - 6] = 4.0 / dt * inertia;
+    servo_gain_[j.index] = 0.2 / dt * inertia;
+    oil_stiffness_[j.index] = 4.0 / dt * inertia;
   }
   command_ = applied_ = pressure_ = fed_angle_ = Eigen::VectorXd::Zero(nj);
   // The ring holds the newest snapshot and as many older ones as the largest latency needs.
-  latency_steps_ = std::max(0, static_cast<int>(std::lround(options.sensors.config.joint_latency_s / dt)));
-  const int extra = std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
+  latency_steps_ =
+      std::max(0, static_cast<int>(std::lround(options.sensors.config.joint_latency_s / dt)));
+  const int extra =
+      std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
   history_.resize(latency_steps_ + extra + 1);
   dropped_.assign(nj, false);
   stuck_.assign(nj, false);
@@ -61,7 +71,9 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   if (antenna_frames_.size() > static_cast<size_t>(interface::GnssSample::kMaxAntennas))
     model::throwModelError(sc.source, 0, "gnss.antennas", "expected at most two antennas");
   // Each run's turn-on biases, drawn once from the seed.
-  const auto draw = [&](double sigma) { return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_)); };
+  const auto draw = [&](double sigma) {
+    return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
+  };
   chassis_gyro_bias_ = draw(sc.chassis_imu.gyro_bias);
   chassis_accel_bias_ = draw(sc.chassis_imu.accelerometer_bias);
   cabin_gyro_bias_ = draw(sc.cabin_imu.gyro_bias);
@@ -69,7 +81,8 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   reset(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nu()));
 }
 
-void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::VectorXd* efforts) {
+void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                          const Eigen::VectorXd* efforts) {
   sim_.setState(q, u);
   command_.setZero();
   applied_.setZero();
@@ -80,15 +93,19 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, co
     command_[k] = pressure_[k] = held;
   }
   for (auto& a : velocity_) a.reset();
-  for (const model::Joint& j : model_.joints()) fed_angle_[j.u_index - 6] = q[j.q_index];
+  for (const model::Joint& j : model_.joints()) fed_angle_[j.index] = q[j.q_index];
   q_ = q;
   u_ = u;
-  const size_t window = std::max<size_t>(1, static_cast<size_t>(std::lround(options_.sensors.config.imu_averaging_window_s / sim_.timeStep())));
+  const size_t window = std::max<size_t>(
+      1, static_cast<size_t>(
+             std::lround(options_.sensors.config.imu_averaging_window_s / sim_.timeStep())));
   imu_velocity_.assign(window + 1, u.head<3>());
   imu_rate_.assign(window, u.segment<3>(3));
   const model::Joint& turn = model_.joint(turn_joint_);
-  const Eigen::Vector3d cabin_rate = Eigen::AngleAxisd(q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() *
-                                         u.segment<3>(3) + u[turn.u_index] * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d cabin_rate =
+      Eigen::AngleAxisd(q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() *
+          u.segment<3>(3) +
+      u[turn.u_index] * Eigen::Vector3d::UnitZ();
   cabin_rate_.assign(window, cabin_rate);
   imu_head_ = imu_rate_head_ = 0;
   for (auto& s : history_) {
@@ -96,7 +113,8 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, co
     s.q = q;
     s.u = u;
     s.effort = pressure_;  // the held pressures are what the sensors read from the start
-    s.specific_force = -(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix().transpose() * model_.gravity());
+    s.specific_force =
+        -(model::baseQuaternion(q).toRotationMatrix().transpose() * model_.gravity());
     s.angular_rate = u.segment<3>(3);
     s.cabin_rate = cabin_rate;
   }
@@ -112,7 +130,7 @@ void TwinInterface::write(const interface::Command& command) {
 
 void TwinInterface::physicsStep() {
   for (const model::Joint& j : model_.joints()) {
-    const int k = j.u_index - 6;
+    const int k = j.index;
     const double v = u_[j.u_index];
     if (stuck_[k]) {  // hydraulic lock: the trapped oil holds the joint where it stuck
       applied_[k] = displacementDrive(k, 0.0, j.limits.effort);
@@ -139,11 +157,13 @@ void TwinInterface::physicsStep() {
 double TwinInterface::displacementDrive(int k, double speed, double effort_limit) {
   const int qi = model_.joints()[k].q_index, ui = model_.joints()[k].u_index;
   fed_angle_[k] += speed * sim_.timeStep();
-  const double wanted = oil_stiffness_[k] * (fed_angle_[k] - q_[qi]) + servo_gain_[k] * (speed - u_[ui]);
+  const double wanted =
+      oil_stiffness_[k] * (fed_angle_[k] - q_[qi]) + servo_gain_[k] * (speed - u_[ui]);
   const double effort = std::clamp(wanted, -effort_limit, effort_limit);
   // At the relief pressure the flow goes over the relief valve, not into the motor: the shaft
   // stalls and the fed volume stops running ahead of it.
-  if (effort != wanted) fed_angle_[k] = q_[qi] + (effort - servo_gain_[k] * (speed - u_[ui])) / oil_stiffness_[k];
+  if (effort != wanted)
+    fed_angle_[k] = q_[qi] + (effort - servo_gain_[k] * (speed - u_[ui])) / oil_stiffness_[k];
   return effort;
 }
 
@@ -157,7 +177,7 @@ void TwinInterface::record() {
   // IMUs: the mean acceleration over the window (its velocity change) less gravity, in the base
   // frame, and the mean rate. Sampling the physics' 1 kHz contact vibration instead would alias
   // it into the 100 Hz output far above any MEMS IMU's specified noise.
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q_[6], q_[3], q_[4], q_[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = model::baseQuaternion(q_).normalized().toRotationMatrix();
   const size_t window = imu_rate_.size();  // physics steps
   imu_head_ = (imu_head_ + 1) % imu_velocity_.size();
   imu_velocity_[imu_head_] = u_.head<3>();
@@ -165,10 +185,13 @@ void TwinInterface::record() {
   imu_rate_[imu_rate_head_] = u_.segment<3>(3);
   // The cabin's own rate (in the cabin frame): the chassis rate turned by TURN, plus its slew.
   const model::Joint& turn = model_.joint(turn_joint_);
-  cabin_rate_[imu_rate_head_] = Eigen::AngleAxisd(q_[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() *
-                                    u_.segment<3>(3) + u_[turn.u_index] * Eigen::Vector3d::UnitZ();
+  cabin_rate_[imu_rate_head_] =
+      Eigen::AngleAxisd(q_[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() *
+          u_.segment<3>(3) +
+      u_[turn.u_index] * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d v_oldest = imu_velocity_[(imu_head_ + 1) % imu_velocity_.size()];
-  const Eigen::Vector3d a = (u_.head<3>() - v_oldest) / (static_cast<double>(window) * sim_.timeStep());
+  const Eigen::Vector3d a =
+      (u_.head<3>() - v_oldest) / (static_cast<double>(window) * sim_.timeStep());
   s.specific_force = R.transpose() * (a - model_.gravity());
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_cabin = Eigen::Vector3d::Zero();
@@ -186,8 +209,9 @@ void TwinInterface::record() {
     gnss_.antennas = static_cast<int>(antenna_frames_.size());
     for (size_t i = 0; i < antenna_frames_.size(); ++i) {
       const int f = antenna_frames_[i];
-      gnss_.position[i] = gnss_data_.p_frame[f] + gnss_data_.R_frame[f] * sc.antennas[i].position +
-                          sc.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+      gnss_.position[i] =
+          gnss_data_.p_frame[f] + gnss_data_.R_frame[f] * sc.antennas[i].position +
+          sc.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
     }
     gnss_.position[0] += gnss_outlier_;
     gnss_outlier_.setZero();
@@ -235,7 +259,7 @@ void TwinInterface::read(interface::Measurement& out) {
   out.joint_velocity.resize(nj);
   out.joint_effort.resize(nj);
   for (const model::Joint& j : model_.joints()) {
-    const int k = j.u_index - 6;
+    const int k = j.index;
     if (dropped_[k]) {
       out.joint_position[k] = out.joint_velocity[k] = out.joint_effort[k] = nan;
       continue;
@@ -246,17 +270,23 @@ void TwinInterface::read(interface::Measurement& out) {
     } else {
       out.joint_position[k] = out.joint_velocity[k] = nan;  // no wheel encoders
     }
-    out.joint_effort[k] = is_torque_[k] ? s.effort[k] + so.effort_noise * j.limits.effort * normal_(rng_) : nan;
+    out.joint_effort[k] =
+        is_torque_[k] ? s.effort[k] + so.effort_noise * j.limits.effort * normal_(rng_) : nan;
   }
-  const auto noise = [&](double sigma) { return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_)); };
-  out.chassis_imu.angular_velocity = s.angular_rate + chassis_gyro_bias_ + noise(so.chassis_imu.gyro_noise);
-  out.chassis_imu.specific_force = s.specific_force + chassis_accel_bias_ + noise(so.chassis_imu.accelerometer_noise);
+  const auto noise = [&](double sigma) {
+    return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
+  };
+  out.chassis_imu.angular_velocity =
+      s.angular_rate + chassis_gyro_bias_ + noise(so.chassis_imu.gyro_noise);
+  out.chassis_imu.specific_force =
+      s.specific_force + chassis_accel_bias_ + noise(so.chassis_imu.accelerometer_noise);
   out.chassis_imu.valid = true;
   // Cabin IMU, turned by TURN: its rate is the chassis rate seen in the cabin frame plus the slew
   // rate (averaged like the chassis one); its specific force is the chassis one rotated
   // (lever-arm accelerations left out).
   const model::Joint& turn = model_.joint(turn_joint_);
-  const Eigen::Matrix3d R_turn = Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R_turn =
+      Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
   out.cabin_imu.angular_velocity = s.cabin_rate + cabin_gyro_bias_ + noise(so.cabin_imu.gyro_noise);
   out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force + cabin_accel_bias_ +
                                  noise(so.cabin_imu.accelerometer_noise);

@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include <Eigen/Geometry>
+#include <string>
+
+#include "walkex/common/check.hpp"
 
 namespace walkex::twin {
 namespace {
@@ -16,14 +19,16 @@ double bekkerLoad(const WheelGeometry& w, const terrain::SoilParameters& s, doub
 }  // namespace
 
 double bekkerStaticSinkage(const WheelGeometry& w, const terrain::SoilParameters& s, double load) {
+  WALKEX_THROW_UNLESS(w.radius > 0.0 && w.width > 0.0,
+                      "wheel " + std::to_string(w.radius) + " × " + std::to_string(w.width) + " m");
   const double k = (3.0 - s.n) / 3.0 * (s.k_c + w.width * s.k_phi) * std::sqrt(2.0 * w.radius);
   return std::pow(load / k, 2.0 / (2.0 * s.n + 1.0));
 }
 
 WheelContact WheelSoilContact::update(const WheelGeometry& wheel, const WheelState& st,
-                                     const terrain::HeightField& ground,
-                                     const terrain::SoilParameters& soil, const ContactOptions& opt,
-                                     double dt) {
+                                      const terrain::HeightField& ground,
+                                      const terrain::SoilParameters& soil,
+                                      const ContactOptions& opt, double dt) {
   WheelContact c;
   const auto& center = st.center;
   if (!ground.contains(center.x(), center.y())) {
@@ -98,7 +103,8 @@ WheelContact WheelSoilContact::update(const WheelGeometry& wheel, const WheelSta
   c.lateral_force = f.y();
 
   // Compaction resistance opposes the centre's motion along e_x (smoothly through standstill).
-  c.rolling_resistance = (soil.k_c + wheel.width * soil.k_phi) * std::pow(z, soil.n + 1.0) / (soil.n + 1.0);
+  c.rolling_resistance =
+      (soil.k_c + wheel.width * soil.k_phi) * std::pow(z, soil.n + 1.0) / (soil.n + 1.0);
   const double resist = -c.rolling_resistance * std::tanh(vx / opt.slip_velocity);
 
   c.force = c.normal_force * n + (c.traction + resist) * c.rolling + c.lateral_force * lateral;

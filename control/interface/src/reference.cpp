@@ -6,11 +6,9 @@
 
 namespace walkex::interface {
 
-const std::array<const char*, kLegs> kLegNames = {"LF", "RF", "LH", "RH"};
-
 ReferencePoint::ReferencePoint(const model::Model& model)
     : q(model.nominalConfiguration().size() == model.nq() ? model.nominalConfiguration()
-                                                           : Eigen::VectorXd::Zero(model.nq())),
+                                                          : Eigen::VectorXd::Zero(model.nq())),
       u(Eigen::VectorXd::Zero(model.nu())) {
   for (int l = 0; l < kLegs; ++l) wheel_position[l] = wheel_velocity[l] = Eigen::Vector3d::Zero();
 }
@@ -18,7 +16,8 @@ ReferencePoint::ReferencePoint(const model::Model& model)
 Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points)
     : t0_(t0), dt_(dt), points_(std::move(points)) {
   if (!(dt > 0.0)) throw std::invalid_argument("Reference: expected a positive period");
-  for (size_t k = 0; k < points_.size(); ++k) points_[k].t = points_[k].plan_t = t0 + dt * static_cast<double>(k);
+  for (size_t k = 0; k < points_.size(); ++k)
+    points_[k].t = points_[k].plan_t = t0 + dt * static_cast<double>(k);
 }
 
 void Reference::sample(double t, ReferencePoint& out) const {
@@ -32,7 +31,7 @@ void Reference::sample(double t, ReferencePoint& out) const {
   out.t = out.plan_t = t;
   out.pace = 1.0;
   out.q = (1.0 - a) * p0.q + a * p1.q;
-  const Eigen::Quaterniond q0(p0.q[6], p0.q[3], p0.q[4], p0.q[5]), q1(p1.q[6], p1.q[3], p1.q[4], p1.q[5]);
+  const Eigen::Quaterniond q0 = model::baseQuaternion(p0.q), q1 = model::baseQuaternion(p1.q);
   out.q.segment<4>(3) = q0.slerp(a, q1).coeffs();
   out.u = (1.0 - a) * p0.u + a * p1.u;
   for (int l = 0; l < kLegs; ++l) {

@@ -12,7 +12,7 @@ void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                Eigen::Ref<Eigen::VectorXd> q_out) {
   const int nj = model.nJoints();
   q_out.head<3>() = q.head<3>() + dt * u.head<3>();
-  const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
+  const Eigen::Quaterniond quat = model::baseQuaternion(q);
   const Eigen::Quaterniond next = boxPlus(quat, dt * u.segment<3>(3));
   q_out.segment<4>(3) = next.coeffs();  // Eigen stores x y z w
   q_out.tail(nj) = q.tail(nj) + dt * u.tail(nj);
@@ -22,8 +22,8 @@ void difference(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
                 const Eigen::Ref<const Eigen::VectorXd>& q1, Eigen::Ref<Eigen::VectorXd> du) {
   const int nj = model.nJoints();
   du.head<3>() = q1.head<3>() - q0.head<3>();
-  const Eigen::Quaterniond a(q0[6], q0[3], q0[4], q0[5]);
-  const Eigen::Quaterniond b(q1[6], q1[3], q1[4], q1[5]);
+  const Eigen::Quaterniond a = model::baseQuaternion(q0);
+  const Eigen::Quaterniond b = model::baseQuaternion(q1);
   du.segment<3>(3) = boxMinus(b, a);
   du.tail(nj) = q1.tail(nj) - q0.tail(nj);
 }

@@ -1,9 +1,9 @@
 #include "walkex/model/crba.hpp"
 
-#include <cassert>
-
 #include "spatial.hpp"
 #include "walkex/model/so3.hpp"
+
+#include "walkex/common/check.hpp"
 
 namespace walkex::model {
 
@@ -11,7 +11,7 @@ using detail::ang;
 using detail::lin;
 
 void massMatrix(const Model& model, Data& data) {
-  assert(data.kinematics_level >= 1);
+  WALKEX_THROW_UNLESS(data.kinematics_level >= 1, "forwardKinematics first");
   detail::compositeInertias(model, data);
   const auto& bodies = model.bodies();
   const Eigen::Matrix3d& R0 = data.R_world[0];

@@ -1,9 +1,9 @@
 #include "walkex/model/jacobians.hpp"
 
-#include <cassert>
-
 #include "spatial.hpp"
 #include "walkex/model/so3.hpp"
+
+#include "walkex/common/check.hpp"
 
 namespace walkex::model {
 
@@ -12,8 +12,9 @@ using detail::lin;
 
 void frameJacobian(const Model& model, const Data& data, int frame, ReferenceFrame ref,
                    Eigen::Ref<Matrix6Xd> J) {
-  assert(data.kinematics_level >= 1);
-  assert(J.cols() == model.nu());
+  WALKEX_THROW_UNLESS(data.kinematics_level >= 1, "forwardKinematics first");
+  WALKEX_THROW_UNLESS(frame >= 0 && frame < model.nFrames(), "frame " + std::to_string(frame));
+  WALKEX_CHECK_SIZE(J.cols(), model.nu());
   const int b = model.frames()[frame].body;
   const Eigen::Vector3d r = data.p_frame[frame] - data.p_world[0];
   const Eigen::Matrix3d& R0 = data.R_world[0];
@@ -42,7 +43,8 @@ void frameJacobian(const Model& model, const Data& data, int frame, ReferenceFra
 
 Vector6d frameBiasAcceleration(const Model& model, const Data& data, int frame,
                                ReferenceFrame ref) {
-  assert(data.kinematics_level >= 2);
+  WALKEX_THROW_UNLESS(data.kinematics_level >= 2, "forwardKinematics(model, data, q, u) first");
+  WALKEX_THROW_UNLESS(frame >= 0 && frame < model.nFrames(), "frame " + std::to_string(frame));
   const int b = model.frames()[frame].body;
   const Eigen::Vector3d r = data.p_frame[frame] - data.p_world[0];
   const Vector6d& V = data.V[b];

@@ -1,10 +1,9 @@
 #include "walkex/model/kinematics.hpp"
 
-#include <cassert>
-
 #include <Eigen/Geometry>
 
 #include "spatial.hpp"
+#include "walkex/common/check.hpp"
 
 namespace walkex::model {
 
@@ -12,9 +11,10 @@ using detail::ang;
 using detail::lin;
 
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  assert(q.size() == model.nq());
+  WALKEX_CHECK_SIZE(q.size(), model.nq());
+  WALKEX_CHECK_SIZE(data.R_world.size(), model.nBodies());  // a Data made for another model
   const auto& bodies = model.bodies();
-  const Eigen::Quaterniond quat = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).normalized();
+  const Eigen::Quaterniond quat = model::baseQuaternion(q).normalized();
   data.R_world[0] = quat.toRotationMatrix();
   data.p_world[0] = q.head<3>();
   const Eigen::Vector3d O = data.p_world[0];
@@ -61,7 +61,7 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
 
 void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& u) {
-  assert(u.size() == model.nu());
+  WALKEX_CHECK_SIZE(u.size(), model.nu());
   forwardKinematics(model, data, q);
   const auto& bodies = model.bodies();
   // Base: twist at O of v_I and ω = R ω_B. At a fixed point, the spatial acceleration's linear
@@ -81,7 +81,8 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
 }
 
 Vector6d frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame ref) {
-  assert(data.kinematics_level >= 2);
+  WALKEX_THROW_UNLESS(data.kinematics_level >= 2, "forwardKinematics(model, data, q, u) first");
+  WALKEX_THROW_UNLESS(frame >= 0 && frame < model.nFrames(), "frame " + std::to_string(frame));
   const int b = model.frames()[frame].body;
   const Eigen::Vector3d r = data.p_frame[frame] - data.p_world[0];
   const Vector6d& V = data.V[b];

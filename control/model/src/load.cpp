@@ -9,11 +9,11 @@
 #include <sstream>
 #include <unordered_map>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "walkex/model/errors.hpp"
 #include "walkex/model/so3.hpp"
@@ -119,8 +119,11 @@ class ModelBuilder {
     walk(urdf_->getRoot(), /*body=*/-1, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
     finishBodies();
     resolveMimics();
-    if (machine_) applyMachine();
-    else applyUrdfLimits();
+    findLegs();
+    if (machine_)
+      applyMachine();
+    else
+      applyUrdfLimits();
     buildNominal();
     return std::move(model_);
   }
@@ -186,6 +189,7 @@ class ModelBuilder {
       j.continuous = uj->type == urdf::Joint::CONTINUOUS;
       j.q_index = 7 + static_cast<int>(model_.joints_.size());
       j.u_index = 6 + static_cast<int>(model_.joints_.size());
+      j.index = static_cast<int>(model_.joints_.size());
       joint_index_[name] = static_cast<int>(model_.joints_.size());
       model_.joints_.push_back(j);
     }
@@ -279,11 +283,11 @@ class ModelBuilder {
       auto it = joint_index_.find(j->mimic->joint_name);
       if (it == joint_index_.end()) {
         const auto master = urdf_->getJoint(j->mimic->joint_name);
-        throwModelError(src_, jointLine(j->name), el,
-                        master ? "expected a movable, non-mimic master joint, got '" +
-                                     j->mimic->joint_name + "'"
-                               : "expected an existing master joint, got '" +
-                                     j->mimic->joint_name + "'");
+        throwModelError(
+            src_, jointLine(j->name), el,
+            master
+                ? "expected a movable, non-mimic master joint, got '" + j->mimic->joint_name + "'"
+                : "expected an existing master joint, got '" + j->mimic->joint_name + "'");
       }
       Body& body = model_.bodies_[b];
       body.joint = it->second;
@@ -294,6 +298,45 @@ class ModelBuilder {
       if (b.parent < 0) continue;
       b.q_index = model_.joints_[b.joint].q_index;
       b.u_index = model_.joints_[b.joint].u_index;
+    }
+  }
+
+  /// Leg l: the subtree below the base that holds the frame `<leg>_WHEEL_CENTER`; its joints
+  /// belong to the leg. Its wheel is the one body of that subtree whose link's collision shape is
+  /// a cylinder, whose radius is the rolling radius.
+  void findLegs() {
+    for (int l = 0; l < kLegs; ++l) {
+      const std::string centre = std::string(kLegNames[l]) + "_WHEEL_CENTER";
+      if (!model_.hasFrame(centre)) {
+        if (l > 0) throwModelError(src_, 0, centre, "expected a frame (the other legs have one)");
+        return;
+      }
+      const Body& at = model_.bodies_[model_.frames_[model_.frameId(centre)].body];
+      if (at.support.empty())
+        throwModelError(src_, 0, centre, "expected a frame on a leg, not on the base");
+      const int root = at.support.front();
+      const urdf::Cylinder* wheel = nullptr;
+      std::string wheel_link;
+      for (const Body& b : model_.bodies_) {
+        if (b.support.empty() || b.support.front() != root) continue;
+        if (b.joint >= 0) model_.joints_[b.joint].leg = l;
+        const auto link = urdf_->getLink(b.name);
+        const auto* cylinder =
+            link && link->collision && link->collision->geometry
+                ? dynamic_cast<const urdf::Cylinder*>(link->collision->geometry.get())
+                : nullptr;
+        if (!cylinder) continue;
+        if (wheel)
+          throwModelError(src_, 0, "link '" + b.name + "' <collision>",
+                          "expected one wheel cylinder on leg " + std::string(kLegNames[l]) +
+                              ", '" + wheel_link + "' has one too");
+        wheel = cylinder;
+        wheel_link = b.name;
+      }
+      if (!wheel || !(wheel->radius > 0.0))
+        throwModelError(src_, 0, wheel ? "link '" + wheel_link + "' <collision>" : centre,
+                        "expected the leg's wheel: a collision cylinder with a positive radius");
+      model_.wheel_radius_.push_back(wheel->radius);
     }
   }
 
@@ -343,8 +386,7 @@ class ModelBuilder {
         throwModelError(ysrc, ja->line, "joints." + j.name + ".limits",
                         j.continuous ? "expected no lower/upper: the URDF joint is continuous"
                                      : "expected lower and upper: the URDF joint is bounded");
-      if (!uj->limits)
-        throwModelError(src_, jointLine(j.name), el, "expected a <limit> element");
+      if (!uj->limits) throwModelError(src_, jointLine(j.name), el, "expected a <limit> element");
       const auto check = [&](const char* field, double urdf_v, double yaml_v) {
         if (!close(urdf_v, yaml_v))
           throwModelError(src_, jointLine(j.name), el + " " + field,

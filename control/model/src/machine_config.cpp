@@ -5,8 +5,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "walkex/model/errors.hpp"
 #include "walkex/model/detail/yaml_read.hpp"
+#include "walkex/model/errors.hpp"
 
 namespace walkex::model {
 namespace {
@@ -17,24 +17,27 @@ using yaml::readNumber;
 JointLimits readLimits(const YAML::Node& n, const std::string& src, const std::string& joint,
                        bool& has_position) {
   const std::string el = "joints." + joint + ".limits";
-  if (!n || !n.IsMap()) throwModelError(src, lineOf(n), el, "expected a map {lower, upper, velocity, effort}");
+  if (!n || !n.IsMap())
+    throwModelError(src, lineOf(n), el, "expected a map {lower, upper, velocity, effort}");
   JointLimits lim;
   has_position = static_cast<bool>(n["lower"]) || static_cast<bool>(n["upper"]);
   if (has_position) {
     if (!n["lower"] || !n["upper"])
-      throwModelError(src, lineOf(n), el, "expected both 'lower' and 'upper' (or neither, for a continuous joint)");
+      throwModelError(src, lineOf(n), el,
+                      "expected both 'lower' and 'upper' (or neither, for a continuous joint)");
     lim.lower = readNumber(n["lower"], src, el + ".lower");
     lim.upper = readNumber(n["upper"], src, el + ".upper");
-    if (!(lim.lower <= lim.upper))
-      throwModelError(src, lineOf(n), el, "expected lower <= upper");
+    if (!(lim.lower <= lim.upper)) throwModelError(src, lineOf(n), el, "expected lower <= upper");
   } else {
     lim.lower = -std::numeric_limits<double>::infinity();
     lim.upper = std::numeric_limits<double>::infinity();
   }
   lim.velocity = readNumber(n["velocity"], src, el + ".velocity");
   lim.effort = readNumber(n["effort"], src, el + ".effort");
-  if (!(lim.velocity > 0)) throwModelError(src, lineOf(n["velocity"]), el + ".velocity", "expected a positive number");
-  if (!(lim.effort > 0)) throwModelError(src, lineOf(n["effort"]), el + ".effort", "expected a positive number");
+  if (!(lim.velocity > 0))
+    throwModelError(src, lineOf(n["velocity"]), el + ".velocity", "expected a positive number");
+  if (!(lim.effort > 0))
+    throwModelError(src, lineOf(n["effort"]), el + ".effort", "expected a positive number");
   for (const auto& kv : n) {
     const auto key = kv.first.as<std::string>();
     if (key != "lower" && key != "upper" && key != "velocity" && key != "effort")
@@ -70,10 +73,12 @@ MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string
     ja.line = lineOf(kv.first);
     const YAML::Node& e = kv.second;
     const std::string el = "joints." + ja.name;
-    if (!e.IsMap()) throwModelError(source, ja.line, el, "expected a map with mode, encoder, limits");
+    if (!e.IsMap())
+      throwModelError(source, ja.line, el, "expected a map with mode, encoder, limits");
     if (cfg.find(ja.name)) throwModelError(source, ja.line, el, "joint listed twice");
     const YAML::Node mode = e["mode"];
-    if (!mode) throwModelError(source, ja.line, el + ".mode", "missing (expected 'torque' or 'velocity')");
+    if (!mode)
+      throwModelError(source, ja.line, el + ".mode", "missing (expected 'torque' or 'velocity')");
     const std::string m = mode.Scalar();
     if (m == "torque") {
       ja.mode = ActuationMode::kTorque;
@@ -83,15 +88,19 @@ MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string
       throwModelError(source, lineOf(mode), el + ".mode",
                       "expected 'torque' or 'velocity', got '" + m + "'");
     }
-    if (!e["encoder"]) throwModelError(source, ja.line, el + ".encoder", "missing (expected true or false)");
+    if (!e["encoder"])
+      throwModelError(source, ja.line, el + ".encoder", "missing (expected true or false)");
     ja.has_encoder = yaml::readBool(e["encoder"], source, el + ".encoder");
     ja.limits = readLimits(e["limits"], source, ja.name, ja.has_position_limits);
     if (const YAML::Node hyd = e["hydraulics"]) {
-      if (!hyd.IsMap()) throwModelError(source, lineOf(hyd), el + ".hydraulics", "expected a map of name → number");
+      if (!hyd.IsMap())
+        throwModelError(source, lineOf(hyd), el + ".hydraulics", "expected a map of name → number");
       // yaml-cpp 0.7 does not resolve merge keys: a "<<" entry's map is taken first and the
       // entry's own keys override it, as YAML 1.1 specifies.
       if (const YAML::Node base = hyd["<<"]) {
-        if (!base.IsMap()) throwModelError(source, lineOf(base), el + ".hydraulics.<<", "expected an alias of a map");
+        if (!base.IsMap())
+          throwModelError(source, lineOf(base), el + ".hydraulics.<<",
+                          "expected an alias of a map");
         for (const auto& p : base) {
           const auto key = p.first.as<std::string>();
           ja.hydraulics[key] = readNumber(p.second, source, el + ".hydraulics." + key);
@@ -107,7 +116,9 @@ MachineConfig parseMachineConfig(const std::string& yaml_text, const std::string
   }
   if (const YAML::Node nom = root["nominal_posture"]) {
     cfg.nominal_line = lineOf(nom);
-    if (!nom.IsMap()) throwModelError(source, cfg.nominal_line, "nominal_posture", "expected a map of joint name → position");
+    if (!nom.IsMap())
+      throwModelError(source, cfg.nominal_line, "nominal_posture",
+                      "expected a map of joint name → position");
     for (const auto& kv : nom) {
       const auto name = kv.first.as<std::string>();
       if (!cfg.find(name))

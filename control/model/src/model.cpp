@@ -3,6 +3,13 @@
 #include <stdexcept>
 
 namespace walkex::model {
+
+double Model::wheelRadius() const {
+  if (wheel_radius_.empty()) throw std::logic_error(name_ + ": the model has no wheels");
+  double sum = 0.0;
+  for (double r : wheel_radius_) sum += r;
+  return sum / static_cast<double>(wheel_radius_.size());
+}
 namespace {
 
 template <typename T>

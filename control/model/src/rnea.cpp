@@ -1,9 +1,9 @@
 #include "walkex/model/rnea.hpp"
 
-#include <cassert>
-
 #include "spatial.hpp"
 #include "walkex/model/kinematics.hpp"
+
+#include "walkex/common/check.hpp"
 
 namespace walkex::model {
 
@@ -34,7 +34,7 @@ void backwardPass(const Model& model, Data& data, const std::vector<Vector6d>& A
 }  // namespace
 
 void nonlinearEffects(const Model& model, Data& data) {
-  assert(data.kinematics_level >= 2);
+  WALKEX_THROW_UNLESS(data.kinematics_level >= 2, "forwardKinematics(model, data, q, u) first");
   // Gravity as a fictitious upward acceleration of everything: A = A_bias − [g; 0].
   const Eigen::Vector3d g = model.gravity();
   for (int i = 0; i < model.nBodies(); ++i) {
@@ -46,7 +46,7 @@ void nonlinearEffects(const Model& model, Data& data) {
 
 void rnea(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
           const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& ud) {
-  assert(ud.size() == model.nu());
+  WALKEX_CHECK_SIZE(ud.size(), model.nu());
   forwardKinematics(model, data, q, u);
   const auto& bodies = model.bodies();
   const Eigen::Matrix3d& R0 = data.R_world[0];

@@ -32,7 +32,8 @@ Eigen::Vector3d ImuPropagation::rate(const BaseState& x0) const {
   return 0.5 * (gyro - x0.bg + cabin.R_BC * (cabin.gyro - x0.bc) - cabin.slew_B);
 }
 
-void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Residual& e, Jacobian& J0, Jacobian& J1) const {
+void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Residual& e, Jacobian& J0,
+                              Jacobian& J1) const {
   const Eigen::Vector3d f = specific_force - x0.ba;
   const Eigen::Vector3d a = x0.R * f + gravity;
   const Eigen::Vector3d phi = model::rotationLog(x0.R.transpose() * x1.R);
@@ -70,27 +71,30 @@ void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Residual
   J1.block<3, 3>(15, 15) = I;
 }
 
-void CabinGyro::evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const {
+void CabinGyro::evaluate(const BaseState& x, Eigen::Vector3d& e,
+                         Eigen::Matrix<double, 3, kErrorDim>& J) const {
   e = cabin_gyro - x.bc - R_BC.transpose() * (chassis_gyro - x.bg) - turn_rate * axis_C;
   J.setZero();
   J.block<3, 3>(0, 9) = R_BC.transpose();
   J.block<3, 3>(0, 15) = -Eigen::Matrix3d::Identity();
 }
 
-void GnssPosition::evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const {
+void GnssPosition::evaluate(const BaseState& x, Eigen::Vector3d& e,
+                            Eigen::Matrix<double, 3, kErrorDim>& J) const {
   e = x.r + x.R * lever_B - measured;
   J.setZero();
   J.block<3, 3>(0, 0) = Eigen::Matrix3d::Identity();
   J.block<3, 3>(0, 3) = -x.R * model::skew(lever_B);
 }
 
-void WheelKinematics::evaluate(const BaseState& x, Eigen::Vector2d& e, Eigen::Matrix<double, 2, kErrorDim>& J) const {
+void WheelKinematics::evaluate(const BaseState& x, Eigen::Vector2d& e,
+                               Eigen::Matrix<double, 2, kErrorDim>& J) const {
   const Eigen::Vector3d w = gyro - x.bg;
   const Eigen::Vector3d u_B = w.cross(point_B) + velocity_rel_B;
   const Eigen::Vector3d vc = x.v + x.R * u_B;
   e << lateral_I.dot(vc), normal_I.dot(vc);
   Eigen::Matrix<double, 3, kErrorDim> dv = Eigen::Matrix<double, 3, kErrorDim>::Zero();
-  dv.block<3, 3>(0, 3) = -x.R * model::skew(u_B);   // R Exp(δφ) u ≈ R u + R (δφ × u)
+  dv.block<3, 3>(0, 3) = -x.R * model::skew(u_B);  // R Exp(δφ) u ≈ R u + R (δφ × u)
   dv.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
   dv.block<3, 3>(0, 9) = x.R * model::skew(point_B);  // d(−δb × p) = p × δb = [p]× δb
   J.row(0) = lateral_I.transpose() * dv;

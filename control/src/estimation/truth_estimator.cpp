@@ -7,7 +7,9 @@
 namespace walkex::control {
 
 TruthEstimator::TruthEstimator(TruthEstimatorOptions options)
-    : o_(options), ring_(static_cast<size_t>(std::max(0, options.delay_ticks)) + 1), rng_(options.seed) {}
+    : o_(options),
+      ring_(static_cast<size_t>(std::max(0, options.delay_ticks)) + 1),
+      rng_(options.seed) {}
 
 void TruthEstimator::reset() {
   head_ = filled_ = 0;
@@ -16,14 +18,15 @@ void TruthEstimator::reset() {
 
 const interface::EstimatedState& TruthEstimator::update(const interface::Measurement& m) {
   if (m.true_q.size() < 7 || m.true_u.size() < 6)
-    throw std::runtime_error("TruthEstimator: the measurement has no truth channel (only the twin has one)");
+    throw std::runtime_error(
+        "TruthEstimator: the measurement has no truth channel (only the twin has one)");
   const auto noise = [&](double sigma) {
     return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
   };
   interface::EstimatedState& s = ring_[head_];
   s.stamp = m.stamp;
   s.position = m.true_q.head<3>() + noise(o_.position_noise);
-  const Eigen::Quaterniond q(m.true_q[6], m.true_q[3], m.true_q[4], m.true_q[5]);
+  const Eigen::Quaterniond q = model::baseQuaternion(m.true_q);
   s.orientation = model::boxPlus(q.normalized(), noise(o_.orientation_noise));
   s.linear_velocity = m.true_u.head<3>() + noise(o_.linear_velocity_noise);
   s.angular_velocity = m.true_u.segment<3>(3) + noise(o_.angular_velocity_noise);

@@ -30,8 +30,12 @@ estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
 
 }  // namespace
 
-TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfig& sensors, double wheel_radius)
-    : model_(model), sensors_(sensors), radius_(wheel_radius), data_(model), q_(model.nominalConfiguration()),
+TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfig& sensors)
+    : model_(model),
+      sensors_(sensors),
+      radius_(model.wheelRadius()),
+      data_(model),
+      q_(model.nominalConfiguration()),
       u_(Eigen::VectorXd::Zero(model.nu())) {
   for (const auto& a : sensors.antennas) antenna_frames_.push_back(model.frameId(a.frame));
   for (int l = 0; l < interface::kLegs; ++l)
@@ -39,19 +43,19 @@ TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfi
   cabin_frame_ = model.frameId("CABIN");
   turn_joint_ = model.jointId("TURN");
   const model::Frame& cabin = model.frames()[cabin_frame_];
-  if (cabin.body != model.joint(turn_joint_).body) throw std::invalid_argument("TsifEstimator: the CABIN frame is not on TURN's body");
+  if (cabin.body != model.joint(turn_joint_).body)
+    throw std::invalid_argument("TsifEstimator: the CABIN frame is not on TURN's body");
   cabin_axis_C_ = cabin.R_body_frame.transpose() * model.body(cabin.body).axis;
   fixes_.reserve(sensors.antennas.size());
   wheels_.reserve(interface::kLegs);
 }
-
 
 void TsifEstimator::kinematics(const interface::Measurement& m) {
   // The joints from the encoders, the base at the origin and at rest: frames come out in B.
   q_.head<7>() << 0, 0, 0, 0, 0, 0, 1;
   u_.setZero();
   for (const model::Joint& j : model_.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (j.has_encoder && std::isfinite(m.joint_position[i])) q_[j.q_index] = m.joint_position[i];
     if (j.has_encoder && std::isfinite(m.joint_velocity[i])) u_[j.u_index] = m.joint_velocity[i];
   }
@@ -80,23 +84,27 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
     ++align_.fixes;
     last_gnss_ = m.gnss.stamp;
   }
-  const int needed = std::max(1, static_cast<int>(std::lround(sensors_.estimator.alignment_s * sensors_.gnss_rate_hz)));
+  const int needed = std::max(
+      1, static_cast<int>(std::lround(sensors_.estimator.alignment_s * sensors_.gnss_rate_hz)));
   if (align_.fixes < needed || align_.samples < 2) return;
 
   // Still? A standing machine's gyro reads its bias and noise only; a moving one's mean rate is
   // no bias estimate (and its accelerometer is off gravity by the motion).
-  const double still_rate = 5.0 * std::hypot(sensors_.chassis_imu.gyro_noise, sensors_.chassis_imu.gyro_bias);
+  const double still_rate =
+      5.0 * std::hypot(sensors_.chassis_imu.gyro_noise, sensors_.chassis_imu.gyro_bias);
   const bool still = align_.max_rate < still_rate;
   const double n = align_.samples, nf = align_.fixes;
   const Eigen::Vector3d f_mean = align_.f / n;
   const Eigen::Vector3d up = f_mean.normalized();  // the up axis in B
-  const double roll = std::atan2(up.y(), up.z()), pitch = std::atan2(-up.x(), std::hypot(up.y(), up.z()));
+  const double roll = std::atan2(up.y(), up.z()),
+               pitch = std::atan2(-up.x(), std::hypot(up.y(), up.z()));
   const Eigen::Vector3d lever0 = align_.lever[0] / nf, lever1 = align_.lever[1] / nf;
   const Eigen::Vector3d z0 = align_.measured[0] / nf, z1 = align_.measured[1] / nf;
   const Eigen::Vector3d base_b = lever0 - lever1, meas = z0 - z1;
   const double yaw = std::atan2(meas.y(), meas.x()) - std::atan2(base_b.y(), base_b.x());
   estimation::BaseState x0;
-  x0.R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  x0.R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
              .toRotationMatrix();
   x0.r = 0.5 * (z0 - x0.R * lever0 + z1 - x0.R * lever1);
@@ -111,12 +119,17 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   const double g = f_mean.norm(), sb = std::max(1e-4, sensors_.chassis_imu.accelerometer_bias);
   const double sa_mean = sensors_.chassis_imu.accelerometer_noise / std::sqrt(n);
   const double s_pos = sensors_.gnss_noise / std::sqrt(2.0 * nf);
-  const double s_heading = std::sqrt(2.0) * sensors_.gnss_noise / std::sqrt(nf) / std::max(0.1, base_b.norm());
-  // Biases: learned while still (a still machine still sways a little), else as sensors.yaml draws them.
+  const double s_heading =
+      std::sqrt(2.0) * sensors_.gnss_noise / std::sqrt(nf) / std::max(0.1, base_b.norm());
+  // Biases: learned while still (a still machine still sways a little), else as sensors.yaml draws
+  // them.
   const double s_bg = still ? std::hypot(sensors_.chassis_imu.gyro_noise / std::sqrt(n), 1e-4)
                             : std::max(1e-5, sensors_.chassis_imu.gyro_bias);
-  const double s_bc = still ? std::hypot(sensors_.cabin_imu.gyro_noise / std::sqrt(std::max(1, align_.cabin_samples)), 1e-4)
-                            : std::max(1e-5, sensors_.cabin_imu.gyro_bias);
+  const double s_bc =
+      still
+          ? std::hypot(sensors_.cabin_imu.gyro_noise / std::sqrt(std::max(1, align_.cabin_samples)),
+                       1e-4)
+          : std::max(1e-5, sensors_.cabin_imu.gyro_bias);
   // Moving, the mean specific force is off gravity by the mean acceleration too (≲ 0.1 m/s² for
   // a machine that moves its base on its legs).
   const double s_motion = still ? 0.0 : 0.1;
@@ -148,8 +161,8 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   last_stamp_ = m.stamp;
 }
 
-const interface::EstimatedState& TsifEstimator::update(const interface::Measurement& m,
-                                                       const std::array<bool, interface::kLegs>& stance, double now) {
+const interface::EstimatedState& TsifEstimator::update(
+    const interface::Measurement& m, const std::array<bool, interface::kLegs>& stance, double now) {
   kinematics(m);
   std::vector<estimation::GnssPosition>& fixes = fixes_;
   fixes.clear();
@@ -189,7 +202,8 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
       const int f = wheel_frames_[l];
       const Eigen::Vector3d down_B = x.R.transpose() * Eigen::Vector3d(0, 0, -1);
       const Eigen::Vector3d d = radius_ * down_B;
-      const model::Vector6d tw = model::frameVelocity(model_, data_, f, model::ReferenceFrame::kWorldAligned);  // in B
+      const model::Vector6d tw =
+          model::frameVelocity(model_, data_, f, model::ReferenceFrame::kWorldAligned);  // in B
       estimation::WheelKinematics w;
       w.point_B = data_.p_frame[f] + d;
       w.velocity_rel_B = tw.head<3>() + tw.tail<3>().cross(d);
@@ -200,7 +214,8 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
     }
     // The cabin gyro through TURN (the cabin frame and the TURN rate from the encoders).
     estimation::CabinGyro cabin;
-    const bool use_cabin = m.cabin_imu.valid && m.chassis_imu.valid && std::isfinite(u_[model_.joint(turn_joint_).u_index]);
+    const bool use_cabin = m.cabin_imu.valid && m.chassis_imu.valid &&
+                           std::isfinite(u_[model_.joint(turn_joint_).u_index]);
     if (use_cabin) {
       cabin.R_BC = data_.R_frame[cabin_frame_];
       cabin.axis_C = cabin_axis_C_;
@@ -218,7 +233,8 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
     if (report_.gnss_used > 0) last_gnss_used_ = m.stamp;
   }
   const estimation::BaseState& x = filter_->state();
-  const Eigen::Matrix<double, estimation::kErrorDim, estimation::kErrorDim> P = filter_->covariance();
+  const Eigen::Matrix<double, estimation::kErrorDim, estimation::kErrorDim> P =
+      filter_->covariance();
   out_.stamp = m.stamp;
   out_.position = x.r;
   out_.orientation = Eigen::Quaterniond(x.R);
@@ -227,14 +243,16 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
   // (the cabin one carries the TURN rate's noise along TURN's axis).
   const estimation::FilterNoise& n = filter_->noise();
   const Eigen::Vector3d w_chassis = m.chassis_imu.angular_velocity - x.bg;
-  const Eigen::Matrix3d S_chassis = (n.gyro * n.gyro) * Eigen::Matrix3d::Identity() + P.block<3, 3>(9, 9);
+  const Eigen::Matrix3d S_chassis =
+      (n.gyro * n.gyro) * Eigen::Matrix3d::Identity() + P.block<3, 3>(9, 9);
   if (m.cabin_imu.valid && std::isfinite(u_[model_.joint(turn_joint_).u_index])) {
     const Eigen::Matrix3d R_BC = data_.R_frame[cabin_frame_];
     const Eigen::Vector3d a_B = R_BC * cabin_axis_C_;
     const double turn_rate = u_[model_.joint(turn_joint_).u_index];
     const Eigen::Vector3d w_cabin = R_BC * (m.cabin_imu.angular_velocity - x.bc) - turn_rate * a_B;
     const Eigen::Matrix3d S_cabin = (n.cabin_gyro * n.cabin_gyro) * Eigen::Matrix3d::Identity() +
-                                    R_BC * P.block<3, 3>(15, 15) * R_BC.transpose() + n.turn_rate * n.turn_rate * a_B * a_B.transpose();
+                                    R_BC * P.block<3, 3>(15, 15) * R_BC.transpose() +
+                                    n.turn_rate * n.turn_rate * a_B * a_B.transpose();
     const Eigen::Matrix3d I_c = S_chassis.inverse(), I_k = S_cabin.inverse();
     const Eigen::Matrix3d S = (I_c + I_k).inverse();
     out_.angular_velocity = S * (I_c * w_chassis + I_k * w_cabin);
@@ -254,7 +272,8 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
   if (accel_stamp_ >= 0.0) {
     const double dt = std::clamp(m.stamp - accel_stamp_, 1e-4, 0.1);
     const Eigen::Vector3d e = a_I - accel_last_;
-    accel_spread_ += (1.0 - std::exp(-dt / kAccelSpreadWindow)) * (e * e.transpose() - accel_spread_);
+    accel_spread_ +=
+        (1.0 - std::exp(-dt / kAccelSpreadWindow)) * (e * e.transpose() - accel_spread_);
   }
   accel_last_ = a_I;
   accel_stamp_ = m.stamp;
@@ -265,11 +284,13 @@ const interface::EstimatedState& TsifEstimator::update(const interface::Measurem
     out_.stamp = m.stamp + lag;
     out_.position += x.v * lag + 0.5 * lag * lag * a_I;
     out_.linear_velocity += lag * a_I;
-    out_.orientation = (out_.orientation * model::quatExp(out_.angular_velocity * lag)).normalized();
+    out_.orientation =
+        (out_.orientation * model::quatExp(out_.angular_velocity * lag)).normalized();
     Eigen::Matrix<double, 12, 12>& C = out_.covariance;
     const Eigen::Matrix3d P_vv = C.block<3, 3>(6, 6), P_rv = C.block<3, 3>(0, 6);
     const Eigen::Matrix3d Q = lag * lag * accel_spread_;
-    C.block<3, 3>(0, 0) += lag * (P_rv + P_rv.transpose()) + lag * lag * P_vv + 0.25 * lag * lag * Q;
+    C.block<3, 3>(0, 0) +=
+        lag * (P_rv + P_rv.transpose()) + lag * lag * P_vv + 0.25 * lag * lag * Q;
     C.block<3, 3>(0, 6) += lag * P_vv + 0.5 * lag * Q;
     C.block<3, 3>(6, 0) = C.block<3, 3>(0, 6).transpose();
     C.block<3, 3>(6, 6) += Q;

@@ -19,7 +19,8 @@ namespace {
 /// The current state's information with the previous one marginalised out.
 MatN marginal(const Mat2N& H) {
   return H.bottomRightCorner<kN, kN>() -
-         H.bottomLeftCorner<kN, kN>() * H.topLeftCorner<kN, kN>().llt().solve(H.topRightCorner<kN, kN>());
+         H.bottomLeftCorner<kN, kN>() *
+             H.topLeftCorner<kN, kN>().llt().solve(H.topRightCorner<kN, kN>());
 }
 
 }  // namespace
@@ -27,23 +28,28 @@ MatN marginal(const Mat2N& H) {
 TwoStateFilter::TwoStateFilter(const BaseState& initial, const Covariance& P0, FilterNoise noise)
     : x_(initial), info_(P0.llt().solve(MatN::Identity())), n_(noise) {}
 
-TwoStateFilter::Covariance TwoStateFilter::covariance() const { return info_.llt().solve(MatN::Identity()); }
+TwoStateFilter::Covariance TwoStateFilter::covariance() const {
+  return info_.llt().solve(MatN::Identity());
+}
 
 StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<GnssPosition>& gnss,
-                                const std::vector<WheelKinematics>& wheels, const CabinGyro* cabin) {
+                                const std::vector<WheelKinematics>& wheels,
+                                const CabinGyro* cabin) {
   const double dt = imu.dt;
   // The IMU residual's weights (1/σ per row).
   VecN w_imu;
   const double sa = n_.accelerometer, sg = n_.gyro;
   w_imu.segment<3>(0).setConstant(1.0 / std::max(1e-12, 0.5 * sa * dt * dt));
   // The mean of two gyros is √2 less noisy (the TURN rate's noise left to the difference).
-  const double s_rate = imu.with_cabin ? 0.5 * std::sqrt(sg * sg + n_.cabin_gyro * n_.cabin_gyro) : sg;
+  const double s_rate =
+      imu.with_cabin ? 0.5 * std::sqrt(sg * sg + n_.cabin_gyro * n_.cabin_gyro) : sg;
   w_imu.segment<3>(3).setConstant(1.0 / std::max(1e-12, s_rate * dt));
   w_imu.segment<3>(6).setConstant(1.0 / std::max(1e-12, sa * dt));
   w_imu.segment<3>(9).setConstant(1.0 / std::max(1e-12, n_.gyro_bias_walk * std::sqrt(dt)));
   w_imu.segment<3>(12).setConstant(1.0 / std::max(1e-12, n_.accel_bias_walk * std::sqrt(dt)));
   w_imu.segment<3>(15).setConstant(1.0 / std::max(1e-12, n_.gyro_bias_walk * std::sqrt(dt)));
-  const double w_lat = 1.0 / (n_.wheel_lateral * n_.wheel_lateral), w_nor = 1.0 / (n_.wheel_normal * n_.wheel_normal);
+  const double w_lat = 1.0 / (n_.wheel_lateral * n_.wheel_lateral),
+               w_nor = 1.0 / (n_.wheel_normal * n_.wheel_normal);
   const double w_gnss = 1.0 / (n_.gnss * n_.gnss);
   // The cabin gyro residual's information: both gyros' noise, the TURN rate's along its axis.
   Eigen::Matrix3d W_cabin = Eigen::Matrix3d::Zero();
@@ -110,7 +116,8 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
       Eigen::Vector3d eg;
       Eigen::Matrix<double, 3, kN> Jg;
       gnss[k].evaluate(x1, eg, Jg);
-      const Eigen::Matrix3d S = Jg * P * Jg.transpose() + n_.gnss * n_.gnss * Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d S =
+          Jg * P * Jg.transpose() + n_.gnss * n_.gnss * Eigen::Matrix3d::Identity();
       if (eg.dot(S.llt().solve(eg)) > n_.gnss_gate_chi2) use_gnss_[k] = 0;
     }
     for (size_t k = 0; k < wheels.size(); ++k) {
@@ -118,7 +125,8 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
       Eigen::Matrix<double, 2, kN> Jw;
       wheels[k].evaluate(x1, ew, Jw);
       for (int row = 0; row < 2; ++row) {
-        const double s2 = Jw.row(row).dot(P * Jw.row(row).transpose()) + (row == 0 ? 1.0 / w_lat : 1.0 / w_nor);
+        const double s2 =
+            Jw.row(row).dot(P * Jw.row(row).transpose()) + (row == 0 ? 1.0 / w_lat : 1.0 / w_nor);
         if (ew[row] * ew[row] / s2 > n_.wheel_gate_chi2) use_wheel_[2 * k + row] = 0;
       }
     }

@@ -121,8 +121,8 @@ inline Eigen::Index householderQr(MatRef A, VecRef tau, int* perm = nullptr, dou
 }
 
 /// y ← H_0 H_1 … H_{k−1} y, with the reflectors left by householderQr in A (applies Q).
-inline void applyQ(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& tau,
-                   Eigen::Index k, VecRef y) {
+inline void applyQ(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Index k, VecRef y) {
   const Eigen::Index m = A.rows();
   for (Eigen::Index j = k - 1; j >= 0; --j) {
     const auto v = A.col(j).tail(m - j - 1);

@@ -18,12 +18,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const char* toString(QpStatus status) {
   switch (status) {
-    case QpStatus::kOptimal: return "optimal";
-    case QpStatus::kRedundantEqualities: return "optimal (redundant equalities skipped)";
-    case QpStatus::kInfeasible: return "infeasible";
-    case QpStatus::kIterationLimit: return "iteration limit";
-    case QpStatus::kNumericalFailure: return "numerical failure";
-    case QpStatus::kInvalidInput: return "invalid input";
+    case QpStatus::kOptimal:
+      return "optimal";
+    case QpStatus::kRedundantEqualities:
+      return "optimal (redundant equalities skipped)";
+    case QpStatus::kInfeasible:
+      return "infeasible";
+    case QpStatus::kIterationLimit:
+      return "iteration limit";
+    case QpStatus::kNumericalFailure:
+      return "numerical failure";
+    case QpStatus::kInvalidInput:
+      return "invalid input";
   }
   return "?";
 }
@@ -53,9 +59,9 @@ DenseQp::DenseQp(int max_variables, int max_equalities, int max_rows, QpOptions 
   is_active_.resize(max_equalities + 2 * max_rows + 2 * max_variables);
 }
 
-bool DenseQp::checkSizes(Eigen::Index n, const MatrixRef& C, const VectorRef& d,
-                         const MatrixRef& A, const VectorRef& lower, const VectorRef& upper,
-                         const VectorRef& lb, const VectorRef& ub) {
+bool DenseQp::checkSizes(Eigen::Index n, const MatrixRef& C, const VectorRef& d, const MatrixRef& A,
+                         const VectorRef& lower, const VectorRef& upper, const VectorRef& lb,
+                         const VectorRef& ub) {
   if (n <= 0 || n > max_n_ || C.rows() > max_eq_ || A.rows() > max_rows_) return false;
   if ((C.rows() > 0 && C.cols() != n) || d.size() != C.rows()) return false;
   if ((A.rows() > 0 && A.cols() != n) || lower.size() != A.rows() || upper.size() != A.rows())
@@ -288,8 +294,8 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
   // A zero row constrains nothing but its own right-hand side.
   for (int i = 0; i < mi_; ++i) {
     row_norm_[i] = A.row(i).norm();
-    if (row_norm_[i] == 0.0 && (lower[i] > options_.feasibility_tolerance ||
-                                upper[i] < -options_.feasibility_tolerance))
+    if (row_norm_[i] == 0.0 &&
+        (lower[i] > options_.feasibility_tolerance || upper[i] < -options_.feasibility_tolerance))
       return finish(QpStatus::kInfeasible, g);
   }
 
@@ -306,8 +312,8 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
       const double res = C.row(k).dot(x_.head(n)) - d[k];
       const double cn = C.row(k).norm();
       if (cn == 0.0 ? std::abs(d[k]) <= options_.feasibility_tolerance
-                    : std::abs(res) / cn <= options_.feasibility_tolerance *
-                                                std::max(1.0, std::abs(d[k]) / cn)) {
+                    : std::abs(res) / cn <=
+                          options_.feasibility_tolerance * std::max(1.0, std::abs(d[k]) / cn)) {
         ++redundant_;
         continue;
       }
@@ -331,7 +337,8 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
       if (is_active_[id] || is_active_[partner] || q_ >= n_) continue;
       if (!std::isfinite(rhs(id))) continue;
       computeStep(id, /*with_direction=*/false);  // the face is solved afresh below
-      if (step_d_.segment(q_, n - q_).norm() <= options_.dependence_tolerance * step_d_.head(n).norm())
+      if (step_d_.segment(q_, n - q_).norm() <=
+          options_.dependence_tolerance * step_d_.head(n).norm())
         continue;
       addToActiveSet(id);
     }
@@ -367,7 +374,8 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
       }
       // Full step: onto constraint p, unless its normal depends on the active ones.
       const double dn = step_d_.head(n).norm();
-      const bool dependent = step_d_.segment(q_, n - q_).norm() <= options_.dependence_tolerance * dn;
+      const bool dependent =
+          step_d_.segment(q_, n - q_).norm() <= options_.dependence_tolerance * dn;
       const double s_p = normalDot(p, x_.head(n)) - rhs(p);
       const double t2 = dependent ? kInf : -s_p / normalDot(p, z_.head(n));
       if (t1 == kInf && t2 == kInf) return finish(QpStatus::kInfeasible, g);

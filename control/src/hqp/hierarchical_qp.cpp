@@ -1,12 +1,13 @@
 #include "walkex/control/hqp/hierarchical_qp.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "dense_linalg.hpp"
+
+#include "walkex/common/check.hpp"
 
 namespace walkex::control {
 
@@ -59,7 +60,8 @@ HierarchicalQp::HierarchicalQp(int n, int max_levels, int max_equality_rows,
   eq_begin_.resize(max_levels + 1);
   in_begin_.resize(max_levels + 1);
   qp_.reserve(max_levels);
-  for (int k = 0; k < max_levels; ++k) qp_.emplace_back(n, 0, std::max(max_inequality_rows, 1), options.qp);
+  for (int k = 0; k < max_levels; ++k)
+    qp_.emplace_back(n, 0, std::max(max_inequality_rows, 1), options.qp);
   results_.resize(max_levels);
 }
 
@@ -70,7 +72,8 @@ void HierarchicalQp::reset() {
 }
 
 void HierarchicalQp::beginLevel() {
-  assert(levels_ < max_levels_);
+  WALKEX_THROW_UNLESS(levels_ < max_levels_,
+                      "the solver was sized for " + std::to_string(max_levels_) + " levels");
   eq_begin_[levels_] = me_total_;
   in_begin_[levels_] = mi_total_;
   ++levels_;
@@ -79,33 +82,43 @@ void HierarchicalQp::beginLevel() {
 }
 
 void HierarchicalQp::addEquality(const MatrixRef& A, const VectorRef& b) {
-  assert(levels_ > 0 && A.cols() == n_ && A.rows() == b.size());
-  assert(me_total_ + A.rows() <= max_eq_);
+  WALKEX_THROW_UNLESS(levels_ > 0, "beginLevel() first");
+  WALKEX_CHECK_SIZE(A.cols(), n_);
+  WALKEX_CHECK_SIZE(b.size(), A.rows());
+  WALKEX_THROW_UNLESS(me_total_ + A.rows() <= max_eq_,
+                      std::to_string(me_total_) + " equality rows + " + std::to_string(A.rows()) +
+                          " exceed the capacity of " + std::to_string(max_eq_));
   E_.middleRows(me_total_, A.rows()) = A;
   be_.segment(me_total_, A.rows()) = b;
   me_total_ += static_cast<int>(A.rows());
   eq_begin_[levels_] = me_total_;
 }
 
-void HierarchicalQp::addInequality(const MatrixRef& D, const VectorRef& upper) {
-  assert(levels_ > 0 && D.cols() == n_ && D.rows() == upper.size());
-  assert(mi_total_ + D.rows() <= max_in_);
-  D_.middleRows(mi_total_, D.rows()) = D;
-  lo_.segment(mi_total_, D.rows()).setConstant(-kInf);
-  hi_.segment(mi_total_, D.rows()) = upper;
+int HierarchicalQp::appendInequalityRows(const MatrixRef& D, const VectorRef& upper) {
+  WALKEX_THROW_UNLESS(levels_ > 0, "beginLevel() first");
+  WALKEX_CHECK_SIZE(D.cols(), n_);
+  WALKEX_CHECK_SIZE(upper.size(), D.rows());
+  WALKEX_THROW_UNLESS(mi_total_ + D.rows() <= max_in_,
+                      std::to_string(mi_total_) + " inequality rows + " + std::to_string(D.rows()) +
+                          " exceed the capacity of " + std::to_string(max_in_));
+  const int at = mi_total_;
+  D_.middleRows(at, D.rows()) = D;
+  hi_.segment(at, D.rows()) = upper;
   mi_total_ += static_cast<int>(D.rows());
   in_begin_[levels_] = mi_total_;
+  return at;
+}
+
+void HierarchicalQp::addInequality(const MatrixRef& D, const VectorRef& upper) {
+  const int at = appendInequalityRows(D, upper);
+  lo_.segment(at, D.rows()).setConstant(-kInf);
 }
 
 void HierarchicalQp::addInequality(const MatrixRef& D, const VectorRef& lower,
                                    const VectorRef& upper) {
-  assert(levels_ > 0 && D.cols() == n_ && D.rows() == upper.size() && D.rows() == lower.size());
-  assert(mi_total_ + D.rows() <= max_in_);
-  D_.middleRows(mi_total_, D.rows()) = D;
-  lo_.segment(mi_total_, D.rows()) = lower;
-  hi_.segment(mi_total_, D.rows()) = upper;
-  mi_total_ += static_cast<int>(D.rows());
-  in_begin_[levels_] = mi_total_;
+  WALKEX_CHECK_SIZE(lower.size(), D.rows());  // before anything is stored
+  const int at = appendInequalityRows(D, upper);
+  lo_.segment(at, D.rows()) = lower;
 }
 
 Eigen::Ref<const Eigen::VectorXd> HierarchicalQp::slack(int k) const {
@@ -179,7 +192,8 @@ bool HierarchicalQp::solveLevel(int k) {
       bp = be_.segment(eb, me_eff);
       bp.noalias() -= E_.middleRows(eb, me_eff) * x_;
       bp *= scale;
-      T_.topLeftCorner(r, me_eff).noalias() = Z_.leftCols(r).transpose() * E_.middleRows(eb, me_eff).transpose();
+      T_.topLeftCorner(r, me_eff).noalias() =
+          Z_.leftCols(r).transpose() * E_.middleRows(eb, me_eff).transpose();
       T_.topLeftCorner(r, me_eff) *= scale;
       rank = splitNullspace(me_eff, r);
       if (rank > 0) {
@@ -199,8 +213,7 @@ bool HierarchicalQp::solveLevel(int k) {
         for (int j = 0; j < rank; ++j) R.col(j).head(j + 1) = M.col(j).head(j + 1);
       }
     }
-    R.diagonal().tail(r - rank).setConstant(
-        me_eff > 0 ? std::sqrt(options_.regularization) : 1.0);
+    R.diagonal().tail(r - rank).setConstant(me_eff > 0 ? std::sqrt(options_.regularization) : 1.0);
     const auto Z = Z_.leftCols(r);
 
     // Inequalities of this level and the (relaxed) ones above, projected and normalised.
@@ -262,10 +275,9 @@ bool HierarchicalQp::solveLevel(int k) {
           ++rows;
         }
       }
-      const QpStatus s1 =
-          slack_qp_.solveFactored(Rs, gs_.head(nv), empty_rows_, empty_vec_,
-                                  Ps_.topLeftCorner(rows, nv), lqs_.head(rows), uqs_.head(rows),
-                                  empty_vec_, empty_vec_);
+      const QpStatus s1 = slack_qp_.solveFactored(Rs, gs_.head(nv), empty_rows_, empty_vec_,
+                                                  Ps_.topLeftCorner(rows, nv), lqs_.head(rows),
+                                                  uqs_.head(rows), empty_vec_, empty_vec_);
       res.qp_iterations += slack_qp_.iterations();
       if (!hasSolution(s1)) {
         status = s1;
@@ -277,16 +289,16 @@ bool HierarchicalQp::solveLevel(int k) {
           lq_[i] -= w + margin * std::max(1.0, std::abs(lq_[i]));
           uq_[i] += w + margin * std::max(1.0, std::abs(uq_[i]));
         }
-        status = qp.solveFactored(R, g_.head(r), empty_rows_, empty_vec_,
-                                  P_.topLeftCorner(m, r), lq_.head(m), uq_.head(m), empty_vec_,
-                                  empty_vec_);
+        status = qp.solveFactored(R, g_.head(r), empty_rows_, empty_vec_, P_.topLeftCorner(m, r),
+                                  lq_.head(m), uq_.head(m), empty_vec_, empty_vec_);
         res.qp_iterations += qp.iterations();
         res.used_slack = true;
       }
     }
     if (!hasSolution(status)) {
       res.status = status;
-      res.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      res.time_us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       return false;
     }
     x_.noalias() += Z * qp.x();
@@ -315,7 +327,8 @@ bool HierarchicalQp::solveLevel(int k) {
   }
   res.nullspace_dim = r_;
   res.status = status;
-  res.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  res.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return true;
 }
 

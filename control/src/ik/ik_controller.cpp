@@ -11,14 +11,26 @@
 namespace walkex::control {
 
 IkController::IkController(const model::Model& model, const ControllerConfig& config)
-    : model_(model), gain_(config.ik_gain), steer_lever_(config.ik_swing_steer_lever), nu_(model.nu()), nj_(model.nJoints()), shovel_(model.frameId("SHOVEL")),
-      J6_(6, model.nu()), A1_(Eigen::MatrixXd::Zero(6 + 2 * interface::kLegs, model.nu())),
-      A2_(Eigen::MatrixXd::Zero(6, model.nu())), A3_(Eigen::MatrixXd::Zero(4 * interface::kLegs, model.nu())),
-      A4_(Eigen::MatrixXd::Zero(model.nJoints(), model.nu())), D_(Eigen::MatrixXd::Zero(model.nJoints(), model.nu())),
-      b1_(Eigen::VectorXd::Zero(6 + 2 * interface::kLegs)), b2_(Eigen::VectorXd::Zero(6)),
-      b3_(Eigen::VectorXd::Zero(4 * interface::kLegs)), b4_(Eigen::VectorXd::Zero(model.nJoints())),
-      lo_(Eigen::VectorXd::Zero(model.nJoints())), hi_(Eigen::VectorXd::Zero(model.nJoints())),
-      hqp_(model.nu(), 4, 6 + 2 * interface::kLegs + 6 + 4 * interface::kLegs + model.nJoints(), model.nJoints()),
+    : model_(model),
+      gain_(config.ik_gain),
+      steer_lever_(config.ik_swing_steer_lever),
+      nu_(model.nu()),
+      nj_(model.nJoints()),
+      shovel_(model.frameId("SHOVEL")),
+      J6_(6, model.nu()),
+      A1_(Eigen::MatrixXd::Zero(6 + 2 * interface::kLegs, model.nu())),
+      A2_(Eigen::MatrixXd::Zero(6, model.nu())),
+      A3_(Eigen::MatrixXd::Zero(4 * interface::kLegs, model.nu())),
+      A4_(Eigen::MatrixXd::Zero(model.nJoints(), model.nu())),
+      D_(Eigen::MatrixXd::Zero(model.nJoints(), model.nu())),
+      b1_(Eigen::VectorXd::Zero(6 + 2 * interface::kLegs)),
+      b2_(Eigen::VectorXd::Zero(6)),
+      b3_(Eigen::VectorXd::Zero(4 * interface::kLegs)),
+      b4_(Eigen::VectorXd::Zero(model.nJoints())),
+      lo_(Eigen::VectorXd::Zero(model.nJoints())),
+      hi_(Eigen::VectorXd::Zero(model.nJoints())),
+      hqp_(model.nu(), 4, 6 + 2 * interface::kLegs + 6 + 4 * interface::kLegs + model.nJoints(),
+           model.nJoints()),
       qdot_(Eigen::VectorXd::Zero(model.nJoints())) {
   A1_.topLeftCorner(6, 6).setIdentity();
   A4_.rightCols(nj_).setIdentity();
@@ -26,13 +38,14 @@ IkController::IkController(const model::Model& model, const ControllerConfig& co
   for (int l = 0; l < interface::kLegs; ++l)
     steer_[l] = model.jointId(std::string(interface::kLegNames[l]) + "_STEER");
   for (const model::Joint& j : model.joints()) {
-    lo_[j.u_index - 6] = -j.limits.velocity;
-    hi_[j.u_index - 6] = j.limits.velocity;
+    lo_[j.index] = -j.limits.velocity;
+    hi_[j.index] = j.limits.velocity;
   }
 }
 
-bool IkController::update(const model::Data& data, const ContactKinematics& contacts, const Eigen::VectorXd& q,
-                          const Eigen::VectorXd& u, const interface::ReferencePoint& ref) {
+bool IkController::update(const model::Data& data, const ContactKinematics& contacts,
+                          const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+                          const interface::ReferencePoint& ref) {
   // 1. The base moves as estimated; stance wheels neither slide sideways nor sink.
   b1_.head<6>() = u.head<6>();
   int r1 = 6, r3 = 0;
@@ -62,13 +75,16 @@ bool IkController::update(const model::Data& data, const ContactKinematics& cont
   // 2. The shovel: planned twist plus the pose error.
   model::frameJacobian(model_, data, shovel_, model::ReferenceFrame::kWorldAligned, J6_);
   A2_ = J6_;
-  b2_.head<3>() = ref.shovel_twist.head<3>() + gain_ * (ref.shovel_position - data.p_frame[shovel_]);
+  b2_.head<3>() =
+      ref.shovel_twist.head<3>() + gain_ * (ref.shovel_position - data.p_frame[shovel_]);
   b2_.tail<3>() = ref.shovel_twist.tail<3>() +
-                  gain_ * model::rotationLog(ref.shovel_orientation.toRotationMatrix() * data.R_frame[shovel_].transpose());
+                  gain_ * model::rotationLog(ref.shovel_orientation.toRotationMatrix() *
+                                             data.R_frame[shovel_].transpose());
   // 4. Every joint towards its planned motion.
   for (const model::Joint& j : model_.joints()) {
     const double e = ref.q[j.q_index] - q[j.q_index];
-    b4_[j.u_index - 6] = ref.u[j.u_index] + gain_ * (j.continuous ? std::atan2(std::sin(e), std::cos(e)) : e);
+    b4_[j.index] =
+        ref.u[j.u_index] + gain_ * (j.continuous ? std::atan2(std::sin(e), std::cos(e)) : e);
   }
   hqp_.reset();
   hqp_.beginLevel();

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 namespace walkex::control {
 
-ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0, const model::Model* model)
+ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0,
+                               const model::Model* model)
     : reference_(reference), c_(config), tau_(t0) {
   if (c_.enabled && c_.limb_lever_m > 0.0) {
     if (!model) throw std::invalid_argument("ReferenceClock: limb_lever_m needs the model");
@@ -15,13 +16,15 @@ ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig
     for (int l = 0; l < interface::kLegs; ++l) {
       const std::string prefix = std::string(interface::kLegNames[l]) + "_";
       for (int j = 0; j < static_cast<int>(joints.size()); ++j)
-        if (joints[j].name.rfind(prefix, 0) == 0 && !joints[j].continuous)  // the wheels have no encoder
+        if (joints[j].name.rfind(prefix, 0) == 0 &&
+            !joints[j].continuous)  // the wheels have no encoder
           limbs_[l].push_back({j, joints[j].q_index, joints[j].u_index, 0.0});
     }
   }
   if (c_.enabled && !(c_.min_pace > 0.0 && c_.min_pace <= 1.0))
     throw std::invalid_argument("ReferenceClock: min_pace must be in (0, 1]");
-  if (c_.enabled && !(c_.error_span_m > 0.0)) throw std::invalid_argument("ReferenceClock: error_span_m must be positive");
+  if (c_.enabled && !(c_.error_span_m > 0.0))
+    throw std::invalid_argument("ReferenceClock: error_span_m must be positive");
 }
 
 void ReferenceClock::sample(interface::ReferencePoint& out) const { reference_.sample(tau_, out); }
@@ -31,8 +34,10 @@ double ReferenceClock::paceFor(double error) const {
   return 1.0 - (1.0 - c_.min_pace) * x * x * (3.0 - 2.0 * x);
 }
 
-void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity,
-                          const Eigen::VectorXd& joint_position, const Eigen::VectorXd& joint_velocity, double now, double dt,
+void ReferenceClock::pace(const Eigen::Vector3d& base_position,
+                          const Eigen::Vector3d& base_velocity,
+                          const Eigen::VectorXd& joint_position,
+                          const Eigen::VectorXd& joint_velocity, double now, double dt,
                           interface::ReferencePoint& ref) {
   double s = 1.0;
   if (c_.enabled) {
@@ -51,11 +56,13 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position, const Eigen::Vec
     for (int l = 0; l < interface::kLegs; ++l) {
       for (LimbJoint& j : limbs_[l]) {
         const double q = joint_position[j.joint];
-        if (std::isfinite(joint_velocity[j.joint])) j.rate += a * (joint_velocity[j.joint] - j.rate);
+        if (std::isfinite(joint_velocity[j.joint]))
+          j.rate += a * (joint_velocity[j.joint] - j.rate);
         const double qd = j.rate;
         if (ref.stance[l] || !std::isfinite(q)) continue;
         const double u_ref = ref.u[j.u_index];
-        const double to_m = c_.limb_lever_m / std::max(std::abs(u_ref), c_.direction_speed_mps / c_.limb_lever_m);
+        const double to_m =
+            c_.limb_lever_m / std::max(std::abs(u_ref), c_.direction_speed_mps / c_.limb_lever_m);
         const double lag = (ref.q[j.q_index] - q) * u_ref * to_m;
         if (lag > behind) behind = lag, progress = qd * u_ref * to_m;
       }

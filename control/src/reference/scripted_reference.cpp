@@ -16,7 +16,8 @@ namespace {
 
 std::array<int, interface::kLegs> wheelFrames(const model::Model& model) {
   std::array<int, interface::kLegs> f{};
-  for (int l = 0; l < interface::kLegs; ++l) f[l] = model.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
+  for (int l = 0; l < interface::kLegs; ++l)
+    f[l] = model.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
   return f;
 }
 
@@ -24,8 +25,8 @@ double heading(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); 
 
 /// u from consecutive configurations (central differences inside, one-sided at the ends), then
 /// the contact points, their velocities and the shovel from the kinematics.
-interface::Reference finish(const model::Model& model, std::vector<interface::ReferencePoint> pts, double dt,
-                            double radius) {
+interface::Reference finish(const model::Model& model, std::vector<interface::ReferencePoint> pts,
+                            double dt, double radius) {
   const int n = static_cast<int>(pts.size());
   Eigen::VectorXd du(model.nu());
   for (int k = 0; k < n; ++k) {
@@ -44,14 +45,16 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
     model::forwardKinematics(model, data, p.q, p.u);
     for (int l = 0; l < interface::kLegs; ++l) {
       const int f = frames[l];
-      const model::Vector6d v = model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned);
+      const model::Vector6d v =
+          model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned);
       const Eigen::Vector3d d(0.0, 0.0, -radius);  // flat-ground plan: straight below the centre
       p.wheel_position[l] = data.p_frame[f] + d;
       p.wheel_velocity[l] = v.head<3>() + v.tail<3>().cross(d);
     }
     p.shovel_position = data.p_frame[shovel];
     p.shovel_orientation = Eigen::Quaterniond(data.R_frame[shovel]);
-    p.shovel_twist = model::frameVelocity(model, data, shovel, model::ReferenceFrame::kWorldAligned);
+    p.shovel_twist =
+        model::frameVelocity(model, data, shovel, model::ReferenceFrame::kWorldAligned);
   }
   return interface::Reference(0.0, dt, std::move(pts));
 }
@@ -59,8 +62,8 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
 int samples(double duration, double dt) { return static_cast<int>(std::lround(duration / dt)) + 1; }
 
 /// Where the wheel hubs are and which way each heads, at q.
-std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelPlacement(const model::Model& model,
-                                                                                         const Eigen::VectorXd& q) {
+std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelPlacement(
+    const model::Model& model, const Eigen::VectorXd& q) {
   model::Data data(model);
   model::forwardKinematics(model, data, q);
   const auto frames = wheelFrames(model);
@@ -77,14 +80,17 @@ std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelP
 
 Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start) {
   const auto [centers, headings] = wheelPlacement(model, q_start);
-  const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
+  const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
   Eigen::VectorXd q = q_start;
-  q.segment<4>(3) = Eigen::Quaterniond(Eigen::AngleAxisd(heading(q0.toRotationMatrix()), Eigen::Vector3d::UnitZ())).coeffs();
+  q.segment<4>(3) = Eigen::Quaterniond(
+                        Eigen::AngleAxisd(heading(q0.toRotationMatrix()), Eigen::Vector3d::UnitZ()))
+                        .coeffs();
   solveLegIk(model, q, centers, headings);
   return q;
 }
 
-double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::array<Eigen::Vector3d, interface::kLegs>& centers,
+double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
+                  const std::array<Eigen::Vector3d, interface::kLegs>& centers,
                   const Eigen::Vector4d& headings, double heading_weight) {
   model::Data data(model);
   model::Matrix6Xd J(6, model.nu());
@@ -92,9 +98,11 @@ double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::arra
   double worst = 0.0;
   for (int l = 0; l < interface::kLegs; ++l) {
     const std::string leg = interface::kLegNames[l];
-    const int cols[3] = {model.joint(model.jointId(leg + "_HAA")).u_index, model.joint(model.jointId(leg + "_HFE")).u_index,
+    const int cols[3] = {model.joint(model.jointId(leg + "_HAA")).u_index,
+                         model.joint(model.jointId(leg + "_HFE")).u_index,
                          model.joint(model.jointId(leg + "_STEER")).u_index};
-    const int qi[3] = {model.joint(model.jointId(leg + "_HAA")).q_index, model.joint(model.jointId(leg + "_HFE")).q_index,
+    const int qi[3] = {model.joint(model.jointId(leg + "_HAA")).q_index,
+                       model.joint(model.jointId(leg + "_HFE")).q_index,
                        model.joint(model.jointId(leg + "_STEER")).q_index};
     double residual = 0.0;
     for (int it = 0; it < 30; ++it) {
@@ -120,27 +128,33 @@ double solveLegIk(const model::Model& model, Eigen::VectorXd& q, const std::arra
   return worst;
 }
 
-interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start, double duration, double dt,
-                                    double wheel_radius) {
-  std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
+interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
+                                    double duration, double dt) {
+  const double wheel_radius = model.wheelRadius();
+  std::vector<interface::ReferencePoint> pts(samples(duration, dt),
+                                             interface::ReferencePoint(model));
   const Eigen::VectorXd q_level = levelledConfiguration(model, q_start);
   for (auto& p : pts) p.q = q_level;
   return finish(model, std::move(pts), dt, wheel_radius);
 }
 
-interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_measured,
-                                          const PostureSine& s, double duration, double dt, double wheel_radius) {
+interface::Reference postureSineReference(const model::Model& model,
+                                          const Eigen::VectorXd& q_measured, const PostureSine& s,
+                                          double duration, double dt) {
+  const double wheel_radius = model.wheelRadius();
   const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
   const auto [centers, headings] = wheelPlacement(model, q_start);
-  const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
-  std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
+  const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
+  std::vector<interface::ReferencePoint> pts(samples(duration, dt),
+                                             interface::ReferencePoint(model));
   Eigen::VectorXd q = q_start;
   for (size_t k = 0; k < pts.size(); ++k) {
     const double t = static_cast<double>(k) * dt;
     const double w = std::sin(2.0 * M_PI * s.frequency * t);
     q[2] = q_start[2] + s.height_amplitude * w;
-    const Eigen::Quaterniond tilt = Eigen::AngleAxisd(s.roll_amplitude * w, Eigen::Vector3d::UnitX()) *
-                                    Eigen::AngleAxisd(s.pitch_amplitude * w, Eigen::Vector3d::UnitY()) * q0;
+    const Eigen::Quaterniond tilt =
+        Eigen::AngleAxisd(s.roll_amplitude * w, Eigen::Vector3d::UnitX()) *
+        Eigen::AngleAxisd(s.pitch_amplitude * w, Eigen::Vector3d::UnitY()) * q0;
     q.segment<4>(3) = tilt.coeffs();
     solveLegIk(model, q, centers, headings);  // warm-started from the previous sample
     pts[k].q = q;
@@ -148,12 +162,15 @@ interface::Reference postureSineReference(const model::Model& model, const Eigen
   return finish(model, std::move(pts), dt, wheel_radius);
 }
 
-interface::Reference straightDriveReference(const model::Model& model, const Eigen::VectorXd& q_measured,
-                                            const StraightDrive& d, double duration, double dt, double wheel_radius) {
+interface::Reference straightDriveReference(const model::Model& model,
+                                            const Eigen::VectorXd& q_measured,
+                                            const StraightDrive& d, double duration, double dt) {
+  const double wheel_radius = model.wheelRadius();
   const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
-  const Eigen::Quaterniond q0(q_start[6], q_start[3], q_start[4], q_start[5]);
+  const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
   const Eigen::Vector3d ahead = q0.toRotationMatrix().col(0);
-  const Eigen::Vector3d forward = Eigen::Vector3d(ahead.x(), ahead.y(), 0.0).normalized() * (d.speed >= 0 ? 1.0 : -1.0);
+  const Eigen::Vector3d forward =
+      Eigen::Vector3d(ahead.x(), ahead.y(), 0.0).normalized() * (d.speed >= 0 ? 1.0 : -1.0);
   const double v = std::abs(d.speed), a = d.acceleration;
   // Trapezoid (or triangle when the distance is short).
   const double t_ramp = std::min(v / a, std::sqrt(d.distance / a));
@@ -168,9 +185,11 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
     const double tb = std::min(t - t_ramp - t_cruise, t_ramp);
     return s1 + v_peak * t_cruise + v_peak * tb - 0.5 * a * tb * tb;
   };
-  std::vector<interface::ReferencePoint> pts(samples(duration, dt), interface::ReferencePoint(model));
+  std::vector<interface::ReferencePoint> pts(samples(duration, dt),
+                                             interface::ReferencePoint(model));
   const double sign = d.speed >= 0 ? 1.0 : -1.0;
-  const double yaw0 = std::atan2(forward.y(), forward.x()) - (sign < 0 ? M_PI : 0.0);  // the base's heading
+  const double yaw0 =
+      std::atan2(forward.y(), forward.x()) - (sign < 0 ? M_PI : 0.0);  // the base's heading
   // The wheel hubs in the base's heading frame at the start, and their distance to the turning
   // centre (0, 1/κ) in that frame: the ratio of each wheel's ground speed to the base's.
   model::Data data(model);
@@ -182,13 +201,16 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
   for (int l = 0; l < interface::kLegs; ++l) {
     hub_local[l] = Rh0.transpose() * (data.p_frame[frames[l]].head<2>() - q_start.head<2>());
     hub_z[l] = data.p_frame[frames[l]].z();
-    speed_ratio[l] = d.curvature == 0.0 ? 1.0 : (Eigen::Vector2d(0.0, 1.0 / d.curvature) - hub_local[l]).norm() * std::abs(d.curvature);
+    speed_ratio[l] = d.curvature == 0.0
+                         ? 1.0
+                         : (Eigen::Vector2d(0.0, 1.0 / d.curvature) - hub_local[l]).norm() *
+                               std::abs(d.curvature);
   }
   Eigen::VectorXd q = q_start;
   for (size_t k = 0; k < pts.size(); ++k) {
     const double s = travelled(static_cast<double>(k) * dt);  // along the base's path
-    const double dpsi = d.curvature * sign * s;             // reversing along an arc turns the other way
-    Eigen::Vector2d offset;                                 // in the start's heading frame
+    const double dpsi = d.curvature * sign * s;  // reversing along an arc turns the other way
+    Eigen::Vector2d offset;                      // in the start's heading frame
     if (d.curvature == 0.0) {
       offset = Eigen::Vector2d(sign * s, 0.0);
     } else {
@@ -205,15 +227,19 @@ interface::Reference straightDriveReference(const model::Model& model, const Eig
         centers[l] << q.head<2>() + Rh * hub_local[l], hub_z[l];
         const Eigen::Vector2d to_centre = Eigen::Vector2d(0.0, 1.0 / d.curvature) - hub_local[l];
         // Steered in place over the standing start, so the reference has no jump.
-        const double ramp = d.start_delay > 0.0 ? std::min(1.0, static_cast<double>(k) * dt / d.start_delay) : 1.0;
-        const double steer = std::remainder(std::atan2(to_centre.y(), to_centre.x()) - std::copysign(M_PI / 2, d.curvature), 2 * M_PI);
+        const double ramp =
+            d.start_delay > 0.0 ? std::min(1.0, static_cast<double>(k) * dt / d.start_delay) : 1.0;
+        const double steer = std::remainder(
+            std::atan2(to_centre.y(), to_centre.x()) - std::copysign(M_PI / 2, d.curvature),
+            2 * M_PI);
         headings[l] = yaw0 + dpsi + ramp * steer;
       }
       // The heading decides the rolling direction: it must be met; the hub may move a little.
       solveLegIk(model, q, centers, headings, 30.0);
     }
     for (int l = 0; l < interface::kLegs; ++l) {  // rolling: spin = own ground distance / r
-      const model::Joint& w = model.joint(model.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));
+      const model::Joint& w =
+          model.joint(model.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));
       q[w.q_index] = q_start[w.q_index] + sign * speed_ratio[l] * s / wheel_radius;
     }
     pts[k].q = q;

@@ -17,7 +17,8 @@ ContactKinematics::ContactKinematics(const model::Model& model, double wheel_rad
   }
 }
 
-void ContactKinematics::update(const model::Data& data, const std::array<Eigen::Vector3d, interface::kLegs>& normals) {
+void ContactKinematics::update(const model::Data& data,
+                               const std::array<Eigen::Vector3d, interface::kLegs>& normals) {
   for (int l = 0; l < interface::kLegs; ++l) {
     WheelContactKinematics& w = wheels_[l];
     const int f = frames_[l];
@@ -34,13 +35,16 @@ void ContactKinematics::update(const model::Data& data, const std::array<Eigen::
     const Eigen::Vector3d d = radius_ * down;
     w.point = data.p_frame[f] + d;
     model::frameJacobian(model_, data, f, model::ReferenceFrame::kWorldAligned, w.J_frame);
-    w.frame_bias = model::frameBiasAcceleration(model_, data, f, model::ReferenceFrame::kWorldAligned);
-    const model::Vector6d twist = model::frameVelocity(model_, data, f, model::ReferenceFrame::kWorldAligned);
+    w.frame_bias =
+        model::frameBiasAcceleration(model_, data, f, model::ReferenceFrame::kWorldAligned);
+    const model::Vector6d twist =
+        model::frameVelocity(model_, data, f, model::ReferenceFrame::kWorldAligned);
     w.omega = twist.tail<3>();
     // v_p = v_W + ω × d  →  J_p = J_v − [d]× J_ω;  a_p = a_W + α × d + ω × (ω × d).
     w.J.noalias() = w.J_frame.topRows<3>() - model::skew(d) * w.J_frame.bottomRows<3>();
     w.velocity = twist.head<3>() + w.omega.cross(d);
-    w.bias = w.frame_bias.head<3>() + w.frame_bias.tail<3>().cross(d) + w.omega.cross(w.omega.cross(d));
+    w.bias =
+        w.frame_bias.head<3>() + w.frame_bias.tail<3>().cross(d) + w.omega.cross(w.omega.cross(d));
   }
 }
 

@@ -13,20 +13,21 @@
 #include "walkex/harness/bus_spec.hpp"
 #include "walkex/harness/realtime.hpp"
 #include "walkex/harness/scenario.hpp"
-#include "walkex/harness/standing_start.hpp"
 #include "walkex/harness/stop_signals.hpp"
+#include "walkex/harness/world.hpp"
 #include "walkex/model/load.hpp"
-#include "walkex/terrain/generate.hpp"
-#include "walkex/twin/twin_interface.hpp"
 
 namespace walkex::harness {
 namespace {
 
 const char* stateName(can::EcuState s) {
   switch (s) {
-    case can::EcuState::kOperational: return "operational";
-    case can::EcuState::kDegraded: return "degraded";
-    case can::EcuState::kSafeStop: return "safe_state";
+    case can::EcuState::kOperational:
+      return "operational";
+    case can::EcuState::kDegraded:
+      return "degraded";
+    case can::EcuState::kSafeStop:
+      return "safe_state";
   }
   return "?";
 }
@@ -34,7 +35,8 @@ const char* stateName(can::EcuState s) {
 /// The machine with a miscalibrated encoder: what the field runner's range check must catch.
 class EncoderOffset final : public interface::RobotInterface {
  public:
-  EncoderOffset(interface::RobotInterface& inner, int joint, double offset) : inner_(inner), joint_(joint), offset_(offset) {}
+  EncoderOffset(interface::RobotInterface& inner, int joint, double offset)
+      : inner_(inner), joint_(joint), offset_(offset) {}
   const model::Model& model() const override { return inner_.model(); }
   void read(interface::Measurement& out) override {
     inner_.read(out);
@@ -53,7 +55,8 @@ class EncoderOffset final : public interface::RobotInterface {
 struct Faults {
   int encoder_joint = -1;  ///< index in Model::joints(), −1: none
   double encoder_offset = 0.0;
-  double estop_after_s = -1.0;  ///< the operator panel's e-stop, this long after the ECUs first armed
+  double estop_after_s =
+      -1.0;  ///< the operator panel's e-stop, this long after the ECUs first armed
 };
 
 double faultNumber(const std::string& fault, const std::string& text, const char* what) {
@@ -70,22 +73,26 @@ double faultNumber(const std::string& fault, const std::string& text, const char
 void parseFault(const model::Model& model, const std::string& fault, Faults& out) {
   if (fault.rfind("estop-at:", 0) == 0) {
     out.estop_after_s = faultNumber(fault, fault.substr(9), "seconds after the ECUs armed");
-    if (out.estop_after_s < 0) throw std::invalid_argument("--fault " + fault + ": expected seconds ≥ 0");
+    if (out.estop_after_s < 0)
+      throw std::invalid_argument("--fault " + fault + ": expected seconds ≥ 0");
     return;
   }
   const std::string prefix = "encoder-offset:";
   const size_t colon = fault.rfind(':');
   if (fault.rfind(prefix, 0) != 0 || colon <= prefix.size())
-    throw std::invalid_argument("--fault: expected encoder-offset:JOINT:VALUE or estop-at:SECONDS, got '" + fault + "'");
+    throw std::invalid_argument(
+        "--fault: expected encoder-offset:JOINT:VALUE or estop-at:SECONDS, got '" + fault + "'");
   const std::string joint = fault.substr(prefix.size(), colon - prefix.size());
   out.encoder_offset = faultNumber(fault, fault.substr(colon + 1), "a number (rad or m)");
   for (const model::Joint& j : model.joints())
     if (j.name == joint) {
-      if (!j.has_encoder) throw std::invalid_argument("--fault " + fault + ": " + joint + " has no encoder");
-      out.encoder_joint = j.u_index - 6;
+      if (!j.has_encoder)
+        throw std::invalid_argument("--fault " + fault + ": " + joint + " has no encoder");
+      out.encoder_joint = j.index;
       return;
     }
-  throw std::invalid_argument("--fault " + fault + ": no joint '" + joint + "' (see `walkex model-info`)");
+  throw std::invalid_argument("--fault " + fault + ": no joint '" + joint +
+                              "' (see `walkex model-info`)");
 }
 
 /// The operator panel's e-stop frame (protected: alive counter and CRC), on both buses.
@@ -105,20 +112,20 @@ void sendEstop(can::Transport& bus, std::uint8_t counter) {
 
 nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   const BusSpec spec = parseBusSpec(cmd.bus);
-  if (spec.kind != BusSpec::Kind::kUdp) throw std::invalid_argument("--bus: ecu-sim speaks UDP only (udp:ADDR:PORT), got '" + cmd.bus + "'");
+  if (spec.kind != BusSpec::Kind::kUdp)
+    throw std::invalid_argument("--bus: ecu-sim speaks UDP only (udp:ADDR:PORT), got '" + cmd.bus +
+                                "'");
   if (!(cmd.watchdog_s > 0.002)) throw std::invalid_argument("--watchdog: expected more than 2 ms");
-  const Scenario sc = loadScenario(cmd.scenario_path.empty() ? model::assetPath("scenarios/stand_flat.yaml") : cmd.scenario_path);
+  const Scenario sc =
+      loadScenario(cmd.scenario_path.empty() ? model::assetPath("scenarios/stand_flat.yaml")
+                                             : cmd.scenario_path);
   const std::uint64_t seed = cmd.seed >= 0 ? static_cast<std::uint64_t>(cmd.seed) : sc.seed;
-  const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
+  const std::unique_ptr<World> world = makeWorld(sc, seed);
+  const model::Model& model = world->model;
   Faults faults;
   for (const std::string& f : cmd.faults) parseFault(model, f, faults);
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), seed);
-  const StandingStart start = settleStanding(model, terrain);
-  twin::TwinOptions options;
-  options.sensors.seed = seed;
-  twin::TwinInterface twin(model, machine, terrain, options);
-  twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  twin::TwinInterface& twin = *world->twin;
+  const twin::TwinOptions& options = world->twin_options;
   EncoderOffset machine_side(twin, faults.encoder_joint, faults.encoder_offset);
   const double dt = twin.simulation().timeStep();
 
@@ -132,7 +139,8 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   can::EcuEmulator ecu(machine_side, *bus, set, eo);
   installStopSignals();
   const RealtimeStatus rt = enterRealtime(70);
-  if (!rt.warning.empty() && cmd.progress) std::cerr << "walkex ecu-sim: warning: " << rt.warning << "\n";
+  if (!rt.warning.empty() && cmd.progress)
+    std::cerr << "walkex ecu-sim: warning: " << rt.warning << "\n";
 
   std::filesystem::create_directories(cmd.out_dir);
   nlohmann::json events = nlohmann::json::array();
@@ -148,8 +156,9 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   const PeriodicDeadlines clock(t0, dt, cmd.spin_s);
   ecu.startAt(t0);
   if (cmd.progress) {
-    std::cerr << "walkex ecu-sim: ready on " << cmd.bus << " (the machine's side: ports " << spec.port + 1 << ", "
-              << spec.port + 3 << "), " << sc.name << ", seed " << seed << "\n";
+    std::cerr << "walkex ecu-sim: ready on " << cmd.bus << " (the machine's side: ports "
+              << spec.port + 1 << ", " << spec.port + 3 << "), " << sc.name << ", seed " << seed
+              << "\n";
   }
   can::EcuState state = ecu.state();
   long late_steps = 0;
@@ -166,7 +175,8 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
     const double now = clock.deadline(k);
     ecu.poll(now);
     twin.advance(dt);
-    if (faults.estop_after_s >= 0 && armed_at >= 0 && now >= armed_at + faults.estop_after_s && now >= next_estop) {
+    if (faults.estop_after_s >= 0 && armed_at >= 0 && now >= armed_at + faults.estop_after_s &&
+        now >= next_estop) {
       sendEstop(*bus, estop_counter++);  // the panel repeats it at its 50 Hz
       next_estop = now + 0.02;
     }
@@ -178,7 +188,11 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
         const double since = now - ecu.lastValidBeforeSafeState();
         e["last_valid_command_mono_s"] = ecu.lastValidBeforeSafeState();
         e["after_last_valid_command_ms"] = 1e3 * since;
-        if (cmd.progress) std::fprintf(stderr, "walkex ecu-sim: safe state at %.3f s, %.1f ms after the last valid command\n", now - t0, 1e3 * since);
+        if (cmd.progress)
+          std::fprintf(
+              stderr,
+              "walkex ecu-sim: safe state at %.3f s, %.1f ms after the last valid command\n",
+              now - t0, 1e3 * since);
       } else if (cmd.progress) {
         std::fprintf(stderr, "walkex ecu-sim: %s at %.3f s\n", stateName(state), now - t0);
       }
@@ -191,7 +205,8 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
       for (int i = 0; i < u.size(); ++i) truth << "," << u[i];
       truth << "\n";
     }
-    if (cmd.progress && k > 0 && k % 10000 == 0) std::fprintf(stderr, "walkex ecu-sim: %.0f s\n", k * dt);
+    if (cmd.progress && k > 0 && k % 10000 == 0)
+      std::fprintf(stderr, "walkex ecu-sim: %.0f s\n", k * dt);
   }
   nlohmann::json j;
   j["command"] = "ecu-sim";
@@ -211,11 +226,15 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   j["ecu_ignored_while_latched"] = ecu.ignoredWhileLatched();
   j["final_state"] = stateName(ecu.state());
   j["events"] = events;
-  j["realtime"] = {{"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"warning", rt.warning}};
-  const auto out = [&](const char* name) { return (std::filesystem::path(cmd.out_dir) / name).string(); };
+  j["realtime"] = {
+      {"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"warning", rt.warning}};
+  const auto out = [&](const char* name) {
+    return (std::filesystem::path(cmd.out_dir) / name).string();
+  };
   writeAtomically(out("truth.csv"), truth.str());
   writeAtomically(out("ecu.json"), j.dump(2) + "\n");
-  if (cmd.progress) std::cerr << "walkex ecu-sim: stopped after " << twin.time() << " s → " << cmd.out_dir << "/\n";
+  if (cmd.progress)
+    std::cerr << "walkex ecu-sim: stopped after " << twin.time() << " s → " << cmd.out_dir << "/\n";
   return j;
 }
 

@@ -13,11 +13,11 @@
 
 #include "../output.hpp"
 #include "field_logger.hpp"
-#include "walkex/harness/frame_tap.hpp"
 #include "walkex/can/can_interface.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include "walkex/harness/bus_spec.hpp"
+#include "walkex/harness/frame_tap.hpp"
 #include "walkex/harness/realtime.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/stop_signals.hpp"
@@ -37,19 +37,21 @@ std::string resolveManeuver(const std::string& name) {
   if (fs::exists(name)) return name;
   const std::string asset = model::assetPath("scenarios/" + name + ".yaml");
   if (fs::exists(asset)) return asset;
-  throw std::invalid_argument("--maneuver: '" + name + "' is neither a scenario file nor a name in " +
+  throw std::invalid_argument("--maneuver: '" + name +
+                              "' is neither a scenario file nor a name in " +
                               model::assetPath("scenarios") + " (e.g. drive_over_bump)");
 }
 
 /// Where the machine stands: the estimate's base pose, the encoders' joints (0 without one:
 /// the wheels, whose angle nothing reads).
-Eigen::VectorXd measuredConfiguration(const model::Model& model, const interface::EstimatedState& est,
+Eigen::VectorXd measuredConfiguration(const model::Model& model,
+                                      const interface::EstimatedState& est,
                                       const interface::Measurement& m) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
   q.head<3>() = est.position;
   q.segment<4>(3) = est.orientation.coeffs();  // x y z w, the model's layout
   for (const model::Joint& j : model.joints()) {
-    const double v = m.joint_position[j.u_index - 6];
+    const double v = m.joint_position[j.index];
     q[j.q_index] = std::isfinite(v) ? v : 0.0;
   }
   return q;
@@ -63,8 +65,8 @@ nlohmann::json preflightJson(const std::vector<PreflightCheck>& checks) {
 
 /// Reads the bus and feeds the estimator (standing) for `seconds` at the control period; sends
 /// nothing. False when a stop signal came.
-bool listen(can::CanInterface& bus, control::TsifEstimator& tsif, interface::Measurement& m, double period,
-            double seconds, const interface::EstimatedState*& est) {
+bool listen(can::CanInterface& bus, control::TsifEstimator& tsif, interface::Measurement& m,
+            double period, double seconds, const interface::EstimatedState*& est) {
   const double start = monotonicNow();
   const PeriodicDeadlines clock(start, period);
   const long n = std::max(1L, std::lround(seconds / period));
@@ -96,11 +98,16 @@ double alignedStart(const can::CanInterface& bus, double period) {
 int fieldExitCode(StopReason reason) {
   switch (reason) {
     case StopReason::kNone:
-    case StopReason::kPlanEnd: return kFieldPlanEnd;
-    case StopReason::kOperatorStop: return kFieldOperatorStop;
-    case StopReason::kEstop: return kFieldEstop;
-    case StopReason::kEstimatorFailure: return kFieldEstimatorFailure;
-    case StopReason::kWatchdog: return kFieldLinkLost;
+    case StopReason::kPlanEnd:
+      return kFieldPlanEnd;
+    case StopReason::kOperatorStop:
+      return kFieldOperatorStop;
+    case StopReason::kEstop:
+      return kFieldEstop;
+    case StopReason::kEstimatorFailure:
+      return kFieldEstimatorFailure;
+    case StopReason::kWatchdog:
+      return kFieldLinkLost;
   }
   return kFieldError;
 }
@@ -109,25 +116,33 @@ FieldOutcome runField(const FieldCommand& cmd) {
   // Everything that can be wrong with the inputs is found before the bus is opened.
   if (cmd.plan_dir.empty() == cmd.maneuver.empty())
     throw std::invalid_argument("expected exactly one of --plan DIR and --maneuver NAME");
-  if (!(cmd.preflight_s >= 0.5)) throw std::invalid_argument("--preflight: expected at least 0.5 s (the estimator aligns while standing)");
+  if (!(cmd.preflight_s >= 0.5))
+    throw std::invalid_argument(
+        "--preflight: expected at least 0.5 s (the estimator aligns while standing)");
   if (!(cmd.stop_hold_s >= 0.0)) throw std::invalid_argument("--stop-hold: expected ≥ 0 s");
   const BusSpec spec = parseBusSpec(cmd.bus);
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
-  const control::ControllerConfig config = control::loadControllerConfig(control::defaultControllerPath());
+  const control::ControllerConfig config =
+      control::loadControllerConfig(control::defaultControllerPath());
   std::optional<Scenario> scenario;
   interface::Reference reference;
   std::string maneuver_name;
   if (!cmd.plan_dir.empty()) {
     const fs::path csv = fs::path(cmd.plan_dir) / "plan.csv";
-    if (!fs::exists(csv)) throw std::invalid_argument("--plan: " + csv.string() + " not found (write one with `walkex plan`)");
+    if (!fs::exists(csv))
+      throw std::invalid_argument("--plan: " + csv.string() +
+                                  " not found (write one with `walkex plan`)");
     reference = plan::readPlanCsv(csv.string(), model);
     maneuver_name = "plan " + cmd.plan_dir;
   } else {
     scenario = loadScenario(resolveManeuver(cmd.maneuver));
-    if (scenario->motion == Scenario::Motion::kPlanDrive || scenario->motion == Scenario::Motion::kPlanStep)
-      throw std::invalid_argument("--maneuver: " + scenario->source + " is a planned maneuver: plan it with `walkex plan`, then --plan DIR");
+    if (scenario->motion == Scenario::Motion::kPlanDrive ||
+        scenario->motion == Scenario::Motion::kPlanStep)
+      throw std::invalid_argument(
+          "--maneuver: " + scenario->source +
+          " is a planned maneuver: plan it with `walkex plan`, then --plan DIR");
     maneuver_name = scenario->name;
   }
   const double period = scenario ? 1.0 / scenario->control_rate_hz : reference.period();
@@ -136,14 +151,15 @@ FieldOutcome runField(const FieldCommand& cmd) {
   fs::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) { return (fs::path(cmd.out_dir) / name).string(); };
   std::unique_ptr<can::Transport> transport = openBus(spec, BusSide::kController);
-  SpscRing<FieldRow> rows(4096);        // 40 s at 100 Hz
+  SpscRing<LogRow> rows(4096);           // 40 s at 100 Hz
   SpscRing<can::Frame> frames(1 << 16);  // ≈ 9 s of both directions
   FrameTap tap(*transport, frames, !cmd.dry_run);
   can::CanInterfaceOptions bo;
   bo.control_period_s = period;
   bo.sample_age_s = sensors.joint_latency_s;
   bo.gnss_period_s = 1.0 / sensors.gnss_rate_hz;
-  can::CanInterface bus(model, tap, [](double) {}, bo);  // the world's time passes on its own
+  can::CanInterface bus(
+      model, tap, [](double) {}, bo);  // the world's time passes on its own
   control::TsifEstimator tsif(model, sensors);
   interface::Measurement m(model);
   installStopSignals();
@@ -167,18 +183,22 @@ FieldOutcome runField(const FieldCommand& cmd) {
   };
 
   // 1. Listen: nothing is sent, so the machine stays in its safe state.
-  say("listening to " + cmd.bus + " for " + std::to_string(cmd.preflight_s).substr(0, 4) + " s (nothing sent) …");
+  say("listening to " + cmd.bus + " for " + std::to_string(cmd.preflight_s).substr(0, 4) +
+      " s (nothing sent) …");
   const interface::EstimatedState* est = nullptr;
   const std::array<double, 2> bits0{bus.receivedBits(0), bus.receivedBits(1)};
   const double listen_start = monotonicNow();
   if (!listen(bus, tsif, m, period, cmd.preflight_s, est))
-    return finishEarly(kFieldOperatorStop, "stopped by a signal during pre-flight", "operator_stop");
+    return finishEarly(kFieldOperatorStop, "stopped by a signal during pre-flight",
+                       "operator_stop");
 
   // 2. The reference, and the checks on the bus as it is now (building a long reference takes a
   // while: the signals' ages are judged on a read after it).
-  if (scenario && est) reference = scriptedReference(model, *scenario, measuredConfiguration(model, *est, m));
+  if (scenario && est)
+    reference = scriptedReference(model, *scenario, measuredConfiguration(model, *est, m));
   if (!listen(bus, tsif, m, period, 2 * period, est))
-    return finishEarly(kFieldOperatorStop, "stopped by a signal during pre-flight", "operator_stop");
+    return finishEarly(kFieldOperatorStop, "stopped by a signal during pre-flight",
+                       "operator_stop");
   PreflightInput in;
   in.model = &model;
   in.bus = &bus;
@@ -200,16 +220,20 @@ FieldOutcome runField(const FieldCommand& cmd) {
               << "? type 'yes' to go: " << std::flush;
     std::string answer;
     const bool answered = static_cast<bool>(std::getline(std::cin, answer));
-    if (stopSignal() != 0) return finishEarly(kFieldOperatorStop, "stopped by a signal at the prompt", "operator_stop");
-    if (!answered || (answer != "yes" && answer != "y")) return finishEarly(kFieldDeclined, "declined by the operator", "declined");
+    if (stopSignal() != 0)
+      return finishEarly(kFieldOperatorStop, "stopped by a signal at the prompt", "operator_stop");
+    if (!answered || (answer != "yes" && answer != "y"))
+      return finishEarly(kFieldDeclined, "declined by the operator", "declined");
     in.bits_before = {bus.receivedBits(0), bus.receivedBits(1)};
     in.window_s = 0.5;
     if (!listen(bus, tsif, m, period, in.window_s, est))
-      return finishEarly(kFieldOperatorStop, "stopped by a signal before the start", "operator_stop");
+      return finishEarly(kFieldOperatorStop, "stopped by a signal before the start",
+                         "operator_stop");
     in.estimate = est;
     checks = preflightChecks(in, cmd.limits);
     run["preflight_after_confirmation"] = preflightJson(checks);
-    if (!allGo(checks)) return finishEarly(kFieldNoGo, "NO-GO after confirmation: " + firstNoGo(checks), "no_go");
+    if (!allGo(checks))
+      return finishEarly(kFieldNoGo, "NO-GO after confirmation: " + firstNoGo(checks), "no_go");
   }
   plan::writePlanCsv(out("reference.csv"), model, reference);
 
@@ -221,7 +245,8 @@ FieldOutcome runField(const FieldCommand& cmd) {
   loop_options.period_s = period;
   if (cmd.plan_dir.empty()) loop_options.pace.enabled = false;
   const double slowest = loop_options.pace.enabled ? loop_options.pace.min_pace : 1.0;
-  const long plan_ticks = std::lround((reference.endTime() - reference.startTime()) / period / slowest) + 1;
+  const long plan_ticks =
+      std::lround((reference.endTime() - reference.startTime()) / period / slowest) + 1;
   const long hold_ticks = std::lround(cmd.stop_hold_s / period);
   std::vector<double> late, work;  // per tick, s; sized now so that the loop never allocates
   late.reserve(static_cast<size_t>(plan_ticks + hold_ticks + 1));
@@ -230,8 +255,8 @@ FieldOutcome runField(const FieldCommand& cmd) {
   controller_us.reserve(late.capacity());
   estimator_us.reserve(late.capacity());
   FieldLoop loop(model, bus, tsif, *controller, reference, rows, loop_options);
-  FieldLogger logger(out("log.csv"), out("can.log"), FieldLoop::columns(model), rows, frames, cmd.progress,
-                     reference.endTime());
+  FieldLogger logger(out("log.csv"), out("can.log"), FieldLoop::columns(model), rows, frames,
+                     cmd.progress, reference.endTime());
   run["running"] = true;
   writeAtomically(out("run.json"), run.dump(2) + "\n");  // a killed run leaves this much
   const RealtimeStatus rt = enterRealtime(cmd.priority);
@@ -253,7 +278,8 @@ FieldOutcome runField(const FieldCommand& cmd) {
   for (; k < plan_ticks && reason == StopReason::kNone; ++k) {
     const double l = clock.waitFor(k);
     const double w0 = monotonicNow();
-    reason = loop.tick(reference.startTime() + static_cast<double>(k) * period, w0, l, stopSignal() != 0);
+    reason = loop.tick(reference.startTime() + static_cast<double>(k) * period, w0, l,
+                       stopSignal() != 0);
     record(l, w0, k);
     if (controller_us.size() < controller_us.capacity()) {
       controller_us.push_back(loop.controllerUs());
@@ -291,15 +317,22 @@ FieldOutcome runField(const FieldCommand& cmd) {
       {"controller_tick_us_p99", percentile(controller_us, 0.99)},
       {"estimator_tick_us_median", percentile(estimator_us, 0.5)},
   };
-  run["realtime"] = {{"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"priority", rt.priority}, {"warning", rt.warning}};
-  run["log"] = {{"rows", logger.rowsWritten()}, {"rows_dropped", rows.dropped()},
-                {"can_frames", logger.framesWritten()}, {"can_frames_dropped", frames.dropped()}};
+  run["realtime"] = {{"memory_locked", rt.memory_locked},
+                     {"sched_fifo", rt.fifo},
+                     {"priority", rt.priority},
+                     {"warning", rt.warning}};
+  run["log"] = {{"rows", logger.rowsWritten()},
+                {"rows_dropped", rows.dropped()},
+                {"can_frames", logger.framesWritten()},
+                {"can_frames_dropped", frames.dropped()}};
   run["link"] = {{"final", can::toString(bus.link())}, {"missed_cycles", bus.missedCycles()}};
-  std::string why = std::string(toString(reason)) + " at " + std::to_string(stopped_at).substr(0, 6) + " s";
+  std::string why =
+      std::string(toString(reason)) + " at " + std::to_string(stopped_at).substr(0, 6) + " s";
   run["reason"] = why;
   writeAtomically(out("run.json"), run.dump(2) + "\n");
   char line[200];
-  std::snprintf(line, sizeof line, "%s; tick lateness p99 %.3f ms, max %.3f ms; %ld deadline misses in %ld ticks",
+  std::snprintf(line, sizeof line,
+                "%s; tick lateness p99 %.3f ms, max %.3f ms; %ld deadline misses in %ld ticks",
                 why.c_str(), 1e3 * percentile(late, 0.99), 1e3 * percentile(late, 1.0), misses, k);
   say(std::string(line) + " → " + cmd.out_dir + "/");
   return FieldOutcome{code, why};

@@ -17,13 +17,17 @@ std::FILE* openOrThrow(const std::string& path) {
 
 }  // namespace
 
-FieldLogger::FieldLogger(const std::string& log_csv, const std::string& can_log, const std::vector<std::string>& columns,
-                         SpscRing<FieldRow>& rows, SpscRing<can::Frame>& frames, bool progress, double plan_end_s)
-    : rows_(rows), frames_(frames), progress_(progress), plan_end_s_(plan_end_s) {
+FieldLogger::FieldLogger(const std::string& log_csv, const std::string& can_log,
+                         const std::vector<std::string>& columns, SpscRing<LogRow>& rows,
+                         SpscRing<can::Frame>& frames, bool progress, double plan_end_s)
+    : rows_(rows),
+      frames_(frames),
+      columns_(columns.size()),
+      progress_(progress),
+      plan_end_s_(plan_end_s) {
   csv_ = openOrThrow(log_csv);
   can_ = openOrThrow(can_log);
-  for (size_t i = 0; i < columns.size(); ++i) std::fprintf(csv_, "%s%s", i ? "," : "", columns[i].c_str());
-  std::fputc('\n', csv_);
+  std::fputs(csvHeader(columns).c_str(), csv_);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -40,11 +44,12 @@ void FieldLogger::finish() {
 
 bool FieldLogger::drain() {
   bool any = false;
-  FieldRow row;
+  LogRow row;
   while (rows_.pop(row)) {
     any = true;
-    for (int i = 0; i < row.n; ++i) std::fprintf(csv_, i ? ",%.9g" : "%.9g", row.v[i]);
-    std::fputc('\n', csv_);
+    line_.clear();
+    appendCsvRow(row, columns_, line_);
+    std::fputs(line_.c_str(), csv_);
     rows_written_.fetch_add(1);
     if (progress_ && row.n > 0 && row.v[0] >= next_progress_s_) {
       std::fprintf(stderr, "walkex field: %.0f / %.0f s\n", row.v[0], plan_end_s_);

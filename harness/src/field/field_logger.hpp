@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "walkex/can/frame.hpp"
-#include "walkex/harness/field_loop.hpp"
+#include "walkex/harness/log_schema.hpp"
 #include "walkex/harness/spsc_ring.hpp"
 
 namespace walkex::harness {
@@ -19,8 +19,9 @@ class FieldLogger {
  public:
   /// Opens both files (throws std::runtime_error naming the file when it cannot) and writes the
   /// CSV header; the thread starts at once.
-  FieldLogger(const std::string& log_csv, const std::string& can_log, const std::vector<std::string>& columns,
-              SpscRing<FieldRow>& rows, SpscRing<can::Frame>& frames, bool progress, double plan_end_s);
+  FieldLogger(const std::string& log_csv, const std::string& can_log,
+              const std::vector<std::string>& columns, SpscRing<LogRow>& rows,
+              SpscRing<can::Frame>& frames, bool progress, double plan_end_s);
   ~FieldLogger();
   FieldLogger(const FieldLogger&) = delete;
   FieldLogger& operator=(const FieldLogger&) = delete;
@@ -35,8 +36,10 @@ class FieldLogger {
 
   std::FILE* csv_ = nullptr;
   std::FILE* can_ = nullptr;
-  SpscRing<FieldRow>& rows_;
+  SpscRing<LogRow>& rows_;
   SpscRing<can::Frame>& frames_;
+  size_t columns_;
+  std::string line_;  // the row being formatted
   bool progress_;
   double plan_end_s_, next_progress_s_ = 10.0;
   std::atomic<bool> stop_{false};

@@ -30,10 +30,12 @@ PreflightCheck heartbeats(const PreflightInput& in, const PreflightLimits& lim) 
     std::snprintf(node, sizeof node, "0x%02X", msgs[k].id - can::MessageSet::kHeartbeatBase);
     if (!(age <= lim.heartbeat_age_s)) {
       c.go = false;
-      c.detail += std::string(c.detail.empty() ? "" : "; ") + "ECU node " + node + " (" + msgs[k].name + ") silent" +
+      c.detail += std::string(c.detail.empty() ? "" : "; ") + "ECU node " + node + " (" +
+                  msgs[k].name + ") silent" +
                   (std::isfinite(age) ? fmt(" for %.2f s", age) : std::string(": never heard"));
     } else if (c.go) {
-      c.detail += std::string(c.detail.empty() ? "" : ", ") + "node " + node + fmt(" %.0f ms ago", 1e3 * age);
+      c.detail += std::string(c.detail.empty() ? "" : ", ") + "node " + node +
+                  fmt(" %.0f ms ago", 1e3 * age);
     }
   }
   return c;
@@ -49,27 +51,36 @@ PreflightCheck freshness(const PreflightInput& in, const PreflightLimits& lim) {
   for (size_t k = 0; k < msgs.size(); ++k) {
     const can::Message& m = msgs[k];
     // What the ECUs send (the operator's e-stop panel is not theirs; heartbeats have their row).
-    if (m.direction != can::Direction::kFromMachine || m.name.rfind("estop", 0) == 0 || m.name.rfind("heartbeat", 0) == 0) continue;
-    if (m.name.rfind("gnss", 0) == 0 && m.name[4] - '0' >= static_cast<int>(in.sensors->antennas.size())) continue;
-    const double limit = m.rate_scaled ? lim.signal_age_periods * in.control_period_s : lim.slow_signal_age_s;
+    if (m.direction != can::Direction::kFromMachine || m.name.rfind("estop", 0) == 0 ||
+        m.name.rfind("heartbeat", 0) == 0)
+      continue;
+    if (m.name.rfind("gnss", 0) == 0 &&
+        m.name[4] - '0' >= static_cast<int>(in.sensors->antennas.size()))
+      continue;
+    const double limit =
+        m.rate_scaled ? lim.signal_age_periods * in.control_period_s : lim.slow_signal_age_s;
     const double age = in.bus->age(k);
     ++checked;
     if (std::isfinite(age)) oldest = std::max(oldest, m.rate_scaled ? age : 0.0);
     if (!(age <= limit)) {
       stale.push_back(m.name);
-      if (!(age <= stale_age)) stale_age = age, stale_limit = limit;  // the stalest (∞: never received)
+      if (!(age <= stale_age))
+        stale_age = age, stale_limit = limit;  // the stalest (∞: never received)
     }
   }
   if (stale.empty()) {
-    c.detail = std::to_string(checked) + " messages, per-tick ones at most " + fmt("%.1f ms old", 1e3 * oldest);
+    c.detail = std::to_string(checked) + " messages, per-tick ones at most " +
+               fmt("%.1f ms old", 1e3 * oldest);
     return c;
   }
   c.go = false;
-  c.detail = std::to_string(stale.size()) + " of " + std::to_string(checked) + " messages stale (" + stale[0];
+  c.detail = std::to_string(stale.size()) + " of " + std::to_string(checked) + " messages stale (" +
+             stale[0];
   for (size_t i = 1; i < std::min<size_t>(stale.size(), 3); ++i) c.detail += ", " + stale[i];
   if (stale.size() > 3) c.detail += ", …";
   c.detail += std::string("), the stalest ") +
-              (std::isfinite(stale_age) ? fmt("%.3f s old (limit %.3f s)", stale_age, stale_limit) : std::string("never received"));
+              (std::isfinite(stale_age) ? fmt("%.3f s old (limit %.3f s)", stale_age, stale_limit)
+                                        : std::string("never received"));
   return c;
 }
 
@@ -82,29 +93,34 @@ PreflightCheck ranges(const PreflightInput& in, const PreflightLimits& lim) {
   };
   for (const model::Joint& j : in.model->joints()) {
     if (!j.has_encoder) continue;
-    const int i = j.u_index - 6;
+    const int i = j.index;
     const double q = m.joint_position[i], v = m.joint_velocity[i];
     if (!std::isfinite(q) || !std::isfinite(v)) {
       bad(j.name + " encoder has no value");
       continue;
     }
-    if (!j.continuous && (q < j.limits.lower - lim.joint_limit_margin || q > j.limits.upper + lim.joint_limit_margin))
+    if (!j.continuous && (q < j.limits.lower - lim.joint_limit_margin ||
+                          q > j.limits.upper + lim.joint_limit_margin))
       bad(j.name + fmt(" at %.3f, outside [%.3f, %.3f]", q, j.limits.lower, j.limits.upper));
-    if (std::abs(v) > j.limits.velocity) bad(j.name + fmt(" velocity %.3f beyond its limit %.3f", v, j.limits.velocity));
+    if (std::abs(v) > j.limits.velocity)
+      bad(j.name + fmt(" velocity %.3f beyond its limit %.3f", v, j.limits.velocity));
   }
   const struct {
     const char* name;
     const interface::ImuSample* s;
   } imus[] = {{"chassis IMU", &m.chassis_imu}, {"cabin IMU", &m.cabin_imu}};
   for (const auto& imu : imus) {
-    if (!imu.s->valid || !imu.s->specific_force.allFinite() || !imu.s->angular_velocity.allFinite()) {
+    if (!imu.s->valid || !imu.s->specific_force.allFinite() ||
+        !imu.s->angular_velocity.allFinite()) {
       bad(std::string(imu.name) + " has no valid sample");
       continue;
     }
     const double f = imu.s->specific_force.norm();
-    if (std::abs(f - 9.81) > lim.gravity_tolerance * 9.81) bad(std::string(imu.name) + fmt(" reads %.2f m/s² standing (g = 9.81)", f));
+    if (std::abs(f - 9.81) > lim.gravity_tolerance * 9.81)
+      bad(std::string(imu.name) + fmt(" reads %.2f m/s² standing (g = 9.81)", f));
     if (imu.s->angular_velocity.norm() > lim.max_rate_standing)
-      bad(std::string(imu.name) + fmt(" turns at %.3f rad/s standing", imu.s->angular_velocity.norm()));
+      bad(std::string(imu.name) +
+          fmt(" turns at %.3f rad/s standing", imu.s->angular_velocity.norm()));
   }
   const auto& ant = in.sensors->antennas;
   if (!m.gnss.valid || m.gnss.antennas < static_cast<int>(ant.size())) {
@@ -127,10 +143,14 @@ PreflightCheck estimator(const PreflightInput& in, const PreflightLimits& lim) {
   }
   const auto& P = in.estimate->covariance;
   const double s_pos = std::sqrt(P.block<3, 3>(0, 0).diagonal().maxCoeff());
-  const double s_tilt = std::sqrt(std::max(P(3, 3), P(4, 4))) * kDeg, s_yaw = std::sqrt(P(5, 5)) * kDeg;
-  c.go = s_pos <= lim.max_position_sigma_m && s_tilt <= lim.max_tilt_sigma_deg && s_yaw <= lim.max_yaw_sigma_deg;
+  const double s_tilt = std::sqrt(std::max(P(3, 3), P(4, 4))) * kDeg,
+               s_yaw = std::sqrt(P(5, 5)) * kDeg;
+  c.go = s_pos <= lim.max_position_sigma_m && s_tilt <= lim.max_tilt_sigma_deg &&
+         s_yaw <= lim.max_yaw_sigma_deg;
   c.detail = fmt("σ position %.3f m, tilt %.3f°, yaw %.3f°", s_pos, s_tilt, s_yaw) +
-             (c.go ? "" : fmt(" (limits %.3f m, %.2f°, %.2f°)", lim.max_position_sigma_m, lim.max_tilt_sigma_deg, lim.max_yaw_sigma_deg));
+             (c.go ? ""
+                   : fmt(" (limits %.3f m, %.2f°, %.2f°)", lim.max_position_sigma_m,
+                         lim.max_tilt_sigma_deg, lim.max_yaw_sigma_deg));
   return c;
 }
 
@@ -144,28 +164,35 @@ PreflightCheck planStart(const PreflightInput& in, const PreflightLimits& lim) {
   in.reference->sample(in.reference->startTime(), p);
   const double dxy = (p.q.head<2>() - in.estimate->position.head<2>()).norm();
   const double yaw_est = rollPitchYaw(in.estimate->orientation.toRotationMatrix()).z();
-  const double dyaw = std::abs(std::remainder(baseRollPitchYaw(p.q).z() - yaw_est, 2 * M_PI)) * kDeg;
+  const double dyaw =
+      std::abs(std::remainder(baseRollPitchYaw(p.q).z() - yaw_est, 2 * M_PI)) * kDeg;
   double djoint = 0.0;
   std::string worst;
   for (const model::Joint& j : in.model->joints()) {
-    const double q = in.measurement->joint_position[j.u_index - 6];
+    const double q = in.measurement->joint_position[j.index];
     if (!j.has_encoder || !std::isfinite(q)) continue;
-    const double d = j.continuous ? std::abs(std::remainder(p.q[j.q_index] - q, 2 * M_PI)) : std::abs(p.q[j.q_index] - q);
+    const double d = j.continuous ? std::abs(std::remainder(p.q[j.q_index] - q, 2 * M_PI))
+                                  : std::abs(p.q[j.q_index] - q);
     if (d > djoint) djoint = d, worst = j.name;
   }
   c.go = dxy <= lim.start_xy_m && dyaw <= lim.start_yaw_deg && djoint <= lim.start_joint;
-  c.detail = fmt("base %.3f m and %.2f° from the plan's start, ", dxy, dyaw) + fmt("joints within %.3f", djoint) +
-             (worst.empty() ? "" : " (" + worst + ")") +
-             (c.go ? "" : fmt("; tolerances %.2f m, %.1f°, %.2f", lim.start_xy_m, lim.start_yaw_deg, lim.start_joint));
+  c.detail = fmt("base %.3f m and %.2f° from the plan's start, ", dxy, dyaw) +
+             fmt("joints within %.3f", djoint) + (worst.empty() ? "" : " (" + worst + ")") +
+             (c.go ? ""
+                   : fmt("; tolerances %.2f m, %.1f°, %.2f", lim.start_xy_m, lim.start_yaw_deg,
+                         lim.start_joint));
   return c;
 }
 
 PreflightCheck busLoad(const PreflightInput& in, const PreflightLimits& lim) {
   PreflightCheck c{"bus load", true, ""};
   double load[2];
-  for (int b = 0; b < 2; ++b) load[b] = (in.bus->receivedBits(b) - in.bits_before[b]) / std::max(1e-3, in.window_s) / lim.bitrate;
+  for (int b = 0; b < 2; ++b)
+    load[b] =
+        (in.bus->receivedBits(b) - in.bits_before[b]) / std::max(1e-3, in.window_s) / lim.bitrate;
   c.go = load[0] <= lim.max_bus_load && load[1] <= lim.max_bus_load;
-  c.detail = fmt("received: bus 0 %.1f %%, bus 1 %.1f %% of 1 Mbit/s (worst-case frame bits)", 100 * load[0], 100 * load[1]) +
+  c.detail = fmt("received: bus 0 %.1f %%, bus 1 %.1f %% of 1 Mbit/s (worst-case frame bits)",
+                 100 * load[0], 100 * load[1]) +
              (c.go ? "" : fmt("; limit %.0f %%", 100 * lim.max_bus_load));
   return c;
 }
@@ -174,7 +201,10 @@ PreflightCheck machineState(const PreflightInput& in) {
   PreflightCheck c{"machine state", true, ""};
   for (int b = 0; b < 2; ++b) {
     const int s = in.bus->machineState(b);
-    const char* name = s == 0 ? "operational" : s == 1 ? "degraded" : s == 2 ? "safe state, awaiting arming" : "not reported";
+    const char* name = s == 0   ? "operational"
+                       : s == 1 ? "degraded"
+                       : s == 2 ? "safe state, awaiting arming"
+                                : "not reported";
     if (s < 0) c.go = false;
     c.detail += std::string(b ? ", " : "") + "ECU " + std::to_string(b) + " " + name;
   }
@@ -183,8 +213,9 @@ PreflightCheck machineState(const PreflightInput& in) {
 
 }  // namespace
 
-std::vector<PreflightCheck> preflightChecks(const PreflightInput& in, const PreflightLimits& limits) {
-  return {heartbeats(in, limits), freshness(in, limits), ranges(in, limits),     machineState(in),
+std::vector<PreflightCheck> preflightChecks(const PreflightInput& in,
+                                            const PreflightLimits& limits) {
+  return {heartbeats(in, limits), freshness(in, limits), ranges(in, limits), machineState(in),
           estimator(in, limits),  planStart(in, limits), busLoad(in, limits)};
 }
 

@@ -17,7 +17,8 @@ RealtimeStatus enterRealtime(int priority) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
     s.memory_locked = true;
   } else {
-    s.warning += std::string("mlockall refused (") + std::strerror(errno) + "): pages may fault in the loop; ";
+    s.warning += std::string("mlockall refused (") + std::strerror(errno) +
+                 "): pages may fault in the loop; ";
   }
   sched_param p{};
   p.sched_priority = priority;
@@ -25,9 +26,11 @@ RealtimeStatus enterRealtime(int priority) {
   if (rc == 0) {
     s.fifo = true;
   } else {
-    s.warning += std::string("SCHED_FIFO refused (") + std::strerror(rc) + "): normal scheduling, expect more jitter; ";
+    s.warning += std::string("SCHED_FIFO refused (") + std::strerror(rc) +
+                 "): normal scheduling, expect more jitter; ";
   }
-  if (!s.warning.empty()) s.warning += "run as root or grant CAP_SYS_NICE and CAP_IPC_LOCK for real-time scheduling";
+  if (!s.warning.empty())
+    s.warning += "run as root or grant CAP_SYS_NICE and CAP_IPC_LOCK for real-time scheduling";
   return s;
 }
 

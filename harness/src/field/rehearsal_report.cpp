@@ -35,7 +35,8 @@ Table readCsv(const fs::path& path) {
   Table t;
   t.path = path.string();
   std::string line, cell;
-  if (!std::getline(in, line)) throw std::runtime_error(t.path + ":1: empty, expected a CSV header");
+  if (!std::getline(in, line))
+    throw std::runtime_error(t.path + ":1: empty, expected a CSV header");
   std::stringstream hs(line);
   while (std::getline(hs, cell, ',')) t.header.push_back(cell);
   for (int n = 2; std::getline(in, line); ++n) {
@@ -46,12 +47,17 @@ Table readCsv(const fs::path& path) {
     while (std::getline(ls, cell, ',')) {
       char* end = nullptr;
       row.push_back(std::strtod(cell.c_str(), &end));
-      if (end == cell.c_str()) throw std::runtime_error(t.path + ":" + std::to_string(n) + ": column " + std::to_string(row.size()) + ": expected a number, got '" + cell + "'");
+      if (end == cell.c_str())
+        throw std::runtime_error(t.path + ":" + std::to_string(n) + ": column " +
+                                 std::to_string(row.size()) + ": expected a number, got '" + cell +
+                                 "'");
     }
-    // The last line of a killed run may be cut short: it is left out, every other one must be whole.
+    // The last line of a killed run may be cut short: it is left out, every other one must be
+    // whole.
     if (row.size() != t.header.size()) {
       if (in.peek() == EOF) break;
-      throw std::runtime_error(t.path + ":" + std::to_string(n) + ": " + std::to_string(row.size()) + " columns, expected " +
+      throw std::runtime_error(t.path + ":" + std::to_string(n) + ": " +
+                               std::to_string(row.size()) + " columns, expected " +
                                std::to_string(t.header.size()));
     }
     t.rows.push_back(std::move(row));
@@ -71,11 +77,15 @@ nlohmann::json readJson(const fs::path& path) {
 
 /// The truth's (q, u) at monotonic time t: linear between its 100 Hz samples, the quaternion
 /// renormalised.
-void truthAt(const Table& truth, int q0, int nq, int nu, double t, Eigen::VectorXd& q, Eigen::VectorXd& u) {
+void truthAt(const Table& truth, int q0, int nq, int nu, double t, Eigen::VectorXd& q,
+             Eigen::VectorXd& u) {
   const auto& rows = truth.rows;
-  const auto it = std::lower_bound(rows.begin(), rows.end(), t, [](const std::vector<double>& r, double v) { return r[0] < v; });
-  const size_t hi = std::clamp<size_t>(static_cast<size_t>(it - rows.begin()), 1, rows.size() - 1), lo = hi - 1;
-  const double s = std::clamp((t - rows[lo][0]) / std::max(1e-9, rows[hi][0] - rows[lo][0]), 0.0, 1.0);
+  const auto it = std::lower_bound(rows.begin(), rows.end(), t,
+                                   [](const std::vector<double>& r, double v) { return r[0] < v; });
+  const size_t hi = std::clamp<size_t>(static_cast<size_t>(it - rows.begin()), 1, rows.size() - 1),
+               lo = hi - 1;
+  const double s =
+      std::clamp((t - rows[lo][0]) / std::max(1e-9, rows[hi][0] - rows[lo][0]), 0.0, 1.0);
   for (int i = 0; i < nq; ++i) q[i] = (1 - s) * rows[lo][q0 + i] + s * rows[hi][q0 + i];
   for (int i = 0; i < nu; ++i) u[i] = (1 - s) * rows[lo][q0 + nq + i] + s * rows[hi][q0 + nq + i];
   q.segment<4>(3).normalize();
@@ -90,12 +100,16 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
   const fs::path field(cmd.field_dir), sim(cmd.sim_dir);
   const nlohmann::json field_run = readJson(field / "run.json"), ecu = readJson(sim / "ecu.json");
   const Table log = readCsv(field / "log.csv"), truth = readCsv(sim / "truth.csv");
-  const interface::Reference reference = plan::readPlanCsv((field / "reference.csv").string(), model);
+  const interface::Reference reference =
+      plan::readPlanCsv((field / "reference.csv").string(), model);
   if (truth.rows.size() < 2) throw std::runtime_error(truth.path + ": fewer than two samples");
   const int nq = model.nq(), nu = model.nu(), q0 = truth.column("q0");
-  if (truth.column("u" + std::to_string(nu - 1)) != q0 + nq + nu - 1) throw std::runtime_error(truth.path + ":1: expected q0…q" + std::to_string(nq - 1) + ", u0…u" + std::to_string(nu - 1));
-  const int c_mono = log.column("mono_s"), c_hold = log.column("hold"), c_tick = log.column("tick_us");
-  const int c_x = log.column("base_x_m"), c_yaw = log.column("yaw_rad");
+  if (truth.column("u" + std::to_string(nu - 1)) != q0 + nq + nu - 1)
+    throw std::runtime_error(truth.path + ":1: expected q0…q" + std::to_string(nq - 1) + ", u0…u" +
+                             std::to_string(nu - 1));
+  const int c_mono = log.column("mono_s"), c_hold = log.column("hold"),
+            c_tick = log.column("tick_us");
+  const int c_x = log.column("base_x_m"), c_yaw = log.column("base_yaw_rad");
   const int c_ref_t = log.column("ref_time_s");  // the reference clock's time: the plan's, paced
 
   RunMetrics metrics(model);
@@ -115,11 +129,14 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
     truthAt(truth, q0, nq, nu, mono, q, u);
     reference.sample(row[c_ref_t], ref);
     metrics.add(q, u, ref, period, row[c_tick], !reference.ended(row[c_ref_t]));
-    est_pos_sq += (Eigen::Vector3d(row[c_x], row[c_x + 1], row[c_x + 2]) - q.head<3>()).squaredNorm();
+    est_pos_sq +=
+        (Eigen::Vector3d(row[c_x], row[c_x + 1], row[c_x + 2]) - q.head<3>()).squaredNorm();
     est_yaw_sq += std::pow(std::remainder(row[c_yaw] - baseRollPitchYaw(q).z(), 2 * M_PI), 2);
     ++n;
   }
-  if (n == 0) throw std::runtime_error(log.path + ": no tick of the maneuver lies within " + truth.path + "'s time span: not the same rehearsal?");
+  if (n == 0)
+    throw std::runtime_error(log.path + ": no tick of the maneuver lies within " + truth.path +
+                             "'s time span: not the same rehearsal?");
 
   nlohmann::json r;
   r["command"] = "rehearsal-report";
@@ -132,9 +149,11 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
   r["metrics"]["est_pos_err_rms_m"] = std::sqrt(est_pos_sq / n);
   r["metrics"]["est_yaw_err_rms_deg"] = std::sqrt(est_yaw_sq / n) * 180.0 / M_PI;
   nlohmann::json failures = nlohmann::json::array();
-  if (r["metrics"]["fell"].get<bool>()) failures.push_back("fell: the machine tipped over or its body hit the ground");
+  if (r["metrics"]["fell"].get<bool>())
+    failures.push_back("fell: the machine tipped over or its body hit the ground");
   const std::string stop = field_run.value("stop_reason", "?");
-  if (stop != "plan_end") failures.push_back("the field run ended by " + stop + ", not at the plan's end");
+  if (stop != "plan_end")
+    failures.push_back("the field run ended by " + stop + ", not at the plan's end");
   nlohmann::json unchecked = nlohmann::json::array();
   for (const auto& [key, limit] : sc.pass_max) {
     if (!r["metrics"].contains(key)) {
@@ -142,21 +161,26 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
       continue;
     }
     const double v = r["metrics"][key].get<double>();
-    if (!(v <= limit)) failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
+    if (!(v <= limit))
+      failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
   }
   r["passed"] = failures.empty();
   r["failures"] = failures;
   if (!unchecked.empty()) r["unchecked"] = unchecked;
-  // The real-time figures, reported beside the verdict (the goals: lateness p99 ≤ 1 ms, ≤ 0.1 % misses).
+  // The real-time figures, reported beside the verdict (the goals: lateness p99 ≤ 1 ms, ≤ 0.1 %
+  // misses).
   if (field_run.contains("timing")) {
     const auto& t = field_run["timing"];
     r["timing"] = t;
-    r["timing_goals_met"] = t.value("tick_lateness_ms_p99", 1e9) <= 1.0 && t.value("deadline_miss_ratio", 1.0) <= 0.001;
+    r["timing_goals_met"] =
+        t.value("tick_lateness_ms_p99", 1e9) <= 1.0 && t.value("deadline_miss_ratio", 1.0) <= 0.001;
   }
   if (field_run.contains("realtime")) r["realtime"] = field_run["realtime"];
-  r["ecu"] = {{"late_steps", ecu.value("late_steps", -1)}, {"max_lateness_ms", ecu.value("max_lateness_ms", -1.0)},
+  r["ecu"] = {{"late_steps", ecu.value("late_steps", -1)},
+              {"max_lateness_ms", ecu.value("max_lateness_ms", -1.0)},
               {"events", ecu.value("events", nlohmann::json::array())}};
-  writeAtomically(cmd.out.empty() ? (field / "rehearsal.json").string() : cmd.out, r.dump(2) + "\n");
+  writeAtomically(cmd.out.empty() ? (field / "rehearsal.json").string() : cmd.out,
+                  r.dump(2) + "\n");
   return r;
 }
 

@@ -8,7 +8,8 @@ namespace walkex::plan::nlp {
 namespace {
 
 /// ∇f + Jᵀλ at x.
-Eigen::VectorXd lagrangianGradient(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const std::vector<int>& rows,
+Eigen::VectorXd lagrangianGradient(Problem& p, const Eigen::VectorXd& x,
+                                   const Eigen::VectorXd& lambda, const std::vector<int>& rows,
                                    const std::vector<int>& cols, std::vector<double>& values) {
   Eigen::VectorXd g(x.size());
   p.costGradient(x.data(), g);
@@ -21,12 +22,13 @@ Eigen::VectorXd lagrangianGradient(Problem& p, const Eigen::VectorXd& x, const E
 
 std::string HessianCheck::describe() const {
   std::ostringstream s;
-  s << beyond << " entries beyond the tolerance (" << undeclared << " not declared); worst " << worst << " at (" << row << ", " << col
-    << ")";
+  s << beyond << " entries beyond the tolerance (" << undeclared << " not declared); worst "
+    << worst << " at (" << row << ", " << col << ")";
   return s.str();
 }
 
-HessianCheck checkLagrangianHessian(Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, bool with_constraints, double h,
+HessianCheck checkLagrangianHessian(Problem& p, const Eigen::VectorXd& x,
+                                    const Eigen::VectorXd& lambda, bool with_constraints, double h,
                                     double tolerance) {
   const int n = p.variableCount();
   p.setHessianWithConstraints(with_constraints);
@@ -36,7 +38,8 @@ HessianCheck checkLagrangianHessian(Problem& p, const Eigen::VectorXd& x, const 
   p.hessianStructure(hr.data(), hc.data());
   p.hessianValues(x.data(), 1.0, lambda.data(), hv.data());
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  Eigen::Matrix<char, Eigen::Dynamic, Eigen::Dynamic> declared = Eigen::Matrix<char, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, n);
+  Eigen::Matrix<char, Eigen::Dynamic, Eigen::Dynamic> declared =
+      Eigen::Matrix<char, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, n);
   for (int k = 0; k < nnz_h; ++k) {
     H(hr[k], hc[k]) += hv[k];
     declared(hr[k], hc[k]) = 1;
@@ -51,7 +54,9 @@ HessianCheck checkLagrangianHessian(Problem& p, const Eigen::VectorXd& x, const 
     Eigen::VectorXd xp = x, xm = x;
     xp[i] += h;
     xm[i] -= h;
-    H_fd.col(i) = (lagrangianGradient(p, xp, lambda, jr, jc, jv) - lagrangianGradient(p, xm, lambda, jr, jc, jv)) / (2 * h);
+    H_fd.col(i) = (lagrangianGradient(p, xp, lambda, jr, jc, jv) -
+                   lagrangianGradient(p, xm, lambda, jr, jc, jv)) /
+                  (2 * h);
   }
   HessianCheck c;
   for (int i = 0; i < n; ++i)

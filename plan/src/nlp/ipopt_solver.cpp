@@ -22,7 +22,9 @@ using Ipopt::Number;
 class Timed {
  public:
   explicit Timed(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
-  ~Timed() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  ~Timed() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
   Timed(const Timed&) = delete;
   Timed& operator=(const Timed&) = delete;
 
@@ -33,9 +35,14 @@ class Timed {
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress, const Duals* start, int iteration_offset,
-          double carry_until)
-      : p_(p), hessian_(hessian), progress_(progress), start_(start), iteration_offset_(iteration_offset), carry_until_(carry_until),
+  Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress,
+          const Duals* start, int iteration_offset, double carry_until)
+      : p_(p),
+        hessian_(hessian),
+        progress_(progress),
+        start_(start),
+        iteration_offset_(iteration_offset),
+        carry_until_(carry_until),
         t0_(std::chrono::steady_clock::now()) {
     p_.setHessianWithConstraints(with_constraints);
     if (carry_until_ > 0.0) p_.setHessianDiagonal(true);
@@ -46,7 +53,8 @@ class Adapter : public Ipopt::TNLP {
   double evaluation_s = 0.0;  ///< in the problem's callbacks: costs, constraints, derivatives
   int regularized = 0;        ///< iterations whose step had δ_x > 0
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = p_.variableCount();
     m = p_.constraintCount();
     nnz_jac = p_.jacobianNonzeros();
@@ -55,14 +63,15 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
   bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
-    p_.bounds(Eigen::Map<Eigen::VectorXd>(xl, n), Eigen::Map<Eigen::VectorXd>(xu, n), Eigen::Map<Eigen::VectorXd>(gl, m),
-              Eigen::Map<Eigen::VectorXd>(gu, m));
+    p_.bounds(Eigen::Map<Eigen::VectorXd>(xl, n), Eigen::Map<Eigen::VectorXd>(xu, n),
+              Eigen::Map<Eigen::VectorXd>(gl, m), Eigen::Map<Eigen::VectorXd>(gu, m));
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u, Index m, bool init_lambda,
-                          Number* lambda) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number* lambda) override {
     if (init_x) p_.start(Eigen::Map<Eigen::VectorXd>(x, n));
-    if ((init_z || init_lambda) && start_ == nullptr) return false;  // asked only with warm_start_init_point, set with a start
+    if ((init_z || init_lambda) && start_ == nullptr)
+      return false;  // asked only with warm_start_init_point, set with a start
     if (init_z) {
       Eigen::Map<Eigen::VectorXd>(z_l, n) = start_->lower;
       Eigen::Map<Eigen::VectorXd>(z_u, n) = start_->upper;
@@ -85,7 +94,8 @@ class Adapter : public Ipopt::TNLP {
     p_.constraintValues(x, Eigen::Map<Eigen::VectorXd>(g, m));
     return true;
   }
-  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols,
+                  Number* values) override {
     const Timed t(evaluation_s);
     if (values == nullptr) {
       p_.jacobianStructure(rows, cols);
@@ -94,8 +104,8 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows, Index* cols,
-              Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
+              Index, Index* rows, Index* cols, Number* values) override {
     if (!hessian_) return false;
     const Timed t(evaluation_s);
     if (values == nullptr) {
@@ -107,8 +117,9 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du, Number, Number,
-                             Number ipopts, Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr,
+                             Number inf_du, Number, Number, Number ipopts, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     // The step to this iterate had the carried δ (added at the last Hessian) and Ipopt's own.
     const double carried = iter > 0 ? carried_ : 0.0, regularization = carried + ipopts;
     if (regularization > 0.0) ++regularized;
@@ -117,12 +128,15 @@ class Adapter : public Ipopt::TNLP {
     const double next = regularization * kCarryDecrease;
     carry_ = carry_until_ > 0.0 && mode == Ipopt::RegularMode && next >= carry_until_ ? next : 0.0;
     if (progress_)
-      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
+      progress_({iteration_offset_ + iter, obj, inf_pr, inf_du,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
                  regularization, carried});
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m, const Number*,
-                         const Number* lambda, Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
+                         const Number* z_u, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     x_final = Eigen::Map<const Eigen::VectorXd>(x, n);
     duals_final.lower = Eigen::Map<const Eigen::VectorXd>(z_l, n);
     duals_final.upper = Eigen::Map<const Eigen::VectorXd>(z_u, n);
@@ -149,8 +163,11 @@ class StringJournal : public Ipopt::Journal {
   std::string text;
 
  protected:
-  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* s) override { text += s; }
-  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* fmt, va_list ap) override {
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* s) override {
+    text += s;
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* fmt,
+                  va_list ap) override {
     char buf[4096];
     std::vsnprintf(buf, sizeof buf, fmt, ap);
     text += buf;
@@ -160,48 +177,73 @@ class StringJournal : public Ipopt::Journal {
 
 std::string statusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return "Ipopt_Error_" + std::to_string(static_cast<int>(s));
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    default:
+      return "Ipopt_Error_" + std::to_string(static_cast<int>(s));
   }
 }
 
 /// One Ipopt run from the sets' values (and `start`'s multipliers when set); its iterations
 /// are reported to `progress` after `iteration_offset` earlier ones.
-SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn& progress, const Duals* start, int iteration_offset) {
+SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn& progress,
+                      const Duals* start, int iteration_offset) {
   const bool cost_hessian = o.hessian == "cost", exact = o.hessian == "exact";
   // Our normal-equations solver is Ipopt's MA27 (normal_equations.hpp): it needs the diagonal
   // primal block of a limited-memory Hessian with Sherman–Morrison.
   const bool normal_equations = o.linear_solver == "normal-equations";
-  if (normal_equations && (o.hessian != "limited-memory" || o.limited_memory_aug_solver != "sherman-morrison"))
-    throw std::invalid_argument("nlp: linear_solver normal-equations needs hessian limited-memory with limited_memory_aug_solver sherman-morrison");
-  if (cost_hessian && !problem.costHessianAvailable()) throw std::invalid_argument("nlp: hessian 'cost' needs every cost's Hessian");
+  if (normal_equations &&
+      (o.hessian != "limited-memory" || o.limited_memory_aug_solver != "sherman-morrison"))
+    throw std::invalid_argument(
+        "nlp: linear_solver normal-equations needs hessian limited-memory with "
+        "limited_memory_aug_solver sherman-morrison");
+  if (cost_hessian && !problem.costHessianAvailable())
+    throw std::invalid_argument("nlp: hessian 'cost' needs every cost's Hessian");
   if (exact && !problem.lagrangianHessianAvailable())
-    throw std::invalid_argument("nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
+    throw std::invalid_argument(
+        "nlp: hessian 'exact' needs every cost's and every constraint set's Hessian");
   if (!cost_hessian && !exact && o.hessian != "limited-memory")
-    throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" + o.hessian + "'");
+    throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" +
+                                o.hessian + "'");
   problem.setHessianMultiplierFloor(o.hessian_multiplier_floor, o.hessian_multiplier_floors);
   problem.setHessianWithout(exact ? o.hessian_without : std::vector<std::string>{});
   Ipopt::SmartPtr<Adapter> nlp =
-      new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset, exact ? o.hessian_regularization_carry_until : 0.0);
+      new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset,
+                  exact ? o.hessian_regularization_carry_until : 0.0);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", o.print_level);
   if (!app->Options()->SetIntegerValue("min_refinement_steps", o.min_refinement_steps))
-    throw std::invalid_argument("nlp: Ipopt refuses min_refinement_steps " + std::to_string(o.min_refinement_steps));
+    throw std::invalid_argument("nlp: Ipopt refuses min_refinement_steps " +
+                                std::to_string(o.min_refinement_steps));
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", o.derivative_test ? 0 : o.max_iterations);
@@ -216,7 +258,8 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
       throw std::invalid_argument(std::string("nlp: Ipopt has no ") + option + " '" + value + "'");
   };
   if (o.mehrotra) {
-    app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // it sets the μ strategy and oracle itself
+    app->Options()->SetStringValue("mehrotra_algorithm",
+                                   "yes");  // it sets the μ strategy and oracle itself
   } else {
     choose("mu_strategy", o.mu_strategy);
     choose("mu_oracle", o.mu_oracle);
@@ -227,31 +270,42 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     choose("linear_system_scaling", "none");
   } else {
     choose("linear_solver", o.linear_solver);
-    const auto ordering = std::find_if(kMumpsOrderings.begin(), kMumpsOrderings.end(),
-                                       [&](const auto& named) { return o.mumps_ordering == named.first; });
-    if (ordering == kMumpsOrderings.end()) throw std::invalid_argument("nlp: mumps_ordering: no ordering '" + o.mumps_ordering + "'");
+    const auto ordering =
+        std::find_if(kMumpsOrderings.begin(), kMumpsOrderings.end(),
+                     [&](const auto& named) { return o.mumps_ordering == named.first; });
+    if (ordering == kMumpsOrderings.end())
+      throw std::invalid_argument("nlp: mumps_ordering: no ordering '" + o.mumps_ordering + "'");
     app->Options()->SetIntegerValue("mumps_pivot_order", ordering->second);
   }
-  app->Options()->SetStringValue("hessian_approximation", cost_hessian || exact ? "exact" : "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation",
+                                 cost_hessian || exact ? "exact" : "limited-memory");
   const auto number = [&](const char* option, double value) {
     if (!app->Options()->SetNumericValue(option, value))
-      throw std::invalid_argument(std::string("nlp: Ipopt refuses ") + option + " " + std::to_string(value));
+      throw std::invalid_argument(std::string("nlp: Ipopt refuses ") + option + " " +
+                                  std::to_string(value));
   };
-  if ((cost_hessian || exact) && o.hessian_perturbation_first > 0.0) number("first_hessian_perturbation", o.hessian_perturbation_first);
+  if ((cost_hessian || exact) && o.hessian_perturbation_first > 0.0)
+    number("first_hessian_perturbation", o.hessian_perturbation_first);
   if ((cost_hessian || exact) && o.hessian_perturbation_increase > 0.0)
-    for (const char* option : {"perturb_inc_fact_first", "perturb_inc_fact"}) number(option, o.hessian_perturbation_increase);
+    for (const char* option : {"perturb_inc_fact_first", "perturb_inc_fact"})
+      number(option, o.hessian_perturbation_increase);
   if (o.jacobian_regularization != "always" && o.jacobian_regularization != "when-singular")
-    throw std::invalid_argument("nlp: jacobian_regularization: expected always or when-singular, got '" + o.jacobian_regularization + "'");
-  app->Options()->SetStringValue("perturb_always_cd", o.jacobian_regularization == "always" ? "yes" : "no");
+    throw std::invalid_argument(
+        "nlp: jacobian_regularization: expected always or when-singular, got '" +
+        o.jacobian_regularization + "'");
+  app->Options()->SetStringValue("perturb_always_cd",
+                                 o.jacobian_regularization == "always" ? "yes" : "no");
   app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
   if (o.quadratic_problem)
-    for (const char* option : {"jac_c_constant", "jac_d_constant", "hessian_constant"}) app->Options()->SetStringValue(option, "yes");
+    for (const char* option : {"jac_c_constant", "jac_d_constant", "hessian_constant"})
+      app->Options()->SetStringValue(option, "yes");
   if (start != nullptr) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
     app->Options()->SetNumericValue("mu_init", o.warm_start_mu);
-    for (const char* option : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
-                               "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+    for (const char* option :
+         {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+          "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
       app->Options()->SetNumericValue(option, o.warm_start_push);
   }
   Ipopt::SmartPtr<StringJournal> journal;
@@ -268,7 +322,8 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     app->Options()->SetNumericValue("point_perturbation_radius", 0.0);
     journal = new StringJournal();
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: initialisation failed");
+  if (app->Initialize() != Ipopt::Solve_Succeeded)
+    throw std::runtime_error("Ipopt: initialisation failed");
   if (Ipopt::IsValid(journal)) {
     journal->SetAllPrintLevels(Ipopt::J_NONE);
     journal->SetPrintLevel(Ipopt::J_NLP, Ipopt::J_WARNING);  // the checker's lines and verdict
@@ -298,7 +353,8 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
     r.duals = nlp->duals_final;
     if (!o.derivative_test) problem.setValues(nlp->x_final.data());
   }
-  r.phases = o.hessian + "/" + o.linear_solver + " " + std::to_string(r.iterations) + " " + r.status;
+  r.phases =
+      o.hessian + "/" + o.linear_solver + " " + std::to_string(r.iterations) + " " + r.status;
   if (Ipopt::IsValid(journal)) {
     // The checker marks each entry beyond its tolerance with '*' at the line start and ends with
     // "Derivative checker detected N error(s)."
@@ -341,20 +397,26 @@ IpoptOptions newtonPhase(IpoptOptions o, int iterations) {
 
 }  // namespace
 
-SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& progress, const Duals* start) {
+SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& progress,
+                  const Duals* start) {
   if (start != nullptr && !start->fit(problem.variableCount(), problem.constraintCount()))
-    throw std::invalid_argument("nlp: the multipliers to start from are of " + std::to_string(start->lower.size()) + " variables and " +
-                                std::to_string(start->constraints.size()) + " constraints; the problem has " +
-                                std::to_string(problem.variableCount()) + " and " + std::to_string(problem.constraintCount()));
+    throw std::invalid_argument(
+        "nlp: the multipliers to start from are of " + std::to_string(start->lower.size()) +
+        " variables and " + std::to_string(start->constraints.size()) +
+        " constraints; the problem has " + std::to_string(problem.variableCount()) + " and " +
+        std::to_string(problem.constraintCount()));
   if (o.newton_after <= 0 || o.derivative_test || o.quadratic_problem) {
     SolveReport r = solveOnce(problem, o, progress, start, 0);
-    if (o.hessian == "exact" && !o.derivative_test) r.newton_iterations = r.iterations;  // every one Newton's
+    if (o.hessian == "exact" && !o.derivative_test)
+      r.newton_iterations = r.iterations;  // every one Newton's
     return r;
   }
   if (o.hessian != "limited-memory")
-    throw std::invalid_argument("nlp: newton_after finishes a limited-memory solve; hessian is '" + o.hessian + "'");
+    throw std::invalid_argument("nlp: newton_after finishes a limited-memory solve; hessian is '" +
+                                o.hessian + "'");
   if (!problem.lagrangianHessianAvailable())
-    throw std::invalid_argument("nlp: newton_after needs every cost's and every constraint set's Hessian");
+    throw std::invalid_argument(
+        "nlp: newton_after needs every cost's and every constraint set's Hessian");
   SolveReport first;  // the limited-memory phase; none from a primal-dual start
   const Duals* from = start;
   Eigen::VectorXd x_from(problem.variableCount());  // where the Newton phase starts
@@ -368,7 +430,8 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     from = &first.duals;
     problem.start(x_from);
   }
-  SolveReport newton = solveOnce(problem, newtonPhase(o, o.max_iterations - first.iterations), progress, from, first.iterations);
+  SolveReport newton = solveOnce(problem, newtonPhase(o, o.max_iterations - first.iterations),
+                                 progress, from, first.iterations);
   newton.newton_iterations = newton.iterations;
   newton = start == nullptr ? then(first, newton) : newton;
   if (newton.success || newton.iterations >= o.max_iterations) return newton;

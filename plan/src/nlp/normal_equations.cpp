@@ -57,10 +57,13 @@ const Cholmod& cholmod() {
   static const Cholmod lib = [] {
     setenv("OMP_THREAD_LIMIT", "1", 0);
     void* h = dlopen(WALKEX_CHOLMOD_LIBRARY, RTLD_NOW | RTLD_LOCAL);
-    if (!h) throw std::runtime_error(std::string("nlp: normal-equations: cannot load CHOLMOD: ") + dlerror());
+    if (!h)
+      throw std::runtime_error(std::string("nlp: normal-equations: cannot load CHOLMOD: ") +
+                               dlerror());
     const auto sym = [&](auto& f, const char* name) {
       f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(dlsym(h, name));
-      if (!f) throw std::runtime_error(std::string("nlp: normal-equations: CHOLMOD has no ") + name);
+      if (!f)
+        throw std::runtime_error(std::string("nlp: normal-equations: CHOLMOD has no ") + name);
     };
     Cholmod c{};
     sym(c.start, "cholmod_start");
@@ -90,9 +93,9 @@ struct System {
   int n = 0, np = 0, m = 0;  // order, primal block, dual block
   // Per triplet: the diagonal it adds to (primal i, or np + dual row), or −1; its slot in A, or −1.
   std::vector<int> diag_of, slot_of;
-  std::vector<double> d, e;      // the blocks' diagonals
-  std::vector<double> b;         // B's values, one per slot of A's primal columns
-  std::vector<int> slot_col;     // each slot's primal column
+  std::vector<double> d, e;               // the blocks' diagonals
+  std::vector<double> b;                  // B's values, one per slot of A's primal columns
+  std::vector<int> slot_col;              // each slot's primal column
   std::vector<int> row_start, row_slots;  // the slots of each dual row
   std::vector<FreePair> pairs;
   std::vector<int> paired_row;  // per dual row: its pair's index, or −1
@@ -100,7 +103,8 @@ struct System {
   cholmod_sparse* A = nullptr;  // m × np: B D^−½
   cholmod_sparse* S = nullptr;  // m × m, its lower triangle: A Aᵀ − E
   std::vector<int> s_diag;      // each row's diagonal entry in S
-  std::vector<int> s_terms;     // per primal column, per pair of its slots (a ≥ b): the entry of S it adds to
+  std::vector<int>
+      s_terms;  // per primal column, per pair of its slots (a ≥ b): the entry of S it adds to
   cholmod_factor* L = nullptr;
   cholmod_dense *rhs = nullptr, *x = nullptr, *y = nullptr, *work = nullptr;
   std::vector<double> dinv_sqrt, t, pair_v, pair_r2;
@@ -145,8 +149,9 @@ extern "C" void walkexMa27id(ipfint* ICNTL, double* CNTL) {
   std::fill(CNTL, CNTL + 5, 0.0);
 }
 
-extern "C" void walkexMa27ad(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, ipfint*, ipfint*, ipfint* IKEEP,
-                             ipfint*, ipfint* NSTEPS, ipfint*, ipfint*, double*, ipfint* INFO, double* OPS) {
+extern "C" void walkexMa27ad(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, ipfint*,
+                             ipfint*, ipfint* IKEEP, ipfint*, ipfint* NSTEPS, ipfint*, ipfint*,
+                             double*, ipfint* INFO, double* OPS) {
   const auto t0 = std::chrono::steady_clock::now();
   std::fill(INFO, INFO + 20, 0);
   const auto refuse = [&](const char* why) {
@@ -175,7 +180,8 @@ extern "C" void walkexMa27ad(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipf
       continue;
     }
     const int lo = std::min(i, j), hi = std::max(i, j);
-    if (hi < np) return refuse("an off-diagonal entry in the primal block (not a diagonal Hessian)");
+    if (hi < np)
+      return refuse("an off-diagonal entry in the primal block (not a diagonal Hessian)");
     if (lo >= np) return refuse("an off-diagonal entry in the dual block");
     col[lo].push_back({hi - np, k});
   }
@@ -260,8 +266,9 @@ extern "C" void walkexMa27ad(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipf
   state.stats.analysis_s += since(t0);
 }
 
-extern "C" void walkexMa27bd(ipfint*, ipfint* NZ, const ipfint*, const ipfint*, double* A, ipfint*, ipfint* IW, ipfint* LIW,
-                             ipfint* IKEEP, ipfint* NSTEPS, ipfint* MAXFRT, ipfint*, ipfint*, double*, ipfint* INFO) {
+extern "C" void walkexMa27bd(ipfint*, ipfint* NZ, const ipfint*, const ipfint*, double* A, ipfint*,
+                             ipfint* IW, ipfint* LIW, ipfint* IKEEP, ipfint* NSTEPS, ipfint* MAXFRT,
+                             ipfint*, ipfint*, double*, ipfint* INFO) {
   const auto t0 = std::chrono::steady_clock::now();
   std::fill(INFO, INFO + 20, 0);
   System* sp = lookup(IKEEP);
@@ -313,7 +320,8 @@ extern "C" void walkexMa27bd(ipfint*, ipfint* NZ, const ipfint*, const ipfint*, 
     }
   }
   for (double v : s.e) nonpositive += !(v <= 0.0);
-  state.stats.most_free_pairs = std::max(state.stats.most_free_pairs, static_cast<int>(s.pairs.size()));
+  state.stats.most_free_pairs =
+      std::max(state.stats.most_free_pairs, static_cast<int>(s.pairs.size()));
   if (nonpositive > 0) {
     INFO[14] = s.m + nonpositive;
     ++state.stats.wrong_inertia;
@@ -347,8 +355,8 @@ extern "C" void walkexMa27bd(ipfint*, ipfint* NZ, const ipfint*, const ipfint*, 
   state.stats.factorization_s += since(t0);
 }
 
-extern "C" void walkexMa27cd(ipfint*, double*, ipfint*, ipfint* IW, ipfint*, double*, ipfint*, double* RHS, ipfint*, ipfint*,
-                             ipfint*, double*) {
+extern "C" void walkexMa27cd(ipfint*, double*, ipfint*, ipfint* IW, ipfint*, double*, ipfint*,
+                             double* RHS, ipfint*, ipfint*, ipfint*, double*) {
   const auto t0 = std::chrono::steady_clock::now();
   System* sp = lookup(IW);
   if (!sp || !sp->factored) {  // Ipopt solves only after a factorization it accepted
@@ -386,7 +394,8 @@ extern "C" void walkexMa27cd(ipfint*, double*, ipfint*, ipfint* IW, ipfint*, dou
   for (std::size_t k = 0; k < s.pairs.size(); ++k) y[s.pairs[k].row] = s.pair_v[k];
   cholmod().solve2(CHOLMOD_A, s.L, s.rhs, nullptr, &s.x, nullptr, &s.y, &s.work, &s.c);
   const auto* v = static_cast<const double*>(s.x->x);
-  // u = D⁻¹(r₁ − Bᵀ v) = D^−½ (D^−½ r₁ − Aᵀ v); a pair's u_p from its row: b u_p = r₂ᵢ − Eᵢ vᵢ − Σ B u.
+  // u = D⁻¹(r₁ − Bᵀ v) = D^−½ (D^−½ r₁ − Aᵀ v); a pair's u_p from its row: b u_p = r₂ᵢ − Eᵢ vᵢ − Σ
+  // B u.
   for (int p = 0; p < s.np; ++p) {
     double atv = 0.0;
     for (int q = Ap[p]; q < Ap[p + 1]; ++q) atv += Ax[q] * v[Ai[q]];

@@ -22,7 +22,8 @@ Eigen::Map<const Eigen::VectorXd> Variables::segment(int set) const {
 
 int Problem::addVariables(VariableSet set) {
   for (const auto& s : sets_)
-    if (s.name == set.name) throw std::invalid_argument("nlp: variable set '" + set.name + "' added twice");
+    if (s.name == set.name)
+      throw std::invalid_argument("nlp: variable set '" + set.name + "' added twice");
   if (set.lower.size() != set.size() || set.upper.size() != set.size())
     throw std::invalid_argument("nlp: variable set '" + set.name + "': bounds of the wrong size");
   sets_.push_back(std::move(set));
@@ -59,9 +60,10 @@ void Problem::buildStructure() {
   for (size_t k = 0; k < constraints_.size(); ++k) {
     constraints_[k]->jacobianStructure(sets_, structure_[k]);
     for (const Nonzero& z : structure_[k]) {
-      if (z.row < 0 || z.row >= constraints_[k]->rows() || z.set < 0 || z.set >= static_cast<int>(sets_.size()) ||
-          z.index < 0 || z.index >= sets_[z.set].size())
-        throw std::logic_error("nlp: constraint set '" + constraints_[k]->name() + "' declares a nonzero outside its block");
+      if (z.row < 0 || z.row >= constraints_[k]->rows() || z.set < 0 ||
+          z.set >= static_cast<int>(sets_.size()) || z.index < 0 || z.index >= sets_[z.set].size())
+        throw std::logic_error("nlp: constraint set '" + constraints_[k]->name() +
+                               "' declares a nonzero outside its block");
     }
     nnz_offset_[k + 1] = nnz_offset_[k] + static_cast<int>(structure_[k].size());
   }
@@ -73,8 +75,8 @@ int Problem::jacobianNonzeros() {
   return nnz_offset_.back();
 }
 
-void Problem::bounds(Eigen::Ref<Eigen::VectorXd> xl, Eigen::Ref<Eigen::VectorXd> xu, Eigen::Ref<Eigen::VectorXd> gl,
-                     Eigen::Ref<Eigen::VectorXd> gu) const {
+void Problem::bounds(Eigen::Ref<Eigen::VectorXd> xl, Eigen::Ref<Eigen::VectorXd> xu,
+                     Eigen::Ref<Eigen::VectorXd> gl, Eigen::Ref<Eigen::VectorXd> gu) const {
   int o = 0;
   for (const auto& s : sets_) {
     xl.segment(o, s.size()) = s.lower;
@@ -135,7 +137,8 @@ void Problem::jacobianStructure(int* rows, int* cols) {
 void Problem::jacobianValues(const double* x, double* values) {
   buildStructure();
   const Variables v(sets_, x);
-  for (size_t c = 0; c < constraints_.size(); ++c) constraints_[c]->jacobian(v, values + nnz_offset_[c]);
+  for (size_t c = 0; c < constraints_.size(); ++c)
+    constraints_[c]->jacobian(v, values + nnz_offset_[c]);
 }
 
 bool Problem::costHessianAvailable() const {
@@ -163,7 +166,8 @@ void Problem::setHessianDiagonal(bool every) {
 
 void Problem::addToHessianDiagonal(double delta, double* values) {
   buildHessian();
-  if (!hess_diagonal_) throw std::logic_error("nlp: addToHessianDiagonal needs setHessianDiagonal(true)");
+  if (!hess_diagonal_)
+    throw std::logic_error("nlp: addToHessianDiagonal needs setHessianDiagonal(true)");
   for (int slot : hess_diagonal_slot_) values[slot] += delta;
 }
 
@@ -187,12 +191,16 @@ void Problem::buildHessian() {
       costs_[k]->hessianStructure(sets_, per[k]);
     } else {
       const ConstraintSet& c = *constraints_[k - costs_.size()];
-      if (std::find(hess_without_.begin(), hess_without_.end(), c.name()) == hess_without_.end()) c.hessianStructure(sets_, per[k]);
+      if (std::find(hess_without_.begin(), hess_without_.end(), c.name()) == hess_without_.end())
+        c.hessianStructure(sets_, per[k]);
     }
     for (const auto& e : per[k])
       if (e.first < e.second || e.second < 0 || e.first >= n)
-        throw std::logic_error("nlp: " + (cost ? "cost '" + costs_[k]->name() : "constraint set '" + constraints_[k - costs_.size()]->name()) +
-                               "' declares a Hessian entry outside the lower triangle");
+        throw std::logic_error(
+            "nlp: " +
+            (cost ? "cost '" + costs_[k]->name()
+                  : "constraint set '" + constraints_[k - costs_.size()]->name()) +
+            "' declares a Hessian entry outside the lower triangle");
     first[k + 1] = first[k] + per[k].size();
   }
   std::vector<int> row_start(n + 2, 0);
@@ -201,9 +209,12 @@ void Problem::buildHessian() {
   if (hess_diagonal_)
     for (int i = 0; i < n; ++i) ++row_start[i + 2];
   for (int r = 0; r < n; ++r) row_start[r + 2] += row_start[r + 1];
-  std::vector<std::pair<int, long>> by_row(row_start[n + 1]);  // (col, origin), rows one after another
+  std::vector<std::pair<int, long>> by_row(
+      row_start[n + 1]);  // (col, origin), rows one after another
   for (size_t k = 0; k < parts; ++k)
-    for (size_t i = 0; i < per[k].size(); ++i) by_row[row_start[per[k][i].first + 1]++] = {per[k][i].second, static_cast<long>(first[k] + i)};
+    for (size_t i = 0; i < per[k].size(); ++i)
+      by_row[row_start[per[k][i].first + 1]++] = {per[k][i].second,
+                                                  static_cast<long>(first[k] + i)};
   if (hess_diagonal_)
     for (int i = 0; i < n; ++i) by_row[row_start[i + 1]++] = {i, -1};
   std::vector<int> slot_of(first[parts]);
@@ -225,7 +236,8 @@ void Problem::buildHessian() {
   hess_slot_.assign(parts, {});
   size_t most = 0;
   for (size_t k = 0; k < parts; ++k) {
-    hess_slot_[k].assign(slot_of.begin() + static_cast<long>(first[k]), slot_of.begin() + static_cast<long>(first[k + 1]));
+    hess_slot_[k].assign(slot_of.begin() + static_cast<long>(first[k]),
+                         slot_of.begin() + static_cast<long>(first[k + 1]));
     most = std::max(most, per[k].size());
   }
   hess_scratch_.resize(most);
@@ -239,7 +251,8 @@ int Problem::hessianNonzeros() {
 
 void Problem::hessianStructure(int* rows, int* cols) {
   buildHessian();
-  for (size_t i = 0; i < hess_entries_.size(); ++i) rows[i] = hess_entries_[i].first, cols[i] = hess_entries_[i].second;
+  for (size_t i = 0; i < hess_entries_.size(); ++i)
+    rows[i] = hess_entries_[i].first, cols[i] = hess_entries_[i].second;
 }
 
 void Problem::hessianValues(const double* x, double factor, const double* lambda, double* values) {
@@ -248,10 +261,12 @@ void Problem::hessianValues(const double* x, double factor, const double* lambda
   std::fill(values, values + hess_entries_.size(), 0.0);
   for (size_t k = 0; k < costs_.size(); ++k) {
     costs_[k]->hessianValues(v, hess_scratch_.data());
-    for (size_t i = 0; i < hess_slot_[k].size(); ++i) values[hess_slot_[k][i]] += factor * hess_scratch_[i];
+    for (size_t i = 0; i < hess_slot_[k].size(); ++i)
+      values[hess_slot_[k][i]] += factor * hess_scratch_[i];
   }
   if (!hess_constraints_) return;
-  if (lambda == nullptr) throw std::logic_error("nlp: the Lagrangian's Hessian needs the multipliers");
+  if (lambda == nullptr)
+    throw std::logic_error("nlp: the Lagrangian's Hessian needs the multipliers");
   int row = 0;
   for (size_t c = 0; c < constraints_.size(); ++c) {
     const std::vector<int>& slots = hess_slot_[costs_.size() + c];
@@ -263,7 +278,8 @@ void Problem::hessianValues(const double* x, double factor, const double* lambda
   }
 }
 
-void Problem::setHessianMultiplierFloor(double floor, const std::map<std::string, double>& per_set) {
+void Problem::setHessianMultiplierFloor(double floor,
+                                        const std::map<std::string, double>& per_set) {
   for (auto& c : constraints_) {
     const auto own = per_set.find(c->name());
     c->setHessianMultiplierFloor(own != per_set.end() ? own->second : floor);

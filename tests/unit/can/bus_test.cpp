@@ -18,7 +18,8 @@ namespace walkex::can {
 namespace {
 
 const model::Model& heap() {
-  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  static const model::Model m =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   return m;
 }
 
@@ -47,7 +48,7 @@ TEST(InProcessNetwork, LowestIdWinsAndFramesTakeTheirBitTimes) {
   double prev = 0.0;
   for (const Frame& g : got) {
     const double dt = g.stamp - prev;
-    EXPECT_GE(dt, (47 + 64) / 1e6 - 1e-12);   // no fewer than the unstuffed bits
+    EXPECT_GE(dt, (47 + 64) / 1e6 - 1e-12);                // no fewer than the unstuffed bits
     EXPECT_LE(dt, worstCaseBits(8, false) / 1e6 + 1e-12);  // no more than the worst case
     prev = g.stamp;
   }
@@ -72,7 +73,8 @@ TEST(InProcessNetwork, SameSeedSameTimingOtherSeedOther) {
 }
 
 TEST(CandumpLog, CanUtilsAndPythonCanReadOurLogs) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_candump_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_candump_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto log = dir / "bus.log";
   std::vector<Frame> frames = {frame(0x100, 8, 0), frame(0x7FF, 0, 1), frame(0x001, 3, 0)};
@@ -118,8 +120,9 @@ TEST(CandumpLog, CanUtilsAndPythonCanReadOurLogs) {
     ADD_FAILURE() << "log2asc missing: scripts/install-deps installs can-utils";
   }
   if (std::filesystem::exists("/usr/bin/python3")) {
-    const std::string py = run("/usr/bin/python3 -c \"import can\nfor m in can.CanutilsLogReader('" + log.string() +
-                               "'): print(hex(m.arbitration_id), m.dlc, m.channel, m.data.hex())\" 2>&1");
+    const std::string py =
+        run("/usr/bin/python3 -c \"import can\nfor m in can.CanutilsLogReader('" + log.string() +
+            "'): print(hex(m.arbitration_id), m.dlc, m.channel, m.data.hex())\" 2>&1");
     EXPECT_NE(py.find("0x100 8 can0 0001020304050607"), std::string::npos) << py;
     EXPECT_NE(py.find("0x7ff 0 can1"), std::string::npos) << py;
     EXPECT_NE(py.find("0x18fef100 8 can1"), std::string::npos) << py;
@@ -135,7 +138,7 @@ class FakeMachine final : public interface::RobotInterface {
   void read(interface::Measurement& out) override {
     out = interface::Measurement(model_);
     for (const model::Joint& j : model_.joints()) {
-      const int i = j.u_index - 6;
+      const int i = j.index;
       if (j.has_encoder) {
         out.joint_position[i] = 0.1;
         out.joint_velocity[i] = 0.0;
@@ -190,10 +193,12 @@ TEST(Watchdogs, CommsCutReachesTheSafeStateWithin50msAndNothingStaleRunsAfter) {
       if (out && cut_time < 0) cut_time = t;
       faulty.setOutage(out);
       if (!out && cut_time > 0 && recovered < 0) recovered = t;
-      cmd.value[turn] = out ? 0.777 : (cut_time > 0 ? 0.111 : 0.333);  // 0.777: only ever sent in the outage
+      cmd.value[turn] =
+          out ? 0.777 : (cut_time > 0 ? 0.111 : 0.333);  // 0.777: only ever sent in the outage
       canif.write(cmd);
       canif.advance(0.01);
-      if (cut_time > 0 && safe_time < 0 && ecu.state() == EcuState::kSafeStop) safe_time = machine.time();
+      if (cut_time > 0 && safe_time < 0 && ecu.state() == EcuState::kSafeStop)
+        safe_time = machine.time();
     }
     for (const auto& [t, v] : machine.history_) {
       if (std::abs(v - 0.777) < 1e-3) stale_after = true;
@@ -202,7 +207,8 @@ TEST(Watchdogs, CommsCutReachesTheSafeStateWithin50msAndNothingStaleRunsAfter) {
     // Safe within 50 ms of the last command that got through (sent just before the cut).
     const bool in_time = safe_time > 0 && safe_time - cut_time <= 0.05 + 0.002;
     EXPECT_TRUE(in_time) << "trial " << trial << ": cut " << cut_time << ", safe " << safe_time;
-    EXPECT_FALSE(stale_after) << "trial " << trial << ": a command sent during the outage was executed";
+    EXPECT_FALSE(stale_after) << "trial " << trial
+                              << ": a command sent during the outage was executed";
     EXPECT_TRUE(resumed) << "trial " << trial << ": never re-armed";
     passed += in_time && !stale_after && resumed;
   }
@@ -224,9 +230,10 @@ TEST(Watchdogs, SafeStateHoldsTorqueJointsAndStopsTheRest) {
   }
   EXPECT_EQ(ecu.state(), EcuState::kSafeStop);
   for (const model::Joint& j : md.joints()) {
-    const double v = machine.last_.value[j.u_index - 6];
+    const double v = machine.last_.value[j.index];
     if (j.mode == model::ActuationMode::kTorque)
-      EXPECT_NEAR(v, 1000.0 + (j.u_index - 6), 1e-6) << j.name;  // holds what the cylinders press: never 0
+      EXPECT_NEAR(v, 1000.0 + (j.index), 1e-6)
+          << j.name;  // holds what the cylinders press: never 0
     else
       EXPECT_EQ(v, 0.0) << j.name;  // valves neutral, wheels braked
   }
@@ -355,9 +362,11 @@ TEST(FaultyTransport, LossBurstsDuplicatesCorruptionAndBabbling) {
   corrupt.corrupt = 1.0;
   sendMany(corrupt, 100, got);
   int changed = 0;
-  for (const Frame& g : got) changed += (g.data[0] | (g.data[1] << 8)) >= 100 || g.data[2] || g.data[3] || g.data[4] || g.data[5] || g.data[6] || g.data[7];
+  for (const Frame& g : got)
+    changed += (g.data[0] | (g.data[1] << 8)) >= 100 || g.data[2] || g.data[3] || g.data[4] ||
+               g.data[5] || g.data[6] || g.data[7];
   EXPECT_GT(changed, 10);  // a flipped bit somewhere in every frame (in bytes 2–7 most of the time)
-  {  // a bus-off episode: refused on that bus, and the state says so
+  {                        // a bus-off episode: refused on that bus, and the state says so
     InProcessNetwork net(1e6, 1);
     auto& a = net.endpoint("a");
     FaultyTransport f(a, FaultOptions{});

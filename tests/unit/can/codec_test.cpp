@@ -17,7 +17,8 @@ namespace walkex::can {
 namespace {
 
 const model::Model& heap() {
-  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  static const model::Model m =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   return m;
 }
 
@@ -38,7 +39,8 @@ TEST(MessageSet, EverySignalRoundTripsOverItsRangeAndSaturatesAtTheEdges) {
       for (double v : {-top, -0.5 * top, 0.0, s.scale, 0.999 * top, top, u(rng), u(rng)}) {
         Frame f;
         writeSignal(f, s, v);
-        EXPECT_NEAR(readSignal(f, s), v, 0.5 * s.scale * (1.0 + 1e-9)) << s.name << " " << v;  // half an LSB
+        EXPECT_NEAR(readSignal(f, s), v, 0.5 * s.scale * (1.0 + 1e-9))
+            << s.name << " " << v;  // half an LSB
       }
       Frame f;
       writeSignal(f, s, 3.0 * top);
@@ -61,15 +63,17 @@ TEST(MessageSet, EveryJointIsCommandedInItsModeAndWheelsSendNoFeedback) {
       const model::Joint& j = md.joint(s.joint);
       if (m.direction == Direction::kToMachine) {
         ++commanded[s.joint];
-        EXPECT_TRUE(s.name.ends_with(j.mode == model::ActuationMode::kTorque ? ".torque" : ".velocity")) << s.name;
+        EXPECT_TRUE(
+            s.name.ends_with(j.mode == model::ActuationMode::kTorque ? ".torque" : ".velocity"))
+            << s.name;
         EXPECT_TRUE(m.protected_frame);
       } else if (s.name.ends_with(".position")) {
         ++fed_back[s.joint];
       }
     }
   for (const model::Joint& j : md.joints()) {
-    EXPECT_EQ(commanded[j.u_index - 6], 1) << j.name;
-    EXPECT_EQ(fed_back[j.u_index - 6], j.has_encoder ? 1 : 0) << j.name;
+    EXPECT_EQ(commanded[j.index], 1) << j.name;
+    EXPECT_EQ(fed_back[j.index], j.has_encoder ? 1 : 0) << j.name;
   }
 }
 
@@ -95,7 +99,7 @@ TEST(Codec, CrcAndAliveCounterReject) {
   }
   AliveCounterCheck c;
   EXPECT_TRUE(c.accept(5));
-  EXPECT_FALSE(c.accept(5));   // repeated: a duplicate
+  EXPECT_FALSE(c.accept(5));  // repeated: a duplicate
   EXPECT_TRUE(c.accept(6));
   EXPECT_TRUE(c.accept(8));    // one frame lost
   EXPECT_FALSE(c.accept(7));   // older: stale
@@ -112,20 +116,24 @@ TEST(Codec, CommandAndFeedbackRoundTripOnHeap) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   interface::Command cmd(md), back(md);
   for (const model::Joint& j : md.joints())
-    cmd.value[j.u_index - 6] = u(rng) * (j.mode == model::ActuationMode::kTorque ? j.limits.effort : j.limits.velocity);
+    cmd.value[j.index] =
+        u(rng) * (j.mode == model::ActuationMode::kTorque ? j.limits.effort : j.limits.velocity);
   std::vector<Frame> frames;
   encodeCommand(set, cmd, 1, 0.0, frames);
   for (const Frame& f : frames) ASSERT_TRUE(decodeCommand(set, f, back));
   for (const model::Joint& j : md.joints()) {
-    const double lsb = (j.mode == model::ActuationMode::kTorque ? j.limits.effort : j.limits.velocity) / 32767.0;
-    EXPECT_NEAR(back.value[j.u_index - 6], cmd.value[j.u_index - 6], 0.5 * lsb + 1e-12) << j.name;
+    const double lsb =
+        (j.mode == model::ActuationMode::kTorque ? j.limits.effort : j.limits.velocity) / 32767.0;
+    EXPECT_NEAR(back.value[j.index], cmd.value[j.index], 0.5 * lsb + 1e-12) << j.name;
   }
 
   interface::Measurement m(md), got(md);
   for (const model::Joint& j : md.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (j.has_encoder) {
-      m.joint_position[i] = j.continuous ? u(rng) * 3.0 : 0.5 * (j.limits.lower + j.limits.upper) + 0.4 * u(rng) * (j.limits.upper - j.limits.lower);
+      m.joint_position[i] = j.continuous ? u(rng) * 3.0
+                                         : 0.5 * (j.limits.lower + j.limits.upper) +
+                                               0.4 * u(rng) * (j.limits.upper - j.limits.lower);
       m.joint_velocity[i] = u(rng) * j.limits.velocity;
     }
     if (j.mode == model::ActuationMode::kTorque) m.joint_effort[i] = u(rng) * j.limits.effort;
@@ -141,10 +149,11 @@ TEST(Codec, CommandAndFeedbackRoundTripOnHeap) {
   encodeFeedback(set, m, true, 0.0, frames);
   for (const Frame& f : frames) ASSERT_NE(decodeFeedback(set, f, got), nullptr) << f.id;
   for (const model::Joint& j : md.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (j.has_encoder) {
       EXPECT_NEAR(got.joint_position[i], m.joint_position[i], 1e-4) << j.name;
-      EXPECT_NEAR(got.joint_velocity[i], m.joint_velocity[i], 1e-4 * (1 + j.limits.velocity)) << j.name;
+      EXPECT_NEAR(got.joint_velocity[i], m.joint_velocity[i], 1e-4 * (1 + j.limits.velocity))
+          << j.name;
     } else {
       EXPECT_TRUE(std::isnan(got.joint_position[i])) << j.name;  // nothing was sent
     }

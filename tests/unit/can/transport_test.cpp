@@ -20,9 +20,10 @@ TEST(Cannelloni, FormatVersion2ByteForByte) {
   const std::vector<std::uint8_t> bytes = encodeCannelloni({a, b}, 0x2A);
   // Header: version 2, op code 0 (DATA), sequence, count (2, big-endian); then per frame the
   // can_id (big-endian, CAN_EFF_FLAG for 29 bit), the length and the data.
-  const std::vector<std::uint8_t> expected = {0x02, 0x00, 0x2A, 0x00, 0x02,                     // header
-                                              0x00, 0x00, 0x01, 0x23, 0x03, 0xDE, 0xAD, 0xBE,  // 0x123, 3 bytes
-                                              0x98, 0xFE, 0xF1, 0x00, 0x00};                   // 0x18FEF100 | EFF, empty
+  const std::vector<std::uint8_t> expected = {
+      0x02, 0x00, 0x2A, 0x00, 0x02,                    // header
+      0x00, 0x00, 0x01, 0x23, 0x03, 0xDE, 0xAD, 0xBE,  // 0x123, 3 bytes
+      0x98, 0xFE, 0xF1, 0x00, 0x00};                   // 0x18FEF100 | EFF, empty
   EXPECT_EQ(bytes, expected);
   std::vector<Frame> back;
   std::uint8_t seq = 0;
@@ -85,7 +86,8 @@ TEST(UdpTransport, LoopbackBothWaysWithSequenceNumbers) {
 
 TEST(SocketCan, OpensWhereTheKernelHasAfCan) {
   std::string why;
-  if (!socketCanAvailable(&why)) GTEST_SKIP() << "no SocketCAN here (" << why << "); runs where a vcan interface exists";
+  if (!socketCanAvailable(&why))
+    GTEST_SKIP() << "no SocketCAN here (" << why << "); runs where a vcan interface exists";
   try {
     SocketCanTransport t({"vcan0", "vcan1"});
     Frame f;

@@ -44,8 +44,10 @@ TEST(ControllerConfig, HeapFileIsThePapersTableI) {
 
 TEST(ControllerConfig, BadFilesNameTheField) {
   const std::string t = heapText();
-  EXPECT_THAT(errorOf(replaced(t, "physics: 1", "physics: 2")), HasSubstr("priorities.physics: expected 1"));
-  EXPECT_THAT(errorOf(replaced(t, "swing: 4", "swing: 4.5")), HasSubstr("priorities.swing: expected an integer"));
+  EXPECT_THAT(errorOf(replaced(t, "physics: 1", "physics: 2")),
+              HasSubstr("priorities.physics: expected 1"));
+  EXPECT_THAT(errorOf(replaced(t, "swing: 4", "swing: 4.5")),
+              HasSubstr("priorities.swing: expected an integer"));
   EXPECT_THAT(errorOf(replaced(t, "friction_coefficient: 0.5", "friction_coefficient: lots")),
               HasSubstr("c.yaml:"));
   EXPECT_THAT(errorOf(replaced(t, "ik:", "ikk:")), HasSubstr("ikk: unknown key"));
@@ -61,23 +63,33 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
   const std::string t = heapText();
   EXPECT_THAT(errorOf(replaced(t, "  enabled: true", "  enabled: sometimes")),
               HasSubstr("reference_pace.enabled: expected true or false, got 'sometimes'"));
-  EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("reference_pace.min_pace: expected a number in"));
-  EXPECT_THAT(errorOf(replaced(t, "patience_s:", "patience:")), HasSubstr("reference_pace.patience: unknown key"));
+  EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")),
+              HasSubstr("reference_pace.min_pace: expected a number in"));
+  EXPECT_THAT(errorOf(replaced(t, "patience_s:", "patience:")),
+              HasSubstr("reference_pace.patience: unknown key"));
   // The swinging legs' lever: read where given, optional (0: only the base is waited for).
   EXPECT_DOUBLE_EQ(c.pace.limb_lever_m, 0.5);
-  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: 1.5"), "c.yaml").pace.limb_lever_m, 1.5);
-  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  limb_lever_m: 0.5\n", ""), "c.yaml").pace.limb_lever_m, 0.0);
+  EXPECT_DOUBLE_EQ(
+      parseControllerConfig(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: 1.5"), "c.yaml")
+          .pace.limb_lever_m,
+      1.5);
+  EXPECT_DOUBLE_EQ(
+      parseControllerConfig(replaced(t, "  limb_lever_m: 0.5\n", ""), "c.yaml").pace.limb_lever_m,
+      0.0);
   EXPECT_THAT(errorOf(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: -1")),
               HasSubstr("reference_pace.limb_lever_m: expected a number in"));
   // An error across the plan's motion counts beyond across_from_m; without it, never.
   EXPECT_DOUBLE_EQ(c.pace.across_from_m, 0.02);
-  EXPECT_EQ(parseControllerConfig(replaced(t, "  across_from_m: 0.02\n", ""), "c.yaml").pace.across_from_m,
+  EXPECT_EQ(parseControllerConfig(replaced(t, "  across_from_m: 0.02\n", ""), "c.yaml")
+                .pace.across_from_m,
             std::numeric_limits<double>::infinity());
   EXPECT_THAT(errorOf(replaced(t, "  across_from_m: 0.02", "  across_from_m: -1")),
               HasSubstr("reference_pace.across_from_m: expected a number in"));
   // The line of the bad field, in the file as it is.
-  const auto line = 1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find("  min_pace:")), '\n');
-  EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")), HasSubstr("c.yaml:" + std::to_string(line)));
+  const auto line =
+      1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find("  min_pace:")), '\n');
+  EXPECT_THAT(errorOf(replaced(t, "min_pace: 0.05", "min_pace: 0")),
+              HasSubstr("c.yaml:" + std::to_string(line)));
   // Without the section the plan keeps its own clock.
   const auto at = t.find("reference_pace:"), end = t.find("\n\n", at);
   EXPECT_FALSE(parseControllerConfig(t.substr(0, at) + t.substr(end + 2), "c.yaml").pace.enabled);
@@ -92,17 +104,26 @@ TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField
   ASSERT_NE(tele, c.viscous_friction.end());
   EXPECT_DOUBLE_EQ(tele->second, 20000.0);
   const std::string t = heapText();
-  EXPECT_THAT(errorOf(replaced(t, "TELE: 20000.0", "TELE: -1")), HasSubstr("friction_feedforward.viscous.TELE: expected a number in"));
-  EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 0.5")), HasSubstr("flow_compensation.max_gain: expected a number in"));
-  EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 4.0\n  min_gain: 1")), HasSubstr("flow_compensation.min_gain: unknown key"));
-  EXPECT_THAT(errorOf(replaced(t, "swing_steer_lever_m: 0.5", "swing_steer_lever_m: x")), HasSubstr("ik.swing_steer_lever_m:"));
+  EXPECT_THAT(errorOf(replaced(t, "TELE: 20000.0", "TELE: -1")),
+              HasSubstr("friction_feedforward.viscous.TELE: expected a number in"));
+  EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 0.5")),
+              HasSubstr("flow_compensation.max_gain: expected a number in"));
+  EXPECT_THAT(errorOf(replaced(t, "  max_gain: 4.0", "  max_gain: 4.0\n  min_gain: 1")),
+              HasSubstr("flow_compensation.min_gain: unknown key"));
+  EXPECT_THAT(errorOf(replaced(t, "swing_steer_lever_m: 0.5", "swing_steer_lever_m: x")),
+              HasSubstr("ik.swing_steer_lever_m:"));
   // The body's clearance over the stance wheels: the asset's, and off without the key.
   EXPECT_DOUBLE_EQ(c.base_min_clearance, 0.52);
-  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  min_clearance_m: 0.52", "  #"), "c.yaml").base_min_clearance, 0.0);
-  EXPECT_THAT(errorOf(replaced(t, "min_clearance_m: 0.52", "min_clearance_m: -1")), HasSubstr("base.min_clearance_m: expected a number in"));
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  min_clearance_m: 0.52", "  #"), "c.yaml")
+                       .base_min_clearance,
+                   0.0);
+  EXPECT_THAT(errorOf(replaced(t, "min_clearance_m: 0.52", "min_clearance_m: -1")),
+              HasSubstr("base.min_clearance_m: expected a number in"));
   // The wheel loop's freeze while a rim outruns its ground: the asset's, off without the key.
   EXPECT_DOUBLE_EQ(c.wheel_slip_freeze, 0.2);
-  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  slip_freeze_mps: 0.2", "  #"), "c.yaml").wheel_slip_freeze, 0.0);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  slip_freeze_mps: 0.2", "  #"), "c.yaml")
+                       .wheel_slip_freeze,
+                   0.0);
   EXPECT_THAT(errorOf(replaced(t, "slip_freeze_mps: 0.2", "slip_freeze_mps: -0.2")),
               HasSubstr("wheel_speed.slip_freeze_mps: expected a number in"));
   // Optional: without them no viscous feed-forward, no flow compensation, no STEER row.

@@ -27,7 +27,8 @@ TEST(FieldLoopNoAllocation, TicksOverUdpAllocateNothing) {
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const Scenario sc = loadScenario(model::assetPath("scenarios/stand_flat.yaml"));
-  const terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
+  const terrain::Terrain terrain =
+      terrain::generate(terrain::loadTerrainSpec(sc.terrain_path), sc.seed);
   const StandingStart start = settleStanding(model, terrain);
   twin::TwinOptions options;
   twin::TwinInterface twin(model, machine, terrain, options);
@@ -35,25 +36,28 @@ TEST(FieldLoopNoAllocation, TicksOverUdpAllocateNothing) {
   const double dt = twin.simulation().timeStep();
 
   const int port = 36000 + static_cast<int>(getpid() % 1000) * 4;
-  can::UdpTransport controller_udp(can::UdpEndpoints{"127.0.0.1", {port, port + 2}, {port + 1, port + 3}});
+  can::UdpTransport controller_udp(
+      can::UdpEndpoints{"127.0.0.1", {port, port + 2}, {port + 1, port + 3}});
   can::UdpTransport ecu_udp(can::UdpEndpoints{"127.0.0.1", {port + 1, port + 3}, {port, port + 2}});
   const can::MessageSet set(model);
   can::EcuEmulator ecu(twin, ecu_udp, set);
-  SpscRing<FieldRow> rows(64);
+  SpscRing<LogRow> rows(64);
   SpscRing<can::Frame> frames(4096);
   FrameTap tap(controller_udp, frames, true);
   can::CanInterfaceOptions bo;
   bo.sample_age_s = options.sensors.config.joint_latency_s;
-  can::CanInterface bus(model, tap, [](double) {}, bo);
+  can::CanInterface bus(
+      model, tap, [](double) {}, bo);
   control::TsifEstimator tsif(model, options.sensors.config);
-  auto controller = control::makeController("wbc", model, control::loadControllerConfig(control::defaultControllerPath()));
+  auto controller = control::makeController(
+      "wbc", model, control::loadControllerConfig(control::defaultControllerPath()));
   const interface::Reference reference = scriptedReference(model, sc, start.q);
   FieldLoop loop(model, bus, tsif, *controller, reference, rows);
 
   const double t0 = monotonicNow() + 0.01;
   ecu.startAt(t0);
   const PeriodicDeadlines physics(t0, dt);
-  FieldRow row;
+  LogRow row;
   can::Frame frame;
   int counted = 0, went_operational = 0;
   long allocations = 0;

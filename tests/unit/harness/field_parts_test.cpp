@@ -56,7 +56,8 @@ TEST(BusSpec, BadSpecsSayWhatWasExpected) {
   EXPECT_THAT(parseError("udp:127.0.0.1"), HasSubstr("missing ADDR or PORT"));
   EXPECT_THAT(parseError("udp:127.0.0.1:x9"), HasSubstr("PORT 'x9' is not a number"));
   EXPECT_THAT(parseError("udp:127.0.0.1:65534"), HasSubstr("1 … 65532"));
-  EXPECT_THAT(parseError("tcp:1.2.3.4:5"), HasSubstr("expected udp:ADDR:PORT or socketcan:IF0[,IF1]"));
+  EXPECT_THAT(parseError("tcp:1.2.3.4:5"),
+              HasSubstr("expected udp:ADDR:PORT or socketcan:IF0[,IF1]"));
   EXPECT_THAT(parseError("socketcan:"), HasSubstr("expected two interfaces"));
   EXPECT_THAT(parseError("socketcan:can0,"), HasSubstr("empty interface name"));
 }
@@ -171,8 +172,8 @@ TEST(StopSignals, SigintAndSigtermAreRecordedNotFatal) {
 
 TEST(FieldExit, EachStopReasonHasItsOwnCode) {
   std::set<int> codes;
-  for (StopReason r : {StopReason::kPlanEnd, StopReason::kOperatorStop, StopReason::kEstop, StopReason::kEstimatorFailure,
-                       StopReason::kWatchdog})
+  for (StopReason r : {StopReason::kPlanEnd, StopReason::kOperatorStop, StopReason::kEstop,
+                       StopReason::kEstimatorFailure, StopReason::kWatchdog})
     codes.insert(fieldExitCode(r));
   EXPECT_EQ(codes.size(), 5u);
   EXPECT_EQ(fieldExitCode(StopReason::kPlanEnd), 0);
@@ -182,9 +183,10 @@ TEST(FieldExit, EachStopReasonHasItsOwnCode) {
 
 TEST(FieldCli, SocketCanWithoutAfCanIsAOneLineError) {
   std::string why;
-  if (can::socketCanAvailable(&why)) GTEST_SKIP() << "this kernel has AF_CAN: the refusal is not reachable here";
-  const auto [code, out] =
-      runCli("field --bus socketcan:can0 --maneuver stand_flat --yes --out " + ::testing::TempDir() + "/walkex_field_socketcan");
+  if (can::socketCanAvailable(&why))
+    GTEST_SKIP() << "this kernel has AF_CAN: the refusal is not reachable here";
+  const auto [code, out] = runCli("field --bus socketcan:can0 --maneuver stand_flat --yes --out " +
+                                  ::testing::TempDir() + "/walkex_field_socketcan");
   EXPECT_EQ(code, 1);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   EXPECT_THAT(out, HasSubstr("SocketCAN unavailable"));

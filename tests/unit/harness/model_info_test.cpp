@@ -14,9 +14,9 @@
 
 #include "walkex/harness/model_info.hpp"
 #include "walkex/harness/plan_command.hpp"
-#include "walkex/plan/plan_file.hpp"
 #include "walkex/harness/twin_command.hpp"
 #include "walkex/model/load.hpp"
+#include "walkex/plan/plan_file.hpp"
 
 namespace walkex::harness {
 namespace {
@@ -38,14 +38,16 @@ TEST(ModelInfo, JsonHasTheDocumentedKeysAndValues) {
   EXPECT_NEAR(j.at("total_mass_kg").get<double>(), 14631.0, 1.0);
   ASSERT_EQ(j.at("com_nominal").size(), 3u);
   const auto& wheels = j.at("wheel_centers_nominal");
-  for (const char* w : {"LF_WHEEL_CENTER", "RF_WHEEL_CENTER", "LH_WHEEL_CENTER", "RH_WHEEL_CENTER"}) {
+  for (const char* w :
+       {"LF_WHEEL_CENTER", "RF_WHEEL_CENTER", "LH_WHEEL_CENTER", "RH_WHEEL_CENTER"}) {
     ASSERT_TRUE(wheels.contains(w)) << w;
     EXPECT_NEAR(wheels.at(w)[2].get<double>(), -0.31, 0.015) << w;
   }
   ASSERT_EQ(j.at("joints").size(), 23u);
   const auto& first = j.at("joints")[0];
   EXPECT_EQ(first.at("name"), "LF_HAA");
-  for (const char* key : {"name", "type", "mode", "encoder", "lower", "upper", "velocity", "effort"})
+  for (const char* key :
+       {"name", "type", "mode", "encoder", "lower", "upper", "velocity", "effort"})
     EXPECT_TRUE(first.contains(key)) << key;
   for (const auto& jt : j.at("joints")) {
     if (jt.at("name") == "LF_WHEEL") {
@@ -82,7 +84,8 @@ TEST(ModelInfoCli, PrintsJson) {
 }
 
 TEST(ModelInfoCli, BadFileGivesOneLineErrorAndNonZeroExit) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_cli_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_cli_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto bad = dir / "machine.yaml";
   std::ofstream(bad) << "joints:\n  LF_HAA:\n    mode: hover\n";
@@ -101,10 +104,13 @@ TEST(ModelInfoCli, UnknownOptionIsAUsageError) {
 }
 
 TEST(TerrainCli, WritesTruthMapAndDescription) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_terrain_cli_" + std::to_string(getpid()));
-  const CliRun r = runCli(std::string("terrain ") + WALKEX_ASSETS_DIR + "/terrain/hills_bumps.yaml --seed 3 --out " + dir.string());
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_terrain_cli_" + std::to_string(getpid()));
+  const CliRun r = runCli(std::string("terrain ") + WALKEX_ASSETS_DIR +
+                          "/terrain/hills_bumps.yaml --seed 3 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const char* f : {"truth.pgm", "truth.png", "truth.csv", "map.pgm", "map.png", "map.csv", "terrain.json"})
+  for (const char* f :
+       {"truth.pgm", "truth.png", "truth.csv", "map.pgm", "map.png", "map.csv", "terrain.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::ifstream in(dir / "terrain.json");
   const auto j = nlohmann::json::parse(in);
@@ -115,10 +121,12 @@ TEST(TerrainCli, WritesTruthMapAndDescription) {
 }
 
 TEST(TerrainCli, BadSpecGivesOneLineErrorAndNonZeroExit) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_terrain_bad_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_terrain_bad_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "bad.yaml") << "resolution: 0.1\nnoise: {amplitude: 0.1, octaves: -2}\n";
-  const CliRun r = runCli("terrain " + (dir / "bad.yaml").string() + " --out " + (dir / "out").string());
+  const CliRun r =
+      runCli("terrain " + (dir / "bad.yaml").string() + " --out " + (dir / "out").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_THAT(r.out, HasSubstr("bad.yaml:2"));
@@ -128,14 +136,17 @@ TEST(TerrainCli, BadSpecGivesOneLineErrorAndNonZeroExit) {
 }
 
 TEST(TwinCli, WritesLogAndRunJsonWithTheDocumentedMetrics) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_twin_cli_" + std::to_string(getpid()));
-  const CliRun r = runCli(std::string("twin --terrain ") + WALKEX_ASSETS_DIR + "/terrain/flat_firm.yaml --duration 1 --out " + dir.string());
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_twin_cli_" + std::to_string(getpid()));
+  const CliRun r = runCli(std::string("twin --terrain ") + WALKEX_ASSETS_DIR +
+                          "/terrain/flat_firm.yaml --duration 1 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   std::ifstream in(dir / "run.json");
   const auto run = nlohmann::json::parse(in);
   const auto& m = run.at("metrics");
-  for (const char* key : {"realtime_factor", "final_base_pose", "base_speed_final_mps", "wheel_normal_force_n",
-                          "wheel_sinkage_m", "total_normal_force_over_weight"})
+  for (const char* key :
+       {"realtime_factor", "final_base_pose", "base_speed_final_mps", "wheel_normal_force_n",
+        "wheel_sinkage_m", "total_normal_force_over_weight"})
     EXPECT_TRUE(m.contains(key)) << key;
   for (const char* w : {"LF", "RF", "LH", "RH"}) {
     EXPECT_GT(m.at("wheel_normal_force_n").at(w).get<double>(), 0.0) << w;
@@ -153,7 +164,8 @@ TEST(TwinCli, WritesLogAndRunJsonWithTheDocumentedMetrics) {
 TEST(TwinCli, StandsStillOnFirmGroundThroughTheHydraulics) {
   // The issue's standing check through the whole twin (actuator dynamics, seal friction, sensor
   // noise and latency): the joint PD hold carries the weight and the machine comes to rest.
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_twin_stand_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_twin_stand_" + std::to_string(getpid()));
   TwinCommand cmd;
   cmd.terrain_path = std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_firm.yaml";
   cmd.duration_s = 3.0;
@@ -163,15 +175,18 @@ TEST(TwinCli, StandsStillOnFirmGroundThroughTheHydraulics) {
   const auto m = nlohmann::json::parse(in).at("metrics");
   EXPECT_NEAR(m.at("total_normal_force_over_weight").get<double>(), 1.0, 0.01);
   EXPECT_LT(m.at("base_speed_final_mps").get<double>(), 1e-3);
-  RecordProperty("base_speed_final_mps", std::to_string(m.at("base_speed_final_mps").get<double>()));
+  RecordProperty("base_speed_final_mps",
+                 std::to_string(m.at("base_speed_final_mps").get<double>()));
   std::filesystem::remove_all(dir);
 }
 
 TEST(TwinCli, SameSpecAndSeedGiveIdenticalLogs) {
-  const auto base = std::filesystem::temp_directory_path() / ("walkex_twin_det_" + std::to_string(getpid()));
+  const auto base =
+      std::filesystem::temp_directory_path() / ("walkex_twin_det_" + std::to_string(getpid()));
   const auto logOf = [&](std::uint64_t seed, const char* name) {
     TwinCommand cmd;
-    cmd.terrain_path = std::string(WALKEX_ASSETS_DIR) + "/terrain/hills_bumps.yaml";  // noise, bumps, mud
+    cmd.terrain_path =
+        std::string(WALKEX_ASSETS_DIR) + "/terrain/hills_bumps.yaml";  // noise, bumps, mud
     cmd.seed = seed;
     cmd.duration_s = 1.0;
     cmd.out_dir = (base / name).string();
@@ -187,18 +202,22 @@ TEST(TwinCli, SameSpecAndSeedGiveIdenticalLogs) {
 }
 
 TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_run_bad_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_run_bad_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& text) {
     std::ofstream(dir / "s.yaml") << text;
     return (dir / "s.yaml").string();
   };
-  const std::string terrain = std::string("terrain: ") + WALKEX_ASSETS_DIR + "/terrain/flat_firm.yaml\n";
+  const std::string terrain =
+      std::string("terrain: ") + WALKEX_ASSETS_DIR + "/terrain/flat_firm.yaml\n";
   struct Case {
     std::string text, expect;
   } cases[] = {
-      {terrain + "duration_s: 1\nreference: {type: jump}\n", "s.yaml:3: reference.type: expected stand"},
-      {terrain + "duration_s: 1\nreference: {type: stand}\npass: {base_rol_max_deg: 1}\n", "pass.base_rol_max_deg: unknown metric"},
+      {terrain + "duration_s: 1\nreference: {type: jump}\n",
+       "s.yaml:3: reference.type: expected stand"},
+      {terrain + "duration_s: 1\nreference: {type: stand}\npass: {base_rol_max_deg: 1}\n",
+       "pass.base_rol_max_deg: unknown metric"},
       {terrain + "duration_s: -1\nreference: {type: stand}\n", "duration_s: expected a number in"},
       {terrain + "duration_s: 1\nreference: {type: stand}\nspeed: 3\n", "speed: unknown key"},
   };
@@ -213,22 +232,27 @@ TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
 }
 
 TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFrom) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_plan_" + std::to_string(getpid()));
-  const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR + "/scenarios/plan_drive_crab.yaml --out " + dir.string());
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_plan_" + std::to_string(getpid()));
+  const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR +
+                          "/scenarios/plan_drive_crab.yaml --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("iterations"));
   std::ifstream in(dir / "plan.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"solve_time_s", "evaluation_time_s", "iterations", "status", "max_constraint_violation", "final_cost"})
+  for (const char* key : {"solve_time_s", "evaluation_time_s", "iterations", "status",
+                          "max_constraint_violation", "final_cost"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_THAT(r.out, HasSubstr("% in the problem's evaluations"));
   // The drive solves with the exact Hessian from the start (planner.yaml): one phase, every
   // iteration Newton's, said so.
   ASSERT_GT(j.at("iterations").get<int>(), 0);
   EXPECT_EQ(j.at("newton_iterations").get<int>(), j.at("iterations").get<int>()) << j.at("phases");
-  EXPECT_EQ(j.at("phases").get<std::string>(),
-            "exact/mumps " + std::to_string(j["iterations"].get<int>()) + " " + j["status"].get<std::string>());
-  EXPECT_THAT(r.out, HasSubstr(std::to_string(j["iterations"].get<int>()) + " iterations with the exact Hessian"));
+  EXPECT_EQ(j.at("phases").get<std::string>(), "exact/mumps " +
+                                                   std::to_string(j["iterations"].get<int>()) +
+                                                   " " + j["status"].get<std::string>());
+  EXPECT_THAT(r.out, HasSubstr(std::to_string(j["iterations"].get<int>()) +
+                               " iterations with the exact Hessian"));
   // From the standing start the Lagrangian's Hessian is not convex (the rolling rows' curvature):
   // Ipopt's inertia correction shifts it at some iterations (docs/plan.md).
   EXPECT_GT(j.at("regularized_iterations").get<int>(), 0);
@@ -236,7 +260,8 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
   // The plan's own self-collision check (FCL on the URDF's shapes): clear, and said so.
   EXPECT_TRUE(j["self_collision"]["clear"].get<bool>());
-  EXPECT_GE(j["self_collision"]["closest_m"].get<double>(), j["self_collision"]["min_distance_m"].get<double>());
+  EXPECT_GE(j["self_collision"]["closest_m"].get<double>(),
+            j["self_collision"]["min_distance_m"].get<double>());
   EXPECT_EQ(j["self_collision"]["links"].size(), 2u);
   EXPECT_THAT(r.out, HasSubstr("arm closest to the body and front legs"));
   // The CSV reads back into the Reference the controller tracks: the same samples.
@@ -262,7 +287,8 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_TRUE(wj["warm_start"]["used"].get<bool>());
   EXPECT_TRUE(wj["warm_start"]["multipliers"].get<bool>());  // plan_nodes.json holds them
   EXPECT_LT(wj["iterations"].get<int>(), j["iterations"].get<int>() / 3);
-  EXPECT_NEAR(wj["final_cost"].get<double>(), j["final_cost"].get<double>(), 1e-3 * j["final_cost"].get<double>());
+  EXPECT_NEAR(wj["final_cost"].get<double>(), j["final_cost"].get<double>(),
+              1e-3 * j["final_cost"].get<double>());
   RecordProperty("cold_iterations", std::to_string(j["iterations"].get<int>()));
   RecordProperty("warm_iterations", std::to_string(wj["iterations"].get<int>()));
   // A drive to a goal a third of a metre further takes longer (other nodes): the plan is
@@ -275,7 +301,8 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
     std::filesystem::create_directories(warm_dir + "_far");
     std::ofstream(warm_dir + "_far/far.yaml") << text;
   }
-  const CliRun far = runCli("plan " + warm_dir + "_far/far.yaml --warm " + dir.string() + " --out " + warm_dir + "_far/out");
+  const CliRun far = runCli("plan " + warm_dir + "_far/far.yaml --warm " + dir.string() +
+                            " --out " + warm_dir + "_far/out");
   ASSERT_EQ(far.exit_code, 0) << far.out;
   std::ifstream fin(std::filesystem::path(warm_dir + "_far/out") / "plan.json");
   const nlohmann::json fj = nlohmann::json::parse(fin);
@@ -287,20 +314,25 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   std::filesystem::create_directories(warm_dir + "_short");
   {
     Eigen::MatrixXd x, xd;
-    EXPECT_NEAR(plan::readPlanNodes((dir / "plan_nodes.json").string(), x, xd), j["duration_s"].get<double>(), 1e-9);
+    EXPECT_NEAR(plan::readPlanNodes((dir / "plan_nodes.json").string(), x, xd),
+                j["duration_s"].get<double>(), 1e-9);
     const std::string nodes = warm_dir + "_short/plan_nodes.json";
     plan::writePlanNodes(nodes, x.leftCols(3), xd.leftCols(3), 5.0);
-    std::ifstream in(nodes);
-    nlohmann::json n = nlohmann::json::parse(in);
+    std::ifstream nodes_in(nodes);
+    nlohmann::json n = nlohmann::json::parse(nodes_in);
     n.erase("duration_s");
     std::ofstream(nodes) << n.dump();
   }
-  const CliRun bad = runCli("plan " + crab + " --warm " + warm_dir + "_short --out " + warm_dir + "_short/out");
+  const CliRun bad =
+      runCli("plan " + crab + " --warm " + warm_dir + "_short --out " + warm_dir + "_short/out");
   EXPECT_EQ(bad.exit_code, 0) << bad.out;
-  EXPECT_THAT(bad.out, HasSubstr("warm start not used: 3 nodes of 29 coordinates and no duration_s"));
-  EXPECT_THAT(runCli("plan " + crab + " --warm " + warm_dir + "_none --out " + warm_dir + "_none").out,
-              HasSubstr("--warm: " + warm_dir + "_none/plan_nodes.json not found"));
-  for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short", warm_dir + "_far"}) std::filesystem::remove_all(d);
+  EXPECT_THAT(bad.out,
+              HasSubstr("warm start not used: 3 nodes of 29 coordinates and no duration_s"));
+  EXPECT_THAT(
+      runCli("plan " + crab + " --warm " + warm_dir + "_none --out " + warm_dir + "_none").out,
+      HasSubstr("--warm: " + warm_dir + "_none/plan_nodes.json not found"));
+  for (const std::string& d : {dir.string(), warm_dir, warm_dir + "_short", warm_dir + "_far"})
+    std::filesystem::remove_all(d);
 }
 
 TEST(PlanCli, PlanJsonGivesOurLinearSolversTimeAndCalls) {
@@ -329,7 +361,8 @@ TEST(PlanCli, PlanJsonGivesOurLinearSolversTimeAndCalls) {
 TEST(PlanCli, TheProgressPrinterWritesAtTheStartAndThenAtMostEveryInterval) {
   std::ostringstream out;
   const plan::nlp::ProgressFn print = harness::progressPrinter(out, "walkex plan: ", 5.0);
-  for (const auto& [it, t] : std::vector<std::pair<int, double>>{{0, 0.0}, {40, 1.0}, {200, 5.6}, {230, 6.0}, {400, 11.0}})
+  for (const auto& [it, t] : std::vector<std::pair<int, double>>{
+           {0, 0.0}, {40, 1.0}, {200, 5.6}, {230, 6.0}, {400, 11.0}})
     print({it, 2.5, 3e-3, 0.1, t});
   EXPECT_EQ(out.str(),
             "walkex plan: iteration 0, cost 2.5, constraint violation 3.0e-03, 0 s\n"
@@ -340,7 +373,8 @@ TEST(PlanCli, TheProgressPrinterWritesAtTheStartAndThenAtMostEveryInterval) {
 TEST(PlanCli, APlannerFileOfTheUsersIsTheOneReadAndItsErrorsNameItsLine) {
   // `walkex plan --planner FILE`: the file given, not the assets' planner.yaml, is read; a wrong
   // value in it is named by that file and line before anything is solved.
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_planner_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_planner_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::ifstream in(std::string(WALKEX_ASSETS_DIR) + "/plan/planner.yaml");
   std::vector<std::string> lines;
@@ -365,14 +399,17 @@ TEST(PlanCli, APlannerFileOfTheUsersIsTheOneReadAndItsErrorsNameItsLine) {
     runPlanCommand(cmd);
     ADD_FAILURE() << "no error";
   } catch (const std::exception& e) {
-    EXPECT_THAT(e.what(), HasSubstr(planner + ":" + std::to_string(tol_line) + ": ipopt.tol: expected a number, got 'abc'"));
+    EXPECT_THAT(e.what(), HasSubstr(planner + ":" + std::to_string(tol_line) +
+                                    ": ipopt.tol: expected a number, got 'abc'"));
   }
-  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "plan.json"));  // nothing written for a plan never made
+  EXPECT_FALSE(
+      std::filesystem::exists(dir / "out" / "plan.json"));  // nothing written for a plan never made
   std::filesystem::remove_all(dir);
 }
 
 TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_nodes_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_nodes_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(29, 5), xd = Eigen::MatrixXd::Random(29, 5);
   plan::writePlanNodes((dir / "n.json").string(), x, xd, 12.5);
@@ -381,15 +418,18 @@ TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
   EXPECT_EQ(rx, x);  // doubles written to round-trip exactly
   EXPECT_EQ(rxd, xd);
   std::ofstream(dir / "old.json") << R"({"coordinates": 1, "nodes": 1, "x": [[1]], "xd": [[2]]})";
-  EXPECT_EQ(plan::readPlanNodes((dir / "old.json").string(), rx, rxd), 0.0);  // before the duration was written
-  std::ofstream(dir / "neg.json") << R"({"coordinates": 1, "nodes": 1, "duration_s": -3, "x": [[1]], "xd": [[2]]})";
+  EXPECT_EQ(plan::readPlanNodes((dir / "old.json").string(), rx, rxd),
+            0.0);  // before the duration was written
+  std::ofstream(dir / "neg.json")
+      << R"({"coordinates": 1, "nodes": 1, "duration_s": -3, "x": [[1]], "xd": [[2]]})";
   try {
     plan::readPlanNodes((dir / "neg.json").string(), rx, rxd);
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("neg.json: duration_s: expected a positive duration, got -3"));
   }
-  std::ofstream(dir / "bad.json") << R"({"coordinates": 2, "nodes": 2, "x": [[1, 2], [3]], "xd": [[1, 2], [3, 4]]})";
+  std::ofstream(dir / "bad.json")
+      << R"({"coordinates": 2, "nodes": 2, "x": [[1, 2], [3]], "xd": [[1, 2], [3, 4]]})";
   try {
     plan::readPlanNodes((dir / "bad.json").string(), rx, rxd);
     ADD_FAILURE() << "no error";
@@ -399,7 +439,8 @@ TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
   std::ofstream(dir / "text.json") << "nodes";
   EXPECT_THROW(plan::readPlanNodes((dir / "text.json").string(), rx, rxd), std::runtime_error);
   // The solve's multipliers round-trip with the nodes; a file without them reads as none.
-  plan::nlp::Duals duals{Eigen::VectorXd::Random(2 * 29 * 5), Eigen::VectorXd::Random(2 * 29 * 5), Eigen::VectorXd::Random(17)};
+  plan::nlp::Duals duals{Eigen::VectorXd::Random(2 * 29 * 5), Eigen::VectorXd::Random(2 * 29 * 5),
+                         Eigen::VectorXd::Random(17)};
   plan::writePlanNodes((dir / "d.json").string(), x, xd, 12.5, &duals);
   plan::nlp::Duals read;
   EXPECT_EQ(plan::readPlanNodes((dir / "d.json").string(), rx, rxd, &read), 12.5);
@@ -422,13 +463,15 @@ TEST(PlanCli, PlanNodesReadBackAndABadFileIsNamed) {
     plan::readPlanNodes((dir / "nolist.json").string(), rx, rxd, &read);
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("nolist.json: multipliers.constraints: expected an array of numbers"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("nolist.json: multipliers.constraints: expected an array of numbers"));
   }
   std::filesystem::remove_all(dir);
 }
 
 TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_runplan_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_runplan_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::string crab = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";
   ASSERT_EQ(runCli("plan " + crab + " --out " + (dir / "plan").string()).exit_code, 0);
@@ -436,11 +479,13 @@ TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
   std::ifstream src(crab);
   std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
   text = std::regex_replace(text, std::regex("duration_s: [0-9.]+"), "duration_s: 5");
-  text = std::regex_replace(text, std::regex("terrain: \\.\\./"), std::string("terrain: ") + WALKEX_ASSETS_DIR + "/");
+  text = std::regex_replace(text, std::regex("terrain: \\.\\./"),
+                            std::string("terrain: ") + WALKEX_ASSETS_DIR + "/");
   std::ofstream(dir / "short.yaml") << text;
   const std::string scenario = (dir / "short.yaml").string();
 
-  const CliRun ok = runCli("run " + scenario + " --plan " + (dir / "plan").string() + " --out " + (dir / "run").string());
+  const CliRun ok = runCli("run " + scenario + " --plan " + (dir / "plan").string() + " --out " +
+                           (dir / "run").string());
   ASSERT_EQ(ok.exit_code, 0) << ok.out;
   EXPECT_THAT(ok.out, Not(HasSubstr("planning")));
   std::ifstream run_in(dir / "run" / "run.json"), plan_in(dir / "plan" / "plan.json");
@@ -455,8 +500,10 @@ TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
   ASSERT_EQ(inline_run.exit_code, 0) << inline_run.out;
   std::ifstream inline_in(dir / "inline" / "run.json");
   const nlohmann::json planned = nlohmann::json::parse(inline_in);
-  for (const char* metric : {"base_xy_err_rms_m", "base_yaw_err_rms_deg", "base_xy_err_final_m", "reference_lag_s"})
-    EXPECT_EQ(run["metrics"][metric].get<double>(), planned["metrics"][metric].get<double>()) << metric;
+  for (const char* metric :
+       {"base_xy_err_rms_m", "base_yaw_err_rms_deg", "base_xy_err_final_m", "reference_lag_s"})
+    EXPECT_EQ(run["metrics"][metric].get<double>(), planned["metrics"][metric].get<double>())
+        << metric;
 
   // The same plan 5 cm to the side: refused in one line, nothing written.
   const model::Model& m = heap();
@@ -464,9 +511,11 @@ TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
   std::vector<interface::ReferencePoint> pts = ref.points();
   for (interface::ReferencePoint& p : pts) p.q[1] += 0.05;
   std::filesystem::create_directories(dir / "moved");
-  plan::writePlanCsv((dir / "moved" / "plan.csv").string(), m, interface::Reference(ref.startTime(), ref.period(), std::move(pts)));
+  plan::writePlanCsv((dir / "moved" / "plan.csv").string(), m,
+                     interface::Reference(ref.startTime(), ref.period(), std::move(pts)));
   std::filesystem::copy_file(dir / "plan" / "plan.json", dir / "moved" / "plan.json");
-  const CliRun moved = runCli("run " + scenario + " --plan " + (dir / "moved").string() + " --out " + (dir / "run2").string());
+  const CliRun moved = runCli("run " + scenario + " --plan " + (dir / "moved").string() +
+                              " --out " + (dir / "run2").string());
   EXPECT_EQ(moved.exit_code, 1);
   EXPECT_EQ(std::count(moved.out.begin(), moved.out.end(), '\n'), 1) << moved.out;
   EXPECT_THAT(moved.out, HasSubstr("starts 0.05 off where this scenario's machine stands (base_y"));
@@ -474,16 +523,19 @@ TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
 
   // No plan.json, and a scenario that is not planned.
   std::filesystem::remove(dir / "moved" / "plan.json");
-  EXPECT_THAT(runCli("run " + scenario + " --plan " + (dir / "moved").string()).out, HasSubstr("plan.json not found"));
-  const CliRun scripted = runCli("run " + std::string(WALKEX_ASSETS_DIR) + "/scenarios/stand_flat.yaml --plan " +
-                                 (dir / "plan").string() + " --out " + (dir / "run3").string());
+  EXPECT_THAT(runCli("run " + scenario + " --plan " + (dir / "moved").string()).out,
+              HasSubstr("plan.json not found"));
+  const CliRun scripted =
+      runCli("run " + std::string(WALKEX_ASSETS_DIR) + "/scenarios/stand_flat.yaml --plan " +
+             (dir / "plan").string() + " --out " + (dir / "run3").string());
   EXPECT_EQ(scripted.exit_code, 1);
   EXPECT_THAT(scripted.out, HasSubstr("is not a planned maneuver"));
   std::filesystem::remove_all(dir);
 }
 
 TEST(PlanCli, BadPlanFileNamesLineAndColumn) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_planbad_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_planbad_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   std::ofstream(dir / "wrong.csv") << "t,x\n0,1\n";
@@ -497,15 +549,18 @@ TEST(PlanCli, BadPlanFileNamesLineAndColumn) {
 }
 
 TEST(PlanCli, APlanWithCrlfLineEndsReadsTheSame) {
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_plancrlf_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_plancrlf_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const model::Model& m = heap();
   std::vector<interface::ReferencePoint> pts(3, interface::ReferencePoint(m));
-  for (size_t k = 0; k < pts.size(); ++k) pts[k].q[0] = 0.5 * static_cast<double>(k), pts[k].q[6] = 1.0;
+  for (size_t k = 0; k < pts.size(); ++k)
+    pts[k].q[0] = 0.5 * static_cast<double>(k), pts[k].q[6] = 1.0;
   plan::writePlanCsv((dir / "lf.csv").string(), m, interface::Reference(1.0, 0.01, pts));
   std::ifstream in(dir / "lf.csv");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::ofstream(dir / "crlf.csv", std::ios::binary) << std::regex_replace(text, std::regex("\n"), "\r\n");
+  std::ofstream(dir / "crlf.csv", std::ios::binary)
+      << std::regex_replace(text, std::regex("\n"), "\r\n");
   const interface::Reference ref = plan::readPlanCsv((dir / "crlf.csv").string(), m);
   ASSERT_EQ(ref.points().size(), 3u);
   EXPECT_DOUBLE_EQ(ref.points()[2].q[0], 1.0);
@@ -514,7 +569,8 @@ TEST(PlanCli, APlanWithCrlfLineEndsReadsTheSame) {
 }
 
 TEST(PlanCli, ANonPlanScenarioIsRefused) {
-  const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR + "/scenarios/stand_flat.yaml --out /tmp/walkex_never");
+  const CliRun r = runCli(std::string("plan ") + WALKEX_ASSETS_DIR +
+                          "/scenarios/stand_flat.yaml --out /tmp/walkex_never");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.out, HasSubstr("reference.type: not a planned maneuver"));
   EXPECT_FALSE(std::filesystem::exists("/tmp/walkex_never"));
@@ -523,7 +579,8 @@ TEST(PlanCli, ANonPlanScenarioIsRefused) {
 TEST(PlanCli, APlanWithAConstraintLeftOutSaysSoAndIsNotRun) {
   // `walkex plan --leave-out side_slip` (a diagnosis, docs/plan.md "What the iterations are"):
   // plan.json names what was left out, the CLI says so, and `walkex run --plan` refuses the plan.
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_leave_out_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_leave_out_" + std::to_string(getpid()));
   const std::string scenario = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";
   const CliRun r = runCli("plan " + scenario + " --out " + dir.string() + " --leave-out side_slip");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -538,7 +595,8 @@ TEST(PlanCli, APlanWithAConstraintLeftOutSaysSoAndIsNotRun) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("solved with [\"side_slip\"] left out"));
   }
-  const CliRun bad = runCli("plan " + scenario + " --out " + (dir / "bad").string() + " --leave-out wheel_slip");
+  const CliRun bad =
+      runCli("plan " + scenario + " --out " + (dir / "bad").string() + " --leave-out wheel_slip");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_THAT(bad.out, HasSubstr("--leave-out: wheel_slip not in {wheel_contact,"));
   EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
@@ -555,7 +613,8 @@ TEST(CanCli, LoadAndReplay) {
   EXPECT_THAT(slow.out, HasSubstr("ABOVE 50"));  // 250 kbit/s cannot carry it
   EXPECT_NE(runCli("can-load --bitrate 5").exit_code, 0);
 
-  const auto dir = std::filesystem::temp_directory_path() / ("walkex_replay_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_replay_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   {
     // A sync frame, then a command frame with a bad CRC, then garbage.

@@ -12,9 +12,9 @@
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
+#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <urdf_parser/urdf_parser.h>
 
 #include <fstream>
 #include <sstream>
@@ -62,12 +62,12 @@ class BulletMirror {
   /// depends on q (ω_I = R ω_B), and d/dt(R ω_B) = R ω̇_B, so accelerations map by G too.
   Eigen::MatrixXd velocityMap(const Eigen::VectorXd& q) const {
     Eigen::MatrixXd G = G_;
-    G.block<3, 3>(0, 3) = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+    G.block<3, 3>(0, 3) = model::baseQuaternion(q).toRotationMatrix();
     return G;
   }
 
   void setState(const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
-    const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
+    const Eigen::Quaterniond quat = model::baseQuaternion(q);
     mb_->setBasePos(btVector3(q[0], q[1], q[2]));
     mb_->setWorldToBaseRot(btQuaternion(quat.x(), quat.y(), quat.z(), quat.w()).inverse());
     const Eigen::VectorXd u_ext = velocityMap(q) * u;
@@ -77,7 +77,8 @@ class BulletMirror {
       if (dof_body_[i] < 0) continue;
       const Body& b = model_.body(dof_body_[i]);
       mb_->setJointPos(static_cast<int>(i), b.scale * q[b.q_index] + b.offset);
-      mb_->setJointVel(static_cast<int>(i), u_ext[6 + mb_->getLink(static_cast<int>(i)).m_dofOffset]);
+      mb_->setJointVel(static_cast<int>(i),
+                       u_ext[6 + mb_->getLink(static_cast<int>(i)).m_dofOffset]);
     }
     state_ = Eigen::Map<const Eigen::VectorXd>(mb_->getVelocityVector(), n_ext_);
   }
@@ -99,7 +100,8 @@ class BulletMirror {
     btAlignedObjectArray<btMatrix3x3> m;
     // dt = 1: the velocities advance by exactly one acceleration.
     mb_->computeAccelerationsArticulatedBodyAlgorithmMultiDof(1.0, r, v, m, false, false, false);
-    const Eigen::VectorXd after = Eigen::Map<const Eigen::VectorXd>(mb_->getVelocityVector(), n_ext_);
+    const Eigen::VectorXd after =
+        Eigen::Map<const Eigen::VectorXd>(mb_->getVelocityVector(), n_ext_);
     restoreVelocities();
     return after - state_;
   }
@@ -141,8 +143,8 @@ class BulletMirror {
     switch (joint->type) {
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS:
-        mb_->setupRevolute(i, in.mass, inertia, parent_index, identity, bt(joint->axis), pivot,
-                           com, true);
+        mb_->setupRevolute(i, in.mass, inertia, parent_index, identity, bt(joint->axis), pivot, com,
+                           true);
         break;
       case urdf::Joint::PRISMATIC:
         mb_->setupPrismatic(i, in.mass, inertia, parent_index, identity, bt(joint->axis), pivot,

@@ -135,7 +135,7 @@ TEST(ClosedForm, SingleFloatingBodyMassMatrixAndGravity) {
   Ic << 0.4, 0.05, 0, 0.05, 0.7, -0.02, 0, -0.02, 0.9;
   std::mt19937 rng(43);
   const Eigen::VectorXd q = randomConfiguration(model, rng);
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
+  const Eigen::Matrix3d R = model::baseQuaternion(q).toRotationMatrix();
   // T = ½m|v + R(ω×c)|² + ½ωᵀIcω with v in I and ω in B.
   Eigen::MatrixXd M(6, 6);
   M.block<3, 3>(0, 0) = m * Eigen::Matrix3d::Identity();
@@ -152,7 +152,8 @@ TEST(ClosedForm, SingleFloatingBodyMassMatrixAndGravity) {
 
 TEST(ClosedForm, SingleFloatingBodyEulerEquations) {
   // With the centre of mass at the origin the angular rows are Euler's: Iω̇ + ω × Iω.
-  const std::string xml = std::string(kSingleBody).replace(std::string(kSingleBody).find("0.3 -0.2 0.1"), 12, "0 0 0");
+  const std::string xml =
+      std::string(kSingleBody).replace(std::string(kSingleBody).find("0.3 -0.2 0.1"), 12, "0 0 0");
   const Model model = buildModel(xml, "single.urdf", nullptr);
   Data data(model);
   Eigen::Matrix3d Ic;
@@ -214,12 +215,15 @@ TEST(ClosedForm, DoublePendulumMassMatrixCoriolisAndGravity) {
     u[k2] = d2;
     const Eigen::MatrixXd M = massMatrixAt(model, data, q);
     const double c2 = std::cos(q2), s2 = std::sin(q2);
-    EXPECT_NEAR(M(k1, k1), I1 + I2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2), 1e-12);
+    EXPECT_NEAR(M(k1, k1),
+                I1 + I2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2), 1e-12);
     EXPECT_NEAR(M(k1, k2), I2 + m2 * (lc2 * lc2 + l1 * lc2 * c2), 1e-12);
     EXPECT_NEAR(M(k2, k2), I2 + m2 * lc2 * lc2, 1e-12);
-    // Rotation about +y takes +x towards −z: heights z1 = −lc1 sin q1, z2 = −l1 sin q1 − lc2 sin(q1+q2).
+    // Rotation about +y takes +x towards −z: heights z1 = −lc1 sin q1, z2 = −l1 sin q1 − lc2
+    // sin(q1+q2).
     const Eigen::VectorXd h = nleAt(model, data, q, u);
-    const double grav1 = -g * (m1 * lc1 * std::cos(q1) + m2 * (l1 * std::cos(q1) + lc2 * std::cos(q1 + q2)));
+    const double grav1 =
+        -g * (m1 * lc1 * std::cos(q1) + m2 * (l1 * std::cos(q1) + lc2 * std::cos(q1 + q2)));
     const double grav2 = -g * m2 * lc2 * std::cos(q1 + q2);
     const double cor1 = -m2 * l1 * lc2 * s2 * (2 * d1 * d2 + d2 * d2);
     const double cor2 = m2 * l1 * lc2 * s2 * d1 * d1;

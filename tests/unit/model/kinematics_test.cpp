@@ -156,9 +156,9 @@ TEST(Mimic, FrontSteeringAxisStaysParallelToBaseZ) {
       forwardKinematics(model, data, q);
       // The steering joint turns about z of its joint frame; that frame is the parent's
       // placement composed with the URDF origin, whose z must be the base's z.
-      const Eigen::Vector3d axis =
-          data.R_world[steer_parent] * model.body(steer_body).R_parent_joint *
-          model.body(steer_body).axis;
+      const Eigen::Vector3d axis = data.R_world[steer_parent] *
+                                   model.body(steer_body).R_parent_joint *
+                                   model.body(steer_body).axis;
       EXPECT_LE((axis - data.R_world[0].col(2)).norm(), 1e-12) << leg << " step " << s;
     }
   }
@@ -188,8 +188,12 @@ TEST(Kinematics, NominalPostureMatchesTheMachineNotes) {
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.nq());
   q0[6] = 1.0;
   forwardKinematics(model, data, q0);
-  EXPECT_LE((data.p_frame[model.frameId("LF_WHEEL_CENTER")] - Eigen::Vector3d(2.535, 1.620, 0.044)).norm(), 2e-3);
-  EXPECT_LE((data.p_frame[model.frameId("LH_WHEEL_CENTER")] - Eigen::Vector3d(-2.320, 1.255, 0.166)).norm(), 2e-3);
+  EXPECT_LE((data.p_frame[model.frameId("LF_WHEEL_CENTER")] - Eigen::Vector3d(2.535, 1.620, 0.044))
+                .norm(),
+            2e-3);
+  EXPECT_LE((data.p_frame[model.frameId("LH_WHEEL_CENTER")] - Eigen::Vector3d(-2.320, 1.255, 0.166))
+                .norm(),
+            2e-3);
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Geometry>
 
 #include "model_fixtures.hpp"
 #include "walkex/model/center_of_mass.hpp"
@@ -18,10 +18,10 @@
 namespace walkex::model {
 namespace {
 
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 using test::heap;
 using test::readText;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 /// A scratch directory with a mutated copy of the assets, so messages name real files.
 class BadAssets : public ::testing::Test {
@@ -76,8 +76,9 @@ TEST_F(BadAssets, MalformedXmlNamesFileAndLine) {
 TEST_F(BadAssets, MachineJointMissingFromUrdf) {
   replaceOnce(yaml_, "  RH_STEER:\n", "  RH_STEERING:\n");
   const int line = lineOf(yaml_, "  RH_STEERING:");
-  EXPECT_THAT(loadError(), AllOf(HasSubstr("machine.yaml:" + std::to_string(line)),
-                                 HasSubstr("joints.RH_STEERING"), HasSubstr("no joint of that name")));
+  EXPECT_THAT(loadError(),
+              AllOf(HasSubstr("machine.yaml:" + std::to_string(line)),
+                    HasSubstr("joints.RH_STEERING"), HasSubstr("no joint of that name")));
 }
 
 TEST_F(BadAssets, UrdfJointMissingFromMachine) {
@@ -89,20 +90,25 @@ TEST_F(BadAssets, UrdfJointMissingFromMachine) {
 
 TEST_F(BadAssets, UnknownActuationMode) {
   replaceOnce(yaml_, "  BOOM:\n    mode: torque", "  BOOM:\n    mode: pressure");
-  EXPECT_THAT(loadError(), AllOf(HasSubstr("machine.yaml:" + std::to_string(lineOf(yaml_, "mode: pressure"))),
-                                 HasSubstr("joints.BOOM.mode"),
-                                 HasSubstr("expected 'torque' or 'velocity', got 'pressure'")));
+  EXPECT_THAT(loadError(),
+              AllOf(HasSubstr("machine.yaml:" + std::to_string(lineOf(yaml_, "mode: pressure"))),
+                    HasSubstr("joints.BOOM.mode"),
+                    HasSubstr("expected 'torque' or 'velocity', got 'pressure'")));
 }
 
 TEST_F(BadAssets, EncoderNotABoolean) {
-  replaceOnce(yaml_, "  BOOM:\n    mode: torque\n    encoder: true", "  BOOM:\n    mode: torque\n    encoder: maybe");
-  EXPECT_THAT(loadError(), AllOf(HasSubstr("machine.yaml:" + std::to_string(lineOf(yaml_, "encoder: maybe"))),
-                                 HasSubstr("joints.BOOM.encoder"), HasSubstr("expected true or false, got 'maybe'")));
+  replaceOnce(yaml_, "  BOOM:\n    mode: torque\n    encoder: true",
+              "  BOOM:\n    mode: torque\n    encoder: maybe");
+  EXPECT_THAT(
+      loadError(),
+      AllOf(HasSubstr("machine.yaml:" + std::to_string(lineOf(yaml_, "encoder: maybe"))),
+            HasSubstr("joints.BOOM.encoder"), HasSubstr("expected true or false, got 'maybe'")));
 }
 
 TEST_F(BadAssets, NegativeMass) {
   replaceOnce(urdf_, "<mass value=\"4400\"/>", "<mass value=\"-4400\"/>");
-  EXPECT_THAT(loadError(), AllOf(HasSubstr("heap.urdf:" + std::to_string(lineOf(urdf_, "<link name=\"CABIN\">"))),
+  EXPECT_THAT(loadError(), AllOf(HasSubstr("heap.urdf:" +
+                                           std::to_string(lineOf(urdf_, "<link name=\"CABIN\">"))),
                                  HasSubstr("link 'CABIN'"), HasSubstr("expected a positive mass")));
 }
 
@@ -116,8 +122,8 @@ TEST_F(BadAssets, NonPositiveDefiniteInertia) {
 
 TEST_F(BadAssets, UrdfLimitDisagreesWithMachine) {
   replaceOnce(urdf_, "lower=\"-1.34\" upper=\"0.44\"", "lower=\"-1.34\" upper=\"0.5\"");
-  EXPECT_THAT(loadError(), AllOf(HasSubstr("joint 'BOOM' <limit> upper"), HasSubstr("expected 0.44"),
-                                 HasSubstr("machine.yaml:")));
+  EXPECT_THAT(loadError(), AllOf(HasSubstr("joint 'BOOM' <limit> upper"),
+                                 HasSubstr("expected 0.44"), HasSubstr("machine.yaml:")));
 }
 
 TEST_F(BadAssets, MimicOfUnknownJoint) {
@@ -139,8 +145,8 @@ TEST_F(BadAssets, MissingFile) {
 /// An independent forward kinematics straight from urdfdom: link poses as products of joint
 /// origins and joint motions (mimics through their multiplier), no merging, no Model.
 void walkUrdf(const urdf::ModelInterface& urdf, const urdf::LinkConstSharedPtr& link,
-              const Eigen::Isometry3d& pose, const std::map<std::string, double>& q,
-              double& mass, Eigen::Vector3d& first) {
+              const Eigen::Isometry3d& pose, const std::map<std::string, double>& q, double& mass,
+              Eigen::Vector3d& first) {
   if (link->inertial) {
     const auto& p = link->inertial->origin.position;
     mass += link->inertial->mass;
@@ -148,14 +154,19 @@ void walkUrdf(const urdf::ModelInterface& urdf, const urdf::LinkConstSharedPtr& 
   }
   for (const auto& j : link->child_joints) {
     const auto& o = j->parent_to_joint_origin_transform;
-    Eigen::Isometry3d T = pose * Eigen::Translation3d(o.position.x, o.position.y, o.position.z) *
-                          Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z);
+    Eigen::Isometry3d T =
+        pose * Eigen::Translation3d(o.position.x, o.position.y, o.position.z) *
+        Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z);
     const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
     double value = 0.0;
-    if (j->mimic) value = j->mimic->multiplier * q.at(j->mimic->joint_name) + j->mimic->offset;
-    else if (q.count(j->name)) value = q.at(j->name);
-    if (j->type == urdf::Joint::PRISMATIC) T = T * Eigen::Translation3d(value * axis);
-    else if (j->type != urdf::Joint::FIXED) T = T * Eigen::AngleAxisd(value, axis);
+    if (j->mimic)
+      value = j->mimic->multiplier * q.at(j->mimic->joint_name) + j->mimic->offset;
+    else if (q.count(j->name))
+      value = q.at(j->name);
+    if (j->type == urdf::Joint::PRISMATIC)
+      T = T * Eigen::Translation3d(value * axis);
+    else if (j->type != urdf::Joint::FIXED)
+      T = T * Eigen::AngleAxisd(value, axis);
     walkUrdf(urdf, urdf.getLink(j->child_link_name), T, q, mass, first);
   }
 }
@@ -170,7 +181,7 @@ TEST(HeapAsset, TotalMassAndCenterOfMassEqualADirectSumOverLinks) {
     Eigen::VectorXd q = randomConfiguration(model, rng);
     std::map<std::string, double> joint_q;
     for (const Joint& j : model.joints()) joint_q[j.name] = q[j.q_index];
-    const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
+    const Eigen::Quaterniond quat = model::baseQuaternion(q);
     const Eigen::Isometry3d base = Eigen::Translation3d(q.head<3>()) * quat;
     double mass = 0.0;
     Eigen::Vector3d first = Eigen::Vector3d::Zero();
@@ -195,7 +206,9 @@ TEST(HeapAsset, InertiasFollowFromCollisionShapes) {
     const auto& in = *link->inertial;
     const auto& pc = link->collision->origin.position;
     const auto& pi = in.origin.position;
-    EXPECT_NEAR(pc.x, pi.x, 1e-9); EXPECT_NEAR(pc.y, pi.y, 1e-9); EXPECT_NEAR(pc.z, pi.z, 1e-9);
+    EXPECT_NEAR(pc.x, pi.x, 1e-9);
+    EXPECT_NEAR(pc.y, pi.y, 1e-9);
+    EXPECT_NEAR(pc.z, pi.z, 1e-9);
     const double m = in.mass;
     Eigen::Vector3d expected;
     if (auto box = std::dynamic_pointer_cast<urdf::Box>(link->collision->geometry)) {
@@ -220,8 +233,8 @@ TEST(HeapAsset, InertiasFollowFromCollisionShapes) {
 TEST(HeapAsset, ModesAndEncodersFollowThePaper) {
   const Model& model = heap();
   for (const Joint& j : model.joints()) {
-    const bool velocity_only = j.name.ends_with("_WHEEL") || j.name == "TURN" ||
-                               j.name == "EE_ROLL" || j.name == "EE_YAW";
+    const bool velocity_only =
+        j.name.ends_with("_WHEEL") || j.name == "TURN" || j.name == "EE_ROLL" || j.name == "EE_YAW";
     EXPECT_EQ(j.mode, velocity_only ? ActuationMode::kVelocity : ActuationMode::kTorque) << j.name;
     EXPECT_EQ(j.has_encoder, !j.name.ends_with("_WHEEL")) << j.name;
   }
@@ -233,6 +246,55 @@ TEST(HeapAsset, NamedFramesExist) {
                         "RH_WHEEL_CENTER", "SHOVEL"})
     EXPECT_TRUE(model.hasFrame(f)) << f;
   EXPECT_THROW(model.frameId("NOPE"), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace walkex::model
+
+namespace walkex::model {
+namespace {
+
+TEST(HeapAsset, LegsAndWheelRadiiComeFromTheKinematicTree) {
+  // The oracle: urdfdom's own parse of the wheel links' collision cylinders, and the legs' joint
+  // names (the model decides membership from the tree, not from the names).
+  const Model model = loadModel(defaultUrdfPath(), defaultMachinePath());
+  const auto urdf = urdf::parseURDF(test::readText(defaultUrdfPath()));
+  for (int l = 0; l < kLegs; ++l) {
+    const auto wheel = urdf->getLink(std::string(kLegNames[l]) + "_WHEEL_LINK");
+    ASSERT_TRUE(wheel);
+    const auto cyl = std::dynamic_pointer_cast<urdf::Cylinder>(wheel->collision->geometry);
+    ASSERT_TRUE(cyl);
+    EXPECT_EQ(model.wheelRadius(l), cyl->radius) << kLegNames[l];
+  }
+  int in_legs = 0;
+  for (const Joint& j : model.joints()) {
+    EXPECT_EQ(j.index, j.u_index - 6) << j.name;
+    EXPECT_EQ(&model.joints()[j.index], &j);
+    int by_name = -1;
+    for (int l = 0; l < kLegs; ++l)
+      if (j.name.rfind(std::string(kLegNames[l]) + "_", 0) == 0) by_name = l;
+    EXPECT_EQ(j.leg, by_name) << j.name;
+    in_legs += j.leg >= 0;
+  }
+  EXPECT_EQ(in_legs, 16);  // HAA, HFE, STEER, WHEEL per leg (the PARALLEL joints are mimics)
+}
+
+TEST(HeapAsset, ALegWithoutAWheelCylinderIsRefusedNamingTheLeg) {
+  std::string xml = test::readText(defaultUrdfPath());
+  const size_t link = xml.find("<link name=\"RH_WHEEL_LINK\">");
+  ASSERT_NE(link, std::string::npos);
+  const size_t collision = xml.find("<collision>", link);
+  const std::string cylinder = "<cylinder radius=\"0.6296\" length=\"0.6\"/>";
+  const size_t at = xml.find(cylinder, collision);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, cylinder.size(), "<box size=\"0.6 0.6 0.6\"/>");
+  const MachineConfig machine = loadMachineConfig(defaultMachinePath());
+  try {
+    buildModel(xml, "edited.urdf", &machine);
+    FAIL() << "a wheel without its cylinder was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("RH_WHEEL_CENTER: expected the leg's wheel"));
+  }
 }
 
 }  // namespace

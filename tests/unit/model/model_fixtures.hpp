@@ -53,7 +53,8 @@ inline std::string heapWithoutMimics() {
     const std::string open = std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"revolute\">";
     const size_t at = xml.find(open);
     if (at == std::string::npos) throw std::runtime_error("heap.urdf has no " + open);
-    xml.replace(at, open.size(), std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"fixed\">");
+    xml.replace(at, open.size(),
+                std::string("<joint name=\"") + leg + "_PARALLEL\" type=\"fixed\">");
     const size_t mimic = xml.find("<mimic", at);
     xml.erase(mimic, xml.find("/>", mimic) + 2 - mimic);
   }

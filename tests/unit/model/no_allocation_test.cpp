@@ -67,7 +67,8 @@ TEST(NoAllocationDeathTest, EigenGuardAbortsOnAllocation) {
 }
 
 TEST(NoAllocation, CounterSeesAllocations) {
-  if (!walkex::test::countingAllocations()) GTEST_SKIP() << "malloc is not interposed under AddressSanitizer";
+  if (!walkex::test::countingAllocations())
+    GTEST_SKIP() << "malloc is not interposed under AddressSanitizer";
   const long before = walkex::test::allocationCount();
   std::vector<double> v(100, 1.0);
   volatile double sum = 0.0;

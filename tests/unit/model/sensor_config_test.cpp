@@ -24,7 +24,8 @@ TEST(SensorConfig, HeapFileHasTwoCabinAntennasAndBothImus) {
 }
 
 std::string withReplaced(const std::string& from, const std::string& to) {
-  std::string text = R"(joints: {latency_s: 0.01, encoder_noise: 1.0e-5, encoder_velocity_noise: 1.0e-3, effort_noise: 0.01}
+  std::string text =
+      R"(joints: {latency_s: 0.01, encoder_noise: 1.0e-5, encoder_velocity_noise: 1.0e-3, effort_noise: 0.01}
 imus:
   averaging_window_s: 0.01
   chassis: {gyro_noise: 1.0e-3, accelerometer_noise: 0.02, gyro_bias: 1.0e-4, accelerometer_bias: 0.01}
@@ -60,26 +61,36 @@ TEST(SensorConfig, ParsesAValidFile) {
   EXPECT_EQ(c.estimator.iterations, 2);
   // The GNSS lock-out time: optional, never without it; HEAP's file sets it.
   EXPECT_EQ(c.estimator.gnss_lockout_s, std::numeric_limits<double>::infinity());
-  EXPECT_DOUBLE_EQ(parseSensorConfig(withReplaced("iterations: 2", "gnss_lockout_s: 1.5, iterations: 2"), "s.yaml").estimator.gnss_lockout_s, 1.5);
+  EXPECT_DOUBLE_EQ(
+      parseSensorConfig(withReplaced("iterations: 2", "gnss_lockout_s: 1.5, iterations: 2"),
+                        "s.yaml")
+          .estimator.gnss_lockout_s,
+      1.5);
   EXPECT_THAT(errorOf(withReplaced("iterations: 2", "gnss_lockout_s: -1, iterations: 2")),
               HasSubstr("estimator.gnss_lockout_s: expected a number in"));
   EXPECT_DOUBLE_EQ(loadSensorConfig(defaultSensorPath()).estimator.gnss_lockout_s, 1.0);
 }
 
 TEST(SensorConfig, BadFilesNameFileLineAndField) {
-  EXPECT_THAT(errorOf(withReplaced("rate_hz: 20", "rate_hz: fast")), HasSubstr("s.yaml:7: gnss.rate_hz"));
-  EXPECT_THAT(errorOf(withReplaced("noise_m: 0.01", "noise_m: -1")), HasSubstr("gnss.noise_m: expected a number in"));
+  EXPECT_THAT(errorOf(withReplaced("rate_hz: 20", "rate_hz: fast")),
+              HasSubstr("s.yaml:7: gnss.rate_hz"));
+  EXPECT_THAT(errorOf(withReplaced("noise_m: 0.01", "noise_m: -1")),
+              HasSubstr("gnss.noise_m: expected a number in"));
   EXPECT_THAT(errorOf(withReplaced("effort_noise: 0.01", "effort_noise: 0.01, extra: 1")),
               HasSubstr("joints.extra: unknown key"));
   EXPECT_THAT(errorOf(withReplaced("position: [0, 0, 1]", "position: [0, 1]")),
               HasSubstr("gnss.antennas[0].position: expected [x, y, z]"));
-  EXPECT_THAT(errorOf(withReplaced("gyro_bias: 1.0e-4, accelerometer_bias: 0.01}\ngnss", "gyro_bias: .nan, accelerometer_bias: 0.01}\ngnss")),
+  EXPECT_THAT(errorOf(withReplaced("gyro_bias: 1.0e-4, accelerometer_bias: 0.01}\ngnss",
+                                   "gyro_bias: .nan, accelerometer_bias: 0.01}\ngnss")),
               HasSubstr("imus.cabin.gyro_bias"));
   EXPECT_THAT(errorOf(withReplaced("  cabin:", "  cab:")), HasSubstr("imus.cab: unknown key"));
   EXPECT_THAT(errorOf("joints: ["), HasSubstr("s.yaml:"));
-  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 0")), HasSubstr("s.yaml:12: estimator.iterations"));
-  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 2.5")), HasSubstr("estimator.iterations: expected a whole number"));
-  EXPECT_THAT(errorOf(withReplaced("wheel_gate_chi2: 10.83, ", "")), HasSubstr("s.yaml: estimator.wheel_gate_chi2: missing"));
+  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 0")),
+              HasSubstr("s.yaml:12: estimator.iterations"));
+  EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 2.5")),
+              HasSubstr("estimator.iterations: expected a whole number"));
+  EXPECT_THAT(errorOf(withReplaced("wheel_gate_chi2: 10.83, ", "")),
+              HasSubstr("s.yaml: estimator.wheel_gate_chi2: missing"));
 }
 
 }  // namespace

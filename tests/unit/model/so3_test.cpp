@@ -43,8 +43,10 @@ TEST(So3, BoxMinusUndoesBoxPlusWithLocalPerturbation) {
   const Eigen::Vector3d d(0.1, 0.2, -0.3);
   EXPECT_LE((boxMinus(boxPlus(q, d), q) - d).norm(), 1e-14);
   // Local (right) perturbation: q ⊞ d = q ⊗ Exp(d), i.e. R·Exp(d).
-  EXPECT_LE(((q.toRotationMatrix() * quatExp(d).toRotationMatrix()) -
-             boxPlus(q, d).toRotationMatrix()).norm(), 1e-14);
+  EXPECT_LE(
+      ((q.toRotationMatrix() * quatExp(d).toRotationMatrix()) - boxPlus(q, d).toRotationMatrix())
+          .norm(),
+      1e-14);
 }
 
 TEST(So3, SkewIsCrossProduct) {

@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "dense_hessian.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/constraints.hpp"
 #include "walkex/plan/nlp/hessian_check.hpp"
-#include "dense_hessian.hpp"
 
 namespace walkex::plan {
 namespace {
@@ -67,7 +67,9 @@ TEST(ClosedFormHessian, TheContactRollingAndShovelRowsMatchTheirDifferences) {
   Rig r;
   const Eigen::MatrixXd closed = r.hessian(false), differenced = r.hessian(true);
   ASSERT_GT(closed.cwiseAbs().maxCoeff(), 1.0);
-  const Eigen::MatrixXd error = (closed - differenced).cwiseAbs().cwiseQuotient((1.0 + differenced.cwiseAbs().array()).matrix());
+  const Eigen::MatrixXd error = (closed - differenced)
+                                    .cwiseAbs()
+                                    .cwiseQuotient((1.0 + differenced.cwiseAbs().array()).matrix());
   EXPECT_LT(error.maxCoeff(), 1e-5);
 }
 

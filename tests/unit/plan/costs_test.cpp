@@ -16,13 +16,17 @@ TEST(PlanCosts, GradientsAndHessiansMatchFiniteDifferences) {
   nlp::Problem p;
   p.addVariables(nlp::VariableSet("x", grid.nodes() * nx));
   p.addVariables(nlp::VariableSet("xd", grid.nodes() * nx));
-  Eigen::VectorXd nominal = Eigen::VectorXd::LinSpaced(nx, -0.5, 0.5), weights = Eigen::VectorXd::LinSpaced(nx, 0.1, 2.0);
+  Eigen::VectorXd nominal = Eigen::VectorXd::LinSpaced(nx, -0.5, 0.5),
+                  weights = Eigen::VectorXd::LinSpaced(nx, 0.1, 2.0);
   p.addCost(std::make_unique<TerminalPosture>(grid, nominal, std::vector<int>{6, 7}, 3.0));
-  p.addCost(std::make_unique<WheelSpeedDifference>(grid, std::vector<std::array<int, 2>>{{6, 7}}, 0.6, 2.0));
+  p.addCost(std::make_unique<WheelSpeedDifference>(grid, std::vector<std::array<int, 2>>{{6, 7}},
+                                                   0.6, 2.0));
   p.addCost(std::make_unique<Smoothness>(grid, weights));
   p.addCost(std::make_unique<RateEffort>("arm_effort", grid, std::vector<int>{5}, 1.5));
-  p.addCost(std::make_unique<BaseHold>("base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}}, 4.0));
-  p.addCost(std::make_unique<BaseHold>("base_height", grid, std::vector<std::pair<int, double>>{{2, 0.7}}, 2.5));
+  p.addCost(std::make_unique<BaseHold>(
+      "base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}}, 4.0));
+  p.addCost(std::make_unique<BaseHold>("base_height", grid,
+                                       std::vector<std::pair<int, double>>{{2, 0.7}}, 2.5));
   ASSERT_TRUE(p.costHessianAvailable());
   const int n = p.variableCount();
   std::mt19937 rng(3);
@@ -38,7 +42,9 @@ TEST(PlanCosts, GradientsAndHessiansMatchFiniteDifferences) {
     Eigen::VectorXd xp = x, xm = x;
     xp[i] += h;
     xm[i] -= h;
-    EXPECT_NEAR(g[i], (p.cost(xp.data()) - p.cost(xm.data())) / (2 * h), 1e-5 * (1 + std::abs(g[i]))) << i;
+    EXPECT_NEAR(g[i], (p.cost(xp.data()) - p.cost(xm.data())) / (2 * h),
+                1e-5 * (1 + std::abs(g[i])))
+        << i;
     p.costGradient(xp.data(), gp);
     p.costGradient(xm.data(), gm);
     H_fd.col(i) = (gp - gm) / (2 * h);

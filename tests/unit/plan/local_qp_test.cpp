@@ -3,9 +3,9 @@
 // is the projection onto the linearized constraint's half-plane.
 #include <gtest/gtest.h>
 
+#include "squared_distance.hpp"
 #include "walkex/plan/nlp/ipopt_solver.hpp"
 #include "walkex/plan/nlp/local_qp.hpp"
-#include "squared_distance.hpp"
 
 namespace walkex::plan::nlp {
 namespace {
@@ -22,7 +22,9 @@ class Disc : public ConstraintSet {
   void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override {
     nz = {{0, 0, 0}, {0, 0, 1}};
   }
-  void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override { g[0] = x.segment(0).squaredNorm(); }
+  void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override {
+    g[0] = x.segment(0).squaredNorm();
+  }
   void jacobian(const Variables& x, double* v) const override {
     v[0] = 2.0 * x.segment(0)[0];
     v[1] = 2.0 * x.segment(0)[1];

@@ -10,8 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "walkex/plan/nlp/ipopt_solver.hpp"
 #include "dense_hessian.hpp"
+#include "walkex/plan/nlp/ipopt_solver.hpp"
 
 namespace walkex::plan::nlp {
 namespace {
@@ -26,14 +26,17 @@ class Product : public ConstraintSet {
   explicit Product(double jacobian_error = 0.0, Hessians h = Hessians::kNone)
       : ConstraintSet("product"), error_(jacobian_error), hessians_(h) {}
   bool hasHessian() const override { return hessians_ != Hessians::kNone; }
-  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+  void hessianStructure(const std::vector<VariableSet>&,
+                        std::vector<std::pair<int, int>>& e) const override {
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < i; ++j) e.emplace_back(i, j);
   }
   void hessianValues(const Variables& x, const double* lambda, double* v) const override {
     const auto s = x.segment(0);
     for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < i; ++j) *v++ = hessians_ == Hessians::kPoisoned ? std::nan("") : lambda[0] * s.prod() / (s[i] * s[j]);
+      for (int j = 0; j < i; ++j)
+        *v++ =
+            hessians_ == Hessians::kPoisoned ? std::nan("") : lambda[0] * s.prod() / (s[i] * s[j]);
   }
   int rows() const override { return 1; }
   void bounds(Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override {
@@ -43,7 +46,9 @@ class Product : public ConstraintSet {
   void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override {
     for (int i = 0; i < 4; ++i) nz.push_back({0, 0, i});
   }
-  void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override { g[0] = x.segment(0).prod(); }
+  void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override {
+    g[0] = x.segment(0).prod();
+  }
   void jacobian(const Variables& x, double* v) const override {
     const auto s = x.segment(0);
     for (int i = 0; i < 4; ++i) v[i] = s.prod() / s[i];
@@ -58,10 +63,12 @@ class Product : public ConstraintSet {
 /// g0 = Σ x_i² = 40 (or within [lower, upper], under another name).
 class Sphere : public ConstraintSet {
  public:
-  explicit Sphere(Hessians h = Hessians::kNone, std::string name = "sphere", double lower = 40.0, double upper = 40.0)
+  explicit Sphere(Hessians h = Hessians::kNone, std::string name = "sphere", double lower = 40.0,
+                  double upper = 40.0)
       : ConstraintSet(std::move(name)), hessians_(h), lower_(lower), upper_(upper) {}
   bool hasHessian() const override { return hessians_ != Hessians::kNone; }
-  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+  void hessianStructure(const std::vector<VariableSet>&,
+                        std::vector<std::pair<int, int>>& e) const override {
     for (int i = 0; i < 4; ++i) e.emplace_back(i, i);
   }
   void hessianValues(const Variables&, const double* lambda, double* v) const override {
@@ -75,7 +82,9 @@ class Sphere : public ConstraintSet {
   void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override {
     for (int i = 0; i < 4; ++i) nz.push_back({0, 0, i});
   }
-  void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override { g[0] = x.segment(0).squaredNorm(); }
+  void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const override {
+    g[0] = x.segment(0).squaredNorm();
+  }
   void jacobian(const Variables& x, double* v) const override {
     for (int i = 0; i < 4; ++i) v[i] = 2.0 * x.segment(0)[i];
   }
@@ -90,7 +99,8 @@ class Hs71Cost : public CostTerm {
  public:
   explicit Hs71Cost(Hessians h = Hessians::kNone) : CostTerm("hs71"), hessians_(h) {}
   bool hasHessian() const override { return hessians_ != Hessians::kNone; }
-  void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>& e) const override {
+  void hessianStructure(const std::vector<VariableSet>&,
+                        std::vector<std::pair<int, int>>& e) const override {
     e = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}};
   }
   void hessianValues(const Variables& v, double* h) const override {
@@ -158,7 +168,9 @@ TEST(Nlp, TheNewtonFinishGoesOnFromTheLimitedMemoryIterateToTheSameOptimum) {
   EXPECT_LT((p.variableSets()[0].values - kHs71Optimum).norm(), 1e-5);
   EXPECT_GT(r.newton_iterations, 0);
   EXPECT_EQ(r.iterations, 3 + r.newton_iterations);
-  EXPECT_EQ(r.phases.rfind("limited-memory/mumps 3 Maximum_Iterations_Exceeded; exact/mumps ", 0), 0u) << r.phases;
+  EXPECT_EQ(r.phases.rfind("limited-memory/mumps 3 Maximum_Iterations_Exceeded; exact/mumps ", 0),
+            0u)
+      << r.phases;
   // The Newton phase's iterations are numbered on from the first phase's.
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.back(), r.iterations);
@@ -171,7 +183,9 @@ TEST(Nlp, TheNewtonFinishGoesOnFromTheLimitedMemoryIterateToTheSameOptimum) {
   EXPECT_EQ(one.phases.find(';'), std::string::npos) << one.phases;
 }
 
-TEST(Nlp, AConstraintSetsCurvatureLeftOutOfTheExactHessianLeavesItsEntriesOutAndAnInactiveOnesTheOptimum) {
+TEST(
+    Nlp,
+    AConstraintSetsCurvatureLeftOutOfTheExactHessianLeavesItsEntriesOutAndAnInactiveOnesTheOptimum) {
   // IpoptOptions::hessian_without / Problem::setHessianWithout: a set's curvature and its entries
   // out of the Hessian Ipopt is given.
   Problem p = hs71(0.0, Hessians::kExact);
@@ -184,7 +198,8 @@ TEST(Nlp, AConstraintSetsCurvatureLeftOutOfTheExactHessianLeavesItsEntriesOutAnd
   EXPECT_EQ(p.hessianNonzeros(), 10);
   // With an inactive row added (Σ x² ≤ 100; 40 at the optimum) whose second derivatives are not
   // numbers: left out, the same optimum, every iteration with the (otherwise) exact Hessian; in,
-  // they reach Ipopt and the solve fails. A name no set has is ignored: an optional set that is off.
+  // they reach Ipopt and the solve fails. A name no set has is ignored: an optional set that is
+  // off.
   const auto withOuter = [] {
     Problem q = hs71(0.0, Hessians::kExact);
     q.addConstraints(std::make_unique<Sphere>(Hessians::kPoisoned, "outer", -kInfinity, 100.0));
@@ -208,8 +223,9 @@ TEST(Nlp, APrimalDualStartFromTheOptimumTakesFewerIterationsThanAPrimalOne) {
   const SolveReport cold = solve(p);
   ASSERT_TRUE(cold.success) << cold.status;
   ASSERT_TRUE(cold.duals.fit(4, 2));
-  EXPECT_GT(std::abs(cold.duals.constraints[0]), 0.1);  // both constraints are active at the optimum
-  const SolveReport primal = solve(p);                   // from the optimum's values alone
+  EXPECT_GT(std::abs(cold.duals.constraints[0]),
+            0.1);                       // both constraints are active at the optimum
+  const SolveReport primal = solve(p);  // from the optimum's values alone
   const SolveReport both = solve(p, {}, {}, &cold.duals);
   ASSERT_TRUE(primal.success && both.success) << primal.status << ", " << both.status;
   RecordProperty("primal_iterations", std::to_string(primal.iterations));
@@ -232,7 +248,8 @@ TEST(Nlp, MultipliersOfAnotherProblemAndANewtonFinishWithoutHessiansAreRefused) 
     solve(p, {}, {}, &other);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("of 3 variables and 2 constraints; the problem has 4 and 2"));
+    EXPECT_THAT(e.what(),
+                ::testing::HasSubstr("of 3 variables and 2 constraints; the problem has 4 and 2"));
   }
   Problem bare = hs71();
   IpoptOptions o;
@@ -282,9 +299,11 @@ TEST(Nlp, TheAlgorithmsChoicesReachIpoptAndOneItDoesNotKnowIsAnError) {
     EXPECT_TRUE(r.success) << aug << ": " << r.status;
     EXPECT_NEAR(r.final_cost, 17.0140173, 1e-5) << aug;
   }
-  for (const auto& [field, bad, said] : std::vector<std::tuple<std::string IpoptOptions::*, const char*, const char*>>{
+  for (const auto& [field, bad, said] :
+       std::vector<std::tuple<std::string IpoptOptions::*, const char*, const char*>>{
            {&IpoptOptions::mumps_ordering, "given", "nlp: mumps_ordering: no ordering 'given'"},
-           {&IpoptOptions::jacobian_regularization, "sometimes", "nlp: jacobian_regularization: expected always or when-singular, got 'sometimes'"}}) {
+           {&IpoptOptions::jacobian_regularization, "sometimes",
+            "nlp: jacobian_regularization: expected always or when-singular, got 'sometimes'"}}) {
     Problem p = hs71();
     IpoptOptions o;
     o.*field = bad;
@@ -388,7 +407,8 @@ TEST(Nlp, TheCarriedInertiaCorrectionIsAThirdOfTheLastAndCountsAsRegularized) {
   int steps = 0;
   for (size_t i = 1; i < carried.size(); ++i) {
     const double expected = carried[i - 1].regularization / 3.0;
-    EXPECT_NEAR(carried[i].carried, expected >= 1e-8 ? expected : 0.0, 1e-15 * expected) << "iteration " << i;
+    EXPECT_NEAR(carried[i].carried, expected >= 1e-8 ? expected : 0.0, 1e-15 * expected)
+        << "iteration " << i;
     steps += carried[i].carried > 0.0 ? 1 : 0;
   }
   EXPECT_GT(steps, 0);
@@ -400,7 +420,8 @@ TEST(Nlp, TheHessiansDiagonalTakesADeltaOnEveryVariable) {
   const auto dense = [&](double delta) {
     Eigen::VectorXd x(p.variableCount());
     p.start(x);
-    return test::denseHessian(p, x, 1.0, Eigen::VectorXd::Constant(p.constraintCount(), 0.7), delta);
+    return test::denseHessian(p, x, 1.0, Eigen::VectorXd::Constant(p.constraintCount(), 0.7),
+                              delta);
   };
   const Eigen::MatrixXd plain = dense(0.0);
   EXPECT_THROW(dense(0.5), std::logic_error);  // no room declared for it
@@ -423,7 +444,9 @@ TEST(Nlp, DerivativeCheckerPassesTheRightJacobiansAndCatchesAWrongOne) {
 
 class OutsideItsBlock : public Sphere {
  public:
-  void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override { nz.push_back({0, 0, 4}); }
+  void jacobianStructure(const std::vector<VariableSet>&, std::vector<Nonzero>& nz) const override {
+    nz.push_back({0, 0, 4});
+  }
 };
 
 TEST(Nlp, ANonzeroOutsideTheBlockIsRefused) {

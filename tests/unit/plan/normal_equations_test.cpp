@@ -12,17 +12,19 @@
 #include <coin/HSLLoader.h>
 #include <Eigen/Dense>
 
+#include "squared_distance.hpp"
 #include "walkex/plan/nlp/ipopt_solver.hpp"
 #include "walkex/plan/nlp/normal_equations.hpp"
-#include "squared_distance.hpp"
 
 extern "C" {
-void ma27ad_(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, ipfint* IW, ipfint* LIW, ipfint* IKEEP, ipfint* IW1,
-             ipfint* NSTEPS, ipfint* IFLAG, ipfint* ICNTL, double* CNTL, ipfint* INFO, double* OPS);
-void ma27bd_(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, double* A, ipfint* LA, ipfint* IW, ipfint* LIW,
-             ipfint* IKEEP, ipfint* NSTEPS, ipfint* MAXFRT, ipfint* IW1, ipfint* ICNTL, double* CNTL, ipfint* INFO);
-void ma27cd_(ipfint* N, double* A, ipfint* LA, ipfint* IW, ipfint* LIW, double* W, ipfint* MAXFRT, double* RHS, ipfint* IW1,
-             ipfint* NSTEPS, ipfint* ICNTL, double* CNTL);
+void ma27ad_(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, ipfint* IW, ipfint* LIW,
+             ipfint* IKEEP, ipfint* IW1, ipfint* NSTEPS, ipfint* IFLAG, ipfint* ICNTL, double* CNTL,
+             ipfint* INFO, double* OPS);
+void ma27bd_(ipfint* N, ipfint* NZ, const ipfint* IRN, const ipfint* ICN, double* A, ipfint* LA,
+             ipfint* IW, ipfint* LIW, ipfint* IKEEP, ipfint* NSTEPS, ipfint* MAXFRT, ipfint* IW1,
+             ipfint* ICNTL, double* CNTL, ipfint* INFO);
+void ma27cd_(ipfint* N, double* A, ipfint* LA, ipfint* IW, ipfint* LIW, double* W, ipfint* MAXFRT,
+             double* RHS, ipfint* IW1, ipfint* NSTEPS, ipfint* ICNTL, double* CNTL);
 }
 
 namespace walkex::plan::nlp {
@@ -72,12 +74,13 @@ struct Ma27 {
   ipfint nsteps = 0, maxfrt = 0;
   ipfint info[20] = {};
   bool analyse(Triplets& t) {
-    ipfint n = t.n, nz = static_cast<ipfint>(t.a.size()), liw = static_cast<ipfint>(iw.size()), iflag = 0;
+    ipfint n = t.n, nz = static_cast<ipfint>(t.a.size()), liw = static_cast<ipfint>(iw.size()),
+           iflag = 0;
     ikeep.assign(3 * n, 0);
     iw1.assign(2 * n, 0);
     double ops = 0.0;
-    ma27ad_(&n, &nz, t.irn.data(), t.jcn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps, &iflag, icntl.data(),
-            cntl.data(), info, &ops);
+    ma27ad_(&n, &nz, t.irn.data(), t.jcn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps,
+            &iflag, icntl.data(), cntl.data(), info, &ops);
     return info[0] == 0;
   }
   void factor(Triplets& t) {
@@ -85,14 +88,15 @@ struct Ma27 {
     a = t.a;
     a.resize(std::max<std::size_t>(a.size(), info[4]));
     ipfint la = static_cast<ipfint>(a.size());
-    ma27bd_(&n, &nz, t.irn.data(), t.jcn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt, iw1.data(),
-            icntl.data(), cntl.data(), info);
+    ma27bd_(&n, &nz, t.irn.data(), t.jcn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(),
+            &nsteps, &maxfrt, iw1.data(), icntl.data(), cntl.data(), info);
   }
   Eigen::VectorXd solve(const Triplets& t, Eigen::VectorXd rhs) {
     ipfint n = t.n, la = static_cast<ipfint>(a.size()), liw = static_cast<ipfint>(iw.size());
     std::vector<double> w(std::max<ipfint>(maxfrt, 1));
     std::vector<ipfint> iw1b(std::max<ipfint>(nsteps, 1));
-    ma27cd_(&n, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, rhs.data(), iw1b.data(), &nsteps, icntl.data(), cntl.data());
+    ma27cd_(&n, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, rhs.data(), iw1b.data(), &nsteps,
+            icntl.data(), cntl.data());
     return rhs;
   }
 };
@@ -193,7 +197,8 @@ TEST(NormalEquations, RefusesASystemItCannotSolve) {
     KktScope scope(m);
     Ma27 s;
     EXPECT_FALSE(s.analyse(t));
-    EXPECT_NE(std::string(scope.stats().refused).find("primal block"), std::string::npos) << scope.stats().refused;
+    EXPECT_NE(std::string(scope.stats().refused).find("primal block"), std::string::npos)
+        << scope.stats().refused;
   }
   {
     Triplets t = randomKkt(np, m, rng);
@@ -249,7 +254,8 @@ Problem smallProblem() {
   x.upper << 1.0, 1.0, 1.0, 1.0, 0.3;
   p.addVariables(x);
   p.addConstraints(std::make_unique<SmallRows>());
-  p.addCost(std::make_unique<test::SquaredDistance>((Eigen::VectorXd(5) << 0.1, 0.8, 0.7, 0.4, 0.3).finished()));
+  p.addCost(std::make_unique<test::SquaredDistance>(
+      (Eigen::VectorXd(5) << 0.1, 0.8, 0.7, 0.4, 0.3).finished()));
   return p;
 }
 

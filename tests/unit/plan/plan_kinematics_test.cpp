@@ -18,7 +18,8 @@ namespace walkex::plan {
 namespace {
 
 const model::Model& heap() {
-  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  static const model::Model m =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   return m;
 }
 
@@ -72,7 +73,8 @@ TEST(PlanKinematics, JacobiansAndVelocityDerivativesMatchFiniteDifferences) {
         ddn.col(c) = (dp - dm) / (2 * h);
       }
       EXPECT_LT((J - Jn).norm(), 1e-6 * (1 + J.norm())) << "trial " << trial << " body " << body;
-      EXPECT_LT((dv - dvn).cwiseAbs().maxCoeff(), 1e-7 * (1 + dv.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
+      EXPECT_LT((dv - dvn).cwiseAbs().maxCoeff(), 1e-7 * (1 + dv.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " body " << body;
       EXPECT_LT((dd - ddn).norm(), 1e-6 * (1 + dd.norm())) << "trial " << trial << " body " << body;
     }
   }
@@ -96,12 +98,14 @@ TEST(PlanKinematics, SecondDerivativesMatchDifferencesOfTheFirst) {
     for (int i = 0; i < nx; ++i) xd[i] = n(rng);
     const Eigen::Vector3d w(n(rng), n(rng), n(rng));
     for (int body : {0, wheel, shovel}) {
-      Eigen::MatrixXd Pxx = Eigen::MatrixXd::Zero(nx, nx), Vxx = Pxx, Dxx = Pxx, Pn(nx, nx), Vn(nx, nx), Dn(nx, nx);
+      Eigen::MatrixXd Pxx = Eigen::MatrixXd::Zero(nx, nx), Vxx = Pxx, Dxx = Pxx, Pn(nx, nx),
+                      Vn(nx, nx), Dn(nx, nx);
       k.setState(x);
       k.pointCurvature(body, offset, w, Pxx);
       k.pointVelocityCurvature(body, offset, xd, w, Vxx);
       k.directionCurvature(body, dir, w, Dxx);
-      const auto firsts = [&](const Eigen::VectorXd& at, Eigen::RowVectorXd& pj, Eigen::RowVectorXd& vj, Eigen::RowVectorXd& dj) {
+      const auto firsts = [&](const Eigen::VectorXd& at, Eigen::RowVectorXd& pj,
+                              Eigen::RowVectorXd& vj, Eigen::RowVectorXd& dj) {
         Eigen::Matrix3Xd J(3, nx), dv(3, nx), dd(3, nx);
         Eigen::Vector3d p, v, d;
         k.setState(at);
@@ -125,9 +129,12 @@ TEST(PlanKinematics, SecondDerivativesMatchDifferencesOfTheFirst) {
         Dn.col(c) = (dp - dm).transpose() / (2 * h);
       }
       ASSERT_GT(Vxx.cwiseAbs().maxCoeff(), 0.1);
-      EXPECT_LT((Pxx - Pn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Pxx.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
-      EXPECT_LT((Vxx - Vn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Vxx.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
-      EXPECT_LT((Dxx - Dn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Dxx.cwiseAbs().maxCoeff())) << "trial " << trial << " body " << body;
+      EXPECT_LT((Pxx - Pn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Pxx.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " body " << body;
+      EXPECT_LT((Vxx - Vn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Vxx.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " body " << body;
+      EXPECT_LT((Dxx - Dn).cwiseAbs().maxCoeff(), 1e-7 * (1 + Dxx.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " body " << body;
       EXPECT_LT((Pxx - Pxx.transpose()).cwiseAbs().maxCoeff(), 1e-12);
       EXPECT_LT((Vxx - Vxx.transpose()).cwiseAbs().maxCoeff(), 1e-12);
     }
@@ -190,7 +197,8 @@ TEST(PlanKinematics, AStateSeenBeforeGivesTheSameNumbersWithoutRecomputing) {
       PlanKinematics fresh(m);
       fresh.setState(xs[i]);
       const Eigen::VectorXd a = queries(cached), b = queries(fresh);
-      ASSERT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * a.size())) << "pass " << pass << " state " << i;
+      ASSERT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * a.size()))
+          << "pass " << pass << " state " << i;
     }
   EXPECT_EQ(5, cached.kinematicsComputed() - before);  // the twin of state 3 is its own state
   EXPECT_EQ(5, cached.kinematicsReused());
@@ -200,7 +208,8 @@ TEST(PlanKinematics, AStateSeenBeforeGivesTheSameNumbersWithoutRecomputing) {
     PlanKinematics fresh(m);
     fresh.setState(xs[i]);
     const Eigen::VectorXd a = queries(cached), b = queries(fresh);
-    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * a.size())) << "after the overflow, state " << i;
+    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * a.size()))
+        << "after the overflow, state " << i;
   }
 }
 
@@ -216,7 +225,8 @@ TEST(PlanKinematics, RpyRatesGiveTheModelsTwist) {
   const int f = m.frameId("RH_WHEEL_CENTER");
   model::Data data(m);
   model::forwardKinematics(m, data, k.modelConfiguration(x), k.modelVelocity(x, xd));
-  const Eigen::Vector3d v_model = model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
+  const Eigen::Vector3d v_model =
+      model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
   Eigen::Matrix3Xd J(3, k.nx());
   Eigen::Vector3d p;
   k.setState(x);

@@ -36,7 +36,8 @@ std::string errorOf(const std::string& text) {
 /// with per-maneuver keys, so that each can be read and broken.
 const std::string kDriveLine = "  drive: {limited_memory_aug_solver: extended, newton_after: 100}";
 const std::string kStepLine =
-    "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: 1.0e-2, increase: 3.0}}";
+    "  step: {linear_solver: normal-equations, newton_after: 120, newton_regularization: {first: "
+    "1.0e-2, increase: 3.0}}";
 
 /// The asset's drive line (stepping's is "  step: {}").
 const char* const kAssetDriveLine =
@@ -44,15 +45,19 @@ const char* const kAssetDriveLine =
     "    hessian_without: [support_polygon, self_collision]\n"
     "    mumps_ordering: amd\n"
     "    newton_regularization: {first: 1.0, carry_until: 1.0e-3}\n"
-    "    # jacobian_regularization (shared or per maneuver): always, or when-singular (Ipopt's). The\n"
-    "    # crab's first KKT matrix is near singular: without δ_c there MUMPS factors it three times.\n"
-    "    # BM_PlanDriveCrab 128 ms against 133; the step turn's 1.29 s against 1.06, so not there.\n"
+    "    # jacobian_regularization (shared or per maneuver): always, or when-singular (Ipopt's). "
+    "The\n"
+    "    # crab's first KKT matrix is near singular: without δ_c there MUMPS factors it three "
+    "times.\n"
+    "    # BM_PlanDriveCrab 128 ms against 133; the step turn's 1.29 s against 1.06, so not "
+    "there.\n"
     "    jacobian_regularization: always";
 
 /// The asset with kDriveLine and kStepLine for its maneuvers' lines.
 std::string base() {
   std::string t = asset();
-  for (const auto& [empty, line] : {std::pair{kAssetDriveLine, kDriveLine}, std::pair{"  step: {}", kStepLine}}) {
+  for (const auto& [empty, line] :
+       {std::pair{kAssetDriveLine, kDriveLine}, std::pair{"  step: {}", kStepLine}}) {
     const auto at = t.find(empty);
     EXPECT_NE(at, std::string::npos) << empty;
     if (at != std::string::npos) t.replace(at, std::string(empty).size(), line);
@@ -77,7 +82,9 @@ std::string errorOnItsLine(const std::string& from, const std::string& to) {
     return "";
   }
   const std::string line =
-      "p.yaml:" + std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ": ";
+      "p.yaml:" +
+      std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(at), '\n')) +
+      ": ";
   const std::string e = errorOf(replaced(from, to));
   const auto named = e.find(line);
   EXPECT_NE(named, std::string::npos) << "expected " << line << "in: " << e;
@@ -91,7 +98,8 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "exact");
   const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
-  EXPECT_EQ(drive.hessian_without, (std::vector<std::string>{"support_polygon", "self_collision"}));  // inactive in drives
+  EXPECT_EQ(drive.hessian_without,
+            (std::vector<std::string>{"support_polygon", "self_collision"}));  // inactive in drives
   EXPECT_TRUE(step.hessian_without.empty());
   EXPECT_TRUE(drive.hessian_multiplier_floors.empty());
   EXPECT_TRUE(step.hessian_multiplier_floors.empty());
@@ -110,7 +118,8 @@ TEST(PlannerConfig, TheAssetParses) {
     EXPECT_EQ(o->alpha_for_y, "primal");
     EXPECT_EQ(o->hessian_perturbation_increase, 0.0);  // Ipopt's inertia correction's factors
   }
-  EXPECT_DOUBLE_EQ(drive.hessian_perturbation_first, 1.0);  // the crab's first regularized step needs ~1
+  EXPECT_DOUBLE_EQ(drive.hessian_perturbation_first,
+                   1.0);  // the crab's first regularized step needs ~1
   EXPECT_DOUBLE_EQ(drive.hessian_regularization_carry_until, 1e-3);
   EXPECT_EQ(step.hessian_perturbation_first, 0.0);  // Ipopt's
   EXPECT_EQ(step.hessian_regularization_carry_until, 0.0);
@@ -137,51 +146,70 @@ TEST(PlannerConfig, TheAssetParses) {
 }
 
 TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
-  const PlannerConfig c = parsePlannerConfig(replaced(kStepLine, "  step: {hessian_without: [self_collision, shovel_speed]}"), "p.yaml");
-  EXPECT_EQ(c.ipoptFor(true).hessian_without, (std::vector<std::string>{"self_collision", "shovel_speed"}));
-  const PlannerConfig shared =
-      parsePlannerConfig(replaced("  warm_start_mu:", "  hessian_without: [joint_limits]\n  warm_start_mu:"), "p.yaml");
+  const PlannerConfig c = parsePlannerConfig(
+      replaced(kStepLine, "  step: {hessian_without: [self_collision, shovel_speed]}"), "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).hessian_without,
+            (std::vector<std::string>{"self_collision", "shovel_speed"}));
+  const PlannerConfig shared = parsePlannerConfig(
+      replaced("  warm_start_mu:", "  hessian_without: [joint_limits]\n  warm_start_mu:"),
+      "p.yaml");
   EXPECT_EQ(shared.ipoptFor(false).hessian_without, std::vector<std::string>{"joint_limits"});
   EXPECT_EQ(shared.ipoptFor(true).hessian_without, (std::vector<std::string>{"joint_limits"}));
-  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [support_polygons]}"),
-              HasSubstr("ipopt.step.hessian_without[0]: expected one of wheel_contact, wheel_rolling, support_polygon, "
-                        "base_clearance, shovel_speed, joint_limits, self_collision, got 'support_polygons'"));
+  EXPECT_THAT(
+      errorOnItsLine(kStepLine, "  step: {hessian_without: [support_polygons]}"),
+      HasSubstr(
+          "ipopt.step.hessian_without[0]: expected one of wheel_contact, wheel_rolling, "
+          "support_polygon, "
+          "base_clearance, shovel_speed, joint_limits, self_collision, got 'support_polygons'"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
               HasSubstr("ipopt.step.hessian_without: expected a list of constraint sets"));
-  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"), HasSubstr("got 'side_slip'"));
+  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"),
+              HasSubstr("got 'side_slip'"));
 }
 
 TEST(PlannerConfig, TheJacobianRegularizationIsAWordPerManeuverOrShared) {
-  const PlannerConfig c = parsePlannerConfig(replaced(kStepLine, "  step: {jacobian_regularization: always}"), "p.yaml");
+  const PlannerConfig c = parsePlannerConfig(
+      replaced(kStepLine, "  step: {jacobian_regularization: always}"), "p.yaml");
   EXPECT_EQ(c.ipoptFor(true).jacobian_regularization, "always");
   EXPECT_EQ(c.ipoptFor(false).jacobian_regularization, "when-singular");
-  const PlannerConfig shared =
-      parsePlannerConfig(replaced("  warm_start_mu:", "  jacobian_regularization: always\n  warm_start_mu:"), "p.yaml");
+  const PlannerConfig shared = parsePlannerConfig(
+      replaced("  warm_start_mu:", "  jacobian_regularization: always\n  warm_start_mu:"),
+      "p.yaml");
   EXPECT_EQ(shared.ipoptFor(false).jacobian_regularization, "always");
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {jacobian_regularization: sometimes}"),
-              HasSubstr("ipopt.step.jacobian_regularization: expected one of always, when-singular, got 'sometimes'"));
+              HasSubstr("ipopt.step.jacobian_regularization: expected one of always, "
+                        "when-singular, got 'sometimes'"));
 }
 
 TEST(PlannerConfig, TheMumpsOrderingIsAWordPerManeuverOrShared) {
-  const PlannerConfig c = parsePlannerConfig(replaced(kStepLine, "  step: {mumps_ordering: qamd}"), "p.yaml");
+  const PlannerConfig c =
+      parsePlannerConfig(replaced(kStepLine, "  step: {mumps_ordering: qamd}"), "p.yaml");
   EXPECT_EQ(c.ipoptFor(true).mumps_ordering, "qamd");
   EXPECT_EQ(c.ipoptFor(false).mumps_ordering, "auto");  // the test's drive line has none
-  const PlannerConfig shared = parsePlannerConfig(replaced("  warm_start_mu:", "  mumps_ordering: metis\n  warm_start_mu:"), "p.yaml");
+  const PlannerConfig shared = parsePlannerConfig(
+      replaced("  warm_start_mu:", "  mumps_ordering: metis\n  warm_start_mu:"), "p.yaml");
   EXPECT_EQ(shared.ipoptFor(false).mumps_ordering, "metis");
   EXPECT_EQ(shared.ipoptFor(true).mumps_ordering, "metis");
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {mumps_ordering: given}"),
-              HasSubstr("ipopt.step.mumps_ordering: expected one of amd, amf, scotch, pord, metis, qamd, auto, got 'given'"));
+              HasSubstr("ipopt.step.mumps_ordering: expected one of amd, amf, scotch, pord, metis, "
+                        "qamd, auto, got 'given'"));
 }
 
 TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
-  const PlannerConfig c =
-      parsePlannerConfig(replaced(kStepLine, "  step: {hessian_multiplier_floors: {self_collision: 0.5, shovel_speed: 0}}"), "p.yaml");
-  EXPECT_EQ(c.ipoptFor(true).hessian_multiplier_floors, (std::map<std::string, double>{{"self_collision", 0.5}, {"shovel_speed", 0.0}}));
-  EXPECT_TRUE(c.ipoptFor(false).hessian_multiplier_floors.empty());  // the test's drive line has none
+  const PlannerConfig c = parsePlannerConfig(
+      replaced(kStepLine,
+               "  step: {hessian_multiplier_floors: {self_collision: 0.5, shovel_speed: 0}}"),
+      "p.yaml");
+  EXPECT_EQ(c.ipoptFor(true).hessian_multiplier_floors,
+            (std::map<std::string, double>{{"self_collision", 0.5}, {"shovel_speed", 0.0}}));
+  EXPECT_TRUE(
+      c.ipoptFor(false).hessian_multiplier_floors.empty());  // the test's drive line has none
   // Each bad map, and what its line is told.
   for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{
-           {"{self_colision: 1}", ": expected one of wheel_contact, wheel_rolling, support_polygon, base_clearance, shovel_speed, "
-                                  "joint_limits, self_collision, got 'self_colision'"},
+           {"{self_colision: 1}",
+            ": expected one of wheel_contact, wheel_rolling, support_polygon, base_clearance, "
+            "shovel_speed, "
+            "joint_limits, self_collision, got 'self_colision'"},
            {"{self_collision: -1}", ".self_collision: expected a number in"},
            {"[self_collision]", ": expected a map"}})
     EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: " + bad + "}"),
@@ -190,7 +218,8 @@ TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
 }
 
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
-  const PlannerConfig c = parsePlannerConfig(replaced("{drive: false, step: true}", "{step: false}"), "p.yaml");
+  const PlannerConfig c =
+      parsePlannerConfig(replaced("{drive: false, step: true}", "{step: false}"), "p.yaml");
   EXPECT_TRUE(c.joint_limit_rows_at_nodes.drive);
   EXPECT_FALSE(c.joint_limit_rows_at_nodes.step);
   std::string bare = base();
@@ -206,7 +235,9 @@ TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
 }
 
 TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
-  const PlannerConfig c = parsePlannerConfig(replaced("first_guess_qp_steps: {drive: 0, step: 2}", "first_guess_qp_steps: {drive: 3}"), "p.yaml");
+  const PlannerConfig c = parsePlannerConfig(
+      replaced("first_guess_qp_steps: {drive: 0, step: 2}", "first_guess_qp_steps: {drive: 3}"),
+      "p.yaml");
   EXPECT_EQ(c.first_guess_qp_steps.drive, 3);
   EXPECT_EQ(c.first_guess_qp_steps.step, 0);
   std::string bare = base();
@@ -228,7 +259,8 @@ TEST(PlannerConfig, TheQpFirstGuesssMultipliersAreOnWithTheirKeyAndOffWithout) {
   EXPECT_TRUE(c.first_guess_qp_multipliers.enabled);
   EXPECT_DOUBLE_EQ(c.first_guess_qp_multipliers.mu, 1e-3);
   EXPECT_DOUBLE_EQ(c.first_guess_qp_multipliers.push, 1e-3);
-  const PlannerConfig d = parsePlannerConfig(replaced("{mu: 1.0e-3, push: 1.0e-3}", "{push: 0.01}"), "p.yaml");
+  const PlannerConfig d =
+      parsePlannerConfig(replaced("{mu: 1.0e-3, push: 1.0e-3}", "{push: 0.01}"), "p.yaml");
   EXPECT_TRUE(d.first_guess_qp_multipliers.enabled);
   EXPECT_DOUBLE_EQ(d.first_guess_qp_multipliers.mu, 1e-3);  // the default
   EXPECT_DOUBLE_EQ(d.first_guess_qp_multipliers.push, 0.01);
@@ -240,7 +272,8 @@ TEST(PlannerConfig, TheQpFirstGuesssMultipliersAreOnWithTheirKeyAndOffWithout) {
               HasSubstr("transcription.first_guess_qp_multipliers.mu: expected a number in"));
   EXPECT_THAT(errorOnItsLine("{mu: 1.0e-3, push: 1.0e-3}", "{mu: 1.0e-3, pull: 1.0e-3}"),
               HasSubstr("transcription.first_guess_qp_multipliers.pull: unknown key"));
-  EXPECT_THAT(errorOnItsLine("first_guess_qp_multipliers: {mu: 1.0e-3, push: 1.0e-3}", "first_guess_qp_multipliers: yes"),
+  EXPECT_THAT(errorOnItsLine("first_guess_qp_multipliers: {mu: 1.0e-3, push: 1.0e-3}",
+                             "first_guess_qp_multipliers: yes"),
               HasSubstr("transcription.first_guess_qp_multipliers: expected a map"));
 }
 
@@ -263,7 +296,8 @@ TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
 TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnlessOneSetsItsOwn) {
   const PlannerConfig c = parsePlannerConfig(
       replaced("  drive: {limited_memory_aug_solver: extended, newton_after: 100}",
-               "  mu_oracle: probing\n  newton_after: 7\n  drive: {limited_memory_aug_solver: extended, mu_oracle: loqo}"),
+               "  mu_oracle: probing\n  newton_after: 7\n  drive: {limited_memory_aug_solver: "
+               "extended, mu_oracle: loqo}"),
       "p.yaml");
   EXPECT_EQ(c.ipoptFor(true).mu_oracle, "probing");
   EXPECT_EQ(c.ipoptFor(false).mu_oracle, "loqo");
@@ -278,7 +312,8 @@ TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnle
   EXPECT_EQ(c.ipoptFor(false).linear_solver, "mumps");
   const PlannerConfig m = parsePlannerConfig(replaced(kStepLine, "  step: {}"), "p.yaml");
   EXPECT_EQ(m.ipoptFor(true).linear_solver, "mumps");
-  const PlannerConfig n = parsePlannerConfig(replaced("  linear_solver: mumps ", "  linear_solver: normal-equations "), "p.yaml");
+  const PlannerConfig n = parsePlannerConfig(
+      replaced("  linear_solver: mumps ", "  linear_solver: normal-equations "), "p.yaml");
   EXPECT_EQ(n.ipoptFor(false).linear_solver, "normal-equations");
 }
 
@@ -289,64 +324,86 @@ TEST(PlannerConfig, BadFilesNameLineAndField) {
               HasSubstr("limits.stability_margin_m"));
   EXPECT_THAT(errorOf(replaced("mu_strategy: adaptive", "mu_strategy: quick")),
               HasSubstr("ipopt.mu_strategy: expected one of adaptive, monotone, got 'quick'"));
-  EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")), HasSubstr("weights.arm_efort: unknown key"));
-  EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")), HasSubstr("weights.base_attitude: missing"));
+  EXPECT_THAT(errorOf(replaced("arm_effort: 1.0", "arm_efort: 1.0")),
+              HasSubstr("weights.arm_efort: unknown key"));
+  EXPECT_THAT(errorOf(replaced("  base_attitude: 100.0", "")),
+              HasSubstr("weights.base_attitude: missing"));
   EXPECT_THAT(errorOnItsLine("wheel_rolling_step: 0.0", "wheel_rolling_step: -1"),
               HasSubstr("weights.wheel_rolling_step: expected a number in"));
-  EXPECT_THAT(errorOf(replaced("base_height_step: 0.0", "base_height_step: high")), HasSubstr("weights.base_height_step"));
+  EXPECT_THAT(errorOf(replaced("base_height_step: 0.0", "base_height_step: high")),
+              HasSubstr("weights.base_height_step"));
   EXPECT_THAT(errorOnItsLine("self_collision_constraint: true", "self_collision_constraint: maybe"),
               HasSubstr("limits.self_collision_constraint: expected true or false, got 'maybe'"));
   EXPECT_THAT(errorOf(replaced("self_collision_softness_m: 0.005", "self_collision_softness_m: 0")),
               HasSubstr("limits.self_collision_softness_m: expected a number in"));
   EXPECT_THAT(errorOnItsLine("min_base_height_m: 0.0", "min_base_height_m: -0.5"),
               HasSubstr("limits.min_base_height_m: expected a number in"));
-  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}", "{limited_memory_aug_solver: extended, mu_oracle: fast}"),
-              HasSubstr("ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
-  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}", "{limited_memory_aug_solver: woodbury}"),
-              HasSubstr("ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, extended, got 'woodbury'"));
+  EXPECT_THAT(
+      errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}",
+                     "{limited_memory_aug_solver: extended, mu_oracle: fast}"),
+      HasSubstr(
+          "ipopt.drive.mu_oracle: expected one of quality-function, loqo, probing, got 'fast'"));
+  EXPECT_THAT(errorOnItsLine("{limited_memory_aug_solver: extended, newton_after: 100}",
+                             "{limited_memory_aug_solver: woodbury}"),
+              HasSubstr("ipopt.drive.limited_memory_aug_solver: expected one of sherman-morrison, "
+                        "extended, got 'woodbury'"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {alpha_for_y: most}"),
               HasSubstr("ipopt.step.alpha_for_y: expected one of primal, full,"));
-  EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {linear_solver: ma27}"),
-              HasSubstr("ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
+  EXPECT_THAT(
+      errorOnItsLine(kStepLine, "  step: {linear_solver: ma27}"),
+      HasSubstr("ipopt.step.linear_solver: expected one of mumps, normal-equations, got 'ma27'"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {tol: 1.0}"),
               HasSubstr("ipopt.step.tol: unknown key"));
   EXPECT_THAT(errorOf(replaced(kStepLine, "  step: extended")),
               HasSubstr("ipopt.step: expected a map"));
-  EXPECT_THAT(errorOnItsLine("newton_after: 120,", "newton_after: 1.5,"), HasSubstr("ipopt.step.newton_after: expected a whole number"));
+  EXPECT_THAT(errorOnItsLine("newton_after: 120,", "newton_after: 1.5,"),
+              HasSubstr("ipopt.step.newton_after: expected a whole number"));
   EXPECT_THAT(errorOnItsLine("hessian_multiplier_floor: 1.0e-3", "hessian_multiplier_floor: -1"),
               HasSubstr("ipopt.hessian_multiplier_floor: expected a number in"));
-  EXPECT_THAT(errorOnItsLine("warm_start_mu: 1.0e-6", "warm_start_mu: 0"), HasSubstr("ipopt.warm_start_mu: expected a number in"));
-  EXPECT_THAT(errorOnItsLine("min_refinement_steps: 0", "min_refinement_steps: 0.5"), HasSubstr("ipopt.min_refinement_steps"));
-  EXPECT_THAT(errorOnItsLine("min_refinement_steps: 0", "min_refinement_steps: -1"), HasSubstr("ipopt.min_refinement_steps"));
-  EXPECT_THAT(errorOnItsLine("warm_start_push: 1.0e-8", "warm_start_push: far"), HasSubstr("ipopt.warm_start_push"));
+  EXPECT_THAT(errorOnItsLine("warm_start_mu: 1.0e-6", "warm_start_mu: 0"),
+              HasSubstr("ipopt.warm_start_mu: expected a number in"));
+  EXPECT_THAT(errorOnItsLine("min_refinement_steps: 0", "min_refinement_steps: 0.5"),
+              HasSubstr("ipopt.min_refinement_steps"));
+  EXPECT_THAT(errorOnItsLine("min_refinement_steps: 0", "min_refinement_steps: -1"),
+              HasSubstr("ipopt.min_refinement_steps"));
+  EXPECT_THAT(errorOnItsLine("warm_start_push: 1.0e-8", "warm_start_push: far"),
+              HasSubstr("ipopt.warm_start_push"));
   // Stepping's Newton regularization, as written in its line, and what each bad one is told.
   for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{
            {"{first: 1.0e-2, increase: 1.0}", ".increase: expected a number in"},
            {"{first: 0, increase: 3.0}", ".first: expected a number in"},
            {"{first: 1.0e-2, factor: 3.0}", ".factor: unknown key"},
            {"3.0", ": expected a map"}})
-    EXPECT_THAT(errorOnItsLine("newton_regularization: {first: 1.0e-2, increase: 3.0}", "newton_regularization: " + bad),
+    EXPECT_THAT(errorOnItsLine("newton_regularization: {first: 1.0e-2, increase: 3.0}",
+                               "newton_regularization: " + bad),
                 HasSubstr("ipopt.step.newton_regularization" + said))
         << bad;
 }
 
 TEST(PlannerConfig, TheNewtonRegularizationIsPerManeuverOverTheSharedOne) {
-  const PlannerConfig c =
-      parsePlannerConfig(replaced("  warm_start_mu:", "  newton_regularization: {first: 1.0e-3}\n  warm_start_mu:"), "p.yaml");
+  const PlannerConfig c = parsePlannerConfig(
+      replaced("  warm_start_mu:", "  newton_regularization: {first: 1.0e-3}\n  warm_start_mu:"),
+      "p.yaml");
   EXPECT_DOUBLE_EQ(c.ipoptFor(false).hessian_perturbation_first, 1e-3);  // the shared one
   EXPECT_EQ(c.ipoptFor(false).hessian_perturbation_increase, 0.0);
   EXPECT_DOUBLE_EQ(c.ipoptFor(true).hessian_perturbation_first, 1e-2);  // stepping's own
   EXPECT_DOUBLE_EQ(c.ipoptFor(true).hessian_perturbation_increase, 3.0);
   // The carry: shared, or one maneuver's; not negative.
-  const PlannerConfig shared =
-      parsePlannerConfig(replaced("  warm_start_mu:", "  newton_regularization: {carry_until: 1.0e-2}\n  warm_start_mu:"), "p.yaml");
+  const PlannerConfig shared = parsePlannerConfig(
+      replaced("  warm_start_mu:",
+               "  newton_regularization: {carry_until: 1.0e-2}\n  warm_start_mu:"),
+      "p.yaml");
   EXPECT_DOUBLE_EQ(shared.ipoptFor(false).hessian_regularization_carry_until, 1e-2);
   EXPECT_DOUBLE_EQ(shared.ipoptFor(true).hessian_regularization_carry_until, 1e-2);
-  const PlannerConfig own = parsePlannerConfig(
-      replaced("newton_regularization: {first: 1.0e-2, increase: 3.0}", "newton_regularization: {carry_until: 1.0e-3}"), "p.yaml");
+  const PlannerConfig own =
+      parsePlannerConfig(replaced("newton_regularization: {first: 1.0e-2, increase: 3.0}",
+                                  "newton_regularization: {carry_until: 1.0e-3}"),
+                         "p.yaml");
   EXPECT_DOUBLE_EQ(own.ipoptFor(true).hessian_regularization_carry_until, 1e-3);
-  EXPECT_EQ(own.ipoptFor(false).hessian_regularization_carry_until, 0.0);  // the test's drive line has none
-  EXPECT_THAT(errorOnItsLine("newton_regularization: {first: 1.0e-2, increase: 3.0}", "newton_regularization: {carry_until: -1}"),
+  EXPECT_EQ(own.ipoptFor(false).hessian_regularization_carry_until,
+            0.0);  // the test's drive line has none
+  EXPECT_THAT(errorOnItsLine("newton_regularization: {first: 1.0e-2, increase: 3.0}",
+                             "newton_regularization: {carry_until: -1}"),
               HasSubstr("ipopt.step.newton_regularization.carry_until: expected a number in"));
 }
 

@@ -19,7 +19,8 @@ namespace {
 struct Fixture {
   model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
-  terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
+  terrain::Terrain terrain =
+      terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
   PlannerConfig config = loadPlannerConfig(defaultPlannerPath());
   Eigen::VectorXd start() const {
     Eigen::VectorXd q = model.nominalConfiguration();
@@ -53,14 +54,16 @@ Rolling rollingOf(const Plan& plan) {
     model::forwardKinematics(m, data, p.q, p.u);
     for (int l = 0; l < 4; ++l) {
       const int f = m.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
-      const Eigen::Vector3d v = model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
+      const Eigen::Vector3d v =
+          model::frameVelocity(m, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
       const model::Joint& w = m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL"));
       Eigen::Vector3d a = data.R_world[w.body] * m.body(w.body).axis;
       a.z() = 0.0;
       a.normalize();
       r.side_slip = std::max(r.side_slip, std::abs(a.dot(v)));
       const Eigen::Vector3d roll = a.cross(Eigen::Vector3d::UnitZ());
-      r.spin_error = std::max(r.spin_error, std::abs(roll.dot(v) - fx().config.wheel_radius * p.u[w.u_index]));
+      r.spin_error =
+          std::max(r.spin_error, std::abs(roll.dot(v) - fx().model.wheelRadius() * p.u[w.u_index]));
     }
   }
   return r;
@@ -83,7 +86,8 @@ PlannerConfig limitedMemoryDrive() {
   c.ipopt.hessian = "limited-memory";
   c.drive_ipopt.limited_memory_aug_solver = "extended";
   c.drive_ipopt.newton_after = 100;
-  c.drive_ipopt.hessian_without = std::vector<std::string>{};  // its Newton phase: the whole Hessian
+  c.drive_ipopt.hessian_without =
+      std::vector<std::string>{};  // its Newton phase: the whole Hessian
   c.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
   return c;
 }
@@ -135,7 +139,9 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
   const Plan plan = planner.drive(q0, goal);
-  ASSERT_TRUE(plan.report.success) << plan.report.status << " after " << plan.report.iterations << " iterations, violation " << plan.report.max_constraint_violation;
+  ASSERT_TRUE(plan.report.success)
+      << plan.report.status << " after " << plan.report.iterations << " iterations, violation "
+      << plan.report.max_constraint_violation;
   EXPECT_LT(plan.report.max_constraint_violation, 1e-5);
   EXPECT_GT(plan.report.evaluation_time_s, 0.0);  // part of the solve, not all of it
   EXPECT_LT(plan.report.evaluation_time_s, plan.report.solve_time_s);
@@ -184,12 +190,16 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
 }
 
 /// The CoM's distance inside the support polygon of the legs in stance (LF → LH → RH → RF), at q.
-double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q, const std::array<bool, 4>& stance = {true, true, true, true}) {
+double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q,
+                       const std::array<bool, 4>& stance = {true, true, true, true}) {
   model::Data data(m);
   model::forwardKinematics(m, data, q);
   std::vector<Eigen::Vector2d> poly;
   for (int leg : {0, 2, 3, 1})
-    if (stance[leg]) poly.push_back(data.p_frame[m.frameId(std::string(interface::kLegNames[leg]) + "_WHEEL_CENTER")].head<2>());
+    if (stance[leg])
+      poly.push_back(
+          data.p_frame[m.frameId(std::string(interface::kLegNames[leg]) + "_WHEEL_CENTER")]
+              .head<2>());
   double mass = 0.0;
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
@@ -212,7 +222,8 @@ TEST(Planner, LeavingTheSideSlipRowsOutLetsTheWheelsSlideAndAnUnknownConstraintI
   PlannerConfig c = fx().config;
   c.leave_out = {"side_slip"};
   const Eigen::VectorXd q0 = fx().start();
-  const Plan plan = Planner(fx().model, fx().terrain.map, c).drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
+  const Plan plan =
+      Planner(fx().model, fx().terrain.map, c).drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
   ASSERT_TRUE(plan.report.success) << plan.report.status;
   EXPECT_EQ(plan.left_out, std::vector<std::string>{"side_slip"});
   const Rolling rolling = rollingOf(plan);
@@ -224,7 +235,8 @@ TEST(Planner, LeavingTheSideSlipRowsOutLetsTheWheelsSlideAndAnUnknownConstraintI
     Planner(fx().model, fx().terrain.map, c);
     ADD_FAILURE() << "an unknown name was taken";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("leave_out 'wheel_slip': not a constraint of the problem (expected one of wheel_contact, "));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("leave_out 'wheel_slip': not a constraint of the "
+                                               "problem (expected one of wheel_contact, "));
   }
 }
 
@@ -237,7 +249,8 @@ TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
   const Plan plan = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
   ASSERT_TRUE(plan.report.success) << plan.report.status;
   double worst = 1e9;
-  for (const auto& p : plan.reference.points()) worst = std::min(worst, stabilityMargin(fx().model, p.q));
+  for (const auto& p : plan.reference.points())
+    worst = std::min(worst, stabilityMargin(fx().model, p.q));
   RecordProperty("stability_margin_min_m", std::to_string(worst));
   EXPECT_GE(worst, cfg.stability_margin - 1e-3);
 }
@@ -253,7 +266,8 @@ TEST(Planner, BaseClearanceKeepsTheBodyUpAtEveryControlSample) {
     const Plan plan = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
     EXPECT_TRUE(plan.report.success) << plan.report.status;
     double z = 1e9;
-    for (const auto& p : plan.reference.points()) z = std::min(z, p.q[2] - fx().terrain.map.height(p.q[0], p.q[1]));
+    for (const auto& p : plan.reference.points())
+      z = std::min(z, p.q[2] - fx().terrain.map.height(p.q[0], p.q[1]));
     return z;
   };
   const double without = lowest(0.0), with = lowest(0.84);
@@ -291,7 +305,8 @@ TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
   const DriveGoal goal{q0[0] + 3.25, q0[1] + 2.25, 0.0};
   const Plan cold = planner.drive(q0, goal);
   const Plan warm = planner.drive(q0, goal, 0.01, &near);
-  ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
+  ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success)
+      << warm.report.status;
   ASSERT_NE(near.x.cols(), cold.x.cols());
   EXPECT_TRUE(warm.warm_started);
   EXPECT_FALSE(warm.warm_multipliers);  // of other rows: the primal start alone
@@ -321,7 +336,8 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   goal.turn = 25.0 * M_PI / 180.0;
   const Plan cold = planner.step(q0, goal);
   const Plan warm = planner.step(q0, goal, 0.01, &near);
-  ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success) << warm.report.status;
+  ASSERT_TRUE(near.report.success && cold.report.success && warm.report.success)
+      << warm.report.status;
   ASSERT_EQ(near.x.cols(), warm.x.cols());
   EXPECT_TRUE(warm.warm_started);
   EXPECT_TRUE(warm.warm_multipliers);  // the same rows: a primal-dual start
@@ -334,7 +350,8 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
   RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
   RecordProperty("warm_cost", std::to_string(warm.report.final_cost));
-  EXPECT_LT(warm.report.final_cost, 1.02 * cold.report.final_cost);  // fewer iterations: BM_ReplanStepTurnFamilyWarm
+  EXPECT_LT(warm.report.final_cost,
+            1.02 * cold.report.final_cost);  // fewer iterations: BM_ReplanStepTurnFamilyWarm
   // The first guess itself (no iteration): the 20° plan's heading plus 5° along a smoothstep.
   PlannerConfig none = fx().config;
   none.ipopt.max_iterations = 0;
@@ -365,7 +382,8 @@ TEST(Planner, AColdSolveCanStartFromTheQpAtItsStraightLineGuess) {
   RecordProperty("qp_iterations", std::to_string(plan.first_guess.qp_iterations));
   const Plan off = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
   EXPECT_EQ(off.first_guess.qp_steps, 0);
-  EXPECT_LT(plan.report.final_cost, 1.02 * off.report.final_cost);  // 0.734 against 0.795 when this was written
+  EXPECT_LT(plan.report.final_cost,
+            1.02 * off.report.final_cost);  // 0.734 against 0.795 when this was written
   const Plan warm = planner.drive(q0, goal, 0.01, &plan);  // a warm plan is its own first guess
   EXPECT_TRUE(warm.warm_started);
   EXPECT_EQ(warm.first_guess.qp_steps, 0);
@@ -384,7 +402,8 @@ TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePl
   const Eigen::VectorXd q0 = fx().start();
   const Plan with = Planner(fx().model, fx().terrain.map, fx().config).step(q0, shortStepTurn());
   const Plan without = Planner(fx().model, fx().terrain.map, primal).step(q0, shortStepTurn());
-  ASSERT_TRUE(with.report.success && without.report.success) << with.report.status << ", " << without.report.status;
+  ASSERT_TRUE(with.report.success && without.report.success)
+      << with.report.status << ", " << without.report.status;
   EXPECT_TRUE(with.first_guess.multipliers);
   EXPECT_FALSE(without.first_guess.multipliers);
   EXPECT_EQ(with.first_guess.qp_steps, primal.first_guess_qp_steps.step);
@@ -395,7 +414,8 @@ TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePl
   EXPECT_NEAR(with.report.final_cost, without.report.final_cost, 0.005 * without.report.final_cost);
   EXPECT_LT(with.report.max_constraint_violation, 1e-5);
   // A warm plan's own multipliers come first: the QP steps are not taken then.
-  const Plan warm = Planner(fx().model, fx().terrain.map, fx().config).step(q0, shortStepTurn(), 0.01, &with);
+  const Plan warm =
+      Planner(fx().model, fx().terrain.map, fx().config).step(q0, shortStepTurn(), 0.01, &with);
   EXPECT_TRUE(warm.warm_multipliers);
   EXPECT_EQ(warm.first_guess.qp_steps, 0);
   EXPECT_FALSE(warm.first_guess.multipliers);
@@ -420,7 +440,8 @@ TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   // than the plan's own distance from optimality (Ipopt stopped it at an acceptable level).
   EXPECT_LE(qp.report.final_cost, plan.report.final_cost + 1e-6);
   EXPECT_GT(qp.report.final_cost, 0.99 * plan.report.final_cost);
-  EXPECT_LT((qp.x.topRows(2) - plan.x.topRows(2)).cwiseAbs().maxCoeff(), 0.01);  // base x, y at every node
+  EXPECT_LT((qp.x.topRows(2) - plan.x.topRows(2)).cwiseAbs().maxCoeff(),
+            0.01);  // base x, y at every node
   EXPECT_LT((qp.x - plan.x).cwiseAbs().maxCoeff(), 0.05);
   // Not asserted: which takes fewer iterations. With the exact Hessian from the start the NLP
   // takes about as many as its QP (13 and 13 when this was written; 174 and 14 before).
@@ -434,7 +455,8 @@ void expectTheSameBasePath(const Plan& a, const Plan& b) {
   ASSERT_EQ(a.reference.points().size(), b.reference.points().size());
   double apart = 0.0;
   for (std::size_t i = 0; i < a.reference.points().size(); ++i)
-    apart = std::max(apart, (a.reference.points()[i].q.head<2>() - b.reference.points()[i].q.head<2>()).norm());
+    apart = std::max(
+        apart, (a.reference.points()[i].q.head<2>() - b.reference.points()[i].q.head<2>()).norm());
   ::testing::Test::RecordProperty("base_paths_apart_m", std::to_string(apart));
   EXPECT_LT(apart, 0.02);
 }
@@ -443,7 +465,8 @@ void expectTheSameBasePath(const Plan& a, const Plan& b) {
 std::pair<Plan, Plan> crabDriveTwice(const PlannerConfig& first, const PlannerConfig& second) {
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
-  return {Planner(fx().model, fx().terrain.map, first).drive(q0, goal), Planner(fx().model, fx().terrain.map, second).drive(q0, goal)};
+  return {Planner(fx().model, fx().terrain.map, first).drive(q0, goal),
+          Planner(fx().model, fx().terrain.map, second).drive(q0, goal)};
 }
 
 TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
@@ -479,7 +502,8 @@ TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
   EXPECT_LT(b.report.linear_solver_s + b.report.evaluation_time_s, b.report.solve_time_s);
   RecordProperty("mumps_iterations", std::to_string(a.report.iterations));
   RecordProperty("normal_equations_iterations", std::to_string(b.report.iterations));
-  RecordProperty("linear_solver_share", std::to_string(b.report.linear_solver_s / b.report.solve_time_s));
+  RecordProperty("linear_solver_share",
+                 std::to_string(b.report.linear_solver_s / b.report.solve_time_s));
   EXPECT_NEAR(a.report.final_cost, b.report.final_cost, 0.005 * a.report.final_cost);
   expectTheSameBasePath(a, b);
 }
@@ -500,7 +524,8 @@ TEST(Planner, TheNewtonFinishReachesTheDriveTheExactHessianReaches) {
   RecordProperty("limited_memory_iterations", std::to_string(alone.report.iterations));
   RecordProperty("exact_iterations", std::to_string(exact.report.iterations));
   EXPECT_GT(finished.report.newton_iterations, 0) << finished.report.phases;
-  EXPECT_LT(finished.report.newton_iterations, finished.report.iterations) << finished.report.phases;
+  EXPECT_LT(finished.report.newton_iterations, finished.report.iterations)
+      << finished.report.phases;
   EXPECT_EQ(alone.report.newton_iterations, 0);
   EXPECT_LT(finished.report.iterations, alone.report.iterations);
   EXPECT_LT(finished.report.final_cost, 1.005 * exact.report.final_cost);
@@ -517,10 +542,12 @@ TEST(Planner, TheDrivesLighterHessianReachesTheSamePlan) {
   // drives; the support polygon's curvature makes the KKT matrix dense): the plan the whole
   // Hessian reaches.
   PlannerConfig whole = fx().config;
-  ASSERT_EQ(whole.ipoptFor(false).hessian_without, (std::vector<std::string>{"support_polygon", "self_collision"}));
+  ASSERT_EQ(whole.ipoptFor(false).hessian_without,
+            (std::vector<std::string>{"support_polygon", "self_collision"}));
   whole.drive_ipopt.hessian_without = std::vector<std::string>{};
   const auto [without, with] = crabDriveTwice(fx().config, whole);
-  ASSERT_TRUE(without.report.success && with.report.success) << without.report.status << ", " << with.report.status;
+  ASSERT_TRUE(without.report.success && with.report.success)
+      << without.report.status << ", " << with.report.status;
   RecordProperty("iterations_without", std::to_string(without.report.iterations));
   RecordProperty("iterations_with", std::to_string(with.report.iterations));
   RecordProperty("solve_time_without_s", std::to_string(without.report.solve_time_s));
@@ -545,14 +572,17 @@ TEST(Planner, TheCarriedInertiaCorrectionSparesIpoptsTrialsAndReachesTheSameDriv
   };
   std::vector<nlp::Progress> without_seen, with_seen;
   const Plan without = drive(plain, without_seen), with = drive(fx().config, with_seen);
-  ASSERT_TRUE(without.report.success && with.report.success) << without.report.status << ", " << with.report.status;
+  ASSERT_TRUE(without.report.success && with.report.success)
+      << without.report.status << ", " << with.report.status;
   size_t first = 0;
   for (size_t i = 1; i < with_seen.size() && first == 0; ++i)
     if (with_seen[i].carried > 0.0) first = i;
   ASSERT_GT(first, 0u) << "nothing carried";
   ASSERT_LT(first, without_seen.size());
-  EXPECT_GT(without_seen[first].regularization, 0.0) << "Ipopt alone needed no δ for step " << first;
-  EXPECT_EQ(with_seen[first].regularization, with_seen[first].carried) << "Ipopt still added its own at step " << first;
+  EXPECT_GT(without_seen[first].regularization, 0.0)
+      << "Ipopt alone needed no δ for step " << first;
+  EXPECT_EQ(with_seen[first].regularization, with_seen[first].carried)
+      << "Ipopt still added its own at step " << first;
   RecordProperty("iterations_without", std::to_string(without.report.iterations));
   RecordProperty("iterations_with", std::to_string(with.report.iterations));
   EXPECT_NEAR(without.report.final_cost, with.report.final_cost, 0.005 * with.report.final_cost);
@@ -567,7 +597,8 @@ TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
   const Eigen::VectorXd q0 = fx().start();
   DriveGoal goal{q0[0] + 1.0, q0[1], 0.0, 8.0};
   goal.end_posture = m.nominalConfiguration();
-  const std::pair<const char*, double> bent[] = {{"BOOM", -0.41}, {"DIPPER", 2.27}, {"TELE", 0.61}, {"EE_PITCH", 1.90}};
+  const std::pair<const char*, double> bent[] = {
+      {"BOOM", -0.41}, {"DIPPER", 2.27}, {"TELE", 0.61}, {"EE_PITCH", 1.90}};
   for (const auto& [name, value] : bent) goal.end_posture[m.joint(m.jointId(name)).q_index] = value;
   {
     Plan target;  // the goal posture alone, as a one-sample plan
@@ -597,8 +628,9 @@ double maxPairSpeedDifference(const model::Model& m, const Plan& plan) {
   };
   double worst = 0.0;
   for (const auto& p : plan.reference.points())
-    worst = std::max({worst, std::abs(rate(p, "LF") - rate(p, "RF")), std::abs(rate(p, "LH") - rate(p, "RH"))});
-  return worst * fx().config.wheel_radius;
+    worst = std::max(
+        {worst, std::abs(rate(p, "LF") - rate(p, "RF")), std::abs(rate(p, "LH") - rate(p, "RH"))});
+  return worst * fx().model.wheelRadius();
 }
 
 TEST(Planner, WheelSpeedDifferenceCostCutsThePairsDifferenceFiveFold) {
@@ -610,7 +642,8 @@ TEST(Planner, WheelSpeedDifferenceCostCutsThePairsDifferenceFiveFold) {
   const Plan with = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
   const Plan without = Planner(fx().model, fx().terrain.map, off).drive(q0, goal);
   ASSERT_TRUE(with.report.success && without.report.success);
-  const double a = maxPairSpeedDifference(fx().model, with), b = maxPairSpeedDifference(fx().model, without);
+  const double a = maxPairSpeedDifference(fx().model, with),
+               b = maxPairSpeedDifference(fx().model, without);
   RecordProperty("max_pair_difference_with_mps", std::to_string(a));
   RecordProperty("max_pair_difference_without_mps", std::to_string(b));
   EXPECT_GE(b, 5.0 * a) << "with " << a << " m/s, without " << b << " m/s";
@@ -632,13 +665,15 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   const Plan plan = planner.step(q0, goal);
   RecordProperty("solve_time_s", std::to_string(plan.report.solve_time_s));
   RecordProperty("iterations", std::to_string(plan.report.iterations));
-  ASSERT_TRUE(plan.report.success) << plan.report.status << " after " << plan.report.iterations << ", violation " << plan.report.max_constraint_violation;
+  ASSERT_TRUE(plan.report.success) << plan.report.status << " after " << plan.report.iterations
+                                   << ", violation " << plan.report.max_constraint_violation;
   const model::Model& m = fx().model;
   model::Data data(m);
   const auto& pts = plan.reference.points();
   // Each wheel's height above the map relative to where it stood (tyre deflection and sinkage
   // stay); in the inner part of a swing at least the clearance — from the first constraint point
-  // swing_clearance_inset into it (the points are 1 / (intervals_per_s · points_per_interval) apart).
+  // swing_clearance_inset into it (the points are 1 / (intervals_per_s · points_per_interval)
+  // apart).
   const auto hubZ = [&](const interface::ReferencePoint& p, int l) {
     model::forwardKinematics(m, data, p.q);
     return data.p_frame[m.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER")].z();
@@ -653,7 +688,9 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
     for (int l = 0; l < 4; ++l) {
       if (pts[i].stance[l]) continue;
       ++swing_samples;
-      if (i < inset || i + inset >= pts.size() || pts[i - inset].stance[l] || pts[i + inset].stance[l]) continue;
+      if (i < inset || i + inset >= pts.size() || pts[i - inset].stance[l] ||
+          pts[i + inset].stance[l])
+        continue;
       clearance_min = std::min(clearance_min, hubZ(pts[i], l) - z0[l]);
     }
   EXPECT_GE(clearance_min, goal.clearance - 1e-3);
@@ -678,7 +715,11 @@ std::pair<double, double> rollingAndHeightChange(const Plan& plan, double wheel_
   double rolled = 0.0, dz = 0.0;
   for (const auto& p : pts) {
     for (int l = 0; l < 4; ++l)
-      if (p.stance[l]) rolled += std::abs(p.u[m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL")).u_index]) * wheel_radius * plan.reference.period();
+      if (p.stance[l])
+        rolled +=
+            std::abs(
+                p.u[m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL")).u_index]) *
+            wheel_radius * plan.reference.period();
     dz = std::max(dz, std::abs(p.q[2] - pts.front().q[2]));
   }
   return {rolled, dz};
@@ -694,8 +735,8 @@ TEST(Planner, TheSteppingCostsCutTheStanceWheelsRollingAndHoldTheBodysHeight) {
   const Plan a = Planner(fx().model, fx().terrain.map, off).step(q0, shortStepTurn());
   const Plan b = Planner(fx().model, fx().terrain.map, on).step(q0, shortStepTurn());
   ASSERT_TRUE(a.report.success && b.report.success);
-  const auto [rolled_off, dz_off] = rollingAndHeightChange(a, off.wheel_radius);
-  const auto [rolled, dz] = rollingAndHeightChange(b, off.wheel_radius);
+  const auto [rolled_off, dz_off] = rollingAndHeightChange(a, fx().model.wheelRadius());
+  const auto [rolled, dz] = rollingAndHeightChange(b, fx().model.wheelRadius());
   RecordProperty("stance_rolling_off_m", std::to_string(rolled_off));
   RecordProperty("stance_rolling_with_costs_m", std::to_string(rolled));
   RecordProperty("height_change_off_m", std::to_string(dz_off));
@@ -704,7 +745,8 @@ TEST(Planner, TheSteppingCostsCutTheStanceWheelsRollingAndHoldTheBodysHeight) {
   EXPECT_LT(dz, 0.5 * dz_off) << dz << " m against " << dz_off << " m";
   // Each is there only when asked for, by name, in the plan's cost breakdown.
   const auto has = [](const Plan& p, const char* name) {
-    return std::any_of(p.costs.begin(), p.costs.end(), [&](const auto& e) { return e.first == name; });
+    return std::any_of(p.costs.begin(), p.costs.end(),
+                       [&](const auto& e) { return e.first == name; });
   };
   EXPECT_FALSE(has(a, "wheel_rolling") || has(a, "base_height"));
   EXPECT_TRUE(has(b, "wheel_rolling") && has(b, "base_height"));

@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "dense_hessian.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/collocation.hpp"
 #include "walkex/plan/nlp/hessian_check.hpp"
-#include "dense_hessian.hpp"
 
 namespace walkex::plan {
 namespace {
@@ -27,13 +27,16 @@ class Toy : public SampleConstraint {
     static const std::vector<int> kColumns[3] = {{0, 1}, {0, 2}, {3}};
     columns = kColumns[row];
   }
-  void rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override {
+  void rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override {
     lo.setConstant(-1.0);
     hi.setConstant(1.0);
   }
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gv) const override {
-    g << x[0] * x[0] * x[1] + x[0] * v[1] * v[1], std::sin(x[0]) * x[2] + x[2] * v[2], x[3] * x[3] * x[3];
+    g << x[0] * x[0] * x[1] + x[0] * v[1] * v[1], std::sin(x[0]) * x[2] + x[2] * v[2],
+        x[3] * x[3] * x[3];
     if (Gx == nullptr) return;
     (*Gx)(0, 0) = 2 * x[0] * x[1] + v[1] * v[1];
     (*Gx)(0, 1) = x[0] * x[0];

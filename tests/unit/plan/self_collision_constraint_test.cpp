@@ -28,7 +28,8 @@ struct Rig {
     Eigen::VectorXd q = m.nominalConfiguration();
     for (const char* n : {"TURN", "BOOM", "DIPPER", "TELE", "EE_PITCH"}) {
       const model::Joint& j = m.joint(m.jointId(n));
-      std::uniform_real_distribution<double> u(j.continuous ? -M_PI : j.limits.lower, j.continuous ? M_PI : j.limits.upper);
+      std::uniform_real_distribution<double> u(j.continuous ? -M_PI : j.limits.lower,
+                                               j.continuous ? M_PI : j.limits.upper);
       q[j.q_index] = u(rng);
     }
     return kin.planCoordinates(q);
@@ -59,7 +60,9 @@ Eigen::Vector3d surfacePoint(const CollisionShape& s, std::mt19937& rng) {
     return p;
   }
   const double angle = 2.0 * M_PI * (u(rng) + 0.5), R = s.size.x(), L = s.size.y();
-  if (f < 2) return Eigen::Vector3d(R * std::sqrt(u(rng) + 0.5) * std::cos(angle), R * std::sqrt(u(rng) + 0.5) * std::sin(angle), (f ? 0.5 : -0.5) * L);
+  if (f < 2)
+    return Eigen::Vector3d(R * std::sqrt(u(rng) + 0.5) * std::cos(angle),
+                           R * std::sqrt(u(rng) + 0.5) * std::sin(angle), (f ? 0.5 : -0.5) * L);
   return Eigen::Vector3d(R * std::cos(angle), R * std::sin(angle), u(rng) * L);
 }
 
@@ -74,24 +77,32 @@ TEST(SphereCover, EveryShapesSurfaceIsInsideItsSpheres) {
     const SphereCover& cover = r.covers.covers[c];
     int outside = 0;
     for (int t = 0; t < 2000; ++t) {
-      const Eigen::Vector3d p = data.p_world[s.body] + data.R_world[s.body] * (s.p_body + s.R_body * surfacePoint(s, rng));
+      const Eigen::Vector3d p = data.p_world[s.body] +
+                                data.R_world[s.body] * (s.p_body + s.R_body * surfacePoint(s, rng));
       bool inside = false;
       for (const Sphere& sp : cover.spheres)
-        inside = inside || (data.p_world[cover.body] + data.R_world[cover.body] * sp.center - p).norm() <= sp.radius + 1e-9;
+        inside = inside ||
+                 (data.p_world[cover.body] + data.R_world[cover.body] * sp.center - p).norm() <=
+                     sp.radius + 1e-9;
       outside += !inside;
     }
     EXPECT_EQ(outside, 0) << s.link;
     for (const SphereCover::Cluster& cl : cover.clusters)
       for (int i = cl.begin; i < cl.end; ++i)
-        EXPECT_LE((cover.spheres[i].center - cl.bound.center).norm() + cover.spheres[i].radius, cl.bound.radius + 1e-12) << s.link;
+        EXPECT_LE((cover.spheres[i].center - cl.bound.center).norm() + cover.spheres[i].radius,
+                  cl.bound.radius + 1e-12)
+            << s.link;
   }
 }
 
 TEST(SphereCover, AWheelsCoverDoesNotTurnWithItsSpin) {
   Rig& r = rig();
-  for (size_t c = 0; c < r.shapes.shapes.size(); ++c)
-    if (r.shapes.shapes[c].link.ends_with("_WHEEL_LINK"))
-      EXPECT_EQ(r.covers.covers[c].body, r.m.body(r.shapes.shapes[c].body).parent) << r.shapes.shapes[c].link;
+  for (size_t c = 0; c < r.shapes.shapes.size(); ++c) {
+    if (r.shapes.shapes[c].link.ends_with("_WHEEL_LINK")) {
+      EXPECT_EQ(r.covers.covers[c].body, r.m.body(r.shapes.shapes[c].body).parent)
+          << r.shapes.shapes[c].link;
+    }
+  }
 }
 
 TEST(SelfCollision, SmoothDistanceIsAtMostFclsAndNotFarBelow) {
@@ -138,7 +149,8 @@ TEST(SelfCollision, GradientMatchesCentralDifferences) {
       r.kin.setState(xm);
       const double dm = r.constraint.smoothDistance(nullptr);
       const double fd = (dp - dm) / (2 * h);
-      EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "coordinate " << i << ", configuration " << t;
+      EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd)))
+          << "coordinate " << i << ", configuration " << t;
     }
     // The base's six coordinates move the whole machine: nothing changes.
     EXPECT_LT(grad.head<6>().cwiseAbs().maxCoeff(), 1e-9);
@@ -162,7 +174,8 @@ TEST(SelfCollision, AStateSeenBeforeGivesWhatAFreshConstraintGives) {
     SelfCollision fresh{r.grid, r.kin, r.covers.covers, r.covers.pairs, 0.2, 0.005};
     r.kin.setState(x);
     Eigen::RowVectorXd seen(nx), first(nx);
-    const double d_seen = r.constraint.smoothDistance(&seen), d_first = fresh.smoothDistance(&first);
+    const double d_seen = r.constraint.smoothDistance(&seen),
+                 d_first = fresh.smoothDistance(&first);
     EXPECT_EQ(d_seen, d_first);
     EXPECT_EQ(seen, first);
   }

@@ -14,7 +14,8 @@ namespace walkex::plan {
 namespace {
 
 const model::Model& heap() {
-  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  static const model::Model m =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   return m;
 }
 
@@ -29,7 +30,8 @@ TEST(SelfCollision, NominalPostureIsClearAndDistancesAreRight) {
     const PairDistance d = shapeDistance(data, pairs.shapes[a], pairs.shapes[b]);
     closest = std::min(closest, d.distance);
     // The nearest points are as far apart as the distance says.
-    EXPECT_NEAR((d.b - d.a).norm(), d.distance, 1e-6) << pairs.shapes[a].link << " – " << pairs.shapes[b].link;
+    EXPECT_NEAR((d.b - d.a).norm(), d.distance, 1e-6)
+        << pairs.shapes[a].link << " – " << pairs.shapes[b].link;
   }
   RecordProperty("closest_m", std::to_string(closest));
   EXPECT_GT(closest, 0.1);
@@ -65,25 +67,29 @@ TEST(SelfCollision, TheClosestApproachOverAPlanIsEveryPairsAtEverySample) {
     p.q = m.nominalConfiguration();
     for (const char* n : {"TURN", "BOOM", "DIPPER", "TELE", "EE_PITCH"}) {
       const model::Joint& j = m.joint(m.jointId(n));
-      std::uniform_real_distribution<double> u(j.continuous ? -M_PI : j.limits.lower, j.continuous ? M_PI : j.limits.upper);
+      std::uniform_real_distribution<double> u(j.continuous ? -M_PI : j.limits.lower,
+                                               j.continuous ? M_PI : j.limits.upper);
       p.q[j.q_index] = u(rng);
     }
     model::forwardKinematics(m, check, p.q);
     double own = 1e9;
-    for (const auto& [a, b] : pairs.pairs) own = std::min(own, shapeDistance(check, pairs.shapes[a], pairs.shapes[b]).distance);
+    for (const auto& [a, b] : pairs.pairs)
+      own = std::min(own, shapeDistance(check, pairs.shapes[a], pairs.shapes[b]).distance);
     if (own > 0.0) points.push_back(p), owns.push_back(own);
   }
   // The nearest posture second, after the next nearest: the minimum so far is then just above
   // the one to find when its sample comes, where a wrong skip would miss it.
   std::vector<std::size_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return owns[i] < owns[j]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t i, std::size_t j) { return owns[i] < owns[j]; });
   std::swap(order[0], order[1]);
   std::vector<interface::ReferencePoint> sorted;
   for (std::size_t i : order) sorted.push_back(points[i]);
   points = sorted;
   for (const std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{40}, points.size()}) {
-    const std::vector<interface::ReferencePoint> some(points.begin(), points.begin() + static_cast<long>(count));
+    const std::vector<interface::ReferencePoint> some(points.begin(),
+                                                      points.begin() + static_cast<long>(count));
     double best = 1e9, at = -1.0;
     std::string la, lb;
     model::Data data(m);

@@ -87,7 +87,8 @@ TEST(Export, CsvHasOneRowPerVertex) {
   while (std::getline(in, line)) {
     std::istringstream ss(line);
     ss >> x >> c1 >> y >> c2 >> z;
-    const int i = static_cast<int>(std::lround((x + 1.0) / 0.5)), j = static_cast<int>(std::lround((y - 2.0) / 0.5));
+    const int i = static_cast<int>(std::lround((x + 1.0) / 0.5)),
+              j = static_cast<int>(std::lround((y - 2.0) / 0.5));
     EXPECT_NEAR(z, h.at(i, j), 1e-6);
     ++rows;
   }

@@ -60,7 +60,9 @@ TEST(Generate, TruthSamplesTheAnalyticSurfaceAndFeatureShapes) {
       const double x = t.truth.x0() + i * 0.1, y = t.truth.y0() + j * 0.1;
       EXPECT_EQ(t.truth.at(i, j), analyticHeight(spec, t.features, 1, x, y, false));
     }
-  const auto h = [&](double x, double y) { return analyticHeight(spec, t.features, 1, x, y, false); };
+  const auto h = [&](double x, double y) {
+    return analyticHeight(spec, t.features, 1, x, y, false);
+  };
   EXPECT_NEAR(h(-2 + 0.3, 0), 0.2 * std::exp(-0.5), 1e-12);  // Gaussian at 1σ
   EXPECT_NEAR(h(0.4, 2), 0.1, 1e-12);                        // flat top
   EXPECT_NEAR(h(0.6, 2), 0.05, 1e-12);                       // half way down its flank
@@ -109,8 +111,8 @@ map: {flat_ground: true}
   EXPECT_EQ(t.map.maxHeight(), 0.0);
   EXPECT_EQ(t.map.minHeight(), 0.0);
   EXPECT_GT(t.truth.maxHeight(), 0.4);
-  EXPECT_EQ(t.soil.at(1, 1.8).n, 0.5);   // inside the ellipse turned upright
-  EXPECT_EQ(t.soil.at(2.5, 0).n, 1.1);   // outside it: firm ground
+  EXPECT_EQ(t.soil.at(1, 1.8).n, 0.5);  // inside the ellipse turned upright
+  EXPECT_EQ(t.soil.at(2.5, 0).n, 1.1);  // outside it: firm ground
   EXPECT_EQ(t.soil.at(-2.2, -3.5).n, 0.7);
   EXPECT_EQ(t.soil.at(-3.5, -2.2).n, 1.1);  // the other side of the triangle's diagonal
 }

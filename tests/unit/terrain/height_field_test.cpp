@@ -39,7 +39,7 @@ TEST(HeightField, CurvedSurfaceWithinTheBilinearErrorBound) {
       worst_normal = std::max(worst_normal, (h.normal(x, y) - n).norm());
     }
   EXPECT_LE(worst, res * res / 4 * (a + b) + 1e-12);
-  EXPECT_GT(worst, 0.0);  // it is an approximation
+  EXPECT_GT(worst, 0.0);                       // it is an approximation
   EXPECT_LE(worst_normal, 2 * (a + b) * res);  // the gradient error is O(res)
 }
 

@@ -28,11 +28,13 @@ std::string errorOf(const std::string& yaml) {
 
 TEST(TerrainSpec, ShippedAssetsParse) {
   for (const char* name : {"flat_firm", "flat_mud", "hills_bumps"}) {
-    const TerrainSpec s = loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/" + name + ".yaml");
+    const TerrainSpec s =
+        loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/" + name + ".yaml");
     EXPECT_GT(s.x_max, s.x_min) << name;
     EXPECT_GT(s.resolution, 0.0) << name;
   }
-  const TerrainSpec mud = loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_mud.yaml");
+  const TerrainSpec mud =
+      loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_mud.yaml");
   ASSERT_EQ(mud.mud.size(), 2u);
   EXPECT_EQ(mud.mud[1].shape, SoilPatch::Shape::kPolygon);
   EXPECT_NEAR(mud.mud[0].soil.n, 0.5, 1e-15);
@@ -41,14 +43,15 @@ TEST(TerrainSpec, ShippedAssetsParse) {
 
 TEST(TerrainSpec, UnknownKeyNamesFileLineAndPath) {
   const std::string e = errorOf("resolution: 0.1\nnoise:\n  amplitude: 0.1\n  octave: 3\n");
-  EXPECT_THAT(e, AllOf(HasSubstr("spec.yaml:4"), HasSubstr("noise.octave"), HasSubstr("unknown key"),
-                       HasSubstr("octaves")));
+  EXPECT_THAT(e, AllOf(HasSubstr("spec.yaml:4"), HasSubstr("noise.octave"),
+                       HasSubstr("unknown key"), HasSubstr("octaves")));
   EXPECT_THAT(e, Not(HasSubstr("\n")));
 }
 
 TEST(TerrainSpec, NegativeResolution) {
-  EXPECT_THAT(errorOf("resolution: -0.1\n"), AllOf(HasSubstr("spec.yaml:1"), HasSubstr("resolution"),
-                                                   HasSubstr("expected a value in (0, 100]")));
+  EXPECT_THAT(errorOf("resolution: -0.1\n"),
+              AllOf(HasSubstr("spec.yaml:1"), HasSubstr("resolution"),
+                    HasSubstr("expected a value in (0, 100]")));
 }
 
 TEST(TerrainSpec, NotANumber) {
@@ -58,14 +61,17 @@ TEST(TerrainSpec, NotANumber) {
 }
 
 TEST(TerrainSpec, BadShapesAndKinds) {
-  EXPECT_THAT(errorOf("base: {shape: cliff}\n"), HasSubstr("expected flat, slope or hills, got 'cliff'"));
-  EXPECT_THAT(errorOf("features:\n  - {kind: crater, position: [0, 0]}\n"),
-              AllOf(HasSubstr("spec.yaml:2"), HasSubstr("features[0].kind"), HasSubstr("'crater'")));
+  EXPECT_THAT(errorOf("base: {shape: cliff}\n"),
+              HasSubstr("expected flat, slope or hills, got 'cliff'"));
+  EXPECT_THAT(
+      errorOf("features:\n  - {kind: crater, position: [0, 0]}\n"),
+      AllOf(HasSubstr("spec.yaml:2"), HasSubstr("features[0].kind"), HasSubstr("'crater'")));
   EXPECT_THAT(errorOf("mud:\n  - {shape: ellipse, center: [0, 0], semi_axes: [1, 1]}\n"),
               AllOf(HasSubstr("mud[0].soil"), HasSubstr("missing")));
   EXPECT_THAT(errorOf("mud:\n  - {shape: polygon, vertices: [[0, 0], [1, 0]], soil: {}}\n"),
               HasSubstr("at least 3"));
-  EXPECT_THAT(errorOf("extent: {x: [5, 1], y: [0, 1]}\n"), AllOf(HasSubstr("extent.x"), HasSubstr("min < max")));
+  EXPECT_THAT(errorOf("extent: {x: [5, 1], y: [0, 1]}\n"),
+              AllOf(HasSubstr("extent.x"), HasSubstr("min < max")));
   EXPECT_THAT(errorOf("resolution: 0.5\nmap: {resolution: 0.1}\n"),
               AllOf(HasSubstr("spec.yaml:2"), HasSubstr("map.resolution")));
   EXPECT_THAT(errorOf("extent: {x: [0, 10000], y: [0, 10000]}\nresolution: 0.01\n"),
@@ -73,7 +79,8 @@ TEST(TerrainSpec, BadShapesAndKinds) {
 }
 
 TEST(TerrainSpec, MalformedYaml) {
-  EXPECT_THAT(errorOf("noise: {amplitude: [1,\n"), AllOf(HasSubstr("spec.yaml:"), HasSubstr("malformed")));
+  EXPECT_THAT(errorOf("noise: {amplitude: [1,\n"),
+              AllOf(HasSubstr("spec.yaml:"), HasSubstr("malformed")));
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST(TorqueActuator, StepShowsDeadTimeAndTimeConstant) {
     if (first < 0 && a.pressureTorque() > 0.0) first = k;
     if (k == n_dead + n_tau - 1) at_tau = a.pressureTorque();
   }
-  EXPECT_EQ(first, n_dead);  // nothing moves before the dead time
+  EXPECT_EQ(first, n_dead);                             // nothing moves before the dead time
   EXPECT_NEAR(at_tau / F, 1.0 - std::exp(-1.0), 0.01);  // 63 % one time constant later
   EXPECT_NEAR(a.pressureTorque(), F, 1e-6 * F);
 }
@@ -60,9 +60,10 @@ TEST(TorqueActuator, CannotPushFasterThanItsFlow) {
   TorqueActuator a(p, kDt);
   for (int k = 0; k < 1000; ++k) a.step(1e5, 0.0);
   const double v = p.flow_limited_speed;
-  EXPECT_NEAR(a.step(1e5, v) + a.lastFriction(), 0.0, 1e-6);            // no push left at the limit
-  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.lastFriction(), 0.75e5, 1e-3);   // half way: the orifice's 1 − ¼
-  EXPECT_NEAR(a.step(1e5, -v) + a.lastFriction(), 1e5, 1e-3);           // pushing against motion: all
+  EXPECT_NEAR(a.step(1e5, v) + a.lastFriction(), 0.0, 1e-6);  // no push left at the limit
+  EXPECT_NEAR(a.step(1e5, 0.5 * v) + a.lastFriction(), 0.75e5,
+              1e-3);                                           // half way: the orifice's 1 − ¼
+  EXPECT_NEAR(a.step(1e5, -v) + a.lastFriction(), 1e5, 1e-3);  // pushing against motion: all
 }
 
 /// A single joint of inertia `m` driven by an actuator: semi-implicit Euler as in the twin.
@@ -92,7 +93,8 @@ TEST(TorqueActuator, SticksBelowBreakawayAndSlidesAbove) {
     below.step(0.9 * p.static_friction);
     above.step(1.1 * p.static_friction);
   }
-  EXPECT_LT(std::abs(below.x), 2.0 * p.presliding_displacement);  // elastic travel plus a little plastic
+  EXPECT_LT(std::abs(below.x),
+            2.0 * p.presliding_displacement);  // elastic travel plus a little plastic
   EXPECT_LT(std::abs(below.v), 1e-6);
   EXPECT_GT(above.x, 100.0 * p.presliding_displacement);
 }
@@ -122,7 +124,7 @@ TEST(TorqueActuator, TelescopeStickSlipsWhenDraggedSlowly) {
     if (!slipping && s.v > 5.0 * drive) ++slips;
     slipping = s.v > 5.0 * drive;
   }
-  EXPECT_GE(slips, 10);  // one jerk per ≈ 1.5 s
+  EXPECT_GE(slips, 10);                           // one jerk per ≈ 1.5 s
   EXPECT_GT(peak_pull, 0.9 * p.static_friction);  // it holds until close to breakaway
 }
 
@@ -146,7 +148,8 @@ TEST(TorqueActuator, FrictionIsCoulombViscousWithAStribeckRise) {
   TorqueActuator a(p, kDt);
   const double vs = p.stribeck_velocity;
   // Sliding: Coulomb + viscous, odd in the speed.
-  EXPECT_NEAR(a.friction(0.2), p.coulomb_friction + p.viscous_friction * 0.2, 1e-6 * p.coulomb_friction);
+  EXPECT_NEAR(a.friction(0.2), p.coulomb_friction + p.viscous_friction * 0.2,
+              1e-6 * p.coulomb_friction);
   EXPECT_NEAR(a.friction(-0.2), -a.friction(0.2), 1e-9);
   // Near standstill it rises towards breakaway: the dip that makes stick-slip.
   const double near = a.friction(0.3 * vs) - p.viscous_friction * 0.3 * vs;
@@ -173,7 +176,8 @@ TEST(VelocityActuator, StepShowsDeadBandMapLagAndGainError) {
   VelocityActuator b(p, kDt);
   const double current = VelocityActuator::valveCurrent(0.5 * p.velocity_limit, p.velocity_limit);
   EXPECT_DOUBLE_EQ(current, 0.5);
-  const double expected = (1 + p.gain_error) * std::pow((0.5 - p.dead_band) / (1 - p.dead_band), p.flow_exponent) *
+  const double expected = (1 + p.gain_error) *
+                          std::pow((0.5 - p.dead_band) / (1 - p.dead_band), p.flow_exponent) *
                           p.velocity_limit;
   EXPECT_NEAR(b.trueSpeed(current), expected, 1e-12);
   const int n_dead = static_cast<int>(std::lround(p.dead_time_s / kDt));

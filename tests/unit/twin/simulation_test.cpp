@@ -10,6 +10,7 @@
 
 #include <Eigen/LU>
 
+#include "../model/model_fixtures.hpp"
 #include "walkex/model/configuration.hpp"
 #include "walkex/model/crba.hpp"
 #include "walkex/model/data.hpp"
@@ -18,7 +19,6 @@
 #include "walkex/model/rnea.hpp"
 #include "walkex/terrain/generate.hpp"
 #include "walkex/twin/simulation.hpp"
-#include "../model/model_fixtures.hpp"
 
 namespace walkex::twin {
 namespace {
@@ -26,8 +26,8 @@ namespace {
 using model::test::heap;
 
 const terrain::Terrain& flatFirm() {
-  static const terrain::Terrain t =
-      terrain::generate(terrain::loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_firm.yaml"), 1);
+  static const terrain::Terrain t = terrain::generate(
+      terrain::loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_firm.yaml"), 1);
   return t;
 }
 
@@ -73,7 +73,8 @@ TEST(Simulation, StateRoundTrips) {
 TEST(Simulation, FreeFlightStepIsOurForwardDynamicsExactly) {
   // No mimic, high above the ground, random state and efforts: one short step's velocity change
   // is dt · M⁻¹(τ − h) of our model (Bullet's ABA against our CRBA + RNEA).
-  const model::Model m = model::buildModel(model::test::heapWithoutMimics(), "heap-without-mimics.urdf", nullptr);
+  const model::Model m =
+      model::buildModel(model::test::heapWithoutMimics(), "heap-without-mimics.urdf", nullptr);
   SimulationOptions opt;
   opt.physics_rate = 1e5;
   Simulation sim(m, flatFirm(), opt);
@@ -139,7 +140,8 @@ TEST(Simulation, FreeFlightWithParallelogramsFollowsOurReducedDynamics) {
 /// The joint hold every test uses: PD to a posture with gains from the mass matrix's diagonal
 /// (40 rad/s, critically damped); optionally the wheels held at a spin instead of an angle.
 struct JointHold {
-  explicit JointHold(const Eigen::VectorXd& posture) : target(posture), kp(heap().nJoints()), kd(heap().nJoints()) {
+  explicit JointHold(const Eigen::VectorXd& posture)
+      : target(posture), kp(heap().nJoints()), kd(heap().nJoints()) {
     const model::Model& m = heap();
     model::Data data(m);
     model::forwardKinematics(m, data, posture);
@@ -202,8 +204,8 @@ TEST(Simulation, StandsOnFirmGroundUnderAJointHold) {
   EXPECT_LT(us.head<3>().norm(), 1e-3);  // base speed after 3 s
   RecordProperty("vertical_over_weight", std::to_string(vertical / weight));
   RecordProperty("base_speed_mps", std::to_string(us.head<3>().norm()));
-  EXPECT_LT(worst_mimic, 1e-3);          // PARALLEL = −HFE while it settled
-  EXPECT_FALSE(sim.crashed());           // only the wheels touch the ground
+  EXPECT_LT(worst_mimic, 1e-3);  // PARALLEL = −HFE while it settled
+  EXPECT_FALSE(sim.crashed());   // only the wheels touch the ground
   RecordProperty("sinkage_lf_m", std::to_string(sim.wheelContact(0).sinkage));
 }
 
@@ -227,7 +229,8 @@ TEST(Simulation, SinksIntoMudAsBekkerPredicts) {
   Simulation sim(m, mud);
   const Eigen::VectorXd u = standFor(sim, 7.9, 0.0, 4.0);
   EXPECT_LT(u.head<3>().norm(), 2e-3);
-  const WheelGeometry wheel;
+  const WheelGeometry& wheel = sim.wheelGeometry();
+  EXPECT_EQ(wheel.radius, m.wheelRadius());
   double total = 0.0, mean_sinkage = 0.0;
   for (int w = 0; w < Simulation::kWheels; ++w) {
     const WheelContact& c = sim.wheelContact(w);
@@ -273,7 +276,7 @@ TEST(Simulation, AMachineOnItsBackLandsOnItsCabinAndIsReportedCrashed) {
   sim.state(qs, us);
   EXPECT_TRUE(sim.crashed());
   EXPECT_GT(sim.rigidContactPoints(), 0);
-  EXPECT_GT(qs[2], 1.5);                   // resting on the cabin, not sunk into the terrain
+  EXPECT_GT(qs[2], 1.5);  // resting on the cabin, not sunk into the terrain
   EXPECT_LT(us.head<3>().norm(), 0.05);
 }
 
@@ -290,9 +293,9 @@ TEST(Simulation, DrivesStraightWithEqualWheelSpeeds) {
   Eigen::VectorXd qs, us;
   sim.state(qs, us);
   const double forward = qs[0] - q[0], sideways = std::abs(qs[1] - q[1]);
-  EXPECT_GT(forward, 3.0);                   // ≈ 4.5 m at up to 1 m/s, less the wheels' slip
+  EXPECT_GT(forward, 3.0);  // ≈ 4.5 m at up to 1 m/s, less the wheels' slip
   EXPECT_LT(sideways, 0.01 * forward);
-  EXPECT_NEAR(us[0], 1.0, 0.1);              // at speed
+  EXPECT_NEAR(us[0], 1.0, 0.1);  // at speed
   RecordProperty("forward_m", std::to_string(forward));
   RecordProperty("sideways_m", std::to_string(sideways));
 }

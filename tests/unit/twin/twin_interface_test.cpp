@@ -2,8 +2,8 @@
 // the actuator models. Free flight (high above the ground) isolates the actuation paths.
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "walkex/model/load.hpp"
 #include "walkex/terrain/generate.hpp"
@@ -15,7 +15,8 @@ namespace {
 struct Fixture {
   model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
-  terrain::Terrain terrain = terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
+  terrain::Terrain terrain =
+      terrain::generate(terrain::loadTerrainSpec(model::assetPath("terrain/flat_firm.yaml")), 1);
 };
 
 Fixture& fx() {
@@ -36,7 +37,7 @@ TEST(TwinInterface, NoWheelEncodersAndPressuresOnlyOnTorqueJoints) {
   interface::Measurement m(fx().model);
   twin.read(m);
   for (const model::Joint& j : fx().model.joints()) {
-    const int k = j.u_index - 6;
+    const int k = j.index;
     EXPECT_EQ(std::isnan(m.joint_position[k]), j.name.ends_with("_WHEEL")) << j.name;
     EXPECT_EQ(std::isnan(m.joint_velocity[k]), j.name.ends_with("_WHEEL")) << j.name;
     EXPECT_EQ(std::isnan(m.joint_effort[k]), j.mode == model::ActuationMode::kVelocity) << j.name;
@@ -72,9 +73,11 @@ TEST(TwinInterface, VelocityCommandsMeetTheTrueValveMap) {
   interface::Measurement m(mdl);
   twin.read(m);
   EXPECT_TRUE(std::isnan(m.joint_velocity[wheel]));  // the controller cannot see it …
-  const VelocityActuatorParams p = velocityActuatorParams(*fx().machine.find("LF_WHEEL"), fx().machine.source);
+  const VelocityActuatorParams p =
+      velocityActuatorParams(*fx().machine.find("LF_WHEEL"), fx().machine.source);
   const double current = commanded / p.velocity_limit;
-  const double truth = (1 + p.gain_error) * std::pow((current - p.dead_band) / (1 - p.dead_band), p.flow_exponent) *
+  const double truth = (1 + p.gain_error) *
+                       std::pow((current - p.dead_band) / (1 - p.dead_band), p.flow_exponent) *
                        p.velocity_limit;
   const double load = std::abs(twin.appliedEfforts()[wheel]);
   ASSERT_LT(load, p.effort_limit);
@@ -162,7 +165,8 @@ TEST(TwinInterface, CabinImuSeesTheSlewRate) {
   // (TURN turns about the chassis z, so z is unchanged by the rotation between them).
   const double slew = m.cabin_imu.angular_velocity.z() - m.chassis_imu.angular_velocity.z();
   EXPECT_GT(slew, 0.05);
-  EXPECT_NEAR(slew, m.joint_velocity[turn], 5 * opt.sensors.config.encoder_velocity_noise);  // same snapshot
+  EXPECT_NEAR(slew, m.joint_velocity[turn],
+              5 * opt.sensors.config.encoder_velocity_noise);  // same snapshot
 }
 
 TEST(TwinInterface, GnssAntennasSitOnTheCabinAndTurnWithIt) {
@@ -186,7 +190,8 @@ TEST(TwinInterface, GnssAntennasSitOnTheCabinAndTurnWithIt) {
     return std::pair<Eigen::Vector3d, Eigen::Vector3d>(m.gnss.position[0], m.gnss.position[1]);
   };
   const auto [a0, b0] = baselineAt(0.0);
-  // Straight: the antennas are at their lever arms from the CABIN frame (TURN at 0.516 m above BASE).
+  // Straight: the antennas are at their lever arms from the CABIN frame (TURN at 0.516 m above
+  // BASE).
   EXPECT_NEAR((a0 - b0).norm(), 1.8, 1e-3);
   EXPECT_NEAR(a0.z() - q[2], 0.516 + 1.4, 5e-3);
   EXPECT_NEAR(a0.x() - q[0], -1.8, 5e-3);
@@ -253,8 +258,10 @@ TEST(TwinInterface, ImuOutputsTheMeanOverItsWindow) {
   while (std::abs(stamps[s] - m.stamp) > 0.5 * dt) ++s;
   Eigen::Vector3d w_mean = Eigen::Vector3d::Zero();
   for (int k = s - n + 1; k <= s; ++k) w_mean += us[k].segment<3>(3) / n;
-  const Eigen::Matrix3d R = Eigen::Quaterniond(qs[s][6], qs[s][3], qs[s][4], qs[s][5]).normalized().toRotationMatrix();
-  const Eigen::Vector3d f = R.transpose() * ((us[s].head<3>() - us[s - n].head<3>()) / (n * dt) - mdl.gravity());
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(qs[s][6], qs[s][3], qs[s][4], qs[s][5]).normalized().toRotationMatrix();
+  const Eigen::Vector3d f =
+      R.transpose() * ((us[s].head<3>() - us[s - n].head<3>()) / (n * dt) - mdl.gravity());
   EXPECT_GT(w_mean.norm(), 1e-3);  // the base does turn
   EXPECT_LT((m.chassis_imu.angular_velocity - w_mean).norm(), 1e-9 * (1 + w_mean.norm()));
   EXPECT_LT((m.chassis_imu.specific_force - f).norm(), 1e-9 * (1 + f.norm()));

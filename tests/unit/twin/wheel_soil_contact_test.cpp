@@ -27,19 +27,20 @@ terrain::SoilParameters mud() {
   return s;
 }
 
-const WheelGeometry kWheel;
+const WheelGeometry kWheel{0.6296, 0.6};  // HEAP's wheel
 const double kLoad = 14631 * 9.81 / 4;
 constexpr double kDt = 1e-3;
 
 /// The contact of a fresh patch (no shear yet): the static normal force and kinematics.
-WheelContact freshContact(const WheelState& s, const terrain::HeightField& g, const terrain::SoilParameters& soil) {
+WheelContact freshContact(const WheelState& s, const terrain::HeightField& g,
+                          const terrain::SoilParameters& soil) {
   WheelSoilContact c;
   return c.update(kWheel, s, g, soil, ContactOptions{}, kDt);
 }
 
 /// The contact after holding a state long enough for the patch's shear to settle.
-WheelContact settled(const WheelState& s, const terrain::HeightField& g, const terrain::SoilParameters& soil,
-                     int steps = 5000) {
+WheelContact settled(const WheelState& s, const terrain::HeightField& g,
+                     const terrain::SoilParameters& soil, int steps = 5000) {
   WheelSoilContact c;
   WheelContact out;
   for (int k = 0; k < steps; ++k) out = c.update(kWheel, s, g, soil, ContactOptions{}, kDt);
@@ -48,7 +49,8 @@ WheelContact settled(const WheelState& s, const terrain::HeightField& g, const t
 
 /// Wheel centre height above the ground point below it at which the static normal force equals
 /// `load`, found by bisection on the force element itself.
-double equilibriumSinkage(const terrain::HeightField& g, const terrain::SoilParameters& soil, double load) {
+double equilibriumSinkage(const terrain::HeightField& g, const terrain::SoilParameters& soil,
+                          double load) {
   double lo = 0.0, hi = 0.5;  // sinkage bracket
   WheelState s;
   for (int it = 0; it < 200; ++it) {
@@ -91,9 +93,10 @@ TEST(WheelSoilContact, ForceFollowsTheTerrainNormalAndRollingDirection) {
   ASSERT_TRUE(c.in_contact);
   EXPECT_LE((c.normal - Eigen::Vector3d(-0.18, 0, 1).normalized()).norm(), 1e-9);
   EXPECT_NEAR(c.rolling.dot(c.normal), 0.0, 1e-12);
-  EXPECT_GT(c.rolling.x(), 0.9);   // axis +y on ground normal ≈ z: forward is +x
-  EXPECT_GT(c.rolling.z(), 0.1);   // … up the slope
-  EXPECT_NEAR(c.force.dot(c.normal), c.normal_force, 1e-6 * c.normal_force);  // at rest: normal only
+  EXPECT_GT(c.rolling.x(), 0.9);  // axis +y on ground normal ≈ z: forward is +x
+  EXPECT_GT(c.rolling.z(), 0.1);  // … up the slope
+  EXPECT_NEAR(c.force.dot(c.normal), c.normal_force,
+              1e-6 * c.normal_force);  // at rest: normal only
   EXPECT_NEAR((c.force - c.normal_force * c.normal).norm(), 0.0, 1e-6 * c.normal_force);
 }
 
@@ -129,7 +132,8 @@ TEST(WheelSoilContact, SteadyTractionRisesWithSlipAndSaturates) {
     c = settled(s, g, soil);
     EXPECT_NEAR(c.slip, slip, 1e-12);
     const double L = kWheel.radius * std::acos(1.0 - z / kWheel.radius);
-    const double expected = c.shear_limit * (1.0 - std::exp(-slip * L / (2.0 * soil.shear_modulus)));
+    const double expected =
+        c.shear_limit * (1.0 - std::exp(-slip * L / (2.0 * soil.shear_modulus)));
     EXPECT_NEAR(c.traction, expected, 1e-6 * c.shear_limit) << slip;
     EXPECT_GT(c.traction, previous) << slip;
     EXPECT_LE(c.traction, c.shear_limit);
@@ -152,9 +156,11 @@ TEST(WheelSoilContact, AStandingPatchKeepsItsShearWithoutCreeping) {
   s.center = {0, 0, kWheel.radius - 0.02};
   s.velocity = {0, 0.05, 0};
   WheelContact c;
-  for (int k = 0; k < 100; ++k) c = patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
+  for (int k = 0; k < 100; ++k)
+    c = patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
   s.velocity.setZero();
-  for (int k = 0; k < 2000; ++k) c = patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
+  for (int k = 0; k < 2000; ++k)
+    c = patch.update(kWheel, s, g, terrain::SoilParameters{}, ContactOptions{}, kDt);
   const double K = terrain::SoilParameters{}.shear_modulus;
   EXPECT_NEAR(patch.shearDisplacement().y(), 0.005, 1e-9);
   EXPECT_NEAR(c.lateral_force, -c.shear_limit * (1.0 - std::exp(-0.005 / K)), 1e-6 * c.shear_limit);

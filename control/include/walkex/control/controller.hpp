@@ -54,8 +54,9 @@ class Controller {
   /// IK velocities for the velocity joints (a swing leg's torque joints damped towards them with
   /// `swing_damping`), wheel speeds from the contact points; then the mixer. `data` holds
   /// forwardKinematics(q_, u_).
-  void finish(const interface::ReferencePoint& ref, const model::Data& data, const ContactKinematics& contacts,
-              const Eigen::VectorXd& swing_damping, double dt, interface::Command& out);
+  void finish(const interface::ReferencePoint& ref, const model::Data& data,
+              const ContactKinematics& contacts, const Eigen::VectorXd& swing_damping, double dt,
+              interface::Command& out);
 
   const model::Model& model_;
   ControllerConfig config_;

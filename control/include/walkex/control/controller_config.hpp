@@ -23,8 +23,8 @@ struct TaskGain {
 struct ControllerConfig {
   std::string source;
   struct Priorities {
-    int physics = 1, base_roll_pitch_height = 2, base_yaw_xy = 3, wheel_yaw = 3, wheel_xy = 3, swing = 4,
-        regularization = 5;
+    int physics = 1, base_roll_pitch_height = 2, base_yaw_xy = 3, wheel_yaw = 3, wheel_xy = 3,
+        swing = 4, regularization = 5;
     int deepest() const;
   } priorities;
   TaskGain base_roll_pitch, base_height, base_xy, base_yaw;
@@ -69,7 +69,7 @@ struct ControllerConfig {
   /// below which that push fades (rad/s); 0: no push (WheelSpeedController).
   double wheel_dead_band = 0.0, wheel_dead_band_width = 0.05;
   double wheel_slip_freeze = 0.0;  ///< m/s; 0: off (wheel_speed_controller.hpp)
-  PaceConfig pace;  ///< the reference clock (reference_pace)
+  PaceConfig pace;                 ///< the reference clock (reference_pace)
   TaskGain joint_pd;
   double joint_pd_integral_omega = 1.0;
 };

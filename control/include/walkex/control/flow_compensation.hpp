@@ -13,7 +13,8 @@
 namespace walkex::control {
 
 /// `velocity`: the wanted joint speed (the plan's); `flow_limited_speed` > 0.
-inline double flowCompensated(double torque, double velocity, double flow_limited_speed, double max_gain) {
+inline double flowCompensated(double torque, double velocity, double flow_limited_speed,
+                              double max_gain) {
   if (max_gain <= 1.0 || torque * velocity <= 0.0) return torque;
   const double s = velocity / flow_limited_speed;
   return torque / std::max(1.0 - s * s, 1.0 / max_gain);

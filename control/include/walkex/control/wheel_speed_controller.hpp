@@ -27,24 +27,28 @@ namespace walkex::control {
 
 struct WheelSpeedGains {
   double kp = 1.0, ki = 0.2, integral_limit = 0.5;
-  double radius = 0.6296;
-  double speed_limit = 4.45;  ///< rad/s
-  double dead_band = 0.0;        ///< the valves' dead band, fraction of the full command
-  double dead_band_width = 0.05; ///< rad/s: below this command the dead-band push fades out
-  double slip_freeze = 0.0;      ///< m/s: no integration while the rim would outrun the ground by more (0: off)
+  double radius = 0.0;            ///< m: the model's wheelRadius()
+  double speed_limit = 4.45;      ///< rad/s
+  double dead_band = 0.0;         ///< the valves' dead band, fraction of the full command
+  double dead_band_width = 0.05;  ///< rad/s: below this command the dead-band push fades out
+  double slip_freeze =
+      0.0;  ///< m/s: no integration while the rim would outrun the ground by more (0: off)
 };
 
 class WheelSpeedController {
  public:
-  explicit WheelSpeedController(WheelSpeedGains gains) : g_(gains) {}
+  /// Throws PreconditionError for a radius that is not positive and finite (the gains' radius
+  /// has no default: it is the model's).
+  explicit WheelSpeedController(WheelSpeedGains gains);
   /// One tick: per leg the contact point and its rolling direction, the reference; dt in s.
   /// Returns the wheel spin command of `leg` in rad/s (about the axle, +: rolls along +e_x).
   /// `pace`: the reference clock's (ReferencePoint::pace; ref_velocity is scaled by it). Whether
   /// the plan rolls the wheel is judged at the plan's own speed, ref_velocity / pace: a plan
   /// played slower still rolls its wheels, and they still need the push past the band.
   /// `ground_speed`: the contact frame's speed along e_x (m/s; NaN: unknown, no slip freeze).
-  double update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x, const Eigen::Vector3d& ref_point,
-                const Eigen::Vector3d& ref_velocity, bool stance, double dt, double pace = 1.0,
+  double update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x,
+                const Eigen::Vector3d& ref_point, const Eigen::Vector3d& ref_velocity, bool stance,
+                double dt, double pace = 1.0,
                 double ground_speed = std::numeric_limits<double>::quiet_NaN());
   double positionError(int leg) const { return error_[leg]; }
   double integral(int leg) const { return integral_[leg]; }

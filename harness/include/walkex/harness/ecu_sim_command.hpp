@@ -21,10 +21,11 @@ struct EcuSimCommand {
   std::string scenario_path;  ///< terrain and seed; empty: assets/scenarios/stand_flat.yaml
   std::int64_t seed = -1;     ///< < 0: the scenario's
   double duration_s = 0.0;    ///< 0: until SIGINT / SIGTERM
-  double watchdog_s = 0.05;   ///< the machine-side watchdog (no valid command for this long → safe state)
+  double watchdog_s =
+      0.05;  ///< the machine-side watchdog (no valid command for this long → safe state)
   std::string out_dir = "ecu_sim_out";
-  double spin_s = 0.0005;     ///< wake this long before each physics step and poll (PeriodicDeadlines)
-  bool progress = true;       ///< state changes and a line per 10 s on stderr
+  double spin_s = 0.0005;  ///< wake this long before each physics step and poll (PeriodicDeadlines)
+  bool progress = true;    ///< state changes and a line per 10 s on stderr
   /// Injected faults, for rehearsing the field runner's refusals and stops:
   /// "encoder-offset:JOINT:VALUE" (that joint's encoder reads VALUE rad or m more than the joint
   /// is), "estop-at:SECONDS" (the operator panel presses the e-stop that long after the ECUs

@@ -33,7 +33,7 @@ struct FieldCommand {
   std::string out_dir = "field_out";
   double preflight_s = 2.0;
   double stop_hold_s = 0.5;
-  int priority = 80;  ///< SCHED_FIFO priority of the loop
+  int priority = 80;       ///< SCHED_FIFO priority of the loop
   double spin_s = 0.0005;  ///< wake this long before each deadline and poll (PeriodicDeadlines)
   PreflightLimits limits;
   bool progress = true;

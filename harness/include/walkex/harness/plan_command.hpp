@@ -28,9 +28,11 @@ struct PlannedManeuver {
 /// the solve says how far it is (progressPrinter), or nothing. `planner_config`: a planner.yaml
 /// to plan with (empty: the assets'). `leave_out`: constraints to solve without
 /// (PlannerConfig::leave_out; a diagnosis, its plan not one to run).
-PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain, const Scenario& scenario,
-                             const Eigen::VectorXd& q0, double control_dt, const plan::Plan* warm = nullptr,
-                             const plan::nlp::ProgressFn& progress = {}, const std::string& planner_config = {},
+PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain,
+                             const Scenario& scenario, const Eigen::VectorXd& q0, double control_dt,
+                             const plan::Plan* warm = nullptr,
+                             const plan::nlp::ProgressFn& progress = {},
+                             const std::string& planner_config = {},
                              const std::vector<std::string>& leave_out = {});
 /// A line to `out` at the first iteration and then at most every `every_s` of the solve:
 /// "<prefix>iteration 250, cost 2.234, constraint violation 1.7e-03, 8 s".
@@ -49,7 +51,8 @@ struct SavedPlan {
 /// Reads DIR/plan.json and DIR/plan.csv and checks that the plan starts where the machine stands
 /// (q_start): within `kSavedPlanStartTolerance` on every coordinate of q (m, quaternion
 /// components, rad). Throws std::invalid_argument naming the folder, the file or the coordinate.
-SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model, const Eigen::VectorXd& q_start);
+SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
+                        const Eigen::VectorXd& q_start);
 /// A plan tracked from elsewhere than its start would begin with a jump the controller must catch;
 /// 1 cm / 0.01 rad is well inside what it tracks (docs/harness.md).
 inline constexpr double kSavedPlanStartTolerance = 0.01;
@@ -57,9 +60,12 @@ inline constexpr double kSavedPlanStartTolerance = 0.01;
 struct PlanCommand {
   std::string scenario_path;
   std::string out_dir = "walkex_plan";
-  std::string warm_dir;  ///< a previous `walkex plan` folder whose plan_nodes.json the solve starts from
-  std::string planner_config;  ///< a planner.yaml to plan with instead of the assets' (empty: theirs)
-  std::vector<std::string> leave_out;  ///< constraints to solve without (plan::kLeaveOut): a diagnosis
+  std::string
+      warm_dir;  ///< a previous `walkex plan` folder whose plan_nodes.json the solve starts from
+  std::string
+      planner_config;  ///< a planner.yaml to plan with instead of the assets' (empty: theirs)
+  std::vector<std::string>
+      leave_out;          ///< constraints to solve without (plan::kLeaveOut): a diagnosis
   bool progress = false;  ///< the solve's progress on stderr
 };
 /// Plans, writes DIR/plan.json, DIR/plan.csv and DIR/plan_nodes.json; returns plan.json's

@@ -21,16 +21,18 @@ struct PreflightCheck {
 };
 
 struct PreflightLimits {
-  double heartbeat_age_s = 0.35;     ///< ECU heartbeats come every 0.1 s
-  double signal_age_periods = 3.0;   ///< per-tick signals: at most this many control periods old
-  double slow_signal_age_s = 0.35;   ///< GNSS, machine state: 10 Hz
-  double joint_limit_margin = 0.05;  ///< rad or m beyond the URDF's limits still counts as plausible
-  double gravity_tolerance = 0.1;    ///< |specific force| within (1 ± this)·g standing
-  double max_rate_standing = 0.2;    ///< rad/s on either gyro
+  double heartbeat_age_s = 0.35;    ///< ECU heartbeats come every 0.1 s
+  double signal_age_periods = 3.0;  ///< per-tick signals: at most this many control periods old
+  double slow_signal_age_s = 0.35;  ///< GNSS, machine state: 10 Hz
+  double joint_limit_margin =
+      0.05;                        ///< rad or m beyond the URDF's limits still counts as plausible
+  double gravity_tolerance = 0.1;  ///< |specific force| within (1 ± this)·g standing
+  double max_rate_standing = 0.2;  ///< rad/s on either gyro
   double antenna_baseline_tolerance_m = 0.1;
   double max_position_sigma_m = 0.05, max_tilt_sigma_deg = 0.5, max_yaw_sigma_deg = 1.0;
-  double start_xy_m = 0.3, start_yaw_deg = 5.0, start_joint = 0.1;  ///< the plan's start against the machine
-  double max_bus_load = 0.5;         ///< of the bitrate, each bus
+  double start_xy_m = 0.3, start_yaw_deg = 5.0,
+         start_joint = 0.1;   ///< the plan's start against the machine
+  double max_bus_load = 0.5;  ///< of the bitrate, each bus
   double bitrate = 1e6;
 };
 
@@ -42,11 +44,12 @@ struct PreflightInput {
   const interface::Reference* reference = nullptr;
   const model::SensorConfig* sensors = nullptr;
   double control_period_s = 0.01;
-  double window_s = 2.0;                   ///< how long the bus was listened to
+  double window_s = 2.0;                    ///< how long the bus was listened to
   std::array<double, 2> bits_before{0, 0};  ///< CanInterface::receivedBits at the window's start
 };
 
-std::vector<PreflightCheck> preflightChecks(const PreflightInput& in, const PreflightLimits& limits = {});
+std::vector<PreflightCheck> preflightChecks(const PreflightInput& in,
+                                            const PreflightLimits& limits = {});
 bool allGo(const std::vector<PreflightCheck>& checks);
 /// The go/no-go table as printed for the operator.
 std::string preflightTable(const std::vector<PreflightCheck>& checks);

@@ -13,7 +13,7 @@ struct RealtimeStatus {
   bool memory_locked = false;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
   bool fifo = false;           ///< the calling thread runs SCHED_FIFO at `priority`
   int priority = 0;
-  std::string warning;         ///< what was refused, and why (empty when both succeeded)
+  std::string warning;  ///< what was refused, and why (empty when both succeeded)
 };
 
 /// For the calling thread. Never fails: what is not permitted is reported in `warning`.

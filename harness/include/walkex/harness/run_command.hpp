@@ -13,10 +13,12 @@ struct RunCommand {
   std::string scenario_path;
   std::string controller = "wbc";
   std::string out_dir = "run_out";
-  std::string estimator = "tsif";  ///< tsif (the two-state filter) or truth (twin-provided, for debugging)
+  std::string estimator =
+      "tsif";  ///< tsif (the two-state filter) or truth (twin-provided, for debugging)
   std::string bus = "none";  ///< none: the twin directly; inproc: over the in-process CAN network
   double bus_loss = 0.0;     ///< inproc: frame loss probability, both directions
-  double bus_jitter_s = 0.0; ///< inproc: extra delay uniform in [0, 2·jitter] (in order), both directions
+  double bus_jitter_s =
+      0.0;  ///< inproc: extra delay uniform in [0, 2·jitter] (in order), both directions
   /// A comms cut of the controller → machine direction: frames sent in it are held and burst
   /// out when it ends (the stale burst). Duration 0: none.
   double bus_outage_start_s = 0.0, bus_outage_duration_s = 0.0;

@@ -20,7 +20,13 @@ struct Scenario {
   std::uint64_t seed = 1;
   double duration_s = 10.0;
   double control_rate_hz = 100.0;
-  enum class Motion { kStand, kPostureSine, kDriveStraight, kPlanDrive, kPlanStep } motion = Motion::kStand;
+  enum class Motion {
+    kStand,
+    kPostureSine,
+    kDriveStraight,
+    kPlanDrive,
+    kPlanStep
+  } motion = Motion::kStand;
   /// plan_drive: the goal in the start's base frame, planned on the terrain's map.
   struct PlanDrive {
     double forward = 0.0, left = 0.0, turn = 0.0;  ///< m, m, rad
@@ -40,7 +46,8 @@ struct Scenario {
   struct SensorFaults {
     double gnss_outage_start_s = -1.0, gnss_outage_duration_s = 0.0;  ///< start < 0: none
     double gnss_outlier_at_s = -1.0;                                  ///< < 0: none
-    double gnss_outlier_m = 2.0;  ///< the first fix at or after gnss_outlier_at_s is off by this along x
+    double gnss_outlier_m =
+        2.0;  ///< the first fix at or after gnss_outlier_at_s is off by this along x
   } sensor_faults;
   /// metric name → the largest value that passes
   std::map<std::string, double> pass_max;
@@ -51,6 +58,7 @@ Scenario loadScenario(const std::string& path);
 /// The scenario's scripted reference (stand, posture_sine, drive_straight, drive_arc) from the
 /// configuration q0 the machine stands in. Throws for planned maneuvers (plan_drive, plan_step:
 /// those come from the planner).
-interface::Reference scriptedReference(const model::Model& model, const Scenario& s, const Eigen::VectorXd& q0);
+interface::Reference scriptedReference(const model::Model& model, const Scenario& s,
+                                       const Eigen::VectorXd& q0);
 
 }  // namespace walkex::harness

@@ -17,6 +17,6 @@ struct StandingStart {
   Eigen::VectorXd efforts;    ///< per joint: what the hold applies at rest
 };
 
-StandingStart settleStanding(const model::Model& model, const terrain::Terrain& terrain, double wheel_radius = 0.6296);
+StandingStart settleStanding(const model::Model& model, const terrain::Terrain& terrain);
 
 }  // namespace walkex::harness

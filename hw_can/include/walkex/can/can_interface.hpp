@@ -61,7 +61,8 @@ class CanInterface final : public interface::RobotInterface {
   void requestSafeStop() { stop_requested_ = true; }
   /// Bits received on a bus so far (worst-case frame bits: the bus load they took).
   double receivedBits(int bus) const { return rx_bits_.at(bus); }
-  /// The ECU's last machine-state byte on a bus (EcuState: 0 ok, 1 degraded, 2 safe stop; −1 none yet).
+  /// The ECU's last machine-state byte on a bus (EcuState: 0 ok, 1 degraded, 2 safe stop; −1 none
+  /// yet).
   int machineState(int bus) const { return machine_state_.at(bus); }
 
  private:

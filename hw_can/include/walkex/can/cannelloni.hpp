@@ -54,7 +54,7 @@ class UdpTransport final : public Transport {
   std::array<bool, 2> rx_started_{};
   std::array<int, 2> gaps_{};
   std::array<std::vector<std::uint8_t>, 2> peer_;  // sockaddr bytes
-  std::vector<Frame> decoded_, pending_;  // reused: no allocation per frame once warm
+  std::vector<Frame> decoded_, pending_;           // reused: no allocation per frame once warm
   std::size_t pending_head_ = 0;
 };
 

@@ -36,16 +36,16 @@ class AliveCounterCheck {
 
 /// Controller side: Command → the command frames (one per command message), sealed with
 /// `counter`. `out` is resized once to the number of command messages.
-void encodeCommand(const MessageSet& set, const interface::Command& cmd, std::uint8_t counter, double stamp,
-                   std::vector<Frame>& out);
+void encodeCommand(const MessageSet& set, const interface::Command& cmd, std::uint8_t counter,
+                   double stamp, std::vector<Frame>& out);
 /// Machine side: a command frame's values into `cmd` (joints of that frame only). False, and
 /// nothing written, when the id is no command, the CRC is wrong or the length is short.
 bool decodeCommand(const MessageSet& set, const Frame& f, interface::Command& cmd);
 
 /// Machine side: the joint feedback, efforts and IMUs of a Measurement as frames (GNSS too when
 /// `with_gnss`); wheels have no encoder and are not sent.
-void encodeFeedback(const MessageSet& set, const interface::Measurement& m, bool with_gnss, double stamp,
-                    std::vector<Frame>& out);
+void encodeFeedback(const MessageSet& set, const interface::Measurement& m, bool with_gnss,
+                    double stamp, std::vector<Frame>& out);
 /// Controller side: one feedback frame into `m`. Returns the message it was, or nullptr.
 const Message* decodeFeedback(const MessageSet& set, const Frame& f, interface::Measurement& m);
 

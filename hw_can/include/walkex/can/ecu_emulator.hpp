@@ -39,7 +39,8 @@ constexpr std::uint8_t kNmtOperational = 0x05, kNmtPreOperational = 0x7F;
 
 class EcuEmulator {
  public:
-  EcuEmulator(interface::RobotInterface& machine, Transport& bus, const MessageSet& set, EcuOptions options = {});
+  EcuEmulator(interface::RobotInterface& machine, Transport& bus, const MessageSet& set,
+              EcuOptions options = {});
   /// Takes what arrived, runs the watchdog, sends what is due. Call at the physics rate with
   /// the transport's time.
   void poll(double now);
@@ -70,7 +71,7 @@ class EcuEmulator {
   interface::Measurement m_;
   std::vector<AliveCounterCheck> counters_;  // per message index
   std::vector<Frame> out_;
-  EcuState state_ = EcuState::kSafeStop;     // until the controller arms it
+  EcuState state_ = EcuState::kSafeStop;  // until the controller arms it
   bool armed_ = false, saw_preop_ = true;
   double last_valid_ = -1e9, next_feedback_ = 0.0, next_gnss_ = 0.0, next_beat_ = 0.0;
   Eigen::VectorXd hold_q_, hold_tau_;

@@ -6,8 +6,8 @@
 // Seeded: the same faults for the same seed.
 #pragma once
 
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <deque>
 #include <random>
 
@@ -16,9 +16,9 @@
 namespace walkex::can {
 
 struct FaultOptions {
-  double loss = 0.0;            ///< Bernoulli loss probability per frame
-  double burst_enter = 0.0;     ///< Gilbert–Elliott: P(good → bad) per frame
-  double burst_exit = 0.3;      ///< P(bad → good); in the bad state every frame is lost
+  double loss = 0.0;                     ///< Bernoulli loss probability per frame
+  double burst_enter = 0.0;              ///< Gilbert–Elliott: P(good → bad) per frame
+  double burst_exit = 0.3;               ///< P(bad → good); in the bad state every frame is lost
   double delay_s = 0.0, jitter_s = 0.0;  ///< extra latency, uniform ± jitter
   /// Let a delayed frame overtake an earlier one. A CAN controller sends in order, so jitter
   /// alone keeps the order; reordering is what a UDP bridge adds.
@@ -32,7 +32,9 @@ class FaultyTransport final : public Transport {
   FaultyTransport(Transport& inner, FaultOptions options);
   bool send(const Frame& frame) override;
   bool receive(Frame& out, double deadline) override;
-  BusState state(int bus) const override { return bus_off_[bus] ? BusState::kBusOff : inner_.state(bus); }
+  BusState state(int bus) const override {
+    return bus_off_[bus] ? BusState::kBusOff : inner_.state(bus);
+  }
   double now() const override { return inner_.now(); }
 
   /// Frames sent while `on` are held; when it ends they all go out at once.

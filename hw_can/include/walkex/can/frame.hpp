@@ -7,12 +7,12 @@
 namespace walkex::can {
 
 struct Frame {
-  std::uint32_t id = 0;        ///< 11-bit standard identifier (29-bit when `extended`)
-  std::uint8_t length = 0;     ///< data length, 0–8
+  std::uint32_t id = 0;     ///< 11-bit standard identifier (29-bit when `extended`)
+  std::uint8_t length = 0;  ///< data length, 0–8
   std::array<std::uint8_t, 8> data{};
   bool extended = false;
-  double stamp = 0.0;          ///< receive (or send) time, s
-  int bus = 0;                 ///< which bus it travels on (0 legs + wheels, 1 arm)
+  double stamp = 0.0;  ///< receive (or send) time, s
+  int bus = 0;         ///< which bus it travels on (0 legs + wheels, 1 arm)
 };
 
 /// Worst-case bits on the wire with bit stuffing and the inter-frame space (DEPENDENCIES.md):

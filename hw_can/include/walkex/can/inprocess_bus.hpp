@@ -32,7 +32,8 @@ class InProcessNetwork {
 
    private:
     friend class InProcessNetwork;
-    Endpoint(InProcessNetwork& net, int id, std::string name) : net_(net), id_(id), name_(std::move(name)) {}
+    Endpoint(InProcessNetwork& net, int id, std::string name)
+        : net_(net), id_(id), name_(std::move(name)) {}
     InProcessNetwork& net_;
     int id_;
     std::string name_;

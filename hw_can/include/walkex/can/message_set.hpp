@@ -17,11 +17,11 @@ enum class Direction { kToMachine, kFromMachine };
 
 /// One fixed-point field: raw = round((value − offset) / scale), saturated to its width.
 struct Signal {
-  std::string name;     ///< e.g. "LF_HFE.command", "chassis_gyro.x"
-  int joint = -1;       ///< model joint index, or −1
+  std::string name;  ///< e.g. "LF_HFE.command", "chassis_gyro.x"
+  int joint = -1;    ///< model joint index, or −1
   int start_byte = 0;
-  int bytes = 2;        ///< 1, 2 or 4; signed
-  double scale = 1.0;   ///< unit per LSB
+  int bytes = 2;       ///< 1, 2 or 4; signed
+  double scale = 1.0;  ///< unit per LSB
   double offset = 0.0;
   std::string unit;
 };
@@ -42,8 +42,8 @@ class MessageSet {
  public:
   static constexpr int kJointsPerCommand = 3, kJointsPerFeedback = 2, kJointsPerEffort = 4;
   static constexpr std::uint32_t kEstopId = 0x001, kSyncId = 0x080, kCommandBase = 0x100,
-                                 kFeedbackBase = 0x200, kEffortBase = 0x280, kImuBase = 0x300, kGnssBase = 0x310,
-                                 kStateBase = 0x400, kHeartbeatBase = 0x700;
+                                 kFeedbackBase = 0x200, kEffortBase = 0x280, kImuBase = 0x300,
+                                 kGnssBase = 0x310, kStateBase = 0x400, kHeartbeatBase = 0x700;
 
   explicit MessageSet(const model::Model& model);
   const std::vector<Message>& messages() const { return messages_; }

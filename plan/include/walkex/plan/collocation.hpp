@@ -39,8 +39,9 @@ class Grid {
   const std::vector<Sample>& samples() const { return samples_; }
   /// The spline at any t in [0, duration].
   Sample at(double t) const;
-  void evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& x_all, const Eigen::Ref<const Eigen::VectorXd>& xd_all,
-                Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xd) const;
+  void evaluate(const Sample& s, const Eigen::Ref<const Eigen::VectorXd>& x_all,
+                const Eigen::Ref<const Eigen::VectorXd>& xd_all, Eigen::Ref<Eigen::VectorXd> x,
+                Eigen::Ref<Eigen::VectorXd> xd) const;
 
  private:
   int n_, nx_;
@@ -83,11 +84,13 @@ class SampleConstraint : public nlp::ConstraintSet {
       : ConstraintSet(std::move(name)), grid_(grid), kin_(kin), samples_(grid.samples()) {}
   int rows() const override { return rowsPerSample() * static_cast<int>(samples_.size()); }
   void bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const override;
-  void jacobianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<nlp::Nonzero>& nz) const override;
+  void jacobianStructure(const std::vector<nlp::VariableSet>& sets,
+                         std::vector<nlp::Nonzero>& nz) const override;
   void evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   void jacobian(const nlp::Variables& v, double* values) const override;
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& entries) const override;
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                        std::vector<std::pair<int, int>>& entries) const override;
   void hessianValues(const nlp::Variables& v, const double* lambda, double* values) const override;
 
   /// How g depends on the sample's (x, ẋ) — what its second derivatives need.
@@ -116,18 +119,22 @@ class SampleConstraint : public nlp::ConstraintSet {
   /// The coordinates (x indices) row `row` depends on — from the kinematic tree, not from values;
   /// the same for x and ẋ. Default: all of them.
   virtual void rowColumns(int row, std::vector<int>& columns) const;
-  virtual void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const = 0;
+  virtual void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lower,
+                         Eigen::Ref<Eigen::VectorXd> upper) const = 0;
   /// g at (x, ẋ); when Gx is not null also ∂g/∂x and ∂g/∂ẋ (rows × n_x each, zeroed by the caller).
-  virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
-                              Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;
+  virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                              Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+                              Eigen::MatrixXd* Gxd) const = 0;
 
   /// The sample's ∂²(λᵀg) in closed form, added into Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j and
   /// Hvv = ∂²/∂ẋ² (n_x × n_x, zeroed by the caller; Hxx and Hvv symmetric). Only those that
   /// curvature() says are not zero: Hxv not for kPositionsOnly, Hvv only for kGeneral (the
   /// others are not zeroed per sample). `lambda` holds the sample's multipliers. false (the
   /// default): differences.
-  virtual bool sampleHessian(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*xd*/, const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/,
-                             Eigen::MatrixXd& /*Hxx*/, Eigen::MatrixXd& /*Hxv*/, Eigen::MatrixXd& /*Hvv*/) const {
+  virtual bool sampleHessian(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*xd*/,
+                             const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/,
+                             Eigen::MatrixXd& /*Hxx*/, Eigen::MatrixXd& /*Hxv*/,
+                             Eigen::MatrixXd& /*Hvv*/) const {
     return false;
   }
 
@@ -141,8 +148,10 @@ class SampleConstraint : public nlp::ConstraintSet {
  private:
   static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"
   bool by_differences_ = false;
-  std::vector<Sample> samples_;  // where the rows are: every sample of the grid unless interiorOnly()
-  mutable std::vector<std::vector<int>> columns_;  // per row, set once when the structure is declared
+  std::vector<Sample>
+      samples_;  // where the rows are: every sample of the grid unless interiorOnly()
+  mutable std::vector<std::vector<int>>
+      columns_;  // per row, set once when the structure is declared
   // The Hessian's structure, set once by hessianStructure: the coordinates any row depends on,
   // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.
   mutable std::vector<int> hess_columns_;
@@ -175,8 +184,9 @@ class SampleConstraint : public nlp::ConstraintSet {
     Eigen::MatrixXd Hvx, Gx_plus, Gxd_plus, Gx_at, Gxd_at;
   };
   mutable DifferenceScratch difference_scratch_;
-  void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
-                   Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const;
+  void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                   const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
+                   Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const;
   void groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const;
   template <class F>
   void forEachHessianEntry(const Sample& s, F&& f) const;

@@ -22,7 +22,8 @@ struct LegFrames {
   std::array<int, 4> hub_body{}, wheel_body{}, wheel_index{};  ///< wheel_index: the spin's x index
   std::array<Eigen::Vector3d, 4> hub_offset{};                 ///< hub point in its body
   std::array<Eigen::Vector3d, 4> wheel_axis{};                 ///< spin axis in the wheel body
-  std::array<std::vector<int>, 4> columns;  ///< the coordinates a leg's wheel depends on: base and its leg
+  std::array<std::vector<int>, 4>
+      columns;  ///< the coordinates a leg's wheel depends on: base and its leg
   explicit LegFrames(const model::Model& model);
 };
 
@@ -35,17 +36,23 @@ class WheelContact : public SampleConstraint {
   Curvature curvature() const override { return Curvature::kPositionsOnly; }
   /// In swing (gait) the wheel is off the ground, and `clearance` above it once `inset` into the
   /// swing.
-  WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, const terrain::HeightField& map, double radius,
-               std::array<double, 4> offset, const Gait& gait = {}, double clearance = 0.0, double inset = 0.0);
+  WheelContact(const Grid& grid, PlanKinematics& kin, const LegFrames& legs,
+               const terrain::HeightField& map, double radius, std::array<double, 4> offset,
+               const Gait& gait = {}, double clearance = 0.0, double inset = 0.0);
 
  protected:
   int rowsPerSample() const override { return 4; }
-  void rowColumns(int row, std::vector<int>& columns) const override { columns = legs_.columns[row]; }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowColumns(int row, std::vector<int>& columns) const override {
+    columns = legs_.columns[row];
+  }
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
-  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
-                     Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
+  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                     const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
+                     Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
  private:
   const LegFrames& legs_;
@@ -63,17 +70,22 @@ class WheelRolling : public SampleConstraint {
   Curvature curvature() const override { return Curvature::kAffineInRates; }
   /// Only in stance (gait). `side_slip` false: the rows along the axle are free (unbounded), a
   /// diagnosis of what they cost a solve (PlannerConfig::leave_out "side_slip").
-  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius, const Gait& gait = {},
-               bool side_slip = true);
+  WheelRolling(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double radius,
+               const Gait& gait = {}, bool side_slip = true);
 
  protected:
   int rowsPerSample() const override { return 8; }
-  void rowColumns(int row, std::vector<int>& columns) const override { columns = legs_.columns[row / 2]; }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowColumns(int row, std::vector<int>& columns) const override {
+    columns = legs_.columns[row / 2];
+  }
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
-  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
-                     Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
+  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                     const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
+                     Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
  private:
   const LegFrames& legs_;
@@ -90,13 +102,15 @@ class SupportPolygon : public SampleConstraint {
   /// The polygon of the legs in stance at each sample (a triangle while one swings, from `guard`
   /// before its lift-off to `guard` after its touch-down: the constraint points are that far
   /// apart, and the CoM must be in the triangle when the wheel leaves the ground).
-  SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin, const Gait& gait = {},
-                 double guard = 0.0);
+  SupportPolygon(const Grid& grid, PlanKinematics& kin, const LegFrames& legs, double margin,
+                 const Gait& gait = {}, double guard = 0.0);
 
  protected:
   int rowsPerSample() const override { return 4; }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
  private:
@@ -117,13 +131,18 @@ class JointLimitsAlong : public SampleConstraint {
   /// false: rows between the nodes only. At the nodes they repeat the variable bounds, and two
   /// identical constraints active at once (the crab's steering on its limits) are degenerate for
   /// the interior-point method (docs/plan.md "Joint-limit rows between the nodes only").
-  JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin, const Eigen::VectorXd& x_start, bool at_nodes = true);
+  JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin,
+                   const Eigen::VectorXd& x_start, bool at_nodes = true);
 
  protected:
   int rowsPerSample() const override { return static_cast<int>(index_.size()); }
-  void rowColumns(int row, std::vector<int>& columns) const override { columns.assign(1, index_[row]); }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowColumns(int row, std::vector<int>& columns) const override {
+    columns.assign(1, index_[row]);
+  }
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
  private:
@@ -137,13 +156,16 @@ class JointLimitsAlong : public SampleConstraint {
 class BaseClearance : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kPositionsOnly; }
-  BaseClearance(const Grid& grid, PlanKinematics& kin, const terrain::HeightField& map, double min_height);
+  BaseClearance(const Grid& grid, PlanKinematics& kin, const terrain::HeightField& map,
+                double min_height);
 
  protected:
   int rowsPerSample() const override { return 1; }
   void rowColumns(int, std::vector<int>& columns) const override { columns = {0, 1, 2}; }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
  private:
@@ -160,11 +182,14 @@ class ShovelSpeed : public SampleConstraint {
  protected:
   int rowsPerSample() const override { return 1; }
   void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
-  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, const Eigen::Ref<const Eigen::VectorXd>& lambda,
-                     Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
+  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                     const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
+                     Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
  private:
   int body_;
@@ -183,16 +208,18 @@ class ShovelSpeed : public SampleConstraint {
 class SelfCollision : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kPositionsOnly; }
-  SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers, std::vector<std::pair<int, int>> pairs,
-                double min_distance, double softness);
+  SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers,
+                std::vector<std::pair<int, int>> pairs, double min_distance, double softness);
   /// d_s at the kinematics' current state (setState), with ∂d_s/∂x when `gradient` is not null.
   double smoothDistance(Eigen::RowVectorXd* gradient) const;
 
  protected:
   int rowsPerSample() const override { return 1; }
   void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
-  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo, Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
+  void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
+                 Eigen::Ref<Eigen::VectorXd> hi) const override;
+  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
  private:
@@ -202,7 +229,8 @@ class SelfCollision : public SampleConstraint {
   std::vector<int> columns_;
   // Scratch, sized once: per cover its sphere and cluster centres in I; the pairs near enough.
   mutable std::vector<std::vector<Eigen::Vector3d>> world_, clusters_;
-  mutable std::vector<std::vector<char>> placed_;  // per cover and cluster: its spheres in world_ yet
+  mutable std::vector<std::vector<char>>
+      placed_;  // per cover and cluster: its spheres in world_ yet
   struct Near {
     int a, i, b, j;
     double d;
@@ -219,7 +247,8 @@ class SelfCollision : public SampleConstraint {
   mutable std::vector<Found> found_;
   mutable std::unordered_multimap<std::uint64_t, int> found_by_hash_;
   mutable int found_used_ = 0;
-  double broadPhase(std::vector<Near>& near) const;  // the near pairs at the kinematics' state; their minimum
+  double broadPhase(
+      std::vector<Near>& near) const;  // the near pairs at the kinematics' state; their minimum
   mutable std::vector<Eigen::Matrix<double, 6, 1>> wrench_;  // per body: Σ w u, Σ w (c − o) × u
   mutable Eigen::Matrix3Xd Jv_, Jw_;
 };

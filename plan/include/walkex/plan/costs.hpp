@@ -14,11 +14,13 @@ namespace walkex::plan {
 /// wheels (their spin angle is no posture).
 class TerminalPosture : public nlp::CostTerm {
  public:
-  TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints, double weight);
+  TerminalPosture(const Grid& grid, const Eigen::VectorXd& nominal, std::vector<int> joints,
+                  double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                        std::vector<std::pair<int, int>>& e) const override;
   void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
@@ -36,11 +38,13 @@ class TerminalPosture : public nlp::CostTerm {
 /// at weight 1, 0.15 at 100). The plain difference does what the cost is for.
 class WheelSpeedDifference : public nlp::CostTerm {
  public:
-  WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius, double weight);
+  WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs, double radius,
+                       double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                        std::vector<std::pair<int, int>>& e) const override;
   void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
@@ -60,7 +64,8 @@ class Smoothness : public nlp::CostTerm {
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                        std::vector<std::pair<int, int>>& e) const override;
   void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
@@ -76,11 +81,13 @@ class Smoothness : public nlp::CostTerm {
 /// clay) or raised it to 1.0 m (docs/plan.md).
 class BaseHold : public nlp::CostTerm {
  public:
-  BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets, double weight);
+  BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets,
+           double weight);
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                        std::vector<std::pair<int, int>>& e) const override;
   void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:
@@ -100,7 +107,8 @@ class RateEffort : public nlp::CostTerm {
   double evaluate(const nlp::Variables& v) const override;
   void addGradient(const nlp::Variables& v, Eigen::Ref<Eigen::VectorXd> g) const override;
   bool hasHessian() const override { return true; }
-  void hessianStructure(const std::vector<nlp::VariableSet>& sets, std::vector<std::pair<int, int>>& e) const override;
+  void hessianStructure(const std::vector<nlp::VariableSet>& sets,
+                        std::vector<std::pair<int, int>>& e) const override;
   void hessianValues(const nlp::Variables& v, double* values) const override;
 
  private:

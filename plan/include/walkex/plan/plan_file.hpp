@@ -16,7 +16,8 @@
 
 namespace walkex::plan {
 
-void writePlanCsv(const std::string& path, const model::Model& model, const interface::Reference& reference);
+void writePlanCsv(const std::string& path, const model::Model& model,
+                  const interface::Reference& reference);
 /// Reads a plan.csv written for this model; throws std::runtime_error naming the file, line and
 /// column on anything else.
 interface::Reference readPlanCsv(const std::string& path, const model::Model& model);
@@ -26,11 +27,12 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
 /// warm-starts from (resampled when its nodes differ: Planner::drive).
 /// `duals`, when given and not empty, are written too ("multipliers"): a later solve of the same
 /// problem starts from them as well (a primal-dual warm start).
-void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd, double duration_s,
-                    const nlp::Duals* duals = nullptr);
+void writePlanNodes(const std::string& path, const Eigen::MatrixXd& x, const Eigen::MatrixXd& xd,
+                    double duration_s, const nlp::Duals* duals = nullptr);
 /// Returns the plan's duration (0 for a file written without one, before it was recorded).
 /// `duals`, when given, receives the file's multipliers (left empty when it has none).
 /// Throws std::runtime_error naming the file and what is wrong with it.
-double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd, nlp::Duals* duals = nullptr);
+double readPlanNodes(const std::string& path, Eigen::MatrixXd& x, Eigen::MatrixXd& xd,
+                     nlp::Duals* duals = nullptr);
 
 }  // namespace walkex::plan

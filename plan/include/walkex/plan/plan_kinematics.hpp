@@ -10,7 +10,8 @@
 // coordinate (its axis carries the mimic factor), so the sums run over elements, not coordinates.
 //
 // Second derivatives follow the same rule once more. With elements sorted i ≤ j ≤ k,
-//   ∂²p/∂θ_i∂θ_j = a_i × J_j,   ∂³p/∂θ_i∂θ_j∂θ_k = a_i × (a_j × J_k),   ∂²d/∂θ_i∂θ_j = a_i × (a_j × d)
+//   ∂²p/∂θ_i∂θ_j = a_i × J_j,   ∂³p/∂θ_i∂θ_j∂θ_k = a_i × (a_j × J_k),   ∂²d/∂θ_i∂θ_j = a_i × (a_j ×
+//   d)
 // for a point p and a direction d (zero unless the elements before the last are revolute), so a
 // point velocity's ∂(J ẋ)/∂ẋ∂x is its position's ∂²p/∂x², and its ∂²(J ẋ)/∂x² sums the third
 // derivatives over ẋ: with the partial angular velocities Ω_i = Σ_{e≤i} ẋ_e a_e and the outer
@@ -39,7 +40,8 @@ class PlanKinematics {
   Eigen::VectorXd modelConfiguration(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   Eigen::VectorXd planCoordinates(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   /// The model's u = [v (I); ω (B); q̇_j] from x and ẋ (rpy rates to the body rate).
-  Eigen::VectorXd modelVelocity(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& xd) const;
+  Eigen::VectorXd modelVelocity(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                const Eigen::Ref<const Eigen::VectorXd>& xd) const;
 
   /// Forward kinematics at x; the queries below use it. Every constraint set visits the same
   /// samples, so the kinematics of the last `kCachedStates` states are kept and a state seen
@@ -55,28 +57,34 @@ class PlanKinematics {
   static constexpr int kCachedStates = 256;
 
   /// A point fixed on `body` (p_body in its frame): where it is and ∂p/∂x (3 × n_x).
-  void point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p, Eigen::Ref<Eigen::Matrix3Xd> J);
+  void point(int body, const Eigen::Vector3d& p_body, Eigen::Vector3d& p,
+             Eigen::Ref<Eigen::Matrix3Xd> J);
   /// That point's velocity J ẋ and ∂(J ẋ)/∂x at fixed ẋ (3 × n_x).
-  void pointVelocity(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd, Eigen::Vector3d& v,
+  void pointVelocity(int body, const Eigen::Vector3d& p_body,
+                     const Eigen::Ref<const Eigen::VectorXd>& xd, Eigen::Vector3d& v,
                      Eigen::Ref<Eigen::Matrix3Xd> dv_dx);
   /// A direction fixed on `body` (d_body in its frame): in I, and ∂d/∂x (3 × n_x).
-  void direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d, Eigen::Ref<Eigen::Matrix3Xd> dd_dx);
+  void direction(int body, const Eigen::Vector3d& d_body, Eigen::Vector3d& d,
+                 Eigen::Ref<Eigen::Matrix3Xd> dd_dx);
   /// The body's origin velocity and angular velocity per unit ẋ: v = Jv ẋ, ω = Jw ẋ (3 × n_x each).
   void bodyJacobian(int body, Eigen::Ref<Eigen::Matrix3Xd> Jv, Eigen::Ref<Eigen::Matrix3Xd> Jw);
   /// Second derivatives contracted with a vector w, added into n_x × n_x matrices:
   /// Pxx += ∂²(wᵀp)/∂x² for a point fixed on `body` (which is also ∂²(wᵀ J ẋ)/∂x∂ẋ) …
-  void pointCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Pxx);
+  void pointCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Vector3d& w,
+                      Eigen::Ref<Eigen::MatrixXd> Pxx);
   /// … Vxx += ∂²(wᵀ J(x) ẋ)/∂x² of its velocity at fixed ẋ …
-  void pointVelocityCurvature(int body, const Eigen::Vector3d& p_body, const Eigen::Ref<const Eigen::VectorXd>& xd,
-                              const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Vxx);
+  void pointVelocityCurvature(int body, const Eigen::Vector3d& p_body,
+                              const Eigen::Ref<const Eigen::VectorXd>& xd, const Eigen::Vector3d& w,
+                              Eigen::Ref<Eigen::MatrixXd> Vxx);
   /// … and Dxx += ∂²(wᵀd)/∂x² for a direction fixed on `body`.
-  void directionCurvature(int body, const Eigen::Vector3d& d_body, const Eigen::Vector3d& w, Eigen::Ref<Eigen::MatrixXd> Dxx);
+  void directionCurvature(int body, const Eigen::Vector3d& d_body, const Eigen::Vector3d& w,
+                          Eigen::Ref<Eigen::MatrixXd> Dxx);
   /// The centre of mass and its Jacobian ∂c/∂x (3 × n_x).
   void centerOfMass(Eigen::Vector3d& c, Eigen::Ref<Eigen::Matrix3Xd> J);
 
  private:
   struct Element {
-    int index;       ///< into x
+    int index;  ///< into x
     bool revolute;
     Eigen::Vector3d a, o;  ///< world axis (mimic factor in it), origin
   };
@@ -91,7 +99,8 @@ class PlanKinematics {
 
   const model::Model& model_;
   int nx_;
-  std::vector<std::unique_ptr<State>> states_;  // the first used_ hold states seen, the rest are spare
+  std::vector<std::unique_ptr<State>>
+      states_;  // the first used_ hold states seen, the rest are spare
   int used_ = 0;
   std::unordered_multimap<std::uint64_t, int> by_hash_;  // a state's bits → its index in states_
   const State* state_ = nullptr;
@@ -103,7 +112,8 @@ class PlanKinematics {
   static constexpr int kNoChain = -2;  // chain_ is no body's (a body index, or ≤ 0 for the base)
   int chain_body_ = kNoChain;
   Eigen::Matrix3Xd columns_;  // J_e per element
-  Eigen::Matrix3Xd partial_omega_, outer_velocity_;  // pointVelocityCurvature's Ω_i and U_j per element
+  Eigen::Matrix3Xd partial_omega_,
+      outer_velocity_;               // pointVelocityCurvature's Ω_i and U_j per element
   Eigen::VectorXd subtree_mass_;     // centerOfMass's scratch: per body, its subtree's mass
   Eigen::Matrix3Xd subtree_moment_;  // … and Σ m p over it
 };

@@ -28,7 +28,8 @@ struct CollisionShape {
 
 /// The collision shapes of the named links, from the URDF file; throws naming a link without a
 /// box or cylinder collision.
-std::vector<CollisionShape> loadCollisionShapes(const model::Model& model, const std::string& urdf_path,
+std::vector<CollisionShape> loadCollisionShapes(const model::Model& model,
+                                                const std::string& urdf_path,
                                                 const std::vector<std::string>& links);
 
 /// The pairs the planner keeps apart: the arm's outer links against the body and the front legs.
@@ -43,7 +44,8 @@ struct PairDistance {
   double distance = 0.0;
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
 };
-PairDistance shapeDistance(const model::Data& data, const CollisionShape& a, const CollisionShape& b);
+PairDistance shapeDistance(const model::Data& data, const CollisionShape& a,
+                           const CollisionShape& b);
 
 /// The nearest the pairs come over a sampled motion (FCL; −1 for overlapping shapes): the plan's
 /// own check, independent of the NLP's sphere covers.

@@ -12,8 +12,8 @@
 namespace walkex::terrain {
 
 struct Terrain {
-  HeightField truth;              ///< everything: base, noise, every feature
-  HeightField map;                ///< base, noise and mapped features only; coarser; map errors
+  HeightField truth;  ///< everything: base, noise, every feature
+  HeightField map;    ///< base, noise and mapped features only; coarser; map errors
   SoilMap soil;
   std::vector<Feature> features;  ///< all features, the seeded ones resolved
 };

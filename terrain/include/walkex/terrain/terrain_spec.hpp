@@ -30,11 +30,11 @@ struct Feature {
   enum class Kind { kGaussianBump, kFlatTopBump, kStepEdge, kRock };
   Kind kind = Kind::kGaussianBump;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  double height = 0.1;      ///< m (negative: a dip)
-  double size = 0.3;        ///< Gaussian σ; flat-top and rock radius; step ramp width (m)
-  double edge = 0.1;        ///< flat-top: width of its cosine flank (m)
-  double direction = 0.0;   ///< step: rad about z of the uphill normal
-  bool mapped = false;      ///< true: the planner's map has it too
+  double height = 0.1;     ///< m (negative: a dip)
+  double size = 0.3;       ///< Gaussian σ; flat-top and rock radius; step ramp width (m)
+  double edge = 0.1;       ///< flat-top: width of its cosine flank (m)
+  double direction = 0.0;  ///< step: rad about z of the uphill normal
+  bool mapped = false;     ///< true: the planner's map has it too
 };
 
 /// Features drawn with the seed: `count` of one kind, uniform in the given ranges.
@@ -55,7 +55,7 @@ struct MapSpec {
 struct TerrainSpec {
   std::string source;
   double x_min = -10, x_max = 10, y_min = -10, y_max = 10;  ///< m
-  double resolution = 0.1;                                   ///< m
+  double resolution = 0.1;                                  ///< m
   BaseShape base;
   NoiseSpec noise;
   SoilParameters ground;

@@ -17,7 +17,7 @@ namespace {
 
 TEST(EstimatorNoAllocation, TsifTickAllocatesNothing) {
   test::StandingMachine rig(model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
-                           model::loadSensorConfig(model::defaultSensorPath()));
+                            model::loadSensorConfig(model::defaultSensorPath()));
   interface::Measurement& meas = rig.meas;
   const auto& stance = rig.stance;
   TsifEstimator est(rig.model, rig.sensors);

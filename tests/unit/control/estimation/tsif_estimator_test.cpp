@@ -3,9 +3,9 @@
 // a twin estimator fed the same samples but not moved.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include "standing_measurement.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
-#include <Eigen/Eigenvalues>
 
 #include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
@@ -16,7 +16,7 @@ namespace {
 
 TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
   test::StandingMachine rig(model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
-                           model::loadSensorConfig(model::defaultSensorPath()));
+                            model::loadSensorConfig(model::defaultSensorPath()));
   const model::Model& m = rig.model;
   const model::SensorConfig& sensors = rig.sensors;
   interface::Measurement& meas = rig.meas;
@@ -41,17 +41,21 @@ TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
 
   // The acceleration in I, as the filter sees it (its biases and attitude).
   const estimation::BaseState& x = still.filter()->state();
-  const Eigen::Vector3d a_I = x.R * (meas.chassis_imu.specific_force - x.ba) + Eigen::Vector3d(0, 0, -9.81);
+  const Eigen::Vector3d a_I =
+      x.R * (meas.chassis_imu.specific_force - x.ba) + Eigen::Vector3d(0, 0, -9.81);
   EXPECT_GT(a_I.x(), 2.5);
   EXPECT_LT((a.linear_velocity - (b.linear_velocity + kLag * a_I)).norm(), 1e-9);
-  EXPECT_LT((a.position - (b.position + kLag * b.linear_velocity + 0.5 * kLag * kLag * a_I)).norm(), 1e-9);
+  EXPECT_LT((a.position - (b.position + kLag * b.linear_velocity + 0.5 * kLag * kLag * a_I)).norm(),
+            1e-9);
 
   // The velocity covariance grows by lag² × the one-step spread; on a still machine until now the
   // spread is the jolt's alone: (1 − e^(−dt/τ)) e eᵀ with e the jump of a_I.
-  const Eigen::Vector3d e = a_I - (x.R * (meas.chassis_imu.specific_force - jolt - x.ba) + Eigen::Vector3d(0, 0, -9.81));
+  const Eigen::Vector3d e =
+      a_I - (x.R * (meas.chassis_imu.specific_force - jolt - x.ba) + Eigen::Vector3d(0, 0, -9.81));
   const double gain = 1.0 - std::exp(-kDt / 0.2);
   const Eigen::Matrix3d dPvv = a.covariance.block<3, 3>(6, 6) - b.covariance.block<3, 3>(6, 6);
-  EXPECT_NEAR(dPvv(0, 0), kLag * kLag * gain * e.x() * e.x(), 1e-3 * kLag * kLag * gain * e.x() * e.x() + 1e-12);
+  EXPECT_NEAR(dPvv(0, 0), kLag * kLag * gain * e.x() * e.x(),
+              1e-3 * kLag * kLag * gain * e.x() * e.x() + 1e-12);
   EXPECT_NEAR(dPvv(1, 1), 0.0, 1e-9);
   // The position's grows at least by lag² P_vv (the velocity's, carried over the lag).
   const Eigen::Matrix3d dPrr = a.covariance.block<3, 3>(0, 0) - b.covariance.block<3, 3>(0, 0);
@@ -66,7 +70,7 @@ TEST(TsifEstimator, LatencyMoveIsAtConstantAccelerationAndGrowsTheCovariance) {
 // heading allow.
 TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
   test::StandingMachine rig(model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
-                           model::loadSensorConfig(model::defaultSensorPath()));
+                            model::loadSensorConfig(model::defaultSensorPath()));
   const model::Model& m = rig.model;
   const model::SensorConfig& sensors = rig.sensors;
   const Eigen::VectorXd& q = rig.q;
@@ -88,7 +92,8 @@ TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
     mid += 0.5 * (data.p_frame[f] + data.R_frame[f] * a.position - q.head<3>());
   }
   const Eigen::Matrix3d R = est.filter()->state().R;
-  Eigen::Matrix<double, 3, 9> J = Eigen::Matrix<double, 3, 9>::Zero();  // δ(r + R l̄) = δr − R [l̄]× δφ
+  Eigen::Matrix<double, 3, 9> J =
+      Eigen::Matrix<double, 3, 9>::Zero();  // δ(r + R l̄) = δr − R [l̄]× δφ
   J.block<3, 3>(0, 0).setIdentity();
   J.block<3, 3>(0, 3) = -R * model::skew(mid);
   const Eigen::Matrix3d P_mid = J * P * J.transpose();

@@ -20,11 +20,13 @@ struct Synthetic {
   std::normal_distribution<double> n{0.0, 1.0};
   FilterNoise noise;
   const std::vector<Eigen::Vector3d> levers = {{-1.8, 0.9, 1.9}, {-1.8, -0.9, 1.9}};
-  const std::vector<Eigen::Vector3d> wheels = {{2.48, 1.62, -0.94}, {2.48, -1.62, -0.94}, {-2.28, 1.26, -0.95}, {-2.28, -1.26, -0.95}};
+  const std::vector<Eigen::Vector3d> wheels = {
+      {2.48, 1.62, -0.94}, {2.48, -1.62, -0.94}, {-2.28, 1.26, -0.95}, {-2.28, -1.26, -0.95}};
 
   Synthetic() {
     truth.r = Eigen::Vector3d(1.0, 2.0, 0.9);
-    truth.R = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitX()) *
+    truth.R = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+               Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitX()) *
                Eigen::AngleAxisd(-0.01, Eigen::Vector3d::UnitY()))
                   .toRotationMatrix();
     truth.bg = Eigen::Vector3d(1e-3, -5e-4, 2e-4);
@@ -65,7 +67,8 @@ struct Synthetic {
 BaseState wrongStart(const BaseState& truth) {
   BaseState x = truth;
   x.r += Eigen::Vector3d(0.1, -0.08, 0.05);
-  x.R = Eigen::AngleAxisd(0.3 + 0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // level, heading 3° off
+  x.R = Eigen::AngleAxisd(0.3 + 0.05, Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();  // level, heading 3° off
   x.bg.setZero();
   x.ba.setZero();
   return x;
@@ -73,8 +76,9 @@ BaseState wrongStart(const BaseState& truth) {
 
 Eigen::Matrix<double, kErrorDim, kErrorDim> startCovariance() {
   Eigen::Matrix<double, kErrorDim, 1> s;
-  s << Eigen::Vector3d::Constant(0.2), Eigen::Vector3d::Constant(0.1), Eigen::Vector3d::Constant(0.1),
-      Eigen::Vector3d::Constant(0.005), Eigen::Vector3d::Constant(0.05), Eigen::Vector3d::Constant(0.005);
+  s << Eigen::Vector3d::Constant(0.2), Eigen::Vector3d::Constant(0.1),
+      Eigen::Vector3d::Constant(0.1), Eigen::Vector3d::Constant(0.005),
+      Eigen::Vector3d::Constant(0.05), Eigen::Vector3d::Constant(0.005);
   return s.cwiseProduct(s).asDiagonal();
 }
 
@@ -99,7 +103,7 @@ TEST(TwoStateFilter, ConvergesOnAStandingMachineAndStaysConsistent) {
   EXPECT_LT((x.r - sim.truth.r).norm(), 0.02);
   const Eigen::Vector3d dphi = model::rotationLog(sim.truth.R.transpose() * x.R);
   EXPECT_LT(dphi.head<2>().norm(), 0.2 * M_PI / 180.0);  // roll, pitch
-  EXPECT_LT(std::abs(dphi.z()), 0.5 * M_PI / 180.0);       // yaw (two antennas)
+  EXPECT_LT(std::abs(dphi.z()), 0.5 * M_PI / 180.0);     // yaw (two antennas)
   EXPECT_LT(x.v.norm(), 0.03);
   EXPECT_GE(inside, 0.9 * counted) << inside << " of " << counted;
 }
@@ -134,8 +138,10 @@ TEST(TwoStateFilter, AFilterThatRejectsEveryFixForTheLockoutTimeIsReleasedToTheG
     const double dt = 0.01;
     for (int k = 0; k < 1000; ++k) {
       const ImuPropagation imu = sim.imu(dt);
-      const bool fix = k % 10 == 0 && (k <= 400 || k > 600);  // the outage after the outlier at k = 400
-      f.step(imu, fix ? sim.gnss(k == 400 ? 2.0 : 0.0) : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
+      const bool fix =
+          k % 10 == 0 && (k <= 400 || k > 600);  // the outage after the outlier at k = 400
+      f.step(imu, fix ? sim.gnss(k == 400 ? 2.0 : 0.0) : std::vector<GnssPosition>{},
+             sim.stance(imu.gyro));
     }
     EXPECT_EQ(f.gnssReleases(), 0);
     EXPECT_EQ(f.gnssRejected(), 1);

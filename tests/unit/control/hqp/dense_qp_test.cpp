@@ -20,7 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Qp {
   Eigen::MatrixXd G, C, A;
   Eigen::VectorXd g, d, lower, upper, lb, ub;
-  explicit Qp(int n) : G(Eigen::MatrixXd::Identity(n, n)), C(0, n), A(0, n), g(Eigen::VectorXd::Zero(n)) {}
+  explicit Qp(int n)
+      : G(Eigen::MatrixXd::Identity(n, n)), C(0, n), A(0, n), g(Eigen::VectorXd::Zero(n)) {}
 };
 
 QpStatus solve(DenseQp& qp, const Qp& p) {
@@ -296,7 +297,8 @@ TEST_P(RandomQp, MatchesIpoptAndSatisfiesKkt) {
     const auto f = [&](const Eigen::VectorXd& x) { return 0.5 * x.dot(p.G * x) + p.g.dot(x); };
     EXPECT_LE(err, 1e-6) << "n=" << n << " trial " << trial << " active " << qp.activeCount()
                          << " f_ours " << f(qp.x()) << " f_ipopt " << f(ref.x) << " ipopt viol "
-                         << std::max((p.A * ref.x - p.upper).maxCoeff(), (p.lower - p.A * ref.x).maxCoeff());
+                         << std::max((p.A * ref.x - p.upper).maxCoeff(),
+                                     (p.lower - p.A * ref.x).maxCoeff());
     ++compared;
   }
   EXPECT_EQ(compared, 24);
@@ -304,9 +306,12 @@ TEST_P(RandomQp, MatchesIpoptAndSatisfiesKkt) {
 
 std::string kindName(const ::testing::TestParamInfo<Kind>& info) {
   switch (info.param) {
-    case Kind::kWellConditioned: return "WellConditioned";
-    case Kind::kIllConditioned: return "IllConditioned";
-    case Kind::kDegenerate: return "Degenerate";
+    case Kind::kWellConditioned:
+      return "WellConditioned";
+    case Kind::kIllConditioned:
+      return "IllConditioned";
+    case Kind::kDegenerate:
+      return "Degenerate";
   }
   return "?";
 }

@@ -114,8 +114,8 @@ TEST(HierarchicalQp, FourForceDistributionWithLowerBounds) {
   const Eigen::Vector4d px(a, a, -a, -a), py(b, -b, b, -b);
   Eigen::MatrixXd B(3, 4);
   B << Eigen::RowVector4d::Ones(), px.transpose(), py.transpose();
-  for (const Eigen::Vector2d& c : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.3, 0.2),
-                                  Eigen::Vector2d(1.6, 0.9)}) {
+  for (const Eigen::Vector2d& c :
+       {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(1.6, 0.9)}) {
     HierarchicalQp hqp(4, 3, 8, 4);
     hqp.beginLevel();
     hqp.addInequality(Eigen::MatrixXd::Identity(4, 4), Eigen::VectorXd::Constant(4, f_min),
@@ -128,8 +128,9 @@ TEST(HierarchicalQp, FourForceDistributionWithLowerBounds) {
     const Eigen::VectorXd f = hqp.x();
     // Closed form: without active bounds the minimum-norm solution Bᵀ(BBᵀ)⁻¹w; the rows of B
     // are orthogonal, so f_i = W/4 + W c_x x_i/(4a²) + W c_y y_i/(4b²).
-    Eigen::Vector4d expected = (W / 4 + W * c.x() * px.array() / (4 * a * a) +
-                                W * c.y() * py.array() / (4 * b * b)).matrix();
+    Eigen::Vector4d expected =
+        (W / 4 + W * c.x() * px.array() / (4 * a * a) + W * c.y() * py.array() / (4 * b * b))
+            .matrix();
     if ((expected.array() < f_min).any()) {
       // The violating wheel sits at f_min and the other three solve the balance exactly.
       int k;
@@ -228,7 +229,7 @@ RandomLevel randomLevel(std::mt19937& rng, int n, int me, int mi, const Eigen::V
     L.hi[i] = v + 0.2 * U(rng);
   }
   if (degenerate && me >= 2) L.A.row(me - 1) = L.A.row(0);  // a repeated task row
-  if (consistent) L.b = L.A * xf;  // xf meets every task of every level
+  if (consistent) L.b = L.A * xf;                           // xf meets every task of every level
   return L;
 }
 
@@ -246,7 +247,8 @@ TEST(HierarchicalQp, AddingALowerLevelNeverChangesHigherLevels) {
     const Eigen::VectorXd xf = Eigen::VectorXd::NullaryExpr(n, [&] { return N(rng); });
     std::vector<RandomLevel> levels;
     for (int k = 0; k < 4; ++k)
-      levels.push_back(randomLevel(rng, n, 1 + (k + trial) % (n / 4), 2 + trial % 6, xf, trial % 2));
+      levels.push_back(
+          randomLevel(rng, n, 1 + (k + trial) % (n / 4), 2 + trial % 6, xf, trial % 2));
     HierarchicalQp upper(n, 5, 4 * n, 40), lower(n, 5, 4 * n, 40);
     for (int k = 0; k < 3; ++k) addLevel(upper, levels[k]);
     for (int k = 0; k < 4; ++k) addLevel(lower, levels[k]);
@@ -273,11 +275,11 @@ TEST(HierarchicalQp, DegenerateWbcShapedStacksNeverReportFalseInfeasibility) {
   for (int trial = 0; trial < 300; ++trial) {
     const Eigen::VectorXd xf = Eigen::VectorXd::NullaryExpr(n, [&] { return N(rng); });
     HierarchicalQp hqp(n, 5, 80, 40);
-    addLevel(hqp, randomLevel(rng, n, 6, 24, xf, true, true));   // EoM + limits, friction
-    addLevel(hqp, randomLevel(rng, n, 9, 2, xf, true, true));    // base roll/pitch/height, rolling
-    addLevel(hqp, randomLevel(rng, n, 12, 2, xf, true, true));   // base yaw, x, y, wheel tasks
-    addLevel(hqp, randomLevel(rng, n, 6, 2, xf, true, true));    // swing / arm
-    addLevel(hqp, randomLevel(rng, n, n, 0, xf, false));         // regularisation
+    addLevel(hqp, randomLevel(rng, n, 6, 24, xf, true, true));  // EoM + limits, friction
+    addLevel(hqp, randomLevel(rng, n, 9, 2, xf, true, true));   // base roll/pitch/height, rolling
+    addLevel(hqp, randomLevel(rng, n, 12, 2, xf, true, true));  // base yaw, x, y, wheel tasks
+    addLevel(hqp, randomLevel(rng, n, 6, 2, xf, true, true));   // swing / arm
+    addLevel(hqp, randomLevel(rng, n, n, 0, xf, false));        // regularisation
     ASSERT_TRUE(hqp.solve()) << "trial " << trial;
     for (int k = 0; k < 5; ++k) {
       ASSERT_TRUE(hasSolution(hqp.level(k).status)) << "trial " << trial << " level " << k;

@@ -20,12 +20,15 @@ TEST(HqpNoAllocation, DenseAndHierarchicalSolvesAllocateNothing) {
   std::mt19937 rng(3);
   std::normal_distribution<double> N(0.0, 1.0);
   const int n = 41;
-  const auto rnd = [&](int r, int c) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return N(rng); })); };
+  const auto rnd = [&](int r, int c) {
+    return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return N(rng); }));
+  };
   const Eigen::VectorXd xf = rnd(n, 1);
   const Eigen::MatrixXd A1 = rnd(6, n), D1 = rnd(24, n), A2 = rnd(9, n), A3 = rnd(12, n);
   const Eigen::VectorXd b1 = A1 * xf, b2 = rnd(9, 1), b3 = rnd(12, 1);
   const Eigen::VectorXd hi1 = D1 * xf + Eigen::VectorXd::Constant(24, 0.1);
-  const Eigen::VectorXd lo1 = Eigen::VectorXd::Constant(24, -std::numeric_limits<double>::infinity());
+  const Eigen::VectorXd lo1 =
+      Eigen::VectorXd::Constant(24, -std::numeric_limits<double>::infinity());
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
 

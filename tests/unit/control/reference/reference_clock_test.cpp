@@ -46,8 +46,8 @@ PaceConfig enabled() {
 }
 
 // One tick with the base at the plan's point plus `offset`, moving at `velocity`: the point paced.
-interface::ReferencePoint tick(ReferenceClock& clock, const Eigen::Vector3d& offset, const Eigen::Vector3d& velocity,
-                               double now = 0.0) {
+interface::ReferencePoint tick(ReferenceClock& clock, const Eigen::Vector3d& offset,
+                               const Eigen::Vector3d& velocity, double now = 0.0) {
   interface::ReferencePoint p;
   clock.sample(p);
   clock.pace(p.q.head<3>() + offset, velocity, {}, {}, now, kDt, p);
@@ -60,7 +60,8 @@ TEST(ReferenceClock, DisabledItIsThePlansOwnClock) {
   interface::ReferencePoint p;
   for (int k = 0; k < 300; ++k) {
     clock.sample(p);
-    clock.pace(Eigen::Vector3d(-1.0, 0, 0), Eigen::Vector3d::Zero(), {}, {}, 100.0 + k * kDt, kDt, p);  // far behind: no matter
+    clock.pace(Eigen::Vector3d(-1.0, 0, 0), Eigen::Vector3d::Zero(), {}, {}, 100.0 + k * kDt, kDt,
+               p);  // far behind: no matter
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
     EXPECT_DOUBLE_EQ(p.u[0], kSpeed);
     EXPECT_NEAR(p.plan_t, k * kDt, 1e-9);
@@ -91,7 +92,9 @@ TEST(ReferenceClock, ABaseBehindSlowsThePlanAndEveryRateWithIt) {
     tau += s * kDt;
     EXPECT_NEAR(clock.time(), tau, 1e-12);
   }
-  EXPECT_NEAR(p.pace, 0.05, 1e-12);  // the minimum (1 − 0.95 in floating point), once the rate limit let it get there
+  EXPECT_NEAR(
+      p.pace, 0.05,
+      1e-12);  // the minimum (1 − 0.95 in floating point), once the rate limit let it get there
   EXPECT_LT(clock.time(), 0.5 * 200 * kDt);
 }
 
@@ -100,7 +103,8 @@ TEST(ReferenceClock, AnErrorAcrossThePlansDirectionIsNotWaitedFor) {
   ReferenceClock clock(r, enabled(), 0.0);
   interface::ReferencePoint p;
   for (int k = 0; k < 100; ++k) {
-    p = tick(clock, Eigen::Vector3d(0, 0.08, 0), Eigen::Vector3d(kSpeed, 0, 0));  // 8 cm to the side
+    p = tick(clock, Eigen::Vector3d(0, 0.08, 0),
+             Eigen::Vector3d(kSpeed, 0, 0));  // 8 cm to the side
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
   }
   // Ahead of the plan is not behind either.
@@ -117,7 +121,8 @@ TEST(ReferenceClock, WithAcrossFromAnErrorAcrossThePlanBeyondItIsWaitedFor) {
   const auto settled = [&](double side) {  // the pace once the rate limit let it settle
     ReferenceClock clock(r, c, 0.0);
     interface::ReferencePoint p;
-    for (int k = 0; k < 200; ++k) p = tick(clock, Eigen::Vector3d(0, side, 0), Eigen::Vector3d(kSpeed, 0, 0));
+    for (int k = 0; k < 200; ++k)
+      p = tick(clock, Eigen::Vector3d(0, side, 0), Eigen::Vector3d(kSpeed, 0, 0));
     return p.pace;
   };
   EXPECT_DOUBLE_EQ(settled(0.015), 1.0);  // within across_from_m: as without it
@@ -181,7 +186,7 @@ struct SwingPlan {
       p.q = model.nominalConfiguration();
       p.u = Eigen::VectorXd::Zero(model.nu());
       for (int i = 0; i < 2; ++i) {
-        const int leg = i == 0 ? 3 : 2;  // RH, LH
+        const int leg = i == 0 ? 3 : 2;                                 // RH, LH
         const double a = i == 0 ? 2.0 : 4.995, b = i == 0 ? 5.0 : 8.0;  // no sample with both down
         const model::Joint& j = model.joint(joints[i]);
         p.stance[leg] = !(t > a && t < b);
@@ -231,7 +236,8 @@ TEST(ReferenceClock, WithALeverASwingingLegsJointBehindItsPlanSlowsTheClock) {
     EXPECT_DOUBLE_EQ(p.pace, 1.0);
   }
   c.limb_lever_m = 1.0;
-  EXPECT_THROW(ReferenceClock(plan.reference, c, 0.0), std::invalid_argument);  // it needs the model's legs
+  EXPECT_THROW(ReferenceClock(plan.reference, c, 0.0),
+               std::invalid_argument);  // it needs the model's legs
 }
 
 TEST(ReferenceClock, WithALeverANoisyJointThatGetsNowhereIsGivenUpOnAndTheNextSwingIsWaitedFor) {
@@ -265,6 +271,7 @@ TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand)
   // wheel is pushed past the valves' band follows the plan's own speed (0.2 m/s: rolling, the gate
   // fully open), not the paced one (0.032 rad/s, below the gate's 0.05 rad/s).
   WheelSpeedGains g;
+  g.radius = 0.6296;  // HEAP's wheel: the rad/s above
   g.kp = g.ki = 0.0;
   g.dead_band = 0.08;
   g.dead_band_width = 0.05;

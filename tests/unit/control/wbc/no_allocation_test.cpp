@@ -34,8 +34,8 @@ TEST(ControllerNoAllocation, WbcTickAllocatesNothing) {
     Eigen::internal::set_is_malloc_allowed(false);
     ref.sample(t, p);
     for (const model::Joint& j : m.joints()) {
-      meas.joint_position[j.u_index - 6] = p.q[j.q_index] + 1e-3;
-      meas.joint_velocity[j.u_index - 6] = p.u[j.u_index];
+      meas.joint_position[j.index] = p.q[j.q_index] + 1e-3;
+      meas.joint_velocity[j.index] = p.u[j.u_index];
     }
     s.position = p.q.head<3>();
     s.linear_velocity = p.u.head<3>();

@@ -19,7 +19,8 @@ namespace walkex::control {
 namespace {
 
 const model::Model& heap() {
-  static const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  static const model::Model m =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   return m;
 }
 const ControllerConfig& config() {
@@ -73,7 +74,8 @@ TEST(ContactKinematics, JacobianAndBiasMatchFiniteDifferences) {
       const int f = ck.frame(l);
       const Eigen::Vector3d d0 = w.point - data.p_frame[f];
       const auto pointVelocity = [&](const model::Data& d) {
-        const model::Vector6d tw = model::frameVelocity(m, d, f, model::ReferenceFrame::kWorldAligned);
+        const model::Vector6d tw =
+            model::frameVelocity(m, d, f, model::ReferenceFrame::kWorldAligned);
         const Eigen::Vector3d dd = d.R_frame[f] * data.R_frame[f].transpose() * d0;
         return Eigen::Vector3d(tw.head<3>() + tw.tail<3>().cross(dd));
       };
@@ -134,7 +136,8 @@ TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
   EXPECT_LT((task.A.row(2).head(m.nu()) - J.row(2)).norm(), 1e-12);
   EXPECT_LT((task.A.block(0, 0, 2, m.nu()) - J.block(3, 0, 2, m.nu())).norm(), 1e-12);
   // Right-hand side: kp·e + kd·ė − J̇u with e = +5 cm, ė = 0 (same velocities).
-  const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"), model::ReferenceFrame::kWorldAligned)[2];
+  const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"),
+                                                     model::ReferenceFrame::kWorldAligned)[2];
   EXPECT_NEAR(task.b[2], config().base_height.kp() * 0.05 - bias_z, 1e-9);
 }
 
@@ -149,7 +152,8 @@ TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWhe
   u.setZero();
   model::Data d0(m);
   model::forwardKinematics(m, d0, q, u);
-  const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"), model::ReferenceFrame::kWorldAligned)[2];
+  const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"),
+                                                     model::ReferenceFrame::kWorldAligned)[2];
   interface::ReferencePoint p(m);
   p.q = q;
   p.q[2] -= 0.05;
@@ -161,7 +165,8 @@ TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWhe
     WholeBodyController wbc(m, c);
     wbc.update(q, u, p, up());
     ground = 0.0;
-    for (int l = 0; l < interface::kLegs; ++l) ground += wbc.contacts().wheel(l).point.z() / interface::kLegs;
+    for (int l = 0; l < interface::kLegs; ++l)
+      ground += wbc.contacts().wheel(l).point.z() / interface::kLegs;
     return wbc.baseRollPitchHeightTask().b[2];
   };
   double ground = 0.0;
@@ -214,8 +219,10 @@ TEST(WholeBodyController, EveryMotionTaskIsItsAccelerationByFiniteDifferences) {
   stepped(h, dp);
   stepped(-h, dm);
   const auto fdTwist = [&](int frame) {
-    return model::Vector6d((model::frameVelocity(m, dp, frame, model::ReferenceFrame::kWorldAligned) -
-                            model::frameVelocity(m, dm, frame, model::ReferenceFrame::kWorldAligned)) / (2 * h));
+    return model::Vector6d(
+        (model::frameVelocity(m, dp, frame, model::ReferenceFrame::kWorldAligned) -
+         model::frameVelocity(m, dm, frame, model::ReferenceFrame::kWorldAligned)) /
+        (2 * h));
   };
   const auto lhs = [&](const WholeBodyController::Task& t) {
     return Eigen::VectorXd(t.A.topRows(t.rows).leftCols(m.nu()) * udot - t.b.head(t.rows));
@@ -237,7 +244,8 @@ TEST(WholeBodyController, EveryMotionTaskIsItsAccelerationByFiniteDifferences) {
     // The W-fixed contact point's acceleration: frame acceleration + α × d + ω × (ω × d).
     const model::Vector6d a = fdTwist(ck.frame(l));
     const Eigen::Vector3d dd = w.point - data.p_frame[ck.frame(l)];
-    const Eigen::Vector3d a_point = a.head<3>() + a.tail<3>().cross(dd) + w.omega.cross(w.omega.cross(dd));
+    const Eigen::Vector3d a_point =
+        a.head<3>() + a.tail<3>().cross(dd) + w.omega.cross(w.omega.cross(dd));
     EXPECT_NEAR(wxy[2 * l], w.e_x.dot(a_point), 1e-4) << l;
     EXPECT_NEAR(wxy[2 * l + 1], w.e_y.dot(a_point), 1e-4) << l;
   }
@@ -253,7 +261,8 @@ TEST(WholeBodyController, RollingConstraintHoldsInAConstantSpeedTurn) {
   q[2] = 0.9;
   model::Data data(m);
   const Eigen::Vector3d P(0.0, 12.0, 0.0);  // 12 m to the left
-  for (int iter = 0; iter < 30; ++iter) {   // steer each wheel's axle through P (the hubs sit off the steering axes)
+  for (int iter = 0; iter < 30;
+       ++iter) {  // steer each wheel's axle through P (the hubs sit off the steering axes)
     model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
     ContactKinematics ck(m, 0.6296);
     ck.update(data, up());
@@ -268,8 +277,8 @@ TEST(WholeBodyController, RollingConstraintHoldsInAConstantSpeedTurn) {
   const double yaw_rate = 0.1;  // rad/s: 1.2 m/s at the base
   Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
   const Eigen::Vector3d w(0, 0, yaw_rate);
-  u.head<3>() = w.cross(q.head<3>() - P);  // the base origin on its circle
-  u.segment<3>(3) = w;                     // base level: body ω = world ω
+  u.head<3>() = w.cross(q.head<3>() - P);       // the base origin on its circle
+  u.segment<3>(3) = w;                          // base level: body ω = world ω
   for (int l = 0; l < interface::kLegs; ++l) {  // wheels roll with the ground speed
     const std::string leg = interface::kLegNames[l];
     model::forwardKinematics(m, data, q, u);
@@ -335,7 +344,7 @@ TEST(IkController, KeepsTheRollingConstraintAndTracksTheShovelTwist) {
   model::frameJacobian(m, data, shovel, model::ReferenceFrame::kWorldAligned, J);
   EXPECT_LT((J * u_ik - p.shovel_twist).norm(), 1e-6);
   for (const model::Joint& j : m.joints())
-    EXPECT_LE(std::abs(ik.jointVelocities()[j.u_index - 6]), j.limits.velocity + 1e-9) << j.name;
+    EXPECT_LE(std::abs(ik.jointVelocities()[j.index]), j.limits.velocity + 1e-9) << j.name;
 }
 
 TEST(IkController, ASwingingLegsSteerFollowsItsPlanOnlyWithALever) {
@@ -371,7 +380,7 @@ TEST(IkController, ASwingingLegsSteerFollowsItsPlanOnlyWithALever) {
     c.ik_swing_steer_lever = lever;
     IkController ik(m, c);
     EXPECT_TRUE(ik.update(data, ck, q, u, p));
-    return std::pair{ik.jointVelocities()[steer.u_index - 6], ik.jointVelocities()[haa.u_index - 6]};
+    return std::pair{ik.jointVelocities()[steer.index], ik.jointVelocities()[haa.index]};
   };
   const auto [steer_alone, haa_alone] = steerAndHaa(0.0);
   const auto [steer_row, haa_row] = steerAndHaa(0.5);
@@ -406,9 +415,12 @@ TEST(ScriptedReference, ArcsAreRollingConsistent) {
       const auto& w = ck.wheel(l);
       const double speed = p.wheel_velocity[l].norm();
       ASSERT_GT(speed, 0.3);
-      EXPECT_LT(std::abs(w.e_y.dot(p.wheel_velocity[l])), 0.02 * speed) << "t " << t << " leg " << l;
-      const double spin = p.u[m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL")).u_index];
-      EXPECT_NEAR(spin * 0.6296, w.e_x.dot(p.wheel_velocity[l]), 0.02 * speed) << "t " << t << " leg " << l;
+      EXPECT_LT(std::abs(w.e_y.dot(p.wheel_velocity[l])), 0.02 * speed)
+          << "t " << t << " leg " << l;
+      const double spin =
+          p.u[m.joint(m.jointId(std::string(interface::kLegNames[l]) + "_WHEEL")).u_index];
+      EXPECT_NEAR(spin * 0.6296, w.e_x.dot(p.wheel_velocity[l]), 0.02 * speed)
+          << "t " << t << " leg " << l;
       ++checked;
     }
   }
@@ -424,7 +436,7 @@ TEST(Mixer, NeverSendsATorqueToAVelocityJoint) {
   mixer.mix(Eigen::VectorXd::Constant(m.nJoints(), 1e3), velocities, wheels, a);
   mixer.mix(Eigen::VectorXd::Constant(m.nJoints(), -9e9), velocities, wheels, b);
   for (const model::Joint& j : m.joints()) {
-    const int i = j.u_index - 6;
+    const int i = j.index;
     if (j.mode == model::ActuationMode::kVelocity) {
       EXPECT_EQ(a.value[i], b.value[i]) << j.name;  // torques never reach it
       EXPECT_LE(std::abs(a.value[i]), j.limits.velocity) << j.name;
@@ -438,33 +450,39 @@ TEST(Mixer, NeverSendsATorqueToAVelocityJoint) {
 
 TEST(WheelSpeedController, FeedsForwardTheRollingSpeedAndIntegratesWithAntiWindup) {
   WheelSpeedGains g;
+  g.radius = heap().wheelRadius();
   g.kp = 2.0;
   g.ki = 1.0;
   g.integral_limit = 0.3;
   WheelSpeedController c(g);
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
   // On the reference: only the feed-forward v/r.
-  EXPECT_NEAR(c.update(0, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5, 0, 0), true, 0.01),
+  EXPECT_NEAR(c.update(0, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d::Zero(),
+                       Eigen::Vector3d(0.5, 0, 0), true, 0.01),
               0.5 / g.radius, 1e-12);
   // 10 cm behind for a long time: the integral stops at its limit.
   double cmd = 0.0;
   for (int k = 0; k < 1000; ++k)
-    cmd = c.update(1, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), true, 0.01);
+    cmd = c.update(1, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d(0.1, 0, 0),
+                   Eigen::Vector3d::Zero(), true, 0.01);
   EXPECT_NEAR(c.integral(1), 0.3, 1e-12);
   EXPECT_NEAR(cmd, (2.0 * 0.1 + 1.0 * (0.3 + 0.001)) / g.radius, 1e-3);
   // Lateral errors do not drive the wheel: only e_x counts.
-  EXPECT_NEAR(c.update(2, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d::Zero(), true, 0.01), 0.0,
-              1e-12);
+  EXPECT_NEAR(c.update(2, Eigen::Vector3d::Zero(), ex, Eigen::Vector3d(0, 0.5, 0),
+                       Eigen::Vector3d::Zero(), true, 0.01),
+              0.0, 1e-12);
 }
 
 TEST(WheelSpeedController, StopsIntegratingWhileTheRimOutrunsTheGround) {
   WheelSpeedGains g;
+  g.radius = heap().wheelRadius();
   g.kp = 1.0;
   g.ki = 1.0;
   g.integral_limit = 1.0;
   g.slip_freeze = 0.2;
   WheelSpeedController c(g), blind(g);
-  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero(), behind(0.1, 0, 0);
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero(),
+                        behind(0.1, 0, 0);
   // 10 cm behind on ground that does not move: the integral grows until the rim would run
   // 0.2 m/s ahead of the ground (kp e + ki ∫e = 0.2 m/s), then holds.
   double cmd = 0.0;
@@ -480,12 +498,14 @@ TEST(WheelSpeedController, StopsIntegratingWhileTheRimOutrunsTheGround) {
   EXPECT_NEAR(c.integral(0), held + 0.1 * 0.01, 1e-12);
   // A rim outrunning the ground against the error is not frozen: integrating brings it back.
   WheelSpeedController ahead(g);
-  for (int k = 0; k < 100; ++k) ahead.update(1, o, ex, -behind, Eigen::Vector3d(0.5, 0, 0), true, 0.01, 1.0, 0.0);
+  for (int k = 0; k < 100; ++k)
+    ahead.update(1, o, ex, -behind, Eigen::Vector3d(0.5, 0, 0), true, 0.01, 1.0, 0.0);
   EXPECT_NEAR(ahead.integral(1), -0.1, 1e-9);
 }
 
 TEST(WheelSpeedController, PushesCommandsPastTheValvesDeadBandAndNotAtStandstill) {
   WheelSpeedGains g;
+  g.radius = heap().wheelRadius();
   g.kp = 0.0;
   g.ki = 0.0;
   g.dead_band = 0.08;
@@ -521,7 +541,8 @@ TEST(WheelSpeedController, PushesCommandsPastTheValvesDeadBandAndNotAtStandstill
   pi_plain.dead_band = 0.0;
   WheelSpeedController held(pi), held_plain(pi_plain);
   const Eigen::Vector3d behind(0.05, 0, 0);
-  EXPECT_EQ(held.update(0, o, ex, behind, o, true, 0.01), held_plain.update(0, o, ex, behind, o, true, 0.01));
+  EXPECT_EQ(held.update(0, o, ex, behind, o, true, 0.01),
+            held_plain.update(0, o, ex, behind, o, true, 0.01));
   // Never beyond the drive's limit.
   EXPECT_LE(cmd(c, 0.99 * g.speed_limit * g.radius), g.speed_limit);
 }
@@ -538,8 +559,8 @@ struct StandingTick {
     q[2] = 0.9;
     straightDriveReference(m, q, StraightDrive{}, 5.0, 0.01).sample(t, p);
     for (const model::Joint& j : m.joints()) {
-      meas.joint_position[j.u_index - 6] = q[j.q_index];
-      meas.joint_velocity[j.u_index - 6] = 0.0;
+      meas.joint_position[j.index] = q[j.q_index];
+      meas.joint_velocity[j.index] = 0.0;
     }
     state.position = q.head<3>();
     state.valid = true;
@@ -572,7 +593,8 @@ TEST(Controller, FeedsTheViscousFrictionForwardAndMakesUpForTheValvesPressureDro
   EXPECT_NEAR(hfe_b - hfe0, 5000.0 * -0.2, 1e-6);
   const auto [boom_f, hfe_f] = command(5000.0, 4.0);
   for (const auto& [plain, compensated, v, vmax] :
-       {std::tuple{boom_b, boom_f, -0.1, boom.limits.velocity}, std::tuple{hfe_b, hfe_f, -0.2, hfe.limits.velocity}}) {
+       {std::tuple{boom_b, boom_f, -0.1, boom.limits.velocity},
+        std::tuple{hfe_b, hfe_f, -0.2, hfe.limits.velocity}}) {
     const double factor = plain * v > 0.0 ? 1.0 - (v / vmax) * (v / vmax) : 1.0;
     EXPECT_NEAR(compensated, plain / factor, 1e-6 * std::abs(plain)) << v;
   }

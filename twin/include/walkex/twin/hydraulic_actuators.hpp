@@ -44,13 +44,13 @@ class DelayLine {
 struct TorqueActuatorParams {
   double dead_time_s = 0.03;
   double pressure_time_constant_s = 0.05;
-  double effort_limit = 1e5;        ///< N·m or N
+  double effort_limit = 1e5;  ///< N·m or N
   double coulomb_friction = 0.0;
-  double viscous_friction = 0.0;    ///< per rad/s or m/s
-  double static_friction = 0.0;     ///< breakaway
-  double stribeck_velocity = 0.01;  ///< rad/s or m/s
+  double viscous_friction = 0.0;          ///< per rad/s or m/s
+  double static_friction = 0.0;           ///< breakaway
+  double stribeck_velocity = 0.01;        ///< rad/s or m/s
   double presliding_displacement = 1e-3;  ///< rad or m: the seals' elastic travel at breakaway
-  double flow_limited_speed = 0.5;  ///< rad/s or m/s
+  double flow_limited_speed = 0.5;        ///< rad/s or m/s
   /// kg·m² or kg: the smallest inertia the joint can move (1/(M⁻¹)_kk); not a machine.yaml key.
   /// The bristle damping is critical for it, so that the stiff presliding spring stays
   /// well damped at the physics rate.
@@ -70,8 +70,10 @@ struct VelocityActuatorParams {
 
 /// From a machine.yaml joint entry; throws model::ModelError naming the file, joint and key
 /// when a parameter is missing or out of range.
-TorqueActuatorParams torqueActuatorParams(const model::JointActuation& joint, const std::string& source);
-VelocityActuatorParams velocityActuatorParams(const model::JointActuation& joint, const std::string& source);
+TorqueActuatorParams torqueActuatorParams(const model::JointActuation& joint,
+                                          const std::string& source);
+VelocityActuatorParams velocityActuatorParams(const model::JointActuation& joint,
+                                              const std::string& source);
 
 class TorqueActuator {
  public:
@@ -95,11 +97,11 @@ class TorqueActuator {
   TorqueActuatorParams p_;
   DelayLine delay_;
   double bristleFriction(double joint_velocity);  // advances the bristle state
-  double alpha_;  // exact discretisation of the first-order lag
+  double alpha_;                                  // exact discretisation of the first-order lag
   double dt_;
   double sigma0_, sigma1_;  // bristle stiffness and damping
   double pressure_ = 0.0;
-  double bristle_ = 0.0;    // LuGre z: mean seal deflection
+  double bristle_ = 0.0;  // LuGre z: mean seal deflection
   double friction_ = 0.0;
   double strength_ = 1.0;
 };

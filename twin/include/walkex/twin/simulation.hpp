@@ -39,7 +39,8 @@ class Simulation {
   /// The four wheels in the order LF, RF, LH, RH.
   static constexpr int kWheels = 4;
 
-  Simulation(const model::Model& model, const terrain::Terrain& terrain, SimulationOptions options = {});
+  Simulation(const model::Model& model, const terrain::Terrain& terrain,
+             SimulationOptions options = {});
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
@@ -59,6 +60,8 @@ class Simulation {
   double timeStep() const;
   /// The wheel–soil contact of the last step.
   const WheelContact& wheelContact(int wheel) const;
+  /// The wheels' geometry in use (the radius the model's when the options left it 0).
+  const WheelGeometry& wheelGeometry() const;
   /// Points of base, cabin or shovel touching the terrain in the last step (0: no crash).
   int rigidContactPoints() const;
   /// Whether any of them has touched the terrain since the last setState().

@@ -42,7 +42,8 @@ class TwinInterface : public interface::RobotInterface {
   /// Places the machine. Actuators start from rest, or, given per-joint efforts, with the torque
   /// joints' pressures already holding them (a machine that is standing, not just switched on);
   /// those efforts are also the held command until the first write().
-  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const Eigen::VectorXd* efforts = nullptr);
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+             const Eigen::VectorXd* efforts = nullptr);
 
   const model::Model& model() const override { return model_; }
   void read(interface::Measurement& out) override;
@@ -73,9 +74,11 @@ class TwinInterface : public interface::RobotInterface {
   struct Snapshot {
     double stamp = 0.0;
     Eigen::VectorXd q, u, effort;
-    Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();  ///< IMU output: averaged over its window
-    Eigen::Vector3d angular_rate = Eigen::Vector3d::Zero();    ///< IMU output: ω_IB (B), averaged
-    Eigen::Vector3d cabin_rate = Eigen::Vector3d::Zero();      ///< cabin IMU: the cabin's rate (cabin frame), averaged
+    Eigen::Vector3d specific_force =
+        Eigen::Vector3d::Zero();  ///< IMU output: averaged over its window
+    Eigen::Vector3d angular_rate = Eigen::Vector3d::Zero();  ///< IMU output: ω_IB (B), averaged
+    Eigen::Vector3d cabin_rate =
+        Eigen::Vector3d::Zero();  ///< cabin IMU: the cabin's rate (cabin frame), averaged
   };
   void physicsStep();
   void record();
@@ -89,12 +92,12 @@ class TwinInterface : public interface::RobotInterface {
   /// Velocity joints and locked valves: the shaft held to the oil fed so far (fed_angle_) by the
   /// oil column's stiffness and damping; the effort on the joint.
   double displacementDrive(int joint, double speed, double effort_limit);
-  Eigen::VectorXd servo_gain_;              // drive damping, N·m·s/rad
-  Eigen::VectorXd oil_stiffness_;           // oil-column stiffness, N·m/rad
-  Eigen::VectorXd fed_angle_;               // where the oil fed so far puts the shaft
+  Eigen::VectorXd servo_gain_;     // drive damping, N·m·s/rad
+  Eigen::VectorXd oil_stiffness_;  // oil-column stiffness, N·m/rad
+  Eigen::VectorXd fed_angle_;      // where the oil fed so far puts the shaft
   Eigen::VectorXd command_, applied_, pressure_;
   Eigen::VectorXd q_, u_;
-  std::vector<Snapshot> history_;           // ring buffer, one per physics step of latency
+  std::vector<Snapshot> history_;  // ring buffer, one per physics step of latency
   // The IMUs average over their window (sensors.yaml imus.averaging_window_s), as a MEMS IMU's
   // decimation filter does: base velocity (I) and rate (B) of the last physics steps.
   std::vector<Eigen::Vector3d> imu_velocity_, imu_rate_, cabin_rate_;
@@ -110,7 +113,7 @@ class TwinInterface : public interface::RobotInterface {
   double next_gnss_ = 0.0;
   interface::GnssSample gnss_;
   std::vector<int> antenna_frames_;
-  model::Data gnss_data_;                       // forward kinematics for the antenna lever arms
+  model::Data gnss_data_;  // forward kinematics for the antenna lever arms
   Eigen::Vector3d chassis_gyro_bias_, chassis_accel_bias_, cabin_gyro_bias_, cabin_accel_bias_;
 };
 

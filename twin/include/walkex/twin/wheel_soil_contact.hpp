@@ -22,8 +22,8 @@
 namespace walkex::twin {
 
 struct WheelGeometry {
-  double radius = 0.6296;  ///< m
-  double width = 0.6;      ///< m, the contact width b
+  double radius = 0.0;  ///< m; 0: the model's wheelRadius() (Simulation fills it in)
+  double width = 0.6;   ///< m, the contact width b
 };
 
 struct WheelState {
@@ -48,21 +48,22 @@ struct ContactOptions {
 
 struct WheelContact {
   bool in_contact = false;
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< lowest rim point, in I
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< terrain normal there
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();     ///< lowest rim point, in I
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< terrain normal there
   Eigen::Vector3d rolling = Eigen::Vector3d::UnitX();  ///< e_x: ⟂ axis and normal, forward
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();    ///< on the wheel at `point`, in I
-  double sinkage = 0.0;             ///< m, along the normal
-  double normal_force = 0.0;        ///< N
-  double traction = 0.0;            ///< N along e_x (shear)
-  double rolling_resistance = 0.0;  ///< N, opposing motion along e_x
-  double lateral_force = 0.0;       ///< N along e_y = n × e_x
-  double shear_limit = 0.0;         ///< A·c + W·tan φ, N
-  double slip = 0.0;                ///< longitudinal (rω − v_x)/max(|rω|, |v_x|, v_ε), in [−1, 1]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< on the wheel at `point`, in I
+  double sinkage = 0.0;                                ///< m, along the normal
+  double normal_force = 0.0;                           ///< N
+  double traction = 0.0;                               ///< N along e_x (shear)
+  double rolling_resistance = 0.0;                     ///< N, opposing motion along e_x
+  double lateral_force = 0.0;                          ///< N along e_y = n × e_x
+  double shear_limit = 0.0;                            ///< A·c + W·tan φ, N
+  double slip = 0.0;  ///< longitudinal (rω − v_x)/max(|rω|, |v_x|, v_ε), in [−1, 1]
 };
 
 /// Bekker's static sinkage of a rigid wheel carrying `load` (the law's inverse, closed form).
-double bekkerStaticSinkage(const WheelGeometry& wheel, const terrain::SoilParameters& soil, double load);
+double bekkerStaticSinkage(const WheelGeometry& wheel, const terrain::SoilParameters& soil,
+                           double load);
 
 /// One wheel's contact with its shear state. Copyable value.
 class WheelSoilContact {

@@ -40,7 +40,7 @@ struct ImuPropagation {
   struct Cabin {
     Eigen::Matrix3d R_BC = Eigen::Matrix3d::Identity();  ///< the cabin frame in B
     Eigen::Vector3d gyro = Eigen::Vector3d::Zero();      ///< cabin gyro, in the cabin frame
-    Eigen::Vector3d slew_B = Eigen::Vector3d::Zero();    ///< θ̇ a_B: TURN's rate about its axis, in B
+    Eigen::Vector3d slew_B = Eigen::Vector3d::Zero();  ///< θ̇ a_B: TURN's rate about its axis, in B
   };
   bool with_cabin = false;
   Cabin cabin;
@@ -48,7 +48,8 @@ struct ImuPropagation {
   Eigen::Vector3d rate(const BaseState& x0) const;
   using Residual = Eigen::Matrix<double, kErrorDim, 1>;
   using Jacobian = Eigen::Matrix<double, kErrorDim, kErrorDim>;
-  void evaluate(const BaseState& x0, const BaseState& x1, Residual& e, Jacobian& J0, Jacobian& J1) const;
+  void evaluate(const BaseState& x0, const BaseState& x1, Residual& e, Jacobian& J0,
+                Jacobian& J1) const;
 };
 
 /// The cabin IMU's gyro, turned by TURN (R_BC, the cabin in the base frame, and the TURN axis
@@ -61,14 +62,16 @@ struct CabinGyro {
   Eigen::Vector3d axis_C = Eigen::Vector3d::UnitZ();
   double turn_rate = 0.0;
   Eigen::Vector3d chassis_gyro = Eigen::Vector3d::Zero(), cabin_gyro = Eigen::Vector3d::Zero();
-  void evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const;
+  void evaluate(const BaseState& x, Eigen::Vector3d& e,
+                Eigen::Matrix<double, 3, kErrorDim>& J) const;
 };
 
 /// An RTK-GNSS antenna at `lever_B` in the base frame (the cabin lever arm through TURN, from the
 /// model's kinematics): e = r + R lever_B − z (3 rows, current state only).
 struct GnssPosition {
   Eigen::Vector3d lever_B = Eigen::Vector3d::Zero(), measured = Eigen::Vector3d::Zero();
-  void evaluate(const BaseState& x, Eigen::Vector3d& e, Eigen::Matrix<double, 3, kErrorDim>& J) const;
+  void evaluate(const BaseState& x, Eigen::Vector3d& e,
+                Eigen::Matrix<double, 3, kErrorDim>& J) const;
 };
 
 /// A stance wheel's contact point neither slides sideways nor sinks: its velocity
@@ -80,7 +83,8 @@ struct WheelKinematics {
   Eigen::Vector3d point_B = Eigen::Vector3d::Zero(), velocity_rel_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
   Eigen::Vector3d lateral_I = Eigen::Vector3d::UnitY(), normal_I = Eigen::Vector3d::UnitZ();
-  void evaluate(const BaseState& x, Eigen::Vector2d& e, Eigen::Matrix<double, 2, kErrorDim>& J) const;
+  void evaluate(const BaseState& x, Eigen::Vector2d& e,
+                Eigen::Matrix<double, 2, kErrorDim>& J) const;
 };
 
 }  // namespace walkex::control::estimation

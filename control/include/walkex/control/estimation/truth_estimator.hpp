@@ -14,10 +14,10 @@
 namespace walkex::control {
 
 struct TruthEstimatorOptions {
-  int delay_ticks = 1;                  ///< at the control rate
-  double position_noise = 0.005;        ///< m, σ (an RTK-grade estimate)
-  double orientation_noise = 0.001;     ///< rad, σ (≈ 0.06°)
-  double linear_velocity_noise = 0.01;  ///< m/s, σ
+  int delay_ticks = 1;                    ///< at the control rate
+  double position_noise = 0.005;          ///< m, σ (an RTK-grade estimate)
+  double orientation_noise = 0.001;       ///< rad, σ (≈ 0.06°)
+  double linear_velocity_noise = 0.01;    ///< m/s, σ
   double angular_velocity_noise = 0.002;  ///< rad/s, σ
   std::uint64_t seed = 1;
 };

@@ -23,13 +23,14 @@ namespace walkex::control {
 
 class TsifEstimator {
  public:
-  TsifEstimator(const model::Model& model, const model::SensorConfig& sensors, double wheel_radius = 0.6296);
+  TsifEstimator(const model::Model& model, const model::SensorConfig& sensors);
   /// One control tick; `stance` from the reference's schedule. The state is the filter's at the
   /// sensors' sample time m.stamp, moved forward to `now` (the controller's clock; NaN: not moved)
   /// over their latency at constant acceleration, its covariance grown by what that cannot know
   /// (the acceleration's recent one-step spread). Allocates nothing after the first ticks (its
   /// buffers are reused).
-  const interface::EstimatedState& update(const interface::Measurement& m, const std::array<bool, interface::kLegs>& stance,
+  const interface::EstimatedState& update(const interface::Measurement& m,
+                                          const std::array<bool, interface::kLegs>& stance,
                                           double now = std::numeric_limits<double>::quiet_NaN());
   bool initialised() const { return filter_ != nullptr; }
   /// The last step's use of its measurements (what was gated out).
@@ -42,7 +43,8 @@ class TsifEstimator {
   void kinematics(const interface::Measurement& m);
   void align(const interface::Measurement& m, bool fresh_fix);
   struct Alignment {  // sums over the start-up window
-    Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero(), w_cabin = Eigen::Vector3d::Zero();
+    Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero(),
+                    w_cabin = Eigen::Vector3d::Zero();
     std::array<Eigen::Vector3d, 2> lever{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     std::array<Eigen::Vector3d, 2> measured{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     int samples = 0, cabin_samples = 0, fixes = 0;
@@ -69,7 +71,7 @@ class TsifEstimator {
   Eigen::Vector3d accel_last_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d accel_spread_ = Eigen::Matrix3d::Zero();
   double accel_stamp_ = -1.0;
-  std::vector<estimation::GnssPosition> fixes_;    // reused every tick
+  std::vector<estimation::GnssPosition> fixes_;  // reused every tick
   std::vector<estimation::WheelKinematics> wheels_;
 };
 

@@ -21,14 +21,17 @@
 namespace walkex::control::estimation {
 
 struct FilterNoise {
-  double gyro = 2e-3, accelerometer = 0.03;  ///< chassis IMU white noise per sample (σ, at the sample rate)
-  double cabin_gyro = 2e-3;                  ///< cabin IMU gyro, per sample
-  double turn_rate = 2e-3;                   ///< TURN encoder velocity, σ
-  double gyro_bias_walk = 1e-5, accel_bias_walk = 1e-4;  ///< σ per √s (the cabin gyro's as the chassis one's)
-  double gnss = 0.02;                        ///< m, per axis
-  double wheel_lateral = 0.05, wheel_normal = 0.05;  ///< m/s: how well a stance wheel obeys its constraint
-  double gnss_gate_chi2 = 16.27;             ///< χ²(3) at 0.999
-  double wheel_gate_chi2 = 10.83;            ///< χ²(1) at 0.999, per row
+  double gyro = 2e-3,
+         accelerometer = 0.03;  ///< chassis IMU white noise per sample (σ, at the sample rate)
+  double cabin_gyro = 2e-3;     ///< cabin IMU gyro, per sample
+  double turn_rate = 2e-3;      ///< TURN encoder velocity, σ
+  double gyro_bias_walk = 1e-5,
+         accel_bias_walk = 1e-4;  ///< σ per √s (the cabin gyro's as the chassis one's)
+  double gnss = 0.02;             ///< m, per axis
+  double wheel_lateral = 0.05,
+         wheel_normal = 0.05;      ///< m/s: how well a stance wheel obeys its constraint
+  double gnss_gate_chi2 = 16.27;   ///< χ²(3) at 0.999
+  double wheel_gate_chi2 = 10.83;  ///< χ²(1) at 0.999, per row
   /// s: no GNSS fix passing the gate for this long, and the latest failing it too, means the
   /// filter, not two antennas, is wrong: its position and velocity information is released
   /// (their covariance made 1e6 times larger), so that the next fixes pass. Infinite: never.
@@ -45,7 +48,8 @@ struct StepReport {
 class TwoStateFilter {
  public:
   using Covariance = Eigen::Matrix<double, kErrorDim, kErrorDim>;
-  TwoStateFilter(const BaseState& initial, const Covariance& initial_covariance, FilterNoise noise = {});
+  TwoStateFilter(const BaseState& initial, const Covariance& initial_covariance,
+                 FilterNoise noise = {});
   /// One step of dt with the chassis IMU sample, the GNSS antennas that have a fresh fix, the
   /// stance wheels' constraints and (when not null) the cabin gyro. Allocates nothing once its
   /// per-step buffers have grown to the largest number of fixes and wheels seen.

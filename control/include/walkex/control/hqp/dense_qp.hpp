@@ -97,10 +97,10 @@ class DenseQp {
   void computeStep(int id, bool with_direction = true);  // d_ = Jᵀn [, z_ = J₂d₂, r_ = R⁻¹d₁]
   bool addToActiveSet(int id);
   void dropFromActiveSet(int position);
-  void solveFace();          // x, u on the current active face (warm start)
+  void solveFace();  // x, u on the current active face (warm start)
   bool isEquality(int id) const { return id < me_; }
   double violation(int id) const;  // > 0 when violated, normalised by the row norm
-  void refreshRowValues();          // ax_ = A x
+  void refreshRowValues();         // ax_ = A x
   int mostViolated();
   QpStatus finish(QpStatus candidate, const VectorRef& g);
 
@@ -127,8 +127,8 @@ class DenseQp {
   Eigen::VectorXd x_, x0_, step_d_, z_, r_, u_, tmp_;
   Eigen::VectorXd row_norm_;  // per general row
   Eigen::VectorXd lambda_eq_, lambda_rows_, lambda_bounds_;
-  Eigen::VectorXd ax_;        // A x for the violation scan
-  std::vector<int> active_;   // constraint ids in R's column order
+  Eigen::VectorXd ax_;       // A x for the violation scan
+  std::vector<int> active_;  // constraint ids in R's column order
   std::vector<int> previous_active_;
   std::vector<char> is_active_;
   int q_ = 0;

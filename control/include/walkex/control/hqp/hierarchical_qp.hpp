@@ -53,7 +53,7 @@ struct HqpLevelResult {
   double slack_norm = 0.0;         ///< ‖w‖ of the level's inequality rows (0 when all met)
   bool used_slack = false;         ///< the level's inequalities could not all be met
   int qp_iterations = 0;
-  int nullspace_dim = 0;           ///< dimension left for the levels below
+  int nullspace_dim = 0;  ///< dimension left for the levels below
   double time_us = 0.0;
 };
 
@@ -92,6 +92,9 @@ class HierarchicalQp {
 
  private:
   bool solveLevel(int k);
+  /// Checks D and upper against the solver's width and capacity, stores them; the first row's
+  /// index (the caller fills the lower bounds).
+  int appendInequalityRows(const MatrixRef& D, const VectorRef& upper);
   int splitNullspace(int me, int r);
 
   HqpOptions options_;
@@ -108,13 +111,13 @@ class HierarchicalQp {
   int r_ = 0;
 
   // Level workspaces.
-  Eigen::MatrixXd W_;      // the level's objective factor (top r × r) and QR scratch below
-  Eigen::MatrixXd T_;      // (AZ)ᵀ for the nullspace QR
-  Eigen::MatrixXd P_;      // projected inequality rows
-  Eigen::MatrixXd Rs_;     // factor of the slack problem
+  Eigen::MatrixXd W_;   // the level's objective factor (top r × r) and QR scratch below
+  Eigen::MatrixXd T_;   // (AZ)ᵀ for the nullspace QR
+  Eigen::MatrixXd P_;   // projected inequality rows
+  Eigen::MatrixXd Rs_;  // factor of the slack problem
   Eigen::VectorXd g_, bp_, lq_, uq_, tau_, colnorm_, col_, ex_, dx_, dnorm_, pnorm_;
   Eigen::VectorXd gs_, lqs_, uqs_;
-  Eigen::MatrixXd Ps_;     // rows of the slack problem
+  Eigen::MatrixXd Ps_;  // rows of the slack problem
   std::vector<int> perm_, kept_;
   Eigen::MatrixXd empty_rows_;
   Eigen::VectorXd empty_vec_;

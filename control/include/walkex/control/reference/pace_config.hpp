@@ -14,8 +14,9 @@ struct PaceConfig {
   double pace_rate = 2.0;       ///< 1/s: how fast the pace may change
   /// m/s: below this planned base speed the lag along the plan's direction fades out with it
   double direction_speed_mps = 0.15;
-  double stall_speed_mps = 0.02;  ///< below this speed along the plan the paced base makes no progress
-  double patience_s = 2.0;        ///< that long without progress, and the clock stops waiting
+  double stall_speed_mps =
+      0.02;                 ///< below this speed along the plan the paced base makes no progress
+  double patience_s = 2.0;  ///< that long without progress, and the clock stops waiting
   /// m per rad: a swinging leg's joints behind the plan count as lag too, their angle times this
   /// (0: only the base is waited for). Needs the model (ReferenceClock's constructor).
   double limb_lever_m = 0.0;

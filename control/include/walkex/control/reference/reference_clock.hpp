@@ -5,12 +5,12 @@
 // Each tick the reference is sampled at the clock's time τ; with e how far the estimated base is
 // behind that point's base, the pace is
 //   s = 1 − (1 − s_min)·smoothstep((e − e0) / span),
-// e measured along the plan's direction of motion (e·v / max(|v|, v_dir), v the plan's base velocity),
-// plus what the error across that motion (|e × v| / max(|v|, v_dir)) exceeds across_from_m,
-// rate-limited, and every rate of the point (base twist, joint rates, wheel and shovel
-// velocities) is scaled by s, so the point stays consistent with a plan played slower; τ then
-// advances by s·dt. A base that makes no progress along the plan for `patience_s` while paced is
-// held by something that waiting does not cure (a leg at its joint limit, wheels pushing against
+// e measured along the plan's direction of motion (e·v / max(|v|, v_dir), v the plan's base
+// velocity), plus what the error across that motion (|e × v| / max(|v|, v_dir)) exceeds
+// across_from_m, rate-limited, and every rate of the point (base twist, joint rates, wheel and
+// shovel velocities) is scaled by s, so the point stays consistent with a plan played slower; τ
+// then advances by s·dt. A base that makes no progress along the plan for `patience_s` while paced
+// is held by something that waiting does not cure (a leg at its joint limit, wheels pushing against
 // each other on three legs): the clock then returns to the plan's pace until the base is back
 // within e0.
 // With limb_lever_m > 0 a swinging leg's joints are waited for too: each joint's lag along its
@@ -38,7 +38,8 @@ class ReferenceClock {
  public:
   /// The clock starts at `t0` (the run's time at its first tick). `model` names the legs' joints
   /// (needed when config.limb_lever_m > 0).
-  ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0, const model::Model* model = nullptr);
+  ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0,
+                 const model::Model* model = nullptr);
 
   /// The point at the clock's time, unscaled (what the estimator needs before the state is known).
   void sample(interface::ReferencePoint& out) const;
@@ -46,8 +47,9 @@ class ReferenceClock {
   /// scaled by it and stamped with the controller's time `now`; then the clock advances by pace·dt.
   /// `joint_position`, `joint_velocity`: measured, indexed like Model::joints() (NaN without an
   /// encoder); read only for swinging legs when limb_lever_m > 0, and may then be empty otherwise.
-  void pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity, const Eigen::VectorXd& joint_position,
-            const Eigen::VectorXd& joint_velocity, double now, double dt, interface::ReferencePoint& ref);
+  void pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity,
+            const Eigen::VectorXd& joint_position, const Eigen::VectorXd& joint_velocity,
+            double now, double dt, interface::ReferencePoint& ref);
 
   double time() const { return tau_; }
   /// The plan's time has reached the reference's end.
@@ -66,10 +68,13 @@ class ReferenceClock {
   const interface::Reference& reference_;
   PaceConfig c_;
   double tau_, pace_ = 1.0;
-  double stalled_s_ = 0.0;  ///< how long what is waited for (the base, or a limb) has not moved along the plan
-  bool gave_up_ = false;    ///< stalled too long: the plan's own pace until it catches up (or, with limbs, a new contact phase)
+  double stalled_s_ =
+      0.0;  ///< how long what is waited for (the base, or a limb) has not moved along the plan
+  bool gave_up_ = false;  ///< stalled too long: the plan's own pace until it catches up (or, with
+                          ///< limbs, a new contact phase)
   std::array<bool, interface::kLegs> last_stance_{true, true, true, true};
-  std::array<std::vector<LimbJoint>, interface::kLegs> limbs_;  ///< per leg its joints with encoders
+  std::array<std::vector<LimbJoint>, interface::kLegs>
+      limbs_;  ///< per leg its joints with encoders
 };
 
 }  // namespace walkex::control

@@ -21,27 +21,26 @@ struct PostureSine {
 };
 
 struct StraightDrive {
-  double speed = 0.5;         ///< m/s along the base's initial heading (negative: reverse)
-  double distance = 5.0;      ///< m, along the path
+  double speed = 0.5;     ///< m/s along the base's initial heading (negative: reverse)
+  double distance = 5.0;  ///< m, along the path
   /// 1/m: 0 drives straight; otherwise the base follows an arc (positive: to the left) and
   /// every wheel is steered about the arc's centre (each hub's heading ⟂ its line to the
   /// centre, the legs' HAA/HFE/STEER by IK) and spins with its own ground speed.
   double curvature = 0.0;
-  double acceleration = 0.25; ///< m/s², ramps at both ends
-  double start_delay = 1.0;   ///< s of standing before it starts
+  double acceleration = 0.25;  ///< m/s², ramps at both ends
+  double start_delay = 1.0;    ///< s of standing before it starts
 };
 
 /// Stands at q_start for `duration`.
-interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start, double duration,
-                                    double dt, double wheel_radius = 0.6296);
+interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
+                                    double duration, double dt);
 /// Base height/roll/pitch sines about q_start; the wheels stay where they are (leg IK).
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_start,
-                                          const PostureSine& sine, double duration, double dt,
-                                          double wheel_radius = 0.6296);
+                                          const PostureSine& sine, double duration, double dt);
 /// Drives straight or along an arc; then stands until `duration`.
-interface::Reference straightDriveReference(const model::Model& model, const Eigen::VectorXd& q_start,
-                                            const StraightDrive& drive, double duration, double dt,
-                                            double wheel_radius = 0.6296);
+interface::Reference straightDriveReference(const model::Model& model,
+                                            const Eigen::VectorXd& q_start,
+                                            const StraightDrive& drive, double duration, double dt);
 
 /// The configuration with the base levelled (heading kept) and the legs moved by solveLegIk so
 /// that the wheel centres stay where they are.
@@ -52,7 +51,7 @@ Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::Ve
 /// compromise when both cannot be met, a heading error of 1 rad weighing like `heading_weight`
 /// metres). Returns the worst position residual, m.
 double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
-                  const std::array<Eigen::Vector3d, interface::kLegs>& centers, const Eigen::Vector4d& headings,
-                  double heading_weight = 0.3);
+                  const std::array<Eigen::Vector3d, interface::kLegs>& centers,
+                  const Eigen::Vector4d& headings, double heading_weight = 0.3);
 
 }  // namespace walkex::control

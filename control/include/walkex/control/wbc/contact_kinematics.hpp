@@ -18,13 +18,14 @@ namespace walkex::control {
 struct WheelContactKinematics {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();     ///< contact point in I
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< of that point (frame-W-fixed), I
-  Eigen::Vector3d e_x = Eigen::Vector3d::UnitX(), e_y = Eigen::Vector3d::UnitY(), normal = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d omega = Eigen::Vector3d::Zero();     ///< angular velocity of W, I
-  double yaw = 0.0;                                    ///< heading of e_x about the normal (z)
-  model::Matrix3Xd J;                                  ///< 3 × n_u: v_point = J u
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();      ///< J̇u
+  Eigen::Vector3d e_x = Eigen::Vector3d::UnitX(), e_y = Eigen::Vector3d::UnitY(),
+                  normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();       ///< angular velocity of W, I
+  double yaw = 0.0;                                      ///< heading of e_x about the normal (z)
+  model::Matrix3Xd J;                                    ///< 3 × n_u: v_point = J u
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< J̇u
   model::Vector6d frame_bias = model::Vector6d::Zero();  ///< of W itself [a; α]
-  model::Matrix6Xd J_frame;                            ///< of W itself, world-aligned
+  model::Matrix6Xd J_frame;                              ///< of W itself, world-aligned
 };
 
 class ContactKinematics {
@@ -32,7 +33,8 @@ class ContactKinematics {
   ContactKinematics(const model::Model& model, double wheel_radius);
   /// Requires forwardKinematics(q, u) on `data`. `normals` are the terrain normals the
   /// controller assumes under each wheel (unit).
-  void update(const model::Data& data, const std::array<Eigen::Vector3d, interface::kLegs>& normals);
+  void update(const model::Data& data,
+              const std::array<Eigen::Vector3d, interface::kLegs>& normals);
   const WheelContactKinematics& wheel(int leg) const { return wheels_[leg]; }
   int frame(int leg) const { return frames_[leg]; }
   double radius() const { return radius_; }

@@ -32,14 +32,16 @@ class WholeBodyController {
  public:
   static constexpr int kForces = 3 * interface::kLegs;
 
-  WholeBodyController(const model::Model& model, const ControllerConfig& config, double wheel_radius = 0.6296);
+  /// The wheels roll on the model's radius (its URDF's wheel cylinders).
+  WholeBodyController(const model::Model& model, const ControllerConfig& config);
   WholeBodyController(const WholeBodyController&) = delete;
   WholeBodyController& operator=(const WholeBodyController&) = delete;
 
   /// One solve at the measured (q, u) for the reference point `ref` (its stance flags decide
   /// the contacts). `normals`: the terrain normal assumed under each wheel. False when the
   /// physics level failed (then the torques are those of the last successful solve).
-  bool update(const Eigen::VectorXd& q, const Eigen::VectorXd& u, const interface::ReferencePoint& ref,
+  bool update(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
+              const interface::ReferencePoint& ref,
               const std::array<Eigen::Vector3d, interface::kLegs>& normals);
 
   const Eigen::VectorXd& acceleration() const { return udot_; }  ///< u̇, n_u
@@ -57,16 +59,74 @@ class WholeBodyController {
     Eigen::VectorXd b;
     int rows = 0;
   };
-  const Task& baseRollPitchHeightTask() const { return base_rph_; }
-  const Task& baseYawXyTask() const { return base_yxy_; }
-  const Task& rollingTask() const { return rolling_; }
-  const Task& eomTask() const { return eom_; }
-  const Task& shovelTask() const { return shovel_; }
-  const Task& wheelYawTask() const { return wheel_yaw_; }
-  const Task& wheelXyTask() const { return wheel_xy_; }
+  const Task& baseRollPitchHeightTask() const { return tasks_[kBaseRollPitchHeight]; }
+  const Task& baseYawXyTask() const { return tasks_[kBaseYawXy]; }
+  const Task& rollingTask() const { return tasks_[kRolling]; }
+  const Task& eomTask() const { return tasks_[kEom]; }
+  const Task& shovelTask() const { return tasks_[kShovel]; }
+  const Task& wheelYawTask() const { return tasks_[kWheelYaw]; }
+  const Task& wheelXyTask() const { return tasks_[kWheelXy]; }
+
+  /// The solver's capacity, summed over the task lists below: equality and inequality rows.
+  static int equalityCapacity(const model::Model& model);
+  static int inequalityCapacity(const model::Model& model);
 
  private:
-  void buildTasks(const interface::ReferencePoint& ref);
+  /// lower ≤ D x ≤ upper.
+  struct Bounds {
+    Eigen::MatrixXd D;
+    Eigen::VectorXd lower, upper;
+    int rows = 0;
+  };
+  // Table I's tasks, one formulate…() each; kEqualityTasks lists them with their level and their
+  // most rows, in the order a level adds them. Adding a task: its enum entry, its row in
+  // kEqualityTasks, its formulate function.
+  enum EqualityTaskId {
+    kEom,
+    kRolling,
+    kSwingForces,
+    kBaseRollPitchHeight,
+    kBaseYawXy,
+    kWheelYaw,
+    kWheelXy,
+    kShovel,
+    kSwingWheels,
+    kRegularization,
+    kEqualityTaskCount
+  };
+  enum InequalityTaskId { kTorqueLimits, kFriction, kJointLimits, kInequalityTaskCount };
+  using Formulate = void (WholeBodyController::*)(const interface::ReferencePoint&, Task&);
+  using FormulateBounds = void (WholeBodyController::*)(const interface::ReferencePoint&, Bounds&);
+  struct EqualitySpec {
+    int ControllerConfig::Priorities::*level;
+    int (*max_rows)(const model::Model&);
+    Formulate formulate;
+  };
+  struct InequalitySpec {
+    int ControllerConfig::Priorities::*level;
+    int (*max_rows)(const model::Model&);
+    FormulateBounds formulate;
+  };
+  static const std::array<EqualitySpec, kEqualityTaskCount> kEqualityTasks;
+  static const std::array<InequalitySpec, kInequalityTaskCount> kInequalityTasks;
+
+  // physics
+  void formulateEomTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateRollingTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateSwingForcesTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateTorqueLimits(const interface::ReferencePoint& ref, Bounds& t);
+  void formulateFrictionCone(const interface::ReferencePoint& ref, Bounds& t);
+  void formulateJointLimits(const interface::ReferencePoint& ref, Bounds& t);
+  // the base, the wheels, the swing limbs, the regularisation
+  void formulateBaseRollPitchHeightTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateBaseYawXyTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateWheelYawTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateWheelXyTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateShovelTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateSwingWheelsTask(const interface::ReferencePoint& ref, Task& t);
+  void formulateRegularizationTask(const interface::ReferencePoint& ref, Task& t);
+  /// The base's errors against the reference, shared by its two tasks (and the integrals).
+  void updateBaseErrors();
   void addLevel(int level);
 
   const model::Model& model_;
@@ -80,13 +140,17 @@ class WholeBodyController {
   int base_frame_, shovel_frame_;
   model::Matrix6Xd J6_;
   std::array<bool, interface::kLegs> stance_{};
+  const Eigen::VectorXd* q_ = nullptr;  // the state update() was called with
+  const Eigen::VectorXd* u_ = nullptr;
   std::vector<int> torque_joints_;
 
-  Task eom_, rolling_, swing_forces_, base_rph_, base_yxy_, wheel_yaw_, wheel_xy_, shovel_, swing_wheels_,
-      regularization_;
-  Eigen::MatrixXd D_torque_, D_friction_, D_limits_;
-  Eigen::VectorXd lo_torque_, hi_torque_, hi_friction_, lo_friction_, lo_limits_, hi_limits_;
-  int friction_rows_ = 0;
+  std::array<Task, kEqualityTaskCount> tasks_;
+  std::array<Bounds, kInequalityTaskCount> bounds_;
+  struct BaseErrors {
+    model::Matrix6Xd J;
+    model::Vector6d bias, twist, twist_ref;
+    Eigen::Vector3d e_rot, e_pos;
+  } base_;
 
   double dt_ = 0.0, last_ref_t_ = -1.0;
   Eigen::Vector2d integral_rp_ = Eigen::Vector2d::Zero();

@@ -10,12 +10,13 @@
 namespace walkex::interface {
 
 struct EstimatedState {
-  double stamp = 0.0;                                        ///< s
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();        ///< base origin in I, m
+  double stamp = 0.0;                                               ///< s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< base origin in I, m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< base in I
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< base origin, in I, m/s
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero(); ///< ω_IB in B, rad/s
-  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Identity();  ///< [r, φ, v, ω]
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< base origin, in I, m/s
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< ω_IB in B, rad/s
+  Eigen::Matrix<double, 12, 12> covariance =
+      Eigen::Matrix<double, 12, 12>::Identity();  ///< [r, φ, v, ω]
   bool valid = false;
 };
 

@@ -18,8 +18,9 @@
 
 namespace walkex::interface {
 
-constexpr int kLegs = 4;  ///< LF, RF, LH, RH, in that order everywhere
-extern const std::array<const char*, kLegs> kLegNames;
+/// The model's legs (model.hpp): LF, RF, LH, RH, in that order everywhere.
+using model::kLegNames;
+using model::kLegs;
 
 struct ReferencePoint {
   double t = 0.0;       ///< the controller's clock time this point is for
@@ -29,9 +30,9 @@ struct ReferencePoint {
   double pace = 1.0;
   Eigen::VectorXd q;  ///< n_q: base position, quaternion (x y z w), joints
   Eigen::VectorXd u;  ///< n_u: base velocity (I), angular velocity (B), joint velocities
-  std::array<Eigen::Vector3d, kLegs> wheel_position{};  ///< contact point under each wheel, I
-  std::array<Eigen::Vector3d, kLegs> wheel_velocity{};  ///< of that point, I
-  Eigen::Vector3d shovel_position = Eigen::Vector3d::Zero();      ///< SHOVEL frame origin, I
+  std::array<Eigen::Vector3d, kLegs> wheel_position{};        ///< contact point under each wheel, I
+  std::array<Eigen::Vector3d, kLegs> wheel_velocity{};        ///< of that point, I
+  Eigen::Vector3d shovel_position = Eigen::Vector3d::Zero();  ///< SHOVEL frame origin, I
   Eigen::Quaterniond shovel_orientation = Eigen::Quaterniond::Identity();
   Eigen::Matrix<double, 6, 1> shovel_twist = Eigen::Matrix<double, 6, 1>::Zero();  ///< [v; ω] in I
   std::array<bool, kLegs> stance{true, true, true, true};
@@ -46,7 +47,9 @@ class Reference {
   Reference(double t0, double dt, std::vector<ReferencePoint> points);
 
   double startTime() const { return t0_; }
-  double endTime() const { return t0_ + dt_ * (points_.empty() ? 0 : static_cast<double>(points_.size() - 1)); }
+  double endTime() const {
+    return t0_ + dt_ * (points_.empty() ? 0 : static_cast<double>(points_.size() - 1));
+  }
   double period() const { return dt_; }
   /// t has reached the end (within round-off of a clock summed tick by tick).
   bool ended(double t) const { return t >= endTime() - 1e-6; }

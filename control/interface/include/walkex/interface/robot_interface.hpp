@@ -22,10 +22,11 @@ struct ImuSample {
 /// RTK-GNSS fix of the machine's antennas (sensors.yaml lists them, one or two, on the cabin).
 struct GnssSample {
   static constexpr int kMaxAntennas = 2;
-  std::array<Eigen::Vector3d, kMaxAntennas> position{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< in I, m
-  int antennas = 0;                                      ///< how many of `position` are used
-  double stamp = 0.0;                                    ///< when it was measured, s
-  bool valid = false;                                    ///< false during an outage
+  std::array<Eigen::Vector3d, kMaxAntennas> position{Eigen::Vector3d::Zero(),
+                                                     Eigen::Vector3d::Zero()};  ///< in I, m
+  int antennas = 0;    ///< how many of `position` are used
+  double stamp = 0.0;  ///< when it was measured, s
+  bool valid = false;  ///< false during an outage
 };
 
 struct Measurement {

@@ -46,7 +46,7 @@ class Data {
   Eigen::VectorXd h;               ///< nonlinearEffects: Coriolis, centrifugal, gravity
   Eigen::VectorXd tau;             ///< rnea
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< centerOfMass: in I
-  Matrix3Xd J_com;                 ///< centerOfMassJacobian: 3 × n_u
+  Matrix3Xd J_com;                                ///< centerOfMassJacobian: 3 × n_u
 
   /// What the last forwardKinematics call computed: 0 nothing, 1 positions, 2 velocities too.
   int kinematics_level = 0;

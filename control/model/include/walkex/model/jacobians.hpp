@@ -17,7 +17,6 @@ void frameJacobian(const Model& model, const Data& data, int frame, ReferenceFra
 /// Requires forwardKinematics(q, u). World-aligned: the classical acceleration of the frame's
 /// origin and the angular acceleration for u̇ = 0. Local: the same derivative of the local
 /// twist, which is the frame's spatial acceleration in its own axes.
-Vector6d frameBiasAcceleration(const Model& model, const Data& data, int frame,
-                               ReferenceFrame ref);
+Vector6d frameBiasAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame ref);
 
 }  // namespace walkex::model

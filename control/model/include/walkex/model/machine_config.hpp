@@ -14,10 +14,10 @@ enum class ActuationMode { kTorque, kVelocity };
 const char* toString(ActuationMode mode);
 
 struct JointLimits {
-  double lower = 0.0;      ///< rad or m; -inf for continuous joints
-  double upper = 0.0;      ///< rad or m; +inf for continuous joints
-  double velocity = 0.0;   ///< rad/s or m/s
-  double effort = 0.0;     ///< N·m or N
+  double lower = 0.0;     ///< rad or m; -inf for continuous joints
+  double upper = 0.0;     ///< rad or m; +inf for continuous joints
+  double velocity = 0.0;  ///< rad/s or m/s
+  double effort = 0.0;    ///< N·m or N
 };
 
 struct JointActuation {
@@ -34,9 +34,9 @@ struct JointActuation {
 
 /// Parsed machine.yaml. Copyable value.
 struct MachineConfig {
-  std::string source;                        ///< file path or a name given by the caller
-  std::vector<JointActuation> joints;        ///< in file order
-  std::map<std::string, double> nominal;     ///< joint name → nominal position
+  std::string source;                     ///< file path or a name given by the caller
+  std::vector<JointActuation> joints;     ///< in file order
+  std::map<std::string, double> nominal;  ///< joint name → nominal position
   int nominal_line = 0;
 
   const JointActuation* find(const std::string& joint) const;

@@ -9,15 +9,22 @@
 // Copyable value; algorithms never modify it. Their scratch space is walkex::model::Data.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "walkex/model/machine_config.hpp"
 
 namespace walkex::model {
+
+/// The legs, in this order everywhere: left front, right front, left hind, right hind. A leg is
+/// the chain from the base to the body of its frame `<leg>_WHEEL_CENTER`.
+inline constexpr int kLegs = 4;
+inline constexpr std::array<const char*, kLegs> kLegNames = {"LF", "RF", "LH", "RH"};
 
 enum class JointType { kFloating, kRevolute, kPrismatic };
 
@@ -27,16 +34,16 @@ struct Body {
   std::string joint_name;  ///< URDF joint that moves it ("" for the base)
   int parent = -1;         ///< body index; -1 for the base (body 0)
   JointType joint_type = JointType::kFloating;
-  int joint = -1;          ///< index in Model::joints() of the coordinate that moves it
-  int q_index = -1;        ///< index of that coordinate in q
-  int u_index = -1;        ///< index of that coordinate in u
-  double scale = 1.0;      ///< joint position = scale · q[q_index] + offset (mimic factor)
+  int joint = -1;      ///< index in Model::joints() of the coordinate that moves it
+  int q_index = -1;    ///< index of that coordinate in q
+  int u_index = -1;    ///< index of that coordinate in u
+  double scale = 1.0;  ///< joint position = scale · q[q_index] + offset (mimic factor)
   double offset = 0.0;
   Eigen::Matrix3d R_parent_joint = Eigen::Matrix3d::Identity();  ///< joint frame in parent
   Eigen::Vector3d p_parent_joint = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, in the joint (= body) frame
-  double mass = 0.0;                                 ///< kg, merged fixed links included
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();     ///< in the body frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();        ///< unit, in the joint (= body) frame
+  double mass = 0.0;                                      ///< kg, merged fixed links included
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();          ///< in the body frame
   Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< about com, body axes
   std::vector<int> support;  ///< bodies from the base's first child down to this one
 };
@@ -49,6 +56,8 @@ struct Joint {
   int body = -1;            ///< body the joint moves
   int q_index = -1;
   int u_index = -1;
+  int index = -1;  ///< in Model::joints() and in per-joint vectors (= u_index − 6)
+  int leg = -1;    ///< the leg whose chain it is in (kLegNames), −1: base, cabin or arm
   ActuationMode mode = ActuationMode::kTorque;
   bool has_encoder = true;
   JointLimits limits;
@@ -84,6 +93,12 @@ class Model {
   bool hasJoint(std::string_view name) const;
   bool hasFrame(std::string_view name) const;
 
+  /// The wheel's rolling radius, from its URDF collision cylinder, m (a model without
+  /// `<leg>_WHEEL_CENTER` frames has no wheels).
+  double wheelRadius(int leg) const { return wheel_radius_.at(leg); }
+  /// The mean over the wheels (the controller's and planner's one radius), m.
+  double wheelRadius() const;
+
   double totalMass() const { return total_mass_; }
   const Eigen::Vector3d& gravity() const { return gravity_; }  ///< in I, m/s²
   /// Base at the origin, level; joints at machine.yaml's nominal posture (0 where unlisted).
@@ -101,9 +116,15 @@ class Model {
   std::vector<Frame> frames_;
   int nq_ = 7;
   int nu_ = 6;
+  std::vector<double> wheel_radius_;  // per leg
   double total_mass_ = 0.0;
   Eigen::Vector3d gravity_{0.0, 0.0, -9.81};
   Eigen::VectorXd q_nominal_;
 };
+
+/// The base's orientation in a configuration q: its quaternion (q[3..6], x y z w), as stored.
+inline Eigen::Quaterniond baseQuaternion(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  return Eigen::Quaterniond(q[6], q[3], q[4], q[5]);
+}
 
 }  // namespace walkex::model

@@ -19,22 +19,24 @@ struct ImuConfig {
 };
 
 struct GnssAntenna {
-  std::string frame;                                 ///< model frame it is mounted on
+  std::string frame;                                   ///< model frame it is mounted on
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< lever arm in that frame, m
 };
 
 /// What the state estimator assumes beyond the sensors' own noise: how the biases wander, how
 /// well a stance wheel obeys its rolling constraint, the outlier gates.
 struct EstimatorConfig {
-  double gyro_bias_walk = 1e-5;         ///< rad/s per √s
+  double gyro_bias_walk = 1e-5;           ///< rad/s per √s
   double accelerometer_bias_walk = 1e-4;  ///< m/s² per √s
-  double wheel_lateral_velocity = 0.05;  ///< m/s, σ: side slip, tyre and soil compliance
-  double wheel_normal_velocity = 0.05;   ///< m/s, σ: sinkage, terrain the wheel climbs
-  double gnss_gate_chi2 = 16.27;         ///< per antenna fix (3 dof)
-  double wheel_gate_chi2 = 10.83;        ///< per stance-wheel row (1 dof)
-  double gnss_lockout_s = std::numeric_limits<double>::infinity();  ///< every fix rejected this long: release (TwoStateFilter)
-  int iterations = 2;                    ///< Gauss–Newton iterations per step
-  double alignment_s = 1.0;              ///< start-up alignment: standing still this long
+  double wheel_lateral_velocity = 0.05;   ///< m/s, σ: side slip, tyre and soil compliance
+  double wheel_normal_velocity = 0.05;    ///< m/s, σ: sinkage, terrain the wheel climbs
+  double gnss_gate_chi2 = 16.27;          ///< per antenna fix (3 dof)
+  double wheel_gate_chi2 = 10.83;         ///< per stance-wheel row (1 dof)
+  double gnss_lockout_s =
+      std::numeric_limits<double>::infinity();  ///< every fix rejected this long: release
+                                                ///< (TwoStateFilter)
+  int iterations = 2;                           ///< Gauss–Newton iterations per step
+  double alignment_s = 1.0;                     ///< start-up alignment: standing still this long
 };
 
 struct SensorConfig {
@@ -47,7 +49,8 @@ struct SensorConfig {
   // IMUs: the chassis one on BASE, the cabin one on CABIN (turned by TURN); same latency as the
   // joint sensors.
   ImuConfig chassis_imu, cabin_imu;
-  double imu_averaging_window_s = 0.01;  ///< both IMUs output the mean over this window (their decimation filter)
+  double imu_averaging_window_s =
+      0.01;  ///< both IMUs output the mean over this window (their decimation filter)
   // RTK-GNSS: antenna positions in I at a fixed rate, one or two antennas (two give heading).
   double gnss_rate_hz = 10.0;
   double gnss_noise = 0.0;  ///< m, σ per axis

@@ -13,7 +13,8 @@ struct Duals {
   bool empty() const { return constraints.size() == 0 && lower.size() == 0; }
   /// Whether they are of a problem with these many variables and constraints.
   bool fit(Eigen::Index variables, Eigen::Index constraint_rows) const {
-    return lower.size() == variables && upper.size() == variables && constraints.size() == constraint_rows;
+    return lower.size() == variables && upper.size() == variables &&
+           constraints.size() == constraint_rows;
   }
 };
 

@@ -1,5 +1,6 @@
 // Solving a Problem with Ipopt: a fresh IpoptApplication per solve (no sticky failure states),
-// MUMPS or our normal-equations KKT solver, limited-memory Hessian, options from IpoptOptions (YAML in the planner's config).
+// MUMPS or our normal-equations KKT solver, limited-memory Hessian, options from IpoptOptions (YAML
+// in the planner's config).
 #pragma once
 
 #include <array>
@@ -25,10 +26,12 @@ struct IpoptOptions {
   /// these looser tolerances (the constraint violation one stays strict).
   double acceptable_tolerance = 1e-6, acceptable_constraint_tolerance = 1e-6;
   int acceptable_iterations = 15;
-  double acceptable_objective_change = 1e20;  ///< relative change per iteration that counts as settled
+  double acceptable_objective_change =
+      1e20;  ///< relative change per iteration that counts as settled
   std::string mu_strategy = "adaptive";
-  std::string mu_oracle = "quality-function";  ///< adaptive μ: how the next μ is chosen (Ipopt's default)
-  std::string alpha_for_y = "primal";          ///< the constraint multipliers' step size (Ipopt's default)
+  std::string mu_oracle =
+      "quality-function";              ///< adaptive μ: how the next μ is chosen (Ipopt's default)
+  std::string alpha_for_y = "primal";  ///< the constraint multipliers' step size (Ipopt's default)
   std::string linear_solver = "mumps";
   /// MUMPS's fill-reducing ordering (Ipopt's mumps_pivot_order): amd, amf, scotch, pord, metis,
   /// qamd, or auto (Ipopt's default, MUMPS's choice). On the drive's KKT matrix AMD's factors
@@ -53,7 +56,8 @@ struct IpoptOptions {
   /// A QP (linear constraints, quadratic cost; nlp/local_qp.hpp): Ipopt evaluates the Jacobian
   /// and the Hessian once (jac_c_constant, jac_d_constant, hessian_constant).
   bool quadratic_problem = false;
-  bool mehrotra = false;  ///< Mehrotra's predictor-corrector (Ipopt's mehrotra_algorithm, meant for LPs and convex QPs)
+  bool mehrotra = false;  ///< Mehrotra's predictor-corrector (Ipopt's mehrotra_algorithm, meant for
+                          ///< LPs and convex QPs)
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in
   /// SolveReport::derivative_errors / derivative_report.
   bool derivative_test = false;
@@ -98,7 +102,8 @@ struct IpoptOptions {
   /// the start and its multipliers are pushed inside their bounds (Ipopt's warm_start_* options).
   double warm_start_mu = 1e-6, warm_start_push = 1e-8;
   double derivative_test_tolerance = 1e-4;
-  double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets round-off of |g| ~ 1e3 rows show as 1e-4 errors
+  double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets
+                                               ///< round-off of |g| ~ 1e3 rows show as 1e-4 errors
 };
 
 /// `base` made for a QP (nlp/local_qp.hpp): its exact Hessian, evaluated once with the Jacobian,
@@ -113,7 +118,7 @@ inline IpoptOptions forQuadraticProblem(IpoptOptions base) {
 }
 
 struct SolveReport {
-  std::string status;   ///< Ipopt's return status, e.g. "Solve_Succeeded"
+  std::string status;  ///< Ipopt's return status, e.g. "Solve_Succeeded"
   bool success = false;
   int iterations = 0;
   double solve_time_s = 0.0;
@@ -161,6 +166,7 @@ using ProgressFn = std::function<void(const Progress&)>;
 /// `progress`, when set, is called after every iteration. `start`, when set, are multipliers to
 /// start from with the sets' values (a primal-dual warm start; a previous solve's of a problem
 /// of the same rows and variables, or std::invalid_argument).
-SolveReport solve(Problem& problem, const IpoptOptions& options = {}, const ProgressFn& progress = {}, const Duals* start = nullptr);
+SolveReport solve(Problem& problem, const IpoptOptions& options = {},
+                  const ProgressFn& progress = {}, const Duals* start = nullptr);
 
 }  // namespace walkex::plan::nlp

@@ -23,7 +23,9 @@ struct VariableSet {
   std::string name;
   Eigen::VectorXd values, lower, upper;  ///< start values and bounds (±kInfinity: none)
   VariableSet(std::string n, int size)
-      : name(std::move(n)), values(Eigen::VectorXd::Zero(size)), lower(Eigen::VectorXd::Constant(size, -kInfinity)),
+      : name(std::move(n)),
+        values(Eigen::VectorXd::Zero(size)),
+        lower(Eigen::VectorXd::Constant(size, -kInfinity)),
         upper(Eigen::VectorXd::Constant(size, kInfinity)) {}
   int size() const { return static_cast<int>(values.size()); }
 };
@@ -53,9 +55,11 @@ class ConstraintSet {
   virtual ~ConstraintSet() = default;
   const std::string& name() const { return name_; }
   virtual int rows() const = 0;
-  virtual void bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const = 0;
+  virtual void bounds(Eigen::Ref<Eigen::VectorXd> lower,
+                      Eigen::Ref<Eigen::VectorXd> upper) const = 0;
   /// Called once, before the solve, with the problem's sets (look their indices up here).
-  virtual void jacobianStructure(const std::vector<VariableSet>& sets, std::vector<Nonzero>& nz) const = 0;
+  virtual void jacobianStructure(const std::vector<VariableSet>& sets,
+                                 std::vector<Nonzero>& nz) const = 0;
   virtual void evaluate(const Variables& x, Eigen::Ref<Eigen::VectorXd> g) const = 0;
   /// The values of jacobianStructure's nonzeros, in its order.
   virtual void jacobian(const Variables& x, double* values) const = 0;
@@ -64,8 +68,10 @@ class ConstraintSet {
   /// (row ≥ col, indices into the whole decision vector) declared once, structurally, then their
   /// values in that order.
   virtual bool hasHessian() const { return false; }
-  virtual void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>&) const {}
-  virtual void hessianValues(const Variables&, const double* /*lambda*/, double* /*values*/) const {}
+  virtual void hessianStructure(const std::vector<VariableSet>&,
+                                std::vector<std::pair<int, int>>&) const {}
+  virtual void hessianValues(const Variables&, const double* /*lambda*/, double* /*values*/) const {
+  }
   /// A set may leave out the curvature of rows whose multipliers are at most this in magnitude
   /// (Problem::setHessianMultiplierFloor; 0: only exact zeros).
   void setHessianMultiplierFloor(double floor) { multiplier_floor_ = floor; }
@@ -87,7 +93,8 @@ class CostTerm {
   /// Optional second derivatives: the lower triangle's entries (row ≥ col, indices into the whole
   /// decision vector), declared once, structurally; then their values in that order.
   virtual bool hasHessian() const { return false; }
-  virtual void hessianStructure(const std::vector<VariableSet>&, std::vector<std::pair<int, int>>&) const {}
+  virtual void hessianStructure(const std::vector<VariableSet>&,
+                                std::vector<std::pair<int, int>>&) const {}
   virtual void hessianValues(const Variables&, double*) const {}
 
  private:
@@ -110,8 +117,8 @@ class Problem {
   const std::vector<std::unique_ptr<CostTerm>>& costs() const { return costs_; }
 
   // The whole problem, as Ipopt asks for it.
-  void bounds(Eigen::Ref<Eigen::VectorXd> x_lower, Eigen::Ref<Eigen::VectorXd> x_upper, Eigen::Ref<Eigen::VectorXd> g_lower,
-              Eigen::Ref<Eigen::VectorXd> g_upper) const;
+  void bounds(Eigen::Ref<Eigen::VectorXd> x_lower, Eigen::Ref<Eigen::VectorXd> x_upper,
+              Eigen::Ref<Eigen::VectorXd> g_lower, Eigen::Ref<Eigen::VectorXd> g_upper) const;
   void start(Eigen::Ref<Eigen::VectorXd> x) const;
   double cost(const double* x) const;
   void costGradient(const double* x, Eigen::Ref<Eigen::VectorXd> gradient) const;
@@ -159,11 +166,12 @@ class Problem {
   std::vector<int> nnz_offset_;
   bool built_ = false;
   void buildHessian();
-  std::vector<std::pair<int, int>> hess_entries_;   // merged, sorted
-  std::vector<std::vector<int>> hess_slot_;         // per cost, then per constraint set: its entries' merged slots
+  std::vector<std::pair<int, int>> hess_entries_;  // merged, sorted
+  std::vector<std::vector<int>>
+      hess_slot_;  // per cost, then per constraint set: its entries' merged slots
   std::vector<double> hess_scratch_;
   bool hess_built_ = false, hess_constraints_ = false, hess_diagonal_ = false;
-  std::vector<int> hess_diagonal_slot_;             // with hess_diagonal_: each variable's entry
+  std::vector<int> hess_diagonal_slot_;  // with hess_diagonal_: each variable's entry
   std::vector<std::string> hess_without_;
 };
 

@@ -29,13 +29,13 @@ inline double readNumber(const YAML::Node& n, const std::string& src, const std:
 }
 
 /// A finite number in [lo, hi].
-inline double readNumberIn(const YAML::Node& n, const std::string& src, const std::string& element, double lo,
-                           double hi) {
+inline double readNumberIn(const YAML::Node& n, const std::string& src, const std::string& element,
+                           double lo, double hi) {
   const double v = readNumber(n, src, element);
   if (!(v >= lo && v <= hi))
     throwModelError(src, lineOf(n), element,
-                    "expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                        std::to_string(v));
+                    "expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                        "], got " + std::to_string(v));
   return v;
 }
 
@@ -45,7 +45,9 @@ inline bool readBool(const YAML::Node& n, const std::string& src, const std::str
     if (n.IsScalar()) return n.as<bool>();
   } catch (const YAML::Exception&) {
   }
-  throwModelError(src, lineOf(n), element, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a map or list")) + "'");
+  throwModelError(src, lineOf(n), element,
+                  "expected true or false, got '" +
+                      (n.IsScalar() ? n.Scalar() : std::string("a map or list")) + "'");
 }
 
 /// Throws on a key of map `n` not in `allowed`.

@@ -1,0 +1,41 @@
+// The world a scenario runs in: the nominal machine model (what the controller, estimator and
+// planner assume), the terrain (truth and map) generated from the scenario's spec and seed, the
+// machine settled standing on it, and the twin holding it there. One function builds it for
+// `walkex run`, `walkex ecu-sim` and the sweeps, so they all start from the same place.
+//
+// Not copyable or movable: the twin keeps references to the model and the terrain.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "walkex/harness/scenario.hpp"
+#include "walkex/harness/standing_start.hpp"
+#include "walkex/model/machine_config.hpp"
+#include "walkex/model/model.hpp"
+#include "walkex/terrain/generate.hpp"
+#include "walkex/twin/twin_interface.hpp"
+
+namespace walkex::harness {
+
+struct World {
+  World(const Scenario& scenario, std::uint64_t seed, bool with_twin);
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  std::uint64_t seed;
+  model::MachineConfig machine;
+  model::Model model;
+  terrain::Terrain terrain;
+  StandingStart start;
+  twin::TwinOptions twin_options;
+  /// Reset to the standing start, its actuators holding the machine (null for a world built
+  /// without one: `walkex plan` needs the start only).
+  std::unique_ptr<twin::TwinInterface> twin;
+};
+
+/// The scenario's world at `seed` (the scenario's own seed unless a run overrides it).
+std::unique_ptr<World> makeWorld(const Scenario& scenario, std::uint64_t seed,
+                                 bool with_twin = true);
+
+}  // namespace walkex::harness
