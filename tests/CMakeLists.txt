@@ -8,6 +8,7 @@ target_link_libraries(walkex_test_support PUBLIC Eigen3::Eigen PkgConfig::IPOPT)
 add_executable(walkex_tests
   unit/can/bus_test.cpp
   unit/common/preconditions_test.cpp
+  unit/common/config_test.cpp
   unit/can/codec_test.cpp
   unit/can/transport_test.cpp
   unit/control/hqp/dense_qp_test.cpp

@@ -1,0 +1,129 @@
+#include "walkex/common/config/yaml_reader.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace walkex::config {
+
+int lineOf(const YAML::Node& n) { return n && n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+std::string readFileText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, 0, "file", "cannot be opened for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+YAML::Node loadMap(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source, e.mark.line + 1, "YAML", "malformed: " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(source, lineOf(root), "document", "expected a map");
+  return root;
+}
+
+std::string joinPath(const std::string& path, std::string_view key) {
+  if (key.empty()) return path;
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+YamlReader::YamlReader(const std::string& source, YAML::Node map, std::string path)
+    : source_(source), map_(std::move(map)), path_(std::move(path)) {
+  if (map_ && map_.IsMap()) {
+    if (const YAML::Node base = map_["<<"]) {
+      if (!base.IsMap()) fail(base, joinPath(path_, "<<"), "expected an alias of a map");
+      merged_ = base;
+    }
+  }
+}
+
+YAML::Node YamlReader::lookup(const char* key) const {
+  if (!map_) return {};
+  if (const YAML::Node own = map_[key]) return own;
+  if (merged_) return merged_[key];
+  return {};
+}
+
+void YamlReader::refuseUnknownKeys() const {
+  const auto check = [&](const YAML::Node& map) {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (key == "<<") continue;
+      bool known = false;
+      for (const char* v : visited_) known = known || key == v;
+      if (known) continue;
+      std::string list;
+      for (const char* v : visited_) list += (list.empty() ? "" : ", ") + std::string(v);
+      fail(kv.first, joinPath(path_, key),
+           list.empty() ? "unknown key (this map takes none here)"
+                        : "unknown key (expected one of: " + list + ")");
+    }
+  };
+  check(map_);
+  if (merged_) check(merged_);
+}
+
+void YamlReader::fail(const YAML::Node& at, const std::string& path,
+                      const std::string& what) const {
+  throw ConfigError(source_, lineOf(at) > 0 ? lineOf(at) : lineOf(map_), path, what);
+}
+
+int YamlReader::lineOfKey(std::string_view key) const {
+  const YAML::Node n = key.empty() ? YAML::Node() : lookup(std::string(key).c_str());
+  return lineOf(n) > 0 ? lineOf(n) : lineOf(map_);
+}
+
+std::string YamlReader::joinWords(std::span<const char* const> words) {
+  std::string s;
+  for (const char* w : words) s += (s.empty() ? "" : ", ") + std::string(w);
+  return s;
+}
+
+double YamlReader::number(const YAML::Node& n, const std::string& path, const Bounds& b,
+                          bool whole) const {
+  const char* kind = whole ? "a whole number" : "a number";
+  if (!n.IsScalar()) fail(n, path, std::string("expected ") + kind);
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(n, path, std::string("expected ") + kind + ", got '" + n.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) fail(n, path, "expected a finite number, got " + n.Scalar());
+  if (v < b.lo || v > b.hi || (b.lo_open && v == b.lo))
+    fail(n, path,
+         std::string("expected ") + kind + rangePhrase(b.lo, b.hi, b.lo_open) + ", got " +
+             n.Scalar());
+  if (whole && v != std::floor(v)) fail(n, path, "expected a whole number, got " + n.Scalar());
+  return v;
+}
+
+std::string YamlReader::word(const YAML::Node& n, const std::string& path,
+                             const Bounds& b) const {
+  if (!n.IsScalar()) fail(n, path, b.words.empty() ? "expected a word" : "expected one of " + joinWords(b.words));
+  const std::string w = n.Scalar();
+  if (b.words.empty()) return w;
+  for (const char* allowed : b.words)
+    if (w == allowed) return w;
+  fail(n, path, "expected one of " + joinWords(b.words) + ", got '" + w + "'");
+}
+
+bool YamlReader::boolean(const YAML::Node& n, const std::string& path) const {
+  try {
+    if (n.IsScalar()) return n.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  fail(n, path,
+       "expected true or false, got '" +
+           (n.IsScalar() ? n.Scalar() : std::string("a map or list")) + "'");
+}
+
+void YamlReader::StructValidation::fail(std::string_view key, const std::string& what) const {
+  throw ConfigError(reader_.source_, reader_.lineOfKey(key), joinPath(reader_.path_, key), what);
+}
+
+}  // namespace walkex::config
