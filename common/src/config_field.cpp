@@ -38,9 +38,12 @@ std::string unitOfKey(std::string_view key) {
 std::string formatNumber(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "nan";
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
+  // Both forms round-trip; the fixed one reads more easily while it is short ("1000000").
+  std::array<char, 400> buf{};
+  const auto fixed = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed);
+  if (fixed.ec == std::errc() && fixed.ptr - buf.data() <= 8) return std::string(buf.data(), fixed.ptr);
+  const auto shortest = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), shortest.ptr);
 }
 
 std::string formatRange(double lo, double hi, bool lo_open) {

@@ -29,10 +29,10 @@ inline interface::Measurement standingMeasurement(const model::Model& m,
   meas.chassis_imu.specific_force = meas.cabin_imu.specific_force = Eigen::Vector3d(0, 0, 9.81);
   meas.chassis_imu.angular_velocity = meas.cabin_imu.angular_velocity = Eigen::Vector3d::Zero();
   meas.chassis_imu.valid = meas.cabin_imu.valid = true;
-  meas.gnss.antennas = static_cast<int>(sensors.antennas.size());
-  for (size_t a = 0; a < sensors.antennas.size(); ++a) {
-    const int f = m.frameId(sensors.antennas[a].frame);
-    meas.gnss.position[a] = data.p_frame[f] + data.R_frame[f] * sensors.antennas[a].position;
+  meas.gnss.antennas = static_cast<int>(sensors.gnss.antennas.size());
+  for (size_t a = 0; a < sensors.gnss.antennas.size(); ++a) {
+    const int f = m.frameId(sensors.gnss.antennas[a].frame);
+    meas.gnss.position[a] = data.p_frame[f] + data.R_frame[f] * sensors.gnss.antennas[a].position;
   }
   meas.gnss.valid = true;
   return meas;

@@ -55,18 +55,18 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   command_ = applied_ = pressure_ = fed_angle_ = Eigen::VectorXd::Zero(nj);
   // The ring holds the newest snapshot and as many older ones as the largest latency needs.
   latency_steps_ =
-      std::max(0, static_cast<int>(std::lround(options.sensors.config.joint_latency_s / dt)));
+      std::max(0, static_cast<int>(std::lround(options.sensors.config.joints.latency_s / dt)));
   const int extra =
       std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
   history_.resize(latency_steps_ + extra + 1);
   dropped_.assign(nj, false);
   stuck_.assign(nj, false);
   const model::SensorConfig& sc = options.sensors.config;
-  for (size_t a = 0; a < sc.antennas.size(); ++a) {
-    if (!model.hasFrame(sc.antennas[a].frame))
+  for (size_t a = 0; a < sc.gnss.antennas.size(); ++a) {
+    if (!model.hasFrame(sc.gnss.antennas[a].frame))
       model::throwModelError(sc.source, 0, "gnss.antennas[" + std::to_string(a) + "].frame",
-                             "expected a frame of the model, got '" + sc.antennas[a].frame + "'");
-    antenna_frames_.push_back(model.frameId(sc.antennas[a].frame));
+                             "expected a frame of the model, got '" + sc.gnss.antennas[a].frame + "'");
+    antenna_frames_.push_back(model.frameId(sc.gnss.antennas[a].frame));
   }
   if (antenna_frames_.size() > static_cast<size_t>(interface::GnssSample::kMaxAntennas))
     model::throwModelError(sc.source, 0, "gnss.antennas", "expected at most two antennas");
@@ -74,10 +74,10 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   const auto draw = [&](double sigma) {
     return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
   };
-  chassis_gyro_bias_ = draw(sc.chassis_imu.gyro_bias);
-  chassis_accel_bias_ = draw(sc.chassis_imu.accelerometer_bias);
-  cabin_gyro_bias_ = draw(sc.cabin_imu.gyro_bias);
-  cabin_accel_bias_ = draw(sc.cabin_imu.accelerometer_bias);
+  chassis_gyro_bias_ = draw(sc.imus.chassis.gyro_bias);
+  chassis_accel_bias_ = draw(sc.imus.chassis.accelerometer_bias);
+  cabin_gyro_bias_ = draw(sc.imus.cabin.gyro_bias);
+  cabin_accel_bias_ = draw(sc.imus.cabin.accelerometer_bias);
   reset(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nu()));
 }
 
@@ -98,7 +98,7 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
   u_ = u;
   const size_t window = std::max<size_t>(
       1, static_cast<size_t>(
-             std::lround(options_.sensors.config.imu_averaging_window_s / sim_.timeStep())));
+             std::lround(options_.sensors.config.imus.averaging_window_s / sim_.timeStep())));
   imu_velocity_.assign(window + 1, u.head<3>());
   imu_rate_.assign(window, u.segment<3>(3));
   const model::Joint& turn = model_.joint(turn_joint_);
@@ -210,14 +210,14 @@ void TwinInterface::record() {
     for (size_t i = 0; i < antenna_frames_.size(); ++i) {
       const int f = antenna_frames_[i];
       gnss_.position[i] =
-          gnss_data_.p_frame[f] + gnss_data_.R_frame[f] * sc.antennas[i].position +
-          sc.gnss_noise * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+          gnss_data_.p_frame[f] + gnss_data_.R_frame[f] * sc.gnss.antennas[i].position +
+          sc.gnss.noise_m * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
     }
     gnss_.position[0] += gnss_outlier_;
     gnss_outlier_.setZero();
     gnss_.stamp = sim_.time();
     gnss_.valid = true;
-    next_gnss_ += 1.0 / sc.gnss_rate_hz;
+    next_gnss_ += 1.0 / sc.gnss.rate_hz;
   }
 }
 
@@ -265,21 +265,21 @@ void TwinInterface::read(interface::Measurement& out) {
       continue;
     }
     if (j.has_encoder) {
-      out.joint_position[k] = s.q[j.q_index] + so.encoder_noise * normal_(rng_);
-      out.joint_velocity[k] = s.u[j.u_index] + so.encoder_velocity_noise * normal_(rng_);
+      out.joint_position[k] = s.q[j.q_index] + so.joints.encoder_noise * normal_(rng_);
+      out.joint_velocity[k] = s.u[j.u_index] + so.joints.encoder_velocity_noise * normal_(rng_);
     } else {
       out.joint_position[k] = out.joint_velocity[k] = nan;  // no wheel encoders
     }
     out.joint_effort[k] =
-        is_torque_[k] ? s.effort[k] + so.effort_noise * j.limits.effort * normal_(rng_) : nan;
+        is_torque_[k] ? s.effort[k] + so.joints.effort_noise * j.limits.effort * normal_(rng_) : nan;
   }
   const auto noise = [&](double sigma) {
     return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
   };
   out.chassis_imu.angular_velocity =
-      s.angular_rate + chassis_gyro_bias_ + noise(so.chassis_imu.gyro_noise);
+      s.angular_rate + chassis_gyro_bias_ + noise(so.imus.chassis.gyro_noise);
   out.chassis_imu.specific_force =
-      s.specific_force + chassis_accel_bias_ + noise(so.chassis_imu.accelerometer_noise);
+      s.specific_force + chassis_accel_bias_ + noise(so.imus.chassis.accelerometer_noise);
   out.chassis_imu.valid = true;
   // Cabin IMU, turned by TURN: its rate is the chassis rate seen in the cabin frame plus the slew
   // rate (averaged like the chassis one); its specific force is the chassis one rotated
@@ -287,9 +287,9 @@ void TwinInterface::read(interface::Measurement& out) {
   const model::Joint& turn = model_.joint(turn_joint_);
   const Eigen::Matrix3d R_turn =
       Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  out.cabin_imu.angular_velocity = s.cabin_rate + cabin_gyro_bias_ + noise(so.cabin_imu.gyro_noise);
+  out.cabin_imu.angular_velocity = s.cabin_rate + cabin_gyro_bias_ + noise(so.imus.cabin.gyro_noise);
   out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force + cabin_accel_bias_ +
-                                 noise(so.cabin_imu.accelerometer_noise);
+                                 noise(so.imus.cabin.accelerometer_noise);
   out.cabin_imu.valid = true;
   out.gnss = gnss_;
   out.true_q = q_;

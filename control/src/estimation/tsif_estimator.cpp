@@ -12,15 +12,15 @@ namespace {
 /// The filter's noise model from sensors.yaml (the sensors' own figures and its estimator part).
 estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
   estimation::FilterNoise n;
-  n.gyro = s.chassis_imu.gyro_noise;
-  n.accelerometer = s.chassis_imu.accelerometer_noise;
-  n.cabin_gyro = s.cabin_imu.gyro_noise;
-  n.turn_rate = s.encoder_velocity_noise;
+  n.gyro = s.imus.chassis.gyro_noise;
+  n.accelerometer = s.imus.chassis.accelerometer_noise;
+  n.cabin_gyro = s.imus.cabin.gyro_noise;
+  n.turn_rate = s.joints.encoder_velocity_noise;
   n.gyro_bias_walk = s.estimator.gyro_bias_walk;
   n.accel_bias_walk = s.estimator.accelerometer_bias_walk;
-  n.gnss = s.gnss_noise;
-  n.wheel_lateral = s.estimator.wheel_lateral_velocity;
-  n.wheel_normal = s.estimator.wheel_normal_velocity;
+  n.gnss = s.gnss.noise_m;
+  n.wheel_lateral = s.estimator.wheel_lateral_velocity_noise;
+  n.wheel_normal = s.estimator.wheel_normal_velocity_noise;
   n.gnss_gate_chi2 = s.estimator.gnss_gate_chi2;
   n.wheel_gate_chi2 = s.estimator.wheel_gate_chi2;
   n.gnss_lockout_s = s.estimator.gnss_lockout_s;
@@ -37,7 +37,7 @@ TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfi
       data_(model),
       q_(model.nominalConfiguration()),
       u_(Eigen::VectorXd::Zero(model.nu())) {
-  for (const auto& a : sensors.antennas) antenna_frames_.push_back(model.frameId(a.frame));
+  for (const auto& a : sensors.gnss.antennas) antenna_frames_.push_back(model.frameId(a.frame));
   for (int l = 0; l < interface::kLegs; ++l)
     wheel_frames_[l] = model.frameId(std::string(interface::kLegNames[l]) + "_WHEEL_CENTER");
   cabin_frame_ = model.frameId("CABIN");
@@ -46,7 +46,7 @@ TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfi
   if (cabin.body != model.joint(turn_joint_).body)
     throw std::invalid_argument("TsifEstimator: the CABIN frame is not on TURN's body");
   cabin_axis_C_ = cabin.R_body_frame.transpose() * model.body(cabin.body).axis;
-  fixes_.reserve(sensors.antennas.size());
+  fixes_.reserve(sensors.gnss.antennas.size());
   wheels_.reserve(interface::kLegs);
 }
 
@@ -85,13 +85,13 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
     last_gnss_ = m.gnss.stamp;
   }
   const int needed = std::max(
-      1, static_cast<int>(std::lround(sensors_.estimator.alignment_s * sensors_.gnss_rate_hz)));
+      1, static_cast<int>(std::lround(sensors_.estimator.alignment_s * sensors_.gnss.rate_hz)));
   if (align_.fixes < needed || align_.samples < 2) return;
 
   // Still? A standing machine's gyro reads its bias and noise only; a moving one's mean rate is
   // no bias estimate (and its accelerometer is off gravity by the motion).
   const double still_rate =
-      5.0 * std::hypot(sensors_.chassis_imu.gyro_noise, sensors_.chassis_imu.gyro_bias);
+      5.0 * std::hypot(sensors_.imus.chassis.gyro_noise, sensors_.imus.chassis.gyro_bias);
   const bool still = align_.max_rate < still_rate;
   const double n = align_.samples, nf = align_.fixes;
   const Eigen::Vector3d f_mean = align_.f / n;
@@ -116,20 +116,20 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   // Its covariance. The tilt is as wrong as the accelerometer's bias makes it: f = g (−φ_y, φ_x, 1)
   // + b, so δφ_y = δb_x / g and δφ_x = −δb_y / g — fully correlated, which is what keeps the
   // (unobservable while driving straight) tilt–bias direction honest.
-  const double g = f_mean.norm(), sb = std::max(1e-4, sensors_.chassis_imu.accelerometer_bias);
-  const double sa_mean = sensors_.chassis_imu.accelerometer_noise / std::sqrt(n);
-  const double s_pos = sensors_.gnss_noise / std::sqrt(2.0 * nf);
+  const double g = f_mean.norm(), sb = std::max(1e-4, sensors_.imus.chassis.accelerometer_bias);
+  const double sa_mean = sensors_.imus.chassis.accelerometer_noise / std::sqrt(n);
+  const double s_pos = sensors_.gnss.noise_m / std::sqrt(2.0 * nf);
   const double s_heading =
-      std::sqrt(2.0) * sensors_.gnss_noise / std::sqrt(nf) / std::max(0.1, base_b.norm());
+      std::sqrt(2.0) * sensors_.gnss.noise_m / std::sqrt(nf) / std::max(0.1, base_b.norm());
   // Biases: learned while still (a still machine still sways a little), else as sensors.yaml draws
   // them.
-  const double s_bg = still ? std::hypot(sensors_.chassis_imu.gyro_noise / std::sqrt(n), 1e-4)
-                            : std::max(1e-5, sensors_.chassis_imu.gyro_bias);
+  const double s_bg = still ? std::hypot(sensors_.imus.chassis.gyro_noise / std::sqrt(n), 1e-4)
+                            : std::max(1e-5, sensors_.imus.chassis.gyro_bias);
   const double s_bc =
       still
-          ? std::hypot(sensors_.cabin_imu.gyro_noise / std::sqrt(std::max(1, align_.cabin_samples)),
+          ? std::hypot(sensors_.imus.cabin.gyro_noise / std::sqrt(std::max(1, align_.cabin_samples)),
                        1e-4)
-          : std::max(1e-5, sensors_.cabin_imu.gyro_bias);
+          : std::max(1e-5, sensors_.imus.cabin.gyro_bias);
   // Moving, the mean specific force is off gravity by the mean acceleration too (≲ 0.1 m/s² for
   // a machine that moves its base on its legs).
   const double s_motion = still ? 0.0 : 0.1;
@@ -172,7 +172,7 @@ const interface::EstimatedState& TsifEstimator::update(
     for (int a = 0; a < m.gnss.antennas && a < static_cast<int>(antenna_frames_.size()); ++a) {
       estimation::GnssPosition g;
       const int f = antenna_frames_[a];
-      g.lever_B = data_.p_frame[f] + data_.R_frame[f] * sensors_.antennas[a].position;
+      g.lever_B = data_.p_frame[f] + data_.R_frame[f] * sensors_.gnss.antennas[a].position;
       g.measured = m.gnss.position[a];
       fixes.push_back(g);
     }

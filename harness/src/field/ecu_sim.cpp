@@ -135,7 +135,7 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   // The watchdog is looked at every physics step: armed one step early, it trips within
   // watchdog_s of the last valid command, not up to a step after.
   eo.timeout_s = cmd.watchdog_s - dt;
-  eo.gnss_period_s = 1.0 / options.sensors.config.gnss_rate_hz;
+  eo.gnss_period_s = 1.0 / options.sensors.config.gnss.rate_hz;
   can::EcuEmulator ecu(machine_side, *bus, set, eo);
   installStopSignals();
   const RealtimeStatus rt = enterRealtime(70);

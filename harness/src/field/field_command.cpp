@@ -156,8 +156,8 @@ FieldOutcome runField(const FieldCommand& cmd) {
   FrameTap tap(*transport, frames, !cmd.dry_run);
   can::CanInterfaceOptions bo;
   bo.control_period_s = period;
-  bo.sample_age_s = sensors.joint_latency_s;
-  bo.gnss_period_s = 1.0 / sensors.gnss_rate_hz;
+  bo.sample_age_s = sensors.joints.latency_s;
+  bo.gnss_period_s = 1.0 / sensors.gnss.rate_hz;
   can::CanInterface bus(
       model, tap, [](double) {}, bo);  // the world's time passes on its own
   control::TsifEstimator tsif(model, sensors);

@@ -55,7 +55,7 @@ PreflightCheck freshness(const PreflightInput& in, const PreflightLimits& lim) {
         m.name.rfind("heartbeat", 0) == 0)
       continue;
     if (m.name.rfind("gnss", 0) == 0 &&
-        m.name[4] - '0' >= static_cast<int>(in.sensors->antennas.size()))
+        m.name[4] - '0' >= static_cast<int>(in.sensors->gnss.antennas.size()))
       continue;
     const double limit =
         m.rate_scaled ? lim.signal_age_periods * in.control_period_s : lim.slow_signal_age_s;
@@ -122,7 +122,7 @@ PreflightCheck ranges(const PreflightInput& in, const PreflightLimits& lim) {
       bad(std::string(imu.name) +
           fmt(" turns at %.3f rad/s standing", imu.s->angular_velocity.norm()));
   }
-  const auto& ant = in.sensors->antennas;
+  const auto& ant = in.sensors->gnss.antennas;
   if (!m.gnss.valid || m.gnss.antennas < static_cast<int>(ant.size())) {
     bad("GNSS: no RTK fix");
   } else if (ant.size() == 2 && ant[0].frame == ant[1].frame) {

@@ -44,8 +44,8 @@ BusRig::BusRig(const RunCommand& cmd, World& world)
   ecu_ = std::make_unique<can::EcuEmulator>(twin, *ecu_link_, *message_set_);
   const double dt_physics = twin.simulation().timeStep();
   can::CanInterfaceOptions o;
-  o.sample_age_s = world.twin_options.sensors.config.joint_latency_s;
-  o.gnss_period_s = 1.0 / world.twin_options.sensors.config.gnss_rate_hz;
+  o.sample_age_s = world.twin_options.sensors.config.joints.latency_s;
+  o.gnss_period_s = 1.0 / world.twin_options.sensors.config.gnss.rate_hz;
   interface_ = std::make_unique<can::CanInterface>(
       world.model, *controller_link_,
       [this, &twin, dt_physics](double dt) {

@@ -45,7 +45,7 @@ TEST(FieldLoopNoAllocation, TicksOverUdpAllocateNothing) {
   SpscRing<can::Frame> frames(4096);
   FrameTap tap(controller_udp, frames, true);
   can::CanInterfaceOptions bo;
-  bo.sample_age_s = options.sensors.config.joint_latency_s;
+  bo.sample_age_s = options.sensors.config.joints.latency_s;
   can::CanInterface bus(
       model, tap, [](double) {}, bo);
   control::TsifEstimator tsif(model, options.sensors.config);

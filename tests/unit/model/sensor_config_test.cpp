@@ -4,7 +4,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "walkex/model/errors.hpp"
 #include "walkex/model/sensor_config.hpp"
 
 namespace walkex::model {
@@ -14,13 +13,13 @@ using ::testing::HasSubstr;
 
 TEST(SensorConfig, HeapFileHasTwoCabinAntennasAndBothImus) {
   const SensorConfig c = loadSensorConfig(defaultSensorPath());
-  ASSERT_EQ(c.antennas.size(), 2u);
-  for (const auto& a : c.antennas) EXPECT_EQ(a.frame, "CABIN");
-  EXPECT_NEAR((c.antennas[0].position - c.antennas[1].position).norm(), 1.8, 1e-12);
-  EXPECT_GT(c.chassis_imu.gyro_noise, 0.0);
-  EXPECT_GT(c.cabin_imu.accelerometer_bias, 0.0);
-  EXPECT_DOUBLE_EQ(c.gnss_rate_hz, 10.0);
-  EXPECT_DOUBLE_EQ(c.joint_latency_s, 0.01);
+  ASSERT_EQ(c.gnss.antennas.size(), 2u);
+  for (const auto& a : c.gnss.antennas) EXPECT_EQ(a.frame, "CABIN");
+  EXPECT_NEAR((c.gnss.antennas[0].position - c.gnss.antennas[1].position).norm(), 1.8, 1e-12);
+  EXPECT_GT(c.imus.chassis.gyro_noise, 0.0);
+  EXPECT_GT(c.imus.cabin.accelerometer_bias, 0.0);
+  EXPECT_DOUBLE_EQ(c.gnss.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(c.joints.latency_s, 0.01);
 }
 
 std::string withReplaced(const std::string& from, const std::string& to) {
@@ -46,7 +45,7 @@ estimator: {gyro_bias_walk: 1.0e-5, accelerometer_bias_walk: 1.0e-4, wheel_later
 std::string errorOf(const std::string& text) {
   try {
     parseSensorConfig(text, "s.yaml");
-  } catch (const ModelError& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
@@ -54,9 +53,9 @@ std::string errorOf(const std::string& text) {
 
 TEST(SensorConfig, ParsesAValidFile) {
   const SensorConfig c = parseSensorConfig(withReplaced("rate_hz: 20", "rate_hz: 20"), "s.yaml");
-  EXPECT_DOUBLE_EQ(c.gnss_rate_hz, 20.0);
-  ASSERT_EQ(c.antennas.size(), 1u);
-  EXPECT_DOUBLE_EQ(c.antennas[0].position.z(), 1.0);
+  EXPECT_DOUBLE_EQ(c.gnss.rate_hz, 20.0);
+  ASSERT_EQ(c.gnss.antennas.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.gnss.antennas[0].position.z(), 1.0);
   EXPECT_DOUBLE_EQ(c.estimator.wheel_gate_chi2, 10.83);
   EXPECT_EQ(c.estimator.iterations, 2);
   // The GNSS lock-out time: optional, never without it; HEAP's file sets it.
@@ -90,7 +89,7 @@ TEST(SensorConfig, BadFilesNameFileLineAndField) {
   EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 2.5")),
               HasSubstr("estimator.iterations: expected a whole number"));
   EXPECT_THAT(errorOf(withReplaced("wheel_gate_chi2: 10.83, ", "")),
-              HasSubstr("s.yaml: estimator.wheel_gate_chi2: missing"));
+              HasSubstr("s.yaml:11: estimator.wheel_gate_chi2: missing (expected a number in [1, 1000000])"));
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ TEST(TwinInterface, NoWheelEncodersAndPressuresOnlyOnTorqueJoints) {
 
 TEST(TwinInterface, MeasurementsAreLate) {
   TwinOptions opt;
-  opt.sensors.config.joint_latency_s = 0.02;
+  opt.sensors.config.joints.latency_s = 0.02;
   TwinInterface twin(fx().model, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(fx().model.nu()));
   twin.advance(0.3);
@@ -89,8 +89,8 @@ TEST(TwinInterface, VelocityCommandsMeetTheTrueValveMap) {
 TEST(TwinInterface, TorqueCommandsAppearInThePressuresAfterTheDeadTime) {
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  opt.sensors.config.joint_latency_s = 0.001;
-  opt.sensors.config.effort_noise = 0.0;
+  opt.sensors.config.joints.latency_s = 0.001;
+  opt.sensors.config.joints.effort_noise = 0.0;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
   interface::Command cmd(mdl);
@@ -109,7 +109,7 @@ TEST(TwinInterface, TorqueCommandsAppearInThePressuresAfterTheDeadTime) {
 TEST(TwinInterface, FaultHooks) {
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  opt.sensors.config.joint_latency_s = 0.01;
+  opt.sensors.config.joints.latency_s = 0.01;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
   interface::Measurement m(mdl);
@@ -149,7 +149,7 @@ TEST(TwinInterface, FaultHooks) {
 TEST(TwinInterface, CabinImuSeesTheSlewRate) {
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  for (model::ImuConfig* imu : {&opt.sensors.config.chassis_imu, &opt.sensors.config.cabin_imu})
+  for (model::ImuConfig* imu : {&opt.sensors.config.imus.chassis, &opt.sensors.config.imus.cabin})
     imu->gyro_noise = imu->gyro_bias = 0.0;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
@@ -166,7 +166,7 @@ TEST(TwinInterface, CabinImuSeesTheSlewRate) {
   const double slew = m.cabin_imu.angular_velocity.z() - m.chassis_imu.angular_velocity.z();
   EXPECT_GT(slew, 0.05);
   EXPECT_NEAR(slew, m.joint_velocity[turn],
-              5 * opt.sensors.config.encoder_velocity_noise);  // same snapshot
+              5 * opt.sensors.config.joints.encoder_velocity_noise);  // same snapshot
 }
 
 TEST(TwinInterface, GnssAntennasSitOnTheCabinAndTurnWithIt) {
@@ -174,8 +174,8 @@ TEST(TwinInterface, GnssAntennasSitOnTheCabinAndTurnWithIt) {
   // so slewing TURN by θ turns the baseline by θ about the slewing axis.
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  opt.sensors.config.gnss_noise = 0.0;
-  ASSERT_EQ(opt.sensors.config.antennas.size(), 2u);
+  opt.sensors.config.gnss.noise_m = 0.0;
+  ASSERT_EQ(opt.sensors.config.gnss.antennas.size(), 2u);
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   Eigen::VectorXd q = aloft();
   const int turn = mdl.jointId("TURN");
@@ -207,7 +207,7 @@ TEST(TwinInterface, ImuBiasesAreDrawnPerSeedAndHeld) {
   const auto meanGyro = [&](std::uint64_t seed) {
     TwinOptions opt;
     opt.sensors.seed = seed;
-    opt.sensors.config.imu_averaging_window_s = 1e-3;  // one physics step: the instant true_u is of
+    opt.sensors.config.imus.averaging_window_s = 1e-3;  // one physics step: the instant true_u is of
     TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
     twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
     interface::Measurement m(mdl);
@@ -219,7 +219,7 @@ TEST(TwinInterface, ImuBiasesAreDrawnPerSeedAndHeld) {
     }
     return Eigen::Vector3d(sum / 400.0);
   };
-  const double sigma = TwinOptions{}.sensors.config.chassis_imu.gyro_bias;
+  const double sigma = TwinOptions{}.sensors.config.imus.chassis.gyro_bias;
   const Eigen::Vector3d b1 = meanGyro(1), b1_again = meanGyro(1), b2 = meanGyro(2);
   EXPECT_EQ(b1, b1_again);
   EXPECT_GT((b1 - b2).norm(), 0.5 * sigma);
@@ -232,9 +232,9 @@ TEST(TwinInterface, ImuOutputsTheMeanOverItsWindow) {
   // the sample time, the accelerometer the mean acceleration (the velocity change) less gravity.
   const model::Model& mdl = fx().model;
   TwinOptions opt;
-  for (model::ImuConfig* imu : {&opt.sensors.config.chassis_imu, &opt.sensors.config.cabin_imu})
+  for (model::ImuConfig* imu : {&opt.sensors.config.imus.chassis, &opt.sensors.config.imus.cabin})
     imu->gyro_noise = imu->gyro_bias = imu->accelerometer_noise = imu->accelerometer_bias = 0.0;
-  const double window = opt.sensors.config.imu_averaging_window_s;
+  const double window = opt.sensors.config.imus.averaging_window_s;
   TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
   twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
   interface::Command cmd(mdl);

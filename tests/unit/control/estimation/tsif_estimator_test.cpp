@@ -74,7 +74,7 @@ TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
   const model::Model& m = rig.model;
   const model::SensorConfig& sensors = rig.sensors;
   const Eigen::VectorXd& q = rig.q;
-  ASSERT_EQ(sensors.antennas.size(), 2u);
+  ASSERT_EQ(sensors.gnss.antennas.size(), 2u);
   TsifEstimator est(m, sensors);
   int fixes = 0;
   for (int k = 0; k < 200 && !est.initialised(); ++k) {
@@ -87,7 +87,7 @@ TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
   model::Data data(m);
   model::forwardKinematics(m, data, q, Eigen::VectorXd::Zero(m.nu()));
   Eigen::Vector3d mid = Eigen::Vector3d::Zero();
-  for (const auto& a : sensors.antennas) {
+  for (const auto& a : sensors.gnss.antennas) {
     const int f = m.frameId(a.frame);
     mid += 0.5 * (data.p_frame[f] + data.R_frame[f] * a.position - q.head<3>());
   }
@@ -97,7 +97,7 @@ TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
   J.block<3, 3>(0, 0).setIdentity();
   J.block<3, 3>(0, 3) = -R * model::skew(mid);
   const Eigen::Matrix3d P_mid = J * P * J.transpose();
-  const double s2 = sensors.gnss_noise * sensors.gnss_noise / (2.0 * fixes);
+  const double s2 = sensors.gnss.noise_m * sensors.gnss.noise_m / (2.0 * fixes);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(P_mid(i, i), s2, 1e-9 * s2) << "axis " << i;
   EXPECT_NEAR(P_mid(0, 1), 0.0, 1e-9 * s2);
   // The base's own position is uncertain by the tilt times the antennas' height on top of that.

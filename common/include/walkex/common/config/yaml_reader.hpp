@@ -60,7 +60,9 @@ class YamlReader {
     const YAML::Node n = lookup(f.key);
     const std::string path = joinPath(path_, f.key);
     if (!n) {
-      if (f.required) fail(map_, path, "missing (expected " + expectation<T>(Bounds::of(f)) + ")");
+      // Reported after the unknown keys: a misspelt key is the better message.
+      if (f.required && missing_.empty())
+        missing_ = {path, "missing (expected " + expectation<T>(Bounds::of(f)) + ")"};
       return;
     }
     read(n, path, *f.value, Bounds::of(f));
@@ -86,6 +88,7 @@ class YamlReader {
     YamlReader child(source_, n, path);
     out.serialize(child);
     child.refuseUnknownKeys();
+    if (!child.missing_.empty()) child.fail(n, child.missing_.front(), child.missing_.back());
     if constexpr (Validated<T>) child.validate(out);
   }
 
@@ -201,6 +204,7 @@ class YamlReader {
   YAML::Node merged_;  ///< the map's `<<` entry, if any
   std::string path_;
   std::vector<const char*> visited_;
+  std::vector<std::string> missing_;  ///< {path, message} of the first required key missing
 };
 
 class YamlReader::StructValidation final : public Validation {
