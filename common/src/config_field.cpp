@@ -27,9 +27,8 @@ namespace config {
 std::string unitOfKey(std::string_view key) {
   // Longest suffix first: `_mps2` before `_mps` before `_s`.
   static constexpr std::pair<std::string_view, const char*> kSuffixes[] = {
-      {"_mps2", "m/s²"}, {"_per_m", "1/m"}, {"_mps", "m/s"}, {"_dps", "deg/s"},
-      {"_deg", "deg"},   {"_rad", "rad"},   {"_hz", "Hz"},   {"_m", "m"},
-      {"_s", "s"},       {"_N", "N"}};
+      {"_mps2", "m/s²"}, {"_per_m", "1/m"}, {"_mps", "m/s"}, {"_dps", "deg/s"}, {"_deg", "deg"},
+      {"_rad", "rad"},   {"_hz", "Hz"},     {"_m", "m"},     {"_s", "s"},       {"_N", "N"}};
   for (const auto& [suffix, unit] : kSuffixes)
     if (key.size() > suffix.size() && key.ends_with(suffix)) return unit;
   return "";
@@ -40,8 +39,10 @@ std::string formatNumber(double v) {
   if (std::isnan(v)) return "nan";
   // Both forms round-trip; the fixed one reads more easily while it is short ("1000000").
   std::array<char, 400> buf{};
-  const auto fixed = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed);
-  if (fixed.ec == std::errc() && fixed.ptr - buf.data() <= 8) return std::string(buf.data(), fixed.ptr);
+  const auto fixed =
+      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed);
+  if (fixed.ec == std::errc() && fixed.ptr - buf.data() <= 8)
+    return std::string(buf.data(), fixed.ptr);
   const auto shortest = std::to_chars(buf.data(), buf.data() + buf.size(), v);
   return std::string(buf.data(), shortest.ptr);
 }

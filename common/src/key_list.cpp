@@ -26,7 +26,9 @@ std::string KeyLister::join(std::span<const char* const> words) {
 
 std::string formatKeyTable(const std::vector<KeyInfo>& keys) {
   std::size_t w_key = 3, w_type = 4, w_unit = 4, w_range = 5, w_def = 7;
-  const auto def = [](const KeyInfo& k) { return k.required ? std::string("(required)") : k.default_value; };
+  const auto def = [](const KeyInfo& k) {
+    return k.required ? std::string("(required)") : k.default_value;
+  };
   for (const KeyInfo& k : keys) {
     w_key = std::max(w_key, columns(k.path));
     w_type = std::max(w_type, std::min<std::size_t>(columns(k.type), 40));

@@ -102,9 +102,9 @@ double YamlReader::number(const YAML::Node& n, const std::string& path, const Bo
   return v;
 }
 
-std::string YamlReader::word(const YAML::Node& n, const std::string& path,
-                             const Bounds& b) const {
-  if (!n.IsScalar()) fail(n, path, b.words.empty() ? "expected a word" : "expected one of " + joinWords(b.words));
+std::string YamlReader::word(const YAML::Node& n, const std::string& path, const Bounds& b) const {
+  if (!n.IsScalar())
+    fail(n, path, b.words.empty() ? "expected a word" : "expected one of " + joinWords(b.words));
   const std::string w = n.Scalar();
   if (b.words.empty()) return w;
   for (const char* allowed : b.words)

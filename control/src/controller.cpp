@@ -54,10 +54,11 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
     : model_(model),
       config_(config),
       mixer_(model),
-      wheel_(WheelSpeedGains{
-          config.wheel_kp, config.wheel_ki, config.wheel_integral_limit, model.wheelRadius(),
-          model.joint(model.jointId("LF_WHEEL")).limits.velocity, config.wheel_dead_band,
-          config.wheel_dead_band_width, config.wheel_slip_freeze}),
+      wheel_(WheelSpeedGains{config.wheel_speed.kp, config.wheel_speed.ki,
+                             config.wheel_speed.integral_limit, model.wheelRadius(),
+                             model.joint(model.jointId("LF_WHEEL")).limits.velocity,
+                             config.wheel_speed.dead_band, config.wheel_speed.dead_band_width,
+                             config.wheel_speed.slip_freeze_mps}),
       ik_(model, config),
       q_(model.nominalConfiguration()),
       u_(Eigen::VectorXd::Zero(model.nu())),
@@ -95,7 +96,7 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
   } else {  // joint space, should the IK's top level ever fail
     for (const model::Joint& j : model_.joints())
       velocities_[j.index] =
-          ref.u[j.u_index] + config_.ik_gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
+          ref.u[j.u_index] + config_.ik.gain * jointError(j, ref.q[j.q_index], q_[j.q_index]);
   }
   for (const model::Joint& j : model_.joints()) {
     const int i = j.index;
@@ -111,8 +112,8 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
   for (const model::Joint& j : model_.joints()) {
     const int i = j.index;
     if (mixer_.isTorqueJoint(i))
-      torques_[i] =
-          flowCompensated(torques_[i], ref.u[j.u_index], j.limits.velocity, config_.flow_max_gain);
+      torques_[i] = flowCompensated(torques_[i], ref.u[j.u_index], j.limits.velocity,
+                                    config_.flow_compensation.max_gain);
   }
   mixer_.mix(torques_, velocities_, wheel_speed_, out);
 }
@@ -127,16 +128,16 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
   damping_ = config.impedance.kd() * I;
   viscous_ = Eigen::VectorXd::Zero(model.nJoints());
   for (const model::Joint& j : model.joints())
-    for (const auto& [suffix, b] : config.viscous_friction)
+    for (const auto& [suffix, b] : config.friction_feedforward.viscous)
       if (endsWith(j.name, suffix)) viscous_[j.index] = b;
   for (const model::Joint& j : model.joints()) {
     const int i = j.index;
     double floor = 0.0;
-    for (const auto& [suffix, per_effort] : config.impedance_floors)
+    for (const auto& [suffix, per_effort] : config.impedance.stiffness_per_effort)
       if (endsWith(j.name, suffix)) floor = per_effort * j.limits.effort;
     if (floor > stiffness_[i]) {
       stiffness_[i] = floor;
-      damping_[i] = std::max(damping_[i], floor * config.impedance_damping_time);
+      damping_[i] = std::max(damping_[i], floor * config.impedance.damping_time_s);
     }
   }
 }
@@ -155,9 +156,10 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
     const int i = j.index;
     if (!mixer_.isTorqueJoint(i)) continue;
     const int leg = leg_of_[i];
-    torques_[i] += (leg < 0 ? config_.friction_arm : config_.friction_leg) *
-                       std::tanh(ref.u[j.u_index] / config_.friction_velocity) +
-                   viscous_[i] * ref.u[j.u_index];
+    torques_[i] +=
+        (leg < 0 ? config_.friction_feedforward.arm : config_.friction_feedforward.legs) *
+            std::tanh(ref.u[j.u_index] / config_.friction_feedforward.velocity) +
+        viscous_[i] * ref.u[j.u_index];
     if (leg >= 0 && ref.stance[leg])
       torques_[i] += stiffness_[i] * jointError(j, ref.q[j.q_index], q_[j.q_index]) +
                      damping_[i] * (ref.u[j.u_index] - u_[j.u_index]);
@@ -180,7 +182,7 @@ JointPdController::JointPdController(const model::Model& model, const Controller
     const double I = d.M(j.u_index, j.u_index);
     kp_[i] = config.joint_pd.kp() * I;
     kd_[i] = config.joint_pd.kd() * I;
-    ki_[i] = config.joint_pd_integral_omega * kp_[i];
+    ki_[i] = config.joint_pd.integral_omega * kp_[i];
   }
 }
 

@@ -122,7 +122,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   TwinStateSource source(truth, use_tsif ? &tsif : nullptr);
   // The clock paces planned maneuvers: a path to follow. A scripted reference is a timed test
   // signal (a drive at a set speed, posture sines at a set frequency) and keeps its own time.
-  control::PaceConfig pace = config.pace;
+  control::PaceConfig pace = config.reference_pace;
   if (!plan) pace.enabled = false;
   const double period = 1.0 / sc.control_rate_hz;
   ClosedLoop loop(w.model, bus.robot(), source, *controller, reference, pace, period,

@@ -64,8 +64,9 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   const model::SensorConfig& sc = options.sensors.config;
   for (size_t a = 0; a < sc.gnss.antennas.size(); ++a) {
     if (!model.hasFrame(sc.gnss.antennas[a].frame))
-      model::throwModelError(sc.source, 0, "gnss.antennas[" + std::to_string(a) + "].frame",
-                             "expected a frame of the model, got '" + sc.gnss.antennas[a].frame + "'");
+      model::throwModelError(
+          sc.source, 0, "gnss.antennas[" + std::to_string(a) + "].frame",
+          "expected a frame of the model, got '" + sc.gnss.antennas[a].frame + "'");
     antenna_frames_.push_back(model.frameId(sc.gnss.antennas[a].frame));
   }
   if (antenna_frames_.size() > static_cast<size_t>(interface::GnssSample::kMaxAntennas))
@@ -271,7 +272,8 @@ void TwinInterface::read(interface::Measurement& out) {
       out.joint_position[k] = out.joint_velocity[k] = nan;  // no wheel encoders
     }
     out.joint_effort[k] =
-        is_torque_[k] ? s.effort[k] + so.joints.effort_noise * j.limits.effort * normal_(rng_) : nan;
+        is_torque_[k] ? s.effort[k] + so.joints.effort_noise * j.limits.effort * normal_(rng_)
+                      : nan;
   }
   const auto noise = [&](double sigma) {
     return Eigen::Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
@@ -287,7 +289,8 @@ void TwinInterface::read(interface::Measurement& out) {
   const model::Joint& turn = model_.joint(turn_joint_);
   const Eigen::Matrix3d R_turn =
       Eigen::AngleAxisd(s.q[turn.q_index], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  out.cabin_imu.angular_velocity = s.cabin_rate + cabin_gyro_bias_ + noise(so.imus.cabin.gyro_noise);
+  out.cabin_imu.angular_velocity =
+      s.cabin_rate + cabin_gyro_bias_ + noise(so.imus.cabin.gyro_noise);
   out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force + cabin_accel_bias_ +
                                  noise(so.imus.cabin.accelerometer_noise);
   out.cabin_imu.valid = true;

@@ -127,8 +127,8 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
                             : std::max(1e-5, sensors_.imus.chassis.gyro_bias);
   const double s_bc =
       still
-          ? std::hypot(sensors_.imus.cabin.gyro_noise / std::sqrt(std::max(1, align_.cabin_samples)),
-                       1e-4)
+          ? std::hypot(
+                sensors_.imus.cabin.gyro_noise / std::sqrt(std::max(1, align_.cabin_samples)), 1e-4)
           : std::max(1e-5, sensors_.imus.cabin.gyro_bias);
   // Moving, the mean specific force is off gravity by the mean acceleration too (≲ 0.1 m/s² for
   // a machine that moves its base on its legs).

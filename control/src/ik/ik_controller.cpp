@@ -12,8 +12,8 @@ namespace walkex::control {
 
 IkController::IkController(const model::Model& model, const ControllerConfig& config)
     : model_(model),
-      gain_(config.ik_gain),
-      steer_lever_(config.ik_swing_steer_lever),
+      gain_(config.ik.gain),
+      steer_lever_(config.ik.swing_steer_lever_m),
       nu_(model.nu()),
       nj_(model.nJoints()),
       shovel_(model.frameId("SHOVEL")),

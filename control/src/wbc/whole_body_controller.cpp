@@ -106,8 +106,10 @@ WholeBodyController::WholeBodyController(const model::Model& model, const Contro
     bounds_[k].lower = bounds_[k].upper = Eigen::VectorXd::Zero(rows);
   }
   Task& reg = tasks_[kRegularization];
-  reg.A.topLeftCorner(nu_, nu_).diagonal().setConstant(config.acceleration_weight);
-  reg.A.bottomRightCorner(kForces, kForces).diagonal().setConstant(config.force_weight);
+  reg.A.topLeftCorner(nu_, nu_).diagonal().setConstant(config.regularization.acceleration_weight);
+  reg.A.bottomRightCorner(kForces, kForces)
+      .diagonal()
+      .setConstant(config.regularization.force_weight);
   reg.rows = n_;
   bounds_[kFriction].lower.setConstant(-kInf);
   bounds_[kJointLimits].D.middleCols(6, nj_).setIdentity();
@@ -144,7 +146,7 @@ void WholeBodyController::formulateRollingTask(const interface::ReferencePoint&,
     ++r;
     t.A.row(r).setZero();
     t.A.row(r).head(nu_).noalias() = w.normal.transpose() * w.J;
-    t.b[r] = -w.normal.dot(w.bias) - config_.wheel_normal_damping * w.normal.dot(w.velocity);
+    t.b[r] = -w.normal.dot(w.bias) - config_.wheels.normal_damping * w.normal.dot(w.velocity);
     ++r;
   }
   t.rows = r;
@@ -178,7 +180,7 @@ void WholeBodyController::formulateTorqueLimits(const interface::ReferencePoint&
 
 void WholeBodyController::formulateFrictionCone(const interface::ReferencePoint&, Bounds& t) {
   // Inner pyramid |t·λ| ≤ μ/√2 n·λ in the terrain-normal frame, n·λ ≥ f_min.
-  const double mu = config_.friction_coefficient / std::sqrt(2.0);
+  const double mu = config_.contact.friction_coefficient / std::sqrt(2.0);
   int r = 0;
   for (int l = 0; l < kLegs; ++l) {
     if (!stance_[l]) continue;
@@ -193,7 +195,7 @@ void WholeBodyController::formulateFrictionCone(const interface::ReferencePoint&
     }
     t.D.row(r).setZero();
     t.D.block<1, 3>(r, nu_ + 3 * l) = -w.normal.transpose();
-    t.upper[r] = -config_.min_normal_force / force_scale_;
+    t.upper[r] = -config_.contact.min_normal_force / force_scale_;
     ++r;
   }
   t.rows = r;
@@ -202,7 +204,7 @@ void WholeBodyController::formulateFrictionCone(const interface::ReferencePoint&
 void WholeBodyController::formulateJointLimits(const interface::ReferencePoint&, Bounds& t) {
   // As acceleration bounds: stop within the horizon T at the velocity limit and at the position
   // limits (from q + q̇T + ½q̈T² within [lower, upper]).
-  const double T = config_.limit_horizon_s;
+  const double T = config_.limits.horizon_s;
   for (const model::Joint& j : model_.joints()) {
     const int i = j.index;
     const double v = (*u_)[j.u_index];
@@ -232,14 +234,14 @@ void WholeBodyController::updateBaseErrors() {
   e.twist_ref = model::frameVelocity(model_, ref_data_, base_frame_, world);
   e.e_rot = model::rotationLog(R_ref * R.transpose());  // in I
   e.e_pos = ref_data_.p_frame[base_frame_] - data_.p_frame[base_frame_];
-  if (c.base_min_clearance > 0.0) {
+  if (c.base.min_clearance_m > 0.0) {
     double ground = 0.0;
     int n = 0;
     for (int l = 0; l < kLegs; ++l)
       if (stance_[l]) ground += contacts_.wheel(l).point.z(), ++n;
     if (n > 0)
-      e.e_pos.z() =
-          std::max(e.e_pos.z(), ground / n + c.base_min_clearance - data_.p_frame[base_frame_].z());
+      e.e_pos.z() = std::max(e.e_pos.z(),
+                             ground / n + c.base.min_clearance_m - data_.p_frame[base_frame_].z());
   }
   // Integral of the roll/pitch and height errors (clamped against windup at 0.1 rad·s, 0.1 m·s).
   if (dt_ > 0.0) {
@@ -252,15 +254,15 @@ void WholeBodyController::formulateBaseRollPitchHeightTask(const interface::Refe
                                                            Task& t) {
   const ControllerConfig& c = config_;
   const BaseErrors& e = base_;
-  Eigen::Vector3d a_rot = c.base_roll_pitch.kp() * e.e_rot +
-                          c.base_roll_pitch.kd() * (e.twist_ref.tail<3>() - e.twist.tail<3>());
-  a_rot.head<2>() += c.base_roll_pitch.kp() * c.base_roll_pitch.integral * integral_rp_;
+  Eigen::Vector3d a_rot = c.base.roll_pitch.kp() * e.e_rot +
+                          c.base.roll_pitch.kd() * (e.twist_ref.tail<3>() - e.twist.tail<3>());
+  a_rot.head<2>() += c.base.roll_pitch.kp() * c.base.roll_pitch.integral * integral_rp_;
   t.A.setZero();
   t.A.block(0, 0, 2, nu_) = e.J.block(3, 0, 2, nu_);
   t.b.head<2>() = a_rot.head<2>() - e.bias.segment<2>(3);
   t.A.block(2, 0, 1, nu_) = e.J.block(2, 0, 1, nu_);
-  t.b[2] = c.base_height.kp() * (e.e_pos.z() + c.base_height.integral * integral_z_) +
-           c.base_height.kd() * (e.twist_ref[2] - e.twist[2]) - e.bias[2];
+  t.b[2] = c.base.height.kp() * (e.e_pos.z() + c.base.height.integral * integral_z_) +
+           c.base.height.kd() * (e.twist_ref[2] - e.twist[2]) - e.bias[2];
   t.rows = 3;
 }
 
@@ -270,10 +272,10 @@ void WholeBodyController::formulateBaseYawXyTask(const interface::ReferencePoint
   t.A.setZero();
   t.A.block(0, 0, 1, nu_) = e.J.block(5, 0, 1, nu_);
   t.b[0] =
-      c.base_yaw.kp() * e.e_rot.z() + c.base_yaw.kd() * (e.twist_ref[5] - e.twist[5]) - e.bias[5];
+      c.base.yaw.kp() * e.e_rot.z() + c.base.yaw.kd() * (e.twist_ref[5] - e.twist[5]) - e.bias[5];
   t.A.block(1, 0, 2, nu_) = e.J.block(0, 0, 2, nu_);
-  t.b.segment<2>(1) = c.base_xy.kp() * e.e_pos.head<2>() +
-                      c.base_xy.kd() * (e.twist_ref.head<2>() - e.twist.head<2>()) -
+  t.b.segment<2>(1) = c.base.xy.kp() * e.e_pos.head<2>() +
+                      c.base.xy.kd() * (e.twist_ref.head<2>() - e.twist.head<2>()) -
                       e.bias.head<2>();
   t.rows = 3;
 }
@@ -305,9 +307,9 @@ void WholeBodyController::formulateWheelYawTask(const interface::ReferencePoint&
     const double along = sgn * w.e_x.dot(to_target), across = sgn * w.e_y.dot(to_target);
     const double delta = std::hypot(along, across) > 1e-3 ? std::atan2(across, along) : 0.0;
     const double k_pe =
-        c.wheel_pursuit_gain * std::min(1.0, std::abs(spin_ref) / c.wheel_pursuit_full_speed);
-    t.b[ry] = c.wheel_yaw.kp() * wrapAngle(yaw_ref - w.yaw) +
-              c.wheel_yaw.kd() * (rate_ref - w.normal.dot(w.omega)) + k_pe * delta -
+        c.wheels.pursuit.gain * std::min(1.0, std::abs(spin_ref) / c.wheels.pursuit.full_speed);
+    t.b[ry] = c.wheels.yaw.kp() * wrapAngle(yaw_ref - w.yaw) +
+              c.wheels.yaw.kd() * (rate_ref - w.normal.dot(w.omega)) + k_pe * delta -
               w.normal.dot(w.frame_bias.tail<3>());
     ++ry;
   }
@@ -320,8 +322,8 @@ void WholeBodyController::formulateWheelXyTask(const interface::ReferencePoint& 
   for (int l = 0; l < kLegs; ++l) {
     if (!stance_[l]) continue;
     const WheelContactKinematics& w = contacts_.wheel(l);
-    const Eigen::Vector3d a = c.wheel_xy.kp() * (ref.wheel_position[l] - w.point) +
-                              c.wheel_xy.kd() * (ref.wheel_velocity[l] - w.velocity) - w.bias;
+    const Eigen::Vector3d a = c.wheels.xy.kp() * (ref.wheel_position[l] - w.point) +
+                              c.wheels.xy.kd() * (ref.wheel_velocity[l] - w.velocity) - w.bias;
     for (const Eigen::Vector3d* e : {&w.e_x, &w.e_y}) {
       t.A.row(rx).setZero();
       t.A.row(rx).head(nu_).noalias() = e->transpose() * w.J;
@@ -346,11 +348,11 @@ void WholeBodyController::formulateShovelTask(const interface::ReferencePoint& r
       model::rotationLog(Rs_ref * data_.R_frame[shovel_frame_].transpose());
   const Eigen::Vector3d es_pos = ref.shovel_position - data_.p_frame[shovel_frame_];
   t.A.leftCols(nu_) = J6_;
-  t.b.head<3>() = c.shovel_position.kp() * es_pos +
-                  c.shovel_position.kd() * (ref.shovel_twist.head<3>() - sv.head<3>()) -
+  t.b.head<3>() = c.shovel.position.kp() * es_pos +
+                  c.shovel.position.kd() * (ref.shovel_twist.head<3>() - sv.head<3>()) -
                   sb.head<3>();
-  t.b.tail<3>() = c.shovel_orientation.kp() * es_rot +
-                  c.shovel_orientation.kd() * (ref.shovel_twist.tail<3>() - sv.tail<3>()) -
+  t.b.tail<3>() = c.shovel.orientation.kp() * es_rot +
+                  c.shovel.orientation.kd() * (ref.shovel_twist.tail<3>() - sv.tail<3>()) -
                   sb.tail<3>();
   t.rows = 6;
 }
@@ -366,8 +368,8 @@ void WholeBodyController::formulateSwingWheelsTask(const interface::ReferencePoi
     const model::Vector6d v =
         model::frameVelocity(model_, data_, f, model::ReferenceFrame::kWorldAligned);
     const Eigen::Vector3d hub_ref = ref.wheel_position[l] + contacts_.radius() * w.normal;
-    const Eigen::Vector3d a = c.shovel_position.kp() * (hub_ref - data_.p_frame[f]) +
-                              c.shovel_position.kd() * (ref.wheel_velocity[l] - v.head<3>()) -
+    const Eigen::Vector3d a = c.shovel.position.kp() * (hub_ref - data_.p_frame[f]) +
+                              c.shovel.position.kd() * (ref.wheel_velocity[l] - v.head<3>()) -
                               w.frame_bias.head<3>();
     t.A.middleRows(rs, 3).setZero();
     t.A.block(rs, 0, 3, nu_) = w.J_frame.topRows<3>();

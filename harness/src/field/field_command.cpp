@@ -241,7 +241,7 @@ FieldOutcome runField(const FieldCommand& cmd) {
   // A plan (--plan) is played on the reference clock, as in `walkex run`; a scripted maneuver
   // keeps its own time. Paced, a plan can take up to 1 / min_pace of its own (docs/plan.md).
   FieldLoopOptions loop_options;
-  loop_options.pace = config.pace;
+  loop_options.pace = config.reference_pace;
   loop_options.period_s = period;
   if (cmd.plan_dir.empty()) loop_options.pace.enabled = false;
   const double slowest = loop_options.pace.enabled ? loop_options.pace.min_pace : 1.0;

@@ -144,7 +144,7 @@ TEST(Config, ReadsEveryKindOfField) {
   EXPECT_EQ(e.patches[1].radius_m, 0.5);
   EXPECT_EQ(e.floors.at("beta"), 2.0);
   ASSERT_EQ(e.per_suffix.size(), 2u);
-  EXPECT_EQ(e.per_suffix[0].first, "HFE");  // the file's order
+  EXPECT_EQ(e.per_suffix[0].first, "HFE");       // the file's order
   EXPECT_EQ(e.presets.at("softer").omega, 3.0);  // from the merged map
   EXPECT_EQ(e.presets.at("softer").zeta, 0.25);  // its own key wins
   EXPECT_EQ(e.sine.amplitude_m, 0.1);

@@ -5,9 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "walkex/common/config/field.hpp"
 #include "walkex/control/controller_config.hpp"
 #include "walkex/model/detail/yaml_read.hpp"
-#include "walkex/model/errors.hpp"
 
 namespace walkex::control {
 namespace {
@@ -19,7 +19,7 @@ std::string heapText() { return model::yaml::readFileText(defaultControllerPath(
 std::string errorOf(const std::string& text) {
   try {
     parseControllerConfig(text, "c.yaml");
-  } catch (const model::ModelError& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
@@ -39,7 +39,7 @@ TEST(ControllerConfig, HeapFileIsThePapersTableI) {
   EXPECT_EQ(c.priorities.base_yaw_xy, c.priorities.wheel_xy);
   EXPECT_LT(c.priorities.wheel_xy, c.priorities.swing);
   EXPECT_LT(c.priorities.swing, c.priorities.regularization);
-  EXPECT_GT(c.base_roll_pitch.kp(), 0.0);
+  EXPECT_GT(c.base.roll_pitch.kp(), 0.0);
 }
 
 TEST(ControllerConfig, BadFilesNameTheField) {
@@ -47,7 +47,7 @@ TEST(ControllerConfig, BadFilesNameTheField) {
   EXPECT_THAT(errorOf(replaced(t, "physics: 1", "physics: 2")),
               HasSubstr("priorities.physics: expected 1"));
   EXPECT_THAT(errorOf(replaced(t, "swing: 4", "swing: 4.5")),
-              HasSubstr("priorities.swing: expected an integer"));
+              HasSubstr("priorities.swing: expected a whole number"));
   EXPECT_THAT(errorOf(replaced(t, "friction_coefficient: 0.5", "friction_coefficient: lots")),
               HasSubstr("c.yaml:"));
   EXPECT_THAT(errorOf(replaced(t, "ik:", "ikk:")), HasSubstr("ikk: unknown key"));
@@ -57,9 +57,9 @@ TEST(ControllerConfig, BadFilesNameTheField) {
 
 TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
   const ControllerConfig c = loadControllerConfig(defaultControllerPath());
-  EXPECT_TRUE(c.pace.enabled);
-  EXPECT_GT(c.pace.min_pace, 0.0);
-  EXPECT_GT(c.pace.error_span_m, 0.0);
+  EXPECT_TRUE(c.reference_pace.enabled);
+  EXPECT_GT(c.reference_pace.min_pace, 0.0);
+  EXPECT_GT(c.reference_pace.error_span_m, 0.0);
   const std::string t = heapText();
   EXPECT_THAT(errorOf(replaced(t, "  enabled: true", "  enabled: sometimes")),
               HasSubstr("reference_pace.enabled: expected true or false, got 'sometimes'"));
@@ -68,20 +68,20 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
   EXPECT_THAT(errorOf(replaced(t, "patience_s:", "patience:")),
               HasSubstr("reference_pace.patience: unknown key"));
   // The swinging legs' lever: read where given, optional (0: only the base is waited for).
-  EXPECT_DOUBLE_EQ(c.pace.limb_lever_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.reference_pace.limb_lever_m, 0.5);
   EXPECT_DOUBLE_EQ(
       parseControllerConfig(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: 1.5"), "c.yaml")
-          .pace.limb_lever_m,
+          .reference_pace.limb_lever_m,
       1.5);
-  EXPECT_DOUBLE_EQ(
-      parseControllerConfig(replaced(t, "  limb_lever_m: 0.5\n", ""), "c.yaml").pace.limb_lever_m,
-      0.0);
+  EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  limb_lever_m: 0.5\n", ""), "c.yaml")
+                       .reference_pace.limb_lever_m,
+                   0.0);
   EXPECT_THAT(errorOf(replaced(t, "  limb_lever_m: 0.5", "  limb_lever_m: -1")),
               HasSubstr("reference_pace.limb_lever_m: expected a number in"));
   // An error across the plan's motion counts beyond across_from_m; without it, never.
-  EXPECT_DOUBLE_EQ(c.pace.across_from_m, 0.02);
+  EXPECT_DOUBLE_EQ(c.reference_pace.across_from_m, 0.02);
   EXPECT_EQ(parseControllerConfig(replaced(t, "  across_from_m: 0.02\n", ""), "c.yaml")
-                .pace.across_from_m,
+                .reference_pace.across_from_m,
             std::numeric_limits<double>::infinity());
   EXPECT_THAT(errorOf(replaced(t, "  across_from_m: 0.02", "  across_from_m: -1")),
               HasSubstr("reference_pace.across_from_m: expected a number in"));
@@ -92,16 +92,18 @@ TEST(ControllerConfig, ReferencePaceIsReadAndItsErrorsNameTheField) {
               HasSubstr("c.yaml:" + std::to_string(line)));
   // Without the section the plan keeps its own clock.
   const auto at = t.find("reference_pace:"), end = t.find("\n\n", at);
-  EXPECT_FALSE(parseControllerConfig(t.substr(0, at) + t.substr(end + 2), "c.yaml").pace.enabled);
+  EXPECT_FALSE(
+      parseControllerConfig(t.substr(0, at) + t.substr(end + 2), "c.yaml").reference_pace.enabled);
 }
 
 TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField) {
   const ControllerConfig c = loadControllerConfig(defaultControllerPath());
-  EXPECT_GT(c.flow_max_gain, 1.0);
-  EXPECT_GT(c.ik_swing_steer_lever, 0.0);
-  const auto tele = std::find_if(c.viscous_friction.begin(), c.viscous_friction.end(),
-                                 [](const auto& kv) { return kv.first == "TELE"; });
-  ASSERT_NE(tele, c.viscous_friction.end());
+  EXPECT_GT(c.flow_compensation.max_gain, 1.0);
+  EXPECT_GT(c.ik.swing_steer_lever_m, 0.0);
+  const auto tele =
+      std::find_if(c.friction_feedforward.viscous.begin(), c.friction_feedforward.viscous.end(),
+                   [](const auto& kv) { return kv.first == "TELE"; });
+  ASSERT_NE(tele, c.friction_feedforward.viscous.end());
   EXPECT_DOUBLE_EQ(tele->second, 20000.0);
   const std::string t = heapText();
   EXPECT_THAT(errorOf(replaced(t, "TELE: 20000.0", "TELE: -1")),
@@ -113,16 +115,16 @@ TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField
   EXPECT_THAT(errorOf(replaced(t, "swing_steer_lever_m: 0.5", "swing_steer_lever_m: x")),
               HasSubstr("ik.swing_steer_lever_m:"));
   // The body's clearance over the stance wheels: the asset's, and off without the key.
-  EXPECT_DOUBLE_EQ(c.base_min_clearance, 0.52);
+  EXPECT_DOUBLE_EQ(c.base.min_clearance_m, 0.52);
   EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  min_clearance_m: 0.52", "  #"), "c.yaml")
-                       .base_min_clearance,
+                       .base.min_clearance_m,
                    0.0);
   EXPECT_THAT(errorOf(replaced(t, "min_clearance_m: 0.52", "min_clearance_m: -1")),
               HasSubstr("base.min_clearance_m: expected a number in"));
   // The wheel loop's freeze while a rim outruns its ground: the asset's, off without the key.
-  EXPECT_DOUBLE_EQ(c.wheel_slip_freeze, 0.2);
+  EXPECT_DOUBLE_EQ(c.wheel_speed.slip_freeze_mps, 0.2);
   EXPECT_DOUBLE_EQ(parseControllerConfig(replaced(t, "  slip_freeze_mps: 0.2", "  #"), "c.yaml")
-                       .wheel_slip_freeze,
+                       .wheel_speed.slip_freeze_mps,
                    0.0);
   EXPECT_THAT(errorOf(replaced(t, "slip_freeze_mps: 0.2", "slip_freeze_mps: -0.2")),
               HasSubstr("wheel_speed.slip_freeze_mps: expected a number in"));
@@ -131,9 +133,9 @@ TEST(ControllerConfig, TheActuatorCompensationsAreReadAndTheirErrorsNameTheField
   const auto at = bare.find("flow_compensation:"), end = bare.find("\n\n", at);
   bare = replaced(bare.substr(0, at) + bare.substr(end + 2), "  swing_steer_lever_m: 0.5", "");
   const ControllerConfig b = parseControllerConfig(bare, "c.yaml");
-  EXPECT_TRUE(b.viscous_friction.empty());
-  EXPECT_DOUBLE_EQ(b.flow_max_gain, 1.0);
-  EXPECT_DOUBLE_EQ(b.ik_swing_steer_lever, 0.0);
+  EXPECT_TRUE(b.friction_feedforward.viscous.empty());
+  EXPECT_DOUBLE_EQ(b.flow_compensation.max_gain, 1.0);
+  EXPECT_DOUBLE_EQ(b.ik.swing_steer_lever_m, 0.0);
 }
 
 }  // namespace

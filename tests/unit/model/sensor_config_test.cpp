@@ -88,8 +88,10 @@ TEST(SensorConfig, BadFilesNameFileLineAndField) {
               HasSubstr("s.yaml:12: estimator.iterations"));
   EXPECT_THAT(errorOf(withReplaced("iterations: 2", "iterations: 2.5")),
               HasSubstr("estimator.iterations: expected a whole number"));
-  EXPECT_THAT(errorOf(withReplaced("wheel_gate_chi2: 10.83, ", "")),
-              HasSubstr("s.yaml:11: estimator.wheel_gate_chi2: missing (expected a number in [1, 1000000])"));
+  EXPECT_THAT(
+      errorOf(withReplaced("wheel_gate_chi2: 10.83, ", "")),
+      HasSubstr(
+          "s.yaml:11: estimator.wheel_gate_chi2: missing (expected a number in [1, 1000000])"));
 }
 
 }  // namespace

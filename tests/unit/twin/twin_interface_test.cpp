@@ -207,7 +207,8 @@ TEST(TwinInterface, ImuBiasesAreDrawnPerSeedAndHeld) {
   const auto meanGyro = [&](std::uint64_t seed) {
     TwinOptions opt;
     opt.sensors.seed = seed;
-    opt.sensors.config.imus.averaging_window_s = 1e-3;  // one physics step: the instant true_u is of
+    opt.sensors.config.imus.averaging_window_s =
+        1e-3;  // one physics step: the instant true_u is of
     TwinInterface twin(mdl, fx().machine, fx().terrain, opt);
     twin.reset(aloft(), Eigen::VectorXd::Zero(mdl.nu()));
     interface::Measurement m(mdl);

@@ -95,11 +95,11 @@ TEST(WholeBodyController, StaticStandingCarriesTheWeightInsideThePyramid) {
   WholeBodyController wbc(m, config());
   ASSERT_TRUE(wbc.update(p.q, Eigen::VectorXd::Zero(m.nu()), p, up()));
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
-  const double mu = config().friction_coefficient / std::sqrt(2.0);
+  const double mu = config().contact.friction_coefficient / std::sqrt(2.0);
   for (int l = 0; l < interface::kLegs; ++l) {
     const Eigen::Vector3d f = wbc.contactForce(l);
     total += f;
-    EXPECT_GE(f.z(), config().min_normal_force - 1e-6);
+    EXPECT_GE(f.z(), config().contact.min_normal_force - 1e-6);
     const WheelContactKinematics& w = wbc.contacts().wheel(l);
     EXPECT_LE(std::abs(f.dot(w.e_x)), mu * f.z() + 1e-6);
     EXPECT_LE(std::abs(f.dot(w.e_y)), mu * f.z() + 1e-6);
@@ -138,7 +138,7 @@ TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
   // Right-hand side: kp·e + kd·ė − J̇u with e = +5 cm, ė = 0 (same velocities).
   const double bias_z = model::frameBiasAcceleration(m, d0, m.frameId("BASE"),
                                                      model::ReferenceFrame::kWorldAligned)[2];
-  EXPECT_NEAR(task.b[2], config().base_height.kp() * 0.05 - bias_z, 1e-9);
+  EXPECT_NEAR(task.b[2], config().base.height.kp() * 0.05 - bias_z, 1e-9);
 }
 
 TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWheels) {
@@ -160,8 +160,8 @@ TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWhe
   p.u = u;
   const auto heightRhs = [&](double clearance, double& ground) {
     ControllerConfig c = config();
-    c.base_height.integral = 0.0;
-    c.base_min_clearance = clearance;
+    c.base.height.integral = 0.0;
+    c.base.min_clearance_m = clearance;
     WholeBodyController wbc(m, c);
     wbc.update(q, u, p, up());
     ground = 0.0;
@@ -172,9 +172,9 @@ TEST(WholeBodyController, AMinimumClearanceLiftsTheHeightTargetAboveTheStanceWhe
   double ground = 0.0;
   const double z = d0.p_frame[m.frameId("BASE")].z();
   const double free = heightRhs(0.0, ground);
-  EXPECT_NEAR(free, config().base_height.kp() * -0.05 - bias_z, 1e-9);
+  EXPECT_NEAR(free, config().base.height.kp() * -0.05 - bias_z, 1e-9);
   const double clearance = z - ground + 0.1;  // 10 cm above where the base is
-  EXPECT_NEAR(heightRhs(clearance, ground), config().base_height.kp() * 0.1 - bias_z, 1e-9);
+  EXPECT_NEAR(heightRhs(clearance, ground), config().base.height.kp() * 0.1 - bias_z, 1e-9);
   EXPECT_NEAR(heightRhs(z - 0.2 - ground, ground), free, 1e-12);  // below the plan: no effect
 }
 
@@ -377,7 +377,7 @@ TEST(IkController, ASwingingLegsSteerFollowsItsPlanOnlyWithALever) {
   ck.update(data, up());
   const auto steerAndHaa = [&](double lever) {
     ControllerConfig c = config();
-    c.ik_swing_steer_lever = lever;
+    c.ik.swing_steer_lever_m = lever;
     IkController ik(m, c);
     EXPECT_TRUE(ik.update(data, ck, q, u, p));
     return std::pair{ik.jointVelocities()[steer.index], ik.jointVelocities()[haa.index]};
@@ -580,8 +580,8 @@ TEST(Controller, FeedsTheViscousFrictionForwardAndMakesUpForTheValvesPressureDro
   p.u[hfe.u_index] = -0.2;
   const auto command = [&](double viscous, double max_gain) {
     ControllerConfig c = config();
-    c.viscous_friction = {{"BOOM", viscous}, {"HFE", viscous}};
-    c.flow_max_gain = max_gain;
+    c.friction_feedforward.viscous = {{"BOOM", viscous}, {"HFE", viscous}};
+    c.flow_compensation.max_gain = max_gain;
     WbcController ctl(m, c);
     interface::Command out(m);
     ctl.tick(tick.meas, tick.state, p, 0.0, out);

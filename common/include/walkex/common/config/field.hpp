@@ -17,13 +17,13 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <vector>
-#include <type_traits>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace walkex {
 

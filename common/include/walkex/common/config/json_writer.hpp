@@ -28,7 +28,7 @@ class JsonWriter {
 
   template <class U>
   static nlohmann::json toJson(U& v) {
-    if constexpr (requires(U& t, JsonWriter& w) { t.serialize(w); }) {
+    if constexpr (requires(U & t, JsonWriter & w) { t.serialize(w); }) {
       nlohmann::json j;
       JsonWriter w(j);
       v.serialize(w);

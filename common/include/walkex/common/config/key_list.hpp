@@ -41,7 +41,9 @@ class KeyLister {
 
  private:
   template <class T>
-  static constexpr bool kStruct = requires(T& t, KeyLister& l) { t.serialize(l); };
+  static constexpr bool kStruct = requires(T& t, KeyLister& l) {
+    t.serialize(l);
+  };
 
   template <class T, class V>
   void describe(const Field<T>& f, V& value, const std::string& path) {
@@ -139,8 +141,7 @@ class KeyLister {
       return formatNumber(static_cast<double>(v));
     } else if constexpr (requires { U::RowsAtCompileTime; }) {
       std::string s = "[";
-      for (int i = 0; i < U::RowsAtCompileTime; ++i)
-        s += (i ? ", " : "") + formatNumber(v[i]);
+      for (int i = 0; i < U::RowsAtCompileTime; ++i) s += (i ? ", " : "") + formatNumber(v[i]);
       return s + "]";
     } else if constexpr (IsVector<U>::value || IsMap<U>::value) {
       return v.empty() ? "{}" : "(see the shipped file)";

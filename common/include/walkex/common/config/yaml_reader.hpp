@@ -43,11 +43,18 @@ struct Bounds {
 class YamlReader;
 
 template <class T>
-concept Configurable = requires(T& t, YamlReader& r) { t.serialize(r); };
+concept Configurable = requires(T& t, YamlReader& r) {
+  t.serialize(r);
+};
 template <class T>
-concept Validated = requires(const T& t, const Validation& v) { t.validate(v); };
+concept Validated = requires(const T& t, const Validation& v) {
+  t.validate(v);
+};
 template <class T>
-concept FixedVector = requires { T::RowsAtCompileTime; } && (T::RowsAtCompileTime > 0);
+concept FixedVector = requires {
+  T::RowsAtCompileTime;
+}
+&&(T::RowsAtCompileTime > 0);
 
 /// The archive that reads one YAML map into one struct.
 class YamlReader {
@@ -125,12 +132,12 @@ class YamlReader {
   template <class E>
   static std::string wordList() {
     std::string s;
-    for (const auto& [value, word] : EnumWords<E>::kWords) s += (s.empty() ? "" : ", ") + std::string(word);
+    for (const auto& [value, word] : EnumWords<E>::kWords)
+      s += (s.empty() ? "" : ", ") + std::string(word);
     return s;
   }
 
-  double number(const YAML::Node& n, const std::string& path, const Bounds& b,
-                bool whole) const;
+  double number(const YAML::Node& n, const std::string& path, const Bounds& b, bool whole) const;
   std::string word(const YAML::Node& n, const std::string& path, const Bounds& b) const;
   bool boolean(const YAML::Node& n, const std::string& path) const;
 
@@ -177,7 +184,8 @@ class YamlReader {
         typename T::value_type::second_type v{};
         read(kv.second, joinPath(path, key), v, Bounds{b.lo, b.hi, b.lo_open, {}});
         if constexpr (IsMap<T>::value) {
-          if (!out.emplace(key, std::move(v)).second) fail(kv.first, joinPath(path, key), "listed twice");
+          if (!out.emplace(key, std::move(v)).second)
+            fail(kv.first, joinPath(path, key), "listed twice");
         } else {
           for (const auto& [k, unused] : out)
             if (k == key) fail(kv.first, joinPath(path, key), "listed twice");
@@ -193,8 +201,9 @@ class YamlReader {
         out.push_back(std::move(v));
       }
     } else {
-      static_assert(Configurable<T>, "a field's type must be a number, bool, word, enum, "
-                                     "fixed vector, optional, list, map or configurable struct");
+      static_assert(Configurable<T>,
+                    "a field's type must be a number, bool, word, enum, "
+                    "fixed vector, optional, list, map or configurable struct");
       readStruct(n, path, out);
     }
   }

@@ -4,6 +4,8 @@
 
 #include <limits>
 
+#include "walkex/common/config/field.hpp"
+
 namespace walkex::control {
 
 struct PaceConfig {
@@ -23,6 +25,29 @@ struct PaceConfig {
   /// m: an error across the plan's motion counts as lag too, beyond this (measured like the lag
   /// along it, so it fades out with a slow plan); infinite: only the lag along the motion counts.
   double across_from_m = std::numeric_limits<double>::infinity();
+
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(enabled).doc("false: the plan's own clock"));
+    a(WALKEX_FIELD(error_start_m).in(0.0, 10.0).doc("the lag below which the plan runs at pace"));
+    a(WALKEX_FIELD(error_span_m).in(1e-3, 10.0).doc("lag beyond error_start_m to min_pace"));
+    a(WALKEX_FIELD(min_pace).in(0.01, 1.0).doc("the clock never stops"));
+    a(WALKEX_FIELD(pace_rate).in(0.01, 1000.0).units("1/s").doc("how fast the pace may change"));
+    a(WALKEX_FIELD(direction_speed_mps)
+          .in(1e-3, 10.0)
+          .doc("below this planned speed the lag along the plan fades out"));
+    a(WALKEX_FIELD(stall_speed_mps).in(0.0, 10.0).doc("slower than this: no progress"));
+    a(WALKEX_FIELD(patience_s).in(0.0, 1e4).doc("that long without progress: stop waiting"));
+    a(WALKEX_FIELD(limb_lever_m)
+          .in(0.0, 100.0)
+          .optional()
+          .units("m/rad")
+          .doc("a swinging leg's joint lag counts as lag, its angle times this"));
+    a(WALKEX_FIELD(across_from_m)
+          .in(0.0, 10.0)
+          .optional()
+          .doc("an error across the motion counts as lag beyond this (inf: never)"));
+  }
 };
 
 }  // namespace walkex::control

@@ -23,8 +23,10 @@ struct ImuConfig {
     a(WALKEX_FIELD(gyro_noise).in(0.0, 1.0).units("rad/s").doc("σ per sample"));
     a(WALKEX_FIELD(accelerometer_noise).in(0.0, 10.0).units("m/s²").doc("σ per sample"));
     a(WALKEX_FIELD(gyro_bias).in(0.0, 1.0).units("rad/s").doc("σ of the bias each run draws"));
-    a(WALKEX_FIELD(accelerometer_bias).in(0.0, 10.0).units("m/s²").doc(
-        "σ of the bias each run draws"));
+    a(WALKEX_FIELD(accelerometer_bias)
+          .in(0.0, 10.0)
+          .units("m/s²")
+          .doc("σ of the bias each run draws"));
   }
 };
 
@@ -55,14 +57,20 @@ struct EstimatorConfig {
   void serialize(A& a) {
     a(WALKEX_FIELD(gyro_bias_walk).in(0.0, 1.0).units("rad/s/√s"));
     a(WALKEX_FIELD(accelerometer_bias_walk).in(0.0, 1.0).units("m/s²/√s"));
-    a(WALKEX_FIELD(wheel_lateral_velocity_noise).in(1e-4, 10.0).units("m/s").doc(
-        "σ of a stance wheel's side slip"));
-    a(WALKEX_FIELD(wheel_normal_velocity_noise).in(1e-4, 10.0).units("m/s").doc(
-        "σ of a stance wheel's velocity into the ground"));
+    a(WALKEX_FIELD(wheel_lateral_velocity_noise)
+          .in(1e-4, 10.0)
+          .units("m/s")
+          .doc("σ of a stance wheel's side slip"));
+    a(WALKEX_FIELD(wheel_normal_velocity_noise)
+          .in(1e-4, 10.0)
+          .units("m/s")
+          .doc("σ of a stance wheel's velocity into the ground"));
     a(WALKEX_FIELD(gnss_gate_chi2).in(1.0, 1e6).doc("χ² gate per antenna fix (3 dof)"));
     a(WALKEX_FIELD(wheel_gate_chi2).in(1.0, 1e6).doc("χ² gate per stance-wheel row (1 dof)"));
-    a(WALKEX_FIELD(gnss_lockout_s).in(0.0, 1e4).optional().doc(
-        "every fix rejected this long: the gate is released"));
+    a(WALKEX_FIELD(gnss_lockout_s)
+          .in(0.0, 1e4)
+          .optional()
+          .doc("every fix rejected this long: the gate is released"));
     a(WALKEX_FIELD(iterations).in(1, 10).doc("Gauss–Newton iterations per step"));
     a(WALKEX_FIELD(alignment_s).in(0.0, 60.0).doc("start-up alignment: standing still this long"));
   }
@@ -91,8 +99,9 @@ struct SensorConfig {
     ImuConfig chassis, cabin;
     template <class A>
     void serialize(A& a) {
-      a(WALKEX_FIELD(averaging_window_s).in(1e-4, 1.0).doc(
-          "both IMUs output the mean over this window"));
+      a(WALKEX_FIELD(averaging_window_s)
+            .in(1e-4, 1.0)
+            .doc("both IMUs output the mean over this window"));
       a(WALKEX_FIELD(chassis));
       a(WALKEX_FIELD(cabin));
     }
