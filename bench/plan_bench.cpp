@@ -31,18 +31,18 @@ plan::PlannerConfig config(int path) {
   plan::PlannerConfig c = plan::loadPlannerConfig(plan::defaultPlannerPath());
   if (path == kNewtonFinish) {
     c.ipopt.hessian = "limited-memory";
-    c.drive_ipopt.limited_memory_aug_solver = "extended";
-    c.drive_ipopt.newton_after = 100;
-    c.drive_ipopt.hessian_without =
+    c.ipopt.drive.limited_memory_aug_solver = "extended";
+    c.ipopt.drive.newton_after = 100;
+    c.ipopt.drive.hessian_without =
         std::vector<std::string>{};  // its Newton phase: the whole Hessian
-    c.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
-    c.step_ipopt.linear_solver = "normal-equations";
-    c.step_ipopt.newton_after = 120;
-    c.step_ipopt.hessian_perturbation_first = 1e-2;
-    c.step_ipopt.hessian_perturbation_increase = 3.0;
-    c.first_guess_qp_steps.step =
+    c.ipopt.drive.hessian_multiplier_floors = std::map<std::string, double>{};
+    c.ipopt.step.linear_solver = "normal-equations";
+    c.ipopt.step.newton_after = 120;
+    c.ipopt.step.newton_regularization.first = 1e-2;
+    c.ipopt.step.newton_regularization.increase = 3.0;
+    c.transcription.first_guess_qp_steps.step =
         3;  // from the QPs' primal solution: their multipliers would start the Newton phase
-    c.first_guess_qp_multipliers.enabled = false;
+    c.transcription.first_guess_qp_multipliers.reset();
   }
   return c;
 }
@@ -275,11 +275,12 @@ void BM_SelfCollisionSample(benchmark::State& state) {
   const model::Model m = model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const plan::PlannerConfig cfg = plan::loadPlannerConfig(plan::defaultPlannerPath());
   const plan::CollisionCovers covers = plan::CollisionCovers::of(
-      m, plan::CollisionPairs::heap(m, m.source()), cfg.self_collision_cell);
+      m, plan::CollisionPairs::heap(m, m.source()), cfg.limits.self_collision_sphere_cell_m);
   plan::PlanKinematics kin(m);
   const plan::Grid grid(2, 2.0, m.nu());
   const plan::SelfCollision row(grid, kin, covers.covers, covers.pairs,
-                                cfg.self_collision_min_distance, cfg.self_collision_softness);
+                                cfg.limits.self_collision_min_distance_m,
+                                cfg.limits.self_collision_softness_m);
   kin.setState(kin.planCoordinates(m.nominalConfiguration()));
   Eigen::RowVectorXd gradient(m.nu());
   for (auto _ : state)

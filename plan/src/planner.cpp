@@ -45,7 +45,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   b->kin = std::make_unique<PlanKinematics>(model);
   PlanKinematics& kin = *b->kin;
   const int nx = kin.nx();
-  b->grid = std::make_unique<Grid>(intervals, duration, nx, cfg.points_per_interval);
+  b->grid = std::make_unique<Grid>(intervals, duration, nx, cfg.transcription.points_per_interval);
   const Grid& grid = *b->grid;
   b->legs = std::make_unique<LegFrames>(model);
   const LegFrames& legs = *b->legs;
@@ -59,19 +59,20 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
     for (const model::Joint& j : model.joints()) {
       const int i = j.u_index;
       if (!j.continuous) {  // inside by the margin (the start node is fixed below)
-        X.lower[o + i] = j.limits.lower + cfg.joint_limit_margin;
-        X.upper[o + i] = j.limits.upper - cfg.joint_limit_margin;
+        X.lower[o + i] = j.limits.lower + cfg.limits.joint_limit_margin;
+        X.upper[o + i] = j.limits.upper - cfg.limits.joint_limit_margin;
       }
       XD.lower[o + i] = -j.limits.velocity;
       XD.upper[o + i] = j.limits.velocity;
     }
     for (int i = 3; i < 5; ++i) {
-      X.lower[o + i] = -cfg.base_roll_pitch_max;
-      X.upper[o + i] = cfg.base_roll_pitch_max;
+      X.lower[o + i] = -cfg.limits.baseRollPitchMax();
+      X.upper[o + i] = cfg.limits.baseRollPitchMax();
     }
     for (int i = 0; i < 3; ++i) XD.lower[o + i] = -2.0, XD.upper[o + i] = 2.0;
     for (int i = 3; i < 6; ++i)
-      XD.lower[o + i] = -cfg.base_angular_rate_max, XD.upper[o + i] = cfg.base_angular_rate_max;
+      XD.lower[o + i] = -cfg.limits.baseAngularRateMax(),
+                   XD.upper[o + i] = cfg.limits.baseAngularRateMax();
   }
   // Start: where the machine stands, at rest. Goal: the base pose, at rest.
   X.lower.head(nx) = X.upper.head(nx) = x0;
@@ -169,32 +170,33 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
     if (!leftOut(c->name())) b->problem.addConstraints(std::move(c));
   };
   add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait,
-                                     clearance, cfg.swing_clearance_inset));
+                                     clearance, cfg.limits.swing_clearance_inset_s));
   add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait,
                                      !leftOut("side_slip")),
       End::kOmit);
-  add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.stability_margin, gait,
-                                       grid.dt() / cfg.points_per_interval + 1e-9));
-  if (cfg.min_base_height > 0.0)
-    add(std::make_unique<BaseClearance>(grid, kin, map, cfg.min_base_height));
-  add(std::make_unique<ShovelSpeed>(grid, kin, cfg.shovel_speed_max), End::kOmit);
-  add(std::make_unique<JointLimitsAlong>(grid, kin, cfg.joint_limit_margin, x0,
-                                         cfg.joint_limit_rows_at_nodes.of(gait.stepping())));
-  if (cfg.self_collision_constraint)
+  add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.limits.stability_margin_m, gait,
+                                       grid.dt() / cfg.transcription.points_per_interval + 1e-9));
+  if (cfg.limits.min_base_height_m > 0.0)
+    add(std::make_unique<BaseClearance>(grid, kin, map, cfg.limits.min_base_height_m));
+  add(std::make_unique<ShovelSpeed>(grid, kin, cfg.limits.shovel_speed_mps), End::kOmit);
+  add(std::make_unique<JointLimitsAlong>(
+      grid, kin, cfg.limits.joint_limit_margin, x0,
+      cfg.transcription.joint_limit_rows_at_nodes.of(gait.stepping())));
+  if (cfg.limits.self_collision_constraint)
     add(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs,
-                                        cfg.self_collision_min_distance,
-                                        cfg.self_collision_softness));
+                                        cfg.limits.self_collision_min_distance_m,
+                                        cfg.limits.self_collision_softness_m));
 
   const Eigen::VectorXd nominal = kin.planCoordinates(
       goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
   std::vector<int> posture, arm, wheels;
-  Eigen::VectorXd smooth = Eigen::VectorXd::Constant(nx, cfg.w_smoothness_joints);
-  smooth.head<3>().setConstant(cfg.w_smoothness_base);
+  Eigen::VectorXd smooth = Eigen::VectorXd::Constant(nx, cfg.weights.smoothness_joints);
+  smooth.head<3>().setConstant(cfg.weights.smoothness_base);
   smooth.segment<3>(3).setConstant(
-      cfg.w_smoothness_base_rotation);  // turning the base costs more than crabbing
+      cfg.weights.smoothness_base_rotation);  // turning the base costs more than crabbing
   for (const model::Joint& j : model.joints()) {
     if (j.continuous && j.name.ends_with("_WHEEL")) {
-      smooth[j.u_index] = cfg.w_smoothness_wheels;
+      smooth[j.u_index] = cfg.weights.smoothness_wheels;
       wheels.push_back(j.u_index);
       continue;
     }
@@ -202,24 +204,24 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
     if (j.leg < 0) arm.push_back(j.u_index);
   }
   b->problem.addCost(
-      std::make_unique<TerminalPosture>(grid, nominal, posture, cfg.w_terminal_posture));
+      std::make_unique<TerminalPosture>(grid, nominal, posture, cfg.weights.terminal_posture));
   b->problem.addCost(std::make_unique<WheelSpeedDifference>(
       grid,
       std::vector<std::array<int, 2>>{{legs.wheel_index[0], legs.wheel_index[1]},
                                       {legs.wheel_index[2], legs.wheel_index[3]}},
-      cfg.wheel_radius, cfg.w_wheel_speed_difference));
+      cfg.wheel_radius, cfg.weights.wheel_speed_difference));
   b->problem.addCost(std::make_unique<Smoothness>(grid, smooth));
-  b->problem.addCost(std::make_unique<RateEffort>("arm_effort", grid, arm, cfg.w_arm_effort));
-  if (gait.stepping() && cfg.w_wheel_rolling_step > 0.0)
-    b->problem.addCost(
-        std::make_unique<RateEffort>("wheel_rolling", grid, wheels, cfg.w_wheel_rolling_step));
+  b->problem.addCost(std::make_unique<RateEffort>("arm_effort", grid, arm, cfg.weights.arm_effort));
+  if (gait.stepping() && cfg.weights.wheel_rolling_step > 0.0)
+    b->problem.addCost(std::make_unique<RateEffort>("wheel_rolling", grid, wheels,
+                                                    cfg.weights.wheel_rolling_step));
   b->problem.addCost(std::make_unique<BaseHold>(
       "base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}},
-      cfg.w_base_attitude));
-  if (gait.stepping() && cfg.w_base_height_step > 0.0)
+      cfg.weights.base_attitude));
+  if (gait.stepping() && cfg.weights.base_height_step > 0.0)
     b->problem.addCost(std::make_unique<BaseHold>("base_height", grid,
                                                   std::vector<std::pair<int, double>>{{2, x0[2]}},
-                                                  cfg.w_base_height_step));
+                                                  cfg.weights.base_height_step));
   return b;
 }
 
@@ -227,12 +229,13 @@ double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start,
                      const DriveGoal& goal) {
   if (goal.duration > 0.0) return goal.duration;
   const double dist = std::hypot(goal.x - q_start[0], goal.y - q_start[1]);
-  return std::max(cfg.min_duration,
-                  1.5 * dist / cfg.drive_speed);  // room to speed up and slow down
+  return std::max(
+      cfg.transcription.min_duration_s,
+      1.5 * dist / cfg.transcription.drive_speed_mps);  // room to speed up and slow down
 }
 
 int intervalsFor(const PlannerConfig& cfg, double duration) {
-  return std::max(2, static_cast<int>(std::ceil(duration * cfg.intervals_per_s)));
+  return std::max(2, static_cast<int>(std::ceil(duration * cfg.transcription.intervals_per_s)));
 }
 
 }  // namespace
@@ -242,7 +245,7 @@ Planner::Planner(const model::Model& model, const terrain::HeightField& map, Pla
       map_(map),
       cfg_(std::move(config)),
       shapes_(CollisionPairs::heap(model, model.source())),
-      covers_(CollisionCovers::of(model, shapes_, cfg_.self_collision_cell)) {
+      covers_(CollisionCovers::of(model, shapes_, cfg_.limits.self_collision_sphere_cell_m)) {
   if (!(cfg_.wheel_radius > 0.0)) cfg_.wheel_radius = model.wheelRadius();  // the URDF's
   for (const std::string& name : cfg_.leave_out)
     if (std::none_of(std::begin(kLeaveOut), std::end(kLeaveOut),
@@ -263,7 +266,8 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   // "A first guess from the local QP"): the straight line keeps no wheel rolling; the QP's
   // solution keeps every constraint to first order, at the cost of a convex solve.
   const auto t0 = std::chrono::steady_clock::now();
-  const int steps = b->warm_started ? 0 : cfg_.first_guess_qp_steps.of(gait.stepping());
+  const int steps =
+      b->warm_started ? 0 : cfg_.transcription.first_guess_qp_steps.of(gait.stepping());
   const nlp::IpoptOptions qp_options = nlp::forQuadraticProblem(cfg_.ipoptFor(gait.stepping()));
   nlp::Duals qp_duals;  // the last QP's: the problem's own variables and rows, linearized
   for (int i = 0; i < steps; ++i) {
@@ -292,12 +296,12 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   nlp::IpoptOptions options = cfg_.ipoptFor(gait.stepping());
   // Else from the QP's multipliers: at the QP's solution they are the linearized problem's, a
   // start nearer the NLP's than Ipopt's own (docs/plan.md "The QP first guess's multipliers").
-  if (duals == nullptr && cfg_.first_guess_qp_multipliers.enabled &&
-      plan.first_guess.qp_steps > 0 &&
+  const auto& qp_multipliers = cfg_.transcription.first_guess_qp_multipliers;
+  if (duals == nullptr && qp_multipliers && plan.first_guess.qp_steps > 0 &&
       qp_duals.fit(b->problem.variableCount(), b->problem.constraintCount())) {
     duals = &qp_duals;
-    options.warm_start_mu = cfg_.first_guess_qp_multipliers.mu;
-    options.warm_start_push = cfg_.first_guess_qp_multipliers.push;
+    options.warm_start_mu = qp_multipliers->mu;
+    options.warm_start_push = qp_multipliers->push;
     plan.first_guess.multipliers = true;
   }
   plan.report = nlp::solve(b->problem, options, progress_, duals);
@@ -347,7 +351,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   }
   plan.reference = interface::Reference(0.0, control_dt, std::move(pts));
   plan.self_collision = closest.result();
-  plan.self_collision_min_distance = cfg_.self_collision_min_distance;
+  plan.self_collision_min_distance = cfg_.limits.self_collision_min_distance_m;
   return plan;
 }
 
@@ -426,7 +430,7 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
   Plan warm;
   if (warm_iterations > 0) {
     StepProblem first = buildStep(model_, map_, cfg_, covers_, q_start, goal);
-    nlp::IpoptOptions o = cfg_.ipopt;
+    nlp::IpoptOptions o = cfg_.ipopt.common();
     o.max_iterations = warm_iterations;
     nlp::solve(first.built->problem, o);
     const int nx = first.built->kin->nx(), nodes = first.built->grid->nodes();
@@ -437,7 +441,7 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
   }
   StepProblem p =
       buildStep(model_, map_, cfg_, covers_, q_start, goal, warm_iterations > 0 ? &warm : nullptr);
-  nlp::IpoptOptions o = cfg_.ipopt;
+  nlp::IpoptOptions o = cfg_.ipopt.common();
   o.derivative_test = true;
   return nlp::solve(p.built->problem, o);
 }
@@ -446,7 +450,7 @@ nlp::SolveReport Planner::checkDerivatives(const Eigen::VectorXd& q_start, const
                                            int intervals) const {
   auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals,
                       driveDuration(cfg_, q_start, goal), nullptr);
-  nlp::IpoptOptions o = cfg_.ipopt;
+  nlp::IpoptOptions o = cfg_.ipopt.common();
   o.derivative_test = true;
   return nlp::solve(b->problem, o);
 }
@@ -462,7 +466,7 @@ nlp::HessianCheck Planner::checkHessian(const Eigen::VectorXd& q_start, const St
                                         int warm_iterations, unsigned seed) const {
   StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, goal);
   if (warm_iterations > 0) {
-    nlp::IpoptOptions o = cfg_.ipopt;
+    nlp::IpoptOptions o = cfg_.ipopt.common();
     o.max_iterations = warm_iterations;
     nlp::solve(p.built->problem, o);  // leaves the last iterate in the sets' values
   }

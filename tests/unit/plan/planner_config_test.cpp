@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "walkex/model/errors.hpp"
+#include "walkex/common/config/field.hpp"
 #include "walkex/plan/planner.hpp"
 
 namespace walkex::plan {
@@ -25,7 +25,7 @@ std::string asset() {
 std::string errorOf(const std::string& text) {
   try {
     parsePlannerConfig(text, "p.yaml");
-  } catch (const model::ModelError& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
@@ -93,9 +93,9 @@ std::string errorOnItsLine(const std::string& from, const std::string& to) {
 
 TEST(PlannerConfig, TheAssetParses) {
   const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
-  EXPECT_EQ(c.points_per_interval, 2);  // nodes and midpoints (docs/plan.md)
-  EXPECT_DOUBLE_EQ(c.intervals_per_s, 1.5);
-  EXPECT_DOUBLE_EQ(c.stability_margin, 0.3);
+  EXPECT_EQ(c.transcription.points_per_interval, 2);  // nodes and midpoints (docs/plan.md)
+  EXPECT_DOUBLE_EQ(c.transcription.intervals_per_s, 1.5);
+  EXPECT_DOUBLE_EQ(c.limits.stability_margin_m, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "exact");
   const nlp::IpoptOptions drive = c.ipoptFor(false), step = c.ipoptFor(true);
   EXPECT_EQ(drive.hessian_without,
@@ -124,12 +124,12 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(step.hessian_perturbation_first, 0.0);  // Ipopt's
   EXPECT_EQ(step.hessian_regularization_carry_until, 0.0);
   EXPECT_EQ(drive.tolerance, step.tolerance);
-  EXPECT_TRUE(c.self_collision_constraint);
-  EXPECT_DOUBLE_EQ(c.self_collision_softness, 0.005);
-  EXPECT_EQ(c.w_wheel_rolling_step, 0.0);  // the stepping costs are off (docs/plan.md)
-  EXPECT_EQ(c.w_base_height_step, 0.0);
-  EXPECT_FALSE(c.joint_limit_rows_at_nodes.drive);
-  EXPECT_TRUE(c.joint_limit_rows_at_nodes.step);
+  EXPECT_TRUE(c.limits.self_collision_constraint);
+  EXPECT_DOUBLE_EQ(c.limits.self_collision_softness_m, 0.005);
+  EXPECT_EQ(c.weights.wheel_rolling_step, 0.0);  // the stepping costs are off (docs/plan.md)
+  EXPECT_EQ(c.weights.base_height_step, 0.0);
+  EXPECT_FALSE(c.transcription.joint_limit_rows_at_nodes.drive);
+  EXPECT_TRUE(c.transcription.joint_limit_rows_at_nodes.step);
   EXPECT_DOUBLE_EQ(drive.hessian_multiplier_floor, 1e-3);
   EXPECT_DOUBLE_EQ(step.warm_start_mu, 1e-6);
   EXPECT_DOUBLE_EQ(step.warm_start_push, 1e-8);
@@ -162,7 +162,7 @@ TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
           "support_polygon, "
           "base_clearance, shovel_speed, joint_limits, self_collision, got 'support_polygons'"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
-              HasSubstr("ipopt.step.hessian_without: expected a list of constraint sets"));
+              HasSubstr("ipopt.step.hessian_without: expected a list"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"),
               HasSubstr("got 'side_slip'"));
 }
@@ -207,9 +207,8 @@ TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
   // Each bad map, and what its line is told.
   for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{
            {"{self_colision: 1}",
-            ": expected one of wheel_contact, wheel_rolling, support_polygon, base_clearance, "
-            "shovel_speed, "
-            "joint_limits, self_collision, got 'self_colision'"},
+            ".self_colision: unknown key (expected one of: wheel_contact, wheel_rolling, "
+            "support_polygon, base_clearance, shovel_speed, joint_limits, self_collision)"},
            {"{self_collision: -1}", ".self_collision: expected a number in"},
            {"[self_collision]", ": expected a map"}})
     EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: " + bad + "}"),
@@ -220,14 +219,14 @@ TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
 TEST(PlannerConfig, JointLimitRowsAtTheNodesArePerManeuverAndOnWithoutTheKey) {
   const PlannerConfig c =
       parsePlannerConfig(replaced("{drive: false, step: true}", "{step: false}"), "p.yaml");
-  EXPECT_TRUE(c.joint_limit_rows_at_nodes.drive);
-  EXPECT_FALSE(c.joint_limit_rows_at_nodes.step);
+  EXPECT_TRUE(c.transcription.joint_limit_rows_at_nodes.drive);
+  EXPECT_FALSE(c.transcription.joint_limit_rows_at_nodes.step);
   std::string bare = base();
   const auto at = bare.find("  joint_limit_rows_at_nodes:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
-  EXPECT_TRUE(d.joint_limit_rows_at_nodes.drive);
-  EXPECT_TRUE(d.joint_limit_rows_at_nodes.step);
+  EXPECT_TRUE(d.transcription.joint_limit_rows_at_nodes.drive);
+  EXPECT_TRUE(d.transcription.joint_limit_rows_at_nodes.step);
   EXPECT_THAT(errorOnItsLine("{drive: false, step: true}", "{drive: no way}"),
               HasSubstr("transcription.joint_limit_rows_at_nodes.drive: expected true or false"));
   EXPECT_THAT(errorOf(replaced("{drive: false, step: true}", "{walk: false}")),
@@ -238,36 +237,38 @@ TEST(PlannerConfig, FirstGuessQpStepsArePerManeuverAndNoneWithoutTheKey) {
   const PlannerConfig c = parsePlannerConfig(
       replaced("first_guess_qp_steps: {drive: 0, step: 2}", "first_guess_qp_steps: {drive: 3}"),
       "p.yaml");
-  EXPECT_EQ(c.first_guess_qp_steps.drive, 3);
-  EXPECT_EQ(c.first_guess_qp_steps.step, 0);
+  EXPECT_EQ(c.transcription.first_guess_qp_steps.drive, 3);
+  EXPECT_EQ(c.transcription.first_guess_qp_steps.step, 0);
   std::string bare = base();
   const auto at = bare.find("  first_guess_qp_steps:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
-  EXPECT_EQ(d.first_guess_qp_steps.drive, 0);
-  EXPECT_EQ(d.first_guess_qp_steps.step, 0);
+  EXPECT_EQ(d.transcription.first_guess_qp_steps.drive, 0);
+  EXPECT_EQ(d.transcription.first_guess_qp_steps.step, 0);
   EXPECT_THAT(errorOf(replaced("{drive: 0, step: 2}", "{drive: 1.5}")),
               HasSubstr("transcription.first_guess_qp_steps.drive: expected a whole number"));
-  EXPECT_THAT(errorOf(replaced("{drive: 0, step: 2}", "{step: 50}")),
-              HasSubstr("transcription.first_guess_qp_steps.step: expected a number in"));
+  EXPECT_THAT(
+      errorOf(replaced("{drive: 0, step: 2}", "{step: 50}")),
+      HasSubstr("transcription.first_guess_qp_steps.step: expected a whole number in [0, 20]"));
   EXPECT_THAT(errorOf(replaced("{drive: 0, step: 2}", "{walk: 1}")),
               HasSubstr("transcription.first_guess_qp_steps.walk: unknown key"));
 }
 
 TEST(PlannerConfig, TheQpFirstGuesssMultipliersAreOnWithTheirKeyAndOffWithout) {
   const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
-  EXPECT_TRUE(c.first_guess_qp_multipliers.enabled);
-  EXPECT_DOUBLE_EQ(c.first_guess_qp_multipliers.mu, 1e-3);
-  EXPECT_DOUBLE_EQ(c.first_guess_qp_multipliers.push, 1e-3);
+  ASSERT_TRUE(c.transcription.first_guess_qp_multipliers.has_value());
+  EXPECT_DOUBLE_EQ(c.transcription.first_guess_qp_multipliers->mu, 1e-3);
+  EXPECT_DOUBLE_EQ(c.transcription.first_guess_qp_multipliers->push, 1e-3);
   const PlannerConfig d =
       parsePlannerConfig(replaced("{mu: 1.0e-3, push: 1.0e-3}", "{push: 0.01}"), "p.yaml");
-  EXPECT_TRUE(d.first_guess_qp_multipliers.enabled);
-  EXPECT_DOUBLE_EQ(d.first_guess_qp_multipliers.mu, 1e-3);  // the default
-  EXPECT_DOUBLE_EQ(d.first_guess_qp_multipliers.push, 0.01);
+  ASSERT_TRUE(d.transcription.first_guess_qp_multipliers.has_value());
+  EXPECT_DOUBLE_EQ(d.transcription.first_guess_qp_multipliers->mu, 1e-3);  // the default
+  EXPECT_DOUBLE_EQ(d.transcription.first_guess_qp_multipliers->push, 0.01);
   std::string bare = base();
   const auto at = bare.find("  first_guess_qp_multipliers:");
   bare.erase(at, bare.find('\n', at) + 1 - at);
-  EXPECT_FALSE(parsePlannerConfig(bare, "p.yaml").first_guess_qp_multipliers.enabled);
+  EXPECT_FALSE(
+      parsePlannerConfig(bare, "p.yaml").transcription.first_guess_qp_multipliers.has_value());
   EXPECT_THAT(errorOnItsLine("{mu: 1.0e-3, push: 1.0e-3}", "{mu: 0, push: 1.0e-3}"),
               HasSubstr("transcription.first_guess_qp_multipliers.mu: expected a number in"));
   EXPECT_THAT(errorOnItsLine("{mu: 1.0e-3, push: 1.0e-3}", "{mu: 1.0e-3, pull: 1.0e-3}"),
@@ -281,16 +282,16 @@ TEST(PlannerConfig, TheSteppingCostsAreReadAndOffWithoutTheirKeys) {
   std::string text = replaced("wheel_rolling_step: 0.0", "wheel_rolling_step: 0.3");
   text.replace(text.find("base_height_step: 0.0"), 21, "base_height_step: 2.5");
   const PlannerConfig c = parsePlannerConfig(text, "p.yaml");
-  EXPECT_DOUBLE_EQ(c.w_wheel_rolling_step, 0.3);
-  EXPECT_DOUBLE_EQ(c.w_base_height_step, 2.5);
+  EXPECT_DOUBLE_EQ(c.weights.wheel_rolling_step, 0.3);
+  EXPECT_DOUBLE_EQ(c.weights.base_height_step, 2.5);
   std::string bare = base();
   for (const char* key : {"  wheel_rolling_step:", "  base_height_step:"}) {
     const auto at = bare.find(key);
     bare.erase(at, bare.find('\n', at) + 1 - at);
   }
   const PlannerConfig d = parsePlannerConfig(bare, "p.yaml");
-  EXPECT_EQ(d.w_wheel_rolling_step, 0.0);
-  EXPECT_EQ(d.w_base_height_step, 0.0);
+  EXPECT_EQ(d.weights.wheel_rolling_step, 0.0);
+  EXPECT_EQ(d.weights.base_height_step, 0.0);
 }
 
 TEST(PlannerConfig, AnAlgorithmChoiceInTheSharedSectionHoldsForBothManeuversUnlessOneSetsItsOwn) {

@@ -72,9 +72,9 @@ Rolling rollingOf(const Plan& plan) {
 /// The asset's config with every optional row and cost in the problem (off there).
 PlannerConfig everyRow() {
   PlannerConfig c = fx().config;
-  c.min_base_height = 0.55;
-  c.w_wheel_rolling_step = 0.3;  // stepping only: the step problem's checks see them
-  c.w_base_height_step = 1.0;
+  c.limits.min_base_height_m = 0.55;
+  c.weights.wheel_rolling_step = 0.3;  // stepping only: the step problem's checks see them
+  c.weights.base_height_step = 1.0;
   return c;
 }
 
@@ -84,11 +84,11 @@ PlannerConfig everyRow() {
 PlannerConfig limitedMemoryDrive() {
   PlannerConfig c = fx().config;
   c.ipopt.hessian = "limited-memory";
-  c.drive_ipopt.limited_memory_aug_solver = "extended";
-  c.drive_ipopt.newton_after = 100;
-  c.drive_ipopt.hessian_without =
+  c.ipopt.drive.limited_memory_aug_solver = "extended";
+  c.ipopt.drive.newton_after = 100;
+  c.ipopt.drive.hessian_without =
       std::vector<std::string>{};  // its Newton phase: the whole Hessian
-  c.drive_ipopt.hessian_multiplier_floors = std::map<std::string, double>{};
+  c.ipopt.drive.hessian_multiplier_floors = std::map<std::string, double>{};
   return c;
 }
 
@@ -184,7 +184,7 @@ TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {
   const double closest = closestApproach(plan);
   RecordProperty("self_collision_closest_m", std::to_string(closest));
   EXPECT_NEAR(plan.self_collision.distance, closest, 1e-12);  // what plan.json reports
-  EXPECT_GE(closest, fx().config.self_collision_min_distance - 1e-3);
+  EXPECT_GE(closest, fx().config.limits.self_collision_min_distance_m - 1e-3);
   const Eigen::Matrix3d RN = Eigen::Quaterniond(qN[6], qN[3], qN[4], qN[5]).toRotationMatrix();
   EXPECT_LT(std::abs(std::atan2(RN(1, 0), RN(0, 0)) - goal.yaw), 1.0 * M_PI / 180.0);
 }
@@ -243,7 +243,7 @@ TEST(Planner, LeavingTheSideSlipRowsOutLetsTheWheelsSlideAndAnUnknownConstraintI
 TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
   // A tight margin makes the constraint bite: the CoM must stay that far inside all along.
   PlannerConfig cfg = fx().config;
-  cfg.stability_margin = 1.2;
+  cfg.limits.stability_margin_m = 1.2;
   Planner planner(fx().model, fx().terrain.map, cfg);
   const Eigen::VectorXd q0 = fx().start();
   const Plan plan = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
@@ -252,7 +252,7 @@ TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
   for (const auto& p : plan.reference.points())
     worst = std::min(worst, stabilityMargin(fx().model, p.q));
   RecordProperty("stability_margin_min_m", std::to_string(worst));
-  EXPECT_GE(worst, cfg.stability_margin - 1e-3);
+  EXPECT_GE(worst, cfg.limits.stability_margin_m - 1e-3);
 }
 
 TEST(Planner, BaseClearanceKeepsTheBodyUpAtEveryControlSample) {
@@ -261,7 +261,7 @@ TEST(Planner, BaseClearanceKeepsTheBodyUpAtEveryControlSample) {
   PlannerConfig cfg = fx().config;
   const Eigen::VectorXd q0 = fx().start();
   const auto lowest = [&](double min_height) {
-    cfg.min_base_height = min_height;
+    cfg.limits.min_base_height_m = min_height;
     Planner planner(fx().model, fx().terrain.map, cfg);
     const Plan plan = planner.drive(q0, DriveGoal{q0[0] + 3.0, q0[1] + 2.0, 0.0});
     EXPECT_TRUE(plan.report.success) << plan.report.status;
@@ -354,7 +354,7 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
             1.02 * cold.report.final_cost);  // fewer iterations: BM_ReplanStepTurnFamilyWarm
   // The first guess itself (no iteration): the 20° plan's heading plus 5° along a smoothstep.
   PlannerConfig none = fx().config;
-  none.ipopt.max_iterations = 0;
+  none.ipopt.max_iter = 0;
   const Plan guess = Planner(fx().model, fx().terrain.map, none).step(q0, goal, 0.01, &near);
   const int n = static_cast<int>(near.x.cols());
   const double extra = goal.turn - near.x(5, n - 1);
@@ -367,8 +367,8 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
 
 TEST(Planner, AColdSolveCanStartFromTheQpAtItsStraightLineGuess) {
   PlannerConfig c = fx().config;
-  ASSERT_EQ(c.first_guess_qp_steps.drive, 0);  // off in planner.yaml (docs/plan.md)
-  c.first_guess_qp_steps.drive = 2;
+  ASSERT_EQ(c.transcription.first_guess_qp_steps.drive, 0);  // off in planner.yaml (docs/plan.md)
+  c.transcription.first_guess_qp_steps.drive = 2;
   Planner planner(fx().model, fx().terrain.map, c);
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
@@ -396,9 +396,9 @@ TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePl
   // median of 19 against 26, docs/plan.md), not on every problem (this short one: 17 against 16
   // when this was written), so not asserted here.
   PlannerConfig primal = fx().config;
-  ASSERT_TRUE(primal.first_guess_qp_multipliers.enabled);
-  ASSERT_GT(primal.first_guess_qp_steps.step, 0);
-  primal.first_guess_qp_multipliers.enabled = false;
+  ASSERT_TRUE(primal.transcription.first_guess_qp_multipliers.has_value());
+  ASSERT_GT(primal.transcription.first_guess_qp_steps.step, 0);
+  primal.transcription.first_guess_qp_multipliers.reset();
   const Eigen::VectorXd q0 = fx().start();
   const Plan with = Planner(fx().model, fx().terrain.map, fx().config).step(q0, shortStepTurn());
   const Plan without = Planner(fx().model, fx().terrain.map, primal).step(q0, shortStepTurn());
@@ -406,7 +406,7 @@ TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePl
       << with.report.status << ", " << without.report.status;
   EXPECT_TRUE(with.first_guess.multipliers);
   EXPECT_FALSE(without.first_guess.multipliers);
-  EXPECT_EQ(with.first_guess.qp_steps, primal.first_guess_qp_steps.step);
+  EXPECT_EQ(with.first_guess.qp_steps, primal.transcription.first_guess_qp_steps.step);
   RecordProperty("iterations_with", std::to_string(with.report.iterations));
   RecordProperty("iterations_without", std::to_string(without.report.iterations));
   RecordProperty("cost_with", std::to_string(with.report.final_cost));
@@ -475,7 +475,7 @@ TEST(Planner, BothWaysOfSolvingWithTheLowRankHessianReachTheSameDrive) {
   // ways, so the same optimum; the iterates differ by round-off, and so do the counts.
   PlannerConfig ext = limitedMemoryDrive();
   PlannerConfig sm = ext;
-  sm.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
+  sm.ipopt.drive.limited_memory_aug_solver = "sherman-morrison";
   const auto [a, b] = crabDriveTwice(ext, sm);
   ASSERT_TRUE(a.report.success && b.report.success) << a.report.status << ", " << b.report.status;
   RecordProperty("extended_iterations", std::to_string(a.report.iterations));
@@ -489,10 +489,10 @@ TEST(Planner, OurNormalEquationsSolverReachesTheDriveMumpsReaches) {
   // same optimum; the iterates differ by round-off. The limited-memory solves alone: the Newton
   // finish factors with MUMPS whichever solver came before it.
   PlannerConfig mumps = limitedMemoryDrive();
-  mumps.drive_ipopt.newton_after = 0;
+  mumps.ipopt.drive.newton_after = 0;
   PlannerConfig ours = mumps;
-  ours.drive_ipopt.limited_memory_aug_solver = "sherman-morrison";
-  ours.drive_ipopt.linear_solver = "normal-equations";
+  ours.ipopt.drive.limited_memory_aug_solver = "sherman-morrison";
+  ours.ipopt.drive.linear_solver = "normal-equations";
   const auto [a, b] = crabDriveTwice(mumps, ours);
   ASSERT_TRUE(a.report.success && b.report.success) << a.report.status << ", " << b.report.status;
   EXPECT_EQ(b.report.linear_solver, "normal-equations");
@@ -514,7 +514,7 @@ TEST(Planner, TheNewtonFinishReachesTheDriveTheExactHessianReaches) {
   // cost; and in fewer iterations than the limited-memory method alone, which stops at an
   // acceptable level short of it (1.3 % dearer, 10 cm away, when this was written).
   PlannerConfig limited = limitedMemoryDrive();
-  limited.drive_ipopt.newton_after = 0;
+  limited.ipopt.drive.newton_after = 0;
   const auto [finished, alone] = crabDriveTwice(limitedMemoryDrive(), limited);
   const auto [exact, same] = crabDriveTwice(fx().config, fx().config);
   ASSERT_TRUE(finished.report.success && alone.report.success && exact.report.success)
@@ -544,7 +544,7 @@ TEST(Planner, TheDrivesLighterHessianReachesTheSamePlan) {
   PlannerConfig whole = fx().config;
   ASSERT_EQ(whole.ipoptFor(false).hessian_without,
             (std::vector<std::string>{"support_polygon", "self_collision"}));
-  whole.drive_ipopt.hessian_without = std::vector<std::string>{};
+  whole.ipopt.drive.hessian_without = std::vector<std::string>{};
   const auto [without, with] = crabDriveTwice(fx().config, whole);
   ASSERT_TRUE(without.report.success && with.report.success)
       << without.report.status << ", " << with.report.status;
@@ -562,7 +562,7 @@ TEST(Planner, TheCarriedInertiaCorrectionSparesIpoptsTrialsAndReachesTheSameDriv
   // away); with it, at the first step it carries into, Ipopt's own part is 0. The same plan.
   PlannerConfig plain = fx().config;
   ASSERT_GT(plain.ipoptFor(false).hessian_regularization_carry_until, 0.0);
-  plain.drive_ipopt.hessian_regularization_carry_until = 0.0;
+  plain.ipopt.drive.newton_regularization.carry_until = 0.0;
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
   const auto drive = [&](const PlannerConfig& c, std::vector<nlp::Progress>& seen) {
@@ -609,7 +609,7 @@ TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
   }
   const Plan with = Planner(m, fx().terrain.map, fx().config).drive(q0, goal);
   PlannerConfig off = fx().config;
-  off.self_collision_constraint = false;
+  off.limits.self_collision_constraint = false;
   const Plan without = Planner(m, fx().terrain.map, off).drive(q0, goal);
   ASSERT_TRUE(with.report.success) << with.report.status;
   ASSERT_TRUE(without.report.success) << without.report.status;
@@ -618,8 +618,8 @@ TEST(Planner, SelfCollisionConstraintKeepsTheShovelOffTheFrontLeg) {
   RecordProperty("closest_without_m", std::to_string(b));
   RecordProperty("solve_time_with_s", std::to_string(with.report.solve_time_s));
   RecordProperty("solve_time_without_s", std::to_string(without.report.solve_time_s));
-  EXPECT_GE(a, fx().config.self_collision_min_distance - 1e-3);
-  EXPECT_LT(b, fx().config.self_collision_min_distance);
+  EXPECT_GE(a, fx().config.limits.self_collision_min_distance_m - 1e-3);
+  EXPECT_LT(b, fx().config.limits.self_collision_min_distance_m);
 }
 
 double maxPairSpeedDifference(const model::Model& m, const Plan& plan) {
@@ -638,7 +638,7 @@ TEST(Planner, WheelSpeedDifferenceCostCutsThePairsDifferenceFiveFold) {
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};
   PlannerConfig off = fx().config;
-  off.w_wheel_speed_difference = 0.0;
+  off.weights.wheel_speed_difference = 0.0;
   const Plan with = Planner(fx().model, fx().terrain.map, fx().config).drive(q0, goal);
   const Plan without = Planner(fx().model, fx().terrain.map, off).drive(q0, goal);
   ASSERT_TRUE(with.report.success && without.report.success);
@@ -657,7 +657,7 @@ namespace {
 
 TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriangle) {
   PlannerConfig cfg = fx().config;
-  cfg.ipopt.max_iterations = 2000;
+  cfg.ipopt.max_iter = 2000;
   Planner planner(fx().model, fx().terrain.map, cfg);
   const Eigen::VectorXd q0 = fx().start();
   StepGoal goal;
@@ -683,7 +683,8 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   int swing_samples = 0;
   double clearance_min = 1e9;
   const size_t inset = static_cast<size_t>(std::ceil(
-      100.0 * (cfg.swing_clearance_inset + 1.0 / (cfg.intervals_per_s * cfg.points_per_interval))));
+      100.0 * (cfg.limits.swing_clearance_inset_s +
+               1.0 / (cfg.transcription.intervals_per_s * cfg.transcription.points_per_interval))));
   for (size_t i = 0; i < pts.size(); ++i)
     for (int l = 0; l < 4; ++l) {
       if (pts[i].stance[l]) continue;
@@ -698,7 +699,7 @@ TEST(Planner, StepTurn30ConvergesWithTheSwingClearAndTheCoMInsideTheStanceTriang
   double margin_min = 1e9;
   for (const auto& p : pts) margin_min = std::min(margin_min, stabilityMargin(m, p.q, p.stance));
   RecordProperty("stability_margin_min_m", std::to_string(margin_min));
-  EXPECT_GE(margin_min, cfg.stability_margin - 1e-3);
+  EXPECT_GE(margin_min, cfg.limits.stability_margin_m - 1e-3);
   EXPECT_GT(swing_samples, 4 * 200);  // four swings of 2.5 s at 100 Hz
   RecordProperty("swing_height_min_m", std::to_string(clearance_min));
   const Eigen::VectorXd& qN = pts.back().q;
@@ -728,10 +729,10 @@ std::pair<double, double> rollingAndHeightChange(const Plan& plan, double wheel_
 TEST(Planner, TheSteppingCostsCutTheStanceWheelsRollingAndHoldTheBodysHeight) {
   const Eigen::VectorXd q0 = fx().start();
   PlannerConfig off = fx().config, on = off;
-  off.w_wheel_rolling_step = off.w_base_height_step = 0.0;
+  off.weights.wheel_rolling_step = off.weights.base_height_step = 0.0;
   // Height weight 30: at 10, the weight this test had before the constraints were at nodes and
   // midpoints, the change went 0.117 → 0.085 m, at 30 → 0.047 m (planner.yaml: off, 0).
-  on.w_wheel_rolling_step = 3.0, on.w_base_height_step = 30.0;
+  on.weights.wheel_rolling_step = 3.0, on.weights.base_height_step = 30.0;
   const Plan a = Planner(fx().model, fx().terrain.map, off).step(q0, shortStepTurn());
   const Plan b = Planner(fx().model, fx().terrain.map, on).step(q0, shortStepTurn());
   ASSERT_TRUE(a.report.success && b.report.success);
