@@ -33,7 +33,7 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
                              const plan::Plan* warm, const plan::nlp::ProgressFn& progress,
                              const std::string& planner_config,
                              const std::vector<std::string>& leave_out) {
-  if (s.motion != Scenario::Motion::kPlanDrive && s.motion != Scenario::Motion::kPlanStep)
+  if (!s.reference.planned())
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = model::baseQuaternion(q0).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
@@ -43,27 +43,28 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
   config.leave_out = leave_out;
   plan::Planner planner(model, terrain.map, std::move(config));
   planner.onProgress(progress);
-  if (s.motion == Scenario::Motion::kPlanStep) {
-    const auto& st = s.plan_step;
+  constexpr double kDeg = M_PI / 180.0;
+  if (s.reference.type == ScenarioReference::Type::kPlanStep) {
+    const auto& st = s.reference.plan_step;
     plan::StepGoal g;
-    g.forward = st.forward, g.left = st.left, g.turn = st.turn, g.cycles = st.cycles,
-    g.clearance = st.clearance;
+    g.forward = st.forward_m, g.left = st.left_m, g.turn = st.turn_deg * kDeg, g.cycles = st.cycles,
+    g.clearance = st.clearance_m;
     m.plan = planner.step(q0, g, control_dt, warm);
-    m.goal.x = q0[0] + std::cos(yaw0) * st.forward - std::sin(yaw0) * st.left;
-    m.goal.y = q0[1] + std::sin(yaw0) * st.forward + std::cos(yaw0) * st.left;
-    m.goal.yaw = yaw0 + st.turn;
+    m.goal.x = q0[0] + std::cos(yaw0) * st.forward_m - std::sin(yaw0) * st.left_m;
+    m.goal.y = q0[1] + std::sin(yaw0) * st.forward_m + std::cos(yaw0) * st.left_m;
+    m.goal.yaw = yaw0 + g.turn;
     std::vector<interface::ReferencePoint> pts = m.plan.reference.points();
-    m.reference = interface::Reference(st.start_delay, control_dt, std::move(pts));
+    m.reference = interface::Reference(st.start_delay_s, control_dt, std::move(pts));
     return m;
   }
-  const auto& d = s.plan_drive;
-  m.goal.x = q0[0] + std::cos(yaw0) * d.forward - std::sin(yaw0) * d.left;
-  m.goal.y = q0[1] + std::sin(yaw0) * d.forward + std::cos(yaw0) * d.left;
-  m.goal.yaw = yaw0 + d.turn;
-  m.goal.duration = d.duration;
+  const auto& d = s.reference.plan_drive;
+  m.goal.x = q0[0] + std::cos(yaw0) * d.forward_m - std::sin(yaw0) * d.left_m;
+  m.goal.y = q0[1] + std::sin(yaw0) * d.forward_m + std::cos(yaw0) * d.left_m;
+  m.goal.yaw = yaw0 + d.turn_deg * kDeg;
+  m.goal.duration = d.duration_s;
   m.plan = planner.drive(q0, m.goal, control_dt, warm);
   std::vector<interface::ReferencePoint> pts = m.plan.reference.points();
-  m.reference = interface::Reference(d.start_delay, control_dt, std::move(pts));
+  m.reference = interface::Reference(d.start_delay_s, control_dt, std::move(pts));
   return m;
 }
 

@@ -27,12 +27,10 @@
 namespace walkex::harness {
 namespace {
 
-bool isPlanned(const Scenario& sc) {
-  return sc.motion == Scenario::Motion::kPlanDrive || sc.motion == Scenario::Motion::kPlanStep;
-}
+bool isPlanned(const Scenario& sc) { return sc.reference.planned(); }
 
 void checkPassKeys(const Scenario& sc) {
-  for (const auto& [key, value] : sc.pass_max) {
+  for (const auto& [key, value] : sc.pass) {
     const auto& names = RunMetrics::names();
     const auto& est_names = EstimatorMetrics::names();
     if (std::find(names.begin(), names.end(), key) == names.end() &&
@@ -84,7 +82,7 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
                        std::to_string(clock.time()) + " of " + std::to_string(reference_end) +
                        " s (a longer duration_s?)");
   nlohmann::json unchecked = nlohmann::json::array();
-  for (const auto& [key, limit] : sc.pass_max) {
+  for (const auto& [key, limit] : sc.pass) {
     if (!run["metrics"].contains(key)) {  // an est_* limit on a run with --estimator truth
       unchecked.push_back(key);
       continue;

@@ -138,8 +138,7 @@ FieldOutcome runField(const FieldCommand& cmd) {
     maneuver_name = "plan " + cmd.plan_dir;
   } else {
     scenario = loadScenario(resolveManeuver(cmd.maneuver));
-    if (scenario->motion == Scenario::Motion::kPlanDrive ||
-        scenario->motion == Scenario::Motion::kPlanStep)
+    if (scenario->reference.planned())
       throw std::invalid_argument(
           "--maneuver: " + scenario->source +
           " is a planned maneuver: plan it with `walkex plan`, then --plan DIR");

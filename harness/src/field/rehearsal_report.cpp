@@ -155,7 +155,7 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
   if (stop != "plan_end")
     failures.push_back("the field run ended by " + stop + ", not at the plan's end");
   nlohmann::json unchecked = nlohmann::json::array();
-  for (const auto& [key, limit] : sc.pass_max) {
+  for (const auto& [key, limit] : sc.pass) {
     if (!r["metrics"].contains(key)) {
       unchecked.push_back(key);
       continue;

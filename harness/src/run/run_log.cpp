@@ -3,11 +3,11 @@
 namespace walkex::harness {
 
 void SensorFaultSchedule::apply(double t, twin::TwinInterface& twin, EstimatorMetrics& metrics) {
-  if (f_.gnss_outage_start_s >= 0)
-    twin.setGnssOutage(t >= f_.gnss_outage_start_s &&
-                       t < f_.gnss_outage_start_s + f_.gnss_outage_duration_s);
-  if (f_.gnss_outlier_at_s >= 0 && !outlier_sent_ && t >= f_.gnss_outlier_at_s) {
-    twin.injectGnssOutlier(Eigen::Vector3d(f_.gnss_outlier_m, 0.0, 0.0));
+  if (f_.gnss_outage.start_s >= 0)
+    twin.setGnssOutage(t >= f_.gnss_outage.start_s &&
+                       t < f_.gnss_outage.start_s + f_.gnss_outage.duration_s);
+  if (f_.gnss_outlier.at_s >= 0 && !outlier_sent_ && t >= f_.gnss_outlier.at_s) {
+    twin.injectGnssOutlier(Eigen::Vector3d(f_.gnss_outlier.offset_m, 0.0, 0.0));
     metrics.setOutlier(t);
     outlier_sent_ = true;
   }
@@ -20,8 +20,8 @@ RunRecorder::RunRecorder(const model::Model& model, const twin::TwinInterface& t
       metrics_(model),
       columns_(logColumns(model, filtered ? LogGroup::kContacts | LogGroup::kEstimate
                                           : static_cast<unsigned>(LogGroup::kContacts))) {
-  if (faults.gnss_outage_start_s >= 0)
-    est_metrics_.setOutage(faults.gnss_outage_start_s, faults.gnss_outage_duration_s);
+  if (faults.gnss_outage.start_s >= 0)
+    est_metrics_.setOutage(faults.gnss_outage.start_s, faults.gnss_outage.duration_s);
   csv_ = csvHeader(columns_);
 }
 

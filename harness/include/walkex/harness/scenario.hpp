@@ -7,50 +7,146 @@
 #include <map>
 #include <string>
 
+#include "walkex/common/config/field.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/model.hpp"
 
 namespace walkex::harness {
 
-struct Scenario {
-  std::string source;
-  std::string name;          ///< the file's stem
-  std::string terrain_path;  ///< resolved against the scenario's folder
-  std::uint64_t seed = 1;
-  double duration_s = 10.0;
-  double control_rate_hz = 100.0;
-  enum class Motion {
-    kStand,
-    kPostureSine,
-    kDriveStraight,
-    kPlanDrive,
-    kPlanStep
-  } motion = Motion::kStand;
+/// The scenario's `reference` map: its `type`, and the keys that type takes.
+struct ScenarioReference {
+  enum class Type { kStand, kPostureSine, kDriveStraight, kDriveArc, kPlanDrive, kPlanStep };
+  Type type = Type::kStand;
+  struct PostureSine {
+    double height_amplitude_m = 0.0, roll_amplitude_deg = 0.0, pitch_amplitude_deg = 0.0;
+    double frequency_hz = 0.1;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(height_amplitude_m).in(0.0, 0.5));
+      a(WALKEX_FIELD(roll_amplitude_deg).in(0.0, 15.0));
+      a(WALKEX_FIELD(pitch_amplitude_deg).in(0.0, 15.0));
+      a(WALKEX_FIELD(frequency_hz).in(0.001, 2.0));
+    }
+  } posture_sine;
+  /// drive_straight and drive_arc.
+  struct Drive {
+    double speed_mps = 0.5, distance_m = 5.0, acceleration_mps2 = 0.25, start_delay_s = 1.0;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(speed_mps).in(-2.8, 2.8).doc("along the base's heading (< 0: reverse)"));
+      a(WALKEX_FIELD(distance_m).in(0.0, 1000.0).doc("along the path"));
+      a(WALKEX_FIELD(acceleration_mps2).in(0.01, 5.0).doc("ramps at both ends"));
+      a(WALKEX_FIELD(start_delay_s).in(0.0, 1000.0).doc("standing before it starts"));
+    }
+  } drive;
+  /// drive_arc: the base follows an arc, every wheel steered about its centre.
+  struct Arc {
+    double curvature_per_m = 0.0;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(curvature_per_m).in(-0.5, 0.5).doc("nonzero; > 0 turns left"));
+    }
+    void validate(const config::Validation& v) const {
+      v.require(curvature_per_m != 0.0, "curvature_per_m",
+                "expected a nonzero curvature (use drive_straight for 0)");
+    }
+  } arc;
   /// plan_drive: the goal in the start's base frame, planned on the terrain's map.
   struct PlanDrive {
-    double forward = 0.0, left = 0.0, turn = 0.0;  ///< m, m, rad
-    double duration = 0.0;                         ///< s; 0: the planner's choice
-    double start_delay = 1.0;                      ///< s of standing before the plan starts
+    double forward_m = 0.0, left_m = 0.0, turn_deg = 0.0;
+    double duration_s = 0.0;  ///< 0: the planner's choice
+    double start_delay_s = 1.0;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(forward_m).in(-100.0, 100.0).doc("goal in the start's base frame"));
+      a(WALKEX_FIELD(left_m).in(-100.0, 100.0));
+      a(WALKEX_FIELD(turn_deg).in(-180.0, 180.0));
+      a(WALKEX_FIELD(duration_s).in(0.1, 1e4).optional().doc("0: the planner's choice"));
+      a(WALKEX_FIELD(start_delay_s).in(0.0, 1e4).optional().doc("standing before the plan"));
+    }
   } plan_drive;
   /// plan_step: the base moved by (forward, left, turn) while the legs step LH, LF, RH, RF.
   struct PlanStep {
-    double forward = 0.0, left = 0.0, turn = 0.0;
+    double forward_m = 0.0, left_m = 0.0, turn_deg = 0.0;
     int cycles = 1;
-    double clearance = 0.15;
-    double start_delay = 1.0;
+    double clearance_m = 0.15;
+    double start_delay_s = 1.0;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(forward_m).in(-5.0, 5.0).optional());
+      a(WALKEX_FIELD(left_m).in(-5.0, 5.0).optional());
+      a(WALKEX_FIELD(turn_deg).in(-90.0, 90.0).optional());
+      a(WALKEX_FIELD(cycles).in(1, 10).optional().doc("step cycles, each leg once per cycle"));
+      a(WALKEX_FIELD(clearance_m).in(0.0, 1.0).optional().doc("a swinging wheel over the ground"));
+      a(WALKEX_FIELD(start_delay_s).in(0.0, 1e4).optional().doc("standing before the plan"));
+    }
   } plan_step;
-  control::PostureSine sine;
-  control::StraightDrive drive;
+
+  bool planned() const { return type == Type::kPlanDrive || type == Type::kPlanStep; }
+
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(type));
+    a.inlined(type == Type::kPostureSine, "type: posture_sine", posture_sine);
+    a.inlined(type == Type::kDriveStraight || type == Type::kDriveArc,
+              "type: drive_straight, drive_arc", drive);
+    a.inlined(type == Type::kDriveArc, "type: drive_arc", arc);
+    a.inlined(type == Type::kPlanDrive, "type: plan_drive", plan_drive);
+    a.inlined(type == Type::kPlanStep, "type: plan_step", plan_step);
+  }
+  void validate(const config::Validation& v) const {
+    if (type == Type::kDriveArc) arc.validate(v);
+  }
+};
+
+struct Scenario {
+  std::string source;
+  std::string name;          ///< the file's stem
+  std::string terrain_path;  ///< `terrain` resolved against the scenario's folder
+  std::string terrain;       ///< the terrain spec's path as the file gives it
+  std::uint64_t seed = 1;
+  double duration_s = 10.0;
+  double control_rate_hz = 100.0;
+  ScenarioReference reference;
   /// Sensor faults the twin injects (the estimator's checks): a GNSS outage, one outlier fix.
   struct SensorFaults {
-    double gnss_outage_start_s = -1.0, gnss_outage_duration_s = 0.0;  ///< start < 0: none
-    double gnss_outlier_at_s = -1.0;                                  ///< < 0: none
-    double gnss_outlier_m =
-        2.0;  ///< the first fix at or after gnss_outlier_at_s is off by this along x
+    struct Outage {
+      double start_s = -1.0, duration_s = 0.0;  ///< start < 0: none
+      template <class A>
+      void serialize(A& a) {
+        a(WALKEX_FIELD(start_s).in(0.0, 1e6));
+        a(WALKEX_FIELD(duration_s).in(0.0, 1e6));
+      }
+    } gnss_outage;
+    struct Outlier {
+      double at_s = -1.0;     ///< < 0: none
+      double offset_m = 2.0;  ///< the first fix at or after at_s is off by this along x
+      template <class A>
+      void serialize(A& a) {
+        a(WALKEX_FIELD(at_s).in(0.0, 1e6));
+        a(WALKEX_FIELD(offset_m).in(-1e3, 1e3).doc("along x"));
+      }
+    } gnss_outlier;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(gnss_outage).optional().doc("no fixes from start_s for duration_s"));
+      a(WALKEX_FIELD(gnss_outlier).optional().doc("one fix off by offset_m"));
+    }
   } sensor_faults;
   /// metric name → the largest value that passes
-  std::map<std::string, double> pass_max;
+  std::map<std::string, double> pass;
+
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(terrain).doc("the terrain spec, relative to this file"));
+    a(WALKEX_FIELD(seed).in(0, 1e15).optional().doc("terrain, sensor noise and faults"));
+    a(WALKEX_FIELD(duration_s).in(0.01, 1e5));
+    a(WALKEX_FIELD(control_rate_hz).in(1, 1000).optional());
+    a(WALKEX_FIELD(reference));
+    a(WALKEX_FIELD(sensor_faults).optional());
+    a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes"));
+  }
 };
 
 Scenario loadScenario(const std::string& path);
@@ -62,3 +158,18 @@ interface::Reference scriptedReference(const model::Model& model, const Scenario
                                        const Eigen::VectorXd& q0);
 
 }  // namespace walkex::harness
+
+namespace walkex::config {
+
+template <>
+struct EnumWords<harness::ScenarioReference::Type> {
+  using T = harness::ScenarioReference::Type;
+  static constexpr std::pair<T, const char*> kWords[] = {{T::kStand, "stand"},
+                                                         {T::kPostureSine, "posture_sine"},
+                                                         {T::kDriveStraight, "drive_straight"},
+                                                         {T::kDriveArc, "drive_arc"},
+                                                         {T::kPlanDrive, "plan_drive"},
+                                                         {T::kPlanStep, "plan_step"}};
+};
+
+}  // namespace walkex::config

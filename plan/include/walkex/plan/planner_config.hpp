@@ -77,25 +77,31 @@ struct Transcription {
 
   template <class A>
   void serialize(A& a) {
-    a(WALKEX_FIELD(intervals_per_s).in(0.1, 100.0).units("1/s").doc(
-        "collocation intervals per second of plan"));
+    a(WALKEX_FIELD(intervals_per_s)
+          .in(0.1, 100.0)
+          .units("1/s")
+          .doc("collocation intervals per second of plan"));
     a(WALKEX_FIELD(points_per_interval).in(1, 20).doc("constraint points per interval"));
-    a(WALKEX_FIELD(drive_speed_mps).in(0.01, 10.0).doc("sets a drive's duration from its distance"));
+    a(WALKEX_FIELD(drive_speed_mps)
+          .in(0.01, 10.0)
+          .doc("sets a drive's duration from its distance"));
     a(WALKEX_FIELD(min_duration_s).in(0.1, 1e4));
-    a(WALKEX_FIELD(joint_limit_rows_at_nodes).optional().doc(
-        "joint-limit rows at the nodes too, per maneuver"));
+    a(WALKEX_FIELD(joint_limit_rows_at_nodes)
+          .optional()
+          .doc("joint-limit rows at the nodes too, per maneuver"));
     a(WALKEX_FIELD(first_guess_qp_steps).optional().doc("QP steps before a cold solve"));
-    a(WALKEX_FIELD(first_guess_qp_multipliers).optional().doc(
-        "present: start from the last QP's multipliers"));
+    a(WALKEX_FIELD(first_guess_qp_multipliers)
+          .optional()
+          .doc("present: start from the last QP's multipliers"));
   }
 };
 
 struct Limits {
-  double stability_margin_m = 0.3;  ///< inside the support polygon
-  double joint_limit_margin = 0.005;  ///< rad (m): inside the joint limits (the cubic overshoots)
-  double base_roll_pitch_deg = 5.0;      ///< eq. 2
-  double base_angular_rate_dps = 10.0;   ///< eq. 2 (on the rpy rates)
-  double shovel_speed_mps = 0.5;         ///< eq. 3
+  double stability_margin_m = 0.3;      ///< inside the support polygon
+  double joint_limit_margin = 0.005;    ///< rad (m): inside the joint limits (the cubic overshoots)
+  double base_roll_pitch_deg = 5.0;     ///< eq. 2
+  double base_angular_rate_dps = 10.0;  ///< eq. 2 (on the rpy rates)
+  double shovel_speed_mps = 0.5;        ///< eq. 3
   double swing_clearance_inset_s = 0.5;  ///< into a swing from which the clearance holds
   /// Arm to body and front legs (the NLP's sphere covers; plans are checked with FCL).
   double self_collision_min_distance_m = 0.2;
@@ -110,21 +116,28 @@ struct Limits {
   template <class A>
   void serialize(A& a) {
     a(WALKEX_FIELD(stability_margin_m).in(-10.0, 10.0).doc("CoM inside the support polygon"));
-    a(WALKEX_FIELD(joint_limit_margin).in(0.0, 0.5).units("rad or m").doc(
-        "inside the joint limits"));
+    a(WALKEX_FIELD(joint_limit_margin)
+          .in(0.0, 0.5)
+          .units("rad or m")
+          .doc("inside the joint limits"));
     a(WALKEX_FIELD(base_roll_pitch_deg).in(0.0, 90.0).doc("eq. 2"));
     a(WALKEX_FIELD(base_angular_rate_dps).in(0.0, 360.0).doc("eq. 2, on the rpy rates"));
     a(WALKEX_FIELD(shovel_speed_mps).in(0.0, 100.0).doc("eq. 3"));
-    a(WALKEX_FIELD(swing_clearance_inset_s).in(0.0, 10.0).doc(
-        "a stepping wheel is at its clearance from this far into its swing"));
-    a(WALKEX_FIELD(self_collision_min_distance_m).in(0.0, 10.0).doc(
-        "the arm's outer links from the body and front legs"));
+    a(WALKEX_FIELD(swing_clearance_inset_s)
+          .in(0.0, 10.0)
+          .doc("a stepping wheel is at its clearance from this far into its swing"));
+    a(WALKEX_FIELD(self_collision_min_distance_m)
+          .in(0.0, 10.0)
+          .doc("the arm's outer links from the body and front legs"));
     a(WALKEX_FIELD(self_collision_constraint).doc("in the NLP, on sphere covers"));
     a(WALKEX_FIELD(self_collision_sphere_cell_m).in(0.05, 2.0).doc("the covers' cell size"));
-    a(WALKEX_FIELD(self_collision_softness_m).in(0.001, 1.0).doc(
-        "1/k of the smooth minimum over the sphere pairs"));
-    a(WALKEX_FIELD(min_base_height_m).in(0.0, 10.0).optional().doc(
-        "the base's origin above the map (0: no row)"));
+    a(WALKEX_FIELD(self_collision_softness_m)
+          .in(0.001, 1.0)
+          .doc("1/k of the smooth minimum over the sphere pairs"));
+    a(WALKEX_FIELD(min_base_height_m)
+          .in(0.0, 10.0)
+          .optional()
+          .doc("the base's origin above the map (0: no row)"));
   }
 };
 
@@ -147,10 +160,11 @@ struct Weights {
     a(WALKEX_FIELD(smoothness_wheels).in(0.0, 1e9));
     a(WALKEX_FIELD(arm_effort).in(0.0, 1e9).doc("Σ (arm joint rate)² dt"));
     a(WALKEX_FIELD(base_attitude).in(0.0, 1e9).doc("Σ (roll² + pitch²) dt"));
-    a(WALKEX_FIELD(wheel_rolling_step).in(0.0, 1e9).optional().doc(
-        "stepping: Σ (wheel spin rate)² dt"));
-    a(WALKEX_FIELD(base_height_step).in(0.0, 1e9).optional().doc(
-        "stepping: Σ (z − z_start)² dt"));
+    a(WALKEX_FIELD(wheel_rolling_step)
+          .in(0.0, 1e9)
+          .optional()
+          .doc("stepping: Σ (wheel spin rate)² dt"));
+    a(WALKEX_FIELD(base_height_step).in(0.0, 1e9).optional().doc("stepping: Σ (z − z_start)² dt"));
   }
 };
 
@@ -167,8 +181,10 @@ struct AlgorithmChoices {
     void serialize(A& a) {
       a(WALKEX_FIELD(first).in(1e-20, 1e6).optional().doc("δ_x tried first"));
       a(WALKEX_FIELD(increase).in(1.01, 1e3).optional().doc("factor between trials"));
-      a(WALKEX_FIELD(carry_until).in(0.0, 1e6).optional().doc(
-          "μ until which the last δ_x is carried over"));
+      a(WALKEX_FIELD(carry_until)
+            .in(0.0, 1e6)
+            .optional()
+            .doc("μ until which the last δ_x is carried over"));
     }
   } newton_regularization;
   std::optional<std::vector<std::string>> hessian_without;
@@ -187,21 +203,28 @@ struct AlgorithmChoices {
     static constexpr const char* kJacobian[] = {"always", "when-singular"};
     static constexpr const char* kAug[] = {"sherman-morrison", "extended"};
     static constexpr const char* kOracle[] = {"quality-function", "loqo", "probing"};
-    static constexpr const char* kAlphaY[] = {"primal", "full", "min-dual-infeas", "bound-mult",
-                                              "min",    "max",  "safer-min-dual-infeas"};
+    static constexpr const char* kAlphaY[] = {
+        "primal", "full", "min-dual-infeas", "bound-mult", "min", "max", "safer-min-dual-infeas"};
     a(WALKEX_FIELD(linear_solver).oneOf(kLinear).optional());
     a(WALKEX_FIELD(mumps_ordering).oneOf(kOrderings).optional());
     a(WALKEX_FIELD(jacobian_regularization).oneOf(kJacobian).optional());
     a(WALKEX_FIELD(limited_memory_aug_solver).oneOf(kAug).optional());
     a(WALKEX_FIELD(mu_oracle).oneOf(kOracle).optional());
     a(WALKEX_FIELD(alpha_for_y).oneOf(kAlphaY).optional());
-    a(WALKEX_FIELD(newton_after).in(0, 1e6).optional().doc(
-        "limited-memory iterations before the Newton finish (0: off)"));
+    a(WALKEX_FIELD(newton_after)
+          .in(0, 1e6)
+          .optional()
+          .doc("limited-memory iterations before the Newton finish (0: off)"));
     a(WALKEX_FIELD(newton_regularization).optional());
-    a(WALKEX_FIELD(hessian_without).oneOf(kConstraintSets).optional().doc(
-        "constraint sets whose curvature the exact Hessian leaves out"));
-    a(WALKEX_FIELD(hessian_multiplier_floors).oneOf(kConstraintSets).in(0.0, 1e6).optional().doc(
-        "a constraint set's own multiplier floor"));
+    a(WALKEX_FIELD(hessian_without)
+          .oneOf(kConstraintSets)
+          .optional()
+          .doc("constraint sets whose curvature the exact Hessian leaves out"));
+    a(WALKEX_FIELD(hessian_multiplier_floors)
+          .oneOf(kConstraintSets)
+          .in(0.0, 1e6)
+          .optional()
+          .doc("a constraint set's own multiplier floor"));
   }
 };
 
