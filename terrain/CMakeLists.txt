@@ -1,6 +1,5 @@
 walkex_library(walkex_terrain
   SOURCES
-    src/errors.cpp
     src/export.cpp
     src/features.cpp
     src/generate.cpp

@@ -73,8 +73,20 @@ void YamlReader::fail(const YAML::Node& at, const std::string& path,
 }
 
 int YamlReader::lineOfKey(std::string_view key) const {
-  const YAML::Node n = key.empty() ? YAML::Node() : lookup(std::string(key).c_str());
-  return lineOf(n) > 0 ? lineOf(n) : lineOf(map_);
+  // A dotted key ("map.resolution") is looked up map by map, as deep as the file goes.
+  int line = lineOf(map_);
+  YAML::Node n;
+  bool first = true;
+  while (!key.empty()) {
+    const std::size_t dot = key.find('.');
+    const std::string part(key.substr(0, dot));
+    n = first ? lookup(part.c_str()) : (n.IsMap() ? n[part] : YAML::Node());
+    first = false;
+    if (!n) break;
+    if (lineOf(n) > 0) line = lineOf(n);
+    key = dot == std::string_view::npos ? std::string_view() : key.substr(dot + 1);
+  }
+  return line;
 }
 
 std::string YamlReader::joinWords(std::span<const char* const> words) {

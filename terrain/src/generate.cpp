@@ -15,7 +15,7 @@ constexpr std::uint64_t kFeatureStream = 0x6665617475ull;  // "featu"
 constexpr std::uint64_t kMapStream = 0x6d61706e6full;      // "mapno"
 
 double baseHeight(const BaseShape& b, double x, double y) {
-  switch (b.kind) {
+  switch (b.shape) {
     case BaseShape::Kind::kFlat:
       return 0.0;
     case BaseShape::Kind::kSlope:
@@ -45,8 +45,8 @@ int vertices(double lo, double hi, double res) {
 
 HeightField sample(const TerrainSpec& spec, const std::vector<Feature>& features,
                    std::uint64_t seed, double res, bool mapped_only) {
-  HeightField f(spec.x_min, spec.y_min, res, vertices(spec.x_min, spec.x_max, res),
-                vertices(spec.y_min, spec.y_max, res));
+  HeightField f(spec.x_min(), spec.y_min(), res, vertices(spec.x_min(), spec.x_max(), res),
+                vertices(spec.y_min(), spec.y_max(), res));
   for (int j = 0; j < f.ny(); ++j)
     for (int i = 0; i < f.nx(); ++i)
       f.at(i, j) =
@@ -67,7 +67,7 @@ double analyticHeight(const TerrainSpec& spec, const std::vector<Feature>& featu
 
 Terrain generate(const TerrainSpec& spec, std::uint64_t seed) {
   Terrain t;
-  t.features = spec.features;
+  for (const FeatureSpec& f : spec.features) t.features.push_back(f.feature());
   detail::Stream draws(seed ^ kFeatureStream);
   for (const FeatureRange& r : spec.random_features) {
     for (int k = 0; k < r.count; ++k) {
@@ -85,8 +85,9 @@ Terrain generate(const TerrainSpec& spec, std::uint64_t seed) {
   t.truth = sample(spec, t.features, seed, spec.resolution, false);
   const double map_res = spec.map.resolution > 0.0 ? spec.map.resolution : spec.resolution;
   if (spec.map.flat_ground) {
-    t.map = HeightField(spec.x_min, spec.y_min, map_res, vertices(spec.x_min, spec.x_max, map_res),
-                        vertices(spec.y_min, spec.y_max, map_res));
+    t.map = HeightField(spec.x_min(), spec.y_min(), map_res,
+                        vertices(spec.x_min(), spec.x_max(), map_res),
+                        vertices(spec.y_min(), spec.y_max(), map_res));
   } else {
     t.map = sample(spec, t.features, seed, map_res, true);
     if (spec.map.elevation_noise > 0.0) {
@@ -96,8 +97,8 @@ Terrain generate(const TerrainSpec& spec, std::uint64_t seed) {
           t.map.at(i, j) += spec.map.elevation_noise * errors.gaussian();
     }
   }
-  t.soil.ground = spec.ground;
-  t.soil.patches = spec.mud;
+  t.soil.ground = spec.ground();
+  t.soil.patches = spec.mudPatches();
   return t;
 }
 

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "walkex/terrain/errors.hpp"
+#include "walkex/common/config/field.hpp"
 #include "walkex/terrain/terrain_spec.hpp"
 
 #ifndef WALKEX_ASSETS_DIR
@@ -20,7 +20,7 @@ using ::testing::Not;
 std::string errorOf(const std::string& yaml) {
   try {
     parseTerrainSpec(yaml, "spec.yaml");
-  } catch (const SpecError& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
@@ -30,15 +30,15 @@ TEST(TerrainSpec, ShippedAssetsParse) {
   for (const char* name : {"flat_firm", "flat_mud", "hills_bumps"}) {
     const TerrainSpec s =
         loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/" + name + ".yaml");
-    EXPECT_GT(s.x_max, s.x_min) << name;
+    EXPECT_GT(s.x_max(), s.x_min()) << name;
     EXPECT_GT(s.resolution, 0.0) << name;
   }
   const TerrainSpec mud =
       loadTerrainSpec(std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_mud.yaml");
-  ASSERT_EQ(mud.mud.size(), 2u);
-  EXPECT_EQ(mud.mud[1].shape, SoilPatch::Shape::kPolygon);
-  EXPECT_NEAR(mud.mud[0].soil.n, 0.5, 1e-15);
-  EXPECT_NEAR(mud.mud[0].soil.friction_angle, 13.0 * M_PI / 180.0, 1e-12);
+  ASSERT_EQ(mud.mudPatches().size(), 2u);
+  EXPECT_EQ(mud.mudPatches()[1].shape, SoilPatch::Shape::kPolygon);
+  EXPECT_NEAR(mud.mudPatches()[0].soil.n, 0.5, 1e-15);
+  EXPECT_NEAR(mud.mudPatches()[0].soil.friction_angle, 13.0 * M_PI / 180.0, 1e-12);
 }
 
 TEST(TerrainSpec, UnknownKeyNamesFileLineAndPath) {
@@ -51,7 +51,7 @@ TEST(TerrainSpec, UnknownKeyNamesFileLineAndPath) {
 TEST(TerrainSpec, NegativeResolution) {
   EXPECT_THAT(errorOf("resolution: -0.1\n"),
               AllOf(HasSubstr("spec.yaml:1"), HasSubstr("resolution"),
-                    HasSubstr("expected a value in (0, 100]")));
+                    HasSubstr("expected a number in (0, 100]")));
 }
 
 TEST(TerrainSpec, NotANumber) {
@@ -62,7 +62,7 @@ TEST(TerrainSpec, NotANumber) {
 
 TEST(TerrainSpec, BadShapesAndKinds) {
   EXPECT_THAT(errorOf("base: {shape: cliff}\n"),
-              HasSubstr("expected flat, slope or hills, got 'cliff'"));
+              HasSubstr("expected one of flat, slope, hills, got 'cliff'"));
   EXPECT_THAT(
       errorOf("features:\n  - {kind: crater, position: [0, 0]}\n"),
       AllOf(HasSubstr("spec.yaml:2"), HasSubstr("features[0].kind"), HasSubstr("'crater'")));

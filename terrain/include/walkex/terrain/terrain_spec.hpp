@@ -3,20 +3,31 @@
 // may not contain. Field reference: docs/terrain.md.
 #pragma once
 
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "walkex/common/config/field.hpp"
 #include "walkex/terrain/soil.hpp"
 
 namespace walkex::terrain {
 
 struct BaseShape {
   enum class Kind { kFlat, kSlope, kHills };
-  Kind kind = Kind::kFlat;
+  Kind shape = Kind::kFlat;
   double grade_x = 0.0, grade_y = 0.0;        ///< slope: dz/dx, dz/dy
   double amplitude = 0.0, wavelength = 10.0;  ///< hills: peak height (m), wavelength (m)
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(shape).optional());
+    a(WALKEX_FIELD(grade_x).in(-1.0, 1.0).optional().doc("slope: dz/dx"));
+    a(WALKEX_FIELD(grade_y).in(-1.0, 1.0).optional().doc("slope: dz/dy"));
+    a(WALKEX_FIELD(amplitude).in(-20.0, 20.0).optional().units("m").doc("hills: peak height"));
+    a(WALKEX_FIELD(wavelength).above(0.0, 1e4).optional().units("m").doc("hills"));
+  }
 };
 
 /// Fractal (fBm) gradient noise: octaves of doubling frequency and halving amplitude.
@@ -24,6 +35,12 @@ struct NoiseSpec {
   double amplitude = 0.0;   ///< m, of the first octave
   double wavelength = 2.0;  ///< m, of the first octave
   int octaves = 1;
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(amplitude).in(0.0, 10.0).optional().units("m").doc("of the first octave"));
+    a(WALKEX_FIELD(wavelength).above(0.0, 1e4).optional().units("m").doc("of the first octave"));
+    a(WALKEX_FIELD(octaves).in(1, 12).optional());
+  }
 };
 
 struct Feature {
@@ -37,12 +54,92 @@ struct Feature {
   bool mapped = false;     ///< true: the planner's map has it too
 };
 
+/// A feature as the file gives it (`features` list): direction in degrees.
+struct FeatureSpec {
+  Feature::Kind kind = Feature::Kind::kGaussianBump;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double height = 0.1, size = 0.3, edge = 0.1;
+  double direction_deg = 0.0;
+  bool mapped = false;
+  Feature feature() const;
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(kind));
+    a(WALKEX_FIELD(position).units("m"));
+    a(WALKEX_FIELD(height).in(-5.0, 5.0).optional().units("m").doc("negative: a dip"));
+    a(WALKEX_FIELD(size)
+          .above(0.0, 100.0)
+          .optional()
+          .units("m")
+          .doc("Gaussian σ; flat-top and rock radius; step ramp width"));
+    a(WALKEX_FIELD(edge).above(0.0, 100.0).optional().units("m").doc("flat-top: its flank"));
+    a(WALKEX_FIELD(direction_deg).optional().doc("step: of the uphill normal about z"));
+    a(WALKEX_FIELD(mapped).optional().doc("the planner's map has it too"));
+  }
+};
+
 /// Features drawn with the seed: `count` of one kind, uniform in the given ranges.
 struct FeatureRange {
   Feature::Kind kind = Feature::Kind::kGaussianBump;
   int count = 0;
   Eigen::Vector2d x{0, 0}, y{0, 0}, height{0.05, 0.1}, size{0.2, 0.4};
   bool mapped = false;
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(kind));
+    a(WALKEX_FIELD(count).in(0, 10000));
+    a(WALKEX_FIELD(x).units("m").doc("[min, max]"));
+    a(WALKEX_FIELD(y).units("m").doc("[min, max]"));
+    a(WALKEX_FIELD(height).optional().units("m").doc("[min, max]"));
+    a(WALKEX_FIELD(size).optional().units("m").doc("[min, max], min > 0"));
+    a(WALKEX_FIELD(mapped).optional());
+  }
+  void validate(const config::Validation& v) const {
+    v.require(size[0] > 0 && size[1] >= size[0], "size", "expected 0 < min ≤ max");
+    v.require(x[1] >= x[0] && y[1] >= y[0] && height[1] >= height[0], "",
+              "expected [min, max] with min ≤ max");
+  }
+};
+
+/// Soil keys as the file gives them: in `soil` over the defaults (firm ground), in a mud patch's
+/// `soil` over the ground's (a key not given is the ground's).
+struct SoilSpec {
+  std::optional<double> friction, k_c, k_phi, n, cohesion, friction_angle_deg, shear_modulus;
+  SoilParameters over(const SoilParameters& base) const;
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(friction).in(0.0, 5.0).optional().doc("Coulomb μ of a rigid contact"));
+    a(WALKEX_FIELD(k_c).in(0.0, HUGE_VAL).optional().units("N/m^(n+1)").doc("Bekker cohesive"));
+    a(WALKEX_FIELD(k_phi).in(0.0, HUGE_VAL).optional().units("N/m^(n+2)").doc("Bekker frictional"));
+    a(WALKEX_FIELD(n).above(0.0, 3.0).optional().doc("sinkage exponent"));
+    a(WALKEX_FIELD(cohesion).in(0.0, HUGE_VAL).optional().units("Pa"));
+    a(WALKEX_FIELD(friction_angle_deg).in(0.0, 89.0).optional().doc("φ"));
+    a(WALKEX_FIELD(shear_modulus)
+          .above(0.0, 10.0)
+          .optional()
+          .units("m")
+          .doc("K of Janosi–Hanamoto"));
+  }
+};
+
+/// A mud patch as the file gives it: an ellipse (center, semi_axes, rotation) or a polygon.
+struct MudPatchSpec {
+  SoilPatch::Shape shape = SoilPatch::Shape::kEllipse;
+  std::optional<Eigen::Vector2d> center, semi_axes;
+  double rotation_deg = 0.0;
+  std::vector<Eigen::Vector2d> vertices;
+  SoilSpec soil;
+  SoilPatch patch(const SoilParameters& ground) const;
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(shape).optional());
+    a(WALKEX_FIELD(center).optional().units("m").doc("ellipse"));
+    a(WALKEX_FIELD(semi_axes).optional().units("m").doc("ellipse, positive"));
+    a(WALKEX_FIELD(rotation_deg).optional().doc("ellipse, about z"));
+    a(WALKEX_FIELD(vertices).optional().units("m").doc("polygon: at least 3 [x, y], in order"));
+    a(WALKEX_FIELD(soil).doc("over the ground's soil"));
+  }
+  void validate(const config::Validation& v) const;
 };
 
 /// What the planner is given.
@@ -50,24 +147,91 @@ struct MapSpec {
   double resolution = 0.0;       ///< m; 0: the truth's resolution
   double elevation_noise = 0.0;  ///< std of height errors, m
   bool flat_ground = false;      ///< the map is the plane z = 0
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(resolution)
+          .in(0.0, 100.0)
+          .optional()
+          .units("m")
+          .doc("0: the truth's; else ≥ the truth's"));
+    a(WALKEX_FIELD(elevation_noise).in(0.0, 10.0).optional().units("m").doc("σ of height errors"));
+    a(WALKEX_FIELD(flat_ground).optional().doc("the map is the plane z = 0"));
+  }
 };
 
 struct TerrainSpec {
   std::string source;
-  double x_min = -10, x_max = 10, y_min = -10, y_max = 10;  ///< m
-  double resolution = 0.1;                                  ///< m
+  struct Extent {
+    Eigen::Vector2d x{-10, 10}, y{-10, 10};  ///< [min, max], m
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(x).units("m").doc("[min, max]"));
+      a(WALKEX_FIELD(y).units("m").doc("[min, max]"));
+    }
+    void validate(const config::Validation& v) const {
+      v.require(x[1] > x[0], "x", "expected min < max");
+      v.require(y[1] > y[0], "y", "expected min < max");
+    }
+  } extent;
+  double resolution = 0.1;  ///< m
   BaseShape base;
   NoiseSpec noise;
-  SoilParameters ground;
-  std::vector<SoilPatch> mud;
-  std::vector<Feature> features;
+  SoilSpec soil;
+  std::vector<MudPatchSpec> mud;
+  std::vector<FeatureSpec> features;
   std::vector<FeatureRange> random_features;
   MapSpec map;
+
+  double x_min() const { return extent.x[0]; }
+  double x_max() const { return extent.x[1]; }
+  double y_min() const { return extent.y[0]; }
+  double y_max() const { return extent.y[1]; }
+  SoilParameters ground() const { return soil.over(SoilParameters{}); }
+  std::vector<SoilPatch> mudPatches() const;
+
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(extent).optional());
+    a(WALKEX_FIELD(resolution).above(0.0, 100.0).optional().units("m"));
+    a(WALKEX_FIELD(base).optional());
+    a(WALKEX_FIELD(noise).optional());
+    a(WALKEX_FIELD(soil).optional().doc("the ground's soil (firm ground by default)"));
+    a(WALKEX_FIELD(mud).optional().doc("patches of other soil; the last one containing a point"));
+    a(WALKEX_FIELD(features).optional());
+    a(WALKEX_FIELD(random_features).optional().doc("features drawn with the seed"));
+    a(WALKEX_FIELD(map).optional().doc("what the planner is given"));
+  }
+  void validate(const config::Validation& v) const;
 };
 
 /// Parses YAML text; `source` names it in errors. Unknown keys, wrong types, non-finite or
-/// out-of-range values throw SpecError with the line and the field's path.
+/// out-of-range values throw ConfigError with the line and the field's path.
 TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& source);
 TerrainSpec loadTerrainSpec(const std::string& path);
 
 }  // namespace walkex::terrain
+
+namespace walkex::config {
+
+template <>
+struct EnumWords<terrain::BaseShape::Kind> {
+  using K = terrain::BaseShape::Kind;
+  static constexpr std::pair<K, const char*> kWords[] = {
+      {K::kFlat, "flat"}, {K::kSlope, "slope"}, {K::kHills, "hills"}};
+};
+template <>
+struct EnumWords<terrain::Feature::Kind> {
+  using K = terrain::Feature::Kind;
+  static constexpr std::pair<K, const char*> kWords[] = {{K::kGaussianBump, "gaussian_bump"},
+                                                         {K::kFlatTopBump, "flat_top_bump"},
+                                                         {K::kStepEdge, "step_edge"},
+                                                         {K::kRock, "rock"}};
+};
+template <>
+struct EnumWords<terrain::SoilPatch::Shape> {
+  using S = terrain::SoilPatch::Shape;
+  static constexpr std::pair<S, const char*> kWords[] = {{S::kEllipse, "ellipse"},
+                                                         {S::kPolygon, "polygon"}};
+};
+
+}  // namespace walkex::config
