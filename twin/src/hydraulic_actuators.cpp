@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
-#include "walkex/model/errors.hpp"
+#include "walkex/common/config/field.hpp"
 
 namespace walkex::twin {
 
@@ -25,45 +26,46 @@ void DelayLine::reset(double value) {
 
 namespace {
 
+// machine.yaml's reader has checked each parameter's range; which ones a joint needs depends on
+// its actuation, known here.
 double require(const model::JointActuation& j, const std::string& source, const char* key,
-               double lo, double hi) {
-  const auto it = j.hydraulics.find(key);
-  const std::string field = "joints." + j.name + ".hydraulics." + key;
-  if (it == j.hydraulics.end())
-    model::throwModelError(source, j.line, field, "missing (the twin's actuator model needs it)");
-  if (!(it->second >= lo && it->second <= hi))
-    model::throwModelError(source, j.line, field,
-                           "expected a value in [" + std::to_string(lo) + ", " +
-                               std::to_string(hi) + "], got " + std::to_string(it->second));
-  return it->second;
+               const std::optional<double>& value) {
+  if (!value)
+    throw ConfigError(source, j.line, "joints." + j.name + ".hydraulics." + key,
+                      "missing (the twin's actuator model needs it)");
+  return *value;
 }
 
 }  // namespace
 
 TorqueActuatorParams torqueActuatorParams(const model::JointActuation& j,
                                           const std::string& source) {
+  const model::HydraulicParameters& h = j.hydraulics;
   TorqueActuatorParams p;
-  p.dead_time_s = require(j, source, "dead_time_s", 0.0, 1.0);
-  p.pressure_time_constant_s = require(j, source, "pressure_time_constant_s", 1e-4, 10.0);
-  p.coulomb_friction = require(j, source, "coulomb_friction", 0.0, 1e9);
-  p.viscous_friction = require(j, source, "viscous_friction", 0.0, 1e9);
-  p.static_friction = require(j, source, "static_friction", p.coulomb_friction, 1e9);
-  p.stribeck_velocity = require(j, source, "stribeck_velocity", 1e-6, 10.0);
-  p.presliding_displacement = require(j, source, "presliding_displacement", 1e-7, 0.1);
-  p.flow_limited_speed = require(j, source, "flow_limited_speed", 1e-6, 100.0);
+  p.dead_time_s = require(j, source, "dead_time_s", h.dead_time_s);
+  p.pressure_time_constant_s =
+      require(j, source, "pressure_time_constant_s", h.pressure_time_constant_s);
+  p.coulomb_friction = require(j, source, "coulomb_friction", h.coulomb_friction);
+  p.viscous_friction = require(j, source, "viscous_friction", h.viscous_friction);
+  p.static_friction = require(j, source, "static_friction", h.static_friction);
+  p.stribeck_velocity = require(j, source, "stribeck_velocity", h.stribeck_velocity);
+  p.presliding_displacement =
+      require(j, source, "presliding_displacement", h.presliding_displacement);
+  p.flow_limited_speed = require(j, source, "flow_limited_speed", h.flow_limited_speed);
   p.effort_limit = j.limits.effort;
   return p;
 }
 
 VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j,
                                               const std::string& source) {
+  const model::HydraulicParameters& h = j.hydraulics;
   VelocityActuatorParams p;
-  p.dead_time_s = require(j, source, "dead_time_s", 0.0, 1.0);
-  p.lag_time_constant_s = require(j, source, "lag_time_constant_s", 1e-4, 10.0);
-  p.dead_band = require(j, source, "dead_band", 0.0, 0.9);
-  p.flow_exponent = require(j, source, "flow_exponent", 0.2, 5.0);
-  p.gain_error = require(j, source, "gain_error", -0.9, 0.9);
-  p.load_droop = require(j, source, "load_droop", 0.0, 0.9);
+  p.dead_time_s = require(j, source, "dead_time_s", h.dead_time_s);
+  p.lag_time_constant_s = require(j, source, "lag_time_constant_s", h.lag_time_constant_s);
+  p.dead_band = require(j, source, "dead_band", h.dead_band);
+  p.flow_exponent = require(j, source, "flow_exponent", h.flow_exponent);
+  p.gain_error = require(j, source, "gain_error", h.gain_error);
+  p.load_droop = require(j, source, "load_droop", h.load_droop);
   p.velocity_limit = j.limits.velocity;
   p.effort_limit = j.limits.effort;
   return p;

@@ -364,7 +364,7 @@ class ModelBuilder {
 
   void applyMachine() {
     const std::string& ysrc = machine_->source;
-    for (const JointActuation& ja : machine_->joints) {
+    for (const auto& [name, ja] : machine_->joints) {
       if (joint_index_.count(ja.name)) continue;
       const auto uj = urdf_->getJoint(ja.name);
       throwModelError(ysrc, ja.line, "joints." + ja.name,
@@ -378,11 +378,11 @@ class ModelBuilder {
         throwModelError(ysrc, 0, "joints",
                         "expected an entry for joint '" + j.name + "' of " + src_);
       j.mode = ja->mode;
-      j.has_encoder = ja->has_encoder;
-      j.limits = ja->limits;
+      j.has_encoder = ja->encoder;
+      j.limits = ja->limits.limits();
       const auto& uj = urdf_->joints_.at(j.name);
       const std::string el = "joint '" + j.name + "' <limit>";
-      if (j.continuous == ja->has_position_limits)
+      if (j.continuous == ja->limits.hasPosition())
         throwModelError(ysrc, ja->line, "joints." + j.name + ".limits",
                         j.continuous ? "expected no lower/upper: the URDF joint is continuous"
                                      : "expected lower and upper: the URDF joint is bounded");
@@ -394,8 +394,8 @@ class ModelBuilder {
                               std::to_string(ja->line) + ", got " + std::to_string(urdf_v));
       };
       if (!j.continuous) {
-        check("lower", uj->limits->lower, ja->limits.lower);
-        check("upper", uj->limits->upper, ja->limits.upper);
+        check("lower", uj->limits->lower, *ja->limits.lower);
+        check("upper", uj->limits->upper, *ja->limits.upper);
       }
       check("velocity", uj->limits->velocity, ja->limits.velocity);
       check("effort", uj->limits->effort, ja->limits.effort);
@@ -406,10 +406,10 @@ class ModelBuilder {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(model_.nq_);
     q[6] = 1.0;  // identity quaternion (x y z w)
     if (machine_) {
-      for (const auto& [name, value] : machine_->nominal) {
+      for (const auto& [name, value] : machine_->nominal_posture) {
         auto it = joint_index_.find(name);
         if (it == joint_index_.end())
-          throwModelError(machine_->source, machine_->nominal_line, "nominal_posture." + name,
+          throwModelError(machine_->source, 0, "nominal_posture." + name,
                           "expected an independent joint of " + src_);
         q[model_.joints_[it->second].q_index] = value;
       }

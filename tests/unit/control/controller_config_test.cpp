@@ -6,15 +6,15 @@
 #include <gtest/gtest.h>
 
 #include "walkex/common/config/field.hpp"
+#include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/control/controller_config.hpp"
-#include "walkex/model/detail/yaml_read.hpp"
 
 namespace walkex::control {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string heapText() { return model::yaml::readFileText(defaultControllerPath()); }
+std::string heapText() { return config::readFileText(defaultControllerPath()); }
 
 std::string errorOf(const std::string& text) {
   try {

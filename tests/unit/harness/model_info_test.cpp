@@ -215,7 +215,7 @@ TEST(RunCli, BadScenarioGivesOneLineErrorAndWritesNothing) {
     std::string text, expect;
   } cases[] = {
       {terrain + "duration_s: 1\nreference: {type: jump}\n",
-       "s.yaml:3: reference.type: expected stand"},
+       "s.yaml:3: reference.type: expected one of stand, posture_sine"},
       {terrain + "duration_s: 1\nreference: {type: stand}\npass: {base_rol_max_deg: 1}\n",
        "pass.base_rol_max_deg: unknown metric"},
       {terrain + "duration_s: -1\nreference: {type: stand}\n", "duration_s: expected a number in"},

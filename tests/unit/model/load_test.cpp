@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "model_fixtures.hpp"
+#include "walkex/common/config/field.hpp"
 #include "walkex/model/center_of_mass.hpp"
 #include "walkex/model/errors.hpp"
 
@@ -42,7 +43,8 @@ class BadAssets : public ::testing::Test {
     text.replace(at, from.size(), to);
   }
 
-  /// Writes both files and returns the ModelError's message ("" if loading succeeded).
+  /// Writes both files and returns the error's message ("" if loading succeeded): a ModelError
+  /// for the URDF and the two files' agreement, a ConfigError for machine.yaml alone.
   std::string loadError() {
     const std::string u = (dir_ / "heap.urdf").string(), y = (dir_ / "machine.yaml").string();
     std::ofstream(u) << urdf_;
@@ -50,6 +52,8 @@ class BadAssets : public ::testing::Test {
     try {
       loadModel(u, y);
     } catch (const ModelError& e) {
+      return e.what();
+    } catch (const ConfigError& e) {
       return e.what();
     }
     return "";
@@ -93,7 +97,7 @@ TEST_F(BadAssets, UnknownActuationMode) {
   EXPECT_THAT(loadError(),
               AllOf(HasSubstr("machine.yaml:" + std::to_string(lineOf(yaml_, "mode: pressure"))),
                     HasSubstr("joints.BOOM.mode"),
-                    HasSubstr("expected 'torque' or 'velocity', got 'pressure'")));
+                    HasSubstr("expected one of torque, velocity, got 'pressure'")));
 }
 
 TEST_F(BadAssets, EncoderNotABoolean) {

@@ -5,7 +5,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "walkex/model/errors.hpp"
+#include <fstream>
+#include <sstream>
+
+#include "walkex/common/config/field.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/twin/hydraulic_actuators.hpp"
 
@@ -209,17 +212,41 @@ TEST(VelocityActuator, SaturatesAndDroopsUnderLoad) {
 
 TEST(ActuatorParams, MissingKeyNamesFileJointAndKey) {
   model::JointActuation j = *machine().find("BOOM");
-  j.hydraulics.erase("stribeck_velocity");
+  j.hydraulics.stribeck_velocity.reset();
   try {
     torqueActuatorParams(j, "machine.yaml");
     FAIL() << "expected an error";
-  } catch (const model::ModelError& e) {
+  } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("joints.BOOM.hydraulics.stribeck_velocity"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("machine.yaml:"));
   }
-  j = *machine().find("TURN");
-  j.hydraulics["dead_band"] = 1.5;
-  EXPECT_THROW(velocityActuatorParams(j, "machine.yaml"), model::ModelError);
+}
+
+// The ranges are machine.yaml's reader's: a value out of range never reaches the twin.
+TEST(ActuatorParams, OutOfRangeValuesAreRefusedWhereTheFileSaysThem) {
+  std::ifstream in(model::defaultMachinePath());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto errorOf = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    try {
+      model::parseMachineConfig(t, "machine.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(errorOf("dead_band: 0.08", "dead_band: 1.5"),
+              ::testing::HasSubstr(
+                  "hydraulics_presets.velocity_motor.dead_band: expected a number in [0, 0.9]"));
+  EXPECT_THAT(errorOf("static_friction: 4000.0", "static_friction: 1000.0"),
+              ::testing::HasSubstr("static_friction: expected at least coulomb_friction"));
+  EXPECT_THAT(errorOf("flow_limited_speed: 0.35\n  DIPPER", "flow_limited_speed: -1\n  DIPPER"),
+              ::testing::HasSubstr("joints.BOOM.hydraulics.flow_limited_speed"));
 }
 
 }  // namespace

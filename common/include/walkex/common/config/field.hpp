@@ -9,7 +9,8 @@
 // ranges checked, errors "file:line: field.path: expected …, got …"), the key lister behind
 // `walkex config-keys` (key_list.hpp) and the effective-configuration writer (json_writer.hpp).
 // The field's name is its YAML key, unit suffix included (`_m`, `_s`, `_deg`, …). Checks that
-// involve several fields go in an optional `void validate(config::Validation&) const`.
+// involve several fields go in an optional `void validate(config::Validation&) const`. A struct
+// with an `int line` member learns the line of its map (for errors found later, across files).
 //
 // This header is light (no YAML, no JSON): configuration structs include it in public headers.
 #pragma once

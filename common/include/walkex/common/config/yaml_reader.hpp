@@ -93,6 +93,8 @@ class YamlReader {
   void readStruct(const YAML::Node& n, const std::string& path, T& out) const {
     if (!n.IsMap()) fail(n, path, "expected a map");
     YamlReader child(source_, n, path);
+    if constexpr (requires { requires std::same_as<decltype(out.line), int>; })
+      out.line = lineOf(n);
     out.serialize(child);
     child.refuseUnknownKeys();
     if (!child.missing_.empty()) child.fail(n, child.missing_.front(), child.missing_.back());
@@ -183,6 +185,8 @@ class YamlReader {
         }
         typename T::value_type::second_type v{};
         read(kv.second, joinPath(path, key), v, Bounds{b.lo, b.hi, b.lo_open, {}});
+        if constexpr (requires { requires std::same_as<decltype(v.line), int>; })
+          v.line = lineOf(kv.first);  // an entry's line is its key's
         if constexpr (IsMap<T>::value) {
           if (!out.emplace(key, std::move(v)).second)
             fail(kv.first, joinPath(path, key), "listed twice");
