@@ -19,6 +19,7 @@ add_library(walkex_harness
   src/loop/state_sources.cpp
   src/loop/world.cpp
   src/run/bus_rig.cpp
+  src/run/run_inputs.cpp
   src/run/run_log.cpp
   src/run_metrics.cpp
   src/scenario.cpp
@@ -32,5 +33,11 @@ target_link_libraries(walkex_harness
   PUBLIC walkex::model walkex::terrain walkex::twin walkex::control walkex::can walkex::plan nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 
-add_executable(walkex src/main.cpp)
+add_executable(walkex
+  src/main.cpp
+  src/cli/can_commands.cpp
+  src/cli/config_keys_command.cpp
+  src/cli/field_commands.cpp
+  src/cli/scenario_commands.cpp
+  src/cli/world_commands.cpp)
 target_link_libraries(walkex PRIVATE walkex::harness walkex::model CLI11::CLI11)

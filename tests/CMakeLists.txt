@@ -21,6 +21,7 @@ add_executable(walkex_tests
   unit/control/wbc/wbc_test.cpp
   unit/control/actuation/flow_compensation_test.cpp
   integration/wbc_scenarios_test.cpp
+  unit/harness/config_cli_test.cpp
   unit/harness/field_parts_test.cpp
   unit/harness/model_info_test.cpp
   unit/plan/nlp_test.cpp
@@ -51,7 +52,7 @@ add_executable(walkex_tests
 )
 target_link_libraries(walkex_tests PRIVATE
   walkex::model walkex::control walkex::terrain walkex::twin walkex::can walkex::harness walkex::plan walkex_test_support PkgConfig::PNG
-  GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json
+  GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json yaml-cpp
   urdfdom::urdfdom_model PkgConfig::BULLET)
 target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>"
   WALKEX_ASSETS_DIR="${WALKEX_ASSETS_DIR}" WALKEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

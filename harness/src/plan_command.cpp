@@ -1,5 +1,7 @@
 #include "walkex/harness/plan_command.hpp"
 
+#include "run/run_inputs.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <sstream>
 
 #include "output.hpp"
+#include "run/run_inputs.hpp"
 #include "walkex/harness/world.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/plan_file.hpp"
@@ -41,6 +44,7 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
   plan::PlannerConfig config =
       plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config);
   config.leave_out = leave_out;
+  m.planner_config = config;
   plan::Planner planner(model, terrain.map, std::move(config));
   planner.onProgress(progress);
   constexpr double kDeg = M_PI / 180.0;
@@ -212,6 +216,15 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   j["scenario"] = sc.source;
   j["planner_config"] =
       cmd.planner_config.empty() ? plan::defaultPlannerPath() : cmd.planner_config;
+  RunInputs inputs;
+  inputs.add("scenario", sc.source, sc);
+  inputs.add("terrain", sc.terrain_path, world->terrain_spec);
+  inputs.add("machine", world->machine.source, world->machine);
+  inputs.addFile("urdf", model::defaultUrdfPath());
+  inputs.add("planner", m.planner_config.source, m.planner_config);
+  if (warm)
+    inputs.addFile("warm", (std::filesystem::path(cmd.warm_dir) / "plan_nodes.json").string());
+  j["configuration"] = inputs.json();
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) {
     return (std::filesystem::path(cmd.out_dir) / name).string();

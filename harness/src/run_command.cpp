@@ -13,6 +13,7 @@
 
 #include "output.hpp"
 #include "run/bus_rig.hpp"
+#include "run/run_inputs.hpp"
 #include "run/run_log.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/truth_estimator.hpp"
@@ -43,7 +44,8 @@ void checkPassKeys(const Scenario& sc) {
 /// A planned maneuver: planned first, on the map, from where the machine stands (it knows
 /// nothing of the terrain's details); or a plan written before (`--plan DIR`), e.g. one plan
 /// tracked over several seeds.
-std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, const World& w) {
+std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, const World& w,
+                                 RunInputs& inputs) {
   if (!cmd.plan_dir.empty() && !isPlanned(sc))
     throw std::invalid_argument(
         "--plan: " + sc.source +
@@ -53,6 +55,8 @@ std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, cons
   const std::string who = "walkex run: " + sc.name + ": ";
   if (!cmd.plan_dir.empty()) {
     plan = loadSavedPlan(cmd.plan_dir, w.model, w.start.q);
+    for (const char* file : {"plan.json", "plan.csv"})
+      inputs.addFile(file, (std::filesystem::path(cmd.plan_dir) / file).string());
     if (cmd.progress) std::cerr << who << "tracking the plan in " << cmd.plan_dir << "\n";
   } else {
     if (cmd.progress) std::cerr << who << "planning …\n";
@@ -60,6 +64,7 @@ std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, cons
         w.model, w.terrain, sc, w.start.q, 1.0 / sc.control_rate_hz, nullptr,
         cmd.progress ? progressPrinter(std::cerr, who + "planning: ") : plan::nlp::ProgressFn{});
     plan = SavedPlan{m.reference, planSummary(m), m.plan.report.success};
+    inputs.add("planner", m.planner_config.source, m.planner_config);
   }
   if (std::abs(plan->reference.period() - 1.0 / sc.control_rate_hz) > 1e-9)
     throw std::invalid_argument(
@@ -108,8 +113,15 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   World& w = *world;
   const control::ControllerConfig config =
       control::loadControllerConfig(control::defaultControllerPath());
+  RunInputs inputs;
+  inputs.add("scenario", sc.source, sc);
+  inputs.add("terrain", sc.terrain_path, w.terrain_spec);
+  inputs.add("machine", w.machine.source, w.machine);
+  inputs.addFile("urdf", model::defaultUrdfPath());
+  inputs.add("sensors", w.twin_options.sensors.config.source, w.twin_options.sensors.config);
+  inputs.add("controller", config.source, config);
   auto controller = control::makeController(cmd.controller, w.model, config);
-  const std::optional<SavedPlan> plan = planFor(cmd, sc, w);
+  const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs);
   const interface::Reference reference =
       plan ? plan->reference : scriptedReference(w.model, sc, w.start.q);
   BusRig bus(cmd, w);
@@ -164,6 +176,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (plan) run["plan"] = plan->summary;
   if (use_tsif) rec.estimatorMetrics().finish(run["metrics"]);
   judge(sc, plan, reference.endTime(), loop.clock(), run);
+  run["configuration"] = inputs.json();
 
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) {

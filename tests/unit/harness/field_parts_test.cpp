@@ -7,6 +7,7 @@
 #include <set>
 #include <thread>
 
+#include "cli.hpp"
 #include "walkex/can/socketcan.hpp"
 #include "walkex/harness/bus_spec.hpp"
 #include "walkex/harness/field_command.hpp"
@@ -19,14 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-/// The CLI's exit code and its output (stdout and stderr).
-std::pair<int, std::string> runCli(const std::string& args) {
-  FILE* p = popen((std::string(WALKEX_CLI) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[512];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  return {WEXITSTATUS(pclose(p)), out};
-}
+using test::runCli;
 
 std::string parseError(const std::string& text) {
   try {

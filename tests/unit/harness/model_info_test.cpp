@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli.hpp"
 #include "walkex/harness/model_info.hpp"
 #include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/twin_command.hpp"
@@ -62,20 +63,8 @@ TEST(ModelInfo, JsonHasTheDocumentedKeysAndValues) {
   }
 }
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(WALKEX_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using test::CliRun;
+using test::runCli;
 
 TEST(ModelInfoCli, PrintsJson) {
   const CliRun r = runCli("model-info --json");

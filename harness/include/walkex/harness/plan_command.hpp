@@ -21,6 +21,7 @@ struct PlannedManeuver {
   interface::Reference reference;  ///< starts after the scenario's start delay
   plan::Plan plan;
   plan::DriveGoal goal;
+  plan::PlannerConfig planner_config;  ///< what it was planned with
 };
 
 /// Plans the scenario's maneuver from q0 on the terrain's map (what the planner knows).

@@ -26,6 +26,7 @@ struct World {
   std::uint64_t seed;
   model::MachineConfig machine;
   model::Model model;
+  terrain::TerrainSpec terrain_spec;
   terrain::Terrain terrain;
   StandingStart start;
   twin::TwinOptions twin_options;

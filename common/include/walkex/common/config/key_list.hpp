@@ -67,6 +67,14 @@ class KeyLister {
       } else {
         add(f, path, typeOf<U>(f), f.required ? "" : text(value));
       }
+    } else if constexpr (IsNamedList<U>::value) {
+      if constexpr (kStruct<typename U::value_type::second_type>) {
+        typename U::value_type::second_type inner{};
+        KeyLister child(out_, path + ".<name>.", when_);
+        inner.serialize(child);
+      } else {
+        add(f, path, typeOf<U>(f), f.required ? "" : text(value));
+      }
     } else if constexpr (IsMap<U>::value) {
       if constexpr (kStruct<typename U::mapped_type>) {
         typename U::mapped_type inner{};

@@ -1,0 +1,100 @@
+// The subcommands about the machine and its world: model-info, demo, terrain, twin.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "walkex/harness/model_info.hpp"
+#include "walkex/harness/run_command.hpp"
+#include "walkex/harness/terrain_command.hpp"
+#include "walkex/harness/twin_command.hpp"
+#include "walkex/model/load.hpp"
+
+namespace walkex::harness::cli {
+namespace {
+
+struct ModelFiles {
+  std::string urdf = model::defaultUrdfPath();
+  std::string machine = model::defaultMachinePath();
+};
+
+void addModelOptions(CLI::App* cmd, ModelFiles& files) {
+  cmd->add_option("--urdf", files.urdf, "machine URDF")->capture_default_str();
+  cmd->add_option("--machine", files.machine, "machine.yaml (actuation, limits, hydraulics)")
+      ->capture_default_str();
+}
+
+}  // namespace
+
+Subcommand addModelInfo(CLI::App& app) {
+  auto files = std::make_shared<ModelFiles>();
+  auto json = std::make_shared<bool>(false);
+  auto* sub = app.add_subcommand(
+      "model-info",
+      "Print the machine model: joints with mode, encoder and limits; total mass; CoM and wheel "
+      "centres at the nominal posture; n_q, n_u.");
+  sub->add_flag("--json", *json, "print JSON instead of a table");
+  addModelOptions(sub, *files);
+
+  return {sub, [files, json] {
+            const model::Model m = model::loadModel(files->urdf, files->machine);
+            std::cout << (*json ? modelInfoJson(m) : modelInfoText(m));
+            return 0;
+          }};
+}
+
+Subcommand addDemo(CLI::App& app) {
+  auto out = std::make_shared<std::string>("demo_out");
+  auto* sub = app.add_subcommand(
+      "demo",
+      "The main job: drive_over_bump (an unmapped 0.15 m bump under the LF wheel) with the "
+      "whole-body controller and with the joint-pd baseline; prints their metrics side by side "
+      "and writes both runs under --out.");
+  sub->add_option("--out", *out, "output folder (created)")->capture_default_str();
+
+  return {sub, [out] {
+            std::cout << runDemo(*out);
+            return 0;
+          }};
+}
+
+Subcommand addTerrain(CLI::App& app) {
+  auto cmd = std::make_shared<TerrainCommand>();
+  auto* sub = app.add_subcommand(
+      "terrain",
+      "Generate a terrain from a spec (assets/terrain/*.yaml) and write its truth and the "
+      "planner's map as 16-bit PGM and PNG and CSV, with terrain.json describing them.");
+  sub->add_option("spec", cmd->spec_path, "terrain spec (YAML)")->required();
+  sub->add_option("--seed", cmd->seed, "seed for noise and drawn features")
+      ->capture_default_str();
+  sub->add_option("--out", cmd->out_dir, "output folder (created)")
+      ->capture_default_str();
+
+  return {sub, [cmd] {
+            std::cout << runTerrainCommand(*cmd);
+            return 0;
+          }};
+}
+
+Subcommand addTwin(CLI::App& app) {
+  auto cmd = std::make_shared<TwinCommand>();
+  auto* sub = app.add_subcommand(
+      "twin",
+      "Drop the machine at the nominal posture on a terrain and hold it with joint-level PD "
+      "commands through the hydraulic actuators (no whole-body control); write log.csv and "
+      "run.json (metrics: realtime_factor, final_base_pose, base_speed_final_mps, "
+      "wheel_normal_force_n, wheel_sinkage_m, total_normal_force_over_weight).");
+  sub->add_option("--terrain", cmd->terrain_path,
+                   "terrain spec (YAML), e.g. assets/terrain/flat_firm.yaml")
+      ->required();
+  sub->add_option("--seed", cmd->seed, "seed for the terrain and the sensor noise")
+      ->capture_default_str();
+  sub->add_option("--duration", cmd->duration_s, "simulated time, s")->capture_default_str();
+  sub->add_option("--out", cmd->out_dir, "output folder (created)")->capture_default_str();
+
+  return {sub, [cmd] {
+            std::cout << runTwinCommand(*cmd);
+            return 0;
+          }};
+}
+
+}  // namespace walkex::harness::cli
