@@ -33,7 +33,7 @@ CanInterface::CanInterface(const model::Model& model, Transport& bus,
   last_good_q_ = Eigen::VectorXd::Zero(model.nJoints());
   last_tau_ = Eigen::VectorXd::Zero(model.nJoints());
   for (size_t k = 0; k < set_.messages().size(); ++k)
-    if (set_.messages()[k].name.rfind("gnss", 0) == 0) gnss_messages_.push_back(k);
+    if (set_.messages()[k].kind == MessageKind::kGnss) gnss_messages_.push_back(k);
   m_.gnss.stamp = -std::numeric_limits<double>::infinity();  // no fix until all its frames came
 }
 
@@ -72,7 +72,7 @@ void CanInterface::read(interface::Measurement& out) {
     }
     if (decodeFeedback(set_, f, m_)) {
       last_seen_[index] = f.stamp;
-      joint_feedback = joint_feedback || msg->name.rfind("feedback_", 0) == 0;
+      joint_feedback = joint_feedback || msg->kind == MessageKind::kJointFeedback;
       crc_errors_ = 0;
     }
   }
@@ -81,7 +81,7 @@ void CanInterface::read(interface::Measurement& out) {
   // all within half a fix period of each other: a lost or late frame would mix two fixes.
   double first = std::numeric_limits<double>::infinity(), last = -first;
   for (size_t k : gnss_messages_) {
-    if (set_.messages()[k].name[4] - '0' >= m_.gnss.antennas) continue;
+    if (set_.messages()[k].antenna >= m_.gnss.antennas) continue;
     first = std::min(first, last_seen_[k]);
     last = std::max(last, last_seen_[k]);
   }

@@ -11,23 +11,33 @@ namespace {
 
 std::int64_t limitOf(int bytes) { return (std::int64_t{1} << (8 * bytes - 1)) - 1; }
 
-/// Which value of the IMU / GNSS samples a signal name stands for (const or not with `M`).
+/// Where in a measurement a signal's value lives (const or not with `M`); nullptr for a signal
+/// that is not a measured value (state, heartbeat, e-stop, the GNSS fix flag).
 template <class M>
-auto measurementField(M& m, const std::string& name)
-    -> decltype(&m.chassis_imu.angular_velocity.x()) {
-  const auto axis = [&](auto& v) {
-    const char c = name.back();
-    return c == 'x' ? &v.x() : c == 'y' ? &v.y() : &v.z();
-  };
-  if (name.rfind("chassis_gyro.", 0) == 0) return axis(m.chassis_imu.angular_velocity);
-  if (name.rfind("chassis_accel.", 0) == 0) return axis(m.chassis_imu.specific_force);
-  if (name.rfind("cabin_gyro.", 0) == 0) return axis(m.cabin_imu.angular_velocity);
-  if (name.rfind("cabin_accel.", 0) == 0) return axis(m.cabin_imu.specific_force);
-  if (name.rfind("gnss", 0) == 0 && name.size() >= 7 && name[5] == '.' && name[6] != 'f') {
-    const int a = name[4] - '0';
-    if (a >= 0 && a < interface::GnssSample::kMaxAntennas) return axis(m.gnss.position[a]);
+auto measurementField(M& m, const Signal& s) -> decltype(&m.joint_position[0]) {
+  const auto axis = [&](auto& v) { return &v[s.axis]; };
+  switch (s.quantity) {
+    case Quantity::kJointPosition:
+      return &m.joint_position[s.index];
+    case Quantity::kJointVelocity:
+      return &m.joint_velocity[s.index];
+    case Quantity::kJointEffort:
+      return &m.joint_effort[s.index];
+    case Quantity::kChassisGyro:
+      return axis(m.chassis_imu.angular_velocity);
+    case Quantity::kChassisAccel:
+      return axis(m.chassis_imu.specific_force);
+    case Quantity::kCabinGyro:
+      return axis(m.cabin_imu.angular_velocity);
+    case Quantity::kCabinAccel:
+      return axis(m.cabin_imu.specific_force);
+    case Quantity::kGnssPosition:
+      return s.index >= 0 && s.index < interface::GnssSample::kMaxAntennas
+                 ? axis(m.gnss.position[s.index])
+                 : nullptr;
+    default:
+      return nullptr;
   }
-  return nullptr;
 }
 
 }  // namespace
@@ -86,28 +96,26 @@ void encodeCommand(const MessageSet& set, const interface::Command& cmd, std::ui
                    double stamp, std::vector<Frame>& out) {
   size_t n = 0;
   for (const Message& m : set.messages())
-    if (m.direction == Direction::kToMachine && m.protected_frame) ++n;
+    if (m.kind == MessageKind::kCommand) ++n;
   out.resize(n);
   size_t k = 0;
   for (const Message& m : set.messages()) {
-    if (m.direction != Direction::kToMachine || !m.protected_frame) continue;
+    if (m.kind != MessageKind::kCommand) continue;
     Frame& f = out[k++];
     f = Frame{};
     f.id = m.id;
     f.length = 8;
     f.bus = m.bus;
     f.stamp = stamp;
-    for (const Signal& s : m.signals) writeSignal(f, s, cmd.value[s.joint]);
+    for (const Signal& s : m.signals) writeSignal(f, s, cmd.value[s.index]);
     seal(f, counter);
   }
 }
 
 bool decodeCommand(const MessageSet& set, const Frame& f, interface::Command& cmd) {
   const Message* m = set.find(f.id);
-  if (!m || m->direction != Direction::kToMachine || !m->protected_frame || m->signals.empty() ||
-      m->signals.front().joint < 0 || !crcValid(f))
-    return false;
-  for (const Signal& s : m->signals) cmd.value[s.joint] = readSignal(f, s);
+  if (!m || m->kind != MessageKind::kCommand || !crcValid(f)) return false;
+  for (const Signal& s : m->signals) cmd.value[s.index] = readSignal(f, s);
   return true;
 }
 
@@ -116,32 +124,23 @@ void encodeFeedback(const MessageSet& set, const interface::Measurement& meas, b
   out.clear();
   const interface::Measurement& m = meas;
   for (const Message& msg : set.messages()) {
-    if (msg.direction != Direction::kFromMachine || msg.protected_frame) continue;
-    const bool gnss = msg.name.rfind("gnss", 0) == 0;
-    if (gnss && !with_gnss) continue;
-    if (msg.name.rfind("machine_state", 0) == 0 || msg.name.rfind("heartbeat", 0) == 0) continue;
-    if (gnss && msg.name.back() == 'y' && msg.name[4] - '0' >= m.gnss.antennas) continue;
-    if (gnss && msg.name.back() == 'z' && msg.name[4] - '0' >= m.gnss.antennas) continue;
+    // The measured values: joints, IMUs, and the GNSS antennas the fix has (the ECUs send their
+    // state and heartbeats themselves).
+    const MessageKind k = msg.kind;
+    if (k != MessageKind::kJointFeedback && k != MessageKind::kJointEffort &&
+        k != MessageKind::kImu && k != MessageKind::kGnss)
+      continue;
+    if (k == MessageKind::kGnss && (!with_gnss || msg.antenna >= m.gnss.antennas)) continue;
     Frame f;
     f.id = msg.id;
     f.length = static_cast<std::uint8_t>(msg.length);
     f.bus = msg.bus;
     f.stamp = stamp;
     for (const Signal& s : msg.signals) {
-      double v = 0.0;
-      if (s.joint >= 0) {
-        const std::string& n = s.name;
-        if (n.ends_with(".position"))
-          v = m.joint_position[s.joint];
-        else if (n.ends_with(".velocity"))
-          v = m.joint_velocity[s.joint];
-        else if (n.ends_with(".effort"))
-          v = m.joint_effort[s.joint];
-      } else if (s.name.ends_with(".fix")) {
-        v = m.gnss.valid ? 1.0 : 0.0;
-      } else if (const double* field = measurementField(m, s.name)) {
-        v = *field;
-      }
+      const double* field = measurementField(m, s);
+      const double v = s.quantity == Quantity::kGnssFix ? (m.gnss.valid ? 1.0 : 0.0)
+                       : field != nullptr               ? *field
+                                                        : 0.0;
       writeSignal(f, s, v);
     }
     out.push_back(f);
@@ -155,21 +154,14 @@ const Message* decodeFeedback(const MessageSet& set, const Frame& f, interface::
     return nullptr;
   for (const Signal& s : msg->signals) {
     const double v = readSignal(f, s);
-    if (s.joint >= 0) {
-      const std::string& n = s.name;
-      if (n.ends_with(".position"))
-        m.joint_position[s.joint] = v;
-      else if (n.ends_with(".velocity"))
-        m.joint_velocity[s.joint] = v;
-      else if (n.ends_with(".effort"))
-        m.joint_effort[s.joint] = v;
-    } else if (s.name.ends_with(".fix")) {
+    if (s.quantity == Quantity::kGnssFix) {
       m.gnss.valid = v > 0.5;
-      m.gnss.antennas = std::max(m.gnss.antennas, s.name[4] - '0' + 1);
-    } else if (double* field = measurementField(m, s.name)) {
+      m.gnss.antennas = std::max(m.gnss.antennas, s.index + 1);
+    } else if (double* field = measurementField(m, s)) {
       *field = v;
-      if (s.name.rfind("chassis", 0) == 0) m.chassis_imu.valid = true;
-      if (s.name.rfind("cabin", 0) == 0) m.cabin_imu.valid = true;
+      const Quantity q = s.quantity;
+      if (q == Quantity::kChassisGyro || q == Quantity::kChassisAccel) m.chassis_imu.valid = true;
+      if (q == Quantity::kCabinGyro || q == Quantity::kCabinAccel) m.cabin_imu.valid = true;
     }
   }
   return msg;

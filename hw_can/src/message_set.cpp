@@ -14,8 +14,14 @@ constexpr double kFull16 = 32767.0;
 /// The legs' joints on bus 0, the rest (cabin, arm) on bus 1: by the model's leg membership.
 bool onArmBus(const model::Joint& j) { return j.leg < 0; }
 
-Signal int16Signal(std::string name, int joint, int start, double full_scale, std::string unit) {
-  return {std::move(name), joint, start, 2, full_scale / kFull16, 0.0, std::move(unit)};
+Signal int16Signal(std::string name, Quantity q, int index, int axis, int start, double full_scale,
+                   std::string unit) {
+  return {std::move(name), q, index, axis, start, 2, full_scale / kFull16, 0.0, std::move(unit)};
+}
+
+/// A signal of no joint, antenna or axis.
+Signal plainSignal(std::string name, Quantity q, int start, int bytes, std::string unit) {
+  return {std::move(name), q, -1, -1, start, bytes, 1.0, 0.0, std::move(unit)};
 }
 
 const char* unitOf(const model::Joint& j, const char* rotary, const char* linear) {
@@ -45,13 +51,14 @@ MessageSet::MessageSet(const model::Model& model) {
                 true,
                 true,
                 {}};
+      m.kind = MessageKind::kCommand;
       for (size_t i = 0; i < kJointsPerCommand && k * kJointsPerCommand + i < all.size(); ++i) {
         const model::Joint& j = *all[k * kJointsPerCommand + i];
         const bool torque = j.mode == model::ActuationMode::kTorque;
-        m.signals.push_back(
-            int16Signal(j.name + (torque ? ".torque" : ".velocity"), j.index,
-                        static_cast<int>(2 * i), torque ? j.limits.effort : j.limits.velocity,
-                        torque ? unitOf(j, "N·m", "N") : unitOf(j, "rad/s", "m/s")));
+        m.signals.push_back(int16Signal(
+            j.name + (torque ? ".torque" : ".velocity"), Quantity::kJointCommand, j.index, -1,
+            static_cast<int>(2 * i), torque ? j.limits.effort : j.limits.velocity,
+            torque ? unitOf(j, "N·m", "N") : unitOf(j, "rad/s", "m/s")));
       }
       messages_.push_back(m);
     }
@@ -66,16 +73,18 @@ MessageSet::MessageSet(const model::Model& model) {
                 false,
                 true,
                 {}};
+      m.kind = MessageKind::kJointFeedback;
       for (size_t i = 0; i < kJointsPerFeedback && k * kJointsPerFeedback + i < encoded.size();
            ++i) {
         const model::Joint& j = *encoded[k * kJointsPerFeedback + i];
         const double range =
             j.continuous ? M_PI
                          : std::max(std::abs(j.limits.lower), std::abs(j.limits.upper)) * 1.05;
-        m.signals.push_back(int16Signal(j.name + ".position", j.index, static_cast<int>(4 * i),
-                                        range, unitOf(j, "rad", "m")));
-        m.signals.push_back(int16Signal(j.name + ".velocity", j.index, static_cast<int>(4 * i + 2),
-                                        1.5 * j.limits.velocity, unitOf(j, "rad/s", "m/s")));
+        m.signals.push_back(int16Signal(j.name + ".position", Quantity::kJointPosition, j.index, -1,
+                                        static_cast<int>(4 * i), range, unitOf(j, "rad", "m")));
+        m.signals.push_back(int16Signal(j.name + ".velocity", Quantity::kJointVelocity, j.index, -1,
+                                        static_cast<int>(4 * i + 2), 1.5 * j.limits.velocity,
+                                        unitOf(j, "rad/s", "m/s")));
       }
       m.length = static_cast<int>(4 * m.signals.size() / 2);
       messages_.push_back(m);
@@ -91,10 +100,12 @@ MessageSet::MessageSet(const model::Model& model) {
                 false,
                 true,
                 {}};
+      m.kind = MessageKind::kJointEffort;
       for (size_t i = 0; i < kJointsPerEffort && k * kJointsPerEffort + i < pressured.size(); ++i) {
         const model::Joint& j = *pressured[k * kJointsPerEffort + i];
-        m.signals.push_back(int16Signal(j.name + ".effort", j.index, static_cast<int>(2 * i),
-                                        1.5 * j.limits.effort, unitOf(j, "N·m", "N")));
+        m.signals.push_back(int16Signal(j.name + ".effort", Quantity::kJointEffort, j.index, -1,
+                                        static_cast<int>(2 * i), 1.5 * j.limits.effort,
+                                        unitOf(j, "N·m", "N")));
       }
       m.length = static_cast<int>(2 * m.signals.size());
       messages_.push_back(m);
@@ -112,9 +123,13 @@ MessageSet::MessageSet(const model::Model& model) {
                 true,
                 {}};
       const char* axes[3] = {"x", "y", "z"};
+      const Quantity quantity = bus == 0
+                                    ? (kind == 0 ? Quantity::kChassisGyro : Quantity::kChassisAccel)
+                                    : (kind == 0 ? Quantity::kCabinGyro : Quantity::kCabinAccel);
+      m.kind = MessageKind::kImu;
       for (int a = 0; a < 3; ++a)
-        m.signals.push_back(int16Signal(m.name + "." + axes[a], -1, 2 * a, kind == 0 ? 2.0 : 40.0,
-                                        kind == 0 ? "rad/s" : "m/s²"));
+        m.signals.push_back(int16Signal(m.name + "." + axes[a], quantity, -1, a, 2 * a,
+                                        kind == 0 ? 2.0 : 40.0, kind == 0 ? "rad/s" : "m/s²"));
       messages_.push_back(m);
     }
     // Controller sync (the tick), machine state and the ECU heartbeat, per bus.
@@ -126,17 +141,20 @@ MessageSet::MessageSet(const model::Model& model) {
                          2,
                          false,
                          true,
-                         {{"sync.tick", -1, 0, 2, 1.0, 0.0, "count"}}});
-    messages_.push_back({"machine_state_" + std::to_string(bus),
-                         kStateBase + static_cast<std::uint32_t>(bus),
-                         bus,
-                         0.1,
-                         Direction::kFromMachine,
-                         2,
-                         false,
-                         false,
-                         {{"state", -1, 0, 1, 1.0, 0.0, "0 ok, 1 degraded, 2 safe stop"},
-                          {"faults", -1, 1, 1, 1.0, 0.0, "bits"}}});
+                         {plainSignal("sync.tick", Quantity::kSyncTick, 0, 2, "count")},
+                         MessageKind::kSync});
+    messages_.push_back(
+        {"machine_state_" + std::to_string(bus),
+         kStateBase + static_cast<std::uint32_t>(bus),
+         bus,
+         0.1,
+         Direction::kFromMachine,
+         2,
+         false,
+         false,
+         {plainSignal("state", Quantity::kMachineState, 0, 1, "0 ok, 1 degraded, 2 safe stop"),
+          plainSignal("faults", Quantity::kFaultBits, 1, 1, "bits")},
+         MessageKind::kMachineState});
     messages_.push_back({"heartbeat_ecu_" + std::to_string(bus),
                          kHeartbeatBase + 0x10 + static_cast<std::uint32_t>(bus),
                          bus,
@@ -145,7 +163,8 @@ MessageSet::MessageSet(const model::Model& model) {
                          1,
                          false,
                          false,
-                         {{"nmt_state", -1, 0, 1, 1.0, 0.0, "CiA 301"}}});
+                         {plainSignal("nmt_state", Quantity::kNmtState, 0, 1, "CiA 301")},
+                         MessageKind::kEcuHeartbeat});
     messages_.push_back({"heartbeat_controller_" + std::to_string(bus),
                          kHeartbeatBase + 0x01,
                          bus,
@@ -154,21 +173,24 @@ MessageSet::MessageSet(const model::Model& model) {
                          1,
                          false,
                          false,
-                         {{"nmt_state", -1, 0, 1, 1.0, 0.0, "CiA 301"}}});
+                         {plainSignal("nmt_state", Quantity::kNmtState, 0, 1, "CiA 301")},
+                         MessageKind::kControllerHeartbeat});
   }
   // RTK-GNSS, per antenna: x, y in one frame, z and the fix status in the next (mm, 32 bit).
   for (int a = 0; a < 2; ++a) {
     const std::string n = "gnss" + std::to_string(a);
-    messages_.push_back(
-        {n + "_xy",
-         kGnssBase + 2 * static_cast<std::uint32_t>(a),
-         1,
-         0.1,
-         Direction::kFromMachine,
-         8,
-         false,
-         false,
-         {{n + ".x", -1, 0, 4, 1e-3, 0.0, "m"}, {n + ".y", -1, 4, 4, 1e-3, 0.0, "m"}}});
+    messages_.push_back({n + "_xy",
+                         kGnssBase + 2 * static_cast<std::uint32_t>(a),
+                         1,
+                         0.1,
+                         Direction::kFromMachine,
+                         8,
+                         false,
+                         false,
+                         {{n + ".x", Quantity::kGnssPosition, a, 0, 0, 4, 1e-3, 0.0, "m"},
+                          {n + ".y", Quantity::kGnssPosition, a, 1, 4, 4, 1e-3, 0.0, "m"}},
+                         MessageKind::kGnss,
+                         a});
     messages_.push_back({n + "_z",
                          kGnssBase + 2 * static_cast<std::uint32_t>(a) + 1,
                          1,
@@ -177,8 +199,10 @@ MessageSet::MessageSet(const model::Model& model) {
                          5,
                          false,
                          false,
-                         {{n + ".z", -1, 0, 4, 1e-3, 0.0, "m"},
-                          {n + ".fix", -1, 4, 1, 1.0, 0.0, "0 none, 1 RTK"}}});
+                         {{n + ".z", Quantity::kGnssPosition, a, 2, 0, 4, 1e-3, 0.0, "m"},
+                          {n + ".fix", Quantity::kGnssFix, a, -1, 4, 1, 1.0, 0.0, "0 none, 1 RTK"}},
+                         MessageKind::kGnss,
+                         a});
   }
   // The operator's e-stop (on both buses), protected like a command.
   for (int bus = 0; bus < 2; ++bus)
@@ -190,7 +214,8 @@ MessageSet::MessageSet(const model::Model& model) {
                          8,
                          true,
                          false,
-                         {{"estop.pressed", -1, 0, 1, 1.0, 0.0, "0/1"}}});
+                         {plainSignal("estop.pressed", Quantity::kEstopPressed, 0, 1, "0/1")},
+                         MessageKind::kEstop});
 }
 
 const Message* MessageSet::find(std::uint32_t id) const {

@@ -23,8 +23,8 @@ Subcommand addCanLoad(CLI::App& app) {
 }
 
 Subcommand addCanTable(CLI::App& app) {
-  auto* sub = app.add_subcommand(
-      "can-table", "Print the CAN message set as the Markdown table of docs/can.md.");
+  auto* sub = app.add_subcommand("can-table",
+                                 "Print the CAN message set as the Markdown table of docs/can.md.");
   return {sub, [] {
             std::cout << canTableText();
             return 0;

@@ -80,8 +80,7 @@ Subcommand addConfigKeys(CLI::App& app) {
       "not listed here, or a value outside its range, is refused naming the file, line and key.");
   std::vector<std::string> names;
   for (const FileKind& f : fileKinds()) names.push_back(f.name);
-  sub->add_option("kind", o->kind, "one kind of file (default: all)")
-      ->check(CLI::IsMember(names));
+  sub->add_option("kind", o->kind, "one kind of file (default: all)")->check(CLI::IsMember(names));
   sub->add_flag("--json", o->json, "print JSON instead of tables");
   return {sub, [o] { return printKeys(o->kind, o->json); }};
 }

@@ -15,41 +15,40 @@ namespace {
 
 /// One paragraph about a plan: how the solve went, the arm's closest approach, what was left out.
 int printPlanSummary(const nlohmann::json& j, const PlanCommand& cmd) {
-    const auto& sc = j["self_collision"];
-    const double solve_s = j["solve_time_s"].get<double>();
-    const std::string in_solver = j["linear_solver_time_s"].is_number()
-                                      ? ", " +
-                                            std::to_string(static_cast<int>(std::lround(
-                                                100.0 * j["linear_solver_time_s"].get<double>() /
-                                                std::max(solve_s, 1e-9)))) +
-                                            " % in the linear solver"
-                                      : "";
-    const int newton = j["newton_iterations"].get<int>();
-    const int iterations = j["iterations"].get<int>();
-    const std::string of_them = newton == iterations && newton > 0 ? " with the exact Hessian"
-                                : newton > 0
-                                    ? ", " + std::to_string(newton) + " with the exact Hessian"
-                                    : "";
-    std::printf(
-        "%s: %s in %.3f s, %d iterations%s (%.2f ms each; %.0f %% in the problem's "
-        "evaluations%s), max constraint violation %.2e, final cost %.4g\n"
-        "  arm closest to the body and front legs: %.3f m (%s – %s at %.2f s; at least %.2f m)\n "
-        " → %s/\n",
-        cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), solve_s,
-        iterations, of_them.c_str(), j["time_per_iteration_ms"].get<double>(),
-        solve_s > 0.0 ? 100.0 * j["evaluation_time_s"].get<double>() / solve_s : 0.0,
-        in_solver.c_str(), j["max_constraint_violation"].get<double>(),
-        j["final_cost"].get<double>(), sc["closest_m"].get<double>(),
-        sc["links"][0].get<std::string>().c_str(), sc["links"][1].get<std::string>().c_str(),
-        sc["at_s"].get<double>(), sc["min_distance_m"].get<double>(), cmd.out_dir.c_str());
-    if (j.contains("warm_start") && !j["warm_start"]["used"].get<bool>())
-      std::printf("  warm start not used: %s\n",
-                  j["warm_start"]["why_not"].get<std::string>().c_str());
-    if (!cmd.leave_out.empty())
-      std::printf(
-          "  solved with %s left out: a diagnosis; `walkex run --plan` refuses this plan\n",
-          j["left_out"].dump().c_str());
-    return j["converged"].get<bool>() ? 0 : 3;
+  const auto& sc = j["self_collision"];
+  const double solve_s = j["solve_time_s"].get<double>();
+  const std::string in_solver =
+      j["linear_solver_time_s"].is_number()
+          ? ", " +
+                std::to_string(static_cast<int>(std::lround(
+                    100.0 * j["linear_solver_time_s"].get<double>() / std::max(solve_s, 1e-9)))) +
+                " % in the linear solver"
+          : "";
+  const int newton = j["newton_iterations"].get<int>();
+  const int iterations = j["iterations"].get<int>();
+  const std::string of_them = newton == iterations && newton > 0 ? " with the exact Hessian"
+                              : newton > 0
+                                  ? ", " + std::to_string(newton) + " with the exact Hessian"
+                                  : "";
+  std::printf(
+      "%s: %s in %.3f s, %d iterations%s (%.2f ms each; %.0f %% in the problem's "
+      "evaluations%s), max constraint violation %.2e, final cost %.4g\n"
+      "  arm closest to the body and front legs: %.3f m (%s – %s at %.2f s; at least %.2f m)\n "
+      " → %s/\n",
+      cmd.scenario_path.c_str(), j["status"].get<std::string>().c_str(), solve_s, iterations,
+      of_them.c_str(), j["time_per_iteration_ms"].get<double>(),
+      solve_s > 0.0 ? 100.0 * j["evaluation_time_s"].get<double>() / solve_s : 0.0,
+      in_solver.c_str(), j["max_constraint_violation"].get<double>(), j["final_cost"].get<double>(),
+      sc["closest_m"].get<double>(), sc["links"][0].get<std::string>().c_str(),
+      sc["links"][1].get<std::string>().c_str(), sc["at_s"].get<double>(),
+      sc["min_distance_m"].get<double>(), cmd.out_dir.c_str());
+  if (j.contains("warm_start") && !j["warm_start"]["used"].get<bool>())
+    std::printf("  warm start not used: %s\n",
+                j["warm_start"]["why_not"].get<std::string>().c_str());
+  if (!cmd.leave_out.empty())
+    std::printf("  solved with %s left out: a diagnosis; `walkex run --plan` refuses this plan\n",
+                j["left_out"].dump().c_str());
+  return j["converged"].get<bool>() ? 0 : 3;
 }
 
 }  // namespace
@@ -72,34 +71,34 @@ Subcommand addPlan(CLI::App& app) {
       "--warm start); the solve's progress goes to stderr every 5 s; the exit code is 0 when Ipopt "
       "converged, 3 when it did not.");
   sub->add_option("scenario", cmd->scenario_path,
-                   "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
+                  "scenario file (YAML), e.g. assets/scenarios/plan_drive_crab.yaml")
       ->required();
   sub->add_option("--out", cmd->out_dir, "output folder (created)")->capture_default_str();
   sub->add_option("--warm", cmd->warm_dir,
-                   "a previous `walkex plan` folder: the solve starts from its plan_nodes.json (a "
-                   "plan of the same "
-                   "maneuver; one to another goal is bent onto this goal, and one of another "
-                   "duration, such as a "
-                   "drive to a nearby goal, is resampled onto this one's; a file without "
-                   "duration_s must have this "
-                   "plan's nodes, otherwise it is said so in plan.json's warm_start and the solve "
-                   "starts from the "
-                   "straight-line guess; with this plan's nodes the file's multipliers start it "
-                   "too, in the Newton phase)");
+                  "a previous `walkex plan` folder: the solve starts from its plan_nodes.json (a "
+                  "plan of the same "
+                  "maneuver; one to another goal is bent onto this goal, and one of another "
+                  "duration, such as a "
+                  "drive to a nearby goal, is resampled onto this one's; a file without "
+                  "duration_s must have this "
+                  "plan's nodes, otherwise it is said so in plan.json's warm_start and the solve "
+                  "starts from the "
+                  "straight-line guess; with this plan's nodes the file's multipliers start it "
+                  "too, in the Newton phase)");
   sub->add_option(
-          "--planner", cmd->planner_config,
-          "a planner configuration to plan with instead of the assets' plan/planner.yaml (a copy "
-          "with "
-          "other weights, limits or Ipopt options; plan.json's planner_config names the one used)")
+         "--planner", cmd->planner_config,
+         "a planner configuration to plan with instead of the assets' plan/planner.yaml (a copy "
+         "with "
+         "other weights, limits or Ipopt options; plan.json's planner_config names the one used)")
       ->check(CLI::ExistingFile);
   sub->add_option("--leave-out", cmd->leave_out,
-                   "solve without this constraint (repeatable; side_slip: the rolling rows along "
-                   "the axle, the spin "
-                   "rows stay). A diagnosis of which rows cost the solve its iterations "
-                   "(docs/plan.md \"What the "
-                   "iterations are\"): the plan breaks them, plan.json's left_out says so, and "
-                   "`walkex run --plan` "
-                   "refuses it")
+                  "solve without this constraint (repeatable; side_slip: the rolling rows along "
+                  "the axle, the spin "
+                  "rows stay). A diagnosis of which rows cost the solve its iterations "
+                  "(docs/plan.md \"What the "
+                  "iterations are\"): the plan breaks them, plan.json's left_out says so, and "
+                  "`walkex run --plan` "
+                  "refuses it")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(walkex::plan::kLeaveOut),
                                                      std::end(walkex::plan::kLeaveOut))))
       ->take_all();
@@ -137,8 +136,7 @@ Subcommand addRun(CLI::App& app) {
                   "controller)")
       ->capture_default_str()
       ->check(CLI::IsMember({"truth", "tsif"}));
-  sub->add_option("--bus-loss", cmd->bus_loss,
-                  "inproc: frame loss probability in both directions")
+  sub->add_option("--bus-loss", cmd->bus_loss, "inproc: frame loss probability in both directions")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--bus-jitter", cmd->bus_jitter_s,

@@ -64,10 +64,8 @@ Subcommand addTerrain(CLI::App& app) {
       "Generate a terrain from a spec (assets/terrain/*.yaml) and write its truth and the "
       "planner's map as 16-bit PGM and PNG and CSV, with terrain.json describing them.");
   sub->add_option("spec", cmd->spec_path, "terrain spec (YAML)")->required();
-  sub->add_option("--seed", cmd->seed, "seed for noise and drawn features")
-      ->capture_default_str();
-  sub->add_option("--out", cmd->out_dir, "output folder (created)")
-      ->capture_default_str();
+  sub->add_option("--seed", cmd->seed, "seed for noise and drawn features")->capture_default_str();
+  sub->add_option("--out", cmd->out_dir, "output folder (created)")->capture_default_str();
 
   return {sub, [cmd] {
             std::cout << runTerrainCommand(*cmd);
@@ -84,7 +82,7 @@ Subcommand addTwin(CLI::App& app) {
       "run.json (metrics: realtime_factor, final_base_pose, base_speed_final_mps, "
       "wheel_normal_force_n, wheel_sinkage_m, total_normal_force_over_weight).");
   sub->add_option("--terrain", cmd->terrain_path,
-                   "terrain spec (YAML), e.g. assets/terrain/flat_firm.yaml")
+                  "terrain spec (YAML), e.g. assets/terrain/flat_firm.yaml")
       ->required();
   sub->add_option("--seed", cmd->seed, "seed for the terrain and the sensor noise")
       ->capture_default_str();

@@ -86,7 +86,7 @@ double alignedStart(const can::CanInterface& bus, double period) {
   const auto& msgs = bus.messageSet().messages();
   double newest = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < msgs.size(); ++k)
-    if (msgs[k].name.rfind("feedback_", 0) == 0) newest = std::min(newest, bus.age(k));
+    if (msgs[k].kind == can::MessageKind::kJointFeedback) newest = std::min(newest, bus.age(k));
   const double now = monotonicNow();
   if (!std::isfinite(newest)) return now + 0.01;
   const double arrival = now - newest + 0.001;  // its frames are through within a millisecond

@@ -24,7 +24,7 @@ PreflightCheck heartbeats(const PreflightInput& in, const PreflightLimits& lim) 
   PreflightCheck c{"ECU heartbeats", true, ""};
   const auto& msgs = in.bus->messageSet().messages();
   for (size_t k = 0; k < msgs.size(); ++k) {
-    if (msgs[k].name.rfind("heartbeat_ecu", 0) != 0) continue;
+    if (msgs[k].kind != can::MessageKind::kEcuHeartbeat) continue;
     const double age = in.bus->age(k);
     char node[16];
     std::snprintf(node, sizeof node, "0x%02X", msgs[k].id - can::MessageSet::kHeartbeatBase);
@@ -51,11 +51,11 @@ PreflightCheck freshness(const PreflightInput& in, const PreflightLimits& lim) {
   for (size_t k = 0; k < msgs.size(); ++k) {
     const can::Message& m = msgs[k];
     // What the ECUs send (the operator's e-stop panel is not theirs; heartbeats have their row).
-    if (m.direction != can::Direction::kFromMachine || m.name.rfind("estop", 0) == 0 ||
-        m.name.rfind("heartbeat", 0) == 0)
+    if (m.direction != can::Direction::kFromMachine || m.kind == can::MessageKind::kEstop ||
+        m.kind == can::MessageKind::kEcuHeartbeat)
       continue;
-    if (m.name.rfind("gnss", 0) == 0 &&
-        m.name[4] - '0' >= static_cast<int>(in.sensors->gnss.antennas.size()))
+    if (m.kind == can::MessageKind::kGnss &&
+        m.antenna >= static_cast<int>(in.sensors->gnss.antennas.size()))
       continue;
     const double limit =
         m.rate_scaled ? lim.signal_age_periods * in.control_period_s : lim.slow_signal_age_s;

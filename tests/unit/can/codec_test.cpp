@@ -59,22 +59,63 @@ TEST(MessageSet, EveryJointIsCommandedInItsModeAndWheelsSendNoFeedback) {
   std::vector<int> commanded(md.nJoints(), 0), fed_back(md.nJoints(), 0);
   for (const Message& m : set.messages())
     for (const Signal& s : m.signals) {
-      if (s.joint < 0) continue;
-      const model::Joint& j = md.joint(s.joint);
-      if (m.direction == Direction::kToMachine) {
-        ++commanded[s.joint];
+      if (s.quantity != Quantity::kJointCommand && s.quantity != Quantity::kJointPosition) continue;
+      const model::Joint& j = md.joint(s.index);
+      if (s.quantity == Quantity::kJointCommand) {
+        ++commanded[s.index];
         EXPECT_TRUE(
             s.name.ends_with(j.mode == model::ActuationMode::kTorque ? ".torque" : ".velocity"))
             << s.name;
         EXPECT_TRUE(m.protected_frame);
-      } else if (s.name.ends_with(".position")) {
-        ++fed_back[s.joint];
+      } else {
+        ++fed_back[s.index];
       }
     }
   for (const model::Joint& j : md.joints()) {
     EXPECT_EQ(commanded[j.index], 1) << j.name;
     EXPECT_EQ(fed_back[j.index], j.has_encoder ? 1 : 0) << j.name;
   }
+}
+
+// The codec maps a signal by its quantity and target, as a DBC signal's meaning: each signal
+// must name one that exists.
+TEST(MessageSet, EverySignalNamesItsQuantityAndItsTarget) {
+  const model::Model& md = heap();
+  const MessageSet set(md);
+  for (const Message& m : set.messages())
+    for (const Signal& s : m.signals) {
+      switch (s.quantity) {
+        case Quantity::kJointCommand:
+        case Quantity::kJointPosition:
+        case Quantity::kJointVelocity:
+        case Quantity::kJointEffort:
+          ASSERT_GE(s.index, 0) << s.name;
+          ASSERT_LT(s.index, md.nJoints()) << s.name;
+          EXPECT_TRUE(s.name.starts_with(md.joint(s.index).name + ".")) << s.name;
+          EXPECT_EQ(s.axis, -1) << s.name;
+          break;
+        case Quantity::kChassisGyro:
+        case Quantity::kChassisAccel:
+        case Quantity::kCabinGyro:
+        case Quantity::kCabinAccel:
+          EXPECT_EQ(m.kind, MessageKind::kImu) << s.name;
+          ASSERT_GE(s.axis, 0) << s.name;
+          ASSERT_LE(s.axis, 2) << s.name;
+          EXPECT_EQ(s.name.back(), "xyz"[s.axis]) << s.name;
+          break;
+        case Quantity::kGnssPosition:
+        case Quantity::kGnssFix:
+          EXPECT_EQ(m.kind, MessageKind::kGnss) << s.name;
+          EXPECT_EQ(s.index, m.antenna) << s.name;
+          ASSERT_GE(s.index, 0) << s.name;
+          ASSERT_LT(s.index, interface::GnssSample::kMaxAntennas) << s.name;
+          EXPECT_EQ(s.quantity == Quantity::kGnssFix, s.axis < 0) << s.name;
+          break;
+        default:
+          EXPECT_EQ(s.index, -1) << s.name;
+      }
+      EXPECT_EQ(s.quantity == Quantity::kJointCommand, m.kind == MessageKind::kCommand) << s.name;
+    }
 }
 
 TEST(Codec, CrcAndAliveCounterReject) {

@@ -8,8 +8,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "cli.hpp"
 #include "walkex/common/config/yaml_reader.hpp"
@@ -38,8 +38,8 @@ std::string listedAs(const std::set<std::string>& keys, const std::string& prefi
 void unlisted(const YAML::Node& n, const std::string& prefix, const std::set<std::string>& keys,
               std::vector<std::string>& missing) {
   if (n.IsSequence()) {
-    for (const auto& item : n) unlisted(item, prefix.substr(0, prefix.size() - 1) + "[].", keys,
-                                        missing);
+    for (const auto& item : n)
+      unlisted(item, prefix.substr(0, prefix.size() - 1) + "[].", keys, missing);
     return;
   }
   if (!n.IsMap()) return;
@@ -99,7 +99,8 @@ TEST(ConfigKeysCli, OneKindAsATableAndAnUnknownKindRefused) {
 }
 
 TEST(RunCli, RunJsonRecordsEveryInputFilesHashAndItsValuesAfterDefaults) {
-  const fs::path dir = fs::temp_directory_path() / ("walkex_run_config_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("walkex_run_config_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path scenario = dir / "stand.yaml";
   std::ofstream(scenario) << "terrain: " << WALKEX_ASSETS_DIR

@@ -15,10 +15,47 @@ namespace walkex::can {
 
 enum class Direction { kToMachine, kFromMachine };
 
+/// What a message is for: the codec, the interface and the pre-flight checks go by this, never
+/// by its name.
+enum class MessageKind {
+  kCommand,
+  kJointFeedback,
+  kJointEffort,
+  kImu,
+  kGnss,
+  kSync,
+  kMachineState,
+  kEcuHeartbeat,
+  kControllerHeartbeat,
+  kEstop
+};
+
+/// What a signal's value is (as a DBC signal's meaning and its target): the codec maps each to
+/// its place in a Command or a Measurement by this and the signal's index and axis.
+enum class Quantity {
+  kJointCommand,   ///< torque or velocity, in the joint's mode (index: joint)
+  kJointPosition,  ///< index: joint
+  kJointVelocity,  ///< index: joint
+  kJointEffort,    ///< index: joint
+  kChassisGyro,    ///< axis: x, y, z
+  kChassisAccel,
+  kCabinGyro,
+  kCabinAccel,
+  kGnssPosition,  ///< index: antenna; axis: x, y, z
+  kGnssFix,       ///< index: antenna
+  kSyncTick,
+  kMachineState,
+  kFaultBits,
+  kNmtState,
+  kEstopPressed
+};
+
 /// One fixed-point field: raw = round((value − offset) / scale), saturated to its width.
 struct Signal {
-  std::string name;  ///< e.g. "LF_HFE.command", "chassis_gyro.x"
-  int joint = -1;    ///< model joint index, or −1
+  std::string name;  ///< e.g. "LF_HFE.torque", "chassis_gyro.x": for people and logs
+  Quantity quantity = Quantity::kJointCommand;
+  int index = -1;  ///< the joint (model joint index) or the antenna it belongs to, or −1
+  int axis = -1;   ///< 0, 1, 2 for a vector's x, y, z, or −1
   int start_byte = 0;
   int bytes = 2;       ///< 1, 2 or 4; signed
   double scale = 1.0;  ///< unit per LSB
@@ -36,6 +73,8 @@ struct Message {
   bool protected_frame = false;  ///< byte 6 low nibble: alive counter, byte 7: CRC-8
   bool rate_scaled = true;       ///< sent every control tick (else at its own fixed period)
   std::vector<Signal> signals;
+  MessageKind kind = MessageKind::kCommand;
+  int antenna = -1;  ///< a GNSS message's antenna
 };
 
 class MessageSet {
