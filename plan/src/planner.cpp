@@ -8,6 +8,8 @@
 #include <random>
 #include <utility>
 
+#include "walkex/common/check.hpp"
+
 #include "walkex/model/kinematics.hpp"
 #include "walkex/plan/collocation.hpp"
 #include "walkex/plan/constraints.hpp"
@@ -357,10 +359,24 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
 
 Plan Planner::drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt,
                     const Plan* warm) const {
+  checkStart(q_start, control_dt);
+  WALKEX_THROW_UNLESS(std::isfinite(goal.x) && std::isfinite(goal.y) && std::isfinite(goal.yaw) &&
+                          std::isfinite(goal.duration) && goal.duration >= 0.0,
+                      "a finite goal and duration ≥ 0");
+  WALKEX_THROW_UNLESS(goal.end_posture.size() == 0 || goal.end_posture.size() == model_.nq(),
+                      "end_posture: empty or model.nq() = " + std::to_string(model_.nq()) +
+                          " values, got " + std::to_string(goal.end_posture.size()));
   const double duration = driveDuration(cfg_, q_start, goal);
   const int intervals = intervalsFor(cfg_, duration);
   auto b = buildDrive(model_, map_, cfg_, covers_, q_start, goal, intervals, duration, warm);
   return solveAndSample(*b, duration, intervals, control_dt, Gait{});
+}
+
+void Planner::checkStart(const Eigen::VectorXd& q_start, double control_dt) const {
+  WALKEX_CHECK_SIZE(q_start.size(), model_.nq());
+  WALKEX_THROW_UNLESS(q_start.allFinite(), "q_start has a non-finite value");
+  WALKEX_THROW_UNLESS(std::isfinite(control_dt) && control_dt > 0.0,
+                      "control_dt > 0, got " + std::to_string(control_dt));
 }
 
 Gait stepGait(const StepGoal& s, double& duration) {
@@ -405,6 +421,11 @@ StepProblem buildStep(const model::Model& model, const terrain::HeightField& map
 
 Plan Planner::step(const Eigen::VectorXd& q_start, const StepGoal& s, double control_dt,
                    const Plan* warm) const {
+  checkStart(q_start, control_dt);
+  WALKEX_THROW_UNLESS(std::isfinite(s.forward) && std::isfinite(s.left) && std::isfinite(s.turn) &&
+                          s.cycles >= 1 && s.clearance >= 0.0 && s.settle_s >= 0.0 &&
+                          s.shift_s > 0.0 && s.swing_s > 0.0,
+                      "a finite goal, cycles ≥ 1, clearance ≥ 0 and positive phase times");
   StepProblem p = buildStep(model_, map_, cfg_, covers_, q_start, s, warm);
   return solveAndSample(*p.built, p.duration, p.intervals, control_dt, p.gait);
 }

@@ -5,6 +5,7 @@
 
 #include "features.hpp"
 #include "noise.hpp"
+#include "walkex/common/check.hpp"
 
 namespace walkex::terrain {
 namespace {
@@ -66,6 +67,11 @@ double analyticHeight(const TerrainSpec& spec, const std::vector<Feature>& featu
 }
 
 Terrain generate(const TerrainSpec& spec, std::uint64_t seed) {
+  // A spec read from a file has passed its reader's checks; one built in code must hold them too.
+  WALKEX_THROW_UNLESS(
+      spec.resolution > 0.0 && spec.x_max() > spec.x_min() && spec.y_max() > spec.y_min(),
+      "a spec with resolution > 0 and min < max on both axes, got resolution " +
+          std::to_string(spec.resolution));
   Terrain t;
   for (const FeatureSpec& f : spec.features) t.features.push_back(f.feature());
   detail::Stream draws(seed ^ kFeatureStream);

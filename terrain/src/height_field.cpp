@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "walkex/common/check.hpp"
+
 namespace walkex::terrain {
 
 HeightField::HeightField(double x0, double y0, double resolution, int nx, int ny)
@@ -14,8 +16,12 @@ HeightField::HeightField(double x0, double y0, double resolution, int nx, int ny
       nx_(nx),
       ny_(ny),
       h_(static_cast<size_t>(nx) * static_cast<size_t>(ny), 0.0) {
-  if (!(resolution > 0.0) || nx < 2 || ny < 2)
-    throw std::invalid_argument("HeightField: needs resolution > 0 and at least 2×2 vertices");
+  WALKEX_THROW_UNLESS(std::isfinite(x0) && std::isfinite(y0) && std::isfinite(resolution) &&
+                          resolution > 0.0 && nx >= 2 && ny >= 2,
+                      "needs a finite origin, resolution > 0 and at least 2×2 vertices, got (" +
+                          std::to_string(x0) + ", " + std::to_string(y0) + "), " +
+                          std::to_string(resolution) + " m, " + std::to_string(nx) + "×" +
+                          std::to_string(ny));
 }
 
 double HeightField::minHeight() const { return *std::min_element(h_.begin(), h_.end()); }

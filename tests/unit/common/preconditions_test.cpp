@@ -16,6 +16,10 @@
 #include "walkex/model/jacobians.hpp"
 #include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
+#include "walkex/plan/planner.hpp"
+#include "walkex/terrain/generate.hpp"
+#include "walkex/terrain/height_field.hpp"
+#include "walkex/terrain/terrain_spec.hpp"
 
 namespace walkex {
 namespace {
@@ -116,6 +120,48 @@ TEST(Preconditions, TheWbcsCapacityIsTheSumOfItsTasks) {
   int torque = 0;
   for (const model::Joint& j : m.joints()) torque += j.mode == model::ActuationMode::kTorque;
   EXPECT_EQ(control::WholeBodyController::inequalityCapacity(m), torque + 20 + m.nJoints());
+}
+
+TEST(Preconditions, TerrainRefusesADegenerateGridAndSpec) {
+  EXPECT_NE(preconditionMessage([] {
+              terrain::HeightField f(0.0, 0.0, 0.0, 10, 10);
+            }).find("resolution > 0"),
+            std::string::npos);
+  EXPECT_NE(preconditionMessage([] {
+              terrain::HeightField f(NAN, 0.0, 0.1, 10, 10);
+            }).find("finite origin"),
+            std::string::npos);
+  terrain::TerrainSpec spec;  // built in code, never read: the reader's checks did not run
+  spec.resolution = -0.1;
+  EXPECT_NE(preconditionMessage([&] { terrain::generate(spec, 1); }).find("resolution"),
+            std::string::npos);
+  spec.resolution = 0.5;
+  EXPECT_EQ(preconditionMessage([&] { terrain::generate(spec, 1); }), "");
+}
+
+TEST(Preconditions, ThePlannerRefusesAWrongSizedOrNonFiniteStartAndGoal) {
+  const model::Model& m = heap();
+  terrain::TerrainSpec spec;
+  spec.resolution = 0.5;
+  const terrain::Terrain t = terrain::generate(spec, 1);
+  const plan::Planner planner(m, t.map, plan::loadPlannerConfig(plan::defaultPlannerPath()));
+  const Eigen::VectorXd q = m.nominalConfiguration();
+  const std::string size = preconditionMessage([&] {
+    planner.drive(q.head(m.nq() - 1), plan::DriveGoal{1.0, 0.0, 0.0});
+  });
+  EXPECT_NE(size.find("q_start.size() is " + std::to_string(m.nq() - 1)), std::string::npos)
+      << size;
+  EXPECT_NE(preconditionMessage([&] {
+              planner.drive(q, plan::DriveGoal{NAN, 0.0, 0.0});
+            }).find("finite goal"),
+            std::string::npos);
+  EXPECT_NE(preconditionMessage([&] {
+              planner.drive(q, plan::DriveGoal{1.0, 0.0, 0.0}, 0.0);
+            }).find("control_dt > 0"),
+            std::string::npos);
+  plan::StepGoal s;
+  s.cycles = 0;
+  EXPECT_NE(preconditionMessage([&] { planner.step(q, s); }).find("cycles ≥ 1"), std::string::npos);
 }
 
 }  // namespace

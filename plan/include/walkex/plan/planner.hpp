@@ -113,6 +113,8 @@ class Planner {
   void onProgress(nlp::ProgressFn fn) { progress_ = std::move(fn); }
 
  private:
+  /// The entry points' preconditions on the start configuration and the control period.
+  void checkStart(const Eigen::VectorXd& q_start, double control_dt) const;
   Plan solveAndSample(struct Built& built, double duration, int intervals, double control_dt,
                       const struct Gait& gait) const;
   const model::Model& model_;
