@@ -112,229 +112,297 @@ int fieldExitCode(StopReason reason) {
   return kFieldError;
 }
 
-FieldOutcome runField(const FieldCommand& cmd) {
-  // Everything that can be wrong with the inputs is found before the bus is opened.
+namespace {
+
+void checkOptions(const FieldCommand& cmd) {
   if (cmd.plan_dir.empty() == cmd.maneuver.empty())
     throw std::invalid_argument("expected exactly one of --plan DIR and --maneuver NAME");
   if (!(cmd.preflight_s >= 0.5))
     throw std::invalid_argument(
         "--preflight: expected at least 0.5 s (the estimator aligns while standing)");
   if (!(cmd.stop_hold_s >= 0.0)) throw std::invalid_argument("--stop-hold: expected ≥ 0 s");
-  const BusSpec spec = parseBusSpec(cmd.bus);
-  const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
-  const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
-  const model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
-  const control::ControllerConfig config =
-      control::loadControllerConfig(control::defaultControllerPath());
+}
+
+/// What `walkex field` runs, all read and checked before the bus is opened: the machine's files
+/// and the maneuver (a saved plan, or a scripted scenario whose reference is built later, from
+/// where the machine stands).
+struct FieldInputs {
+  explicit FieldInputs(const FieldCommand& cmd)
+      : spec((checkOptions(cmd), parseBusSpec(cmd.bus))),
+        machine(model::loadMachineConfig(model::defaultMachinePath())),
+        model(model::loadModel(model::defaultUrdfPath(), machine)),
+        sensors(model::loadSensorConfig(model::defaultSensorPath())),
+        config(control::loadControllerConfig(control::defaultControllerPath())) {
+    if (!cmd.plan_dir.empty()) {
+      const fs::path csv = fs::path(cmd.plan_dir) / "plan.csv";
+      if (!fs::exists(csv))
+        throw std::invalid_argument("--plan: " + csv.string() +
+                                    " not found (write one with `walkex plan`)");
+      reference = plan::readPlanCsv(csv.string(), model);
+      maneuver_name = "plan " + cmd.plan_dir;
+    } else {
+      scenario = loadScenario(resolveManeuver(cmd.maneuver));
+      if (scenario->reference.planned())
+        throw std::invalid_argument(
+            "--maneuver: " + scenario->source +
+            " is a planned maneuver: plan it with `walkex plan`, then --plan DIR");
+      maneuver_name = scenario->name;
+    }
+    period = scenario ? 1.0 / scenario->control_rate_hz : reference.period();
+  }
+  BusSpec spec;
+  model::MachineConfig machine;
+  model::Model model;
+  model::SensorConfig sensors;
+  control::ControllerConfig config;
   std::optional<Scenario> scenario;
   interface::Reference reference;
   std::string maneuver_name;
-  if (!cmd.plan_dir.empty()) {
-    const fs::path csv = fs::path(cmd.plan_dir) / "plan.csv";
-    if (!fs::exists(csv))
-      throw std::invalid_argument("--plan: " + csv.string() +
-                                  " not found (write one with `walkex plan`)");
-    reference = plan::readPlanCsv(csv.string(), model);
-    maneuver_name = "plan " + cmd.plan_dir;
-  } else {
-    scenario = loadScenario(resolveManeuver(cmd.maneuver));
-    if (scenario->reference.planned())
-      throw std::invalid_argument(
-          "--maneuver: " + scenario->source +
-          " is a planned maneuver: plan it with `walkex plan`, then --plan DIR");
-    maneuver_name = scenario->name;
-  }
-  const double period = scenario ? 1.0 / scenario->control_rate_hz : reference.period();
-  auto controller = control::makeController("wbc", model, config);
+  double period = 0.01;
+};
 
-  fs::create_directories(cmd.out_dir);
-  const auto out = [&](const char* name) { return (fs::path(cmd.out_dir) / name).string(); };
-  std::unique_ptr<can::Transport> transport = openBus(spec, BusSide::kController);
-  SpscRing<LogRow> rows(4096);           // 40 s at 100 Hz
-  SpscRing<can::Frame> frames(1 << 16);  // ≈ 9 s of both directions
-  FrameTap tap(*transport, frames, !cmd.dry_run);
+can::CanInterfaceOptions busOptions(const FieldInputs& in) {
   can::CanInterfaceOptions bo;
-  bo.control_period_s = period;
-  bo.sample_age_s = sensors.joints.latency_s;
-  bo.gnss_period_s = 1.0 / sensors.gnss.rate_hz;
-  can::CanInterface bus(
-      model, tap, [](double) {}, bo);  // the world's time passes on its own
-  control::TsifEstimator tsif(model, sensors);
-  interface::Measurement m(model);
-  installStopSignals();
-  const auto say = [&](const std::string& s) {
-    if (cmd.progress) std::cerr << "walkex field: " << s << "\n";
-  };
+  bo.control_period_s = in.period;
+  bo.sample_age_s = in.sensors.joints.latency_s;
+  bo.gnss_period_s = 1.0 / in.sensors.gnss.rate_hz;
+  return bo;
+}
 
-  nlohmann::json run;
-  run["command"] = "field";
-  run["bus"] = cmd.bus;
-  run["maneuver"] = maneuver_name;
-  run["dry_run"] = cmd.dry_run;
-  run["control_rate_hz"] = 1.0 / period;
-  const auto finishEarly = [&](int code, const std::string& reason, const char* stop) {
-    run["exit_code"] = code;
-    run["stop_reason"] = stop;
-    run["reason"] = reason;
-    run["moved"] = false;
-    writeAtomically(out("run.json"), run.dump(2) + "\n");
+/// Each tick's figures, sized before the loop so that it never allocates.
+struct TickTimes {
+  explicit TickTimes(long ticks) {
+    for (std::vector<double>* v : {&late, &work, &controller_us, &estimator_us})
+      v->reserve(static_cast<size_t>(ticks));
+  }
+  std::vector<double> late, work;  ///< s: how late each tick woke, how long its work took
+  std::vector<double> controller_us, estimator_us;
+  long misses = 0;  ///< ticks whose work ran into the next period
+  nlohmann::json json(long ticks) const {
+    return {
+        {"tick_lateness_ms_p50", 1e3 * percentile(late, 0.5)},
+        {"tick_lateness_ms_p99", 1e3 * percentile(late, 0.99)},
+        {"tick_lateness_ms_max", 1e3 * percentile(late, 1.0)},
+        {"tick_work_ms_median", 1e3 * percentile(work, 0.5)},
+        {"tick_work_ms_p99", 1e3 * percentile(work, 0.99)},
+        {"tick_work_ms_max", 1e3 * percentile(work, 1.0)},
+        {"deadline_misses", misses},
+        {"deadline_miss_ratio",
+         ticks > 0 ? static_cast<double>(misses) / static_cast<double>(ticks) : 0.0},
+        {"controller_tick_us_median", percentile(controller_us, 0.5)},
+        {"controller_tick_us_p99", percentile(controller_us, 0.99)},
+        {"estimator_tick_us_median", percentile(estimator_us, 0.5)},
+    };
+  }
+};
+
+/// One `walkex field` run on an open bus: listen, pre-flight, the operator's go, the loop, the
+/// controlled stop; run.json written at each of them (a killed run leaves what it reached).
+class FieldRun {
+ public:
+  FieldRun(const FieldCommand& cmd, FieldInputs& in)
+      : cmd_(cmd),
+        in_(in),
+        transport_(openBus(in.spec, BusSide::kController)),
+        tap_(*transport_, frames_, !cmd.dry_run),
+        bus_(
+            in.model, tap_, [](double) {}, busOptions(in)),  // the world's time passes alone
+        tsif_(in.model, in.sensors),
+        m_(in.model),
+        controller_(control::makeController("wbc", in.model, in.config)) {
+    installStopSignals();
+    run_["command"] = "field";
+    run_["bus"] = cmd.bus;
+    run_["maneuver"] = in.maneuver_name;
+    run_["dry_run"] = cmd.dry_run;
+    run_["control_rate_hz"] = 1.0 / in.period;
+  }
+
+  FieldOutcome run() {
+    if (std::optional<FieldOutcome> early = preflight()) return *early;
+    plan::writePlanCsv(out("reference.csv"), in_.model, in_.reference);
+    return loopAndStop();
+  }
+
+ private:
+  std::string out(const char* name) const { return (fs::path(cmd_.out_dir) / name).string(); }
+  void say(const std::string& s) const {
+    if (cmd_.progress) std::cerr << "walkex field: " << s << "\n";
+  }
+  FieldOutcome finishEarly(int code, const std::string& reason, const char* stop) {
+    run_["exit_code"] = code;
+    run_["stop_reason"] = stop;
+    run_["reason"] = reason;
+    run_["moved"] = false;
+    writeAtomically(out("run.json"), run_.dump(2) + "\n");
     return FieldOutcome{code, reason};
-  };
+  }
+  bool listenFor(double seconds) { return listen(bus_, tsif_, m_, in_.period, seconds, est_); }
 
-  // 1. Listen: nothing is sent, so the machine stays in its safe state.
-  say("listening to " + cmd.bus + " for " + std::to_string(cmd.preflight_s).substr(0, 4) +
-      " s (nothing sent) …");
-  const interface::EstimatedState* est = nullptr;
-  const std::array<double, 2> bits0{bus.receivedBits(0), bus.receivedBits(1)};
-  const double listen_start = monotonicNow();
-  if (!listen(bus, tsif, m, period, cmd.preflight_s, est))
-    return finishEarly(kFieldOperatorStop, "stopped by a signal during pre-flight",
-                       "operator_stop");
-
-  // 2. The reference, and the checks on the bus as it is now (building a long reference takes a
-  // while: the signals' ages are judged on a read after it).
-  if (scenario && est)
-    reference = scriptedReference(model, *scenario, measuredConfiguration(model, *est, m));
-  if (!listen(bus, tsif, m, period, 2 * period, est))
-    return finishEarly(kFieldOperatorStop, "stopped by a signal during pre-flight",
-                       "operator_stop");
-  PreflightInput in;
-  in.model = &model;
-  in.bus = &bus;
-  in.measurement = &m;
-  in.estimate = est;
-  in.reference = &reference;
-  in.sensors = &sensors;
-  in.control_period_s = period;
-  in.window_s = monotonicNow() - listen_start;
-  in.bits_before = bits0;
-  std::vector<PreflightCheck> checks = preflightChecks(in, cmd.limits);
-  std::cout << preflightTable(checks) << std::flush;
-  run["preflight"] = preflightJson(checks);
-  if (!allGo(checks)) return finishEarly(kFieldNoGo, "NO-GO: " + firstNoGo(checks), "no_go");
-
-  // 3. The operator's confirmation; then the bus once more, as it is now.
-  if (!cmd.yes) {
-    std::cout << "start " << maneuver_name << (cmd.dry_run ? " (dry run)" : "") << " on " << cmd.bus
-              << "? type 'yes' to go: " << std::flush;
+  /// Steps 1–3: listen, check, ask. An outcome when the run ends before the machine moves.
+  std::optional<FieldOutcome> preflight() {
+    // 1. Listen: nothing is sent, so the machine stays in its safe state.
+    say("listening to " + cmd_.bus + " for " + std::to_string(cmd_.preflight_s).substr(0, 4) +
+        " s (nothing sent) …");
+    const std::array<double, 2> bits0{bus_.receivedBits(0), bus_.receivedBits(1)};
+    const double listen_start = monotonicNow();
+    const auto signalled = [&](const char* when) {
+      return finishEarly(kFieldOperatorStop, std::string("stopped by a signal ") + when,
+                         "operator_stop");
+    };
+    if (!listenFor(cmd_.preflight_s)) return signalled("during pre-flight");
+    // 2. The reference, and the checks on the bus as it is now (building a long reference takes
+    // a while: the signals' ages are judged on a read after it).
+    if (in_.scenario && est_)
+      in_.reference =
+          scriptedReference(in_.model, *in_.scenario, measuredConfiguration(in_.model, *est_, m_));
+    if (!listenFor(2 * in_.period)) return signalled("during pre-flight");
+    PreflightInput in;
+    in.model = &in_.model;
+    in.bus = &bus_;
+    in.measurement = &m_;
+    in.estimate = est_;
+    in.reference = &in_.reference;
+    in.sensors = &in_.sensors;
+    in.control_period_s = in_.period;
+    in.window_s = monotonicNow() - listen_start;
+    in.bits_before = bits0;
+    std::vector<PreflightCheck> checks = preflightChecks(in, cmd_.limits);
+    std::cout << preflightTable(checks) << std::flush;
+    run_["preflight"] = preflightJson(checks);
+    if (!allGo(checks)) return finishEarly(kFieldNoGo, "NO-GO: " + firstNoGo(checks), "no_go");
+    if (cmd_.yes) return std::nullopt;
+    // 3. The operator's confirmation; then the bus once more, as it is now.
+    std::cout << "start " << in_.maneuver_name << (cmd_.dry_run ? " (dry run)" : "") << " on "
+              << cmd_.bus << "? type 'yes' to go: " << std::flush;
     std::string answer;
     const bool answered = static_cast<bool>(std::getline(std::cin, answer));
-    if (stopSignal() != 0)
-      return finishEarly(kFieldOperatorStop, "stopped by a signal at the prompt", "operator_stop");
+    if (stopSignal() != 0) return signalled("at the prompt");
     if (!answered || (answer != "yes" && answer != "y"))
       return finishEarly(kFieldDeclined, "declined by the operator", "declined");
-    in.bits_before = {bus.receivedBits(0), bus.receivedBits(1)};
+    in.bits_before = {bus_.receivedBits(0), bus_.receivedBits(1)};
     in.window_s = 0.5;
-    if (!listen(bus, tsif, m, period, in.window_s, est))
-      return finishEarly(kFieldOperatorStop, "stopped by a signal before the start",
-                         "operator_stop");
-    in.estimate = est;
-    checks = preflightChecks(in, cmd.limits);
-    run["preflight_after_confirmation"] = preflightJson(checks);
+    if (!listenFor(in.window_s)) return signalled("before the start");
+    in.estimate = est_;
+    checks = preflightChecks(in, cmd_.limits);
+    run_["preflight_after_confirmation"] = preflightJson(checks);
     if (!allGo(checks))
       return finishEarly(kFieldNoGo, "NO-GO after confirmation: " + firstNoGo(checks), "no_go");
+    return std::nullopt;
   }
-  plan::writePlanCsv(out("reference.csv"), model, reference);
 
-  // 4. The loop.
-  // A plan (--plan) is played on the reference clock, as in `walkex run`; a scripted maneuver
-  // keeps its own time. Paced, a plan can take up to 1 / min_pace of its own (docs/plan.md).
-  FieldLoopOptions loop_options;
-  loop_options.pace = config.reference_pace;
-  loop_options.period_s = period;
-  if (cmd.plan_dir.empty()) loop_options.pace.enabled = false;
-  const double slowest = loop_options.pace.enabled ? loop_options.pace.min_pace : 1.0;
-  const long plan_ticks =
-      std::lround((reference.endTime() - reference.startTime()) / period / slowest) + 1;
-  const long hold_ticks = std::lround(cmd.stop_hold_s / period);
-  std::vector<double> late, work;  // per tick, s; sized now so that the loop never allocates
-  late.reserve(static_cast<size_t>(plan_ticks + hold_ticks + 1));
-  work.reserve(late.capacity());
-  std::vector<double> controller_us, estimator_us;
-  controller_us.reserve(late.capacity());
-  estimator_us.reserve(late.capacity());
-  FieldLoop loop(model, bus, tsif, *controller, reference, rows, loop_options);
-  FieldLogger logger(out("log.csv"), out("can.log"), FieldLoop::columns(model), rows, frames,
-                     cmd.progress, reference.endTime());
-  run["running"] = true;
-  writeAtomically(out("run.json"), run.dump(2) + "\n");  // a killed run leaves this much
-  const RealtimeStatus rt = enterRealtime(cmd.priority);
-  if (!rt.warning.empty()) say("warning: " + rt.warning);
-  say(std::string(cmd.dry_run ? "dry run: " : "") + "running " + maneuver_name + " (" +
-      std::to_string(plan_ticks) + " ticks) …");
-  const double start = alignedStart(bus, period);
-  const PeriodicDeadlines clock(start, period, cmd.spin_s);
-  long misses = 0, k = 0;
-  StopReason reason = StopReason::kNone;
-  const auto record = [&](double l, double w0, long tick) {
-    const double w1 = monotonicNow();
-    if (late.size() < late.capacity()) {
-      late.push_back(l);
-      work.push_back(w1 - w0);
+  /// Steps 4–5: the loop at the control rate, then the controlled stop; run.json's result.
+  FieldOutcome loopAndStop() {
+    // A plan (--plan) is played on the reference clock, as in `walkex run`; a scripted maneuver
+    // keeps its own time. Paced, a plan can take up to 1 / min_pace of its own (docs/plan.md).
+    FieldLoopOptions loop_options;
+    loop_options.pace = in_.config.reference_pace;
+    loop_options.period_s = in_.period;
+    if (cmd_.plan_dir.empty()) loop_options.pace.enabled = false;
+    const double period = in_.period;
+    const interface::Reference& reference = in_.reference;
+    const double slowest = loop_options.pace.enabled ? loop_options.pace.min_pace : 1.0;
+    const long plan_ticks =
+        std::lround((reference.endTime() - reference.startTime()) / period / slowest) + 1;
+    const long hold_ticks = std::lround(cmd_.stop_hold_s / period);
+    TickTimes times(plan_ticks + hold_ticks + 1);
+    FieldLoop loop(in_.model, bus_, tsif_, *controller_, reference, rows_, loop_options);
+    FieldLogger logger(out("log.csv"), out("can.log"), FieldLoop::columns(in_.model), rows_,
+                       frames_, cmd_.progress, reference.endTime());
+    run_["running"] = true;
+    writeAtomically(out("run.json"), run_.dump(2) + "\n");  // a killed run leaves this much
+    const RealtimeStatus rt = enterRealtime(cmd_.priority);
+    if (!rt.warning.empty()) say("warning: " + rt.warning);
+    say(std::string(cmd_.dry_run ? "dry run: " : "") + "running " + in_.maneuver_name + " (" +
+        std::to_string(plan_ticks) + " ticks) …");
+    const PeriodicDeadlines clock(alignedStart(bus_, period), period, cmd_.spin_s);
+    long k = 0;
+    StopReason reason = StopReason::kNone;
+    const auto record = [&](double l, double w0, long tick) {
+      const double w1 = monotonicNow();
+      if (times.late.size() < times.late.capacity()) {
+        times.late.push_back(l);
+        times.work.push_back(w1 - w0);
+      }
+      if (w1 > clock.deadline(tick + 1)) ++times.misses;  // its work ran into the next period
+    };
+    for (; k < plan_ticks && reason == StopReason::kNone; ++k) {
+      const double l = clock.waitFor(k);
+      const double w0 = monotonicNow();
+      reason = loop.tick(reference.startTime() + static_cast<double>(k) * period, w0, l,
+                         stopSignal() != 0);
+      record(l, w0, k);
+      if (times.controller_us.size() < times.controller_us.capacity()) {
+        times.controller_us.push_back(loop.controllerUs());
+        times.estimator_us.push_back(loop.estimatorUs());
+      }
     }
-    if (w1 > clock.deadline(tick + 1)) ++misses;  // its work ran into the next period
-  };
-  for (; k < plan_ticks && reason == StopReason::kNone; ++k) {
-    const double l = clock.waitFor(k);
-    const double w0 = monotonicNow();
-    reason = loop.tick(reference.startTime() + static_cast<double>(k) * period, w0, l,
-                       stopSignal() != 0);
-    record(l, w0, k);
-    if (controller_us.size() < controller_us.capacity()) {
-      controller_us.push_back(loop.controllerUs());
-      estimator_us.push_back(loop.estimatorUs());
+    if (reason == StopReason::kNone) reason = StopReason::kPlanEnd;
+    const double stopped_at = reference.startTime() + static_cast<double>(k - 1) * period;
+    for (long h = 0; h < hold_ticks; ++h, ++k) {  // the controlled stop
+      const double l = clock.waitFor(k);
+      const double w0 = monotonicNow();
+      loop.holdTick(stopped_at, w0, l);
+      record(l, w0, k);
     }
+    logger.finish();
+    return finish(reason, stopped_at, k, times, rt, logger);
   }
-  if (reason == StopReason::kNone) reason = StopReason::kPlanEnd;
-  const double stopped_at = reference.startTime() + static_cast<double>(k - 1) * period;
-  // 5. The controlled stop.
-  for (long h = 0; h < hold_ticks; ++h, ++k) {
-    const double l = clock.waitFor(k);
-    const double w0 = monotonicNow();
-    loop.holdTick(stopped_at, w0, l);
-    record(l, w0, k);
-  }
-  logger.finish();
 
-  const int code = fieldExitCode(reason);
-  run.erase("running");
-  run["exit_code"] = code;
-  run["stop_reason"] = toString(reason);
-  run["stopped_at_s"] = stopped_at;
-  run["moved"] = !cmd.dry_run;
-  run["ticks"] = k;
-  run["timing"] = {
-      {"tick_lateness_ms_p50", 1e3 * percentile(late, 0.5)},
-      {"tick_lateness_ms_p99", 1e3 * percentile(late, 0.99)},
-      {"tick_lateness_ms_max", 1e3 * percentile(late, 1.0)},
-      {"tick_work_ms_median", 1e3 * percentile(work, 0.5)},
-      {"tick_work_ms_p99", 1e3 * percentile(work, 0.99)},
-      {"tick_work_ms_max", 1e3 * percentile(work, 1.0)},
-      {"deadline_misses", misses},
-      {"deadline_miss_ratio", k > 0 ? static_cast<double>(misses) / static_cast<double>(k) : 0.0},
-      {"controller_tick_us_median", percentile(controller_us, 0.5)},
-      {"controller_tick_us_p99", percentile(controller_us, 0.99)},
-      {"estimator_tick_us_median", percentile(estimator_us, 0.5)},
-  };
-  run["realtime"] = {{"memory_locked", rt.memory_locked},
-                     {"sched_fifo", rt.fifo},
-                     {"priority", rt.priority},
-                     {"warning", rt.warning}};
-  run["log"] = {{"rows", logger.rowsWritten()},
-                {"rows_dropped", rows.dropped()},
-                {"can_frames", logger.framesWritten()},
-                {"can_frames_dropped", frames.dropped()}};
-  run["link"] = {{"final", can::toString(bus.link())}, {"missed_cycles", bus.missedCycles()}};
-  std::string why =
-      std::string(toString(reason)) + " at " + std::to_string(stopped_at).substr(0, 6) + " s";
-  run["reason"] = why;
-  writeAtomically(out("run.json"), run.dump(2) + "\n");
-  char line[200];
-  std::snprintf(line, sizeof line,
-                "%s; tick lateness p99 %.3f ms, max %.3f ms; %ld deadline misses in %ld ticks",
-                why.c_str(), 1e3 * percentile(late, 0.99), 1e3 * percentile(late, 1.0), misses, k);
-  say(std::string(line) + " → " + cmd.out_dir + "/");
-  return FieldOutcome{code, why};
+  FieldOutcome finish(StopReason reason, double stopped_at, long ticks, const TickTimes& times,
+                      const RealtimeStatus& rt, const FieldLogger& logger) {
+    const int code = fieldExitCode(reason);
+    run_.erase("running");
+    run_["exit_code"] = code;
+    run_["stop_reason"] = toString(reason);
+    run_["stopped_at_s"] = stopped_at;
+    run_["moved"] = !cmd_.dry_run;
+    run_["ticks"] = ticks;
+    run_["timing"] = times.json(ticks);
+    run_["realtime"] = {{"memory_locked", rt.memory_locked},
+                        {"sched_fifo", rt.fifo},
+                        {"priority", rt.priority},
+                        {"warning", rt.warning}};
+    run_["log"] = {{"rows", logger.rowsWritten()},
+                   {"rows_dropped", rows_.dropped()},
+                   {"can_frames", logger.framesWritten()},
+                   {"can_frames_dropped", frames_.dropped()}};
+    run_["link"] = {{"final", can::toString(bus_.link())}, {"missed_cycles", bus_.missedCycles()}};
+    const std::string why =
+        std::string(toString(reason)) + " at " + std::to_string(stopped_at).substr(0, 6) + " s";
+    run_["reason"] = why;
+    writeAtomically(out("run.json"), run_.dump(2) + "\n");
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "%s; tick lateness p99 %.3f ms, max %.3f ms; %ld deadline misses in %ld ticks",
+                  why.c_str(), 1e3 * percentile(times.late, 0.99),
+                  1e3 * percentile(times.late, 1.0), times.misses, ticks);
+    say(std::string(line) + " → " + cmd_.out_dir + "/");
+    return FieldOutcome{code, why};
+  }
+
+  const FieldCommand& cmd_;
+  FieldInputs& in_;
+  std::unique_ptr<can::Transport> transport_;
+  SpscRing<LogRow> rows_{4096};           // 40 s at 100 Hz
+  SpscRing<can::Frame> frames_{1 << 16};  // ≈ 9 s of both directions
+  FrameTap tap_;
+  can::CanInterface bus_;
+  control::TsifEstimator tsif_;
+  interface::Measurement m_;
+  std::unique_ptr<control::Controller> controller_;
+  const interface::EstimatedState* est_ = nullptr;
+  nlohmann::json run_;
+};
+
+}  // namespace
+
+FieldOutcome runField(const FieldCommand& cmd) {
+  // Everything that can be wrong with the inputs is found before the bus is opened.
+  FieldInputs in(cmd);
+  fs::create_directories(cmd.out_dir);
+  FieldRun run(cmd, in);
+  return run.run();
 }
 
 }  // namespace walkex::harness
