@@ -216,11 +216,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   j["scenario"] = sc.source;
   j["planner_config"] =
       cmd.planner_config.empty() ? plan::defaultPlannerPath() : cmd.planner_config;
-  RunInputs inputs;
-  inputs.add("scenario", sc.source, sc);
-  inputs.add("terrain", sc.terrain_path, world->terrain_spec);
-  inputs.add("machine", world->machine.source, world->machine);
-  inputs.addFile("urdf", model::defaultUrdfPath());
+  RunInputs inputs = worldInputs(sc, *world);
   inputs.add("planner", m.planner_config.source, m.planner_config);
   if (warm)
     inputs.addFile("warm", (std::filesystem::path(cmd.warm_dir) / "plan_nodes.json").string());

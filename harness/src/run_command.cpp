@@ -87,15 +87,7 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
                        std::to_string(clock.time()) + " of " + std::to_string(reference_end) +
                        " s (a longer duration_s?)");
   nlohmann::json unchecked = nlohmann::json::array();
-  for (const auto& [key, limit] : sc.pass) {
-    if (!run["metrics"].contains(key)) {  // an est_* limit on a run with --estimator truth
-      unchecked.push_back(key);
-      continue;
-    }
-    const double v = run["metrics"][key].get<double>();
-    if (!(v <= limit))
-      failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
-  }
+  applyPassLimits(sc.pass, run["metrics"], failures, unchecked);
   run["passed"] = failures.empty();
   if (!unchecked.empty()) run["unchecked"] = unchecked;
   run["failures"] = failures;
@@ -113,11 +105,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   World& w = *world;
   const control::ControllerConfig config =
       control::loadControllerConfig(control::defaultControllerPath());
-  RunInputs inputs;
-  inputs.add("scenario", sc.source, sc);
-  inputs.add("terrain", sc.terrain_path, w.terrain_spec);
-  inputs.add("machine", w.machine.source, w.machine);
-  inputs.addFile("urdf", model::defaultUrdfPath());
+  RunInputs inputs = worldInputs(sc, w);
   inputs.add("sensors", w.twin_options.sensors.config.source, w.twin_options.sensors.config);
   inputs.add("controller", config.source, config);
   auto controller = control::makeController(cmd.controller, w.model, config);

@@ -155,4 +155,17 @@ nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_
   return m;
 }
 
+void applyPassLimits(const std::map<std::string, double>& pass, const nlohmann::json& metrics,
+                     nlohmann::json& failures, nlohmann::json& unchecked) {
+  for (const auto& [key, limit] : pass) {
+    if (!metrics.contains(key)) {
+      unchecked.push_back(key);
+      continue;
+    }
+    const double v = metrics[key].get<double>();
+    if (!(v <= limit))
+      failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
+  }
+}
+
 }  // namespace walkex::harness

@@ -2,6 +2,7 @@
 // reference: attitude, tracking errors, stability margin, wheel slip, timing.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,5 +46,11 @@ class RunMetrics {
   std::vector<double> ticks_;
   std::vector<Eigen::Vector2d> support_;  // reused every tick
 };
+
+/// The scenario's pass limits (metric → largest passing value) against `metrics`: a line in
+/// `failures` for each limit exceeded, the limit's name in `unchecked` for a metric the run has
+/// not (an est_* limit on a run with --estimator truth).
+void applyPassLimits(const std::map<std::string, double>& pass, const nlohmann::json& metrics,
+                     nlohmann::json& failures, nlohmann::json& unchecked);
 
 }  // namespace walkex::harness

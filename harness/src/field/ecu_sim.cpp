@@ -108,14 +108,98 @@ void sendEstop(can::Transport& bus, std::uint8_t counter) {
   }
 }
 
-}  // namespace
-
-nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
+/// The machine side's bus, and the options checked before anything starts.
+BusSpec checkedBus(const EcuSimCommand& cmd) {
   const BusSpec spec = parseBusSpec(cmd.bus);
   if (spec.kind != BusSpec::Kind::kUdp)
     throw std::invalid_argument("--bus: ecu-sim speaks UDP only (udp:ADDR:PORT), got '" + cmd.bus +
                                 "'");
   if (!(cmd.watchdog_s > 0.002)) throw std::invalid_argument("--watchdog: expected more than 2 ms");
+  return spec;
+}
+
+/// truth.csv: the twin's state at 100 Hz on CLOCK_MONOTONIC, with the ECUs' state.
+class TruthLog {
+ public:
+  explicit TruthLog(const model::Model& model) {
+    os_.precision(9);
+    os_ << "mono_s,sim_s,ecu_state";
+    for (int i = 0; i < model.nq(); ++i) os_ << ",q" << i;
+    for (int i = 0; i < model.nu(); ++i) os_ << ",u" << i;
+    os_ << "\n";
+  }
+  void add(double now, twin::TwinInterface& twin, can::EcuState state) {
+    twin.simulation().state(q_, u_);
+    os_ << now << "," << twin.time() << "," << static_cast<int>(state);
+    for (int i = 0; i < q_.size(); ++i) os_ << "," << q_[i];
+    for (int i = 0; i < u_.size(); ++i) os_ << "," << u_[i];
+    os_ << "\n";
+  }
+  std::string text() const { return os_.str(); }
+
+ private:
+  std::ostringstream os_;
+  Eigen::VectorXd q_, u_;
+};
+
+/// ecu.json's entry for a change of the ECUs' state (a safe state with its delay after the last
+/// valid command), said on stderr too.
+nlohmann::json stateEvent(const can::EcuEmulator& ecu, double now, double t0, double sim_t,
+                          bool progress) {
+  const can::EcuState state = ecu.state();
+  nlohmann::json e = {{"mono_s", now}, {"sim_s", sim_t}, {"state", stateName(state)}};
+  if (state == can::EcuState::kSafeStop) {
+    const double since = now - ecu.lastValidBeforeSafeState();
+    e["last_valid_command_mono_s"] = ecu.lastValidBeforeSafeState();
+    e["after_last_valid_command_ms"] = 1e3 * since;
+    if (progress)
+      std::fprintf(stderr,
+                   "walkex ecu-sim: safe state at %.3f s, %.1f ms after the last valid command\n",
+                   now - t0, 1e3 * since);
+  } else if (progress) {
+    std::fprintf(stderr, "walkex ecu-sim: %s at %.3f s\n", stateName(state), now - t0);
+  }
+  return e;
+}
+
+/// What the physics loop counted.
+struct EcuSimStats {
+  long steps = 0;
+  long late_steps = 0;  ///< woke more than one physics step after its deadline
+  double max_late = 0.0;
+  nlohmann::json events = nlohmann::json::array();
+};
+
+nlohmann::json ecuJson(const EcuSimCommand& cmd, const Scenario& sc, std::uint64_t seed, double t0,
+                       const EcuSimStats& st, twin::TwinInterface& twin,
+                       const can::EcuEmulator& ecu, const RealtimeStatus& rt) {
+  nlohmann::json j;
+  j["command"] = "ecu-sim";
+  j["bus"] = cmd.bus;
+  j["scenario"] = sc.source;
+  j["seed"] = seed;
+  j["faults"] = cmd.faults;
+  j["start_mono_s"] = t0;
+  j["physics_steps"] = st.steps;
+  j["simulated_s"] = twin.time();
+  j["late_steps"] = st.late_steps;
+  j["max_lateness_ms"] = 1e3 * st.max_late;
+  j["watchdog_s"] = cmd.watchdog_s;
+  j["stopped_by"] = stopSignal() != 0 ? "signal" : "duration";
+  j["crashed"] = twin.simulation().crashed();
+  j["ecu_rejected_frames"] = ecu.rejectedFrames();
+  j["ecu_ignored_while_latched"] = ecu.ignoredWhileLatched();
+  j["final_state"] = stateName(ecu.state());
+  j["events"] = st.events;
+  j["realtime"] = {
+      {"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"warning", rt.warning}};
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
+  const BusSpec spec = checkedBus(cmd);
   const Scenario sc =
       loadScenario(cmd.scenario_path.empty() ? model::assetPath("scenarios/stand_flat.yaml")
                                              : cmd.scenario_path);
@@ -143,14 +227,8 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
     std::cerr << "walkex ecu-sim: warning: " << rt.warning << "\n";
 
   std::filesystem::create_directories(cmd.out_dir);
-  nlohmann::json events = nlohmann::json::array();
-  std::ostringstream truth;
-  truth.precision(9);
-  truth << "mono_s,sim_s,ecu_state";
-  for (int i = 0; i < model.nq(); ++i) truth << ",q" << i;
-  for (int i = 0; i < model.nu(); ++i) truth << ",u" << i;
-  truth << "\n";
-  Eigen::VectorXd q, u;
+  TruthLog truth(model);
+  EcuSimStats st;
 
   const double t0 = std::ceil(monotonicNow() * 1e3) * 1e-3 + 0.01;
   const PeriodicDeadlines clock(t0, dt, cmd.spin_s);
@@ -161,17 +239,15 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
               << "\n";
   }
   can::EcuState state = ecu.state();
-  long late_steps = 0;
-  double max_late = 0.0;
-  long k = 0;
+  long& k = st.steps;
   double armed_at = -1.0, next_estop = 0.0;
   std::uint8_t estop_counter = 0;
   const long steps = cmd.duration_s > 0 ? static_cast<long>(std::lround(cmd.duration_s / dt)) : -1;
   for (; steps < 0 || k < steps; ++k) {
     if (stopSignal() != 0) break;
     const double late = clock.waitFor(k);
-    if (late > dt) ++late_steps;
-    max_late = std::max(max_late, late);
+    if (late > dt) ++st.late_steps;
+    st.max_late = std::max(st.max_late, late);
     const double now = clock.deadline(k);
     ecu.poll(now);
     twin.advance(dt);
@@ -183,55 +259,17 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
     if (ecu.state() != state) {
       state = ecu.state();
       if (state == can::EcuState::kOperational && armed_at < 0) armed_at = now;
-      nlohmann::json e = {{"mono_s", now}, {"sim_s", twin.time()}, {"state", stateName(state)}};
-      if (state == can::EcuState::kSafeStop) {
-        const double since = now - ecu.lastValidBeforeSafeState();
-        e["last_valid_command_mono_s"] = ecu.lastValidBeforeSafeState();
-        e["after_last_valid_command_ms"] = 1e3 * since;
-        if (cmd.progress)
-          std::fprintf(
-              stderr,
-              "walkex ecu-sim: safe state at %.3f s, %.1f ms after the last valid command\n",
-              now - t0, 1e3 * since);
-      } else if (cmd.progress) {
-        std::fprintf(stderr, "walkex ecu-sim: %s at %.3f s\n", stateName(state), now - t0);
-      }
-      events.push_back(e);
+      st.events.push_back(stateEvent(ecu, now, t0, twin.time(), cmd.progress));
     }
-    if (k % 10 == 0) {  // 100 Hz truth
-      twin.simulation().state(q, u);
-      truth << now << "," << twin.time() << "," << static_cast<int>(state);
-      for (int i = 0; i < q.size(); ++i) truth << "," << q[i];
-      for (int i = 0; i < u.size(); ++i) truth << "," << u[i];
-      truth << "\n";
-    }
+    if (k % 10 == 0) truth.add(now, twin, state);  // 100 Hz
     if (cmd.progress && k > 0 && k % 10000 == 0)
       std::fprintf(stderr, "walkex ecu-sim: %.0f s\n", k * dt);
   }
-  nlohmann::json j;
-  j["command"] = "ecu-sim";
-  j["bus"] = cmd.bus;
-  j["scenario"] = sc.source;
-  j["seed"] = seed;
-  j["faults"] = cmd.faults;
-  j["start_mono_s"] = t0;
-  j["physics_steps"] = k;
-  j["simulated_s"] = twin.time();
-  j["late_steps"] = late_steps;  // woke more than one physics step after its deadline
-  j["max_lateness_ms"] = 1e3 * max_late;
-  j["watchdog_s"] = cmd.watchdog_s;
-  j["stopped_by"] = stopSignal() != 0 ? "signal" : "duration";
-  j["crashed"] = twin.simulation().crashed();
-  j["ecu_rejected_frames"] = ecu.rejectedFrames();
-  j["ecu_ignored_while_latched"] = ecu.ignoredWhileLatched();
-  j["final_state"] = stateName(ecu.state());
-  j["events"] = events;
-  j["realtime"] = {
-      {"memory_locked", rt.memory_locked}, {"sched_fifo", rt.fifo}, {"warning", rt.warning}};
+  const nlohmann::json j = ecuJson(cmd, sc, seed, t0, st, twin, ecu, rt);
   const auto out = [&](const char* name) {
     return (std::filesystem::path(cmd.out_dir) / name).string();
   };
-  writeAtomically(out("truth.csv"), truth.str());
+  writeAtomically(out("truth.csv"), truth.text());
   writeAtomically(out("ecu.json"), j.dump(2) + "\n");
   if (cmd.progress)
     std::cerr << "walkex ecu-sim: stopped after " << twin.time() << " s → " << cmd.out_dir << "/\n";

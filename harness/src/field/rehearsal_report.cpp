@@ -91,6 +91,22 @@ void truthAt(const Table& truth, int q0, int nq, int nu, double t, Eigen::Vector
   q.segment<4>(3).normalize();
 }
 
+/// The real-time figures, reported beside the verdict (the goals: lateness p99 ≤ 1 ms, ≤ 0.1 %
+/// misses).
+void addRealtimeFigures(const nlohmann::json& field_run, const nlohmann::json& ecu,
+                        nlohmann::json& r) {
+  if (field_run.contains("timing")) {
+    const auto& t = field_run["timing"];
+    r["timing"] = t;
+    r["timing_goals_met"] =
+        t.value("tick_lateness_ms_p99", 1e9) <= 1.0 && t.value("deadline_miss_ratio", 1.0) <= 0.001;
+  }
+  if (field_run.contains("realtime")) r["realtime"] = field_run["realtime"];
+  r["ecu"] = {{"late_steps", ecu.value("late_steps", -1)},
+              {"max_lateness_ms", ecu.value("max_lateness_ms", -1.0)},
+              {"events", ecu.value("events", nlohmann::json::array())}};
+}
+
 }  // namespace
 
 nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
@@ -155,30 +171,11 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
   if (stop != "plan_end")
     failures.push_back("the field run ended by " + stop + ", not at the plan's end");
   nlohmann::json unchecked = nlohmann::json::array();
-  for (const auto& [key, limit] : sc.pass) {
-    if (!r["metrics"].contains(key)) {
-      unchecked.push_back(key);
-      continue;
-    }
-    const double v = r["metrics"][key].get<double>();
-    if (!(v <= limit))
-      failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
-  }
+  applyPassLimits(sc.pass, r["metrics"], failures, unchecked);
   r["passed"] = failures.empty();
   r["failures"] = failures;
   if (!unchecked.empty()) r["unchecked"] = unchecked;
-  // The real-time figures, reported beside the verdict (the goals: lateness p99 ≤ 1 ms, ≤ 0.1 %
-  // misses).
-  if (field_run.contains("timing")) {
-    const auto& t = field_run["timing"];
-    r["timing"] = t;
-    r["timing_goals_met"] =
-        t.value("tick_lateness_ms_p99", 1e9) <= 1.0 && t.value("deadline_miss_ratio", 1.0) <= 0.001;
-  }
-  if (field_run.contains("realtime")) r["realtime"] = field_run["realtime"];
-  r["ecu"] = {{"late_steps", ecu.value("late_steps", -1)},
-              {"max_lateness_ms", ecu.value("max_lateness_ms", -1.0)},
-              {"events", ecu.value("events", nlohmann::json::array())}};
+  addRealtimeFigures(field_run, ecu, r);
   writeAtomically(cmd.out.empty() ? (field / "rehearsal.json").string() : cmd.out,
                   r.dump(2) + "\n");
   return r;

@@ -29,4 +29,9 @@ class RunInputs {
   nlohmann::json values_ = nlohmann::json::object();
 };
 
+struct Scenario;
+struct World;
+/// The inputs of the scenario's world: the scenario, its terrain, the machine and its URDF.
+RunInputs worldInputs(const Scenario& sc, const World& w);
+
 }  // namespace walkex::harness
