@@ -21,10 +21,10 @@ using namespace walkex;
 namespace nlp = walkex::plan::nlp;
 
 /// Which configuration the benchmarks' Arg picks: planner.yaml's (the exact Hessian from the
-/// start, MUMPS), or the path it shipped before (docs/plan.md "Nodes and midpoints, and the exact
-/// Hessian from the start"): the limited-memory method, then the Newton finish — the drive's
-/// L-BFGS term inside one KKT matrix, stepping's KKT systems ours, its own inertia correction,
-/// from three QP first-guess steps' primal solution.
+/// start, MUMPS), or the path it shipped before (docs/plan-decisions.md "Nodes and midpoints, and
+/// the exact Hessian from the start"): the limited-memory method, then the Newton finish — the
+/// drive's L-BFGS term inside one KKT matrix, stepping's KKT systems ours, its own inertia
+/// correction, from three QP first-guess steps' primal solution.
 enum Path { kShipped = 0, kNewtonFinish = 1 };
 
 plan::PlannerConfig config(int path) {
@@ -64,8 +64,8 @@ struct Setup {
 /// Times `solve` (one plan per iteration); reports Ipopt's iterations and time per iteration.
 /// One plan first, untimed: a process's first plan pays for its memory and code being touched
 /// for the first time (the crab 141 ms against 94 for the next, with the same instructions:
-/// docs/plan.md "The drive under 0.1 s"); the benchmark times the plans after it, as a planner
-/// in a running harness makes them.
+/// docs/plan-decisions.md "The drive under 0.1 s"); the benchmark times the plans after it, as a
+/// planner in a running harness makes them.
 template <class Solve>
 void timePlans(benchmark::State& state, Solve solve) {
   int iterations = 0, newton = 0, regularized = 0;
@@ -118,8 +118,9 @@ BENCHMARK(BM_PlanStepTurn30)
 /// A family of solves timed together, one round per benchmark iteration: the time is the
 /// family's total; counters give the iterations' median, least and most, the median solve time,
 /// the family's time per iteration and the share in our own evaluations. One solve's iteration
-/// count moves a lot with small changes to the problem (docs/plan.md), so speed work is judged on
-/// a family's median. `solve(goal)` plans one; with `warm`, each must have used its warm plan.
+/// count moves a lot with small changes to the problem (docs/plan-decisions.md), so speed work is
+/// judged on a family's median. `solve(goal)` plans one; with `warm`, each must have used its warm
+/// plan.
 template <class Goal, class Solve>
 void timeFamily(benchmark::State& state, const std::vector<Goal>& goals, Solve solve,
                 bool warm = false) {
@@ -227,10 +228,10 @@ void BM_ReplanStepTurnFamilyWarm(benchmark::State& state) {
 }
 BENCHMARK(BM_ReplanStepTurnFamilyWarm)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-/// Ipopt on the local QP of the converged plan (nlp/local_qp.hpp; docs/plan.md "How fast Ipopt
-/// can be here"): the same costs, variables and sparsity, the constraints linearized at the plan,
-/// from the same straight-line guess. The plan is the QP's solution, so this is the floor under
-/// BM_PlanDriveCrab / BM_PlanStepTurn30 for Ipopt and MUMPS on this transcription. The NLP is
+/// Ipopt on the local QP of the converged plan (nlp/local_qp.hpp; docs/plan-decisions.md "How fast
+/// Ipopt can be here"): the same costs, variables and sparsity, the constraints linearized at the
+/// plan, from the same straight-line guess. The plan is the QP's solution, so this is the floor
+/// under BM_PlanDriveCrab / BM_PlanStepTurn30 for Ipopt and MUMPS on this transcription. The NLP is
 /// solved once, untimed; `state.range(0)` 1: with Mehrotra's predictor-corrector.
 template <class Goal>
 void timeLocalQp(benchmark::State& state, const Setup& s, const Goal& goal, const plan::Plan& at) {

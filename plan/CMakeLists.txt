@@ -15,6 +15,7 @@ walkex_library(walkex_plan
     src/collocation.cpp
     src/constraints.cpp
     src/costs.cpp
+    src/formulation.cpp
     src/planner.cpp
     src/planner_config.cpp
     src/plan_file.cpp

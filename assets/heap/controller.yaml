@@ -28,7 +28,7 @@ base:
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is
   # what is left behind in the clay: the mud step turn 5.8 → 5.0 cm, 4.7 with the clock waiting
-  # for the limbs (docs/plan.md).
+  # for the limbs (docs/plan-decisions.md).
   xy: {omega: 2.0, zeta: 1.0}
   yaw: {omega: 2.0, zeta: 1.0}
   # The base's origin at least this above its stance wheels' mean contact height. The sideways
@@ -113,7 +113,7 @@ wheel_speed:
   # x-y RMS median went 5.54 → 4.45 cm, runs above 5 cm 15 → 4, falls 2 → 0 (docs/wbc.md).
   slip_freeze_mps: 0.2
 
-# The reference clock (docs/plan.md): while the base is more than error_start_m behind the plan
+# The reference clock (docs/plan-decisions.md): while the base is more than error_start_m behind the plan
 # along the plan's motion (the error on the planned base velocity, e·v / max(|v|, direction_speed_mps)) the plan
 # is played slower, down to min_pace at error_start_m + error_span_m; the pace changes at most
 # pace_rate per second. Where the soil cannot carry the plan's pace (three wheels in clay) the
@@ -125,7 +125,7 @@ reference_pace:
   enabled: true
   # 0.005 (was 0.01): waiting from half a centimetre behind, the mud step turn and sideways
   # stepping in mud stayed under 5 cm at seed 1 and no seed fell (at 0.0075 seed 3 of sideways in
-  # mud fell; at 0.003 its seed 1 was 5.1 cm and the mud turn's seed 3 did not finish; docs/plan.md). The runs last longer: sideways in mud 62 s behind its plan.
+  # mud fell; at 0.003 its seed 1 was 5.1 cm and the mud turn's seed 3 did not finish; docs/plan-decisions.md). The runs last longer: sideways in mud 62 s behind its plan.
   error_start_m: 0.005
   error_span_m: 0.03
   min_pace: 0.05

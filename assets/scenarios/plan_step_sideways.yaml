@@ -3,7 +3,7 @@
 terrain: ../terrain/flat_firm.yaml
 seed: 1
 # The plan is 36 s; the controller's clock waits for the base (docs/wbc.md): 45–57 s at seeds 1–3
-# on the plans since the rows at the fixed start went (docs/plan.md), seed 2's past a 90 s run.
+# on the plans since the rows at the fixed start went (docs/plan-decisions.md), seed 2's past a 90 s run.
 duration_s: 120
 reference: {type: plan_step, left_m: 1.0, cycles: 2, clearance_m: 0.15, start_delay_s: 1.0}
 pass:

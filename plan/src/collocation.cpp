@@ -322,7 +322,8 @@ void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::Vector
   // row sees at most one of them, so its change is that column's ∂(∂g_row/∂·)/∂x_j, weighed by
   // its multiplier into the columns of ∂(λᵀ∂g/∂x)/∂· and ∂(λᵀ∂g/∂ẋ)/∂·. One evaluation per
   // group and one at the sample, where central ones took two per group: the drive 0.33 → 0.27 s,
-  // the step turn 2.36 → 2.23 s, the same iterations (docs/plan.md "Forward differences").
+  // the step turn 2.36 → 2.23 s, the same iterations (docs/plan-decisions.md "Forward
+  // differences").
   jacobians(x, xd, Gx_at, Gxd_at);
   const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
     const Eigen::VectorXd& base = rates ? xd : x;

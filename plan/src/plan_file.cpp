@@ -51,7 +51,8 @@ void writePlanCsv(const std::string& path, const model::Model& model,
   for (size_t i = 0; i < h.size(); ++i) os << (i ? "," : "") << h[i];
   os << "\n";
   // Every double in its shortest form that reads back exactly: a plan tracked from this file is
-  // the plan. (At 9 digits a stepping run in clay tracked 1.5 cm differently: docs/plan.md.)
+  // the plan. (At 9 digits a stepping run in clay tracked 1.5 cm differently:
+  // docs/plan-decisions.md.)
   char buf[32];
   const auto number = [&](double v) {
     os.write(buf, std::to_chars(buf, buf + sizeof buf, v).ptr - buf);

@@ -275,13 +275,14 @@ TEST(PlannedOnTwin, CrabDrivePlansAreTrackedWithoutFallingOnFirmGroundAndInMud) 
 TEST(PlannedOnTwin, StepTurn30IsTrackedWithoutFallingAndInMudTheClockWaitsForTheBase) {
   // Three legs carry the machine while the fourth steps; the WBC follows the swing hubs. In the
   // clay three wheels cannot push the base at the plan's pace: the reference clock slows the plan
-  // while the base is behind (docs/plan.md), so the run takes longer than the plan, and the base
-  // stays near the plan's path (the x-y goal; before the clock 21.6 cm). The figure is the
-  // scenario's, seed 1 (3.3 cm); seeds 2 and 3 give 3.3 and 3.6 cm (9.0 and 11.7 before the
-  // swinging legs were put on their plans, 4.3 and 4.6 before the wheel loop stopped winding up
-  // while slipping and the clock waited for a base off to the side: docs/plan.md, docs/wbc.md).
-  // On firm ground the swings land where planned (5.2 cm before, when they landed short; 2.3 cm
-  // now). The plans are the Newton finish's from the local QP's first guess (docs/plan.md).
+  // while the base is behind (docs/plan-decisions.md), so the run takes longer than the plan, and
+  // the base stays near the plan's path (the x-y goal; before the clock 21.6 cm). The
+  // figure is the scenario's, seed 1 (3.3 cm); seeds 2 and 3 give 3.3 and 3.6 cm (9.0 and 11.7
+  // before the swinging legs were put on their plans, 4.3 and 4.6 before the wheel loop stopped
+  // winding up while slipping and the clock waited for a base off to the side:
+  // docs/plan-decisions.md, docs/wbc.md). On firm ground the swings land where planned (5.2 cm
+  // before, when they landed short; 2.3 cm now). The plans are the Newton finish's from the local
+  // QP's first guess (docs/plan-decisions.md).
   for (const char* s : {"plan_step_turn30", "plan_step_turn30_mud"}) {
     const bool mud = std::string(s).ends_with("_mud");
     const auto r = run(s, "wbc");
@@ -316,7 +317,7 @@ TEST(PlannedOnTwin, SidewaysSteppingIsPlannedFromAStoredWarmStartAndTrackedOnFir
   // iterations (4.5 / 5.7 s); from the stored converged plans and their multipliers
   // (assets/plan/warm) 0. Then tracked on the twin from the folder `walkex plan` wrote (`walkex
   // run --plan`): 3.25 cm on firm ground, 3.63 cm in mud, seeds 2 and 3 4.09 and 3.64 cm
-  // (docs/plan.md); the floor under the body keeps it off the clay.
+  // (docs/plan-decisions.md); the floor under the body keeps it off the clay.
   for (const char* s : {"plan_step_sideways", "plan_step_sideways_mud"}) {
     const auto dir = std::filesystem::temp_directory_path() /
                      ("walkex_" + std::string(s) + "_" + std::to_string(getpid()));

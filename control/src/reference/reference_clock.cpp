@@ -46,7 +46,7 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
     const double scale = std::max(v.norm(), c_.direction_speed_mps);
     double behind = e.dot(v) / scale;
     // Across it, beyond across_from_m: a base that drifts sideways off a shift needs time to be
-    // steered back, and a plan that runs on leaves it there (docs/plan.md).
+    // steered back, and a plan that runs on leaves it there (docs/plan-decisions.md).
     const double across = std::abs(e.x() * v.y() - e.y() * v.x()) / scale;
     behind += std::max(0.0, across - c_.across_from_m);
     // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move

@@ -95,7 +95,7 @@ Subcommand addPlan(CLI::App& app) {
                   "solve without this constraint (repeatable; side_slip: the rolling rows along "
                   "the axle, the spin "
                   "rows stay). A diagnosis of which rows cost the solve its iterations "
-                  "(docs/plan.md \"What the "
+                  "(docs/plan-decisions.md \"What the "
                   "iterations are\"): the plan breaks them, plan.json's left_out says so, and "
                   "`walkex run --plan` "
                   "refuses it")

@@ -294,7 +294,8 @@ class FieldRun {
   /// Steps 4–5: the loop at the control rate, then the controlled stop; run.json's result.
   FieldOutcome loopAndStop() {
     // A plan (--plan) is played on the reference clock, as in `walkex run`; a scripted maneuver
-    // keeps its own time. Paced, a plan can take up to 1 / min_pace of its own (docs/plan.md).
+    // keeps its own time. Paced, a plan can take up to 1 / min_pace of its own
+    // (docs/plan-decisions.md).
     FieldLoopOptions loop_options;
     loop_options.pace = in_.config.reference_pace;
     loop_options.period_s = in_.period;

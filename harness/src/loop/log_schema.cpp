@@ -33,7 +33,8 @@ std::vector<std::string> logColumns(const model::Model& model, unsigned groups) 
   for (const char* l : interface::kLegNames) c.push_back(std::string("stance_") + l);
   if (groups & static_cast<unsigned>(LogGroup::kContacts)) {
     // The wheel–soil contact: in soft ground the traction sits at its shear limit and the
-    // compaction resistance can match it — what a run's lag in mud is made of (docs/plan.md).
+    // compaction resistance can match it — what a run's lag in mud is made of
+    // (docs/plan-decisions.md).
     for (const char* l : interface::kLegNames)
       for (const char* q : {"fn_", "traction_", "shear_limit_", "slip_", "resistance_"})
         c.push_back(std::string(q) + l + (std::string(q) == "slip_" ? "" : "_N"));

@@ -214,8 +214,9 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 
 /// One Ipopt run from the sets' values (and `start`'s multipliers when set); its iterations
 /// are reported to `progress` after `iteration_offset` earlier ones.
-SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn& progress,
-                      const Duals* start, int iteration_offset) {
+/// The options' consistency with each other and with the problem: a solve asked for what it
+/// cannot do is refused before Ipopt starts.
+void checkOptions(const Problem& problem, const IpoptOptions& o) {
   const bool cost_hessian = o.hessian == "cost", exact = o.hessian == "exact";
   // Our normal-equations solver is Ipopt's MA27 (normal_equations.hpp): it needs the diagonal
   // primal block of a limited-memory Hessian with Sherman–Morrison.
@@ -233,33 +234,35 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   if (!cost_hessian && !exact && o.hessian != "limited-memory")
     throw std::invalid_argument("nlp: hessian: expected limited-memory, cost or exact, got '" +
                                 o.hessian + "'");
-  problem.setHessianMultiplierFloor(o.hessian_multiplier_floor, o.hessian_multiplier_floors);
-  problem.setHessianWithout(exact ? o.hessian_without : std::vector<std::string>{});
-  Ipopt::SmartPtr<Adapter> nlp =
-      new Adapter(problem, cost_hessian || exact, exact, progress, start, iteration_offset,
-                  exact ? o.hessian_regularization_carry_until : 0.0);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetIntegerValue("print_level", o.print_level);
-  if (!app->Options()->SetIntegerValue("min_refinement_steps", o.min_refinement_steps))
+}
+
+void setTolerances(Ipopt::IpoptApplication& app, const IpoptOptions& o) {
+  app.Options()->SetStringValue("sb", "yes");
+  app.Options()->SetIntegerValue("print_level", o.print_level);
+  if (!app.Options()->SetIntegerValue("min_refinement_steps", o.min_refinement_steps))
     throw std::invalid_argument("nlp: Ipopt refuses min_refinement_steps " +
                                 std::to_string(o.min_refinement_steps));
-  app->Options()->SetNumericValue("tol", o.tolerance);
-  app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
-  app->Options()->SetIntegerValue("max_iter", o.derivative_test ? 0 : o.max_iterations);
-  app->Options()->SetNumericValue("acceptable_tol", o.acceptable_tolerance);
-  app->Options()->SetNumericValue("acceptable_constr_viol_tol", o.acceptable_constraint_tolerance);
-  app->Options()->SetIntegerValue("acceptable_iter", o.acceptable_iterations);
-  app->Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
-  // The algorithm's choices: a value Ipopt does not know would otherwise be dropped with a warning
-  // and the solve run on its default.
+  app.Options()->SetNumericValue("tol", o.tolerance);
+  app.Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
+  app.Options()->SetIntegerValue("max_iter", o.derivative_test ? 0 : o.max_iterations);
+  app.Options()->SetNumericValue("acceptable_tol", o.acceptable_tolerance);
+  app.Options()->SetNumericValue("acceptable_constr_viol_tol", o.acceptable_constraint_tolerance);
+  app.Options()->SetIntegerValue("acceptable_iter", o.acceptable_iterations);
+  app.Options()->SetNumericValue("acceptable_obj_change_tol", o.acceptable_objective_change);
+}
+
+/// The algorithm's choices: a value Ipopt does not know would otherwise be dropped with a warning
+/// and the solve run on its default.
+void setAlgorithm(Ipopt::IpoptApplication& app, const IpoptOptions& o) {
+  const bool second_order = o.hessian == "cost" || o.hessian == "exact";
+  const bool normal_equations = o.linear_solver == "normal-equations";
   const auto choose = [&](const char* option, const std::string& value) {
-    if (!app->Options()->SetStringValue(option, value))
+    if (!app.Options()->SetStringValue(option, value))
       throw std::invalid_argument(std::string("nlp: Ipopt has no ") + option + " '" + value + "'");
   };
   if (o.mehrotra) {
-    app->Options()->SetStringValue("mehrotra_algorithm",
-                                   "yes");  // it sets the μ strategy and oracle itself
+    app.Options()->SetStringValue("mehrotra_algorithm",
+                                  "yes");  // it sets the μ strategy and oracle itself
   } else {
     choose("mu_strategy", o.mu_strategy);
     choose("mu_oracle", o.mu_oracle);
@@ -275,53 +278,86 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
                      [&](const auto& named) { return o.mumps_ordering == named.first; });
     if (ordering == kMumpsOrderings.end())
       throw std::invalid_argument("nlp: mumps_ordering: no ordering '" + o.mumps_ordering + "'");
-    app->Options()->SetIntegerValue("mumps_pivot_order", ordering->second);
+    app.Options()->SetIntegerValue("mumps_pivot_order", ordering->second);
   }
-  app->Options()->SetStringValue("hessian_approximation",
-                                 cost_hessian || exact ? "exact" : "limited-memory");
+  app.Options()->SetStringValue("hessian_approximation", second_order ? "exact" : "limited-memory");
   const auto number = [&](const char* option, double value) {
-    if (!app->Options()->SetNumericValue(option, value))
+    if (!app.Options()->SetNumericValue(option, value))
       throw std::invalid_argument(std::string("nlp: Ipopt refuses ") + option + " " +
                                   std::to_string(value));
   };
-  if ((cost_hessian || exact) && o.hessian_perturbation_first > 0.0)
+  if ((second_order) && o.hessian_perturbation_first > 0.0)
     number("first_hessian_perturbation", o.hessian_perturbation_first);
-  if ((cost_hessian || exact) && o.hessian_perturbation_increase > 0.0)
+  if ((second_order) && o.hessian_perturbation_increase > 0.0)
     for (const char* option : {"perturb_inc_fact_first", "perturb_inc_fact"})
       number(option, o.hessian_perturbation_increase);
   if (o.jacobian_regularization != "always" && o.jacobian_regularization != "when-singular")
     throw std::invalid_argument(
         "nlp: jacobian_regularization: expected always or when-singular, got '" +
         o.jacobian_regularization + "'");
-  app->Options()->SetStringValue("perturb_always_cd",
-                                 o.jacobian_regularization == "always" ? "yes" : "no");
-  app->Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
+  app.Options()->SetStringValue("perturb_always_cd",
+                                o.jacobian_regularization == "always" ? "yes" : "no");
+  app.Options()->SetIntegerValue("limited_memory_max_history", o.limited_memory_history);
   choose("limited_memory_aug_solver", o.limited_memory_aug_solver);
   if (o.quadratic_problem)
     for (const char* option : {"jac_c_constant", "jac_d_constant", "hessian_constant"})
-      app->Options()->SetStringValue(option, "yes");
-  if (start != nullptr) {
-    app->Options()->SetStringValue("warm_start_init_point", "yes");
-    app->Options()->SetNumericValue("mu_init", o.warm_start_mu);
-    for (const char* option :
-         {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
-          "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
-      app->Options()->SetNumericValue(option, o.warm_start_push);
+      app.Options()->SetStringValue(option, "yes");
+}
+
+/// A primal-dual start (solve()'s `start`) at the barrier parameter and push the options give.
+void setWarmStart(Ipopt::IpoptApplication& app, const IpoptOptions& o) {
+  app.Options()->SetStringValue("warm_start_init_point", "yes");
+  app.Options()->SetNumericValue("mu_init", o.warm_start_mu);
+  for (const char* option :
+       {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+        "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+    app.Options()->SetNumericValue(option, o.warm_start_push);
+}
+
+/// Ipopt's first-order derivative checker instead of a solve; its report goes to the journal.
+Ipopt::SmartPtr<StringJournal> setDerivativeTest(Ipopt::IpoptApplication& app,
+                                                 const IpoptOptions& o) {
+  // First derivatives only, whichever Hessian the options name: Ipopt's second-order checker
+  // takes minutes on these problems (166 s on the drive); nlp/hessian_check.hpp checks the
+  // Hessian against differences of the gradient instead.
+  app.Options()->SetStringValue("derivative_test", "first-order");
+  app.Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tolerance);
+  app.Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
+  // At the point given, not at Ipopt's random perturbation of it (radius 10 by default): there
+  // the step problem's cost gradient showed ~1.1e-4 errors on many entries that grew tenfold at
+  // h = 1e-8 — forward-difference round-off, ε·|f|/h, of a large cost — not wrong derivatives.
+  app.Options()->SetNumericValue("point_perturbation_radius", 0.0);
+  return new StringJournal();
+}
+
+/// The checker's verdict: it marks each entry beyond its tolerance with '*' at the line start
+/// and ends with "Derivative checker detected N error(s)."
+void readDerivativeCheck(const StringJournal& journal, SolveReport& r) {
+  std::istringstream in(journal.text);
+  r.derivative_errors = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("* ", 0) == 0) r.derivative_report += line + "\n";
+    const auto at = line.find("Derivative checker detected");
+    if (at != std::string::npos) r.derivative_errors = std::stoi(line.substr(at + 28));
   }
+}
+
+SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn& progress,
+                      const Duals* start, int iteration_offset) {
+  checkOptions(problem, o);
+  const bool exact = o.hessian == "exact", second_order = o.hessian == "cost" || exact;
+  const bool normal_equations = o.linear_solver == "normal-equations";
+  problem.setHessianMultiplierFloor(o.hessian_multiplier_floor, o.hessian_multiplier_floors);
+  problem.setHessianWithout(exact ? o.hessian_without : std::vector<std::string>{});
+  Ipopt::SmartPtr<Adapter> nlp =
+      new Adapter(problem, second_order, exact, progress, start, iteration_offset,
+                  exact ? o.hessian_regularization_carry_until : 0.0);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
+  setTolerances(*app, o);
+  setAlgorithm(*app, o);
+  if (start != nullptr) setWarmStart(*app, o);
   Ipopt::SmartPtr<StringJournal> journal;
-  if (o.derivative_test) {
-    // First derivatives only, whichever Hessian the options name: Ipopt's second-order checker
-    // takes minutes on these problems (166 s on the drive); nlp/hessian_check.hpp checks the
-    // Hessian against differences of the gradient instead.
-    app->Options()->SetStringValue("derivative_test", "first-order");
-    app->Options()->SetNumericValue("derivative_test_tol", o.derivative_test_tolerance);
-    app->Options()->SetNumericValue("derivative_test_perturbation", o.derivative_test_perturbation);
-    // At the point given, not at Ipopt's random perturbation of it (radius 10 by default): there
-    // the step problem's cost gradient showed ~1.1e-4 errors on many entries that grew tenfold at
-    // h = 1e-8 — forward-difference round-off, ε·|f|/h, of a large cost — not wrong derivatives.
-    app->Options()->SetNumericValue("point_perturbation_radius", 0.0);
-    journal = new StringJournal();
-  }
+  if (o.derivative_test) journal = setDerivativeTest(*app, o);
   if (app->Initialize() != Ipopt::Solve_Succeeded)
     throw std::runtime_error("Ipopt: initialisation failed");
   if (Ipopt::IsValid(journal)) {
@@ -355,17 +391,7 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   }
   r.phases =
       o.hessian + "/" + o.linear_solver + " " + std::to_string(r.iterations) + " " + r.status;
-  if (Ipopt::IsValid(journal)) {
-    // The checker marks each entry beyond its tolerance with '*' at the line start and ends with
-    // "Derivative checker detected N error(s)."
-    std::istringstream in(journal->text);
-    r.derivative_errors = 0;
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("* ", 0) == 0) r.derivative_report += line + "\n";
-      const auto at = line.find("Derivative checker detected");
-      if (at != std::string::npos) r.derivative_errors = std::stoi(line.substr(at + 28));
-    }
-  }
+  if (Ipopt::IsValid(journal)) readDerivativeCheck(*journal, r);
   return r;
 }
 

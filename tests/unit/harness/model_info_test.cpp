@@ -243,7 +243,7 @@ TEST(PlanCli, WritesPlanJsonACsvTheControllerCanLoadAndNodesALaterSolveStartsFro
   EXPECT_THAT(r.out, HasSubstr(std::to_string(j["iterations"].get<int>()) +
                                " iterations with the exact Hessian"));
   // From the standing start the Lagrangian's Hessian is not convex (the rolling rows' curvature):
-  // Ipopt's inertia correction shifts it at some iterations (docs/plan.md).
+  // Ipopt's inertia correction shifts it at some iterations (docs/plan-decisions.md).
   EXPECT_GT(j.at("regularized_iterations").get<int>(), 0);
   EXPECT_LE(j.at("regularized_iterations").get<int>(), j["iterations"].get<int>());
   EXPECT_LT(j["max_constraint_violation"].get<double>(), 1e-5);
@@ -566,8 +566,9 @@ TEST(PlanCli, ANonPlanScenarioIsRefused) {
 }
 
 TEST(PlanCli, APlanWithAConstraintLeftOutSaysSoAndIsNotRun) {
-  // `walkex plan --leave-out side_slip` (a diagnosis, docs/plan.md "What the iterations are"):
-  // plan.json names what was left out, the CLI says so, and `walkex run --plan` refuses the plan.
+  // `walkex plan --leave-out side_slip` (a diagnosis, docs/plan-decisions.md "What the iterations
+  // are"): plan.json names what was left out, the CLI says so, and `walkex run --plan` refuses the
+  // plan.
   const auto dir =
       std::filesystem::temp_directory_path() / ("walkex_leave_out_" + std::to_string(getpid()));
   const std::string scenario = std::string(WALKEX_ASSETS_DIR) + "/scenarios/plan_drive_crab.yaml";

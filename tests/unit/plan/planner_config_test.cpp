@@ -93,7 +93,8 @@ std::string errorOnItsLine(const std::string& from, const std::string& to) {
 
 TEST(PlannerConfig, TheAssetParses) {
   const PlannerConfig c = loadPlannerConfig(defaultPlannerPath());
-  EXPECT_EQ(c.transcription.points_per_interval, 2);  // nodes and midpoints (docs/plan.md)
+  EXPECT_EQ(c.transcription.points_per_interval,
+            2);  // nodes and midpoints (docs/plan-decisions.md)
   EXPECT_DOUBLE_EQ(c.transcription.intervals_per_s, 1.5);
   EXPECT_DOUBLE_EQ(c.limits.stability_margin_m, 0.3);
   EXPECT_EQ(c.ipopt.hessian, "exact");
@@ -126,7 +127,8 @@ TEST(PlannerConfig, TheAssetParses) {
   EXPECT_EQ(drive.tolerance, step.tolerance);
   EXPECT_TRUE(c.limits.self_collision_constraint);
   EXPECT_DOUBLE_EQ(c.limits.self_collision_softness_m, 0.005);
-  EXPECT_EQ(c.weights.wheel_rolling_step, 0.0);  // the stepping costs are off (docs/plan.md)
+  EXPECT_EQ(c.weights.wheel_rolling_step,
+            0.0);  // the stepping costs are off (docs/plan-decisions.md)
   EXPECT_EQ(c.weights.base_height_step, 0.0);
   EXPECT_FALSE(c.transcription.joint_limit_rows_at_nodes.drive);
   EXPECT_TRUE(c.transcription.joint_limit_rows_at_nodes.step);

@@ -80,7 +80,8 @@ PlannerConfig everyRow() {
 
 /// The asset's config with the drive on the limited-memory path planner.yaml shipped before the
 /// exact Hessian from the start: L-BFGS inside one KKT matrix, then the Newton finish after 100
-/// iterations (docs/plan.md "A Newton finish"). The tests of that path's options start from it.
+/// iterations (docs/plan-decisions.md "A Newton finish"). The tests of that path's options start
+/// from it.
 PlannerConfig limitedMemoryDrive() {
   PlannerConfig c = fx().config;
   c.ipopt.hessian = "limited-memory";
@@ -216,9 +217,9 @@ double stabilityMargin(const model::Model& m, const Eigen::VectorXd& q,
 }
 
 TEST(Planner, LeavingTheSideSlipRowsOutLetsTheWheelsSlideAndAnUnknownConstraintIsRefused) {
-  // PlannerConfig::leave_out, the diagnosis of docs/plan.md "What the iterations are": without
-  // the rows along the axle the crab slides its wheels sideways, while they still spin as they
-  // roll (the spin rows stay).
+  // PlannerConfig::leave_out, the diagnosis of docs/plan-decisions.md "What the iterations are":
+  // without the rows along the axle the crab slides its wheels sideways, while they still spin as
+  // they roll (the spin rows stay).
   PlannerConfig c = fx().config;
   c.leave_out = {"side_slip"};
   const Eigen::VectorXd q0 = fx().start();
@@ -316,7 +317,8 @@ TEST(Planner, AWarmPlanOfANeighbouringGoalIsResampledOntoThisDrivesDuration) {
   RecordProperty("cold_cost", std::to_string(cold.report.final_cost));
   RecordProperty("warm_cost", std::to_string(warm.report.final_cost));
   // No worse than the cold solve. Fewer iterations over a family of goals, not at every one
-  // (BM_ReplanDriveFamilyWarm: median 116 against 173 cold; docs/plan.md), so not asserted here.
+  // (BM_ReplanDriveFamilyWarm: median 116 against 173 cold; docs/plan-decisions.md), so not
+  // asserted here.
   EXPECT_LT(warm.report.final_cost, 1.02 * cold.report.final_cost);
   const Eigen::VectorXd end = warm.reference.points().back().q;
   EXPECT_NEAR(end[0], goal.x, 0.02);
@@ -344,7 +346,7 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
   EXPECT_EQ(warm.report.phases.rfind("exact/mumps ", 0), 0u) << warm.report.phases;
   EXPECT_EQ(warm.report.newton_iterations, warm.report.iterations);
   // 10 against 16 when this was written; 12 against 125 when cold solves began with the
-  // limited-memory method (BM_ReplanStepTurnFamilyWarm: docs/plan.md).
+  // limited-memory method (BM_ReplanStepTurnFamilyWarm: docs/plan-decisions.md).
   EXPECT_LT(warm.report.iterations, cold.report.iterations);
   RecordProperty("cold_iterations", std::to_string(cold.report.iterations));
   RecordProperty("warm_iterations", std::to_string(warm.report.iterations));
@@ -367,7 +369,8 @@ TEST(Planner, AWarmStepPlanOfAnotherTurnIsBentOntoThisTurn) {
 
 TEST(Planner, AColdSolveCanStartFromTheQpAtItsStraightLineGuess) {
   PlannerConfig c = fx().config;
-  ASSERT_EQ(c.transcription.first_guess_qp_steps.drive, 0);  // off in planner.yaml (docs/plan.md)
+  ASSERT_EQ(c.transcription.first_guess_qp_steps.drive,
+            0);  // off in planner.yaml (docs/plan-decisions.md)
   c.transcription.first_guess_qp_steps.drive = 2;
   Planner planner(fx().model, fx().terrain.map, c);
   const Eigen::VectorXd q0 = fx().start();
@@ -393,8 +396,8 @@ TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePl
   // planner.yaml transcription.first_guess_qp_multipliers: the solve after the QP steps starts
   // from the last QP's multipliers (a primal-dual start). The same optimum as from the QP's
   // primal solution alone. Fewer iterations over the full step turns (BM_PlanStepTurnFamily: a
-  // median of 19 against 26, docs/plan.md), not on every problem (this short one: 17 against 16
-  // when this was written), so not asserted here.
+  // median of 19 against 26, docs/plan-decisions.md), not on every problem (this short one: 17
+  // against 16 when this was written), so not asserted here.
   PlannerConfig primal = fx().config;
   ASSERT_TRUE(primal.transcription.first_guess_qp_multipliers.has_value());
   ASSERT_GT(primal.transcription.first_guess_qp_steps.step, 0);
@@ -422,8 +425,9 @@ TEST(Planner, AStepSolveStartsFromItsQpFirstGuesssMultipliersAndReachesTheSamePl
 }
 
 TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
-  // The floor under the planner's speed (docs/plan.md "How fast Ipopt can be here") is only that
-  // if the QP is the plan's: its solution must be the plan, reached from the plan's first guess.
+  // The floor under the planner's speed (docs/plan-decisions.md "How fast Ipopt can be here") is
+  // only that if the QP is the plan's: its solution must be the plan, reached from the plan's first
+  // guess.
   Planner planner(fx().model, fx().terrain.map, fx().config);
   const Eigen::VectorXd q0 = fx().start();
   const DriveGoal goal{q0[0] + 3.0, q0[1] + 2.0, 0.0};

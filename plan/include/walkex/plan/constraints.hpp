@@ -30,7 +30,7 @@ struct LegFrames {
 /// Each stance wheel's contact point on the map: z_hub − r − h(x_hub, y_hub) = offset (1 row per
 /// leg; the offset is what the wheel starts with: tyre deflection and sinkage the map has not).
 /// This and the next two give their second derivatives in closed form (PlanKinematics's), which
-/// the planner's drive spent a third of its time differencing (docs/plan.md).
+/// the planner's drive spent a third of its time differencing (docs/plan-decisions.md).
 class WheelContact : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kPositionsOnly; }
@@ -130,7 +130,7 @@ class JointLimitsAlong : public SampleConstraint {
   /// stands: a joint resting on its limit is moved off it over the first interval). `at_nodes`
   /// false: rows between the nodes only. At the nodes they repeat the variable bounds, and two
   /// identical constraints active at once (the crab's steering on its limits) are degenerate for
-  /// the interior-point method (docs/plan.md "Joint-limit rows between the nodes only").
+  /// the interior-point method (docs/plan-decisions.md "Joint-limit rows between the nodes only").
   JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin,
                    const Eigen::VectorXd& x_start, bool at_nodes = true);
 
@@ -152,7 +152,7 @@ class JointLimitsAlong : public SampleConstraint {
 
 /// Body clearance: the base's origin at least `min_height` above the map under it,
 /// z − h(x, y) ≥ min_height (1 row). The map knows nothing of the soil: a body planned low sinks
-/// with the wheels and touches the mud (docs/plan.md).
+/// with the wheels and touches the mud (docs/plan-decisions.md).
 class BaseClearance : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kPositionsOnly; }

@@ -78,7 +78,7 @@ class Smoothness : public nlp::CostTerm {
 /// nothing asks for a tilt (without it the crab drive rolled the base by 3.5°). "base_height"
 /// holds z at the start's while stepping: left free, the stepping plans lowered the body to
 /// 0.39 m for their widest stance (sideways in mud, where the wheels sink, that body touched the
-/// clay) or raised it to 1.0 m (docs/plan.md).
+/// clay) or raised it to 1.0 m (docs/plan-decisions.md).
 class BaseHold : public nlp::CostTerm {
  public:
   BaseHold(std::string name, const Grid& grid, std::vector<std::pair<int, double>> targets,
@@ -99,8 +99,8 @@ class BaseHold : public nlp::CostTerm {
 /// Rate effort: Σ_k w ẋ_k,j² dt over some joints. As "arm_effort" over the arm's joints (the
 /// arm is not there to move while driving); as "wheel_rolling" over the wheels' spin while
 /// stepping: in clay every metre a stance wheel rolls is pushed against the soil's compaction
-/// resistance, which three wheels can barely overcome (docs/plan.md), so a stepping plan should
-/// move its base with the legs, not by rolling.
+/// resistance, which three wheels can barely overcome (docs/plan-decisions.md), so a stepping plan
+/// should move its base with the legs, not by rolling.
 class RateEffort : public nlp::CostTerm {
  public:
   RateEffort(std::string name, const Grid& grid, std::vector<int> joints, double weight);

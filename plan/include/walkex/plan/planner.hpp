@@ -99,7 +99,7 @@ class Planner {
   /// Ipopt on the local QP of `at`'s problem (nlp/local_qp.hpp): the drive's or the step's costs
   /// with its constraints linearized at `at`'s nodes, started from the same straight-line guess
   /// as the plan's own solve. `at` must be a converged plan of this goal; it is then the QP's
-  /// solution, and the QP's solve is the floor under the NLP's (docs/plan.md).
+  /// solution, and the QP's solve is the floor under the NLP's (docs/plan-decisions.md).
   struct LocalQpSolve {
     nlp::SolveReport report;
     Eigen::MatrixXd x, xd;  ///< the QP's solution nodes, as Plan::x, Plan::xd

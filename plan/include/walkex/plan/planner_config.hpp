@@ -43,7 +43,7 @@ struct Transcription {
   double min_duration_s = 4.0;
   /// Joint-limit rows at the nodes too, where they repeat the variable bounds (JointLimitsAlong),
   /// per maneuver: without them the drive solves in fewer iterations; the stepping plans reached
-  /// without them tracked worse (docs/plan.md). Both true when planner.yaml does not say.
+  /// without them tracked worse (docs/plan-decisions.md). Both true when planner.yaml does not say.
   struct RowsAtNodes : PerManeuver<bool> {
     RowsAtNodes() : PerManeuver<bool>{true, true} {}
     template <class A>
@@ -63,8 +63,8 @@ struct Transcription {
   } first_guess_qp_steps;
   /// With QP steps, the solve starts from the last QP's multipliers too: a primal-dual start at
   /// barrier parameter `mu`, the point and multipliers pushed `push` inside their bounds (Ipopt's
-  /// warm_start_*). Absent: from the QP's primal solution alone (docs/plan.md "The QP first
-  /// guess's multipliers").
+  /// warm_start_*). Absent: from the QP's primal solution alone (docs/plan-decisions.md "The QP
+  /// first guess's multipliers").
   struct QpMultipliers {
     double mu = 1e-3, push = 1e-3;
     template <class A>
@@ -283,7 +283,8 @@ struct PlannerConfig {
   /// m; 0: the model's wheelRadius() (the Planner fills it in). Not a key: the URDF says it.
   double wheel_radius = 0.0;
   /// Constraints left out of the problem, by name (kLeaveOut): a diagnosis of which rows cost a
-  /// solve its iterations (docs/plan.md "What the iterations are"), never set by planner.yaml
+  /// solve its iterations (docs/plan-decisions.md "What the iterations are"), never set by
+  /// planner.yaml
   /// (`walkex plan --leave-out`). A plan solved without them breaks them: not one to run.
   std::vector<std::string> leave_out;
 

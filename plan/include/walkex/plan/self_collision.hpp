@@ -3,7 +3,7 @@
 // control sample). The NLP's constraint is on sphere covers of these shapes instead
 // (sphere_cover.hpp, SelfCollision in constraints.hpp): a box pair's distance has kinks where its
 // nearest features switch, and its nearest-point gradient failed Ipopt's derivative checker
-// (docs/plan.md). FCL stays inside plan/src (its headers are heavy).
+// (docs/plan-decisions.md). FCL stays inside plan/src (its headers are heavy).
 #pragma once
 
 #include <memory>

@@ -1,6 +1,6 @@
 // The reference's clock: it runs at the plan's own pace while the machine keeps up, and slows
 // down while the base falls behind — the controller's answer to ground the plan did not know,
-// where the wheels cannot push the base at the plan's speed (soft clay: docs/plan.md).
+// where the wheels cannot push the base at the plan's speed (soft clay: docs/plan-decisions.md).
 //
 // Each tick the reference is sampled at the clock's time τ; with e how far the estimated base is
 // behind that point's base, the pace is
@@ -17,7 +17,7 @@
 // planned motion, times the lever, is a lag like the base's (the largest counts, and its progress
 // is the one the stall guard looks at, a new contact phase re-arming the guard). A swing that ends
 // short of its touch-down point leaves the next stance with a wheel where the plan has none
-// (docs/plan.md).
+// (docs/plan-decisions.md).
 // The plans are quasi-static (static stability, slow rates), so a plan played
 // slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
 // carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —

@@ -35,7 +35,7 @@ struct IpoptOptions {
   std::string linear_solver = "mumps";
   /// MUMPS's fill-reducing ordering (Ipopt's mumps_pivot_order): amd, amf, scotch, pord, metis,
   /// qamd, or auto (Ipopt's default, MUMPS's choice). On the drive's KKT matrix AMD's factors
-  /// took 3.3 ms a factorization against auto's 3.8 (docs/plan.md "MUMPS's ordering").
+  /// took 3.3 ms a factorization against auto's 3.8 (docs/plan-decisions.md "MUMPS's ordering").
   std::string mumps_ordering = "auto";
   int print_level = 0;
   /// Iterative refinement steps on every linear solve at least (Ipopt's min_refinement_steps,
@@ -51,7 +51,7 @@ struct IpoptOptions {
   /// How the L-BFGS term enters the step: "sherman-morrison" (Ipopt's default: the KKT matrix
   /// without it, then 2·history extra solves per factorization for the low-rank correction) or
   /// "extended" (its factors as extra rows and columns of one KKT matrix: one factorization and
-  /// no extra solves). docs/plan.md has both measured.
+  /// no extra solves). docs/plan-decisions.md has both measured.
   std::string limited_memory_aug_solver = "sherman-morrison";
   /// A QP (linear constraints, quadratic cost; nlp/local_qp.hpp): Ipopt evaluates the Jacobian
   /// and the Hessian once (jac_c_constant, jac_d_constant, hessian_constant).
@@ -61,7 +61,7 @@ struct IpoptOptions {
   /// Ipopt's first-order derivative checker at the start point instead of a solve: its verdict in
   /// SolveReport::derivative_errors / derivative_report.
   bool derivative_test = false;
-  /// The Newton finish (docs/plan.md "A Newton finish"): after this many limited-memory
+  /// The Newton finish (docs/plan-decisions.md "A Newton finish"): after this many limited-memory
   /// iterations the solve goes on from its primal-dual point with the Lagrangian's exact Hessian
   /// (MUMPS), which a limited-memory solve's long tail does not reach in hundreds. A solve given
   /// multipliers to start from (a replan) starts there. 0: off. Needs hessian limited-memory and
@@ -73,30 +73,32 @@ struct IpoptOptions {
   double hessian_multiplier_floor = 0.0;
   /// A constraint set's own floor, by name, over hessian_multiplier_floor: the drive's
   /// self-collision row adds its curvature only where its multiplier exceeds 1, that is where it
-  /// is active (docs/plan.md "The self-collision row's curvature in the drive").
+  /// is active (docs/plan-decisions.md "The self-collision row's curvature in the drive").
   std::map<std::string, double> hessian_multiplier_floors;
   /// With the exact Hessian, constraint sets (by name) whose curvature it leaves out, entries and
   /// all (Problem::setHessianWithout): for sets inactive at a maneuver's solutions, whose
-  /// curvature only makes the KKT matrix denser (docs/plan.md "A sparser Hessian for the drive").
+  /// curvature only makes the KKT matrix denser (docs/plan-decisions.md "A sparser Hessian for the
+  /// drive").
   std::vector<std::string> hessian_without;
   /// With an exact Hessian, Ipopt's inertia correction: the δ_x it tries first where the last
   /// iteration needed none (first_hessian_perturbation), and the factor between its trials
   /// (perturb_inc_fact_first and perturb_inc_fact). Ipopt's 1e-4, then ×100, then ×8 overshoot
   /// the 0.01–1 that the Newton phase far from an optimum needs by up to a hundredfold, and its
-  /// steps are then gradient-like (docs/plan.md "The Newton phase's regularization"). 0: Ipopt's.
+  /// steps are then gradient-like (docs/plan-decisions.md "The Newton phase's regularization"). 0:
+  /// Ipopt's.
   double hessian_perturbation_first = 0.0, hessian_perturbation_increase = 0.0;
   /// With an exact Hessian, the inertia correction carried over (0: off): after a step that
   /// needed δ_x, a third of it (Ipopt's perturb_dec_fact, its own second trial) is added to the
   /// next Hessian's diagonal before Ipopt sees it, down to this δ and then no more. Ipopt tries
   /// every iteration without δ first; the drive's first Newton steps each needed a third of the
-  /// last one's, so that was a factorization thrown away per step (docs/plan.md "The inertia
-  /// correction, carried over").
+  /// last one's, so that was a factorization thrown away per step (docs/plan-decisions.md "The
+  /// inertia correction, carried over").
   double hessian_regularization_carry_until = 0.0;
   /// "always": δ_c on the constraints' block of every KKT matrix (Ipopt's perturb_always_cd, δ_c =
   /// 1e-8 μ^¼); "when-singular" (Ipopt's): only after a factorization found it singular. The
   /// drive's first KKT matrix is near singular at the straight-line guess: without δ_c MUMPS
-  /// misjudged its inertia twice and factored it three times (docs/plan.md "No rows at the
-  /// fixed start").
+  /// misjudged its inertia twice and factored it three times (docs/plan-decisions.md "No rows at
+  /// the fixed start").
   std::string jacobian_regularization = "when-singular";
   /// A primal-dual start (solve()'s `start`): the barrier parameter to start from and how far
   /// the start and its multipliers are pushed inside their bounds (Ipopt's warm_start_* options).

@@ -2,8 +2,8 @@
 // row replaced by its linearization at x*. When every cost is quadratic (the planner's are) and x*
 // is a KKT point of the problem, x* is a KKT point of this convex QP too, so the QP has the same
 // solution, size and sparsity as the problem — without its curvature in the constraints. How
-// fast Ipopt solves it is how fast Ipopt could solve the problem at best (docs/plan.md "How fast
-// Ipopt can be here").
+// fast Ipopt solves it is how fast Ipopt could solve the problem at best (docs/plan-decisions.md
+// "How fast Ipopt can be here").
 #pragma once
 
 #include "walkex/plan/nlp/problem.hpp"
