@@ -98,10 +98,9 @@ bool warmGuess(const Plan* warm, int nodes, int nx, double duration, const Drive
     // A plan of another goal is bent onto this one: the base's end moved by what the goals
     // differ, smoothstep in time. The plan of this very goal (offsets exactly zero) stays as it is.
     const auto end = warm->x.col(warm->x.cols() - 1);
-    const std::array<std::pair<int, double>, 3> moved{
-        {{C::kBaseX, goal.x - end[C::kBaseX]},
-         {C::kBaseY, goal.y - end[C::kBaseY]},
-         {C::kYaw, yaw_goal - end[C::kYaw]}}};
+    const std::array<std::pair<int, double>, 3> moved{{{C::kBaseX, goal.x - end[C::kBaseX]},
+                                                       {C::kBaseY, goal.y - end[C::kBaseY]},
+                                                       {C::kYaw, yaw_goal - end[C::kYaw]}}};
     for (int k = 0; k < nodes; ++k) {
       const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
       for (const auto& [i, d] : moved) {
@@ -119,24 +118,23 @@ bool warmGuess(const Plan* warm, int nodes, int nx, double duration, const Drive
 void straightLineGuess(const PlannerConfig& cfg, const LegFrames& legs, int nodes, int nx,
                        double duration, const Eigen::VectorXd& x0, const DriveGoal& goal,
                        double yaw_goal, nlp::VariableSet& X, nlp::VariableSet& XD) {
-    const Eigen::Vector3d delta(goal.x - x0[C::kBaseX], goal.y - x0[C::kBaseY],
-                                yaw_goal - x0[C::kYaw]);
-    const double dist = delta.head<2>().norm();
-    for (int k = 0; k < nodes; ++k) {
-      const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
-      Eigen::VectorXd x = x0, xd = Eigen::VectorXd::Zero(nx);
-      x[C::kBaseX] += h * delta.x(), x[C::kBaseY] += h * delta.y(), x[C::kYaw] += h * delta.z();
-      xd[C::kBaseX] = hd * delta.x(), xd[C::kBaseY] = hd * delta.y(),
-      xd[C::kYaw] = hd * delta.z();
-      for (int l = 0; l < 4; ++l) {
-        x[legs.wheel_index[l]] += h * dist / cfg.wheel_radius;
-        xd[legs.wheel_index[l]] = hd * dist / cfg.wheel_radius;
-      }
-      X.values.segment(k * nx, nx) =
-          x.cwiseMax(X.lower.segment(k * nx, nx)).cwiseMin(X.upper.segment(k * nx, nx));
-      XD.values.segment(k * nx, nx) =
-          xd.cwiseMax(XD.lower.segment(k * nx, nx)).cwiseMin(XD.upper.segment(k * nx, nx));
+  const Eigen::Vector3d delta(goal.x - x0[C::kBaseX], goal.y - x0[C::kBaseY],
+                              yaw_goal - x0[C::kYaw]);
+  const double dist = delta.head<2>().norm();
+  for (int k = 0; k < nodes; ++k) {
+    const auto [h, hd] = smoothstep(static_cast<double>(k) / (nodes - 1), duration);
+    Eigen::VectorXd x = x0, xd = Eigen::VectorXd::Zero(nx);
+    x[C::kBaseX] += h * delta.x(), x[C::kBaseY] += h * delta.y(), x[C::kYaw] += h * delta.z();
+    xd[C::kBaseX] = hd * delta.x(), xd[C::kBaseY] = hd * delta.y(), xd[C::kYaw] = hd * delta.z();
+    for (int l = 0; l < 4; ++l) {
+      x[legs.wheel_index[l]] += h * dist / cfg.wheel_radius;
+      xd[legs.wheel_index[l]] = hd * dist / cfg.wheel_radius;
     }
+    X.values.segment(k * nx, nx) =
+        x.cwiseMax(X.lower.segment(k * nx, nx)).cwiseMin(X.upper.segment(k * nx, nx));
+    XD.values.segment(k * nx, nx) =
+        xd.cwiseMax(XD.lower.segment(k * nx, nx)).cwiseMin(XD.upper.segment(k * nx, nx));
+  }
 }
 
 /// Each wheel keeps the ground offset it starts with (tyre deflection, sinkage).
@@ -193,7 +191,6 @@ void addConstraints(Built& built, const terrain::HeightField& map, const Planner
     add(std::make_unique<SelfCollision>(grid, kin, covers.covers, covers.pairs,
                                         cfg.limits.self_collision_min_distance_m,
                                         cfg.limits.self_collision_softness_m));
-
 }
 
 /// The costs of eq. 4–5 and the smoothness, effort and attitude terms.
@@ -280,7 +277,6 @@ double driveDuration(const PlannerConfig& cfg, const Eigen::VectorXd& q_start,
 int intervalsFor(const PlannerConfig& cfg, double duration) {
   return std::max(2, static_cast<int>(std::ceil(duration * cfg.transcription.intervals_per_s)));
 }
-
 
 Gait stepGait(const StepGoal& s, double& duration) {
   Gait gait;
