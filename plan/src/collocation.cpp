@@ -117,8 +117,7 @@ void SampleConstraint::evaluate(const nlp::Variables& v, Eigen::Ref<Eigen::Vecto
   Eigen::VectorXd x(nx), xd(nx);
   for (size_t s = 0; s < samples_.size(); ++s) {
     grid_.evaluate(samples_[s], v.segment(x_set_), v.segment(xd_set_), x, xd);
-    current_ = &samples_[s];
-    evaluateSample(x, xd, g.segment(s * r, r), nullptr, nullptr);
+    evaluateSample(samples_[s], x, xd, g.segment(s * r, r), nullptr, nullptr);
   }
 }
 
@@ -132,8 +131,7 @@ void SampleConstraint::jacobian(const nlp::Variables& v, double* values) const {
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     Gx.setZero();
     Gxd.setZero();
-    current_ = &sm;
-    evaluateSample(x, xd, g, &Gx, &Gxd);
+    evaluateSample(sm, x, xd, g, &Gx, &Gxd);
     for (int row = 0; row < r; ++row) {
       for (int b = 0; b < 4; ++b) {
         if (sm.c[b] == 0.0 && sm.d[b] == 0.0) continue;
@@ -266,7 +264,6 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
       continue;
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
-    current_ = &sm;
     // Only the coordinates the rows see: nothing else is written or read.
     const auto zero = [&](Eigen::MatrixXd& H) {
       for (int j : hess_columns_)
@@ -275,8 +272,8 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     zero(Hxx);
     if (mixed) zero(Hxv);
     if (rates) zero(Hvv);
-    if (by_differences_ || !sampleHessian(x, xd, l, Hxx, Hxv, Hvv))
-      differenced(x, xd, l, Hxx, Hxv, Hvv);
+    if (by_differences_ || !sampleHessian(sm, x, xd, l, Hxx, Hxv, Hvv))
+      differenced(sm, x, xd, l, Hxx, Hxv, Hvv);
     const double *xx = Hxx.data(), *xv = Hxv.data(), *vv = Hvv.data();
     for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {
       const int a = hess_runs_[run].a, b = hess_runs_[run].b;
@@ -294,7 +291,8 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   }
 }
 
-void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+void SampleConstraint::differenced(const Sample& sample, const Eigen::VectorXd& x,
+                                   const Eigen::VectorXd& xd,
                                    const Eigen::Ref<const Eigen::VectorXd>& l, Eigen::MatrixXd& Hxx,
                                    Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const {
   const int r = rowsPerSample(), nx = grid_.nx();
@@ -316,7 +314,7 @@ void SampleConstraint::differenced(const Eigen::VectorXd& x, const Eigen::Vector
                              Eigen::MatrixXd& Gx, Eigen::MatrixXd& Gxd) {
     Gx.setZero();
     Gxd.setZero();
-    evaluateSample(px, pv, g, &Gx, &Gxd);
+    evaluateSample(sample, px, pv, g, &Gx, &Gxd);
   };
   // Forward differences along a group of the sample's coordinates (rates: of ẋ) at once: each
   // row sees at most one of them, so its change is that column's ∂(∂g_row/∂·)/∂x_j, weighed by

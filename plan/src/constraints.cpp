@@ -64,9 +64,9 @@ void WheelContact::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
   }
 }
 
-void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
-                                  Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                  Eigen::MatrixXd*) const {
+void WheelContact::evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                  const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                  Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
   kin_.setState(x);
   Eigen::Matrix3Xd J(3, kin_.nx());
   Eigen::Vector3d p;
@@ -80,7 +80,8 @@ void WheelContact::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
-bool WheelContact::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&,
+bool WheelContact::sampleHessian(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                 const Eigen::VectorXd&,
                                  const Eigen::Ref<const Eigen::VectorXd>& lambda,
                                  Eigen::MatrixXd& Hxx, Eigen::MatrixXd&, Eigen::MatrixXd&) const {
   kin_.setState(x);
@@ -121,9 +122,9 @@ void WheelRolling::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
   }
 }
 
-void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
-                                  Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                  Eigen::MatrixXd* Gxd) const {
+void WheelRolling::evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                  const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
+                                  Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const {
   kin_.setState(x);
   const int nx = kin_.nx();
   Eigen::Matrix3Xd J(3, nx), dv(3, nx), da(3, nx);
@@ -152,7 +153,8 @@ void WheelRolling::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorX
   }
 }
 
-bool WheelRolling::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+bool WheelRolling::sampleHessian(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                 const Eigen::VectorXd& xd,
                                  const Eigen::Ref<const Eigen::VectorXd>& lambda,
                                  Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv,
                                  Eigen::MatrixXd&) const {
@@ -236,9 +238,9 @@ void SupportPolygon::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo,
   }
 }
 
-void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
-                                    Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                    Eigen::MatrixXd*) const {
+void SupportPolygon::evaluateSample(const Sample& sample, const Eigen::VectorXd& x,
+                                    const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                    Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
   kin_.setState(x);
   const int nx = kin_.nx();
   std::array<Eigen::Vector3d, 4> p;
@@ -251,7 +253,7 @@ void SupportPolygon::evaluateSample(const Eigen::VectorXd& x, const Eigen::Vecto
   Eigen::Matrix3Xd Jc(3, nx);
   kin_.centerOfMass(c, Jc);
   int order[4];
-  const int n = edges(current_ ? current_->t : 0.0, order);
+  const int n = edges(sample.t, order);
   for (int k = 0; k < 4; ++k) {
     if (k >= n) {
       g[k] = 0.0;  // unused row (free)
@@ -293,9 +295,9 @@ void JointLimitsAlong::rowBounds(const Sample& s, Eigen::Ref<Eigen::VectorXd> lo
   }
 }
 
-void JointLimitsAlong::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
-                                      Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                      Eigen::MatrixXd*) const {
+void JointLimitsAlong::evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                      const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                      Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
   for (size_t i = 0; i < index_.size(); ++i) {
     g[i] = x[index_[i]];
     if (Gx) (*Gx)(i, index_[i]) = 1.0;
@@ -312,9 +314,9 @@ void BaseClearance::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
   hi.setConstant(nlp::kInfinity);
 }
 
-void BaseClearance::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
-                                   Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                   Eigen::MatrixXd*) const {
+void BaseClearance::evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                   const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                   Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
   g[0] = x[2] - map_.height(x[0], x[1]);
   if (!Gx) return;
   const Eigen::Vector3d n = map_.normal(x[0], x[1]);  // ∇h = −n_xy / n_z
@@ -337,9 +339,9 @@ void ShovelSpeed::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
   hi.setConstant(v_max_ * v_max_);
 }
 
-void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
-                                 Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                 Eigen::MatrixXd* Gxd) const {
+void ShovelSpeed::evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                 const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
+                                 Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const {
   kin_.setState(x);
   Eigen::Matrix3Xd J(3, kin_.nx()), dv(3, kin_.nx());
   Eigen::Vector3d p, v;
@@ -351,7 +353,8 @@ void ShovelSpeed::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd
   Gxd->row(0) = 2.0 * v.transpose() * J;
 }
 
-bool ShovelSpeed::sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+bool ShovelSpeed::sampleHessian(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& xd,
                                 const Eigen::Ref<const Eigen::VectorXd>& lambda,
                                 Eigen::MatrixXd& Hxx, Eigen::MatrixXd& Hxv,
                                 Eigen::MatrixXd& Hvv) const {

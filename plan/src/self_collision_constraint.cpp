@@ -200,9 +200,9 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
   return value;
 }
 
-void SelfCollision::evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd&,
-                                   Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                                   Eigen::MatrixXd*) const {
+void SelfCollision::evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x,
+                                   const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> g,
+                                   Eigen::MatrixXd* Gx, Eigen::MatrixXd*) const {
   kin_.setState(x);
   if (!Gx) {
     g[0] = smoothDistance(nullptr);

@@ -32,7 +32,7 @@ class Toy : public SampleConstraint {
     lo.setConstant(-1.0);
     hi.setConstant(1.0);
   }
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+  void evaluateSample(const Sample& /*sample*/, const Eigen::VectorXd& x, const Eigen::VectorXd& v,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gv) const override {
     g << x[0] * x[0] * x[1] + x[0] * v[1] * v[1], std::sin(x[0]) * x[2] + x[2] * v[2],

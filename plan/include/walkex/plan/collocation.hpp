@@ -121,17 +121,20 @@ class SampleConstraint : public nlp::ConstraintSet {
   virtual void rowColumns(int row, std::vector<int>& columns) const;
   virtual void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lower,
                          Eigen::Ref<Eigen::VectorXd> upper) const = 0;
-  /// g at (x, ẋ); when Gx is not null also ∂g/∂x and ∂g/∂ẋ (rows × n_x each, zeroed by the caller).
-  virtual void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
-                              Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
-                              Eigen::MatrixXd* Gxd) const = 0;
+  /// g at the sample's (x, ẋ) (as towr's UpdateConstraintAtInstance(t, k, g): the sample's time
+  /// and spline coefficients passed in); when Gx is not null also ∂g/∂x and ∂g/∂ẋ (rows × n_x
+  /// each, zeroed by the caller).
+  virtual void evaluateSample(const Sample& sample, const Eigen::VectorXd& x,
+                              const Eigen::VectorXd& xd, Eigen::Ref<Eigen::VectorXd> g,
+                              Eigen::MatrixXd* Gx, Eigen::MatrixXd* Gxd) const = 0;
 
   /// The sample's ∂²(λᵀg) in closed form, added into Hxx = ∂²/∂x², Hxv(i, j) = ∂²/∂x_i∂ẋ_j and
   /// Hvv = ∂²/∂ẋ² (n_x × n_x, zeroed by the caller; Hxx and Hvv symmetric). Only those that
   /// curvature() says are not zero: Hxv not for kPositionsOnly, Hvv only for kGeneral (the
   /// others are not zeroed per sample). `lambda` holds the sample's multipliers. false (the
   /// default): differences.
-  virtual bool sampleHessian(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*xd*/,
+  virtual bool sampleHessian(const Sample& /*sample*/, const Eigen::VectorXd& /*x*/,
+                             const Eigen::VectorXd& /*xd*/,
                              const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/,
                              Eigen::MatrixXd& /*Hxx*/, Eigen::MatrixXd& /*Hxv*/,
                              Eigen::MatrixXd& /*Hvv*/) const {
@@ -143,7 +146,6 @@ class SampleConstraint : public nlp::ConstraintSet {
 
   const Grid& grid_;
   PlanKinematics& kin_;
-  mutable const Sample* current_ = nullptr;  // the sample evaluateSample is called for
 
  private:
   static constexpr int x_set_ = 0, xd_set_ = 1;  // the planner adds "x", then "xd"
@@ -184,7 +186,7 @@ class SampleConstraint : public nlp::ConstraintSet {
     Eigen::MatrixXd Hvx, Gx_plus, Gxd_plus, Gx_at, Gxd_at;
   };
   mutable DifferenceScratch difference_scratch_;
-  void differenced(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void differenced(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                    const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
                    Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const;
   void groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const;

@@ -47,10 +47,10 @@ class WheelContact : public SampleConstraint {
   }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
-  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  bool sampleHessian(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                      const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
                      Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
@@ -80,10 +80,10 @@ class WheelRolling : public SampleConstraint {
   }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
-  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  bool sampleHessian(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                      const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
                      Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
@@ -109,7 +109,7 @@ class SupportPolygon : public SampleConstraint {
   int rowsPerSample() const override { return 4; }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
@@ -141,7 +141,7 @@ class JointLimitsAlong : public SampleConstraint {
   }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
@@ -164,7 +164,7 @@ class BaseClearance : public SampleConstraint {
   void rowColumns(int, std::vector<int>& columns) const override { columns = {0, 1, 2}; }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
@@ -184,10 +184,10 @@ class ShovelSpeed : public SampleConstraint {
   void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
-  bool sampleHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  bool sampleHessian(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                      const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
                      Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const override;
 
@@ -218,7 +218,7 @@ class SelfCollision : public SampleConstraint {
   void rowColumns(int, std::vector<int>& columns) const override { columns = columns_; }
   void rowBounds(const Sample& sample, Eigen::Ref<Eigen::VectorXd> lo,
                  Eigen::Ref<Eigen::VectorXd> hi) const override;
-  void evaluateSample(const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+  void evaluateSample(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                       Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* Gx,
                       Eigen::MatrixXd* Gxd) const override;
 
