@@ -13,15 +13,25 @@ walkex_library(walkex_plan
     src/nlp/normal_equations.cpp
     src/plan_kinematics.cpp
     src/collocation.cpp
-    src/constraints.cpp
-    src/costs.cpp
+    src/constraints/base_clearance.cpp
+    src/constraints/joint_limits_along.cpp
+    src/constraints/leg_frames.cpp
+    src/constraints/self_collision.cpp
+    src/constraints/shovel_speed.cpp
+    src/constraints/support_polygon.cpp
+    src/constraints/wheel_contact.cpp
+    src/constraints/wheel_rolling.cpp
+    src/costs/base_hold.cpp
+    src/costs/rate_effort.cpp
+    src/costs/smoothness.cpp
+    src/costs/terminal_posture.cpp
+    src/costs/wheel_speed_difference.cpp
     src/formulation.cpp
     src/planner.cpp
     src/planner_config.cpp
     src/plan_file.cpp
     src/self_collision.cpp
     src/sphere_cover.cpp
-    src/self_collision_constraint.cpp
   PUBLIC_DEPS walkex_model walkex_interface walkex_terrain Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::IPOPT yaml-cpp fcl urdfdom::urdfdom_model)
 # Loaded at first use (normal_equations.cpp says why), so not linked: its path is compiled in.
