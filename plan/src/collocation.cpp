@@ -25,7 +25,51 @@ Sample splineAt(int k, double tau, double dt, double t) {
   return s;
 }
 
+/// Per entry of the Hessian's structure, the sample's coordinates it joins; in runs of one pair
+/// of node blocks (0–3: x_k, ẋ_k, x_k+1, ẋ_k+1), whose spline coefficients weigh the run. The
+/// values are the sample's Hessian mapped through them.
+struct HessianEntry {
+  std::int16_t i, j;
+};
+struct HessianRun {
+  std::int8_t a, b;
+  int count;
+};
+
 }  // namespace
+
+/// What the structure declarations work out once, and the differences' matrices.
+struct SampleConstraint::Layout {
+  std::vector<std::vector<int>> columns;  // per row, set once when the structure is declared
+  // The Hessian's structure, set once by hessianStructure: the coordinates any row depends on,
+  // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.
+  std::vector<int> hess_columns;
+  std::vector<char> hess_pair;
+  std::vector<std::pair<int, int>> hess_pairs;        // those pairs, (i, j) and (j, i)
+  std::vector<std::pair<int, int>> hess_pairs_lower;  // of them, i ≥ j
+  // Those coordinates in groups no row depends on two of (a leg's rows see none of the other
+  // legs' joints), differenced together; per group and row, the one column the row sees or −1.
+  std::vector<std::vector<int>> hess_groups;
+  std::vector<std::vector<int>> hess_group_row_column;
+  int xd_offset = 0;
+  std::vector<HessianEntry> hess_entries;
+  std::vector<HessianRun> hess_runs;
+  std::vector<int> hess_run_first;  // per sample, its first run; and the end
+  // The forward differences' vectors and matrices (allocated at the first sample).
+  struct {
+    Eigen::VectorXd xp, g, steps;
+    Eigen::MatrixXd Hvx, Gx_plus, Gxd_plus, Gx_at, Gxd_at;
+  } difference;
+};
+
+SampleConstraint::SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin)
+    : ConstraintSet(std::move(name)),
+      grid_(grid),
+      kin_(kin),
+      samples_(grid.samples()),
+      layout_(std::make_unique<Layout>()) {}
+
+SampleConstraint::~SampleConstraint() = default;
 
 Grid::Grid(int intervals, double duration, int nx, int points_per_interval)
     : n_(intervals), nx_(nx), dt_(duration / intervals) {
@@ -95,8 +139,8 @@ void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& se
   if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
     throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
   const int r = rowsPerSample(), nx = grid_.nx();
-  columns_.assign(r, {});
-  for (int row = 0; row < r; ++row) rowColumns(row, columns_[row]);
+  layout_->columns.assign(r, {});
+  for (int row = 0; row < r; ++row) rowColumns(row, layout_->columns[row]);
   for (size_t s = 0; s < samples_.size(); ++s) {
     const Sample& sm = samples_[s];
     for (int row = 0; row < r; ++row) {
@@ -105,7 +149,7 @@ void SampleConstraint::jacobianStructure(const std::vector<nlp::VariableSet>& se
           continue;  // structural: the sample's kind, not a value
         const int node = sm.k + (b >= 2 ? 1 : 0);
         const int set = (b % 2 == 0) ? x_set_ : xd_set_;
-        for (int i : columns_[row])
+        for (int i : layout_->columns[row])
           nz.push_back({static_cast<int>(s) * r + row, set, node * nx + i});
       }
     }
@@ -135,7 +179,8 @@ void SampleConstraint::jacobian(const nlp::Variables& v, double* values) const {
     for (int row = 0; row < r; ++row) {
       for (int b = 0; b < 4; ++b) {
         if (sm.c[b] == 0.0 && sm.d[b] == 0.0) continue;
-        for (int i : columns_[row]) values[k++] = Gx(row, i) * sm.c[b] + Gxd(row, i) * sm.d[b];
+        for (int i : layout_->columns[row])
+          values[k++] = Gx(row, i) * sm.c[b] + Gxd(row, i) * sm.d[b];
       }
     }
   }
@@ -151,7 +196,7 @@ template <class F>
 void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
   const int nx = grid_.nx();
   const auto global = [&](int block, int i) {
-    return (block % 2 == 0 ? 0 : xd_offset_) + (s.k + (block >= 2 ? 1 : 0)) * nx + i;
+    return (block % 2 == 0 ? 0 : layout_->xd_offset) + (s.k + (block >= 2 ? 1 : 0)) * nx + i;
   };
   for (int a = 0; a < 4; ++a) {
     if (!blockInHessian(s, a)) continue;
@@ -161,7 +206,7 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
       // all above each other; a block with itself, its pairs with i ≥ j.
       const int oa = global(a, 0), ob = global(b, 0);
       if (oa < ob) continue;
-      for (const auto& [i, j] : oa == ob ? hess_pairs_lower_ : hess_pairs_)
+      for (const auto& [i, j] : oa == ob ? layout_->hess_pairs_lower : layout_->hess_pairs)
         f(oa + i, ob + j, a, i, b, j);
     }
   }
@@ -169,71 +214,72 @@ void SampleConstraint::forEachHessianEntry(const Sample& s, F&& f) const {
 
 void SampleConstraint::hessianStructure(const std::vector<nlp::VariableSet>& sets,
                                         std::vector<std::pair<int, int>>& entries) const {
-  hess_entries_.clear();
-  hess_runs_.clear();
-  hess_run_first_.assign(1, 0);
+  layout_->hess_entries.clear();
+  layout_->hess_runs.clear();
+  layout_->hess_run_first.assign(1, 0);
   if (curvature() == Curvature::kLinear) return;
   if (sets.size() < 2 || sets[0].name != "x" || sets[1].name != "xd")
     throw std::logic_error("plan: " + name() + " expects the variable sets x and xd first");
   const int nx = grid_.nx();
-  xd_offset_ = sets[0].size();
-  hess_pair_.assign(static_cast<size_t>(nx) * nx, 0);
+  layout_->xd_offset = sets[0].size();
+  layout_->hess_pair.assign(static_cast<size_t>(nx) * nx, 0);
   std::vector<char> used(nx, 0);
   std::vector<std::vector<int>> row_columns(rowsPerSample());
   for (int row = 0; row < rowsPerSample(); ++row) {
     rowColumns(row, row_columns[row]);
     for (int i : row_columns[row]) {
       used[i] = 1;
-      for (int j : row_columns[row]) hess_pair_[i * nx + j] = 1;
+      for (int j : row_columns[row]) layout_->hess_pair[i * nx + j] = 1;
     }
   }
-  hess_columns_.clear();
+  layout_->hess_columns.clear();
   for (int i = 0; i < nx; ++i)
-    if (used[i]) hess_columns_.push_back(i);
-  hess_pairs_.clear();
-  for (int i : hess_columns_)
-    for (int j : hess_columns_)
-      if (hess_pair_[i * nx + j]) hess_pairs_.emplace_back(i, j);
-  hess_pairs_lower_.clear();
-  for (const auto& [i, j] : hess_pairs_)
-    if (i >= j) hess_pairs_lower_.emplace_back(i, j);
+    if (used[i]) layout_->hess_columns.push_back(i);
+  layout_->hess_pairs.clear();
+  for (int i : layout_->hess_columns)
+    for (int j : layout_->hess_columns)
+      if (layout_->hess_pair[i * nx + j]) layout_->hess_pairs.emplace_back(i, j);
+  layout_->hess_pairs_lower.clear();
+  for (const auto& [i, j] : layout_->hess_pairs)
+    if (i >= j) layout_->hess_pairs_lower.emplace_back(i, j);
   groupHessianColumns(row_columns);
   for (size_t s = 0; s < samples_.size(); ++s) {
-    const size_t runs = hess_runs_.size();
+    const size_t runs = layout_->hess_runs.size();
     forEachHessianEntry(samples_[s], [&](int ga, int gb, int a, int i, int b, int j) {
       entries.emplace_back(ga, gb);
-      hess_entries_.push_back({static_cast<std::int16_t>(i), static_cast<std::int16_t>(j)});
-      if (hess_runs_.size() == runs || hess_runs_.back().a != a || hess_runs_.back().b != b)
-        hess_runs_.push_back({static_cast<std::int8_t>(a), static_cast<std::int8_t>(b), 0});
-      ++hess_runs_.back().count;
+      layout_->hess_entries.push_back({static_cast<std::int16_t>(i), static_cast<std::int16_t>(j)});
+      if (layout_->hess_runs.size() == runs || layout_->hess_runs.back().a != a ||
+          layout_->hess_runs.back().b != b)
+        layout_->hess_runs.push_back({static_cast<std::int8_t>(a), static_cast<std::int8_t>(b), 0});
+      ++layout_->hess_runs.back().count;
     });
-    hess_run_first_.push_back(static_cast<int>(hess_runs_.size()));
+    layout_->hess_run_first.push_back(static_cast<int>(layout_->hess_runs.size()));
   }
 }
 
 void SampleConstraint::groupHessianColumns(const std::vector<std::vector<int>>& row_columns) const {
   // Greedy colouring: a column joins the first group in which none of its rows has a column yet.
   const int r = rowsPerSample();
-  hess_groups_.clear();
-  hess_group_row_column_.clear();
-  for (int j : hess_columns_) {
+  layout_->hess_groups.clear();
+  layout_->hess_group_row_column.clear();
+  for (int j : layout_->hess_columns) {
     size_t g = 0;
-    for (; g < hess_groups_.size(); ++g) {
+    for (; g < layout_->hess_groups.size(); ++g) {
       bool clash = false;
       for (int row = 0; row < r && !clash; ++row)
-        clash = hess_group_row_column_[g][row] >= 0 &&
+        clash = layout_->hess_group_row_column[g][row] >= 0 &&
                 std::find(row_columns[row].begin(), row_columns[row].end(), j) !=
                     row_columns[row].end();
       if (!clash) break;
     }
-    if (g == hess_groups_.size()) {
-      hess_groups_.emplace_back();
-      hess_group_row_column_.emplace_back(r, -1);
+    if (g == layout_->hess_groups.size()) {
+      layout_->hess_groups.emplace_back();
+      layout_->hess_group_row_column.emplace_back(r, -1);
     }
-    hess_groups_[g].push_back(j);
+    layout_->hess_groups[g].push_back(j);
     for (int row = 0; row < r; ++row)
       if (std::find(row_columns[row].begin(), row_columns[row].end(), j) != row_columns[row].end())
-        hess_group_row_column_[g][row] = j;
+        layout_->hess_group_row_column[g][row] = j;
   }
 }
 
@@ -250,24 +296,24 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
   const bool mixed = curvature() != Curvature::kPositionsOnly,
              rates = curvature() == Curvature::kGeneral;
   double* out = values;
-  const HessianEntry* entry = hess_entries_.data();
+  const HessianEntry* entry = layout_->hess_entries.data();
   for (size_t s = 0; s < samples_.size(); ++s) {
     const Sample& sm = samples_[s];
     const Eigen::Map<const Eigen::VectorXd> l(lambda + s * r, r);
     // Rows whose multipliers are all at or below the floor add no curvature: an inactive
     // inequality's multiplier goes to zero with the barrier parameter, and so would its term.
     if (l.cwiseAbs().maxCoeff() <= hessianMultiplierFloor()) {
-      for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {
-        out = std::fill_n(out, hess_runs_[run].count, 0.0);
-        entry += hess_runs_[run].count;
+      for (int run = layout_->hess_run_first[s]; run < layout_->hess_run_first[s + 1]; ++run) {
+        out = std::fill_n(out, layout_->hess_runs[run].count, 0.0);
+        entry += layout_->hess_runs[run].count;
       }
       continue;
     }
     grid_.evaluate(sm, v.segment(x_set_), v.segment(xd_set_), x, xd);
     // Only the coordinates the rows see: nothing else is written or read.
     const auto zero = [&](Eigen::MatrixXd& H) {
-      for (int j : hess_columns_)
-        for (int i : hess_columns_) H(i, j) = 0.0;
+      for (int j : layout_->hess_columns)
+        for (int i : layout_->hess_columns) H(i, j) = 0.0;
     };
     zero(Hxx);
     if (mixed) zero(Hxv);
@@ -275,18 +321,19 @@ void SampleConstraint::hessianValues(const nlp::Variables& v, const double* lamb
     if (by_differences_ || !sampleHessian(sm, x, xd, l, Hxx, Hxv, Hvv))
       differenced(sm, x, xd, l, Hxx, Hxv, Hvv);
     const double *xx = Hxx.data(), *xv = Hxv.data(), *vv = Hvv.data();
-    for (int run = hess_run_first_[s]; run < hess_run_first_[s + 1]; ++run) {
-      const int a = hess_runs_[run].a, b = hess_runs_[run].b;
+    for (int run = layout_->hess_run_first[s]; run < layout_->hess_run_first[s + 1]; ++run) {
+      const int a = layout_->hess_runs[run].a, b = layout_->hess_runs[run].b;
       const double k_xx = sm.c[a] * sm.c[b], k_xv = sm.c[a] * sm.d[b], k_vx = sm.d[a] * sm.c[b],
                    k_vv = sm.d[a] * sm.d[b];
-      for (const HessianEntry *e = entry, *end = entry + hess_runs_[run].count; e != end; ++e) {
+      for (const HessianEntry *e = entry, *end = entry + layout_->hess_runs[run].count; e != end;
+           ++e) {
         const int ij = e->i + e->j * nx, ji = e->j + e->i * nx;
         double value = k_xx * xx[ij];
         if (mixed) value += k_xv * xv[ij] + k_vx * xv[ji];
         if (rates) value += k_vv * vv[ij];
         *out++ = value;
       }
-      entry += hess_runs_[run].count;
+      entry += layout_->hess_runs[run].count;
     }
   }
 }
@@ -298,7 +345,7 @@ void SampleConstraint::differenced(const Sample& sample, const Eigen::VectorXd& 
   const int r = rowsPerSample(), nx = grid_.nx();
   const Curvature kind = curvature();
   // ∂g/∂x and ∂g/∂ẋ, row by row, at the sample and at a step from it (scratch sized once).
-  DifferenceScratch& d = difference_scratch_;
+  auto& d = layout_->difference;
   if (d.Hvx.rows() != nx || d.g.size() != r) {
     d.xp.resize(nx);
     d.steps.resize(nx);
@@ -325,19 +372,19 @@ void SampleConstraint::differenced(const Sample& sample, const Eigen::VectorXd& 
   jacobians(x, xd, Gx_at, Gxd_at);
   const auto differentiate = [&](bool rates, Eigen::MatrixXd& dx, Eigen::MatrixXd& dv) {
     const Eigen::VectorXd& base = rates ? xd : x;
-    for (size_t grp = 0; grp < hess_groups_.size(); ++grp) {
+    for (size_t grp = 0; grp < layout_->hess_groups.size(); ++grp) {
       xp = base;
-      for (int j : hess_groups_[grp]) {
+      for (int j : layout_->hess_groups[grp]) {
         steps[j] = kHessianStep * std::max(1.0, std::abs(base[j]));
         xp[j] = base[j] + steps[j];
       }
       jacobians(rates ? x : xp, rates ? xp : xd, Gx_plus, Gxd_plus);
-      for (int j : hess_groups_[grp]) {
+      for (int j : layout_->hess_groups[grp]) {
         dx.col(j).setZero();
         dv.col(j).setZero();
       }
       for (int row = 0; row < r; ++row) {
-        const int j = hess_group_row_column_[grp][row];
+        const int j = layout_->hess_group_row_column[grp][row];
         if (j < 0 || l[row] == 0.0) continue;
         const double w = l[row] / steps[j];
         dx.col(j) += w * (Gx_plus.row(row) - Gx_at.row(row)).transpose();

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <Eigen/Geometry>
 
@@ -23,6 +24,34 @@ constexpr int kFoundStates = 256;
 
 }  // namespace
 
+struct SelfCollision::Near {
+  int a, i, b, j;
+  double d;
+};
+
+struct SelfCollision::Scratch {
+  // Sized once: per cover its sphere and cluster centres in I, and per cover and cluster
+  // whether its spheres are in `world` yet.
+  std::vector<std::vector<Eigen::Vector3d>> world, clusters;
+  std::vector<std::vector<char>> placed;
+  Near seed{-1, -1, -1, -1, 0.0};  // the nearest pair at the last broad phase
+  // The near pairs found at recent states, by their hash: Ipopt asks for a row's gradient at the
+  // point whose values it asked for last, and the broad phase was most of a gradient's cost.
+  struct Found {
+    Eigen::VectorXd x;
+    double m = 0.0, sum = 0.0;
+    std::vector<Near> near;
+    std::vector<double> weight;  // per near pair, e^(−k (d − m)); sum: theirs
+  };
+  std::vector<Found> found;
+  std::unordered_multimap<std::uint64_t, int> found_by_hash;
+  int found_used = 0;
+  std::vector<Eigen::Matrix<double, 6, 1>> wrench;  // per body: Σ w u, Σ w (c − o) × u
+  Eigen::Matrix3Xd Jv, Jw;
+};
+
+SelfCollision::~SelfCollision() = default;
+
 SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers,
                              std::vector<std::pair<int, int>> pairs, double min_distance,
                              double softness)
@@ -30,7 +59,8 @@ SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<
       covers_(std::move(covers)),
       pairs_(std::move(pairs)),
       min_distance_(min_distance),
-      k_(1.0 / softness) {
+      k_(1.0 / softness),
+      scratch_(std::make_unique<Scratch>()) {
   const model::Model& model = kin.model();
   for (const SphereCover& c : covers_) {
     if (c.spheres.empty())
@@ -43,15 +73,15 @@ SelfCollision::SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<
   }
   std::sort(columns_.begin(), columns_.end());
   if (pairs_.size() > 64) throw std::invalid_argument("plan: self-collision: more than 64 pairs");
-  wrench_.assign(model.bodies().size(), Eigen::Matrix<double, 6, 1>::Zero());
-  Jv_.resize(3, kin.nx());
-  Jw_.resize(3, kin.nx());
-  world_.resize(covers_.size());
-  clusters_.resize(covers_.size());
-  placed_.resize(covers_.size());
+  scratch_->wrench.assign(model.bodies().size(), Eigen::Matrix<double, 6, 1>::Zero());
+  scratch_->Jv.resize(3, kin.nx());
+  scratch_->Jw.resize(3, kin.nx());
+  scratch_->world.resize(covers_.size());
+  scratch_->clusters.resize(covers_.size());
+  scratch_->placed.resize(covers_.size());
   for (size_t c = 0; c < covers_.size(); ++c) {
-    world_[c].resize(covers_[c].spheres.size());
-    clusters_[c].resize(covers_[c].clusters.size() + 1);  // + the whole cover's bound
+    scratch_->world[c].resize(covers_[c].spheres.size());
+    scratch_->clusters[c].resize(covers_[c].clusters.size() + 1);  // + the whole cover's bound
   }
 }
 
@@ -62,6 +92,7 @@ void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
 }
 
 double SelfCollision::broadPhase(std::vector<Near>& near) const {
+  Scratch& sc = *scratch_;
   const model::Data& data = kin_.data();
   // The clusters' bounds in I; a cluster's spheres only once a pair of clusters needs them.
   for (size_t c = 0; c < covers_.size(); ++c) {
@@ -69,18 +100,18 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
     const Eigen::Matrix3d& R = data.R_world[cv.body];
     const Eigen::Vector3d& o = data.p_world[cv.body];
     for (size_t i = 0; i < cv.clusters.size(); ++i)
-      clusters_[c][i] = o + R * cv.clusters[i].bound.center;
-    clusters_[c].back() = o + R * cv.bound.center;
-    placed_[c].assign(cv.clusters.size(), 0);
+      sc.clusters[c][i] = o + R * cv.clusters[i].bound.center;
+    sc.clusters[c].back() = o + R * cv.bound.center;
+    sc.placed[c].assign(cv.clusters.size(), 0);
   }
   const auto place = [&](int c, std::size_t k) {
-    if (placed_[c][k]) return;
+    if (sc.placed[c][k]) return;
     const SphereCover& cv = covers_[c];
     const Eigen::Matrix3d& R = data.R_world[cv.body];
     const Eigen::Vector3d& o = data.p_world[cv.body];
     for (int i = cv.clusters[k].begin; i < cv.clusters[k].end; ++i)
-      world_[c][i] = o + R * cv.spheres[i].center;
-    placed_[c][k] = 1;
+      sc.world[c][i] = o + R * cv.spheres[i].center;
+    sc.placed[c][k] = 1;
   };
   // Broad phase: the pairs by their bounding spheres' gap, nearest first; then cluster against
   // cluster, each by its bound; then sphere against sphere.
@@ -88,7 +119,7 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
   const int np = static_cast<int>(pairs_.size());
   for (int p = 0; p < np; ++p) {
     const auto [a, b] = pairs_[p];
-    order[p] = {(clusters_[a].back() - clusters_[b].back()).norm() - covers_[a].bound.radius -
+    order[p] = {(sc.clusters[a].back() - sc.clusters[b].back()).norm() - covers_[a].bound.radius -
                     covers_[b].bound.radius,
                 p};
   }
@@ -97,13 +128,13 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
   // The minimum starts at the distance of the pair nearest at the last state (the samples come
   // in time order): a true pair's distance is never below it, and the cut is tight from the start.
   double m = std::numeric_limits<double>::infinity();
-  if (seed_.a >= 0) {
-    const SphereCover &A = covers_[seed_.a], &B = covers_[seed_.b];
+  if (sc.seed.a >= 0) {
+    const SphereCover &A = covers_[sc.seed.a], &B = covers_[sc.seed.b];
     const Eigen::Vector3d ci =
-        data.p_world[A.body] + data.R_world[A.body] * A.spheres[seed_.i].center;
+        data.p_world[A.body] + data.R_world[A.body] * A.spheres[sc.seed.i].center;
     const Eigen::Vector3d cj =
-        data.p_world[B.body] + data.R_world[B.body] * B.spheres[seed_.j].center;
-    m = (ci - cj).norm() - A.spheres[seed_.i].radius - B.spheres[seed_.j].radius;
+        data.p_world[B.body] + data.R_world[B.body] * B.spheres[sc.seed.j].center;
+    m = (ci - cj).norm() - A.spheres[sc.seed.i].radius - B.spheres[sc.seed.j].radius;
   }
   near.clear();
   for (int q = 0; q < np; ++q) {
@@ -113,25 +144,25 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
     for (size_t ka = 0; ka < A.clusters.size(); ++ka)
       for (size_t kb = 0; kb < B.clusters.size(); ++kb) {
         const SphereCover::Cluster &CA = A.clusters[ka], &CB = B.clusters[kb];
-        if ((clusters_[a][ka] - clusters_[b][kb]).norm() - CA.bound.radius - CB.bound.radius >
+        if ((sc.clusters[a][ka] - sc.clusters[b][kb]).norm() - CA.bound.radius - CB.bound.radius >
             m + cutoff)
           continue;
         place(a, ka);
         place(b, kb);
         for (int i = CA.begin; i < CA.end; ++i) {
-          const Eigen::Vector3d& ci = world_[a][i];
+          const Eigen::Vector3d& ci = sc.world[a][i];
           const double ri = A.spheres[i].radius;
-          if ((ci - clusters_[b][kb]).norm() - ri - CB.bound.radius > m + cutoff) continue;
+          if ((ci - sc.clusters[b][kb]).norm() - ri - CB.bound.radius > m + cutoff) continue;
           for (int j = CB.begin; j < CB.end; ++j) {
             // |c_i − c_j| − r_i − r_j > m + cutoff, without the square root for the many that are
             const double reach = m + cutoff + ri + B.spheres[j].radius,
-                         d2 = (ci - world_[b][j]).squaredNorm();
+                         d2 = (ci - sc.world[b][j]).squaredNorm();
             if (d2 > reach * reach) continue;
             const double d = std::sqrt(d2) - ri - B.spheres[j].radius;
             near.push_back({a, i, b, j, d});
             if (d <= m) {
               m = d;
-              seed_ = near.back();
+              sc.seed = near.back();
             }
           }
         }
@@ -144,27 +175,28 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
 }
 
 double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
+  Scratch& sc = *scratch_;
   const model::Data& data = kin_.data();
   const Eigen::VectorXd& x = kin_.state();
   const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x.size());
-  const Found* f = nullptr;
-  const auto [from, to] = found_by_hash_.equal_range(kin_.stateHash());
+  const Scratch::Found* f = nullptr;
+  const auto [from, to] = sc.found_by_hash.equal_range(kin_.stateHash());
   for (auto it = from; it != to && !f; ++it)
-    if (std::memcmp(found_[it->second].x.data(), x.data(), bytes) == 0) f = &found_[it->second];
+    if (std::memcmp(sc.found[it->second].x.data(), x.data(), bytes) == 0) f = &sc.found[it->second];
   if (!f) {
-    if (found_used_ == kFoundStates) {  // full: start again (the entries' storage is kept)
-      found_used_ = 0;
-      found_by_hash_.clear();
+    if (sc.found_used == kFoundStates) {  // full: start again (the entries' storage is kept)
+      sc.found_used = 0;
+      sc.found_by_hash.clear();
     }
-    if (found_used_ == static_cast<int>(found_.size())) found_.emplace_back();
-    Found& e = found_[found_used_];
+    if (sc.found_used == static_cast<int>(sc.found.size())) sc.found.emplace_back();
+    Scratch::Found& e = sc.found[sc.found_used];
     e.x = x;
     e.m = broadPhase(e.near);
     e.weight.resize(e.near.size());
     e.sum = 0.0;
     for (size_t p = 0; p < e.near.size(); ++p)
       e.sum += e.weight[p] = std::exp(-k_ * (e.near[p].d - e.m));
-    found_by_hash_.emplace(kin_.stateHash(), found_used_++);
+    sc.found_by_hash.emplace(kin_.stateHash(), sc.found_used++);
     f = &e;
   }
   const double m = f->m, sum = f->sum;
@@ -174,7 +206,7 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
     // ∂d_ij = uᵀ(δc_i − δc_j), u the unit vector from c_j to c_i; a sphere on body b moves by
     // δc = δo_b + δθ_b × (c − o_b). So the pairs add up to a force and a moment per body, and one
     // body Jacobian each gives the gradient: Σ_b f_bᵀ Jv_b + τ_bᵀ Jw_b.
-    for (auto& wrench : wrench_) wrench.setZero();
+    for (auto& wrench : sc.wrench) wrench.setZero();
     for (size_t p = 0; p < near->size(); ++p) {
       const Near& n = (*near)[p];
       const double w = f->weight[p] / sum;
@@ -184,17 +216,17 @@ double SelfCollision::smoothDistance(Eigen::RowVectorXd* gradient) const {
       const Eigen::Vector3d cj =
           data.p_world[bb] + data.R_world[bb] * covers_[n.b].spheres[n.j].center;
       const Eigen::Vector3d u = (ci - cj).normalized();
-      wrench_[ba].head<3>() += w * u;
-      wrench_[ba].tail<3>() += w * (ci - data.p_world[ba]).cross(u);
-      wrench_[bb].head<3>() -= w * u;
-      wrench_[bb].tail<3>() -= w * (cj - data.p_world[bb]).cross(u);
+      sc.wrench[ba].head<3>() += w * u;
+      sc.wrench[ba].tail<3>() += w * (ci - data.p_world[ba]).cross(u);
+      sc.wrench[bb].head<3>() -= w * u;
+      sc.wrench[bb].tail<3>() -= w * (cj - data.p_world[bb]).cross(u);
     }
     gradient->setZero();
-    for (size_t b = 0; b < wrench_.size(); ++b) {
-      if (wrench_[b].isZero(0.0)) continue;
-      kin_.bodyJacobian(static_cast<int>(b), Jv_, Jw_);
+    for (size_t b = 0; b < sc.wrench.size(); ++b) {
+      if (sc.wrench[b].isZero(0.0)) continue;
+      kin_.bodyJacobian(static_cast<int>(b), sc.Jv, sc.Jw);
       gradient->noalias() +=
-          wrench_[b].head<3>().transpose() * Jv_ + wrench_[b].tail<3>().transpose() * Jw_;
+          sc.wrench[b].head<3>().transpose() * sc.Jv + sc.wrench[b].tail<3>().transpose() * sc.Jw;
     }
   }
   return value;

@@ -19,11 +19,13 @@ inline int setOffset(const std::vector<nlp::VariableSet>& sets, int set) {
 }
 
 /// (a, b) ordered into the lower triangle.
-inline std::pair<int, int> lower(int a, int b) { return a >= b ? std::pair{a, b} : std::pair{b, a}; }
+inline std::pair<int, int> lower(int a, int b) {
+  return a >= b ? std::pair{a, b} : std::pair{b, a};
+}
 
 /// The variables a wheel-pair term at sample s touches, with their coefficients in the difference.
 inline int pairTerms(const Sample& s, const std::array<int, 2>& p, int nx, int ox, int ov, int* idx,
-              double* coef) {
+                     double* coef) {
   const int off[4] = {ox + s.k * nx, ov + s.k * nx, ox + (s.k + 1) * nx, ov + (s.k + 1) * nx};
   int n = 0;
   for (int b = 0; b < 4; ++b) {

@@ -6,8 +6,8 @@ namespace walkex::plan {
 
 using detail::kX;
 using detail::kXd;
-using detail::setOffset;
 using detail::lower;
+using detail::setOffset;
 
 Smoothness::Smoothness(const Grid& grid, Eigen::VectorXd weights)
     : CostTerm("smoothness"), grid_(grid), w_(std::move(weights)) {}

@@ -6,9 +6,9 @@ namespace walkex::plan {
 
 using detail::kX;
 using detail::kXd;
-using detail::setOffset;
 using detail::lower;
 using detail::pairTerms;
+using detail::setOffset;
 
 WheelSpeedDifference::WheelSpeedDifference(const Grid& grid, std::vector<std::array<int, 2>> pairs,
                                            double radius, double weight)

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -80,8 +81,8 @@ struct Gait {
 /// declared for every pair of coordinates that share a row.
 class SampleConstraint : public nlp::ConstraintSet {
  public:
-  SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin)
-      : ConstraintSet(std::move(name)), grid_(grid), kin_(kin), samples_(grid.samples()) {}
+  SampleConstraint(std::string name, const Grid& grid, PlanKinematics& kin);
+  ~SampleConstraint() override;
   int rows() const override { return rowsPerSample() * static_cast<int>(samples_.size()); }
   void bounds(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper) const override;
   void jacobianStructure(const std::vector<nlp::VariableSet>& sets,
@@ -152,40 +153,12 @@ class SampleConstraint : public nlp::ConstraintSet {
   bool by_differences_ = false;
   std::vector<Sample>
       samples_;  // where the rows are: every sample of the grid unless interiorOnly()
-  mutable std::vector<std::vector<int>>
-      columns_;  // per row, set once when the structure is declared
-  // The Hessian's structure, set once by hessianStructure: the coordinates any row depends on,
-  // which pairs of them share a row (nx × nx), the rates' offset, the entries per sample.
-  mutable std::vector<int> hess_columns_;
-  mutable std::vector<char> hess_pair_;
-  mutable std::vector<std::pair<int, int>> hess_pairs_;        // those pairs, (i, j) and (j, i)
-  mutable std::vector<std::pair<int, int>> hess_pairs_lower_;  // of them, i ≥ j
-  // Those coordinates in groups no row depends on two of (a leg's rows see none of the other
-  // legs' joints), differenced together; per group and row, the one column the row sees or −1.
-  mutable std::vector<std::vector<int>> hess_groups_;
-  mutable std::vector<std::vector<int>> hess_group_row_column_;
-  mutable int xd_offset_ = 0;
-  // Per entry, in the structure's order, the sample's coordinates it joins; in runs of one pair
-  // of node blocks (0–3: x_k, ẋ_k, x_k+1, ẋ_k+1), whose spline coefficients weigh the run. The
-  // values are the sample's Hessian mapped through them.
-  struct HessianEntry {
-    std::int16_t i, j;
-  };
-  struct HessianRun {
-    std::int8_t a, b;
-    int count;
-  };
-  mutable std::vector<HessianEntry> hess_entries_;
-  mutable std::vector<HessianRun> hess_runs_;
-  mutable std::vector<int> hess_run_first_;  // per sample, its first run; and the end
+  // What the structure declarations work out once (per row its columns; the Hessian's entries,
+  // coordinate groups and runs) and the differences' matrices: collocation.cpp's.
+  struct Layout;
+  std::unique_ptr<Layout> layout_;
   bool blockInHessian(const Sample& s, int block) const;
-  // The sample's Hessian by forward differences of evaluateSample's first derivatives, and the
-  // matrices it works in (allocated at its first sample).
-  struct DifferenceScratch {
-    Eigen::VectorXd xp, g, steps;
-    Eigen::MatrixXd Hvx, Gx_plus, Gxd_plus, Gx_at, Gxd_at;
-  };
-  mutable DifferenceScratch difference_scratch_;
+  // The sample's Hessian by forward differences of evaluateSample's first derivatives.
   void differenced(const Sample& sample, const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
                    const Eigen::Ref<const Eigen::VectorXd>& lambda, Eigen::MatrixXd& Hxx,
                    Eigen::MatrixXd& Hxv, Eigen::MatrixXd& Hvv) const;

@@ -1,5 +1,5 @@
-// The BaseClearance constraint set (plan/constraints.hpp lists them all); its rows and the equation they
-// keep are in the class comment.
+// The BaseClearance constraint set (plan/constraints.hpp lists them all); its rows and the equation
+// they keep are in the class comment.
 #pragma once
 
 #include <array>

@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "walkex/plan/collocation.hpp"
 #include "walkex/model/model.hpp"
+#include "walkex/plan/collocation.hpp"
 
 namespace walkex::plan {
 

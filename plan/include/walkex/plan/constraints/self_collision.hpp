@@ -1,9 +1,10 @@
-// The SelfCollision constraint set (plan/constraints.hpp lists them all); its rows and the equation they
-// keep are in the class comment.
+// The SelfCollision constraint set (plan/constraints.hpp lists them all); its rows and the equation
+// they keep are in the class comment.
 #pragma once
 
-#include <cstdint>
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,6 +26,7 @@ class SelfCollision : public SampleConstraint {
   Curvature curvature() const override { return Curvature::kPositionsOnly; }
   SelfCollision(const Grid& grid, PlanKinematics& kin, std::vector<SphereCover> covers,
                 std::vector<std::pair<int, int>> pairs, double min_distance, double softness);
+  ~SelfCollision() override;
   /// d_s at the kinematics' current state (setState), with ∂d_s/∂x when `gradient` is not null.
   double smoothDistance(Eigen::RowVectorXd* gradient) const;
 
@@ -42,30 +44,13 @@ class SelfCollision : public SampleConstraint {
   std::vector<std::pair<int, int>> pairs_;
   double min_distance_, k_;
   std::vector<int> columns_;
-  // Scratch, sized once: per cover its sphere and cluster centres in I; the pairs near enough.
-  mutable std::vector<std::vector<Eigen::Vector3d>> world_, clusters_;
-  mutable std::vector<std::vector<char>>
-      placed_;  // per cover and cluster: its spheres in world_ yet
-  struct Near {
-    int a, i, b, j;
-    double d;
-  };
-  mutable Near seed_{-1, -1, -1, -1, 0.0};  // the nearest pair at the last broad phase
-  // The near pairs found at recent states, by their hash: Ipopt asks for a row's gradient at the
-  // point whose values it asked for last, and the broad phase was most of a gradient's cost.
-  struct Found {
-    Eigen::VectorXd x;
-    double m = 0.0, sum = 0.0;
-    std::vector<Near> near;
-    std::vector<double> weight;  // per near pair, e^(−k (d − m)); sum: theirs
-  };
-  mutable std::vector<Found> found_;
-  mutable std::unordered_multimap<std::uint64_t, int> found_by_hash_;
-  mutable int found_used_ = 0;
-  double broadPhase(
-      std::vector<Near>& near) const;  // the near pairs at the kinematics' state; their minimum
-  mutable std::vector<Eigen::Matrix<double, 6, 1>> wrench_;  // per body: Σ w u, Σ w (c − o) × u
-  mutable Eigen::Matrix3Xd Jv_, Jw_;
+  // The broad phase's and the gradient's working state (per cover its sphere and cluster
+  // centres in I, the near pairs found at recent states): self_collision.cpp's.
+  struct Near;
+  struct Scratch;
+  std::unique_ptr<Scratch> scratch_;
+  double broadPhase(std::vector<Near>& near) const;  // the near pairs at the kinematics' state;
+                                                     // their minimum
 };
 
 }  // namespace walkex::plan

@@ -1,5 +1,5 @@
-// The ShovelSpeed constraint set (plan/constraints.hpp lists them all); its rows and the equation they
-// keep are in the class comment.
+// The ShovelSpeed constraint set (plan/constraints.hpp lists them all); its rows and the equation
+// they keep are in the class comment.
 #pragma once
 
 #include <array>

@@ -1,5 +1,6 @@
-// The WheelSpeedDifference cost term (plan/costs.hpp lists them all); what it sums, and its equation, are in
-// the class comment. Quadratic in the node variables: its Hessian is exact and constant.
+// The WheelSpeedDifference cost term (plan/costs.hpp lists them all); what it sums, and its
+// equation, are in the class comment. Quadratic in the node variables: its Hessian is exact and
+// constant.
 #pragma once
 
 #include <array>
