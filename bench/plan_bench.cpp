@@ -13,6 +13,7 @@
 #include "walkex/model/load.hpp"
 #include "walkex/plan/constraints.hpp"
 #include "walkex/plan/planner.hpp"
+#include "walkex/plan/planner_diagnostics.hpp"
 #include "walkex/terrain/generate.hpp"
 
 namespace {
@@ -240,7 +241,8 @@ void timeLocalQp(benchmark::State& state, const Setup& s, const Goal& goal, cons
   int iterations = 0;
   double seconds = 0.0;
   for (auto _ : state) {
-    const plan::Planner::LocalQpSolve qp = s.planner.localQp(s.q0, goal, at, o);
+    const plan::PlannerDiagnostics::LocalQpSolve qp =
+        plan::PlannerDiagnostics(s.planner).localQp(s.q0, goal, at, o);
     if (!qp.report.success) state.SkipWithError(qp.report.status.c_str());
     iterations = qp.report.iterations;
     seconds = qp.report.solve_time_s;

@@ -29,6 +29,7 @@ walkex_library(walkex_plan
     src/formulation.cpp
     src/planner.cpp
     src/planner_config.cpp
+    src/planner_diagnostics.cpp
     src/plan_file.cpp
     src/self_collision.cpp
     src/sphere_cover.cpp

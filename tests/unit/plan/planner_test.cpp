@@ -10,6 +10,7 @@
 #include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/planner.hpp"
+#include "walkex/plan/planner_diagnostics.hpp"
 #include "walkex/plan/self_collision.hpp"
 #include "walkex/terrain/generate.hpp"
 
@@ -105,14 +106,15 @@ StepGoal shortStepTurn() {
 TEST(Planner, DerivativeCheckerFindsNoWrongEntry) {
   Planner planner(fx().model, fx().terrain.map, everyRow());
   DriveGoal goal{3.0, 2.0, 0.2, 6.0};
-  const nlp::SolveReport r = planner.checkDerivatives(fx().start(), goal, 3);
+  const nlp::SolveReport r = PlannerDiagnostics(planner).checkDerivatives(fx().start(), goal, 3);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
 TEST(Planner, DerivativeCheckerFindsNoWrongEntryInTheStepProblem) {
   Planner planner(fx().model, fx().terrain.map, everyRow());
   // 30 iterations in: the swings lifted, the triangles loaded (at the guess it passes too).
-  const nlp::SolveReport r = planner.checkDerivatives(fx().start(), shortStepTurn(), 30);
+  const nlp::SolveReport r =
+      PlannerDiagnostics(planner).checkDerivatives(fx().start(), shortStepTurn(), 30);
   EXPECT_EQ(r.derivative_errors, 0) << r.derivative_report;
 }
 
@@ -124,13 +126,16 @@ TEST(Planner, LagrangianHessianMatchesDifferencesOfItsGradient) {
   Planner planner(fx().model, fx().terrain.map, everyRow());
   const DriveGoal drive{3.0, 2.0, 0.2, 6.0};
   for (unsigned seed : {1u, 2u}) {
-    const nlp::HessianCheck c = planner.checkHessian(fx().start(), drive, 3, seed);
+    const nlp::HessianCheck c =
+        PlannerDiagnostics(planner).checkHessian(fx().start(), drive, 3, seed);
     EXPECT_EQ(c.beyond, 0) << "drive, seed " << seed << ": " << c.describe();
   }
   // Without the constraints' curvature the same check fails: it sees the rolling rows' terms.
-  const nlp::HessianCheck costs_only = planner.checkHessian(fx().start(), drive, 3, 1, false);
+  const nlp::HessianCheck costs_only =
+      PlannerDiagnostics(planner).checkHessian(fx().start(), drive, 3, 1, false);
   EXPECT_GT(costs_only.beyond, 100) << costs_only.describe();
-  const nlp::HessianCheck c = planner.checkHessian(fx().start(), shortStepTurn(), 30, 3);
+  const nlp::HessianCheck c =
+      PlannerDiagnostics(planner).checkHessian(fx().start(), shortStepTurn(), 30, 3);
   EXPECT_EQ(c.beyond, 0) << "step: " << c.describe();
   RecordProperty("worst_relative_error", std::to_string(c.worst));
 }
@@ -434,7 +439,8 @@ TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   const Plan plan = planner.drive(q0, goal);
   ASSERT_TRUE(plan.report.success) << plan.report.status;
   const nlp::IpoptOptions o = nlp::forQuadraticProblem(fx().config.ipoptFor(false));
-  const Planner::LocalQpSolve qp = planner.localQp(q0, goal, plan, o);
+  const PlannerDiagnostics::LocalQpSolve qp =
+      PlannerDiagnostics(planner).localQp(q0, goal, plan, o);
   ASSERT_TRUE(qp.report.success) << qp.report.status;
   RecordProperty("plan_iterations", std::to_string(plan.report.iterations));
   RecordProperty("qp_iterations", std::to_string(qp.report.iterations));
@@ -451,7 +457,7 @@ TEST(Planner, TheDrivesLocalQpHasItsPlanAsItsSolution) {
   // takes about as many as its QP (13 and 13 when this was written; 174 and 14 before).
   Plan other = plan;
   other.x.conservativeResize(Eigen::NoChange, other.x.cols() - 1);
-  EXPECT_THROW(planner.localQp(q0, goal, other, o), std::invalid_argument);
+  EXPECT_THROW(PlannerDiagnostics(planner).localQp(q0, goal, other, o), std::invalid_argument);
 }
 
 /// Two solves of one drive reached the same optimum: the base's paths within 2 cm at every sample.

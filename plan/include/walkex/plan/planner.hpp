@@ -76,43 +76,16 @@ class Planner {
   /// same shape to start from (nullptr: a straight-line guess).
   Plan drive(const Eigen::VectorXd& q_start, const DriveGoal& goal, double control_dt = 0.01,
              const Plan* warm = nullptr) const;
-  /// Ipopt's derivative checker on the drive problem (no solve): errors and the entries named.
-  nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const DriveGoal& goal,
-                                    int intervals) const;
   /// Steps (three legs in stance while one swings), the arm free to move the CoM. `warm` as for
   /// drive().
   Plan step(const Eigen::VectorXd& q_start, const StepGoal& goal, double control_dt = 0.01,
             const Plan* warm = nullptr) const;
-  /// Ipopt's derivative checker on the step problem: swing clearance, the stance triangles'
-  /// stability, lifted wheels free of the rolling constraints; at the point `warm_iterations`
-  /// Ipopt iterations from the straight-line guess (0: at the guess).
-  nlp::SolveReport checkDerivatives(const Eigen::VectorXd& q_start, const StepGoal& goal,
-                                    int warm_iterations) const;
-  /// The Lagrangian's Hessian (ipopt.hessian: exact) of the drive / step problem against central
-  /// differences of its gradient, with multipliers drawn N(0, 1) from `seed`; the step problem at
-  /// the point `warm_iterations` in. `with_constraints` false: the costs' Hessian alone is
-  /// compared with the whole Lagrangian's differences (which must then fail).
-  nlp::HessianCheck checkHessian(const Eigen::VectorXd& q_start, const DriveGoal& goal,
-                                 int intervals, unsigned seed, bool with_constraints = true) const;
-  nlp::HessianCheck checkHessian(const Eigen::VectorXd& q_start, const StepGoal& goal,
-                                 int warm_iterations, unsigned seed) const;
-  /// Ipopt on the local QP of `at`'s problem (nlp/local_qp.hpp): the drive's or the step's costs
-  /// with its constraints linearized at `at`'s nodes, started from the same straight-line guess
-  /// as the plan's own solve. `at` must be a converged plan of this goal; it is then the QP's
-  /// solution, and the QP's solve is the floor under the NLP's (docs/plan-decisions.md).
-  struct LocalQpSolve {
-    nlp::SolveReport report;
-    Eigen::MatrixXd x, xd;  ///< the QP's solution nodes, as Plan::x, Plan::xd
-  };
-  LocalQpSolve localQp(const Eigen::VectorXd& q_start, const DriveGoal& goal, const Plan& at,
-                       const nlp::IpoptOptions& options) const;
-  LocalQpSolve localQp(const Eigen::VectorXd& q_start, const StepGoal& goal, const Plan& at,
-                       const nlp::IpoptOptions& options) const;
   const PlannerConfig& config() const { return cfg_; }
   /// Called after every Ipopt iteration of drive() and step() (a solve takes seconds to minutes).
   void onProgress(nlp::ProgressFn fn) { progress_ = std::move(fn); }
 
  private:
+  friend class PlannerDiagnostics;
   /// The entry points' preconditions on the start configuration and the control period.
   void checkStart(const Eigen::VectorXd& q_start, double control_dt) const;
   Plan solveAndSample(struct Built& built, double duration, int intervals, double control_dt,
