@@ -91,10 +91,11 @@ void SelfCollision::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
   hi[0] = nlp::kInfinity;
 }
 
-double SelfCollision::broadPhase(std::vector<Near>& near) const {
-  Scratch& sc = *scratch_;
+/// The clusters' bounds in I at the kinematics' state; a cluster's spheres only once a pair of
+/// clusters needs them (none placed yet).
+void SelfCollision::placeClusterBounds() const {
   const model::Data& data = kin_.data();
-  // The clusters' bounds in I; a cluster's spheres only once a pair of clusters needs them.
+  Scratch& sc = *scratch_;
   for (size_t c = 0; c < covers_.size(); ++c) {
     const SphereCover& cv = covers_[c];
     const Eigen::Matrix3d& R = data.R_world[cv.body];
@@ -104,6 +105,12 @@ double SelfCollision::broadPhase(std::vector<Near>& near) const {
     sc.clusters[c].back() = o + R * cv.bound.center;
     sc.placed[c].assign(cv.clusters.size(), 0);
   }
+}
+
+double SelfCollision::broadPhase(std::vector<Near>& near) const {
+  Scratch& sc = *scratch_;
+  const model::Data& data = kin_.data();
+  placeClusterBounds();
   const auto place = [&](int c, std::size_t k) {
     if (sc.placed[c][k]) return;
     const SphereCover& cv = covers_[c];

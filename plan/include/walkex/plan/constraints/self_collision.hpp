@@ -49,6 +49,7 @@ class SelfCollision : public SampleConstraint {
   struct Near;
   struct Scratch;
   std::unique_ptr<Scratch> scratch_;
+  void placeClusterBounds() const;
   double broadPhase(std::vector<Near>& near) const;  // the near pairs at the kinematics' state;
                                                      // their minimum
 };
