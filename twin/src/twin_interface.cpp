@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include "walkex/common/check.hpp"
 #include "walkex/model/crba.hpp"
 #include "walkex/model/data.hpp"
 #include "walkex/model/errors.hpp"
@@ -84,6 +85,11 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
 
 void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
                           const Eigen::VectorXd* efforts) {
+  WALKEX_CHECK_SIZE(q.size(), model_.nq());
+  WALKEX_CHECK_SIZE(u.size(), model_.nu());
+  WALKEX_THROW_UNLESS(q.allFinite() && u.allFinite(), "a non-finite state");
+  WALKEX_THROW_UNLESS(efforts == nullptr || efforts->size() == model_.nJoints(),
+                      "efforts: one per joint, " + std::to_string(model_.nJoints()));
   sim_.setState(q, u);
   command_.setZero();
   applied_.setZero();
@@ -124,8 +130,7 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
 }
 
 void TwinInterface::write(const interface::Command& command) {
-  if (command.value.size() != model_.nJoints())
-    throw std::invalid_argument("TwinInterface::write: expected one command value per joint");
+  WALKEX_CHECK_SIZE(command.value.size(), model_.nJoints());
   command_ = command.value;
 }
 

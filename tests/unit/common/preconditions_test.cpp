@@ -20,6 +20,8 @@
 #include "walkex/terrain/generate.hpp"
 #include "walkex/terrain/height_field.hpp"
 #include "walkex/terrain/terrain_spec.hpp"
+#include "walkex/twin/twin_interface.hpp"
+#include "walkex/twin/wheel_soil_contact.hpp"
 
 namespace walkex {
 namespace {
@@ -137,6 +139,32 @@ TEST(Preconditions, TerrainRefusesADegenerateGridAndSpec) {
             std::string::npos);
   spec.resolution = 0.5;
   EXPECT_EQ(preconditionMessage([&] { terrain::generate(spec, 1); }), "");
+}
+
+TEST(Preconditions, TheTwinRefusesAWrongSizedStateOrCommandAndAWheelWithoutSize) {
+  const model::Model& m = heap();
+  terrain::TerrainSpec spec;
+  spec.resolution = 0.5;
+  const terrain::Terrain t = terrain::generate(spec, 1);
+  const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
+  twin::TwinInterface twin(m, machine, t, twin::TwinOptions{});
+  const Eigen::VectorXd q = m.nominalConfiguration(), u = Eigen::VectorXd::Zero(m.nu());
+  EXPECT_NE(preconditionMessage([&] {
+              twin.reset(q.head(m.nq() - 1), u);
+            }).find("q.size() is " + std::to_string(m.nq() - 1)),
+            std::string::npos);
+  Eigen::VectorXd bad = q;
+  bad[0] = NAN;
+  EXPECT_NE(preconditionMessage([&] { twin.reset(bad, u); }).find("non-finite"), std::string::npos);
+  interface::Command short_command(m);
+  short_command.value.resize(m.nJoints() - 1);
+  EXPECT_NE(preconditionMessage([&] { twin.write(short_command); }).find("command.value.size()"),
+            std::string::npos);
+  EXPECT_NE(
+      preconditionMessage([] {
+        twin::bekkerStaticSinkage(twin::WheelGeometry{0.0, 0.6}, terrain::SoilParameters{}, 1e4);
+      }).find("wheel"),
+      std::string::npos);
 }
 
 TEST(Preconditions, ThePlannerRefusesAWrongSizedOrNonFiniteStartAndGoal) {
