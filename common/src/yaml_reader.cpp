@@ -31,8 +31,70 @@ std::string joinPath(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
 
-YamlReader::YamlReader(const std::string& source, YAML::Node map, std::string path)
-    : source_(source), map_(std::move(map)), path_(std::move(path)) {
+Override parseOverride(const std::string& assignment, const std::string& what) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(what, 0, assignment, "expected key.path=value");
+  return {assignment.substr(0, eq), assignment.substr(eq + 1), assignment};
+}
+
+void applyOverrides(YAML::Node root, const std::vector<Override>& overrides,
+                    const std::string& source) {
+  for (const Override& o : overrides) {
+    const std::string where =
+        "--set " + (o.given.empty() ? o.path + "=" + o.value : o.given) + " (over " + source + ")";
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::ParserException& e) {
+      throw ConfigError(where, 0, o.path, "malformed value: " + e.msg);
+    }
+    // Split "a.b[2].c" into keys and indices; walk, creating missing map keys.
+    std::vector<YAML::Node> chain{root};
+    std::string done;
+    std::size_t i = 0;
+    const std::string& p = o.path;
+    while (i < p.size()) {
+      YAML::Node here = chain.back();
+      if (p[i] == '[') {
+        const std::size_t close = p.find(']', i);
+        if (close == std::string::npos) throw ConfigError(where, 0, o.path, "expected ']'");
+        const std::string index = p.substr(i + 1, close - i - 1);
+        if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos)
+          throw ConfigError(where, 0, o.path, "expected a list index, got '" + index + "'");
+        const std::size_t k = std::stoul(index);
+        if (!here.IsSequence() || k >= here.size())
+          throw ConfigError(where, 0, done + "[" + index + "]",
+                            here.IsSequence() ? "index past the list's " +
+                                                    std::to_string(here.size()) + " entries"
+                                              : "not a list in the file");
+        done += "[" + index + "]";
+        chain.push_back(here[k]);
+        i = close + 1;
+        if (i < p.size() && p[i] == '.') ++i;
+        continue;
+      }
+      const std::size_t end = p.find_first_of(".[", i);
+      const std::string key = p.substr(i, end == std::string::npos ? std::string::npos : end - i);
+      if (key.empty()) throw ConfigError(where, 0, o.path, "expected a key");
+      if (here && !here.IsMap() && !here.IsNull())
+        throw ConfigError(where, 0, joinPath(done, key), "its parent is not a map in the file");
+      done = joinPath(done, key);
+      const bool last = end == std::string::npos;
+      if (last) {
+        here[key] = value;
+        break;
+      }
+      if (!here[key]) here[key] = YAML::Node(YAML::NodeType::Map);
+      chain.push_back(here[key]);
+      i = end + (p[end] == '.' ? 1 : 0);
+    }
+  }
+}
+
+YamlReader::YamlReader(const std::string& source, YAML::Node map, std::string path,
+                       const std::vector<Override>* overrides)
+    : source_(source), overrides_(overrides), map_(std::move(map)), path_(std::move(path)) {
   if (map_ && map_.IsMap()) {
     if (const YAML::Node base = map_["<<"]) {
       if (!base.IsMap()) fail(base, joinPath(path_, "<<"), "expected an alias of a map");
@@ -69,7 +131,18 @@ void YamlReader::refuseUnknownKeys() const {
 
 void YamlReader::fail(const YAML::Node& at, const std::string& path,
                       const std::string& what) const {
-  throw ConfigError(source_, lineOf(at) > 0 ? lineOf(at) : lineOf(map_), path, what);
+  failAt(lineOf(at) > 0 ? lineOf(at) : lineOf(map_), path, what);
+}
+
+void YamlReader::failAt(int line, const std::string& path, const std::string& what) const {
+  // A value given on the command line has no line in the file: the error names it instead.
+  if (overrides_ != nullptr)
+    for (const Override& o : *overrides_)
+      if (path == o.path || path.rfind(o.path + ".", 0) == 0 || path.rfind(o.path + "[", 0) == 0)
+        throw ConfigError("--set " + (o.given.empty() ? o.path + "=" + o.value : o.given) +
+                              " (over " + source_ + ")",
+                          0, path, what);
+  throw ConfigError(source_, line, path, what);
 }
 
 int YamlReader::lineOfKey(std::string_view key) const {
@@ -135,7 +208,7 @@ bool YamlReader::boolean(const YAML::Node& n, const std::string& path) const {
 }
 
 void YamlReader::StructValidation::fail(std::string_view key, const std::string& what) const {
-  throw ConfigError(reader_.source_, reader_.lineOfKey(key), joinPath(reader_.path_, key), what);
+  reader_.failAt(reader_.lineOfKey(key), joinPath(reader_.path_, key), what);
 }
 
 }  // namespace walkex::config

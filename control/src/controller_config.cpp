@@ -18,8 +18,12 @@ ControllerConfig parseControllerConfig(const std::string& text, const std::strin
   return c;
 }
 
-ControllerConfig loadControllerConfig(const std::string& path) {
-  return parseControllerConfig(config::readFileText(path), path);
+ControllerConfig loadControllerConfig(const std::string& path,
+                                      const std::vector<config::Override>& overrides) {
+  ControllerConfig c =
+      config::parseConfig<ControllerConfig>(config::readFileText(path), path, overrides);
+  c.source = path;
+  return c;
 }
 
 std::string defaultControllerPath() { return model::assetPath("heap/controller.yaml"); }

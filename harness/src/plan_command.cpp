@@ -35,14 +35,15 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
                              const Scenario& s, const Eigen::VectorXd& q0, double control_dt,
                              const plan::Plan* warm, const plan::nlp::ProgressFn& progress,
                              const std::string& planner_config,
-                             const std::vector<std::string>& leave_out) {
+                             const std::vector<std::string>& leave_out,
+                             const std::vector<config::Override>& planner_overrides) {
   if (!s.reference.planned())
     throw std::invalid_argument(s.source + ": reference.type: not a planned maneuver");
   const Eigen::Matrix3d R = model::baseQuaternion(q0).normalized().toRotationMatrix();
   const double yaw0 = std::atan2(R(1, 0), R(0, 0));
   PlannedManeuver m;
-  plan::PlannerConfig config =
-      plan::loadPlannerConfig(planner_config.empty() ? plan::defaultPlannerPath() : planner_config);
+  plan::PlannerConfig config = plan::loadPlannerConfig(
+      planner_config.empty() ? plan::defaultPlannerPath() : planner_config, planner_overrides);
   config.leave_out = leave_out;
   m.planner_config = config;
   plan::Planner planner(model, terrain.map, std::move(config));

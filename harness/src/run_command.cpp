@@ -41,11 +41,43 @@ void checkPassKeys(const Scenario& sc) {
   }
 }
 
+/// What `walkex run` reads before the world: the scenario with its overrides and seed, the
+/// controller's configuration, and the overrides of planner.yaml for a planned maneuver.
+struct RunFiles {
+  Scenario scenario;
+  control::ControllerConfig controller;
+  std::vector<config::Override> planner;
+};
+
+RunFiles loadRunFiles(const RunCommand& cmd) {
+  std::vector<config::Override> scenario, controller, planner;
+  for (const std::string& s : cmd.set) {
+    config::Override o = config::parseOverride(s, "--set");
+    const auto under = [&](const std::string& prefix, std::vector<config::Override>& to) {
+      if (o.path.rfind(prefix, 0) != 0) return false;
+      o.path.erase(0, prefix.size());
+      to.push_back(o);
+      return true;
+    };
+    if (!under("controller.", controller) && !under("planner.", planner)) scenario.push_back(o);
+  }
+  RunFiles f{
+      loadScenario(resolveScenario(cmd.scenario_path, "scenario"), scenario),
+      control::loadControllerConfig(
+          cmd.controller_config.empty() ? control::defaultControllerPath() : cmd.controller_config,
+          controller),
+      planner};
+  if (cmd.seed >= 0) f.scenario.seed = static_cast<std::uint64_t>(cmd.seed);
+  checkPassKeys(f.scenario);
+  return f;
+}
+
 /// A planned maneuver: planned first, on the map, from where the machine stands (it knows
 /// nothing of the terrain's details); or a plan written before (`--plan DIR`), e.g. one plan
 /// tracked over several seeds.
 std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, const World& w,
-                                 RunInputs& inputs) {
+                                 RunInputs& inputs,
+                                 const std::vector<config::Override>& planner_overrides) {
   if (!cmd.plan_dir.empty() && !isPlanned(sc))
     throw std::invalid_argument(
         "--plan: " + sc.source +
@@ -62,7 +94,8 @@ std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, cons
     if (cmd.progress) std::cerr << who << "planning …\n";
     const PlannedManeuver m = planScenario(
         w.model, w.terrain, sc, w.start.q, 1.0 / sc.control_rate_hz, nullptr,
-        cmd.progress ? progressPrinter(std::cerr, who + "planning: ") : plan::nlp::ProgressFn{});
+        cmd.progress ? progressPrinter(std::cerr, who + "planning: ") : plan::nlp::ProgressFn{},
+        cmd.planner_config, {}, planner_overrides);
     plan = SavedPlan{m.reference, planSummary(m), m.plan.report.success};
     inputs.add("planner", m.planner_config.source, m.planner_config);
   }
@@ -96,20 +129,19 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
 }  // namespace
 
 nlohmann::json runScenario(const RunCommand& cmd) {
-  const Scenario sc = loadScenario(cmd.scenario_path);
-  checkPassKeys(sc);
+  const RunFiles files = loadRunFiles(cmd);
+  const Scenario& sc = files.scenario;
   const bool use_tsif = cmd.estimator == "tsif";
   if (!use_tsif && cmd.estimator != "truth")
     throw std::invalid_argument("--estimator: expected tsif or truth, got '" + cmd.estimator + "'");
   const std::unique_ptr<World> world = makeWorld(sc, sc.seed);
   World& w = *world;
-  const control::ControllerConfig config =
-      control::loadControllerConfig(control::defaultControllerPath());
+  const control::ControllerConfig& config = files.controller;
   RunInputs inputs = worldInputs(sc, w);
   inputs.add("sensors", w.twin_options.sensors.config.source, w.twin_options.sensors.config);
   inputs.add("controller", config.source, config);
   auto controller = control::makeController(cmd.controller, w.model, config);
-  const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs);
+  const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs, files.planner);
   const interface::Reference reference =
       plan ? plan->reference : scriptedReference(w.model, sc, w.start.q);
   BusRig bus(cmd, w);
@@ -150,6 +182,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   nlohmann::json run;
   run["command"] = "run";
   run["scenario"] = sc.source;
+  if (!cmd.set.empty()) run["overrides"] = cmd.set;
   run["controller"] = controller->name();
   bus.describe(run);
   run["seed"] = sc.seed;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "walkex/common/config/yaml_reader.hpp"
+#include "walkex/model/load.hpp"
 
 namespace walkex::harness {
 namespace {
@@ -32,8 +33,14 @@ control::StraightDrive straightDrive(const ScenarioReference& r) {
 
 }  // namespace
 
-Scenario loadScenario(const std::string& path) {
-  Scenario s = config::parseConfig<Scenario>(config::readFileText(path), path);
+Scenario loadScenario(const std::string& path, const std::vector<config::Override>& overrides) {
+  std::vector<config::Override> own, of_terrain;
+  const std::string prefix = "terrain.";
+  for (const config::Override& o : overrides)
+    (o.path.rfind(prefix, 0) == 0 ? of_terrain : own).push_back(o);
+  for (config::Override& o : of_terrain) o.path.erase(0, prefix.size());
+  Scenario s = config::parseConfig<Scenario>(config::readFileText(path), path, own);
+  s.terrain_overrides = of_terrain;
   s.source = path;
   s.name = std::filesystem::path(path).stem().string();
   const std::filesystem::path terrain(s.terrain);
@@ -42,6 +49,15 @@ Scenario loadScenario(const std::string& path) {
           .lexically_normal()
           .string();
   return s;
+}
+
+std::string resolveScenario(const std::string& name, const std::string& option) {
+  if (std::filesystem::exists(name)) return name;
+  const std::string asset = model::assetPath("scenarios/" + name + ".yaml");
+  if (std::filesystem::exists(asset)) return asset;
+  throw std::invalid_argument(option + ": '" + name +
+                              "' is neither a scenario file nor a name in " +
+                              model::assetPath("scenarios") + " (e.g. drive_over_bump)");
 }
 
 interface::Reference scriptedReference(const model::Model& model, const Scenario& s,

@@ -53,8 +53,11 @@ PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src
   return c;
 }
 
-PlannerConfig loadPlannerConfig(const std::string& path) {
-  return parsePlannerConfig(config::readFileText(path), path);
+PlannerConfig loadPlannerConfig(const std::string& path,
+                                const std::vector<config::Override>& overrides) {
+  PlannerConfig c = config::parseConfig<PlannerConfig>(config::readFileText(path), path, overrides);
+  c.source = path;
+  return c;
 }
 
 std::string defaultPlannerPath() { return model::assetPath("plan/planner.yaml"); }

@@ -84,8 +84,11 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& so
   return spec;
 }
 
-TerrainSpec loadTerrainSpec(const std::string& path) {
-  return parseTerrainSpec(config::readFileText(path), path);
+TerrainSpec loadTerrainSpec(const std::string& path,
+                            const std::vector<config::Override>& overrides) {
+  TerrainSpec spec = config::parseConfig<TerrainSpec>(config::readFileText(path), path, overrides);
+  spec.source = path;
+  return spec;
 }
 
 }  // namespace walkex::terrain

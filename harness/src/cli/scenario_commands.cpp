@@ -116,7 +116,9 @@ Subcommand addRun(CLI::App& app) {
       "reference_pace). Writes log.csv and run.json (passed, failures, metrics); the exit code is "
       "0 "
       "when the scenario's pass thresholds hold, 3 when they do not.");
-  sub->add_option("scenario", cmd->scenario_path, "scenario file (YAML)")->required();
+  sub->add_option("scenario", cmd->scenario_path,
+                  "scenario file (YAML), or a name in assets/scenarios (drive_over_bump)")
+      ->required();
   sub->add_option("--controller", cmd->controller,
                   "wbc (whole-body control) or joint-pd (the baseline)")
       ->capture_default_str()
@@ -149,6 +151,20 @@ Subcommand addRun(CLI::App& app) {
       "for a "
       "planned scenario, and refused unless the plan starts where this scenario's machine stands "
       "(the same terrain, seed and start); e.g. one plan run over several seeds' copies");
+  sub->add_option(
+         "--seed", cmd->seed,
+         "seed for the terrain, the sensor noise and the faults, instead of the scenario's")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--set", cmd->set,
+                  "key.path=value over the scenario's keys (repeatable; lists indexed, e.g. "
+                  "reference.speed_mps=0.3); terrain.…, controller.…, planner.… over its terrain "
+                  "spec's, controller.yaml's and planner.yaml's (walkex config-keys lists them)");
+  sub->add_option("--controller-config", cmd->controller_config,
+                  "a controller.yaml instead of the assets' heap/controller.yaml")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--planner", cmd->planner_config,
+                  "a planner.yaml instead of the assets' plan/planner.yaml (planned maneuvers)")
+      ->check(CLI::ExistingFile);
   cmd->progress = true;
 
   return {sub, [cmd] {

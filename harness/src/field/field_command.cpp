@@ -32,16 +32,6 @@ namespace fs = std::filesystem;
 
 constexpr std::array<bool, interface::kLegs> kAllStance{true, true, true, true};
 
-/// A scenario file, or a name in assets/scenarios.
-std::string resolveManeuver(const std::string& name) {
-  if (fs::exists(name)) return name;
-  const std::string asset = model::assetPath("scenarios/" + name + ".yaml");
-  if (fs::exists(asset)) return asset;
-  throw std::invalid_argument("--maneuver: '" + name +
-                              "' is neither a scenario file nor a name in " +
-                              model::assetPath("scenarios") + " (e.g. drive_over_bump)");
-}
-
 /// Where the machine stands: the estimate's base pose, the encoders' joints (0 without one:
 /// the wheels, whose angle nothing reads).
 Eigen::VectorXd measuredConfiguration(const model::Model& model,
@@ -141,7 +131,7 @@ struct FieldInputs {
       reference = plan::readPlanCsv(csv.string(), model);
       maneuver_name = "plan " + cmd.plan_dir;
     } else {
-      scenario = loadScenario(resolveManeuver(cmd.maneuver));
+      scenario = loadScenario(resolveScenario(cmd.maneuver, "--maneuver"));
       if (scenario->reference.planned())
         throw std::invalid_argument(
             "--maneuver: " + scenario->source +

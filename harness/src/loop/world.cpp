@@ -8,7 +8,7 @@ World::World(const Scenario& scenario, std::uint64_t s, bool with_twin)
     : seed(s),
       machine(model::loadMachineConfig(model::defaultMachinePath())),
       model(model::loadModel(model::defaultUrdfPath(), machine)),
-      terrain_spec(terrain::loadTerrainSpec(scenario.terrain_path)),
+      terrain_spec(terrain::loadTerrainSpec(scenario.terrain_path, scenario.terrain_overrides)),
       terrain(terrain::generate(terrain_spec, seed)),
       start(settleStanding(model, terrain)) {
   twin_options.sensors.seed = seed;

@@ -247,6 +247,56 @@ TEST(Config, EffectiveConfigurationHasEveryFieldAfterDefaults) {
   EXPECT_TRUE(effectiveConfig(Example{}).at("tolerance").is_null());
 }
 
+std::string overrideError(const std::vector<Override>& o) {
+  try {
+    parseConfig<Example>(kGood, "e.yaml", o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Config, OverridesAreReadLikeTheFilesOwnValues) {
+  const Example e = parseConfig<Example>(
+      kGood, "e.yaml",
+      {parseOverride("clearance_m=0.75", "--set"), parseOverride("gain.zeta=0.5", "--set"),
+       parseOverride("patches[1].radius_m=0.25", "--set"),
+       parseOverride("presets.firm.omega=7", "--set"), parseOverride("tolerance=1e-6", "--set"),
+       parseOverride("per_suffix={HFE: 3}", "--set")});
+  EXPECT_EQ(e.clearance_m, 0.75);
+  EXPECT_EQ(e.gain.omega, 2.5);  // the file's, beside the override
+  EXPECT_EQ(e.gain.zeta, 0.5);   // a key the file did not have
+  EXPECT_EQ(e.patches[1].radius_m, 0.25);
+  EXPECT_EQ(e.patches[0].radius_m, 1.0);
+  EXPECT_EQ(e.presets.at("firm").omega, 7.0);  // a map entry added
+  EXPECT_EQ(*e.tolerance, 1e-6);
+  ASSERT_EQ(e.per_suffix.size(), 1u);  // a whole map replaced
+  EXPECT_EQ(e.per_suffix[0].second, 3.0);
+}
+
+TEST(Config, ABadOverrideIsRefusedNamingItselfNotALine) {
+  EXPECT_THAT(overrideError({parseOverride("clearance_m=11", "--set")}),
+              HasSubstr("--set clearance_m=11 (over e.yaml): clearance_m: expected a number in "
+                        "[0, 10], got 11"));
+  EXPECT_THAT(overrideError({parseOverride("gain.zta=1", "--set")}),
+              HasSubstr("--set gain.zta=1 (over e.yaml): gain.zta: unknown key"));
+  EXPECT_THAT(overrideError({parseOverride("patches[2].radius_m=1", "--set")}),
+              HasSubstr("patches[2]: index past the list's 2 entries"));
+  EXPECT_THAT(overrideError({parseOverride("clearance_m.x=1", "--set")}),
+              HasSubstr("clearance_m.x: its parent is not a map in the file"));
+  EXPECT_THAT(overrideError({parseOverride("clearance_m=[1", "--set")}),
+              HasSubstr("clearance_m: malformed value"));
+  EXPECT_THAT(
+      overrideError({parseOverride("octaves=5", "--set"), parseOverride("mapped=true", "--set")}),
+      HasSubstr("--set octaves=5 (over e.yaml): octaves: expected at most 4 octaves"));
+  try {
+    parseOverride("no-equals-sign", "--set");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set: no-equals-sign: expected key.path=value"));
+  }
+}
+
 TEST(Sha256, MatchesTheStandardsVectors) {
   EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");

@@ -1,6 +1,7 @@
 // `walkex config-keys` against the shipped files, and run.json's record of a run's configuration.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -124,6 +125,34 @@ TEST(RunCli, RunJsonRecordsEveryInputFilesHashAndItsValuesAfterDefaults) {
             model::loadSensorConfig(model::defaultSensorPath()).gnss.rate_hz);
   EXPECT_EQ(v.at("terrain").at("resolution"), 0.1);
   EXPECT_TRUE(v.at("machine").at("joints").contains("BOOM"));
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, ANamedScenarioRunsWithItsSeedAndKeysSetFromTheCommandLine) {
+  const fs::path dir = fs::temp_directory_path() / ("walkex_run_set_" + std::to_string(getpid()));
+  const test::CliRun r = runCli(
+      "run stand_flat --seed 7 --set duration_s=0.3 --set terrain.resolution=0.2 "
+      "--set controller.ik.gain=1.5 --out " +
+      dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(dir / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("seed"), 7);
+  const nlohmann::json& v = j.at("configuration").at("values");
+  EXPECT_EQ(v.at("scenario").at("seed"), 7);
+  EXPECT_EQ(v.at("scenario").at("duration_s"), 0.3);
+  EXPECT_EQ(v.at("terrain").at("resolution"), 0.2);
+  EXPECT_EQ(v.at("controller").at("ik").at("gain"), 1.5);
+  EXPECT_EQ(j.at("overrides").size(), 3u);
+  // A bad value: one line naming it, nothing written.
+  const fs::path bad = dir / "bad";
+  const test::CliRun b = runCli("run stand_flat --set terrain.resolution=-1 --out " + bad.string());
+  EXPECT_EQ(b.exit_code, 1);
+  EXPECT_THAT(b.out, ::testing::HasSubstr("--set terrain.resolution=-1 (over "));
+  EXPECT_EQ(std::count(b.out.begin(), b.out.end(), '\n'), 1) << b.out;
+  EXPECT_FALSE(fs::exists(bad));
+  EXPECT_THAT(runCli("run no_such_scenario").out,
+              ::testing::HasSubstr("'no_such_scenario' is neither a scenario file nor a name"));
   fs::remove_all(dir);
 }
 

@@ -253,7 +253,8 @@ struct ControllerConfig {
 };
 
 ControllerConfig parseControllerConfig(const std::string& yaml_text, const std::string& source);
-ControllerConfig loadControllerConfig(const std::string& path);
+ControllerConfig loadControllerConfig(const std::string& path,
+                                      const std::vector<config::Override>& overrides = {});
 /// assets/heap/controller.yaml
 std::string defaultControllerPath();
 

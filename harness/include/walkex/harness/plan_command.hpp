@@ -28,13 +28,15 @@ struct PlannedManeuver {
 /// `warm`: a previous plan's node values to start from (Planner::drive / step). `progress`: where
 /// the solve says how far it is (progressPrinter), or nothing. `planner_config`: a planner.yaml
 /// to plan with (empty: the assets'). `leave_out`: constraints to solve without
-/// (PlannerConfig::leave_out; a diagnosis, its plan not one to run).
+/// (PlannerConfig::leave_out; a diagnosis, its plan not one to run). `planner_overrides`: values
+/// over planner.yaml's (`walkex run --set planner.…`).
 PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& terrain,
                              const Scenario& scenario, const Eigen::VectorXd& q0, double control_dt,
                              const plan::Plan* warm = nullptr,
                              const plan::nlp::ProgressFn& progress = {},
                              const std::string& planner_config = {},
-                             const std::vector<std::string>& leave_out = {});
+                             const std::vector<std::string>& leave_out = {},
+                             const std::vector<config::Override>& planner_overrides = {});
 /// A line to `out` at the first iteration and then at most every `every_s` of the solve:
 /// "<prefix>iteration 250, cost 2.234, constraint violation 1.7e-03, 8 s".
 plan::nlp::ProgressFn progressPrinter(std::ostream& out, std::string prefix, double every_s = 5.0);

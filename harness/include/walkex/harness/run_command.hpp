@@ -3,7 +3,9 @@
 // (`passed`, `failures`, `metrics`; thresholds from the scenario's `pass`).
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -26,6 +28,12 @@ struct RunCommand {
   /// A `walkex plan` output folder to track instead of planning again (a planned scenario only;
   /// the plan must start where this scenario's machine stands).
   std::string plan_dir;
+  std::int64_t seed = -1;  ///< ≥ 0: instead of the scenario's seed
+  /// `key.path=value` over the scenario's keys; `terrain.…`, `controller.…`, `planner.…` over
+  /// its terrain spec's, controller.yaml's and planner.yaml's (docs/configuration.md).
+  std::vector<std::string> set;
+  std::string controller_config;  ///< a controller.yaml instead of the assets'
+  std::string planner_config;     ///< a planner.yaml instead of the assets'
 };
 
 /// Runs it; returns run.json's content. Throws on bad inputs (nothing written then).

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "walkex/common/config/field.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
@@ -105,6 +106,8 @@ struct Scenario {
   std::string name;          ///< the file's stem
   std::string terrain_path;  ///< `terrain` resolved against the scenario's folder
   std::string terrain;       ///< the terrain spec's path as the file gives it
+  /// Values over the terrain spec's (`--set terrain.…`): World reads the spec with them.
+  std::vector<config::Override> terrain_overrides;
   std::uint64_t seed = 1;
   double duration_s = 10.0;
   double control_rate_hz = 100.0;
@@ -149,7 +152,12 @@ struct Scenario {
   }
 };
 
-Scenario loadScenario(const std::string& path);
+/// `overrides` (`walkex run --set`): values over the file's; those under `terrain.` go to its
+/// terrain spec (Scenario::terrain_overrides), the others to the scenario.
+Scenario loadScenario(const std::string& path, const std::vector<config::Override>& overrides = {});
+/// A scenario file, or a name in assets/scenarios ("drive_over_bump"); invalid_argument naming
+/// `option` where it is neither.
+std::string resolveScenario(const std::string& name, const std::string& option);
 
 /// The scenario's scripted reference (stand, posture_sine, drive_straight, drive_arc) from the
 /// configuration q0 the machine stands in. Throws for planned maneuvers (plan_drive, plan_step:

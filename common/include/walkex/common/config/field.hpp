@@ -132,6 +132,15 @@ struct IsMap : std::false_type {};
 template <class T>
 struct IsMap<std::map<std::string, T>> : std::true_type {};
 
+/// A value given on a command line over a file's: `key.path[i].key` = `value` (read as YAML).
+/// yaml_reader.hpp's parseConfig applies them to the file's tree before reading it.
+struct Override {
+  std::string path, value;
+  std::string given;  ///< as the user wrote it ("terrain.resolution=0.05"), for errors
+};
+/// "key.path=value" → {path, value}; ConfigError naming `what` when it has no '=' or no path.
+Override parseOverride(const std::string& assignment, const std::string& what);
+
 /// The unit a key's suffix names ("m" for `clearance_m`, "deg/s" for `rate_dps`), "" if none.
 std::string unitOfKey(std::string_view key);
 /// The shortest text that reads back as `v` ("0.05", "1e-09", "inf").

@@ -59,7 +59,9 @@ concept FixedVector = requires {
 /// The archive that reads one YAML map into one struct.
 class YamlReader {
  public:
-  YamlReader(const std::string& source, YAML::Node map, std::string path);
+  /// `overrides`: the values given over the file's, named in errors instead of a line.
+  YamlReader(const std::string& source, YAML::Node map, std::string path,
+             const std::vector<Override>* overrides = nullptr);
 
   template <class T>
   void operator()(Field<T> f) {
@@ -85,6 +87,7 @@ class YamlReader {
   void refuseUnknownKeys() const;
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path,
                          const std::string& what) const;
+  [[noreturn]] void failAt(int line, const std::string& path, const std::string& what) const;
   /// The line of `key` in this map, or of the map itself.
   int lineOfKey(std::string_view key) const;
   const std::string& path() const { return path_; }
@@ -92,7 +95,7 @@ class YamlReader {
   template <class T>
   void readStruct(const YAML::Node& n, const std::string& path, T& out) const {
     if (!n.IsMap()) fail(n, path, "expected a map");
-    YamlReader child(source_, n, path);
+    YamlReader child(source_, n, path, overrides_);
     if constexpr (requires { requires std::same_as<decltype(out.line), int>; })
       out.line = lineOf(n);
     out.serialize(child);
@@ -213,6 +216,7 @@ class YamlReader {
   }
 
   const std::string& source_;
+  const std::vector<Override>* overrides_;
   YAML::Node map_;
   YAML::Node merged_;  ///< the map's `<<` entry, if any
   std::string path_;
@@ -234,11 +238,23 @@ void YamlReader::validate(const T& out) const {
   out.validate(StructValidation(*this));
 }
 
+/// Values given on a command line over a file's: `key.path[i].key=value`, the value read as
+/// YAML (a number, a word, a list, a map). Applied to the file's tree before it is read, so the
+/// reader checks them like the file's own; a key the file does not have is added (and refused
+/// like a misspelt one where the struct does not list it).
+/// Sets each override in `root` (a map); ConfigError naming the override where its path goes
+/// through something that is not a map (or a list, for an index) or an index past a list's end.
+void applyOverrides(YAML::Node root, const std::vector<Override>& overrides,
+                    const std::string& source);
+
 /// The struct T read from YAML text; `source` names the text in errors. Throws ConfigError.
 template <Configurable T>
-T parseConfig(const std::string& text, const std::string& source) {
+T parseConfig(const std::string& text, const std::string& source,
+              const std::vector<Override>& overrides = {}) {
   T out{};
-  YamlReader(source, {}, "").readStruct(loadMap(text, source), "", out);
+  YAML::Node root = loadMap(text, source);
+  applyOverrides(root, overrides, source);
+  YamlReader(source, {}, "", &overrides).readStruct(root, "", out);
   return out;
 }
 
