@@ -12,18 +12,16 @@ int ControllerConfig::Priorities::deepest() const {
       {physics, base_roll_pitch_height, base_yaw_xy, wheel_yaw, wheel_xy, swing, regularization});
 }
 
-ControllerConfig parseControllerConfig(const std::string& text, const std::string& src) {
-  ControllerConfig c = config::parseConfig<ControllerConfig>(text, src);
+ControllerConfig parseControllerConfig(const std::string& text, const std::string& src,
+                                       const std::vector<config::Override>& overrides) {
+  ControllerConfig c = config::parseConfig<ControllerConfig>(text, src, overrides);
   c.source = src;
   return c;
 }
 
 ControllerConfig loadControllerConfig(const std::string& path,
                                       const std::vector<config::Override>& overrides) {
-  ControllerConfig c =
-      config::parseConfig<ControllerConfig>(config::readFileText(path), path, overrides);
-  c.source = path;
-  return c;
+  return parseControllerConfig(config::readFileText(path), path, overrides);
 }
 
 std::string defaultControllerPath() { return model::assetPath("heap/controller.yaml"); }

@@ -71,13 +71,12 @@ std::pair<nlp::VariableSet, nlp::VariableSet> makeVariables(const model::Model& 
 /// problem's coordinates.
 bool warmGuess(const Plan* warm, int nodes, int nx, double duration, const DriveGoal& goal,
                double yaw_goal, nlp::VariableSet& X, nlp::VariableSet& XD, Built& built) {
-  Built* b = &built;
-  b->warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx &&
-                    warm->xd.cols() == warm->x.cols() &&
-                    (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
-  if (b->warm_started) {
+  built.warm_started = warm && warm->x.rows() == nx && warm->xd.rows() == nx &&
+                       warm->xd.cols() == warm->x.cols() &&
+                       (warm->x.cols() == nodes || (warm->x.cols() >= 2 && warm->duration > 0.0));
+  if (built.warm_started) {
     if (warm->x.cols() == nodes)
-      b->warm_duals = &warm->report.duals;  // used if they fit this problem's rows
+      built.warm_duals = &warm->report.duals;  // used if they fit this problem's rows
     if (warm->x.cols() == nodes) {
       const double rate = warm->duration > 0.0 ? warm->duration / duration : 1.0;
       for (int k = 0; k < nodes; ++k) {
@@ -110,7 +109,7 @@ bool warmGuess(const Plan* warm, int nodes, int nx, double duration, const Drive
       }
     }
   }
-  return b->warm_started;
+  return built.warm_started;
 }
 
 /// The base on the straight line (smoothstep in time), the joints where they are, the wheels
@@ -158,10 +157,9 @@ std::array<double, 4> groundOffsets(PlanKinematics& kin, const LegFrames& legs,
 void addConstraints(Built& built, const terrain::HeightField& map, const PlannerConfig& cfg,
                     const CollisionCovers& covers, const Eigen::VectorXd& x0,
                     const std::array<double, 4>& offset, const Gait& gait, double clearance) {
-  Built* b = &built;
-  const Grid& grid = *b->grid;
-  PlanKinematics& kin = *b->kin;
-  const LegFrames& legs = *b->legs;
+  const Grid& grid = *built.grid;
+  PlanKinematics& kin = *built.kin;
+  const LegFrames& legs = *built.legs;
   const auto leftOut = [&](const std::string& name) {
     return std::find(cfg.leave_out.begin(), cfg.leave_out.end(), name) != cfg.leave_out.end();
   };
@@ -172,7 +170,7 @@ void addConstraints(Built& built, const terrain::HeightField& map, const Planner
   const auto add = [&](std::unique_ptr<SampleConstraint> c, End end = End::kKeep) {
     c->omitStart();
     if (end == End::kOmit) c->omitEnd();
-    if (!leftOut(c->name())) b->problem.addConstraints(std::move(c));
+    if (!leftOut(c->name())) built.problem.addConstraints(std::move(c));
   };
   add(std::make_unique<WheelContact>(grid, kin, legs, map, cfg.wheel_radius, offset, gait,
                                      clearance, cfg.limits.swing_clearance_inset_s));
@@ -196,10 +194,9 @@ void addConstraints(Built& built, const terrain::HeightField& map, const Planner
 /// The costs of eq. 4–5 and the smoothness, effort and attitude terms.
 void addCosts(Built& built, const model::Model& model, const PlannerConfig& cfg,
               const Eigen::VectorXd& x0, const DriveGoal& goal, const Gait& gait) {
-  Built* b = &built;
-  const Grid& grid = *b->grid;
-  PlanKinematics& kin = *b->kin;
-  const LegFrames& legs = *b->legs;
+  const Grid& grid = *built.grid;
+  PlanKinematics& kin = *built.kin;
+  const LegFrames& legs = *built.legs;
   const int nx = kin.nx();
   const Eigen::VectorXd nominal = kin.planCoordinates(
       goal.end_posture.size() > 0 ? goal.end_posture : model.nominalConfiguration());
@@ -217,25 +214,26 @@ void addCosts(Built& built, const model::Model& model, const PlannerConfig& cfg,
     posture.push_back(j.u_index);
     if (j.leg < 0) arm.push_back(j.u_index);
   }
-  b->problem.addCost(
+  built.problem.addCost(
       std::make_unique<TerminalPosture>(grid, nominal, posture, cfg.weights.terminal_posture));
-  b->problem.addCost(std::make_unique<WheelSpeedDifference>(
+  built.problem.addCost(std::make_unique<WheelSpeedDifference>(
       grid,
       std::vector<std::array<int, 2>>{{legs.wheel_index[0], legs.wheel_index[1]},
                                       {legs.wheel_index[2], legs.wheel_index[3]}},
       cfg.wheel_radius, cfg.weights.wheel_speed_difference));
-  b->problem.addCost(std::make_unique<Smoothness>(grid, smooth));
-  b->problem.addCost(std::make_unique<RateEffort>("arm_effort", grid, arm, cfg.weights.arm_effort));
+  built.problem.addCost(std::make_unique<Smoothness>(grid, smooth));
+  built.problem.addCost(
+      std::make_unique<RateEffort>("arm_effort", grid, arm, cfg.weights.arm_effort));
   if (gait.stepping() && cfg.weights.wheel_rolling_step > 0.0)
-    b->problem.addCost(std::make_unique<RateEffort>("wheel_rolling", grid, wheels,
-                                                    cfg.weights.wheel_rolling_step));
-  b->problem.addCost(std::make_unique<BaseHold>(
+    built.problem.addCost(std::make_unique<RateEffort>("wheel_rolling", grid, wheels,
+                                                       cfg.weights.wheel_rolling_step));
+  built.problem.addCost(std::make_unique<BaseHold>(
       "base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}},
       cfg.weights.base_attitude));
   if (gait.stepping() && cfg.weights.base_height_step > 0.0)
-    b->problem.addCost(std::make_unique<BaseHold>("base_height", grid,
-                                                  std::vector<std::pair<int, double>>{{2, x0[2]}},
-                                                  cfg.weights.base_height_step));
+    built.problem.addCost(std::make_unique<BaseHold>(
+        "base_height", grid, std::vector<std::pair<int, double>>{{2, x0[2]}},
+        cfg.weights.base_height_step));
 }
 
 }  // namespace

@@ -45,23 +45,22 @@ namespace {
 /// rolling; the QP's solution keeps every constraint to first order, at the cost of a convex solve.
 /// The last QP's multipliers: the problem's own variables and rows, linearized.
 nlp::Duals firstGuessQp(Built& built, const PlannerConfig& cfg, const Gait& gait, Plan& plan) {
-  Built* b = &built;
   const auto t0 = std::chrono::steady_clock::now();
   const int steps =
-      b->warm_started ? 0 : cfg.transcription.first_guess_qp_steps.of(gait.stepping());
+      built.warm_started ? 0 : cfg.transcription.first_guess_qp_steps.of(gait.stepping());
   const nlp::IpoptOptions qp_options = nlp::forQuadraticProblem(cfg.ipoptFor(gait.stepping()));
   nlp::Duals qp_duals;
   for (int i = 0; i < steps; ++i) {
-    Eigen::VectorXd x(b->problem.variableCount());
-    b->problem.start(x);
-    nlp::Problem qp = nlp::localQp(b->problem, x);
+    Eigen::VectorXd x(built.problem.variableCount());
+    built.problem.start(x);
+    nlp::Problem qp = nlp::localQp(built.problem, x);
     const nlp::SolveReport r = nlp::solve(qp, qp_options);
     plan.first_guess.qp_iterations += r.iterations;
     if (!r.success) break;  // the guess stays where it was
     ++plan.first_guess.qp_steps;
     qp_duals = r.duals;
     for (size_t k = 0; k < qp.variableSets().size(); ++k)
-      b->problem.variableSets()[k].values = qp.variableSets()[k].values;
+      built.problem.variableSets()[k].values = qp.variableSets()[k].values;
   }
   plan.first_guess.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -73,10 +72,9 @@ nlp::Duals firstGuessQp(Built& built, const PlannerConfig& cfg, const Gait& gait
 void sampleReference(const Built& built, const model::Model& model, const CollisionPairs& shapes,
                      const PlannerConfig& cfg, double duration, double control_dt, const Gait& gait,
                      Plan& plan) {
-  const Built* b = &built;
-  const int nx = b->kin->nx();
-  const Eigen::VectorXd& X = b->problem.variableSets()[0].values;
-  const Eigen::VectorXd& XD = b->problem.variableSets()[1].values;
+  const int nx = built.kin->nx();
+  const Eigen::VectorXd& X = built.problem.variableSets()[0].values;
+  const Eigen::VectorXd& XD = built.problem.variableSets()[1].values;
   const int n = static_cast<int>(std::floor(duration / control_dt + 1e-9)) + 1;
   std::vector<interface::ReferencePoint> pts(n, interface::ReferencePoint(model));
   model::Data data(model);
@@ -88,10 +86,10 @@ void sampleReference(const Built& built, const model::Model& model, const Collis
   ClosestApproachTracker closest(shapes);  // the plan's own FCL check, on the same kinematics
   for (int i = 0; i < n; ++i) {
     const double t = std::min(duration, i * control_dt);
-    b->grid->evaluate(b->grid->at(t), X, XD, x, xd);
+    built.grid->evaluate(built.grid->at(t), X, XD, x, xd);
     interface::ReferencePoint& p = pts[i];
-    p.q = b->kin->modelConfiguration(x);
-    p.u = b->kin->modelVelocity(x, xd);
+    p.q = built.kin->modelConfiguration(x);
+    p.u = built.kin->modelVelocity(x, xd);
     model::forwardKinematics(model, data, p.q, p.u);
     for (int l = 0; l < 4; ++l) {
       const model::Vector6d v =
@@ -115,15 +113,14 @@ void sampleReference(const Built& built, const model::Model& model, const Collis
 
 Plan Planner::solveAndSample(Built& built, double duration, int intervals, double control_dt,
                              const Gait& gait) const {
-  Built* b = &built;
   Plan plan;
   const nlp::Duals qp_duals = firstGuessQp(built, cfg_, gait, plan);
   // A warm plan's multipliers start the solve with its values (a primal-dual warm start; with the
   // Newton finish, straight into its Newton phase) when they are of this problem's rows.
   const nlp::Duals* duals =
-      b->warm_duals != nullptr &&
-              b->warm_duals->fit(b->problem.variableCount(), b->problem.constraintCount())
-          ? b->warm_duals
+      built.warm_duals != nullptr &&
+              built.warm_duals->fit(built.problem.variableCount(), built.problem.constraintCount())
+          ? built.warm_duals
           : nullptr;
   plan.warm_multipliers = duals != nullptr;
   plan.left_out = cfg_.leave_out;
@@ -133,23 +130,23 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
   // multipliers").
   const auto& qp_multipliers = cfg_.transcription.first_guess_qp_multipliers;
   if (duals == nullptr && qp_multipliers && plan.first_guess.qp_steps > 0 &&
-      qp_duals.fit(b->problem.variableCount(), b->problem.constraintCount())) {
+      qp_duals.fit(built.problem.variableCount(), built.problem.constraintCount())) {
     duals = &qp_duals;
     options.warm_start_mu = qp_multipliers->mu;
     options.warm_start_push = qp_multipliers->push;
     plan.first_guess.multipliers = true;
   }
-  plan.report = nlp::solve(b->problem, options, progress_, duals);
+  plan.report = nlp::solve(built.problem, options, progress_, duals);
   plan.report.solve_time_s += plan.first_guess.seconds;  // the whole solve
   plan.duration = duration;
   plan.intervals = intervals;
-  plan.warm_started = b->warm_started;
-  const int nx = b->kin->nx(), nodes = b->grid->nodes();
-  const Eigen::VectorXd& X = b->problem.variableSets()[0].values;
-  const Eigen::VectorXd& XD = b->problem.variableSets()[1].values;
+  plan.warm_started = built.warm_started;
+  const int nx = built.kin->nx(), nodes = built.grid->nodes();
+  const Eigen::VectorXd& X = built.problem.variableSets()[0].values;
+  const Eigen::VectorXd& XD = built.problem.variableSets()[1].values;
   Eigen::VectorXd all(X.size() + XD.size());
   all << X, XD;
-  plan.costs = b->problem.costBreakdown(all.data());
+  plan.costs = built.problem.costBreakdown(all.data());
   plan.x = Eigen::Map<const Eigen::MatrixXd>(X.data(), nx, nodes);
   plan.xd = Eigen::Map<const Eigen::MatrixXd>(XD.data(), nx, nodes);
 

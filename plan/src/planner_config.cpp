@@ -47,17 +47,16 @@ nlp::IpoptOptions IpoptSection::options(bool stepping) const {
   return o;
 }
 
-PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src) {
-  PlannerConfig c = config::parseConfig<PlannerConfig>(text, src);
+PlannerConfig parsePlannerConfig(const std::string& text, const std::string& src,
+                                 const std::vector<config::Override>& overrides) {
+  PlannerConfig c = config::parseConfig<PlannerConfig>(text, src, overrides);
   c.source = src;
   return c;
 }
 
 PlannerConfig loadPlannerConfig(const std::string& path,
                                 const std::vector<config::Override>& overrides) {
-  PlannerConfig c = config::parseConfig<PlannerConfig>(config::readFileText(path), path, overrides);
-  c.source = path;
-  return c;
+  return parsePlannerConfig(config::readFileText(path), path, overrides);
 }
 
 std::string defaultPlannerPath() { return model::assetPath("plan/planner.yaml"); }

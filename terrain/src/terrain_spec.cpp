@@ -78,17 +78,16 @@ void TerrainSpec::validate(const config::Validation& v) const {
     bekker(patches[i].soil, "mud[" + std::to_string(i) + "].soil");
 }
 
-TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& source) {
-  TerrainSpec spec = config::parseConfig<TerrainSpec>(yaml_text, source);
+TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& source,
+                             const std::vector<config::Override>& overrides) {
+  TerrainSpec spec = config::parseConfig<TerrainSpec>(yaml_text, source, overrides);
   spec.source = source;
   return spec;
 }
 
 TerrainSpec loadTerrainSpec(const std::string& path,
                             const std::vector<config::Override>& overrides) {
-  TerrainSpec spec = config::parseConfig<TerrainSpec>(config::readFileText(path), path, overrides);
-  spec.source = path;
-  return spec;
+  return parseTerrainSpec(config::readFileText(path), path, overrides);
 }
 
 }  // namespace walkex::terrain

@@ -9,15 +9,19 @@
 
 namespace walkex::control {
 
-/// Second-order task-space error dynamics ë + 2ζω ė + ω² e = 0.
-struct TaskGain {
+/// Second-order error dynamics ë + 2ζω ė + ω² e = 0: the stiffness ω² and damping 2ζω.
+struct SecondOrder {
   double omega = 1.0;  ///< rad/s
   double zeta = 1.0;
+  double kp() const { return omega * omega; }
+  double kd() const { return 2.0 * zeta * omega; }
+};
+
+/// A task-space gain, with optional integral action.
+struct TaskGain : SecondOrder {
   /// 1/s: integral action ω²·integral·∫e (0: none). Against seal stiction: a hydraulic machine's
   /// small corrections stay inside its joints' breakaway band without it.
   double integral = 0.0;
-  double kp() const { return omega * omega; }
-  double kd() const { return 2.0 * zeta * omega; }
   template <class A>
   void serialize(A& a) {
     a(WALKEX_FIELD(omega).in(0.0, 100.0).units("rad/s"));
@@ -133,12 +137,9 @@ struct ControllerConfig {
   /// the joint's effort limit per radian (1/rad), and the damping time D/K: what holds a stance
   /// leg against ground forces the model does not know (ω²·I_j alone is ≈ 2.5 kN·m/rad on HAA
   /// against a 17 kN·m drag). HFE is left out so that a leg can give up height over a bump.
-  struct Impedance {
-    double omega = 1.0, zeta = 1.0;
+  struct Impedance : SecondOrder {
     std::vector<std::pair<std::string, double>> stiffness_per_effort;
     double damping_time_s = 0.0;
-    double kp() const { return omega * omega; }
-    double kd() const { return 2.0 * zeta * omega; }
     template <class A>
     void serialize(A& a) {
       a(WALKEX_FIELD(omega).in(0.0, 100.0).units("rad/s"));
@@ -220,11 +221,8 @@ struct ControllerConfig {
   } wheel_speed;
   PaceConfig reference_pace;  ///< the reference clock; absent: the plan's own clock
   /// The joint-pd baseline controller.
-  struct JointPd {
-    double omega = 1.0, zeta = 1.0;
+  struct JointPd : SecondOrder {
     double integral_omega = 1.0;  ///< 1/s
-    double kp() const { return omega * omega; }
-    double kd() const { return 2.0 * zeta * omega; }
     template <class A>
     void serialize(A& a) {
       a(WALKEX_FIELD(omega).in(0.0, 100.0).units("rad/s"));
@@ -252,7 +250,8 @@ struct ControllerConfig {
   }
 };
 
-ControllerConfig parseControllerConfig(const std::string& yaml_text, const std::string& source);
+ControllerConfig parseControllerConfig(const std::string& yaml_text, const std::string& source,
+                                       const std::vector<config::Override>& overrides = {});
 ControllerConfig loadControllerConfig(const std::string& path,
                                       const std::vector<config::Override>& overrides = {});
 /// assets/heap/controller.yaml

@@ -300,7 +300,8 @@ struct PlannerConfig {
 };
 
 /// Parses planner.yaml text; `source` names it in errors (ConfigError: file, line, field).
-PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source);
+PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source,
+                                 const std::vector<config::Override>& overrides = {});
 PlannerConfig loadPlannerConfig(const std::string& path,
                                 const std::vector<config::Override>& overrides = {});
 std::string defaultPlannerPath();  ///< assets/plan/planner.yaml

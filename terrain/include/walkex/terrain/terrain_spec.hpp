@@ -206,7 +206,8 @@ struct TerrainSpec {
 
 /// Parses YAML text; `source` names it in errors. Unknown keys, wrong types, non-finite or
 /// out-of-range values throw ConfigError with the line and the field's path.
-TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& source);
+TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& source,
+                             const std::vector<config::Override>& overrides = {});
 /// `overrides`: values over the file's (`walkex run --set terrain.…`).
 TerrainSpec loadTerrainSpec(const std::string& path,
                             const std::vector<config::Override>& overrides = {});
