@@ -1,4 +1,26 @@
+# version.cpp: the git commit, regenerated at every build (written only when it changed).
+set(WALKEX_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(walkex_version
+  BYPRODUCTS ${WALKEX_VERSION_CPP}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${WALKEX_VERSION_CPP}
+    -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=$<CONFIG>
+    "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+    -P ${CMAKE_SOURCE_DIR}/cmake/WalkexVersion.cmake
+  COMMENT "walkex version: the source tree's git commit")
+
+find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): the sweep's distributions and tests
+
 add_library(walkex_harness
+  ${WALKEX_VERSION_CPP}
+  src/provenance.cpp
+  src/sweep/compare.cpp
+  src/sweep/merge.cpp
+  src/sweep/process_pool.cpp
+  src/sweep/results.cpp
+  src/sweep/sample.cpp
+  src/sweep/slurm.cpp
+  src/sweep/sweep_command.cpp
+  src/sweep/sweep_spec.cpp
   src/can_commands.cpp
   src/model_info.cpp
   src/output.cpp
@@ -27,11 +49,12 @@ add_library(walkex_harness
   src/terrain_command.cpp
   src/twin_command.cpp
 )
+add_dependencies(walkex_harness walkex_version)
 add_library(walkex::harness ALIAS walkex_harness)
 target_include_directories(walkex_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(walkex_harness
   PUBLIC walkex::model walkex::terrain walkex::twin walkex::control walkex::can walkex::plan nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp Boost::headers)
 
 add_executable(walkex
   src/main.cpp
@@ -39,5 +62,6 @@ add_executable(walkex
   src/cli/config_keys_command.cpp
   src/cli/field_commands.cpp
   src/cli/scenario_commands.cpp
+  src/cli/sweep_commands.cpp
   src/cli/world_commands.cpp)
 target_link_libraries(walkex PRIVATE walkex::harness walkex::model CLI11::CLI11)

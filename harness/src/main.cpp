@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
+#include "walkex/harness/provenance.hpp"
 
 int main(int argc, char** argv) {
   namespace cli = walkex::harness::cli;
@@ -21,7 +22,10 @@ int main(int argc, char** argv) {
       cli::addTwin(app),      cli::addPlan(app),     cli::addRun(app),
       cli::addCanLoad(app),   cli::addCanTable(app), cli::addCanReplay(app),
       cli::addEcuSim(app),    cli::addField(app),    cli::addRehearsalReport(app),
-      cli::addConfigKeys(app)};
+      cli::addConfigKeys(app),  cli::addSweep(app)};
+  app.set_version_flag("--version", walkex::harness::versionLine(),
+                       "walkex's version and the git commit it was built from");
+  walkex::harness::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

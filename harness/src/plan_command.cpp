@@ -1,6 +1,7 @@
 #include "walkex/harness/plan_command.hpp"
 
 #include "run/run_inputs.hpp"
+#include "walkex/harness/provenance.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 
 #include "output.hpp"
 #include "run/run_inputs.hpp"
+#include "walkex/harness/provenance.hpp"
 #include "walkex/harness/world.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/plan_file.hpp"
@@ -198,7 +200,7 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   const PlannedManeuver m = planScenario(
       model, world->terrain, sc, world->start.q, 1.0 / sc.control_rate_hz, warm ? &*warm : nullptr,
       cmd.progress ? progressPrinter(std::cerr, "walkex plan: ") : plan::nlp::ProgressFn{},
-      cmd.planner_config, cmd.leave_out);
+      cmd.planner_config.empty() ? sc.planner_config_path : cmd.planner_config, cmd.leave_out);
   nlohmann::json j = planSummary(m);
   if (warm) {
     // multipliers: the file's multipliers started the solve too (the same nodes and rows).
@@ -215,13 +217,13 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   }
   j["command"] = "plan";
   j["scenario"] = sc.source;
-  j["planner_config"] =
-      cmd.planner_config.empty() ? plan::defaultPlannerPath() : cmd.planner_config;
+  j["planner_config"] = m.planner_config.source;
   RunInputs inputs = worldInputs(sc, *world);
   inputs.add("planner", m.planner_config.source, m.planner_config);
   if (warm)
     inputs.addFile("warm", (std::filesystem::path(cmd.warm_dir) / "plan_nodes.json").string());
   j["configuration"] = inputs.json();
+  j["provenance"] = provenance();
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) {
     return (std::filesystem::path(cmd.out_dir) / name).string();

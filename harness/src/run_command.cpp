@@ -20,6 +20,7 @@
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include "walkex/harness/closed_loop.hpp"
 #include "walkex/harness/plan_command.hpp"
+#include "walkex/harness/provenance.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/state_sources.hpp"
 #include "walkex/harness/world.hpp"
@@ -61,12 +62,13 @@ RunFiles loadRunFiles(const RunCommand& cmd) {
     };
     if (!under("controller.", controller) && !under("planner.", planner)) scenario.push_back(o);
   }
-  RunFiles f{
-      loadScenario(resolveScenario(cmd.scenario_path, "scenario"), scenario),
-      control::loadControllerConfig(
-          cmd.controller_config.empty() ? control::defaultControllerPath() : cmd.controller_config,
-          controller),
-      planner};
+  Scenario sc = loadScenario(resolveScenario(cmd.scenario_path, "scenario"), scenario);
+  // The command line's files first, then the scenario's own, then the assets'.
+  const std::string controller_file = !cmd.controller_config.empty() ? cmd.controller_config
+                                      : !sc.controller_config_path.empty()
+                                          ? sc.controller_config_path
+                                          : control::defaultControllerPath();
+  RunFiles f{std::move(sc), control::loadControllerConfig(controller_file, controller), planner};
   if (cmd.seed >= 0) f.scenario.seed = static_cast<std::uint64_t>(cmd.seed);
   checkPassKeys(f.scenario);
   return f;
@@ -95,7 +97,8 @@ std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, cons
     const PlannedManeuver m = planScenario(
         w.model, w.terrain, sc, w.start.q, 1.0 / sc.control_rate_hz, nullptr,
         cmd.progress ? progressPrinter(std::cerr, who + "planning: ") : plan::nlp::ProgressFn{},
-        cmd.planner_config, {}, planner_overrides);
+        cmd.planner_config.empty() ? sc.planner_config_path : cmd.planner_config, {},
+        planner_overrides);
     plan = SavedPlan{m.reference, planSummary(m), m.plan.report.success};
     inputs.add("planner", m.planner_config.source, m.planner_config);
   }
@@ -140,7 +143,10 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   RunInputs inputs = worldInputs(sc, w);
   inputs.add("sensors", w.twin_options.sensors.config.source, w.twin_options.sensors.config);
   inputs.add("controller", config.source, config);
-  auto controller = control::makeController(cmd.controller, w.model, config);
+  const std::string controller_name = !cmd.controller.empty()      ? cmd.controller
+                                      : !sc.controller.empty() ? sc.controller
+                                                               : "wbc";
+  auto controller = control::makeController(controller_name, w.model, config);
   const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs, files.planner);
   const interface::Reference reference =
       plan ? plan->reference : scriptedReference(w.model, sc, w.start.q);
@@ -198,12 +204,13 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (use_tsif) rec.estimatorMetrics().finish(run["metrics"]);
   judge(sc, plan, reference.endTime(), loop.clock(), run);
   run["configuration"] = inputs.json();
+  run["provenance"] = provenance();
 
   std::filesystem::create_directories(cmd.out_dir);
   const auto out = [&](const char* name) {
     return (std::filesystem::path(cmd.out_dir) / name).string();
   };
-  writeAtomically(out("log.csv"), rec.csv());
+  if (cmd.write_log) writeAtomically(out("log.csv"), rec.csv());
   if (bus.hasCanLog()) writeAtomically(out("can.log"), bus.canLog());  // candump -l format
   writeAtomically(out("run.json"), run.dump(2) + "\n");
   return run;

@@ -34,20 +34,31 @@ control::StraightDrive straightDrive(const ScenarioReference& r) {
 }  // namespace
 
 Scenario loadScenario(const std::string& path, const std::vector<config::Override>& overrides) {
+  return parseScenario(config::readFileText(path), path, overrides);
+}
+
+Scenario parseScenario(const std::string& text, const std::string& path,
+                       const std::vector<config::Override>& overrides) {
   std::vector<config::Override> own, of_terrain;
   const std::string prefix = "terrain.";
   for (const config::Override& o : overrides)
     (o.path.rfind(prefix, 0) == 0 ? of_terrain : own).push_back(o);
   for (config::Override& o : of_terrain) o.path.erase(0, prefix.size());
-  Scenario s = config::parseConfig<Scenario>(config::readFileText(path), path, own);
+  Scenario s = config::parseConfig<Scenario>(text, path, own);
   s.terrain_overrides = of_terrain;
   s.source = path;
   s.name = std::filesystem::path(path).stem().string();
-  const std::filesystem::path terrain(s.terrain);
-  s.terrain_path =
-      (terrain.is_absolute() ? terrain : std::filesystem::path(path).parent_path() / terrain)
-          .lexically_normal()
-          .string();
+  // Paths in a scenario are relative to its own folder, as a sweep's flattened samples need.
+  const auto resolve = [&](const std::string& given) -> std::string {
+    if (given.empty()) return "";
+    const std::filesystem::path p(given);
+    return (p.is_absolute() ? p : std::filesystem::path(path).parent_path() / p)
+        .lexically_normal()
+        .string();
+  };
+  s.terrain_path = resolve(s.terrain);
+  s.controller_config_path = resolve(s.controller_config);
+  s.planner_config_path = resolve(s.planner_config);
   return s;
 }
 

@@ -29,5 +29,6 @@ Subcommand addEcuSim(CLI::App& app);
 Subcommand addField(CLI::App& app);
 Subcommand addRehearsalReport(CLI::App& app);
 Subcommand addConfigKeys(CLI::App& app);
+Subcommand addSweep(CLI::App& app);
 
 }  // namespace walkex::harness::cli

@@ -120,8 +120,8 @@ Subcommand addRun(CLI::App& app) {
                   "scenario file (YAML), or a name in assets/scenarios (drive_over_bump)")
       ->required();
   sub->add_option("--controller", cmd->controller,
-                  "wbc (whole-body control) or joint-pd (the baseline)")
-      ->capture_default_str()
+                  "wbc (whole-body control) or joint-pd (the baseline); default: the scenario's "
+                  "`controller`, else wbc")
       ->check(CLI::IsMember({"wbc", "joint-pd"}));
   sub->add_option("--out", cmd->out_dir, "output folder (created)")->capture_default_str();
   sub->add_option(
@@ -165,6 +165,9 @@ Subcommand addRun(CLI::App& app) {
   sub->add_option("--planner", cmd->planner_config,
                   "a planner.yaml instead of the assets' plan/planner.yaml (planned maneuvers)")
       ->check(CLI::ExistingFile);
+  sub->add_flag("--no-log{false}", cmd->write_log,
+                "write run.json only, no log.csv (as a sweep's runs do; the log is the bulk of "
+                "the output)");
   cmd->progress = true;
 
   return {sub, [cmd] {

@@ -21,6 +21,7 @@
 #include "walkex/harness/realtime.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/stop_signals.hpp"
+#include "walkex/harness/provenance.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/model/sensor_config.hpp"
 #include "walkex/plan/plan_file.hpp"
@@ -202,6 +203,7 @@ class FieldRun {
         controller_(control::makeController("wbc", in.model, in.config)) {
     installStopSignals();
     run_["command"] = "field";
+    run_["provenance"] = provenance();
     run_["bus"] = cmd.bus;
     run_["maneuver"] = in.maneuver_name;
     run_["dry_run"] = cmd.dry_run;

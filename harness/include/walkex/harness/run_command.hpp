@@ -13,7 +13,7 @@ namespace walkex::harness {
 
 struct RunCommand {
   std::string scenario_path;
-  std::string controller = "wbc";
+  std::string controller;  ///< wbc or joint-pd; "" → the scenario's `controller`, else wbc
   std::string out_dir = "run_out";
   std::string estimator =
       "tsif";  ///< tsif (the two-state filter) or truth (twin-provided, for debugging)
@@ -33,6 +33,7 @@ struct RunCommand {
   /// its terrain spec's, controller.yaml's and planner.yaml's (docs/configuration.md).
   std::vector<std::string> set;
   std::string controller_config;  ///< a controller.yaml instead of the assets'
+  bool write_log = true;          ///< false: run.json only (a sweep's runs; replay for the log)
   std::string planner_config;     ///< a planner.yaml instead of the assets'
 };
 

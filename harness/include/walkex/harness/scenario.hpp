@@ -139,6 +139,12 @@ struct Scenario {
   } sensor_faults;
   /// metric name → the largest value that passes
   std::map<std::string, double> pass;
+  /// The controller that runs it (wbc, joint-pd); "" → `walkex run --controller`'s default.
+  std::string controller;
+  /// A controller.yaml / planner.yaml of its own, relative to this file ("" → the assets'); a
+  /// sweep's flattened sample names the copies its overrides were applied to.
+  std::string controller_config, planner_config;
+  std::string controller_config_path, planner_config_path;  ///< resolved against its folder
 
   template <class A>
   void serialize(A& a) {
@@ -149,12 +155,22 @@ struct Scenario {
     a(WALKEX_FIELD(reference));
     a(WALKEX_FIELD(sensor_faults).optional());
     a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes"));
+    a(WALKEX_FIELD(controller).optional().oneOf(kControllers).doc(
+        "the controller (walkex run --controller overrides it; default wbc)"));
+    a(WALKEX_FIELD(controller_config).optional().doc(
+        "a controller.yaml, relative to this file (default: the assets')"));
+    a(WALKEX_FIELD(planner_config).optional().doc(
+        "a planner.yaml, relative to this file (default: the assets')"));
   }
+  static constexpr const char* kControllers[] = {"wbc", "joint-pd"};
 };
 
 /// `overrides` (`walkex run --set`): values over the file's; those under `terrain.` go to its
 /// terrain spec (Scenario::terrain_overrides), the others to the scenario.
 Scenario loadScenario(const std::string& path, const std::vector<config::Override>& overrides = {});
+/// The same from the file's text; `path` names it and anchors its relative paths.
+Scenario parseScenario(const std::string& text, const std::string& path,
+                       const std::vector<config::Override>& overrides = {});
 /// A scenario file, or a name in assets/scenarios ("drive_over_bump"); invalid_argument naming
 /// `option` where it is neither.
 std::string resolveScenario(const std::string& name, const std::string& option);
