@@ -45,6 +45,10 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 set(WALKEX_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+# The binaries find their assets at ../share/walkex/assets (control/model/src/load.cpp): in the
+# build tree a link to the sources', under an install prefix a copy.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/walkex)
+file(CREATE_LINK ${WALKEX_ASSETS_DIR} ${CMAKE_BINARY_DIR}/share/walkex/assets SYMBOLIC)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(WalkexLibrary)
 
@@ -55,6 +59,10 @@ add_subdirectory(twin)
 add_subdirectory(hw_can)
 add_subdirectory(plan)
 add_subdirectory(harness)
+
+include(GNUInstallDirs)
+install(TARGETS walkex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/walkex/assets)
 
 if(WALKEX_BUILD_TESTS)
   enable_testing()

@@ -114,3 +114,12 @@ endif()
 add_test(NAME can.fuzz_decoder
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60)
 set_tests_properties(can.fuzz_decoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# `cmake --install` into a temporary prefix: the installed binary finds its assets beside itself.
+add_test(NAME install.relocatable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install.relocatable PROPERTIES TIMEOUT 120)
+
+# `walkex sweep submit --slurm` on a one-node Slurm cluster the test starts itself (munge,
+# slurmctld, slurmd on localhost); skipped (exit 77) where it cannot start one.
+add_test(NAME sweep.slurm_one_node COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:walkex> ${WALKEX_ASSETS_DIR}/sweeps/smoke.yaml)
+set_tests_properties(sweep.slurm_one_node PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

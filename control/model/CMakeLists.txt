@@ -14,6 +14,5 @@ walkex_library(walkex_model CHECKED
     src/rnea.cpp
     src/so3.cpp
   PUBLIC_DEPS walkex_common Eigen3::Eigen
-  PRIVATE_DEPS urdfdom::urdfdom_model console_bridge::console_bridge tinyxml2::tinyxml2 yaml-cpp
-  DEFINITIONS WALKEX_ASSETS_DIR="${WALKEX_ASSETS_DIR}")
+  PRIVATE_DEPS urdfdom::urdfdom_model console_bridge::console_bridge tinyxml2::tinyxml2 yaml-cpp)
 add_library(walkex::model ALIAS walkex_model)

@@ -4,6 +4,7 @@
 #include "walkex/model/load.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -18,9 +19,6 @@
 #include "walkex/model/errors.hpp"
 #include "walkex/model/so3.hpp"
 
-#ifndef WALKEX_ASSETS_DIR
-#define WALKEX_ASSETS_DIR "assets"
-#endif
 
 namespace walkex::model {
 
@@ -441,9 +439,21 @@ Model loadModel(const std::string& urdf_path, const MachineConfig& machine) {
   return buildModel(readFile(urdf_path), urdf_path, &machine);
 }
 
+/// WALKEX_ASSETS, else beside the binary: <prefix>/bin/walkex finds <prefix>/share/walkex/assets,
+/// as `cmake --install` lays them out and as the build tree does (share/walkex/assets there is a
+/// link to the sources' assets/, next to harness/, tests/ and bench/). No path is baked in.
 static std::string assetsDir() {
-  if (const char* env = std::getenv("WALKEX_ASSETS")) return env;
-  return WALKEX_ASSETS_DIR;
+  if (const char* env = std::getenv("WALKEX_ASSETS"); env && *env) return env;
+  static const std::string beside = [] {
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::filesystem::path dir = exe.parent_path().parent_path() / "share/walkex/assets";
+    if (ec || !std::filesystem::is_directory(dir))
+      throw std::runtime_error("walkex: no assets: WALKEX_ASSETS is not set and " + dir.string() +
+                               " is not a folder (`cmake --install` puts them there)");
+    return dir.string();
+  }();
+  return beside;
 }
 
 std::string assetPath(const std::string& relative) { return assetsDir() + "/" + relative; }
