@@ -18,11 +18,11 @@ int main(int argc, char** argv) {
       "walkex"};
   app.require_subcommand(1);
   const std::vector<cli::Subcommand> commands = {
-      cli::addModelInfo(app), cli::addDemo(app),     cli::addTerrain(app),
-      cli::addTwin(app),      cli::addPlan(app),     cli::addRun(app),
-      cli::addCanLoad(app),   cli::addCanTable(app), cli::addCanReplay(app),
-      cli::addEcuSim(app),    cli::addField(app),    cli::addRehearsalReport(app),
-      cli::addConfigKeys(app),  cli::addSweep(app)};
+      cli::addModelInfo(app),  cli::addDemo(app),     cli::addTerrain(app),
+      cli::addTwin(app),       cli::addPlan(app),     cli::addRun(app),
+      cli::addCanLoad(app),    cli::addCanTable(app), cli::addCanReplay(app),
+      cli::addEcuSim(app),     cli::addField(app),    cli::addRehearsalReport(app),
+      cli::addConfigKeys(app), cli::addSweep(app)};
   app.set_version_flag("--version", walkex::harness::versionLine(),
                        "walkex's version and the git commit it was built from");
   walkex::harness::setCommandLine(argc, argv);

@@ -34,8 +34,8 @@ nlohmann::json provenance() {
   gmtime_r(&now, &utc);
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return {{"walkex_version", b.version}, {"git_commit", b.commit}, {"build_type", b.build_type},
-          {"compiler", b.compiler},      {"host", host},           {"date", date},
+  return {{"walkex_version", b.version},  {"git_commit", b.commit}, {"build_type", b.build_type},
+          {"compiler", b.compiler},       {"host", host},           {"date", date},
           {"command_line", commandLine()}};
 }
 

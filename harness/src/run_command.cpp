@@ -48,6 +48,7 @@ struct RunFiles {
   Scenario scenario;
   control::ControllerConfig controller;
   std::vector<config::Override> planner;
+  std::string controller_name;  ///< --controller, else the scenario's, else wbc
 };
 
 RunFiles loadRunFiles(const RunCommand& cmd) {
@@ -68,7 +69,11 @@ RunFiles loadRunFiles(const RunCommand& cmd) {
                                       : !sc.controller_config_path.empty()
                                           ? sc.controller_config_path
                                           : control::defaultControllerPath();
-  RunFiles f{std::move(sc), control::loadControllerConfig(controller_file, controller), planner};
+  const std::string name = !cmd.controller.empty()  ? cmd.controller
+                           : !sc.controller.empty() ? sc.controller
+                                                    : "wbc";
+  RunFiles f{std::move(sc), control::loadControllerConfig(controller_file, controller), planner,
+             name};
   if (cmd.seed >= 0) f.scenario.seed = static_cast<std::uint64_t>(cmd.seed);
   checkPassKeys(f.scenario);
   return f;
@@ -143,10 +148,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   RunInputs inputs = worldInputs(sc, w);
   inputs.add("sensors", w.twin_options.sensors.config.source, w.twin_options.sensors.config);
   inputs.add("controller", config.source, config);
-  const std::string controller_name = !cmd.controller.empty()      ? cmd.controller
-                                      : !sc.controller.empty() ? sc.controller
-                                                               : "wbc";
-  auto controller = control::makeController(controller_name, w.model, config);
+  auto controller = control::makeController(files.controller_name, w.model, config);
   const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs, files.planner);
   const interface::Reference reference =
       plan ? plan->reference : scriptedReference(w.model, sc, w.start.q);

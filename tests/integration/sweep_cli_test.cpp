@@ -27,7 +27,8 @@ nlohmann::json readJson(const fs::path& p) {
 }
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("walkex_sweep_" + name + "_" + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("walkex_sweep_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -97,7 +98,10 @@ TEST_F(SmokeSweep, JunitReadBackByJunitparser) {
       "fails=[c for c in cases if c.result and isinstance(c.result[0], junitparser.Failure)]\n"
       "print(len(cases), len(fails), cases[0].name)\n";
   std::ofstream(out_ / "read_junit.py") << py;
-  FILE* p = popen(("/usr/bin/python3 " + (out_ / "read_junit.py").string() + " " + (out_ / "junit.xml").string()).c_str(), "r");
+  FILE* p = popen(("/usr/bin/python3 " + (out_ / "read_junit.py").string() + " " +
+                   (out_ / "junit.xml").string())
+                      .c_str(),
+                  "r");
   char buf[512] = {};
   const std::size_t n = fread(buf, 1, sizeof buf - 1, p);
   EXPECT_EQ(pclose(p), 0);
@@ -113,18 +117,21 @@ TEST_F(SmokeSweep, SamplesReplayBitForBit) {
   const nlohmann::json original = readJson(dir / "run.json");
   // From the flattened files.
   const fs::path again = tempDir("replay");
-  const test::CliRun replay = test::runCli("run " + (dir / "scenario.yaml").string() + " --out " + again.string());
+  const test::CliRun replay =
+      test::runCli("run " + (dir / "scenario.yaml").string() + " --out " + again.string());
   ASSERT_TRUE(replay.exit_code == 0 || replay.exit_code == 3) << replay.out;
   EXPECT_EQ(comparable({{"metrics", readJson(again / "run.json")["metrics"]}}),
             comparable({{"metrics", original["metrics"]}}));
   // From the base scenario with the sample's values given on the command line.
   std::string set;
   for (const auto& [k, v] : r["parameters"].items())
-    set += k == "controller" ? " --controller " + v.get<std::string>()
-                             : " --set " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+    set += k == "controller"
+               ? " --controller " + v.get<std::string>()
+               : " --set " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
   const fs::path by_set = tempDir("byset");
-  const test::CliRun direct = test::runCli("run drive_over_bump --seed " + std::to_string(r["seed"].get<std::uint64_t>()) +
-                                           set + " --no-log --out " + by_set.string());
+  const test::CliRun direct =
+      test::runCli("run drive_over_bump --seed " + std::to_string(r["seed"].get<std::uint64_t>()) +
+                   set + " --no-log --out " + by_set.string());
   ASSERT_TRUE(direct.exit_code == 0 || direct.exit_code == 3) << direct.out;
   EXPECT_EQ(comparable({{"metrics", readJson(by_set / "run.json")["metrics"]}}),
             comparable({{"metrics", original["metrics"]}}));
@@ -135,22 +142,31 @@ TEST_F(SmokeSweep, SamplesReplayBitForBit) {
 TEST_F(SmokeSweep, ShardsMergeIntoTheUnshardedResult) {
   ASSERT_EQ(run_.exit_code, 0) << run_.out;
   const fs::path a = tempDir("shard0"), b = tempDir("shard1"), m = tempDir("merged");
-  ASSERT_EQ(test::runCli("sweep " + kSmoke + " -j 2 --shard 0/2 --progress none --out " + a.string()).exit_code, 0);
-  ASSERT_EQ(test::runCli("sweep " + kSmoke + " -j 2 --shard 1/2 --progress none --out " + b.string()).exit_code, 0);
+  ASSERT_EQ(
+      test::runCli("sweep " + kSmoke + " -j 2 --shard 0/2 --progress none --out " + a.string())
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      test::runCli("sweep " + kSmoke + " -j 2 --shard 1/2 --progress none --out " + b.string())
+          .exit_code,
+      0);
   EXPECT_EQ(readJson(a / "sweep.json")["samples"].size(), 4u);
-  const test::CliRun merge = test::runCli("sweep merge " + a.string() + " " + b.string() + " --out " + m.string());
+  const test::CliRun merge =
+      test::runCli("sweep merge " + a.string() + " " + b.string() + " --out " + m.string());
   ASSERT_EQ(merge.exit_code, 0) << merge.out;
   const nlohmann::json one = readJson(out_ / "sweep.json"), merged = readJson(m / "sweep.json");
   ASSERT_EQ(merged["samples"].size(), one["samples"].size());
   for (std::size_t k = 0; k < one["samples"].size(); ++k)
     EXPECT_EQ(comparable(merged["samples"][k]), comparable(one["samples"][k])) << k;
-  for (const char* key : {"pass", "by_value", "by_family", "status_counts"}) EXPECT_EQ(merged[key], one[key]) << key;
+  for (const char* key : {"pass", "by_value", "by_family", "status_counts"})
+    EXPECT_EQ(merged[key], one[key]) << key;
   // One shard alone is not the sweep: merge says what is missing.
   const test::CliRun half = test::runCli("sweep merge " + a.string() + " --out " + m.string());
   EXPECT_EQ(half.exit_code, 2) << half.out;
   // Comparing the sweep with itself: no regression. Against a sweep where every sample failed
   // (the same records, passed turned false): a regression, exit 1.
-  const test::CliRun same = test::runCli("sweep compare " + out_.string() + " " + m.string() + " --out " + (m / "c.json").string());
+  const test::CliRun same = test::runCli("sweep compare " + out_.string() + " " + m.string() +
+                                         " --out " + (m / "c.json").string());
   EXPECT_EQ(same.exit_code, 0) << same.out;
   nlohmann::json worse = merged;
   for (std::size_t k = 0; k < 3; ++k) worse["samples"] += worse["samples"][k];
@@ -160,7 +176,9 @@ TEST_F(SmokeSweep, ShardsMergeIntoTheUnshardedResult) {
   for (std::size_t k = 0; k < 3; ++k) better["samples"] += better["samples"][k];
   std::ofstream(m / "worse.json") << worse.dump();
   std::ofstream(m / "better.json") << better.dump();
-  const test::CliRun regression = test::runCli("sweep compare " + (m / "better.json").string() + " " + (m / "worse.json").string() + " --out " + (m / "c.json").string());
+  const test::CliRun regression =
+      test::runCli("sweep compare " + (m / "better.json").string() + " " +
+                   (m / "worse.json").string() + " --out " + (m / "c.json").string());
   EXPECT_EQ(regression.exit_code, 1) << regression.out;
   EXPECT_TRUE(readJson(m / "c.json")["regressed"].get<bool>());
   for (const auto& d : {a, b, m}) fs::remove_all(d);
@@ -172,9 +190,11 @@ TEST_F(SmokeSweep, ResumeRunsOnlyWhatDidNotFinish) {
   fs::copy(out_, r, fs::copy_options::recursive);
   fs::remove(r / "runs" / "2" / "sample.json");
   fs::remove(r / "runs" / "5" / "sample.json");
-  const test::CliRun again = test::runCli("sweep " + kSmoke + " -j 2 --progress lines --resume --out " + r.string());
+  const test::CliRun again =
+      test::runCli("sweep " + kSmoke + " -j 2 --progress lines --resume --out " + r.string());
   ASSERT_EQ(again.exit_code, 0) << again.out;
-  EXPECT_NE(again.out.find("6 of 8 samples finished before; running 2"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("6 of 8 samples finished before; running 2"), std::string::npos)
+      << again.out;
   const nlohmann::json one = readJson(out_ / "sweep.json"), resumed = readJson(r / "sweep.json");
   ASSERT_EQ(resumed["samples"].size(), 8u);
   for (std::size_t k = 0; k < 8; ++k)
@@ -192,7 +212,8 @@ TEST(SweepCli, BadInputRefusedBeforeAnythingIsWritten) {
   const auto refused = [&](const std::string& body, const std::string& expect) {
     std::ofstream(d / "bad.yaml") << "scenario: drive_over_bump\n" << body;
     const fs::path out = d / "out";
-    const test::CliRun r = test::runCli("sweep " + (d / "bad.yaml").string() + " --out " + out.string());
+    const test::CliRun r =
+        test::runCli("sweep " + (d / "bad.yaml").string() + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 1) << body;
     EXPECT_NE(r.out.find(expect), std::string::npos) << r.out;
     EXPECT_FALSE(fs::exists(out)) << body;
@@ -205,12 +226,14 @@ TEST(SweepCli, BadInputRefusedBeforeAnythingIsWritten) {
   refused("samples: 2\nvary:\n  reference.speed_mps: !Gaussian {mean: 0.5, stddev: -0.1}\n",
           "bad.yaml:4: vary.reference.speed_mps.stddev:");
   std::ofstream(d / "ok.yaml") << "scenario: drive_over_bump\nsamples: 2\n";
-  const test::CliRun shard = test::runCli("sweep " + (d / "ok.yaml").string() + " --shard 3/2 --out " + (d / "out").string());
+  const test::CliRun shard = test::runCli("sweep " + (d / "ok.yaml").string() +
+                                          " --shard 3/2 --out " + (d / "out").string());
   EXPECT_EQ(shard.exit_code, 1);
   EXPECT_NE(shard.out.find("--shard: expected K/N with 0 ≤ K < N"), std::string::npos) << shard.out;
   EXPECT_FALSE(fs::exists(d / "out"));
   std::ofstream(d / "file") << "x";
-  const test::CliRun unwritable = test::runCli("sweep " + (d / "ok.yaml").string() + " --out " + (d / "file" / "out").string());
+  const test::CliRun unwritable =
+      test::runCli("sweep " + (d / "ok.yaml").string() + " --out " + (d / "file" / "out").string());
   EXPECT_EQ(unwritable.exit_code, 1);
   EXPECT_NE(unwritable.out.find("--out:"), std::string::npos) << unwritable.out;
   fs::remove_all(d);
@@ -235,7 +258,8 @@ TEST(SweepCli, SigtermStopsCleanlyAndKeepsWhatFinished) {
   const auto finished = [&] {
     int n = 0;
     if (fs::exists(d / "out" / "runs"))
-      for (const auto& e : fs::directory_iterator(d / "out" / "runs")) n += fs::exists(e.path() / "sample.json");
+      for (const auto& e : fs::directory_iterator(d / "out" / "runs"))
+        n += fs::exists(e.path() / "sample.json");
     return n;
   };
   while (finished() < 3 && std::chrono::steady_clock::now() < until)

@@ -19,7 +19,6 @@
 #include "walkex/model/errors.hpp"
 #include "walkex/model/so3.hpp"
 
-
 namespace walkex::model {
 
 namespace {

@@ -25,7 +25,8 @@ namespace {
 nlohmann::json readSweep(const std::string& path) {
   const fs::path p = fs::is_directory(path) ? fs::path(path) / "sweep.json" : fs::path(path);
   if (!fs::exists(p))
-    throw std::invalid_argument("sweep compare: " + p.string() + ": not found (a sweep's --out folder or its sweep.json)");
+    throw std::invalid_argument("sweep compare: " + p.string() +
+                                ": not found (a sweep's --out folder or its sweep.json)");
   return nlohmann::json::parse(config::readFileText(p.string()));
 }
 
@@ -48,9 +49,8 @@ double fisherExactTwoSided(std::int64_t a, std::int64_t b, std::int64_t c, std::
   const std::int64_t n1 = a + b, k = a + c, n = a + b + c + d;
   if (n1 == 0 || n1 == n || k == 0 || k == n) return 1.0;  // a margin is empty: no evidence
   // X, the passes among the base's runs, is hypergeometric given the margins.
-  const boost::math::hypergeometric_distribution<double> h(static_cast<unsigned>(k),
-                                                           static_cast<unsigned>(n1),
-                                                           static_cast<unsigned>(n));
+  const boost::math::hypergeometric_distribution<double> h(
+      static_cast<unsigned>(k), static_cast<unsigned>(n1), static_cast<unsigned>(n));
   const double observed = boost::math::pdf(h, static_cast<unsigned>(a));
   const auto lo = static_cast<std::int64_t>(std::max<std::int64_t>(0, n1 + k - n));
   const auto hi = std::min(n1, k);
@@ -80,7 +80,8 @@ MannWhitney mannWhitney(const std::vector<double>& first, const std::vector<doub
       if (all[k].second == 0) rank_first += mid;
     i = j;
   }
-  const double a = static_cast<double>(n1), b = static_cast<double>(n2), nn = static_cast<double>(n);
+  const double a = static_cast<double>(n1), b = static_cast<double>(n2),
+               nn = static_cast<double>(n);
   r.u = rank_first - a * (a + 1) / 2;
   const double mean = a * b / 2;
   const double var = a * b / 12 * ((nn + 1) - ties / (nn * (nn - 1)));
@@ -93,74 +94,98 @@ MannWhitney mannWhitney(const std::vector<double>& first, const std::vector<doub
   return r;
 }
 
+namespace {
+
+using Records = std::vector<const nlohmann::json*>;
+
+std::vector<double> metricValues(const Records& records, const std::string& m) {
+  std::vector<double> x;
+  for (const auto* r : records)
+    if ((*r)["metrics"].contains(m) && (*r)["metrics"][m].is_number())
+      x.push_back((*r)["metrics"][m].get<double>());
+  return x;
+}
+
+/// Each metric of one family: the Mann–Whitney shift, a regression where a limited metric grew.
+nlohmann::json compareMetrics(const Records& b, const Records& n, double alpha, bool& regressed,
+                              std::ostream& os) {
+  // The metrics both sides have, as numbers; limited metrics are lower-is-better.
+  std::set<std::string> metrics, limited;
+  for (const auto* r : b)
+    for (const auto& [k, v] : (*r)["metrics"].items())
+      if (v.is_number()) metrics.insert(k);
+  for (const auto* r : n)
+    for (const auto& [k, v] : (*r)["limits"].items()) limited.insert(k);
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& m : metrics) {
+    const std::vector<double> xb = metricValues(b, m), xn = metricValues(n, m);
+    if (xb.empty() || xn.empty()) continue;
+    const MannWhitney mw = mannWhitney(xb, xn);
+    const double mb = median(xb), mn = median(xn);
+    const bool judged = limited.count(m) && !isTimingMetric(m);
+    const bool worse = judged && mw.p < alpha && mw.z > 0;
+    regressed = regressed || worse;
+    out[m] = {{"median_base", mb}, {"median_new", mn}, {"u", mw.u},
+              {"z", mw.z},         {"p", mw.p},        {"limited", limited.count(m) > 0},
+              {"regressed", worse}};
+    if (!judged && !(mw.p < alpha)) continue;  // the table shows the limited and the moved
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-32s median %-12.4g  median %-12.4g  %-8.2g %s\n",
+                  m.c_str(), mb, mn, mw.p,
+                  worse ? "REGRESSED"
+                  : mw.p < alpha
+                      ? (judged ? "better" : (isTimingMetric(m) ? "moved (timing)" : "moved"))
+                      : "same");
+    os << line;
+  }
+  return out;
+}
+
+/// One family: the pass rates with Fisher's test, then its metrics.
+nlohmann::json compareFamily(const std::string& family, const Records& b, const Records& n,
+                             double alpha, bool& regressed, std::ostream& os) {
+  Proportion pb, pn;
+  for (const auto* r : b) pb.n++, pb.passed += (*r)["passed"].get<bool>();
+  for (const auto* r : n) pn.n++, pn.passed += (*r)["passed"].get<bool>();
+  const double p = fisherExactTwoSided(pb.passed, pb.n - pb.passed, pn.passed, pn.n - pn.passed);
+  const bool worse = pb.n > 0 && pn.n > 0 && pn.rate() < pb.rate() && p < alpha;
+  regressed = regressed || worse;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%-34s %4lld/%-4lld %6.1f %%   %4lld/%-4lld %6.1f %%   %-8.2g %s\n", family.c_str(),
+                static_cast<long long>(pb.passed), static_cast<long long>(pb.n), 100 * pb.rate(),
+                static_cast<long long>(pn.passed), static_cast<long long>(pn.n), 100 * pn.rate(), p,
+                pb.n == 0 || pn.n == 0 ? "one side only"
+                : worse                ? "REGRESSED"
+                : p < alpha            ? "better"
+                                       : "same");
+  os << line;
+  nlohmann::json f = {
+      {"pass_base", pb.json()}, {"pass_new", pn.json()}, {"pass_p", p}, {"pass_regressed", worse}};
+  f["metrics"] = compareMetrics(b, n, alpha, regressed, os);
+  return f;
+}
+
+}  // namespace
+
 int compareSweeps(const std::string& base_path, const std::string& next_path,
                   const std::string& json_out, double alpha, std::ostream& os) {
   if (!(alpha > 0.0 && alpha < 1.0))
     throw std::invalid_argument("--alpha: expected a significance level in (0, 1)");
   const nlohmann::json base = readSweep(base_path), next = readSweep(next_path);
-  // family → the records of each side
-  std::map<std::string, std::pair<std::vector<const nlohmann::json*>, std::vector<const nlohmann::json*>>> families;
-  for (const auto& r : base["samples"]) families[r["family"].get<std::string>()].first.push_back(&r);
-  for (const auto& r : next["samples"]) families[r["family"].get<std::string>()].second.push_back(&r);
-  nlohmann::json out;
-  out["base"] = base_path;
-  out["new"] = next_path;
-  out["alpha"] = alpha;
+  std::map<std::string, std::pair<Records, Records>> families;  // family → each side's records
+  for (const auto& r : base["samples"])
+    families[r["family"].get<std::string>()].first.push_back(&r);
+  for (const auto& r : next["samples"])
+    families[r["family"].get<std::string>()].second.push_back(&r);
+  nlohmann::json out = {{"base", base_path}, {"new", next_path}, {"alpha", alpha}};
   out["families"] = nlohmann::json::object();
   bool regressed = false;
-  os << "family / metric                     base                 new                  p        verdict\n";
-  for (const auto& [family, sides] : families) {
-    const auto& [b, n] = sides;
-    Proportion pb, pn;
-    for (const auto* r : b) pb.n++, pb.passed += (*r)["passed"].get<bool>();
-    for (const auto* r : n) pn.n++, pn.passed += (*r)["passed"].get<bool>();
-    nlohmann::json f;
-    f["pass_base"] = pb.json();
-    f["pass_new"] = pn.json();
-    const double p = fisherExactTwoSided(pb.passed, pb.n - pb.passed, pn.passed, pn.n - pn.passed);
-    const bool worse = pb.n > 0 && pn.n > 0 && pn.rate() < pb.rate() && p < alpha;
-    f["pass_p"] = p;
-    f["pass_regressed"] = worse;
-    regressed = regressed || worse;
-    char line[256];
-    std::snprintf(line, sizeof line, "%-34s %4lld/%-4lld %6.1f %%   %4lld/%-4lld %6.1f %%   %-8.2g %s\n",
-                  family.c_str(), static_cast<long long>(pb.passed), static_cast<long long>(pb.n),
-                  100 * pb.rate(), static_cast<long long>(pn.passed), static_cast<long long>(pn.n),
-                  100 * pn.rate(), p,
-                  pb.n == 0 || pn.n == 0 ? "one side only" : worse ? "REGRESSED" : p < alpha ? "better" : "same");
-    os << line;
-    // The metrics both sides have, as numbers; limited metrics are lower-is-better.
-    std::set<std::string> metrics, limited;
-    for (const auto* r : b)
-      for (const auto& [k, v] : (*r)["metrics"].items())
-        if (v.is_number()) metrics.insert(k);
-    for (const auto* r : n)
-      for (const auto& [k, v] : (*r)["limits"].items()) limited.insert(k);
-    f["metrics"] = nlohmann::json::object();
-    for (const std::string& m : metrics) {
-      std::vector<double> xb, xn;
-      for (const auto* r : b)
-        if ((*r)["metrics"].contains(m) && (*r)["metrics"][m].is_number()) xb.push_back((*r)["metrics"][m].get<double>());
-      for (const auto* r : n)
-        if ((*r)["metrics"].contains(m) && (*r)["metrics"][m].is_number()) xn.push_back((*r)["metrics"][m].get<double>());
-      if (xb.empty() || xn.empty()) continue;
-      const MannWhitney mw = mannWhitney(xb, xn);
-      const double mb = median(xb), mn = median(xn);
-      const bool judged = limited.count(m) && !isTimingMetric(m);
-      const bool m_worse = judged && mw.p < alpha && mw.z > 0;
-      regressed = regressed || m_worse;
-      f["metrics"][m] = {{"median_base", mb}, {"median_new", mn}, {"u", mw.u}, {"z", mw.z},
-                         {"p", mw.p}, {"limited", limited.count(m) > 0}, {"regressed", m_worse}};
-      if (!judged && !(mw.p < alpha)) continue;  // the table shows the limited and the moved
-      std::snprintf(line, sizeof line, "  %-32s median %-12.4g  median %-12.4g  %-8.2g %s\n",
-                    m.c_str(), mb, mn, mw.p,
-                    m_worse ? "REGRESSED"
-                    : mw.p < alpha ? (judged ? "better" : (isTimingMetric(m) ? "moved (timing)" : "moved"))
-                                   : "same");
-      os << line;
-    }
-    out["families"][family] = f;
-  }
+  os << "family / metric                     base                 new                  p        "
+        "verdict\n";
+  for (const auto& [family, sides] : families)
+    out["families"][family] =
+        compareFamily(family, sides.first, sides.second, alpha, regressed, os);
   out["regressed"] = regressed;
   writeAtomically(json_out, out.dump(2) + "\n");
   os << (regressed ? "REGRESSION" : "no regression") << " at p < " << fmt("%g", alpha) << " → "

@@ -26,7 +26,8 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
   for (const std::string& d : dirs) {
     const std::string path = (fs::path(d) / "sweep.json").string();
     if (!fs::exists(path))
-      throw std::invalid_argument("sweep merge: " + path + ": not found (a `walkex sweep --out` folder?)");
+      throw std::invalid_argument("sweep merge: " + path +
+                                  ": not found (a `walkex sweep --out` folder?)");
     const nlohmann::json s = nlohmann::json::parse(config::readFileText(path));
     nlohmann::json spec = s["sweep"];
     spec.erase("shard");
@@ -49,7 +50,8 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
     timing.wall_s = std::max(timing.wall_s, s["timing"]["wall_s"].get<double>());
     timing.workers += s["timing"]["workers"].get<int>();
   }
-  sweep["file"] = nlohmann::json::parse(config::readFileText((fs::path(dirs[0]) / "sweep.json").string()))["sweep"]["file"];
+  sweep["file"] = nlohmann::json::parse(
+      config::readFileText((fs::path(dirs[0]) / "sweep.json").string()))["sweep"]["file"];
   sweep["shard"] = {{"index", 0}, {"count", 1}};
   sweep["shard_samples"] = sweep["total"];
   nlohmann::json prov = provenance();
@@ -57,7 +59,8 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
   std::vector<nlohmann::json> list;
   for (auto& [i, r] : records) list.push_back(std::move(r));
   nlohmann::json summary = summarize(sweep, std::move(list), prov, timing);
-  const auto missing = sweep["total"].get<std::int64_t>() - static_cast<std::int64_t>(records.size());
+  const auto missing =
+      sweep["total"].get<std::int64_t>() - static_cast<std::int64_t>(records.size());
   fs::create_directories(out_dir);
   writeResults(out_dir, summary);
   os << report(summary) << "  → " << (fs::path(out_dir) / "sweep.json").string()

@@ -29,15 +29,27 @@ std::string xmlEscape(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\n': out += "&#10;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;
       default:
         // XML 1.0 forbids most control characters (a crash's stderr may hold them).
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t') out += '?';
-        else out += c;
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+          out += '?';
+        else
+          out += c;
     }
   }
   return out;
@@ -86,10 +98,11 @@ nlohmann::json sampleRecord(const nlohmann::json& drawn, const std::string& stat
   nlohmann::json r = drawn;
   r["status"] = status;
   r["passed"] = status == "passed";
-  r["failures"] = run.is_object() && run.contains("failures") ? run["failures"]
-                                                              : nlohmann::json::array();
+  r["failures"] =
+      run.is_object() && run.contains("failures") ? run["failures"] : nlohmann::json::array();
   if (!message.empty()) r["failures"].push_back(message);
-  r["metrics"] = run.is_object() && run.contains("metrics") ? run["metrics"] : nlohmann::json::object();
+  r["metrics"] =
+      run.is_object() && run.contains("metrics") ? run["metrics"] : nlohmann::json::object();
   r["wall_s"] = wall_s;
   r["simulated_s"] = run.is_object() ? run.value("duration_s", 0.0) : 0.0;
   // What of the run's wall time was its own work (planning, the loop), not start-up and writing.
@@ -173,13 +186,14 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
                                       {"status", r["status"]},
                                       {"label", r["label"]},
                                       {"replay", r["replay"]}});
-  s["timing"] = {{"wall_s", timing.wall_s},
-                 {"workers", timing.workers},
-                 {"simulated_s", simulated},
-                 {"simulated_per_wall_s", timing.wall_s > 0.0 ? simulated / timing.wall_s : 0.0},
-                 {"runs_wall_s", wall},
-                 // Process start, settling on the terrain, writing: a run's wall time less its work.
-                 {"overhead_fraction", wall > 0.0 ? std::max(0.0, 1.0 - work / wall) : 0.0}};
+  s["timing"] = {
+      {"wall_s", timing.wall_s},
+      {"workers", timing.workers},
+      {"simulated_s", simulated},
+      {"simulated_per_wall_s", timing.wall_s > 0.0 ? simulated / timing.wall_s : 0.0},
+      {"runs_wall_s", wall},
+      // Process start, settling on the terrain, writing: a run's wall time less its work.
+      {"overhead_fraction", wall > 0.0 ? std::max(0.0, 1.0 - work / wall) : 0.0}};
   s["samples"] = std::move(records);
   return s;
 }
@@ -198,16 +212,19 @@ std::string rowsCsv(const nlohmann::json& summary) {
   for (const auto& m : metrics) os << "," << m;
   os << ",wall_s\n";
   for (const auto& r : summary["samples"]) {
-    os << r["index"].get<std::int64_t>() << "," << csvField(r["family"]) << "," << r["status"].get<std::string>()
-       << "," << (r["passed"].get<bool>() ? 1 : 0) << "," << r["seed"].get<std::uint64_t>();
+    os << r["index"].get<std::int64_t>() << "," << csvField(r["family"]) << ","
+       << r["status"].get<std::string>() << "," << (r["passed"].get<bool>() ? 1 : 0) << ","
+       << r["seed"].get<std::uint64_t>();
     for (const auto& p : params)
       os << "," << (r["parameters"].contains(p) ? csvField(valueText(r["parameters"][p])) : "");
     for (const auto& m : metrics) {
       os << ",";
       if (!r["metrics"].contains(m)) continue;
       const auto& v = r["metrics"][m];
-      if (v.is_boolean()) os << (v.get<bool>() ? 1 : 0);
-      else os << v.dump();
+      if (v.is_boolean())
+        os << (v.get<bool>() ? 1 : 0);
+      else
+        os << v.dump();
     }
     os << "," << fmt("%.3f", r["wall_s"].get<double>()) << "\n";
   }
@@ -244,7 +261,8 @@ std::string junitXml(const nlohmann::json& summary) {
       continue;
     }
     std::string message;
-    for (const auto& f : r["failures"]) message += (message.empty() ? "" : "; ") + f.get<std::string>();
+    for (const auto& f : r["failures"])
+      message += (message.empty() ? "" : "; ") + f.get<std::string>();
     const char* tag = status == "failed" ? "failure" : "error";
     os << ">\n      <" << tag << " message=\"" << xmlEscape(message) << "\" type=\"" << status
        << "\">" << xmlEscape("replay: " + r["replay"].get<std::string>()) << "</" << tag
@@ -263,8 +281,8 @@ std::string report(const nlohmann::json& s) {
     return percentText(p);
   };
   const auto& t = s["timing"];
-  os << s["sweep"]["name"].get<std::string>() << ": " << s["finished"].get<std::int64_t>()
-     << " of " << s["sweep"]["shard_samples"].get<std::int64_t>() << " samples finished, passed "
+  os << s["sweep"]["name"].get<std::string>() << ": " << s["finished"].get<std::int64_t>() << " of "
+     << s["sweep"]["shard_samples"].get<std::int64_t>() << " samples finished, passed "
      << pass(s["pass"]) << " (Wilson 95 %)\n";
   if (s["by_family"].size() > 1)
     for (const auto& [family, p] : s["by_family"].items())
@@ -283,12 +301,13 @@ std::string report(const nlohmann::json& s) {
   }
   for (const auto& n : s["not_run_through"])
     os << "  " << n["status"].get<std::string>() << ": sample " << n["index"].get<std::int64_t>()
-       << " (" << n["label"].get<std::string>() << ")  → " << n["replay"].get<std::string>() << "\n";
+       << " (" << n["label"].get<std::string>() << ")  → " << n["replay"].get<std::string>()
+       << "\n";
   os << "  " << fmt("%.1f", t["simulated_s"].get<double>()) << " simulated s in "
      << fmt("%.1f", t["wall_s"].get<double>()) << " s on " << t["workers"].get<int>()
      << " workers: " << fmt("%.2f", t["simulated_per_wall_s"].get<double>())
-     << " simulated s per wall s; per-run overhead " << fmt("%.1f", 100.0 * t["overhead_fraction"].get<double>())
-     << " % of a run's wall time\n";
+     << " simulated s per wall s; per-run overhead "
+     << fmt("%.1f", 100.0 * t["overhead_fraction"].get<double>()) << " % of a run's wall time\n";
   return os.str();
 }
 

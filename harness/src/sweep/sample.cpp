@@ -1,15 +1,15 @@
 #include "walkex/harness/sweep/sample.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
-#include <tuple>
 #include <stdexcept>
 
-#include <boost/math/distributions/normal.hpp>
 #include <yaml-cpp/yaml.h>
+#include <boost/math/distributions/normal.hpp>
 
 #include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/control/controller_config.hpp"
@@ -122,24 +122,34 @@ Sample drawSample(const SweepSpec& spec, std::int64_t index) {
   return s;
 }
 
-void flattenSample(const SweepSpec& spec, Sample& s) {
-  Overrides o;
-  bool seed_varied = false;
-  // The constants first, then the drawn values; `origin` says where each came from, for errors.
-  std::vector<std::tuple<std::string, std::string, std::string, int>> all;  // key, value, field, line
+namespace {
+
+/// A value a sample gives over a file's, and where in the sweep file it came from.
+struct Given {
+  std::string key, value, field;
+  int line;
+};
+
+/// The constants first, then the drawn values.
+std::vector<Given> givenValues(const SweepSpec& spec, const Sample& s) {
+  std::vector<Given> all;
   for (const SweepSpec::Constant& c : spec.constants)
-    all.emplace_back(c.key, c.value, "set." + c.key, c.line);
+    all.push_back({c.key, c.value, "set." + c.key, c.line});
   for (std::size_t k = 0; k < s.values.size(); ++k) {
     const Parameter& p = spec.parameters[k];
-    all.emplace_back(s.values[k].first, s.values[k].second,
-                     (p.kind == Parameter::Kind::kGrid ? "grid." : "vary.") + p.key, p.line);
+    all.push_back({s.values[k].first, s.values[k].second,
+                   (p.kind == Parameter::Kind::kGrid ? "grid." : "vary.") + p.key, p.line});
   }
-  for (const auto& [key, value, field, line] : all) {
-    if (key == "scenario") continue;
-    seed_varied = seed_varied || key == "seed";
-    config::Override ov{key, value, key + "=" + value};
+  return all;
+}
+
+Overrides splitByFile(const std::vector<Given>& all) {
+  Overrides o;
+  for (const Given& g : all) {
+    if (g.key == "scenario") continue;
+    config::Override ov{g.key, g.value, g.key + "=" + g.value};
     const auto under = [&](const std::string& prefix, std::vector<config::Override>& to) {
-      if (key.rfind(prefix, 0) != 0) return false;
+      if (g.key.rfind(prefix, 0) != 0) return false;
       ov.path.erase(0, prefix.size());
       to.push_back(ov);
       return true;
@@ -148,72 +158,91 @@ void flattenSample(const SweepSpec& spec, Sample& s) {
         !under("planner.", o.planner))
       o.scenario.push_back(ov);
   }
-  const std::string scenario_text = config::readFileText(s.scenario);
-  YAML::Node scenario = config::loadMap(scenario_text, s.scenario);
-  if (spec.per_sample_seeds && !seed_varied)
-    o.scenario.push_back({"seed", std::to_string(s.seed), ""});
+  return o;
+}
 
-  // An error in a sample names the sweep file's line of the value it came from.
-  const auto attributed = [&](const std::function<void()>& step) {
+/// Makes one sample's files: each read with its values over it as `walkex run` will read it
+/// (an error names the sweep file's line of the value it came from), then written out.
+class Flattener {
+ public:
+  Flattener(const SweepSpec& spec, Sample& s)
+      : spec_(spec), s_(s), all_(givenValues(spec, s)), o_(splitByFile(all_)) {
+    header_ = "# walkex sweep " + spec.name + ", sample " + std::to_string(s.index) +
+              (s.values.empty() ? "" : ": ") + s.label() + "\n";
+  }
+
+  void run() {
+    const bool seed_given =
+        std::any_of(all_.begin(), all_.end(), [](const Given& g) { return g.key == "seed"; });
+    if (spec_.per_sample_seeds && !seed_given)
+      o_.scenario.push_back({"seed", std::to_string(s_.seed), ""});
+    const std::string text = config::readFileText(s_.scenario);
+    Scenario parsed;
+    attributed([&] { parsed = parseScenario(text, s_.scenario, o_.scenario); });
+    s_.seed = parsed.seed;
+    s_.limits = parsed.pass;
+    YAML::Node scenario = config::loadMap(text, s_.scenario);
+    config::applyOverrides(scenario, o_.scenario, s_.scenario);
+    s_.sources = {s_.scenario};
+    s_.files = {{"scenario.yaml", ""}};
+    copy(parsed.terrain_path, o_.terrain, "terrain.yaml", [&](const std::string& t) {
+      terrain::parseTerrainSpec(t, parsed.terrain_path, o_.terrain);
+    });
+    scenario["terrain"] = "terrain.yaml";
+    if (!o_.controller.empty() || !parsed.controller_config_path.empty()) {
+      const std::string from = parsed.controller_config_path.empty()
+                                   ? control::defaultControllerPath()
+                                   : parsed.controller_config_path;
+      copy(from, o_.controller, "controller.yaml",
+           [&](const std::string& t) { control::parseControllerConfig(t, from, o_.controller); });
+      scenario["controller_config"] = "controller.yaml";
+    }
+    if (!o_.planner.empty() || !parsed.planner_config_path.empty()) {
+      const std::string from = parsed.planner_config_path.empty() ? plan::defaultPlannerPath()
+                                                                  : parsed.planner_config_path;
+      copy(from, o_.planner, "planner.yaml",
+           [&](const std::string& t) { plan::parsePlannerConfig(t, from, o_.planner); });
+      scenario["planner_config"] = "planner.yaml";
+    }
+    s_.files[0].second = emit(scenario, header_ + "# from " + s_.scenario + "\n");
+  }
+
+ private:
+  void attributed(const std::function<void()>& step) const {
     try {
       step();
     } catch (const ConfigError& e) {
-      for (const auto& [key, value, field, line] : all) {
-        if (std::string(e.what()).find(key + "=" + value) == std::string::npos) continue;
-        throw ConfigError(spec.source, line, field,
-                          "sample " + std::to_string(s.index) + " (" + key + "=" + value +
-                              "): " + e.what());
+      for (const Given& g : all_) {
+        if (std::string(e.what()).find(g.key + "=" + g.value) == std::string::npos) continue;
+        throw ConfigError(
+            spec_.source, g.line, g.field,
+            "sample " + std::to_string(s_.index) + " (" + g.key + "=" + g.value + "): " + e.what());
       }
       throw;
     }
-  };
-  Scenario parsed;
-  attributed([&] { parsed = parseScenario(scenario_text, s.scenario, o.scenario); });
-  s.seed = parsed.seed;
-  s.limits = parsed.pass;
-  config::applyOverrides(scenario, o.scenario, s.scenario);
+  }
 
-  const std::string header = "# walkex sweep " + spec.name + ", sample " +
-                             std::to_string(s.index) + (s.values.empty() ? "" : ": ") + s.label() +
-                             "\n";
-  std::vector<std::pair<std::string, std::string>> beside;
-  s.sources.clear();
-  const auto copy = [&](const std::string& from, const std::vector<config::Override>& over,
-                        const std::string& as,
-                        const std::function<void(const std::string&)>& check) {
+  /// A file beside the scenario: read and checked with its values, then written with them.
+  void copy(const std::string& from, const std::vector<config::Override>& over,
+            const std::string& as, const std::function<void(const std::string&)>& check) {
     const std::string text = config::readFileText(from);
-    s.sources.push_back(from);
+    s_.sources.push_back(from);
     attributed([&] { check(text); });
     YAML::Node n = config::loadMap(text, from);
     config::applyOverrides(n, over, from);
-    beside.emplace_back(as, emit(n, header + "# from " + from + "\n"));
-  };
-  copy(parsed.terrain_path, o.terrain, "terrain.yaml", [&](const std::string& text) {
-    terrain::parseTerrainSpec(text, parsed.terrain_path, o.terrain);
-  });
-  scenario["terrain"] = "terrain.yaml";
-  if (!o.controller.empty() || !parsed.controller_config_path.empty()) {
-    const std::string from = parsed.controller_config_path.empty()
-                                 ? control::defaultControllerPath()
-                                 : parsed.controller_config_path;
-    copy(from, o.controller, "controller.yaml", [&](const std::string& text) {
-      control::parseControllerConfig(text, from, o.controller);
-    });
-    scenario["controller_config"] = "controller.yaml";
+    s_.files.emplace_back(as, emit(n, header_ + "# from " + from + "\n"));
   }
-  if (!o.planner.empty() || !parsed.planner_config_path.empty()) {
-    const std::string from = parsed.planner_config_path.empty() ? plan::defaultPlannerPath()
-                                                                : parsed.planner_config_path;
-    copy(from, o.planner, "planner.yaml", [&](const std::string& text) {
-      plan::parsePlannerConfig(text, from, o.planner);
-    });
-    scenario["planner_config"] = "planner.yaml";
-  }
-  s.files.clear();
-  s.sources.insert(s.sources.begin(), s.scenario);
-  s.files.emplace_back("scenario.yaml", emit(scenario, header + "# from " + s.scenario + "\n"));
-  for (auto& f : beside) s.files.push_back(std::move(f));
-}
+
+  const SweepSpec& spec_;
+  Sample& s_;
+  std::vector<Given> all_;
+  Overrides o_;
+  std::string header_;
+};
+
+}  // namespace
+
+void flattenSample(const SweepSpec& spec, Sample& s) { Flattener(spec, s).run(); }
 
 std::vector<Sample> sweepSamples(const SweepSpec& spec, const Shard& shard) {
   std::vector<Sample> out;

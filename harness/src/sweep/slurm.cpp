@@ -53,8 +53,9 @@ SbatchScripts sbatchScripts(const SubmitCommand& cmd) {
   sweepSamples(spec, Shard{});  // every sample checked before anything is submitted
   SbatchScripts s;
   const std::int64_t total = spec.total();
-  s.shard_count = cmd.shards > 0 ? cmd.shards
-                                 : static_cast<int>(std::clamp<std::int64_t>((total + 9) / 10, 1, 100));
+  s.shard_count = cmd.shards > 0
+                      ? cmd.shards
+                      : static_cast<int>(std::clamp<std::int64_t>((total + 9) / 10, 1, 100));
   if (s.shard_count > total)
     throw std::invalid_argument("--shards: " + std::to_string(s.shard_count) + " shards for " +
                                 std::to_string(total) + " samples: some would be empty");
@@ -66,19 +67,20 @@ SbatchScripts sbatchScripts(const SubmitCommand& cmd) {
   const char* assets = std::getenv("WALKEX_ASSETS");
   const std::string env =
       assets ? "export WALKEX_ASSETS=" + quoted(fs::absolute(assets).string()) + "\n" : "";
-  s.shards = header + "#SBATCH --job-name=walkex-" + spec.name + "\n#SBATCH --array=0-" +
-             std::to_string(s.shard_count - 1) +
-             (cmd.max_parallel > 0 ? "%" + std::to_string(cmd.max_parallel) : "") +
-             "\n#SBATCH --cpus-per-task=" + std::to_string(cmd.cpus_per_task) +
-             "\n#SBATCH --output=" + (out / "slurm" / "shard-%a.log").string() + "\n" +
-             (cmd.time_limit.empty() ? "" : "#SBATCH --time=" + cmd.time_limit + "\n") + common +
-             "set -euo pipefail\n" + env + "exec " + quoted(self) + " sweep " + quoted(file) +
-             " --shard \"${SLURM_ARRAY_TASK_ID}/" + std::to_string(s.shard_count) +
-             "\" --out " + quoted((out / "shard-").string()) +
-             "\"${SLURM_ARRAY_TASK_ID}\" -j \"${SLURM_CPUS_PER_TASK:-1}\" --resume --progress lines\n";
-  s.merge = header + "#SBATCH --job-name=walkex-" + spec.name + "-merge\n#SBATCH --output=" +
-            (out / "slurm" / "merge.log").string() + "\n" + common + "set -euo pipefail\n" + env +
-            "exec " + quoted(self) + " sweep merge";
+  s.shards =
+      header + "#SBATCH --job-name=walkex-" + spec.name + "\n#SBATCH --array=0-" +
+      std::to_string(s.shard_count - 1) +
+      (cmd.max_parallel > 0 ? "%" + std::to_string(cmd.max_parallel) : "") +
+      "\n#SBATCH --cpus-per-task=" + std::to_string(cmd.cpus_per_task) +
+      "\n#SBATCH --output=" + (out / "slurm" / "shard-%a.log").string() + "\n" +
+      (cmd.time_limit.empty() ? "" : "#SBATCH --time=" + cmd.time_limit + "\n") + common +
+      "set -euo pipefail\n" + env + "exec " + quoted(self) + " sweep " + quoted(file) +
+      " --shard \"${SLURM_ARRAY_TASK_ID}/" + std::to_string(s.shard_count) + "\" --out " +
+      quoted((out / "shard-").string()) +
+      "\"${SLURM_ARRAY_TASK_ID}\" -j \"${SLURM_CPUS_PER_TASK:-1}\" --resume --progress lines\n";
+  s.merge = header + "#SBATCH --job-name=walkex-" + spec.name +
+            "-merge\n#SBATCH --output=" + (out / "slurm" / "merge.log").string() + "\n" + common +
+            "set -euo pipefail\n" + env + "exec " + quoted(self) + " sweep merge";
   for (int k = 0; k < s.shard_count; ++k)
     s.merge += " " + quoted((out / ("shard-" + std::to_string(k))).string());
   s.merge += " --out " + quoted(out.string()) + "\n";
@@ -88,18 +90,23 @@ SbatchScripts sbatchScripts(const SubmitCommand& cmd) {
 int submitSweep(const SubmitCommand& cmd, std::ostream& os) {
   const SbatchScripts s = sbatchScripts(cmd);
   if (cmd.dry_run) {
-    os << "# shards.sbatch\n" << s.shards << "\n# merge.sbatch (--dependency=afterok:<shards job>)\n" << s.merge;
+    os << "# shards.sbatch\n"
+       << s.shards << "\n# merge.sbatch (--dependency=afterok:<shards job>)\n"
+       << s.merge;
     return 0;
   }
   const fs::path dir = fs::absolute(cmd.out_dir) / "slurm";
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::invalid_argument("--out: " + dir.string() + ": cannot create: " + ec.message());
+  if (ec)
+    throw std::invalid_argument("--out: " + dir.string() + ": cannot create: " + ec.message());
   writeAtomically((dir / "shards.sbatch").string(), s.shards);
   writeAtomically((dir / "merge.sbatch").string(), s.merge);
-  const std::string shards = jobId(run(quoted(cmd.sbatch) + " --parsable " + quoted((dir / "shards.sbatch").string())));
-  const std::string merge = jobId(run(quoted(cmd.sbatch) + " --parsable --dependency=afterok:" +
-                                      shards + " " + quoted((dir / "merge.sbatch").string())));
+  const std::string shards =
+      jobId(run(quoted(cmd.sbatch) + " --parsable " + quoted((dir / "shards.sbatch").string())));
+  const std::string merge =
+      jobId(run(quoted(cmd.sbatch) + " --parsable --dependency=afterok:" + shards + " " +
+                quoted((dir / "merge.sbatch").string())));
   os << "submitted: the shards as job array " << shards << " (" << s.shard_count
      << " tasks), the merge as job " << merge << " (after every task ended well)\n"
      << "  → " << (fs::absolute(cmd.out_dir) / "sweep.json").string() << " when job " << merge

@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "../output.hpp"
 #include "walkex/common/config/yaml_reader.hpp"
@@ -79,7 +79,8 @@ nlohmann::json specJson(const SweepSpec& spec, const Shard& shard, std::int64_t 
           {"grid_points", spec.gridPoints()},
           {"total", spec.total()},
           {"timeout_s", spec.timeout_s},
-          {"constants", [&] {
+          {"constants",
+           [&] {
              nlohmann::json c = nlohmann::json::object();
              for (const auto& k : spec.constants) c[k.key] = valueJson(k.value);
              return c;
@@ -129,8 +130,9 @@ nlohmann::json recordOf(const nlohmann::json& drawn, const JobOutcome& o, const 
                         "timeout: no result after " + config::formatNumber(timeout_s) +
                             " s (the sweep's timeout_s); killed");
   if (o.end == JobOutcome::End::kSignalled)
-    return sampleRecord(drawn, "crash", nullptr, o.wall_s,
-                        "crash: killed by " + signalName(o.code) + "; stderr: " + lastLines(tail, 5));
+    return sampleRecord(
+        drawn, "crash", nullptr, o.wall_s,
+        "crash: killed by " + signalName(o.code) + "; stderr: " + lastLines(tail, 5));
   if ((o.code == 0 || o.code == 3) && fs::exists(run_json)) {
     nlohmann::json run;
     try {
@@ -162,7 +164,9 @@ class Progress {
       draw(true);
       return;
     }
-    std::fprintf(stderr, "walkex sweep %s: %lld/%lld sample %lld %s in %.1f s (passed %lld, failed %lld, other %lld)\n",
+    std::fprintf(stderr,
+                 "walkex sweep %s: %lld/%lld sample %lld %s in %.1f s (passed %lld, failed %lld, "
+                 "other %lld)\n",
                  name_.c_str(), static_cast<long long>(done_), static_cast<long long>(to_run_),
                  static_cast<long long>(r["index"].get<std::int64_t>()), status.c_str(),
                  r["wall_s"].get<double>(), static_cast<long long>(passed_),
@@ -181,16 +185,19 @@ class Progress {
     if (!force && now - drawn_ < std::chrono::milliseconds(500)) return;
     drawn_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double frac = to_run_ > 0 ? static_cast<double>(done_) / static_cast<double>(to_run_) : 1.0;
+    const double frac =
+        to_run_ > 0 ? static_cast<double>(done_) / static_cast<double>(to_run_) : 1.0;
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(frac * kWidth);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
     std::string eta = "ETA --";
     if (done_ > 0) {
-      const double left = elapsed / static_cast<double>(done_) * static_cast<double>(to_run_ - done_);
+      const double left =
+          elapsed / static_cast<double>(done_) * static_cast<double>(to_run_ - done_);
       char b[32];
-      std::snprintf(b, sizeof b, "ETA %dm%02ds", static_cast<int>(left) / 60, static_cast<int>(left) % 60);
+      std::snprintf(b, sizeof b, "ETA %dm%02ds", static_cast<int>(left) / 60,
+                    static_cast<int>(left) % 60);
       eta = b;
     }
     std::fprintf(stderr, "\r%s [%s] %lld/%lld  passed %lld  failed %lld  other %lld  %s ",
@@ -241,8 +248,8 @@ int runSweep(const SweepCommand& cmd, std::ostream& os) {
   const SweepSpec spec = loadSweepSpec(cmd.file);
   const Shard shard = parseShard(cmd.shard);
   if (cmd.jobs < 0) throw std::invalid_argument("-j: expected a number of workers ≥ 1");
-  const int workers = cmd.jobs > 0 ? cmd.jobs
-                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers =
+      cmd.jobs > 0 ? cmd.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // Every sample is drawn, flattened and read before anything is written.
   const std::vector<Sample> samples = sweepSamples(spec, shard);
   const fs::path out(cmd.out_dir);
@@ -265,18 +272,20 @@ int runSweep(const SweepCommand& cmd, std::ostream& os) {
           throw std::invalid_argument("--resume: " + (dir / name).string() +
                                       " is not this sweep's sample " + std::to_string(s.index) +
                                       " (another sweep file or seed in " + out.string() + "?)");
-      records.push_back(nlohmann::json::parse(config::readFileText((dir / "sample.json").string())));
+      records.push_back(
+          nlohmann::json::parse(config::readFileText((dir / "sample.json").string())));
       continue;
     }
     fs::create_directories(dir);
     for (const char* stale : {"run.json", "sample.json", "log.csv"}) fs::remove(dir / stale);
     for (const auto& [name, text] : s.files) writeAtomically((dir / name).string(), text);
     jobs.push_back({s.index,
-                    spec.keep_logs ? std::vector<std::string>{self, "run", (dir / "scenario.yaml").string(), "--out", dir.string()}
-                                   : std::vector<std::string>{self, "run", (dir / "scenario.yaml").string(), "--out", dir.string(), "--no-log"},
-                    (dir / "stdout.txt").string(),
-                    (dir / "stderr.log").string(),
-                    spec.timeout_s});
+                    spec.keep_logs
+                        ? std::vector<std::string>{self, "run", (dir / "scenario.yaml").string(),
+                                                   "--out", dir.string()}
+                        : std::vector<std::string>{self, "run", (dir / "scenario.yaml").string(),
+                                                   "--out", dir.string(), "--no-log"},
+                    (dir / "stdout.txt").string(), (dir / "stderr.log").string(), spec.timeout_s});
   }
   if (cmd.resume && !records.empty())
     std::fprintf(stderr, "walkex sweep %s: %zu of %zu samples finished before; running %zu\n",
@@ -303,8 +312,8 @@ int runSweep(const SweepCommand& cmd, std::ostream& os) {
   os << report(summary) << "  → " << (out / "sweep.json").string() << ", rows.csv, junit.xml\n";
   if (stopped) {
     std::fprintf(stderr, "walkex sweep %s: stopped by %s; the %zu finished samples are in %s\n",
-                 spec.name.c_str(), signalName(stopped).c_str(),
-                 summary["samples"].size(), (out / "sweep.json").c_str());
+                 spec.name.c_str(), signalName(stopped).c_str(), summary["samples"].size(),
+                 (out / "sweep.json").c_str());
     return 128 + stopped;
   }
   return 0;

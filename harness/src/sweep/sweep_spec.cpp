@@ -99,8 +99,7 @@ class SpecReader {
              "expected a standard deviation ≥ 0, got " + n["stddev"].Scalar());
       if (n["min"] || n["max"]) {
         // Truncated: both ends given, the mean between them.
-        if (!n["min"] || !n["max"])
-          fail(n, field, "a truncated Gaussian takes both min and max");
+        if (!n["min"] || !n["max"]) fail(n, field, "a truncated Gaussian takes both min and max");
         p.truncated = true;
         p.min = number(n["min"], field + ".min");
         p.max = number(n["max"], field + ".max");
@@ -148,9 +147,24 @@ std::int64_t SweepSpec::gridPoints() const {
   return g;
 }
 
-SweepSpec parseSweepSpec(const std::string& text, const std::string& source) {
-  const YAML::Node root = config::loadMap(text, source);
-  const SpecReader r(source);
+namespace {
+
+/// A scenario named in a sweep file: relative to the file, or a name in assets/scenarios.
+std::string scenarioFile(const SpecReader& r, const std::string& source, const YAML::Node& n,
+                         const std::string& field) {
+  const std::filesystem::path given(n.Scalar());
+  const std::filesystem::path here = std::filesystem::path(source).parent_path() / given;
+  if (!given.is_absolute() && std::filesystem::exists(here))
+    return here.lexically_normal().string();
+  try {
+    return resolveScenario(n.Scalar(), field);
+  } catch (const std::invalid_argument& e) {
+    r.fail(n, field, e.what());
+  }
+}
+
+/// The keys that say how the sweep runs: scenario, samples, seed, seeds, timeout_s, logs.
+void readHeader(const SpecReader& r, const YAML::Node& root, SweepSpec& s) {
   static const std::set<std::string> kKeys = {"scenario", "samples", "seed", "seeds", "timeout_s",
                                               "logs",     "set",     "vary", "grid"};
   for (const auto& kv : root)
@@ -158,23 +172,11 @@ SweepSpec parseSweepSpec(const std::string& text, const std::string& source) {
       r.fail(kv.first, kv.first.Scalar(),
              "unknown key (expected scenario, samples, seed, seeds, timeout_s, logs, set, vary, "
              "grid)");
-  SweepSpec s;
-  s.source = source;
-  s.name = std::filesystem::path(source).stem().string();
   if (!root["scenario"] || !root["scenario"].IsScalar())
-    r.fail(root, "scenario", "missing (expected a scenario file, relative to this file, or a name "
-                             "in assets/scenarios)");
-  const auto scenarioFile = [&](const YAML::Node& n, const std::string& field) {
-    const std::filesystem::path given(n.Scalar());
-    const std::filesystem::path here = std::filesystem::path(source).parent_path() / given;
-    if (!given.is_absolute() && std::filesystem::exists(here)) return here.lexically_normal().string();
-    try {
-      return resolveScenario(n.Scalar(), field);
-    } catch (const std::invalid_argument& e) {
-      r.fail(n, field, e.what());
-    }
-  };
-  s.scenario = scenarioFile(root["scenario"], "scenario");
+    r.fail(root, "scenario",
+           "missing (expected a scenario file, relative to this file, or a name "
+           "in assets/scenarios)");
+  s.scenario = scenarioFile(r, s.source, root["scenario"], "scenario");
   if (!root["samples"]) r.fail(root, "samples", "missing (expected a whole number ≥ 1)");
   s.samples = r.whole(root["samples"], "samples", 1, static_cast<double>(kMaxRuns));
   if (root["seed"]) s.seed = static_cast<std::uint64_t>(r.whole(root["seed"], "seed", 0, 1e15));
@@ -185,74 +187,92 @@ SweepSpec parseSweepSpec(const std::string& text, const std::string& source) {
   }
   if (root["timeout_s"]) {
     s.timeout_s = r.number(root["timeout_s"], "timeout_s");
-    if (!(s.timeout_s > 0.0))
-      r.fail(root["timeout_s"], "timeout_s", "expected a time > 0 s");
+    if (!(s.timeout_s > 0.0)) r.fail(root["timeout_s"], "timeout_s", "expected a time > 0 s");
   }
   if (const YAML::Node n = root["logs"]) {
     if (!n.IsScalar() || (n.Scalar() != "all" && n.Scalar() != "none"))
       r.fail(n, "logs", "expected all (every run keeps its log.csv) or none");
     s.keep_logs = n.Scalar() == "all";
   }
+}
+
+/// set:, vary:, grid: — each key once over the three.
+void readValues(const SpecReader& r, const YAML::Node& root, SweepSpec& s) {
   std::set<std::string> seen;
-  const auto checkKey = [&](const YAML::Node& k, const std::string& field) {
-    const std::string key = k.Scalar();
-    if (key.empty()) r.fail(k, field, "expected a key path");
-    if (!seen.insert(key).second) r.fail(k, field, "varied twice (under vary: and grid:?)");
+  const auto each = [&](const char* section, const char* expected, const auto& read) {
+    const YAML::Node map = root[section];
+    if (!map) return;
+    if (!map.IsMap()) r.fail(map, section, expected);
+    for (const auto& kv : map) {
+      const std::string key = kv.first.Scalar(), field = std::string(section) + "." + key;
+      if (key.empty()) r.fail(kv.first, field, "expected a key path");
+      if (!seen.insert(key).second)
+        r.fail(kv.first, field, "given twice (under set:, vary:, grid:)");
+      read(key, field, kv.second);
+    }
   };
-  if (const YAML::Node set = root["set"]) {
-    if (!set.IsMap()) r.fail(set, "set", "expected a map: key path → value");
-    for (const auto& kv : set) {
-      checkKey(kv.first, "set." + kv.first.Scalar());
-      if (kv.second.Tag() == "!Uniform" || kv.second.Tag() == "!Gaussian" ||
-          kv.second.Tag() == "!UniformDiscrete")
-        r.fail(kv.second, "set." + kv.first.Scalar(), "a distribution goes under vary:");
-      YAML::Emitter e;
-      e << YAML::Flow << kv.second;
-      s.constants.push_back({kv.first.Scalar(), e.c_str(), config::lineOf(kv.second)});
-    }
-  }
-  if (const YAML::Node vary = root["vary"]) {
-    if (!vary.IsMap()) r.fail(vary, "vary", "expected a map: key path → distribution");
-    for (const auto& kv : vary) {
-      checkKey(kv.first, "vary." + kv.first.Scalar());
-      s.parameters.push_back(r.distribution(kv.first.Scalar(), kv.second));
-    }
-  }
-  if (const YAML::Node grid = root["grid"]) {
-    if (!grid.IsMap()) r.fail(grid, "grid", "expected a map: key path → list of values");
-    for (const auto& kv : grid) {
-      const std::string field = "grid." + kv.first.Scalar();
-      checkKey(kv.first, field);
-      Parameter p;
-      p.key = kv.first.Scalar();
-      p.kind = Parameter::Kind::kGrid;
-      p.line = config::lineOf(kv.second);
-      p.values = r.values(kv.second, field);
-      s.parameters.push_back(std::move(p));
-    }
-  }
-  // The run count, without overflow: each factor is checked against the limit as it comes.
+  each("set", "expected a map: key path → value",
+       [&](const std::string& key, const std::string& field, const YAML::Node& v) {
+         if (v.Tag() == "!Uniform" || v.Tag() == "!Gaussian" || v.Tag() == "!UniformDiscrete")
+           r.fail(v, field, "a distribution goes under vary:");
+         YAML::Emitter e;
+         e << YAML::Flow << v;
+         s.constants.push_back({key, e.c_str(), config::lineOf(v)});
+       });
+  each("vary", "expected a map: key path → distribution",
+       [&](const std::string& key, const std::string&, const YAML::Node& v) {
+         s.parameters.push_back(r.distribution(key, v));
+       });
+  each("grid", "expected a map: key path → list of values",
+       [&](const std::string& key, const std::string& field, const YAML::Node& v) {
+         Parameter p;
+         p.key = key;
+         p.kind = Parameter::Kind::kGrid;
+         p.line = config::lineOf(v);
+         p.values = r.values(v, field);
+         s.parameters.push_back(std::move(p));
+       });
+}
+
+/// The run count, without overflow: each grid factor is checked against the limit as it comes.
+void checkRunCount(const SweepSpec& s) {
   std::int64_t runs = s.samples;
   for (const Parameter& p : s.parameters) {
     if (p.kind != Parameter::Kind::kGrid) continue;
     if (runs > kMaxRuns / static_cast<std::int64_t>(p.values.size()))
-      throw ConfigError(source, p.line, "grid." + p.key,
+      throw ConfigError(s.source, p.line, "grid." + p.key,
                         "the sweep would hold more than " + std::to_string(kMaxRuns) +
                             " runs (samples × the grid's points)");
     runs *= static_cast<std::int64_t>(p.values.size());
   }
-  // The scenario named by a grid or a discrete draw: each value resolved like `scenario:`.
+}
+
+/// The scenarios named by a grid or a discrete draw, each resolved like `scenario:`.
+void resolveScenarios(const SpecReader& r, const YAML::Node& root, SweepSpec& s) {
   for (Parameter& p : s.parameters) {
     if (p.key != "scenario") continue;
     if (!p.discrete())
-      throw ConfigError(source, p.line, "vary.scenario",
+      throw ConfigError(s.source, p.line, "vary.scenario",
                         "expected !UniformDiscrete or a grid of scenario files");
-    const YAML::Node list = p.kind == Parameter::Kind::kGrid ? root["grid"]["scenario"]
-                                                             : root["vary"]["scenario"]["values"];
+    const bool grid = p.kind == Parameter::Kind::kGrid;
+    const YAML::Node list = grid ? root["grid"]["scenario"] : root["vary"]["scenario"]["values"];
     for (std::size_t k = 0; k < p.values.size(); ++k)
-      p.values[k] = scenarioFile(list[k], (p.kind == Parameter::Kind::kGrid ? "grid" : "vary") +
-                                              std::string(".scenario"));
+      p.values[k] = scenarioFile(r, s.source, list[k], grid ? "grid.scenario" : "vary.scenario");
   }
+}
+
+}  // namespace
+
+SweepSpec parseSweepSpec(const std::string& text, const std::string& source) {
+  const YAML::Node root = config::loadMap(text, source);
+  const SpecReader r(source);
+  SweepSpec s;
+  s.source = source;
+  s.name = std::filesystem::path(source).stem().string();
+  readHeader(r, root, s);
+  readValues(r, root, s);
+  checkRunCount(s);
+  resolveScenarios(r, root, s);
   return s;
 }
 
@@ -263,7 +283,8 @@ SweepSpec loadSweepSpec(const std::string& path) {
 Shard parseShard(const std::string& text) {
   const std::size_t slash = text.find('/');
   const auto whole = [&](const std::string& part) -> long long {
-    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 9)
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos ||
+        part.size() > 9)
       throw std::invalid_argument("--shard: expected K/N with 0 ≤ K < N, got '" + text + "'");
     return std::stoll(part);
   };
@@ -271,9 +292,10 @@ Shard parseShard(const std::string& text) {
     throw std::invalid_argument("--shard: expected K/N with 0 ≤ K < N, got '" + text + "'");
   const long long k = whole(text.substr(0, slash)), n = whole(text.substr(slash + 1));
   if (n < 1 || k >= n)
-    throw std::invalid_argument("--shard: expected K/N with 0 ≤ K < N (shards are numbered from "
-                                "0, as Slurm's array task ids), got '" +
-                                text + "'");
+    throw std::invalid_argument(
+        "--shard: expected K/N with 0 ≤ K < N (shards are numbered from "
+        "0, as Slurm's array task ids), got '" +
+        text + "'");
   return {static_cast<int>(k), static_cast<int>(n)};
 }
 

@@ -39,32 +39,41 @@ std::string refusal(const std::string& body) {
 }
 
 TEST(SweepSpec, RefusesBadInputWithFileLineAndField) {
-  EXPECT_EQ(refusal("samples: 0\n").rfind("test_sweep.yaml:2: samples: expected a whole number", 0), 0u);
+  EXPECT_EQ(refusal("samples: 0\n").rfind("test_sweep.yaml:2: samples: expected a whole number", 0),
+            0u);
   EXPECT_NE(refusal("samples: 2\nvary:\n  reference.speed_mps: !Uniform {min: 0.8, max: 0.2}\n")
                 .find("test_sweep.yaml:4: vary.reference.speed_mps: expected min ≤ max"),
             std::string::npos);
   EXPECT_NE(refusal("samples: 2\nvary:\n  reference.speed_mps: !Gaussian {mean: 0.5, stddev: -1}\n")
-                .find("test_sweep.yaml:4: vary.reference.speed_mps.stddev: expected a standard deviation ≥ 0"),
+                .find("test_sweep.yaml:4: vary.reference.speed_mps.stddev: expected a standard "
+                      "deviation ≥ 0"),
             std::string::npos);
   EXPECT_NE(refusal("samples: 2\nvary:\n  reference.speed_mps: !Uniform {min: 0, max: .inf}\n")
                 .find("expected a finite number"),
             std::string::npos);
   // An unknown key is found on the sample it would be applied to: the line of the parameter.
-  const std::string unknown = refusal("samples: 2\nvary:\n  reference.sped_mps: !Uniform {min: 0.2, max: 0.8}\n");
-  EXPECT_EQ(unknown.rfind("test_sweep.yaml:4: vary.reference.sped_mps: sample 0", 0), 0u) << unknown;
+  const std::string unknown =
+      refusal("samples: 2\nvary:\n  reference.sped_mps: !Uniform {min: 0.2, max: 0.8}\n");
+  EXPECT_EQ(unknown.rfind("test_sweep.yaml:4: vary.reference.sped_mps: sample 0", 0), 0u)
+      << unknown;
   EXPECT_NE(unknown.find("unknown key"), std::string::npos) << unknown;
-  const std::string out_of_range = refusal("samples: 2\nvary:\n  terrain.resolution: !Uniform {min: -1, max: -0.5}\n");
-  EXPECT_EQ(out_of_range.rfind("test_sweep.yaml:4: vary.terrain.resolution", 0), 0u) << out_of_range;
+  const std::string out_of_range =
+      refusal("samples: 2\nvary:\n  terrain.resolution: !Uniform {min: -1, max: -0.5}\n");
+  EXPECT_EQ(out_of_range.rfind("test_sweep.yaml:4: vary.terrain.resolution", 0), 0u)
+      << out_of_range;
   // 10⁹ grid points.
   std::string grid = "samples: 1\ngrid:\n";
   for (int k = 0; k < 9; ++k) {
-    grid += "  terrain.features[0].position[" + std::to_string(k % 2) + "x" + std::to_string(k) + "]: [";
+    grid += "  terrain.features[0].position[" + std::to_string(k % 2) + "x" + std::to_string(k) +
+            "]: [";
     for (int v = 0; v < 10; ++v) grid += (v ? ", " : "") + std::to_string(v);
     grid += "]\n";
   }
   EXPECT_NE(refusal(grid).find("more than 1000000 runs"), std::string::npos);
-  EXPECT_NE(refusal("samples: 2\nsmaples: 3\n").find("test_sweep.yaml:3: smaples: unknown key"), std::string::npos);
-  EXPECT_NE(refusal("samples: 2\nvary:\n  seed: 3\n").find("expected a distribution"), std::string::npos);
+  EXPECT_NE(refusal("samples: 2\nsmaples: 3\n").find("test_sweep.yaml:3: smaples: unknown key"),
+            std::string::npos);
+  EXPECT_NE(refusal("samples: 2\nvary:\n  seed: 3\n").find("expected a distribution"),
+            std::string::npos);
 }
 
 TEST(SweepSpec, ShardsAreKOfNFromZero) {
@@ -96,7 +105,8 @@ TEST(SweepSamples, SampleIsAFunctionOfSeedAndIndexOnly) {
     }
   EXPECT_EQ(seen.size(), static_cast<std::size_t>(small.total()));
   // Another master seed, other draws.
-  const SweepSpec other = spec(std::string(kBody).replace(std::string(kBody).find("seed: 11"), 8, "seed: 12"));
+  const SweepSpec other =
+      spec(std::string(kBody).replace(std::string(kBody).find("seed: 11"), 8, "seed: 12"));
   EXPECT_NE(drawSample(other, 0).values, drawSample(big, 0).values);
 }
 
@@ -147,7 +157,8 @@ TEST(SweepSamples, FlattenedFilesReadAsTheBaseWithTheValuesOver) {
   EXPECT_EQ(flat.seed, base.seed);
   EXPECT_EQ(flat.controller, d.values[3].second);
   const terrain::TerrainSpec tf = terrain::loadTerrainSpec(flat.terrain_path);
-  const terrain::TerrainSpec tb = terrain::loadTerrainSpec(base.terrain_path, base.terrain_overrides);
+  const terrain::TerrainSpec tb =
+      terrain::loadTerrainSpec(base.terrain_path, base.terrain_overrides);
   ASSERT_EQ(tf.features.size(), 1u);
   EXPECT_EQ(tf.features[0].height, tb.features[0].height);
   EXPECT_EQ(tf.features[0].height, std::stod(d.values[1].second));  // exact: shortest round trip
@@ -159,8 +170,11 @@ TEST(ProcessPool, RecordsExitSignalAndTimeout) {
   const auto dir = std::filesystem::temp_directory_path() / "walkex_pool_test";
   std::filesystem::create_directories(dir);
   const auto job = [&](std::int64_t id, const std::string& script, double timeout) {
-    return Job{id, {"/bin/sh", "-c", script}, (dir / (std::to_string(id) + ".out")).string(),
-               (dir / (std::to_string(id) + ".err")).string(), timeout};
+    return Job{id,
+               {"/bin/sh", "-c", script},
+               (dir / (std::to_string(id) + ".out")).string(),
+               (dir / (std::to_string(id) + ".err")).string(),
+               timeout};
   };
   const std::vector<Job> jobs = {job(0, "exit 0", 10), job(1, "echo boom >&2; exit 3", 10),
                                  job(2, "kill -SEGV $$", 10), job(3, "sleep 30", 0.3)};

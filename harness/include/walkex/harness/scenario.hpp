@@ -155,12 +155,16 @@ struct Scenario {
     a(WALKEX_FIELD(reference));
     a(WALKEX_FIELD(sensor_faults).optional());
     a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes"));
-    a(WALKEX_FIELD(controller).optional().oneOf(kControllers).doc(
-        "the controller (walkex run --controller overrides it; default wbc)"));
-    a(WALKEX_FIELD(controller_config).optional().doc(
-        "a controller.yaml, relative to this file (default: the assets')"));
-    a(WALKEX_FIELD(planner_config).optional().doc(
-        "a planner.yaml, relative to this file (default: the assets')"));
+    a(WALKEX_FIELD(controller)
+          .optional()
+          .oneOf(kControllers)
+          .doc("the controller (walkex run --controller overrides it; default wbc)"));
+    a(WALKEX_FIELD(controller_config)
+          .optional()
+          .doc("a controller.yaml, relative to this file (default: the assets')"));
+    a(WALKEX_FIELD(planner_config)
+          .optional()
+          .doc("a planner.yaml, relative to this file (default: the assets')"));
   }
   static constexpr const char* kControllers[] = {"wbc", "joint-pd"};
 };

@@ -19,9 +19,9 @@ struct Sample {
   /// Each parameter's value as YAML text, in the spec's order (numbers in their shortest exact
   /// form: the text reads back as the drawn double).
   std::vector<std::pair<std::string, std::string>> values;
-  std::uint64_t seed = 0;    ///< the scenario's seed in this sample
-  std::string scenario;      ///< the base scenario file of this sample
-  std::string family;        ///< the base scenario's name: results are compared per family
+  std::uint64_t seed = 0;  ///< the scenario's seed in this sample
+  std::string scenario;    ///< the base scenario file of this sample
+  std::string family;      ///< the base scenario's name: results are compared per family
   std::map<std::string, double> limits;  ///< the scenario's pass limits (metric → largest)
   /// The files it was made from (scenario, terrain spec, controller.yaml, planner.yaml).
   std::vector<std::string> sources;

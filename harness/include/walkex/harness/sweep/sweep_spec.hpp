@@ -18,7 +18,7 @@ struct Parameter {
   std::string key;  ///< a scenario key ("reference.speed_mps"), "terrain.…", "controller.…",
                     ///< "planner.…", or "scenario" (the base scenario itself)
   Kind kind = Kind::kUniform;
-  int line = 0;  ///< in the sweep file
+  int line = 0;                 ///< in the sweep file
   double min = 0.0, max = 0.0;  ///< Uniform; Gaussian's truncation when `truncated`
   double mean = 0.0, stddev = 0.0;
   bool truncated = false;
@@ -30,15 +30,15 @@ struct Parameter {
 };
 
 struct SweepSpec {
-  std::string source;       ///< the sweep file's path
-  std::string name;         ///< its stem
-  std::string scenario;     ///< the base scenario, resolved (a file, or a name in assets)
+  std::string source;        ///< the sweep file's path
+  std::string name;          ///< its stem
+  std::string scenario;      ///< the base scenario, resolved (a file, or a name in assets)
   std::int64_t samples = 0;  ///< draws per grid point
-  std::uint64_t seed = 0;   ///< the master seed
+  std::uint64_t seed = 0;    ///< the master seed
   /// true: each sample's scenario seed (terrain, sensor noise) is drawn from (seed, index);
   /// false: the scenario's own seed, unless `seed` is varied.
   bool per_sample_seeds = true;
-  double timeout_s = 600.0;  ///< wall-time limit of one run
+  double timeout_s = 600.0;           ///< wall-time limit of one run
   std::vector<Parameter> parameters;  ///< vary: then grid:, in file order
   /// `set:`: values every sample takes over the base scenario's (key, YAML text, line).
   struct Constant {
