@@ -23,5 +23,5 @@ mkdir -p "$prefix/elsewhere/bin" && cp "$bin" "$prefix/elsewhere/bin/"
 if env -u WALKEX_ASSETS "$prefix/elsewhere/bin/walkex" model-info > "$prefix/out" 2>&1; then
   echo "install_test: ran without its assets" >&2; exit 1
 fi
-grep -q "no assets: WALKEX_ASSETS is not set" "$prefix/out"
+grep -q "^walkex: error: no assets: WALKEX_ASSETS is not set" "$prefix/out"
 echo "install_test: installed, found its assets, ran stand_flat"

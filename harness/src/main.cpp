@@ -10,7 +10,9 @@
 #include "cli/commands.hpp"
 #include "walkex/harness/provenance.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   namespace cli = walkex::harness::cli;
   CLI::App app{
       "walkex: planning and control for legged-wheeled walking excavators, and their digital "
@@ -31,12 +33,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  for (const cli::Subcommand& c : commands)
+    if (c.app->parsed()) return c.run();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Also what the options' defaults need: the assets (a binary moved away from them).
   try {
-    for (const cli::Subcommand& c : commands)
-      if (c.app->parsed()) return c.run();
+    return run(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "walkex: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

@@ -241,6 +241,12 @@ std::string runCommandSummary(const RunCommand& cmd, bool& passed) {
   return os.str();
 }
 
+int runAndReport(const RunCommand& cmd, std::ostream& out) {
+  bool passed = false;
+  out << runCommandSummary(cmd, passed);
+  return passed ? 0 : 3;
+}
+
 std::string runDemo(const std::string& out_dir) {
   std::ostringstream os;
   os << "walkex demo: drive_over_bump — 8 m at 0.5 m/s, flat-ground reference, an unmapped 0.15 m "

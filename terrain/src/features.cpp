@@ -13,6 +13,10 @@ double featureHeight(const Feature& f, double x, double y) {
       return r2 > 36.0 * s2 ? 0.0 : f.height * std::exp(-0.5 * r2 / s2);  // beyond 6σ: < 1.6e-8·h
     }
     case Feature::Kind::kFlatTopBump: {
+      // Well outside its flank: 0 without the hypot (most of a terrain's cells); the margin keeps
+      // every cell near the flank's end on the exact path below.
+      const double reach = f.size + f.edge, r2 = dx * dx + dy * dy;
+      if (r2 > reach * reach * (1.0 + 1e-9)) return 0.0;
       const double r = std::hypot(dx, dy);
       if (r <= f.size) return f.height;
       if (r >= f.size + f.edge) return 0.0;

@@ -17,9 +17,12 @@ if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null | h
   clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$src"/hw_can/include -I"$src"/control/interface/include -I"$src"/control/model/include \
     -I"$src"/common/include \
-    -isystem /usr/include/eigen3 -DWALKEX_ASSETS_DIR="\"$src/assets\"" \
+    -isystem /usr/include/eigen3 \
     "${sources[@]}" -o "$bin" \
     -lurdfdom_model -lconsole_bridge -ltinyxml2 -lyaml-cpp
 fi
 mkdir -p "$build/corpus"
-exec "$bin" -max_total_time="$seconds" -print_final_stats=1 "$build/corpus"
+# The binary is not where the assets are found beside it (../share/walkex/assets).
+export WALKEX_ASSETS="$src/assets"
+# libFuzzer's own error exit code is 77, what ctest takes as "skipped": a crash must fail.
+exec "$bin" -max_total_time="$seconds" -error_exitcode=1 -print_final_stats=1 "$build/corpus"

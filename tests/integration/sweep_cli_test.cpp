@@ -273,9 +273,9 @@ TEST(SweepCli, SigtermStopsCleanlyAndKeepsWhatFinished) {
   EXPECT_EQ(s["interrupted_by"], "SIGTERM");
   EXPECT_GE(s["samples"].size(), 3u);
   EXPECT_LT(s["samples"].size(), 40u);
-  // No run is left behind: no `walkex run` of this sweep's folder is still alive.
-  // ("[r]un": the pattern does not match the shell that runs pgrep.)
-  const std::string alive = "pgrep -f '[r]un " + (d / "out" / "runs").string() + "' > /dev/null";
+  // No run is left behind: the runs are forked from the sweep, so a survivor would still carry
+  // its command line. ("[s]weep": the pattern does not match the shell that runs pgrep.)
+  const std::string alive = "pgrep -f '[s]weep " + (d / "long.yaml").string() + "' > /dev/null";
   EXPECT_NE(std::system(alive.c_str()), 0);
   fs::remove_all(d);
 }

@@ -448,7 +448,7 @@ static std::string assetsDir() {
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     const std::filesystem::path dir = exe.parent_path().parent_path() / "share/walkex/assets";
     if (ec || !std::filesystem::is_directory(dir))
-      throw std::runtime_error("walkex: no assets: WALKEX_ASSETS is not set and " + dir.string() +
+      throw std::runtime_error("no assets: WALKEX_ASSETS is not set and " + dir.string() +
                                " is not a folder (`cmake --install` puts them there)");
     return dir.string();
   }();

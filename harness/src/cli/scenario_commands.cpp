@@ -170,11 +170,7 @@ Subcommand addRun(CLI::App& app) {
                 "the output)");
   cmd->progress = true;
 
-  return {sub, [cmd] {
-            bool passed = false;
-            std::cout << runCommandSummary(*cmd, passed);
-            return passed ? 0 : 3;
-          }};
+  return {sub, [cmd] { return runAndReport(*cmd, std::cout); }};
 }
 
 }  // namespace walkex::harness::cli

@@ -22,6 +22,7 @@
 #include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/common/sha256.hpp"
 #include "walkex/harness/provenance.hpp"
+#include "walkex/harness/run_command.hpp"
 #include "walkex/harness/sweep/process_pool.hpp"
 #include "walkex/harness/sweep/results.hpp"
 #include "walkex/harness/sweep/sample.hpp"
@@ -279,13 +280,21 @@ int runSweep(const SweepCommand& cmd, std::ostream& os) {
     fs::create_directories(dir);
     for (const char* stale : {"run.json", "sample.json", "log.csv"}) fs::remove(dir / stale);
     for (const auto& [name, text] : s.files) writeAtomically((dir / name).string(), text);
-    jobs.push_back({s.index,
-                    spec.keep_logs
-                        ? std::vector<std::string>{self, "run", (dir / "scenario.yaml").string(),
-                                                   "--out", dir.string()}
-                        : std::vector<std::string>{self, "run", (dir / "scenario.yaml").string(),
-                                                   "--out", dir.string(), "--no-log"},
-                    (dir / "stdout.txt").string(), (dir / "stderr.log").string(), spec.timeout_s});
+    Job job;
+    job.id = s.index;
+    job.argv = {self, "run", (dir / "scenario.yaml").string(), "--out", dir.string()};
+    if (!spec.keep_logs) job.argv.push_back("--no-log");
+    // What `walkex run` does with those arguments, in a forked child (process_pool.hpp).
+    RunCommand run;
+    run.scenario_path = job.argv[2];
+    run.out_dir = dir.string();
+    run.write_log = spec.keep_logs;
+    run.progress = true;
+    job.body = [run] { return runAndReport(run, std::cout); };
+    job.stdout_path = (dir / "stdout.txt").string();
+    job.stderr_path = (dir / "stderr.log").string();
+    job.timeout_s = spec.timeout_s;
+    jobs.push_back(std::move(job));
   }
   if (cmd.resume && !records.empty())
     std::fprintf(stderr, "walkex sweep %s: %zu of %zu samples finished before; running %zu\n",

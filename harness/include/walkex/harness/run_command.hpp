@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -43,5 +44,7 @@ nlohmann::json runScenario(const RunCommand& cmd);
 std::string runDemo(const std::string& out_dir);
 /// For the CLI: runs and returns a one-paragraph summary.
 std::string runCommandSummary(const RunCommand& cmd, bool& passed);
+/// `walkex run`: runs, writes the summary to `out`; the exit code (0 passed, 3 failed).
+int runAndReport(const RunCommand& cmd, std::ostream& out);
 
 }  // namespace walkex::harness

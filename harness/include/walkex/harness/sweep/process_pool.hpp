@@ -15,6 +15,11 @@ namespace walkex::harness::sweep {
 struct Job {
   std::int64_t id = 0;
   std::vector<std::string> argv;  ///< argv[0]: the program's path
+  /// Or: what the child runs, forked from this process without exec — its own process as with
+  /// `argv`, without loading the program again (the sweep's runs: a third of a run's start-up
+  /// is the dynamic loader). Its return value is the exit code; an exception, "walkex: error:
+  /// …" on stderr and exit code 1, as `walkex` itself.
+  std::function<int()> body;
   std::string stdout_path, stderr_path;
   double timeout_s = 600.0;
 };
