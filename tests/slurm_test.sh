@@ -92,9 +92,9 @@ def records(path):
     s = json.load(open(path))
     out = []
     for r in s["samples"]:
-        r = {k: v for k, v in r.items() if k not in ("wall_s", "work_s", "run_dir", "replay")}
+        r = {k: v for k, v in r.items() if k not in ("wall_s", "work_s", "settle_s", "run_dir", "replay")}
         r["metrics"] = {k: v for k, v in r["metrics"].items()
-                        if "tick_" not in k and k != "realtime_factor"}
+                        if "tick_" not in k and k != "realtime_factor" and "wall_s" not in k}
         out.append(r)
     return s, out
 (merged, a), (local, b) = records(sys.argv[1]), records(sys.argv[2])

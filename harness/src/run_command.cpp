@@ -134,6 +134,36 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
   run["failures"] = failures;
 }
 
+/// What ran: the command, scenario, overrides, controller, bus, seed, duration, estimator.
+nlohmann::json runHeader(const RunCommand& cmd, const Scenario& sc, const std::string& controller,
+                         const BusRig& bus, bool use_tsif) {
+  nlohmann::json run;
+  run["command"] = "run";
+  run["scenario"] = sc.source;
+  if (!cmd.set.empty()) run["overrides"] = cmd.set;
+  run["controller"] = controller;
+  bus.describe(run);
+  run["seed"] = sc.seed;
+  run["duration_s"] = sc.duration_s;
+  run["control_rate_hz"] = sc.control_rate_hz;
+  run["estimator"] = use_tsif ? "tsif (two-state information filter, docs/estimation.md)"
+                              : "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
+  return run;
+}
+
+/// log.csv (unless --no-log), can.log over a bus, run.json last: its presence says the run
+/// finished.
+void writeOutputs(const RunCommand& cmd, const RunRecorder& rec, const BusRig& bus,
+                  const nlohmann::json& run) {
+  std::filesystem::create_directories(cmd.out_dir);
+  const auto out = [&](const char* name) {
+    return (std::filesystem::path(cmd.out_dir) / name).string();
+  };
+  if (cmd.write_log) writeAtomically(out("log.csv"), rec.csv());
+  if (bus.hasCanLog()) writeAtomically(out("can.log"), bus.canLog());  // candump -l format
+  writeAtomically(out("run.json"), run.dump(2) + "\n");
+}
+
 }  // namespace
 
 nlohmann::json runScenario(const RunCommand& cmd) {
@@ -150,8 +180,11 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   inputs.add("controller", config.source, config);
   auto controller = control::makeController(files.controller_name, w.model, config);
   const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs, files.planner);
+  const auto reference0 = std::chrono::steady_clock::now();
   const interface::Reference reference =
       plan ? plan->reference : scriptedReference(w.model, sc, w.start.q);
+  const double reference_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - reference0).count();
   BusRig bus(cmd, w);
   control::TruthEstimatorOptions eo;
   eo.seed = sc.seed + 1000;
@@ -187,34 +220,22 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  nlohmann::json run;
-  run["command"] = "run";
-  run["scenario"] = sc.source;
-  if (!cmd.set.empty()) run["overrides"] = cmd.set;
-  run["controller"] = controller->name();
-  bus.describe(run);
-  run["seed"] = sc.seed;
-  run["duration_s"] = sc.duration_s;
-  run["control_rate_hz"] = sc.control_rate_hz;
-  run["estimator"] = use_tsif ? "tsif (two-state information filter, docs/estimation.md)"
-                              : "truth (twin-provided, delayed and noisy; see docs/wbc.md)";
+  nlohmann::json run = runHeader(cmd, sc, controller->name(), bus, use_tsif);
   run["metrics"] = rec.metrics().finish(w.twin->simulation().crashed(), sc.duration_s, wall);
   // How far the paced plan fell behind the run's clock, and whether it got to its end.
   run["metrics"]["reference_lag_s"] = w.twin->time() - loop.clock().time();
   run["metrics"]["reference_finished"] = loop.clock().finished();
+  // Timing: the standing start's settling, and building the scripted reference (a plan's solve
+  // is plan.solve_time_s).
+  run["metrics"]["settle_wall_s"] = w.start.wall_s;
+  run["metrics"]["reference_wall_s"] = plan ? 0.0 : reference_wall;
   if (plan) run["plan"] = plan->summary;
   if (use_tsif) rec.estimatorMetrics().finish(run["metrics"]);
   judge(sc, plan, reference.endTime(), loop.clock(), run);
   run["configuration"] = inputs.json();
   run["provenance"] = provenance();
 
-  std::filesystem::create_directories(cmd.out_dir);
-  const auto out = [&](const char* name) {
-    return (std::filesystem::path(cmd.out_dir) / name).string();
-  };
-  if (cmd.write_log) writeAtomically(out("log.csv"), rec.csv());
-  if (bus.hasCanLog()) writeAtomically(out("can.log"), bus.canLog());  // candump -l format
-  writeAtomically(out("run.json"), run.dump(2) + "\n");
+  writeOutputs(cmd, rec, bus, run);
   return run;
 }
 std::string runCommandSummary(const RunCommand& cmd, bool& passed) {

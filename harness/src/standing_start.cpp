@@ -1,5 +1,6 @@
 #include "walkex/harness/standing_start.hpp"
 
+#include <chrono>
 #include <string>
 
 #include "walkex/control/reference/scripted_reference.hpp"
@@ -12,6 +13,7 @@
 namespace walkex::harness {
 
 StandingStart settleStanding(const model::Model& model, const terrain::Terrain& t) {
+  const auto wall0 = std::chrono::steady_clock::now();
   const double wheel_radius = model.wheelRadius();
   StandingStart s;
   model::Data data(model);
@@ -47,6 +49,7 @@ StandingStart settleStanding(const model::Model& model, const terrain::Terrain& 
     target = control::levelledConfiguration(model, qs);
   }
   s.q = qs;
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return s;
 }
 

@@ -36,9 +36,10 @@ fs::path tempDir(const std::string& name) {
 /// A record without what differs between two runs of the same sample: wall times, paths, and
 /// the metrics that time this host.
 nlohmann::json comparable(nlohmann::json r) {
-  for (const char* k : {"wall_s", "work_s", "run_dir", "replay"}) r.erase(k);
+  for (const char* k : {"wall_s", "work_s", "settle_s", "run_dir", "replay"}) r.erase(k);
   for (auto it = r["metrics"].begin(); it != r["metrics"].end();)
-    it = (it.key().find("tick_") != std::string::npos || it.key() == "realtime_factor")
+    it = (it.key().find("tick_") != std::string::npos || it.key() == "realtime_factor" ||
+          it.key().find("wall_s") != std::string::npos)
              ? r["metrics"].erase(it)
              : std::next(it);
   return r;

@@ -76,7 +76,7 @@ std::string percentText(const Proportion& p) {
 
 bool isTimingMetric(const std::string& metric) {
   return metric.find("tick_") != std::string::npos || metric == "realtime_factor" ||
-         metric.find("time_s") != std::string::npos;
+         metric.find("time_s") != std::string::npos || metric.find("wall_s") != std::string::npos;
 }
 
 std::pair<double, double> Proportion::wilson95() const {
@@ -105,15 +105,19 @@ nlohmann::json sampleRecord(const nlohmann::json& drawn, const std::string& stat
       run.is_object() && run.contains("metrics") ? run["metrics"] : nlohmann::json::object();
   r["wall_s"] = wall_s;
   r["simulated_s"] = run.is_object() ? run.value("duration_s", 0.0) : 0.0;
-  // What of the run's wall time was its own work (planning, the loop), not start-up and writing.
+  // What of the run's wall time was its own work — its reference (planned, or scripted) and its
+  // loop — not start-up, settling and writing.
   double work = 0.0;
   if (run.is_object() && run.contains("metrics") && run["metrics"].contains("realtime_factor")) {
     const double rt = run["metrics"]["realtime_factor"].get<double>();
     if (rt > 0.0) work += r["simulated_s"].get<double>() / rt;
     if (run.contains("plan") && run["plan"].contains("solve_time_s"))
       work += run["plan"]["solve_time_s"].get<double>();
+    work += run["metrics"].value("reference_wall_s", 0.0);  // a scripted reference's building
   }
   r["work_s"] = work;
+  r["settle_s"] =
+      run.is_object() && run.contains("metrics") ? run["metrics"].value("settle_wall_s", 0.0) : 0.0;
   return r;
 }
 
@@ -133,7 +137,7 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
     if (p["kind"] == "uniform_discrete" || p["kind"] == "grid")
       discrete.insert(p["key"].get<std::string>());
   std::map<std::string, std::int64_t> statuses;
-  double simulated = 0.0, wall = 0.0, work = 0.0;
+  double simulated = 0.0, wall = 0.0, work = 0.0, settle = 0.0;
   // metric → (ratio to its limit, record) of the samples that reached it.
   std::map<std::string, std::vector<std::pair<double, const nlohmann::json*>>> limited;
   for (const nlohmann::json& r : records) {
@@ -153,6 +157,7 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
     simulated += r["simulated_s"].get<double>();
     wall += r["wall_s"].get<double>();
     work += r["work_s"].get<double>();
+    settle += r.value("settle_s", 0.0);
     for (const auto& [metric, limit] : r["limits"].items()) {
       if (!r["metrics"].contains(metric) || !r["metrics"][metric].is_number()) continue;
       const double l = limit.get<double>(), v = r["metrics"][metric].get<double>();
@@ -193,7 +198,9 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
       {"simulated_per_wall_s", timing.wall_s > 0.0 ? simulated / timing.wall_s : 0.0},
       {"runs_wall_s", wall},
       // Process start, settling on the terrain, writing: a run's wall time less its work.
-      {"overhead_fraction", wall > 0.0 ? std::max(0.0, 1.0 - work / wall) : 0.0}};
+      {"overhead_fraction", wall > 0.0 ? std::max(0.0, 1.0 - work / wall) : 0.0},
+      // Of it, settling the machine on its terrain before the run (the standing start).
+      {"settling_fraction", wall > 0.0 ? settle / wall : 0.0}};
   s["samples"] = std::move(records);
   return s;
 }
@@ -307,7 +314,8 @@ std::string report(const nlohmann::json& s) {
      << fmt("%.1f", t["wall_s"].get<double>()) << " s on " << t["workers"].get<int>()
      << " workers: " << fmt("%.2f", t["simulated_per_wall_s"].get<double>())
      << " simulated s per wall s; per-run overhead "
-     << fmt("%.1f", 100.0 * t["overhead_fraction"].get<double>()) << " % of a run's wall time\n";
+     << fmt("%.1f", 100.0 * t["overhead_fraction"].get<double>()) << " % of a run's wall time ("
+     << fmt("%.1f", 100.0 * t.value("settling_fraction", 0.0)) << " % settling)\n";
   return os.str();
 }
 

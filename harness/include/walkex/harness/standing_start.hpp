@@ -15,6 +15,7 @@ struct StandingStart {
   Eigen::VectorXd q_dropped;  ///< nominal posture with the lowest wheel touching
   Eigen::VectorXd q;          ///< after settling
   Eigen::VectorXd efforts;    ///< per joint: what the hold applies at rest
+  double wall_s = 0.0;        ///< how long settling took (timing: a sweep's per-run overhead)
 };
 
 StandingStart settleStanding(const model::Model& model, const terrain::Terrain& terrain);
