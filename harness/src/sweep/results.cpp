@@ -15,7 +15,7 @@
 namespace walkex::harness::sweep {
 namespace {
 
-/// The keys of a record that timing and paths change between otherwise equal sweeps.
+/// How many of the worst samples a metric lists.
 constexpr int kWorstPerMetric = 3;
 
 std::string csvField(const std::string& s) {
@@ -70,6 +70,25 @@ std::string percentText(const Proportion& p) {
   return std::to_string(p.passed) + "/" + std::to_string(p.n) + " = " +
          fmt("%.1f", 100.0 * p.rate()) + " % [" + fmt("%.1f", 100.0 * lo) + ", " +
          fmt("%.1f", 100.0 * hi) + "]";
+}
+
+/// Per limited metric, the samples that came closest to (or went furthest over) its limit.
+nlohmann::json worstSamples(
+    std::map<std::string, std::vector<std::pair<double, const nlohmann::json*>>>& limited) {
+  nlohmann::json worst = nlohmann::json::object();
+  for (auto& [metric, list] : limited) {
+    std::stable_sort(list.begin(), list.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (int k = 0; k < std::min<int>(kWorstPerMetric, static_cast<int>(list.size())); ++k) {
+      const nlohmann::json& r = *list[k].second;
+      worst[metric].push_back({{"index", r["index"]},
+                               {"value", r["metrics"][metric]},
+                               {"limit", r["limits"][metric]},
+                               {"label", r["label"]},
+                               {"replay", r["replay"]}});
+    }
+  }
+  return worst;
 }
 
 }  // namespace
@@ -171,19 +190,7 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
   s["by_value"] = nlohmann::json::object();
   for (const auto& [key, values] : by_value)
     for (const auto& [value, p] : values) s["by_value"][key][value] = p.json();
-  s["worst"] = nlohmann::json::object();
-  for (auto& [metric, list] : limited) {
-    std::stable_sort(list.begin(), list.end(),
-                     [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (int k = 0; k < std::min<int>(kWorstPerMetric, static_cast<int>(list.size())); ++k) {
-      const nlohmann::json& r = *list[k].second;
-      s["worst"][metric].push_back({{"index", r["index"]},
-                                    {"value", r["metrics"][metric]},
-                                    {"limit", r["limits"][metric]},
-                                    {"label", r["label"]},
-                                    {"replay", r["replay"]}});
-    }
-  }
+  s["worst"] = worstSamples(limited);
   s["not_run_through"] = nlohmann::json::array();  // timeouts, crashes, errors: replay these
   for (const nlohmann::json& r : records)
     if (r["status"] != "passed" && r["status"] != "failed")

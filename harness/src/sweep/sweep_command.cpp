@@ -242,6 +242,38 @@ nlohmann::json inputHashes(const SweepSpec& spec, const std::vector<Sample>& sam
   return j;
 }
 
+/// A sample a stopped sweep finished: its record, once its files are seen to be this sweep's.
+nlohmann::json finishedRecord(const Sample& s, const fs::path& dir, const fs::path& out) {
+  for (const auto& [name, text] : s.files)
+    if (!fs::exists(dir / name) || config::readFileText((dir / name).string()) != text)
+      throw std::invalid_argument("--resume: " + (dir / name).string() +
+                                  " is not this sweep's sample " + std::to_string(s.index) +
+                                  " (another sweep file or seed in " + out.string() + "?)");
+  return nlohmann::json::parse(config::readFileText((dir / "sample.json").string()));
+}
+
+/// The sample's files written, what an earlier attempt left removed, and its run as a job:
+/// `walkex run DIR/scenario.yaml --out DIR [--no-log]`, forked (process_pool.hpp).
+Job prepareJob(const Sample& s, const fs::path& dir, const SweepSpec& spec) {
+  fs::create_directories(dir);
+  for (const char* stale : {"run.json", "sample.json", "log.csv"}) fs::remove(dir / stale);
+  for (const auto& [name, text] : s.files) writeAtomically((dir / name).string(), text);
+  Job job;
+  job.id = s.index;
+  job.argv = {selfExecutable(), "run", (dir / "scenario.yaml").string(), "--out", dir.string()};
+  if (!spec.keep_logs) job.argv.push_back("--no-log");
+  RunCommand run;  // what `walkex run` makes of those arguments
+  run.scenario_path = job.argv[2];
+  run.out_dir = dir.string();
+  run.write_log = spec.keep_logs;
+  run.progress = true;
+  job.body = [run] { return runAndReport(run, std::cout); };
+  job.stdout_path = (dir / "stdout.txt").string();
+  job.stderr_path = (dir / "stderr.log").string();
+  job.timeout_s = spec.timeout_s;
+  return job;
+}
+
 }  // namespace
 
 int runSweep(const SweepCommand& cmd, std::ostream& os) {
@@ -262,39 +294,13 @@ int runSweep(const SweepCommand& cmd, std::ostream& os) {
   std::vector<nlohmann::json> records;
   std::vector<Job> jobs;
   std::map<std::int64_t, const Sample*> by_index;
-  const std::string self = selfExecutable();
   for (const Sample& s : samples) {
     const fs::path dir = out / "runs" / std::to_string(s.index);
     by_index[s.index] = &s;
-    if (cmd.resume && fs::exists(dir / "sample.json")) {
-      // Finished before: kept, once its files are seen to be this sweep's sample.
-      for (const auto& [name, text] : s.files)
-        if (!fs::exists(dir / name) || config::readFileText((dir / name).string()) != text)
-          throw std::invalid_argument("--resume: " + (dir / name).string() +
-                                      " is not this sweep's sample " + std::to_string(s.index) +
-                                      " (another sweep file or seed in " + out.string() + "?)");
-      records.push_back(
-          nlohmann::json::parse(config::readFileText((dir / "sample.json").string())));
-      continue;
-    }
-    fs::create_directories(dir);
-    for (const char* stale : {"run.json", "sample.json", "log.csv"}) fs::remove(dir / stale);
-    for (const auto& [name, text] : s.files) writeAtomically((dir / name).string(), text);
-    Job job;
-    job.id = s.index;
-    job.argv = {self, "run", (dir / "scenario.yaml").string(), "--out", dir.string()};
-    if (!spec.keep_logs) job.argv.push_back("--no-log");
-    // What `walkex run` does with those arguments, in a forked child (process_pool.hpp).
-    RunCommand run;
-    run.scenario_path = job.argv[2];
-    run.out_dir = dir.string();
-    run.write_log = spec.keep_logs;
-    run.progress = true;
-    job.body = [run] { return runAndReport(run, std::cout); };
-    job.stdout_path = (dir / "stdout.txt").string();
-    job.stderr_path = (dir / "stderr.log").string();
-    job.timeout_s = spec.timeout_s;
-    jobs.push_back(std::move(job));
+    if (cmd.resume && fs::exists(dir / "sample.json"))
+      records.push_back(finishedRecord(s, dir, out));
+    else
+      jobs.push_back(prepareJob(s, dir, spec));
   }
   if (cmd.resume && !records.empty())
     std::fprintf(stderr, "walkex sweep %s: %zu of %zu samples finished before; running %zu\n",
