@@ -156,8 +156,10 @@ int runPool(const std::vector<Job>& jobs, int workers,
       ++next;
     }
     int status = 0;
+    bool reaped = false;
     for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG)) > 0;) {
       if (!running.count(pid)) continue;
+      reaped = true;
       JobOutcome o;
       o.end = WIFEXITED(status) ? JobOutcome::End::kExited : JobOutcome::End::kSignalled;
       o.code = WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status);
@@ -181,7 +183,8 @@ int runPool(const std::vector<Job>& jobs, int workers,
       ended(pid, o);
     }
     if (on_tick) on_tick();
-    if (!late.empty() || (running.empty() && next >= jobs.size())) continue;
+    // A slot came free: fill it before sleeping.
+    if (reaped || !late.empty() || (running.empty() && next >= jobs.size())) continue;
     stop = signals.wait(wake);
   }
   if (stop == 0) return 0;

@@ -204,6 +204,8 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
       {"simulated_s", simulated},
       {"simulated_per_wall_s", timing.wall_s > 0.0 ? simulated / timing.wall_s : 0.0},
       {"runs_wall_s", wall},
+      // How busy the workers were: the runs' wall time over workers × the sweep's.
+      {"worker_utilization", timing.wall_s > 0.0 ? wall / (timing.workers * timing.wall_s) : 0.0},
       // Process start, settling on the terrain, writing: a run's wall time less its work.
       {"overhead_fraction", wall > 0.0 ? std::max(0.0, 1.0 - work / wall) : 0.0},
       // Of it, settling the machine on its terrain before the run (the standing start).
@@ -322,7 +324,8 @@ std::string report(const nlohmann::json& s) {
      << " workers: " << fmt("%.2f", t["simulated_per_wall_s"].get<double>())
      << " simulated s per wall s; per-run overhead "
      << fmt("%.1f", 100.0 * t["overhead_fraction"].get<double>()) << " % of a run's wall time ("
-     << fmt("%.1f", 100.0 * t.value("settling_fraction", 0.0)) << " % settling)\n";
+     << fmt("%.1f", 100.0 * t.value("settling_fraction", 0.0)) << " % settling); workers busy "
+     << fmt("%.0f", 100.0 * t.value("worker_utilization", 0.0)) << " % of the time\n";
   return os.str();
 }
 
