@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "walkex/harness/sweep/results.hpp"
 
 namespace walkex {
 namespace {
@@ -38,10 +39,7 @@ fs::path tempDir(const std::string& name) {
 nlohmann::json comparable(nlohmann::json r) {
   for (const char* k : {"wall_s", "work_s", "settle_s", "run_dir", "replay"}) r.erase(k);
   for (auto it = r["metrics"].begin(); it != r["metrics"].end();)
-    it = (it.key().find("tick_") != std::string::npos || it.key() == "realtime_factor" ||
-          it.key().find("wall_s") != std::string::npos)
-             ? r["metrics"].erase(it)
-             : std::next(it);
+    it = harness::sweep::isTimingMetric(it.key()) ? r["metrics"].erase(it) : std::next(it);
   return r;
 }
 

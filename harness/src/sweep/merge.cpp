@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
                 std::ostream& os) {
   if (dirs.empty()) throw std::invalid_argument("sweep merge: expected one or more sweep folders");
-  nlohmann::json sweep;
+  nlohmann::json sweep, file;  // the spec without what differs per shard; the first's path
   std::map<std::int64_t, nlohmann::json> records;
   nlohmann::json shards = nlohmann::json::array();
   Timing timing;
@@ -33,12 +33,14 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
     spec.erase("shard");
     spec.erase("shard_samples");
     spec.erase("file");  // the same file may sit at another path on each node
-    if (sweep.is_null())
+    if (sweep.is_null()) {
       sweep = spec;
-    else if (spec != sweep)
+      file = s["sweep"]["file"];
+    } else if (spec != sweep) {
       throw std::invalid_argument("sweep merge: " + path + " is another sweep than " +
                                   (fs::path(dirs[0]) / "sweep.json").string() +
                                   " (its file, seed or parameters differ)");
+    }
     for (const nlohmann::json& r : s["samples"]) {
       const auto i = r["index"].get<std::int64_t>();
       if (records.count(i))
@@ -50,8 +52,7 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
     timing.wall_s = std::max(timing.wall_s, s["timing"]["wall_s"].get<double>());
     timing.workers += s["timing"]["workers"].get<int>();
   }
-  sweep["file"] = nlohmann::json::parse(
-      config::readFileText((fs::path(dirs[0]) / "sweep.json").string()))["sweep"]["file"];
+  sweep["file"] = file;
   sweep["shard"] = {{"index", 0}, {"count", 1}};
   sweep["shard_samples"] = sweep["total"];
   nlohmann::json prov = provenance();

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,8 +17,6 @@
 #include <iostream>
 #include <map>
 #include <stdexcept>
-
-extern char** environ;
 
 namespace walkex::harness::sweep {
 namespace {
@@ -99,39 +96,6 @@ pid_t forkBody(const Job& job, const sigset_t& mask) {
   _exit(code);
 }
 
-pid_t spawn(const Job& job, const sigset_t& mask) {
-  if (job.body) return forkBody(job, mask);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, job.stdout_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, job.stderr_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  // Its own process group: a terminal's Ctrl-C reaches the pool only, which then stops the
-  // children itself; a timeout kills the child's whole group. Default signal dispositions.
-  sigset_t defaults;
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setsigmask(&attr, &mask);
-  posix_spawnattr_setflags(&attr,
-                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-  std::vector<char*> argv;
-  for (const std::string& a : job.argv) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error("cannot start " + job.argv[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
 }  // namespace
 
 int runPool(const std::vector<Job>& jobs, int workers,
@@ -152,7 +116,7 @@ int runPool(const std::vector<Job>& jobs, int workers,
   };
   while ((next < jobs.size() || !running.empty()) && stop == 0) {
     while (running.size() < static_cast<std::size_t>(std::max(workers, 1)) && next < jobs.size()) {
-      running.emplace(spawn(jobs[next], signals.before()), Running{&jobs[next], Clock::now()});
+      running.emplace(forkBody(jobs[next], signals.before()), Running{&jobs[next], Clock::now()});
       ++next;
     }
     int status = 0;

@@ -253,20 +253,18 @@ nlohmann::json finishedRecord(const Sample& s, const fs::path& dir, const fs::pa
 }
 
 /// The sample's files written, what an earlier attempt left removed, and its run as a job:
-/// `walkex run DIR/scenario.yaml --out DIR [--no-log]`, forked (process_pool.hpp).
+/// what `walkex run DIR/scenario.yaml --out DIR [--no-log]` does, forked (process_pool.hpp).
 Job prepareJob(const Sample& s, const fs::path& dir, const SweepSpec& spec) {
   fs::create_directories(dir);
   for (const char* stale : {"run.json", "sample.json", "log.csv"}) fs::remove(dir / stale);
   for (const auto& [name, text] : s.files) writeAtomically((dir / name).string(), text);
-  Job job;
-  job.id = s.index;
-  job.argv = {selfExecutable(), "run", (dir / "scenario.yaml").string(), "--out", dir.string()};
-  if (!spec.keep_logs) job.argv.push_back("--no-log");
-  RunCommand run;  // what `walkex run` makes of those arguments
-  run.scenario_path = job.argv[2];
+  RunCommand run;  // as the CLI makes it of those arguments
+  run.scenario_path = (dir / "scenario.yaml").string();
   run.out_dir = dir.string();
   run.write_log = spec.keep_logs;
   run.progress = true;
+  Job job;
+  job.id = s.index;
   job.body = [run] { return runAndReport(run, std::cout); };
   job.stdout_path = (dir / "stdout.txt").string();
   job.stderr_path = (dir / "stderr.log").string();

@@ -173,69 +173,58 @@ TEST(SweepSamples, FlattenedFilesReadAsTheBaseWithTheValuesOver) {
 TEST(ProcessPool, RecordsExitSignalAndTimeout) {
   const auto dir = std::filesystem::temp_directory_path() / "walkex_pool_test";
   std::filesystem::create_directories(dir);
-  const auto job = [&](std::int64_t id, const std::string& script, double timeout) {
+  const auto job = [&](std::int64_t id, std::function<int()> body, double timeout) {
     Job j;
     j.id = id;
-    j.argv = {"/bin/sh", "-c", script};
+    j.body = std::move(body);
     j.stdout_path = (dir / (std::to_string(id) + ".out")).string();
     j.stderr_path = (dir / (std::to_string(id) + ".err")).string();
     j.timeout_s = timeout;
     return j;
   };
-  // The same four ends from forked bodies (the sweep's runs), and an exception.
-  const auto forked = [&](std::int64_t id, std::function<int()> body, double timeout) {
-    Job j = job(id, "", timeout);
-    j.argv.clear();
-    j.body = std::move(body);
-    return j;
-  };
   const std::vector<Job> jobs = {
-      job(0, "exit 0", 10),
-      job(1, "echo boom >&2; exit 3", 10),
-      job(2, "kill -SEGV $$", 10),
-      job(3, "sleep 30", 0.3),
-      forked(
-          4, [] { return 0; }, 10),
-      forked(
-          5,
+      job(
+          0, [] { return 0; }, 10),
+      job(
+          1,
           [] {
             std::cout << "out";
+            std::cerr << "boom\n";
             return 3;
           },
           10),
-      forked(
-          6,
+      job(
+          2,
           [] {
             raise(SIGSEGV);
             return 0;
           },
           10),
-      forked(
-          7,
+      job(
+          3,
           [] {
             sleep(30);
             return 0;
           },
           0.3),
-      forked(
-          8, []() -> int { throw std::invalid_argument("bad input"); }, 10)};
+      job(
+          4, []() -> int { throw std::invalid_argument("bad input"); }, 10)};
   std::map<std::int64_t, JobOutcome> ends;
   EXPECT_EQ(runPool(jobs, 2, [&](const Job& j, const JobOutcome& o) { ends[j.id] = o; }), 0);
-  ASSERT_EQ(ends.size(), 9u);
-  for (const int base : {0, 4}) {
-    EXPECT_EQ(ends[base].end, JobOutcome::End::kExited) << base;
-    EXPECT_EQ(ends[base].code, 0) << base;
-    EXPECT_EQ(ends[base + 1].end, JobOutcome::End::kExited) << base;
-    EXPECT_EQ(ends[base + 1].code, 3) << base;
-    EXPECT_EQ(ends[base + 2].end, JobOutcome::End::kSignalled) << base;
-    EXPECT_EQ(ends[base + 2].code, SIGSEGV) << base;
-    EXPECT_EQ(ends[base + 3].end, JobOutcome::End::kTimedOut) << base;
-    EXPECT_LT(ends[base + 3].wall_s, 5.0) << base;
-  }
+  ASSERT_EQ(ends.size(), 5u);
+  EXPECT_EQ(ends[0].end, JobOutcome::End::kExited);
+  EXPECT_EQ(ends[0].code, 0);
+  EXPECT_EQ(ends[1].end, JobOutcome::End::kExited);
+  EXPECT_EQ(ends[1].code, 3);
+  EXPECT_EQ(fileTail(jobs[1].stdout_path), "out");
   EXPECT_EQ(fileTail(jobs[1].stderr_path), "boom\n");
-  EXPECT_EQ(fileTail(jobs[5].stdout_path), "out");
-  EXPECT_EQ(ends[8].code, 1);
-  EXPECT_EQ(fileTail(jobs[8].stderr_path), "walkex: error: bad input\n");
+  EXPECT_EQ(ends[2].end, JobOutcome::End::kSignalled);
+  EXPECT_EQ(ends[2].code, SIGSEGV);
+  EXPECT_EQ(ends[3].end, JobOutcome::End::kTimedOut);
+  EXPECT_LT(ends[3].wall_s, 5.0);
+  EXPECT_EQ(ends[4].end, JobOutcome::End::kExited);
+  EXPECT_EQ(ends[4].code, 1);
+  EXPECT_EQ(fileTail(jobs[4].stderr_path), "walkex: error: bad input\n");
   std::filesystem::remove_all(dir);
 }
 

@@ -1,7 +1,7 @@
-// Runs commands as child processes, at most N at a time, each in its own process group with a
-// wall-time limit: a hung child is killed (timeout), one that dies on a signal is a crash, and
-// the pool goes on. SIGINT and SIGTERM to this process stop it cleanly: no new child starts,
-// the running ones are terminated (SIGTERM, then SIGKILL after a grace period), and run()
+// Runs jobs as child processes forked from this one, at most N at a time, each in its own process
+// group with a wall-time limit: a hung child is killed (timeout), one that dies on a signal is a
+// crash, and the pool goes on. SIGINT and SIGTERM to this process stop it cleanly: no new child
+// starts, the running ones are terminated (SIGTERM, then SIGKILL after a grace period), and run()
 // returns what finished before.
 #pragma once
 
@@ -14,11 +14,9 @@ namespace walkex::harness::sweep {
 
 struct Job {
   std::int64_t id = 0;
-  std::vector<std::string> argv;  ///< argv[0]: the program's path
-  /// Or: what the child runs, forked from this process without exec — its own process as with
-  /// `argv`, without loading the program again (the sweep's runs: a third of a run's start-up
-  /// is the dynamic loader). Its return value is the exit code; an exception, "walkex: error:
-  /// …" on stderr and exit code 1, as `walkex` itself.
+  /// What the child runs, forked without exec: its own process, without loading the program
+  /// again (19 ms of dynamic loading per `walkex` start). Its return value is the exit code; an
+  /// exception gives "walkex: error: …" on stderr and exit code 1, as `walkex` itself.
   std::function<int()> body;
   std::string stdout_path, stderr_path;
   double timeout_s = 600.0;
@@ -26,7 +24,7 @@ struct Job {
 
 struct JobOutcome {
   std::int64_t id = 0;
-  enum class End { kExited, kSignalled, kTimedOut, kStopped } end = End::kExited;
+  enum class End { kExited, kSignalled, kTimedOut } end = End::kExited;
   int code = 0;  ///< the exit code, or the signal's number
   double wall_s = 0.0;
 };
