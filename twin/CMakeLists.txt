@@ -4,6 +4,7 @@ walkex_library(walkex_twin
     src/hydraulic_actuators.cpp
     src/simulation.cpp
     src/twin_interface.cpp
+    src/twin_machine.cpp
     src/wheel_soil_contact.cpp
   PUBLIC_DEPS walkex_model walkex_interface walkex_terrain Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)

@@ -13,6 +13,7 @@
 
 #include "output.hpp"
 #include "run/bus_rig.hpp"
+#include "run/fault_schedule.hpp"
 #include "run/run_inputs.hpp"
 #include "run/run_log.hpp"
 #include "walkex/control/controller.hpp"
@@ -151,6 +152,17 @@ nlohmann::json runHeader(const RunCommand& cmd, const Scenario& sc, const std::s
   return run;
 }
 
+/// The twin's machine next to the nominal one: total mass and CoM at the nominal posture.
+nlohmann::json twinSummary(const World& w) {
+  nlohmann::json j;
+  for (auto [key, m] : {std::pair{"nominal", &w.model}, std::pair{"twin", &w.twin_machine.model}}) {
+    const twin::MassSummary s = twin::massSummary(*m);
+    j[key] = {{"total_mass_kg", s.mass_kg}, {"com_m", {s.com_m.x(), s.com_m.y(), s.com_m.z()}}};
+  }
+  j["frame"] = "base, at the nominal posture";
+  return j;
+}
+
 /// log.csv (unless --no-log), can.log over a bus, run.json last: its presence says the run
 /// finished.
 void writeOutputs(const RunCommand& cmd, const RunRecorder& rec, const BusRig& bus,
@@ -164,11 +176,52 @@ void writeOutputs(const RunCommand& cmd, const RunRecorder& rec, const BusRig& b
   writeAtomically(out("run.json"), run.dump(2) + "\n");
 }
 
+/// What each tick reads and records besides the loop.
+struct TickParts {
+  TwinStateSource& source;
+  const control::TsifEstimator& tsif;
+  RunRecorder& rec;
+  const interface::Reference& reference;
+};
+
+/// The closed loop for the scenario's duration, or with `duration_s: auto` until the reference has
+/// ended and settle_s more (at most three times the reference's length and settle_s, for a paced
+/// plan that stalls). Returns the ticks it ran.
+int runLoop(const RunCommand& cmd, const Scenario& sc, World& w, BusRig& bus, ClosedLoop& loop,
+            const TickParts& p) {
+  SensorFaultSchedule faults(sc.sensor_faults);
+  FaultSchedule timed_faults(w.model, sc.faults, sc.source);
+  const double rate = sc.control_rate_hz;
+  const double length =
+      sc.duration_auto ? 3.0 * p.reference.endTime() + sc.settle_s + 10.0 : sc.duration_s;
+  const int ticks = static_cast<int>(std::lround(length * rate));
+  int settle_left = -1;  // ticks still to run once the reference has ended (auto)
+  for (int k = 0; k < ticks; ++k) {
+    const double t = w.twin->time();
+    bus.beforeTick(t);
+    faults.apply(t, *w.twin, p.rec.estimatorMetrics());
+    timed_faults.apply(t, *w.twin);
+    loop.tick(t, t);
+    bus.afterWrite();
+    loop.advance();
+    p.rec.add(t, loop, p.source, p.tsif, !p.reference.ended(loop.referencePoint().plan_t));
+    if (cmd.progress && k > 0 && k % static_cast<int>(10 * rate) == 0)
+      std::cerr << "walkex run: " << sc.name << ": " << t << " / "
+                << (sc.duration_auto ? "auto" : std::to_string(sc.duration_s)) << " s\n";
+    if (!sc.duration_auto) continue;
+    if (settle_left < 0 && loop.clock().finished())
+      settle_left = static_cast<int>(std::lround(sc.settle_s * rate));
+    if (settle_left == 0) return k + 1;
+    if (settle_left > 0) --settle_left;
+  }
+  return ticks;
+}
+
 }  // namespace
 
 nlohmann::json runScenario(const RunCommand& cmd) {
-  const RunFiles files = loadRunFiles(cmd);
-  const Scenario& sc = files.scenario;
+  RunFiles files = loadRunFiles(cmd);
+  Scenario& sc = files.scenario;
   const bool use_tsif = cmd.estimator == "tsif";
   if (!use_tsif && cmd.estimator != "truth")
     throw std::invalid_argument("--estimator: expected tsif or truth, got '" + cmd.estimator + "'");
@@ -176,7 +229,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   World& w = *world;
   const control::ControllerConfig& config = files.controller;
   RunInputs inputs = worldInputs(sc, w);
-  inputs.add("sensors", w.twin_options.sensors.config.source, w.twin_options.sensors.config);
+  inputs.add("sensors", w.sensors.source, w.sensors);
   inputs.add("controller", config.source, config);
   auto controller = control::makeController(files.controller_name, w.model, config);
   const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs, files.planner);
@@ -189,7 +242,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   control::TruthEstimatorOptions eo;
   eo.seed = sc.seed + 1000;
   control::TruthEstimator truth(eo);
-  control::TsifEstimator tsif(w.model, w.twin_options.sensors.config);
+  control::TsifEstimator tsif(w.model, w.sensors);  // what sensors.yaml says, not the twin's
   TwinStateSource source(truth, use_tsif ? &tsif : nullptr);
   // The clock paces planned maneuvers: a path to follow. A scripted reference is a timed test
   // signal (a drive at a set speed, posture sines at a set frequency) and keeps its own time.
@@ -201,24 +254,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (bus.overBus())  // the harness's truth, not the bus's
     loop.setAfterRead(
         [&w](interface::Measurement& m) { w.twin->simulation().state(m.true_q, m.true_u); });
-  SensorFaultSchedule faults(sc.sensor_faults);
   RunRecorder rec(w.model, *w.twin, use_tsif, sc.sensor_faults);
-
-  const int ticks = static_cast<int>(std::lround(sc.duration_s * sc.control_rate_hz));
   const auto wall0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < ticks; ++k) {
-    const double t = w.twin->time();
-    bus.beforeTick(t);
-    faults.apply(t, *w.twin, rec.estimatorMetrics());
-    loop.tick(t, t);
-    bus.afterWrite();
-    loop.advance();
-    rec.add(t, loop, source, tsif, !reference.ended(loop.referencePoint().plan_t));
-    if (cmd.progress && k > 0 && k % static_cast<int>(10 * sc.control_rate_hz) == 0)
-      std::cerr << "walkex run: " << sc.name << ": " << t << " / " << sc.duration_s << " s\n";
-  }
+  const int ticks = runLoop(cmd, sc, w, bus, loop, {source, tsif, rec, reference});
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (sc.duration_auto) sc.duration_s = ticks * period;  // what ran
 
   nlohmann::json run = runHeader(cmd, sc, controller->name(), bus, use_tsif);
   run["metrics"] = rec.metrics().finish(w.twin->simulation().crashed(), sc.duration_s, wall);
@@ -232,6 +273,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (plan) run["plan"] = plan->summary;
   if (use_tsif) rec.estimatorMetrics().finish(run["metrics"]);
   judge(sc, plan, reference.endTime(), loop.clock(), run);
+  if (!sc.twin.empty()) run["twin"] = twinSummary(w);
   run["configuration"] = inputs.json();
   run["provenance"] = provenance();
 

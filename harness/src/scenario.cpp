@@ -59,6 +59,8 @@ Scenario parseScenario(const std::string& text, const std::string& path,
   s.terrain_path = resolve(s.terrain);
   s.controller_config_path = resolve(s.controller_config);
   s.planner_config_path = resolve(s.planner_config);
+  s.twin.urdf_path = resolve(s.twin.urdf);
+  s.twin.machine_path = resolve(s.twin.machine);
   return s;
 }
 
@@ -82,9 +84,13 @@ interface::Reference scriptedReference(const model::Model& model, const Scenario
       return control::postureSineReference(model, q0, postureSine(s.reference.posture_sine),
                                            s.duration_s, dt);
     case Type::kDriveStraight:
-    case Type::kDriveArc:
-      return control::straightDriveReference(model, q0, straightDrive(s.reference), s.duration_s,
-                                             dt);
+    case Type::kDriveArc: {
+      const control::StraightDrive drive = straightDrive(s.reference);
+      // duration_s: auto: the reference ends where the drive stops; the run settles after it.
+      return control::straightDriveReference(
+          model, q0, drive, s.duration_auto ? control::straightDriveEndTime(drive) : s.duration_s,
+          dt);
+    }
     case Type::kPlanDrive:
     case Type::kPlanStep:
       break;

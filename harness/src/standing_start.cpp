@@ -1,7 +1,10 @@
 #include "walkex/harness/standing_start.hpp"
 
 #include <chrono>
+#include <stdexcept>
 #include <string>
+
+#include <Eigen/Geometry>
 
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/interface/reference.hpp"
@@ -12,17 +15,29 @@
 
 namespace walkex::harness {
 
-StandingStart settleStanding(const model::Model& model, const terrain::Terrain& t) {
+StandingStart settleStanding(const model::Model& model, const terrain::Terrain& t,
+                             const StartPose& pose) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const double wheel_radius = model.wheelRadius();
   StandingStart s;
   model::Data data(model);
   s.q_dropped = model.nominalConfiguration();
+  s.q_dropped[0] = pose.x;
+  s.q_dropped[1] = pose.y;
+  if (pose.yaw != 0.0)  // (the identity's coefficients exactly, at the default heading)
+    s.q_dropped.segment<4>(3) =
+        Eigen::Quaterniond(Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ())).coeffs();
   model::forwardKinematics(model, data, s.q_dropped);
   double lowest = -1e9;
-  for (const char* w : interface::kLegNames) {
-    const Eigen::Vector3d c = data.p_frame[model.frameId(std::string(w) + "_WHEEL_CENTER")];
-    lowest = std::max(lowest, t.truth.height(c.x(), c.y()) - (c.z() - wheel_radius));
+  for (int l = 0; l < model::kLegs; ++l) {
+    const std::string w = model::kLegNames[l];
+    const Eigen::Vector3d c = data.p_frame[model.frameId(w + "_WHEEL_CENTER")];
+    if (!t.truth.contains(c.x(), c.y()))
+      throw std::out_of_range("wheel " + w + " at (" + std::to_string(c.x()) + ", " +
+                              std::to_string(c.y()) + ") m is off the terrain [" +
+                              std::to_string(t.truth.x0()) + ", " + std::to_string(t.truth.xMax()) +
+                              "] × [" + std::to_string(t.truth.y0()) + ", " +
+                              std::to_string(t.truth.yMax()) + "] m");
+    lowest = std::max(lowest, t.truth.height(c.x(), c.y()) - (c.z() - model.wheelRadius(l)));
   }
   s.q_dropped[2] = lowest;
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "walkex/common/config/field.hpp"
 
@@ -71,6 +73,34 @@ VelocityActuatorParams velocityActuatorParams(const model::JointActuation& j,
   return p;
 }
 
+TorqueActuatorParams varied(TorqueActuatorParams p, const ActuatorVariation& v) {
+  p.dead_time_s *= v.dead_time_scale;
+  p.pressure_time_constant_s *= v.time_constant_scale;
+  p.gain *= 1.0 + v.gain_error;
+  p.dead_band += v.dead_band;
+  p.coulomb_friction *= v.friction_scale;
+  p.viscous_friction *= v.friction_scale;
+  p.static_friction *= v.friction_scale;
+  p.flow_limited_speed *= v.flow_limit_scale;
+  if (!(p.dead_band < 1.0))
+    throw std::invalid_argument("dead band " + std::to_string(p.dead_band) +
+                                " of the effort limit: expected below 1");
+  return p;
+}
+
+VelocityActuatorParams varied(VelocityActuatorParams p, const ActuatorVariation& v) {
+  p.dead_time_s *= v.dead_time_scale;
+  p.lag_time_constant_s *= v.time_constant_scale;
+  if (v.gain_error != 0.0 || v.flow_limit_scale != 1.0)  // (1 + e) − 1 need not give e back
+    p.gain_error = (1.0 + p.gain_error + v.gain_error) * v.flow_limit_scale - 1.0;
+  p.dead_band += v.dead_band;
+  if (!(p.dead_band <= 0.9) || !(p.gain_error > -1.0))
+    throw std::invalid_argument("dead band " + std::to_string(p.dead_band) +
+                                " and full-scale flow " + std::to_string(1.0 + p.gain_error) +
+                                ": expected a dead band up to 0.9 and a positive flow");
+  return p;
+}
+
 TorqueActuator::TorqueActuator(const TorqueActuatorParams& params, double dt)
     : p_(params),
       delay_(params.dead_time_s, dt),
@@ -123,7 +153,12 @@ double TorqueActuator::bristleFriction(double v) {
 
 double TorqueActuator::step(double command, double v) {
   // The relief valve caps the pressure the valve can ask for.
-  const double cmd = std::clamp(command, -p_.effort_limit, p_.effort_limit);
+  double asked = p_.gain * command;
+  if (p_.dead_band > 0.0) {  // the spool's overlap: nothing flows until the command passes it
+    const double band = p_.dead_band * p_.effort_limit;
+    asked = std::abs(asked) <= band ? 0.0 : asked - std::copysign(band, asked);
+  }
+  const double cmd = std::clamp(asked, -p_.effort_limit, p_.effort_limit);
   pressure_ += alpha_ * (delay_.push(cmd) - pressure_);
   // Pushing, the valve's orifice needs a pressure drop for the flow: Q ∝ √(p_s − p_L), so the
   // load pressure it can hold falls as (1 − (v/v_max)²) and vanishes at the flow-limited speed.

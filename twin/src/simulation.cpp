@@ -71,6 +71,7 @@ struct Simulation::Impl {
   std::array<int, kWheels> wheel_frame{};  // *_WHEEL_CENTER frames
   std::array<int, kWheels> wheel_body{};   // *_WHEEL bodies (spinning)
   std::array<WheelContact, kWheels> contacts{};
+  std::array<WheelGeometry, kWheels> wheels{};  // the options' with each wheel's radius
   struct RigidBodyPoints {
     int body;
     std::vector<Eigen::Vector3d> points;  // in the body frame
@@ -105,12 +106,15 @@ struct Simulation::Impl {
       wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
       wheel_body[w] = m.joint(m.jointId(std::string(legs[w]) + "_WHEEL")).body;
     }
+    for (int w = 0; w < kWheels; ++w) {  // each its own radius: a worn or soft tyre
+      wheels[w] = options.wheel;
+      if (wheels[w].radius == 0.0) wheels[w].radius = m.wheelRadius(w);
+      WALKEX_THROW_UNLESS(std::isfinite(wheels[w].radius) && wheels[w].radius > 0.0,
+                          "wheel radius " + std::to_string(wheels[w].radius) + " m");
+    }
     {  // from the model: spin inertia of the LF wheel / r²
       const model::Body& wb = m.body(wheel_body[0]);
-      if (options.wheel.radius == 0.0) options.wheel.radius = m.wheelRadius();
-      WALKEX_THROW_UNLESS(std::isfinite(options.wheel.radius) && options.wheel.radius > 0.0,
-                          "wheel radius " + std::to_string(options.wheel.radius) + " m");
-      const double r = options.wheel.radius;
+      const double r = wheels[0].radius;
       options.contact.rim_mass =
           (wb.axis.dot(wb.inertia_com * wb.axis) + wb.mass * wb.com.cross(wb.axis).squaredNorm()) /
           (r * r);
@@ -304,7 +308,7 @@ struct Simulation::Impl {
           model::frameVelocity(model, data, f, model::ReferenceFrame::kWorldAligned).head<3>();
       s.spin = u[model.body(wheel_body[w]).u_index];
       const Eigen::Vector2d xy = s.center.head<2>();
-      contacts[w] = soil_contacts[w].update(options.wheel, s, terrain.truth,
+      contacts[w] = soil_contacts[w].update(wheels[w], s, terrain.truth,
                                             terrain.soil.at(xy.x(), xy.y()), options.contact, dt);
       if (!contacts[w].in_contact) continue;
       const int link = wheel_body[w] - 1;
@@ -372,7 +376,9 @@ double Simulation::time() const { return impl_->time; }
 double Simulation::timeStep() const { return impl_->dt; }
 const WheelContact& Simulation::wheelContact(int wheel) const { return impl_->contacts.at(wheel); }
 
-const WheelGeometry& Simulation::wheelGeometry() const { return impl_->options.wheel; }
+const WheelGeometry& Simulation::wheelGeometry(int wheel) const {
+  return impl_->wheels.at(static_cast<size_t>(wheel));
+}
 int Simulation::rigidContactPoints() const { return impl_->rigid_points_in_contact; }
 bool Simulation::crashed() const { return impl_->crashed; }
 const Eigen::Matrix3d& Simulation::principalAxes(int body) const { return impl_->V.at(body); }

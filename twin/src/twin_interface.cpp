@@ -42,9 +42,21 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
     TorqueActuatorParams tp =
         torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{};
     tp.inertia = inertia;
+    VelocityActuatorParams vp =
+        torque ? VelocityActuatorParams{} : velocityActuatorParams(*a, machine.source);
+    if (!options.actuators.empty()) {
+      WALKEX_CHECK_SIZE(static_cast<int>(options.actuators.size()), nj);
+      try {
+        if (torque)
+          tp = varied(tp, options.actuators[j.index]);
+        else
+          vp = varied(vp, options.actuators[j.index]);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("joint " + j.name + "'s actuator: " + e.what());
+      }
+    }
     torque_.emplace_back(tp, dt);
-    velocity_.emplace_back(
-        torque ? VelocityActuatorParams{} : velocityActuatorParams(*a, machine.source), dt);
+    velocity_.emplace_back(vp, dt);
     // A hydraulic motor is a positive-displacement machine: its shaft turns with the oil it is
     // fed, held to that volume by the oil column's stiffness. Both gains are the stiffest that
     // explicit integration at the physics rate keeps well damped (rate 0.2/dt, ω ≈ 63 rad/s) for
@@ -61,6 +73,7 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
       std::max(0, static_cast<int>(std::lround(options.sensors.max_extra_latency_s / dt)));
   history_.resize(latency_steps_ + extra + 1);
   dropped_.assign(nj, false);
+  encoder_offset_ = Eigen::VectorXd::Zero(nj);
   stuck_.assign(nj, false);
   const model::SensorConfig& sc = options.sensors.config;
   for (size_t a = 0; a < sc.gnss.antennas.size(); ++a) {
@@ -244,6 +257,15 @@ void TwinInterface::setActuatorStrength(int joint, double scale) {
   torque_.at(joint).setStrength(scale);
   velocity_.at(joint).setStrength(scale);
 }
+void TwinInterface::setEncoderOffset(int joint, double offset) {
+  WALKEX_THROW_UNLESS(joint >= 0 && joint < encoder_offset_.size(),
+                      "no joint " + std::to_string(joint));
+  WALKEX_THROW_UNLESS(std::isfinite(offset), "a non-finite encoder offset");
+  encoder_offset_[joint] = offset;
+}
+void TwinInterface::setImuDropout(bool cabin, bool dropped) {
+  (cabin ? cabin_imu_dropped_ : chassis_imu_dropped_) = dropped;
+}
 void TwinInterface::setExtraLatency(double seconds) {
   const int extra = static_cast<int>(std::lround(seconds / sim_.timeStep()));
   const int max_extra = static_cast<int>(history_.size()) - 1 - latency_steps_;
@@ -271,7 +293,8 @@ void TwinInterface::read(interface::Measurement& out) {
       continue;
     }
     if (j.has_encoder) {
-      out.joint_position[k] = s.q[j.q_index] + so.joints.encoder_noise * normal_(rng_);
+      out.joint_position[k] =
+          s.q[j.q_index] + so.joints.encoder_noise * normal_(rng_) + encoder_offset_[k];
       out.joint_velocity[k] = s.u[j.u_index] + so.joints.encoder_velocity_noise * normal_(rng_);
     } else {
       out.joint_position[k] = out.joint_velocity[k] = nan;  // no wheel encoders
@@ -299,6 +322,14 @@ void TwinInterface::read(interface::Measurement& out) {
   out.cabin_imu.specific_force = R_turn.transpose() * s.specific_force + cabin_accel_bias_ +
                                  noise(so.imus.cabin.accelerometer_noise);
   out.cabin_imu.valid = true;
+  // A stopped IMU: the noise is drawn all the same, so the other sensors' noise stays the same.
+  for (auto [dropped, imu] : {std::pair{chassis_imu_dropped_, &out.chassis_imu},
+                              std::pair{cabin_imu_dropped_, &out.cabin_imu}})
+    if (dropped) {
+      imu->angular_velocity.setConstant(nan);
+      imu->specific_force.setConstant(nan);
+      imu->valid = false;
+    }
   out.gnss = gnss_;
   out.true_q = q_;
   out.true_u = u_;

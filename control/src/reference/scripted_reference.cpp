@@ -162,6 +162,16 @@ interface::Reference postureSineReference(const model::Model& model,
   return finish(model, std::move(pts), dt, wheel_radius);
 }
 
+double straightDriveEndTime(const StraightDrive& d) {
+  const double v = std::abs(d.speed), a = d.acceleration;
+  if (!(v > 0.0) || !(d.distance > 0.0)) return d.start_delay;
+  // The same trapezoid (or triangle) as straightDriveReference's.
+  const double t_ramp = std::min(v / a, std::sqrt(d.distance / a));
+  const double v_peak = a * t_ramp;
+  const double t_cruise = std::max(0.0, (d.distance - a * t_ramp * t_ramp) / v_peak);
+  return d.start_delay + 2.0 * t_ramp + t_cruise;
+}
+
 interface::Reference straightDriveReference(const model::Model& model,
                                             const Eigen::VectorXd& q_measured,
                                             const StraightDrive& d, double duration, double dt) {

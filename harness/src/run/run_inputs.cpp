@@ -17,6 +17,10 @@ RunInputs worldInputs(const Scenario& sc, const World& w) {
   inputs.add("terrain", sc.terrain_path, w.terrain_spec);
   inputs.add("machine", w.machine.source, w.machine);
   inputs.addFile("urdf", model::defaultUrdfPath());
+  // The twin's own description, where the scenario gives it one.
+  if (!sc.twin.urdf_path.empty()) inputs.addFile("twin_urdf", sc.twin.urdf_path);
+  if (!sc.twin.machine_path.empty())
+    inputs.add("twin_machine", sc.twin.machine_path, w.twin_machine.machine);
   return inputs;
 }
 

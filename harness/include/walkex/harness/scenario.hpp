@@ -10,8 +10,10 @@
 
 #include "walkex/common/config/field.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
+#include "walkex/harness/scenario_faults.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/model.hpp"
+#include "walkex/twin/twin_variation.hpp"
 
 namespace walkex::harness {
 
@@ -109,8 +111,24 @@ struct Scenario {
   /// Values over the terrain spec's (`--set terrain.…`): World reads the spec with them.
   std::vector<config::Override> terrain_overrides;
   std::uint64_t seed = 1;
-  double duration_s = 10.0;
+  double duration_s = 10.0;    ///< with `auto`, set once the reference is known (run_command.cpp)
+  bool duration_auto = false;  ///< `duration_s: auto`: the reference's end plus settle_s
+  double settle_s = 3.0;
   double control_rate_hz = 100.0;
+  /// Where the machine is set down and settles: the base's ground position and heading.
+  struct Start {
+    double x_m = 0.0, y_m = 0.0, yaw_deg = 0.0;
+    int line = 0;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(x_m).in(-1e4, 1e4).optional());
+      a(WALKEX_FIELD(y_m).in(-1e4, 1e4).optional());
+      a(WALKEX_FIELD(yaw_deg)
+            .in(-180.0, 180.0)
+            .optional()
+            .doc("heading, counter-clockwise from +x"));
+    }
+  } start;
   ScenarioReference reference;
   /// Sensor faults the twin injects (the estimator's checks): a GNSS outage, one outlier fix.
   struct SensorFaults {
@@ -137,6 +155,8 @@ struct Scenario {
       a(WALKEX_FIELD(gnss_outlier).optional().doc("one fix off by offset_m"));
     }
   } sensor_faults;
+  /// The twin's faults at their times (scenario_faults.hpp).
+  std::vector<TimedFault> faults;
   /// metric name → the largest value that passes
   std::map<std::string, double> pass;
   /// The controller that runs it (wbc, joint-pd); "" → `walkex run --controller`'s default.
@@ -145,15 +165,25 @@ struct Scenario {
   /// sweep's flattened sample names the copies its overrides were applied to.
   std::string controller_config, planner_config;
   std::string controller_config_path, planner_config_path;  ///< resolved against its folder
+  /// The twin's machine where it is not the nominal one (the controller's, estimator's and
+  /// planner's): twin/twin_variation.hpp.
+  twin::TwinVariation twin;
 
   template <class A>
   void serialize(A& a) {
     a(WALKEX_FIELD(terrain).doc("the terrain spec, relative to this file"));
     a(WALKEX_FIELD(seed).in(0, 1e15).optional().doc("terrain, sensor noise and faults"));
-    a(WALKEX_FIELD(duration_s).in(0.01, 1e5));
+    a(WALKEX_FIELD(duration_s)
+          .in(0.01, 1e5)
+          .orAuto(duration_auto)
+          .doc("auto: until the reference has ended, then settle_s"));
+    a(WALKEX_FIELD(settle_s).in(0.0, 1e4).optional().doc("with duration_s: auto"));
     a(WALKEX_FIELD(control_rate_hz).in(1, 1000).optional());
+    a(WALKEX_FIELD(start).optional().doc(
+        "where the machine is set down (default: the origin, +x)"));
     a(WALKEX_FIELD(reference));
     a(WALKEX_FIELD(sensor_faults).optional());
+    a(WALKEX_FIELD(faults).optional().doc("the twin's faults at their times"));
     a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes"));
     a(WALKEX_FIELD(controller)
           .optional()
@@ -165,6 +195,12 @@ struct Scenario {
     a(WALKEX_FIELD(planner_config)
           .optional()
           .doc("a planner.yaml, relative to this file (default: the assets')"));
+    a(WALKEX_FIELD(twin).optional().doc("the twin's machine, where it is not the nominal one"));
+  }
+  void validate(const config::Validation& v) const {
+    using T = ScenarioReference::Type;
+    v.require(!duration_auto || (reference.type != T::kStand && reference.type != T::kPostureSine),
+              "duration_s", "expected a number: a stand or posture sine has no end of its own");
   }
   static constexpr const char* kControllers[] = {"wbc", "joint-pd"};
 };

@@ -1,7 +1,7 @@
-// How a run starts: the machine at the nominal posture dropped onto the truth terrain (wheels
-// just touching), settled for 2 s in the bare simulation under a stiff joint hold, so the twin
-// can start with its actuators already holding the machine (a machine that is standing, not one
-// being switched on in mid-air).
+// How a run starts: the machine at the nominal posture, at its start pose, dropped onto the truth
+// terrain (wheels just touching), settled for 2 s in the bare simulation under a stiff joint hold,
+// so the twin can start with its actuators already holding the machine (a machine that is standing,
+// not one being switched on in mid-air).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,6 +18,15 @@ struct StandingStart {
   double wall_s = 0.0;        ///< how long settling took (timing: a sweep's per-run overhead)
 };
 
-StandingStart settleStanding(const model::Model& model, const terrain::Terrain& terrain);
+/// Where the machine is set down: the base's ground position and heading.
+struct StartPose {
+  double x = 0.0, y = 0.0;  ///< m
+  double yaw = 0.0;         ///< rad, counter-clockwise from +x
+};
+
+/// std::out_of_range naming the wheel when a wheel of the nominal posture at `pose` is off the
+/// terrain's truth.
+StandingStart settleStanding(const model::Model& model, const terrain::Terrain& terrain,
+                             const StartPose& pose = {});
 
 }  // namespace walkex::harness

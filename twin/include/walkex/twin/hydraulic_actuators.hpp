@@ -55,6 +55,8 @@ struct TorqueActuatorParams {
   /// The bristle damping is critical for it, so that the stiff presliding spring stays
   /// well damped at the physics rate.
   double inertia = 1.0;
+  double gain = 1.0;       ///< delivered pressure ÷ commanded (a miscalibrated valve)
+  double dead_band = 0.0;  ///< fraction of the effort limit the spool's overlap swallows
 };
 
 struct VelocityActuatorParams {
@@ -67,6 +69,34 @@ struct VelocityActuatorParams {
   double velocity_limit = 1.0;  ///< rad/s: what the calibration maps full current to
   double effort_limit = 1e4;    ///< N·m: rated effort
 };
+
+/// A twin's actuator built differently from machine.yaml's (a scenario's twin.actuators entry):
+/// scales of its times and friction, and errors of its valve. Defaults change nothing.
+struct ActuatorVariation {
+  double dead_time_scale = 1.0;  ///< valve and hoses' dead time × this
+  double time_constant_scale =
+      1.0;                  ///< the pressure loop's (torque) or spool's (velocity) lag × this
+  double gain_error = 0.0;  ///< torque: delivered pressure × (1 + this); velocity: added to its own
+  double dead_band = 0.0;   ///< fraction of full command lost to spool overlap, added to its own
+  double friction_scale = 1.0;  ///< torque joints' seal friction × this (the motors have none)
+  double flow_limit_scale =
+      1.0;       ///< the pump's flow share: flow-limited or full-scale speed × this
+  int line = 0;  ///< of its entry, for errors found once the joints are known
+  template <class A>
+  void serialize(A& a) {
+    a(WALKEX_FIELD(dead_time_scale).in(0.0, 20.0).optional());
+    a(WALKEX_FIELD(time_constant_scale).above(0.0, 20.0).optional());
+    a(WALKEX_FIELD(gain_error).in(-0.9, 0.9).optional());
+    a(WALKEX_FIELD(dead_band).in(0.0, 0.5).optional().doc("fraction of full command"));
+    a(WALKEX_FIELD(friction_scale).in(0.0, 20.0).optional().doc("torque joints' seals"));
+    a(WALKEX_FIELD(flow_limit_scale).above(0.0, 20.0).optional());
+  }
+};
+
+/// The parameters with a variation applied; std::invalid_argument where the result leaves the
+/// model's range (a velocity joint's dead band and gain error past ±0.9).
+TorqueActuatorParams varied(TorqueActuatorParams p, const ActuatorVariation& v);
+VelocityActuatorParams varied(VelocityActuatorParams p, const ActuatorVariation& v);
 
 /// From a machine.yaml joint entry; throws model::ModelError naming the file, joint and key
 /// when a parameter is missing or out of range.

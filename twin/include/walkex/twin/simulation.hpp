@@ -60,8 +60,9 @@ class Simulation {
   double timeStep() const;
   /// The wheel–soil contact of the last step.
   const WheelContact& wheelContact(int wheel) const;
-  /// The wheels' geometry in use (the radius the model's when the options left it 0).
-  const WheelGeometry& wheelGeometry() const;
+  /// A wheel's geometry in use (its radius the model's wheelRadius(wheel) when the options left
+  /// it 0).
+  const WheelGeometry& wheelGeometry(int wheel = 0) const;
   /// Points of base, cabin or shovel touching the terrain in the last step (0: no crash).
   int rigidContactPoints() const;
   /// Whether any of them has touched the terrain since the last setState().

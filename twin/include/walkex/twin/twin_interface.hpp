@@ -30,6 +30,9 @@ struct SensorOptions {
 struct TwinOptions {
   SimulationOptions simulation;
   SensorOptions sensors;
+  /// Per joint (Model::joints() order) the actuator built differently from machine.yaml's;
+  /// empty: every one as machine.yaml says.
+  std::vector<ActuatorVariation> actuators;
 };
 
 class TwinInterface : public interface::RobotInterface {
@@ -67,6 +70,11 @@ class TwinInterface : public interface::RobotInterface {
   void setActuatorStuck(int joint, bool stuck);
   /// More sensor latency, up to SensorOptions::max_extra_latency_s.
   void setExtraLatency(double seconds);
+  /// A joint's encoder reads `offset` (rad or m) more than the joint is at (a slipped or
+  /// miscalibrated encoder); 0 undoes it.
+  void setEncoderOffset(int joint, double offset);
+  /// An IMU stops: its samples come invalid (NaN).
+  void setImuDropout(bool cabin, bool dropped);
   /// The efforts the actuators applied in the last physics step (per joint).
   const Eigen::VectorXd& appliedEfforts() const { return applied_; }
 
@@ -106,6 +114,8 @@ class TwinInterface : public interface::RobotInterface {
   size_t head_ = 0;
   int latency_steps_ = 0, extra_steps_ = 0;
   std::vector<bool> dropped_, stuck_;
+  Eigen::VectorXd encoder_offset_;
+  bool chassis_imu_dropped_ = false, cabin_imu_dropped_ = false;
   bool gnss_outage_ = false;
   Eigen::Vector3d gnss_outlier_ = Eigen::Vector3d::Zero();  // added to the next fix of antenna 0
   std::mt19937_64 rng_;

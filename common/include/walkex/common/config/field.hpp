@@ -66,6 +66,7 @@ struct Field {
   const char* unit = nullptr;  ///< nullptr: from the key's suffix
   const char* text = "";
   std::span<const char* const> words{};  ///< a string field's or a map's allowed words
+  bool* automatic = nullptr;             ///< a number field that may say `auto` instead
 
   Field& in(double lower, double upper) {
     lo = lower;
@@ -89,6 +90,11 @@ struct Field {
   }
   Field& doc(const char* d) {
     text = d;
+    return *this;
+  }
+  /// A number that may be given as the word `auto` (`duration_s: auto`): `flag` says which.
+  Field& orAuto(bool& flag) {
+    automatic = &flag;
     return *this;
   }
   /// A word from a fixed list (a string field), or the keys a map may have.

@@ -18,7 +18,7 @@ class JsonWriter {
 
   template <class T>
   void operator()(Field<T> f) {
-    out_[f.key] = toJson(*f.value);
+    out_[f.key] = f.automatic && *f.automatic ? nlohmann::json("auto") : toJson(*f.value);
   }
 
   template <class S>

@@ -31,6 +31,7 @@ class KeyLister {
   template <class T>
   void operator()(Field<T> f) {
     describe(f, *f.value, prefix_ + f.key);
+    if (f.automatic) out_.back().type += " or auto";
   }
 
   template <class S>

@@ -69,10 +69,17 @@ class YamlReader {
     const YAML::Node n = lookup(f.key);
     const std::string path = joinPath(path_, f.key);
     if (!n) {
+      if (f.automatic) *f.automatic = false;
       // Reported after the unknown keys: a misspelt key is the better message.
       if (f.required && missing_.empty())
         missing_ = {path, "missing (expected " + expectation<T>(Bounds::of(f)) + ")"};
       return;
+    }
+    if constexpr (std::is_arithmetic_v<T>) {
+      if (f.automatic) {
+        *f.automatic = n.IsScalar() && n.Scalar() == "auto";
+        if (*f.automatic) return;
+      }
     }
     read(n, path, *f.value, Bounds::of(f));
   }

@@ -37,6 +37,8 @@ interface::Reference standReference(const model::Model& model, const Eigen::Vect
 /// Base height/roll/pitch sines about q_start; the wheels stay where they are (leg IK).
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                           const PostureSine& sine, double duration, double dt);
+/// When the drive has stopped: start delay, ramps and cruise (s from the reference's start).
+double straightDriveEndTime(const StraightDrive& drive);
 /// Drives straight or along an arc; then stands until `duration`.
 interface::Reference straightDriveReference(const model::Model& model,
                                             const Eigen::VectorXd& q_start,

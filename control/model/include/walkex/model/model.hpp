@@ -71,6 +71,13 @@ struct Frame {
   Eigen::Vector3d p_body_frame = Eigen::Vector3d::Zero();
 };
 
+/// A body's inertial parameters (Body::mass, com, inertia_com).
+struct BodyInertial {
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();
+};
+
 class Model {
  public:
   int nq() const { return nq_; }
@@ -105,6 +112,13 @@ class Model {
   const Eigen::VectorXd& nominalConfiguration() const { return q_nominal_; }
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }
+
+  /// A copy with other inertial parameters (one per body, in bodies() order) and wheel radii
+  /// (one per leg): the same machine built differently, as the twin's may be. Same tree, joints
+  /// and frames. std::invalid_argument naming the body or leg where a mass is not positive and
+  /// finite, an inertia not symmetric positive definite, or a radius not positive.
+  Model withPhysicalParameters(const std::vector<BodyInertial>& inertials,
+                               const std::vector<double>& wheel_radii) const;
 
  private:
   friend class ModelBuilder;
