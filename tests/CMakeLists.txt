@@ -25,6 +25,7 @@ add_executable(walkex_tests
   unit/harness/field_parts_test.cpp
   unit/harness/model_info_test.cpp
   unit/harness/sweep_test.cpp
+  unit/harness/twin_variation_test.cpp
   integration/sweep_cli_test.cpp
   unit/plan/nlp_test.cpp
   unit/plan/local_qp_test.cpp

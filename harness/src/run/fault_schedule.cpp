@@ -1,4 +1,4 @@
-#include "fault_schedule.hpp"
+#include "walkex/harness/fault_schedule.hpp"
 
 namespace walkex::harness {
 
