@@ -43,6 +43,7 @@ add_library(walkex_harness
   src/run/bus_rig.cpp
   src/run/run_inputs.cpp
   src/run/run_log.cpp
+  src/pass_limit.cpp
   src/run/fault_schedule.cpp
   src/run_metrics.cpp
   src/scenario.cpp

@@ -153,9 +153,13 @@ int YamlReader::lineOfKey(std::string_view key) const {
   while (!key.empty()) {
     const std::size_t dot = key.find('.');
     const std::string part(key.substr(0, dot));
-    n = first ? lookup(part.c_str()) : (n.IsMap() ? n[part] : YAML::Node());
+    const YAML::Node& parent = n;  // const: a lookup must not add the key
+    YAML::Node next = first ? lookup(part.c_str()) : (parent.IsMap() ? parent[part] : YAML::Node());
     first = false;
-    if (!n) break;
+    // (A key the file does not have: its map's line. Assigning an invalid node to `n` would
+    // throw: Node::operator= assigns into the node it refers to.)
+    if (!next) break;
+    n.reset(next);
     if (lineOf(n) > 0) line = lineOf(n);
     key = dot == std::string_view::npos ? std::string_view() : key.substr(dot + 1);
   }

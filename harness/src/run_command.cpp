@@ -122,8 +122,10 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
   nlohmann::json failures = nlohmann::json::array();
   if (plan && !plan->converged)
     failures.push_back("plan: " + plan->summary.value("status", std::string("not converged")));
-  if (run["metrics"]["fell"].get<bool>())
-    failures.push_back("fell: the machine tipped over or its body hit the ground");
+  if (run["metrics"]["tipped"].get<bool>())
+    failures.push_back("fell: the machine tipped over (|roll| or |pitch| > 30°)");
+  if (run["metrics"]["body_contact"].get<bool>())
+    failures.push_back("fell: its body, cabin or shovel hit the ground");
   if (!clock.finished() && reference_end <= sc.duration_s + 1e-6)  // meant to finish in the run
     failures.push_back("the reference did not finish: paced, its clock reached " +
                        std::to_string(clock.time()) + " of " + std::to_string(reference_end) +
@@ -254,7 +256,8 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (bus.overBus())  // the harness's truth, not the bus's
     loop.setAfterRead(
         [&w](interface::Measurement& m) { w.twin->simulation().state(m.true_q, m.true_u); });
-  RunRecorder rec(w.model, *w.twin, use_tsif, sc.sensor_faults);
+  // The metrics are the truth's: the twin's machine (its CoM for the stability margin).
+  RunRecorder rec(w.twin_machine.model, *w.twin, use_tsif, sc.sensor_faults);
   const auto wall0 = std::chrono::steady_clock::now();
   const int ticks = runLoop(cmd, sc, w, bus, loop, {source, tsif, rec, reference});
   const double wall =

@@ -51,6 +51,10 @@ const std::vector<std::string>& RunMetrics::names() {
                                              "stability_margin_min_m",
                                              "lf_hfe_range_rad",
                                              "fell",
+                                             "body_contact",
+                                             "tipped",
+                                             "body_clearance_min_m",
+                                             "slide_m",
                                              "controller_tick_ms_median",
                                              "controller_tick_ms_p99",
                                              "controller_tick_ms_max",
@@ -58,8 +62,9 @@ const std::vector<std::string>& RunMetrics::names() {
   return n;
 }
 
-RunMetrics::RunMetrics(const model::Model& model)
+RunMetrics::RunMetrics(const model::Model& model, const terrain::HeightField* truth)
     : model_(model),
+      truth_(truth),
       radius_(model.wheelRadius()),
       data_(model),
       lf_hfe_(model.joint(model.jointId("LF_HFE")).q_index),
@@ -92,6 +97,13 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
     yaw_err_sq_ += std::pow(std::remainder(rpy.z() - rpy_ref.z(), 2 * M_PI) * kDeg, 2);
   }
   drift_max_ = std::max(drift_max_, (q.head<2>() - start_xy_).norm());
+  if (truth_ && truth_->contains(q[0], q[1])) {
+    // What the reference did not command, along the ground's fall line (none on the level).
+    const Eigen::Vector3d n = truth_->normal(q[0], q[1]);
+    const Eigen::Vector2d downhill = n.head<2>();
+    if (downhill.norm() > kLevel)
+      slide_max_ = std::max(slide_max_, (q.head<2>() - ref.q.head<2>()).dot(downhill.normalized()));
+  }
   lf_hfe_min_ = std::min(lf_hfe_min_, q[lf_hfe_]);
   lf_hfe_max_ = std::max(lf_hfe_max_, q[lf_hfe_]);
 
@@ -146,26 +158,19 @@ nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_
   m["lateral_slip_ratio_max"] = slip;
   m["stability_margin_min_m"] = margin_min_;
   m["lf_hfe_range_rad"] = lf_hfe_max_ - lf_hfe_min_;
-  m["fell"] = crashed || roll_max_ > 30.0 || pitch_max_ > 30.0;
+  const bool tipped = roll_max_ > kTippedDeg || pitch_max_ > kTippedDeg;
+  m["body_contact"] = crashed;
+  m["tipped"] = tipped;
+  m["fell"] = crashed || tipped;
+  // Measured only where the run has them (a rehearsal's ECU log has no terrain).
+  if (std::isfinite(clearance_min_)) m["body_clearance_min_m"] = clearance_min_;
+  if (truth_) m["slide_m"] = slide_max_;
   m["controller_tick_ms_median"] = percentile(ticks_, 0.5) * 1e-3;
   m["controller_tick_ms_p99"] = percentile(ticks_, 0.99) * 1e-3;
   m["controller_tick_ms_max"] =
       ticks_.empty() ? 0.0 : *std::max_element(ticks_.begin(), ticks_.end()) * 1e-3;
   m["realtime_factor"] = simulated_s / std::max(wall_s, 1e-9);
   return m;
-}
-
-void applyPassLimits(const std::map<std::string, double>& pass, const nlohmann::json& metrics,
-                     nlohmann::json& failures, nlohmann::json& unchecked) {
-  for (const auto& [key, limit] : pass) {
-    if (!metrics.contains(key)) {
-      unchecked.push_back(key);
-      continue;
-    }
-    const double v = metrics[key].get<double>();
-    if (!(v <= limit))
-      failures.push_back(key + " = " + std::to_string(v) + " > " + std::to_string(limit));
-  }
 }
 
 }  // namespace walkex::harness

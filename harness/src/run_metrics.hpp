@@ -2,6 +2,8 @@
 // reference: attitude, tracking errors, stability margin, wheel slip, timing.
 #pragma once
 
+#include <algorithm>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -9,15 +11,20 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "walkex/harness/scenario.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/data.hpp"
 #include "walkex/model/model.hpp"
+#include "walkex/terrain/height_field.hpp"
 
 namespace walkex::harness {
 
 class RunMetrics {
  public:
-  explicit RunMetrics(const model::Model& model);
+  /// `truth`: the terrain the run is on, for slide_m (none: not measured).
+  explicit RunMetrics(const model::Model& model, const terrain::HeightField* truth = nullptr);
+  /// The body's lowest point over the terrain at this tick (Simulation::bodyClearance).
+  void addClearance(double clearance_m) { clearance_min_ = std::min(clearance_min_, clearance_m); }
   /// One control tick: true state (q, u), the reference point, the controller's tick time.
   /// `tracking`: the reference is still under way. The tracking errors (RMS and maxima against
   /// the reference) are taken over those ticks only — a paced plan ends later than the plan's
@@ -29,7 +36,14 @@ class RunMetrics {
   static const std::vector<std::string>& names();
 
  private:
+  /// Roll or pitch beyond this: tipped over.
+  static constexpr double kTippedDeg = 30.0;
+  /// A fall line on ground steeper than this grade (|n_xy| ≈ grade): level ground has none.
+  static constexpr double kLevel = 1e-3;
   const model::Model& model_;
+  const terrain::HeightField* truth_;
+  double clearance_min_ = std::numeric_limits<double>::infinity();
+  double slide_max_ = 0.0;
   double radius_;
   model::Data data_;
   std::vector<int> wheel_frames_;
@@ -46,11 +60,5 @@ class RunMetrics {
   std::vector<double> ticks_;
   std::vector<Eigen::Vector2d> support_;  // reused every tick
 };
-
-/// The scenario's pass limits (metric → largest passing value) against `metrics`: a line in
-/// `failures` for each limit exceeded, the limit's name in `unchecked` for a metric the run has
-/// not (an est_* limit on a run with --estimator truth).
-void applyPassLimits(const std::map<std::string, double>& pass, const nlohmann::json& metrics,
-                     nlohmann::json& failures, nlohmann::json& unchecked);
 
 }  // namespace walkex::harness

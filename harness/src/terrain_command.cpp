@@ -31,6 +31,10 @@ const char* kindName(terrain::Feature::Kind k) {
       return "step_edge";
     case terrain::Feature::Kind::kRock:
       return "rock";
+    case terrain::Feature::Kind::kBox:
+      return "box";
+    case terrain::Feature::Kind::kTrench:
+      return "trench";
   }
   return "?";
 }

@@ -1,9 +1,21 @@
 #include "features.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace walkex::terrain::detail {
+
+namespace {
+
+/// 0 below −width/2, 1 above width/2, a half sine between.
+double sineRamp(double s, double width) {
+  if (s <= -0.5 * width) return 0.0;
+  if (s >= 0.5 * width) return 1.0;
+  return 0.5 + 0.5 * std::sin(std::numbers::pi * s / width);
+}
+
+}  // namespace
 
 double featureHeight(const Feature& f, double x, double y) {
   const double dx = x - f.position.x(), dy = y - f.position.y();
@@ -23,11 +35,29 @@ double featureHeight(const Feature& f, double x, double y) {
       return f.height * 0.5 * (1.0 + std::cos(std::numbers::pi * (r - f.size) / f.edge));
     }
     case Feature::Kind::kStepEdge: {
-      // Signed distance along the uphill direction; a sine ramp `size` wide.
-      const double s = dx * std::cos(f.direction) + dy * std::sin(f.direction);
-      if (s <= -0.5 * f.size) return 0.0;
-      if (s >= 0.5 * f.size) return f.height;
-      return f.height * (0.5 + 0.5 * std::sin(std::numbers::pi * s / f.size));
+      // Signed distance along the uphill direction; a sine ramp `size` wide. Of finite length,
+      // the plateau ends along the edge with the same ramp.
+      const double c = std::cos(f.direction), sn = std::sin(f.direction);
+      const double s = dx * c + dy * sn;
+      double h = sineRamp(s, f.size) * f.height;
+      if (f.length > 0.0 && h != 0.0) {
+        const double along = -dx * sn + dy * c;
+        h *= sineRamp(0.5 * f.length - std::abs(along), f.size);
+      }
+      return h;
+    }
+    case Feature::Kind::kBox:
+    case Feature::Kind::kTrench: {
+      // A rectangle `length` × `width` turned by `direction`: its top (a trench's floor) flat,
+      // its sides vertical or running out linearly over `ramp`.
+      const double c = std::cos(f.direction), sn = std::sin(f.direction);
+      const double u = std::abs(dx * c + dy * sn) - 0.5 * f.length;
+      const double v = std::abs(-dx * sn + dy * c) - 0.5 * f.width;
+      const double h = f.kind == Feature::Kind::kTrench ? -f.height : f.height;
+      if (u <= 0.0 && v <= 0.0) return h;
+      if (f.ramp <= 0.0) return 0.0;
+      const double out = std::hypot(std::max(u, 0.0), std::max(v, 0.0));
+      return out >= f.ramp ? 0.0 : h * (1.0 - out / f.ramp);
     }
     case Feature::Kind::kRock: {
       // A spherical cap of base radius R = size and height |h|.

@@ -20,7 +20,7 @@ double baseHeight(const BaseShape& b, double x, double y) {
     case BaseShape::Kind::kFlat:
       return 0.0;
     case BaseShape::Kind::kSlope:
-      return b.grade_x * x + b.grade_y * y;
+      return b.gradeX() * x + b.gradeY() * y;
     case BaseShape::Kind::kHills: {
       const double k = 2.0 * std::numbers::pi / b.wavelength;
       return b.amplitude * std::sin(k * x) * std::sin(k * y);

@@ -1,5 +1,7 @@
 #include "walkex/terrain/terrain_spec.hpp"
 
+#include <cmath>
+
 #include <numbers>
 
 #include "walkex/common/config/yaml_reader.hpp"
@@ -19,8 +21,18 @@ Feature FeatureSpec::feature() const {
   f.size = size;
   f.edge = edge;
   f.direction = direction_deg * kDeg;
+  f.length = length;
+  f.width = width;
+  f.ramp = ramp;
   f.mapped = mapped;
   return f;
+}
+
+double BaseShape::gradeX() const {
+  return grade ? *grade * std::cos(*heading_deg * kDeg) : grade_x;
+}
+double BaseShape::gradeY() const {
+  return grade ? *grade * std::sin(*heading_deg * kDeg) : grade_y;
 }
 
 SoilParameters SoilSpec::over(const SoilParameters& base) const {
@@ -32,6 +44,10 @@ SoilParameters SoilSpec::over(const SoilParameters& base) const {
   s.cohesion = cohesion.value_or(base.cohesion);
   // The file speaks degrees: the base's angle in degrees where the file does not give one.
   s.friction_angle = friction_angle_deg.value_or(base.friction_angle / kDeg) * kDeg;
+  if (wheel_friction) {  // Janosi's limit A·c + W·tan φ made μ·W
+    s.cohesion = 0.0;
+    s.friction_angle = std::atan(*wheel_friction);
+  }
   s.shear_modulus = shear_modulus.value_or(base.shear_modulus);
   return s;
 }

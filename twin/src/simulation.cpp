@@ -13,6 +13,9 @@
 // drift 0.026–0.044 rad from −HFE in 0.1 s at 1 kHz (50 or 200 iterations alike).
 #include "walkex/twin/simulation.hpp"
 
+#include <algorithm>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -77,6 +80,7 @@ struct Simulation::Impl {
     std::vector<Eigen::Vector3d> points;  // in the body frame
   };
   std::vector<RigidBodyPoints> rigid;
+  std::vector<RigidBodyPoints> clearance;  // every body off the legs
   int rigid_points_in_contact = 0;
   bool crashed = false;
   std::array<WheelSoilContact, kWheels> soil_contacts{};
@@ -101,6 +105,11 @@ struct Simulation::Impl {
       throw std::runtime_error("Bullet precision mismatch: a link mass does not read back");
     for (const char* frame : {"BASE", "CABIN", "SHOVEL"})
       addRigidBody(m.frame(m.frameId(frame)).body);
+    for (const model::Body& b : m.bodies()) {  // the body, cabin and arm: what must stay clear
+      const int i = static_cast<int>(&b - m.bodies().data());
+      if (b.mass > 0.0 && (b.joint < 0 || m.joint(b.joint).leg < 0))
+        clearance.push_back(boxPoints(i));
+    }
     const char* legs[kWheels] = {"LF", "RF", "LH", "RH"};
     for (int w = 0; w < kWheels; ++w) {
       wheel_frame[w] = m.frameId(std::string(legs[w]) + "_WHEEL_CENTER");
@@ -124,6 +133,12 @@ struct Simulation::Impl {
   /// Contact points of a body: corners, edge midpoints and face centres of its equivalent-inertia
   /// box (the box with the body's mass and principal moments), in the body frame.
   void addRigidBody(int body) {
+    for (auto& existing : rigid)
+      if (existing.body == body) return;  // a frame on an already listed body
+    rigid.push_back(boxPoints(body));
+  }
+
+  RigidBodyPoints boxPoints(int body) const {
     const model::Body& b = model.body(body);
     const Eigen::Vector3d I = diag[body];
     const double m = std::max(b.mass, 1e-6);
@@ -139,9 +154,7 @@ struct Simulation::Impl {
           rb.points.push_back(b.com +
                               V[body] * Eigen::Vector3d(x * half.x(), y * half.y(), z * half.z()));
         }
-    for (auto& existing : rigid)
-      if (existing.body == body) return;  // a frame on an already listed body
-    rigid.push_back(std::move(rb));
+    return rb;
   }
 
   void principalFrames() {
@@ -380,6 +393,20 @@ const WheelGeometry& Simulation::wheelGeometry(int wheel) const {
   return impl_->wheels.at(static_cast<size_t>(wheel));
 }
 int Simulation::rigidContactPoints() const { return impl_->rigid_points_in_contact; }
+
+const terrain::HeightField& Simulation::terrainTruth() const { return impl_->terrain.truth; }
+
+double Simulation::bodyClearance() const {
+  const Impl& m = *impl_;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Impl::RigidBodyPoints& rb : m.clearance)
+    for (const Eigen::Vector3d& local : rb.points) {
+      const Eigen::Vector3d p = m.data.p_world[rb.body] + m.data.R_world[rb.body] * local;
+      if (const std::optional<double> h = m.terrain.truth.tryHeight(p.x(), p.y()))
+        lowest = std::min(lowest, p.z() - *h);
+    }
+  return lowest;
+}
 bool Simulation::crashed() const { return impl_->crashed; }
 const Eigen::Matrix3d& Simulation::principalAxes(int body) const { return impl_->V.at(body); }
 

@@ -38,6 +38,8 @@ std::vector<std::string> logColumns(const model::Model& model, unsigned groups) 
     for (const char* l : interface::kLegNames)
       for (const char* q : {"fn_", "traction_", "shear_limit_", "slip_", "resistance_"})
         c.push_back(std::string(q) + l + (std::string(q) == "slip_" ? "" : "_N"));
+    // Where each wheel meets the ground (its lowest rim point's height): which wheel met what.
+    for (const char* l : interface::kLegNames) c.push_back(std::string("contact_z_") + l + "_m");
   }
   if (groups & static_cast<unsigned>(LogGroup::kEstimate)) {
     for (const char* e :

@@ -1,5 +1,7 @@
 #include "run_log.hpp"
 
+#include <limits>
+
 namespace walkex::harness {
 
 void SensorFaultSchedule::apply(double t, twin::TwinInterface& twin, EstimatorMetrics& metrics) {
@@ -17,7 +19,7 @@ RunRecorder::RunRecorder(const model::Model& model, const twin::TwinInterface& t
                          const Scenario::SensorFaults& faults)
     : twin_(twin),
       filtered_(filtered),
-      metrics_(model),
+      metrics_(model, &twin.simulation().terrainTruth()),
       columns_(logColumns(model, filtered ? LogGroup::kContacts | LogGroup::kEstimate
                                           : static_cast<unsigned>(LogGroup::kContacts))) {
   if (faults.gnss_outage.start_s >= 0)
@@ -37,12 +39,17 @@ void RunRecorder::add(double t, const ClosedLoop& loop, const TwinStateSource& s
   }
   metrics_.add(m.true_q, m.true_u, loop.referencePoint(), loop.period(),
                loop.controller().timing().total_us, reference_running);
+  metrics_.addClearance(twin_.simulation().bodyClearance());
   row_.clear();
   loop.logCore(row_, t, m.true_q, false);
   for (int l = 0; l < interface::kLegs; ++l) {
     const twin::WheelContact& c = twin_.simulation().wheelContact(l);
     for (double v : {c.normal_force, c.traction, c.shear_limit, c.slip, c.rolling_resistance})
       row_.push(v);
+  }
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const twin::WheelContact& c = twin_.simulation().wheelContact(l);
+    row_.push(c.in_contact ? c.point.z() : std::numeric_limits<double>::quiet_NaN());
   }
   if (filtered_) {
     for (int i = 0; i < 9; ++i) row_.push(est_metrics_.last()[i]);

@@ -109,13 +109,17 @@ std::vector<double> metricValues(const Records& records, const std::string& m) {
 /// Each metric of one family: the Mann–Whitney shift, a regression where a limited metric grew.
 nlohmann::json compareMetrics(const Records& b, const Records& n, double alpha, bool& regressed,
                               std::ostream& os) {
-  // The metrics both sides have, as numbers; limited metrics are lower-is-better.
-  std::set<std::string> metrics, limited;
+  // The metrics both sides have, as numbers; a limited metric is lower-is-better under an upper
+  // bound, higher-is-better under a lower bound alone.
+  std::set<std::string> metrics, limited, higher_better;
   for (const auto* r : b)
     for (const auto& [k, v] : (*r)["metrics"].items())
       if (v.is_number()) metrics.insert(k);
   for (const auto* r : n)
-    for (const auto& [k, v] : (*r)["limits"].items()) limited.insert(k);
+    for (const auto& [k, v] : (*r)["limits"].items()) {
+      limited.insert(k);
+      if (v.is_object() && !v.contains("max")) higher_better.insert(k);
+    }
   nlohmann::json out = nlohmann::json::object();
   for (const std::string& m : metrics) {
     const std::vector<double> xb = metricValues(b, m), xn = metricValues(n, m);
@@ -123,7 +127,7 @@ nlohmann::json compareMetrics(const Records& b, const Records& n, double alpha, 
     const MannWhitney mw = mannWhitney(xb, xn);
     const double mb = median(xb), mn = median(xn);
     const bool judged = limited.count(m) && !isTimingMetric(m);
-    const bool worse = judged && mw.p < alpha && mw.z > 0;
+    const bool worse = judged && mw.p < alpha && (higher_better.count(m) ? mw.z < 0 : mw.z > 0);
     regressed = regressed || worse;
     out[m] = {{"median_base", mb}, {"median_new", mn}, {"u", mw.u},
               {"z", mw.z},         {"p", mw.p},        {"limited", limited.count(m) > 0},

@@ -179,8 +179,13 @@ nlohmann::json summarize(const nlohmann::json& sweep, std::vector<nlohmann::json
     settle += r.value("settle_s", 0.0);
     for (const auto& [metric, limit] : r["limits"].items()) {
       if (!r["metrics"].contains(metric) || !r["metrics"][metric].is_number()) continue;
-      const double l = limit.get<double>(), v = r["metrics"][metric].get<double>();
-      limited[metric].emplace_back(l != 0.0 ? v / std::abs(l) : v, &r);
+      // How close to failing: v/|max| for an upper bound, −v/|min| for a lower bound alone.
+      const double v = r["metrics"][metric].get<double>();
+      const bool upper = limit.is_number() || limit.contains("max");
+      const double l =
+          limit.is_number() ? limit.get<double>() : limit.value(upper ? "max" : "min", 0.0);
+      const double scale = l != 0.0 ? std::abs(l) : 1.0;
+      limited[metric].emplace_back(upper ? v / scale : -v / scale, &r);
     }
   }
   s["finished"] = records.size();

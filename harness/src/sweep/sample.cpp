@@ -1,4 +1,7 @@
 #include "walkex/harness/sweep/sample.hpp"
+#include "walkex/harness/fault_schedule.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/twin/twin_machine.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -161,6 +164,18 @@ Overrides splitByFile(const std::vector<Given>& all) {
   return o;
 }
 
+/// The scenario's twin: block and faults: list against the nominal machine (loaded once).
+void checkAgainstMachine(const Scenario& sc) {
+  struct Nominal {
+    model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
+    model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
+    model::SensorConfig sensors = model::loadSensorConfig(model::defaultSensorPath());
+  };
+  static const Nominal n;
+  if (!sc.twin.empty()) twin::buildTwinMachine(n.model, n.machine, n.sensors, sc.twin, sc.source);
+  FaultSchedule(n.model, sc.faults, sc.source);
+}
+
 /// Makes one sample's files: each read with its values over it as `walkex run` will read it
 /// (an error names the sweep file's line of the value it came from), then written out.
 class Flattener {
@@ -204,6 +219,11 @@ class Flattener {
            [&](const std::string& t) { plan::parsePlannerConfig(t, from, o_.planner); });
       scenario["planner_config"] = "planner.yaml";
     }
+    // The twin's own description where it has one: where the original scenario's folder put it.
+    if (!parsed.twin.urdf_path.empty()) scenario["twin"]["urdf"] = parsed.twin.urdf_path;
+    if (!parsed.twin.machine_path.empty()) scenario["twin"]["machine"] = parsed.twin.machine_path;
+    // Names only the machine knows (links, joints, sensors), checked now, not when it runs.
+    attributed([&] { checkAgainstMachine(parsed); });
     s_.files[0].second = emit(scenario, header_ + "# from " + s_.scenario + "\n");
   }
 

@@ -32,6 +32,21 @@ namespace walkex::harness::sweep {
 namespace fs = std::filesystem;
 namespace {
 
+/// A record's pass limits: metric → its largest passing value, or {min[, max]} where it has a
+/// lower bound.
+nlohmann::json limitsJson(const std::map<std::string, PassLimit>& limits) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [metric, l] : limits) {
+    if (!l.min) {
+      j[metric] = *l.max;
+      continue;
+    }
+    j[metric] = {{"min", *l.min}};
+    if (l.max) j[metric]["max"] = *l.max;
+  }
+  return j;
+}
+
 using Clock = std::chrono::steady_clock;
 
 /// A drawn value as JSON: a number where the YAML text is one, the text otherwise.
@@ -101,7 +116,7 @@ nlohmann::json drawnJson(const Sample& s, const fs::path& run_dir) {
           {"seed", s.seed},
           {"parameters", params},
           {"label", s.label()},
-          {"limits", s.limits},
+          {"limits", limitsJson(s.limits)},
           {"run_dir", run_dir.string()},
           {"replay", "walkex run " + (run_dir / "scenario.yaml").string() + " --out " +
                          (run_dir / "replay").string()}};

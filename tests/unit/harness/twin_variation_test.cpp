@@ -1,10 +1,13 @@
 // The twin's machine apart from the controller's (a scenario's twin: block), the faults: list put
 // on the twin at its times, the start pose and duration_s: auto.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <regex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -12,6 +15,7 @@
 
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/harness/fault_schedule.hpp"
+#include "walkex/harness/pass_limit.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/standing_start.hpp"
@@ -434,6 +438,82 @@ TEST(AutoDuration, RunsUntilTheDriveHasStoppedAndSettleMore) {
   EXPECT_NEAR(run["duration_s"].get<double>(), end + 2.0, 0.011);
   EXPECT_TRUE(run["metrics"]["reference_finished"].get<bool>());
   std::filesystem::remove_all(cmd.out_dir);
+}
+
+TEST(Curb, UnderOneWheelIsMetByThatWheelOnly) {
+  RunCommand cmd;
+  cmd.scenario_path = kAssets + "/scenarios/drive_curb_lf.yaml";
+  cmd.out_dir = (std::filesystem::temp_directory_path() / "walkex_curb").string();
+  cmd.progress = false;
+  const nlohmann::json run = runScenario(cmd);
+  // The contact log: where each wheel met the ground, tick by tick.
+  std::ifstream in(cmd.out_dir + "/log.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) header.push_back(line);
+  std::map<std::string, double> highest;
+  std::map<std::string, size_t> column;
+  for (const char* l : interface::kLegNames) {
+    const auto it = std::find(header.begin(), header.end(), std::string("contact_z_") + l + "_m");
+    ASSERT_NE(it, header.end()) << l;
+    column[l] = static_cast<size_t>(it - header.begin());
+    highest[l] = -1e9;
+  }
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) cells.push_back(line);
+    for (const auto& [leg, c] : column) {
+      const double z = std::stod(cells.at(c));
+      if (std::isfinite(z)) highest[leg] = std::max(highest[leg], z);
+    }
+    ++rows;
+  }
+  EXPECT_GT(rows, 1000);
+  // LF climbs the 0.1 m curb (less its sinkage); the others never leave the level ground.
+  EXPECT_GT(highest["LF"], 0.07);
+  for (const char* l : {"RF", "LH", "RH"}) EXPECT_LT(highest[l], 0.01) << l;
+  EXPECT_TRUE(run["passed"].get<bool>()) << run["failures"];
+  EXPECT_FALSE(run["metrics"]["body_contact"].get<bool>());
+  EXPECT_GT(run["metrics"]["body_clearance_min_m"].get<double>(), 0.3);
+  std::filesystem::remove_all(cmd.out_dir);
+}
+
+TEST(PassLimits, LowerBoundsAndBooleans) {
+  std::map<std::string, PassLimit> pass;
+  pass["stability_margin_min_m"].min = 0.3;
+  pass["base_roll_max_deg"].max = 2.0;
+  pass["body_clearance_min_m"].min = 0.2;
+  pass["body_clearance_min_m"].max = 5.0;
+  pass["tipped"].max = 0.0;
+  nlohmann::json metrics = {{"stability_margin_min_m", 0.25},
+                            {"base_roll_max_deg", 1.0},
+                            {"body_clearance_min_m", 0.4},
+                            {"tipped", true}};
+  nlohmann::json failures = nlohmann::json::array(), unchecked = nlohmann::json::array();
+  applyPassLimits(pass, metrics, failures, unchecked);
+  ASSERT_EQ(failures.size(), 2u) << failures;
+  EXPECT_EQ(failures[0].get<std::string>().rfind("stability_margin_min_m = 0.250000 < 0.300000", 0),
+            0u);
+  EXPECT_EQ(failures[1].get<std::string>().rfind("tipped = 1.000000 > 0.000000", 0), 0u);
+  // A non-finite metric fails a lower bound as it fails an upper one.
+  metrics["stability_margin_min_m"] = std::numeric_limits<double>::quiet_NaN();
+  metrics["tipped"] = false;
+  failures = nlohmann::json::array();
+  applyPassLimits(pass, metrics, failures, unchecked);
+  EXPECT_EQ(failures.size(), 1u) << failures;
+  // The file's forms: a bare number is the upper bound; {min} and {min, max}; min > max refused.
+  const Scenario sc =
+      scenario("pass:\n  base_roll_max_deg: 2\n  stability_margin_min_m: {min: 0.3}\n");
+  EXPECT_EQ(*sc.pass.at("base_roll_max_deg").max, 2.0);
+  EXPECT_FALSE(sc.pass.at("base_roll_max_deg").min);
+  EXPECT_EQ(*sc.pass.at("stability_margin_min_m").min, 0.3);
+  EXPECT_NE(refusal("pass:\n  slide_m: {min: 0.5, max: 0.1}\n")
+                .find("test_variation.yaml:5: pass.slide_m.min: expected min ≤ max"),
+            std::string::npos);
+  EXPECT_NE(refusal("pass:\n  slide_m: {}\n").find("pass.slide_m: expected min, max or both"),
+            std::string::npos);
 }
 
 }  // namespace

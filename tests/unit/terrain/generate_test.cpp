@@ -119,3 +119,71 @@ map: {flat_ground: true}
 
 }  // namespace
 }  // namespace walkex::terrain
+
+namespace walkex::terrain {
+namespace {
+
+TEST(Features, BoxTrenchFiniteStepAndHeadedSlope) {
+  const TerrainSpec spec = parseTerrainSpec(R"(
+extent: {x: [-10, 10], y: [-10, 10]}
+resolution: 0.05
+base: {shape: slope, grade: 0.1, heading_deg: 90}
+features:
+  - {kind: box, position: [0, 0], length: 2, width: 1, height: 0.2, direction_deg: 90, ramp: 0.5}
+  - {kind: trench, position: [5, 5], length: 4, width: 0.6, height: 0.4}
+  - {kind: step_edge, position: [-5, -5], height: 0.3, size: 0.2, direction_deg: 0, length: 2}
+)",
+                                            "features.yaml");
+  const Terrain t = generate(spec, 1);
+  // The slope rises along +y (heading 90°): 0.1 per metre.
+  const auto ground = [](double /*x*/, double y) { return 0.1 * y; };
+  const auto above = [&](double x, double y) { return t.truth.height(x, y) - ground(x, y); };
+  // Box: 2 m along y (turned 90°), 1 m along x; flat top, sides running out over 0.5 m.
+  EXPECT_NEAR(above(0.0, 0.9), 0.2, 1e-9);
+  EXPECT_NEAR(above(0.45, 0.0), 0.2, 1e-9);
+  EXPECT_NEAR(above(0.75, 0.0), 0.1, 1e-9);  // halfway down its ramp
+  EXPECT_NEAR(above(0.0, 1.5), 0.0, 1e-9);   // beyond it
+  // Trench: dug 0.4 m, vertical sides.
+  EXPECT_NEAR(above(5.0, 5.0), -0.4, 1e-9);
+  EXPECT_NEAR(above(6.9, 5.0), -0.4, 1e-9);
+  EXPECT_NEAR(above(5.0, 5.5), 0.0, 1e-9);
+  // A step 2 m long: up beyond its edge, within its length only.
+  EXPECT_NEAR(above(-4.0, -5.0), 0.3, 1e-9);
+  EXPECT_NEAR(above(-4.0, -5.9), 0.3, 1e-9);
+  EXPECT_NEAR(above(-4.0, -3.5), 0.0, 1e-9);
+  EXPECT_NEAR(above(-6.0, -5.0), 0.0, 1e-9);
+}
+
+TEST(Features, BadValuesAreRefused) {
+  const auto refusal = [](const std::string& text) {
+    try {
+      parseTerrainSpec(text, "f.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal("features:\n  - {kind: box, position: [0, 0], width: 1}\n")
+                .rfind("f.yaml:2: features[0].length: expected a positive length and width", 0),
+            0u);
+  EXPECT_EQ(refusal("features:\n  - {kind: trench, position: [0, 0], length: 1, width: 1, "
+                    "height: -0.2}\n")
+                .rfind("f.yaml:2: features[0].height: expected a trench's depth, positive", 0),
+            0u);
+  EXPECT_EQ(refusal("base: {shape: slope, grade: 0.2}\n")
+                .rfind("f.yaml:1: base.grade: expected grade and heading_deg together", 0),
+            0u);
+  EXPECT_EQ(refusal("soil: {wheel_friction: 0.6, cohesion: 100}\n")
+                .rfind("f.yaml:1: soil.wheel_friction: expected wheel_friction or", 0),
+            0u);
+}
+
+TEST(Features, PlainWheelFrictionIsTheShearLimitOverTheLoad) {
+  const TerrainSpec spec = parseTerrainSpec("soil: {wheel_friction: 0.55}\n", "mu.yaml");
+  const SoilParameters s = spec.ground();
+  EXPECT_EQ(s.cohesion, 0.0);
+  EXPECT_NEAR(std::tan(s.friction_angle), 0.55, 1e-15);  // A·c + W·tan φ = μ·W
+}
+
+}  // namespace
+}  // namespace walkex::terrain

@@ -5,11 +5,13 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "walkex/common/config/field.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
+#include "walkex/harness/pass_limit.hpp"
 #include "walkex/harness/scenario_faults.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/model.hpp"
@@ -157,8 +159,8 @@ struct Scenario {
   } sensor_faults;
   /// The twin's faults at their times (scenario_faults.hpp).
   std::vector<TimedFault> faults;
-  /// metric name → the largest value that passes
-  std::map<std::string, double> pass;
+  /// metric name → the values that pass
+  std::map<std::string, PassLimit> pass;
   /// The controller that runs it (wbc, joint-pd); "" → `walkex run --controller`'s default.
   std::string controller;
   /// A controller.yaml / planner.yaml of its own, relative to this file ("" → the assets'); a
@@ -184,7 +186,7 @@ struct Scenario {
     a(WALKEX_FIELD(reference));
     a(WALKEX_FIELD(sensor_faults).optional());
     a(WALKEX_FIELD(faults).optional().doc("the twin's faults at their times"));
-    a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes"));
+    a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes, or {min, max}"));
     a(WALKEX_FIELD(controller)
           .optional()
           .oneOf(kControllers)

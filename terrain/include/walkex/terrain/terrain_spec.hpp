@@ -19,14 +19,29 @@ struct BaseShape {
   enum class Kind { kFlat, kSlope, kHills };
   Kind shape = Kind::kFlat;
   double grade_x = 0.0, grade_y = 0.0;        ///< slope: dz/dx, dz/dy
+  std::optional<double> grade, heading_deg;   ///< slope, the other way: rise per metre uphill
   double amplitude = 0.0, wavelength = 10.0;  ///< hills: peak height (m), wavelength (m)
+  /// The slope's dz/dx and dz/dy, from grade_x/grade_y or from grade and heading_deg.
+  double gradeX() const;
+  double gradeY() const;
   template <class A>
   void serialize(A& a) {
     a(WALKEX_FIELD(shape).optional());
     a(WALKEX_FIELD(grade_x).in(-1.0, 1.0).optional().doc("slope: dz/dx"));
     a(WALKEX_FIELD(grade_y).in(-1.0, 1.0).optional().doc("slope: dz/dy"));
+    a(WALKEX_FIELD(grade).in(0.0, 1.0).optional().doc("slope: rise per metre uphill"));
+    a(WALKEX_FIELD(heading_deg)
+          .in(-360.0, 360.0)
+          .optional()
+          .doc("slope: the uphill direction, counter-clockwise from +x"));
     a(WALKEX_FIELD(amplitude).in(-20.0, 20.0).optional().units("m").doc("hills: peak height"));
     a(WALKEX_FIELD(wavelength).above(0.0, 1e4).optional().units("m").doc("hills"));
+  }
+  void validate(const config::Validation& v) const {
+    v.require(grade.has_value() == heading_deg.has_value(), grade ? "grade" : "heading_deg",
+              "expected grade and heading_deg together");
+    v.require(!grade || (grade_x == 0.0 && grade_y == 0.0), "grade",
+              "expected either grade_x/grade_y or grade with heading_deg, not both");
   }
 };
 
@@ -44,13 +59,16 @@ struct NoiseSpec {
 };
 
 struct Feature {
-  enum class Kind { kGaussianBump, kFlatTopBump, kStepEdge, kRock };
+  enum class Kind { kGaussianBump, kFlatTopBump, kStepEdge, kRock, kBox, kTrench };
   Kind kind = Kind::kGaussianBump;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  double height = 0.1;     ///< m (negative: a dip)
+  double height = 0.1;     ///< m (negative: a dip); trench: its depth, dug down
   double size = 0.3;       ///< Gaussian σ; flat-top and rock radius; step ramp width (m)
   double edge = 0.1;       ///< flat-top: width of its cosine flank (m)
-  double direction = 0.0;  ///< step: rad about z of the uphill normal
+  double direction = 0.0;  ///< step: rad about z of the uphill normal; box, trench: of `length`
+  double length = 0.0;     ///< box, trench: along `direction`; step: along its edge (0: endless)
+  double width = 0.0;      ///< box, trench: across
+  double ramp = 0.0;       ///< box, trench: m over which its sides run out (0: vertical)
   bool mapped = false;     ///< true: the planner's map has it too
 };
 
@@ -60,8 +78,10 @@ struct FeatureSpec {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   double height = 0.1, size = 0.3, edge = 0.1;
   double direction_deg = 0.0;
+  double length = 0.0, width = 0.0, ramp = 0.0;
   bool mapped = false;
   Feature feature() const;
+  bool boxLike() const { return kind == Feature::Kind::kBox || kind == Feature::Kind::kTrench; }
   template <class A>
   void serialize(A& a) {
     a(WALKEX_FIELD(kind));
@@ -73,8 +93,27 @@ struct FeatureSpec {
           .units("m")
           .doc("Gaussian σ; flat-top and rock radius; step ramp width"));
     a(WALKEX_FIELD(edge).above(0.0, 100.0).optional().units("m").doc("flat-top: its flank"));
-    a(WALKEX_FIELD(direction_deg).optional().doc("step: of the uphill normal about z"));
+    a(WALKEX_FIELD(direction_deg)
+          .in(-360.0, 360.0)
+          .optional()
+          .doc("step: of the uphill normal about z; box, trench: of its length"));
+    a(WALKEX_FIELD(length).in(0.0, 1e4).optional().units("m").doc(
+        "box, trench: along direction_deg; step: of its edge (0: endless)"));
+    a(WALKEX_FIELD(width).in(0.0, 1e4).optional().units("m").doc("box, trench: across"));
+    a(WALKEX_FIELD(ramp)
+          .in(0.0, 100.0)
+          .optional()
+          .units("m")
+          .doc("box, trench: its sides run out over this (0: vertical)"));
     a(WALKEX_FIELD(mapped).optional().doc("the planner's map has it too"));
+  }
+  void validate(const config::Validation& v) const {
+    v.require(!boxLike() || (length > 0.0 && width > 0.0), length > 0.0 ? "width" : "length",
+              "expected a positive length and width for a box or trench");
+    v.require(kind != Feature::Kind::kTrench || height > 0.0, "height",
+              "expected a trench's depth, positive (it is dug down)");
+    v.require(boxLike() || kind == Feature::Kind::kStepEdge || (length == 0.0 && width == 0.0),
+              "length", "expected length and width only on a box, trench or step_edge");
   }
 };
 
@@ -98,6 +137,8 @@ struct FeatureRange {
     v.require(size[0] > 0 && size[1] >= size[0], "size", "expected 0 < min ≤ max");
     v.require(x[1] >= x[0] && y[1] >= y[0] && height[1] >= height[0], "",
               "expected [min, max] with min ≤ max");
+    v.require(kind != Feature::Kind::kBox && kind != Feature::Kind::kTrench, "kind",
+              "expected a bump, rock or step (boxes and trenches go in `features`)");
   }
 };
 
@@ -105,10 +146,16 @@ struct FeatureRange {
 /// `soil` over the ground's (a key not given is the ground's).
 struct SoilSpec {
   std::optional<double> friction, k_c, k_phi, n, cohesion, friction_angle_deg, shear_modulus;
+  /// A plain tyre–ground μ: the shear limit made μ·W (cohesion 0, φ = atan μ; docs/terrain.md).
+  std::optional<double> wheel_friction;
   SoilParameters over(const SoilParameters& base) const;
   template <class A>
   void serialize(A& a) {
     a(WALKEX_FIELD(friction).in(0.0, 5.0).optional().doc("Coulomb μ of a rigid contact"));
+    a(WALKEX_FIELD(wheel_friction)
+          .in(0.0, 5.0)
+          .optional()
+          .doc("a plain wheel μ: cohesion 0 and friction_angle_deg = atan μ"));
     a(WALKEX_FIELD(k_c).in(0.0, HUGE_VAL).optional().units("N/m^(n+1)").doc("Bekker cohesive"));
     a(WALKEX_FIELD(k_phi).in(0.0, HUGE_VAL).optional().units("N/m^(n+2)").doc("Bekker frictional"));
     a(WALKEX_FIELD(n).above(0.0, 3.0).optional().doc("sinkage exponent"));
@@ -119,6 +166,10 @@ struct SoilSpec {
           .optional()
           .units("m")
           .doc("K of Janosi–Hanamoto"));
+  }
+  void validate(const config::Validation& v) const {
+    v.require(!wheel_friction || (!cohesion && !friction_angle_deg), "wheel_friction",
+              "expected wheel_friction or cohesion/friction_angle_deg, not both");
   }
 };
 
@@ -228,7 +279,9 @@ struct EnumWords<terrain::Feature::Kind> {
   static constexpr std::pair<K, const char*> kWords[] = {{K::kGaussianBump, "gaussian_bump"},
                                                          {K::kFlatTopBump, "flat_top_bump"},
                                                          {K::kStepEdge, "step_edge"},
-                                                         {K::kRock, "rock"}};
+                                                         {K::kRock, "rock"},
+                                                         {K::kBox, "box"},
+                                                         {K::kTrench, "trench"}};
 };
 template <>
 struct EnumWords<terrain::SoilPatch::Shape> {

@@ -65,6 +65,11 @@ class Simulation {
   const WheelGeometry& wheelGeometry(int wheel = 0) const;
   /// Points of base, cabin or shovel touching the terrain in the last step (0: no crash).
   int rigidContactPoints() const;
+  /// The lowest point of the body, cabin and arm (every body off the legs, as its
+  /// equivalent-inertia box) over the truth terrain, at the last step's kinematics, m (negative:
+  /// below it; +inf off the terrain).
+  double bodyClearance() const;
+  const terrain::HeightField& terrainTruth() const;
   /// Whether any of them has touched the terrain since the last setState().
   bool crashed() const;
   /// World pose of a body's centre of mass as Bullet has it (for tests of the builder).

@@ -218,6 +218,13 @@ class YamlReader {
       static_assert(Configurable<T>,
                     "a field's type must be a number, bool, word, enum, "
                     "fixed vector, optional, list, map or configurable struct");
+      // A struct that a bare number may stand for (`limit: 0.3` for `limit: {max: 0.3}`).
+      if constexpr (requires(T & t) { t.fromNumber(1.0); }) {
+        if (n.IsScalar()) {
+          out.fromNumber(number(n, path, b, false));
+          return;
+        }
+      }
       readStruct(n, path, out);
     }
   }

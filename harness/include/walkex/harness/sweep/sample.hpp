@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "walkex/harness/pass_limit.hpp"
 #include "walkex/harness/sweep/sweep_spec.hpp"
 
 namespace walkex::harness::sweep {
@@ -22,7 +23,7 @@ struct Sample {
   std::uint64_t seed = 0;  ///< the scenario's seed in this sample
   std::string scenario;    ///< the base scenario file of this sample
   std::string family;      ///< the base scenario's name: results are compared per family
-  std::map<std::string, double> limits;  ///< the scenario's pass limits (metric → largest)
+  std::map<std::string, PassLimit> limits;  ///< the scenario's pass limits
   /// The files it was made from (scenario, terrain spec, controller.yaml, planner.yaml).
   std::vector<std::string> sources;
   /// File name in the run folder → its text (scenario.yaml first).
