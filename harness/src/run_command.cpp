@@ -65,6 +65,11 @@ RunFiles loadRunFiles(const RunCommand& cmd) {
     if (!under("controller.", controller) && !under("planner.", planner)) scenario.push_back(o);
   }
   Scenario sc = loadScenario(resolveScenario(cmd.scenario_path, "scenario"), scenario);
+  // The scenario's controller assumptions first, the command line's over them.
+  std::vector<config::Override> assumed;
+  for (const auto& [path, value] : sc.controller_overrides)
+    assumed.push_back({path, value, sc.source + ": controller_overrides." + path + "=" + value});
+  controller.insert(controller.begin(), assumed.begin(), assumed.end());
   // The command line's files first, then the scenario's own, then the assets'.
   const std::string controller_file = !cmd.controller_config.empty() ? cmd.controller_config
                                       : !sc.controller_config_path.empty()

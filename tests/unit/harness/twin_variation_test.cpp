@@ -516,5 +516,25 @@ TEST(PassLimits, LowerBoundsAndBooleans) {
             std::string::npos);
 }
 
+TEST(ControllerOverrides, WhatTheControllerAssumesComesFromTheScenario) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "walkex_assumed";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "s.yaml") << "terrain: " << kAssets << "/terrain/flat_firm.yaml\n"
+                                << "duration_s: 0.3\nreference: {type: stand}\n"
+                                << "controller_overrides: {contact.friction_coefficient: 0.3}\n";
+  RunCommand cmd;
+  cmd.scenario_path = (dir / "s.yaml").string();
+  cmd.out_dir = (dir / "out").string();
+  cmd.write_log = false;
+  cmd.progress = false;
+  nlohmann::json run = runScenario(cmd);
+  EXPECT_EQ(run["configuration"]["values"]["controller"]["contact"]["friction_coefficient"], 0.3);
+  // The command line's --set wins over the scenario's.
+  cmd.set = {"controller.contact.friction_coefficient=0.2"};
+  run = runScenario(cmd);
+  EXPECT_EQ(run["configuration"]["values"]["controller"]["contact"]["friction_coefficient"], 0.2);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace walkex::harness

@@ -167,6 +167,9 @@ struct Scenario {
   /// sweep's flattened sample names the copies its overrides were applied to.
   std::string controller_config, planner_config;
   std::string controller_config_path, planner_config_path;  ///< resolved against its folder
+  /// What the controller assumes, over its controller.yaml: key path → value
+  /// (`contact.friction_coefficient: 0.4`), read and checked as controller.yaml's own.
+  std::map<std::string, std::string> controller_overrides;
   /// The twin's machine where it is not the nominal one (the controller's, estimator's and
   /// planner's): twin/twin_variation.hpp.
   twin::TwinVariation twin;
@@ -197,6 +200,9 @@ struct Scenario {
     a(WALKEX_FIELD(planner_config)
           .optional()
           .doc("a planner.yaml, relative to this file (default: the assets')"));
+    a(WALKEX_FIELD(controller_overrides)
+          .optional()
+          .doc("controller.yaml key path → value: what the controller assumes"));
     a(WALKEX_FIELD(twin).optional().doc("the twin's machine, where it is not the nominal one"));
   }
   void validate(const config::Validation& v) const {
