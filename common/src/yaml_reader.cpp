@@ -38,11 +38,19 @@ Override parseOverride(const std::string& assignment, const std::string& what) {
   return {assignment.substr(0, eq), assignment.substr(eq + 1), assignment};
 }
 
+namespace {
+
+/// "--set key=value", or where else it was given.
+std::string origin(const Override& o) {
+  return o.from + " " + (o.given.empty() ? o.path + "=" + o.value : o.given);
+}
+
+}  // namespace
+
 void applyOverrides(YAML::Node root, const std::vector<Override>& overrides,
                     const std::string& source) {
   for (const Override& o : overrides) {
-    const std::string where =
-        "--set " + (o.given.empty() ? o.path + "=" + o.value : o.given) + " (over " + source + ")";
+    const std::string where = origin(o) + " (over " + source + ")";
     YAML::Node value;
     try {
       value = YAML::Load(o.value);
@@ -139,9 +147,7 @@ void YamlReader::failAt(int line, const std::string& path, const std::string& wh
   if (overrides_ != nullptr)
     for (const Override& o : *overrides_)
       if (path == o.path || path.rfind(o.path + ".", 0) == 0 || path.rfind(o.path + "[", 0) == 0)
-        throw ConfigError("--set " + (o.given.empty() ? o.path + "=" + o.value : o.given) +
-                              " (over " + source_ + ")",
-                          0, path, what);
+        throw ConfigError(origin(o) + " (over " + source_ + ")", 0, path, what);
   throw ConfigError(source_, line, path, what);
 }
 

@@ -68,7 +68,7 @@ RunFiles loadRunFiles(const RunCommand& cmd) {
   // The scenario's controller assumptions first, the command line's over them.
   std::vector<config::Override> assumed;
   for (const auto& [path, value] : sc.controller_overrides)
-    assumed.push_back({path, value, sc.source + ": controller_overrides." + path + "=" + value});
+    assumed.push_back({path, value, path + "=" + value, sc.source + ": controller_overrides:"});
   controller.insert(controller.begin(), assumed.begin(), assumed.end());
   // The command line's files first, then the scenario's own, then the assets'.
   const std::string controller_file = !cmd.controller_config.empty() ? cmd.controller_config

@@ -233,7 +233,11 @@ class Flattener {
       step();
     } catch (const ConfigError& e) {
       for (const Given& g : all_) {
-        if (std::string(e.what()).find(g.key + "=" + g.value) == std::string::npos) continue;
+        // Named by its override, or (a check against the machine) by the field it set or is in.
+        const std::string& f = e.field();
+        const bool named = std::string(e.what()).find(g.key + "=" + g.value) != std::string::npos;
+        const bool field = !f.empty() && (g.key.rfind(f, 0) == 0 || f.rfind(g.key, 0) == 0);
+        if (!named && !field) continue;
         throw ConfigError(
             spec_.source, g.line, g.field,
             "sample " + std::to_string(s_.index) + " (" + g.key + "=" + g.value + "): " + e.what());

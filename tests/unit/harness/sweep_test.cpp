@@ -249,3 +249,42 @@ TEST(SweepStatistics, AgainstClosedForms) {
 
 }  // namespace
 }  // namespace walkex::harness::sweep
+
+namespace walkex::harness::sweep {
+namespace {
+
+TEST(SweepSamples, TwinKeysAreSampledAndCheckedAgainstTheMachine) {
+  const SweepSpec s = parseSweepSpec(
+      "scenario: " + std::string(WALKEX_ASSETS_DIR) + "/scenarios/drive_over_bump.yaml\n" +
+          "samples: 3\nvary:\n  twin.links.CABIN.mass_scale: !Uniform {min: 1.0, max: 1.2}\n" +
+          "set:\n  faults: [{type: weak_actuator, joint: LF_HFE, scale: 0.5, start_s: 2}]\n",
+      "twin_sweep.yaml");
+  const std::vector<Sample> samples = sweepSamples(s, Shard{});
+  ASSERT_EQ(samples.size(), 3u);
+  for (const Sample& x : samples) {
+    const Scenario sc = parseScenario(x.files[0].second, "runs/0/scenario.yaml");
+    ASSERT_EQ(sc.twin.links.count("CABIN"), 1u);
+    const double m = sc.twin.links.at("CABIN").mass_scale;
+    EXPECT_GE(m, 1.0);
+    EXPECT_LE(m, 1.2);
+    ASSERT_EQ(sc.faults.size(), 1u);
+    EXPECT_EQ(sc.faults[0].on_joint.joint, "LF_HFE");
+  }
+  // A name the machine does not have is refused before anything runs, at the sweep's line.
+  try {
+    sweepSamples(
+        parseSweepSpec("scenario: " + std::string(WALKEX_ASSETS_DIR) +
+                           "/scenarios/drive_over_bump.yaml\nsamples: 1\nvary:\n"
+                           "  twin.links.CABBIN.mass_scale: !Uniform {min: 1.0, max: 1.2}\n",
+                       "twin_sweep.yaml"),
+        Shard{});
+    ADD_FAILURE() << "an unknown link accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("twin_sweep.yaml:4: vary.twin.links.CABBIN.mass_scale"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace walkex::harness::sweep

@@ -142,7 +142,8 @@ struct IsMap<std::map<std::string, T>> : std::true_type {};
 /// yaml_reader.hpp's parseConfig applies them to the file's tree before reading it.
 struct Override {
   std::string path, value;
-  std::string given;  ///< as the user wrote it ("terrain.resolution=0.05"), for errors
+  std::string given;           ///< as the user wrote it ("terrain.resolution=0.05"), for errors
+  std::string from = "--set";  ///< where it was given, for errors (a file's map of them)
 };
 /// "key.path=value" → {path, value}; ConfigError naming `what` when it has no '=' or no path.
 Override parseOverride(const std::string& assignment, const std::string& what);
