@@ -43,6 +43,8 @@ pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 # Ipopt 3.11 (MUMPS): the planner's NLP solver and the QP tests' oracle. Its .pc adds -DHAVE_CSTDDEF.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# Offscreen OpenGL (Mesa llvmpipe): libOSMesa exports every gl* symbol; never link -lGL before it.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 set(WALKEX_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 # The binaries find their assets at ../share/walkex/assets (control/model/src/load.cpp): in the

@@ -6,6 +6,7 @@ add_executable(walkex_bench
   hqp_bench.cpp
   model_bench.cpp
   plan_bench.cpp
+  render_bench.cpp
   twin_bench.cpp
 )
-target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control walkex::terrain walkex::twin walkex::plan benchmark::benchmark_main)
+target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control walkex::terrain walkex::twin walkex::render walkex::plan benchmark::benchmark_main)

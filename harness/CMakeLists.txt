@@ -48,6 +48,7 @@ add_library(walkex_harness
   src/run_metrics.cpp
   src/scenario.cpp
   src/standing_start.cpp
+  src/render_command.cpp
   src/terrain_command.cpp
   src/twin_command.cpp
 )
@@ -56,7 +57,7 @@ add_library(walkex::harness ALIAS walkex_harness)
 target_include_directories(walkex_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(walkex_harness
   PUBLIC walkex::model walkex::terrain walkex::twin walkex::control walkex::can walkex::plan nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp Boost::headers)
+  PRIVATE walkex::render yaml-cpp Boost::headers)
 
 add_executable(walkex
   src/main.cpp

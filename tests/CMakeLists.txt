@@ -26,6 +26,7 @@ add_executable(walkex_tests
   unit/harness/model_info_test.cpp
   unit/harness/sweep_test.cpp
   unit/harness/twin_variation_test.cpp
+  unit/harness/render_command_test.cpp
   integration/sweep_cli_test.cpp
   unit/plan/nlp_test.cpp
   unit/plan/local_qp_test.cpp
@@ -52,9 +53,10 @@ add_executable(walkex_tests
   unit/twin/simulation_test.cpp
   unit/twin/twin_interface_test.cpp
   unit/twin/wheel_soil_contact_test.cpp
+  unit/render/renderer_test.cpp
 )
 target_link_libraries(walkex_tests PRIVATE
-  walkex::model walkex::control walkex::terrain walkex::twin walkex::can walkex::harness walkex::plan walkex_test_support PkgConfig::PNG
+  walkex::model walkex::control walkex::terrain walkex::twin walkex::can walkex::harness walkex::plan walkex::render walkex_test_support PkgConfig::PNG
   GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json yaml-cpp
   urdfdom::urdfdom_model PkgConfig::BULLET)
 target_compile_definitions(walkex_tests PRIVATE WALKEX_CLI="$<TARGET_FILE:walkex>"

@@ -9,3 +9,4 @@ walkex_library(walkex_twin
   PUBLIC_DEPS walkex_model walkex_interface walkex_terrain Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)
 add_library(walkex::twin ALIAS walkex_twin)
+add_subdirectory(render)

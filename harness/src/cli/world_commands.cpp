@@ -1,9 +1,10 @@
-// The subcommands about the machine and its world: model-info, demo, terrain, twin.
+// The subcommands about the machine and its world: model-info, demo, terrain, twin, render.
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/render_command.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/terrain_command.hpp"
 #include "walkex/harness/twin_command.hpp"
@@ -91,6 +92,28 @@ Subcommand addTwin(CLI::App& app) {
 
   return {sub, [cmd] {
             std::cout << runTwinCommand(*cmd);
+            return 0;
+          }};
+}
+
+Subcommand addRender(CLI::App& app) {
+  auto cmd = std::make_shared<RenderCommand>();
+  auto* sub = app.add_subcommand(
+      "render",
+      "Draw frames of a finished run (a `walkex run` folder with log.csv) offscreen with OSMesa: "
+      "the truth terrain (coloured by height; mud darker, unmapped features orange), the machine "
+      "at the logged state, the reference (blue) and executed (magenta) base paths, the wheels' "
+      "normal forces (red). PNGs frame_<view>_<t>.png; the last row's when no time is given.");
+  sub->add_option("run", cmd->run_dir, "a run folder (run.json and log.csv)")->required();
+  sub->add_option("--t", cmd->times, "a frame at this run time, s (repeatable)");
+  sub->add_option("--every", cmd->every_s, "a frame every this many seconds of the run");
+  sub->add_option("--view", cmd->view, "camera: chase, side or top (follow the base)")
+      ->capture_default_str();
+  sub->add_option("--size", cmd->size, "frame size WxH, pixels")->capture_default_str();
+  sub->add_option("--out", cmd->out_dir, "output folder (default RUN/frames)");
+
+  return {sub, [cmd] {
+            std::cout << runRenderCommand(*cmd);
             return 0;
           }};
 }

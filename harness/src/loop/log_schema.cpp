@@ -6,14 +6,14 @@
 #include "walkex/interface/reference.hpp"
 
 namespace walkex::harness {
-namespace {
 
-/// The unit suffix of a joint's position column (rad or m) and of its command (N·m, N, rad/s or
-/// m/s by its actuation mode).
 std::string jointPositionColumn(const model::Joint& j) {
   return "q_" + j.name + (j.type == model::JointType::kPrismatic ? "_m" : "_rad");
 }
 
+namespace {
+
+/// The unit suffix of a joint's command column (N·m, N, rad/s or m/s by its actuation mode).
 std::string jointCommandColumn(const model::Joint& j) {
   const bool prismatic = j.type == model::JointType::kPrismatic;
   const char* unit = j.mode == model::ActuationMode::kTorque ? (prismatic ? "_N" : "_Nm")

@@ -29,6 +29,8 @@ constexpr unsigned operator|(unsigned a, LogGroup b) { return a | static_cast<un
 
 /// The header of a log with these groups (a LogGroup or their `|`).
 std::vector<std::string> logColumns(const model::Model& model, unsigned groups);
+/// A joint's position column: q_<joint>_rad, or _m for a prismatic joint.
+std::string jointPositionColumn(const model::Joint& j);
 
 /// A row of values, fixed size so the real-time loop can hand it over without allocating.
 struct LogRow {

@@ -1,0 +1,189 @@
+#include "walkex/harness/render_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "walkex/common/config/yaml_reader.hpp"
+#include "walkex/harness/log_schema.hpp"
+#include "walkex/harness/scenario.hpp"
+#include "walkex/model/data.hpp"
+#include "walkex/model/kinematics.hpp"
+#include "walkex/model/load.hpp"
+#include "walkex/render/renderer.hpp"
+#include "walkex/terrain/generate.hpp"
+
+namespace walkex::harness {
+namespace {
+
+/// log.csv as columns of numbers; a row with another count of cells is refused with its line.
+struct RunLog {
+  std::map<std::string, size_t> column;
+  std::vector<std::vector<double>> rows;
+
+  double at(size_t row, const std::string& name) const {
+    const auto it = column.find(name);
+    if (it == column.end()) throw std::runtime_error("log.csv: no column " + name);
+    return rows[row][it->second];
+  }
+};
+
+RunLog readLog(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot be opened (a run written with --no-log?)");
+  RunLog log;
+  std::string line;
+  std::getline(in, line);
+  size_t n = 0;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) log.column[line] = n++;
+  if (!log.column.count("time_s"))
+    throw std::invalid_argument(path + ":1: expected a log.csv header");
+  for (int number = 2; std::getline(in, line); ++number) {
+    std::vector<double> row;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) {
+      char* end = nullptr;
+      row.push_back(std::strtod(line.c_str(), &end));
+      if (end == line.c_str())
+        throw std::invalid_argument(path + ":" + std::to_string(number) + ": '" + line +
+                                    "' is not a number");
+    }
+    if (row.size() != n)
+      throw std::invalid_argument(path + ":" + std::to_string(number) + ": expected " +
+                                  std::to_string(n) + " values, got " + std::to_string(row.size()) +
+                                  " (a log cut short?)");
+    log.rows.push_back(std::move(row));
+  }
+  if (log.rows.empty()) throw std::invalid_argument(path + ": no rows");
+  return log;
+}
+
+/// The run's truth terrain: its scenario with the terrain overrides it ran with, at its seed.
+terrain::Terrain runTerrain(const nlohmann::json& run, const std::string& run_json) {
+  if (!run.contains("scenario") || !run.contains("seed"))
+    throw std::invalid_argument(run_json + ": not a run's run.json (no scenario or seed)");
+  std::vector<config::Override> overrides;
+  for (const auto& s : run.value("overrides", nlohmann::json::array()))
+    overrides.push_back(config::parseOverride(s.get<std::string>(), "run.json overrides"));
+  const Scenario sc = loadScenario(run["scenario"].get<std::string>(), overrides);
+  return terrain::generate(terrain::loadTerrainSpec(sc.terrain_path, sc.terrain_overrides),
+                           run["seed"].get<std::uint64_t>());
+}
+
+Eigen::VectorXd configurationAt(const model::Model& m, const RunLog& log, size_t row) {
+  Eigen::VectorXd q = m.nominalConfiguration();
+  for (int i = 0; i < 3; ++i) q[i] = log.at(row, std::string("base_") + "xyz"[i] + "_m");
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(log.at(row, "base_yaw_rad"), Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(log.at(row, "base_pitch_rad"), Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(log.at(row, "base_roll_rad"), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  q.segment<4>(3) = Eigen::Quaterniond(R).coeffs();
+  for (const model::Joint& j : m.joints()) q[j.q_index] = log.at(row, jointPositionColumn(j));
+  return q;
+}
+
+/// The frame's overlays: both base paths (the executed one up to `row`), the wheels' normal
+/// forces as arrows at their contacts (where the log has them).
+void overlays(const model::Model& m, const RunLog& log, size_t row, render::FrameState& f) {
+  for (size_t r = 0; r < log.rows.size(); ++r) {
+    f.reference_path.emplace_back(log.at(r, "ref_x_m"), log.at(r, "ref_y_m"), log.at(r, "ref_z_m"));
+    if (r <= row)
+      f.executed_path.emplace_back(log.at(r, "base_x_m"), log.at(r, "base_y_m"),
+                                   log.at(r, "base_z_m"));
+  }
+  if (!log.column.count("fn_LF_N")) return;
+  model::Data data(m);
+  model::forwardKinematics(m, data, f.q);
+  for (int l = 0; l < model::kLegs; ++l) {
+    const std::string leg = model::kLegNames[l];
+    const Eigen::Vector3d c = data.p_frame[m.frameId(leg + "_WHEEL_CENTER")];
+    const double z = log.column.count("contact_z_" + leg + "_m")
+                         ? log.at(row, "contact_z_" + leg + "_m")
+                         : c.z() - m.wheelRadius(l);
+    if (!std::isfinite(z)) continue;  // in the air
+    f.contact_point[l] = Eigen::Vector3d(c.x(), c.y(), z);
+    f.contact_force[l] = Eigen::Vector3d(0, 0, log.at(row, "fn_" + leg + "_N"));
+  }
+}
+
+std::pair<int, int> parseSize(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(s);
+  if (!(in >> w >> x >> h) || x != 'x' || !in.eof() || w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw std::invalid_argument("--size: expected WxH between 16x16 and 8192x8192, got '" + s +
+                                "'");
+  return {w, h};
+}
+
+/// The log rows the frames are of: nearest to each --t, every --every s, or the last.
+std::vector<size_t> frameRows(const RenderCommand& cmd, const RunLog& log) {
+  const double t0 = log.at(0, "time_s"), t1 = log.at(log.rows.size() - 1, "time_s");
+  std::vector<double> times = cmd.times;
+  if (cmd.every_s > 0.0)
+    for (double t = t0; t <= t1 + 1e-9; t += cmd.every_s) times.push_back(t);
+  if (times.empty()) times.push_back(t1);
+  std::vector<size_t> rows;
+  for (double t : times) {
+    if (!std::isfinite(t) || t < t0 - 1e-9 || t > t1 + 1e-9)
+      throw std::invalid_argument("--t " + std::to_string(t) + ": the run's log covers " +
+                                  std::to_string(t0) + " … " + std::to_string(t1) + " s");
+    size_t best = 0;
+    for (size_t r = 0; r < log.rows.size(); ++r)
+      if (std::abs(log.at(r, "time_s") - t) < std::abs(log.at(best, "time_s") - t)) best = r;
+    rows.push_back(best);
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::string runRenderCommand(const RenderCommand& cmd) {
+  if (!(cmd.every_s >= 0.0) || !std::isfinite(cmd.every_s))
+    throw std::invalid_argument("--every: expected seconds ≥ 0");
+  const render::View view = render::parseView(cmd.view);
+  const auto [width, height] = parseSize(cmd.size);
+  const std::filesystem::path dir(cmd.run_dir);
+  const std::string run_json = (dir / "run.json").string();
+  if (!std::filesystem::exists(run_json))
+    throw std::invalid_argument(cmd.run_dir + ": not a run folder (no run.json)");
+  const nlohmann::json run = nlohmann::json::parse(config::readFileText(run_json));
+  const RunLog log = readLog((dir / "log.csv").string());
+  const std::vector<size_t> rows = frameRows(cmd, log);
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const terrain::Terrain terrain = runTerrain(run, run_json);
+  render::Renderer renderer(model, terrain, render::loadVisuals(model, model::defaultUrdfPath()),
+                            width, height);
+  const std::filesystem::path out =
+      cmd.out_dir.empty() ? dir / "frames" : std::filesystem::path(cmd.out_dir);
+  std::filesystem::create_directories(out);
+  std::ostringstream report;
+  for (size_t row : rows) {
+    const auto t0 = std::chrono::steady_clock::now();
+    render::FrameState f;
+    f.q = configurationAt(model, log, row);
+    overlays(model, log, row, f);
+    const render::Image img = renderer.render(f, view);
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%s_%08.3f.png", render::viewName(view),
+                  log.at(row, "time_s"));
+    render::writePng(img, (out / name).string());
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    report << (out / name).string() << "  (" << ms << " ms)\n";
+    if (cmd.progress) std::cerr << "walkex render: " << name << "\n";
+  }
+  return report.str();
+}
+
+}  // namespace walkex::harness

@@ -1,0 +1,88 @@
+// `walkex render` on a run folder: the frames it writes, and one clear line for a folder that is
+// not a run, a log cut short or a time outside the run (and no frame written then).
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "walkex/harness/render_command.hpp"
+#include "walkex/harness/run_command.hpp"
+
+namespace walkex::harness {
+namespace {
+
+std::filesystem::path runDir() {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / "walkex_render_run";
+    RunCommand cmd;
+    cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/drive_curb_lf.yaml";
+    cmd.set = {"duration_s=2"};
+    cmd.out_dir = d.string();
+    cmd.progress = false;
+    runScenario(cmd);
+    return d;
+  }();
+  return dir;
+}
+
+std::string refusal(const RenderCommand& cmd) {
+  try {
+    runRenderCommand(cmd);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted " << cmd.run_dir;
+  return "";
+}
+
+TEST(RenderCommand, WritesAFramePerTimeAsked) {
+  RenderCommand cmd;
+  cmd.run_dir = runDir().string();
+  cmd.times = {0.5, 1.5};
+  cmd.view = "side";
+  cmd.size = "320x240";
+  cmd.out_dir = (runDir() / "frames").string();
+  cmd.progress = false;
+  const std::string report = runRenderCommand(cmd);
+  for (const char* name : {"frame_side_0000.500.png", "frame_side_0001.500.png"})
+    EXPECT_TRUE(std::filesystem::exists(runDir() / "frames" / name)) << report;
+}
+
+TEST(RenderCommand, BadInputIsOneLineAndWritesNothing) {
+  const auto empty = std::filesystem::temp_directory_path() / "walkex_render_empty";
+  std::filesystem::create_directories(empty);
+  RenderCommand cmd;
+  cmd.progress = false;
+  cmd.run_dir = empty.string();
+  EXPECT_NE(refusal(cmd).find("not a run folder (no run.json)"), std::string::npos);
+  // A log cut off in the middle of a row.
+  const auto cut = std::filesystem::temp_directory_path() / "walkex_render_cut";
+  std::filesystem::create_directories(cut);
+  std::filesystem::copy_file(runDir() / "run.json", cut / "run.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    std::ifstream in(runDir() / "log.csv");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut / "log.csv") << text.substr(0, text.size() / 2);
+  }
+  cmd.run_dir = cut.string();
+  const std::string msg = refusal(cmd);
+  EXPECT_NE(msg.find("log.csv:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(a log cut short?)"), std::string::npos) << msg;
+  cmd.run_dir = runDir().string();
+  cmd.times = {99.0};
+  EXPECT_NE(refusal(cmd).find("--t 99.000000: the run's log covers"), std::string::npos);
+  cmd.times = {};
+  cmd.view = "front";
+  EXPECT_NE(refusal(cmd).find("--view: expected chase, side or top"), std::string::npos);
+  cmd.view = "chase";
+  cmd.size = "800by600";
+  EXPECT_NE(refusal(cmd).find("--size: expected WxH"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(cut / "frames"));
+  std::filesystem::remove_all(empty);
+  std::filesystem::remove_all(cut);
+}
+
+}  // namespace
+}  // namespace walkex::harness
