@@ -48,6 +48,7 @@ add_library(walkex_harness
   src/run_metrics.cpp
   src/scenario.cpp
   src/standing_start.cpp
+  src/plot_command.cpp
   src/render_command.cpp
   src/terrain_command.cpp
   src/twin_command.cpp

@@ -21,6 +21,7 @@ Subcommand addDemo(CLI::App& app);
 Subcommand addTerrain(CLI::App& app);
 Subcommand addTwin(CLI::App& app);
 Subcommand addRender(CLI::App& app);
+Subcommand addPlot(CLI::App& app);
 Subcommand addPlan(CLI::App& app);
 Subcommand addRun(CLI::App& app);
 Subcommand addCanLoad(CLI::App& app);

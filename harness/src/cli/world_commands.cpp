@@ -1,9 +1,10 @@
-// The subcommands about the machine and its world: model-info, demo, terrain, twin, render.
+// The subcommands about the machine and its world: model-info, demo, terrain, twin, render, plot.
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "walkex/harness/model_info.hpp"
+#include "walkex/harness/plot_command.hpp"
 #include "walkex/harness/render_command.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/terrain_command.hpp"
@@ -116,6 +117,20 @@ Subcommand addRender(CLI::App& app) {
             std::cout << runRenderCommand(*cmd);
             return 0;
           }};
+}
+
+Subcommand addPlot(CLI::App& app) {
+  auto cmd = std::make_shared<PlotCommand>();
+  auto* sub = app.add_subcommand(
+      "plot",
+      "Plot a finished run (log.csv) with matplotlib: base height, roll and pitch against the "
+      "reference with the obstacles' passage shaded; the LF leg; wheel forces and slip; the base "
+      "paths from above; joint commands; tick time. PNGs in RUN/plots (needs "
+      "python3-matplotlib; WALKEX_PYTHON names another interpreter). Exit 2 bad input, 3 no "
+      "matplotlib.");
+  sub->add_option("run", cmd->run_dir, "a run folder (log.csv)")->required();
+  sub->add_option("--out", cmd->out_dir, "output folder (default RUN/plots)");
+  return {sub, [cmd] { return runPlotCommand(*cmd); }};
 }
 
 }  // namespace walkex::harness::cli

@@ -1,11 +1,13 @@
 // `walkex render` on a run folder: the frames it writes, and one clear line for a folder that is
 // not a run, a log cut short or a time outside the run (and no frame written then).
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "walkex/harness/plot_command.hpp"
 #include "walkex/harness/render_command.hpp"
 #include "walkex/harness/run_command.hpp"
 
@@ -81,6 +83,34 @@ TEST(RenderCommand, BadInputIsOneLineAndWritesNothing) {
   EXPECT_NE(refusal(cmd).find("--size: expected WxH"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(cut / "frames"));
   std::filesystem::remove_all(empty);
+  std::filesystem::remove_all(cut);
+}
+
+TEST(PlotCommand, ThePlotsOfARunAndOneLineForBadInput) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
+    GTEST_SKIP() << "matplotlib missing (apt install python3-matplotlib)";
+  PlotCommand cmd;
+  cmd.run_dir = runDir().string();
+  cmd.out_dir = (runDir() / "plots").string();
+  ASSERT_EQ(runPlotCommand(cmd), 0);
+  for (const char* f :
+       {"attitude.png", "lf_leg.png", "wheels.png", "path.png", "commands.png", "timing.png"}) {
+    const auto path = runDir() / "plots" / f;
+    ASSERT_TRUE(std::filesystem::exists(path)) << f;
+    EXPECT_GT(std::filesystem::file_size(path), 10000u) << f;  // axes, lines and labels
+    EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp.png")) << f;
+  }
+  const auto cut = std::filesystem::temp_directory_path() / "walkex_plot_cut";
+  std::filesystem::create_directories(cut);
+  {
+    std::ifstream in(runDir() / "log.csv");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut / "log.csv") << text.substr(0, text.size() / 2);
+  }
+  cmd.run_dir = cut.string();
+  cmd.out_dir = (cut / "plots").string();
+  EXPECT_EQ(runPlotCommand(cmd), 2);
+  EXPECT_FALSE(std::filesystem::exists(cut / "plots"));
   std::filesystem::remove_all(cut);
 }
 

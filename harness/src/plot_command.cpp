@@ -1,0 +1,41 @@
+#include "walkex/harness/plot_command.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "walkex/model/load.hpp"
+
+extern char** environ;
+
+namespace walkex::harness {
+
+int runPlotCommand(const PlotCommand& cmd) {
+  const char* env = std::getenv("WALKEX_PYTHON");
+  // Debian's interpreter, not whatever python3 is first on PATH: python3-matplotlib is its.
+  const std::string python = env && *env ? env : "/usr/bin/python3";
+  const std::string script = model::assetPath("plot/plot_run.py");
+  std::vector<std::string> args = {python, script, cmd.run_dir};
+  if (!cmd.out_dir.empty()) args.insert(args.end(), {"--out", cmd.out_dir});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (rc != 0)
+    throw std::runtime_error("walkex plot: cannot start " + python + ": " + std::strerror(rc) +
+                             " (apt install python3-matplotlib, or set WALKEX_PYTHON)");
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error("walkex plot: lost the plotting process");
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  throw std::runtime_error("walkex plot: " + script + " ended by signal " +
+                           std::to_string(WTERMSIG(status)));
+}
+
+}  // namespace walkex::harness
