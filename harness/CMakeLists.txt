@@ -43,6 +43,8 @@ add_library(walkex_harness
   src/run/bus_rig.cpp
   src/run/run_inputs.cpp
   src/run/run_log.cpp
+  src/run/log_reader.cpp
+  src/report/report_command.cpp
   src/pass_limit.cpp
   src/run/fault_schedule.cpp
   src/run_metrics.cpp

@@ -126,3 +126,6 @@ set_tests_properties(install.relocatable PROPERTIES TIMEOUT 120)
 # slurmctld, slurmd on localhost); skipped (exit 77) where it cannot start one.
 add_test(NAME sweep.slurm_one_node COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:walkex> ${WALKEX_ASSETS_DIR}/sweeps/smoke.yaml)
 set_tests_properties(sweep.slurm_one_node PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The HTML reports in headless Chromium: no console message, every image decoded.
+add_test(NAME report.chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh $<TARGET_FILE:walkex> ${WALKEX_ASSETS_DIR})
+set_tests_properties(report.chromium PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

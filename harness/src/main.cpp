@@ -25,7 +25,7 @@ int run(int argc, char** argv) {
       cli::addCanLoad(app),    cli::addCanTable(app), cli::addCanReplay(app),
       cli::addEcuSim(app),     cli::addField(app),    cli::addRehearsalReport(app),
       cli::addConfigKeys(app), cli::addSweep(app),    cli::addRender(app),
-      cli::addPlot(app)};
+      cli::addPlot(app),       cli::addReport(app)};
   app.set_version_flag("--version", walkex::harness::versionLine(),
                        "walkex's version and the git commit it was built from");
   walkex::harness::setCommandLine(argc, argv);

@@ -35,4 +35,34 @@ double percentile(std::vector<double> v, double p) {
   return v[k];
 }
 
+std::string markupEscape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;
+      default:
+        // XML 1.0 forbids most control characters (a crash's stderr may hold them).
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+          out += '?';
+        else
+          out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace walkex::harness

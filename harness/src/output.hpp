@@ -14,6 +14,9 @@ namespace walkex::harness {
 
 /// Writes to path.tmp, then renames: a failed run leaves no partial file behind.
 void writeAtomically(const std::string& path, const std::string& text);
+/// Text safe inside XML or HTML, in an element or a quoted attribute (control characters XML 1.0
+/// forbids become '?').
+std::string markupEscape(const std::string& s);
 /// Roll, pitch, yaw (Z-Y-X) of a rotation.
 Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& R);
 /// Of the base in a configuration q (quaternion at q[3..6], x y z w).

@@ -1,5 +1,6 @@
 #include "walkex/harness/plot_command.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -26,7 +27,11 @@ int runPlotCommand(const PlotCommand& cmd) {
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  if (cmd.quiet) posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  const int rc = posix_spawn(&pid, python.c_str(), &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
   if (rc != 0)
     throw std::runtime_error("walkex plot: cannot start " + python + ": " + std::strerror(rc) +
                              " (apt install python3-matplotlib, or set WALKEX_PYTHON)");

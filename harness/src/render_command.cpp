@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "run/log_reader.hpp"
 #include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/harness/log_schema.hpp"
 #include "walkex/harness/scenario.hpp"
@@ -24,47 +25,6 @@
 
 namespace walkex::harness {
 namespace {
-
-/// log.csv as columns of numbers; a row with another count of cells is refused with its line.
-struct RunLog {
-  std::map<std::string, size_t> column;
-  std::vector<std::vector<double>> rows;
-
-  double at(size_t row, const std::string& name) const {
-    const auto it = column.find(name);
-    if (it == column.end()) throw std::runtime_error("log.csv: no column " + name);
-    return rows[row][it->second];
-  }
-};
-
-RunLog readLog(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot be opened (a run written with --no-log?)");
-  RunLog log;
-  std::string line;
-  std::getline(in, line);
-  size_t n = 0;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) log.column[line] = n++;
-  if (!log.column.count("time_s"))
-    throw std::invalid_argument(path + ":1: expected a log.csv header");
-  for (int number = 2; std::getline(in, line); ++number) {
-    std::vector<double> row;
-    for (std::stringstream ss(line); std::getline(ss, line, ',');) {
-      char* end = nullptr;
-      row.push_back(std::strtod(line.c_str(), &end));
-      if (end == line.c_str())
-        throw std::invalid_argument(path + ":" + std::to_string(number) + ": '" + line +
-                                    "' is not a number");
-    }
-    if (row.size() != n)
-      throw std::invalid_argument(path + ":" + std::to_string(number) + ": expected " +
-                                  std::to_string(n) + " values, got " + std::to_string(row.size()) +
-                                  " (a log cut short?)");
-    log.rows.push_back(std::move(row));
-  }
-  if (log.rows.empty()) throw std::invalid_argument(path + ": no rows");
-  return log;
-}
 
 /// The run's truth terrain: its scenario with the terrain overrides it ran with, at its seed.
 terrain::Terrain runTerrain(const nlohmann::json& run, const std::string& run_json) {
@@ -78,7 +38,7 @@ terrain::Terrain runTerrain(const nlohmann::json& run, const std::string& run_js
                            run["seed"].get<std::uint64_t>());
 }
 
-Eigen::VectorXd configurationAt(const model::Model& m, const RunLog& log, size_t row) {
+Eigen::VectorXd configurationAt(const model::Model& m, const LogTable& log, size_t row) {
   Eigen::VectorXd q = m.nominalConfiguration();
   for (int i = 0; i < 3; ++i) q[i] = log.at(row, std::string("base_") + "xyz"[i] + "_m");
   const Eigen::Matrix3d R =
@@ -93,7 +53,7 @@ Eigen::VectorXd configurationAt(const model::Model& m, const RunLog& log, size_t
 
 /// The frame's overlays: both base paths (the executed one up to `row`), the wheels' normal
 /// forces as arrows at their contacts (where the log has them).
-void overlays(const model::Model& m, const RunLog& log, size_t row, render::FrameState& f) {
+void overlays(const model::Model& m, const LogTable& log, size_t row, render::FrameState& f) {
   for (size_t r = 0; r < log.rows.size(); ++r) {
     f.reference_path.emplace_back(log.at(r, "ref_x_m"), log.at(r, "ref_y_m"), log.at(r, "ref_z_m"));
     if (r <= row)
@@ -126,7 +86,7 @@ std::pair<int, int> parseSize(const std::string& s) {
 }
 
 /// The log rows the frames are of: nearest to each --t, every --every s, or the last.
-std::vector<size_t> frameRows(const RenderCommand& cmd, const RunLog& log) {
+std::vector<size_t> frameRows(const RenderCommand& cmd, const LogTable& log) {
   const double t0 = log.at(0, "time_s"), t1 = log.at(log.rows.size() - 1, "time_s");
   std::vector<double> times = cmd.times;
   if (cmd.every_s > 0.0)
@@ -157,7 +117,7 @@ std::string runRenderCommand(const RenderCommand& cmd) {
   if (!std::filesystem::exists(run_json))
     throw std::invalid_argument(cmd.run_dir + ": not a run folder (no run.json)");
   const nlohmann::json run = nlohmann::json::parse(config::readFileText(run_json));
-  const RunLog log = readLog((dir / "log.csv").string());
+  const LogTable log = readLogCsv((dir / "log.csv").string());
   const std::vector<size_t> rows = frameRows(cmd, log);
   const model::Model model =
       model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());

@@ -22,6 +22,7 @@
 #include "walkex/harness/fault_schedule.hpp"
 #include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/provenance.hpp"
+#include "walkex/harness/report_command.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/state_sources.hpp"
 #include "walkex/harness/world.hpp"
@@ -353,6 +354,13 @@ std::string runDemo(const std::string& out_dir) {
     os << line;
   }
   os << "  logs → " << out_dir << "/{wbc,joint-pd}/\n";
+  for (const char* c : controllers) {
+    ReportCommand rc;
+    rc.dir = (std::filesystem::path(out_dir) / c).string();
+    rc.progress = false;
+    std::cerr << "walkex demo: writing the report of the " << c << " run …\n";
+    os << "  report → " << runReportCommand(rc) << "\n";
+  }
   return os.str();
 }
 

@@ -22,6 +22,7 @@ Subcommand addTerrain(CLI::App& app);
 Subcommand addTwin(CLI::App& app);
 Subcommand addRender(CLI::App& app);
 Subcommand addPlot(CLI::App& app);
+Subcommand addReport(CLI::App& app);
 Subcommand addPlan(CLI::App& app);
 Subcommand addRun(CLI::App& app);
 Subcommand addCanLoad(CLI::App& app);

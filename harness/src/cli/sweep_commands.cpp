@@ -117,6 +117,7 @@ Subcommand addSweep(CLI::App& app) {
                   "as K); `walkex sweep merge` joins the shards")
       ->capture_default_str();
   sub->add_option("--out", cmd->out_dir, "output folder (created)")->capture_default_str();
+  sub->add_flag("!--no-report", cmd->html_report, "skip report.html (walkex report) at the end");
   sub->add_flag("--resume", cmd->resume,
                 "finish a stopped sweep in --out: samples with a sample.json are kept (their "
                 "files must be this sweep's), the others run");

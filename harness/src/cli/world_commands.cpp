@@ -1,4 +1,5 @@
-// The subcommands about the machine and its world: model-info, demo, terrain, twin, render, plot.
+// The subcommands about the machine and its world: model-info, demo, terrain, twin, render, plot,
+// report.
 #include <iostream>
 #include <memory>
 
@@ -6,6 +7,7 @@
 #include "walkex/harness/model_info.hpp"
 #include "walkex/harness/plot_command.hpp"
 #include "walkex/harness/render_command.hpp"
+#include "walkex/harness/report_command.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/terrain_command.hpp"
 #include "walkex/harness/twin_command.hpp"
@@ -131,6 +133,22 @@ Subcommand addPlot(CLI::App& app) {
   sub->add_option("run", cmd->run_dir, "a run folder (log.csv)")->required();
   sub->add_option("--out", cmd->out_dir, "output folder (default RUN/plots)");
   return {sub, [cmd] { return runPlotCommand(*cmd); }};
+}
+
+Subcommand addReport(CLI::App& app) {
+  auto cmd = std::make_shared<ReportCommand>();
+  auto* sub = app.add_subcommand(
+      "report",
+      "One self-contained HTML page (images embedded; works offline) for a run, a plan or a sweep "
+      "folder. A run's: verdict, failures, every metric, three frames (start, worst moment, end) "
+      "and its plots. A sweep's: pass rate with its Wilson interval, per family, the worst "
+      "samples per limited metric and every sample that did not pass, with replay commands.");
+  sub->add_option("dir", cmd->dir, "a run, plan or sweep folder")->required();
+  sub->add_option("--out", cmd->out, "the page (default DIR/report.html)");
+  return {sub, [cmd] {
+            std::cout << runReportCommand(*cmd) << "\n";
+            return 0;
+          }};
 }
 
 }  // namespace walkex::harness::cli

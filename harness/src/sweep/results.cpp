@@ -25,36 +25,6 @@ std::string csvField(const std::string& s) {
   return q + "\"";
 }
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;
-      default:
-        // XML 1.0 forbids most control characters (a crash's stderr may hold them).
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
-          out += '?';
-        else
-          out += c;
-    }
-  }
-  return out;
-}
-
 std::string valueText(const nlohmann::json& v) {
   return v.is_string() ? v.get<std::string>() : v.dump();
 }
@@ -263,19 +233,19 @@ std::string junitXml(const nlohmann::json& summary) {
   }
   std::ostringstream os;
   os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  os << "<testsuites name=\"" << xmlEscape(suite) << "\" tests=\"" << summary["samples"].size()
+  os << "<testsuites name=\"" << markupEscape(suite) << "\" tests=\"" << summary["samples"].size()
      << "\" failures=\"" << failures << "\" errors=\"" << errors << "\" time=\""
      << fmt("%.3f", time) << "\">\n";
-  os << "  <testsuite name=\"" << xmlEscape(suite) << "\" tests=\"" << summary["samples"].size()
+  os << "  <testsuite name=\"" << markupEscape(suite) << "\" tests=\"" << summary["samples"].size()
      << "\" failures=\"" << failures << "\" errors=\"" << errors << "\" skipped=\"0\" time=\""
      << fmt("%.3f", time) << "\">\n";
   for (const auto& r : summary["samples"]) {
     const std::string name = "sample " + std::to_string(r["index"].get<std::int64_t>()) +
                              (r["label"].get<std::string>().empty() ? "" : ": ") +
                              r["label"].get<std::string>();
-    os << "    <testcase classname=\"" << xmlEscape(suite + "." + r["family"].get<std::string>())
-       << "\" name=\"" << xmlEscape(name) << "\" time=\"" << fmt("%.3f", r["wall_s"].get<double>())
-       << "\"";
+    os << "    <testcase classname=\"" << markupEscape(suite + "." + r["family"].get<std::string>())
+       << "\" name=\"" << markupEscape(name) << "\" time=\""
+       << fmt("%.3f", r["wall_s"].get<double>()) << "\"";
     const std::string status = r["status"];
     if (status == "passed") {
       os << "/>\n";
@@ -285,8 +255,8 @@ std::string junitXml(const nlohmann::json& summary) {
     for (const auto& f : r["failures"])
       message += (message.empty() ? "" : "; ") + f.get<std::string>();
     const char* tag = status == "failed" ? "failure" : "error";
-    os << ">\n      <" << tag << " message=\"" << xmlEscape(message) << "\" type=\"" << status
-       << "\">" << xmlEscape("replay: " + r["replay"].get<std::string>()) << "</" << tag
+    os << ">\n      <" << tag << " message=\"" << markupEscape(message) << "\" type=\"" << status
+       << "\">" << markupEscape("replay: " + r["replay"].get<std::string>()) << "</" << tag
        << ">\n    </testcase>\n";
   }
   os << "  </testsuite>\n</testsuites>\n";

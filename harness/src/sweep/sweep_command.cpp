@@ -22,6 +22,7 @@
 #include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/common/sha256.hpp"
 #include "walkex/harness/provenance.hpp"
+#include "walkex/harness/report_command.hpp"
 #include "walkex/harness/run_command.hpp"
 #include "walkex/harness/sweep/process_pool.hpp"
 #include "walkex/harness/sweep/results.hpp"
@@ -337,7 +338,16 @@ int runSweep(const SweepCommand& cmd, std::ostream& os) {
   nlohmann::json summary = summarize(sweep, std::move(records), prov, timing);
   if (stopped) summary["interrupted_by"] = signalName(stopped);
   writeResults(out.string(), summary);
-  os << report(summary) << "  → " << (out / "sweep.json").string() << ", rows.csv, junit.xml\n";
+  os << report(summary) << "  → " << (out / "sweep.json").string() << ", rows.csv, junit.xml";
+  if (cmd.html_report) {
+    const auto r0 = Clock::now();
+    ReportCommand rc;
+    rc.dir = out.string();
+    rc.progress = false;
+    os << ", " << fs::path(runReportCommand(rc)).filename().string() << " ("
+       << std::chrono::duration<double>(Clock::now() - r0).count() << " s)";
+  }
+  os << "\n";
   if (stopped) {
     std::fprintf(stderr, "walkex sweep %s: stopped by %s; the %zu finished samples are in %s\n",
                  spec.name.c_str(), signalName(stopped).c_str(), summary["samples"].size(),

@@ -9,6 +9,7 @@
 
 #include "walkex/harness/plot_command.hpp"
 #include "walkex/harness/render_command.hpp"
+#include "walkex/harness/report_command.hpp"
 #include "walkex/harness/run_command.hpp"
 
 namespace walkex::harness {
@@ -112,6 +113,36 @@ TEST(PlotCommand, ThePlotsOfARunAndOneLineForBadInput) {
   EXPECT_EQ(runPlotCommand(cmd), 2);
   EXPECT_FALSE(std::filesystem::exists(cut / "plots"));
   std::filesystem::remove_all(cut);
+}
+
+TEST(ReportCommand, ARunsPageCarriesItsImagesAndABadFolderNone) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
+    GTEST_SKIP() << "matplotlib missing (apt install python3-matplotlib)";
+  ReportCommand cmd;
+  cmd.dir = runDir().string();
+  cmd.progress = false;
+  const std::string path = runReportCommand(cmd);
+  std::ifstream in(path);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t images = 0;
+  for (size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1))
+    ++images;
+  // Six plots and the frames of the start, the worst moment and the end (two when the worst is
+  // one of those), all embedded.
+  EXPECT_GE(images, 6u + 2u);
+  EXPECT_LE(images, 6u + 3u);
+  EXPECT_NE(html.find("alt=\"frame_chase_0000.000.png\""), std::string::npos);
+  EXPECT_EQ(html.find("src=\"file:"), std::string::npos);
+  EXPECT_EQ(html.find("http"), std::string::npos);  // nothing fetched from anywhere
+  EXPECT_NE(html.find("<h2>Pass limits</h2>"), std::string::npos);
+  EXPECT_NE(html.find("body_clearance_min_m"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path + ".files.tmp"));
+  const auto empty = std::filesystem::temp_directory_path() / "walkex_report_empty";
+  std::filesystem::create_directories(empty);
+  cmd.dir = empty.string();
+  EXPECT_THROW(runReportCommand(cmd), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(empty / "report.html"));
+  std::filesystem::remove_all(empty);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@ namespace walkex::harness {
 struct PlotCommand {
   std::string run_dir;
   std::string out_dir;  ///< "" → RUN_DIR/plots
+  bool quiet = false;   ///< the script's list of files not printed (its errors still are)
 };
 
 /// The script's exit code: 0 written (it prints each file), 2 bad input, 3 matplotlib missing;

@@ -18,6 +18,7 @@ struct SweepCommand {
   bool resume = false;
   /// Progress: "auto" (a bar on a terminal, a line per run otherwise), "bar", "lines", "none".
   std::string progress = "auto";
+  bool html_report = true;  ///< report.html at the end (walkex report)
 };
 
 /// Runs it; the report goes to `out`. Returns 0 when every sample of the shard finished (passed

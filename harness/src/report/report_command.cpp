@@ -1,0 +1,270 @@
+#include "walkex/harness/report_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "../output.hpp"
+#include "../run/log_reader.hpp"
+#include "walkex/common/config/yaml_reader.hpp"
+#include "walkex/harness/plot_command.hpp"
+#include "walkex/harness/render_command.hpp"
+
+namespace walkex::harness {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string escape(const std::string& s) { return markupEscape(s); }
+
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned a = static_cast<unsigned char>(bytes[i]);
+    const unsigned b = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0;
+    const unsigned c = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0;
+    const unsigned v = (a << 16) | (b << 8) | c;
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+/// A PNG file as an <img> the page carries itself.
+std::string image(const fs::path& png, const std::string& alt) {
+  std::ifstream in(png, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return "<img alt=\"" + escape(alt) + "\" src=\"data:image/png;base64," + base64(bytes.str()) +
+         "\">";
+}
+
+std::string value(const nlohmann::json& v) {
+  if (v.is_number_float()) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v.get<double>());
+    return b;
+  }
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+std::string page(const std::string& title, const std::string& body) {
+  return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
+         escape(title) +
+         "</title><style>body{font:14px/1.4 sans-serif;margin:2em;max-width:1100px}"
+         "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;"
+         "text-align:left}.pass{color:#080}.fail{color:#b00}img{max-width:100%;margin:4px 0}"
+         ".frames img{width:32%}code{background:#f4f4f4}</style></head><body>\n<h1>" +
+         escape(title) + "</h1>\n" + body + "</body></html>\n";
+}
+
+std::string verdict(bool passed) {
+  return std::string("<p class=\"") + (passed ? "pass\">PASSED" : "fail\">FAILED") + "</p>\n";
+}
+
+/// The log row the page shows as the worst moment: the largest error of the first failing
+/// limit's kind (attitude, height or position), the largest attitude error when none failed.
+size_t worstRow(const LogTable& log, const nlohmann::json& run, std::string& why) {
+  std::string failing;
+  for (const auto& f : run.value("failures", nlohmann::json::array())) {
+    failing = f.get<std::string>();
+    break;
+  }
+  const auto error = [&](size_t r) {
+    const double er = log.at(r, "base_roll_rad") - log.at(r, "ref_roll_rad");
+    const double ep = log.at(r, "base_pitch_rad") - log.at(r, "ref_pitch_rad");
+    if (failing.find("height") != std::string::npos)
+      return std::abs(log.at(r, "base_z_m") - log.at(r, "ref_z_m"));
+    if (failing.find("xy") != std::string::npos || failing.find("slip") != std::string::npos)
+      return std::hypot(log.at(r, "base_x_m") - log.at(r, "ref_x_m"),
+                        log.at(r, "base_y_m") - log.at(r, "ref_y_m"));
+    return std::max(std::abs(er), std::abs(ep));
+  };
+  why = failing.empty() ? "the largest attitude error"
+                        : "the largest error of the first failure (" + failing + ")";
+  size_t worst = 0;
+  for (size_t r = 0; r < log.rows.size(); ++r)
+    if (error(r) > error(worst)) worst = r;
+  return worst;
+}
+
+/// The scenario's pass limits against the run's values (run.json keeps the scenario as read).
+std::string limitsTable(const nlohmann::json& run) {
+  const nlohmann::json pass =
+      run.contains("configuration")
+          ? run["configuration"]["values"]["scenario"].value("pass", nlohmann::json::object())
+          : nlohmann::json::object();
+  if (pass.empty()) return "";
+  std::ostringstream b;
+  b << "<h2>Pass limits</h2><table><tr><th>metric</th><th>min</th><th>max</th><th>value</th>"
+       "<th></th></tr>";
+  const nlohmann::json& m = run.at("metrics");
+  for (const auto& [k, limit] : pass.items()) {
+    const bool has = m.contains(k);
+    const double v = !has                ? NAN
+                     : m[k].is_boolean() ? (m[k].get<bool>() ? 1.0 : 0.0)
+                                         : m[k].get<double>();
+    const bool ok = has && (limit["min"].is_null() || v >= limit["min"].get<double>()) &&
+                    (limit["max"].is_null() || v <= limit["max"].get<double>());
+    b << "<tr><td>" << escape(k) << "</td><td>"
+      << (limit["min"].is_null() ? "" : value(limit["min"])) << "</td><td>"
+      << (limit["max"].is_null() ? "" : value(limit["max"])) << "</td><td>"
+      << (has ? value(m[k]) : "not measured") << "</td><td class=\""
+      << (ok ? "pass\">ok" : "fail\">no") << "</td></tr>";
+  }
+  b << "</table>\n";
+  return b.str();
+}
+
+std::string runBody(const fs::path& dir, const nlohmann::json& run, const fs::path& work,
+                    bool progress) {
+  std::ostringstream b;
+  b << verdict(run.value("passed", false)) << "<p>" << escape(run.value("scenario", "")) << " with "
+    << escape(run.value("controller", "")) << ", seed " << run.value("seed", 0) << ", "
+    << value(run.value("duration_s", nlohmann::json(0.0))) << " s</p>\n";
+  if (!run.value("failures", nlohmann::json::array()).empty()) {
+    b << "<h2>Failures</h2><ul>";
+    for (const auto& f : run["failures"]) b << "<li>" << escape(f.get<std::string>()) << "</li>";
+    b << "</ul>\n";
+  }
+  b << limitsTable(run);
+  b << "<h2>Metrics</h2><table><tr><th>metric</th><th>value</th></tr>";
+  const nlohmann::json& metrics = run.at("metrics");
+  for (const auto& [k, v] : metrics.items())
+    b << "<tr><td>" << escape(k) << "</td><td>" << escape(value(v)) << "</td></tr>";
+  b << "</table>\n";
+  const fs::path log_path = dir / "log.csv";
+  if (!fs::exists(log_path)) {
+    b << "<p>No log.csv (a run written with --no-log): no plots or frames.</p>\n";
+    return b.str();
+  }
+  const LogTable log = readLogCsv(log_path.string());
+  std::string why;
+  const size_t worst = worstRow(log, run, why);
+  RenderCommand rc;
+  rc.run_dir = dir.string();
+  rc.times = {log.at(0, "time_s"), log.at(worst, "time_s"), log.at(log.rows.size() - 1, "time_s")};
+  rc.size = "640x480";
+  rc.out_dir = (work / "frames").string();
+  rc.progress = false;
+  runRenderCommand(rc);
+  b << "<h2>Frames</h2><p>The start, the worst moment (" << escape(why)
+    << ", t = " << value(nlohmann::json(log.at(worst, "time_s")))
+    << " s) and the end.</p><div class=\"frames\">";
+  std::vector<fs::path> frames;  // named by time: in time order once sorted
+  for (const fs::directory_entry& e : fs::directory_iterator(work / "frames"))
+    frames.push_back(e.path());
+  std::sort(frames.begin(), frames.end());
+  for (const fs::path& f : frames) b << image(f, f.filename().string());
+  b << "</div>\n";
+  PlotCommand pc{dir.string(), (work / "plots").string(), true};
+  if (progress) std::cerr << "walkex report: plotting …\n";
+  const int rc_plot = runPlotCommand(pc);
+  b << "<h2>Plots</h2>";
+  if (rc_plot != 0) {
+    b << "<p>No plots: walkex plot ended with " << rc_plot << " (3: matplotlib missing).</p>";
+  } else {
+    for (const char* f :
+         {"attitude.png", "lf_leg.png", "wheels.png", "path.png", "commands.png", "timing.png"})
+      if (fs::exists(work / "plots" / f)) b << image(work / "plots" / f, f);
+  }
+  return b.str();
+}
+
+std::string sweepBody(const nlohmann::json& sw) {
+  std::ostringstream b;
+  const nlohmann::json& s = sw;
+  const nlohmann::json& p = s.at("pass");
+  b << verdict(p.value("passed", 0) == p.value("n", -1)) << "<p>" << p.value("passed", 0) << " of "
+    << p.value("n", 0) << " passed: " << value(p.value("rate", nlohmann::json(0.0))) << " ["
+    << value(p["wilson95"][0]) << ", " << value(p["wilson95"][1]) << "] (Wilson 95 %)</p>\n";
+  if (s.contains("by_family")) {
+    b << "<h2>By family</h2><table><tr><th>family</th><th>passed</th><th>n</th></tr>";
+    for (const auto& [k, v] : s.at("by_family").items())
+      b << "<tr><td>" << escape(k) << "</td><td>" << v.value("passed", 0) << "</td><td>"
+        << v.value("n", 0) << "</td></tr>";
+    b << "</table>\n";
+  }
+  b << "<h2>Worst samples per limited metric</h2>";
+  const nlohmann::json worst = s.value("worst", nlohmann::json::object());
+  for (const auto& [metric, list] : worst.items()) {
+    b << "<h3>" << escape(metric) << "</h3><table><tr><th>sample</th><th>value</th><th>limit</th>"
+      << "<th>replay</th></tr>";
+    for (const auto& w : list)
+      b << "<tr><td>" << w.value("index", 0) << "</td><td>" << escape(value(w["value"]))
+        << "</td><td>" << escape(value(w["limit"])) << "</td><td><code>"
+        << escape(w.value("replay", "")) << "</code></td></tr>";
+    b << "</table>\n";
+  }
+  b << "<h2>Samples that did not pass</h2><table><tr><th>sample</th><th>status</th>"
+    << "<th>values</th><th>replay</th></tr>";
+  for (const auto& r : sw.value("samples", nlohmann::json::array()))
+    if (r.value("status", "") != "passed")
+      b << "<tr><td>" << r.value("index", 0) << "</td><td>" << escape(r.value("status", ""))
+        << "</td><td>" << escape(r.value("label", "")) << "</td><td><code>"
+        << escape(r.value("replay", "")) << "</code></td></tr>";
+  b << "</table>\n";
+  return b.str();
+}
+
+std::string planBody(const nlohmann::json& plan) {
+  std::ostringstream b;
+  b << verdict(plan.value("converged", plan.value("success", false)))
+    << "<table><tr><th>key</th><th>value</th></tr>";
+  for (const auto& [k, v] : plan.items())
+    if (!v.is_object() && !v.is_array())
+      b << "<tr><td>" << escape(k) << "</td><td>" << escape(value(v)) << "</td></tr>";
+  b << "</table>\n";
+  return b.str();
+}
+
+}  // namespace
+
+std::string runReportCommand(const ReportCommand& cmd) {
+  const fs::path dir(cmd.dir);
+  const fs::path out = cmd.out.empty() ? dir / "report.html" : fs::path(cmd.out);
+  const auto json = [&](const char* name) {
+    return nlohmann::json::parse(config::readFileText((dir / name).string()));
+  };
+  // Frames and plots are made in a scratch folder and embedded; it goes when the page is done.
+  const fs::path work = out.string() + ".files.tmp";
+  fs::remove_all(work);
+  std::string html;
+  try {
+    if (fs::exists(dir / "run.json")) {
+      const nlohmann::json run = json("run.json");
+      html = page("walkex run: " + fs::path(run.value("scenario", "")).stem().string(),
+                  runBody(dir, run, work, cmd.progress));
+    } else if (fs::exists(dir / "sweep.json")) {
+      const nlohmann::json sw = json("sweep.json");
+      const std::string name = sw.contains("sweep") ? sw["sweep"].value("name", "") : "";
+      html =
+          page("walkex sweep: " + (name.empty() ? dir.filename().string() : name), sweepBody(sw));
+    } else if (fs::exists(dir / "plan.json")) {
+      html = page("walkex plan: " + dir.filename().string(), planBody(json("plan.json")));
+    } else {
+      throw std::invalid_argument(cmd.dir +
+                                  ": none of a run, a plan or a sweep folder (no run.json, "
+                                  "plan.json or sweep.json)");
+    }
+  } catch (...) {
+    fs::remove_all(work);
+    throw;
+  }
+  fs::remove_all(work);
+  writeAtomically(out.string(), html);
+  return out.string();
+}
+
+}  // namespace walkex::harness
