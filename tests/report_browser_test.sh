@@ -39,8 +39,9 @@ HTML
     *"bad=0"*) ;;
     *) fail "$kind: images: ${result:-the page did not load}" ;;
   esac
-  if [ "$kind" = run ]; then
-    case "$result" in *"images=0 "*) fail "run: the report has no images";; esac
+  # A run's page has frames and plots, a sweep's its plots (the plots need matplotlib).
+  if /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
+    case "$result" in *"images=0 "*) fail "$kind: the report has no images";; esac
   fi
   echo "report.chromium: $kind: $result, screenshot $(stat -c %s "$t/$kind.png") bytes"
 done

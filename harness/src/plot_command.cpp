@@ -20,7 +20,7 @@ int runPlotCommand(const PlotCommand& cmd) {
   const char* env = std::getenv("WALKEX_PYTHON");
   // Debian's interpreter, not whatever python3 is first on PATH: python3-matplotlib is its.
   const std::string python = env && *env ? env : "/usr/bin/python3";
-  const std::string script = model::assetPath("plot/plot_run.py");
+  const std::string script = model::assetPath(cmd.script);
   std::vector<std::string> args = {python, script, cmd.run_dir};
   if (!cmd.out_dir.empty()) args.insert(args.end(), {"--out", cmd.out_dir});
   std::vector<char*> argv;
@@ -29,7 +29,11 @@ int runPlotCommand(const PlotCommand& cmd) {
   pid_t pid = 0;
   posix_spawn_file_actions_t files;
   posix_spawn_file_actions_init(&files);
-  if (cmd.quiet) posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  if (!cmd.stdout_path.empty())
+    posix_spawn_file_actions_addopen(&files, 1, cmd.stdout_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  else if (cmd.quiet)
+    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
   const int rc = posix_spawn(&pid, python.c_str(), &files, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&files);
   if (rc != 0)

@@ -182,7 +182,31 @@ std::string runBody(const fs::path& dir, const nlohmann::json& run, const fs::pa
   return b.str();
 }
 
-std::string sweepBody(const nlohmann::json& sw) {
+/// The sweep's plots and its parameters' importance (plot_sweep.py), or why there are none.
+std::string sweepPlots(const fs::path& dir, const fs::path& work) {
+  fs::create_directories(work);
+  PlotCommand pc{dir.string(), (work / "plots").string(), true, "plot/plot_sweep.py",
+                 (work / "importance.txt").string()};
+  const int rc = runPlotCommand(pc);
+  if (rc != 0) return "<p>No plots: the sweep plot ended with " + std::to_string(rc) + ".</p>\n";
+  std::ostringstream b;
+  b << "<h2>What mattered</h2><p>Importance: |point-biserial correlation| between a parameter's "
+       "values and pass/fail over the samples that ran through (0 where all passed or all "
+       "failed).</p><table><tr><th>importance</th><th>parameter</th></tr>";
+  std::ifstream in(work / "importance.txt");
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ls(line);  // "importance 0.544 terrain.features[1].height"
+    std::string word, imp, key;
+    if (ls >> word >> imp >> key && word == "importance")
+      b << "<tr><td>" << escape(imp) << "</td><td>" << escape(key) << "</td></tr>";
+  }
+  b << "</table>\n";
+  for (const char* f : {"scatter.png", "histograms.png"})
+    if (fs::exists(work / "plots" / f)) b << image(work / "plots" / f, f);
+  return b.str();
+}
+
+std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::path& work) {
   std::ostringstream b;
   const nlohmann::json& s = sw;
   const nlohmann::json& p = s.at("pass");
@@ -196,6 +220,7 @@ std::string sweepBody(const nlohmann::json& sw) {
         << v.value("n", 0) << "</td></tr>";
     b << "</table>\n";
   }
+  b << sweepPlots(dir, work);
   b << "<h2>Worst samples per limited metric</h2>";
   const nlohmann::json worst = s.value("worst", nlohmann::json::object());
   for (const auto& [metric, list] : worst.items()) {
@@ -249,8 +274,8 @@ std::string runReportCommand(const ReportCommand& cmd) {
     } else if (fs::exists(dir / "sweep.json")) {
       const nlohmann::json sw = json("sweep.json");
       const std::string name = sw.contains("sweep") ? sw["sweep"].value("name", "") : "";
-      html =
-          page("walkex sweep: " + (name.empty() ? dir.filename().string() : name), sweepBody(sw));
+      html = page("walkex sweep: " + (name.empty() ? dir.filename().string() : name),
+                  sweepBody(sw, dir, work));
     } else if (fs::exists(dir / "plan.json")) {
       html = page("walkex plan: " + dir.filename().string(), planBody(json("plan.json")));
     } else {
