@@ -17,6 +17,8 @@ import math
 import os
 import sys
 
+from plot_common import pyplot, save
+
 LEGS = ["LF", "RF", "LH", "RH"]
 # A wheel's contact this far above where it stood at the start: on an obstacle.
 OBSTACLE_M = 0.03
@@ -71,14 +73,6 @@ def obstacle_spans(log):
 def shade(ax, spans):
     for a, b in spans:
         ax.axvspan(a, b, color="orange", alpha=0.2, lw=0)
-
-
-def save(fig, out, name):
-    path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path + ".tmp.png", dpi=100)
-    os.replace(path + ".tmp.png", path)  # a reader never sees half a file
-    return path
 
 
 def plot_all(log, out, plt):
@@ -169,12 +163,8 @@ def main():
     p.add_argument("run", help="a walkex run folder (log.csv)")
     p.add_argument("--out", help="output folder (default RUN/plots)")
     a = p.parse_args()
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("walkex plot: matplotlib is missing (apt install python3-matplotlib)", file=sys.stderr)
+    plt = pyplot()
+    if plt is None:
         return 3
     try:
         log = read_log(os.path.join(a.run, "log.csv"))

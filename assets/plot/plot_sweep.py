@@ -18,6 +18,8 @@ import math
 import os
 import sys
 
+from plot_common import pyplot, save
+
 
 def numeric(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
@@ -35,25 +37,13 @@ def importance(xs, ys):
     return abs(sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / (sx * sy))
 
 
-def save(fig, out, name):
-    path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path + ".tmp.png", dpi=100)
-    os.replace(path + ".tmp.png", path)
-    return path
-
-
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("sweep", help="a walkex sweep folder (sweep.json)")
     p.add_argument("--out", help="output folder (default SWEEP/plots)")
     a = p.parse_args()
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("walkex plot: matplotlib is missing (apt install python3-matplotlib)", file=sys.stderr)
+    plt = pyplot()
+    if plt is None:
         return 3
     path = os.path.join(a.sweep, "sweep.json")
     try:
