@@ -6,7 +6,8 @@ Writes into OUT (default RUN_DIR/plots):
                  wheel stood on something above the level ground shaded (the paper's Fig. 8)
   lf_leg.png     the LF leg's HFE angle and its wheel's contact height
   wheels.png     each wheel's normal force and slip
-  path.png       reference and executed base paths from above (the paper's Fig. 11, base only)
+  path.png       reference and executed base paths, the wheel tracks and the support polygon
+                 every 2 s, from above (the paper's Fig. 11)
   commands.png   the joints' commands (torques and forces; speeds for velocity joints)
   timing.png     the controller's tick time
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
@@ -125,6 +126,23 @@ def plot_all(log, out, plt):
         plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(8, 6))
+    if "contact_x_LF_m" in log:
+        # The wheel tracks, and the support polygon (the stance wheels' contacts) every 2 s.
+        for leg in LEGS:
+            ax.plot(log[f"contact_x_{leg}_m"], log[f"contact_y_{leg}_m"], lw=0.8, alpha=0.6,
+                    label=f"{leg} track")
+        next_t = t[0]
+        for i, ti in enumerate(t):
+            if ti + 1e-9 < next_t:
+                continue
+            next_t = ti + 2.0
+            corners = [(log[f"contact_x_{leg}_m"][i], log[f"contact_y_{leg}_m"][i])
+                       for leg in ["LF", "RF", "RH", "LH"]
+                       if log.get(f"stance_{leg}", [1] * len(t))[i] > 0.5
+                       and math.isfinite(log[f"contact_x_{leg}_m"][i])]
+            if len(corners) >= 3:
+                xs, ys = zip(*(corners + corners[:1]))
+                ax.plot(xs, ys, color="grey", lw=0.6)
     ax.plot(log["ref_x_m"], log["ref_y_m"], "b--", lw=1, label="reference")
     ax.plot(log["base_x_m"], log["base_y_m"], "m-", lw=1.2, label="executed")
     ax.plot(log["base_x_m"][0], log["base_y_m"][0], "ko", label="start")
@@ -133,7 +151,7 @@ def plot_all(log, out, plt):
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="best")
     ax.grid(alpha=0.3)
-    ax.set_title("base path from above")
+    ax.set_title("from above: base paths, wheel tracks, support polygon every 2 s")
     written.append(save(fig, out, "path.png"))
     plt.close(fig)
 

@@ -40,6 +40,9 @@ std::vector<std::string> logColumns(const model::Model& model, unsigned groups) 
         c.push_back(std::string(q) + l + (std::string(q) == "slip_" ? "" : "_N"));
     // Where each wheel meets the ground (its lowest rim point's height): which wheel met what.
     for (const char* l : interface::kLegNames) c.push_back(std::string("contact_z_") + l + "_m");
+    // And where on the ground, for the wheel tracks and support polygons from above.
+    for (const char* l : interface::kLegNames)
+      for (const char* a : {"contact_x_", "contact_y_"}) c.push_back(std::string(a) + l + "_m");
   }
   if (groups & static_cast<unsigned>(LogGroup::kEstimate)) {
     for (const char* e :

@@ -51,6 +51,12 @@ void RunRecorder::add(double t, const ClosedLoop& loop, const TwinStateSource& s
     const twin::WheelContact& c = twin_.simulation().wheelContact(l);
     row_.push(c.in_contact ? c.point.z() : std::numeric_limits<double>::quiet_NaN());
   }
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const twin::WheelContact& c = twin_.simulation().wheelContact(l);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    row_.push(c.in_contact ? c.point.x() : nan);
+    row_.push(c.in_contact ? c.point.y() : nan);
+  }
   if (filtered_) {
     for (int i = 0; i < 9; ++i) row_.push(est_metrics_.last()[i]);
     row_.push(est_metrics_.lastNees());
