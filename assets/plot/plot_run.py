@@ -13,12 +13,11 @@ Writes into OUT (default RUN_DIR/plots):
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
 """
 import argparse
-import csv
 import math
 import os
 import sys
 
-from plot_common import pyplot, save
+from plot_common import pyplot, read_columns, save
 
 LEGS = ["LF", "RF", "LH", "RH"]
 # A wheel's contact this far above where it stood at the start: on an obstacle.
@@ -26,26 +25,7 @@ OBSTACLE_M = 0.03
 
 
 def read_log(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        raise ValueError(f"{path}: cannot be read ({e.strerror})")
-    if not rows or "time_s" not in rows[0]:
-        raise ValueError(f"{path}:1: expected a walkex log.csv header")
-    header = rows[0]
-    cols = {name: [] for name in header}
-    for n, row in enumerate(rows[1:], start=2):
-        if len(row) != len(header):
-            raise ValueError(f"{path}:{n}: expected {len(header)} values, got {len(row)} (a log cut short?)")
-        for name, cell in zip(header, row):
-            try:
-                cols[name].append(float(cell))
-            except ValueError:
-                raise ValueError(f"{path}:{n}: {name}: '{cell}' is not a number")
-    if not cols["time_s"]:
-        raise ValueError(f"{path}: no rows")
-    return cols
+    return read_columns(path, "time_s", "log.csv")
 
 
 def obstacle_spans(log):

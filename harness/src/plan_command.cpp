@@ -181,7 +181,7 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
 }
 
 nlohmann::json runPlanCommand(const PlanCommand& cmd) {
-  const Scenario sc = loadScenario(cmd.scenario_path);
+  const Scenario sc = loadScenario(resolveScenario(cmd.scenario_path, "scenario"));
   std::optional<plan::Plan> warm;
   if (!cmd.warm_dir.empty()) {
     const std::filesystem::path nodes = std::filesystem::path(cmd.warm_dir) / "plan_nodes.json";

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
@@ -20,7 +21,13 @@ int runPlotCommand(const PlotCommand& cmd) {
   const char* env = std::getenv("WALKEX_PYTHON");
   // Debian's interpreter, not whatever python3 is first on PATH: python3-matplotlib is its.
   const std::string python = env && *env ? env : "/usr/bin/python3";
-  const std::string script = model::assetPath(cmd.script);
+  const std::filesystem::path dir(cmd.run_dir);
+  const char* which =
+      std::filesystem::exists(dir / "sweep.json") ? "plot/plot_sweep.py"
+      : std::filesystem::exists(dir / "plan.csv") && !std::filesystem::exists(dir / "log.csv")
+          ? "plot/plot_plan.py"
+          : "plot/plot_run.py";
+  const std::string script = model::assetPath(cmd.script.empty() ? which : cmd.script);
   std::vector<std::string> args = {python, script, cmd.run_dir};
   if (!cmd.out_dir.empty()) args.insert(args.end(), {"--out", cmd.out_dir});
   std::vector<char*> argv;

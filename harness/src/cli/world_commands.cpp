@@ -1,6 +1,5 @@
 // The subcommands about the machine and its world: model-info, demo, terrain, twin, render, plot,
 // report.
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -129,19 +128,16 @@ Subcommand addPlot(CLI::App& app) {
       "Plot a finished run (log.csv) with matplotlib: base height, roll and pitch against the "
       "reference with the obstacles' passage shaded; the LF leg; wheel forces and slip; the base "
       "paths from above; joint commands; tick time. Or a sweep (sweep.json): pass and fail over "
-      "its two most influential parameters, histograms of the limited metrics. PNGs in "
+      "its two most influential parameters, histograms of the limited metrics. Or a plan "
+      "(plan.csv): base, leg joints, contact schedule, path and contacts from above. PNGs in "
       "DIR/plots (needs "
       "python3-matplotlib; WALKEX_PYTHON names another interpreter). Exit 2 bad input, 3 no "
       "matplotlib.");
-  sub->add_option("dir", cmd->run_dir, "a run folder (log.csv) or a sweep folder (sweep.json)")
+  sub->add_option("dir", cmd->run_dir,
+                  "a run (log.csv), sweep (sweep.json) or plan (plan.csv) folder")
       ->required();
   sub->add_option("--out", cmd->out_dir, "output folder (default DIR/plots)");
-  return {sub, [cmd] {
-            // A sweep's folder: pass/fail over its two most influential parameters, histograms.
-            if (std::filesystem::exists(std::filesystem::path(cmd->run_dir) / "sweep.json"))
-              cmd->script = "plot/plot_sweep.py";
-            return runPlotCommand(*cmd);
-          }};
+  return {sub, [cmd] { return runPlotCommand(*cmd); }};
 }
 
 Subcommand addReport(CLI::App& app) {

@@ -168,7 +168,7 @@ std::string runBody(const fs::path& dir, const nlohmann::json& run, const fs::pa
   std::sort(frames.begin(), frames.end());
   for (const fs::path& f : frames) b << image(f, f.filename().string());
   b << "</div>\n";
-  PlotCommand pc{dir.string(), (work / "plots").string(), true};
+  PlotCommand pc{dir.string(), (work / "plots").string(), true, "plot/plot_run.py", ""};
   if (progress) std::cerr << "walkex report: plotting …\n";
   const int rc_plot = runPlotCommand(pc);
   b << "<h2>Plots</h2>";
@@ -243,7 +243,7 @@ std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::p
   return b.str();
 }
 
-std::string planBody(const nlohmann::json& plan) {
+std::string planBody(const nlohmann::json& plan, const fs::path& dir, const fs::path& work) {
   std::ostringstream b;
   b << verdict(plan.value("converged", plan.value("success", false)))
     << "<table><tr><th>key</th><th>value</th></tr>";
@@ -251,6 +251,13 @@ std::string planBody(const nlohmann::json& plan) {
     if (!v.is_object() && !v.is_array())
       b << "<tr><td>" << escape(k) << "</td><td>" << escape(value(v)) << "</td></tr>";
   b << "</table>\n";
+  if (!fs::exists(dir / "plan.csv")) return b.str();
+  PlotCommand pc{dir.string(), (work / "plots").string(), true, "plot/plot_plan.py", ""};
+  const int rc = runPlotCommand(pc);
+  b << "<h2>Plots</h2>";
+  if (rc != 0) b << "<p>No plots: the plan plot ended with " << rc << ".</p>";
+  for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png"})
+    if (rc == 0 && fs::exists(work / "plots" / f)) b << image(work / "plots" / f, f);
   return b.str();
 }
 
@@ -277,7 +284,8 @@ std::string runReportCommand(const ReportCommand& cmd) {
       html = page("walkex sweep: " + (name.empty() ? dir.filename().string() : name),
                   sweepBody(sw, dir, work));
     } else if (fs::exists(dir / "plan.json")) {
-      html = page("walkex plan: " + dir.filename().string(), planBody(json("plan.json")));
+      html =
+          page("walkex plan: " + dir.filename().string(), planBody(json("plan.json"), dir, work));
     } else {
       throw std::invalid_argument(cmd.dir +
                                   ": none of a run, a plan or a sweep folder (no run.json, "

@@ -145,5 +145,32 @@ TEST(ReportCommand, ARunsPageCarriesItsImagesAndABadFolderNone) {
   std::filesystem::remove_all(empty);
 }
 
+TEST(PlotCommand, APlansPlotsAndPage) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
+    GTEST_SKIP() << "matplotlib missing (apt install python3-matplotlib)";
+  const auto dir = std::filesystem::temp_directory_path() / "walkex_plot_plan";
+  std::filesystem::remove_all(dir);
+  const std::string plan = std::string(WALKEX_CLI) + " plan " + WALKEX_ASSETS_DIR +
+                           "/scenarios/plan_drive_crab.yaml --out " + dir.string() + " > /dev/null";
+  ASSERT_EQ(std::system(plan.c_str()), 0);
+  PlotCommand cmd;
+  cmd.run_dir = dir.string();  // plan.csv, no log.csv: the plan's plots
+  cmd.quiet = true;
+  ASSERT_EQ(runPlotCommand(cmd), 0);
+  for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png"})
+    EXPECT_GT(std::filesystem::file_size(dir / "plots" / f), 10000u) << f;
+  ReportCommand rc;
+  rc.dir = dir.string();
+  rc.progress = false;
+  std::ifstream in(runReportCommand(rc));
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t images = 0;
+  for (size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1))
+    ++images;
+  EXPECT_EQ(images, 4u);
+  EXPECT_NE(html.find("walkex plan:"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace walkex::harness

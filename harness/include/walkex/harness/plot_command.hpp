@@ -1,6 +1,6 @@
-// `walkex plot DIR`: a run's or a sweep's plots by matplotlib, through the scripts the project
-// ships (assets/plot/plot_run.py, plot_sweep.py), run with Debian's python3 (where
-// python3-matplotlib is; WALKEX_PYTHON names another interpreter).
+// `walkex plot DIR`: a run's, a sweep's or a plan's plots by matplotlib, through the scripts the
+// project ships (assets/plot/plot_run.py, plot_sweep.py, plot_plan.py), run with Debian's python3
+// (where python3-matplotlib is; WALKEX_PYTHON names another interpreter).
 #pragma once
 
 #include <string>
@@ -11,8 +11,9 @@ struct PlotCommand {
   std::string run_dir;
   std::string out_dir;  ///< "" → RUN_DIR/plots
   bool quiet = false;   ///< the script's list of files not printed (its errors still are)
-  /// Under assets/: plot_run.py for a run (log.csv), plot_sweep.py for a sweep (sweep.json).
-  std::string script = "plot/plot_run.py";
+  /// Under assets/: plot_run.py for a run (log.csv), plot_sweep.py for a sweep (sweep.json),
+  /// plot_plan.py for a plan (plan.csv); "" → the one the folder's files call for.
+  std::string script;
   std::string stdout_path;  ///< the script's output into this file instead ("" → inherited)
 };
 

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Plots of one `walkex plan` folder (its plan.csv), with matplotlib: `walkex plot PLAN_DIR`.
+
+Writes into OUT (default PLAN_DIR/plots):
+  plan_base.png       the base's position and heading over time
+  plan_joints.png     the legs' joint positions over time
+  plan_contacts.png   the contact schedule: each wheel's stance (bar) or swing (gap)
+  plan_path.png       the base path and the wheels' planned contacts from above
+Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
+"""
+import argparse
+import math
+import os
+import sys
+
+from plot_common import pyplot, read_columns, save
+
+LEGS = ["LF", "RF", "LH", "RH"]
+
+
+def read_plan(path):
+    return read_columns(path, "t", "plan.csv")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("plan", help="a walkex plan folder (plan.csv)")
+    p.add_argument("--out", help="output folder (default PLAN/plots)")
+    a = p.parse_args()
+    plt = pyplot()
+    if plt is None:
+        return 3
+    try:
+        plan = read_plan(os.path.join(a.plan, "plan.csv"))
+    except ValueError as e:
+        print(f"walkex plot: {e}", file=sys.stderr)
+        return 2
+    out = a.out or os.path.join(a.plan, "plots")
+    os.makedirs(out, exist_ok=True)
+    t = plan["t"]
+
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for k in ["base_x", "base_y", "base_z"]:
+        axes[0].plot(t, plan[k], lw=1.2, label=k)
+    axes[0].set_ylabel("m")
+    axes[0].legend(loc="best")
+    yaw = [math.degrees(math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+           for x, y, z, w in zip(plan["base_qx"], plan["base_qy"], plan["base_qz"], plan["base_qw"])]
+    axes[1].plot(t, yaw, "k-", lw=1.2)
+    axes[1].set_ylabel("heading, °")
+    axes[1].set_xlabel("time, s")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].set_title("planned base")
+    print(save(fig, out, "plan_base.png"))
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for ax, joint in zip(axes, ["HAA", "HFE", "STEER"]):
+        for leg in LEGS:
+            ax.plot(t, plan[f"q_{leg}_{joint}"], lw=1, label=leg)
+        ax.set_ylabel(f"{joint}, rad")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", ncol=4)
+    axes[-1].set_xlabel("time, s")
+    axes[0].set_title("planned leg joints")
+    print(save(fig, out, "plan_joints.png"))
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(9, 2.8))
+    for i, leg in enumerate(LEGS):
+        stance = plan[f"stance_{leg}"]
+        spans, start = [], None
+        for k, s in enumerate(stance):
+            if s > 0.5 and start is None:
+                start = t[k]
+            if s <= 0.5 and start is not None:
+                spans.append((start, t[k] - start))
+                start = None
+        if start is not None:
+            spans.append((start, t[-1] - start))
+        ax.broken_barh(spans, (i - 0.35, 0.7), color="tab:green")
+    ax.set_yticks(range(len(LEGS)))
+    ax.set_yticklabels(LEGS)
+    ax.set_xlabel("time, s")
+    ax.set_title("contact schedule (bar: stance, gap: swing)")
+    ax.grid(alpha=0.3, axis="x")
+    print(save(fig, out, "plan_contacts.png"))
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(8, 6))
+    for leg in LEGS:
+        xs = [x for x, s in zip(plan[f"wheel_{leg}_x"], plan[f"stance_{leg}"]) if s > 0.5]
+        ys = [y for y, s in zip(plan[f"wheel_{leg}_y"], plan[f"stance_{leg}"]) if s > 0.5]
+        ax.plot(xs, ys, ".", ms=2, label=f"{leg} in stance")
+    ax.plot(plan["base_x"], plan["base_y"], "m-", lw=1.5, label="base")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x, m")
+    ax.set_ylabel("y, m")
+    ax.legend(loc="best")
+    ax.grid(alpha=0.3)
+    ax.set_title("planned base path and wheel contacts from above")
+    print(save(fig, out, "plan_path.png"))
+    plt.close(fig)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
