@@ -1,8 +1,10 @@
 #include "walkex/harness/render_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -105,11 +107,49 @@ std::vector<size_t> frameRows(const RenderCommand& cmd, const LogTable& log) {
   return rows;
 }
 
+/// The frames, in order, as an H.264 MP4 through ffmpeg at `fps`: numbered links in a scratch
+/// folder, then the file through a temporary name. std::runtime_error without ffmpeg.
+std::string encodeVideo(const std::vector<std::filesystem::path>& frames, double fps,
+                        const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  const fs::path scratch = out.string() + ".frames.tmp";
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06zu.png", k);
+    fs::create_symlink(fs::absolute(frames[k]), scratch / name);
+  }
+  const std::string tmp = out.string() + ".tmp.mp4";
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6g", fps);
+  // Even sizes for yuv420p: ffmpeg's scale filter rounds them down.
+  const std::string command = "ffmpeg -loglevel error -y -framerate " + std::string(rate) +
+                              " -i '" + (scratch / "%06d.png").string() +
+                              "' -vf 'scale=trunc(iw/2)*2:trunc(ih/2)*2' -c:v libx264 -pix_fmt "
+                              "yuv420p '" +
+                              tmp + "'";
+  const int rc = std::system(command.c_str());
+  fs::remove_all(scratch);
+  if (rc != 0) {
+    fs::remove(tmp);
+    throw std::runtime_error(
+        "--video: ffmpeg failed or is not installed (apt install ffmpeg; exit status " +
+        std::to_string(rc) + ")");
+  }
+  fs::rename(tmp, out);
+  return out.string();
+}
+
 }  // namespace
 
 std::string runRenderCommand(const RenderCommand& cmd) {
   if (!(cmd.every_s >= 0.0) || !std::isfinite(cmd.every_s))
     throw std::invalid_argument("--every: expected seconds ≥ 0");
+  if (cmd.video && !(cmd.every_s > 0.0))
+    throw std::invalid_argument("--video: expected --every S (the frames' spacing sets the rate)");
+  if (cmd.video && std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+    throw std::invalid_argument("--video: ffmpeg is not installed (apt install ffmpeg)");
   const render::View view = render::parseView(cmd.view);
   const auto [width, height] = parseSize(cmd.size);
   const std::filesystem::path dir(cmd.run_dir);
@@ -128,6 +168,7 @@ std::string runRenderCommand(const RenderCommand& cmd) {
       cmd.out_dir.empty() ? dir / "frames" : std::filesystem::path(cmd.out_dir);
   std::filesystem::create_directories(out);
   std::ostringstream report;
+  std::vector<std::filesystem::path> written;
   for (size_t row : rows) {
     const auto t0 = std::chrono::steady_clock::now();
     render::FrameState f;
@@ -138,10 +179,17 @@ std::string runRenderCommand(const RenderCommand& cmd) {
     std::snprintf(name, sizeof name, "frame_%s_%08.3f.png", render::viewName(view),
                   log.at(row, "time_s"));
     render::writePng(img, (out / name).string());
+    written.push_back(out / name);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     report << (out / name).string() << "  (" << ms << " ms)\n";
     if (cmd.progress) std::cerr << "walkex render: " << name << "\n";
+  }
+  if (cmd.video) {
+    const double fps = std::clamp(1.0 / cmd.every_s, 1.0, 60.0);
+    report << encodeVideo(written, fps,
+                          out / (std::string("video_") + render::viewName(view) + ".mp4"))
+           << "  (" << written.size() << " frames at " << fps << " per s)\n";
   }
   return report.str();
 }

@@ -114,6 +114,8 @@ Subcommand addRender(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--size", cmd->size, "frame size WxH, pixels")->capture_default_str();
   sub->add_option("--out", cmd->out_dir, "output folder (default RUN/frames)");
+  sub->add_flag("--video", cmd->video,
+                "with --every: also video_<view>.mp4 (ffmpeg, H.264), in the run's time");
 
   return {sub, [cmd] {
             std::cout << runRenderCommand(*cmd);

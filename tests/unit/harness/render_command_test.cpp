@@ -172,5 +172,37 @@ TEST(PlotCommand, APlansPlotsAndPage) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RenderCommand, VideoOfTheFramesWithFfmpeg) {
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0 ||
+      std::system("command -v ffprobe > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffmpeg missing (apt install ffmpeg)";
+  RenderCommand cmd;
+  cmd.run_dir = runDir().string();
+  cmd.every_s = 0.25;
+  cmd.size = "160x120";
+  cmd.out_dir = (runDir() / "video").string();
+  cmd.progress = false;
+  cmd.video = true;
+  runRenderCommand(cmd);
+  const auto mp4 = runDir() / "video" / "video_chase.mp4";
+  ASSERT_TRUE(std::filesystem::exists(mp4));
+  size_t frames = 0;
+  for (const auto& e : std::filesystem::directory_iterator(runDir() / "video"))
+    frames += e.path().extension() == ".png";
+  // ffmpeg's own reader counts the video's frames: one per PNG.
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 '" +
+      mp4.string() + "' > '" + (runDir() / "video" / "n.txt").string() + "'";
+  ASSERT_EQ(std::system(probe.c_str()), 0);
+  std::ifstream in(runDir() / "video" / "n.txt");
+  size_t n = 0;
+  in >> n;
+  EXPECT_EQ(n, frames);
+  EXPECT_GE(frames, 8u);  // 2 s of run every 0.25 s
+  cmd.every_s = 0.0;
+  EXPECT_THROW(runRenderCommand(cmd), std::invalid_argument);  // --video needs --every
+}
+
 }  // namespace
 }  // namespace walkex::harness

@@ -18,6 +18,8 @@ struct RenderCommand {
   std::string size = "800x600";
   std::string out_dir;  ///< "" → RUN_DIR/frames
   bool progress = true;
+  /// With --every: the frames also as video_<view>.mp4 (ffmpeg, H.264), played in the run's time.
+  bool video = false;
 };
 
 /// Writes frame_<view>_<t>.png per frame; returns what it wrote, a line per frame with the time
