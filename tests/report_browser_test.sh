@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The HTML reports opened in a real browser: headless Chromium loads a run's, a sweep's and a
-# plan's report, takes a screenshot of each, and the test fails on any console message (a script error, a
+# plan's report and a comparison's, takes a screenshot of each, and the test fails on any console message (a script error, a
 # resource that did not load) or an image that did not decode (naturalWidth 0, read by a wrapper
 # page that frames the report). Exit 77 (ctest: skipped) with one line where Chromium is absent.
 set -uo pipefail
@@ -16,11 +16,14 @@ export WALKEX_ASSETS="$assets"
 "$walkex" report "$t/run" > /dev/null 2> "$t/report.err" || fail "walkex report on a run: $(cat "$t/report.err")"
 "$walkex" sweep "$assets/sweeps/smoke.yaml" -j 2 --progress none --out "$t/sweep" > /dev/null 2>&1 || true
 [ -f "$t/sweep/report.html" ] || fail "walkex sweep wrote no report.html"
+"$walkex" sweep compare "$t/sweep" "$t/sweep" --out "$t/compare/sweep-compare.json" > /dev/null 2>&1 ||
+  fail "walkex sweep compare"
+"$walkex" report "$t/compare" > /dev/null 2> "$t/report.err" || fail "walkex report on a comparison: $(cat "$t/report.err")"
 "$walkex" plan plan_drive_crab --out "$t/plan" > /dev/null 2>&1 || fail "walkex plan plan_drive_crab"
 "$walkex" report "$t/plan" > /dev/null 2> "$t/report.err" || fail "walkex report on a plan: $(cat "$t/report.err")"
 browser=(chromium --headless=new --no-sandbox --disable-gpu --user-data-dir="$t/profile"
          --allow-file-access-from-files --virtual-time-budget=5000)
-for kind in run sweep plan; do
+for kind in run sweep plan compare; do
   page="$t/$kind/report.html"
   cat > "$t/$kind/check.html" <<'HTML'
 <!DOCTYPE html><html><body><iframe id="f" src="report.html"></iframe><script>
@@ -42,7 +45,7 @@ HTML
     *) fail "$kind: images: ${result:-the page did not load}" ;;
   esac
   # A run's page has frames and plots, a sweep's and a plan's their plots (which need matplotlib).
-  if /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
+  if [ "$kind" != compare ] && /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
     case "$result" in *"images=0 "*) fail "$kind: the report has no images";; esac
   fi
   echo "report.chromium: $kind: $result, screenshot $(stat -c %s "$t/$kind.png") bytes"

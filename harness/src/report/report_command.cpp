@@ -261,6 +261,43 @@ std::string planBody(const nlohmann::json& plan, const fs::path& dir, const fs::
   return b.str();
 }
 
+/// Two nights side by side (sweep-compare.json): each family's pass rates with Fisher's p, and
+/// the metrics that are limited or moved, with Mann–Whitney's p.
+std::string compareBody(const nlohmann::json& c) {
+  std::ostringstream b;
+  const bool regressed = c.value("regressed", false);
+  b << "<p class=\"" << (regressed ? "fail\">REGRESSION" : "pass\">no regression") << "</p><p>"
+    << escape(c.value("base", "")) << " → " << escape(c.value("new", "")) << " at p &lt; "
+    << value(c.value("alpha", nlohmann::json(0.0))) << "</p>\n";
+  const nlohmann::json families = c.value("families", nlohmann::json::object());
+  for (const auto& [family, f] : families.items()) {
+    const auto rate = [&](const char* k) {
+      const nlohmann::json& p = f.at(k);
+      return std::to_string(p.value("passed", 0)) + "/" + std::to_string(p.value("n", 0)) + " [" +
+             value(p["wilson95"][0]) + ", " + value(p["wilson95"][1]) + "]";
+    };
+    b << "<h2>" << escape(family) << "</h2><p>passed " << rate("pass_base") << " → "
+      << rate("pass_new") << ", Fisher p = " << value(f["pass_p"])
+      << (f.value("pass_regressed", false) ? " <span class=\"fail\">worse</span>" : "")
+      << "</p><table><tr><th>metric</th><th>median before</th><th>median after</th><th>p</th>"
+         "<th></th></tr>";
+    const nlohmann::json metrics = f.value("metrics", nlohmann::json::object());
+    for (const auto& [m, r] : metrics.items()) {
+      const bool moved = r.value("p", 1.0) < c.value("alpha", 0.01);
+      if (!r.value("limited", false) && !moved) continue;
+      const bool worse = r.value("regressed", false);
+      b << "<tr><td>" << escape(m) << "</td><td>" << value(r["median_base"]) << "</td><td>"
+        << value(r["median_new"]) << "</td><td>" << value(r["p"]) << "</td><td"
+        << (worse   ? " class=\"fail\">REGRESSED"
+            : moved ? ">moved"
+                    : ">same")
+        << "</td></tr>";
+    }
+    b << "</table>\n";
+  }
+  return b.str();
+}
+
 }  // namespace
 
 std::string runReportCommand(const ReportCommand& cmd) {
@@ -283,13 +320,15 @@ std::string runReportCommand(const ReportCommand& cmd) {
       const std::string name = sw.contains("sweep") ? sw["sweep"].value("name", "") : "";
       html = page("walkex sweep: " + (name.empty() ? dir.filename().string() : name),
                   sweepBody(sw, dir, work));
+    } else if (fs::exists(dir / "sweep-compare.json")) {
+      html = page("walkex sweep compare", compareBody(json("sweep-compare.json")));
     } else if (fs::exists(dir / "plan.json")) {
       html =
           page("walkex plan: " + dir.filename().string(), planBody(json("plan.json"), dir, work));
     } else {
       throw std::invalid_argument(cmd.dir +
-                                  ": none of a run, a plan or a sweep folder (no run.json, "
-                                  "plan.json or sweep.json)");
+                                  ": none of a run, a plan, a sweep or a comparison folder (no "
+                                  "run.json, plan.json, sweep.json or sweep-compare.json)");
     }
   } catch (...) {
     fs::remove_all(work);

@@ -191,6 +191,8 @@ int compareSweeps(const std::string& base_path, const std::string& next_path,
     out["families"][family] =
         compareFamily(family, sides.first, sides.second, alpha, regressed, os);
   out["regressed"] = regressed;
+  if (const auto parent = std::filesystem::path(json_out).parent_path(); !parent.empty())
+    std::filesystem::create_directories(parent);
   writeAtomically(json_out, out.dump(2) + "\n");
   os << (regressed ? "REGRESSION" : "no regression") << " at p < " << fmt("%g", alpha) << " → "
      << json_out << "\n";

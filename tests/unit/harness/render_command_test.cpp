@@ -204,5 +204,35 @@ TEST(RenderCommand, VideoOfTheFramesWithFfmpeg) {
   EXPECT_THROW(runRenderCommand(cmd), std::invalid_argument);  // --video needs --every
 }
 
+TEST(ReportCommand, AComparisonsPageSaysWhatRegressed) {
+  const auto dir = std::filesystem::temp_directory_path() / "walkex_report_compare";
+  std::filesystem::create_directories(dir);
+  const nlohmann::json side = {{"n", 100}, {"passed", 90}, {"wilson95", {0.83, 0.94}}};
+  nlohmann::json c = {{"base", "a"}, {"new", "b"}, {"alpha", 0.01}, {"regressed", true}};
+  c["families"]["f"] = {
+      {"pass_base", side}, {"pass_new", side}, {"pass_p", 1.0}, {"pass_regressed", false}};
+  c["families"]["f"]["metrics"]["base_roll_max_deg"] = {{"limited", true},
+                                                        {"median_base", 1.0},
+                                                        {"median_new", 1.4},
+                                                        {"p", 1e-4},
+                                                        {"regressed", true}};
+  c["families"]["f"]["metrics"]["base_drift_m"] = {{"limited", false},
+                                                   {"median_base", 8.0},
+                                                   {"median_new", 8.0},
+                                                   {"p", 0.9},
+                                                   {"regressed", false}};
+  std::ofstream(dir / "sweep-compare.json") << c.dump();
+  ReportCommand cmd;
+  cmd.dir = dir.string();
+  cmd.progress = false;
+  std::ifstream in(runReportCommand(cmd));
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find(">REGRESSION<"), std::string::npos);
+  EXPECT_NE(html.find("<td>base_roll_max_deg</td>"), std::string::npos);
+  EXPECT_NE(html.find(">REGRESSED<"), std::string::npos);
+  EXPECT_EQ(html.find("base_drift_m"), std::string::npos);  // neither limited nor moved
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace walkex::harness
