@@ -16,6 +16,7 @@
 #include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/harness/plot_command.hpp"
 #include "walkex/harness/render_command.hpp"
+#include "walkex/harness/run_command.hpp"
 
 namespace walkex::harness {
 namespace {
@@ -206,6 +207,34 @@ std::string sweepPlots(const fs::path& dir, const fs::path& work) {
   return b.str();
 }
 
+/// Failed samples shown with a frame: each costs its replay.
+constexpr int kThumbnails = 4;
+
+/// A failed sample's frame at its worst moment: the sample replayed from its flattened
+/// scenario.yaml into `work` (a sweep's runs keep no log), then drawn small.
+std::string thumbnail(const fs::path& run_dir, const fs::path& work) {
+  try {
+    RunCommand replay;
+    replay.scenario_path = (run_dir / "scenario.yaml").string();
+    replay.out_dir = work.string();
+    const nlohmann::json run = runScenario(replay);
+    const LogTable log = readLogCsv((work / "log.csv").string());
+    std::string why;
+    RenderCommand rc;
+    rc.run_dir = work.string();
+    rc.times = {log.at(worstRow(log, run, why), "time_s")};
+    rc.size = "240x180";
+    rc.out_dir = (work / "frames").string();
+    rc.progress = false;
+    runRenderCommand(rc);
+    for (const fs::directory_entry& e : fs::directory_iterator(work / "frames"))
+      return image(e.path(), "sample at its worst moment: " + why);
+  } catch (const std::exception& e) {
+    return "<small>replay failed: " + escape(e.what()) + "</small>";
+  }
+  return "";
+}
+
 std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::path& work) {
   std::ostringstream b;
   const nlohmann::json& s = sw;
@@ -232,13 +261,23 @@ std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::p
         << escape(w.value("replay", "")) << "</code></td></tr>";
     b << "</table>\n";
   }
-  b << "<h2>Samples that did not pass</h2><table><tr><th>sample</th><th>status</th>"
-    << "<th>values</th><th>replay</th></tr>";
-  for (const auto& r : sw.value("samples", nlohmann::json::array()))
-    if (r.value("status", "") != "passed")
-      b << "<tr><td>" << r.value("index", 0) << "</td><td>" << escape(r.value("status", ""))
-        << "</td><td>" << escape(r.value("label", "")) << "</td><td><code>"
-        << escape(r.value("replay", "")) << "</code></td></tr>";
+  b << "<h2>Samples that did not pass</h2><p>The first " << kThumbnails
+    << " are replayed (their runs keep no log) for a frame of their worst moment.</p><table><tr>"
+       "<th>sample</th><th>status</th><th>values</th><th>replay</th><th>worst moment</th></tr>";
+  int thumbnails = 0;
+  for (const auto& r : sw.value("samples", nlohmann::json::array())) {
+    if (r.value("status", "") == "passed") continue;
+    b << "<tr><td>" << r.value("index", 0) << "</td><td>" << escape(r.value("status", ""))
+      << "</td><td>" << escape(r.value("label", "")) << "</td><td><code>"
+      << escape(r.value("replay", "")) << "</code></td><td>";
+    // The sample's folder under this sweep's (run_dir names where it ran; the folder may move).
+    const fs::path sample = dir / "runs" / std::to_string(r.value("index", 0));
+    if (thumbnails < kThumbnails && r.value("status", "") == "failed" &&
+        fs::exists(sample / "scenario.yaml"))
+      b << thumbnail(sample, work / ("replay" + std::to_string(thumbnails)));
+    ++thumbnails;
+    b << "</td></tr>";
+  }
   b << "</table>\n";
   return b.str();
 }
