@@ -6,9 +6,12 @@ Writes into OUT (default PLAN_DIR/plots):
   plan_joints.png     the legs' joint positions over time
   plan_contacts.png   the contact schedule: each wheel's stance (bar) or swing (gap)
   plan_path.png       the base path and the wheels' planned contacts from above
+  plan_margins.png    the constraints' margins over time (limits from plan.json's planner.yaml
+                      and machine.yaml): joint limits, base roll/pitch, base rate, shovel speed
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
 """
 import argparse
+import json
 import math
 import os
 import sys
@@ -102,7 +105,57 @@ def main():
     ax.set_title("planned base path and wheel contacts from above")
     print(save(fig, out, "plan_path.png"))
     plt.close(fig)
+    margins(plan, a.plan, out, plt)
     return 0
+
+
+def margins(plan, folder, out, plt):
+    """Each sampled point's distance to the planner's limits (negative: violated). The stability
+    margin needs the CoM, which plan.csv does not carry: plan.json's figures give its minimum."""
+    try:
+        with open(os.path.join(folder, "plan.json")) as f:
+            values = json.load(f)["configuration"]["values"]
+        limits, joints = values["planner"]["limits"], values["machine"]["joints"]
+    except (OSError, ValueError, KeyError):
+        return None
+    t = plan["t"]
+    rows = []
+    worst = []
+    for k in range(len(t)):
+        m = math.inf
+        for name, j in joints.items():
+            lo, hi = j["limits"].get("lower"), j["limits"].get("upper")
+            q = plan.get(f"q_{name}")
+            if lo is None or hi is None or q is None:
+                continue
+            m = min(m, q[k] - lo, hi - q[k])
+        worst.append(m)
+    rows.append(("joint limits, rad or m", worst, limits["joint_limit_margin"]))
+    deg = 180.0 / math.pi
+    rp = []
+    for x, y, z, w in zip(plan["base_qx"], plan["base_qy"], plan["base_qz"], plan["base_qw"]):
+        roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+        pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+        rp.append(limits["base_roll_pitch_deg"] - deg * max(abs(roll), abs(pitch)))
+    rows.append(("base roll/pitch, °", rp, 0.0))
+    rate = [limits["base_angular_rate_dps"] - deg * max(abs(a), abs(b), abs(c))
+            for a, b, c in zip(plan["base_wx"], plan["base_wy"], plan["base_wz"])]
+    rows.append(("base angular rate, °/s", rate, 0.0))
+    if "shovel_vx" in plan:
+        speed = [limits["shovel_speed_mps"] - math.sqrt(a * a + b * b + c * c)
+                 for a, b, c in zip(plan["shovel_vx"], plan["shovel_vy"], plan["shovel_vz"])]
+        rows.append(("shovel speed, m/s", speed, 0.0))
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 2.2 * len(rows)), sharex=True)
+    for ax, (label, v, floor) in zip(axes, rows):
+        ax.plot(t, v, "k-", lw=1)
+        ax.axhline(floor, color="tab:red", ls="--", lw=0.8)
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].set_title("margins to the planner's limits (dashed: the least it may keep)")
+    axes[-1].set_xlabel("time, s")
+    print(save(fig, out, "plan_margins.png"))
+    plt.close(fig)
+    return True
 
 
 if __name__ == "__main__":

@@ -295,7 +295,8 @@ std::string planBody(const nlohmann::json& plan, const fs::path& dir, const fs::
   const int rc = runPlotCommand(pc);
   b << "<h2>Plots</h2>";
   if (rc != 0) b << "<p>No plots: the plan plot ended with " << rc << ".</p>";
-  for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png"})
+  for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png",
+                        "plan_margins.png"})
     if (rc == 0 && fs::exists(work / "plots" / f)) b << image(work / "plots" / f, f);
   return b.str();
 }

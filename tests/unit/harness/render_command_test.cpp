@@ -157,7 +157,8 @@ TEST(PlotCommand, APlansPlotsAndPage) {
   cmd.run_dir = dir.string();  // plan.csv, no log.csv: the plan's plots
   cmd.quiet = true;
   ASSERT_EQ(runPlotCommand(cmd), 0);
-  for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png"})
+  for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png",
+                        "plan_margins.png"})
     EXPECT_GT(std::filesystem::file_size(dir / "plots" / f), 10000u) << f;
   ReportCommand rc;
   rc.dir = dir.string();
@@ -167,7 +168,7 @@ TEST(PlotCommand, APlansPlotsAndPage) {
   size_t images = 0;
   for (size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1))
     ++images;
-  EXPECT_EQ(images, 4u);
+  EXPECT_EQ(images, 5u);
   EXPECT_NE(html.find("walkex plan:"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
@@ -231,6 +232,33 @@ TEST(ReportCommand, AComparisonsPageSaysWhatRegressed) {
   EXPECT_NE(html.find("<td>base_roll_max_deg</td>"), std::string::npos);
   EXPECT_NE(html.find(">REGRESSED<"), std::string::npos);
   EXPECT_EQ(html.find("base_drift_m"), std::string::npos);  // neither limited nor moved
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReportCommand, ARunWhoseTerrainIsGoneIsOneLineAndNoPage) {
+  const auto dir = std::filesystem::temp_directory_path() / "walkex_report_noterrain";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "scenario.yaml")
+      << "terrain: gone.yaml\nduration_s: 2\nreference: {type: stand}\n";
+  std::ifstream in(runDir() / "run.json");
+  nlohmann::json run = nlohmann::json::parse(in);
+  run["scenario"] = (dir / "scenario.yaml").string();
+  std::ofstream(dir / "run.json") << run.dump();
+  std::filesystem::copy_file(runDir() / "log.csv", dir / "log.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  ReportCommand cmd;
+  cmd.dir = dir.string();
+  cmd.progress = false;
+  try {
+    runReportCommand(cmd);
+    ADD_FAILURE() << "a run without its terrain reported";
+  } catch (const std::exception& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("gone.yaml"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;  // one line
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.html"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.html.files.tmp"));
   std::filesystem::remove_all(dir);
 }
 
