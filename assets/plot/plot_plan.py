@@ -7,7 +7,8 @@ Writes into OUT (default PLAN_DIR/plots):
   plan_contacts.png   the contact schedule: each wheel's stance (bar) or swing (gap)
   plan_path.png       the base path and the wheels' planned contacts from above
   plan_margins.png    the constraints' margins over time (limits from plan.json's planner.yaml
-                      and machine.yaml): joint limits, base roll/pitch, base rate, shovel speed
+                      and machine.yaml): static stability, joint limits, base roll/pitch, base
+                      rate, shovel speed
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
 """
 import argparse
@@ -109,9 +110,31 @@ def main():
     return 0
 
 
+def stability(plan):
+    """The CoM's ground projection's distance inside the stance wheels' support polygon (their
+    convex hull; negative: outside), per point."""
+    out = []
+    for k in range(len(plan["t"])):
+        pts = [(plan[f"wheel_{leg}_x"][k], plan[f"wheel_{leg}_y"][k]) for leg in LEGS
+               if plan[f"stance_{leg}"][k] > 0.5]
+        c = (plan["com_x"][k], plan["com_y"][k])
+        if len(pts) < 3:
+            out.append(float("nan"))
+            continue
+        cx = sum(x for x, _ in pts) / len(pts)
+        cy = sum(y for _, y in pts) / len(pts)
+        pts.sort(key=lambda p: math.atan2(p[1] - cy, p[0] - cx))  # counter-clockwise
+        m = math.inf
+        for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]):
+            ex, ey = x1 - x0, y1 - y0
+            m = min(m, (ex * (c[1] - y0) - ey * (c[0] - x0)) / math.hypot(ex, ey))
+        out.append(m)
+    return out
+
+
 def margins(plan, folder, out, plt):
-    """Each sampled point's distance to the planner's limits (negative: violated). The stability
-    margin needs the CoM, which plan.csv does not carry: plan.json's figures give its minimum."""
+    """Each sampled point's distance to the planner's limits (negative: violated); the stability
+    margin from plan.csv's CoM columns (a plan written before them has none)."""
     try:
         with open(os.path.join(folder, "plan.json")) as f:
             values = json.load(f)["configuration"]["values"]
@@ -131,6 +154,8 @@ def margins(plan, folder, out, plt):
             m = min(m, q[k] - lo, hi - q[k])
         worst.append(m)
     rows.append(("joint limits, rad or m", worst, limits["joint_limit_margin"]))
+    if "com_x" in plan:
+        rows.insert(0, ("stability, m", stability(plan), limits["stability_margin_m"]))
     deg = 180.0 / math.pi
     rp = []
     for x, y, z, w in zip(plan["base_qx"], plan["base_qy"], plan["base_qz"], plan["base_qw"]):

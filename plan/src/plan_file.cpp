@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "walkex/model/center_of_mass.hpp"
+#include "walkex/model/data.hpp"
+#include "walkex/model/kinematics.hpp"
+
 namespace walkex::plan {
 namespace {
 
@@ -49,7 +53,10 @@ void writePlanCsv(const std::string& path, const model::Model& model,
   std::ostringstream os;
   const auto h = header(model);
   for (size_t i = 0; i < h.size(); ++i) os << (i ? "," : "") << h[i];
-  os << "\n";
+  // After the reference's own columns, what a reader of the plan wants and the reference does not
+  // carry: the machine's CoM (for its stability margin). readPlanCsv reads the columns it knows.
+  os << ",com_x,com_y,com_z\n";
+  model::Data data(model);
   // Every double in its shortest form that reads back exactly: a plan tracked from this file is
   // the plan. (At 9 digits a stepping run in clay tracked 1.5 cm differently:
   // docs/plan-decisions.md.)
@@ -78,6 +85,9 @@ void writePlanCsv(const std::string& path, const model::Model& model,
     put(p.shovel_orientation.z());
     put(p.shovel_orientation.w());
     for (int a = 0; a < 6; ++a) put(p.shovel_twist[a]);
+    model::forwardKinematics(model, data, p.q);
+    model::centerOfMass(model, data);
+    for (int a = 0; a < 3; ++a) put(data.com[a]);
     os << "\n";
   }
   writeAtomically(path, os.str());
