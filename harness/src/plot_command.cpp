@@ -39,8 +39,6 @@ int runPlotCommand(const PlotCommand& cmd) {
   if (!cmd.stdout_path.empty())
     posix_spawn_file_actions_addopen(&files, 1, cmd.stdout_path.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  else if (cmd.quiet)
-    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
   const int rc = posix_spawn(&pid, python.c_str(), &files, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&files);
   if (rc != 0)

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "render_frames.hpp"
 #include "run/log_reader.hpp"
 #include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/harness/log_schema.hpp"
@@ -143,6 +144,35 @@ std::string encodeVideo(const std::vector<std::filesystem::path>& frames, double
 
 }  // namespace
 
+std::vector<RenderedFrame> renderRunFrames(const nlohmann::json& run, const std::string& run_json,
+                                           const LogTable& log, const std::vector<size_t>& rows,
+                                           render::View view, int width, int height,
+                                           const std::filesystem::path& out, bool progress) {
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  const terrain::Terrain terrain = runTerrain(run, run_json);
+  render::Renderer renderer(model, terrain, render::loadVisuals(model, model::defaultUrdfPath()),
+                            width, height);
+  std::filesystem::create_directories(out);
+  std::vector<RenderedFrame> frames;
+  for (size_t row : rows) {
+    const auto t0 = std::chrono::steady_clock::now();
+    render::FrameState f;
+    f.q = configurationAt(model, log, row);
+    overlays(model, log, row, f);
+    const render::Image img = renderer.render(f, view);
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%s_%08.3f.png", render::viewName(view),
+                  log.at(row, "time_s"));
+    render::writePng(img, (out / name).string());
+    frames.push_back(
+        {out / name,
+         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
+    if (progress) std::cerr << "walkex render: " << name << "\n";
+  }
+  return frames;
+}
+
 std::string runRenderCommand(const RenderCommand& cmd) {
   if (!(cmd.every_s >= 0.0) || !std::isfinite(cmd.every_s))
     throw std::invalid_argument("--every: expected seconds ≥ 0");
@@ -159,31 +189,15 @@ std::string runRenderCommand(const RenderCommand& cmd) {
   const nlohmann::json run = nlohmann::json::parse(config::readFileText(run_json));
   const LogTable log = readLogCsv((dir / "log.csv").string());
   const std::vector<size_t> rows = frameRows(cmd, log);
-  const model::Model model =
-      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
-  const terrain::Terrain terrain = runTerrain(run, run_json);
-  render::Renderer renderer(model, terrain, render::loadVisuals(model, model::defaultUrdfPath()),
-                            width, height);
   const std::filesystem::path out =
       cmd.out_dir.empty() ? dir / "frames" : std::filesystem::path(cmd.out_dir);
-  std::filesystem::create_directories(out);
+  const std::vector<RenderedFrame> frames =
+      renderRunFrames(run, run_json, log, rows, view, width, height, out, cmd.progress);
   std::ostringstream report;
   std::vector<std::filesystem::path> written;
-  for (size_t row : rows) {
-    const auto t0 = std::chrono::steady_clock::now();
-    render::FrameState f;
-    f.q = configurationAt(model, log, row);
-    overlays(model, log, row, f);
-    const render::Image img = renderer.render(f, view);
-    char name[64];
-    std::snprintf(name, sizeof name, "frame_%s_%08.3f.png", render::viewName(view),
-                  log.at(row, "time_s"));
-    render::writePng(img, (out / name).string());
-    written.push_back(out / name);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    report << (out / name).string() << "  (" << ms << " ms)\n";
-    if (cmd.progress) std::cerr << "walkex render: " << name << "\n";
+  for (const RenderedFrame& f : frames) {
+    report << f.path.string() << "  (" << f.ms << " ms)\n";
+    written.push_back(f.path);
   }
   if (cmd.video) {
     const double fps = std::clamp(1.0 / cmd.every_s, 1.0, 60.0);

@@ -12,18 +12,17 @@
 #include <nlohmann/json.hpp>
 
 #include "../output.hpp"
+#include "../render_frames.hpp"
 #include "../run/log_reader.hpp"
 #include "walkex/common/config/yaml_reader.hpp"
+#include "walkex/harness/pass_limit.hpp"
 #include "walkex/harness/plot_command.hpp"
-#include "walkex/harness/render_command.hpp"
 #include "walkex/harness/run_command.hpp"
 
 namespace walkex::harness {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string escape(const std::string& s) { return markupEscape(s); }
 
 std::string base64(const std::string& bytes) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -47,8 +46,8 @@ std::string image(const fs::path& png, const std::string& alt) {
   std::ifstream in(png, std::ios::binary);
   std::stringstream bytes;
   bytes << in.rdbuf();
-  return "<img alt=\"" + escape(alt) + "\" src=\"data:image/png;base64," + base64(bytes.str()) +
-         "\">";
+  return "<img alt=\"" + markupEscape(alt) + "\" src=\"data:image/png;base64," +
+         base64(bytes.str()) + "\">";
 }
 
 std::string value(const nlohmann::json& v) {
@@ -62,12 +61,12 @@ std::string value(const nlohmann::json& v) {
 
 std::string page(const std::string& title, const std::string& body) {
   return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
-         escape(title) +
+         markupEscape(title) +
          "</title><style>body{font:14px/1.4 sans-serif;margin:2em;max-width:1100px}"
          "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;"
          "text-align:left}.pass{color:#080}.fail{color:#b00}img{max-width:100%;margin:4px 0}"
          ".frames img{width:32%}code{background:#f4f4f4}</style></head><body>\n<h1>" +
-         escape(title) + "</h1>\n" + body + "</body></html>\n";
+         markupEscape(title) + "</h1>\n" + body + "</body></html>\n";
 }
 
 std::string verdict(bool passed) {
@@ -113,12 +112,14 @@ std::string limitsTable(const nlohmann::json& run) {
   const nlohmann::json& m = run.at("metrics");
   for (const auto& [k, limit] : pass.items()) {
     const bool has = m.contains(k);
-    const double v = !has                ? NAN
-                     : m[k].is_boolean() ? (m[k].get<bool>() ? 1.0 : 0.0)
-                                         : m[k].get<double>();
-    const bool ok = has && (limit["min"].is_null() || v >= limit["min"].get<double>()) &&
-                    (limit["max"].is_null() || v <= limit["max"].get<double>());
-    b << "<tr><td>" << escape(k) << "</td><td>"
+    // Judged as the run judged it: one limit through applyPassLimits.
+    PassLimit l;
+    if (!limit["min"].is_null()) l.min = limit["min"].get<double>();
+    if (!limit["max"].is_null()) l.max = limit["max"].get<double>();
+    nlohmann::json failures = nlohmann::json::array(), unchecked = nlohmann::json::array();
+    applyPassLimits({{k, l}}, m, failures, unchecked);
+    const bool ok = has && failures.empty();
+    b << "<tr><td>" << markupEscape(k) << "</td><td>"
       << (limit["min"].is_null() ? "" : value(limit["min"])) << "</td><td>"
       << (limit["max"].is_null() ? "" : value(limit["max"])) << "</td><td>"
       << (has ? value(m[k]) : "not measured") << "</td><td class=\""
@@ -131,19 +132,20 @@ std::string limitsTable(const nlohmann::json& run) {
 std::string runBody(const fs::path& dir, const nlohmann::json& run, const fs::path& work,
                     bool progress) {
   std::ostringstream b;
-  b << verdict(run.value("passed", false)) << "<p>" << escape(run.value("scenario", "")) << " with "
-    << escape(run.value("controller", "")) << ", seed " << run.value("seed", 0) << ", "
-    << value(run.value("duration_s", nlohmann::json(0.0))) << " s</p>\n";
+  b << verdict(run.value("passed", false)) << "<p>" << markupEscape(run.value("scenario", ""))
+    << " with " << markupEscape(run.value("controller", "")) << ", seed " << run.value("seed", 0)
+    << ", " << value(run.value("duration_s", nlohmann::json(0.0))) << " s</p>\n";
   if (!run.value("failures", nlohmann::json::array()).empty()) {
     b << "<h2>Failures</h2><ul>";
-    for (const auto& f : run["failures"]) b << "<li>" << escape(f.get<std::string>()) << "</li>";
+    for (const auto& f : run["failures"])
+      b << "<li>" << markupEscape(f.get<std::string>()) << "</li>";
     b << "</ul>\n";
   }
   b << limitsTable(run);
   b << "<h2>Metrics</h2><table><tr><th>metric</th><th>value</th></tr>";
   const nlohmann::json& metrics = run.at("metrics");
   for (const auto& [k, v] : metrics.items())
-    b << "<tr><td>" << escape(k) << "</td><td>" << escape(value(v)) << "</td></tr>";
+    b << "<tr><td>" << markupEscape(k) << "</td><td>" << markupEscape(value(v)) << "</td></tr>";
   b << "</table>\n";
   const fs::path log_path = dir / "log.csv";
   if (!fs::exists(log_path)) {
@@ -153,23 +155,18 @@ std::string runBody(const fs::path& dir, const nlohmann::json& run, const fs::pa
   const LogTable log = readLogCsv(log_path.string());
   std::string why;
   const size_t worst = worstRow(log, run, why);
-  RenderCommand rc;
-  rc.run_dir = dir.string();
-  rc.times = {log.at(0, "time_s"), log.at(worst, "time_s"), log.at(log.rows.size() - 1, "time_s")};
-  rc.size = "640x480";
-  rc.out_dir = (work / "frames").string();
-  rc.progress = false;
-  runRenderCommand(rc);
-  b << "<h2>Frames</h2><p>The start, the worst moment (" << escape(why)
+  // The start, the worst moment and the end (fewer where the worst is one of the others).
+  std::vector<size_t> rows = {0, worst, log.rows.size() - 1};
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  b << "<h2>Frames</h2><p>The start, the worst moment (" << markupEscape(why)
     << ", t = " << value(nlohmann::json(log.at(worst, "time_s")))
     << " s) and the end.</p><div class=\"frames\">";
-  std::vector<fs::path> frames;  // named by time: in time order once sorted
-  for (const fs::directory_entry& e : fs::directory_iterator(work / "frames"))
-    frames.push_back(e.path());
-  std::sort(frames.begin(), frames.end());
-  for (const fs::path& f : frames) b << image(f, f.filename().string());
+  for (const RenderedFrame& f :
+       renderRunFrames(run, (dir / "run.json").string(), log, rows, render::View::kChase, 640, 480,
+                       work / "frames", false))
+    b << image(f.path, f.path.filename().string());
   b << "</div>\n";
-  PlotCommand pc{dir.string(), (work / "plots").string(), true, "plot/plot_run.py", ""};
+  PlotCommand pc{dir.string(), (work / "plots").string(), "plot/plot_run.py", "/dev/null"};
   if (progress) std::cerr << "walkex report: plotting …\n";
   const int rc_plot = runPlotCommand(pc);
   b << "<h2>Plots</h2>";
@@ -186,7 +183,7 @@ std::string runBody(const fs::path& dir, const nlohmann::json& run, const fs::pa
 /// The sweep's plots and its parameters' importance (plot_sweep.py), or why there are none.
 std::string sweepPlots(const fs::path& dir, const fs::path& work) {
   fs::create_directories(work);
-  PlotCommand pc{dir.string(), (work / "plots").string(), true, "plot/plot_sweep.py",
+  PlotCommand pc{dir.string(), (work / "plots").string(), "plot/plot_sweep.py",
                  (work / "importance.txt").string()};
   const int rc = runPlotCommand(pc);
   if (rc != 0) return "<p>No plots: the sweep plot ended with " + std::to_string(rc) + ".</p>\n";
@@ -199,7 +196,7 @@ std::string sweepPlots(const fs::path& dir, const fs::path& work) {
     std::istringstream ls(line);  // "importance 0.544 terrain.features[1].height"
     std::string word, imp, key;
     if (ls >> word >> imp >> key && word == "importance")
-      b << "<tr><td>" << escape(imp) << "</td><td>" << escape(key) << "</td></tr>";
+      b << "<tr><td>" << markupEscape(imp) << "</td><td>" << markupEscape(key) << "</td></tr>";
   }
   b << "</table>\n";
   for (const char* f : {"scatter.png", "histograms.png"})
@@ -220,17 +217,13 @@ std::string thumbnail(const fs::path& run_dir, const fs::path& work) {
     const nlohmann::json run = runScenario(replay);
     const LogTable log = readLogCsv((work / "log.csv").string());
     std::string why;
-    RenderCommand rc;
-    rc.run_dir = work.string();
-    rc.times = {log.at(worstRow(log, run, why), "time_s")};
-    rc.size = "240x180";
-    rc.out_dir = (work / "frames").string();
-    rc.progress = false;
-    runRenderCommand(rc);
-    for (const fs::directory_entry& e : fs::directory_iterator(work / "frames"))
-      return image(e.path(), "sample at its worst moment: " + why);
+    const std::vector<size_t> rows = {worstRow(log, run, why)};
+    for (const RenderedFrame& f :
+         renderRunFrames(run, (work / "run.json").string(), log, rows, render::View::kChase, 240,
+                         180, work / "frames", false))
+      return image(f.path, "sample at its worst moment: " + why);
   } catch (const std::exception& e) {
-    return "<small>replay failed: " + escape(e.what()) + "</small>";
+    return "<small>replay failed: " + markupEscape(e.what()) + "</small>";
   }
   return "";
 }
@@ -245,7 +238,7 @@ std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::p
   if (s.contains("by_family")) {
     b << "<h2>By family</h2><table><tr><th>family</th><th>passed</th><th>n</th></tr>";
     for (const auto& [k, v] : s.at("by_family").items())
-      b << "<tr><td>" << escape(k) << "</td><td>" << v.value("passed", 0) << "</td><td>"
+      b << "<tr><td>" << markupEscape(k) << "</td><td>" << v.value("passed", 0) << "</td><td>"
         << v.value("n", 0) << "</td></tr>";
     b << "</table>\n";
   }
@@ -253,12 +246,13 @@ std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::p
   b << "<h2>Worst samples per limited metric</h2>";
   const nlohmann::json worst = s.value("worst", nlohmann::json::object());
   for (const auto& [metric, list] : worst.items()) {
-    b << "<h3>" << escape(metric) << "</h3><table><tr><th>sample</th><th>value</th><th>limit</th>"
+    b << "<h3>" << markupEscape(metric)
+      << "</h3><table><tr><th>sample</th><th>value</th><th>limit</th>"
       << "<th>replay</th></tr>";
     for (const auto& w : list)
-      b << "<tr><td>" << w.value("index", 0) << "</td><td>" << escape(value(w["value"]))
-        << "</td><td>" << escape(value(w["limit"])) << "</td><td><code>"
-        << escape(w.value("replay", "")) << "</code></td></tr>";
+      b << "<tr><td>" << w.value("index", 0) << "</td><td>" << markupEscape(value(w["value"]))
+        << "</td><td>" << markupEscape(value(w["limit"])) << "</td><td><code>"
+        << markupEscape(w.value("replay", "")) << "</code></td></tr>";
     b << "</table>\n";
   }
   b << "<h2>Samples that did not pass</h2><p>The first " << kThumbnails
@@ -267,9 +261,9 @@ std::string sweepBody(const nlohmann::json& sw, const fs::path& dir, const fs::p
   int thumbnails = 0;
   for (const auto& r : sw.value("samples", nlohmann::json::array())) {
     if (r.value("status", "") == "passed") continue;
-    b << "<tr><td>" << r.value("index", 0) << "</td><td>" << escape(r.value("status", ""))
-      << "</td><td>" << escape(r.value("label", "")) << "</td><td><code>"
-      << escape(r.value("replay", "")) << "</code></td><td>";
+    b << "<tr><td>" << r.value("index", 0) << "</td><td>" << markupEscape(r.value("status", ""))
+      << "</td><td>" << markupEscape(r.value("label", "")) << "</td><td><code>"
+      << markupEscape(r.value("replay", "")) << "</code></td><td>";
     // The sample's folder under this sweep's (run_dir names where it ran; the folder may move).
     const fs::path sample = dir / "runs" / std::to_string(r.value("index", 0));
     if (thumbnails < kThumbnails && r.value("status", "") == "failed" &&
@@ -288,10 +282,10 @@ std::string planBody(const nlohmann::json& plan, const fs::path& dir, const fs::
     << "<table><tr><th>key</th><th>value</th></tr>";
   for (const auto& [k, v] : plan.items())
     if (!v.is_object() && !v.is_array())
-      b << "<tr><td>" << escape(k) << "</td><td>" << escape(value(v)) << "</td></tr>";
+      b << "<tr><td>" << markupEscape(k) << "</td><td>" << markupEscape(value(v)) << "</td></tr>";
   b << "</table>\n";
   if (!fs::exists(dir / "plan.csv")) return b.str();
-  PlotCommand pc{dir.string(), (work / "plots").string(), true, "plot/plot_plan.py", ""};
+  PlotCommand pc{dir.string(), (work / "plots").string(), "plot/plot_plan.py", "/dev/null"};
   const int rc = runPlotCommand(pc);
   b << "<h2>Plots</h2>";
   if (rc != 0) b << "<p>No plots: the plan plot ended with " << rc << ".</p>";
@@ -307,8 +301,8 @@ std::string compareBody(const nlohmann::json& c) {
   std::ostringstream b;
   const bool regressed = c.value("regressed", false);
   b << "<p class=\"" << (regressed ? "fail\">REGRESSION" : "pass\">no regression") << "</p><p>"
-    << escape(c.value("base", "")) << " → " << escape(c.value("new", "")) << " at p &lt; "
-    << value(c.value("alpha", nlohmann::json(0.0))) << "</p>\n";
+    << markupEscape(c.value("base", "")) << " → " << markupEscape(c.value("new", ""))
+    << " at p &lt; " << value(c.value("alpha", nlohmann::json(0.0))) << "</p>\n";
   const nlohmann::json families = c.value("families", nlohmann::json::object());
   for (const auto& [family, f] : families.items()) {
     const auto rate = [&](const char* k) {
@@ -316,7 +310,7 @@ std::string compareBody(const nlohmann::json& c) {
       return std::to_string(p.value("passed", 0)) + "/" + std::to_string(p.value("n", 0)) + " [" +
              value(p["wilson95"][0]) + ", " + value(p["wilson95"][1]) + "]";
     };
-    b << "<h2>" << escape(family) << "</h2><p>passed " << rate("pass_base") << " → "
+    b << "<h2>" << markupEscape(family) << "</h2><p>passed " << rate("pass_base") << " → "
       << rate("pass_new") << ", Fisher p = " << value(f["pass_p"])
       << (f.value("pass_regressed", false) ? " <span class=\"fail\">worse</span>" : "")
       << "</p><table><tr><th>metric</th><th>median before</th><th>median after</th><th>p</th>"
@@ -326,7 +320,7 @@ std::string compareBody(const nlohmann::json& c) {
       const bool moved = r.value("p", 1.0) < c.value("alpha", 0.01);
       if (!r.value("limited", false) && !moved) continue;
       const bool worse = r.value("regressed", false);
-      b << "<tr><td>" << escape(m) << "</td><td>" << value(r["median_base"]) << "</td><td>"
+      b << "<tr><td>" << markupEscape(m) << "</td><td>" << value(r["median_base"]) << "</td><td>"
         << value(r["median_new"]) << "</td><td>" << value(r["p"]) << "</td><td"
         << (worse   ? " class=\"fail\">REGRESSED"
             : moved ? ">moved"

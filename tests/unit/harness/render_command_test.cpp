@@ -155,7 +155,7 @@ TEST(PlotCommand, APlansPlotsAndPage) {
   ASSERT_EQ(std::system(plan.c_str()), 0);
   PlotCommand cmd;
   cmd.run_dir = dir.string();  // plan.csv, no log.csv: the plan's plots
-  cmd.quiet = true;
+  cmd.stdout_path = "/dev/null";
   ASSERT_EQ(runPlotCommand(cmd), 0);
   for (const char* f : {"plan_base.png", "plan_joints.png", "plan_contacts.png", "plan_path.png",
                         "plan_margins.png"})

@@ -10,11 +10,12 @@ namespace walkex::harness {
 struct PlotCommand {
   std::string run_dir;
   std::string out_dir;  ///< "" → RUN_DIR/plots
-  bool quiet = false;   ///< the script's list of files not printed (its errors still are)
   /// Under assets/: plot_run.py for a run (log.csv), plot_sweep.py for a sweep (sweep.json),
   /// plot_plan.py for a plan (plan.csv); "" → the one the folder's files call for.
   std::string script;
-  std::string stdout_path;  ///< the script's output into this file instead ("" → inherited)
+  /// The script's list of files into this file ("/dev/null": not shown; "" → inherited); its
+  /// errors go to stderr all the same.
+  std::string stdout_path;
 };
 
 /// The script's exit code: 0 written (it prints each file), 2 bad input, 3 matplotlib missing;
