@@ -9,6 +9,7 @@ walkex_library(walkex_control CHECKED
     src/controller.cpp
     src/mixer.cpp
     src/wheel_speed_controller.cpp
+    src/steering_compensation.cpp
     src/ik/ik_controller.cpp
     src/wbc/contact_kinematics.cpp
     src/wbc/whole_body_controller.cpp

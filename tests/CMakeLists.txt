@@ -15,6 +15,8 @@ add_executable(walkex_tests
   unit/control/hqp/hierarchical_qp_test.cpp
   unit/control/controller_config_test.cpp
   unit/control/reference/reference_clock_test.cpp
+  unit/control/steering_compensation_test.cpp
+  unit/control/reference/levelling_test.cpp
   unit/control/estimation/residuals_test.cpp
   unit/control/estimation/two_state_filter_test.cpp
   unit/control/estimation/tsif_estimator_test.cpp

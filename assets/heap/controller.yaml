@@ -113,6 +113,16 @@ wheel_speed:
   # x-y RMS median went 5.54 → 4.45 cm, runs above 5 cm 15 → 4, falls 2 → 0 (docs/wbc.md).
   slip_freeze_mps: 0.2
 
+# Lateral-slip compensation (steering_compensation.hpp): a stance wheel rolling under a side load
+# creeps sideways at a slip angle; its heading is turned towards its planned track by
+# gain · (left error) + the integral (which finds the slip angle), faded in over the planned wheel
+# speed up to full_speed_mps, at most max_angle_deg.
+steering_compensation:
+  gain: 2.0                  # rad/m: 1/(v·gain) = 1 s to close a lateral error at 0.5 m/s
+  integral: 1.0              # rad/(m·s): with the gain, ζ ≈ 0.7 at 0.5 m/s
+  max_angle_deg: 10.0
+  full_speed_mps: 0.2
+
 # The reference clock (docs/plan-decisions.md): while the base is more than error_start_m behind the plan
 # along the plan's motion (the error on the planned base velocity, e·v / max(|v|, direction_speed_mps)) the plan
 # is played slower, down to min_pace at error_start_m + error_span_m; the pace changes at most
@@ -129,6 +139,12 @@ reference_pace:
   error_start_m: 0.005
   error_span_m: 0.03
   min_pace: 0.05
+  # A drive (every wheel on the ground throughout) is not slowed, only held in a stall (below):
+  # its wheels roll at the pace, and soft soil's traction needs their slip. Waiting, the mud bump
+  # drive crawled at 2–3 cm/s and was held 2.7 m into its 8 m (completes unpaced); at 0.3 it was
+  # held at 12 s. The 10° clay side slope slid 0.31 m (0.3) or 0.43 m (0.05) instead of 1.96 m:
+  # what the clock can do there is the hold's.
+  drive_min_pace: 1.0
   pace_rate: 2.0
   direction_speed_mps: 0.15
   stall_speed_mps: 0.02
@@ -139,6 +155,11 @@ reference_pace:
   # the roll integral above) 23 of 24 mud stepping runs of 12 equal-cost plans stay under 5 cm,
   # median 3.73 cm (4.45 without; docs/wbc.md). The runs take longer.
   across_from_m: 0.02
+  # A stall ends in a hold where the machine stands: 0.5 m behind the plan, or 0.2 m off it
+  # sideways, for a second (the passing runs stay within 0.1 m across).
+  hold_lag_m: 0.5
+  hold_across_m: 0.2
+  hold_after_s: 1.0
 
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:

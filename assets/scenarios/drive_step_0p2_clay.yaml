@@ -4,7 +4,8 @@ terrain: ../terrain/step_edge_0p2_clay.yaml
 seed: 1
 duration_s: auto
 reference: {type: drive_straight, speed_mps: 0.3, distance_m: 9.0, acceleration_mps2: 0.25, start_delay_s: 1.0}
-# (The controlled hold needs the stall detection [robustness] adds; until then it must climb.)
+# A stall (controller.yaml's reference_pace.hold_*) ends in a hold where the machine stands.
+accept_stall: true
 pass:
-  base_xy_err_final_m: 0.2
-  base_yaw_err_rms_deg: 5.0
+  base_yaw_err_max_deg: 5.0
+  base_across_err_max_m: 0.2

@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Cholesky>
 
 #include "walkex/control/flow_compensation.hpp"
 #include "walkex/model/crba.hpp"
+#include "walkex/model/jacobians.hpp"
 #include "walkex/model/kinematics.hpp"
 
 namespace walkex::control {
@@ -59,12 +61,39 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
                              model.joint(model.jointId("LF_WHEEL")).limits.velocity,
                              config.wheel_speed.dead_band, config.wheel_speed.dead_band_width,
                              config.wheel_speed.slip_freeze_mps}),
+      steering_(SteeringGains{config.steering_compensation.gain,
+                              config.steering_compensation.integral,
+                              config.steering_compensation.max_angle_deg * M_PI / 180.0,
+                              config.steering_compensation.full_speed_mps}),
+      compensated_(model),
       ik_(model, config),
       q_(model.nominalConfiguration()),
       u_(Eigen::VectorXd::Zero(model.nu())),
       torques_(Eigen::VectorXd::Zero(model.nJoints())),
       velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
   for (const model::Joint& j : model.joints()) leg_of_.push_back(legOf(j));
+  // A heading correction δ is δ / (∂ψ_wheel/∂q_STEER) of STEER: the legs' steering axes need not
+  // point up (a mirrored leg's turns the wheel the other way).
+  model::Data data(model);
+  model::forwardKinematics(model, data, model.nominalConfiguration());
+  model::Matrix6Xd J(6, model.nu());
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const std::string leg = interface::kLegNames[l];
+    const model::Joint& steer = model.joint(model.jointId(leg + "_STEER"));
+    model::frameJacobian(model, data, model.frameId(leg + "_WHEEL_CENTER"),
+                         model::ReferenceFrame::kWorldAligned, J);
+    steer_q_[l] = steer.q_index;
+    const double rate = J(5, steer.u_index);
+    steer_per_heading_[l] = std::abs(rate) > 0.1 ? 1.0 / rate : 0.0;
+  }
+}
+
+const interface::ReferencePoint& Controller::compensated(const interface::ReferencePoint& ref) {
+  if (!steering_.enabled()) return ref;
+  compensated_ = ref;
+  for (int l = 0; l < interface::kLegs; ++l)
+    if (ref.stance[l]) compensated_.q[steer_q_[l]] += steer_per_heading_[l] * steering_.angle();
+  return compensated_;
 }
 
 void Controller::assembleState(const interface::Measurement& m, const interface::EstimatedState& s,
@@ -109,6 +138,7 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
     wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l],
                                     ref.stance[l], dt, ref.pace, w.e_x.dot(w.velocity));
   }
+  steering_.update(q_.head<3>(), ref, dt);
   for (const model::Joint& j : model_.joints()) {
     const int i = j.index;
     if (mixer_.isTorqueJoint(i))
@@ -143,8 +173,10 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
 }
 
 void WbcController::tick(const interface::Measurement& m, const interface::EstimatedState& state,
-                         const interface::ReferencePoint& ref, double t, interface::Command& out) {
+                         const interface::ReferencePoint& planned, double t,
+                         interface::Command& out) {
   const double t0 = now_us();
+  const interface::ReferencePoint& ref = compensated(planned);
   const double dt = last_t_ < 0.0 ? 0.0 : t - last_t_;
   last_t_ = t;
   assembleState(m, state, ref);
@@ -188,9 +220,10 @@ JointPdController::JointPdController(const model::Model& model, const Controller
 
 void JointPdController::tick(const interface::Measurement& m,
                              const interface::EstimatedState& state,
-                             const interface::ReferencePoint& ref, double t,
+                             const interface::ReferencePoint& planned, double t,
                              interface::Command& out) {
   const double t0 = now_us();
+  const interface::ReferencePoint& ref = compensated(planned);
   const bool first = last_t_ < 0.0;
   const double dt = first ? 0.0 : t - last_t_;
   last_t_ = t;

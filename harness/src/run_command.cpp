@@ -132,7 +132,12 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
     failures.push_back("fell: the machine tipped over (|roll| or |pitch| > 30°)");
   if (run["metrics"]["body_contact"].get<bool>())
     failures.push_back("fell: its body, cabin or shovel hit the ground");
-  if (!clock.finished() && reference_end <= sc.duration_s + 1e-6)  // meant to finish in the run
+  if (clock.holding() && !sc.accept_stall)
+    failures.push_back(
+        "stalled: the machine made no progress along the reference and was held at " +
+        std::to_string(clock.holdStart()) + " s (controller.yaml's reference_pace)");
+  if (!clock.holding() && !clock.finished() &&
+      reference_end <= sc.duration_s + 1e-6)  // meant to finish in the run
     failures.push_back("the reference did not finish: paced, its clock reached " +
                        std::to_string(clock.time()) + " of " + std::to_string(reference_end) +
                        " s (a longer duration_s?)");
@@ -217,7 +222,7 @@ int runLoop(const RunCommand& cmd, const Scenario& sc, World& w, BusRig& bus, Cl
       std::cerr << "walkex run: " << sc.name << ": " << t << " / "
                 << (sc.duration_auto ? "auto" : std::to_string(sc.duration_s)) << " s\n";
     if (!sc.duration_auto) continue;
-    if (settle_left < 0 && loop.clock().finished())
+    if (settle_left < 0 && (loop.clock().finished() || loop.clock().holding()))
       settle_left = static_cast<int>(std::lround(sc.settle_s * rate));
     if (settle_left == 0) return k + 1;
     if (settle_left > 0) --settle_left;
@@ -243,7 +248,8 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const std::optional<SavedPlan> plan = planFor(cmd, sc, w, inputs, files.planner);
   const auto reference0 = std::chrono::steady_clock::now();
   const interface::Reference reference =
-      plan ? plan->reference : scriptedReference(w.model, sc, w.start.q);
+      plan ? plan->reference
+           : scriptedReference(w.model, sc, w.start.q, sc.start.yaw_deg * M_PI / 180.0);
   const double reference_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - reference0).count();
   BusRig bus(cmd, w);
@@ -252,10 +258,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   control::TruthEstimator truth(eo);
   control::TsifEstimator tsif(w.model, w.sensors);  // what sensors.yaml says, not the twin's
   TwinStateSource source(truth, use_tsif ? &tsif : nullptr);
-  // The clock paces planned maneuvers: a path to follow. A scripted reference is a timed test
-  // signal (a drive at a set speed, posture sines at a set frequency) and keeps its own time.
+  // The clock paces planned maneuvers and scripted drives alike: a path to follow. Stands and
+  // posture sines are timed test signals (their base does not travel) and keep their own time.
   control::PaceConfig pace = config.reference_pace;
-  if (!plan) pace.enabled = false;
+  using Type = ScenarioReference::Type;
+  if (!plan && sc.reference.type != Type::kDriveStraight && sc.reference.type != Type::kDriveArc)
+    pace.enabled = false;
   const double period = 1.0 / sc.control_rate_hz;
   ClosedLoop loop(w.model, bus.robot(), source, *controller, reference, pace, period,
                   w.twin->time());
@@ -275,6 +283,13 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   // How far the paced plan fell behind the run's clock, and whether it got to its end.
   run["metrics"]["reference_lag_s"] = w.twin->time() - loop.clock().time();
   run["metrics"]["reference_finished"] = loop.clock().finished();
+  run["metrics"]["stalled"] = loop.clock().holding();
+  if (loop.clock().holding()) run["metrics"]["stall_time_s"] = loop.clock().holdStart();
+  // fell, else stalled (the controlled hold), else whether the reference got to its end.
+  run["status"] = run["metrics"]["fell"].get<bool>() ? "fell"
+                  : loop.clock().holding()           ? "stalled"
+                  : loop.clock().finished()          ? "completed"
+                                                     : "unfinished";
   // Timing: the standing start's settling, and building the scripted reference (a plan's solve
   // is plan.solve_time_s).
   run["metrics"]["settle_wall_s"] = w.start.wall_s;

@@ -45,6 +45,8 @@ const std::vector<std::string>& RunMetrics::names() {
                                              "base_xy_err_rms_m",
                                              "base_xy_err_final_m",
                                              "base_yaw_err_rms_deg",
+                                             "base_yaw_err_max_deg",
+                                             "base_across_err_max_m",
                                              "base_drift_m",
                                              "wheel_xy_err_rms_m",
                                              "lateral_slip_ratio_max",
@@ -94,7 +96,16 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
     attitude_err_max_ = std::max({attitude_err_max_, std::abs(er), std::abs(ep)});
     height_err_sq_ += std::pow(q[2] - ref.q[2], 2);
     xy_err_sq_ += exy * exy;
-    yaw_err_sq_ += std::pow(std::remainder(rpy.z() - rpy_ref.z(), 2 * M_PI) * kDeg, 2);
+    const double yaw_err = std::remainder(rpy.z() - rpy_ref.z(), 2 * M_PI) * kDeg;
+    yaw_err_sq_ += yaw_err * yaw_err;
+    yaw_err_max_ = std::max(yaw_err_max_, std::abs(yaw_err));
+  }
+  // Off the planned track: across the plan's direction of motion while it moves (> 1 cm/s).
+  const Eigen::Vector2d v_ref = ref.u.head<2>();
+  if (v_ref.norm() > 0.01) {
+    const Eigen::Vector2d e = q.head<2>() - ref.q.head<2>();
+    across_max_ =
+        std::max(across_max_, std::abs(e.x() * v_ref.y() - e.y() * v_ref.x()) / v_ref.norm());
   }
   drift_max_ = std::max(drift_max_, (q.head<2>() - start_xy_).norm());
   if (truth_ && truth_->contains(q[0], q[1])) {
@@ -149,6 +160,8 @@ nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_
   m["base_xy_err_rms_m"] = std::sqrt(xy_err_sq_ / nt);
   m["base_xy_err_final_m"] = xy_err_final_;
   m["base_yaw_err_rms_deg"] = std::sqrt(yaw_err_sq_ / nt);
+  m["base_yaw_err_max_deg"] = yaw_err_max_;
+  m["base_across_err_max_m"] = across_max_;
   m["base_drift_m"] = drift_max_;
   m["wheel_xy_err_rms_m"] = std::sqrt(wheel_xy_sq_ / nt);
   double slip = 0.0;

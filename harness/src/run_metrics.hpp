@@ -52,6 +52,7 @@ class RunMetrics {
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();
   double roll_max_ = 0, pitch_max_ = 0, roll_sq_ = 0, pitch_sq_ = 0, roll_err_sq_ = 0,
          pitch_err_sq_ = 0;
+  double yaw_err_max_ = 0, across_max_ = 0;
   double attitude_err_max_ = 0, height_err_sq_ = 0, xy_err_sq_ = 0, yaw_err_sq_ = 0,
          wheel_xy_sq_ = 0;
   double drift_max_ = 0, margin_min_ = 1e9, xy_err_final_ = 0;

@@ -21,13 +21,14 @@ control::PostureSine postureSine(const ScenarioReference::PostureSine& p) {
   return c;
 }
 
-control::StraightDrive straightDrive(const ScenarioReference& r) {
+control::StraightDrive straightDrive(const ScenarioReference& r, double heading) {
   control::StraightDrive c;
   c.speed = r.drive.speed_mps;
   c.distance = r.drive.distance_m;
   c.acceleration = r.drive.acceleration_mps2;
   c.start_delay = r.drive.start_delay_s;
   c.curvature = r.type == ScenarioReference::Type::kDriveArc ? r.arc.curvature_per_m : 0.0;
+  c.heading = heading;
   return c;
 }
 
@@ -74,18 +75,18 @@ std::string resolveScenario(const std::string& name, const std::string& option) 
 }
 
 interface::Reference scriptedReference(const model::Model& model, const Scenario& s,
-                                       const Eigen::VectorXd& q0) {
+                                       const Eigen::VectorXd& q0, double heading) {
   const double dt = 1.0 / s.control_rate_hz;
   using Type = ScenarioReference::Type;
   switch (s.reference.type) {
     case Type::kStand:
-      return control::standReference(model, q0, s.duration_s, dt);
+      return control::standReference(model, q0, s.duration_s, dt, heading);
     case Type::kPostureSine:
       return control::postureSineReference(model, q0, postureSine(s.reference.posture_sine),
-                                           s.duration_s, dt);
+                                           s.duration_s, dt, heading);
     case Type::kDriveStraight:
     case Type::kDriveArc: {
-      const control::StraightDrive drive = straightDrive(s.reference);
+      const control::StraightDrive drive = straightDrive(s.reference, heading);
       // duration_s: auto: the reference ends where the drive stops; the run settles after it.
       return control::straightDriveReference(
           model, q0, drive, s.duration_auto ? control::straightDriveEndTime(drive) : s.duration_s,

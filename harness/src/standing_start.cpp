@@ -1,5 +1,6 @@
 #include "walkex/harness/standing_start.hpp"
 
+#include <array>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,59 @@
 
 namespace walkex::harness {
 
+namespace {
+
+/// The wheel centres at q, each checked to lie over the terrain's truth.
+std::array<Eigen::Vector3d, model::kLegs> wheelCenters(const model::Model& model,
+                                                       const terrain::Terrain& t,
+                                                       const Eigen::VectorXd& q) {
+  model::Data data(model);
+  model::forwardKinematics(model, data, q);
+  std::array<Eigen::Vector3d, model::kLegs> c;
+  for (int l = 0; l < model::kLegs; ++l) {
+    const std::string w = model::kLegNames[l];
+    c[l] = data.p_frame[model.frameId(w + "_WHEEL_CENTER")];
+    if (!t.truth.contains(c[l].x(), c[l].y()))
+      throw std::out_of_range("wheel " + w + " at (" + std::to_string(c[l].x()) + ", " +
+                              std::to_string(c[l].y()) + ") m is off the terrain [" +
+                              std::to_string(t.truth.x0()) + ", " + std::to_string(t.truth.xMax()) +
+                              "] × [" + std::to_string(t.truth.y0()) + ", " +
+                              std::to_string(t.truth.yMax()) + "] m");
+  }
+  return c;
+}
+
+/// The nominal posture `q` set down on the truth: the base tilted like the plane through the
+/// ground under its wheels, then levelled as far as the legs reach (levelledConfiguration), so
+/// that on a slope every wheel meets the ground at once instead of the machine falling onto its
+/// downhill wheels and sliding; then lowered until its lowest wheel touches.
+Eigen::VectorXd onTheGround(const model::Model& model, const terrain::Terrain& t, Eigen::VectorXd q,
+                            double yaw) {
+  const auto centers = wheelCenters(model, t, q);
+  Eigen::Matrix<double, model::kLegs, 3> A;
+  Eigen::Matrix<double, model::kLegs, 1> z;
+  for (int l = 0; l < model::kLegs; ++l) {
+    A.row(l) << 1.0, centers[l].x(), centers[l].y();
+    z[l] = t.truth.height(centers[l].x(), centers[l].y());
+  }
+  const Eigen::Vector3d plane = A.colPivHouseholderQr().solve(z);  // z = a + b x + c y
+  const Eigen::Vector3d n = Eigen::Vector3d(-plane[1], -plane[2], 1.0).normalized();
+  const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n);
+  if (tilt.vec().norm() > 1e-9) {
+    q.segment<4>(3) = (tilt * model::baseQuaternion(q)).normalized().coeffs();
+    q = control::levelledConfiguration(model, q, yaw);
+  }
+  const auto placed = wheelCenters(model, t, q);
+  double lowest = -1e9;
+  for (int l = 0; l < model::kLegs; ++l)
+    lowest = std::max(lowest, t.truth.height(placed[l].x(), placed[l].y()) -
+                                  (placed[l].z() - model.wheelRadius(l)));
+  q[2] += lowest;
+  return q;
+}
+
+}  // namespace
+
 StandingStart settleStanding(const model::Model& model, const terrain::Terrain& t,
                              const StartPose& pose) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -26,25 +80,13 @@ StandingStart settleStanding(const model::Model& model, const terrain::Terrain& 
   if (pose.yaw != 0.0)  // (the identity's coefficients exactly, at the default heading)
     s.q_dropped.segment<4>(3) =
         Eigen::Quaterniond(Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ())).coeffs();
-  model::forwardKinematics(model, data, s.q_dropped);
-  double lowest = -1e9;
-  for (int l = 0; l < model::kLegs; ++l) {
-    const std::string w = model::kLegNames[l];
-    const Eigen::Vector3d c = data.p_frame[model.frameId(w + "_WHEEL_CENTER")];
-    if (!t.truth.contains(c.x(), c.y()))
-      throw std::out_of_range("wheel " + w + " at (" + std::to_string(c.x()) + ", " +
-                              std::to_string(c.y()) + ") m is off the terrain [" +
-                              std::to_string(t.truth.x0()) + ", " + std::to_string(t.truth.xMax()) +
-                              "] × [" + std::to_string(t.truth.y0()) + ", " +
-                              std::to_string(t.truth.yMax()) + "] m");
-    lowest = std::max(lowest, t.truth.height(c.x(), c.y()) - (c.z() - model.wheelRadius(l)));
-  }
-  s.q_dropped[2] = lowest;
+  s.q_dropped = onTheGround(model, t, s.q_dropped, pose.yaw);
 
   // Stiff hold (1 kHz, no actuator dynamics): what it applies at rest is what the legs carry.
   // Settled once at the nominal posture, the base tilts by the wheels' unequal sinkage (≈ 0.2°);
   // the second settling holds the levelled posture found from the first.
   twin::Simulation sim(model, t);
+  model::forwardKinematics(model, data, s.q_dropped);
   model::massMatrix(model, data);
   Eigen::VectorXd qs, us, target = s.q_dropped;
   s.efforts = Eigen::VectorXd::Zero(model.nJoints());

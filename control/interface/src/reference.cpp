@@ -18,6 +18,10 @@ Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points)
   if (!(dt > 0.0)) throw std::invalid_argument("Reference: expected a positive period");
   for (size_t k = 0; k < points_.size(); ++k)
     points_[k].t = points_[k].plan_t = t0 + dt * static_cast<double>(k);
+  drive_ = std::all_of(points_.begin(), points_.end(), [](const ReferencePoint& p) {
+    return std::all_of(p.stance.begin(), p.stance.end(), [](bool b) { return b; });
+  });
+  for (ReferencePoint& p : points_) p.drive = drive_;
 }
 
 void Reference::sample(double t, ReferencePoint& out) const {
@@ -30,6 +34,7 @@ void Reference::sample(double t, ReferencePoint& out) const {
   const ReferencePoint& p1 = points_[k1];
   out.t = out.plan_t = t;
   out.pace = 1.0;
+  out.drive = drive_;
   out.q = (1.0 - a) * p0.q + a * p1.q;
   const Eigen::Quaterniond q0 = model::baseQuaternion(p0.q), q1 = model::baseQuaternion(p1.q);
   out.q.segment<4>(3) = q0.slerp(a, q1).coeffs();

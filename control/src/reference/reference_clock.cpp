@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 namespace walkex::control {
 
 ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig config, double t0,
@@ -34,11 +36,37 @@ double ReferenceClock::paceFor(double error) const {
   return 1.0 - (1.0 - c_.min_pace) * x * x * (3.0 - 2.0 * x);
 }
 
+void ReferenceClock::hold(interface::ReferencePoint& ref) const {
+  const Eigen::Rotation2Dd turn(hold_turn_);
+  const auto move = [&](Eigen::Vector3d& p) {
+    p.head<2>() = turn * (p.head<2>() - hold_pivot_) + hold_target_;
+  };
+  Eigen::Vector3d base = ref.q.head<3>();
+  move(base);
+  ref.q.head<3>() = base;
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(hold_turn_, Eigen::Vector3d::UnitZ()));
+  ref.q.segment<4>(3) = (yaw * model::baseQuaternion(ref.q)).normalized().coeffs();
+  for (Eigen::Vector3d& w : ref.wheel_position) move(w);
+  move(ref.shovel_position);
+  ref.shovel_orientation = yaw * ref.shovel_orientation;
+  ref.u.setZero();
+  for (Eigen::Vector3d& w : ref.wheel_velocity) w.setZero();
+  ref.shovel_twist.setZero();
+}
+
 void ReferenceClock::pace(const Eigen::Vector3d& base_position,
                           const Eigen::Vector3d& base_velocity,
                           const Eigen::VectorXd& joint_position,
                           const Eigen::VectorXd& joint_velocity, double now, double dt,
-                          interface::ReferencePoint& ref) {
+                          interface::ReferencePoint& ref, double base_yaw) {
+  if (holding_) {
+    hold(ref);
+    pace_ = 0.0;
+    ref.plan_t = tau_;
+    ref.t = now;
+    ref.pace = 0.0;
+    return;
+  }
   double s = 1.0;
   if (c_.enabled) {
     // How far the base is behind the plan along the plan's own direction of motion.
@@ -48,7 +76,21 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
     // Across it, beyond across_from_m: a base that drifts sideways off a shift needs time to be
     // steered back, and a plan that runs on leaves it there (docs/plan-decisions.md).
     const double across = std::abs(e.x() * v.y() - e.y() * v.x()) / scale;
+    const double along = behind;
     behind += std::max(0.0, across - c_.across_from_m);
+    off_plan_s_ = (along > c_.hold_lag_m || across > c_.hold_across_m) ? off_plan_s_ + dt : 0.0;
+    if (off_plan_s_ > c_.hold_after_s) {
+      const Eigen::Matrix3d R = model::baseQuaternion(ref.q).toRotationMatrix();
+      hold_turn_ = std::isfinite(base_yaw)
+                       ? std::remainder(base_yaw - std::atan2(R(1, 0), R(0, 0)), 2.0 * M_PI)
+                       : 0.0;
+      hold_pivot_ = ref.q.head<2>();
+      hold_target_ = base_position.head<2>();
+      holding_ = true;
+      hold_start_ = now;
+      pace(base_position, base_velocity, joint_position, joint_velocity, now, dt, ref, base_yaw);
+      return;
+    }
     // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move
     // along the plan at all is held by something else, and a waiting plan would wait forever.
     double progress = base_velocity.head<2>().dot(v) / scale;
@@ -74,7 +116,10 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
     stalled_s_ = (pace_ < 1.0 && progress < c_.stall_speed_mps) ? stalled_s_ + dt : 0.0;
     if (stalled_s_ > c_.patience_s) gave_up_ = true;
     if (behind < c_.error_start_m) gave_up_ = false;
-    const double target = gave_up_ ? 1.0 : paceFor(behind);
+    // A drive's wheels roll at the pace, and in soft soil the slip that gives them traction goes
+    // with it: a drive never waits below drive_min_pace (controller.yaml: 1, not at all).
+    const double target =
+        gave_up_ ? 1.0 : std::max(paceFor(behind), ref.drive ? c_.drive_min_pace : 0.0);
     const double step = c_.pace_rate * dt;  // a jump in the pace would jump every rate reference
     s = std::clamp(target, pace_ - step, pace_ + step);
   }

@@ -78,15 +78,55 @@ std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelP
 
 }  // namespace
 
-Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start) {
-  const auto [centers, headings] = wheelPlacement(model, q_start);
+namespace {
+
+/// The legs' HAA, HFE and STEER within their limits (by `margin` rad).
+bool legsWithinLimits(const model::Model& model, const Eigen::VectorXd& q, double margin) {
+  for (const model::Joint& j : model.joints()) {
+    if (j.leg < 0 || j.continuous || j.mode != model::ActuationMode::kTorque) continue;
+    const double x = q[j.q_index];
+    if (x < j.limits.lower + margin || x > j.limits.upper - margin) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start,
+                                      double yaw) {
+  auto [centers, headings] = wheelPlacement(model, q_start);
   const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
-  Eigen::VectorXd q = q_start;
-  q.segment<4>(3) = Eigen::Quaterniond(
-                        Eigen::AngleAxisd(heading(q0.toRotationMatrix()), Eigen::Vector3d::UnitZ()))
-                        .coeffs();
-  solveLegIk(model, q, centers, headings);
-  return q;
+  const double yaw0 = heading(q0.toRotationMatrix());
+  const double target_yaw = std::isfinite(yaw) ? yaw : yaw0;
+  headings.array() += std::remainder(target_yaw - yaw0, 2.0 * M_PI);
+  // The base's tilt removed as far as the legs reach: level where they can, otherwise the
+  // largest fraction of the way (bisection) that keeps every wheel where it stands within 5 mm
+  // and every leg joint 0.02 rad inside its limits. On a slope steeper than the legs make up
+  // for, the base keeps the rest of the slope's tilt instead of a leg pressed to its stop.
+  const Eigen::Quaterniond tilted =
+      Eigen::AngleAxisd(target_yaw - yaw0, Eigen::Vector3d::UnitZ()) * q0;
+  const Eigen::Quaterniond level(Eigen::AngleAxisd(target_yaw, Eigen::Vector3d::UnitZ()));
+  constexpr double kResidual = 0.005, kMargin = 0.02;
+  const auto attempt = [&](double fraction, Eigen::VectorXd& q) {
+    q = q_start;
+    q.segment<4>(3) = tilted.slerp(fraction, level).normalized().coeffs();
+    return solveLegIk(model, q, centers, headings) <= kResidual &&
+           legsWithinLimits(model, q, kMargin);
+  };
+  Eigen::VectorXd q, best;
+  if (attempt(1.0, q)) return q;
+  double lo = 0.0, hi = 1.0;
+  if (!attempt(0.0, best)) return q;  // not even as it stands: the least-squares levelling
+  for (int it = 0; it < 8; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (attempt(mid, q)) {
+      lo = mid;
+      best = q;
+    } else {
+      hi = mid;
+    }
+  }
+  return best;
 }
 
 double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
@@ -129,20 +169,20 @@ double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
 }
 
 interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
-                                    double duration, double dt) {
+                                    double duration, double dt, double yaw) {
   const double wheel_radius = model.wheelRadius();
   std::vector<interface::ReferencePoint> pts(samples(duration, dt),
                                              interface::ReferencePoint(model));
-  const Eigen::VectorXd q_level = levelledConfiguration(model, q_start);
+  const Eigen::VectorXd q_level = levelledConfiguration(model, q_start, yaw);
   for (auto& p : pts) p.q = q_level;
   return finish(model, std::move(pts), dt, wheel_radius);
 }
 
 interface::Reference postureSineReference(const model::Model& model,
                                           const Eigen::VectorXd& q_measured, const PostureSine& s,
-                                          double duration, double dt) {
+                                          double duration, double dt, double yaw) {
   const double wheel_radius = model.wheelRadius();
-  const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
+  const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured, yaw);
   const auto [centers, headings] = wheelPlacement(model, q_start);
   const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
   std::vector<interface::ReferencePoint> pts(samples(duration, dt),
@@ -176,7 +216,7 @@ interface::Reference straightDriveReference(const model::Model& model,
                                             const Eigen::VectorXd& q_measured,
                                             const StraightDrive& d, double duration, double dt) {
   const double wheel_radius = model.wheelRadius();
-  const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured);
+  const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured, d.heading);
   const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
   const Eigen::Vector3d ahead = q0.toRotationMatrix().col(0);
   const Eigen::Vector3d forward =

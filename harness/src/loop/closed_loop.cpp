@@ -1,5 +1,7 @@
 #include "walkex/harness/closed_loop.hpp"
 
+#include <cmath>
+
 #include "../output.hpp"
 
 namespace walkex::harness {
@@ -27,8 +29,9 @@ bool ClosedLoop::tick(double t, double estimator_t) {
   const bool usable = source_.usable();
   if (usable) {
     const interface::EstimatedState& est = *state_;
+    const Eigen::Matrix3d R = est.orientation.toRotationMatrix();
     clock_.pace(est.position, est.linear_velocity, m_.joint_position, m_.joint_velocity, t, period_,
-                ref_);
+                ref_, std::atan2(R(1, 0), R(0, 0)));
     controller_.tick(m_, est, ref_, t, command_);
   }
   robot_.write(command_);  // after an unusable state: the last command

@@ -21,6 +21,7 @@
 #include "walkex/control/controller_config.hpp"
 #include "walkex/control/ik/ik_controller.hpp"
 #include "walkex/control/mixer.hpp"
+#include "walkex/control/steering_compensation.hpp"
 #include "walkex/control/wbc/whole_body_controller.hpp"
 #include "walkex/control/wheel_speed_controller.hpp"
 #include "walkex/interface/estimated_state.hpp"
@@ -46,11 +47,15 @@ class Controller {
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& u() const { return u_; }
   const WheelSpeedController& wheelSpeed() const { return wheel_; }
+  const SteeringCompensation& steering() const { return steering_; }
 
  protected:
   Controller(const model::Model& model, const ControllerConfig& config);
   void assembleState(const interface::Measurement& m, const interface::EstimatedState& state,
                      const interface::ReferencePoint& ref);
+  /// `ref` with each stance leg's STEER turned by its lateral-slip compensation (the last tick's:
+  /// SteeringCompensation), what both controllers track; `ref` itself when that is off.
+  const interface::ReferencePoint& compensated(const interface::ReferencePoint& ref);
   /// IK velocities for the velocity joints (a swing leg's torque joints damped towards them with
   /// `swing_damping`), wheel speeds from the contact points; then the mixer. `data` holds
   /// forwardKinematics(q_, u_).
@@ -62,6 +67,10 @@ class Controller {
   ControllerConfig config_;
   Mixer mixer_;
   WheelSpeedController wheel_;
+  SteeringCompensation steering_;
+  std::array<int, interface::kLegs> steer_q_{};               // q index of each leg's STEER
+  std::array<double, interface::kLegs> steer_per_heading_{};  // rad of STEER per rad of heading
+  interface::ReferencePoint compensated_;
   IkController ik_;
   std::vector<int> leg_of_;  // per joint: its leg, or −1
   Eigen::VectorXd q_, u_, torques_, velocities_;

@@ -219,6 +219,24 @@ struct ControllerConfig {
       a(WALKEX_FIELD(slip_freeze_mps).in(0.0, 10.0).optional().doc("0: off"));
     }
   } wheel_speed;
+  /// Lateral-slip compensation of the stance wheels' steering (SteeringCompensation); absent:
+  /// off.
+  struct Steering {
+    double gain = 0.0, integral = 0.0, max_angle_deg = 10.0, full_speed_mps = 0.2;
+    template <class A>
+    void serialize(A& a) {
+      a(WALKEX_FIELD(gain).in(0.0, 100.0).units("rad/m").doc("heading per metre off the track"));
+      a(WALKEX_FIELD(integral)
+            .in(0.0, 100.0)
+            .units("rad/(m·s)")
+            .doc("integral action: finds the slip angle"));
+      a(WALKEX_FIELD(max_angle_deg).in(0.0, 45.0).units("°").doc("the correction's limit"));
+      a(WALKEX_FIELD(full_speed_mps)
+            .in(1e-3, 10.0)
+            .units("m/s")
+            .doc("planned wheel speed from which the full correction applies"));
+    }
+  } steering_compensation;
   PaceConfig reference_pace;  ///< the reference clock; absent: the plan's own clock
   /// The joint-pd baseline controller.
   struct JointPd : SecondOrder {
@@ -245,6 +263,7 @@ struct ControllerConfig {
     a(WALKEX_FIELD(flow_compensation).optional());
     a(WALKEX_FIELD(ik));
     a(WALKEX_FIELD(wheel_speed));
+    a(WALKEX_FIELD(steering_compensation).optional());
     a(WALKEX_FIELD(reference_pace).optional());
     a(WALKEX_FIELD(joint_pd));
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -161,6 +162,9 @@ struct Scenario {
   std::vector<TimedFault> faults;
   /// metric name → the values that pass
   std::map<std::string, PassLimit> pass;
+  /// A stall's controlled hold (ReferenceClock::holding) is an end that passes: the reference
+  /// need not finish (its pass limits still apply). Otherwise a stalled run fails.
+  bool accept_stall = false;
   /// The controller that runs it (wbc, joint-pd); "" → `walkex run --controller`'s default.
   std::string controller;
   /// A controller.yaml / planner.yaml of its own, relative to this file ("" → the assets'); a
@@ -190,6 +194,9 @@ struct Scenario {
     a(WALKEX_FIELD(sensor_faults).optional());
     a(WALKEX_FIELD(faults).optional().doc("the twin's faults at their times"));
     a(WALKEX_FIELD(pass).optional().doc("metric → the largest value that passes, or {min, max}"));
+    a(WALKEX_FIELD(accept_stall)
+          .optional()
+          .doc("a stall's controlled hold passes (the reference need not finish)"));
     a(WALKEX_FIELD(controller)
           .optional()
           .oneOf(kControllers)
@@ -224,10 +231,12 @@ Scenario parseScenario(const std::string& text, const std::string& path,
 std::string resolveScenario(const std::string& name, const std::string& option);
 
 /// The scenario's scripted reference (stand, posture_sine, drive_straight, drive_arc) from the
-/// configuration q0 the machine stands in. Throws for planned maneuvers (plan_drive, plan_step:
-/// those come from the planner).
+/// configuration q0 the machine stands in, at the base heading `heading` (rad: the one asked for,
+/// e.g. the scenario's start yaw; NaN: q0's, as the field takes the machine where it stands).
+/// Throws for planned maneuvers (plan_drive, plan_step: those come from the planner).
 interface::Reference scriptedReference(const model::Model& model, const Scenario& s,
-                                       const Eigen::VectorXd& q0);
+                                       const Eigen::VectorXd& q0,
+                                       double heading = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace walkex::harness
 

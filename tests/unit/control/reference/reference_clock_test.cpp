@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "walkex/control/reference/reference_clock.hpp"
 #include "walkex/control/wheel_speed_controller.hpp"
 #include "walkex/model/load.hpp"
@@ -264,6 +266,83 @@ TEST(ReferenceClock, WithALeverANoisyJointThatGetsNowhereIsGivenUpOnAndTheNextSw
   ASSERT_FALSE(p.stance[2]);
   for (int k = 0; k < 100; ++k) p = plan.tick(clock, 0.05, 0.1);
   EXPECT_LT(p.pace, 0.1);
+}
+
+TEST(ReferenceClock, AReferenceOnEveryWheelIsADriveAndOneThatStepsIsNot) {
+  const interface::Reference drive = straightLine();
+  EXPECT_TRUE(drive.drive());
+  interface::ReferencePoint p;
+  drive.sample(1.0, p);
+  EXPECT_TRUE(p.drive);
+  std::vector<interface::ReferencePoint> points = drive.points();
+  points[500].stance[2] = false;  // one leg lifted for one tick
+  const interface::Reference steps(0.0, kDt, points);
+  EXPECT_FALSE(steps.drive());
+  steps.sample(1.0, p);
+  EXPECT_FALSE(p.drive);
+}
+
+TEST(ReferenceClock, ADriveIsNeverSlowedBelowDriveMinPace) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = enabled();
+  c.drive_min_pace = 0.6;
+  ReferenceClock clock(r, c, 0.0);
+  interface::ReferencePoint p;
+  for (int k = 0; k < 200; ++k) p = tick(clock, Eigen::Vector3d(-0.2, 0, 0), {kSpeed, 0, 0});
+  EXPECT_NEAR(p.pace, 0.6, 1e-12);  // 0.2 m behind would be min_pace (0.05) for a plan that steps
+  EXPECT_FALSE(clock.holding());
+}
+
+TEST(ReferenceClock, AStallEndsInAHoldWhereTheMachineStands) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = enabled();
+  c.hold_lag_m = 0.3;
+  c.hold_across_m = 0.2;
+  c.hold_after_s = 1.0;
+  ReferenceClock clock(r, c, 0.0);
+  interface::ReferencePoint p;
+  // The machine stuck at the start, turned 10° left: the plan runs on (at min_pace) until it is
+  // 0.3 m ahead, then a second more.
+  const Eigen::Vector3d stuck(0.0, 0.05, 0.0);
+  const double yaw = 10.0 * M_PI / 180.0;
+  double t = 0.0;
+  while (!clock.holding() && t < 600.0) {
+    clock.sample(p);
+    clock.pace(stuck, Eigen::Vector3d::Zero(), {}, {}, t, kDt, p, yaw);
+    t += kDt;
+  }
+  ASSERT_TRUE(clock.holding());
+  const double held_at = clock.time();
+  EXPECT_GT(held_at, 0.3);  // the plan had gone 0.3 m
+  EXPECT_NEAR(clock.holdStart(), t - kDt, 1e-9);
+  for (int k = 0; k < 100; ++k) {
+    clock.sample(p);
+    clock.pace(stuck, Eigen::Vector3d::Zero(), {}, {}, t, kDt, p, yaw);
+    t += kDt;
+  }
+  EXPECT_DOUBLE_EQ(clock.time(), held_at);  // frozen
+  EXPECT_DOUBLE_EQ(p.pace, 0.0);
+  EXPECT_NEAR(p.q[0], stuck.x(), 1e-12);  // the plan's point moved to the machine
+  EXPECT_NEAR(p.q[1], stuck.y(), 1e-12);
+  const Eigen::Quaterniond q(p.q[6], p.q[3], p.q[4], p.q[5]);
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), yaw, 1e-12);  // and turned to its heading
+  EXPECT_TRUE(p.u.isZero());
+  for (const auto& w : p.wheel_velocity) EXPECT_TRUE(w.isZero());
+  EXPECT_TRUE(p.shovel_twist.isZero());
+}
+
+TEST(ReferenceClock, ABaseThatKeepsUpIsNeverHeld) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = enabled();
+  c.hold_lag_m = 0.3;
+  c.hold_across_m = 0.2;
+  ReferenceClock clock(r, c, 0.0);
+  interface::ReferencePoint p;
+  // 0.25 m behind and 0.15 m aside for 5 s: off the plan, but within both limits.
+  for (int k = 0; k < 500; ++k) p = tick(clock, Eigen::Vector3d(-0.25, 0.15, 0), {kSpeed, 0, 0});
+  EXPECT_FALSE(clock.holding());
+  EXPECT_GT(clock.time(), 0.0);
 }
 
 TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand) {

@@ -10,10 +10,11 @@ namespace walkex::control {
 
 struct PaceConfig {
   bool enabled = false;
-  double error_start_m = 0.01;  ///< e0: the lag below which the plan runs at its pace
-  double error_span_m = 0.03;   ///< from e0 to e0 + span the pace falls to its minimum
-  double min_pace = 0.05;       ///< s_min > 0: the clock never stops
-  double pace_rate = 2.0;       ///< 1/s: how fast the pace may change
+  double error_start_m = 0.01;   ///< e0: the lag below which the plan runs at its pace
+  double error_span_m = 0.03;    ///< from e0 to e0 + span the pace falls to its minimum
+  double min_pace = 0.05;        ///< s_min > 0: the clock never stops
+  double drive_min_pace = 0.05;  ///< s_min of a drive (ReferencePoint::drive): its wheels' pace
+  double pace_rate = 2.0;        ///< 1/s: how fast the pace may change
   /// m/s: below this planned base speed the lag along the plan's direction fades out with it
   double direction_speed_mps = 0.15;
   double stall_speed_mps =
@@ -25,6 +26,12 @@ struct PaceConfig {
   /// m: an error across the plan's motion counts as lag too, beyond this (measured like the lag
   /// along it, so it fades out with a slow plan); infinite: only the lag along the motion counts.
   double across_from_m = std::numeric_limits<double>::infinity();
+  /// A stall ends in a hold: the base this far behind the plan along its motion (hold_lag_m) or
+  /// across it (hold_across_m) for hold_after_s, and the reference stops where the machine stands
+  /// (ReferenceClock::holding). Infinite: never.
+  double hold_lag_m = std::numeric_limits<double>::infinity();
+  double hold_across_m = std::numeric_limits<double>::infinity();
+  double hold_after_s = 1.0;
 
   template <class A>
   void serialize(A& a) {
@@ -32,6 +39,10 @@ struct PaceConfig {
     a(WALKEX_FIELD(error_start_m).in(0.0, 10.0).doc("the lag below which the plan runs at pace"));
     a(WALKEX_FIELD(error_span_m).in(1e-3, 10.0).doc("lag beyond error_start_m to min_pace"));
     a(WALKEX_FIELD(min_pace).in(0.01, 1.0).doc("the clock never stops"));
+    a(WALKEX_FIELD(drive_min_pace)
+          .in(0.01, 1.0)
+          .optional()
+          .doc("a drive's s_min: its wheels roll at the pace, and soft soil needs their slip"));
     a(WALKEX_FIELD(pace_rate).in(0.01, 1000.0).units("1/s").doc("how fast the pace may change"));
     a(WALKEX_FIELD(direction_speed_mps)
           .in(1e-3, 10.0)
@@ -47,6 +58,18 @@ struct PaceConfig {
           .in(0.0, 10.0)
           .optional()
           .doc("an error across the motion counts as lag beyond this (inf: never)"));
+    a(WALKEX_FIELD(hold_lag_m)
+          .in(0.0, 100.0)
+          .optional()
+          .doc("a stall: this far behind the plan along its motion (inf: never)"));
+    a(WALKEX_FIELD(hold_across_m)
+          .in(0.0, 100.0)
+          .optional()
+          .doc("a stall: this far off the plan across its motion (inf: never)"));
+    a(WALKEX_FIELD(hold_after_s)
+          .in(0.0, 100.0)
+          .optional()
+          .doc("a stall that lasts this long ends in a hold where the machine stands"));
   }
 };
 

@@ -18,6 +18,12 @@
 // is the one the stall guard looks at, a new contact phase re-arming the guard). A swing that ends
 // short of its touch-down point leaves the next stance with a wheel where the plan has none
 // (docs/plan-decisions.md).
+// A stall that waiting does not cure — the base hold_lag_m behind the plan along its motion or
+// hold_across_m off it across, for hold_after_s (wheels spinning at a step, the machine sliding
+// down a slope in clay) — ends in a hold: the clock stops, and every later point is the plan's
+// point of that moment moved rigidly (in the plane, about the vertical) to where the base then
+// stands and heads, with every rate zero. The machine stands where it got to instead of chasing
+// a plan it cannot follow; holding() reports it, and the run's status says `stalled`.
 // The plans are quasi-static (static stability, slow rates), so a plan played
 // slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
 // carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —
@@ -25,6 +31,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,16 +54,25 @@ class ReferenceClock {
   /// scaled by it and stamped with the controller's time `now`; then the clock advances by pace·dt.
   /// `joint_position`, `joint_velocity`: measured, indexed like Model::joints() (NaN without an
   /// encoder); read only for swinging legs when limb_lever_m > 0, and may then be empty otherwise.
+  /// `base_yaw`: the base's measured heading (rad), where a hold turns the held point to (NaN:
+  /// the plan's heading).
   void pace(const Eigen::Vector3d& base_position, const Eigen::Vector3d& base_velocity,
             const Eigen::VectorXd& joint_position, const Eigen::VectorXd& joint_velocity,
-            double now, double dt, interface::ReferencePoint& ref);
+            double now, double dt, interface::ReferencePoint& ref,
+            double base_yaw = std::numeric_limits<double>::quiet_NaN());
 
   double time() const { return tau_; }
   /// The plan's time has reached the reference's end.
   bool finished() const { return reference_.ended(tau_); }
+  /// A stall has stopped the clock: the reference holds where the machine stood (see above).
+  bool holding() const { return holding_; }
+  /// The controller's time the hold began (NaN: none).
+  double holdStart() const { return hold_start_; }
 
  private:
   double paceFor(double error) const;
+  /// The held point: `ref` (the plan's at the hold) moved by the hold's planar transform, at rest.
+  void hold(interface::ReferencePoint& ref) const;
   struct LimbJoint {
     int joint, q_index, u_index;  ///< in Model::joints(), q, u
     double rate = 0.0;            ///< its measured velocity, low-passed: the encoders' is noisy
@@ -70,6 +86,11 @@ class ReferenceClock {
   double tau_, pace_ = 1.0;
   double stalled_s_ =
       0.0;  ///< how long what is waited for (the base, or a limb) has not moved along the plan
+  double off_plan_s_ = 0.0;  ///< how long the base has been beyond the hold thresholds
+  bool holding_ = false;
+  double hold_start_ = std::numeric_limits<double>::quiet_NaN();
+  double hold_turn_ = 0.0;  ///< the hold's transform: a turn by this about pivot, then to target
+  Eigen::Vector2d hold_pivot_ = Eigen::Vector2d::Zero(), hold_target_ = Eigen::Vector2d::Zero();
   bool gave_up_ = false;  ///< stalled too long: the plan's own pace until it catches up (or, with
                           ///< limbs, a new contact phase)
   std::array<bool, interface::kLegs> last_stance_{true, true, true, true};

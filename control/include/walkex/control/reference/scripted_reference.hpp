@@ -6,6 +6,8 @@
 // heading kept) and the legs moved so that the wheels stay where they stand.
 #pragma once
 
+#include <limits>
+
 #include <Eigen/Core>
 
 #include "walkex/interface/reference.hpp"
@@ -29,14 +31,20 @@ struct StraightDrive {
   double curvature = 0.0;
   double acceleration = 0.25;  ///< m/s², ramps at both ends
   double start_delay = 1.0;    ///< s of standing before it starts
+  /// rad: the base's heading (the wheels turned to it in place during the start delay); NaN:
+  /// the heading it stands at.
+  double heading = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Stands at q_start for `duration`.
+/// Stands at q_start for `duration`, levelled, at the heading `yaw` (rad; NaN: q_start's).
 interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
-                                    double duration, double dt);
-/// Base height/roll/pitch sines about q_start; the wheels stay where they are (leg IK).
+                                    double duration, double dt,
+                                    double yaw = std::numeric_limits<double>::quiet_NaN());
+/// Base height/roll/pitch sines about q_start levelled at `yaw`; the wheels stay where they are
+/// (leg IK).
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_start,
-                                          const PostureSine& sine, double duration, double dt);
+                                          const PostureSine& sine, double duration, double dt,
+                                          double yaw = std::numeric_limits<double>::quiet_NaN());
 /// When the drive has stopped: start delay, ramps and cruise (s from the reference's start).
 double straightDriveEndTime(const StraightDrive& drive);
 /// Drives straight or along an arc; then stands until `duration`.
@@ -44,9 +52,12 @@ interface::Reference straightDriveReference(const model::Model& model,
                                             const Eigen::VectorXd& q_start,
                                             const StraightDrive& drive, double duration, double dt);
 
-/// The configuration with the base levelled (heading kept) and the legs moved by solveLegIk so
-/// that the wheel centres stay where they are.
-Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q);
+/// The configuration with the base levelled and the legs moved by solveLegIk so that the wheel
+/// centres stay where they are: as far towards level as the legs reach within their joint limits
+/// (on a slope too steep for them the base keeps part of its tilt). `yaw`: the base's heading
+/// (rad; NaN: q's own), the wheels turned in place with it.
+Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q,
+                                      double yaw = std::numeric_limits<double>::quiet_NaN());
 
 /// Moves each leg's HAA, HFE and STEER so that its wheel centre reaches `centers[leg]` and its
 /// heading `headings[leg]` (damped Gauss–Newton on the model's Jacobians; a least-squares

@@ -36,6 +36,9 @@ struct ReferencePoint {
   Eigen::Quaterniond shovel_orientation = Eigen::Quaterniond::Identity();
   Eigen::Matrix<double, 6, 1> shovel_twist = Eigen::Matrix<double, 6, 1>::Zero();  ///< [v; ω] in I
   std::array<bool, kLegs> stance{true, true, true, true};
+  /// The reference it is from keeps every wheel on the ground throughout: a drive, tracked on
+  /// its wheels (a tracking lag allowed, slip steered out); one that steps is timed limb by limb.
+  bool drive = false;
 
   explicit ReferencePoint(const model::Model& model = model::Model());
 };
@@ -55,6 +58,8 @@ class Reference {
   bool ended(double t) const { return t >= endTime() - 1e-6; }
   const std::vector<ReferencePoint>& points() const { return points_; }
   bool empty() const { return points_.empty(); }
+  /// Every point keeps all four wheels in stance (ReferencePoint::drive).
+  bool drive() const { return drive_; }
 
   /// Interpolated point at t (held before the start and after the end). `out` must be sized
   /// for the model (ReferencePoint(model)); nothing is allocated.
@@ -62,6 +67,7 @@ class Reference {
 
  private:
   double t0_ = 0.0, dt_ = 0.01;
+  bool drive_ = false;
   std::vector<ReferencePoint> points_;
 };
 
