@@ -10,6 +10,7 @@ walkex_library(walkex_control CHECKED
     src/mixer.cpp
     src/wheel_speed_controller.cpp
     src/steering_compensation.cpp
+    src/ground_normal.cpp
     src/ik/ik_controller.cpp
     src/wbc/contact_kinematics.cpp
     src/wbc/whole_body_controller.cpp

@@ -16,6 +16,7 @@ add_executable(walkex_tests
   unit/control/controller_config_test.cpp
   unit/control/reference/reference_clock_test.cpp
   unit/control/steering_compensation_test.cpp
+  unit/control/ground_normal_test.cpp
   unit/control/reference/levelling_test.cpp
   unit/control/estimation/residuals_test.cpp
   unit/control/estimation/two_state_filter_test.cpp

@@ -49,8 +49,15 @@ shovel:
   orientation: {omega: 2.0, zeta: 1.0}
 
 contact:
-  friction_coefficient: 0.5  # below the soils' tan φ (0.58–0.84): margin for the unknown patch
+  # At most the ground soil's tan φ (`walkex run` lowers it to that: firm ground's 28° gives 0.53);
+  # below it, margin for the unknown patch.
+  friction_coefficient: 0.5
   min_normal_force: 3000.0   # N: a stance wheel keeps at least this
+  # The pyramids about the plane through the stance wheels' centres, not +z: the 10° clay side
+  # slope slid 1.38 m instead of 1.96 m, standing on 15° drifted 6.7 cm instead of 7.5 cm (seed 1).
+  normal_from_stance: true
+  normal_filter_s: 0.2
+  max_normal_tilt_deg: 35.0
 limits:
   horizon_s: 0.2             # joint limits enforced as accelerations that stop within this time
 

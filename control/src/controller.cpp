@@ -65,6 +65,8 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
                               config.steering_compensation.integral,
                               config.steering_compensation.max_angle_deg * M_PI / 180.0,
                               config.steering_compensation.full_speed_mps}),
+      ground_(GroundNormalOptions{config.contact.normal_from_stance, config.contact.normal_filter_s,
+                                  config.contact.max_normal_tilt_deg * M_PI / 180.0}),
       compensated_(model),
       ik_(model, config),
       q_(model.nominalConfiguration()),
@@ -72,6 +74,7 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
       torques_(Eigen::VectorXd::Zero(model.nJoints())),
       velocities_(Eigen::VectorXd::Zero(model.nJoints())) {
   for (const model::Joint& j : model.joints()) leg_of_.push_back(legOf(j));
+  normals_.fill(Eigen::Vector3d::UnitZ());
   // A heading correction δ is δ / (∂ψ_wheel/∂q_STEER) of STEER: the legs' steering axes need not
   // point up (a mirrored leg's turns the wheel the other way).
   model::Data data(model);
@@ -83,6 +86,7 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
     model::frameJacobian(model, data, model.frameId(leg + "_WHEEL_CENTER"),
                          model::ReferenceFrame::kWorldAligned, J);
     steer_q_[l] = steer.q_index;
+    wheel_centre_frame_[l] = model.frameId(leg + "_WHEEL_CENTER");
     const double rate = J(5, steer.u_index);
     steer_per_heading_[l] = std::abs(rate) > 0.1 ? 1.0 / rate : 0.0;
   }
@@ -94,6 +98,13 @@ const interface::ReferencePoint& Controller::compensated(const interface::Refere
   for (int l = 0; l < interface::kLegs; ++l)
     if (ref.stance[l]) compensated_.q[steer_q_[l]] += steer_per_heading_[l] * steering_.angle();
   return compensated_;
+}
+
+void Controller::updateGroundNormal(const model::Data& data, const interface::ReferencePoint& ref,
+                                    double dt) {
+  std::array<Eigen::Vector3d, interface::kLegs> centres;
+  for (int l = 0; l < interface::kLegs; ++l) centres[l] = data.p_frame[wheel_centre_frame_[l]];
+  ground_.update(centres, ref.stance, dt);
 }
 
 void Controller::assembleState(const interface::Measurement& m, const interface::EstimatedState& s,
@@ -152,7 +163,6 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
 
 WbcController::WbcController(const model::Model& model, const ControllerConfig& config)
     : Controller(model, config), wbc_(model, config) {
-  normals_.fill(Eigen::Vector3d::UnitZ());
   const Eigen::VectorXd I = lightestInertia(model);
   stiffness_ = config.impedance.kp() * I;
   damping_ = config.impedance.kd() * I;
@@ -180,6 +190,10 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
   const double dt = last_t_ < 0.0 ? 0.0 : t - last_t_;
   last_t_ = t;
   assembleState(m, state, ref);
+  // The wheel centres of the last tick's kinematics (none yet on the first: +z kept). The
+  // pyramids stand on the ground's normal; the contact kinematics keep +z (normals_).
+  if (dt > 0.0) updateGroundNormal(wbc_.data(), ref, dt);
+  wbc_.setFrictionConeNormal(ground_.normal());
   const double w0 = now_us();
   if (wbc_.update(q_, u_, ref, normals_)) torques_ = wbc_.jointTorques();
   timing_.wbc_us = now_us() - w0;
@@ -204,7 +218,6 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
 
 JointPdController::JointPdController(const model::Model& model, const ControllerConfig& config)
     : Controller(model, config), data_(model), contacts_(model, model.wheelRadius()) {
-  normals_.fill(Eigen::Vector3d::UnitZ());
   model::Data d(model);
   model::forwardKinematics(model, d, model.nominalConfiguration());
   model::massMatrix(model, d);

@@ -240,7 +240,11 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     throw std::invalid_argument("--estimator: expected tsif or truth, got '" + cmd.estimator + "'");
   const std::unique_ptr<World> world = makeWorld(sc, sc.seed);
   World& w = *world;
-  const control::ControllerConfig& config = files.controller;
+  control::ControllerConfig& config = files.controller;
+  // The controller is told the ground's soil (the map's; the unmapped patches it is not): its
+  // friction pyramids at no more than that soil's tan φ, its shear limit without the cohesion.
+  config.contact.friction_coefficient =
+      std::min(config.contact.friction_coefficient, std::tan(w.terrain.soil.ground.friction_angle));
   RunInputs inputs = worldInputs(sc, w);
   inputs.add("sensors", w.sensors.source, w.sensors);
   inputs.add("controller", config.source, config);

@@ -179,22 +179,27 @@ void WholeBodyController::formulateTorqueLimits(const interface::ReferencePoint&
 }
 
 void WholeBodyController::formulateFrictionCone(const interface::ReferencePoint&, Bounds& t) {
-  // Inner pyramid |t·λ| ≤ μ/√2 n·λ in the terrain-normal frame, n·λ ≥ f_min.
+  // Inner pyramid |t·λ| ≤ μ/√2 n·λ about the ground's normal n (setFrictionConeNormal), its
+  // edges along the wheel's rolling and axle directions projected onto the ground, n·λ ≥ f_min.
   const double mu = config_.contact.friction_coefficient / std::sqrt(2.0);
+  const Eigen::Vector3d& n = cone_normal_;
   int r = 0;
   for (int l = 0; l < kLegs; ++l) {
     if (!stance_[l]) continue;
     const WheelContactKinematics& w = contacts_.wheel(l);
-    for (const Eigen::Vector3d* ti : {&w.e_x, &w.e_y}) {
+    Eigen::Vector3d tx = w.e_x - w.e_x.dot(n) * n;
+    tx = tx.squaredNorm() > 1e-12 ? tx.normalized() : w.e_x;
+    const Eigen::Vector3d ty = n.cross(tx);
+    for (const Eigen::Vector3d* ti : {static_cast<const Eigen::Vector3d*>(&tx), &ty}) {
       for (double sign : {1.0, -1.0}) {
         t.D.row(r).setZero();
-        t.D.block<1, 3>(r, nu_ + 3 * l) = (sign * *ti - mu * w.normal).transpose();
+        t.D.block<1, 3>(r, nu_ + 3 * l) = (sign * *ti - mu * n).transpose();
         t.upper[r] = 0.0;
         ++r;
       }
     }
     t.D.row(r).setZero();
-    t.D.block<1, 3>(r, nu_ + 3 * l) = -w.normal.transpose();
+    t.D.block<1, 3>(r, nu_ + 3 * l) = -n.transpose();
     t.upper[r] = -config_.contact.min_normal_force / force_scale_;
     ++r;
   }

@@ -536,5 +536,31 @@ TEST(ControllerOverrides, WhatTheControllerAssumesComesFromTheScenario) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ControllerOverrides, ThePyramidsAreNoWiderThanTheGroundSoilAllows) {
+  // The ground all clay (tan 13° ≈ 0.23, below controller.yaml's 0.5): the controller is told.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "walkex_soil_mu";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "clay.yaml") << "extent: {x: [-5, 5], y: [-5, 5]}\nresolution: 0.1\n"
+                                   << "base: {shape: flat}\n"
+                                   << "soil: {friction_angle_deg: 13, cohesion: 4140}\n";
+  std::ofstream(dir / "s.yaml")
+      << "terrain: clay.yaml\nduration_s: 0.3\nreference: {type: stand}\n";
+  RunCommand cmd;
+  cmd.scenario_path = (dir / "s.yaml").string();
+  cmd.out_dir = (dir / "out").string();
+  cmd.write_log = false;
+  cmd.progress = false;
+  nlohmann::json run = runScenario(cmd);
+  EXPECT_NEAR(
+      run["configuration"]["values"]["controller"]["contact"]["friction_coefficient"].get<double>(),
+      std::tan(13.0 * M_PI / 180.0), 1e-9);
+  // On firm ground (tan 28° ≈ 0.53) the configured 0.5 stands.
+  std::ofstream(dir / "s.yaml") << "terrain: " << kAssets << "/terrain/flat_firm.yaml\n"
+                                << "duration_s: 0.3\nreference: {type: stand}\n";
+  run = runScenario(cmd);
+  EXPECT_EQ(run["configuration"]["values"]["controller"]["contact"]["friction_coefficient"], 0.5);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace walkex::harness

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "walkex/control/controller_config.hpp"
+#include "walkex/control/ground_normal.hpp"
 #include "walkex/control/ik/ik_controller.hpp"
 #include "walkex/control/mixer.hpp"
 #include "walkex/control/steering_compensation.hpp"
@@ -48,6 +49,8 @@ class Controller {
   const Eigen::VectorXd& u() const { return u_; }
   const WheelSpeedController& wheelSpeed() const { return wheel_; }
   const SteeringCompensation& steering() const { return steering_; }
+  /// The ground's normal the friction pyramids stand on (GroundNormal; +z when that is off).
+  const Eigen::Vector3d& groundNormal() const { return ground_.normal(); }
 
  protected:
   Controller(const model::Model& model, const ControllerConfig& config);
@@ -56,6 +59,9 @@ class Controller {
   /// `ref` with each stance leg's STEER turned by its lateral-slip compensation (the last tick's:
   /// SteeringCompensation), what both controllers track; `ref` itself when that is off.
   const interface::ReferencePoint& compensated(const interface::ReferencePoint& ref);
+  /// The ground's normal (GroundNormal) from the wheel centres in `data` (forwardKinematics
+  /// done) and the reference's stance.
+  void updateGroundNormal(const model::Data& data, const interface::ReferencePoint& ref, double dt);
   /// IK velocities for the velocity joints (a swing leg's torque joints damped towards them with
   /// `swing_damping`), wheel speeds from the contact points; then the mixer. `data` holds
   /// forwardKinematics(q_, u_).
@@ -68,6 +74,9 @@ class Controller {
   Mixer mixer_;
   WheelSpeedController wheel_;
   SteeringCompensation steering_;
+  GroundNormal ground_;
+  std::array<Eigen::Vector3d, interface::kLegs> normals_;
+  std::array<int, interface::kLegs> wheel_centre_frame_{};
   std::array<int, interface::kLegs> steer_q_{};               // q index of each leg's STEER
   std::array<double, interface::kLegs> steer_per_heading_{};  // rad of STEER per rad of heading
   interface::ReferencePoint compensated_;
@@ -86,12 +95,9 @@ class WbcController final : public Controller {
             const interface::ReferencePoint& ref, double t, interface::Command& out) override;
   const char* name() const override { return "wbc"; }
   const WholeBodyController& wbc() const { return wbc_; }
-  /// The terrain normal the controller assumes under each wheel (default +z).
-  void setTerrainNormals(const std::array<Eigen::Vector3d, interface::kLegs>& n) { normals_ = n; }
 
  private:
   WholeBodyController wbc_;
-  std::array<Eigen::Vector3d, interface::kLegs> normals_;
   Eigen::VectorXd stiffness_, damping_;  // impedance per joint
   Eigen::VectorXd viscous_;              // viscous friction fed forward, per joint
 };
@@ -107,7 +113,6 @@ class JointPdController final : public Controller {
   model::Data data_;
   ContactKinematics contacts_;
   Eigen::VectorXd kp_, kd_, ki_, integral_, no_damping_;
-  std::array<Eigen::Vector3d, interface::kLegs> normals_;
 };
 
 /// "wbc" or "joint-pd"; throws std::invalid_argument otherwise.

@@ -107,6 +107,11 @@ struct ControllerConfig {
   struct Contact {
     double friction_coefficient = 0.5;
     double min_normal_force = 3000.0;  ///< N
+    /// The terrain normal from the plane through the stance wheels' centres (ground_normal.hpp);
+    /// false: +z under every wheel.
+    bool normal_from_stance = false;
+    double normal_filter_s = 0.2;
+    double max_normal_tilt_deg = 35.0;
     template <class A>
     void serialize(A& a) {
       a(WALKEX_FIELD(friction_coefficient).in(0.01, 2.0).doc("of the friction pyramid"));
@@ -114,6 +119,18 @@ struct ControllerConfig {
             .in(0.0, 1e6)
             .units("N")
             .doc("a stance wheel keeps at least this"));
+      a(WALKEX_FIELD(normal_from_stance)
+            .optional()
+            .doc("the terrain normal from the stance wheels' plane (false: +z)"));
+      a(WALKEX_FIELD(normal_filter_s)
+            .in(0.0, 100.0)
+            .optional()
+            .units("s")
+            .doc("its low-pass time constant"));
+      a(WALKEX_FIELD(max_normal_tilt_deg)
+            .in(1.0, 89.0)
+            .optional()
+            .doc("a steeper fitted plane is not believed (the last normal kept)"));
     }
   } contact;
   struct Limits {

@@ -116,6 +116,34 @@ TEST(WholeBodyController, StaticStandingCarriesTheWeightInsideThePyramid) {
   EXPECT_LT((tau - wbc.jointTorques()).norm(), 1e-6 * tau.norm());
 }
 
+TEST(WholeBodyController, OnASlopeThePyramidsStandOnTheGroundsNormal) {
+  // The same stand with the ground's normal 10° about x: every force inside the pyramid about it.
+  const model::Model& m = heap();
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 0.9;
+  const interface::Reference ref = standReference(m, q, 0.1, 0.01);
+  interface::ReferencePoint p(m);
+  ref.sample(0.0, p);
+  WholeBodyController wbc(m, config());
+  const Eigen::Vector3d n =
+      Eigen::AngleAxisd(10.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  wbc.setFrictionConeNormal(n);
+  EXPECT_LT((wbc.frictionConeNormal() - n).norm(), 1e-12);
+  ASSERT_TRUE(wbc.update(p.q, Eigen::VectorXd::Zero(m.nu()), p, up()));
+  const double mu = config().contact.friction_coefficient / std::sqrt(2.0);
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int l = 0; l < interface::kLegs; ++l) {
+    const Eigen::Vector3d f = wbc.contactForce(l);
+    total += f;
+    EXPECT_GE(f.dot(n), config().contact.min_normal_force - 1e-6);
+    const Eigen::Vector3d& ex = wbc.contacts().wheel(l).e_x;
+    const Eigen::Vector3d tx = (ex - ex.dot(n) * n).normalized(), ty = n.cross(tx);
+    EXPECT_LE(std::abs(f.dot(tx)), mu * f.dot(n) + 1e-6) << l;
+    EXPECT_LE(std::abs(f.dot(ty)), mu * f.dot(n) + 1e-6) << l;
+  }
+  EXPECT_NEAR(total.z(), m.totalMass() * 9.81, 1e-6 * m.totalMass() * 9.81);
+}
+
 TEST(WholeBodyController, BaseTaskRowsAreTheBaseFrameJacobianAndPdLaw) {
   const model::Model& m = heap();
   std::mt19937 rng(5);

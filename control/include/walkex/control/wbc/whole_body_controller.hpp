@@ -44,6 +44,12 @@ class WholeBodyController {
               const interface::ReferencePoint& ref,
               const std::array<Eigen::Vector3d, interface::kLegs>& normals);
 
+  /// The ground's normal the friction pyramids stand on (unit; +z by default): the pyramid
+  /// |t·λ| ≤ μ/√2 n·λ about it, n·λ ≥ f_min. On a slope the holding force leans uphill in the
+  /// wheel's kinematic frame, and a pyramid about +z would allow what the slope's soil cannot.
+  void setFrictionConeNormal(const Eigen::Vector3d& n) { cone_normal_ = n.normalized(); }
+  const Eigen::Vector3d& frictionConeNormal() const { return cone_normal_; }
+
   const Eigen::VectorXd& acceleration() const { return udot_; }  ///< u̇, n_u
   /// Contact force on wheel `leg` (from the ground), in I.
   Eigen::Vector3d contactForce(int leg) const { return lambda_.segment<3>(3 * leg); }
@@ -131,6 +137,7 @@ class WholeBodyController {
 
   const model::Model& model_;
   ControllerConfig config_;
+  Eigen::Vector3d cone_normal_ = Eigen::Vector3d::UnitZ();
   int nu_, nj_, n_;
   /// The solver's force variables are λ̃ = λ / W, W the machine's weight: O(1) like the
   /// accelerations, so that one level's rows and one QP's variables are alike in scale.
