@@ -170,6 +170,10 @@ reference_pace:
 
 # The joint-pd baseline (no whole-body control): PID on every torque joint around the reference.
 joint_pd:
-  omega: 3.0
+  # 20 rad/s (was 3): at 3 the legs' PD on the lightest inertia gave too little torque to lift the
+  # machine, and the baseline fell in posture_sine, drive_arc_flat and plan_drive_crab; at 20 those
+  # complete (15: posture_sine roll error RMS 0.48° > 0.3°; 30: stand_flat rocks, pitch 0.98°,
+  # drift 0.13 m). Stepping (plan_step_turn30, plan_step_sideways) still falls at 15–30.
+  omega: 20.0
   zeta: 1.0
   integral_omega: 1.0        # 1/s: integral action (a machine without a model must find its holding torques)
