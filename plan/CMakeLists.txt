@@ -14,6 +14,7 @@ walkex_library(walkex_plan
     src/plan_kinematics.cpp
     src/collocation.cpp
     src/constraints/base_clearance.cpp
+    src/constraints/body_clearance.cpp
     src/constraints/joint_limits_along.cpp
     src/constraints/leg_frames.cpp
     src/constraints/self_collision.cpp
@@ -21,6 +22,7 @@ walkex_library(walkex_plan
     src/constraints/support_polygon.cpp
     src/constraints/wheel_contact.cpp
     src/constraints/wheel_rolling.cpp
+    src/costs/base_height_over_map.cpp
     src/costs/base_hold.cpp
     src/costs/rate_effort.cpp
     src/costs/smoothness.cpp

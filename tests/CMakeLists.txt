@@ -39,6 +39,7 @@ add_executable(walkex_tests
   unit/plan/costs_test.cpp
   unit/plan/planner_config_test.cpp
   unit/plan/self_collision_test.cpp
+  unit/plan/body_clearance_test.cpp
   unit/plan/sample_hessian_test.cpp
   unit/plan/closed_form_hessian_test.cpp
   unit/plan/self_collision_constraint_test.cpp

@@ -36,6 +36,7 @@ limits:
   self_collision_sphere_cell_m: 0.3   # the covers' cells: a sphere per surface cell, at most half a cell diagonal out
   self_collision_softness_m: 0.005    # the smooth minimum over the sphere pairs: within log(n) × this of the true one
   min_base_height_m: 0.0      # the base's origin at least this above the map (0: no row). At 0.55 the plans moved: docs/plan-decisions.md
+  body_clearance_m: 0.15      # the body's, cabin's and arm's collision shapes at least this above the map (BodyClearance; 0: no row)
 weights:
   terminal_posture: 10.0      # eq. 4, per joint (rad², m²)
   wheel_speed_difference: 10.0 # LF/RF and LH/RH: Σ (v_i − v_j)² over the grid points ((m/s)²; eq. 5 squares the speeds first, see costs.hpp)
@@ -46,6 +47,7 @@ weights:
   arm_effort: 1.0             # Σ (arm joint rate)² dt
   base_attitude: 100.0        # Σ (roll² + pitch²) dt: a level base unless something asks otherwise
   wheel_rolling_step: 0.0     # stepping: Σ (wheel spin rate)² dt, rolling in clay pushes against its compaction (0: off; measured, docs/plan-decisions.md)
+  base_height_drive: 10.0     # drives: Σ (z − h(x, y) − its start value)² dt, the body's height over the map held (0: off; without it a turn lifted the base to 1.44 m)
   base_height_step: 0.0       # stepping: Σ (z − z_start)² dt, the body held at its start height (0: off; docs/plan-decisions.md)
 ipopt:
   tol: 1.0e-4

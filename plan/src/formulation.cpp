@@ -177,10 +177,19 @@ void addConstraints(Built& built, const terrain::HeightField& map, const Planner
   add(std::make_unique<WheelRolling>(grid, kin, legs, cfg.wheel_radius, gait,
                                      !leftOut("side_slip")),
       End::kOmit);
-  add(std::make_unique<SupportPolygon>(grid, kin, legs, cfg.limits.stability_margin_m, gait,
+  // The rows hold at the samples; between them, on the control rate's points, the CoM can come
+  // up to about a millimetre closer (1.2 mm in the step turn with the body-clearance row on): the
+  // rows keep 1 mm more, so the reference the controller gets keeps the margin to within 1 mm.
+  constexpr double kBetweenSamples = 0.001;
+  add(std::make_unique<SupportPolygon>(grid, kin, legs,
+                                       cfg.limits.stability_margin_m + kBetweenSamples, gait,
                                        grid.dt() / cfg.transcription.points_per_interval + 1e-9));
   if (cfg.limits.min_base_height_m > 0.0)
     add(std::make_unique<BaseClearance>(grid, kin, map, cfg.limits.min_base_height_m));
+  if (cfg.limits.body_clearance_m > 0.0)
+    add(std::make_unique<BodyClearance>(grid, kin, map, covers.ground_points,
+                                        cfg.limits.body_clearance_m,
+                                        cfg.limits.self_collision_softness_m));
   add(std::make_unique<ShovelSpeed>(grid, kin, cfg.limits.shovel_speed_mps), End::kOmit);
   add(std::make_unique<JointLimitsAlong>(
       grid, kin, cfg.limits.joint_limit_margin, x0,
@@ -192,8 +201,9 @@ void addConstraints(Built& built, const terrain::HeightField& map, const Planner
 }
 
 /// The costs of eq. 4–5 and the smoothness, effort and attitude terms.
-void addCosts(Built& built, const model::Model& model, const PlannerConfig& cfg,
-              const Eigen::VectorXd& x0, const DriveGoal& goal, const Gait& gait) {
+void addCosts(Built& built, const model::Model& model, const terrain::HeightField& map,
+              const PlannerConfig& cfg, const Eigen::VectorXd& x0, const DriveGoal& goal,
+              const Gait& gait) {
   const Grid& grid = *built.grid;
   PlanKinematics& kin = *built.kin;
   const LegFrames& legs = *built.legs;
@@ -230,6 +240,9 @@ void addCosts(Built& built, const model::Model& model, const PlannerConfig& cfg,
   built.problem.addCost(std::make_unique<BaseHold>(
       "base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}},
       cfg.weights.base_attitude));
+  if (!gait.stepping() && cfg.weights.base_height_drive > 0.0)
+    built.problem.addCost(std::make_unique<BaseHeightOverMap>(
+        grid, map, x0[2] - map.height(x0[0], x0[1]), cfg.weights.base_height_drive));
   if (gait.stepping() && cfg.weights.base_height_step > 0.0)
     built.problem.addCost(std::make_unique<BaseHold>(
         "base_height", grid, std::vector<std::pair<int, double>>{{2, x0[2]}},
@@ -259,7 +272,7 @@ std::unique_ptr<Built> buildDrive(const model::Model& model, const terrain::Heig
   b->problem.addVariables(std::move(XD));
   const std::array<double, 4> offset = groundOffsets(kin, *b->legs, map, cfg, x0);
   addConstraints(*b, map, cfg, covers, x0, offset, gait, clearance);
-  addCosts(*b, model, cfg, x0, goal, gait);
+  addCosts(*b, model, map, cfg, x0, goal, gait);
   return b;
 }
 

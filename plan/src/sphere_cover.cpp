@@ -96,6 +96,18 @@ CollisionCovers CollisionCovers::of(const model::Model& model, const CollisionPa
   CollisionCovers c;
   for (const CollisionShape& s : shapes.shapes) c.covers.push_back(coverShape(model, s, cell));
   c.pairs = shapes.pairs;
+  for (const CollisionShape& s : shapes.shapes) {
+    const model::Body& b = model.body(s.body);
+    if (b.joint >= 0 && model.joint(b.joint).leg >= 0) continue;
+    const Eigen::Vector3d half = s.kind == CollisionShape::Kind::kBox
+                                     ? Eigen::Vector3d(0.5 * s.size)
+                                     : Eigen::Vector3d(s.size.x(), s.size.x(), 0.5 * s.size.y());
+    for (int x = -1; x <= 1; x += 2)
+      for (int y = -1; y <= 1; y += 2)
+        for (int z = -1; z <= 1; z += 2)
+          c.ground_points.push_back(
+              {s.body, s.p_body + s.R_body * Eigen::Vector3d(x, y, z).cwiseProduct(half)});
+  }
   return c;
 }
 

@@ -1,7 +1,8 @@
-// The closed-form second derivatives of the wheel-contact, rolling and shovel-speed rows against
-// two oracles at a state off the nominal one, on a map that is neither flat nor planar: the same
-// sets' Hessian by forward differences of their first derivatives (SampleConstraint's other
-// path), and central differences of the problem's gradient ∇f + Jᵀλ (nlp::checkLagrangianHessian).
+// The closed-form second derivatives of the wheel-contact, rolling, shovel-speed and body-clearance
+// rows against two oracles at a state off the nominal one, on a map that is neither flat nor
+// planar: the same sets' Hessian by forward differences of their first derivatives
+// (SampleConstraint's other path), and central differences of the problem's gradient ∇f + Jᵀλ
+// (nlp::checkLagrangianHessian).
 #include <memory>
 #include <random>
 
@@ -44,6 +45,12 @@ struct Rig {
     add(std::make_unique<WheelContact>(grid, kin, legs, map, 0.63, std::array<double, 4>{}));
     add(std::make_unique<WheelRolling>(grid, kin, legs, 0.63));
     add(std::make_unique<ShovelSpeed>(grid, kin, 0.5));
+    // Softness 0.05: several corners weigh in at this state.
+    add(std::make_unique<BodyClearance>(
+        grid, kin, map,
+        CollisionCovers::of(m, CollisionPairs::heap(m, model::defaultUrdfPath()), 0.3)
+            .ground_points,
+        0.15, 0.05));
     lambda.resize(problem.constraintCount());
     for (int i = 0; i < lambda.size(); ++i) lambda[i] = n(rng);
   }

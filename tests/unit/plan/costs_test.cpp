@@ -1,6 +1,6 @@
 // Each cost term's gradient against central differences of its value, and its declared Hessian
-// against central differences of its gradient (all are quadratic: the Hessian is exact), on a
-// small grid at random variables.
+// against central differences of its gradient (all but the height over the map are quadratic),
+// on a small grid at random variables.
 #include <random>
 
 #include <gtest/gtest.h>
@@ -27,6 +27,13 @@ TEST(PlanCosts, GradientsAndHessiansMatchFiniteDifferences) {
       "base_attitude", grid, std::vector<std::pair<int, double>>{{3, 0.0}, {4, 0.0}}, 4.0));
   p.addCost(std::make_unique<BaseHold>("base_height", grid,
                                        std::vector<std::pair<int, double>>{{2, 0.7}}, 2.5));
+  // Over a rough map (not quadratic there: its Hessian carries the map's twist).
+  terrain::HeightField map(-10.0, -10.0, 0.5, 41, 41);
+  std::mt19937 terrain_rng(7);
+  std::normal_distribution<double> bumps(0.0, 0.1);
+  for (int j = 0; j < map.ny(); ++j)
+    for (int i = 0; i < map.nx(); ++i) map.at(i, j) = bumps(terrain_rng);
+  p.addCost(std::make_unique<BaseHeightOverMap>(grid, map, 0.8, 1.5));
   ASSERT_TRUE(p.costHessianAvailable());
   const int n = p.variableCount();
   std::mt19937 rng(3);

@@ -159,10 +159,10 @@ TEST(PlannerConfig, HessianWithoutNamesConstraintSetsPerManeuverOrShared) {
   EXPECT_EQ(shared.ipoptFor(true).hessian_without, (std::vector<std::string>{"joint_limits"}));
   EXPECT_THAT(
       errorOnItsLine(kStepLine, "  step: {hessian_without: [support_polygons]}"),
-      HasSubstr(
-          "ipopt.step.hessian_without[0]: expected one of wheel_contact, wheel_rolling, "
-          "support_polygon, "
-          "base_clearance, shovel_speed, joint_limits, self_collision, got 'support_polygons'"));
+      HasSubstr("ipopt.step.hessian_without[0]: expected one of wheel_contact, wheel_rolling, "
+                "support_polygon, "
+                "base_clearance, shovel_speed, joint_limits, self_collision, body_clearance, got "
+                "'support_polygons'"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: support_polygon}"),
               HasSubstr("ipopt.step.hessian_without: expected a list"));
   EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_without: [side_slip]}"),
@@ -210,7 +210,8 @@ TEST(PlannerConfig, HessianMultiplierFloorsArePerConstraintSet) {
   for (const auto& [bad, said] : std::vector<std::pair<std::string, std::string>>{
            {"{self_colision: 1}",
             ".self_colision: unknown key (expected one of: wheel_contact, wheel_rolling, "
-            "support_polygon, base_clearance, shovel_speed, joint_limits, self_collision)"},
+            "support_polygon, base_clearance, shovel_speed, joint_limits, self_collision, "
+            "body_clearance)"},
            {"{self_collision: -1}", ".self_collision: expected a number in"},
            {"[self_collision]", ": expected a map"}})
     EXPECT_THAT(errorOnItsLine(kStepLine, "  step: {hessian_multiplier_floors: " + bad + "}"),

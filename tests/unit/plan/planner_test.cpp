@@ -91,6 +91,10 @@ PlannerConfig limitedMemoryDrive() {
   c.ipopt.drive.hessian_without =
       std::vector<std::string>{};  // its Newton phase: the whole Hessian
   c.ipopt.drive.hessian_multiplier_floors = std::map<std::string, double>{};
+  // Run to the optimum: the tests compare optima, and planner.yaml's stop once the cost changes by
+  // less than 1e-4 a step left two L-BFGS solves of the drive 3 cm apart (with both the body's
+  // clearance row and its height cost in the problem; either alone, they agreed).
+  c.ipopt.acceptable_obj_change_tol = 1e-5;
   return c;
 }
 
@@ -262,9 +266,11 @@ TEST(Planner, StabilityMarginHoldsAtEveryControlSample) {
 }
 
 TEST(Planner, BaseClearanceKeepsTheBodyUpAtEveryControlSample) {
-  // The crab drive dips the base below where it starts; a clearance just under the start's
-  // 0.86 m makes the row bite: every control sample's base at least that high above the map.
+  // The crab drive dips the base below where it starts (without the height cost that holds it);
+  // a clearance just under the start's 0.86 m makes the row bite: every control sample's base at
+  // least that high above the map.
   PlannerConfig cfg = fx().config;
+  cfg.weights.base_height_drive = 0.0;
   const Eigen::VectorXd q0 = fx().start();
   const auto lowest = [&](double min_height) {
     cfg.limits.min_base_height_m = min_height;

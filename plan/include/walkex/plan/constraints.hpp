@@ -7,6 +7,7 @@
 #pragma once
 
 #include "walkex/plan/constraints/base_clearance.hpp"
+#include "walkex/plan/constraints/body_clearance.hpp"
 #include "walkex/plan/constraints/joint_limits_along.hpp"
 #include "walkex/plan/constraints/leg_frames.hpp"
 #include "walkex/plan/constraints/self_collision.hpp"

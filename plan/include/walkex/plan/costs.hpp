@@ -3,6 +3,7 @@
 // file in costs/.
 #pragma once
 
+#include "walkex/plan/costs/base_height_over_map.hpp"
 #include "walkex/plan/costs/base_hold.hpp"
 #include "walkex/plan/costs/rate_effort.hpp"
 #include "walkex/plan/costs/smoothness.hpp"

@@ -17,9 +17,9 @@ namespace walkex::plan {
 
 /// The planner's constraint sets, by name (ipopt.hessian_without and hessian_multiplier_floors
 /// can name them).
-inline constexpr std::array<const char*, 7> kConstraintSets = {
+inline constexpr std::array<const char*, 8> kConstraintSets = {
     "wheel_contact", "wheel_rolling", "support_polygon", "base_clearance",
-    "shovel_speed",  "joint_limits",  "self_collision"};
+    "shovel_speed",  "joint_limits",  "self_collision",  "body_clearance"};
 /// What PlannerConfig::leave_out can name: a constraint set, or "side_slip", the rolling rows
 /// along the axle (the spin rows stay).
 inline constexpr std::array<const char*, kConstraintSets.size() + 1> kLeaveOut = [] {
@@ -109,6 +109,8 @@ struct Limits {
   double self_collision_sphere_cell_m = 0.3;  ///< the sphere covers' cell size
   double self_collision_softness_m = 0.005;   ///< 1/k of the smooth minimum (constraints.hpp)
   double min_base_height_m = 0.0;  ///< the base's origin above the map under it (0: no row)
+  /// The body's, the cabin's and the arm's shapes above the map (BodyClearance; 0: no row).
+  double body_clearance_m = 0.15;
 
   double baseRollPitchMax() const { return base_roll_pitch_deg * M_PI / 180.0; }      ///< rad
   double baseAngularRateMax() const { return base_angular_rate_dps * M_PI / 180.0; }  ///< rad/s
@@ -138,6 +140,10 @@ struct Limits {
           .in(0.0, 10.0)
           .optional()
           .doc("the base's origin above the map (0: no row)"));
+    a(WALKEX_FIELD(body_clearance_m)
+          .in(0.0, 10.0)
+          .optional()
+          .doc("the body's, cabin's and arm's shapes above the map (0: no row)"));
   }
 };
 
@@ -149,6 +155,7 @@ struct Weights {
   double wheel_rolling_step = 0.0;
   /// Σ (z − z_start)² dt while stepping (BaseHold "base_height"; 0: none, the default)
   double base_height_step = 0.0;
+  double base_height_drive = 0.0;  ///< drives: Σ (z − h(x, y) − c_start)² dt (BaseHeightOverMap)
 
   template <class A>
   void serialize(A& a) {
@@ -165,6 +172,10 @@ struct Weights {
           .optional()
           .doc("stepping: Σ (wheel spin rate)² dt"));
     a(WALKEX_FIELD(base_height_step).in(0.0, 1e9).optional().doc("stepping: Σ (z − z_start)² dt"));
+    a(WALKEX_FIELD(base_height_drive)
+          .in(0.0, 1e9)
+          .optional()
+          .doc("drives: Σ (z − h(x, y) − its start value)² dt"));
   }
 };
 

@@ -42,9 +42,18 @@ struct SphereCover {
 SphereCover coverShape(const model::Model& model, const CollisionShape& shape, double cell);
 
 /// The covers of a set of shapes and the pairs (indices into covers) kept apart.
+/// A point fixed on a body, in the body's frame.
+struct BodyPoint {
+  int body = -1;
+  Eigen::Vector3d local = Eigen::Vector3d::Zero();
+};
+
 struct CollisionCovers {
   std::vector<SphereCover> covers;
   std::vector<std::pair<int, int>> pairs;
+  /// The corners of the body's, the cabin's and the arm's shapes (those on no leg; a cylinder's
+  /// bounding box): what must stay above the ground (BodyClearance).
+  std::vector<BodyPoint> ground_points;
   static CollisionCovers of(const model::Model& model, const CollisionPairs& shapes, double cell);
 };
 
