@@ -95,6 +95,35 @@ TEST(WbcOnTwin, DriveMudBumpKeepsTheBaseLevelInTheSoft) {
   EXPECT_FALSE(m.at("fell").get<bool>());
 }
 
+TEST(WbcOnTwin, AStallAtAClayStepEndsInAHoldThatTheScenarioAccepts) {
+  // The 0.2 m step in clay: the wheels cannot climb it, the reference clock holds where the machine
+  // stands (controller.yaml's reference_pace.hold_*), and the scenario accepts the hold.
+  RunCommand cmd;
+  cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/drive_step_0p2_clay.yaml";
+  cmd.out_dir =
+      (std::filesystem::temp_directory_path() / ("walkex_it_stall_" + std::to_string(getpid())))
+          .string();
+  cmd.write_log = false;
+  cmd.progress = false;
+  const nlohmann::json held = runScenario(cmd);
+  EXPECT_EQ(held.at("status"), "stalled");
+  EXPECT_TRUE(held.at("metrics").at("stalled").get<bool>());
+  const double at = held.at("metrics").at("stall_time_s").get<double>();
+  EXPECT_GT(at, 1.0);
+  EXPECT_LT(at, held.at("duration_s").get<double>());
+  EXPECT_TRUE(held.at("passed").get<bool>()) << held.at("failures").dump();
+  // Held: no yaw away, no slide (the scenario's own limits).
+  EXPECT_LT(held.at("metrics").at("base_yaw_err_max_deg").get<double>(), 5.0);
+  EXPECT_LT(held.at("metrics").at("base_across_err_max_m").get<double>(), 0.2);
+  // Without accept_stall the same hold is a failure that says so.
+  cmd.set = {"accept_stall=false"};
+  const nlohmann::json refused = runScenario(cmd);
+  EXPECT_EQ(refused.at("status"), "stalled");
+  EXPECT_FALSE(refused.at("passed").get<bool>());
+  EXPECT_NE(refused.at("failures").dump().find("stalled"), std::string::npos);
+  std::filesystem::remove_all(cmd.out_dir);
+}
+
 TEST(WbcOnTwin, DriveArcTurnsWithTheWheelsRolling) {
   // Beyond the list: a 12 m-radius left turn, every wheel steered about the centre.
   const auto r = run("drive_arc_flat", "wbc");
