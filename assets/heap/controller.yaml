@@ -149,8 +149,9 @@ reference_pace:
   # A drive (every wheel on the ground throughout) is not slowed, only held in a stall (below):
   # its wheels roll at the pace, and soft soil's traction needs their slip. Waiting, the mud bump
   # drive crawled at 2–3 cm/s and was held 2.7 m into its 8 m (completes unpaced); at 0.3 it was
-  # held at 12 s. The 10° clay side slope slid 0.31 m (0.3) or 0.43 m (0.05) instead of 1.96 m:
-  # what the clock can do there is the hold's.
+  # held at 12 s. The 10° clay side slope slid 0.31 m (0.3) or 0.43 m (0.05) instead of 1.96 m
+  # (measured before the pyramids stood on the stance plane): what the clock can do there is the
+  # hold's.
   drive_min_pace: 1.0
   pace_rate: 2.0
   direction_speed_mps: 0.15

@@ -1,4 +1,5 @@
 """What the walkex plot scripts share: matplotlib without a display, and files written whole."""
+import argparse
 import csv
 import os
 import sys
@@ -48,3 +49,25 @@ def read_columns(path, first, what):
     if not cols[first]:
         raise ValueError(f"{path}: no rows")
     return cols
+
+
+def command_line(doc, folder, what, load):
+    """The scripts' command line, FOLDER [--out OUT]: matplotlib, the folder's data by
+    load(FOLDER) (a ValueError is one line on stderr) and OUT (default FOLDER/plots) made.
+    Returns (data, out, plt), or the exit code: 2 bad input, 3 matplotlib missing."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument(folder, help=f"a walkex {folder} folder ({what})")
+    p.add_argument("--out", help=f"output folder (default {folder.upper()}/plots)")
+    a = p.parse_args()
+    plt = pyplot()
+    if plt is None:
+        return 3
+    d = getattr(a, folder)
+    try:
+        data = load(d)
+    except ValueError as e:
+        print(f"walkex plot: {e}", file=sys.stderr)
+        return 2
+    out = a.out or os.path.join(d, "plots")
+    os.makedirs(out, exist_ok=True)
+    return data, out, plt

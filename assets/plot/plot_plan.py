@@ -11,13 +11,12 @@ Writes into OUT (default PLAN_DIR/plots):
                       rate, shovel speed
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
 """
-import argparse
 import json
 import math
 import os
 import sys
 
-from plot_common import pyplot, read_columns, save
+from plot_common import command_line, read_columns, save
 
 LEGS = ["LF", "RF", "LH", "RH"]
 
@@ -27,20 +26,11 @@ def read_plan(path):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("plan", help="a walkex plan folder (plan.csv)")
-    p.add_argument("--out", help="output folder (default PLAN/plots)")
-    a = p.parse_args()
-    plt = pyplot()
-    if plt is None:
-        return 3
-    try:
-        plan = read_plan(os.path.join(a.plan, "plan.csv"))
-    except ValueError as e:
-        print(f"walkex plot: {e}", file=sys.stderr)
-        return 2
-    out = a.out or os.path.join(a.plan, "plots")
-    os.makedirs(out, exist_ok=True)
+    r = command_line(__doc__, "plan", "plan.csv",
+                     lambda d: (read_plan(os.path.join(d, "plan.csv")), d))
+    if isinstance(r, int):
+        return r
+    (plan, folder), out, plt = r
     t = plan["t"]
 
     fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
@@ -106,7 +96,7 @@ def main():
     ax.set_title("planned base path and wheel contacts from above")
     print(save(fig, out, "plan_path.png"))
     plt.close(fig)
-    margins(plan, a.plan, out, plt)
+    margins(plan, folder, out, plt)
     return 0
 
 

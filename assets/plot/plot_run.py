@@ -12,12 +12,11 @@ Writes into OUT (default RUN_DIR/plots):
   timing.png     the controller's tick time
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
 """
-import argparse
 import math
 import os
 import sys
 
-from plot_common import pyplot, read_columns, save
+from plot_common import command_line, read_columns, save
 
 LEGS = ["LF", "RF", "LH", "RH"]
 # A wheel's contact this far above where it stood at the start: on an obstacle.
@@ -157,20 +156,10 @@ def plot_all(log, out, plt):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("run", help="a walkex run folder (log.csv)")
-    p.add_argument("--out", help="output folder (default RUN/plots)")
-    a = p.parse_args()
-    plt = pyplot()
-    if plt is None:
-        return 3
-    try:
-        log = read_log(os.path.join(a.run, "log.csv"))
-    except ValueError as e:
-        print(f"walkex plot: {e}", file=sys.stderr)
-        return 2
-    out = a.out or os.path.join(a.run, "plots")
-    os.makedirs(out, exist_ok=True)
+    r = command_line(__doc__, "run", "log.csv", lambda d: read_log(os.path.join(d, "log.csv")))
+    if isinstance(r, int):
+        return r
+    log, out, plt = r
     for path in plot_all(log, out, plt):
         print(path)
     return 0

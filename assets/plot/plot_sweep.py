@@ -12,13 +12,12 @@ parameter did not vary. A simple, stated measure: it finds a monotone influence,
 interaction or a sweet spot.
 Exit 0 written, 2 bad input (one line on stderr), 3 matplotlib missing.
 """
-import argparse
 import json
 import math
 import os
 import sys
 
-from plot_common import pyplot, save
+from plot_common import command_line, save
 
 
 def numeric(v):
@@ -37,25 +36,24 @@ def importance(xs, ys):
     return abs(sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / (sx * sy))
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("sweep", help="a walkex sweep folder (sweep.json)")
-    p.add_argument("--out", help="output folder (default SWEEP/plots)")
-    a = p.parse_args()
-    plt = pyplot()
-    if plt is None:
-        return 3
-    path = os.path.join(a.sweep, "sweep.json")
+def read_sweep(folder):
+    """The samples that ran through and the drawn keys of FOLDER/sweep.json."""
+    path = os.path.join(folder, "sweep.json")
     try:
         with open(path) as f:
             sweep = json.load(f)
         samples = [s for s in sweep["samples"] if s.get("status") in ("passed", "failed")]
         keys = [q["key"] for q in sweep["sweep"]["parameters"]]
     except (OSError, ValueError, KeyError, TypeError) as e:
-        print(f"walkex plot: {path}: not a sweep's sweep.json ({e})", file=sys.stderr)
-        return 2
-    out = a.out or os.path.join(a.sweep, "plots")
-    os.makedirs(out, exist_ok=True)
+        raise ValueError(f"{path}: not a sweep's sweep.json ({e})")
+    return samples, keys
+
+
+def main():
+    r = command_line(__doc__, "sweep", "sweep.json", read_sweep)
+    if isinstance(r, int):
+        return r
+    (samples, keys), out, plt = r
     ranked = []
     for k in keys:
         pts = [(s["parameters"].get(k), 1.0 if s["passed"] else 0.0) for s in samples]

@@ -65,8 +65,6 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
                               config.steering_compensation.integral,
                               config.steering_compensation.max_angle_deg * M_PI / 180.0,
                               config.steering_compensation.full_speed_mps}),
-      ground_(GroundNormalOptions{config.contact.normal_from_stance, config.contact.normal_filter_s,
-                                  config.contact.max_normal_tilt_deg * M_PI / 180.0}),
       compensated_(model),
       ik_(model, config),
       q_(model.nominalConfiguration()),
@@ -83,10 +81,10 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
   for (int l = 0; l < interface::kLegs; ++l) {
     const std::string leg = interface::kLegNames[l];
     const model::Joint& steer = model.joint(model.jointId(leg + "_STEER"));
-    model::frameJacobian(model, data, model.frameId(leg + "_WHEEL_CENTER"),
-                         model::ReferenceFrame::kWorldAligned, J);
-    steer_q_[l] = steer.q_index;
     wheel_centre_frame_[l] = model.frameId(leg + "_WHEEL_CENTER");
+    model::frameJacobian(model, data, wheel_centre_frame_[l], model::ReferenceFrame::kWorldAligned,
+                         J);
+    steer_q_[l] = steer.q_index;
     const double rate = J(5, steer.u_index);
     steer_per_heading_[l] = std::abs(rate) > 0.1 ? 1.0 / rate : 0.0;
   }
@@ -98,13 +96,6 @@ const interface::ReferencePoint& Controller::compensated(const interface::Refere
   for (int l = 0; l < interface::kLegs; ++l)
     if (ref.stance[l]) compensated_.q[steer_q_[l]] += steer_per_heading_[l] * steering_.angle();
   return compensated_;
-}
-
-void Controller::updateGroundNormal(const model::Data& data, const interface::ReferencePoint& ref,
-                                    double dt) {
-  std::array<Eigen::Vector3d, interface::kLegs> centres;
-  for (int l = 0; l < interface::kLegs; ++l) centres[l] = data.p_frame[wheel_centre_frame_[l]];
-  ground_.update(centres, ref.stance, dt);
 }
 
 void Controller::assembleState(const interface::Measurement& m, const interface::EstimatedState& s,
@@ -162,7 +153,10 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
 // ---------------------------------------------------------------------------------------------
 
 WbcController::WbcController(const model::Model& model, const ControllerConfig& config)
-    : Controller(model, config), wbc_(model, config) {
+    : Controller(model, config),
+      wbc_(model, config),
+      ground_(GroundNormalOptions{config.contact.normal_from_stance, config.contact.normal_filter_s,
+                                  config.contact.max_normal_tilt_deg * M_PI / 180.0}) {
   const Eigen::VectorXd I = lightestInertia(model);
   stiffness_ = config.impedance.kp() * I;
   damping_ = config.impedance.kd() * I;
@@ -192,8 +186,12 @@ void WbcController::tick(const interface::Measurement& m, const interface::Estim
   assembleState(m, state, ref);
   // The wheel centres of the last tick's kinematics (none yet on the first: +z kept). The
   // pyramids stand on the ground's normal; the contact kinematics keep +z (normals_).
-  if (dt > 0.0) updateGroundNormal(wbc_.data(), ref, dt);
-  wbc_.setFrictionConeNormal(ground_.normal());
+  if (dt > 0.0) {
+    std::array<Eigen::Vector3d, interface::kLegs> centres;
+    for (int l = 0; l < interface::kLegs; ++l)
+      centres[l] = wbc_.data().p_frame[wheel_centre_frame_[l]];
+    wbc_.setFrictionConeNormal(ground_.update(centres, ref.stance, dt));
+  }
   const double w0 = now_us();
   if (wbc_.update(q_, u_, ref, normals_)) torques_ = wbc_.jointTorques();
   timing_.wbc_us = now_us() - w0;

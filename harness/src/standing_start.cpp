@@ -2,11 +2,13 @@
 
 #include <array>
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Geometry>
 
+#include "walkex/control/ground_normal.hpp"
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/crba.hpp"
@@ -44,15 +46,11 @@ std::array<Eigen::Vector3d, model::kLegs> wheelCenters(const model::Model& model
 /// downhill wheels and sliding; then lowered until its lowest wheel touches.
 Eigen::VectorXd onTheGround(const model::Model& model, const terrain::Terrain& t, Eigen::VectorXd q,
                             double yaw) {
-  const auto centers = wheelCenters(model, t, q);
-  Eigen::Matrix<double, model::kLegs, 3> A;
-  Eigen::Matrix<double, model::kLegs, 1> z;
-  for (int l = 0; l < model::kLegs; ++l) {
-    A.row(l) << 1.0, centers[l].x(), centers[l].y();
-    z[l] = t.truth.height(centers[l].x(), centers[l].y());
-  }
-  const Eigen::Vector3d plane = A.colPivHouseholderQr().solve(z);  // z = a + b x + c y
-  const Eigen::Vector3d n = Eigen::Vector3d(-plane[1], -plane[2], 1.0).normalized();
+  std::array<Eigen::Vector3d, model::kLegs> ground = wheelCenters(model, t, q);
+  for (Eigen::Vector3d& g : ground) g.z() = t.truth.height(g.x(), g.y());
+  // (Four wheels of one machine always span an area: the fit is there.)
+  const Eigen::Vector3d n = control::GroundNormal::fit(ground, {true, true, true, true})
+                                .value_or(Eigen::Vector3d::UnitZ());
   const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n);
   if (tilt.vec().norm() > 1e-9) {
     q.segment<4>(3) = (tilt * model::baseQuaternion(q)).normalized().coeffs();

@@ -76,10 +76,6 @@ std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelP
   return {centers, headings};
 }
 
-}  // namespace
-
-namespace {
-
 /// The legs' HAA, HFE and STEER within their limits (by `margin` rad).
 bool legsWithinLimits(const model::Model& model, const Eigen::VectorXd& q, double margin) {
   for (const model::Joint& j : model.joints()) {

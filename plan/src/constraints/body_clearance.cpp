@@ -30,8 +30,13 @@ void BodyClearance::rowBounds(const Sample&, Eigen::Ref<Eigen::VectorXd> lo,
 
 double BodyClearance::smoothClearance(Eigen::RowVectorXd* gradient) const {
   double m = std::numeric_limits<double>::infinity();
+  const model::Data& data = kin_.data();
   for (size_t i = 0; i < points_.size(); ++i) {
-    kin_.point(points_[i].body, points_[i].local, p_[i], J_[i]);
+    // The Jacobians only for the gradient: a value alone (Ipopt's line search) needs none.
+    if (gradient)
+      kin_.point(points_[i].body, points_[i].local, p_[i], J_[i]);
+    else
+      p_[i] = data.p_world[points_[i].body] + data.R_world[points_[i].body] * points_[i].local;
     const std::optional<double> h = map_.tryHeight(p_[i].x(), p_[i].y());
     on_map_[i] = h.has_value();
     if (!on_map_[i]) continue;

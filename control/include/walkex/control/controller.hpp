@@ -48,9 +48,6 @@ class Controller {
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& u() const { return u_; }
   const WheelSpeedController& wheelSpeed() const { return wheel_; }
-  const SteeringCompensation& steering() const { return steering_; }
-  /// The ground's normal the friction pyramids stand on (GroundNormal; +z when that is off).
-  const Eigen::Vector3d& groundNormal() const { return ground_.normal(); }
 
  protected:
   Controller(const model::Model& model, const ControllerConfig& config);
@@ -59,9 +56,6 @@ class Controller {
   /// `ref` with each stance leg's STEER turned by its lateral-slip compensation (the last tick's:
   /// SteeringCompensation), what both controllers track; `ref` itself when that is off.
   const interface::ReferencePoint& compensated(const interface::ReferencePoint& ref);
-  /// The ground's normal (GroundNormal) from the wheel centres in `data` (forwardKinematics
-  /// done) and the reference's stance.
-  void updateGroundNormal(const model::Data& data, const interface::ReferencePoint& ref, double dt);
   /// IK velocities for the velocity joints (a swing leg's torque joints damped towards them with
   /// `swing_damping`), wheel speeds from the contact points; then the mixer. `data` holds
   /// forwardKinematics(q_, u_).
@@ -74,7 +68,8 @@ class Controller {
   Mixer mixer_;
   WheelSpeedController wheel_;
   SteeringCompensation steering_;
-  GroundNormal ground_;
+  /// The terrain normal of the contact kinematics: +z under every wheel (the friction pyramids
+  /// stand on WbcController's GroundNormal).
   std::array<Eigen::Vector3d, interface::kLegs> normals_;
   std::array<int, interface::kLegs> wheel_centre_frame_{};
   std::array<int, interface::kLegs> steer_q_{};               // q index of each leg's STEER
@@ -98,6 +93,7 @@ class WbcController final : public Controller {
 
  private:
   WholeBodyController wbc_;
+  GroundNormal ground_;                  ///< what the friction pyramids stand on
   Eigen::VectorXd stiffness_, damping_;  // impedance per joint
   Eigen::VectorXd viscous_;              // viscous friction fed forward, per joint
 };

@@ -45,7 +45,6 @@ class SteeringCompensation {
   double angle() const { return angle_; }
   double integral() const { return integral_; }
   bool enabled() const { return g_.gain > 0.0 || g_.integral > 0.0; }
-  void reset() { angle_ = integral_ = 0.0; }
 
  private:
   SteeringGains g_;

@@ -41,13 +41,13 @@ struct SphereCover {
 /// blocks of up to 3 × 3 × 3 cells.
 SphereCover coverShape(const model::Model& model, const CollisionShape& shape, double cell);
 
-/// The covers of a set of shapes and the pairs (indices into covers) kept apart.
 /// A point fixed on a body, in the body's frame.
 struct BodyPoint {
   int body = -1;
   Eigen::Vector3d local = Eigen::Vector3d::Zero();
 };
 
+/// The covers of a set of shapes and the pairs (indices into covers) kept apart.
 struct CollisionCovers {
   std::vector<SphereCover> covers;
   std::vector<std::pair<int, int>> pairs;

@@ -131,6 +131,17 @@ TEST(WholeBodyController, OnASlopeThePyramidsStandOnTheGroundsNormal) {
   EXPECT_LT((wbc.frictionConeNormal() - n).norm(), 1e-12);
   ASSERT_TRUE(wbc.update(p.q, Eigen::VectorXd::Zero(m.nu()), p, up()));
   const double mu = config().contact.friction_coefficient / std::sqrt(2.0);
+  // The rows themselves: per wheel four edges (±t − μ/√2 n)ᵀλ ≤ 0 with t ⟂ n, and −nᵀλ ≤ −f_min.
+  // (A vertical load is inside both a +z and this pyramid: the forces alone cannot tell them.)
+  const WholeBodyController::Bounds& cone = wbc.frictionBounds();
+  ASSERT_EQ(cone.rows, 5 * interface::kLegs);
+  for (int l = 0; l < interface::kLegs; ++l)
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::Vector3d row = cone.D.block<1, 3>(5 * l + k, m.nu() + 3 * l).transpose();
+      const Eigen::Vector3d t = row - row.dot(n) * n;
+      EXPECT_NEAR(row.dot(n), k < 4 ? -mu : -1.0, 1e-12) << l << " " << k;
+      EXPECT_NEAR(t.norm(), k < 4 ? 1.0 : 0.0, 1e-12) << l << " " << k;
+    }
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (int l = 0; l < interface::kLegs; ++l) {
     const Eigen::Vector3d f = wbc.contactForce(l);

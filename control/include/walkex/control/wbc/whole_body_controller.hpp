@@ -72,18 +72,19 @@ class WholeBodyController {
   const Task& shovelTask() const { return tasks_[kShovel]; }
   const Task& wheelYawTask() const { return tasks_[kWheelYaw]; }
   const Task& wheelXyTask() const { return tasks_[kWheelXy]; }
-
-  /// The solver's capacity, summed over the task lists below: equality and inequality rows.
-  static int equalityCapacity(const model::Model& model);
-  static int inequalityCapacity(const model::Model& model);
-
- private:
   /// lower ≤ D x ≤ upper.
   struct Bounds {
     Eigen::MatrixXd D;
     Eigen::VectorXd lower, upper;
     int rows = 0;
   };
+  const Bounds& frictionBounds() const { return bounds_[kFriction]; }
+
+  /// The solver's capacity, summed over the task lists below: equality and inequality rows.
+  static int equalityCapacity(const model::Model& model);
+  static int inequalityCapacity(const model::Model& model);
+
+ private:
   // Table I's tasks, one formulate…() each; kEqualityTasks lists them with their level and their
   // most rows, in the order a level adds them. Adding a task: its enum entry, its row in
   // kEqualityTasks, its formulate function.

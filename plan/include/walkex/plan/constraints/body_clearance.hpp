@@ -46,7 +46,8 @@ class BodyClearance : public SampleConstraint {
   const terrain::HeightField& map_;
   std::vector<BodyPoint> points_;
   double min_clearance_, k_;
-  // At the last evaluation: per point its position in I, ∂p/∂x, gap and weight (0 off the map).
+  // At the last evaluation: per point its position in I, ∂p/∂x (with a gradient), gap and
+  // weight (0 off the map).
   mutable std::vector<Eigen::Vector3d> p_;
   mutable std::vector<Eigen::Matrix3Xd> J_;
   mutable std::vector<double> d_, w_;
