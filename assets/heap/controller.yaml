@@ -54,7 +54,8 @@ contact:
   friction_coefficient: 0.5
   min_normal_force: 3000.0   # N: a stance wheel keeps at least this
   # The pyramids about the plane through the stance wheels' centres, not +z: the 10° clay side
-  # slope slid 1.38 m instead of 1.96 m, standing on 15° drifted 6.7 cm instead of 7.5 cm (seed 1).
+  # slope slid 1.38 m instead of 1.96 m, standing on 15° drifted 6.7 cm instead of 7.5 cm (seed 1,
+  # as shipped; with the start's plane fitted by GroundNormal::fit since, 6.3 cm).
   normal_from_stance: true
   normal_filter_s: 0.2
   max_normal_tilt_deg: 35.0
