@@ -24,7 +24,12 @@ base:
   # the estimator's GNSS lock-out release (docs/estimation.md). At 0.25 that plan tracks at
   # 3.6–3.9 cm, and the largest roll over 36 mud stepping runs of 12 plans is 1.9° (4.4° at 0.5);
   # their median roll is unchanged (docs/wbc.md).
-  roll_pitch: {omega: 4.0, zeta: 1.0, integral: 0.25}
+  # ω 5 (was 4): with the twin's wheels meeting a bump's face ahead of them (docs/twin.md, the rim
+  # rays) the bump's attitude error rose 0.97 → 1.15° (joint-pd: 2.15°); at 5 it is 0.89°. The
+  # attitude error of the other shipped scenarios fell or held (mud stepping, seeds 1–3: 0.76–0.98°
+  # against 1.01–1.21°) but posture_sine's (0.49 → 0.51°); x-y RMS moved ≤ 0.4 cm; standing on
+  # 15° drifted 7.0 / 8.6 / 11.4 cm at seeds 1–3, at 5 9.8 / 10.0 / 9.2 cm (docs/wbc.md).
+  roll_pitch: {omega: 5.0, zeta: 1.0, integral: 0.25}
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is
   # what is left behind in the clay: the mud step turn 5.8 → 5.0 cm, 4.7 with the clock waiting

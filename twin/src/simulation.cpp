@@ -327,7 +327,7 @@ struct Simulation::Impl {
       const int link = wheel_body[w] - 1;
       const Eigen::Vector3d com = eig(mb->localPosToWorld(link, btVector3(0, 0, 0)));
       mb->addLinkForce(link, bt(contacts[w].force));
-      mb->addLinkTorque(link, bt((contacts[w].point - com).cross(contacts[w].force)));
+      mb->addLinkTorque(link, bt((s.center - com).cross(contacts[w].force) + contacts[w].moment));
     }
   }
 

@@ -1,5 +1,8 @@
 // The wheel–soil force element on flat and sloped ground, firm and muddy.
 #include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -180,6 +183,57 @@ TEST(WheelSoilContact, DampingNeverPulls) {
   const double pressing = freshContact(s, g, terrain::SoilParameters{}).normal_force;
   s.velocity = Eigen::Vector3d::Zero();
   EXPECT_GT(pressing, freshContact(s, g, terrain::SoilParameters{}).normal_force);
+}
+
+/// Flat ground at 0 with a full-width step up to `height` between x = −1 cm and x = 0: its top
+/// corner is the vertex (0, height).
+terrain::HeightField stepAtOrigin(double height) {
+  terrain::HeightField h(-3, -1, 0.01, 401, 201);
+  for (int j = 0; j < h.ny(); ++j)
+    for (int i = 0; i < h.nx(); ++i) h.at(i, j) = h.x0() + 0.01 * i > -1e-9 ? height : 0.0;
+  return h;
+}
+
+TEST(WheelSoilContact, AStepEdgePushesTheWheelBackAndUpBeforeItsCentreGetsThere) {
+  // The centre 0.4 m before the edge, 1 cm into the ground below it: the corner is 0.5797 m
+  // from the centre, inside the rim by r − 0.5797 = 5 cm. A contact that looks only below the
+  // centre finds the 1 cm and nothing of the step.
+  const terrain::HeightField g = stepAtOrigin(0.2);
+  WheelState s;
+  s.center = {-0.4, 0, kWheel.radius - 0.01};
+  const Eigen::Vector3d corner(0, 0, 0.2);
+  const std::vector<PatchGeometry> patches = findPatches(kWheel, s, g);
+  ASSERT_EQ(patches.size(), 2u);
+  const Eigen::Vector3d to_corner = corner - s.center;
+  EXPECT_NEAR(patches[0].penetration, kWheel.radius - to_corner.norm(), 1e-4);
+  EXPECT_GT(patches[0].direction.dot(to_corner.normalized()), std::cos(1e-3));
+  EXPECT_NEAR(patches[1].penetration, 0.01, 1e-9);  // the ground below, along −z
+  EXPECT_NEAR(patches[1].direction.z(), -1.0, 1e-9);
+
+  const WheelContact c = freshContact(s, g, terrain::SoilParameters{});
+  EXPECT_EQ(c.patches, 2);
+  EXPECT_LT(c.force.x(), 0.0);  // back…
+  EXPECT_GT(c.force.z(), 0.0);  // … and up
+}
+
+TEST(WheelSoilContact, OnAPlaneThereIsOnePatchAlongMinusTheNormalEvenWithCamber) {
+  // 10° grade, the wheel tilted 5° about its rolling direction: the one patch is the rim point
+  // whose ray is −n in the wheel plane, its normal the plane's, its sinkage the distance along n.
+  const terrain::HeightField g = plane(std::tan(10 * std::numbers::pi / 180));
+  const Eigen::Vector3d n = g.normal(0, 0);
+  WheelState s;
+  s.axis = Eigen::AngleAxisd(5 * std::numbers::pi / 180, Eigen::Vector3d::UnitX()) *
+           Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d down = -(n - n.dot(s.axis) * s.axis).normalized();
+  const double z = 0.03;  // the rim point along `down` this far below the plane, along n
+  s.center = -kWheel.radius * down - z * n;
+  const std::vector<PatchGeometry> patches = findPatches(kWheel, s, g);
+  ASSERT_EQ(patches.size(), 1u);
+  EXPECT_GT(patches[0].direction.dot(down), std::cos(1e-4));
+  EXPECT_LE((patches[0].normal - n).norm(), 1e-9);
+  const WheelContact c = freshContact(s, g, terrain::SoilParameters{});
+  EXPECT_NEAR(c.sinkage, z, 1e-8);
+  EXPECT_EQ(c.patches, 1);
 }
 
 }  // namespace

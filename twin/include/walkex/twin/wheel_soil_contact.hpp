@@ -10,9 +10,21 @@
 //                  dj/dt = s − (|rω| / (L/2))·j, so steady rolling at slip i gives the mean patch
 //                  displacement i·L/2 of Janosi's integral, and a standing wheel holds its load
 //                  without creeping (a slip-ratio law cannot: it needs motion to make force).
-// (Wong, Theory of Ground Vehicles, ch. 2 and 4.) Forces act at the contact point; the twin
-// applies them to the wheel link as an external force.
+// (Wong, Theory of Ground Vehicles, ch. 2 and 4.)
+//
+// Where the wheel touches: rays from the centre in the wheel plane, every 5° around the rim,
+// each meeting the height field at some distance t; its radial penetration is r − t (the radial
+// spring model of tyre enveloping, Davis 1974). Each run of penetrating rays is one patch, at its
+// deepest ray (refined between rays by a golden-section search), with its normal along that ray
+// back to the centre, and its normal the ground's under the run. On a plane this is the rim point
+// along −n and the plane's normal, the classic model; at a step edge it is a second patch ahead of
+// the wheel, pushing it back and up, which a single patch below the centre cannot give (a wheel
+// would drive into the step face until its centre crossed the edge, then be thrown up by the whole
+// step height). The two deepest patches carry force, each with its own shear state.
 #pragma once
+
+#include <array>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -46,12 +58,16 @@ struct ContactOptions {
   double slip_velocity = 0.05;  ///< v_ε, m/s: slip is regularised below it
 };
 
+/// The contact of one wheel: the deepest patch's kinematics and forces, with `force` and `moment`
+/// the resultant of every patch.
 struct WheelContact {
   bool in_contact = false;
+  int patches = 0;                                     ///< patches carrying force: 0, 1 or 2
   Eigen::Vector3d point = Eigen::Vector3d::Zero();     ///< lowest rim point, in I
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< terrain normal there
   Eigen::Vector3d rolling = Eigen::Vector3d::UnitX();  ///< e_x: ⟂ axis and normal, forward
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< on the wheel at `point`, in I
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< resultant on the wheel, in I
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();    ///< resultant about the centre, in I
   double sinkage = 0.0;                                ///< m, along the normal
   double normal_force = 0.0;                           ///< N
   double traction = 0.0;                               ///< N along e_x (shear)
@@ -65,18 +81,39 @@ struct WheelContact {
 double bekkerStaticSinkage(const WheelGeometry& wheel, const terrain::SoilParameters& soil,
                            double load);
 
-/// One wheel's contact with its shear state. Copyable value.
+/// Where a patch touches: the deepest ray of a run of penetrating rays.
+struct PatchGeometry {
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  ///< unit ray from the centre, in I
+  double penetration = 0.0;                               ///< m, r − distance to the ground
+  /// The ground's normals where the run's rays meet it, averaged with their penetrations as
+  /// weights: a plane's own normal on a plane; where a patch spans flat ground and the foot of a
+  /// ramp, a normal between the two, as the soil's pressure over the whole patch gives.
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+};
+
+/// The patches of a wheel (deepest first, at most two) from rays around its rim; none when the
+/// wheel is clear of the ground or off the height field. A centre at or below the ground gives
+/// one patch below it, its penetration measured to the ground's local plane.
+std::vector<PatchGeometry> findPatches(const WheelGeometry& wheel, const WheelState& state,
+                                       const terrain::HeightField& ground);
+
+/// One wheel's contact with its patches' shear states. Copyable value.
 class WheelSoilContact {
  public:
-  /// Advances the shear state by dt and returns the contact. Off the height field: no contact.
+  /// Advances the shear states by dt and returns the contact. Off the height field: no contact.
   WheelContact update(const WheelGeometry& wheel, const WheelState& state,
                       const terrain::HeightField& ground, const terrain::SoilParameters& soil,
                       const ContactOptions& options, double dt);
-  void reset() { shear_.setZero(); }
-  const Eigen::Vector2d& shearDisplacement() const { return shear_; }
+  void reset() { patches_ = {}; }
+  /// The deepest patch's shear displacement along (e_x, e_y), m.
+  const Eigen::Vector2d& shearDisplacement() const { return patches_[0].shear; }
 
  private:
-  Eigen::Vector2d shear_ = Eigen::Vector2d::Zero();  ///< along (e_x, e_y), m
+  struct PatchState {
+    Eigen::Vector2d shear = Eigen::Vector2d::Zero();      ///< along (e_x, e_y), m
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< of its ray last step; 0: unused
+  };
+  std::array<PatchState, 2> patches_{};
 };
 
 }  // namespace walkex::twin
