@@ -24,6 +24,7 @@ add_library(walkex_harness
   src/can_commands.cpp
   src/model_info.cpp
   src/output.cpp
+  src/staged_output.cpp
   src/plan_command.cpp
   src/run_command.cpp
   src/estimator_metrics.cpp
@@ -69,5 +70,6 @@ add_executable(walkex
   src/cli/field_commands.cpp
   src/cli/scenario_commands.cpp
   src/cli/sweep_commands.cpp
+  src/cli/value_checks.cpp
   src/cli/world_commands.cpp)
 target_link_libraries(walkex PRIVATE walkex::harness walkex::model CLI11::CLI11)

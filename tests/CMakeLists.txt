@@ -29,6 +29,8 @@ add_executable(walkex_tests
   unit/harness/model_info_test.cpp
   unit/harness/sweep_test.cpp
   unit/harness/twin_variation_test.cpp
+  unit/harness/exit_codes_test.cpp
+  unit/harness/run_outputs_test.cpp
   unit/harness/render_command_test.cpp
   integration/sweep_cli_test.cpp
   unit/plan/nlp_test.cpp

@@ -10,7 +10,7 @@
 
 namespace walkex::harness {
 
-std::string canLoadText(double rate, double bitrate) {
+std::string canLoadText(double rate, double bitrate, bool* above_limit) {
   if (!(rate > 0.0 && rate <= 10000.0))
     throw std::invalid_argument("--rate: expected a control rate in (0, 10000] Hz");
   if (!(bitrate >= 10e3 && bitrate <= 1e6))
@@ -33,6 +33,7 @@ std::string canLoadText(double rate, double bitrate) {
                   100.0 * load[b], frames, load[b] > 0.5 ? "  ABOVE 50 %" : "");
     os << line;
   }
+  if (above_limit) *above_limit = load[0] > 0.5 || load[1] > 0.5;
   return os.str();
 }
 

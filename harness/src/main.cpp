@@ -26,13 +26,16 @@ int run(int argc, char** argv) {
       cli::addEcuSim(app),     cli::addField(app),    cli::addRehearsalReport(app),
       cli::addConfigKeys(app), cli::addSweep(app),    cli::addRender(app),
       cli::addPlot(app),       cli::addReport(app)};
+  cli::checkEveryValue(app);
   app.set_version_flag("--version", walkex::harness::versionLine(),
                        "walkex's version and the git commit it was built from");
   walkex::harness::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are CLI11's "errors" with code 0; every other is a usage error: 2
+    // (docs/harness.md's table of exit codes), not CLI11's own 105–109.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   for (const cli::Subcommand& c : commands)
     if (c.app->parsed()) return c.run();

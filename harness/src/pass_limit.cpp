@@ -1,5 +1,6 @@
 #include "walkex/harness/pass_limit.hpp"
 
+#include <cmath>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,26 @@ void applyPassLimits(const std::map<std::string, PassLimit>& pass, const nlohman
     if (limit.min && !(v >= *limit.min))
       failures.push_back(key + " = " + std::to_string(v) + " < " + std::to_string(*limit.min));
   }
+}
+
+namespace {
+
+void collectNonFinite(const nlohmann::json& value, const std::string& path, nlohmann::json& out) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) {
+    out.push_back("metric " + path + " is not finite");
+  } else if (value.is_object()) {
+    for (const auto& [key, v] : value.items())
+      collectNonFinite(v, path.empty() ? key : path + "." + key, out);
+  } else if (value.is_array()) {
+    for (size_t i = 0; i < value.size(); ++i)
+      collectNonFinite(value[i], path + "[" + std::to_string(i) + "]", out);
+  }
+}
+
+}  // namespace
+
+void failNonFiniteMetrics(const nlohmann::json& metrics, nlohmann::json& failures) {
+  collectNonFinite(metrics, "", failures);
 }
 
 }  // namespace walkex::harness

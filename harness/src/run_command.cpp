@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "run/bus_rig.hpp"
 #include "run/run_inputs.hpp"
 #include "run/run_log.hpp"
+#include "staged_output.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/truth_estimator.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
@@ -25,6 +27,7 @@
 #include "walkex/harness/report_command.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/harness/state_sources.hpp"
+#include "walkex/harness/stop_signals.hpp"
 #include "walkex/harness/world.hpp"
 #include "walkex/model/load.hpp"
 
@@ -141,11 +144,35 @@ void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double refe
     failures.push_back("the reference did not finish: paced, its clock reached " +
                        std::to_string(clock.time()) + " of " + std::to_string(reference_end) +
                        " s (a longer duration_s?)");
+  failNonFiniteMetrics(run["metrics"], failures);
   nlohmann::json unchecked = nlohmann::json::array();
   applyPassLimits(sc.pass, run["metrics"], failures, unchecked);
   run["passed"] = failures.empty();
   if (!unchecked.empty()) run["unchecked"] = unchecked;
   run["failures"] = failures;
+}
+
+/// The reference clock's outcome: how far the paced plan fell behind the run's clock, whether it
+/// got to its end or was held; then the status: fell, else stalled (the controlled hold), else
+/// whether the reference got to its end.
+void recordClock(const control::ReferenceClock& clock, double run_time, nlohmann::json& run) {
+  run["metrics"]["reference_lag_s"] = run_time - clock.time();
+  run["metrics"]["reference_finished"] = clock.finished();
+  run["metrics"]["stalled"] = clock.holding();
+  if (clock.holding()) run["metrics"]["stall_time_s"] = clock.holdStart();
+  run["status"] = run["metrics"]["fell"].get<bool>() ? "fell"
+                  : clock.holding()                  ? "stalled"
+                  : clock.finished()                 ? "completed"
+                                                     : "unfinished";
+}
+
+/// A run stopped by SIGINT or SIGTERM after `ran_s`: counted, and never a pass.
+void markInterrupted(int sig, double ran_s, nlohmann::json& run) {
+  run["interrupted"] = true;
+  run["signal"] = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : std::to_string(sig);
+  run["passed"] = false;
+  run["failures"].push_back("interrupted by " + run["signal"].get<std::string>() + " at " +
+                            std::to_string(ran_s) + " s");
 }
 
 /// What ran: the command, scenario, overrides, controller, bus, seed, duration, estimator.
@@ -178,12 +205,10 @@ nlohmann::json twinSummary(const World& w) {
 
 /// log.csv (unless --no-log), can.log over a bus, run.json last: its presence says the run
 /// finished.
-void writeOutputs(const RunCommand& cmd, const RunRecorder& rec, const BusRig& bus,
-                  const nlohmann::json& run) {
-  std::filesystem::create_directories(cmd.out_dir);
-  const auto out = [&](const char* name) {
-    return (std::filesystem::path(cmd.out_dir) / name).string();
-  };
+void writeOutputs(const std::string& dir, const RunCommand& cmd, const RunRecorder& rec,
+                  const BusRig& bus, const nlohmann::json& run) {
+  std::filesystem::create_directories(dir);
+  const auto out = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
   if (cmd.write_log) writeAtomically(out("log.csv"), rec.csv());
   if (bus.hasCanLog()) writeAtomically(out("can.log"), bus.canLog());  // candump -l format
   writeAtomically(out("run.json"), run.dump(2) + "\n");
@@ -218,6 +243,7 @@ int runLoop(const RunCommand& cmd, const Scenario& sc, World& w, BusRig& bus, Cl
     bus.afterWrite();
     loop.advance();
     p.rec.add(t, loop, p.source, p.tsif, !p.reference.ended(loop.referencePoint().plan_t));
+    if (cmd.own_out_dir && stopSignal() != 0) return k + 1;  // what ran is written
     if (cmd.progress && k > 0 && k % static_cast<int>(10 * rate) == 0)
       std::cerr << "walkex run: " << sc.name << ": " << t << " / "
                 << (sc.duration_auto ? "auto" : std::to_string(sc.duration_s)) << " s\n";
@@ -234,6 +260,11 @@ int runLoop(const RunCommand& cmd, const Scenario& sc, World& w, BusRig& bus, Cl
 
 nlohmann::json runScenario(const RunCommand& cmd) {
   RunFiles files = loadRunFiles(cmd);
+  std::optional<StagedOutputDir> staged;
+  if (cmd.own_out_dir) {
+    staged.emplace(cmd.out_dir, "run.json");
+    installStopSignals();
+  }
   Scenario& sc = files.scenario;
   const bool use_tsif = cmd.estimator == "tsif";
   if (!use_tsif && cmd.estimator != "truth")
@@ -280,20 +311,12 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   const int ticks = runLoop(cmd, sc, w, bus, loop, {source, tsif, rec, reference});
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (sc.duration_auto) sc.duration_s = ticks * period;  // what ran
+  const int stopped_by = cmd.own_out_dir ? stopSignal() : 0;
+  if (sc.duration_auto || stopped_by) sc.duration_s = ticks * period;  // what ran
 
   nlohmann::json run = runHeader(cmd, sc, controller->name(), bus, use_tsif);
   run["metrics"] = rec.metrics().finish(w.twin->simulation().crashed(), sc.duration_s, wall);
-  // How far the paced plan fell behind the run's clock, and whether it got to its end.
-  run["metrics"]["reference_lag_s"] = w.twin->time() - loop.clock().time();
-  run["metrics"]["reference_finished"] = loop.clock().finished();
-  run["metrics"]["stalled"] = loop.clock().holding();
-  if (loop.clock().holding()) run["metrics"]["stall_time_s"] = loop.clock().holdStart();
-  // fell, else stalled (the controlled hold), else whether the reference got to its end.
-  run["status"] = run["metrics"]["fell"].get<bool>() ? "fell"
-                  : loop.clock().holding()           ? "stalled"
-                  : loop.clock().finished()          ? "completed"
-                                                     : "unfinished";
+  recordClock(loop.clock(), w.twin->time(), run);
   // Timing: the standing start's settling, and building the scripted reference (a plan's solve
   // is plan.solve_time_s).
   run["metrics"]["settle_wall_s"] = w.start.wall_s;
@@ -301,11 +324,13 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   if (plan) run["plan"] = plan->summary;
   if (use_tsif) rec.estimatorMetrics().finish(run["metrics"]);
   judge(sc, plan, reference.endTime(), loop.clock(), run);
+  if (stopped_by) markInterrupted(stopped_by, ticks * period, run);
   if (!sc.twin.empty()) run["twin"] = twinSummary(w);
   run["configuration"] = inputs.json();
   run["provenance"] = provenance();
 
-  writeOutputs(cmd, rec, bus, run);
+  writeOutputs(staged ? staged->path() : cmd.out_dir, cmd, rec, bus, run);
+  if (staged) staged->commit();
   return run;
 }
 std::string runCommandSummary(const RunCommand& cmd, bool& passed) {
@@ -335,10 +360,11 @@ std::string runCommandSummary(const RunCommand& cmd, bool& passed) {
 int runAndReport(const RunCommand& cmd, std::ostream& out) {
   bool passed = false;
   out << runCommandSummary(cmd, passed);
+  if (const int sig = cmd.own_out_dir ? stopSignal() : 0) return 128 + sig;
   return passed ? 0 : 3;
 }
 
-std::string runDemo(const std::string& out_dir) {
+std::string runDemo(const std::string& out_dir, bool* wbc_passed) {
   std::ostringstream os;
   os << "walkex demo: drive_over_bump — 8 m at 0.5 m/s, flat-ground reference, an unmapped 0.15 m "
         "bump under "
@@ -373,6 +399,7 @@ std::string runDemo(const std::string& out_dir) {
     os << line;
   }
   os << "  logs → " << out_dir << "/{wbc,joint-pd}/\n";
+  if (wbc_passed) *wbc_passed = runs[0]["passed"].get<bool>();
   for (const char* c : controllers) {
     ReportCommand rc;
     rc.dir = (std::filesystem::path(out_dir) / c).string();

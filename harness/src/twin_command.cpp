@@ -95,9 +95,10 @@ nlohmann::json holdMetrics(const model::Model& model, const twin::TwinInterface&
 
 }  // namespace
 
-std::string runTwinCommand(const TwinCommand& cmd) {
-  if (!(cmd.duration_s > 0.0))
-    throw std::invalid_argument("--duration: expected a positive number of seconds");
+std::string runTwinCommand(const TwinCommand& cmd, bool* crashed) {
+  if (!(cmd.duration_s > 0.0 && cmd.duration_s <= 3600.0))
+    throw std::invalid_argument("--duration: expected a number of seconds in (0, 3600], not " +
+                                std::to_string(cmd.duration_s));
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const terrain::Terrain terrain =
@@ -152,6 +153,7 @@ std::string runTwinCommand(const TwinCommand& cmd) {
      << m.true_u.head<3>().norm() << " m/s; wheel force / weight " << total
      << (twin.simulation().crashed() ? "; CRASHED (body on the ground)" : "") << " → "
      << cmd.out_dir << "/\n";
+  if (crashed) *crashed = twin.simulation().crashed();
   return os.str();
 }
 

@@ -161,7 +161,7 @@ TEST_F(SmokeSweep, ShardsMergeIntoTheUnshardedResult) {
     EXPECT_EQ(merged[key], one[key]) << key;
   // One shard alone is not the sweep: merge says what is missing.
   const test::CliRun half = test::runCli("sweep merge " + a.string() + " --out " + m.string());
-  EXPECT_EQ(half.exit_code, 2) << half.out;
+  EXPECT_EQ(half.exit_code, 3) << half.out;
   // Comparing the sweep with itself: no regression. Against a sweep where every sample failed
   // (the same records, passed turned false): a regression, exit 1.
   const test::CliRun same = test::runCli("sweep compare " + out_.string() + " " + m.string() +
@@ -178,7 +178,7 @@ TEST_F(SmokeSweep, ShardsMergeIntoTheUnshardedResult) {
   const test::CliRun regression =
       test::runCli("sweep compare " + (m / "better.json").string() + " " +
                    (m / "worse.json").string() + " --out " + (m / "c.json").string());
-  EXPECT_EQ(regression.exit_code, 1) << regression.out;
+  EXPECT_EQ(regression.exit_code, 3) << regression.out;
   EXPECT_TRUE(readJson(m / "c.json")["regressed"].get<bool>());
   for (const auto& d : {a, b, m}) fs::remove_all(d);
 }

@@ -17,8 +17,9 @@ Subcommand addCanLoad(CLI::App& app) {
   sub->add_option("--rate", o->rate, "control rate, Hz")->capture_default_str();
   sub->add_option("--bitrate", o->bitrate, "bus bitrate, bit/s")->capture_default_str();
   return {sub, [o] {
-            std::cout << canLoadText(o->rate, o->bitrate);
-            return 0;
+            bool above = false;
+            std::cout << canLoadText(o->rate, o->bitrate, &above);
+            return above ? 3 : 0;
           }};
 }
 

@@ -16,6 +16,10 @@ struct Subcommand {
   std::function<int()> run;
 };
 
+/// Every option of `app` and its subcommands refuses an empty value and a number that is not
+/// finite; a --seed takes only a whole number ≥ 0. Call once all options are declared.
+void checkEveryValue(CLI::App& app);
+
 Subcommand addModelInfo(CLI::App& app);
 Subcommand addDemo(CLI::App& app);
 Subcommand addTerrain(CLI::App& app);

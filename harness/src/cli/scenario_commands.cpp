@@ -169,6 +169,7 @@ Subcommand addRun(CLI::App& app) {
                 "write run.json only, no log.csv (as a sweep's runs do; the log is the bulk of "
                 "the output)");
   cmd->progress = true;
+  cmd->own_out_dir = true;
 
   return {sub, [cmd] { return runAndReport(*cmd, std::cout); }};
 }

@@ -17,7 +17,7 @@ Subcommand addMerge(CLI::App& parent) {
   auto* merge = parent.add_subcommand(
       "merge",
       "Join the folders of a sweep's shards (`walkex sweep --shard K/N`) into the results one "
-      "unsharded sweep gives: sweep.json, rows.csv, junit.xml in --out. Exit code 2 when samples "
+      "unsharded sweep gives: sweep.json, rows.csv, junit.xml in --out. Exit code 3 when samples "
       "are missing.");
   merge->add_option("dirs", *merge_dirs, "the shards' --out folders")
       ->required()
@@ -76,7 +76,7 @@ Subcommand addCompare(CLI::App& parent) {
       "compare",
       "Compare two sweeps' results (last night's and tonight's): per scenario family the pass "
       "rate with Fisher's exact test, per metric the distribution with the Mann–Whitney U test. "
-      "A table on stdout and sweep-compare.json; exit code 1 on a regression (worse with p < "
+      "A table on stdout and sweep-compare.json; exit code 3 on a regression (worse with p < "
       "--alpha: a lower pass rate, or a larger value of a metric the scenario limits).");
   compare->add_option("base", *cmp_base, "the earlier sweep's folder or sweep.json")
       ->required()

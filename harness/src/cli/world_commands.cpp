@@ -56,8 +56,9 @@ Subcommand addDemo(CLI::App& app) {
   sub->add_option("--out", *out, "output folder (created)")->capture_default_str();
 
   return {sub, [out] {
-            std::cout << runDemo(*out);
-            return 0;
+            bool passed = false;
+            std::cout << runDemo(*out, &passed);
+            return passed ? 0 : 3;
           }};
 }
 
@@ -94,8 +95,9 @@ Subcommand addTwin(CLI::App& app) {
   sub->add_option("--out", cmd->out_dir, "output folder (created)")->capture_default_str();
 
   return {sub, [cmd] {
-            std::cout << runTwinCommand(*cmd);
-            return 0;
+            bool crashed = false;
+            std::cout << runTwinCommand(*cmd, &crashed);
+            return crashed ? 3 : 0;
           }};
 }
 

@@ -196,7 +196,7 @@ int compareSweeps(const std::string& base_path, const std::string& next_path,
   writeAtomically(json_out, out.dump(2) + "\n");
   os << (regressed ? "REGRESSION" : "no regression") << " at p < " << fmt("%g", alpha) << " → "
      << json_out << "\n";
-  return regressed ? 1 : 0;
+  return regressed ? 3 : 0;
 }
 
 }  // namespace walkex::harness::sweep

@@ -68,7 +68,7 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
      << ", rows.csv, junit.xml\n";
   if (missing > 0) {
     os << "  " << missing << " samples missing: a shard not merged, or not finished\n";
-    return 2;
+    return 3;
   }
   return 0;
 }

@@ -480,6 +480,31 @@ TEST(Curb, UnderOneWheelIsMetByThatWheelOnly) {
   std::filesystem::remove_all(cmd.out_dir);
 }
 
+TEST(PassLimits, ANonFiniteMetricFailsTheRunLimitedOrNotAndANanLimitIsRefused) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  nlohmann::json metrics = {{"base_roll_max_deg", 0.4},
+                            {"slide_m", nan},
+                            {"wheel_sinkage_m", {{"LF", 0.02}, {"RH", -inf}}},
+                            {"tipped", false},
+                            {"steps", 3}};
+  nlohmann::json failures = nlohmann::json::array();
+  failNonFiniteMetrics(metrics, failures);
+  ASSERT_EQ(failures.size(), 2u) << failures;
+  EXPECT_EQ(failures[0], "metric slide_m is not finite");
+  EXPECT_EQ(failures[1], "metric wheel_sinkage_m.RH is not finite");
+  metrics["slide_m"] = 0.1;
+  metrics["wheel_sinkage_m"]["RH"] = 0.03;
+  failures = nlohmann::json::array();
+  failNonFiniteMetrics(metrics, failures);
+  EXPECT_TRUE(failures.empty()) << failures;
+  // A limit that is not a finite number is refused where the scenario is read.
+  for (const char* bad : {".nan", ".inf", "-.inf"})
+    EXPECT_NE(refusal(std::string("pass:\n  slide_m: ") + bad + "\n").find("test_variation.yaml:5"),
+              std::string::npos)
+        << bad;
+}
+
 TEST(PassLimits, LowerBoundsAndBooleans) {
   std::map<std::string, PassLimit> pass;
   pass["stability_margin_min_m"].min = 0.3;

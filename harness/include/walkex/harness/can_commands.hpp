@@ -6,7 +6,8 @@
 
 namespace walkex::harness {
 
-std::string canLoadText(double control_rate_hz, double bitrate);
+/// `above_limit`, when given, is set when a bus is loaded above 50 % (the CLI's exit code 3).
+std::string canLoadText(double control_rate_hz, double bitrate, bool* above_limit = nullptr);
 std::string canTableText();
 
 }  // namespace walkex::harness

@@ -34,4 +34,9 @@ struct PassLimit {
 void applyPassLimits(const std::map<std::string, PassLimit>& pass, const nlohmann::json& metrics,
                      nlohmann::json& failures, nlohmann::json& unchecked);
 
+/// A line in `failures` ("metric base_roll_max_deg is not finite") for every NaN or ±inf number in
+/// `metrics`, nested ones named by their path (wheel_sinkage_m.LF): a run with one never passes,
+/// limited or not. (run.json would write it as null, which no reader takes for a failure.)
+void failNonFiniteMetrics(const nlohmann::json& metrics, nlohmann::json& failures);
+
 }  // namespace walkex::harness

@@ -36,15 +36,22 @@ struct RunCommand {
   std::string controller_config;  ///< a controller.yaml instead of the assets'
   bool write_log = true;          ///< false: run.json only (a sweep's runs; replay for the log)
   std::string planner_config;     ///< a planner.yaml instead of the assets'
+  /// `walkex run`'s own: the outputs staged beside --out and renamed over it at the end (a
+  /// reused --out holds one run; an unwritable one fails before the simulation), and SIGINT /
+  /// SIGTERM stop the loop at the next tick with what ran written (run.json `interrupted`).
+  /// A sweep's runs write into their sample's folder as they are.
+  bool own_out_dir = false;
 };
 
 /// Runs it; returns run.json's content. Throws on bad inputs (nothing written then).
 nlohmann::json runScenario(const RunCommand& cmd);
 /// `walkex demo`: drive_over_bump with wbc and with joint-pd; the two metric rows side by side.
-std::string runDemo(const std::string& out_dir);
+/// `wbc_passed`, when given, is set to the WBC run's verdict (the CLI's exit code 3 when it fails).
+std::string runDemo(const std::string& out_dir, bool* wbc_passed = nullptr);
 /// For the CLI: runs and returns a one-paragraph summary.
 std::string runCommandSummary(const RunCommand& cmd, bool& passed);
-/// `walkex run`: runs, writes the summary to `out`; the exit code (0 passed, 3 failed).
+/// `walkex run`: runs, writes the summary to `out`; the exit code (0 passed, 3 failed, 128 + the
+/// signal when SIGINT or SIGTERM stopped it).
 int runAndReport(const RunCommand& cmd, std::ostream& out);
 
 }  // namespace walkex::harness

@@ -17,7 +17,8 @@ struct TwinCommand {
   double control_rate = 100.0;
 };
 
-/// Returns a summary for the user. Throws on bad inputs or unwritable output.
-std::string runTwinCommand(const TwinCommand& cmd);
+/// Returns a summary for the user; `crashed`, when given, is set when the base, cabin or shovel
+/// touched the terrain (the CLI's exit code 3). Throws on bad inputs or unwritable output.
+std::string runTwinCommand(const TwinCommand& cmd, bool* crashed = nullptr);
 
 }  // namespace walkex::harness

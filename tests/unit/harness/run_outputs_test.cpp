@@ -1,0 +1,96 @@
+// `walkex run`'s output folder: a run killed by SIGTERM or SIGINT is still written and counted
+// (run.json `interrupted`, log.csv to the last tick, exit 128 + signal); a reused --out holds
+// exactly one run; an unwritable --out, or a folder that is not an earlier run's, fails before
+// the simulation.
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "subprocess.hpp"
+
+namespace walkex::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path scratch(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("walkex_out_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int lines(const fs::path& file) {
+  std::ifstream in(file);
+  int n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+
+TEST(RunOutputs, ATerminatedRunIsWrittenAndCountedAsInterrupted) {
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const fs::path d = scratch("killed");
+    test::Subprocess run(
+        {WALKEX_CLI, "run", "stand_flat", "--set", "duration_s=600", "--out", (d / "run").string()},
+        (d / "stdout.txt").string());
+    ASSERT_TRUE(run.waitForOutput("stand_flat: 10 / ", 60.0)) << run.output();
+    run.signal(sig);
+    EXPECT_EQ(run.wait(30.0), 128 + sig) << run.output();
+    std::ifstream in(d / "run" / "run.json");
+    ASSERT_TRUE(in) << run.output();
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_TRUE(j.at("interrupted").get<bool>());
+    EXPECT_EQ(j.at("signal"), sig == SIGTERM ? "SIGTERM" : "SIGINT");
+    EXPECT_FALSE(j.at("passed").get<bool>());
+    // The log holds every tick that ran: the header, then one row per 10 ms of the run.
+    const double ran = j.at("duration_s").get<double>();
+    EXPECT_GE(ran, 10.0);
+    EXPECT_LT(ran, 600.0);
+    EXPECT_NEAR(lines(d / "run" / "log.csv") - 1, ran * j.at("control_rate_hz").get<double>(), 1.5);
+    EXPECT_THAT(run.output(), HasSubstr("interrupted by"));
+    fs::remove_all(d);
+  }
+}
+
+TEST(RunOutputs, AReusedOutHoldsOneRunAndAForeignOrUnwritableOneIsRefusedFirst) {
+  const fs::path d = scratch("reuse");
+  const fs::path out = d / "run";
+  ASSERT_EQ(
+      test::runCli("run stand_flat --set duration_s=1 --no-log --out " + out.string()).exit_code,
+      0);
+  std::ofstream(out / "can.log") << "(0.000000) can0 123#00\n";  // an earlier run's bus log
+  const test::CliRun again =
+      test::runCli("run stand_flat --set duration_s=1 --out " + out.string());
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_FALSE(fs::exists(out / "can.log"));
+  EXPECT_TRUE(fs::exists(out / "log.csv"));
+  for (const auto& e : fs::directory_iterator(d))  // no staging folder left beside it
+    EXPECT_EQ(e.path().filename(), "run") << e.path();
+
+  // A folder that is not an earlier run's is not replaced; a file in the way cannot be written.
+  const fs::path foreign = d / "notes";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "thesis.tex") << "keep me\n";
+  const test::CliRun refused = test::runCli("run stand_flat --out " + foreign.string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_THAT(refused.out, HasSubstr("holds files but no run.json"));
+  EXPECT_TRUE(fs::exists(foreign / "thesis.tex"));
+  std::ofstream(d / "file") << "x";
+  const test::CliRun unwritable =
+      test::runCli("run stand_flat --out " + (d / "file" / "run").string());
+  EXPECT_EQ(unwritable.exit_code, 1);
+  EXPECT_THAT(unwritable.out, HasSubstr("--out:"));
+  EXPECT_THAT(unwritable.out, ::testing::Not(HasSubstr("stand_flat: 0")));  // before the loop
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace walkex::harness
