@@ -128,6 +128,62 @@ nlohmann::json planSummary(const PlannedManeuver& m) {
   return j;
 }
 
+namespace {
+
+/// plan.json as `walkex plan` writes it: a map nested a few levels deep. Deeper is refused while
+/// it is parsed (a deeply nested file would exhaust the stack where it is copied or destroyed).
+nlohmann::json parsePlanJson(std::istream& in, const std::string& path) {
+  constexpr int kMaxDepth = 16;
+  const nlohmann::json::parser_callback_t depth = [&](int d, nlohmann::json::parse_event_t,
+                                                      nlohmann::json&) {
+    if (d > kMaxDepth)
+      throw std::invalid_argument("--plan: " + path + ": nested deeper than " +
+                                  std::to_string(kMaxDepth) + " levels: not a plan.json");
+    return true;
+  };
+  return nlohmann::json::parse(in, depth);
+}
+
+/// What run.json keeps of a saved plan.json: its scalars and its flat maps of scalars (goal,
+/// costs, self_collision …), not its lists; a run's record stays the size of a summary whatever
+/// the file holds.
+nlohmann::json summaryOf(const nlohmann::json& plan_json) {
+  nlohmann::json s = nlohmann::json::object();
+  for (const auto& [key, value] : plan_json.items()) {
+    if (value.is_primitive()) {
+      s[key] = value;
+    } else if (value.is_object()) {
+      nlohmann::json flat = nlohmann::json::object();
+      for (const auto& [k, v] : value.items())
+        if (v.is_primitive()) flat[k] = v;
+      s[key] = flat;
+    }
+  }
+  return s;
+}
+
+/// plan.csv as long as plan.json says, from its start time: a file cut short, or another plan's.
+void checkRowsAgainstSummary(const interface::Reference& ref, const nlohmann::json& summary,
+                             const std::string& csv) {
+  const auto duration = summary.find("duration_s"), start = summary.find("start_time_s");
+  if (duration != summary.end() && duration->is_number()) {
+    const auto rows =
+        static_cast<size_t>(std::floor(duration->get<double>() / ref.period() + 1e-6) + 1.0);
+    if (ref.points().size() != rows)
+      throw std::invalid_argument("--plan: " + csv + ": " + std::to_string(ref.points().size()) +
+                                  " samples, plan.json's duration_s " +
+                                  std::to_string(duration->get<double>()) + " s needs " +
+                                  std::to_string(rows) + " (a file cut short?)");
+  }
+  if (start != summary.end() && start->is_number() &&
+      !(std::abs(ref.startTime() - start->get<double>()) <= 1e-6))
+    throw std::invalid_argument("--plan: " + csv + ":2: t: " + std::to_string(ref.startTime()) +
+                                ", plan.json's start_time_s is " +
+                                std::to_string(start->get<double>()));
+}
+
+}  // namespace
+
 SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
                         const Eigen::VectorXd& q_start) {
   namespace fs = std::filesystem;
@@ -140,7 +196,7 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
   SavedPlan saved;
   std::ifstream in(json_path);
   try {
-    saved.summary = nlohmann::json::parse(in);
+    saved.summary = parsePlanJson(in, json_path.string());
     saved.converged = saved.summary.at("converged").get<bool>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("--plan: " + json_path.string() +
@@ -156,6 +212,8 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(std::string("--plan: ") + e.what());
   }
+  checkRowsAgainstSummary(saved.reference, saved.summary, csv_path.string());
+  saved.summary = summaryOf(saved.summary);
   const Eigen::VectorXd& q0 = saved.reference.points().front().q;
   if (q0.size() != q_start.size())
     throw std::invalid_argument("--plan: " + csv_path.string() + ": not a plan for this model");

@@ -93,6 +93,40 @@ void writePlanCsv(const std::string& path, const model::Model& model,
   writeAtomically(path, os.str());
 }
 
+namespace {
+
+constexpr double kPlanValueLimit = 1e6;
+
+/// A row the machine could be asked for: its time on the uniform grid t0 + n·dt (increasing), a
+/// unit base quaternion, every joint within its limits.
+void checkPlanRow(const std::string& path, int row, const model::Model& model,
+                  const interface::ReferencePoint& p, size_t n, double t0, double dt) {
+  const std::string at = path + ":" + std::to_string(row) + ": ";
+  if (n >= 1 && !(dt > 0.0))
+    throw std::runtime_error(at + "t: expected increasing times, got " + std::to_string(p.t) +
+                             " after " + std::to_string(t0));
+  const double expected = t0 + static_cast<double>(n) * dt;
+  if (n >= 2 && !(std::abs(p.t - expected) <= 1e-6))
+    throw std::runtime_error(at + "t: expected " + std::to_string(expected) +
+                             " (uniform times, every " + std::to_string(dt) + " s), got " +
+                             std::to_string(p.t));
+  const double norm = p.q.segment<4>(3).norm();
+  if (!(std::abs(norm - 1.0) <= 1e-3))
+    throw std::runtime_error(at + "base_qx..base_qw: expected a unit quaternion, its norm is " +
+                             std::to_string(norm));
+  for (const model::Joint& j : model.joints()) {
+    if (j.continuous) continue;
+    const double q = p.q[j.q_index];
+    constexpr double kSlack = 1e-3;  // a plan meets its limits to the solver's tolerance
+    if (!(q >= j.limits.lower - kSlack && q <= j.limits.upper + kSlack))
+      throw std::runtime_error(at + "q_" + j.name + ": " + std::to_string(q) +
+                               " is outside the joint's limits [" + std::to_string(j.limits.lower) +
+                               ", " + std::to_string(j.limits.upper) + "]");
+  }
+}
+
+}  // namespace
+
 interface::Reference readPlanCsv(const std::string& path, const model::Model& model) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
@@ -136,6 +170,10 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
                                  std::to_string(i + 1) + " (" + h[i] +
                                  "): expected a number, got '" + cell + "'");
       }
+      // Nothing a machine can be asked for is beyond 1e6 in any unit here (m, rad, m/s).
+      if (!(std::abs(v[i]) <= kPlanValueLimit))
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": " + h[i] +
+                                 ": expected a finite number within ±1e6, got '" + cell + "'");
     }
     interface::ReferencePoint p(model);
     size_t k = 0;
@@ -157,11 +195,10 @@ interface::Reference readPlanCsv(const std::string& path, const model::Model& mo
     // A control period is a whole number of nanoseconds; the difference of two times is not
     // (1.01 − 1.0 is 0.01 + 9e-18), and a plan read back must run at the period it was made at.
     if (pts.size() == 1) dt = std::round((p.t - t0) * 1e9) / 1e9;
+    checkPlanRow(path, row, model, p, pts.size(), t0, dt);
     pts.push_back(p);
   }
   if (pts.empty()) throw std::runtime_error(path + ": no samples");
-  if (pts.size() > 1 && !(dt > 0))
-    throw std::runtime_error(path + ":3: t: expected increasing times");
   return interface::Reference(t0, dt, std::move(pts));
 }
 

@@ -510,6 +510,32 @@ TEST(RunCli, TracksASavedPlanAndRefusesOneThatStartsElsewhere) {
   EXPECT_THAT(moved.out, HasSubstr("starts 0.05 off where this scenario's machine stands (base_y"));
   EXPECT_FALSE(std::filesystem::exists(dir / "run2"));
 
+  // Cut to a tenth of its rows: refused against plan.json's duration. A plan.json nested
+  // deeper than any `walkex plan` writes: refused while parsed (it overflowed the stack).
+  {
+    std::ifstream full(dir / "plan" / "plan.csv");
+    std::ofstream cut(dir / "moved" / "plan.csv");
+    std::string line;
+    for (size_t k = 0; k <= ref.points().size() / 10 && std::getline(full, line); ++k)
+      cut << line << "\n";
+  }
+  std::filesystem::copy_file(dir / "plan" / "plan.json", dir / "moved" / "plan.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  const CliRun cut = runCli("run " + scenario + " --plan " + (dir / "moved").string() + " --out " +
+                            (dir / "run2").string());
+  EXPECT_EQ(cut.exit_code, 1);
+  EXPECT_THAT(cut.out, HasSubstr("a file cut short"));
+  std::filesystem::copy_file(dir / "plan" / "plan.csv", dir / "moved" / "plan.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir / "moved" / "plan.json")
+      << "{\"converged\": true, \"x\": " << std::string(100000, '[') << std::string(100000, ']')
+      << "}";
+  const CliRun deep = runCli("run " + scenario + " --plan " + (dir / "moved").string() + " --out " +
+                             (dir / "run2").string());
+  EXPECT_EQ(deep.exit_code, 1);
+  EXPECT_THAT(deep.out, HasSubstr("nested deeper than"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run2"));
+
   // No plan.json, and a scenario that is not planned.
   std::filesystem::remove(dir / "moved" / "plan.json");
   EXPECT_THAT(runCli("run " + scenario + " --plan " + (dir / "moved").string()).out,
@@ -534,6 +560,56 @@ TEST(PlanCli, BadPlanFileNamesLineAndColumn) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("wrong.csv:1: column 2: expected 'base_x'"));
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlanCli, ARowNoMachineCouldBeAskedForIsRefusedNamingIt) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("walkex_planrow_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const model::Model& m = heap();
+  std::vector<interface::ReferencePoint> pts(4, interface::ReferencePoint(m));
+  for (interface::ReferencePoint& p : pts) p.q[6] = 1.0, p.q[2] = 0.86;
+  const model::Joint* limited = nullptr;
+  for (const model::Joint& j : m.joints())
+    if (!j.continuous && limited == nullptr) limited = &j;
+  ASSERT_NE(limited, nullptr);
+  for (interface::ReferencePoint& p : pts)
+    p.q[limited->q_index] = 0.5 * (limited->limits.lower + limited->limits.upper);
+  plan::writePlanCsv((dir / "ok.csv").string(), m, interface::Reference(1.0, 0.01, pts));
+  ASSERT_EQ(plan::readPlanCsv((dir / "ok.csv").string(), m).points().size(), 4u);
+  std::ifstream in(dir / "ok.csv");
+  std::vector<std::string> rows;
+  for (std::string l; std::getline(in, l);) rows.push_back(l);
+  // Row 3 (the second sample) with one cell replaced: column `col` (0-based) → `value`.
+  const auto refusal = [&](size_t row, size_t col, const std::string& value) {
+    std::vector<std::string> r = rows;
+    std::vector<std::string> cells;
+    std::stringstream ss(r[row - 1]);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    cells.at(col) = value;
+    std::string joined;
+    for (size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+    r[row - 1] = joined;
+    std::ofstream out(dir / "bad.csv");
+    for (const std::string& l : r) out << l << "\n";
+    out.close();
+    try {
+      plan::readPlanCsv((dir / "bad.csv").string(), m);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(refusal(3, 3, "nan"), HasSubstr("bad.csv:3: base_z: expected a finite number"));
+  EXPECT_THAT(refusal(3, 3, "inf"), HasSubstr("bad.csv:3: base_z: expected a finite number"));
+  EXPECT_THAT(refusal(3, 1, "1e308"), HasSubstr("bad.csv:3: base_x: expected a finite number"));
+  EXPECT_THAT(refusal(3, 7, "0"), HasSubstr("bad.csv:3: base_qx..base_qw: expected a unit"));
+  EXPECT_THAT(refusal(4, 0, "1.01"), HasSubstr("bad.csv:4: t: expected 1.02"));
+  EXPECT_THAT(refusal(3, 0, "0.5"), HasSubstr("bad.csv:3: t: expected increasing times"));
+  EXPECT_THAT(refusal(3, 8 + static_cast<size_t>(limited->index),
+                      std::to_string(limited->limits.upper + 3.0)),
+              HasSubstr("bad.csv:3: q_" + limited->name + ": "));
   std::filesystem::remove_all(dir);
 }
 

@@ -19,7 +19,9 @@ namespace walkex::plan {
 void writePlanCsv(const std::string& path, const model::Model& model,
                   const interface::Reference& reference);
 /// Reads a plan.csv written for this model; throws std::runtime_error naming the file, line and
-/// column on anything else.
+/// column on anything else: a cell that is not a finite number within ±1e6, times not on one
+/// increasing uniform grid, a base quaternion that is not unit (±1e-3), a joint outside its
+/// limits (±1e-3).
 interface::Reference readPlanCsv(const std::string& path, const model::Model& model);
 
 /// DIR/plan_nodes.json: the solve's node values (planner coordinates x = [r; roll, pitch, yaw;
