@@ -1,21 +1,83 @@
 #include "walkex/common/config/yaml_reader.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace walkex::config {
 
 int lineOf(const YAML::Node& n) { return n && n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
-std::string readFileText(const std::string& path) {
-  std::ifstream in(path);
+std::string readFileText(const std::string& path, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!ec && fs::is_directory(st)) throw ConfigError(path, 0, "file", "is a folder, not a file");
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+    throw ConfigError(path, 0, "file", "is not a regular file (a device, pipe or socket)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "file", "cannot be opened for reading");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    throw ConfigError(path, 0, "file",
+                      "is " + std::to_string(size) + " bytes; at most " +
+                          std::to_string(max_bytes) + " are read (" + kFileLimitDoc + ")");
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
 
+namespace {
+
+/// The deepest nesting of flow collections ([…], {…}) in `text`, outside quotes and comments, and
+/// the line where it is first reached. yaml-cpp parses nesting by recursion: a few hundred
+/// thousand brackets overflow the stack.
+std::pair<int, int> flowDepth(const std::string& text) {
+  int depth = 0, deepest = 0, line = 1, at = 0;
+  char quote = 0, before = ' ';  // `before`: the last character outside quotes
+  bool comment = false, escaped = false;
+  for (const char c : text) {
+    if (c == '\n') ++line, comment = false;
+    if (comment) continue;
+    if (quote != 0) {
+      if (escaped)
+        escaped = false;
+      else if (quote == '"' && c == '\\')
+        escaped = true;
+      else if (c == quote)
+        quote = 0, before = c;
+      continue;
+    }
+    // A quote opens a quoted scalar only where a scalar starts; inside a plain one (it's) it is
+    // a character.
+    const bool starts = before == ' ' || before == '\t' || before == '\n' || before == ':' ||
+                        before == ',' || before == '[' || before == '{' || before == '-';
+    if ((c == '"' || c == '\'') && starts)
+      quote = c;
+    else if (c == '#' && (before == ' ' || before == '\t' || before == '\n'))
+      comment = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > deepest) deepest = depth, at = line;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+    before = c;
+  }
+  return {deepest, at};
+}
+
+}  // namespace
+
 YAML::Node loadMap(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxYamlBytes)
+    throw ConfigError(source, 0, "file",
+                      "is " + std::to_string(text.size()) + " bytes of YAML; at most " +
+                          std::to_string(kMaxYamlBytes) + " are read (" + kFileLimitDoc + ")");
+  if (const auto [depth, line] = flowDepth(text); depth > kMaxYamlDepth)
+    throw ConfigError(source, line, "YAML",
+                      "nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
   YAML::Node root;
   try {
     root = YAML::Load(text);

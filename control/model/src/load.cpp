@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "walkex/common/config/yaml_reader.hpp"
 #include "walkex/model/errors.hpp"
 #include "walkex/model/so3.hpp"
 
@@ -23,12 +24,14 @@ namespace walkex::model {
 
 namespace {
 
+/// The URDF's text, with the checks of every file the project reads whole (a folder, a device, a
+/// file over 64 MiB refused by name).
 std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throwModelError(path, 0, "file", "cannot be opened for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return walkex::config::readFileText(path);
+  } catch (const std::runtime_error& e) {  // config::ConfigError
+    throw ModelError(e.what());            // the same "<file>: file: <what>" form
+  }
 }
 
 /// Collects urdfdom's console_bridge messages so that they go into the exception, not stderr.

@@ -1,5 +1,7 @@
 // The typed-configuration mechanism on a struct of every kind of field: what it reads, what it
 // refuses and how it says so, what config-keys lists and what run.json records.
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -295,6 +297,50 @@ TEST(Config, ABadOverrideIsRefusedNamingItselfNotALine) {
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("--set: no-equals-sign: expected key.path=value"));
   }
+}
+
+/// The message of the ConfigError `f` throws ("" when it throws none).
+template <class F>
+std::string configError(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, AFolderADeviceAndAnOversizedFileAreRefusedByName) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_THAT(configError([&] { readFileText(dir); }), ::testing::HasSubstr("is a folder"));
+  EXPECT_THAT(configError([] { readFileText("/dev/zero"); }),
+              ::testing::HasSubstr("/dev/zero: file: is not a regular file"));
+  const std::string big = dir + "/walkex_big_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(big) << std::string(2000, 'x');
+  EXPECT_THAT(configError([&] { readFileText(big, 1000); }),
+              ::testing::HasSubstr("is 2000 bytes; at most 1000 are read"));
+  EXPECT_EQ(readFileText(big, 2000).size(), 2000u);
+  std::remove(big.c_str());
+  EXPECT_THAT(configError([] { readFileText("/nonexistent/x.yaml"); }),
+              ::testing::HasSubstr("/nonexistent/x.yaml: file: cannot be opened"));
+}
+
+TEST(Config, YamlNestedTooDeepOrTooLongIsRefusedBeforeItIsParsed) {
+  // 300 000 brackets overflowed yaml-cpp's recursive parser (a crash, not an error).
+  const std::string deep = "a: 1\nb: " + std::string(300000, '[') + std::string(300000, ']');
+  EXPECT_THAT(configError([&] { loadMap(deep, "deep.yaml"); }),
+              ::testing::HasSubstr("deep.yaml:2: YAML: nested deeper than 64 levels"));
+  std::string nested64 = "a: " + std::string(64, '[') + std::string(64, ']') + "\n";
+  EXPECT_TRUE(loadMap(nested64, "ok.yaml")["a"].IsSequence());
+  // Brackets in quotes and comments are text; an apostrophe inside a plain scalar opens nothing.
+  const std::string quoted = "a: '" + std::string(100, '[') + "'\nb: \"" + std::string(100, '{') +
+                             "\\\"\"  # " + std::string(100, '[') + "\nc: it's [1, [2]]\n";
+  const YAML::Node q = loadMap(quoted, "quoted.yaml");
+  EXPECT_EQ(q["a"].as<std::string>().size(), 100u);
+  EXPECT_EQ(q["c"].as<std::string>(), "it's [1, [2]]");
+  const std::string huge = "a: [" + std::string(kMaxYamlBytes, '0') + "]\n";
+  EXPECT_THAT(configError([&] { loadMap(huge, "huge.yaml"); }),
+              ::testing::HasSubstr("huge.yaml: file: is "));
 }
 
 TEST(Sha256, MatchesTheStandardsVectors) {

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <concepts>
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -23,9 +25,17 @@ namespace walkex::config {
 
 /// 1-based line of `n`, 0 where yaml-cpp has no mark (a missing key).
 int lineOf(const YAML::Node& n);
-/// The text of the file at `path`; ConfigError "<path>: file: cannot be opened for reading".
-std::string readFileText(const std::string& path);
-/// Parses `text`; ConfigError at the offending line for malformed YAML or a non-map document.
+/// What the project reads at most (docs/configuration.md, "Limits"): any file read whole 64 MiB,
+/// a YAML document 4 MiB (the shipped ones are below 10 kB), flow collections nested 64 deep.
+inline constexpr std::uintmax_t kMaxFileBytes = 64ull << 20;
+inline constexpr std::size_t kMaxYamlBytes = 4u << 20;
+inline constexpr int kMaxYamlDepth = 64;
+inline constexpr const char* kFileLimitDoc = "docs/configuration.md, Limits";
+/// The text of the file at `path`; ConfigError "<path>: file: …" when it cannot be opened, is a
+/// folder or a device, pipe or socket, or is larger than `max_bytes`.
+std::string readFileText(const std::string& path, std::uintmax_t max_bytes = kMaxFileBytes);
+/// Parses `text`; ConfigError at the offending line for malformed YAML or a non-map document,
+/// and for a document over kMaxYamlBytes or nested deeper than kMaxYamlDepth.
 YAML::Node loadMap(const std::string& text, const std::string& source);
 std::string joinPath(const std::string& path, std::string_view key);
 
