@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <utility>
 
@@ -68,6 +69,28 @@ std::pair<int, int> flowDepth(const std::string& text) {
   return {deepest, at};
 }
 
+/// A key given twice in one map: yaml-cpp keeps both and a lookup finds the first, so the second
+/// (usually the one meant, at the end of a file) would be ignored without a word.
+void refuseDuplicateKeys(const YAML::Node& node, const std::string& source,
+                         const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      refuseDuplicateKeys(node[i], source, path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string key = kv.first.Scalar();
+    const std::string here = joinPath(path, key);
+    if (const auto [it, fresh] = seen.emplace(key, lineOf(kv.first)); !fresh)
+      throw ConfigError(source, lineOf(kv.first), here,
+                        "given twice (first at line " + std::to_string(it->second) + ")");
+    refuseDuplicateKeys(kv.second, source, here);
+  }
+}
+
 }  // namespace
 
 YAML::Node loadMap(const std::string& text, const std::string& source) {
@@ -85,6 +108,7 @@ YAML::Node loadMap(const std::string& text, const std::string& source) {
     throw ConfigError(source, e.mark.line + 1, "YAML", "malformed: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source, lineOf(root), "document", "expected a map");
+  refuseDuplicateKeys(root, source, "");
   return root;
 }
 

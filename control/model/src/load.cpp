@@ -24,6 +24,8 @@ namespace walkex::model {
 
 namespace {
 
+constexpr double kMaxLinkMassKg = 1e6;
+
 /// The URDF's text, with the checks of every file the project reads whole (a folder, a device, a
 /// file over 64 MiB refused by name).
 std::string readFile(const std::string& path) {
@@ -145,9 +147,11 @@ class ModelBuilder {
       if (!link->inertial) continue;
       const auto& in = *link->inertial;
       const std::string el = "link '" + link->name + "' <inertial>";
-      if (!(in.mass > 0.0) || !std::isfinite(in.mass))
+      // A link of a machine like this weighs grams to tonnes; 1e308 kg passed before and made
+      // every dynamics figure meaningless.
+      if (!(in.mass > 0.0 && in.mass <= kMaxLinkMassKg))
         throwModelError(src_, linkLine(link->name), el + " <mass>",
-                        "expected a positive mass, got " + std::to_string(in.mass));
+                        "expected a mass in (0, 1e6] kg, got " + std::to_string(in.mass));
       Eigen::Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I, Eigen::EigenvaluesOnly);
@@ -155,6 +159,15 @@ class ModelBuilder {
         throwModelError(src_, linkLine(link->name), el + " <inertia>",
                         "expected a positive-definite inertia tensor (smallest eigenvalue " +
                             std::to_string(es.eigenvalues().minCoeff()) + ")");
+      // A rigid body's principal moments obey the triangle inequality (I₁ ≤ I₂ + I₃): a tensor
+      // that does not is no mass distribution at all.
+      const Eigen::Vector3d p = es.eigenvalues();  // ascending
+      if (!(p[2] <= (p[0] + p[1]) * (1.0 + 1e-9)))
+        throwModelError(src_, linkLine(link->name), el + " <inertia>",
+                        "principal moments " + std::to_string(p[0]) + ", " + std::to_string(p[1]) +
+                            ", " + std::to_string(p[2]) +
+                            " break the triangle inequality (the largest must not exceed the sum "
+                            "of the others)");
     }
   }
 

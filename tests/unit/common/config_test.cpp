@@ -325,6 +325,14 @@ TEST(Config, AFolderADeviceAndAnOversizedFileAreRefusedByName) {
               ::testing::HasSubstr("/nonexistent/x.yaml: file: cannot be opened"));
 }
 
+TEST(Config, AKeyGivenTwiceIsRefusedAtItsSecondLine) {
+  EXPECT_THAT(configError([] { loadMap("a: 1\nb: 2\na: 3\n", "twice.yaml"); }),
+              ::testing::HasSubstr("twice.yaml:3: a: given twice (first at line 1)"));
+  EXPECT_THAT(configError([] { loadMap("a:\n  - {x: 1, y: 2, x: 3}\n", "nested.yaml"); }),
+              ::testing::HasSubstr("nested.yaml:2: a[0].x: given twice (first at line 2)"));
+  EXPECT_TRUE(loadMap("a: {x: 1}\nb: {x: 2}\n", "ok.yaml")["b"]["x"]);  // one per map is fine
+}
+
 TEST(Config, YamlNestedTooDeepOrTooLongIsRefusedBeforeItIsParsed) {
   // 300 000 brackets overflowed yaml-cpp's recursive parser (a crash, not an error).
   const std::string deep = "a: 1\nb: " + std::string(300000, '[') + std::string(300000, ']');

@@ -111,9 +111,30 @@ TEST_F(BadAssets, EncoderNotABoolean) {
 
 TEST_F(BadAssets, NegativeMass) {
   replaceOnce(urdf_, "<mass value=\"4400\"/>", "<mass value=\"-4400\"/>");
-  EXPECT_THAT(loadError(), AllOf(HasSubstr("heap.urdf:" +
-                                           std::to_string(lineOf(urdf_, "<link name=\"CABIN\">"))),
-                                 HasSubstr("link 'CABIN'"), HasSubstr("expected a positive mass")));
+  EXPECT_THAT(
+      loadError(),
+      AllOf(HasSubstr("heap.urdf:" + std::to_string(lineOf(urdf_, "<link name=\"CABIN\">"))),
+            HasSubstr("link 'CABIN'"), HasSubstr("expected a mass in (0, 1e6]")));
+}
+
+TEST_F(BadAssets, AMassNoLinkHasIsRefused) {
+  for (const char* mass : {"1e308", "nan", "inf"}) {
+    std::string original = urdf_;
+    replaceOnce(urdf_, "<mass value=\"4400\"/>", std::string("<mass value=\"") + mass + "\"/>");
+    EXPECT_THAT(loadError(), AllOf(HasSubstr("link 'CABIN'"), HasSubstr("<mass>"))) << mass;
+    urdf_ = original;
+  }
+}
+
+TEST_F(BadAssets, InertiaBreakingTheTriangleInequalityIsRefused) {
+  // Positive definite, yet no mass distribution has principal moments 1, 1, 10.
+  const size_t link = urdf_.find("<link name=\"CABIN\">");
+  const size_t at = urdf_.find("<inertia ", link);
+  const size_t end = urdf_.find("/>", at);
+  urdf_.replace(at, end - at,
+                "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"10\"");
+  EXPECT_THAT(loadError(), AllOf(HasSubstr("link 'CABIN'"), HasSubstr("<inertia>"),
+                                 HasSubstr("triangle inequality")));
 }
 
 TEST_F(BadAssets, NonPositiveDefiniteInertia) {

@@ -34,8 +34,9 @@ inline constexpr const char* kFileLimitDoc = "docs/configuration.md, Limits";
 /// The text of the file at `path`; ConfigError "<path>: file: …" when it cannot be opened, is a
 /// folder or a device, pipe or socket, or is larger than `max_bytes`.
 std::string readFileText(const std::string& path, std::uintmax_t max_bytes = kMaxFileBytes);
-/// Parses `text`; ConfigError at the offending line for malformed YAML or a non-map document,
-/// and for a document over kMaxYamlBytes or nested deeper than kMaxYamlDepth.
+/// Parses `text`; ConfigError at the offending line for malformed YAML or a non-map document, a
+/// key given twice in one map, and for a document over kMaxYamlBytes or nested deeper than
+/// kMaxYamlDepth.
 YAML::Node loadMap(const std::string& text, const std::string& source);
 std::string joinPath(const std::string& path, std::string_view key);
 
