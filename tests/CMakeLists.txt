@@ -31,6 +31,7 @@ add_executable(walkex_tests
   unit/harness/twin_variation_test.cpp
   unit/harness/exit_codes_test.cpp
   unit/harness/run_outputs_test.cpp
+  unit/harness/can_replay_test.cpp
   unit/harness/render_command_test.cpp
   integration/sweep_cli_test.cpp
   unit/plan/nlp_test.cpp

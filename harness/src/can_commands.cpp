@@ -74,9 +74,17 @@ std::string canReplayText(const std::string& path, int limit) {
     const can::Message* m = nullptr;
     for (const can::Message& msg : set.messages())
       if (msg.id == f.id && msg.bus == f.bus) m = &msg;
+    if (f.error || f.remote) m = nullptr;  // nothing of the message set to decode
     std::snprintf(head, sizeof head, "%.6f bus%d 0x%03X %-22s", f.stamp, f.bus, f.id,
-                  m ? m->name.c_str() : "(unknown id)");
+                  f.error    ? "(error frame)"
+                  : f.remote ? "(remote request)"
+                  : m        ? m->name.c_str()
+                             : "(unknown id)");
     os << head;
+    if (m && f.length != m->length) {
+      os << "  LENGTH " << int(f.length) << " (expected " << m->length << "): not decoded\n";
+      continue;
+    }
     if (m) {
       for (const can::Signal& s : m->signals) {
         char v[96];

@@ -386,5 +386,44 @@ TEST(FaultyTransport, LossBurstsDuplicatesCorruptionAndBabbling) {
   EXPECT_GT(babble, 400);  // the babbler floods its high-priority id
 }
 
+TEST(CandumpLog, IdsTimesAndDataAreReadStrictlyAndRemoteAndErrorFramesAreFrames) {
+  Frame f;
+  std::string why;
+  ASSERT_TRUE(parseCandumpLine("(1700000000.010000) can1 123#0102", f, &why)) << why;
+  EXPECT_EQ(f.id, 0x123u);
+  EXPECT_EQ(f.bus, 1);
+  EXPECT_EQ(f.length, 2);
+  EXPECT_FALSE(f.remote || f.error || f.extended);
+  // Refused, each saying why: what strtoul or sscanf alone took for an id, a time, a bus.
+  const std::pair<const char*, const char*> refused[] = {
+      {"(0.0) can0 +01#00", "id: expected hex digits"},  // read as the e-stop's 0x001 before
+      {"(0.0) can0 -01#00", "id: expected hex digits"},  // 0xFFFFFFFF before
+      {"(0.0) can0 800#00", "beyond 11 bits"},
+      {"(0.0) can0 7FFFFFFF#00", "beyond 29 bits"},
+      {"(nan) can0 123#00", "timestamp"},
+      {"(inf) can0 123#00", "timestamp"},
+      {"(-1.5) can0 123#00", "timestamp"},
+      {"(0.0) can99999999999 123#00", "bus number"},
+      {"(0.0) can0 123#0G", "hex pairs"},
+      {"(0.0) can0 123#010203040506070809", "hex pairs"},
+      {"(0.0) can0 123##1AB", "CAN FD"},
+      {"(0.0) can0 123#R9", "remote frame"},
+      {"(0.0) can0 123#00 junk", "expected '(stamp) iface ID#DATA'"},
+  };
+  for (const auto& [line, reason] : refused) {
+    EXPECT_FALSE(parseCandumpLine(line, f, &why)) << line;
+    EXPECT_NE(why.find(reason), std::string::npos) << line << ": " << why;
+  }
+  // A remote request, with and without a DLC, and an error frame (CAN_ERR_FLAG | CAN_ERR_BUSOFF).
+  ASSERT_TRUE(parseCandumpLine("(1.0) can0 123#R", f, &why)) << why;
+  EXPECT_TRUE(f.remote);
+  EXPECT_EQ(f.length, 0);
+  ASSERT_TRUE(parseCandumpLine("(1.0) can0 123#R4", f, &why)) << why;
+  EXPECT_EQ(f.length, 4);
+  ASSERT_TRUE(parseCandumpLine("(1.0) can0 20000040#0000000000000000", f, &why)) << why;
+  EXPECT_TRUE(f.error);
+  EXPECT_EQ(f.id, 0x40u);
+}
+
 }  // namespace
 }  // namespace walkex::can

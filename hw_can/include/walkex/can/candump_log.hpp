@@ -11,7 +11,10 @@
 namespace walkex::can {
 
 std::string candumpLine(const Frame& f, const std::string& interface_prefix = "can");
-/// Parses one line; false (and `error` says why) when it is not a candump line.
+/// Parses one line; false (and `error` says why) when it is not a candump line: a timestamp that
+/// is not a finite number ≥ 0, an id that is not 3 (11-bit, ≤ 0x7FF) or 8 (29-bit) hex digits,
+/// data that is not 0–8 hex pairs, a CAN FD frame, a bus number above 255. Remote requests
+/// (`123#R`, `123#R4`) and error frames (8-digit ids with 0x20000000 set) are frames, marked.
 bool parseCandumpLine(const std::string& line, Frame& out, std::string* error = nullptr);
 
 }  // namespace walkex::can

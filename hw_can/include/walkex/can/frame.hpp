@@ -11,8 +11,11 @@ struct Frame {
   std::uint8_t length = 0;  ///< data length, 0–8
   std::array<std::uint8_t, 8> data{};
   bool extended = false;
-  double stamp = 0.0;  ///< receive (or send) time, s
-  int bus = 0;         ///< which bus it travels on (0 legs + wheels, 1 arm)
+  double stamp = 0.0;   ///< receive (or send) time, s
+  int bus = 0;          ///< which bus it travels on (0 legs + wheels, 1 arm)
+  bool remote = false;  ///< a remote request (RTR): `length` is its DLC, no data
+  bool error = false;   ///< an error frame (candump: id with CAN_ERR_FLAG, 0x20000000): its
+                        ///< class bits in `id`, its details in `data`
 };
 
 /// Worst-case bits on the wire with bit stuffing and the inter-frame space (DEPENDENCIES.md):
