@@ -27,10 +27,10 @@ TEST(ExitCodes, UsageErrorsAreTwoAndHelpIsZero) {
   EXPECT_EQ(runCli("run stand_flat --controller mpc").exit_code, 2);  // the option's own check
   EXPECT_EQ(runCli("no-such-command").exit_code, 2);
   // Values no option takes: NaN, ±inf, an empty string; a negative or empty seed.
-  for (const char* bad :
-       {"run stand_flat --bus-loss nan", "run stand_flat --bus-jitter inf",
-        "twin --terrain x.yaml --duration -inf", "run stand_flat --seed -1",
-        "terrain x.yaml --seed ''", "terrain x.yaml --seed 1e3", "field --spin nan"}) {
+  for (const char* bad : {"run stand_flat --bus-loss nan", "run stand_flat --bus-jitter inf",
+                          "twin --terrain x.yaml --duration -inf", "run stand_flat --seed -1",
+                          "terrain x.yaml --seed ''", "terrain x.yaml --seed 1e3",
+                          "field --spin nan", "ecu-sim --watchdog inf", "ecu-sim --duration nan"}) {
     const test::CliRun r = runCli(bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.out;
     EXPECT_THAT(
