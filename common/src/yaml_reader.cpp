@@ -70,24 +70,41 @@ std::pair<int, int> flowDepth(const std::string& text) {
 }
 
 /// A key given twice in one map: yaml-cpp keeps both and a lookup finds the first, so the second
-/// (usually the one meant, at the end of a file) would be ignored without a word.
-void refuseDuplicateKeys(const YAML::Node& node, const std::string& source,
-                         const std::string& path) {
+/// (usually the one meant, at the end of a file) would be ignored without a word. And a key that
+/// is not a name.
+/// The walk is bounded: an alias can refer to the map it is in (a cycle) or expand itself
+/// exponentially ("billion laughs"); the typed readers visit only their fields, this visits all.
+struct WalkBudget {
+  long nodes = 1'000'000;
+  static constexpr int kMaxDepth = 256;
+};
+
+void refuseDuplicateKeys(const YAML::Node& node, const std::string& source, const std::string& path,
+                         WalkBudget& budget, int depth) {
+  if (--budget.nodes < 0 || depth > WalkBudget::kMaxDepth)
+    throw ConfigError(source, lineOf(node), path.empty() ? "document" : path,
+                      depth > WalkBudget::kMaxDepth
+                          ? "nested deeper than 256 levels (an alias inside what it names?)"
+                          : "more than 1 000 000 values (aliases expanding themselves?)");
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      refuseDuplicateKeys(node[i], source, path + "[" + std::to_string(i) + "]");
+      refuseDuplicateKeys(node[i], source, path + "[" + std::to_string(i) + "]", budget, depth + 1);
     return;
   }
   if (!node.IsMap()) return;
   std::map<std::string, int> seen;
   for (const auto& kv : node) {
-    if (!kv.first.IsScalar()) continue;
+    // `? [a, b]: 1` is YAML, but no key of ours is a list or a map (read as a name, yaml-cpp's
+    // conversion error escaped naming no file).
+    if (!kv.first.IsScalar())
+      throw ConfigError(source, lineOf(kv.first), path.empty() ? "document" : path,
+                        "a key must be a name, not a list or a map");
     const std::string key = kv.first.Scalar();
     const std::string here = joinPath(path, key);
     if (const auto [it, fresh] = seen.emplace(key, lineOf(kv.first)); !fresh)
       throw ConfigError(source, lineOf(kv.first), here,
                         "given twice (first at line " + std::to_string(it->second) + ")");
-    refuseDuplicateKeys(kv.second, source, here);
+    refuseDuplicateKeys(kv.second, source, here, budget, depth + 1);
   }
 }
 
@@ -108,7 +125,8 @@ YAML::Node loadMap(const std::string& text, const std::string& source) {
     throw ConfigError(source, e.mark.line + 1, "YAML", "malformed: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source, lineOf(root), "document", "expected a map");
-  refuseDuplicateKeys(root, source, "");
+  WalkBudget budget;
+  refuseDuplicateKeys(root, source, "", budget, 0);
   return root;
 }
 

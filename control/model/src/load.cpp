@@ -31,8 +31,8 @@ constexpr double kMaxLinkMassKg = 1e6;
 std::string readFile(const std::string& path) {
   try {
     return walkex::config::readFileText(path);
-  } catch (const std::runtime_error& e) {  // config::ConfigError
-    throw ModelError(e.what());            // the same "<file>: file: <what>" form
+  } catch (const ConfigError& e) {
+    throw ModelError(e.what());  // the same "<file>: file: <what>" form
   }
 }
 

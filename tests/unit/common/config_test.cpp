@@ -331,6 +331,18 @@ TEST(Config, AKeyGivenTwiceIsRefusedAtItsSecondLine) {
   EXPECT_THAT(configError([] { loadMap("a:\n  - {x: 1, y: 2, x: 3}\n", "nested.yaml"); }),
               ::testing::HasSubstr("nested.yaml:2: a[0].x: given twice (first at line 2)"));
   EXPECT_TRUE(loadMap("a: {x: 1}\nb: {x: 2}\n", "ok.yaml")["b"]["x"]);  // one per map is fine
+  // Found by the config fuzz target: a list as a key escaped as yaml-cpp's "bad conversion".
+  EXPECT_THAT(configError([] { loadMap("a: 1\nb: {[x]: 1}\n", "key.yaml"); }),
+              ::testing::HasSubstr("key.yaml:2: b: a key must be a name"));
+  // … and an alias inside the map it names (a cycle), and one that doubles itself 30 times.
+  EXPECT_THAT(configError([] { loadMap("a: &x {b: *x}\n", "cycle.yaml"); }),
+              ::testing::HasSubstr("nested deeper than 256 levels"));
+  std::string laughs = "l0: &l0 [x, x]\n";
+  for (int i = 1; i <= 30; ++i)
+    laughs += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [*l" +
+              std::to_string(i - 1) + ", *l" + std::to_string(i - 1) + "]\n";
+  EXPECT_THAT(configError([&] { loadMap(laughs, "laughs.yaml"); }),
+              ::testing::HasSubstr("more than 1 000 000 values"));
 }
 
 TEST(Config, YamlNestedTooDeepOrTooLongIsRefusedBeforeItIsParsed) {
