@@ -27,8 +27,10 @@ base:
   # ω 5 (was 4): with the twin's wheels meeting a bump's face ahead of them (docs/twin.md, the rim
   # rays) the bump's attitude error rose 0.97 → 1.15° (joint-pd: 2.15°); at 5 it is 0.89°. The
   # attitude error of the other shipped scenarios fell or held (mud stepping, seeds 1–3: 0.76–0.98°
-  # against 1.01–1.21°) but posture_sine's (0.49 → 0.51°); x-y RMS moved ≤ 0.4 cm; standing on
-  # 15° drifted 7.0 / 8.6 / 11.4 cm at seeds 1–3, at 5 9.8 / 10.0 / 9.2 cm (docs/wbc.md).
+  # against 1.01–1.21°) but posture_sine's (0.49 → 0.51°). x-y RMS moved ≤ 0.2 cm where the run
+  # completes (the mud turn at seed 2: 4.2 → 3.4 cm), not so where it is held or stands on a slope:
+  # clay side slope 48.4 → 52.1 cm, firm step 23.6 → 20.9 cm, standing on 15° 1.7 → 3.4 cm,
+  # whose drift was 7.0 / 8.6 / 11.4 cm at seeds 1–3 and is 9.8 / 10.0 / 9.2 cm (docs/wbc.md).
   roll_pitch: {omega: 5.0, zeta: 1.0, integral: 0.25}
   height: {omega: 4.0, zeta: 1.0, integral: 2.0}
   # 2.0 (was 1.5): with the swinging legs on their plans (flow_compensation, below) the base is

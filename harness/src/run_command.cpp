@@ -124,11 +124,20 @@ std::optional<SavedPlan> planFor(const RunCommand& cmd, const Scenario& sc, cons
   return plan;
 }
 
-/// run.json's verdict: the plan's convergence, a fall, a reference that did not finish, and the
-/// scenario's pass limits.
+/// run.json's verdict: an interruption (`stopped_by`, the signal; 0: none), the plan's
+/// convergence, a fall, a reference that did not finish, non-finite metrics and the scenario's
+/// pass limits.
 void judge(const Scenario& sc, const std::optional<SavedPlan>& plan, double reference_end,
-           const control::ReferenceClock& clock, nlohmann::json& run) {
+           const control::ReferenceClock& clock, int stopped_by, nlohmann::json& run) {
   nlohmann::json failures = nlohmann::json::array();
+  if (stopped_by != 0) {  // SIGINT or SIGTERM: counted, and never a pass
+    run["interrupted"] = true;
+    run["signal"] = stopped_by == SIGINT    ? "SIGINT"
+                    : stopped_by == SIGTERM ? "SIGTERM"
+                                            : std::to_string(stopped_by);
+    failures.push_back("interrupted by " + run["signal"].get<std::string>() + " at " +
+                       std::to_string(sc.duration_s) + " s");
+  }
   if (plan && !plan->converged)
     failures.push_back("plan: " + plan->summary.value("status", std::string("not converged")));
   if (run["metrics"]["tipped"].get<bool>())
@@ -164,15 +173,6 @@ void recordClock(const control::ReferenceClock& clock, double run_time, nlohmann
                   : clock.holding()                  ? "stalled"
                   : clock.finished()                 ? "completed"
                                                      : "unfinished";
-}
-
-/// A run stopped by SIGINT or SIGTERM after `ran_s`: counted, and never a pass.
-void markInterrupted(int sig, double ran_s, nlohmann::json& run) {
-  run["interrupted"] = true;
-  run["signal"] = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : std::to_string(sig);
-  run["passed"] = false;
-  run["failures"].push_back("interrupted by " + run["signal"].get<std::string>() + " at " +
-                            std::to_string(ran_s) + " s");
 }
 
 /// What ran: the command, scenario, overrides, controller, bus, seed, duration, estimator.
@@ -323,8 +323,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["metrics"]["reference_wall_s"] = plan ? 0.0 : reference_wall;
   if (plan) run["plan"] = plan->summary;
   if (use_tsif) rec.estimatorMetrics().finish(run["metrics"]);
-  judge(sc, plan, reference.endTime(), loop.clock(), run);
-  if (stopped_by) markInterrupted(stopped_by, ticks * period, run);
+  judge(sc, plan, reference.endTime(), loop.clock(), stopped_by, run);
   if (!sc.twin.empty()) run["twin"] = twinSummary(w);
   run["configuration"] = inputs.json();
   run["provenance"] = provenance();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <string>
@@ -94,7 +95,7 @@ PatchGeometry deepestOfRun(const std::array<double, kRays>& depth, int first, in
   }
   best.normal = normal.norm() > 0.0 ? normal.normalized() : g.normal(c.x(), c.y());
   // Between the neighbouring rays, a golden-section search for the deepest direction: a corner
-  // is a kink in the depth, which a parabola through three rays would miss by up to a centimetre.
+  // is a kink in the depth, where interpolating between rays would cut the peak off.
   const auto deepAt = [&](double theta) {
     const std::optional<double> t =
         rayHit(g, c, clearance, fan.ray(std::cos(theta), std::sin(theta)), r);
@@ -127,8 +128,19 @@ double bekkerStaticSinkage(const WheelGeometry& w, const terrain::SoilParameters
   return std::pow(load / k, 2.0 / (2.0 * s.n + 1.0));
 }
 
-std::vector<PatchGeometry> findPatches(const WheelGeometry& wheel, const WheelState& st,
-                                       const terrain::HeightField& ground) {
+void Patches::offer(const PatchGeometry& p) {
+  if (count < 2) {
+    at[static_cast<std::size_t>(count++)] = p;
+  } else if (p.penetration > at[1].penetration) {
+    at[1] = p;
+  } else {
+    return;
+  }
+  if (count == 2 && at[1].penetration > at[0].penetration) std::swap(at[0], at[1]);
+}
+
+Patches findPatches(const WheelGeometry& wheel, const WheelState& st,
+                    const terrain::HeightField& ground) {
   const Eigen::Vector3d& c = st.center;
   if (!ground.contains(c.x(), c.y())) return {};
   const Eigen::Vector3d n = ground.normal(c.x(), c.y());
@@ -145,8 +157,9 @@ std::vector<PatchGeometry> findPatches(const WheelGeometry& wheel, const WheelSt
     if (!ground.contains(rim.x(), rim.y())) return {};
     const double z =
         (Eigen::Vector3d(rim.x(), rim.y(), ground.height(rim.x(), rim.y())) - rim).dot(n);
-    if (!(z > 0.0)) return {};
-    return {PatchGeometry{fan.down, z / std::max(-fan.down.dot(n), 1e-6), n}};
+    Patches one;
+    if (z > 0.0) one.offer({fan.down, z / std::max(-fan.down.dot(n), 1e-6), n});
+    return one;
   }
   std::array<double, kRays> depth{};
   const auto& angle = rayAngles();
@@ -157,23 +170,16 @@ std::vector<PatchGeometry> findPatches(const WheelGeometry& wheel, const WheelSt
     depth[k] = t ? r - *t : -1.0;
     if (!t) clear_ray = k;
   }
-  std::vector<PatchGeometry> patches;
-  if (clear_ray < 0) {  // every ray meets the ground: one patch round the whole rim
-    patches.push_back(deepestOfRun(depth, 0, kRays, fan, ground, c, clearance, r));
-    return patches;
-  }
-  for (int i = 1; i <= kRays;) {  // runs of penetrating rays, starting after a clear one
+  // A clear ray always exists: rays above 30° are not cast (rayHit). Runs of penetrating rays,
+  // starting after it.
+  Patches patches;
+  for (int i = 1; i <= kRays;) {
     const int first = clear_ray + i;
     int count = 0;
     while (i + count <= kRays && depth[(first + count) % kRays] >= 0.0) ++count;
-    if (count > 0)
-      patches.push_back(deepestOfRun(depth, first, count, fan, ground, c, clearance, r));
+    if (count > 0) patches.offer(deepestOfRun(depth, first, count, fan, ground, c, clearance, r));
     i += count + 1;
   }
-  std::sort(patches.begin(), patches.end(), [](const PatchGeometry& x, const PatchGeometry& y) {
-    return x.penetration > y.penetration;
-  });
-  if (patches.size() > 2) patches.resize(2);
   return patches;
 }
 
@@ -251,7 +257,7 @@ WheelContact WheelSoilContact::update(const WheelGeometry& wheel, const WheelSta
                                       const terrain::HeightField& ground,
                                       const terrain::SoilParameters& soil,
                                       const ContactOptions& opt, double dt) {
-  const std::vector<PatchGeometry> found = findPatches(wheel, st, ground);
+  const Patches found = findPatches(wheel, st, ground);
   // Each patch keeps the shear state of last step's patch along nearly the same ray (within 30°);
   // a new patch starts unsheared.
   std::array<PatchState, 2> next{};

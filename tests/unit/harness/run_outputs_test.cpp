@@ -84,11 +84,12 @@ TEST(RunOutputs, AReusedOutHoldsOneRunAndAForeignOrUnwritableOneIsRefusedFirst) 
   EXPECT_THAT(refused.out, HasSubstr("holds files but no run.json"));
   EXPECT_TRUE(fs::exists(foreign / "thesis.tex"));
   std::ofstream(d / "file") << "x";
+  // A 600 s run prints its progress every 10 s simulated: refused before the loop, none appears.
   const test::CliRun unwritable =
-      test::runCli("run stand_flat --out " + (d / "file" / "run").string());
+      test::runCli("run stand_flat --set duration_s=600 --out " + (d / "file" / "run").string());
   EXPECT_EQ(unwritable.exit_code, 1);
   EXPECT_THAT(unwritable.out, HasSubstr("--out:"));
-  EXPECT_THAT(unwritable.out, ::testing::Not(HasSubstr("stand_flat: 0")));  // before the loop
+  EXPECT_THAT(unwritable.out, ::testing::Not(HasSubstr("stand_flat: 10 / ")));
   fs::remove_all(d);
 }
 

@@ -1,6 +1,5 @@
 // The wheel–soil force element on flat and sloped ground, firm and muddy.
 #include <cmath>
-#include <vector>
 
 #include <Eigen/Geometry>
 #include <numbers>
@@ -202,7 +201,7 @@ TEST(WheelSoilContact, AStepEdgePushesTheWheelBackAndUpBeforeItsCentreGetsThere)
   WheelState s;
   s.center = {-0.4, 0, kWheel.radius - 0.01};
   const Eigen::Vector3d corner(0, 0, 0.2);
-  const std::vector<PatchGeometry> patches = findPatches(kWheel, s, g);
+  const Patches patches = findPatches(kWheel, s, g);
   ASSERT_EQ(patches.size(), 2u);
   const Eigen::Vector3d to_corner = corner - s.center;
   EXPECT_NEAR(patches[0].penetration, kWheel.radius - to_corner.norm(), 1e-4);
@@ -227,7 +226,7 @@ TEST(WheelSoilContact, OnAPlaneThereIsOnePatchAlongMinusTheNormalEvenWithCamber)
   const Eigen::Vector3d down = -(n - n.dot(s.axis) * s.axis).normalized();
   const double z = 0.03;  // the rim point along `down` this far below the plane, along n
   s.center = -kWheel.radius * down - z * n;
-  const std::vector<PatchGeometry> patches = findPatches(kWheel, s, g);
+  const Patches patches = findPatches(kWheel, s, g);
   ASSERT_EQ(patches.size(), 1u);
   EXPECT_GT(patches[0].direction.dot(down), std::cos(1e-4));
   EXPECT_LE((patches[0].normal - n).norm(), 1e-9);

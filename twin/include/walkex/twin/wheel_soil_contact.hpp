@@ -24,7 +24,7 @@
 #pragma once
 
 #include <array>
-#include <vector>
+#include <cstddef>
 
 #include <Eigen/Core>
 
@@ -91,11 +91,22 @@ struct PatchGeometry {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
 };
 
-/// The patches of a wheel (deepest first, at most two) from rays around its rim; none when the
-/// wheel is clear of the ground or off the height field. A centre at or below the ground gives
-/// one patch below it, its penetration measured to the ground's local plane.
-std::vector<PatchGeometry> findPatches(const WheelGeometry& wheel, const WheelState& state,
-                                       const terrain::HeightField& ground);
+/// At most two patches, deepest first: a fixed-size value, so that the twin's 1 kHz step does not
+/// allocate.
+struct Patches {
+  std::array<PatchGeometry, 2> at{};
+  int count = 0;
+  std::size_t size() const { return static_cast<std::size_t>(count); }
+  const PatchGeometry& operator[](std::size_t i) const { return at[i]; }
+  /// Keeps `p` if it is among the two deepest so far.
+  void offer(const PatchGeometry& p);
+};
+
+/// The patches of a wheel from rays around its rim; none when the wheel is clear of the ground or
+/// off the height field. A centre at or below the ground gives one patch below it, its
+/// penetration measured to the ground's local plane.
+Patches findPatches(const WheelGeometry& wheel, const WheelState& state,
+                    const terrain::HeightField& ground);
 
 /// One wheel's contact with its patches' shear states. Copyable value.
 class WheelSoilContact {
