@@ -10,3 +10,4 @@ add_executable(walkex_bench
   twin_bench.cpp
 )
 target_link_libraries(walkex_bench PRIVATE walkex::model walkex::control walkex::terrain walkex::twin walkex::render walkex::plan benchmark::benchmark_main)
+target_include_directories(walkex_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

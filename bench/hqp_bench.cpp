@@ -1,50 +1,31 @@
-// The hierarchical QP on a stack shaped like the whole-body controller's: 41 variables
-// (29 accelerations + 12 contact forces), 5 levels, 30 inequality rows (24 at the top: friction
-// pyramids, normal-force minimum, limits; 2 in each of levels 3 and 4), equality rows
-// 6 / 9 / 12 / 6 / 41. Data vary slowly between calls as they do tick to tick; 64 precomputed
-// variants are cycled. Cold: no warm start; warm: each level starts from its last active set.
-#include <limits>
+// The hierarchical QP on a stack shaped like the whole-body controller's
+// (tests/support/wbc_shaped_stack.hpp). Data vary slowly between calls as they do tick to tick;
+// 64 precomputed variants are cycled. Cold: no warm start; warm: each level starts from its last
+// active set.
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "walkex/control/hqp/hierarchical_qp.hpp"
+#include "wbc_shaped_stack.hpp"
 
 namespace walkex::control {
 namespace {
 
-struct Level {
-  Eigen::MatrixXd A, D;
-  Eigen::VectorXd b, lo, hi;
-};
+using Level = walkex::testing::StackLevel;
 
 struct Stack {
   std::vector<Level> levels;
 };
 
 std::vector<Stack> makeStacks(int count) {
-  constexpr int n = 41;
   std::mt19937 rng(42);
   std::normal_distribution<double> N(0.0, 1.0);
   const auto rnd = [&](int r, int c) {
     return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return N(rng); }));
   };
-  const int me[5] = {6, 9, 12, 6, n}, mi[5] = {24, 0, 2, 2, 0};
-  Stack base;
-  const Eigen::VectorXd xf = rnd(n, 1);
-  for (int k = 0; k < 5; ++k) {
-    Level L;
-    L.A = k == 4 ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n)) : rnd(me[k], n);
-    L.b = k == 0   ? Eigen::VectorXd(L.A * xf)
-          : k == 4 ? Eigen::VectorXd::Zero(n)
-                   : Eigen::VectorXd(3.0 * rnd(me[k], 1));
-    L.D = rnd(mi[k], n);
-    // Bounds placed so that about a third of the rows end up active.
-    L.hi = L.D * xf + 0.3 * rnd(mi[k], 1).cwiseAbs();
-    L.lo = Eigen::VectorXd::Constant(mi[k], -std::numeric_limits<double>::infinity());
-    base.levels.push_back(L);
-  }
+  const Stack base{walkex::testing::makeWbcShapedStack(rng, N)};
   std::vector<Stack> stacks(count, base);
   for (int s = 1; s < count; ++s) {  // a slow drift, as between controller ticks
     stacks[s] = stacks[s - 1];

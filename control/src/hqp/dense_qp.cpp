@@ -270,6 +270,34 @@ int DenseQp::mostViolated() {
   return best;
 }
 
+// Warm start: put the previous active inequalities on as equalities, take the face optimum,
+// then release those whose multipliers came out negative.
+void DenseQp::warmStart() {
+  const Eigen::Index n = n_;
+  const int id_end = me_ + 2 * mi_ + 2 * nb_;
+  for (int id : previous_active_) {
+    if (id < me_ || id >= id_end) continue;
+    const int partner = ((id - me_) % 2 == 0) ? id + 1 : id - 1;
+    if (is_active_[id] || is_active_[partner] || q_ >= n_) continue;
+    if (!std::isfinite(rhs(id))) continue;
+    computeStep(id, /*with_direction=*/false);  // the face is solved afresh below
+    if (step_d_.segment(q_, n - q_).norm() <=
+        options_.dependence_tolerance * step_d_.head(n).norm())
+      continue;
+    addToActiveSet(id);
+  }
+  solveFace();
+  for (;;) {
+    int worst = -1;
+    double most = -options_.feasibility_tolerance;
+    for (int j = 0; j < q_; ++j)
+      if (!isEquality(active_[j]) && u_[j] < most) most = u_[worst = j];
+    if (worst < 0) break;
+    dropFromActiveSet(worst);
+    solveFace();
+  }
+}
+
 QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d,
                       const MatrixRef& A, const VectorRef& lower, const VectorRef& upper,
                       const VectorRef& lb, const VectorRef& ub) {
@@ -326,38 +354,14 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
     if (!addToActiveSet(k)) return finish(QpStatus::kNumericalFailure, g);
   }
 
-  // Warm start: put the previous active inequalities on as equalities, take the face optimum,
-  // then release those whose multipliers came out negative.
   const bool same_shape = prev_n_ == n_ && prev_me_ == me_ && prev_mi_ == mi_ && prev_nb_ == nb_;
-  if (warm_start_ && same_shape) {
-    const int id_end = me_ + 2 * mi_ + 2 * nb_;
-    for (int id : previous_active_) {
-      if (id < me_ || id >= id_end) continue;
-      const int partner = ((id - me_) % 2 == 0) ? id + 1 : id - 1;
-      if (is_active_[id] || is_active_[partner] || q_ >= n_) continue;
-      if (!std::isfinite(rhs(id))) continue;
-      computeStep(id, /*with_direction=*/false);  // the face is solved afresh below
-      if (step_d_.segment(q_, n - q_).norm() <=
-          options_.dependence_tolerance * step_d_.head(n).norm())
-        continue;
-      addToActiveSet(id);
-    }
-    solveFace();
-    for (;;) {
-      int worst = -1;
-      double most = -options_.feasibility_tolerance;
-      for (int j = 0; j < q_; ++j)
-        if (!isEquality(active_[j]) && u_[j] < most) most = u_[worst = j];
-      if (worst < 0) break;
-      dropFromActiveSet(worst);
-      solveFace();
-    }
-  }
+  if (warm_start_ && same_shape) warmStart();
 
   for (;;) {
     const int p = mostViolated();
     if (p < 0) return finish(QpStatus::kOptimal, g);
     double u_plus = 0.0;
+    bool refined = false;
     for (;;) {
       if (++iterations_ > options_.max_iterations) return finish(QpStatus::kIterationLimit, g);
       computeStep(p);
@@ -378,7 +382,17 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
           step_d_.segment(q_, n - q_).norm() <= options_.dependence_tolerance * dn;
       const double s_p = normalDot(p, x_.head(n)) - rhs(p);
       const double t2 = dependent ? kInf : -s_p / normalDot(p, z_.head(n));
-      if (t1 == kInf && t2 == kInf) return finish(QpStatus::kInfeasible, g);
+      if (t1 == kInf && t2 == kInf) {
+        // No primal or dual step. At a vertex of many nearly dependent rows that can be
+        // roundoff on the face rather than a contradiction: refine once, then judge again.
+        if (provesInfeasibility(p)) return finish(QpStatus::kInfeasible, g);
+        if (refined || u_plus > 0.0) return finish(QpStatus::kNumericalFailure, g);
+        refineOnFace();
+        refined = true;
+        refreshRowValues();
+        if (!isViolated(p)) break;
+        continue;
+      }
       if (t2 == kInf) {  // step in the dual only
         u_.head(q_) -= t1 * r_.head(q_);
         u_plus += t1;
@@ -399,23 +413,72 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
   }
 }
 
+bool DenseQp::allConstraintsMet() {
+  const Eigen::Index n = n_;
+  refreshRowValues();
+  const double slack = 10.0 * options_.feasibility_tolerance;
+  for (int k = 0; k < me_; ++k) {
+    const double cn = std::max(C_->row(k).norm(), 1e-300);
+    if (std::abs(C_->row(k).dot(x_.head(n)) - (*d_rhs_)[k]) / cn >
+        slack * std::max(1.0, std::abs((*d_rhs_)[k]) / cn))
+      return false;
+  }
+  for (int id = me_; id < me_ + 2 * mi_ + 2 * nb_; ++id) {
+    if (id < me_ + 2 * mi_ && row_norm_[(id - me_) / 2] == 0.0) continue;
+    const double scale = id < me_ + 2 * mi_ ? row_norm_[(id - me_) / 2] : 1.0;
+    if (violation(id) > slack * std::max(1.0, std::abs(rhs(id)) / scale)) return false;
+  }
+  return true;
+}
+
+double DenseQp::scaleOf(int id) const {
+  double norm = 1.0;  // a bound's normal
+  if (id < me_)
+    norm = C_->row(id).norm();
+  else if (id < me_ + 2 * mi_)
+    norm = row_norm_[(id - me_) / 2];
+  return std::max(norm, std::abs(rhs(id)));
+}
+
+bool DenseQp::isViolated(int id) const {
+  const double norm = id < me_ + 2 * mi_ && id >= me_ ? row_norm_[(id - me_) / 2] : 1.0;
+  return violation(id) > options_.feasibility_tolerance * std::max(1.0, std::abs(rhs(id)) / norm);
+}
+
+bool DenseQp::provesInfeasibility(int p) const {
+  // With r = R⁻¹d₁ ≤ 0 on the inequalities, n_p = N_A r, so every feasible x has
+  // n_pᵀx ≤ Σ r_j b_j: b_p beyond that is a contradiction. It proves one only beyond the
+  // tolerance within which the rows of the certificate themselves count as met.
+  double bound = 0.0, tolerance = scaleOf(p);
+  for (int j = 0; j < q_; ++j) {
+    bound += r_[j] * rhs(active_[j]);
+    tolerance += std::abs(r_[j]) * scaleOf(active_[j]);
+  }
+  return rhs(p) - bound > 10.0 * options_.feasibility_tolerance * tolerance;
+}
+
+void DenseQp::refineOnFace() {
+  // N_Aᵀ J₁ = Rᵀ, so x += J₁w with Rᵀw = b_A − N_Aᵀx puts x back on the face, by the shortest
+  // step in the metric of G; the multipliers are left as they are.
+  auto w = tmp_.head(q_);
+  for (int j = 0; j < q_; ++j) {
+    double s = rhs(active_[j]) - normalDot(active_[j], x_.head(n_));
+    for (int i = 0; i < j; ++i) s -= R_(i, j) * w[i];
+    w[j] = s / R_(j, j);
+  }
+  x_.head(n_).noalias() += J_.topLeftCorner(n_, q_) * w;
+}
+
 QpStatus DenseQp::finish(QpStatus candidate, const VectorRef& g) {
   const Eigen::Index n = n_;
   if (candidate == QpStatus::kOptimal) {
-    // Never call an x optimal that violates a constraint: check them all once more.
-    refreshRowValues();
-    const double slack = 10.0 * options_.feasibility_tolerance;
-    for (int k = 0; k < me_; ++k) {
-      const double cn = std::max(C_->row(k).norm(), 1e-300);
-      if (std::abs(C_->row(k).dot(x_.head(n)) - (*d_rhs_)[k]) / cn >
-          slack * std::max(1.0, std::abs((*d_rhs_)[k]) / cn))
-        candidate = QpStatus::kNumericalFailure;
-    }
-    for (int id = me_; id < me_ + 2 * mi_ + 2 * nb_; ++id) {
-      if (id < me_ + 2 * mi_ && row_norm_[(id - me_) / 2] == 0.0) continue;
-      const double scale = id < me_ + 2 * mi_ ? row_norm_[(id - me_) / 2] : 1.0;
-      if (violation(id) > slack * std::max(1.0, std::abs(rhs(id)) / scale))
-        candidate = QpStatus::kNumericalFailure;
+    // Never call an x optimal that violates a constraint: check them all once more. The steps
+    // that reached a vertex of many nearly dependent rows can leave one of its own rows off by
+    // more than the tolerance (measured: 1.2e-8 at a 14-row vertex of a WBC-shaped level); one
+    // refinement on the face removes that, and is taken only then.
+    if (!allConstraintsMet()) {
+      refineOnFace();
+      if (!allConstraintsMet()) candidate = QpStatus::kNumericalFailure;
     }
     if (candidate == QpStatus::kOptimal && redundant_ > 0)
       candidate = QpStatus::kRedundantEqualities;

@@ -1,14 +1,18 @@
 // The hierarchical solver on closed-form stacks, on the lexicographic property of random
 // hierarchies, and on degenerate stacks shaped like the controller's (no false "infeasible").
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
 #include "walkex/control/hqp/hierarchical_qp.hpp"
+#include "wbc_shaped_stack.hpp"
 
 namespace walkex::control {
 namespace {
@@ -289,6 +293,54 @@ TEST(HierarchicalQp, DegenerateWbcShapedStacksNeverReportFalseInfeasibility) {
     for (int k = 0; k < 5; ++k) EXPECT_LE(hqp.level(k).slack_norm, 1e-7) << trial << " " << k;
   }
   EXPECT_EQ(used_slack, 0);
+}
+
+/// The benchmark's stacks (one-sided rows, a third of them active at the feasible point, least-
+/// squares tasks below the top) from fresh seeds. Before the face refinement and the widened
+/// retry, 1.2 % of them reported a level infeasible (121 of 10 000, seeds 100 000 on, cold).
+/// WALKEX_HQP_STACKS=10000 runs the full count of the note.
+TEST(HierarchicalQp, BenchmarkShapedStacksFromFreshSeedsNeverReportFalseInfeasibility) {
+  const char* env = std::getenv("WALKEX_HQP_STACKS");
+  const int count = env ? std::stoi(env) : 400;
+  for (const bool warm : {false, true}) {
+    HqpOptions options;
+    options.warm_start = warm;
+    HierarchicalQp hqp(41, 5, 80, 40, options);
+    int failed = 0, widened = 0;
+    for (int i = 0; i < count; ++i) {
+      const unsigned seed = 100000 + static_cast<unsigned>(i);
+      const auto stack = testing::makeWbcShapedStack(seed);
+      hqp.reset();
+      for (const auto& L : stack) {
+        hqp.beginLevel();
+        hqp.addEquality(L.A, L.b);
+        if (L.D.rows()) hqp.addInequality(L.D, L.lo, L.hi);
+      }
+      const bool solved = hqp.solve();
+      failed += !solved;
+      EXPECT_TRUE(solved) << "seed " << seed << (warm ? " warm" : " cold");
+      for (int k = 0; k < 5 && solved; ++k) {
+        widened += hqp.level(k).widened_hard_rows;
+        // The top level's rows hold within the QP's tolerance; a widened level may move them
+        // by at most its margin.
+        if (k == 0) {
+          EXPECT_LE(hqp.level(k).slack_norm, 1e-7) << "seed " << seed;
+        }
+      }
+      if (solved) {  // every row of every level within its slack and the retry margin
+        for (int k = 0; k < 5; ++k) {
+          const Eigen::VectorXd d = stack[k].D * hqp.x() - stack[k].hi;
+          for (int j = 0; j < d.size(); ++j)
+            EXPECT_LE(d[j], hqp.slack(k)[j] + 1e-6 * stack[k].D.row(j).norm())
+                << "seed " << seed << " level " << k << " row " << j;
+        }
+      }
+    }
+    RecordProperty(warm ? "failed_warm" : "failed_cold", failed);
+    RecordProperty(warm ? "widened_warm" : "widened_cold", widened);
+    std::printf("%s: %d of %d stacks failed, %d levels widened\n", warm ? "warm" : "cold", failed,
+                count, widened);
+  }
 }
 
 }  // namespace

@@ -98,10 +98,16 @@ class DenseQp {
   bool addToActiveSet(int id);
   void dropFromActiveSet(int position);
   void solveFace();  // x, u on the current active face (warm start)
+  void warmStart();  // the previous active set on, negative multipliers released
   bool isEquality(int id) const { return id < me_; }
   double violation(int id) const;  // > 0 when violated, normalised by the row norm
   void refreshRowValues();         // ax_ = A x
   int mostViolated();
+  bool allConstraintsMet();               // within 10× the feasibility tolerance
+  double scaleOf(int id) const;           // max(‖normal‖, |rhs|)
+  bool isViolated(int id) const;          // beyond the feasibility tolerance (x, A x current)
+  bool provesInfeasibility(int p) const;  // after computeStep(p) found no step
+  void refineOnFace();                    // one step of iterative refinement onto the active face
   QpStatus finish(QpStatus candidate, const VectorRef& g);
 
   QpOptions options_;

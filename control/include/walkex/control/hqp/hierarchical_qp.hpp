@@ -52,6 +52,8 @@ struct HqpLevelResult {
   double equality_residual = 0.0;  ///< ‖A x − b‖ of the level's equality rows, unscaled
   double slack_norm = 0.0;         ///< ‖w‖ of the level's inequality rows (0 when all met)
   bool used_slack = false;         ///< the level's inequalities could not all be met
+  /// The levels above' rows were widened by a margin to get past a degenerate vertex.
+  bool widened_hard_rows = false;
   int qp_iterations = 0;
   int nullspace_dim = 0;  ///< dimension left for the levels below
   double time_us = 0.0;
@@ -92,6 +94,10 @@ class HierarchicalQp {
 
  private:
   bool solveLevel(int k);
+  int formObjective(int eb, int me, int r);
+  int projectInequalities(int ib, int ie, int r, int& m_hard);
+  void setBounds(int m, int m_hard, double hard_margin);
+  QpStatus solveInequalities(int k, int r, int m, int m_hard, double margin, HqpLevelResult& res);
   /// Checks D and upper against the solver's width and capacity, stores them; the first row's
   /// index (the caller fills the lower bounds).
   int appendInequalityRows(const MatrixRef& D, const VectorRef& upper);
