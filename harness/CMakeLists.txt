@@ -25,6 +25,7 @@ add_library(walkex_harness
   src/model_info.cpp
   src/output.cpp
   src/staged_output.cpp
+  src/streamed_file.cpp
   src/plan_command.cpp
   src/run_command.cpp
   src/estimator_metrics.cpp

@@ -9,6 +9,7 @@ walkex_library(walkex_can
     src/inprocess_bus.cpp
     src/crc8.cpp
     src/message_set.cpp
+    src/dbc_export.cpp
     src/socketcan.cpp
   PUBLIC_DEPS walkex_interface walkex_model
   PRIVATE_DEPS PkgConfig::SOCKETCAN)

@@ -7,6 +7,7 @@ target_link_libraries(walkex_test_support PUBLIC Eigen3::Eigen PkgConfig::IPOPT)
 
 add_executable(walkex_tests
   unit/can/bus_test.cpp
+  unit/can/dbc_test.cpp
   unit/common/preconditions_test.cpp
   unit/common/config_test.cpp
   unit/can/codec_test.cpp
@@ -18,6 +19,7 @@ add_executable(walkex_tests
   unit/control/steering_compensation_test.cpp
   unit/control/ground_normal_test.cpp
   unit/control/reference/levelling_test.cpp
+  unit/control/reference/long_reference_test.cpp
   unit/control/estimation/residuals_test.cpp
   unit/control/estimation/two_state_filter_test.cpp
   unit/control/estimation/tsif_estimator_test.cpp
@@ -31,6 +33,7 @@ add_executable(walkex_tests
   unit/harness/twin_variation_test.cpp
   unit/harness/exit_codes_test.cpp
   unit/harness/run_outputs_test.cpp
+  unit/harness/duration_histogram_test.cpp
   unit/harness/can_replay_test.cpp
   unit/harness/render_command_test.cpp
   integration/sweep_cli_test.cpp

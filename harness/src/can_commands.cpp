@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "walkex/can/dbc_export.hpp"
 #include "walkex/can/frame.hpp"
 #include "walkex/can/message_set.hpp"
 #include "walkex/model/load.hpp"
@@ -35,6 +36,12 @@ std::string canLoadText(double rate, double bitrate, bool* above_limit) {
   }
   if (above_limit) *above_limit = load[0] > 0.5 || load[1] > 0.5;
   return os.str();
+}
+
+std::string canDbcText(int bus) {
+  const model::Model model =
+      model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
+  return can::dbcText(can::MessageSet(model), bus);
 }
 
 std::string canTableText() {

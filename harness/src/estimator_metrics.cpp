@@ -26,7 +26,7 @@ void EstimatorMetrics::add(double t, const interface::EstimatedState& est,
                            const Eigen::VectorXd& true_q, const Eigen::VectorXd& true_u,
                            double tick_us, int gnss_used, int gnss_rejected) {
   gnss_rejected_ += gnss_rejected;
-  ticks_.push_back(tick_us);
+  ticks_.add(tick_us);
   const Eigen::Matrix3d R_true = model::baseQuaternion(true_q).normalized().toRotationMatrix();
   last_.segment<3>(0) = est.position - true_q.head<3>();
   last_.segment<3>(3) = model::rotationLog(R_true.transpose() * est.orientation.toRotationMatrix());
@@ -88,9 +88,7 @@ void EstimatorMetrics::finish(nlohmann::json& m) const {
     m["est_recovery_jump_chi2"] = recovery_chi2_;
   }
   if (outlier_at_ >= 0) m["est_outlier_pos_err_m"] = outlier_err_;
-  std::vector<double> t = ticks_;
-  std::sort(t.begin(), t.end());
-  m["est_tick_us_median"] = t[t.size() / 2];
+  m["est_tick_us_median"] = ticks_.percentile(0.5);
 }
 
 }  // namespace walkex::harness

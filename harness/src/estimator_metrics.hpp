@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "walkex/harness/duration_histogram.hpp"
 #include "walkex/interface/estimated_state.hpp"
 
 namespace walkex::harness {
@@ -30,7 +31,7 @@ class EstimatorMetrics {
   /// An outlier fix at t: est_outlier_pos_err_m, the largest position error in the second after it.
   void setOutlier(double t) { outlier_at_ = t; }
   /// A tick the estimator did not produce a valid state in (still aligning): only its time counts.
-  void addTime(double tick_us) { ticks_.push_back(tick_us); }
+  void addTime(double tick_us) { ticks_.add(tick_us); }
   const Error& last() const { return last_; }
   double lastNees() const { return last_nees_; }
   /// The last sample's NEES of one block (0 position, 1 attitude, 2 velocity; χ²(3) each).
@@ -57,7 +58,7 @@ class EstimatorMetrics {
   int n_ = 0, below_ = 0, above_ = 0;
   double nees_sum_ = 0;
   double block_nees_sum_[3] = {0, 0, 0};  // position, attitude, velocity: χ²(3) each
-  std::vector<double> ticks_;
+  DurationHistogram ticks_;               // µs; constant memory on a run of any length
 };
 
 }  // namespace walkex::harness

@@ -19,13 +19,24 @@ int run(int argc, char** argv) {
       "twin.\nRun './walkex test' for the test suite and './walkex bench' for benchmarks.",
       "walkex"};
   app.require_subcommand(1);
-  const std::vector<cli::Subcommand> commands = {
-      cli::addModelInfo(app),  cli::addDemo(app),     cli::addTerrain(app),
-      cli::addTwin(app),       cli::addPlan(app),     cli::addRun(app),
-      cli::addCanLoad(app),    cli::addCanTable(app), cli::addCanReplay(app),
-      cli::addEcuSim(app),     cli::addField(app),    cli::addRehearsalReport(app),
-      cli::addConfigKeys(app), cli::addSweep(app),    cli::addRender(app),
-      cli::addPlot(app),       cli::addReport(app)};
+  const std::vector<cli::Subcommand> commands = {cli::addModelInfo(app),
+                                                 cli::addDemo(app),
+                                                 cli::addTerrain(app),
+                                                 cli::addTwin(app),
+                                                 cli::addPlan(app),
+                                                 cli::addRun(app),
+                                                 cli::addCanLoad(app),
+                                                 cli::addCanTable(app),
+                                                 cli::addCanDbc(app),
+                                                 cli::addCanReplay(app),
+                                                 cli::addEcuSim(app),
+                                                 cli::addField(app),
+                                                 cli::addRehearsalReport(app),
+                                                 cli::addConfigKeys(app),
+                                                 cli::addSweep(app),
+                                                 cli::addRender(app),
+                                                 cli::addPlot(app),
+                                                 cli::addReport(app)};
   cli::checkEveryValue(app);
   app.set_version_flag("--version", walkex::harness::versionLine(),
                        "walkex's version and the git commit it was built from");

@@ -203,15 +203,13 @@ nlohmann::json twinSummary(const World& w) {
   return j;
 }
 
-/// log.csv (unless --no-log), can.log over a bus, run.json last: its presence says the run
-/// finished.
-void writeOutputs(const std::string& dir, const RunCommand& cmd, const RunRecorder& rec,
-                  const BusRig& bus, const nlohmann::json& run) {
-  std::filesystem::create_directories(dir);
-  const auto out = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
-  if (cmd.write_log) writeAtomically(out("log.csv"), rec.csv());
-  if (bus.hasCanLog()) writeAtomically(out("can.log"), bus.canLog());  // candump -l format
-  writeAtomically(out("run.json"), run.dump(2) + "\n");
+/// log.csv (unless --no-log) and can.log over a bus, written while the run went, put under
+/// their names; run.json last: its presence says the run finished.
+void writeOutputs(const std::string& dir, RunRecorder& rec, BusRig& bus,
+                  const nlohmann::json& run) {
+  rec.commitLog();
+  bus.commitCanLog();
+  writeAtomically((std::filesystem::path(dir) / "run.json").string(), run.dump(2) + "\n");
 }
 
 /// What each tick reads and records besides the loop.
@@ -287,7 +285,9 @@ nlohmann::json runScenario(const RunCommand& cmd) {
            : scriptedReference(w.model, sc, w.start.q, sc.start.yaw_deg * M_PI / 180.0);
   const double reference_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - reference0).count();
-  BusRig bus(cmd, w);
+  const std::string dir = staged ? staged->path() : cmd.out_dir;
+  std::filesystem::create_directories(dir);
+  BusRig bus(cmd, w, dir);
   control::TruthEstimatorOptions eo;
   eo.seed = sc.seed + 1000;
   control::TruthEstimator truth(eo);
@@ -306,7 +306,8 @@ nlohmann::json runScenario(const RunCommand& cmd) {
     loop.setAfterRead(
         [&w](interface::Measurement& m) { w.twin->simulation().state(m.true_q, m.true_u); });
   // The metrics are the truth's: the twin's machine (its CoM for the stability margin).
-  RunRecorder rec(w.twin_machine.model, *w.twin, use_tsif, sc.sensor_faults);
+  RunRecorder rec(w.twin_machine.model, *w.twin, use_tsif, sc.sensor_faults,
+                  cmd.write_log ? (std::filesystem::path(dir) / "log.csv").string() : "");
   const auto wall0 = std::chrono::steady_clock::now();
   const int ticks = runLoop(cmd, sc, w, bus, loop, {source, tsif, rec, reference});
   const double wall =
@@ -328,7 +329,7 @@ nlohmann::json runScenario(const RunCommand& cmd) {
   run["configuration"] = inputs.json();
   run["provenance"] = provenance();
 
-  writeOutputs(staged ? staged->path() : cmd.out_dir, cmd, rec, bus, run);
+  writeOutputs(dir, rec, bus, run);
   if (staged) staged->commit();
   return run;
 }

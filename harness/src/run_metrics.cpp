@@ -143,7 +143,7 @@ void RunMetrics::add(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
   }
   if (tracking) wheel_xy_sq_ += wheel_sq / interface::kLegs;
   margin_min_ = std::min(margin_min_, marginInside(data_.com.head<2>(), support));
-  ticks_.push_back(tick_us);
+  ticks_.add(tick_us);
 }
 
 nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_s) const {
@@ -178,10 +178,9 @@ nlohmann::json RunMetrics::finish(bool crashed, double simulated_s, double wall_
   // Measured only where the run has them (a rehearsal's ECU log has no terrain).
   if (std::isfinite(clearance_min_)) m["body_clearance_min_m"] = clearance_min_;
   if (truth_) m["slide_m"] = slide_max_;
-  m["controller_tick_ms_median"] = percentile(ticks_, 0.5) * 1e-3;
-  m["controller_tick_ms_p99"] = percentile(ticks_, 0.99) * 1e-3;
-  m["controller_tick_ms_max"] =
-      ticks_.empty() ? 0.0 : *std::max_element(ticks_.begin(), ticks_.end()) * 1e-3;
+  m["controller_tick_ms_median"] = ticks_.percentile(0.5) * 1e-3;
+  m["controller_tick_ms_p99"] = ticks_.percentile(0.99) * 1e-3;
+  m["controller_tick_ms_max"] = ticks_.max() * 1e-3;
   m["realtime_factor"] = simulated_s / std::max(wall_s, 1e-9);
   return m;
 }

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "walkex/harness/duration_histogram.hpp"
 #include "walkex/harness/scenario.hpp"
 #include "walkex/interface/reference.hpp"
 #include "walkex/model/data.hpp"
@@ -58,7 +59,7 @@ class RunMetrics {
   double drift_max_ = 0, margin_min_ = 1e9, xy_err_final_ = 0;
   double lf_hfe_min_ = 1e9, lf_hfe_max_ = -1e9;
   std::vector<double> lateral_, longitudinal_;
-  std::vector<double> ticks_;
+  DurationHistogram ticks_;               // µs; constant memory on a run of any length
   std::vector<Eigen::Vector2d> support_;  // reused every tick
 };
 

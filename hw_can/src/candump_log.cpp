@@ -1,6 +1,7 @@
 #include "walkex/can/candump_log.hpp"
 
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -8,10 +9,10 @@
 
 namespace walkex::can {
 
-std::string candumpLine(const Frame& f, const std::string& prefix) {
-  char head[64];
-  std::snprintf(head, sizeof head, "(%.6f) %s%d %0*X#", f.stamp, prefix.c_str(), f.bus,
-                f.extended ? 8 : 3, f.id);
+std::string candumpLine(const Frame& f, const std::string& prefix, double epoch_offset) {
+  char head[80];
+  std::snprintf(head, sizeof head, "(%.6f) %s%d %0*X#", f.stamp + epoch_offset, prefix.c_str(),
+                f.bus, f.extended ? 8 : 3, f.id);
   std::string s = head;
   static const char* hex = "0123456789ABCDEF";
   for (int i = 0; i < f.length; ++i) {
@@ -19,6 +20,11 @@ std::string candumpLine(const Frame& f, const std::string& prefix) {
     s += hex[f.data[i] & 0xF];
   }
   return s;
+}
+
+double epochOffset(double clock_now) {
+  const auto wall = std::chrono::system_clock::now().time_since_epoch();
+  return std::chrono::duration<double>(wall).count() - clock_now;
 }
 
 namespace {

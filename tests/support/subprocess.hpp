@@ -9,6 +9,7 @@
 
 #include <fcntl.h>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -48,6 +49,7 @@ class Subprocess {
   Subprocess& operator=(const Subprocess&) = delete;
 
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   void signal(int sig) const {
     if (pid_ > 0 && !done_) kill(pid_, sig);
   }
@@ -94,5 +96,21 @@ class Subprocess {
   bool done_ = false;
   int code_ = -1;
 };
+
+/// A shell command's standard output (popen); `status`, when given, gets its exit code.
+inline std::string shellOutput(const std::string& command, int* status = nullptr) {
+  std::string out;
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) {
+    if (status) *status = -1;
+    return out;
+  }
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  if (status) *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
 
 }  // namespace walkex::test

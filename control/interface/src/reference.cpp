@@ -14,8 +14,18 @@ ReferencePoint::ReferencePoint(const model::Model& model)
 }
 
 Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points)
-    : t0_(t0), dt_(dt), points_(std::move(points)) {
+    : Reference(t0, dt, std::move(points), -1) {}
+
+Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points, long end_index,
+                     long period)
+    : t0_(t0), dt_(dt), end_index_(end_index), period_(period), points_(std::move(points)) {
   if (!(dt > 0.0)) throw std::invalid_argument("Reference: expected a positive period");
+  const long n = static_cast<long>(points_.size());
+  if (end_index_ < 0) end_index_ = std::max(0L, n - 1);  // the delegating constructor: its last
+  if (n > 0 && end_index_ < n - 1)
+    throw std::invalid_argument("Reference: its end comes before its last point");
+  if (period < 0 || (period > 0 && n < period + 1))
+    throw std::invalid_argument("Reference: a period needs period + 1 points");
   for (size_t k = 0; k < points_.size(); ++k)
     points_[k].t = points_[k].plan_t = t0 + dt * static_cast<double>(k);
   drive_ = std::all_of(points_.begin(), points_.end(), [](const ReferencePoint& p) {
@@ -26,10 +36,16 @@ Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points)
 
 void Reference::sample(double t, ReferencePoint& out) const {
   if (points_.empty()) throw std::logic_error("Reference::sample: empty reference");
-  const double s = std::clamp((t - t0_) / dt_, 0.0, static_cast<double>(points_.size() - 1));
-  const size_t k = std::min(static_cast<size_t>(s), points_.size() - 1);
-  const size_t k1 = std::min(k + 1, points_.size() - 1);
-  const double a = s - static_cast<double>(k);
+  // The index on the whole reference, then on its points: past the last one, the last (held)
+  // or the same phase of the first period. Interpolating between two copies of the held point
+  // gives what a reference sampled to its end would.
+  double s = std::clamp((t - t0_) / dt_, 0.0, static_cast<double>(end_index_));
+  const size_t last = points_.size() - 1;
+  if (period_ > 0 && s > static_cast<double>(last)) s = std::fmod(s, static_cast<double>(period_));
+  const double whole = std::floor(s);
+  const double a = s - whole;
+  const size_t k = std::min(static_cast<size_t>(whole), last);
+  const size_t k1 = std::min(static_cast<size_t>(whole) + 1, last);
   const ReferencePoint& p0 = points_[k];
   const ReferencePoint& p1 = points_[k1];
   out.t = out.plan_t = t;

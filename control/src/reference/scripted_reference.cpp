@@ -23,14 +23,22 @@ std::array<int, interface::kLegs> wheelFrames(const model::Model& model) {
 
 double heading(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-/// u from consecutive configurations (central differences inside, one-sided at the ends), then
-/// the contact points, their velocities and the shovel from the kinematics.
+/// u from consecutive configurations (central differences inside; at the ends one-sided, or
+/// across the wrap with a period), then the contact points, their velocities and the shovel from
+/// the kinematics. The reference lasts to `end_index` (held or, with `period`, repeated).
 interface::Reference finish(const model::Model& model, std::vector<interface::ReferencePoint> pts,
-                            double dt, double radius) {
+                            double dt, double radius, long end_index, long period = 0) {
   const int n = static_cast<int>(pts.size());
   Eigen::VectorXd du(model.nu());
   for (int k = 0; k < n; ++k) {
-    const int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
+    int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
+    if (period > 0 && (k == 0 || k == n - 1)) {  // point `period` is point 0
+      a = static_cast<int>(period) - 1;
+      b = 1;
+      model::difference(model, pts[a].q, pts[b].q, du);
+      pts[k].u = du / (2.0 * dt);
+      continue;
+    }
     if (a == b) {
       pts[k].u.setZero();
       continue;
@@ -56,10 +64,14 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
     p.shovel_twist =
         model::frameVelocity(model, data, shovel, model::ReferenceFrame::kWorldAligned);
   }
-  return interface::Reference(0.0, dt, std::move(pts));
+  return interface::Reference(0.0, dt, std::move(pts), end_index, period);
 }
 
 int samples(double duration, double dt) { return static_cast<int>(std::lround(duration / dt)) + 1; }
+
+/// A stopped drive's configuration stays put only once its leg IK (warm-started sample to
+/// sample) has settled and the trapezoid's roundoff at its end is past: a second of samples.
+constexpr double kStoppedSampled = 1.0;
 
 /// Where the wheel hubs are and which way each heads, at q.
 std::pair<std::array<Eigen::Vector3d, interface::kLegs>, Eigen::Vector4d> wheelPlacement(
@@ -167,11 +179,12 @@ double solveLegIk(const model::Model& model, Eigen::VectorXd& q,
 interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                     double duration, double dt, double yaw) {
   const double wheel_radius = model.wheelRadius();
-  std::vector<interface::ReferencePoint> pts(samples(duration, dt),
-                                             interface::ReferencePoint(model));
+  // Two points of the one configuration, held for the duration.
+  const int n = samples(duration, dt);
+  std::vector<interface::ReferencePoint> pts(std::min(n, 2), interface::ReferencePoint(model));
   const Eigen::VectorXd q_level = levelledConfiguration(model, q_start, yaw);
   for (auto& p : pts) p.q = q_level;
-  return finish(model, std::move(pts), dt, wheel_radius);
+  return finish(model, std::move(pts), dt, wheel_radius, n - 1);
 }
 
 interface::Reference postureSineReference(const model::Model& model,
@@ -181,7 +194,14 @@ interface::Reference postureSineReference(const model::Model& model,
   const Eigen::VectorXd q_start = levelledConfiguration(model, q_measured, yaw);
   const auto [centers, headings] = wheelPlacement(model, q_start);
   const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
-  std::vector<interface::ReferencePoint> pts(samples(duration, dt),
+  // One period sampled when it is a whole number of samples; otherwise the whole duration.
+  const int n = samples(duration, dt);
+  const double per_period = 1.0 / (s.frequency * dt);
+  const long period = std::abs(per_period - std::round(per_period)) < 1e-9 * per_period &&
+                              std::round(per_period) + 1 < n
+                          ? std::lround(per_period)
+                          : 0;
+  std::vector<interface::ReferencePoint> pts(period > 0 ? period + 1 : n,
                                              interface::ReferencePoint(model));
   Eigen::VectorXd q = q_start;
   for (size_t k = 0; k < pts.size(); ++k) {
@@ -195,7 +215,8 @@ interface::Reference postureSineReference(const model::Model& model,
     solveLegIk(model, q, centers, headings);  // warm-started from the previous sample
     pts[k].q = q;
   }
-  return finish(model, std::move(pts), dt, wheel_radius);
+  if (period > 0) pts[period].q = pts[0].q;  // the same point, not a second IK solve of it
+  return finish(model, std::move(pts), dt, wheel_radius, n - 1, period);
 }
 
 double straightDriveEndTime(const StraightDrive& d) {
@@ -231,8 +252,11 @@ interface::Reference straightDriveReference(const model::Model& model,
     const double tb = std::min(t - t_ramp - t_cruise, t_ramp);
     return s1 + v_peak * t_cruise + v_peak * tb - 0.5 * a * tb * tb;
   };
-  std::vector<interface::ReferencePoint> pts(samples(duration, dt),
-                                             interface::ReferencePoint(model));
+  // Sampled until a while after it stops, then held: the stopped configuration to the end.
+  const int n = samples(duration, dt);
+  std::vector<interface::ReferencePoint> pts(
+      std::min(n, samples(straightDriveEndTime(d) + kStoppedSampled, dt)),
+      interface::ReferencePoint(model));
   const double sign = d.speed >= 0 ? 1.0 : -1.0;
   const double yaw0 =
       std::atan2(forward.y(), forward.x()) - (sign < 0 ? M_PI : 0.0);  // the base's heading
@@ -290,7 +314,7 @@ interface::Reference straightDriveReference(const model::Model& model,
     }
     pts[k].q = q;
   }
-  return finish(model, std::move(pts), dt, wheel_radius);
+  return finish(model, std::move(pts), dt, wheel_radius, n - 1);
 }
 
 }  // namespace walkex::control

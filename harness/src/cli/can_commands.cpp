@@ -1,6 +1,8 @@
-// The subcommands about the CAN message set: can-load, can-table, can-replay.
+// The subcommands about the CAN message set: can-load, can-table, can-dbc, can-replay.
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "walkex/harness/can_commands.hpp"
@@ -28,6 +30,35 @@ Subcommand addCanTable(CLI::App& app) {
                                  "Print the CAN message set as the Markdown table of docs/can.md.");
   return {sub, [] {
             std::cout << canTableText();
+            return 0;
+          }};
+}
+
+Subcommand addCanDbc(CLI::App& app) {
+  struct Options {
+    int bus = 0;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* sub = app.add_subcommand(
+      "can-dbc",
+      "Write one bus's CAN message set as a DBC file (ids, lengths, senders, cycle times, "
+      "signals with scale, offset and unit; the alive counter and CRC of protected frames), for "
+      "SavvyCAN, cantools or canmatrix to decode our buses. Bus 0: legs and wheels; 1: arm and "
+      "cabin.");
+  sub->add_option("--bus", o->bus, "the bus: 0 or 1")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1));
+  sub->add_option("--out", o->out, "file to write (default: standard output)");
+  return {sub, [o] {
+            const std::string text = canDbcText(o->bus);
+            if (o->out.empty()) {
+              std::cout << text;
+              return 0;
+            }
+            std::ofstream f(o->out);
+            f << text;
+            if (!f) throw std::runtime_error("--out: " + o->out + ": cannot be written");
             return 0;
           }};
 }

@@ -32,6 +32,7 @@ Subcommand addRun(CLI::App& app);
 Subcommand addCanLoad(CLI::App& app);
 Subcommand addCanTable(CLI::App& app);
 Subcommand addCanReplay(CLI::App& app);
+Subcommand addCanDbc(CLI::App& app);
 Subcommand addEcuSim(CLI::App& app);
 Subcommand addField(CLI::App& app);
 Subcommand addRehearsalReport(CLI::App& app);

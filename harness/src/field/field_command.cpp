@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -14,9 +15,11 @@
 #include "../output.hpp"
 #include "field_logger.hpp"
 #include "walkex/can/can_interface.hpp"
+#include "walkex/can/candump_log.hpp"
 #include "walkex/control/controller.hpp"
 #include "walkex/control/estimation/tsif_estimator.hpp"
 #include "walkex/harness/bus_spec.hpp"
+#include "walkex/harness/duration_histogram.hpp"
 #include "walkex/harness/frame_tap.hpp"
 #include "walkex/harness/provenance.hpp"
 #include "walkex/harness/realtime.hpp"
@@ -160,29 +163,25 @@ can::CanInterfaceOptions busOptions(const FieldInputs& in) {
   return bo;
 }
 
-/// Each tick's figures, sized before the loop so that it never allocates.
+/// Each tick's figures, in constant memory (a field run may last hours) that never allocates.
 struct TickTimes {
-  explicit TickTimes(long ticks) {
-    for (std::vector<double>* v : {&late, &work, &controller_us, &estimator_us})
-      v->reserve(static_cast<size_t>(ticks));
-  }
-  std::vector<double> late, work;  ///< s: how late each tick woke, how long its work took
-  std::vector<double> controller_us, estimator_us;
+  DurationHistogram late, work;  ///< s: how late each tick woke, how long its work took
+  DurationHistogram controller_us, estimator_us;
   long misses = 0;  ///< ticks whose work ran into the next period
   nlohmann::json json(long ticks) const {
     return {
-        {"tick_lateness_ms_p50", 1e3 * percentile(late, 0.5)},
-        {"tick_lateness_ms_p99", 1e3 * percentile(late, 0.99)},
-        {"tick_lateness_ms_max", 1e3 * percentile(late, 1.0)},
-        {"tick_work_ms_median", 1e3 * percentile(work, 0.5)},
-        {"tick_work_ms_p99", 1e3 * percentile(work, 0.99)},
-        {"tick_work_ms_max", 1e3 * percentile(work, 1.0)},
+        {"tick_lateness_ms_p50", 1e3 * late.percentile(0.5)},
+        {"tick_lateness_ms_p99", 1e3 * late.percentile(0.99)},
+        {"tick_lateness_ms_max", 1e3 * late.max()},
+        {"tick_work_ms_median", 1e3 * work.percentile(0.5)},
+        {"tick_work_ms_p99", 1e3 * work.percentile(0.99)},
+        {"tick_work_ms_max", 1e3 * work.max()},
         {"deadline_misses", misses},
         {"deadline_miss_ratio",
          ticks > 0 ? static_cast<double>(misses) / static_cast<double>(ticks) : 0.0},
-        {"controller_tick_us_median", percentile(controller_us, 0.5)},
-        {"controller_tick_us_p99", percentile(controller_us, 0.99)},
-        {"estimator_tick_us_median", percentile(estimator_us, 0.5)},
+        {"controller_tick_us_median", controller_us.percentile(0.5)},
+        {"controller_tick_us_p99", controller_us.percentile(0.99)},
+        {"estimator_tick_us_median", estimator_us.percentile(0.5)},
     };
   }
 };
@@ -298,10 +297,12 @@ class FieldRun {
     const long plan_ticks =
         std::lround((reference.endTime() - reference.startTime()) / period / slowest) + 1;
     const long hold_ticks = std::lround(cmd_.stop_hold_s / period);
-    TickTimes times(plan_ticks + hold_ticks + 1);
+    const auto times_storage = std::make_unique<TickTimes>();  // 220 kB: not on the stack
+    TickTimes& times = *times_storage;
     FieldLoop loop(in_.model, bus_, tsif_, *controller_, reference, rows_, loop_options);
     FieldLogger logger(out("log.csv"), out("can.log"), FieldLoop::columns(in_.model), rows_,
-                       frames_, cmd_.progress, reference.endTime());
+                       frames_, cmd_.progress, reference.endTime(),
+                       can::epochOffset(transport_->now()));
     run_["running"] = true;
     writeAtomically(out("run.json"), run_.dump(2) + "\n");  // a killed run leaves this much
     const RealtimeStatus rt = enterRealtime(cmd_.priority);
@@ -313,10 +314,8 @@ class FieldRun {
     StopReason reason = StopReason::kNone;
     const auto record = [&](double l, double w0, long tick) {
       const double w1 = monotonicNow();
-      if (times.late.size() < times.late.capacity()) {
-        times.late.push_back(l);
-        times.work.push_back(w1 - w0);
-      }
+      times.late.add(l);
+      times.work.add(w1 - w0);
       if (w1 > clock.deadline(tick + 1)) ++times.misses;  // its work ran into the next period
     };
     for (; k < plan_ticks && reason == StopReason::kNone; ++k) {
@@ -325,10 +324,8 @@ class FieldRun {
       reason = loop.tick(reference.startTime() + static_cast<double>(k) * period, w0, l,
                          stopSignal() != 0);
       record(l, w0, k);
-      if (times.controller_us.size() < times.controller_us.capacity()) {
-        times.controller_us.push_back(loop.controllerUs());
-        times.estimator_us.push_back(loop.estimatorUs());
-      }
+      times.controller_us.add(loop.controllerUs());
+      times.estimator_us.add(loop.estimatorUs());
     }
     if (reason == StopReason::kNone) reason = StopReason::kPlanEnd;
     const double stopped_at = reference.startTime() + static_cast<double>(k - 1) * period;
@@ -368,8 +365,8 @@ class FieldRun {
     char line[200];
     std::snprintf(line, sizeof line,
                   "%s; tick lateness p99 %.3f ms, max %.3f ms; %ld deadline misses in %ld ticks",
-                  why.c_str(), 1e3 * percentile(times.late, 0.99),
-                  1e3 * percentile(times.late, 1.0), times.misses, ticks);
+                  why.c_str(), 1e3 * times.late.percentile(0.99), 1e3 * times.late.max(),
+                  times.misses, ticks);
     say(std::string(line) + " → " + cmd_.out_dir + "/");
     return FieldOutcome{code, why};
   }

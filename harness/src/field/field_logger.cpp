@@ -19,11 +19,13 @@ std::FILE* openOrThrow(const std::string& path) {
 
 FieldLogger::FieldLogger(const std::string& log_csv, const std::string& can_log,
                          const std::vector<std::string>& columns, SpscRing<LogRow>& rows,
-                         SpscRing<can::Frame>& frames, bool progress, double plan_end_s)
+                         SpscRing<can::Frame>& frames, bool progress, double plan_end_s,
+                         double can_epoch_offset)
     : rows_(rows),
       frames_(frames),
       columns_(columns.size()),
       progress_(progress),
+      can_epoch_offset_(can_epoch_offset),
       plan_end_s_(plan_end_s) {
   csv_ = openOrThrow(log_csv);
   can_ = openOrThrow(can_log);
@@ -59,7 +61,7 @@ bool FieldLogger::drain() {
   can::Frame f;
   while (frames_.pop(f)) {
     any = true;
-    const std::string line = can::candumpLine(f);
+    const std::string line = can::candumpLine(f, "can", can_epoch_offset_);
     std::fputs(line.c_str(), can_);
     std::fputc('\n', can_);
     frames_written_.fetch_add(1);

@@ -21,7 +21,8 @@ class FieldLogger {
   /// CSV header; the thread starts at once.
   FieldLogger(const std::string& log_csv, const std::string& can_log,
               const std::vector<std::string>& columns, SpscRing<LogRow>& rows,
-              SpscRing<can::Frame>& frames, bool progress, double plan_end_s);
+              SpscRing<can::Frame>& frames, bool progress, double plan_end_s,
+              double can_epoch_offset);
   ~FieldLogger();
   FieldLogger(const FieldLogger&) = delete;
   FieldLogger& operator=(const FieldLogger&) = delete;
@@ -41,6 +42,7 @@ class FieldLogger {
   size_t columns_;
   std::string line_;  // the row being formatted
   bool progress_;
+  double can_epoch_offset_ = 0.0;  // the bus clock → epoch seconds (candump_log.hpp)
   double plan_end_s_, next_progress_s_ = 10.0;
   std::atomic<bool> stop_{false};
   std::atomic<long> rows_written_{0}, frames_written_{0};

@@ -1,5 +1,7 @@
 #include "bus_rig.hpp"
 
+#include <filesystem>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -9,7 +11,7 @@
 
 namespace walkex::harness {
 
-BusRig::BusRig(const RunCommand& cmd, World& world)
+BusRig::BusRig(const RunCommand& cmd, World& world, const std::string& out_dir)
     : cmd_(cmd),
       world_(world),
       over_udp_(cmd.bus == "udp"),
@@ -37,8 +39,17 @@ BusRig::BusRig(const RunCommand& cmd, World& world)
   faults.seed = world.seed + 3000;
   ecu_link_ = std::make_unique<can::FaultyTransport>(
       over_udp_ ? static_cast<can::Transport&>(*udp_ecu_) : ecu_port, faults);
-  network_.setTap([this](const can::Frame& f) { can_log_ << can::candumpLine(f) << "\n"; });
   if (!over_bus_) return;
+  if (hasCanLog()) {
+    can_log_ =
+        std::make_unique<StreamedFile>((std::filesystem::path(out_dir) / "can.log").string());
+    // Stamped with the twin's time: the run's wall-clock start makes them candump's epoch time.
+    const double epoch = can::epochOffset(world.twin->time());
+    network_.setTap([this, epoch](const can::Frame& f) {
+      can_log_->buffer() += can::candumpLine(f, "can", epoch);
+      can_log_->write("\n");
+    });
+  }
   twin::TwinInterface& twin = *world.twin;
   message_set_ = std::make_unique<can::MessageSet>(world.model);
   ecu_ = std::make_unique<can::EcuEmulator>(twin, *ecu_link_, *message_set_);

@@ -5,11 +5,11 @@
 #pragma once
 
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "../streamed_file.hpp"
 #include "walkex/can/can_interface.hpp"
 #include "walkex/can/cannelloni.hpp"
 #include "walkex/can/ecu_emulator.hpp"
@@ -22,8 +22,9 @@ namespace walkex::harness {
 
 class BusRig {
  public:
-  /// Throws std::invalid_argument for a --bus other than none, inproc, udp.
-  BusRig(const RunCommand& cmd, World& world);
+  /// Throws std::invalid_argument for a --bus other than none, inproc, udp. The in-process
+  /// network's traffic goes to out_dir/can.log as it happens.
+  BusRig(const RunCommand& cmd, World& world, const std::string& out_dir);
   BusRig(const BusRig&) = delete;
   BusRig& operator=(const BusRig&) = delete;
 
@@ -38,8 +39,10 @@ class BusRig {
   void describe(nlohmann::json& run) const;
   /// Whether there is a can.log: the in-process network's traffic.
   bool hasCanLog() const { return over_bus_ && !over_udp_; }
-  /// That traffic in candump -l format.
-  std::string canLog() const { return can_log_.str(); }
+  /// can.log (candump -l format) complete, under its name.
+  void commitCanLog() {
+    if (can_log_) can_log_->commit();
+  }
 
  private:
   const RunCommand& cmd_;
@@ -51,7 +54,7 @@ class BusRig {
   std::unique_ptr<can::MessageSet> message_set_;
   std::unique_ptr<can::EcuEmulator> ecu_;
   std::unique_ptr<can::CanInterface> interface_;
-  std::ostringstream can_log_;
+  std::unique_ptr<StreamedFile> can_log_;
   int link_ticks_[3] = {0, 0, 0};  // normal, degraded, safe stop
   double last_tick_ = 0.0, last_sent_before_cut_ = -1.0;
 };

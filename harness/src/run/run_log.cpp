@@ -16,7 +16,7 @@ void SensorFaultSchedule::apply(double t, twin::TwinInterface& twin, EstimatorMe
 }
 
 RunRecorder::RunRecorder(const model::Model& model, const twin::TwinInterface& twin, bool filtered,
-                         const Scenario::SensorFaults& faults)
+                         const Scenario::SensorFaults& faults, const std::string& log_path)
     : twin_(twin),
       filtered_(filtered),
       metrics_(model, &twin.simulation().terrainTruth()),
@@ -24,7 +24,9 @@ RunRecorder::RunRecorder(const model::Model& model, const twin::TwinInterface& t
                                           : static_cast<unsigned>(LogGroup::kContacts))) {
   if (faults.gnss_outage.start_s >= 0)
     est_metrics_.setOutage(faults.gnss_outage.start_s, faults.gnss_outage.duration_s);
-  csv_ = csvHeader(columns_);
+  if (log_path.empty()) return;
+  log_ = std::make_unique<StreamedFile>(log_path);
+  log_->write(csvHeader(columns_));
 }
 
 void RunRecorder::add(double t, const ClosedLoop& loop, const TwinStateSource& source,
@@ -40,6 +42,7 @@ void RunRecorder::add(double t, const ClosedLoop& loop, const TwinStateSource& s
   metrics_.add(m.true_q, m.true_u, loop.referencePoint(), loop.period(),
                loop.controller().timing().total_us, reference_running);
   metrics_.addClearance(twin_.simulation().bodyClearance());
+  if (!log_) return;
   row_.clear();
   loop.logCore(row_, t, m.true_q, false);
   for (int l = 0; l < interface::kLegs; ++l) {
@@ -62,7 +65,8 @@ void RunRecorder::add(double t, const ClosedLoop& loop, const TwinStateSource& s
     row_.push(est_metrics_.lastNees());
     for (int b = 0; b < 3; ++b) row_.push(est_metrics_.lastBlockNees(b));
   }
-  appendCsvRow(row_, columns_.size(), csv_);
+  appendCsvRow(row_, columns_.size(), log_->buffer());
+  log_->written();
 }
 
 }  // namespace walkex::harness

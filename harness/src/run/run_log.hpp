@@ -3,11 +3,13 @@
 // two-state filter, the estimate's errors).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "../estimator_metrics.hpp"
 #include "../run_metrics.hpp"
+#include "../streamed_file.hpp"
 #include "walkex/harness/closed_loop.hpp"
 #include "walkex/harness/log_schema.hpp"
 #include "walkex/harness/scenario.hpp"
@@ -30,14 +32,18 @@ class SensorFaultSchedule {
 
 class RunRecorder {
  public:
+  /// log_path: where log.csv goes, written as the run goes (empty: no log).
   RunRecorder(const model::Model& model, const twin::TwinInterface& twin, bool filtered,
-              const Scenario::SensorFaults& faults);
+              const Scenario::SensorFaults& faults, const std::string& log_path);
   /// After the tick at t (and its advance): metrics and the log row.
   void add(double t, const ClosedLoop& loop, const TwinStateSource& source,
            const control::TsifEstimator& filter, bool reference_running);
   RunMetrics& metrics() { return metrics_; }
   EstimatorMetrics& estimatorMetrics() { return est_metrics_; }
-  const std::string& csv() const { return csv_; }
+  /// log.csv complete, under its name.
+  void commitLog() {
+    if (log_) log_->commit();
+  }
 
  private:
   const twin::TwinInterface& twin_;
@@ -46,7 +52,7 @@ class RunRecorder {
   EstimatorMetrics est_metrics_;
   std::vector<std::string> columns_;
   LogRow row_;
-  std::string csv_;
+  std::unique_ptr<StreamedFile> log_;
 };
 
 }  // namespace walkex::harness

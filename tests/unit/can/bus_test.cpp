@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "subprocess.hpp"
 #include "walkex/can/can_interface.hpp"
 #include "walkex/can/candump_log.hpp"
 #include "walkex/can/ecu_emulator.hpp"
@@ -102,15 +103,7 @@ TEST(CandumpLog, CanUtilsAndPythonCanReadOurLogs) {
     EXPECT_EQ(back.bus, frames[k].bus);
   }
   EXPECT_EQ(k, frames.size());
-  const auto run = [](const std::string& cmd) {
-    std::string out;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return out;
-    char buf[512];
-    while (fgets(buf, sizeof buf, p)) out += buf;
-    pclose(p);
-    return out;
-  };
+  const auto run = [](const std::string& cmd) { return test::shellOutput(cmd); };
   if (std::filesystem::exists("/usr/bin/log2asc")) {
     const std::string asc = run("/usr/bin/log2asc -I " + log.string() + " can0 can1 2>&1");
     EXPECT_NE(asc.find("100"), std::string::npos) << asc;

@@ -1,8 +1,11 @@
 // `walkex run`'s output folder: a run killed by SIGTERM or SIGINT is still written and counted
 // (run.json `interrupted`, log.csv to the last tick, exit 128 + signal); a reused --out holds
 // exactly one run; an unwritable --out, or a folder that is not an earlier run's, fails before
-// the simulation.
+// the simulation. Its memory does not grow with the run: log.csv is written as it goes and the
+// scripted reference holds its motion, not the duration.
 #include <csignal>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -58,6 +61,69 @@ TEST(RunOutputs, ATerminatedRunIsWrittenAndCountedAsInterrupted) {
     EXPECT_THAT(run.output(), HasSubstr("interrupted by"));
     fs::remove_all(d);
   }
+}
+
+/// The process's resident memory, kB (/proc).
+long residentKb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+TEST(RunOutputs, ALongRunsMemoryDoesNotGrowWithItsDurationOrWhatItHasWritten) {
+  // 100 000 s asked for: a reference sampled for all of it would be ≈ 8.5 GB before the first
+  // tick, and a log kept in memory grows ≈ 0.36 MB per simulated second.
+  const fs::path d = scratch("long");
+  test::Subprocess run({WALKEX_CLI, "run", "stand_flat", "--set", "duration_s=100000", "--out",
+                        (d / "run").string()},
+                       (d / "stdout.txt").string());
+  ASSERT_TRUE(run.waitForOutput("stand_flat: 30 / ", 120.0)) << run.output();
+  const long early = residentKb(run.pid());
+  ASSERT_TRUE(run.waitForOutput("stand_flat: 230 / ", 240.0)) << run.output();
+  const long later = residentKb(run.pid());
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(30.0), 128 + SIGTERM) << run.output();
+  RecordProperty("rss_30s_kb", std::to_string(early));
+  RecordProperty("rss_230s_kb", std::to_string(later));
+  ASSERT_GT(early, 0);
+  EXPECT_LT(early, 200 * 1024);  // the model, the twin, the terrain: tens of MB
+  EXPECT_LT(later - early, 4 * 1024) << early << " kB → " << later << " kB over 200 simulated s";
+  // What ran was written, to its last tick.
+  EXPECT_GE(lines(d / "run" / "log.csv"), 230 * 100);
+  fs::remove_all(d);
+}
+
+TEST(RunOutputs, ACanLogIsStampedInEpochTimeSoLog2ascDatesItOnceAndToday) {
+  const fs::path d = scratch("canlog");
+  const long before = static_cast<long>(std::time(nullptr));
+  test::Subprocess run({WALKEX_CLI, "run", "drive_over_bump", "--bus", "inproc", "--set",
+                        "duration_s=1", "--out", (d / "run").string()},
+                       (d / "stdout.txt").string());
+  ASSERT_NE(run.wait(300.0), -1) << run.output();
+  const long after = static_cast<long>(std::time(nullptr));
+  std::ifstream in(d / "run" / "can.log");
+  std::string first;
+  ASSERT_TRUE(std::getline(in, first)) << run.output();
+  const double stamp = std::stod(first.substr(1));  // "(1798171936.740417) can0 080#0000"
+  EXPECT_GE(stamp, before - 1.0) << first;
+  EXPECT_LE(stamp, after + 1.0) << first;
+  const int frames = lines(d / "run" / "can.log");
+  EXPECT_GT(frames, 100);  // a second of traffic at 100 Hz, several frames a tick
+  if (!fs::exists("/usr/bin/log2asc")) {
+    GTEST_SKIP() << "log2asc missing: scripts/install-deps installs can-utils";
+  }
+  const std::string asc =
+      test::shellOutput("/usr/bin/log2asc -I " + (d / "run" / "can.log").string() +
+                        " can0 can1 2>&1 | grep -c '^date'");
+  EXPECT_EQ(std::stoi(asc), 1) << "log2asc's date banner, once for the whole log";
+  char year[8];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(year, sizeof year, "%Y", std::gmtime(&now));
+  const std::string date = test::shellOutput(
+      "/usr/bin/log2asc -I " + (d / "run" / "can.log").string() + " can0 can1 2>&1 | head -1");
+  EXPECT_NE(date.find(year), std::string::npos) << date;
+  fs::remove_all(d);
 }
 
 TEST(RunOutputs, AReusedOutHoldsOneRunAndAForeignOrUnwritableOneIsRefusedFirst) {

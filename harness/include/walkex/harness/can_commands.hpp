@@ -9,6 +9,8 @@ namespace walkex::harness {
 /// `above_limit`, when given, is set when a bus is loaded above 50 % (the CLI's exit code 3).
 std::string canLoadText(double control_rate_hz, double bitrate, bool* above_limit = nullptr);
 std::string canTableText();
+/// `walkex can-dbc`: the message set of one bus as a DBC file (walkex/can/dbc_export.hpp).
+std::string canDbcText(int bus);
 
 }  // namespace walkex::harness
 

@@ -36,18 +36,21 @@ struct StraightDrive {
   double heading = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Stands at q_start for `duration`, levelled, at the heading `yaw` (rad; NaN: q_start's).
+/// Stands at q_start for `duration`, levelled, at the heading `yaw` (rad; NaN: q_start's). Two
+/// points, held: its memory does not grow with the duration.
 interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                     double duration, double dt,
                                     double yaw = std::numeric_limits<double>::quiet_NaN());
 /// Base height/roll/pitch sines about q_start levelled at `yaw`; the wheels stay where they are
-/// (leg IK).
+/// (leg IK). One period is sampled and repeated when it is a whole number of samples (0.1 Hz at
+/// 100 Hz: 1 000), otherwise the whole duration.
 interface::Reference postureSineReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                           const PostureSine& sine, double duration, double dt,
                                           double yaw = std::numeric_limits<double>::quiet_NaN());
 /// When the drive has stopped: start delay, ramps and cruise (s from the reference's start).
 double straightDriveEndTime(const StraightDrive& drive);
-/// Drives straight or along an arc; then stands until `duration`.
+/// Drives straight or along an arc; then stands until `duration` (sampled until a second after
+/// it stops, then held).
 interface::Reference straightDriveReference(const model::Model& model,
                                             const Eigen::VectorXd& q_start,
                                             const StraightDrive& drive, double duration, double dt);

@@ -6,6 +6,10 @@
 // frame that follow from them, and per leg whether its wheel is in stance. A Reference is a
 // sequence of points at a fixed period; sample(t) interpolates (linearly; the base orientation by
 // slerp) and holds the ends. The planner and the scripted generator both produce this type.
+//
+// Its time may reach beyond its last point: held there until a later end (a stand, or a drive
+// that has stopped), or repeating with a period (a posture sine). So a reference's memory is
+// that of its motion, not of the run's duration (≈ 850 B per sampled point with the M545 model).
 #pragma once
 
 #include <array>
@@ -48,11 +52,15 @@ class Reference {
   Reference() = default;
   /// Points at t0, t0 + dt, … (their t fields are set from the index).
   Reference(double t0, double dt, std::vector<ReferencePoint> points);
+  /// The same, lasting until t0 + dt · end_index (≥ the last point's index; −1: the last
+  /// point's). After the last
+  /// point it is held, or with period > 0 it repeats (point k + period is point k: the points
+  /// must cover at least one period and one sample, period + 1 of them).
+  Reference(double t0, double dt, std::vector<ReferencePoint> points, long end_index,
+            long period = 0);
 
   double startTime() const { return t0_; }
-  double endTime() const {
-    return t0_ + dt_ * (points_.empty() ? 0 : static_cast<double>(points_.size() - 1));
-  }
+  double endTime() const { return t0_ + dt_ * static_cast<double>(end_index_); }
   double period() const { return dt_; }
   /// t has reached the end (within round-off of a clock summed tick by tick).
   bool ended(double t) const { return t >= endTime() - 1e-6; }
@@ -67,6 +75,8 @@ class Reference {
 
  private:
   double t0_ = 0.0, dt_ = 0.01;
+  long end_index_ = 0;  ///< the last sample's index, sampled or not
+  long period_ = 0;     ///< 0: held after the last point
   bool drive_ = false;
   std::vector<ReferencePoint> points_;
 };
