@@ -1,9 +1,7 @@
 #include "walkex/harness/plan_command.hpp"
 
-#include "run/run_inputs.hpp"
-#include "walkex/harness/provenance.hpp"
-
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +13,7 @@
 #include "output.hpp"
 #include "run/run_inputs.hpp"
 #include "walkex/harness/provenance.hpp"
+#include "walkex/harness/stop_signals.hpp"
 #include "walkex/harness/world.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/plan/plan_file.hpp"
@@ -50,6 +49,7 @@ PlannedManeuver planScenario(const model::Model& model, const terrain::Terrain& 
   m.planner_config = config;
   plan::Planner planner(model, terrain.map, std::move(config));
   planner.onProgress(progress);
+  planner.stopWhen([] { return stopSignal() != 0; });  // SIGINT/SIGTERM, once installed
   constexpr double kDeg = M_PI / 180.0;
   if (s.reference.type == ScenarioReference::Type::kPlanStep) {
     const auto& st = s.reference.plan_step;
@@ -184,8 +184,7 @@ void checkRowsAgainstSummary(const interface::Reference& ref, const nlohmann::js
 
 }  // namespace
 
-SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
-                        const Eigen::VectorXd& q_start) {
+SavedPlan readSavedPlan(const std::string& dir, const model::Model& model) {
   namespace fs = std::filesystem;
   const fs::path json_path = fs::path(dir) / "plan.json", csv_path = fs::path(dir) / "plan.csv";
   for (const fs::path& p : {json_path, csv_path})
@@ -214,9 +213,17 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
   }
   checkRowsAgainstSummary(saved.reference, saved.summary, csv_path.string());
   saved.summary = summaryOf(saved.summary);
+  saved.summary["from"] = dir;
+  return saved;
+}
+
+SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
+                        const Eigen::VectorXd& q_start) {
+  SavedPlan saved = readSavedPlan(dir, model);
+  const std::string csv = (std::filesystem::path(dir) / "plan.csv").string();
   const Eigen::VectorXd& q0 = saved.reference.points().front().q;
   if (q0.size() != q_start.size())
-    throw std::invalid_argument("--plan: " + csv_path.string() + ": not a plan for this model");
+    throw std::invalid_argument("--plan: " + csv + ": not a plan for this model");
   Eigen::VectorXd d = q0 - q_start;
   if (q0.segment<4>(3).dot(q_start.segment<4>(3)) < 0.0)
     d.segment<4>(3) = q0.segment<4>(3) + q_start.segment<4>(3);  // q ≡ −q
@@ -228,18 +235,18 @@ SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,
     const std::string name =
         worst < 7 ? kBase[worst] : "q_" + model.joints()[static_cast<size_t>(worst - 7)].name;
     std::ostringstream msg;
-    msg << "--plan: " << csv_path.string() << " starts " << off
-        << " off where this scenario's machine stands (" << name << ": " << q0[worst] << " against "
-        << q_start[worst] << "; at most " << kSavedPlanStartTolerance
+    msg << "--plan: " << csv << " starts " << off << " off where this scenario's machine stands ("
+        << name << ": " << q0[worst] << " against " << q_start[worst] << "; at most "
+        << kSavedPlanStartTolerance
         << "): plan this scenario with `walkex plan SCENARIO --out DIR`";
     throw std::invalid_argument(msg.str());
   }
-  saved.summary["from"] = dir;
   return saved;
 }
 
 nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   const Scenario sc = loadScenario(resolveScenario(cmd.scenario_path, "scenario"));
+  installStopSignals();  // a SIGTERM ends the solve at its iterate, which is written, marked
   std::optional<plan::Plan> warm;
   if (!cmd.warm_dir.empty()) {
     const std::filesystem::path nodes = std::filesystem::path(cmd.warm_dir) / "plan_nodes.json";
@@ -275,6 +282,11 @@ nlohmann::json runPlanCommand(const PlanCommand& cmd) {
   }
   j["command"] = "plan";
   j["scenario"] = sc.source;
+  if (const int sig = stopSignal()) {
+    j["interrupted"] = true;
+    j["signal"] = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : std::to_string(sig);
+    j["converged"] = false;
+  }
   j["planner_config"] = m.planner_config.source;
   RunInputs inputs = worldInputs(sc, *world);
   inputs.add("planner", m.planner_config.source, m.planner_config);

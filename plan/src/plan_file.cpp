@@ -68,8 +68,11 @@ void writePlanCsv(const std::string& path, const model::Model& model,
     os << ',';
     number(v);
   };
-  for (const interface::ReferencePoint& p : ref.points()) {
-    number(p.t);
+  // Every sample of the grid: a held or repeating reference (a stand, a stopped drive) is
+  // written out to its end, as long as it lasts.
+  for (long k = 0; k < ref.sampleCount(); ++k) {
+    const interface::ReferencePoint& p = ref.sampleAt(k);
+    number(ref.startTime() + ref.period() * static_cast<double>(k));
     for (int i = 0; i < 7; ++i) put(p.q[i]);
     for (const model::Joint& j : model.joints()) put(p.q[j.q_index]);
     for (int i = 0; i < 6; ++i) put(p.u[i]);

@@ -136,6 +136,7 @@ Plan Planner::solveAndSample(Built& built, double duration, int intervals, doubl
     options.warm_start_push = qp_multipliers->push;
     plan.first_guess.multipliers = true;
   }
+  options.stop = stop_;
   plan.report = nlp::solve(built.problem, options, progress_, duals);
   plan.report.solve_time_s += plan.first_guess.seconds;  // the whole solve
   plan.duration = duration;

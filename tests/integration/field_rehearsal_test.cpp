@@ -115,6 +115,21 @@ TEST_F(FieldRehearsal, DriveOverBumpInTwoProcessesPassesTheInProcessThresholds) 
   EXPECT_EQ(run["log"]["can_frames_dropped"].get<long>(), 0);
   EXPECT_EQ(static_cast<long>(lines(dir_ / "field" / "log.csv").size()) - 1,
             run["log"]["rows"].get<long>());
+  // The twin's truth cut in half: the ticks it no longer covers fail the report, never pass.
+  {
+    const auto truth = lines(dir_ / "sim" / "truth.csv");
+    std::ofstream cut(dir_ / "sim" / "truth.csv");
+    for (size_t i = 0; i < truth.size() / 2; ++i) cut << truth[i] << "\n";
+  }
+  test::Subprocess cut_report(
+      {kCli, "rehearsal-report", "--field", (dir_ / "field").string(), "--sim",
+       (dir_ / "sim").string(), "--scenario", scenario, "--out", (dir_ / "cut.json").string()},
+      (dir_ / "cut.txt").string());
+  EXPECT_EQ(cut_report.wait(30.0), 3) << cut_report.output();
+  const nlohmann::json c = readJson(dir_ / "cut.json");
+  EXPECT_FALSE(c["passed"].get<bool>());
+  EXPECT_GT(c["ticks_outside_truth"].get<int>(), 500);
+  EXPECT_THAT(c["failures"].dump(), HasSubstr("outside")) << c["failures"].dump();
   // The figures, for the note (not asserted: they are this machine's).
   std::cout << "rehearsal timing: " << run["timing"].dump()
             << "\nrealtime: " << run["realtime"].dump() << "\n";
@@ -307,6 +322,22 @@ TEST_F(FieldRehearsal, PreflightRefusesAPlanThatStartsAMetreFromTheMachine) {
       fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1", "--dry-run"}),
       (dir_ / "again.txt").string());
   EXPECT_EQ(again.wait(30.0), 0) << again.output();
+  EXPECT_THAT(again.output(), HasSubstr("plan valid"));
+  // The same plan with one row's base quaternion zeroed: the pre-flight's no-go names its row.
+  const interface::Reference stand = scriptedReference(model, sc, q0);
+  std::vector<interface::ReferencePoint> pts;
+  for (long k = 0; k < stand.sampleCount(); ++k) pts.push_back(stand.sampleAt(k));
+  ASSERT_GT(pts.size(), 100u);  // 2 s at 100 Hz, held points written out
+  pts[4].q.segment<4>(3).setZero();
+  plan::writePlanCsv((dir_ / "plan" / "plan.csv").string(), model,
+                     interface::Reference(0.0, 1.0 / sc.control_rate_hz, pts));
+  test::Subprocess bad(
+      fieldArgs({"--plan", (dir_ / "plan").string(), "--yes", "--preflight", "1", "--dry-run"}),
+      (dir_ / "bad.txt").string());
+  EXPECT_EQ(bad.wait(30.0), 4) << bad.output();
+  EXPECT_THAT(bad.output(), HasSubstr("walkex field: NO-GO: plan valid: "));
+  EXPECT_THAT(bad.output(), HasSubstr("plan.csv:6: base_qx..base_qw: expected a unit quaternion"));
+  EXPECT_EQ(readJson(dir_ / "field" / "run.json")["stop_reason"], "no_go");
   sim->signal(SIGINT);
   EXPECT_EQ(sim->wait(20.0), 0);
 }

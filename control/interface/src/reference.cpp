@@ -34,6 +34,13 @@ Reference::Reference(double t0, double dt, std::vector<ReferencePoint> points, l
   for (ReferencePoint& p : points_) p.drive = drive_;
 }
 
+const ReferencePoint& Reference::sampleAt(long k) const {
+  if (k < 0 || k >= sampleCount()) throw std::out_of_range("Reference::sampleAt: off its grid");
+  const long last = static_cast<long>(points_.size()) - 1;
+  if (k <= last) return points_[static_cast<size_t>(k)];
+  return period_ > 0 ? points_[static_cast<size_t>(k % period_)] : points_.back();
+}
+
 void Reference::sample(double t, ReferencePoint& out) const {
   if (points_.empty()) throw std::logic_error("Reference::sample: empty reference");
   // The index on the whole reference, then on its points: past the last one, the last (held)

@@ -1,6 +1,7 @@
 // The subcommands that plan and run a scenario: plan, run.
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <iterator>
@@ -48,6 +49,12 @@ int printPlanSummary(const nlohmann::json& j, const PlanCommand& cmd) {
   if (!cmd.leave_out.empty())
     std::printf("  solved with %s left out: a diagnosis; `walkex run --plan` refuses this plan\n",
                 j["left_out"].dump().c_str());
+  if (j.value("interrupted", false)) {
+    const int sig = j["signal"] == "SIGINT" ? SIGINT : SIGTERM;
+    std::printf("  interrupted by %s: the iterate it had reached is written, not converged\n",
+                j["signal"].get<std::string>().c_str());
+    return 128 + sig;
+  }
   return j["converged"].get<bool>() ? 0 : 3;
 }
 

@@ -21,6 +21,7 @@
 #include "walkex/harness/bus_spec.hpp"
 #include "walkex/harness/duration_histogram.hpp"
 #include "walkex/harness/frame_tap.hpp"
+#include "walkex/harness/plan_command.hpp"
 #include "walkex/harness/provenance.hpp"
 #include "walkex/harness/realtime.hpp"
 #include "walkex/harness/scenario.hpp"
@@ -132,7 +133,19 @@ struct FieldInputs {
       if (!fs::exists(csv))
         throw std::invalid_argument("--plan: " + csv.string() +
                                     " not found (write one with `walkex plan`)");
-      reference = plan::readPlanCsv(csv.string(), model);
+      // A plan that fails its checks is the pre-flight's no-go (its "plan valid" row names the
+      // file, row and field), not an error before the bus: the operator sees it among the rest.
+      try {
+        reference = fs::exists(fs::path(cmd.plan_dir) / "plan.json")
+                        ? readSavedPlan(cmd.plan_dir, model).reference
+                        : plan::readPlanCsv(csv.string(), model);
+        plan_summary = std::to_string(reference.sampleCount()) + " rows, " +
+                       std::to_string(reference.endTime() - reference.startTime()).substr(0, 5) +
+                       " s: every row finite, its times uniform, quaternions unit, joints within "
+                       "limits";
+      } catch (const std::exception& e) {
+        plan_error = e.what();
+      }
       maneuver_name = "plan " + cmd.plan_dir;
     } else {
       scenario = loadScenario(resolveScenario(cmd.maneuver, "--maneuver"));
@@ -142,7 +155,9 @@ struct FieldInputs {
             " is a planned maneuver: plan it with `walkex plan`, then --plan DIR");
       maneuver_name = scenario->name;
     }
-    period = scenario ? 1.0 / scenario->control_rate_hz : reference.period();
+    period = scenario             ? 1.0 / scenario->control_rate_hz
+             : plan_error.empty() ? reference.period()
+                                  : period;
   }
   BusSpec spec;
   model::MachineConfig machine;
@@ -152,6 +167,8 @@ struct FieldInputs {
   std::optional<Scenario> scenario;
   interface::Reference reference;
   std::string maneuver_name;
+  std::string plan_error;    ///< why a --plan failed its checks (the pre-flight's no-go)
+  std::string plan_summary;  ///< what a valid --plan is
   double period = 0.01;
 };
 
@@ -254,6 +271,8 @@ class FieldRun {
     in.measurement = &m_;
     in.estimate = est_;
     in.reference = &in_.reference;
+    in.plan_error = in_.plan_error.empty() ? nullptr : &in_.plan_error;
+    in.plan_summary = in_.scenario ? "scripted maneuver " + in_.maneuver_name : in_.plan_summary;
     in.sensors = &in_.sensors;
     in.control_period_s = in_.period;
     in.window_s = monotonicNow() - listen_start;

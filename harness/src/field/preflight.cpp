@@ -154,8 +154,21 @@ PreflightCheck estimator(const PreflightInput& in, const PreflightLimits& lim) {
   return c;
 }
 
+PreflightCheck planValid(const PreflightInput& in) {
+  PreflightCheck c{"plan valid", true, in.plan_summary};
+  if (in.plan_error) {
+    c.go = false;
+    c.detail = *in.plan_error;
+  }
+  return c;
+}
+
 PreflightCheck planStart(const PreflightInput& in, const PreflightLimits& lim) {
   PreflightCheck c{"plan start matches", false, ""};
+  if (in.plan_error) {
+    c.detail = "no valid plan to compare with";
+    return c;
+  }
   if (!in.estimate || !in.estimate->valid) {
     c.detail = "no estimate to compare with";
     return c;
@@ -215,8 +228,9 @@ PreflightCheck machineState(const PreflightInput& in) {
 
 std::vector<PreflightCheck> preflightChecks(const PreflightInput& in,
                                             const PreflightLimits& limits) {
-  return {heartbeats(in, limits), freshness(in, limits), ranges(in, limits), machineState(in),
-          estimator(in, limits),  planStart(in, limits), busLoad(in, limits)};
+  return {heartbeats(in, limits), freshness(in, limits), ranges(in, limits),
+          machineState(in),       estimator(in, limits), planValid(in),
+          planStart(in, limits),  busLoad(in, limits)};
 }
 
 bool allGo(const std::vector<PreflightCheck>& checks) {

@@ -107,6 +107,23 @@ void addRealtimeFigures(const nlohmann::json& field_run, const nlohmann::json& e
               {"events", ecu.value("events", nlohmann::json::array())}};
 }
 
+/// Files cut short: a truth that no longer covers every maneuver tick would judge only the ticks
+/// it still covers; a log with fewer rows than the field run wrote.
+void coverageFailures(int outside, int judged, const Table& truth, const Table& log,
+                      const nlohmann::json& field_run, nlohmann::json& failures) {
+  if (outside > 0)
+    failures.push_back(std::to_string(outside) + " of " + std::to_string(judged + outside) +
+                       " maneuver ticks lie outside " + truth.path + "'s time span (" +
+                       std::to_string(truth.rows.front()[0]) + " to " +
+                       std::to_string(truth.rows.back()[0]) +
+                       " s): cut short, or another rehearsal's; they cannot be judged");
+  const auto logged = field_run.find("log");
+  if (logged != field_run.end() && logged->contains("rows") &&
+      static_cast<long>(log.rows.size()) < (*logged)["rows"].get<long>())
+    failures.push_back(log.path + ": " + std::to_string(log.rows.size()) + " rows, run.json says " +
+                       std::to_string((*logged)["rows"].get<long>()) + " were written: cut short");
+}
+
 }  // namespace
 
 nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
@@ -167,6 +184,7 @@ nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
   nlohmann::json failures = nlohmann::json::array();
   if (r["metrics"]["fell"].get<bool>())
     failures.push_back("fell: the machine tipped over or its body hit the ground");
+  coverageFailures(outside, n, truth, log, field_run, failures);
   const std::string stop = field_run.value("stop_reason", "?");
   if (stop != "plan_end")
     failures.push_back("the field run ended by " + stop + ", not at the plan's end");

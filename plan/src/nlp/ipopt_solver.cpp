@@ -36,10 +36,12 @@ class Timed {
 class Adapter : public Ipopt::TNLP {
  public:
   Adapter(Problem& p, bool hessian, bool with_constraints, const ProgressFn& progress,
-          const Duals* start, int iteration_offset, double carry_until)
+          const std::function<bool()>& stop, const Duals* start, int iteration_offset,
+          double carry_until)
       : p_(p),
         hessian_(hessian),
         progress_(progress),
+        stop_(stop),
         start_(start),
         iteration_offset_(iteration_offset),
         carry_until_(carry_until),
@@ -52,6 +54,7 @@ class Adapter : public Ipopt::TNLP {
   double cost_final = 0.0;
   double evaluation_s = 0.0;  ///< in the problem's callbacks: costs, constraints, derivatives
   int regularized = 0;        ///< iterations whose step had δ_x > 0
+  bool stopped = false;       ///< the stop predicate ended the solve
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -131,6 +134,10 @@ class Adapter : public Ipopt::TNLP {
       progress_({iteration_offset_ + iter, obj, inf_pr, inf_du,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
                  regularization, carried});
+    if (stop_ && stop_()) {
+      stopped = true;
+      return false;  // Ipopt ends with User_Requested_Stop at this iterate
+    }
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
@@ -148,6 +155,7 @@ class Adapter : public Ipopt::TNLP {
   Problem& p_;
   bool hessian_;
   ProgressFn progress_;
+  std::function<bool()> stop_;
   const Duals* start_;
   int iteration_offset_;
   // The inertia correction carried over: what the next Hessian gets, what the last one got.
@@ -350,7 +358,7 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   problem.setHessianMultiplierFloor(o.hessian_multiplier_floor, o.hessian_multiplier_floors);
   problem.setHessianWithout(exact ? o.hessian_without : std::vector<std::string>{});
   Ipopt::SmartPtr<Adapter> nlp =
-      new Adapter(problem, second_order, exact, progress, start, iteration_offset,
+      new Adapter(problem, second_order, exact, progress, o.stop, start, iteration_offset,
                   exact ? o.hessian_regularization_carry_until : 0.0);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();  // fresh per solve
   setTolerances(*app, o);
@@ -373,6 +381,7 @@ SolveReport solveOnce(Problem& problem, const IpoptOptions& o, const ProgressFn&
   r.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.evaluation_time_s = nlp->evaluation_s;
   r.regularized_iterations = nlp->regularized;
+  r.stopped = nlp->stopped;
   r.status = statusName(status);
   r.linear_solver = o.linear_solver;
   if (kkt) {
@@ -452,7 +461,9 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
     limited.newton_after = 0;
     limited.max_iterations = std::min(o.newton_after, o.max_iterations);
     first = solveOnce(problem, limited, progress, nullptr, 0);
-    if (first.success || first.duals.empty() || first.iterations >= o.max_iterations) return first;
+    if (first.success || first.stopped || first.duals.empty() ||
+        first.iterations >= o.max_iterations)
+      return first;
     from = &first.duals;
     problem.start(x_from);
   }
@@ -460,7 +471,7 @@ SolveReport solve(Problem& problem, const IpoptOptions& o, const ProgressFn& pro
                                  progress, from, first.iterations);
   newton.newton_iterations = newton.iterations;
   newton = start == nullptr ? then(first, newton) : newton;
-  if (newton.success || newton.iterations >= o.max_iterations) return newton;
+  if (newton.success || newton.stopped || newton.iterations >= o.max_iterations) return newton;
   // The Newton phase failed (the exact Hessian far from convex, a restoration that failed): the
   // limited-memory method goes on from where the Newton phase started, nothing of it lost.
   problem.setValues(x_from.data());

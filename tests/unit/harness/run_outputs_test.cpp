@@ -63,6 +63,38 @@ TEST(RunOutputs, ATerminatedRunIsWrittenAndCountedAsInterrupted) {
   }
 }
 
+TEST(RunOutputs, ATerminatedPlanWritesItsIterateMarkedAndARunPlanningIsCountedAsInterrupted) {
+  const fs::path d = scratch("plan_killed");
+  test::Subprocess plan({WALKEX_CLI, "plan", "plan_step_turn30", "--out", (d / "plan").string()},
+                        (d / "plan.txt").string());
+  ASSERT_TRUE(plan.waitForOutput("walkex plan: iteration", 120.0)) << plan.output();
+  plan.signal(SIGTERM);
+  EXPECT_EQ(plan.wait(60.0), 128 + SIGTERM) << plan.output();
+  std::ifstream in(d / "plan" / "plan.json");
+  ASSERT_TRUE(in) << plan.output();
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j.at("interrupted").get<bool>());
+  EXPECT_EQ(j.at("signal"), "SIGTERM");
+  EXPECT_FALSE(j.at("converged").get<bool>());
+  EXPECT_EQ(j.at("status"), "User_Requested_Stop");
+  EXPECT_GT(lines(d / "plan" / "plan.csv"), 10);  // the iterate it had reached, sampled
+  EXPECT_THAT(plan.output(), HasSubstr("interrupted by SIGTERM"));
+
+  test::Subprocess run({WALKEX_CLI, "run", "plan_step_turn30", "--out", (d / "run").string()},
+                       (d / "run.txt").string());
+  ASSERT_TRUE(run.waitForOutput("planning: iteration", 120.0)) << run.output();
+  run.signal(SIGINT);
+  EXPECT_EQ(run.wait(60.0), 128 + SIGINT) << run.output();
+  std::ifstream rin(d / "run" / "run.json");
+  ASSERT_TRUE(rin) << run.output();
+  const nlohmann::json r = nlohmann::json::parse(rin);
+  EXPECT_TRUE(r.at("interrupted").get<bool>());
+  EXPECT_EQ(r.at("signal"), "SIGINT");
+  EXPECT_FALSE(r.at("passed").get<bool>());
+  EXPECT_EQ(r.at("plan").at("status"), "User_Requested_Stop");
+  fs::remove_all(d);
+}
+
 /// The process's resident memory, kB (/proc).
 long residentKb(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");

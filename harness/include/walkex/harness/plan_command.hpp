@@ -51,7 +51,12 @@ struct SavedPlan {
   nlohmann::json summary;  ///< plan.json, with `from`: the folder
   bool converged = false;
 };
-/// Reads DIR/plan.json and DIR/plan.csv and checks that the plan starts where the machine stands
+/// Reads DIR/plan.json and DIR/plan.csv and checks them against each other: every row of plan.csv
+/// (plan_file.hpp's checks: finite, uniform increasing times, unit quaternions, joint limits) and
+/// as many rows as plan.json's duration. Throws std::invalid_argument naming the file, its row and
+/// the field. The field runner's pre-flight reads a plan with it.
+SavedPlan readSavedPlan(const std::string& dir, const model::Model& model);
+/// readSavedPlan, then checks that the plan starts where the machine stands
 /// (q_start): within `kSavedPlanStartTolerance` on every coordinate of q (m, quaternion
 /// components, rad). Throws std::invalid_argument naming the folder, the file or the coordinate.
 SavedPlan loadSavedPlan(const std::string& dir, const model::Model& model,

@@ -42,6 +42,8 @@ struct PreflightInput {
   const interface::Measurement* measurement = nullptr;
   const interface::EstimatedState* estimate = nullptr;  ///< null: the estimator never initialised
   const interface::Reference* reference = nullptr;
+  const std::string* plan_error = nullptr;  ///< a plan that failed its checks: no-go
+  std::string plan_summary;                 ///< what the maneuver is, for the "plan valid" row
   const model::SensorConfig* sensors = nullptr;
   double control_period_s = 0.01;
   double window_s = 2.0;                    ///< how long the bus was listened to

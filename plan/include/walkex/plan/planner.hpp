@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -83,6 +84,9 @@ class Planner {
   const PlannerConfig& config() const { return cfg_; }
   /// Called after every Ipopt iteration of drive() and step() (a solve takes seconds to minutes).
   void onProgress(nlp::ProgressFn fn) { progress_ = std::move(fn); }
+  /// Asked after every iteration of the solve: true ends it at that iterate, not converged
+  /// (its report says `stopped`); the first-guess QPs finish first (each is short).
+  void stopWhen(std::function<bool()> fn) { stop_ = std::move(fn); }
 
  private:
   friend class PlannerDiagnostics;
@@ -96,6 +100,7 @@ class Planner {
   CollisionPairs shapes_;   // from the model's URDF
   CollisionCovers covers_;  // of shapes_
   nlp::ProgressFn progress_;
+  std::function<bool()> stop_;
 };
 
 }  // namespace walkex::plan

@@ -3,12 +3,16 @@
 // time they give what a reference sampled to its end would.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
 #include "walkex/control/reference/scripted_reference.hpp"
 #include "walkex/model/load.hpp"
+#include "walkex/plan/plan_file.hpp"
 
 namespace walkex::control {
 namespace {
@@ -96,6 +100,25 @@ TEST(LongReference, APostureSineRepeatsOnePeriod) {
   // A period that is no whole number of samples: the whole duration is sampled.
   s.frequency = 0.3;
   EXPECT_EQ(postureSineReference(heap(), q0, s, 20.0, 0.01).points().size(), 2001u);
+}
+
+TEST(LongReference, WrittenAsAPlanEverySampleOfItsGridIsARow) {
+  const interface::Reference stand = standReference(heap(), standing(), 5.0, 0.01);
+  ASSERT_EQ(stand.sampleCount(), 501);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("walkex_long_ref_" + std::to_string(::getpid()) + ".csv");
+  plan::writePlanCsv(path.string(), heap(), stand);
+  const interface::Reference back = plan::readPlanCsv(path.string(), heap());
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.points().size(), 501u);
+  EXPECT_DOUBLE_EQ(back.endTime(), 5.0);
+  interface::ReferencePoint a(heap()), b(heap());
+  for (const double t : {0.0, 2.5, 5.0}) {
+    stand.sample(t, a);
+    back.sample(t, b);
+    expectSamePoint(a, b, 1e-12, "read back");
+  }
+  EXPECT_THROW(stand.sampleAt(501), std::out_of_range);
 }
 
 TEST(LongReference, AnEndBeforeTheLastPointOrAPeriodWithoutItsPointsIsRefused) {

@@ -64,7 +64,14 @@ class Reference {
   double period() const { return dt_; }
   /// t has reached the end (within round-off of a clock summed tick by tick).
   bool ended(double t) const { return t >= endTime() - 1e-6; }
+  /// The stored points (a held or repeating reference stores fewer than its grid has).
   const std::vector<ReferencePoint>& points() const { return points_; }
+  /// Samples on its grid, held and repeated ones included.
+  long sampleCount() const { return points_.empty() ? 0 : end_index_ + 1; }
+  /// Sample k of the grid (0 ≤ k < sampleCount()): a stored point, the held last one, or the
+  /// same phase of the first period. Its `t` is the stored point's; the grid's is
+  /// startTime() + period() · k.
+  const ReferencePoint& sampleAt(long k) const;
   bool empty() const { return points_.empty(); }
   /// Every point keeps all four wheels in stance (ReferencePoint::drive).
   bool drive() const { return drive_; }

@@ -106,6 +106,9 @@ struct IpoptOptions {
   double derivative_test_tolerance = 1e-4;
   double derivative_test_perturbation = 1e-7;  ///< forward differences: 1e-8 (Ipopt's default) lets
                                                ///< round-off of |g| ~ 1e3 rows show as 1e-4 errors
+  /// Asked after every iteration: true ends the solve at that iterate (Ipopt's
+  /// User_Requested_Stop; SolveReport::stopped). `walkex plan` and `run` ask for a SIGTERM.
+  std::function<bool()> stop;
 };
 
 /// `base` made for a QP (nlp/local_qp.hpp): its exact Hessian, evaluated once with the Jacobian,
@@ -120,7 +123,8 @@ inline IpoptOptions forQuadraticProblem(IpoptOptions base) {
 }
 
 struct SolveReport {
-  std::string status;  ///< Ipopt's return status, e.g. "Solve_Succeeded"
+  std::string status;    ///< Ipopt's return status, e.g. "Solve_Succeeded"
+  bool stopped = false;  ///< IpoptOptions::stop ended it
   bool success = false;
   int iterations = 0;
   double solve_time_s = 0.0;
