@@ -27,6 +27,7 @@ add_library(walkex_harness
   src/staged_output.cpp
   src/streamed_file.cpp
   src/plan_command.cpp
+  src/saved_plan.cpp
   src/run_command.cpp
   src/estimator_metrics.cpp
   src/field/bus_spec.cpp
@@ -51,6 +52,7 @@ add_library(walkex_harness
   src/run/fault_schedule.cpp
   src/run_metrics.cpp
   src/scenario.cpp
+  src/scenario_reference.cpp
   src/standing_start.cpp
   src/plot_command.cpp
   src/render_command.cpp

@@ -126,12 +126,18 @@ endif()
 # The CAN decoders under libFuzzer (clang) for 60 s: no crash, no sanitizer report.
 add_test(NAME can.fuzz_decoder
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60)
-# COST: the two longest tests start first, beside each other, not at the end alone.
+# COST: the longest tests start first, beside each other, not at the end alone.
 set_tests_properties(can.fuzz_decoder PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 1000)
-# The files a user writes (machine.yaml, sensors.yaml, terrain specs, the URDF) the same way.
+# The files a user writes (machine.yaml, sensors.yaml, controller.yaml, planner.yaml, scenarios,
+# terrain specs, the URDF) the same way, and the plan files read back (plan.csv, plan_nodes.json,
+# plan.json with its plan.csv).
 add_test(NAME config.fuzz_files
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60 config)
 set_tests_properties(config.fuzz_files PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 1000)
+add_test(NAME plan.fuzz_files
+  COMMAND ${CMAKE_COMMAND} -E env WALKEX=$<TARGET_FILE:walkex>
+    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60 plan)
+set_tests_properties(plan.fuzz_files PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 1000)
 
 # `cmake --install` into a temporary prefix: the installed binary finds its assets beside itself.
 add_test(NAME install.relocatable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})

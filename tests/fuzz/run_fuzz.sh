@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds a fuzz target with clang's libFuzzer (+ ASan/UBSan) and runs it.
 # Usage: run_fuzz.sh SOURCE_DIR BUILD_DIR [SECONDS] [TARGET]; TARGET can (the bus decoders, the
-# default) or config (machine.yaml, sensors.yaml, terrain specs, the URDF). Exit 77 (skip)
+# default), config (machine.yaml, sensors.yaml, controller.yaml, planner.yaml, scenarios,
+# terrain specs, the URDF) or plan (plan.csv, plan_nodes.json, plan.json). Exit 77 (skip)
 # without clang++.
 set -euo pipefail
 src=$1 build=$2 seconds=${3:-60} target=${4:-can}
@@ -21,6 +22,8 @@ case $target in
     ;;
   config)
     sources=("$src"/tests/fuzz/config_fuzz.cpp "$src"/terrain/src/{terrain_spec,soil}.cpp
+             "$src"/control/src/controller_config.cpp "$src"/plan/src/planner_config.cpp
+             "$src"/harness/src/{scenario,pass_limit}.cpp
              "${common[@]}")
     # Seeds: the shipped files, each behind the byte that picks its parser.
     seed() { { printf "\\x$(printf %02x "$1")"; cat "$2"; } > "$corpus/seed-$(basename "$2")"; }
@@ -28,14 +31,44 @@ case $target in
     seed 1 "$src"/assets/heap/sensors.yaml
     for t in "$src"/assets/terrain/*.yaml; do seed 2 "$t"; done
     seed 3 "$src"/assets/heap/heap.urdf
+    seed 4 "$src"/assets/heap/controller.yaml
+    seed 5 "$src"/assets/plan/planner.yaml
+    for t in "$src"/assets/scenarios/*.yaml; do seed 6 "$t"; done
     ;;
-  *) echo "run_fuzz.sh: unknown target '$target' (can or config)"; exit 2 ;;
+  plan)
+    sources=("$src"/tests/fuzz/plan_fuzz.cpp "$src"/harness/src/saved_plan.cpp
+             "$src"/plan/src/plan_file.cpp "$src"/control/interface/src/reference.cpp
+             "${common[@]}")
+    # Seeds: a shipped maneuver's plan (WALKEX: the CLI, set by CTest), cut to its first 40
+    # samples with plan.json's duration to match; without the CLI, an empty corpus.
+    if [ -n "${WALKEX:-}" ] && [ -z "$(ls -A "$corpus")" ]; then
+      "$WALKEX" plan plan_drive_crab --out "$build/plan-seed" >/dev/null 2>&1 || true
+      if [ -f "$build/plan-seed/plan.csv" ]; then
+        head -41 "$build/plan-seed/plan.csv" > "$build/plan-seed/cut.csv"
+        /usr/bin/python3 - "$build/plan-seed" <<'PY'
+import json, sys
+d = sys.argv[1]
+j = json.load(open(d + "/plan.json"))
+rows = open(d + "/cut.csv").read().splitlines()[1:]
+j["duration_s"] = float(rows[-1].split(",")[0]) - float(rows[0].split(",")[0])
+json.dump(j, open(d + "/cut.json", "w"))
+PY
+        { printf '\x00'; cat "$build/plan-seed/cut.csv"; } > "$corpus/seed-plan.csv"
+        { printf '\x01'; cat "$build/plan-seed/plan_nodes.json"; } > "$corpus/seed-plan_nodes.json"
+        { printf '\x02'; cat "$build/plan-seed/cut.json"; printf '\n=====\n'
+          cat "$build/plan-seed/cut.csv"; } > "$corpus/seed-plan.json"
+      fi
+    fi
+    ;;
+  *) echo "run_fuzz.sh: unknown target '$target' (can, config or plan)"; exit 2 ;;
 esac
 bin="$build/${target}_fuzz"
 if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null | head -1)" ]; then
   clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$src"/hw_can/include -I"$src"/control/interface/include -I"$src"/control/model/include \
-    -I"$src"/common/include -I"$src"/terrain/include \
+    -I"$src"/common/include -I"$src"/terrain/include -I"$src"/control/include \
+    -I"$src"/plan/include -I"$src"/harness/include -I"$src"/twin/include \
+    -DWALKEX_FUZZ_ASSETS="\"$src/assets\"" \
     -isystem /usr/include/eigen3 \
     "${sources[@]}" -o "$bin" \
     -lurdfdom_model -lconsole_bridge -ltinyxml2 -lyaml-cpp
