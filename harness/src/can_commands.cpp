@@ -52,6 +52,7 @@ std::string canTableText() {
 
 }  // namespace walkex::harness
 
+#include <filesystem>
 #include <fstream>
 
 #include "walkex/can/candump_log.hpp"
@@ -60,8 +61,11 @@ std::string canTableText() {
 namespace walkex::harness {
 
 std::string canReplayText(const std::string& path, int limit) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error("log: " + path + ": is a folder, not a candump log");
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot be opened for reading");
+  if (!in) throw std::runtime_error("log: " + path + ": cannot be opened for reading");
   const model::Model model =
       model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath());
   const can::MessageSet set(model);

@@ -202,7 +202,7 @@ nlohmann::json runEcuSim(const EcuSimCommand& cmd) {
   const BusSpec spec = checkedBus(cmd);
   const Scenario sc =
       loadScenario(cmd.scenario_path.empty() ? model::assetPath("scenarios/stand_flat.yaml")
-                                             : cmd.scenario_path);
+                                             : resolveScenario(cmd.scenario_path, "--scenario"));
   const std::uint64_t seed = cmd.seed >= 0 ? static_cast<std::uint64_t>(cmd.seed) : sc.seed;
   const std::unique_ptr<World> world = makeWorld(sc, seed);
   const model::Model& model = world->model;

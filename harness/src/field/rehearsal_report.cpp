@@ -127,7 +127,7 @@ void coverageFailures(int outside, int judged, const Table& truth, const Table& 
 }  // namespace
 
 nlohmann::json rehearsalReport(const RehearsalReportCommand& cmd) {
-  const Scenario sc = loadScenario(cmd.scenario_path);
+  const Scenario sc = loadScenario(resolveScenario(cmd.scenario_path, "--scenario"));
   const model::MachineConfig machine = model::loadMachineConfig(model::defaultMachinePath());
   const model::Model model = model::loadModel(model::defaultUrdfPath(), machine);
   const fs::path field(cmd.field_dir), sim(cmd.sim_dir);

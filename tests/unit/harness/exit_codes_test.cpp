@@ -1,7 +1,9 @@
 // docs/harness.md's table of exit codes, command by command: 0 success, 1 error, 2 usage, 3 the
 // work ran and failed its checks.
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -44,6 +46,42 @@ TEST(ExitCodes, UsageErrorsAreTwoAndHelpIsZero) {
   EXPECT_EQ(
       runCli("twin --terrain /nonexistent/terrain.yaml --out " + scratch("x").string()).exit_code,
       1);
+}
+
+TEST(ExitCodes, AnErrorNamesItsPlaceTheScenarioLineKeyOrTheOption) {
+  const auto d = scratch("names");
+  std::filesystem::create_directories(d);
+  const std::string flat = std::string(WALKEX_ASSETS_DIR) + "/terrain/flat_firm.yaml";
+  struct Case {
+    std::string scenario_body, expected;
+  };
+  // A file the scenario names: the scenario's file, line and key, whatever is wrong with it.
+  for (const Case& c : std::vector<Case>{
+           {"terrain: /nonexistent/t.yaml\n", "s.yaml:3: terrain: '/nonexistent/t.yaml'"},
+           {"terrain: ''\n", "s.yaml:3: terrain: expected a file, got an empty path"},
+           {"terrain: " + flat + "\ncontroller_config: .\n",
+            "s.yaml:4: controller_config: '.' (" + d.string() + "/): is a folder"},
+           {"terrain: " + flat + "\ntwin: {urdf: missing.urdf}\n",
+            "s.yaml:4: twin.urdf: 'missing.urdf' (" + (d / "missing.urdf").string() +
+                "): no such file"}}) {
+    std::ofstream(d / "s.yaml") << "duration_s: 1\nreference: {type: stand}\n" << c.scenario_body;
+    const test::CliRun r =
+        runCli("run " + (d / "s.yaml").string() + " --out " + (d / "out").string());
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.expected)) << c.scenario_body;
+  }
+  // A folder given as a log, and a scenario given to an option: the option and the path.
+  const test::CliRun log = runCli("can-replay " + d.string());
+  EXPECT_EQ(log.exit_code, 1) << log.out;
+  EXPECT_THAT(log.out, HasSubstr("log: " + d.string() + ": is a folder"));
+  const test::CliRun sim = runCli("ecu-sim --scenario /nonexistent/s.yaml --duration 1");
+  EXPECT_EQ(sim.exit_code, 1) << sim.out;
+  EXPECT_THAT(sim.out, HasSubstr("--scenario: '/nonexistent/s.yaml'"));
+  const test::CliRun rep = runCli("rehearsal-report --field " + d.string() + " --sim " +
+                                  d.string() + " --scenario no_such_scenario");
+  EXPECT_EQ(rep.exit_code, 1) << rep.out;
+  EXPECT_THAT(rep.out, HasSubstr("--scenario: 'no_such_scenario'"));
+  std::filesystem::remove_all(d);
 }
 
 TEST(ExitCodes, CanLoadIsThreeAboveFiftyPercent) {

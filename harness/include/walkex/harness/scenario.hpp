@@ -221,7 +221,9 @@ struct Scenario {
 };
 
 /// `overrides` (`walkex run --set`): values over the file's; those under `terrain.` go to its
-/// terrain spec (Scenario::terrain_overrides), the others to the scenario.
+/// terrain spec (Scenario::terrain_overrides), the others to the scenario. The files it names
+/// (terrain, controller_config, planner_config, twin.urdf, twin.machine) must exist: else a
+/// ConfigError naming the scenario's line and key.
 Scenario loadScenario(const std::string& path, const std::vector<config::Override>& overrides = {});
 /// The same from the file's text; `path` names it and anchors its relative paths.
 Scenario parseScenario(const std::string& text, const std::string& path,
