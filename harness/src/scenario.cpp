@@ -87,9 +87,10 @@ Scenario parseScenario(const std::string& text, const std::string& path,
 }
 
 std::string resolveScenario(const std::string& name, const std::string& option) {
-  if (std::filesystem::exists(name)) return name;
+  std::error_code ec;  // a name the system refuses (too long, …) is neither: not a throw
+  if (std::filesystem::exists(name, ec)) return name;
   const std::string asset = model::assetPath("scenarios/" + name + ".yaml");
-  if (std::filesystem::exists(asset)) return asset;
+  if (std::filesystem::exists(asset, ec)) return asset;
   throw std::invalid_argument(option + ": '" + name +
                               "' is neither a scenario file nor a name in " +
                               model::assetPath("scenarios") + " (e.g. drive_over_bump)");

@@ -1,9 +1,9 @@
 // libFuzzer target for the files a user writes: machine.yaml, sensors.yaml, controller.yaml,
-// planner.yaml and scenarios through the typed configuration, a terrain spec, and the URDF
-// through its pre-parse and the model build. The first byte picks which; the rest is the file's
-// text. Every input must either load or throw
-// the project's own error (ConfigError, ModelError): no crash, hang or sanitizer report. Seeded
-// with the shipped assets (tests/fuzz/run_fuzz.sh); in CI it runs 60 s.
+// planner.yaml, scenarios and sweep files through the typed configuration, a terrain spec, and the
+// URDF through its pre-parse and the model build. The first byte picks which; the rest is the
+// file's text. Every input must either load or throw the project's own error (ConfigError,
+// ModelError): no crash, hang or sanitizer report. Seeded with the shipped assets
+// (tests/fuzz/run_fuzz.sh); in CI it runs 60 s.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -11,6 +11,7 @@
 #include "walkex/common/config/field.hpp"
 #include "walkex/control/controller_config.hpp"
 #include "walkex/harness/scenario.hpp"
+#include "walkex/harness/sweep/sweep_spec.hpp"
 #include "walkex/model/errors.hpp"
 #include "walkex/model/load.hpp"
 #include "walkex/model/machine_config.hpp"
@@ -23,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
-    switch (data[0] % 7) {
+    switch (data[0] % 8) {
       case 0:
         model::parseMachineConfig(text, "fuzz/machine.yaml");
         break;
@@ -41,6 +42,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       case 5:
         plan::parsePlannerConfig(text, "fuzz/planner.yaml");
+        break;
+      case 7:
+        harness::sweep::parseSweepSpec(text, std::string(WALKEX_FUZZ_ASSETS) + "/sweeps/fuzz.yaml");
         break;
       default:
         // A scenario names its other files; those it finds are the shipped ones (their paths

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds a fuzz target with clang's libFuzzer (+ ASan/UBSan) and runs it.
 # Usage: run_fuzz.sh SOURCE_DIR BUILD_DIR [SECONDS] [TARGET]; TARGET can (the bus decoders, the
-# default), config (machine.yaml, sensors.yaml, controller.yaml, planner.yaml, scenarios,
-# terrain specs, the URDF) or plan (plan.csv, plan_nodes.json, plan.json). Exit 77 (skip)
+# default), config (machine.yaml, sensors.yaml, controller.yaml, planner.yaml, scenarios, sweep
+# files, terrain specs, the URDF) or plan (plan.csv, plan_nodes.json, plan.json). Exit 77 (skip)
 # without clang++.
 set -euo pipefail
 src=$1 build=$2 seconds=${3:-60} target=${4:-can}
@@ -23,7 +23,7 @@ case $target in
   config)
     sources=("$src"/tests/fuzz/config_fuzz.cpp "$src"/terrain/src/{terrain_spec,soil}.cpp
              "$src"/control/src/controller_config.cpp "$src"/plan/src/planner_config.cpp
-             "$src"/harness/src/{scenario,pass_limit}.cpp
+             "$src"/harness/src/{scenario,pass_limit}.cpp "$src"/harness/src/sweep/sweep_spec.cpp
              "${common[@]}")
     # Seeds: the shipped files, each behind the byte that picks its parser.
     seed() { { printf "\\x$(printf %02x "$1")"; cat "$2"; } > "$corpus/seed-$(basename "$2")"; }
@@ -34,6 +34,7 @@ case $target in
     seed 4 "$src"/assets/heap/controller.yaml
     seed 5 "$src"/assets/plan/planner.yaml
     for t in "$src"/assets/scenarios/*.yaml; do seed 6 "$t"; done
+    for t in "$src"/assets/sweeps/*.yaml; do seed 7 "$t"; done
     ;;
   plan)
     sources=("$src"/tests/fuzz/plan_fuzz.cpp "$src"/harness/src/saved_plan.cpp

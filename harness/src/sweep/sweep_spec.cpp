@@ -154,7 +154,8 @@ std::string scenarioFile(const SpecReader& r, const std::string& source, const Y
                          const std::string& field) {
   const std::filesystem::path given(n.Scalar());
   const std::filesystem::path here = std::filesystem::path(source).parent_path() / given;
-  if (!given.is_absolute() && std::filesystem::exists(here))
+  std::error_code ec;  // a name the system refuses (too long, …) is no file here: not a throw
+  if (!given.is_absolute() && std::filesystem::exists(here, ec))
     return here.lexically_normal().string();
   try {
     return resolveScenario(n.Scalar(), field);

@@ -80,6 +80,18 @@ TEST(SweepSpec, RefusesBadInputWithFileLineAndField) {
             std::string::npos);
 }
 
+TEST(SweepSpec, AScenarioNameTheSystemRefusesIsRefusedAtItsLineNotThrownPast) {
+  // Found by config.fuzz_files: a name longer than a path may be made std::filesystem::exists
+  // throw (ENAMETOOLONG), past every reader's error.
+  try {
+    parseSweepSpec("samples: 1\nscenario: " + std::string(5000, 'a') + "\n", "long.yaml");
+    ADD_FAILURE() << "a 5000-character scenario name accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("long.yaml:2: scenario:"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(resolveScenario(std::string(5000, 'b'), "--scenario"), std::invalid_argument);
+}
+
 TEST(SweepSpec, ShardsAreKOfNFromZero) {
   EXPECT_EQ(parseShard("1/4").index, 1);
   EXPECT_EQ(parseShard("1/4").count, 4);
