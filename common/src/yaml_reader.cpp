@@ -11,15 +11,21 @@ namespace walkex::config {
 
 int lineOf(const YAML::Node& n) { return n && n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 
-std::string readFileText(const std::string& path, std::uintmax_t max_bytes) {
+std::string notAFile(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (!ec && fs::is_directory(st)) throw ConfigError(path, 0, "file", "is a folder, not a file");
-  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
-    throw ConfigError(path, 0, "file", "is not a regular file (a device, pipe or socket)");
+  if (ec || !fs::exists(st) || fs::is_regular_file(st)) return "";
+  return fs::is_directory(st) ? "is a folder, not a file"
+                              : "is not a regular file (a device, pipe or socket)";
+}
+
+std::string readFileText(const std::string& path, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  if (const std::string why = notAFile(path); !why.empty()) throw ConfigError(path, 0, "file", why);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "file", "cannot be opened for reading");
+  std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
   if (!ec && size > max_bytes)
     throw ConfigError(path, 0, "file",

@@ -52,18 +52,17 @@ std::string canTableText() {
 
 }  // namespace walkex::harness
 
-#include <filesystem>
 #include <fstream>
 
 #include "walkex/can/candump_log.hpp"
 #include "walkex/can/codec.hpp"
+#include "walkex/common/config/yaml_reader.hpp"
 
 namespace walkex::harness {
 
 std::string canReplayText(const std::string& path, int limit) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw std::runtime_error("log: " + path + ": is a folder, not a candump log");
+  if (const std::string why = config::notAFile(path); !why.empty())
+    throw std::runtime_error("log: " + path + ": " + why);
   std::ifstream in(path);
   if (!in) throw std::runtime_error("log: " + path + ": cannot be opened for reading");
   const model::Model model =

@@ -1,8 +1,8 @@
 #include "walkex/harness/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 #include "walkex/common/config/yaml_reader.hpp"
@@ -11,37 +11,33 @@
 namespace walkex::harness {
 namespace {
 
-/// The line where `key` (its last part: "urdf" of "twin.urdf") is set in the file; 0 where it is
-/// not (an override).
-int lineOfKey(const std::string& text, const std::string& key) {
-  const std::string last = key.substr(key.rfind('.') + 1);
-  std::istringstream in(text);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++n;
-    const size_t at = line.find_first_not_of(" \t{,");
-    if (at != std::string::npos && line.compare(at, last.size(), last) == 0 &&
-        line.find(':', at) == at + last.size())
-      return n;
-    if (line.find(last + ":") != std::string::npos) return n;  // a flow map: {urdf: …}
+/// The line where `key` ("terrain", "twin.urdf") is set in the file; 0 where it is not (an
+/// override set it).
+int lineOfKey(const YAML::Node& root, const std::string& key) {
+  YAML::Node n = root;
+  for (size_t from = 0; from <= key.size();) {
+    const size_t dot = std::min(key.find('.', from), key.size());
+    if (!n.IsMap()) return 0;
+    n = n[key.substr(from, dot - from)];
+    from = dot + 1;
   }
-  return 0;
+  return config::lineOf(n);
 }
 
-void checkNamedFile(const std::string& text, const std::string& scenario, const std::string& key,
+void checkNamedFile(const YAML::Node& root, const std::string& scenario, const std::string& key,
                     const std::string& given, const std::string& resolved, bool required = false) {
   const auto fail = [&](const std::string& what) {
-    throw ConfigError(scenario, lineOfKey(text, key), key, what);
+    throw ConfigError(scenario, lineOfKey(root, key), key, what);
   };
   if (given.empty()) {
     if (required) fail("expected a file, got an empty path");
     return;
   }
   std::error_code ec;
-  const auto st = std::filesystem::status(resolved, ec);
-  if (!std::filesystem::exists(st)) fail("'" + given + "' (" + resolved + "): no such file");
-  if (!std::filesystem::is_regular_file(st))
-    fail("'" + given + "' (" + resolved + "): is a folder or special file, not a file");
+  if (!std::filesystem::exists(resolved, ec))
+    fail("'" + given + "' (" + resolved + "): no such file");
+  if (const std::string why = config::notAFile(resolved); !why.empty())
+    fail("'" + given + "' (" + resolved + "): " + why);
 }
 
 }  // namespace
@@ -50,12 +46,14 @@ Scenario loadScenario(const std::string& path, const std::vector<config::Overrid
   const std::string text = config::readFileText(path);
   Scenario s = parseScenario(text, path, overrides);
   // A file the scenario names is refused here, naming the scenario's line and key, not later
-  // by the reader of that file naming only itself (or nothing, for an empty path).
-  checkNamedFile(text, path, "terrain", s.terrain, s.terrain_path, true);
-  checkNamedFile(text, path, "controller_config", s.controller_config, s.controller_config_path);
-  checkNamedFile(text, path, "planner_config", s.planner_config, s.planner_config_path);
-  checkNamedFile(text, path, "twin.urdf", s.twin.urdf, s.twin.urdf_path);
-  checkNamedFile(text, path, "twin.machine", s.twin.machine, s.twin.machine_path);
+  // by the reader of that file naming only itself (or nothing, for an empty path). The text is
+  // loaded once more for the keys' lines: a small file, at load only.
+  const YAML::Node root = YAML::Load(text);
+  checkNamedFile(root, path, "terrain", s.terrain, s.terrain_path, true);
+  checkNamedFile(root, path, "controller_config", s.controller_config, s.controller_config_path);
+  checkNamedFile(root, path, "planner_config", s.planner_config, s.planner_config_path);
+  checkNamedFile(root, path, "twin.urdf", s.twin.urdf, s.twin.urdf_path);
+  checkNamedFile(root, path, "twin.machine", s.twin.machine, s.twin.machine_path);
   return s;
 }
 

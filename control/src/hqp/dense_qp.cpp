@@ -413,37 +413,36 @@ QpStatus DenseQp::run(const VectorRef& g, const MatrixRef& C, const VectorRef& d
   }
 }
 
+double DenseQp::normOf(int id) const {
+  if (id < me_) return C_->row(id).norm();
+  if (id < me_ + 2 * mi_) return row_norm_[(id - me_) / 2];
+  return 1.0;  // a bound's normal
+}
+
+double DenseQp::allowance(int id, double factor) const {
+  return factor * options_.feasibility_tolerance * std::max(1.0, std::abs(rhs(id)) / normOf(id));
+}
+
 bool DenseQp::allConstraintsMet() {
   const Eigen::Index n = n_;
   refreshRowValues();
   const double slack = 10.0 * options_.feasibility_tolerance;
   for (int k = 0; k < me_; ++k) {
-    const double cn = std::max(C_->row(k).norm(), 1e-300);
+    const double cn = std::max(normOf(k), 1e-300);
     if (std::abs(C_->row(k).dot(x_.head(n)) - (*d_rhs_)[k]) / cn >
         slack * std::max(1.0, std::abs((*d_rhs_)[k]) / cn))
       return false;
   }
   for (int id = me_; id < me_ + 2 * mi_ + 2 * nb_; ++id) {
-    if (id < me_ + 2 * mi_ && row_norm_[(id - me_) / 2] == 0.0) continue;
-    const double scale = id < me_ + 2 * mi_ ? row_norm_[(id - me_) / 2] : 1.0;
-    if (violation(id) > slack * std::max(1.0, std::abs(rhs(id)) / scale)) return false;
+    if (normOf(id) == 0.0) continue;  // a zero row: its bounds were checked at the start
+    if (violation(id) > allowance(id, 10.0)) return false;
   }
   return true;
 }
 
-double DenseQp::scaleOf(int id) const {
-  double norm = 1.0;  // a bound's normal
-  if (id < me_)
-    norm = C_->row(id).norm();
-  else if (id < me_ + 2 * mi_)
-    norm = row_norm_[(id - me_) / 2];
-  return std::max(norm, std::abs(rhs(id)));
-}
+double DenseQp::scaleOf(int id) const { return std::max(normOf(id), std::abs(rhs(id))); }
 
-bool DenseQp::isViolated(int id) const {
-  const double norm = id < me_ + 2 * mi_ && id >= me_ ? row_norm_[(id - me_) / 2] : 1.0;
-  return violation(id) > options_.feasibility_tolerance * std::max(1.0, std::abs(rhs(id)) / norm);
-}
+bool DenseQp::isViolated(int id) const { return violation(id) > allowance(id, 1.0); }
 
 bool DenseQp::provesInfeasibility(int p) const {
   // With r = R⁻¹d₁ ≤ 0 on the inequalities, n_p = N_A r, so every feasible x has

@@ -31,20 +31,15 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
   const int n = static_cast<int>(pts.size());
   Eigen::VectorXd du(model.nu());
   for (int k = 0; k < n; ++k) {
-    int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
-    if (period > 0 && (k == 0 || k == n - 1)) {  // point `period` is point 0
-      a = static_cast<int>(period) - 1;
-      b = 1;
-      model::difference(model, pts[a].q, pts[b].q, du);
-      pts[k].u = du / (2.0 * dt);
-      continue;
-    }
-    if (a == b) {
+    int a = std::max(0, k - 1), b = std::min(n - 1, k + 1), steps = b - a;
+    if (period > 0 && (k == 0 || k == n - 1))  // point `period` is point 0: across the wrap
+      a = static_cast<int>(period) - 1, b = 1, steps = 2;
+    if (steps == 0) {
       pts[k].u.setZero();
       continue;
     }
     model::difference(model, pts[a].q, pts[b].q, du);
-    pts[k].u = du / (dt * (b - a));
+    pts[k].u = du / (dt * steps);
   }
   model::Data data(model);
   const auto frames = wheelFrames(model);
@@ -204,7 +199,8 @@ interface::Reference postureSineReference(const model::Model& model,
   std::vector<interface::ReferencePoint> pts(period > 0 ? period + 1 : n,
                                              interface::ReferencePoint(model));
   Eigen::VectorXd q = q_start;
-  for (size_t k = 0; k < pts.size(); ++k) {
+  const size_t solved = period > 0 ? pts.size() - 1 : pts.size();  // the last repeats the first
+  for (size_t k = 0; k < solved; ++k) {
     const double t = static_cast<double>(k) * dt;
     const double w = std::sin(2.0 * M_PI * s.frequency * t);
     q[2] = q_start[2] + s.height_amplitude * w;
@@ -215,7 +211,7 @@ interface::Reference postureSineReference(const model::Model& model,
     solveLegIk(model, q, centers, headings);  // warm-started from the previous sample
     pts[k].q = q;
   }
-  if (period > 0) pts[period].q = pts[0].q;  // the same point, not a second IK solve of it
+  if (period > 0) pts[period].q = pts[0].q;
   return finish(model, std::move(pts), dt, wheel_radius, n - 1, period);
 }
 

@@ -139,10 +139,12 @@ struct FieldInputs {
         reference = fs::exists(fs::path(cmd.plan_dir) / "plan.json")
                         ? readSavedPlan(cmd.plan_dir, model).reference
                         : plan::readPlanCsv(csv.string(), model);
-        plan_summary = std::to_string(reference.sampleCount()) + " rows, " +
-                       std::to_string(reference.endTime() - reference.startTime()).substr(0, 5) +
-                       " s: every row finite, its times uniform, quaternions unit, joints within "
-                       "limits";
+        char what[160];
+        std::snprintf(what, sizeof what,
+                      "%ld rows, %.2f s: every row finite, its times uniform, quaternions unit, "
+                      "joints within limits",
+                      reference.sampleCount(), reference.endTime() - reference.startTime());
+        plan_summary = what;
       } catch (const std::exception& e) {
         plan_error = e.what();
       }

@@ -94,9 +94,13 @@ TEST(LongReference, APostureSineRepeatsOnePeriod) {
                 s.height_amplitude * std::sin(2.0 * M_PI * s.frequency * t), 1e-6)
         << "t " << t;
   }
-  // Across the wrap the rate is the sine's (central differences over it), not a one-sided one.
-  hour.sample(0.0, a);
-  EXPECT_NEAR(a.u[2], 2.0 * M_PI * s.frequency * s.height_amplitude, 1e-4);
+  // The first and the repeated last point are one point: the same rates, from one central
+  // difference across the wrap (one-sided at each end they would differ).
+  const interface::ReferencePoint& first = hour.points().front();
+  const interface::ReferencePoint& again = hour.points().back();
+  EXPECT_EQ(first.q, again.q);
+  EXPECT_EQ(first.u, again.u);
+  EXPECT_NEAR(first.u[2], 2.0 * M_PI * s.frequency * s.height_amplitude, 1e-6);
   // A period that is no whole number of samples: the whole duration is sampled.
   s.frequency = 0.3;
   EXPECT_EQ(postureSineReference(heap(), q0, s, 20.0, 0.01).points().size(), 2001u);

@@ -34,6 +34,9 @@ inline constexpr const char* kFileLimitDoc = "docs/configuration.md, Limits";
 /// The text of the file at `path`; ConfigError "<path>: file: …" when it cannot be opened, is a
 /// folder or a device, pipe or socket, or is larger than `max_bytes`.
 std::string readFileText(const std::string& path, std::uintmax_t max_bytes = kMaxFileBytes);
+/// Why `path` cannot be read as a file although it exists ("is a folder, not a file", "is not a
+/// regular file (a device, pipe or socket)"); empty when it is a file or does not exist.
+std::string notAFile(const std::string& path);
 /// Parses `text`; ConfigError at the offending line for malformed YAML or a non-map document, a
 /// key given twice in one map, and for a document over kMaxYamlBytes or nested deeper than
 /// kMaxYamlDepth.

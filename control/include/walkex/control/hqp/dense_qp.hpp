@@ -103,6 +103,10 @@ class DenseQp {
   double violation(int id) const;  // > 0 when violated, normalised by the row norm
   void refreshRowValues();         // ax_ = A x
   int mostViolated();
+  double normOf(int id) const;  // of the constraint's normal: the row's length, 1 for a bound
+  /// How far `id` may be violated: factor · tolerance · max(1, |rhs| / ‖normal‖), as mostViolated
+  /// judges it.
+  double allowance(int id, double factor) const;
   bool allConstraintsMet();               // within 10× the feasibility tolerance
   double scaleOf(int id) const;           // max(‖normal‖, |rhs|)
   bool isViolated(int id) const;          // beyond the feasibility tolerance (x, A x current)
