@@ -74,6 +74,8 @@ if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null | h
     "${sources[@]}" -o "$bin" \
     -lurdfdom_model -lconsole_bridge -ltinyxml2 -lyaml-cpp
 fi
+# A leak inside urdfdom itself is not ours (lsan.supp says which); every other one still fails.
+export LSAN_OPTIONS="suppressions=$src/tests/fuzz/lsan.supp:print_suppressions=0"
 # The binary is not where the assets are found beside it (../share/walkex/assets).
 export WALKEX_ASSETS="$src/assets"
 # libFuzzer's own error exit code is 77, what ctest takes as "skipped": a crash must fail.
