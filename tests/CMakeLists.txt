@@ -123,6 +123,12 @@ if(Python3_FOUND)
   set_tests_properties(assets.urdf_is_generated PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# What the docs cite as a figure's source (tests, benchmarks, files, scenarios) must exist.
+if(Python3_FOUND)
+  add_test(NAME docs.references
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-doc-references ${CMAKE_SOURCE_DIR})
+endif()
+
 # The CAN decoders under libFuzzer (clang) for 60 s: no crash, no sanitizer report.
 add_test(NAME can.fuzz_decoder
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 60)

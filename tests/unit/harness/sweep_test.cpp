@@ -298,5 +298,35 @@ TEST(SweepSamples, TwinKeysAreSampledAndCheckedAgainstTheMachine) {
   }
 }
 
+// The shipped sweep files are read and every sample checked as `walkex sweep` does before its
+// first run; shipped.yaml (the docs' generated tables) covers every shipped scenario with both
+// controllers at three seeds.
+TEST(SweepSpec, EveryShippedSweepFileIsReadAndEverySampleChecked) {
+  const std::filesystem::path assets(WALKEX_ASSETS_DIR);
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(assets / "sweeps")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    SCOPED_TRACE(entry.path().string());
+    const SweepSpec s = loadSweepSpec(entry.path().string());
+    EXPECT_FALSE(sweepSamples(s, Shard{}).empty());
+  }
+  EXPECT_GE(files, 6);
+
+  std::set<std::pair<std::string, std::string>> runs;
+  const SweepSpec shipped = loadSweepSpec((assets / "sweeps" / "shipped.yaml").string());
+  for (const Sample& sample : sweepSamples(shipped, Shard{}))
+    runs.insert({sample.family, sample.label()});
+  std::set<std::string> families;
+  for (const auto& run : runs) families.insert(run.first);
+  int scenarios = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(assets / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenarios;
+    EXPECT_TRUE(families.count(entry.path().stem().string())) << entry.path().stem();
+  }
+  EXPECT_EQ(runs.size(), static_cast<std::size_t>(scenarios) * 2 * 3);
+}
+
 }  // namespace
 }  // namespace walkex::harness::sweep
