@@ -186,3 +186,9 @@ joint_pd:
   omega: 20.0
   zeta: 1.0
   integral_omega: 1.0        # 1/s: integral action (a machine without a model must find its holding torques)
+  # The legs carry the machine, not only their own inertia: at 20 rad/s, ζ 1 the stepping plans
+  # tipped it (plan_step_turn30 and plan_step_sideways at seeds 1-3: the legs sagged in three-wheel
+  # stance, a landed wheel took no load, the body rolled over its other side). Stiffer alone
+  # (2-5x the stiffness at ζ 1) makes the over-constrained four-wheel stance bounce (posture_sine
+  # wheel loads 6-94 kN, x-y RMS 14-18 cm); with the damping raised too it walks every flat plan.
+  legs: {omega: 28.0, zeta: 2.8}

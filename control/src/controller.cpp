@@ -223,8 +223,10 @@ JointPdController::JointPdController(const model::Model& model, const Controller
   for (const model::Joint& j : model.joints()) {
     const int i = j.index;
     const double I = d.M(j.u_index, j.u_index);
-    kp_[i] = config.joint_pd.kp() * I;
-    kd_[i] = config.joint_pd.kd() * I;
+    const SecondOrder& gain =
+        legOf(j) >= 0 ? static_cast<const SecondOrder&>(config.joint_pd.legs) : config.joint_pd;
+    kp_[i] = gain.kp() * I;
+    kd_[i] = gain.kd() * I;
     ki_[i] = config.joint_pd.integral_omega * kp_[i];
   }
 }

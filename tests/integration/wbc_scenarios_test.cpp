@@ -86,6 +86,22 @@ TEST(WbcOnTwin, DriveOverBumpKeepsTheBaseLevelAndBeatsJointPd) {
   RecordProperty("joint_pd_attitude_err_max_deg", std::to_string(pd_err));
 }
 
+TEST(JointPdOnTwin, TheBaselineWalksTheSteppingPlansWithoutTipping) {
+  // The baseline without whole-body control, on the flat-ground stepping plans: it must finish
+  // them on its wheels for the comparison with the WBC to mean something. At the arm's gains on
+  // the legs (20 rad/s, ζ 1) both tipped the machine over (docs/wbc.md, "The joint-pd baseline").
+  for (const char* s : {"plan_step_turn30", "plan_step_sideways"}) {
+    const auto r = run(s, "joint-pd");
+    const auto& m = r.at("metrics");
+    EXPECT_FALSE(m.at("fell").get<bool>()) << s;
+    EXPECT_FALSE(m.at("body_contact").get<bool>()) << s;
+    EXPECT_TRUE(m.at("reference_finished").get<bool>()) << s;
+    EXPECT_LT(m.at("base_attitude_err_max_deg").get<double>(), 10.0) << s;
+    RecordProperty(std::string(s) + "_joint_pd_attitude_err_max_deg",
+                   std::to_string(m.at("base_attitude_err_max_deg").get<double>()));
+  }
+}
+
 TEST(WbcOnTwin, DriveMudBumpKeepsTheBaseLevelInTheSoft) {
   const auto r = run("drive_mud_bump", "wbc");
   const auto& m = r.at("metrics");

@@ -255,14 +255,27 @@ struct ControllerConfig {
     }
   } steering_compensation;
   PaceConfig reference_pace;  ///< the reference clock; absent: the plan's own clock
-  /// The joint-pd baseline controller.
+  /// The joint-pd baseline controller: ω and ζ on each joint's own inertia; the legs' joints,
+  /// which carry the machine rather than only themselves, have their own.
   struct JointPd : SecondOrder {
     double integral_omega = 1.0;  ///< 1/s
+    struct Legs : SecondOrder {
+      Legs() {
+        omega = 28.0;
+        zeta = 2.8;
+      }
+      template <class A>
+      void serialize(A& a) {
+        a(WALKEX_FIELD(omega).in(0.0, 100.0).units("rad/s"));
+        a(WALKEX_FIELD(zeta).in(0.0, 10.0));
+      }
+    } legs;
     template <class A>
     void serialize(A& a) {
       a(WALKEX_FIELD(omega).in(0.0, 100.0).units("rad/s"));
       a(WALKEX_FIELD(zeta).in(0.0, 10.0));
       a(WALKEX_FIELD(integral_omega).in(0.0, 100.0).units("1/s").doc("integral action"));
+      a(WALKEX_FIELD(legs).optional().doc("the leg joints' ω and ζ (default 28 rad/s, 2.8)"));
     }
   } joint_pd;
 
