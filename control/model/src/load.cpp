@@ -173,6 +173,12 @@ class ModelBuilder {
 
   void collectJoints() {
     for (const auto& [name, j] : urdf_->joints_) {
+      // urdfdom and the XML index read the same text; a name they read differently (an
+      // unescaped '&', an entity) has no document order or line to go by.
+      if (!xmlidx_.joint_order.count(name))
+        throwModelError(src_, 0, "joint '" + name + "'",
+                        "expected a name that reads the same to every XML reader (an unescaped "
+                        "'&' or an entity in it?)");
       switch (j->type) {
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS:

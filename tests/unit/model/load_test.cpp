@@ -109,6 +109,16 @@ TEST_F(BadAssets, EncoderNotABoolean) {
             HasSubstr("joints.BOOM.encoder"), HasSubstr("expected true or false, got 'maybe'")));
 }
 
+TEST_F(BadAssets, AJointNameTheXmlReadersReadDifferentlyIsRefusedNotThrownPast) {
+  // Found by the config fuzz target: urdfdom and the XML index disagreed on "R&_WHEEL" and the
+  // document-order lookup threw std::out_of_range past every reader.
+  replaceOnce(urdf_, "<joint name=\"RF_WHEEL\"", "<joint name=\"R&_WHEEL\"");
+  const std::string e = loadError();
+  EXPECT_NE(e.find("heap.urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'R"), std::string::npos) << e;
+  EXPECT_NE(e.find("every XML reader"), std::string::npos) << e;
+}
+
 TEST_F(BadAssets, NegativeMass) {
   replaceOnce(urdf_, "<mass value=\"4400\"/>", "<mass value=\"-4400\"/>");
   EXPECT_THAT(
