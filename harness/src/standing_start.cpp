@@ -90,6 +90,7 @@ StandingStart settleStanding(const model::Model& model, const terrain::Terrain& 
   s.efforts = Eigen::VectorXd::Zero(model.nJoints());
   for (int pass = 0; pass < 2; ++pass) {
     sim.setState(pass == 0 ? s.q_dropped : qs, Eigen::VectorXd::Zero(model.nu()));
+    if (pass > 0) sim.setSoilStates(s.soil);  // the tyres still hold what they held
     for (int k = 0; k < 2000; ++k) {
       sim.state(qs, us);
       for (const model::Joint& j : model.joints()) {
@@ -101,6 +102,7 @@ StandingStart settleStanding(const model::Model& model, const terrain::Terrain& 
       sim.step();
     }
     sim.state(qs, us);
+    s.soil = sim.soilStates();
     target = control::levelledConfiguration(model, qs);
   }
   s.q = qs;

@@ -108,7 +108,7 @@ std::string runTwinCommand(const TwinCommand& cmd, bool* crashed) {
   twin::TwinOptions options;
   options.sensors.seed = cmd.seed;
   twin::TwinInterface twin(model, machine, terrain, options);
-  twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  twin.reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts, &start.soil);
 
   model::Data data(model);
   model::forwardKinematics(model, data, start.q);

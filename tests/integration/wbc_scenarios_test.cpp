@@ -86,6 +86,20 @@ TEST(WbcOnTwin, DriveOverBumpKeepsTheBaseLevelAndBeatsJointPd) {
   RecordProperty("joint_pd_attitude_err_max_deg", std::to_string(pd_err));
 }
 
+TEST(WbcOnTwin, StandsAMinuteOnA15DegreeSlopeWithinACentimetre) {
+  // The goal. It takes the machine handed over holding itself (the soil shear and the
+  // wheel drives' oil of the settling), the ground's forces where they act (r sin 15° up the
+  // slope from below the hubs, not under them: with them under, the height and pitch integrals
+  // wound up against the mismatch until a wheel unloaded) and a standing reference that does
+  // not ask for the legs' give back (docs/wbc.md, "Standing on a slope"). Before: 8.7 cm.
+  const auto r = run("stand_slope_15deg", "wbc");
+  const auto& m = r.at("metrics");
+  EXPECT_LT(m.at("base_drift_m").get<double>(), 0.01);
+  EXPECT_LT(m.at("base_attitude_err_max_deg").get<double>(), 1.0);
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
+  RecordProperty("base_drift_m", std::to_string(m.at("base_drift_m").get<double>()));
+}
+
 TEST(JointPdOnTwin, TheBaselineWalksTheSteppingPlansWithoutTipping) {
   // The baseline without whole-body control, on the flat-ground stepping plans: it must finish
   // them on its wheels for the comparison with the WBC to mean something. At the arm's gains on

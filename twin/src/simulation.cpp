@@ -389,6 +389,14 @@ double Simulation::time() const { return impl_->time; }
 double Simulation::timeStep() const { return impl_->dt; }
 const WheelContact& Simulation::wheelContact(int wheel) const { return impl_->contacts.at(wheel); }
 
+std::array<WheelSoilContact, Simulation::kWheels> Simulation::soilStates() const {
+  return impl_->soil_contacts;
+}
+
+void Simulation::setSoilStates(const std::array<WheelSoilContact, kWheels>& states) {
+  impl_->soil_contacts = states;
+}
+
 const WheelGeometry& Simulation::wheelGeometry(int wheel) const {
   return impl_->wheels.at(static_cast<size_t>(wheel));
 }

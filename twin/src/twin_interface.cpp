@@ -97,13 +97,15 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
 }
 
 void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-                          const Eigen::VectorXd* efforts) {
+                          const Eigen::VectorXd* efforts,
+                          const std::array<WheelSoilContact, Simulation::kWheels>* soil) {
   WALKEX_CHECK_SIZE(q.size(), model_.nq());
   WALKEX_CHECK_SIZE(u.size(), model_.nu());
   WALKEX_THROW_UNLESS(q.allFinite() && u.allFinite(), "a non-finite state");
   WALKEX_THROW_UNLESS(efforts == nullptr || efforts->size() == model_.nJoints(),
                       "efforts: one per joint, " + std::to_string(model_.nJoints()));
   sim_.setState(q, u);
+  if (soil) sim_.setSoilStates(*soil);
   command_.setZero();
   applied_.setZero();
   pressure_.setZero();
@@ -113,7 +115,17 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
     command_[k] = pressure_[k] = held;
   }
   for (auto& a : velocity_) a.reset();
-  for (const model::Joint& j : model_.joints()) fed_angle_[j.index] = q[j.q_index];
+  // A displacement drive that holds an effort has its oil compressed by it: fed that much ahead
+  // of the shaft, so a standing machine's wheels hold it from the first step instead of rolling
+  // back until the oil takes the load.
+  for (const model::Joint& j : model_.joints()) {
+    const int k = j.index;
+    const double held = (efforts && !is_torque_[k] && oil_stiffness_[k] > 0.0)
+                            ? std::clamp((*efforts)[k], -j.limits.effort, j.limits.effort)
+                            : 0.0;
+    fed_angle_[k] = q[j.q_index] + held / (oil_stiffness_[k] > 0.0 ? oil_stiffness_[k] : 1.0);
+    if (!is_torque_[k]) applied_[k] = pressure_[k] = held;
+  }
   q_ = q;
   u_ = u;
   const size_t window = std::max<size_t>(

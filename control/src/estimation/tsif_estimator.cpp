@@ -1,6 +1,7 @@
 #include "walkex/control/estimation/tsif_estimator.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "walkex/model/kinematics.hpp"
@@ -48,6 +49,10 @@ TsifEstimator::TsifEstimator(const model::Model& model, const model::SensorConfi
   cabin_axis_C_ = cabin.R_body_frame.transpose() * model.body(cabin.body).axis;
   fixes_.reserve(sensors.gnss.antennas.size());
   wheels_.reserve(interface::kLegs);
+  align_.q_low =
+      Eigen::VectorXd::Constant(model.nJoints(), std::numeric_limits<double>::infinity());
+  align_.q_high =
+      Eigen::VectorXd::Constant(model.nJoints(), -std::numeric_limits<double>::infinity());
 }
 
 void TsifEstimator::kinematics(const interface::Measurement& m) {
@@ -76,6 +81,12 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   }
   ++align_.samples;
   align_.max_rate = std::max(align_.max_rate, m.chassis_imu.angular_velocity.norm());
+  for (const model::Joint& j : model_.joints()) {
+    const double x = m.joint_position[j.index];
+    if (!j.has_encoder || !std::isfinite(x)) continue;
+    align_.q_low[j.index] = std::min(align_.q_low[j.index], x);
+    align_.q_high[j.index] = std::max(align_.q_high[j.index], x);
+  }
   if (fresh_fix && fixes_.size() == 2) {
     for (int a = 0; a < 2; ++a) {
       align_.lever[a] += fixes_[a].lever_B;
@@ -89,10 +100,16 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   if (align_.fixes < needed || align_.samples < 2) return;
 
   // Still? A standing machine's gyro reads its bias and noise only; a moving one's mean rate is
-  // no bias estimate (and its accelerometer is off gravity by the motion).
+  // no bias estimate (and its accelerometer is off gravity by the motion). The gyro alone cannot
+  // tell a bias from a slow turn, so the joints must have kept still too: none travelled further
+  // over the window than that rate would (a controller that starts by steering its wheels to
+  // their plan turned the base by 1.5 mrad in the first second, and a bias learned from that
+  // drifted the heading by 9 mrad, 3.5 σ).
   const double still_rate =
       5.0 * std::hypot(sensors_.imus.chassis.gyro_noise, sensors_.imus.chassis.gyro_bias);
-  const bool still = align_.max_rate < still_rate;
+  const double travel = (align_.q_high - align_.q_low).cwiseMax(0.0).maxCoeff();
+  const bool still = align_.max_rate < still_rate &&
+                     travel < still_rate * std::max(sensors_.estimator.alignment_s, 0.1);
   const double n = align_.samples, nf = align_.fixes;
   const Eigen::Vector3d f_mean = align_.f / n;
   const Eigen::Vector3d up = f_mean.normalized();  // the up axis in B

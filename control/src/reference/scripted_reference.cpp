@@ -62,6 +62,9 @@ interface::Reference finish(const model::Model& model, std::vector<interface::Re
   return interface::Reference(0.0, dt, std::move(pts), end_index, period);
 }
 
+/// The largest attitude step a standing reference asks for at its start, rad.
+constexpr double kStandLevelStep = 0.5 * M_PI / 180.0;
+
 int samples(double duration, double dt) { return static_cast<int>(std::lround(duration / dt)) + 1; }
 
 /// A stopped drive's configuration stays put only once its leg IK (warm-started sample to
@@ -96,7 +99,7 @@ bool legsWithinLimits(const model::Model& model, const Eigen::VectorXd& q, doubl
 }  // namespace
 
 Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q_start,
-                                      double yaw) {
+                                      double yaw, double max_level) {
   auto [centers, headings] = wheelPlacement(model, q_start);
   const Eigen::Quaterniond q0 = model::baseQuaternion(q_start);
   const double yaw0 = heading(q0.toRotationMatrix());
@@ -117,9 +120,10 @@ Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::Ve
            legsWithinLimits(model, q, kMargin);
   };
   Eigen::VectorXd q, best;
-  if (attempt(1.0, q)) return q;
-  double lo = 0.0, hi = 1.0;
-  if (!attempt(0.0, best)) return q;  // not even as it stands: the least-squares levelling
+  const double most = std::clamp(max_level, 0.0, 1.0);
+  if (attempt(most, q)) return q;
+  double lo = 0.0, hi = most;
+  if (most == 0.0 || !attempt(0.0, best)) return q;  // not even as it stands: least squares
   for (int it = 0; it < 8; ++it) {
     const double mid = 0.5 * (lo + hi);
     if (attempt(mid, q)) {
@@ -177,8 +181,16 @@ interface::Reference standReference(const model::Model& model, const Eigen::Vect
   // Two points of the one configuration, held for the duration.
   const int n = samples(duration, dt);
   std::vector<interface::ReferencePoint> pts(std::min(n, 2), interface::ReferencePoint(model));
-  const Eigen::VectorXd q_level = levelledConfiguration(model, q_start, yaw);
-  for (auto& p : pts) p.q = q_level;
+  // Levelled from where the machine settled by at most kStandLevelStep: on flat ground that is
+  // all the tilt the wheels' unequal sinkage left (0.1–0.3°); on a slope the rest is the legs'
+  // give under the load (2° of pitch on 15°), and asking for it from a standstill, a step the
+  // attitude task meets with 0.9 rad/s², made the legs' seals break free in a lurch and the base
+  // slide (docs/wbc.md, "Standing on a slope"). The heading is the one asked for.
+  const Eigen::Vector3d up = model::baseQuaternion(q_start) * Eigen::Vector3d::UnitZ();
+  const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0));
+  const double most = tilt > kStandLevelStep ? kStandLevelStep / tilt : 1.0;
+  const Eigen::VectorXd q_hold = levelledConfiguration(model, q_start, yaw, most);
+  for (auto& p : pts) p.q = q_hold;
   return finish(model, std::move(pts), dt, wheel_radius, n - 1);
 }
 

@@ -85,6 +85,7 @@ WholeBodyController::WholeBodyController(const model::Model& model, const Contro
       data_(model),
       ref_data_(model),
       contacts_(model, model.wheelRadius()),
+      load_contacts_(model, model.wheelRadius()),
       base_frame_(model.frameId("BASE")),
       shovel_frame_(model.frameId("SHOVEL")),
       J6_(6, model.nu()),
@@ -127,7 +128,7 @@ void WholeBodyController::formulateEomTask(const interface::ReferencePoint&, Tas
   t.A.leftCols(nu_) = data_.M.topRows(6) / m;
   for (int l = 0; l < kLegs; ++l)
     t.A.block(0, nu_ + 3 * l, 6, 3) =
-        -(force_scale_ / m) * contacts_.wheel(l).J.leftCols(6).transpose();
+        -(force_scale_ / m) * load_contacts_.wheel(l).J.leftCols(6).transpose();
   t.b = -data_.h.head(6) / m;
   t.rows = 6;
 }
@@ -171,7 +172,8 @@ void WholeBodyController::formulateTorqueLimits(const interface::ReferencePoint&
     const int i = torque_joints_[k], row = 6 + i, kk = static_cast<int>(k);
     t.D.row(kk).head(nu_) = data_.M.row(row);
     for (int l = 0; l < kLegs; ++l)
-      t.D.block<1, 3>(kk, nu_ + 3 * l) = -force_scale_ * contacts_.wheel(l).J.col(row).transpose();
+      t.D.block<1, 3>(kk, nu_ + 3 * l) =
+          -force_scale_ * load_contacts_.wheel(l).J.col(row).transpose();
     const double limit = model_.joints()[i].limits.effort;
     t.lower[kk] = -limit - data_.h[row];
     t.upper[kk] = limit - data_.h[row];
@@ -419,6 +421,9 @@ bool WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd
   model::nonlinearEffects(model_, data_);
   model::forwardKinematics(model_, ref_data_, ref.q, ref.u);
   contacts_.update(data_, normals);
+  std::array<Eigen::Vector3d, interface::kLegs> ground;
+  ground.fill(cone_normal_);
+  load_contacts_.update(data_, ground);
 
   updateBaseErrors();
   for (int k = 0; k < kEqualityTaskCount; ++k) (this->*kEqualityTasks[k].formulate)(ref, tasks_[k]);
@@ -439,7 +444,8 @@ bool WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd
   tau_.noalias() = data_.M.bottomRows(nj_) * udot_;
   tau_ += data_.h.tail(nj_);
   for (int l = 0; l < interface::kLegs; ++l)
-    tau_.noalias() -= contacts_.wheel(l).J.rightCols(nj_).transpose() * lambda_.segment<3>(3 * l);
+    tau_.noalias() -=
+        load_contacts_.wheel(l).J.rightCols(nj_).transpose() * lambda_.segment<3>(3 * l);
   return true;
 }
 

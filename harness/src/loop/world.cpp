@@ -37,7 +37,7 @@ World::World(const Scenario& scenario, std::uint64_t s, bool with_twin)
   if (!with_twin) return;
   twin = std::make_unique<twin::TwinInterface>(twin_machine.model, twin_machine.machine, terrain,
                                                twin_options);
-  twin->reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts);
+  twin->reset(start.q, Eigen::VectorXd::Zero(model.nu()), &start.efforts, &start.soil);
 }
 
 std::unique_ptr<World> makeWorld(const Scenario& scenario, std::uint64_t seed, bool with_twin) {

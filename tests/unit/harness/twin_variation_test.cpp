@@ -419,6 +419,33 @@ TEST(StartPose, TheMachineSettlesWhereTheScenarioPutsIt) {
   }
 }
 
+// A machine settled on a 15° slope is handed to the twin holding itself there: its tyres with
+// the soil shear they built up, its wheel drives with their oil compressed by the held torque.
+// Without the shear the tyres start from none and the machine slides until they have it again.
+TEST(StartPose, OnASlopeTheTwinStartsHoldingTheMachineAsItSettled) {
+  const Nominal& n = nominal();
+  const terrain::Terrain slope =
+      terrain::generate(terrain::loadTerrainSpec(kAssets + "/terrain/slope_15deg.yaml"), 1);
+  const StandingStart s = settleStanding(n.model, slope);
+  twin::TwinOptions o;
+  o.sensors.config = n.sensors;
+  double moved[2] = {0.0, 0.0};
+  for (int with_soil = 0; with_soil < 2; ++with_soil) {
+    twin::TwinInterface twin(n.model, n.machine, slope, o);
+    twin.reset(s.q, Eigen::VectorXd::Zero(n.model.nu()), &s.efforts, with_soil ? &s.soil : nullptr);
+    Eigen::VectorXd q, u;
+    while (twin.time() < 0.5 - 1e-9) {  // the held command: efforts, wheels at zero speed
+      twin.advance(0.01);
+      twin.simulation().state(q, u);
+      moved[with_soil] = std::max(moved[with_soil], (q.head<2>() - s.q.head<2>()).norm());
+    }
+  }
+  RecordProperty("moved_without_soil_state_m", std::to_string(moved[0]));
+  RecordProperty("moved_with_soil_state_m", std::to_string(moved[1]));
+  EXPECT_LT(moved[1], 0.003);
+  EXPECT_GT(moved[0], 3.0 * moved[1]);
+}
+
 TEST(AutoDuration, RunsUntilTheDriveHasStoppedAndSettleMore) {
   RunCommand cmd;
   cmd.scenario_path = kAssets + "/scenarios/drive_straight_flat.yaml";

@@ -4,10 +4,13 @@
 // not one being switched on in mid-air).
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "walkex/model/model.hpp"
 #include "walkex/terrain/generate.hpp"
+#include "walkex/twin/simulation.hpp"
 
 namespace walkex::harness {
 
@@ -15,7 +18,10 @@ struct StandingStart {
   Eigen::VectorXd q_dropped;  ///< nominal posture with the lowest wheel touching
   Eigen::VectorXd q;          ///< after settling
   Eigen::VectorXd efforts;    ///< per joint: what the hold applies at rest
-  double wall_s = 0.0;        ///< how long settling took (timing: a sweep's per-run overhead)
+  /// The wheels' soil shear at rest: on a slope, what holds the machine there (the run's twin
+  /// starts with it, so the machine does not first slide until its tyres build it up again).
+  std::array<twin::WheelSoilContact, twin::Simulation::kWheels> soil{};
+  double wall_s = 0.0;  ///< how long settling took (timing: a sweep's per-run overhead)
 };
 
 /// Where the machine is set down: the base's ground position and heading.

@@ -105,5 +105,27 @@ TEST(TsifEstimator, AlignedPositionCarriesTheAttitudesErrorThroughTheLeverArm) {
   EXPECT_GT(P(0, 0), s2 + 0.9 * tilt2 * mid.z() * mid.z());
 }
 
+// A still gyro is not enough to learn its bias from: a slow turn reads the same. The joints must
+// have kept still too; a steering joint that travels 20 mrad over the window (what a starting
+// controller does while the base turns by a milliradian) makes the alignment a moving one.
+TEST(TsifEstimator, AlignsAsStillOnlyWhenTheJointsKeptStillToo) {
+  for (const double travel : {0.0, 0.02}) {
+    test::StandingMachine rig(
+        model::loadModel(model::defaultUrdfPath(), model::defaultMachinePath()),
+        model::loadSensorConfig(model::defaultSensorPath()));
+    const int steer = rig.model.jointId("LF_STEER");
+    const double start = rig.meas.joint_position[steer];
+    TsifEstimator est(rig.model, rig.sensors);
+    const int window = static_cast<int>(rig.sensors.estimator.alignment_s / rig.kDt);
+    for (int k = 0; k < 200 && !est.initialised(); ++k) {
+      rig.sample(k);
+      rig.meas.joint_position[steer] = start + travel * std::min(1.0, double(k) / window);
+      est.update(rig.meas, rig.stance);
+    }
+    ASSERT_TRUE(est.initialised());
+    EXPECT_EQ(est.alignedStill(), travel == 0.0) << "travel " << travel;
+  }
+}
+
 }  // namespace
 }  // namespace walkex::control

@@ -60,6 +60,11 @@ class Simulation {
   double timeStep() const;
   /// The wheel–soil contact of the last step.
   const WheelContact& wheelContact(int wheel) const;
+  /// The wheels' soil shear states: what a machine standing on the ground has built up to hold
+  /// itself there. setState() clears them (a machine set down anew); setSoilStates() after it
+  /// gives them back, so that a machine settled on a slope does not start by sliding.
+  std::array<WheelSoilContact, kWheels> soilStates() const;
+  void setSoilStates(const std::array<WheelSoilContact, kWheels>& states);
   /// A wheel's geometry in use (its radius the model's wheelRadius(wheel) when the options left
   /// it 0).
   const WheelGeometry& wheelGeometry(int wheel = 0) const;

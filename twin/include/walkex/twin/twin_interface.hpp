@@ -44,9 +44,11 @@ class TwinInterface : public interface::RobotInterface {
 
   /// Places the machine. Actuators start from rest, or, given per-joint efforts, with the torque
   /// joints' pressures already holding them (a machine that is standing, not just switched on);
-  /// those efforts are also the held command until the first write().
+  /// those efforts are also the held command until the first write(). Given the wheels' soil
+  /// states of a settled machine (Simulation::soilStates), the tyres start holding it too.
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
-             const Eigen::VectorXd* efforts = nullptr);
+             const Eigen::VectorXd* efforts = nullptr,
+             const std::array<WheelSoilContact, Simulation::kWheels>* soil = nullptr);
 
   const model::Model& model() const override { return model_; }
   void read(interface::Measurement& out) override;

@@ -49,6 +49,8 @@ class TsifEstimator {
     std::array<Eigen::Vector3d, 2> measured{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     int samples = 0, cabin_samples = 0, fixes = 0;
     double max_rate = 0.0;
+    /// Per joint with an encoder: its smallest and largest position over the window.
+    Eigen::VectorXd q_low, q_high;
   } align_;
   bool aligned_still_ = false;
 

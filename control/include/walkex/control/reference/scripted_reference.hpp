@@ -36,8 +36,9 @@ struct StraightDrive {
   double heading = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Stands at q_start for `duration`, levelled, at the heading `yaw` (rad; NaN: q_start's). Two
-/// points, held: its memory does not grow with the duration.
+/// Stands at q_start for `duration`, levelled from it by at most 0.5° (the tilt a settled machine
+/// has left on flat ground; on a slope the legs' give is kept), at the heading `yaw` (rad; NaN:
+/// q_start's). Two points, held: its memory does not grow with the duration.
 interface::Reference standReference(const model::Model& model, const Eigen::VectorXd& q_start,
                                     double duration, double dt,
                                     double yaw = std::numeric_limits<double>::quiet_NaN());
@@ -58,9 +59,11 @@ interface::Reference straightDriveReference(const model::Model& model,
 /// The configuration with the base levelled and the legs moved by solveLegIk so that the wheel
 /// centres stay where they are: as far towards level as the legs reach within their joint limits
 /// (on a slope too steep for them the base keeps part of its tilt). `yaw`: the base's heading
-/// (rad; NaN: q's own), the wheels turned in place with it.
+/// (rad; NaN: q's own), the wheels turned in place with it. `max_level`: the largest fraction of
+/// the tilt taken out (0: the tilt kept, the heading alone turned).
 Eigen::VectorXd levelledConfiguration(const model::Model& model, const Eigen::VectorXd& q,
-                                      double yaw = std::numeric_limits<double>::quiet_NaN());
+                                      double yaw = std::numeric_limits<double>::quiet_NaN(),
+                                      double max_level = 1.0);
 
 /// Moves each leg's HAA, HFE and STEER so that its wheel centre reaches `centers[leg]` and its
 /// heading `headings[leg]` (damped Gauss–Newton on the model's Jacobians; a least-squares

@@ -145,6 +145,11 @@ class WholeBodyController {
   double force_scale_;
   model::Data data_, ref_data_;
   ContactKinematics contacts_;
+  /// The same wheels with their contact points along the pyramids' normal (the ground's, not
+  /// +z): where the ground's forces act. On a slope that point lies r·sin θ up or down it from
+  /// below the hub (15 cm on 15°); the EoM's force columns and the torques use it. The tasks keep
+  /// contacts_, whose points the reference's wheel positions are measured like.
+  ContactKinematics load_contacts_;
   int base_frame_, shovel_frame_;
   model::Matrix6Xd J6_;
   std::array<bool, interface::kLegs> stance_{};
