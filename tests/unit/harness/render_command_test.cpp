@@ -1,5 +1,7 @@
 // `walkex render` on a run folder: the frames it writes, and one clear line for a folder that is
 // not a run, a log cut short or a time outside the run (and no frame written then).
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,18 +17,31 @@
 namespace walkex::harness {
 namespace {
 
-std::filesystem::path runDir() {
-  static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / "walkex_render_run";
+/// A run of drive_curb_lf, made once per process and removed when the process ends.
+struct RunFolder {
+  std::filesystem::path path;
+  RunFolder() {
+    // One folder per process: ctest runs this file's tests side by side, each running the
+    // scenario for itself (a shared folder raced: one run's rename into place found the other's
+    // folder gone).
+    path = std::filesystem::temp_directory_path() /
+           ("walkex_render_run_" + std::to_string(::getpid()));
     RunCommand cmd;
     cmd.scenario_path = std::string(WALKEX_ASSETS_DIR) + "/scenarios/drive_curb_lf.yaml";
     cmd.set = {"duration_s=2"};
-    cmd.out_dir = d.string();
+    cmd.out_dir = path.string();
     cmd.progress = false;
     runScenario(cmd);
-    return d;
-  }();
-  return dir;
+  }
+  ~RunFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+std::filesystem::path runDir() {
+  static const RunFolder folder;
+  return folder.path;
 }
 
 std::string refusal(const RenderCommand& cmd) {
