@@ -120,10 +120,9 @@ void TwinInterface::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& u,
   // back until the oil takes the load.
   for (const model::Joint& j : model_.joints()) {
     const int k = j.index;
-    const double held = (efforts && !is_torque_[k] && oil_stiffness_[k] > 0.0)
-                            ? std::clamp((*efforts)[k], -j.limits.effort, j.limits.effort)
-                            : 0.0;
-    fed_angle_[k] = q[j.q_index] + held / (oil_stiffness_[k] > 0.0 ? oil_stiffness_[k] : 1.0);
+    const bool holds = efforts && !is_torque_[k] && oil_stiffness_[k] > 0.0;
+    const double held = holds ? std::clamp((*efforts)[k], -j.limits.effort, j.limits.effort) : 0.0;
+    fed_angle_[k] = q[j.q_index] + (holds ? held / oil_stiffness_[k] : 0.0);
     if (!is_torque_[k]) applied_[k] = pressure_[k] = held;
   }
   q_ = q;

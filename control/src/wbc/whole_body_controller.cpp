@@ -423,7 +423,7 @@ bool WholeBodyController::update(const Eigen::VectorXd& q, const Eigen::VectorXd
   contacts_.update(data_, normals);
   std::array<Eigen::Vector3d, interface::kLegs> ground;
   ground.fill(cone_normal_);
-  load_contacts_.update(data_, ground);
+  load_contacts_.update(contacts_, data_, ground);
 
   updateBaseErrors();
   for (int k = 0; k < kEqualityTaskCount; ++k) (this->*kEqualityTasks[k].formulate)(ref, tasks_[k]);

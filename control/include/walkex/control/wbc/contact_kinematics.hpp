@@ -20,7 +20,8 @@ struct WheelContactKinematics {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< of that point (frame-W-fixed), I
   Eigen::Vector3d e_x = Eigen::Vector3d::UnitX(), e_y = Eigen::Vector3d::UnitY(),
                   normal = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d omega = Eigen::Vector3d::Zero();       ///< angular velocity of W, I
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();           ///< angular velocity of W, I
+  Eigen::Vector3d frame_velocity = Eigen::Vector3d::Zero();  ///< of W's origin (the hub), I
   double yaw = 0.0;                                      ///< heading of e_x about the normal (z)
   model::Matrix3Xd J;                                    ///< 3 × n_u: v_point = J u
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< J̇u
@@ -35,11 +36,17 @@ class ContactKinematics {
   /// controller assumes under each wheel (unit).
   void update(const model::Data& data,
               const std::array<Eigen::Vector3d, interface::kLegs>& normals);
+  /// The same wheels' points along other normals, reusing `same_frames`' frame Jacobians, bias
+  /// accelerations and twists (updated on the same `data`) instead of computing them again.
+  void update(const ContactKinematics& same_frames, const model::Data& data,
+              const std::array<Eigen::Vector3d, interface::kLegs>& normals);
   const WheelContactKinematics& wheel(int leg) const { return wheels_[leg]; }
   int frame(int leg) const { return frames_[leg]; }
   double radius() const { return radius_; }
 
  private:
+  void place(int leg, const model::Data& data, const Eigen::Vector3d& normal);
+
   const model::Model& model_;
   double radius_;
   std::array<int, interface::kLegs> frames_{};
