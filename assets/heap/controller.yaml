@@ -127,6 +127,17 @@ wheel_speed:
   # spends the lateral grip. Over 24 mud stepping runs (12 plans of equal cost, two seeds) the
   # x-y RMS median went 5.54 → 4.45 cm, runs above 5 cm 15 → 4, falls 2 → 0 (docs/wbc.md).
   slip_freeze_mps: 0.2
+  # Traction control while sliding: where the estimator's ground slip runs across a stance wheel
+  # faster than slide_mps, its rim runs at most slip_limit_mps, plus slip_limit_ratio of the
+  # planned rim speed, ahead of or behind its ground speed (the estimated hub velocity along the
+  # rim). Past that the soil's shear is at its limit in every soil of our tables (Janosi's shear
+  # displacement, slip speed × patch length / ground speed, ≫ K): more spin buys no traction and
+  # turns the shear along the rim, away from the side load. On the 10° clay side slope the
+  # downhill wheels spun at 70 % slip and the machine slid 0.33–0.37 m; limited, 0.25–0.28 m.
+  # Limited whether sliding or not, the crab drive in mud lost a centimetre (docs/wbc.md).
+  slip_limit_mps: 0.3
+  slip_limit_ratio: 0.2
+  slide_mps: 0.05
 
 # Lateral-slip compensation (steering_compensation.hpp): a stance wheel rolling under a side load
 # creeps sideways at a slip angle; its heading is turned towards its planned track by

@@ -46,6 +46,12 @@ estimator:
   # outweigh the GNSS heading.
   wheel_lateral_velocity_noise: 0.2    # m/s
   wheel_normal_velocity_noise: 0.05    # m/s
+  # The part of the wheels' side slip that lasts is a state, not noise: the ground slip, all
+  # stance wheels sliding sideways together (a slide down a slope in clay), a Gauss–Markov process
+  # of this spread and correlation time. As white noise only, the 10° clay side slope's slide
+  # became 0.3–0.6 m of position error the filter was sure of: it rejected the fixes that said so.
+  ground_slip_velocity_noise: 0.3      # m/s
+  ground_slip_time_s: 2.0            # s
   gnss_gate_chi2: 16.27                # χ²(3) at 0.999: a fix further than this is an outlier
   wheel_gate_chi2: 10.83               # χ²(1) at 0.999, per row: a wheel climbing a bump is not "not moving along the normal"
   # No fix passing the gate this long (and the latest failing too): the filter, not two antennas,

@@ -60,7 +60,8 @@ Controller::Controller(const model::Model& model, const ControllerConfig& config
                              config.wheel_speed.integral_limit, model.wheelRadius(),
                              model.joint(model.jointId("LF_WHEEL")).limits.velocity,
                              config.wheel_speed.dead_band, config.wheel_speed.dead_band_width,
-                             config.wheel_speed.slip_freeze_mps}),
+                             config.wheel_speed.slip_freeze_mps, config.wheel_speed.slip_limit_mps,
+                             config.wheel_speed.slip_limit_ratio}),
       steering_(SteeringGains{config.steering_compensation.gain,
                               config.steering_compensation.integral,
                               config.steering_compensation.max_angle_deg * M_PI / 180.0,
@@ -104,6 +105,7 @@ void Controller::assembleState(const interface::Measurement& m, const interface:
   q_.segment<4>(3) = s.orientation.normalized().coeffs();
   u_.head<3>() = s.linear_velocity;
   u_.segment<3>(3) = s.angular_velocity;
+  ground_slip_ = s.ground_slip;
   for (const model::Joint& j : model_.joints()) {
     const int i = j.index;
     // No encoder (wheels) or a dropped sensor: the reference's position (irrelevant for the
@@ -137,8 +139,9 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
   }
   for (int l = 0; l < interface::kLegs; ++l) {
     const WheelContactKinematics& w = contacts.wheel(l);
+    const bool sliding = slidesAcross(w.e_x, ground_slip_, config_.wheel_speed.slide_mps);
     wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l],
-                                    ref.stance[l], dt, ref.pace, w.e_x.dot(w.velocity));
+                                    ref.stance[l], dt, ref.pace, w.e_x.dot(w.velocity), sliding);
   }
   steering_.update(q_.head<3>(), ref, dt);
   for (const model::Joint& j : model_.joints()) {

@@ -24,6 +24,7 @@ BaseState boxPlus(const BaseState& x, const Eigen::Matrix<double, kErrorDim, 1>&
   y.bg += d.segment<3>(9);
   y.ba += d.segment<3>(12);
   y.bc += d.segment<3>(15);
+  y.slip += d.segment<2>(18);
   return y;
 }
 
@@ -43,6 +44,7 @@ void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Residual
   e.segment<3>(9) = x1.bg - x0.bg;
   e.segment<3>(12) = x1.ba - x0.ba;
   e.segment<3>(15) = x1.bc - x0.bc;
+  e.segment<2>(18) = x1.slip - slip_decay * x0.slip;
   J0.setZero();
   J1.setZero();
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
@@ -63,12 +65,14 @@ void ImuPropagation::evaluate(const BaseState& x0, const BaseState& x1, Residual
   J0.block<3, 3>(9, 9) = -I;
   J0.block<3, 3>(12, 12) = -I;
   J0.block<3, 3>(15, 15) = -I;
+  J0.block<2, 2>(18, 18) = -slip_decay * Eigen::Matrix2d::Identity();
   J1.block<3, 3>(0, 0) = I;
   J1.block<3, 3>(3, 3) = Jr_inv;
   J1.block<3, 3>(6, 6) = I;
   J1.block<3, 3>(9, 9) = I;
   J1.block<3, 3>(12, 12) = I;
   J1.block<3, 3>(15, 15) = I;
+  J1.block<2, 2>(18, 18).setIdentity();
 }
 
 void CabinGyro::evaluate(const BaseState& x, Eigen::Vector3d& e,
@@ -92,12 +96,13 @@ void WheelKinematics::evaluate(const BaseState& x, Eigen::Vector2d& e,
   const Eigen::Vector3d w = gyro - x.bg;
   const Eigen::Vector3d u_B = w.cross(point_B) + velocity_rel_B;
   const Eigen::Vector3d vc = x.v + x.R * u_B;
-  e << lateral_I.dot(vc), normal_I.dot(vc);
+  e << lateral_I.dot(vc) - lateral_I.head<2>().dot(x.slip), normal_I.dot(vc);
   Eigen::Matrix<double, 3, kErrorDim> dv = Eigen::Matrix<double, 3, kErrorDim>::Zero();
   dv.block<3, 3>(0, 3) = -x.R * model::skew(u_B);  // R Exp(δφ) u ≈ R u + R (δφ × u)
   dv.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
   dv.block<3, 3>(0, 9) = x.R * model::skew(point_B);  // d(−δb × p) = p × δb = [p]× δb
   J.row(0) = lateral_I.transpose() * dv;
+  J.block<1, 2>(0, 18) = -lateral_I.head<2>().transpose();
   J.row(1) = normal_I.transpose() * dv;
 }
 

@@ -10,6 +10,9 @@
 namespace walkex::control {
 namespace {
 
+/// Five fix periods without a fix is an outage, not a late fix: the ground slip is held.
+constexpr double kSlipHeldAfterFixPeriods = 5.0;
+
 /// The filter's noise model from sensors.yaml (the sensors' own figures and its estimator part).
 estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
   estimation::FilterNoise n;
@@ -22,6 +25,9 @@ estimation::FilterNoise filterNoise(const model::SensorConfig& s) {
   n.gnss = s.gnss.noise_m;
   n.wheel_lateral = s.estimator.wheel_lateral_velocity_noise;
   n.wheel_normal = s.estimator.wheel_normal_velocity_noise;
+  n.ground_slip = s.estimator.ground_slip_velocity_noise;
+  n.ground_slip_time_s = s.estimator.ground_slip_time_s;
+  n.ground_slip_fix_gap_s = kSlipHeldAfterFixPeriods / s.gnss.rate_hz;
   n.gnss_gate_chi2 = s.estimator.gnss_gate_chi2;
   n.wheel_gate_chi2 = s.estimator.wheel_gate_chi2;
   n.gnss_lockout_s = s.estimator.gnss_lockout_s;
@@ -162,6 +168,9 @@ void TsifEstimator::align(const interface::Measurement& m, bool fresh_fix) {
   P(4, 12) = P(12, 4) = sb * sb / g;   // δφ_y with δb_x
   P(3, 13) = P(13, 3) = -sb * sb / g;  // δφ_x with δb_y
   P.block<3, 3>(15, 15).diagonal().setConstant(s_bc * s_bc);
+  // The slip: anything its own process allows (a machine that starts on a slope may be sliding).
+  const double s_slip = sensors_.estimator.ground_slip_velocity_noise;
+  P.block<2, 2>(18, 18).diagonal().setConstant(s_slip * s_slip);
   // The position came from the fixes through the estimated attitude: r̂ = z̄ − R̂ l̄, so with
   // R = R̂ Exp(δφ) its error is δr = (z̄'s noise) + R̂ [l̄]× δφ. The antennas sit metres from the
   // base, so a tilt of 2 mrad alone moves it by millimetres — as much as the fixes' noise — and
@@ -256,6 +265,7 @@ const interface::EstimatedState& TsifEstimator::update(
   out_.position = x.r;
   out_.orientation = Eigen::Quaterniond(x.R);
   out_.linear_velocity = x.v;
+  out_.ground_slip = x.slip;
   // The angular rate: both gyros, each bias-corrected, weighted by their noise per axis of B
   // (the cabin one carries the TURN rate's noise along TURN's axis).
   const estimation::FilterNoise& n = filter_->noise();

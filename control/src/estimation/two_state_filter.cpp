@@ -32,10 +32,14 @@ TwoStateFilter::Covariance TwoStateFilter::covariance() const {
   return info_.llt().solve(MatN::Identity());
 }
 
-StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<GnssPosition>& gnss,
+StepReport TwoStateFilter::step(const ImuPropagation& imu_in, const std::vector<GnssPosition>& gnss,
                                 const std::vector<WheelKinematics>& wheels,
                                 const CabinGyro* cabin) {
-  const double dt = imu.dt;
+  const double dt = imu_in.dt;
+  since_fix_s_ = gnss.empty() ? since_fix_s_ + dt : 0.0;
+  const bool slip_held = since_fix_s_ > n_.ground_slip_fix_gap_s;
+  ImuPropagation imu = imu_in;
+  imu.slip_decay = slip_held ? 1.0 : std::exp(-dt / n_.ground_slip_time_s);
   // The IMU residual's weights (1/σ per row).
   VecN w_imu;
   const double sa = n_.accelerometer, sg = n_.gyro;
@@ -48,6 +52,22 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
   w_imu.segment<3>(9).setConstant(1.0 / std::max(1e-12, n_.gyro_bias_walk * std::sqrt(dt)));
   w_imu.segment<3>(12).setConstant(1.0 / std::max(1e-12, n_.accel_bias_walk * std::sqrt(dt)));
   w_imu.segment<3>(15).setConstant(1.0 / std::max(1e-12, n_.gyro_bias_walk * std::sqrt(dt)));
+  // Gauss–Markov: s1 = a s0 + w keeps the slip's spread at σ when w's is σ √(1 − a²).
+  // Held: a micrometre per second per step, as firmly as the IMU holds the position.
+  constexpr double kHeldSlipStep = 1e-6;
+  w_imu.segment<2>(18).setConstant(
+      slip_held ? 1.0 / kHeldSlipStep
+                : 1.0 / std::max(1e-12, n_.ground_slip *
+                                            std::sqrt(1.0 - imu.slip_decay * imu.slip_decay)));
+  // Held, the wheels are believed as they are without a slip state: on the ground's own slip of 0
+  // (a slide is only ever seen against the fixes).
+  const auto wheelRows = [&](const WheelKinematics& w, const BaseState& x, Eigen::Vector2d& e,
+                             Eigen::Matrix<double, 2, kN>& J) {
+    w.evaluate(x, e, J);
+    if (!slip_held) return;
+    e[0] += w.lateral_I.head<2>().dot(x.slip);
+    J.block<2, 2>(0, 18).setZero();
+  };
   const double w_lat = 1.0 / (n_.wheel_lateral * n_.wheel_lateral),
                w_nor = 1.0 / (n_.wheel_normal * n_.wheel_normal);
   const double w_gnss = 1.0 / (n_.gnss * n_.gnss);
@@ -83,6 +103,7 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
     ep.segment<3>(9) = x0.bg - prior.bg;
     ep.segment<3>(12) = x0.ba - prior.ba;
     ep.segment<3>(15) = x0.bc - prior.bc;
+    ep.segment<2>(18) = x0.slip - prior.slip;
     H.topLeftCorner<kN, kN>() += info_;
     g.head<kN>() += info_ * ep;
     imu.evaluate(x0, x1, e, J0, J1);
@@ -94,7 +115,9 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
 
   // Locked out (the last step's fixes failed the gate, and none has passed it for
   // gnss_lockout_s): scaling the position and velocity rows and columns of the information by √α
-  // keeps it positive semi-definite and makes their covariance 1/α times larger.
+  // keeps it positive semi-definite and makes their covariance 1/α times larger. The slip keeps
+  // its own: released with the velocity, the wheels' rows could no longer tell the two apart and
+  // the next step's solve was near singular (an estimate 30 m off for a tick, joint-pd in mud).
   if (locked_out_) {
     constexpr double kRelease = 1e-3;  // √α, α = 1e-6
     for (int i : {0, 1, 2, 6, 7, 8}) {
@@ -123,7 +146,7 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
     for (size_t k = 0; k < wheels.size(); ++k) {
       Eigen::Vector2d ew;
       Eigen::Matrix<double, 2, kN> Jw;
-      wheels[k].evaluate(x1, ew, Jw);
+      wheelRows(wheels[k], x1, ew, Jw);
       for (int row = 0; row < 2; ++row) {
         const double s2 =
             Jw.row(row).dot(P * Jw.row(row).transpose()) + (row == 0 ? 1.0 / w_lat : 1.0 / w_nor);
@@ -156,7 +179,7 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu, const std::vector<Gns
     for (size_t k = 0; k < wheels.size(); ++k) {
       Eigen::Vector2d ew;
       Eigen::Matrix<double, 2, kN> Jw;
-      wheels[k].evaluate(x1, ew, Jw);
+      wheelRows(wheels[k], x1, ew, Jw);
       for (int row = 0; row < 2; ++row) {
         if (!use_wheel_[2 * k + row]) continue;
         const double w = row == 0 ? w_lat : w_nor;

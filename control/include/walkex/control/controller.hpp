@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 
 #include <Eigen/Core>
@@ -79,6 +80,8 @@ class Controller {
   std::vector<int> leg_of_;  // per joint: its leg, or −1
   Eigen::VectorXd q_, u_, torques_, velocities_;
   std::array<double, interface::kLegs> wheel_speed_{};
+  Eigen::Vector2d ground_slip_ = Eigen::Vector2d::Constant(
+      std::numeric_limits<double>::quiet_NaN());  ///< the estimate's, this tick
   double last_t_ = -1.0;
   TickTiming timing_;
 };

@@ -221,6 +221,10 @@ struct ControllerConfig {
     /// below which that push fades (rad/s); 0: no push.
     double dead_band = 0.0, dead_band_width = 0.05;
     double slip_freeze_mps = 0.0;  ///< 0: off (wheel_speed_controller.hpp)
+    double slip_limit_mps = std::numeric_limits<double>::infinity();  ///< traction control
+    double slip_limit_ratio = 0.0;
+    /// m/s: the estimator's ground slip above which the machine slides (the slip limit applies)
+    double slide_mps = 0.05;
     template <class A>
     void serialize(A& a) {
       a(WALKEX_FIELD(kp).in(0.0, 100.0).units("1/s"));
@@ -234,6 +238,17 @@ struct ControllerConfig {
             .units("rad/s")
             .doc("the command below which that push fades"));
       a(WALKEX_FIELD(slip_freeze_mps).in(0.0, 10.0).optional().doc("0: off"));
+      a(WALKEX_FIELD(slip_limit_mps)
+            .in(0.0, 10.0)
+            .optional()
+            .units("m/s")
+            .doc("a stance rim's speed within this of its ground speed (absent: no limit)"));
+      a(WALKEX_FIELD(slip_limit_ratio)
+            .in(0.0, 10.0)
+            .optional()
+            .doc("plus this fraction of the reference rim speed"));
+      a(WALKEX_FIELD(slide_mps).in(0.0, 10.0).optional().units("m/s").doc(
+          "the ground slip above which the machine slides and the slip limit applies"));
     }
   } wheel_speed;
   /// Lateral-slip compensation of the stance wheels' steering (SteeringCompensation); absent:

@@ -33,7 +33,18 @@ struct WheelSpeedGains {
   double dead_band_width = 0.05;  ///< rad/s: below this command the dead-band push fades out
   double slip_freeze =
       0.0;  ///< m/s: no integration while the rim would outrun the ground by more (0: off)
+  /// m/s: while the machine slides sideways (`sliding` in update), a stance rim never runs
+  /// further ahead of (or behind) its ground speed than this plus slip_limit_ratio of the
+  /// reference rim speed: traction control (infinite: off).
+  double slip_limit = std::numeric_limits<double>::infinity();
+  double slip_limit_ratio = 0.0;
 };
+
+/// Whether the ground slips across a wheel rolling along `e_x` (in I) faster than `threshold`
+/// (m/s): the horizontal slip's component across the wheel. Along the wheel the estimator's slip
+/// is hardly observed (its wheel rows are lateral) and says nothing. False for a NaN slip or a
+/// wheel whose rolling direction is vertical.
+bool slidesAcross(const Eigen::Vector3d& e_x, const Eigen::Vector2d& ground_slip, double threshold);
 
 class WheelSpeedController {
  public:
@@ -46,10 +57,12 @@ class WheelSpeedController {
   /// the plan rolls the wheel is judged at the plan's own speed, ref_velocity / pace: a plan
   /// played slower still rolls its wheels, and they still need the push past the band.
   /// `ground_speed`: the contact frame's speed along e_x (m/s; NaN: unknown, no slip freeze).
+  /// `sliding`: the machine slides sideways over the ground (the slip limit applies).
   double update(int leg, const Eigen::Vector3d& point, const Eigen::Vector3d& e_x,
                 const Eigen::Vector3d& ref_point, const Eigen::Vector3d& ref_velocity, bool stance,
                 double dt, double pace = 1.0,
-                double ground_speed = std::numeric_limits<double>::quiet_NaN());
+                double ground_speed = std::numeric_limits<double>::quiet_NaN(),
+                bool sliding = false);
   double positionError(int leg) const { return error_[leg]; }
   double integral(int leg) const { return integral_[leg]; }
   void reset();

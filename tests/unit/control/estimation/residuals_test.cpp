@@ -22,6 +22,7 @@ BaseState randomState(std::mt19937& rng) {
   x.bg = v3(0.01);
   x.ba = v3(0.1);
   x.bc = v3(0.01);
+  x.slip = v3(0.2).head<2>();
   return x;
 }
 
@@ -46,6 +47,7 @@ TEST(Residuals, ImuPropagationJacobiansMatchFiniteDifferences) {
     imu.gyro = Eigen::Vector3d(0.1, -0.3, 0.2);
     imu.specific_force = Eigen::Vector3d(0.5, -0.2, 9.7);
     imu.dt = 0.05;
+    imu.slip_decay = 0.97;
     imu.with_cabin = trial % 2 == 1;  // the rate: the mean of the chassis and the cabin gyro
     imu.cabin.R_BC = Eigen::AngleAxisd(0.4 * trial, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     imu.cabin.gyro = Eigen::Vector3d(-0.05, 0.2, 0.3);

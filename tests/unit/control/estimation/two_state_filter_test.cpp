@@ -2,6 +2,7 @@
 // biases, two GNSS antennas at 10 Hz, four stance wheels. It converges from a wrong start, keeps
 // its covariance consistent, rejects a 2 m GNSS outlier, and is released to the GNSS when it
 // has drifted beyond its own covariance.
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <utility>
@@ -78,7 +79,8 @@ Eigen::Matrix<double, kErrorDim, kErrorDim> startCovariance() {
   Eigen::Matrix<double, kErrorDim, 1> s;
   s << Eigen::Vector3d::Constant(0.2), Eigen::Vector3d::Constant(0.1),
       Eigen::Vector3d::Constant(0.1), Eigen::Vector3d::Constant(0.005),
-      Eigen::Vector3d::Constant(0.05), Eigen::Vector3d::Constant(0.005);
+      Eigen::Vector3d::Constant(0.05), Eigen::Vector3d::Constant(0.005),
+      Eigen::Vector2d::Constant(0.3);
   return s.cwiseProduct(s).asDiagonal();
 }
 
@@ -158,6 +160,83 @@ TEST(TwoStateFilter, AFilterThatRejectsEveryFixForTheLockoutTimeIsReleasedToTheG
   const auto [released_error, releases] = run(1.0);
   EXPECT_LT(released_error, 0.02);
   EXPECT_EQ(releases, 1);
+}
+
+/// Five seconds standing with fixes at 10 Hz: a filter started at the truth settles.
+void standFiveSeconds(Synthetic& sim, TwoStateFilter& f, double dt) {
+  for (int k = 0; k < 500; ++k) {
+    const ImuPropagation imu = sim.imu(dt);
+    f.step(imu, k % 10 == 0 ? sim.gnss() : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
+  }
+}
+
+// Converged on a standing machine, it then slides sideways on all four wheels at once (a slide
+// down a slope in clay), reaching 0.25 m/s in a second and sliding on for seven: every wheel's
+// lateral row is wrong by the same, for as long as the slide lasts. With the ground slip as a state
+// the filter takes the slide as slip and follows the fixes; as white noise alone (ground_slip
+// negligible) it believed the wheels, rejected the fixes and fell behind the machine.
+TEST(TwoStateFilter, AMachineSlidingSidewaysOnAllWheelsIsFollowedAndItsSlipLearned) {
+  const auto slide = [](double ground_slip) {
+    Synthetic sim;
+    sim.noise.wheel_lateral = 0.2;  // sensors.yaml's
+    sim.noise.gnss_lockout_s = 1.0;
+    sim.noise.ground_slip = ground_slip;
+    TwoStateFilter f(sim.truth, startCovariance() * 1e-2, sim.noise);
+    const double dt = 0.01;
+    standFiveSeconds(sim, f, dt);
+    const int rejected_before = f.gnssRejected();
+    double worst = 0.0;
+    for (int k = 0; k < 800; ++k) {
+      // Sideways: 0.25 m/s² for the first second (the IMU feels it), then steady at 0.25 m/s.
+      const Eigen::Vector3d a =
+          k < 100 ? Eigen::Vector3d(-0.25 * sim.truth.R.col(1)) : Eigen::Vector3d::Zero();
+      sim.truth.r += sim.truth.v * dt + 0.5 * a * dt * dt;
+      sim.truth.v += a * dt;
+      ImuPropagation imu = sim.imu(dt);
+      imu.specific_force += sim.truth.R.transpose() * a;
+      f.step(imu, k % 10 == 0 ? sim.gnss() : std::vector<GnssPosition>{}, sim.stance(imu.gyro));
+      worst = std::max(worst, (f.state().r - sim.truth.r).norm());
+    }
+    struct Result {
+      double worst_position_error, slip_error;
+      int rejected, releases;
+    };
+    return Result{worst, (f.state().slip - sim.truth.v.head<2>()).norm(),
+                  f.gnssRejected() - rejected_before, f.gnssReleases()};
+  };
+  const auto with_slip = slide(0.3);
+  EXPECT_LT(with_slip.worst_position_error, 0.05);
+  EXPECT_LT(with_slip.slip_error, 0.03);
+  EXPECT_EQ(with_slip.rejected, 0);
+  EXPECT_EQ(with_slip.releases, 0);
+  const auto without = slide(1e-4);
+  EXPECT_GT(without.worst_position_error, 0.15);
+  EXPECT_GT(without.rejected, 10);
+}
+
+// In a 5 s GNSS outage only the wheels hold the sideways velocity against an accelerometer that
+// drifts (here its bias steps by 0.03 m/s² sideways, unknown to the filter): the slip, which only
+// the fixes tell from that drift, is held and the wheels' rows go to the velocity. Never held, they
+// went to the slip and the estimate drifted with the IMU.
+TEST(TwoStateFilter, InAGnssOutageTheSlipIsHeldAndTheWheelsCarryTheVelocity) {
+  const auto outage = [](double fix_gap_s) {
+    Synthetic sim;
+    sim.noise.wheel_lateral = 0.2;  // sensors.yaml's
+    sim.noise.ground_slip_fix_gap_s = fix_gap_s;
+    TwoStateFilter f(sim.truth, startCovariance() * 1e-2, sim.noise);
+    const double dt = 0.01;
+    standFiveSeconds(sim, f, dt);
+    sim.truth.ba.y() += 0.03;
+    for (int k = 0; k < 500; ++k) {
+      const ImuPropagation imu = sim.imu(dt);
+      f.step(imu, {}, sim.stance(imu.gyro));
+    }
+    // Sideways, where the wheels hold it (along them, no wheel encoder does).
+    return std::abs(sim.truth.R.col(1).dot(f.state().r - sim.truth.r));
+  };
+  const double held = outage(0.5), never_held = outage(std::numeric_limits<double>::infinity());
+  EXPECT_LT(held, 0.05);
+  EXPECT_GT(never_held, 4.0 * held);
 }
 
 }  // namespace

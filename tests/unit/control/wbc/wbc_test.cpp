@@ -2,6 +2,7 @@
 // against finite differences, the static solution against m·g and the friction pyramid, the
 // rolling constraint in a turn, the mixer's mode discipline, the wheel loop without encoders.
 #include <cmath>
+#include <limits>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -540,6 +541,49 @@ TEST(WheelSpeedController, StopsIntegratingWhileTheRimOutrunsTheGround) {
   for (int k = 0; k < 100; ++k)
     ahead.update(1, o, ex, -behind, Eigen::Vector3d(0.5, 0, 0), true, 0.01, 1.0, 0.0);
   EXPECT_NEAR(ahead.integral(1), -0.1, 1e-9);
+}
+
+TEST(WheelSpeedController, WhileSlidingKeepsAStanceRimWithinTheSlipLimitOfItsGroundSpeed) {
+  WheelSpeedGains g;
+  g.radius = heap().wheelRadius();
+  g.kp = 4.0;
+  g.ki = 0.0;
+  g.slip_limit = 0.3;
+  g.slip_limit_ratio = 0.2;
+  WheelSpeedController c(g);
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), o = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d ahead_1m(1.0, 0, 0), v_ref(0.5, 0, 0);
+  // A metre behind: kp alone asks 4.5 m/s of the rim (beyond the 2.8 m/s motor limit). On ground
+  // moving at 0.1 m/s it gets 0.1 + 0.3 + 0.2 × 0.5 = 0.5 m/s.
+  EXPECT_NEAR(c.update(0, o, ex, ahead_1m, v_ref, true, 0.01, 1.0, 0.1, true) * g.radius, 0.5,
+              1e-12);
+  // Braking: a metre ahead of a standing reference on ground at 0.5 m/s, the rim is held at most
+  // 0.3 m/s behind it (not driven backwards into a skid).
+  EXPECT_NEAR(c.update(1, o, ex, -ahead_1m, o, true, 0.01, 1.0, 0.5, true) * g.radius, 0.2, 1e-12);
+  // Within the band the PI is untouched; without a ground speed, or lifted, nothing is limited.
+  const Eigen::Vector3d behind_5cm(0.05, 0, 0);
+  EXPECT_NEAR(c.update(2, o, ex, behind_5cm, v_ref, true, 0.01, 1.0, 0.5, true) * g.radius, 0.7,
+              1e-12);
+  EXPECT_NEAR(
+      c.update(3, o, ex, ahead_1m, o, true, 0.01, 1.0, std::numeric_limits<double>::quiet_NaN()) *
+          g.radius,
+      g.speed_limit * g.radius, 1e-12);
+  EXPECT_NEAR(c.update(3, o, ex, o, v_ref, false, 0.01, 1.0, 0.0, true) * g.radius, 0.5, 1e-12);
+  // Not sliding, the spin is the PI's: the metre behind asks the motor's limit.
+  EXPECT_NEAR(c.update(0, o, ex, ahead_1m, v_ref, true, 0.01, 1.0, 0.1, false) * g.radius,
+              g.speed_limit * g.radius, 1e-12);
+}
+
+TEST(WheelSpeedController, SlidingIsTheGroundSlipAcrossTheWheelNotAlongIt) {
+  const Eigen::Vector3d ex(std::cos(0.6), std::sin(0.6), 0.0);  // a crab-steered wheel
+  const Eigen::Vector2d along = 0.3 * ex.head<2>(),
+                        across(-0.06 * std::sin(0.6), 0.06 * std::cos(0.6));
+  EXPECT_FALSE(slidesAcross(ex, along, 0.05));  // 0.3 m/s along it: not sliding
+  EXPECT_TRUE(slidesAcross(ex, along + across, 0.05));
+  EXPECT_FALSE(slidesAcross(ex, along + across, 0.07));
+  EXPECT_FALSE(
+      slidesAcross(ex, Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()), 0.05));
+  EXPECT_FALSE(slidesAcross(Eigen::Vector3d::UnitZ(), across, 0.05));
 }
 
 TEST(WheelSpeedController, PushesCommandsPastTheValvesDeadBandAndNotAtStandstill) {

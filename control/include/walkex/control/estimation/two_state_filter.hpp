@@ -29,7 +29,14 @@ struct FilterNoise {
          accel_bias_walk = 1e-4;  ///< σ per √s (the cabin gyro's as the chassis one's)
   double gnss = 0.02;             ///< m, per axis
   double wheel_lateral = 0.05,
-         wheel_normal = 0.05;      ///< m/s: how well a stance wheel obeys its constraint
+         wheel_normal = 0.05;  ///< m/s: how well a stance wheel obeys its constraint, each step
+  /// The ground slip (residuals.hpp): σ of its stationary spread (m/s) and its correlation time
+  /// (s). The wheels' sideways error that lasts, where wheel_lateral is the one that does not.
+  double ground_slip = 0.3, ground_slip_time_s = 2.0;
+  /// s: without a fix for this long the slip is held where it is. Only the fixes tell a sliding
+  /// machine from an IMU that drifts; without them the wheels' rows would go to the slip, not to
+  /// the velocity, and dead reckoning on firm ground would lose them. Infinite: never held.
+  double ground_slip_fix_gap_s = std::numeric_limits<double>::infinity();
   double gnss_gate_chi2 = 16.27;   ///< χ²(3) at 0.999
   double wheel_gate_chi2 = 10.83;  ///< χ²(1) at 0.999, per row
   /// s: no GNSS fix passing the gate for this long, and the latest failing it too, means the
@@ -68,7 +75,8 @@ class TwoStateFilter {
   Covariance info_;
   FilterNoise n_;
   int rejected_gnss_ = 0, rejected_wheel_rows_ = 0;
-  bool rejecting_ = false;         // a fix failed the gate and none has passed it since
+  double since_fix_s_ = 0.0;  // since the last step with a fix (the slip is held beyond the gap)
+  bool rejecting_ = false;    // a fix failed the gate and none has passed it since
   double rejected_since_s_ = 0.0;  // since that first failed fix
   bool locked_out_ = false;        // release before the next gating
   int releases_ = 0;

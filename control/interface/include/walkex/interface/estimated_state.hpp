@@ -4,6 +4,8 @@
 // delayed like the sensors and with noise added).
 #pragma once
 
+#include <limits>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -17,6 +19,9 @@ struct EstimatedState {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< ω_IB in B, rad/s
   Eigen::Matrix<double, 12, 12> covariance =
       Eigen::Matrix<double, 12, 12>::Identity();  ///< [r, φ, v, ω]
+  /// How fast the stance wheels slide sideways together over the ground, in I's x-y, m/s (the
+  /// estimator's ground slip; NaN from an estimator that does not estimate it).
+  Eigen::Vector2d ground_slip = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool valid = false;
 };
 

@@ -47,8 +47,12 @@ struct EstimatorConfig {
   double accelerometer_bias_walk = 1e-4;       ///< m/s² per √s
   double wheel_lateral_velocity_noise = 0.05;  ///< m/s, σ: side slip, tyre and soil compliance
   double wheel_normal_velocity_noise = 0.05;   ///< m/s, σ: sinkage, terrain the wheel climbs
-  double gnss_gate_chi2 = 16.27;               ///< per antenna fix (3 dof)
-  double wheel_gate_chi2 = 10.83;              ///< per stance-wheel row (1 dof)
+  /// The ground slip the filter estimates (the wheels sliding sideways together): σ, m/s, and its
+  /// correlation time, s.
+  double ground_slip_velocity_noise = 0.3;
+  double ground_slip_time_s = 2.0;
+  double gnss_gate_chi2 = 16.27;   ///< per antenna fix (3 dof)
+  double wheel_gate_chi2 = 10.83;  ///< per stance-wheel row (1 dof)
   /// Every fix rejected this long: release (TwoStateFilter).
   double gnss_lockout_s = std::numeric_limits<double>::infinity();
   int iterations = 2;        ///< Gauss–Newton iterations per step
@@ -65,6 +69,16 @@ struct EstimatorConfig {
           .in(1e-4, 10.0)
           .units("m/s")
           .doc("σ of a stance wheel's velocity into the ground"));
+    a(WALKEX_FIELD(ground_slip_velocity_noise)
+          .in(1e-4, 10.0)
+          .optional()
+          .units("m/s")
+          .doc("σ of the stance wheels' common side slip (a slide down a slope)"));
+    a(WALKEX_FIELD(ground_slip_time_s)
+          .in(1e-2, 1e4)
+          .optional()
+          .units("s")
+          .doc("how long a side slip lasts (its correlation time)"));
     a(WALKEX_FIELD(gnss_gate_chi2).in(1.0, 1e6).doc("χ² gate per antenna fix (3 dof)"));
     a(WALKEX_FIELD(wheel_gate_chi2).in(1.0, 1e6).doc("χ² gate per stance-wheel row (1 dof)"));
     a(WALKEX_FIELD(gnss_lockout_s)
