@@ -33,9 +33,10 @@ struct FilterNoise {
   /// The ground slip (residuals.hpp): σ of its stationary spread (m/s) and its correlation time
   /// (s). The wheels' sideways error that lasts, where wheel_lateral is the one that does not.
   double ground_slip = 0.3, ground_slip_time_s = 2.0;
-  /// s: without a fix for this long the slip is held where it is. Only the fixes tell a sliding
-  /// machine from an IMU that drifts; without them the wheels' rows would go to the slip, not to
-  /// the velocity, and dead reckoning on firm ground would lose them. Infinite: never held.
+  /// s: without a fix for this long the slip is held where it is, and the wheels' rows take the
+  /// ground's own slip of 0. Only the fixes tell a sliding machine from an IMU that drifts;
+  /// without them the rows would go to the slip, not to the velocity, and dead reckoning on firm
+  /// ground would lose them. Infinite: never held.
   double ground_slip_fix_gap_s = std::numeric_limits<double>::infinity();
   double gnss_gate_chi2 = 16.27;   ///< χ²(3) at 0.999
   double wheel_gate_chi2 = 10.83;  ///< χ²(1) at 0.999, per row
