@@ -92,17 +92,18 @@ void GnssPosition::evaluate(const BaseState& x, Eigen::Vector3d& e,
 }
 
 void WheelKinematics::evaluate(const BaseState& x, Eigen::Vector2d& e,
-                               Eigen::Matrix<double, 2, kErrorDim>& J) const {
+                               Eigen::Matrix<double, 2, kErrorDim>& J, bool with_slip) const {
   const Eigen::Vector3d w = gyro - x.bg;
   const Eigen::Vector3d u_B = w.cross(point_B) + velocity_rel_B;
   const Eigen::Vector3d vc = x.v + x.R * u_B;
-  e << lateral_I.dot(vc) - lateral_I.head<2>().dot(x.slip), normal_I.dot(vc);
+  const double slip = with_slip ? lateral_I.head<2>().dot(x.slip) : 0.0;
+  e << lateral_I.dot(vc) - slip, normal_I.dot(vc);
   Eigen::Matrix<double, 3, kErrorDim> dv = Eigen::Matrix<double, 3, kErrorDim>::Zero();
   dv.block<3, 3>(0, 3) = -x.R * model::skew(u_B);  // R Exp(δφ) u ≈ R u + R (δφ × u)
   dv.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
   dv.block<3, 3>(0, 9) = x.R * model::skew(point_B);  // d(−δb × p) = p × δb = [p]× δb
   J.row(0) = lateral_I.transpose() * dv;
-  J.block<1, 2>(0, 18) = -lateral_I.head<2>().transpose();
+  if (with_slip) J.block<1, 2>(0, 18) = -lateral_I.head<2>().transpose();
   J.row(1) = normal_I.transpose() * dv;
 }
 

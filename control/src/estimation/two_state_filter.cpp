@@ -59,15 +59,6 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu_in, const std::vector<
       slip_held ? 1.0 / kHeldSlipStep
                 : 1.0 / std::max(1e-12, n_.ground_slip *
                                             std::sqrt(1.0 - imu.slip_decay * imu.slip_decay)));
-  // Held, the wheels are believed as they are without a slip state: on the ground's own slip of 0
-  // (a slide is only ever seen against the fixes).
-  const auto wheelRows = [&](const WheelKinematics& w, const BaseState& x, Eigen::Vector2d& e,
-                             Eigen::Matrix<double, 2, kN>& J) {
-    w.evaluate(x, e, J);
-    if (!slip_held) return;
-    e[0] += w.lateral_I.head<2>().dot(x.slip);
-    J.block<2, 2>(0, 18).setZero();
-  };
   const double w_lat = 1.0 / (n_.wheel_lateral * n_.wheel_lateral),
                w_nor = 1.0 / (n_.wheel_normal * n_.wheel_normal);
   const double w_gnss = 1.0 / (n_.gnss * n_.gnss);
@@ -146,7 +137,7 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu_in, const std::vector<
     for (size_t k = 0; k < wheels.size(); ++k) {
       Eigen::Vector2d ew;
       Eigen::Matrix<double, 2, kN> Jw;
-      wheelRows(wheels[k], x1, ew, Jw);
+      wheels[k].evaluate(x1, ew, Jw, !slip_held);  // held: on the ground's own slip of 0
       for (int row = 0; row < 2; ++row) {
         const double s2 =
             Jw.row(row).dot(P * Jw.row(row).transpose()) + (row == 0 ? 1.0 / w_lat : 1.0 / w_nor);
@@ -179,7 +170,7 @@ StepReport TwoStateFilter::step(const ImuPropagation& imu_in, const std::vector<
     for (size_t k = 0; k < wheels.size(); ++k) {
       Eigen::Vector2d ew;
       Eigen::Matrix<double, 2, kN> Jw;
-      wheelRows(wheels[k], x1, ew, Jw);
+      wheels[k].evaluate(x1, ew, Jw, !slip_held);  // held: on the ground's own slip of 0
       for (int row = 0; row < 2; ++row) {
         if (!use_wheel_[2 * k + row]) continue;
         const double w = row == 0 ? w_lat : w_nor;

@@ -123,6 +123,19 @@ TEST(Residuals, GnssAndWheelKinematicsJacobiansMatchFiniteDifferences) {
       return out;
     };
     EXPECT_LT((Jw - numeric<2>(x, fw)).norm(), 1e-6 * (1 + Jw.norm())) << trial;
+    // With the slip held (a GNSS outage), the row is on a slip of 0 and does not move it.
+    const auto fw_held = [&](const BaseState& s) {
+      Eigen::Vector2d out;
+      Eigen::Matrix<double, 2, kErrorDim> unused;
+      w.evaluate(s, out, unused, false);
+      return out;
+    };
+    Eigen::Matrix<double, 2, kErrorDim> Jw_held;
+    Eigen::Vector2d e_held;
+    w.evaluate(x, e_held, Jw_held, false);
+    EXPECT_LT((Jw_held - numeric<2>(x, fw_held)).norm(), 1e-6 * (1 + Jw_held.norm())) << trial;
+    EXPECT_NEAR(e_held[0] - e2[0], w.lateral_I.head<2>().dot(x.slip), 1e-12) << trial;
+    EXPECT_TRUE((Jw_held.block<2, 2>(0, 18).isZero())) << trial;
 
     CabinGyro c;
     c.R_BC = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <random>
+#include <string>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -205,11 +206,18 @@ TEST(TwoStateFilter, AMachineSlidingSidewaysOnAllWheelsIsFollowedAndItsSlipLearn
                   f.gnssRejected() - rejected_before, f.gnssReleases()};
   };
   const auto with_slip = slide(0.3);
+  const auto without = slide(1e-4);
+  ::testing::Test::RecordProperty("worst_position_error_mm",
+                                  std::to_string(1e3 * with_slip.worst_position_error));
+  ::testing::Test::RecordProperty("slip_error_mm_per_s",
+                                  std::to_string(1e3 * with_slip.slip_error));
+  ::testing::Test::RecordProperty("without_worst_position_error_mm",
+                                  std::to_string(1e3 * without.worst_position_error));
+  ::testing::Test::RecordProperty("without_fixes_rejected", without.rejected);
   EXPECT_LT(with_slip.worst_position_error, 0.05);
   EXPECT_LT(with_slip.slip_error, 0.03);
   EXPECT_EQ(with_slip.rejected, 0);
   EXPECT_EQ(with_slip.releases, 0);
-  const auto without = slide(1e-4);
   EXPECT_GT(without.worst_position_error, 0.15);
   EXPECT_GT(without.rejected, 10);
 }
@@ -235,6 +243,8 @@ TEST(TwoStateFilter, InAGnssOutageTheSlipIsHeldAndTheWheelsCarryTheVelocity) {
     return std::abs(sim.truth.R.col(1).dot(f.state().r - sim.truth.r));
   };
   const double held = outage(0.5), never_held = outage(std::numeric_limits<double>::infinity());
+  ::testing::Test::RecordProperty("held_sideways_drift_mm", std::to_string(1e3 * held));
+  ::testing::Test::RecordProperty("never_held_sideways_drift_mm", std::to_string(1e3 * never_held));
   EXPECT_LT(held, 0.05);
   EXPECT_GT(never_held, 4.0 * held);
 }

@@ -41,7 +41,7 @@ BaseState boxPlus(const BaseState& x, const Eigen::Matrix<double, kErrorDim, 1>&
 struct ImuPropagation {
   Eigen::Vector3d gyro, specific_force, gravity{0.0, 0.0, -9.81};
   double dt = 0.01;
-  double slip_decay = 1.0;  ///< a = exp(−dt/τ) of the ground slip over the step
+  double slip_decay = 1.0;  ///< a = exp(−dt/τ) of the slip; TwoStateFilter sets it from its noise
   struct Cabin {
     Eigen::Matrix3d R_BC = Eigen::Matrix3d::Identity();  ///< the cabin frame in B
     Eigen::Vector3d gyro = Eigen::Vector3d::Zero();      ///< cabin gyro, in the cabin frame
@@ -86,12 +86,14 @@ struct GnssPosition {
 /// encoders, ω_B the bias-corrected gyro) has no component along the terrain normal, and along
 /// the wheel's lateral axis only the slip's: e = [e_yᵀ (v_c − [s; 0]); nᵀ v_c] (2 rows, current
 /// state; e_y, n in I). Sliding along the ground, the slip is not into it: the normal row has none.
+/// `with_slip` false: the ground's own slip of 0 instead of the state's (TwoStateFilter holds the
+/// slip in a GNSS outage), and no Jacobian on it.
 struct WheelKinematics {
   Eigen::Vector3d point_B = Eigen::Vector3d::Zero(), velocity_rel_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
   Eigen::Vector3d lateral_I = Eigen::Vector3d::UnitY(), normal_I = Eigen::Vector3d::UnitZ();
-  void evaluate(const BaseState& x, Eigen::Vector2d& e,
-                Eigen::Matrix<double, 2, kErrorDim>& J) const;
+  void evaluate(const BaseState& x, Eigen::Vector2d& e, Eigen::Matrix<double, 2, kErrorDim>& J,
+                bool with_slip = true) const;
 };
 
 }  // namespace walkex::control::estimation
