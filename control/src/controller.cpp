@@ -139,6 +139,7 @@ void Controller::finish(const interface::ReferencePoint& ref, const model::Data&
   }
   for (int l = 0; l < interface::kLegs; ++l) {
     const WheelContactKinematics& w = contacts.wheel(l);
+    hub_velocity_[l] = w.velocity;
     const bool sliding = slidesAcross(w.e_x, ground_slip_, config_.wheel_speed.slide_mps);
     wheel_speed_[l] = wheel_.update(l, w.point, w.e_x, ref.wheel_position[l], ref.wheel_velocity[l],
                                     ref.stance[l], dt, ref.pace, w.e_x.dot(w.velocity), sliding);

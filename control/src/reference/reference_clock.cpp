@@ -78,7 +78,19 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
     const double across = std::abs(e.x() * v.y() - e.y() * v.x()) / scale;
     const double along = behind;
     behind += std::max(0.0, across - c_.across_from_m);
-    off_plan_s_ = (along > c_.hold_lag_m || across > c_.hold_across_m) ? off_plan_s_ + dt : 0.0;
+    // A stall is a lag that no longer shrinks: a machine far behind that still creeps along (a
+    // drive in deep clay at 0.1 m/s) is not held, for it gets there. Its progress is the slowest
+    // of the base and its stance hubs along the plan (a base that creeps on over wheels stopped
+    // at a step only swings its legs back), low-passed as the limbs' rates are, so that one
+    // noisy tick neither holds nor releases it.
+    double slowest = base_velocity.head<2>().dot(v) / scale;
+    if (hubs_known_)
+      for (int l = 0; l < interface::kLegs; ++l)
+        if (ref.stance[l]) slowest = std::min(slowest, hub_velocity_[l].head<2>().dot(v) / scale);
+    const double a = dt / (dt + kProgressFilterS);
+    progress_ += a * (slowest - progress_);
+    const bool stuck = along > c_.hold_lag_m && progress_ < c_.stall_speed_mps;
+    off_plan_s_ = (stuck || across > c_.hold_across_m) ? off_plan_s_ + dt : 0.0;
     if (off_plan_s_ > c_.hold_after_s) {
       const Eigen::Matrix3d R = model::baseQuaternion(ref.q).toRotationMatrix();
       hold_turn_ = std::isfinite(base_yaw)
@@ -94,7 +106,6 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
     // Waiting helps a base that moves but not fast enough (soft soil); a base that does not move
     // along the plan at all is held by something else, and a waiting plan would wait forever.
     double progress = base_velocity.head<2>().dot(v) / scale;
-    const double a = dt / (dt + kLimbRateFilterS);
     for (int l = 0; l < interface::kLegs; ++l) {
       for (LimbJoint& j : limbs_[l]) {
         const double q = joint_position[j.joint];

@@ -30,6 +30,7 @@ bool ClosedLoop::tick(double t, double estimator_t) {
   if (usable) {
     const interface::EstimatedState& est = *state_;
     const Eigen::Matrix3d R = est.orientation.toRotationMatrix();
+    clock_.setHubVelocities(controller_.hubVelocities());  // the last tick's
     clock_.pace(est.position, est.linear_velocity, m_.joint_position, m_.joint_velocity, t, period_,
                 ref_, std::atan2(R(1, 0), R(0, 0)));
     controller_.tick(m_, est, ref_, t, command_);

@@ -49,6 +49,11 @@ class Controller {
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& u() const { return u_; }
   const WheelSpeedController& wheelSpeed() const { return wheel_; }
+  /// Each wheel's hub velocity (I, m/s) at the last tick: the frame-W-fixed contact point's, from
+  /// the estimated base and the leg encoders (what the reference clock's stall guard reads).
+  const std::array<Eigen::Vector3d, interface::kLegs>& hubVelocities() const {
+    return hub_velocity_;
+  }
 
  protected:
   Controller(const model::Model& model, const ControllerConfig& config);
@@ -80,6 +85,9 @@ class Controller {
   std::vector<int> leg_of_;  // per joint: its leg, or −1
   Eigen::VectorXd q_, u_, torques_, velocities_;
   std::array<double, interface::kLegs> wheel_speed_{};
+  std::array<Eigen::Vector3d, interface::kLegs> hub_velocity_{
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+      Eigen::Vector3d::Zero()};
   Eigen::Vector2d ground_slip_ = Eigen::Vector2d::Constant(
       std::numeric_limits<double>::quiet_NaN());  ///< the estimate's, this tick
   double last_t_ = -1.0;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -343,6 +344,69 @@ TEST(ReferenceClock, ABaseThatKeepsUpIsNeverHeld) {
   for (int k = 0; k < 500; ++k) p = tick(clock, Eigen::Vector3d(-0.25, 0.15, 0), {kSpeed, 0, 0});
   EXPECT_FALSE(clock.holding());
   EXPECT_GT(clock.time(), 0.0);
+}
+
+TEST(ReferenceClock, ABaseFarBehindIsHeldOnlyOnceItStopsGettingAnywhere) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = enabled();
+  c.drive_min_pace = 1.0;  // a drive: the plan runs on at its pace while the base falls behind
+  c.hold_lag_m = 0.3;
+  c.hold_after_s = 1.0;
+  ReferenceClock clock(r, c, 0.0);
+  interface::ReferencePoint p;
+  // The base creeps at a quarter of the plan's speed: 0.3 m behind after 2 s, 1.2 m after 8 s.
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d creep(0.25 * kSpeed, 0.0, 0.0);
+  double t = 0.0;
+  for (int k = 0; k < 800; ++k, t += kDt) {
+    clock.sample(p);
+    clock.pace(base, creep, {}, {}, t, kDt, p);
+    base += creep * kDt;
+  }
+  ASSERT_FALSE(clock.holding());
+  EXPECT_GT(p.q[0] - base.x(), 1.0);  // far beyond hold_lag_m, and still not held
+  // It stops (its speed noisy about zero, within the stall speed): held about a second later,
+  // once the filtered speed has fallen below the stall speed.
+  const double stopped_at = t;
+  for (int k = 0; k < 300 && !clock.holding(); ++k, t += kDt) {
+    clock.sample(p);
+    const double noise = (k % 2 ? 1.0 : -1.0) * 0.5 * c.stall_speed_mps;
+    clock.pace(base, Eigen::Vector3d(noise, 0, 0), {}, {}, t, kDt, p);
+  }
+  ASSERT_TRUE(clock.holding());
+  EXPECT_GT(clock.holdStart() - stopped_at, c.hold_after_s);
+  EXPECT_LT(clock.holdStart() - stopped_at, c.hold_after_s + 1.0);
+}
+
+TEST(ReferenceClock, ABaseThatCreepsOnOverAWheelStoppedAtAStepIsHeld) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = enabled();
+  c.drive_min_pace = 1.0;
+  c.hold_lag_m = 0.3;
+  c.hold_after_s = 1.0;
+  // The base creeps at a quarter of the plan's speed, its legs swinging back over the front
+  // wheels, which stand at the step; the hind ones creep with the base.
+  const Eigen::Vector3d creep(0.25 * kSpeed, 0.0, 0.0);
+  std::array<Eigen::Vector3d, interface::kLegs> hubs{Eigen::Vector3d::Zero(),
+                                                     Eigen::Vector3d::Zero(), creep, creep};
+  const auto heldAfter = [&](bool hubs_known) {
+    ReferenceClock clock(r, c, 0.0);
+    interface::ReferencePoint p;
+    Eigen::Vector3d base = Eigen::Vector3d::Zero();
+    double t = 0.0;
+    for (int k = 0; k < 800 && !clock.holding(); ++k, t += kDt) {
+      if (hubs_known) clock.setHubVelocities(hubs);
+      clock.sample(p);
+      clock.pace(base, creep, {}, {}, t, kDt, p);
+      base += creep * kDt;
+    }
+    return clock.holding() ? clock.holdStart() : std::numeric_limits<double>::infinity();
+  };
+  // 0.3 m behind after 2 s, then a second: held at about 3 s, as a base that stands would be.
+  EXPECT_NEAR(heldAfter(true), 2.0 + c.hold_after_s, 0.1);
+  EXPECT_FALSE(std::isfinite(heldAfter(false)));  // the base's speed alone: never held
+  hubs = {creep, creep, creep, creep};
+  EXPECT_FALSE(std::isfinite(heldAfter(true)));  // every hub creeping with it: not held either
 }
 
 TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand) {

@@ -17,8 +17,9 @@ struct PaceConfig {
   double pace_rate = 2.0;        ///< 1/s: how fast the pace may change
   /// m/s: below this planned base speed the lag along the plan's direction fades out with it
   double direction_speed_mps = 0.15;
-  double stall_speed_mps =
-      0.02;                 ///< below this speed along the plan the paced base makes no progress
+  /// below this speed along the plan the base makes no progress: the paced base is given up on,
+  /// and one beyond hold_lag_m is held
+  double stall_speed_mps = 0.02;
   double patience_s = 2.0;  ///< that long without progress, and the clock stops waiting
   /// m per rad: a swinging leg's joints behind the plan count as lag too, their angle times this
   /// (0: only the base is waited for). Needs the model (ReferenceClock's constructor).
@@ -26,8 +27,9 @@ struct PaceConfig {
   /// m: an error across the plan's motion counts as lag too, beyond this (measured like the lag
   /// along it, so it fades out with a slow plan); infinite: only the lag along the motion counts.
   double across_from_m = std::numeric_limits<double>::infinity();
-  /// A stall ends in a hold: the base this far behind the plan along its motion (hold_lag_m) or
-  /// across it (hold_across_m) for hold_after_s, and the reference stops where the machine stands
+  /// A stall ends in a hold: the base this far behind the plan along its motion (hold_lag_m) and
+  /// making no progress along it (stall_speed_mps), or this far off it across (hold_across_m),
+  /// for hold_after_s, and the reference stops where the machine stands
   /// (ReferenceClock::holding). Infinite: never.
   double hold_lag_m = std::numeric_limits<double>::infinity();
   double hold_across_m = std::numeric_limits<double>::infinity();
@@ -61,7 +63,7 @@ struct PaceConfig {
     a(WALKEX_FIELD(hold_lag_m)
           .in(0.0, 100.0)
           .optional()
-          .doc("a stall: this far behind the plan along its motion (inf: never)"));
+          .doc("a stall: this far behind the plan along its motion, and no progress (inf: never)"));
     a(WALKEX_FIELD(hold_across_m)
           .in(0.0, 100.0)
           .optional()

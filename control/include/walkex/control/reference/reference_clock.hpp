@@ -18,9 +18,10 @@
 // is the one the stall guard looks at, a new contact phase re-arming the guard). A swing that ends
 // short of its touch-down point leaves the next stance with a wheel where the plan has none
 // (docs/plan-decisions.md).
-// A stall that waiting does not cure — the base hold_lag_m behind the plan along its motion or
-// hold_across_m off it across, for hold_after_s (wheels spinning at a step, the machine sliding
-// down a slope in clay) — ends in a hold: the clock stops, and every later point is the plan's
+// A stall that waiting does not cure — the base hold_lag_m behind the plan along its motion and
+// making no progress along it (slower than stall_speed_mps), or hold_across_m off it across, for
+// hold_after_s (wheels spinning at a step, the machine sliding down a slope in clay) — ends in a
+// hold: the clock stops, and every later point is the plan's
 // point of that moment moved rigidly (in the plane, about the vertical) to where the base then
 // stands and heads, with every rate zero. The machine stands where it got to instead of chasing
 // a plan it cannot follow; holding() reports it, and the run's status says `stalled`.
@@ -61,6 +62,14 @@ class ReferenceClock {
             double now, double dt, interface::ReferencePoint& ref,
             double base_yaw = std::numeric_limits<double>::quiet_NaN());
 
+  /// The wheel hubs' velocities (I, m/s), for the next pace(): a stall's progress is then the
+  /// slowest stance hub's along the plan, not the base's alone (at a step the front wheels stop
+  /// while the base still creeps on, its legs swinging back). Not set: the base's.
+  void setHubVelocities(const std::array<Eigen::Vector3d, interface::kLegs>& v) {
+    hub_velocity_ = v;
+    hubs_known_ = true;
+  }
+
   double time() const { return tau_; }
   /// The plan's time has reached the reference's end.
   bool finished() const { return reference_.ended(tau_); }
@@ -77,9 +86,10 @@ class ReferenceClock {
     int joint, q_index, u_index;  ///< in Model::joints(), q, u
     double rate = 0.0;            ///< its measured velocity, low-passed: the encoders' is noisy
   };
-  /// s: the limbs' progress is their rate over about this long, so that noise does not keep
-  /// resetting the stall guard for a joint that does not get anywhere.
-  static constexpr double kLimbRateFilterS = 0.5;
+  /// s: the limbs' and the base's progress is their rate over about this long, so that noise
+  /// does not keep resetting the stall guard for a joint that does not get anywhere, nor hold a
+  /// base that creeps along.
+  static constexpr double kProgressFilterS = 0.5;
 
   const interface::Reference& reference_;
   PaceConfig c_;
@@ -87,6 +97,10 @@ class ReferenceClock {
   double stalled_s_ =
       0.0;  ///< how long what is waited for (the base, or a limb) has not moved along the plan
   double off_plan_s_ = 0.0;  ///< how long the base has been beyond the hold thresholds
+  double progress_ = 0.0;    ///< m/s: the base's and stance hubs' slowest speed along the plan,
+                             ///< low-passed
+  std::array<Eigen::Vector3d, interface::kLegs> hub_velocity_{};
+  bool hubs_known_ = false;
   bool holding_ = false;
   double hold_start_ = std::numeric_limits<double>::quiet_NaN();
   double hold_turn_ = 0.0;  ///< the hold's transform: a turn by this about pivot, then to target
