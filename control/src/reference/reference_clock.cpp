@@ -86,9 +86,9 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
     double slowest = base_velocity.head<2>().dot(v) / scale;
     if (hubs_known_)
       for (int l = 0; l < interface::kLegs; ++l)
-        if (ref.stance[l]) slowest = std::min(slowest, hub_velocity_[l].head<2>().dot(v) / scale);
+        if (ref.stance[l]) slowest = std::fmin(slowest, hub_velocity_[l].head<2>().dot(v) / scale);
     const double a = dt / (dt + kProgressFilterS);
-    progress_ += a * (slowest - progress_);
+    if (std::isfinite(slowest)) progress_ += a * (slowest - progress_);  // a NaN tick is skipped
     const bool stuck = along > c_.hold_lag_m && progress_ < c_.stall_speed_mps;
     off_plan_s_ = (stuck || across > c_.hold_across_m) ? off_plan_s_ + dt : 0.0;
     if (off_plan_s_ > c_.hold_after_s) {

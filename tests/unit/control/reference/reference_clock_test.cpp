@@ -333,6 +333,27 @@ TEST(ReferenceClock, AStallEndsInAHoldWhereTheMachineStands) {
   EXPECT_TRUE(p.shovel_twist.isZero());
 }
 
+// A drive's clock (never slowed) that holds a base `lag` behind its plan for a second.
+PaceConfig driveHeldAt(double lag) {
+  PaceConfig c = enabled();
+  c.drive_min_pace = 1.0;
+  c.hold_lag_m = lag;
+  c.hold_after_s = 1.0;
+  return c;
+}
+
+// Up to `ticks` ticks from `t`, the base at `base` moving at `velocity` (and carried along by it
+// where it is finite), until the clock holds; returns the time after the last tick.
+double paceUntilHeld(ReferenceClock& clock, interface::ReferencePoint& p, Eigen::Vector3d& base,
+                     const Eigen::Vector3d& velocity, int ticks, double t) {
+  for (int k = 0; k < ticks && !clock.holding(); ++k, t += kDt) {
+    clock.sample(p);
+    clock.pace(base, velocity, {}, {}, t, kDt, p);
+    if (velocity.allFinite()) base += velocity * kDt;
+  }
+  return t;
+}
+
 TEST(ReferenceClock, ABaseThatKeepsUpIsNeverHeld) {
   const interface::Reference r = straightLine();
   PaceConfig c = enabled();
@@ -348,21 +369,13 @@ TEST(ReferenceClock, ABaseThatKeepsUpIsNeverHeld) {
 
 TEST(ReferenceClock, ABaseFarBehindIsHeldOnlyOnceItStopsGettingAnywhere) {
   const interface::Reference r = straightLine();
-  PaceConfig c = enabled();
-  c.drive_min_pace = 1.0;  // a drive: the plan runs on at its pace while the base falls behind
-  c.hold_lag_m = 0.3;
-  c.hold_after_s = 1.0;
+  const PaceConfig c = driveHeldAt(0.3);  // the plan runs on at its pace as the base falls behind
   ReferenceClock clock(r, c, 0.0);
   interface::ReferencePoint p;
   // The base creeps at a quarter of the plan's speed: 0.3 m behind after 2 s, 1.2 m after 8 s.
   Eigen::Vector3d base = Eigen::Vector3d::Zero();
   const Eigen::Vector3d creep(0.25 * kSpeed, 0.0, 0.0);
-  double t = 0.0;
-  for (int k = 0; k < 800; ++k, t += kDt) {
-    clock.sample(p);
-    clock.pace(base, creep, {}, {}, t, kDt, p);
-    base += creep * kDt;
-  }
+  double t = paceUntilHeld(clock, p, base, creep, 800, 0.0);
   ASSERT_FALSE(clock.holding());
   EXPECT_GT(p.q[0] - base.x(), 1.0);  // far beyond hold_lag_m, and still not held
   // It stops (its speed noisy about zero, within the stall speed): held about a second later,
@@ -380,10 +393,7 @@ TEST(ReferenceClock, ABaseFarBehindIsHeldOnlyOnceItStopsGettingAnywhere) {
 
 TEST(ReferenceClock, ABaseThatCreepsOnOverAWheelStoppedAtAStepIsHeld) {
   const interface::Reference r = straightLine();
-  PaceConfig c = enabled();
-  c.drive_min_pace = 1.0;
-  c.hold_lag_m = 0.3;
-  c.hold_after_s = 1.0;
+  const PaceConfig c = driveHeldAt(0.3);
   // The base creeps at a quarter of the plan's speed, its legs swinging back over the front
   // wheels, which stand at the step; the hind ones creep with the base.
   const Eigen::Vector3d creep(0.25 * kSpeed, 0.0, 0.0);
@@ -393,13 +403,8 @@ TEST(ReferenceClock, ABaseThatCreepsOnOverAWheelStoppedAtAStepIsHeld) {
     ReferenceClock clock(r, c, 0.0);
     interface::ReferencePoint p;
     Eigen::Vector3d base = Eigen::Vector3d::Zero();
-    double t = 0.0;
-    for (int k = 0; k < 800 && !clock.holding(); ++k, t += kDt) {
-      if (hubs_known) clock.setHubVelocities(hubs);
-      clock.sample(p);
-      clock.pace(base, creep, {}, {}, t, kDt, p);
-      base += creep * kDt;
-    }
+    if (hubs_known) clock.setHubVelocities(hubs);  // kept until set again
+    paceUntilHeld(clock, p, base, creep, 800, 0.0);
     return clock.holding() ? clock.holdStart() : std::numeric_limits<double>::infinity();
   };
   // 0.3 m behind after 2 s, then a second: held at about 3 s, as a base that stands would be.
@@ -407,6 +412,22 @@ TEST(ReferenceClock, ABaseThatCreepsOnOverAWheelStoppedAtAStepIsHeld) {
   EXPECT_FALSE(std::isfinite(heldAfter(false)));  // the base's speed alone: never held
   hubs = {creep, creep, creep, creep};
   EXPECT_FALSE(std::isfinite(heldAfter(true)));  // every hub creeping with it: not held either
+}
+
+TEST(ReferenceClock, ANonFiniteSpeedNeitherHoldsNorKeepsAStallFromBeingHeld) {
+  const interface::Reference r = straightLine();
+  const PaceConfig c = driveHeldAt(0.3);
+  ReferenceClock clock(r, c, 0.0);
+  interface::ReferencePoint p;
+  Eigen::Vector3d stuck = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // A second of NaN speeds (a dropped estimate) while the plan runs away from the base.
+  const double t = paceUntilHeld(clock, p, stuck, nan, 100, 0.0);
+  EXPECT_FALSE(clock.holding());
+  // Then the base reads as standing: held a second after the plan is 0.3 m ahead (at 1.5 s).
+  paceUntilHeld(clock, p, stuck, Eigen::Vector3d::Zero(), 600, t);
+  ASSERT_TRUE(clock.holding());
+  EXPECT_NEAR(clock.holdStart(), 0.3 / kSpeed + c.hold_after_s, 0.1);
 }
 
 TEST(WheelSpeedController, APacedPlanStillPushesItsRollingWheelsPastTheDeadBand) {
