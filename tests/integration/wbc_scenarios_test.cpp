@@ -119,6 +119,10 @@ TEST(JointPdOnTwin, TheBaselineWalksTheSteppingPlansWithoutTipping) {
 TEST(WbcOnTwin, DriveMudBumpKeepsTheBaseLevelInTheSoft) {
   const auto r = run("drive_mud_bump", "wbc");
   const auto& m = r.at("metrics");
+  // Far behind its reference after the bump (wheels above 90 % slip in the clay) but still
+  // creeping on: not a stall, so not held (the hold asks for no progress; docs/wbc.md).
+  EXPECT_EQ(r.at("status"), "completed");
+  EXPECT_TRUE(r.at("passed").get<bool>()) << r.at("failures").dump();
   EXPECT_LT(m.at("base_roll_max_deg").get<double>(), 2.0);
   EXPECT_LT(m.at("base_pitch_max_deg").get<double>(), 2.0);
   EXPECT_LT(m.at("base_height_err_rms_m").get<double>(), 0.03);
