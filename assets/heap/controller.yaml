@@ -183,10 +183,13 @@ reference_pace:
   # median 3.73 cm (4.45 without; docs/wbc.md). The runs take longer.
   across_from_m: 0.02
   # A stall ends in a hold where the machine stands: 0.5 m behind the plan while making no
-  # progress (the base and every stance hub slower than stall_speed_mps along the plan), or
-  # 0.2 m off it sideways, for a second (the passing runs stay within 0.1 m across). On the lag
-  # alone the mud bump drive was held while it still crept on at 0.14 m/s (docs/wbc.md).
+  # progress (the base and every stance hub slower than stall_speed_mps along the plan), 1 m
+  # behind it whatever the progress, or 0.2 m off it sideways, for a second (the passing runs stay
+  # within 0.1 m across). On the lag alone the mud bump drive was held while it still crept on at
+  # 0.14 m/s; on progress alone, drives crawling at full slip in clay fell metres behind and
+  # crept onto bumps at up to 17° (docs/wbc.md).
   hold_lag_m: 0.5
+  hold_lag_max_m: 1.0
   hold_across_m: 0.2
   hold_after_s: 1.0
 

@@ -89,7 +89,8 @@ void ReferenceClock::pace(const Eigen::Vector3d& base_position,
         if (ref.stance[l]) slowest = std::fmin(slowest, hub_velocity_[l].head<2>().dot(v) / scale);
     const double a = dt / (dt + kProgressFilterS);
     if (std::isfinite(slowest)) progress_ += a * (slowest - progress_);  // a NaN tick is skipped
-    const bool stuck = along > c_.hold_lag_m && progress_ < c_.stall_speed_mps;
+    const bool stuck =
+        along > c_.hold_lag_m && (progress_ < c_.stall_speed_mps || along > c_.hold_lag_max_m);
     off_plan_s_ = (stuck || across > c_.hold_across_m) ? off_plan_s_ + dt : 0.0;
     if (off_plan_s_ > c_.hold_after_s) {
       const Eigen::Matrix3d R = model::baseQuaternion(ref.q).toRotationMatrix();

@@ -391,6 +391,19 @@ TEST(ReferenceClock, ABaseFarBehindIsHeldOnlyOnceItStopsGettingAnywhere) {
   EXPECT_LT(clock.holdStart() - stopped_at, c.hold_after_s + 1.0);
 }
 
+TEST(ReferenceClock, ABaseThatCreepsOnIsHeldOnceItIsTooFarBehindWhateverItsProgress) {
+  const interface::Reference r = straightLine();
+  PaceConfig c = driveHeldAt(0.3);
+  c.hold_lag_max_m = 0.6;
+  ReferenceClock clock(r, c, 0.0);
+  interface::ReferencePoint p;
+  // Creeping at a quarter of the plan's speed, it falls 0.15 m behind a second: 0.6 m at 4 s.
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  paceUntilHeld(clock, p, base, Eigen::Vector3d(0.25 * kSpeed, 0.0, 0.0), 800, 0.0);
+  ASSERT_TRUE(clock.holding());
+  EXPECT_NEAR(clock.holdStart(), 0.6 / (0.75 * kSpeed) + c.hold_after_s, 0.1);
+}
+
 TEST(ReferenceClock, ABaseThatCreepsOnOverAWheelStoppedAtAStepIsHeld) {
   const interface::Reference r = straightLine();
   const PaceConfig c = driveHeldAt(0.3);

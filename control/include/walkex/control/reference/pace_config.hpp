@@ -32,6 +32,9 @@ struct PaceConfig {
   /// for hold_after_s, and the reference stops where the machine stands
   /// (ReferenceClock::holding). Infinite: never.
   double hold_lag_m = std::numeric_limits<double>::infinity();
+  /// m: this far behind, a stall whatever the progress: a machine that creeps on is not followed
+  /// by a reference that runs away from it (infinite: never).
+  double hold_lag_max_m = std::numeric_limits<double>::infinity();
   double hold_across_m = std::numeric_limits<double>::infinity();
   double hold_after_s = 1.0;
 
@@ -64,6 +67,10 @@ struct PaceConfig {
           .in(0.0, 100.0)
           .optional()
           .doc("a stall: this far behind the plan along its motion, and no progress (inf: never)"));
+    a(WALKEX_FIELD(hold_lag_max_m)
+          .in(0.0, 100.0)
+          .optional()
+          .doc("a stall: this far behind the plan, whatever the progress (inf: never)"));
     a(WALKEX_FIELD(hold_across_m)
           .in(0.0, 100.0)
           .optional()

@@ -19,16 +19,15 @@
 // short of its touch-down point leaves the next stance with a wheel where the plan has none
 // (docs/plan-decisions.md).
 // A stall that waiting does not cure — the base hold_lag_m behind the plan along its motion and
-// making no progress along it (slower than stall_speed_mps), or hold_across_m off it across, for
-// hold_after_s (wheels spinning at a step, the machine sliding down a slope in clay) — ends in a
-// hold: the clock stops, and every later point is the plan's
-// point of that moment moved rigidly (in the plane, about the vertical) to where the base then
-// stands and heads, with every rate zero. The machine stands where it got to instead of chasing
-// a plan it cannot follow; holding() reports it, and the run's status says `stalled`.
-// The plans are quasi-static (static stability, slow rates), so a plan played
-// slower stays feasible: every limit on a rate is met with more room. ReferencePoint::pace
-// carries s, so that a loop that needs the plan's own speed — the wheel drives' dead-band push —
-// can get it back.
+// making no progress along it (slower than stall_speed_mps), or hold_lag_max_m behind it whatever
+// its progress, or hold_across_m off it across, for hold_after_s (wheels spinning at a step, the
+// machine sliding down a slope in clay) — ends in a hold: the clock stops, and every later point is
+// the plan's point of that moment moved rigidly (in the plane, about the vertical) to where the
+// base then stands and heads, with every rate zero. The machine stands where it got to instead of
+// chasing a plan it cannot follow; holding() reports it, and the run's status says `stalled`. The
+// plans are quasi-static (static stability, slow rates), so a plan played slower stays feasible:
+// every limit on a rate is met with more room. ReferencePoint::pace carries s, so that a loop that
+// needs the plan's own speed — the wheel drives' dead-band push — can get it back.
 #pragma once
 
 #include <array>
