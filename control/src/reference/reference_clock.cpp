@@ -27,6 +27,11 @@ ReferenceClock::ReferenceClock(const interface::Reference& reference, PaceConfig
     throw std::invalid_argument("ReferenceClock: min_pace must be in (0, 1]");
   if (c_.enabled && !(c_.error_span_m > 0.0))
     throw std::invalid_argument("ReferenceClock: error_span_m must be positive");
+  // Below hold_lag_m the bound would hold every lag the stall rule is there to judge by progress.
+  if (c_.enabled && c_.hold_lag_max_m < c_.hold_lag_m)
+    throw std::invalid_argument(
+        "ReferenceClock: hold_lag_max_m (" + std::to_string(c_.hold_lag_max_m) +
+        ") must be at least hold_lag_m (" + std::to_string(c_.hold_lag_m) + ")");
 }
 
 void ReferenceClock::sample(interface::ReferencePoint& out) const { reference_.sample(tau_, out); }

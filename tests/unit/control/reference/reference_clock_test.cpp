@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -402,6 +403,9 @@ TEST(ReferenceClock, ABaseThatCreepsOnIsHeldOnceItIsTooFarBehindWhateverItsProgr
   paceUntilHeld(clock, p, base, Eigen::Vector3d(0.25 * kSpeed, 0.0, 0.0), 800, 0.0);
   ASSERT_TRUE(clock.holding());
   EXPECT_NEAR(clock.holdStart(), 0.6 / (0.75 * kSpeed) + c.hold_after_s, 0.1);
+  // A bound below the stall's own lag would leave progress nothing to judge: refused.
+  c.hold_lag_max_m = 0.2;
+  EXPECT_THROW(ReferenceClock(r, c, 0.0), std::invalid_argument);
 }
 
 TEST(ReferenceClock, ABaseThatCreepsOnOverAWheelStoppedAtAStepIsHeld) {
