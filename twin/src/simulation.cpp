@@ -11,6 +11,9 @@
 // then set exactly. That is the semi-implicit Euler step of the constrained dynamics. Bullet's
 // btMultiBodyGearConstraint was tried first and measured: within one multibody it let PARALLEL
 // drift 0.026–0.044 rad from −HFE in 0.1 s at 1 kHz (50 or 200 iterations alike).
+//
+// The joints' end stops are force elements too (EndStopOptions), not Bullet's joint-limit
+// constraints: nothing here runs Bullet's constraint solver.
 #include "walkex/twin/simulation.hpp"
 
 #include <algorithm>
@@ -26,6 +29,7 @@
 #include <Eigen/Geometry>
 
 #include "walkex/common/check.hpp"
+#include "walkex/model/crba.hpp"
 #include "walkex/model/data.hpp"
 #include "walkex/model/kinematics.hpp"
 
@@ -68,6 +72,13 @@ struct Simulation::Impl {
   btAlignedObjectArray<btVector3> scratch_v;
   btAlignedObjectArray<btMatrix3x3> scratch_m;
 
+  struct EndStop {
+    int joint, link;
+    double lower, upper, stiffness, damping;
+  };
+  std::vector<EndStop> end_stops;
+  Eigen::VectorXd end_stop_efforts;  // per independent joint, the last step's
+
   std::vector<Eigen::Matrix3d> V;          // per body: principal axes in the body frame
   std::vector<Eigen::Vector3d> diag;       // per body: principal moments
   Eigen::VectorXd efforts;                 // per independent joint
@@ -95,9 +106,10 @@ struct Simulation::Impl {
         data(m),
         q(m.nominalConfiguration()),
         u(Eigen::VectorXd::Zero(m.nu())) {
-    efforts = Eigen::VectorXd::Zero(m.nJoints());
+    efforts = end_stop_efforts = Eigen::VectorXd::Zero(m.nJoints());
     principalFrames();
     build();
+    buildEndStops();
     // The documented pitfall of mixed precision (headers double, library single) is garbage read
     // back from the library: getLinkMass is compiled into libBulletDynamics, not inlined.
     if (mb->getNumLinks() > 0 &&
@@ -127,6 +139,40 @@ struct Simulation::Impl {
       options.contact.rim_mass =
           (wb.axis.dot(wb.inertia_com * wb.axis) + wb.mass * wb.com.cross(wb.axis).squaredNorm()) /
           (r * r);
+    }
+  }
+
+  void buildEndStops() {
+    const EndStopOptions& o = options.end_stops;
+    if (!o.enabled) return;
+    WALKEX_THROW_UNLESS(
+        std::isfinite(o.omega) && o.omega > 0.0 && std::isfinite(o.zeta) && o.zeta >= 0.0,
+        "end stops: omega " + std::to_string(o.omega) + " rad/s, zeta " + std::to_string(o.zeta));
+    model::Data d(model);
+    model::forwardKinematics(model, d, model.nominalConfiguration());
+    model::massMatrix(model, d);
+    const Eigen::MatrixXd m_inverse =
+        d.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+    for (const model::Joint& j : model.joints()) {
+      if (j.continuous || !std::isfinite(j.limits.lower) || !std::isfinite(j.limits.upper))
+        continue;
+      const double inertia = 1.0 / m_inverse(j.u_index, j.u_index);
+      end_stops.push_back({j.index, j.body - 1, j.limits.lower, j.limits.upper,
+                           inertia * o.omega * o.omega, 2.0 * o.zeta * o.omega * inertia});
+    }
+  }
+
+  /// Past a limit the stop pushes back, never pulls: a joint leaving its stop is free at once.
+  void applyEndStops() {
+    for (const EndStop& s : end_stops) {
+      const double x = mb->getJointPos(s.link), xd = mb->getJointVel(s.link);
+      double tau = 0.0;
+      if (x > s.upper)
+        tau = std::min(0.0, -s.stiffness * (x - s.upper) - s.damping * xd);
+      else if (x < s.lower)
+        tau = std::max(0.0, s.stiffness * (s.lower - x) - s.damping * xd);
+      end_stop_efforts[s.joint] = tau;
+      if (tau != 0.0) mb->addJointTorque(s.link, tau);
     }
   }
 
@@ -342,6 +388,7 @@ struct Simulation::Impl {
     mb->addBaseForce(mb->getBaseMass() * g);
     for (int l = 0; l < mb->getNumLinks(); ++l) mb->addLinkForce(l, mb->getLinkMass(l) * g);
     for (const model::Joint& j : model.joints()) mb->addJointTorque(j.body - 1, efforts[j.index]);
+    applyEndStops();
     mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v, scratch_m,
                                                              false, false, false);
     projectMimics();
@@ -416,6 +463,7 @@ double Simulation::bodyClearance() const {
   return lowest;
 }
 bool Simulation::crashed() const { return impl_->crashed; }
+const Eigen::VectorXd& Simulation::endStopEfforts() const { return impl_->end_stop_efforts; }
 const Eigen::Matrix3d& Simulation::principalAxes(int body) const { return impl_->V.at(body); }
 
 double Simulation::mimicError() const {

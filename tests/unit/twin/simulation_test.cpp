@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "../model/model_fixtures.hpp"
@@ -107,7 +108,9 @@ TEST(Simulation, FreeFlightWithParallelogramsFollowsOurReducedDynamics) {
   // in it). Bullet integrates positions before the mimic projection, so the two differ by O(dt)
   // per unit time: measured 1e-5…6e-5 in velocity and ≤ 1e-3 in configuration here.
   const model::Model& m = heap();
-  Simulation sim(m, flatFirm());
+  SimulationOptions opt;  // random states run into the joints' limits, which our model lacks
+  opt.end_stops.enabled = false;
+  Simulation sim(m, flatFirm(), opt);
   model::Data data(m);
   std::mt19937 rng(11);
   for (int c = 0; c < 3; ++c) {
@@ -278,6 +281,80 @@ TEST(Simulation, AMachineOnItsBackLandsOnItsCabinAndIsReportedCrashed) {
   EXPECT_GT(sim.rigidContactPoints(), 0);
   EXPECT_GT(qs[2], 1.5);  // resting on the cabin, not sunk into the terrain
   EXPECT_LT(us.head<3>().norm(), 0.05);
+}
+
+/// HEAP in free flight (nothing touches it) at the nominal posture, at rest.
+Simulation floating(const model::Model& m, bool end_stops) {
+  SimulationOptions opt;
+  opt.end_stops.enabled = end_stops;
+  Simulation sim(m, flatFirm(), opt);
+  Eigen::VectorXd q = m.nominalConfiguration();
+  q[2] = 50.0;
+  sim.setState(q, Eigen::VectorXd::Zero(m.nu()));
+  return sim;
+}
+
+TEST(Simulation, AJointPushedPastItsLimitRestsOnItsEndStop) {
+  // Half its effort limit turns LF_STEER against its upper limit for 2 s in free flight. The stop
+  // holds it where its spring balances the torque (τ / k, k = ω² I about the joint's smallest
+  // inertia) and carries the torque; without stops the joint turns on far past the limit.
+  const model::Model& m = heap();
+  const model::Joint& j = m.joint(m.jointId("LF_STEER"));
+  Eigen::VectorXd efforts = Eigen::VectorXd::Zero(m.nJoints());
+  const double tau = 0.5 * j.limits.effort;
+  efforts[j.index] = tau;
+  double passed[2] = {0.0, 0.0};
+  for (const bool stops : {true, false}) {
+    Simulation sim = floating(m, stops);
+    sim.setJointEfforts(efforts);
+    Eigen::VectorXd q, u;
+    for (int k = 0; k < 2000; ++k) {
+      sim.step();
+      sim.state(q, u);
+      passed[stops] = std::max(passed[stops], q[j.q_index] - j.limits.upper);
+    }
+    if (!stops) continue;
+    model::Data data(m);
+    model::forwardKinematics(m, data, m.nominalConfiguration());
+    model::massMatrix(m, data);
+    const double inertia =
+        1.0 / data.M.llt().solve(Eigen::MatrixXd::Identity(m.nu(), m.nu()))(j.u_index, j.u_index);
+    const SimulationOptions defaults;
+    const double k = inertia * defaults.end_stops.omega * defaults.end_stops.omega;
+    EXPECT_NEAR(q[j.q_index] - j.limits.upper, tau / k, 0.1 * tau / k);
+    EXPECT_NEAR(sim.endStopEfforts()[j.index], -tau, 0.05 * tau);
+    EXPECT_LT(std::abs(u[j.u_index]), 1e-3);
+  }
+  EXPECT_LT(passed[1], 0.05);  // it arrives at speed: measured 0.035 rad past at most
+  EXPECT_GT(passed[0], 0.5);
+  RecordProperty("steer_past_limit_rad", std::to_string(passed[1]));
+}
+
+TEST(Simulation, AnEndStopPushesButNeverPulls) {
+  // TELE 2 mm past its lower stop (fully retracted) but leaving it at 1 m/s: the spring would
+  // push it out, the damping more than cancels that, and a stop that pulled would brake it.
+  const model::Model& m = heap();
+  const model::Joint& j = m.joint(m.jointId("TELE"));
+  Simulation sim = floating(m, true);
+  Eigen::VectorXd q, u;
+  sim.state(q, u);
+  q[j.q_index] = j.limits.lower - 0.002;
+  u[j.u_index] = 1.0;
+  sim.setState(q, u);
+  sim.setJointEfforts(Eigen::VectorXd::Zero(m.nJoints()));
+  sim.step();
+  EXPECT_EQ(sim.endStopEfforts()[j.index], 0.0);
+  // At rest there, it is pushed out.
+  u[j.u_index] = 0.0;
+  sim.setState(q, u);
+  sim.step();
+  EXPECT_GT(sim.endStopEfforts()[j.index], 0.0);
+  // Within every limit (the nominal posture), no stop acts.
+  Simulation rest = floating(m, true);
+  rest.setJointEfforts(Eigen::VectorXd::Zero(m.nJoints()));
+  rest.step();
+  const model::Joint& steer = m.joint(m.jointId("LF_STEER"));
+  EXPECT_EQ(rest.endStopEfforts()[steer.index], 0.0);
 }
 
 TEST(Simulation, DrivesStraightWithEqualWheelSpeeds) {

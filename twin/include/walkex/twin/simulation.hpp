@@ -27,11 +27,24 @@ struct RigidContactOptions {
   double slip_velocity = 0.01;  ///< m/s: friction is regularised below it
 };
 
+/// The end stops of every joint with position limits (a cylinder at the end of its stroke, a
+/// slewing ring without one has none): a unilateral spring-damper past the limit that only pushes
+/// back. Its stiffness and damping are ω² I and 2ζω I about the smallest inertia the joint can
+/// move (1/(M⁻¹)_jj at the nominal posture), so that no stop rings faster than ω: the explicit
+/// step stays stable (ω·dt = 0.3 at 1 kHz; it needs < 2), where a stop as stiff as steel would
+/// not. At ω = 300 rad/s half its effort limit takes a leg's STEER 0.01 rad past its stop.
+struct EndStopOptions {
+  bool enabled = true;
+  double omega = 300.0;  ///< rad/s
+  double zeta = 1.0;
+};
+
 struct SimulationOptions {
   double physics_rate = 1000.0;  ///< Hz
   WheelGeometry wheel;
   ContactOptions contact;
   RigidContactOptions rigid;
+  EndStopOptions end_stops;
 };
 
 class Simulation {
@@ -77,6 +90,9 @@ class Simulation {
   const terrain::HeightField& terrainTruth() const;
   /// Whether any of them has touched the terrain since the last setState().
   bool crashed() const;
+  /// The end stop's torque (force on a prismatic joint) on each joint at the last step, in
+  /// Model::joints() order: 0 within the limits.
+  const Eigen::VectorXd& endStopEfforts() const;
   /// World pose of a body's centre of mass as Bullet has it (for tests of the builder).
   Eigen::Vector3d bulletCenterOfMass(int body) const;
   Eigen::Matrix3d bulletPrincipalFrame(int body) const;
