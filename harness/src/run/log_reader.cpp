@@ -24,13 +24,16 @@ LogTable readLogCsv(const std::string& path) {
   if (!log.column.count("time_s"))
     throw std::invalid_argument(path + ":1: expected a log.csv header");
   for (int number = 2; std::getline(in, line); ++number) {
+    // A last row without its newline is where a run stopped writing: cut anywhere, even after a
+    // minus sign.
+    const std::string cut = in.eof() ? " (a log cut short?)" : "";
     std::vector<double> row;
     for (std::stringstream ss(line); std::getline(ss, line, ',');) {
       char* end = nullptr;
       row.push_back(std::strtod(line.c_str(), &end));
       if (end == line.c_str())
         throw std::invalid_argument(path + ":" + std::to_string(number) + ": '" + line +
-                                    "' is not a number");
+                                    "' is not a number" + cut);
     }
     if (row.size() != n)
       throw std::invalid_argument(path + ":" + std::to_string(number) + ": expected " +

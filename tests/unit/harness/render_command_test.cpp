@@ -88,6 +88,18 @@ TEST(RenderCommand, BadInputIsOneLineAndWritesNothing) {
   const std::string msg = refusal(cmd);
   EXPECT_NE(msg.find("log.csv:"), std::string::npos) << msg;
   EXPECT_NE(msg.find("(a log cut short?)"), std::string::npos) << msg;
+  {  // cut right after a minus sign: not a number, and still a log cut short
+    std::ifstream in(runDir() / "log.csv");
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    std::ofstream(cut / "log.csv") << header << '\n'
+                                   << row << '\n'
+                                   << row.substr(0, row.find(',') + 1) << '-';
+  }
+  const std::string minus = refusal(cmd);
+  EXPECT_NE(minus.find("log.csv:3: '-' is not a number (a log cut short?)"), std::string::npos)
+      << minus;
   cmd.run_dir = runDir().string();
   cmd.times = {99.0};
   EXPECT_NE(refusal(cmd).find("--t 99.000000: the run's log covers"), std::string::npos);
