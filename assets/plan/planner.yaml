@@ -26,7 +26,7 @@ transcription:
   first_guess_qp_multipliers: {mu: 1.0e-3, push: 1.0e-3}
 limits:
   stability_margin_m: 0.3     # CoM projection inside the support polygon by at least this
-  joint_limit_margin: 0.005   # rad (m on TELE): inside the joint limits, for the spline between its points
+  joint_limit_margin: 0.005   # rad (m on TELE): inside the joint limits, for the spline between its points; never leaving out the nominal posture (TELE rests on its lower limit: docs/plan-decisions.md)
   base_roll_pitch_deg: 5.0    # eq. 2
   base_angular_rate_dps: 10.0 # eq. 2, on the rpy rates
   shovel_speed_mps: 0.5       # eq. 3

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -31,14 +32,14 @@ std::pair<nlp::VariableSet, nlp::VariableSet> makeVariables(const model::Model& 
                                                             const DriveGoal& goal,
                                                             double yaw_goal) {
   nlp::VariableSet X("x", nodes * nx), XD("xd", nodes * nx);
+  const Eigen::VectorXd& nominal = model.nominalConfiguration();
   for (int k = 0; k < nodes; ++k) {
     const int o = k * nx;
     for (const model::Joint& j : model.joints()) {
       const int i = j.u_index;
-      if (!j.continuous) {  // inside by the margin (the start node is fixed below)
-        X.lower[o + i] = j.limits.lower + cfg.limits.joint_limit_margin;
-        X.upper[o + i] = j.limits.upper - cfg.limits.joint_limit_margin;
-      }
+      if (!j.continuous)  // inside by the margin (the start node is fixed below)
+        std::tie(X.lower[o + i], X.upper[o + i]) =
+            plannedJointRange(j, cfg.limits.joint_limit_margin, nominal[j.q_index]);
       XD.lower[o + i] = -j.limits.velocity;
       XD.upper[o + i] = j.limits.velocity;
     }

@@ -67,6 +67,19 @@ nlp::Duals firstGuessQp(Built& built, const PlannerConfig& cfg, const Gait& gait
   return qp_duals;
 }
 
+/// The limits hold at the constraint's samples; between them, at the control rate, the spline of a
+/// joint planned to rest on its limit (the telescope, retracted) dips past it by up to 0.03 mm. The
+/// reference the controller gets stays within the limits, at rest where it touches one.
+void clampIntoJointLimits(const model::Model& model, interface::ReferencePoint& p) {
+  for (const model::Joint& j : model.joints()) {
+    if (j.continuous) continue;
+    double& q = p.q[j.q_index];
+    double& u = p.u[j.u_index];
+    if (q < j.limits.lower) q = j.limits.lower, u = std::max(u, 0.0);
+    if (q > j.limits.upper) q = j.limits.upper, u = std::min(u, 0.0);
+  }
+}
+
 /// The spline at the control rate, and what follows from it (wheel contact points, the shovel);
 /// the plan's own FCL check of the arm against the body, on the same kinematics.
 void sampleReference(const Built& built, const model::Model& model, const CollisionPairs& shapes,
@@ -90,6 +103,7 @@ void sampleReference(const Built& built, const model::Model& model, const Collis
     interface::ReferencePoint& p = pts[i];
     p.q = built.kin->modelConfiguration(x);
     p.u = built.kin->modelVelocity(x, xd);
+    clampIntoJointLimits(model, p);
     model::forwardKinematics(model, data, p.q, p.u);
     for (int l = 0; l < 4; ++l) {
       const model::Vector6d v =

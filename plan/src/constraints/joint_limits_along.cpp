@@ -9,15 +9,23 @@
 
 namespace walkex::plan {
 
+std::pair<double, double> plannedJointRange(const model::Joint& joint, double margin,
+                                            double nominal) {
+  return {std::min(joint.limits.lower + margin, nominal),
+          std::max(joint.limits.upper - margin, nominal)};
+}
+
 JointLimitsAlong::JointLimitsAlong(const Grid& grid, PlanKinematics& kin, double margin,
                                    const Eigen::VectorXd& x_start, bool at_nodes)
     : SampleConstraint("joint_limits", grid, kin) {
   if (!at_nodes) interiorOnly();
+  const Eigen::VectorXd& nominal = kin.model().nominalConfiguration();
   for (const model::Joint& j : kin.model().joints()) {
     if (j.continuous) continue;
     index_.push_back(j.u_index);
-    lower_.push_back(j.limits.lower + margin);
-    upper_.push_back(j.limits.upper - margin);
+    const auto [lower, upper] = plannedJointRange(j, margin, nominal[j.q_index]);
+    lower_.push_back(lower);
+    upper_.push_back(upper);
     start_.push_back(x_start[j.u_index]);
   }
 }

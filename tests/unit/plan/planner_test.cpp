@@ -9,6 +9,7 @@
 
 #include "walkex/model/kinematics.hpp"
 #include "walkex/model/load.hpp"
+#include "walkex/plan/constraints/joint_limits_along.hpp"
 #include "walkex/plan/planner.hpp"
 #include "walkex/plan/planner_diagnostics.hpp"
 #include "walkex/plan/self_collision.hpp"
@@ -142,6 +143,34 @@ TEST(Planner, LagrangianHessianMatchesDifferencesOfItsGradient) {
       PlannerDiagnostics(planner).checkHessian(fx().start(), shortStepTurn(), 30, 3);
   EXPECT_EQ(c.beyond, 0) << "step: " << c.describe();
   RecordProperty("worst_relative_error", std::to_string(c.worst));
+}
+
+TEST(Planner, AJointsPlannedRangeKeepsItsMarginButNeverLeavesOutItsNominalPosture) {
+  // The telescope rests fully retracted, on its lower limit (and, in the twin, on its end stop):
+  // planned inside by the margin it would be moved off its rest at the start of every plan.
+  const model::Model& m = fx().model;
+  const double margin = 0.05;
+  const Eigen::VectorXd& nominal = m.nominalConfiguration();
+  int kept_at_rest = 0;
+  for (const model::Joint& j : m.joints()) {
+    if (j.continuous) continue;
+    const double q0 = nominal[j.q_index];
+    const auto [lower, upper] = plannedJointRange(j, margin, q0);
+    EXPECT_LE(lower, q0) << j.name;
+    EXPECT_GE(upper, q0) << j.name;
+    EXPECT_GE(lower, j.limits.lower) << j.name;
+    EXPECT_LE(upper, j.limits.upper) << j.name;
+    if (q0 - j.limits.lower >= margin) {
+      EXPECT_DOUBLE_EQ(lower, j.limits.lower + margin) << j.name;
+    }
+    if (j.limits.upper - q0 >= margin) {
+      EXPECT_DOUBLE_EQ(upper, j.limits.upper - margin) << j.name;
+    }
+    kept_at_rest += lower < j.limits.lower + margin || upper > j.limits.upper - margin;
+  }
+  const model::Joint& tele = m.joint(m.jointId("TELE"));
+  EXPECT_EQ(plannedJointRange(tele, margin, nominal[tele.q_index]).first, tele.limits.lower);
+  EXPECT_GE(kept_at_rest, 1);
 }
 
 TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {

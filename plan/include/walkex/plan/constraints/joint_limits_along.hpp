@@ -3,20 +3,28 @@
 #pragma once
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "walkex/model/model.hpp"
 #include "walkex/plan/collocation.hpp"
 
 namespace walkex::plan {
+
+/// A joint's planned range: inside its limits by `margin`, but never so far as to leave out its
+/// nominal posture (the telescope rests fully retracted, on its lower limit): lower =
+/// min(limit + margin, nominal), upper = max(limit − margin, nominal).
+std::pair<double, double> plannedJointRange(const model::Joint& joint, double margin,
+                                            double nominal);
 
 /// Joint position limits along the spline (the variable bounds hold them at the nodes only; the
 /// cubic can overshoot between them).
 class JointLimitsAlong : public SampleConstraint {
  public:
   Curvature curvature() const override { return Curvature::kLinear; }
-  /// Inside the limits by `margin` everywhere but at the start (where the machine stands as it
+  /// Inside plannedJointRange everywhere but at the start (where the machine stands as it
   /// stands: a joint resting on its limit is moved off it over the first interval). `at_nodes`
   /// false: rows between the nodes only. At the nodes they repeat the variable bounds, and two
   /// identical constraints active at once (the crab's steering on its limits) are degenerate for
