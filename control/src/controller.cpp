@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Cholesky>
-
 #include "walkex/control/flow_compensation.hpp"
 #include "walkex/model/crba.hpp"
 #include "walkex/model/jacobians.hpp"
@@ -25,18 +23,6 @@ double now_us() {
 double jointError(const model::Joint& j, double ref, double q) {
   const double e = ref - q;
   return j.continuous ? std::atan2(std::sin(e), std::cos(e)) : e;
-}
-
-/// 1/(M⁻¹)_jj at the nominal posture: the lightest inertia each joint can move.
-Eigen::VectorXd lightestInertia(const model::Model& model) {
-  model::Data data(model);
-  model::forwardKinematics(model, data, model.nominalConfiguration());
-  model::massMatrix(model, data);
-  const Eigen::MatrixXd Minv =
-      data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
-  Eigen::VectorXd I(model.nJoints());
-  for (const model::Joint& j : model.joints()) I[j.index] = 1.0 / Minv(j.u_index, j.u_index);
-  return I;
 }
 
 bool endsWith(const std::string& name, const std::string& suffix) {
@@ -161,7 +147,7 @@ WbcController::WbcController(const model::Model& model, const ControllerConfig& 
       wbc_(model, config),
       ground_(GroundNormalOptions{config.contact.normal_from_stance, config.contact.normal_filter_s,
                                   config.contact.max_normal_tilt_deg * M_PI / 180.0}) {
-  const Eigen::VectorXd I = lightestInertia(model);
+  const Eigen::VectorXd I = model::lightestJointInertias(model);
   stiffness_ = config.impedance.kp() * I;
   damping_ = config.impedance.kd() * I;
   viscous_ = Eigen::VectorXd::Zero(model.nJoints());

@@ -148,15 +148,10 @@ struct Simulation::Impl {
     WALKEX_THROW_UNLESS(
         std::isfinite(o.omega) && o.omega > 0.0 && std::isfinite(o.zeta) && o.zeta >= 0.0,
         "end stops: omega " + std::to_string(o.omega) + " rad/s, zeta " + std::to_string(o.zeta));
-    model::Data d(model);
-    model::forwardKinematics(model, d, model.nominalConfiguration());
-    model::massMatrix(model, d);
-    const Eigen::MatrixXd m_inverse =
-        d.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+    const Eigen::VectorXd lightest = model::lightestJointInertias(model);
     for (const model::Joint& j : model.joints()) {
-      if (j.continuous || !std::isfinite(j.limits.lower) || !std::isfinite(j.limits.upper))
-        continue;
-      const double inertia = 1.0 / m_inverse(j.u_index, j.u_index);
+      if (j.continuous) continue;  // no position limits
+      const double inertia = lightest[j.index];
       end_stops.push_back({j.index, j.body - 1, j.limits.lower, j.limits.upper,
                            inertia * o.omega * o.omega, 2.0 * o.zeta * o.omega * inertia});
     }

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 #include "walkex/common/check.hpp"
@@ -24,12 +23,8 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
   turn_joint_ = model.jointId("TURN");
   const double dt = sim_.timeStep();
   const int nj = model.nJoints();
-  model::Data data(model);
-  model::forwardKinematics(model, data, model.nominalConfiguration());
-  model::massMatrix(model, data);
   // The smallest inertia each joint can move: what the seals' bristle damping is tuned for.
-  const Eigen::MatrixXd m_inverse =
-      data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+  const Eigen::VectorXd lightest = model::lightestJointInertias(model);
   servo_gain_ = oil_stiffness_ = Eigen::VectorXd::Zero(nj);
   for (const model::Joint& j : model.joints()) {
     const model::JointActuation* a = machine.find(j.name);
@@ -38,7 +33,7 @@ TwinInterface::TwinInterface(const model::Model& model, const model::MachineConf
                              "expected an entry for joint '" + j.name + "'");
     const bool torque = j.mode == model::ActuationMode::kTorque;
     is_torque_.push_back(torque);
-    const double inertia = 1.0 / m_inverse(j.u_index, j.u_index);
+    const double inertia = lightest[j.index];
     TorqueActuatorParams tp =
         torque ? torqueActuatorParams(*a, machine.source) : TorqueActuatorParams{};
     tp.inertia = inertia;

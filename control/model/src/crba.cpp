@@ -1,6 +1,9 @@
 #include "walkex/model/crba.hpp"
 
+#include <Eigen/Cholesky>
+
 #include "spatial.hpp"
+#include "walkex/model/kinematics.hpp"
 #include "walkex/model/so3.hpp"
 
 #include "walkex/common/check.hpp"
@@ -47,6 +50,17 @@ void massMatrix(const Model& model, Data& data) {
   M.block<3, 3>(0, 3) = -hx_R;
   M.block<3, 3>(3, 0) = -hx_R.transpose();
   M.block<3, 3>(3, 3).noalias() = R0.transpose() * Y0.I * R0;
+}
+
+Eigen::VectorXd lightestJointInertias(const Model& model) {
+  Data data(model);
+  forwardKinematics(model, data, model.nominalConfiguration());
+  massMatrix(model, data);
+  const Eigen::MatrixXd m_inverse =
+      data.M.llt().solve(Eigen::MatrixXd::Identity(model.nu(), model.nu()));
+  Eigen::VectorXd inertia(model.nJoints());
+  for (const Joint& j : model.joints()) inertia[j.index] = 1.0 / m_inverse(j.u_index, j.u_index);
+  return inertia;
 }
 
 }  // namespace walkex::model

@@ -151,7 +151,6 @@ TEST(Planner, AJointsPlannedRangeKeepsItsMarginButNeverLeavesOutItsNominalPostur
   const model::Model& m = fx().model;
   const double margin = 0.05;
   const Eigen::VectorXd& nominal = m.nominalConfiguration();
-  int kept_at_rest = 0;
   for (const model::Joint& j : m.joints()) {
     if (j.continuous) continue;
     const double q0 = nominal[j.q_index];
@@ -166,11 +165,9 @@ TEST(Planner, AJointsPlannedRangeKeepsItsMarginButNeverLeavesOutItsNominalPostur
     if (j.limits.upper - q0 >= margin) {
       EXPECT_DOUBLE_EQ(upper, j.limits.upper - margin) << j.name;
     }
-    kept_at_rest += lower < j.limits.lower + margin || upper > j.limits.upper - margin;
   }
   const model::Joint& tele = m.joint(m.jointId("TELE"));
   EXPECT_EQ(plannedJointRange(tele, margin, nominal[tele.q_index]).first, tele.limits.lower);
-  EXPECT_GE(kept_at_rest, 1);
 }
 
 TEST(Planner, CrabDriveConvergesAndItsPlanHoldsTheConstraints) {

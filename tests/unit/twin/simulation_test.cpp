@@ -8,7 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "../model/model_fixtures.hpp"
@@ -314,14 +313,11 @@ TEST(Simulation, AJointPushedPastItsLimitRestsOnItsEndStop) {
       passed[stops] = std::max(passed[stops], q[j.q_index] - j.limits.upper);
     }
     if (!stops) continue;
-    model::Data data(m);
-    model::forwardKinematics(m, data, m.nominalConfiguration());
-    model::massMatrix(m, data);
-    const double inertia =
-        1.0 / data.M.llt().solve(Eigen::MatrixXd::Identity(m.nu(), m.nu()))(j.u_index, j.u_index);
     const SimulationOptions defaults;
-    const double k = inertia * defaults.end_stops.omega * defaults.end_stops.omega;
+    const double k =
+        model::lightestJointInertias(m)[j.index] * std::pow(defaults.end_stops.omega, 2);
     EXPECT_NEAR(q[j.q_index] - j.limits.upper, tau / k, 0.1 * tau / k);
+    RecordProperty("steer_at_rest_past_limit_rad", std::to_string(q[j.q_index] - j.limits.upper));
     EXPECT_NEAR(sim.endStopEfforts()[j.index], -tau, 0.05 * tau);
     EXPECT_LT(std::abs(u[j.u_index]), 1e-3);
   }

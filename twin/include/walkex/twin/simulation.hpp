@@ -32,7 +32,8 @@ struct RigidContactOptions {
 /// back. Its stiffness and damping are ω² I and 2ζω I about the smallest inertia the joint can
 /// move (1/(M⁻¹)_jj at the nominal posture), so that no stop rings faster than ω: the explicit
 /// step stays stable (ω·dt = 0.3 at 1 kHz; it needs < 2), where a stop as stiff as steel would
-/// not. At ω = 300 rad/s half its effort limit takes a leg's STEER 0.01 rad past its stop.
+/// not. At ω = 300 rad/s half its effort limit holds a leg's STEER 0.004 rad past its stop (0.035
+/// rad at most as it arrives: Simulation.AJointPushedPastItsLimitRestsOnItsEndStop).
 struct EndStopOptions {
   bool enabled = true;
   double omega = 300.0;  ///< rad/s

@@ -11,4 +11,9 @@ namespace walkex::model {
 /// Writes data.M (full, symmetric) and data.Yc. Requires forwardKinematics(q).
 void massMatrix(const Model& model, Data& data);
 
+/// 1/(M⁻¹)_jj at the nominal posture, per independent joint (Model::joints() order): the lightest
+/// inertia each joint can move, every other joint free. What the controller's impedance, the
+/// twin's seal bristles and its end stops are scaled by.
+Eigen::VectorXd lightestJointInertias(const Model& model);
+
 }  // namespace walkex::model
